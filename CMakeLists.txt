@@ -1,0 +1,66 @@
+cmake_minimum_required(VERSION 3.25)
+project(foothold VERSION 0.1.0 DESCRIPTION "Learned foothold selection for quadruped robots" LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(FOOTHOLD_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(FOOTHOLD_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(FOOTHOLD_WITH_SIM "Build the MuJoCo simulation part" ON)
+
+# Real third-party terrain scans used by the tests (never modified).
+set(FOOTHOLD_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
+    "Folder with the real terrain scans used by the tests")
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+include(cmake/FootholdHelpers.cmake)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(Open3D REQUIRED)
+find_package(dlib REQUIRED)
+if(FOOTHOLD_WITH_SIM)
+  find_package(mujoco REQUIRED)
+endif()
+if(FOOTHOLD_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+if(FOOTHOLD_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+endif()
+
+# Areas in dependency order (each depends only on those before it).
+set(FOOTHOLD_AREAS core robot io terrain map features cost select report learn sim label)
+foreach(area IN LISTS FOOTHOLD_AREAS)
+  if(EXISTS "${PROJECT_SOURCE_DIR}/src/${area}/CMakeLists.txt")
+    add_subdirectory(src/${area})
+  endif()
+endforeach()
+
+add_subdirectory(apps/foothold)
+if(FOOTHOLD_BUILD_BENCH AND EXISTS "${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt")
+  add_subdirectory(bench)
+endif()
+
+# Exported CMake package: find_package(foothold) gives foothold::core, foothold::map, ...
+install(DIRECTORY include/foothold DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT footholdTargets NAMESPACE foothold:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/foothold)
+configure_package_config_file(cmake/footholdConfig.cmake.in
+  "${PROJECT_BINARY_DIR}/footholdConfig.cmake"
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/foothold)
+write_basic_package_version_file("${PROJECT_BINARY_DIR}/footholdConfigVersion.cmake"
+  COMPATIBILITY SameMajorVersion)
+install(FILES "${PROJECT_BINARY_DIR}/footholdConfig.cmake" "${PROJECT_BINARY_DIR}/footholdConfigVersion.cmake"
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/foothold)

@@ -1,0 +1,43 @@
+# foothold_add_library(<area> SOURCES ... DEPS ...)
+#   Builds library target foothold_<area> (alias foothold::<area>), public headers under include/.
+function(foothold_add_library area)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
+  set(target foothold_${area})
+  add_library(${target} ${ARG_SOURCES})
+  add_library(foothold::${area} ALIAS ${target})
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${area} OUTPUT_NAME foothold_${area})
+  target_include_directories(${target} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_compile_features(${target} PUBLIC cxx_std_20)
+  target_link_libraries(${target} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
+  foothold_warnings(${target})
+  install(TARGETS ${target} EXPORT footholdTargets
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+endfunction()
+
+function(foothold_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Werror)
+endfunction()
+
+# foothold_add_test(<name> SOURCES ... DEPS ...)
+#   A GoogleTest executable registered with CTest (one CTest test per TEST()).
+function(foothold_add_test name)
+  if(NOT FOOTHOLD_BUILD_TESTS)
+    return()
+  endif()
+  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS" ${ARGN})
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 600)
+  endif()
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main Threads::Threads)
+  target_compile_definitions(${name} PRIVATE
+    FOOTHOLD_SHARED_DATA_DIR="${FOOTHOLD_SHARED_DATA_DIR}"
+    FOOTHOLD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    FOOTHOLD_CLI="$<TARGET_FILE:foothold>")
+  foothold_warnings(${name})
+  add_dependencies(${name} foothold)  # CLI tests run the built program
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${ARG_TIMEOUT})
+endfunction()

@@ -1,0 +1,42 @@
+#pragma once
+/// @file
+/// The project's one error policy (STYLE.md habit 5):
+///  - bad user or file input throws InputError whose message names the input and the value;
+///  - a broken internal invariant throws InternalError via FOOTHOLD_CHECK, in every build type;
+///  - a legitimate "no answer" is a std::optional or a status, never an exception.
+
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+namespace foothold {
+
+/// Bad input from a user or a file. what() is one sentence naming the input and the problem.
+class InputError : public std::runtime_error {
+ public:
+  explicit InputError(const std::string& message) : std::runtime_error(message) {}
+};
+
+/// A broken internal invariant: a bug in foothold, never the user's fault.
+class InternalError : public std::logic_error {
+ public:
+  explicit InternalError(const std::string& message) : std::logic_error(message) {}
+};
+
+namespace internal {
+[[noreturn]] void ThrowInternal(const char* condition, const char* file, int line,
+                                const std::string& detail);
+}  // namespace internal
+
+}  // namespace foothold
+
+/// Checks an internal invariant in every build type (no assert()); throws InternalError.
+#define FOOTHOLD_CHECK(condition, detail)                                              \
+  do {                                                                                 \
+    if (!(condition)) {                                                                \
+      std::ostringstream foothold_check_stream_;                                       \
+      foothold_check_stream_ << detail;                                                \
+      ::foothold::internal::ThrowInternal(#condition, __FILE__, __LINE__,              \
+                                          foothold_check_stream_.str());               \
+    }                                                                                  \
+  } while (false)

@@ -1,0 +1,127 @@
+#pragma once
+/// @file
+/// The 2.5D elevation map of Section 3.1 (Eq. 6-11), with the per-cell point moments that make
+/// PCA over any neighbourhood possible without a second pass over the points.
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "foothold/core/geometry.h"
+#include "foothold/core/point_cloud.h"
+
+namespace foothold {
+
+/// Geometry of a regular grid: cell (i, j) covers
+/// [x0 + i res, x0 + (i+1) res) x [y0 + j res, y0 + (j+1) res) (Eq. 9, 0-based, DESIGN.md 3.3).
+struct GridGeometry {
+  Eigen::Vector2d origin{0.0, 0.0};  ///< (x0, y0) [m]: the cloud's min x, y by default (Eq. 7).
+  double resolution{0.01};           ///< Cell side [m] (Delta_x = Delta_y).
+  int cols{0};                       ///< Number of cells along x (index i).
+  int rows{0};                       ///< Number of cells along y (index j).
+
+  /// Cell containing world point p (DESIGN.md 3.3: floor((x - x0)/res + 1e-9)), or nullopt when
+  /// outside the grid.
+  std::optional<CellIndex> CellAt(const Eigen::Vector2d& p_W) const;
+  /// Cell index without a bounds check (may be negative or beyond cols/rows).
+  CellIndex UncheckedCellAt(const Eigen::Vector2d& p_W) const;
+  /// Centre of cell c: (x0 + (i + 0.5) res, y0 + (j + 0.5) res) [m].
+  Eigen::Vector2d CellCenter(CellIndex c) const;
+  /// True when 0 <= i < cols and 0 <= j < rows.
+  bool Contains(CellIndex c) const { return c.i >= 0 && c.j >= 0 && c.i < cols && c.j < rows; }
+  /// Row-major linear index j * cols + i; precondition Contains(c).
+  std::size_t Linear(CellIndex c) const {
+    return static_cast<std::size_t>(c.j) * static_cast<std::size_t>(cols) +
+           static_cast<std::size_t>(c.i);
+  }
+  std::size_t cell_count() const {
+    return static_cast<std::size_t>(cols) * static_cast<std::size_t>(rows);
+  }
+};
+
+/// Raw point moments of one cell, in a local frame: x, y relative to the cell centre and z
+/// relative to the map's reference height z_ref. Local frames keep the sums small, so a map far
+/// from the world origin loses no precision (DESIGN.md 3.4 needs exact PCA from these).
+struct CellMoments {
+  std::uint32_t count{0};        ///< m = |P_L^ij| (Eq. 8).
+  double sx{0}, sy{0}, sz{0};    ///< Sums of the local coordinates.
+  double sxx{0}, sxy{0}, sxz{0}; ///< Sums of the local second moments.
+  double syy{0}, syz{0}, szz{0};
+};
+
+/// The 2.5D elevation map: a grid of cells, each with its point count, mean elevation G(i, j)
+/// (Eq. 10), valid flag V_G (Eq. 11) and point moments.
+class ElevationMap {
+ public:
+  ElevationMap() = default;
+  /// An empty map (no points in any cell) with geometry `g` and reference height `z_ref` [m].
+  ElevationMap(const GridGeometry& g, double z_ref);
+
+  const GridGeometry& geometry() const { return geometry_; }
+  int cols() const { return geometry_.cols; }
+  int rows() const { return geometry_.rows; }
+  double resolution() const { return geometry_.resolution; }
+  /// Reference height of the moments' local z [m].
+  double z_ref() const { return z_ref_; }
+
+  /// Adds one point (world frame) to its cell; returns false (and adds nothing) when it lies
+  /// outside the grid.
+  bool AddPoint(const Eigen::Vector3d& p_W);
+
+  /// Moments of cell c; precondition geometry().Contains(c) (checked).
+  const CellMoments& moments(CellIndex c) const;
+  /// Direct access by linear index (hot loops).
+  const std::vector<CellMoments>& all_moments() const { return cells_; }
+  std::vector<CellMoments>& mutable_moments() { return cells_; }
+
+  /// V_G(i, j) of Eq. 11: true when at least one point fell into the cell.
+  bool valid(CellIndex c) const { return moments(c).count > 0; }
+  /// Number of points in cell c.
+  std::uint32_t point_count(CellIndex c) const { return moments(c).count; }
+  /// G(i, j) of Eq. 10 [m], or nullopt for an invalid cell.
+  std::optional<double> elevation(CellIndex c) const;
+  /// Elevation of the cell under world point p [m]; nullopt outside the map or on an invalid cell.
+  std::optional<double> ElevationAt(const Eigen::Vector2d& p_W) const;
+  /// Number of valid cells.
+  std::size_t valid_cell_count() const;
+  /// Min and max elevation over valid cells; nullopt if no cell is valid.
+  std::optional<std::pair<double, double>> ElevationRange() const;
+
+ private:
+  GridGeometry geometry_;
+  double z_ref_{0.0};
+  std::vector<CellMoments> cells_;
+};
+
+/// Options for building a map from a cloud.
+struct MapOptions {
+  double resolution_m{0.01};                  ///< Cell side [m]; must be > 0. 1 cm as Table 6.
+  std::optional<Eigen::Vector2d> origin;      ///< Grid origin [m]; default min x, y (Eq. 7).
+  /// Crop box xmin, xmax, ymin, ymax, zmin, zmax [m]; points outside are dropped and counted.
+  std::optional<std::array<double, 6>> crop;
+};
+
+/// What happened to the points while building the map.
+struct MapBuildStats {
+  std::size_t points_in{0};          ///< Points given.
+  std::size_t points_used{0};        ///< Points that went into a cell.
+  std::size_t dropped_crop{0};       ///< Outside the crop box.
+  std::size_t dropped_outside{0};    ///< Below the user-given origin (outside the grid).
+};
+
+/// A built map with its statistics.
+struct MapBuildResult {
+  ElevationMap map;
+  MapBuildStats stats;
+};
+
+/// Builds the elevation map of `cloud` (Section 3.1). The grid spans the (cropped) points from
+/// the origin to their max x, y. Throws InputError naming `what` when the resolution is not
+/// positive, the cloud is empty, or the crop keeps nothing.
+MapBuildResult BuildElevationMap(const PointCloud& cloud, const MapOptions& options,
+                                 const std::string& what = "point cloud");
+
+}  // namespace foothold

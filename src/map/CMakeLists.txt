@@ -1,0 +1,3 @@
+foothold_add_library(map
+  SOURCES elevation_map.cc
+  DEPS foothold::core)
