@@ -42,10 +42,14 @@ if(FOOTHOLD_BUILD_BENCH)
 endif()
 
 # Areas in dependency order (each depends only on those before it).
-set(FOOTHOLD_AREAS core robot io terrain map features cost select report learn sim label)
+set(FOOTHOLD_AREAS core robot io terrain map features cost select report learn sim walk label)
 foreach(area IN LISTS FOOTHOLD_AREAS)
   if(EXISTS "${PROJECT_SOURCE_DIR}/src/${area}/CMakeLists.txt")
     add_subdirectory(src/${area})
+  endif()
+  # The synthetic expert sits inside learn/ but needs select/, so it is its own target.
+  if(area STREQUAL "learn" AND EXISTS "${PROJECT_SOURCE_DIR}/src/learn/expert/CMakeLists.txt")
+    add_subdirectory(src/learn/expert)
   endif()
 endforeach()
 

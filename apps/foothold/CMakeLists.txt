@@ -1,9 +1,9 @@
 # One program, build/foothold; each subcommand is a cmd_<name>.cc registering itself.
 file(GLOB FOOTHOLD_CMD_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cc")
-add_executable(foothold main.cc ${FOOTHOLD_CMD_SOURCES})
+add_executable(foothold main.cc selection_output.cc ${FOOTHOLD_CMD_SOURCES})
 set_target_properties(foothold PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")
 set(FOOTHOLD_CLI_LIBS foothold::core)
-foreach(area robot io terrain map features cost select report learn sim label)
+foreach(area robot io terrain map features cost select report learn expert sim walk label)
   if(TARGET foothold::${area})
     list(APPEND FOOTHOLD_CLI_LIBS foothold::${area})
   endif()

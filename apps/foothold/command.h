@@ -29,12 +29,14 @@ std::vector<Command> RegisteredCommands();
 
 /// Prints `j` as one JSON object on stdout.
 void PrintJson(const nlohmann::json& j);
+/// Prints `j` as one JSON object on stdout, keys in insertion order.
+void PrintJson(const nlohmann::ordered_json& j);
 
 }  // namespace foothold::cli
 
 #define FOOTHOLD_CLI_CONCAT_INNER(a, b) a##b
 #define FOOTHOLD_CLI_CONCAT(a, b) FOOTHOLD_CLI_CONCAT_INNER(a, b)
 /// Registers a command: FOOTHOLD_COMMAND("fk", "leg forward kinematics", 20, SetupFk);
-#define FOOTHOLD_COMMAND(name, help, order, setup_fn)                             \
-  static const bool FOOTHOLD_CLI_CONCAT(foothold_registered_, __LINE__) =         \
+#define FOOTHOLD_COMMAND(name, help, order, setup_fn)                     \
+  static const bool FOOTHOLD_CLI_CONCAT(foothold_registered_, __LINE__) = \
       ::foothold::cli::RegisterCommand({name, help, order, setup_fn})

@@ -25,7 +25,12 @@ std::vector<Command> RegisteredCommands() {
   return commands;
 }
 
-void PrintJson(const nlohmann::json& j) { std::cout << j.dump(2) << std::endl; }
+void PrintJson(const nlohmann::json& j) {
+  std::cout << j.dump(2) << std::endl;
+}
+void PrintJson(const nlohmann::ordered_json& j) {
+  std::cout << j.dump(2) << std::endl;
+}
 
 }  // namespace foothold::cli
 

@@ -40,8 +40,10 @@ void RequireReadableFile(const std::string& path, const std::string& what) {
   std::error_code ec;
   const auto status = fs::status(path, ec);
   if (ec || !fs::exists(status)) throw InputError(what + " '" + path + "' does not exist");
-  if (fs::is_directory(status)) throw InputError(what + " '" + path + "' is a directory, not a file");
-  if (!fs::is_regular_file(status)) throw InputError(what + " '" + path + "' is not a regular file");
+  if (fs::is_directory(status))
+    throw InputError(what + " '" + path + "' is a directory, not a file");
+  if (!fs::is_regular_file(status))
+    throw InputError(what + " '" + path + "' is not a regular file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(what + " '" + path + "' cannot be read");
 }

@@ -18,7 +18,8 @@ std::string_view LegName(Leg leg) {
 
 std::optional<Leg> ParseLeg(std::string_view name) {
   std::string upper;
-  for (char c : name) upper.push_back(static_cast<char>(std::toupper(static_cast<unsigned char>(c))));
+  for (char c : name)
+    upper.push_back(static_cast<char>(std::toupper(static_cast<unsigned char>(c))));
   for (Leg leg : kAllLegs) {
     if (upper == LegName(leg)) return leg;
   }

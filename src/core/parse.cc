@@ -33,8 +33,8 @@ std::vector<double> ParseNumberList(std::string_view text, std::size_t count,
   std::size_t start = 0;
   while (true) {
     const std::size_t comma = text.find(',', start);
-    const std::string_view part =
-        text.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start);
+    const std::string_view part = text.substr(
+        start, comma == std::string_view::npos ? std::string_view::npos : comma - start);
     values.push_back(ParseNumber(part, option));
     if (comma == std::string_view::npos) break;
     start = comma + 1;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <sstream>
 
 #include "foothold/core/error.h"
 
@@ -57,7 +58,7 @@ bool ElevationMap::AddPoint(const Eigen::Vector3d& p_W) {
 
 const CellMoments& ElevationMap::moments(CellIndex c) const {
   FOOTHOLD_CHECK(geometry_.Contains(c), "cell (" << c.i << "," << c.j << ") outside "
-                                                  << geometry_.cols << "x" << geometry_.rows);
+                                                 << geometry_.cols << "x" << geometry_.rows);
   return cells_[geometry_.Linear(c)];
 }
 
@@ -95,8 +96,16 @@ std::optional<std::pair<double, double>> ElevationMap::ElevationRange() const {
 MapBuildResult BuildElevationMap(const PointCloud& cloud, const MapOptions& options,
                                  const std::string& what) {
   if (!(options.resolution_m > 0.0) || !std::isfinite(options.resolution_m)) {
-    throw InputError("resolution must be a positive number of metres, got " +
-                     std::to_string(options.resolution_m));
+    std::ostringstream out;
+    out << "the map resolution must be a positive number of metres, got " << options.resolution_m
+        << " for " << what;
+    throw InputError(out.str());
+  }
+  if (options.origin && !options.origin->allFinite()) {
+    std::ostringstream out;
+    out << "the map origin (" << options.origin->x() << ", " << options.origin->y() << ") for "
+        << what << " is not finite";
+    throw InputError(out.str());
   }
   if (cloud.empty()) throw InputError(what + " has no points to map");
   MapBuildStats stats;
@@ -112,15 +121,24 @@ MapBuildResult BuildElevationMap(const PointCloud& cloud, const MapOptions& opti
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
   Eigen::Vector3d hi = -lo;
   std::size_t kept = 0;
-  for (const auto& p : cloud.points) {
+  for (std::size_t k = 0; k < cloud.size(); ++k) {
+    const Eigen::Vector3d& p = cloud.points[k];
+    // PointCloud promises finite points; a NaN here would poison the bounds (and the grid size).
+    if (!p.allFinite()) {
+      std::ostringstream out;
+      out << what << " has a non-finite point (" << p.x() << ", " << p.y() << ", " << p.z()
+          << ") at index " << k << "; drop such points before mapping";
+      throw InputError(out.str());
+    }
     if (!inside_crop(p)) continue;
     ++kept;
     lo = lo.cwiseMin(p);
     hi = hi.cwiseMax(p);
   }
   stats.dropped_crop = cloud.size() - kept;
-  if (kept == 0) throw InputError("the crop box keeps none of the " + std::to_string(cloud.size()) +
-                                  " points of " + what);
+  if (kept == 0)
+    throw InputError("the crop box keeps none of the " + std::to_string(cloud.size()) +
+                     " points of " + what);
 
   GridGeometry g;
   g.resolution = options.resolution_m;

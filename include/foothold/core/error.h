@@ -31,12 +31,12 @@ namespace internal {
 }  // namespace foothold
 
 /// Checks an internal invariant in every build type (no assert()); throws InternalError.
-#define FOOTHOLD_CHECK(condition, detail)                                              \
-  do {                                                                                 \
-    if (!(condition)) {                                                                \
-      std::ostringstream foothold_check_stream_;                                       \
-      foothold_check_stream_ << detail;                                                \
-      ::foothold::internal::ThrowInternal(#condition, __FILE__, __LINE__,              \
-                                          foothold_check_stream_.str());               \
-    }                                                                                  \
+#define FOOTHOLD_CHECK(condition, detail)                                 \
+  do {                                                                    \
+    if (!(condition)) {                                                   \
+      std::ostringstream foothold_check_stream_;                          \
+      foothold_check_stream_ << detail;                                   \
+      ::foothold::internal::ThrowInternal(#condition, __FILE__, __LINE__, \
+                                          foothold_check_stream_.str());  \
+    }                                                                     \
   } while (false)

@@ -9,9 +9,13 @@
 namespace foothold {
 
 /// Degrees to radians.
-constexpr double DegToRad(double deg) { return deg * std::numbers::pi / 180.0; }
+constexpr double DegToRad(double deg) {
+  return deg * std::numbers::pi / 180.0;
+}
 /// Radians to degrees.
-constexpr double RadToDeg(double rad) { return rad * 180.0 / std::numbers::pi; }
+constexpr double RadToDeg(double rad) {
+  return rad * 180.0 / std::numbers::pi;
+}
 
 /// Planar pose of the robot body in the world (map) frame W.
 struct BodyPose2 {

@@ -25,10 +25,16 @@ std::optional<Leg> ParseLeg(std::string_view name);
 Leg ParseLegOrThrow(std::string_view name, std::string_view what);
 
 /// True for LF and RF.
-constexpr bool IsFront(Leg leg) { return leg == Leg::kLF || leg == Leg::kRF; }
+constexpr bool IsFront(Leg leg) {
+  return leg == Leg::kLF || leg == Leg::kRF;
+}
 /// True for LF and LB.
-constexpr bool IsLeft(Leg leg) { return leg == Leg::kLF || leg == Leg::kLB; }
+constexpr bool IsLeft(Leg leg) {
+  return leg == Leg::kLF || leg == Leg::kLB;
+}
 /// Index 0..3 in kAllLegs order.
-constexpr int LegIndex(Leg leg) { return static_cast<int>(leg); }
+constexpr int LegIndex(Leg leg) {
+  return static_cast<int>(leg);
+}
 
 }  // namespace foothold

@@ -46,9 +46,9 @@ struct GridGeometry {
 /// relative to the map's reference height z_ref. Local frames keep the sums small, so a map far
 /// from the world origin loses no precision (DESIGN.md 3.4 needs exact PCA from these).
 struct CellMoments {
-  std::uint32_t count{0};        ///< m = |P_L^ij| (Eq. 8).
-  double sx{0}, sy{0}, sz{0};    ///< Sums of the local coordinates.
-  double sxx{0}, sxy{0}, sxz{0}; ///< Sums of the local second moments.
+  std::uint32_t count{0};         ///< m = |P_L^ij| (Eq. 8).
+  double sx{0}, sy{0}, sz{0};     ///< Sums of the local coordinates.
+  double sxx{0}, sxy{0}, sxz{0};  ///< Sums of the local second moments.
   double syy{0}, syz{0}, szz{0};
 };
 
@@ -98,18 +98,18 @@ class ElevationMap {
 
 /// Options for building a map from a cloud.
 struct MapOptions {
-  double resolution_m{0.01};                  ///< Cell side [m]; must be > 0. 1 cm as Table 6.
-  std::optional<Eigen::Vector2d> origin;      ///< Grid origin [m]; default min x, y (Eq. 7).
+  double resolution_m{0.01};              ///< Cell side [m]; must be > 0. 1 cm as Table 6.
+  std::optional<Eigen::Vector2d> origin;  ///< Grid origin [m]; default min x, y (Eq. 7).
   /// Crop box xmin, xmax, ymin, ymax, zmin, zmax [m]; points outside are dropped and counted.
   std::optional<std::array<double, 6>> crop;
 };
 
 /// What happened to the points while building the map.
 struct MapBuildStats {
-  std::size_t points_in{0};          ///< Points given.
-  std::size_t points_used{0};        ///< Points that went into a cell.
-  std::size_t dropped_crop{0};       ///< Outside the crop box.
-  std::size_t dropped_outside{0};    ///< Below the user-given origin (outside the grid).
+  std::size_t points_in{0};        ///< Points given.
+  std::size_t points_used{0};      ///< Points that went into a cell.
+  std::size_t dropped_crop{0};     ///< Outside the crop box.
+  std::size_t dropped_outside{0};  ///< Below the user-given origin (outside the grid).
 };
 
 /// A built map with its statistics.

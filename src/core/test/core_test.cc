@@ -43,10 +43,11 @@ TEST(FileUtil, AtomicWriteLeavesNothingOnFailure) {
   std::filesystem::create_directories(dir);
   const std::string path = (dir / "out.txt").string();
   std::filesystem::remove(path);
-  EXPECT_THROW(WriteFileAtomically(path, [](std::ostream& out) {
-                 out << "half";
-                 throw InputError("boom");
-               }),
+  EXPECT_THROW(WriteFileAtomically(path,
+                                   [](std::ostream& out) {
+                                     out << "half";
+                                     throw InputError("boom");
+                                   }),
                InputError);
   EXPECT_FALSE(std::filesystem::exists(path));
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {

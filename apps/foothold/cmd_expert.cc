@@ -1,0 +1,173 @@
+// foothold expert: the synthetic expert of Section 5.1. Draws random body poses on a map, four
+// candidate footholds around each leg's default foothold, orders them with the eight rules and
+// writes the label groups (JSON Lines, DESIGN.md 5). Rules and thresholds: docs/EXPERT.md.
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "command.h"
+#include "foothold/core/error.h"
+#include "foothold/core/parse.h"
+#include "foothold/learn/expert/expert_labeling.h"
+#include "foothold/learn/label_group.h"
+#include "foothold/map/map_io.h"
+#include "foothold/robot/robot_model.h"
+
+namespace foothold::cli {
+namespace {
+
+struct ExpertCommandOptions {
+  std::string map, output, robot;
+  std::string groups;
+  std::uint64_t seed{1};
+  std::string noise{"0"};
+  std::string pool{"selectable"};
+  std::string heading_range{"-180,180"};
+  std::string triangle{"next_swing"};
+  bool json = false;
+};
+
+int ParseGroupCount(const std::string& text) {
+  const double v = ParseNumber(text, "--groups");
+  if (!(v >= 1.0 && v <= 1e6) || v != std::floor(v)) {
+    throw InputError(
+        "--groups: the number of groups per leg must be a whole number from 1 to "
+        "1000000, got '" +
+        text + "'");
+  }
+  return static_cast<int>(v);
+}
+
+ExpertLabelingOptions ParseOptions(const ExpertCommandOptions& o) {
+  ExpertLabelingOptions options;
+  options.groups.groups_per_leg = ParseGroupCount(o.groups);
+  options.groups.seed = o.seed;
+  options.noise = ParseNumber(o.noise, "--noise");
+  if (!(options.noise >= 0.0 && options.noise <= 1.0)) {
+    throw InputError("--noise: the swap probability must lie in [0, 1], got '" + o.noise + "'");
+  }
+  options.groups.pool = ParseCandidatePool(o.pool, "--pool");
+  const auto range = ParseNumberList(o.heading_range, 2, "--heading-range");
+  if (range[0] > range[1] || range[1] - range[0] > 360.0) {
+    throw InputError(
+        "--heading-range: MIN must not exceed MAX and the range must be at most "
+        "360 deg wide, got '" +
+        o.heading_range + "'");
+  }
+  options.groups.heading_min_deg = range[0];
+  options.groups.heading_max_deg = range[1];
+  options.expert.triangle = ParseSupportTriangleMode(o.triangle, "--triangle");
+  options.map_path = o.map;
+  return options;
+}
+
+RobotModel ModelFromFile(const std::string& robot_file) {
+  if (robot_file.empty()) return RobotModel::Paper();
+  RobotModel model = LoadRobotModel(robot_file);
+  for (const std::string& w : model.ValidationWarnings()) {
+    std::cerr << "foothold: warning: robot model file '" << robot_file << "': " << w << "\n";
+  }
+  return model;
+}
+
+std::function<int()> SetupExpert(CLI::App& app) {
+  auto o = std::make_shared<ExpertCommandOptions>();
+  app.add_option("MAP", o->map, "elevation map file (foothold map)")->required();
+  app.add_option("--groups", o->groups, "groups of 4 candidates per leg (Section 5.2 used 1000)")
+      ->required();
+  app.add_option("-o,--output", o->output, "label file to write (JSON Lines, DESIGN.md 5)")
+      ->required();
+  app.add_option("--seed", o->seed, "seed of the pose/candidate sampler (default 1)");
+  app.add_option("--noise", o->noise,
+                 "probability P of swapping each adjacent pair of the expert's order, to model "
+                 "an inconsistent human (default 0)");
+  app.add_option("--pool", o->pool,
+                 "cells candidates are drawn from: selectable (valid, curvature <= 0.16, "
+                 "reachable; default) or valid (all 11 features valid)");
+  app.add_option("--heading-range", o->heading_range,
+                 "body headings are uniform in [MIN, MAX) [deg] (default -180,180)");
+  app.add_option("--triangle", o->triangle,
+                 "support triangle of rule 8: next_swing (default) or smallest_of_three");
+  app.add_option("--robot", o->robot,
+                 "robot model file (.json, .yaml, .yml); default: the paper's robot");
+  app.add_flag("--json", o->json, "print one JSON object");
+  app.footer(
+      "Each group is ordered by the rules of Section 5.1 in their priority: shallow pit, slope, "
+      "leg-terrain collision, edge, slide vs stick, then distance to, position in front of the "
+      "default foothold and the next support triangle; two candidates similar on a rule (within "
+      "its tolerance) go to the next. The expert judges the map geometry, never the features. "
+      "See docs/EXPERT.md. Nothing is written when an error occurs.");
+  return [o]() {
+    const auto start = std::chrono::steady_clock::now();
+    const ExpertLabelingOptions options = ParseOptions(*o);
+    const RobotModel model = ModelFromFile(o->robot);
+    const ElevationMap map = LoadElevationMap(o->map);
+    ExpertLabelingResult result;
+    try {
+      result = RunSyntheticExpert(model, map, options);
+    } catch (const InputError& e) {
+      throw InputError("map '" + o->map + "': " + e.what());
+    }
+    WriteLabelGroups(o->output, result.labels);
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const ExpertLabelingStats& s = result.stats;
+    if (o->json) {
+      nlohmann::ordered_json j;
+      j["groups"] = options.groups.groups_per_leg;
+      nlohmann::ordered_json legs;
+      nlohmann::ordered_json per_leg;
+      for (const Leg leg : kAllLegs) {
+        const auto k = static_cast<std::size_t>(LegIndex(leg));
+        legs[std::string(LegName(leg))] = s.groups[k];
+        per_leg[std::string(LegName(leg))] = RuleCountsToJson(s.legs[k]);
+      }
+      j["legs"] = legs;
+      j["output"] = o->output;
+      j["rules_decided"] = RuleCountsToJson(s.total);
+      j["rules_decided_per_leg"] = per_leg;
+      j["pairs"] = s.total.pairs();
+      j["map"] = o->map;
+      j["seed"] = options.groups.seed;
+      j["noise"] = options.noise;
+      j["noise_swaps"] = s.noise_swaps;
+      j["pool"] = CandidatePoolName(options.groups.pool);
+      j["heading_range_deg"] = {options.groups.heading_min_deg, options.groups.heading_max_deg};
+      j["triangle"] = SupportTriangleModeName(options.expert.triangle);
+      j["sampling"] = {{"poses_drawn", s.sampling.poses_drawn},
+                       {"poses_kept", s.sampling.poses_kept},
+                       {"rejected_off_map", s.sampling.rejected_off_map},
+                       {"rejected_unmapped", s.sampling.rejected_unmapped},
+                       {"rejected_candidates", s.sampling.rejected_candidates},
+                       {"cells_invalid", s.sampling.cells_invalid},
+                       {"cells_curvature", s.sampling.cells_curvature},
+                       {"cells_unreachable", s.sampling.cells_unreachable}};
+      j["seconds"] = seconds;
+      PrintJson(j);
+      return 0;
+    }
+    std::cout << "wrote " << result.labels.size() << " groups (" << options.groups.groups_per_leg
+              << " per leg) to " << o->output << " in " << seconds << " s\n";
+    std::cout << "poses: " << s.sampling.poses_kept << " kept of " << s.sampling.poses_drawn
+              << " drawn; candidate pool " << CandidatePoolName(options.groups.pool) << "\n";
+    std::cout << "pairs decided by rule (of " << s.total.pairs() << "):\n";
+    for (const ExpertRule rule : kAllExpertRules) {
+      std::cout << "  " << static_cast<int>(rule) + 1 << " " << ExpertRuleName(rule) << ": "
+                << s.total.decided[static_cast<std::size_t>(rule)] << "\n";
+    }
+    std::cout << "  similar on all rules: " << s.total.undecided
+              << "; reversed by a cycle: " << s.total.conflicts << "\n";
+    if (options.noise > 0.0) std::cout << "noise swaps: " << s.noise_swaps << "\n";
+    return 0;
+  };
+}
+
+}  // namespace
+
+FOOTHOLD_COMMAND("expert", "synthetic expert: ordered groups of 4 candidates (Section 5.1)", 40,
+                 SetupExpert);
+
+}  // namespace foothold::cli

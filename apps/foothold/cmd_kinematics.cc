@@ -1,0 +1,209 @@
+// foothold fk / ik / footholds: leg kinematics (Eq. 1, Tables 1-3) and default footholds
+// (Eq. 4-5, Table 6). Angles in degrees, lengths in metres; see docs/ROBOT.md for the frames.
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "command.h"
+#include "foothold/core/error.h"
+#include "foothold/core/geometry.h"
+#include "foothold/core/leg.h"
+#include "foothold/core/parse.h"
+#include "foothold/map/elevation_map.h"
+#include "foothold/robot/default_footholds.h"
+#include "foothold/robot/kinematics.h"
+#include "foothold/robot/robot_model.h"
+
+namespace foothold::cli {
+namespace {
+
+// The paper's robot, or the model file given with --robot (its warnings go to stderr).
+RobotModel ModelFromOption(const std::string& robot_file) {
+  if (robot_file.empty()) return RobotModel::Paper();
+  RobotModel model = LoadRobotModel(robot_file);
+  for (const std::string& w : model.ValidationWarnings()) {
+    std::cerr << "foothold: warning: robot model file '" << robot_file << "': " << w << "\n";
+  }
+  return model;
+}
+
+std::string Fixed(double v, int digits = 6) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.*f", digits, v);
+  return buf;
+}
+
+nlohmann::json JointsDeg(const JointAngles& q) {
+  return nlohmann::json::array(
+      {RadToDeg(q.alpha_rad), RadToDeg(q.beta_rad), RadToDeg(q.gamma_rad)});
+}
+
+nlohmann::json Vec3(const Eigen::Vector3d& p) {
+  return nlohmann::json::array({p.x(), p.y(), p.z()});
+}
+
+void AddRobotOption(CLI::App& app, std::string& robot_file) {
+  app.add_option("--robot", robot_file,
+                 "robot model file (.json, .yaml, .yml); default: the paper's robot");
+}
+
+// ------------------------------------------------------------------------------------------- fk
+struct FkOptions {
+  std::string leg, joints, robot;
+  bool json = false;
+};
+
+std::function<int()> SetupFk(CLI::App& app) {
+  auto o = std::make_shared<FkOptions>();
+  app.add_option("--leg", o->leg, "leg: LF, RF, LB or RB")->required();
+  app.add_option("--joints", o->joints, "joint angles alpha,beta,gamma [deg] (Table 2)")
+      ->required();
+  AddRobotOption(app, o->robot);
+  app.add_flag("--json", o->json, "print one JSON object");
+  return [o]() {
+    const Leg leg = ParseLegOrThrow(o->leg, "--leg");
+    const auto deg = ParseNumberList(o->joints, 3, "--joints");
+    const RobotModel model = ModelFromOption(o->robot);
+    const JointAngles q = JointAngles::FromDegrees(deg[0], deg[1], deg[2]);
+    const Eigen::Vector3d p_H = FootInHipEq1(model, q);
+    const Eigen::Vector3d p_B = FootInBody(model, leg, q);
+    const bool within = WithinLimits(model, q);
+    if (o->json) {
+      nlohmann::ordered_json j;
+      j["leg"] = LegName(leg);
+      j["foot"] = Vec3(p_H);
+      j["within_limits"] = within;
+      if (!within) j["limit_violations"] = DescribeLimitViolations(model, q);
+      j["joints_deg"] = {deg[0], deg[1], deg[2]};
+      j["foot_body"] = Vec3(p_B);
+      std::cout << j.dump(2) << std::endl;
+      return 0;
+    }
+    std::cout << LegName(leg) << " foot, hip frame of Eq. 1 [m]: X = " << Fixed(p_H.x())
+              << ", Y = " << Fixed(p_H.y()) << ", Z = " << Fixed(p_H.z()) << "\n"
+              << LegName(leg) << " foot, body frame [m]:     x = " << Fixed(p_B.x())
+              << ", y = " << Fixed(p_B.y()) << ", z = " << Fixed(p_B.z()) << "\n";
+    if (!within) {
+      std::cout << "note: the joints are outside the Table 2 limits: "
+                << DescribeLimitViolations(model, q) << "\n";
+    }
+    return 0;
+  };
+}
+
+// ------------------------------------------------------------------------------------------- ik
+struct IkOptions {
+  std::string leg, foot, robot;
+  bool json = false;
+};
+
+std::function<int()> SetupIk(CLI::App& app) {
+  auto o = std::make_shared<IkOptions>();
+  app.add_option("--leg", o->leg, "leg: LF, RF, LB or RB")->required();
+  app.add_option("--foot", o->foot, "foot X,Y,Z in the leg's hip frame of Eq. 1 [m]")->required();
+  AddRobotOption(app, o->robot);
+  app.add_flag("--json", o->json, "print one JSON object");
+  app.footer("Exit status 1 when the foot has no solution within the Table 2 limits.");
+  return [o]() {
+    const Leg leg = ParseLegOrThrow(o->leg, "--leg");
+    const auto xyz = ParseNumberList(o->foot, 3, "--foot");
+    const RobotModel model = ModelFromOption(o->robot);
+    const Eigen::Vector3d p_H(xyz[0], xyz[1], xyz[2]);
+    const IkResult ik = SolveLegIkHip(model, p_H);
+    if (o->json) {
+      nlohmann::ordered_json j;
+      j["leg"] = LegName(leg);
+      j["reachable"] = ik.ok();
+      if (ik.ok()) {
+        j["joints_deg"] = JointsDeg(*ik.joints);
+      } else {
+        j["reason"] = ik.failure;
+      }
+      nlohmann::json all = nlohmann::json::array();
+      for (const JointAngles& q : ik.all_solutions) {
+        all.push_back({{"joints_deg", JointsDeg(q)}, {"within_limits", WithinLimits(model, q)}});
+      }
+      j["all_solutions"] = all;
+      j["foot_body"] = Vec3(HipToBody(model, leg, p_H));
+      std::cout << j.dump(2) << std::endl;
+      return ik.ok() ? 0 : 1;
+    }
+    if (!ik.ok()) {
+      std::cerr << "foothold: ik: " << LegName(leg) << ": no solution: " << ik.failure << "\n";
+      return 1;
+    }
+    const JointAngles& q = *ik.joints;
+    std::cout << LegName(leg) << " joints [deg]: alpha = " << Fixed(RadToDeg(q.alpha_rad), 4)
+              << ", beta = " << Fixed(RadToDeg(q.beta_rad), 4)
+              << ", gamma = " << Fixed(RadToDeg(q.gamma_rad), 4) << "\n";
+    std::cout << "(" << ik.all_solutions.size() << " solutions of Eq. 1, "
+              << "chosen the first within Table 2)\n";
+    return 0;
+  };
+}
+
+// ------------------------------------------------------------------------------------ footholds
+struct FootholdsOptions {
+  std::string center, heading, resolution = "0.01", origin = "0,0", robot;
+  bool json = false;
+};
+
+std::function<int()> SetupFootholds(CLI::App& app) {
+  auto o = std::make_shared<FootholdsOptions>();
+  app.add_option("--center", o->center, "body centre O_c X,Y in the map frame [m]")->required();
+  app.add_option("--heading", o->heading, "walking direction D from +x, counter-clockwise [deg]")
+      ->required();
+  app.add_option("--resolution", o->resolution, "cell size of the grid [m] (default 0.01)");
+  app.add_option("--origin", o->origin,
+                 "grid origin X,Y: the map's minimum corner [m] (default 0,0)");
+  AddRobotOption(app, o->robot);
+  app.add_flag("--json", o->json, "print one JSON object");
+  return [o]() {
+    const auto c = ParseNumberList(o->center, 2, "--center");
+    const double heading_deg = ParseNumber(o->heading, "--heading");
+    const double resolution = ParseNumber(o->resolution, "--resolution");
+    if (!(resolution > 0.0)) {
+      throw InputError("--resolution: must be a positive cell size in metres, got '" +
+                       o->resolution + "'");
+    }
+    const auto origin = ParseNumberList(o->origin, 2, "--origin");
+    const RobotModel model = ModelFromOption(o->robot);
+    const BodyPose2 pose{Eigen::Vector2d(c[0], c[1]), DegToRad(heading_deg)};
+    GridGeometry grid;
+    grid.origin = Eigen::Vector2d(origin[0], origin[1]);
+    grid.resolution = resolution;
+    const auto feet = DefaultFootholds(model, pose);
+    nlohmann::ordered_json j;
+    for (Leg leg : kAllLegs) {
+      const Eigen::Vector2d& f = feet[LegIndex(leg)];
+      const Eigen::Vector2d cells = (f - grid.origin) / resolution;
+      if (!(std::abs(cells.x()) < 1e9 && std::abs(cells.y()) < 1e9)) {
+        throw InputError("--resolution: the foothold of " + std::string(LegName(leg)) +
+                         " lies more than 1e9 cells from --origin at resolution '" + o->resolution +
+                         "'");
+      }
+      const CellIndex cell = grid.UncheckedCellAt(f);  // DESIGN.md 3.3
+      if (o->json) {
+        j[std::string(LegName(leg))] = {{"xy", {f.x(), f.y()}}, {"cell", {cell.i, cell.j}}};
+      } else {
+        std::cout << LegName(leg) << ": (" << Fixed(f.x(), 4) << ", " << Fixed(f.y(), 4)
+                  << ") m, cell (" << cell.i << ", " << cell.j << ")\n";
+      }
+    }
+    if (o->json) std::cout << j.dump(2) << std::endl;
+    return 0;
+  };
+}
+
+}  // namespace
+
+FOOTHOLD_COMMAND("fk", "leg forward kinematics: joints [deg] -> foot in the hip frame of Eq. 1", 10,
+                 SetupFk);
+FOOTHOLD_COMMAND("ik", "leg inverse kinematics: foot in the hip frame of Eq. 1 -> joints [deg]", 11,
+                 SetupIk);
+FOOTHOLD_COMMAND("footholds", "default footholds of Eq. 4 in metres and grid cells", 12,
+                 SetupFootholds);
+
+}  // namespace foothold::cli

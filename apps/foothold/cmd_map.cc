@@ -1,0 +1,132 @@
+// foothold map: builds the 2.5D elevation map of Section 3.1 (Eq. 6-11) from a point cloud file
+// and saves it in the FOOTHOLDMAP format (docs/MAP_FORMAT.md).
+#include <array>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "command.h"
+#include "foothold/core/error.h"
+#include "foothold/core/parse.h"
+#include "foothold/io/point_cloud_io.h"
+#include "foothold/map/elevation_map.h"
+#include "foothold/map/map_io.h"
+
+namespace foothold::cli {
+namespace {
+
+struct MapCommandOptions {
+  std::string cloud, output;
+  std::string resolution{"0.01"};  // Table 6: 1 cm cells
+  std::string origin, crop;
+  bool json = false;
+};
+
+// Parses the options into MapOptions; InputError naming the option on a bad value.
+MapOptions ParseMapOptions(const MapCommandOptions& o) {
+  MapOptions options;
+  options.resolution_m = ParseNumber(o.resolution, "--resolution");
+  if (!(options.resolution_m > 0.0)) {
+    throw InputError("--resolution: the cell side must be a positive number of metres, got '" +
+                     o.resolution + "'");
+  }
+  if (!o.origin.empty()) {
+    const auto v = ParseNumberList(o.origin, 2, "--origin");
+    options.origin = Eigen::Vector2d(v[0], v[1]);
+  }
+  if (!o.crop.empty()) {
+    const auto v = ParseNumberList(o.crop, 6, "--crop");
+    const char* axes[3] = {"X", "Y", "Z"};
+    for (int a = 0; a < 3; ++a) {
+      if (v[2 * a] > v[2 * a + 1]) {
+        throw InputError(std::string("--crop: ") + axes[a] + "MIN must not exceed " + axes[a] +
+                         "MAX, got '" + o.crop + "'");
+      }
+    }
+    options.crop = std::array<double, 6>{v[0], v[1], v[2], v[3], v[4], v[5]};
+  }
+  return options;
+}
+
+std::string Fixed(double v, int digits) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.*f", digits, v);
+  return buf;
+}
+
+std::function<int()> SetupMap(CLI::App& app) {
+  auto o = std::make_shared<MapCommandOptions>();
+  app.add_option("CLOUD", o->cloud, "point cloud file: .pcd, .ply, .xyz, .txt or .csv")->required();
+  app.add_option("-o,--output", o->output, "map file to write (docs/MAP_FORMAT.md)")->required();
+  app.add_option("--resolution", o->resolution, "cell side R [m] (default 0.01, as Table 6)");
+  app.add_option("--origin", o->origin,
+                 "grid origin X,Y [m] (default: the cloud's min x, y, Eq. 7); points below it "
+                 "are dropped as outside");
+  app.add_option("--crop", o->crop,
+                 "keep only points in XMIN,XMAX,YMIN,YMAX,ZMIN,ZMAX [m] (closed box)");
+  app.add_flag("--json", o->json, "print one JSON object");
+  app.footer(
+      "Cell (i, j) covers [x0 + i R, x0 + (i+1) R) x [y0 + j R, y0 + (j+1) R); its elevation is "
+      "the mean z of its points (Eq. 10) and it is valid when it has one (Eq. 11). Nothing is "
+      "written when an error occurs.");
+  return [o]() {
+    const MapOptions options = ParseMapOptions(*o);
+    const CloudReadResult read = ReadPointCloud(o->cloud);
+    const MapBuildResult built =
+        BuildElevationMap(read.cloud, options, "point cloud '" + o->cloud + "'");
+    const MapBuildStats& s = built.stats;
+    FOOTHOLD_CHECK(read.points_read ==
+                       s.points_used + read.dropped_nonfinite + s.dropped_crop + s.dropped_outside,
+                   "point accounting of " << o->cloud);
+    const ElevationMap& map = built.map;
+    const auto range = map.ElevationRange();
+    FOOTHOLD_CHECK(range.has_value(),
+                   "a map with " << s.points_used << " points has no valid cell");
+    SaveElevationMap(o->output, map);
+
+    const GridGeometry& g = map.geometry();
+    const std::size_t valid = map.valid_cell_count();
+    if (o->json) {
+      // Keys in the order a reader meets them: points, grid, elevations.
+      const nlohmann::ordered_json j = {{"points_read", read.points_read},
+                                        {"points_used", s.points_used},
+                                        {"points_dropped",
+                                         {{"nonfinite", read.dropped_nonfinite},
+                                          {"crop", s.dropped_crop},
+                                          {"outside", s.dropped_outside}}},
+                                        {"cols", map.cols()},
+                                        {"rows", map.rows()},
+                                        {"valid_cells", valid},
+                                        {"origin", {g.origin.x(), g.origin.y()}},
+                                        {"resolution", g.resolution},
+                                        {"z_min", range->first},
+                                        {"z_max", range->second}};
+      PrintJson(j);
+      return 0;
+    }
+    const std::size_t dropped = read.dropped_nonfinite + s.dropped_crop + s.dropped_outside;
+    std::cout << "read " << read.points_read << " points from " << o->cloud << " (" << read.format
+              << ")\n";
+    std::cout << "used " << s.points_used << ", dropped " << dropped << " (non-finite "
+              << read.dropped_nonfinite << ", outside the crop box " << s.dropped_crop
+              << ", below the origin " << s.dropped_outside << ")\n";
+    std::cout << "grid " << map.cols() << " x " << map.rows() << " cells of " << g.resolution
+              << " m, " << valid << " valid (" << Fixed(100.0 * valid / g.cell_count(), 1)
+              << " %)\n";
+    std::cout << "extent x [" << Fixed(g.origin.x(), 4) << ", "
+              << Fixed(g.origin.x() + map.cols() * g.resolution, 4) << "] y ["
+              << Fixed(g.origin.y(), 4) << ", "
+              << Fixed(g.origin.y() + map.rows() * g.resolution, 4) << "] m\n";
+    std::cout << "elevation [" << Fixed(range->first, 4) << ", " << Fixed(range->second, 4)
+              << "] m\n";
+    std::cout << "wrote " << o->output << "\n";
+    return 0;
+  };
+}
+
+}  // namespace
+
+FOOTHOLD_COMMAND("map", "elevation map from a point cloud file", 20, SetupMap);
+
+}  // namespace foothold::cli

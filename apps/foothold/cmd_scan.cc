@@ -1,0 +1,176 @@
+// foothold scan: a simulated TOF point cloud of a terrain scene. The robot walks its trunk along
+// +x over the scene at the default body height, one SR4000-like frame every 0.1 m, and the frames
+// are fused in the world frame (docs/SIMULATION.md).
+#include <cstdint>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <string>
+
+#include "command.h"
+#include "foothold/core/error.h"
+#include "foothold/core/file_util.h"
+#include "foothold/core/parse.h"
+#include "foothold/io/point_cloud_io.h"
+#include "foothold/robot/robot_model.h"
+#include "foothold/sim/tof_scan.h"
+#include "foothold/sim/world.h"
+#include "foothold/terrain/terrain.h"
+
+namespace foothold::cli {
+namespace {
+
+struct ScanCommandOptions {
+  std::string scene;
+  std::string output;
+  int frames{0};
+  int lanes{0};
+  std::uint64_t seed{1};
+  std::uint64_t scene_seed{7};
+  std::string noise{"all"};
+  std::string step_x;
+  std::string pose_sigma_m{"0"};
+  std::string pose_sigma_deg{"0"};
+  bool ascii{false};
+  bool json{false};
+};
+
+std::unique_ptr<Terrain> MakeScene(const ScanCommandOptions& o) {
+  if (o.scene != "flat" && o.scene != "step" && o.scene != "steps" && o.scene != "rough") {
+    throw InputError("--scene: unknown scene '" + o.scene +
+                     "'; expected flat, step, steps or rough");
+  }
+  if (!o.step_x.empty()) {
+    if (o.scene != "step") {
+      throw InputError("--step-x: applies only to --scene step, not to '" + o.scene + "'");
+    }
+    StepSpec spec;
+    spec.center_W.x() = ParseNumber(o.step_x, "--step-x");
+    const double half = 0.5 * spec.depth_m;
+    if (spec.center_W.x() - half < spec.extent[0] || spec.center_W.x() + half > spec.extent[1]) {
+      throw InputError("--step-x: the step centred at x = " + o.step_x +
+                       " m does not fit in the scene's x range [" + std::to_string(spec.extent[0]) +
+                       ", " + std::to_string(spec.extent[1]) + "] m");
+    }
+    return MakeStepTerrain(spec);
+  }
+  return MakeTerrainByName(o.scene, o.scene_seed);
+}
+
+double NonNegative(const std::string& text, const char* option) {
+  const double v = ParseNumber(text, option);
+  if (v < 0.0) throw InputError(std::string(option) + ": must be >= 0, got '" + text + "'");
+  return v;
+}
+
+std::function<int()> SetupScan(CLI::App& app) {
+  auto o = std::make_shared<ScanCommandOptions>();
+  app.add_option("--scene", o->scene, "terrain scene: flat, step, steps or rough")->required();
+  app.add_option("-o,--output", o->output, "point cloud to write: .pcd or .ply")->required();
+  CLI::Option* frames = app.add_option("--frames", o->frames,
+                                       "frames per lane (default: one every 0.1 m of the scene)");
+  CLI::Option* lanes = app.add_option(
+      "--lanes", o->lanes, "parallel passes along +x (default: enough to cover the scene's width)");
+  app.add_option("--seed", o->seed, "seed of the sensor noise (default 1)");
+  app.add_option("--scene-seed", o->scene_seed, "seed of the steps and rough scenes (default 7)");
+  app.add_option("--noise", o->noise,
+                 "comma list of noise models: none, range, mixed, dropout, all (default all)");
+  app.add_option("--step-x", o->step_x, "x of the step's centre [m] (scene step; default 2.0)");
+  app.add_option("--pose-sigma", o->pose_sigma_m,
+                 "per-frame registration error, translation sigma per axis [m] (default 0)");
+  app.add_option("--pose-sigma-deg", o->pose_sigma_deg,
+                 "per-frame registration error, rotation sigma per axis [deg] (default 0)");
+  app.add_flag("--ascii", o->ascii, "write ASCII PCD/PLY instead of binary");
+  app.add_flag("--json", o->json, "print one JSON object");
+  app.footer(
+      "The camera is a SwissRanger SR4000 (176 x 144 pixels, 43.6 x 34.6 deg, 0.1-5 m) at the "
+      "front of the trunk, pitched 33 deg down; the trunk moves along +x at 0.62 m in parallel "
+      "lanes over the scene. Nothing is written when an error occurs.");
+  return [o, frames, lanes]() {
+    if (frames->count() > 0 && o->frames < 1) {
+      throw InputError("--frames: must be at least 1, got " + std::to_string(o->frames));
+    }
+    if (lanes->count() > 0 && o->lanes < 1) {
+      throw InputError("--lanes: must be at least 1, got " + std::to_string(o->lanes));
+    }
+    const std::string extension = LowerExtension(o->output);
+    if (extension != ".pcd" && extension != ".ply") {
+      throw InputError("-o: the output '" + o->output +
+                       "' must end in .pcd or .ply (the format is chosen by the extension)");
+    }
+    const std::unique_ptr<Terrain> terrain = MakeScene(*o);
+    TofScanOptions options;
+    options.noise = TofNoiseOptions::Parse(o->noise, "--noise");
+    options.seed = o->seed;
+    options.pose_sigma_m = NonNegative(o->pose_sigma_m, "--pose-sigma");
+    options.pose_sigma_deg = NonNegative(o->pose_sigma_deg, "--pose-sigma-deg");
+    const RobotModel robot = RobotModel::Paper();
+    World world(robot, *terrain);
+    const int lane_count =
+        o->lanes > 0 ? o->lanes : DefaultScanLanes(*terrain, robot, options.camera);
+    const auto path = DefaultScanPath(*terrain, robot, options.camera, o->frames, lane_count);
+    const TofScanResult scan = ScanWithTof(world, path, options);
+    if (scan.cloud.empty()) {
+      throw InputError("--scene " + o->scene + ": the scan measured no point; nothing written");
+    }
+    WritePointCloud(o->output, scan.cloud, o->ascii);
+
+    const TofNoiseOptions& n = options.noise;
+    nlohmann::ordered_json models = nlohmann::ordered_json::array();
+    if (n.range_noise) models.push_back("range");
+    if (n.mixed_pixels) models.push_back("mixed");
+    if (n.grazing_dropout) models.push_back("dropout");
+    if (o->json) {
+      const nlohmann::ordered_json out = {{"scene", terrain->name()},
+                                          {"output", o->output},
+                                          {"points", scan.cloud.size()},
+                                          {"frames", scan.frames},
+                                          {"lanes", lane_count},
+                                          {"rays", scan.rays},
+                                          {"mixed", scan.mixed},
+                                          {"dropped",
+                                           {{"total", scan.dropped.total()},
+                                            {"no_return", scan.dropped.no_return},
+                                            {"out_of_range", scan.dropped.out_of_range},
+                                            {"grazing", scan.dropped.grazing}}},
+                                          {"noise",
+                                           {{"models", models},
+                                            {"seed", o->seed},
+                                            {"range_sigma0_m", n.range_sigma0_m},
+                                            {"range_sigma2_per_m", n.range_sigma2_per_m},
+                                            {"mixed_jump_m", n.mixed_jump_m},
+                                            {"mixed_probability", n.mixed_probability},
+                                            {"max_incidence_deg", n.max_incidence_deg},
+                                            {"pose_sigma_m", options.pose_sigma_m},
+                                            {"pose_sigma_deg", options.pose_sigma_deg}}}};
+      PrintJson(out);
+      return 0;
+    }
+    std::cout << "scene " << terrain->name() << " (" << world.terrain_mjcf().kind << "), "
+              << scan.frames << " frames in " << lane_count << " lane(s), " << scan.rays
+              << " rays\n";
+    std::cout << "points " << scan.cloud.size() << ", mixed " << scan.mixed << "\n";
+    std::cout << "dropped " << scan.dropped.total() << " (no return " << scan.dropped.no_return
+              << ", out of range " << scan.dropped.out_of_range << ", grazing "
+              << scan.dropped.grazing << ")\n";
+    std::cout << "noise " << n.EnabledList() << " (seed " << o->seed;
+    if (n.range_noise) {
+      std::cout << "; range sigma " << n.range_sigma0_m << " m + " << n.range_sigma2_per_m
+                << " m^-1 r^2";
+    }
+    if (n.mixed_pixels) {
+      std::cout << "; mixed jump " << n.mixed_jump_m << " m, probability " << n.mixed_probability;
+    }
+    if (n.grazing_dropout) std::cout << "; dropout above " << n.max_incidence_deg << " deg";
+    std::cout << "; pose sigma " << options.pose_sigma_m << " m, " << options.pose_sigma_deg
+              << " deg)\n";
+    std::cout << "wrote " << o->output << "\n";
+    return 0;
+  };
+}
+
+}  // namespace
+
+FOOTHOLD_COMMAND("scan", "simulated TOF point cloud of a terrain scene", 30, SetupScan);
+
+}  // namespace foothold::cli

@@ -1,0 +1,80 @@
+// foothold select: chosen footholds with costs around the four default footholds (Section 6.1).
+#include <iostream>
+
+#include "command.h"
+#include "foothold/core/error.h"
+#include "foothold/core/parse.h"
+#include "foothold/cost/cost_weights.h"
+#include "foothold/map/map_io.h"
+#include "foothold/robot/robot_model.h"
+#include "foothold/select/foothold_selector.h"
+#include "selection_output.h"
+
+namespace foothold::cli {
+namespace {
+
+struct SelectArgs {
+  std::string map_path, center, weights{"default"}, mode{"rect"}, png, robot;
+  double heading_deg{0.0};
+  SelectionOptions options;
+  bool no_reach{false};
+  bool json{false};
+};
+
+std::function<int()> SetupSelect(CLI::App& app) {
+  auto args = std::make_shared<SelectArgs>();
+  app.add_option("MAP", args->map_path, "elevation map file (from `foothold map`)")->required();
+  app.add_option("--center", args->center, "body centre X,Y [m]")->required();
+  app.add_option("--heading", args->heading_deg,
+                 "walking direction from +x, counter-clockwise [deg]")
+      ->required();
+  app.add_option("--weights", args->weights,
+                 "cost weights: a weights JSON file, 'paper' (Table 4) or 'default' (shipped)");
+  app.add_option("--mode", args->mode, "candidates: rect (whole rectangle) or line (along D)");
+  app.add_option("--ahead", args->options.ahead_m, "rectangle extent ahead of the default [m]");
+  app.add_option("--behind", args->options.behind_m, "rectangle extent behind the default [m]");
+  app.add_option("--side", args->options.side_m, "rectangle extent to each side [m]");
+  app.add_option("--curvature-limit", args->options.curvature_limit,
+                 "exclude cells curved more than this (Section 4.1: 0.16)");
+  app.add_option("--average-radius", args->options.average_radius_m,
+                 "radius of the cost averaging circle [m]");
+  app.add_flag("--no-reach-check", args->no_reach, "do not exclude unreachable cells");
+  app.add_option("--robot", args->robot, "robot model file (JSON or YAML); default the paper's");
+  app.add_option("--png", args->png, "write a cost-map figure (like Fig. 11b) to this PNG file");
+  app.add_flag("--json", args->json, "print one JSON object");
+  return [args] {
+    const auto c = ParseNumberList(args->center, 2, "--center");
+    const RobotModel model =
+        args->robot.empty() ? RobotModel::Paper() : LoadRobotModel(args->robot);
+    const CostWeights weights = LoadWeightsOrPreset(args->weights);
+    args->options.mode = ParseSelectionMode(args->mode, "--mode");
+    args->options.check_reachability = !args->no_reach;
+    const ElevationMap map = LoadElevationMap(args->map_path);
+    const BodyPose2 pose{{c[0], c[1]}, DegToRad(args->heading_deg)};
+    if (!map.geometry().CellAt(pose.p_W_center)) {
+      throw InputError("--center (" + args->center + ") lies outside the map '" + args->map_path +
+                       "'");
+    }
+    const SelectionResult result = SelectFootholds(model, map, weights, pose, args->options);
+    if (!args->png.empty()) {
+      RenderSelectionFigure(map, result, "foothold cost (" + args->weights + " weights)")
+          .SavePng(args->png);
+    }
+    if (args->json) {
+      nlohmann::json j = SelectionToJson(result);
+      j["weights"] = args->weights;
+      j["mode"] = args->mode;
+      if (!args->png.empty()) j["png"] = args->png;
+      PrintJson(j);
+    } else {
+      std::cout << SelectionToText(result);
+      if (!args->png.empty()) std::cout << "figure: " << args->png << "\n";
+    }
+    return 0;
+  };
+}
+
+FOOTHOLD_COMMAND("select", "chosen footholds with costs (Section 6.1)", 40, SetupSelect);
+
+}  // namespace
+}  // namespace foothold::cli

@@ -1,0 +1,208 @@
+// foothold train: learns the per-leg cost weights (Eq. 21) from expert-ordered groups with a
+// ranking SVM and K-fold cross-validation (Section 5.2); see docs/LEARNING.md.
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "command.h"
+#include "foothold/core/error.h"
+#include "foothold/core/leg.h"
+#include "foothold/core/parse.h"
+#include "foothold/cost/cost_weights.h"
+#include "foothold/learn/label_group.h"
+#include "foothold/learn/pairwise_accuracy.h"
+#include "foothold/learn/ranking_svm.h"
+
+namespace foothold::cli {
+namespace {
+
+struct TrainOptions {
+  std::string labels, output, legs, base, c_grid;
+  int folds = RankingSvmOptions{}.folds;
+  int min_groups = RankingSvmOptions{}.min_groups;
+  std::uint64_t seed = RankingSvmOptions{}.seed;
+  bool json = false;
+};
+
+// Parses "LF,RB" into legs (no duplicates).
+std::vector<Leg> ParseLegList(const std::string& text) {
+  std::vector<Leg> legs;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    std::size_t end = text.find(',', start);
+    if (end == std::string::npos) end = text.size();
+    const Leg leg = ParseLegOrThrow(text.substr(start, end - start), "--legs");
+    for (Leg seen : legs) {
+      if (seen == leg) {
+        throw InputError("--legs: leg " + std::string(LegName(leg)) + " is listed twice in '" +
+                         text + "'");
+      }
+    }
+    legs.push_back(leg);
+    start = end + 1;
+  }
+  return legs;
+}
+
+// Parses "0.01,1,100" into a list of C values.
+std::vector<double> ParseCGrid(const std::string& text) {
+  std::vector<double> grid;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    std::size_t end = text.find(',', start);
+    if (end == std::string::npos) end = text.size();
+    const double c = ParseNumber(text.substr(start, end - start), "--c-grid");
+    if (!(c > 0.0)) throw InputError("--c-grid: every C must be > 0, got '" + text + "'");
+    grid.push_back(c);
+    start = end + 1;
+  }
+  return grid;
+}
+
+std::string Percent(double fraction, int digits) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.*f", digits, 100.0 * fraction);
+  return buf;
+}
+
+std::string Sci(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.0e", v);
+  return buf;
+}
+
+// The paper's Table 5 entry of `leg` as printed there.
+const char* PaperTable5Text(Leg leg) {
+  switch (leg) {
+    case Leg::kLF: return "92.98541 %";
+    case Leg::kRF: return "93.8 %";
+    case Leg::kLB: return "91.145633 %";
+    case Leg::kRB: return "94.24623 %";
+  }
+  return "";
+}
+
+std::function<int()> SetupTrain(CLI::App& app) {
+  auto o = std::make_shared<TrainOptions>();
+  app.add_option("LABELS", o->labels, "label groups, JSON Lines (docs/LEARNING.md)")->required();
+  app.add_option("-o,--output", o->output, "weights file to write (JSON)")->required();
+  app.add_option("--folds", o->folds, "K of K-fold cross-validation over groups (default 5)");
+  app.add_option("--legs", o->legs,
+                 "legs to train, e.g. LF,RB (default all four; a subset needs --base)");
+  app.add_option("--base", o->base,
+                 "weights for the legs not trained: a weights file, 'paper' or 'default'");
+  app.add_option("--seed", o->seed, "seed of the fold shuffle (default 1)");
+  app.add_option("--c-grid", o->c_grid,
+                 "comma-separated C values to cross-validate (default 1e-3,...,1e3 by decades)");
+  app.add_option("--min-groups", o->min_groups,
+                 "fewest groups a leg may be trained on (default 10)");
+  app.add_flag("--json", o->json, "print one JSON object");
+  app.footer(
+      "Writes a complete weights file (all four legs). Without --legs every leg is trained and "
+      "needs at least max(10, K) groups; with --legs the other legs come from --base. The "
+      "reference column is the paper's Table 5 (its Table 4 weights on its own training data).");
+  return [o]() {
+    RankingSvmOptions options;
+    options.folds = o->folds;
+    options.seed = o->seed;
+    options.min_groups = o->min_groups;
+    if (!o->c_grid.empty()) options.c_grid = ParseCGrid(o->c_grid);
+    if (o->folds < 2)
+      throw InputError("--folds must be at least 2, got " + std::to_string(o->folds));
+
+    const std::vector<Leg> legs = o->legs.empty()
+                                      ? std::vector<Leg>(kAllLegs.begin(), kAllLegs.end())
+                                      : ParseLegList(o->legs);
+    std::set<Leg> trained(legs.begin(), legs.end());
+    CostWeights weights;
+    if (trained.size() < kAllLegs.size()) {
+      if (o->base.empty()) {
+        std::string missing;
+        for (Leg leg : kAllLegs) {
+          if (!trained.count(leg))
+            missing += (missing.empty() ? "" : ", ") + std::string(LegName(leg));
+        }
+        throw InputError("--legs " + o->legs + " leaves " + missing +
+                         " untrained; give --base FILE|paper to supply them (a weights file "
+                         "always holds all four legs)");
+      }
+      weights = LoadWeightsOrPreset(o->base);
+    } else if (!o->base.empty()) {
+      throw InputError("--base " + o->base + " is unused: every leg is trained");
+    }
+
+    const std::vector<LabelGroup> groups = ReadLabelGroups(o->labels);
+    if (groups.empty()) throw InputError("label file '" + o->labels + "' holds no groups");
+    int skipped = 0;
+    for (const auto& g : groups) skipped += trained.count(g.leg) ? 0 : 1;
+
+    std::vector<LegTrainingResult> results;
+    for (Leg leg : legs) results.push_back(TrainLegWeights(groups, leg, options, o->labels));
+
+    nlohmann::json training = nlohmann::json::object();
+    training["labels"] = o->labels;
+    training["folds"] = options.folds;
+    training["seed"] = options.seed;
+    training["c_grid"] = options.c_grid;
+    if (!o->base.empty()) training["base"] = o->base;
+    nlohmann::json legs_json = nlohmann::json::object();
+    for (const auto& r : results) {
+      weights.ForLeg(r.leg) = r.fit.weights;
+      legs_json[std::string(LegName(r.leg))] = LegTrainingResultToJson(r);
+    }
+    training["legs"] = legs_json;
+    weights.source = "train:" + o->labels;
+    weights.units = std::string(kRawFeatureUnits);
+    weights.training = training;
+    SaveWeights(o->output, weights);
+
+    if (o->json) {
+      nlohmann::json j;
+      nlohmann::json out_legs = nlohmann::json::object();
+      for (const auto& r : results) {
+        nlohmann::json e = LegTrainingResultToJson(r);
+        e["paper_table5_accuracy"] =
+            kPaperTable5Accuracy[static_cast<std::size_t>(LegIndex(r.leg))];
+        out_legs[std::string(LegName(r.leg))] = e;
+      }
+      j["legs"] = out_legs;
+      j["labels"] = o->labels;
+      j["output"] = o->output;
+      j["folds"] = options.folds;
+      j["seed"] = options.seed;
+      j["skipped_groups"] = skipped;
+      if (!o->base.empty()) j["base"] = o->base;
+      PrintJson(j);
+      return 0;
+    }
+    std::cout << "ranking SVM per leg, " << options.folds << "-fold cross-validation over groups"
+              << " (seed " << options.seed << ")\n";
+    std::cout << "leg  groups  train acc   CV acc (mean +- std)      C  paper Table 5\n";
+    for (const auto& r : results) {
+      char line[256];
+      std::snprintf(line, sizeof(line), "%-3s  %6d  %7s %%  %7s +- %5s %%  %6s  %s\n",
+                    std::string(LegName(r.leg)).c_str(), r.groups,
+                    Percent(r.train.accuracy().value_or(0.0), 2).c_str(),
+                    Percent(r.cv_accuracy, 2).c_str(), Percent(r.cv_std, 2).c_str(),
+                    Sci(r.c).c_str(), PaperTable5Text(r.leg));
+      std::cout << line;
+    }
+    std::cout << "(paper Table 5: accuracy of its Table 4 weights on its own training data)\n";
+    if (skipped > 0) std::cout << "skipped " << skipped << " groups of legs not trained\n";
+    if (!o->base.empty()) {
+      std::cout << "legs not trained taken from --base " << o->base << "\n";
+    }
+    std::cout << "wrote " << o->output << "\n";
+    return 0;
+  };
+}
+
+}  // namespace
+
+FOOTHOLD_COMMAND("train", "learn the per-leg cost weights from label groups (ranking SVM)", 41,
+                 SetupTrain);
+
+}  // namespace foothold::cli

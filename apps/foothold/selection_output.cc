@@ -1,0 +1,119 @@
+#include "selection_output.h"
+
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+
+#include "foothold/report/elevation_figure.h"
+
+namespace foothold::cli {
+
+namespace {
+nlohmann::json Xy(const Eigen::Vector2d& p) {
+  return nlohmann::json::array({p.x(), p.y()});
+}
+}  // namespace
+
+nlohmann::json SelectionToJson(const SelectionResult& result) {
+  nlohmann::json legs = nlohmann::json::object();
+  for (const LegSelection& s : result.legs) {
+    nlohmann::json j;
+    j["default"] = Xy(s.p_W_default);
+    j["candidates"] = s.candidates;
+    j["region_cells"] = s.cells.size();
+    j["excluded"] = {{"invalid", s.excluded.invalid},
+                     {"curvature", s.excluded.curvature},
+                     {"unreachable", s.excluded.unreachable},
+                     {"off_map", s.off_map}};
+    if (s.chosen) {
+      const RegionCell& c = s.cells[*s.chosen];
+      j["chosen"] = Xy(c.p_W);
+      j["cell"] = {c.cell.i, c.cell.j};
+      j["cost"] = c.cost;
+      j["score"] = c.averaged;
+      j["offset_from_default"] = (c.p_W - s.p_W_default).norm();
+      if (s.chosen_joints) {
+        j["joints_deg"] = {RadToDeg(s.chosen_joints->alpha_rad),
+                           RadToDeg(s.chosen_joints->beta_rad),
+                           RadToDeg(s.chosen_joints->gamma_rad)};
+      }
+    } else {
+      j["chosen"] = nullptr;
+      j["cost"] = nullptr;
+      j["reason"] = s.NoChoiceReason();
+    }
+    legs[std::string(LegName(s.leg))] = j;
+  }
+  return {{"legs", legs},
+          {"center", Xy(result.pose.p_W_center)},
+          {"heading_deg", RadToDeg(result.pose.heading_rad)},
+          {"body_z", result.body_z_W}};
+}
+
+std::string SelectionToText(const SelectionResult& result) {
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(3);
+  out << "body centre (" << result.pose.p_W_center.x() << ", " << result.pose.p_W_center.y()
+      << ") m, heading " << std::setprecision(1) << RadToDeg(result.pose.heading_rad)
+      << " deg, body height " << std::setprecision(3) << result.body_z_W << " m\n";
+  out << "leg  default          chosen           offset   cost         cand  invalid curved "
+         "unreach\n";
+  for (const LegSelection& s : result.legs) {
+    out << std::left << std::setw(5) << LegName(s.leg) << std::right;
+    out << "(" << std::setw(6) << s.p_W_default.x() << "," << std::setw(6) << s.p_W_default.y()
+        << ")  ";
+    if (s.chosen) {
+      const RegionCell& c = s.cells[*s.chosen];
+      out << "(" << std::setw(6) << c.p_W.x() << "," << std::setw(6) << c.p_W.y() << ")  "
+          << std::setw(6) << (c.p_W - s.p_W_default).norm() << "  " << std::setw(11)
+          << std::scientific << std::setprecision(3) << c.cost << std::fixed;
+    } else {
+      out << "none             " << std::setw(6) << "-"
+          << "  " << std::setw(11) << "-";
+    }
+    out << "  " << std::setw(4) << s.candidates << "  " << std::setw(7) << s.excluded.invalid << " "
+        << std::setw(6) << s.excluded.curvature << " " << std::setw(7) << s.excluded.unreachable
+        << "\n";
+    if (!s.chosen) out << "     " << s.NoChoiceReason() << "\n";
+  }
+  return out.str();
+}
+
+Image RenderSelectionFigure(const ElevationMap& map, const SelectionResult& result,
+                            const std::string& title) {
+  MapFigureOptions options;
+  options.title = title;
+  options.body_center_W = result.pose.p_W_center;
+  options.heading_rad = result.pose.heading_rad;
+  CellScalarOverlay overlay;
+  overlay.values.assign(map.geometry().cell_count(), std::nan(""));
+  for (const LegSelection& s : result.legs) {
+    options.default_footholds_W.push_back(s.p_W_default);
+    options.default_foothold_labels.emplace_back(LegName(s.leg));
+    options.candidate_regions_W.push_back(s.region_corners_W);
+    if (auto p = s.p_W_chosen()) options.chosen_footholds_W.push_back(*p);
+    for (const RegionCell& c : s.cells) {
+      if (map.geometry().Contains(c.cell))
+        overlay.values[map.geometry().Linear(c.cell)] = c.averaged;
+    }
+  }
+  overlay.title = "normalised cost";
+  options.cell_overlay = overlay;
+  return RenderElevationMapFigure(map, options);
+}
+
+Image RenderDefaultFootholdFigure(const ElevationMap& map, const BodyPose2& pose,
+                                  const std::array<Eigen::Vector2d, 4>& defaults,
+                                  const std::string& title) {
+  MapFigureOptions options;
+  options.title = title;
+  options.body_center_W = pose.p_W_center;
+  options.heading_rad = pose.heading_rad;
+  for (Leg leg : kAllLegs) {
+    options.default_footholds_W.push_back(defaults[static_cast<std::size_t>(LegIndex(leg))]);
+    options.default_foothold_labels.emplace_back(LegName(leg));
+  }
+  return RenderElevationMapFigure(map, options);
+}
+
+}  // namespace foothold::cli

@@ -1,0 +1,161 @@
+// Timings of the hot path on the terrain of docs/PERFORMANCE.md: a seeded 3 m x 3 m rough
+// terrain sampled with 250,000 points, mapped at 1 cm (300 x 300 cells).
+//   BM_BuildMap              cloud -> ElevationMap (Section 3.1)
+//   BM_FeatureMapFast        PCA of every cell at 2 cm and 5 cm from the moments (arg: threads)
+//   BM_FeatureMapReference   the same, literally from the points (Fig. 5, Eq. 13-18)
+//   BM_FeatureMapOpen3D      outside baseline: Open3D KD-tree radius search + PCA per cell
+// Run: build/bench/foothold_bench (Release build).
+#include <benchmark/benchmark.h>
+#include <open3d/geometry/KDTreeFlann.h>
+#include <open3d/geometry/PointCloud.h>
+#include <open3d/utility/Eigen.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "foothold/features/feature_map.h"
+#include "foothold/features/pca.h"
+#include "foothold/features/point_buckets.h"
+#include "foothold/features/symmetric_eigen3.h"
+#include "foothold/map/elevation_map.h"
+#include "foothold/terrain/terrain.h"
+
+namespace foothold {
+namespace {
+
+constexpr std::uint64_t kSeed = 2019;  // the paper's year; any fixed value
+constexpr double kExtentM = 3.0;       // 3 m x 3 m
+constexpr double kPoints = 250000.0;   // 500 x 500 jittered samples
+constexpr double kResolutionM = 0.01;  // Table 6: 1 cm cells
+
+struct Scene {
+  PointCloud cloud;
+  ElevationMap map;
+  std::unique_ptr<PointBuckets> buckets;
+};
+
+const Scene& TheScene() {
+  static const Scene scene = [] {
+    Scene s;
+    const auto terrain = MakeRoughTerrain(kSeed, 0.05, {0.0, kExtentM, 0.0, kExtentM});
+    SampleOptions options;
+    options.density_per_m2 = kPoints / (kExtentM * kExtentM);
+    options.noise_sigma_m = 0.002;
+    options.seed = kSeed;
+    s.cloud = SampleTerrain(*terrain, options);
+    MapOptions map_options;
+    map_options.resolution_m = kResolutionM;
+    s.map = BuildElevationMap(s.cloud, map_options, "bench terrain").map;
+    s.buckets = std::make_unique<PointBuckets>(s.map.geometry(), s.cloud);
+    return s;
+  }();
+  return scene;
+}
+
+// Repetitions report their minimum too: on a shared machine the least disturbed run is the
+// closest to the cost of the code.
+double Min(const std::vector<double>& v) {
+  return *std::min_element(v.begin(), v.end());
+}
+
+void SetCellCounters(benchmark::State& state, const ElevationMap& map) {
+  const double cells = static_cast<double>(map.geometry().cell_count());
+  state.counters["cells"] = cells;
+  state.counters["cells_per_s"] =
+      benchmark::Counter(cells, benchmark::Counter::kIsIterationInvariantRate);
+}
+
+void BM_BuildMap(benchmark::State& state) {
+  const Scene& s = TheScene();
+  MapOptions options;
+  options.resolution_m = kResolutionM;
+  for (auto _ : state) {
+    MapBuildResult built = BuildElevationMap(s.cloud, options, "bench terrain");
+    benchmark::DoNotOptimize(built.map.all_moments().data());
+  }
+  state.counters["points"] = static_cast<double>(s.cloud.size());
+  state.counters["points_per_s"] = benchmark::Counter(
+      static_cast<double>(s.cloud.size()), benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_BuildMap)->Unit(benchmark::kMillisecond)->ComputeStatistics("min", Min);
+
+void BM_FeatureMapFast(benchmark::State& state) {
+  const Scene& s = TheScene();
+  const int threads = static_cast<int>(state.range(0));
+  for (auto _ : state) {
+    FeatureMap f = ComputeFeatureMapFast(s.map, {}, threads);
+    benchmark::DoNotOptimize(f.at_linear(0, 0).curvature);
+  }
+  SetCellCounters(state, s.map);
+}
+BENCHMARK(BM_FeatureMapFast)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->ComputeStatistics("min", Min);
+
+void BM_FeatureMapReference(benchmark::State& state) {
+  const Scene& s = TheScene();
+  for (auto _ : state) {
+    FeatureMap f = ComputeFeatureMapReference(s.map, *s.buckets);
+    benchmark::DoNotOptimize(f.at_linear(0, 0).curvature);
+  }
+  SetCellCounters(state, s.map);
+}
+BENCHMARK(BM_FeatureMapReference)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->ComputeStatistics("min", Min);
+
+// Outside baseline: the usual point-cloud way, a KD-tree radius search around the cell centre
+// at its elevation (a sphere, as in Fig. 4) and a PCA of the neighbours (Open3D's covariance,
+// then the same closed-form solver as the fast path, so the difference is the neighbour search).
+// Cells without an elevation have no query point and are skipped.
+void BM_FeatureMapOpen3D(benchmark::State& state) {
+  const Scene& s = TheScene();
+  open3d::geometry::PointCloud o3d_cloud(s.cloud.points);
+  const open3d::geometry::KDTreeFlann tree(o3d_cloud);
+  const GridGeometry& g = s.map.geometry();
+  const FeatureOptions options;
+  std::vector<int> indices;
+  std::vector<double> distance2;
+  std::size_t valid = 0;
+  for (auto _ : state) {
+    valid = 0;
+    for (int j = 0; j < g.rows; ++j) {
+      for (int i = 0; i < g.cols; ++i) {
+        const auto z = s.map.elevation({i, j});
+        if (!z) continue;
+        const Eigen::Vector2d c = g.CellCenter({i, j});
+        const Eigen::Vector3d query(c.x(), c.y(), *z);
+        for (double r : options.radii_m) {
+          const int n = tree.SearchRadius(query, r, indices, distance2);
+          if (n < static_cast<int>(kPcaMinPoints)) continue;
+          const Eigen::Matrix3d cov =
+              open3d::utility::ComputeCovariance(o3d_cloud.points_, indices);
+          const auto e = internal::SolveSymmetricEigen3(cov(0, 0), cov(0, 1), cov(0, 2), cov(1, 1),
+                                                        cov(1, 2), cov(2, 2));
+          valid += e.l1 >= 0.0;
+          benchmark::DoNotOptimize(e.v1);
+        }
+      }
+    }
+  }
+  state.counters["valid_pca"] = static_cast<double>(valid);
+  SetCellCounters(state, s.map);
+}
+BENCHMARK(BM_FeatureMapOpen3D)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->ComputeStatistics("min", Min);
+
+// BM_SelectFourFeet: foothold selection for the four legs on this map (Section 6.1) belongs
+// here, next to the feature timings it builds on, once the selection area provides it.
+
+}  // namespace
+}  // namespace foothold
+
+BENCHMARK_MAIN();

@@ -1,0 +1,78 @@
+#pragma once
+/// @file
+/// Expert-ordered groups of four candidate footholds (Eq. 23-24) and their JSON Lines file
+/// (DESIGN.md section 5, normative): one group per line,
+/// {"leg":"LF","order":[2,0,3,1],"features":[[11],[11],[11],[11]], optional context...}.
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "foothold/core/leg.h"
+#include "foothold/cost/cost_weights.h"
+
+namespace foothold {
+
+/// Number of candidates in one labelled group (F_c^4 of Eq. 23).
+inline constexpr int kGroupSize = 4;
+
+/// One labelled group: four candidates of one leg, their feature vectors xi (Eq. 20, raw units of
+/// kWeightFeatureNames) and the expert's order from best to worst (Eq. 24). Only `leg`, `order`
+/// and `features` are required; the optional context lets a group's features be recomputed.
+struct LabelGroup {
+  /// The leg whose candidates these are.
+  Leg leg{Leg::kLF};
+  /// Candidate indices (into `features`) from best to worst; a permutation of 0..3.
+  std::array<int, kGroupSize> order{0, 1, 2, 3};
+  /// xi of candidates 0..3 in raw feature units.
+  std::array<FeatureVector, kGroupSize> features{};
+
+  /// Elevation map the candidates were sampled on (file key "map").
+  std::optional<std::string> map_path;
+  /// Body centre O_c, world frame [m] (file key "center").
+  std::optional<Eigen::Vector2d> p_W_center;
+  /// Walking direction D from +x, counter-clockwise [deg] (file key "heading_deg").
+  std::optional<double> heading_deg;
+  /// Default foothold p_d of `leg`, world frame [m] (file key "default").
+  std::optional<Eigen::Vector2d> p_W_default;
+  /// Candidate positions p_c, world frame [m], same indexing as `features` (key "candidates").
+  std::optional<std::array<Eigen::Vector2d, kGroupSize>> p_W_candidates;
+  /// Who ordered the group, e.g. "expert:rules" or "human:NAME" (file key "source").
+  std::optional<std::string> source;
+  /// Seed of the sampler that drew the group (file key "seed").
+  std::optional<std::uint64_t> seed;
+};
+
+/// Serialises one group as a JSON object (keys in the order of DESIGN.md 5; optional keys only
+/// when set). Throws InputError if a feature or coordinate is not finite or `order` is not a
+/// permutation of 0..3.
+nlohmann::ordered_json LabelGroupToJson(const LabelGroup& group);
+
+/// Parses one group. `where` names the input in messages (e.g. "label file 'x' line 3").
+/// Throws InputError for: a non-object, a missing or unknown leg, `order` not a permutation of
+/// 0..3, `features` not 4 arrays of 11 finite numbers (null and non-numbers included), or an
+/// optional key of the wrong shape. Unknown keys are ignored.
+LabelGroup LabelGroupFromJson(const nlohmann::json& j, std::string_view where);
+
+/// Parses JSON Lines text; blank lines are skipped. `what` names the input in messages. Any bad
+/// line throws InputError naming `what` and the 1-based line number; nothing is returned then.
+std::vector<LabelGroup> ParseLabelGroups(std::string_view text, std::string_view what);
+
+/// Reads a label file (JSON Lines, see ParseLabelGroups); InputError naming `path` (and the line)
+/// if it is missing, unreadable or malformed. An empty file gives no groups.
+std::vector<LabelGroup> ReadLabelGroups(const std::string& path);
+
+/// Writes `groups` to `path` atomically, one compact JSON object per line, every set optional
+/// field included; numbers in nlohmann's shortest round-trip form. InputError naming `path` and
+/// the group index if a group cannot be serialised (nothing is written then).
+void WriteLabelGroups(const std::string& path, const std::vector<LabelGroup>& groups);
+
+/// The groups of `leg` in `groups`, in file order.
+std::vector<LabelGroup> GroupsOfLeg(const std::vector<LabelGroup>& groups, Leg leg);
+
+}  // namespace foothold

@@ -1,0 +1,45 @@
+#pragma once
+/// @file
+/// Saving and loading elevation maps in the binary "FOOTHOLDMAP" format (docs/MAP_FORMAT.md): a
+/// fixed 64-byte header, then the elevation grid, the cell moments and the point counts, all
+/// little-endian, so that NumPy can read the grid with np.fromfile and no foothold code.
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+#include "foothold/map/elevation_map.h"
+
+namespace foothold {
+
+/// Facts of the format (docs/MAP_FORMAT.md).
+namespace map_format {
+/// The first 12 bytes of every map file: "FOOTHOLDMAP" and a NUL.
+inline constexpr char kMagic[12] = {'F', 'O', 'O', 'T', 'H', 'O', 'L', 'D', 'M', 'A', 'P', '\0'};
+/// The version this code writes and the only one it reads.
+inline constexpr std::uint32_t kVersion = 1;
+/// Bytes before the first array.
+inline constexpr std::size_t kHeaderBytes = 64;
+/// Bytes per cell: elevation (8) + nine moments (72) + count (4).
+inline constexpr std::size_t kBytesPerCell = 84;
+/// Largest number of cells accepted when loading (as BuildElevationMap allows).
+inline constexpr std::uint64_t kMaxCells = 400000000;
+}  // namespace map_format
+
+/// Writes `map` to `path` atomically (WriteFileAtomically: no partial file on failure). The file
+/// holds the geometry, z_ref and every CellMoments field bit-exactly, plus the elevation G(i, j)
+/// of Eq. 10 (NaN for an invalid cell) so that the grid can be read without the moments.
+/// @throws InputError naming `path` when the map has no cells, its moments are not finite or
+///   are inconsistent with its counts (the checks LoadElevationMap makes), or on an I/O failure.
+void SaveElevationMap(const std::string& path, const ElevationMap& map);
+
+/// Reads a map written by SaveElevationMap; the result equals the saved map field for field.
+/// Everything is validated: the magic and version, the grid size against the file length
+/// (a truncated or padded file is rejected), finite origin, resolution > 0 and z_ref, finite
+/// moments, all-zero moments in empty cells, non-negative squares and local coordinates within
+/// their cell in the others, and every stored elevation equal to the one the moments give.
+/// @throws InputError (one sentence naming `path`) if the file is missing, a directory,
+///   unreadable, empty, truncated, or not a valid map file.
+ElevationMap LoadElevationMap(const std::string& path);
+
+}  // namespace foothold

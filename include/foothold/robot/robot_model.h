@@ -1,0 +1,105 @@
+#pragma once
+/// @file
+/// The quadruped's constant kinematic model (Section 2 of the paper: Tables 1-2, Eq. 2-3) and
+/// its joint angles. Every default is the paper's robot; see docs/ROBOT.md for the frames.
+
+#include <string>
+#include <vector>
+
+namespace foothold {
+
+/// A closed joint range [min_deg, max_deg] in degrees (Table 2 is given in degrees).
+struct JointRange {
+  double min_deg{0.0};  ///< Lower limit [deg].
+  double max_deg{0.0};  ///< Upper limit [deg].
+
+  /// True when min_deg - tolerance_deg <= angle_deg <= max_deg + tolerance_deg.
+  bool Contains(double angle_deg, double tolerance_deg = 0.0) const {
+    return angle_deg >= min_deg - tolerance_deg && angle_deg <= max_deg + tolerance_deg;
+  }
+};
+
+/// The three joint angles of one leg [rad], in the sign convention of Eq. 1 and Table 2
+/// (right-hand rule about the joint axes of the right back leg; the other legs use the same
+/// numbers in their mirrored hip frames, see kinematics.h).
+struct JointAngles {
+  double alpha_rad{0.0};  ///< Side-sway joint, about Z1 (the body's long axis) [rad].
+  double beta_rad{0.0};   ///< Hip joint [rad].
+  double gamma_rad{0.0};  ///< Knee joint [rad].
+
+  /// Builds joint angles from degrees.
+  static JointAngles FromDegrees(double alpha_deg, double beta_deg, double gamma_deg);
+};
+
+/// Constant parameters of the robot. Lengths in metres. Defaults are the paper's robot.
+/// An aggregate: override single fields with designated initialisers, then call Validate().
+struct RobotModel {
+  double a{0.5007};  ///< Half body length [m] (Table 1). Hips sit at x = +-a in the body frame.
+  double b{0.175};   ///< Half body width [m] (Table 1). Hips sit at y = +-b in the body frame.
+  double c{0.0852};  ///< Connecting rod body-thigh, side-sway axis to hip joint [m] (Table 1).
+  double d{0.31};    ///< Thigh length [m] (Table 1).
+  double e{0.3557};  ///< Shank length [m] (Table 1).
+
+  JointRange alpha_deg{-42.6426, 31.0461};  ///< Side-sway range [deg] (Table 2).
+  JointRange beta_deg{14.1359, 120.3034};   ///< Hip range [deg] (Table 2).
+  JointRange gamma_deg{81.5307, 180.7252};  ///< Knee range [deg] (Table 2).
+
+  double d_l{0.96};          ///< Distance between the two left default footholds [m] (Sec. 2.2).
+  double d_r{1.02};          ///< Distance between the two right default footholds [m] (Sec. 2.2).
+  double delta_b{0.125};     ///< Lateral offset of the default footholds outside the body [m]
+                             ///< (Delta b, Section 2.2, Eq. 3-4).
+  double body_height{0.62};  ///< Default height h of the body centre above flat ground [m]
+                             ///< (Section 6.2; the h of Eq. 3).
+  double foot_radius{0.03};  ///< Radius of the foot's contact sphere [m]. Not in the paper (ours).
+                             ///< The Eq. 1 foot point is the sphere's lowest point when the body
+                             ///< is level, so its centre lies foot_radius above it along body z.
+
+  /// The paper's robot (identical to a default-constructed RobotModel).
+  static RobotModel Paper() { return RobotModel{}; }
+
+  /// Checks the model; throws InputError naming the first broken condition and its values:
+  /// finite, positive lengths; min < max for every joint range, each narrower than 360 deg;
+  /// Eq. 2 lower part 0 < d_l <= d_r; Eq. 3 0 < delta_b <= h tan(alpha_max) with h =
+  /// body_height and alpha_max = -alpha_deg.min_deg (the largest outward side-sway, 42.6426 deg
+  /// in the paper, which must be > 0). The upper part of Eq. 2 (d_r <= 2a) is a warning only
+  /// (see ValidationWarnings()), because the paper's own values break it (1.02 > 1.0014).
+  void Validate() const;
+
+  /// Conditions that are suspicious but do not stop the model from working; today only the
+  /// Eq. 2 upper bound d_r <= 2a (and d_l <= 2a). Empty when none. The paper's model gives one.
+  std::vector<std::string> ValidationWarnings() const;
+
+  /// Maximum distance from the side-sway axis to the foot, c + d + e [m] (0.751 m in the paper).
+  double MaxReach() const { return c + d + e; }
+};
+
+/// Loads a model from a JSON (.json) or YAML (.yaml, .yml) file. The file holds one object
+/// (mapping) whose keys are the RobotModel field names (a, b, c, d, e, d_l, d_r, delta_b,
+/// body_height, foot_radius as numbers; alpha_deg, beta_deg, gamma_deg as [min, max] pairs).
+/// Missing keys keep the paper's default; an unknown key, a wrong type or an unreadable file
+/// throws InputError naming the key and `path`; the result is Validate()d.
+RobotModel LoadRobotModel(const std::string& path);
+
+/// Parses a model from JSON or YAML text (`yaml` selects the format; YAML is a superset of
+/// JSON, but errors differ). `what` names the source in error messages (e.g. the file path).
+RobotModel ParseRobotModel(const std::string& text, bool yaml, const std::string& what);
+
+/// The model as a JSON object with every key LoadRobotModel accepts (pretty-printed text).
+std::string RobotModelToJsonString(const RobotModel& model);
+
+/// Writes the model as JSON to `path` atomically (WriteFileAtomically); InputError on failure.
+void SaveRobotModelJson(const RobotModel& model, const std::string& path);
+
+/// Slack when checking joint limits [deg]: a pose exactly on a limit stays within it after the
+/// round-off of an FK/IK round trip (about 1e-14 rad).
+inline constexpr double kJointLimitToleranceDeg = 1e-9;
+
+/// True when all three joint angles lie inside the model's Table 2 ranges, widened by
+/// kJointLimitToleranceDeg.
+bool WithinLimits(const RobotModel& model, const JointAngles& q);
+
+/// Empty when WithinLimits(); otherwise one phrase naming every violated limit, e.g.
+/// "alpha = 35.0000 deg outside [-42.6426, 31.0461]".
+std::string DescribeLimitViolations(const RobotModel& model, const JointAngles& q);
+
+}  // namespace foothold

@@ -1,0 +1,150 @@
+#pragma once
+/// @file
+/// Foothold selection of Section 6.1 (DESIGN.md 3.9): the candidate region around each default
+/// foothold, the per-leg cost W^T xi (Eq. 22), the exclusions (curvature, validity,
+/// reachability), min-max normalisation, circle averaging and the choice of the lowest cell.
+
+#include <Eigen/Core>
+#include <array>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "foothold/core/geometry.h"
+#include "foothold/core/leg.h"
+#include "foothold/cost/cost_weights.h"
+#include "foothold/features/feature_map.h"
+#include "foothold/features/feature_vector.h"
+#include "foothold/map/elevation_map.h"
+#include "foothold/robot/robot_model.h"
+
+namespace foothold {
+
+/// Where candidates come from (Section 6.2's second and third experiment groups).
+enum class SelectionMode {
+  kRect,  ///< Every cell in the rectangle around the default foothold (the paper's method).
+  kLine,  ///< Only the cells on the line through the default foothold along D.
+};
+
+/// "rect" or "line".
+std::string_view SelectionModeName(SelectionMode mode);
+/// Parses "rect" / "line"; InputError naming `what` otherwise.
+SelectionMode ParseSelectionMode(std::string_view text, std::string_view what);
+
+/// Parameters of the selection. Defaults are DESIGN.md 3.9's reading of Section 6.1.
+struct SelectionOptions {
+  /// Rectangle in the frame O_d (x along D), longer in front than behind (Section 6.1, Fig. 10).
+  double ahead_m{0.15};   ///< Extent ahead of the default foothold [m].
+  double behind_m{0.05};  ///< Extent behind it [m].
+  double side_m{0.10};    ///< Extent to each side [m].
+  /// Cells whose curvature exceeds this at either radius are excluded (Section 4.1: "the
+  /// foothold with curvature larger than 0.16 must be excluded").
+  double curvature_limit{0.16};
+  /// Radius of the circle the normalised cost is averaged over [m] (Section 6.1, DESIGN.md 3.9).
+  double average_radius_m{0.02};
+  SelectionMode mode{SelectionMode::kRect};
+  /// Exclude cells the leg cannot reach within Table 2's limits.
+  bool check_reachability{true};
+  /// Height of the body centre [m] used for the reachability check; default: the mean mapped
+  /// elevation under the trunk plus RobotModel::body_height (Section 6.2: 0.62 m).
+  std::optional<double> body_z_W;
+  /// PCA radii (Section 4.2).
+  FeatureOptions features;
+
+  /// Throws InputError naming the bad option when a value is not positive/finite.
+  void Validate() const;
+};
+
+/// Why a cell of the region is not a candidate.
+enum class CellVerdict : std::uint8_t {
+  kCandidate = 0,    ///< Kept: has a cost.
+  kInvalid = 1,      ///< Some feature is invalid (unmapped or too few points, DESIGN.md 3.4).
+  kCurvature = 2,    ///< Curvature above the limit at some radius (Section 4.1).
+  kUnreachable = 3,  ///< No inverse kinematics solution within Table 2's limits.
+};
+
+/// "candidate", "invalid", "curvature" or "unreachable".
+std::string_view CellVerdictName(CellVerdict verdict);
+
+/// One cell of a leg's candidate region.
+struct RegionCell {
+  CellIndex cell;
+  Eigen::Vector2d p_W;  ///< Cell centre [m].
+  CellVerdict verdict{CellVerdict::kInvalid};
+  double cost{0.0};                 ///< W^T xi (Eq. 22); NaN unless a candidate.
+  double normalized{1.0};           ///< Min-max normalised cost in [0, 1]; 1 when excluded.
+  double averaged{1.0};             ///< Normalised cost averaged over the circle; 1 when excluded.
+  std::optional<FeatureVector> xi;  ///< The feature vector when all 11 features are valid.
+};
+
+/// Counts of excluded region cells by reason.
+struct ExclusionCounts {
+  int invalid{0};
+  int curvature{0};
+  int unreachable{0};
+  int total() const { return invalid + curvature + unreachable; }
+};
+
+/// The selection for one leg.
+struct LegSelection {
+  Leg leg{Leg::kLF};
+  Eigen::Vector2d p_W_default{0.0, 0.0};            ///< Default foothold (Eq. 4) [m].
+  std::array<Eigen::Vector2d, 4> region_corners_W;  ///< The rectangle's corners [m].
+  std::vector<RegionCell> cells;                    ///< Every cell of the region (rect or line).
+  int off_map{0};                                   ///< Region cells that fall outside the map.
+  int candidates{0};                                ///< Cells kept after the exclusions.
+  ExclusionCounts excluded;
+  /// Index into `cells` of the chosen cell; nullopt when no candidate is left.
+  std::optional<std::size_t> chosen;
+  std::optional<JointAngles> chosen_joints;  ///< Leg joints at the chosen foothold.
+
+  /// The chosen cell's centre [m], if any.
+  std::optional<Eigen::Vector2d> p_W_chosen() const;
+  /// One sentence on why nothing was chosen (empty when something was).
+  std::string NoChoiceReason() const;
+};
+
+/// The selection for all four legs at one body pose.
+struct SelectionResult {
+  BodyPose2 pose;
+  double body_z_W{0.0};              ///< Body centre height used for reachability [m].
+  std::array<LegSelection, 4> legs;  ///< kAllLegs order.
+  const LegSelection& ForLeg(Leg leg) const {
+    return legs[static_cast<std::size_t>(LegIndex(leg))];
+  }
+};
+
+/// Corners of the candidate rectangle of default foothold `p_W_default` for heading
+/// `heading_rad`: back-right, front-right, front-left, back-left [m].
+std::array<Eigen::Vector2d, 4> CandidateRectangle(const Eigen::Vector2d& p_W_default,
+                                                  double heading_rad,
+                                                  const SelectionOptions& options);
+
+/// Cells of the candidate region (rect: centres inside the rectangle; line: cells the segment
+/// from behind to ahead through p_d along D passes through), in row-major order. Cells off the
+/// grid are returned too; the caller checks.
+std::vector<CellIndex> CandidateRegionCells(const GridGeometry& grid,
+                                            const Eigen::Vector2d& p_W_default, double heading_rad,
+                                            const SelectionOptions& options);
+
+/// The body centre height used for reachability: the mean elevation of the mapped cells under
+/// the trunk (2a x 2b) plus the body height. Throws InputError when no cell under the trunk is
+/// mapped (the robot is off the map).
+double BodyHeightOverMap(const RobotModel& model, const ElevationMap& map, const BodyPose2& pose);
+
+/// Selects a foothold for one leg. `features` may be null: the PCA is then computed on demand
+/// for the region's cells only (fast). Throws InputError for bad options.
+LegSelection SelectLegFoothold(const RobotModel& model, const ElevationMap& map,
+                               const CostWeights& weights, const BodyPose2& pose, double body_z_W,
+                               Leg leg, const SelectionOptions& options,
+                               const FeatureMap* features = nullptr);
+
+/// Selects footholds for all four legs. Throws InputError when the body is off the map or an
+/// option is bad.
+SelectionResult SelectFootholds(const RobotModel& model, const ElevationMap& map,
+                                const CostWeights& weights, const BodyPose2& pose,
+                                const SelectionOptions& options = {},
+                                const FeatureMap* features = nullptr);
+
+}  // namespace foothold

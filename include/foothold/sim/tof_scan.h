@@ -1,0 +1,69 @@
+#pragma once
+/// @file
+/// Several TOF frames from a sequence of trunk poses fused into one point cloud in the world
+/// frame, as the paper builds its map from registered TOF frames (Section 3, refs. [4-6]), with
+/// an optional per-frame pose error that models the registration error.
+
+#include <Eigen/Geometry>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "foothold/core/point_cloud.h"
+#include "foothold/robot/robot_model.h"
+#include "foothold/sim/tof_camera.h"
+#include "foothold/terrain/terrain.h"
+
+namespace foothold {
+
+class World;
+
+/// Options of a multi-frame scan.
+struct TofScanOptions {
+  TofCameraParams camera;
+  TofNoiseOptions noise;
+  /// Seed of every random draw of the scan (frame k uses its own stream derived from it).
+  std::uint64_t seed{1};
+  /// Registration error: each frame's points are mapped to W with the camera pose perturbed by a
+  /// translation with N(0, sigma^2) per axis [m] and a rotation by a vector with N(0, sigma^2)
+  /// per axis [deg]. 0 disables it.
+  double pose_sigma_m{0.0};
+  double pose_sigma_deg{0.0};
+};
+
+/// The fused cloud and what was dropped.
+struct TofScanResult {
+  PointCloud cloud;       ///< Points in the world frame W [m].
+  int frames{0};          ///< Frames captured.
+  std::size_t rays{0};    ///< Rays cast (frames x pixels).
+  TofDropCounts dropped;  ///< Pixels without a measurement, summed over frames.
+  std::size_t mixed{0};   ///< Mixed pixels among the points.
+};
+
+/// The default scan path over `terrain`: the level trunk at height floor + robot.body_height,
+/// heading +x, walking `lanes` parallel lanes evenly spaced across the extent's y range (lane k
+/// along y = ymin + (k + 1/2) (ymax - ymin) / lanes), one after the other. On each lane,
+/// `frames` poses are evenly spaced (pose k at x_start + (k + 1/2) L / frames) over a run as long
+/// as the extent's x size L. The run is shifted back so that every ground point of the extent is
+/// seen where the image (for `camera` on flat ground) is as wide as a lane: x_start is the
+/// extent's xmin minus the distance ahead of the body centre at which the image's ground strip
+/// reaches the lane's half-width (its farthest ground row when it never does). `frames` <= 0
+/// means one frame every 0.1 m; `lanes` <= 0 means DefaultScanLanes. Throws InputError when no
+/// image row sees the ground within the camera's range.
+std::vector<Eigen::Isometry3d> DefaultScanPath(const Terrain& terrain, const RobotModel& robot,
+                                               const TofCameraParams& camera, int frames = 0,
+                                               int lanes = 1);
+
+/// The number of lanes DefaultScanPath uses for `lanes` <= 0: as many as it takes to cover the
+/// extent's y range with the image's widest ground strip (10 % overlap); 2 for the 3 m wide
+/// default scenes with the default camera.
+int DefaultScanLanes(const Terrain& terrain, const RobotModel& robot,
+                     const TofCameraParams& camera);
+
+/// Captures one frame per trunk pose X_W_B in `path` (the trunk is moved there, legs in the
+/// default stance) and fuses the points in W. Throws InputError for bad options or an empty
+/// path. The same world, path and options give a bit-identical cloud.
+TofScanResult ScanWithTof(World& world, const std::vector<Eigen::Isometry3d>& path,
+                          const TofScanOptions& options);
+
+}  // namespace foothold

@@ -1,0 +1,22 @@
+foothold_add_library(features
+  SOURCES
+    pca.cc
+    symmetric_eigen3.cc
+    cell_disk.cc
+    point_buckets.cc
+    feature_map.cc
+    feature_map_reference.cc
+    feature_map_fast.cc
+    terrain_features.cc
+    feature_vector.cc
+  DEPS foothold::map Threads::Threads)
+foothold_add_test(features_test
+  SOURCES
+    test/symmetric_eigen3_test.cc
+    test/feature_map_test.cc
+    test/terrain_features_test.cc
+    test/feature_vector_test.cc
+  DEPS foothold::features foothold::terrain foothold::io)
+foothold_add_test(features_cli_test
+  SOURCES test/probe_cli_test.cc
+  DEPS foothold::features foothold::map nlohmann_json::nlohmann_json)

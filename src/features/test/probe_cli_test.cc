@@ -1,0 +1,155 @@
+// Runs the built `foothold probe` (FOOTHOLD_CLI) on a saved map and checks it against the library.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "foothold/features/feature_map.h"
+#include "foothold/features/feature_vector.h"
+#include "foothold/map/elevation_map.h"
+#include "foothold/map/map_io.h"
+#include "test_clouds.h"
+
+namespace foothold {
+namespace {
+
+struct CliRun {
+  int status = -1;
+  std::string out, err;
+};
+
+CliRun RunCli(const std::string& args) {
+  static int counter = 0;
+  const std::string err_path =
+      ::testing::TempDir() + "probe_cli_stderr_" + std::to_string(++counter) + ".txt";
+  const std::string cmd = std::string("'") + FOOTHOLD_CLI + "' " + args + " 2>'" + err_path + "'";
+  CliRun run;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (pipe == nullptr) return run;
+  std::array<char, 4096> buf{};
+  std::size_t n = 0;
+  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) run.out.append(buf.data(), n);
+  const int raw = pclose(pipe);
+  run.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  if (FILE* f = fopen(err_path.c_str(), "r")) {
+    while ((n = fread(buf.data(), 1, buf.size(), f)) > 0) run.err.append(buf.data(), n);
+    fclose(f);
+  }
+  std::remove(err_path.c_str());
+  return run;
+}
+
+// A plane rising 15 degrees along +y, 2x2 points per 1 cm cell over [0, 3] x [0, 3] m, saved.
+class ProbeCli : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    const double t = std::tan(DegToRad(15.0));
+    PointCloud cloud =
+        test::LatticeCloud([&](double, double y) { return 0.1 + t * y; }, 0.0, 0.0, 300, 300, 0.01);
+    MapOptions options;
+    options.origin = Eigen::Vector2d(0.0, 0.0);
+    map_ = new ElevationMap(BuildElevationMap(cloud, options, "plane").map);
+    path_ = ::testing::TempDir() + "probe_cli_plane.map";
+    SaveElevationMap(path_, *map_);
+  }
+  static void TearDownTestSuite() {
+    std::remove(path_.c_str());
+    delete map_;
+  }
+  static ElevationMap* map_;
+  static std::string path_;
+};
+ElevationMap* ProbeCli::map_ = nullptr;
+std::string ProbeCli::path_;
+
+TEST_F(ProbeCli, CellAndRadiiAsJson) {
+  const CliRun r = RunCli("probe '" + path_ + "' --at 1.234,0.987 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["cell"], nlohmann::json::array({123, 98}));
+  EXPECT_TRUE(j["valid"].get<bool>());
+  EXPECT_EQ(j["points"].get<int>(), 4);
+  EXPECT_NEAR(j["elevation"].get<double>(), *map_->elevation({123, 98}), 1e-12);
+  ASSERT_EQ(j["radii"].size(), 2u);
+  for (int k = 0; k < 2; ++k) {
+    const auto& radius = j["radii"][static_cast<std::size_t>(k)];
+    EXPECT_NEAR(radius["radius"].get<double>(), k == 0 ? 0.02 : 0.05, 1e-15);
+    EXPECT_TRUE(radius["valid"].get<bool>());
+    EXPECT_EQ(radius["points"].get<int>(), k == 0 ? 13 * 4 : 81 * 4);
+    EXPECT_NEAR(radius["slope_deg"].get<double>(), 15.0, 1e-9);
+    EXPECT_NEAR(radius["concavity_deg"].get<double>(), 90.0, 1e-9);
+    EXPECT_NEAR(radius["curvature"].get<double>(), 0.0, 1e-12);
+    EXPECT_TRUE(radius["uphill_deg"].is_null());  // no heading given
+    EXPECT_NEAR(radius["normal"][1].get<double>(), -std::sin(DegToRad(15.0)), 1e-12);
+  }
+  EXPECT_FALSE(j.contains("features"));
+}
+
+TEST_F(ProbeCli, FeatureVectorWithPose) {
+  // Body at (1.5, 1.0) walking along +y (uphill): LF's default foothold is
+  // O_c + R(90 deg) (d_l / 2, b + delta_b) = (1.5 - 0.3, 1.0 + 0.48) (DESIGN.md 3.2).
+  const CliRun r =
+      RunCli("probe '" + path_ + "' --at 1.2,1.5 --heading 90 --leg LF --center 1.5,1.0 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["features"].size(), 11u);
+  EXPECT_EQ(j["feature_names"][8], "distance");
+  const Eigen::Vector2d p_d(1.2, 1.48);
+  EXPECT_NEAR(j["default_foothold"][0].get<double>(), p_d.x(), 1e-12);
+  EXPECT_NEAR(j["default_foothold"][1].get<double>(), p_d.y(), 1e-12);
+  const auto xi = ComputeFeatureVector(*map_, {120, 150}, p_d, DegToRad(90.0));
+  ASSERT_TRUE(xi.has_value());
+  for (int k = 0; k < 11; ++k) {
+    EXPECT_NEAR(j["features"][static_cast<std::size_t>(k)].get<double>(), (*xi)(k), 1e-9) << k;
+  }
+  EXPECT_NEAR((*xi)(kUphill2cm), 105.0, 1e-9);  // 90 + 15: uphill along D
+  EXPECT_NEAR((*xi)(kForward), 0.025, 1e-9);    // cell centre 1.505 vs p_d 1.48
+  EXPECT_NEAR((*xi)(kLateral), -0.005, 1e-9);   // centre x 1.205 is to the right of +y
+  EXPECT_TRUE(j["features_complete"].get<bool>());
+}
+
+TEST_F(ProbeCli, InvalidFeaturesAreNull) {
+  // Next to the map's edge the f3 circle leaves the map: null, not a number.
+  const CliRun r =
+      RunCli("probe '" + path_ + "' --at 0.005,1.5 --heading 0 --leg RB --center 0.5,1.6 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["features"][kConcavity2cm].is_null());
+  EXPECT_TRUE(j["features"][kConcavity5cm].is_null());
+  EXPECT_FALSE(j["features"][kSlope5cm].is_null());
+  EXPECT_FALSE(j["features_complete"].get<bool>());
+}
+
+TEST_F(ProbeCli, TextOutput) {
+  const CliRun r = RunCli("probe '" + path_ + "' --at 1.234,0.987");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("cell (123, 98)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("slope 15.000 deg"), std::string::npos) << r.out;
+}
+
+TEST_F(ProbeCli, Errors) {
+  CliRun r = RunCli("probe '" + path_ + "' --at 5.0,1.0");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("--at"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("outside the map"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty());
+  r = RunCli("probe '" + path_ + "' --at 1.0,1.0 --heading 0 --leg LF");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("--center"), std::string::npos) << r.err;
+  r = RunCli("probe '" + path_ + "' --at 1.0,x");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("--at"), std::string::npos) << r.err;
+  r = RunCli("probe '" + path_ + "' --at 1,1 --heading 0 --leg XX --center 1,1");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("--leg"), std::string::npos) << r.err;
+  r = RunCli("probe /nonexistent/file.map --at 1,1");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("/nonexistent/file.map"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace foothold

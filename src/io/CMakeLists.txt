@@ -1,0 +1,7 @@
+# Point cloud files: PCD (ascii, binary, binary_compressed), PLY, XYZ/CSV text, with validation.
+# The readers are self-contained (see docs/POINT_CLOUDS.md for why Open3D is not used for them);
+# Open3D serves the tests as an independent reference reader.
+foothold_add_library(io
+  SOURCES point_cloud_io.cc pcd_format.cc ply_format.cc text_format.cc lzf.cc parse_util.cc
+  DEPS foothold::core)
+foothold_add_test(io_test SOURCES test/point_cloud_io_test.cc DEPS foothold::io Open3D::Open3D)

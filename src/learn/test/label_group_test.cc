@@ -1,0 +1,206 @@
+#include "foothold/learn/label_group.h"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include "foothold/core/error.h"
+#include "synthetic_groups.h"
+
+namespace foothold {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string TempPath(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / "foothold_learn_test";
+  fs::create_directories(dir);
+  return (dir / name).string();
+}
+
+void WriteText(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+}
+
+// A valid minimal line: only leg, order and features.
+std::string MinimalLine(const std::string& leg = "LF", const std::string& order = "[2,0,3,1]") {
+  std::string features = "[";
+  for (int c = 0; c < 4; ++c) {
+    features += c ? ",[" : "[";
+    for (int k = 0; k < 11; ++k) {
+      if (k) features += ",";
+      features += std::to_string(c * 11 + k);
+    }
+    features += "]";
+  }
+  features += "]";
+  return "{\"leg\":\"" + leg + "\",\"order\":" + order + ",\"features\":" + features + "}";
+}
+
+// Expects ReadLabelGroups(path) to fail with a message naming the file, the line and `part`.
+void ExpectLineError(const std::string& path, int line, const std::string& part) {
+  try {
+    ReadLabelGroups(path);
+    ADD_FAILURE() << "no InputError for line " << line;
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find(path), std::string::npos) << msg;
+    EXPECT_NE(msg.find("line " + std::to_string(line) + ":"), std::string::npos) << msg;
+    EXPECT_NE(msg.find(part), std::string::npos) << msg << " lacks " << part;
+  }
+}
+
+TEST(LabelGroups, MinimalLinesAndBlankLines) {
+  const std::string path = TempPath("minimal.jsonl");
+  WriteText(path, MinimalLine() + "\n\n   \r\n" + MinimalLine("rb", "[0,1,2,3]") + "\r\n");
+  const auto groups = ReadLabelGroups(path);
+  ASSERT_EQ(groups.size(), 2u);
+  EXPECT_EQ(groups[0].leg, Leg::kLF);
+  EXPECT_EQ(groups[0].order, (std::array<int, 4>{2, 0, 3, 1}));
+  EXPECT_EQ(groups[0].features[2](5), 27.0);
+  EXPECT_EQ(groups[0].features[3](10), 43.0);
+  EXPECT_FALSE(groups[0].map_path.has_value());
+  EXPECT_FALSE(groups[0].seed.has_value());
+  EXPECT_EQ(groups[1].leg, Leg::kRB);
+  EXPECT_EQ(GroupsOfLeg(groups, Leg::kRB).size(), 1u);
+  EXPECT_TRUE(GroupsOfLeg(groups, Leg::kLB).empty());
+
+  WriteText(path, "");
+  EXPECT_TRUE(ReadLabelGroups(path).empty());
+}
+
+TEST(LabelGroups, RoundTripWithContextIsExact) {
+  auto groups = test::MakeGroups(5, Leg::kLB, test::TrueWeights(), 0.0, 11);
+  groups[0].map_path = "terrain.map";
+  groups[0].p_W_center = Eigen::Vector2d(1.5, 1.43);
+  groups[0].heading_deg = 12.5;
+  groups[0].p_W_default = Eigen::Vector2d(1.02, 1.73);
+  groups[0].p_W_candidates =
+      std::array<Eigen::Vector2d, 4>{Eigen::Vector2d(1.0, 1.7), Eigen::Vector2d(1.1, 1.71),
+                                     Eigen::Vector2d(0.1 + 0.2, 1.8), Eigen::Vector2d(1.05, 1.65)};
+  groups[0].source = "expert:rules";
+  groups[0].seed = 18446744073709551615ull;
+  groups[2].source = "human:ana";
+  const std::string path = TempPath("roundtrip.jsonl");
+  WriteLabelGroups(path, groups);
+
+  // One line per group, leg first.
+  std::ifstream in(path);
+  std::string line;
+  int lines = 0;
+  while (std::getline(in, line)) {
+    ++lines;
+    EXPECT_EQ(line.rfind("{\"leg\":\"LB\",\"order\":", 0), 0u) << line;
+  }
+  EXPECT_EQ(lines, 5);
+
+  const auto back = ReadLabelGroups(path);
+  ASSERT_EQ(back.size(), groups.size());
+  for (std::size_t g = 0; g < groups.size(); ++g) {
+    EXPECT_EQ(back[g].leg, groups[g].leg);
+    EXPECT_EQ(back[g].order, groups[g].order);
+    for (int c = 0; c < 4; ++c) {
+      for (int k = 0; k < 11; ++k) {
+        const double a = groups[g].features[c](k), b = back[g].features[c](k);
+        EXPECT_EQ(std::memcmp(&a, &b, sizeof a), 0);
+      }
+    }
+    EXPECT_EQ(back[g].source, groups[g].source);
+  }
+  EXPECT_EQ(back[0].map_path, "terrain.map");
+  EXPECT_EQ(*back[0].p_W_center, Eigen::Vector2d(1.5, 1.43));
+  EXPECT_EQ(*back[0].heading_deg, 12.5);
+  EXPECT_EQ(*back[0].p_W_default, Eigen::Vector2d(1.02, 1.73));
+  EXPECT_EQ((*back[0].p_W_candidates)[2], Eigen::Vector2d(0.1 + 0.2, 1.8));
+  EXPECT_EQ(*back[0].seed, 18446744073709551615ull);
+  EXPECT_FALSE(back[1].map_path.has_value());
+  EXPECT_FALSE(back[1].p_W_candidates.has_value());
+}
+
+TEST(LabelGroups, MalformedLinesNameFileAndLine) {
+  const std::string path = TempPath("bad.jsonl");
+  const std::string good = MinimalLine() + "\n";
+  auto with_line3 = [&](const std::string& bad) {
+    WriteText(path, good + "\n" + bad + "\n" + good);
+  };
+
+  with_line3("{\"leg\":\"LF\",");
+  ExpectLineError(path, 3, "not valid JSON");
+  with_line3("[1,2]");
+  ExpectLineError(path, 3, "JSON object");
+  with_line3(MinimalLine("XF"));
+  ExpectLineError(path, 3, "unknown leg");
+  with_line3(MinimalLine("LF", "[0,1,2,2]"));
+  ExpectLineError(path, 3, "permutation");
+  with_line3(MinimalLine("LF", "[0,1,2,4]"));
+  ExpectLineError(path, 3, "permutation");
+  with_line3(MinimalLine("LF", "[0,1,2]"));
+  ExpectLineError(path, 3, "order");
+  with_line3(MinimalLine("LF", "[0,1.5,2,3]"));
+  ExpectLineError(path, 3, "non-integer");
+
+  std::string text = MinimalLine();
+  // Wrong length: drop the last number of candidate 0 ("...,9,10]" -> "...,9]").
+  std::string short_vec = text;
+  short_vec.replace(short_vec.find(",10]"), 4, "]");
+  with_line3(short_vec);
+  ExpectLineError(path, 3, "feature vector 0 must have 11 numbers, found 10");
+  // Wrong count: three feature vectors.
+  std::string three = text;
+  three.replace(three.find(",[33"), std::string::npos, "]}");
+  with_line3(three);
+  ExpectLineError(path, 3, "must hold 4 feature vectors, found 3");
+  // null in place of a number (what a NaN becomes in JSON).
+  std::string with_null = text;
+  with_null.replace(with_null.find("[11,"), 3, "[null");
+  with_line3(with_null);
+  ExpectLineError(path, 3, "curvature_2cm of candidate 1 is null");
+  // NaN literal is not JSON at all.
+  std::string with_nan = text;
+  with_nan.replace(with_nan.find("[11,"), 3, "[NaN");
+  with_line3(with_nan);
+  ExpectLineError(path, 3, "not valid JSON");
+  // Missing required keys.
+  with_line3("{\"leg\":\"LF\",\"order\":[0,1,2,3]}");
+  ExpectLineError(path, 3, "missing \"features\"");
+  with_line3("{\"order\":[0,1,2,3]}");
+  ExpectLineError(path, 3, "missing \"leg\"");
+  // Optional fields of the wrong shape.
+  with_line3(text.substr(0, text.size() - 1) + ",\"center\":[1]}");
+  ExpectLineError(path, 3, "center");
+  with_line3(text.substr(0, text.size() - 1) + ",\"seed\":-3}");
+  ExpectLineError(path, 3, "seed");
+  with_line3(text.substr(0, text.size() - 1) + ",\"candidates\":[[0,0]]}");
+  ExpectLineError(path, 3, "candidates");
+
+  // The bad line may be the last one, without a trailing newline.
+  WriteText(path, good + good + "{");
+  ExpectLineError(path, 3, "not valid JSON");
+
+  EXPECT_THROW(ReadLabelGroups(TempPath("does_not_exist.jsonl")), InputError);
+}
+
+TEST(LabelGroups, WriteRefusesBadGroupsAndWritesNothing) {
+  auto groups = test::MakeGroups(3, Leg::kRF, test::TrueWeights(), 0.0, 5);
+  groups[1].features[2](4) = std::nan("");
+  const std::string path = TempPath("refused.jsonl");
+  fs::remove(path);
+  try {
+    WriteLabelGroups(path, groups);
+    ADD_FAILURE();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("group 1"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("curvature_5cm"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(path));
+  groups[1].features[2](4) = 0.0;
+  groups[2].order = {0, 0, 1, 2};
+  EXPECT_THROW(WriteLabelGroups(path, groups), InputError);
+  EXPECT_FALSE(fs::exists(path));
+}
+
+}  // namespace
+}  // namespace foothold

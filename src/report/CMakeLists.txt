@@ -1,0 +1,18 @@
+foothold_add_library(report
+  SOURCES
+    bar_chart.cc
+    color_map.cc
+    elevation_figure.cc
+    html_report.cc
+    image.cc
+    line_plot.cc
+    plot_axes.cc
+    stb_bridge.cc
+  DEPS foothold::map)
+# The stb headers live in /usr/include/stb and are included as <stb/...>; their code is built
+# without the project's warning flags in the one file that defines their implementation.
+set_source_files_properties(stb_bridge.cc PROPERTIES COMPILE_OPTIONS "-w")
+
+foothold_add_test(report_test
+  SOURCES test/report_test.cc
+  DEPS foothold::report)

@@ -1,0 +1,202 @@
+#include "foothold/robot/robot_model.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "foothold/core/error.h"
+
+namespace foothold {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Runs `fn`, expects InputError, returns its message.
+template <typename Fn>
+std::string ErrorOf(Fn&& fn) {
+  try {
+    fn();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no InputError";
+  return "";
+}
+
+class TempDir {
+ public:
+  TempDir() {
+    path_ = fs::temp_directory_path() /
+            ("foothold_robot_test_" +
+             std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "_" +
+             ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(path_);
+  }
+  ~TempDir() { fs::remove_all(path_); }
+  std::string Write(const std::string& name, const std::string& text) const {
+    const std::string p = (path_ / name).string();
+    std::ofstream(p) << text;
+    return p;
+  }
+  std::string Path(const std::string& name) const { return (path_ / name).string(); }
+
+ private:
+  fs::path path_;
+};
+
+TEST(RobotModelTest, PaperValues) {
+  const RobotModel m = RobotModel::Paper();
+  // Table 1.
+  EXPECT_EQ(m.a, 0.5007);
+  EXPECT_EQ(m.b, 0.175);
+  EXPECT_EQ(m.c, 0.0852);
+  EXPECT_EQ(m.d, 0.31);
+  EXPECT_EQ(m.e, 0.3557);
+  // Table 2.
+  EXPECT_EQ(m.alpha_deg.min_deg, -42.6426);
+  EXPECT_EQ(m.alpha_deg.max_deg, 31.0461);
+  EXPECT_EQ(m.beta_deg.min_deg, 14.1359);
+  EXPECT_EQ(m.beta_deg.max_deg, 120.3034);
+  EXPECT_EQ(m.gamma_deg.min_deg, 81.5307);
+  EXPECT_EQ(m.gamma_deg.max_deg, 180.7252);
+  // Section 2.2 and 6.2.
+  EXPECT_EQ(m.d_l, 0.96);
+  EXPECT_EQ(m.d_r, 1.02);
+  EXPECT_EQ(m.delta_b, 0.125);
+  EXPECT_EQ(m.body_height, 0.62);
+  EXPECT_EQ(m.foot_radius, 0.03);
+  EXPECT_NEAR(m.MaxReach(), 0.7509, 1e-12);
+  EXPECT_NO_THROW(m.Validate());
+  // The paper's d_r = 1.02 m exceeds 2a = 1.0014 m: Eq. 2's upper bound is only a warning.
+  const auto warnings = m.ValidationWarnings();
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("d_r <= 2a"), std::string::npos) << warnings[0];
+}
+
+TEST(RobotModelTest, ValidateNamesTheBrokenInequality) {
+  RobotModel m;
+  m.d_l = 1.1;  // > d_r
+  EXPECT_NE(ErrorOf([&] { m.Validate(); }).find("Eq. 2 requires 0 < d_l <= d_r, got d_l = 1.1"),
+            std::string::npos);
+  m = RobotModel{};
+  m.d_l = 0.0;
+  EXPECT_NE(ErrorOf([&] { m.Validate(); }).find("d_l must be a positive length"),
+            std::string::npos);
+  m = RobotModel{};
+  m.delta_b = 0.6;  // 0.62 tan(42.6426 deg) = 0.57097 m
+  const std::string eq3 = ErrorOf([&] { m.Validate(); });
+  EXPECT_NE(eq3.find("Eq. 3 requires 0 < delta_b <= h tan(alpha_max)"), std::string::npos) << eq3;
+  EXPECT_NE(eq3.find("0.57097"), std::string::npos) << eq3;
+  m = RobotModel{};
+  m.delta_b = -0.1;
+  EXPECT_NE(ErrorOf([&] { m.Validate(); }).find("delta_b must be a positive length"),
+            std::string::npos);
+  m = RobotModel{};
+  m.e = -0.3;
+  EXPECT_NE(ErrorOf([&] { m.Validate(); }).find("e must be a positive length"), std::string::npos);
+  m = RobotModel{};
+  m.beta_deg = {50.0, 20.0};
+  EXPECT_NE(ErrorOf([&] { m.Validate(); }).find("joint range beta_deg"), std::string::npos);
+  m = RobotModel{};
+  m.gamma_deg = {-180.0, 200.0};
+  EXPECT_NE(ErrorOf([&] { m.Validate(); }).find("less than 360"), std::string::npos);
+}
+
+TEST(RobotModelTest, LimitsHelpers) {
+  const RobotModel m;
+  EXPECT_TRUE(WithinLimits(m, JointAngles::FromDegrees(-11.4, 53.5, 110.4)));
+  EXPECT_TRUE(DescribeLimitViolations(m, JointAngles::FromDegrees(0, 50, 100)).empty());
+  const JointAngles bad = JointAngles::FromDegrees(35.0, 10.0, 100.0);
+  EXPECT_FALSE(WithinLimits(m, bad));
+  EXPECT_EQ(DescribeLimitViolations(m, bad),
+            "alpha = 35.0000 deg outside [-42.6426, 31.0461], beta = 10.0000 deg outside "
+            "[14.1359, 120.3034]");
+}
+
+TEST(RobotModelTest, LoadJsonAndYamlKeepDefaultsForMissingKeys) {
+  TempDir dir;
+  const RobotModel json = LoadRobotModel(
+      dir.Write("robot.json", R"({"a": 0.6, "beta_deg": [10, 130], "body_height": 0.7})"));
+  EXPECT_EQ(json.a, 0.6);
+  EXPECT_EQ(json.beta_deg.min_deg, 10.0);
+  EXPECT_EQ(json.beta_deg.max_deg, 130.0);
+  EXPECT_EQ(json.body_height, 0.7);
+  EXPECT_EQ(json.b, 0.175);  // default kept
+  EXPECT_EQ(json.gamma_deg.max_deg, 180.7252);
+
+  const RobotModel yaml =
+      LoadRobotModel(dir.Write("robot.yaml", "d: 0.33\ngamma_deg: [80, 175]\nfoot_radius: 0.02\n"));
+  EXPECT_EQ(yaml.d, 0.33);
+  EXPECT_EQ(yaml.gamma_deg.min_deg, 80.0);
+  EXPECT_EQ(yaml.foot_radius, 0.02);
+  EXPECT_EQ(yaml.a, 0.5007);
+
+  const RobotModel empty_yaml = LoadRobotModel(dir.Write("empty.yml", ""));
+  EXPECT_EQ(empty_yaml.e, 0.3557);
+  const RobotModel empty_json = LoadRobotModel(dir.Write("empty.json", "{}"));
+  EXPECT_EQ(empty_json.delta_b, 0.125);
+}
+
+TEST(RobotModelTest, SaveLoadRoundTrip) {
+  TempDir dir;
+  RobotModel m;
+  m.a = 0.55;
+  m.alpha_deg = {-40.0, 30.0};
+  m.foot_radius = 0.025;
+  const std::string path = dir.Path("saved.json");
+  SaveRobotModelJson(m, path);
+  const RobotModel back = LoadRobotModel(path);
+  EXPECT_EQ(back.a, 0.55);
+  EXPECT_EQ(back.alpha_deg.min_deg, -40.0);
+  EXPECT_EQ(back.alpha_deg.max_deg, 30.0);
+  EXPECT_EQ(back.foot_radius, 0.025);
+  EXPECT_EQ(back.d_r, 1.02);
+  // The saved text is also valid YAML with the same meaning.
+  const RobotModel as_yaml = ParseRobotModel(RobotModelToJsonString(m), true, "text");
+  EXPECT_EQ(as_yaml.a, 0.55);
+  EXPECT_EQ(as_yaml.alpha_deg.min_deg, -40.0);
+}
+
+TEST(RobotModelTest, LoadErrorsNameKeyAndFile) {
+  TempDir dir;
+  const std::string unknown = dir.Write("unknown.json", R"({"a": 0.5, "legs": 4})");
+  std::string msg = ErrorOf([&] { LoadRobotModel(unknown); });
+  EXPECT_NE(msg.find("unknown key 'legs'"), std::string::npos) << msg;
+  EXPECT_NE(msg.find(unknown), std::string::npos) << msg;
+
+  const std::string unknown_yaml = dir.Write("unknown.yaml", "a: 0.5\nthigh: 0.3\n");
+  msg = ErrorOf([&] { LoadRobotModel(unknown_yaml); });
+  EXPECT_NE(msg.find("unknown key 'thigh'"), std::string::npos) << msg;
+  EXPECT_NE(msg.find(unknown_yaml), std::string::npos) << msg;
+
+  msg = ErrorOf([&] { LoadRobotModel(dir.Write("type.json", R"({"c": "long"})")); });
+  EXPECT_NE(msg.find("key 'c' must be a number"), std::string::npos) << msg;
+  msg = ErrorOf([&] { LoadRobotModel(dir.Write("type.yaml", "c: long\n")); });
+  EXPECT_NE(msg.find("key 'c' must be a number"), std::string::npos) << msg;
+  msg = ErrorOf([&] { LoadRobotModel(dir.Write("range.yaml", "alpha_deg: [1, 2, 3]\n")); });
+  EXPECT_NE(msg.find("key 'alpha_deg' must be a pair"), std::string::npos) << msg;
+  msg = ErrorOf([&] { LoadRobotModel(dir.Write("bad.json", "{\"a\": 0.5,")); });
+  EXPECT_NE(msg.find("not valid JSON"), std::string::npos) << msg;
+  msg = ErrorOf([&] { LoadRobotModel(dir.Write("bad.yaml", "a: [0.5\n")); });
+  EXPECT_NE(msg.find("not valid YAML"), std::string::npos) << msg;
+  msg = ErrorOf([&] { LoadRobotModel(dir.Write("list.yaml", "- 1\n- 2\n")); });
+  EXPECT_NE(msg.find("must be a YAML mapping"), std::string::npos) << msg;
+  msg = ErrorOf([&] { LoadRobotModel(dir.Write("list.json", "[1, 2]")); });
+  EXPECT_NE(msg.find("must be a JSON object"), std::string::npos) << msg;
+  msg = ErrorOf([&] { LoadRobotModel(dir.Write("bool.json", R"({"d": true})")); });
+  EXPECT_NE(msg.find("key 'd' must be a number"), std::string::npos) << msg;
+  msg = ErrorOf([&] { LoadRobotModel(dir.Write("robot.txt", "{}")); });
+  EXPECT_NE(msg.find("unknown extension"), std::string::npos) << msg;
+  msg = ErrorOf([&] { LoadRobotModel(dir.Path("missing.json")); });
+  EXPECT_NE(msg.find("missing.json"), std::string::npos) << msg;
+  // Validation failures name the file too.
+  const std::string eq2 = dir.Write("eq2.yaml", "d_l: 1.5\n");
+  msg = ErrorOf([&] { LoadRobotModel(eq2); });
+  EXPECT_NE(msg.find(eq2), std::string::npos) << msg;
+  EXPECT_NE(msg.find("Eq. 2"), std::string::npos) << msg;
+}
+
+}  // namespace
+}  // namespace foothold

@@ -1,0 +1,170 @@
+#include "foothold/select/foothold_selector.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "foothold/core/error.h"
+#include "foothold/robot/default_footholds.h"
+#include "foothold/terrain/terrain.h"
+
+namespace foothold {
+namespace {
+
+// A 3 m x 3 m map at 1 cm from a terrain sampled on a 4-points-per-cell lattice.
+ElevationMap MapOf(const Terrain& terrain, double noise = 0.0) {
+  SampleOptions sample;
+  sample.density_per_m2 = 40000.0;
+  sample.jitter = noise > 0.0;
+  sample.noise_sigma_m = noise;
+  sample.seed = 3;
+  MapOptions options;
+  options.resolution_m = 0.01;
+  options.origin = Eigen::Vector2d(terrain.extent()[0], terrain.extent()[2]);
+  return BuildElevationMap(SampleTerrain(terrain, sample), options).map;
+}
+
+// Weights that only prefer closeness to the default foothold (f1p, DESIGN.md 3.7).
+CostWeights DistanceOnly() {
+  CostWeights w;
+  for (Leg leg : kAllLegs) w.ForLeg(leg)[kDistance] = 1.0;
+  return w;
+}
+
+// Weights that avoid slopes and prefer the default foothold: 1 degree of slope costs as much as
+// 1 cm of distance.
+CostWeights SlopeAndDistance() {
+  CostWeights w;
+  for (Leg leg : kAllLegs) {
+    w.ForLeg(leg)[kSlope2cm] = 1.0;
+    w.ForLeg(leg)[kSlope5cm] = 1.0;
+    w.ForLeg(leg)[kDistance] = 100.0;
+  }
+  return w;
+}
+
+TEST(CandidateRegion, RectangleHasTheDesignedSize) {
+  GridGeometry grid;
+  grid.resolution = 0.01;
+  grid.cols = grid.rows = 300;
+  SelectionOptions options;
+  // DESIGN.md 3.9: 0.15 ahead + 0.05 behind by 0.10 to each side -> 21 x 21 cell centres when the
+  // default foothold is a cell centre.
+  const auto cells = CandidateRegionCells(grid, {1.505, 1.505}, 0.0, options);
+  EXPECT_EQ(cells.size(), 21u * 21u);
+  // Rotated by 90 degrees: the same count, extents swapped.
+  const auto rotated = CandidateRegionCells(grid, {1.505, 1.505}, DegToRad(90.0), options);
+  EXPECT_EQ(rotated.size(), 21u * 21u);
+  int max_j = 0;
+  for (auto c : rotated) max_j = std::max(max_j, c.j);
+  EXPECT_EQ(max_j, 150 + 15);
+}
+
+TEST(Select, FlatGroundChoosesTheDefaultFoothold) {
+  const auto flat = MakeFlatTerrain(0.0);
+  const ElevationMap map = MapOf(*flat);
+  const RobotModel model = RobotModel::Paper();
+  for (double heading_deg : {0.0, 30.0, 90.0, 200.0}) {
+    const BodyPose2 pose{{1.5, 1.5}, DegToRad(heading_deg)};
+    const SelectionResult result = SelectFootholds(model, map, DistanceOnly(), pose);
+    EXPECT_NEAR(result.body_z_W, 0.62, 1e-9);
+    for (Leg leg : kAllLegs) {
+      const LegSelection& s = result.ForLeg(leg);
+      ASSERT_TRUE(s.chosen.has_value()) << s.NoChoiceReason();
+      EXPECT_EQ(s.excluded.total(), 0) << LegName(leg);
+      // The chosen cell is the one whose centre is nearest the default foothold (within half a
+      // cell diagonal; when the default lies on a cell corner several cells tie).
+      double nearest = 1e9;
+      for (const RegionCell& c : s.cells)
+        nearest = std::min(nearest, (c.p_W - s.p_W_default).norm());
+      EXPECT_NEAR((*s.p_W_chosen() - s.p_W_default).norm(), nearest, 1e-12)
+          << LegName(leg) << " at " << heading_deg;
+      EXPECT_LE(nearest, 0.005 * std::sqrt(2.0) + 1e-12);
+      ASSERT_TRUE(s.chosen_joints.has_value());
+    }
+  }
+}
+
+TEST(Select, PaperWeightsOnFlatGroundStayNearTheDefaultForLF) {
+  // Table 4's LF row weighs distance (1.68e-5) above the linear position terms (|(1.67e-6,
+  // 1.70e-6)| = 2.4e-6), so the minimum of the cost on flat ground is the default foothold.
+  const auto flat = MakeFlatTerrain(0.0);
+  const ElevationMap map = MapOf(*flat);
+  const BodyPose2 pose{{1.5, 1.5}, 0.0};
+  const SelectionResult result = SelectFootholds(RobotModel::Paper(), map, PaperWeights(), pose);
+  const LegSelection& lf = result.ForLeg(Leg::kLF);
+  ASSERT_TRUE(lf.chosen);
+  EXPECT_LE((*lf.p_W_chosen() - lf.p_W_default).norm(), 0.01 * std::sqrt(2.0));
+}
+
+TEST(Select, StepEdgeUnderTheDefaultFootholdIsAvoided) {
+  const RobotModel model = RobotModel::Paper();
+  const BodyPose2 pose{{1.2, 1.5}, 0.0};
+  const Eigen::Vector2d lf_default = DefaultFoothold(model, pose, Leg::kLF);
+  // The step's near edge (x = centre - 0.15) right under the LF default foothold.
+  StepSpec spec;
+  spec.center_W = {lf_default.x() + 0.15, 1.5};
+  spec.extent = {0.0, 3.0, 0.0, 3.0};
+  const auto step = MakeStepTerrain(spec);
+  const ElevationMap map = MapOf(*step, 0.001);
+  const SelectionResult result = SelectFootholds(model, map, SlopeAndDistance(), pose);
+  for (Leg leg : {Leg::kLF, Leg::kRF}) {
+    const LegSelection& s = result.ForLeg(leg);
+    ASSERT_TRUE(s.chosen) << s.NoChoiceReason();
+    EXPECT_GT(s.excluded.curvature, 0) << "the edge must be excluded by curvature";
+    const double x = s.p_W_chosen()->x();
+    const double edge_near = spec.center_W.x() - 0.15;
+    const double edge_far = spec.center_W.x() + 0.15;
+    // The foot sphere (RobotModel::foot_radius) stays clear of both edges.
+    const double clearance = std::min(std::abs(x - edge_near), std::abs(x - edge_far));
+    EXPECT_GE(clearance, model.foot_radius) << LegName(leg) << " chose x = " << x;
+  }
+}
+
+TEST(Select, LineModeOnlyChoosesOnTheLine) {
+  const auto rough = MakeRoughTerrain(5, 0.05);
+  const ElevationMap map = MapOf(*rough, 0.0);
+  SelectionOptions options;
+  options.mode = SelectionMode::kLine;
+  for (double heading_deg : {0.0, 37.0}) {
+    const BodyPose2 pose{{1.5, 1.5}, DegToRad(heading_deg)};
+    const SelectionResult result =
+        SelectFootholds(RobotModel::Paper(), map, SlopeAndDistance(), pose, options);
+    for (Leg leg : kAllLegs) {
+      const LegSelection& s = result.ForLeg(leg);
+      ASSERT_TRUE(s.chosen) << s.NoChoiceReason();
+      const Eigen::Vector2d v = *s.p_W_chosen() - s.p_W_default;
+      // The chosen cell is crossed by the line: its centre is within half a cell diagonal.
+      EXPECT_LE(std::abs(v.dot(pose.left())), 0.005 * std::sqrt(2.0) + 1e-12);
+      EXPECT_LE(s.cells.size(), 30u);
+    }
+  }
+}
+
+TEST(Select, NothingLeftSaysWhy) {
+  const auto flat = MakeFlatTerrain(0.0);
+  const ElevationMap map = MapOf(*flat);
+  SelectionOptions options;
+  options.body_z_W = 2.0;  // far above the reach c + d + e = 0.751 m
+  const SelectionResult result =
+      SelectFootholds(RobotModel::Paper(), map, DistanceOnly(), {{1.5, 1.5}, 0.0}, options);
+  for (const LegSelection& s : result.legs) {
+    EXPECT_FALSE(s.chosen);
+    EXPECT_EQ(s.excluded.unreachable, static_cast<int>(s.cells.size()));
+    EXPECT_NE(s.NoChoiceReason().find("unreachable"), std::string::npos);
+  }
+}
+
+TEST(Select, RobotOffTheMapIsAnError) {
+  const auto flat = MakeFlatTerrain(0.0);
+  const ElevationMap map = MapOf(*flat);
+  EXPECT_THROW(SelectFootholds(RobotModel::Paper(), map, DistanceOnly(), {{10.0, 10.0}, 0.0}),
+               InputError);
+  SelectionOptions bad;
+  bad.curvature_limit = -1.0;
+  EXPECT_THROW(SelectFootholds(RobotModel::Paper(), map, DistanceOnly(), {{1.5, 1.5}, 0.0}, bad),
+               InputError);
+}
+
+}  // namespace
+}  // namespace foothold

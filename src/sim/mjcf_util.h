@@ -1,0 +1,18 @@
+#pragma once
+/// @file
+/// Small helpers for writing MJCF text.
+
+#include <cstdio>
+#include <string>
+
+namespace foothold::internal {
+
+/// `value` with 17 significant digits: the XML round-trips every double exactly, so the model
+/// MuJoCo compiles has the very numbers the library computed.
+inline std::string Num(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof(buffer), "%.17g", value == 0.0 ? 0.0 : value);
+  return buffer;
+}
+
+}  // namespace foothold::internal

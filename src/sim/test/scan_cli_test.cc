@@ -1,0 +1,99 @@
+// Runs the built `foothold` program (FOOTHOLD_CLI) for `scan`.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "foothold/io/point_cloud_io.h"
+
+namespace foothold {
+namespace {
+
+struct CliRun {
+  int status = -1;  // exit status
+  std::string out;  // stdout
+  std::string err;  // stderr
+};
+
+CliRun RunCli(const std::string& args) {
+  static int counter = 0;
+  const std::string err_path =
+      ::testing::TempDir() + "scan_cli_stderr_" + std::to_string(++counter) + ".txt";
+  const std::string cmd = std::string("'") + FOOTHOLD_CLI + "' " + args + " 2>'" + err_path + "'";
+  CliRun run;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (pipe == nullptr) return run;
+  std::array<char, 4096> buf{};
+  std::size_t n = 0;
+  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) run.out.append(buf.data(), n);
+  const int raw = pclose(pipe);
+  run.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  if (FILE* f = fopen(err_path.c_str(), "r")) {
+    while ((n = fread(buf.data(), 1, buf.size(), f)) > 0) run.err.append(buf.data(), n);
+    fclose(f);
+  }
+  std::remove(err_path.c_str());
+  return run;
+}
+
+TEST(ScanCli, JsonCountsMatchTheWrittenCloud) {
+  const std::string out = ::testing::TempDir() + "scan_cli_step.pcd";
+  const CliRun r =
+      RunCli("scan --scene step --frames 3 --noise all --seed 5 -o '" + out + "' --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["frames"].get<int>(), 3);
+  EXPECT_EQ(j["rays"].get<std::size_t>(), 3u * 176u * 144u);
+  EXPECT_EQ(j["points"].get<std::size_t>() + j["dropped"]["total"].get<std::size_t>(),
+            j["rays"].get<std::size_t>());
+  EXPECT_EQ(j["noise"]["models"], nlohmann::json({"range", "mixed", "dropout"}));
+  EXPECT_EQ(j["noise"]["seed"].get<int>(), 5);
+  const CloudReadResult read = ReadPointCloud(out);
+  EXPECT_EQ(read.cloud.size(), j["points"].get<std::size_t>());
+  std::filesystem::remove(out);
+}
+
+TEST(ScanCli, SameSeedSameFile) {
+  const std::string a = ::testing::TempDir() + "scan_cli_a.ply";
+  const std::string b = ::testing::TempDir() + "scan_cli_b.ply";
+  ASSERT_EQ(RunCli("scan --scene steps --frames 2 --seed 3 -o '" + a + "'").status, 0);
+  ASSERT_EQ(RunCli("scan --scene steps --frames 2 --seed 3 -o '" + b + "'").status, 0);
+  const CloudReadResult ra = ReadPointCloud(a), rb = ReadPointCloud(b);
+  ASSERT_EQ(ra.cloud.size(), rb.cloud.size());
+  for (std::size_t k = 0; k < ra.cloud.size(); ++k) {
+    ASSERT_EQ(ra.cloud.points[k], rb.cloud.points[k]) << k;
+  }
+  std::filesystem::remove(a);
+  std::filesystem::remove(b);
+}
+
+TEST(ScanCli, BadInputNamesTheOptionAndWritesNothing) {
+  const std::string out = ::testing::TempDir() + "scan_cli_bad.pcd";
+  std::filesystem::remove(out);
+  const struct {
+    const char* args;
+    const char* needle;
+  } cases[] = {{"--scene hill", "--scene"},
+               {"--scene flat --step-x 2", "--step-x"},
+               {"--scene step --step-x 9", "--step-x"},
+               {"--scene flat --noise range,speckle", "speckle"},
+               {"--scene flat --frames 0", "--frames"},
+               {"--scene flat --pose-sigma -1", "--pose-sigma"}};
+  for (const auto& c : cases) {
+    const CliRun r = RunCli(std::string("scan ") + c.args + " -o '" + out + "'");
+    EXPECT_EQ(r.status, 1) << c.args;
+    EXPECT_NE(r.err.find("foothold: error:"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(c.needle), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(out)) << c.args;
+  }
+  const CliRun r = RunCli("scan --scene flat -o '" + ::testing::TempDir() + "x.xyz'");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find(".pcd or .ply"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace foothold

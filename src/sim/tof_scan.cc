@@ -1,0 +1,158 @@
+#include "foothold/sim/tof_scan.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "foothold/core/error.h"
+#include "foothold/core/geometry.h"
+#include "foothold/sim/world.h"
+#include "sim_random.h"
+
+namespace foothold {
+
+namespace {
+
+// Direction of the ray through image point (tan_x, tan_y) in the body frame B.
+Eigen::Vector3d RayInBody(const TofCameraParams& camera, double tan_x, double tan_y) {
+  return camera.X_B_C().rotation() * Eigen::Vector3d(tan_x, tan_y, 1.0).normalized();
+}
+
+// Where one image row meets flat ground: distance ahead of the body centre and the half-width
+// of the ground strip it sees (the nearer of its two end columns to the body's centre line).
+struct RowFootprint {
+  double ahead_m;
+  double half_width_m;
+};
+
+// The footprints of the image rows that meet the ground within the camera's range, from the
+// bottom row (nearest) upwards.
+std::vector<RowFootprint> GroundFootprints(const RobotModel& robot, const TofCameraParams& camera) {
+  const double tx = std::tan(0.5 * DegToRad(camera.hfov_deg));
+  const double ty = std::tan(0.5 * DegToRad(camera.vfov_deg));
+  const double height = robot.body_height + camera.p_B_camera.z();
+  std::vector<RowFootprint> rows;
+  constexpr int kRows = 200;
+  for (int k = 0; k <= kRows; ++k) {
+    const double tan_y = ty * (1.0 - 2.0 * k / kRows);  // +ty is the bottom edge (y_C down)
+    double half_width = std::numeric_limits<double>::infinity();
+    double ahead = 0.0;
+    bool hits = true;
+    for (const double sx : {-1.0, 1.0}) {
+      const Eigen::Vector3d d_B = RayInBody(camera, sx * tx, tan_y);
+      const double t = d_B.z() < 0.0 ? height / -d_B.z() : -1.0;
+      if (!(t > 0.0) || t > camera.max_range_m) {
+        hits = false;
+        break;
+      }
+      half_width = std::min(half_width, std::abs(camera.p_B_camera.y() + t * d_B.y()));
+      ahead = std::max(ahead, camera.p_B_camera.x() + t * d_B.x());
+    }
+    if (!hits) break;
+    rows.push_back({ahead, half_width});
+  }
+  return rows;
+}
+
+}  // namespace
+
+int DefaultScanLanes(const Terrain& terrain, const RobotModel& robot,
+                     const TofCameraParams& camera) {
+  camera.Validate();
+  const std::vector<RowFootprint> rows = GroundFootprints(robot, camera);
+  double reach = 0.0;
+  for (const RowFootprint& r : rows) reach = std::max(reach, r.half_width_m);
+  if (!(reach > 0.0)) return 1;
+  const Eigen::Vector4d extent = terrain.extent();
+  return std::max(
+      1, static_cast<int>(std::ceil((extent[3] - extent[2]) / (2.0 * 0.9 * reach) - 1e-9)));
+}
+
+std::vector<Eigen::Isometry3d> DefaultScanPath(const Terrain& terrain, const RobotModel& robot,
+                                               const TofCameraParams& camera, int frames,
+                                               int lanes) {
+  camera.Validate();
+  const std::vector<RowFootprint> rows = GroundFootprints(robot, camera);
+  if (rows.empty()) {
+    std::ostringstream out;
+    out << "TOF camera: the lower image edge (pitch_down_deg = " << camera.pitch_down_deg
+        << ", vfov_deg = " << camera.vfov_deg << ", max_range_m = " << camera.max_range_m
+        << ") does not see the ground";
+    throw InputError(out.str());
+  }
+  const Eigen::Vector4d extent = terrain.extent();
+  const double length = extent[1] - extent[0];
+  if (frames <= 0) frames = std::max(1, static_cast<int>(std::lround(length / 0.1)));
+  if (lanes <= 0) lanes = DefaultScanLanes(terrain, robot, camera);
+  // Every ground point is seen at the distance ahead where the image is as wide as a lane (or,
+  // if it never is, at the image's farthest ground row): the run is shifted back by it.
+  const double lane_half_width = 0.5 * (extent[3] - extent[2]) / lanes;
+  double cover_ahead = rows.back().ahead_m;
+  for (const RowFootprint& r : rows) {
+    if (r.half_width_m >= lane_half_width) {
+      cover_ahead = r.ahead_m;
+      break;
+    }
+  }
+  const double x_start = extent[0] - cover_ahead;
+  const double z = terrain.floor_height() + robot.body_height;
+  std::vector<Eigen::Isometry3d> path;
+  path.reserve(static_cast<std::size_t>(frames) * static_cast<std::size_t>(lanes));
+  for (int lane = 0; lane < lanes; ++lane) {
+    const double y = extent[2] + (lane + 0.5) * (extent[3] - extent[2]) / lanes;
+    for (int k = 0; k < frames; ++k) {
+      const double x = x_start + (k + 0.5) * length / frames;
+      path.push_back(LevelBasePose(BodyPose2{{x, y}, 0.0}, z));
+    }
+  }
+  return path;
+}
+
+TofScanResult ScanWithTof(World& world, const std::vector<Eigen::Isometry3d>& path,
+                          const TofScanOptions& options) {
+  if (path.empty()) throw InputError("TOF scan: the path has no poses");
+  if (!(std::isfinite(options.pose_sigma_m) && options.pose_sigma_m >= 0.0) ||
+      !(std::isfinite(options.pose_sigma_deg) && options.pose_sigma_deg >= 0.0)) {
+    std::ostringstream out;
+    out << "TOF scan: pose errors (" << options.pose_sigma_m << " m, " << options.pose_sigma_deg
+        << " deg) must be finite and >= 0";
+    throw InputError(out.str());
+  }
+  options.noise.Validate();
+  const TofCamera camera(options.camera);
+  const Eigen::Isometry3d X_B_C = options.camera.X_B_C();
+  world.SetJointPositions(world.stance_joints());
+
+  TofScanResult result;
+  result.cloud.points.reserve(path.size() * static_cast<std::size_t>(options.camera.pixel_count()));
+  TofFrame frame;
+  for (std::size_t k = 0; k < path.size(); ++k) {
+    world.SetBasePose(path[k]);
+    const Eigen::Isometry3d X_W_C = world.BasePose() * X_B_C;
+    camera.Capture(world, X_W_C, options.noise, internal::MixSeed(options.seed, 2 * k), &frame);
+    Eigen::Isometry3d X_W_C_estimated = X_W_C;
+    if (options.pose_sigma_m > 0.0 || options.pose_sigma_deg > 0.0) {
+      internal::SimRandom rng(internal::MixSeed(options.seed, 2 * k + 1));
+      Eigen::Vector3d dt, dtheta;
+      for (int i = 0; i < 3; ++i) dt[i] = options.pose_sigma_m * rng.Normal();
+      for (int i = 0; i < 3; ++i) dtheta[i] = DegToRad(options.pose_sigma_deg) * rng.Normal();
+      const double angle = dtheta.norm();
+      const Eigen::Matrix3d dR = angle > 0.0
+                                     ? Eigen::AngleAxisd(angle, dtheta / angle).toRotationMatrix()
+                                     : Eigen::Matrix3d::Identity();
+      X_W_C_estimated.linear() = dR * X_W_C.rotation();
+      X_W_C_estimated.translation() = X_W_C.translation() + dt;
+    }
+    for (const Eigen::Vector3d& p_C : frame.points_C) {
+      result.cloud.points.push_back(X_W_C_estimated * p_C);
+    }
+    result.dropped += frame.dropped;
+    result.mixed += frame.mixed;
+    result.rays += static_cast<std::size_t>(options.camera.pixel_count());
+    ++result.frames;
+  }
+  return result;
+}
+
+}  // namespace foothold
