@@ -78,7 +78,11 @@ void BM_BuildMap(benchmark::State& state) {
   state.counters["points_per_s"] = benchmark::Counter(
       static_cast<double>(s.cloud.size()), benchmark::Counter::kIsIterationInvariantRate);
 }
-BENCHMARK(BM_BuildMap)->Unit(benchmark::kMillisecond)->ComputeStatistics("min", Min);
+BENCHMARK(BM_BuildMap)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime()
+    ->ComputeStatistics("min", Min);
 
 void BM_FeatureMapFast(benchmark::State& state) {
   const Scene& s = TheScene();
@@ -95,6 +99,7 @@ BENCHMARK(BM_FeatureMapFast)
     ->Arg(2)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
+    ->MeasureProcessCPUTime()
     ->ComputeStatistics("min", Min);
 
 void BM_FeatureMapReference(benchmark::State& state) {
@@ -108,6 +113,7 @@ void BM_FeatureMapReference(benchmark::State& state) {
 BENCHMARK(BM_FeatureMapReference)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
+    ->MeasureProcessCPUTime()
     ->ComputeStatistics("min", Min);
 
 // Outside baseline: the usual point-cloud way, a KD-tree radius search around the cell centre
@@ -150,6 +156,7 @@ void BM_FeatureMapOpen3D(benchmark::State& state) {
 BENCHMARK(BM_FeatureMapOpen3D)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
+    ->MeasureProcessCPUTime()
     ->ComputeStatistics("min", Min);
 
 // BM_SelectFourFeet: foothold selection for the four legs on this map (Section 6.1) belongs

@@ -18,6 +18,7 @@ struct SelectArgs {
   double heading_deg{0.0};
   SelectionOptions options;
   bool no_reach{false};
+  bool full_figure{false};
   bool json{false};
 };
 
@@ -41,6 +42,7 @@ std::function<int()> SetupSelect(CLI::App& app) {
   app.add_flag("--no-reach-check", args->no_reach, "do not exclude unreachable cells");
   app.add_option("--robot", args->robot, "robot model file (JSON or YAML); default the paper's");
   app.add_option("--png", args->png, "write a cost-map figure (like Fig. 11b) to this PNG file");
+  app.add_flag("--full-map", args->full_figure, "draw the whole map in --png, not just the robot");
   app.add_flag("--json", args->json, "print one JSON object");
   return [args] {
     const auto c = ParseNumberList(args->center, 2, "--center");
@@ -57,7 +59,8 @@ std::function<int()> SetupSelect(CLI::App& app) {
     }
     const SelectionResult result = SelectFootholds(model, map, weights, pose, args->options);
     if (!args->png.empty()) {
-      RenderSelectionFigure(map, result, "foothold cost (" + args->weights + " weights)")
+      RenderSelectionFigure(map, result, "foothold cost (" + args->weights + " weights)",
+                            !args->full_figure)
           .SavePng(args->png);
     }
     if (args->json) {

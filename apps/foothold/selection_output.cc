@@ -1,5 +1,6 @@
 #include "selection_output.h"
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <sstream>
@@ -79,8 +80,51 @@ std::string SelectionToText(const SelectionResult& result) {
   return out.str();
 }
 
-Image RenderSelectionFigure(const ElevationMap& map, const SelectionResult& result,
-                            const std::string& title) {
+namespace {
+
+// The part of `map` covering the world rectangle [lo, hi] (clamped to the map), with the same
+// cells, moments and reference height, so a figure can zoom in on the robot.
+ElevationMap SubMap(const ElevationMap& map, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi,
+                    CellIndex* first) {
+  const GridGeometry& g = map.geometry();
+  const CellIndex a = g.UncheckedCellAt(lo);
+  const CellIndex b = g.UncheckedCellAt(hi);
+  const int i0 = std::clamp(a.i, 0, g.cols - 1), j0 = std::clamp(a.j, 0, g.rows - 1);
+  const int i1 = std::clamp(b.i, 0, g.cols - 1), j1 = std::clamp(b.j, 0, g.rows - 1);
+  GridGeometry sub;
+  sub.resolution = g.resolution;
+  sub.origin = g.origin + Eigen::Vector2d(i0 * g.resolution, j0 * g.resolution);
+  sub.cols = i1 - i0 + 1;
+  sub.rows = j1 - j0 + 1;
+  ElevationMap out(sub, map.z_ref());
+  for (int j = 0; j < sub.rows; ++j) {
+    for (int i = 0; i < sub.cols; ++i) {
+      out.mutable_moments()[sub.Linear({i, j})] = map.moments({i0 + i, j0 + j});
+    }
+  }
+  *first = {i0, j0};
+  return out;
+}
+
+}  // namespace
+
+Image RenderSelectionFigure(const ElevationMap& full_map, const SelectionResult& result,
+                            const std::string& title, bool zoom) {
+  // Zoom: the robot's four candidate rectangles and body with a 0.25 m margin.
+  CellIndex first{0, 0};
+  ElevationMap zoomed;
+  if (zoom) {
+    Eigen::Vector2d lo = result.pose.p_W_center, hi = result.pose.p_W_center;
+    for (const LegSelection& s : result.legs) {
+      for (const auto& c : s.region_corners_W) {
+        lo = lo.cwiseMin(c);
+        hi = hi.cwiseMax(c);
+      }
+    }
+    zoomed = SubMap(full_map, lo - Eigen::Vector2d(0.25, 0.25), hi + Eigen::Vector2d(0.25, 0.25),
+                    &first);
+  }
+  const ElevationMap& map = zoom ? zoomed : full_map;
   MapFigureOptions options;
   options.title = title;
   options.body_center_W = result.pose.p_W_center;
@@ -93,8 +137,8 @@ Image RenderSelectionFigure(const ElevationMap& map, const SelectionResult& resu
     options.candidate_regions_W.push_back(s.region_corners_W);
     if (auto p = s.p_W_chosen()) options.chosen_footholds_W.push_back(*p);
     for (const RegionCell& c : s.cells) {
-      if (map.geometry().Contains(c.cell))
-        overlay.values[map.geometry().Linear(c.cell)] = c.averaged;
+      const CellIndex local{c.cell.i - first.i, c.cell.j - first.j};
+      if (map.geometry().Contains(local)) overlay.values[map.geometry().Linear(local)] = c.averaged;
     }
   }
   overlay.title = "normalised cost";

@@ -18,9 +18,10 @@ nlohmann::json SelectionToJson(const SelectionResult& result);
 std::string SelectionToText(const SelectionResult& result);
 
 /// The map with the four rectangles coloured by normalised cost, the default and chosen
-/// footholds, the body centre and heading, and a colour bar (Fig. 11b).
+/// footholds, the body centre and heading, and a colour bar (Fig. 11b). With `zoom`, only the
+/// part of the map around the robot is drawn.
 Image RenderSelectionFigure(const ElevationMap& map, const SelectionResult& result,
-                            const std::string& title);
+                            const std::string& title, bool zoom = false);
 
 /// The map with the body centre, heading and default footholds (Fig. 10).
 Image RenderDefaultFootholdFigure(const ElevationMap& map, const BodyPose2& pose,

@@ -48,10 +48,6 @@ inline void AddShiftedX(Moments& acc, const CellMoments& c, double dx) {
   acc.szz += c.szz;
 }
 
-inline void FromCell(Moments& acc, const CellMoments& c) {
-  acc = {static_cast<double>(c.count), c.sx, c.sy, c.sz, c.sxx, c.sxy, c.sxz, c.syy, c.syz, c.szz};
-}
-
 // Adds moments `h` whose origin lies at dy [m] along y from this accumulator's origin.
 inline void AddShiftedY(Moments& acc, const Moments& h, double dy) {
   acc.n += h.n;
@@ -126,8 +122,10 @@ class PcaBatch {
          c2 = c2_.head(len), l = l1_.head(len), step = step_.head(len), l2 = l2_.head(len),
          l3 = l3_.head(len), frobenius = frobenius_.head(len);
     // Eq. 15 from the moments (as PcaFromMoments). Lanes with no points give NaN, skipped below.
+    auto f = f_.head(len), df = df_.head(len);
     {
-      const auto inv_n = c(0).inverse();
+      auto& inv_n = f;  // scratch: evaluated once, not per use
+      inv_n = c(0).inverse();
       cxx = c(4) - (c(1) * inv_n) * c(1);
       cxy = c(5) - (c(1) * inv_n) * c(2);
       cxz = c(6) - (c(1) * inv_n) * c(3);
@@ -142,7 +140,6 @@ class PcaBatch {
     frobenius =
         (cxx * cxx + cyy * cyy + czz * czz + 2.0 * (cxy * cxy + cxz * cxz + cyz * cyz)).sqrt();
     l = c0 / c1;
-    auto f = f_.head(len), df = df_.head(len);
     for (int k = 0; k < kBatchHalleySteps; ++k) {
       f = c0 - l * (c1 - l * (c2 - l));
       df = -c1 + l * (2.0 * c2 - 3.0 * l);
@@ -214,10 +211,6 @@ Disks MakeDisks(const FeatureOptions& options, double resolution) {
 
 // Moment components of the structure-of-arrays rows below (one array per component).
 enum Component : int { kN, kSx, kSy, kSz, kSxx, kSxy, kSxz, kSyy, kSyz, kSzz, kComponents };
-
-// One component along a row of cells, as an Eigen array (vectorised element-wise arithmetic).
-using ConstRow = Eigen::Map<const Eigen::ArrayXd>;
-using MutableRow = Eigen::Map<Eigen::ArrayXd>;
 
 // Computes rows [j_begin, j_end) of `out`. Keeps a ring of horizontal span sums
 // H_w(i, row) = moments of cells (i - w .. i + w, row) about the centre of (i, row), for every

@@ -82,20 +82,26 @@ std::vector<Eigen::Isometry3d> DefaultScanPath(const Terrain& terrain, const Rob
     throw InputError(out.str());
   }
   const Eigen::Vector4d extent = terrain.extent();
-  const double length = extent[1] - extent[0];
-  if (frames <= 0) frames = std::max(1, static_cast<int>(std::lround(length / 0.1)));
   if (lanes <= 0) lanes = DefaultScanLanes(terrain, robot, camera);
-  // Every ground point is seen at the distance ahead where the image is as wide as a lane (or,
-  // if it never is, at the image's farthest ground row): the run is shifted back by it.
+  // Every ground point is seen at the distance ahead where the image's ground strip is 10 %
+  // wider than a lane (or 95 % as wide as it gets): the run is shifted back by it.
+  double reach = 0.0;
+  for (const RowFootprint& r : rows) reach = std::max(reach, r.half_width_m);
   const double lane_half_width = 0.5 * (extent[3] - extent[2]) / lanes;
+  const double wanted = std::min(1.1 * lane_half_width, 0.95 * reach);
   double cover_ahead = rows.back().ahead_m;
   for (const RowFootprint& r : rows) {
-    if (r.half_width_m >= lane_half_width) {
+    if (r.half_width_m >= wanted) {
       cover_ahead = r.ahead_m;
       break;
     }
   }
+  // The run starts when the extent's xmin is that far ahead and ends when its xmax is at the
+  // image's nearest ground row, so every point is seen from the full width down to close up.
   const double x_start = extent[0] - cover_ahead;
+  const double length = extent[1] - rows.front().ahead_m - x_start;
+  FOOTHOLD_CHECK(length > 0.0, "scan run length " << length);
+  if (frames <= 0) frames = std::max(1, static_cast<int>(std::lround(length / 0.1)));
   const double z = terrain.floor_height() + robot.body_height;
   std::vector<Eigen::Isometry3d> path;
   path.reserve(static_cast<std::size_t>(frames) * static_cast<std::size_t>(lanes));

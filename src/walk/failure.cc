@@ -48,6 +48,10 @@ void FailureThresholds::Validate() const {
   RequirePositive(fall_tilt_deg, "fall_tilt_deg");
   RequirePositive(fall_drop_m, "fall_drop_m");
   RequirePositive(time_limit_s, "time_limit_s");
+  RequirePositive(collision_min_force_N, "collision_min_force_N");
+  if (!(std::isfinite(ankle_length_m) && ankle_length_m >= 0.0)) {
+    throw InputError("failure threshold ankle_length_m must be a number >= 0");
+  }
 }
 
 Eigen::Vector2d RollPitch(const Eigen::Matrix3d& R) {
@@ -67,6 +71,14 @@ FailureMonitor::FailureMonitor(const World& world, const FailureThresholds& thre
   }
 }
 
+bool FailureMonitor::IsFootContact(const World& world, const RobotContact& c) const {
+  if (c.part == RobotPart::kFoot) return true;
+  if (c.part != RobotPart::kShank || !c.leg) return false;
+  // The shank's end inside the foot's reach (its ankle) belongs to the foot.
+  const double reach = world.robot().foot_radius + thresholds_.ankle_length_m;
+  return (c.p_W - world.FootSphereCenter(*c.leg)).norm() <= reach;
+}
+
 bool FailureMonitor::IsStepGeom(int geom) const {
   for (const int g : step_geoms_) {
     if (g == geom) return true;
@@ -77,7 +89,7 @@ bool FailureMonitor::IsStepGeom(int geom) const {
 void FailureMonitor::BeginStance(const World& world, Leg leg) {
   const std::size_t l = static_cast<std::size_t>(LegIndex(leg));
   stance_[l] = true;
-  stance_center_W_[l] = world.FootSphereCenter(leg);
+  stance_center_W_[l] = world.FootPosition(leg);
 }
 
 void FailureMonitor::EndStance(Leg leg) { stance_[static_cast<std::size_t>(LegIndex(leg))] = false; }
@@ -102,7 +114,8 @@ std::optional<Failure> FailureMonitor::Check(const World& world, double planned_
   // 2. Collision: any robot geom but a foot touching the terrain.
   world.CollectContacts(contacts);
   for (const RobotContact& c : *contacts) {
-    if (c.part == RobotPart::kFoot) continue;
+    if (IsFootContact(world, c)) continue;
+    if (c.normal_force_N < thresholds_.collision_min_force_N) continue;
     std::string who = c.leg ? std::string(LegName(*c.leg)) + " " : std::string();
     return Failure{FailureCause::kCollision, t, c.leg,
                    who + std::string(RobotPartName(c.part)) + " touched " +
@@ -111,7 +124,7 @@ std::optional<Failure> FailureMonitor::Check(const World& world, double planned_
   // 3. Edge: a stance foot sliding or resting on an edge.
   const double cos_tilt = std::cos(DegToRad(thresholds_.edge_normal_tilt_deg));
   for (const RobotContact& c : *contacts) {
-    if (!c.leg || !in_stance(*c.leg)) continue;
+    if (!c.leg || !in_stance(*c.leg) || !IsFootContact(world, c)) continue;
     if (c.normal_force_N >= thresholds_.edge_min_force_N && c.normal_W.z() < cos_tilt) {
       const double tilt = RadToDeg(std::acos(std::clamp(c.normal_W.z(), -1.0, 1.0)));
       return Failure{FailureCause::kEdge, t, c.leg,
@@ -123,7 +136,7 @@ std::optional<Failure> FailureMonitor::Check(const World& world, double planned_
   for (const Leg leg : kAllLegs) {
     const std::size_t l = static_cast<std::size_t>(LegIndex(leg));
     if (!stance_[l]) continue;
-    const Eigen::Vector3d d = world.FootSphereCenter(leg) - stance_center_W_[l];
+    const Eigen::Vector3d d = world.FootPosition(leg) - stance_center_W_[l];
     const double slide = d.head<2>().norm();
     max_slide_m_ = std::max(max_slide_m_, slide);
     if (slide > thresholds_.slide_limit_m) {

@@ -60,6 +60,8 @@ void GaitParams::Validate() const {
     throw InputError("gait parameter swing_clearance_m must be finite");
   }
   RequireNonNegative(swing_corridor_m, "swing_corridor_m");
+  RequireNonNegative(max_raise_m, "max_raise_m");
+  RequirePositive(raise_step_m, "raise_step_m");
   RequirePositive(touchdown_force_N, "touchdown_force_N");
   RequireNonNegative(preload_m, "preload_m");
   RequirePositive(control_period_s, "control_period_s");

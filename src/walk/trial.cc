@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <cstdio>
+#include <cstdlib>
 
 #include "foothold/core/error.h"
 #include "foothold/robot/kinematics.h"
@@ -245,6 +247,19 @@ bool CrawlRun::StepWorld() {
   }
   if (std::optional<Failure> f = monitor_.Check(world_, body_.z, &contacts_)) {
     result_.failure = *f;
+    if (getenv("WALK_DEBUG")) {
+      for (const RobotContact& c : contacts_) {
+        fprintf(stderr, "contact part %d leg %d geom %d p %.4f %.4f %.4f n %.3f %.3f %.3f f %.1f dist %.5f\n",
+                (int)c.part, c.leg ? LegIndex(*c.leg) : -1, c.terrain_geom, c.p_W.x(), c.p_W.y(), c.p_W.z(),
+                c.normal_W.x(), c.normal_W.y(), c.normal_W.z(), c.normal_force_N, c.distance_m);
+      }
+      for (const Leg leg : kAllLegs) {
+        const auto fc = world_.FootSphereCenter(leg);
+        const auto fp = world_.FootPosition(leg);
+        fprintf(stderr, "leg %d center %.4f %.4f %.4f site %.4f %.4f %.4f target %.4f %.4f %.4f\n", LegIndex(leg), fc.x(), fc.y(), fc.z(), fp.x(), fp.y(), fp.z(),
+                foot_W_[LegIndex(leg)].x(), foot_W_[LegIndex(leg)].y(), foot_W_[LegIndex(leg)].z());
+      }
+    }
     return false;
   }
   if (swing_leg_) {
@@ -382,21 +397,34 @@ void CrawlRun::RunGait() {
     double top = std::max(profile.start_W.z(), foothold.z());
     if (path.valid > 0) top = std::max(top, path.max_z);
     profile.apex_z_W = top + gait_.swing_clearance_m;
-    std::string why;
-    for (const Leg other : kAllLegs) {
-      const Eigen::Vector3d& p = foot_W_[static_cast<std::size_t>(LegIndex(other))];
-      if (!Reachable(target, other, p, &why)) {
-        Fail(FailureCause::kStuck, other, "the trunk shift is out of reach: " + why);
-        return;
-      }
-    }
+    // The trunk rises above its nominal height only as much as the swing needs (the legs of
+    // Table 2 cannot fold enough to lift a foot over the step from 0.62 m).
     const Eigen::Vector3d apex_start(profile.start_W.x(), profile.start_W.y(), profile.apex_z_W);
     const Eigen::Vector3d apex_end(foothold.x(), foothold.y(), profile.apex_z_W);
-    for (const Eigen::Vector3d& p : {apex_start, apex_end, foothold}) {
-      if (!Reachable(target, leg, p, &why)) {
-        Fail(FailureCause::kStuck, leg, "the swing is out of reach: " + why);
-        return;
+    const double z_nominal = target.z;
+    std::string why;
+    bool reachable = false;
+    const int raises = static_cast<int>(std::floor(gait_.max_raise_m / gait_.raise_step_m + 1e-9));
+    for (int r = 0; r <= raises && !reachable; ++r) {
+      target.z = z_nominal + r * gait_.raise_step_m;
+      reachable = true;
+      for (const Leg other : kAllLegs) {
+        if (!Reachable(target, other, foot_W_[static_cast<std::size_t>(LegIndex(other))], &why)) {
+          reachable = false;
+          break;
+        }
       }
+      if (!reachable) continue;
+      for (const Eigen::Vector3d& p : {apex_start, apex_end, foothold}) {
+        if (!Reachable(target, leg, p, &why)) {
+          reachable = false;
+          break;
+        }
+      }
+    }
+    if (!reachable) {
+      Fail(FailureCause::kStuck, leg, "the swing is out of reach: " + why);
+      return;
     }
 
     // 4. Trunk shift with all four feet down.

@@ -45,9 +45,9 @@ struct TofScanResult {
 /// along y = ymin + (k + 1/2) (ymax - ymin) / lanes), one after the other. On each lane,
 /// `frames` poses are evenly spaced (pose k at x_start + (k + 1/2) L / frames) over a run as long
 /// as the extent's x size L. The run is shifted back so that every ground point of the extent is
-/// seen where the image (for `camera` on flat ground) is as wide as a lane: x_start is the
+/// seen where the image (for `camera` on flat ground) is wider than a lane: x_start is the
 /// extent's xmin minus the distance ahead of the body centre at which the image's ground strip
-/// reaches the lane's half-width (its farthest ground row when it never does). `frames` <= 0
+/// is 10 % wider than the lane (or 95 % as wide as it gets, if narrower). `frames` <= 0
 /// means one frame every 0.1 m; `lanes` <= 0 means DefaultScanLanes. Throws InputError when no
 /// image row sees the ground within the camera's range.
 std::vector<Eigen::Isometry3d> DefaultScanPath(const Terrain& terrain, const RobotModel& robot,

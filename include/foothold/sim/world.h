@@ -66,8 +66,9 @@ struct TerrainRayHit {
   int geom{-1};                       ///< MuJoCo id of the terrain geom hit.
 };
 
-/// A robot in a terrain, simulated by MuJoCo. Not copyable; movable. One World may be used
-/// from one thread at a time; const methods only read.
+/// A robot in a terrain, simulated by MuJoCo. Not copyable; movable (a moved-from World may only
+/// be destroyed or assigned to). One World may be used from one thread at a time; const methods
+/// only read, so several threads may cast rays at once while nobody steps.
 class World {
  public:
   /// Builds and compiles the scene: the robot of `robot` (Validate()d) in `terrain`, the trunk at

@@ -49,6 +49,14 @@ struct FailureThresholds {
   double fall_tilt_deg{10.0};
   /// ... or when its centre sinks this far below the planned height [m].
   double fall_drop_m{0.10};
+  /// A collision is a contact of a rod, thigh, shank or the trunk carrying at least this normal
+  /// force [N] (a grazing touch without force is not one) ...
+  double collision_min_force_N{5.0};
+  /// ... except on the shank's last ankle_length_m next to the foot sphere (its ankle: within
+  /// foot_radius + ankle_length_m of the sphere's centre), which counts as the foot [m]. The
+  /// shank capsule (radius 2.5 cm) ends at the centre of the 3 cm foot sphere, so a loaded foot
+  /// that sinks 5 mm into the soft contact would otherwise "collide" with the ground it stands on.
+  double ankle_length_m{0.01};
   /// The trial is stuck when the goal is not reached within this simulated time [s].
   double time_limit_s{150.0};
 
@@ -90,6 +98,8 @@ class FailureMonitor {
   std::optional<Failure> Check(const World& world, double planned_body_z_W,
                                std::vector<RobotContact>* contacts);
 
+  /// True for a foot contact, or a shank contact at the ankle (see FailureThresholds).
+  bool IsFootContact(const World& world, const RobotContact& c) const;
   /// True when `geom` is one of the step's boxes.
   bool IsStepGeom(int geom) const;
 

@@ -50,15 +50,20 @@ struct GaitParams {
   /// ... at most this far below the planned height [m]; no touchdown by then is a missed step.
   double search_depth_m{0.06};
   /// Swing apex: this much above the highest mapped point along the swing path [m].
-  double swing_clearance_m{0.06};
+  double swing_clearance_m{0.05};
   /// Mapped cells within this horizontal distance of the swing path count for its height [m]
   /// (the foot sphere's radius plus a margin).
   double swing_corridor_m{0.05};
+  /// When a swing is out of reach at the nominal trunk height (the knee of Table 2 cannot fold
+  /// far enough to lift a foot 10 cm over the step with the hips 0.62 m up) the trunk rises in
+  /// steps of raise_step_m, at most max_raise_m, until every foot is reachable [m].
+  double max_raise_m{0.10};
+  double raise_step_m{0.01};
   /// A touchdown is a foot contact with at least this normal force [N].
   double touchdown_force_N{40.0};
   /// After touchdown the stance target is the touched point this far into the ground [m], so
   /// that the foot takes its share of the weight.
-  double preload_m{0.003};
+  double preload_m{0.001};
   /// Joint targets are recomputed by inverse kinematics at this period [s].
   double control_period_s{0.002};
   /// Time to stand still before the first shift [s].

@@ -22,8 +22,8 @@ Eigen::Matrix3d WithSpectrum(const Eigen::Vector3d& l, std::mt19937_64& rng) {
 // Compares with Eigen's iterative solver. The tolerances follow the conditioning (measured, then
 // set about ten times above): a root of the cubic moves by rounding / |f'(root)|, so l1 carries
 // eps |A|^3 / ((l2 - l1)(l3 - l1)); l2, l3 from the deflated quadratic carry eps |A|^2 / (l3 - l2)
-// plus l1's error (sqrt(eps) |A| when they coincide); the eigenvector eps |A| / (l2 - l1). `check_vector` is
-// false where l1 is (nearly) double and its eigenvector not defined.
+// plus l1's error (sqrt(eps) |A| when they coincide); the eigenvector eps |A| / (l2 - l1).
+// `check_vector` is false where l1 is (nearly) double and its eigenvector not defined.
 void ExpectMatchesEigen(const Eigen::Matrix3d& a, bool check_vector, const std::string& label) {
   const auto e =
       internal::SolveSymmetricEigen3(a(0, 0), a(0, 1), a(0, 2), a(1, 1), a(1, 2), a(2, 2));

@@ -86,6 +86,7 @@ void ExpertOptions::Validate() const {
   }
   RequirePositive(shallow_pit_max_m, "shallow_pit_max_m");
   RequireNonNegative(pit_tolerance_m, "pit_tolerance_m");
+  RequireNonNegative(surface_band_m, "surface_band_m");
   RequireNonNegative(slope_tolerance_deg, "slope_tolerance_deg");
   RequireNonNegative(leg_radius_m, "leg_radius_m");
   RequireNonNegative(leg_clearance_m, "leg_clearance_m");
@@ -132,8 +133,7 @@ SyntheticExpert::SyntheticExpert(const RobotModel& model, const ElevationMap& ma
   const CellDisk surround_disk(options_.surround_factor * r_f, res);
   for (const CellOffset& o : surround_disk.offsets()) {
     if (!outside_footprint(o)) continue;
-    // World-fixed sectors of 45 deg centred on +x, +x+y, ...: opposite offsets land in opposite
-    // sectors, so each diameter is symmetric and a plane of any slope has pit depth 0.
+    // World-fixed sectors of 45 deg centred on +x, +x+y, ...
     const double angle = std::atan2(static_cast<double>(o.dj), static_cast<double>(o.di));
     int sector = static_cast<int>(std::floor(angle / (std::numbers::pi / 4.0) + 0.5));
     sector = ((sector % 8) + 8) % 8;
@@ -192,30 +192,51 @@ CandidateAssessment SyntheticExpert::AssessCell(const TrainingGroup& group, Cell
   a.p_W = grid.CellCenter(cell);
   a.foot_z_W = z_cell;
 
-  // --- footprint: median height, least-squares plane (rule 2), residual range (rule 4).
+  // --- footprint: median height, the supporting plane (rule 2), heights off it (rule 4).
+  struct FootCell {
+    double x, y, h;  // offset from the candidate's centre [m], height relative to its cell [m]
+  };
+  std::vector<FootCell> foot_cells;
+  foot_cells.reserve(footprint_.size());
   std::vector<double> heights;
   heights.reserve(footprint_.size());
-  Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d atb = Eigen::Vector3d::Zero();
   for (const CellOffset& o : footprint_) {
     const double h = height(o);
     if (std::isnan(h)) continue;
+    foot_cells.push_back({o.di * res, o.dj * res, h - z_cell});  // local: well scaled
     heights.push_back(h);
-    const Eigen::Vector3d row(o.di * res, o.dj * res, 1.0);
-    ata += row * row.transpose();
-    atb += row * (h - z_cell);  // local heights keep the normal equations well scaled
   }
   a.footprint_cells = static_cast<int>(heights.size());
   const double z_foot = Median(heights);  // non-empty: the cell itself is mapped
-  const Eigen::FullPivLU<Eigen::Matrix3d> lu(ata);
-  if (heights.size() >= 3 && lu.rank() == 3) {
-    const Eigen::Vector3d plane = lu.solve(atb);
-    a.slope_deg = RadToDeg(std::atan(std::hypot(plane.x(), plane.y())));
+  // Least-squares plane z = p0 x + p1 y + p2 through the cells `use` accepts, if determined.
+  auto fit = [&](auto use) -> std::optional<Eigen::Vector3d> {
+    Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d atb = Eigen::Vector3d::Zero();
+    int n = 0;
+    for (const FootCell& c : foot_cells) {
+      if (!use(c)) continue;
+      const Eigen::Vector3d row(c.x, c.y, 1.0);
+      ata += row * row.transpose();
+      atb += row * c.h;
+      ++n;
+    }
+    const Eigen::FullPivLU<Eigen::Matrix3d> lu(ata);
+    if (n < 3 || lu.rank() < 3) return std::nullopt;
+    return lu.solve(atb);
+  };
+  // The surface the foot stands on: the cells within surface_band_m of the median height, so
+  // that a step under part of the foot is an edge (rule 4), not a slope (rule 2). When those
+  // cells fix no plane (a very steep slope, a foot exactly on a step's rim), all cells are used.
+  const double z_foot_local = z_foot - z_cell;
+  std::optional<Eigen::Vector3d> plane = fit([&](const FootCell& c) {
+    return std::abs(c.h - z_foot_local) <= options_.surface_band_m;
+  });
+  if (!plane) plane = fit([](const FootCell&) { return true; });
+  if (plane) {
+    a.slope_deg = RadToDeg(std::atan(std::hypot(plane->x(), plane->y())));
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-    for (const CellOffset& o : footprint_) {
-      const double h = height(o);
-      if (std::isnan(h)) continue;
-      const double r = (h - z_cell) - (plane.x() * o.di * res + plane.y() * o.dj * res + plane.z());
+    for (const FootCell& c : foot_cells) {
+      const double r = c.h - (plane->x() * c.x + plane->y() * c.y + plane->z());
       lo = std::min(lo, r);
       hi = std::max(hi, r);
     }
@@ -225,7 +246,8 @@ CandidateAssessment SyntheticExpert::AssessCell(const TrainingGroup& group, Cell
     a.edge_m = kNoPlaneEdgeM;
   }
 
-  // --- rule 1: the shallowest of the four diameters of the surround ring.
+  // --- rule 1: a pit is ground higher than the foot on every side: the lowest of the eight
+  // sector means of the surround ring, above the footprint's median.
   std::array<double, 8> sector_sum{};
   std::array<int, 8> sector_count{};
   for (const RingCell& rc : surround_) {
@@ -235,10 +257,8 @@ CandidateAssessment SyntheticExpert::AssessCell(const TrainingGroup& group, Cell
     ++sector_count[static_cast<std::size_t>(rc.sector)];
   }
   double pit = std::numeric_limits<double>::infinity();
-  for (std::size_t s = 0; s < 4; ++s) {
-    if (sector_count[s] == 0 || sector_count[s + 4] == 0) continue;
-    const double m = 0.5 * (sector_sum[s] / sector_count[s] + sector_sum[s + 4] / sector_count[s + 4]);
-    pit = std::min(pit, m - z_foot);
+  for (std::size_t k = 0; k < sector_sum.size(); ++k) {
+    if (sector_count[k] > 0) pit = std::min(pit, sector_sum[k] / sector_count[k] - z_foot);
   }
   a.pit_depth_m = std::isfinite(pit) ? pit : 0.0;
 

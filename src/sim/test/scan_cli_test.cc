@@ -43,10 +43,11 @@ CliRun RunCli(const std::string& args) {
 TEST(ScanCli, JsonCountsMatchTheWrittenCloud) {
   const std::string out = ::testing::TempDir() + "scan_cli_step.pcd";
   const CliRun r =
-      RunCli("scan --scene step --frames 3 --noise all --seed 5 -o '" + out + "' --json");
+      RunCli("scan --scene step --frames 3 --lanes 1 --noise all --seed 5 -o '" + out + "' --json");
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["frames"].get<int>(), 3);
+  EXPECT_EQ(j["lanes"].get<int>(), 1);
   EXPECT_EQ(j["rays"].get<std::size_t>(), 3u * 176u * 144u);
   EXPECT_EQ(j["points"].get<std::size_t>() + j["dropped"]["total"].get<std::size_t>(),
             j["rays"].get<std::size_t>());
@@ -60,7 +61,11 @@ TEST(ScanCli, JsonCountsMatchTheWrittenCloud) {
 TEST(ScanCli, SameSeedSameFile) {
   const std::string a = ::testing::TempDir() + "scan_cli_a.ply";
   const std::string b = ::testing::TempDir() + "scan_cli_b.ply";
-  ASSERT_EQ(RunCli("scan --scene steps --frames 2 --seed 3 -o '" + a + "'").status, 0);
+  // Default lanes (2 for the 3 m wide training terrain), 2 frames each.
+  const CliRun ja = RunCli("scan --scene steps --frames 2 --seed 3 --json -o '" + a + "'");
+  ASSERT_EQ(ja.status, 0) << ja.err;
+  EXPECT_EQ(nlohmann::json::parse(ja.out)["frames"].get<int>(), 4);
+  EXPECT_EQ(nlohmann::json::parse(ja.out)["lanes"].get<int>(), 2);
   ASSERT_EQ(RunCli("scan --scene steps --frames 2 --seed 3 -o '" + b + "'").status, 0);
   const CloudReadResult ra = ReadPointCloud(a), rb = ReadPointCloud(b);
   ASSERT_EQ(ra.cloud.size(), rb.cloud.size());
@@ -82,6 +87,7 @@ TEST(ScanCli, BadInputNamesTheOptionAndWritesNothing) {
                {"--scene step --step-x 9", "--step-x"},
                {"--scene flat --noise range,speckle", "speckle"},
                {"--scene flat --frames 0", "--frames"},
+               {"--scene flat --lanes 0", "--lanes"},
                {"--scene flat --pose-sigma -1", "--pose-sigma"}};
   for (const auto& c : cases) {
     const CliRun r = RunCli(std::string("scan ") + c.args + " -o '" + out + "'");

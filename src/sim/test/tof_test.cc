@@ -287,9 +287,17 @@ TEST(TofScan, DefaultPathCoversTheExtent) {
   auto terrain = MakeFlatTerrain();
   const RobotModel model = RobotModel::Paper();
   const TofCameraParams camera;
-  const auto path = DefaultScanPath(*terrain, model, camera);
-  ASSERT_EQ(path.size(), 30u);  // 3 m at one frame per 0.1 m
-  EXPECT_NEAR(path[1].translation().x() - path[0].translation().x(), 0.1, 1e-12);
+  const auto path = DefaultScanPath(*terrain, model, camera);  // one lane
+  ASSERT_GT(path.size(), 30u);
+  const double spacing = path[1].translation().x() - path[0].translation().x();
+  EXPECT_NEAR(spacing, 0.1, 0.005);  // one frame about every 0.1 m
+  // The run ends when the extent's far end (x = 3 m) is at the image's nearest ground row,
+  // 0.555 m ahead of the camera and 0.555 + 0.55 m ahead of the body centre.
+  EXPECT_NEAR(path.back().translation().x() + 0.5 * spacing, 3.0 - 1.105, 0.005);
+  // It starts when x = 0 is where the image is widest (95 %), about 2 m ahead of the camera.
+  const double start = path.front().translation().x() - 0.5 * spacing;
+  EXPECT_LT(start, -2.0);
+  EXPECT_GT(start, -2.93);
   for (const auto& X : path) {
     EXPECT_NEAR(X.translation().z(), 0.62, 1e-12);
     EXPECT_NEAR(X.translation().y(), 1.5, 1e-12);
@@ -304,8 +312,8 @@ TEST(TofScan, AutomaticLanesCoverTheWholeScene) {
   const RobotModel model = RobotModel::Paper();
   TofScanOptions options;
   EXPECT_EQ(DefaultScanLanes(*terrain, model, options.camera), 2);
-  const auto path = DefaultScanPath(*terrain, model, options.camera, 10, 0);
-  ASSERT_EQ(path.size(), 20u);
+  const auto path = DefaultScanPath(*terrain, model, options.camera, 0, 0);
+  ASSERT_EQ(path.size(), 90u);
   EXPECT_NEAR(path.front().translation().y(), 0.75, 1e-12);
   EXPECT_NEAR(path.back().translation().y(), 2.25, 1e-12);
   World world(model, *terrain);

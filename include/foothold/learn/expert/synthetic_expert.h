@@ -81,22 +81,26 @@ SupportTriangleMode ParseSupportTriangleMode(std::string_view text, std::string_
 struct ExpertOptions {
   // --- the foot's neighbourhood -----------------------------------------------------------
   /// The footprint is the cells whose centres lie within r_f of the candidate's centre (29 cells
-  /// at 1 cm); the surround ring the cells with r_f < distance <= surround_factor * r_f.
+  /// at 1 cm); the surround ring the cells with r_f < distance <= surround_factor * r_f (84 at
+  /// 1 cm), split into 8 world-fixed sectors of 45 deg.
   double surround_factor{2.0};
 
   // --- rule 1: shallow pit ------------------------------------------------------------------
-  /// Pit depth: over the four diameters of the surround ring (8 sectors of 45 deg, opposite
-  /// sectors paired), the smallest mean of the two sectors' mean heights minus the footprint's
-  /// median height [m]: > 0 in a pit, 0 on a plane of any slope or beside a wall, < 0 on a bump.
+  /// Pit depth: the lowest of the mean heights of the surround ring's 8 sectors of 45 deg, minus
+  /// the footprint's median height [m]: > 0 only where the ground rises on every side of the
+  /// foot (a pit), <= 0 on a plane, on a bump, beside a wall or a step.
   /// Score: -depth for 0 < depth <= shallow_pit_max_m, else 0. The rule speaks of shallow pits
   /// only: a bump scores like level ground (rules 2 and 4 judge a convex surface when it tilts
   /// or breaks the footprint), and so does a pit deeper than this, which rule 5 judges.
   double shallow_pit_max_m{0.02};
   double pit_tolerance_m{0.005};  ///< Rule 1 similarity band [m].
 
-  // --- rule 2: slope ------------------------------------------------------------------------
-  /// Score: the inclination of the least-squares plane z = a x + b y + c through the
-  /// footprint's heights [deg]. Two slopes are similar within this many degrees.
+  // --- rules 2 and 4: the surface under the foot --------------------------------------------
+  /// The foot stands on the footprint cells within this of the footprint's median height: the
+  /// least-squares plane z = a x + b y + c through them is the supporting surface (through all
+  /// footprint cells when these few fix no plane) [m].
+  double surface_band_m{0.01};
+  /// Rule 2 score: the supporting plane's inclination [deg]; similar within this many degrees.
   double slope_tolerance_deg{5.0};
 
   // --- rule 3: leg-terrain collision --------------------------------------------------------
@@ -115,8 +119,8 @@ struct ExpertOptions {
   double collision_tolerance_m{0.01};   ///< Rule 3 similarity band [m].
 
   // --- rule 4: edge -------------------------------------------------------------------------
-  /// Score: the range (max - min) of the footprint's heights about their least-squares plane
-  /// [m]: a height discontinuity under the foot that no slope explains.
+  /// Score: the range (max - min) of the footprint's heights about the supporting plane [m]: a
+  /// height discontinuity under the foot that no slope explains (a step under part of it).
   double edge_tolerance_m{0.01};  ///< Rule 4 similarity band [m].
 
   // --- rule 5: slide vs stick ---------------------------------------------------------------

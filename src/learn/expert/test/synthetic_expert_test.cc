@@ -78,7 +78,7 @@ TEST(SyntheticExpert, FlatGroundIsClearEverywhereInTheRectangles) {
   }
 }
 
-TEST(SyntheticExpert, PlaneOfAnySlopeHasNoPitNoEdgeAndItsSlope) {
+TEST(SyntheticExpert, PlaneOfAnySlopeIsNoPitNoEdgeAndHasItsSlope) {
   const RobotModel model;
   const double slope = DegToRad(12.0);
   const Scene s = MakeScene([&](double x, double y) { return std::tan(slope) * (0.6 * x + 0.8 * y); });
@@ -86,7 +86,8 @@ TEST(SyntheticExpert, PlaneOfAnySlopeHasNoPitNoEdgeAndItsSlope) {
   const TrainingGroup g = GroupOf(s, Leg::kLF, {200, 131}, {205, 135});
   const CandidateAssessment a = expert.Assess(g, 0);
   EXPECT_NEAR(a.slope_deg, 12.0, 1e-6);
-  EXPECT_NEAR(a.pit_depth_m, 0.0, 1e-9);
+  EXPECT_LT(a.pit_depth_m, 0.0);  // the downhill sector is lower
+  EXPECT_EQ(a.scores[static_cast<std::size_t>(ExpertRule::kShallowPit)], 0.0);
   EXPECT_NEAR(a.edge_m, 0.0, 1e-9);
 }
 
@@ -184,8 +185,11 @@ TEST(SyntheticExpert, StepEdgeRanksBelowFlatGround) {
     EXPECT_LT(Rank(j, 1), Rank(j, 0)) << "edge cell " << edge.i;
     EXPECT_GT(j.candidates[0].edge_m, 0.04);
     EXPECT_NEAR(j.candidates[1].edge_m, 0.0, 1e-12);
+    // The foot stands on the floor (199) or the top (200): a level surface with a step under
+    // part of it, an edge rather than a slope.
+    EXPECT_NEAR(j.candidates[0].slope_deg, 0.0, 1e-9);
     ASSERT_TRUE(FirstPair(j).rule.has_value());
-    EXPECT_LE(static_cast<int>(*FirstPair(j).rule), static_cast<int>(ExpertRule::kEdge));
+    EXPECT_EQ(*FirstPair(j).rule, ExpertRule::kEdge);
   }
 }
 
@@ -293,6 +297,7 @@ TEST(SyntheticExpert, FootWedgedAgainstAWallRanksBelowFreeFoot) {
   const TrainingGroup g = GroupOf(s, Leg::kLF, {198, 130}, {195, 126});
   const ExpertJudgement j = expert.Judge(g);
   EXPECT_NEAR(j.candidates[0].stick_m, 0.10 - 0.03, 1e-9);
+  EXPECT_LE(j.candidates[0].pit_depth_m, 0.0);  // a wall on one side is no pit
   EXPECT_NEAR(j.candidates[0].edge_m, 0.0, 1e-12);
   EXPECT_EQ(j.candidates[0].collision_m, 0.0);
   ASSERT_TRUE(FirstPair(j).rule.has_value());

@@ -287,35 +287,27 @@ TEST(ExpertLabeling, TerrainRulesDecideSomePairsOnTheTrainingTerrain) {
 }  // namespace
 }  // namespace foothold
 namespace foothold {
-TEST(Explore, PitSlope) {
+TEST(Explore, Collisions) {
   const RobotModel model;
   const SyntheticExpert expert(model, TrainingMap());
   TrainingGroupOptions options;
-  options.groups_per_leg = 40;
+  options.groups_per_leg = 100;
   options.seed = 12;
   const auto set = GenerateTrainingGroups(model, TrainingMap(), options, &TrainingFeatures());
-  int shown = 0;
-  int n = 0, pit = 0, slope = 0;
+  std::array<int, 4> n{}, coll{}, unknown{}, edge{}, slope{};
+  std::array<double, 4> depth{};
   for (const auto& g : set.groups) {
+    const auto l = static_cast<std::size_t>(LegIndex(g.leg));
     for (int k = 0; k < 4; ++k) {
       auto a = expert.Assess(g, k);
-      ++n;
-      if (a.pit_depth_m > 0.005) ++pit;
-      if (a.slope_deg > 5) ++slope;
-      if (a.pit_depth_m > 0.005 && shown < 3) {
-        ++shown;
-        std::printf("cell %d %d pit %.4f slope %.2f edge %.4f stick %.4f curv %.3f %.3f\n", a.cell.i, a.cell.j,
-                    a.pit_depth_m, a.slope_deg, a.edge_m, a.stick_m, g.features[k][0], g.features[k][4]);
-        for (int dj = 6; dj >= -6; --dj) {
-          for (int di = -6; di <= 6; ++di) {
-            auto z = TrainingMap().elevation({a.cell.i + di, a.cell.j + dj});
-            std::printf("%5.1f", z ? *z * 100 : -99.0);
-          }
-          std::printf("\n");
-        }
-      }
+      ++n[l];
+      if (a.collision_m > 0) { ++coll[l]; depth[l] += a.collision_m; }
+      if (a.leg_points_unknown) ++unknown[l];
+      if (a.edge_m > 0.01) ++edge[l];
+      if (a.slope_deg > 5) ++slope[l];
     }
   }
-  std::printf("n %d pit %d slope %d\n", n, pit, slope);
+  for (int l = 0; l < 4; ++l)
+    std::printf("%s n %d coll %d (mean %.3f) unknown %d edge %d slope %d\n", std::string(LegName(kAllLegs[l])).c_str(), n[l], coll[l], coll[l] ? depth[l] / coll[l] : 0.0, unknown[l], edge[l], slope[l]);
 }
 }  // namespace foothold

@@ -1,0 +1,75 @@
+#pragma once
+/// @file
+/// The walking experiment of Section 6.2: N trials per strategy over randomly placed steps,
+/// spread over threads (one World per thread at a time), with failure rates, Wilson 95 %
+/// intervals and failures by cause. The result depends on the seed only, never on the thread
+/// count: trial i of every strategy meets the same step (MakeTrialScene(seed, i)).
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <utility>
+#include <vector>
+
+#include "foothold/cost/cost_weights.h"
+#include "foothold/walk/failure.h"
+#include "foothold/walk/foothold_strategy.h"
+#include "foothold/walk/trial.h"
+
+namespace foothold {
+
+/// The 95 % Wilson score interval [lo, hi] of a proportion with `successes` out of `n` trials
+/// (z = 1.959964). Precondition 0 <= successes <= n, n > 0 (checked).
+std::pair<double, double> WilsonInterval95(int successes, int n);
+
+/// What the experiment runs.
+struct ExperimentOptions {
+  std::vector<Strategy> strategies{Strategy::kStatic};
+  int trials{100};  ///< Per strategy (Section 6.2: "three groups ... 100 times, respectively").
+  std::uint64_t seed{1};
+  int threads{0};  ///< 0: std::thread::hardware_concurrency().
+  TrialOptions trial;
+
+  /// Throws InputError naming the field for a bad value.
+  void Validate() const;
+};
+
+/// The outcome of one strategy.
+struct StrategySummary {
+  Strategy strategy{Strategy::kStatic};
+  int trials{0};
+  int failures{0};
+  /// Failures by cause, in kFailureCauses order (edge, collision, fall, stuck).
+  std::array<int, 4> by_cause{0, 0, 0, 0};
+  double failure_rate() const { return trials > 0 ? static_cast<double>(failures) / trials : 0.0; }
+  /// WilsonInterval95(failures, trials).
+  std::pair<double, double> ci95() const { return WilsonInterval95(failures, trials); }
+  /// Failures of one cause.
+  int count(FailureCause cause) const;
+};
+
+/// Everything the experiment produced.
+struct ExperimentResult {
+  std::vector<StrategySummary> summaries;        ///< One per strategy, in the options' order.
+  std::vector<std::vector<TrialResult>> trials;  ///< [strategy][trial].
+  int threads{1};                                ///< Threads used.
+};
+
+/// Summarises the trials of one strategy.
+StrategySummary Summarize(Strategy strategy, const std::vector<TrialResult>& trials);
+
+/// Runs every (strategy, trial) pair on `threads` threads. `progress(done, total)` (optional) is
+/// called from the worker threads, serialised, after each finished trial.
+ExperimentResult RunExperiment(const ExperimentOptions& options, const CostWeights& weights,
+                               const std::function<void(int done, int total)>& progress = {});
+
+/// The summary as JSON: {"strategy":s,"trials":n,"failures":f,"failure_rate":r,
+/// "ci95":[lo,hi],"by_cause":{"edge":..,"collision":..,"fall":..,"stuck":..}} plus
+/// "paper_failure_rate" (number or null).
+nlohmann::ordered_json SummaryToJson(const StrategySummary& summary);
+
+/// One trial as JSON (index, seed, step, outcome, cause, detail, time, distance, swings, ...).
+nlohmann::ordered_json TrialToJson(const TrialResult& trial);
+
+}  // namespace foothold

@@ -1,0 +1,161 @@
+#include "foothold/walk/experiment.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <exception>
+#include <mutex>
+#include <thread>
+
+#include "foothold/core/error.h"
+
+namespace foothold {
+
+std::pair<double, double> WilsonInterval95(int successes, int n) {
+  FOOTHOLD_CHECK(n > 0 && successes >= 0 && successes <= n,
+                 "Wilson interval of " << successes << " out of " << n);
+  constexpr double z = 1.959963984540054;  // the 97.5 % quantile of the standard normal
+  const double p = static_cast<double>(successes) / n;
+  const double z2n = z * z / n;
+  const double center = (p + 0.5 * z2n) / (1.0 + z2n);
+  const double half = z * std::sqrt(p * (1.0 - p) / n + z * z / (4.0 * n * n)) / (1.0 + z2n);
+  return {std::max(0.0, center - half), std::min(1.0, center + half)};
+}
+
+void ExperimentOptions::Validate() const {
+  if (strategies.empty()) throw InputError("the experiment has no strategy to run");
+  if (trials < 1) {
+    throw InputError("the number of trials must be at least 1, got " + std::to_string(trials));
+  }
+  if (threads < 0) {
+    throw InputError("the number of threads must be >= 0, got " + std::to_string(threads));
+  }
+  trial.Validate();
+}
+
+int StrategySummary::count(FailureCause cause) const {
+  for (std::size_t k = 0; k < kFailureCauses.size(); ++k) {
+    if (kFailureCauses[k] == cause) return by_cause[k];
+  }
+  return 0;
+}
+
+StrategySummary Summarize(Strategy strategy, const std::vector<TrialResult>& trials) {
+  StrategySummary s;
+  s.strategy = strategy;
+  s.trials = static_cast<int>(trials.size());
+  for (const TrialResult& t : trials) {
+    if (t.success) continue;
+    ++s.failures;
+    for (std::size_t k = 0; k < kFailureCauses.size(); ++k) {
+      if (kFailureCauses[k] == t.failure.cause) ++s.by_cause[k];
+    }
+  }
+  return s;
+}
+
+ExperimentResult RunExperiment(const ExperimentOptions& options, const CostWeights& weights,
+                               const std::function<void(int done, int total)>& progress) {
+  options.Validate();
+  const int strategies = static_cast<int>(options.strategies.size());
+  const int total = strategies * options.trials;
+  ExperimentResult result;
+  result.trials.assign(static_cast<std::size_t>(strategies),
+                       std::vector<TrialResult>(static_cast<std::size_t>(options.trials)));
+  int threads = options.threads > 0 ? options.threads
+                                    : static_cast<int>(std::thread::hardware_concurrency());
+  threads = std::clamp(threads, 1, total);
+  result.threads = threads;
+
+  // Work items interleave the strategies trial by trial, so every strategy progresses evenly.
+  std::atomic<int> next{0};
+  std::atomic<bool> abort{false};
+  std::mutex mutex;  // guards done, first_error and progress calls
+  int done = 0;
+  std::exception_ptr first_error;
+  const auto worker = [&]() {
+    for (;;) {
+      if (abort.load()) return;
+      const int item = next.fetch_add(1);
+      if (item >= total) return;
+      const int trial = item / strategies;
+      const int s = item % strategies;
+      try {
+        const TrialScene scene = MakeTrialScene(options.seed, trial, options.trial.placement);
+        TrialResult r = RunTrial(scene, options.strategies[static_cast<std::size_t>(s)], weights,
+                                 options.trial);
+        r.index = trial;
+        result.trials[static_cast<std::size_t>(s)][static_cast<std::size_t>(trial)] = std::move(r);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (!first_error) first_error = std::current_exception();
+        abort.store(true);
+        return;
+      }
+      std::lock_guard<std::mutex> lock(mutex);
+      ++done;
+      if (progress) progress(done, total);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (std::thread& t : pool) t.join();
+  if (first_error) std::rethrow_exception(first_error);
+
+  for (int s = 0; s < strategies; ++s) {
+    result.summaries.push_back(Summarize(options.strategies[static_cast<std::size_t>(s)],
+                                         result.trials[static_cast<std::size_t>(s)]));
+  }
+  return result;
+}
+
+nlohmann::ordered_json SummaryToJson(const StrategySummary& summary) {
+  nlohmann::ordered_json j;
+  j["strategy"] = std::string(StrategyName(summary.strategy));
+  j["trials"] = summary.trials;
+  j["failures"] = summary.failures;
+  j["failure_rate"] = summary.failure_rate();
+  const auto ci = summary.ci95();
+  j["ci95"] = {ci.first, ci.second};
+  nlohmann::ordered_json causes = nlohmann::ordered_json::object();
+  for (std::size_t k = 0; k < kFailureCauses.size(); ++k) {
+    causes[std::string(FailureCauseName(kFailureCauses[k]))] = summary.by_cause[k];
+  }
+  j["by_cause"] = causes;
+  const std::optional<double> paper = PaperFailureRate(summary.strategy);
+  j["paper_failure_rate"] = paper ? nlohmann::ordered_json(*paper) : nlohmann::ordered_json();
+  return j;
+}
+
+nlohmann::ordered_json TrialToJson(const TrialResult& t) {
+  nlohmann::ordered_json j;
+  j["index"] = t.index;
+  j["seed"] = t.seed;
+  if (t.step) {
+    j["step"] = {{"center_x_m", t.step->center_x_m},
+                 {"center_y_m", t.step->center_y_m},
+                 {"yaw_deg", t.step->yaw_rad * 180.0 / 3.14159265358979323846}};
+  } else {
+    j["step"] = nullptr;
+  }
+  j["strategy"] = std::string(StrategyName(t.strategy));
+  j["success"] = t.success;
+  j["cause"] = std::string(FailureCauseName(t.failure.cause));
+  j["detail"] = t.failure.detail;
+  j["failure_leg"] = t.failure.leg ? nlohmann::ordered_json(std::string(LegName(*t.failure.leg)))
+                                   : nlohmann::ordered_json();
+  j["failure_time_s"] = t.success ? nlohmann::ordered_json() : nlohmann::ordered_json(t.failure.time_s);
+  j["sim_time_s"] = t.sim_time_s;
+  j["distance_m"] = t.distance_m;
+  j["swings"] = t.swings;
+  j["frames"] = t.frames;
+  j["max_abs_roll_deg"] = t.max_abs_roll_deg;
+  j["max_abs_pitch_deg"] = t.max_abs_pitch_deg;
+  j["min_stability_margin_m"] = t.min_stability_margin_m;
+  j["max_slide_m"] = t.max_slide_m;
+  j["rejected_by_check"] = t.rejected_by_check;
+  return j;
+}
+
+}  // namespace foothold
