@@ -56,6 +56,7 @@ void GaitParams::Validate() const {
   RequirePositive(lower_time_s, "lower_time_s");
   RequirePositive(search_speed_mps, "search_speed_mps");
   RequireNonNegative(search_depth_m, "search_depth_m");
+  RequireNonNegative(search_reach_m, "search_reach_m");
   if (!std::isfinite(swing_clearance_m)) {
     throw InputError("gait parameter swing_clearance_m must be finite");
   }

@@ -399,14 +399,15 @@ void CrawlRun::RunGait() {
     profile.apex_z_W = top + gait_.swing_clearance_m;
     // The trunk rises above its nominal height only as much as the swing needs (the legs of
     // Table 2 cannot fold enough to lift a foot over the step from 0.62 m).
-    const Eigen::Vector3d apex_start(profile.start_W.x(), profile.start_W.y(), profile.apex_z_W);
-    const Eigen::Vector3d apex_end(foothold.x(), foothold.y(), profile.apex_z_W);
     const double z_nominal = target.z;
-    std::string why;
+    std::string why, first_why;
     bool reachable = false;
     const int raises = static_cast<int>(std::floor(gait_.max_raise_m / gait_.raise_step_m + 1e-9));
-    for (int r = 0; r <= raises && !reachable; ++r) {
-      target.z = z_nominal + r * gait_.raise_step_m;
+    // Offsets 0, +1, -1, +2, -2, ... steps: the smallest change of height that works.
+    for (int r = 0; r <= 2 * raises && !reachable; ++r) {
+      if (r == 1) first_why = why;
+      const int k = (r + 1) / 2;
+      target.z = z_nominal + (r % 2 == 1 ? k : -k) * gait_.raise_step_m;
       reachable = true;
       for (const Leg other : kAllLegs) {
         if (!Reachable(target, other, foot_W_[static_cast<std::size_t>(LegIndex(other))], &why)) {
@@ -415,15 +416,22 @@ void CrawlRun::RunGait() {
         }
       }
       if (!reachable) continue;
-      for (const Eigen::Vector3d& p : {apex_start, apex_end, foothold}) {
-        if (!Reachable(target, leg, p, &why)) {
-          reachable = false;
-          break;
-        }
+      // The whole swing path, sampled every 10 ms, and the first search_reach_m of the search
+      // below the foothold (deeper search targets are tried only if reachable).
+      const double t_end = SwingProfile::NominalDuration(gait_) +
+                           std::min(gait_.search_reach_m, gait_.search_depth_m) /
+                               gait_.search_speed_mps;
+      for (double t = 0.0; t <= t_end + 1e-9 && reachable; t += 0.01) {
+        if (!Reachable(target, leg, profile.At(t, gait_), &why)) reachable = false;
       }
     }
     if (!reachable) {
-      Fail(FailureCause::kStuck, leg, "the swing is out of reach: " + why);
+      if (getenv("WALK_DEBUG")) {
+        fprintf(stderr, "unreach %s body %.3f %.3f z %.3f start %.3f %.3f %.3f end %.3f %.3f %.3f apex %.3f default %.3f %.3f\n", std::string(LegName(leg)).c_str(), target.xy.x(), target.xy.y(), z_nominal,
+                profile.start_W.x(), profile.start_W.y(), profile.start_W.z(), profile.end_W.x(), profile.end_W.y(), profile.end_W.z(), profile.apex_z_W, choice.p_W_default.x(), choice.p_W_default.y());
+        for (const Leg o : kAllLegs) fprintf(stderr, "  foot %s %.3f %.3f %.3f\n", std::string(LegName(o)).c_str(), foot_W_[LegIndex(o)].x(), foot_W_[LegIndex(o)].y(), foot_W_[LegIndex(o)].z());
+      }
+      Fail(FailureCause::kStuck, leg, "the swing is out of reach: " + first_why);
       return;
     }
 
@@ -465,7 +473,16 @@ void CrawlRun::RunGait() {
         break;
       }
       if (step_counter_++ % physics_per_control_ == 0) {
-        swing_target_W_ = profile.At(t, gait_);
+        const Eigen::Vector3d next = profile.At(t, gait_);
+        if (!profile.BeforeLowering(t, gait_) && t > SwingProfile::NominalDuration(gait_) &&
+            !Reachable(body_, leg, next, nullptr)) {
+          Fail(FailureCause::kStuck, leg,
+               std::string(LegName(leg)) + " found no ground within its reach, " +
+                   Fixed(foothold.z() - next.z(), 3) + " m below its planned foothold at z = " +
+                   Fixed(foothold.z(), 3) + " m");
+          break;
+        }
+        swing_target_W_ = next;
         if (!ApplyTargets()) break;
       }
       if (!StepWorld()) break;
@@ -478,10 +495,19 @@ void CrawlRun::RunGait() {
           geom = c.terrain_geom;
         }
       }
-      if (force <= 0.0) airborne = true;
+      // Airborne once the foot is free of the ground and clearly above its lift-off point.
+      if (force <= 0.0 && world_.FootPosition(leg).z() > profile.start_W.z() + 0.01) {
+        airborne = true;
+      }
       if (force < gait_.touchdown_force_N) continue;
       if (profile.BeforeLowering(t, gait_)) {
         if (airborne) {
+          if (getenv("WALK_DEBUG")) {
+            const auto fp = world_.FootPosition(leg);
+            fprintf(stderr, "strike t %.3f start %.3f %.3f %.3f end %.3f %.3f %.3f apex %.3f foot %.3f %.3f %.3f target %.3f %.3f %.3f\n", t,
+                    profile.start_W.x(), profile.start_W.y(), profile.start_W.z(), profile.end_W.x(), profile.end_W.y(), profile.end_W.z(), profile.apex_z_W,
+                    fp.x(), fp.y(), fp.z(), swing_target_W_.x(), swing_target_W_.y(), swing_target_W_.z());
+          }
           Fail(FailureCause::kCollision, leg,
                std::string(LegName(leg)) + " swing foot struck " + world_.GeomName(geom) +
                    " before its descent");

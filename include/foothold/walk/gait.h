@@ -39,24 +39,29 @@ struct GaitParams {
   /// Duration of the trunk shift before each lift [s].
   double shift_time_s{0.50};
   /// Vertical lift of the swing foot at the start of the swing [s].
-  double lift_time_s{0.15};
+  double lift_time_s{0.25};
   /// Horizontal transfer of the swing foot at the apex height [s].
-  double transfer_time_s{0.30};
+  double transfer_time_s{0.60};
   /// Lowering from the apex to the planned foothold height [s].
-  double lower_time_s{0.15};
+  double lower_time_s{0.25};
   /// After reaching the planned height the foot keeps descending at this speed until it touches
   /// [m/s] ...
   double search_speed_mps{0.20};
   /// ... at most this far below the planned height [m]; no touchdown by then is a missed step.
   double search_depth_m{0.06};
+  /// Before a swing, the path and this much of the search must be reachable [m]; deeper search
+  /// targets are followed only while the leg can reach them.
+  double search_reach_m{0.02};
   /// Swing apex: this much above the highest mapped point along the swing path [m].
   double swing_clearance_m{0.05};
   /// Mapped cells within this horizontal distance of the swing path count for its height [m]
   /// (the foot sphere's radius plus a margin).
   double swing_corridor_m{0.05};
   /// When a swing is out of reach at the nominal trunk height (the knee of Table 2 cannot fold
-  /// far enough to lift a foot 10 cm over the step with the hips 0.62 m up) the trunk rises in
-  /// steps of raise_step_m, at most max_raise_m, until every foot is reachable [m].
+  /// far enough to lift a foot 10 cm over the step with the hips 0.62 m up, nor can a lagging
+  /// back leg stretch to the ground with the front feet on the step) the trunk moves up or down
+  /// in steps of raise_step_m, at most max_raise_m, the smallest change first, until every foot
+  /// is reachable [m].
   double max_raise_m{0.10};
   double raise_step_m{0.01};
   /// A touchdown is a foot contact with at least this normal force [N].

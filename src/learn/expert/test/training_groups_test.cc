@@ -4,7 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <cstdio>
+#include <cstdio>  // std::remove
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -269,45 +269,22 @@ TEST(ExpertLabeling, DeterministicAndNoiseOnlyChangesTheOrder) {
   EXPECT_LT(changed, 60);
 }
 
-TEST(ExpertLabeling, TerrainRulesDecideSomePairsOnTheTrainingTerrain) {
+TEST(ExpertLabeling, TerrainRulesDecidePairsOnTheTrainingTerrain) {
+  // Flat-topped blocks: slopes (mixed cells), collisions and edges occur, pits never do.
   const ExpertLabelingResult r = Label(40, 12, 0.0);
   const auto& d = r.stats.total.decided;
-  int terrain = 0;
-  for (int k = 0; k < 5; ++k) terrain += d[static_cast<std::size_t>(k)];
-  EXPECT_GT(terrain, 0);
-  EXPECT_GT(d[static_cast<std::size_t>(ExpertRule::kDistance)], 0);
-  EXPECT_GT(d[static_cast<std::size_t>(ExpertRule::kFront)], 0);
-  for (int k = 0; k < kExpertRuleCount; ++k) {
-    std::printf("%s %d\n", std::string(ExpertRuleName(static_cast<ExpertRule>(k))).c_str(),
-                d[static_cast<std::size_t>(k)]);
-  }
-  std::printf("undecided %d conflicts %d\n", r.stats.total.undecided, r.stats.total.conflicts);
+  auto count = [&](ExpertRule rule) { return d[static_cast<std::size_t>(rule)]; };
+  EXPECT_EQ(count(ExpertRule::kShallowPit), 0);
+  EXPECT_GT(count(ExpertRule::kSlope), 0);
+  EXPECT_GT(count(ExpertRule::kCollision), 0);
+  EXPECT_GT(count(ExpertRule::kEdge), 0);
+  EXPECT_GT(count(ExpertRule::kDistance), 0);
+  EXPECT_GT(count(ExpertRule::kFront), 0);
+  EXPECT_GT(count(ExpertRule::kSupportTriangle), 0);
+  // Distance decides most pairs: four random cells of a 20 cm rectangle rarely lie within 2 cm
+  // of the same distance.
+  EXPECT_GT(count(ExpertRule::kDistance), r.stats.total.pairs() / 3);
 }
 
 }  // namespace
-}  // namespace foothold
-namespace foothold {
-TEST(Explore, Collisions) {
-  const RobotModel model;
-  const SyntheticExpert expert(model, TrainingMap());
-  TrainingGroupOptions options;
-  options.groups_per_leg = 100;
-  options.seed = 12;
-  const auto set = GenerateTrainingGroups(model, TrainingMap(), options, &TrainingFeatures());
-  std::array<int, 4> n{}, coll{}, unknown{}, edge{}, slope{};
-  std::array<double, 4> depth{};
-  for (const auto& g : set.groups) {
-    const auto l = static_cast<std::size_t>(LegIndex(g.leg));
-    for (int k = 0; k < 4; ++k) {
-      auto a = expert.Assess(g, k);
-      ++n[l];
-      if (a.collision_m > 0) { ++coll[l]; depth[l] += a.collision_m; }
-      if (a.leg_points_unknown) ++unknown[l];
-      if (a.edge_m > 0.01) ++edge[l];
-      if (a.slope_deg > 5) ++slope[l];
-    }
-  }
-  for (int l = 0; l < 4; ++l)
-    std::printf("%s n %d coll %d (mean %.3f) unknown %d edge %d slope %d\n", std::string(LegName(kAllLegs[l])).c_str(), n[l], coll[l], coll[l] ? depth[l] / coll[l] : 0.0, unknown[l], edge[l], slope[l]);
-}
 }  // namespace foothold

@@ -1,0 +1,86 @@
+// The learning curve and the noise curve of the synthetic expert's labels.
+#include "foothold/learn/expert/expert_study.h"
+
+#include <gtest/gtest.h>
+
+#include "foothold/core/error.h"
+#include "foothold/terrain/terrain.h"
+
+namespace foothold {
+namespace {
+
+const ElevationMap& TrainingMap() {
+  static const ElevationMap map = [] {
+    const auto terrain = MakeTrainingTerrain(7);
+    MapOptions options;
+    options.origin = Eigen::Vector2d(0.0, 0.0);
+    return BuildElevationMap(SampleTerrain(*terrain), options, "training terrain").map;
+  }();
+  return map;
+}
+
+ExpertStudyOptions SmallStudy() {
+  ExpertStudyOptions o;
+  o.labeling.groups.seed = 17;
+  o.group_counts = {20, 150};
+  o.noise_levels = {0.0, 0.5};
+  o.noise_curve_groups = 150;
+  o.test_groups = 150;
+  o.svm.folds = 3;
+  o.svm.c_grid = {1.0, 100.0};
+  return o;
+}
+
+TEST(ExpertStudy, CurvesHaveOnePointPerSettingAndSensibleAccuracies) {
+  const RobotModel model;
+  const ExpertStudyResult r = RunExpertStudy(model, TrainingMap(), SmallStudy());
+  ASSERT_EQ(r.learning_curve.size(), 2u);
+  ASSERT_EQ(r.noise_curve.size(), 2u);
+  EXPECT_EQ(r.learning_curve[0].groups_per_leg, 20);
+  EXPECT_EQ(r.learning_curve[1].x, 150.0);
+  EXPECT_EQ(r.noise_curve[1].noise, 0.5);
+  // One draw of 150 training + 150 test poses.
+  EXPECT_EQ(r.labeling.total.pairs(), 4 * 300 * 6);
+  for (const StudyPoint& p : r.learning_curve) {
+    for (const StudyLegResult& leg : p.legs) {
+      EXPECT_GT(leg.test_accuracy, 0.6);  // far above chance (0.5)
+      EXPECT_LE(leg.test_accuracy, 1.0);
+    }
+  }
+  // The noise-free point of the noise curve is the last learning-curve point (same labels).
+  for (std::size_t l = 0; l < 4; ++l) {
+    EXPECT_EQ(r.noise_curve[0].legs[l].test_accuracy, r.learning_curve[1].legs[l].test_accuracy);
+  }
+  // At p = 0.5 half the adjacent pairs are swapped: the labels contradict the geometry, so the
+  // cost fits them worse and agrees less with the clean held-out orders.
+  EXPECT_LT(r.noise_curve[1].mean_train_accuracy, r.noise_curve[0].mean_train_accuracy - 0.1);
+  EXPECT_LT(r.noise_curve[1].mean_test_accuracy, r.noise_curve[0].mean_test_accuracy);
+  // The per-rule breakdown covers every held-out pair, and its total matches the accuracy.
+  for (const StudyPoint& p : r.learning_curve) {
+    int pairs = 0, correct = 0;
+    for (const RulePairCounts& c : p.test_by_rule) {
+      pairs += c.pairs;
+      correct += c.correct;
+    }
+    EXPECT_EQ(pairs, 4 * 150 * 6);
+    double mean = 0.0;
+    for (const StudyLegResult& leg : p.legs) mean += leg.test_accuracy * (150 * 6);
+    EXPECT_NEAR(correct, mean, 1e-6);
+  }
+  const auto j = ExpertStudyToJson(r);
+  EXPECT_TRUE(j["learning_curve"][0]["test_by_rule"].contains("collision"));
+  EXPECT_EQ(j["learning_curve"].size(), 2u);
+  EXPECT_TRUE(j["noise_curve"][1]["legs"].contains("RB"));
+}
+
+TEST(ExpertStudy, TooFewGroupsForTheSvmIsAnError) {
+  ExpertStudyOptions o = SmallStudy();
+  o.group_counts = {2};
+  EXPECT_THROW(o.Validate(), InputError);
+  o = SmallStudy();
+  o.noise_levels = {1.5};
+  EXPECT_THROW(o.Validate(), InputError);
+}
+
+}  // namespace
+}  // namespace foothold
