@@ -1,7 +1,16 @@
 # foothold_bench: Google Benchmark timings of the hot path (docs/PERFORMANCE.md). Not a test.
 add_executable(foothold_bench foothold_bench.cc)
 target_link_libraries(foothold_bench PRIVATE
-  foothold::features foothold::map foothold::terrain Open3D::Open3D benchmark::benchmark
+  foothold::select foothold::features foothold::map foothold::terrain Open3D::Open3D benchmark::benchmark
   Threads::Threads)
 set_target_properties(foothold_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bench")
 foothold_warnings(foothold_bench)
+
+# foothold_bench_sim: one simulated TOF frame (docs/SIMULATION.md); only with the MuJoCo part.
+if(TARGET foothold::sim)
+  add_executable(foothold_bench_sim bench_sim.cc)
+  target_link_libraries(foothold_bench_sim PRIVATE
+    foothold::sim foothold::robot foothold::terrain benchmark::benchmark Threads::Threads)
+  set_target_properties(foothold_bench_sim PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bench")
+  foothold_warnings(foothold_bench_sim)
+endif()

@@ -4,6 +4,7 @@
 //   BM_FeatureMapFast        PCA of every cell at 2 cm and 5 cm from the moments (arg: threads)
 //   BM_FeatureMapReference   the same, literally from the points (Fig. 5, Eq. 13-18)
 //   BM_FeatureMapOpen3D      outside baseline: Open3D KD-tree radius search + PCA per cell
+//   BM_SelectFourFeet        selection for four feet, features on demand (arg: 0 rect, 1 line)
 // Run: build/bench/foothold_bench (Release build).
 #include <benchmark/benchmark.h>
 #include <open3d/geometry/KDTreeFlann.h>
@@ -18,7 +19,10 @@
 #include "foothold/features/pca.h"
 #include "foothold/features/point_buckets.h"
 #include "foothold/features/symmetric_eigen3.h"
+#include "foothold/cost/cost_weights.h"
 #include "foothold/map/elevation_map.h"
+#include "foothold/robot/robot_model.h"
+#include "foothold/select/foothold_selector.h"
 #include "foothold/terrain/terrain.h"
 
 namespace foothold {
@@ -159,8 +163,33 @@ BENCHMARK(BM_FeatureMapOpen3D)
     ->MeasureProcessCPUTime()
     ->ComputeStatistics("min", Min);
 
-// BM_SelectFourFeet: foothold selection for the four legs on this map (Section 6.1) belongs
-// here, next to the feature timings it builds on, once the selection area provides it.
+// Foothold selection for the four legs (Section 6.1) with the features computed on demand for
+// the cells of the four rectangles only: what a robot recomputes every step. Arg: 0 = rect
+// mode, 1 = line mode. The body walks a fixed sequence of poses over the map so the cells
+// differ from one iteration to the next.
+void BM_SelectFourFeet(benchmark::State& state) {
+  const Scene& scene = TheScene();
+  const RobotModel model = RobotModel::Paper();
+  const CostWeights weights = PaperWeights();
+  SelectionOptions options;
+  options.mode = state.range(0) == 0 ? SelectionMode::kRect : SelectionMode::kLine;
+  std::size_t k = 0;
+  int candidates = 0;
+  for (auto _ : state) {
+    const BodyPose2 pose{{1.2 + 0.01 * static_cast<double>(k % 60), 1.5}, DegToRad(5.0 * (k % 7))};
+    ++k;
+    const SelectionResult result = SelectFootholds(model, scene.map, weights, pose, options);
+    candidates = result.legs[0].candidates;
+    benchmark::DoNotOptimize(result.legs[3].chosen);
+  }
+  state.counters["candidates_LF"] = candidates;
+}
+BENCHMARK(BM_SelectFourFeet)
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMicrosecond)
+    ->UseRealTime()
+    ->ComputeStatistics("min", Min);
 
 }  // namespace
 }  // namespace foothold

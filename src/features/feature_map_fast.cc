@@ -81,10 +81,11 @@ PcaResult PcaFromMoments(const Moments& m) {
   return internal::FinishPca(points, e.l1, e.l2, e.l3, e.v1, trace, frobenius);
 }
 
-// Halley steps of the row-batched solver, run on every lane; a lane whose last step is not below
+// Halley steps of the row-batched solver, run on every lane (on rough terrain three leave
+// no lane to the fallback measurably); a lane whose last step is not below
 // kBatchSettled * trace (or that fails any other check of SolveSymmetricEigen3) is redone by the
 // scalar solver. With cubic convergence such a last step leaves an error far below rounding.
-constexpr int kBatchHalleySteps = 4;
+constexpr int kBatchHalleySteps = 3;
 constexpr double kBatchSettled = 1e-9;
 
 // Row-batched PCA: the scatter matrices and SolveSymmetricEigen3's algorithm for a whole row of

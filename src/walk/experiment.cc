@@ -62,8 +62,8 @@ ExperimentResult RunExperiment(const ExperimentOptions& options, const CostWeigh
   ExperimentResult result;
   result.trials.assign(static_cast<std::size_t>(strategies),
                        std::vector<TrialResult>(static_cast<std::size_t>(options.trials)));
-  int threads = options.threads > 0 ? options.threads
-                                    : static_cast<int>(std::thread::hardware_concurrency());
+  int threads =
+      options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
   threads = std::clamp(threads, 1, total);
   result.threads = threads;
 
@@ -145,7 +145,8 @@ nlohmann::ordered_json TrialToJson(const TrialResult& t) {
   j["detail"] = t.failure.detail;
   j["failure_leg"] = t.failure.leg ? nlohmann::ordered_json(std::string(LegName(*t.failure.leg)))
                                    : nlohmann::ordered_json();
-  j["failure_time_s"] = t.success ? nlohmann::ordered_json() : nlohmann::ordered_json(t.failure.time_s);
+  j["failure_time_s"] =
+      t.success ? nlohmann::ordered_json() : nlohmann::ordered_json(t.failure.time_s);
   j["sim_time_s"] = t.sim_time_s;
   j["distance_m"] = t.distance_m;
   j["swings"] = t.swings;
@@ -155,6 +156,7 @@ nlohmann::ordered_json TrialToJson(const TrialResult& t) {
   j["min_stability_margin_m"] = t.min_stability_margin_m;
   j["max_slide_m"] = t.max_slide_m;
   j["rejected_by_check"] = t.rejected_by_check;
+  j["check_fallbacks"] = t.check_fallbacks;
   return j;
 }
 

@@ -92,7 +92,9 @@ void FailureMonitor::BeginStance(const World& world, Leg leg) {
   stance_center_W_[l] = world.FootPosition(leg);
 }
 
-void FailureMonitor::EndStance(Leg leg) { stance_[static_cast<std::size_t>(LegIndex(leg))] = false; }
+void FailureMonitor::EndStance(Leg leg) {
+  stance_[static_cast<std::size_t>(LegIndex(leg))] = false;
+}
 
 std::optional<Failure> FailureMonitor::Check(const World& world, double planned_body_z_W,
                                              std::vector<RobotContact>* contacts) {
@@ -117,9 +119,9 @@ std::optional<Failure> FailureMonitor::Check(const World& world, double planned_
     if (IsFootContact(world, c)) continue;
     if (c.normal_force_N < thresholds_.collision_min_force_N) continue;
     std::string who = c.leg ? std::string(LegName(*c.leg)) + " " : std::string();
-    return Failure{FailureCause::kCollision, t, c.leg,
-                   who + std::string(RobotPartName(c.part)) + " touched " +
-                       world.GeomName(c.terrain_geom)};
+    return Failure{
+        FailureCause::kCollision, t, c.leg,
+        who + std::string(RobotPartName(c.part)) + " touched " + world.GeomName(c.terrain_geom)};
   }
   // 3. Edge: a stance foot sliding or resting on an edge.
   const double cos_tilt = std::cos(DegToRad(thresholds_.edge_normal_tilt_deg));
@@ -141,8 +143,7 @@ std::optional<Failure> FailureMonitor::Check(const World& world, double planned_
     max_slide_m_ = std::max(max_slide_m_, slide);
     if (slide > thresholds_.slide_limit_m) {
       return Failure{FailureCause::kEdge, t, leg,
-                     std::string(LegName(leg)) + " foot slid " + Fixed(slide, 3) +
-                         " m in stance"};
+                     std::string(LegName(leg)) + " foot slid " + Fixed(slide, 3) + " m in stance"};
     }
   }
   return std::nullopt;

@@ -27,7 +27,8 @@ std::string Fixed(double v, int digits = 3) {
 double CapsuleClearance(const ElevationMap& map, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                         double radius, double obstacle_z, const LegCheckOptions& options) {
   const double length = (b - a).norm();
-  const int samples = std::max(2, static_cast<int>(std::ceil(length / options.sample_spacing_m)) + 1);
+  const int samples =
+      std::max(2, static_cast<int>(std::ceil(length / options.sample_spacing_m)) + 1);
   double best = std::numeric_limits<double>::infinity();
   for (int s = 0; s < samples; ++s) {
     const Eigen::Vector3d p = a + (b - a) * (static_cast<double>(s) / (samples - 1));
@@ -85,13 +86,13 @@ LegCheckResult CheckLegAgainstMap(const RobotModel& model, const ElevationMap& m
     return result;
   }
   if (support.max_z - p_W_foot.z() > options.support_tolerance_m) {
-    result.reason = "support: a rise of " + Fixed(support.max_z - p_W_foot.z()) +
-                    " m next to the foot";
+    result.reason =
+        "support: a rise of " + Fixed(support.max_z - p_W_foot.z()) + " m next to the foot";
     return result;
   }
   if (p_W_foot.z() - support.min_z > options.support_tolerance_m) {
-    result.reason = "support: a drop of " + Fixed(p_W_foot.z() - support.min_z) +
-                    " m under the foot";
+    result.reason =
+        "support: a drop of " + Fixed(p_W_foot.z() - support.min_z) + " m under the foot";
     return result;
   }
   // 2. The leg at every pose: reachable, thigh and shank clear of the obstacle cells.
@@ -114,6 +115,7 @@ LegCheckResult CheckLegAgainstMap(const RobotModel& model, const ElevationMap& m
     result.min_clearance_m = std::min({result.min_clearance_m, thigh, shank});
     if (thigh < options.clearance_m || shank < options.clearance_m) {
       const bool is_thigh = thigh < shank;
+      result.clearance_only = true;
       result.reason = std::string(is_thigh ? "thigh" : "shank") + " clearance " +
                       Fixed(is_thigh ? thigh : shank) + " m at pose " + std::to_string(k);
       return result;
@@ -141,9 +143,8 @@ FootholdChoice ChooseFoothold(Strategy strategy, const RobotModel& model, const 
   }
   SelectionOptions selection = options.selection;
   selection.mode = strategy == Strategy::kLine ? SelectionMode::kLine : SelectionMode::kRect;
-  const LegSelection sel =
-      SelectLegFoothold(model, map, weights, request.selection_pose, request.selection_body_z_W,
-                        request.leg, selection);
+  const LegSelection sel = SelectLegFoothold(model, map, weights, request.selection_pose,
+                                             request.selection_body_z_W, request.leg, selection);
   choice.candidates = sel.candidates;
   if (!sel.chosen) {
     choice.reason = sel.NoChoiceReason();
@@ -170,17 +171,40 @@ FootholdChoice ChooseFoothold(Strategy strategy, const RobotModel& model, const 
     return ca.cost < cb.cost;
   });
   std::string first_reason;
+  std::optional<Eigen::Vector3d> fallback;
+  double best_clearance = -std::numeric_limits<double>::infinity();
   for (const std::size_t k : order) {
     const Eigen::Vector3d p = point_of(k);
-    const LegCheckResult check =
-        CheckLegAgainstMap(model, map, request.leg, p, request.check_poses,
-                           options.thigh_radius_m, options.shank_radius_m, options.check);
+    const std::vector<CheckPose> poses =
+        request.check_poses ? request.check_poses(p) : std::vector<CheckPose>{};
+    LegCheckResult check =
+        CheckLegAgainstMap(model, map, request.leg, p, poses, options.thigh_radius_m,
+                           options.shank_radius_m, options.check);
+    if (check.ok && request.swing_check) {
+      if (std::optional<std::string> bad = request.swing_check(p)) {
+        check.ok = false;
+        check.reason = *bad;
+      }
+    }
     if (check.ok) {
       choice.p_W = p;
       return choice;
     }
     if (first_reason.empty()) first_reason = check.reason;
     ++choice.rejected_by_check;
+    // Remaining clearance is only known for the poses checked before the failing one; the pose
+    // that failed sets the minimum.
+    if (check.clearance_only && check.min_clearance_m > best_clearance) {
+      if (!request.swing_check || !request.swing_check(p)) {
+        best_clearance = check.min_clearance_m;
+        fallback = p;
+      }
+    }
+  }
+  if (fallback) {
+    choice.p_W = fallback;
+    choice.check_fallback = true;
+    return choice;
   }
   choice.reason = "none of the " + std::to_string(order.size()) + " candidates of " +
                   std::string(LegName(request.leg)) +

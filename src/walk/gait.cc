@@ -42,7 +42,9 @@ Eigen::Vector2d ClosestOnSegment(const Eigen::Vector2d& a, const Eigen::Vector2d
 }
 
 // Twice the signed area of the triangle (positive when counter-clockwise).
-double DoubleArea(const SupportTriangle& t) { return Cross(t[1] - t[0], t[2] - t[0]); }
+double DoubleArea(const SupportTriangle& t) {
+  return Cross(t[1] - t[0], t[2] - t[0]);
+}
 
 }  // namespace
 
@@ -60,9 +62,15 @@ void GaitParams::Validate() const {
   if (!std::isfinite(swing_clearance_m)) {
     throw InputError("gait parameter swing_clearance_m must be finite");
   }
+  if (!(std::isfinite(min_swing_clearance_m) && min_swing_clearance_m <= swing_clearance_m)) {
+    throw InputError(
+        "gait parameter min_swing_clearance_m must be finite and at most "
+        "swing_clearance_m");
+  }
   RequireNonNegative(swing_corridor_m, "swing_corridor_m");
   RequireNonNegative(max_raise_m, "max_raise_m");
   RequirePositive(raise_step_m, "raise_step_m");
+  RequirePositive(max_joint_speed_rad_s, "max_joint_speed_rad_s");
   RequirePositive(touchdown_force_N, "touchdown_force_N");
   RequireNonNegative(preload_m, "preload_m");
   RequirePositive(control_period_s, "control_period_s");

@@ -6,8 +6,6 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
-#include <cstdio>
-#include <cstdlib>
 
 #include "foothold/core/error.h"
 #include "foothold/robot/kinematics.h"
@@ -122,7 +120,19 @@ class CrawlRun {
     for (const auto& f : feet) z += f.z();
     return z / 4.0 + model_.body_height;
   }
-  bool Reachable(const BodyCommand& body, Leg leg, const Eigen::Vector3d& p, std::string* why) const;
+  bool Reachable(const BodyCommand& body, Leg leg, const Eigen::Vector3d& p,
+                 std::string* why) const;
+  struct SwingPlan {
+    SwingProfile profile;
+    double body_z_W{0.0};
+  };
+  // The swing of `leg` from its stance position to `foothold` with the trunk shifted to
+  // `body_xy`: the highest clearance (swing_clearance_m down to min_swing_clearance_m) and the
+  // trunk height nearest to `z_nominal` (within max_raise_m) at which every stance foot and the
+  // whole swing path are reachable. nullopt (reason in `why`) when there is none.
+  std::optional<SwingPlan> PlanSwing(Leg leg, const Eigen::Vector3d& foothold,
+                                     const Eigen::Vector2d& body_xy, double z_nominal,
+                                     std::string* why) const;
   void Sample();
 
   const TrialScene& scene_;
@@ -204,6 +214,56 @@ bool CrawlRun::Reachable(const BodyCommand& body, Leg leg, const Eigen::Vector3d
   return ik.ok();
 }
 
+std::optional<CrawlRun::SwingPlan> CrawlRun::PlanSwing(Leg leg, const Eigen::Vector3d& foothold,
+                                                       const Eigen::Vector2d& body_xy,
+                                                       double z_nominal, std::string* why) const {
+  const std::size_t l = static_cast<std::size_t>(LegIndex(leg));
+  SwingPlan plan;
+  plan.profile.start_W = foot_W_[l];
+  plan.profile.end_W = foothold;
+  const MapHeightStats path =
+      HeightsAlongSegment(map_, foot_W_[l].head<2>(), foothold.head<2>(), gait_.swing_corridor_m);
+  double top = std::max(foot_W_[l].z(), foothold.z());
+  if (path.valid > 0) top = std::max(top, path.max_z);
+  const int raises = static_cast<int>(std::floor(gait_.max_raise_m / gait_.raise_step_m + 1e-9));
+  // The swing path is sampled every 10 ms, with the first search_reach_m of the search below the
+  // foothold (deeper search targets are followed only if reachable).
+  const double t_end =
+      SwingProfile::NominalDuration(gait_) +
+      std::min(gait_.search_reach_m, gait_.search_depth_m) / gait_.search_speed_mps;
+  std::string first_why;
+  BodyCommand body;
+  body.xy = body_xy;
+  for (const double clearance :
+       {gait_.swing_clearance_m, 0.5 * (gait_.swing_clearance_m + gait_.min_swing_clearance_m),
+        gait_.min_swing_clearance_m}) {
+    plan.profile.apex_z_W = top + clearance;
+    // Offsets 0, +1, -1, +2, -2, ... steps: the smallest change of height that works.
+    for (int r = 0; r <= 2 * raises; ++r) {
+      const int k = (r + 1) / 2;
+      body.z = z_nominal + (r % 2 == 1 ? k : -k) * gait_.raise_step_m;
+      std::string reason;
+      bool ok = true;
+      for (const Leg other : kAllLegs) {
+        if (!Reachable(body, other, foot_W_[static_cast<std::size_t>(LegIndex(other))], &reason)) {
+          ok = false;
+          break;
+        }
+      }
+      for (double t = 0.0; ok && t <= t_end + 1e-9; t += 0.01) {
+        if (!Reachable(body, leg, plan.profile.At(t, gait_), &reason)) ok = false;
+      }
+      if (ok) {
+        plan.body_z_W = body.z;
+        return plan;
+      }
+      if (first_why.empty()) first_why = reason;
+    }
+  }
+  if (why != nullptr) *why = first_why;
+  return std::nullopt;
+}
+
 bool CrawlRun::ApplyTargets() {
   LegJointArray q;
   for (const Leg leg : kAllLegs) {
@@ -247,19 +307,6 @@ bool CrawlRun::StepWorld() {
   }
   if (std::optional<Failure> f = monitor_.Check(world_, body_.z, &contacts_)) {
     result_.failure = *f;
-    if (getenv("WALK_DEBUG")) {
-      for (const RobotContact& c : contacts_) {
-        fprintf(stderr, "contact part %d leg %d geom %d p %.4f %.4f %.4f n %.3f %.3f %.3f f %.1f dist %.5f\n",
-                (int)c.part, c.leg ? LegIndex(*c.leg) : -1, c.terrain_geom, c.p_W.x(), c.p_W.y(), c.p_W.z(),
-                c.normal_W.x(), c.normal_W.y(), c.normal_W.z(), c.normal_force_N, c.distance_m);
-      }
-      for (const Leg leg : kAllLegs) {
-        const auto fc = world_.FootSphereCenter(leg);
-        const auto fp = world_.FootPosition(leg);
-        fprintf(stderr, "leg %d center %.4f %.4f %.4f site %.4f %.4f %.4f target %.4f %.4f %.4f\n", LegIndex(leg), fc.x(), fc.y(), fc.z(), fp.x(), fp.y(), fp.z(),
-                foot_W_[LegIndex(leg)].x(), foot_W_[LegIndex(leg)].y(), foot_W_[LegIndex(leg)].z());
-      }
-    }
     return false;
   }
   if (swing_leg_) {
@@ -268,7 +315,8 @@ bool CrawlRun::StepWorld() {
     int k = 0;
     for (const Leg leg : kAllLegs) {
       if (leg == *swing_leg_) continue;
-      tri[static_cast<std::size_t>(k++)] = foot_W_[static_cast<std::size_t>(LegIndex(leg))].head<2>();
+      tri[static_cast<std::size_t>(k++)] =
+          foot_W_[static_cast<std::size_t>(LegIndex(leg))].head<2>();
     }
     const mjData* d = world_.mj_data();
     const Eigen::Vector2d com(d->subtree_com[3 * trunk_body_], d->subtree_com[3 * trunk_body_ + 1]);
@@ -337,7 +385,9 @@ void CrawlRun::RunGait() {
     SupportTriangle tri;
     int k = 0;
     for (const Leg other : kAllLegs) {
-      if (other != leg) tri[static_cast<std::size_t>(k++)] = foot_W_[static_cast<std::size_t>(LegIndex(other))].head<2>();
+      if (other != leg)
+        tri[static_cast<std::size_t>(k++)] =
+            foot_W_[static_cast<std::size_t>(LegIndex(other))].head<2>();
     }
     const std::optional<SupportTriangle> inset = InsetTriangle(tri, gait_.stability_margin_m);
     if (!inset) {
@@ -360,13 +410,23 @@ void CrawlRun::RunGait() {
     request.selection_pose =
         BodyPose2{p_nominal + Eigen::Vector2d(gait_.lookahead_cycles * stride, 0.0), 0.0};
     request.selection_body_z_W = StanceHeight(feet_now);
-    // Check poses: the touchdown pose and the nominal poses of the following stance, at the
-    // height the trunk will have with this foot on its foothold (estimated with the current one).
-    const double z_estimate = StanceHeight(feet_now);
-    request.check_poses = {
-        CheckPose{BodyPose2{target.xy, 0.0}, z_estimate},
-        CheckPose{BodyPose2{p_nominal + Eigen::Vector2d(0.5 * stride, 0.0), 0.0}, z_estimate},
-        CheckPose{BodyPose2{p_nominal + Eigen::Vector2d(stride, 0.0), 0.0}, z_estimate}};
+    // rect+check: the touchdown pose and the nominal poses of the following stance, at the height
+    // the trunk will have with this foot on the candidate, and the swing itself.
+    const Eigen::Vector2d shift_xy = target.xy;
+    request.check_poses = [&, shift_xy](const Eigen::Vector3d& p) {
+      const double z = (z_stance + p.z()) / 4.0 + model_.body_height;
+      return std::vector<CheckPose>{
+          CheckPose{BodyPose2{shift_xy, 0.0}, z},
+          CheckPose{BodyPose2{p_nominal + Eigen::Vector2d(0.5 * stride, 0.0), 0.0}, z},
+          CheckPose{BodyPose2{p_nominal + Eigen::Vector2d(stride, 0.0), 0.0}, z}};
+    };
+    request.swing_check = [&, shift_xy](const Eigen::Vector3d& p) -> std::optional<std::string> {
+      std::string why;
+      if (PlanSwing(leg, p, shift_xy, (z_stance + p.z()) / 4.0 + model_.body_height, &why)) {
+        return std::nullopt;
+      }
+      return "swing out of reach: " + why;
+    };
     FootholdChoice choice;
     std::optional<Eigen::Vector2d> forced;
     if (o_.forced_foothold) forced = o_.forced_foothold(j, leg);
@@ -374,66 +434,31 @@ void CrawlRun::RunGait() {
       choice.p_W_default = *forced;
       const std::optional<double> z =
           FootholdElevation(map_, *forced, o_.strategy.static_fallback_radius_m);
-      if (z) choice.p_W = Eigen::Vector3d(forced->x(), forced->y(), *z);
-      else choice.reason = "the forced foothold is unmapped";
+      if (z)
+        choice.p_W = Eigen::Vector3d(forced->x(), forced->y(), *z);
+      else
+        choice.reason = "the forced foothold is unmapped";
     } else {
       choice = ChooseFoothold(strategy_, model_, map_, weights_, request, o_.strategy);
     }
     result_.rejected_by_check += choice.rejected_by_check;
+    if (choice.check_fallback) ++result_.check_fallbacks;
     if (!choice.p_W) {
       Fail(FailureCause::kStuck, leg, "no foothold: " + choice.reason);
       return;
     }
     const Eigen::Vector3d foothold = *choice.p_W;
-    target.z = (z_stance + foothold.z()) / 4.0 + model_.body_height;
 
-    // 3. Reachability of the whole swing before moving: every stance foot at the shifted trunk,
-    //    the swing foot at its lift-off point, apex and foothold.
-    SwingProfile profile;
-    profile.start_W = foot_W_[l];
-    profile.end_W = foothold;
-    const MapHeightStats path = HeightsAlongSegment(map_, profile.start_W.head<2>(),
-                                                    foothold.head<2>(), gait_.swing_corridor_m);
-    double top = std::max(profile.start_W.z(), foothold.z());
-    if (path.valid > 0) top = std::max(top, path.max_z);
-    profile.apex_z_W = top + gait_.swing_clearance_m;
-    // The trunk rises above its nominal height only as much as the swing needs (the legs of
-    // Table 2 cannot fold enough to lift a foot over the step from 0.62 m).
-    const double z_nominal = target.z;
-    std::string why, first_why;
-    bool reachable = false;
-    const int raises = static_cast<int>(std::floor(gait_.max_raise_m / gait_.raise_step_m + 1e-9));
-    // Offsets 0, +1, -1, +2, -2, ... steps: the smallest change of height that works.
-    for (int r = 0; r <= 2 * raises && !reachable; ++r) {
-      if (r == 1) first_why = why;
-      const int k = (r + 1) / 2;
-      target.z = z_nominal + (r % 2 == 1 ? k : -k) * gait_.raise_step_m;
-      reachable = true;
-      for (const Leg other : kAllLegs) {
-        if (!Reachable(target, other, foot_W_[static_cast<std::size_t>(LegIndex(other))], &why)) {
-          reachable = false;
-          break;
-        }
-      }
-      if (!reachable) continue;
-      // The whole swing path, sampled every 10 ms, and the first search_reach_m of the search
-      // below the foothold (deeper search targets are tried only if reachable).
-      const double t_end = SwingProfile::NominalDuration(gait_) +
-                           std::min(gait_.search_reach_m, gait_.search_depth_m) /
-                               gait_.search_speed_mps;
-      for (double t = 0.0; t <= t_end + 1e-9 && reachable; t += 0.01) {
-        if (!Reachable(target, leg, profile.At(t, gait_), &why)) reachable = false;
-      }
-    }
-    if (!reachable) {
-      if (getenv("WALK_DEBUG")) {
-        fprintf(stderr, "unreach %s body %.3f %.3f z %.3f start %.3f %.3f %.3f end %.3f %.3f %.3f apex %.3f default %.3f %.3f\n", std::string(LegName(leg)).c_str(), target.xy.x(), target.xy.y(), z_nominal,
-                profile.start_W.x(), profile.start_W.y(), profile.start_W.z(), profile.end_W.x(), profile.end_W.y(), profile.end_W.z(), profile.apex_z_W, choice.p_W_default.x(), choice.p_W_default.y());
-        for (const Leg o : kAllLegs) fprintf(stderr, "  foot %s %.3f %.3f %.3f\n", std::string(LegName(o)).c_str(), foot_W_[LegIndex(o)].x(), foot_W_[LegIndex(o)].y(), foot_W_[LegIndex(o)].z());
-      }
-      Fail(FailureCause::kStuck, leg, "the swing is out of reach: " + first_why);
+    // 3. The swing and the trunk height that make every foot reachable all along.
+    std::string why;
+    const std::optional<SwingPlan> plan = PlanSwing(
+        leg, foothold, target.xy, (z_stance + foothold.z()) / 4.0 + model_.body_height, &why);
+    if (!plan) {
+      Fail(FailureCause::kStuck, leg, "the swing is out of reach: " + why);
       return;
     }
+    target.z = plan->body_z_W;
+    const SwingProfile& profile = plan->profile;
 
     // 4. Trunk shift with all four feet down.
     const BodyCommand from = body_;
@@ -462,26 +487,48 @@ void CrawlRun::RunGait() {
     stability_min_ = kInf;
     bool airborne = false;
     bool touched = false;
-    const double t_lift = world_.time_s();
-    const double dt = world_.options().timestep_s;
+    // The swing's own clock tau runs at real time unless a joint would have to move faster than
+    // the servos can follow (max_joint_speed_rad_s), then it slows down.
+    double tau = 0.0;
+    const double dt_control = physics_per_control_ * world_.options().timestep_s;
     while (!touched) {
-      const double t = world_.time_s() - t_lift + dt;
-      if (profile.SearchExhausted(t, gait_)) {
+      if (profile.SearchExhausted(tau, gait_)) {
         Fail(FailureCause::kStuck, leg,
              std::string(LegName(leg)) + " found no ground " + Fixed(gait_.search_depth_m, 2) +
                  " m below its planned foothold at z = " + Fixed(foothold.z(), 3) + " m");
         break;
       }
       if (step_counter_++ % physics_per_control_ == 0) {
-        const Eigen::Vector3d next = profile.At(t, gait_);
-        if (!profile.BeforeLowering(t, gait_) && t > SwingProfile::NominalDuration(gait_) &&
-            !Reachable(body_, leg, next, nullptr)) {
-          Fail(FailureCause::kStuck, leg,
-               std::string(LegName(leg)) + " found no ground within its reach, " +
-                   Fixed(foothold.z() - next.z(), 3) + " m below its planned foothold at z = " +
-                   Fixed(foothold.z(), 3) + " m");
+        double dtau = dt_control;
+        Eigen::Vector3d next = profile.At(tau + dtau, gait_);
+        IkResult ik = LegIkWorld(model_, leg, Pose(body_), body_.z, next, q_ref_[l]);
+        if (ik.ok()) {
+          const JointAngles& q0 = q_ref_[l];
+          const JointAngles& q1 = *ik.joints;
+          const double change =
+              std::max({std::abs(q1.alpha_rad - q0.alpha_rad), std::abs(q1.beta_rad - q0.beta_rad),
+                        std::abs(q1.gamma_rad - q0.gamma_rad)});
+          const double ratio = change / (gait_.max_joint_speed_rad_s * dt_control);
+          if (ratio > 1.0) {
+            dtau /= ratio;
+            next = profile.At(tau + dtau, gait_);
+            ik = LegIkWorld(model_, leg, Pose(body_), body_.z, next, q_ref_[l]);
+          }
+        }
+        if (!ik.ok()) {
+          if (tau + dtau > SwingProfile::NominalDuration(gait_)) {
+            Fail(FailureCause::kStuck, leg,
+                 std::string(LegName(leg)) + " found no ground within its reach, " +
+                     Fixed(foothold.z() - next.z(), 3) +
+                     " m below its planned foothold at z = " + Fixed(foothold.z(), 3) + " m");
+          } else {
+            Fail(FailureCause::kStuck, leg,
+                 "no joint targets for the swing of " + std::string(LegName(leg)) + ": " +
+                     ik.failure);
+          }
           break;
         }
+        tau += dtau;
         swing_target_W_ = next;
         if (!ApplyTargets()) break;
       }
@@ -500,14 +547,8 @@ void CrawlRun::RunGait() {
         airborne = true;
       }
       if (force < gait_.touchdown_force_N) continue;
-      if (profile.BeforeLowering(t, gait_)) {
+      if (profile.BeforeLowering(tau, gait_)) {
         if (airborne) {
-          if (getenv("WALK_DEBUG")) {
-            const auto fp = world_.FootPosition(leg);
-            fprintf(stderr, "strike t %.3f start %.3f %.3f %.3f end %.3f %.3f %.3f apex %.3f foot %.3f %.3f %.3f target %.3f %.3f %.3f\n", t,
-                    profile.start_W.x(), profile.start_W.y(), profile.start_W.z(), profile.end_W.x(), profile.end_W.y(), profile.end_W.z(), profile.apex_z_W,
-                    fp.x(), fp.y(), fp.z(), swing_target_W_.x(), swing_target_W_.y(), swing_target_W_.z());
-          }
           Fail(FailureCause::kCollision, leg,
                std::string(LegName(leg)) + " swing foot struck " + world_.GeomName(geom) +
                    " before its descent");
@@ -578,7 +619,8 @@ StepPlacement DrawStepPlacement(std::uint64_t seed, int index, const PlacementRa
   range.Validate();
   internal::WalkRandom rng(internal::MixSeed(seed, 2 * static_cast<std::uint64_t>(index)));
   StepPlacement p;
-  p.center_x_m = range.min_center_x_m + (range.max_center_x_m - range.min_center_x_m) * rng.Uniform01();
+  p.center_x_m =
+      range.min_center_x_m + (range.max_center_x_m - range.min_center_x_m) * rng.Uniform01();
   p.center_y_m = 0.0;
   p.yaw_rad = DegToRad(range.max_yaw_deg * (2.0 * rng.Uniform01() - 1.0));
   return p;

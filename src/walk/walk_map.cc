@@ -84,8 +84,7 @@ MapSource ParseMapSource(std::string_view text, std::string_view what) {
                    "' (expected camera, prior or exact)");
 }
 
-MapHeightStats HeightsInDisc(const ElevationMap& map, const Eigen::Vector2d& p_W,
-                             double radius_m) {
+MapHeightStats HeightsInDisc(const ElevationMap& map, const Eigen::Vector2d& p_W, double radius_m) {
   const Eigen::Vector2d r(radius_m, radius_m);
   return CollectInBox(
       map, p_W - r, p_W + r,

@@ -4,13 +4,12 @@
 /// step, which will lead to the foot sliding" and "collisions between the leg and step", plus a
 /// fall and being stuck) and the monitor that watches the simulated world for them.
 
+#include <Eigen/Core>
 #include <array>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "foothold/core/leg.h"
 #include "foothold/sim/world.h"
@@ -67,9 +66,9 @@ struct FailureThresholds {
 /// One failure.
 struct Failure {
   FailureCause cause{FailureCause::kNone};
-  double time_s{0.0};       ///< Simulated time of detection [s].
-  std::optional<Leg> leg;   ///< The leg involved, if any.
-  std::string detail;       ///< One phrase, e.g. "RF shank touched terrain_box0".
+  double time_s{0.0};      ///< Simulated time of detection [s].
+  std::optional<Leg> leg;  ///< The leg involved, if any.
+  std::string detail;      ///< One phrase, e.g. "RF shank touched terrain_box0".
 };
 
 /// Roll and pitch of a trunk orientation [rad] (Z-Y-X Euler angles about the world axes: yaw,

@@ -5,6 +5,8 @@
 /// and our `rect+check`, which adds a kinematic check of the leg against the map.
 
 #include <Eigen/Core>
+#include <array>
+#include <functional>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -24,7 +26,8 @@ enum class Strategy {
   kStatic,     ///< Default footholds (Eq. 4) of the standard static gait: the paper's group 1.
   kLine,       ///< Learned cost, candidates on the line through the default foothold: group 2.
   kRect,       ///< Learned cost, candidates in the whole rectangle (the paper's method): group 3.
-  kRectCheck,  ///< kRect, then the best candidate whose leg clears the map (ours).
+  kRectCheck,  ///< kRect, then the best candidate whose leg clears the map (ours); when none
+               ///< clears it fully, the reachable one on level ground with the most clearance.
 };
 
 /// Every strategy, in the order of the paper's groups, ours last.
@@ -72,6 +75,8 @@ struct LegCheckResult {
   /// Empty when ok; otherwise why the candidate was rejected, e.g. "support: a drop of 0.094 m
   /// under the foot" or "shank clearance -0.013 m at pose 2".
   std::string reason;
+  /// True when the support and reach were fine and only the clearance fell short.
+  bool clearance_only{false};
 };
 
 /// Checks a foothold for `leg` against the map: the ground under the foot must be level and
@@ -90,9 +95,12 @@ struct FootholdRequest {
   BodyPose2 selection_pose;
   /// Body centre height used for reachability in the selection [m].
   double selection_body_z_W{0.0};
-  /// Poses the leg must clear with its foot on the foothold (rect+check only): the touchdown
-  /// pose and the nominal poses of the stance that follows.
-  std::vector<CheckPose> check_poses;
+  /// rect+check only: the poses the leg must clear with its foot on candidate p_W (the
+  /// touchdown pose and the nominal poses of the stance that follows) ...
+  std::function<std::vector<CheckPose>(const Eigen::Vector3d& p_W)> check_poses;
+  /// ... and a check of the swing to candidate p_W: nullopt when it can be flown, otherwise why
+  /// not. Either may be empty (not checked).
+  std::function<std::optional<std::string>(const Eigen::Vector3d& p_W)> swing_check;
 };
 
 /// A chosen foothold.
@@ -102,7 +110,9 @@ struct FootholdChoice {
   Eigen::Vector2d p_W_default{0.0, 0.0};  ///< The default foothold of the request [m].
   int candidates{0};                      ///< Candidates the selector kept (0 for static).
   int rejected_by_check{0};               ///< Candidates rect+check rejected before choosing.
-  std::string reason;                     ///< Why nothing was chosen (empty otherwise).
+  /// rect+check found no candidate with the full clearance and took the one with the most.
+  bool check_fallback{false};
+  std::string reason;  ///< Why nothing was chosen (empty otherwise).
 };
 
 /// Parameters of the foothold choice.

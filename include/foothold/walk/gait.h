@@ -54,6 +54,9 @@ struct GaitParams {
   double search_reach_m{0.02};
   /// Swing apex: this much above the highest mapped point along the swing path [m].
   double swing_clearance_m{0.05};
+  /// When the swing is out of reach with that clearance, it is tried with less, down to this
+  /// [m] (the foot cannot be lifted far above a 10 cm step from a 0.62 m trunk).
+  double min_swing_clearance_m{0.02};
   /// Mapped cells within this horizontal distance of the swing path count for its height [m]
   /// (the foot sphere's radius plus a margin).
   double swing_corridor_m{0.05};
@@ -64,6 +67,11 @@ struct GaitParams {
   /// is reachable [m].
   double max_raise_m{0.10};
   double raise_step_m{0.01};
+  /// The swing foot's path is slowed down wherever a joint would move faster than this
+  /// [rad/s]: each servo delivers at most 600 N m against 300 N m s/rad of joint damping
+  /// (RobotSimParams), i.e. 2 rad/s unloaded, and a leg near full stretch needs large joint
+  /// motions for small foot motions.
+  double max_joint_speed_rad_s{1.0};
   /// A touchdown is a foot contact with at least this normal force [N].
   double touchdown_force_N{40.0};
   /// After touchdown the stance target is the touched point this far into the ground [m], so

@@ -16,8 +16,8 @@
 #include <string>
 #include <vector>
 
-#include "foothold/cost/cost_weights.h"
 #include "foothold/core/leg.h"
+#include "foothold/cost/cost_weights.h"
 #include "foothold/robot/robot_model.h"
 #include "foothold/sim/tof_camera.h"
 #include "foothold/sim/world.h"
@@ -101,15 +101,15 @@ struct TrialOptions {
 /// One swing of a leg.
 struct SwingEvent {
   Leg leg{Leg::kLF};
-  double lift_s{0.0};                    ///< Lift-off time [s].
-  double touchdown_s{0.0};               ///< Touchdown time (0 if none) [s].
-  Eigen::Vector3d from_W{0, 0, 0};       ///< Stance position before the swing [m].
-  Eigen::Vector3d target_W{0, 0, 0};     ///< Chosen foothold [m].
-  Eigen::Vector3d landed_W{0, 0, 0};     ///< Where the foot touched down [m].
-  Eigen::Vector2d default_W{0, 0};       ///< Default foothold of the request [m].
-  int candidates{0};                     ///< Selector candidates (0 for static).
-  int rejected_by_check{0};              ///< rect+check rejections.
-  double stability_margin_m{0.0};        ///< Smallest CoM margin in the support triangle [m].
+  double lift_s{0.0};                 ///< Lift-off time [s].
+  double touchdown_s{0.0};            ///< Touchdown time (0 if none) [s].
+  Eigen::Vector3d from_W{0, 0, 0};    ///< Stance position before the swing [m].
+  Eigen::Vector3d target_W{0, 0, 0};  ///< Chosen foothold [m].
+  Eigen::Vector3d landed_W{0, 0, 0};  ///< Where the foot touched down [m].
+  Eigen::Vector2d default_W{0, 0};    ///< Default foothold of the request [m].
+  int candidates{0};                  ///< Selector candidates (0 for static).
+  int rejected_by_check{0};           ///< rect+check rejections.
+  double stability_margin_m{0.0};     ///< Smallest CoM margin in the support triangle [m].
   bool touched_down{false};
 };
 
@@ -126,21 +126,22 @@ struct TrialRecord {
 
 /// The result of one trial.
 struct TrialResult {
-  int index{0};                 ///< Trial index in its experiment.
-  std::uint64_t seed{0};        ///< The scene's noise seed.
+  int index{0};           ///< Trial index in its experiment.
+  std::uint64_t seed{0};  ///< The scene's noise seed.
   std::optional<StepPlacement> step;
   Strategy strategy{Strategy::kStatic};
   bool success{false};
-  Failure failure;              ///< cause kNone on success.
-  double sim_time_s{0.0};       ///< Simulated time when the trial ended [s].
-  double distance_m{0.0};       ///< Distance the body centre walked along +x [m].
-  int swings{0};                ///< Completed swings.
-  int frames{0};                ///< Camera frames added to the map (approach included).
+  Failure failure;         ///< cause kNone on success.
+  double sim_time_s{0.0};  ///< Simulated time when the trial ended [s].
+  double distance_m{0.0};  ///< Distance the body centre walked along +x [m].
+  int swings{0};           ///< Completed swings.
+  int frames{0};           ///< Camera frames added to the map (approach included).
   double max_abs_roll_deg{0.0};
   double max_abs_pitch_deg{0.0};
   double min_stability_margin_m{0.0};  ///< Smallest CoM margin over all swings [m].
   double max_slide_m{0.0};             ///< Largest stance-foot slide [m].
   int rejected_by_check{0};            ///< rect+check rejections over the trial.
+  int check_fallbacks{0};              ///< rect+check choices without full clearance.
 };
 
 /// Runs one trial. `record` (optional) receives the time series. Throws InputError for bad

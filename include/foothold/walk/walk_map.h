@@ -28,11 +28,11 @@ MapSource ParseMapSource(std::string_view text, std::string_view what);
 /// Heights of the valid cells whose centres lie within a horizontal distance of a point or a
 /// segment.
 struct MapHeightStats {
-  int cells{0};          ///< Cells of the neighbourhood on the grid.
-  int valid{0};          ///< Of those, mapped (Eq. 11).
-  double min_z{0.0};     ///< Lowest mapped elevation [m] (0 when valid == 0).
-  double max_z{0.0};     ///< Highest mapped elevation [m] (0 when valid == 0).
-  double mean_z{0.0};    ///< Mean mapped elevation [m] (0 when valid == 0).
+  int cells{0};        ///< Cells of the neighbourhood on the grid.
+  int valid{0};        ///< Of those, mapped (Eq. 11).
+  double min_z{0.0};   ///< Lowest mapped elevation [m] (0 when valid == 0).
+  double max_z{0.0};   ///< Highest mapped elevation [m] (0 when valid == 0).
+  double mean_z{0.0};  ///< Mean mapped elevation [m] (0 when valid == 0).
   /// Fraction of the neighbourhood that is mapped (0 when it has no cell).
   double valid_fraction() const { return cells > 0 ? static_cast<double>(valid) / cells : 0.0; }
 };

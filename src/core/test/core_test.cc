@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -39,7 +40,7 @@ TEST(Parse, Numbers) {
 }
 
 TEST(FileUtil, AtomicWriteLeavesNothingOnFailure) {
-  const auto dir = std::filesystem::temp_directory_path() / "foothold_core_test";
+  const auto dir = std::filesystem::temp_directory_path() / ("foothold_core_test_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const std::string path = (dir / "out.txt").string();
   std::filesystem::remove(path);

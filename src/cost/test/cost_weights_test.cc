@@ -1,6 +1,7 @@
 #include "foothold/cost/cost_weights.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstring>
@@ -18,7 +19,7 @@ namespace fs = std::filesystem;
 
 // A scratch file in the test's temporary directory.
 std::string TempPath(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / "foothold_cost_test";
+  const fs::path dir = fs::temp_directory_path() / ("foothold_cost_test_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   return (dir / name).string();
 }

@@ -1,5 +1,6 @@
 // Runs the built `foothold probe` (FOOTHOLD_CLI) on a saved map and checks it against the library.
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <sys/wait.h>
 
 #include <array>
@@ -25,7 +26,8 @@ struct CliRun {
 CliRun RunCli(const std::string& args) {
   static int counter = 0;
   const std::string err_path =
-      ::testing::TempDir() + "probe_cli_stderr_" + std::to_string(++counter) + ".txt";
+      ::testing::TempDir() + "probe_cli_stderr_" + std::to_string(::getpid()) + "_" +
+      std::to_string(++counter) + ".txt";
   const std::string cmd = std::string("'") + FOOTHOLD_CLI + "' " + args + " 2>'" + err_path + "'";
   CliRun run;
   FILE* pipe = popen(cmd.c_str(), "r");

@@ -79,10 +79,9 @@ ExpertLabelingResult RunSyntheticExpert(const RobotModel& model, const Elevation
   options.Validate();
   const SyntheticExpert expert(model, map, options.expert);
   TrainingGroupSet set = GenerateTrainingGroups(model, map, options.groups, features);
-  ExpertLabelingResult out =
-      LabelTrainingGroups(expert, std::move(set.groups), options.noise,
-                          NoiseSeed(options.groups.seed), options.map_path, options.source,
-                          options.groups.seed);
+  ExpertLabelingResult out = LabelTrainingGroups(expert, std::move(set.groups), options.noise,
+                                                 NoiseSeed(options.groups.seed), options.map_path,
+                                                 options.source, options.groups.seed);
   out.stats.sampling = set.stats;
   return out;
 }

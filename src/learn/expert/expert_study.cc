@@ -79,10 +79,10 @@ nlohmann::ordered_json PointToJson(const StudyPoint& p) {
     const std::string name = r < kExpertRuleCount
                                  ? std::string(ExpertRuleName(static_cast<ExpertRule>(r)))
                                  : std::string("undecided");
-    by_rule[name] = {{"pairs", c.pairs},
-                     {"accuracy", c.pairs > 0 ? nlohmann::ordered_json(static_cast<double>(
-                                                    c.correct) / c.pairs)
-                                              : nlohmann::ordered_json(nullptr)}};
+    by_rule[name] = {
+        {"pairs", c.pairs},
+        {"accuracy", c.pairs > 0 ? nlohmann::ordered_json(static_cast<double>(c.correct) / c.pairs)
+                                 : nlohmann::ordered_json(nullptr)}};
   }
   j["test_by_rule"] = by_rule;
   return j;
@@ -127,9 +127,9 @@ ExpertStudyResult RunExpertStudy(const RobotModel& model, const ElevationMap& ma
   const SyntheticExpert expert(model, map, options.labeling.expert);
   TrainingGroupSet set = GenerateTrainingGroups(model, map, sampling, features);
   const std::uint64_t seed = sampling.seed;
-  ExpertLabelingResult clean = LabelTrainingGroups(expert, std::move(set.groups), 0.0, 0,
-                                                   options.labeling.map_path,
-                                                   options.labeling.source, seed);
+  ExpertLabelingResult clean =
+      LabelTrainingGroups(expert, std::move(set.groups), 0.0, 0, options.labeling.map_path,
+                          options.labeling.source, seed);
   // Groups come 4 per pose (LF, RF, LB, RB): poses [0, max_train) train, the rest test.
   const std::vector<LabelGroup> test(clean.labels.begin() + 4 * max_train, clean.labels.end());
   const std::vector<ExpertJudgement> test_judgements(clean.judgements.begin() + 4 * max_train,

@@ -107,8 +107,8 @@ void ExpertOptions::Validate() const {
 }
 
 std::array<double, kExpertRuleCount> ExpertOptions::Tolerances() const {
-  return {pit_tolerance_m,  slope_tolerance_deg,  collision_tolerance_m, edge_tolerance_m,
-          stick_tolerance_m, distance_tolerance_m, forward_tolerance_m,  triangle_tolerance_m2};
+  return {pit_tolerance_m,   slope_tolerance_deg,  collision_tolerance_m, edge_tolerance_m,
+          stick_tolerance_m, distance_tolerance_m, forward_tolerance_m,   triangle_tolerance_m2};
 }
 
 SyntheticExpert::SyntheticExpert(const RobotModel& model, const ElevationMap& map,
@@ -228,9 +228,8 @@ CandidateAssessment SyntheticExpert::AssessCell(const TrainingGroup& group, Cell
   // that a step under part of the foot is an edge (rule 4), not a slope (rule 2). When those
   // cells fix no plane (a very steep slope, a foot exactly on a step's rim), all cells are used.
   const double z_foot_local = z_foot - z_cell;
-  std::optional<Eigen::Vector3d> plane = fit([&](const FootCell& c) {
-    return std::abs(c.h - z_foot_local) <= options_.surface_band_m;
-  });
+  std::optional<Eigen::Vector3d> plane = fit(
+      [&](const FootCell& c) { return std::abs(c.h - z_foot_local) <= options_.surface_band_m; });
   if (!plane) plane = fit([](const FootCell&) { return true; });
   if (plane) {
     a.slope_deg = RadToDeg(std::atan(std::hypot(plane->x(), plane->y())));
@@ -272,9 +271,9 @@ CandidateAssessment SyntheticExpert::AssessCell(const TrainingGroup& group, Cell
 
   // --- rule 3: the leg placed by IK, thigh and shank against the map.
   const Leg leg = group.leg;
-  const IkResult ik =
-      LegIkWorld(model_, leg, group.pose, group.body_z_W, Eigen::Vector3d(a.p_W.x(), a.p_W.y(), z_cell),
-                 default_stance_[static_cast<std::size_t>(LegIndex(leg))]);
+  const IkResult ik = LegIkWorld(model_, leg, group.pose, group.body_z_W,
+                                 Eigen::Vector3d(a.p_W.x(), a.p_W.y(), z_cell),
+                                 default_stance_[static_cast<std::size_t>(LegIndex(leg))]);
   a.reachable = ik.ok();
   if (!a.reachable) {
     a.collision_m = kUnreachableCollisionM;
@@ -300,8 +299,8 @@ CandidateAssessment SyntheticExpert::AssessCell(const TrainingGroup& group, Cell
         shortfall = std::max(shortfall, h + need - p.z());
       }
     };
-    check(seg.link_c_end, seg.knee, 0.0);                    // thigh
-    check(seg.knee, seg.foot, options_.shank_unchecked_m);   // shank, foot end left out
+    check(seg.link_c_end, seg.knee, 0.0);                   // thigh
+    check(seg.knee, seg.foot, options_.shank_unchecked_m);  // shank, foot end left out
     a.collision_m = shortfall;
   }
 
@@ -336,8 +335,8 @@ CandidateAssessment SyntheticExpert::AssessCell(const TrainingGroup& group, Cell
   // shallow_pit_max_m (which rule 5 judges); a convex surface is left to rules 2 and 4.
   const double pit_score =
       (a.pit_depth_m > 0.0 && a.pit_depth_m <= options_.shallow_pit_max_m) ? -a.pit_depth_m : 0.0;
-  a.scores = {pit_score,   a.slope_deg,   a.collision_m, a.edge_m,
-              a.stick_m,   a.distance_m,  -a.forward_m,  -a.triangle_area_m2};
+  a.scores = {pit_score, a.slope_deg,  a.collision_m, a.edge_m,
+              a.stick_m, a.distance_m, -a.forward_m,  -a.triangle_area_m2};
   return a;
 }
 
@@ -348,7 +347,8 @@ PairDecision SyntheticExpert::Compare(const CandidateAssessment& a,
   d.b = 1;
   const auto tol = options_.Tolerances();
   for (int r = 0; r < kExpertRuleCount; ++r) {
-    const double diff = a.scores[static_cast<std::size_t>(r)] - b.scores[static_cast<std::size_t>(r)];
+    const double diff =
+        a.scores[static_cast<std::size_t>(r)] - b.scores[static_cast<std::size_t>(r)];
     if (diff != 0.0 && std::abs(diff) >= tol[static_cast<std::size_t>(r)]) {
       d.preference = diff < 0.0 ? -1 : 1;
       d.rule = static_cast<ExpertRule>(r);
@@ -390,7 +390,8 @@ std::array<int, kGroupSize> OrderFromPairs(
   int best_secondary = std::numeric_limits<int>::max();
   do {
     std::array<int, kGroupSize> pos{};
-    for (std::size_t k = 0; k < perm.size(); ++k) pos[static_cast<std::size_t>(perm[k])] = static_cast<int>(k);
+    for (std::size_t k = 0; k < perm.size(); ++k)
+      pos[static_cast<std::size_t>(perm[k])] = static_cast<int>(k);
     int reversed = 0, secondary = 0;
     for (const PairDecision& d : pairs) {
       const auto a = static_cast<std::size_t>(d.a), b = static_cast<std::size_t>(d.b);

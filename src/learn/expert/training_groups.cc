@@ -43,14 +43,14 @@ void RequireFeatureMapMatches(const FeatureMap& features, const ElevationMap& ma
                               const SelectionOptions& selection) {
   const GridGeometry& a = features.geometry();
   const GridGeometry& b = map.geometry();
-  FOOTHOLD_CHECK(a.cols == b.cols && a.rows == b.rows && a.resolution == b.resolution &&
-                     a.origin == b.origin,
-                 "feature map grid differs from the elevation map");
+  FOOTHOLD_CHECK(
+      a.cols == b.cols && a.rows == b.rows && a.resolution == b.resolution && a.origin == b.origin,
+      "feature map grid differs from the elevation map");
   for (int k = 0; k < kFeatureRadiusCount; ++k) {
     FOOTHOLD_CHECK(features.radius_m(k) == selection.features.radii_m[static_cast<std::size_t>(k)],
-                   "feature map radius " << k << " is " << features.radius_m(k)
-                                         << " m, the options ask for "
-                                         << selection.features.radii_m[static_cast<std::size_t>(k)]);
+                   "feature map radius "
+                       << k << " is " << features.radius_m(k) << " m, the options ask for "
+                       << selection.features.radii_m[static_cast<std::size_t>(k)]);
   }
 }
 
@@ -89,8 +89,9 @@ void TrainingGroupOptions::Validate() const {
   }
   selection.Validate();
   if (selection.mode != SelectionMode::kRect) {
-    throw InputError("training option selection.mode must be rect: Section 5.1 draws candidates "
-                     "around the default foothold");
+    throw InputError(
+        "training option selection.mode must be rect: Section 5.1 draws candidates "
+        "around the default foothold");
   }
   if (!(min_trunk_mapped_fraction >= 0.0 && min_trunk_mapped_fraction <= 1.0)) {
     std::ostringstream out;
@@ -117,8 +118,8 @@ bool RobotInsideGrid(const RobotModel& model, const GridGeometry& grid, const Bo
     }
   }
   for (const Leg leg : kAllLegs) {
-    for (const Eigen::Vector2d& corner : CandidateRectangle(DefaultFoothold(model, pose, leg),
-                                                            pose.heading_rad, selection)) {
+    for (const Eigen::Vector2d& corner :
+         CandidateRectangle(DefaultFoothold(model, pose, leg), pose.heading_rad, selection)) {
       if (!grid.CellAt(corner)) return false;
     }
   }
@@ -167,19 +168,20 @@ TrainingGroupSet GenerateTrainingGroups(const RobotModel& model, const Elevation
   while (stats.poses_kept < options.groups_per_leg) {
     if (stats.poses_drawn >= max_draws) {
       std::ostringstream out_msg;
-      out_msg << "the map (" << grid.cols * grid.resolution << " m x " << grid.rows * grid.resolution
-              << " m) cannot host the robot: only " << stats.poses_kept << " of "
-              << options.groups_per_leg << " poses had the whole robot over mapped ground with 4 "
-              << CandidatePoolName(options.pool) << " candidates per leg after " << stats.poses_drawn
-              << " random draws (" << stats.rejected_off_map << " off the map, "
-              << stats.rejected_unmapped << " over unmapped ground, " << stats.rejected_candidates
-              << " short of candidates)";
+      out_msg << "the map (" << grid.cols * grid.resolution << " m x "
+              << grid.rows * grid.resolution << " m) cannot host the robot: only "
+              << stats.poses_kept << " of " << options.groups_per_leg
+              << " poses had the whole robot over mapped ground with 4 "
+              << CandidatePoolName(options.pool) << " candidates per leg after "
+              << stats.poses_drawn << " random draws (" << stats.rejected_off_map
+              << " off the map, " << stats.rejected_unmapped << " over unmapped ground, "
+              << stats.rejected_candidates << " short of candidates)";
       throw InputError(out_msg.str());
     }
     ++stats.poses_drawn;
     BodyPose2 pose;
-    pose.p_W_center = Eigen::Vector2d(internal::UniformIn(rng, x0, x1),
-                                      internal::UniformIn(rng, y0, y1));
+    pose.p_W_center =
+        Eigen::Vector2d(internal::UniformIn(rng, x0, x1), internal::UniformIn(rng, y0, y1));
     pose.heading_rad =
         DegToRad(internal::UniformIn(rng, options.heading_min_deg, options.heading_max_deg));
     if (!internal::RobotInsideGrid(model, grid, pose, options.selection)) {
@@ -222,7 +224,10 @@ TrainingGroupSet GenerateTrainingGroups(const RobotModel& model, const Elevation
             group.features[k] = xi;
             break;
           }
-          case CellStatus::kOffMap: complete = false; break;  // cannot happen inside the grid
+          case CellStatus::kOffMap:  // RobotInsideGrid put the whole rectangle on the grid
+            FOOTHOLD_CHECK(
+                false, "rectangle cell (" << cells[i].i << ", " << cells[i].j << ") off the grid");
+            break;
           case CellStatus::kInvalid: ++stats.cells_invalid; break;
           case CellStatus::kCurvature: ++stats.cells_curvature; break;
           case CellStatus::kUnreachable: ++stats.cells_unreachable; break;

@@ -1,6 +1,7 @@
 #include "foothold/learn/label_group.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstring>
 #include <filesystem>
@@ -15,7 +16,7 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string TempPath(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / "foothold_learn_test";
+  const fs::path dir = fs::temp_directory_path() / ("foothold_learn_test_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   return (dir / name).string();
 }

@@ -1,5 +1,6 @@
 // The train and evaluate commands run as a user would run them (the built CLI via popen).
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <sys/wait.h>
 
 #include <array>
@@ -37,7 +38,7 @@ RunResult RunCli(const std::string& args) {
 class LearnCli : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / "foothold_learn_cli_test";
+    dir_ = fs::temp_directory_path() / ("foothold_learn_cli_test_" + std::to_string(::getpid()));
     fs::create_directories(dir_);
     labels_ = (dir_ / "labels.jsonl").string();
     // 40 groups per leg, only the required keys, ordered by a known cost (the sign of the

@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -35,7 +36,7 @@ namespace {
 constexpr Rgb kPaint{200, 40, 10};
 
 std::filesystem::path TempDir() {
-  const auto dir = std::filesystem::temp_directory_path() / "foothold_report_test";
+  const auto dir = std::filesystem::temp_directory_path() / ("foothold_report_test_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   return dir;
 }

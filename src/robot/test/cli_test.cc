@@ -1,5 +1,6 @@
 // Runs the built `foothold` program (FOOTHOLD_CLI) for fk, ik and footholds.
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <sys/wait.h>
 
 #include <array>
@@ -18,7 +19,8 @@ struct CliRun {
 CliRun RunCli(const std::string& args) {
   static int counter = 0;
   const std::string err_path =
-      ::testing::TempDir() + "robot_cli_stderr_" + std::to_string(++counter) + ".txt";
+      ::testing::TempDir() + "robot_cli_stderr_" + std::to_string(::getpid()) + "_" +
+      std::to_string(++counter) + ".txt";
   const std::string cmd = std::string("'") + FOOTHOLD_CLI + "' " + args + " 2>'" + err_path + "'";
   CliRun run;
   FILE* pipe = popen(cmd.c_str(), "r");

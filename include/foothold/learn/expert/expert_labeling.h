@@ -28,7 +28,7 @@ struct ExpertLabelingOptions {
   /// noise draws use their own stream, seeded from groups.seed, so the same seed gives the same
   /// groups at every noise level.
   double noise{0.0};
-  std::string map_path;              ///< Recorded in every label ("map").
+  std::string map_path;                ///< Recorded in every label ("map").
   std::string source{"expert:rules"};  ///< Recorded in every label ("source").
 
   /// Throws InputError naming the bad option (noise outside [0, 1], and the nested options').
@@ -38,27 +38,29 @@ struct ExpertLabelingOptions {
 /// How many pairs each rule decided.
 struct RuleCounts {
   std::array<int, kExpertRuleCount> decided{};  ///< Pairs decided by each rule (priority order).
-  int undecided{0};  ///< Pairs similar on all eight rules.
-  int conflicts{0};  ///< Decided pairs the chosen order reverses (cycles of "similar").
+  int undecided{0};                             ///< Pairs similar on all eight rules.
+  int conflicts{0};   ///< Decided pairs the chosen order reverses (cycles of "similar").
   int pairs() const;  ///< All pairs counted.
+  /// Counts the six pairs and the conflicts of one judged group.
   void Add(const ExpertJudgement& judgement);
+  /// Adds another set of counts.
   void Add(const RuleCounts& other);
 };
 
 /// Statistics of a labelling run.
 struct ExpertLabelingStats {
-  std::array<int, 4> groups{};        ///< Groups per leg (kAllLegs order).
-  std::array<RuleCounts, 4> legs{};   ///< Rule counts per leg.
-  RuleCounts total;                   ///< Over all legs.
-  int noise_swaps{0};                 ///< Adjacent swaps made by the noise.
-  TrainingGroupStats sampling;        ///< From GenerateTrainingGroups.
+  std::array<int, 4> groups{};       ///< Groups per leg (kAllLegs order).
+  std::array<RuleCounts, 4> legs{};  ///< Rule counts per leg.
+  RuleCounts total;                  ///< Over all legs.
+  int noise_swaps{0};                ///< Adjacent swaps made by the noise.
+  TrainingGroupStats sampling;       ///< From GenerateTrainingGroups.
 };
 
 /// The result of a labelling run.
 struct ExpertLabelingResult {
-  std::vector<LabelGroup> labels;            ///< In the order of `groups`.
-  std::vector<TrainingGroup> groups;         ///< The unordered groups.
-  std::vector<ExpertJudgement> judgements;   ///< One per group (orders before noise).
+  std::vector<LabelGroup> labels;           ///< In the order of `groups`.
+  std::vector<TrainingGroup> groups;        ///< The unordered groups.
+  std::vector<ExpertJudgement> judgements;  ///< One per group (orders before noise).
   ExpertLabelingStats stats;
 };
 

@@ -51,8 +51,8 @@ inline constexpr int kExpertRuleCount = 8;
 
 /// The rules in priority order.
 inline constexpr std::array<ExpertRule, kExpertRuleCount> kAllExpertRules{
-    ExpertRule::kShallowPit, ExpertRule::kSlope,      ExpertRule::kCollision,
-    ExpertRule::kEdge,       ExpertRule::kSlideStick, ExpertRule::kDistance,
+    ExpertRule::kShallowPit, ExpertRule::kSlope,          ExpertRule::kCollision,
+    ExpertRule::kEdge,       ExpertRule::kSlideStick,     ExpertRule::kDistance,
     ExpertRule::kFront,      ExpertRule::kSupportTriangle};
 
 /// "shallow_pit", "slope", "collision", "edge", "slide_stick", "distance", "front",
@@ -115,8 +115,8 @@ struct ExpertOptions {
   /// The lowest part of the shank, this long, is not checked: it ends in the foot, which is
   /// meant to touch the ground [m].
   double shank_unchecked_m{0.10};
-  double leg_sample_step_m{0.01};       ///< Spacing of the checked points [m].
-  double collision_tolerance_m{0.01};   ///< Rule 3 similarity band [m].
+  double leg_sample_step_m{0.01};      ///< Spacing of the checked points [m].
+  double collision_tolerance_m{0.01};  ///< Rule 3 similarity band [m].
 
   // --- rule 4: edge -------------------------------------------------------------------------
   /// Score: the range (max - min) of the footprint's heights about the supporting plane [m]: a
@@ -136,8 +136,9 @@ struct ExpertOptions {
   double forward_tolerance_m{0.02};     ///< Rule 7: x of p_c in O_d similarity band [m].
   double triangle_tolerance_m2{0.001};  ///< Rule 8: area similarity band [m^2].
   SupportTriangleMode triangle{SupportTriangleMode::kNextSwing};  ///< Rule 8's triangle.
-  /// Swing order of the static gait for kNextSwing: the lateral-sequence crawl LB, LF, RB, RF.
-  std::array<Leg, 4> gait_sequence{Leg::kLB, Leg::kLF, Leg::kRB, Leg::kRF};
+  /// Swing order of the static gait for kNextSwing: the lateral-sequence crawl RB, RF, LB, LF
+  /// (the walking trials' crawl gait), so LF's next support triangle is LF, RF, LB.
+  std::array<Leg, 4> gait_sequence{Leg::kRB, Leg::kRF, Leg::kLB, Leg::kLF};
 
   /// Throws InputError naming the bad option (non-finite or negative values, a non-positive
   /// step or factor <= 1, a gait sequence that is not a permutation of the legs).
@@ -152,22 +153,22 @@ inline constexpr double kUnreachableCollisionM = 1.0;
 /// Everything the expert measured about one candidate.
 struct CandidateAssessment {
   CellIndex cell;
-  Eigen::Vector2d p_W{0.0, 0.0};  ///< Candidate centre [m].
-  double foot_z_W{0.0};           ///< Elevation of the cell, the IK target's height [m].
-  int footprint_cells{0};         ///< Mapped cells in the footprint.
-  double pit_depth_m{0.0};        ///< Rule 1 measure (0 when no diameter has data).
-  double slope_deg{0.0};          ///< Rule 2 measure (90 when the footprint has no plane).
-  bool reachable{false};          ///< IK within Table 2 at the candidate.
+  Eigen::Vector2d p_W{0.0, 0.0};      ///< Candidate centre [m].
+  double foot_z_W{0.0};               ///< Elevation of the cell, the IK target's height [m].
+  int footprint_cells{0};             ///< Mapped cells in the footprint.
+  double pit_depth_m{0.0};            ///< Rule 1 measure (0 when no diameter has data).
+  double slope_deg{0.0};              ///< Rule 2 measure (90 when the footprint has no plane).
+  bool reachable{false};              ///< IK within Table 2 at the candidate.
   std::optional<JointAngles> joints;  ///< The IK solution used for rule 3.
-  double collision_m{0.0};        ///< Rule 3 measure (kUnreachableCollisionM if unreachable).
-  int leg_points{0};              ///< Leg points checked.
-  int leg_points_unknown{0};      ///< Of those, points over no mapped cell (not judged).
-  double edge_m{0.0};             ///< Rule 4 measure (1 m when the footprint has no plane).
-  double stick_m{0.0};            ///< Rule 5 measure.
-  double distance_m{0.0};         ///< |p_c - p_d| [m].
-  double forward_m{0.0};          ///< x of p_c in O_d (along D) [m].
-  double lateral_m{0.0};          ///< y of p_c in O_d (left of D) [m].
-  double triangle_area_m2{0.0};   ///< Rule 8 measure.
+  double collision_m{0.0};            ///< Rule 3 measure (kUnreachableCollisionM if unreachable).
+  int leg_points{0};                  ///< Leg points checked.
+  int leg_points_unknown{0};          ///< Of those, points over no mapped cell (not judged).
+  double edge_m{0.0};                 ///< Rule 4 measure (1 m when the footprint has no plane).
+  double stick_m{0.0};                ///< Rule 5 measure.
+  double distance_m{0.0};             ///< |p_c - p_d| [m].
+  double forward_m{0.0};              ///< x of p_c in O_d (along D) [m].
+  double lateral_m{0.0};              ///< y of p_c in O_d (left of D) [m].
+  double triangle_area_m2{0.0};       ///< Rule 8 measure.
   /// Per-rule scores in priority order, lower is better (see ExpertOptions).
   std::array<double, kExpertRuleCount> scores{};
 };

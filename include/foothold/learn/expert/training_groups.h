@@ -77,22 +77,22 @@ struct TrainingGroup {
   /// Footholds of all four legs (kAllLegs order) used by the support-triangle rule; the
   /// generator fills in the default footholds (Eq. 4). Entry `leg` is not used.
   std::array<Eigen::Vector2d, 4> p_W_feet;
-  std::array<CellIndex, kGroupSize> cells;               ///< Candidate cells.
+  std::array<CellIndex, kGroupSize> cells;                 ///< Candidate cells.
   std::array<Eigen::Vector2d, kGroupSize> p_W_candidates;  ///< Their centres [m].
-  std::array<FeatureVector, kGroupSize> features;        ///< xi of each candidate (Eq. 20).
+  std::array<FeatureVector, kGroupSize> features;          ///< xi of each candidate (Eq. 20).
 };
 
 /// What happened while drawing.
 struct TrainingGroupStats {
-  int poses_drawn{0};            ///< Random poses tried.
-  int poses_kept{0};             ///< Poses that gave a group for every leg.
-  int rejected_off_map{0};       ///< Trunk or a candidate rectangle not inside the grid.
-  int rejected_unmapped{0};      ///< Too little mapped ground under the trunk.
-  int rejected_candidates{0};    ///< Some leg had fewer than 4 drawable cells.
+  int poses_drawn{0};          ///< Random poses tried.
+  int poses_kept{0};           ///< Poses that gave a group for every leg.
+  int rejected_off_map{0};     ///< Trunk or a candidate rectangle not inside the grid.
+  int rejected_unmapped{0};    ///< Too little mapped ground under the trunk.
+  int rejected_candidates{0};  ///< Some leg had fewer than 4 drawable cells.
   /// Cells looked at and found not drawable, by reason.
-  int cells_invalid{0};          ///< Some feature invalid (DESIGN.md 3.4).
-  int cells_curvature{0};        ///< Curvature above the limit (kSelectable only).
-  int cells_unreachable{0};      ///< No IK within Table 2 (kSelectable only).
+  int cells_invalid{0};      ///< Some feature invalid (DESIGN.md 3.4).
+  int cells_curvature{0};    ///< Curvature above the limit (kSelectable only).
+  int cells_unreachable{0};  ///< No IK within Table 2 (kSelectable only).
 };
 
 /// The groups and the statistics of one draw.
@@ -117,7 +117,7 @@ TrainingGroupSet GenerateTrainingGroups(const RobotModel& model, const Elevation
 
 /// Builds the group of `leg` at `pose` for the given candidate cells (hand-made groups, the
 /// label page). The body height is BodyHeightOverMap.
-/// @throws InputError when the robot is not over the map (trunk or the leg's rectangle outside
+/// @throws InputError when the robot is not over the map (the trunk or a leg's rectangle outside
 ///   the grid, or no mapped cell under the trunk), or when a candidate cell is off the map or has
 ///   an invalid feature.
 TrainingGroup MakeTrainingGroup(const RobotModel& model, const ElevationMap& map,
@@ -128,8 +128,7 @@ TrainingGroup MakeTrainingGroup(const RobotModel& model, const ElevationMap& map
 /// The label record of `group` with the expert's `order` (best first) and every context field of
 /// DESIGN.md 5 set: map path, centre, heading [deg], default, candidates, source and seed.
 LabelGroup ToLabelGroup(const TrainingGroup& group, const std::array<int, kGroupSize>& order,
-                        const std::string& map_path, const std::string& source,
-                        std::uint64_t seed);
+                        const std::string& map_path, const std::string& source, std::uint64_t seed);
 
 namespace internal {
 
@@ -138,8 +137,7 @@ bool RobotInsideGrid(const RobotModel& model, const GridGeometry& grid, const Bo
                      const SelectionOptions& selection);
 
 /// Fraction of the trunk's grid samples (spaced one cell, as BodyHeightOverMap) that are mapped.
-double TrunkMappedFraction(const RobotModel& model, const ElevationMap& map,
-                           const BodyPose2& pose);
+double TrunkMappedFraction(const RobotModel& model, const ElevationMap& map, const BodyPose2& pose);
 
 }  // namespace internal
 }  // namespace foothold

@@ -1,5 +1,6 @@
 // `foothold expert` run as a user runs it (the built CLI via popen).
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <sys/wait.h>
 
 #include <array>
@@ -25,7 +26,8 @@ struct CliRun {
 CliRun RunCli(const std::string& args) {
   static int counter = 0;
   const std::string err_path =
-      ::testing::TempDir() + "expert_cli_stderr_" + std::to_string(++counter) + ".txt";
+      ::testing::TempDir() + "expert_cli_stderr_" + std::to_string(::getpid()) + "_" +
+      std::to_string(++counter) + ".txt";
   const std::string cmd = std::string("'") + FOOTHOLD_CLI + "' " + args + " 2>'" + err_path + "'";
   CliRun run;
   FILE* pipe = popen(cmd.c_str(), "r");
@@ -68,8 +70,8 @@ const std::string& TrainingMapPath() {
 TEST(ExpertCli, WritesGroupsPerLegAndReportsRuleCounts) {
   const std::string out = ::testing::TempDir() + "expert_cli_labels.jsonl";
   std::remove(out.c_str());
-  const CliRun r = RunCli("expert '" + TrainingMapPath() + "' --groups 6 --seed 3 -o '" + out +
-                          "' --json");
+  const CliRun r =
+      RunCli("expert '" + TrainingMapPath() + "' --groups 6 --seed 3 -o '" + out + "' --json");
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["groups"].get<int>(), 6);
@@ -94,8 +96,8 @@ TEST(ExpertCli, WritesGroupsPerLegAndReportsRuleCounts) {
   }
   // The same seed writes the same file.
   const std::string first = Slurp(out);
-  const CliRun again = RunCli("expert '" + TrainingMapPath() + "' --groups 6 --seed 3 -o '" + out +
-                              "'");
+  const CliRun again =
+      RunCli("expert '" + TrainingMapPath() + "' --groups 6 --seed 3 -o '" + out + "'");
   ASSERT_EQ(again.status, 0) << again.err;
   EXPECT_EQ(Slurp(out), first);
   EXPECT_NE(again.out.find("pairs decided by rule"), std::string::npos) << again.out;
@@ -105,9 +107,9 @@ TEST(ExpertCli, WritesGroupsPerLegAndReportsRuleCounts) {
 TEST(ExpertCli, NoiseOneRotatesEveryOrder) {
   const std::string clean = ::testing::TempDir() + "expert_cli_clean.jsonl";
   const std::string noisy = ::testing::TempDir() + "expert_cli_noisy.jsonl";
-  ASSERT_EQ(RunCli("expert '" + TrainingMapPath() + "' --groups 4 --seed 8 -o '" + clean + "'")
-                .status,
-            0);
+  ASSERT_EQ(
+      RunCli("expert '" + TrainingMapPath() + "' --groups 4 --seed 8 -o '" + clean + "'").status,
+      0);
   const CliRun r = RunCli("expert '" + TrainingMapPath() + "' --groups 4 --seed 8 --noise 1 -o '" +
                           noisy + "' --json");
   ASSERT_EQ(r.status, 0) << r.err;

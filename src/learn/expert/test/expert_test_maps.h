@@ -37,7 +37,9 @@ inline ElevationMap MapOf(const Terrain& terrain) {
 }
 
 // The 3 m x 2 m test floor.
-inline Eigen::Vector4d TestExtent() { return {0.0, 3.0, 0.0, 2.0}; }
+inline Eigen::Vector4d TestExtent() {
+  return {0.0, 3.0, 0.0, 2.0};
+}
 
 // A map of `height` over the test floor.
 inline ElevationMap MapOfFunction(std::function<double(double, double)> height) {

@@ -39,8 +39,9 @@ Scene MakeScene(std::function<double(double, double)> height) {
 TrainingGroup GroupOf(const Scene& s, Leg leg, CellIndex a, CellIndex b,
                       const BodyPose2& pose = kPose) {
   const auto p_d = s.map.geometry().UncheckedCellAt(DefaultFoothold(RobotModel{}, pose, leg));
-  return MakeTrainingGroup(RobotModel{}, s.map, s.features, pose, leg,
-                           {a, b, CellIndex{p_d.i + 2, p_d.j - 6}, CellIndex{p_d.i + 3, p_d.j + 5}});
+  return MakeTrainingGroup(
+      RobotModel{}, s.map, s.features, pose, leg,
+      {a, b, CellIndex{p_d.i + 2, p_d.j - 6}, CellIndex{p_d.i + 3, p_d.j + 5}});
 }
 
 // Index of candidate k in the order (0 = best).
@@ -49,9 +50,13 @@ int Rank(const ExpertJudgement& j, int k) {
 }
 
 // The decision on candidates 0 and 1 (always pairs[0]).
-const PairDecision& FirstPair(const ExpertJudgement& j) { return j.pairs[0]; }
+const PairDecision& FirstPair(const ExpertJudgement& j) {
+  return j.pairs[0];
+}
 
-double Flat(double, double) { return 0.0; }
+double Flat(double, double) {
+  return 0.0;
+}
 
 TEST(SyntheticExpert, FlatGroundIsClearEverywhereInTheRectangles) {
   // The collision thresholds must not flag a leg standing on flat ground anywhere the selection
@@ -81,7 +86,8 @@ TEST(SyntheticExpert, FlatGroundIsClearEverywhereInTheRectangles) {
 TEST(SyntheticExpert, PlaneOfAnySlopeIsNoPitNoEdgeAndHasItsSlope) {
   const RobotModel model;
   const double slope = DegToRad(12.0);
-  const Scene s = MakeScene([&](double x, double y) { return std::tan(slope) * (0.6 * x + 0.8 * y); });
+  const Scene s =
+      MakeScene([&](double x, double y) { return std::tan(slope) * (0.6 * x + 0.8 * y); });
   const SyntheticExpert expert(model, s.map);
   const TrainingGroup g = GroupOf(s, Leg::kLF, {200, 131}, {205, 135});
   const CandidateAssessment a = expert.Assess(g, 0);
@@ -96,9 +102,9 @@ TEST(SyntheticExpert, CloserBeatsFartherOnFlatGround) {
   const Scene s = MakeScene(Flat);
   const SyntheticExpert expert(model, s.map);
   // Default foothold (1.98, 1.30): candidates 0.7, 4.5, 9.5 and 13.5 cm away.
-  const TrainingGroup g = MakeTrainingGroup(model, s.map, s.features, kPose, Leg::kLF,
-                                            {CellIndex{211, 130}, CellIndex{198, 130},
-                                             CellIndex{193, 130}, CellIndex{198, 139}});
+  const TrainingGroup g = MakeTrainingGroup(
+      model, s.map, s.features, kPose, Leg::kLF,
+      {CellIndex{211, 130}, CellIndex{198, 130}, CellIndex{193, 130}, CellIndex{198, 139}});
   const ExpertJudgement j = expert.Judge(g);
   EXPECT_EQ(j.order, (std::array<int, 4>{1, 2, 3, 0}));
   for (const PairDecision& d : j.pairs) {
@@ -134,7 +140,7 @@ TEST(SyntheticExpert, LargerSupportTriangleWinsWhenAllElseIsEqual) {
   ASSERT_TRUE(FirstPair(j).rule.has_value());
   EXPECT_EQ(*FirstPair(j).rule, ExpertRule::kSupportTriangle);
   EXPECT_LT(Rank(j, 1), Rank(j, 0));
-  // LF's next support triangle (the crawl LB, LF, RB, RF swings RB next) is LF, RF, LB at the
+  // LF's next support triangle (the crawl RB, RF, LB, LF swings RB next) is LF, RF, LB at the
   // default footholds: (c, (2.01, 0.70), (1.02, 1.30)).
   const Eigen::Vector2d c = j.candidates[1].p_W, rf(2.01, 0.70), lb(1.02, 1.30);
   const Eigen::Vector2d u = rf - c, v = lb - c;
@@ -169,8 +175,8 @@ TEST(SyntheticExpert, SmallestOfThreeTriangleMode) {
     return 0.5 * std::abs(u.x() * v.y() - u.y() * v.x());
   };
   const auto& f = g.p_W_feet;  // LF, RF, LB, RB
-  const double expected = std::min({area(a.p_W, f[0], f[2]), area(a.p_W, f[0], f[3]),
-                                    area(a.p_W, f[2], f[3])});
+  const double expected =
+      std::min({area(a.p_W, f[0], f[2]), area(a.p_W, f[0], f[3]), area(a.p_W, f[2], f[3])});
   EXPECT_NEAR(a.triangle_area_m2, expected, 1e-12);
 }
 
@@ -180,7 +186,7 @@ TEST(SyntheticExpert, StepEdgeRanksBelowFlatGround) {
   const Scene s = MakeScene([](double x, double) { return x >= 2.0 ? 0.10 : 0.0; });
   const SyntheticExpert expert(model, s.map);
   for (const CellIndex edge : {CellIndex{199, 130}, CellIndex{200, 130}}) {  // either side
-    const TrainingGroup g = GroupOf(s, Leg::kLF, edge, {210, 130});  // 10 cm onto the block
+    const TrainingGroup g = GroupOf(s, Leg::kLF, edge, {210, 130});          // 10 cm onto the block
     const ExpertJudgement j = expert.Judge(g);
     EXPECT_LT(Rank(j, 1), Rank(j, 0)) << "edge cell " << edge.i;
     EXPECT_GT(j.candidates[0].edge_m, 0.04);
@@ -200,7 +206,8 @@ TEST(SyntheticExpert, EdgeRuleDecidesWhenNoSlopeOrPitExplainsTheDiscontinuity) {
   // rests on a discontinuity.
   const RobotModel model;
   const Scene s = MakeScene([](double x, double y) {
-    const bool spike = y >= 1.30 && y < 1.31 && ((x >= 2.00 && x < 2.01) || (x >= 1.96 && x < 1.97));
+    const bool spike =
+        y >= 1.30 && y < 1.31 && ((x >= 2.00 && x < 2.01) || (x >= 1.96 && x < 1.97));
     return spike ? 0.03 : 0.0;
   });
   const SyntheticExpert expert(model, s.map);

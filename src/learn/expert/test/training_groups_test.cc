@@ -46,7 +46,8 @@ bool SameGroups(const std::vector<TrainingGroup>& a, const std::vector<TrainingG
       return false;
     }
     for (int k = 0; k < kGroupSize; ++k) {
-      if (a[g].features[static_cast<std::size_t>(k)] != b[g].features[static_cast<std::size_t>(k)]) {
+      if (a[g].features[static_cast<std::size_t>(k)] !=
+          b[g].features[static_cast<std::size_t>(k)]) {
         return false;
       }
     }
@@ -64,8 +65,7 @@ TEST(TrainingGroups, DrawsNPerLegOfDistinctSelectableCellsInsideTheRectangle) {
   ASSERT_EQ(set.groups.size(), 120u);
   EXPECT_EQ(set.stats.poses_kept, 30);
   EXPECT_EQ(set.stats.poses_drawn, set.stats.poses_kept + set.stats.rejected_off_map +
-                                       set.stats.rejected_unmapped +
-                                       set.stats.rejected_candidates);
+                                       set.stats.rejected_unmapped + set.stats.rejected_candidates);
   const GridGeometry& grid = TrainingMap().geometry();
   for (std::size_t g = 0; g < set.groups.size(); ++g) {
     const TrainingGroup& group = set.groups[g];
@@ -120,7 +120,8 @@ TEST(TrainingGroups, ValidPoolAlsoDrawsCellsTheSelectionExcludes) {
   TrainingGroupOptions options;
   options.groups_per_leg = 60;
   options.seed = 5;
-  const auto selectable = GenerateTrainingGroups(model, TrainingMap(), options, &TrainingFeatures());
+  const auto selectable =
+      GenerateTrainingGroups(model, TrainingMap(), options, &TrainingFeatures());
   EXPECT_GT(selectable.stats.cells_curvature, 0);
   options.pool = CandidatePool::kAllValid;
   const auto valid = GenerateTrainingGroups(model, TrainingMap(), options, &TrainingFeatures());
@@ -208,7 +209,8 @@ ExpertLabelingResult Label(int groups, std::uint64_t seed, double noise) {
 TEST(ExpertLabeling, EveryPairIsCountedOnceAndLabelsCarryEveryContextField) {
   const ExpertLabelingResult r = Label(20, 9, 0.0);
   ASSERT_EQ(r.labels.size(), 80u);
-  for (const Leg leg : kAllLegs) EXPECT_EQ(r.stats.groups[static_cast<std::size_t>(LegIndex(leg))], 20);
+  for (const Leg leg : kAllLegs)
+    EXPECT_EQ(r.stats.groups[static_cast<std::size_t>(LegIndex(leg))], 20);
   EXPECT_EQ(r.stats.total.pairs(), 80 * 6);
   int per_leg = 0;
   for (const RuleCounts& c : r.stats.legs) per_leg += c.pairs();
@@ -217,8 +219,8 @@ TEST(ExpertLabeling, EveryPairIsCountedOnceAndLabelsCarryEveryContextField) {
   for (std::size_t g = 0; g < r.labels.size(); ++g) {
     const LabelGroup& l = r.labels[g];
     EXPECT_EQ(l.order, r.judgements[g].order);  // no noise: the rules' order
-    ASSERT_TRUE(l.map_path && l.p_W_center && l.heading_deg && l.p_W_default &&
-                l.p_W_candidates && l.source && l.seed);
+    ASSERT_TRUE(l.map_path && l.p_W_center && l.heading_deg && l.p_W_default && l.p_W_candidates &&
+                l.source && l.seed);
     EXPECT_EQ(*l.map_path, "training.map");
     EXPECT_EQ(*l.source, "expert:rules");
     EXPECT_EQ(*l.seed, 9u);

@@ -1,0 +1,133 @@
+// foothold study: learning curve and accuracy against expert noise (Section 5), as PNG plots.
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+
+#include "command.h"
+#include "foothold/core/error.h"
+#include "foothold/core/file_util.h"
+#include "foothold/core/parse.h"
+#include "foothold/learn/expert/expert_study.h"
+#include "foothold/learn/pairwise_accuracy.h"
+#include "foothold/map/map_io.h"
+#include "foothold/report/line_plot.h"
+#include "foothold/robot/robot_model.h"
+
+namespace foothold::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct StudyArgs {
+  std::string map_path, out{"study-out"}, robot;
+  std::uint64_t seed{7};
+  int test_groups{500};
+  bool json{false};
+};
+
+constexpr std::array<Rgb, 4> kLegColors{colors::kBlue, colors::kRed, colors::kGreen,
+                                        colors::kOrange};
+
+// Accuracy per leg (test, solid) and the mean training accuracy (dashed) against `x`.
+Image PlotCurve(const std::vector<StudyPoint>& points, const std::string& title,
+                const std::string& x_label, bool train_series_label_noisy) {
+  LinePlot plot(title, x_label, "pairwise accuracy [%]");
+  for (Leg leg : kAllLegs) {
+    LineSeries s;
+    s.name = std::string(LegName(leg)) + " held-out";
+    s.color = kLegColors[static_cast<std::size_t>(LegIndex(leg))];
+    s.marker = MarkerShape::kDot;
+    for (const StudyPoint& p : points) {
+      s.x.push_back(p.x);
+      s.y.push_back(100.0 * p.legs[static_cast<std::size_t>(LegIndex(leg))].test_accuracy);
+    }
+    plot.AddSeries(s);
+  }
+  LineSeries train;
+  train.name = train_series_label_noisy ? "mean training (noisy labels)" : "mean training";
+  train.color = colors::kBlack;
+  train.dashed = true;
+  for (const StudyPoint& p : points) {
+    train.x.push_back(p.x);
+    train.y.push_back(100.0 * p.mean_train_accuracy);
+  }
+  plot.AddSeries(train);
+  // The paper's Table 5 range, for reference.
+  HorizontalBand band;
+  band.y_min = 100.0 * *std::min_element(kPaperTable5Accuracy.begin(), kPaperTable5Accuracy.end());
+  band.y_max = 100.0 * *std::max_element(kPaperTable5Accuracy.begin(), kPaperTable5Accuracy.end());
+  band.label = "paper Table 5";
+  plot.AddHorizontalBand(band);
+  return plot.Render();
+}
+
+std::function<int()> SetupStudy(CLI::App& app) {
+  auto args = std::make_shared<StudyArgs>();
+  app.add_option("MAP", args->map_path, "elevation map of the training terrain")->required();
+  app.add_option("--out", args->out, "folder for the plots and the JSON")->capture_default_str();
+  app.add_option("--seed", args->seed, "seed of the poses, candidates and noise")
+      ->capture_default_str();
+  app.add_option("--test-groups", args->test_groups, "clean held-out groups per leg")
+      ->capture_default_str();
+  app.add_option("--robot", args->robot, "robot model file (JSON or YAML); default the paper's");
+  app.add_flag("--json", args->json, "print one JSON object");
+  app.footer(
+      "Trains the ranking SVM on 50 to 1,000 expert groups per leg (learning curve) and on "
+      "1,000 groups labelled with expert noise 0 to 0.3 (noise curve), and scores each on clean "
+      "held-out groups. Writes learning_curve.png, noise_curve.png and study.json.");
+  return [args] {
+    if (args->test_groups < 10) {
+      throw InputError("--test-groups must be at least 10, got " +
+                       std::to_string(args->test_groups));
+    }
+    const RobotModel model =
+        args->robot.empty() ? RobotModel::Paper() : LoadRobotModel(args->robot);
+    const ElevationMap map = LoadElevationMap(args->map_path);
+    std::error_code ec;
+    fs::create_directories(args->out, ec);
+    if (ec || !fs::is_directory(args->out)) {
+      throw InputError("--out '" + args->out + "' cannot be created as a folder");
+    }
+    ExpertStudyOptions options;
+    options.labeling.groups.seed = args->seed;
+    options.labeling.map_path = args->map_path;
+    options.test_groups = args->test_groups;
+    options.svm.seed = args->seed;
+    const ExpertStudyResult result = RunExpertStudy(model, map, options);
+    PlotCurve(result.learning_curve, "learning curve (expert noise 0)", "groups per leg", false)
+        .SavePng((fs::path(args->out) / "learning_curve.png").string());
+    PlotCurve(result.noise_curve, "accuracy against expert noise (1,000 groups per leg)",
+              "probability of swapping adjacent candidates", true)
+        .SavePng((fs::path(args->out) / "noise_curve.png").string());
+    nlohmann::ordered_json j = ExpertStudyToJson(result);
+    WriteFileAtomically((fs::path(args->out) / "study.json").string(),
+                        [&](std::ostream& o) { o << j.dump(2) << "\n"; }, false);
+    if (args->json) {
+      j["out"] = args->out;
+      PrintJson(j);
+      return 0;
+    }
+    std::cout << std::fixed << std::setprecision(1);
+    std::cout << "learning curve (held-out accuracy, mean over legs):\n";
+    for (const StudyPoint& p : result.learning_curve) {
+      std::cout << "  " << std::setw(5) << p.groups_per_leg
+                << " groups: " << 100.0 * p.mean_test_accuracy << " %  (training "
+                << 100.0 * p.mean_train_accuracy << " %)\n";
+    }
+    std::cout << "noise curve (1,000 groups per leg):\n";
+    for (const StudyPoint& p : result.noise_curve) {
+      std::cout << "  noise " << std::setprecision(2) << p.noise << std::setprecision(1)
+                << ": held-out " << 100.0 * p.mean_test_accuracy << " %, training on noisy labels "
+                << 100.0 * p.mean_train_accuracy << " %\n";
+    }
+    std::cout << "plots: " << (fs::path(args->out) / "learning_curve.png").string() << ", "
+              << (fs::path(args->out) / "noise_curve.png").string() << "\n";
+    return 0;
+  };
+}
+
+FOOTHOLD_COMMAND("study", "learning curve and accuracy against expert noise, as plots", 43,
+                 SetupStudy);
+
+}  // namespace
+}  // namespace foothold::cli

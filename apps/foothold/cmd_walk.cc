@@ -1,0 +1,215 @@
+// foothold walk: the walking experiment of Section 6.2 in the simulator. The robot walks a static
+// crawl gait across a wooden step placed at random ahead of it, mapping the terrain with its own
+// TOF camera, and every trial ends in success or in a classified failure (docs/EXPERIMENT.md).
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "command.h"
+#include "foothold/core/error.h"
+#include "foothold/core/file_util.h"
+#include "foothold/cost/cost_weights.h"
+#include "foothold/walk/experiment.h"
+#include "foothold/walk/walk_figures.h"
+
+namespace foothold::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct WalkCommandOptions {
+  std::string strategy;
+  int trials{100};
+  std::uint64_t seed{1};
+  std::string weights{"default"};
+  std::string out;
+  std::string map{"camera"};
+  std::string noise{"all"};
+  int threads{0};
+  bool json{false};
+};
+
+std::vector<Strategy> ParseStrategies(const std::string& text) {
+  if (text == "all") return {kAllStrategies.begin(), kAllStrategies.end()};
+  return {ParseStrategy(text, "--strategy")};
+}
+
+std::string Percent(double x, int digits = 1) {
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(digits) << 100.0 * x << " %";
+  return out.str();
+}
+
+// A progress bar on stderr: "walk [#########...........]  45/400".
+class ProgressBar {
+ public:
+  explicit ProgressBar(int total) : total_(total) { Draw(0); }
+  void Draw(int done) {
+    constexpr int kWidth = 30;
+    const int filled = total_ > 0 ? done * kWidth / total_ : kWidth;
+    std::string bar(static_cast<std::size_t>(filled), '#');
+    bar.resize(kWidth, '.');
+    std::fprintf(stderr, "\rwalk [%s] %d/%d trials", bar.c_str(), done, total_);
+    if (done == total_) std::fprintf(stderr, "\n");
+    std::fflush(stderr);
+  }
+
+ private:
+  int total_;
+};
+
+// The trial shown in Figs. 14 and 15: the first successful trial of the best strategy (lowest
+// failure rate, the earlier strategy on a tie); trial 0 of the first strategy when none succeeded.
+std::pair<std::size_t, int> FigureTrial(const ExperimentResult& r) {
+  std::size_t best = 0;
+  for (std::size_t s = 1; s < r.summaries.size(); ++s) {
+    if (r.summaries[s].failures < r.summaries[best].failures) best = s;
+  }
+  for (const TrialResult& t : r.trials[best]) {
+    if (t.success) return {best, t.index};
+  }
+  return {0, 0};
+}
+
+void WriteOutputs(const WalkCommandOptions& o, const ExperimentOptions& e,
+                  const CostWeights& weights, const ExperimentResult& r, double wall_s) {
+  // All trials and the summaries.
+  nlohmann::ordered_json all;
+  all["seed"] = o.seed;
+  all["trials_per_strategy"] = o.trials;
+  all["weights"] = o.weights;
+  all["map"] = o.map;
+  all["noise"] = e.trial.noise.EnabledList();
+  all["threads"] = r.threads;
+  all["wall_time_s"] = wall_s;
+  nlohmann::ordered_json summaries = nlohmann::ordered_json::array();
+  for (const StrategySummary& s : r.summaries) summaries.push_back(SummaryToJson(s));
+  all["strategies"] = summaries;
+  nlohmann::ordered_json trials = nlohmann::ordered_json::array();
+  for (const auto& per_strategy : r.trials) {
+    for (const TrialResult& t : per_strategy) trials.push_back(TrialToJson(t));
+  }
+  all["trials"] = trials;
+  WriteFileAtomically((fs::path(o.out) / "trials.json").string(),
+                      [&](std::ostream& out) { out << all.dump(1) << "\n"; });
+
+  // Fig. 16 over every strategy run.
+  RenderFailureRateFigure(r.summaries,
+                          "Fig. 16: failures, " + std::to_string(o.trials) + " trials each")
+      .SavePng((fs::path(o.out) / "fig16_failure_rates.png").string());
+
+  // Figs. 14 and 15 for one trial, run again with its record (the same seed gives the same run).
+  const auto [s, index] = FigureTrial(r);
+  const Strategy strategy = r.summaries[s].strategy;
+  const TrialScene scene = MakeTrialScene(o.seed, index, e.trial.placement);
+  TrialRecord record;
+  const TrialResult again = RunTrial(scene, strategy, weights, e.trial, &record);
+  std::ostringstream what;
+  what << " (" << StrategyName(strategy) << ", trial " << index
+       << (again.success ? "" : ", " + std::string(FailureCauseName(again.failure.cause))) << ")";
+  RenderBodyAngleFigure(record, "Fig. 14: trunk roll, pitch" + what.str())
+      .SavePng((fs::path(o.out) / "fig14_body_angles.png").string());
+  RenderFootHeightFigure(record, ComputeCrossingPhases(record, *scene.step),
+                         "Fig. 15: foot z in body frame" + what.str())
+      .SavePng((fs::path(o.out) / "fig15_foot_heights.png").string());
+}
+
+std::function<int()> SetupWalk(CLI::App& app) {
+  auto o = std::make_shared<WalkCommandOptions>();
+  app.add_option("--strategy", o->strategy, "static, line, rect, rect+check or all")->required();
+  app.add_option("--trials", o->trials, "trials per strategy (default 100)");
+  app.add_option("--seed", o->seed, "seed of the step placements and sensor noise (default 1)");
+  app.add_option("--weights", o->weights,
+                 "cost weights: a weights file, 'paper' (Table 4) or 'default' (default)");
+  app.add_option("--out", o->out, "folder for trials.json and the figures (Figs. 14-16)");
+  app.add_option("--map", o->map,
+                 "map the robot plans on: camera (its own TOF camera, default), prior (one scan "
+                 "before the walk) or exact (the terrain sampled; for debugging)");
+  app.add_option("--noise", o->noise,
+                 "camera noise: comma list of none, range, mixed, dropout, all (default all)");
+  app.add_option("--threads", o->threads, "worker threads (default: one per core)");
+  app.add_flag("--json", o->json, "print one JSON object");
+  app.footer(
+      "Each trial places the 30 x 10 cm step at a seeded random distance and yaw ahead of the "
+      "robot, which walks a static crawl gait across it. Failures: edge (a stance foot slides or "
+      "rests on an edge), collision (a leg touches the step), fall, stuck. The same seed gives the "
+      "same result with any thread count. See docs/EXPERIMENT.md.");
+  return [o]() {
+    ExperimentOptions e;
+    e.strategies = ParseStrategies(o->strategy);
+    if (o->trials < 1) {
+      throw InputError("--trials must be at least 1, got " + std::to_string(o->trials));
+    }
+    if (o->threads < 0) {
+      throw InputError("--threads must be >= 0, got " + std::to_string(o->threads));
+    }
+    e.trials = o->trials;
+    e.seed = o->seed;
+    e.threads = o->threads;
+    e.trial.map_source = ParseMapSource(o->map, "--map");
+    e.trial.noise = TofNoiseOptions::Parse(o->noise, "--noise");
+    bool needs_weights = false;
+    for (const Strategy s : e.strategies) needs_weights = needs_weights || s != Strategy::kStatic;
+    const CostWeights weights = needs_weights ? LoadWeightsOrPreset(o->weights) : CostWeights{};
+    if (!o->out.empty()) {
+      std::error_code ec;
+      fs::create_directories(o->out, ec);
+      if (ec || !fs::is_directory(o->out)) {
+        throw InputError("--out '" + o->out + "' cannot be created as a folder");
+      }
+    }
+
+    const auto t0 = std::chrono::steady_clock::now();
+    ProgressBar bar(static_cast<int>(e.strategies.size()) * e.trials);
+    const ExperimentResult r = RunExperiment(e, weights, [&bar](int done, int) { bar.Draw(done); });
+    const double wall_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::fprintf(stderr, "walk: %zu strategies x %d trials in %.1f s on %d threads\n",
+                 e.strategies.size(), e.trials, wall_s, r.threads);
+    if (!o->out.empty()) WriteOutputs(*o, e, weights, r, wall_s);
+
+    if (o->json) {
+      if (r.summaries.size() == 1) {
+        PrintJson(SummaryToJson(r.summaries.front()));
+      } else {
+        nlohmann::ordered_json list = nlohmann::ordered_json::array();
+        for (const StrategySummary& s : r.summaries) list.push_back(SummaryToJson(s));
+        PrintJson(nlohmann::ordered_json{{"strategies", list}});
+      }
+      return 0;
+    }
+    std::cout << "walking across the step (Section 6.2), " << e.trials
+              << " trials per strategy, seed " << o->seed << ", map " << o->map << ", noise "
+              << e.trial.noise.EnabledList() << "\n";
+    for (const StrategySummary& s : r.summaries) {
+      const auto ci = s.ci95();
+      std::cout << std::left << std::setw(11) << StrategyName(s.strategy) << std::right << " "
+                << s.failures << "/" << s.trials << " failed (" << Percent(s.failure_rate())
+                << ", 95 % CI " << Percent(ci.first) << " - " << Percent(ci.second) << "):";
+      for (const FailureCause c : kFailureCauses) {
+        std::cout << " " << FailureCauseName(c) << " " << s.count(c);
+      }
+      if (const std::optional<double> paper = PaperFailureRate(s.strategy)) {
+        std::cout << "; paper " << Percent(*paper, 0);
+      }
+      std::cout << "\n";
+    }
+    if (!o->out.empty()) {
+      std::cout << "wrote " << (fs::path(o->out) / "trials.json").string()
+                << " and fig14_body_angles.png, fig15_foot_heights.png, fig16_failure_rates.png\n";
+    }
+    return 0;
+  };
+}
+
+}  // namespace
+
+FOOTHOLD_COMMAND("walk", "walking trials across a random step (Section 6.2)", 60, SetupWalk);
+
+}  // namespace foothold::cli

@@ -1,0 +1,96 @@
+// Runs the built `foothold` program (FOOTHOLD_CLI) for `walk`.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace foothold {
+namespace {
+
+struct CliRun {
+  int status = -1;  // exit status
+  std::string out;  // stdout
+  std::string err;  // stderr
+};
+
+CliRun RunCli(const std::string& args) {
+  static int counter = 0;
+  const std::string err_path = ::testing::TempDir() + "walk_cli_stderr_" +
+                               std::to_string(::getpid()) + "_" + std::to_string(++counter) +
+                               ".txt";
+  const std::string cmd = std::string("'") + FOOTHOLD_CLI + "' " + args + " 2>'" + err_path + "'";
+  CliRun run;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (pipe == nullptr) return run;
+  std::array<char, 4096> buf{};
+  std::size_t n = 0;
+  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) run.out.append(buf.data(), n);
+  const int raw = pclose(pipe);
+  run.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  if (FILE* f = fopen(err_path.c_str(), "r")) {
+    while ((n = fread(buf.data(), 1, buf.size(), f)) > 0) run.err.append(buf.data(), n);
+    fclose(f);
+  }
+  std::remove(err_path.c_str());
+  return run;
+}
+
+TEST(WalkCli, JsonSummaryAndOutputFolder) {
+  const std::string dir = ::testing::TempDir() + "walk_cli_out_" + std::to_string(::getpid());
+  const CliRun r =
+      RunCli("walk --strategy static --trials 2 --seed 3 --threads 2 --out '" + dir + "' --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["strategy"], "static");
+  EXPECT_EQ(j["trials"].get<int>(), 2);
+  const int failures = j["failures"].get<int>();
+  EXPECT_DOUBLE_EQ(j["failure_rate"].get<double>(), failures / 2.0);
+  ASSERT_EQ(j["ci95"].size(), 2u);
+  EXPECT_LE(j["ci95"][0].get<double>(), failures / 2.0);
+  EXPECT_GE(j["ci95"][1].get<double>(), failures / 2.0);
+  int by_cause = 0;
+  for (const char* cause : {"edge", "collision", "fall", "stuck"}) {
+    ASSERT_TRUE(j["by_cause"].contains(cause)) << cause;
+    by_cause += j["by_cause"][cause].get<int>();
+  }
+  EXPECT_EQ(by_cause, failures);
+  EXPECT_DOUBLE_EQ(j["paper_failure_rate"].get<double>(), 0.69);
+  // The progress bar went to stderr and ends at 2/2.
+  EXPECT_NE(r.err.find("2/2 trials"), std::string::npos) << r.err;
+
+  for (const char* png : {"fig14_body_angles.png", "fig15_foot_heights.png",
+                          "fig16_failure_rates.png"}) {
+    EXPECT_GT(std::filesystem::file_size(std::filesystem::path(dir) / png), 1000u) << png;
+  }
+  std::ifstream in(std::filesystem::path(dir) / "trials.json");
+  const auto all = nlohmann::json::parse(in);
+  ASSERT_EQ(all["trials"].size(), 2u);
+  EXPECT_EQ(all["trials"][1]["index"].get<int>(), 1);
+  EXPECT_EQ(all["strategies"][0]["failures"].get<int>(), failures);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(WalkCli, BadOptionsNameTheOption) {
+  const CliRun a = RunCli("walk --strategy sprint --trials 1");
+  EXPECT_EQ(a.status, 1);
+  EXPECT_NE(a.err.find("--strategy"), std::string::npos) << a.err;
+  EXPECT_NE(a.err.find("sprint"), std::string::npos) << a.err;
+  const CliRun b = RunCli("walk --strategy rect --trials 0");
+  EXPECT_EQ(b.status, 1);
+  EXPECT_NE(b.err.find("--trials"), std::string::npos) << b.err;
+  const CliRun c = RunCli("walk --strategy rect --trials 1 --weights /nonexistent/w.json");
+  EXPECT_EQ(c.status, 1);
+  EXPECT_NE(c.err.find("/nonexistent/w.json"), std::string::npos) << c.err;
+  const CliRun d = RunCli("walk --strategy rect --trials 1 --map lidar");
+  EXPECT_EQ(d.status, 1);
+  EXPECT_NE(d.err.find("--map"), std::string::npos) << d.err;
+}
+
+}  // namespace
+}  // namespace foothold
