@@ -1,4 +1,5 @@
 // foothold study: learning curve and accuracy against expert noise (Section 5), as PNG plots.
+#include <cmath>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
@@ -22,8 +23,23 @@ struct StudyArgs {
   std::string map_path, out{"study-out"}, robot;
   std::uint64_t seed{7};
   int test_groups{500};
+  std::string group_counts{"50,100,200,500,1000"};
+  std::string noise_levels{"0,0.05,0.1,0.2,0.3"};
+  int noise_groups{1000};
   bool json{false};
 };
+
+std::vector<std::string> SplitList(const std::string& text) {
+  std::vector<std::string> parts;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = text.find(',', start);
+    parts.push_back(
+        text.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+    if (comma == std::string::npos) return parts;
+    start = comma + 1;
+  }
+}
 
 constexpr std::array<Rgb, 4> kLegColors{colors::kBlue, colors::kRed, colors::kGreen,
                                         colors::kOrange};
@@ -69,6 +85,13 @@ std::function<int()> SetupStudy(CLI::App& app) {
       ->capture_default_str();
   app.add_option("--test-groups", args->test_groups, "clean held-out groups per leg")
       ->capture_default_str();
+  app.add_option("--group-counts", args->group_counts,
+                 "training groups per leg of the learning curve's points")
+      ->capture_default_str();
+  app.add_option("--noise-levels", args->noise_levels, "expert noise of the noise curve's points")
+      ->capture_default_str();
+  app.add_option("--noise-groups", args->noise_groups, "training groups per leg of the noise curve")
+      ->capture_default_str();
   app.add_option("--robot", args->robot, "robot model file (JSON or YAML); default the paper's");
   app.add_flag("--json", args->json, "print one JSON object");
   app.footer(
@@ -92,6 +115,22 @@ std::function<int()> SetupStudy(CLI::App& app) {
     options.labeling.groups.seed = args->seed;
     options.labeling.map_path = args->map_path;
     options.test_groups = args->test_groups;
+    options.noise_curve_groups = args->noise_groups;
+    options.group_counts.clear();
+    for (const std::string& part : SplitList(args->group_counts)) {
+      const double v = ParseNumber(part, "--group-counts");
+      if (v != std::floor(v) || v < 10) {
+        throw InputError("--group-counts: '" + part + "' is not a whole number of at least 10");
+      }
+      options.group_counts.push_back(static_cast<int>(v));
+    }
+    options.noise_levels.clear();
+    for (const std::string& part : SplitList(args->noise_levels)) {
+      const double v = ParseNumber(part, "--noise-levels");
+      if (v < 0.0 || v > 1.0) throw InputError("--noise-levels: '" + part + "' is not in [0, 1]");
+      options.noise_levels.push_back(v);
+    }
+    options.Validate();
     options.svm.seed = args->seed;
     const ExpertStudyResult result = RunExpertStudy(model, map, options);
     PlotCurve(result.learning_curve, "learning curve (expert noise 0)", "groups per leg", false)
@@ -114,7 +153,7 @@ std::function<int()> SetupStudy(CLI::App& app) {
                 << " groups: " << 100.0 * p.mean_test_accuracy << " %  (training "
                 << 100.0 * p.mean_train_accuracy << " %)\n";
     }
-    std::cout << "noise curve (1,000 groups per leg):\n";
+    std::cout << "noise curve (" << args->noise_groups << " groups per leg):\n";
     for (const StudyPoint& p : result.noise_curve) {
       std::cout << "  noise " << std::setprecision(2) << p.noise << std::setprecision(1)
                 << ": held-out " << 100.0 * p.mean_test_accuracy << " %, training on noisy labels "
