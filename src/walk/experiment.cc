@@ -19,7 +19,10 @@ std::pair<double, double> WilsonInterval95(int successes, int n) {
   const double z2n = z * z / n;
   const double center = (p + 0.5 * z2n) / (1.0 + z2n);
   const double half = z * std::sqrt(p * (1.0 - p) / n + z * z / (4.0 * n * n)) / (1.0 + z2n);
-  return {std::max(0.0, center - half), std::min(1.0, center + half)};
+  // The bounds are exactly 0 and 1 at the extremes (the formula leaves a rounding residue).
+  const double lo = successes == 0 ? 0.0 : std::max(0.0, center - half);
+  const double hi = successes == n ? 1.0 : std::min(1.0, center + half);
+  return {lo, hi};
 }
 
 void ExperimentOptions::Validate() const {

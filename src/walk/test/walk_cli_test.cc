@@ -64,8 +64,8 @@ TEST(WalkCli, JsonSummaryAndOutputFolder) {
   // The progress bar went to stderr and ends at 2/2.
   EXPECT_NE(r.err.find("2/2 trials"), std::string::npos) << r.err;
 
-  for (const char* png : {"fig14_body_angles.png", "fig15_foot_heights.png",
-                          "fig16_failure_rates.png"}) {
+  for (const char* png :
+       {"fig14_body_angles.png", "fig15_foot_heights.png", "fig16_failure_rates.png"}) {
     EXPECT_GT(std::filesystem::file_size(std::filesystem::path(dir) / png), 1000u) << png;
   }
   std::ifstream in(std::filesystem::path(dir) / "trials.json");

@@ -111,7 +111,7 @@ TEST(Experiment, WilsonIntervalMatchesTheClosedForm) {
   EXPECT_NEAR(zero.second, 0.277533, 1e-5);
   const auto all = WilsonInterval95(10, 10);
   EXPECT_NEAR(all.first, 0.722467, 1e-5);
-  EXPECT_NEAR(all.second, 1.0, 1e-12);
+  EXPECT_EQ(all.second, 1.0);
 }
 
 TEST(Experiment, PlacementsDependOnSeedAndIndexOnlyAndStayInTheRange) {
