@@ -33,6 +33,7 @@ function(foothold_add_test name)
   endif()
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main Threads::Threads)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/testing)
   target_compile_definitions(${name} PRIVATE
     FOOTHOLD_SHARED_DATA_DIR="${FOOTHOLD_SHARED_DATA_DIR}"
     FOOTHOLD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

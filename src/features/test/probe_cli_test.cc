@@ -1,7 +1,7 @@
 // Runs the built `foothold probe` (FOOTHOLD_CLI) on a saved map and checks it against the library.
 #include <gtest/gtest.h>
-#include <unistd.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cmath>
@@ -13,37 +13,14 @@
 #include "foothold/features/feature_vector.h"
 #include "foothold/map/elevation_map.h"
 #include "foothold/map/map_io.h"
+#include "foothold_testing/cli_run.h"
 #include "test_clouds.h"
 
 namespace foothold {
 namespace {
 
-struct CliRun {
-  int status = -1;
-  std::string out, err;
-};
-
-CliRun RunCli(const std::string& args) {
-  static int counter = 0;
-  const std::string err_path =
-      ::testing::TempDir() + "probe_cli_stderr_" + std::to_string(::getpid()) + "_" +
-      std::to_string(++counter) + ".txt";
-  const std::string cmd = std::string("'") + FOOTHOLD_CLI + "' " + args + " 2>'" + err_path + "'";
-  CliRun run;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (pipe == nullptr) return run;
-  std::array<char, 4096> buf{};
-  std::size_t n = 0;
-  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) run.out.append(buf.data(), n);
-  const int raw = pclose(pipe);
-  run.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  if (FILE* f = fopen(err_path.c_str(), "r")) {
-    while ((n = fread(buf.data(), 1, buf.size(), f)) > 0) run.err.append(buf.data(), n);
-    fclose(f);
-  }
-  std::remove(err_path.c_str());
-  return run;
-}
+using ::foothold::testing::CliRun;
+using ::foothold::testing::RunCli;
 
 // A plane rising 15 degrees along +y, 2x2 points per 1 cm cell over [0, 3] x [0, 3] m, saved.
 class ProbeCli : public ::testing::Test {

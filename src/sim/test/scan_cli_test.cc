@@ -1,7 +1,7 @@
 // Runs the built `foothold` program (FOOTHOLD_CLI) for `scan`.
 #include <gtest/gtest.h>
-#include <unistd.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -10,37 +10,13 @@
 #include <string>
 
 #include "foothold/io/point_cloud_io.h"
+#include "foothold_testing/cli_run.h"
 
 namespace foothold {
 namespace {
 
-struct CliRun {
-  int status = -1;  // exit status
-  std::string out;  // stdout
-  std::string err;  // stderr
-};
-
-CliRun RunCli(const std::string& args) {
-  static int counter = 0;
-  const std::string err_path =
-      ::testing::TempDir() + "scan_cli_stderr_" + std::to_string(::getpid()) + "_" +
-      std::to_string(++counter) + ".txt";
-  const std::string cmd = std::string("'") + FOOTHOLD_CLI + "' " + args + " 2>'" + err_path + "'";
-  CliRun run;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (pipe == nullptr) return run;
-  std::array<char, 4096> buf{};
-  std::size_t n = 0;
-  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) run.out.append(buf.data(), n);
-  const int raw = pclose(pipe);
-  run.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  if (FILE* f = fopen(err_path.c_str(), "r")) {
-    while ((n = fread(buf.data(), 1, buf.size(), f)) > 0) run.err.append(buf.data(), n);
-    fclose(f);
-  }
-  std::remove(err_path.c_str());
-  return run;
-}
+using ::foothold::testing::CliRun;
+using ::foothold::testing::RunCli;
 
 TEST(ScanCli, JsonCountsMatchTheWrittenCloud) {
   const std::string out = ::testing::TempDir() + "scan_cli_step.pcd";

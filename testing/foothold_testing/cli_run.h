@@ -1,0 +1,46 @@
+#pragma once
+/// @file
+/// Runs the built `foothold` program (FOOTHOLD_CLI, a compile definition of every test) from a
+/// test and captures its exit status, stdout and stderr.
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <string>
+
+namespace foothold::testing {
+
+/// What one run of the CLI gave.
+struct CliRun {
+  int status = -1;  ///< Exit status; -1 when the program did not exit normally.
+  std::string out;  ///< Standard output.
+  std::string err;  ///< Standard error.
+};
+
+/// Runs `foothold ARGS` through the shell. stderr goes to a temporary file named by the process
+/// id and a counter: ctest runs the tests of one binary in parallel processes.
+inline CliRun RunCli(const std::string& args) {
+  static int counter = 0;
+  const std::string err_path = ::testing::TempDir() + "foothold_cli_stderr_" +
+                               std::to_string(::getpid()) + "_" + std::to_string(++counter) +
+                               ".txt";
+  const std::string cmd = std::string("'") + FOOTHOLD_CLI + "' " + args + " 2>'" + err_path + "'";
+  CliRun run;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (pipe == nullptr) return run;
+  std::array<char, 4096> buf{};
+  std::size_t n = 0;
+  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) run.out.append(buf.data(), n);
+  const int raw = pclose(pipe);
+  run.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  if (FILE* f = fopen(err_path.c_str(), "r")) {
+    while ((n = fread(buf.data(), 1, buf.size(), f)) > 0) run.err.append(buf.data(), n);
+    fclose(f);
+  }
+  std::remove(err_path.c_str());
+  return run;
+}
+
+}  // namespace foothold::testing
