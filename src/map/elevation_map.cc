@@ -1,5 +1,6 @@
 #include "foothold/map/elevation_map.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -11,6 +12,75 @@ namespace foothold {
 namespace {
 // DESIGN.md 3.3: the epsilon that puts 1.98 m into cell 198 at 1 cm cells (Table 6).
 constexpr double kIndexEpsilon = 1e-9;
+
+// The cell (i, j) of world point (x, y) on grid g, as GridGeometry::CellAt finds it; false outside
+// the grid. floor(u) >= 0 iff u >= 0 and floor(u) < n iff u < n for an integer n, and for u >= 0
+// the conversion to int truncates, which is floor: the same cell without calling floor().
+inline bool CellOf(const GridGeometry& g, double x, double y, int& i, int& j) {
+  const double u = (x - g.origin.x()) / g.resolution + kIndexEpsilon;
+  const double v = (y - g.origin.y()) / g.resolution + kIndexEpsilon;
+  if (!(u >= 0.0 && v >= 0.0 && u < g.cols && v < g.rows)) return false;
+  i = static_cast<int>(u);
+  j = static_cast<int>(v);
+  return true;
+}
+
+// Adds point p_W to moments m of its cell (i, j): x, y relative to the cell centre
+// (GridGeometry::CellCenter), z relative to z_ref.
+inline void AddToMoments(const GridGeometry& g, double z_ref, int i, int j,
+                         const Eigen::Vector3d& p_W, CellMoments& m) {
+  const double x = p_W.x() - (g.origin.x() + (i + 0.5) * g.resolution);
+  const double y = p_W.y() - (g.origin.y() + (j + 0.5) * g.resolution);
+  const double z = p_W.z() - z_ref;
+  ++m.count;
+  m.sx += x;
+  m.sy += y;
+  m.sz += z;
+  m.sxx += x * x;
+  m.sxy += x * y;
+  m.sxz += x * z;
+  m.syy += y * y;
+  m.syz += y * z;
+  m.szz += z * z;
+}
+
+// Adds a stream of points to the cells of a map with the moments of the current cell held in
+// registers: consecutive points of a scan mostly share a cell, and the sums of each cell still
+// take its points one by one in stream order, as ElevationMap::AddPoint would.
+class MomentStream {
+ public:
+  MomentStream(const GridGeometry& g, double z_ref, std::vector<CellMoments>& cells)
+      : g_(g), z_ref_(z_ref), cells_(cells) {}
+  ~MomentStream() { Flush(); }
+
+  /// AddPoint: false (and nothing added) outside the grid.
+  bool Add(const Eigen::Vector3d& p_W) {
+    int i, j;
+    if (!CellOf(g_, p_W.x(), p_W.y(), i, j)) return false;
+    const std::size_t k = static_cast<std::size_t>(j) * static_cast<std::size_t>(g_.cols) +
+                          static_cast<std::size_t>(i);
+    if (k != current_) {
+      Flush();
+      current_ = k;
+      m_ = cells_[k];
+    }
+    AddToMoments(g_, z_ref_, i, j, p_W, m_);
+    return true;
+  }
+  void Flush() {
+    if (current_ != kNone) cells_[current_] = m_;
+    current_ = kNone;
+  }
+
+ private:
+  static constexpr std::size_t kNone = static_cast<std::size_t>(-1);
+  const GridGeometry& g_;
+  double z_ref_;
+  std::vector<CellMoments>& cells_;
+  std::size_t current_{kNone};
+  CellMoments m_;
+};
+
 }  // namespace
 
 CellIndex GridGeometry::UncheckedCellAt(const Eigen::Vector2d& p_W) const {
@@ -19,10 +89,9 @@ CellIndex GridGeometry::UncheckedCellAt(const Eigen::Vector2d& p_W) const {
 }
 
 std::optional<CellIndex> GridGeometry::CellAt(const Eigen::Vector2d& p_W) const {
-  const double fi = std::floor((p_W.x() - origin.x()) / resolution + kIndexEpsilon);
-  const double fj = std::floor((p_W.y() - origin.y()) / resolution + kIndexEpsilon);
-  if (!(fi >= 0.0 && fj >= 0.0 && fi < cols && fj < rows)) return std::nullopt;
-  return CellIndex{static_cast<int>(fi), static_cast<int>(fj)};
+  CellIndex c;
+  if (!CellOf(*this, p_W.x(), p_W.y(), c.i, c.j)) return std::nullopt;
+  return c;
 }
 
 Eigen::Vector2d GridGeometry::CellCenter(CellIndex c) const {
@@ -36,23 +105,9 @@ ElevationMap::ElevationMap(const GridGeometry& g, double z_ref)
 }
 
 bool ElevationMap::AddPoint(const Eigen::Vector3d& p_W) {
-  const auto c = geometry_.CellAt(p_W.head<2>());
-  if (!c) return false;
-  const Eigen::Vector2d center = geometry_.CellCenter(*c);
-  const double x = p_W.x() - center.x();
-  const double y = p_W.y() - center.y();
-  const double z = p_W.z() - z_ref_;
-  CellMoments& m = cells_[geometry_.Linear(*c)];
-  ++m.count;
-  m.sx += x;
-  m.sy += y;
-  m.sz += z;
-  m.sxx += x * x;
-  m.sxy += x * y;
-  m.sxz += x * z;
-  m.syy += y * y;
-  m.syz += y * z;
-  m.szz += z * z;
+  int i, j;
+  if (!CellOf(geometry_, p_W.x(), p_W.y(), i, j)) return false;
+  AddToMoments(geometry_, z_ref_, i, j, p_W, cells_[geometry_.Linear({i, j})]);
   return true;
 }
 
@@ -111,30 +166,49 @@ MapBuildResult BuildElevationMap(const PointCloud& cloud, const MapOptions& opti
   MapBuildStats stats;
   stats.points_in = cloud.size();
 
-  auto inside_crop = [&](const Eigen::Vector3d& p) {
-    if (!options.crop) return true;
+  // Pass 1 over the cloud: bounds of the kept points (needed for the grid size, Eq. 7). The crop
+  // test is hoisted out of the loop: one loop per case.
+  const auto non_finite = [&](std::size_t k) {
+    const Eigen::Vector3d& p = cloud.points[k];
+    // PointCloud promises finite points; a NaN here would poison the bounds (and the grid size).
+    std::ostringstream out;
+    out << what << " has a non-finite point (" << p.x() << ", " << p.y() << ", " << p.z()
+        << ") at index " << k << "; drop such points before mapping";
+    throw InputError(out.str());
+  };
+  const auto inside_crop = [&](const Eigen::Vector3d& p) {
     const auto& b = *options.crop;
     return p.x() >= b[0] && p.x() <= b[1] && p.y() >= b[2] && p.y() <= b[3] && p.z() >= b[4] &&
            p.z() <= b[5];
   };
-  // Pass 1 over the cloud: bounds of the kept points (needed for the grid size, Eq. 7).
-  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
-  Eigen::Vector3d hi = -lo;
+  double lo_x = std::numeric_limits<double>::infinity(), lo_y = lo_x, lo_z = lo_x;
+  double hi_x = -lo_x, hi_y = -lo_x, hi_z = -lo_x;
   std::size_t kept = 0;
-  for (std::size_t k = 0; k < cloud.size(); ++k) {
-    const Eigen::Vector3d& p = cloud.points[k];
-    // PointCloud promises finite points; a NaN here would poison the bounds (and the grid size).
-    if (!p.allFinite()) {
-      std::ostringstream out;
-      out << what << " has a non-finite point (" << p.x() << ", " << p.y() << ", " << p.z()
-          << ") at index " << k << "; drop such points before mapping";
-      throw InputError(out.str());
+  const auto extend = [&](const Eigen::Vector3d& p) {
+    lo_x = std::min(lo_x, p.x());
+    lo_y = std::min(lo_y, p.y());
+    lo_z = std::min(lo_z, p.z());
+    hi_x = std::max(hi_x, p.x());
+    hi_y = std::max(hi_y, p.y());
+    hi_z = std::max(hi_z, p.z());
+  };
+  if (!options.crop) {
+    for (std::size_t k = 0; k < cloud.size(); ++k) {
+      const Eigen::Vector3d& p = cloud.points[k];
+      if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z())) non_finite(k);
+      extend(p);
     }
-    if (!inside_crop(p)) continue;
-    ++kept;
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
+    kept = cloud.size();
+  } else {
+    for (std::size_t k = 0; k < cloud.size(); ++k) {
+      const Eigen::Vector3d& p = cloud.points[k];
+      if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z())) non_finite(k);
+      if (!inside_crop(p)) continue;
+      ++kept;
+      extend(p);
+    }
   }
+  const Eigen::Vector3d lo(lo_x, lo_y, lo_z), hi(hi_x, hi_y, hi_z);
   stats.dropped_crop = cloud.size() - kept;
   if (kept == 0)
     throw InputError("the crop box keeps none of the " + std::to_string(cloud.size()) +
@@ -162,13 +236,19 @@ MapBuildResult BuildElevationMap(const PointCloud& cloud, const MapOptions& opti
   // z_ref: a round value near the data, so local z stays small and the file is readable.
   const double z_ref = std::floor(lo.z());
   ElevationMap map(g, z_ref);
-  for (const auto& p : cloud.points) {
-    if (!inside_crop(p)) continue;
-    if (map.AddPoint(p)) {
-      ++stats.points_used;
+  {
+    // Pass 2: every kept point into its cell (AddPoint, with the current cell in registers).
+    MomentStream stream(map.geometry(), z_ref, map.mutable_moments());
+    std::size_t used = 0;
+    if (!options.crop) {
+      for (const auto& p : cloud.points) used += stream.Add(p);
     } else {
-      ++stats.dropped_outside;
+      for (const auto& p : cloud.points) {
+        if (inside_crop(p)) used += stream.Add(p);
+      }
     }
+    stats.points_used = used;
+    stats.dropped_outside = kept - used;
   }
   return {std::move(map), stats};
 }

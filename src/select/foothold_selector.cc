@@ -4,10 +4,10 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
-#include <unordered_map>
 
 #include "foothold/core/error.h"
 #include "foothold/features/cell_disk.h"
+#include "foothold/features/region_features.h"
 #include "foothold/robot/default_footholds.h"
 #include "foothold/robot/kinematics.h"
 
@@ -32,10 +32,141 @@ void RequireNonNegative(double value, const char* option) {
   }
 }
 
-// Key of a cell for hash lookups (cells of one region are few).
-std::int64_t CellKey(CellIndex c) {
-  return (static_cast<std::int64_t>(c.j) << 32) ^ static_cast<std::uint32_t>(c.i);
+// The reachability test of the selection, LegIkWorld(...).ok(), answered without the full inverse
+// kinematics where the answer is certain. LegIkWorld's first solution is the side-sway branch
+// with the leg below the Z1 axis and the knee angle gamma = +acos(...) in [0, 180] deg; when that
+// solution lies inside all three Table 2 ranges by kMarginRad, far beyond the rounding by which
+// this arithmetic and LegIkWorld's differ (about 1e-15 rad away from the singular configurations,
+// which are left to LegIkWorld), LegIkWorld finds it too and answers "reachable". Beyond the
+// straight leg (d + e, with margin) no branch has a solution and the answer is "unreachable".
+// Everything else goes to LegIkWorld, so the verdict is LegIkWorld's in every case.
+class ReachabilityTest {
+ public:
+  ReachabilityTest(const RobotModel& model, Leg leg, const BodyPose2& pose, double body_z_W)
+      : model_(model), leg_(leg), pose_(pose), body_z_W_(body_z_W) {
+    cos_h_ = std::cos(pose.heading_rad);
+    sin_h_ = std::sin(pose.heading_rad);
+    hip_B_ = HipPositionInBody(model, leg);
+    mirror_ = HipMirror(leg);
+    const auto sector = [&](const JointRange& r, Sector& out) {
+      // The angle test below needs a range narrower than half a turn; others go to LegIkWorld.
+      if (!(r.max_deg - r.min_deg < 179.0)) return false;
+      out.cos_lo = std::cos(DegToRad(r.min_deg));
+      out.sin_lo = std::sin(DegToRad(r.min_deg));
+      out.cos_hi = std::cos(DegToRad(r.max_deg));
+      out.sin_hi = std::sin(DegToRad(r.max_deg));
+      return true;
+    };
+    enabled_ = sector(model.alpha_deg, alpha_) && sector(model.beta_deg, beta_) &&
+               sector(model.gamma_deg, gamma_);
+    // Squared bounds on the distance L from the hip joint: beyond the straight leg d + e with
+    // margin no branch reaches; the closed form is used within [|d - e|, d + e] less margins.
+    const double straight = model.d + model.e, folded = std::abs(model.d - model.e);
+    out_of_reach2_ = (straight + kMarginM) * (straight + kMarginM);
+    reach2_ = (straight - kMarginM) * (straight - kMarginM);
+    inner2_ = (folded + kMarginM) * (folded + kMarginM);
+    inv_2de_ = 1.0 / (2.0 * model.d * model.e);
+  }
+
+  /// For the feet (x[q], y[q], z[q]) in the world frame [m]: quick[q] = 1 when
+  /// LegIkWorld(model, leg, pose, body_z_W, foot).ok() is certainly true, 0 when it is certainly
+  /// false, -1 when only LegIkWorld can tell. One pass of array arithmetic over all the feet.
+  void Quick(const Eigen::ArrayXd& x, const Eigen::ArrayXd& y, const Eigen::ArrayXd& z,
+             signed char* quick) const {
+    const Eigen::Index n = x.size();
+    if (!enabled_) {
+      std::fill_n(quick, n, static_cast<signed char>(-1));
+      return;
+    }
+    // WorldToBody, then BodyToHip.
+    const Eigen::ArrayXd dx = x - pose_.p_W_center.x(), dy = y - pose_.p_W_center.y();
+    const Eigen::ArrayXd X = mirror_.x() * ((cos_h_ * dx + sin_h_ * dy) - hip_B_.x());
+    const Eigen::ArrayXd Y = mirror_.y() * ((-sin_h_ * dx + cos_h_ * dy) - hip_B_.y());
+    const Eigen::ArrayXd Z = mirror_.z() * ((z - body_z_W_) - hip_B_.z());
+    const Eigen::ArrayXd s = (Y * Y + Z * Z).sqrt();  // distance from the side-sway axis Z1
+    const double d = model_.d, e = model_.e;
+    const Eigen::ArrayXd rho = s - model_.c;      // in the leg plane, from the hip joint
+    const Eigen::ArrayXd L2 = X * X + rho * rho;  // squared distance from the hip joint
+    const Eigen::ArrayXd cos_gamma = (d * d + e * e - L2) * inv_2de_;
+    const Eigen::ArrayXd sin_gamma = (1.0 - cos_gamma * cos_gamma).max(0.0).sqrt();
+    // beta = atan2(rho, X) - atan2(e sin gamma, d - e cos gamma): the direction of the product
+    // of (X, rho) and the conjugate of (d - e cos gamma, e sin gamma).
+    const Eigen::ArrayXd p = d - e * cos_gamma, q = e * sin_gamma;
+    const Eigen::ArrayXd bx = X * p + rho * q, by = rho * p - X * q;
+    using Flags = Eigen::Array<bool, Eigen::Dynamic, 1>;
+    const Flags axis = s > kMarginM;  // away from the side-sway axis (alpha defined)
+    // The other branch has |rho| = s + c >= |s - c|: farther still.
+    const Flags beyond = axis && L2 > out_of_reach2_;
+    const Flags in_alpha = alpha_.Contains(-Z, Y);
+    const Flags in_gamma = gamma_.Contains(cos_gamma, sin_gamma);
+    const Flags in_beta = beta_.Contains(bx, by);
+    const Flags inside = axis && L2 < reach2_ && L2 > inner2_ && in_alpha && in_gamma && in_beta;
+    for (Eigen::Index k = 0; k < n; ++k) {
+      quick[k] = inside[k] ? 1 : (beyond[k] ? 0 : -1);
+    }
+  }
+
+ private:
+  struct Sector {
+    double cos_lo{1}, sin_lo{0}, cos_hi{1}, sin_hi{0};
+    // Per element: true when the direction (x, y) lies strictly inside [lo, hi] by more than
+    // kMarginRad.
+    Eigen::Array<bool, Eigen::Dynamic, 1> Contains(const Eigen::ArrayXd& x,
+                                                   const Eigen::ArrayXd& y) const {
+      const Eigen::ArrayXd from_lo = cos_lo * y - sin_lo * x;  // |(x, y)| sin(angle - lo)
+      const Eigen::ArrayXd to_hi = x * sin_hi - y * cos_hi;    // |(x, y)| sin(hi - angle)
+      const Eigen::ArrayXd margin2 = kMarginRad * kMarginRad * (x * x + y * y);
+      return from_lo > 0.0 && to_hi > 0.0 && from_lo * from_lo > margin2 && to_hi * to_hi > margin2;
+    }
+  };
+  static constexpr double kMarginRad = 1e-9;  // against a rounding of about 1e-15 rad
+  static constexpr double kMarginM = 1e-6;    // keeps acos and the branch test well conditioned
+
+  const RobotModel& model_;
+  Leg leg_;
+  BodyPose2 pose_;
+  double body_z_W_;
+  double cos_h_{1}, sin_h_{0};
+  Eigen::Vector3d hip_B_, mirror_;
+  Sector alpha_, beta_, gamma_;
+  bool enabled_{false};
+  double out_of_reach2_{0}, reach2_{0}, inner2_{0}, inv_2de_{0};  // [m^2], [m^2], [m^2], [1/m^2]
+};
+
+// ElevationMap::elevation of a valid cell on the map, without its calls: G (Eq. 10).
+double Elevation(const ElevationMap& map, CellIndex c) {
+  const CellMoments& m = map.all_moments()[map.geometry().Linear(c)];
+  return map.z_ref() + m.sz / m.count;
 }
+
+// A dense grid of values over a box of cells, for the circle averaging (cells of the region and
+// the disk's reach around them); `fill` elsewhere.
+class CellGrid {
+ public:
+  CellGrid(int i_min, int j_min, int i_max, int j_max, int margin, double fill)
+      : i0_(i_min - margin),
+        j0_(j_min - margin),
+        w_(i_max - i_min + 1 + 2 * margin),
+        h_(j_max - j_min + 1 + 2 * margin),
+        v_(static_cast<std::size_t>(w_) * static_cast<std::size_t>(h_), fill) {}
+  double& at(CellIndex c) {
+    return v_[static_cast<std::size_t>(c.j - j0_) * static_cast<std::size_t>(w_) +
+              static_cast<std::size_t>(c.i - i0_)];
+  }
+  /// Distance in memory from a cell to the cell `o` away from it.
+  std::ptrdiff_t Offset(CellOffset o) const {
+    return static_cast<std::ptrdiff_t>(o.dj) * w_ + o.di;
+  }
+
+ private:
+  int i0_, j0_, w_, h_;
+  std::vector<double> v_;
+};
+
+LegSelection SelectLeg(const RobotModel& model, const ElevationMap& map, const CostWeights& weights,
+                       const BodyPose2& pose, double body_z_W, Leg leg,
+                       const SelectionOptions& options, const FeatureMap* features,
+                       RegionFeatureEvaluator* evaluator);
 
 }  // namespace
 
@@ -123,10 +254,12 @@ std::vector<CellIndex> CandidateRegionCells(const GridGeometry& grid,
     const CellIndex c_lo = grid.UncheckedCellAt(lo);
     const CellIndex c_hi = grid.UncheckedCellAt(hi);
     for (int j = c_lo.j - 1; j <= c_hi.j + 1; ++j) {
+      const double vy = (grid.origin.y() + (j + 0.5) * grid.resolution) - p_W_default.y();
       for (int i = c_lo.i - 1; i <= c_hi.i + 1; ++i) {
-        const Eigen::Vector2d v = grid.CellCenter({i, j}) - p_W_default;
-        const double x = v.dot(d);
-        const double y = v.dot(l);
+        // v = CellCenter({i, j}) - p_W_default.
+        const double vx = (grid.origin.x() + (i + 0.5) * grid.resolution) - p_W_default.x();
+        const double x = vx * d.x() + vy * d.y();
+        const double y = vx * l.x() + vy * l.y();
         if (x >= -options.behind_m - kTol && x <= options.ahead_m + kTol &&
             std::abs(y) <= options.side_m + kTol) {
           cells.push_back({i, j});
@@ -134,8 +267,12 @@ std::vector<CellIndex> CandidateRegionCells(const GridGeometry& grid,
       }
     }
   }
-  std::sort(cells.begin(), cells.end(),
-            [](CellIndex a, CellIndex b) { return a.j != b.j ? a.j < b.j : a.i < b.i; });
+  const auto row_major = [](CellIndex a, CellIndex b) {
+    return a.j != b.j ? a.j < b.j : a.i < b.i;
+  };
+  if (!std::is_sorted(cells.begin(), cells.end(), row_major)) {  // the rectangle's loop is
+    std::sort(cells.begin(), cells.end(), row_major);
+  }
   return cells;
 }
 
@@ -145,12 +282,18 @@ double BodyHeightOverMap(const RobotModel& model, const ElevationMap& map, const
   double sum = 0.0;
   std::size_t n = 0;
   const double res = map.resolution();
+  const GridGeometry& grid = map.geometry();
+  const auto& moments = map.all_moments();
   // Sample the trunk footprint (2a x 2b, Table 1) on the grid's own spacing.
   for (double x = -model.a; x <= model.a + 1e-12; x += res) {
     for (double y = -model.b; y <= model.b + 1e-12; y += res) {
-      if (auto z = map.ElevationAt(pose.p_W_center + x * d + y * l)) {
-        sum += *z;
-        ++n;
+      // map.ElevationAt, without its two calls.
+      if (const auto c = grid.CellAt(pose.p_W_center + x * d + y * l)) {
+        const CellMoments& m = moments[grid.Linear(*c)];
+        if (m.count > 0) {
+          sum += map.z_ref() + m.sz / m.count;  // Eq. 10
+          ++n;
+        }
       }
     }
   }
@@ -168,6 +311,18 @@ LegSelection SelectLegFoothold(const RobotModel& model, const ElevationMap& map,
                                Leg leg, const SelectionOptions& options,
                                const FeatureMap* features) {
   options.Validate();
+  if (features)
+    return SelectLeg(model, map, weights, pose, body_z_W, leg, options, features, nullptr);
+  RegionFeatureEvaluator evaluator(options.features);
+  return SelectLeg(model, map, weights, pose, body_z_W, leg, options, nullptr, &evaluator);
+}
+
+namespace {
+
+LegSelection SelectLeg(const RobotModel& model, const ElevationMap& map, const CostWeights& weights,
+                       const BodyPose2& pose, double body_z_W, Leg leg,
+                       const SelectionOptions& options, const FeatureMap* features,
+                       RegionFeatureEvaluator* evaluator) {
   const GridGeometry& grid = map.geometry();
   if (features) {
     FOOTHOLD_CHECK(features->geometry().cols == grid.cols && features->geometry().rows == grid.rows,
@@ -177,25 +332,43 @@ LegSelection SelectLegFoothold(const RobotModel& model, const ElevationMap& map,
   out.leg = leg;
   out.p_W_default = DefaultFoothold(model, pose, leg);
   out.region_corners_W = CandidateRectangle(out.p_W_default, pose.heading_rad, options);
+  const std::vector<CellIndex> region =
+      CandidateRegionCells(grid, out.p_W_default, pose.heading_rad, options);
 
-  // 1. Features, cost and exclusions of every region cell.
-  double lo = std::numeric_limits<double>::infinity();
-  double hi = -lo;
-  for (const CellIndex c : CandidateRegionCells(grid, out.p_W_default, pose.heading_rad, options)) {
-    RegionCell rc;
-    rc.cell = c;
-    rc.p_W = grid.CellCenter(c);
-    rc.cost = kNaN;
+  // 1. Features of the region's cells on the map: from `features`, or all at once on demand.
+  std::vector<CellIndex> on_map;
+  on_map.reserve(region.size());
+  for (const CellIndex c : region) {
+    if (grid.Contains(c)) on_map.push_back(c);
+  }
+  std::vector<std::optional<FeatureVector>> xi;
+  if (features) {
+    xi.reserve(on_map.size());
+    for (const CellIndex c : on_map) {
+      xi.push_back(ComputeFeatureVector(map, *features, c, out.p_W_default, pose.heading_rad));
+    }
+  } else {
+    evaluator->Evaluate(map, on_map, out.p_W_default, pose.heading_rad, &xi);
+  }
+
+  // 2. Cost and exclusions of every region cell: validity and curvature first, then the
+  //    reachability of the cells left, all at once (ReachabilityTest::Quick, LegIkWorld where it
+  //    cannot tell), then the cost of the candidates.
+  out.cells.reserve(region.size());
+  std::vector<std::size_t> pending;  // cells whose reachability decides
+  pending.reserve(region.size());
+  std::size_t next = 0;  // into on_map / xi
+  for (std::size_t k = 0; k < region.size(); ++k) {
+    const CellIndex c = region[k];
+    // Every member given: no value-initialisation of the whole cell first.
+    RegionCell& rc = out.cells.emplace_back(
+        RegionCell{c, grid.CellCenter(c), CellVerdict::kInvalid, kNaN, 1.0, 1.0, std::nullopt});
     if (!grid.Contains(c)) {
       ++out.off_map;
-      rc.verdict = CellVerdict::kInvalid;
       ++out.excluded.invalid;
-      out.cells.push_back(rc);
       continue;
     }
-    rc.xi = features
-                ? ComputeFeatureVector(map, *features, c, out.p_W_default, pose.heading_rad)
-                : ComputeFeatureVector(map, c, out.p_W_default, pose.heading_rad, options.features);
+    rc.xi = std::move(xi[next++]);
     if (!rc.xi) {
       rc.verdict = CellVerdict::kInvalid;
       ++out.excluded.invalid;
@@ -203,48 +376,101 @@ LegSelection SelectLegFoothold(const RobotModel& model, const ElevationMap& map,
                (*rc.xi)[kCurvature5cm] > options.curvature_limit) {
       rc.verdict = CellVerdict::kCurvature;
       ++out.excluded.curvature;
-    } else if (options.check_reachability &&
-               !LegIkWorld(model, leg, pose, body_z_W,
-                           Eigen::Vector3d(rc.p_W.x(), rc.p_W.y(), *map.elevation(c)))
-                    .ok()) {
-      rc.verdict = CellVerdict::kUnreachable;
-      ++out.excluded.unreachable;
     } else {
-      rc.verdict = CellVerdict::kCandidate;
-      rc.cost = weights.Cost(leg, *rc.xi);  // Eq. 22
-      lo = std::min(lo, rc.cost);
-      hi = std::max(hi, rc.cost);
-      ++out.candidates;
+      rc.verdict = CellVerdict::kCandidate;  // unless unreachable
+      pending.push_back(k);
     }
-    out.cells.push_back(rc);
+  }
+  if (options.check_reachability) {
+    const ReachabilityTest reachable(model, leg, pose, body_z_W);
+    const auto n = static_cast<Eigen::Index>(pending.size());
+    Eigen::ArrayXd x(n), y(n), z(n);
+    for (Eigen::Index q = 0; q < n; ++q) {
+      const RegionCell& rc = out.cells[pending[static_cast<std::size_t>(q)]];
+      x[q] = rc.p_W.x();
+      y[q] = rc.p_W.y();
+      z[q] = Elevation(map, rc.cell);
+    }
+    std::vector<signed char> quick(pending.size());
+    reachable.Quick(x, y, z, quick.data());
+    for (std::size_t q = 0; q < pending.size(); ++q) {
+      RegionCell& rc = out.cells[pending[q]];
+      const bool ok =
+          quick[q] >= 0
+              ? quick[q] == 1
+              : LegIkWorld(model, leg, pose, body_z_W,
+                           Eigen::Vector3d(rc.p_W.x(), rc.p_W.y(), Elevation(map, rc.cell)))
+                    .ok();
+      if (!ok) {
+        rc.verdict = CellVerdict::kUnreachable;
+        ++out.excluded.unreachable;
+      }
+    }
+  }
+  double lo = std::numeric_limits<double>::infinity();
+  double hi = -lo;
+  for (const std::size_t k : pending) {
+    RegionCell& rc = out.cells[k];
+    if (rc.verdict != CellVerdict::kCandidate) continue;
+    rc.cost = weights.Cost(leg, *rc.xi);  // Eq. 22
+    lo = std::min(lo, rc.cost);
+    hi = std::max(hi, rc.cost);
+    ++out.candidates;
   }
   if (out.candidates == 0) return out;
 
-  // 2. Min-max normalisation inside the region (Section 6.1); excluded cells count as 1.
-  std::unordered_map<std::int64_t, double> normalized;
-  normalized.reserve(out.cells.size() * 2);
+  // 3. Min-max normalisation inside the region (Section 6.1); excluded cells count as 1.
+  const CellDisk disk(options.average_radius_m, grid.resolution);
+  int i_min = region.front().i, i_max = i_min, j_min = region.front().j, j_max = j_min;
+  for (const CellIndex c : region) {
+    i_min = std::min(i_min, c.i);
+    i_max = std::max(i_max, c.i);
+    j_min = std::min(j_min, c.j);
+    j_max = std::max(j_max, c.j);
+  }
+  CellGrid normalized(i_min, j_min, i_max, j_max, disk.reach(), 1.0);
+  std::vector<std::ptrdiff_t> disk_offsets;  // of the disk's cells in `normalized`, in order
+  disk_offsets.reserve(disk.size());
+  for (const CellOffset& o : disk.offsets()) disk_offsets.push_back(normalized.Offset(o));
   for (RegionCell& rc : out.cells) {
     if (rc.verdict == CellVerdict::kCandidate) {
       rc.normalized = hi > lo ? (rc.cost - lo) / (hi - lo) : 0.0;
     } else {
       rc.normalized = 1.0;
     }
-    normalized[CellKey(rc.cell)] = rc.normalized;
+    normalized.at(rc.cell) = rc.normalized;
   }
 
-  // 3. Average over the circle around each candidate; cells outside the region count as 1
+  // 4. Average over the circle around each candidate; cells outside the region count as 1
   //    ("the costs of candidate footholds outside all the rectangles are set to ... 1", Sec. 6.1).
-  const CellDisk disk(options.average_radius_m, grid.resolution);
+  //    Four candidates at a time, each summed in the disk's order: independent chains.
+  std::vector<std::size_t> candidates;
+  candidates.reserve(static_cast<std::size_t>(out.candidates));
+  for (std::size_t k = 0; k < out.cells.size(); ++k) {
+    if (out.cells[k].verdict == CellVerdict::kCandidate) candidates.push_back(k);
+  }
+  const double disk_cells = static_cast<double>(disk.size());
+  std::size_t q = 0;
+  for (; q + 4 <= candidates.size(); q += 4) {
+    const double* c[4];
+    double sum[4] = {0.0, 0.0, 0.0, 0.0};
+    for (int u = 0; u < 4; ++u) c[u] = &normalized.at(out.cells[candidates[q + u]].cell);
+    for (const std::ptrdiff_t o : disk_offsets) {
+      for (int u = 0; u < 4; ++u) sum[u] += c[u][o];
+    }
+    for (int u = 0; u < 4; ++u) out.cells[candidates[q + u]].averaged = sum[u] / disk_cells;
+  }
+  for (; q < candidates.size(); ++q) {
+    RegionCell& rc = out.cells[candidates[q]];
+    double sum = 0.0;
+    const double* const center = &normalized.at(rc.cell);
+    for (const std::ptrdiff_t o : disk_offsets) sum += center[o];
+    rc.averaged = sum / disk_cells;
+  }
   double best = std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < out.cells.size(); ++k) {
-    RegionCell& rc = out.cells[k];
+    const RegionCell& rc = out.cells[k];
     if (rc.verdict != CellVerdict::kCandidate) continue;
-    double sum = 0.0;
-    for (const CellOffset& o : disk.offsets()) {
-      const auto it = normalized.find(CellKey({rc.cell.i + o.di, rc.cell.j + o.dj}));
-      sum += it == normalized.end() ? 1.0 : it->second;
-    }
-    rc.averaged = sum / static_cast<double>(disk.size());
     // Lowest average wins; ties go to the lower raw cost, then to the earlier (row-major) cell.
     if (rc.averaged < best ||
         (rc.averaged == best && out.chosen && rc.cost < out.cells[*out.chosen].cost)) {
@@ -255,11 +481,13 @@ LegSelection SelectLegFoothold(const RobotModel& model, const ElevationMap& map,
   if (out.chosen) {
     const RegionCell& rc = out.cells[*out.chosen];
     out.chosen_joints = LegIkWorld(model, leg, pose, body_z_W,
-                                   Eigen::Vector3d(rc.p_W.x(), rc.p_W.y(), *map.elevation(rc.cell)))
+                                   Eigen::Vector3d(rc.p_W.x(), rc.p_W.y(), Elevation(map, rc.cell)))
                             .joints;
   }
   return out;
 }
+
+}  // namespace
 
 SelectionResult SelectFootholds(const RobotModel& model, const ElevationMap& map,
                                 const CostWeights& weights, const BodyPose2& pose,
@@ -268,9 +496,13 @@ SelectionResult SelectFootholds(const RobotModel& model, const ElevationMap& map
   SelectionResult result;
   result.pose = pose;
   result.body_z_W = options.body_z_W ? *options.body_z_W : BodyHeightOverMap(model, map, pose);
+  // One evaluator for the four legs: its buffers are allocated once.
+  std::optional<RegionFeatureEvaluator> evaluator;
+  if (!features) evaluator.emplace(options.features);
   for (Leg leg : kAllLegs) {
     result.legs[static_cast<std::size_t>(LegIndex(leg))] =
-        SelectLegFoothold(model, map, weights, pose, result.body_z_W, leg, options, features);
+        SelectLeg(model, map, weights, pose, result.body_z_W, leg, options, features,
+                  evaluator ? &*evaluator : nullptr);
   }
   return result;
 }
