@@ -32,7 +32,8 @@ class ProbeCli : public ::testing::Test {
     MapOptions options;
     options.origin = Eigen::Vector2d(0.0, 0.0);
     map_ = new ElevationMap(BuildElevationMap(cloud, options, "plane").map);
-    path_ = ::testing::TempDir() + "probe_cli_plane.map";
+    // One file per process: ctest runs the tests of this binary in parallel processes.
+    path_ = ::testing::TempDir() + "probe_cli_plane_" + std::to_string(::getpid()) + ".map";
     SaveElevationMap(path_, *map_);
   }
   static void TearDownTestSuite() {

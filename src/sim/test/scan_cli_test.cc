@@ -19,7 +19,7 @@ using ::foothold::testing::CliRun;
 using ::foothold::testing::RunCli;
 
 TEST(ScanCli, JsonCountsMatchTheWrittenCloud) {
-  const std::string out = ::testing::TempDir() + "scan_cli_step.pcd";
+  const std::string out = ::testing::TempDir() + std::to_string(::getpid()) + "_scan_cli_step.pcd";
   const CliRun r =
       RunCli("scan --scene step --frames 3 --lanes 1 --noise all --seed 5 -o '" + out + "' --json");
   ASSERT_EQ(r.status, 0) << r.err;
@@ -55,7 +55,7 @@ TEST(ScanCli, SameSeedSameFile) {
 }
 
 TEST(ScanCli, BadInputNamesTheOptionAndWritesNothing) {
-  const std::string out = ::testing::TempDir() + "scan_cli_bad.pcd";
+  const std::string out = ::testing::TempDir() + std::to_string(::getpid()) + "_scan_cli_bad.pcd";
   std::filesystem::remove(out);
   const struct {
     const char* args;
