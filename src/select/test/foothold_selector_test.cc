@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "foothold/core/error.h"
+#include "foothold/features/feature_map.h"
 #include "foothold/robot/default_footholds.h"
 #include "foothold/terrain/terrain.h"
 
@@ -139,6 +140,56 @@ TEST(Select, LineModeOnlyChoosesOnTheLine) {
       EXPECT_LE(s.cells.size(), 30u);
     }
   }
+}
+
+TEST(Select, PrecomputedFeatureMapGivesTheSameSelectionAsOnDemand) {
+  // The on-demand path (RegionFeatureEvaluator) and a whole-map ComputeFeatureMapFast must agree
+  // cell by cell: the same verdicts everywhere, costs to rounding, and the same chosen cell
+  // unless two candidates' averaged costs tie to rounding.
+  StepSpec spec;
+  spec.center_W = {1.95, 1.5};
+  spec.yaw_rad = DegToRad(12.0);
+  spec.extent = {0.0, 3.0, 0.0, 3.0};
+  const auto step = MakeStepTerrain(spec);
+  const ElevationMap map = MapOf(*step, 0.002);
+  const FeatureMap features = ComputeFeatureMapFast(map);
+  const RobotModel model = RobotModel::Paper();
+  int compared = 0;
+  for (SelectionMode mode : {SelectionMode::kRect, SelectionMode::kLine}) {
+    SelectionOptions options;
+    options.mode = mode;
+    for (double x : {1.2, 1.35, 1.5}) {
+      for (double heading_deg : {0.0, 20.0}) {
+        const BodyPose2 pose{{x, 1.5}, DegToRad(heading_deg)};
+        const SelectionResult a = SelectFootholds(model, map, PaperWeights(), pose, options);
+        const SelectionResult b =
+            SelectFootholds(model, map, PaperWeights(), pose, options, &features);
+        for (Leg leg : kAllLegs) {
+          const LegSelection& sa = a.ForLeg(leg);
+          const LegSelection& sb = b.ForLeg(leg);
+          ASSERT_EQ(sa.cells.size(), sb.cells.size());
+          EXPECT_EQ(sa.candidates, sb.candidates);
+          EXPECT_EQ(sa.excluded.curvature, sb.excluded.curvature);
+          EXPECT_EQ(sa.excluded.invalid, sb.excluded.invalid);
+          EXPECT_EQ(sa.excluded.unreachable, sb.excluded.unreachable);
+          for (std::size_t n = 0; n < sa.cells.size(); ++n) {
+            ASSERT_EQ(sa.cells[n].verdict, sb.cells[n].verdict) << LegName(leg) << " cell " << n;
+            if (sa.cells[n].verdict != CellVerdict::kCandidate) continue;
+            EXPECT_NEAR(sa.cells[n].cost, sb.cells[n].cost,
+                        1e-9 * (1.0 + std::abs(sb.cells[n].cost)));
+            EXPECT_NEAR(sa.cells[n].averaged, sb.cells[n].averaged, 1e-9);
+            ++compared;
+          }
+          ASSERT_EQ(sa.chosen.has_value(), sb.chosen.has_value());
+          if (sa.chosen && *sa.chosen != *sb.chosen) {
+            EXPECT_NEAR(sb.cells[*sa.chosen].averaged, sb.cells[*sb.chosen].averaged, 1e-9)
+                << LegName(leg) << ": different choices must be a tie";
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(compared, 5000);
 }
 
 TEST(Select, NothingLeftSaysWhy) {
