@@ -91,6 +91,10 @@ void WriteOutputs(const WalkCommandOptions& o, const ExperimentOptions& e,
   nlohmann::ordered_json summaries = nlohmann::ordered_json::array();
   for (const StrategySummary& s : r.summaries) summaries.push_back(SummaryToJson(s));
   all["strategies"] = summaries;
+  nlohmann::ordered_json paired = nlohmann::ordered_json::array();
+  for (const PairedComparison& c : CompareConsecutive(r))
+    paired.push_back(PairedComparisonToJson(c));
+  all["paired"] = paired;
   nlohmann::ordered_json trials = nlohmann::ordered_json::array();
   for (const auto& per_strategy : r.trials) {
     for (const TrialResult& t : per_strategy) trials.push_back(TrialToJson(t));
@@ -180,7 +184,10 @@ std::function<int()> SetupWalk(CLI::App& app) {
       } else {
         nlohmann::ordered_json list = nlohmann::ordered_json::array();
         for (const StrategySummary& s : r.summaries) list.push_back(SummaryToJson(s));
-        PrintJson(nlohmann::ordered_json{{"strategies", list}});
+        nlohmann::ordered_json paired = nlohmann::ordered_json::array();
+        for (const PairedComparison& c : CompareConsecutive(r))
+          paired.push_back(PairedComparisonToJson(c));
+        PrintJson(nlohmann::ordered_json{{"strategies", list}, {"paired", paired}});
       }
       return 0;
     }
@@ -199,6 +206,12 @@ std::function<int()> SetupWalk(CLI::App& app) {
         std::cout << "; paper " << Percent(*paper, 0);
       }
       std::cout << "\n";
+    }
+    for (const PairedComparison& c : CompareConsecutive(r)) {
+      std::cout << "paired " << StrategyName(c.a) << " vs " << StrategyName(c.b) << ": only "
+                << StrategyName(c.a) << " failed " << c.only_a_failed << ", only "
+                << StrategyName(c.b) << " failed " << c.only_b_failed << ", both " << c.both_failed
+                << " (exact McNemar p = " << std::setprecision(3) << c.p_value << ")\n";
     }
     if (!o->out.empty()) {
       std::cout << "wrote " << (fs::path(o->out) / "trials.json").string()

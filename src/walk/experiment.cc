@@ -25,6 +25,63 @@ std::pair<double, double> WilsonInterval95(int successes, int n) {
   return {lo, hi};
 }
 
+double McNemarExactPValue(int only_a, int only_b) {
+  FOOTHOLD_CHECK(only_a >= 0 && only_b >= 0, "McNemar counts " << only_a << ", " << only_b);
+  const int n = only_a + only_b;
+  if (n == 0) return 1.0;
+  const int k = std::min(only_a, only_b);
+  // P[X <= k] for X ~ Binomial(n, 1/2), summed in logs so that n in the thousands is exact to
+  // rounding: log C(n, i) - n log 2.
+  double tail = 0.0;
+  for (int i = 0; i <= k; ++i) {
+    tail += std::exp(std::lgamma(n + 1.0) - std::lgamma(i + 1.0) - std::lgamma(n - i + 1.0) -
+                     n * std::log(2.0));
+  }
+  return std::min(1.0, 2.0 * tail);
+}
+
+PairedComparison ComparePaired(const ExperimentResult& result, std::size_t a, std::size_t b) {
+  FOOTHOLD_CHECK(a < result.trials.size() && b < result.trials.size() &&
+                     a < result.summaries.size() && b < result.summaries.size(),
+                 "strategy index " << a << " or " << b << " out of range");
+  const auto& ta = result.trials[a];
+  const auto& tb = result.trials[b];
+  FOOTHOLD_CHECK(ta.size() == tb.size(),
+                 "paired strategies ran " << ta.size() << " and " << tb.size() << " trials");
+  PairedComparison c;
+  c.a = result.summaries[a].strategy;
+  c.b = result.summaries[b].strategy;
+  for (std::size_t i = 0; i < ta.size(); ++i) {
+    FOOTHOLD_CHECK(ta[i].index == tb[i].index, "trial " << i << " is not paired");
+    const bool fa = !ta[i].success, fb = !tb[i].success;
+    if (fa && fb) ++c.both_failed;
+    if (fa && !fb) ++c.only_a_failed;
+    if (!fa && fb) ++c.only_b_failed;
+    if (!fa && !fb) ++c.neither_failed;
+  }
+  c.p_value = McNemarExactPValue(c.only_a_failed, c.only_b_failed);
+  return c;
+}
+
+std::vector<PairedComparison> CompareConsecutive(const ExperimentResult& result) {
+  std::vector<PairedComparison> out;
+  for (std::size_t k = 1; k < result.summaries.size(); ++k)
+    out.push_back(ComparePaired(result, k - 1, k));
+  return out;
+}
+
+nlohmann::ordered_json PairedComparisonToJson(const PairedComparison& c) {
+  nlohmann::ordered_json j;
+  j["a"] = std::string(StrategyName(c.a));
+  j["b"] = std::string(StrategyName(c.b));
+  j["both_failed"] = c.both_failed;
+  j["only_a_failed"] = c.only_a_failed;
+  j["only_b_failed"] = c.only_b_failed;
+  j["neither_failed"] = c.neither_failed;
+  j["mcnemar_p"] = c.p_value;
+  return j;
+}
+
 void ExperimentOptions::Validate() const {
   if (strategies.empty()) throw InputError("the experiment has no strategy to run");
   if (trials < 1) {

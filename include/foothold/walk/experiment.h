@@ -64,6 +64,36 @@ StrategySummary Summarize(Strategy strategy, const std::vector<TrialResult>& tri
 ExperimentResult RunExperiment(const ExperimentOptions& options, const CostWeights& weights,
                                const std::function<void(int done, int total)>& progress = {});
 
+/// Two strategies compared trial by trial on the same step placements (paired), with the exact
+/// two-sided McNemar test: under "no difference" each discordant trial is as likely to fail
+/// with either strategy, so only_a ~ Binomial(only_a + only_b, 1/2).
+struct PairedComparison {
+  Strategy a{Strategy::kStatic};
+  Strategy b{Strategy::kStatic};
+  int both_failed{0};
+  int only_a_failed{0};  ///< Trials where a failed and b succeeded.
+  int only_b_failed{0};  ///< Trials where b failed and a succeeded.
+  int neither_failed{0};
+  /// Two-sided exact p-value, min(1, 2 P[X <= min(only_a, only_b)]) for X ~ Binomial(only_a +
+  /// only_b, 1/2); 1 when no trial is discordant.
+  double p_value{1.0};
+};
+
+/// The exact two-sided McNemar p-value of `only_a` against `only_b` discordant trials.
+/// Precondition: both >= 0 (checked).
+double McNemarExactPValue(int only_a, int only_b);
+
+/// Compares strategies `a` and `b` of `result` (indices into summaries/trials) trial by trial.
+/// Precondition: both ran the same number of trials (checked).
+PairedComparison ComparePaired(const ExperimentResult& result, std::size_t a, std::size_t b);
+
+/// Every pair of consecutive strategies of `result` (static-line, line-rect, ...), in order.
+std::vector<PairedComparison> CompareConsecutive(const ExperimentResult& result);
+
+/// {"a":s,"b":s,"both_failed":n,"only_a_failed":n,"only_b_failed":n,"neither_failed":n,
+/// "mcnemar_p":p}.
+nlohmann::ordered_json PairedComparisonToJson(const PairedComparison& c);
+
 /// The summary as JSON: {"strategy":s,"trials":n,"failures":f,"failure_rate":r,
 /// "ci95":[lo,hi],"by_cause":{"edge":..,"collision":..,"fall":..,"stuck":..}} plus
 /// "paper_failure_rate" (number or null).

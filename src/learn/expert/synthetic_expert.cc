@@ -90,7 +90,14 @@ void ExpertOptions::Validate() const {
   RequireNonNegative(slope_tolerance_deg, "slope_tolerance_deg");
   RequireNonNegative(leg_radius_m, "leg_radius_m");
   RequireNonNegative(leg_clearance_m, "leg_clearance_m");
+  RequireNonNegative(leg_obstacle_above_foot_m, "leg_obstacle_above_foot_m");
   RequireNonNegative(shank_unchecked_m, "shank_unchecked_m");
+  RequireNonNegative(stance_travel_m, "stance_travel_m");
+  if (stance_samples < 1 || stance_samples > 100) {
+    std::ostringstream out;
+    out << "expert option stance_samples must be in [1, 100], got " << stance_samples;
+    throw InputError(out.str());
+  }
   RequirePositive(leg_sample_step_m, "leg_sample_step_m");
   RequireNonNegative(collision_tolerance_m, "collision_tolerance_m");
   RequireNonNegative(edge_tolerance_m, "edge_tolerance_m");
@@ -269,18 +276,19 @@ CandidateAssessment SyntheticExpert::AssessCell(const TrainingGroup& group, Cell
   }
   a.stick_m = std::max(0.0, rise - r_f);
 
-  // --- rule 3: the leg placed by IK, thigh and shank against the map.
+  // --- rule 3: the leg placed by IK, thigh and shank against the map, over the stance.
   const Leg leg = group.leg;
-  const IkResult ik = LegIkWorld(model_, leg, group.pose, group.body_z_W,
-                                 Eigen::Vector3d(a.p_W.x(), a.p_W.y(), z_cell),
-                                 default_stance_[static_cast<std::size_t>(LegIndex(leg))]);
+  const std::size_t leg_index = static_cast<std::size_t>(LegIndex(leg));
+  const Eigen::Vector3d p_W_foot(a.p_W.x(), a.p_W.y(), z_cell);
+  const IkResult ik =
+      LegIkWorld(model_, leg, group.pose, group.body_z_W, p_W_foot, default_stance_[leg_index]);
   a.reachable = ik.ok();
   if (!a.reachable) {
     a.collision_m = kUnreachableCollisionM;
   } else {
     a.joints = ik.joints;
-    const LegSegments seg = LegSegmentsInWorld(model_, leg, group.pose, group.body_z_W, *ik.joints);
     const double need = options_.leg_radius_m + options_.leg_clearance_m;
+    const double obstacle_z = z_cell + options_.leg_obstacle_above_foot_m;
     double shortfall = 0.0;
     auto check = [&](const Eigen::Vector3d& from, const Eigen::Vector3d& to, double skip_end_m) {
       const double length = (to - from).norm();
@@ -296,11 +304,30 @@ CandidateAssessment SyntheticExpert::AssessCell(const TrainingGroup& group, Cell
           ++a.leg_points_unknown;
           continue;
         }
-        shortfall = std::max(shortfall, h + need - p.z());
+        if (h > obstacle_z) shortfall = std::max(shortfall, h + need - p.z());
       }
     };
-    check(seg.link_c_end, seg.knee, 0.0);                   // thigh
-    check(seg.knee, seg.foot, options_.shank_unchecked_m);  // shank, foot end left out
+    // The stance poses, from touchdown (body behind the group's pose) to lift-off; the IK of
+    // each starts from the previous solution so the knee keeps its branch.
+    const int n_poses = options_.stance_samples;
+    std::optional<JointAngles> reference = default_stance_[leg_index];
+    for (int k = 0; k < n_poses; ++k) {
+      const double s_along =
+          n_poses == 1 ? 0.0
+                       : options_.stance_travel_m * (static_cast<double>(k) / (n_poses - 1) - 0.5);
+      BodyPose2 pose = group.pose;
+      pose.p_W_center += s_along * group.pose.direction();
+      const IkResult ik_k =
+          s_along == 0.0 ? ik : LegIkWorld(model_, leg, pose, group.body_z_W, p_W_foot, reference);
+      if (!ik_k.ok()) {
+        ++a.leg_poses_unreachable;
+        continue;
+      }
+      reference = ik_k.joints;
+      const LegSegments seg = LegSegmentsInWorld(model_, leg, pose, group.body_z_W, *ik_k.joints);
+      check(seg.link_c_end, seg.knee, 0.0);                   // thigh
+      check(seg.knee, seg.foot, options_.shank_unchecked_m);  // shank, foot end left out
+    }
     a.collision_m = shortfall;
   }
 

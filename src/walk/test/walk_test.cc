@@ -114,6 +114,39 @@ TEST(Experiment, WilsonIntervalMatchesTheClosedForm) {
   EXPECT_EQ(all.second, 1.0);
 }
 
+TEST(Experiment, PairedComparisonCountsDiscordantTrialsAndMcNemarIsExact) {
+  // Exact binomial tails with p = 1/2, by hand: (5, 6): P[X <= 5 | n = 11] = 1024/2048 -> p = 1;
+  // (0, 6): 2 / 64; (1, 9): 2 * 11 / 1024; none discordant: 1.
+  EXPECT_DOUBLE_EQ(McNemarExactPValue(5, 6), 1.0);
+  EXPECT_NEAR(McNemarExactPValue(0, 6), 2.0 / 64.0, 1e-14);
+  EXPECT_NEAR(McNemarExactPValue(9, 1), 22.0 / 1024.0, 1e-14);
+  EXPECT_DOUBLE_EQ(McNemarExactPValue(0, 0), 1.0);
+  // Two strategies over 6 trials: a fails 0, 1, 2, 3; b fails 2, 3, 4.
+  ExperimentResult r;
+  r.summaries.resize(2);
+  r.summaries[0].strategy = Strategy::kLine;
+  r.summaries[1].strategy = Strategy::kRect;
+  r.trials.resize(2);
+  for (int i = 0; i < 6; ++i) {
+    TrialResult ta, tb;
+    ta.index = tb.index = i;
+    ta.success = i > 3;
+    tb.success = !(i >= 2 && i <= 4);
+    r.trials[0].push_back(ta);
+    r.trials[1].push_back(tb);
+  }
+  const PairedComparison c = ComparePaired(r, 0, 1);
+  EXPECT_EQ(c.a, Strategy::kLine);
+  EXPECT_EQ(c.b, Strategy::kRect);
+  EXPECT_EQ(c.both_failed, 2);
+  EXPECT_EQ(c.only_a_failed, 2);
+  EXPECT_EQ(c.only_b_failed, 1);
+  EXPECT_EQ(c.neither_failed, 1);
+  EXPECT_DOUBLE_EQ(c.p_value, 1.0);  // 2 * P[X <= 1 | n = 3] = 2 * 4 / 8
+  ASSERT_EQ(CompareConsecutive(r).size(), 1u);
+  EXPECT_EQ(PairedComparisonToJson(c)["only_a_failed"], 2);
+}
+
 TEST(Experiment, PlacementsDependOnSeedAndIndexOnlyAndStayInTheRange) {
   const PlacementRange range;
   double lo = 1e9, hi = -1e9, yaw_max = 0.0;

@@ -110,11 +110,26 @@ struct ExpertOptions {
   /// lie at least leg_radius_m + leg_clearance_m above the highest mapped cell within
   /// leg_radius_m horizontally. Score: the largest shortfall [m] (0 when clear); an unreachable
   /// candidate scores kUnreachableCollisionM, worse than any reachable one.
+  /// Only mapped cells higher than the candidate's elevation by more than
+  /// leg_obstacle_above_foot_m are obstacles for the leg: the ground the foot stands on never
+  /// "collides" with the shank's lowest part, while a riser or a block next to the foot does.
   double leg_radius_m{0.03};
   double leg_clearance_m{0.02};  ///< Extra vertical margin [m].
+  double leg_obstacle_above_foot_m{0.02};
   /// The lowest part of the shank, this long, is not checked: it ends in the foot, which is
-  /// meant to touch the ground [m].
+  /// meant to touch the ground, and obstacles right next to the foot are rules 4 and 5 [m].
   double shank_unchecked_m{0.10};
+  /// The leg is judged over the stance the candidate begins, not at one instant: at
+  /// stance_samples body poses (level, at TrainingGroup::body_z_W) evenly spaced along D over
+  /// stance_travel_m and centred on the group's pose, whose default foothold (Eq. 4) is the
+  /// foot's mid-stance point. 0.20 m is the walk's stride (GaitParams::stride_m,
+  /// docs/EXPERIMENT.md): a back leg's shank, its knee pointing forward, sweeps forward as the
+  /// trunk passes over the foot (Fig. 9: "the back foot moving up a step is also prone to
+  /// colliding"). Poses where the leg cannot reach the candidate are not judged (counted in
+  /// CandidateAssessment::leg_poses_unreachable); reachability itself is judged at the group's
+  /// pose. stance_samples = 1 judges the group's pose only.
+  double stance_travel_m{0.20};
+  int stance_samples{3};
   double leg_sample_step_m{0.01};      ///< Spacing of the checked points [m].
   double collision_tolerance_m{0.01};  ///< Rule 3 similarity band [m].
 
@@ -160,9 +175,11 @@ struct CandidateAssessment {
   double slope_deg{0.0};              ///< Rule 2 measure (90 when the footprint has no plane).
   bool reachable{false};              ///< IK within Table 2 at the candidate.
   std::optional<JointAngles> joints;  ///< The IK solution used for rule 3.
-  double collision_m{0.0};            ///< Rule 3 measure (kUnreachableCollisionM if unreachable).
+  double collision_m{0.0};            ///< Rule 3 measure over the stance (kUnreachableCollisionM
+                                      ///< if unreachable at the group's pose).
   int leg_points{0};                  ///< Leg points checked.
   int leg_points_unknown{0};          ///< Of those, points over no mapped cell (not judged).
+  int leg_poses_unreachable{0};       ///< Stance poses the leg cannot reach (not judged).
   double edge_m{0.0};                 ///< Rule 4 measure (1 m when the footprint has no plane).
   double stick_m{0.0};                ///< Rule 5 measure.
   double distance_m{0.0};             ///< |p_c - p_d| [m].

@@ -229,7 +229,9 @@ TEST(SyntheticExpert, ShankHittingABlockRanksBelowAClearCandidate) {
   const Scene s = MakeScene([](double x, double y) {
     return (x >= 1.76 && x < 1.915 && y >= 1.20 && y < 1.40) ? 0.12 : 0.0;
   });
-  const SyntheticExpert expert(model, s.map);
+  ExpertOptions one_pose;  // the geometry above is for the group's pose alone
+  one_pose.stance_samples = 1;
+  const SyntheticExpert expert(model, s.map, one_pose);
   const TrainingGroup g = GroupOf(s, Leg::kLF, {198, 130}, {210, 135});
   const ExpertJudgement j = expert.Judge(g);
   EXPECT_GT(j.candidates[0].collision_m, 0.05);
@@ -239,6 +241,37 @@ TEST(SyntheticExpert, ShankHittingABlockRanksBelowAClearCandidate) {
   ASSERT_TRUE(FirstPair(j).rule.has_value());
   EXPECT_EQ(*FirstPair(j).rule, ExpertRule::kCollision);
   EXPECT_LT(Rank(j, 1), Rank(j, 0));
+}
+
+TEST(SyntheticExpert, BackShankSweepingIntoARiserDuringTheStanceIsACollision) {
+  // A 10 cm riser at x = 1.10 across LB's rectangle (default foothold (1.02, 1.30)). LB's knee
+  // points forward: at the group's pose the shank of a foot 7.5 cm before the riser (cell 102,
+  // centre 1.025) passes above it, but as the trunk moves on over the stance the shank sweeps
+  // forward into the riser's top edge (the walk's most frequent failure, docs/EXPERIMENT.md). A
+  // foot 10.5 cm before the riser (cell 99) stays clear over the whole stance.
+  const RobotModel model;
+  const Scene s = MakeScene([](double x, double) { return x >= 1.10 ? 0.10 : 0.0; });
+  ExpertOptions one_pose;
+  one_pose.stance_samples = 1;
+  const SyntheticExpert at_pose(model, s.map, one_pose);
+  const SyntheticExpert over_stance(model, s.map);
+  const TrainingGroup g = GroupOf(s, Leg::kLB, {102, 130}, {99, 130});
+  const CandidateAssessment near_once = at_pose.Assess(g, 0);
+  const CandidateAssessment near = over_stance.Assess(g, 0);
+  const CandidateAssessment far = over_stance.Assess(g, 1);
+  ASSERT_TRUE(near.reachable);
+  EXPECT_EQ(near_once.collision_m, 0.0);
+  EXPECT_GT(near.collision_m, 0.02);
+  EXPECT_EQ(near.leg_poses_unreachable, 0);
+  EXPECT_EQ(far.collision_m, 0.0);
+  const ExpertJudgement j = over_stance.Judge(g);
+  ASSERT_TRUE(FirstPair(j).rule.has_value());
+  EXPECT_EQ(*FirstPair(j).rule, ExpertRule::kCollision);
+  EXPECT_LT(Rank(j, 1), Rank(j, 0));
+  // Bad stance options are rejected.
+  ExpertOptions bad;
+  bad.stance_samples = 0;
+  EXPECT_THROW(SyntheticExpert(model, s.map, bad), InputError);
 }
 
 TEST(SyntheticExpert, ShallowPitBeatsBump) {
