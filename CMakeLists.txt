@@ -13,6 +13,7 @@ endif()
 option(FOOTHOLD_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(FOOTHOLD_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(FOOTHOLD_WITH_SIM "Build the MuJoCo simulation part" ON)
+option(FOOTHOLD_WITH_LABEL "Build the local web page for a human expert (foothold label)" ON)
 
 # Real third-party terrain scans used by the tests (never modified).
 set(FOOTHOLD_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
@@ -44,6 +45,9 @@ endif()
 # Areas in dependency order (each depends only on those before it).
 set(FOOTHOLD_AREAS core robot io terrain map features cost select report learn sim walk label)
 foreach(area IN LISTS FOOTHOLD_AREAS)
+  if(area STREQUAL "label" AND NOT FOOTHOLD_WITH_LABEL)
+    continue()
+  endif()
   if(EXISTS "${PROJECT_SOURCE_DIR}/src/${area}/CMakeLists.txt")
     add_subdirectory(src/${area})
   endif()

@@ -14,6 +14,7 @@ packages=(
   libstb-dev
   libcpp-httplib-dev
   libyaml-cpp-dev
+  python3-dev python3-numpy pybind11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 
@@ -21,6 +22,11 @@ missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
+# The label page (docs/LABEL.md): npm installs three.js and playwright-core into web/, Chromium
+# runs the page test. Checked by command, so a Node.js installed another way is used as it is.
+command -v node >/dev/null 2>&1 || missing+=(nodejs)
+command -v npm >/dev/null 2>&1 || missing+=(npm)
+command -v chromium >/dev/null 2>&1 || missing+=(chromium)
 if [ ${#missing[@]} -gt 0 ]; then
   echo "foothold setup: installing ${missing[*]}" >&2
   SUDO=""
@@ -28,6 +34,16 @@ if [ ${#missing[@]} -gt 0 ]; then
   export DEBIAN_FRONTEND=noninteractive
   $SUDO apt-get update -qq
   $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+# web/package.json pins the versions; web/.npmrc keeps npm from writing a lock file. Installed
+# again only when package.json changed since the last install (or node_modules is gone).
+web="$here/web"
+stamp="$web/node_modules/.foothold-package.json"
+if ! cmp -s "$web/package.json" "$stamp"; then
+  echo "foothold setup: npm install in web/" >&2
+  (cd "$web" && npm install --no-progress --loglevel=error >/dev/null)
+  cp "$web/package.json" "$stamp"
 fi
 
 cmake -S "$here" -B "$here/build" -DCMAKE_BUILD_TYPE=Release >/dev/null

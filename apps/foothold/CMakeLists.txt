@@ -1,5 +1,14 @@
 # One program, build/foothold; each subcommand is a cmd_<name>.cc registering itself.
 file(GLOB FOOTHOLD_CMD_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cc")
+# Subcommands of optional parts are left out when the part is not built.
+foreach(optional IN ITEMS label:label)
+  string(REPLACE ":" ";" pair "${optional}")
+  list(GET pair 0 area)
+  list(GET pair 1 cmd)
+  if(NOT TARGET foothold::${area})
+    list(REMOVE_ITEM FOOTHOLD_CMD_SOURCES "${CMAKE_CURRENT_SOURCE_DIR}/cmd_${cmd}.cc")
+  endif()
+endforeach()
 add_executable(foothold main.cc selection_output.cc ${FOOTHOLD_CMD_SOURCES})
 set_target_properties(foothold PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")
 set(FOOTHOLD_CLI_LIBS foothold::core)

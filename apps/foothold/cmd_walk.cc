@@ -1,6 +1,7 @@
 // foothold walk: the walking experiment of Section 6.2 in the simulator. The robot walks a static
 // crawl gait across a wooden step placed at random ahead of it, mapping the terrain with its own
 // TOF camera, and every trial ends in success or in a classified failure (docs/EXPERIMENT.md).
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -35,9 +36,24 @@ struct WalkCommandOptions {
   bool json{false};
 };
 
+// "all", one strategy, or a comma list of distinct strategies (run in the order given).
 std::vector<Strategy> ParseStrategies(const std::string& text) {
   if (text == "all") return {kAllStrategies.begin(), kAllStrategies.end()};
-  return {ParseStrategy(text, "--strategy")};
+  std::vector<Strategy> out;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = text.find(',', start);
+    const std::string item =
+        text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    const Strategy s = ParseStrategy(item, "--strategy");
+    if (std::find(out.begin(), out.end(), s) != out.end()) {
+      throw InputError("--strategy: '" + item + "' is listed twice");
+    }
+    out.push_back(s);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
 }
 
 std::string Percent(double x, int digits = 1) {
@@ -126,7 +142,10 @@ void WriteOutputs(const WalkCommandOptions& o, const ExperimentOptions& e,
 
 std::function<int()> SetupWalk(CLI::App& app) {
   auto o = std::make_shared<WalkCommandOptions>();
-  app.add_option("--strategy", o->strategy, "static, line, rect, rect+check or all")->required();
+  app.add_option(
+         "--strategy", o->strategy,
+         "static, line, rect, rect+check, a comma list of them (run on the same steps), or all")
+      ->required();
   app.add_option("--trials", o->trials, "trials per strategy (default 100)");
   app.add_option("--seed", o->seed, "seed of the step placements and sensor noise (default 1)");
   app.add_option("--weights", o->weights,

@@ -3,12 +3,14 @@
 /// Runs the built `foothold` program (FOOTHOLD_CLI, a compile definition of every test) from a
 /// test and captures its exit status, stdout and stderr.
 
+#include <gtest/gtest.h>
 #include <sys/wait.h>
-#include <unistd.h>
 
 #include <array>
 #include <cstdio>
 #include <string>
+
+#include "foothold_testing/scratch_dir.h"
 
 namespace foothold::testing {
 
@@ -19,13 +21,12 @@ struct CliRun {
   std::string err;  ///< Standard error.
 };
 
-/// Runs `foothold ARGS` through the shell. stderr goes to a temporary file named by the process
-/// id and a counter: ctest runs the tests of one binary in parallel processes.
+/// Runs `foothold ARGS` through the shell. stderr goes to a file in the process's scratch folder
+/// (ScratchDir, removed when the process exits), named by a counter.
 inline CliRun RunCli(const std::string& args) {
   static int counter = 0;
-  const std::string err_path = ::testing::TempDir() + "foothold_cli_stderr_" +
-                               std::to_string(::getpid()) + "_" + std::to_string(++counter) +
-                               ".txt";
+  const std::string err_path =
+      ScratchPath("foothold_cli_stderr_" + std::to_string(++counter) + ".txt");
   const std::string cmd = std::string("'") + FOOTHOLD_CLI + "' " + args + " 2>'" + err_path + "'";
   CliRun run;
   FILE* pipe = popen(cmd.c_str(), "r");

@@ -1,5 +1,4 @@
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -8,6 +7,7 @@
 #include "foothold/core/file_util.h"
 #include "foothold/core/leg.h"
 #include "foothold/core/parse.h"
+#include "foothold_testing/scratch_dir.h"
 
 namespace foothold {
 namespace {
@@ -40,7 +40,8 @@ TEST(Parse, Numbers) {
 }
 
 TEST(FileUtil, AtomicWriteLeavesNothingOnFailure) {
-  const auto dir = std::filesystem::temp_directory_path() / ("foothold_core_test_" + std::to_string(::getpid()));
+  const auto dir = ::foothold::testing::ScratchDir() / "atomic_write";
+  std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   const std::string path = (dir / "out.txt").string();
   std::filesystem::remove(path);

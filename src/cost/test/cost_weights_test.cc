@@ -1,7 +1,6 @@
 #include "foothold/cost/cost_weights.h"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstring>
@@ -11,18 +10,14 @@
 #include <random>
 
 #include "foothold/core/error.h"
+#include "foothold_testing/scratch_dir.h"
 
 namespace foothold {
 namespace {
 
 namespace fs = std::filesystem;
 
-// A scratch file in the test's temporary directory.
-std::string TempPath(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("foothold_cost_test_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  return (dir / name).string();
-}
+using ::foothold::testing::ScratchPath;
 
 void WriteText(const std::string& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary);
@@ -93,7 +88,7 @@ TEST(CostWeights, JsonRoundTripIsExact) {
   w.source = "test";
   w.units = std::string(kRawFeatureUnits);
   w.training = {{"folds", 5}};
-  const std::string path = TempPath("roundtrip.json");
+  const std::string path = ScratchPath("roundtrip.json");
   SaveWeights(path, w);
   const CostWeights back = LoadWeights(path);
   for (int leg = 0; leg < 4; ++leg) {
@@ -136,7 +131,7 @@ std::string EditedPaperJson(const std::function<void(nlohmann::json&)>& edit) {
 }
 
 TEST(CostWeights, BadFilesNameTheFile) {
-  const std::string path = TempPath("bad.json");
+  const std::string path = ScratchPath("bad.json");
   auto load = [&] { return LoadWeights(path); };
 
   WriteText(path, "{not json");
@@ -178,7 +173,7 @@ TEST(CostWeights, BadFilesNameTheFile) {
 TEST(CostWeights, SaveRefusesNonFinite) {
   CostWeights w = PaperWeights();
   w.ForLeg(Leg::kLB)(2) = std::nan("");
-  const std::string path = TempPath("nan.json");
+  const std::string path = ScratchPath("nan.json");
   fs::remove(path);
   ExpectInputError([&] { SaveWeights(path, w); }, {path, "LB", "concavity_2cm"});
   EXPECT_FALSE(fs::exists(path));  // nothing written
@@ -188,7 +183,7 @@ TEST(CostWeights, LoadWeightsOrPreset) {
   const CostWeights paper = LoadWeightsOrPreset("paper");
   EXPECT_EQ(paper.ForLeg(Leg::kRF)(1), 2.90e-4);
 
-  const std::string path = TempPath("preset.json");
+  const std::string path = ScratchPath("preset.json");
   CostWeights w;
   w.ForLeg(Leg::kLB)(8) = 42.0;
   SaveWeights(path, w);

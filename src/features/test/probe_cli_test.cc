@@ -14,6 +14,7 @@
 #include "foothold/map/elevation_map.h"
 #include "foothold/map/map_io.h"
 #include "foothold_testing/cli_run.h"
+#include "foothold_testing/scratch_dir.h"
 #include "test_clouds.h"
 
 namespace foothold {
@@ -32,8 +33,7 @@ class ProbeCli : public ::testing::Test {
     MapOptions options;
     options.origin = Eigen::Vector2d(0.0, 0.0);
     map_ = new ElevationMap(BuildElevationMap(cloud, options, "plane").map);
-    // One file per process: ctest runs the tests of this binary in parallel processes.
-    path_ = ::testing::TempDir() + "probe_cli_plane_" + std::to_string(::getpid()) + ".map";
+    path_ = ::foothold::testing::ScratchPath("probe_cli_plane.map");
     SaveElevationMap(path_, *map_);
   }
   static void TearDownTestSuite() {

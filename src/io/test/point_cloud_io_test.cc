@@ -18,6 +18,7 @@
 
 #include "../lzf.h"
 #include "foothold/core/error.h"
+#include "foothold_testing/scratch_dir.h"
 
 namespace foothold {
 namespace {
@@ -33,8 +34,7 @@ class PointCloudIoTest : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("foothold_io_test_" + std::to_string(::getpid()) + "_" + info->name());
+    dir_ = ::foothold::testing::ScratchDir() / info->name();
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }

@@ -1,13 +1,13 @@
 #include "foothold/learn/label_group.h"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 
 #include "foothold/core/error.h"
+#include "foothold_testing/scratch_dir.h"
 #include "synthetic_groups.h"
 
 namespace foothold {
@@ -15,11 +15,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string TempPath(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("foothold_learn_test_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  return (dir / name).string();
-}
+using ::foothold::testing::ScratchPath;
 
 void WriteText(const std::string& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary);
@@ -55,7 +51,7 @@ void ExpectLineError(const std::string& path, int line, const std::string& part)
 }
 
 TEST(LabelGroups, MinimalLinesAndBlankLines) {
-  const std::string path = TempPath("minimal.jsonl");
+  const std::string path = ScratchPath("minimal.jsonl");
   WriteText(path, MinimalLine() + "\n\n   \r\n" + MinimalLine("rb", "[0,1,2,3]") + "\r\n");
   const auto groups = ReadLabelGroups(path);
   ASSERT_EQ(groups.size(), 2u);
@@ -85,7 +81,7 @@ TEST(LabelGroups, RoundTripWithContextIsExact) {
   groups[0].source = "expert:rules";
   groups[0].seed = 18446744073709551615ull;
   groups[2].source = "human:ana";
-  const std::string path = TempPath("roundtrip.jsonl");
+  const std::string path = ScratchPath("roundtrip.jsonl");
   WriteLabelGroups(path, groups);
 
   // One line per group, leg first.
@@ -122,7 +118,7 @@ TEST(LabelGroups, RoundTripWithContextIsExact) {
 }
 
 TEST(LabelGroups, MalformedLinesNameFileAndLine) {
-  const std::string path = TempPath("bad.jsonl");
+  const std::string path = ScratchPath("bad.jsonl");
   const std::string good = MinimalLine() + "\n";
   auto with_line3 = [&](const std::string& bad) {
     WriteText(path, good + "\n" + bad + "\n" + good);
@@ -181,13 +177,13 @@ TEST(LabelGroups, MalformedLinesNameFileAndLine) {
   WriteText(path, good + good + "{");
   ExpectLineError(path, 3, "not valid JSON");
 
-  EXPECT_THROW(ReadLabelGroups(TempPath("does_not_exist.jsonl")), InputError);
+  EXPECT_THROW(ReadLabelGroups(ScratchPath("does_not_exist.jsonl")), InputError);
 }
 
 TEST(LabelGroups, WriteRefusesBadGroupsAndWritesNothing) {
   auto groups = test::MakeGroups(3, Leg::kRF, test::TrueWeights(), 0.0, 5);
   groups[1].features[2](4) = std::nan("");
-  const std::string path = TempPath("refused.jsonl");
+  const std::string path = ScratchPath("refused.jsonl");
   fs::remove(path);
   try {
     WriteLabelGroups(path, groups);

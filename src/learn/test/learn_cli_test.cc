@@ -1,6 +1,5 @@
 // The train and evaluate commands run as a user would run them (the built CLI via popen).
 #include <gtest/gtest.h>
-#include <unistd.h>
 #include <sys/wait.h>
 
 #include <array>
@@ -11,6 +10,7 @@
 
 #include "foothold/cost/cost_weights.h"
 #include "foothold/learn/label_group.h"
+#include "foothold_testing/scratch_dir.h"
 #include "synthetic_groups.h"
 
 namespace foothold {
@@ -38,8 +38,7 @@ RunResult RunCli(const std::string& args) {
 class LearnCli : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("foothold_learn_cli_test_" + std::to_string(::getpid()));
-    fs::create_directories(dir_);
+    dir_ = ::foothold::testing::ScratchDir();
     labels_ = (dir_ / "labels.jsonl").string();
     // 40 groups per leg, only the required keys, ordered by a known cost (the sign of the
     // lateral weight mirrors between left and right legs).

@@ -1,7 +1,6 @@
 // `foothold map` end to end: the built CLI on real and broken clouds.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -16,6 +15,7 @@
 #include "foothold/io/point_cloud_io.h"
 #include "foothold/map/elevation_map.h"
 #include "foothold/map/map_io.h"
+#include "foothold_testing/scratch_dir.h"
 
 namespace foothold {
 namespace {
@@ -45,9 +45,8 @@ RunResult RunCli(const std::string& args, const fs::path& err_file) {
 class MapCliTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("foothold_map_cli_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = ::foothold::testing::ScratchDir() /
+           ::testing::UnitTest::GetInstance()->current_test_info()->name();
     fs::remove_all(dir_);
     fs::create_directories(dir_ / "in");
     fs::create_directories(dir_ / "out");

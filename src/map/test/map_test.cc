@@ -1,5 +1,4 @@
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <bit>
 #include <cmath>
@@ -15,31 +14,20 @@
 #include "foothold/map/elevation_map.h"
 #include "foothold/map/map_io.h"
 #include "foothold/terrain/terrain.h"
+#include "foothold_testing/scratch_dir.h"
 
 namespace foothold {
 namespace {
 
 namespace fs = std::filesystem;
 
-// A fresh folder for one test, removed afterwards.
-class TempDir {
- public:
-  TempDir() {
-    path_ = fs::temp_directory_path() /
-            ("foothold_map_test_" + std::to_string(::getpid()) + "_" +
-             ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  std::string File(const std::string& name) const { return (path_ / name).string(); }
-  std::size_t EntryCount() const {
-    return static_cast<std::size_t>(std::distance(fs::directory_iterator(path_), {}));
-  }
+using ::foothold::testing::ScratchDir;
+using ::foothold::testing::ScratchPath;
 
- private:
-  fs::path path_;
-};
+// The number of entries in the folder `dir`.
+std::size_t EntryCount(const fs::path& dir) {
+  return static_cast<std::size_t>(std::distance(fs::directory_iterator(dir), {}));
+}
 
 std::string ReadBytes(const std::string& path) {
   return ReadWholeFile(path, "test file");
@@ -133,17 +121,16 @@ void ExpectSameMap(const ElevationMap& a, const ElevationMap& b) {
 // Map file format
 
 TEST(MapIo, RoundTripIsExact) {
-  TempDir dir;
   const MapBuildResult built = StepMap();
   const ElevationMap& map = built.map;
   ASSERT_GT(map.valid_cell_count(), 0u);
   ASSERT_LT(map.valid_cell_count(), map.geometry().cell_count());
-  const std::string path = dir.File("step.map");
+  const std::string path = ScratchPath("round_trip_step.map");
   SaveElevationMap(path, map);
   const ElevationMap loaded = LoadElevationMap(path);
   ExpectSameMap(map, loaded);
   // Saving the loaded map gives the same bytes.
-  const std::string again = dir.File("again.map");
+  const std::string again = ScratchPath("round_trip_again.map");
   SaveElevationMap(again, loaded);
   EXPECT_EQ(ReadBytes(path), ReadBytes(again));
   // A map far from the world origin with a negative z_ref and an odd cell count.
@@ -159,9 +146,8 @@ TEST(MapIo, RoundTripIsExact) {
 }
 
 TEST(MapIo, LayoutIsAsDocumented) {
-  TempDir dir;
   const ElevationMap map = StepMap(0.02).map;
-  const std::string path = dir.File("layout.map");
+  const std::string path = ScratchPath("layout.map");
   SaveElevationMap(path, map);
   const std::string bytes = ReadBytes(path);
   const std::size_t n = map.geometry().cell_count();
@@ -198,9 +184,8 @@ TEST(MapIo, LayoutIsAsDocumented) {
 }
 
 TEST(MapIo, EveryCorruptionIsRejectedNamingTheFile) {
-  TempDir dir;
   const ElevationMap map = StepMap(0.02).map;
-  const std::string good_path = dir.File("good.map");
+  const std::string good_path = ScratchPath("corruption_good.map");
   SaveElevationMap(good_path, map);
   const std::string good = ReadBytes(good_path);
   const std::size_t n = map.geometry().cell_count();
@@ -283,20 +268,24 @@ TEST(MapIo, EveryCorruptionIsRejectedNamingTheFile) {
 
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);
-    const std::string path = dir.File("bad.map");
+    const std::string path = ScratchPath("corruption_bad.map");
     WriteBytes(path, c.bytes);
     ExpectInputError([&] { LoadElevationMap(path); }, "'" + path + "'", c.name);
     ExpectInputError([&] { LoadElevationMap(path); }, c.needle, c.name);
   }
-  ExpectInputError([&] { LoadElevationMap(dir.File("missing.map")); }, "does not exist", "missing");
-  ExpectInputError([&] { LoadElevationMap(dir.File("")); }, "directory", "directory");
+  ExpectInputError([&] { LoadElevationMap(ScratchPath("missing.map")); }, "does not exist",
+                   "missing");
+  ExpectInputError([&] { LoadElevationMap(ScratchPath("")); }, "directory", "directory");
   // The good file still loads.
   ExpectSameMap(map, LoadElevationMap(good_path));
 }
 
 TEST(MapIo, SaveRefusesBadMapsAndLeavesNoFile) {
-  TempDir dir;
-  const std::string path = dir.File("out.map");
+  // An empty folder of its own, so that any file left behind shows.
+  const fs::path dir = ScratchDir() / "save_refuses";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string path = (dir / "out.map").string();
   ExpectInputError([&] { SaveElevationMap(path, ElevationMap()); }, "no cells", "empty map");
   ElevationMap bad = StepMap(0.05).map;
   for (auto& m : bad.mutable_moments()) {
@@ -306,12 +295,13 @@ TEST(MapIo, SaveRefusesBadMapsAndLeavesNoFile) {
     }
   }
   ExpectInputError([&] { SaveElevationMap(path, bad); }, path, "NaN moment");
-  EXPECT_EQ(dir.EntryCount(), 0u);
-  ExpectInputError([&] { SaveElevationMap(dir.File("no/such/folder/x.map"), StepMap(0.05).map); },
-                   "no/such/folder", "missing folder");
-  ExpectInputError([&] { SaveElevationMap(dir.File(""), StepMap(0.05).map); }, "directory",
+  EXPECT_EQ(EntryCount(dir), 0u);
+  ExpectInputError(
+      [&] { SaveElevationMap((dir / "no/such/folder/x.map").string(), StepMap(0.05).map); },
+      "no/such/folder", "missing folder");
+  ExpectInputError([&] { SaveElevationMap((dir / "").string(), StepMap(0.05).map); }, "directory",
                    "directory");
-  EXPECT_EQ(dir.EntryCount(), 0u);
+  EXPECT_EQ(EntryCount(dir), 0u);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -541,7 +531,6 @@ TEST(BuildElevationMap, BadInputThrows) {
 // Real clouds (FOOTHOLD_SHARED_DATA_DIR/plane_seg)
 
 TEST(BuildElevationMap, RealClouds) {
-  TempDir dir;
   const std::string base = std::string(FOOTHOLD_SHARED_DATA_DIR) + "/plane_seg/";
   struct RealCloud {
     std::string file;
@@ -568,7 +557,7 @@ TEST(BuildElevationMap, RealClouds) {
     ASSERT_TRUE(range.has_value());
     EXPECT_GE(range->first, b.min.z());
     EXPECT_LE(range->second, b.max.z());
-    const std::string path = dir.File("real.map");
+    const std::string path = ScratchPath("real.map");
     SaveElevationMap(path, r.map);
     ExpectSameMap(r.map, LoadElevationMap(path));
   }

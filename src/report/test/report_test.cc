@@ -1,5 +1,4 @@
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -18,6 +17,7 @@
 #include "foothold/report/image.h"
 #include "foothold/report/line_plot.h"
 #include "foothold/report/plot_axes.h"
+#include "foothold_testing/scratch_dir.h"
 
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wall"
@@ -33,13 +33,9 @@
 namespace foothold {
 namespace {
 
-constexpr Rgb kPaint{200, 40, 10};
+using ::foothold::testing::ScratchPath;
 
-std::filesystem::path TempDir() {
-  const auto dir = std::filesystem::temp_directory_path() / ("foothold_report_test_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  return dir;
-}
+constexpr Rgb kPaint{200, 40, 10};
 
 int CountColor(const Image& image, Rgb color, const PixelRect* inside = nullptr,
                bool outside = false) {
@@ -371,7 +367,7 @@ TEST(PngTest, RoundTripThroughStbImage) {
   image.FillRect({3, 4, 10, 5}, kPaint);
   image.DrawLine({0, 0}, {36, 22}, {0, 255, 0}, 2.0);
   image.DrawText(2, 12, "ok", colors::kWhite);
-  const std::string path = (TempDir() / "round_trip.png").string();
+  const std::string path = ScratchPath("round_trip.png");
   image.SavePng(path);
   int w = 0, h = 0, n = 0;
   unsigned char* decoded = stbi_load(path.c_str(), &w, &h, &n, 3);
@@ -385,7 +381,7 @@ TEST(PngTest, RoundTripThroughStbImage) {
 
 TEST(PngTest, UnwritablePathThrowsAndLeavesNothing) {
   const Image image(4, 4);
-  const std::string path = (TempDir() / "no_such_dir" / "x.png").string();
+  const std::string path = ScratchPath("no_such_dir/x.png");
   EXPECT_THROW(image.SavePng(path), InputError);
   EXPECT_FALSE(std::filesystem::exists(path));
 }
@@ -483,7 +479,7 @@ TEST(HtmlReportTest, EscapesText) {
   EXPECT_EQ(html.find("<acc>"), std::string::npos);
   EXPECT_EQ(html.find("<weights>"), std::string::npos);
   EXPECT_NE(html.find("<style>"), std::string::npos);  // Self-contained: inline CSS.
-  const std::string path = (TempDir() / "index.html").string();
+  const std::string path = ScratchPath("index.html");
   report.Write(path);
   EXPECT_EQ(ReadWholeFile(path, "report"), html);
 }

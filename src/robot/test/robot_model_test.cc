@@ -7,11 +7,10 @@
 #include <string>
 
 #include "foothold/core/error.h"
+#include "foothold_testing/scratch_dir.h"
 
 namespace foothold {
 namespace {
-
-namespace fs = std::filesystem;
 
 // Runs `fn`, expects InputError, returns its message.
 template <typename Fn>
@@ -25,26 +24,14 @@ std::string ErrorOf(Fn&& fn) {
   return "";
 }
 
-class TempDir {
- public:
-  TempDir() {
-    path_ = fs::temp_directory_path() /
-            ("foothold_robot_test_" +
-             std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "_" +
-             ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(path_);
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  std::string Write(const std::string& name, const std::string& text) const {
-    const std::string p = (path_ / name).string();
-    std::ofstream(p) << text;
-    return p;
-  }
-  std::string Path(const std::string& name) const { return (path_ / name).string(); }
+using ::foothold::testing::ScratchPath;
 
- private:
-  fs::path path_;
-};
+// Writes `text` to the scratch file `name` and returns its path.
+std::string WriteScratch(const std::string& name, const std::string& text) {
+  const std::string path = ScratchPath(name);
+  std::ofstream(path) << text;
+  return path;
+}
 
 TEST(RobotModelTest, PaperValues) {
   const RobotModel m = RobotModel::Paper();
@@ -116,9 +103,8 @@ TEST(RobotModelTest, LimitsHelpers) {
 }
 
 TEST(RobotModelTest, LoadJsonAndYamlKeepDefaultsForMissingKeys) {
-  TempDir dir;
   const RobotModel json = LoadRobotModel(
-      dir.Write("robot.json", R"({"a": 0.6, "beta_deg": [10, 130], "body_height": 0.7})"));
+      WriteScratch("robot.json", R"({"a": 0.6, "beta_deg": [10, 130], "body_height": 0.7})"));
   EXPECT_EQ(json.a, 0.6);
   EXPECT_EQ(json.beta_deg.min_deg, 10.0);
   EXPECT_EQ(json.beta_deg.max_deg, 130.0);
@@ -126,26 +112,25 @@ TEST(RobotModelTest, LoadJsonAndYamlKeepDefaultsForMissingKeys) {
   EXPECT_EQ(json.b, 0.175);  // default kept
   EXPECT_EQ(json.gamma_deg.max_deg, 180.7252);
 
-  const RobotModel yaml =
-      LoadRobotModel(dir.Write("robot.yaml", "d: 0.33\ngamma_deg: [80, 175]\nfoot_radius: 0.02\n"));
+  const RobotModel yaml = LoadRobotModel(
+      WriteScratch("robot.yaml", "d: 0.33\ngamma_deg: [80, 175]\nfoot_radius: 0.02\n"));
   EXPECT_EQ(yaml.d, 0.33);
   EXPECT_EQ(yaml.gamma_deg.min_deg, 80.0);
   EXPECT_EQ(yaml.foot_radius, 0.02);
   EXPECT_EQ(yaml.a, 0.5007);
 
-  const RobotModel empty_yaml = LoadRobotModel(dir.Write("empty.yml", ""));
+  const RobotModel empty_yaml = LoadRobotModel(WriteScratch("empty.yml", ""));
   EXPECT_EQ(empty_yaml.e, 0.3557);
-  const RobotModel empty_json = LoadRobotModel(dir.Write("empty.json", "{}"));
+  const RobotModel empty_json = LoadRobotModel(WriteScratch("empty.json", "{}"));
   EXPECT_EQ(empty_json.delta_b, 0.125);
 }
 
 TEST(RobotModelTest, SaveLoadRoundTrip) {
-  TempDir dir;
   RobotModel m;
   m.a = 0.55;
   m.alpha_deg = {-40.0, 30.0};
   m.foot_radius = 0.025;
-  const std::string path = dir.Path("saved.json");
+  const std::string path = ScratchPath("saved.json");
   SaveRobotModelJson(m, path);
   const RobotModel back = LoadRobotModel(path);
   EXPECT_EQ(back.a, 0.55);
@@ -160,39 +145,38 @@ TEST(RobotModelTest, SaveLoadRoundTrip) {
 }
 
 TEST(RobotModelTest, LoadErrorsNameKeyAndFile) {
-  TempDir dir;
-  const std::string unknown = dir.Write("unknown.json", R"({"a": 0.5, "legs": 4})");
+  const std::string unknown = WriteScratch("unknown.json", R"({"a": 0.5, "legs": 4})");
   std::string msg = ErrorOf([&] { LoadRobotModel(unknown); });
   EXPECT_NE(msg.find("unknown key 'legs'"), std::string::npos) << msg;
   EXPECT_NE(msg.find(unknown), std::string::npos) << msg;
 
-  const std::string unknown_yaml = dir.Write("unknown.yaml", "a: 0.5\nthigh: 0.3\n");
+  const std::string unknown_yaml = WriteScratch("unknown.yaml", "a: 0.5\nthigh: 0.3\n");
   msg = ErrorOf([&] { LoadRobotModel(unknown_yaml); });
   EXPECT_NE(msg.find("unknown key 'thigh'"), std::string::npos) << msg;
   EXPECT_NE(msg.find(unknown_yaml), std::string::npos) << msg;
 
-  msg = ErrorOf([&] { LoadRobotModel(dir.Write("type.json", R"({"c": "long"})")); });
+  msg = ErrorOf([&] { LoadRobotModel(WriteScratch("type.json", R"({"c": "long"})")); });
   EXPECT_NE(msg.find("key 'c' must be a number"), std::string::npos) << msg;
-  msg = ErrorOf([&] { LoadRobotModel(dir.Write("type.yaml", "c: long\n")); });
+  msg = ErrorOf([&] { LoadRobotModel(WriteScratch("type.yaml", "c: long\n")); });
   EXPECT_NE(msg.find("key 'c' must be a number"), std::string::npos) << msg;
-  msg = ErrorOf([&] { LoadRobotModel(dir.Write("range.yaml", "alpha_deg: [1, 2, 3]\n")); });
+  msg = ErrorOf([&] { LoadRobotModel(WriteScratch("range.yaml", "alpha_deg: [1, 2, 3]\n")); });
   EXPECT_NE(msg.find("key 'alpha_deg' must be a pair"), std::string::npos) << msg;
-  msg = ErrorOf([&] { LoadRobotModel(dir.Write("bad.json", "{\"a\": 0.5,")); });
+  msg = ErrorOf([&] { LoadRobotModel(WriteScratch("bad.json", "{\"a\": 0.5,")); });
   EXPECT_NE(msg.find("not valid JSON"), std::string::npos) << msg;
-  msg = ErrorOf([&] { LoadRobotModel(dir.Write("bad.yaml", "a: [0.5\n")); });
+  msg = ErrorOf([&] { LoadRobotModel(WriteScratch("bad.yaml", "a: [0.5\n")); });
   EXPECT_NE(msg.find("not valid YAML"), std::string::npos) << msg;
-  msg = ErrorOf([&] { LoadRobotModel(dir.Write("list.yaml", "- 1\n- 2\n")); });
+  msg = ErrorOf([&] { LoadRobotModel(WriteScratch("list.yaml", "- 1\n- 2\n")); });
   EXPECT_NE(msg.find("must be a YAML mapping"), std::string::npos) << msg;
-  msg = ErrorOf([&] { LoadRobotModel(dir.Write("list.json", "[1, 2]")); });
+  msg = ErrorOf([&] { LoadRobotModel(WriteScratch("list.json", "[1, 2]")); });
   EXPECT_NE(msg.find("must be a JSON object"), std::string::npos) << msg;
-  msg = ErrorOf([&] { LoadRobotModel(dir.Write("bool.json", R"({"d": true})")); });
+  msg = ErrorOf([&] { LoadRobotModel(WriteScratch("bool.json", R"({"d": true})")); });
   EXPECT_NE(msg.find("key 'd' must be a number"), std::string::npos) << msg;
-  msg = ErrorOf([&] { LoadRobotModel(dir.Write("robot.txt", "{}")); });
+  msg = ErrorOf([&] { LoadRobotModel(WriteScratch("robot.txt", "{}")); });
   EXPECT_NE(msg.find("unknown extension"), std::string::npos) << msg;
-  msg = ErrorOf([&] { LoadRobotModel(dir.Path("missing.json")); });
+  msg = ErrorOf([&] { LoadRobotModel(ScratchPath("missing.json")); });
   EXPECT_NE(msg.find("missing.json"), std::string::npos) << msg;
   // Validation failures name the file too.
-  const std::string eq2 = dir.Write("eq2.yaml", "d_l: 1.5\n");
+  const std::string eq2 = WriteScratch("eq2.yaml", "d_l: 1.5\n");
   msg = ErrorOf([&] { LoadRobotModel(eq2); });
   EXPECT_NE(msg.find(eq2), std::string::npos) << msg;
   EXPECT_NE(msg.find("Eq. 2"), std::string::npos) << msg;

@@ -11,15 +11,17 @@
 
 #include "foothold/io/point_cloud_io.h"
 #include "foothold_testing/cli_run.h"
+#include "foothold_testing/scratch_dir.h"
 
 namespace foothold {
 namespace {
 
 using ::foothold::testing::CliRun;
 using ::foothold::testing::RunCli;
+using ::foothold::testing::ScratchPath;
 
 TEST(ScanCli, JsonCountsMatchTheWrittenCloud) {
-  const std::string out = ::testing::TempDir() + std::to_string(::getpid()) + "_scan_cli_step.pcd";
+  const std::string out = ScratchPath("scan_cli_step.pcd");
   const CliRun r =
       RunCli("scan --scene step --frames 3 --lanes 1 --noise all --seed 5 -o '" + out + "' --json");
   ASSERT_EQ(r.status, 0) << r.err;
@@ -37,8 +39,8 @@ TEST(ScanCli, JsonCountsMatchTheWrittenCloud) {
 }
 
 TEST(ScanCli, SameSeedSameFile) {
-  const std::string a = ::testing::TempDir() + "scan_cli_a.ply";
-  const std::string b = ::testing::TempDir() + "scan_cli_b.ply";
+  const std::string a = ScratchPath("scan_cli_a.ply");
+  const std::string b = ScratchPath("scan_cli_b.ply");
   // Default lanes (2 for the 3 m wide training terrain), 2 frames each.
   const CliRun ja = RunCli("scan --scene steps --frames 2 --seed 3 --json -o '" + a + "'");
   ASSERT_EQ(ja.status, 0) << ja.err;
@@ -55,7 +57,7 @@ TEST(ScanCli, SameSeedSameFile) {
 }
 
 TEST(ScanCli, BadInputNamesTheOptionAndWritesNothing) {
-  const std::string out = ::testing::TempDir() + std::to_string(::getpid()) + "_scan_cli_bad.pcd";
+  const std::string out = ScratchPath("scan_cli_bad.pcd");
   std::filesystem::remove(out);
   const struct {
     const char* args;
@@ -74,7 +76,7 @@ TEST(ScanCli, BadInputNamesTheOptionAndWritesNothing) {
     EXPECT_NE(r.err.find(c.needle), std::string::npos) << r.err;
     EXPECT_FALSE(std::filesystem::exists(out)) << c.args;
   }
-  const CliRun r = RunCli("scan --scene flat -o '" + ::testing::TempDir() + "x.xyz'");
+  const CliRun r = RunCli("scan --scene flat -o '" + ScratchPath("x.xyz") + "'");
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.err.find(".pcd or .ply"), std::string::npos) << r.err;
 }

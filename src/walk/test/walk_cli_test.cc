@@ -11,15 +11,17 @@
 #include <string>
 
 #include "foothold_testing/cli_run.h"
+#include "foothold_testing/scratch_dir.h"
 
 namespace foothold {
 namespace {
 
 using ::foothold::testing::CliRun;
 using ::foothold::testing::RunCli;
+using ::foothold::testing::ScratchPath;
 
 TEST(WalkCli, JsonSummaryAndOutputFolder) {
-  const std::string dir = ::testing::TempDir() + "walk_cli_out_" + std::to_string(::getpid());
+  const std::string dir = ScratchPath("walk_cli_out");
   const CliRun r =
       RunCli("walk --strategy static --trials 2 --seed 3 --threads 2 --out '" + dir + "' --json");
   ASSERT_EQ(r.status, 0) << r.err;

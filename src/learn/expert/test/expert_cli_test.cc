@@ -14,12 +14,14 @@
 #include "foothold/learn/label_group.h"
 #include "foothold/map/map_io.h"
 #include "foothold_testing/cli_run.h"
+#include "foothold_testing/scratch_dir.h"
 
 namespace foothold {
 namespace {
 
 using ::foothold::testing::CliRun;
 using ::foothold::testing::RunCli;
+using ::foothold::testing::ScratchPath;
 
 std::string Slurp(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -36,8 +38,7 @@ const std::string& TrainingMapPath() {
     options.origin = Eigen::Vector2d(0.0, 0.0);
     const ElevationMap map =
         BuildElevationMap(SampleTerrain(*terrain), options, "training terrain").map;
-    const std::string p =
-        ::testing::TempDir() + std::to_string(::getpid()) + "_expert_cli_training.map";
+    const std::string p = ScratchPath("expert_cli_training.map");
     SaveElevationMap(p, map);
     return p;
   }();
@@ -45,8 +46,7 @@ const std::string& TrainingMapPath() {
 }
 
 TEST(ExpertCli, WritesGroupsPerLegAndReportsRuleCounts) {
-  const std::string out =
-      ::testing::TempDir() + std::to_string(::getpid()) + "_expert_cli_labels.jsonl";
+  const std::string out = ScratchPath("expert_cli_labels.jsonl");
   std::remove(out.c_str());
   const CliRun r =
       RunCli("expert '" + TrainingMapPath() + "' --groups 6 --seed 3 -o '" + out + "' --json");
@@ -83,10 +83,8 @@ TEST(ExpertCli, WritesGroupsPerLegAndReportsRuleCounts) {
 }
 
 TEST(ExpertCli, NoiseOneRotatesEveryOrder) {
-  const std::string clean =
-      ::testing::TempDir() + std::to_string(::getpid()) + "_expert_cli_clean.jsonl";
-  const std::string noisy =
-      ::testing::TempDir() + std::to_string(::getpid()) + "_expert_cli_noisy.jsonl";
+  const std::string clean = ScratchPath("expert_cli_clean.jsonl");
+  const std::string noisy = ScratchPath("expert_cli_noisy.jsonl");
   ASSERT_EQ(
       RunCli("expert '" + TrainingMapPath() + "' --groups 4 --seed 8 -o '" + clean + "'").status,
       0);
@@ -107,11 +105,9 @@ TEST(ExpertCli, NoiseOneRotatesEveryOrder) {
 }
 
 TEST(ExpertCli, ErrorsNameTheInputAndWriteNothing) {
-  const std::string out =
-      ::testing::TempDir() + std::to_string(::getpid()) + "_expert_cli_never.jsonl";
+  const std::string out = ScratchPath("expert_cli_never.jsonl");
   std::remove(out.c_str());
-  const std::string missing =
-      ::testing::TempDir() + std::to_string(::getpid()) + "_no_such_expert.map";
+  const std::string missing = ScratchPath("no_such_expert.map");
   CliRun r = RunCli("expert '" + missing + "' --groups 2 -o '" + out + "'");
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.err.find(missing), std::string::npos) << r.err;
@@ -129,8 +125,7 @@ TEST(ExpertCli, ErrorsNameTheInputAndWriteNothing) {
   EXPECT_NE(r.err.find("--pool"), std::string::npos) << r.err;
 
   // A map smaller than the robot.
-  const std::string small =
-      ::testing::TempDir() + std::to_string(::getpid()) + "_expert_cli_small.map";
+  const std::string small = ScratchPath("expert_cli_small.map");
   SaveElevationMap(small, test::MapOf(test::FunctionTerrain([](double, double) { return 0.0; },
                                                             Eigen::Vector4d(0.0, 0.7, 0.0, 0.7))));
   r = RunCli("expert '" + small + "' --groups 2 -o '" + out + "'");

@@ -2,7 +2,6 @@
 #include "foothold/learn/expert/training_groups.h"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cstdio>  // std::remove
@@ -17,6 +16,7 @@
 #include "foothold/learn/label_group.h"
 #include "foothold/robot/default_footholds.h"
 #include "foothold/robot/kinematics.h"
+#include "foothold_testing/scratch_dir.h"
 
 namespace foothold {
 namespace {
@@ -230,8 +230,7 @@ TEST(ExpertLabeling, EveryPairIsCountedOnceAndLabelsCarryEveryContextField) {
     EXPECT_EQ(*l.p_W_candidates, r.groups[g].p_W_candidates);
   }
   // The file has every key of DESIGN.md 5 on every line.
-  const std::string path =
-      ::testing::TempDir() + std::to_string(::getpid()) + "_expert_labels_test.jsonl";
+  const std::string path = ::foothold::testing::ScratchPath("expert_labels_test.jsonl");
   WriteLabelGroups(path, r.labels);
   std::ifstream in(path);
   std::string line;

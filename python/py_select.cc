@@ -1,0 +1,313 @@
+// select: foothold selection of Section 6.1 (DESIGN.md 3.9) for the four legs at one body pose.
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <sstream>
+#include <string>
+
+#include "foothold/core/error.h"
+#include "foothold/select/foothold_selector.h"
+#include "py_convert.h"
+
+namespace foothold::python {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+const RegionCell* Chosen(const LegSelection& s) {
+  return s.chosen ? &s.cells[*s.chosen] : nullptr;
+}
+
+// (K,) array of a per-region-cell double.
+template <typename F>
+py::array_t<double> CellColumn(const LegSelection& s, F f) {
+  py::array_t<double> a(static_cast<py::ssize_t>(s.cells.size()));
+  for (std::size_t k = 0; k < s.cells.size(); ++k)
+    a.mutable_at(static_cast<py::ssize_t>(k)) = f(s.cells[k]);
+  return a;
+}
+
+}  // namespace
+
+void BindSelect(py::module_& m) {
+  py::tuple verdicts(4);
+  for (int v = 0; v < 4; ++v)
+    verdicts[static_cast<std::size_t>(v)] =
+        std::string(CellVerdictName(static_cast<CellVerdict>(v)));
+  m.attr("VERDICT_NAMES") = verdicts;
+
+  py::class_<LegSelection>(m, "LegSelection",
+                           "The selection for one leg: its default foothold, the chosen cell (or "
+                           "None with a reason) and every cell of its candidate region. Region "
+                           "arrays have one row per region cell, in row-major order.")
+      .def_property_readonly(
+          "leg", [](const LegSelection& s) { return std::string(LegName(s.leg)); },
+          "'LF', 'RF', 'LB' or 'RB'.")
+      .def_property_readonly(
+          "default", [](const LegSelection& s) { return ToArray(s.p_W_default); },
+          "Default foothold p_d (Eq. 4), shape (2,) [m].")
+      .def_property_readonly(
+          "chosen",
+          [](const LegSelection& s) -> py::object {
+            const RegionCell* c = Chosen(s);
+            if (!c) return py::none();
+            return ToArray(c->p_W);
+          },
+          "Centre of the chosen cell, shape (2,) [m], or None when no candidate is left.")
+      .def_property_readonly(
+          "chosen_cell",
+          [](const LegSelection& s) -> py::object {
+            const RegionCell* c = Chosen(s);
+            if (!c) return py::none();
+            return py::make_tuple(c->cell.i, c->cell.j);
+          },
+          "(i, j) of the chosen cell, or None.")
+      .def_property_readonly(
+          "cost",
+          [](const LegSelection& s) -> py::object {
+            const RegionCell* c = Chosen(s);
+            if (!c) return py::none();
+            return py::float_(c->cost);
+          },
+          "W^T xi (Eq. 22) of the chosen cell (weights' units), or None.")
+      .def_property_readonly(
+          "score",
+          [](const LegSelection& s) -> py::object {
+            const RegionCell* c = Chosen(s);
+            if (!c) return py::none();
+            return py::float_(c->averaged);
+          },
+          "The chosen cell's normalised cost averaged over the circle, in [0, 1], or None.")
+      .def_property_readonly(
+          "chosen_features",
+          [](const LegSelection& s) -> py::object {
+            const RegionCell* c = Chosen(s);
+            if (!c || !c->xi) return py::none();
+            py::array_t<double> a(kFeatureCount);
+            for (int k = 0; k < kFeatureCount; ++k) a.mutable_at(k) = (*c->xi)(k);
+            return a;
+          },
+          "xi (Eq. 20) of the chosen cell, shape (11,), or None.")
+      .def_property_readonly(
+          "joints_deg",
+          [](const LegSelection& s) -> py::object {
+            if (!s.chosen_joints) return py::none();
+            return JointsToDegArray(*s.chosen_joints);
+          },
+          "Leg joints (alpha, beta, gamma) [deg] at the chosen foothold, or None.")
+      .def_readonly("candidates", &LegSelection::candidates, "Cells kept after the exclusions.")
+      .def_readonly("off_map", &LegSelection::off_map,
+                    "Region cells outside the map (counted as invalid too).")
+      .def_property_readonly(
+          "excluded",
+          [](const LegSelection& s) {
+            py::dict d;
+            d["invalid"] = s.excluded.invalid;
+            d["curvature"] = s.excluded.curvature;
+            d["unreachable"] = s.excluded.unreachable;
+            return d;
+          },
+          "Excluded region cells by reason: {'invalid', 'curvature', 'unreachable'} counts.")
+      .def_property_readonly("no_choice_reason", &LegSelection::NoChoiceReason,
+                             "One sentence on why nothing was chosen; empty when something was.")
+      .def_property_readonly(
+          "region_corners",
+          [](const LegSelection& s) {
+            py::array_t<double> a({py::ssize_t{4}, py::ssize_t{2}});
+            auto o = a.mutable_unchecked<2>();
+            for (int k = 0; k < 4; ++k) {
+              o(k, 0) = s.region_corners_W[static_cast<std::size_t>(k)].x();
+              o(k, 1) = s.region_corners_W[static_cast<std::size_t>(k)].y();
+            }
+            return a;
+          },
+          "Candidate rectangle corners back-right, front-right, front-left, back-left, shape "
+          "(4, 2) [m].")
+      .def_property_readonly(
+          "cells",
+          [](const LegSelection& s) {
+            py::array_t<std::int64_t> a({static_cast<py::ssize_t>(s.cells.size()), py::ssize_t{2}});
+            auto o = a.mutable_unchecked<2>();
+            for (std::size_t k = 0; k < s.cells.size(); ++k) {
+              o(k, 0) = s.cells[k].cell.i;
+              o(k, 1) = s.cells[k].cell.j;
+            }
+            return a;
+          },
+          "(i, j) of every region cell, shape (K, 2) int64 (cells off the map included).")
+      .def_property_readonly(
+          "cells_xy",
+          [](const LegSelection& s) {
+            py::array_t<double> a({static_cast<py::ssize_t>(s.cells.size()), py::ssize_t{2}});
+            auto o = a.mutable_unchecked<2>();
+            for (std::size_t k = 0; k < s.cells.size(); ++k) {
+              o(k, 0) = s.cells[k].p_W.x();
+              o(k, 1) = s.cells[k].p_W.y();
+            }
+            return a;
+          },
+          "Centres of the region cells, shape (K, 2) [m].")
+      .def_property_readonly(
+          "verdicts",
+          [](const LegSelection& s) {
+            py::array_t<std::uint8_t> a(static_cast<py::ssize_t>(s.cells.size()));
+            for (std::size_t k = 0; k < s.cells.size(); ++k)
+              a.mutable_at(static_cast<py::ssize_t>(k)) =
+                  static_cast<std::uint8_t>(s.cells[k].verdict);
+            return a;
+          },
+          "Verdict code of every region cell, shape (K,) uint8: 0 candidate, 1 invalid, 2 "
+          "curvature, 3 unreachable (names in VERDICT_NAMES).")
+      .def_property_readonly(
+          "costs",
+          [](const LegSelection& s) {
+            return CellColumn(s, [](const RegionCell& c) { return c.cost; });
+          },
+          "W^T xi of every region cell, shape (K,); NaN unless a candidate.")
+      .def_property_readonly(
+          "normalized",
+          [](const LegSelection& s) {
+            return CellColumn(s, [](const RegionCell& c) { return c.normalized; });
+          },
+          "Min-max normalised cost in [0, 1], shape (K,); 1 where excluded.")
+      .def_property_readonly(
+          "averaged",
+          [](const LegSelection& s) {
+            return CellColumn(s, [](const RegionCell& c) { return c.averaged; });
+          },
+          "Normalised cost averaged over the circle, shape (K,); 1 where excluded. The chosen "
+          "cell has the lowest.")
+      .def_property_readonly(
+          "features",
+          [](const LegSelection& s) {
+            py::array_t<double> a(
+                {static_cast<py::ssize_t>(s.cells.size()), py::ssize_t{kFeatureCount}});
+            auto o = a.mutable_unchecked<2>();
+            for (std::size_t k = 0; k < s.cells.size(); ++k) {
+              for (int f = 0; f < kFeatureCount; ++f)
+                o(k, f) = s.cells[k].xi ? (*s.cells[k].xi)(f) : kNaN;
+            }
+            return a;
+          },
+          "xi of every region cell, shape (K, 11); rows of NaN where some feature is invalid.")
+      .def("__repr__", [](const LegSelection& s) {
+        std::ostringstream out;
+        out << "LegSelection(" << LegName(s.leg) << ", ";
+        if (const RegionCell* c = Chosen(s)) {
+          out << "chosen (" << c->p_W.x() << ", " << c->p_W.y() << ")";
+        } else {
+          out << "nothing chosen: " << s.NoChoiceReason();
+        }
+        out << ", " << s.candidates << " candidates)";
+        return out.str();
+      });
+
+  py::class_<SelectionResult>(m, "SelectionResult",
+                              "The selection for all four legs at one body pose; index it with a "
+                              "leg name: result['LF'].")
+      .def_readonly("pose", &SelectionResult::pose, "The body pose (BodyPose2).")
+      .def_readonly("body_z", &SelectionResult::body_z_W,
+                    "Body centre height used for the reachability check [m].")
+      .def_property_readonly(
+          "legs",
+          [](const py::object& self) {
+            const auto& r = self.cast<const SelectionResult&>();
+            py::dict d;
+            for (Leg leg : kAllLegs) {
+              d[py::str(std::string(LegName(leg)))] =
+                  py::cast(&r.ForLeg(leg), py::return_value_policy::reference_internal, self);
+            }
+            return d;
+          },
+          "{'LF': LegSelection, 'RF': ..., 'LB': ..., 'RB': ...}.")
+      .def(
+          "__getitem__",
+          [](const SelectionResult& r, const py::object& leg) -> const LegSelection& {
+            return r.ForLeg(LegArg(leg));
+          },
+          py::return_value_policy::reference_internal, py::arg("leg"),
+          "The LegSelection of `leg` ('LF', 'RF', 'LB', 'RB').")
+      .def_property_readonly(
+          "chosen",
+          [](const SelectionResult& r) {
+            py::array_t<double> a({py::ssize_t{4}, py::ssize_t{2}});
+            auto o = a.mutable_unchecked<2>();
+            for (int k = 0; k < 4; ++k) {
+              const RegionCell* c = Chosen(r.legs[static_cast<std::size_t>(k)]);
+              o(k, 0) = c ? c->p_W.x() : kNaN;
+              o(k, 1) = c ? c->p_W.y() : kNaN;
+            }
+            return a;
+          },
+          "Chosen footholds, shape (4, 2) [m] in LEGS order; a row of NaN where a leg has no "
+          "choice (see its no_choice_reason).")
+      .def("__repr__", [](const SelectionResult& r) {
+        std::ostringstream out;
+        out << "SelectionResult(";
+        for (const LegSelection& s : r.legs) {
+          out << LegName(s.leg) << ": ";
+          if (const RegionCell* c = Chosen(s)) {
+            out << "(" << c->p_W.x() << ", " << c->p_W.y() << ")";
+          } else {
+            out << "none";
+          }
+          out << (s.leg == Leg::kRB ? ")" : ", ");
+        }
+        return out.str();
+      });
+
+  m.def(
+      "select_footholds",
+      [](const ElevationMap& map, const py::object& weights, const py::object& center,
+         std::optional<double> heading_deg, std::optional<double> heading_rad,
+         const std::string& mode, const py::object& model, const py::object& feature_map,
+         double ahead_m, double behind_m, double side_m, double curvature_limit,
+         double average_radius_m, bool check_reachability, std::optional<double> body_z) {
+        const BodyPose2 pose = PoseArgs(center, heading_deg, heading_rad);
+        const CostWeights w = WeightsArg(weights);
+        const RobotModel r = ModelArg(model);
+        SelectionOptions options;
+        options.mode = ParseSelectionMode(mode, "mode");
+        options.ahead_m = ahead_m;
+        options.behind_m = behind_m;
+        options.side_m = side_m;
+        options.curvature_limit = curvature_limit;
+        options.average_radius_m = average_radius_m;
+        options.check_reachability = check_reachability;
+        options.body_z_W = body_z;
+        const FeatureMap* features = nullptr;
+        if (!feature_map.is_none()) {
+          if (!py::isinstance<FeatureMap>(feature_map)) {
+            throw InputError("feature_map: expected a foothold.FeatureMap or None, got " +
+                             std::string(py::repr(feature_map)));
+          }
+          features = feature_map.cast<const FeatureMap*>();
+          RequireSameGrid(map.geometry(), features->geometry(), "feature_map");
+          options.features = features->options();
+        }
+        py::gil_scoped_release release;
+        return SelectFootholds(r, map, w, pose, options, features);
+      },
+      py::arg("emap"), py::arg("weights"), py::arg("center"), py::kw_only(),
+      py::arg("heading_deg") = py::none(), py::arg("heading_rad") = py::none(),
+      py::arg("mode") = "rect", py::arg("model") = py::none(), py::arg("feature_map") = py::none(),
+      py::arg("ahead_m") = SelectionOptions{}.ahead_m,
+      py::arg("behind_m") = SelectionOptions{}.behind_m,
+      py::arg("side_m") = SelectionOptions{}.side_m,
+      py::arg("curvature_limit") = SelectionOptions{}.curvature_limit,
+      py::arg("average_radius_m") = SelectionOptions{}.average_radius_m,
+      py::arg("check_reachability") = true, py::arg("body_z") = py::none(),
+      "Selects a foothold per leg (Section 6.1) on `emap` around the default footholds of the "
+      "body at `center` (x, y) [m] with exactly one of heading_deg [deg] / heading_rad [rad], as "
+      "`foothold select` does. weights: CostWeights, 'paper', 'default', a weights file or a "
+      "(4, 11) array. mode: 'rect' (the rectangle) or 'line' (the line along D). Rectangle "
+      "ahead_m / behind_m / side_m [m] (0.15 / 0.05 / 0.10), curvature_limit (0.16, Section "
+      "4.1), average_radius_m [m] (0.02), check_reachability (Table 2 limits), body_z: body "
+      "centre height [m] for reachability (default: mean elevation under the trunk + "
+      "body_height). feature_map: a FeatureMap of this map (else the PCA is computed for the "
+      "region's cells only). The GIL is released. Returns a SelectionResult; raises InputError "
+      "when the body is off the map or an option is bad.");
+}
+
+}  // namespace foothold::python

@@ -1,0 +1,586 @@
+"""Tests of the foothold Python module against analytic ground truth, the paper's tables, the
+C++ command line and the real scans in the shared data folder.
+
+Environment (set by CTest, see python/CMakeLists.txt):
+  PYTHONPATH                 folder holding the built module
+  FOOTHOLD_CLI               the built `foothold` program (tests that need it fail if it is missing)
+  FOOTHOLD_SHARED_DATA_DIR   folder with the real terrain scans
+"""
+
+import json
+import math
+import os
+import subprocess
+import tempfile
+import unittest
+
+import numpy as np
+
+import foothold
+
+CLI = os.environ.get("FOOTHOLD_CLI", "")
+DATA_DIR = os.environ.get("FOOTHOLD_SHARED_DATA_DIR", "")
+
+
+def cli_program():
+    """The foothold program: skips the test when FOOTHOLD_CLI is unset, fails if it is missing."""
+    if not CLI:
+        raise unittest.SkipTest("FOOTHOLD_CLI is not set")
+    if not os.path.exists(CLI):
+        raise AssertionError(f"FOOTHOLD_CLI={CLI} does not exist; build the `foothold` target")
+    return CLI
+
+
+def run_cli(*args):
+    """Runs the foothold program with --json and returns its parsed output."""
+    done = subprocess.run([cli_program(), *args, "--json"], capture_output=True, text=True,
+                          check=False)
+    if done.returncode != 0:
+        raise AssertionError(f"foothold {' '.join(args)} failed: {done.stderr}")
+    return json.loads(done.stdout)
+
+
+def grid_points(x_range, y_range, step, height):
+    """Points on a regular lattice at the given step [m] with z = height(x, y), shape (N, 3)."""
+    xs = np.arange(x_range[0], x_range[1], step)
+    ys = np.arange(y_range[0], y_range[1], step)
+    x, y = np.meshgrid(xs, ys, indexing="xy")
+    return np.column_stack([x.ravel(), y.ravel(), height(x, y).ravel()])
+
+
+class TempDirTest(unittest.TestCase):
+    def setUp(self):
+        self._tmp = tempfile.TemporaryDirectory(prefix="foothold_py_")
+        self.tmp = self._tmp.name
+
+    def tearDown(self):
+        self._tmp.cleanup()
+
+
+class CoreTest(unittest.TestCase):
+    def test_legs_and_feature_names(self):
+        self.assertEqual(foothold.LEGS, ("LF", "RF", "LB", "RB"))
+        self.assertEqual(len(foothold.FEATURE_NAMES), 11)
+        self.assertEqual(foothold.FEATURE_NAMES[0], "curvature_2cm")
+        self.assertEqual(foothold.FEATURE_NAMES[10], "forward")
+
+    def test_input_error_is_a_value_error(self):
+        self.assertTrue(issubclass(foothold.InputError, ValueError))
+        self.assertTrue(issubclass(foothold.InternalError, RuntimeError))
+
+    def test_heading_needs_exactly_one_unit(self):
+        with self.assertRaisesRegex(foothold.InputError, "exactly one of heading_deg"):
+            foothold.default_footholds((1.5, 1.43))
+        with self.assertRaisesRegex(foothold.InputError, "exactly one of heading_deg"):
+            foothold.default_footholds((1.5, 1.43), heading_deg=0.0, heading_rad=0.0)
+        pose = foothold.BodyPose2((1.0, 2.0), heading_deg=90.0)
+        self.assertAlmostEqual(pose.heading_rad, math.pi / 2, places=15)
+        np.testing.assert_allclose(pose.direction, [0.0, 1.0], atol=1e-15)
+        np.testing.assert_array_equal(pose.center, [1.0, 2.0])
+
+    def test_bad_leg_names_the_argument(self):
+        with self.assertRaisesRegex(foothold.InputError, "leg.*'XX'"):
+            foothold.foot_in_body("XX", [0.0, 60.0, 110.0])
+        with self.assertRaisesRegex(foothold.InputError, "leg"):
+            foothold.foot_in_body(3, [0.0, 60.0, 110.0])
+
+
+class RobotTest(unittest.TestCase):
+    def test_table6_default_footholds(self):
+        feet = foothold.default_footholds((1.50, 1.43), heading_deg=0.0)
+        # Table 6 of the paper, metres and 1 cm cells at origin (0, 0).
+        np.testing.assert_allclose(
+            feet, [[1.98, 1.73], [2.01, 1.13], [1.02, 1.73], [0.99, 1.13]], atol=1e-12)
+        grid = foothold.GridGeometry((0.0, 0.0), 0.01, 300, 300)
+        np.testing.assert_array_equal(
+            grid.cell_indices(feet), [[198, 173], [201, 113], [102, 173], [99, 113]])
+        np.testing.assert_allclose(
+            foothold.default_foothold("RB", (1.50, 1.43), heading_rad=0.0), [0.99, 1.13],
+            atol=1e-12)
+
+    def test_default_footholds_match_the_cli(self):
+        out = run_cli("footholds", "--center", "0.3,-1.2", "--heading", "37")
+        feet = foothold.default_footholds((0.3, -1.2), heading_deg=37.0)
+        for k, leg in enumerate(foothold.LEGS):
+            np.testing.assert_allclose(feet[k], out[leg]["xy"], rtol=0, atol=1e-15)
+
+    def test_table2_joint_limits(self):
+        limits = foothold.RobotModel.paper().joint_limits_deg
+        np.testing.assert_array_equal(
+            limits, [[-42.6426, 31.0461], [14.1359, 120.3034], [81.5307, 180.7252]])
+
+    def test_fk_ik_round_trip(self):
+        rng = np.random.default_rng(7)
+        model = foothold.RobotModel.paper()
+        lo, hi = model.joint_limits_deg[:, 0], model.joint_limits_deg[:, 1]
+        q = lo + (hi - lo) * rng.uniform(0.05, 0.95, size=(50, 3))
+        feet = foothold.foot_in_hip(q)
+        self.assertEqual(feet.shape, (50, 3))
+        for k in range(len(q)):
+            ik = foothold.inverse_kinematics("RB", feet[k], reference_deg=q[k])
+            self.assertTrue(ik.ok, ik.failure)
+            np.testing.assert_allclose(ik.joints_deg, q[k], atol=1e-7)
+            np.testing.assert_allclose(foothold.foot_in_hip(ik.joints_deg), feet[k], atol=1e-12)
+        # Body frame, every leg.
+        for leg in foothold.LEGS:
+            p_body = foothold.foot_in_body(leg, q[0])
+            ik = foothold.inverse_kinematics(leg, p_body, frame="body", reference_deg=q[0])
+            np.testing.assert_allclose(ik.joints_deg, q[0], atol=1e-7)
+
+    def test_same_joints_give_symmetric_feet(self):
+        q = [-5.0, 60.0, 115.0]
+        lf, rf, lb, rb = (foothold.foot_in_body(leg, q) for leg in foothold.LEGS)
+        np.testing.assert_allclose(lf, rb * [-1, -1, 1], atol=1e-12)
+        np.testing.assert_allclose(rf, rb * [-1, 1, 1], atol=1e-12)
+        np.testing.assert_allclose(lb, rb * [1, -1, 1], atol=1e-12)
+
+    def test_fk_matches_the_cli(self):
+        out = run_cli("fk", "--leg", "LF", "--joints", "-11.4,53,110")
+        np.testing.assert_allclose(foothold.foot_in_hip([-11.4, 53, 110]), out["foot"], atol=1e-15)
+        np.testing.assert_allclose(
+            foothold.foot_in_body("LF", [-11.4, 53, 110]), out["foot_body"], atol=1e-15)
+
+    def test_ik_failure_gives_none_and_the_cli_reason(self):
+        ik = foothold.inverse_kinematics("LF", [0.9, 0.0, -0.2])
+        self.assertFalse(ik.ok)
+        self.assertIsNone(ik.joints_deg)
+        self.assertEqual(ik.failure_kind, "out_of_reach")
+        self.assertTrue(ik.failure.startswith("out of reach"), ik.failure)
+        # `foothold ik` exits 1 and prints the same sentence.
+        done = subprocess.run(
+            [cli_program(), "ik", "--leg", "LF", "--foot", "0.9,0,-0.2", "--json"],
+            capture_output=True, text=True, check=False)
+        self.assertEqual(done.returncode, 1)
+        self.assertEqual(json.loads(done.stdout)["reason"], ik.failure)
+
+    def test_default_stance_joints(self):
+        # kinematics.h (rounded): alpha -11.4, beta 53.5 (right) / 50.4 (left), gamma 110.4 deg.
+        model = foothold.RobotModel.paper()
+        for leg in foothold.LEGS:
+            xy = foothold.default_foothold(leg, (0.0, 0.0), heading_deg=0.0)
+            ik = foothold.inverse_kinematics(
+                leg, [xy[0], xy[1], -model.body_height], frame="body")
+            self.assertTrue(ik.ok, ik.failure)
+            beta = 53.5 if leg in ("RF", "RB") else 50.4
+            np.testing.assert_allclose(ik.joints_deg, [-11.4, beta, 110.4], atol=0.2)
+            np.testing.assert_allclose(foothold.foot_in_body(leg, ik.joints_deg),
+                                       [xy[0], xy[1], -model.body_height], atol=1e-12)
+
+    def test_robot_model_file_round_trip(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            model = foothold.RobotModel.paper()
+            model.d = 0.32
+            model.gamma_range_deg = (80.0, 181.0)
+            path = os.path.join(tmp, "robot.json")
+            model.save(path)
+            back = foothold.RobotModel.load(path)
+            self.assertEqual(back.d, 0.32)
+            self.assertEqual(back.gamma_range_deg, (80.0, 181.0))
+            np.testing.assert_allclose(
+                foothold.foot_in_hip([0, 60, 120], model=back),
+                foothold.foot_in_hip([0, 60, 120], model=model), atol=0)
+            missing = os.path.join(tmp, "nope.yaml")
+            with self.assertRaisesRegex(foothold.InputError, "nope.yaml"):
+                foothold.RobotModel.load(missing)
+
+
+class PointCloudAndMapTest(TempDirTest):
+    def test_real_clouds_load_with_the_io_test_counts(self):
+        if not DATA_DIR:
+            self.skipTest("FOOTHOLD_SHARED_DATA_DIR is not set")
+        # The counts and formats src/io/test/point_cloud_io_test.cc pins for the same files.
+        for name, fmt, count in [
+            ("anymal_ori_entrance_stair_climb_06.pcd", "pcd-binary_compressed", 107772),
+            ("terrain_med.pcd", "pcd-binary", 68913),
+        ]:
+            cloud = foothold.read_point_cloud(os.path.join(DATA_DIR, "plane_seg", name))
+            self.assertEqual(cloud.format, fmt)
+            self.assertEqual(cloud.points_read, count)
+            self.assertEqual(cloud.dropped_nonfinite, 0)
+            self.assertEqual(cloud.points.shape, (count, 3))
+            self.assertEqual(cloud.points.dtype, np.float64)
+        # terrain_med bounds as pinned by the io test.
+        np.testing.assert_allclose(cloud.points.min(axis=0), [-2.4913, -2.5345, -1.8792], atol=1e-4)
+        np.testing.assert_allclose(cloud.points.max(axis=0), [3.9282, 3.5816, 1.4764], atol=1e-4)
+        emap, stats = foothold.build_elevation_map(cloud.points, resolution_m=0.02)
+        self.assertEqual(stats.points_in, 68913)
+        self.assertEqual(stats.points_used, 68913)
+        self.assertEqual(int(emap.point_counts().sum()), 68913)
+
+    def test_missing_and_broken_files_raise_input_error_naming_the_file(self):
+        missing = os.path.join(self.tmp, "absent.pcd")
+        with self.assertRaisesRegex(foothold.InputError, "absent.pcd"):
+            foothold.read_point_cloud(missing)
+        broken = os.path.join(self.tmp, "broken.map")
+        with open(broken, "wb") as f:
+            f.write(b"not a map")
+        with self.assertRaisesRegex(foothold.InputError, "broken.map"):
+            foothold.ElevationMap.load(broken)
+        bad_weights = os.path.join(self.tmp, "bad_weights.json")
+        with open(bad_weights, "w") as f:
+            f.write("{]")
+        with self.assertRaisesRegex(foothold.InputError, "bad_weights.json"):
+            foothold.CostWeights.load(bad_weights)
+        bad_labels = os.path.join(self.tmp, "bad_labels.jsonl")
+        with open(bad_labels, "w") as f:
+            f.write('{"leg":"LF"}\n')
+        with self.assertRaisesRegex(foothold.InputError, "bad_labels.jsonl"):
+            foothold.read_label_groups(bad_labels)
+
+    def test_point_cloud_write_read_round_trip(self):
+        rng = np.random.default_rng(3)
+        points = rng.normal(size=(100, 3))
+        for ext in ("pcd", "ply", "xyz", "csv"):
+            path = os.path.join(self.tmp, "cloud." + ext)
+            foothold.write_point_cloud(path, points)
+            back = foothold.read_point_cloud(path)
+            np.testing.assert_array_equal(back.points, points)
+
+    def test_map_of_a_lattice(self):
+        # Two points in each of 20 x 10 cells of 1 cm: heights 0.1 and 0.3 -> mean 0.2 (Eq. 10).
+        xs = np.arange(20) * 0.01 + 0.003
+        ys = np.arange(10) * 0.01 + 0.004
+        x, y = np.meshgrid(xs, ys)
+        low = np.column_stack([x.ravel(), y.ravel(), np.full(x.size, 0.1)])
+        high = low + [0.004, 0.004, 0.2]
+        points = np.vstack([low, high])
+        emap, stats = foothold.build_elevation_map(points, resolution_m=0.01, origin=(0.0, 0.0))
+        self.assertEqual(stats.points_used, 400)
+        self.assertEqual(emap.shape, (10, 20))
+        self.assertEqual((emap.rows, emap.cols), (10, 20))
+        np.testing.assert_array_equal(emap.origin, [0.0, 0.0])
+        self.assertEqual(emap.resolution, 0.01)
+        np.testing.assert_allclose(emap.elevation(), 0.2, atol=1e-12)
+        np.testing.assert_array_equal(emap.point_counts(), 2)
+        self.assertTrue(emap.valid().all())
+        self.assertEqual(emap.cell_at((0.155, 0.072)), (15, 7))
+        self.assertIsNone(emap.cell_at((-0.001, 0.05)))
+        np.testing.assert_allclose(emap.cell_center((15, 7)), [0.155, 0.075], atol=1e-15)
+        np.testing.assert_allclose(
+            emap.cell_centers(np.array([[0, 0], [19, 9]])), [[0.005, 0.005], [0.195, 0.095]],
+            atol=1e-15)
+        self.assertAlmostEqual(emap.elevation_at((0.05, 0.05)), 0.2, places=12)
+        self.assertIsNone(emap.elevation_at((5.0, 5.0)))
+        # A hole: drop cell (4, 2); its elevation is NaN, its count 0.
+        keep = ~((np.floor(points[:, 0] / 0.01) == 4) & (np.floor(points[:, 1] / 0.01) == 2))
+        holed, _ = foothold.build_elevation_map(points[keep], origin=(0.0, 0.0))
+        self.assertTrue(math.isnan(holed.elevation()[2, 4]))
+        self.assertEqual(holed.point_counts()[2, 4], 0)
+        self.assertEqual(holed.valid_cell_count, 199)
+        # Save and load: the same arrays.
+        path = os.path.join(self.tmp, "lattice.map")
+        holed.save(path)
+        back = foothold.ElevationMap.load(path)
+        np.testing.assert_array_equal(back.elevation(), holed.elevation())
+        np.testing.assert_array_equal(back.point_counts(), holed.point_counts())
+        self.assertEqual(back.z_ref, holed.z_ref)
+
+    def test_nan_rows_are_rejected_with_the_library_message(self):
+        points = np.zeros((5, 3))
+        points[:, 0] = np.arange(5) * 0.01
+        points[3, 2] = np.nan
+        with self.assertRaisesRegex(foothold.InputError,
+                                    r"points has a non-finite point .* at index 3"):
+            foothold.build_elevation_map(points)
+
+    def test_arrays_are_validated_or_converted(self):
+        with self.assertRaisesRegex(foothold.InputError, r"points: expected .*\(N, 3\).*\(4, 2\)"):
+            foothold.build_elevation_map(np.zeros((4, 2)))
+        with self.assertRaisesRegex(foothold.InputError, "points"):
+            foothold.build_elevation_map("not numbers")
+        # One point at the centre of every 1 cm cell, so float32 rounding moves none of them.
+        base = grid_points((0.005, 0.1), (0.005, 0.1), 0.01, lambda x, y: 0.0 * x)
+        reference, _ = foothold.build_elevation_map(base, origin=(0.0, 0.0))
+        self.assertTrue((reference.point_counts() == 1).all())
+        # float32, Fortran order, a strided view and a list all convert.
+        variants = [base.astype(np.float32), np.asfortranarray(base),
+                    np.hstack([base, base])[:, :3], base.tolist()]
+        for points in variants:
+            emap, _ = foothold.build_elevation_map(points, origin=(0.0, 0.0))
+            np.testing.assert_array_equal(emap.point_counts(), reference.point_counts())
+        with self.assertRaisesRegex(foothold.InputError, "cells: expected an integer array"):
+            reference.cell_centers(np.array([[0.5, 1.0]]))
+        with self.assertRaisesRegex(foothold.InputError, "xy"):
+            reference.cell_indices(np.array([[np.nan, 0.0]]))
+
+
+class FeaturesTest(TempDirTest):
+    SLOPE_DEG = 12.0
+
+    def tilted_plane(self):
+        t = math.tan(math.radians(self.SLOPE_DEG))
+        # Four points per 1 cm cell, symmetric about its centre: the mean height of a cell is the
+        # plane's height at its centre, so the concavity samples lie on the plane too.
+        points = grid_points((0.0025, 0.40), (0.0025, 0.30), 0.005, lambda x, y: 0.2 + t * x)
+        return foothold.build_elevation_map(points, origin=(0.0, 0.0))[0]
+
+    def test_tilted_plane_has_the_known_slope(self):
+        emap = self.tilted_plane()
+        fm = foothold.compute_feature_map(emap, threads=2)
+        self.assertEqual(fm.radii_m, (0.02, 0.05))
+        normals = fm.normals()
+        self.assertEqual(normals.shape, (emap.rows, emap.cols, 2, 3))
+        a = math.radians(self.SLOPE_DEG)
+        interior = normals[8:-8, 8:-8]  # every disk fully on the plane
+        np.testing.assert_allclose(interior[..., 0], -math.sin(a), atol=1e-9)
+        np.testing.assert_allclose(interior[..., 1], 0.0, atol=1e-9)
+        np.testing.assert_allclose(interior[..., 2], math.cos(a), atol=1e-9)
+        np.testing.assert_allclose(fm.slope_deg()[8:-8, 8:-8], self.SLOPE_DEG, atol=1e-7)
+        np.testing.assert_allclose(fm.curvature()[8:-8, 8:-8], 0.0, atol=1e-9)
+        self.assertTrue(fm.valid().all())
+        self.assertEqual(fm.valid_count(0), emap.rows * emap.cols)
+        # The feature vector: slope 12, uphill 90 + 12 walking up along +x, concavity 90 (plane).
+        xi = foothold.compute_feature_vector(emap, (20, 15), leg="LF", center=(0.0, 0.0),
+                                             heading_deg=0.0)
+        self.assertEqual(xi.shape, (11,))
+        for k in (1, 5):
+            self.assertAlmostEqual(xi[k], self.SLOPE_DEG, places=7)
+        for k in (2, 6):
+            self.assertAlmostEqual(xi[k], 90.0, places=7)
+        for k in (3, 7):
+            self.assertAlmostEqual(xi[k], 90.0 + self.SLOPE_DEG, places=7)
+
+    def test_a_single_thread_gives_the_same_map(self):
+        emap = self.tilted_plane()
+        one = foothold.compute_feature_map(emap, threads=1)
+        two = foothold.compute_feature_map(emap, threads=2)
+        np.testing.assert_array_equal(one.normals(), two.normals())
+        np.testing.assert_array_equal(one.curvature(), two.curvature())
+
+    def test_invalid_cells_are_nan_not_a_default_normal(self):
+        points = np.array([[0.0, 0.0, 0.0], [0.5, 0.5, 0.0]])
+        emap, _ = foothold.build_elevation_map(points)
+        fm = foothold.compute_feature_map(emap)
+        self.assertFalse(fm.valid().any())
+        self.assertTrue(np.isnan(fm.normals()).all())
+        self.assertEqual(foothold.PCA_STATUS_NAMES[fm.status()[0, 0, 0]], "too_few_points")
+        self.assertIsNone(foothold.compute_feature_vector(
+            emap, (0, 0), leg="LF", center=(0.0, 0.0), heading_deg=0.0))
+        values, valid = foothold.evaluate_features(
+            emap, (0, 0), leg="LF", center=(0.0, 0.0), heading_deg=0.0)
+        self.assertFalse(valid[:8].any())
+        self.assertTrue(valid[8:].all())
+        self.assertTrue(np.isnan(values[:8]).all())
+
+    def test_feature_vector_equals_foothold_probe(self):
+        rng = np.random.default_rng(11)
+        points = grid_points(
+            (0.0, 1.2), (0.0, 1.0), 0.004,
+            lambda x, y: 0.04 * np.sin(6.0 * x) * np.cos(4.0 * y) + 0.02 * (x > 0.6))
+        points[:, 2] += rng.normal(scale=0.002, size=len(points))
+        emap, _ = foothold.build_elevation_map(points)
+        path = os.path.join(self.tmp, "bumps.map")
+        emap.save(path)
+        fm = foothold.compute_feature_map(emap)
+        for at, center, heading in [((0.93, 0.61), (0.45, 0.31), 0.0),
+                                    ((0.58, 0.44), (0.2, 0.1), 0.0),
+                                    ((0.62, 0.52), (0.3, 0.2), 35.0)]:
+            out = run_cli("probe", path, "--at", f"{at[0]},{at[1]}", "--heading", str(heading),
+                          "--leg", "LF", "--center", f"{center[0]},{center[1]}")
+            self.assertTrue(out["features_complete"])
+            cell = emap.cell_at(at)
+            self.assertEqual(list(cell), out["cell"])
+            xi = foothold.compute_feature_vector(emap, cell, leg="LF", center=center,
+                                                 heading_deg=heading)
+            np.testing.assert_allclose(xi, out["features"], rtol=0, atol=1e-12)
+            from_map = foothold.compute_feature_vector(emap, cell, leg="LF", center=center,
+                                                       heading_deg=heading, feature_map=fm)
+            np.testing.assert_allclose(from_map, out["features"], rtol=0, atol=1e-9)
+            i, j = cell
+            for k in range(2):
+                np.testing.assert_allclose(fm.normals()[j, i, k], out["radii"][k]["normal"],
+                                           rtol=0, atol=1e-9)
+            self.assertEqual(int(emap.point_counts()[j, i]), out["points"])
+            self.assertAlmostEqual(emap.elevation()[j, i], out["elevation"], places=12)
+
+    def test_feature_map_of_another_grid_is_rejected(self):
+        emap = self.tilted_plane()
+        other, _ = foothold.build_elevation_map(np.array([[0, 0, 0], [0.1, 0.1, 0.0]]))
+        fm = foothold.compute_feature_map(other)
+        with self.assertRaisesRegex(foothold.InputError, "feature_map"):
+            foothold.compute_feature_vector(emap, (1, 1), leg="LF", center=(0, 0),
+                                            heading_deg=0, feature_map=fm)
+        with self.assertRaisesRegex(foothold.InputError, r"cell: cell \(500, 1\) lies outside"):
+            foothold.compute_feature_vector(emap, (500, 1), leg="LF", center=(0, 0),
+                                            heading_deg=0)
+
+
+class CostTest(TempDirTest):
+    # Table 4 of the paper: rows are features 1..11, columns W_LF, W_RF, W_LB, W_RB.
+    TABLE4 = np.array([
+        [3.78e-5, 1.77e-5, 3.86e-6, 7.87e-6],
+        [3.46e-4, 2.90e-4, 4.60e-4, 4.67e-4],
+        [-1.91e-4, -1.95e-4, 4.83e-5, 9.17e-6],
+        [1.46e-4, -3.89e-5, -1.65e-4, 1.37e-4],
+        [1.88e-5, 2.99e-5, 2.63e-5, 2.58e-5],
+        [3.39e-4, 3.88e-4, 3.68e-4, 4.65e-4],
+        [-0.98e-4, -2.17e-4, -2.37e-5, -8.65e-6],
+        [9.56e-5, 3.25e-5, -1.29e-4, -1.48e-4],
+        [1.68e-5, 3.76e-6, 1.58e-5, -8.64e-6],
+        [1.67e-6, -1.13e-5, -6.89e-6, -1.66e-5],
+        [1.70e-6, 4.67e-6, 5.77e-6, 1.33e-5],
+    ])
+
+    def test_paper_preset_is_table4(self):
+        w = foothold.CostWeights.paper()
+        self.assertEqual(w.weights.shape, (4, 11))
+        np.testing.assert_array_equal(w.weights, self.TABLE4.T)
+        np.testing.assert_array_equal(w.for_leg("RB"), self.TABLE4[:, 3])
+        self.assertIn("Table 4", w.source)
+        np.testing.assert_array_equal(foothold.CostWeights.preset("paper").weights, self.TABLE4.T)
+
+    def test_cost_is_the_dot_product(self):
+        w = foothold.CostWeights.paper()
+        rng = np.random.default_rng(5)
+        xi = rng.normal(size=(6, 11))
+        for k, leg in enumerate(foothold.LEGS):
+            np.testing.assert_allclose(w.cost(leg, xi), xi @ self.TABLE4[:, k], rtol=1e-14)
+            self.assertAlmostEqual(w.cost(leg, xi[0]), float(xi[0] @ self.TABLE4[:, k]), places=17)
+
+    def test_save_load_round_trip_and_validation(self):
+        rng = np.random.default_rng(9)
+        w = foothold.CostWeights(rng.normal(size=(4, 11)), source="test")
+        path = os.path.join(self.tmp, "w.json")
+        w.save(path)
+        back = foothold.CostWeights.load(path)
+        np.testing.assert_array_equal(back.weights, w.weights)
+        self.assertEqual(back.source, "test")
+        self.assertEqual(json.loads(back.to_json())["features"], list(foothold.FEATURE_NAMES))
+        with self.assertRaisesRegex(foothold.InputError, r"weights: expected .*\(4, 11\)"):
+            foothold.CostWeights(np.zeros((11, 4)))
+        with self.assertRaisesRegex(foothold.InputError, "weights: entry 3"):
+            foothold.CostWeights(np.array([np.nan if k == 3 else 0 for k in range(44)])
+                                 .reshape(4, 11))
+
+
+class SelectTest(unittest.TestCase):
+    def flat_map(self):
+        # One point at the centre of every 1 cm cell of [0.5, 2.5] x [0.5, 2.0] m, z = 0.
+        points = grid_points((0.505, 2.5), (0.505, 2.0), 0.01, lambda x, y: 0.0 * x)
+        return foothold.build_elevation_map(points, origin=(0.0, 0.0))[0]
+
+    def test_flat_ground_chooses_the_default_foothold(self):
+        emap = self.flat_map()
+        # Cost = distance to the default foothold only; centre chosen so that every default
+        # foothold is a cell centre (Table 6's cells, shifted half a cell).
+        w = np.zeros((4, 11))
+        w[:, foothold.FEATURE_NAMES.index("distance")] = 1.0
+        center = (1.505, 1.435)
+        feet = foothold.default_footholds(center, heading_deg=0.0)
+        expected_cells = [(198, 173), (201, 113), (102, 173), (99, 113)]
+        fm = foothold.compute_feature_map(emap)
+        for mode in ("rect", "line"):
+            for feature_map in (None, fm):
+                result = foothold.select_footholds(emap, w, center, heading_deg=0.0, mode=mode,
+                                                   feature_map=feature_map)
+                for k, leg in enumerate(foothold.LEGS):
+                    s = result[leg]
+                    self.assertEqual(s.leg, leg)
+                    self.assertEqual(s.chosen_cell, expected_cells[k], (mode, leg))
+                    np.testing.assert_allclose(s.chosen, feet[k], atol=1e-12)
+                    np.testing.assert_allclose(s.default, feet[k], atol=0)
+                    self.assertAlmostEqual(s.cost, 0.0, places=9)
+                    self.assertEqual(s.excluded, {"invalid": 0, "curvature": 0,
+                                                  "unreachable": 0})
+                    self.assertEqual(s.candidates, len(s.cells))
+                    self.assertEqual(s.no_choice_reason, "")
+                    self.assertTrue(foothold.within_limits(s.joints_deg))
+                    # Flat: both slopes 0, the region's lowest averaged cost is the chosen one.
+                    np.testing.assert_allclose(s.chosen_features[[1, 5]], 0.0, atol=1e-9)
+                    self.assertEqual(float(s.averaged.min()), s.score)
+                np.testing.assert_allclose(result.chosen, feet, atol=1e-12)
+                self.assertAlmostEqual(result.body_z, 0.62, places=12)
+
+    def test_rect_region_size_and_line_mode(self):
+        emap = self.flat_map()
+        result = foothold.select_footholds(emap, "paper", (1.505, 1.435), heading_deg=0.0)
+        lf = result["LF"]
+        # 0.15 m ahead + 0.05 m behind by 0.10 m each side at 1 cm: about 20 x 20 cells.
+        self.assertGreaterEqual(len(lf.cells), 19 * 19)
+        self.assertLessEqual(len(lf.cells), 21 * 21)
+        self.assertEqual(lf.features.shape, (len(lf.cells), 11))
+        self.assertEqual(foothold.VERDICT_NAMES[0], "candidate")
+        line = foothold.select_footholds(emap, "paper", (1.505, 1.435), heading_deg=0.0,
+                                         mode="line")["LF"]
+        self.assertTrue((line.cells[:, 1] == 173).all())  # the row through the default foothold
+        with self.assertRaisesRegex(foothold.InputError, "mode"):
+            foothold.select_footholds(emap, "paper", (1.505, 1.435), heading_deg=0.0, mode="disk")
+
+    def test_off_map_body_raises(self):
+        emap = self.flat_map()
+        with self.assertRaisesRegex(foothold.InputError, "off the map"):
+            foothold.select_footholds(emap, "paper", (10.0, 10.0), heading_deg=0.0)
+
+
+class LearnTest(TempDirTest):
+    def synthetic_groups(self, per_leg=40, seed=21):
+        """Groups ordered by a known cost w_true . xi per leg (lowest first)."""
+        rng = np.random.default_rng(seed)
+        w_true = rng.normal(size=(4, 11))
+        legs, order, features = [], [], []
+        for k, leg in enumerate(foothold.LEGS):
+            for _ in range(per_leg):
+                xi = rng.normal(size=(4, 11))
+                legs.append(leg)
+                order.append(np.argsort(xi @ w_true[k]))
+                features.append(xi)
+        return foothold.LabelGroups(legs, np.array(order), np.array(features)), w_true
+
+    def test_pairwise_accuracy_of_the_true_and_reversed_cost(self):
+        groups, w_true = self.synthetic_groups()
+        self.assertEqual(len(groups), 160)
+        right = foothold.pairwise_accuracy(groups, w_true)
+        wrong = foothold.pairwise_accuracy(groups, -w_true)
+        for leg in foothold.LEGS:
+            self.assertEqual(right[leg], {"groups": 40, "pairs": 240, "correct": 240,
+                                          "accuracy": 1.0})
+            self.assertEqual(wrong[leg]["correct"], 0)
+
+    def test_train_recovers_the_ordering_and_matches_the_cli(self):
+        groups, w_true = self.synthetic_groups()
+        path = os.path.join(self.tmp, "labels.jsonl")
+        groups.save(path)
+        read = foothold.read_label_groups(path)
+        np.testing.assert_array_equal(read.features, groups.features)
+        np.testing.assert_array_equal(read.order, groups.order)
+        self.assertEqual(read.legs, groups.legs)
+        self.assertEqual(len(read.of_leg("RB")), 40)
+
+        weights, report = foothold.train_weights(read, folds=4, seed=3)
+        accuracy = foothold.pairwise_accuracy(read, weights)
+        for k, leg in enumerate(foothold.LEGS):
+            self.assertGreaterEqual(report[leg]["cv_accuracy"], 0.9, leg)
+            self.assertGreaterEqual(accuracy[leg]["accuracy"], 0.95, leg)
+            self.assertEqual(report[leg]["groups"], 40)
+            # The learned direction is the true one (the scale is free).
+            w = weights.for_leg(leg)
+            cosine = w @ w_true[k] / np.linalg.norm(w) / np.linalg.norm(w_true[k])
+            self.assertGreater(cosine, 0.9, leg)
+        self.assertEqual(weights.source, "train:" + path)
+        self.assertEqual(weights.training["folds"], 4)
+
+        out_path = os.path.join(self.tmp, "trained.json")
+        cli = run_cli("train", path, "-o", out_path, "--folds", "4", "--seed", "3")
+        cli_weights = foothold.CostWeights.load(out_path)
+        np.testing.assert_array_equal(cli_weights.weights, weights.weights)
+        for leg in foothold.LEGS:
+            self.assertEqual(cli["legs"][leg]["cv_accuracy"], report[leg]["cv_accuracy"])
+
+    def test_training_errors(self):
+        groups, _ = self.synthetic_groups(per_leg=5)
+        with self.assertRaisesRegex(foothold.InputError, "LF"):
+            foothold.train_weights(groups)
+        with self.assertRaisesRegex(foothold.InputError, "base="):
+            foothold.train_weights(groups, legs=["LF"], min_groups=2, folds=2)
+        weights, report = foothold.train_weights(groups, legs=["LF"], base="paper",
+                                                 min_groups=2, folds=2)
+        np.testing.assert_array_equal(weights.weights[1:], foothold.CostWeights.paper().weights[1:])
+        self.assertEqual(list(report), ["LF"])
+        with self.assertRaisesRegex(foothold.InputError, "order"):
+            foothold.LabelGroups(["LF"], np.array([[0, 0, 1, 2]]), np.zeros((1, 4, 11)))
+        with self.assertRaisesRegex(foothold.InputError, r"features: expected .*\(G, 4, 11\)"):
+            foothold.LabelGroups(["LF"], np.array([[0, 1, 2, 3]]), np.zeros((2, 4, 11)))
+
+
+if __name__ == "__main__":
+    unittest.main()
