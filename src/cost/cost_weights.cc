@@ -1,6 +1,7 @@
 #include "foothold/cost/cost_weights.h"
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <sstream>
 
@@ -9,6 +10,9 @@
 
 #ifndef FOOTHOLD_DEFAULT_WEIGHTS_FILE
 #define FOOTHOLD_DEFAULT_WEIGHTS_FILE ""
+#endif
+#ifndef FOOTHOLD_INSTALLED_WEIGHTS_FILE
+#define FOOTHOLD_INSTALLED_WEIGHTS_FILE ""
 #endif
 
 namespace foothold {
@@ -52,7 +56,15 @@ CostWeights PaperWeights() {
 }
 
 std::string DefaultWeightsPath() {
-  return FOOTHOLD_DEFAULT_WEIGHTS_FILE;
+  if (const char* env = std::getenv("FOOTHOLD_DEFAULT_WEIGHTS"); env != nullptr && *env != '\0') {
+    return env;
+  }
+  const std::string build_file = FOOTHOLD_DEFAULT_WEIGHTS_FILE;
+  const std::string installed_file = FOOTHOLD_INSTALLED_WEIGHTS_FILE;
+  std::error_code ec;
+  if (!build_file.empty() && std::filesystem::exists(build_file, ec)) return build_file;
+  if (!installed_file.empty() && std::filesystem::exists(installed_file, ec)) return installed_file;
+  return build_file;
 }
 
 nlohmann::ordered_json WeightsToJson(const CostWeights& weights) {

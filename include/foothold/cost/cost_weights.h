@@ -60,8 +60,11 @@ struct CostWeights {
 /// kWeightFeatureNames (degrees, metres).
 CostWeights PaperWeights();
 
-/// The file that LoadWeightsOrPreset("default") reads (the build's shipped weights file, set by
-/// the CMake cache variable FOOTHOLD_DEFAULT_WEIGHTS_FILE). The file need not exist.
+/// The file that LoadWeightsOrPreset("default") reads: the environment variable
+/// FOOTHOLD_DEFAULT_WEIGHTS when set and not empty; else the build's shipped weights file (the
+/// CMake cache variable FOOTHOLD_DEFAULT_WEIGHTS_FILE, data/weights/default.json) if it exists;
+/// else the installed copy (<prefix>/share/foothold/weights/default.json) if it exists; else the
+/// build's path. The file need not exist.
 std::string DefaultWeightsPath();
 
 /// Serialises `weights` as the weights JSON object of DESIGN.md section 5:

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -198,6 +199,16 @@ TEST(CostWeights, LoadWeightsOrPreset) {
     const CostWeights def = LoadWeightsOrPreset("default");
     for (const auto& v : def.legs) EXPECT_TRUE(v.allFinite());
   }
+
+  // FOOTHOLD_DEFAULT_WEIGHTS overrides the shipped file, and a missing one is named.
+  ASSERT_EQ(::setenv("FOOTHOLD_DEFAULT_WEIGHTS", path.c_str(), 1), 0);
+  EXPECT_EQ(DefaultWeightsPath(), path);
+  EXPECT_EQ(LoadWeightsOrPreset("default").ForLeg(Leg::kLB)(8), 42.0);
+  const std::string missing = ScratchPath("missing_default.json");
+  ASSERT_EQ(::setenv("FOOTHOLD_DEFAULT_WEIGHTS", missing.c_str(), 1), 0);
+  ExpectInputError([] { LoadWeightsOrPreset("default"); },
+                   {"no shipped weights", "missing_default.json"});
+  ASSERT_EQ(::unsetenv("FOOTHOLD_DEFAULT_WEIGHTS"), 0);
 }
 
 }  // namespace
