@@ -64,15 +64,6 @@ ExpertLabelingOptions ParseOptions(const ExpertCommandOptions& o) {
   return options;
 }
 
-RobotModel ModelFromFile(const std::string& robot_file) {
-  if (robot_file.empty()) return RobotModel::Paper();
-  RobotModel model = LoadRobotModel(robot_file);
-  for (const std::string& w : model.ValidationWarnings()) {
-    std::cerr << "foothold: warning: robot model file '" << robot_file << "': " << w << "\n";
-  }
-  return model;
-}
-
 std::function<int()> SetupExpert(CLI::App& app) {
   auto o = std::make_shared<ExpertCommandOptions>();
   app.add_option("MAP", o->map, "elevation map file (foothold map)")->required();
@@ -103,7 +94,7 @@ std::function<int()> SetupExpert(CLI::App& app) {
   return [o]() {
     const auto start = std::chrono::steady_clock::now();
     const ExpertLabelingOptions options = ParseOptions(*o);
-    const RobotModel model = ModelFromFile(o->robot);
+    const RobotModel model = RobotFromOption(o->robot);
     const ElevationMap map = LoadElevationMap(o->map);
     ExpertLabelingResult result;
     try {

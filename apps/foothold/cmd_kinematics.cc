@@ -19,16 +19,6 @@
 namespace foothold::cli {
 namespace {
 
-// The paper's robot, or the model file given with --robot (its warnings go to stderr).
-RobotModel ModelFromOption(const std::string& robot_file) {
-  if (robot_file.empty()) return RobotModel::Paper();
-  RobotModel model = LoadRobotModel(robot_file);
-  for (const std::string& w : model.ValidationWarnings()) {
-    std::cerr << "foothold: warning: robot model file '" << robot_file << "': " << w << "\n";
-  }
-  return model;
-}
-
 std::string Fixed(double v, int digits = 6) {
   char buf[64];
   std::snprintf(buf, sizeof(buf), "%.*f", digits, v);
@@ -65,7 +55,7 @@ std::function<int()> SetupFk(CLI::App& app) {
   return [o]() {
     const Leg leg = ParseLegOrThrow(o->leg, "--leg");
     const auto deg = ParseNumberList(o->joints, 3, "--joints");
-    const RobotModel model = ModelFromOption(o->robot);
+    const RobotModel model = RobotFromOption(o->robot);
     const JointAngles q = JointAngles::FromDegrees(deg[0], deg[1], deg[2]);
     const Eigen::Vector3d p_H = FootInHipEq1(model, q);
     const Eigen::Vector3d p_B = FootInBody(model, leg, q);
@@ -109,7 +99,7 @@ std::function<int()> SetupIk(CLI::App& app) {
   return [o]() {
     const Leg leg = ParseLegOrThrow(o->leg, "--leg");
     const auto xyz = ParseNumberList(o->foot, 3, "--foot");
-    const RobotModel model = ModelFromOption(o->robot);
+    const RobotModel model = RobotFromOption(o->robot);
     const Eigen::Vector3d p_H(xyz[0], xyz[1], xyz[2]);
     const IkResult ik = SolveLegIkHip(model, p_H);
     if (o->json) {
@@ -169,7 +159,7 @@ std::function<int()> SetupFootholds(CLI::App& app) {
                        o->resolution + "'");
     }
     const auto origin = ParseNumberList(o->origin, 2, "--origin");
-    const RobotModel model = ModelFromOption(o->robot);
+    const RobotModel model = RobotFromOption(o->robot);
     const BodyPose2 pose{Eigen::Vector2d(c[0], c[1]), DegToRad(heading_deg)};
     GridGeometry grid;
     grid.origin = Eigen::Vector2d(origin[0], origin[1]);

@@ -106,15 +106,6 @@ LabelSessionOptions ParseOptions(const LabelCommandOptions& o) {
   return options;
 }
 
-RobotModel ModelFromFile(const std::string& robot_file) {
-  if (robot_file.empty()) return RobotModel::Paper();
-  RobotModel model = LoadRobotModel(robot_file);
-  for (const std::string& w : model.ValidationWarnings()) {
-    std::cerr << "foothold: warning: robot model file '" << robot_file << "': " << w << "\n";
-  }
-  return model;
-}
-
 nlohmann::ordered_json SummaryJson(const LabelSession& session, const LabelServer& server,
                                    double seconds) {
   const LabelSessionSummary& s = session.summary();
@@ -189,7 +180,7 @@ std::function<int()> SetupLabel(CLI::App& app) {
     const auto start = std::chrono::steady_clock::now();
     const LabelSessionOptions options = ParseOptions(*o);
     RequireWebAssets(o->web_dir);
-    const RobotModel model = ModelFromFile(o->robot);
+    const RobotModel model = RobotFromOption(o->robot);
     ElevationMap map = LoadElevationMap(o->map);
     // Bound first: a port in use is reported before the label file is read or written.
     LabelServerOptions server_options;

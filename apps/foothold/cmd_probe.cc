@@ -112,13 +112,7 @@ std::function<int()> SetupProbe(CLI::App& app) {
     std::optional<FeatureEvaluation> xi;
     Eigen::Vector2d p_default = Eigen::Vector2d::Zero();
     if (pose) {
-      RobotModel model = RobotModel::Paper();
-      if (!o->robot.empty()) {
-        model = LoadRobotModel(o->robot);
-        for (const std::string& w : model.ValidationWarnings()) {
-          std::cerr << "foothold: warning: robot model file '" << o->robot << "': " << w << "\n";
-        }
-      }
+      const RobotModel model = RobotFromOption(o->robot);
       BodyPose2 body;
       body.p_W_center = pose->center;
       body.heading_rad = pose->heading_rad;

@@ -46,8 +46,7 @@ std::function<int()> SetupSelect(CLI::App& app) {
   app.add_flag("--json", args->json, "print one JSON object");
   return [args] {
     const auto c = ParseNumberList(args->center, 2, "--center");
-    const RobotModel model =
-        args->robot.empty() ? RobotModel::Paper() : LoadRobotModel(args->robot);
+    const RobotModel model = RobotFromOption(args->robot);
     const CostWeights weights = LoadWeightsOrPreset(args->weights);
     args->options.mode = ParseSelectionMode(args->mode, "--mode");
     args->options.check_reachability = !args->no_reach;

@@ -103,8 +103,7 @@ std::function<int()> SetupStudy(CLI::App& app) {
       throw InputError("--test-groups must be at least 10, got " +
                        std::to_string(args->test_groups));
     }
-    const RobotModel model =
-        args->robot.empty() ? RobotModel::Paper() : LoadRobotModel(args->robot);
+    const RobotModel model = RobotFromOption(args->robot);
     const ElevationMap map = LoadElevationMap(args->map_path);
     std::error_code ec;
     fs::create_directories(args->out, ec);

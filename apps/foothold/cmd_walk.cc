@@ -32,6 +32,7 @@ struct WalkCommandOptions {
   std::string out;
   std::string map{"camera"};
   std::string noise{"all"};
+  std::string robot;
   int threads{0};
   bool json{false};
 };
@@ -101,6 +102,7 @@ void WriteOutputs(const WalkCommandOptions& o, const ExperimentOptions& e,
   all["trials_per_strategy"] = o.trials;
   all["weights"] = o.weights;
   all["map"] = o.map;
+  all["robot"] = o.robot.empty() ? std::string("paper") : o.robot;
   all["noise"] = e.trial.noise.EnabledList();
   all["threads"] = r.threads;
   all["wall_time_s"] = wall_s;
@@ -157,6 +159,8 @@ std::function<int()> SetupWalk(CLI::App& app) {
   app.add_option("--noise", o->noise,
                  "camera noise: comma list of none, range, mixed, dropout, all (default all)");
   app.add_option("--threads", o->threads, "worker threads (default: one per core)");
+  app.add_option("--robot", o->robot,
+                 "robot model file (.json, .yaml, .yml); default: the paper's robot");
   app.add_flag("--json", o->json, "print one JSON object");
   app.footer(
       "Each trial places the 30 x 10 cm step at a seeded random distance and yaw ahead of the "
@@ -176,7 +180,9 @@ std::function<int()> SetupWalk(CLI::App& app) {
     e.seed = o->seed;
     e.threads = o->threads;
     e.trial.map_source = ParseMapSource(o->map, "--map");
+    e.trial.robot = RobotFromOption(o->robot);
     e.trial.noise = TofNoiseOptions::Parse(o->noise, "--noise");
+    e.Validate();  // every option, the robot's simulated model included, before any trial runs
     bool needs_weights = false;
     for (const Strategy s : e.strategies) needs_weights = needs_weights || s != Strategy::kStatic;
     const CostWeights weights = needs_weights ? LoadWeightsOrPreset(o->weights) : CostWeights{};

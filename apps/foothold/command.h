@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "foothold/robot/robot_model.h"
+
 namespace foothold::cli {
 
 /// A subcommand: `setup` adds its options to `app` and returns the action to run after parsing.
@@ -31,6 +33,11 @@ std::vector<Command> RegisteredCommands();
 void PrintJson(const nlohmann::json& j);
 /// Prints `j` as one JSON object on stdout, keys in insertion order.
 void PrintJson(const nlohmann::ordered_json& j);
+
+/// The robot of a --robot option: the paper's robot when `robot_file` is empty, else the model
+/// file (JSON or YAML, LoadRobotModel), its validation warnings printed to stderr. Throws
+/// InputError naming the file for a bad one.
+RobotModel RobotFromOption(const std::string& robot_file);
 
 }  // namespace foothold::cli
 

@@ -32,6 +32,15 @@ void PrintJson(const nlohmann::ordered_json& j) {
   std::cout << j.dump(2) << std::endl;
 }
 
+RobotModel RobotFromOption(const std::string& robot_file) {
+  if (robot_file.empty()) return RobotModel::Paper();
+  RobotModel model = LoadRobotModel(robot_file);
+  for (const std::string& w : model.ValidationWarnings()) {
+    std::cerr << "foothold: warning: robot model file '" << robot_file << "': " << w << "\n";
+  }
+  return model;
+}
+
 }  // namespace foothold::cli
 
 int main(int argc, char** argv) {

@@ -77,6 +77,15 @@ std::string JointName(Leg leg, int joint) {
 RobotMjcf MakeRobotMjcf(const RobotModel& model, const RobotSimParams& p) {
   model.Validate();
   ValidateParams(p);
+  if (!(p.shank_radius_m < model.foot_radius)) {
+    // The shank capsule ends at the foot sphere's centre; a thicker shank would reach below the
+    // sphere and touch the ground before the foot.
+    std::ostringstream msg;
+    msg << "robot model: foot_radius = " << model.foot_radius
+        << " m must be larger than the simulated shank's radius " << p.shank_radius_m
+        << " m (RobotSimParams::shank_radius_m)";
+    throw InputError(msg.str());
+  }
   RobotMjcf out;
   const std::string robot_geom = " group=\"" + std::to_string(kRobotGeomGroup) +
                                  "\" contype=\"0\" conaffinity=\"1\" condim=\"3\" friction=\"" +

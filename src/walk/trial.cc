@@ -9,6 +9,7 @@
 
 #include "foothold/core/error.h"
 #include "foothold/robot/kinematics.h"
+#include "foothold/sim/robot_mjcf.h"
 #include "foothold/sim/tof_scan.h"
 #include "walk_random.h"
 
@@ -597,6 +598,7 @@ void PlacementRange::Validate() const {
 
 void TrialOptions::Validate() const {
   robot.Validate();
+  MakeRobotMjcf(robot, world.robot);  // the simulated robot must be buildable from the model
   gait.Validate();
   failure.Validate();
   placement.Validate();
