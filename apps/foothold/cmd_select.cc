@@ -1,5 +1,9 @@
-// foothold select: chosen footholds with costs around the four default footholds (Section 6.1).
+// foothold select: chosen footholds with costs around the four default footholds (Section 6.1),
+// optionally with the leg check (docs/LEG_CHECK.md).
+#include <cmath>
 #include <iostream>
+#include <optional>
+#include <sstream>
 
 #include "command.h"
 #include "foothold/core/error.h"
@@ -7,6 +11,7 @@
 #include "foothold/cost/cost_weights.h"
 #include "foothold/map/map_io.h"
 #include "foothold/robot/robot_model.h"
+#include "foothold/select/checked_selection.h"
 #include "foothold/select/foothold_selector.h"
 #include "selection_output.h"
 
@@ -18,6 +23,8 @@ struct SelectArgs {
   double heading_deg{0.0};
   SelectionOptions options;
   bool no_reach{false};
+  bool check_legs{false};
+  CheckedSelectionOptions checked;
   bool full_figure{false};
   bool json{false};
 };
@@ -40,11 +47,26 @@ std::function<int()> SetupSelect(CLI::App& app) {
   app.add_option("--average-radius", args->options.average_radius_m,
                  "radius of the cost averaging circle [m]");
   app.add_flag("--no-reach-check", args->no_reach, "do not exclude unreachable cells");
+  app.add_flag("--check-legs", args->check_legs,
+               "choose the best candidate whose thigh and shank clear the map over the stance "
+               "(docs/LEG_CHECK.md)");
+  auto* stance = app.add_option("--stance-travel", args->checked.stance_travel_m,
+                                "--check-legs: body travel along the heading over the stance [m] "
+                                "(default 0.20, the walk's stride)");
   app.add_option("--robot", args->robot, "robot model file (JSON or YAML); default the paper's");
   app.add_option("--png", args->png, "write a cost-map figure (like Fig. 11b) to this PNG file");
   app.add_flag("--full-map", args->full_figure, "draw the whole map in --png, not just the robot");
   app.add_flag("--json", args->json, "print one JSON object");
-  return [args] {
+  return [args, stance] {
+    if (stance->count() > 0 && !args->check_legs) {
+      throw InputError("--stance-travel needs --check-legs");
+    }
+    if (!std::isfinite(args->checked.stance_travel_m) || args->checked.stance_travel_m < 0.0) {
+      std::ostringstream out;
+      out << "--stance-travel must be a distance >= 0 in metres, got "
+          << args->checked.stance_travel_m;
+      throw InputError(out.str());
+    }
     const auto c = ParseNumberList(args->center, 2, "--center");
     const RobotModel model = RobotFromOption(args->robot);
     const CostWeights weights = LoadWeightsOrPreset(args->weights);
@@ -56,20 +78,31 @@ std::function<int()> SetupSelect(CLI::App& app) {
       throw InputError("--center (" + args->center + ") lies outside the map '" + args->map_path +
                        "'");
     }
-    const SelectionResult result = SelectFootholds(model, map, weights, pose, args->options);
+    std::optional<CheckedSelectionResult> checked;
+    SelectionResult plain;
+    if (args->check_legs) {
+      checked = SelectFootholdsChecked(model, map, weights, pose, args->options, args->checked);
+    } else {
+      plain = SelectFootholds(model, map, weights, pose, args->options);
+    }
+    const SelectionResult& result = checked ? checked->selection : plain;
     if (!args->png.empty()) {
-      RenderSelectionFigure(map, result, "foothold cost (" + args->weights + " weights)",
-                            !args->full_figure)
+      RenderSelectionFigure(
+          map, result,
+          "foothold cost (" + args->weights + " weights" + (checked ? ", leg check" : "") + ")",
+          !args->full_figure, checked ? &checked->checks : nullptr)
           .SavePng(args->png);
     }
     if (args->json) {
-      nlohmann::json j = SelectionToJson(result);
+      nlohmann::json j = checked ? CheckedSelectionToJson(*checked) : SelectionToJson(result);
       j["weights"] = args->weights;
       j["mode"] = args->mode;
+      j["check_legs"] = args->check_legs;
+      if (checked) j["stance_travel"] = args->checked.stance_travel_m;
       if (!args->png.empty()) j["png"] = args->png;
       PrintJson(j);
     } else {
-      std::cout << SelectionToText(result);
+      std::cout << (checked ? CheckedSelectionToText(*checked) : SelectionToText(result));
       if (!args->png.empty()) std::cout << "figure: " << args->png << "\n";
     }
     return 0;

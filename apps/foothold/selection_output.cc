@@ -80,6 +80,51 @@ std::string SelectionToText(const SelectionResult& result) {
   return out.str();
 }
 
+nlohmann::json CheckedSelectionToJson(const CheckedSelectionResult& result) {
+  nlohmann::json j = SelectionToJson(result.selection);
+  for (const LegSelection& s : result.selection.legs) {
+    const LegCheckSearch& c = result.CheckOf(s.leg);
+    nlohmann::json lc;
+    lc["outcome"] = LegCheckOutcomeName(c.outcome);
+    lc["rejected"] = c.rejected.total();
+    lc["by_reason"] = {{"support", c.rejected.support},
+                       {"unreachable", c.rejected.unreachable},
+                       {"thigh", c.rejected.thigh},
+                       {"shank", c.rejected.shank}};
+    lc["fallback"] = c.fallback();
+    if (c.fallback()) lc["fallback_clearance"] = c.fallback_clearance_m;
+    lc["unchecked"] = c.unchecked ? Xy(s.cells[*c.unchecked].p_W) : nlohmann::json(nullptr);
+    lc["first_reason"] = c.first_reason;
+    nlohmann::json& leg = j["legs"][std::string(LegName(s.leg))];
+    leg["leg_check"] = lc;
+    if (c.outcome == LegCheckOutcome::kNoneCleared) leg["reason"] = c.NoneClearedReason(s.leg);
+  }
+  return j;
+}
+
+std::string CheckedSelectionToText(const CheckedSelectionResult& result) {
+  std::ostringstream out;
+  out << SelectionToText(result.selection);
+  out << std::fixed << std::setprecision(3);
+  for (const LegSelection& s : result.selection.legs) {
+    const LegCheckSearch& c = result.CheckOf(s.leg);
+    out << std::left << std::setw(5) << LegName(s.leg) << std::right
+        << "leg check: " << LegCheckOutcomeName(c.outcome) << ", " << c.rejected.total()
+        << " rejected (support " << c.rejected.support << ", unreachable " << c.rejected.unreachable
+        << ", thigh " << c.rejected.thigh << ", shank " << c.rejected.shank << ")";
+    if (c.fallback()) out << ", fallback with clearance " << c.fallback_clearance_m << " m";
+    if (!c.first_reason.empty() && c.unchecked) {
+      const Eigen::Vector2d& p = s.cells[*c.unchecked].p_W;
+      out << "; unchecked choice (" << p.x() << ", " << p.y() << "): " << c.first_reason;
+    }
+    out << "\n";
+    if (c.outcome == LegCheckOutcome::kNoneCleared) {
+      out << "     " << c.NoneClearedReason(s.leg) << "\n";
+    }
+  }
+  return out.str();
+}
+
 namespace {
 
 // The part of `map` covering the world rectangle [lo, hi] (clamped to the map), with the same
@@ -109,7 +154,8 @@ ElevationMap SubMap(const ElevationMap& map, const Eigen::Vector2d& lo, const Ei
 }  // namespace
 
 Image RenderSelectionFigure(const ElevationMap& full_map, const SelectionResult& result,
-                            const std::string& title, bool zoom) {
+                            const std::string& title, bool zoom,
+                            const std::array<LegCheckSearch, 4>* checks) {
   // Zoom: the robot's four candidate rectangles and body with a 0.25 m margin.
   CellIndex first{0, 0};
   ElevationMap zoomed;
@@ -139,6 +185,30 @@ Image RenderSelectionFigure(const ElevationMap& full_map, const SelectionResult&
     for (const RegionCell& c : s.cells) {
       const CellIndex local{c.cell.i - first.i, c.cell.j - first.j};
       if (map.geometry().Contains(local)) overlay.values[map.geometry().Linear(local)] = c.averaged;
+    }
+    if (checks == nullptr) continue;
+    const LegCheckSearch& check = (*checks)[static_cast<std::size_t>(LegIndex(s.leg))];
+    for (const RejectedCandidate& r : check.rejected_cells) {
+      const RegionCell& c = s.cells[r.cell];
+      const CellIndex local{c.cell.i - first.i, c.cell.j - first.j};
+      if (map.geometry().Contains(local))
+        overlay.values[map.geometry().Linear(local)] = std::nan("");
+      MapPointOverlay mark;
+      mark.p_W = c.p_W;
+      mark.color = Rgb{200, 200, 200};  // light grey: visible on the dark low ground
+      mark.shape = MarkerShape::kCross;
+      mark.radius_px = 2.0;
+      mark.legend = "rejected by the leg check";
+      options.points.push_back(mark);
+    }
+    if (check.unchecked && check.unchecked != check.chosen) {
+      MapPointOverlay ring;
+      ring.p_W = s.cells[*check.unchecked].p_W;
+      ring.color = colors::kOrange;
+      ring.shape = MarkerShape::kRing;
+      ring.radius_px = 6.0;
+      ring.legend = "choice without the leg check";
+      options.points.push_back(ring);
     }
   }
   overlay.title = "normalised cost";

@@ -7,6 +7,7 @@
 
 #include "foothold/map/elevation_map.h"
 #include "foothold/report/image.h"
+#include "foothold/select/checked_selection.h"
 #include "foothold/select/foothold_selector.h"
 
 namespace foothold::cli {
@@ -17,11 +18,24 @@ nlohmann::json SelectionToJson(const SelectionResult& result);
 /// A human-readable table of the selection.
 std::string SelectionToText(const SelectionResult& result);
 
+/// SelectionToJson of result.selection, each leg with
+/// "leg_check":{"outcome":s,"rejected":n,"by_reason":{"support":n,"unreachable":n,"thigh":n,
+/// "shank":n},"fallback":b,"unchecked":[x,y]|null,"first_reason":s} (and "fallback_clearance"
+/// [m] on a fallback), and "reason" the check's when it left nothing.
+nlohmann::json CheckedSelectionToJson(const CheckedSelectionResult& result);
+
+/// SelectionToText of result.selection and one line per leg on its leg check.
+std::string CheckedSelectionToText(const CheckedSelectionResult& result);
+
 /// The map with the four rectangles coloured by normalised cost, the default and chosen
 /// footholds, the body centre and heading, and a colour bar (Fig. 11b). With `zoom`, only the
-/// part of the map around the robot is drawn.
+/// part of the map around the robot is drawn. With `checks` (kAllLegs order), the candidates the
+/// leg check rejected are left uncoloured (the elevation shows) and crossed in light
+/// grey, and an unchecked choice that the
+/// check replaced is an orange ring.
 Image RenderSelectionFigure(const ElevationMap& map, const SelectionResult& result,
-                            const std::string& title, bool zoom = false);
+                            const std::string& title, bool zoom = false,
+                            const std::array<LegCheckSearch, 4>* checks = nullptr);
 
 /// The map with the body centre, heading and default footholds (Fig. 10).
 Image RenderDefaultFootholdFigure(const ElevationMap& map, const BodyPose2& pose,

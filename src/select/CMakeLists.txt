@@ -1,5 +1,7 @@
 foothold_add_library(select
-  SOURCES foothold_selector.cc
+  SOURCES foothold_selector.cc leg_check.cc checked_selection.cc
   DEPS foothold::features foothold::cost foothold::robot foothold::map)
-foothold_add_test(select_test SOURCES test/foothold_selector_test.cc
+foothold_add_test(select_test SOURCES test/foothold_selector_test.cc test/leg_check_test.cc
   DEPS foothold::select foothold::terrain)
+foothold_add_test(select_cli_test SOURCES test/select_cli_test.cc
+  DEPS foothold::map foothold::cost foothold::terrain nlohmann_json::nlohmann_json)

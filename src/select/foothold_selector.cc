@@ -306,6 +306,24 @@ double BodyHeightOverMap(const RobotModel& model, const ElevationMap& map, const
   return sum / static_cast<double>(n) + model.body_height;
 }
 
+bool CandidateRanksBefore(const RegionCell& a, const RegionCell& b) {
+  // Lowest average wins; ties go to the lower raw cost.
+  if (a.averaged != b.averaged) return a.averaged < b.averaged;
+  return a.cost < b.cost;
+}
+
+std::vector<std::size_t> CandidatesBestFirst(const LegSelection& selection) {
+  std::vector<std::size_t> order;
+  order.reserve(static_cast<std::size_t>(selection.candidates));
+  for (std::size_t k = 0; k < selection.cells.size(); ++k) {
+    if (selection.cells[k].verdict == CellVerdict::kCandidate) order.push_back(k);
+  }
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return CandidateRanksBefore(selection.cells[a], selection.cells[b]);
+  });
+  return order;
+}
+
 LegSelection SelectLegFoothold(const RobotModel& model, const ElevationMap& map,
                                const CostWeights& weights, const BodyPose2& pose, double body_z_W,
                                Leg leg, const SelectionOptions& options,
@@ -467,16 +485,11 @@ LegSelection SelectLeg(const RobotModel& model, const ElevationMap& map, const C
     for (const std::ptrdiff_t o : disk_offsets) sum += center[o];
     rc.averaged = sum / disk_cells;
   }
-  double best = std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < out.cells.size(); ++k) {
     const RegionCell& rc = out.cells[k];
     if (rc.verdict != CellVerdict::kCandidate) continue;
-    // Lowest average wins; ties go to the lower raw cost, then to the earlier (row-major) cell.
-    if (rc.averaged < best ||
-        (rc.averaged == best && out.chosen && rc.cost < out.cells[*out.chosen].cost)) {
-      best = rc.averaged;
-      out.chosen = k;
-    }
+    // The best in the selector's order; of equal ones the earlier (row-major) cell.
+    if (!out.chosen || CandidateRanksBefore(rc, out.cells[*out.chosen])) out.chosen = k;
   }
   if (out.chosen) {
     const RegionCell& rc = out.cells[*out.chosen];

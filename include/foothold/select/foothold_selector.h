@@ -133,6 +133,16 @@ std::vector<CellIndex> CandidateRegionCells(const GridGeometry& grid,
 /// mapped (the robot is off the map).
 double BodyHeightOverMap(const RobotModel& model, const ElevationMap& map, const BodyPose2& pose);
 
+/// The selector's order of candidates: true when candidate `a` ranks before `b`, that is its
+/// averaged cost is lower, or equal with a lower raw cost (Eq. 22). Candidates equal in both keep
+/// their row-major order (CandidatesBestFirst).
+bool CandidateRanksBefore(const RegionCell& a, const RegionCell& b);
+
+/// Indices into selection.cells of its candidates (CellVerdict::kCandidate) from best to worst in
+/// the selector's order (CandidateRanksBefore, then row-major index); the first is
+/// selection.chosen.
+std::vector<std::size_t> CandidatesBestFirst(const LegSelection& selection);
+
 /// Selects a foothold for one leg. `features` may be null: the PCA is then computed on demand
 /// for the region's cells only (fast). Throws InputError for bad options.
 LegSelection SelectLegFoothold(const RobotModel& model, const ElevationMap& map,

@@ -10,6 +10,7 @@
 #include <string_view>
 
 #include "foothold/map/elevation_map.h"
+#include "foothold/select/leg_check.h"  // MapHeightStats, HeightsInDisc, HeightsAlongSegment
 
 namespace foothold {
 
@@ -24,25 +25,6 @@ enum class MapSource {
 std::string_view MapSourceName(MapSource source);
 /// Parses "camera", "prior" or "exact"; InputError naming `what` otherwise.
 MapSource ParseMapSource(std::string_view text, std::string_view what);
-
-/// Heights of the valid cells whose centres lie within a horizontal distance of a point or a
-/// segment.
-struct MapHeightStats {
-  int cells{0};        ///< Cells of the neighbourhood on the grid.
-  int valid{0};        ///< Of those, mapped (Eq. 11).
-  double min_z{0.0};   ///< Lowest mapped elevation [m] (0 when valid == 0).
-  double max_z{0.0};   ///< Highest mapped elevation [m] (0 when valid == 0).
-  double mean_z{0.0};  ///< Mean mapped elevation [m] (0 when valid == 0).
-  /// Fraction of the neighbourhood that is mapped (0 when it has no cell).
-  double valid_fraction() const { return cells > 0 ? static_cast<double>(valid) / cells : 0.0; }
-};
-
-/// Stats of the cells whose centres lie within `radius_m` of `p_W` (at least the cell under it).
-MapHeightStats HeightsInDisc(const ElevationMap& map, const Eigen::Vector2d& p_W, double radius_m);
-
-/// Stats of the cells whose centres lie within `radius_m` of the segment a_W-b_W.
-MapHeightStats HeightsAlongSegment(const ElevationMap& map, const Eigen::Vector2d& a_W,
-                                   const Eigen::Vector2d& b_W, double radius_m);
 
 /// Elevation for a foot placed at `p_W`: the cell's own elevation when it is mapped; otherwise
 /// the mean of the mapped cells within `fallback_radius_m`; nullopt when none is mapped.

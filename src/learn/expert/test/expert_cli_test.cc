@@ -10,10 +10,10 @@
 #include <sstream>
 #include <string>
 
-#include "expert_test_maps.h"
 #include "foothold/learn/label_group.h"
 #include "foothold/map/map_io.h"
 #include "foothold_testing/cli_run.h"
+#include "foothold_testing/function_maps.h"
 #include "foothold_testing/scratch_dir.h"
 
 namespace foothold {

@@ -7,12 +7,12 @@
 #include <cmath>
 #include <random>
 
-#include "expert_test_maps.h"
 #include "foothold/core/error.h"
 #include "foothold/features/feature_map.h"
 #include "foothold/learn/expert/training_groups.h"
 #include "foothold/robot/default_footholds.h"
 #include "foothold/select/foothold_selector.h"
+#include "foothold_testing/function_maps.h"
 
 namespace foothold {
 namespace {

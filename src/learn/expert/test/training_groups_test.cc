@@ -10,12 +10,12 @@
 #include <set>
 #include <string>
 
-#include "expert_test_maps.h"
 #include "foothold/core/error.h"
 #include "foothold/learn/expert/expert_labeling.h"
 #include "foothold/learn/label_group.h"
 #include "foothold/robot/default_footholds.h"
 #include "foothold/robot/kinematics.h"
+#include "foothold_testing/function_maps.h"
 #include "foothold_testing/scratch_dir.h"
 
 namespace foothold {

@@ -1,8 +1,9 @@
 #pragma once
-// Test helpers: hand-made elevation maps with known geometry and a robot pose over them.
+/// @file
+/// Test helpers: hand-made elevation maps of any height function x, y -> z, with known geometry
+/// (1 cm cells, exact lattice points), for tests whose answer follows from the geometry.
 
 #include <functional>
-#include <memory>
 #include <string>
 #include <utility>
 
