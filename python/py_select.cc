@@ -6,6 +6,7 @@
 #include <string>
 
 #include "foothold/core/error.h"
+#include "foothold/select/checked_selection.h"
 #include "foothold/select/foothold_selector.h"
 #include "py_convert.h"
 
@@ -308,6 +309,58 @@ void BindSelect(py::module_& m) {
       "body_height). feature_map: a FeatureMap of this map (else the PCA is computed for the "
       "region's cells only). The GIL is released. Returns a SelectionResult; raises InputError "
       "when the body is off the map or an option is bad.");
+
+  m.def(
+      "select_footholds_checked",
+      [](const ElevationMap& map, const py::object& weights, const py::object& center,
+         std::optional<double> heading_deg, std::optional<double> heading_rad,
+         const std::string& mode, const py::object& model, double stance_travel_m) {
+        const BodyPose2 pose = PoseArgs(center, heading_deg, heading_rad);
+        const CostWeights w = WeightsArg(weights);
+        const RobotModel r = ModelArg(model);
+        SelectionOptions options;
+        options.mode = ParseSelectionMode(mode, "mode");
+        CheckedSelectionOptions checked;
+        checked.stance_travel_m = stance_travel_m;
+        CheckedSelectionResult result;
+        {
+          py::gil_scoped_release release;
+          result = SelectFootholdsChecked(r, map, w, pose, options, checked);
+        }
+        py::dict checks;
+        for (const Leg leg : kAllLegs) {
+          const LegCheckSearch& c = result.CheckOf(leg);
+          const LegSelection& sel = result.selection.ForLeg(leg);
+          py::dict d;
+          d["outcome"] = std::string(LegCheckOutcomeName(c.outcome));
+          py::dict by_reason;
+          by_reason["support"] = c.rejected.support;
+          by_reason["unreachable"] = c.rejected.unreachable;
+          by_reason["thigh"] = c.rejected.thigh;
+          by_reason["shank"] = c.rejected.shank;
+          d["rejected"] = c.rejected.total();
+          d["by_reason"] = by_reason;
+          d["unchecked"] = c.unchecked
+                               ? py::cast(std::array<double, 2>{sel.cells[*c.unchecked].p_W.x(),
+                                                                sel.cells[*c.unchecked].p_W.y()})
+                               : py::none();
+          d["fallback_clearance_m"] = c.fallback_clearance_m;
+          d["first_reason"] = c.first_reason;
+          checks[py::str(std::string(LegName(leg)))] = d;
+        }
+        return py::make_tuple(py::cast(std::move(result.selection)), checks);
+      },
+      py::arg("emap"), py::arg("weights"), py::arg("center"), py::kw_only(),
+      py::arg("heading_deg") = py::none(), py::arg("heading_rad") = py::none(),
+      py::arg("mode") = "rect", py::arg("model") = py::none(),
+      py::arg("stance_travel_m") = CheckedSelectionOptions{}.stance_travel_m,
+      "select_footholds with the leg check of `foothold select --check-legs` (docs/LEG_CHECK.md): "
+      "candidates best first, the first whose leg clears the map at the selection pose and "
+      "+-stance_travel_m/2 [m] along D (default 0.20, the walk's stride) wins. Returns "
+      "(SelectionResult whose chosen footholds are the checked ones, {leg: {'outcome', "
+      "'rejected', 'by_reason': {support, unreachable, thigh, shank}, 'unchecked': the plain "
+      "choice (x, y) [m] or None, 'fallback_clearance_m', 'first_reason'}}). The GIL is released "
+      "during the selection.");
 }
 
 }  // namespace foothold::python

@@ -491,6 +491,32 @@ class SelectTest(unittest.TestCase):
                 np.testing.assert_allclose(result.chosen, feet, atol=1e-12)
                 self.assertAlmostEqual(result.body_z, 0.62, places=12)
 
+    def test_leg_check_moves_a_back_foot_out_of_the_shank_sweep(self):
+        # A 10 cm riser 7 cm in front of LB's default foothold (1.025, 1.735), across the map:
+        # with a distance-only cost the plain choice stays within the shank's sweep band, the
+        # checked choice is at least 8.5 cm before the riser or on its top.
+        riser_x = 1.095
+        points = grid_points((0.505, 2.5), (0.505, 2.0), 0.01,
+                             lambda x, y: np.where(x >= riser_x, 0.10, 0.0))
+        emap = foothold.build_elevation_map(points, origin=(0.0, 0.0))[0]
+        w = np.zeros((4, 11))
+        w[:, foothold.FEATURE_NAMES.index("distance")] = 1.0
+        plain = foothold.select_footholds(emap, w, (1.505, 1.435), heading_deg=0.0)
+        checked, checks = foothold.select_footholds_checked(emap, w, (1.505, 1.435),
+                                                            heading_deg=0.0)
+        lb = checks["LB"]
+        self.assertEqual(lb["outcome"], "cleared")
+        self.assertGreater(lb["by_reason"]["shank"], 0)
+        self.assertEqual(lb["rejected"], sum(lb["by_reason"].values()))
+        np.testing.assert_allclose(lb["unchecked"], plain["LB"].chosen, atol=0)
+        self.assertGreater(riser_x - plain["LB"].chosen[0], 0.0)
+        self.assertLess(riser_x - plain["LB"].chosen[0], 0.085)
+        x = checked["LB"].chosen[0]
+        self.assertTrue(riser_x - x >= 0.085 or x > riser_x, x)
+        with self.assertRaisesRegex(foothold.InputError, "stance"):
+            foothold.select_footholds_checked(emap, w, (1.505, 1.435), heading_deg=0.0,
+                                              stance_travel_m=-1.0)
+
     def test_rect_region_size_and_line_mode(self):
         emap = self.flat_map()
         result = foothold.select_footholds(emap, "paper", (1.505, 1.435), heading_deg=0.0)
