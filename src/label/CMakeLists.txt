@@ -20,7 +20,18 @@ foothold_add_library(label
   DEPS foothold::expert foothold::learn foothold::select foothold::features foothold::robot
        foothold::map nlohmann_json::nlohmann_json
   PRIVATE_DEPS PkgConfig::CPP_HTTPLIB Threads::Threads)
-target_compile_definitions(foothold_label PRIVATE FOOTHOLD_WEB_DIR="${FOOTHOLD_WEB_DIR}")
+set(FOOTHOLD_INSTALLED_WEB_DIR "${CMAKE_INSTALL_FULL_DATADIR}/foothold/web")
+target_compile_definitions(foothold_label PRIVATE FOOTHOLD_WEB_DIR="${FOOTHOLD_WEB_DIR}"
+                                                  FOOTHOLD_INSTALLED_WEB_DIR="${FOOTHOLD_INSTALLED_WEB_DIR}")
+# `cmake --install` copies the page and the parts of three.js it loads, so an installed
+# `foothold label` finds them without the source tree.
+install(DIRECTORY "${FOOTHOLD_WEB_DIR}/page" DESTINATION "${CMAKE_INSTALL_DATADIR}/foothold/web")
+if(EXISTS "${FOOTHOLD_THREE_DIR}/build/three.module.js")
+  install(DIRECTORY "${FOOTHOLD_THREE_DIR}/build"
+          DESTINATION "${CMAKE_INSTALL_DATADIR}/foothold/web/node_modules/three")
+  install(DIRECTORY "${FOOTHOLD_THREE_DIR}/examples/jsm"
+          DESTINATION "${CMAKE_INSTALL_DATADIR}/foothold/web/node_modules/three/examples")
+endif()
 
 if(FOOTHOLD_BUILD_TESTS)
   foothold_add_test(label_test

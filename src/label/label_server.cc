@@ -13,6 +13,10 @@
 #error "FOOTHOLD_WEB_DIR must name the web/ folder (set by src/label/CMakeLists.txt)"
 #endif
 
+#ifndef FOOTHOLD_INSTALLED_WEB_DIR
+#define FOOTHOLD_INSTALLED_WEB_DIR ""
+#endif
+
 namespace foothold {
 namespace {
 
@@ -77,7 +81,16 @@ std::vector<int> OrderOf(const nlohmann::json& body) {
 }  // namespace
 
 std::string DefaultWebDir() {
-  return FOOTHOLD_WEB_DIR;
+  // The source tree's web/ when it has the page (a build tree), else the installed copy.
+  const std::string source_dir = FOOTHOLD_WEB_DIR;
+  const std::string installed_dir = FOOTHOLD_INSTALLED_WEB_DIR;
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(std::filesystem::path(source_dir) / "page/index.html", ec))
+    return source_dir;
+  if (!installed_dir.empty() && std::filesystem::is_regular_file(
+                                    std::filesystem::path(installed_dir) / "page/index.html", ec))
+    return installed_dir;
+  return source_dir;
 }
 
 const std::array<std::string_view, 5>& RequiredWebFiles() {
