@@ -198,6 +198,7 @@ void Image::DrawDashedLine(PixelPoint a, PixelPoint b, Rgb color, double thickne
   FOOTHOLD_CHECK(dash > 0.0 && gap >= 0.0, "dash " << dash << " gap " << gap);
   const double dx = b.x - a.x, dy = b.y - a.y;
   const double length = std::sqrt(dx * dx + dy * dy);
+  if (!std::isfinite(length)) return;  // an end at infinity: nothing drawable
   if (!(length > 0.0)) {
     StrokeSegment(a, b, color, thickness);
     return;
@@ -206,6 +207,37 @@ void Image::DrawDashedLine(PixelPoint a, PixelPoint b, Rgb color, double thickne
   for (double s = 0.0; s < length; s += dash + gap) {
     const double e = std::min(length, s + dash);
     StrokeSegment({a.x + ux * s, a.y + uy * s}, {a.x + ux * e, a.y + uy * e}, color, thickness);
+  }
+}
+
+void Image::DrawDashedPolyline(const std::vector<PixelPoint>& points, Rgb color, double thickness,
+                               double dash, double gap) {
+  FOOTHOLD_CHECK(dash > 0.0 && gap >= 0.0, "dash " << dash << " gap " << gap);
+  double phase = 0.0;  // Distance into the current dash+gap period [px].
+  for (std::size_t k = 1; k < points.size(); ++k) {
+    const PixelPoint a = points[k - 1], b = points[k];
+    const double length = std::hypot(b.x - a.x, b.y - a.y);
+    if (!(length > 0.0) || !std::isfinite(length)) continue;
+    const double ux = (b.x - a.x) / length, uy = (b.y - a.y) / length;
+    double s = 0.0;
+    while (s < length) {
+      const bool in_dash = phase < dash;
+      const double left_in_state = (in_dash ? dash : dash + gap) - phase;
+      if (in_dash) {
+        const double e = std::min(length, s + left_in_state);
+        DrawLine({a.x + ux * s, a.y + uy * s}, {a.x + ux * e, a.y + uy * e}, color, thickness);
+      }
+      if (s + left_in_state < length) {
+        // The state ends inside this segment: switch to the next one exactly. (Accumulating
+        // `phase += e - s` instead can leave phase a rounding error short of the boundary, too
+        // little to move s, and the loop would never end.)
+        s += left_in_state;
+        phase = in_dash ? dash : 0.0;
+      } else {
+        phase += length - s;
+        s = length;
+      }
+    }
   }
 }
 

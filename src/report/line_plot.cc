@@ -28,32 +28,6 @@ AxisRange Widen(double lo, double hi) {
   return {lo - half, lo + half};
 }
 
-/// Draws the polyline through `points` dashed, carrying the dash phase across vertices.
-void DrawDashedPolyline(Image& image, const std::vector<PixelPoint>& points, Rgb color,
-                        double thickness) {
-  constexpr double kDash = 8.0, kGap = 5.0;
-  double phase = 0.0;  // Distance into the current dash+gap period [px].
-  for (std::size_t k = 1; k < points.size(); ++k) {
-    const PixelPoint a = points[k - 1], b = points[k];
-    const double length = std::hypot(b.x - a.x, b.y - a.y);
-    if (!(length > 0.0)) continue;
-    const double ux = (b.x - a.x) / length, uy = (b.y - a.y) / length;
-    double s = 0.0;
-    while (s < length) {
-      const bool in_dash = phase < kDash;
-      const double left_in_state = in_dash ? kDash - phase : kDash + kGap - phase;
-      const double e = std::min(length, s + left_in_state);
-      if (in_dash) {
-        image.DrawLine({a.x + ux * s, a.y + uy * s}, {a.x + ux * e, a.y + uy * e}, color,
-                       thickness);
-      }
-      phase += e - s;
-      if (phase >= kDash + kGap) phase -= kDash + kGap;
-      s = e;
-    }
-  }
-}
-
 }  // namespace
 
 LinePlot::LinePlot(std::string title, std::string x_label, std::string y_label)
@@ -224,7 +198,7 @@ Image LinePlot::Render(int width_px, int height_px) const {
     auto flush = [&]() {
       if (run.size() >= 2) {
         if (s.dashed) {
-          DrawDashedPolyline(plot, run, s.color, s.thickness_px);
+          plot.DrawDashedPolyline(run, s.color, s.thickness_px, 8.0, 5.0);
         } else {
           for (std::size_t k = 1; k < run.size(); ++k) {
             plot.DrawLine(run[k - 1], run[k], s.color, s.thickness_px);

@@ -210,7 +210,14 @@ void DrawAxes(Image& image, const PlotTransform& t, const AxesOptions& options,
 void DrawTitle(Image& image, const PixelRect& plot_area, const std::string& title,
                const FigureStyle& style, int gap_px) {
   if (title.empty()) return;
-  image.DrawText(plot_area.x + plot_area.width / 2, plot_area.y - gap_px, title, style.text_color,
+  // Centred over the plot area, but moved right or left as far as needed to stay in the image
+  // (a title wider than the plot area would otherwise be cut at the left edge).
+  const int width = Image::TextWidth(title, style.title_scale);
+  const int margin = 4;
+  int center = plot_area.x + plot_area.width / 2;
+  center = std::max(center, margin + width / 2);
+  center = std::min(center, std::max(margin + width / 2, image.width() - margin - (width + 1) / 2));
+  image.DrawText(center, plot_area.y - gap_px, title, style.text_color,
                  {style.title_scale, TextAlign::kCenter, TextBaseline::kBottom});
 }
 

@@ -133,6 +133,11 @@ class Image {
   /// Dashed line: `dash` [px] drawn, `gap` [px] left out, starting with a dash at `a`.
   void DrawDashedLine(PixelPoint a, PixelPoint b, Rgb color, double thickness = 1.0,
                       double dash = 6.0, double gap = 4.0);
+  /// The polyline through `points` dashed (`dash` [px] drawn, `gap` [px] left out, starting
+  /// with a dash), the dash phase carried across vertices. Segments with a non-finite end are
+  /// left out.
+  void DrawDashedPolyline(const std::vector<PixelPoint>& points, Rgb color, double thickness = 1.0,
+                          double dash = 8.0, double gap = 5.0);
   /// Anti-aliased circle outline of radius `radius` [px] (centre of the stroke) and width
   /// `thickness` [px].
   void DrawCircle(PixelPoint center, double radius, Rgb color, double thickness = 1.0);

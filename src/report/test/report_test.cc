@@ -101,6 +101,35 @@ TEST(ImageTest, ThickHorizontalLineCoversItsRows) {
   EXPECT_EQ(image.pixel(22, 5), colors::kWhite);
 }
 
+TEST(ImageTest, DashedPolylineEndsAndKeepsItsPattern) {
+  // These vertices made the dash loop spin forever: after the first segment the phase sat a
+  // rounding error short of the end of a dash, too little to move along the second segment.
+  const std::vector<PixelPoint> points{
+      {25.512728869805677, 50.0}, {40.54327670679051, 50.0}, {752.1885935278827, 50.0}};
+  Image image(800, 100, colors::kWhite);
+  image.DrawDashedPolyline(points, colors::kBlack, 1.0, 8.0, 5.0);
+  // Along the line: dashes of 8 px every 13 px from x = 25.51, across the vertex at 40.54.
+  int painted = 0, expected = 0;
+  for (int x = 27; x <= 750; ++x) {
+    const double phase = std::fmod(x - 25.512728869805677, 13.0);
+    if (phase > 1.0 && phase < 7.0) {  // well inside a dash
+      ++expected;
+      if (image.pixel(x, 50) != colors::kWhite) ++painted;
+    }
+    if (phase > 9.0 && phase < 12.0) {  // well inside a gap
+      EXPECT_EQ(image.pixel(x, 50), colors::kWhite) << "x = " << x;
+    }
+  }
+  EXPECT_GT(expected, 300);
+  EXPECT_EQ(painted, expected);
+  // A vertex at infinity draws nothing and ends.
+  Image blank(50, 50, colors::kWhite);
+  blank.DrawDashedPolyline({{1.0, 1.0}, {std::numeric_limits<double>::infinity(), 1.0}},
+                           colors::kBlack);
+  blank.DrawDashedLine({1.0, 1.0}, {std::numeric_limits<double>::infinity(), 1.0}, colors::kBlack);
+  EXPECT_EQ(blank.pixel(10, 1), colors::kWhite);
+}
+
 TEST(ImageTest, FilledCircleAreaMatchesPiRSquared) {
   Image image(80, 80, colors::kWhite);
   const double r = 20.0;
@@ -384,6 +413,35 @@ TEST(PngTest, UnwritablePathThrowsAndLeavesNothing) {
   const std::string path = ScratchPath("no_such_dir/x.png");
   EXPECT_THROW(image.SavePng(path), InputError);
   EXPECT_FALSE(std::filesystem::exists(path));
+}
+
+TEST(LinePlotTest, ATitleWiderThanThePlotStaysInsideTheImage) {
+  // A legend takes the right part of the figure, so the plot area is narrower than this title;
+  // centred over the plot it would start left of column 0.
+  const std::string title = "accuracy against expert noise (1,000 groups per leg)";
+  LinePlot plot(title, "x", "y");
+  LineSeries s;
+  s.name = "a series with a long legend entry";
+  s.color = kPaint;
+  s.x = {0.0, 1.0};
+  s.y = {0.0, 1.0};
+  plot.AddSeries(s);
+  const Image image = plot.Render(960, 300);
+  ASSERT_LT(Image::TextWidth(title, FigureStyle{}.title_scale), image.width());
+  int min_x = image.width(), max_x = -1;
+  for (int y = 0; y < 40; ++y) {
+    for (int x = 0; x < image.width(); ++x) {
+      if (image.pixel(x, y) != FigureStyle{}.background) {
+        min_x = std::min(min_x, x);
+        max_x = std::max(max_x, x);
+      }
+    }
+  }
+  ASSERT_GE(max_x, 0) << "no title drawn";
+  EXPECT_GE(min_x, 2);  // not cut at the left edge
+  EXPECT_LE(max_x, image.width() - 3);
+  // The whole title is there (its ink is a glyph spacing narrower than its advance width).
+  EXPECT_GE(max_x - min_x + 1, Image::TextWidth(title, FigureStyle{}.title_scale) - 8);
 }
 
 TEST(LinePlotTest, ConstantSeriesIsOneRowAcrossThePlot) {
