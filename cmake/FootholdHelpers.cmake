@@ -39,6 +39,19 @@ function(foothold_add_test name)
     FOOTHOLD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     FOOTHOLD_CLI="$<TARGET_FILE:foothold>")
   foothold_warnings(${name})
-  add_dependencies(${name} foothold)  # CLI tests run the built program
+  # Tests that run the built program (RunCli, FOOTHOLD_CLI) need it built first; the others do
+  # not wait for it, so a subcommand that fails to build blocks only the CLI tests.
+  set(runs_cli FALSE)
+  foreach(src IN LISTS ARG_SOURCES)
+    get_filename_component(path "${src}" ABSOLUTE BASE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
+    set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${path}")
+    file(STRINGS "${path}" hits REGEX "RunCli|FOOTHOLD_CLI")
+    if(hits)
+      set(runs_cli TRUE)
+    endif()
+  endforeach()
+  if(runs_cli)
+    add_dependencies(${name} foothold)
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${ARG_TIMEOUT})
 endfunction()
