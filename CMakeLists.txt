@@ -14,6 +14,25 @@ option(FOOTHOLD_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(FOOTHOLD_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(FOOTHOLD_WITH_SIM "Build the MuJoCo simulation part" ON)
 option(FOOTHOLD_WITH_LABEL "Build the local web page for a human expert (foothold label)" ON)
+option(FOOTHOLD_WERROR "Treat compiler warnings as errors" ON)
+# Sanitizers for every target, e.g. "address,undefined" (docs/RELIABILITY.md): any finding
+# aborts the program, so a test that triggers one fails.
+set(FOOTHOLD_SANITIZE "" CACHE STRING "Comma list of -fsanitize= checks for every target")
+# libFuzzer targets (docs/FUZZING.md): needs clang; every library is built with coverage
+# instrumentation (-fsanitize=fuzzer-no-link) so the fuzzers see inside them.
+option(FOOTHOLD_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
+if(FOOTHOLD_SANITIZE)
+  add_compile_options(-fsanitize=${FOOTHOLD_SANITIZE} -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${FOOTHOLD_SANITIZE})
+endif()
+if(FOOTHOLD_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "FOOTHOLD_BUILD_FUZZERS needs clang (configure with "
+                        "-DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang; scripts/fuzz.sh does)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 # Real third-party terrain scans used by the tests (never modified).
 set(FOOTHOLD_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
@@ -64,6 +83,9 @@ if(FOOTHOLD_BUILD_PYTHON AND EXISTS "${PROJECT_SOURCE_DIR}/python/CMakeLists.txt
 endif()
 if(FOOTHOLD_BUILD_BENCH AND EXISTS "${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt")
   add_subdirectory(bench)
+endif()
+if(FOOTHOLD_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()
 
 # Exported CMake package: find_package(foothold) gives foothold::core, foothold::map, ...

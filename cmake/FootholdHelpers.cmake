@@ -18,7 +18,10 @@ function(foothold_add_library area)
 endfunction()
 
 function(foothold_warnings target)
-  target_compile_options(${target} PRIVATE -Wall -Wextra -Werror)
+  target_compile_options(${target} PRIVATE -Wall -Wextra)
+  if(FOOTHOLD_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
 endfunction()
 
 # foothold_add_test(<name> SOURCES ... DEPS ...)

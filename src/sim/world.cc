@@ -25,6 +25,13 @@ void RecordMujocoWarning(const char* message) {
   g_last_mujoco_warning = message;
 }
 
+// MuJoCo's default error handler prints and ends the process. The library's handler throws
+// MujocoError instead; MuJoCo is built with unwind tables, so the exception passes through its
+// frames to the World call that started it.
+[[noreturn]] void ThrowMujocoError(const char* message) {
+  throw MujocoError(std::string("MuJoCo error: ") + message);
+}
+
 std::mutex& LoadMutex() {
   // mj_loadXML keeps global parser state (the "last XML" of mj_saveLastXML).
   static std::mutex mutex;
@@ -73,7 +80,9 @@ std::string MakeSceneMjcf(const RobotMjcf& robot, const TerrainMjcf& terrain,
       << "  <compiler angle=\"radian\" inertiafromgeom=\"true\"/>\n"
       << "  <option timestep=\"" << Num(options.timestep_s)
       << "\" gravity=\"0 0 -9.81\" integrator=\"Euler\" cone=\"pyramidal\"/>\n"
-      << "  <size njmax=\"" << kMaxConstraintRows << "\" nconmax=\"" << kMaxContacts << "\"/>\n";
+      << "  <size njmax=\"" << kMaxConstraintRows << "\" nconmax=\"" << kMaxContacts << '"';
+  if (options.stack_mjtnums > 0) xml << " nstack=\"" << options.stack_mjtnums << '"';
+  xml << "/>\n";
   if (!terrain.asset_xml.empty()) xml << "  <asset>\n" << terrain.asset_xml << "  </asset>\n";
   xml << "  <worldbody>\n"
       << terrain.worldbody_xml << robot.body_xml << "  </worldbody>\n"
@@ -120,6 +129,10 @@ World::World(const RobotModel& robot, const Terrain& terrain, const WorldOptions
     throw InputError("world options: timestep_s = " + std::to_string(options.timestep_s) +
                      " s must be in (0, 0.01]");
   }
+  if (options.stack_mjtnums < 0 || options.stack_mjtnums > kMaxStackMjtNums) {
+    throw InputError("world options: stack_mjtnums = " + std::to_string(options.stack_mjtnums) +
+                     " must be in [0, " + std::to_string(kMaxStackMjtNums) + "]");
+  }
   const RobotMjcf robot_mjcf = MakeRobotMjcf(robot_, options_.robot);
   stance_joints_ = robot_mjcf.reference_joints;
   terrain_mjcf_ = MakeTerrainMjcf(terrain, options_.terrain);
@@ -128,6 +141,7 @@ World::World(const RobotModel& robot, const Terrain& terrain, const WorldOptions
   {
     std::lock_guard<std::mutex> lock(LoadMutex());
     if (mju_user_warning == nullptr) mju_user_warning = RecordMujocoWarning;
+    if (mju_user_error == nullptr) mju_user_error = ThrowMujocoError;
     auto vfs = std::make_unique<mjVFS>();
     mj_defaultVFS(vfs.get());
     const char* kFile = "foothold_scene.xml";
@@ -139,6 +153,11 @@ World::World(const RobotModel& robot, const Terrain& terrain, const WorldOptions
     char error[1024] = "";
     impl_->m = mj_loadXML(kFile, vfs.get(), error, sizeof(error));
     mj_deleteVFS(vfs.get());
+    // The compiler runs the engine once; an engine error there (e.g. a stack too small for
+    // WorldOptions::stack_mjtnums) is MuJoCo's, any other rejection is a bug in the MJCF.
+    if (impl_->m == nullptr && std::strstr(error, "engine error") != nullptr) {
+      throw MujocoError(std::string("MuJoCo error while compiling the model: ") + error);
+    }
     FOOTHOLD_CHECK(impl_->m != nullptr, "MuJoCo rejected the generated MJCF: " << error);
   }
   mjModel* m = impl_->m;
@@ -274,7 +293,14 @@ bool World::Step(int steps) {
   int before[kWatchedCount];
   for (int k = 0; k < kWatchedCount; ++k) before[k] = d->warning[kWatched[k]].number;
   for (int s = 0; s < steps; ++s) {
-    mj_step(impl_->m, d);
+    try {
+      mj_step(impl_->m, d);
+    } catch (const MujocoError& e) {
+      std::ostringstream out;
+      out << e.what() << " (at t = " << d->time << " s)";
+      last_warning_ = out.str();
+      return false;
+    }
     for (int k = 0; k < kWatchedCount; ++k) {
       if (d->warning[kWatched[k]].number != before[k]) {
         std::ostringstream out;

@@ -649,9 +649,20 @@ TrialResult RunTrial(const TrialScene& scene, Strategy strategy, const CostWeigh
   options.Validate();
   const std::unique_ptr<Terrain> terrain = MakeTrialTerrain(scene, options);
   if (record != nullptr) *record = TrialRecord{};
-  CrawlRun run(scene, strategy, weights, options, *terrain, record);
-  TrialResult result = run.Run();
-  return result;
+  try {
+    CrawlRun run(scene, strategy, weights, options, *terrain, record);
+    return run.Run();
+  } catch (const MujocoError& e) {
+    // An error MuJoCo raised outside World::Step (building the world, a forward pass): the
+    // trial ends as a simulation failure with MuJoCo's reason, like a diverged step.
+    TrialResult result;
+    result.seed = scene.seed;
+    result.step = scene.step;
+    result.strategy = strategy;
+    result.failure = Failure{FailureCause::kFall, 0.0, std::nullopt,
+                             std::string("simulation error: ") + e.what()};
+    return result;
+  }
 }
 
 }  // namespace foothold

@@ -14,6 +14,7 @@
 #include <array>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -37,8 +38,21 @@ using LegJointArray = std::array<JointAngles, 4>;
 struct WorldOptions {
   /// Physics time step [s]. 1 ms resolves the stiff hydraulic servos (docs/SIMULATION.md).
   double timestep_s{0.001};
+  /// MuJoCo's stack for one step, in mjtNums (MJCF `size/nstack`); 0 keeps MuJoCo's own size.
+  /// At most kMaxStackMjtNums. Too small a stack makes MuJoCo raise an error (MujocoError).
+  int stack_mjtnums{0};
   RobotSimParams robot;
   TerrainMjcfOptions terrain;
+};
+
+/// Largest WorldOptions::stack_mjtnums: 2^27 mjtNums = 1 GiB.
+inline constexpr int kMaxStackMjtNums = 1 << 27;
+
+/// An error MuJoCo raised (mju_error) inside a World call, e.g. a stack overflow. The World
+/// stays usable after Reset(). World::Step() reports it as a failed step instead.
+class MujocoError : public std::runtime_error {
+ public:
+  explicit MujocoError(const std::string& message) : std::runtime_error(message) {}
 };
 
 /// The robot geoms that can touch the terrain.
@@ -112,7 +126,8 @@ class World {
   /// Advances the simulation by `steps` time steps. Returns false (and stops early) if MuJoCo
   /// reported an instability (a NaN or huge value in position, velocity or acceleration, after
   /// which MuJoCo resets the state) or a full contact/constraint buffer (after which it drops
-  /// contacts): the caller must treat the run as failed; last_warning() says what happened.
+  /// contacts), or raised an error (MujocoError, e.g. a stack overflow): the caller must treat
+  /// the run as failed; last_warning() says what happened. After an error, call Reset().
   [[nodiscard]] bool Step(int steps = 1);
   /// The last MuJoCo warning met by Step (empty when none).
   const std::string& last_warning() const { return last_warning_; }

@@ -1,6 +1,7 @@
 #include "foothold/sim/world.h"
 
 #include <gtest/gtest.h>
+#include <mujoco/mujoco.h>
 
 #include <cmath>
 
@@ -155,6 +156,35 @@ TEST(World, StandsOnRoughGroundWithFeetOnTheHeightField) {
   const double weight = world.RobotMassKg() * 9.81;
   EXPECT_NEAR(force[0] + force[1] + force[2] + force[3], weight, 0.02 * weight);
   for (int l = 0; l < 4; ++l) EXPECT_GT(force[l], 0.1 * weight) << l;
+}
+
+// MuJoCo's default error handler ends the process; the World's handler turns the error into a
+// failed step with MuJoCo's reason, and Reset() makes the world usable again.
+TEST(World, AMujocoErrorInAStepIsAFailedStepNotTheEndOfTheProcess) {
+  auto terrain = MakeFlatTerrain();
+  World world(RobotModel::Paper(), *terrain);
+  ASSERT_TRUE(world.Step(10)) << world.last_warning();
+  // Leave MuJoCo one free stack slot, so the next step's first stack allocation overflows.
+  world.mj_data()->pstack = world.mj_data()->nstack - 1;
+  EXPECT_FALSE(world.Step(1));
+  EXPECT_NE(world.last_warning().find("MuJoCo error"), std::string::npos) << world.last_warning();
+  EXPECT_NE(world.last_warning().find("Stack overflow"), std::string::npos) << world.last_warning();
+  world.Reset();
+  EXPECT_TRUE(world.Step(10)) << world.last_warning();
+}
+
+TEST(World, AStackTooSmallForTheModelIsAMujocoErrorFromTheConstructor) {
+  auto terrain = MakeFlatTerrain();
+  WorldOptions options;
+  options.stack_mjtnums = 100;  // far below what one forward pass of the robot needs
+  try {
+    World world(RobotModel::Paper(), *terrain, options);
+    FAIL() << "a 100-mjtNum stack was accepted";
+  } catch (const MujocoError& e) {
+    EXPECT_NE(std::string(e.what()).find("Stack overflow"), std::string::npos) << e.what();
+  }
+  options.stack_mjtnums = -1;
+  EXPECT_THROW(World(RobotModel::Paper(), *terrain, options), InputError);
 }
 
 }  // namespace

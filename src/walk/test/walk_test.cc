@@ -215,6 +215,22 @@ TEST(Gait, WalksOneMetreOnFlatGroundWithTheTrunkLevel) {
   EXPECT_NEAR(rec.body_z_W.back(), 0.62, 0.01);
 }
 
+// A MuJoCo error (here a stack too small for the model) is a failed trial with MuJoCo's reason,
+// never the end of the process.
+TEST(Failure, AMujocoErrorIsAFailedTrialWithItsReason) {
+  TrialOptions o;
+  o.map_source = MapSource::kExact;
+  o.world.stack_mjtnums = 100;
+  TrialScene scene;
+  scene.seed = 5;
+  const TrialResult r = RunTrial(scene, Strategy::kStatic, PaperWeights(), o);
+  EXPECT_FALSE(r.success);
+  EXPECT_EQ(r.failure.cause, FailureCause::kFall);
+  EXPECT_NE(r.failure.detail.find("simulation error: MuJoCo error"), std::string::npos)
+      << r.failure.detail;
+  EXPECT_EQ(r.seed, 5u);
+}
+
 // A step with its near edge at x = 0.85 m, straight across the path.
 TrialScene StepScene(double center_x_m) {
   TrialScene scene;
