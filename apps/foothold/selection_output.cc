@@ -127,38 +127,36 @@ std::string CheckedSelectionToText(const CheckedSelectionResult& result) {
 
 namespace {
 
-// The part of `map` covering the world rectangle [lo, hi] (clamped to the map), with the same
-// cells, moments and reference height, so a figure can zoom in on the robot.
-ElevationMap SubMap(const ElevationMap& map, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi,
-                    CellIndex* first) {
-  const GridGeometry& g = map.geometry();
-  const CellIndex a = g.UncheckedCellAt(lo);
-  const CellIndex b = g.UncheckedCellAt(hi);
-  const int i0 = std::clamp(a.i, 0, g.cols - 1), j0 = std::clamp(a.j, 0, g.rows - 1);
-  const int i1 = std::clamp(b.i, 0, g.cols - 1), j1 = std::clamp(b.j, 0, g.rows - 1);
-  GridGeometry sub;
-  sub.resolution = g.resolution;
-  sub.origin = g.origin + Eigen::Vector2d(i0 * g.resolution, j0 * g.resolution);
-  sub.cols = i1 - i0 + 1;
-  sub.rows = j1 - j0 + 1;
-  ElevationMap out(sub, map.z_ref());
-  for (int j = 0; j < sub.rows; ++j) {
-    for (int i = 0; i < sub.cols; ++i) {
-      out.mutable_moments()[sub.Linear({i, j})] = map.moments({i0 + i, j0 + j});
-    }
+// The classes of the excluded region cells in the selection figure: a dark grey, neutral
+// against the elevation (viridis) and the cost ramp (turbo), plain or hatched by reason.
+constexpr Rgb kExcludedColor{55, 55, 55};
+constexpr Rgb kExcludedHatch{175, 175, 175};
+
+std::vector<CellCategory> ExcludedCategories() {
+  return {{"excluded: invalid features", kExcludedColor, std::nullopt},
+          {"excluded: curvature", kExcludedColor, kExcludedHatch},
+          {"excluded: unreachable", kExcludedColor, Rgb{235, 140, 60}}};
+}
+
+// Class index of an excluded cell's verdict in ExcludedCategories(); -1 for a candidate.
+std::int16_t ExcludedCategory(CellVerdict verdict) {
+  switch (verdict) {
+    case CellVerdict::kInvalid: return 0;
+    case CellVerdict::kCurvature: return 1;
+    case CellVerdict::kUnreachable: return 2;
+    case CellVerdict::kCandidate: break;
   }
-  *first = {i0, j0};
-  return out;
+  return -1;
 }
 
 }  // namespace
 
-Image RenderSelectionFigure(const ElevationMap& full_map, const SelectionResult& result,
+Image RenderSelectionFigure(const ElevationMap& map, const SelectionResult& result,
                             const std::string& title, bool zoom,
                             const std::array<LegCheckSearch, 4>* checks) {
+  MapFigureOptions options;
+  options.title = title;
   // Zoom: the robot's four candidate rectangles and body with a 0.25 m margin.
-  CellIndex first{0, 0};
-  ElevationMap zoomed;
   if (zoom) {
     Eigen::Vector2d lo = result.pose.p_W_center, hi = result.pose.p_W_center;
     for (const LegSelection& s : result.legs) {
@@ -167,32 +165,35 @@ Image RenderSelectionFigure(const ElevationMap& full_map, const SelectionResult&
         hi = hi.cwiseMax(c);
       }
     }
-    zoomed = SubMap(full_map, lo - Eigen::Vector2d(0.25, 0.25), hi + Eigen::Vector2d(0.25, 0.25),
-                    &first);
+    options.window = MapWindow{{lo.x() - 0.25, hi.x() + 0.25}, {lo.y() - 0.25, hi.y() + 0.25}};
   }
-  const ElevationMap& map = zoom ? zoomed : full_map;
-  MapFigureOptions options;
-  options.title = title;
   options.body_center_W = result.pose.p_W_center;
   options.heading_rad = result.pose.heading_rad;
+  const GridGeometry& g = map.geometry();
   CellScalarOverlay overlay;
-  overlay.values.assign(map.geometry().cell_count(), std::nan(""));
+  overlay.values.assign(g.cell_count(), std::nan(""));
+  CellCategoryOverlay excluded;
+  excluded.category.assign(g.cell_count(), -1);
+  excluded.categories = ExcludedCategories();
   for (const LegSelection& s : result.legs) {
     options.default_footholds_W.push_back(s.p_W_default);
     options.default_foothold_labels.emplace_back(LegName(s.leg));
     options.candidate_regions_W.push_back(s.region_corners_W);
     if (auto p = s.p_W_chosen()) options.chosen_footholds_W.push_back(*p);
     for (const RegionCell& c : s.cells) {
-      const CellIndex local{c.cell.i - first.i, c.cell.j - first.j};
-      if (map.geometry().Contains(local)) overlay.values[map.geometry().Linear(local)] = c.averaged;
+      if (!g.Contains(c.cell)) continue;
+      const std::int16_t category = ExcludedCategory(c.verdict);
+      if (category >= 0) {
+        excluded.category[g.Linear(c.cell)] = category;
+      } else {
+        overlay.values[g.Linear(c.cell)] = c.averaged;
+      }
     }
     if (checks == nullptr) continue;
     const LegCheckSearch& check = (*checks)[static_cast<std::size_t>(LegIndex(s.leg))];
     for (const RejectedCandidate& r : check.rejected_cells) {
       const RegionCell& c = s.cells[r.cell];
-      const CellIndex local{c.cell.i - first.i, c.cell.j - first.j};
-      if (map.geometry().Contains(local))
-        overlay.values[map.geometry().Linear(local)] = std::nan("");
+      if (g.Contains(c.cell)) overlay.values[g.Linear(c.cell)] = std::nan("");
       MapPointOverlay mark;
       mark.p_W = c.p_W;
       mark.color = Rgb{200, 200, 200};  // light grey: visible on the dark low ground
@@ -213,6 +214,7 @@ Image RenderSelectionFigure(const ElevationMap& full_map, const SelectionResult&
   }
   overlay.title = "normalised cost";
   options.cell_overlay = overlay;
+  options.cell_categories = excluded;
   return RenderElevationMapFigure(map, options);
 }
 

@@ -27,12 +27,13 @@ nlohmann::json CheckedSelectionToJson(const CheckedSelectionResult& result);
 /// SelectionToText of result.selection and one line per leg on its leg check.
 std::string CheckedSelectionToText(const CheckedSelectionResult& result);
 
-/// The map with the four rectangles coloured by normalised cost, the default and chosen
-/// footholds, the body centre and heading, and a colour bar (Fig. 11b). With `zoom`, only the
-/// part of the map around the robot is drawn. With `checks` (kAllLegs order), the candidates the
-/// leg check rejected are left uncoloured (the elevation shows) and crossed in light
-/// grey, and an unchecked choice that the
-/// check replaced is an orange ring.
+/// The map with the four rectangles' candidates coloured by normalised cost, their excluded
+/// cells in dark grey (plain: invalid features, grey stripes: curvature, orange stripes:
+/// unreachable; one legend entry each), the default and chosen footholds, the body centre and
+/// heading, and a colour bar (Fig. 11b). Leg labels stay inside the map area. With `zoom`, only
+/// the part of the map around the robot is drawn. With `checks` (kAllLegs order), the
+/// candidates the leg check rejected are left uncoloured (the elevation shows) and crossed in
+/// light grey, and an unchecked choice that the check replaced is an orange ring.
 Image RenderSelectionFigure(const ElevationMap& map, const SelectionResult& result,
                             const std::string& title, bool zoom = false,
                             const std::array<LegCheckSearch, 4>* checks = nullptr);

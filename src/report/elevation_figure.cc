@@ -21,6 +21,8 @@ struct Layout {
   int width{0}, height{0};
   PixelRect plot;
   AxisRange x_range, y_range;
+  int i0{0}, i1{0}, j0{0}, j1{0};    // Cells drawn: columns i0 .. i1, rows j0 .. j1.
+  std::vector<bool> category_drawn;  // Per class of the category overlay: some cell has it.
   AxesOptions axes;
   bool any_valid{false};
   bool any_invalid{false};
@@ -75,6 +77,36 @@ void Validate(const ElevationMap& map, const MapFigureOptions& o) {
         << " default foothold labels for " << o.default_footholds_W.size() << " footholds.";
     throw InputError(msg.str());
   }
+  const std::size_t cells = map.geometry().cell_count();
+  if (o.cell_colors && o.cell_colors->colors.size() != cells) {
+    std::ostringstream msg;
+    msg << "elevation map figure: the cell colour overlay has " << o.cell_colors->colors.size()
+        << " values but the map has " << cells << " cells.";
+    throw InputError(msg.str());
+  }
+  if (o.cell_categories) {
+    const CellCategoryOverlay& c = *o.cell_categories;
+    if (c.category.size() != cells) {
+      std::ostringstream msg;
+      msg << "elevation map figure: the cell category overlay has " << c.category.size()
+          << " values but the map has " << cells << " cells.";
+      throw InputError(msg.str());
+    }
+    for (const std::int16_t k : c.category) {
+      if (k < -1 || k >= static_cast<int>(c.categories.size())) {
+        std::ostringstream msg;
+        msg << "elevation map figure: cell category " << k << " is not -1 or one of the "
+            << c.categories.size() << " classes.";
+        throw InputError(msg.str());
+      }
+    }
+  }
+  if (o.window && !(o.window->x.max > o.window->x.min && o.window->y.max > o.window->y.min)) {
+    std::ostringstream msg;
+    msg << "elevation map figure: the window x [" << o.window->x.min << ", " << o.window->x.max
+        << "] y [" << o.window->y.min << ", " << o.window->y.max << "] m is empty.";
+    throw InputError(msg.str());
+  }
   if (o.elevation_range && !(o.elevation_range->max > o.elevation_range->min)) {
     std::ostringstream msg;
     msg << "elevation map figure: the elevation range [" << o.elevation_range->min << ", "
@@ -83,12 +115,99 @@ void Validate(const ElevationMap& map, const MapFigureOptions& o) {
   }
 }
 
+// Cells within this fraction of a cell of a window edge count as outside it (rounding).
+constexpr double kWindowSnap = 1e-9;
+
+// The drawn cell range and world extent: the whole map, or the window widened to whole cells
+// and clipped to the map.
+void SetWindow(const ElevationMap& map, const MapFigureOptions& o, Layout& L) {
+  const GridGeometry& g = map.geometry();
+  L.i0 = 0;
+  L.i1 = g.cols - 1;
+  L.j0 = 0;
+  L.j1 = g.rows - 1;
+  if (o.window) {
+    const auto first = [&](double v, double origin) {
+      return static_cast<int>(std::floor((v - origin) / g.resolution + kWindowSnap));
+    };
+    const auto last = [&](double v, double origin) {
+      return static_cast<int>(std::ceil((v - origin) / g.resolution - kWindowSnap)) - 1;
+    };
+    const double x0 = o.window->x.min, x1 = o.window->x.max;
+    const double y0 = o.window->y.min, y1 = o.window->y.max;
+    const int i0 = first(x0, g.origin.x()), i1 = last(x1, g.origin.x());
+    const int j0 = first(y0, g.origin.y()), j1 = last(y1, g.origin.y());
+    if (i1 < 0 || j1 < 0 || i0 >= g.cols || j0 >= g.rows || i1 < i0 || j1 < j0) {
+      std::ostringstream msg;
+      msg << "elevation map figure: the window x [" << x0 << ", " << x1 << "] y [" << y0 << ", "
+          << y1 << "] m misses the map, which covers x [" << g.origin.x() << ", "
+          << g.origin.x() + g.cols * g.resolution << "] y [" << g.origin.y() << ", "
+          << g.origin.y() + g.rows * g.resolution << "] m.";
+      throw InputError(msg.str());
+    }
+    L.i0 = std::max(i0, 0);
+    L.i1 = std::min(i1, g.cols - 1);
+    L.j0 = std::max(j0, 0);
+    L.j1 = std::min(j1, g.rows - 1);
+  }
+  L.x_range = {g.origin.x() + L.i0 * g.resolution, g.origin.x() + (L.i1 + 1) * g.resolution};
+  L.y_range = {g.origin.y() + L.j0 * g.resolution, g.origin.y() + (L.j1 + 1) * g.resolution};
+}
+
+std::optional<std::pair<double, double>> WindowElevationRange(const ElevationMap& map,
+                                                              const Layout& L) {
+  std::optional<std::pair<double, double>> range;
+  for (int j = L.j0; j <= L.j1; ++j) {
+    for (int i = L.i0; i <= L.i1; ++i) {
+      const auto z = map.elevation({i, j});
+      if (!z) continue;
+      if (!range) range = std::pair<double, double>{*z, *z};
+      range->first = std::min(range->first, *z);
+      range->second = std::max(range->second, *z);
+    }
+  }
+  return range;
+}
+
+// The colour of cell `k` (linear index) before hatching, top layer first: its class, its
+// colour overlay, its scalar overlay, its elevation; nullopt when none paints it. Sets
+// *category to the class index (or -1).
+std::optional<Rgb> CellFill(const ElevationMap& map, const MapFigureOptions& o,
+                            const AxisRange& elevation, std::size_t k, int* category) {
+  *category = o.cell_categories ? o.cell_categories->category[k] : -1;
+  if (*category >= 0) {
+    return o.cell_categories->categories[static_cast<std::size_t>(*category)].color;
+  }
+  if (o.cell_colors && o.cell_colors->colors[k]) return *o.cell_colors->colors[k];
+  if (o.cell_overlay && std::isfinite(o.cell_overlay->values[k])) {
+    return ColorMapRange(o.cell_overlay->values[k], o.cell_overlay->min, o.cell_overlay->max,
+                         o.cell_overlay->kind);
+  }
+  if (!o.draw_elevation || map.all_moments()[k].count == 0) return std::nullopt;
+  const GridGeometry& g = map.geometry();
+  const CellIndex c{static_cast<int>(k % static_cast<std::size_t>(g.cols)),
+                    static_cast<int>(k / static_cast<std::size_t>(g.cols))};
+  return ColorMapRange(*map.elevation(c), elevation.min, elevation.max, o.elevation_colors);
+}
+
+// Which drawn cells stay in kInvalidColor and which classes appear, for the legend.
+void ScanDrawnCells(const ElevationMap& map, const MapFigureOptions& o, Layout& L) {
+  const GridGeometry& g = map.geometry();
+  if (o.cell_categories) L.category_drawn.assign(o.cell_categories->categories.size(), false);
+  for (int j = L.j0; j <= L.j1; ++j) {
+    for (int i = L.i0; i <= L.i1; ++i) {
+      int category = -1;
+      const std::size_t k = g.Linear({i, j});
+      if (!CellFill(map, o, L.elevation, k, &category)) L.any_invalid = true;
+      if (category >= 0) L.category_drawn[static_cast<std::size_t>(category)] = true;
+    }
+  }
+}
+
 Layout ComputeLayout(const ElevationMap& map, const MapFigureOptions& o) {
   Validate(map, o);
   Layout L;
-  const GridGeometry& g = map.geometry();
-  L.x_range = {g.origin.x(), g.origin.x() + g.cols * g.resolution};
-  L.y_range = {g.origin.y(), g.origin.y() + g.rows * g.resolution};
+  SetWindow(map, o, L);
   const double longest = std::max(L.x_range.span(), L.y_range.span());
   const double scale = o.plot_size_px / longest;  // [px / m], equal on both axes
   const int w = std::max(1, static_cast<int>(std::lround(L.x_range.span() * scale)));
@@ -99,10 +218,9 @@ Layout ComputeLayout(const ElevationMap& map, const MapFigureOptions& o) {
   const FigureStyle& style = o.style;
   const AxesMargins margins = ComputeAxesMargins(L.y_range, h, L.axes, style);
 
-  // Elevation colour range.
-  const auto range = map.ElevationRange();
-  L.any_valid = range.has_value();
-  L.any_invalid = map.valid_cell_count() < g.cell_count();
+  // Elevation colour range, over the drawn cells.
+  const auto range = WindowElevationRange(map, L);
+  L.any_valid = o.draw_elevation && range.has_value();
   if (o.elevation_range) {
     L.elevation = *o.elevation_range;
   } else if (range) {
@@ -155,8 +273,16 @@ Layout ComputeLayout(const ElevationMap& map, const MapFigureOptions& o) {
   // Legend: one entry per kind of thing drawn.
   if (o.legend) {
     std::set<std::string> seen;
+    ScanDrawnCells(map, o, L);
     if (L.any_invalid) {
-      AddLegend(L.legend, seen, {"no data", kInvalidColor, LegendEntry::Symbol::kFilledBox});
+      AddLegend(L.legend, seen, {o.invalid_legend, kInvalidColor, LegendEntry::Symbol::kFilledBox});
+    }
+    for (std::size_t k = 0; k < L.category_drawn.size(); ++k) {
+      if (!L.category_drawn[k]) continue;
+      const CellCategory& c = o.cell_categories->categories[k];
+      LegendEntry entry{c.name, c.color, LegendEntry::Symbol::kFilledBox};
+      entry.hatch = c.hatch;
+      AddLegend(L.legend, seen, entry);
     }
     if (o.body_center_W) {
       AddLegend(L.legend, seen,
@@ -212,19 +338,76 @@ void DrawOutlineWithHalo(Image& image, std::span<const PixelPoint> corners, Rgb 
   image.DrawPolygon(corners, color, thickness);
 }
 
-/// Text up and to the left of a marker (chosen footholds and headings tend to lie ahead, to the
-/// right), with a white outline so it reads on any colour.
-void DrawLabel(Image& image, PixelPoint at, double offset_px, const std::string& text,
-               const FigureStyle& style) {
-  if (text.empty()) return;
-  const int x = static_cast<int>(std::lround(at.x - offset_px));
-  const int y = static_cast<int>(std::lround(at.y - offset_px));
-  image.DrawText(
-      x, y, text, colors::kBlack,
-      {style.label_scale, TextAlign::kRight, TextBaseline::kBottom, false, colors::kWhite});
+// The marker labels of `o` placed inside the map area, in its local pixels.
+std::vector<std::pair<LabelPlacement, std::string>> PlaceLabels(const Layout& L,
+                                                                const MapFigureOptions& o) {
+  const PixelRect bounds{0, 0, L.plot.width, L.plot.height};
+  const PlotTransform local(bounds, L.x_range, L.y_range);
+  std::vector<std::pair<LabelPlacement, std::string>> labels;
+  const auto add = [&](const Eigen::Vector2d& p_W, double offset_px, const std::string& text) {
+    if (text.empty()) return;
+    labels.emplace_back(PlaceMarkerLabel(ToLocal(local, p_W), offset_px, text, bounds, o.style),
+                        text);
+  };
+  for (std::size_t k = 0; k < o.default_foothold_labels.size(); ++k) {
+    add(o.default_footholds_W[k], 8.0, o.default_foothold_labels[k]);
+  }
+  for (const MapPointOverlay& p : o.points) add(p.p_W, p.radius_px, p.text);
+  return labels;
 }
 
 }  // namespace
+
+LabelPlacement PlaceMarkerLabel(PixelPoint at, double offset_px, const std::string& text,
+                                const PixelRect& bounds, const FigureStyle& style) {
+  // Up-left first, then up-right, down-left, down-right: (align, baseline, sign x, sign y).
+  struct Corner {
+    TextAlign align;
+    TextBaseline baseline;
+    double sx, sy;
+  };
+  constexpr std::array<Corner, 4> kCorners{{{TextAlign::kRight, TextBaseline::kBottom, -1, -1},
+                                            {TextAlign::kLeft, TextBaseline::kBottom, 1, -1},
+                                            {TextAlign::kRight, TextBaseline::kTop, -1, 1},
+                                            {TextAlign::kLeft, TextBaseline::kTop, 1, 1}}};
+  const auto place = [&](const Corner& c) {
+    LabelPlacement p;
+    p.x = static_cast<int>(std::lround(at.x + c.sx * offset_px));
+    p.y = static_cast<int>(std::lround(at.y + c.sy * offset_px));
+    p.style = {style.label_scale, c.align, c.baseline, false, colors::kWhite};
+    p.box = Image::TextBounds(p.x, p.y, text, p.style);
+    return p;
+  };
+  const auto inside = [&](const PixelRect& b) {
+    return b.x >= bounds.x && b.y >= bounds.y && b.right() <= bounds.right() &&
+           b.bottom() <= bounds.bottom();
+  };
+  for (const Corner& c : kCorners) {
+    const LabelPlacement p = place(c);
+    if (inside(p.box)) return p;
+  }
+  LabelPlacement p = place(kCorners[0]);
+  // Shift right/down past the far edges first, then left/up so the top-left stays inside.
+  int dx = std::min(0, bounds.right() - p.box.right());
+  int dy = std::min(0, bounds.bottom() - p.box.bottom());
+  dx = std::max(dx, bounds.x - p.box.x);
+  dy = std::max(dy, bounds.y - p.box.y);
+  p.x += dx;
+  p.y += dy;
+  p.box.x += dx;
+  p.box.y += dy;
+  return p;
+}
+
+std::vector<PixelRect> ElevationFigureLabelBoxes(const ElevationMap& map,
+                                                 const MapFigureOptions& options) {
+  const Layout L = ComputeLayout(map, options);
+  std::vector<PixelRect> boxes;
+  for (const auto& [p, text] : PlaceLabels(L, options)) {
+    boxes.push_back({p.box.x + L.plot.x, p.box.y + L.plot.y, p.box.width, p.box.height});
+  }
+  return boxes;
+}
 
 PlotTransform ElevationFigureTransform(const ElevationMap& map, const MapFigureOptions& options) {
   const Layout L = ComputeLayout(map, options);
@@ -239,24 +422,20 @@ Image RenderElevationMapFigure(const ElevationMap& map, const MapFigureOptions& 
   // The map area is drawn in its own image so overlays are clipped to it.
   Image plot(L.plot.width, L.plot.height, kInvalidColor);
   const PlotTransform local({0, 0, L.plot.width, L.plot.height}, L.x_range, L.y_range);
-  const std::vector<CellMoments>& cells = map.all_moments();
   for (int py = 0; py < plot.height(); ++py) {
     const double y = local.YAt(py);
     for (int px = 0; px < plot.width(); ++px) {
       CellIndex c = g.UncheckedCellAt({local.XAt(px), y});
-      // Pixel centres lie inside the grid; only rounding at its far edge can step outside.
-      c.i = std::clamp(c.i, 0, g.cols - 1);
-      c.j = std::clamp(c.j, 0, g.rows - 1);
-      const std::size_t k = g.Linear(c);
-      if (o.cell_overlay && std::isfinite(o.cell_overlay->values[k])) {
-        plot.SetPixel(px, py,
-                      ColorMapRange(o.cell_overlay->values[k], o.cell_overlay->min,
-                                    o.cell_overlay->max, o.cell_overlay->kind));
-      } else if (cells[k].count > 0) {
-        const double z = *map.elevation(c);
-        plot.SetPixel(px, py,
-                      ColorMapRange(z, L.elevation.min, L.elevation.max, o.elevation_colors));
-      }
+      // Pixel centres lie inside the window; only rounding at its far edge can step outside.
+      c.i = std::clamp(c.i, L.i0, L.i1);
+      c.j = std::clamp(c.j, L.j0, L.j1);
+      int category = -1;
+      const auto fill = CellFill(map, o, L.elevation, g.Linear(c), &category);
+      if (!fill) continue;
+      const auto& hatch =
+          category >= 0 ? o.cell_categories->categories[static_cast<std::size_t>(category)].hatch
+                        : std::nullopt;
+      plot.SetPixel(px, py, hatch && HatchPixel(px, py) ? *hatch : *fill);
     }
   }
 
@@ -282,12 +461,8 @@ Image RenderElevationMapFigure(const ElevationMap& map, const MapFigureOptions& 
     plot.DrawArrow(ToLocal(local, a.from_W), ToLocal(local, a.to_W), a.color, a.thickness_px,
                    4.0 * a.thickness_px + 2.0);
   }
-  for (std::size_t k = 0; k < o.default_foothold_labels.size(); ++k) {
-    DrawLabel(plot, ToLocal(local, o.default_footholds_W[k]), 8.0, o.default_foothold_labels[k],
-              style);
-  }
-  for (const MapPointOverlay& p : o.points) {
-    DrawLabel(plot, ToLocal(local, p.p_W), p.radius_px, p.text, style);
+  for (const auto& [p, text] : PlaceLabels(L, o)) {
+    plot.DrawText(p.x, p.y, text, colors::kBlack, p.style);
   }
   for (const Eigen::Vector2d& p : o.default_footholds_W) {
     DrawMarker(plot, ToLocal(local, p), MarkerShape::kDot, colors::kRed, 6.0);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <ostream>
 #include <sstream>
 
@@ -416,6 +417,24 @@ void Image::SavePng(const std::string& path) const {
   WriteFileAtomically(path, [&](std::ostream& out) {
     out.write(png.data(), static_cast<std::streamsize>(png.size()));
   });
+}
+
+Image Image::DecodePng(std::string_view bytes, const std::string& what) {
+  if (bytes.size() > static_cast<std::size_t>(std::numeric_limits<int>::max())) {
+    throw InputError(what + ": " + std::to_string(bytes.size()) +
+                     " bytes is too large to decode as a PNG.");
+  }
+  internal::DecodedRgb8 decoded = internal::DecodePngRgb8(bytes, kMaxImageSide);
+  if (decoded.rgb.empty()) {
+    throw InputError(what + " is not a PNG image that can be read (" + decoded.error + ").");
+  }
+  Image image(decoded.width, decoded.height);
+  image.data_ = std::move(decoded.rgb);
+  return image;
+}
+
+Image Image::LoadPng(const std::string& path) {
+  return DecodePng(ReadWholeFile(path, "PNG image"), "PNG image '" + path + "'");
 }
 
 }  // namespace foothold

@@ -292,6 +292,13 @@ int EntryWidth(const LegendEntry& e, const FigureStyle& style) {
 
 }  // namespace
 
+bool HatchPixel(int x, int y) {
+  constexpr int kPeriod = 6;  // Stripe spacing [px]: dense enough for a 2 cm cell at 640 px.
+  constexpr int kWidth = 2;   // Stripe width [px].
+  const int phase = ((x + y) % kPeriod + kPeriod) % kPeriod;
+  return phase < kWidth;
+}
+
 void DrawLegendSymbol(Image& image, PixelPoint c, const LegendEntry& e, int size_px) {
   const double half = size_px / 2.0;
   switch (e.symbol) {
@@ -308,6 +315,13 @@ void DrawLegendSymbol(Image& image, PixelPoint c, const LegendEntry& e, int size
                           static_cast<int>(std::lround(c.y - h / 2.0)), size_px, h};
       if (e.symbol == LegendEntry::Symbol::kFilledBox) {
         image.FillRect(box, e.color);
+        if (e.hatch) {
+          for (int y = box.y; y <= box.bottom(); ++y) {
+            for (int x = box.x; x <= box.right(); ++x) {
+              if (HatchPixel(x, y)) image.SetPixel(x, y, *e.hatch);
+            }
+          }
+        }
         image.DrawRect(box, colors::kDarkGray);
       } else {
         image.DrawRect(box, e.color, 2);

@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -57,6 +58,36 @@ struct CellScalarOverlay {
   std::string title{"normalised cost"};  ///< Colour-bar title.
 };
 
+/// One class of a CellCategoryOverlay: a fill colour, optionally hatched, and its legend text.
+struct CellCategory {
+  std::string name{};  ///< Legend text, e.g. "excluded: curvature"; empty = no legend entry.
+  Rgb color{colors::kDarkGray};
+  std::optional<Rgb> hatch{};  ///< Diagonal stripes in this colour over the fill (HatchPixel).
+};
+
+/// Cells painted by class over the elevation and the scalar overlay, e.g. the excluded cells of
+/// a selection or the valid flag of Eq. 11. Only classes that some drawn cell has get a legend
+/// entry.
+struct CellCategoryOverlay {
+  /// One class index per cell in GridGeometry::Linear order (size cols * rows); -1 = not
+  /// painted (what lies below shows through).
+  std::vector<std::int16_t> category{};
+  std::vector<CellCategory> categories{};  ///< The classes the indices refer to.
+};
+
+/// A colour per cell over everything but the categories, e.g. a normal vector as RGB.
+struct CellColorOverlay {
+  /// One per cell in GridGeometry::Linear order (size cols * rows); nullopt = not painted.
+  std::vector<std::optional<Rgb>> colors{};
+};
+
+/// The world rectangle a figure shows [m], e.g. to zoom in on the robot. It is widened to whole
+/// cells and clipped to the map.
+struct MapWindow {
+  AxisRange x;  ///< x extent [m].
+  AxisRange y;  ///< y extent [m].
+};
+
 /// What RenderElevationMapFigure draws. The named overlays use the paper's Fig. 10 styling;
 /// `points`, `polygons` and `arrows` take anything else.
 struct MapFigureOptions {
@@ -78,6 +109,16 @@ struct MapFigureOptions {
   std::vector<std::array<Eigen::Vector2d, 4>> candidate_regions_W{};
   std::vector<Eigen::Vector2d> chosen_footholds_W{};  ///< Chosen footholds: magenta diamonds [m].
   std::optional<CellScalarOverlay> cell_overlay{};    ///< Per-cell scalar, e.g. normalised cost.
+  std::optional<CellColorOverlay> cell_colors{};      ///< Per-cell colour, over cell_overlay.
+  std::optional<CellCategoryOverlay> cell_categories{};  ///< Per-cell class, drawn on top.
+  /// Colour valid cells by elevation and draw its colour bar; false = only the cell overlays
+  /// are drawn, every other cell in kInvalidColor.
+  bool draw_elevation{true};
+  /// Legend text of the cells drawn in kInvalidColor (the entry appears when there is one).
+  std::string invalid_legend{"no data"};
+  /// Part of the map to draw; default the whole map. The default elevation range is then the
+  /// range in the window.
+  std::optional<MapWindow> window{};
 
   std::vector<MapPolygonOverlay> polygons{};  ///< Extra outlines, drawn before the markers.
   std::vector<MapArrowOverlay> arrows{};      ///< Extra arrows.
@@ -86,9 +127,32 @@ struct MapFigureOptions {
 };
 
 /// Renders the figure. Throws InputError when the map has no cells, plot_size_px is not in
-/// 16 .. 8192, the cell overlay's size differs from the map's cell count or its range is empty,
-/// or a label list has the wrong length.
+/// 16 .. 8192, a cell overlay's size differs from the map's cell count, the scalar overlay's
+/// range is empty, a category index has no class, a label list has the wrong length, or the
+/// window is empty or misses the map.
 Image RenderElevationMapFigure(const ElevationMap& map, const MapFigureOptions& options);
+
+/// Where the text of a marker goes: its anchor and style for Image::DrawText and the pixels it
+/// covers (halo included).
+struct LabelPlacement {
+  int x{0};         ///< Anchor column [px].
+  int y{0};         ///< Anchor row [px].
+  TextStyle style;  ///< Alignment, scale and halo.
+  PixelRect box;    ///< Pixels the text covers.
+};
+
+/// Places `text` beside a marker at `at`: up and to the left by `offset_px` (chosen footholds
+/// and headings tend to lie ahead, to the right), else up-right, down-left or down-right,
+/// whichever first lies inside `bounds`; when none does, the first is shifted into `bounds`
+/// (its top-left corner kept inside when the text is larger than `bounds`).
+LabelPlacement PlaceMarkerLabel(PixelPoint at, double offset_px, const std::string& text,
+                                const PixelRect& bounds, const FigureStyle& style = {});
+
+/// The pixel boxes, in figure coordinates, of the marker labels RenderElevationMapFigure draws
+/// (default foothold labels, then point texts), all inside the map area. Throws as
+/// RenderElevationMapFigure.
+std::vector<PixelRect> ElevationFigureLabelBoxes(const ElevationMap& map,
+                                                 const MapFigureOptions& options);
 
 /// The world-to-pixel map RenderElevationMapFigure uses for `map` and `options` (the map area
 /// in figure pixels), so a caller can locate world points in the image.

@@ -170,6 +170,12 @@ class Image {
   /// Writes the image as PNG to `path` atomically (no partial file); throws InputError naming
   /// `path` when it cannot be written.
   void SavePng(const std::string& path) const;
+  /// Decodes PNG bytes (grey, grey-alpha, RGB or RGBA, 8 bit; alpha is dropped). Throws
+  /// InputError naming `what` when the bytes are not such a PNG or exceed 32768 px a side.
+  static Image DecodePng(std::string_view bytes, const std::string& what);
+  /// Reads and decodes the PNG file `path`; throws InputError naming `path` when it cannot be
+  /// read or is not a PNG DecodePng accepts.
+  static Image LoadPng(const std::string& path);
 
  private:
   std::size_t Offset(int x, int y) const {

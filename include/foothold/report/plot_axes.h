@@ -119,7 +119,13 @@ struct LegendEntry {
   Rgb color{colors::kBlack};  ///< Symbol colour.
   Symbol symbol{Symbol::kLine};
   MarkerShape marker{MarkerShape::kDot};  ///< Used when symbol is kMarker.
+  /// With kFilledBox: diagonal hatch lines in this colour over the fill (HatchPixel).
+  std::optional<Rgb> hatch{};
 };
+
+/// The pattern of hatched fills: diagonal stripes ("/", 2 px wide, every 6 px) in pixel
+/// coordinates of the image; true for the pixels on a stripe.
+bool HatchPixel(int x, int y);
 
 /// Size of a legend of `entries` laid out in a grid of `columns` entries per row (1 = one
 /// column, entries.size() = one row), frame and padding included: {width, height} [px].
