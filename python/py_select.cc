@@ -107,9 +107,12 @@ void BindSelect(py::module_& m) {
             d["invalid"] = s.excluded.invalid;
             d["curvature"] = s.excluded.curvature;
             d["unreachable"] = s.excluded.unreachable;
+            d["off_map"] = s.off_map;
             return d;
           },
-          "Excluded region cells by reason: {'invalid', 'curvature', 'unreachable'} counts.")
+          "Excluded region cells by reason: {'invalid', 'curvature', 'unreachable', 'off_map'} "
+          "counts, as the 'excluded' object of `foothold select --json` (off-map cells are "
+          "counted as invalid too).")
       .def_property_readonly("no_choice_reason", &LegSelection::NoChoiceReason,
                              "One sentence on why nothing was chosen; empty when something was.")
       .def_property_readonly(

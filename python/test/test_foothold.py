@@ -481,7 +481,7 @@ class SelectTest(unittest.TestCase):
                     np.testing.assert_allclose(s.default, feet[k], atol=0)
                     self.assertAlmostEqual(s.cost, 0.0, places=9)
                     self.assertEqual(s.excluded, {"invalid": 0, "curvature": 0,
-                                                  "unreachable": 0})
+                                                  "unreachable": 0, "off_map": 0})
                     self.assertEqual(s.candidates, len(s.cells))
                     self.assertEqual(s.no_choice_reason, "")
                     self.assertTrue(foothold.within_limits(s.joints_deg))
@@ -531,6 +531,17 @@ class SelectTest(unittest.TestCase):
         self.assertTrue((line.cells[:, 1] == 173).all())  # the row through the default foothold
         with self.assertRaisesRegex(foothold.InputError, "mode"):
             foothold.select_footholds(emap, "paper", (1.505, 1.435), heading_deg=0.0, mode="disk")
+
+    def test_excluded_counts_region_cells_off_the_map_as_select_json_does(self):
+        # The body near the map's +x edge (2.5 m): the front legs' rectangles reach past it.
+        emap = self.flat_map()
+        result = foothold.select_footholds(emap, "paper", (2.2, 1.2), heading_deg=0.0)
+        lf, lb = result["LF"], result["LB"]
+        self.assertGreater(lf.off_map, 0)
+        self.assertEqual(lf.excluded["off_map"], lf.off_map)
+        self.assertGreaterEqual(lf.excluded["invalid"], lf.off_map)
+        self.assertEqual(lb.excluded["off_map"], 0)
+        self.assertEqual(set(lf.excluded), {"invalid", "curvature", "unreachable", "off_map"})
 
     def test_off_map_body_raises(self):
         emap = self.flat_map()
