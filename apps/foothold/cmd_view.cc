@@ -181,7 +181,8 @@ LayerValues ComputeLayer(const ElevationMap& map, const Layer& layer, int radius
 struct DrawnSummary {
   std::optional<std::pair<double, double>> range;
   std::size_t cells{0}, valid{0};
-  AxisRange x, y;
+  AxisRange x, y;  // World extent drawn [m].
+  PixelRect area;  // Where it is in the image [px].
 };
 
 DrawnSummary Summarize(const ElevationMap& map, const MapFigureOptions& figure,
@@ -191,6 +192,7 @@ DrawnSummary Summarize(const ElevationMap& map, const MapFigureOptions& figure,
   DrawnSummary s;
   s.x = t.x_range();
   s.y = t.y_range();
+  s.area = t.area();
   const int i0 = static_cast<int>(std::lround((s.x.min - g.origin.x()) / g.resolution));
   const int i1 = static_cast<int>(std::lround((s.x.max - g.origin.x()) / g.resolution));
   const int j0 = static_cast<int>(std::lround((s.y.min - g.origin.y()) / g.resolution));
@@ -311,7 +313,9 @@ std::function<int()> SetupView(CLI::App& app) {
           {"valid_cells", s.valid},
           {"invalid_cells", s.cells - s.valid},
           {"window", {{"x", Pair(s.x.min, s.x.max)}, {"y", Pair(s.y.min, s.y.max)}}},
-          {"image", {image.width(), image.height()}}};
+          {"image", {image.width(), image.height()}},
+          {"plot_area",
+           {{"x", s.area.x}, {"y", s.area.y}, {"width", s.area.width}, {"height", s.area.height}}}};
       PrintJson(j);
       return 0;
     }

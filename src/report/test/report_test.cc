@@ -19,17 +19,6 @@
 #include "foothold/report/plot_axes.h"
 #include "foothold_testing/scratch_dir.h"
 
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wall"
-#pragma GCC diagnostic ignored "-Wextra"
-#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
-#pragma GCC diagnostic ignored "-Wunused-function"
-#pragma GCC diagnostic ignored "-Wsign-compare"
-#define STB_IMAGE_IMPLEMENTATION
-#define STBI_ONLY_PNG
-#include <stb/stb_image.h>
-#pragma GCC diagnostic pop
-
 namespace foothold {
 namespace {
 
@@ -391,6 +380,92 @@ TEST(ElevationFigureTest, RejectsBadOverlay) {
   EXPECT_THROW(RenderElevationMapFigure(ElevationMap(), MapFigureOptions{}), InputError);
 }
 
+TEST(ElevationFigureTest, LabelsNearTheMapCornersStayInsideTheMapArea) {
+  const ElevationMap map = TinyMap();
+  const GridGeometry& g = map.geometry();
+  const double x0 = g.origin.x(), y0 = g.origin.y();
+  const double x1 = x0 + g.cols * g.resolution, y1 = y0 + g.rows * g.resolution;
+  MapFigureOptions options;
+  options.plot_size_px = 200;
+  // A robot in a corner: footholds at (and just inside) every corner and edge of the map.
+  options.default_footholds_W = {{x0, y0}, {x1, y1},        {x0, y1},
+                                 {x1, y0}, {x0 + 0.01, y1}, {0.5 * (x0 + x1), y1}};
+  options.default_foothold_labels = {"LF", "RF", "LB", "RB", "longer label", "edge"};
+  options.points = {{{x0 + 0.001, y0 + 0.001}, colors::kBlue, MarkerShape::kDot, 6.0, "corner"}};
+  const PlotTransform t = ElevationFigureTransform(map, options);
+  const std::vector<PixelRect> boxes = ElevationFigureLabelBoxes(map, options);
+  ASSERT_EQ(boxes.size(), 7u);
+  const Image image = RenderElevationMapFigure(map, options);
+  for (const PixelRect& b : boxes) {
+    EXPECT_FALSE(b.empty());
+    EXPECT_GE(b.x, t.area().x);
+    EXPECT_GE(b.y, t.area().y);
+    EXPECT_LE(b.right(), t.area().right());
+    EXPECT_LE(b.bottom(), t.area().bottom());
+    EXPECT_TRUE(image.Contains(b.x, b.y) && image.Contains(b.right(), b.bottom()));
+  }
+  // Away from the edges a label keeps its place up and to the left of the marker.
+  const PixelRect bounds{0, 0, 400, 400};
+  const LabelPlacement p = PlaceMarkerLabel({200, 200}, 8.0, "LF", bounds);
+  EXPECT_LE(p.box.right(), 192 + 1);  // right-aligned at x - 8, plus the 1 px halo
+  EXPECT_GE(p.box.right(), 192 - 3);
+  EXPECT_LT(p.box.bottom(), 200);
+  // At the top-left corner it flips below and to the right.
+  const LabelPlacement q = PlaceMarkerLabel({2, 2}, 8.0, "LF", bounds);
+  EXPECT_GT(q.box.x, 2);
+  EXPECT_GT(q.box.y, 2);
+  // Text wider than the bounds keeps its left edge inside.
+  const LabelPlacement w = PlaceMarkerLabel({10, 10}, 8.0, "a very long label", {0, 0, 30, 30});
+  EXPECT_EQ(w.box.x, 0);
+}
+
+TEST(ElevationFigureTest, CategoriesHatchingWindowAndColours) {
+  const ElevationMap map = TinyMap();
+  const GridGeometry& g = map.geometry();
+  MapFigureOptions options;
+  options.plot_size_px = 400;
+  CellCategoryOverlay classes;
+  classes.category.assign(g.cell_count(), -1);
+  classes.categories = {{"plain", Rgb{55, 55, 55}, std::nullopt},
+                        {"hatched", Rgb{55, 55, 55}, Rgb{175, 175, 175}}};
+  classes.category[g.Linear({1, 1})] = 0;
+  classes.category[g.Linear({2, 1})] = 1;
+  options.cell_categories = classes;
+  CellColorOverlay rgb;
+  rgb.colors.assign(g.cell_count(), std::nullopt);
+  rgb.colors[g.Linear({3, 1})] = Rgb{1, 2, 3};
+  options.cell_colors = rgb;
+  const Image image = RenderElevationMapFigure(map, options);
+  const PlotTransform t = ElevationFigureTransform(map, options);
+  EXPECT_EQ(PixelAtWorld(image, t, g.CellCenter({1, 1})), (Rgb{55, 55, 55}));
+  EXPECT_EQ(PixelAtWorld(image, t, g.CellCenter({3, 1})), (Rgb{1, 2, 3}));
+  // The hatched cell has both the fill and the stripes; the plain one no stripes.
+  const PixelPoint a = t.ToPixel(g.CellCenter({2, 1}).x(), g.CellCenter({2, 1}).y());
+  const PixelRect hatched_cell{static_cast<int>(a.x) - 30, static_cast<int>(a.y) - 30, 60, 60};
+  EXPECT_GT(CountColor(image, Rgb{175, 175, 175}, &hatched_cell), 200);
+  EXPECT_GT(CountColor(image, Rgb{55, 55, 55}, &hatched_cell), 400);
+  // Without elevation the valid cells outside the overlays are the invalid colour.
+  options.draw_elevation = false;
+  const Image bare = RenderElevationMapFigure(map, options);
+  EXPECT_EQ(PixelAtWorld(bare, t, g.CellCenter({3, 2})), kInvalidColor);
+  EXPECT_LT(bare.width(), image.width());  // no elevation colour bar
+  // A window of the four cells (1..2, 1..2) rounded outwards; the elevation range is theirs.
+  MapFigureOptions zoom;
+  zoom.plot_size_px = 200;
+  const Eigen::Vector2d c11 = g.CellCenter({1, 1}), c22 = g.CellCenter({2, 2});
+  zoom.window = MapWindow{{c11.x() - 0.04, c22.x() + 0.04}, {c11.y() - 0.04, c22.y() + 0.04}};
+  const PlotTransform tz = ElevationFigureTransform(map, zoom);
+  EXPECT_NEAR(tz.x_range().min, c11.x() - 0.05, 1e-12);
+  EXPECT_NEAR(tz.x_range().max, c22.x() + 0.05, 1e-12);
+  const Image zoomed = RenderElevationMapFigure(map, zoom);
+  EXPECT_EQ(PixelAtWorld(zoomed, tz, c22), ColorMap(1.0));  // highest of the four
+  EXPECT_EQ(PixelAtWorld(zoomed, tz, c11), ColorMap(0.0));  // lowest of the four
+  zoom.window = MapWindow{{10.0, 11.0}, {10.0, 11.0}};
+  EXPECT_THROW(RenderElevationMapFigure(map, zoom), InputError);
+  options.cell_categories->category[0] = 2;
+  EXPECT_THROW(RenderElevationMapFigure(map, options), InputError);
+}
+
 TEST(PngTest, RoundTripThroughStbImage) {
   Image image(37, 23, {10, 20, 30});
   image.FillRect({3, 4, 10, 5}, kPaint);
@@ -398,14 +473,25 @@ TEST(PngTest, RoundTripThroughStbImage) {
   image.DrawText(2, 12, "ok", colors::kWhite);
   const std::string path = ScratchPath("round_trip.png");
   image.SavePng(path);
-  int w = 0, h = 0, n = 0;
-  unsigned char* decoded = stbi_load(path.c_str(), &w, &h, &n, 3);
-  ASSERT_NE(decoded, nullptr);
-  EXPECT_EQ(w, 37);
-  EXPECT_EQ(h, 23);
-  EXPECT_TRUE(std::equal(image.data().begin(), image.data().end(), decoded));
-  stbi_image_free(decoded);
+  const Image decoded = Image::LoadPng(path);
+  EXPECT_EQ(decoded.width(), 37);
+  EXPECT_EQ(decoded.height(), 23);
+  EXPECT_EQ(decoded.data(), image.data());
   EXPECT_EQ(ReadWholeFile(path, "png").substr(1, 3), "PNG");
+}
+
+TEST(PngTest, LoadRejectsWhatIsNotAPng) {
+  const std::string path = ScratchPath("not_a.png");
+  WriteFileAtomically(path, [](std::ostream& out) { out << "plain text"; });
+  try {
+    Image::LoadPng(path);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("PNG image '" + path + "' is not a PNG"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(Image::LoadPng(ScratchPath("missing.png")), InputError);
 }
 
 TEST(PngTest, UnwritablePathThrowsAndLeavesNothing) {
