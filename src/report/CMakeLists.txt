@@ -16,3 +16,10 @@ set_source_files_properties(stb_bridge.cc PROPERTIES COMPILE_OPTIONS "-w")
 foothold_add_test(report_test
   SOURCES test/report_test.cc
   DEPS foothold::report)
+
+# `foothold view` and the `select --png` figure, run through the built program.
+if(TARGET foothold::terrain)
+  foothold_add_test(figure_cli_test
+    SOURCES test/figure_cli_test.cc
+    DEPS foothold::report foothold::map foothold::terrain nlohmann_json::nlohmann_json)
+endif()
