@@ -21,3 +21,11 @@ target_link_libraries(foothold PRIVATE ${FOOTHOLD_CLI_LIBS} CLI11::CLI11 nlohman
 target_include_directories(foothold PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 foothold_warnings(foothold)
 install(TARGETS foothold RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# The docs that show the program's output, checked against it: docs/JSON.md's key tables and
+# the commands of docs/GETTING_STARTED.md.
+if(TARGET foothold::terrain)
+  foothold_add_test(json_doc_test
+    SOURCES test/json_doc_test.cc
+    DEPS foothold::map foothold::terrain nlohmann_json::nlohmann_json)
+endif()

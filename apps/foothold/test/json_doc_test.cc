@@ -1,0 +1,204 @@
+// docs/JSON.md against the real output: runs map, probe, view, select (plain and
+// --check-legs), expert, train and evaluate through the built program and checks that every key
+// the doc's tables mark "always" is in the output and that no top-level key is undocumented.
+// The tables are parsed from the doc, so the doc and this test cannot drift apart.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "foothold/map/map_io.h"
+#include "foothold_testing/cli_run.h"
+#include "foothold_testing/function_maps.h"
+#include "foothold_testing/scratch_dir.h"
+
+namespace foothold {
+namespace {
+
+using ::foothold::testing::CliRun;
+using ::foothold::testing::RunCli;
+using ::foothold::testing::ScratchPath;
+
+struct DocKey {
+  std::string path;  // e.g. "legs.<leg>.excluded.off_map"
+  bool always{false};
+};
+
+// Section title ("foothold select --check-legs") -> its table's keys.
+std::map<std::string, std::vector<DocKey>> ParseJsonDoc() {
+  std::ifstream in(std::string(FOOTHOLD_SOURCE_DIR) + "/docs/JSON.md");
+  EXPECT_TRUE(in.good()) << "docs/JSON.md";
+  std::map<std::string, std::vector<DocKey>> doc;
+  std::string line, section;
+  while (std::getline(in, line)) {
+    if (line.rfind("## `", 0) == 0) {
+      section = line.substr(4, line.rfind('`') - 4);
+      continue;
+    }
+    if (section.empty() || line.rfind("| `", 0) != 0) continue;
+    std::vector<std::string> cells;
+    std::string cell;
+    for (std::size_t k = 1; k < line.size(); ++k) {
+      if (line[k] == '|' && line[k - 1] != '\\') {
+        cells.push_back(cell);
+        cell.clear();
+      } else {
+        cell += line[k];
+      }
+    }
+    if (cells.size() < 5) continue;
+    const auto trim = [](std::string s) {
+      s.erase(0, s.find_first_not_of(" `"));
+      s.erase(s.find_last_not_of(" `") + 1);
+      return s;
+    };
+    doc[section].push_back({trim(cells[0]), trim(cells[3]) == "always"});
+  }
+  return doc;
+}
+
+bool IsLeg(const std::string& key) {
+  return key == "LF" || key == "RF" || key == "LB" || key == "RB";
+}
+
+std::vector<std::string> Split(const std::string& path) {
+  std::vector<std::string> parts;
+  std::string part;
+  for (char c : path) {
+    if (c == '.') {
+      parts.push_back(part);
+      part.clear();
+    } else if (c == '[') {
+      parts.push_back(part);
+      part = "[]";
+      parts.push_back(part);
+      part.clear();
+    } else if (c != ']') {
+      part += c;
+    }
+  }
+  parts.push_back(part);
+  std::vector<std::string> out;
+  for (auto& p : parts) {
+    if (!p.empty()) out.push_back(p);
+  }
+  return out;
+}
+
+// Checks that `parts[k..]` exists in `j` for every leg / array element; adds misses to `missing`.
+void RequirePath(const nlohmann::json& j, const std::vector<std::string>& parts, std::size_t k,
+                 const std::string& where, std::vector<std::string>& missing) {
+  if (k == parts.size()) return;
+  const std::string& p = parts[k];
+  if (p == "[]") {
+    if (!j.is_array()) {
+      missing.push_back(where + " (not an array)");
+      return;
+    }
+    for (const auto& e : j) RequirePath(e, parts, k + 1, where + "[]", missing);
+    return;
+  }
+  if (!j.is_object()) {
+    missing.push_back(where + "." + p + " (parent not an object)");
+    return;
+  }
+  if (p == "<leg>") {
+    int legs = 0;
+    for (const auto& [key, value] : j.items()) {
+      if (!IsLeg(key)) continue;
+      ++legs;
+      RequirePath(value, parts, k + 1, where + "." + key, missing);
+    }
+    if (legs == 0) missing.push_back(where + ".<leg> (no leg)");
+    return;
+  }
+  if (!j.contains(p)) {
+    missing.push_back(where + "." + p);
+    return;
+  }
+  RequirePath(j[p], parts, k + 1, where + "." + p, missing);
+}
+
+void ExpectMatchesDoc(const std::string& section, const std::string& args) {
+  static const auto doc = ParseJsonDoc();
+  const auto it = doc.find(section);
+  ASSERT_NE(it, doc.end()) << "docs/JSON.md has no section ## `" << section << "`";
+  const CliRun run = RunCli(args + " --json");
+  ASSERT_EQ(run.status, 0) << args << "\n" << run.err;
+  const nlohmann::json j = nlohmann::json::parse(run.out);
+  std::set<std::string> top;
+  std::vector<std::string> missing;
+  for (const DocKey& key : it->second) {
+    const auto parts = Split(key.path);
+    if (parts.size() == 1) top.insert(parts[0]);
+    if (key.always) RequirePath(j, parts, 0, "", missing);
+  }
+  EXPECT_TRUE(missing.empty()) << section
+                               << ": documented but missing: " << nlohmann::json(missing).dump();
+  for (const auto& [key, value] : j.items()) {
+    EXPECT_TRUE(top.count(key) || (IsLeg(key) && top.count("<leg>")))
+        << section << ": top-level key '" << key << "' is not in docs/JSON.md";
+  }
+}
+
+// A 10 cm riser at x = 1.5 m on the 3 m x 2 m floor, and its cloud as an .xyz file.
+const std::string& RiserMap() {
+  static const std::string path = [] {
+    const std::string p = ScratchPath("json_doc.map");
+    SaveElevationMap(p, test::MapOfFunction([](double x, double) { return x >= 1.5 ? 0.1 : 0.0; }));
+    return p;
+  }();
+  return path;
+}
+
+std::string Quote(const std::string& s) {
+  return "'" + s + "'";
+}
+
+TEST(JsonDoc, MapProbeViewSelectMatchTheDoc) {
+  const std::string cloud = ScratchPath("json_doc.xyz");
+  {
+    std::ofstream out(cloud);
+    for (int i = 0; i < 20; ++i) {
+      for (int j = 0; j < 20; ++j) out << 0.01 * i << " " << 0.01 * j << " 0.0\n";
+    }
+  }
+  ExpectMatchesDoc("foothold map",
+                   "map " + Quote(cloud) + " -o " + Quote(ScratchPath("json_doc_cloud.map")));
+  ExpectMatchesDoc("foothold probe", "probe " + Quote(RiserMap()) + " --at 1.2,1.0");
+  ExpectMatchesDoc("foothold probe", "probe " + Quote(RiserMap()) +
+                                         " --at 2.0,1.3 --heading 0 --leg LF --center 1.5,1.0");
+  ExpectMatchesDoc("foothold view", "view " + Quote(RiserMap()) + " --png " +
+                                        Quote(ScratchPath("json_doc.png")) + " --layer slope");
+  ExpectMatchesDoc("foothold select",
+                   "select " + Quote(RiserMap()) + " --center 1.5,1.0 --heading 0");
+  ExpectMatchesDoc("foothold select --check-legs",
+                   "select " + Quote(RiserMap()) + " --center 1.5,1.0 --heading 0 --check-legs");
+}
+
+TEST(JsonDoc, ExpertTrainEvaluateMatchTheDoc) {
+  const std::string labels = ScratchPath("json_doc_labels.jsonl");
+  const std::string weights = ScratchPath("json_doc_weights.json");
+  ExpectMatchesDoc("foothold expert",
+                   "expert " + Quote(RiserMap()) + " --groups 12 -o " + Quote(labels));
+  ExpectMatchesDoc("foothold train", "train " + Quote(labels) + " -o " + Quote(weights));
+  ExpectMatchesDoc("foothold evaluate",
+                   "evaluate " + Quote(labels) + " --weights " + Quote(weights));
+}
+
+TEST(JsonDoc, EverySubcommandWithJsonHasASection) {
+  const auto doc = ParseJsonDoc();
+  for (const char* name : {"footholds", "fk", "ik", "map", "probe", "view", "select", "scan",
+                           "expert", "train", "evaluate", "study", "walk", "demo"}) {
+    EXPECT_TRUE(doc.count(std::string("foothold ") + name)) << name;
+  }
+  EXPECT_TRUE(doc.count("foothold select --check-legs"));
+}
+
+}  // namespace
+}  // namespace foothold
