@@ -29,3 +29,4 @@ if(TARGET foothold::terrain)
     SOURCES test/json_doc_test.cc
     DEPS foothold::map foothold::terrain nlohmann_json::nlohmann_json)
 endif()
+foothold_add_test(getting_started_test SOURCES test/getting_started_test.cc TIMEOUT 120)
