@@ -8,6 +8,7 @@
 
 #include "command.h"
 #include "foothold/core/error.h"
+#include "foothold/core/file_util.h"
 #include "foothold/core/parse.h"
 #include "foothold/io/point_cloud_io.h"
 #include "foothold/map/elevation_map.h"
@@ -23,8 +24,8 @@ struct MapCommandOptions {
   bool json = false;
 };
 
-// Parses the options into MapOptions; InputError naming the option on a bad value.
-MapOptions ParseMapOptions(const MapCommandOptions& o) {
+// ParseMapOptions without the conversion of InputError.
+MapOptions ParseMapOptionValues(const MapCommandOptions& o) {
   MapOptions options;
   options.resolution_m = ParseNumber(o.resolution, "--resolution");
   if (!(options.resolution_m > 0.0)) {
@@ -47,6 +48,24 @@ MapOptions ParseMapOptions(const MapCommandOptions& o) {
     options.crop = std::array<double, 6>{v[0], v[1], v[2], v[3], v[4], v[5]};
   }
   return options;
+}
+
+// Parses the options into MapOptions; CLI::ValidationError (exit 2) naming the option on a bad
+// value.
+MapOptions ParseMapOptions(const MapCommandOptions& o) {
+  return AsOptionError([&] { return ParseMapOptionValues(o); });
+}
+
+// A --origin that leaves no point of the cloud in the grid is a bad option value (exit 2).
+void RequireOriginMapsPoints(const MapCommandOptions& o, const MapOptions& options,
+                             const PointCloud& cloud) {
+  const std::string what = "point cloud '" + o.cloud + "'";
+  const auto extent = ComputeCroppedExtent(cloud, options.crop, options.origin, what);
+  if (!extent) return;  // BuildElevationMap names the empty crop
+  if (const auto problem =
+          MapOriginProblem(*options.origin, extent->bounds, extent->at_or_above_origin)) {
+    throw CLI::ValidationError("--origin " + o.origin + " for " + what + " " + *problem);
+  }
 }
 
 std::string Fixed(double v, int digits) {
@@ -72,7 +91,9 @@ std::function<int()> SetupMap(CLI::App& app) {
       "written when an error occurs.");
   return [o]() {
     const MapOptions options = ParseMapOptions(*o);
+    AsOptionError([&] { RequireDistinctPaths(o->output, "-o/--output", o->cloud, "CLOUD"); });
     const CloudReadResult read = ReadPointCloud(o->cloud);
+    if (options.origin) RequireOriginMapsPoints(*o, options, read.cloud);
     const MapBuildResult built =
         BuildElevationMap(read.cloud, options, "point cloud '" + o->cloud + "'");
     const MapBuildStats& s = built.stats;

@@ -59,14 +59,17 @@ std::optional<PoseRequest> ParsePose(const ProbeOptions& o) {
     if (!h) missing += " --heading";
     if (!l) missing += " --leg";
     if (!c) missing += " --center";
-    throw InputError(
+    throw CLI::ValidationError(
         "--heading, --leg and --center go together (the feature vector needs all "
         "three); missing:" +
         missing);
   }
-  const auto xy = ParseNumberList(o.center, 2, "--center");
-  return PoseRequest{DegToRad(ParseNumber(o.heading, "--heading")), ParseLegOrThrow(o.leg, "--leg"),
-                     Eigen::Vector2d(xy[0], xy[1])};
+  // A non-finite --heading or --center is a bad option value (exit 2), as is an unknown --leg.
+  return AsOptionError([&] {
+    const auto xy = ParseNumberList(o.center, 2, "--center");
+    return PoseRequest{DegToRad(ParseNumber(o.heading, "--heading")),
+                       ParseLegOrThrow(o.leg, "--leg"), Eigen::Vector2d(xy[0], xy[1])};
+  });
 }
 
 std::function<int()> SetupProbe(CLI::App& app) {
@@ -87,7 +90,7 @@ std::function<int()> SetupProbe(CLI::App& app) {
       "computed (they need the walking direction and the default foothold); give all three or "
       "none. Invalid values are printed as invalid (null in JSON), never replaced.");
   return [o]() {
-    const auto at = ParseNumberList(o->at, 2, "--at");
+    const auto at = AsOptionError([&] { return ParseNumberList(o->at, 2, "--at"); });
     const std::optional<PoseRequest> pose = ParsePose(*o);
     const ElevationMap map = LoadElevationMap(o->map);
     const GridGeometry& g = map.geometry();

@@ -2,11 +2,13 @@
 // optionally with the leg check (docs/LEG_CHECK.md).
 #include <cmath>
 #include <iostream>
+#include <limits>
 #include <optional>
 #include <sstream>
 
 #include "command.h"
 #include "foothold/core/error.h"
+#include "foothold/core/file_util.h"
 #include "foothold/core/parse.h"
 #include "foothold/cost/cost_weights.h"
 #include "foothold/map/map_io.h"
@@ -29,23 +31,51 @@ struct SelectArgs {
   bool json{false};
 };
 
+// An option value that must be a finite number in [lo, hi] (> lo when `open_lo`); CLI11 names
+// the option in the message and main() exits 2. CLI::Range alone lets NaN through.
+CLI::Validator FiniteIn(double lo, double hi, bool open_lo = false) {
+  std::ostringstream range;
+  range << "a finite number in " << (open_lo ? "(" : "[") << lo << ", " << hi << "]";
+  if (hi == std::numeric_limits<double>::max()) {
+    range.str("");
+    range << "a finite number " << (open_lo ? "> " : ">= ") << lo;
+    if (lo == -hi) range.str("a finite number");
+  }
+  return CLI::Validator(
+      [lo, hi, open_lo, text = range.str()](std::string& value) -> std::string {
+        double v = 0.0;
+        if (!CLI::detail::lexical_cast(value, v) || !std::isfinite(v) || v < lo || v > hi ||
+            (open_lo && v == lo)) {
+          return "'" + value + "' is not " + text;
+        }
+        return {};
+      },
+      range.str());
+}
+
 std::function<int()> SetupSelect(CLI::App& app) {
   auto args = std::make_shared<SelectArgs>();
   app.add_option("MAP", args->map_path, "elevation map file (from `foothold map`)")->required();
   app.add_option("--center", args->center, "body centre X,Y [m]")->required();
   app.add_option("--heading", args->heading_deg,
                  "walking direction from +x, counter-clockwise [deg]")
-      ->required();
+      ->required()
+      ->check(FiniteIn(-std::numeric_limits<double>::max(), std::numeric_limits<double>::max()));
   app.add_option("--weights", args->weights,
                  "cost weights: a weights JSON file, 'paper' (Table 4) or 'default' (shipped)");
   app.add_option("--mode", args->mode, "candidates: rect (whole rectangle) or line (along D)");
-  app.add_option("--ahead", args->options.ahead_m, "rectangle extent ahead of the default [m]");
-  app.add_option("--behind", args->options.behind_m, "rectangle extent behind the default [m]");
-  app.add_option("--side", args->options.side_m, "rectangle extent to each side [m]");
+  app.add_option("--ahead", args->options.ahead_m, "rectangle extent ahead of the default [m]")
+      ->check(FiniteIn(0.0, kMaxRegionExtentM));
+  app.add_option("--behind", args->options.behind_m, "rectangle extent behind the default [m]")
+      ->check(FiniteIn(0.0, kMaxRegionExtentM));
+  app.add_option("--side", args->options.side_m, "rectangle extent to each side [m]")
+      ->check(FiniteIn(0.0, kMaxRegionExtentM));
   app.add_option("--curvature-limit", args->options.curvature_limit,
-                 "exclude cells curved more than this (Section 4.1: 0.16)");
+                 "exclude cells curved more than this (Section 4.1: 0.16)")
+      ->check(FiniteIn(0.0, std::numeric_limits<double>::max(), /*open_lo=*/true));
   app.add_option("--average-radius", args->options.average_radius_m,
-                 "radius of the cost averaging circle [m]");
+                 "radius of the cost averaging circle [m]")
+      ->check(FiniteIn(0.0, kMaxSelectionRadiusM));
   app.add_flag("--no-reach-check", args->no_reach, "do not exclude unreachable cells");
   app.add_flag("--check-legs", args->check_legs,
                "choose the best candidate whose thigh and shank clear the map over the stance "
@@ -59,15 +89,23 @@ std::function<int()> SetupSelect(CLI::App& app) {
   app.add_flag("--json", args->json, "print one JSON object");
   return [args, stance] {
     if (stance->count() > 0 && !args->check_legs) {
-      throw InputError("--stance-travel needs --check-legs");
+      throw CLI::ValidationError("--stance-travel needs --check-legs");
     }
     if (!std::isfinite(args->checked.stance_travel_m) || args->checked.stance_travel_m < 0.0) {
       std::ostringstream out;
       out << "--stance-travel must be a distance >= 0 in metres, got "
           << args->checked.stance_travel_m;
-      throw InputError(out.str());
+      throw CLI::ValidationError(out.str());
     }
-    const auto c = ParseNumberList(args->center, 2, "--center");
+    const auto c = AsOptionError([&] { return ParseNumberList(args->center, 2, "--center"); });
+    if (!args->png.empty()) {
+      // The figure must not overwrite an input.
+      AsOptionError([&] {
+        RequireDistinctPaths(args->png, "--png", args->map_path, "MAP");
+        if (!args->robot.empty()) RequireDistinctPaths(args->png, "--png", args->robot, "--robot");
+        RequireDistinctPaths(args->png, "--png", args->weights, "--weights");
+      });
+    }
     const RobotModel model = RobotFromOption(args->robot);
     const CostWeights weights = LoadWeightsOrPreset(args->weights);
     args->options.mode = ParseSelectionMode(args->mode, "--mode");

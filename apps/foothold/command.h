@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "foothold/core/error.h"
 #include "foothold/robot/robot_model.h"
 
 namespace foothold::cli {
@@ -33,6 +34,18 @@ std::vector<Command> RegisteredCommands();
 void PrintJson(const nlohmann::json& j);
 /// Prints `j` as one JSON object on stdout, keys in insertion order.
 void PrintJson(const nlohmann::ordered_json& j);
+
+/// Runs `parse` (the parsing or checking of an option value) and turns an InputError it throws
+/// into CLI::ValidationError, which main() reports as a usage error (exit 2); the message, which
+/// names the option, is kept.
+template <typename Parse>
+auto AsOptionError(Parse&& parse) -> decltype(parse()) {
+  try {
+    return parse();
+  } catch (const InputError& e) {
+    throw CLI::ValidationError(e.what());
+  }
+}
 
 /// The robot of a --robot option: the paper's robot when `robot_file` is empty, else the model
 /// file (JSON or YAML, LoadRobotModel), its validation warnings printed to stderr. Throws

@@ -48,13 +48,44 @@ void RequireReadableFile(const std::string& path, const std::string& what) {
   if (!in) throw InputError(what + " '" + path + "' cannot be read");
 }
 
-std::string ReadWholeFile(const std::string& path, const std::string& what) {
+std::string ReadWholeFile(const std::string& path, const std::string& what,
+                          std::uint64_t max_bytes) {
   RequireReadableFile(path, what);
+  std::error_code ec;
+  const std::uintmax_t size = fs::file_size(path, ec);
+  if (ec) throw InputError(what + " '" + path + "' has no readable size: " + ec.message());
+  if (size > max_bytes) {
+    throw InputError(what + " '" + path + "' has " + std::to_string(size) +
+                     " bytes, more than the " + std::to_string(max_bytes) +
+                     " bytes foothold reads; split or crop it");
+  }
   std::ifstream in(path, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) throw InputError(what + " '" + path + "' could not be read completely");
-  return ss.str();
+  if (!in) throw InputError(what + " '" + path + "' cannot be read");
+  return ReadExactly(in, size, path, what);
+}
+
+std::string ReadExactly(std::istream& in, std::uint64_t size, const std::string& path,
+                        const std::string& what) {
+  // One read() call of several GiB may deliver less than asked for; chunks keep every call small.
+  constexpr std::uint64_t kChunkBytes = std::uint64_t{64} << 20;
+  std::string bytes(static_cast<std::size_t>(size), '\0');
+  std::uint64_t got = 0;
+  while (got < size) {
+    const std::uint64_t want = std::min(kChunkBytes, size - got);
+    in.read(bytes.data() + got, static_cast<std::streamsize>(want));
+    const auto n = static_cast<std::uint64_t>(std::max<std::streamsize>(in.gcount(), 0));
+    got += n;
+    if (n < want) break;
+  }
+  if (got != size) {
+    throw InputError(what + " '" + path + "' could not be read completely: got " +
+                     std::to_string(got) + " of its " + std::to_string(size) + " bytes");
+  }
+  if (in.peek() != std::char_traits<char>::eof()) {
+    throw InputError(what + " '" + path + "' holds more than the " + std::to_string(size) +
+                     " bytes it had when reading began (it changed while being read)");
+  }
+  return bytes;
 }
 
 std::string LowerExtension(const std::string& path) {
@@ -62,6 +93,15 @@ std::string LowerExtension(const std::string& path) {
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return ext;
+}
+
+void RequireDistinctPaths(const std::string& output, std::string_view output_option,
+                          const std::string& input, std::string_view input_name) {
+  std::error_code ec;
+  if (!fs::equivalent(output, input, ec) || ec) return;  // different, or one does not exist
+  throw InputError(std::string(output_option) + " '" + output + "' is the same file as " +
+                   std::string(input_name) + " '" + input +
+                   "'; writing it would destroy the input, so choose another output path");
 }
 
 }  // namespace foothold

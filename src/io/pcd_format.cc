@@ -292,6 +292,13 @@ void ReadBinaryCompressed(std::string_view body, const PcdHeader& header, const 
                                 " bytes after its compressed block that are not zero padding");
     }
   }
+  // A lying uncompressed size must not allocate gigabytes for a short file.
+  if (uncompressed_size > std::uint64_t{compressed_size} * kLzfMaxExpansion) {
+    ThrowCloudError(path, "has a compressed block of " + std::to_string(compressed_size) +
+                              " bytes that claims to unpack to " +
+                              std::to_string(uncompressed_size) + " bytes, more than the " +
+                              std::to_string(kLzfMaxExpansion) + "-fold LZF can expand");
+  }
   std::vector<unsigned char> unpacked(uncompressed_size);
   const auto written = LzfDecompress(
       {reinterpret_cast<const unsigned char*>(rest.data()), compressed_size}, unpacked);

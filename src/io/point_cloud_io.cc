@@ -1,5 +1,8 @@
 #include "foothold/io/point_cloud_io.h"
 
+#include <cmath>
+#include <sstream>
+
 #include "foothold/core/error.h"
 #include "foothold/core/file_util.h"
 #include "parse_util.h"
@@ -10,12 +13,28 @@
 namespace foothold {
 namespace {
 
-enum class CloudFormat { kPcd, kPly, kXyz, kCsv };
+using CloudFormat = PointCloudFormat;
 
 // Read and written alike.
 constexpr const char* kSupportedExtensions = ".pcd, .ply, .xyz, .txt, .csv";
 
-CloudFormat FormatFromExtension(const std::string& path, const char* role) {
+// Throws InputError naming point `index` of `path` when a finite coordinate of `p` lies beyond
+// kMaxPointCoordinateM (non-finite ones are dropped and counted instead).
+void RequireRepresentable(const Eigen::Vector3d& p, std::size_t index, const std::string& path) {
+  for (int axis = 0; axis < 3; ++axis) {
+    if (!std::isfinite(p[axis]) || std::abs(p[axis]) <= kMaxPointCoordinateM) continue;
+    std::ostringstream out;
+    out.precision(17);
+    out << "has point " << index << " with " << "xyz"[axis] << " = " << p[axis]
+        << " m, beyond the coordinate limit of +-" << kMaxPointCoordinateM
+        << " m (a unit or a corrupt value?)";
+    internal::ThrowCloudError(path, out.str());
+  }
+}
+
+}  // namespace
+
+PointCloudFormat PointCloudFormatFromPath(const std::string& path, const std::string& role) {
   const std::string ext = LowerExtension(path);
   if (ext == ".pcd") return CloudFormat::kPcd;
   if (ext == ".ply") return CloudFormat::kPly;
@@ -23,16 +42,18 @@ CloudFormat FormatFromExtension(const std::string& path, const char* role) {
   if (ext == ".csv") return CloudFormat::kCsv;
   const std::string which =
       ext.empty() ? "has no file extension" : "has the unsupported extension '" + ext + "'";
-  throw InputError(std::string(role) + " '" + path + "' " + which +
-                   " (supported: " + kSupportedExtensions + ")");
+  throw InputError(role + " '" + path + "' " + which + " (supported: " + kSupportedExtensions +
+                   ")");
 }
-
-}  // namespace
 
 CloudReadResult ReadPointCloud(const std::string& path) {
   RequireReadableFile(path, "point cloud");
-  const CloudFormat format = FormatFromExtension(path, "point cloud");
-  const std::string bytes = ReadWholeFile(path, "point cloud");
+  const CloudFormat format = PointCloudFormatFromPath(path, "point cloud");
+  return ReadPointCloudFromBuffer(ReadWholeFile(path, "point cloud"), format, path);
+}
+
+CloudReadResult ReadPointCloudFromBuffer(std::string_view bytes, PointCloudFormat format,
+                                         const std::string& path) {
   if (bytes.empty()) internal::ThrowCloudError(path, "is empty (0 bytes)");
 
   internal::ParsedCloud parsed;
@@ -51,6 +72,7 @@ CloudReadResult ReadPointCloud(const std::string& path) {
   std::vector<Eigen::Vector3d>& points = parsed.points;
   std::size_t kept = 0;
   for (std::size_t i = 0; i < points.size(); ++i) {
+    RequireRepresentable(points[i], i, path);
     if (points[i].allFinite()) points[kept++] = points[i];
   }
   result.dropped_nonfinite = points.size() - kept;
@@ -65,7 +87,7 @@ CloudReadResult ReadPointCloud(const std::string& path) {
 }
 
 void WritePointCloud(const std::string& path, const PointCloud& cloud, bool ascii) {
-  const CloudFormat format = FormatFromExtension(path, "output point cloud");
+  const CloudFormat format = PointCloudFormatFromPath(path, "output point cloud");
   if (cloud.empty()) {
     throw InputError("output point cloud '" + path +
                      "' would hold no points; refusing to write an "

@@ -25,6 +25,12 @@ inline bool CellOf(const GridGeometry& g, double x, double y, int& i, int& j) {
   return true;
 }
 
+// True when p lies in the closed crop box xmin, xmax, ymin, ymax, zmin, zmax (MapOptions::crop).
+inline bool InsideCrop(const std::array<double, 6>& b, const Eigen::Vector3d& p) {
+  return p.x() >= b[0] && p.x() <= b[1] && p.y() >= b[2] && p.y() <= b[3] && p.z() >= b[4] &&
+         p.z() <= b[5];
+}
+
 // Adds point p_W to moments m of its cell (i, j): x, y relative to the cell centre
 // (GridGeometry::CellCenter), z relative to z_ref.
 inline void AddToMoments(const GridGeometry& g, double z_ref, int i, int j,
@@ -148,6 +154,68 @@ std::optional<std::pair<double, double>> ElevationMap::ElevationRange() const {
   return std::make_pair(lo, hi);
 }
 
+void RequireGridWithinLimit(double cols, double rows, double span_x_m, double span_y_m,
+                            double resolution_m, const std::string& what) {
+  const double cells = cols * rows;
+  if (cells <= static_cast<double>(kMaxMapCells)) return;
+  std::ostringstream out;
+  out.precision(4);
+  out << "a map of " << what << ", whose points span " << span_x_m << " m x " << span_y_m
+      << " m, at resolution " << resolution_m << " m would have " << cols << " x " << rows
+      << " = " << cells << " cells (" << cells * static_cast<double>(kMapBytesPerCell) / 1e9
+      << " GB with its features), more than the limit of " << static_cast<double>(kMaxMapCells)
+      << " cells; crop the cloud (--crop) or use a coarser resolution";
+  throw InputError(out.str());
+}
+
+std::optional<std::string> MapOriginProblem(const Eigen::Vector2d& origin, const CloudBounds& bounds,
+                                            std::size_t points_in_grid) {
+  if (points_in_grid > 0 && origin.x() <= bounds.max.x() && origin.y() <= bounds.max.y()) {
+    return std::nullopt;
+  }
+  std::ostringstream out;
+  out.precision(10);
+  out << "leaves no point in the grid: the points span x [" << bounds.min.x() << ", "
+      << bounds.max.x() << "] and y [" << bounds.min.y() << ", " << bounds.max.y()
+      << "] m, and only points with x and y at or above the origin are mapped; give an origin at "
+         "or below ("
+      << bounds.min.x() << ", " << bounds.min.y() << ") to keep them all";
+  return out.str();
+}
+
+std::optional<CroppedExtent> ComputeCroppedExtent(const PointCloud& cloud,
+                                                  const std::optional<std::array<double, 6>>& crop,
+                                                  const std::optional<Eigen::Vector2d>& origin,
+                                                  const std::string& what) {
+  const auto bad_point = [&](std::size_t k, const char* problem) {
+    const Eigen::Vector3d& p = cloud.points[k];
+    std::ostringstream out;
+    out.precision(17);
+    out << what << " has " << problem << " (" << p.x() << ", " << p.y() << ", " << p.z()
+        << ") at index " << k;
+    throw InputError(out.str());
+  };
+  const double inf = std::numeric_limits<double>::infinity();
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(inf), hi = Eigen::Vector3d::Constant(-inf);
+  CroppedExtent extent;
+  for (std::size_t k = 0; k < cloud.size(); ++k) {
+    const Eigen::Vector3d& p = cloud.points[k];
+    // PointCloud promises finite points; a NaN here would poison the bounds (and the grid size).
+    if (!p.allFinite()) bad_point(k, "a non-finite point; drop such points before mapping:");
+    if (p.cwiseAbs().maxCoeff() > kMaxPointCoordinateM) {
+      bad_point(k, "a point beyond the coordinate limit of +-1e6 m (kMaxPointCoordinateM):");
+    }
+    if (crop && !InsideCrop(*crop, p)) continue;
+    ++extent.kept;
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+    if (!origin || (p.x() >= origin->x() && p.y() >= origin->y())) ++extent.at_or_above_origin;
+  }
+  if (extent.kept == 0) return std::nullopt;
+  extent.bounds = {lo, hi};
+  return extent;
+}
+
 MapBuildResult BuildElevationMap(const PointCloud& cloud, const MapOptions& options,
                                  const std::string& what) {
   if (!(options.resolution_m > 0.0) || !std::isfinite(options.resolution_m)) {
@@ -166,70 +234,32 @@ MapBuildResult BuildElevationMap(const PointCloud& cloud, const MapOptions& opti
   MapBuildStats stats;
   stats.points_in = cloud.size();
 
-  // Pass 1 over the cloud: bounds of the kept points (needed for the grid size, Eq. 7). The crop
-  // test is hoisted out of the loop: one loop per case.
-  const auto non_finite = [&](std::size_t k) {
-    const Eigen::Vector3d& p = cloud.points[k];
-    // PointCloud promises finite points; a NaN here would poison the bounds (and the grid size).
-    std::ostringstream out;
-    out << what << " has a non-finite point (" << p.x() << ", " << p.y() << ", " << p.z()
-        << ") at index " << k << "; drop such points before mapping";
-    throw InputError(out.str());
-  };
-  const auto inside_crop = [&](const Eigen::Vector3d& p) {
-    const auto& b = *options.crop;
-    return p.x() >= b[0] && p.x() <= b[1] && p.y() >= b[2] && p.y() <= b[3] && p.z() >= b[4] &&
-           p.z() <= b[5];
-  };
-  double lo_x = std::numeric_limits<double>::infinity(), lo_y = lo_x, lo_z = lo_x;
-  double hi_x = -lo_x, hi_y = -lo_x, hi_z = -lo_x;
-  std::size_t kept = 0;
-  const auto extend = [&](const Eigen::Vector3d& p) {
-    lo_x = std::min(lo_x, p.x());
-    lo_y = std::min(lo_y, p.y());
-    lo_z = std::min(lo_z, p.z());
-    hi_x = std::max(hi_x, p.x());
-    hi_y = std::max(hi_y, p.y());
-    hi_z = std::max(hi_z, p.z());
-  };
-  if (!options.crop) {
-    for (std::size_t k = 0; k < cloud.size(); ++k) {
-      const Eigen::Vector3d& p = cloud.points[k];
-      if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z())) non_finite(k);
-      extend(p);
-    }
-    kept = cloud.size();
-  } else {
-    for (std::size_t k = 0; k < cloud.size(); ++k) {
-      const Eigen::Vector3d& p = cloud.points[k];
-      if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z())) non_finite(k);
-      if (!inside_crop(p)) continue;
-      ++kept;
-      extend(p);
-    }
-  }
-  const Eigen::Vector3d lo(lo_x, lo_y, lo_z), hi(hi_x, hi_y, hi_z);
-  stats.dropped_crop = cloud.size() - kept;
-  if (kept == 0)
+  // Pass 1 over the cloud: bounds of the kept points (needed for the grid size, Eq. 7).
+  const std::optional<CroppedExtent> extent =
+      ComputeCroppedExtent(cloud, options.crop, options.origin, what);
+  if (!extent) {
     throw InputError("the crop box keeps none of the " + std::to_string(cloud.size()) +
                      " points of " + what);
+  }
+  const Eigen::Vector3d lo = extent->bounds.min, hi = extent->bounds.max;
+  const std::size_t kept = extent->kept;
+  stats.dropped_crop = cloud.size() - kept;
 
   GridGeometry g;
   g.resolution = options.resolution_m;
   g.origin = options.origin ? *options.origin : Eigen::Vector2d(lo.x(), lo.y());  // Eq. 7
+  if (const auto problem = MapOriginProblem(g.origin, extent->bounds, extent->at_or_above_origin)) {
+    std::ostringstream out;
+    out.precision(10);
+    out << "map option origin (" << g.origin.x() << ", " << g.origin.y() << ") for " << what << " "
+        << *problem;
+    throw InputError(out.str());
+  }
   const double span_x = hi.x() - g.origin.x();
   const double span_y = hi.y() - g.origin.y();
-  if (span_x < 0.0 || span_y < 0.0) {
-    throw InputError("the map origin (" + std::to_string(g.origin.x()) + ", " +
-                     std::to_string(g.origin.y()) + ") lies beyond every point of " + what);
-  }
   const double cols = std::floor(span_x / g.resolution + kIndexEpsilon) + 1.0;
   const double rows = std::floor(span_y / g.resolution + kIndexEpsilon) + 1.0;
-  if (cols * rows > 4.0e8) {
-    throw InputError("a map of " + what + " at resolution " + std::to_string(g.resolution) +
-                     " m would have " + std::to_string(cols * rows) +
-                     " cells; use a coarser resolution or a crop box");
-  }
+  RequireGridWithinLimit(cols, rows, span_x, span_y, g.resolution, what);
   g.cols = static_cast<int>(cols);
   g.rows = static_cast<int>(rows);
 
@@ -244,7 +274,7 @@ MapBuildResult BuildElevationMap(const PointCloud& cloud, const MapOptions& opti
       for (const auto& p : cloud.points) used += stream.Add(p);
     } else {
       for (const auto& p : cloud.points) {
-        if (inside_crop(p)) used += stream.Add(p);
+        if (InsideCrop(*options.crop, p)) used += stream.Add(p);
       }
     }
     stats.points_used = used;

@@ -249,8 +249,11 @@ ElevationMap LoadElevationMap(const std::string& path) {
                      std::to_string(cell_count));
   }
   if (product > map_format::kMaxCells) {
-    throw InputError(what + " declares " + std::to_string(product) + " cells, more than the " +
-                     std::to_string(map_format::kMaxCells) + " supported");
+    throw InputError(what + " declares a grid of " + std::to_string(cols) + " x " +
+                     std::to_string(rows) + " = " + std::to_string(product) +
+                     " cells in its header, more than the limit of " +
+                     std::to_string(map_format::kMaxCells) + " cells (a corrupt header, or a map "
+                     "too large to load; its file has " + std::to_string(file_bytes) + " bytes)");
   }
   const std::uint64_t expected_bytes = kHeaderBytes + kBytesPerCell * product;
   if (file_bytes != expected_bytes) {
@@ -263,28 +266,38 @@ ElevationMap LoadElevationMap(const std::string& path) {
   g.rows = static_cast<int>(rows);
   ValidateGeometry(g, z_ref, what);
 
-  std::string body(static_cast<std::size_t>(expected_bytes - kHeaderBytes), '\0');
-  in.read(body.data(), static_cast<std::streamsize>(body.size()));
-  if (static_cast<std::size_t>(in.gcount()) != body.size()) {
-    throw InputError(what + " could not be read completely");
-  }
-  const auto* data = reinterpret_cast<const unsigned char*>(body.data());
-  const std::size_t n = static_cast<std::size_t>(product);
-  const unsigned char* elevations = data;
-  const unsigned char* moments = data + 8 * n;
-  const unsigned char* counts = data + 80 * n;
-
   ElevationMap map(g, z_ref);
   std::vector<CellMoments>& cells = map.mutable_moments();
-  for (std::size_t k = 0; k < n; ++k) {
-    CellMoments& m = cells[k];
-    m.count = GetU32(counts + 4 * k);
+  const std::size_t n = static_cast<std::size_t>(product);
+  // The three arrays in file order, read in chunks straight into the map (no second copy of the
+  // grid): the moments and counts first, then the elevations checked against them.
+  const auto read_array = [&](std::uint64_t offset, std::size_t bytes_per_cell, const auto& take) {
+    constexpr std::size_t kChunkCells = 1 << 16;
+    std::vector<unsigned char> chunk(kChunkCells * bytes_per_cell);
+    in.seekg(static_cast<std::streamoff>(offset));
+    for (std::size_t k0 = 0; k0 < n; k0 += kChunkCells) {
+      const std::size_t count = std::min(kChunkCells, n - k0);
+      in.read(reinterpret_cast<char*>(chunk.data()),
+              static_cast<std::streamsize>(count * bytes_per_cell));
+      if (static_cast<std::size_t>(in.gcount()) != count * bytes_per_cell) {
+        throw InputError(what + " could not be read completely: it ended before byte " +
+                         std::to_string(offset + (k0 + count) * bytes_per_cell) + " of its " +
+                         std::to_string(file_bytes));
+      }
+      for (std::size_t q = 0; q < count; ++q) take(k0 + q, chunk.data() + q * bytes_per_cell);
+    }
+  };
+  read_array(kHeaderBytes + 8 * product, 8 * kMomentCount, [&](std::size_t k, const unsigned char* p) {
     double a[kMomentCount];
-    for (int q = 0; q < kMomentCount; ++q) a[q] = GetF64(moments + 8 * (kMomentCount * k + q));
-    ArrayToMoments(a, m);
-    const double stored = GetF64(elevations + 8 * k);
-    ValidateCell(g, k, m, z_ref, &stored, what);
-  }
+    for (int q = 0; q < kMomentCount; ++q) a[q] = GetF64(p + 8 * q);
+    ArrayToMoments(a, cells[k]);
+  });
+  read_array(kHeaderBytes + 80 * product, 4,
+             [&](std::size_t k, const unsigned char* p) { cells[k].count = GetU32(p); });
+  read_array(kHeaderBytes, 8, [&](std::size_t k, const unsigned char* p) {
+    const double stored = GetF64(p);
+    ValidateCell(g, k, cells[k], z_ref, &stored, what);
+  });
   return map;
 }
 

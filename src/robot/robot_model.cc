@@ -144,18 +144,21 @@ void RobotModel::Validate() const {
                                                     {"body_height", body_height},
                                                     {"foot_radius", foot_radius}};
   for (const auto& [name, value] : lengths) {
-    if (!std::isfinite(value) || value <= 0.0) {
+    if (!std::isfinite(value) || value <= 0.0 || value > kMaxRobotLengthM) {
       throw InputError(std::string("robot model: ") + name +
-                       " must be a positive length in metres, got " + Num(value));
+                       " must be a positive length of at most " + Num(kMaxRobotLengthM) +
+                       " m, got " + Num(value));
     }
   }
   const std::pair<const char*, JointRange> ranges[] = {
       {"alpha_deg", alpha_deg}, {"beta_deg", beta_deg}, {"gamma_deg", gamma_deg}};
   for (const auto& [name, r] : ranges) {
-    if (!std::isfinite(r.min_deg) || !std::isfinite(r.max_deg) || !(r.min_deg < r.max_deg) ||
-        r.max_deg - r.min_deg >= 360.0) {
+    const bool inside = std::abs(r.min_deg) <= kMaxJointAngleDeg &&
+                        std::abs(r.max_deg) <= kMaxJointAngleDeg;  // false for NaN
+    if (!inside || !(r.min_deg < r.max_deg) || r.max_deg - r.min_deg >= 360.0) {
       throw InputError(std::string("robot model: joint range ") + name +
-                       " needs finite min < max spanning less than 360 deg, got [" +
+                       " needs min < max inside [-" + Num(kMaxJointAngleDeg) + ", " +
+                       Num(kMaxJointAngleDeg) + "] deg spanning less than 360 deg, got [" +
                        Num(r.min_deg) + ", " + Num(r.max_deg) + "]");
     }
   }

@@ -16,19 +16,26 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-void RequirePositive(double value, const char* option) {
-  if (!std::isfinite(value) || value <= 0.0) {
-    std::ostringstream out;
-    out << "selection option " << option << " must be a positive number, got " << value;
-    throw InputError(out.str());
-  }
+// sizeof(PcaResult) x 2 radii is the feature memory the map's grid limit counts per cell.
+static_assert(kFeatureRadiusCount * sizeof(PcaResult) <= kFeatureBytesPerCell,
+              "kFeatureBytesPerCell (elevation_map.h) undercounts the FeatureMap");
+
+[[noreturn]] void ThrowBadOption(const char* option, double value, const std::string& expected) {
+  std::ostringstream out;
+  out << "selection option " << option << " = " << value << " must be " << expected;
+  throw InputError(out.str());
 }
 
-void RequireNonNegative(double value, const char* option) {
-  if (!std::isfinite(value) || value < 0.0) {
-    std::ostringstream out;
-    out << "selection option " << option << " must be a number >= 0, got " << value;
-    throw InputError(out.str());
+void RequirePositive(double value, const char* option) {
+  if (!std::isfinite(value) || value <= 0.0) ThrowBadOption(option, value, "a positive number");
+}
+
+// A finite number in [0, max].
+void RequireInRange(double value, const char* option, double max, const char* unit) {
+  if (!std::isfinite(value) || value < 0.0 || value > max) {
+    std::ostringstream expected;
+    expected << "a number of " << unit << " in [0, " << max << "]";
+    ThrowBadOption(option, value, expected.str());
   }
 }
 
@@ -168,6 +175,15 @@ LegSelection SelectLeg(const RobotModel& model, const ElevationMap& map, const C
                        const SelectionOptions& options, const FeatureMap* features,
                        RegionFeatureEvaluator* evaluator);
 
+// A NaN heading or centre would make every region cell "off the map"; say what is wrong instead.
+void RequireFinitePose(const BodyPose2& pose) {
+  if (pose.p_W_center.allFinite() && std::isfinite(pose.heading_rad)) return;
+  std::ostringstream out;
+  out << "selection pose: centre (" << pose.p_W_center.x() << ", " << pose.p_W_center.y()
+      << ") m and heading " << pose.heading_rad << " rad must be finite";
+  throw InputError(out.str());
+}
+
 }  // namespace
 
 std::string_view SelectionModeName(SelectionMode mode) {
@@ -182,15 +198,57 @@ SelectionMode ParseSelectionMode(std::string_view text, std::string_view what) {
 }
 
 void SelectionOptions::Validate() const {
-  RequireNonNegative(ahead_m, "ahead");
-  RequireNonNegative(behind_m, "behind");
-  RequireNonNegative(side_m, "side");
-  RequirePositive(curvature_limit, "curvature limit");
-  RequireNonNegative(average_radius_m, "average radius");
+  RequireInRange(ahead_m, "ahead_m", kMaxRegionExtentM, "metres");
+  RequireInRange(behind_m, "behind_m", kMaxRegionExtentM, "metres");
+  RequireInRange(side_m, "side_m", kMaxRegionExtentM, "metres");
+  RequirePositive(curvature_limit, "curvature_limit");
+  RequireInRange(average_radius_m, "average_radius_m", kMaxSelectionRadiusM, "metres");
   if (body_z_W && !std::isfinite(*body_z_W)) {
-    throw InputError("selection option body height must be finite");
+    ThrowBadOption("body_z_W", *body_z_W, "a finite height in metres");
   }
   features.Validate();
+  for (const double r : features.radii_m) {
+    RequireInRange(r, "features.radii_m", kMaxSelectionRadiusM, "metres");
+  }
+}
+
+void RequireRegionWithinLimits(const GridGeometry& grid, double heading_rad,
+                               const SelectionOptions& options) {
+  const double res = grid.resolution;
+  double region = 0.0;
+  if (options.mode == SelectionMode::kLine) {
+    region = std::ceil((options.ahead_m + options.behind_m) / (res / 4.0)) + 1.0;  // samples
+  } else {
+    // The rectangle's bounding box plus the one-cell border CandidateRegionCells scans.
+    const auto corners = CandidateRectangle(Eigen::Vector2d::Zero(), heading_rad, options);
+    Eigen::Vector2d lo = corners[0], hi = corners[0];
+    for (const auto& c : corners) {
+      lo = lo.cwiseMin(c);
+      hi = hi.cwiseMax(c);
+    }
+    region = (std::ceil((hi.x() - lo.x()) / res) + 3.0) * (std::ceil((hi.y() - lo.y()) / res) + 3.0);
+  }
+  double radius = options.average_radius_m;
+  for (const double r : options.features.radii_m) radius = std::max(radius, r);
+  const double side = 2.0 * std::ceil(radius / res) + 1.0;
+  const double circle = side * side;
+  std::ostringstream out;
+  out.precision(4);
+  out << "the candidate region (ahead " << options.ahead_m << " m, behind " << options.behind_m
+      << " m, side " << options.side_m << " m) on a map of resolution " << res << " m ";
+  if (!(region <= kMaxRegionCells)) {
+    out << "would have " << region << " cells, more than the limit of " << kMaxRegionCells;
+  } else if (!(circle <= kMaxRegionCells)) {
+    out << "would need circles of radius " << radius << " m over " << circle
+        << " cells, more than the limit of " << kMaxRegionCells;
+  } else if (!(region * circle <= kMaxRegionWork)) {
+    out << "with circles of radius " << radius << " m would need " << region * circle
+        << " cell sums, more than the limit of " << kMaxRegionWork;
+  } else {
+    return;
+  }
+  out << "; use smaller selection options or a coarser map";
+  throw InputError(out.str());
 }
 
 std::string_view CellVerdictName(CellVerdict verdict) {
@@ -231,19 +289,27 @@ std::array<Eigen::Vector2d, 4> CandidateRectangle(const Eigen::Vector2d& p_W_def
 std::vector<CellIndex> CandidateRegionCells(const GridGeometry& grid,
                                             const Eigen::Vector2d& p_W_default, double heading_rad,
                                             const SelectionOptions& options) {
+  RequireRegionWithinLimits(grid, heading_rad, options);
   const Eigen::Vector2d d(std::cos(heading_rad), std::sin(heading_rad));
   const Eigen::Vector2d l(-d.y(), d.x());
   std::vector<CellIndex> cells;
   constexpr double kTol = 1e-9;  // cell centres exactly on the boundary belong to the region
+  const auto row_major = [](CellIndex a, CellIndex b) {
+    return a.j != b.j ? a.j < b.j : a.i < b.i;
+  };
   if (options.mode == SelectionMode::kLine) {
-    // The cells the segment passes through, sampled at a quarter cell.
+    // The cells the segment passes through, sampled at a quarter cell; each cell once (sorted
+    // and made unique below, so the work stays linear in the samples).
     const double length = options.ahead_m + options.behind_m;
     const int steps = std::max(1, static_cast<int>(std::ceil(length / (grid.resolution / 4.0))));
     for (int s = 0; s <= steps; ++s) {
       const Eigen::Vector2d p = p_W_default + (-options.behind_m + length * s / steps) * d;
       const CellIndex c = grid.UncheckedCellAt(p);
-      if (std::find(cells.begin(), cells.end(), c) == cells.end()) cells.push_back(c);
+      if (cells.empty() || !(cells.back() == c)) cells.push_back(c);
     }
+    std::sort(cells.begin(), cells.end(), row_major);
+    cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+    return cells;
   } else {
     const auto corners = CandidateRectangle(p_W_default, heading_rad, options);
     Eigen::Vector2d lo = corners[0], hi = corners[0];
@@ -267,9 +333,6 @@ std::vector<CellIndex> CandidateRegionCells(const GridGeometry& grid,
       }
     }
   }
-  const auto row_major = [](CellIndex a, CellIndex b) {
-    return a.j != b.j ? a.j < b.j : a.i < b.i;
-  };
   if (!std::is_sorted(cells.begin(), cells.end(), row_major)) {  // the rectangle's loop is
     std::sort(cells.begin(), cells.end(), row_major);
   }
@@ -284,9 +347,13 @@ double BodyHeightOverMap(const RobotModel& model, const ElevationMap& map, const
   const double res = map.resolution();
   const GridGeometry& grid = map.geometry();
   const auto& moments = map.all_moments();
-  // Sample the trunk footprint (2a x 2b, Table 1) on the grid's own spacing.
-  for (double x = -model.a; x <= model.a + 1e-12; x += res) {
-    for (double y = -model.b; y <= model.b + 1e-12; y += res) {
+  // Sample the trunk footprint (2a x 2b, Table 1) on the grid's own spacing, or coarser on a
+  // very fine grid: at most kMaxTrunkSamples per axis (a robot of 2a = 10 m at 1 cm), so the time
+  // is bounded whatever the map's resolution.
+  constexpr double kMaxTrunkSamples = 1000.0;
+  const double step = std::max(res, 2.0 * std::max(model.a, model.b) / kMaxTrunkSamples);
+  for (double x = -model.a; x <= model.a + 1e-12; x += step) {
+    for (double y = -model.b; y <= model.b + 1e-12; y += step) {
       // map.ElevationAt, without its two calls.
       if (const auto c = grid.CellAt(pose.p_W_center + x * d + y * l)) {
         const CellMoments& m = moments[grid.Linear(*c)];
@@ -329,6 +396,7 @@ LegSelection SelectLegFoothold(const RobotModel& model, const ElevationMap& map,
                                Leg leg, const SelectionOptions& options,
                                const FeatureMap* features) {
   options.Validate();
+  RequireFinitePose(pose);
   if (features)
     return SelectLeg(model, map, weights, pose, body_z_W, leg, options, features, nullptr);
   RegionFeatureEvaluator evaluator(options.features);
@@ -506,6 +574,7 @@ SelectionResult SelectFootholds(const RobotModel& model, const ElevationMap& map
                                 const CostWeights& weights, const BodyPose2& pose,
                                 const SelectionOptions& options, const FeatureMap* features) {
   options.Validate();
+  RequireFinitePose(pose);
   SelectionResult result;
   result.pose = pose;
   result.body_z_W = options.body_z_W ? *options.body_z_W : BodyHeightOverMap(model, map, pose);

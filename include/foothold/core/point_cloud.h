@@ -7,7 +7,14 @@
 
 namespace foothold {
 
-/// A set of 3D points P_L (Eq. 6) in metres. Readers guarantee every point is finite.
+/// Largest |x|, |y| or |z| of a point foothold accepts [m]: 1000 km, far beyond any mapped
+/// terrain, yet small enough that squares and sums of coordinates stay finite and a coordinate
+/// keeps a resolution of 1.2e-10 m (its double ulp), so cells of 1 mm are exact. Point cloud
+/// readers and BuildElevationMap reject a point beyond it (docs/POINT_CLOUDS.md).
+inline constexpr double kMaxPointCoordinateM = 1e6;
+
+/// A set of 3D points P_L (Eq. 6) in metres. Readers guarantee every point is finite and within
+/// kMaxPointCoordinateM.
 struct PointCloud {
   std::vector<Eigen::Vector3d> points;
 

@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <string>
+#include <string_view>
 
 #include "foothold/core/point_cloud.h"
 
@@ -25,16 +26,33 @@ struct CloudReadResult {
   std::string format;
 };
 
+/// The file formats of ReadPointCloud, chosen from the extension.
+enum class PointCloudFormat { kPcd, kPly, kXyz, kCsv };
+
+/// The format of `path` from its extension (case-insensitive): .pcd, .ply, .xyz/.txt, .csv.
+/// @throws InputError naming `path` (as `role`, e.g. "point cloud") for any other extension.
+PointCloudFormat PointCloudFormatFromPath(const std::string& path,
+                                          const std::string& role = "point cloud");
+
+/// Parses the bytes of a point cloud file of `format` held in memory, with every check of
+/// ReadPointCloud; `name` stands for the file in messages ("point cloud '<name>' ...").
+/// @throws InputError as ReadPointCloud does.
+CloudReadResult ReadPointCloudFromBuffer(std::string_view bytes, PointCloudFormat format,
+                                         const std::string& name);
+
 /// Reads a point cloud file chosen by its extension (case-insensitive):
 ///  - `.pcd`: PCD v0.7 with DATA ascii, binary or binary_compressed (LZF);
 ///  - `.ply`: PLY with format ascii, binary_little_endian or binary_big_endian (vertex x, y, z);
 ///  - `.xyz`, `.txt`, `.csv`: text, one point per line, x y z first and extra columns ignored;
 ///    separators space, tab or comma; empty lines and lines starting with '#' are skipped.
 /// Coordinates are returned as doubles (float fields are widened exactly).
+/// The file is read whole (ReadWholeFile, at most kMaxReadFileBytes = 4 GiB).
 /// @throws InputError (one sentence naming `path`) if the file is missing, a directory,
-///   unreadable, empty, has an unknown extension, a malformed or lying header (more points
-///   declared than the body holds), a truncated body, no x/y/z fields, non-numeric text (the
-///   message gives the line number), or no finite point at all.
+///   unreadable, larger than kMaxReadFileBytes, read short, empty, has an unknown extension, a
+///   malformed or lying header (more points declared than the body holds), a truncated body, no
+///   x/y/z fields, non-numeric text (the message gives the line number), a finite coordinate
+///   beyond kMaxPointCoordinateM (the message gives the point's index and value), or no finite
+///   point at all.
 CloudReadResult ReadPointCloud(const std::string& path);
 
 /// Writes `cloud` to `path`, the format chosen by the extension (case-insensitive):

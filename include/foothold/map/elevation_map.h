@@ -52,6 +52,25 @@ struct CellMoments {
   double syy{0}, syz{0}, szz{0};
 };
 
+/// Bytes per cell that the features of a map allocate beside it: FeatureMap holds one PcaResult
+/// (48 bytes) per cell for each of its two radii (Section 4.2). foothold::select checks this
+/// figure against sizeof(PcaResult) at compile time.
+inline constexpr std::size_t kFeatureBytesPerCell = 96;
+/// Bytes per cell of a map and its features: CellMoments (80) + kFeatureBytesPerCell (96).
+inline constexpr std::size_t kMapBytesPerCell = sizeof(CellMoments) + kFeatureBytesPerCell;
+/// Largest grid foothold builds or loads [cells]: 5e7, so a map and its FeatureMap need at most
+/// 5e7 x 176 bytes = 8.8 GB, a third of the 24 GiB machines foothold runs on (loading, figures and
+/// a learning run need the rest). A real map is far smaller: 50 m x 50 m at 1 cm (Table 6) is
+/// 2.5e7 cells. See docs/MAP_FORMAT.md.
+inline constexpr std::uint64_t kMaxMapCells = 50'000'000;
+
+/// Throws InputError unless a grid of `cols` x `rows` cells (counted as doubles, so any size
+/// can be checked before it is converted or allocated) fits kMaxMapCells. The message names
+/// `what`, the extent `span_x_m` x `span_y_m` [m], the resolution, the cell count, the memory it
+/// would need and the limit, and tells the user to crop or coarsen.
+void RequireGridWithinLimit(double cols, double rows, double span_x_m, double span_y_m,
+                            double resolution_m, const std::string& what);
+
 /// The 2.5D elevation map: a grid of cells, each with its point count, mean elevation G(i, j)
 /// (Eq. 10), valid flag V_G (Eq. 11) and point moments.
 class ElevationMap {
@@ -98,8 +117,10 @@ class ElevationMap {
 
 /// Options for building a map from a cloud.
 struct MapOptions {
-  double resolution_m{0.01};              ///< Cell side [m]; must be > 0. 1 cm as Table 6.
-  std::optional<Eigen::Vector2d> origin;  ///< Grid origin [m]; default min x, y (Eq. 7).
+  double resolution_m{0.01};  ///< Cell side [m]; must be > 0. 1 cm as Table 6.
+  /// Grid origin [m]; default min x, y of the (cropped) points (Eq. 7). Points below it in x or y
+  /// are dropped as outside the grid; at least one point must remain (MapOriginProblem).
+  std::optional<Eigen::Vector2d> origin;
   /// Crop box xmin, xmax, ymin, ymax, zmin, zmax [m]; points outside are dropped and counted.
   std::optional<std::array<double, 6>> crop;
 };
@@ -118,10 +139,37 @@ struct MapBuildResult {
   MapBuildStats stats;
 };
 
+/// Why grid origin `origin` [m] cannot map points whose bounds are `bounds`, as the end of a
+/// sentence that names the origin ("leaves no point in the grid: ..."), or nullopt when it can: the origin must lie at or
+/// below the maximum x and y of the points, and at least one point must satisfy
+/// x >= origin x and y >= origin y (`points_in_grid` of them do). The text gives the points'
+/// extent and the origin that keeps them all.
+std::optional<std::string> MapOriginProblem(const Eigen::Vector2d& origin, const CloudBounds& bounds,
+                                            std::size_t points_in_grid);
+
+/// The points of a cloud that a map keeps (ComputeCroppedExtent).
+struct CroppedExtent {
+  CloudBounds bounds;                 ///< Bounds of the points inside the crop box [m].
+  std::size_t kept{0};                ///< Points inside the crop box.
+  std::size_t at_or_above_origin{0};  ///< Of those, points with x, y >= the origin.
+};
+
+/// Bounds of the points of `cloud` inside `crop` (all when nullopt), and how many of those lie at
+/// or above `origin` in x and y (all when nullopt); nullopt when the crop keeps nothing.
+/// @throws InputError naming `what` and the index for a non-finite point or one beyond
+///   kMaxPointCoordinateM.
+std::optional<CroppedExtent> ComputeCroppedExtent(const PointCloud& cloud,
+                                                  const std::optional<std::array<double, 6>>& crop,
+                                                  const std::optional<Eigen::Vector2d>& origin,
+                                                  const std::string& what = "points");
+
 /// Builds the elevation map of `cloud` (Section 3.1). The grid spans the (cropped) points from
-/// the origin to their max x, y. Throws InputError naming `what` when the resolution is not
-/// positive, the cloud is empty, or the crop keeps nothing.
+/// the origin to their max x, y; its size is checked against kMaxMapCells before anything is
+/// allocated. Throws InputError naming `what` (e.g. "point cloud 'scan.pcd'"; "points" for a
+/// cloud from the API) when the resolution is not positive and finite, the origin is not finite
+/// or leaves no point in the grid (MapOriginProblem), the cloud is empty, a point is not finite or
+/// beyond kMaxPointCoordinateM, the crop keeps nothing, or the grid would exceed kMaxMapCells.
 MapBuildResult BuildElevationMap(const PointCloud& cloud, const MapOptions& options,
-                                 const std::string& what = "point cloud");
+                                 const std::string& what = "points");
 
 }  // namespace foothold

@@ -22,8 +22,9 @@ inline constexpr std::uint32_t kVersion = 1;
 inline constexpr std::size_t kHeaderBytes = 64;
 /// Bytes per cell: elevation (8) + nine moments (72) + count (4).
 inline constexpr std::size_t kBytesPerCell = 84;
-/// Largest number of cells accepted when loading (as BuildElevationMap allows).
-inline constexpr std::uint64_t kMaxCells = 400000000;
+/// Largest number of cells accepted when loading: kMaxMapCells (5e7), as BuildElevationMap
+/// allows, so a file of at most 64 + 84 x 5e7 bytes (4.2 GB).
+inline constexpr std::uint64_t kMaxCells = kMaxMapCells;
 }  // namespace map_format
 
 /// Writes `map` to `path` atomically (WriteFileAtomically: no partial file on failure). The file
@@ -34,8 +35,9 @@ inline constexpr std::uint64_t kMaxCells = 400000000;
 void SaveElevationMap(const std::string& path, const ElevationMap& map);
 
 /// Reads a map written by SaveElevationMap; the result equals the saved map field for field.
-/// Everything is validated: the magic and version, the grid size against the file length
-/// (a truncated or padded file is rejected), finite origin, resolution > 0 and z_ref, finite
+/// Everything is validated: the magic and version, the header's grid size against kMaxCells and
+/// against the file length before anything is allocated (a lying header, a truncated or padded
+/// file is rejected), then the body is read in chunks straight into the map, finite origin, resolution > 0 and z_ref, finite
 /// moments, all-zero moments in empty cells, non-negative squares and local coordinates within
 /// their cell in the others, and every stored elevation equal to the one the moments give.
 /// @throws InputError (one sentence naming `path`) if the file is missing, a directory,

@@ -31,6 +31,15 @@ struct JointAngles {
   static JointAngles FromDegrees(double alpha_deg, double beta_deg, double gamma_deg);
 };
 
+/// Largest length RobotModel::Validate() accepts [m]: 5 m for every length (a, b, c, d, e, d_l,
+/// d_r, delta_b, body_height, foot_radius). The paper's longest is d_r = 1.02 m (Section 2.2);
+/// 5 m is beyond any legged robot, and it bounds the work of everything that scans the map
+/// under or around the robot (the trunk footprint 2a x 2b, the default footholds).
+inline constexpr double kMaxRobotLengthM = 5.0;
+/// Joint range limits RobotModel::Validate() accepts [deg]: min and max inside [-360, 360], as
+/// Table 2's ranges are (all within [-43, 181] deg).
+inline constexpr double kMaxJointAngleDeg = 360.0;
+
 /// Constant parameters of the robot. Lengths in metres. Defaults are the paper's robot.
 /// An aggregate: override single fields with designated initialisers, then call Validate().
 struct RobotModel {
@@ -57,8 +66,9 @@ struct RobotModel {
   /// The paper's robot (identical to a default-constructed RobotModel).
   static RobotModel Paper() { return RobotModel{}; }
 
-  /// Checks the model; throws InputError naming the first broken condition and its values:
-  /// finite, positive lengths; min < max for every joint range, each narrower than 360 deg;
+  /// Checks the model; throws InputError naming the first broken condition, its field and its
+  /// values: finite, positive lengths of at most kMaxRobotLengthM; min < max for every joint
+  /// range, both inside [-kMaxJointAngleDeg, kMaxJointAngleDeg], each narrower than 360 deg;
   /// Eq. 2 lower part 0 < d_l <= d_r; Eq. 3 0 < delta_b <= h tan(alpha_max) with h =
   /// body_height and alpha_max = -alpha_deg.min_deg (the largest outward side-sway, 42.6426 deg
   /// in the paper, which must be > 0). The upper part of Eq. 2 (d_r <= 2a) is a warning only

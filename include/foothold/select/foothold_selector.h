@@ -32,6 +32,24 @@ std::string_view SelectionModeName(SelectionMode mode);
 /// Parses "rect" / "line"; InputError naming `what` otherwise.
 SelectionMode ParseSelectionMode(std::string_view text, std::string_view what);
 
+/// Largest ahead_m, behind_m and side_m of SelectionOptions [m]: 1 m. The paper's rectangle
+/// reaches 0.15 m ahead, 0.05 m behind and 0.10 m to the side (Section 6.1); the paper's leg
+/// reaches 0.75 m (c + d + e, Table 1), so cells farther than 1 m from the default foothold are
+/// never reachable and only cost time and memory.
+inline constexpr double kMaxRegionExtentM = 1.0;
+/// Largest average_radius_m and PCA radius of SelectionOptions [m]: 1 m, the largest region
+/// extent (kMaxRegionExtentM); beyond it every cell of the circle lies outside the region
+/// and counts as 1. The paper's values are 2 cm and 2 cm / 5 cm (Section 4.2, 6.1).
+inline constexpr double kMaxSelectionRadiusM = 1.0;
+/// Largest number of cells of one leg's candidate region (its bounding box at the map's
+/// resolution, or the samples of the line), and of the square around a circle of the averaging or
+/// the PCA: 1e6 cells, 150 MB of RegionCell per leg. The defaults need 529 cells at 1 cm.
+inline constexpr double kMaxRegionCells = 1e6;
+/// Largest (region cells) x (circle cells) of one leg's averaging and PCA: 1e9 additions, about a
+/// second. The largest options (kMaxRegionExtentM, kMaxSelectionRadiusM) exceed it at 1 cm, the
+/// defaults need 529 x 121 = 6.4e4.
+inline constexpr double kMaxRegionWork = 1e9;
+
 /// Parameters of the selection. Defaults are DESIGN.md 3.9's reading of Section 6.1.
 struct SelectionOptions {
   /// Rectangle in the frame O_d (x along D), longer in front than behind (Section 6.1, Fig. 10).
@@ -52,9 +70,19 @@ struct SelectionOptions {
   /// PCA radii (Section 4.2).
   FeatureOptions features;
 
-  /// Throws InputError naming the bad option when a value is not positive/finite.
+  /// Throws InputError naming the bad option and its value ("selection option side_m = 1e+06
+  /// ...") when a value is not finite, ahead_m, behind_m or side_m is negative or above
+  /// kMaxRegionExtentM, average_radius_m or a PCA radius is negative or above
+  /// kMaxSelectionRadiusM, or curvature_limit is not positive.
   void Validate() const;
 };
+
+/// Throws InputError unless the candidate region of `options` and its circles fit on `grid`
+/// within kMaxRegionCells and kMaxRegionWork (the region's size in cells grows with the map's
+/// resolution); the message names the resolution, the counts and the limit. Checked by the
+/// selection before anything is allocated.
+void RequireRegionWithinLimits(const GridGeometry& grid, double heading_rad,
+                               const SelectionOptions& options);
 
 /// Why a cell of the region is not a candidate.
 enum class CellVerdict : std::uint8_t {
@@ -123,7 +151,8 @@ std::array<Eigen::Vector2d, 4> CandidateRectangle(const Eigen::Vector2d& p_W_def
 
 /// Cells of the candidate region (rect: centres inside the rectangle; line: cells the segment
 /// from behind to ahead through p_d along D passes through), in row-major order. Cells off the
-/// grid are returned too; the caller checks.
+/// grid are returned too; the caller checks. Throws InputError when the region exceeds
+/// kMaxRegionCells (RequireRegionWithinLimits).
 std::vector<CellIndex> CandidateRegionCells(const GridGeometry& grid,
                                             const Eigen::Vector2d& p_W_default, double heading_rad,
                                             const SelectionOptions& options);
