@@ -158,12 +158,25 @@ void RequireGridWithinLimit(double cols, double rows, double span_x_m, double sp
                             double resolution_m, const std::string& what) {
   const double cells = cols * rows;
   if (cells <= static_cast<double>(kMaxMapCells)) return;
+  // Counts as integers while they are exact, else in exponent form.
+  const auto count = [](double v) {
+    std::ostringstream out;
+    if (v < 1e15) {
+      out << static_cast<std::uint64_t>(v);
+    } else {
+      out.precision(3);
+      out << v;
+    }
+    return out.str();
+  };
   std::ostringstream out;
-  out.precision(4);
+  out.precision(6);
   out << "a map of " << what << ", whose points span " << span_x_m << " m x " << span_y_m
-      << " m, at resolution " << resolution_m << " m would have " << cols << " x " << rows
-      << " = " << cells << " cells (" << cells * static_cast<double>(kMapBytesPerCell) / 1e9
-      << " GB with its features), more than the limit of " << static_cast<double>(kMaxMapCells)
+      << " m, at resolution " << resolution_m << " m would have " << count(cols) << " x "
+      << count(rows) << " = " << count(cells) << " cells (";
+  out.precision(3);
+  out << cells * static_cast<double>(kMapBytesPerCell) / 1e9
+      << " GB with its features), more than the limit of " << kMaxMapCells
       << " cells; crop the cloud (--crop) or use a coarser resolution";
   throw InputError(out.str());
 }

@@ -117,15 +117,22 @@ TEST_F(ProbeCli, Errors) {
   EXPECT_NE(r.err.find("--at"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("outside the map"), std::string::npos) << r.err;
   EXPECT_TRUE(r.out.empty());
+  // Bad option values exit 2.
   r = RunCli("probe '" + path_ + "' --at 1.0,1.0 --heading 0 --leg LF");
-  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("--center"), std::string::npos) << r.err;
   r = RunCli("probe '" + path_ + "' --at 1.0,x");
-  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("--at"), std::string::npos) << r.err;
   r = RunCli("probe '" + path_ + "' --at 1,1 --heading 0 --leg XX --center 1,1");
-  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("--leg"), std::string::npos) << r.err;
+  r = RunCli("probe '" + path_ + "' --at 1,1 --heading nan --leg LF --center 1,1");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--heading: 'nan' is not a finite number"), std::string::npos) << r.err;
+  r = RunCli("probe '" + path_ + "' --at 1,1 --heading 0 --leg LF --center 1,inf");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--center"), std::string::npos) << r.err;
   r = RunCli("probe /nonexistent/file.map --at 1,1");
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.err.find("/nonexistent/file.map"), std::string::npos) << r.err;

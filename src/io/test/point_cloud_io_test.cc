@@ -18,6 +18,7 @@
 
 #include "../lzf.h"
 #include "foothold/core/error.h"
+#include "foothold/core/file_util.h"
 #include "foothold_testing/scratch_dir.h"
 
 namespace foothold {
@@ -706,6 +707,59 @@ TEST(LzfTest, RejectsCorruptStreams) {
   std::vector<unsigned char> tiny(2);
   const unsigned char too_long[] = {0x02, 'a', 'b', 'c'};  // 3 bytes into a 2-byte buffer
   EXPECT_FALSE(internal::LzfDecompress(too_long, tiny).has_value());
+}
+
+TEST_F(PointCloudIoTest, CoordinatesBeyondTheLimitNameThePointAndValue) {
+  // 1e200 is finite but beyond kMaxPointCoordinateM; its squares would overflow the map's moments.
+  const std::string xyz = WriteBytes("far.xyz", "0 0 0\n1 2 3\n0.5 0.5 1e200\n");
+  ExpectReadError(xyz, "point 2 with z = 1.0000000000000001e+200 m");
+  ExpectReadError(xyz, "coordinate limit of +-1000000 m");
+  const std::string pcd = WriteBytes(
+      "far.pcd", PcdHeader("x y z", "8 8 8", "F F F", 2, "binary") +
+                     Bytes<double>({0.0, 0.0, 0.0, -2e6, 0.0, 0.0}));
+  ExpectReadError(pcd, "point 1 with x = -2000000 m");
+  const std::string ply =
+      WriteBytes("far.ply", PlyHeader("ascii", 1, kFloatXyz) + "0 1e7 0\n");
+  ExpectReadError(ply, "point 0 with y = 10000000 m");
+  // At the limit is fine, and non-finite values are still dropped and counted, not rejected.
+  const CloudReadResult edge =
+      ReadPointCloud(WriteBytes("edge.xyz", "1e6 -1e6 1e6\nnan 0 0\n1e999 0 0\n"));
+  EXPECT_EQ(edge.cloud.size(), 1u);
+  EXPECT_EQ(edge.dropped_nonfinite, 2u);
+}
+
+TEST_F(PointCloudIoTest, BufferReaderMatchesTheFileReader) {
+  const PointCloud cloud{{{0.0, 0.0, 0.0}, {1.5, -2.0, 0.25}, {3.0, 1.0, -1.0}}};
+  for (const std::string name : {"c.pcd", "c.ply", "c.xyz", "c.csv"}) {
+    SCOPED_TRACE(name);
+    const std::string path = PathOf(name);
+    WritePointCloud(path, cloud);
+    const CloudReadResult from_file = ReadPointCloud(path);
+    const std::string bytes = ReadWholeFile(path, "cloud");
+    const CloudReadResult from_buffer =
+        ReadPointCloudFromBuffer(bytes, PointCloudFormatFromPath(path), path);
+    EXPECT_EQ(from_buffer.format, from_file.format);
+    EXPECT_EQ(from_buffer.cloud.points, cloud.points);
+    // The buffer name stands for the file in messages.
+    try {
+      ReadPointCloudFromBuffer(bytes.substr(0, bytes.size() - 3), PointCloudFormatFromPath(path),
+                               "memory.buf");
+      if (name != "c.xyz" && name != "c.csv") ADD_FAILURE() << "truncated buffer read";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("point cloud 'memory.buf'"), std::string::npos)
+          << e.what();
+    }
+  }
+  EXPECT_THROW(ReadPointCloudFromBuffer("", PointCloudFormat::kPcd, "empty"), InputError);
+}
+
+TEST_F(PointCloudIoTest, CompressedBlockClaimingTooManyBytesIsRejectedBeforeAllocating) {
+  // 1e8 points of 12 bytes (1.2 GB) from 7 compressed bytes: more than LZF's 88-fold expansion.
+  std::string body = Bytes<std::uint32_t>({7, 1200000000}) + std::string(7, '\0');
+  const std::string path = WriteBytes(
+      "liar.pcd", PcdHeader("x y z", "4 4 4", "F F F", 100000000, "binary_compressed") + body);
+  ExpectReadError(path, "compressed block of 7 bytes that claims to unpack to 1200000000 bytes");
+  ExpectReadError(path, "88-fold");
 }
 
 }  // namespace

@@ -207,5 +207,58 @@ TEST_F(MapCliTest, BadInputFailsNamingItAndWritesNothing) {
   EXPECT_NE(no_dir.err.find(Out("no/such/x.map")), std::string::npos) << no_dir.err;
 }
 
+TEST_F(MapCliTest, OutputThatIsTheInputIsRefusedAndTheInputKept) {
+  const std::string cloud = "0 0 0\n0.1 0.1 0.01\n0.2 0.05 0.02\n";
+  Write("c.xyz", cloud);
+  fs::create_symlink(In("c.xyz"), In("link.xyz"));
+  fs::create_hard_link(In("c.xyz"), In("hard.xyz"));
+  for (const std::string& output : {In("c.xyz"), In("link.xyz"), In("hard.xyz")}) {
+    SCOPED_TRACE(output);
+    const RunResult r = RunCli(In("c.xyz") + " -o " + output, ErrFile());
+    EXPECT_EQ(r.status, 2);
+    EXPECT_EQ(r.err, "foothold: error: -o/--output '" + output + "' is the same file as CLOUD '" +
+                         In("c.xyz") +
+                         "'; writing it would destroy the input, so choose another output path\n");
+    EXPECT_EQ(ReadWholeFile(In("c.xyz"), "cloud"), cloud);
+  }
+}
+
+TEST_F(MapCliTest, OriginThatLeavesNoPointIsAnOptionError) {
+  Write("diag.xyz", "0 1 0\n1 0 0\n");
+  for (const std::string& origin : {"0.5,0.5", "5,5"}) {
+    SCOPED_TRACE(origin);
+    const RunResult r =
+        RunCli(In("diag.xyz") + " --origin " + origin + " -o " + Out("d.map"), ErrFile());
+    EXPECT_EQ(r.status, 2);
+    EXPECT_NE(r.err.find("--origin " + origin + " for point cloud '" + In("diag.xyz") +
+                         "' leaves no point in the grid: the points span x [0, 1] and y [0, 1] m"),
+              std::string::npos)
+        << r.err;
+    EXPECT_FALSE(fs::exists(Out("d.map")));
+  }
+  const RunResult ok = RunCli(In("diag.xyz") + " --origin=-1,-1 -o " + Out("d.map"), ErrFile());
+  EXPECT_EQ(ok.status, 0) << ok.err;
+}
+
+TEST_F(MapCliTest, OversizedGridAndFarPointsNameTheCloud) {
+  Write("wide.xyz", "0 0 0\n150 150 0\n");
+  const RunResult wide = RunCli(In("wide.xyz") + " -o " + Out("w.map"), ErrFile());
+  EXPECT_EQ(wide.status, 1);
+  EXPECT_NE(wide.err.find("a map of point cloud '" + In("wide.xyz") +
+                          "', whose points span 150 m x 150 m, at resolution 0.01 m would have "
+                          "15001 x 15001 = 225030001 cells"),
+            std::string::npos)
+      << wide.err;
+  EXPECT_NE(wide.err.find("crop the cloud (--crop) or use a coarser resolution"),
+            std::string::npos);
+  Write("far.xyz", "0 0 0\n1 1 0\n0.5 0.5 1e200\n");
+  const RunResult far = RunCli(In("far.xyz") + " -o " + Out("f.map"), ErrFile());
+  EXPECT_EQ(far.status, 1);
+  EXPECT_EQ(far.err, "foothold: error: point cloud '" + In("far.xyz") +
+                         "' has point 2 with z = 1.0000000000000001e+200 m, beyond the coordinate "
+                         "limit of +-1000000 m (a unit or a corrupt value?)\n");
+  EXPECT_TRUE(fs::is_empty(dir_ / "out"));
+}
+
 }  // namespace
 }  // namespace foothold

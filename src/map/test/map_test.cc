@@ -233,7 +233,7 @@ TEST(MapIo, EveryCorruptionIsRejectedNamingTheFile) {
     PutLE<std::uint32_t>(b, 16, static_cast<std::uint32_t>(map.cols() + 1));
     PutLE<std::uint64_t>(b, 56, n + static_cast<std::uint64_t>(map.rows()));
   });
-  with("huge grid", "supported", [](std::string& b) {
+  with("huge grid", "more than the limit of 50000000 cells", [](std::string& b) {
     PutLE<std::uint32_t>(b, 16, 100000);
     PutLE<std::uint32_t>(b, 20, 100000);
     PutLE<std::uint64_t>(b, 56, 10000000000ull);
@@ -560,6 +560,97 @@ TEST(BuildElevationMap, RealClouds) {
     const std::string path = ScratchPath("real.map");
     SaveElevationMap(path, r.map);
     ExpectSameMap(r.map, LoadElevationMap(path));
+  }
+}
+
+TEST(BuildElevationMap, GridOverTheLimitIsRejectedBeforeAllocating) {
+  // Two points 150 m apart at 1 cm: 15001 x 15001 = 2.25e8 cells, 40 GB with the features.
+  PointCloud cloud;
+  cloud.points = {{0.0, 0.0, 0.0}, {150.0, 150.0, 0.0}};
+  try {
+    BuildElevationMap(cloud, MapOptions{});
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "a map of points, whose points span 150 m x 150 m, at resolution 0.01 m would have "
+              "15001 x 15001 = 225030001 cells (39.6 GB with its features), more than the "
+              "limit of 50000000 cells; crop the cloud (--crop) or use a coarser resolution");
+  }
+  // The same extent at 10 cm is fine; the largest real map (50 m x 50 m at 1 cm) fits.
+  MapOptions coarse;
+  coarse.resolution_m = 0.1;
+  EXPECT_EQ(BuildElevationMap(cloud, coarse).map.geometry().cell_count(), 1501u * 1501u);
+  EXPECT_GE(kMaxMapCells, 5001u * 5001u);
+  EXPECT_EQ(kMapBytesPerCell, 176u);
+  ExpectInputError([&] { RequireGridWithinLimit(7072, 7071, 70.7, 70.7, 0.01, "cloud 'c.pcd'"); },
+                   "cloud 'c.pcd'", "just over");
+  EXPECT_NO_THROW(RequireGridWithinLimit(7071, 7071, 70.7, 70.7, 0.01, "c"));
+}
+
+TEST(BuildElevationMap, NonRepresentableCoordinatesNameThePoint) {
+  PointCloud cloud;
+  cloud.points = {{0.0, 0.0, 0.0}, {1.0, 1.0, 0.1}, {0.5, 0.5, 1e200}};
+  ExpectInputError([&] { BuildElevationMap(cloud, MapOptions{}); },
+                   "points has a point beyond the coordinate limit of +-1e6 m "
+                   "(kMaxPointCoordinateM): (0.5, 0.5, 1.0000000000000001e+200) at index 2",
+                   "1e200");
+}
+
+TEST(BuildElevationMap, OriginThatLeavesNoPointIsNamed) {
+  // Points at (0, 1) and (1, 0): the origin (0.5, 0.5) lies inside their box, yet no point has
+  // both x >= 0.5 and y >= 0.5.
+  PointCloud cloud;
+  cloud.points = {{0.0, 1.0, 0.0}, {1.0, 0.0, 0.0}};
+  MapOptions o;
+  o.origin = Eigen::Vector2d(0.5, 0.5);
+  ExpectInputError([&] { BuildElevationMap(cloud, o, "point cloud 'c.xyz'"); },
+                   "map option origin (0.5, 0.5) for point cloud 'c.xyz' leaves no point in the "
+                   "grid: the points span x [0, 1] and y [0, 1] m",
+                   "diagonal");
+  o.origin = Eigen::Vector2d(0.0, 0.0);
+  EXPECT_EQ(BuildElevationMap(cloud, o).stats.points_used, 2u);
+  const auto extent = ComputeCroppedExtent(cloud, std::nullopt, Eigen::Vector2d(0.5, 0.5));
+  ASSERT_TRUE(extent.has_value());
+  EXPECT_EQ(extent->kept, 2u);
+  EXPECT_EQ(extent->at_or_above_origin, 0u);
+  EXPECT_FALSE(MapOriginProblem({0.0, 0.0}, extent->bounds, 2).has_value());
+  EXPECT_TRUE(MapOriginProblem({0.0, 1.5}, extent->bounds, 2).has_value());
+}
+
+TEST(MapIo, LyingHeaderIsOneErrorBeforeAnyAllocation) {
+  // A 64-byte file whose header claims 7000 x 7000 cells (4.1 GB of body): rejected from the file
+  // size; and one that claims 60000 x 60000 from the limit. Neither allocates the grid.
+  const ElevationMap map = StepMap(0.02).map;
+  const std::string good_path = ScratchPath("lying_good.map");
+  SaveElevationMap(good_path, map);
+  const std::string header = ReadBytes(good_path).substr(0, 64);
+  const std::string path = ScratchPath("lying.map");
+  struct Case {
+    std::uint32_t cols, rows;
+    std::string message;
+  };
+  const std::vector<Case> cases = {
+      {7000, 7000,
+       "map file '" + path +
+           "' is truncated: a 7000 x 7000 map takes 4116000064 bytes but the file has 64"},
+      {60000, 60000,
+       "map file '" + path +
+           "' declares a grid of 60000 x 60000 = 3600000000 cells in its header, more than the "
+           "limit of 50000000 cells (a corrupt header, or a map too large to load; its file has "
+           "64 bytes)"},
+  };
+  for (const Case& c : cases) {
+    std::string bytes = header;
+    PutLE<std::uint32_t>(bytes, 16, c.cols);
+    PutLE<std::uint32_t>(bytes, 20, c.rows);
+    PutLE<std::uint64_t>(bytes, 56, std::uint64_t{c.cols} * c.rows);
+    std::ofstream(path, std::ios::binary).write(bytes.data(), 64);
+    try {
+      LoadElevationMap(path);
+      ADD_FAILURE() << c.cols << " accepted";
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()), c.message);
+    }
   }
 }
 

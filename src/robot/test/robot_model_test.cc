@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -180,6 +181,40 @@ TEST(RobotModelTest, LoadErrorsNameKeyAndFile) {
   msg = ErrorOf([&] { LoadRobotModel(eq2); });
   EXPECT_NE(msg.find(eq2), std::string::npos) << msg;
   EXPECT_NE(msg.find("Eq. 2"), std::string::npos) << msg;
+}
+
+TEST(RobotModelTest, ImplausibleLengthsAndAnglesAreRejectedNamingTheField) {
+  const char* lengths[] = {"a", "b", "c", "d", "e", "d_l", "d_r", "delta_b", "body_height",
+                           "foot_radius"};
+  for (const char* name : lengths) {
+    SCOPED_TRACE(name);
+    const std::string path = WriteScratch("implausible.json", std::string("{\"") + name + "\": 1e6}");
+    const std::string message = ErrorOf([&] { LoadRobotModel(path); });
+    // d_l and d_r may trip Eq. 2 first; every other field is named by its own limit.
+    if (std::string(name) == "d_l") {
+      EXPECT_NE(message.find("d_l"), std::string::npos) << message;
+      continue;
+    }
+    EXPECT_EQ(message, "robot model file '" + path + "': robot model: " + name +
+                           " must be a positive length of at most 5 m, got 1000000");
+  }
+  RobotModel m;
+  m.a = kMaxRobotLengthM;
+  EXPECT_NO_THROW(m.Validate());
+  m.a = 5.000001;
+  EXPECT_NE(ErrorOf([&] { m.Validate(); }).find("a must be a positive length of at most 5 m"),
+            std::string::npos);
+  m = RobotModel{};
+  m.alpha_deg = {-400.0, 31.0};
+  EXPECT_EQ(ErrorOf([&] { m.Validate(); }),
+            "robot model: joint range alpha_deg needs min < max inside [-360, 360] deg spanning "
+            "less than 360 deg, got [-400, 31]");
+  m = RobotModel{};
+  m.gamma_deg = {80.0, 1e9};
+  EXPECT_NE(ErrorOf([&] { m.Validate(); }).find("gamma_deg"), std::string::npos);
+  m = RobotModel{};
+  m.beta_deg = {NAN, 10.0};
+  EXPECT_NE(ErrorOf([&] { m.Validate(); }).find("beta_deg"), std::string::npos);
 }
 
 }  // namespace

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "foothold/core/error.h"
 #include "foothold/features/feature_map.h"
@@ -215,6 +217,106 @@ TEST(Select, RobotOffTheMapIsAnError) {
   bad.curvature_limit = -1.0;
   EXPECT_THROW(SelectFootholds(RobotModel::Paper(), map, DistanceOnly(), {{1.5, 1.5}, 0.0}, bad),
                InputError);
+}
+
+// The message of the InputError `f` throws ("" when none).
+template <typename F>
+std::string ErrorOf(F&& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(SelectionOptions, ValuesBeyondTheirLimitsNameTheField) {
+  struct Case {
+    void (*edit)(SelectionOptions&);
+    std::string message;
+  };
+  const std::vector<Case> cases = {
+      {[](SelectionOptions& o) { o.side_m = 1e6; },
+       "selection option side_m = 1e+06 must be a number of metres in [0, 1]"},
+      {[](SelectionOptions& o) { o.ahead_m = 1.5; },
+       "selection option ahead_m = 1.5 must be a number of metres in [0, 1]"},
+      {[](SelectionOptions& o) { o.behind_m = -0.1; },
+       "selection option behind_m = -0.1 must be a number of metres in [0, 1]"},
+      {[](SelectionOptions& o) { o.behind_m = NAN; },
+       "selection option behind_m = nan must be a number of metres in [0, 1]"},
+      {[](SelectionOptions& o) { o.average_radius_m = 1e6; },
+       "selection option average_radius_m = 1e+06 must be a number of metres in [0, 1]"},
+      {[](SelectionOptions& o) { o.features.radii_m[1] = 2.0; },
+       "selection option features.radii_m = 2 must be a number of metres in [0, 1]"},
+      {[](SelectionOptions& o) { o.curvature_limit = 0.0; },
+       "selection option curvature_limit = 0 must be a positive number"},
+      {[](SelectionOptions& o) { o.body_z_W = INFINITY; },
+       "selection option body_z_W = inf must be a finite height in metres"},
+  };
+  for (const Case& c : cases) {
+    SelectionOptions o;
+    c.edit(o);
+    EXPECT_EQ(ErrorOf([&] { o.Validate(); }), c.message);
+  }
+  SelectionOptions largest;
+  largest.ahead_m = largest.behind_m = largest.side_m = kMaxRegionExtentM;
+  largest.average_radius_m = kMaxSelectionRadiusM;
+  EXPECT_NO_THROW(largest.Validate());
+}
+
+TEST(Select, NonFinitePoseIsNamedNotOffTheMap) {
+  const auto flat = MakeFlatTerrain(0.0);
+  const ElevationMap map = MapOf(*flat);
+  const std::string message =
+      ErrorOf([&] { SelectFootholds(RobotModel::Paper(), map, DistanceOnly(), {{1.5, 1.5}, NAN}); });
+  EXPECT_EQ(message, "selection pose: centre (1.5, 1.5) m and heading nan rad must be finite");
+}
+
+TEST(Select, RegionTooLargeForTheMapResolutionIsAnError) {
+  // A 1 mm map: the largest options give 2003 x 2003 region cells; circles of 1 m are 2001^2.
+  GridGeometry fine;
+  fine.resolution = 0.001;
+  fine.cols = fine.rows = 100;
+  SelectionOptions o;
+  o.ahead_m = o.behind_m = o.side_m = 1.0;
+  EXPECT_EQ(ErrorOf([&] { CandidateRegionCells(fine, {0.05, 0.05}, 0.0, o); }),
+            "the candidate region (ahead 1 m, behind 1 m, side 1 m) on a map of resolution 0.001 m "
+            "would have 4.012e+06 cells, more than the limit of 1e+06; use smaller selection "
+            "options or a coarser map");
+  SelectionOptions wide_circle;
+  wide_circle.average_radius_m = 1.0;
+  EXPECT_NE(ErrorOf([&] { RequireRegionWithinLimits(fine, 0.0, wide_circle); })
+                .find("would need circles of radius 1 m over 4.004e+06 cells"),
+            std::string::npos);
+  // At 1 cm the largest region with the largest circle is too much work, the defaults are not.
+  GridGeometry cm = fine;
+  cm.resolution = 0.01;
+  o.average_radius_m = 1.0;
+  EXPECT_NE(ErrorOf([&] { RequireRegionWithinLimits(cm, 0.3, o); }).find("cell sums"),
+            std::string::npos);
+  EXPECT_NO_THROW(RequireRegionWithinLimits(cm, 0.3, SelectionOptions{}));
+  // The line mode: samples at a quarter cell.
+  SelectionOptions line;
+  line.mode = SelectionMode::kLine;
+  line.ahead_m = line.behind_m = 1.0;
+  GridGeometry micro = fine;
+  micro.resolution = 1e-6;
+  EXPECT_NE(ErrorOf([&] { CandidateRegionCells(micro, {0.0, 0.0}, 0.0, line); })
+                .find("would have 8e+06 cells"),
+            std::string::npos);
+}
+
+TEST(Select, HugeRobotOnAFineMapFinishes) {
+  // A valid 5 m robot over a 1 cm map: the trunk sampling stays bounded (it used to scan 2a x 2b
+  // at the map's spacing, hanging for a = 1e6).
+  const auto flat = MakeFlatTerrain(0.0);
+  const ElevationMap map = MapOf(*flat);
+  RobotModel big = RobotModel::Paper();
+  big.a = 5.0;
+  big.b = 5.0;
+  big.Validate();
+  const double z = BodyHeightOverMap(big, map, {{1.5, 1.5}, 0.3});
+  EXPECT_NEAR(z, big.body_height, 1e-3);
 }
 
 }  // namespace

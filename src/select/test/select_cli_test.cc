@@ -2,9 +2,11 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "foothold/cost/cost_weights.h"
 #include "foothold/map/map_io.h"
@@ -93,10 +95,10 @@ TEST(SelectCli, CheckLegsJsonReportsTheCheckPerLeg) {
 }
 
 TEST(SelectCli, BadStanceTravelNamesTheOption) {
-  // Exit status 1 for a bad value, 2 for one that is no number (a command-line syntax error).
-  for (const auto& [bad, status] : {std::pair<std::string, int>{"--stance-travel=-0.1", 1},
-                                    {"--stance-travel nan", 1},
-                                    {"--stance-travel inf", 1},
+  // Exit status 2 for a bad option value, as for one that is no number.
+  for (const auto& [bad, status] : {std::pair<std::string, int>{"--stance-travel=-0.1", 2},
+                                    {"--stance-travel nan", 2},
+                                    {"--stance-travel inf", 2},
                                     {"--stance-travel abc", 2}}) {
     const CliRun r = RunCli(SelectArgs() + " --check-legs " + bad);
     EXPECT_EQ(r.status, status) << bad;
@@ -106,9 +108,69 @@ TEST(SelectCli, BadStanceTravelNamesTheOption) {
   const CliRun negative = RunCli(SelectArgs() + " --check-legs --stance-travel=-0.1");
   EXPECT_NE(negative.err.find("-0.1"), std::string::npos) << negative.err;
   const CliRun without = RunCli(SelectArgs() + " --stance-travel 0.1");
-  EXPECT_EQ(without.status, 1);
+  EXPECT_EQ(without.status, 2);
   EXPECT_NE(without.err.find("--stance-travel needs --check-legs"), std::string::npos)
       << without.err;
+}
+
+TEST(SelectCli, OptionValuesBeyondTheirLimitsExit2NamingTheOption) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"--side 1e6", "--side: '1e6' is not a finite number in [0, 1]"},
+      {"--ahead 2", "--ahead: '2' is not a finite number in [0, 1]"},
+      {"--behind nan", "--behind: 'nan' is not a finite number in [0, 1]"},
+      {"--side=-0.1", "--side: '-0.1' is not a finite number in [0, 1]"},
+      {"--average-radius 1e6", "--average-radius: '1e6' is not a finite number in [0, 1]"},
+      {"--curvature-limit 0", "--curvature-limit: '0' is not a finite number > 0"},
+  };
+  for (const auto& [option, message] : cases) {
+    SCOPED_TRACE(option);
+    const CliRun r = RunCli(SelectArgs() + " " + option);
+    EXPECT_EQ(r.status, 2);
+    EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+    EXPECT_TRUE(r.out.empty());
+  }
+  // --heading is replaced in SelectArgs' position: a later --heading is a second value.
+  for (const std::string heading : {"nan", "inf", "-inf"}) {
+    const CliRun r = RunCli("select '" + RiserFiles().map + "' --center 1.5,1.0 --heading " +
+                            heading + " --weights '" + RiserFiles().weights + "'");
+    EXPECT_EQ(r.status, 2) << heading;
+    EXPECT_NE(r.err.find("--heading: '" + heading + "' is not a finite number"),
+              std::string::npos)
+        << r.err;
+    EXPECT_EQ(r.err.find("off the map"), std::string::npos) << r.err;
+  }
+  EXPECT_EQ(RunCli(SelectArgs() + " --side 1 --ahead 1 --behind 1 --json").status, 0);
+}
+
+TEST(SelectCli, PngOverAnInputIsRefused) {
+  const std::string copy = ScratchPath("select_cli_png_copy.map");
+  std::filesystem::copy_file(RiserFiles().map, copy,
+                             std::filesystem::copy_options::overwrite_existing);
+  const auto size = std::filesystem::file_size(copy);
+  const CliRun r = RunCli("select '" + copy + "' --center 1.5,1.0 --heading 0 --png '" + copy + "'");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--png '" + copy + "' is the same file as MAP '" + copy + "'"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(std::filesystem::file_size(copy), size);
+  const CliRun w = RunCli(SelectArgs() + " --png '" + RiserFiles().weights + "'");
+  EXPECT_EQ(w.status, 2);
+  EXPECT_NE(w.err.find("is the same file as --weights"), std::string::npos) << w.err;
+}
+
+TEST(SelectCli, ImplausibleRobotModelNamesTheFileAndField) {
+  // a = 1e6 used to pass validation and make select scan a 2e6 m trunk at 1 cm (a hang).
+  const std::string robot = ScratchPath("select_cli_huge_robot.json");
+  {
+    std::ofstream out(robot);
+    out << "{\"a\": 1e6}";
+  }
+  const CliRun r = RunCli(SelectArgs() + " --robot '" + robot + "'");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("robot model file '" + robot +
+                       "': robot model: a must be a positive length of at most 5 m, got 1000000"),
+            std::string::npos)
+      << r.err;
 }
 
 }  // namespace
