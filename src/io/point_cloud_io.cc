@@ -25,9 +25,9 @@ void RequireRepresentable(const Eigen::Vector3d& p, std::size_t index, const std
     if (!std::isfinite(p[axis]) || std::abs(p[axis]) <= kMaxPointCoordinateM) continue;
     std::ostringstream out;
     out.precision(17);
-    out << "has point " << index << " with " << "xyz"[axis] << " = " << p[axis]
-        << " m, beyond the coordinate limit of +-" << kMaxPointCoordinateM
-        << " m (a unit or a corrupt value?)";
+    out << "has point " << index << " with "
+        << "xyz"[axis] << " = " << p[axis] << " m, beyond the coordinate limit of +-"
+        << kMaxPointCoordinateM << " m (a unit or a corrupt value?)";
     internal::ThrowCloudError(path, out.str());
   }
 }

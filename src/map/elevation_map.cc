@@ -181,8 +181,8 @@ void RequireGridWithinLimit(double cols, double rows, double span_x_m, double sp
   throw InputError(out.str());
 }
 
-std::optional<std::string> MapOriginProblem(const Eigen::Vector2d& origin, const CloudBounds& bounds,
-                                            std::size_t points_in_grid) {
+std::optional<std::string> MapOriginProblem(const Eigen::Vector2d& origin,
+                                            const CloudBounds& bounds, std::size_t points_in_grid) {
   if (points_in_grid > 0 && origin.x() <= bounds.max.x() && origin.y() <= bounds.max.y()) {
     return std::nullopt;
   }

@@ -252,8 +252,10 @@ ElevationMap LoadElevationMap(const std::string& path) {
     throw InputError(what + " declares a grid of " + std::to_string(cols) + " x " +
                      std::to_string(rows) + " = " + std::to_string(product) +
                      " cells in its header, more than the limit of " +
-                     std::to_string(map_format::kMaxCells) + " cells (a corrupt header, or a map "
-                     "too large to load; its file has " + std::to_string(file_bytes) + " bytes)");
+                     std::to_string(map_format::kMaxCells) +
+                     " cells (a corrupt header, or a map "
+                     "too large to load; its file has " +
+                     std::to_string(file_bytes) + " bytes)");
   }
   const std::uint64_t expected_bytes = kHeaderBytes + kBytesPerCell * product;
   if (file_bytes != expected_bytes) {
@@ -287,11 +289,12 @@ ElevationMap LoadElevationMap(const std::string& path) {
       for (std::size_t q = 0; q < count; ++q) take(k0 + q, chunk.data() + q * bytes_per_cell);
     }
   };
-  read_array(kHeaderBytes + 8 * product, 8 * kMomentCount, [&](std::size_t k, const unsigned char* p) {
-    double a[kMomentCount];
-    for (int q = 0; q < kMomentCount; ++q) a[q] = GetF64(p + 8 * q);
-    ArrayToMoments(a, cells[k]);
-  });
+  read_array(kHeaderBytes + 8 * product, 8 * kMomentCount,
+             [&](std::size_t k, const unsigned char* p) {
+               double a[kMomentCount];
+               for (int q = 0; q < kMomentCount; ++q) a[q] = GetF64(p + 8 * q);
+               ArrayToMoments(a, cells[k]);
+             });
   read_array(kHeaderBytes + 80 * product, 4,
              [&](std::size_t k, const unsigned char* p) { cells[k].count = GetU32(p); });
   read_array(kHeaderBytes, 8, [&](std::size_t k, const unsigned char* p) {

@@ -226,7 +226,8 @@ void RequireRegionWithinLimits(const GridGeometry& grid, double heading_rad,
       lo = lo.cwiseMin(c);
       hi = hi.cwiseMax(c);
     }
-    region = (std::ceil((hi.x() - lo.x()) / res) + 3.0) * (std::ceil((hi.y() - lo.y()) / res) + 3.0);
+    region =
+        (std::ceil((hi.x() - lo.x()) / res) + 3.0) * (std::ceil((hi.y() - lo.y()) / res) + 3.0);
   }
   double radius = options.average_radius_m;
   for (const double r : options.features.radii_m) radius = std::max(radius, r);

@@ -140,12 +140,12 @@ struct MapBuildResult {
 };
 
 /// Why grid origin `origin` [m] cannot map points whose bounds are `bounds`, as the end of a
-/// sentence that names the origin ("leaves no point in the grid: ..."), or nullopt when it can: the origin must lie at or
-/// below the maximum x and y of the points, and at least one point must satisfy
-/// x >= origin x and y >= origin y (`points_in_grid` of them do). The text gives the points'
-/// extent and the origin that keeps them all.
-std::optional<std::string> MapOriginProblem(const Eigen::Vector2d& origin, const CloudBounds& bounds,
-                                            std::size_t points_in_grid);
+/// sentence that names the origin ("leaves no point in the grid: ..."), or nullopt when it can: the
+/// origin must lie at or below the maximum x and y of the points, and at least one point must
+/// satisfy x >= origin x and y >= origin y (`points_in_grid` of them do). The text gives the
+/// points' extent and the origin that keeps them all.
+std::optional<std::string> MapOriginProblem(const Eigen::Vector2d& origin,
+                                            const CloudBounds& bounds, std::size_t points_in_grid);
 
 /// The points of a cloud that a map keeps (ComputeCroppedExtent).
 struct CroppedExtent {

@@ -37,9 +37,10 @@ void SaveElevationMap(const std::string& path, const ElevationMap& map);
 /// Reads a map written by SaveElevationMap; the result equals the saved map field for field.
 /// Everything is validated: the magic and version, the header's grid size against kMaxCells and
 /// against the file length before anything is allocated (a lying header, a truncated or padded
-/// file is rejected), then the body is read in chunks straight into the map, finite origin, resolution > 0 and z_ref, finite
-/// moments, all-zero moments in empty cells, non-negative squares and local coordinates within
-/// their cell in the others, and every stored elevation equal to the one the moments give.
+/// file is rejected), then the body is read in chunks straight into the map, finite origin,
+/// resolution > 0 and z_ref, finite moments, all-zero moments in empty cells, non-negative squares
+/// and local coordinates within their cell in the others, and every stored elevation equal to the
+/// one the moments give.
 /// @throws InputError (one sentence naming `path`) if the file is missing, a directory,
 ///   unreadable, empty, truncated, or not a valid map file.
 ElevationMap LoadElevationMap(const std::string& path);

@@ -72,7 +72,8 @@ TEST(FileUtil, ShortReadIsAnErrorWithTheByteCounts) {
     ReadExactly(short_stream, 16, "cloud.pcd", "point cloud");
     FAIL() << "short read accepted";
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "point cloud 'cloud.pcd' could not be read completely: got 10 of its 16 bytes");
+    EXPECT_STREQ(e.what(),
+                 "point cloud 'cloud.pcd' could not be read completely: got 10 of its 16 bytes");
   }
   std::istringstream long_stream(std::string(20, 'x'));
   try {
@@ -113,8 +114,7 @@ TEST(FileUtil, RequireDistinctPathsSeesThroughLinks) {
   fs::create_hard_link(input, hardlink);
   const std::string other = (dir / "other.map").string();
   int rejected = 0;
-  for (const std::string& same :
-       {input, symlink, hardlink, (dir / "." / "in.pcd").string()}) {
+  for (const std::string& same : {input, symlink, hardlink, (dir / "." / "in.pcd").string()}) {
     try {
       RequireDistinctPaths(same, "-o", input, "CLOUD");
       ADD_FAILURE() << same << " accepted";

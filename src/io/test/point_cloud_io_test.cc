@@ -714,12 +714,10 @@ TEST_F(PointCloudIoTest, CoordinatesBeyondTheLimitNameThePointAndValue) {
   const std::string xyz = WriteBytes("far.xyz", "0 0 0\n1 2 3\n0.5 0.5 1e200\n");
   ExpectReadError(xyz, "point 2 with z = 1.0000000000000001e+200 m");
   ExpectReadError(xyz, "coordinate limit of +-1000000 m");
-  const std::string pcd = WriteBytes(
-      "far.pcd", PcdHeader("x y z", "8 8 8", "F F F", 2, "binary") +
-                     Bytes<double>({0.0, 0.0, 0.0, -2e6, 0.0, 0.0}));
+  const std::string pcd = WriteBytes("far.pcd", PcdHeader("x y z", "8 8 8", "F F F", 2, "binary") +
+                                                    Bytes<double>({0.0, 0.0, 0.0, -2e6, 0.0, 0.0}));
   ExpectReadError(pcd, "point 1 with x = -2000000 m");
-  const std::string ply =
-      WriteBytes("far.ply", PlyHeader("ascii", 1, kFloatXyz) + "0 1e7 0\n");
+  const std::string ply = WriteBytes("far.ply", PlyHeader("ascii", 1, kFloatXyz) + "0 1e7 0\n");
   ExpectReadError(ply, "point 0 with y = 10000000 m");
   // At the limit is fine, and non-finite values are still dropped and counted, not rejected.
   const CloudReadResult edge =

@@ -184,11 +184,12 @@ TEST(RobotModelTest, LoadErrorsNameKeyAndFile) {
 }
 
 TEST(RobotModelTest, ImplausibleLengthsAndAnglesAreRejectedNamingTheField) {
-  const char* lengths[] = {"a", "b", "c", "d", "e", "d_l", "d_r", "delta_b", "body_height",
-                           "foot_radius"};
+  const char* lengths[] = {"a",   "b",   "c",       "d",           "e",
+                           "d_l", "d_r", "delta_b", "body_height", "foot_radius"};
   for (const char* name : lengths) {
     SCOPED_TRACE(name);
-    const std::string path = WriteScratch("implausible.json", std::string("{\"") + name + "\": 1e6}");
+    const std::string path =
+        WriteScratch("implausible.json", std::string("{\"") + name + "\": 1e6}");
     const std::string message = ErrorOf([&] { LoadRobotModel(path); });
     // d_l and d_r may trip Eq. 2 first; every other field is named by its own limit.
     if (std::string(name) == "d_l") {

@@ -267,8 +267,9 @@ TEST(SelectionOptions, ValuesBeyondTheirLimitsNameTheField) {
 TEST(Select, NonFinitePoseIsNamedNotOffTheMap) {
   const auto flat = MakeFlatTerrain(0.0);
   const ElevationMap map = MapOf(*flat);
-  const std::string message =
-      ErrorOf([&] { SelectFootholds(RobotModel::Paper(), map, DistanceOnly(), {{1.5, 1.5}, NAN}); });
+  const std::string message = ErrorOf([&] {
+    SelectFootholds(RobotModel::Paper(), map, DistanceOnly(), {{1.5, 1.5}, NAN});
+  });
   EXPECT_EQ(message, "selection pose: centre (1.5, 1.5) m and heading nan rad must be finite");
 }
 
@@ -279,14 +280,17 @@ TEST(Select, RegionTooLargeForTheMapResolutionIsAnError) {
   fine.cols = fine.rows = 100;
   SelectionOptions o;
   o.ahead_m = o.behind_m = o.side_m = 1.0;
-  EXPECT_EQ(ErrorOf([&] { CandidateRegionCells(fine, {0.05, 0.05}, 0.0, o); }),
+  EXPECT_EQ(ErrorOf([&] {
+              CandidateRegionCells(fine, {0.05, 0.05}, 0.0, o);
+            }),
             "the candidate region (ahead 1 m, behind 1 m, side 1 m) on a map of resolution 0.001 m "
             "would have 4.012e+06 cells, more than the limit of 1e+06; use smaller selection "
             "options or a coarser map");
   SelectionOptions wide_circle;
   wide_circle.average_radius_m = 1.0;
-  EXPECT_NE(ErrorOf([&] { RequireRegionWithinLimits(fine, 0.0, wide_circle); })
-                .find("would need circles of radius 1 m over 4.004e+06 cells"),
+  EXPECT_NE(ErrorOf([&] {
+              RequireRegionWithinLimits(fine, 0.0, wide_circle);
+            }).find("would need circles of radius 1 m over 4.004e+06 cells"),
             std::string::npos);
   // At 1 cm the largest region with the largest circle is too much work, the defaults are not.
   GridGeometry cm = fine;
@@ -301,8 +305,9 @@ TEST(Select, RegionTooLargeForTheMapResolutionIsAnError) {
   line.ahead_m = line.behind_m = 1.0;
   GridGeometry micro = fine;
   micro.resolution = 1e-6;
-  EXPECT_NE(ErrorOf([&] { CandidateRegionCells(micro, {0.0, 0.0}, 0.0, line); })
-                .find("would have 8e+06 cells"),
+  EXPECT_NE(ErrorOf([&] {
+              CandidateRegionCells(micro, {0.0, 0.0}, 0.0, line);
+            }).find("would have 8e+06 cells"),
             std::string::npos);
 }
 

@@ -134,8 +134,7 @@ TEST(SelectCli, OptionValuesBeyondTheirLimitsExit2NamingTheOption) {
     const CliRun r = RunCli("select '" + RiserFiles().map + "' --center 1.5,1.0 --heading " +
                             heading + " --weights '" + RiserFiles().weights + "'");
     EXPECT_EQ(r.status, 2) << heading;
-    EXPECT_NE(r.err.find("--heading: '" + heading + "' is not a finite number"),
-              std::string::npos)
+    EXPECT_NE(r.err.find("--heading: '" + heading + "' is not a finite number"), std::string::npos)
         << r.err;
     EXPECT_EQ(r.err.find("off the map"), std::string::npos) << r.err;
   }
@@ -147,7 +146,8 @@ TEST(SelectCli, PngOverAnInputIsRefused) {
   std::filesystem::copy_file(RiserFiles().map, copy,
                              std::filesystem::copy_options::overwrite_existing);
   const auto size = std::filesystem::file_size(copy);
-  const CliRun r = RunCli("select '" + copy + "' --center 1.5,1.0 --heading 0 --png '" + copy + "'");
+  const CliRun r =
+      RunCli("select '" + copy + "' --center 1.5,1.0 --heading 0 --png '" + copy + "'");
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("--png '" + copy + "' is the same file as MAP '" + copy + "'"),
             std::string::npos)
