@@ -23,10 +23,12 @@ constexpr const char* kSupportedExtensions = ".pcd, .ply, .xyz, .txt, .csv";
 void RequireRepresentable(const Eigen::Vector3d& p, std::size_t index, const std::string& path) {
   for (int axis = 0; axis < 3; ++axis) {
     if (!std::isfinite(p[axis]) || std::abs(p[axis]) <= kMaxPointCoordinateM) continue;
+    std::string value;
+    internal::AppendShortest(value, p[axis]);
     std::ostringstream out;
-    out.precision(17);
+    out.precision(17);  // the limit as 1000000
     out << "has point " << index << " with "
-        << "xyz"[axis] << " = " << p[axis] << " m, beyond the coordinate limit of +-"
+        << "xyz"[axis] << " = " << value << " m, beyond the coordinate limit of +-"
         << kMaxPointCoordinateM << " m (a unit or a corrupt value?)";
     internal::ThrowCloudError(path, out.str());
   }
@@ -94,6 +96,7 @@ void WritePointCloud(const std::string& path, const PointCloud& cloud, bool asci
                      "empty cloud");
   }
   for (std::size_t i = 0; i < cloud.size(); ++i) {
+    RequireRepresentable(cloud.points[i], i, path);  // what ReadPointCloud would reject
     if (!cloud.points[i].allFinite()) {
       const Eigen::Vector3d& p = cloud.points[i];
       throw InputError("output point cloud '" + path + "' would hold the non-finite point " +

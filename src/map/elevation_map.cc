@@ -1,6 +1,7 @@
 #include "foothold/map/elevation_map.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -23,6 +24,13 @@ inline bool CellOf(const GridGeometry& g, double x, double y, int& i, int& j) {
   i = static_cast<int>(u);
   j = static_cast<int>(v);
   return true;
+}
+
+// The shortest text that reads back as `v` (std::to_chars), for values in messages.
+std::string Shortest(double v) {
+  char buffer[32];
+  const auto [end, ec] = std::to_chars(buffer, buffer + sizeof(buffer), v);
+  return ec == std::errc() ? std::string(buffer, end) : std::string("?");
 }
 
 // True when p lies in the closed crop box xmin, xmax, ymin, ymax, zmin, zmax (MapOptions::crop).
@@ -203,9 +211,8 @@ std::optional<CroppedExtent> ComputeCroppedExtent(const PointCloud& cloud,
   const auto bad_point = [&](std::size_t k, const char* problem) {
     const Eigen::Vector3d& p = cloud.points[k];
     std::ostringstream out;
-    out.precision(17);
-    out << what << " has " << problem << " (" << p.x() << ", " << p.y() << ", " << p.z()
-        << ") at index " << k;
+    out << what << " has " << problem << " (" << Shortest(p.x()) << ", " << Shortest(p.y()) << ", "
+        << Shortest(p.z()) << ") at index " << k;
     throw InputError(out.str());
   };
   const double inf = std::numeric_limits<double>::infinity();

@@ -66,7 +66,7 @@ CloudReadResult ReadPointCloud(const std::string& path);
 /// round-trips through ReadPointCloud bit-exactly.
 /// The file is written atomically (WriteFileAtomically): on failure no partial file is left.
 /// @throws InputError naming `path` for an unknown extension, an empty cloud, a non-finite
-///   point (the message gives its index) or an I/O failure.
+///   point or one beyond kMaxPointCoordinateM (the message gives its index), or an I/O failure.
 void WritePointCloud(const std::string& path, const PointCloud& cloud, bool ascii = false);
 
 }  // namespace foothold

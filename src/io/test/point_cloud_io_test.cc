@@ -237,10 +237,11 @@ PointCloud TrickyCloud() {
   std::uniform_real_distribution<double> uniform(-50.0, 50.0);
   for (int i = 0; i < 2000; ++i)
     cloud.points.emplace_back(uniform(rng), uniform(rng), uniform(rng));
-  // Values whose decimal or float forms are lossy: 0.1, one ulp above 1, tiny, huge, -0.
+  // Values whose decimal or float forms are lossy: 0.1, one ulp above 1, tiny, the largest
+  // coordinate (kMaxPointCoordinateM), -0.
   cloud.points.emplace_back(0.1, 1.0 + std::numeric_limits<double>::epsilon(), -0.0);
-  cloud.points.emplace_back(1e-300, 4.9406564584124654e-324, 1.7976931348623157e308);
-  cloud.points.emplace_back(-123456789.123456789, 1.0 / 3.0, 2.0 / 3.0);
+  cloud.points.emplace_back(1e-300, 4.9406564584124654e-324, kMaxPointCoordinateM);
+  cloud.points.emplace_back(-999999.123456789, 1.0 / 3.0, 2.0 / 3.0);
   return cloud;
 }
 
@@ -712,18 +713,28 @@ TEST(LzfTest, RejectsCorruptStreams) {
 TEST_F(PointCloudIoTest, CoordinatesBeyondTheLimitNameThePointAndValue) {
   // 1e200 is finite but beyond kMaxPointCoordinateM; its squares would overflow the map's moments.
   const std::string xyz = WriteBytes("far.xyz", "0 0 0\n1 2 3\n0.5 0.5 1e200\n");
-  ExpectReadError(xyz, "point 2 with z = 1.0000000000000001e+200 m");
+  ExpectReadError(xyz, "point 2 with z = 1e+200 m");
   ExpectReadError(xyz, "coordinate limit of +-1000000 m");
   const std::string pcd = WriteBytes("far.pcd", PcdHeader("x y z", "8 8 8", "F F F", 2, "binary") +
                                                     Bytes<double>({0.0, 0.0, 0.0, -2e6, 0.0, 0.0}));
-  ExpectReadError(pcd, "point 1 with x = -2000000 m");
+  ExpectReadError(pcd, "point 1 with x = -2e+06 m");
   const std::string ply = WriteBytes("far.ply", PlyHeader("ascii", 1, kFloatXyz) + "0 1e7 0\n");
-  ExpectReadError(ply, "point 0 with y = 10000000 m");
+  ExpectReadError(ply, "point 0 with y = 1e+07 m");
   // At the limit is fine, and non-finite values are still dropped and counted, not rejected.
   const CloudReadResult edge =
       ReadPointCloud(WriteBytes("edge.xyz", "1e6 -1e6 1e6\nnan 0 0\n1e999 0 0\n"));
   EXPECT_EQ(edge.cloud.size(), 1u);
   EXPECT_EQ(edge.dropped_nonfinite, 2u);
+  // The writer refuses what the reader would reject.
+  const PointCloud far{{{0.0, 0.0, 0.0}, {0.0, 0.0, 1e200}}};
+  try {
+    WritePointCloud(PathOf("far_out.pcd"), far);
+    ADD_FAILURE() << "wrote a point beyond the limit";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("point 1 with z = 1e+200 m"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_FALSE(fs::exists(PathOf("far_out.pcd")));
 }
 
 TEST_F(PointCloudIoTest, BufferReaderMatchesTheFileReader) {

@@ -225,7 +225,7 @@ TEST_F(MapCliTest, OutputThatIsTheInputIsRefusedAndTheInputKept) {
 
 TEST_F(MapCliTest, OriginThatLeavesNoPointIsAnOptionError) {
   Write("diag.xyz", "0 1 0\n1 0 0\n");
-  for (const std::string& origin : {"0.5,0.5", "5,5"}) {
+  for (const std::string origin : {"0.5,0.5", "5,5"}) {
     SCOPED_TRACE(origin);
     const RunResult r =
         RunCli(In("diag.xyz") + " --origin " + origin + " -o " + Out("d.map"), ErrFile());
@@ -255,7 +255,7 @@ TEST_F(MapCliTest, OversizedGridAndFarPointsNameTheCloud) {
   const RunResult far = RunCli(In("far.xyz") + " -o " + Out("f.map"), ErrFile());
   EXPECT_EQ(far.status, 1);
   EXPECT_EQ(far.err, "foothold: error: point cloud '" + In("far.xyz") +
-                         "' has point 2 with z = 1.0000000000000001e+200 m, beyond the coordinate "
+                         "' has point 2 with z = 1e+200 m, beyond the coordinate "
                          "limit of +-1000000 m (a unit or a corrupt value?)\n");
   EXPECT_TRUE(fs::is_empty(dir_ / "out"));
 }

@@ -592,7 +592,7 @@ TEST(BuildElevationMap, NonRepresentableCoordinatesNameThePoint) {
   cloud.points = {{0.0, 0.0, 0.0}, {1.0, 1.0, 0.1}, {0.5, 0.5, 1e200}};
   ExpectInputError([&] { BuildElevationMap(cloud, MapOptions{}); },
                    "points has a point beyond the coordinate limit of +-1e6 m "
-                   "(kMaxPointCoordinateM): (0.5, 0.5, 1.0000000000000001e+200) at index 2",
+                   "(kMaxPointCoordinateM): (0.5, 0.5, 1e+200) at index 2",
                    "1e200");
 }
 
