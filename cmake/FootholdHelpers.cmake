@@ -22,6 +22,11 @@ function(foothold_warnings target)
   if(FOOTHOLD_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
+  # Sanitizer instrumentation keeps clang from vectorising the loops that ask for it
+  # (#pragma omp simd); that is expected there, not a defect of the code.
+  if(FOOTHOLD_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    target_compile_options(${target} PRIVATE -Wno-pass-failed)
+  endif()
 endfunction()
 
 # foothold_add_test(<name> SOURCES ... DEPS ...)
