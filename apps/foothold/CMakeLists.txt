@@ -21,3 +21,6 @@ target_link_libraries(foothold PRIVATE ${FOOTHOLD_CLI_LIBS} CLI11::CLI11 nlohman
 target_include_directories(foothold PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 foothold_warnings(foothold)
 install(TARGETS foothold RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+foothold_add_test(cli_exit_status_test SOURCES test/cli_exit_status_test.cc
+  DEPS foothold::learn foothold::map foothold::terrain)

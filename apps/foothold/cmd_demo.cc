@@ -13,6 +13,7 @@
 #include "foothold/cost/cost_weights.h"
 #include "foothold/features/feature_map.h"
 #include "foothold/learn/expert/expert_labeling.h"
+#include "foothold/learn/expert/expert_study.h"
 #include "foothold/learn/pairwise_accuracy.h"
 #include "foothold/learn/ranking_svm.h"
 #include "foothold/map/elevation_map.h"
@@ -59,9 +60,10 @@ struct DemoArgs {
   bool json{false};
 };
 
+// Most --groups: 10 times the 1,000 groups per leg of Section 5.2, as for foothold study.
+constexpr int kMaxDemoGroups = kMaxStudyGroupsPerLeg;
+
 int RunDemo(const DemoArgs& args) {
-  if (args.groups < 10)
-    throw InputError("--groups must be at least 10, got " + std::to_string(args.groups));
   std::error_code ec;
   fs::create_directories(args.out, ec);
   if (ec || !fs::is_directory(args.out)) {
@@ -224,10 +226,10 @@ std::function<int()> SetupDemo(CLI::App& app) {
   auto args = std::make_shared<DemoArgs>();
   app.add_option("--out", args->out, "folder for the report, figures and data")
       ->capture_default_str();
-  app.add_option("--groups", args->groups, "expert groups per leg for training")
-      ->capture_default_str();
-  app.add_option("--seed", args->seed, "seed of the terrains, sampling and expert")
-      ->capture_default_str();
+  app.add_option("--groups", args->groups, "expert groups per leg for training, 10 to 10000")
+      ->capture_default_str()
+      ->check(IntRange(10, kMaxDemoGroups));
+  AddSeedOption(app, args->seed, "seed of the terrains, sampling and expert (default 7)");
   app.add_flag("--json", args->json, "print one JSON object");
   return [args] { return RunDemo(*args); };
 }

@@ -10,6 +10,7 @@
 
 #include "command.h"
 #include "foothold/core/error.h"
+#include "foothold/core/file_util.h"
 #include "foothold/core/parse.h"
 #include "foothold/learn/expert/expert_labeling.h"
 #include "foothold/learn/label_group.h"
@@ -30,36 +31,30 @@ struct ExpertCommandOptions {
   bool json = false;
 };
 
-int ParseGroupCount(const std::string& text) {
-  const double v = ParseNumber(text, "--groups");
-  if (!(v >= 1.0 && v <= 1e6) || v != std::floor(v)) {
-    throw InputError(
-        "--groups: the number of groups per leg must be a whole number from 1 to "
-        "1000000, got '" +
-        text + "'");
-  }
-  return static_cast<int>(v);
-}
+// The CLI's limit on --groups: 1,000 times the 1,000 groups per leg of Section 5.2.
+constexpr long long kMaxExpertGroupsPerLeg = 1000000;
 
 ExpertLabelingOptions ParseOptions(const ExpertCommandOptions& o) {
   ExpertLabelingOptions options;
-  options.groups.groups_per_leg = ParseGroupCount(o.groups);
+  options.groups.groups_per_leg =
+      static_cast<int>(ParseWholeNumber(o.groups, "--groups", 1, kMaxExpertGroupsPerLeg));
   options.groups.seed = o.seed;
   options.noise = ParseNumber(o.noise, "--noise");
   if (!(options.noise >= 0.0 && options.noise <= 1.0)) {
-    throw InputError("--noise: the swap probability must lie in [0, 1], got '" + o.noise + "'");
+    throw UsageError("--noise: the swap probability must lie in [0, 1], got '" + o.noise + "'");
   }
-  options.groups.pool = ParseCandidatePool(o.pool, "--pool");
+  options.groups.pool = ParseOptionValue([&] { return ParseCandidatePool(o.pool, "--pool"); });
   const auto range = ParseNumberList(o.heading_range, 2, "--heading-range");
   if (range[0] > range[1] || range[1] - range[0] > 360.0) {
-    throw InputError(
+    throw UsageError(
         "--heading-range: MIN must not exceed MAX and the range must be at most "
         "360 deg wide, got '" +
         o.heading_range + "'");
   }
   options.groups.heading_min_deg = range[0];
   options.groups.heading_max_deg = range[1];
-  options.expert.triangle = ParseSupportTriangleMode(o.triangle, "--triangle");
+  options.expert.triangle =
+      ParseOptionValue([&] { return ParseSupportTriangleMode(o.triangle, "--triangle"); });
   options.map_path = o.map;
   return options;
 }
@@ -67,11 +62,12 @@ ExpertLabelingOptions ParseOptions(const ExpertCommandOptions& o) {
 std::function<int()> SetupExpert(CLI::App& app) {
   auto o = std::make_shared<ExpertCommandOptions>();
   app.add_option("MAP", o->map, "elevation map file (foothold map)")->required();
-  app.add_option("--groups", o->groups, "groups of 4 candidates per leg (Section 5.2 used 1000)")
+  app.add_option("--groups", o->groups,
+                 "groups of 4 candidates per leg, 1 to 1000000 (Section 5.2 used 1000)")
       ->required();
   app.add_option("-o,--output", o->output, "label file to write (JSON Lines, DESIGN.md 5)")
       ->required();
-  app.add_option("--seed", o->seed, "seed of the pose/candidate sampler (default 1)");
+  AddSeedOption(app, o->seed, "seed of the pose/candidate sampler (default 1)");
   app.add_option("--noise", o->noise,
                  "probability P of swapping each adjacent pair of the expert's order, to model "
                  "an inconsistent human (default 0)");
@@ -94,6 +90,8 @@ std::function<int()> SetupExpert(CLI::App& app) {
   return [o]() {
     const auto start = std::chrono::steady_clock::now();
     const ExpertLabelingOptions options = ParseOptions(*o);
+    RequireDistinctPaths(o->output, "-o", o->map, "MAP");
+    if (!o->robot.empty()) RequireDistinctPaths(o->output, "-o", o->robot, "--robot");
     const RobotModel model = RobotFromOption(o->robot);
     const ElevationMap map = LoadElevationMap(o->map);
     ExpertLabelingResult result;

@@ -1,13 +1,13 @@
 // foothold fk / ik / footholds: leg kinematics (Eq. 1, Tables 1-3) and default footholds
 // (Eq. 4-5, Table 6). Angles in degrees, lengths in metres; see docs/ROBOT.md for the frames.
 #include <cmath>
-#include <cstdio>
 #include <iostream>
 #include <memory>
 #include <string>
 
 #include "command.h"
 #include "foothold/core/error.h"
+#include "foothold/core/format.h"
 #include "foothold/core/geometry.h"
 #include "foothold/core/leg.h"
 #include "foothold/core/parse.h"
@@ -20,9 +20,7 @@ namespace foothold::cli {
 namespace {
 
 std::string Fixed(double v, int digits = 6) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.*f", digits, v);
-  return buf;
+  return FormatFixed(v, digits);
 }
 
 nlohmann::json JointsDeg(const JointAngles& q) {
@@ -53,7 +51,7 @@ std::function<int()> SetupFk(CLI::App& app) {
   AddRobotOption(app, o->robot);
   app.add_flag("--json", o->json, "print one JSON object");
   return [o]() {
-    const Leg leg = ParseLegOrThrow(o->leg, "--leg");
+    const Leg leg = ParseOptionValue([&] { return ParseLegOrThrow(o->leg, "--leg"); });
     const auto deg = ParseNumberList(o->joints, 3, "--joints");
     const RobotModel model = RobotFromOption(o->robot);
     const JointAngles q = JointAngles::FromDegrees(deg[0], deg[1], deg[2]);
@@ -97,7 +95,7 @@ std::function<int()> SetupIk(CLI::App& app) {
   app.add_flag("--json", o->json, "print one JSON object");
   app.footer("Exit status 1 when the foot has no solution within the Table 2 limits.");
   return [o]() {
-    const Leg leg = ParseLegOrThrow(o->leg, "--leg");
+    const Leg leg = ParseOptionValue([&] { return ParseLegOrThrow(o->leg, "--leg"); });
     const auto xyz = ParseNumberList(o->foot, 3, "--foot");
     const RobotModel model = RobotFromOption(o->robot);
     const Eigen::Vector3d p_H(xyz[0], xyz[1], xyz[2]);
@@ -155,7 +153,7 @@ std::function<int()> SetupFootholds(CLI::App& app) {
     const double heading_deg = ParseNumber(o->heading, "--heading");
     const double resolution = ParseNumber(o->resolution, "--resolution");
     if (!(resolution > 0.0)) {
-      throw InputError("--resolution: must be a positive cell size in metres, got '" +
+      throw UsageError("--resolution: must be a positive cell size in metres, got '" +
                        o->resolution + "'");
     }
     const auto origin = ParseNumberList(o->origin, 2, "--origin");
@@ -170,7 +168,7 @@ std::function<int()> SetupFootholds(CLI::App& app) {
       const Eigen::Vector2d& f = feet[LegIndex(leg)];
       const Eigen::Vector2d cells = (f - grid.origin) / resolution;
       if (!(std::abs(cells.x()) < 1e9 && std::abs(cells.y()) < 1e9)) {
-        throw InputError("--resolution: the foothold of " + std::string(LegName(leg)) +
+        throw UsageError("--resolution: the foothold of " + std::string(LegName(leg)) +
                          " lies more than 1e9 cells from --origin at resolution '" + o->resolution +
                          "'");
       }

@@ -14,6 +14,7 @@
 
 #include "command.h"
 #include "foothold/core/error.h"
+#include "foothold/core/file_util.h"
 #include "foothold/core/parse.h"
 #include "foothold/label/label_server.h"
 #include "foothold/label/label_session.h"
@@ -78,10 +79,10 @@ std::string DefaultExpertName() {
 LabelSessionOptions ParseOptions(const LabelCommandOptions& o) {
   LabelSessionOptions options;
   options.groups.seed = o.seed;
-  options.groups.pool = ParseCandidatePool(o.pool, "--pool");
+  options.groups.pool = ParseOptionValue([&] { return ParseCandidatePool(o.pool, "--pool"); });
   const auto range = ParseNumberList(o.heading_range, 2, "--heading-range");
   if (range[0] > range[1] || range[1] - range[0] > 360.0) {
-    throw InputError(
+    throw UsageError(
         "--heading-range: MIN must not exceed MAX and the range must be at most 360 deg wide, "
         "got '" +
         o.heading_range + "'");
@@ -89,20 +90,15 @@ LabelSessionOptions ParseOptions(const LabelCommandOptions& o) {
   options.groups.heading_min_deg = range[0];
   options.groups.heading_max_deg = range[1];
   if (!o.groups.empty()) {
-    const double v = ParseNumber(o.groups, "--groups");
-    if (!(v >= 1.0 && v <= 1e6) || v != std::floor(v)) {
-      throw InputError(
-          "--groups: the number of groups to label must be a whole number from 1 to 1000000, "
-          "got '" +
-          o.groups + "'");
-    }
-    options.target_groups = static_cast<int>(v);
+    // A person labels far fewer; the bound keeps the count an int with room to spare.
+    options.target_groups = static_cast<int>(ParseWholeNumber(o.groups, "--groups", 1, 1000000));
   }
-  if (!o.leg.empty()) options.leg = ParseLegOrThrow(o.leg, "--leg");
+  if (!o.leg.empty())
+    options.leg = ParseOptionValue([&] { return ParseLegOrThrow(o.leg, "--leg"); });
   options.expert_name = o.name.empty() ? DefaultExpertName() : o.name;
   options.map_path = o.map;
   options.labels_path = o.output;
-  options.Validate();
+  ParseOptionValue([&] { options.Validate(); });
   return options;
 }
 
@@ -150,11 +146,13 @@ std::function<int()> SetupLabel(CLI::App& app) {
   app.add_option("-o,--output", o->output,
                  "label file (JSON Lines, DESIGN.md 5); an existing one is resumed and appended to")
       ->required();
-  app.add_option("--port", o->port, "TCP port of the page (default 8000; 0: any free port)");
+  app.add_option("--port", o->port,
+                 "TCP port of the page, 0 to 65535 (default 8000; 0: any free port)")
+      ->check(IntRange(0, 65535));
   app.add_option("--host", o->host, "address to listen on (default 127.0.0.1, this machine only)");
-  app.add_option("--seed", o->seed,
-                 "seed of the pose/candidate sampler (default 1; the groups of `foothold expert "
-                 "--seed S`)");
+  AddSeedOption(app, o->seed,
+                "seed of the pose/candidate sampler (default 1; the groups of `foothold expert "
+                "--seed S`)");
   app.add_option("--groups", o->groups,
                  "stop once this many new groups are saved (default: until finish or Ctrl-C)");
   app.add_option("--leg", o->leg, "offer only this leg's groups: LF, RF, LB or RB (default all)");
@@ -179,6 +177,8 @@ std::function<int()> SetupLabel(CLI::App& app) {
   return [o]() {
     const auto start = std::chrono::steady_clock::now();
     const LabelSessionOptions options = ParseOptions(*o);
+    RequireDistinctPaths(o->output, "-o", o->map, "MAP");
+    if (!o->robot.empty()) RequireDistinctPaths(o->output, "-o", o->robot, "--robot");
     RequireWebAssets(o->web_dir);
     const RobotModel model = RobotFromOption(o->robot);
     ElevationMap map = LoadElevationMap(o->map);

@@ -37,18 +37,18 @@ struct ScanCommandOptions {
 
 std::unique_ptr<Terrain> MakeScene(const ScanCommandOptions& o) {
   if (o.scene != "flat" && o.scene != "step" && o.scene != "steps" && o.scene != "rough") {
-    throw InputError("--scene: unknown scene '" + o.scene +
+    throw UsageError("--scene: unknown scene '" + o.scene +
                      "'; expected flat, step, steps or rough");
   }
   if (!o.step_x.empty()) {
     if (o.scene != "step") {
-      throw InputError("--step-x: applies only to --scene step, not to '" + o.scene + "'");
+      throw UsageError("--step-x: applies only to --scene step, not to '" + o.scene + "'");
     }
     StepSpec spec;
     spec.center_W.x() = ParseNumber(o.step_x, "--step-x");
     const double half = 0.5 * spec.depth_m;
     if (spec.center_W.x() - half < spec.extent[0] || spec.center_W.x() + half > spec.extent[1]) {
-      throw InputError("--step-x: the step centred at x = " + o.step_x +
+      throw UsageError("--step-x: the step centred at x = " + o.step_x +
                        " m does not fit in the scene's x range [" + std::to_string(spec.extent[0]) +
                        ", " + std::to_string(spec.extent[1]) + "] m");
     }
@@ -59,7 +59,7 @@ std::unique_ptr<Terrain> MakeScene(const ScanCommandOptions& o) {
 
 double NonNegative(const std::string& text, const char* option) {
   const double v = ParseNumber(text, option);
-  if (v < 0.0) throw InputError(std::string(option) + ": must be >= 0, got '" + text + "'");
+  if (v < 0.0) throw UsageError(std::string(option) + ": must be >= 0, got '" + text + "'");
   return v;
 }
 
@@ -67,12 +67,16 @@ std::function<int()> SetupScan(CLI::App& app) {
   auto o = std::make_shared<ScanCommandOptions>();
   app.add_option("--scene", o->scene, "terrain scene: flat, step, steps or rough")->required();
   app.add_option("-o,--output", o->output, "point cloud to write: .pcd or .ply")->required();
-  CLI::Option* frames = app.add_option("--frames", o->frames,
-                                       "frames per lane (default: one every 0.1 m of the scene)");
-  CLI::Option* lanes = app.add_option(
-      "--lanes", o->lanes, "parallel passes along +x (default: enough to cover the scene's width)");
-  app.add_option("--seed", o->seed, "seed of the sensor noise (default 1)");
-  app.add_option("--scene-seed", o->scene_seed, "seed of the steps and rough scenes (default 7)");
+  app.add_option("--frames", o->frames,
+                 "frames per lane (default: one every 0.1 m of the scene); frames x lanes at "
+                 "most 1000")
+      ->check(IntRange(1, kMaxScanRays / TofCameraParams{}.pixel_count()));
+  app.add_option("--lanes", o->lanes,
+                 "parallel passes along +x (default: enough to cover the scene's width)")
+      ->check(IntRange(1, kMaxScanRays / TofCameraParams{}.pixel_count()));
+  AddSeedOption(app, o->seed, "seed of the sensor noise (default 1)");
+  AddSeedOption(app, o->scene_seed, "seed of the steps and rough scenes (default 7)",
+                "--scene-seed");
   app.add_option("--noise", o->noise,
                  "comma list of noise models: none, range, mixed, dropout, all (default all)");
   app.add_option("--step-x", o->step_x, "x of the step's centre [m] (scene step; default 2.0)");
@@ -86,21 +90,15 @@ std::function<int()> SetupScan(CLI::App& app) {
       "The camera is a SwissRanger SR4000 (176 x 144 pixels, 43.6 x 34.6 deg, 0.1-5 m) at the "
       "front of the trunk, pitched 33 deg down; the trunk moves along +x at 0.62 m in parallel "
       "lanes over the scene. Nothing is written when an error occurs.");
-  return [o, frames, lanes]() {
-    if (frames->count() > 0 && o->frames < 1) {
-      throw InputError("--frames: must be at least 1, got " + std::to_string(o->frames));
-    }
-    if (lanes->count() > 0 && o->lanes < 1) {
-      throw InputError("--lanes: must be at least 1, got " + std::to_string(o->lanes));
-    }
+  return [o]() {
     const std::string extension = LowerExtension(o->output);
     if (extension != ".pcd" && extension != ".ply") {
-      throw InputError("-o: the output '" + o->output +
+      throw UsageError("-o: the output '" + o->output +
                        "' must end in .pcd or .ply (the format is chosen by the extension)");
     }
     const std::unique_ptr<Terrain> terrain = MakeScene(*o);
     TofScanOptions options;
-    options.noise = TofNoiseOptions::Parse(o->noise, "--noise");
+    options.noise = ParseOptionValue([&] { return TofNoiseOptions::Parse(o->noise, "--noise"); });
     options.seed = o->seed;
     options.pose_sigma_m = NonNegative(o->pose_sigma_m, "--pose-sigma");
     options.pose_sigma_deg = NonNegative(o->pose_sigma_deg, "--pose-sigma-deg");
@@ -108,7 +106,12 @@ std::function<int()> SetupScan(CLI::App& app) {
     World world(robot, *terrain);
     const int lane_count =
         o->lanes > 0 ? o->lanes : DefaultScanLanes(*terrain, robot, options.camera);
-    const auto path = DefaultScanPath(*terrain, robot, options.camera, o->frames, lane_count);
+    const int frame_count =
+        o->frames > 0 ? o->frames : DefaultScanFrames(*terrain, robot, options.camera, lane_count);
+    RequireScanWithinLimit(
+        static_cast<double>(frame_count) * lane_count, options.camera.pixel_count(),
+        "--frames " + std::to_string(frame_count) + " x --lanes " + std::to_string(lane_count));
+    const auto path = DefaultScanPath(*terrain, robot, options.camera, frame_count, lane_count);
     const TofScanResult scan = ScanWithTof(world, path, options);
     if (scan.cloud.empty()) {
       throw InputError("--scene " + o->scene + ": the scan measured no point; nothing written");

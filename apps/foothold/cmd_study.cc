@@ -29,16 +29,14 @@ struct StudyArgs {
   bool json{false};
 };
 
-std::vector<std::string> SplitList(const std::string& text) {
-  std::vector<std::string> parts;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t comma = text.find(',', start);
-    parts.push_back(
-        text.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
-    if (comma == std::string::npos) return parts;
-    start = comma + 1;
+// The items of a comma list option, at most kMaxStudyCurvePoints of them.
+std::vector<std::string> CurvePoints(const std::string& text, const char* option) {
+  std::vector<std::string> parts = SplitCommaList(text);
+  if (parts.size() > kMaxStudyCurvePoints) {
+    throw UsageError(std::string(option) + ": " + std::to_string(parts.size()) +
+                     " points, more than the limit of " + std::to_string(kMaxStudyCurvePoints));
   }
+  return parts;
 }
 
 constexpr std::array<Rgb, 4> kLegColors{colors::kBlue, colors::kRed, colors::kGreen,
@@ -81,17 +79,20 @@ std::function<int()> SetupStudy(CLI::App& app) {
   auto args = std::make_shared<StudyArgs>();
   app.add_option("MAP", args->map_path, "elevation map of the training terrain")->required();
   app.add_option("--out", args->out, "folder for the plots and the JSON")->capture_default_str();
-  app.add_option("--seed", args->seed, "seed of the poses, candidates and noise")
-      ->capture_default_str();
+  AddSeedOption(app, args->seed, "seed of the poses, candidates and noise (default 7)");
   app.add_option("--test-groups", args->test_groups, "clean held-out groups per leg")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(IntRange(10, kMaxStudyGroupsPerLeg));
   app.add_option("--group-counts", args->group_counts,
-                 "training groups per leg of the learning curve's points")
+                 "training groups per leg of the learning curve's points, each from 10 to 10000, "
+                 "at most 20 points")
       ->capture_default_str();
-  app.add_option("--noise-levels", args->noise_levels, "expert noise of the noise curve's points")
+  app.add_option("--noise-levels", args->noise_levels,
+                 "expert noise of the noise curve's points, each in [0, 1], at most 20 points")
       ->capture_default_str();
   app.add_option("--noise-groups", args->noise_groups, "training groups per leg of the noise curve")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(IntRange(10, kMaxStudyGroupsPerLeg));
   app.add_option("--robot", args->robot, "robot model file (JSON or YAML); default the paper's");
   app.add_flag("--json", args->json, "print one JSON object");
   app.footer(
@@ -99,9 +100,30 @@ std::function<int()> SetupStudy(CLI::App& app) {
       "1,000 groups labelled with expert noise 0 to 0.3 (noise curve), and scores each on clean "
       "held-out groups. Writes learning_curve.png, noise_curve.png and study.json.");
   return [args] {
-    if (args->test_groups < 10) {
-      throw InputError("--test-groups must be at least 10, got " +
-                       std::to_string(args->test_groups));
+    ExpertStudyOptions options;
+    options.labeling.groups.seed = args->seed;
+    options.labeling.map_path = args->map_path;
+    options.test_groups = args->test_groups;
+    options.noise_curve_groups = args->noise_groups;
+    options.group_counts.clear();
+    for (const std::string& part : CurvePoints(args->group_counts, "--group-counts")) {
+      options.group_counts.push_back(
+          static_cast<int>(ParseWholeNumber(part, "--group-counts", 10, kMaxStudyGroupsPerLeg)));
+    }
+    options.noise_levels.clear();
+    for (const std::string& part : CurvePoints(args->noise_levels, "--noise-levels")) {
+      const double v = ParseNumber(part, "--noise-levels");
+      if (v < 0.0 || v > 1.0) throw UsageError("--noise-levels: '" + part + "' is not in [0, 1]");
+      options.noise_levels.push_back(v);
+    }
+    options.Validate();
+    options.svm.seed = args->seed;
+    const std::vector<std::string> outputs = {(fs::path(args->out) / "learning_curve.png").string(),
+                                              (fs::path(args->out) / "noise_curve.png").string(),
+                                              (fs::path(args->out) / "study.json").string()};
+    for (const std::string& output : outputs) {
+      RequireDistinctPaths(output, "--out", args->map_path, "MAP");
+      if (!args->robot.empty()) RequireDistinctPaths(output, "--out", args->robot, "--robot");
     }
     const RobotModel model = RobotFromOption(args->robot);
     const ElevationMap map = LoadElevationMap(args->map_path);
@@ -110,27 +132,6 @@ std::function<int()> SetupStudy(CLI::App& app) {
     if (ec || !fs::is_directory(args->out)) {
       throw InputError("--out '" + args->out + "' cannot be created as a folder");
     }
-    ExpertStudyOptions options;
-    options.labeling.groups.seed = args->seed;
-    options.labeling.map_path = args->map_path;
-    options.test_groups = args->test_groups;
-    options.noise_curve_groups = args->noise_groups;
-    options.group_counts.clear();
-    for (const std::string& part : SplitList(args->group_counts)) {
-      const double v = ParseNumber(part, "--group-counts");
-      if (v != std::floor(v) || v < 10) {
-        throw InputError("--group-counts: '" + part + "' is not a whole number of at least 10");
-      }
-      options.group_counts.push_back(static_cast<int>(v));
-    }
-    options.noise_levels.clear();
-    for (const std::string& part : SplitList(args->noise_levels)) {
-      const double v = ParseNumber(part, "--noise-levels");
-      if (v < 0.0 || v > 1.0) throw InputError("--noise-levels: '" + part + "' is not in [0, 1]");
-      options.noise_levels.push_back(v);
-    }
-    options.Validate();
-    options.svm.seed = args->seed;
     const ExpertStudyResult result = RunExpertStudy(model, map, options);
     PlotCurve(result.learning_curve, "learning curve (expert noise 0)", "groups per leg", false)
         .SavePng((fs::path(args->out) / "learning_curve.png").string());

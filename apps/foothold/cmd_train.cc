@@ -1,14 +1,19 @@
 // foothold train: learns the per-leg cost weights (Eq. 21) from expert-ordered groups with a
 // ranking SVM and K-fold cross-validation (Section 5.2); see docs/LEARNING.md.
 #include <cstdio>
+#include <iomanip>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "command.h"
 #include "foothold/core/error.h"
+#include "foothold/core/file_util.h"
+#include "foothold/core/format.h"
 #include "foothold/core/leg.h"
 #include "foothold/core/parse.h"
 #include "foothold/cost/cost_weights.h"
@@ -30,48 +35,46 @@ struct TrainOptions {
 // Parses "LF,RB" into legs (no duplicates).
 std::vector<Leg> ParseLegList(const std::string& text) {
   std::vector<Leg> legs;
-  std::size_t start = 0;
-  while (start <= text.size()) {
-    std::size_t end = text.find(',', start);
-    if (end == std::string::npos) end = text.size();
-    const Leg leg = ParseLegOrThrow(text.substr(start, end - start), "--legs");
+  for (const std::string& item : SplitCommaList(text)) {
+    const Leg leg = ParseOptionValue([&] { return ParseLegOrThrow(item, "--legs"); });
     for (Leg seen : legs) {
       if (seen == leg) {
-        throw InputError("--legs: leg " + std::string(LegName(leg)) + " is listed twice in '" +
+        throw UsageError("--legs: leg " + std::string(LegName(leg)) + " is listed twice in '" +
                          text + "'");
       }
     }
     legs.push_back(leg);
-    start = end + 1;
   }
   return legs;
 }
 
-// Parses "0.01,1,100" into a list of C values.
+// Parses "0.01,1,100" into a list of C values, each in [kMinSvmC, kMaxSvmC].
 std::vector<double> ParseCGrid(const std::string& text) {
+  const std::vector<std::string> items = SplitCommaList(text);
+  if (items.size() > kMaxSvmCGridSize) {
+    throw UsageError("--c-grid: " + std::to_string(items.size()) + " values, more than the " +
+                     "limit of " + std::to_string(kMaxSvmCGridSize) + ", in '" + text + "'");
+  }
   std::vector<double> grid;
-  std::size_t start = 0;
-  while (start <= text.size()) {
-    std::size_t end = text.find(',', start);
-    if (end == std::string::npos) end = text.size();
-    const double c = ParseNumber(text.substr(start, end - start), "--c-grid");
-    if (!(c > 0.0)) throw InputError("--c-grid: every C must be > 0, got '" + text + "'");
+  for (const std::string& item : items) {
+    const double c = ParseNumber(item, "--c-grid");
+    if (!(c >= kMinSvmC && c <= kMaxSvmC)) {
+      throw UsageError("--c-grid: every C must lie in [" + FormatFixed(kMinSvmC, 6) + ", " +
+                       FormatFixed(kMaxSvmC, 0) + "], got '" + item + "' in '" + text + "'");
+    }
     grid.push_back(c);
-    start = end + 1;
   }
   return grid;
 }
 
 std::string Percent(double fraction, int digits) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.*f", digits, 100.0 * fraction);
-  return buf;
+  return FormatFixed(100.0 * fraction, digits);
 }
 
 std::string Sci(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.0e", v);
-  return buf;
+  std::ostringstream out;
+  out << std::scientific << std::setprecision(0) << v;
+  return out.str();
 }
 
 // The paper's Table 5 entry of `leg` as printed there.
@@ -89,16 +92,19 @@ std::function<int()> SetupTrain(CLI::App& app) {
   auto o = std::make_shared<TrainOptions>();
   app.add_option("LABELS", o->labels, "label groups, JSON Lines (docs/LEARNING.md)")->required();
   app.add_option("-o,--output", o->output, "weights file to write (JSON)")->required();
-  app.add_option("--folds", o->folds, "K of K-fold cross-validation over groups (default 5)");
+  app.add_option("--folds", o->folds, "K of K-fold cross-validation over groups (default 5)")
+      ->check(CLI::Range(2, std::numeric_limits<int>::max()));
   app.add_option("--legs", o->legs,
                  "legs to train, e.g. LF,RB (default all four; a subset needs --base)");
   app.add_option("--base", o->base,
                  "weights for the legs not trained: a weights file, 'paper' or 'default'");
-  app.add_option("--seed", o->seed, "seed of the fold shuffle (default 1)");
+  AddSeedOption(app, o->seed, "seed of the fold shuffle (default 1)");
   app.add_option("--c-grid", o->c_grid,
-                 "comma-separated C values to cross-validate (default 1e-3,...,1e3 by decades)");
+                 "comma-separated C values to cross-validate, each in [1e-6, 1e4], at most 20 "
+                 "(default 1e-3,...,1e3 by decades)");
   app.add_option("--min-groups", o->min_groups,
-                 "fewest groups a leg may be trained on (default 10)");
+                 "fewest groups a leg may be trained on (default 10)")
+      ->check(CLI::Range(1, std::numeric_limits<int>::max()));
   app.add_flag("--json", o->json, "print one JSON object");
   app.footer(
       "Writes a complete weights file (all four legs). Without --legs every leg is trained and "
@@ -110,8 +116,8 @@ std::function<int()> SetupTrain(CLI::App& app) {
     options.seed = o->seed;
     options.min_groups = o->min_groups;
     if (!o->c_grid.empty()) options.c_grid = ParseCGrid(o->c_grid);
-    if (o->folds < 2)
-      throw InputError("--folds must be at least 2, got " + std::to_string(o->folds));
+    RequireDistinctPaths(o->output, "-o", o->labels, "LABELS");
+    if (!o->base.empty()) RequireDistinctPaths(o->output, "-o", o->base, "--base");
 
     const std::vector<Leg> legs = o->legs.empty()
                                       ? std::vector<Leg>(kAllLegs.begin(), kAllLegs.end())
@@ -125,13 +131,13 @@ std::function<int()> SetupTrain(CLI::App& app) {
           if (!trained.count(leg))
             missing += (missing.empty() ? "" : ", ") + std::string(LegName(leg));
         }
-        throw InputError("--legs " + o->legs + " leaves " + missing +
+        throw UsageError("--legs " + o->legs + " leaves " + missing +
                          " untrained; give --base FILE|paper to supply them (a weights file "
                          "always holds all four legs)");
       }
       weights = LoadWeightsOrPreset(o->base);
     } else if (!o->base.empty()) {
-      throw InputError("--base " + o->base + " is unused: every leg is trained");
+      throw UsageError("--base " + o->base + " is unused: every leg is trained");
     }
 
     const std::vector<LabelGroup> groups = ReadLabelGroups(o->labels);

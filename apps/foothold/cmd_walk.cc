@@ -15,6 +15,7 @@
 #include "command.h"
 #include "foothold/core/error.h"
 #include "foothold/core/file_util.h"
+#include "foothold/core/parse.h"
 #include "foothold/cost/cost_weights.h"
 #include "foothold/walk/experiment.h"
 #include "foothold/walk/walk_figures.h"
@@ -37,24 +38,33 @@ struct WalkCommandOptions {
   bool json{false};
 };
 
+// Limits of --trials and --threads: 1,000 times the 100 trials per strategy of Section 6.2, and
+// more threads than any machine this runs on has cores (each holds its own simulated world).
+constexpr int kMaxWalkTrials = 100000;
+constexpr int kMaxWalkThreads = 256;
+
 // "all", one strategy, or a comma list of distinct strategies (run in the order given).
 std::vector<Strategy> ParseStrategies(const std::string& text) {
   if (text == "all") return {kAllStrategies.begin(), kAllStrategies.end()};
   std::vector<Strategy> out;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t comma = text.find(',', start);
-    const std::string item =
-        text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-    const Strategy s = ParseStrategy(item, "--strategy");
+  for (const std::string& item : SplitCommaList(text)) {
+    const Strategy s = ParseOptionValue([&] { return ParseStrategy(item, "--strategy"); });
     if (std::find(out.begin(), out.end(), s) != out.end()) {
-      throw InputError("--strategy: '" + item + "' is listed twice");
+      throw UsageError("--strategy: '" + item + "' is listed twice");
     }
     out.push_back(s);
-    if (comma == std::string::npos) break;
-    start = comma + 1;
   }
   return out;
+}
+
+// The files WriteOutputs writes into --out.
+std::vector<std::string> OutputFiles(const std::string& out) {
+  std::vector<std::string> files;
+  for (const char* name : {"trials.json", "fig14_body_angles.png", "fig15_foot_heights.png",
+                           "fig16_failure_rates.png"}) {
+    files.push_back((fs::path(out) / name).string());
+  }
+  return files;
 }
 
 std::string Percent(double x, int digits = 1) {
@@ -148,17 +158,21 @@ std::function<int()> SetupWalk(CLI::App& app) {
          "--strategy", o->strategy,
          "static, line, rect, rect+check, a comma list of them (run on the same steps), or all")
       ->required();
-  app.add_option("--trials", o->trials, "trials per strategy (default 100)");
-  app.add_option("--seed", o->seed, "seed of the step placements and sensor noise (default 1)");
-  app.add_option("--weights", o->weights,
-                 "cost weights: a weights file, 'paper' (Table 4) or 'default' (default)");
+  app.add_option("--trials", o->trials, "trials per strategy, 1 to 100000 (default 100)")
+      ->check(IntRange(1, kMaxWalkTrials));
+  AddSeedOption(app, o->seed, "seed of the step placements and sensor noise (default 1)");
+  CLI::Option* weights_option = app.add_option(
+      "--weights", o->weights,
+      "cost weights: a weights file, 'paper' (Table 4) or 'default' (default); checked even "
+      "when no strategy uses them");
   app.add_option("--out", o->out, "folder for trials.json and the figures (Figs. 14-16)");
   app.add_option("--map", o->map,
                  "map the robot plans on: camera (its own TOF camera, default), prior (one scan "
                  "before the walk) or exact (the terrain sampled; for debugging)");
   app.add_option("--noise", o->noise,
                  "camera noise: comma list of none, range, mixed, dropout, all (default all)");
-  app.add_option("--threads", o->threads, "worker threads (default: one per core)");
+  app.add_option("--threads", o->threads, "worker threads, 0 to 256 (default 0: one per core)")
+      ->check(IntRange(0, kMaxWalkThreads));
   app.add_option("--robot", o->robot,
                  "robot model file (.json, .yaml, .yml); default: the paper's robot");
   app.add_flag("--json", o->json, "print one JSON object");
@@ -167,23 +181,23 @@ std::function<int()> SetupWalk(CLI::App& app) {
       "robot, which walks a static crawl gait across it. Failures: edge (a stance foot slides or "
       "rests on an edge), collision (a leg touches the step), fall, stuck. The same seed gives the "
       "same result with any thread count. See docs/EXPERIMENT.md.");
-  return [o]() {
+  return [o, weights_option]() {
     ExperimentOptions e;
     e.strategies = ParseStrategies(o->strategy);
-    if (o->trials < 1) {
-      throw InputError("--trials must be at least 1, got " + std::to_string(o->trials));
-    }
-    if (o->threads < 0) {
-      throw InputError("--threads must be >= 0, got " + std::to_string(o->threads));
-    }
     e.trials = o->trials;
     e.seed = o->seed;
     e.threads = o->threads;
-    e.trial.map_source = ParseMapSource(o->map, "--map");
+    e.trial.map_source = ParseOptionValue([&] { return ParseMapSource(o->map, "--map"); });
+    e.trial.noise = ParseOptionValue([&] { return TofNoiseOptions::Parse(o->noise, "--noise"); });
+    if (!o->out.empty()) {
+      for (const std::string& file : OutputFiles(o->out)) {
+        RequireDistinctPaths(file, "--out", o->weights, "--weights");
+        if (!o->robot.empty()) RequireDistinctPaths(file, "--out", o->robot, "--robot");
+      }
+    }
     e.trial.robot = RobotFromOption(o->robot);
-    e.trial.noise = TofNoiseOptions::Parse(o->noise, "--noise");
     e.Validate();  // every option, the robot's simulated model included, before any trial runs
-    bool needs_weights = false;
+    bool needs_weights = weights_option->count() > 0;  // a given file is checked in any case
     for (const Strategy s : e.strategies) needs_weights = needs_weights || s != Strategy::kStatic;
     const CostWeights weights = needs_weights ? LoadWeightsOrPreset(o->weights) : CostWeights{};
     if (!o->out.empty()) {

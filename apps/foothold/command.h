@@ -5,18 +5,21 @@
 /// thin: they parse options, call the library and print text or one JSON object (--json).
 
 #include <CLI/CLI.hpp>
+#include <cstdint>
 #include <functional>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
+#include "foothold/core/error.h"
 #include "foothold/robot/robot_model.h"
 
 namespace foothold::cli {
 
 /// A subcommand: `setup` adds its options to `app` and returns the action to run after parsing.
-/// The action returns the exit status; it throws InputError for bad input (exit 1).
+/// The action returns the exit status; it throws UsageError for a bad option value (exit 2) and
+/// InputError for bad input data (exit 1).
 struct Command {
   std::string name;
   std::string help;
@@ -38,6 +41,29 @@ void PrintJson(const nlohmann::ordered_json& j);
 /// file (JSON or YAML, LoadRobotModel), its validation warnings printed to stderr. Throws
 /// InputError naming the file for a bad one.
 RobotModel RobotFromOption(const std::string& robot_file);
+
+/// Adds the seed option `name` (e.g. "--seed") to `app`, bound to `seed`: a whole number from 0
+/// to 18446744073709551615 (2^64 - 1), stated in the help after `help`. A negative, fractional or
+/// larger value is a usage error (CLI11 ValidationError, exit 2) naming the option.
+CLI::Option* AddSeedOption(CLI::App& app, std::uint64_t& seed, const std::string& help,
+                           const std::string& name = "--seed");
+
+/// A CLI11 check for an integer option: the value is a whole number from `min` to `max`. A bad
+/// value is a usage error (CLI11 ValidationError, exit 2) naming the option and the range.
+CLI::Validator IntRange(long long min, long long max);
+
+/// Runs `parse`, the library's parse of an option's value (it names the option in its
+/// InputError), and rethrows an InputError as UsageError: a bad option value exits with 2.
+template <typename Parse>
+auto ParseOptionValue(Parse&& parse) -> decltype(parse()) {
+  try {
+    return parse();
+  } catch (const UsageError&) {
+    throw;
+  } catch (const InputError& e) {
+    throw UsageError(e.what());
+  }
+}
 
 }  // namespace foothold::cli
 

@@ -1,6 +1,8 @@
 // foothold: the command-line front end. Each subcommand is in its own cmd_<name>.cc.
+#include <charconv>
 #include <exception>
 #include <iostream>
+#include <string>
 
 #include "command.h"
 #include "foothold/core/error.h"
@@ -41,8 +43,63 @@ RobotModel RobotFromOption(const std::string& robot_file) {
   return model;
 }
 
+CLI::Validator IntRange(long long min, long long max) {
+  const std::string range = std::to_string(min) + " to " + std::to_string(max);
+  return CLI::Validator(
+      [min, max, range](std::string& text) -> std::string {
+        long long value = 0;
+        const char* last = text.data() + text.size();
+        const auto [ptr, ec] = std::from_chars(text.data(), last, value);
+        if (ec != std::errc() || ptr != last || value < min || value > max) {
+          return "must be a whole number from " + range + ", got '" + text + "'";
+        }
+        return {};
+      },
+      "INT in [" + range + "]");
+}
+
+CLI::Option* AddSeedOption(CLI::App& app, std::uint64_t& seed, const std::string& help,
+                           const std::string& name) {
+  // CLI11 reads "-1" into an unsigned integer as 2^64 - 1: only plain digits are a seed.
+  const CLI::Validator digits(
+      [](std::string& text) -> std::string {
+        std::uint64_t value = 0;
+        const char* last = text.data() + text.size();
+        const auto [ptr, ec] = std::from_chars(text.data(), last, value);
+        if (text.empty() || text.front() == '-' || ec != std::errc() || ptr != last) {
+          return "the seed must be a whole number from 0 to 18446744073709551615, got '" + text +
+                 "'";
+        }
+        return {};
+      },
+      "UINT64");
+  return app.add_option(name, seed, help + "; 0 to 18446744073709551615")->check(digits);
+}
+
 }  // namespace foothold::cli
 
+namespace {
+
+// "fk, ik, ...": the subcommand names in `foothold --help` order.
+std::string SubcommandList() {
+  std::string names;
+  for (const auto& command : foothold::cli::RegisteredCommands()) {
+    names += (names.empty() ? "" : ", ") + command.name;
+  }
+  return names;
+}
+
+// An error message on stderr; returns `status`.
+int Fail(const char* what, int status) {
+  std::cerr << "foothold: error: " << what << "\n";
+  return status;
+}
+
+}  // namespace
+
+// Exit status: 0 success; 2 bad usage (unknown subcommand or option, missing required option,
+// bad option value: UsageError and CLI11's errors); 1 bad input data (every other InputError:
+// a file missing, malformed, too large or inconsistent) and any other failure.
 int main(int argc, char** argv) {
   using namespace foothold;
   CLI::App app{"foothold: learned foothold selection for quadruped robots"};
@@ -55,6 +112,12 @@ int main(int argc, char** argv) {
     auto run = command.setup(*sub);
     sub->callback([&action, run] { action = run; });
   }
+  if (argc > 1 && argv[1][0] != '-' && app.get_subcommand_no_throw(argv[1]) == nullptr) {
+    const std::string message = std::string("'") + argv[1] +
+                                "' is not a subcommand; the subcommands are " + SubcommandList() +
+                                " (foothold --help)";
+    return Fail(message.c_str(), 2);
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -63,20 +126,25 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
+  } catch (const CLI::RequiredError& e) {
+    if (app.get_subcommands().empty()) {
+      const std::string message = "a subcommand is required; the subcommands are " +
+                                  SubcommandList() + " (foothold --help)";
+      return Fail(message.c_str(), 2);
+    }
+    return Fail(e.what(), 2);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "foothold: error: " << e.what() << "\n";
-    return 2;
+    return Fail(e.what(), 2);
   }
   try {
     return action ? action() : 2;
+  } catch (const UsageError& e) {
+    return Fail(e.what(), 2);
   } catch (const InputError& e) {
-    std::cerr << "foothold: error: " << e.what() << "\n";
-    return 1;
+    return Fail(e.what(), 1);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "foothold: error: " << e.what() << "\n";
-    return 2;
+    return Fail(e.what(), 2);
   } catch (const std::exception& e) {
-    std::cerr << "foothold: error: " << e.what() << "\n";
-    return 1;
+    return Fail(e.what(), 1);
   }
 }

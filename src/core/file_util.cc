@@ -12,10 +12,42 @@
 namespace foothold {
 namespace fs = std::filesystem;
 
+namespace {
+
+// The file a write to `path` lands in: `path` itself, or the end of its chain of symbolic links
+// (a relative link is relative to the link's folder). The result may not exist yet.
+fs::path ResolveOutputLinks(const std::string& path) {
+  // Linux's own limit on the links followed in one path lookup (MAXSYMLINKS, path_resolution(7)).
+  constexpr int kMaxLinks = 40;
+  fs::path target(path);
+  for (int hops = 0;; ++hops) {
+    std::error_code ec;
+    if (!fs::is_symlink(fs::symlink_status(target, ec))) return target;
+    if (hops == kMaxLinks) {
+      throw InputError("output '" + path + "' is a chain of more than " +
+                       std::to_string(kMaxLinks) + " symbolic links");
+    }
+    const fs::path link = fs::read_symlink(target, ec);
+    if (ec) throw InputError("output '" + path + "': cannot read its link: " + ec.message());
+    target = link.is_absolute() ? link : target.parent_path() / link;
+  }
+}
+
+}  // namespace
+
 void WriteFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& writer,
                          bool binary) {
-  const fs::path target(path);
-  if (fs::is_directory(target)) throw InputError("output '" + path + "' is a directory");
+  // Through a symbolic link the file it points to is replaced: the link stays a link.
+  const fs::path target = ResolveOutputLinks(path);
+  std::error_code ec;
+  const fs::file_status status = fs::status(target, ec);
+  const bool exists = fs::exists(status);
+  if (fs::is_directory(status)) throw InputError("output '" + path + "' is a directory");
+  // A rename over a device, fifo or socket would replace it (as root, /dev/null) with a file.
+  if (exists && !fs::is_regular_file(status)) {
+    throw InputError("output '" + path +
+                     "' is not a regular file; foothold writes only regular files");
+  }
   std::random_device rd;
   const fs::path tmp = target.string() + ".tmp" + std::to_string(rd() % 1000000);
   try {
@@ -26,7 +58,8 @@ void WriteFileAtomically(const std::string& path, const std::function<void(std::
       out.flush();
       if (!out) throw InputError("failed while writing output '" + path + "'");
     }
-    std::error_code ec;
+    // The new content keeps the permissions of the file it replaces.
+    if (exists) fs::permissions(tmp, status.permissions(), ec);
     fs::rename(tmp, target, ec);
     if (ec) throw InputError("cannot move output into place at '" + path + "': " + ec.message());
   } catch (...) {
@@ -62,6 +95,15 @@ std::string LowerExtension(const std::string& path) {
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return ext;
+}
+
+void RequireDistinctPaths(const std::string& output, std::string_view output_option,
+                          const std::string& input, std::string_view input_name) {
+  std::error_code ec;  // set when either does not exist: a new output is never an input
+  if (!fs::equivalent(output, input, ec) || ec) return;
+  throw UsageError(std::string(output_option) + " '" + output + "' is the same file as " +
+                   std::string(input_name) + " '" + input +
+                   "'; writing it would destroy the input, choose another output");
 }
 
 }  // namespace foothold

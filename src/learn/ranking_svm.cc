@@ -44,12 +44,17 @@ void ValidateOptions(const RankingSvmOptions& options) {
   if (options.folds < 2) {
     throw InputError("--folds must be at least 2, got " + std::to_string(options.folds));
   }
-  if (options.c_grid.empty()) throw InputError("the C grid (--c-grid) is empty");
+  if (options.c_grid.empty()) throw UsageError("the C grid (--c-grid) is empty");
+  if (options.c_grid.size() > kMaxSvmCGridSize) {
+    throw UsageError("the C grid (--c-grid) holds " + std::to_string(options.c_grid.size()) +
+                     " values, more than the limit of " + std::to_string(kMaxSvmCGridSize));
+  }
   for (double c : options.c_grid) {
-    if (!std::isfinite(c) || c <= 0.0) {
+    if (!(c >= kMinSvmC && c <= kMaxSvmC)) {
       std::ostringstream msg;
-      msg << "the C grid (--c-grid) holds " << c << "; every C must be a finite number > 0";
-      throw InputError(msg.str());
+      msg << "the C grid (--c-grid) holds " << c << "; every C must lie in [" << kMinSvmC << ", "
+          << kMaxSvmC << "] (a larger C makes the SVM solver run for hours)";
+      throw UsageError(msg.str());
     }
   }
   if (options.min_groups < 1) {

@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "foothold/core/error.h"
+#include "foothold/core/format.h"
 
 namespace foothold {
 
@@ -67,9 +68,7 @@ std::string FormatTick(double value, double step) {
     decimals = std::max(0, static_cast<int>(std::ceil(-std::log10(step) - 1e-9)));
   }
   decimals = std::min(decimals, 9);
-  char buffer[64];
-  std::snprintf(buffer, sizeof(buffer), "%.*f", decimals, value);
-  std::string s(buffer);
+  std::string s = FormatFixed(value, decimals);
   // "-0", "-0.00": a rounded zero has no sign.
   if (s.front() == '-' && s.find_first_not_of("-0.") == std::string::npos) s.erase(0, 1);
   return s;

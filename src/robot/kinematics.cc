@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <numbers>
 
 #include "foothold/core/error.h"
+#include "foothold/core/format.h"
 #include "foothold/robot/default_footholds.h"
 
 namespace foothold {
@@ -36,12 +36,6 @@ bool SameAngles(const JointAngles& p, const JointAngles& q) {
   auto same = [](double x, double y) { return std::abs(std::remainder(x - y, 2.0 * kPi)) < 1e-12; };
   return same(p.alpha_rad, q.alpha_rad) && same(p.beta_rad, q.beta_rad) &&
          same(p.gamma_rad, q.gamma_rad);
-}
-
-std::string Format(const char* fmt, double x, double y, double z) {
-  char buf[256];
-  std::snprintf(buf, sizeof(buf), fmt, x, y, z);
-  return buf;
 }
 
 }  // namespace
@@ -100,7 +94,7 @@ IkResult SolveLegIkHip(const RobotModel& m, const Eigen::Vector3d& p_H,
   constexpr double kTiny = 1e-12;
   if (s < kTiny) {
     result.failure_kind = IkFailure::kSingular;
-    result.failure = internal::Format(
+    result.failure = FormatPrintf(
         "singular: the foot (%.4f, %.4f, %.4f) m lies on the side-sway axis Z1, so alpha is "
         "undetermined",
         X, Y, Z);
@@ -139,20 +133,15 @@ IkResult SolveLegIkHip(const RobotModel& m, const Eigen::Vector3d& p_H,
     const double distance = p_H.norm();
     if (nearest_L > reach) {
       result.failure_kind = IkFailure::kOutOfReach;
-      char buf[320];
-      std::snprintf(buf, sizeof(buf),
-                    "out of reach: the foot is %.4f m from the hip joint but the straight leg "
-                    "d + e is %.4f m (%.4f m from the hip, c + d + e = %.4f m)",
-                    nearest_L, reach, distance, m.MaxReach());
-      result.failure = buf;
+      result.failure = FormatPrintf(
+          "out of reach: the foot is %.4f m from the hip joint but the straight leg d + e is "
+          "%.4f m (%.4f m from the hip, c + d + e = %.4f m)",
+          nearest_L, reach, distance, m.MaxReach());
     } else {
       result.failure_kind = IkFailure::kTooClose;
-      char buf[320];
-      std::snprintf(buf, sizeof(buf),
-                    "too close: the foot is %.4f m from the hip joint, nearer than |d - e| = "
-                    "%.4f m",
-                    nearest_L, inner);
-      result.failure = buf;
+      result.failure = FormatPrintf(
+          "too close: the foot is %.4f m from the hip joint, nearer than |d - e| = %.4f m",
+          nearest_L, inner);
     }
     return result;
   }

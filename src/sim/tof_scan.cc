@@ -69,9 +69,16 @@ int DefaultScanLanes(const Terrain& terrain, const RobotModel& robot,
       1, static_cast<int>(std::ceil((extent[3] - extent[2]) / (2.0 * 0.9 * reach) - 1e-9)));
 }
 
-std::vector<Eigen::Isometry3d> DefaultScanPath(const Terrain& terrain, const RobotModel& robot,
-                                               const TofCameraParams& camera, int frames,
-                                               int lanes) {
+namespace {
+
+// The run of every lane of DefaultScanPath: it starts at x_start and is `length` long [m].
+struct ScanRun {
+  double x_start{0.0};
+  double length{0.0};
+};
+
+ScanRun DefaultScanRun(const Terrain& terrain, const RobotModel& robot,
+                       const TofCameraParams& camera, int lanes) {
   camera.Validate();
   const std::vector<RowFootprint> rows = GroundFootprints(robot, camera);
   if (rows.empty()) {
@@ -82,7 +89,6 @@ std::vector<Eigen::Isometry3d> DefaultScanPath(const Terrain& terrain, const Rob
     throw InputError(out.str());
   }
   const Eigen::Vector4d extent = terrain.extent();
-  if (lanes <= 0) lanes = DefaultScanLanes(terrain, robot, camera);
   // Every ground point is seen at the distance ahead where the image's ground strip is 10 %
   // wider than a lane (or 95 % as wide as it gets): the run is shifted back by it.
   double reach = 0.0;
@@ -98,17 +104,48 @@ std::vector<Eigen::Isometry3d> DefaultScanPath(const Terrain& terrain, const Rob
   }
   // The run starts when the extent's xmin is that far ahead and ends when its xmax is at the
   // image's nearest ground row, so every point is seen from the full width down to close up.
-  const double x_start = extent[0] - cover_ahead;
-  const double length = extent[1] - rows.front().ahead_m - x_start;
-  FOOTHOLD_CHECK(length > 0.0, "scan run length " << length);
-  if (frames <= 0) frames = std::max(1, static_cast<int>(std::lround(length / 0.1)));
+  ScanRun run;
+  run.x_start = extent[0] - cover_ahead;
+  run.length = extent[1] - rows.front().ahead_m - run.x_start;
+  FOOTHOLD_CHECK(run.length > 0.0, "scan run length " << run.length);
+  return run;
+}
+
+}  // namespace
+
+int DefaultScanFrames(const Terrain& terrain, const RobotModel& robot,
+                      const TofCameraParams& camera, int lanes) {
+  if (lanes <= 0) lanes = DefaultScanLanes(terrain, robot, camera);
+  const ScanRun run = DefaultScanRun(terrain, robot, camera, lanes);
+  return std::max(1, static_cast<int>(std::lround(run.length / 0.1)));
+}
+
+void RequireScanWithinLimit(double frames, int pixel_count, std::string_view what) {
+  if (frames * pixel_count <= static_cast<double>(kMaxScanRays)) return;
+  std::ostringstream out;
+  out << what << ": " << frames << " frames of " << pixel_count << " pixels are more than the "
+      << "limit of " << kMaxScanRays << " rays per scan (" << kMaxScanRays / (176 * 144)
+      << " frames of the 176 x 144 SR4000, " << kMaxScanRays * sizeof(Eigen::Vector3d) / 1000000
+      << " MB of points)";
+  throw UsageError(out.str());
+}
+
+std::vector<Eigen::Isometry3d> DefaultScanPath(const Terrain& terrain, const RobotModel& robot,
+                                               const TofCameraParams& camera, int frames,
+                                               int lanes) {
+  if (lanes <= 0) lanes = DefaultScanLanes(terrain, robot, camera);
+  const ScanRun run = DefaultScanRun(terrain, robot, camera, lanes);
+  if (frames <= 0) frames = std::max(1, static_cast<int>(std::lround(run.length / 0.1)));
+  RequireScanWithinLimit(static_cast<double>(frames) * lanes, camera.pixel_count(),
+                         "TOF scan path (frames per lane x lanes)");
   const double z = terrain.floor_height() + robot.body_height;
   std::vector<Eigen::Isometry3d> path;
   path.reserve(static_cast<std::size_t>(frames) * static_cast<std::size_t>(lanes));
   for (int lane = 0; lane < lanes; ++lane) {
+    const Eigen::Vector4d extent = terrain.extent();
     const double y = extent[2] + (lane + 0.5) * (extent[3] - extent[2]) / lanes;
     for (int k = 0; k < frames; ++k) {
-      const double x = x_start + (k + 0.5) * length / frames;
+      const double x = run.x_start + (k + 0.5) * run.length / frames;
       path.push_back(LevelBasePose(BodyPose2{{x, y}, 0.0}, z));
     }
   }
@@ -118,6 +155,8 @@ std::vector<Eigen::Isometry3d> DefaultScanPath(const Terrain& terrain, const Rob
 TofScanResult ScanWithTof(World& world, const std::vector<Eigen::Isometry3d>& path,
                           const TofScanOptions& options) {
   if (path.empty()) throw InputError("TOF scan: the path has no poses");
+  RequireScanWithinLimit(static_cast<double>(path.size()), options.camera.pixel_count(),
+                         "TOF scan");
   if (!(std::isfinite(options.pose_sigma_m) && options.pose_sigma_m >= 0.0) ||
       !(std::isfinite(options.pose_sigma_deg) && options.pose_sigma_deg >= 0.0)) {
     std::ostringstream out;

@@ -2,6 +2,8 @@
 /// @file
 /// The project's one error policy (STYLE.md habit 5):
 ///  - bad user or file input throws InputError whose message names the input and the value;
+///    a bad option value (command-line option, option-struct field) throws its subclass
+///    UsageError, so a program can tell bad usage (exit status 2) from bad data (exit status 1);
 ///  - a broken internal invariant throws InternalError via FOOTHOLD_CHECK, in every build type;
 ///  - a legitimate "no answer" is a std::optional or a status, never an exception.
 
@@ -15,6 +17,15 @@ namespace foothold {
 class InputError : public std::runtime_error {
  public:
   explicit InputError(const std::string& message) : std::runtime_error(message) {}
+};
+
+/// A bad option value: it does not parse, is not finite, or lies outside its documented range.
+/// what() names the option and the value. The `foothold` program exits with status 2 for it
+/// (bad usage) and with status 1 for any other InputError (bad input data: a file missing,
+/// malformed, too large or inconsistent).
+class UsageError : public InputError {
+ public:
+  explicit UsageError(const std::string& message) : InputError(message) {}
 };
 
 /// A broken internal invariant: a bug in foothold, never the user's fault.

@@ -23,13 +23,26 @@
 
 namespace foothold {
 
+/// Smallest C a RankingSvmOptions::c_grid may hold. Below it the regularisation swamps the loss
+/// (C times the mean hinge loss of the pairs is at most ~1e-6 against |v|^2 / 2): every weight
+/// is ~0 and the cost orders nothing.
+inline constexpr double kMinSvmC = 1e-6;
+/// Largest C a RankingSvmOptions::c_grid may hold. dlib's cutting-plane solver needs more
+/// iterations the larger C is (each solving a growing QP): at C = 1e4 one leg of 1,000 groups
+/// trains in seconds, at C = 1e8 it did not finish in minutes. The default grid ends at 1e3.
+inline constexpr double kMaxSvmC = 1e4;
+/// Most values a RankingSvmOptions::c_grid may hold: each costs K + 1 SVM fits per leg, and 20
+/// is three times the default grid's 7 (one per decade from 1e-3 to 1e3).
+inline constexpr std::size_t kMaxSvmCGridSize = 20;
+
 /// Options of the ranking SVM training. The paper gives none of these (Section 5.2 says only
 /// "support vector machine"); the defaults are this project's choices.
 struct RankingSvmOptions {
   /// K of K-fold cross-validation; each group stays whole in one fold. At least 2.
   int folds{5};
   /// Candidate values of the SVM's C (dlib normalises C by the number of pairs); the one with
-  /// the best mean cross-validated accuracy is used, the smallest on a tie. Each > 0.
+  /// the best mean cross-validated accuracy is used, the smallest on a tie. Each in
+  /// [kMinSvmC, kMaxSvmC], at most kMaxSvmCGridSize of them.
   std::vector<double> c_grid{1e-3, 1e-2, 1e-1, 1.0, 1e1, 1e2, 1e3};
   /// Seed of the shuffle that assigns groups to folds.
   std::uint64_t seed{1};

@@ -51,7 +51,8 @@ class PlotTransform {
 /// at most `max_ticks` of them (at least 2 when the interval allows). Precondition min < max.
 std::vector<double> NiceTicks(double min, double max, int max_ticks);
 
-/// Formats a tick value with the decimals its step needs (step 0.05 -> "0.15"), "-0" as "0".
+/// Formats a tick value with the decimals its step needs (step 0.05 -> "0.15"), "-0" as "0";
+/// every digit of any double (1e300 has 301), NaN as "nan".
 std::string FormatTick(double value, double step);
 
 /// Fonts and colours shared by all figures.

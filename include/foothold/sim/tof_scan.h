@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 #include <cstddef>
 #include <cstdint>
+#include <string_view>
 #include <vector>
 
 #include "foothold/core/point_cloud.h"
@@ -17,6 +18,15 @@
 namespace foothold {
 
 class World;
+
+/// Most rays one scan may cast (frames x pixels per frame): 1,000 frames of the 176 x 144 SR4000,
+/// 11 times the 90 frames (2 lanes of 45) of the default scan of a 3 m x 3 m scene. The fused
+/// cloud reserves one point (24 bytes) per ray before the scan: 0.6 GB at the limit.
+inline constexpr long long kMaxScanRays = 1000LL * 176 * 144;
+
+/// Throws UsageError naming `what` when `frames` frames of `pixel_count` pixels each exceed
+/// kMaxScanRays; the check DefaultScanPath and ScanWithTof make before they allocate.
+void RequireScanWithinLimit(double frames, int pixel_count, std::string_view what);
 
 /// Options of a multi-frame scan.
 struct TofScanOptions {
@@ -48,8 +58,9 @@ struct TofScanResult {
 /// seen where the image (for `camera` on flat ground) is wider than a lane: x_start is the
 /// extent's xmin minus the distance ahead of the body centre at which the image's ground strip
 /// is 10 % wider than the lane (or 95 % as wide as it gets, if narrower). `frames` <= 0
-/// means one frame every 0.1 m; `lanes` <= 0 means DefaultScanLanes. Throws InputError when no
-/// image row sees the ground within the camera's range.
+/// means one frame every 0.1 m (DefaultScanFrames); `lanes` <= 0 means DefaultScanLanes. Throws
+/// InputError when no image row sees the ground within the camera's range, and UsageError when
+/// frames x lanes x camera.pixel_count() exceeds kMaxScanRays (checked before allocating).
 std::vector<Eigen::Isometry3d> DefaultScanPath(const Terrain& terrain, const RobotModel& robot,
                                                const TofCameraParams& camera, int frames = 0,
                                                int lanes = 1);
@@ -60,9 +71,15 @@ std::vector<Eigen::Isometry3d> DefaultScanPath(const Terrain& terrain, const Rob
 int DefaultScanLanes(const Terrain& terrain, const RobotModel& robot,
                      const TofCameraParams& camera);
 
+/// The frames per lane DefaultScanPath uses for `frames` <= 0 with `lanes` lanes (<= 0:
+/// DefaultScanLanes): one every 0.1 m of the run, at least 1. Throws as DefaultScanPath.
+int DefaultScanFrames(const Terrain& terrain, const RobotModel& robot,
+                      const TofCameraParams& camera, int lanes);
+
 /// Captures one frame per trunk pose X_W_B in `path` (the trunk is moved there, legs in the
 /// default stance) and fuses the points in W. Throws InputError for bad options or an empty
-/// path. The same world, path and options give a bit-identical cloud.
+/// path, UsageError when path.size() x options.camera.pixel_count() exceeds kMaxScanRays. The same
+/// world, path and options give a bit-identical cloud.
 TofScanResult ScanWithTof(World& world, const std::vector<Eigen::Isometry3d>& path,
                           const TofScanOptions& options);
 

@@ -93,26 +93,31 @@ nlohmann::ordered_json PointToJson(const StudyPoint& p) {
 void ExpertStudyOptions::Validate() const {
   labeling.Validate();
   const int needed = std::max(svm.min_groups, svm.folds);
-  auto require_groups = [&](int n, const char* what) {
-    if (n < needed) {
+  auto require_groups = [&](int n, int least, const char* what) {
+    if (n < least || n > kMaxStudyGroupsPerLeg) {
       std::ostringstream out;
-      out << "expert study option " << what << " must be at least " << needed
-          << " groups per leg (the ranking SVM's minimum), got " << n;
-      throw InputError(out.str());
+      out << "expert study option " << what << " must be from " << least << " (the ranking "
+          << "SVM's minimum) to " << kMaxStudyGroupsPerLeg << " groups per leg, got " << n;
+      throw UsageError(out.str());
     }
   };
-  if (group_counts.empty()) throw InputError("expert study option group_counts is empty");
-  for (const int n : group_counts) require_groups(n, "group_counts");
-  require_groups(noise_curve_groups, "noise_curve_groups");
-  if (test_groups < 1) {
-    throw InputError("expert study option test_groups must be at least 1, got " +
-                     std::to_string(test_groups));
-  }
+  auto require_points = [](std::size_t n, const char* what) {
+    if (n > kMaxStudyCurvePoints) {
+      throw UsageError("expert study option " + std::string(what) + " has " + std::to_string(n) +
+                       " points, more than the limit of " + std::to_string(kMaxStudyCurvePoints));
+    }
+  };
+  if (group_counts.empty()) throw UsageError("expert study option group_counts is empty");
+  require_points(group_counts.size(), "group_counts");
+  require_points(noise_levels.size(), "noise_levels");
+  for (const int n : group_counts) require_groups(n, needed, "group_counts");
+  require_groups(noise_curve_groups, needed, "noise_curve_groups");
+  require_groups(test_groups, 1, "test_groups");
   for (const double p : noise_levels) {
     if (!(p >= 0.0 && p <= 1.0)) {
       std::ostringstream out;
       out << "expert study option noise_levels holds " << p << ", outside [0, 1]";
-      throw InputError(out.str());
+      throw UsageError(out.str());
     }
   }
 }

@@ -103,7 +103,7 @@ TEST_F(LearnCli, LegSubsetNeedsBase) {
   const std::string weights = Path("subset.json");
   fs::remove(weights);
   const RunResult no_base = RunCli("train " + labels_ + " -o " + weights + " --legs LF,RB");
-  EXPECT_EQ(no_base.status, 1);
+  EXPECT_EQ(no_base.status, 2);  // a missing option: bad usage
   EXPECT_NE(no_base.out.find("--base"), std::string::npos) << no_base.out;
   EXPECT_NE(no_base.out.find("RF, LB"), std::string::npos) << no_base.out;
   EXPECT_FALSE(fs::exists(weights));
@@ -150,7 +150,7 @@ TEST_F(LearnCli, ErrorsNameTheInput) {
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.out.find("missing_weights.json"), std::string::npos) << r.out;
   r = RunCli("train " + labels_ + " -o " + weights + " --legs LF,XX --base paper");
-  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(r.status, 2);  // a bad option value
   EXPECT_NE(r.out.find("--legs"), std::string::npos) << r.out;
 }
 

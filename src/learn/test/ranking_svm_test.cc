@@ -189,6 +189,21 @@ TEST(RankingSvm, TooFewGroupsOrBadOptionsAreInputErrors) {
   EXPECT_THROW(TrainLegWeights(twelve, Leg::kLB, options, "x"), InputError);
   options.c_grid = {};
   EXPECT_THROW(TrainLegWeights(twelve, Leg::kLB, options, "x"), InputError);
+  // C outside [kMinSvmC, kMaxSvmC] (1e8 made the solver run for hours) and too long a grid.
+  for (const double c : {1e8, 1e4 * 1.0000001, 1e-7, std::nan("")}) {
+    options.c_grid = {1.0, c};
+    try {
+      TrainLegWeights(twelve, Leg::kLB, options, "x");
+      ADD_FAILURE() << c;
+    } catch (const UsageError& e) {
+      EXPECT_NE(std::string(e.what()).find("every C must lie in [1e-06, 10000]"), std::string::npos)
+          << e.what();
+    }
+  }
+  options.c_grid.assign(kMaxSvmCGridSize + 1, 1.0);
+  EXPECT_THROW(TrainLegWeights(twelve, Leg::kLB, options, "x"), UsageError);
+  options.c_grid = {kMinSvmC, kMaxSvmC};  // both limits themselves are fine
+  EXPECT_EQ(TrainLegWeights(twelve, Leg::kLB, options, "x").cv_grid.size(), 2u);
   // Nothing varies.
   auto flat = twelve;
   for (auto& g : flat) {

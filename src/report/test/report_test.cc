@@ -286,6 +286,15 @@ TEST(PlotAxesTest, NiceTicksAndFormatting) {
   EXPECT_EQ(FormatTick(2.0, 0.5), "2.0");
   EXPECT_EQ(FormatTick(200.0, 50.0), "200");
   EXPECT_EQ(FormatTick(-1e-17, 0.1), "0.0");
+  // A 64-character buffer cut these off: every digit is kept.
+  const std::string e63 = FormatTick(1e63, 1e62);
+  EXPECT_EQ(e63.size(), 64u) << e63;
+  EXPECT_EQ(e63.substr(0, 17), "10000000000000000");
+  EXPECT_EQ(FormatTick(1e300, 1e299).size(), 301u);
+  EXPECT_EQ(FormatTick(-1e308, 1e307).size(), 310u);
+  EXPECT_EQ(FormatTick(-1e308, 1e307).front(), '-');
+  EXPECT_EQ(FormatTick(1e63, 0.001).size(), 64u + 4u);
+  EXPECT_EQ(FormatTick(std::nan(""), 1.0), "nan");
 }
 
 /// A 4 x 3 map with 0.1 m cells at origin (1, 2): z = 0.01 (i + 4 j), cell (3, 2) raised to

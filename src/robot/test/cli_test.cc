@@ -95,23 +95,23 @@ TEST(RobotCliTest, IkRoundTripAndUnreachable) {
 
 TEST(RobotCliTest, BadInputNamesTheOption) {
   const CliRun center = RunCli("footholds --center 1.5,abc --heading 0 --json");
-  EXPECT_NE(center.status, 0);
+  EXPECT_EQ(center.status, 2);  // a bad option value
   EXPECT_NE(center.err.find("--center"), std::string::npos) << center.err;
   const CliRun heading = RunCli("footholds --center 1.5,1.43 --heading north");
-  EXPECT_NE(heading.status, 0);
+  EXPECT_EQ(heading.status, 2);  // a bad option value
   EXPECT_NE(heading.err.find("--heading"), std::string::npos) << heading.err;
   const CliRun res = RunCli("footholds --center 1.5,1.43 --heading 0 --resolution 0");
-  EXPECT_NE(res.status, 0);
+  EXPECT_EQ(res.status, 2);  // a bad option value
   EXPECT_NE(res.err.find("--resolution"), std::string::npos) << res.err;
   const CliRun joints = RunCli("fk --leg RB --joints 1,2");
-  EXPECT_NE(joints.status, 0);
+  EXPECT_EQ(joints.status, 2);  // a bad option value
   EXPECT_NE(joints.err.find("--joints"), std::string::npos) << joints.err;
   const CliRun leg = RunCli("fk --leg XX --joints 0,90,180");
-  EXPECT_NE(leg.status, 0);
+  EXPECT_EQ(leg.status, 2);  // a bad option value
   EXPECT_NE(leg.err.find("--leg"), std::string::npos) << leg.err;
   EXPECT_NE(leg.err.find("XX"), std::string::npos) << leg.err;
   const CliRun robot = RunCli("fk --leg RB --joints 0,90,180 --robot /nonexistent/robot.yaml");
-  EXPECT_NE(robot.status, 0);
+  EXPECT_EQ(robot.status, 1);  // a missing input file
   EXPECT_NE(robot.err.find("/nonexistent/robot.yaml"), std::string::npos) << robot.err;
 }
 

@@ -71,13 +71,13 @@ TEST(ScanCli, BadInputNamesTheOptionAndWritesNothing) {
                {"--scene flat --pose-sigma -1", "--pose-sigma"}};
   for (const auto& c : cases) {
     const CliRun r = RunCli(std::string("scan ") + c.args + " -o '" + out + "'");
-    EXPECT_EQ(r.status, 1) << c.args;
+    EXPECT_EQ(r.status, 2) << c.args;  // bad option values: bad usage
     EXPECT_NE(r.err.find("foothold: error:"), std::string::npos) << r.err;
     EXPECT_NE(r.err.find(c.needle), std::string::npos) << r.err;
     EXPECT_FALSE(std::filesystem::exists(out)) << c.args;
   }
   const CliRun r = RunCli("scan --scene flat -o '" + ScratchPath("x.xyz") + "'");
-  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find(".pcd or .ply"), std::string::npos) << r.err;
 }
 

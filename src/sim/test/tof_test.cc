@@ -307,6 +307,32 @@ TEST(TofScan, DefaultPathCoversTheExtent) {
   EXPECT_THROW(DefaultScanPath(*terrain, model, up), InputError);
 }
 
+TEST(TofScan, ScansAboveTheRayLimitAreRefusedBeforeAllocating) {
+  auto terrain = MakeFlatTerrain();
+  const RobotModel model = RobotModel::Paper();
+  const TofCameraParams camera;
+  EXPECT_EQ(DefaultScanFrames(*terrain, model, camera, 2), 45);
+  EXPECT_EQ(DefaultScanPath(*terrain, model, camera, 500, 2).size(), 1000u);  // at the limit
+  // 2e9 frames would reserve 2e9 poses and 5e13 points.
+  for (const auto& [frames, lanes] : {std::pair{2000000000, 1}, {501, 2}, {1, 1001}}) {
+    try {
+      DefaultScanPath(*terrain, model, camera, frames, lanes);
+      ADD_FAILURE() << frames << " x " << lanes;
+    } catch (const UsageError& e) {
+      EXPECT_NE(std::string(e.what()).find("limit of 25344000 rays per scan (1000 frames"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  World world(model, *terrain);
+  const std::vector<Eigen::Isometry3d> path(1001, Eigen::Isometry3d::Identity());
+  EXPECT_THROW(ScanWithTof(world, path, TofScanOptions{}), UsageError);
+  TofCameraParams big = camera;
+  big.width_px = 10000;
+  big.height_px = 10000;  // 1e8 rays a frame: one frame is already too many
+  EXPECT_THROW(DefaultScanPath(*terrain, model, big, 1, 1), UsageError);
+}
+
 TEST(TofScan, AutomaticLanesCoverTheWholeScene) {
   auto terrain = MakeFlatTerrain();  // 3 m x 3 m
   const RobotModel model = RobotModel::Paper();

@@ -56,18 +56,19 @@ TEST(WalkCli, JsonSummaryAndOutputFolder) {
 }
 
 TEST(WalkCli, BadOptionsNameTheOption) {
+  // Bad option values exit with 2, a missing file with 1.
   const CliRun a = RunCli("walk --strategy sprint --trials 1");
-  EXPECT_EQ(a.status, 1);
+  EXPECT_EQ(a.status, 2);
   EXPECT_NE(a.err.find("--strategy"), std::string::npos) << a.err;
   EXPECT_NE(a.err.find("sprint"), std::string::npos) << a.err;
   const CliRun b = RunCli("walk --strategy rect --trials 0");
-  EXPECT_EQ(b.status, 1);
+  EXPECT_EQ(b.status, 2);
   EXPECT_NE(b.err.find("--trials"), std::string::npos) << b.err;
   const CliRun c = RunCli("walk --strategy rect --trials 1 --weights /nonexistent/w.json");
   EXPECT_EQ(c.status, 1);
   EXPECT_NE(c.err.find("/nonexistent/w.json"), std::string::npos) << c.err;
   const CliRun d = RunCli("walk --strategy rect --trials 1 --map lidar");
-  EXPECT_EQ(d.status, 1);
+  EXPECT_EQ(d.status, 2);
   EXPECT_NE(d.err.find("--map"), std::string::npos) << d.err;
 }
 

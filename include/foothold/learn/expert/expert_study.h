@@ -21,6 +21,14 @@
 
 namespace foothold {
 
+/// Most groups per leg any count of ExpertStudyOptions may ask for (group_counts entries,
+/// noise_curve_groups, test_groups): 10 times the 1,000 of Section 5.2. The study draws
+/// max(training) + test_groups poses and trains K + 1 SVMs per C per leg and point on up to
+/// that many groups.
+inline constexpr int kMaxStudyGroupsPerLeg = 10000;
+/// Most points either curve may have (group_counts, noise_levels): 4 times the default 5.
+inline constexpr std::size_t kMaxStudyCurvePoints = 20;
+
 /// What to measure.
 struct ExpertStudyOptions {
   /// Sampling, rules, and the noise of the learning curve's training labels (labeling.noise;
@@ -37,7 +45,9 @@ struct ExpertStudyOptions {
   /// The ranking SVM (C by cross-validation on the training groups).
   RankingSvmOptions svm;
 
-  /// Throws InputError naming the bad option.
+  /// Throws UsageError naming the bad option: a count outside [max(svm.min_groups, svm.folds),
+  /// kMaxStudyGroupsPerLeg] (test_groups: [1, kMaxStudyGroupsPerLeg]), more than
+  /// kMaxStudyCurvePoints points, a noise level outside [0, 1].
   void Validate() const;
 };
 

@@ -82,5 +82,32 @@ TEST(ExpertStudy, TooFewGroupsForTheSvmIsAnError) {
   EXPECT_THROW(o.Validate(), InputError);
 }
 
+TEST(ExpertStudy, CountsAboveTheLimitsAreUsageErrors) {
+  // 5,000,000 groups per leg were drawn (and allocated) before the limit.
+  ExpertStudyOptions o = SmallStudy();
+  o.group_counts = {20, 5000000};
+  try {
+    o.Validate();
+    ADD_FAILURE();
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("group_counts must be from 10 (the ranking SVM's "
+                                         "minimum) to 10000 groups per leg, got 5000000"),
+              std::string::npos)
+        << e.what();
+  }
+  o = SmallStudy();
+  o.test_groups = kMaxStudyGroupsPerLeg + 1;
+  EXPECT_THROW(o.Validate(), UsageError);
+  o = SmallStudy();
+  o.noise_curve_groups = kMaxStudyGroupsPerLeg + 1;
+  EXPECT_THROW(o.Validate(), UsageError);
+  o = SmallStudy();
+  o.noise_levels.assign(kMaxStudyCurvePoints + 1, 0.1);
+  EXPECT_THROW(o.Validate(), UsageError);
+  o = SmallStudy();
+  o.group_counts.assign(kMaxStudyCurvePoints, 20);
+  EXPECT_NO_THROW(o.Validate());
+}
+
 }  // namespace
 }  // namespace foothold

@@ -1,0 +1,19 @@
+#pragma once
+/// @file
+/// Number formatting without a fixed-size buffer: every finite double, 1e308 included, prints
+/// with all its digits, and NaN and infinities print as "nan", "inf" and "-inf".
+
+#include <string>
+
+namespace foothold {
+
+/// printf-style formatting into a string exactly as long as the output, e.g.
+/// FormatPrintf("%.4f m", 1e300) has all 301 digits before the point (a fixed char buffer would
+/// cut it off).
+[[gnu::format(printf, 1, 2)]] std::string FormatPrintf(const char* format, ...);
+
+/// `value` in fixed notation with `digits` decimals (printf "%.*f"), e.g. FormatFixed(1.5, 2) is
+/// "1.50"; FormatFixed(1e300, 0) has all 301 digits. `digits` is clamped to [0, 30].
+std::string FormatFixed(double value, int digits);
+
+}  // namespace foothold
