@@ -93,7 +93,7 @@ std::function<int()> SetupTrain(CLI::App& app) {
   app.add_option("LABELS", o->labels, "label groups, JSON Lines (docs/LEARNING.md)")->required();
   app.add_option("-o,--output", o->output, "weights file to write (JSON)")->required();
   app.add_option("--folds", o->folds, "K of K-fold cross-validation over groups (default 5)")
-      ->check(CLI::Range(2, std::numeric_limits<int>::max()));
+      ->check(IntRange(2, std::numeric_limits<int>::max()));
   app.add_option("--legs", o->legs,
                  "legs to train, e.g. LF,RB (default all four; a subset needs --base)");
   app.add_option("--base", o->base,
@@ -104,7 +104,7 @@ std::function<int()> SetupTrain(CLI::App& app) {
                  "(default 1e-3,...,1e3 by decades)");
   app.add_option("--min-groups", o->min_groups,
                  "fewest groups a leg may be trained on (default 10)")
-      ->check(CLI::Range(1, std::numeric_limits<int>::max()));
+      ->check(IntRange(1, std::numeric_limits<int>::max()));
   app.add_flag("--json", o->json, "print one JSON object");
   app.footer(
       "Writes a complete weights file (all four legs). Without --legs every leg is trained and "

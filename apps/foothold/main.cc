@@ -2,6 +2,7 @@
 #include <charconv>
 #include <exception>
 #include <iostream>
+#include <limits>
 #include <string>
 
 #include "command.h"
@@ -44,18 +45,21 @@ RobotModel RobotFromOption(const std::string& robot_file) {
 }
 
 CLI::Validator IntRange(long long min, long long max) {
-  const std::string range = std::to_string(min) + " to " + std::to_string(max);
+  // An int option bounded only below reads "at least MIN".
+  const std::string range = max == std::numeric_limits<int>::max()
+                                ? "at least " + std::to_string(min)
+                                : "from " + std::to_string(min) + " to " + std::to_string(max);
   return CLI::Validator(
       [min, max, range](std::string& text) -> std::string {
         long long value = 0;
         const char* last = text.data() + text.size();
         const auto [ptr, ec] = std::from_chars(text.data(), last, value);
         if (ec != std::errc() || ptr != last || value < min || value > max) {
-          return "must be a whole number from " + range + ", got '" + text + "'";
+          return "must be a whole number " + range + ", got '" + text + "'";
         }
         return {};
       },
-      "INT in [" + range + "]");
+      "INT " + range);
 }
 
 CLI::Option* AddSeedOption(CLI::App& app, std::uint64_t& seed, const std::string& help,
@@ -89,6 +93,13 @@ std::string SubcommandList() {
   return names;
 }
 
+bool IsSubcommand(const std::string& name) {
+  for (const auto& command : foothold::cli::RegisteredCommands()) {
+    if (command.name == name) return true;
+  }
+  return false;
+}
+
 // An error message on stderr; returns `status`.
 int Fail(const char* what, int status) {
   std::cerr << "foothold: error: " << what << "\n";
@@ -112,7 +123,7 @@ int main(int argc, char** argv) {
     auto run = command.setup(*sub);
     sub->callback([&action, run] { action = run; });
   }
-  if (argc > 1 && argv[1][0] != '-' && app.get_subcommand_no_throw(argv[1]) == nullptr) {
+  if (argc > 1 && argv[1][0] != '-' && !IsSubcommand(argv[1])) {
     const std::string message = std::string("'") + argv[1] +
                                 "' is not a subcommand; the subcommands are " + SubcommandList() +
                                 " (foothold --help)";

@@ -53,7 +53,7 @@ void ValidateOptions(const RankingSvmOptions& options) {
     if (!(c >= kMinSvmC && c <= kMaxSvmC)) {
       std::ostringstream msg;
       msg << "the C grid (--c-grid) holds " << c << "; every C must lie in [" << kMinSvmC << ", "
-          << kMaxSvmC << "] (a larger C makes the SVM solver run for hours)";
+          << kMaxSvmC << "] (the solver's time grows with C)";
       throw UsageError(msg.str());
     }
   }

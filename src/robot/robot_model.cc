@@ -11,6 +11,7 @@
 
 #include "foothold/core/error.h"
 #include "foothold/core/file_util.h"
+#include "foothold/core/format.h"
 #include "foothold/core/geometry.h"
 
 namespace foothold {
@@ -275,11 +276,9 @@ std::string DescribeLimitViolations(const RobotModel& model, const JointAngles& 
   std::string out;
   for (const auto& [name, deg, range] : joints) {
     if (range.Contains(deg, kJointLimitToleranceDeg)) continue;
-    char buf[160];
-    std::snprintf(buf, sizeof(buf), "%s = %.4f deg outside [%.4f, %.4f]", name, deg, range.min_deg,
-                  range.max_deg);
     if (!out.empty()) out += ", ";
-    out += buf;
+    out +=
+        FormatPrintf("%s = %.4f deg outside [%.4f, %.4f]", name, deg, range.min_deg, range.max_deg);
   }
   return out;
 }

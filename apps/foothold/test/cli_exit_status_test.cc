@@ -280,6 +280,14 @@ TEST(CliExitStatus, HugeNumbersPrintEveryDigit) {
   EXPECT_EQ(number.size(), 64u + 5u) << number;  // 64 digits, ".", 4 decimals
   EXPECT_EQ(number.substr(0, 16), "1000000000000000") << number;
   EXPECT_NE(r.err.find("c + d + e ="), std::string::npos) << r.err;
+  // A joint at -1e300 deg: the limit note keeps the sign, all 301 digits and the range after.
+  const CliRun fk = RunCli("fk --leg LF --joints -1e300,0,0");
+  EXPECT_EQ(fk.status, 0) << fk.err;
+  const std::size_t alpha = fk.out.find("alpha = -1");
+  ASSERT_NE(alpha, std::string::npos) << fk.out;
+  const std::size_t outside = fk.out.find(" deg outside [", alpha);
+  ASSERT_NE(outside, std::string::npos) << fk.out;
+  EXPECT_EQ(outside - alpha - 8, 1u + 301u + 5u) << fk.out;  // "-", 301 digits, ".0000"
 }
 
 }  // namespace

@@ -28,8 +28,9 @@ namespace foothold {
 /// is ~0 and the cost orders nothing.
 inline constexpr double kMinSvmC = 1e-6;
 /// Largest C a RankingSvmOptions::c_grid may hold. dlib's cutting-plane solver needs more
-/// iterations the larger C is (each solving a growing QP): at C = 1e4 one leg of 1,000 groups
-/// trains in seconds, at C = 1e8 it did not finish in minutes. The default grid ends at 1e3.
+/// cutting planes the larger C is (each solving an SMO subproblem to a precision of 0.1 gap / C):
+/// cross-validating one leg of 1,000 groups takes 0.87 s of CPU at C = 1e4, 5.1 s at 1e6, and
+/// had not finished at 1e8 (docs/LEARNING.md). The default grid ends at 1e3.
 inline constexpr double kMaxSvmC = 1e4;
 /// Most values a RankingSvmOptions::c_grid may hold: each costs K + 1 SVM fits per leg, and 20
 /// is three times the default grid's 7 (one per decade from 1e-3 to 1e3).
