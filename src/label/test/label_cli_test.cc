@@ -167,24 +167,26 @@ TEST(LabelCli, BadInputsAreOneClearErrorAndWriteNothing) {
   struct Case {
     std::vector<std::string> args;
     std::string message;
+    int status;  // 2: a bad option value; 1: a missing file or the port in use
   };
   httplib::Server blocker;
   const int port = blocker.bind_to_any_port("127.0.0.1");
   ASSERT_GT(port, 0);
   const std::string missing_map = TempPath("no_such.map");
   const std::vector<Case> cases = {
-      {{"label", missing_map, "-o", out}, missing_map},
-      {{"label", TestMapPath(), "-o", out, "--groups", "0"}, "--groups"},
-      {{"label", TestMapPath(), "-o", out, "--leg", "XX"}, "--leg"},
-      {{"label", TestMapPath(), "-o", out, "--name", "a b"}, "--name"},
-      {{"label", TestMapPath(), "-o", out, "--web-dir", "/nonexistent"}, "run scripts/setup.sh"},
+      {{"label", missing_map, "-o", out}, missing_map, 1},
+      {{"label", TestMapPath(), "-o", out, "--groups", "0"}, "--groups", 2},
+      {{"label", TestMapPath(), "-o", out, "--leg", "XX"}, "--leg", 2},
+      {{"label", TestMapPath(), "-o", out, "--name", "a b"}, "--name", 2},
+      {{"label", TestMapPath(), "-o", out, "--web-dir", "/nonexistent"}, "run scripts/setup.sh", 1},
       {{"label", TestMapPath(), "-o", out, "--port", std::to_string(port)},
-       "--port: cannot listen on 127.0.0.1:" + std::to_string(port)},
+       "--port: cannot listen on 127.0.0.1:" + std::to_string(port),
+       1},
   };
   int k = 0;
   for (const Case& c : cases) {
     CliProcess cli(c.args, "cli_bad_" + std::to_string(k++));
-    EXPECT_EQ(cli.Wait(), 1) << c.message;
+    EXPECT_EQ(cli.Wait(), c.status) << c.message;
     const std::string err = cli.err();
     EXPECT_NE(err.find("foothold: error:"), std::string::npos) << err;
     EXPECT_NE(err.find(c.message), std::string::npos) << err;
