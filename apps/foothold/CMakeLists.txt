@@ -30,3 +30,5 @@ if(TARGET foothold::terrain)
     DEPS foothold::map foothold::terrain nlohmann_json::nlohmann_json)
 endif()
 foothold_add_test(getting_started_test SOURCES test/getting_started_test.cc TIMEOUT 120)
+foothold_add_test(cli_exit_status_test SOURCES test/cli_exit_status_test.cc
+  DEPS foothold::learn foothold::map foothold::terrain)

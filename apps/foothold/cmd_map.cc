@@ -53,7 +53,7 @@ MapOptions ParseMapOptionValues(const MapCommandOptions& o) {
 // Parses the options into MapOptions; CLI::ValidationError (exit 2) naming the option on a bad
 // value.
 MapOptions ParseMapOptions(const MapCommandOptions& o) {
-  return AsOptionError([&] { return ParseMapOptionValues(o); });
+  return ParseOptionValue([&] { return ParseMapOptionValues(o); });
 }
 
 // A --origin that leaves no point of the cloud in the grid is a bad option value (exit 2).
@@ -91,7 +91,7 @@ std::function<int()> SetupMap(CLI::App& app) {
       "written when an error occurs.");
   return [o]() {
     const MapOptions options = ParseMapOptions(*o);
-    AsOptionError([&] { RequireDistinctPaths(o->output, "-o/--output", o->cloud, "CLOUD"); });
+    ParseOptionValue([&] { RequireDistinctPaths(o->output, "-o/--output", o->cloud, "CLOUD"); });
     const CloudReadResult read = ReadPointCloud(o->cloud);
     if (options.origin) RequireOriginMapsPoints(*o, options, read.cloud);
     const MapBuildResult built =

@@ -97,10 +97,10 @@ std::function<int()> SetupSelect(CLI::App& app) {
           << args->checked.stance_travel_m;
       throw CLI::ValidationError(out.str());
     }
-    const auto c = AsOptionError([&] { return ParseNumberList(args->center, 2, "--center"); });
+    const auto c = ParseOptionValue([&] { return ParseNumberList(args->center, 2, "--center"); });
     if (!args->png.empty()) {
       // The figure must not overwrite an input.
-      AsOptionError([&] {
+      ParseOptionValue([&] {
         RequireDistinctPaths(args->png, "--png", args->map_path, "MAP");
         if (!args->robot.empty()) RequireDistinctPaths(args->png, "--png", args->robot, "--robot");
         RequireDistinctPaths(args->png, "--png", args->weights, "--weights");
