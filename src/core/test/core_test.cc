@@ -134,6 +134,8 @@ TEST(FileUtil, RequireDistinctPathsSeesThroughLinks) {
   WriteFileAtomically(other, [](std::ostream& out) { out << "y"; });
   EXPECT_NO_THROW(RequireDistinctPaths(other, "-o", input, "CLOUD"));  // another file
   EXPECT_NO_THROW(RequireDistinctPaths(other, "-o", (dir / "missing").string(), "CLOUD"));
+}
+
 // The message of the UsageError `f` throws; fails the test if it throws nothing or another type.
 template <typename F>
 std::string UsageMessage(F&& f) {
