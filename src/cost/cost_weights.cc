@@ -7,6 +7,7 @@
 
 #include "foothold/core/error.h"
 #include "foothold/core/file_util.h"
+#include "foothold/core/json_parse.h"
 
 #ifndef FOOTHOLD_DEFAULT_WEIGHTS_FILE
 #define FOOTHOLD_DEFAULT_WEIGHTS_FILE ""
@@ -101,14 +102,14 @@ CostWeights WeightsFromJson(const nlohmann::json& j, std::string_view what) {
   const auto& features = j.at("features");
   if (!features.is_array() || features.size() != static_cast<std::size_t>(kFeatureCount)) {
     throw InputError(where + " must list " + std::to_string(kFeatureCount) +
-                     " names in \"features\", found " + features.dump());
+                     " names in \"features\", found " + JsonForMessage(features));
   }
   for (int k = 0; k < kFeatureCount; ++k) {
     const auto& name = features.at(static_cast<std::size_t>(k));
     const std::string_view expected = kWeightFeatureNames[static_cast<std::size_t>(k)];
     if (!name.is_string() || name.get<std::string>() != expected) {
-      throw InputError(where + " has feature " + std::to_string(k) + " named " + name.dump() +
-                       ", expected \"" + std::string(expected) + "\"");
+      throw InputError(where + " has feature " + std::to_string(k) + " named " +
+                       JsonForMessage(name) + ", expected \"" + std::string(expected) + "\"");
     }
   }
   if (!j.contains("legs") || !j.at("legs").is_object()) {
@@ -127,12 +128,12 @@ CostWeights WeightsFromJson(const nlohmann::json& j, std::string_view what) {
     const auto& v = legs.at(name);
     if (!v.is_array() || v.size() != static_cast<std::size_t>(kFeatureCount)) {
       throw InputError(where + " must give " + std::to_string(kFeatureCount) + " numbers for leg " +
-                       name + ", found " + v.dump());
+                       name + ", found " + JsonForMessage(v));
     }
     for (int k = 0; k < kFeatureCount; ++k) {
       const auto& x = v.at(static_cast<std::size_t>(k));
       if (!x.is_number() || !std::isfinite(x.get<double>())) {
-        throw InputError(where + " has a non-finite or non-numeric weight " + x.dump() +
+        throw InputError(where + " has a non-finite or non-numeric weight " + JsonForMessage(x) +
                          " for leg " + name + " feature " +
                          std::string(kWeightFeatureNames[static_cast<std::size_t>(k)]));
       }
@@ -156,15 +157,13 @@ CostWeights WeightsFromJson(const nlohmann::json& j, std::string_view what) {
   return w;
 }
 
+CostWeights ParseWeights(std::string_view text, std::string_view what) {
+  return WeightsFromJson(ParseJson(text, "weights file " + Quote(what), kMaxWeightsFileBytes),
+                         what);
+}
+
 CostWeights LoadWeights(const std::string& path) {
-  const std::string text = ReadWholeFile(path, "weights file");
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError("weights file " + Quote(path) + " is not valid JSON: " + e.what());
-  }
-  return WeightsFromJson(j, path);
+  return ParseWeights(ReadFileUpTo(path, "weights file", kMaxWeightsFileBytes), path);
 }
 
 void SaveWeights(const std::string& path, const CostWeights& weights) {

@@ -6,6 +6,7 @@
 
 #include "foothold/core/error.h"
 #include "foothold/core/file_util.h"
+#include "foothold/core/json_parse.h"
 
 namespace foothold {
 namespace {
@@ -34,7 +35,7 @@ std::string OrderText(const std::array<int, kGroupSize>& order) {
 }
 
 double FiniteNumber(const Json& x, std::string_view where, const std::string& key) {
-  if (!x.is_number()) Fail(where, "\"" + key + "\" holds " + x.dump() + ", not a number");
+  if (!x.is_number()) Fail(where, "\"" + key + "\" holds " + JsonForMessage(x) + ", not a number");
   const double v = x.get<double>();
   if (!std::isfinite(v)) Fail(where, "\"" + key + "\" holds a non-finite number");
   return v;
@@ -42,7 +43,7 @@ double FiniteNumber(const Json& x, std::string_view where, const std::string& ke
 
 Eigen::Vector2d Point2(const Json& x, std::string_view where, const std::string& key) {
   if (!x.is_array() || x.size() != 2) {
-    Fail(where, "\"" + key + "\" must be [x, y], found " + x.dump());
+    Fail(where, "\"" + key + "\" must be [x, y], found " + JsonForMessage(x));
   }
   return {FiniteNumber(x[0], where, key), FiniteNumber(x[1], where, key)};
 }
@@ -104,28 +105,29 @@ nlohmann::ordered_json LabelGroupToJson(const LabelGroup& group) {
 }
 
 LabelGroup LabelGroupFromJson(const Json& j, std::string_view where) {
-  if (!j.is_object()) Fail(where, "a group must be a JSON object, found " + j.dump());
+  if (!j.is_object()) Fail(where, "a group must be a JSON object, found " + JsonForMessage(j));
   LabelGroup g;
 
   if (!j.contains("leg")) Fail(where, "missing \"leg\"");
-  if (!j["leg"].is_string()) Fail(where, "\"leg\" must be a string, found " + j["leg"].dump());
+  if (!j["leg"].is_string())
+    Fail(where, "\"leg\" must be a string, found " + JsonForMessage(j["leg"]));
   const auto leg = ParseLeg(j["leg"].get<std::string>());
-  if (!leg) Fail(where, "unknown leg " + j["leg"].dump() + " (expected LF, RF, LB or RB)");
+  if (!leg) Fail(where, "unknown leg " + JsonForMessage(j["leg"]) + " (expected LF, RF, LB or RB)");
   g.leg = *leg;
 
   if (!j.contains("order")) Fail(where, "missing \"order\"");
   const Json& order = j["order"];
   if (!order.is_array() || order.size() != static_cast<std::size_t>(kGroupSize)) {
-    Fail(where, "\"order\" must list 4 candidate indices, found " + order.dump());
+    Fail(where, "\"order\" must list 4 candidate indices, found " + JsonForMessage(order));
   }
   for (int k = 0; k < kGroupSize; ++k) {
     const Json& x = order[static_cast<std::size_t>(k)];
-    if (!x.is_number_integer()) Fail(where, "\"order\" holds a non-integer " + x.dump());
+    if (!x.is_number_integer()) Fail(where, "\"order\" holds a non-integer " + JsonForMessage(x));
     g.order[static_cast<std::size_t>(k)] = static_cast<int>(std::clamp<std::int64_t>(
         x.get<std::int64_t>(), -1, kGroupSize));  // out-of-range values fail the check below
   }
   if (!IsPermutation(g.order)) {
-    Fail(where, "\"order\" " + order.dump() + " is not a permutation of 0, 1, 2, 3");
+    Fail(where, "\"order\" " + JsonForMessage(order) + " is not a permutation of 0, 1, 2, 3");
   }
 
   if (!j.contains("features")) Fail(where, "missing \"features\"");
@@ -139,13 +141,13 @@ LabelGroup LabelGroupFromJson(const Json& j, std::string_view where) {
     const Json& xi = features[static_cast<std::size_t>(c)];
     if (!xi.is_array() || xi.size() != static_cast<std::size_t>(kFeatureCount)) {
       Fail(where, "feature vector " + std::to_string(c) + " must have 11 numbers, found " +
-                      (xi.is_array() ? std::to_string(xi.size()) : xi.dump()));
+                      (xi.is_array() ? std::to_string(xi.size()) : JsonForMessage(xi)));
     }
     for (int k = 0; k < kFeatureCount; ++k) {
       const Json& x = xi[static_cast<std::size_t>(k)];
       if (!x.is_number()) {
         Fail(where, "feature " + std::string(kWeightFeatureNames[static_cast<std::size_t>(k)]) +
-                        " of candidate " + std::to_string(c) + " is " + x.dump() +
+                        " of candidate " + std::to_string(c) + " is " + JsonForMessage(x) +
                         ", not a number");
       }
       const double v = x.get<double>();
@@ -156,7 +158,8 @@ LabelGroup LabelGroupFromJson(const Json& j, std::string_view where) {
   }
 
   if (j.contains("map")) {
-    if (!j["map"].is_string()) Fail(where, "\"map\" must be a string, found " + j["map"].dump());
+    if (!j["map"].is_string())
+      Fail(where, "\"map\" must be a string, found " + JsonForMessage(j["map"]));
     g.map_path = j["map"].get<std::string>();
   }
   if (j.contains("center")) g.p_W_center = Point2(j["center"], where, "center");
@@ -166,7 +169,7 @@ LabelGroup LabelGroupFromJson(const Json& j, std::string_view where) {
   if (j.contains("candidates")) {
     const Json& c = j["candidates"];
     if (!c.is_array() || c.size() != static_cast<std::size_t>(kGroupSize)) {
-      Fail(where, "\"candidates\" must hold 4 [x, y] positions, found " + c.dump());
+      Fail(where, "\"candidates\" must hold 4 [x, y] positions, found " + JsonForMessage(c));
     }
     std::array<Eigen::Vector2d, kGroupSize> p;
     for (int k = 0; k < kGroupSize; ++k) {
@@ -176,14 +179,14 @@ LabelGroup LabelGroupFromJson(const Json& j, std::string_view where) {
   }
   if (j.contains("source")) {
     if (!j["source"].is_string()) {
-      Fail(where, "\"source\" must be a string, found " + j["source"].dump());
+      Fail(where, "\"source\" must be a string, found " + JsonForMessage(j["source"]));
     }
     g.source = j["source"].get<std::string>();
   }
   if (j.contains("seed")) {
     const Json& s = j["seed"];
     if (!s.is_number_unsigned()) {
-      Fail(where, "\"seed\" must be a non-negative integer, found " + s.dump());
+      Fail(where, "\"seed\" must be a non-negative integer, found " + JsonForMessage(s));
     }
     g.seed = s.get<std::uint64_t>();
   }
@@ -203,13 +206,7 @@ std::vector<LabelGroup> ParseLabelGroups(std::string_view text, std::string_view
     if (line.find_first_not_of(" \t\r") == std::string_view::npos) continue;  // blank line
     std::string where = "label file '";
     where.append(what).append("' line ").append(std::to_string(line_number));
-    Json j;
-    try {
-      j = Json::parse(line);
-    } catch (const nlohmann::json::exception& e) {
-      Fail(where, std::string("not valid JSON (") + e.what() + ")");
-    }
-    groups.push_back(LabelGroupFromJson(j, where));
+    groups.push_back(LabelGroupFromJson(ParseJson(line, where, kMaxLabelLineBytes), where));
   }
   return groups;
 }

@@ -1,5 +1,6 @@
 #include "foothold/robot/robot_model.h"
 
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -12,6 +13,7 @@
 #include "foothold/core/error.h"
 #include "foothold/core/file_util.h"
 #include "foothold/core/geometry.h"
+#include "foothold/core/json_parse.h"
 
 namespace foothold {
 
@@ -67,7 +69,8 @@ std::string KnownKeys() {
 }
 
 [[noreturn]] void ThrowUnknownKey(const std::string& key, const std::string& what) {
-  throw InputError(what + ": unknown key '" + key + "' (known keys: " + KnownKeys() + ")");
+  throw InputError(what + ": unknown key '" + QuoteForMessage(key) +
+                   "' (known keys: " + KnownKeys() + ")");
 }
 
 [[noreturn]] void ThrowBadValue(const std::string& key, const std::string& what,
@@ -100,7 +103,7 @@ double YamlNumber(const YAML::Node& node, const std::string& key, const std::str
   try {
     return node.as<double>();
   } catch (const YAML::Exception&) {
-    ThrowBadValue(key, what, expected + ", got '" + node.Scalar() + "'");
+    ThrowBadValue(key, what, expected + ", got '" + QuoteForMessage(node.Scalar()) + "'");
   }
 }
 
@@ -198,9 +201,14 @@ std::vector<std::string> RobotModel::ValidationWarnings() const {
 RobotModel ParseRobotModel(const std::string& text, bool yaml, const std::string& what) {
   RobotModel model = RobotModel::Paper();
   if (yaml) {
+    RequireTextSize(text, what, kMaxRobotModelFileBytes);
     YAML::Node root;
     try {
       root = YAML::Load(text);
+    } catch (const YAML::DeepRecursion& e) {  // yaml-cpp's parser recurses once per level
+      throw InputError(what + ": not valid YAML (nested deeper than the YAML parser's limit of " +
+                       std::to_string(e.depth()) + " levels at line " +
+                       std::to_string(e.mark.line + 1) + ")");
     } catch (const YAML::Exception& e) {
       throw InputError(what + ": not valid YAML (" + e.msg + " at line " +
                        std::to_string(e.mark.line + 1) + ")");
@@ -212,13 +220,7 @@ RobotModel ParseRobotModel(const std::string& text, bool yaml, const std::string
                        std::to_string(e.mark.line + 1) + ")");
     }
   } else {
-    nlohmann::json j;
-    try {
-      j = nlohmann::json::parse(text);
-    } catch (const nlohmann::json::parse_error& e) {
-      throw InputError(what + ": not valid JSON (" + e.what() + ")");
-    }
-    internal::ApplyJson(j, what, model);
+    internal::ApplyJson(ParseJson(text, what, kMaxRobotModelFileBytes), what, model);
   }
   try {
     model.Validate();
@@ -237,7 +239,7 @@ RobotModel LoadRobotModel(const std::string& path) {
     throw InputError("robot model file '" + path +
                      "': unknown extension (expected .json, .yaml or .yml)");
   }
-  const std::string text = ReadWholeFile(path, "robot model file");
+  const std::string text = ReadFileUpTo(path, "robot model file", kMaxRobotModelFileBytes);
   return ParseRobotModel(text, yaml, "robot model file '" + path + "'");
 }
 

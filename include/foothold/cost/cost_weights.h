@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <cstddef>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
@@ -79,8 +80,20 @@ nlohmann::ordered_json WeightsToJson(const CostWeights& weights);
 /// finite number. Keys other than features, legs, source, units and training are ignored.
 CostWeights WeightsFromJson(const nlohmann::json& j, std::string_view what);
 
-/// Reads a weights file (see WeightsFromJson); InputError naming `path` if it is missing, not
-/// JSON or invalid.
+/// Largest weights file read [bytes]. A file foothold writes is about 7 kB (44 weights, the
+/// feature names and the training report; data/weights/default.json); 1 MiB bounds the memory a
+/// wrong file (a point cloud given as
+/// --weights) can take while leaving room for long training reports.
+inline constexpr std::size_t kMaxWeightsFileBytes = 1024 * 1024;
+
+/// Parses the text of a weights file (ParseJson, then WeightsFromJson). `what` names the input
+/// (e.g. its path). InputError naming it when the text is longer than kMaxWeightsFileBytes, nests
+/// deeper than kMaxJsonDepth, is not JSON or is invalid; messages quote at most kMaxQuotedChars
+/// of a value.
+CostWeights ParseWeights(std::string_view text, std::string_view what);
+
+/// Reads a weights file (see ParseWeights); InputError naming `path` if it is missing, larger
+/// than kMaxWeightsFileBytes (checked before reading), not JSON or invalid.
 CostWeights LoadWeights(const std::string& path);
 
 /// Writes `weights` to `path` atomically (no partial file), numbers in nlohmann's shortest

@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -20,6 +21,11 @@ namespace foothold {
 
 /// Number of candidates in one labelled group (F_c^4 of Eq. 23).
 inline constexpr int kGroupSize = 4;
+
+/// Longest line of a label file [bytes]. A line foothold writes is about 1.5 kB plus the map
+/// path (44 features and 8 coordinates of up to 24 characters each); 64 KiB leaves room for long
+/// paths and other tools' extra keys, and bounds the memory one bad line can take.
+inline constexpr std::size_t kMaxLabelLineBytes = 64 * 1024;
 
 /// One labelled group: four candidates of one leg, their feature vectors xi (Eq. 20, raw units of
 /// kWeightFeatureNames) and the expert's order from best to worst (Eq. 24). Only `leg`, `order`
@@ -61,6 +67,8 @@ LabelGroup LabelGroupFromJson(const nlohmann::json& j, std::string_view where);
 
 /// Parses JSON Lines text; blank lines are skipped. `what` names the input in messages. Any bad
 /// line throws InputError naming `what` and the 1-based line number; nothing is returned then.
+/// Each line is parsed by ParseJson: longer than kMaxLabelLineBytes or nested deeper than
+/// kMaxJsonDepth is such an error. Messages quote at most kMaxQuotedChars of a value.
 std::vector<LabelGroup> ParseLabelGroups(std::string_view text, std::string_view what);
 
 /// Reads a label file (JSON Lines, see ParseLabelGroups); InputError naming `path` (and the line)

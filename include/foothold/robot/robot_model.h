@@ -3,6 +3,7 @@
 /// The quadruped's constant kinematic model (Section 2 of the paper: Tables 1-2, Eq. 2-3) and
 /// its joint angles. Every default is the paper's robot; see docs/ROBOT.md for the frames.
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -80,8 +81,15 @@ struct RobotModel {
 /// throws InputError naming the key and `path`; the result is Validate()d.
 RobotModel LoadRobotModel(const std::string& path);
 
+/// Largest robot model file read [bytes]. A model file is about 400 bytes (13 keys); 1 MiB
+/// bounds the memory a wrong file can take.
+inline constexpr std::size_t kMaxRobotModelFileBytes = 1024 * 1024;
+
 /// Parses a model from JSON or YAML text (`yaml` selects the format; YAML is a superset of
 /// JSON, but errors differ). `what` names the source in error messages (e.g. the file path).
+/// InputError naming `what` for text longer than kMaxRobotModelFileBytes, JSON nested deeper
+/// than kMaxJsonDepth (ParseJson), YAML nested deeper than yaml-cpp's parser allows (500
+/// levels), or a bad model; messages quote at most kMaxQuotedChars of a key or value.
 RobotModel ParseRobotModel(const std::string& text, bool yaml, const std::string& what);
 
 /// The model as a JSON object with every key LoadRobotModel accepts (pretty-printed text).

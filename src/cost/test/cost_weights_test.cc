@@ -7,10 +7,12 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <random>
 
 #include "foothold/core/error.h"
+#include "foothold/core/json_parse.h"
 #include "foothold_testing/scratch_dir.h"
 
 namespace foothold {
@@ -169,6 +171,53 @@ TEST(CostWeights, BadFilesNameTheFile) {
   ExpectInputError(load, {path, "1e999"});
 
   ExpectInputError([] { LoadWeights("/nonexistent/w.json"); }, {"/nonexistent/w.json"});
+}
+
+TEST(CostWeights, DeepOrLargeFilesAreAnInputErrorNamingTheFile) {
+  const std::string path = ScratchPath("deep.json");
+  auto load = [&] { return LoadWeights(path); };
+  WriteText(path, std::string(100000, '['));
+  ExpectInputError(load, {"weights file '" + path + "'", "deeper than 64 levels"});
+  WriteText(path, std::string(100000, '[') + std::string(100000, ']'));
+  ExpectInputError(load, {path, "deeper than 64 levels"});
+  // Through --weights too.
+  ExpectInputError([&] { return LoadWeightsOrPreset(path); }, {path, "deeper than 64 levels"});
+  // A deep training report (a free-form object) is bounded the same way.
+  WriteText(path, EditedPaperJson([](nlohmann::json& j) {
+              nlohmann::json* inner = &j["training"];
+              for (int k = 0; k < 64; ++k) inner = &(*inner)["x"];
+              *inner = 1;
+            }));
+  ExpectInputError(load, {path, "deeper than 64 levels"});
+
+  WriteText(path, std::string(kMaxWeightsFileBytes + 1, ' '));
+  ExpectInputError(load, {"weights file '" + path +
+                          "' has 1048577 bytes, more than the limit of "
+                          "1048576 bytes"});
+  ExpectInputError([&] { return ParseWeights(std::string(kMaxWeightsFileBytes + 1, ' '), "t"); },
+                   {"weights file 't': 1048577 bytes"});
+}
+
+TEST(CostWeights, MessagesQuoteAtMostEightyCharactersOfAValue) {
+  const nlohmann::json huge(100000, 0.5);
+  const std::vector<std::function<void(nlohmann::json&)>> edits{
+      [&](nlohmann::json& j) { j["features"] = huge; },
+      [&](nlohmann::json& j) { j["features"][3] = huge; },
+      [&](nlohmann::json& j) { j["legs"]["LB"] = huge; },
+      [&](nlohmann::json& j) { j["legs"]["LB"][7] = huge; },
+      [&](nlohmann::json& j) { j["legs"]["LB"][7] = std::string(100000, 'w'); },
+  };
+  for (const auto& edit : edits) {
+    try {
+      ParseWeights(EditedPaperJson(edit), "w.json");
+      ADD_FAILURE();
+    } catch (const InputError& e) {
+      const std::string msg = e.what();
+      EXPECT_LT(msg.size(), 250u) << msg;
+      EXPECT_NE(msg.find("w.json"), std::string::npos) << msg;
+      EXPECT_NE(msg.find("..."), std::string::npos) << msg;
+    }
+  }
 }
 
 TEST(CostWeights, SaveRefusesNonFinite) {

@@ -5,8 +5,10 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 #include "foothold/core/error.h"
+#include "foothold/core/json_parse.h"
 #include "foothold_testing/scratch_dir.h"
 #include "synthetic_groups.h"
 
@@ -178,6 +180,103 @@ TEST(LabelGroups, MalformedLinesNameFileAndLine) {
   ExpectLineError(path, 3, "not valid JSON");
 
   EXPECT_THROW(ReadLabelGroups(ScratchPath("does_not_exist.jsonl")), InputError);
+}
+
+// A line made of `levels` nested arrays, closed or not.
+std::string DeepLine(int levels, bool closed) {
+  return std::string(static_cast<std::size_t>(levels), '[') +
+         (closed ? std::string(static_cast<std::size_t>(levels), ']') : std::string());
+}
+
+TEST(LabelGroups, DeepLinesAreAnInputErrorNamingFileLineAndLimit) {
+  const std::string path = ScratchPath("deep.jsonl");
+  const std::string deeper = "arrays and objects nest deeper than 64 levels";
+  for (bool closed : {false, true}) {
+    WriteText(path, MinimalLine() + "\n" + DeepLine(100000, closed) + "\n");
+    ExpectLineError(path, 2, deeper);
+  }
+  // Deep inside an otherwise valid group (a key the reader ignores).
+  std::string group = MinimalLine();
+  group.insert(group.size() - 1, ",\"extra\":" + DeepLine(65, true));
+  WriteText(path, group + "\n");
+  ExpectLineError(path, 1, deeper);
+  // 64 levels parse (and the group is then rejected for its shape, not its depth).
+  WriteText(path, DeepLine(64, true) + "\n");
+  ExpectLineError(path, 1, "a group must be a JSON object, found [[[[");
+  // ParseLabelGroups names its input the same way.
+  try {
+    ParseLabelGroups("\n\n" + DeepLine(100000, false), "text");
+    ADD_FAILURE();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "label file 'text' line 3: " + deeper + ", the limit of foothold's JSON readers");
+  }
+}
+
+TEST(LabelGroups, LongLinesAreRejectedAndMessagesQuoteValuesBriefly) {
+  const std::string path = ScratchPath("long.jsonl");
+  const std::string big(kMaxLabelLineBytes + 1 - 2, '1');
+  WriteText(path, MinimalLine() + "\n[" + big + "]\n");
+  ExpectLineError(path, 2, "65537 bytes, more than the limit of 65536 bytes");
+
+  // Every field that quotes a bad value, given a 30,000-element array: short messages.
+  const std::string huge = "[" + [] {
+    std::string s = "0";
+    for (int k = 1; k < 30000; ++k) s += ",0";
+    return s;
+  }() + "]";
+  const std::string good_features = [] {
+    const std::string line = MinimalLine();
+    const auto at = line.find("\"features\":");
+    return line.substr(at + 11, line.size() - at - 12);
+  }();
+  const std::vector<std::string> lines{
+      huge,
+      R"({"leg":)" + huge + R"(,"order":[0,1,2,3],"features":)" + good_features + "}",
+      R"({"leg":"LF","order":)" + huge + R"(,"features":)" + good_features + "}",
+      R"({"leg":"LF","order":[0,1,2,3],"features":[)" + huge + "," + huge + "," + huge + "," +
+          huge + "]}",
+      R"({"leg":"LF","order":[0,1,2,3],"features":[[)" + huge + ",1,2,3,4,5,6,7,8,9,10]," +
+          good_features.substr(good_features.find("],[") + 2),
+      MinimalLine().substr(0, MinimalLine().size() - 1) + R"(,"map":)" + huge + "}",
+      MinimalLine().substr(0, MinimalLine().size() - 1) + R"(,"center":)" + huge + "}",
+      MinimalLine().substr(0, MinimalLine().size() - 1) + R"(,"center":[)" + huge + ",1]}",
+      MinimalLine().substr(0, MinimalLine().size() - 1) + R"(,"heading_deg":)" + huge + "}",
+      MinimalLine().substr(0, MinimalLine().size() - 1) + R"(,"candidates":)" + huge + "}",
+      MinimalLine().substr(0, MinimalLine().size() - 1) + R"(,"source":)" + huge + "}",
+      MinimalLine().substr(0, MinimalLine().size() - 1) + R"(,"seed":)" + huge + "}",
+      "\"" + std::string(60000, 'x'),  // nlohmann quotes the unterminated token
+  };
+  for (const std::string& line : lines) {
+    ASSERT_LT(line.size(), kMaxLabelLineBytes);
+    WriteText(path, line + "\n");
+    try {
+      ReadLabelGroups(path);
+      ADD_FAILURE() << line.substr(0, 100);
+    } catch (const InputError& e) {
+      const std::string msg = e.what();
+      EXPECT_LT(msg.size(), path.size() + 330) << msg;
+      EXPECT_NE(msg.find("..."), std::string::npos) << msg;
+      EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+    }
+  }
+}
+
+TEST(LabelGroups, AWrittenLineWithEveryFieldIsFarBelowTheLineLimit) {
+  auto groups = test::MakeGroups(1, Leg::kRB, test::TrueWeights(), 0.0, 9);
+  LabelGroup& g = groups[0];
+  for (auto& xi : g.features) xi.setConstant(-0.12345678901234567);
+  g.map_path = std::string(200, 'm');
+  g.p_W_center = Eigen::Vector2d(-1234.5678901234567, -0.12345678901234567);
+  g.heading_deg = -179.12345678901234;
+  g.p_W_default = g.p_W_center;
+  g.p_W_candidates =
+      std::array<Eigen::Vector2d, 4>{*g.p_W_center, *g.p_W_center, *g.p_W_center, *g.p_W_center};
+  g.source = "human:" + std::string(64, 'n');
+  g.seed = std::numeric_limits<std::uint64_t>::max();
+  const std::string line = LabelGroupToJson(g).dump();
+  EXPECT_LT(line.size(), 2000u) << line;  // the ~1.5 kB + path of kMaxLabelLineBytes' comment
+  EXPECT_EQ(ParseLabelGroups(line, "x").size(), 1u);
 }
 
 TEST(LabelGroups, WriteRefusesBadGroupsAndWritesNothing) {

@@ -10,6 +10,7 @@
 
 #include "foothold/cost/cost_weights.h"
 #include "foothold/learn/label_group.h"
+#include "foothold_testing/cli_run.h"
 #include "foothold_testing/scratch_dir.h"
 #include "synthetic_groups.h"
 
@@ -152,6 +153,35 @@ TEST_F(LearnCli, ErrorsNameTheInput) {
   r = RunCli("train " + labels_ + " -o " + weights + " --legs LF,XX --base paper");
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.out.find("--legs"), std::string::npos) << r.out;
+}
+
+TEST_F(LearnCli, DeepJsonIsOneLineNamingTheFileNotACrash) {
+  const std::string deep = Path("deep.jsonl");
+  {
+    std::FILE* f = std::fopen(deep.c_str(), "w");
+    const std::string text = std::string(100000, '[') + "\n";
+    std::fputs(text.c_str(), f);
+    std::fclose(f);
+  }
+  const std::string line_error = "foothold: error: label file '" + deep +
+                                 "' line 1: arrays and objects nest deeper than 64 levels, the "
+                                 "limit of foothold's JSON readers\n";
+  ::foothold::testing::CliRun r =
+      ::foothold::testing::RunCli("evaluate " + deep + " --weights paper");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(r.err, line_error);
+  const std::string weights = Path("deep_out.json");
+  fs::remove(weights);
+  r = ::foothold::testing::RunCli("train " + deep + " -o " + weights);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(r.err, line_error);
+  EXPECT_FALSE(fs::exists(weights));
+  // The same file as --weights: a weights file is one JSON document.
+  r = ::foothold::testing::RunCli("evaluate " + labels_ + " --weights " + deep);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(r.err, "foothold: error: weights file '" + deep +
+                       "': arrays and objects nest deeper than 64 levels, the limit of "
+                       "foothold's JSON readers\n");
 }
 
 }  // namespace

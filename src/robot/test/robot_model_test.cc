@@ -7,6 +7,7 @@
 #include <string>
 
 #include "foothold/core/error.h"
+#include "foothold/core/json_parse.h"
 #include "foothold_testing/scratch_dir.h"
 
 namespace foothold {
@@ -180,6 +181,55 @@ TEST(RobotModelTest, LoadErrorsNameKeyAndFile) {
   msg = ErrorOf([&] { LoadRobotModel(eq2); });
   EXPECT_NE(msg.find(eq2), std::string::npos) << msg;
   EXPECT_NE(msg.find("Eq. 2"), std::string::npos) << msg;
+}
+
+TEST(RobotModelTest, DeepOrLargeFilesAreAnInputErrorNamingTheFile) {
+  const std::string open(100000, '[');
+  const std::string closed = open + std::string(100000, ']');
+  for (const std::string& text : {open, closed, "{\"a\": " + closed + "}"}) {
+    const std::string json = WriteScratch("deep.json", text);
+    std::string msg = ErrorOf([&] { LoadRobotModel(json); });
+    EXPECT_NE(msg.find("robot model file '" + json + "': arrays and objects nest deeper than 64"),
+              std::string::npos)
+        << msg;
+    // yaml-cpp's parser recurses once per level and stops at 500 levels itself.
+    const std::string yaml = WriteScratch("deep.yaml", text);
+    msg = ErrorOf([&] { LoadRobotModel(yaml); });
+    EXPECT_NE(msg.find("robot model file '" + yaml + "': not valid YAML"), std::string::npos)
+        << msg;
+  }
+  std::string block;  // block sequences nest without brackets
+  for (int k = 0; k < 100000; ++k) block += "- ";
+  std::string msg = ErrorOf([&] { LoadRobotModel(WriteScratch("block.yaml", block + "1\n")); });
+  EXPECT_NE(msg.find("nested deeper than the YAML parser's limit of 500 levels at line 1"),
+            std::string::npos)
+      << msg;
+  msg = ErrorOf([&] { ParseRobotModel(closed, /*yaml=*/true, "text"); });
+  EXPECT_EQ(msg,
+            "text: not valid YAML (nested deeper than the YAML parser's limit of 500 levels "
+            "at line 1)");
+
+  const std::string big(kMaxRobotModelFileBytes + 1, ' ');
+  for (const char* name : {"big.json", "big.yaml"}) {
+    const std::string path = WriteScratch(name, big);
+    msg = ErrorOf([&] { LoadRobotModel(path); });
+    EXPECT_EQ(msg, "robot model file '" + path +
+                       "' has 1048577 bytes, more than the limit of 1048576 bytes");
+  }
+  msg = ErrorOf([&] { ParseRobotModel(big, /*yaml=*/true, "text"); });
+  EXPECT_EQ(msg, "text: 1048577 bytes, more than the limit of 1048576 bytes");
+}
+
+TEST(RobotModelTest, MessagesQuoteAtMostEightyCharactersOfAKeyOrValue) {
+  const std::string long_key(100000, 'k');
+  for (const std::string& text :
+       {"{\"" + long_key + "\": 1}", long_key + ": 1\n", "c: " + std::string(100000, 'v') + "\n"}) {
+    const bool yaml = text[0] != '{';
+    const std::string msg = ErrorOf([&] { ParseRobotModel(text, yaml, "text"); });
+    EXPECT_LT(msg.size(), 300u) << msg;
+    EXPECT_NE(msg.find(std::string(kMaxQuotedChars, text[yaml ? 0 : 2]) + "..."), std::string::npos)
+        << msg;
+  }
 }
 
 }  // namespace

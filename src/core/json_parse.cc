@@ -1,0 +1,133 @@
+#include "foothold/core/json_parse.h"
+
+#include <filesystem>
+
+#include "foothold/core/error.h"
+#include "foothold/core/file_util.h"
+
+namespace foothold {
+namespace {
+
+using Json = nlohmann::json;
+
+// Thrown from nlohmann's parser callback and turned into InputError (it names no input).
+struct TooDeep {};
+
+// Characters of nlohmann's parse error kept in a message: its own text takes up to about 110
+// characters before the token it quotes ("...; last read: '<token>'"), which gets the rest.
+constexpr std::size_t kMaxParserMessageChars = 200;
+
+std::string Dump(const Json& scalar) {
+  return scalar.dump(-1, ' ', false, Json::error_handler_t::replace);
+}
+
+std::string DumpString(const std::string& s, std::size_t max_chars) {
+  // Only the part that can be shown is escaped; a cut character becomes U+FFFD.
+  return Dump(Json(s.size() > max_chars ? s.substr(0, max_chars + 1) : s));
+}
+
+// Appends the compact JSON of `value` to `out` until `out` is longer than `max_chars`. Every
+// level of nesting appends at least one character first, so the recursion is at most
+// max_chars + 1 deep whatever the depth of `value`.
+void AppendJson(const Json& value, std::size_t max_chars, std::string& out) {
+  if (out.size() > max_chars) return;
+  if (value.is_array()) {
+    out += '[';
+    bool first = true;
+    for (const Json& element : value) {
+      if (out.size() > max_chars) return;
+      if (!first) out += ',';
+      first = false;
+      AppendJson(element, max_chars, out);
+    }
+    out += ']';
+  } else if (value.is_object()) {
+    out += '{';
+    bool first = true;
+    for (auto it = value.begin(); it != value.end(); ++it) {
+      if (out.size() > max_chars) return;
+      if (!first) out += ',';
+      first = false;
+      out += DumpString(it.key(), max_chars);
+      out += ':';
+      AppendJson(it.value(), max_chars, out);
+    }
+    out += '}';
+  } else if (value.is_string()) {
+    out += DumpString(value.get_ref<const std::string&>(), max_chars);
+  } else {
+    out += Dump(value);
+  }
+}
+
+bool IsUtf8Continuation(char c) {
+  return (static_cast<unsigned char>(c) & 0xC0) == 0x80;
+}
+
+}  // namespace
+
+std::string QuoteForMessage(std::string_view text, std::size_t max_chars) {
+  bool cut = false;
+  if (text.size() > max_chars) {
+    std::size_t end = max_chars;
+    while (end > 0 && IsUtf8Continuation(text[end])) --end;  // keep whole characters
+    text = text.substr(0, end);
+    cut = true;
+  }
+  std::string out(text);
+  for (char& c : out) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u == 0x7F) c = ' ';
+  }
+  if (cut) out += "...";
+  return out;
+}
+
+std::string JsonForMessage(const Json& value, std::size_t max_chars) {
+  std::string out;
+  AppendJson(value, max_chars, out);
+  return QuoteForMessage(out, max_chars);
+}
+
+void RequireTextSize(std::string_view text, std::string_view what, std::size_t max_bytes) {
+  if (text.size() > max_bytes) {
+    throw InputError(std::string(what) + ": " + std::to_string(text.size()) +
+                     " bytes, more than the limit of " + std::to_string(max_bytes) + " bytes");
+  }
+}
+
+Json ParseJson(std::string_view text, std::string_view what, std::size_t max_bytes) {
+  RequireTextSize(text, what, max_bytes);
+  // nlohmann passes the number of enclosing arrays and objects; the outermost one gets 0.
+  const Json::parser_callback_t limit_depth = [](int depth, Json::parse_event_t event, Json&) {
+    if ((event == Json::parse_event_t::array_start || event == Json::parse_event_t::object_start) &&
+        depth >= kMaxJsonDepth) {
+      throw TooDeep{};
+    }
+    return true;
+  };
+  try {
+    return Json::parse(text.begin(), text.end(), limit_depth);
+  } catch (const TooDeep&) {
+    throw InputError(std::string(what) + ": arrays and objects nest deeper than " +
+                     std::to_string(kMaxJsonDepth) +
+                     " levels, the limit of foothold's JSON readers");
+  } catch (const Json::exception& e) {
+    throw InputError(std::string(what) + ": not valid JSON (" +
+                     QuoteForMessage(e.what(), kMaxParserMessageChars) + ")");
+  }
+}
+
+std::string ReadFileUpTo(const std::string& path, std::string_view role, std::size_t max_bytes) {
+  const std::string what(role);
+  RequireReadableFile(path, what);
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (!ec && size > max_bytes) {
+    throw InputError(what + " '" + path + "' has " + std::to_string(size) +
+                     " bytes, more than the limit of " + std::to_string(max_bytes) + " bytes");
+  }
+  return ReadWholeFile(path, what);
+}
+
+}  // namespace foothold
