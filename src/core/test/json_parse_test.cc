@@ -44,9 +44,10 @@ TEST(ParseJson, AcceptsTheDepthLimitAndRejectsOneLevelMore) {
 }
 
 TEST(ParseJson, HundredThousandOpenBracketsAreAnInputErrorNotACrash) {
-  for (const std::string& text :
-       {std::string(100000, '['), Nested(100000), std::string(100000, '{'),
-        "[" + std::string(50000, '{') + std::string(50000, '[')}) {
+  std::string objects;
+  for (int k = 0; k < 100000; ++k) objects += "{\"a\":";
+  for (const std::string& text : {std::string(100000, '['), Nested(100000), objects,
+                                  "[" + objects + std::string(50000, '[')}) {
     const std::string error = ErrorOf(text);
     EXPECT_NE(error.find("test input 'x': arrays and objects nest deeper than 64 levels"),
               std::string::npos)

@@ -156,18 +156,31 @@ TEST_F(LearnCli, ErrorsNameTheInput) {
 }
 
 TEST_F(LearnCli, DeepJsonIsOneLineNamingTheFileNotACrash) {
+  // 100,000 '[' on one line: refused for its size (a label line holds at most 64 KiB).
+  const std::string huge = Path("huge.jsonl");
+  {
+    std::FILE* f = std::fopen(huge.c_str(), "w");
+    const std::string text = std::string(100000, '[') + "\n";
+    std::fputs(text.c_str(), f);
+    std::fclose(f);
+  }
+  ::foothold::testing::CliRun r =
+      ::foothold::testing::RunCli("evaluate " + huge + " --weights paper");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(r.err, "foothold: error: label file '" + huge +
+                       "' line 1: 100000 bytes, more than the limit of 65536 bytes\n");
+  // 60,000 levels fit in a line: refused for their depth.
   const std::string deep = Path("deep.jsonl");
   {
     std::FILE* f = std::fopen(deep.c_str(), "w");
-    const std::string text = std::string(100000, '[') + "\n";
+    const std::string text = std::string(60000, '[') + "\n";
     std::fputs(text.c_str(), f);
     std::fclose(f);
   }
   const std::string line_error = "foothold: error: label file '" + deep +
                                  "' line 1: arrays and objects nest deeper than 64 levels, the "
                                  "limit of foothold's JSON readers\n";
-  ::foothold::testing::CliRun r =
-      ::foothold::testing::RunCli("evaluate " + deep + " --weights paper");
+  r = ::foothold::testing::RunCli("evaluate " + deep + " --weights paper");
   EXPECT_EQ(r.status, 1);
   EXPECT_EQ(r.err, line_error);
   const std::string weights = Path("deep_out.json");
@@ -176,10 +189,10 @@ TEST_F(LearnCli, DeepJsonIsOneLineNamingTheFileNotACrash) {
   EXPECT_EQ(r.status, 1);
   EXPECT_EQ(r.err, line_error);
   EXPECT_FALSE(fs::exists(weights));
-  // The same file as --weights: a weights file is one JSON document.
-  r = ::foothold::testing::RunCli("evaluate " + labels_ + " --weights " + deep);
+  // 100,000 '[' as --weights (a weights file may hold 1 MiB): refused for their depth.
+  r = ::foothold::testing::RunCli("evaluate " + labels_ + " --weights " + huge);
   EXPECT_EQ(r.status, 1);
-  EXPECT_EQ(r.err, "foothold: error: weights file '" + deep +
+  EXPECT_EQ(r.err, "foothold: error: weights file '" + huge +
                        "': arrays and objects nest deeper than 64 levels, the limit of "
                        "foothold's JSON readers\n");
 }

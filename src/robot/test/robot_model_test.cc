@@ -221,14 +221,22 @@ TEST(RobotModelTest, DeepOrLargeFilesAreAnInputErrorNamingTheFile) {
 }
 
 TEST(RobotModelTest, MessagesQuoteAtMostEightyCharactersOfAKeyOrValue) {
-  const std::string long_key(100000, 'k');
-  for (const std::string& text :
-       {"{\"" + long_key + "\": 1}", long_key + ": 1\n", "c: " + std::string(100000, 'v') + "\n"}) {
-    const bool yaml = text[0] != '{';
-    const std::string msg = ErrorOf([&] { ParseRobotModel(text, yaml, "text"); });
+  // YAML's plain keys end at 1024 characters; JSON keys and YAML values may be longer.
+  const std::string cut_k = std::string(kMaxQuotedChars, 'k') + "...'";
+  const std::string cut_v = std::string(kMaxQuotedChars, 'v') + "...'";
+  const struct {
+    std::string text;
+    bool yaml;
+    std::string cut;
+  } cases[] = {
+      {"{\"" + std::string(100000, 'k') + "\": 1}", false, cut_k},
+      {std::string(1000, 'k') + ": 1\n", true, cut_k},
+      {"c: " + std::string(100000, 'v') + "\n", true, cut_v},
+  };
+  for (const auto& c : cases) {
+    const std::string msg = ErrorOf([&] { ParseRobotModel(c.text, c.yaml, "text"); });
     EXPECT_LT(msg.size(), 300u) << msg;
-    EXPECT_NE(msg.find(std::string(kMaxQuotedChars, text[yaml ? 0 : 2]) + "..."), std::string::npos)
-        << msg;
+    EXPECT_NE(msg.find(c.cut), std::string::npos) << msg;
   }
 }
 
