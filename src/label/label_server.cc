@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "foothold/core/error.h"
+#include "foothold/core/json_parse.h"
 
 #ifndef FOOTHOLD_WEB_DIR
 #error "FOOTHOLD_WEB_DIR must name the web/ folder (set by src/label/CMakeLists.txt)"
@@ -20,62 +21,44 @@
 namespace foothold {
 namespace {
 
-// Idle keep-alive connections are closed after this [s], so that stopping the server (which
-// waits for its connections) takes at most about this long even with a browser tab open.
+// A connection that sends no request is closed after this [s], so that stopping the server
+// (which waits for its connections) takes at most about this long even with a browser tab open.
 constexpr time_t kKeepAliveTimeout_s = 1;
-// Largest request body accepted [bytes]: an order is a few dozen bytes.
-constexpr std::size_t kMaxRequestBytes = 64 * 1024;
 
-void SendJson(httplib::Response& res, const nlohmann::ordered_json& j, int status = 200) {
-  res.status = status;
+// Methods the server answers; any other is refused before its body is read (cpp-httplib
+// 0.11 would read the body of PUT, PATCH, DELETE or PRI whole, whatever its size).
+bool AnsweredMethod(const std::string& method) {
+  return method == "GET" || method == "HEAD" || method == "POST";
+}
+
+void Send(httplib::Response& res, const LabelApiResponse& answer) {
+  res.status = answer.status;
   res.set_header("Cache-Control", "no-store");
-  res.set_content(j.dump(), "application/json");
+  res.set_content(answer.body, "application/json");
 }
 
-void SendError(httplib::Response& res, const std::string& message, int status = 400) {
-  nlohmann::ordered_json j;
-  j["error"] = message;
-  SendJson(res, j, status);
-}
+// The body of a POST, read through `reader` with the limit kMaxLabelRequestBytes whatever its
+// transfer encoding: cpp-httplib 0.11's payload limit covers only bodies with a Content-Length
+// (it answers 413 without reading them); a chunked or compressed one it would read whole.
+struct BoundedBody {
+  std::string text;
+  bool too_large{false};   // longer than the limit; reading stopped there
+  bool unreadable{false};  // a broken chunk, an unknown encoding, a closed connection
+};
 
-// The request body as a JSON object; InputError otherwise.
-nlohmann::json ParseBody(const httplib::Request& req, std::string_view route) {
-  if (req.body.empty()) return nlohmann::json::object();
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(req.body);
-  } catch (const nlohmann::json::parse_error&) {
-    throw InputError("the body of " + std::string(route) + " is not valid JSON");
-  }
-  if (!j.is_object()) {
-    throw InputError("the body of " + std::string(route) + " must be a JSON object");
-  }
-  return j;
-}
-
-int GroupIdOf(const nlohmann::json& body, std::string_view route) {
-  const auto it = body.find("group_id");
-  if (it == body.end() || !it->is_number_integer()) {
-    throw InputError(std::string(route) + " needs an integer \"group_id\" (the group on offer)");
-  }
-  return it->get<int>();
-}
-
-std::vector<int> OrderOf(const nlohmann::json& body) {
-  const auto it = body.find("order");
-  if (it == body.end() || !it->is_array()) {
-    throw InputError(
-        "POST /api/order needs \"order\": an array of the candidate indices 0..3 "
-        "from best to worst");
-  }
-  std::vector<int> order;
-  for (const auto& v : *it) {
-    if (!v.is_number_integer()) {
-      throw InputError("\"order\" must hold integers (candidate indices 0..3), got " + v.dump());
+BoundedBody ReadBoundedBody(const httplib::ContentReader& reader, const httplib::Response& res) {
+  BoundedBody body;
+  const bool read = reader([&](const char* data, std::size_t length) {
+    if (body.text.size() + length > kMaxLabelRequestBytes) {
+      body.too_large = true;
+      return false;  // stop reading
     }
-    order.push_back(v.get<int>());
-  }
-  return order;
+    body.text.append(data, length);
+    return true;
+  });
+  if (res.status == 413) body.too_large = true;  // httplib's check of Content-Length
+  body.unreadable = !read && !body.too_large;
+  return body;
 }
 
 }  // namespace
@@ -113,35 +96,6 @@ void RequireWebAssets(const std::string& web_dir) {
   }
 }
 
-nlohmann::ordered_json SessionStateToJson(LabelSession& session, const GroupViewOptions& view) {
-  const LabelSessionSummary& s = session.summary();
-  const LabelSessionOptions& o = session.options();
-  nlohmann::ordered_json status;
-  status["saved"] = s.saved;
-  status["target"] = o.target_groups ? nlohmann::ordered_json(*o.target_groups) : nullptr;
-  status["existing"] = s.existing;
-  status["existing_matched"] = s.existing_matched;
-  status["skipped"] = s.skipped;
-  status["done"] = session.done();
-  status["stop_reason"] = LabelStopReasonName(s.stop_reason);
-  status["source"] = session.source();
-  status["map"] = o.map_path;
-  status["labels"] = o.labels_path;
-  status["seed"] = o.groups.seed;
-  status["leg"] = o.leg ? std::string(LegName(*o.leg)) : std::string("all");
-  status["pool"] = CandidatePoolName(o.groups.pool);
-  status["cells_invalid_skipped"] = s.sampling.cells_invalid;
-  nlohmann::ordered_json j;
-  j["status"] = std::move(status);
-  if (session.done()) {
-    j["group"] = nullptr;
-  } else {
-    j["group"] = GroupViewToJson(session.model(), session.map(), session.current(),
-                                 session.current_id(), o.groups.selection, view);
-  }
-  return j;
-}
-
 struct LabelServer::Impl {
   httplib::Server server;
 };
@@ -160,7 +114,10 @@ LabelServer::LabelServer(LabelServerOptions options)
     setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof(yes));
   });
   server.set_keep_alive_timeout(kKeepAliveTimeout_s);
-  server.set_payload_max_length(kMaxRequestBytes);
+  // One request per connection: the server closes it after the answer, so that the unread rest
+  // of a refused body (too large, or a method not served) is never read as the next request.
+  server.set_keep_alive_max_count(1);
+  server.set_payload_max_length(kMaxLabelRequestBytes);
   server.set_file_extension_and_mimetype_mapping("js", "text/javascript");
   server.set_file_extension_and_mimetype_mapping("mjs", "text/javascript");
   // The page and the two folders of the three package it imports; nothing else of web/ (the
@@ -175,47 +132,40 @@ LabelServer::LabelServer(LabelServerOptions options)
       [](const httplib::Request&, httplib::Response& res, std::exception_ptr ep) {
         try {
           std::rethrow_exception(ep);
-        } catch (const InputError& e) {
-          SendError(res, e.what(), 400);
         } catch (const std::exception& e) {
-          SendError(res, std::string("internal error: ") + e.what(), 500);
+          Send(res, LabelApiError(std::string("internal error: ") + e.what(), 500));
         } catch (...) {
-          SendError(res, "internal error", 500);
+          Send(res, LabelApiError("internal error", 500));
         }
       });
-
-  server.Get("/api/group", [this](const httplib::Request&, httplib::Response& res) {
+  // Before any body is read: refuse the methods the API does not take.
+  server.set_pre_routing_handler([](const httplib::Request& req, httplib::Response& res) {
+    if (AnsweredMethod(req.method)) return httplib::Server::HandlerResponse::Unhandled;
+    Send(res,
+         LabelApiError(
+             "method " + QuoteForMessage(req.method) + " is not served (GET and POST only)", 405));
+    return httplib::Server::HandlerResponse::Handled;
+  });
+  // GET of the API (page files are served by the mount points first).
+  server.Get(R"(/api/.*)", [this](const httplib::Request& req, httplib::Response& res) {
     std::lock_guard<std::mutex> lock(mutex_);
-    SendJson(res, SessionStateToJson(session(), options_.view));
+    Send(res, HandleLabelRequest(session(), options_.view, req.method, req.path, ""));
   });
-  server.Post("/api/order", [this](const httplib::Request& req, httplib::Response& res) {
-    const nlohmann::json body = ParseBody(req, "POST /api/order");
-    const int group_id = GroupIdOf(body, "POST /api/order");
-    const std::vector<int> order = OrderOf(body);
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      const LabelGroup label = session().Submit(group_id, order);
-      nlohmann::ordered_json j = SessionStateToJson(session(), options_.view);
-      j["saved_label"] = LabelGroupToJson(label);
-      SendJson(res, j);
+  // Every POST, API or not, reads its body with the limit (an unmatched POST would be read
+  // whole by httplib).
+  server.Post(R"(.*)", [this](const httplib::Request& req, httplib::Response& res,
+                              const httplib::ContentReader& reader) {
+    const BoundedBody body = ReadBoundedBody(reader, res);
+    if (body.too_large || body.unreadable) {
+      Send(res, body.too_large ? BodyTooLargeResponse(req.method, req.path)
+                               : LabelApiError("the body of POST " + QuoteForMessage(req.path) +
+                                                   " could not be read",
+                                               res.status >= 400 ? res.status : 400));
+      return;
     }
-    Notify();
-  });
-  server.Post("/api/skip", [this](const httplib::Request& req, httplib::Response& res) {
-    const nlohmann::json body = ParseBody(req, "POST /api/skip");
-    const int group_id = GroupIdOf(body, "POST /api/skip");
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      session().Skip(group_id);
-      SendJson(res, SessionStateToJson(session(), options_.view));
-    }
-    Notify();
-  });
-  server.Post("/api/finish", [this](const httplib::Request&, httplib::Response& res) {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      session().Finish();
-      SendJson(res, SessionStateToJson(session(), options_.view));
+      Send(res, HandleLabelRequest(session(), options_.view, req.method, req.path, body.text));
     }
     Notify();
   });

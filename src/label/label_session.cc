@@ -1,12 +1,20 @@
 #include "foothold/label/label_session.h"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <sstream>
 
 #include "foothold/core/error.h"
 #include "foothold/core/file_util.h"
+#include "foothold/core/json_parse.h"
 
 namespace foothold {
 namespace {
@@ -102,6 +110,40 @@ const TrainingGroup& TrainingGroupSequence::at(int k) {
   return groups_[static_cast<std::size_t>(k)];
 }
 
+LabelFileLock::LabelFileLock(const std::string& labels_path) : lock_path_(labels_path + ".lock") {
+  // A holder that releases removes the file; whoever locked the removed file tries again on the
+  // new one, so two processes never both hold "the" lock file.
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    const int fd = ::open(lock_path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd < 0) {
+      throw InputError("label file '" + labels_path + "': cannot create its lock file '" +
+                       lock_path_ + "' (" + std::strerror(errno) + ")");
+    }
+    if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+      ::close(fd);
+      throw InputError("label file '" + labels_path +
+                       "' is in use by another foothold label (it holds '" + lock_path_ +
+                       "'); stop that one or choose another -o");
+    }
+    struct stat held {};
+    struct stat named {};
+    if (::fstat(fd, &held) == 0 && ::stat(lock_path_.c_str(), &named) == 0 &&
+        held.st_dev == named.st_dev && held.st_ino == named.st_ino) {
+      fd_ = fd;
+      return;
+    }
+    ::close(fd);  // the file was removed by its last holder: lock the new one
+  }
+  throw InputError("label file '" + labels_path + "': its lock file '" + lock_path_ +
+                   "' keeps being replaced");
+}
+
+LabelFileLock::~LabelFileLock() {
+  if (fd_ < 0) return;
+  ::unlink(lock_path_.c_str());  // while still held, see the constructor
+  ::close(fd_);
+}
+
 bool LabelMatchesGroup(const LabelGroup& label, const TrainingGroup& group) {
   constexpr double kTolerance = 1e-9;
   if (label.leg != group.leg || !label.p_W_center || !label.heading_deg || !label.p_W_candidates) {
@@ -123,6 +165,7 @@ LabelSession::LabelSession(const RobotModel& model, ElevationMap map, LabelSessi
     : model_(model),
       map_(std::move(map)),
       options_(Validated(options)),
+      lock_(options_.labels_path),
       features_(ComputeFeatureMapFast(map_, options_.groups.selection.features)),
       sequence_(model_, map_, features_, options_.groups) {
   model_.Validate();
@@ -225,7 +268,7 @@ LabelGroup LabelSession::Submit(int group_id, const std::vector<int>& order) {
   if (!ok) {
     throw InputError(
         "order must list the candidates 0, 1, 2, 3 once each from best to worst, got " +
-        OrderText(order));
+        QuoteForMessage(OrderText(order)));
   }
   const TrainingGroup& group = sequence_.at(current_);
   LabelGroup label =

@@ -2,8 +2,11 @@
 /// @file
 /// The local web server of `foothold label` (cpp-httplib): serves the page (web/page), three.js
 /// from the npm-installed package (web/node_modules/three) and the JSON API of docs/LABEL.md
-/// (GET /api/group, POST /api/order, /api/skip, /api/finish) over a LabelSession. Requests are
-/// serialised on the session; the server stops when the session ends or Stop() is called.
+/// (GET /api/group, POST /api/order, /api/skip, /api/finish; HandleLabelRequest answers them)
+/// over a LabelSession. Requests are serialised on the session; the server stops when the
+/// session ends or Stop() is called. Every body is read with the limit kMaxLabelRequestBytes
+/// whatever its transfer encoding (413 beyond it); methods other than GET, HEAD and POST get 405
+/// before their body is read.
 
 #include <array>
 #include <condition_variable>
@@ -15,6 +18,7 @@
 #include <string_view>
 
 #include "foothold/label/group_view.h"
+#include "foothold/label/label_api.h"
 #include "foothold/label/label_session.h"
 
 namespace foothold {
@@ -38,9 +42,6 @@ struct LabelServerOptions {
   std::string web_dir{DefaultWebDir()};  ///< See DefaultWebDir().
   GroupViewOptions view;                 ///< Patch of GET /api/group.
 };
-
-/// The JSON state of GET /api/group: {"status":{...},"group":{...}|null} (docs/LABEL.md).
-nlohmann::ordered_json SessionStateToJson(LabelSession& session, const GroupViewOptions& view);
 
 /// The HTTP server. Construction binds the socket, so "port in use" is reported before a
 /// label file is read or written; Run() then serves a session.

@@ -101,19 +101,43 @@ class TrainingGroupSequence {
   TrainingGroupStats stats_;
 };
 
+/// An exclusive lock on a label file, so that two sessions never write one file (each would
+/// rewrite it without the other's labels): flock(2) on the file PATH.lock beside it, created if
+/// missing. The kernel releases the lock when the process ends, also when it is killed; a
+/// stale PATH.lock file is harmless (it is locked again) and is removed at a clean release.
+class LabelFileLock {
+ public:
+  /// Takes the lock without waiting.
+  /// @throws InputError naming `labels_path` when another process holds it ("in use"), or when
+  ///   the lock file cannot be created.
+  explicit LabelFileLock(const std::string& labels_path);
+  ~LabelFileLock();
+  LabelFileLock(const LabelFileLock&) = delete;
+  LabelFileLock& operator=(const LabelFileLock&) = delete;
+
+  /// The lock file: `labels_path` + ".lock".
+  const std::string& lock_path() const { return lock_path_; }
+
+ private:
+  std::string lock_path_;
+  int fd_{-1};
+};
+
 /// True when `label` records the pose and candidates of `group` (leg, centre, heading,
 /// candidates equal within 1e-9 m / 1e-9 deg).
 bool LabelMatchesGroup(const LabelGroup& label, const TrainingGroup& group);
 
 }  // namespace internal
 
-/// One labelling session. Construction reads the label file (if present), finds where to
-/// resume and writes the file once (the existing text verbatim, or an empty file), so a bad or
-/// unwritable output fails before the page is served.
+/// One labelling session. Construction locks the label file (internal::LabelFileLock, held for
+/// the session's lifetime), reads it (if present), finds where to resume and writes the file once
+/// (the existing text verbatim, or an empty file), so a bad, unwritable or busy output fails
+/// before the page is served.
 class LabelSession {
  public:
-  /// @throws InputError for bad options, a malformed label file (naming it and the line), an
-  ///   unwritable output, or a map that cannot host the robot (naming the map).
+  /// @throws InputError for bad options, a label file in use by another session (naming it), a
+  ///   malformed label file (naming it and the line), an unwritable output, or a map that cannot
+  ///   host the robot (naming the map).
   LabelSession(const RobotModel& model, ElevationMap map, LabelSessionOptions options);
 
   LabelSession(const LabelSession&) = delete;
@@ -157,6 +181,7 @@ class LabelSession {
   RobotModel model_;
   ElevationMap map_;
   LabelSessionOptions options_;
+  internal::LabelFileLock lock_;  // before the features: a busy file fails at once
   FeatureMap features_;
   internal::TrainingGroupSequence sequence_;
   std::string existing_text_;      // the label file as read, kept verbatim

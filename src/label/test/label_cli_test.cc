@@ -161,6 +161,42 @@ TEST(LabelCli, LabelsTheTargetCountAndPrintsOneJsonSummary) {
   EXPECT_EQ(ReadLabelGroups(out).size(), 2u);
 }
 
+TEST(LabelCli, ASecondLabelOnOneFileFailsAtOnceAndAKilledOneLeavesItFree) {
+  const std::string out = TempPath("cli_lock.jsonl");
+  std::remove(out.c_str());
+  std::remove((out + ".lock").c_str());
+  CliProcess first({"label", TestMapPath(), "-o", out, "--port", "0", "--json"}, "cli_lock_1");
+  ASSERT_NE(first.WaitForUrl(), "") << first.err();
+  CliProcess second({"label", TestMapPath(), "-o", out, "--port", "0", "--json"}, "cli_lock_2");
+  EXPECT_EQ(second.Wait(), 1);
+  EXPECT_EQ(second.err(), "foothold: error: label file '" + out +
+                              "' is in use by another foothold label (it holds '" + out +
+                              ".lock'); stop that one or choose another -o\n");
+  EXPECT_EQ(second.out(), "");
+  // Killed: the kernel drops its lock (the lock file stays); the next one starts.
+  kill(first.pid(), SIGKILL);
+  EXPECT_EQ(first.Wait(), -1);
+  CliProcess third({"label", TestMapPath(), "-o", out, "--port", "0", "--json"}, "cli_lock_3");
+  ASSERT_NE(third.WaitForUrl(), "") << third.err();
+  httplib::Client client("127.0.0.1", third.port());
+  const auto finished = client.Post("/api/finish", "", "application/json");
+  ASSERT_TRUE(finished);
+  EXPECT_EQ(finished->status, 200);
+  EXPECT_EQ(third.Wait(), 0) << third.err();
+}
+
+TEST(LabelCli, ADeepLabelFileIsOneLineNamingIt) {
+  const std::string deep = TempPath("cli_deep.jsonl");
+  const std::string text = "\n" + std::string(60000, '[') + "\n";
+  label_test::WriteText(deep, text);
+  CliProcess cli({"label", TestMapPath(), "-o", deep, "--port", "0"}, "cli_deep");
+  EXPECT_EQ(cli.Wait(), 1);
+  EXPECT_EQ(cli.err(), "foothold: error: label file '" + deep +
+                           "' line 2: arrays and objects nest deeper than 64 levels, the limit "
+                           "of foothold's JSON readers\n");
+  EXPECT_EQ(Slurp(deep), text);
+}
+
 TEST(LabelCli, BadInputsAreOneClearErrorAndWriteNothing) {
   const std::string out = TempPath("cli_bad.jsonl");
   std::remove(out.c_str());

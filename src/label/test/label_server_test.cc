@@ -4,6 +4,10 @@
 
 #include <gtest/gtest.h>
 #include <httplib.h>
+#include <netinet/in.h>
+#include <sys/resource.h>
+#include <sys/socket.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -232,6 +236,108 @@ TEST_F(ServerFixture, ServesThePageAndThreeFromTheNpmPackage) {
   const auto traversal = client_->Get("/vendor/three/build/../package.json");
   ASSERT_TRUE(traversal);
   EXPECT_NE(traversal->status, 200);
+}
+
+// Sends `head` then up to `body_bytes` of chunked body (64 KiB chunks) on a raw connection to
+// the server, stopping when the server closes; returns all it answered.
+std::string RawChunkedPost(int port, const std::string& head, std::size_t body_bytes) {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  EXPECT_GE(fd, 0);
+  timeval timeout{5, 0};  // a server that stops reading without closing cannot hang the test
+  ::setsockopt(fd, SOL_SOCKET, SO_SNDTIMEO, &timeout, sizeof(timeout));
+  ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof(timeout));
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_port = htons(static_cast<std::uint16_t>(port));
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  EXPECT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&address), sizeof(address)), 0);
+  const auto send_all = [&](const std::string& data) {
+    for (std::size_t sent = 0; sent < data.size();) {
+      const ssize_t n = ::send(fd, data.data() + sent, data.size() - sent, MSG_NOSIGNAL);
+      if (n <= 0) return false;
+      sent += static_cast<std::size_t>(n);
+    }
+    return true;
+  };
+  const std::string chunk = "10000\r\n" + std::string(0x10000, '[') + "\r\n";
+  bool open = send_all(head);
+  for (std::size_t sent = 0; open && sent < body_bytes; sent += 0x10000) open = send_all(chunk);
+  if (open) send_all("0\r\n\r\n");
+  std::string answer;
+  char buffer[4096];
+  for (ssize_t n; (n = ::recv(fd, buffer, sizeof(buffer), 0)) > 0;) answer.append(buffer, n);
+  ::close(fd);
+  return answer;
+}
+
+long PeakRssKiB() {
+  rusage usage{};
+  ::getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_maxrss;
+}
+
+TEST_F(ServerFixture, BodiesOverTheLimitAreRefusedWhateverTheirEncoding) {
+  const std::string out = TempPath("server_limits.jsonl");
+  std::remove(out.c_str());
+  Start(Options(out));
+  const long rss_before = PeakRssKiB();
+  // 64 MiB chunked: the server stops reading at 64 KiB, answers 413 and closes the connection.
+  const std::string chunked =
+      RawChunkedPost(server_->port(),
+                     "POST /api/order HTTP/1.1\r\nHost: 127.0.0.1\r\n"
+                     "Content-Type: application/json\r\nTransfer-Encoding: chunked\r\n\r\n",
+                     64u << 20);
+  EXPECT_EQ(chunked.rfind("HTTP/1.1 413", 0), 0u) << chunked.substr(0, 300);
+  EXPECT_NE(chunked.find(R"({"error":"the body of POST /api/order is larger than the limit of )"
+                         R"(65536 bytes"})"),
+            std::string::npos)
+      << chunked.substr(0, 300);
+  EXPECT_LT(PeakRssKiB() - rss_before, 16 * 1024) << "the server held the body";
+  // The same to a path that is not the API's, and to a method the server does not take.
+  const std::string other = RawChunkedPost(
+      server_->port(), "POST /elsewhere HTTP/1.1\r\nTransfer-Encoding: chunked\r\n\r\n", 1u << 20);
+  EXPECT_EQ(other.rfind("HTTP/1.1 413", 0), 0u) << other.substr(0, 300);
+  const std::string put = RawChunkedPost(
+      server_->port(), "PUT /api/order HTTP/1.1\r\nTransfer-Encoding: chunked\r\n\r\n", 1u << 20);
+  EXPECT_EQ(put.rfind("HTTP/1.1 405", 0), 0u) << put.substr(0, 300);
+  EXPECT_NE(put.find(R"js({"error":"method PUT is not served (GET and POST only)"})js"),
+            std::string::npos)
+      << put.substr(0, 300);
+  EXPECT_LT(PeakRssKiB() - rss_before, 16 * 1024) << "the server held a body";
+
+  // With a Content-Length over the limit, and a small chunked body within it.
+  const auto large =
+      client_->Post("/api/order", std::string(kMaxLabelRequestBytes + 1, ' '), "application/json");
+  ASSERT_TRUE(large);
+  EXPECT_EQ(large->status, 413);
+  EXPECT_NE(large->body.find("larger than the limit of 65536 bytes"), std::string::npos);
+  const std::string small = RawChunkedPost(
+      server_->port(), "POST /api/skip HTTP/1.1\r\nTransfer-Encoding: chunked\r\n\r\n", 0);
+  EXPECT_EQ(small.rfind("HTTP/1.1 400", 0), 0u) << small;  // an empty body: no group_id
+  EXPECT_NE(small.find("needs \\\"group_id\\\""), std::string::npos) << small;
+
+  // The session is untouched and still serves.
+  const auto state = Get("/api/group");
+  EXPECT_EQ(state["status"]["saved"], 0);
+  EXPECT_EQ(state["group"]["group_id"], 0);
+  EXPECT_EQ(Slurp(out), "");
+}
+
+TEST_F(ServerFixture, IntegersOutOfRangeAreRefusedOverHttp) {
+  const std::string out = TempPath("server_integers.jsonl");
+  std::remove(out.c_str());
+  Start(Options(out));
+  const auto id = Post("/api/order", R"({"group_id":4294967296,"order":[0,1,2,3]})", 400);
+  EXPECT_EQ(id["error"],
+            "POST /api/order: \"group_id\" must be an integer from 0 to 2147483647, "
+            "got 4294967296");
+  const auto entry = Post("/api/order", R"({"group_id":0,"order":[0,1,2,4294967299]})", 400);
+  EXPECT_EQ(entry["error"],
+            "POST /api/order: \"order\" entries must be candidate indices from 0 "
+            "to 3, got 4294967299");
+  const auto deep = Post("/api/skip", std::string(50000, '['), 400);
+  EXPECT_NE(deep["error"].get<std::string>().find("deeper than 64 levels"), std::string::npos);
+  EXPECT_EQ(Slurp(out), "");
 }
 
 TEST(LabelServer, PortInUseIsOneClearError) {

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <string>
 
 #include "foothold/core/error.h"
@@ -184,13 +185,15 @@ TEST(LabelSession, ResumesAfterTheLastGroupOfTheFileKeepingItVerbatim) {
   const std::string first_text = Slurp(out);
   WriteText(out, first_text + foreign);
 
-  LabelSession second(RobotModel::Paper(), TestMap(), Options(out));
-  EXPECT_EQ(second.summary().existing, 3);
-  EXPECT_EQ(second.summary().existing_matched, 2);
-  EXPECT_EQ(second.summary().resumed_at, 4);
-  EXPECT_EQ(second.current_id(), 4);
-  ExpectSameGroup(second.current(), SamplerGroups(2)[4]);
-  second.Submit(4, {3, 1, 2, 0});
+  {
+    LabelSession second(RobotModel::Paper(), TestMap(), Options(out));
+    EXPECT_EQ(second.summary().existing, 3);
+    EXPECT_EQ(second.summary().existing_matched, 2);
+    EXPECT_EQ(second.summary().resumed_at, 4);
+    EXPECT_EQ(second.current_id(), 4);
+    ExpectSameGroup(second.current(), SamplerGroups(2)[4]);
+    second.Submit(4, {3, 1, 2, 0});
+  }
   const std::string text = Slurp(out);
   EXPECT_EQ(text.substr(0, first_text.size() + foreign.size() + 1), first_text + foreign + "\n");
   const auto labels = ReadLabelGroups(out);
@@ -217,6 +220,48 @@ TEST(LabelSession, MalformedLabelFileIsRejectedAndLeftAlone) {
     EXPECT_NE(std::string(e.what()).find("line 1"), std::string::npos) << e.what();
   }
   EXPECT_EQ(Slurp(out), text);
+}
+
+TEST(LabelSession, ASecondSessionOnTheSameFileFailsAtOnce) {
+  const std::string out = TempPath("locked.jsonl");
+  std::remove(out.c_str());
+  {
+    LabelSession first(RobotModel::Paper(), TestMap(), Options(out));
+    first.Submit(0, {0, 1, 2, 3});
+    EXPECT_TRUE(std::filesystem::exists(out + ".lock"));
+    try {
+      LabelSession second(RobotModel::Paper(), TestMap(), Options(out, 9));
+      ADD_FAILURE() << "two sessions on one label file";
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()), "label file '" + out +
+                                           "' is in use by another foothold label (it holds '" +
+                                           out + ".lock'); stop that one or choose another -o");
+    }
+    first.Submit(1, {3, 2, 1, 0});  // the first one goes on, its labels intact
+  }
+  EXPECT_EQ(ReadLabelGroups(out).size(), 2u);
+  EXPECT_FALSE(std::filesystem::exists(out + ".lock"));  // removed at release
+  // A stale lock file (left by a killed process) does not block.
+  WriteText(out + ".lock", "");
+  LabelSession again(RobotModel::Paper(), TestMap(), Options(out));
+  EXPECT_EQ(again.summary().existing, 2);
+}
+
+TEST(LabelSession, DeepOrLongLabelLinesAreRejectedNamingFileAndLine) {
+  const std::string out = TempPath("deep.jsonl");
+  for (const std::string& line : {std::string(60000, '['), std::string(100000, '['),
+                                  std::string(kMaxLabelLineBytes, ' ') + "{}"}) {
+    WriteText(out, line + "\n");
+    try {
+      LabelSession session(RobotModel::Paper(), TestMap(), Options(out));
+      ADD_FAILURE();
+    } catch (const InputError& e) {
+      const std::string msg = e.what();
+      EXPECT_EQ(msg.rfind("label file '" + out + "' line 1: ", 0), 0u) << msg;
+      EXPECT_LT(msg.size(), out.size() + 150) << msg;
+    }
+    EXPECT_EQ(Slurp(out), line + "\n");
+  }
 }
 
 TEST(LabelSession, ValidatesOptions) {
