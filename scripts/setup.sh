@@ -8,7 +8,9 @@ packages=(
   cmake g++ make pkg-config
   libeigen3-dev
   libopen3d-dev
-  libdlib-dev libblas-dev liblapack-dev
+  # dlib's CMake package links these by absolute path but libdlib-dev does not depend on all of
+  # them (see /usr/lib/x86_64-linux-gnu/cmake/dlib/dlib.cmake, INTERFACE_LINK_LIBRARIES).
+  libdlib-dev libblas-dev liblapack-dev libjpeg-dev libpng-dev zlib1g-dev libsqlite3-dev
   libmujoco-dev
   libcli11-dev nlohmann-json3-dev
   libstb-dev
@@ -16,6 +18,7 @@ packages=(
   libyaml-cpp-dev
   python3-dev python3-numpy pybind11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  clang libclang-rt-14-dev
 )
 
 missing=()
