@@ -28,7 +28,6 @@ find_package(Threads REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(yaml-cpp REQUIRED)
-find_package(Open3D REQUIRED)
 find_package(dlib REQUIRED)
 if(FOOTHOLD_WITH_SIM)
   find_package(mujoco REQUIRED)
@@ -40,6 +39,10 @@ if(FOOTHOLD_BUILD_TESTS)
 endif()
 if(FOOTHOLD_BUILD_BENCH)
   find_package(benchmark REQUIRED)
+endif()
+# Open3D is an independent reference reader for the tests and the benchmarks; no library links it.
+if(FOOTHOLD_BUILD_TESTS OR FOOTHOLD_BUILD_BENCH)
+  find_package(Open3D REQUIRED)
 endif()
 
 # Areas in dependency order (each depends only on those before it).
@@ -66,13 +69,22 @@ if(FOOTHOLD_BUILD_BENCH AND EXISTS "${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt")
   add_subdirectory(bench)
 endif()
 
-# Exported CMake package: find_package(foothold) gives foothold::core, foothold::map, ...
-install(DIRECTORY include/foothold DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(EXPORT footholdTargets NAMESPACE foothold:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/foothold)
+# Exported CMake package: find_package(foothold COMPONENTS select ...) gives foothold::select and
+# the components it links, looking only for their third-party packages. Install components: one
+# per library (its archive and foothold_<area>Targets.cmake), `devel` for the headers and the
+# package config; `cmake --install` without --component installs everything.
+install(DIRECTORY include/foothold DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT devel)
+foothold_config_component_table(FOOTHOLD_CONFIG_COMPONENT_TABLE)
 configure_package_config_file(cmake/footholdConfig.cmake.in
   "${PROJECT_BINARY_DIR}/footholdConfig.cmake"
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/foothold)
 write_basic_package_version_file("${PROJECT_BINARY_DIR}/footholdConfigVersion.cmake"
   COMPATIBILITY SameMajorVersion)
 install(FILES "${PROJECT_BINARY_DIR}/footholdConfig.cmake" "${PROJECT_BINARY_DIR}/footholdConfigVersion.cmake"
-  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/foothold)
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/foothold COMPONENT devel)
+foothold_check_umbrella_headers()
+
+# Programs built against the installed package (testing/consumer/).
+if(FOOTHOLD_BUILD_TESTS)
+  add_subdirectory(testing/consumer)
+endif()

@@ -1,0 +1,8 @@
+#pragma once
+/// @file
+/// Every header of foothold::select: foothold selection around the default footholds (Section 6.1)
+/// and the leg check. Link foothold::select (docs/ARCHITECTURE.md, "Dependencies").
+
+#include "foothold/select/checked_selection.h"  // IWYU pragma: export
+#include "foothold/select/foothold_selector.h"  // IWYU pragma: export
+#include "foothold/select/leg_check.h"          // IWYU pragma: export

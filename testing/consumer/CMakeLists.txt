@@ -1,0 +1,34 @@
+# Programs built against the installed package, as another project would (README.md, "Using the
+# library"). Each test installs the needed install components of this build into its own prefix
+# under the build folder, then configures, builds and runs a small project there.
+#   consumer_select: find_package(foothold COMPONENTS select) with Open3D, dlib and MuJoCo made
+#     unfindable; links foothold::select only and prints the footholds it selects (the README's
+#     example). Installs only select and the components it links.
+#   consumer_label: find_package(foothold) (every component) and links foothold::label, whose
+#     cpp-httplib comes from pkg-config; uses the umbrella header foothold/foothold.h.
+# Both need the libraries built (scripts/setup.sh builds everything).
+foothold_component_closure(select_components select)
+get_property(all_components GLOBAL PROPERTY FOOTHOLD_COMPONENTS)
+
+function(foothold_add_consumer_test name program components disabled)
+  string(REPLACE ";" "," components "devel;${components}")
+  string(REPLACE ";" "," disabled "${disabled}")
+  add_test(NAME ${name}
+    COMMAND "${CMAKE_COMMAND}"
+      "-DBUILD_DIR=${PROJECT_BINARY_DIR}"
+      "-DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/${name}/prefix"
+      "-DCOMPONENTS=${components}"
+      "-DPROJECT_DIR=${CMAKE_CURRENT_SOURCE_DIR}/${program}"
+      "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/${name}/build"
+      "-DCXX_COMPILER=${CMAKE_CXX_COMPILER}"
+      "-DCXX_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}"
+      "-DDISABLE_PACKAGES=${disabled}"
+      "-DEXPECTED=${CMAKE_CURRENT_SOURCE_DIR}/${program}/expected.txt"
+      "-DPROGRAM=${program}_consumer"
+      -P "${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.cmake")
+  # `cmake --install` writes install_manifest_<component>.txt into the build folder.
+  set_tests_properties(${name} PROPERTIES TIMEOUT 300 RESOURCE_LOCK foothold_install)
+endfunction()
+
+foothold_add_consumer_test(consumer_select select "${select_components}" "Open3D;dlib;mujoco")
+foothold_add_consumer_test(consumer_label label "${all_components}" "")

@@ -1,0 +1,48 @@
+# Installs parts of a foothold build into a fresh prefix, then configures, builds and runs a small
+# project against that installed package and compares what it prints with the expected output.
+#   cmake -DBUILD_DIR=... -DPREFIX=... -DCOMPONENTS=a,b,... -DPROJECT_DIR=... -DWORK_DIR=...
+#         -DCXX_COMPILER=... [-DCXX_LAUNCHER=...] [-DDISABLE_PACKAGES=Open3D,dlib,...]
+#         -DEXPECTED=file -DPROGRAM=name -P run_consumer.cmake
+# COMPONENTS are install components (cmake --install --component); DISABLE_PACKAGES are made
+# unfindable for the consumer (CMAKE_DISABLE_FIND_PACKAGE_<name>), so finding one of them fails.
+cmake_minimum_required(VERSION 3.25)
+foreach(var BUILD_DIR PREFIX COMPONENTS PROJECT_DIR WORK_DIR CXX_COMPILER EXPECTED PROGRAM)
+  if(NOT DEFINED ${var})
+    message(FATAL_ERROR "run_consumer.cmake: -D${var}=... is required")
+  endif()
+endforeach()
+
+function(run step)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE code OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT code EQUAL 0)
+    message(FATAL_ERROR "consumer: ${step} failed (${code}):\n${out}\n${err}")
+  endif()
+  set(run_output "${out}" PARENT_SCOPE)
+endfunction()
+
+file(REMOVE_RECURSE "${PREFIX}" "${WORK_DIR}")
+string(REPLACE "," ";" COMPONENTS "${COMPONENTS}")
+foreach(component IN LISTS COMPONENTS)
+  run("install of component ${component}"
+      "${CMAKE_COMMAND}" --install "${BUILD_DIR}" --prefix "${PREFIX}" --component ${component})
+endforeach()
+
+set(args -S "${PROJECT_DIR}" -B "${WORK_DIR}" -DCMAKE_BUILD_TYPE=Release
+    "-DCMAKE_CXX_COMPILER=${CXX_COMPILER}" "-DCMAKE_PREFIX_PATH=${PREFIX}")
+if(CXX_LAUNCHER)
+  list(APPEND args "-DCMAKE_CXX_COMPILER_LAUNCHER=${CXX_LAUNCHER}")
+endif()
+if(DISABLE_PACKAGES)
+  string(REPLACE "," ";" DISABLE_PACKAGES "${DISABLE_PACKAGES}")
+  foreach(package IN LISTS DISABLE_PACKAGES)
+    list(APPEND args "-DCMAKE_DISABLE_FIND_PACKAGE_${package}=ON")
+  endforeach()
+endif()
+run("configure" "${CMAKE_COMMAND}" ${args})
+run("build" "${CMAKE_COMMAND}" --build "${WORK_DIR}")
+run("run" "${WORK_DIR}/${PROGRAM}")
+file(READ "${EXPECTED}" expected)
+if(NOT run_output STREQUAL expected)
+  message(FATAL_ERROR "consumer: ${PROGRAM} printed\n${run_output}\nexpected\n${expected}")
+endif()
+message(STATUS "consumer: ${PROGRAM} printed the expected output:\n${run_output}")
