@@ -3,13 +3,15 @@
 # under the build folder, then configures, builds and runs a small project there.
 #   consumer_select: find_package(foothold COMPONENTS select) with Open3D, dlib and MuJoCo made
 #     unfindable; links foothold::select only and prints the footholds it selects (the README's
-#     example). Installs only select and the components it links.
+#     example, checked to be shown there as it is). Installs only select and the components it
+#     links.
 #   consumer_label: find_package(foothold) (every component) and links foothold::label, whose
 #     cpp-httplib comes from pkg-config; uses the umbrella header foothold/foothold.h.
 # Both need the libraries built (scripts/setup.sh builds everything).
 foothold_component_closure(select_components select)
 get_property(all_components GLOBAL PROPERTY FOOTHOLD_COMPONENTS)
 
+# ARGN: a document that must show the program's main.cc as it is.
 function(foothold_add_consumer_test name program components disabled)
   string(REPLACE ";" "," components "devel;${components}")
   string(REPLACE ";" "," disabled "${disabled}")
@@ -25,10 +27,13 @@ function(foothold_add_consumer_test name program components disabled)
       "-DDISABLE_PACKAGES=${disabled}"
       "-DEXPECTED=${CMAKE_CURRENT_SOURCE_DIR}/${program}/expected.txt"
       "-DPROGRAM=${program}_consumer"
+      "-DDOC=${ARGN}"
+      "-DDOC_SOURCE=${CMAKE_CURRENT_SOURCE_DIR}/${program}/main.cc"
       -P "${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.cmake")
   # `cmake --install` writes install_manifest_<component>.txt into the build folder.
   set_tests_properties(${name} PROPERTIES TIMEOUT 300 RESOURCE_LOCK foothold_install)
 endfunction()
 
-foothold_add_consumer_test(consumer_select select "${select_components}" "Open3D;dlib;mujoco")
+foothold_add_consumer_test(consumer_select select "${select_components}" "Open3D;dlib;mujoco"
+                           "${PROJECT_SOURCE_DIR}/README.md")
 foothold_add_consumer_test(consumer_label label "${all_components}" "")

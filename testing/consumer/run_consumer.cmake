@@ -2,7 +2,7 @@
 # project against that installed package and compares what it prints with the expected output.
 #   cmake -DBUILD_DIR=... -DPREFIX=... -DCOMPONENTS=a,b,... -DPROJECT_DIR=... -DWORK_DIR=...
 #         -DCXX_COMPILER=... [-DCXX_LAUNCHER=...] [-DDISABLE_PACKAGES=Open3D,dlib,...]
-#         -DEXPECTED=file -DPROGRAM=name -P run_consumer.cmake
+#         -DEXPECTED=file -DPROGRAM=name [-DDOC=file -DDOC_SOURCE=file] -P run_consumer.cmake
 # COMPONENTS are install components (cmake --install --component); DISABLE_PACKAGES are made
 # unfindable for the consumer (CMAKE_DISABLE_FIND_PACKAGE_<name>), so finding one of them fails.
 cmake_minimum_required(VERSION 3.25)
@@ -19,6 +19,16 @@ function(run step)
   endif()
   set(run_output "${out}" PARENT_SCOPE)
 endfunction()
+
+# The program shown in a document (README.md) must be the one built here, character for character.
+if(DOC)
+  file(READ "${DOC}" doc_text)
+  file(READ "${DOC_SOURCE}" source_text)
+  string(FIND "${doc_text}" "${source_text}" at)
+  if(at EQUAL -1)
+    message(FATAL_ERROR "consumer: ${DOC} does not show ${DOC_SOURCE} as it is; copy it there")
+  endif()
+endif()
 
 file(REMOVE_RECURSE "${PREFIX}" "${WORK_DIR}")
 string(REPLACE "," ";" COMPONENTS "${COMPONENTS}")
