@@ -36,4 +36,6 @@ endfunction()
 
 foothold_add_consumer_test(consumer_select select "${select_components}" "Open3D;dlib;mujoco"
                            "${PROJECT_SOURCE_DIR}/README.md")
-foothold_add_consumer_test(consumer_label label "${all_components}" "")
+if(TARGET foothold_label)
+  foothold_add_consumer_test(consumer_label label "${all_components}" "")
+endif()
