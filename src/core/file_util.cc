@@ -89,8 +89,7 @@ std::string ReadWholeFile(const std::string& path, const std::string& what,
   if (ec) throw InputError(what + " '" + path + "' has no readable size: " + ec.message());
   if (size > max_bytes) {
     throw InputError(what + " '" + path + "' has " + std::to_string(size) +
-                     " bytes, more than the " + std::to_string(max_bytes) +
-                     " bytes foothold reads; split or crop it");
+                     " bytes, more than the limit of " + std::to_string(max_bytes) + " bytes");
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(what + " '" + path + "' cannot be read");

@@ -118,16 +118,4 @@ Json ParseJson(std::string_view text, std::string_view what, std::size_t max_byt
   }
 }
 
-std::string ReadFileUpTo(const std::string& path, std::string_view role, std::size_t max_bytes) {
-  const std::string what(role);
-  RequireReadableFile(path, what);
-  std::error_code ec;
-  const std::uintmax_t size = std::filesystem::file_size(path, ec);
-  if (!ec && size > max_bytes) {
-    throw InputError(what + " '" + path + "' has " + std::to_string(size) +
-                     " bytes, more than the limit of " + std::to_string(max_bytes) + " bytes");
-  }
-  return ReadWholeFile(path, what);
-}
-
 }  // namespace foothold

@@ -163,7 +163,7 @@ CostWeights ParseWeights(std::string_view text, std::string_view what) {
 }
 
 CostWeights LoadWeights(const std::string& path) {
-  return ParseWeights(ReadFileUpTo(path, "weights file", kMaxWeightsFileBytes), path);
+  return ParseWeights(ReadWholeFile(path, "weights file", kMaxWeightsFileBytes), path);
 }
 
 void SaveWeights(const std::string& path, const CostWeights& weights) {

@@ -243,7 +243,7 @@ RobotModel LoadRobotModel(const std::string& path) {
     throw InputError("robot model file '" + path +
                      "': unknown extension (expected .json, .yaml or .yml)");
   }
-  const std::string text = ReadFileUpTo(path, "robot model file", kMaxRobotModelFileBytes);
+  const std::string text = ReadWholeFile(path, "robot model file", kMaxRobotModelFileBytes);
   return ParseRobotModel(text, yaml, "robot model file '" + path + "'");
 }
 

@@ -43,9 +43,5 @@ void RequireTextSize(std::string_view text, std::string_view what, std::size_t m
 ///   valid JSON (nlohmann's message, cut by QuoteForMessage).
 nlohmann::json ParseJson(std::string_view text, std::string_view what, std::size_t max_bytes);
 
-/// Reads the file `path` whole. `role` names it in messages (e.g. "weights file").
-/// @throws InputError naming `path` when it is missing or unreadable (ReadWholeFile), or when it
-///   is larger than `max_bytes` (checked before anything is read; both sizes named).
-std::string ReadFileUpTo(const std::string& path, std::string_view role, std::size_t max_bytes);
 
 }  // namespace foothold

@@ -101,8 +101,7 @@ TEST(FileUtil, FileLargerThanTheLimitIsRejectedBeforeReading) {
     FAIL() << "file over the limit read";
   } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()), "test file '" + path +
-                                         "' has 10 bytes, more than the 9 bytes foothold reads; "
-                                         "split or crop it");
+                                         "' has 10 bytes, more than the limit of 9 bytes");
   }
 }
 

@@ -103,21 +103,6 @@ TEST(JsonForMessage, QuotesAPrefixOfDeepOrHugeValues) {
   EXPECT_EQ(JsonForMessage(std::string("\xff")), "\"\xEF\xBF\xBD\"");  // U+FFFD
 }
 
-TEST(ReadFileUpTo, RejectsALargeFileBeforeReadingIt) {
-  const auto dir = ::foothold::testing::ScratchDir() / "read_file_up_to";
-  std::filesystem::create_directories(dir);
-  const std::string path = (dir / "f.json").string();
-  std::ofstream(path) << "[1,2,3]";
-  EXPECT_EQ(ReadFileUpTo(path, "test file", 7), "[1,2,3]");
-  try {
-    ReadFileUpTo(path, "test file", 6);
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()),
-              "test file '" + path + "' has 7 bytes, more than the limit of 6 bytes");
-  }
-  EXPECT_THROW(ReadFileUpTo((dir / "missing").string(), "test file", 6), InputError);
-}
 
 }  // namespace
 }  // namespace foothold

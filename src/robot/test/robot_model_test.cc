@@ -217,6 +217,8 @@ TEST(RobotModelTest, ImplausibleLengthsAndAnglesAreRejectedNamingTheField) {
   m = RobotModel{};
   m.beta_deg = {NAN, 10.0};
   EXPECT_NE(ErrorOf([&] { m.Validate(); }).find("beta_deg"), std::string::npos);
+}
+
 TEST(RobotModelTest, DeepOrLargeFilesAreAnInputErrorNamingTheFile) {
   const std::string open(100000, '[');
   const std::string closed = open + std::string(100000, ']');
