@@ -5,7 +5,9 @@
 
 #include "foothold/core/error.h"        // IWYU pragma: export
 #include "foothold/core/file_util.h"    // IWYU pragma: export
+#include "foothold/core/format.h"       // IWYU pragma: export
 #include "foothold/core/geometry.h"     // IWYU pragma: export
+#include "foothold/core/json_parse.h"   // IWYU pragma: export
 #include "foothold/core/leg.h"          // IWYU pragma: export
 #include "foothold/core/parse.h"        // IWYU pragma: export
 #include "foothold/core/point_cloud.h"  // IWYU pragma: export
