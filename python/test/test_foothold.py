@@ -280,7 +280,7 @@ class PointCloudAndMapTest(TempDirTest):
         points[:, 0] = np.arange(5) * 0.01
         points[3, 2] = np.nan
         with self.assertRaisesRegex(foothold.InputError,
-                                    r"points has a non-finite point .* at index 3"):
+                                    r"points has a non-finite point.* at index 3"):
             foothold.build_elevation_map(points)
 
     def test_arrays_are_validated_or_converted(self):

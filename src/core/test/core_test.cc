@@ -302,7 +302,7 @@ TEST(FileUtil, RequireDistinctPaths) {
   for (const std::string& output : {input, link, hard, (dir / "." / "in.jsonl").string()}) {
     EXPECT_EQ(UsageMessage([&] { RequireDistinctPaths(output, "-o", input, "LABELS"); }),
               "-o '" + output + "' is the same file as LABELS '" + input +
-                  "'; writing it would destroy the input, choose another output");
+                  "'; writing it would destroy the input, so choose another output path");
   }
   EXPECT_NO_THROW(RequireDistinctPaths(other, "-o", input, "LABELS"));
   EXPECT_NO_THROW(RequireDistinctPaths((dir / "new.jsonl").string(), "-o", input, "LABELS"));

@@ -113,15 +113,15 @@ TEST(ExpertCli, ErrorsNameTheInputAndWriteNothing) {
   EXPECT_NE(r.err.find(missing), std::string::npos) << r.err;
 
   r = RunCli("expert '" + TrainingMapPath() + "' --groups 2 --noise 1.5 -o '" + out + "'");
-  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(r.status, 2);  // a bad option value is a usage error
   EXPECT_NE(r.err.find("--noise"), std::string::npos) << r.err;
 
   r = RunCli("expert '" + TrainingMapPath() + "' --groups 0 -o '" + out + "'");
-  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(r.status, 2);  // a bad option value is a usage error
   EXPECT_NE(r.err.find("--groups"), std::string::npos) << r.err;
 
   r = RunCli("expert '" + TrainingMapPath() + "' --groups 2 --pool all -o '" + out + "'");
-  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(r.status, 2);  // a bad option value is a usage error
   EXPECT_NE(r.err.find("--pool"), std::string::npos) << r.err;
 
   // A map smaller than the robot.
