@@ -9,6 +9,8 @@ set(FOOTHOLD_FUZZ_MAX_LEN 1048576 CACHE STRING "libFuzzer -max_len for every tar
 set(shared "${FOOTHOLD_SHARED_DATA_DIR}")
 set(seeds_pcd "${shared}/plane_seg/anymal_ori_entrance_stair_climb_06.pcd"
               "${shared}/plane_seg/terrain_med.pcd" "${shared}/plane_seg/tilted-steps.pcd")
+set(seeds_png "${shared}/elevation_mapping_cupy/real_stairs_125cm.png"
+              "${shared}/elevation_mapping_cupy/elevationMap_9_308cm.png")
 file(GLOB seeds_weights_json "${PROJECT_SOURCE_DIR}/data/weights/*.json")
 file(GLOB seeds_robot_file "${PROJECT_SOURCE_DIR}/data/robots/*.json"
                            "${PROJECT_SOURCE_DIR}/data/robots/*.yaml")
@@ -58,3 +60,4 @@ foothold_add_fuzzer(label_jsonl DEPS foothold::learn)
 foothold_add_fuzzer(weights_json DEPS foothold::cost)
 foothold_add_fuzzer(robot_file DEPS foothold::robot)
 foothold_add_fuzzer(label_request DEPS foothold::label foothold::terrain foothold::map)
+foothold_add_fuzzer(png DEPS foothold::report)

@@ -16,6 +16,10 @@ namespace foothold {
 namespace {
 
 constexpr int kMaxImageSide = 32768;
+// Largest PNG decoded [px]: 2^26 px is 192 MiB of RGB, far above any map figure (a 1 cm map of
+// 50 m x 50 m drawn one pixel a cell is 2.5e7 px); a header claiming more is refused before the
+// pixels are allocated.
+constexpr long long kMaxDecodedPixels = 1LL << 26;
 
 double Clamp01(double v) {
   return std::clamp(v, 0.0, 1.0);
@@ -424,7 +428,7 @@ Image Image::DecodePng(std::string_view bytes, const std::string& what) {
     throw InputError(what + ": " + std::to_string(bytes.size()) +
                      " bytes is too large to decode as a PNG.");
   }
-  internal::DecodedRgb8 decoded = internal::DecodePngRgb8(bytes, kMaxImageSide);
+  internal::DecodedRgb8 decoded = internal::DecodePngRgb8(bytes, kMaxImageSide, kMaxDecodedPixels);
   if (decoded.rgb.empty()) {
     throw InputError(what + " is not a PNG image that can be read (" + decoded.error + ").");
   }

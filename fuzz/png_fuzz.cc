@@ -1,0 +1,18 @@
+// libFuzzer entry point for the PNG reader (Image::DecodePng, behind Image::LoadPng): feeds each
+// input to it. A rejected input throws InputError (expected); anything else (another exception,
+// a crash, a sanitizer report, an allocation above the fuzzer's memory limit) is a bug.
+#include <cstddef>
+#include <cstdint>
+#include <string_view>
+
+#include "foothold/core/error.h"
+#include "foothold/report/image.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  const std::string_view bytes(reinterpret_cast<const char*>(data), size);
+  try {
+    foothold::Image::DecodePng(bytes, "fuzz.png");
+  } catch (const foothold::InputError&) {
+  }
+  return 0;
+}
