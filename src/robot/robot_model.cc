@@ -115,7 +115,8 @@ void ApplyYaml(const YAML::Node& root, const std::string& what, RobotModel& mode
     const std::string key = it->first.as<std::string>();
     const Field* field = FindField(key);
     if (field == nullptr) ThrowUnknownKey(key, what);
-    const YAML::Node& v = it->second;
+    // A copy: yaml-cpp's iterator hands out a temporary pair, so a reference would dangle.
+    const YAML::Node v = it->second;
     if (std::holds_alternative<double RobotModel::*>(field->member)) {
       model.*std::get<double RobotModel::*>(field->member) =
           YamlNumber(v, key, what, "a number [m]");

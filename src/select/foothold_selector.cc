@@ -50,7 +50,7 @@ void RequireInRange(double value, const char* option, double max, const char* un
 class ReachabilityTest {
  public:
   ReachabilityTest(const RobotModel& model, Leg leg, const BodyPose2& pose, double body_z_W)
-      : model_(model), leg_(leg), pose_(pose), body_z_W_(body_z_W) {
+      : model_(model), pose_(pose), body_z_W_(body_z_W) {
     cos_h_ = std::cos(pose.heading_rad);
     sin_h_ = std::sin(pose.heading_rad);
     hip_B_ = HipPositionInBody(model, leg);
@@ -130,7 +130,6 @@ class ReachabilityTest {
   static constexpr double kMarginM = 1e-6;    // keeps acos and the branch test well conditioned
 
   const RobotModel& model_;
-  Leg leg_;
   BodyPose2 pose_;
   double body_z_W_;
   double cos_h_{1}, sin_h_{0};
