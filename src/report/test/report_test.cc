@@ -526,6 +526,23 @@ TEST(PngTest, AHeaderClaimingMorePixelsThanTheLimitIsRefusedBeforeDecoding) {
   }
 }
 
+// A chunk that claims more bytes than the file holds is refused before stb_image allocates what
+// it claims (an IDAT length of 2 GB in a 70-byte file took seconds and gigabytes before).
+TEST(PngTest, AChunkLongerThanTheFileIsRefusedBeforeDecoding) {
+  std::string png = Image(2, 2).EncodePng();
+  const std::size_t idat = png.find("IDAT");
+  ASSERT_NE(idat, std::string::npos);
+  png[idat - 4] = static_cast<char>(0x7f);  // the IDAT length's high byte: ~2.1e9 bytes
+  try {
+    Image::DecodePng(png, "lying.png");
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("more than the"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("bytes left"), std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW(Image::DecodePng(Image(2, 2).EncodePng(), "good.png"));
+}
+
 TEST(PngTest, UnwritablePathThrowsAndLeavesNothing) {
   const Image image(4, 4);
   const std::string path = ScratchPath("no_such_dir/x.png");
