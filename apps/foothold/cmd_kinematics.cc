@@ -142,6 +142,8 @@ std::function<int()> SetupFootholds(CLI::App& app) {
   auto o = std::make_shared<FootholdsOptions>();
   app.add_option("--center", o->center, "body centre O_c X,Y in the map frame [m]")->required();
   app.add_option("--heading", o->heading, "walking direction D from +x, counter-clockwise [deg]")
+      ->type_name("FLOAT")
+      ->check(FiniteHeading())
       ->required();
   app.add_option("--resolution", o->resolution, "cell size of the grid [m] (default 0.01)");
   app.add_option("--origin", o->origin,

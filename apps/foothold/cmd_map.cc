@@ -82,8 +82,9 @@ std::function<int()> SetupMap(CLI::App& app) {
   app.add_option("--origin", o->origin,
                  "grid origin X,Y [m] (default: the cloud's min x, y, Eq. 7); points below it "
                  "are dropped as outside");
-  app.add_option("--crop", o->crop,
-                 "keep only points in XMIN,XMAX,YMIN,YMAX,ZMIN,ZMAX [m] (closed box)");
+  app.add_option(
+      "--crop", o->crop,
+      "keep only points in XMIN,XMAX,YMIN,YMAX,ZMIN,ZMAX [m] (closed box); default: keep all");
   app.add_flag("--json", o->json, "print one JSON object");
   app.footer(
       "Cell (i, j) covers [x0 + i R, x0 + (i+1) R) x [y0 + j R, y0 + (j+1) R); its elevation is "

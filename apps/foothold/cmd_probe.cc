@@ -78,9 +78,13 @@ std::function<int()> SetupProbe(CLI::App& app) {
       ->required();
   app.add_option("--at", o->at, "world point X,Y [m]; the cell containing it is probed")
       ->required();
-  app.add_option("--heading", o->heading, "walking direction D [deg] from +x, counter-clockwise");
-  app.add_option("--leg", o->leg, "leg whose default foothold is p_d: LF, RF, LB or RB");
-  app.add_option("--center", o->center, "body centre O_c X,Y [m] (Eq. 4)");
+  app.add_option("--heading", o->heading,
+                 "walking direction D [deg] from +x, counter-clockwise; default: none (no f4)")
+      ->type_name("FLOAT")
+      ->check(FiniteHeading());
+  app.add_option("--leg", o->leg,
+                 "leg whose default foothold is p_d: LF, RF, LB or RB; default: none (no f4)");
+  app.add_option("--center", o->center, "body centre O_c X,Y [m] (Eq. 4); default: none (no f4)");
   app.add_option("--robot", o->robot,
                  "robot model file (.json, .yaml, .yml) for the default footholds; default: the "
                  "paper's robot");

@@ -31,28 +31,6 @@ struct SelectArgs {
   bool json{false};
 };
 
-// An option value that must be a finite number in [lo, hi] (> lo when `open_lo`); CLI11 names
-// the option in the message and main() exits 2. CLI::Range alone lets NaN through.
-CLI::Validator FiniteIn(double lo, double hi, bool open_lo = false) {
-  std::ostringstream range;
-  range << "a finite number in " << (open_lo ? "(" : "[") << lo << ", " << hi << "]";
-  if (hi == std::numeric_limits<double>::max()) {
-    range.str("");
-    range << "a finite number " << (open_lo ? "> " : ">= ") << lo;
-    if (lo == -hi) range.str("a finite number");
-  }
-  return CLI::Validator(
-      [lo, hi, open_lo, text = range.str()](std::string& value) -> std::string {
-        double v = 0.0;
-        if (!CLI::detail::lexical_cast(value, v) || !std::isfinite(v) || v < lo || v > hi ||
-            (open_lo && v == lo)) {
-          return "'" + value + "' is not " + text;
-        }
-        return {};
-      },
-      range.str());
-}
-
 std::function<int()> SetupSelect(CLI::App& app) {
   auto args = std::make_shared<SelectArgs>();
   app.add_option("MAP", args->map_path, "elevation map file (from `foothold map`)")->required();
@@ -60,7 +38,7 @@ std::function<int()> SetupSelect(CLI::App& app) {
   app.add_option("--heading", args->heading_deg,
                  "walking direction from +x, counter-clockwise [deg]")
       ->required()
-      ->check(FiniteIn(-std::numeric_limits<double>::max(), std::numeric_limits<double>::max()));
+      ->check(FiniteHeading());
   app.add_option("--weights", args->weights,
                  "cost weights: a weights JSON file, 'paper' (Table 4) or 'default' (shipped)");
   app.add_option("--mode", args->mode, "candidates: rect (whole rectangle) or line (along D)");
@@ -71,7 +49,7 @@ std::function<int()> SetupSelect(CLI::App& app) {
   app.add_option("--side", args->options.side_m, "rectangle extent to each side [m]")
       ->check(FiniteIn(0.0, kMaxRegionExtentM));
   app.add_option("--curvature-limit", args->options.curvature_limit,
-                 "exclude cells curved more than this (Section 4.1: 0.16)")
+                 "exclude cells curved more than this, dimensionless (Section 4.1: 0.16)")
       ->check(FiniteIn(0.0, std::numeric_limits<double>::max(), /*open_lo=*/true));
   app.add_option("--average-radius", args->options.average_radius_m,
                  "radius of the cost averaging circle [m]")
@@ -84,7 +62,8 @@ std::function<int()> SetupSelect(CLI::App& app) {
                                 "--check-legs: body travel along the heading over the stance [m] "
                                 "(default 0.20, the walk's stride)");
   app.add_option("--robot", args->robot, "robot model file (JSON or YAML); default the paper's");
-  app.add_option("--png", args->png, "write a cost-map figure (like Fig. 11b) to this PNG file");
+  app.add_option("--png", args->png,
+                 "write a cost-map figure (like Fig. 11b) to this PNG file (default: none)");
   app.add_flag("--full-map", args->full_figure, "draw the whole map in --png, not just the robot");
   app.add_flag("--json", args->json, "print one JSON object");
   return [args, stance] {

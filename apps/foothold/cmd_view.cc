@@ -265,7 +265,8 @@ std::function<int()> SetupView(CLI::App& app) {
   app.add_option("--radius", o->radius,
                  "PCA radius [m] of normal, curvature, slope, concavity, disk_points: 0.02 "
                  "(default) or 0.05 (Section 4.2)");
-  app.add_option("--zoom", o->zoom, "draw only X0,Y0,X1,Y1 [m] (widened to whole cells)");
+  app.add_option("--zoom", o->zoom,
+                 "draw only X0,Y0,X1,Y1 [m] (widened to whole cells); default: the whole map");
   app.add_flag("--json", o->json, "print one JSON object on what was drawn");
   app.footer(
       "Cells without a value of the layer (no points, PCA invalid) are drawn grey with a legend "

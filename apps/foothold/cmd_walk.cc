@@ -165,7 +165,9 @@ std::function<int()> SetupWalk(CLI::App& app) {
       "--weights", o->weights,
       "cost weights: a weights file, 'paper' (Table 4) or 'default' (default); checked even "
       "when no strategy uses them");
-  app.add_option("--out", o->out, "folder for trials.json and the figures (Figs. 14-16)");
+  app.add_option(
+      "--out", o->out,
+      "folder for trials.json and the figures (Figs. 14-16); default: none, nothing written");
   app.add_option("--map", o->map,
                  "map the robot plans on: camera (its own TOF camera, default), prior (one scan "
                  "before the walk) or exact (the terrain sampled; for debugging)");

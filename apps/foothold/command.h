@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <functional>
 #include <iostream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -51,6 +52,16 @@ CLI::Option* AddSeedOption(CLI::App& app, std::uint64_t& seed, const std::string
 /// A CLI11 check for an integer option: the value is a whole number from `min` to `max`. A bad
 /// value is a usage error (CLI11 ValidationError, exit 2) naming the option and the range.
 CLI::Validator IntRange(long long min, long long max);
+
+/// A CLI11 check for a number option: a finite number in [lo, hi] (> lo when `open_lo`); its help
+/// type reads "FLOAT:a finite number ...". A bad value is a usage error (CLI11 ValidationError,
+/// exit 2) naming the option; CLI::Range alone lets NaN through.
+CLI::Validator FiniteIn(double lo, double hi, bool open_lo = false);
+
+/// A CLI11 check for a --heading option [deg]: any finite number (the same check everywhere).
+inline CLI::Validator FiniteHeading() {
+  return FiniteIn(-std::numeric_limits<double>::max(), std::numeric_limits<double>::max());
+}
 
 /// Runs `parse`, the library's parse of an option's value (it names the option in its
 /// InputError), and rethrows an InputError as UsageError: a bad option value exits with 2.

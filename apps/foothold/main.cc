@@ -1,8 +1,10 @@
 // foothold: the command-line front end. Each subcommand is in its own cmd_<name>.cc.
 #include <charconv>
+#include <cmath>
 #include <exception>
 #include <iostream>
 #include <limits>
+#include <sstream>
 #include <string>
 
 #include "command.h"
@@ -62,6 +64,26 @@ CLI::Validator IntRange(long long min, long long max) {
       "INT " + range);
 }
 
+CLI::Validator FiniteIn(double lo, double hi, bool open_lo) {
+  std::ostringstream range;
+  range << "a finite number in " << (open_lo ? "(" : "[") << lo << ", " << hi << "]";
+  if (hi == std::numeric_limits<double>::max()) {
+    range.str("");
+    range << "a finite number " << (open_lo ? "> " : ">= ") << lo;
+    if (lo == -hi) range.str("a finite number");
+  }
+  return CLI::Validator(
+      [lo, hi, open_lo, text = range.str()](std::string& value) -> std::string {
+        double v = 0.0;
+        if (!CLI::detail::lexical_cast(value, v) || !std::isfinite(v) || v < lo || v > hi ||
+            (open_lo && v == lo)) {
+          return "'" + value + "' is not " + text;
+        }
+        return {};
+      },
+      range.str());
+}
+
 CLI::Option* AddSeedOption(CLI::App& app, std::uint64_t& seed, const std::string& help,
                            const std::string& name) {
   // CLI11 reads "-1" into an unsigned integer as 2^64 - 1: only plain digits are a seed.
@@ -116,11 +138,18 @@ int main(int argc, char** argv) {
   CLI::App app{"foothold: learned foothold selection for quadruped robots"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "foothold 0.1.0");
+  // Every option's --help line shows its default value ("--ahead FLOAT=0.1"); subcommands copy
+  // these option defaults when they are added below.
+  app.option_defaults()->always_capture_default();
   std::function<int()> action;
   std::vector<std::pair<CLI::App*, std::function<std::function<int()>(CLI::App&)>>> subs;
   for (const auto& command : cli::RegisteredCommands()) {
     CLI::App* sub = app.add_subcommand(command.name, command.help);
     auto run = command.setup(*sub);
+    // A required option's value is always given: its captured default would only mislead.
+    for (CLI::Option* option : sub->get_options()) {
+      if (option->get_required()) option->default_str("");
+    }
     sub->callback([&action, run] { action = run; });
   }
   if (argc > 1 && argv[1][0] != '-' && !IsSubcommand(argv[1])) {

@@ -1,0 +1,119 @@
+// What a new user reads: every subcommand's --help shows each option's default and unit, the
+// same option has the same type everywhere, and messages explain their numbers.
+#include <gtest/gtest.h>
+
+#include <map>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "foothold_testing/cli_run.h"
+
+namespace foothold {
+namespace {
+
+using testing::CliRun;
+using testing::RunCli;
+
+// The subcommands, from the message for an unknown one ("... the subcommands are fk, ik, ...").
+std::vector<std::string> Subcommands() {
+  const CliRun r = RunCli("nosuch");
+  const std::string marker = "the subcommands are ";
+  const std::size_t at = r.err.find(marker);
+  EXPECT_NE(at, std::string::npos) << r.err;
+  if (at == std::string::npos) return {};
+  std::string list = r.err.substr(at + marker.size());
+  list = list.substr(0, list.find(" ("));
+  std::vector<std::string> names;
+  std::stringstream in(list);
+  for (std::string name; std::getline(in, name, ',');) {
+    names.push_back(name.substr(name.find_first_not_of(' ')));
+  }
+  return names;
+}
+
+// The option lines of a --help text ("  --ahead FLOAT=0.1  ..."), by long option name. A long
+// name column puts the description on the next, deeply indented line: it is joined on.
+std::map<std::string, std::string> OptionLines(const std::string& help) {
+  std::map<std::string, std::string> lines;
+  const std::regex option(R"(^  (-\w,)?(--[\w-]+)(.*)$)");
+  std::stringstream in(help);
+  std::string last;
+  for (std::string line; std::getline(in, line);) {
+    std::smatch m;
+    if (std::regex_match(line, m, option)) {
+      last = m[2];
+      lines[last] = m[3];
+    } else if (!last.empty() && line.rfind("          ", 0) == 0) {
+      lines[last] += "  " + line.substr(line.find_first_not_of(' '));
+    } else {
+      last.clear();
+    }
+  }
+  return lines;
+}
+
+// The "TYPE:CHECK=DEFAULT REQUIRED" part of an option line, before its description.
+std::string TypePart(const std::string& rest) {
+  return rest.substr(0, rest.find("  ", 1));
+}
+
+// An option line's "TYPE=DEFAULT" (CLI11's form) or a "default" in its description.
+bool ShowsDefault(const std::string& rest) {
+  return TypePart(rest).find('=') != std::string::npos || rest.find("default") != std::string::npos;
+}
+
+// A flag or a required option has no default to show: "TYPE" after the name marks a value.
+bool TakesOptionalValue(const std::string& rest) {
+  return std::regex_search(rest, std::regex(R"(^ [A-Z]+)")) &&
+         rest.find("REQUIRED") == std::string::npos;
+}
+
+TEST(CliHelp, EveryOptionShowsItsDefault) {
+  const std::vector<std::string> subcommands = Subcommands();
+  ASSERT_GE(subcommands.size(), 10u);
+  int checked = 0;
+  for (const std::string& sub : subcommands) {
+    const CliRun r = RunCli(sub + " --help");
+    ASSERT_EQ(r.status, 0) << sub;
+    for (const auto& [name, rest] : OptionLines(r.out)) {
+      if (name == "--help" || !TakesOptionalValue(rest)) continue;
+      ++checked;
+      EXPECT_TRUE(ShowsDefault(rest)) << sub << " " << name << ":" << rest;
+    }
+  }
+  EXPECT_GE(checked, 50);
+}
+
+TEST(CliHelp, SelectShowsDefaultsAndUnits) {
+  const CliRun r = RunCli("select --help");
+  ASSERT_EQ(r.status, 0);
+  const auto lines = OptionLines(r.out);
+  for (const char* name : {"--ahead", "--behind", "--side", "--average-radius"}) {
+    ASSERT_EQ(lines.count(name), 1u) << name << "\n" << r.out;
+    EXPECT_TRUE(std::regex_search(TypePart(lines.at(name)), std::regex(R"(^ FLOAT.*=[0-9.]+$)")))
+        << name << lines.at(name);
+    EXPECT_NE(lines.at(name).find("[m]"), std::string::npos) << name << lines.at(name);
+  }
+  EXPECT_NE(lines.at("--heading").find("[deg]"), std::string::npos) << lines.at("--heading");
+  EXPECT_NE(lines.at("--mode").find("=rect"), std::string::npos) << lines.at("--mode");
+  EXPECT_NE(lines.at("--curvature-limit").find("=0.16"), std::string::npos)
+      << lines.at("--curvature-limit");
+}
+
+TEST(CliHelp, HeadingIsAFloatEverywhere) {
+  int seen = 0;
+  for (const std::string& sub : Subcommands()) {
+    const auto lines = OptionLines(RunCli(sub + " --help").out);
+    const auto heading = lines.find("--heading");
+    if (heading == lines.end()) continue;
+    ++seen;
+    EXPECT_EQ(heading->second.rfind(" FLOAT", 0), 0u) << sub << heading->second;
+    EXPECT_NE(heading->second.find("[deg]"), std::string::npos) << sub << heading->second;
+  }
+  EXPECT_GE(seen, 3);  // select, probe, footholds
+}
+
+}  // namespace
+}  // namespace foothold
