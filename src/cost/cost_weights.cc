@@ -193,6 +193,12 @@ CostWeights LoadWeightsOrPreset(std::string_view spec) {
     return LoadWeights(path);
   }
   if (spec.empty()) throw InputError("--weights is empty; give paper, default or a file path");
+  // A mistyped preset ("papr") is a missing file: the message names the presets.
+  std::error_code ec;
+  if (!std::filesystem::exists(std::string(spec), ec)) {
+    throw InputError("weights file " + Quote(spec) +
+                     " does not exist; the presets are: paper, default");
+  }
   return LoadWeights(std::string(spec));
 }
 

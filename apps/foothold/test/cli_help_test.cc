@@ -115,5 +115,14 @@ TEST(CliHelp, HeadingIsAFloatEverywhere) {
   EXPECT_GE(seen, 3);  // select, probe, footholds
 }
 
+// A mistyped preset is named as a missing file, with the presets listed.
+TEST(CliHelp, MistypedWeightsPresetNamesThePresets) {
+  const CliRun r = RunCli("evaluate no_such_labels.jsonl --weights papr");
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_NE(r.err.find("weights file 'papr' does not exist; the presets are: paper, default"),
+            std::string::npos)
+      << r.err;
+}
+
 }  // namespace
 }  // namespace foothold

@@ -103,7 +103,8 @@ void SaveWeights(const std::string& path, const CostWeights& weights);
 
 /// Resolves a --weights value: "paper" gives PaperWeights(); "default" reads
 /// DefaultWeightsPath() and throws InputError ("no shipped weights") when that file does not
-/// exist; anything else is a weights file path for LoadWeights.
+/// exist; anything else is a weights file path for LoadWeights (a missing one throws InputError
+/// "... does not exist; the presets are: paper, default").
 CostWeights LoadWeightsOrPreset(std::string_view spec);
 
 }  // namespace foothold

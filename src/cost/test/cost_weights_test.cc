@@ -241,6 +241,9 @@ TEST(CostWeights, LoadWeightsOrPreset) {
 
   ExpectInputError([] { LoadWeightsOrPreset(""); }, {"--weights"});
   ExpectInputError([] { LoadWeightsOrPreset("no_such_weights.json"); }, {"no_such_weights.json"});
+  // A mistyped preset names the presets.
+  ExpectInputError([] { LoadWeightsOrPreset("papr"); },
+                   {"weights file 'papr' does not exist; the presets are: paper, default"});
 
   if (!fs::exists(DefaultWeightsPath())) {
     ExpectInputError([] { LoadWeightsOrPreset("default"); }, {"no shipped weights"});
