@@ -32,4 +32,5 @@ endif()
 foothold_add_test(getting_started_test SOURCES test/getting_started_test.cc TIMEOUT 120)
 foothold_add_test(cli_exit_status_test SOURCES test/cli_exit_status_test.cc
   DEPS foothold::learn foothold::map foothold::terrain)
-foothold_add_test(cli_help_test SOURCES test/cli_help_test.cc)
+foothold_add_test(cli_help_test SOURCES test/cli_help_test.cc
+  DEPS foothold::map foothold::terrain)

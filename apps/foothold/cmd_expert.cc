@@ -63,7 +63,8 @@ std::function<int()> SetupExpert(CLI::App& app) {
   auto o = std::make_shared<ExpertCommandOptions>();
   app.add_option("MAP", o->map, "elevation map file (foothold map)")->required();
   app.add_option("--groups", o->groups,
-                 "groups of 4 candidates per leg, 1 to 1000000 (Section 5.2 used 1000)")
+                 "groups of 4 candidates PER LEG (4 legs: the file gets 4 times as many), 1 to "
+                 "1000000 (Section 5.2 used 1000)")
       ->required();
   app.add_option("-o,--output", o->output, "label file to write (JSON Lines, DESIGN.md 5)")
       ->required();
@@ -139,7 +140,7 @@ std::function<int()> SetupExpert(CLI::App& app) {
       return 0;
     }
     std::cout << "wrote " << result.labels.size() << " groups (" << options.groups.groups_per_leg
-              << " per leg) to " << o->output << " in " << seconds << " s\n";
+              << " per leg, 4 legs) to " << o->output << " in " << seconds << " s\n";
     std::cout << "poses: " << s.sampling.poses_kept << " kept of " << s.sampling.poses_drawn
               << " drawn; candidate pool " << CandidatePoolName(options.groups.pool) << "\n";
     std::cout << "pairs decided by rule (of " << s.total.pairs() << "):\n";
@@ -148,7 +149,9 @@ std::function<int()> SetupExpert(CLI::App& app) {
                 << s.total.decided[static_cast<std::size_t>(rule)] << "\n";
     }
     std::cout << "  similar on all rules: " << s.total.undecided
-              << "; reversed by a cycle: " << s.total.conflicts << "\n";
+              << "; decided but reversed in the chosen order (their \"similar\" judgements "
+                 "form a cycle): "
+              << s.total.conflicts << "\n";
     if (options.noise > 0.0) std::cout << "noise swaps: " << s.noise_swaps << "\n";
     return 0;
   };

@@ -8,13 +8,18 @@
 #include <string>
 #include <vector>
 
+#include "foothold/map/elevation_map.h"
+#include "foothold/map/map_io.h"
+#include "foothold/terrain/terrain.h"
 #include "foothold_testing/cli_run.h"
+#include "foothold_testing/scratch_dir.h"
 
 namespace foothold {
 namespace {
 
 using testing::CliRun;
 using testing::RunCli;
+using testing::ScratchPath;
 
 // The subcommands, from the message for an unknown one ("... the subcommands are fk, ik, ...").
 std::vector<std::string> Subcommands() {
@@ -122,6 +127,28 @@ TEST(CliHelp, MistypedWeightsPresetNamesThePresets) {
   EXPECT_NE(r.err.find("weights file 'papr' does not exist; the presets are: paper, default"),
             std::string::npos)
       << r.err;
+}
+
+// expert's --groups is per leg, said in the help and the output, and the conflict count says
+// what it counts.
+TEST(CliHelp, ExpertSaysGroupsArePerLegAndExplainsConflicts) {
+  const CliRun help = RunCli("expert --help");
+  EXPECT_NE(help.out.find("groups of 4 candidates PER LEG (4 legs: the file gets 4 times as many)"),
+            std::string::npos)
+      << help.out;
+  // A flat 2.2 m x 2.2 m map at 1 cm: the robot of Table 1 fits anywhere near its middle.
+  const std::string map = ScratchPath("flat.map");
+  const auto terrain = MakeBoxTerrain({}, {0.0, 2.2, 0.0, 2.2}, 0.0, "flat");
+  MapOptions options;
+  options.origin = Eigen::Vector2d(0.0, 0.0);
+  SaveElevationMap(map, BuildElevationMap(SampleTerrain(*terrain), options, "flat").map);
+  const CliRun r = RunCli("expert '" + map + "' --groups 3 -o '" + ScratchPath("l.jsonl") + "'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("wrote 12 groups (3 per leg, 4 legs)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("decided but reversed in the chosen order (their \"similar\" judgements "
+                       "form a cycle): "),
+            std::string::npos)
+      << r.out;
 }
 
 }  // namespace
