@@ -12,4 +12,8 @@ trap 'rm -rf "$work"' EXIT
 "$fh" scan --scene steps --seed 7 -o "$work/steps.pcd" >/dev/null
 "$fh" map "$work/steps.pcd" -o "$work/steps.map" --resolution 0.01 >/dev/null
 "$fh" expert "$work/steps.map" --groups 1000 --seed 7 -o "$work/labels.jsonl" >/dev/null
-"$fh" train "$work/labels.jsonl" -o "$here/data/weights/default.json" --folds 5 --seed 7
+# The weights' "source" field records how they were made, not the temporary folder.
+source="scripts/make_default_weights.sh: scan --scene steps --seed 7; map --resolution 0.01;"
+source+=" expert --groups 1000 --seed 7; train --folds 5 --seed 7"
+"$fh" train "$work/labels.jsonl" -o "$here/data/weights/default.json" --folds 5 --seed 7 \
+  --source "$source"

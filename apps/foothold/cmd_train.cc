@@ -25,7 +25,7 @@ namespace foothold::cli {
 namespace {
 
 struct TrainOptions {
-  std::string labels, output, legs, base, c_grid;
+  std::string labels, output, legs, base, c_grid, source;
   int folds = RankingSvmOptions{}.folds;
   int min_groups = RankingSvmOptions{}.min_groups;
   std::uint64_t seed = RankingSvmOptions{}.seed;
@@ -105,6 +105,9 @@ std::function<int()> SetupTrain(CLI::App& app) {
   app.add_option("--min-groups", o->min_groups,
                  "fewest groups a leg may be trained on (default 10)")
       ->check(IntRange(1, std::numeric_limits<int>::max()));
+  app.add_option("--source", o->source,
+                 "how the labels were made, for the weights file's \"source\" field "
+                 "(default: train:LABELS)");
   app.add_flag("--json", o->json, "print one JSON object");
   app.footer(
       "Writes a complete weights file (all four legs). Without --legs every leg is trained and "
@@ -160,7 +163,7 @@ std::function<int()> SetupTrain(CLI::App& app) {
       legs_json[std::string(LegName(r.leg))] = LegTrainingResultToJson(r);
     }
     training["legs"] = legs_json;
-    weights.source = "train:" + o->labels;
+    weights.source = o->source.empty() ? "train:" + o->labels : o->source;
     weights.units = std::string(kRawFeatureUnits);
     weights.training = training;
     SaveWeights(o->output, weights);

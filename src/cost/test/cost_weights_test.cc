@@ -263,5 +263,17 @@ TEST(CostWeights, LoadWeightsOrPreset) {
   ASSERT_EQ(::unsetenv("FOOTHOLD_DEFAULT_WEIGHTS"), 0);
 }
 
+// The shipped weights say how they were made (commands, seed, terrain), not a temporary path of
+// the machine that made them.
+TEST(CostWeights, ShippedWeightsSourceNamesTheRecipe) {
+  const std::string path = DefaultWeightsPath();
+  if (!fs::exists(path)) GTEST_SKIP() << "no shipped weights at " << path;
+  const CostWeights shipped = LoadWeights(path);
+  EXPECT_EQ(shipped.source.find("/tmp"), std::string::npos) << shipped.source;
+  for (const char* part : {"make_default_weights.sh", "--scene steps", "--seed 7", "train"}) {
+    EXPECT_NE(shipped.source.find(part), std::string::npos) << part << ": " << shipped.source;
+  }
+}
+
 }  // namespace
 }  // namespace foothold
