@@ -172,7 +172,8 @@ LabelSession::LabelSession(const RobotModel& model, ElevationMap map, LabelSessi
   // The existing file: validated, then kept verbatim (unknown keys of other tools survive).
   std::vector<LabelGroup> existing;
   std::error_code ec;
-  if (std::filesystem::exists(options_.labels_path, ec)) {
+  const bool file_existed = std::filesystem::exists(options_.labels_path, ec);
+  if (file_existed) {
     existing = ReadLabelGroups(options_.labels_path);
     existing_text_ = ReadWholeFile(options_.labels_path, "label file");
     if (!existing_text_.empty() && existing_text_.back() != '\n') existing_text_ += '\n';
@@ -211,8 +212,10 @@ LabelSession::LabelSession(const RobotModel& model, ElevationMap map, LabelSessi
     throw InputError("map '" + options_.map_path + "': " + e.what());
   }
   summary_.resumed_at = current_;
-  // Written once now, so an unwritable output fails before anything is shown.
+  // Written once now, so an unwritable output fails before anything is shown. A new file is
+  // removed again: a session that saves nothing leaves no (empty, for `train` invalid) file.
   WriteLabels();
+  if (!file_existed) std::filesystem::remove(options_.labels_path, ec);
 }
 
 void LabelSession::Advance(int from) {

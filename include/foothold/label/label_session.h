@@ -131,8 +131,9 @@ bool LabelMatchesGroup(const LabelGroup& label, const TrainingGroup& group);
 
 /// One labelling session. Construction locks the label file (internal::LabelFileLock, held for
 /// the session's lifetime), reads it (if present), finds where to resume and writes the file once
-/// (the existing text verbatim, or an empty file), so a bad, unwritable or busy output fails
-/// before the page is served.
+/// (the existing text verbatim; a new file is written and removed again), so a bad, unwritable or
+/// busy output fails before the page is served. A new file appears with the first saved group: a
+/// session that saves nothing leaves no label file.
 class LabelSession {
  public:
   /// @throws InputError for bad options, a label file in use by another session (naming it), a

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <string>
@@ -96,7 +97,7 @@ TEST_F(LabelApi, IntegersOutOfRangeAreRefusedNamingFieldAndValue) {
   Expect(Call("POST", "/api/order", R"({"group_id":0,"order":[0,0,1,2]})"), 400,
          {"order must list the candidates 0, 1, 2, 3 once each"});
   Expect(Call("POST", "/api/skip", "{}"), 400, {"POST /api/skip needs \"group_id\""});
-  EXPECT_TRUE(ReadLabelGroups(labels_).empty());
+  EXPECT_FALSE(std::filesystem::exists(labels_));  // nothing saved, no file
   EXPECT_EQ(session_->current_id(), 0);
 }
 

@@ -60,8 +60,8 @@ TEST(LabelSession, OffersTheExpertSamplersGroupsInOrder) {
     session.Skip(k);
   }
   EXPECT_EQ(session.summary().skipped, 12);
-  // The file was created (empty) at start and nothing was added by skipping.
-  EXPECT_EQ(Slurp(out), "");
+  // Skipping saves nothing, so no label file is created.
+  EXPECT_FALSE(std::filesystem::exists(out));
 }
 
 TEST(LabelSession, LegFilterKeepsTheSequenceIndices) {
@@ -162,6 +162,32 @@ TEST(LabelSession, StopsAtTheTargetAndAcceptsNothingAfter) {
   EXPECT_EQ(session.summary().stop_reason, LabelStopReason::kTarget);
   EXPECT_THROW(session.Submit(3, {0, 1, 2, 3}), InputError);
   EXPECT_EQ(ReadLabelGroups(out).size(), 2u);
+}
+
+// Stopping a session that saved nothing leaves no empty label file (train would reject it); an
+// existing file is kept.
+TEST(LabelSession, SavingNothingLeavesNoNewFile) {
+  const std::string out = TempPath("nothing_saved.jsonl");
+  std::remove(out.c_str());
+  {
+    LabelSession session(RobotModel::Paper(), TestMap(), Options(out));
+    EXPECT_FALSE(std::filesystem::exists(out));
+    session.Skip(0);
+    session.Stop();
+    EXPECT_EQ(session.summary().saved, 0);
+  }
+  EXPECT_FALSE(std::filesystem::exists(out));
+  {
+    LabelSession session(RobotModel::Paper(), TestMap(), Options(out));
+    session.Submit(0, {1, 0, 2, 3});
+    EXPECT_EQ(ReadLabelGroups(out).size(), 1u);  // the first saved group creates the file
+  }
+  const std::string before = Slurp(out);
+  {
+    LabelSession session(RobotModel::Paper(), TestMap(), Options(out));
+    session.Finish();
+  }
+  EXPECT_EQ(Slurp(out), before);  // an existing file stays
 }
 
 TEST(LabelSession, ResumesAfterTheLastGroupOfTheFileKeepingItVerbatim) {
