@@ -2,6 +2,7 @@
 // same option has the same type everywhere, and messages explain their numbers.
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <map>
 #include <regex>
 #include <sstream>
@@ -149,6 +150,28 @@ TEST(CliHelp, ExpertSaysGroupsArePerLegAndExplainsConflicts) {
                        "form a cycle): "),
             std::string::npos)
       << r.out;
+}
+
+// docs/ROBOT.md names exactly the subcommands whose --help lists --robot.
+TEST(CliHelp, RobotDocListsTheSubcommandsTakingRobot) {
+  std::string taking;
+  for (const std::string& sub : Subcommands()) {
+    if (OptionLines(RunCli(sub + " --help").out).count("--robot") == 1) {
+      taking += (taking.empty() ? "`" : "`, `") + sub;
+    }
+  }
+  EXPECT_EQ(taking,
+            "`fk`, `ik`, `footholds`, `probe`, `expert`, `select`, `study`, `label`, `walk");
+  std::ifstream in(std::string(FOOTHOLD_SOURCE_DIR) + "/docs/ROBOT.md");
+  std::stringstream doc;
+  doc << in.rdbuf();
+  // The doc's list (in its own order) names the same nine.
+  std::string text = doc.str();
+  for (auto& c : text) c = c == '\n' ? ' ' : c;
+  EXPECT_NE(text.find("`--robot FILE` is taken by the commands that use the robot's geometry: "
+                      "`fk`, `ik`, `footholds`, `probe`, `select`, `expert`, `label`, `study` "
+                      "and `walk`"),
+            std::string::npos);
 }
 
 }  // namespace
