@@ -70,10 +70,12 @@ std::function<int()> SetupScan(CLI::App& app) {
   app.add_option("--frames", o->frames,
                  "frames per lane (default: one every 0.1 m of the scene); frames x lanes at "
                  "most 1000")
-      ->check(IntRange(1, kMaxScanRays / TofCameraParams{}.pixel_count()));
+      ->check(IntRange(1, kMaxScanRays / TofCameraParams{}.pixel_count()))
+      ->default_str("auto");  // 0 inside means "from the scene", not a value one may give
   app.add_option("--lanes", o->lanes,
                  "parallel passes along +x (default: enough to cover the scene's width)")
-      ->check(IntRange(1, kMaxScanRays / TofCameraParams{}.pixel_count()));
+      ->check(IntRange(1, kMaxScanRays / TofCameraParams{}.pixel_count()))
+      ->default_str("auto");
   AddSeedOption(app, o->seed, "seed of the sensor noise (default 1)");
   AddSeedOption(app, o->scene_seed, "seed of the steps and rough scenes (default 7)",
                 "--scene-seed");

@@ -108,6 +108,15 @@ TEST(CliHelp, SelectShowsDefaultsAndUnits) {
       << lines.at("--curvature-limit");
 }
 
+// A default outside the option's own range ("from 1 to 1000=0") reads as a contradiction: scan's
+// computed frame and lane counts show "auto".
+TEST(CliHelp, ComputedDefaultsReadAuto) {
+  const auto lines = OptionLines(RunCli("scan --help").out);
+  for (const char* name : {"--frames", "--lanes"}) {
+    EXPECT_NE(TypePart(lines.at(name)).find("=auto"), std::string::npos) << lines.at(name);
+  }
+}
+
 TEST(CliHelp, HeadingIsAFloatEverywhere) {
   int seen = 0;
   for (const std::string& sub : Subcommands()) {
