@@ -241,6 +241,9 @@ TEST(CostWeights, LoadWeightsOrPreset) {
 
   ExpectInputError([] { LoadWeightsOrPreset(""); }, {"--weights"});
   ExpectInputError([] { LoadWeightsOrPreset("no_such_weights.json"); }, {"no_such_weights.json"});
+  // A mistyped preset names the presets.
+  ExpectInputError([] { LoadWeightsOrPreset("papr"); },
+                   {"weights file 'papr' does not exist; the presets are: paper, default"});
 
   if (!fs::exists(DefaultWeightsPath())) {
     ExpectInputError([] { LoadWeightsOrPreset("default"); }, {"no shipped weights"});
@@ -258,6 +261,18 @@ TEST(CostWeights, LoadWeightsOrPreset) {
   ExpectInputError([] { LoadWeightsOrPreset("default"); },
                    {"no shipped weights", "missing_default.json"});
   ASSERT_EQ(::unsetenv("FOOTHOLD_DEFAULT_WEIGHTS"), 0);
+}
+
+// The shipped weights say how they were made (commands, seed, terrain), not a temporary path of
+// the machine that made them.
+TEST(CostWeights, ShippedWeightsSourceNamesTheRecipe) {
+  const std::string path = DefaultWeightsPath();
+  if (!fs::exists(path)) GTEST_SKIP() << "no shipped weights at " << path;
+  const CostWeights shipped = LoadWeights(path);
+  EXPECT_EQ(shipped.source.find("/tmp"), std::string::npos) << shipped.source;
+  for (const char* part : {"make_default_weights.sh", "--scene steps", "--seed 7", "train"}) {
+    EXPECT_NE(shipped.source.find(part), std::string::npos) << part << ": " << shipped.source;
+  }
 }
 
 }  // namespace
