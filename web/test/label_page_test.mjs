@@ -139,7 +139,7 @@ async function main() {
     await page.waitForSelector('#message.error:not(.hidden)', { timeout: 10000 });
     const error = await page.textContent('#message');
     check(/not the group on offer/.test(error), `400 answer shown: "${error}"`);
-    check(fs.readFileSync(labelsPath, 'utf8') === '', 'nothing written for the rejected order');
+    check(!fs.existsSync(labelsPath), 'nothing written for the rejected order (no label file yet)');
     // The browser logs the deliberate 400; anything else is an error.
     const expected = pageErrors.filter((e) => /status of 400/.test(e) && /\/api\/order/.test(e));
     check(expected.length === 1 && pageErrors.length === 1, `only the deliberate 400 was logged ${JSON.stringify(pageErrors)}`);

@@ -503,14 +503,14 @@ TEST(PngTest, LoadRejectsWhatIsNotAPng) {
   EXPECT_THROW(Image::LoadPng(ScratchPath("missing.png")), InputError);
 }
 
-// A header that claims 20,000 x 20,000 px (1.2 GB of RGB) inside a few bytes is refused before
+// A header that claims 10,000 x 10,000 px (300 MB of RGB) inside a few bytes is refused before
 // any pixel is allocated: the sides are within 32,768 px, the pixel count is not.
 TEST(PngTest, AHeaderClaimingMorePixelsThanTheLimitIsRefusedBeforeDecoding) {
   const std::string png = Image(2, 2).EncodePng();
   std::string huge = png;
   // IHDR's width and height are the big-endian words at bytes 16 and 20.
   for (const int at : {16, 20}) {
-    const std::uint32_t side = 20000;
+    const std::uint32_t side = 10000;
     huge[at] = static_cast<char>(side >> 24);
     huge[at + 1] = static_cast<char>((side >> 16) & 0xff);
     huge[at + 2] = static_cast<char>((side >> 8) & 0xff);
@@ -520,7 +520,7 @@ TEST(PngTest, AHeaderClaimingMorePixelsThanTheLimitIsRefusedBeforeDecoding) {
     Image::DecodePng(huge, "claimed.png");
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("20000 x 20000 px, more than 67108864 pixels"),
+    EXPECT_NE(std::string(e.what()).find("10000 x 10000 px, more than 67108864 pixels"),
               std::string::npos)
         << e.what();
   }
