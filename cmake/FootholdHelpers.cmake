@@ -124,12 +124,6 @@ function(foothold_warnings target)
   if(FOOTHOLD_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     target_compile_options(${target} PRIVATE -Wno-pass-failed)
   endif()
-  # GCC 12's flow analysis sees through the sanitizers' checks and warns of uninitialised
-  # members inside libstdc++ (std::regex, std::function) that are initialised: a known false
-  # positive of sanitized builds only.
-  if(FOOTHOLD_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-    target_compile_options(${target} PRIVATE -Wno-maybe-uninitialized)
-  endif()
 endfunction()
 
 # foothold_add_test(<name> SOURCES ... DEPS ...)

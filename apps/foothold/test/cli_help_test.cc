@@ -1,5 +1,10 @@
 // What a new user reads: every subcommand's --help shows each option's default and unit, the
 // same option has the same type everywhere, and messages explain their numbers.
+// GCC 12 with the sanitizers warns of uninitialised members inside std::regex that are
+// initialised (a known false positive of sanitized builds); the release build keeps the warning.
+#if defined(__SANITIZE_ADDRESS__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include <gtest/gtest.h>
 
 #include <fstream>

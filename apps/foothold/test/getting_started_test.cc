@@ -1,6 +1,11 @@
 // docs/GETTING_STARTED.md as a test: its ```bash blocks run, in order, in a scratch folder with
 // FOOTHOLD_DATA set to the test data folder and the built `foothold` first on PATH; every command
 // must succeed and every --png file it names must exist.
+// GCC 12 with the sanitizers warns of uninitialised members inside std::regex that are
+// initialised (a known false positive of sanitized builds); the release build keeps the warning.
+#if defined(__SANITIZE_ADDRESS__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 

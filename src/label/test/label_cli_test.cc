@@ -1,4 +1,9 @@
 // `foothold label` run as a user runs it: the built CLI in a child process, driven over HTTP.
+// GCC 12 with the sanitizers warns of uninitialised members inside std::regex that are
+// initialised (a known false positive of sanitized builds); the release build keeps the warning.
+#if defined(__SANITIZE_ADDRESS__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
