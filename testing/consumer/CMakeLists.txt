@@ -24,6 +24,7 @@ function(foothold_add_consumer_test name program components disabled)
       "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/${name}/build"
       "-DCXX_COMPILER=${CMAKE_CXX_COMPILER}"
       "-DCXX_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}"
+      "-DSANITIZE=${FOOTHOLD_SANITIZE}"
       "-DDISABLE_PACKAGES=${disabled}"
       "-DEXPECTED=${CMAKE_CURRENT_SOURCE_DIR}/${program}/expected.txt"
       "-DPROGRAM=${program}_consumer"

@@ -42,6 +42,11 @@ set(args -S "${PROJECT_DIR}" -B "${WORK_DIR}" -DCMAKE_BUILD_TYPE=Release
 if(CXX_LAUNCHER)
   list(APPEND args "-DCMAKE_CXX_COMPILER_LAUNCHER=${CXX_LAUNCHER}")
 endif()
+# Libraries built with sanitizers (FOOTHOLD_SANITIZE) link only into a program built with them.
+if(SANITIZE)
+  list(APPEND args "-DCMAKE_CXX_FLAGS=-fsanitize=${SANITIZE}"
+                   "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=${SANITIZE}")
+endif()
 if(DISABLE_PACKAGES)
   string(REPLACE "," ";" DISABLE_PACKAGES "${DISABLE_PACKAGES}")
   foreach(package IN LISTS DISABLE_PACKAGES)

@@ -316,7 +316,9 @@ TEST(TrainingTerrain, HasSideBySideAndStackedSteps) {
           ++side_by_side;
         }
         // b standing inside a, higher: a two-level step with a ledge of at least 5 cm.
-        const bool inside = std::all_of(b.Corners().begin(), b.Corners().end(), [&](auto c) {
+        // One copy of the corners: begin() and end() of two temporaries would be two arrays.
+        const auto corners = b.Corners();
+        const bool inside = std::all_of(corners.begin(), corners.end(), [&](auto c) {
           const Eigen::Vector2d c_A = a.ToBoxFrame(c);
           return std::abs(c_A.x()) <= 0.5 * a.length_m - 0.05 + 1e-9 &&
                  std::abs(c_A.y()) <= 0.5 * a.width_m - 0.05 + 1e-9;
