@@ -88,6 +88,7 @@ if(FOOTHOLD_BUILD_BENCH AND EXISTS "${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt")
   add_subdirectory(bench)
 endif()
 if(FOOTHOLD_BUILD_FUZZERS)
+  enable_testing()  # the fuzz smoke tests, also when the test suite is not built
   add_subdirectory(fuzz)
 endif()
 

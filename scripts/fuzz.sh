@@ -30,4 +30,4 @@ regex="fuzz_smoke_"
 if [ ${#targets[@]} -gt 0 ]; then
   regex="fuzz_smoke_($(IFS='|'; echo "${targets[*]}"))\$"
 fi
-ctest --test-dir "$build" --output-on-failure -j2 -L fuzz -R "$regex" --timeout $((seconds + 300))
+ctest --test-dir "$build" --output-on-failure --no-tests=error -j2 -L fuzz -R "$regex" --timeout $((seconds + 300))
