@@ -1,6 +1,7 @@
 // foothold map: builds the 2.5D elevation map of Section 3.1 (Eq. 6-11) from a point cloud file
 // and saves it in the FOOTHOLDMAP format (docs/MAP_FORMAT.md).
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -21,6 +22,7 @@ struct MapCommandOptions {
   std::string cloud, output;
   std::string resolution{"0.01"};  // Table 6: 1 cm cells
   std::string origin, crop;
+  std::string fill_holes{"0.1"};  // kDefaultFillHolesM
   bool json = false;
 };
 
@@ -32,9 +34,16 @@ MapOptions ParseMapOptionValues(const MapCommandOptions& o) {
     throw InputError("--resolution: the cell side must be a positive number of metres, got '" +
                      o.resolution + "'");
   }
-  if (!o.origin.empty()) {
+  if (o.origin == "min") {
+    options.origin_rule = OriginRule::kMinimum;
+  } else if (!o.origin.empty()) {
     const auto v = ParseNumberList(o.origin, 2, "--origin");
     options.origin = Eigen::Vector2d(v[0], v[1]);
+  }
+  options.fill_holes_m = ParseNumber(o.fill_holes, "--fill-holes");
+  if (!std::isfinite(options.fill_holes_m) || options.fill_holes_m < 0.0) {
+    throw InputError("--fill-holes: the largest hole width to fill must be a finite number of "
+                     "metres >= 0 (0 fills nothing), got '" + o.fill_holes + "'");
   }
   if (!o.crop.empty()) {
     const auto v = ParseNumberList(o.crop, 6, "--crop");
@@ -80,8 +89,11 @@ std::function<int()> SetupMap(CLI::App& app) {
   app.add_option("-o,--output", o->output, "map file to write (docs/MAP_FORMAT.md)")->required();
   app.add_option("--resolution", o->resolution, "cell side R [m] (default 0.01, as Table 6)");
   app.add_option("--origin", o->origin,
-                 "grid origin X,Y [m] (default: the cloud's min x, y, Eq. 7); points below it "
-                 "are dropped as outside");
+                 "grid origin X,Y [m], or 'min' for the cloud's min x, y (Eq. 7); default: the "
+                 "min x, y, or half a cell below it when the points lie on the grid's lattice "
+                 "(voxel-filtered clouds); points below the origin are dropped as outside");
+  app.add_option("--fill-holes", o->fill_holes,
+                 "fill holes up to this width [m] into the filled layer, 0 for none (default 0.1)");
   app.add_option(
       "--crop", o->crop,
       "keep only points in XMIN,XMAX,YMIN,YMAX,ZMIN,ZMAX [m] (closed box); default: keep all");
@@ -92,6 +104,7 @@ std::function<int()> SetupMap(CLI::App& app) {
       "written when an error occurs.");
   return [o]() {
     const MapOptions options = ParseMapOptions(*o);
+    static_assert(kDefaultFillHolesM == 0.10, "--fill-holes default text");
     ParseOptionValue([&] { RequireDistinctPaths(o->output, "-o/--output", o->cloud, "CLOUD"); });
     const CloudReadResult read = ReadPointCloud(o->cloud);
     if (options.origin) RequireOriginMapsPoints(*o, options, read.cloud);
@@ -120,6 +133,10 @@ std::function<int()> SetupMap(CLI::App& app) {
                                         {"cols", map.cols()},
                                         {"rows", map.rows()},
                                         {"valid_cells", valid},
+                                        {"filled_cells", s.filled_cells},
+                                        {"unknown_cells", s.unknown_cells},
+                                        {"fill_holes", options.fill_holes_m},
+                                        {"lattice_origin", s.lattice_origin},
                                         {"origin", {g.origin.x(), g.origin.y()}},
                                         {"resolution", g.resolution},
                                         {"z_min", range->first},
@@ -135,7 +152,13 @@ std::function<int()> SetupMap(CLI::App& app) {
               << ", below the origin " << s.dropped_outside << ")\n";
     std::cout << "grid " << map.cols() << " x " << map.rows() << " cells of " << g.resolution
               << " m, " << valid << " valid (" << Fixed(100.0 * valid / g.cell_count(), 1)
-              << " %)\n";
+              << " %), " << s.filled_cells << " filled (holes up to " << options.fill_holes_m
+              << " m), " << s.unknown_cells << " unknown\n";
+    if (s.lattice_origin) {
+      std::cout << "the points lie on a " << g.resolution
+                << " m lattice: origin half a cell below their minimum, so each lies at a cell "
+                   "centre (--origin min for Eq. 7)\n";
+    }
     std::cout << "extent x [" << Fixed(g.origin.x(), 4) << ", "
               << Fixed(g.origin.x() + map.cols() * g.resolution, 4) << "] y ["
               << Fixed(g.origin.y(), 4) << ", "

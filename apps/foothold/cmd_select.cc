@@ -22,7 +22,8 @@ namespace {
 
 struct SelectArgs {
   std::string map_path, center, weights{"default"}, mode{"rect"}, png, robot;
-  double heading_deg{0.0};
+  double heading_deg{0.0}, pitch_deg{0.0}, roll_deg{0.0};
+  std::optional<double> body_z;
   SelectionOptions options;
   bool no_reach{false};
   bool check_legs{false};
@@ -54,6 +55,27 @@ std::function<int()> SetupSelect(CLI::App& app) {
   app.add_option("--average-radius", args->options.average_radius_m,
                  "radius of the cost averaging circle [m]")
       ->check(FiniteIn(0.0, kMaxSelectionRadiusM));
+  app.add_option("--max-slope", args->options.max_slope_deg,
+                 "exclude cells whose slope exceeds this at either radius [deg] (friction limit)")
+      ->check(FiniteIn(0.0, 90.0, /*open_lo=*/true));
+  app.add_option("--max-height-spread", args->options.max_height_spread_m,
+                 "exclude cells whose measured heights within --spread-radius span more [m]")
+      ->check(FiniteIn(0.0, std::numeric_limits<double>::max(), /*open_lo=*/true));
+  app.add_option("--spread-radius", args->options.spread_radius_m,
+                 "radius of the disk under the foot for --max-height-spread [m]")
+      ->check(FiniteIn(0.0, kMaxSelectionRadiusM));
+  app.add_flag("--allow-filled", args->options.allow_filled,
+               "let hole-filled (unmeasured) cells be candidates");
+  app.add_option("--body-z", args->body_z,
+                 "body centre height [m] (default: the ground under the four default footholds "
+                 "plus the robot's body height)")
+      ->check(FiniteIn(-kMaxPointCoordinateM, kMaxPointCoordinateM));
+  app.add_option("--pitch", args->pitch_deg,
+                 "trunk pitch [deg], positive nose down (so negative climbing along the heading); "
+                 "the paper keeps the trunk level")
+      ->check(FiniteIn(-kMaxTrunkTiltDeg, kMaxTrunkTiltDeg));
+  app.add_option("--roll", args->roll_deg, "trunk roll [deg], positive right side down")
+      ->check(FiniteIn(-kMaxTrunkTiltDeg, kMaxTrunkTiltDeg));
   app.add_flag("--no-reach-check", args->no_reach, "do not exclude unreachable cells");
   app.add_flag("--check-legs", args->check_legs,
                "choose the best candidate whose thigh and shank clear the map over the stance "
@@ -90,7 +112,11 @@ std::function<int()> SetupSelect(CLI::App& app) {
     args->options.mode = ParseSelectionMode(args->mode, "--mode");
     args->options.check_reachability = !args->no_reach;
     const ElevationMap map = LoadElevationMap(args->map_path);
-    const BodyPose2 pose{{c[0], c[1]}, DegToRad(args->heading_deg)};
+    const BodyPose2 pose{{c[0], c[1]},
+                         DegToRad(args->heading_deg),
+                         DegToRad(args->pitch_deg),
+                         DegToRad(args->roll_deg)};
+    args->options.body_z_W = args->body_z;
     if (!map.geometry().CellAt(pose.p_W_center)) {
       throw InputError("--center (" + args->center + ") lies outside the map '" + args->map_path +
                        "'");

@@ -22,10 +22,21 @@ nlohmann::json SelectionToJson(const SelectionResult& result) {
     j["default"] = Xy(s.p_W_default);
     j["candidates"] = s.candidates;
     j["region_cells"] = s.cells.size();
+    const InvalidCounts& why = s.excluded.why_invalid;
     j["excluded"] = {{"invalid", s.excluded.invalid},
                      {"curvature", s.excluded.curvature},
                      {"unreachable", s.excluded.unreachable},
-                     {"off_map", s.off_map}};
+                     {"off_map", s.off_map},
+                     {"filled", s.excluded.filled},
+                     {"slope", s.excluded.slope},
+                     {"height_spread", s.excluded.height_spread},
+                     {"why_invalid",
+                      {{"off_map", why.off_map},
+                       {"no_height", why.no_height},
+                       {"too_few_points", why.too_few_points},
+                       {"degenerate", why.degenerate},
+                       {"circle", why.circle},
+                       {"uphill", why.uphill}}}};
     if (s.chosen) {
       const RegionCell& c = s.cells[*s.chosen];
       j["chosen"] = Xy(c.p_W);
@@ -48,6 +59,8 @@ nlohmann::json SelectionToJson(const SelectionResult& result) {
   return {{"legs", legs},
           {"center", Xy(result.pose.p_W_center)},
           {"heading_deg", RadToDeg(result.pose.heading_rad)},
+          {"pitch_deg", RadToDeg(result.pose.pitch_rad)},
+          {"roll_deg", RadToDeg(result.pose.roll_rad)},
           {"body_z", result.body_z_W}};
 }
 
@@ -58,7 +71,7 @@ std::string SelectionToText(const SelectionResult& result) {
       << ") m, heading " << std::setprecision(1) << RadToDeg(result.pose.heading_rad)
       << " deg, body height " << std::setprecision(3) << result.body_z_W << " m\n";
   out << "leg  default          chosen           offset   cost         cand  invalid curved "
-         "unreach\n";
+         "unreach filled  steep   edge\n";
   for (const LegSelection& s : result.legs) {
     out << std::left << std::setw(5) << LegName(s.leg) << std::right;
     out << "(" << std::setw(6) << s.p_W_default.x() << "," << std::setw(6) << s.p_W_default.y()
@@ -74,7 +87,8 @@ std::string SelectionToText(const SelectionResult& result) {
     }
     out << "  " << std::setw(4) << s.candidates << "  " << std::setw(7) << s.excluded.invalid << " "
         << std::setw(6) << s.excluded.curvature << " " << std::setw(7) << s.excluded.unreachable
-        << "\n";
+        << " " << std::setw(6) << s.excluded.filled << " " << std::setw(6) << s.excluded.slope
+        << " " << std::setw(6) << s.excluded.height_spread << "\n";
     if (!s.chosen) out << "     " << s.NoChoiceReason() << "\n";
   }
   return out.str();
@@ -135,7 +149,10 @@ constexpr Rgb kExcludedHatch{175, 175, 175};
 std::vector<CellCategory> ExcludedCategories() {
   return {{"excluded: invalid features", kExcludedColor, std::nullopt},
           {"excluded: curvature", kExcludedColor, kExcludedHatch},
-          {"excluded: unreachable", kExcludedColor, Rgb{235, 140, 60}}};
+          {"excluded: unreachable", kExcludedColor, Rgb{235, 140, 60}},
+          {"excluded: filled, not measured", Rgb{90, 90, 140}, std::nullopt},
+          {"excluded: slope", kExcludedColor, Rgb{120, 200, 235}},
+          {"excluded: height spread (edge)", kExcludedColor, Rgb{235, 90, 200}}};
 }
 
 // Class index of an excluded cell's verdict in ExcludedCategories(); -1 for a candidate.
@@ -144,6 +161,9 @@ std::int16_t ExcludedCategory(CellVerdict verdict) {
     case CellVerdict::kInvalid: return 0;
     case CellVerdict::kCurvature: return 1;
     case CellVerdict::kUnreachable: return 2;
+    case CellVerdict::kFilled: return 3;
+    case CellVerdict::kSlope: return 4;
+    case CellVerdict::kHeightSpread: return 5;
     case CellVerdict::kCandidate: break;
   }
   return -1;

@@ -4,4 +4,5 @@
 /// Link foothold::map (docs/ARCHITECTURE.md, "Dependencies").
 
 #include "foothold/map/elevation_map.h"  // IWYU pragma: export
+#include "foothold/map/hole_filling.h"   // IWYU pragma: export
 #include "foothold/map/map_io.h"         // IWYU pragma: export

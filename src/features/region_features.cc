@@ -195,8 +195,6 @@ void RegionFeatureEvaluator::Evaluate(const ElevationMap& map, const std::vector
   z_.resize(static_cast<std::size_t>(tw) * static_cast<std::size_t>(th));
   x_center_.resize(static_cast<std::size_t>(tw));
   y_center_.resize(static_cast<std::size_t>(th));
-  const auto& moments = map.all_moments();
-  const double z_ref = map.z_ref();
   for (int b = 0; b < th; ++b) {
     const int j = tj0 + b;
     y_center_[static_cast<std::size_t>(b)] = g.origin.y() + (j + 0.5) * res;  // CellCenter
@@ -207,8 +205,7 @@ void RegionFeatureEvaluator::Evaluate(const ElevationMap& map, const std::vector
         z[a] = kNaN;
         continue;
       }
-      const CellMoments& mo = moments[g.Linear({i, j})];
-      z[a] = mo.count == 0 ? kNaN : z_ref + mo.sz / mo.count;  // ElevationMap::elevation
+      z[a] = map.GroundElevationLinear(g.Linear({i, j}));  // G, or filled (docs/FEATURES.md)
     }
   }
   for (int a = 0; a < tw; ++a) {
@@ -221,7 +218,7 @@ void RegionFeatureEvaluator::Evaluate(const ElevationMap& map, const std::vector
       return z_[static_cast<std::size_t>(b) * static_cast<std::size_t>(tw) +
                 static_cast<std::size_t>(a)];
     }
-    const auto z = map.elevation(c);
+    const auto z = map.ground_elevation(c);
     return z ? *z : kNaN;
   };
   const std::size_t pitch = static_cast<std::size_t>(tw);

@@ -23,7 +23,7 @@ std::optional<double> UphillDeg(const Eigen::Vector3d& n, double heading_rad) {
 std::optional<double> ConcavityDeg(const ElevationMap& map, CellIndex c, const Eigen::Vector3d& n,
                                    double radius_m) {
   const GridGeometry& g = map.geometry();
-  const auto z_c = map.elevation(c);
+  const auto z_c = map.ground_elevation(c);  // G, or the filled height (docs/FEATURES.md)
   if (!z_c || !n.allFinite()) return std::nullopt;
   const Eigen::Vector2d center = g.CellCenter(c);
   const Eigen::Vector3d p_c(center.x(), center.y(), *z_c);
@@ -34,7 +34,7 @@ std::optional<double> ConcavityDeg(const ElevationMap& map, CellIndex c, const E
     const Eigen::Vector2d p = center + radius_m * Eigen::Vector2d(std::cos(angle), std::sin(angle));
     const auto cell = g.CellAt(p);
     if (!cell || *cell == c) return std::nullopt;
-    const auto z = map.elevation(*cell);
+    const auto z = map.ground_elevation(*cell);
     if (!z) return std::nullopt;
     const Eigen::Vector2d q = g.CellCenter(*cell);
     const Eigen::Vector3d v = Eigen::Vector3d(q.x(), q.y(), *z) - p_c;

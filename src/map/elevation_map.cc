@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "foothold/core/error.h"
+#include "foothold/map/hole_filling.h"
 
 namespace foothold {
 
@@ -121,7 +122,9 @@ ElevationMap::ElevationMap(const GridGeometry& g, double z_ref)
 bool ElevationMap::AddPoint(const Eigen::Vector3d& p_W) {
   int i, j;
   if (!CellOf(geometry_, p_W.x(), p_W.y(), i, j)) return false;
-  AddToMoments(geometry_, z_ref_, i, j, p_W, cells_[geometry_.Linear({i, j})]);
+  const std::size_t k = geometry_.Linear({i, j});
+  AddToMoments(geometry_, z_ref_, i, j, p_W, cells_[k]);
+  if (!filled_.empty()) filled_[k] = kUnknownHeight;  // measured now: its filled height goes
   return true;
 }
 
@@ -141,6 +144,66 @@ std::optional<double> ElevationMap::ElevationAt(const Eigen::Vector2d& p_W) cons
   const auto c = geometry_.CellAt(p_W);
   if (!c) return std::nullopt;
   return elevation(*c);
+}
+
+std::string_view CellSourceName(CellSource source) {
+  switch (source) {
+    case CellSource::kMeasured:
+      return "measured";
+    case CellSource::kFilled:
+      return "filled";
+    case CellSource::kUnknown:
+      break;
+  }
+  return "unknown";
+}
+
+CellSource ElevationMap::source(CellIndex c) const {
+  const CellMoments& m = moments(c);
+  if (m.count > 0) return CellSource::kMeasured;
+  if (!filled_.empty() && !std::isnan(filled_[geometry_.Linear(c)])) return CellSource::kFilled;
+  return CellSource::kUnknown;
+}
+
+std::optional<double> ElevationMap::filled_elevation(CellIndex c) const {
+  if (source(c) != CellSource::kFilled) return std::nullopt;
+  return filled_[geometry_.Linear(c)];
+}
+
+std::optional<double> ElevationMap::ground_elevation(CellIndex c) const {
+  FOOTHOLD_CHECK(geometry_.Contains(c), "cell (" << c.i << "," << c.j << ") outside "
+                                                 << geometry_.cols << "x" << geometry_.rows);
+  const double z = GroundElevationLinear(geometry_.Linear(c));
+  if (std::isnan(z)) return std::nullopt;
+  return z;
+}
+
+std::size_t ElevationMap::filled_cell_count() const {
+  if (filled_.empty()) return 0;
+  std::size_t n = 0;
+  for (std::size_t k = 0; k < cells_.size(); ++k) {
+    n += cells_[k].count == 0 && !std::isnan(filled_[k]);
+  }
+  return n;
+}
+
+void ElevationMap::SetFilledLayer(std::vector<double> heights, double max_width_m) {
+  FOOTHOLD_CHECK(heights.size() == cells_.size(),
+                 heights.size() << " filled heights for " << cells_.size() << " cells");
+  FOOTHOLD_CHECK(std::isfinite(max_width_m) && max_width_m > 0.0,
+                 "hole-filling width " << max_width_m);
+  for (std::size_t k = 0; k < heights.size(); ++k) {
+    FOOTHOLD_CHECK(std::isnan(heights[k]) || (std::isfinite(heights[k]) && cells_[k].count == 0),
+                   "filled height " << heights[k] << " for cell " << k << " with "
+                                    << cells_[k].count << " points");
+  }
+  filled_ = std::move(heights);
+  fill_holes_m_ = max_width_m;
+}
+
+void ElevationMap::ClearFilledLayer() {
+  filled_.clear();
+  fill_holes_m_ = 0.0;
 }
 
 std::size_t ElevationMap::valid_cell_count() const {
@@ -236,6 +299,28 @@ std::optional<CroppedExtent> ComputeCroppedExtent(const PointCloud& cloud,
   return extent;
 }
 
+bool PointsOnGridLattice(const PointCloud& cloud, const std::optional<std::array<double, 6>>& crop,
+                         const Eigen::Vector2d& min_xy, double resolution_m) {
+  constexpr std::size_t kMaxSamples = 65536;
+  constexpr double kTolerance = 0.05;  // of a cell: rounding of stored coordinates is far below
+  constexpr double kShare = 0.95;      // tolerates a few points off the lattice
+  const std::size_t stride = std::max<std::size_t>(1, cloud.size() / kMaxSamples);
+  std::size_t seen = 0, on = 0;
+  const auto near_lattice = [&](double v, double v0) {
+    const double t = (v - v0) / resolution_m;
+    return std::abs(t - std::round(t)) <= kTolerance;
+  };
+  for (std::size_t k = 0; k < cloud.size(); k += stride) {
+    const Eigen::Vector3d& p = cloud.points[k];
+    if (crop && !InsideCrop(*crop, p)) continue;
+    ++seen;
+    on += near_lattice(p.x(), min_xy.x()) && near_lattice(p.y(), min_xy.y());
+  }
+  // A handful of points lies on some lattice by chance; a voxel-filtered cloud has many.
+  constexpr std::size_t kMinSamples = 64;
+  return seen >= kMinSamples && static_cast<double>(on) >= kShare * static_cast<double>(seen);
+}
+
 MapBuildResult BuildElevationMap(const PointCloud& cloud, const MapOptions& options,
                                  const std::string& what) {
   if (!(options.resolution_m > 0.0) || !std::isfinite(options.resolution_m)) {
@@ -248,6 +333,12 @@ MapBuildResult BuildElevationMap(const PointCloud& cloud, const MapOptions& opti
     std::ostringstream out;
     out << "the map origin (" << options.origin->x() << ", " << options.origin->y() << ") for "
         << what << " is not finite";
+    throw InputError(out.str());
+  }
+  if (!std::isfinite(options.fill_holes_m) || options.fill_holes_m < 0.0) {
+    std::ostringstream out;
+    out << "the hole-filling width must be a finite number of metres >= 0, got "
+        << options.fill_holes_m << " for " << what;
     throw InputError(out.str());
   }
   if (cloud.empty()) throw InputError(what + " has no points to map");
@@ -268,6 +359,11 @@ MapBuildResult BuildElevationMap(const PointCloud& cloud, const MapOptions& opti
   GridGeometry g;
   g.resolution = options.resolution_m;
   g.origin = options.origin ? *options.origin : Eigen::Vector2d(lo.x(), lo.y());  // Eq. 7
+  if (!options.origin && options.origin_rule == OriginRule::kAuto &&
+      PointsOnGridLattice(cloud, options.crop, g.origin, g.resolution)) {
+    g.origin -= Eigen::Vector2d::Constant(0.5 * g.resolution);  // lattice points at cell centres
+    stats.lattice_origin = true;
+  }
   if (const auto problem = MapOriginProblem(g.origin, extent->bounds, extent->at_or_above_origin)) {
     std::ostringstream out;
     out.precision(10);
@@ -300,6 +396,9 @@ MapBuildResult BuildElevationMap(const PointCloud& cloud, const MapOptions& opti
     stats.points_used = used;
     stats.dropped_outside = kept - used;
   }
+  const HoleFillStats filled = FillHoles(map, options.fill_holes_m);
+  stats.filled_cells = filled.filled;
+  stats.unknown_cells = filled.unknown_left;
   return {std::move(map), stats};
 }
 

@@ -170,8 +170,9 @@ void SaveElevationMap(const std::string& path, const ElevationMap& map) {
         buf.clear();
       }
     };
+    const bool filled = !map.filled_layer().empty();
     buf.append(map_format::kMagic, sizeof(map_format::kMagic));
-    PutU32(buf, map_format::kVersion);
+    PutU32(buf, filled ? map_format::kVersionFilled : map_format::kVersion);
     PutU32(buf, static_cast<std::uint32_t>(g.cols));
     PutU32(buf, static_cast<std::uint32_t>(g.rows));
     PutF64(buf, g.origin.x());
@@ -179,10 +180,19 @@ void SaveElevationMap(const std::string& path, const ElevationMap& map) {
     PutF64(buf, g.resolution);
     PutF64(buf, map.z_ref());
     PutU64(buf, static_cast<std::uint64_t>(cells.size()));
-    FOOTHOLD_CHECK(buf.size() == kHeaderBytes, "header of " << buf.size() << " bytes");
+    if (filled) PutF64(buf, map.fill_holes_m());
+    FOOTHOLD_CHECK(buf.size() == (filled ? map_format::kHeaderBytesFilled : kHeaderBytes),
+                   "header of " << buf.size() << " bytes");
     for (const auto& m : cells) {
       PutF64(buf, StoredElevation(m, map.z_ref()));
       flush_if_full(false);
+    }
+    if (filled) {
+      for (std::size_t k = 0; k < cells.size(); ++k) {
+        PutF64(buf, cells[k].count > 0 ? std::numeric_limits<double>::quiet_NaN()
+                                       : map.filled_layer()[k]);
+        flush_if_full(false);
+      }
     }
     for (const auto& m : cells) {
       double a[kMomentCount];
@@ -225,9 +235,29 @@ ElevationMap LoadElevationMap(const std::string& path) {
                      " bytes, shorter than the " + std::to_string(kHeaderBytes) + "-byte header");
   }
   const std::uint32_t version = GetU32(header + 12);
-  if (version != map_format::kVersion) {
+  if (version != map_format::kVersion && version != map_format::kVersionFilled) {
     throw InputError(what + " has format version " + std::to_string(version) +
-                     "; this program reads version " + std::to_string(map_format::kVersion));
+                     "; this program reads versions 1 and 2");
+  }
+  const bool has_filled = version == map_format::kVersionFilled;
+  const std::size_t header_bytes = has_filled ? map_format::kHeaderBytesFilled : kHeaderBytes;
+  const std::size_t bytes_per_cell = has_filled ? map_format::kBytesPerCellFilled : kBytesPerCell;
+  double fill_width = 0.0;
+  if (has_filled) {
+    unsigned char width[8];
+    in.read(reinterpret_cast<char*>(width), 8);
+    if (in.gcount() != 8) {
+      throw InputError(what + " is truncated: " + std::to_string(file_bytes) +
+                       " bytes, shorter than the " + std::to_string(header_bytes) +
+                       "-byte header of version 2");
+    }
+    fill_width = GetF64(width);
+    if (!std::isfinite(fill_width) || !(fill_width > 0.0)) {
+      std::ostringstream out;
+      out << what << " has a hole-filling width of " << fill_width
+          << " m, not a positive number";
+      throw InputError(out.str());
+    }
   }
   const std::uint32_t cols = GetU32(header + 16);
   const std::uint32_t rows = GetU32(header + 20);
@@ -257,7 +287,7 @@ ElevationMap LoadElevationMap(const std::string& path) {
                      "too large to load; its file has " +
                      std::to_string(file_bytes) + " bytes)");
   }
-  const std::uint64_t expected_bytes = kHeaderBytes + kBytesPerCell * product;
+  const std::uint64_t expected_bytes = header_bytes + bytes_per_cell * product;
   if (file_bytes != expected_bytes) {
     throw InputError(
         what + (file_bytes < expected_bytes ? " is truncated" : " has trailing bytes") + ": a " +
@@ -289,18 +319,35 @@ ElevationMap LoadElevationMap(const std::string& path) {
       for (std::size_t q = 0; q < count; ++q) take(k0 + q, chunk.data() + q * bytes_per_cell);
     }
   };
-  read_array(kHeaderBytes + 8 * product, 8 * kMomentCount,
+  // Version 2 puts the filled layer after the elevations, so its later arrays move by 8 N.
+  const std::uint64_t moments_at = header_bytes + (has_filled ? 16 : 8) * product;
+  read_array(moments_at, 8 * kMomentCount,
              [&](std::size_t k, const unsigned char* p) {
                double a[kMomentCount];
                for (int q = 0; q < kMomentCount; ++q) a[q] = GetF64(p + 8 * q);
                ArrayToMoments(a, cells[k]);
              });
-  read_array(kHeaderBytes + 80 * product, 4,
+  read_array(moments_at + 72 * product, 4,
              [&](std::size_t k, const unsigned char* p) { cells[k].count = GetU32(p); });
-  read_array(kHeaderBytes, 8, [&](std::size_t k, const unsigned char* p) {
+  read_array(header_bytes, 8, [&](std::size_t k, const unsigned char* p) {
     const double stored = GetF64(p);
     ValidateCell(g, k, cells[k], z_ref, &stored, what);
   });
+  if (has_filled) {
+    std::vector<double> filled(n);
+    read_array(header_bytes + 8 * product, 8, [&](std::size_t k, const unsigned char* p) {
+      const double z = GetF64(p);
+      if (!std::isnan(z) && (cells[k].count > 0 || !std::isfinite(z))) {
+        std::ostringstream out;
+        out.precision(17);
+        out << what << " is corrupt: " << CellName(g, k) << " has a filled height of " << z
+            << " m" << (cells[k].count > 0 ? " but is measured" : "");
+        throw InputError(out.str());
+      }
+      filled[k] = z;
+    });
+    map.SetFilledLayer(std::move(filled), fill_width);
+  }
   return map;
 }
 

@@ -211,12 +211,18 @@ LegSegments LegSegmentsInBody(const RobotModel& m, Leg leg, const JointAngles& q
 }
 
 Eigen::Vector3d BodyToWorld(const BodyPose2& pose, double body_z_W, const Eigen::Vector3d& p_B) {
+  const Eigen::Vector3d origin(pose.p_W_center.x(), pose.p_W_center.y(), body_z_W);
+  if (!pose.level()) return origin + pose.Rotation() * p_B;
   const double c = std::cos(pose.heading_rad), s = std::sin(pose.heading_rad);
   return {pose.p_W_center.x() + c * p_B.x() - s * p_B.y(),
           pose.p_W_center.y() + s * p_B.x() + c * p_B.y(), body_z_W + p_B.z()};
 }
 
 Eigen::Vector3d WorldToBody(const BodyPose2& pose, double body_z_W, const Eigen::Vector3d& p_W) {
+  if (!pose.level()) {
+    const Eigen::Vector3d origin(pose.p_W_center.x(), pose.p_W_center.y(), body_z_W);
+    return pose.Rotation().transpose() * (p_W - origin);
+  }
   const double c = std::cos(pose.heading_rad), s = std::sin(pose.heading_rad);
   const double dx = p_W.x() - pose.p_W_center.x(), dy = p_W.y() - pose.p_W_center.y();
   return {c * dx + s * dy, -s * dx + c * dy, p_W.z() - body_z_W};

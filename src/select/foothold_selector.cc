@@ -8,6 +8,7 @@
 #include "foothold/core/error.h"
 #include "foothold/features/cell_disk.h"
 #include "foothold/features/region_features.h"
+#include "foothold/features/terrain_features.h"
 #include "foothold/robot/default_footholds.h"
 #include "foothold/robot/kinematics.h"
 
@@ -51,8 +52,7 @@ class ReachabilityTest {
  public:
   ReachabilityTest(const RobotModel& model, Leg leg, const BodyPose2& pose, double body_z_W)
       : model_(model), pose_(pose), body_z_W_(body_z_W) {
-    cos_h_ = std::cos(pose.heading_rad);
-    sin_h_ = std::sin(pose.heading_rad);
+    world_to_body_ = pose.Rotation().transpose();  // WorldToBody
     hip_B_ = HipPositionInBody(model, leg);
     mirror_ = HipMirror(leg);
     const auto sector = [&](const JointRange& r, Sector& out) {
@@ -87,9 +87,16 @@ class ReachabilityTest {
     }
     // WorldToBody, then BodyToHip.
     const Eigen::ArrayXd dx = x - pose_.p_W_center.x(), dy = y - pose_.p_W_center.y();
-    const Eigen::ArrayXd X = mirror_.x() * ((cos_h_ * dx + sin_h_ * dy) - hip_B_.x());
-    const Eigen::ArrayXd Y = mirror_.y() * ((-sin_h_ * dx + cos_h_ * dy) - hip_B_.y());
-    const Eigen::ArrayXd Z = mirror_.z() * ((z - body_z_W_) - hip_B_.z());
+    const Eigen::ArrayXd dz = z - body_z_W_;
+    const Eigen::Matrix3d& r = world_to_body_;
+    const auto body = [&](int row) -> Eigen::ArrayXd {
+      if (r(row, 2) == 0.0) return r(row, 0) * dx + r(row, 1) * dy;  // level: as WorldToBody
+      return r(row, 0) * dx + r(row, 1) * dy + r(row, 2) * dz;
+    };
+    const Eigen::ArrayXd X = mirror_.x() * (body(0) - hip_B_.x());
+    const Eigen::ArrayXd Y = mirror_.y() * (body(1) - hip_B_.y());
+    const Eigen::ArrayXd Z =
+        mirror_.z() * ((pose_.level() ? Eigen::ArrayXd(dz) : body(2)) - hip_B_.z());
     const Eigen::ArrayXd s = (Y * Y + Z * Z).sqrt();  // distance from the side-sway axis Z1
     const double d = model_.d, e = model_.e;
     const Eigen::ArrayXd rho = s - model_.c;      // in the leg plane, from the hip joint
@@ -132,17 +139,17 @@ class ReachabilityTest {
   const RobotModel& model_;
   BodyPose2 pose_;
   double body_z_W_;
-  double cos_h_{1}, sin_h_{0};
+  Eigen::Matrix3d world_to_body_;
   Eigen::Vector3d hip_B_, mirror_;
   Sector alpha_, beta_, gamma_;
   bool enabled_{false};
   double out_of_reach2_{0}, reach2_{0}, inner2_{0}, inv_2de_{0};  // [m^2], [m^2], [m^2], [1/m^2]
 };
 
-// ElevationMap::elevation of a valid cell on the map, without its calls: G (Eq. 10).
+// The height of a candidate cell on the map, without the checks: G (Eq. 10) of a measured cell,
+// the filled height of a filled one (a candidate only with allow_filled).
 double Elevation(const ElevationMap& map, CellIndex c) {
-  const CellMoments& m = map.all_moments()[map.geometry().Linear(c)];
-  return map.z_ref() + m.sz / m.count;
+  return map.GroundElevationLinear(map.geometry().Linear(c));
 }
 
 // A dense grid of values over a box of cells, for the circle averaging (cells of the region and
@@ -174,13 +181,94 @@ LegSelection SelectLeg(const RobotModel& model, const ElevationMap& map, const C
                        const SelectionOptions& options, const FeatureMap* features,
                        RegionFeatureEvaluator* evaluator);
 
+// Why cell c, on the map, has no feature vector, from its PCA results at the two radii: the
+// first of the rules of docs/FEATURES.md ("Validity") that fails.
+InvalidReason WhyInvalid(const ElevationMap& map, CellIndex c,
+                         const std::array<const PcaResult*, kFeatureRadiusCount>& pca,
+                         const FeatureOptions& features) {
+  if (!map.ground_elevation(c)) return InvalidReason::kNoHeight;
+  for (const PcaResult* r : pca) {
+    if (!r->valid) {
+      return r->status == PcaStatus::kTooFewPoints ? InvalidReason::kTooFewPoints
+                                                   : InvalidReason::kDegenerate;
+    }
+  }
+  for (int k = 0; k < kFeatureRadiusCount; ++k) {
+    if (!ConcavityDeg(map, c, pca[static_cast<std::size_t>(k)]->normal, features.radii_m[k])) {
+      return InvalidReason::kCircle;
+    }
+  }
+  return InvalidReason::kUphill;
+}
+
+// Max minus min of the measured heights G (Eq. 10) of the cells of `disk` around c [m]; 0 with
+// fewer than two measured cells.
+double HeightSpread(const ElevationMap& map, CellIndex c, const CellDisk& disk) {
+  const GridGeometry& g = map.geometry();
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const CellOffset& o : disk.offsets()) {
+    const CellIndex q{c.i + o.di, c.j + o.dj};
+    if (!g.Contains(q)) continue;
+    const CellMoments& m = map.all_moments()[g.Linear(q)];
+    if (m.count == 0) continue;
+    const double z = map.z_ref() + m.sz / m.count;
+    lo = std::min(lo, z);
+    hi = std::max(hi, z);
+  }
+  return hi > lo ? hi - lo : 0.0;
+}
+
+// The verdict of a cell on the map with feature vector `xi` before reachability: filled, invalid,
+// curvature, slope, height spread, or (for now) candidate.
+CellVerdict TerrainVerdict(const ElevationMap& map, CellIndex c,
+                           const std::optional<FeatureVector>& xi, const SelectionOptions& options,
+                           const CellDisk& foot) {
+  if (!options.allow_filled && map.source(c) == CellSource::kFilled) return CellVerdict::kFilled;
+  if (!xi) return CellVerdict::kInvalid;
+  const FeatureVector& v = *xi;
+  if (v[kCurvature2cm] > options.curvature_limit || v[kCurvature5cm] > options.curvature_limit) {
+    return CellVerdict::kCurvature;  // Section 4.1
+  }
+  if (v[kSlope2cm] > options.max_slope_deg || v[kSlope5cm] > options.max_slope_deg) {
+    return CellVerdict::kSlope;
+  }
+  if (HeightSpread(map, c, foot) > options.max_height_spread_m) return CellVerdict::kHeightSpread;
+  return CellVerdict::kCandidate;
+}
+
+// Counts a cell's exclusion in `counts`.
+void CountExclusion(CellVerdict verdict, InvalidReason reason, ExclusionCounts& counts) {
+  switch (verdict) {
+    case CellVerdict::kInvalid:
+      ++counts.invalid;
+      counts.why_invalid.Add(reason);
+      return;
+    case CellVerdict::kCurvature: ++counts.curvature; return;
+    case CellVerdict::kUnreachable: ++counts.unreachable; return;
+    case CellVerdict::kFilled: ++counts.filled; return;
+    case CellVerdict::kSlope: ++counts.slope; return;
+    case CellVerdict::kHeightSpread: ++counts.height_spread; return;
+    case CellVerdict::kCandidate: return;
+  }
+}
+
 // A NaN heading or centre would make every region cell "off the map"; say what is wrong instead.
 void RequireFinitePose(const BodyPose2& pose) {
-  if (pose.p_W_center.allFinite() && std::isfinite(pose.heading_rad)) return;
-  std::ostringstream out;
-  out << "selection pose: centre (" << pose.p_W_center.x() << ", " << pose.p_W_center.y()
-      << ") m and heading " << pose.heading_rad << " rad must be finite";
-  throw InputError(out.str());
+  if (!pose.p_W_center.allFinite() || !std::isfinite(pose.heading_rad)) {
+    std::ostringstream out;
+    out << "selection pose: centre (" << pose.p_W_center.x() << ", " << pose.p_W_center.y()
+        << ") m and heading " << pose.heading_rad << " rad must be finite";
+    throw InputError(out.str());
+  }
+  const double limit = DegToRad(kMaxTrunkTiltDeg);
+  for (const auto& [value, name] : {std::pair{pose.pitch_rad, "pitch"}, {pose.roll_rad, "roll"}}) {
+    if (!(std::abs(value) <= limit)) {
+      std::ostringstream out;
+      out << "selection pose: " << name << " " << RadToDeg(value) << " deg must be within +-"
+          << kMaxTrunkTiltDeg << " deg";
+      throw InputError(out.str());
+    }
+  }
 }
 
 }  // namespace
@@ -205,6 +293,11 @@ void SelectionOptions::Validate() const {
   if (body_z_W && !std::isfinite(*body_z_W)) {
     ThrowBadOption("body_z_W", *body_z_W, "a finite height in metres");
   }
+  if (!(max_slope_deg > 0.0 && max_slope_deg <= 90.0)) {
+    ThrowBadOption("max_slope_deg", max_slope_deg, "a number of degrees in (0, 90]");
+  }
+  RequirePositive(max_height_spread_m, "max_height_spread_m");
+  RequireInRange(spread_radius_m, "spread_radius_m", kMaxSelectionRadiusM, "metres");
   features.Validate();
   for (const double r : features.radii_m) {
     RequireInRange(r, "features.radii_m", kMaxSelectionRadiusM, "metres");
@@ -257,8 +350,37 @@ std::string_view CellVerdictName(CellVerdict verdict) {
     case CellVerdict::kInvalid: return "invalid";
     case CellVerdict::kCurvature: return "curvature";
     case CellVerdict::kUnreachable: return "unreachable";
+    case CellVerdict::kFilled: return "filled";
+    case CellVerdict::kSlope: return "slope";
+    case CellVerdict::kHeightSpread: return "height_spread";
   }
   FOOTHOLD_CHECK(false, "unknown verdict " << static_cast<int>(verdict));
+}
+
+std::string_view InvalidReasonName(InvalidReason reason) {
+  switch (reason) {
+    case InvalidReason::kNone: return "none";
+    case InvalidReason::kOffMap: return "off_map";
+    case InvalidReason::kNoHeight: return "no_height";
+    case InvalidReason::kTooFewPoints: return "too_few_points";
+    case InvalidReason::kDegenerate: return "degenerate";
+    case InvalidReason::kCircle: return "circle";
+    case InvalidReason::kUphill: return "uphill";
+  }
+  FOOTHOLD_CHECK(false, "unknown invalid reason " << static_cast<int>(reason));
+}
+
+void InvalidCounts::Add(InvalidReason reason) {
+  switch (reason) {
+    case InvalidReason::kOffMap: ++off_map; return;
+    case InvalidReason::kNoHeight: ++no_height; return;
+    case InvalidReason::kTooFewPoints: ++too_few_points; return;
+    case InvalidReason::kDegenerate: ++degenerate; return;
+    case InvalidReason::kCircle: ++circle; return;
+    case InvalidReason::kUphill: ++uphill; return;
+    case InvalidReason::kNone: break;
+  }
+  FOOTHOLD_CHECK(false, "no invalid reason to count");
 }
 
 std::optional<Eigen::Vector2d> LegSelection::p_W_chosen() const {
@@ -270,8 +392,10 @@ std::string LegSelection::NoChoiceReason() const {
   if (chosen) return {};
   std::ostringstream out;
   out << "no foothold left for " << LegName(leg) << ": " << cells.size() << " cells in the region ("
-      << off_map << " off the map), " << excluded.invalid << " invalid, " << excluded.curvature
-      << " too curved, " << excluded.unreachable << " unreachable";
+      << off_map << " off the map), " << excluded.invalid - off_map << " invalid, "
+      << excluded.filled << " filled, " << excluded.curvature << " too curved, " << excluded.slope
+      << " too steep, " << excluded.height_spread << " across an edge, " << excluded.unreachable
+      << " unreachable";
   return out.str();
 }
 
@@ -339,38 +463,84 @@ std::vector<CellIndex> CandidateRegionCells(const GridGeometry& grid,
   return cells;
 }
 
-double BodyHeightOverMap(const RobotModel& model, const ElevationMap& map, const BodyPose2& pose) {
+namespace {
+
+// Median ground height (measured or filled) of the cells within `radius_m` of p [m]; nullopt
+// when none has a height.
+std::optional<double> MedianGroundHeight(const ElevationMap& map, const Eigen::Vector2d& p,
+                                         double radius_m) {
+  const GridGeometry& grid = map.geometry();
+  const CellDisk disk(radius_m, grid.resolution);
+  // Far off the grid no disk cell is on it (and a cell index there may not fit an int).
+  const double u = (p.x() - grid.origin.x()) / grid.resolution;
+  const double v = (p.y() - grid.origin.y()) / grid.resolution;
+  const double reach = disk.reach() + 1.0;
+  if (!(u > -reach && v > -reach && u < grid.cols + reach && v < grid.rows + reach)) {
+    return std::nullopt;
+  }
+  const CellIndex c = grid.UncheckedCellAt(p);
+  std::vector<double> z;
+  z.reserve(disk.size());
+  for (const CellOffset& o : disk.offsets()) {
+    const CellIndex q{c.i + o.di, c.j + o.dj};
+    if (!grid.Contains(q)) continue;
+    const double h = map.GroundElevationLinear(grid.Linear(q));
+    if (!std::isnan(h)) z.push_back(h);
+  }
+  if (z.empty()) return std::nullopt;
+  const auto mid = z.begin() + static_cast<std::ptrdiff_t>(z.size() / 2);
+  std::nth_element(z.begin(), mid, z.end());
+  return *mid;
+}
+
+// Mean elevation of the mapped cells under the trunk footprint (2a x 2b, Table 1); nullopt when
+// none is mapped.
+std::optional<double> MeanHeightUnderTrunk(const RobotModel& model, const ElevationMap& map,
+                                           const BodyPose2& pose) {
   const Eigen::Vector2d d = pose.direction();
   const Eigen::Vector2d l = pose.left();
   double sum = 0.0;
   std::size_t n = 0;
   const double res = map.resolution();
   const GridGeometry& grid = map.geometry();
-  const auto& moments = map.all_moments();
-  // Sample the trunk footprint (2a x 2b, Table 1) on the grid's own spacing, or coarser on a
-  // very fine grid: at most kMaxTrunkSamples per axis (a robot of 2a = 10 m at 1 cm), so the time
-  // is bounded whatever the map's resolution.
+  // Sample the trunk footprint on the grid's own spacing, or coarser on a very fine grid: at most
+  // kMaxTrunkSamples per axis (a robot of 2a = 10 m at 1 cm), so the time is bounded whatever the
+  // map's resolution.
   constexpr double kMaxTrunkSamples = 1000.0;
   const double step = std::max(res, 2.0 * std::max(model.a, model.b) / kMaxTrunkSamples);
   for (double x = -model.a; x <= model.a + 1e-12; x += step) {
     for (double y = -model.b; y <= model.b + 1e-12; y += step) {
-      // map.ElevationAt, without its two calls.
       if (const auto c = grid.CellAt(pose.p_W_center + x * d + y * l)) {
-        const CellMoments& m = moments[grid.Linear(*c)];
-        if (m.count > 0) {
-          sum += map.z_ref() + m.sz / m.count;  // Eq. 10
+        const double h = map.GroundElevationLinear(grid.Linear(*c));
+        if (!std::isnan(h)) {
+          sum += h;
           ++n;
         }
       }
     }
   }
-  if (n == 0) {
-    std::ostringstream out;
-    out << "the robot at (" << pose.p_W_center.x() << ", " << pose.p_W_center.y()
-        << ") is off the map: no mapped cell under its trunk";
-    throw InputError(out.str());
+  if (n == 0) return std::nullopt;
+  return sum / static_cast<double>(n);
+}
+
+}  // namespace
+
+double BodyHeightOverMap(const RobotModel& model, const ElevationMap& map, const BodyPose2& pose) {
+  double sum = 0.0;
+  int legs = 0;
+  for (const Leg leg : kAllLegs) {
+    const auto z = MedianGroundHeight(map, DefaultFoothold(model, pose, leg),
+                                      kBodyHeightFootRadiusM);
+    if (!z) continue;
+    sum += *z;
+    ++legs;
   }
-  return sum / static_cast<double>(n) + model.body_height;
+  if (legs > 0) return sum / legs + model.body_height;
+  if (const auto z = MeanHeightUnderTrunk(model, map, pose)) return *z + model.body_height;
+  std::ostringstream out;
+  out << "the robot at (" << pose.p_W_center.x() << ", " << pose.p_W_center.y()
+      << ") is off the map: no mapped cell under its trunk or near its default footholds";
+  throw InputError(out.str());
 }
 
 bool CandidateRanksBefore(const RegionCell& a, const RegionCell& b) {
@@ -437,34 +607,40 @@ LegSelection SelectLeg(const RobotModel& model, const ElevationMap& map, const C
     evaluator->Evaluate(map, on_map, out.p_W_default, pose.heading_rad, &xi);
   }
 
-  // 2. Cost and exclusions of every region cell: validity and curvature first, then the
+  // 2. Cost and exclusions of every region cell: the terrain's first (TerrainVerdict), then the
   //    reachability of the cells left, all at once (ReachabilityTest::Quick, LegIkWorld where it
   //    cannot tell), then the cost of the candidates.
   out.cells.reserve(region.size());
   std::vector<std::size_t> pending;  // cells whose reachability decides
   pending.reserve(region.size());
+  const CellDisk foot(options.spread_radius_m, grid.resolution);
   std::size_t next = 0;  // into on_map / xi
   for (std::size_t k = 0; k < region.size(); ++k) {
     const CellIndex c = region[k];
     // Every member given: no value-initialisation of the whole cell first.
-    RegionCell& rc = out.cells.emplace_back(
-        RegionCell{c, grid.CellCenter(c), CellVerdict::kInvalid, kNaN, 1.0, 1.0, std::nullopt});
+    RegionCell& rc = out.cells.emplace_back(RegionCell{c, grid.CellCenter(c), CellVerdict::kInvalid,
+                                                       InvalidReason::kNone, kNaN, 1.0, 1.0,
+                                                       std::nullopt});
     if (!grid.Contains(c)) {
       ++out.off_map;
-      ++out.excluded.invalid;
+      rc.invalid = InvalidReason::kOffMap;
+      CountExclusion(rc.verdict, rc.invalid, out.excluded);
       continue;
     }
-    rc.xi = std::move(xi[next++]);
-    if (!rc.xi) {
-      rc.verdict = CellVerdict::kInvalid;
-      ++out.excluded.invalid;
-    } else if ((*rc.xi)[kCurvature2cm] > options.curvature_limit ||
-               (*rc.xi)[kCurvature5cm] > options.curvature_limit) {
-      rc.verdict = CellVerdict::kCurvature;
-      ++out.excluded.curvature;
+    const std::size_t n = next++;
+    rc.xi = std::move(xi[n]);
+    rc.verdict = TerrainVerdict(map, c, rc.xi, options, foot);
+    if (rc.verdict == CellVerdict::kInvalid) {
+      std::array<const PcaResult*, kFeatureRadiusCount> pca;
+      for (int r = 0; r < kFeatureRadiusCount; ++r) {
+        pca[static_cast<std::size_t>(r)] = features ? &features->at(c, r) : &evaluator->pca(n, r);
+      }
+      rc.invalid = WhyInvalid(map, c, pca, options.features);
+    }
+    if (rc.verdict == CellVerdict::kCandidate) {
+      pending.push_back(k);  // unless unreachable
     } else {
-      rc.verdict = CellVerdict::kCandidate;  // unless unreachable
-      pending.push_back(k);
+      CountExclusion(rc.verdict, rc.invalid, out.excluded);
     }
   }
   if (options.check_reachability) {
@@ -489,7 +665,7 @@ LegSelection SelectLeg(const RobotModel& model, const ElevationMap& map, const C
                     .ok();
       if (!ok) {
         rc.verdict = CellVerdict::kUnreachable;
-        ++out.excluded.unreachable;
+        CountExclusion(rc.verdict, rc.invalid, out.excluded);
       }
     }
   }

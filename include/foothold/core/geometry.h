@@ -21,13 +21,32 @@ constexpr double RadToDeg(double rad) {
 struct BodyPose2 {
   /// Body centre O_c projected onto the ground plane, world frame [m].
   Eigen::Vector2d p_W_center{0.0, 0.0};
-  /// Walking direction D measured from +x counter-clockwise [rad] (DESIGN.md 3.1).
+  /// Walking direction D measured from +x counter-clockwise [rad] (docs/ROBOT.md, "Frames").
   double heading_rad{0.0};
+  /// Trunk pitch about its own y axis (to the left) [rad], right-handed: positive tips the nose
+  /// down, so a trunk climbing stairs along D has a negative pitch. 0: level (the paper's trunk).
+  double pitch_rad{0.0};
+  /// Trunk roll about its own x axis (along D) [rad], right-handed: positive lowers the right
+  /// side. The body frame is R = Rz(heading) Ry(pitch) Rx(roll) (docs/ROBOT.md, "Frames").
+  double roll_rad{0.0};
 
   /// Unit walking direction D in the world frame.
   Eigen::Vector2d direction() const { return {std::cos(heading_rad), std::sin(heading_rad)}; }
   /// Unit vector to the left of D.
   Eigen::Vector2d left() const { return {-std::sin(heading_rad), std::cos(heading_rad)}; }
+  /// True when the trunk is level (pitch and roll zero).
+  bool level() const { return pitch_rad == 0.0 && roll_rad == 0.0; }
+  /// The body frame's orientation in the world, Rz(heading) Ry(pitch) Rx(roll).
+  Eigen::Matrix3d Rotation() const {
+    const double ch = std::cos(heading_rad), sh = std::sin(heading_rad);
+    const double cp = std::cos(pitch_rad), sp = std::sin(pitch_rad);
+    const double cr = std::cos(roll_rad), sr = std::sin(roll_rad);
+    Eigen::Matrix3d r;
+    r << ch * cp, ch * sp * sr - sh * cr, ch * sp * cr + sh * sr,  //
+        sh * cp, sh * sp * sr + ch * cr, sh * sp * cr - ch * sr,   //
+        -sp, cp * sr, cp * cr;
+    return r;
+  }
 };
 
 /// 2D rotation R_2d(alpha) of Eq. 5 (counter-clockwise by `alpha_rad`).

@@ -6,8 +6,10 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "foothold/core/geometry.h"
@@ -71,8 +73,20 @@ inline constexpr std::uint64_t kMaxMapCells = 50'000'000;
 void RequireGridWithinLimit(double cols, double rows, double span_x_m, double span_y_m,
                             double resolution_m, const std::string& what);
 
+/// Where the height of a cell comes from (docs/MAP_FORMAT.md, "Filled layer").
+enum class CellSource : std::uint8_t {
+  kUnknown = 0,   ///< No point and not filled: no height.
+  kMeasured = 1,  ///< At least one point fell into it (V_G = 1, Eq. 11): G of Eq. 10.
+  kFilled = 2,    ///< No point, but inside a hole that FillHoles filled: an inpainted height.
+};
+
+/// "unknown", "measured" or "filled".
+std::string_view CellSourceName(CellSource source);
+
 /// The 2.5D elevation map: a grid of cells, each with its point count, mean elevation G(i, j)
-/// (Eq. 10), valid flag V_G (Eq. 11) and point moments.
+/// (Eq. 10), valid flag V_G (Eq. 11) and point moments, and beside them an optional filled layer:
+/// inpainted heights of unmeasured cells inside small holes (FillHoles). The two layers are kept
+/// apart: a filled cell is never valid and never has points.
 class ElevationMap {
  public:
   ElevationMap() = default;
@@ -109,10 +123,60 @@ class ElevationMap {
   /// Min and max elevation over valid cells; nullopt if no cell is valid.
   std::optional<std::pair<double, double>> ElevationRange() const;
 
+  /// Whether cell c is measured, filled or unknown; precondition geometry().Contains(c) (checked).
+  CellSource source(CellIndex c) const;
+  /// The filled height of cell c [m]: nullopt unless source(c) is kFilled.
+  std::optional<double> filled_elevation(CellIndex c) const;
+  /// The height of cell c [m] from either layer: G (Eq. 10) when measured, the filled height when
+  /// filled, nullopt when unknown. The features use it where the paper needs a height that no
+  /// point gives (docs/FEATURES.md); the measured layer alone is elevation().
+  std::optional<double> ground_elevation(CellIndex c) const;
+  /// ground_elevation by linear index (GridGeometry::Linear), NaN when unknown; unchecked.
+  double GroundElevationLinear(std::size_t k) const {
+    const CellMoments& m = cells_[k];
+    if (m.count > 0) return z_ref_ + m.sz / m.count;  // Eq. 10
+    return filled_.empty() ? kUnknownHeight : filled_[k];
+  }
+  /// The filled layer: one height per cell [m], row-major, NaN where a cell is not filled; empty
+  /// when no hole filling was done. A value under a measured cell is never used (source()).
+  const std::vector<double>& filled_layer() const { return filled_; }
+  /// Number of cells whose source() is kFilled.
+  std::size_t filled_cell_count() const;
+  /// The largest hole width the filled layer was made with [m] (MapOptions::fill_holes_m); 0 when
+  /// the map has no filled layer.
+  double fill_holes_m() const { return fill_holes_m_; }
+  /// Installs a filled layer made for holes up to `max_width_m` wide [m]. `heights` has one value
+  /// per cell, NaN where not filled; checked: the size, finite or NaN values, NaN on every
+  /// measured cell (filling never writes into the measured layer), max_width_m > 0 and finite.
+  void SetFilledLayer(std::vector<double> heights, double max_width_m);
+  /// Removes the filled layer.
+  void ClearFilledLayer();
+
  private:
+  static constexpr double kUnknownHeight = std::numeric_limits<double>::quiet_NaN();
   GridGeometry geometry_;
   double z_ref_{0.0};
   std::vector<CellMoments> cells_;
+  std::vector<double> filled_;  // empty, or one per cell (NaN = not filled)
+  double fill_holes_m_{0.0};
+};
+
+/// Default MapOptions::fill_holes_m [m]: holes up to 10 cm wide are filled. Chosen from the real
+/// clouds of docs/REAL_DATA.md: the occlusion shadows behind stair risers seen by a depth camera
+/// and the gaps between sparse lidar returns are at most a few cells wide at 2 cm, while the
+/// trunk-sized unknown areas (beyond the sensor's view) are wider and stay unknown. The paper's
+/// foot and its 2 cm / 5 cm neighbourhoods (Section 4.2) fit inside such a hole.
+inline constexpr double kDefaultFillHolesM = 0.10;
+
+/// Rule for the default grid origin, when MapOptions::origin is not given.
+enum class OriginRule : std::uint8_t {
+  /// The minimum x, y of the points (Eq. 7), except for points that lie on a lattice of the map's
+  /// resolution (PointsOnGridLattice): then half a cell below the minimum, so that every lattice
+  /// point lies at a cell centre and none on a cell border, where rounding would split the
+  /// lattice's rows between cells and leave rows of cells empty (docs/MAP_FORMAT.md).
+  kAuto = 0,
+  /// Always the minimum x, y of the points: Eq. 7 literally.
+  kMinimum = 1,
 };
 
 /// Options for building a map from a cloud.
@@ -123,6 +187,10 @@ struct MapOptions {
   std::optional<Eigen::Vector2d> origin;
   /// Crop box xmin, xmax, ymin, ymax, zmin, zmax [m]; points outside are dropped and counted.
   std::optional<std::array<double, 6>> crop;
+  /// How the default origin is chosen when `origin` is not given.
+  OriginRule origin_rule{OriginRule::kAuto};
+  /// Holes up to this width are filled [m] (FillHoles); 0 fills nothing. Must be finite, >= 0.
+  double fill_holes_m{kDefaultFillHolesM};
 };
 
 /// What happened to the points while building the map.
@@ -131,6 +199,11 @@ struct MapBuildStats {
   std::size_t points_used{0};      ///< Points that went into a cell.
   std::size_t dropped_crop{0};     ///< Outside the crop box.
   std::size_t dropped_outside{0};  ///< Below the user-given origin (outside the grid).
+  /// The default origin was moved half a cell below the minimum because the points lie on the
+  /// grid's lattice (OriginRule::kAuto).
+  bool lattice_origin{false};
+  std::size_t filled_cells{0};   ///< Cells the hole filling gave a height (FillHoles).
+  std::size_t unknown_cells{0};  ///< Cells left without a height (neither measured nor filled).
 };
 
 /// A built map with its statistics.
@@ -163,12 +236,22 @@ std::optional<CroppedExtent> ComputeCroppedExtent(const PointCloud& cloud,
                                                   const std::optional<Eigen::Vector2d>& origin,
                                                   const std::string& what = "points");
 
+/// True when the points of `cloud` inside `crop` lie on a lattice of spacing `resolution_m` (or a
+/// multiple of it) through `min_xy`: at least 95 % of them (of at most 65,536 evenly spaced
+/// samples) have x and y within 5 % of a cell of x_min + k res and y_min + k res. Voxel-filtered
+/// clouds do; a scan's points do not (about 10 % of random points pass). Fewer than 64 points
+/// (sampled) never count as a lattice.
+bool PointsOnGridLattice(const PointCloud& cloud, const std::optional<std::array<double, 6>>& crop,
+                         const Eigen::Vector2d& min_xy, double resolution_m);
+
 /// Builds the elevation map of `cloud` (Section 3.1). The grid spans the (cropped) points from
 /// the origin to their max x, y; its size is checked against kMaxMapCells before anything is
 /// allocated. Throws InputError naming `what` (e.g. "point cloud 'scan.pcd'"; "points" for a
 /// cloud from the API) when the resolution is not positive and finite, the origin is not finite
 /// or leaves no point in the grid (MapOriginProblem), the cloud is empty, a point is not finite or
-/// beyond kMaxPointCoordinateM, the crop keeps nothing, or the grid would exceed kMaxMapCells.
+/// beyond kMaxPointCoordinateM, the crop keeps nothing, the grid would exceed kMaxMapCells, or
+/// fill_holes_m is not a finite number >= 0. Holes up to fill_holes_m wide are then filled
+/// (FillHoles) into the map's filled layer.
 MapBuildResult BuildElevationMap(const PointCloud& cloud, const MapOptions& options,
                                  const std::string& what = "points");
 

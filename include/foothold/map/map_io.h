@@ -16,20 +16,27 @@ namespace foothold {
 namespace map_format {
 /// The first 12 bytes of every map file: "FOOTHOLDMAP" and a NUL.
 inline constexpr char kMagic[12] = {'F', 'O', 'O', 'T', 'H', 'O', 'L', 'D', 'M', 'A', 'P', '\0'};
-/// The version this code writes and the only one it reads.
+/// Version 1: the measured layer only. Written for a map without a filled layer.
 inline constexpr std::uint32_t kVersion = 1;
-/// Bytes before the first array.
+/// Version 2: version 1 plus the hole-filling width in the header and the filled layer.
+inline constexpr std::uint32_t kVersionFilled = 2;
+/// Bytes before the first array: version 1.
 inline constexpr std::size_t kHeaderBytes = 64;
-/// Bytes per cell: elevation (8) + nine moments (72) + count (4).
+/// Bytes before the first array: version 2 (the width, an f64, at offset 64).
+inline constexpr std::size_t kHeaderBytesFilled = 72;
+/// Bytes per cell, version 1: elevation (8) + nine moments (72) + count (4).
 inline constexpr std::size_t kBytesPerCell = 84;
+/// Bytes per cell, version 2: version 1 + the filled height (8).
+inline constexpr std::size_t kBytesPerCellFilled = 92;
 /// Largest number of cells accepted when loading: kMaxMapCells (5e7), as BuildElevationMap
-/// allows, so a file of at most 64 + 84 x 5e7 bytes (4.2 GB).
+/// allows, so a file of at most 72 + 92 x 5e7 bytes (4.6 GB).
 inline constexpr std::uint64_t kMaxCells = kMaxMapCells;
 }  // namespace map_format
 
 /// Writes `map` to `path` atomically (WriteFileAtomically: no partial file on failure). The file
 /// holds the geometry, z_ref and every CellMoments field bit-exactly, plus the elevation G(i, j)
-/// of Eq. 10 (NaN for an invalid cell) so that the grid can be read without the moments.
+/// of Eq. 10 (NaN for an invalid cell) so that the grid can be read without the moments, and the
+/// filled layer when the map has one (version 2; version 1 otherwise).
 /// @throws InputError naming `path` when the map has no cells, its moments are not finite or
 ///   are inconsistent with its counts (the checks LoadElevationMap makes), or on an I/O failure.
 void SaveElevationMap(const std::string& path, const ElevationMap& map);
@@ -40,7 +47,8 @@ void SaveElevationMap(const std::string& path, const ElevationMap& map);
 /// file is rejected), then the body is read in chunks straight into the map, finite origin,
 /// resolution > 0 and z_ref, finite moments, all-zero moments in empty cells, non-negative squares
 /// and local coordinates within their cell in the others, and every stored elevation equal to the
-/// one the moments give.
+/// one the moments give; in version 2 a finite width and filled heights that are NaN on every
+/// measured cell and finite or NaN elsewhere.
 /// @throws InputError (one sentence naming `path`) if the file is missing, a directory,
 ///   unreadable, empty, truncated, or not a valid map file.
 ElevationMap LoadElevationMap(const std::string& path);

@@ -50,6 +50,10 @@ inline constexpr double kMaxRegionCells = 1e6;
 /// defaults need 529 x 121 = 6.4e4.
 inline constexpr double kMaxRegionWork = 1e9;
 
+/// Largest |pitch| and |roll| of a selection pose [deg] (BodyPose2): 45 deg, steeper than any
+/// staircase a quadruped climbs (building stairs rise 30-40 deg).
+inline constexpr double kMaxTrunkTiltDeg = 45.0;
+
 /// Parameters of the selection. Defaults are DESIGN.md 3.9's reading of Section 6.1.
 struct SelectionOptions {
   /// Rectangle in the frame O_d (x along D), longer in front than behind (Section 6.1, Fig. 10).
@@ -64,16 +68,31 @@ struct SelectionOptions {
   SelectionMode mode{SelectionMode::kRect};
   /// Exclude cells the leg cannot reach within Table 2's limits.
   bool check_reachability{true};
-  /// Height of the body centre [m] used for the reachability check; default: the mean mapped
-  /// elevation under the trunk plus RobotModel::body_height (Section 6.2: 0.62 m).
+  /// Height of the body centre [m] used for the reachability check; default: the ground under
+  /// the four default footholds plus RobotModel::body_height (BodyHeightOverMap).
   std::optional<double> body_z_W;
+  /// Cells whose slope (f2) exceeds this at either radius are excluded [deg]: a foot on a steeper
+  /// face slips. 35 deg is the friction cone of a rubber foot on concrete or wood (friction
+  /// coefficient about 0.7, atan 0.7 = 35 deg); stair risers and block faces are steeper.
+  double max_slope_deg{35.0};
+  /// Cells whose measured heights (G, Eq. 10, of the measured cells whose centres lie within
+  /// spread_radius_m) span more than this are excluded [m]: the foot would straddle an edge or a
+  /// riser. 3 cm over the 2 cm foot disk is a 37 deg rise, the slope limit's order.
+  double max_height_spread_m{0.03};
+  /// Radius of the disk under the foot for the height spread [m]; 2 cm, the averaging radius.
+  double spread_radius_m{0.02};
+  /// Filled cells (hole filling, ElevationMap::source) are candidates too; default: excluded,
+  /// since nothing was measured there.
+  bool allow_filled{false};
   /// PCA radii (Section 4.2).
   FeatureOptions features;
 
   /// Throws InputError naming the bad option and its value ("selection option side_m = 1e+06
   /// ...") when a value is not finite, ahead_m, behind_m or side_m is negative or above
   /// kMaxRegionExtentM, average_radius_m or a PCA radius is negative or above
-  /// kMaxSelectionRadiusM, or curvature_limit is not positive.
+  /// kMaxSelectionRadiusM, or curvature_limit is not positive, max_slope_deg is not in (0, 90],
+  /// max_height_spread_m is not positive, spread_radius_m is negative or above
+  /// kMaxSelectionRadiusM.
   void Validate() const;
 };
 
@@ -86,32 +105,63 @@ void RequireRegionWithinLimits(const GridGeometry& grid, double heading_rad,
 
 /// Why a cell of the region is not a candidate.
 enum class CellVerdict : std::uint8_t {
-  kCandidate = 0,    ///< Kept: has a cost.
-  kInvalid = 1,      ///< Some feature is invalid (unmapped or too few points, DESIGN.md 3.4).
-  kCurvature = 2,    ///< Curvature above the limit at some radius (Section 4.1).
-  kUnreachable = 3,  ///< No inverse kinematics solution within Table 2's limits.
+  kCandidate = 0,     ///< Kept: has a cost.
+  kInvalid = 1,       ///< Some feature is invalid: why in RegionCell::invalid (InvalidReason).
+  kCurvature = 2,     ///< Curvature above the limit at some radius (Section 4.1).
+  kUnreachable = 3,   ///< No inverse kinematics solution within Table 2's limits.
+  kFilled = 4,        ///< The cell was not measured but hole-filled (SelectionOptions::allow_filled).
+  kSlope = 5,         ///< Slope above max_slope_deg at some radius.
+  kHeightSpread = 6,  ///< Heights under the foot span more than max_height_spread_m.
 };
 
-/// "candidate", "invalid", "curvature" or "unreachable".
+/// "candidate", "invalid", "curvature", "unreachable", "filled", "slope" or "height_spread".
 std::string_view CellVerdictName(CellVerdict verdict);
+
+/// Why an invalid cell (CellVerdict::kInvalid) has no feature vector, the first that applies
+/// (docs/FEATURES.md, "Validity").
+enum class InvalidReason : std::uint8_t {
+  kNone = 0,          ///< Not invalid.
+  kOffMap = 1,        ///< The cell lies outside the map.
+  kNoHeight = 2,      ///< Neither measured nor filled: no height G (Eq. 10-11).
+  kTooFewPoints = 3,  ///< The PCA at some radius has fewer than 3 points (kPcaMinPoints).
+  kDegenerate = 4,    ///< The PCA's points at some radius lie on a line or a spot.
+  kCircle = 5,        ///< A point of f3's circle has no height or lies off the map.
+  kUphill = 6,        ///< f4 is undefined: the normal is horizontal and across D.
+};
+
+/// "none", "off_map", "no_height", "too_few_points", "degenerate", "circle" or "uphill".
+std::string_view InvalidReasonName(InvalidReason reason);
 
 /// One cell of a leg's candidate region.
 struct RegionCell {
   CellIndex cell;
   Eigen::Vector2d p_W;  ///< Cell centre [m].
   CellVerdict verdict{CellVerdict::kInvalid};
+  InvalidReason invalid{InvalidReason::kNone};  ///< Why, when verdict is kInvalid.
   double cost{0.0};                 ///< W^T xi (Eq. 22); NaN unless a candidate.
   double normalized{1.0};           ///< Min-max normalised cost in [0, 1]; 1 when excluded.
   double averaged{1.0};             ///< Normalised cost averaged over the circle; 1 when excluded.
   std::optional<FeatureVector> xi;  ///< The feature vector when all 11 features are valid.
 };
 
+/// Counts of invalid region cells by InvalidReason (off-map cells included).
+struct InvalidCounts {
+  int off_map{0}, no_height{0}, too_few_points{0}, degenerate{0}, circle{0}, uphill{0};
+  int total() const { return off_map + no_height + too_few_points + degenerate + circle + uphill; }
+  /// Adds one cell with `reason` (not kNone).
+  void Add(InvalidReason reason);
+};
+
 /// Counts of excluded region cells by reason.
 struct ExclusionCounts {
-  int invalid{0};
+  int invalid{0};  ///< CellVerdict::kInvalid, and the cells off the map; why: `why_invalid`.
   int curvature{0};
   int unreachable{0};
-  int total() const { return invalid + curvature + unreachable; }
+  int filled{0};
+  int slope{0};
+  int height_spread{0};
+  InvalidCounts why_invalid;
+  int total() const { return invalid + curvature + unreachable + filled + slope + height_spread; }
 };
 
 /// The selection for one leg.
@@ -157,9 +207,15 @@ std::vector<CellIndex> CandidateRegionCells(const GridGeometry& grid,
                                             const Eigen::Vector2d& p_W_default, double heading_rad,
                                             const SelectionOptions& options);
 
-/// The body centre height used for reachability: the mean elevation of the mapped cells under
-/// the trunk (2a x 2b) plus the body height. Throws InputError when no cell under the trunk is
-/// mapped (the robot is off the map).
+/// Radius around each default foothold whose ground heights give the body height [m]: 5 cm,
+/// the larger PCA radius (Section 4.2).
+inline constexpr double kBodyHeightFootRadiusM = 0.05;
+
+/// The body centre height used for reachability [m]: the mean over the legs of the median ground
+/// height (measured or filled) of the cells within kBodyHeightFootRadiusM of the leg's default
+/// foothold (Eq. 4), plus the body height, as the walk places the trunk over its stance feet. A
+/// leg with no height there is left out; when no leg has one, the mean height under the trunk
+/// (2a x 2b). Throws InputError when neither exists (the robot is off the map).
 double BodyHeightOverMap(const RobotModel& model, const ElevationMap& map, const BodyPose2& pose);
 
 /// The selector's order of candidates: true when candidate `a` ranks before `b`, that is its

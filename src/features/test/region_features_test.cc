@@ -126,12 +126,22 @@ TEST(RegionFeatures, EqualOneByOneOnRoughTerrain) {
 
 TEST(RegionFeatures, EqualOneByOneAtTheMapEdgesAndOnSparseGround) {
   // 2 points per cell on average: many cells without enough points or without an elevation.
-  const ElevationMap sparse =
-      BuildElevationMap(test::RoughCloud(5, 0.0, 0.0, 0.5, 0.4, 20000.0), {}, "sparse").map;
+  const PointCloud cloud = test::RoughCloud(5, 0.0, 0.0, 0.5, 0.4, 20000.0);
+  MapOptions unfilled;
+  unfilled.fill_holes_m = 0.0;
+  const ElevationMap sparse = BuildElevationMap(cloud, unfilled, "sparse").map;
   const std::size_t complete = ExpectSameAsOneByOne(
       sparse, Box(0, 0, sparse.cols() - 1, sparse.rows() - 1), {0.2, 0.2}, 0.4, {}, "sparse");
   EXPECT_GT(complete, 0u);
   EXPECT_LT(complete, static_cast<std::size_t>(sparse.cols() * sparse.rows()) / 2);
+  // The same ground with its holes filled: f3 takes the filled heights, in both paths alike, and
+  // more vectors are complete.
+  const ElevationMap filled = BuildElevationMap(cloud, {}, "sparse, filled").map;
+  ASSERT_GT(filled.filled_cell_count(), 0u);
+  const std::size_t complete_filled =
+      ExpectSameAsOneByOne(filled, Box(0, 0, filled.cols() - 1, filled.rows() - 1), {0.2, 0.2},
+                           0.4, {}, "sparse, filled");
+  EXPECT_GT(complete_filled, complete);
   // Every cell of the lattice map: within 5 cells of an edge the 5 cm circle of f3 leaves the map.
   const ElevationMap lattice = LatticeRoughMap();
   const std::size_t edge = ExpectSameAsOneByOne(

@@ -154,6 +154,7 @@ TEST(TerrainFeatures, ConcavityNeedsEveryHeight) {
   });
   MapOptions options;
   options.origin = Eigen::Vector2d(0.0, 0.0);
+  options.fill_holes_m = 0.0;  // no filled layer: the hole has no height
   const ElevationMap map = BuildElevationMap(cloud, options, "hole").map;
   ASSERT_FALSE(map.valid({22, 20}));
   const FeatureMap fast = ComputeFeatureMapFast(map);
@@ -175,6 +176,23 @@ TEST(TerrainFeatures, ConcavityNeedsEveryHeight) {
   const auto none = ComputeTerrainFeatures(
       map, kMiddle, internal::InvalidPca(2, PcaStatus::kTooFewPoints), 0.02, 0.0);
   EXPECT_FALSE(none.curvature || none.slope_deg || none.concavity_deg || none.uphill_deg);
+
+  // With the hole filled (the default), f3 takes the filled height there: exactly the plane's.
+  options.fill_holes_m = kDefaultFillHolesM;
+  const ElevationMap filled = BuildElevationMap(cloud, options, "hole").map;
+  ASSERT_EQ(filled.source({22, 20}), CellSource::kFilled);
+  EXPECT_FALSE(filled.valid({22, 20}));  // filling never makes a cell measured
+  EXPECT_DOUBLE_EQ(*filled.filled_elevation({22, 20}), 0.1);
+  const FeatureMap fast_filled = ComputeFeatureMapFast(filled);
+  const auto g2 = ComputeTerrainFeatures(filled, kMiddle, fast_filled.at(kMiddle, 0), 0.02, 0.0);
+  EXPECT_NEAR(*g2.concavity_deg, 90.0, 1e-9);
+  const auto on_hole =
+      ComputeTerrainFeatures(filled, {22, 20}, fast_filled.at({22, 20}, 0), 0.02, 0.0);
+  EXPECT_NEAR(*on_hole.concavity_deg, 90.0, 1e-9);
+  // The map's edge stays: the circle still leaves the map there.
+  const auto edge_filled =
+      ComputeTerrainFeatures(filled, {1, 20}, fast_filled.at({1, 20}, 1), 0.05, 0.0);
+  EXPECT_FALSE(edge_filled.concavity_deg.has_value());
 }
 
 TEST(TerrainFeatures, AngleHelpers) {

@@ -76,7 +76,8 @@ TEST_F(MapCliTest, RealCloudJson) {
   for (const auto& item : j.items()) keys.insert(item.key());
   EXPECT_EQ(keys,
             (std::set<std::string>{"points_read", "points_used", "points_dropped", "cols", "rows",
-                                   "valid_cells", "origin", "resolution", "z_min", "z_max"}));
+                                   "valid_cells", "filled_cells", "unknown_cells", "fill_holes",
+                                   "lattice_origin", "origin", "resolution", "z_min", "z_max"}));
   EXPECT_EQ(j["points_read"], 68913);  // data/README.md
   EXPECT_EQ(j["points_used"], 68913);
   EXPECT_EQ(j["points_dropped"]["nonfinite"], 0);

@@ -72,7 +72,8 @@ void ExpectInputError(F&& f, const std::string& needle, const std::string& why) 
 }
 
 // A map with valid and invalid cells, noise and a step: everything the format must carry.
-MapBuildResult StepMap(double resolution_m = 0.01) {
+// A step map with a hole; without a filled layer (format version 1) unless `fill_holes_m` > 0.
+MapBuildResult StepMap(double resolution_m = 0.01, double fill_holes_m = 0.0) {
   SampleOptions o;
   o.density_per_m2 = 20000.0;
   o.noise_sigma_m = 0.002;
@@ -89,6 +90,7 @@ MapBuildResult StepMap(double resolution_m = 0.01) {
   });
   MapOptions mo;
   mo.resolution_m = resolution_m;
+  mo.fill_holes_m = fill_holes_m;
   return BuildElevationMap(cloud, mo, "step cloud");
 }
 
@@ -225,7 +227,7 @@ TEST(MapIo, EveryCorruptionIsRejectedNamingTheFile) {
   cases.push_back({"half the cells", good.substr(0, 64 + 42 * n), "truncated"});
   cases.push_back({"trailing byte", good + '\0', "trailing"});
   with("bad magic", "magic", [](std::string& b) { b[3] = 'X'; });
-  with("version 2", "version 2", [](std::string& b) { PutLE<std::uint32_t>(b, 12, 2); });
+  with("version 3", "version 3", [](std::string& b) { PutLE<std::uint32_t>(b, 12, 3); });
   with("zero columns", "grid size", [](std::string& b) { PutLE<std::uint32_t>(b, 16, 0); });
   with("cell count mismatch", "cell count",
        [&](std::string& b) { PutLE<std::uint64_t>(b, 56, n + 1); });
@@ -536,10 +538,12 @@ TEST(BuildElevationMap, RealClouds) {
     std::string file;
     std::size_t points;
     double resolution_m;
+    bool lattice;  // x, y on a lattice of the resolution (the staircase: voxelised upstream)
   };
-  for (const RealCloud& rc :
-       {RealCloud{"terrain_med.pcd", 68913, 0.05}, RealCloud{"tilted-steps.pcd", 181648, 0.02},
-        RealCloud{"anymal_ori_entrance_stair_climb_06.pcd", 107772, 0.02}}) {
+  for (const RealCloud& rc : {RealCloud{"terrain_med.pcd", 68913, 0.05, false},
+                              RealCloud{"tilted-steps.pcd", 181648, 0.02, false},
+                              RealCloud{"anymal_ori_entrance_stair_climb_06.pcd", 107772, 0.02,
+                                        true}}) {
     SCOPED_TRACE(rc.file);
     const CloudReadResult read = ReadPointCloud(base + rc.file);
     ASSERT_EQ(read.points_read, rc.points);
@@ -549,9 +553,13 @@ TEST(BuildElevationMap, RealClouds) {
     const MapBuildResult r = BuildElevationMap(cloud, o, rc.file);
     const CloudBounds b = ComputeBounds(cloud);
     EXPECT_EQ(r.stats.points_used, cloud.size());
-    EXPECT_EQ(r.map.geometry().origin, Eigen::Vector2d(b.min.x(), b.min.y()));
+    const double shift = rc.lattice ? 0.5 * rc.resolution_m : 0.0;  // docs/MAP_FORMAT.md
+    EXPECT_EQ(r.stats.lattice_origin, rc.lattice);
+    EXPECT_EQ(r.map.geometry().origin, Eigen::Vector2d(b.min.x() - shift, b.min.y() - shift));
     EXPECT_EQ(r.map.cols(),
-              static_cast<int>(std::floor((b.max.x() - b.min.x()) / rc.resolution_m + 1e-9)) + 1);
+              static_cast<int>(
+                  std::floor((b.max.x() - b.min.x() + shift) / rc.resolution_m + 1e-9)) +
+                  1);
     ExpectMatchesReference(r.map, cloud);
     const auto range = r.map.ElevationRange();
     ASSERT_TRUE(range.has_value());

@@ -267,8 +267,13 @@ TEST(CheckedSelection, BackShankSweepingIntoARiserMovesTheFootBack) {
   const RobotModel model;
   const ElevationMap map = MapOfFunction(Riser);
   const CostWeights weights = DistanceOnly();
-  const SelectionResult plain = SelectFootholds(model, map, weights, kPose);
-  const CheckedSelectionResult checked = SelectFootholdsChecked(model, map, weights, kPose);
+  // The trunk's height of this scene: the mean under its footprint (90 % on the riser) plus
+  // 0.62 m. (The default, the ground under the four default footholds, is 4 cm lower.)
+  SelectionOptions over_riser;
+  over_riser.body_z_W = 0.71;
+  const SelectionResult plain = SelectFootholds(model, map, weights, kPose, over_riser);
+  const CheckedSelectionResult checked =
+      SelectFootholdsChecked(model, map, weights, kPose, over_riser);
   const LegSelection& p = plain.ForLeg(Leg::kLB);
   const LegSelection& c = checked.selection.ForLeg(Leg::kLB);
   const LegCheckSearch& search = checked.CheckOf(Leg::kLB);
@@ -331,7 +336,7 @@ TEST(CheckedSelection, BackShankSweepingIntoARiserMovesTheFootBack) {
   CheckedSelectionOptions no_stance;
   no_stance.stance_travel_m = 0.0;
   const CheckedSelectionResult at_pose =
-      SelectFootholdsChecked(model, map, weights, kPose, SelectionOptions{}, no_stance);
+      SelectFootholdsChecked(model, map, weights, kPose, over_riser, no_stance);
   const LegSelection& a = at_pose.selection.ForLeg(Leg::kLB);
   ASSERT_TRUE(a.chosen.has_value());
   EXPECT_GT(a.cells[*a.chosen].p_W.x(), p_checked.x() + 0.005);

@@ -255,7 +255,11 @@ TEST(SyntheticExpert, BackShankSweepingIntoARiserDuringTheStanceIsACollision) {
   one_pose.stance_samples = 1;
   const SyntheticExpert at_pose(model, s.map, one_pose);
   const SyntheticExpert over_stance(model, s.map);
-  const TrainingGroup g = GroupOf(s, Leg::kLB, {102, 130}, {99, 130});
+  TrainingGroup g = GroupOf(s, Leg::kLB, {102, 130}, {99, 130});
+  // The trunk stands mostly over the riser's top: 0.71 m, the mean height under its footprint
+  // (90 % of it on the riser) plus 0.62 m, the scene this test is about. (The default, the ground
+  // under the four default footholds, would put it 4 cm lower.)
+  g.body_z_W = 0.71;
   const CandidateAssessment near_once = at_pose.Assess(g, 0);
   const CandidateAssessment near = over_stance.Assess(g, 0);
   const CandidateAssessment far = over_stance.Assess(g, 1);

@@ -1,0 +1,39 @@
+#pragma once
+/// @file
+/// Filling small holes of an elevation map (docs/MAP_FORMAT.md, "Filled layer"): the measured
+/// layer stays as it is; the inpainted heights go into the map's filled layer, so a filled cell is
+/// never taken for a measured one.
+
+#include <cstddef>
+
+#include "foothold/map/elevation_map.h"
+
+namespace foothold {
+
+/// What FillHoles did.
+struct HoleFillStats {
+  std::size_t filled{0};        ///< Unmeasured cells inside holes at most the width: filled.
+  std::size_t unknown_left{0};  ///< Unmeasured cells left unknown (in wider areas).
+};
+
+/// Fills every hole of `map` at most `max_width_m` wide [m] and stores the heights as its filled
+/// layer (replacing any earlier one); `max_width_m` = 0 removes the layer.
+///
+/// Which cells: the unmeasured cells covered by the morphological closing of the measured cells
+/// with a disk of diameter `max_width_m` (dilate by the radius, then erode by it, Euclidean
+/// distances between cell centres; the grid's outside does not erode). So a hole, gap or shadow
+/// strip is filled when the measured cells across it are at most `max_width_m` apart, centre to
+/// centre, whatever its length; an unknown area wider than that, such as the world beyond the
+/// sensor's view, stays unknown, except for its concave corners.
+///
+/// Heights: inpainted from the outside in, in order of distance to the nearest measured cell;
+/// each cell takes the mean of its already known 8-neighbours (measured or filled before it),
+/// weighted 1 for an edge neighbour and 1/sqrt(2) for a corner one. A flat hole fills flat and
+/// a hole on a plane fills with heights within the plane's range around it.
+///
+/// Time is linear in the cells: two exact Euclidean distance transforms truncated at the radius
+/// (about 2R + 1 operations per cell for a radius of R cells); nothing when no cell is unmeasured.
+/// @throws InputError when `max_width_m` is not a finite number >= 0.
+HoleFillStats FillHoles(ElevationMap& map, double max_width_m);
+
+}  // namespace foothold
