@@ -25,6 +25,7 @@
 #include "foothold/sim/tof_scan.h"
 #include "foothold/sim/world.h"
 #include "foothold/terrain/terrain.h"
+#include "progress_bar.h"
 #include "selection_output.h"
 
 namespace foothold::cli {
@@ -44,11 +45,13 @@ std::string Percent(double x) {
 }
 
 // Scans `terrain` with the simulated TOF camera (all noise models on) along the default path.
-TofScanResult ScanScene(const RobotModel& model, const Terrain& terrain, std::uint64_t seed) {
+TofScanResult ScanScene(const RobotModel& model, const Terrain& terrain, std::uint64_t seed,
+                        const ProgressCallback& progress) {
   World world(model, terrain);
   TofScanOptions options;
   options.noise = TofNoiseOptions::All();
   options.seed = seed;
+  options.progress = progress;
   const int lanes = DefaultScanLanes(terrain, model, options.camera);
   return ScanWithTof(world, DefaultScanPath(terrain, model, options.camera, 0, lanes), options);
 }
@@ -58,6 +61,7 @@ struct DemoArgs {
   int groups{300};
   std::uint64_t seed{7};
   bool json{false};
+  bool quiet{false};
 };
 
 // Most --groups: 10 times the 1,000 groups per leg of Section 5.2, as for foothold study.
@@ -73,11 +77,14 @@ int RunDemo(const DemoArgs& args) {
   nlohmann::json summary;
   HtmlReport report("foothold demo");
   std::ostringstream text;
+  ProgressBar bar(args.quiet);
+  const ProgressCallback progress = bar.Callback();
 
   // 1. Training terrain (like Fig. 7) -> map -> synthetic expert -> ranking SVM (Section 5).
   auto t0 = Clock::now();
   const auto training = MakeTrainingTerrain(args.seed);
-  const TofScanResult training_scan = ScanScene(model, *training, args.seed);
+  const TofScanResult training_scan =
+      ScanScene(model, *training, args.seed, WithStagePrefix(progress, "training terrain: "));
   MapOptions map_options;
   map_options.resolution_m = 0.01;
   const ElevationMap training_map = BuildElevationMap(training_scan.cloud, map_options).map;
@@ -85,6 +92,7 @@ int RunDemo(const DemoArgs& args) {
   ExpertLabelingOptions expert_options;
   expert_options.groups.groups_per_leg = args.groups;
   expert_options.groups.seed = args.seed;
+  expert_options.groups.progress = progress;
   expert_options.map_path = (fs::path(args.out) / "training.map").string();
   const ExpertLabelingResult labels =
       RunSyntheticExpert(model, training_map, expert_options, &training_features);
@@ -95,6 +103,7 @@ int RunDemo(const DemoArgs& args) {
   t0 = Clock::now();
   RankingSvmOptions svm;
   svm.seed = args.seed;
+  svm.progress = progress;
   CostWeights learned;
   learned.source = "foothold demo: ranking SVM on synthetic expert labels";
   std::vector<std::vector<std::string>> table5;
@@ -131,7 +140,8 @@ int RunDemo(const DemoArgs& args) {
   step_spec.center_W = {2.0, 1.5};
   step_spec.extent = {0.0, 3.5, 0.0, 3.0};
   const auto step = MakeStepTerrain(step_spec);
-  const TofScanResult step_scan = ScanScene(model, *step, args.seed + 1);
+  const TofScanResult step_scan =
+      ScanScene(model, *step, args.seed + 1, WithStagePrefix(progress, "step: "));
   const PointCloud& cloud = step_scan.cloud;
   const MapBuildResult built = BuildElevationMap(cloud, map_options);
   const ElevationMap& map = built.map;
@@ -231,6 +241,7 @@ std::function<int()> SetupDemo(CLI::App& app) {
       ->check(IntRange(10, kMaxDemoGroups));
   AddSeedOption(app, args->seed, "seed of the terrains, sampling and expert (default 7)");
   app.add_flag("--json", args->json, "print one JSON object");
+  AddQuietFlag(app, args->quiet);
   return [args] { return RunDemo(*args); };
 }
 

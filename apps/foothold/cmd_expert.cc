@@ -16,6 +16,7 @@
 #include "foothold/learn/label_group.h"
 #include "foothold/map/map_io.h"
 #include "foothold/robot/robot_model.h"
+#include "progress_bar.h"
 
 namespace foothold::cli {
 namespace {
@@ -29,6 +30,7 @@ struct ExpertCommandOptions {
   std::string heading_range{"-180,180"};
   std::string triangle{"next_swing"};
   bool json = false;
+  bool quiet = false;
 };
 
 // The CLI's limit on --groups: 1,000 times the 1,000 groups per leg of Section 5.2.
@@ -82,6 +84,7 @@ std::function<int()> SetupExpert(CLI::App& app) {
   app.add_option("--robot", o->robot,
                  "robot model file (.json, .yaml, .yml); default: the paper's robot");
   app.add_flag("--json", o->json, "print one JSON object");
+  AddQuietFlag(app, o->quiet);
   app.footer(
       "Each group is ordered by the rules of Section 5.1 in their priority: shallow pit, slope, "
       "leg-terrain collision, edge, slide vs stick, then distance to, position in front of the "
@@ -90,12 +93,14 @@ std::function<int()> SetupExpert(CLI::App& app) {
       "See docs/EXPERT.md. Nothing is written when an error occurs.");
   return [o]() {
     const auto start = std::chrono::steady_clock::now();
-    const ExpertLabelingOptions options = ParseOptions(*o);
+    ExpertLabelingOptions options = ParseOptions(*o);
     RequireDistinctPaths(o->output, "-o", o->map, "MAP");
     if (!o->robot.empty()) RequireDistinctPaths(o->output, "-o", o->robot, "--robot");
     const RobotModel model = RobotFromOption(o->robot);
     const ElevationMap map = LoadElevationMap(o->map);
     ExpertLabelingResult result;
+    ProgressBar bar(o->quiet);
+    options.groups.progress = bar.Callback();
     try {
       result = RunSyntheticExpert(model, map, options);
     } catch (const InputError& e) {

@@ -16,6 +16,7 @@
 #include "foothold/sim/tof_scan.h"
 #include "foothold/sim/world.h"
 #include "foothold/terrain/terrain.h"
+#include "progress_bar.h"
 
 namespace foothold::cli {
 namespace {
@@ -33,6 +34,7 @@ struct ScanCommandOptions {
   std::string pose_sigma_deg{"0"};
   bool ascii{false};
   bool json{false};
+  bool quiet{false};
 };
 
 std::unique_ptr<Terrain> MakeScene(const ScanCommandOptions& o) {
@@ -88,6 +90,7 @@ std::function<int()> SetupScan(CLI::App& app) {
                  "per-frame registration error, rotation sigma per axis [deg] (default 0)");
   app.add_flag("--ascii", o->ascii, "write ASCII PCD/PLY instead of binary");
   app.add_flag("--json", o->json, "print one JSON object");
+  AddQuietFlag(app, o->quiet);
   app.footer(
       "The camera is a SwissRanger SR4000 (176 x 144 pixels, 43.6 x 34.6 deg, 0.1-5 m) at the "
       "front of the trunk, pitched 33 deg down; the trunk moves along +x at 0.62 m in parallel "
@@ -114,6 +117,8 @@ std::function<int()> SetupScan(CLI::App& app) {
         static_cast<double>(frame_count) * lane_count, options.camera.pixel_count(),
         "--frames " + std::to_string(frame_count) + " x --lanes " + std::to_string(lane_count));
     const auto path = DefaultScanPath(*terrain, robot, options.camera, frame_count, lane_count);
+    ProgressBar bar(o->quiet);
+    options.progress = bar.Callback();
     const TofScanResult scan = ScanWithTof(world, path, options);
     if (scan.cloud.empty()) {
       throw InputError("--scene " + o->scene + ": the scan measured no point; nothing written");

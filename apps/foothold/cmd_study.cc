@@ -13,6 +13,7 @@
 #include "foothold/map/map_io.h"
 #include "foothold/report/line_plot.h"
 #include "foothold/robot/robot_model.h"
+#include "progress_bar.h"
 
 namespace foothold::cli {
 namespace {
@@ -27,6 +28,7 @@ struct StudyArgs {
   std::string noise_levels{"0,0.05,0.1,0.2,0.3"};
   int noise_groups{1000};
   bool json{false};
+  bool quiet{false};
 };
 
 // The items of a comma list option, at most kMaxStudyCurvePoints of them.
@@ -95,6 +97,7 @@ std::function<int()> SetupStudy(CLI::App& app) {
       ->check(IntRange(10, kMaxStudyGroupsPerLeg));
   app.add_option("--robot", args->robot, "robot model file (JSON or YAML); default the paper's");
   app.add_flag("--json", args->json, "print one JSON object");
+  AddQuietFlag(app, args->quiet);
   app.footer(
       "Trains the ranking SVM on 50 to 1,000 expert groups per leg (learning curve) and on "
       "1,000 groups labelled with expert noise 0 to 0.3 (noise curve), and scores each on clean "
@@ -132,6 +135,8 @@ std::function<int()> SetupStudy(CLI::App& app) {
     if (ec || !fs::is_directory(args->out)) {
       throw InputError("--out '" + args->out + "' cannot be created as a folder");
     }
+    ProgressBar bar(args->quiet);
+    options.progress = bar.Callback();
     const ExpertStudyResult result = RunExpertStudy(model, map, options);
     PlotCurve(result.learning_curve, "learning curve (expert noise 0)", "groups per leg", false)
         .SavePng((fs::path(args->out) / "learning_curve.png").string());

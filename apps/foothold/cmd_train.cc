@@ -20,6 +20,7 @@
 #include "foothold/learn/label_group.h"
 #include "foothold/learn/pairwise_accuracy.h"
 #include "foothold/learn/ranking_svm.h"
+#include "progress_bar.h"
 
 namespace foothold::cli {
 namespace {
@@ -30,6 +31,7 @@ struct TrainOptions {
   int min_groups = RankingSvmOptions{}.min_groups;
   std::uint64_t seed = RankingSvmOptions{}.seed;
   bool json = false;
+  bool quiet = false;
 };
 
 // Parses "LF,RB" into legs (no duplicates).
@@ -109,6 +111,7 @@ std::function<int()> SetupTrain(CLI::App& app) {
                  "how the labels were made, for the weights file's \"source\" field "
                  "(default: train:LABELS)");
   app.add_flag("--json", o->json, "print one JSON object");
+  AddQuietFlag(app, o->quiet);
   app.footer(
       "Writes a complete weights file (all four legs). Without --legs every leg is trained and "
       "needs at least max(10, K) groups; with --legs the other legs come from --base. The "
@@ -149,6 +152,8 @@ std::function<int()> SetupTrain(CLI::App& app) {
     for (const auto& g : groups) skipped += trained.count(g.leg) ? 0 : 1;
 
     std::vector<LegTrainingResult> results;
+    ProgressBar bar(o->quiet);
+    options.progress = bar.Callback();
     for (Leg leg : legs) results.push_back(TrainLegWeights(groups, leg, options, o->labels));
 
     nlohmann::json training = nlohmann::json::object();

@@ -19,6 +19,7 @@
 #include "foothold/cost/cost_weights.h"
 #include "foothold/walk/experiment.h"
 #include "foothold/walk/walk_figures.h"
+#include "progress_bar.h"
 
 namespace foothold::cli {
 namespace {
@@ -36,6 +37,7 @@ struct WalkCommandOptions {
   std::string robot;
   int threads{0};
   bool json{false};
+  bool quiet{false};
 };
 
 // Limits of --trials and --threads: 1,000 times the 100 trials per strategy of Section 6.2, and
@@ -72,24 +74,6 @@ std::string Percent(double x, int digits = 1) {
   out << std::fixed << std::setprecision(digits) << 100.0 * x << " %";
   return out.str();
 }
-
-// A progress bar on stderr: "walk [#########...........]  45/400".
-class ProgressBar {
- public:
-  explicit ProgressBar(int total) : total_(total) { Draw(0); }
-  void Draw(int done) {
-    constexpr int kWidth = 30;
-    const int filled = total_ > 0 ? done * kWidth / total_ : kWidth;
-    std::string bar(static_cast<std::size_t>(filled), '#');
-    bar.resize(kWidth, '.');
-    std::fprintf(stderr, "\rwalk [%s] %d/%d trials", bar.c_str(), done, total_);
-    if (done == total_) std::fprintf(stderr, "\n");
-    std::fflush(stderr);
-  }
-
- private:
-  int total_;
-};
 
 // The trial shown in Figs. 14 and 15: the first successful trial of the best strategy (lowest
 // failure rate, the earlier strategy on a tie); trial 0 of the first strategy when none succeeded.
@@ -178,6 +162,7 @@ std::function<int()> SetupWalk(CLI::App& app) {
   app.add_option("--robot", o->robot,
                  "robot model file (.json, .yaml, .yml); default: the paper's robot");
   app.add_flag("--json", o->json, "print one JSON object");
+  AddQuietFlag(app, o->quiet);
   app.footer(
       "Each trial places the 30 x 10 cm step at a seeded random distance and yaw ahead of the "
       "robot, which walks a static crawl gait across it. Failures: edge (a stance foot slides or "
@@ -211,12 +196,15 @@ std::function<int()> SetupWalk(CLI::App& app) {
     }
 
     const auto t0 = std::chrono::steady_clock::now();
-    ProgressBar bar(static_cast<int>(e.strategies.size()) * e.trials);
-    const ExperimentResult r = RunExperiment(e, weights, [&bar](int done, int) { bar.Draw(done); });
+    ProgressBar bar(o->quiet);
+    e.progress = bar.Callback();
+    const ExperimentResult r = RunExperiment(e, weights);
     const double wall_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::fprintf(stderr, "walk: %zu strategies x %d trials in %.1f s on %d threads\n",
-                 e.strategies.size(), e.trials, wall_s, r.threads);
+    if (!o->quiet) {
+      std::fprintf(stderr, "walk: %zu strategies x %d trials in %.1f s on %d threads\n",
+                   e.strategies.size(), e.trials, wall_s, r.threads);
+    }
     if (!o->out.empty()) WriteOutputs(*o, e, weights, r, wall_s);
 
     if (o->json) {

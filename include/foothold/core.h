@@ -11,3 +11,4 @@
 #include "foothold/core/leg.h"          // IWYU pragma: export
 #include "foothold/core/parse.h"        // IWYU pragma: export
 #include "foothold/core/point_cloud.h"  // IWYU pragma: export
+#include "foothold/core/progress.h"     // IWYU pragma: export

@@ -172,12 +172,15 @@ std::vector<CrossValidationPoint> CrossValidateRankingSvm(const std::vector<Labe
     test_sets.push_back(Select(groups, folds[f]));
   }
   std::vector<CrossValidationPoint> points;
+  ProgressCounter progress(options.progress, "cross-validating",
+                           options.c_grid.size() * folds.size());
   for (double c : options.c_grid) {
     CrossValidationPoint p;
     p.c = c;
     for (std::size_t f = 0; f < folds.size(); ++f) {
       const RankingFit fit = FitRankingSvm(train_sets[f], c, options);
       p.fold_accuracy.push_back(Accuracy(test_sets[f], fit.weights));
+      progress.Advance();
     }
     const double k = static_cast<double>(p.fold_accuracy.size());
     double sum = 0.0;
@@ -214,7 +217,12 @@ LegTrainingResult TrainLegWeights(const std::vector<LabelGroup>& all_groups, Leg
   LegTrainingResult r;
   r.leg = leg;
   r.groups = n;
-  r.cv_grid = CrossValidateRankingSvm(groups, options);
+  ProgressCounter progress(
+      options.progress, "training " + std::string(LegName(leg)),
+      options.c_grid.size() * static_cast<std::size_t>(options.folds) + 1);  // + the final fit
+  RankingSvmOptions cv_options = options;
+  if (options.progress) cv_options.progress = progress.Nested();
+  r.cv_grid = CrossValidateRankingSvm(groups, cv_options);
   // Best mean CV accuracy; on a tie the smallest C (grid order need not be sorted).
   const CrossValidationPoint* best = nullptr;
   for (const auto& p : r.cv_grid) {
@@ -227,6 +235,7 @@ LegTrainingResult TrainLegWeights(const std::vector<LabelGroup>& all_groups, Leg
   r.cv_accuracy = best->mean_accuracy;
   r.cv_std = best->std_accuracy;
   r.fit = FitRankingSvm(groups, r.c, options);
+  progress.Advance();
   r.train = EvaluatePairwiseForLeg(groups, leg, r.fit.weights);
   return r;
 }

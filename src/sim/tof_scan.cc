@@ -172,6 +172,7 @@ TofScanResult ScanWithTof(World& world, const std::vector<Eigen::Isometry3d>& pa
   TofScanResult result;
   result.cloud.points.reserve(path.size() * static_cast<std::size_t>(options.camera.pixel_count()));
   TofFrame frame;
+  ProgressCounter progress(options.progress, "scanning", path.size());
   for (std::size_t k = 0; k < path.size(); ++k) {
     world.SetBasePose(path[k]);
     const Eigen::Isometry3d X_W_C = world.BasePose() * X_B_C;
@@ -196,6 +197,7 @@ TofScanResult ScanWithTof(World& world, const std::vector<Eigen::Isometry3d>& pa
     result.mixed += frame.mixed;
     result.rays += static_cast<std::size_t>(options.camera.pixel_count());
     ++result.frames;
+    progress.Advance();
   }
   return result;
 }

@@ -114,8 +114,7 @@ StrategySummary Summarize(Strategy strategy, const std::vector<TrialResult>& tri
   return s;
 }
 
-ExperimentResult RunExperiment(const ExperimentOptions& options, const CostWeights& weights,
-                               const std::function<void(int done, int total)>& progress) {
+ExperimentResult RunExperiment(const ExperimentOptions& options, const CostWeights& weights) {
   options.Validate();
   const int strategies = static_cast<int>(options.strategies.size());
   const int total = strategies * options.trials;
@@ -130,9 +129,9 @@ ExperimentResult RunExperiment(const ExperimentOptions& options, const CostWeigh
   // Work items interleave the strategies trial by trial, so every strategy progresses evenly.
   std::atomic<int> next{0};
   std::atomic<bool> abort{false};
-  std::mutex mutex;  // guards done, first_error and progress calls
-  int done = 0;
+  std::mutex mutex;  // guards first_error
   std::exception_ptr first_error;
+  ProgressCounter progress(options.progress, "trials", static_cast<std::size_t>(total));
   const auto worker = [&]() {
     for (;;) {
       if (abort.load()) return;
@@ -152,9 +151,7 @@ ExperimentResult RunExperiment(const ExperimentOptions& options, const CostWeigh
         abort.store(true);
         return;
       }
-      std::lock_guard<std::mutex> lock(mutex);
-      ++done;
-      if (progress) progress(done, total);
+      progress.Advance();  // thread-safe, the reports serialised
     }
   };
   std::vector<std::thread> pool;

@@ -21,13 +21,16 @@ struct CliRun {
   std::string err;  ///< Standard error.
 };
 
-/// Runs `foothold ARGS` through the shell. stderr goes to a file in the process's scratch folder
-/// (ScratchDir, removed when the process exits), named by a counter.
-inline CliRun RunCli(const std::string& args) {
+/// Runs `foothold ARGS` through the shell, with the environment assignments `env` (e.g.
+/// "FOOTHOLD_PROGRESS=1", shell syntax) added to the program's environment. stderr goes to a file
+/// in the process's scratch folder (ScratchDir, removed when the process exits), named by a
+/// counter.
+inline CliRun RunCli(const std::string& args, const std::string& env = "") {
   static int counter = 0;
   const std::string err_path =
       ScratchPath("foothold_cli_stderr_" + std::to_string(++counter) + ".txt");
-  const std::string cmd = std::string("'") + FOOTHOLD_CLI + "' " + args + " 2>'" + err_path + "'";
+  const std::string cmd = (env.empty() ? "" : "env " + env + " ") + "'" + FOOTHOLD_CLI + "' " +
+                          args + " 2>'" + err_path + "'";
   CliRun run;
   FILE* pipe = popen(cmd.c_str(), "r");
   if (pipe == nullptr) return run;

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "foothold/core/leg.h"
+#include "foothold/core/progress.h"
 #include "foothold/cost/cost_weights.h"
 #include "foothold/learn/label_group.h"
 #include "foothold/learn/pairwise_accuracy.h"
@@ -53,6 +54,10 @@ struct RankingSvmOptions {
   double epsilon{1e-4};
   /// dlib's iteration cap.
   unsigned long max_iterations{10000};
+  /// Progress, one item per SVM fit: CrossValidateRankingSvm reports stage "cross-validating"
+  /// (c_grid.size() x folds items), TrainLegWeights stage "training <leg>" (those and the final
+  /// fit). Empty: no reports.
+  ProgressCallback progress;
 };
 
 /// Per-feature mean and standard deviation of the candidates' raw features.

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "foothold/core/point_cloud.h"
+#include "foothold/core/progress.h"
 #include "foothold/robot/robot_model.h"
 #include "foothold/sim/tof_camera.h"
 #include "foothold/terrain/terrain.h"
@@ -39,6 +40,8 @@ struct TofScanOptions {
   /// per axis [deg]. 0 disables it.
   double pose_sigma_m{0.0};
   double pose_sigma_deg{0.0};
+  /// Progress of ScanWithTof: stage "scanning", one item per frame. Empty: no reports.
+  ProgressCallback progress;
 };
 
 /// The fused cloud and what was dropped.

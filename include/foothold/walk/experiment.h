@@ -7,11 +7,11 @@
 
 #include <array>
 #include <cstdint>
-#include <functional>
 #include <nlohmann/json.hpp>
 #include <utility>
 #include <vector>
 
+#include "foothold/core/progress.h"
 #include "foothold/cost/cost_weights.h"
 #include "foothold/walk/failure.h"
 #include "foothold/walk/foothold_strategy.h"
@@ -30,6 +30,10 @@ struct ExperimentOptions {
   std::uint64_t seed{1};
   int threads{0};  ///< 0: std::thread::hardware_concurrency().
   TrialOptions trial;
+  /// Progress of RunExperiment: stage "trials", one item per finished (strategy, trial) pair,
+  /// strategies.size() x trials items; called from the worker threads, serialised. Empty: no
+  /// reports.
+  ProgressCallback progress;
 
   /// Throws InputError naming the field for a bad value.
   void Validate() const;
@@ -59,10 +63,8 @@ struct ExperimentResult {
 /// Summarises the trials of one strategy.
 StrategySummary Summarize(Strategy strategy, const std::vector<TrialResult>& trials);
 
-/// Runs every (strategy, trial) pair on `threads` threads. `progress(done, total)` (optional) is
-/// called from the worker threads, serialised, after each finished trial.
-ExperimentResult RunExperiment(const ExperimentOptions& options, const CostWeights& weights,
-                               const std::function<void(int done, int total)>& progress = {});
+/// Runs every (strategy, trial) pair on `threads` threads, reporting to options.progress.
+ExperimentResult RunExperiment(const ExperimentOptions& options, const CostWeights& weights);
 
 /// Two strategies compared trial by trial on the same step placements (paired), with the exact
 /// two-sided McNemar test: under "no difference" each discordant trial is as likely to fail

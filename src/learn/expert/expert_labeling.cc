@@ -48,7 +48,8 @@ std::uint64_t NoiseSeed(std::uint64_t seed) {
 ExpertLabelingResult LabelTrainingGroups(const SyntheticExpert& expert,
                                          std::vector<TrainingGroup> groups, double noise,
                                          std::uint64_t noise_seed, const std::string& map_path,
-                                         const std::string& source, std::uint64_t seed) {
+                                         const std::string& source, std::uint64_t seed,
+                                         const ProgressCallback& progress) {
   if (!(noise >= 0.0 && noise <= 1.0)) {
     std::ostringstream out;
     out << "expert noise must be a probability in [0, 1], got " << noise;
@@ -58,6 +59,7 @@ ExpertLabelingResult LabelTrainingGroups(const SyntheticExpert& expert,
   out.labels.reserve(groups.size());
   out.judgements.reserve(groups.size());
   std::mt19937_64 rng(noise_seed);
+  ProgressCounter counter(progress, "ordering groups", groups.size());
   for (const TrainingGroup& group : groups) {
     ExpertJudgement judgement = expert.Judge(group);
     std::array<int, kGroupSize> order = judgement.order;
@@ -68,7 +70,9 @@ ExpertLabelingResult LabelTrainingGroups(const SyntheticExpert& expert,
     out.stats.total.Add(judgement);
     out.labels.push_back(ToLabelGroup(group, order, map_path, source, seed));
     out.judgements.push_back(std::move(judgement));
+    counter.Advance();
   }
+  counter.Finish();  // no group: the one item of an empty stage
   out.groups = std::move(groups);
   return out;
 }
@@ -79,9 +83,9 @@ ExpertLabelingResult RunSyntheticExpert(const RobotModel& model, const Elevation
   options.Validate();
   const SyntheticExpert expert(model, map, options.expert);
   TrainingGroupSet set = GenerateTrainingGroups(model, map, options.groups, features);
-  ExpertLabelingResult out = LabelTrainingGroups(expert, std::move(set.groups), options.noise,
-                                                 NoiseSeed(options.groups.seed), options.map_path,
-                                                 options.source, options.groups.seed);
+  ExpertLabelingResult out = LabelTrainingGroups(
+      expert, std::move(set.groups), options.noise, NoiseSeed(options.groups.seed),
+      options.map_path, options.source, options.groups.seed, options.groups.progress);
   out.stats.sampling = set.stats;
   return out;
 }

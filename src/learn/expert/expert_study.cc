@@ -129,12 +129,13 @@ ExpertStudyResult RunExpertStudy(const RobotModel& model, const ElevationMap& ma
   if (!options.noise_levels.empty()) max_train = std::max(max_train, options.noise_curve_groups);
   TrainingGroupOptions sampling = options.labeling.groups;
   sampling.groups_per_leg = max_train + options.test_groups;
+  sampling.progress = options.progress;
   const SyntheticExpert expert(model, map, options.labeling.expert);
   TrainingGroupSet set = GenerateTrainingGroups(model, map, sampling, features);
   const std::uint64_t seed = sampling.seed;
   ExpertLabelingResult clean =
       LabelTrainingGroups(expert, std::move(set.groups), 0.0, 0, options.labeling.map_path,
-                          options.labeling.source, seed);
+                          options.labeling.source, seed, options.progress);
   // Groups come 4 per pose (LF, RF, LB, RB): poses [0, max_train) train, the rest test.
   const std::vector<LabelGroup> test(clean.labels.begin() + 4 * max_train, clean.labels.end());
   const std::vector<ExpertJudgement> test_judgements(clean.judgements.begin() + 4 * max_train,
@@ -145,17 +146,22 @@ ExpertStudyResult RunExpertStudy(const RobotModel& model, const ElevationMap& ma
   result.labeling.sampling = set.stats;
   const std::vector<LabelGroup> curve_labels =
       NoisyPrefix(clean.labels, max_train, options.labeling.noise, seed);
+  const std::size_t points = options.group_counts.size() + options.noise_levels.size();
+  const std::size_t fits_per_leg =
+      options.svm.c_grid.size() * static_cast<std::size_t>(options.svm.folds) + 1;
+  ProgressCounter training(options.progress, "training", points * 4 * fits_per_leg);
+  RankingSvmOptions svm = options.svm;
+  svm.progress = options.progress ? training.Nested() : ProgressCallback{};
   for (const int n : options.group_counts) {
     const std::vector<LabelGroup> train(curve_labels.begin(), curve_labels.begin() + 4 * n);
-    StudyPoint p = Measure(train, test, test_judgements, n, options.labeling.noise, options.svm);
+    StudyPoint p = Measure(train, test, test_judgements, n, options.labeling.noise, svm);
     p.x = n;
     result.learning_curve.push_back(p);
   }
   for (const double noise : options.noise_levels) {
     const std::vector<LabelGroup> train =
         NoisyPrefix(clean.labels, options.noise_curve_groups, noise, seed);
-    StudyPoint p =
-        Measure(train, test, test_judgements, options.noise_curve_groups, noise, options.svm);
+    StudyPoint p = Measure(train, test, test_judgements, options.noise_curve_groups, noise, svm);
     p.x = noise;
     result.noise_curve.push_back(p);
   }

@@ -163,6 +163,8 @@ TrainingGroupSet GenerateTrainingGroups(const RobotModel& model, const Elevation
   TrainingGroupStats& stats = out.stats;
   out.groups.reserve(static_cast<std::size_t>(options.groups_per_leg) * 4);
   std::mt19937_64 rng(options.seed);
+  ProgressCounter progress(options.progress, "drawing poses",
+                           static_cast<std::size_t>(options.groups_per_leg));
   const long long max_draws =
       static_cast<long long>(options.max_draws_per_pose) * options.groups_per_leg;
   while (stats.poses_kept < options.groups_per_leg) {
@@ -242,6 +244,7 @@ TrainingGroupSet GenerateTrainingGroups(const RobotModel& model, const Elevation
     }
     ++stats.poses_kept;
     for (TrainingGroup& g : pose_groups) out.groups.push_back(std::move(g));
+    progress.Advance();
   }
   return out;
 }

@@ -23,7 +23,8 @@ using ::foothold::testing::ScratchPath;
 TEST(WalkCli, JsonSummaryAndOutputFolder) {
   const std::string dir = ScratchPath("walk_cli_out");
   const CliRun r =
-      RunCli("walk --strategy static --trials 2 --seed 3 --threads 2 --out '" + dir + "' --json");
+      RunCli("walk --strategy static --trials 2 --seed 3 --threads 2 --out '" + dir + "' --json",
+             "FOOTHOLD_PROGRESS=1");
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["strategy"], "static");
@@ -41,7 +42,7 @@ TEST(WalkCli, JsonSummaryAndOutputFolder) {
   EXPECT_EQ(by_cause, failures);
   EXPECT_DOUBLE_EQ(j["paper_failure_rate"].get<double>(), 0.69);
   // The progress bar went to stderr and ends at 2/2.
-  EXPECT_NE(r.err.find("2/2 trials"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("trials [####################] 2/2 "), std::string::npos) << r.err;
 
   for (const char* png :
        {"fig14_body_angles.png", "fig15_foot_heights.png", "fig16_failure_rates.png"}) {

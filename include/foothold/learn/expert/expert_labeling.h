@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "foothold/core/progress.h"
 #include "foothold/features/feature_map.h"
 #include "foothold/learn/expert/synthetic_expert.h"
 #include "foothold/learn/expert/training_groups.h"
@@ -65,13 +66,16 @@ struct ExpertLabelingResult {
 };
 
 /// Orders already drawn `groups` with `expert` and applies `noise` (seeded with `noise_seed`);
-/// labels carry `map_path`, `source` and `seed`.
+/// labels carry `map_path`, `source` and `seed`. `progress` (optional) gets stage "ordering
+/// groups", one item per group.
 ExpertLabelingResult LabelTrainingGroups(const SyntheticExpert& expert,
                                          std::vector<TrainingGroup> groups, double noise,
                                          std::uint64_t noise_seed, const std::string& map_path,
-                                         const std::string& source, std::uint64_t seed);
+                                         const std::string& source, std::uint64_t seed,
+                                         const ProgressCallback& progress = {});
 
-/// Draws the groups (GenerateTrainingGroups) and labels them (LabelTrainingGroups).
+/// Draws the groups (GenerateTrainingGroups) and labels them (LabelTrainingGroups), reporting
+/// both stages ("drawing poses", "ordering groups") to options.groups.progress.
 /// `features` may be null (computed here). Throws InputError as GenerateTrainingGroups does.
 ExpertLabelingResult RunSyntheticExpert(const RobotModel& model, const ElevationMap& map,
                                         const ExpertLabelingOptions& options,

@@ -44,6 +44,11 @@ struct ExpertStudyOptions {
   int test_groups{500};
   /// The ranking SVM (C by cross-validation on the training groups).
   RankingSvmOptions svm;
+  /// Progress of the whole study, in three stages: "drawing poses" (one item per pose),
+  /// "ordering groups" (one per group) and "training" (one per SVM fit of every point and leg).
+  /// It replaces labeling.groups.progress and svm.progress, which are not called. Empty: no
+  /// reports.
+  ProgressCallback progress;
 
   /// Throws UsageError naming the bad option: a count outside [max(svm.min_groups, svm.folds),
   /// kMaxStudyGroupsPerLeg] (test_groups: [1, kMaxStudyGroupsPerLeg]), more than

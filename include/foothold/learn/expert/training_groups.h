@@ -15,6 +15,7 @@
 
 #include "foothold/core/geometry.h"
 #include "foothold/core/leg.h"
+#include "foothold/core/progress.h"
 #include "foothold/features/feature_map.h"
 #include "foothold/features/feature_vector.h"
 #include "foothold/learn/label_group.h"
@@ -62,6 +63,9 @@ struct TrainingGroupOptions {
   double min_trunk_mapped_fraction{0.5};
   /// Draws allowed per requested pose before giving up with InputError (ours).
   int max_draws_per_pose{200};
+  /// Progress of the draw: stage "drawing poses", one item per pose kept, groups_per_leg items
+  /// (RunSyntheticExpert then reports its "ordering groups" stage here too). Empty: no reports.
+  ProgressCallback progress;
 
   /// Throws InputError naming the bad option.
   void Validate() const;
