@@ -34,3 +34,15 @@ foothold_add_test(cli_exit_status_test SOURCES test/cli_exit_status_test.cc
   DEPS foothold::learn foothold::map foothold::terrain)
 foothold_add_test(cli_help_test SOURCES test/cli_help_test.cc
   DEPS foothold::map foothold::terrain)
+# The progress bar: its unit test links the bar's source; the CLI test runs the long commands
+# (those of the simulation part only when it is built).
+foothold_add_test(progress_bar_test SOURCES test/progress_bar_test.cc progress_bar.cc
+  DEPS foothold::core CLI11::CLI11)
+if(TARGET progress_bar_test)
+  target_include_directories(progress_bar_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+endif()
+foothold_add_test(progress_cli_test SOURCES test/progress_cli_test.cc
+  DEPS foothold::map foothold::terrain nlohmann_json::nlohmann_json)
+if(TARGET progress_cli_test AND TARGET foothold::sim)
+  target_compile_definitions(progress_cli_test PRIVATE FOOTHOLD_TEST_SIM_COMMANDS=1)
+endif()

@@ -7,6 +7,7 @@
 #include <set>
 
 #include "foothold/core/error.h"
+#include "foothold_testing/progress_recorder.h"
 #include "synthetic_groups.h"
 
 namespace foothold {
@@ -162,6 +163,28 @@ TEST(RankingSvm, TrainLegSelectsCAndReports) {
   const LegTrainingResult again = TrainLegWeights(groups, Leg::kRF, options, "synthetic.jsonl");
   EXPECT_EQ(again.fit.weights, r.fit.weights);
   EXPECT_EQ(again.c, r.c);
+}
+
+TEST(RankingSvm, ProgressCountsEverySvmFitAndChangesNothing) {
+  const auto groups = MakeGroups(40, Leg::kLB, TrueWeights(), 0.0, 23);
+  RankingSvmOptions options;
+  options.folds = 3;
+  options.c_grid = {0.1, 1.0, 10.0, 100.0};
+  const LegTrainingResult plain = TrainLegWeights(groups, Leg::kLB, options, "synthetic.jsonl");
+  ::foothold::testing::ProgressRecorder recorder;
+  options.progress = recorder.Callback();
+  const LegTrainingResult r = TrainLegWeights(groups, Leg::kLB, options, "synthetic.jsonl");
+  // 4 C values x 3 folds, then the final fit on all groups.
+  EXPECT_EQ(recorder.Stages(), std::vector<std::string>{"training LB"});
+  recorder.ExpectCountsUpTo("training LB", 4 * 3 + 1);
+  EXPECT_EQ(r.fit.weights, plain.fit.weights);
+  EXPECT_EQ(r.c, plain.c);
+
+  ::foothold::testing::ProgressRecorder cv;
+  options.progress = cv.Callback();
+  CrossValidateRankingSvm(groups, options);
+  EXPECT_EQ(cv.Stages(), std::vector<std::string>{"cross-validating"});
+  cv.ExpectCountsUpTo("cross-validating", 4 * 3);
 }
 
 TEST(RankingSvm, TooFewGroupsOrBadOptionsAreInputErrors) {

@@ -3,12 +3,14 @@
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <vector>
 
 #include "foothold/core/error.h"
 #include "foothold/map/elevation_map.h"
 #include "foothold/sim/tof_camera.h"
 #include "foothold/sim/tof_scan.h"
 #include "foothold/sim/world.h"
+#include "foothold_testing/progress_recorder.h"
 
 namespace foothold {
 namespace {
@@ -107,6 +109,19 @@ TofScanResult Scan(const Terrain& terrain, const TofScanOptions& options, int fr
   const RobotModel model = RobotModel::Paper();
   World world(model, terrain);
   return ScanWithTof(world, DefaultScanPath(terrain, model, options.camera, frames), options);
+}
+
+TEST(TofScan, ProgressCountsEveryFrame) {
+  auto terrain = MakeFlatTerrain(0.0);
+  TofScanOptions options;
+  options.noise = TofNoiseOptions::None();
+  const TofScanResult plain = Scan(*terrain, options, 3);
+  ::foothold::testing::ProgressRecorder recorder;
+  options.progress = recorder.Callback();
+  const TofScanResult scan = Scan(*terrain, options, 3);
+  EXPECT_EQ(recorder.Stages(), std::vector<std::string>{"scanning"});
+  recorder.ExpectCountsUpTo("scanning", 3);
+  EXPECT_EQ(scan.cloud.points, plain.cloud.points);
 }
 
 TEST(TofScan, FlatFloorMapsToItsHeightWithinTheNoise) {

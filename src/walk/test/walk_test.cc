@@ -7,12 +7,14 @@
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <vector>
 
 #include "foothold/core/error.h"
 #include "foothold/walk/experiment.h"
 #include "foothold/walk/gait.h"
 #include "foothold/walk/trial.h"
 #include "foothold/walk/walk_map.h"
+#include "foothold_testing/progress_recorder.h"
 
 namespace foothold {
 namespace {
@@ -284,7 +286,11 @@ TEST(Experiment, TheSameSeedGivesTheSameTrialsWithAnyThreadCount) {
   e.threads = 1;
   const ExperimentResult one = RunExperiment(e, PaperWeights());
   e.threads = 2;
+  ::foothold::testing::ProgressRecorder recorder;  // called from both threads, serialised
+  e.progress = recorder.Callback();
   const ExperimentResult two = RunExperiment(e, PaperWeights());
+  EXPECT_EQ(recorder.Stages(), std::vector<std::string>{"trials"});
+  recorder.ExpectCountsUpTo("trials", 2);
   ASSERT_EQ(one.trials[0].size(), 2u);
   for (int i = 0; i < 2; ++i) {
     const TrialResult& a = one.trials[0][static_cast<std::size_t>(i)];

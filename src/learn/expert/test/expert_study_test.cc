@@ -5,6 +5,7 @@
 
 #include "foothold/core/error.h"
 #include "foothold/terrain/terrain.h"
+#include "foothold_testing/progress_recorder.h"
 
 namespace foothold {
 namespace {
@@ -71,6 +72,35 @@ TEST(ExpertStudy, CurvesHaveOnePointPerSettingAndSensibleAccuracies) {
   EXPECT_TRUE(j["learning_curve"][0]["test_by_rule"].contains("collision"));
   EXPECT_EQ(j["learning_curve"].size(), 2u);
   EXPECT_TRUE(j["noise_curve"][1]["legs"].contains("RB"));
+}
+
+TEST(ExpertStudy, ProgressReportsPosesGroupsAndEverySvmFit) {
+  ExpertStudyOptions o;
+  o.labeling.groups.seed = 17;
+  o.group_counts = {10, 12};
+  o.noise_levels = {0.1};
+  o.noise_curve_groups = 10;
+  o.test_groups = 10;
+  o.svm.folds = 2;
+  o.svm.c_grid = {1.0};
+  ::foothold::testing::ProgressRecorder recorder;
+  o.progress = recorder.Callback();
+  // The nested options' callbacks are replaced by o.progress.
+  int nested_calls = 0;
+  const ProgressCallback count = [&](std::string_view, std::size_t, std::size_t) {
+    ++nested_calls;
+  };
+  o.labeling.groups.progress = count;
+  o.svm.progress = count;
+  const RobotModel model;
+  RunExpertStudy(model, TrainingMap(), o);
+  EXPECT_EQ(recorder.Stages(),
+            (std::vector<std::string>{"drawing poses", "ordering groups", "training"}));
+  recorder.ExpectCountsUpTo("drawing poses", 12 + 10);  // the largest training count + test
+  recorder.ExpectCountsUpTo("ordering groups", 4 * 22);
+  // 3 points x 4 legs x (1 C x 2 folds + the final fit).
+  recorder.ExpectCountsUpTo("training", 3 * 4 * 3);
+  EXPECT_EQ(nested_calls, 0);
 }
 
 TEST(ExpertStudy, TooFewGroupsForTheSvmIsAnError) {

@@ -16,6 +16,7 @@
 #include "foothold/robot/default_footholds.h"
 #include "foothold/robot/kinematics.h"
 #include "foothold_testing/function_maps.h"
+#include "foothold_testing/progress_recorder.h"
 #include "foothold_testing/scratch_dir.h"
 
 namespace foothold {
@@ -249,6 +250,25 @@ TEST(ExpertLabeling, EveryPairIsCountedOnceAndLabelsCarryEveryContextField) {
   EXPECT_EQ(back[7].order, r.labels[7].order);
   EXPECT_EQ(back[7].features[2], r.labels[7].features[2]);
   std::remove(path.c_str());
+}
+
+TEST(ExpertLabeling, ProgressCountsPosesThenGroups) {
+  ExpertLabelingOptions options;
+  options.groups.groups_per_leg = 7;
+  options.groups.seed = 4;
+  ::foothold::testing::ProgressRecorder recorder;
+  options.groups.progress = recorder.Callback();
+  const RobotModel model;
+  const ExpertLabelingResult r =
+      RunSyntheticExpert(model, TrainingMap(), options, &TrainingFeatures());
+  EXPECT_EQ(recorder.Stages(), (std::vector<std::string>{"drawing poses", "ordering groups"}));
+  recorder.ExpectCountsUpTo("drawing poses", 7);
+  recorder.ExpectCountsUpTo("ordering groups", 28);
+  // The reports change nothing: the same groups and orders as without them.
+  const ExpertLabelingResult plain = Label(7, 4, 0.0);
+  EXPECT_TRUE(SameGroups(r.groups, plain.groups));
+  for (std::size_t g = 0; g < r.labels.size(); ++g)
+    EXPECT_EQ(r.labels[g].order, plain.labels[g].order);
 }
 
 TEST(ExpertLabeling, DeterministicAndNoiseOnlyChangesTheOrder) {
