@@ -239,7 +239,7 @@ std::function<int()> SetupDemo(CLI::App& app) {
   app.add_option("--groups", args->groups, "expert groups per leg for training, 10 to 10000")
       ->capture_default_str()
       ->check(IntRange(10, kMaxDemoGroups));
-  AddSeedOption(app, args->seed, "seed of the terrains, sampling and expert (default 7)");
+  AddSeedOption(app, args->seed, "seed of the terrains, sampling and expert");
   app.add_flag("--json", args->json, "print one JSON object");
   AddQuietFlag(app, args->quiet);
   return [args] { return RunDemo(*args); };

@@ -70,17 +70,17 @@ std::function<int()> SetupExpert(CLI::App& app) {
       ->required();
   app.add_option("-o,--output", o->output, "label file to write (JSON Lines, DESIGN.md 5)")
       ->required();
-  AddSeedOption(app, o->seed, "seed of the pose/candidate sampler (default 1)");
+  AddSeedOption(app, o->seed, "seed of the pose/candidate sampler");
   app.add_option("--noise", o->noise,
                  "probability P of swapping each adjacent pair of the expert's order, to model "
-                 "an inconsistent human (default 0)");
+                 "an inconsistent human");
   app.add_option("--pool", o->pool,
                  "cells candidates are drawn from: selectable (valid, curvature <= 0.16, "
-                 "reachable; default) or valid (all 11 features valid)");
+                 "reachable) or valid (all 11 features valid)");
   app.add_option("--heading-range", o->heading_range,
-                 "body headings are uniform in [MIN, MAX) [deg] (default -180,180)");
+                 "body headings are uniform in [MIN, MAX) [deg]");
   app.add_option("--triangle", o->triangle,
-                 "support triangle of rule 8: next_swing (default) or smallest_of_three");
+                 "support triangle of rule 8: next_swing or smallest_of_three");
   app.add_option("--robot", o->robot,
                  "robot model file (.json, .yaml, .yml); default: the paper's robot");
   app.add_flag("--json", o->json, "print one JSON object");

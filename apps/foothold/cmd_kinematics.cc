@@ -145,9 +145,8 @@ std::function<int()> SetupFootholds(CLI::App& app) {
       ->type_name("FLOAT")
       ->check(FiniteHeading())
       ->required();
-  app.add_option("--resolution", o->resolution, "cell size of the grid [m] (default 0.01)");
-  app.add_option("--origin", o->origin,
-                 "grid origin X,Y: the map's minimum corner [m] (default 0,0)");
+  app.add_option("--resolution", o->resolution, "cell size of the grid [m]");
+  app.add_option("--origin", o->origin, "grid origin X,Y: the map's minimum corner [m]");
   AddRobotOption(app, o->robot);
   app.add_flag("--json", o->json, "print one JSON object");
   return [o]() {

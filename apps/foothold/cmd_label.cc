@@ -146,12 +146,11 @@ std::function<int()> SetupLabel(CLI::App& app) {
   app.add_option("-o,--output", o->output,
                  "label file (JSON Lines, DESIGN.md 5); an existing one is resumed and appended to")
       ->required();
-  app.add_option("--port", o->port,
-                 "TCP port of the page, 0 to 65535 (default 8000; 0: any free port)")
+  app.add_option("--port", o->port, "TCP port of the page, 0 to 65535 (0: any free port)")
       ->check(IntRange(0, 65535));
-  app.add_option("--host", o->host, "address to listen on (default 127.0.0.1, this machine only)");
+  app.add_option("--host", o->host, "address to listen on (127.0.0.1: this machine only)");
   AddSeedOption(app, o->seed,
-                "seed of the pose/candidate sampler (default 1; the groups of `foothold expert "
+                "seed of the pose/candidate sampler (the groups of `foothold expert "
                 "--seed S`)");
   app.add_option("--groups", o->groups,
                  "stop once this many new groups are saved (default: until finish or Ctrl-C)");
@@ -159,10 +158,10 @@ std::function<int()> SetupLabel(CLI::App& app) {
   app.add_option("--name", o->name,
                  "the expert's name; labels get source human:NAME (default $USER)");
   app.add_option("--pool", o->pool,
-                 "cells candidates are drawn from: selectable (default) or valid, as for "
+                 "cells candidates are drawn from: selectable or valid, as for "
                  "`foothold expert`");
   app.add_option("--heading-range", o->heading_range,
-                 "body headings are uniform in [MIN, MAX) [deg] (default -180,180)");
+                 "body headings are uniform in [MIN, MAX) [deg]");
   app.add_option("--robot", o->robot,
                  "robot model file (.json, .yaml, .yml); default: the paper's robot");
   app.add_option("--web-dir", o->web_dir,

@@ -78,7 +78,7 @@ std::function<int()> SetupMap(CLI::App& app) {
   auto o = std::make_shared<MapCommandOptions>();
   app.add_option("CLOUD", o->cloud, "point cloud file: .pcd, .ply, .xyz, .txt or .csv")->required();
   app.add_option("-o,--output", o->output, "map file to write (docs/MAP_FORMAT.md)")->required();
-  app.add_option("--resolution", o->resolution, "cell side R [m] (default 0.01, as Table 6)");
+  app.add_option("--resolution", o->resolution, "cell side R [m] (Table 6)");
   app.add_option("--origin", o->origin,
                  "grid origin X,Y [m] (default: the cloud's min x, y, Eq. 7); points below it "
                  "are dropped as outside");

@@ -78,16 +78,15 @@ std::function<int()> SetupScan(CLI::App& app) {
                  "parallel passes along +x (default: enough to cover the scene's width)")
       ->check(IntRange(1, kMaxScanRays / TofCameraParams{}.pixel_count()))
       ->default_str("auto");
-  AddSeedOption(app, o->seed, "seed of the sensor noise (default 1)");
-  AddSeedOption(app, o->scene_seed, "seed of the steps and rough scenes (default 7)",
-                "--scene-seed");
+  AddSeedOption(app, o->seed, "seed of the sensor noise");
+  AddSeedOption(app, o->scene_seed, "seed of the steps and rough scenes", "--scene-seed");
   app.add_option("--noise", o->noise,
-                 "comma list of noise models: none, range, mixed, dropout, all (default all)");
+                 "comma list of noise models: none, range, mixed, dropout, all");
   app.add_option("--step-x", o->step_x, "x of the step's centre [m] (scene step; default 2.0)");
   app.add_option("--pose-sigma", o->pose_sigma_m,
-                 "per-frame registration error, translation sigma per axis [m] (default 0)");
+                 "per-frame registration error, translation sigma per axis [m]");
   app.add_option("--pose-sigma-deg", o->pose_sigma_deg,
-                 "per-frame registration error, rotation sigma per axis [deg] (default 0)");
+                 "per-frame registration error, rotation sigma per axis [deg]");
   app.add_flag("--ascii", o->ascii, "write ASCII PCD/PLY instead of binary");
   app.add_flag("--json", o->json, "print one JSON object");
   AddQuietFlag(app, o->quiet);

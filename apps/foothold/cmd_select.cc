@@ -60,7 +60,7 @@ std::function<int()> SetupSelect(CLI::App& app) {
                "(docs/LEG_CHECK.md)");
   auto* stance = app.add_option("--stance-travel", args->checked.stance_travel_m,
                                 "--check-legs: body travel along the heading over the stance [m] "
-                                "(default 0.20, the walk's stride)");
+                                "(the walk's stride)");
   app.add_option("--robot", args->robot, "robot model file (JSON or YAML); default the paper's");
   app.add_option("--png", args->png,
                  "write a cost-map figure (like Fig. 11b) to this PNG file (default: none)");

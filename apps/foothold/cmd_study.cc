@@ -81,7 +81,7 @@ std::function<int()> SetupStudy(CLI::App& app) {
   auto args = std::make_shared<StudyArgs>();
   app.add_option("MAP", args->map_path, "elevation map of the training terrain")->required();
   app.add_option("--out", args->out, "folder for the plots and the JSON")->capture_default_str();
-  AddSeedOption(app, args->seed, "seed of the poses, candidates and noise (default 7)");
+  AddSeedOption(app, args->seed, "seed of the poses, candidates and noise");
   app.add_option("--test-groups", args->test_groups, "clean held-out groups per leg")
       ->capture_default_str()
       ->check(IntRange(10, kMaxStudyGroupsPerLeg));

@@ -94,18 +94,17 @@ std::function<int()> SetupTrain(CLI::App& app) {
   auto o = std::make_shared<TrainOptions>();
   app.add_option("LABELS", o->labels, "label groups, JSON Lines (docs/LEARNING.md)")->required();
   app.add_option("-o,--output", o->output, "weights file to write (JSON)")->required();
-  app.add_option("--folds", o->folds, "K of K-fold cross-validation over groups (default 5)")
+  app.add_option("--folds", o->folds, "K of K-fold cross-validation over groups")
       ->check(IntRange(2, std::numeric_limits<int>::max()));
   app.add_option("--legs", o->legs,
                  "legs to train, e.g. LF,RB (default all four; a subset needs --base)");
   app.add_option("--base", o->base,
                  "weights for the legs not trained: a weights file, 'paper' or 'default'");
-  AddSeedOption(app, o->seed, "seed of the fold shuffle (default 1)");
+  AddSeedOption(app, o->seed, "seed of the fold shuffle");
   app.add_option("--c-grid", o->c_grid,
                  "comma-separated C values to cross-validate, each in [1e-6, 1e4], at most 20 "
                  "(default 1e-3,...,1e3 by decades)");
-  app.add_option("--min-groups", o->min_groups,
-                 "fewest groups a leg may be trained on (default 10)")
+  app.add_option("--min-groups", o->min_groups, "fewest groups a leg may be trained on")
       ->check(IntRange(1, std::numeric_limits<int>::max()));
   app.add_option("--source", o->source,
                  "how the labels were made, for the weights file's \"source\" field "

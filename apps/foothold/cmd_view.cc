@@ -261,10 +261,10 @@ std::function<int()> SetupView(CLI::App& app) {
   app.add_option("MAP", o->map, "map file written by `foothold map` (docs/MAP_FORMAT.md)")
       ->required();
   app.add_option("--png", o->png, "PNG file to write")->required();
-  app.add_option("--layer", o->layer, "what to draw: " + LayerNames() + " (default elevation)");
+  app.add_option("--layer", o->layer, "what to draw: " + LayerNames());
   app.add_option("--radius", o->radius,
                  "PCA radius [m] of normal, curvature, slope, concavity, disk_points: 0.02 "
-                 "(default) or 0.05 (Section 4.2)");
+                 "or 0.05 (Section 4.2)");
   app.add_option("--zoom", o->zoom,
                  "draw only X0,Y0,X1,Y1 [m] (widened to whole cells); default: the whole map");
   app.add_flag("--json", o->json, "print one JSON object on what was drawn");

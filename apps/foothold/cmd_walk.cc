@@ -142,22 +142,22 @@ std::function<int()> SetupWalk(CLI::App& app) {
          "--strategy", o->strategy,
          "static, line, rect, rect+check, a comma list of them (run on the same steps), or all")
       ->required();
-  app.add_option("--trials", o->trials, "trials per strategy, 1 to 100000 (default 100)")
+  app.add_option("--trials", o->trials, "trials per strategy, 1 to 100000")
       ->check(IntRange(1, kMaxWalkTrials));
-  AddSeedOption(app, o->seed, "seed of the step placements and sensor noise (default 1)");
+  AddSeedOption(app, o->seed, "seed of the step placements and sensor noise");
   CLI::Option* weights_option = app.add_option(
       "--weights", o->weights,
-      "cost weights: a weights file, 'paper' (Table 4) or 'default' (default); checked even "
+      "cost weights: a weights file, 'paper' (Table 4) or 'default' (shipped); checked even "
       "when no strategy uses them");
   app.add_option(
       "--out", o->out,
       "folder for trials.json and the figures (Figs. 14-16); default: none, nothing written");
   app.add_option("--map", o->map,
-                 "map the robot plans on: camera (its own TOF camera, default), prior (one scan "
+                 "map the robot plans on: camera (its own TOF camera), prior (one scan "
                  "before the walk) or exact (the terrain sampled; for debugging)");
   app.add_option("--noise", o->noise,
-                 "camera noise: comma list of none, range, mixed, dropout, all (default all)");
-  app.add_option("--threads", o->threads, "worker threads, 0 to 256 (default 0: one per core)")
+                 "camera noise: comma list of none, range, mixed, dropout, all");
+  app.add_option("--threads", o->threads, "worker threads, 0 to 256 (0: one per core)")
       ->check(IntRange(0, kMaxWalkThreads));
   app.add_option("--robot", o->robot,
                  "robot model file (.json, .yaml, .yml); default: the paper's robot");
