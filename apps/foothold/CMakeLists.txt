@@ -1,14 +1,20 @@
 # One program, build/foothold; each subcommand is a cmd_<name>.cc registering itself.
 file(GLOB FOOTHOLD_CMD_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cc")
-# Subcommands of optional parts are left out when the part is not built.
-foreach(optional IN ITEMS label:label)
-  string(REPLACE ":" ";" pair "${optional}")
-  list(GET pair 0 area)
-  list(GET pair 1 cmd)
+# Subcommands of optional parts are left out when the part is not built (area:command:option);
+# the program names the option that builds a left-out one when it is asked for.
+set(FOOTHOLD_LEFT_OUT_COMMANDS "")
+foreach(optional IN ITEMS label:label:FOOTHOLD_WITH_LABEL sim:scan:FOOTHOLD_WITH_SIM
+                          walk:walk:FOOTHOLD_WITH_SIM sim:demo:FOOTHOLD_WITH_SIM)
+  string(REPLACE ":" ";" triple "${optional}")
+  list(GET triple 0 area)
+  list(GET triple 1 cmd)
+  list(GET triple 2 option)
   if(NOT TARGET foothold::${area})
     list(REMOVE_ITEM FOOTHOLD_CMD_SOURCES "${CMAKE_CURRENT_SOURCE_DIR}/cmd_${cmd}.cc")
+    list(APPEND FOOTHOLD_LEFT_OUT_COMMANDS "${cmd}:${option}")
   endif()
 endforeach()
+string(REPLACE ";" "," FOOTHOLD_LEFT_OUT_COMMANDS "${FOOTHOLD_LEFT_OUT_COMMANDS}")
 add_executable(foothold main.cc selection_output.cc progress_bar.cc ${FOOTHOLD_CMD_SOURCES})
 set_target_properties(foothold PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")
 set(FOOTHOLD_CLI_LIBS foothold::core)
@@ -19,6 +25,8 @@ foreach(area robot io terrain map features cost select report learn expert sim w
 endforeach()
 target_link_libraries(foothold PRIVATE ${FOOTHOLD_CLI_LIBS} CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_include_directories(foothold PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(foothold PRIVATE
+  FOOTHOLD_LEFT_OUT_COMMANDS="${FOOTHOLD_LEFT_OUT_COMMANDS}")
 foothold_warnings(foothold)
 install(TARGETS foothold RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 

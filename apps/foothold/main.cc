@@ -1,4 +1,5 @@
 // foothold: the command-line front end. Each subcommand is in its own cmd_<name>.cc.
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <exception>
@@ -115,6 +116,21 @@ std::string SubcommandList() {
   return names;
 }
 
+// The CMake option that builds `name` when this build left that subcommand out (its optional part
+// is off; FOOTHOLD_LEFT_OUT_COMMANDS, "scan:FOOTHOLD_WITH_SIM,..."), else empty.
+std::string LeftOutBy(const std::string& name) {
+  const std::string list = FOOTHOLD_LEFT_OUT_COMMANDS;
+  std::size_t start = 0;
+  while (start < list.size()) {
+    const std::size_t end = std::min(list.find(',', start), list.size());
+    const std::string item = list.substr(start, end - start);
+    const std::size_t colon = item.find(':');
+    if (item.substr(0, colon) == name) return item.substr(colon + 1);
+    start = end + 1;
+  }
+  return {};
+}
+
 bool IsSubcommand(const std::string& name) {
   for (const auto& command : foothold::cli::RegisteredCommands()) {
     if (command.name == name) return true;
@@ -153,6 +169,12 @@ int main(int argc, char** argv) {
     sub->callback([&action, run] { action = run; });
   }
   if (argc > 1 && argv[1][0] != '-' && !IsSubcommand(argv[1])) {
+    if (const std::string option = LeftOutBy(argv[1]); !option.empty()) {
+      const std::string message = std::string("'") + argv[1] +
+                                  "' is left out of this build of foothold (configured with -D" +
+                                  option + "=OFF); configure with -D" + option + "=ON to build it";
+      return Fail(message.c_str(), 2);
+    }
     const std::string message = std::string("'") + argv[1] +
                                 "' is not a subcommand; the subcommands are " + SubcommandList() +
                                 " (foothold --help)";

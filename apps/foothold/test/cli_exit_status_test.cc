@@ -95,6 +95,12 @@ bool HaveLabelCommand() {
   return have;
 }
 
+// scan, walk and demo are built with the simulation part (FOOTHOLD_WITH_SIM).
+bool HaveSimCommands() {
+  static const bool have = RunCli("walk --help").status == 0;
+  return have;
+}
+
 struct Case {
   std::string args;    // after `foothold`
   std::string needle;  // the option (exit 2) or file (exit 1) the message must name
@@ -123,18 +129,6 @@ TEST(CliExitStatus, BadOptionValuesExitWith2AndNameTheOption) {
   std::vector<Case> cases = {
       {"nosuch", "'nosuch' is not a subcommand"},
       {"", "a subcommand is required"},
-      {"scan --scene flat -o " + pcd + " --frames 2000000000", "--frames"},
-      {"scan --scene flat -o " + pcd + " --frames 0", "--frames"},
-      {"scan --scene flat -o " + pcd + " --lanes 600", "--lanes"},
-      {"scan --scene flat -o " + pcd + " --seed -1", "--seed"},
-      {"scan --scene flat -o " + pcd + " --scene-seed 1.5", "--scene-seed"},
-      {"scan --scene flat -o " + pcd + " --pose-sigma nan", "--pose-sigma"},
-      {"scan --scene flat -o " + pcd + " --pose-sigma-deg 1e400", "--pose-sigma-deg"},
-      {"scan --scene flat -o " + pcd + " --noise speckle", "--noise"},
-      {"scan --scene moon -o " + pcd, "--scene"},
-      {"scan --scene flat -o " + Quote(out + ".txt"), "-o"},
-      {"scan --scene flat -o " + pcd + " --frobnicate", "--frobnicate"},
-      {"scan -o " + pcd, "--scene"},
       {train + " --c-grid 1e8", "--c-grid"},
       {train + " --c-grid 0", "--c-grid"},
       {train + " --c-grid 1,inf", "--c-grid"},
@@ -154,18 +148,35 @@ TEST(CliExitStatus, BadOptionValuesExitWith2AndNameTheOption) {
       {expert + " --groups 10 --pool nowhere", "--pool"},
       {expert + " --groups 10 --heading-range 10,-10", "--heading-range"},
       {expert + " --groups 10 --seed 18446744073709551616", "--seed"},
-      {"walk --strategy sprint --trials 1", "--strategy"},
-      {"walk --strategy rect --trials 0", "--trials"},
-      {"walk --strategy rect --trials 1 --threads -1", "--threads"},
-      {"walk --strategy static --trials 1 --seed -5", "--seed"},
-      {"walk --strategy static --trials 1 --map lidar", "--map"},
-      {"demo --out " + Quote(out) + " --groups 5", "--groups"},
-      {"demo --out " + Quote(out) + " --seed -1", "--seed"},
       {"fk --leg XX --joints 0,0,0", "--leg"},
       {"fk --leg LF --joints 0,nan,0", "--joints"},
       {"ik --leg LF --foot 1e999,0,0", "--foot"},
       {"footholds --center 0,0 --heading 0 --resolution -1", "--resolution"},
   };
+  if (HaveSimCommands()) {
+    const std::vector<Case> sim = {
+        {"scan --scene flat -o " + pcd + " --frames 2000000000", "--frames"},
+        {"scan --scene flat -o " + pcd + " --frames 0", "--frames"},
+        {"scan --scene flat -o " + pcd + " --lanes 600", "--lanes"},
+        {"scan --scene flat -o " + pcd + " --seed -1", "--seed"},
+        {"scan --scene flat -o " + pcd + " --scene-seed 1.5", "--scene-seed"},
+        {"scan --scene flat -o " + pcd + " --pose-sigma nan", "--pose-sigma"},
+        {"scan --scene flat -o " + pcd + " --pose-sigma-deg 1e400", "--pose-sigma-deg"},
+        {"scan --scene flat -o " + pcd + " --noise speckle", "--noise"},
+        {"scan --scene moon -o " + pcd, "--scene"},
+        {"scan --scene flat -o " + Quote(out + ".txt"), "-o"},
+        {"scan --scene flat -o " + pcd + " --frobnicate", "--frobnicate"},
+        {"scan -o " + pcd, "--scene"},
+        {"walk --strategy sprint --trials 1", "--strategy"},
+        {"walk --strategy rect --trials 0", "--trials"},
+        {"walk --strategy rect --trials 1 --threads -1", "--threads"},
+        {"walk --strategy static --trials 1 --seed -5", "--seed"},
+        {"walk --strategy static --trials 1 --map lidar", "--map"},
+        {"demo --out " + Quote(out) + " --groups 5", "--groups"},
+        {"demo --out " + Quote(out) + " --seed -1", "--seed"},
+    };
+    cases.insert(cases.end(), sim.begin(), sim.end());
+  }
   if (HaveLabelCommand()) {
     const std::string label = "label " + Quote(in.map) + o;
     cases.push_back({label + " --port 70000", "--port"});
@@ -183,7 +194,7 @@ TEST(CliExitStatus, BadInputFilesExitWith1AndNameTheFile) {
   const std::string missing = ScratchPath("missing/file");
   const std::string fifo = ScratchPath("a_fifo");
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
-  const std::vector<Case> cases = {
+  std::vector<Case> cases = {
       {"train " + Quote(missing + ".jsonl") + o, missing + ".jsonl"},
       {"train " + Quote(in.labels_bad) + o, in.labels_bad},
       {"train " + Quote(in.labels_empty) + o, in.labels_empty},
@@ -193,12 +204,15 @@ TEST(CliExitStatus, BadInputFilesExitWith1AndNameTheFile) {
       {"expert " + Quote(missing + ".map") + " --groups 10" + o, missing + ".map"},
       {"expert " + Quote(in.map_bad) + " --groups 10" + o, in.map_bad},
       {"study " + Quote(in.map_bad) + " --out " + Quote(out), in.map_bad},
-      {"walk --strategy static --trials 1 --weights " + Quote(missing + ".json"),
-       missing + ".json"},
-      {"walk --strategy static --trials 1 --robot " + Quote(missing + ".yaml"), missing + ".yaml"},
       {"fk --leg LF --joints 0,0,0 --robot " + Quote(in.robot_bad), in.robot_bad},
       {"train " + Quote(in.labels) + " -o " + Quote(fifo), "is not a regular file"},
   };
+  if (HaveSimCommands()) {
+    cases.push_back({"walk --strategy static --trials 1 --weights " + Quote(missing + ".json"),
+                     missing + ".json"});
+    cases.push_back({"walk --strategy static --trials 1 --robot " + Quote(missing + ".yaml"),
+                     missing + ".yaml"});
+  }
   ExpectAll(cases, 1, out);
   struct stat st {};
   ASSERT_EQ(::lstat(fifo.c_str(), &st), 0);
@@ -233,6 +247,7 @@ TEST(CliExitStatus, AnOutputThatIsAnInputIsRefused) {
   EXPECT_EQ(ReadText(map), map_before);
   EXPECT_TRUE(fs::is_symlink(link));
 
+  if (!HaveSimCommands()) return;
   // walk --out: a figure or trials.json that would overwrite --weights.
   const std::string folder = ScratchPath("walk_out");
   fs::create_directories(folder);
@@ -247,14 +262,16 @@ TEST(CliExitStatus, AnOutputThatIsAnInputIsRefused) {
 }
 
 TEST(CliExitStatus, SeedRangeIsInTheHelp) {
-  for (const char* command : {"scan", "train", "study", "expert", "walk", "demo"}) {
-    const CliRun r = RunCli(std::string(command) + " --help");
+  std::vector<std::string> commands = {"train", "study", "expert"};
+  if (HaveSimCommands()) commands.insert(commands.end(), {"scan", "walk", "demo"});
+  for (const std::string& command : commands) {
+    const CliRun r = RunCli(command + " --help");
     EXPECT_EQ(r.status, 0) << command;
     EXPECT_NE(r.out.find("0 to 18446744073709551615"), std::string::npos) << command << r.out;
   }
   // The largest seed is accepted (the command goes on to its next check).
-  const CliRun max = RunCli("walk --strategy sprint --seed 18446744073709551615");
-  EXPECT_NE(max.err.find("--strategy"), std::string::npos) << max.err;
+  const CliRun max = RunCli("expert no_such.map --groups 0 -o x.jsonl --seed 18446744073709551615");
+  EXPECT_NE(max.err.find("--groups"), std::string::npos) << max.err;
 }
 
 TEST(CliExitStatus, UnknownSubcommandListsTheSubcommands) {
@@ -265,6 +282,26 @@ TEST(CliExitStatus, UnknownSubcommandListsTheSubcommands) {
       << r.err;
   EXPECT_NE(r.err.find("train"), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find("A subcommand is required"), std::string::npos) << r.err;
+}
+
+// A subcommand this build leaves out (its part configured off) names the option that builds it.
+TEST(CliExitStatus, LeftOutSubcommandNamesTheOptionThatBuildsIt) {
+  std::vector<std::pair<std::string, std::string>> left_out;
+  if (!HaveSimCommands()) {
+    for (const char* sub : {"scan", "walk", "demo"})
+      left_out.emplace_back(sub, "FOOTHOLD_WITH_SIM");
+  }
+  if (!HaveLabelCommand()) left_out.emplace_back("label", "FOOTHOLD_WITH_LABEL");
+  if (left_out.empty()) GTEST_SKIP() << "every optional part is built";
+  for (const auto& [sub, option] : left_out) {
+    const CliRun r = RunCli(sub + " --trials 3");
+    EXPECT_EQ(r.status, 2) << sub;
+    EXPECT_NE(r.err.find("foothold: error: '" + sub + "' is left out of this build of foothold " +
+                         "(configured with -D" + option + "=OFF); configure with -D" + option +
+                         "=ON to build it"),
+              std::string::npos)
+        << r.err;
+  }
 }
 
 TEST(CliExitStatus, HugeNumbersPrintEveryDigit) {

@@ -7,6 +7,7 @@
 #endif
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <map>
 #include <regex>
@@ -116,6 +117,7 @@ TEST(CliHelp, SelectShowsDefaultsAndUnits) {
 // A default outside the option's own range ("from 1 to 1000=0") reads as a contradiction: scan's
 // computed frame and lane counts show "auto".
 TEST(CliHelp, ComputedDefaultsReadAuto) {
+  if (RunCli("scan --help").status != 0) GTEST_SKIP() << "scan is not built (FOOTHOLD_WITH_SIM)";
   const auto lines = OptionLines(RunCli("scan --help").out);
   for (const char* name : {"--frames", "--lanes"}) {
     EXPECT_NE(TypePart(lines.at(name)).find("=auto"), std::string::npos) << lines.at(name);
@@ -168,14 +170,20 @@ TEST(CliHelp, ExpertSaysGroupsArePerLegAndExplainsConflicts) {
 
 // docs/ROBOT.md names exactly the subcommands whose --help lists --robot.
 TEST(CliHelp, RobotDocListsTheSubcommandsTakingRobot) {
-  std::string taking;
-  for (const std::string& sub : Subcommands()) {
+  std::string taking, expected;
+  const std::vector<std::string> built = Subcommands();
+  for (const std::string& sub : built) {
     if (OptionLines(RunCli(sub + " --help").out).count("--robot") == 1) {
       taking += (taking.empty() ? "`" : "`, `") + sub;
     }
   }
-  EXPECT_EQ(taking,
-            "`fk`, `ik`, `footholds`, `probe`, `expert`, `select`, `study`, `label`, `walk");
+  // The nine, less those this build leaves out (label, walk with their parts off).
+  for (const char* sub :
+       {"fk", "ik", "footholds", "probe", "expert", "select", "study", "label", "walk"}) {
+    if (std::find(built.begin(), built.end(), sub) == built.end()) continue;
+    expected += (expected.empty() ? "`" : "`, `") + std::string(sub);
+  }
+  EXPECT_EQ(taking, expected);
   std::ifstream in(std::string(FOOTHOLD_SOURCE_DIR) + "/docs/ROBOT.md");
   std::stringstream doc;
   doc << in.rdbuf();
