@@ -1,15 +1,21 @@
 # One program, build/foothold; each subcommand is a cmd_<name>.cc registering itself.
 file(GLOB FOOTHOLD_CMD_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cc")
-# Subcommands of optional parts are left out when the part is not built.
-foreach(optional IN ITEMS label:label)
-  string(REPLACE ":" ";" pair "${optional}")
-  list(GET pair 0 area)
-  list(GET pair 1 cmd)
+# Subcommands of optional parts are left out when the part is not built (area:command:option);
+# the program names the option that builds a left-out one when it is asked for.
+set(FOOTHOLD_LEFT_OUT_COMMANDS "")
+foreach(optional IN ITEMS label:label:FOOTHOLD_WITH_LABEL sim:scan:FOOTHOLD_WITH_SIM
+                          walk:walk:FOOTHOLD_WITH_SIM sim:demo:FOOTHOLD_WITH_SIM)
+  string(REPLACE ":" ";" triple "${optional}")
+  list(GET triple 0 area)
+  list(GET triple 1 cmd)
+  list(GET triple 2 option)
   if(NOT TARGET foothold::${area})
     list(REMOVE_ITEM FOOTHOLD_CMD_SOURCES "${CMAKE_CURRENT_SOURCE_DIR}/cmd_${cmd}.cc")
+    list(APPEND FOOTHOLD_LEFT_OUT_COMMANDS "${cmd}:${option}")
   endif()
 endforeach()
-add_executable(foothold main.cc selection_output.cc ${FOOTHOLD_CMD_SOURCES})
+string(REPLACE ";" "," FOOTHOLD_LEFT_OUT_COMMANDS "${FOOTHOLD_LEFT_OUT_COMMANDS}")
+add_executable(foothold main.cc selection_output.cc progress_bar.cc ${FOOTHOLD_CMD_SOURCES})
 set_target_properties(foothold PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")
 set(FOOTHOLD_CLI_LIBS foothold::core)
 foreach(area robot io terrain map features cost select report learn expert sim walk label)
@@ -19,6 +25,8 @@ foreach(area robot io terrain map features cost select report learn expert sim w
 endforeach()
 target_link_libraries(foothold PRIVATE ${FOOTHOLD_CLI_LIBS} CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_include_directories(foothold PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(foothold PRIVATE
+  FOOTHOLD_LEFT_OUT_COMMANDS="${FOOTHOLD_LEFT_OUT_COMMANDS}")
 foothold_warnings(foothold)
 install(TARGETS foothold RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
@@ -34,3 +42,15 @@ foothold_add_test(cli_exit_status_test SOURCES test/cli_exit_status_test.cc
   DEPS foothold::learn foothold::map foothold::terrain)
 foothold_add_test(cli_help_test SOURCES test/cli_help_test.cc
   DEPS foothold::map foothold::terrain)
+# The progress bar: its unit test links the bar's source; the CLI test runs the long commands
+# (those of the simulation part only when it is built).
+foothold_add_test(progress_bar_test SOURCES test/progress_bar_test.cc progress_bar.cc
+  DEPS foothold::core CLI11::CLI11)
+if(TARGET progress_bar_test)
+  target_include_directories(progress_bar_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+endif()
+foothold_add_test(progress_cli_test SOURCES test/progress_cli_test.cc
+  DEPS foothold::map foothold::terrain nlohmann_json::nlohmann_json)
+if(TARGET progress_cli_test AND TARGET foothold::sim)
+  target_compile_definitions(progress_cli_test PRIVATE FOOTHOLD_TEST_SIM_COMMANDS=1)
+endif()

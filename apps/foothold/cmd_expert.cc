@@ -16,6 +16,7 @@
 #include "foothold/learn/label_group.h"
 #include "foothold/map/map_io.h"
 #include "foothold/robot/robot_model.h"
+#include "progress_bar.h"
 
 namespace foothold::cli {
 namespace {
@@ -29,6 +30,7 @@ struct ExpertCommandOptions {
   std::string heading_range{"-180,180"};
   std::string triangle{"next_swing"};
   bool json = false;
+  bool quiet = false;
 };
 
 // The CLI's limit on --groups: 1,000 times the 1,000 groups per leg of Section 5.2.
@@ -68,20 +70,21 @@ std::function<int()> SetupExpert(CLI::App& app) {
       ->required();
   app.add_option("-o,--output", o->output, "label file to write (JSON Lines, DESIGN.md 5)")
       ->required();
-  AddSeedOption(app, o->seed, "seed of the pose/candidate sampler (default 1)");
+  AddSeedOption(app, o->seed, "seed of the pose/candidate sampler");
   app.add_option("--noise", o->noise,
                  "probability P of swapping each adjacent pair of the expert's order, to model "
-                 "an inconsistent human (default 0)");
+                 "an inconsistent human");
   app.add_option("--pool", o->pool,
                  "cells candidates are drawn from: selectable (valid, curvature <= 0.16, "
-                 "reachable; default) or valid (all 11 features valid)");
+                 "reachable) or valid (all 11 features valid)");
   app.add_option("--heading-range", o->heading_range,
-                 "body headings are uniform in [MIN, MAX) [deg] (default -180,180)");
+                 "body headings are uniform in [MIN, MAX) [deg]");
   app.add_option("--triangle", o->triangle,
-                 "support triangle of rule 8: next_swing (default) or smallest_of_three");
+                 "support triangle of rule 8: next_swing or smallest_of_three");
   app.add_option("--robot", o->robot,
                  "robot model file (.json, .yaml, .yml); default: the paper's robot");
   app.add_flag("--json", o->json, "print one JSON object");
+  AddQuietFlag(app, o->quiet);
   app.footer(
       "Each group is ordered by the rules of Section 5.1 in their priority: shallow pit, slope, "
       "leg-terrain collision, edge, slide vs stick, then distance to, position in front of the "
@@ -90,12 +93,14 @@ std::function<int()> SetupExpert(CLI::App& app) {
       "See docs/EXPERT.md. Nothing is written when an error occurs.");
   return [o]() {
     const auto start = std::chrono::steady_clock::now();
-    const ExpertLabelingOptions options = ParseOptions(*o);
+    ExpertLabelingOptions options = ParseOptions(*o);
     RequireDistinctPaths(o->output, "-o", o->map, "MAP");
     if (!o->robot.empty()) RequireDistinctPaths(o->output, "-o", o->robot, "--robot");
     const RobotModel model = RobotFromOption(o->robot);
     const ElevationMap map = LoadElevationMap(o->map);
     ExpertLabelingResult result;
+    ProgressBar bar(o->quiet);
+    options.groups.progress = bar.Callback();
     try {
       result = RunSyntheticExpert(model, map, options);
     } catch (const InputError& e) {

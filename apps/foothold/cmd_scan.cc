@@ -16,6 +16,7 @@
 #include "foothold/sim/tof_scan.h"
 #include "foothold/sim/world.h"
 #include "foothold/terrain/terrain.h"
+#include "progress_bar.h"
 
 namespace foothold::cli {
 namespace {
@@ -33,6 +34,7 @@ struct ScanCommandOptions {
   std::string pose_sigma_deg{"0"};
   bool ascii{false};
   bool json{false};
+  bool quiet{false};
 };
 
 std::unique_ptr<Terrain> MakeScene(const ScanCommandOptions& o) {
@@ -76,18 +78,18 @@ std::function<int()> SetupScan(CLI::App& app) {
                  "parallel passes along +x (default: enough to cover the scene's width)")
       ->check(IntRange(1, kMaxScanRays / TofCameraParams{}.pixel_count()))
       ->default_str("auto");
-  AddSeedOption(app, o->seed, "seed of the sensor noise (default 1)");
-  AddSeedOption(app, o->scene_seed, "seed of the steps and rough scenes (default 7)",
-                "--scene-seed");
+  AddSeedOption(app, o->seed, "seed of the sensor noise");
+  AddSeedOption(app, o->scene_seed, "seed of the steps and rough scenes", "--scene-seed");
   app.add_option("--noise", o->noise,
-                 "comma list of noise models: none, range, mixed, dropout, all (default all)");
+                 "comma list of noise models: none, range, mixed, dropout, all");
   app.add_option("--step-x", o->step_x, "x of the step's centre [m] (scene step; default 2.0)");
   app.add_option("--pose-sigma", o->pose_sigma_m,
-                 "per-frame registration error, translation sigma per axis [m] (default 0)");
+                 "per-frame registration error, translation sigma per axis [m]");
   app.add_option("--pose-sigma-deg", o->pose_sigma_deg,
-                 "per-frame registration error, rotation sigma per axis [deg] (default 0)");
+                 "per-frame registration error, rotation sigma per axis [deg]");
   app.add_flag("--ascii", o->ascii, "write ASCII PCD/PLY instead of binary");
   app.add_flag("--json", o->json, "print one JSON object");
+  AddQuietFlag(app, o->quiet);
   app.footer(
       "The camera is a SwissRanger SR4000 (176 x 144 pixels, 43.6 x 34.6 deg, 0.1-5 m) at the "
       "front of the trunk, pitched 33 deg down; the trunk moves along +x at 0.62 m in parallel "
@@ -114,6 +116,8 @@ std::function<int()> SetupScan(CLI::App& app) {
         static_cast<double>(frame_count) * lane_count, options.camera.pixel_count(),
         "--frames " + std::to_string(frame_count) + " x --lanes " + std::to_string(lane_count));
     const auto path = DefaultScanPath(*terrain, robot, options.camera, frame_count, lane_count);
+    ProgressBar bar(o->quiet);
+    options.progress = bar.Callback();
     const TofScanResult scan = ScanWithTof(world, path, options);
     if (scan.cloud.empty()) {
       throw InputError("--scene " + o->scene + ": the scan measured no point; nothing written");

@@ -19,6 +19,7 @@
 #include "foothold/cost/cost_weights.h"
 #include "foothold/walk/experiment.h"
 #include "foothold/walk/walk_figures.h"
+#include "progress_bar.h"
 
 namespace foothold::cli {
 namespace {
@@ -36,6 +37,7 @@ struct WalkCommandOptions {
   std::string robot;
   int threads{0};
   bool json{false};
+  bool quiet{false};
 };
 
 // Limits of --trials and --threads: 1,000 times the 100 trials per strategy of Section 6.2, and
@@ -72,24 +74,6 @@ std::string Percent(double x, int digits = 1) {
   out << std::fixed << std::setprecision(digits) << 100.0 * x << " %";
   return out.str();
 }
-
-// A progress bar on stderr: "walk [#########...........]  45/400".
-class ProgressBar {
- public:
-  explicit ProgressBar(int total) : total_(total) { Draw(0); }
-  void Draw(int done) {
-    constexpr int kWidth = 30;
-    const int filled = total_ > 0 ? done * kWidth / total_ : kWidth;
-    std::string bar(static_cast<std::size_t>(filled), '#');
-    bar.resize(kWidth, '.');
-    std::fprintf(stderr, "\rwalk [%s] %d/%d trials", bar.c_str(), done, total_);
-    if (done == total_) std::fprintf(stderr, "\n");
-    std::fflush(stderr);
-  }
-
- private:
-  int total_;
-};
 
 // The trial shown in Figs. 14 and 15: the first successful trial of the best strategy (lowest
 // failure rate, the earlier strategy on a tie); trial 0 of the first strategy when none succeeded.
@@ -158,26 +142,27 @@ std::function<int()> SetupWalk(CLI::App& app) {
          "--strategy", o->strategy,
          "static, line, rect, rect+check, a comma list of them (run on the same steps), or all")
       ->required();
-  app.add_option("--trials", o->trials, "trials per strategy, 1 to 100000 (default 100)")
+  app.add_option("--trials", o->trials, "trials per strategy, 1 to 100000")
       ->check(IntRange(1, kMaxWalkTrials));
-  AddSeedOption(app, o->seed, "seed of the step placements and sensor noise (default 1)");
+  AddSeedOption(app, o->seed, "seed of the step placements and sensor noise");
   CLI::Option* weights_option = app.add_option(
       "--weights", o->weights,
-      "cost weights: a weights file, 'paper' (Table 4) or 'default' (default); checked even "
+      "cost weights: a weights file, 'paper' (Table 4) or 'default' (shipped); checked even "
       "when no strategy uses them");
   app.add_option(
       "--out", o->out,
       "folder for trials.json and the figures (Figs. 14-16); default: none, nothing written");
   app.add_option("--map", o->map,
-                 "map the robot plans on: camera (its own TOF camera, default), prior (one scan "
+                 "map the robot plans on: camera (its own TOF camera), prior (one scan "
                  "before the walk) or exact (the terrain sampled; for debugging)");
   app.add_option("--noise", o->noise,
-                 "camera noise: comma list of none, range, mixed, dropout, all (default all)");
-  app.add_option("--threads", o->threads, "worker threads, 0 to 256 (default 0: one per core)")
+                 "camera noise: comma list of none, range, mixed, dropout, all");
+  app.add_option("--threads", o->threads, "worker threads, 0 to 256 (0: one per core)")
       ->check(IntRange(0, kMaxWalkThreads));
   app.add_option("--robot", o->robot,
                  "robot model file (.json, .yaml, .yml); default: the paper's robot");
   app.add_flag("--json", o->json, "print one JSON object");
+  AddQuietFlag(app, o->quiet);
   app.footer(
       "Each trial places the 30 x 10 cm step at a seeded random distance and yaw ahead of the "
       "robot, which walks a static crawl gait across it. Failures: edge (a stance foot slides or "
@@ -211,12 +196,15 @@ std::function<int()> SetupWalk(CLI::App& app) {
     }
 
     const auto t0 = std::chrono::steady_clock::now();
-    ProgressBar bar(static_cast<int>(e.strategies.size()) * e.trials);
-    const ExperimentResult r = RunExperiment(e, weights, [&bar](int done, int) { bar.Draw(done); });
+    ProgressBar bar(o->quiet);
+    e.progress = bar.Callback();
+    const ExperimentResult r = RunExperiment(e, weights);
     const double wall_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::fprintf(stderr, "walk: %zu strategies x %d trials in %.1f s on %d threads\n",
-                 e.strategies.size(), e.trials, wall_s, r.threads);
+    if (!o->quiet) {
+      std::fprintf(stderr, "walk: %zu strategies x %d trials in %.1f s on %d threads\n",
+                   e.strategies.size(), e.trials, wall_s, r.threads);
+    }
     if (!o->out.empty()) WriteOutputs(*o, e, weights, r, wall_s);
 
     if (o->json) {
