@@ -7,6 +7,7 @@
 #include "foothold/core/file_util.h"    // IWYU pragma: export
 #include "foothold/core/format.h"       // IWYU pragma: export
 #include "foothold/core/geometry.h"     // IWYU pragma: export
+#include "foothold/core/gray_image.h"   // IWYU pragma: export
 #include "foothold/core/json_parse.h"   // IWYU pragma: export
 #include "foothold/core/leg.h"          // IWYU pragma: export
 #include "foothold/core/parse.h"        // IWYU pragma: export

@@ -423,11 +423,20 @@ void Image::SavePng(const std::string& path) const {
   });
 }
 
-Image Image::DecodePng(std::string_view bytes, const std::string& what) {
+namespace {
+
+// stb_image takes the length as an int.
+void RequireDecodableSize(std::string_view bytes, const std::string& what) {
   if (bytes.size() > static_cast<std::size_t>(std::numeric_limits<int>::max())) {
     throw InputError(what + ": " + std::to_string(bytes.size()) +
                      " bytes is too large to decode as a PNG.");
   }
+}
+
+}  // namespace
+
+Image Image::DecodePng(std::string_view bytes, const std::string& what) {
+  RequireDecodableSize(bytes, what);
   internal::DecodedRgb8 decoded = internal::DecodePngRgb8(bytes, kMaxImageSide, kMaxDecodedPixels);
   if (decoded.rgb.empty()) {
     throw InputError(what + " is not a PNG image that can be read (" + decoded.error + ").");
@@ -439,6 +448,51 @@ Image Image::DecodePng(std::string_view bytes, const std::string& what) {
 
 Image Image::LoadPng(const std::string& path) {
   return DecodePng(ReadWholeFile(path, "PNG image"), "PNG image '" + path + "'");
+}
+
+GrayImage DecodeGrayPng(std::string_view bytes, const std::string& what) {
+  RequireDecodableSize(bytes, what);
+  internal::DecodedRgba16 decoded =
+      internal::DecodePngRgba16(bytes, kMaxImageSide, kMaxDecodedPixels);
+  if (decoded.rgba.empty()) {
+    throw InputError(what + " is not a PNG image that can be read (" + decoded.error + ").");
+  }
+  GrayImage image;
+  image.width = decoded.width;
+  image.height = decoded.height;
+  image.bit_depth = decoded.bit_depth;
+  image.values.resize(image.pixel_count());
+  image.transparent.resize(image.pixel_count());
+  for (std::size_t k = 0; k < image.pixel_count(); ++k) {
+    const std::uint16_t* p = decoded.rgba.data() + 4 * k;
+    if (p[0] != p[1] || p[0] != p[2]) {
+      std::ostringstream out;
+      out << what << " is not greyscale: pixel (x " << k % image.width << ", y "
+          << k / image.width << ") has R, G, B = " << p[0] << ", " << p[1] << ", " << p[2]
+          << ", and an elevation image needs R = G = B in every pixel.";
+      throw InputError(out.str());
+    }
+    image.values[k] = p[0];
+    image.transparent[k] = p[3] == 0 ? 1 : 0;
+  }
+  return image;
+}
+
+GrayImage LoadGrayPng(const std::string& path) {
+  return DecodeGrayPng(ReadWholeFile(path, "PNG image"), "PNG image '" + path + "'");
+}
+
+std::string EncodeGrayPng16(const GrayImage& image) {
+  FOOTHOLD_CHECK(image.bit_depth == 16 && image.width > 0 && image.height > 0 &&
+                     image.width <= kMaxImageSide && image.height <= kMaxImageSide &&
+                     image.values.size() == image.pixel_count(),
+                 "cannot encode a " << image.width << " x " << image.height << " image of "
+                                    << image.bit_depth << " bits with " << image.values.size()
+                                    << " values as a 16-bit PNG");
+  std::string png = internal::EncodePngGray16(image.width, image.height, image.values.data());
+  FOOTHOLD_CHECK(!png.empty(), "16-bit PNG encoding of a " << image.width << " x "
+                                                           << image.height << " image failed");
+  return png;
 }
 
 }  // namespace foothold

@@ -16,6 +16,8 @@
 #include <string_view>
 #include <vector>
 
+#include "foothold/core/gray_image.h"
+
 namespace foothold {
 
 /// An 8-bit sRGB colour.
@@ -170,8 +172,9 @@ class Image {
   /// Writes the image as PNG to `path` atomically (no partial file); throws InputError naming
   /// `path` when it cannot be written.
   void SavePng(const std::string& path) const;
-  /// Decodes PNG bytes (grey, grey-alpha, RGB or RGBA, 8 bit; alpha is dropped). Throws
-  /// InputError naming `what` when the bytes are not such a PNG or exceed 32768 px a side.
+  /// Decodes PNG bytes (grey, grey-alpha, RGB or RGBA, 8 bit; alpha is dropped; a 16-bit file is
+  /// reduced to 8 bits). Throws InputError naming `what` when the bytes are not such a PNG or
+  /// exceed 32768 px a side or 2^26 pixels. DecodeGrayPng keeps 16 bits.
   static Image DecodePng(std::string_view bytes, const std::string& what);
   /// Reads and decodes the PNG file `path`; throws InputError naming `path` when it cannot be
   /// read or is not a PNG DecodePng accepts.
@@ -190,5 +193,22 @@ class Image {
   int height_{0};
   std::vector<std::uint8_t> data_;
 };
+
+/// Decodes a greyscale PNG at its full precision: 8 or 16-bit grey, grey + alpha, and RGB or RGBA
+/// whose R = G = B in every pixel (1, 2 and 4-bit grey and a palette of greys are read as 8 bit);
+/// a pixel with alpha 0 is marked transparent. The same limits as Image::DecodePng (32768 px a
+/// side, 2^26 pixels) are checked before the pixels are allocated.
+/// @throws InputError naming `what` when the bytes are not a PNG that can be read, or naming the
+///   first pixel (x, y) whose R, G and B differ, with its values.
+GrayImage DecodeGrayPng(std::string_view bytes, const std::string& what);
+
+/// Reads and decodes the PNG file `path` with DecodeGrayPng; throws InputError naming `path` when
+/// it cannot be read or is not a grey PNG.
+GrayImage LoadGrayPng(const std::string& path);
+
+/// Encodes `image` as a 16-bit greyscale PNG (its values as they are; transparency is not
+/// written). Precondition (checked): bit_depth 16 and values sized width x height, both within
+/// 1 .. 32768.
+std::string EncodeGrayPng16(const GrayImage& image);
 
 }  // namespace foothold
