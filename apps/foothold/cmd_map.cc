@@ -1,5 +1,6 @@
-// foothold map: builds the 2.5D elevation map of Section 3.1 (Eq. 6-11) from a point cloud file
-// and saves it in the FOOTHOLDMAP format (docs/MAP_FORMAT.md).
+// foothold map: builds the 2.5D elevation map of Section 3.1 (Eq. 6-11) from a point cloud file,
+// or from a greyscale elevation image (IMAGE.png, docs/RASTER.md), and saves it in the
+// FOOTHOLDMAP format (docs/MAP_FORMAT.md).
 #include <array>
 #include <cstdio>
 #include <iostream>
@@ -10,9 +11,14 @@
 #include "foothold/core/error.h"
 #include "foothold/core/file_util.h"
 #include "foothold/core/parse.h"
+#include "foothold/features/cell_disk.h"
+#include "foothold/features/feature_map.h"
+#include "foothold/features/pca.h"
 #include "foothold/io/point_cloud_io.h"
+#include "foothold/map/elevation_image.h"
 #include "foothold/map/elevation_map.h"
 #include "foothold/map/map_io.h"
+#include "foothold/report/image.h"
 
 namespace foothold::cli {
 namespace {
@@ -21,8 +27,18 @@ struct MapCommandOptions {
   std::string cloud, output;
   std::string resolution{"0.01"};  // Table 6: 1 cm cells
   std::string origin, crop;
+  std::string height_range, empty_value;  // elevation images only
   bool json = false;
+  // Whether the user gave --resolution and --crop (an image needs the one and refuses the other).
+  const CLI::Option* resolution_option = nullptr;
+  const CLI::Option* crop_option = nullptr;
 };
+
+// True when INPUT is an elevation image rather than a point cloud: its name ends in .png, in
+// any case.
+bool IsElevationImage(const std::string& path) {
+  return LowerExtension(path) == ".png";
+}
 
 // ParseMapOptions without the conversion of InputError.
 MapOptions ParseMapOptionValues(const MapCommandOptions& o) {
@@ -68,87 +84,238 @@ void RequireOriginMapsPoints(const MapCommandOptions& o, const MapOptions& optio
   }
 }
 
+// The options of an elevation image as ElevationImageOptions; UsageError (exit 2) naming the
+// option for a missing or bad value.
+ElevationImageOptions ParseImageOptions(const MapCommandOptions& o) {
+  const std::string what = "the elevation image '" + o.cloud + "'";
+  if (o.resolution_option->count() == 0) {
+    throw UsageError("--resolution is required for " + what +
+                     ": an image does not store its cell size, so give the side of one pixel in "
+                     "metres");
+  }
+  if (o.height_range.empty()) {
+    throw UsageError("--height-range ZMIN,ZMAX is required for " + what +
+                     ": the heights [m] of grey value 0 and of the largest grey value");
+  }
+  if (o.crop_option->count() > 0) {
+    throw UsageError("--crop applies to point clouds only, not to " + what);
+  }
+  ElevationImageOptions options;
+  options.resolution_m = ParseMapOptions(o).resolution_m;
+  const auto range = ParseNumberList(o.height_range, 2, "--height-range");
+  if (!(range[0] < range[1])) {
+    throw UsageError("--height-range: ZMIN must be below ZMAX, got '" + o.height_range + "'");
+  }
+  options.z_min_m = range[0];
+  options.z_max_m = range[1];
+  if (o.empty_value == "none") {
+    options.empty_value = std::nullopt;
+  } else if (!o.empty_value.empty()) {
+    options.empty_value =
+        static_cast<std::uint32_t>(ParseWholeNumber(o.empty_value, "--empty-value", 0, 65535));
+  }
+  if (!o.origin.empty()) {
+    const auto v = ParseNumberList(o.origin, 2, "--origin");
+    options.origin = Eigen::Vector2d(v[0], v[1]);
+  }
+  return options;
+}
+
+// --height-range and --empty-value describe images; given with a point cloud they are a usage
+// error (exit 2).
+void RequireNoImageOptions(const MapCommandOptions& o) {
+  for (const auto& [name, value] :
+       {std::pair<const char*, const std::string&>{"--height-range", o.height_range},
+        {"--empty-value", o.empty_value}}) {
+    if (!value.empty()) {
+      throw UsageError(std::string(name) +
+                       " applies to elevation images (.png) only, not to the "
+                       "point cloud '" +
+                       o.cloud + "'");
+    }
+  }
+}
+
+// The PCA radii of the features (Section 4.2) and how many cells each covers at the map's cell
+// size. A map from an image has one point per cell, so a radius whose disk holds fewer than
+// kPcaMinPoints cells leaves every feature at that radius invalid.
+struct RadiusCover {
+  double radius_m;
+  std::size_t disk_cells;
+  bool usable;
+};
+std::vector<RadiusCover> RadiusCovers(double resolution_m) {
+  std::vector<RadiusCover> covers;
+  for (const double r : FeatureOptions{}.radii_m) {
+    const std::size_t cells = CellDisk(r, resolution_m).size();
+    covers.push_back({r, cells, cells >= kPcaMinPoints});
+  }
+  return covers;
+}
+
 std::string Fixed(double v, int digits) {
   char buf[64];
   std::snprintf(buf, sizeof(buf), "%.*f", digits, v);
   return buf;
 }
 
+// Prints the grid lines shared by clouds and images.
+void PrintGrid(const ElevationMap& map) {
+  const GridGeometry& g = map.geometry();
+  const std::size_t valid = map.valid_cell_count();
+  const auto range = map.ElevationRange();
+  FOOTHOLD_CHECK(range.has_value(), "a map without a valid cell");
+  std::cout << "grid " << map.cols() << " x " << map.rows() << " cells of " << g.resolution
+            << " m, " << valid << " valid (" << Fixed(100.0 * valid / g.cell_count(), 1) << " %)\n";
+  std::cout << "extent x [" << Fixed(g.origin.x(), 4) << ", "
+            << Fixed(g.origin.x() + map.cols() * g.resolution, 4) << "] y ["
+            << Fixed(g.origin.y(), 4) << ", " << Fixed(g.origin.y() + map.rows() * g.resolution, 4)
+            << "] m\n";
+  std::cout << "elevation [" << Fixed(range->first, 4) << ", " << Fixed(range->second, 4)
+            << "] m\n";
+}
+
+// The grid keys shared by clouds and images, appended to `j`.
+void AppendGridJson(const ElevationMap& map, nlohmann::ordered_json& j) {
+  const GridGeometry& g = map.geometry();
+  const auto range = map.ElevationRange();
+  FOOTHOLD_CHECK(range.has_value(), "a map without a valid cell");
+  j["cols"] = map.cols();
+  j["rows"] = map.rows();
+  j["valid_cells"] = map.valid_cell_count();
+  j["origin"] = {g.origin.x(), g.origin.y()};
+  j["resolution"] = g.resolution;
+  j["z_min"] = range->first;
+  j["z_max"] = range->second;
+}
+
+int RunCloud(const MapCommandOptions& o) {
+  RequireNoImageOptions(o);
+  const MapOptions options = ParseMapOptions(o);
+  ParseOptionValue([&] { RequireDistinctPaths(o.output, "-o/--output", o.cloud, "CLOUD"); });
+  const CloudReadResult read = ReadPointCloud(o.cloud);
+  if (options.origin) RequireOriginMapsPoints(o, options, read.cloud);
+  const MapBuildResult built =
+      BuildElevationMap(read.cloud, options, "point cloud '" + o.cloud + "'");
+  const MapBuildStats& s = built.stats;
+  FOOTHOLD_CHECK(read.points_read ==
+                     s.points_used + read.dropped_nonfinite + s.dropped_crop + s.dropped_outside,
+                 "point accounting of " << o.cloud);
+  const ElevationMap& map = built.map;
+  FOOTHOLD_CHECK(map.valid_cell_count() > 0,
+                 "a map with " << s.points_used << " points has no valid cell");
+  SaveElevationMap(o.output, map);
+
+  if (o.json) {
+    // Keys in the order a reader meets them: points, grid, elevations.
+    nlohmann::ordered_json j = {{"points_read", read.points_read},
+                                {"points_used", s.points_used},
+                                {"points_dropped",
+                                 {{"nonfinite", read.dropped_nonfinite},
+                                  {"crop", s.dropped_crop},
+                                  {"outside", s.dropped_outside}}}};
+    AppendGridJson(map, j);
+    PrintJson(j);
+    return 0;
+  }
+  const std::size_t dropped = read.dropped_nonfinite + s.dropped_crop + s.dropped_outside;
+  std::cout << "read " << read.points_read << " points from " << o.cloud << " (" << read.format
+            << ")\n";
+  std::cout << "used " << s.points_used << ", dropped " << dropped << " (non-finite "
+            << read.dropped_nonfinite << ", outside the crop box " << s.dropped_crop
+            << ", below the origin " << s.dropped_outside << ")\n";
+  PrintGrid(map);
+  std::cout << "wrote " << o.output << "\n";
+  return 0;
+}
+
+int RunImage(const MapCommandOptions& o) {
+  const ElevationImageOptions options = ParseOptionValue([&] { return ParseImageOptions(o); });
+  ParseOptionValue([&] { RequireDistinctPaths(o.output, "-o/--output", o.cloud, "IMAGE"); });
+  const GrayImage image = LoadGrayPng(o.cloud);
+  const std::string what = "elevation image '" + o.cloud + "'";
+  if (options.empty_value) {
+    if (const auto problem = EmptyValueProblem(*options.empty_value, image.bit_depth)) {
+      throw UsageError("--empty-value " + o.empty_value + " for the " + what + " " + *problem);
+    }
+  }
+  const ElevationImageResult built = ElevationMapFromImage(image, options, what);
+  const ElevationMap& map = built.map;
+  SaveElevationMap(o.output, map);
+  const ElevationImageStats& s = built.stats;
+  const std::vector<RadiusCover> covers = RadiusCovers(map.resolution());
+  if (o.json) {
+    nlohmann::ordered_json j = {
+        {"image", o.cloud},
+        {"bit_depth", s.bit_depth},
+        {"pixels", s.pixels},
+        {"empty_pixels", s.empty_pixels},
+        {"empty_value_pixels", s.empty_value_pixels},
+        {"transparent_pixels", s.transparent_pixels},
+        {"empty_value", options.empty_value ? nlohmann::ordered_json(*options.empty_value)
+                                            : nlohmann::ordered_json(nullptr)},
+        {"height_range", {options.z_min_m, options.z_max_m}}};
+    AppendGridJson(map, j);
+    nlohmann::ordered_json radii = nlohmann::ordered_json::array();
+    for (const RadiusCover& c : covers) {
+      radii.push_back({{"radius", c.radius_m}, {"disk_cells", c.disk_cells}, {"usable", c.usable}});
+    }
+    j["pca_radii"] = radii;
+    PrintJson(j);
+    return 0;
+  }
+  std::cout << "read " << s.pixels << " pixels (" << image.width << " x " << image.height << ", "
+            << s.bit_depth << "-bit) from " << o.cloud << "\n";
+  std::cout << "empty " << s.empty_pixels << " (grey value "
+            << (options.empty_value ? std::to_string(*options.empty_value) : "none") << " "
+            << s.empty_value_pixels << ", transparent " << s.transparent_pixels << "); grey 0 .. "
+            << image.max_value() << " is height [" << o.height_range << "] m\n";
+  PrintGrid(map);
+  for (const RadiusCover& c : covers) {
+    std::cout << "PCA radius " << c.radius_m << " m covers " << c.disk_cells << " cell"
+              << (c.disk_cells == 1 ? "" : "s")
+              << (c.usable ? ""
+                           : ": fewer than the 3 points a PCA needs (one point per cell), "
+                             "so every feature at this radius is invalid")
+              << "\n";
+  }
+  std::cout << "wrote " << o.output << "\n";
+  return 0;
+}
+
 std::function<int()> SetupMap(CLI::App& app) {
   auto o = std::make_shared<MapCommandOptions>();
-  app.add_option("CLOUD", o->cloud, "point cloud file: .pcd, .ply, .xyz, .txt or .csv")->required();
+  app.add_option("INPUT", o->cloud,
+                 "point cloud file (.pcd, .ply, .xyz, .txt or .csv) or greyscale elevation "
+                 "image (.png, docs/RASTER.md)")
+      ->required();
   app.add_option("-o,--output", o->output, "map file to write (docs/MAP_FORMAT.md)")->required();
-  app.add_option("--resolution", o->resolution, "cell side R [m] (default 0.01, as Table 6)");
+  o->resolution_option = app.add_option(
+      "--resolution", o->resolution,
+      "cell side R [m] (default 0.01, as Table 6; required for an image: one pixel's side)");
   app.add_option("--origin", o->origin,
-                 "grid origin X,Y [m] (default: the cloud's min x, y, Eq. 7); points below it "
-                 "are dropped as outside");
-  app.add_option(
+                 "grid origin X,Y [m] (default: the cloud's min x, y, Eq. 7; 0,0 for an image); "
+                 "points below it are dropped as outside");
+  o->crop_option = app.add_option(
       "--crop", o->crop,
       "keep only points in XMIN,XMAX,YMIN,YMAX,ZMIN,ZMAX [m] (closed box); default: keep all");
+  app.add_option("--height-range", o->height_range,
+                 "image only (required): heights ZMIN,ZMAX [m] of grey 0 and of the largest grey "
+                 "value (255 or 65535)");
+  app.add_option("--empty-value", o->empty_value,
+                 "image only: grey value V (0 .. 65535) of empty cells, or 'none' (default 0)");
   app.add_flag("--json", o->json, "print one JSON object");
   app.footer(
       "Cell (i, j) covers [x0 + i R, x0 + (i+1) R) x [y0 + j R, y0 + (j+1) R); its elevation is "
-      "the mean z of its points (Eq. 10) and it is valid when it has one (Eq. 11). Nothing is "
+      "the mean z of its points (Eq. 10) and it is valid when it has one (Eq. 11). An image "
+      "pixel is one cell, image column i, image row 0 the largest y (docs/RASTER.md). Nothing is "
       "written when an error occurs.");
-  return [o]() {
-    const MapOptions options = ParseMapOptions(*o);
-    ParseOptionValue([&] { RequireDistinctPaths(o->output, "-o/--output", o->cloud, "CLOUD"); });
-    const CloudReadResult read = ReadPointCloud(o->cloud);
-    if (options.origin) RequireOriginMapsPoints(*o, options, read.cloud);
-    const MapBuildResult built =
-        BuildElevationMap(read.cloud, options, "point cloud '" + o->cloud + "'");
-    const MapBuildStats& s = built.stats;
-    FOOTHOLD_CHECK(read.points_read ==
-                       s.points_used + read.dropped_nonfinite + s.dropped_crop + s.dropped_outside,
-                   "point accounting of " << o->cloud);
-    const ElevationMap& map = built.map;
-    const auto range = map.ElevationRange();
-    FOOTHOLD_CHECK(range.has_value(),
-                   "a map with " << s.points_used << " points has no valid cell");
-    SaveElevationMap(o->output, map);
-
-    const GridGeometry& g = map.geometry();
-    const std::size_t valid = map.valid_cell_count();
-    if (o->json) {
-      // Keys in the order a reader meets them: points, grid, elevations.
-      const nlohmann::ordered_json j = {{"points_read", read.points_read},
-                                        {"points_used", s.points_used},
-                                        {"points_dropped",
-                                         {{"nonfinite", read.dropped_nonfinite},
-                                          {"crop", s.dropped_crop},
-                                          {"outside", s.dropped_outside}}},
-                                        {"cols", map.cols()},
-                                        {"rows", map.rows()},
-                                        {"valid_cells", valid},
-                                        {"origin", {g.origin.x(), g.origin.y()}},
-                                        {"resolution", g.resolution},
-                                        {"z_min", range->first},
-                                        {"z_max", range->second}};
-      PrintJson(j);
-      return 0;
-    }
-    const std::size_t dropped = read.dropped_nonfinite + s.dropped_crop + s.dropped_outside;
-    std::cout << "read " << read.points_read << " points from " << o->cloud << " (" << read.format
-              << ")\n";
-    std::cout << "used " << s.points_used << ", dropped " << dropped << " (non-finite "
-              << read.dropped_nonfinite << ", outside the crop box " << s.dropped_crop
-              << ", below the origin " << s.dropped_outside << ")\n";
-    std::cout << "grid " << map.cols() << " x " << map.rows() << " cells of " << g.resolution
-              << " m, " << valid << " valid (" << Fixed(100.0 * valid / g.cell_count(), 1)
-              << " %)\n";
-    std::cout << "extent x [" << Fixed(g.origin.x(), 4) << ", "
-              << Fixed(g.origin.x() + map.cols() * g.resolution, 4) << "] y ["
-              << Fixed(g.origin.y(), 4) << ", "
-              << Fixed(g.origin.y() + map.rows() * g.resolution, 4) << "] m\n";
-    std::cout << "elevation [" << Fixed(range->first, 4) << ", " << Fixed(range->second, 4)
-              << "] m\n";
-    std::cout << "wrote " << o->output << "\n";
-    return 0;
-  };
+  return [o]() { return IsElevationImage(o->cloud) ? RunImage(*o) : RunCloud(*o); };
 }
 
 }  // namespace
 
-FOOTHOLD_COMMAND("map", "elevation map from a point cloud file", 20, SetupMap);
+FOOTHOLD_COMMAND("map", "elevation map from a point cloud file or an elevation image", 20,
+                 SetupMap);
 
 }  // namespace foothold::cli

@@ -1,5 +1,5 @@
 foothold_add_library(map
-  SOURCES elevation_map.cc map_io.cc
+  SOURCES elevation_map.cc elevation_image.cc map_io.cc
   DEPS foothold::core)
 # map_test links io and terrain (tests only: the library itself needs only core).
 foothold_add_test(map_test

@@ -467,8 +467,8 @@ GrayImage DecodeGrayPng(std::string_view bytes, const std::string& what) {
     const std::uint16_t* p = decoded.rgba.data() + 4 * k;
     if (p[0] != p[1] || p[0] != p[2]) {
       std::ostringstream out;
-      out << what << " is not greyscale: pixel (x " << k % image.width << ", y "
-          << k / image.width << ") has R, G, B = " << p[0] << ", " << p[1] << ", " << p[2]
+      out << what << " is not greyscale: pixel (x " << k % image.width << ", y " << k / image.width
+          << ") has R, G, B = " << p[0] << ", " << p[1] << ", " << p[2]
           << ", and an elevation image needs R = G = B in every pixel.";
       throw InputError(out.str());
     }
@@ -490,8 +490,8 @@ std::string EncodeGrayPng16(const GrayImage& image) {
                                     << image.bit_depth << " bits with " << image.values.size()
                                     << " values as a 16-bit PNG");
   std::string png = internal::EncodePngGray16(image.width, image.height, image.values.data());
-  FOOTHOLD_CHECK(!png.empty(), "16-bit PNG encoding of a " << image.width << " x "
-                                                           << image.height << " image failed");
+  FOOTHOLD_CHECK(!png.empty(), "16-bit PNG encoding of a " << image.width << " x " << image.height
+                                                           << " image failed");
   return png;
 }
 
