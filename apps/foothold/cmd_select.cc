@@ -15,14 +15,15 @@
 #include "foothold/robot/robot_model.h"
 #include "foothold/select/checked_selection.h"
 #include "foothold/select/foothold_selector.h"
+#include "pose_options.h"
 #include "selection_output.h"
 
 namespace foothold::cli {
 namespace {
 
 struct SelectArgs {
-  std::string map_path, center, weights{"default"}, mode{"rect"}, png, robot;
-  double heading_deg{0.0};
+  std::string map_path, mode{"rect"}, png;
+  PoseOptionValues pose;
   SelectionOptions options;
   bool no_reach{false};
   bool check_legs{false};
@@ -34,13 +35,7 @@ struct SelectArgs {
 std::function<int()> SetupSelect(CLI::App& app) {
   auto args = std::make_shared<SelectArgs>();
   app.add_option("MAP", args->map_path, "elevation map file (from `foothold map`)")->required();
-  app.add_option("--center", args->center, "body centre X,Y [m]")->required();
-  app.add_option("--heading", args->heading_deg,
-                 "walking direction from +x, counter-clockwise [deg]")
-      ->required()
-      ->check(FiniteHeading());
-  app.add_option("--weights", args->weights,
-                 "cost weights: a weights JSON file, 'paper' (Table 4) or 'default' (shipped)");
+  AddPoseOptions(app, args->pose, /*required=*/true);
   app.add_option("--mode", args->mode, "candidates: rect (whole rectangle) or line (along D)");
   app.add_option("--ahead", args->options.ahead_m, "rectangle extent ahead of the default [m]")
       ->check(FiniteIn(0.0, kMaxRegionExtentM));
@@ -61,7 +56,6 @@ std::function<int()> SetupSelect(CLI::App& app) {
   auto* stance = app.add_option("--stance-travel", args->checked.stance_travel_m,
                                 "--check-legs: body travel along the heading over the stance [m] "
                                 "(default 0.20, the walk's stride)");
-  app.add_option("--robot", args->robot, "robot model file (JSON or YAML); default the paper's");
   app.add_option("--png", args->png,
                  "write a cost-map figure (like Fig. 11b) to this PNG file (default: none)");
   app.add_flag("--full-map", args->full_figure, "draw the whole map in --png, not just the robot");
@@ -76,25 +70,23 @@ std::function<int()> SetupSelect(CLI::App& app) {
           << args->checked.stance_travel_m;
       throw CLI::ValidationError(out.str());
     }
-    const auto c = ParseOptionValue([&] { return ParseNumberList(args->center, 2, "--center"); });
+    const BodyPose2 pose = ParsePose(args->pose);
     if (!args->png.empty()) {
       // The figure must not overwrite an input.
       ParseOptionValue([&] {
         RequireDistinctPaths(args->png, "--png", args->map_path, "MAP");
-        if (!args->robot.empty()) RequireDistinctPaths(args->png, "--png", args->robot, "--robot");
-        RequireDistinctPaths(args->png, "--png", args->weights, "--weights");
+        if (!args->pose.robot.empty()) {
+          RequireDistinctPaths(args->png, "--png", args->pose.robot, "--robot");
+        }
+        RequireDistinctPaths(args->png, "--png", args->pose.weights, "--weights");
       });
     }
-    const RobotModel model = RobotFromOption(args->robot);
-    const CostWeights weights = LoadWeightsOrPreset(args->weights);
+    const RobotModel model = RobotFromOption(args->pose.robot);
+    const CostWeights weights = LoadWeightsOrPreset(args->pose.weights);
     args->options.mode = ParseSelectionMode(args->mode, "--mode");
     args->options.check_reachability = !args->no_reach;
     const ElevationMap map = LoadElevationMap(args->map_path);
-    const BodyPose2 pose{{c[0], c[1]}, DegToRad(args->heading_deg)};
-    if (!map.geometry().CellAt(pose.p_W_center)) {
-      throw InputError("--center (" + args->center + ") lies outside the map '" + args->map_path +
-                       "'");
-    }
+    RequireCenterOnMap(args->pose, pose, map, args->map_path);
     std::optional<CheckedSelectionResult> checked;
     SelectionResult plain;
     if (args->check_legs) {
@@ -104,15 +96,15 @@ std::function<int()> SetupSelect(CLI::App& app) {
     }
     const SelectionResult& result = checked ? checked->selection : plain;
     if (!args->png.empty()) {
-      RenderSelectionFigure(
-          map, result,
-          "foothold cost (" + args->weights + " weights" + (checked ? ", leg check" : "") + ")",
-          !args->full_figure, checked ? &checked->checks : nullptr)
+      RenderSelectionFigure(map, result,
+                            "foothold cost (" + args->pose.weights + " weights" +
+                                (checked ? ", leg check" : "") + ")",
+                            !args->full_figure, checked ? &checked->checks : nullptr)
           .SavePng(args->png);
     }
     if (args->json) {
       nlohmann::json j = checked ? CheckedSelectionToJson(*checked) : SelectionToJson(result);
-      j["weights"] = args->weights;
+      j["weights"] = args->pose.weights;
       j["mode"] = args->mode;
       j["check_legs"] = args->check_legs;
       if (checked) j["stance_travel"] = args->checked.stance_travel_m;

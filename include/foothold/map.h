@@ -6,3 +6,4 @@
 #include "foothold/map/elevation_image.h"  // IWYU pragma: export
 #include "foothold/map/elevation_map.h"    // IWYU pragma: export
 #include "foothold/map/map_io.h"           // IWYU pragma: export
+#include "foothold/map/map_layer.h"        // IWYU pragma: export

@@ -8,5 +8,6 @@
 #include "foothold/report/elevation_figure.h"  // IWYU pragma: export
 #include "foothold/report/html_report.h"       // IWYU pragma: export
 #include "foothold/report/image.h"             // IWYU pragma: export
+#include "foothold/report/layer_export.h"      // IWYU pragma: export
 #include "foothold/report/line_plot.h"         // IWYU pragma: export
 #include "foothold/report/plot_axes.h"         // IWYU pragma: export

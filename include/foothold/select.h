@@ -6,3 +6,4 @@
 #include "foothold/select/checked_selection.h"  // IWYU pragma: export
 #include "foothold/select/foothold_selector.h"  // IWYU pragma: export
 #include "foothold/select/leg_check.h"          // IWYU pragma: export
+#include "foothold/select/map_layers.h"         // IWYU pragma: export

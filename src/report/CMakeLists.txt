@@ -5,6 +5,7 @@ foothold_add_library(report
     elevation_figure.cc
     html_report.cc
     image.cc
+    layer_export.cc
     line_plot.cc
     plot_axes.cc
     stb_bridge.cc

@@ -1,5 +1,5 @@
 foothold_add_library(select
-  SOURCES foothold_selector.cc leg_check.cc checked_selection.cc
+  SOURCES foothold_selector.cc leg_check.cc checked_selection.cc map_layers.cc
   DEPS foothold::features foothold::cost foothold::robot foothold::map)
 foothold_add_test(select_test SOURCES test/foothold_selector_test.cc test/leg_check_test.cc
   DEPS foothold::select foothold::terrain)

@@ -1,0 +1,51 @@
+#include "pose_options.h"
+
+#include "command.h"
+#include "foothold/core/error.h"
+#include "foothold/core/parse.h"
+
+namespace foothold::cli {
+
+void AddPoseOptions(CLI::App& app, PoseOptionValues& values, bool required) {
+  values.center_option = app.add_option("--center", values.center, "body centre X,Y [m]");
+  values.heading_option = app.add_option("--heading", values.heading_deg,
+                                         "walking direction from +x, counter-clockwise [deg]")
+                              ->check(FiniteHeading());
+  if (required) {
+    values.center_option->required();
+    values.heading_option->required();
+  }
+  values.weights_option =
+      app.add_option("--weights", values.weights,
+                     "cost weights: a weights JSON file, 'paper' (Table 4) or 'default' (shipped)");
+  values.robot_option = app.add_option("--robot", values.robot,
+                                       "robot model file (JSON or YAML); default the paper's");
+}
+
+BodyPose2 ParsePose(const PoseOptionValues& values) {
+  const auto c = ParseOptionValue([&] { return ParseNumberList(values.center, 2, "--center"); });
+  return BodyPose2{{c[0], c[1]}, DegToRad(values.heading_deg)};
+}
+
+void RequireCenterOnMap(const PoseOptionValues& values, const BodyPose2& pose,
+                        const ElevationMap& map, const std::string& map_path) {
+  if (!map.geometry().CellAt(pose.p_W_center)) {
+    throw InputError("--center (" + values.center + ") lies outside the map '" + map_path + "'");
+  }
+}
+
+void RequirePoseComplete(const PoseOptionValues& values, const std::string& why) {
+  const bool center = values.center_option->count() > 0;
+  const bool heading = values.heading_option->count() > 0;
+  if (center != heading) {
+    throw UsageError(std::string(center ? "--center needs --heading" : "--heading needs --center") +
+                     " (" + why + ")");
+  }
+  for (const CLI::Option* o : {values.weights_option, values.robot_option}) {
+    if (!center && o->count() > 0) {
+      throw UsageError(o->get_name() + " needs --center and --heading (" + why + ")");
+    }
+  }
+}
+
+}  // namespace foothold::cli

@@ -1,0 +1,44 @@
+#pragma once
+/// @file
+/// The body-pose options that `select` and `export` share: --center, --heading, --weights and
+/// --robot, their parsing and checks.
+
+#include <CLI/CLI.hpp>
+#include <string>
+
+#include "foothold/core/geometry.h"
+#include "foothold/map/elevation_map.h"
+
+namespace foothold::cli {
+
+/// Values of the pose options.
+struct PoseOptionValues {
+  std::string center;              ///< X,Y [m].
+  double heading_deg{0.0};         ///< Walking direction from +x, counter-clockwise [deg].
+  std::string weights{"default"};  ///< A weights file, "paper" or "default".
+  std::string robot;               ///< Robot model file; empty = the paper's.
+  CLI::Option* center_option{nullptr};
+  CLI::Option* heading_option{nullptr};
+  CLI::Option* weights_option{nullptr};
+  CLI::Option* robot_option{nullptr};
+
+  /// True when --center or --heading was given.
+  bool given() const { return center_option->count() > 0 || heading_option->count() > 0; }
+};
+
+/// Adds --center, --heading, --weights and --robot to `app`, bound to `values`; `required` makes
+/// --center and --heading required.
+void AddPoseOptions(CLI::App& app, PoseOptionValues& values, bool required);
+
+/// The pose of --center and --heading; UsageError naming --center for a bad value.
+BodyPose2 ParsePose(const PoseOptionValues& values);
+
+/// Throws InputError (exit 1) when --center lies outside `map` (the file `map_path`).
+void RequireCenterOnMap(const PoseOptionValues& values, const BodyPose2& pose,
+                        const ElevationMap& map, const std::string& map_path);
+
+/// Throws UsageError unless --center and --heading are both given or both absent, and --weights
+/// and --robot come only with them; `why` (what the pose is for) ends the message.
+void RequirePoseComplete(const PoseOptionValues& values, const std::string& why);
+
+}  // namespace foothold::cli
