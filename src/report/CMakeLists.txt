@@ -15,7 +15,7 @@ foothold_add_library(report
 set_source_files_properties(stb_bridge.cc PROPERTIES COMPILE_OPTIONS "-w")
 
 foothold_add_test(report_test
-  SOURCES test/report_test.cc
+  SOURCES test/report_test.cc test/raster_test.cc
   DEPS foothold::report)
 
 # `foothold view` and the `select --png` figure, run through the built program.
