@@ -15,6 +15,7 @@
 #include "foothold/io/point_cloud_io.h"
 #include "foothold/map/elevation_map.h"
 #include "foothold/map/map_io.h"
+#include "foothold_testing/png_bytes.h"
 #include "foothold_testing/scratch_dir.h"
 
 namespace foothold {
@@ -258,6 +259,126 @@ TEST_F(MapCliTest, OversizedGridAndFarPointsNameTheCloud) {
                          "' has point 2 with z = 1e+200 m, beyond the coordinate "
                          "limit of +-1000000 m (a unit or a corrupt value?)\n");
   EXPECT_TRUE(fs::is_empty(dir_ / "out"));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Elevation images (foothold map IMAGE.png, docs/RASTER.md)
+
+TEST_F(MapCliTest, ImageBadOptionsAndFilesExitWithTheirStatusAndWriteNothing) {
+  using ::foothold::testing::MakePng;
+  // 8-bit 2 x 2 grey, 16-bit 2 x 1 grey, an RGB image with a coloured pixel, text named .png.
+  Write("g8.png", MakePng(2, 2, 8, ::foothold::testing::kPngGray, {0, 10, 20, 255}));
+  Write("g16.png", MakePng(2, 1, 16, ::foothold::testing::kPngGray, {300, 40000}));
+  Write("colour.png", MakePng(2, 1, 8, ::foothold::testing::kPngRgb, {1, 1, 1, 9, 8, 9}));
+  Write("text.png", "not an image\n");
+  Write("good.xyz", "0 0 0\n0.1 0.1 0.01\n");
+  struct Case {
+    std::string args;
+    int status;
+    std::string needle;
+  };
+  const std::string ok = " --resolution 0.04 --height-range 0,1";
+  const std::vector<Case> cases = {
+      {In("g8.png") + " --height-range 0,1", 2, "--resolution is required for the elevation image"},
+      {In("g8.png") + " --resolution 0.04", 2, "--height-range ZMIN,ZMAX is required"},
+      {In("g8.png") + " --resolution 0.04 --height-range 1,0", 2,
+       "--height-range: ZMIN must be below ZMAX, got '1,0'"},
+      {In("g8.png") + " --resolution 0.04 --height-range 1,1", 2, "--height-range: ZMIN must"},
+      {In("g8.png") + " --resolution 0.04 --height-range 0,nan", 2, "--height-range"},
+      {In("g8.png") + " --resolution 0 --height-range 0,1", 2, "--resolution"},
+      {In("g8.png") + ok + " --crop 0,1,0,1,0,1", 2, "--crop applies to point clouds only"},
+      {In("g8.png") + ok + " --empty-value 300", 2,
+       "--empty-value 300 for the elevation image '" + In("g8.png") +
+           "' is above the largest grey value 255 of an 8-bit image"},
+      {In("g8.png") + ok + " --empty-value -1", 2, "--empty-value"},
+      {In("g8.png") + ok + " --empty-value 70000", 2, "--empty-value"},
+      {In("good.xyz") + " --height-range 0,1", 2,
+       "--height-range applies to elevation images (.png) only"},
+      {In("good.xyz") + " --empty-value 0", 2, "--empty-value applies to elevation images"},
+      {In("text.png") + ok, 1, "PNG image '" + In("text.png") + "' is not a PNG image"},
+      {In("colour.png") + ok, 1, "is not greyscale: pixel (x 1, y 0) has R, G, B = 9, 8, 9"},
+      {In("missing.png") + ok, 1, In("missing.png")},
+      {In("g8.png") + ok + " --empty-value 255", 0, ""},  // control: these options work
+      {In("g16.png") + ok + " --empty-value 300", 0, ""},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.args);
+    const std::string out = Out("image.map");
+    const RunResult r = RunCli(c.args + " -o " + out, ErrFile());
+    EXPECT_EQ(r.status, c.status) << r.err;
+    if (c.status == 0) {
+      EXPECT_TRUE(fs::exists(out));
+      fs::remove(out);
+      continue;
+    }
+    EXPECT_EQ(r.out, "");
+    EXPECT_NE(r.err.find(c.needle), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_TRUE(fs::is_empty(dir_ / "out"));
+  }
+}
+
+TEST_F(MapCliTest, SixteenBitImageJsonAndText) {
+  using ::foothold::testing::MakePng;
+  // 3 x 2, 16-bit grey + alpha: grey 0 (empty), a transparent pixel, and four heights.
+  Write("ga16.png", MakePng(3, 2, 16, ::foothold::testing::kPngGrayAlpha,
+                            {0, 65535, 65535, 65535, 100, 0, 1, 65535, 2, 65535, 3, 65535}));
+  const std::string out = Out("ga16.map");
+  const RunResult r = RunCli(In("ga16.png") + " --resolution 0.02 --height-range 0.5,1.5 " +
+                                 "--origin 1,2 -o " + out + " --json",
+                             ErrFile());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["image"], In("ga16.png"));
+  EXPECT_EQ(j["bit_depth"], 16);
+  EXPECT_EQ(j["pixels"], 6);
+  EXPECT_EQ(j["empty_pixels"], 2);
+  EXPECT_EQ(j["empty_value_pixels"], 1);
+  EXPECT_EQ(j["transparent_pixels"], 1);
+  EXPECT_EQ(j["empty_value"], 0);
+  EXPECT_EQ(j["height_range"], nlohmann::json::array({0.5, 1.5}));
+  EXPECT_EQ(j["cols"], 3);
+  EXPECT_EQ(j["rows"], 2);
+  EXPECT_EQ(j["valid_cells"], 4);
+  EXPECT_EQ(j["origin"], nlohmann::json::array({1.0, 2.0}));
+  EXPECT_EQ(j["z_max"], 1.5);
+  // 2 cm radius at 2 cm cells: the cell and its 4 neighbours; 5 cm: 21 cells.
+  EXPECT_EQ(j["pca_radii"][0]["disk_cells"], 5);
+  EXPECT_EQ(j["pca_radii"][0]["usable"], true);
+  const ElevationMap map = LoadElevationMap(out);
+  ASSERT_TRUE(map.valid({1, 1}));
+  EXPECT_EQ(*map.elevation({1, 1}), 1.5);                         // top-middle pixel, grey 65535
+  EXPECT_FALSE(map.valid({0, 1}));                                // top-left, grey 0
+  EXPECT_FALSE(map.valid({2, 1}));                                // top-right, transparent
+  EXPECT_NEAR(*map.elevation({2, 0}), 0.5 + 3.0 / 65535, 1e-15);  // bottom-right, grey 3
+  fs::remove(out);
+  const RunResult text = RunCli(In("ga16.png") + " --resolution 0.04 --height-range 0.5,1.5 " +
+                                    "--empty-value none -o " + out,
+                                ErrFile());
+  ASSERT_EQ(text.status, 0) << text.err;
+  EXPECT_NE(text.out.find("read 6 pixels (3 x 2, 16-bit)"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("empty 1 (grey value none 0, transparent 1)"), std::string::npos)
+      << text.out;
+  EXPECT_NE(text.out.find("PCA radius 0.02 m covers 1 cell: fewer than the 3 points a PCA needs"),
+            std::string::npos)
+      << text.out;
+}
+
+TEST_F(MapCliTest, RealElevationImage) {
+  const std::string image =
+      std::string(FOOTHOLD_SHARED_DATA_DIR) + "/elevation_mapping_cupy/real_stairs_125cm.png";
+  if (!fs::exists(image)) GTEST_SKIP() << "test data not found: " << image;
+  const RunResult r =
+      RunCli(image + " --resolution 0.04 --height-range 0,1.25 -o " + Out("stairs.map") + " --json",
+             ErrFile());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["pixels"], 8662);  // 122 x 71
+  EXPECT_EQ(j["empty_pixels"], 1028);
+  EXPECT_EQ(j["valid_cells"], 8662 - 1028);
+  EXPECT_EQ(j["z_max"], 194 / 255.0 * 1.25);      // the brightest pixel
+  EXPECT_EQ(j["pca_radii"][0]["usable"], false);  // 2 cm at 4 cm cells: the cell alone
+  EXPECT_EQ(j["pca_radii"][1]["disk_cells"], 5);
 }
 
 }  // namespace
