@@ -21,6 +21,6 @@ foothold_add_test(report_test
 # `foothold view` and the `select --png` figure, run through the built program.
 if(TARGET foothold::terrain)
   foothold_add_test(figure_cli_test
-    SOURCES test/figure_cli_test.cc
+    SOURCES test/figure_cli_test.cc test/export_cli_test.cc
     DEPS foothold::report foothold::map foothold::terrain nlohmann_json::nlohmann_json)
 endif()

@@ -14,6 +14,7 @@
 #include "foothold/core/file_util.h"
 #include "foothold/report/image.h"
 #include "foothold/report/layer_export.h"
+#include "foothold_testing/npy_reader.h"
 #include "foothold_testing/png_bytes.h"
 #include "foothold_testing/scratch_dir.h"
 
@@ -21,6 +22,8 @@ namespace foothold {
 namespace {
 
 using ::foothold::testing::MakePng;
+using ::foothold::testing::Npy;
+using ::foothold::testing::ParseNpy;
 using ::foothold::testing::ScratchPath;
 namespace fs = std::filesystem;
 
@@ -121,35 +124,6 @@ MapLayer SmallLayer() {
   layer.geometry.rows = 2;
   layer.values = {0.125, -0.5, kNaN, 1.0 / 3.0, 2.75, 1e-300};
   return layer;
-}
-
-// The tiny .npy reader of the test: checks the version 1.0 header and returns the shape and the
-// doubles.
-struct Npy {
-  std::string descr;
-  bool fortran{true};
-  int rows{-1}, cols{-1};
-  std::vector<double> data;
-};
-Npy ParseNpy(const std::string& bytes) {
-  Npy npy;
-  EXPECT_EQ(bytes.substr(0, 6), "\x93NUMPY");
-  EXPECT_EQ(bytes[6], '\x01');
-  EXPECT_EQ(bytes[7], '\x00');
-  const std::size_t header_len =
-      static_cast<std::uint8_t>(bytes[8]) | (static_cast<std::uint8_t>(bytes[9]) << 8);
-  const std::string header = bytes.substr(10, header_len);
-  EXPECT_EQ((10 + header_len) % 64, 0u);
-  EXPECT_EQ(header.back(), '\n');
-  const auto after = [&](const std::string& key) { return header.find(key) + key.size(); };
-  npy.descr = header.substr(after("'descr': '"), 3);
-  npy.fortran = header.find("'fortran_order': False") == std::string::npos;
-  std::sscanf(header.c_str() + after("'shape': ("), "%d, %d", &npy.rows, &npy.cols);
-  const std::size_t n = (bytes.size() - 10 - header_len) / sizeof(double);
-  EXPECT_EQ(bytes.size(), 10 + header_len + n * sizeof(double));
-  npy.data.resize(n);
-  std::memcpy(npy.data.data(), bytes.data() + 10 + header_len, n * sizeof(double));
-  return npy;
 }
 
 TEST(LayerExportTest, NpyHoldsTheValuesBitForBitIndexedJI) {
