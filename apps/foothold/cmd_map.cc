@@ -299,9 +299,10 @@ std::function<int()> SetupMap(CLI::App& app) {
   o->crop_option = app.add_option(
       "--crop", o->crop,
       "keep only points in XMIN,XMAX,YMIN,YMAX,ZMIN,ZMAX [m] (closed box); default: keep all");
-  app.add_option("--height-range", o->height_range,
-                 "image only (required): heights ZMIN,ZMAX [m] of grey 0 and of the largest grey "
-                 "value (255 or 65535)");
+  app.add_option(
+      "--height-range", o->height_range,
+      "image only (required, no default): heights ZMIN,ZMAX [m] of grey 0 and of the largest grey "
+      "value (255 or 65535)");
   app.add_option("--empty-value", o->empty_value,
                  "image only: grey value V (0 .. 65535) of empty cells, or 'none' (default 0)");
   app.add_flag("--json", o->json, "print one JSON object");

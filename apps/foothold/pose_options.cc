@@ -14,6 +14,8 @@ void AddPoseOptions(CLI::App& app, PoseOptionValues& values, bool required) {
   if (required) {
     values.center_option->required();
     values.heading_option->required();
+  } else {
+    values.center_option->description("body centre X,Y [m] (default: none, no pose)");
   }
   values.weights_option =
       app.add_option("--weights", values.weights,

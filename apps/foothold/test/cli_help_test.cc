@@ -175,16 +175,17 @@ TEST(CliHelp, RobotDocListsTheSubcommandsTakingRobot) {
     }
   }
   EXPECT_EQ(taking,
-            "`fk`, `ik`, `footholds`, `probe`, `expert`, `select`, `study`, `label`, `walk");
+            "`fk`, `ik`, `footholds`, `probe`, `export`, `expert`, `select`, `study`, `label`, "
+            "`walk");
   std::ifstream in(std::string(FOOTHOLD_SOURCE_DIR) + "/docs/ROBOT.md");
   std::stringstream doc;
   doc << in.rdbuf();
-  // The doc's list (in its own order) names the same nine.
+  // The doc's list (in its own order) names the same ten.
   std::string text = doc.str();
   for (auto& c : text) c = c == '\n' ? ' ' : c;
   EXPECT_NE(text.find("`--robot FILE` is taken by the commands that use the robot's geometry: "
-                      "`fk`, `ik`, `footholds`, `probe`, `select`, `expert`, `label`, `study` "
-                      "and `walk`"),
+                      "`fk`, `ik`, `footholds`, `probe`, `select`, `export`, `expert`, `label`, "
+                      "`study` and `walk`"),
             std::string::npos);
 }
 
