@@ -274,6 +274,16 @@ class PointCloudAndMapTest(TempDirTest):
         np.testing.assert_array_equal(back.elevation(), holed.elevation())
         np.testing.assert_array_equal(back.point_counts(), holed.point_counts())
         self.assertEqual(back.z_ref, holed.z_ref)
+        # `foothold export`: numpy.load() gives the same arrays, indexed [j, i] (docs/RASTER.md).
+        out_dir = os.path.join(self.tmp, "layers")
+        exported = run_cli("export", path, "--out", out_dir, "--layers", "elevation,points",
+                           "--format", "npy")
+        self.assertEqual(exported["rows"], 10)
+        layer = np.load(os.path.join(out_dir, "elevation.npy"))
+        self.assertEqual(layer.dtype, np.dtype("<f8"))
+        np.testing.assert_array_equal(layer, holed.elevation())
+        np.testing.assert_array_equal(np.load(os.path.join(out_dir, "points.npy")),
+                                      holed.point_counts())
 
     def test_nan_rows_are_rejected_with_the_library_message(self):
         points = np.zeros((5, 3))
