@@ -51,8 +51,12 @@ ElevationImageResult ElevationMapFromImage(const GrayImage& image,
                        " " + *problem);
     }
   }
-  RequireGridWithinLimit(image.width, image.height, image.width * options.resolution_m,
-                         image.height * options.resolution_m, options.resolution_m, what);
+  if (image.pixel_count() > kMaxMapCells) {
+    throw InputError(what + " has " + std::to_string(image.width) + " x " +
+                     std::to_string(image.height) + " = " + std::to_string(image.pixel_count()) +
+                     " pixels, more than the limit of " + std::to_string(kMaxMapCells) +
+                     " map cells (kMaxMapCells); crop or downsample the image");
+  }
   GridGeometry g;
   g.origin = options.origin;
   g.resolution = options.resolution_m;
