@@ -15,6 +15,7 @@
 #include "foothold/map/map_io.h"
 #include "foothold_testing/cli_run.h"
 #include "foothold_testing/function_maps.h"
+#include "foothold_testing/png_bytes.h"
 #include "foothold_testing/scratch_dir.h"
 
 namespace foothold {
@@ -160,7 +161,7 @@ std::string Quote(const std::string& s) {
   return "'" + s + "'";
 }
 
-TEST(JsonDoc, MapProbeViewSelectMatchTheDoc) {
+TEST(JsonDoc, MapProbeViewSelectExportMatchTheDoc) {
   const std::string cloud = ScratchPath("json_doc.xyz");
   {
     std::ofstream out(cloud);
@@ -170,6 +171,18 @@ TEST(JsonDoc, MapProbeViewSelectMatchTheDoc) {
   }
   ExpectMatchesDoc("foothold map",
                    "map " + Quote(cloud) + " -o " + Quote(ScratchPath("json_doc_cloud.map")));
+  const std::string image = ScratchPath("json_doc.png");
+  {
+    std::ofstream out(image, std::ios::binary);
+    out << testing::MakePng(3, 2, 16, testing::kPngGrayAlpha,
+                            {0, 65535, 9, 0, 300, 65535, 1, 65535, 2, 65535, 65535, 65535});
+  }
+  ExpectMatchesDoc("foothold map IMAGE.png", "map " + Quote(image) +
+                                                 " --resolution 0.02 --height-range 0,1 -o " +
+                                                 Quote(ScratchPath("json_doc_image.map")));
+  ExpectMatchesDoc("foothold export", "export " + Quote(RiserMap()) + " --out " +
+                                          Quote(ScratchPath("json_doc_layers")) +
+                                          " --layers elevation,slope_2cm --format npy");
   ExpectMatchesDoc("foothold probe", "probe " + Quote(RiserMap()) + " --at 1.2,1.0");
   ExpectMatchesDoc("foothold probe", "probe " + Quote(RiserMap()) +
                                          " --at 2.0,1.3 --heading 0 --leg LF --center 1.5,1.0");
@@ -193,8 +206,8 @@ TEST(JsonDoc, ExpertTrainEvaluateMatchTheDoc) {
 
 TEST(JsonDoc, EverySubcommandWithJsonHasASection) {
   const auto doc = ParseJsonDoc();
-  for (const char* name : {"footholds", "fk", "ik", "map", "probe", "view", "select", "scan",
-                           "expert", "train", "evaluate", "study", "walk", "demo"}) {
+  for (const char* name : {"footholds", "fk", "ik", "map", "probe", "view", "select", "export",
+                           "scan", "expert", "train", "evaluate", "study", "walk", "demo"}) {
     EXPECT_TRUE(doc.count(std::string("foothold ") + name)) << name;
   }
   EXPECT_TRUE(doc.count("foothold select --check-legs"));
