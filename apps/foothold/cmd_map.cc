@@ -111,8 +111,13 @@ ElevationImageOptions ParseImageOptions(const MapCommandOptions& o) {
   if (o.empty_value == "none") {
     options.empty_value = std::nullopt;
   } else if (!o.empty_value.empty()) {
-    options.empty_value =
-        static_cast<std::uint32_t>(ParseWholeNumber(o.empty_value, "--empty-value", 0, 65535));
+    try {
+      options.empty_value =
+          static_cast<std::uint32_t>(ParseWholeNumber(o.empty_value, "--empty-value", 0, 65535));
+    } catch (const UsageError&) {
+      throw UsageError("--empty-value: '" + o.empty_value +
+                       "' is neither 'none' nor a whole number from 0 to 65535");
+    }
   }
   if (!o.origin.empty()) {
     const auto v = ParseNumberList(o.origin, 2, "--origin");
@@ -266,10 +271,12 @@ int RunImage(const MapCommandOptions& o) {
   }
   std::cout << "read " << s.pixels << " pixels (" << image.width << " x " << image.height << ", "
             << s.bit_depth << "-bit) from " << o.cloud << "\n";
-  std::cout << "empty " << s.empty_pixels << " (grey value "
-            << (options.empty_value ? std::to_string(*options.empty_value) : "none") << " "
-            << s.empty_value_pixels << ", transparent " << s.transparent_pixels << "); grey 0 .. "
-            << image.max_value() << " is height [" << o.height_range << "] m\n";
+  std::cout << "empty " << s.empty_pixels << " pixels ("
+            << (options.empty_value ? "grey value " + std::to_string(*options.empty_value) + ": " +
+                                          std::to_string(s.empty_value_pixels)
+                                    : std::string("no empty grey value"))
+            << ", transparent: " << s.transparent_pixels << "); grey 0 .. " << image.max_value()
+            << " spans heights [" << o.height_range << "] m\n";
   PrintGrid(map);
   for (const RadiusCover& c : covers) {
     std::cout << "PCA radius " << c.radius_m << " m covers " << c.disk_cells << " cell"

@@ -290,7 +290,9 @@ TEST_F(MapCliTest, ImageBadOptionsAndFilesExitWithTheirStatusAndWriteNothing) {
       {In("g8.png") + ok + " --empty-value 300", 2,
        "--empty-value 300 for the elevation image '" + In("g8.png") +
            "' is above the largest grey value 255 of an 8-bit image"},
-      {In("g8.png") + ok + " --empty-value -1", 2, "--empty-value"},
+      {In("g8.png") + ok + " --empty-value -1", 2,
+       "--empty-value: '-1' is neither 'none' nor a whole number from 0 to 65535"},
+      {In("g8.png") + ok + " --empty-value x", 2, "--empty-value: 'x' is neither"},
       {In("g8.png") + ok + " --empty-value 70000", 2, "--empty-value"},
       {In("good.xyz") + " --height-range 0,1", 2,
        "--height-range applies to elevation images (.png) only"},
@@ -357,7 +359,9 @@ TEST_F(MapCliTest, SixteenBitImageJsonAndText) {
                                 ErrFile());
   ASSERT_EQ(text.status, 0) << text.err;
   EXPECT_NE(text.out.find("read 6 pixels (3 x 2, 16-bit)"), std::string::npos) << text.out;
-  EXPECT_NE(text.out.find("empty 1 (grey value none 0, transparent 1)"), std::string::npos)
+  EXPECT_NE(text.out.find("empty 1 pixels (no empty grey value, transparent: 1); grey 0 .. 65535 "
+                          "spans heights [0.5,1.5] m"),
+            std::string::npos)
       << text.out;
   EXPECT_NE(text.out.find("PCA radius 0.02 m covers 1 cell: fewer than the 3 points a PCA needs"),
             std::string::npos)
