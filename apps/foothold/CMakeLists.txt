@@ -15,7 +15,8 @@ foreach(optional IN ITEMS label:label:FOOTHOLD_WITH_LABEL sim:scan:FOOTHOLD_WITH
   endif()
 endforeach()
 string(REPLACE ";" "," FOOTHOLD_LEFT_OUT_COMMANDS "${FOOTHOLD_LEFT_OUT_COMMANDS}")
-add_executable(foothold main.cc selection_output.cc progress_bar.cc ${FOOTHOLD_CMD_SOURCES})
+add_executable(foothold main.cc pose_options.cc progress_bar.cc selection_output.cc
+                        ${FOOTHOLD_CMD_SOURCES})
 set_target_properties(foothold PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")
 set(FOOTHOLD_CLI_LIBS foothold::core)
 foreach(area robot io terrain map features cost select report learn expert sim walk label)

@@ -5,6 +5,7 @@ foothold_add_library(report
     elevation_figure.cc
     html_report.cc
     image.cc
+    layer_export.cc
     line_plot.cc
     plot_axes.cc
     stb_bridge.cc
@@ -14,12 +15,12 @@ foothold_add_library(report
 set_source_files_properties(stb_bridge.cc PROPERTIES COMPILE_OPTIONS "-w")
 
 foothold_add_test(report_test
-  SOURCES test/report_test.cc
+  SOURCES test/report_test.cc test/raster_test.cc
   DEPS foothold::report)
 
 # `foothold view` and the `select --png` figure, run through the built program.
 if(TARGET foothold::terrain)
   foothold_add_test(figure_cli_test
-    SOURCES test/figure_cli_test.cc
+    SOURCES test/figure_cli_test.cc test/export_cli_test.cc
     DEPS foothold::report foothold::map foothold::terrain nlohmann_json::nlohmann_json)
 endif()
