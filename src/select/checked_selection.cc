@@ -51,9 +51,9 @@ std::string LegCheckSearch::NoneClearedReason(Leg leg) const {
 }
 
 Eigen::Vector3d CandidateFootPoint(const ElevationMap& map, const RegionCell& cell) {
-  const std::optional<double> z = map.elevation(cell.cell);
+  const std::optional<double> z = map.ground_elevation(cell.cell);  // filled: --allow-filled
   FOOTHOLD_CHECK(z.has_value(),
-                 "candidate cell " << cell.cell.i << "," << cell.cell.j << " is not mapped");
+                 "candidate cell " << cell.cell.i << "," << cell.cell.j << " has no height");
   return Eigen::Vector3d(cell.p_W.x(), cell.p_W.y(), *z);
 }
 

@@ -218,11 +218,10 @@ double HeightSpread(const ElevationMap& map, CellIndex c, const CellDisk& disk) 
   return hi > lo ? hi - lo : 0.0;
 }
 
-// The verdict of a cell on the map with feature vector `xi` before reachability: filled, invalid,
-// curvature, slope, height spread, or (for now) candidate.
-CellVerdict TerrainVerdict(const ElevationMap& map, CellIndex c,
-                           const std::optional<FeatureVector>& xi, const SelectionOptions& options,
-                           const CellDisk& foot) {
+// TerrainVerdict with the foot's disk for the height spread made once per region.
+CellVerdict TerrainVerdictWithDisk(const ElevationMap& map, CellIndex c,
+                                   const std::optional<FeatureVector>& xi,
+                                   const SelectionOptions& options, const CellDisk& foot) {
   if (!options.allow_filled && map.source(c) == CellSource::kFilled) return CellVerdict::kFilled;
   if (!xi) return CellVerdict::kInvalid;
   const FeatureVector& v = *xi;
@@ -543,6 +542,14 @@ double BodyHeightOverMap(const RobotModel& model, const ElevationMap& map, const
   throw InputError(out.str());
 }
 
+CellVerdict TerrainVerdict(const ElevationMap& map, CellIndex c,
+                           const std::optional<FeatureVector>& xi,
+                           const SelectionOptions& options) {
+  FOOTHOLD_CHECK(map.geometry().Contains(c), "cell (" << c.i << "," << c.j << ") off the map");
+  return TerrainVerdictWithDisk(map, c, xi, options,
+                                CellDisk(options.spread_radius_m, map.resolution()));
+}
+
 bool CandidateRanksBefore(const RegionCell& a, const RegionCell& b) {
   // Lowest average wins; ties go to the lower raw cost.
   if (a.averaged != b.averaged) return a.averaged < b.averaged;
@@ -629,7 +636,7 @@ LegSelection SelectLeg(const RobotModel& model, const ElevationMap& map, const C
     }
     const std::size_t n = next++;
     rc.xi = std::move(xi[n]);
-    rc.verdict = TerrainVerdict(map, c, rc.xi, options, foot);
+    rc.verdict = TerrainVerdictWithDisk(map, c, rc.xi, options, foot);
     if (rc.verdict == CellVerdict::kInvalid) {
       std::array<const PcaResult*, kFeatureRadiusCount> pca;
       for (int r = 0; r < kFeatureRadiusCount; ++r) {

@@ -55,10 +55,21 @@ double LegCost(const LayerInputs& in, CellIndex c, int k) {
 }
 
 // The layer table: a new layer is one row. Heading-dependent rows come last.
-const std::array<LayerRow, 10> kLayerTable{{
+const std::array<LayerRow, 12> kLayerTable{{
     {"elevation", "m", LayerFamily::kSingle, false, false,
      "G(i, j) of Eq. 10, the mean height of the cell's points; NaN where not measured",
      [](const LayerInputs& in, CellIndex c, int) { return in.map.elevation(c).value_or(kNaN); }},
+    {"source", "class", LayerFamily::kSingle, false, false,
+     "where the cell's height comes from: 0 unknown, 1 measured, 2 hole-filled "
+     "(docs/MAP_FORMAT.md)",
+     [](const LayerInputs& in, CellIndex c, int) {
+       return static_cast<double>(static_cast<int>(in.map.source(c)));
+     }},
+    {"filled", "m", LayerFamily::kSingle, false, false,
+     "the inpainted height of a hole-filled cell; NaN where measured or unknown",
+     [](const LayerInputs& in, CellIndex c, int) {
+       return in.map.filled_elevation(c).value_or(kNaN);
+     }},
     {"points", "count", LayerFamily::kSingle, false, false, "points in the cell (Eq. 8)",
      [](const LayerInputs& in, CellIndex c, int) {
        return static_cast<double>(in.map.point_count(c));

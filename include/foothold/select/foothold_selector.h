@@ -218,6 +218,15 @@ inline constexpr double kBodyHeightFootRadiusM = 0.05;
 /// (2a x 2b). Throws InputError when neither exists (the robot is off the map).
 double BodyHeightOverMap(const RobotModel& model, const ElevationMap& map, const BodyPose2& pose);
 
+/// The selection's terrain exclusions of cell `c` on the map whose feature vector is `xi`
+/// (nullopt: invalid), in the order the selection applies them: kFilled (a hole-filled cell,
+/// unless options.allow_filled), kInvalid, kCurvature (either radius, Section 4.1), kSlope
+/// (either radius), kHeightSpread; kCandidate when none applies. Reachability is separate.
+/// Precondition: map.geometry().Contains(c) (checked).
+CellVerdict TerrainVerdict(const ElevationMap& map, CellIndex c,
+                           const std::optional<FeatureVector>& xi,
+                           const SelectionOptions& options);
+
 /// The selector's order of candidates: true when candidate `a` ranks before `b`, that is its
 /// averaged cost is lower, or equal with a lower raw cost (Eq. 22). Candidates equal in both keep
 /// their row-major order (CandidatesBestFirst).

@@ -8,6 +8,7 @@
 #include "foothold/core/error.h"
 #include "foothold/robot/default_footholds.h"
 #include "foothold/robot/kinematics.h"
+#include "foothold/select/foothold_selector.h"
 
 namespace foothold {
 namespace {
@@ -23,17 +24,19 @@ CellStatus ClassifyCell(const RobotModel& model, const ElevationMap& map,
   const auto xi = ComputeFeatureVector(map, features, cell, p_W_default, pose.heading_rad);
   if (!xi) return CellStatus::kInvalid;
   if (options.pool == CandidatePool::kSelectable) {
-    // The exclusions of the selection (Section 4.1 curvature limit, Table 2 reachability), made
-    // exactly as SelectLegFoothold makes them.
-    const double limit = options.selection.curvature_limit;
-    if ((*xi)[kCurvature2cm] > limit || (*xi)[kCurvature5cm] > limit) {
-      return CellStatus::kCurvature;
+    // The exclusions of the selection, by its own functions: the terrain's (TerrainVerdict),
+    // then Table 2's reachability.
+    switch (TerrainVerdict(map, cell, xi, options.selection)) {
+      case CellVerdict::kCandidate: break;
+      case CellVerdict::kInvalid:
+      case CellVerdict::kFilled: return CellStatus::kInvalid;
+      default: return CellStatus::kCurvature;
     }
     const Eigen::Vector2d p = map.geometry().CellCenter(cell);
-    if (!LegIkWorld(model, leg, pose, body_z_W, Eigen::Vector3d(p.x(), p.y(), *map.elevation(cell)))
-             .ok()) {
-      return CellStatus::kUnreachable;
-    }
+    const Eigen::Vector3d foot(p.x(), p.y(), *map.ground_elevation(cell));
+    if (!LegIkWorld(model, leg, pose, body_z_W, foot).ok()) return CellStatus::kUnreachable;
+  } else if (map.source(cell) == CellSource::kFilled) {
+    return CellStatus::kInvalid;  // nothing measured there: never a candidate to order
   }
   *xi_out = *xi;
   return CellStatus::kDrawable;

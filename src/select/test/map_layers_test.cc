@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <string>
@@ -30,9 +32,10 @@ bool Same(double a, double b) {
 
 TEST(MapLayers, NamesCarryTheRadiusInCentimetresAndTheLeg) {
   const std::vector<std::string> plain = {
-      "elevation",    "points",       "normal_x_2cm",  "normal_x_5cm",  "normal_y_2cm",
-      "normal_y_5cm", "normal_z_2cm", "normal_z_5cm",  "curvature_2cm", "curvature_5cm",
-      "slope_2cm",    "slope_5cm",    "concavity_2cm", "concavity_5cm"};
+      "elevation",     "source",        "filled",       "points",       "normal_x_2cm",
+      "normal_x_5cm",  "normal_y_2cm",  "normal_y_5cm", "normal_z_2cm", "normal_z_5cm",
+      "curvature_2cm", "curvature_5cm", "slope_2cm",    "slope_5cm",    "concavity_2cm",
+      "concavity_5cm"};
   EXPECT_EQ(NamesOf(AvailableLayers({}, false)), plain);
   std::vector<std::string> with_pose = plain;
   for (const char* n : {"uphill_2cm", "uphill_5cm", "cost_LF", "cost_RF", "cost_LB", "cost_RB"}) {
@@ -41,8 +44,8 @@ TEST(MapLayers, NamesCarryTheRadiusInCentimetresAndTheLeg) {
   EXPECT_EQ(NamesOf(AvailableLayers({}, true)), with_pose);
   FeatureOptions other;
   other.radii_m = {0.025, 0.07};
-  EXPECT_EQ(AvailableLayers(other, false)[2].name, "normal_x_2.5cm");
-  EXPECT_EQ(AvailableLayers(other, false)[3].name, "normal_x_7cm");
+  EXPECT_EQ(AvailableLayers(other, false)[4].name, "normal_x_2.5cm");
+  EXPECT_EQ(AvailableLayers(other, false)[5].name, "normal_x_7cm");
   EXPECT_EQ(RadiusSuffix(0.1), "10cm");
 }
 
@@ -53,7 +56,12 @@ TEST(MapLayers, EveryLayerIsTheLibraryValueOfEachCell) {
   const auto terrain = MakeRoughTerrain(2, 0.04);
   MapOptions map_options;
   map_options.resolution_m = 0.02;
-  const ElevationMap map = BuildElevationMap(SampleTerrain(*terrain, sample), map_options).map;
+  PointCloud cloud = SampleTerrain(*terrain, sample);
+  std::erase_if(cloud.points, [](const Eigen::Vector3d& p) {  // a hole the map fills
+    return (p.head<2>() - Eigen::Vector2d(1.0, 1.0)).norm() < 0.03;
+  });
+  const ElevationMap map = BuildElevationMap(cloud, map_options).map;
+  ASSERT_GT(map.filled_cell_count(), 0u);
   const FeatureMap features = ComputeFeatureMapFast(map);
   const GridGeometry& g = map.geometry();
   const Eigen::Vector2d centre = g.CellCenter({g.cols / 2, g.rows / 2});
@@ -61,10 +69,15 @@ TEST(MapLayers, EveryLayerIsTheLibraryValueOfEachCell) {
       LayerPose{RobotModel{}, PaperWeights(), BodyPose2{centre, 0.3}};
   const LayerInputs in{map, features, pose};
   std::size_t finite_costs = 0;
+  std::array<int, 3> sources{0, 0, 0};  // cells compared per source
   for (const LayerSpec& spec : AvailableLayers({}, true)) {
     SCOPED_TRACE(spec.name);
     const MapLayer layer = ComputeMapLayer(in, spec);
     EXPECT_EQ(layer.name, spec.name);
+    if (spec.name == "source") {
+      EXPECT_EQ(static_cast<std::size_t>(std::count(layer.values.begin(), layer.values.end(), 2.0)),
+                map.filled_cell_count());
+    }
     ASSERT_EQ(layer.values.size(), g.cell_count());
     for (int j = 0; j < g.rows; j += 7) {
       for (int i = 0; i < g.cols; i += 5) {
@@ -77,6 +90,11 @@ TEST(MapLayers, EveryLayerIsTheLibraryValueOfEachCell) {
         const std::string& n = spec.name;
         if (n == "elevation") {
           expected = map.elevation(c).value_or(NAN);
+        } else if (n == "source") {
+          expected = map.valid(c) ? 1.0 : (map.filled_elevation(c) ? 2.0 : 0.0);
+          sources[static_cast<std::size_t>(expected)] += 1;
+        } else if (n == "filled") {
+          expected = map.filled_elevation(c).value_or(NAN);
         } else if (n == "points") {
           expected = map.point_count(c);
         } else if (n.rfind("normal_x", 0) == 0) {
@@ -106,6 +124,7 @@ TEST(MapLayers, EveryLayerIsTheLibraryValueOfEachCell) {
     }
   }
   EXPECT_GT(finite_costs, 100u);  // the comparison saw real costs, not only NaN
+  EXPECT_GT(sources[1], 0);        // and measured cells
 }
 
 }  // namespace

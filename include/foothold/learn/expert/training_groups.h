@@ -94,8 +94,10 @@ struct TrainingGroupStats {
   int rejected_unmapped{0};    ///< Too little mapped ground under the trunk.
   int rejected_candidates{0};  ///< Some leg had fewer than 4 drawable cells.
   /// Cells looked at and found not drawable, by reason.
-  int cells_invalid{0};      ///< Some feature invalid (DESIGN.md 3.4).
-  int cells_curvature{0};    ///< Curvature above the limit (kSelectable only).
+  int cells_invalid{0};      ///< Some feature invalid (docs/FEATURES.md), or hole-filled.
+  /// Excluded by the selection's terrain rules: curvature above the limit, slope or height
+  /// spread (TerrainVerdict; kSelectable only).
+  int cells_curvature{0};
   int cells_unreachable{0};  ///< No IK within Table 2 (kSelectable only).
 };
 

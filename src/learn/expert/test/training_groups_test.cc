@@ -198,8 +198,13 @@ TEST(TrainingGroups, BadOptionsThrow) {
 
 // ---------------------------------------------------------------------------------------------
 
-ExpertLabelingResult Label(int groups, std::uint64_t seed, double noise) {
+ExpertLabelingResult Label(int groups, std::uint64_t seed, double noise,
+                           bool paper_exclusions_only = false) {
   ExpertLabelingOptions options;
+  if (paper_exclusions_only) {  // no slope or height-spread limit: Section 4.1's alone
+    options.groups.selection.max_slope_deg = 90.0;
+    options.groups.selection.max_height_spread_m = 1e3;
+  }
   options.groups.groups_per_leg = groups;
   options.groups.seed = seed;
   options.noise = noise;
@@ -294,11 +299,21 @@ TEST(ExpertLabeling, DeterministicAndNoiseOnlyChangesTheOrder) {
 
 TEST(ExpertLabeling, TerrainRulesDecidePairsOnTheTrainingTerrain) {
   // Flat-topped blocks: slopes (mixed cells), collisions and edges occur, pits never do.
+  // The slopes are those of cells straddling a block's edge, which the selection's slope and
+  // height-spread limits exclude from the candidates: with only the paper's exclusions the slope
+  // rule decides pairs, with the defaults no candidate is steeper than the limit.
+  const ExpertLabelingResult paper = Label(40, 12, 0.0, /*paper_exclusions_only=*/true);
+  EXPECT_GT(paper.stats.total.decided[static_cast<std::size_t>(ExpertRule::kSlope)], 0);
   const ExpertLabelingResult r = Label(40, 12, 0.0);
+  for (const LabelGroup& g : r.labels) {
+    for (const auto& xi : g.features) {
+      EXPECT_LE(xi[kSlope2cm], SelectionOptions{}.max_slope_deg);
+      EXPECT_LE(xi[kSlope5cm], SelectionOptions{}.max_slope_deg);
+    }
+  }
   const auto& d = r.stats.total.decided;
   auto count = [&](ExpertRule rule) { return d[static_cast<std::size_t>(rule)]; };
   EXPECT_EQ(count(ExpertRule::kShallowPit), 0);
-  EXPECT_GT(count(ExpertRule::kSlope), 0);
   EXPECT_GT(count(ExpertRule::kCollision), 0);
   EXPECT_GT(count(ExpertRule::kEdge), 0);
   EXPECT_GT(count(ExpertRule::kDistance), 0);
