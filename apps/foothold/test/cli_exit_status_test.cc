@@ -126,6 +126,8 @@ TEST(CliExitStatus, BadOptionValuesExitWith2AndNameTheOption) {
   const std::string train = "train " + Quote(in.labels) + o;
   const std::string study = "study " + Quote(in.map) + " --out " + Quote(out);
   const std::string expert = "expert " + Quote(in.map) + o;
+  const std::string select =
+      "select " + Quote(in.map) + " --center 1.5,1.0 --heading 0 --png " + Quote(out);
   std::vector<Case> cases = {
       {"nosuch", "'nosuch' is not a subcommand"},
       {"", "a subcommand is required"},
@@ -152,6 +154,17 @@ TEST(CliExitStatus, BadOptionValuesExitWith2AndNameTheOption) {
       {"fk --leg LF --joints 0,nan,0", "--joints"},
       {"ik --leg LF --foot 1e999,0,0", "--foot"},
       {"footholds --center 0,0 --heading 0 --resolution -1", "--resolution"},
+      {select + " --pitch 50", "--pitch"},
+      {select + " --roll -45.5", "--roll"},
+      {select + " --pitch nan", "--pitch"},
+      {select + " --max-slope 0", "--max-slope"},
+      {select + " --max-slope 91", "--max-slope"},
+      {select + " --max-height-spread -0.01", "--max-height-spread"},
+      {select + " --spread-radius 2", "--spread-radius"},
+      {select + " --body-z inf", "--body-z"},
+      {"map " + Quote(in.map) + o + " --fill-holes -0.1", "--fill-holes"},
+      {"map " + Quote(in.map) + o + " --fill-holes nan", "--fill-holes"},
+      {"map " + Quote(in.map) + o + " --origin mini", "--origin"},
   };
   if (HaveSimCommands()) {
     const std::vector<Case> sim = {

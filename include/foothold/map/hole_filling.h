@@ -22,9 +22,9 @@ struct HoleFillStats {
 /// Which cells: the unmeasured cells covered by the morphological closing of the measured cells
 /// with a disk of diameter `max_width_m` (dilate by the radius, then erode by it, Euclidean
 /// distances between cell centres; the grid's outside does not erode). So a hole, gap or shadow
-/// strip is filled when the measured cells across it are at most `max_width_m` apart, centre to
-/// centre, whatever its length; an unknown area wider than that, such as the world beyond the
-/// sensor's view, stays unknown, except for its concave corners.
+/// strip is filled when its unmeasured cells span at most `max_width_m` across it (k cells of
+/// side res span k res), whatever its length; an unknown area wider than that, such as the world
+/// beyond the sensor's view, stays unknown, except for its concave corners.
 ///
 /// Heights: inpainted from the outside in, in order of distance to the nearest measured cell;
 /// each cell takes the mean of its already known 8-neighbours (measured or filled before it),
