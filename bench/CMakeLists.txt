@@ -17,6 +17,7 @@ endif()
 
 # foothold_real_data: the selection on real maps over random poses (docs/REAL_DATA.md). Not a test.
 add_executable(foothold_real_data real_data.cc)
-target_link_libraries(foothold_real_data PRIVATE foothold::select foothold::map foothold::robot)
+target_link_libraries(foothold_real_data PRIVATE foothold::select foothold::map foothold::robot
+  foothold::terrain)
 set_target_properties(foothold_real_data PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bench")
 foothold_warnings(foothold_real_data)

@@ -1,6 +1,6 @@
 // Timings of the hot path on the terrain of docs/PERFORMANCE.md: a seeded 3 m x 3 m rough
 // terrain sampled with 250,000 points, mapped at 1 cm (300 x 300 cells).
-//   BM_BuildMap              cloud -> ElevationMap (Section 3.1)
+//   BM_BuildMap              cloud -> ElevationMap (Section 3.1) (arg: 0 no hole filling, 1 with)
 //   BM_FeatureMapFast        PCA of every cell at 2 cm and 5 cm from the moments (arg: threads)
 //   BM_FeatureMapReference   the same, literally from the points (Fig. 5, Eq. 13-18)
 //   BM_FeatureMapOpen3D      outside baseline: Open3D KD-tree radius search + PCA per cell
@@ -70,10 +70,12 @@ void SetCellCounters(benchmark::State& state, const ElevationMap& map) {
       benchmark::Counter(cells, benchmark::Counter::kIsIterationInvariantRate);
 }
 
+// Arg: 0 without hole filling, 1 with the default (MapOptions::fill_holes_m, 0.1 m).
 void BM_BuildMap(benchmark::State& state) {
   const Scene& s = TheScene();
   MapOptions options;
   options.resolution_m = kResolutionM;
+  if (state.range(0) == 0) options.fill_holes_m = 0.0;
   for (auto _ : state) {
     MapBuildResult built = BuildElevationMap(s.cloud, options, "bench terrain");
     benchmark::DoNotOptimize(built.map.all_moments().data());
@@ -81,8 +83,15 @@ void BM_BuildMap(benchmark::State& state) {
   state.counters["points"] = static_cast<double>(s.cloud.size());
   state.counters["points_per_s"] = benchmark::Counter(
       static_cast<double>(s.cloud.size()), benchmark::Counter::kIsIterationInvariantRate);
+  const MapBuildResult built = BuildElevationMap(s.cloud, options, "bench terrain");
+  state.counters["cells"] = static_cast<double>(built.map.geometry().cell_count());
+  state.counters["unmeasured"] = static_cast<double>(built.map.geometry().cell_count() -
+                                                     built.map.valid_cell_count());
+  state.counters["filled"] = static_cast<double>(built.stats.filled_cells);
 }
 BENCHMARK(BM_BuildMap)
+    ->Arg(0)
+    ->Arg(1)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->MeasureProcessCPUTime()

@@ -1,13 +1,20 @@
 // foothold_real_data: the selection on real maps over seeded random body poses, the numbers of
 // docs/REAL_DATA.md. Not a test and not a benchmark: a measurement.
 //
-//   build/bench/foothold_real_data [--poses N] [--seed S] [--weights W] NAME=MAP ...
+//   build/bench/foothold_real_data [--poses N] [--seed S] [--weights W] NAME=MAP[@R1,R2] ...
+//   build/bench/foothold_real_data --sparse
 //
 // For each map: its cells (measured, filled, unknown), then N body poses drawn uniformly over its
 // measured cells with a uniform heading, the paper's selection at each (shipped weights, level
 // trunk at the default body height), and per leg: chosen or not and why, whether the leg was
 // eligible (at least half of its candidate region measured, and some measured cell of it within
 // reach), and the measured height spread within 2 cm of every chosen foothold.
+//
+// --sparse: how the PCA degrades as points thin out. Analytic terrains (a 20 deg plane and rough
+// ground) sampled at 8 down to 0.25 points per 1 cm cell with 2 mm noise; per density and radius,
+// the share of measured cells whose PCA is valid and whose f3 circle is complete, and the median
+// and 95th percentile angle between the PCA normal and the terrain's true normal (from its
+// height function's gradient).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -15,12 +22,16 @@
 #include <numbers>
 #include <random>
 #include <string>
+#include <memory>
 #include <vector>
 
 #include "foothold/core/error.h"
 #include "foothold/cost/cost_weights.h"
 #include "foothold/features/cell_disk.h"
+#include "foothold/features/feature_map.h"
+#include "foothold/features/terrain_features.h"
 #include "foothold/map/map_io.h"
+#include "foothold/terrain/terrain.h"
 #include "foothold/robot/kinematics.h"
 #include "foothold/robot/robot_model.h"
 #include "foothold/select/foothold_selector.h"
@@ -48,6 +59,12 @@ double MeasuredSpread(const ElevationMap& map, CellIndex c, double radius) {
     }
   }
   return hi > lo ? hi - lo : 0.0;
+}
+
+// The radius of the reported height spread [m]: 2 cm, or one cell on a coarser map (where 2 cm
+// holds the cell alone).
+double SpreadProbeRadius(const ElevationMap& map) {
+  return std::max(0.02, map.resolution());
 }
 
 // At least half of the region's cells measured and one of them within reach.
@@ -87,7 +104,7 @@ void Add(ExclusionCounts& sum, const ExclusionCounts& e) {
 }
 
 void Study(const std::string& name, const std::string& path, int poses, unsigned seed,
-           const CostWeights& weights) {
+           const CostWeights& weights, const SelectionOptions& options) {
   const ElevationMap map = LoadElevationMap(path);
   const RobotModel model = RobotModel::Paper();
   const GridGeometry& g = map.geometry();
@@ -106,7 +123,6 @@ void Study(const std::string& name, const std::string& path, int poses, unsigned
   std::uniform_int_distribution<std::size_t> pick(0, measured.size() - 1);
   std::uniform_real_distribution<double> heading(0.0, 2.0 * std::numbers::pi);
   Tally t;
-  const SelectionOptions options;
   for (int p = 0; p < poses; ++p) {
     const BodyPose2 pose{g.CellCenter(measured[pick(rng)]), heading(rng)};
     SelectionResult r;
@@ -123,7 +139,8 @@ void Study(const std::string& name, const std::string& path, int poses, unsigned
       if (s.chosen) {
         ++t.chosen;
         t.eligible_chosen += eligible;
-        const double spread = MeasuredSpread(map, s.cells[*s.chosen].cell, 0.02);
+        const double spread =
+            MeasuredSpread(map, s.cells[*s.chosen].cell, SpreadProbeRadius(map));
         t.max_spread = std::max(t.max_spread, spread);
         t.sum_spread += spread;
       } else {
@@ -147,9 +164,81 @@ void Study(const std::string& name, const std::string& path, int poses, unsigned
               t.eligible, t.eligible_chosen, 100.0 * t.eligible_chosen / std::max(1, t.eligible));
   print_reasons("", t.excluded);
   print_reasons("eligible", t.excluded_eligible);
-  std::printf("  measured height spread within 2 cm of the chosen footholds: mean %.4f m, max "
+  std::printf("  measured height spread within %.0f cm of the chosen footholds: mean %.4f m, max "
               "%.4f m\n",
-              t.chosen ? t.sum_spread / t.chosen : 0.0, t.max_spread);
+              100.0 * SpreadProbeRadius(map), t.chosen ? t.sum_spread / t.chosen : 0.0,
+              t.max_spread);
+}
+
+// The true unit normal of `terrain` at (x, y), from central differences of its height [1].
+Eigen::Vector3d TrueNormal(const Terrain& terrain, double x, double y) {
+  constexpr double h = 1e-5;
+  const double dx = (terrain.HeightAt(x + h, y) - terrain.HeightAt(x - h, y)) / (2 * h);
+  const double dy = (terrain.HeightAt(x, y + h) - terrain.HeightAt(x, y - h)) / (2 * h);
+  return Eigen::Vector3d(-dx, -dy, 1.0).normalized();
+}
+
+double Percentile(std::vector<double> v, double q) {
+  if (v.empty()) return std::nan("");
+  const auto k = static_cast<std::size_t>(q * static_cast<double>(v.size() - 1));
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+  return v[k];
+}
+
+// A plane rising along x at `slope` [1].
+struct TiltedPlane final : Terrain {
+  double slope;
+  explicit TiltedPlane(double s) : slope(s) {}
+  double HeightAt(double x, double) const override { return slope * x; }
+  std::string name() const override { return "tilted plane"; }
+  Eigen::Vector4d extent() const override { return {0.0, 1.0, 0.0, 1.0}; }
+};
+
+void SparseStudy() {
+  const TiltedPlane plane(std::tan(20.0 * std::numbers::pi / 180.0));
+  const std::unique_ptr<Terrain> rough = MakeRoughTerrain(3, 0.05, {0.0, 1.0, 0.0, 1.0});
+  const std::vector<std::pair<const char*, const Terrain*>> scenes = {{"plane 20 deg", &plane},
+                                                                      {"rough 5 cm", rough.get()}};
+  std::printf("| terrain | points per cell | radius | PCA valid | f3 circle complete | median "
+              "normal error [deg] | 95th percentile [deg] |\n|---|---|---|---|---|---|---|\n");
+  for (const auto& [name, terrain_ptr] : scenes) {
+    const Terrain& terrain = *terrain_ptr;
+    for (const double per_cell : {8.0, 4.0, 2.0, 1.0, 0.5, 0.25}) {
+      SampleOptions sample;
+      sample.density_per_m2 = per_cell * 1e4;  // 1 cm cells
+      sample.noise_sigma_m = 0.002;
+      sample.seed = 11;
+      MapOptions options;
+      options.resolution_m = 0.01;
+      options.origin = Eigen::Vector2d(0.0, 0.0);
+      const ElevationMap map = BuildElevationMap(SampleTerrain(terrain, sample), options).map;
+      const FeatureMap features = ComputeFeatureMapFast(map);
+      const GridGeometry& g = map.geometry();
+      for (int k = 0; k < kFeatureRadiusCount; ++k) {
+        std::vector<double> errors;
+        std::size_t measured = 0, valid = 0, circle = 0;
+        for (int j = 6; j < g.rows - 6; ++j) {  // away from the map's edge
+          for (int i = 6; i < g.cols - 6; ++i) {
+            if (!map.valid({i, j})) continue;
+            ++measured;
+            const PcaResult& r = features.at({i, j}, k);
+            if (!r.valid) continue;
+            ++valid;
+            const Eigen::Vector2d c = g.CellCenter({i, j});
+            const Eigen::Vector3d n = TrueNormal(terrain, c.x(), c.y());
+            errors.push_back(std::acos(std::min(1.0, std::abs(n.dot(r.normal)))) * 180.0 /
+                             std::numbers::pi);
+            circle += ConcavityDeg(map, {i, j}, r.normal, features.radius_m(k)).has_value();
+          }
+        }
+        std::printf("| %s | %.2f | %.0f cm | %.1f %% | %.1f %% | %.2f | %.2f |\n", name,
+                    per_cell, 100.0 * features.radius_m(k),
+                    100.0 * static_cast<double>(valid) / static_cast<double>(measured),
+                    100.0 * static_cast<double>(circle) / static_cast<double>(measured),
+                    Percentile(errors, 0.5), Percentile(errors, 0.95));
+      }
+    }
+  }
 }
 
 }  // namespace
@@ -168,18 +257,33 @@ int main(int argc, char** argv) {
       seed = static_cast<unsigned>(std::stoul(argv[++a]));
     } else if (arg == "--weights" && a + 1 < argc) {
       weights = argv[++a];
+    } else if (arg == "--sparse") {
+      foothold::SparseStudy();
+      return 0;
     } else if (arg.find('=') != std::string::npos) {
       maps.push_back(arg);
     } else {
-      std::cerr << "usage: foothold_real_data [--poses N] [--seed S] [--weights W] NAME=MAP...\n";
+      std::cerr << "usage: foothold_real_data [--poses N] [--seed S] [--weights W] "
+                   "NAME=MAP[@R1,R2]... | --sparse\n";
       return 2;
     }
   }
   try {
     const foothold::CostWeights w = foothold::LoadWeightsOrPreset(weights);
     for (const std::string& m : maps) {
+      // NAME=MAP or NAME=MAP@R1,R2: PCA radii (and R1 as the spread radius) for a coarse map.
       const auto eq = m.find('=');
-      foothold::Study(m.substr(0, eq), m.substr(eq + 1), poses, seed, w);
+      const auto at = m.find('@', eq);
+      foothold::SelectionOptions options;
+      if (at != std::string::npos) {
+        const std::string radii = m.substr(at + 1);
+        const auto comma = radii.find(',');
+        options.features.radii_m = {std::stod(radii.substr(0, comma)),
+                                    std::stod(radii.substr(comma + 1))};
+        options.spread_radius_m = options.features.radii_m[0];
+      }
+      foothold::Study(m.substr(0, eq), m.substr(eq + 1, at == std::string::npos ? at : at - eq - 1),
+                      poses, seed, w, options);
     }
   } catch (const foothold::InputError& e) {
     std::cerr << "foothold_real_data: " << e.what() << "\n";

@@ -62,15 +62,6 @@ std::vector<LayerSpec> ChooseLayers(const std::string& text, const FeatureOption
   return chosen;
 }
 
-FeatureOptions ParseRadii(const std::string& text) {
-  FeatureOptions options;
-  if (text.empty()) return options;
-  const auto v = ParseNumberList(text, kFeatureRadiusCount, "--radii");
-  options.radii_m = {v[0], v[1]};
-  ParseOptionValue([&] { options.Validate("--radii"); });
-  return options;
-}
-
 std::function<int()> SetupExport(CLI::App& app) {
   auto args = std::make_shared<ExportArgs>();
   app.add_option("MAP", args->map_path, "elevation map file (from `foothold map`)")->required();
@@ -80,9 +71,7 @@ std::function<int()> SetupExport(CLI::App& app) {
                  "comma-separated layer names (default: all; uphill_* and cost_* need --center "
                  "and --heading)");
   app.add_option("--format", args->format, "npy, png or both (default both)");
-  app.add_option("--radii", args->radii,
-                 "the two PCA radii R1,R2 [m] of the normal and feature layers (default "
-                 "0.02,0.05, Section 4.2)");
+  AddRadiiOption(app, args->radii, "of the normal and feature layers");
   AddPoseOptions(app, args->pose, /*required=*/false);
   app.add_flag("--json", args->json, "print one JSON object");
   app.footer(

@@ -26,6 +26,7 @@ struct SelectArgs {
   std::string map_path, mode{"rect"}, png;
   PoseOptionValues pose;
   std::optional<double> body_z;
+  std::string radii;
   SelectionOptions options;
   bool no_reach{false};
   bool check_legs{false};
@@ -58,7 +59,8 @@ std::function<int()> SetupSelect(CLI::App& app) {
                  "exclude cells whose measured heights within --spread-radius span more [m]")
       ->check(FiniteIn(0.0, std::numeric_limits<double>::max(), /*open_lo=*/true));
   app.add_option("--spread-radius", args->options.spread_radius_m,
-                 "radius of the disk under the foot for --max-height-spread [m]")
+                 "radius of the disk under the foot for --max-height-spread [m] (default: the "
+                 "robot's foot radius)")
       ->check(FiniteIn(0.0, kMaxSelectionRadiusM));
   app.add_flag("--allow-filled", args->options.allow_filled,
                "let hole-filled (unmeasured) cells be candidates");
@@ -66,6 +68,7 @@ std::function<int()> SetupSelect(CLI::App& app) {
                  "body centre height [m] (default: the ground under the four default footholds "
                  "plus the robot's body height)")
       ->check(FiniteIn(-kMaxPointCoordinateM, kMaxPointCoordinateM));
+  AddRadiiOption(app, args->radii, "of the terrain features");
   app.add_flag("--no-reach-check", args->no_reach, "do not exclude unreachable cells");
   app.add_flag("--check-legs", args->check_legs,
                "choose the best candidate whose thigh and shank clear the map over the stance "
@@ -103,6 +106,7 @@ std::function<int()> SetupSelect(CLI::App& app) {
     args->options.mode = ParseSelectionMode(args->mode, "--mode");
     args->options.check_reachability = !args->no_reach;
     args->options.body_z_W = args->body_z;
+    args->options.features = ParseRadii(args->radii);
     const ElevationMap map = LoadElevationMap(args->map_path);
     RequireCenterOnMap(args->pose, pose, map, args->map_path);
     std::optional<CheckedSelectionResult> checked;

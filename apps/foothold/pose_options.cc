@@ -60,4 +60,19 @@ void RequirePoseComplete(const PoseOptionValues& values, const std::string& why)
   }
 }
 
+void AddRadiiOption(CLI::App& app, std::string& text, const std::string& what) {
+  app.add_option("--radii", text,
+                 "the two PCA radii R1,R2 [m] " + what +
+                     " (default 0.02,0.05, Section 4.2; at least one cell wide on coarse maps)");
+}
+
+FeatureOptions ParseRadii(const std::string& text) {
+  FeatureOptions options;
+  if (text.empty()) return options;
+  const auto v = ParseOptionValue([&] { return ParseNumberList(text, kFeatureRadiusCount, "--radii"); });
+  options.radii_m = {v[0], v[1]};
+  ParseOptionValue([&] { options.Validate("--radii"); });
+  return options;
+}
+
 }  // namespace foothold::cli

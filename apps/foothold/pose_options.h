@@ -7,6 +7,7 @@
 #include <string>
 
 #include "foothold/core/geometry.h"
+#include "foothold/features/feature_map.h"
 #include "foothold/map/elevation_map.h"
 
 namespace foothold::cli {
@@ -43,5 +44,13 @@ void RequireCenterOnMap(const PoseOptionValues& values, const BodyPose2& pose,
 /// Throws UsageError unless --center and --heading are both given or both absent, and --weights
 /// and --robot come only with them; `why` (what the pose is for) ends the message.
 void RequirePoseComplete(const PoseOptionValues& values, const std::string& why);
+
+/// Adds --radii R1,R2 (the two PCA radii, Section 4.2) to `app`, bound to `text`; `what` says what
+/// they are for.
+void AddRadiiOption(CLI::App& app, std::string& text, const std::string& what);
+
+/// The FeatureOptions of a --radii value (the defaults when empty); UsageError naming --radii for
+/// a bad value.
+FeatureOptions ParseRadii(const std::string& text);
 
 }  // namespace foothold::cli

@@ -193,7 +193,8 @@ void ElevationMap::SetFilledLayer(std::vector<double> heights, double max_width_
   FOOTHOLD_CHECK(std::isfinite(max_width_m) && max_width_m > 0.0,
                  "hole-filling width " << max_width_m);
   for (std::size_t k = 0; k < heights.size(); ++k) {
-    FOOTHOLD_CHECK(std::isnan(heights[k]) || (std::isfinite(heights[k]) && cells_[k].count == 0),
+    if (std::isnan(heights[k])) continue;  // the moments are read only where a height is given
+    FOOTHOLD_CHECK(std::isfinite(heights[k]) && cells_[k].count == 0,
                    "filled height " << heights[k] << " for cell " << k << " with "
                                     << cells_[k].count << " points");
   }

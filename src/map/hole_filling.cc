@@ -15,15 +15,12 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// Squared Euclidean distance [cells^2] from every cell to the nearest cell with site[k] != 0,
-// exact up to `radius` cells and any value above radius^2 beyond it (truncated: the caller only
-// compares with radius^2). Rows first (1-D distance, clamped), then the exact minimum over the
-// 2R + 1 rows within reach, row by row so the inner loop runs along contiguous memory.
-std::vector<std::int32_t> TruncatedSquaredDistance(const std::vector<unsigned char>& site,
-                                                   int cols, int rows, int radius) {
-  const std::int32_t far = radius + 1;
+// Per row, the 1-D distance [cells] from every cell to the nearest cell of the same row with
+// site[k] != 0, clamped to `far`.
+std::vector<std::int32_t> RowDistance(const std::vector<unsigned char>& site, int cols, int rows,
+                                      std::int32_t far) {
   const std::size_t w = static_cast<std::size_t>(cols);
-  std::vector<std::int32_t> g(site.size());  // 1-D distance along the row, clamped to `far`
+  std::vector<std::int32_t> g(site.size());
   for (int j = 0; j < rows; ++j) {
     std::int32_t* const row = g.data() + static_cast<std::size_t>(j) * w;
     const unsigned char* const s = site.data() + static_cast<std::size_t>(j) * w;
@@ -38,48 +35,85 @@ std::vector<std::int32_t> TruncatedSquaredDistance(const std::vector<unsigned ch
       row[i] = std::min(row[i], d);
     }
   }
-  for (std::int32_t& v : g) v *= v;
-  const std::int32_t beyond = far * far;
-  std::vector<std::int32_t> out(site.size(), beyond);
-  for (int j = 0; j < rows; ++j) {
-    std::int32_t* const o = out.data() + static_cast<std::size_t>(j) * w;
-    const int lo = std::max(0, j - radius), hi = std::min(rows - 1, j + radius);
-    for (int jj = lo; jj <= hi; ++jj) {
-      const std::int32_t dj2 = (jj - j) * (jj - j);
-      const std::int32_t* const in = g.data() + static_cast<std::size_t>(jj) * w;
-      for (int i = 0; i < cols; ++i) o[i] = std::min(o[i], in[i] + dj2);
-    }
+  return g;
+}
+
+// The squared Euclidean distance [cells^2] from cell k to the nearest site, exact up to `radius`
+// cells and above radius^2 beyond it, from the row distances `g` (clamped to radius + 1): the
+// minimum over the 2 radius + 1 rows within reach. Only the cells asked for are computed, so
+// the time follows the unmeasured cells, not the grid.
+std::int32_t SquaredDistanceAt(const std::vector<std::int32_t>& g, int cols, int rows, int radius,
+                               std::size_t k) {
+  const int i = static_cast<int>(k % static_cast<std::size_t>(cols));
+  const int j = static_cast<int>(k / static_cast<std::size_t>(cols));
+  const std::int32_t far = radius + 1;
+  std::int32_t best = far * far;
+  const int lo = std::max(0, j - radius), hi = std::min(rows - 1, j + radius);
+  for (int jj = lo; jj <= hi; ++jj) {
+    const std::int32_t di = g[static_cast<std::size_t>(jj) * static_cast<std::size_t>(cols) +
+                              static_cast<std::size_t>(i)];
+    best = std::min(best, di * di + (jj - j) * (jj - j));
   }
-  return out;
+  return best;
+}
+
+// The measured flags of the map's cells and its unmeasured cells, in one pass over the moments.
+struct Measured {
+  std::vector<unsigned char> flags;  // per cell: count > 0
+  std::vector<std::size_t> unmeasured;
+};
+Measured FindMeasured(const ElevationMap& map) {
+  const auto& moments = map.all_moments();
+  Measured m;
+  m.flags.resize(moments.size());
+  for (std::size_t k = 0; k < moments.size(); ++k) {
+    m.flags[k] = moments[k].count > 0;
+    if (!m.flags[k]) m.unmeasured.push_back(k);
+  }
+  return m;
 }
 
 // The cells to fill: unmeasured cells inside the closing of the measured cells with a disk of
-// radius `radius` cells; `d1` receives the squared distance to the nearest measured cell.
-std::vector<std::size_t> CellsInHoles(const ElevationMap& map, double radius,
+// radius `radius` cells, with `d1` the squared distance of each to the nearest measured cell.
+std::vector<std::size_t> CellsInHoles(const GridGeometry& g, const Measured& m, double radius,
                                       std::vector<std::int32_t>* d1) {
-  const GridGeometry& g = map.geometry();
   const int r = static_cast<int>(std::floor(radius + 1e-9));
   const double r2 = radius * radius + 1e-9;
-  std::vector<unsigned char> measured(g.cell_count());
-  const auto& moments = map.all_moments();
-  for (std::size_t k = 0; k < measured.size(); ++k) measured[k] = moments[k].count > 0;
-  *d1 = TruncatedSquaredDistance(measured, g.cols, g.rows, r);
-  // Erosion of the dilated set: the distance to the nearest cell outside it.
-  std::vector<unsigned char> outside(measured.size());
-  for (std::size_t k = 0; k < outside.size(); ++k) outside[k] = (*d1)[k] > r2;
-  const std::vector<std::int32_t> d2 = TruncatedSquaredDistance(outside, g.cols, g.rows, r);
+  // Dilation: the unmeasured cells within the radius of a measured one.
+  const std::vector<std::int32_t> g1 = RowDistance(m.flags, g.cols, g.rows, r + 1);
+  std::vector<std::int32_t> d(m.unmeasured.size());
+  std::vector<std::size_t> outside;  // unmeasured cells beyond the dilated set
+  for (std::size_t q = 0; q < m.unmeasured.size(); ++q) {
+    d[q] = SquaredDistanceAt(g1, g.cols, g.rows, r, m.unmeasured[q]);
+    if (d[q] > r2) outside.push_back(m.unmeasured[q]);
+  }
+  // Erosion of the dilated set: keep the cells farther than the radius from every cell outside
+  // it (none outside: everything is kept).
+  std::vector<std::int32_t> g2;
+  if (!outside.empty()) {
+    std::vector<unsigned char> site(m.flags.size(), 0);
+    for (const std::size_t k : outside) site[k] = 1;
+    g2 = RowDistance(site, g.cols, g.rows, r + 1);
+  }
   std::vector<std::size_t> cells;
-  for (std::size_t k = 0; k < measured.size(); ++k) {
-    if (!measured[k] && d2[k] > r2) cells.push_back(k);
+  for (std::size_t q = 0; q < m.unmeasured.size(); ++q) {
+    if (d[q] > r2) continue;  // outside the dilated set itself
+    if (!outside.empty() && SquaredDistanceAt(g2, g.cols, g.rows, r, m.unmeasured[q]) <= r2) {
+      continue;
+    }
+    cells.push_back(m.unmeasured[q]);
+    d1->push_back(d[q]);
   }
   return cells;
 }
 
-// Heights of `cells` (sorted by distance to the measured cells, nearest first): each the weighted
-// mean of its known 8-neighbours; a cell with none known yet waits for the next pass.
-std::vector<double> Inpaint(const ElevationMap& map, std::vector<std::size_t> cells) {
+// Heights of `cells` (sorted by distance to the measured cells, nearest first) into z: each the
+// weighted mean of its known 8-neighbours; a cell with none known yet waits for the next pass.
+// Returns how many got a height.
+std::size_t Inpaint(const ElevationMap& map, std::vector<std::size_t> cells,
+                    std::vector<double>& z) {
   const GridGeometry& g = map.geometry();
-  std::vector<double> z(g.cell_count(), kNaN);
+  std::size_t filled = 0;
   const auto known = [&](std::size_t k) {
     return map.all_moments()[k].count > 0 ? map.GroundElevationLinear(k) : z[k];
   };
@@ -103,6 +137,7 @@ std::vector<double> Inpaint(const ElevationMap& map, std::vector<std::size_t> ce
       }
       if (weight > 0.0) {
         z[k] = sum / weight;
+        ++filled;
       } else {
         waiting.push_back(k);
       }
@@ -110,7 +145,7 @@ std::vector<double> Inpaint(const ElevationMap& map, std::vector<std::size_t> ce
     if (waiting.size() == cells.size()) break;  // cut off from every known cell
     cells = std::move(waiting);
   }
-  return z;
+  return filled;
 }
 
 }  // namespace
@@ -122,23 +157,25 @@ HoleFillStats FillHoles(ElevationMap& map, double max_width_m) {
     throw InputError(out.str());
   }
   map.ClearFilledLayer();
+  const Measured measured = FindMeasured(map);
   HoleFillStats stats;
-  const std::size_t unmeasured = map.geometry().cell_count() - map.valid_cell_count();
-  stats.unknown_left = unmeasured;
-  if (max_width_m == 0.0 || unmeasured == 0 || unmeasured == map.geometry().cell_count()) {
-    return stats;
+  stats.unknown_left = measured.unmeasured.size();
+  if (max_width_m == 0.0) return stats;
+  std::vector<double> z(map.geometry().cell_count(), kNaN);
+  if (!measured.unmeasured.empty() && measured.unmeasured.size() < z.size()) {
+    const double radius = 0.5 * max_width_m / map.resolution();  // [cells]
+    std::vector<std::int32_t> d1;
+    const std::vector<std::size_t> holes = CellsInHoles(map.geometry(), measured, radius, &d1);
+    // Nearest first; equal distances in row-major order (deterministic).
+    std::vector<std::size_t> order(holes.size());
+    for (std::size_t q = 0; q < order.size(); ++q) order[q] = q;
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return d1[a] < d1[b]; });
+    std::vector<std::size_t> cells(holes.size());
+    for (std::size_t q = 0; q < order.size(); ++q) cells[q] = holes[order[q]];
+    stats.filled = Inpaint(map, std::move(cells), z);
   }
-  const double radius = 0.5 * max_width_m / map.resolution();  // [cells]
-  std::vector<std::int32_t> d1;
-  std::vector<std::size_t> cells = CellsInHoles(map, radius, &d1);
-  // Nearest first; equal distances in row-major order (deterministic).
-  std::stable_sort(cells.begin(), cells.end(),
-                   [&](std::size_t a, std::size_t b) { return d1[a] < d1[b]; });
-  std::vector<double> z = Inpaint(map, std::move(cells));
-  std::size_t filled = 0;
-  for (const double v : z) filled += !std::isnan(v);
-  stats.filled = filled;
-  stats.unknown_left = unmeasured - filled;
+  stats.unknown_left -= stats.filled;
   map.SetFilledLayer(std::move(z), max_width_m);
   return stats;
 }

@@ -296,7 +296,9 @@ void SelectionOptions::Validate() const {
     ThrowBadOption("max_slope_deg", max_slope_deg, "a number of degrees in (0, 90]");
   }
   RequirePositive(max_height_spread_m, "max_height_spread_m");
-  RequireInRange(spread_radius_m, "spread_radius_m", kMaxSelectionRadiusM, "metres");
+  if (spread_radius_m) {
+    RequireInRange(*spread_radius_m, "spread_radius_m", kMaxSelectionRadiusM, "metres");
+  }
   features.Validate();
   for (const double r : features.radii_m) {
     RequireInRange(r, "features.radii_m", kMaxSelectionRadiusM, "metres");
@@ -542,12 +544,16 @@ double BodyHeightOverMap(const RobotModel& model, const ElevationMap& map, const
   throw InputError(out.str());
 }
 
-CellVerdict TerrainVerdict(const ElevationMap& map, CellIndex c,
+double SpreadRadius(const RobotModel& model, const SelectionOptions& options) {
+  return options.spread_radius_m ? *options.spread_radius_m : model.foot_radius;
+}
+
+CellVerdict TerrainVerdict(const RobotModel& model, const ElevationMap& map, CellIndex c,
                            const std::optional<FeatureVector>& xi,
                            const SelectionOptions& options) {
   FOOTHOLD_CHECK(map.geometry().Contains(c), "cell (" << c.i << "," << c.j << ") off the map");
   return TerrainVerdictWithDisk(map, c, xi, options,
-                                CellDisk(options.spread_radius_m, map.resolution()));
+                                CellDisk(SpreadRadius(model, options), map.resolution()));
 }
 
 bool CandidateRanksBefore(const RegionCell& a, const RegionCell& b) {
@@ -620,7 +626,7 @@ LegSelection SelectLeg(const RobotModel& model, const ElevationMap& map, const C
   out.cells.reserve(region.size());
   std::vector<std::size_t> pending;  // cells whose reachability decides
   pending.reserve(region.size());
-  const CellDisk foot(options.spread_radius_m, grid.resolution);
+  const CellDisk foot(SpreadRadius(model, options), grid.resolution);
   std::size_t next = 0;  // into on_map / xi
   for (std::size_t k = 0; k < region.size(); ++k) {
     const CellIndex c = region[k];

@@ -76,11 +76,12 @@ struct SelectionOptions {
   /// coefficient about 0.7, atan 0.7 = 35 deg); stair risers and block faces are steeper.
   double max_slope_deg{35.0};
   /// Cells whose measured heights (G, Eq. 10, of the measured cells whose centres lie within
-  /// spread_radius_m) span more than this are excluded [m]: the foot would straddle an edge or a
-  /// riser. 3 cm over the 2 cm foot disk is a 37 deg rise, the slope limit's order.
+  /// the spread radius) span more than this are excluded [m]: the foot would straddle an edge or a
+  /// riser. 3 cm across the 3 cm foot's disk is a 27 deg rise, below the slope limit.
   double max_height_spread_m{0.03};
-  /// Radius of the disk under the foot for the height spread [m]; 2 cm, the averaging radius.
-  double spread_radius_m{0.02};
+  /// Radius of the disk under the foot for the height spread [m]; default: the robot's foot
+  /// radius (RobotModel::foot_radius, 3 cm for the paper's robot), the disk the foot covers.
+  std::optional<double> spread_radius_m;
   /// Filled cells (hole filling, ElevationMap::source) are candidates too; default: excluded,
   /// since nothing was measured there.
   bool allow_filled{false};
@@ -218,14 +219,19 @@ inline constexpr double kBodyHeightFootRadiusM = 0.05;
 /// (2a x 2b). Throws InputError when neither exists (the robot is off the map).
 double BodyHeightOverMap(const RobotModel& model, const ElevationMap& map, const BodyPose2& pose);
 
-/// The selection's terrain exclusions of cell `c` on the map whose feature vector is `xi`
+/// The selection's terrain exclusions for `model` of cell `c` on the map whose feature vector is
+/// `xi`
 /// (nullopt: invalid), in the order the selection applies them: kFilled (a hole-filled cell,
 /// unless options.allow_filled), kInvalid, kCurvature (either radius, Section 4.1), kSlope
 /// (either radius), kHeightSpread; kCandidate when none applies. Reachability is separate.
 /// Precondition: map.geometry().Contains(c) (checked).
-CellVerdict TerrainVerdict(const ElevationMap& map, CellIndex c,
+CellVerdict TerrainVerdict(const RobotModel& model, const ElevationMap& map, CellIndex c,
                            const std::optional<FeatureVector>& xi,
                            const SelectionOptions& options);
+
+/// The radius of the height-spread disk of `options` for `model` [m]: spread_radius_m, or the
+/// model's foot radius.
+double SpreadRadius(const RobotModel& model, const SelectionOptions& options);
 
 /// The selector's order of candidates: true when candidate `a` ranks before `b`, that is its
 /// averaged cost is lower, or equal with a lower raw cost (Eq. 22). Candidates equal in both keep

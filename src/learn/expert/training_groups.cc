@@ -26,7 +26,7 @@ CellStatus ClassifyCell(const RobotModel& model, const ElevationMap& map,
   if (options.pool == CandidatePool::kSelectable) {
     // The exclusions of the selection, by its own functions: the terrain's (TerrainVerdict),
     // then Table 2's reachability.
-    switch (TerrainVerdict(map, cell, xi, options.selection)) {
+    switch (TerrainVerdict(model, map, cell, xi, options.selection)) {
       case CellVerdict::kCandidate: break;
       case CellVerdict::kInvalid:
       case CellVerdict::kFilled: return CellStatus::kInvalid;

@@ -33,9 +33,10 @@ CostWeights DistanceOnly() {
   return w;
 }
 
-// Max minus min of the measured G within 2 cm of c, as docs/SELECTION.md defines the spread.
+// Max minus min of the measured G within the foot radius (3 cm) of c, as docs/SELECTION.md
+// defines the spread.
 double Spread(const ElevationMap& map, CellIndex c) {
-  const CellDisk disk(0.02, map.resolution());
+  const CellDisk disk(RobotModel{}.foot_radius, map.resolution());
   double lo = 1e9, hi = -1e9;
   for (const CellOffset& o : disk.offsets()) {
     const CellIndex q{c.i + o.di, c.j + o.dj};
