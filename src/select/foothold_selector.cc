@@ -201,27 +201,62 @@ InvalidReason WhyInvalid(const ElevationMap& map, CellIndex c,
   return InvalidReason::kUphill;
 }
 
-// Max minus min of the measured heights G (Eq. 10) of the cells of `disk` around c [m]; 0 with
-// fewer than two measured cells.
-double HeightSpread(const ElevationMap& map, CellIndex c, const CellDisk& disk) {
-  const GridGeometry& g = map.geometry();
-  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  for (const CellOffset& o : disk.offsets()) {
-    const CellIndex q{c.i + o.di, c.j + o.dj};
-    if (!g.Contains(q)) continue;
-    const CellMoments& m = map.all_moments()[g.Linear(q)];
-    if (m.count == 0) continue;
-    const double z = map.z_ref() + m.sz / m.count;
-    lo = std::min(lo, z);
-    hi = std::max(hi, z);
+// The measured heights G (Eq. 10) of a box of cells and the margin of a disk around it, NaN where
+// unmeasured or off the map, for the height spread of many cells: one lookup per disk cell in
+// contiguous memory instead of a bounds check and a division.
+class MeasuredHeights {
+ public:
+  MeasuredHeights(const ElevationMap& map, int i_min, int j_min, int i_max, int j_max,
+                  const CellDisk& disk)
+      : i0_(i_min - disk.reach()),
+        j0_(j_min - disk.reach()),
+        w_(i_max - i_min + 1 + 2 * disk.reach()),
+        h_(j_max - j_min + 1 + 2 * disk.reach()),
+        z_(static_cast<std::size_t>(w_) * static_cast<std::size_t>(h_), kNaN) {
+    const GridGeometry& g = map.geometry();
+    const auto& moments = map.all_moments();
+    for (int b = 0; b < h_; ++b) {
+      for (int a = 0; a < w_; ++a) {
+        const CellIndex c{i0_ + a, j0_ + b};
+        if (!g.Contains(c)) continue;
+        const CellMoments& m = moments[g.Linear(c)];
+        if (m.count > 0) z_[Index(c)] = map.z_ref() + m.sz / m.count;
+      }
+    }
+    for (const CellOffset& o : disk.offsets()) {
+      offsets_.push_back(static_cast<std::ptrdiff_t>(o.dj) * w_ + o.di);
+    }
   }
-  return hi > lo ? hi - lo : 0.0;
-}
 
-// TerrainVerdict with the foot's disk for the height spread made once per region.
-CellVerdict TerrainVerdictWithDisk(const ElevationMap& map, CellIndex c,
-                                   const std::optional<FeatureVector>& xi,
-                                   const SelectionOptions& options, const CellDisk& foot) {
+  /// Max minus min of the measured heights of the disk's cells around c [m], 0 with fewer than
+  /// two; precondition: c inside the box.
+  double Spread(CellIndex c) const {
+    const double* const center = z_.data() + Index(c);
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (const std::ptrdiff_t o : offsets_) {
+      const double z = center[o];
+      if (std::isnan(z)) continue;
+      lo = std::min(lo, z);
+      hi = std::max(hi, z);
+    }
+    return hi > lo ? hi - lo : 0.0;
+  }
+
+ private:
+  std::size_t Index(CellIndex c) const {
+    return static_cast<std::size_t>(c.j - j0_) * static_cast<std::size_t>(w_) +
+           static_cast<std::size_t>(c.i - i0_);
+  }
+  int i0_, j0_, w_, h_;
+  std::vector<double> z_;
+  std::vector<std::ptrdiff_t> offsets_;
+};
+
+// TerrainVerdict with the height spread from `heights` (around the cells asked about).
+CellVerdict TerrainVerdictWithHeights(const ElevationMap& map, CellIndex c,
+                                      const std::optional<FeatureVector>& xi,
+                                      const SelectionOptions& options,
+                                      const MeasuredHeights& heights) {
   if (!options.allow_filled && map.source(c) == CellSource::kFilled) return CellVerdict::kFilled;
   if (!xi) return CellVerdict::kInvalid;
   const FeatureVector& v = *xi;
@@ -231,7 +266,7 @@ CellVerdict TerrainVerdictWithDisk(const ElevationMap& map, CellIndex c,
   if (v[kSlope2cm] > options.max_slope_deg || v[kSlope5cm] > options.max_slope_deg) {
     return CellVerdict::kSlope;
   }
-  if (HeightSpread(map, c, foot) > options.max_height_spread_m) return CellVerdict::kHeightSpread;
+  if (heights.Spread(c) > options.max_height_spread_m) return CellVerdict::kHeightSpread;
   return CellVerdict::kCandidate;
 }
 
@@ -552,8 +587,8 @@ CellVerdict TerrainVerdict(const RobotModel& model, const ElevationMap& map, Cel
                            const std::optional<FeatureVector>& xi,
                            const SelectionOptions& options) {
   FOOTHOLD_CHECK(map.geometry().Contains(c), "cell (" << c.i << "," << c.j << ") off the map");
-  return TerrainVerdictWithDisk(map, c, xi, options,
-                                CellDisk(SpreadRadius(model, options), map.resolution()));
+  const CellDisk foot(SpreadRadius(model, options), map.resolution());
+  return TerrainVerdictWithHeights(map, c, xi, options, MeasuredHeights(map, c.i, c.j, c.i, c.j, foot));
 }
 
 bool CandidateRanksBefore(const RegionCell& a, const RegionCell& b) {
@@ -627,6 +662,14 @@ LegSelection SelectLeg(const RobotModel& model, const ElevationMap& map, const C
   std::vector<std::size_t> pending;  // cells whose reachability decides
   pending.reserve(region.size());
   const CellDisk foot(SpreadRadius(model, options), grid.resolution);
+  int i_min = region.front().i, i_max = i_min, j_min = region.front().j, j_max = j_min;
+  for (const CellIndex c : region) {
+    i_min = std::min(i_min, c.i);
+    i_max = std::max(i_max, c.i);
+    j_min = std::min(j_min, c.j);
+    j_max = std::max(j_max, c.j);
+  }
+  const MeasuredHeights heights(map, i_min, j_min, i_max, j_max, foot);
   std::size_t next = 0;  // into on_map / xi
   for (std::size_t k = 0; k < region.size(); ++k) {
     const CellIndex c = region[k];
@@ -642,7 +685,7 @@ LegSelection SelectLeg(const RobotModel& model, const ElevationMap& map, const C
     }
     const std::size_t n = next++;
     rc.xi = std::move(xi[n]);
-    rc.verdict = TerrainVerdictWithDisk(map, c, rc.xi, options, foot);
+    rc.verdict = TerrainVerdictWithHeights(map, c, rc.xi, options, heights);
     if (rc.verdict == CellVerdict::kInvalid) {
       std::array<const PcaResult*, kFeatureRadiusCount> pca;
       for (int r = 0; r < kFeatureRadiusCount; ++r) {
@@ -696,13 +739,6 @@ LegSelection SelectLeg(const RobotModel& model, const ElevationMap& map, const C
 
   // 3. Min-max normalisation inside the region (Section 6.1); excluded cells count as 1.
   const CellDisk disk(options.average_radius_m, grid.resolution);
-  int i_min = region.front().i, i_max = i_min, j_min = region.front().j, j_max = j_min;
-  for (const CellIndex c : region) {
-    i_min = std::min(i_min, c.i);
-    i_max = std::max(i_max, c.i);
-    j_min = std::min(j_min, c.j);
-    j_max = std::max(j_max, c.j);
-  }
   CellGrid normalized(i_min, j_min, i_max, j_max, disk.reach(), 1.0);
   std::vector<std::ptrdiff_t> disk_offsets;  // of the disk's cells in `normalized`, in order
   disk_offsets.reserve(disk.size());
