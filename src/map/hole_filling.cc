@@ -57,6 +57,43 @@ std::int32_t SquaredDistanceAt(const std::vector<std::int32_t>& g, int cols, int
   return best;
 }
 
+// The squared distance [cells^2] from cell k to the nearest cell with site[q] != 0 within the
+// (2 radius + 1)^2 window around it, (radius + 1)^2 when none: SquaredDistanceAt without the row
+// transform, for a few cells.
+std::int32_t WindowSquaredDistance(const std::vector<unsigned char>& site, int cols, int rows,
+                                   int radius, std::size_t k) {
+  const int i = static_cast<int>(k % static_cast<std::size_t>(cols));
+  const int j = static_cast<int>(k / static_cast<std::size_t>(cols));
+  std::int32_t best = (radius + 1) * (radius + 1);
+  for (int jj = std::max(0, j - radius); jj <= std::min(rows - 1, j + radius); ++jj) {
+    const unsigned char* const row = site.data() + static_cast<std::size_t>(jj) * cols;
+    for (int ii = std::max(0, i - radius); ii <= std::min(cols - 1, i + radius); ++ii) {
+      if (row[ii]) best = std::min(best, (ii - i) * (ii - i) + (jj - j) * (jj - j));
+    }
+  }
+  return best;
+}
+
+// Squared distances of `cells` to the nearest site, exact up to `radius`: by windows when the
+// cells are few (each window costs (2 radius + 1)^2), else by the row transform (the grid once).
+std::vector<std::int32_t> SquaredDistances(const std::vector<unsigned char>& site, int cols,
+                                           int rows, int radius,
+                                           const std::vector<std::size_t>& cells) {
+  std::vector<std::int32_t> d(cells.size());
+  const double window = (2.0 * radius + 1.0) * (2.0 * radius + 1.0);
+  if (static_cast<double>(cells.size()) * window < static_cast<double>(site.size())) {
+    for (std::size_t q = 0; q < cells.size(); ++q) {
+      d[q] = WindowSquaredDistance(site, cols, rows, radius, cells[q]);
+    }
+    return d;
+  }
+  const std::vector<std::int32_t> g = RowDistance(site, cols, rows, radius + 1);
+  for (std::size_t q = 0; q < cells.size(); ++q) {
+    d[q] = SquaredDistanceAt(g, cols, rows, radius, cells[q]);
+  }
+  return d;
+}
+
 // The measured flags of the map's cells and its unmeasured cells, in one pass over the moments.
 struct Measured {
   std::vector<unsigned char> flags;  // per cell: count > 0
@@ -80,27 +117,23 @@ std::vector<std::size_t> CellsInHoles(const GridGeometry& g, const Measured& m, 
   const int r = static_cast<int>(std::floor(radius + 1e-9));
   const double r2 = radius * radius + 1e-9;
   // Dilation: the unmeasured cells within the radius of a measured one.
-  const std::vector<std::int32_t> g1 = RowDistance(m.flags, g.cols, g.rows, r + 1);
-  std::vector<std::int32_t> d(m.unmeasured.size());
+  const std::vector<std::int32_t> d = SquaredDistances(m.flags, g.cols, g.rows, r, m.unmeasured);
   std::vector<std::size_t> outside;  // unmeasured cells beyond the dilated set
   for (std::size_t q = 0; q < m.unmeasured.size(); ++q) {
-    d[q] = SquaredDistanceAt(g1, g.cols, g.rows, r, m.unmeasured[q]);
     if (d[q] > r2) outside.push_back(m.unmeasured[q]);
   }
   // Erosion of the dilated set: keep the cells farther than the radius from every cell outside
   // it (none outside: everything is kept).
-  std::vector<std::int32_t> g2;
+  std::vector<std::int32_t> d2;
   if (!outside.empty()) {
     std::vector<unsigned char> site(m.flags.size(), 0);
     for (const std::size_t k : outside) site[k] = 1;
-    g2 = RowDistance(site, g.cols, g.rows, r + 1);
+    d2 = SquaredDistances(site, g.cols, g.rows, r, m.unmeasured);
   }
   std::vector<std::size_t> cells;
   for (std::size_t q = 0; q < m.unmeasured.size(); ++q) {
     if (d[q] > r2) continue;  // outside the dilated set itself
-    if (!outside.empty() && SquaredDistanceAt(g2, g.cols, g.rows, r, m.unmeasured[q]) <= r2) {
-      continue;
-    }
+    if (!outside.empty() && d2[q] <= r2) continue;
     cells.push_back(m.unmeasured[q]);
     d1->push_back(d[q]);
   }

@@ -8,6 +8,7 @@
 #include <bit>
 #include <cmath>
 #include <fstream>
+#include <random>
 #include <string>
 
 #include "foothold/core/error.h"
@@ -161,6 +162,38 @@ TEST(FillHoles, ZeroWidthRemovesTheLayerAndBadWidthsAreNamed) {
     ADD_FAILURE() << "negative width accepted";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("cloud.pcd"), std::string::npos) << e.what();
+  }
+}
+
+TEST(FillHoles, WhichCellsEqualsABruteForceClosing) {
+  // Random maps from 2 % to 60 % unmeasured, so both ways of computing the distances (windows
+  // for a few unmeasured cells, the row transform for many) are compared with the definition.
+  std::mt19937_64 rng(17);
+  for (const double empty : {0.02, 0.1, 0.3, 0.6}) {
+    for (const double width : {0.02, 0.05, 0.08}) {
+      std::bernoulli_distribution hole(empty);
+      std::vector<bool> holes(30 * 24);
+      for (auto&& h : holes) h = hole(rng);
+      ElevationMap map = LatticeMap(30, 24, Flat, [&](int i, int j) { return holes[j * 30 + i]; });
+      FillHoles(map, width);
+      const double r2 = std::pow(0.5 * width / kRes, 2) + 1e-9;
+      const auto d2 = [](int a, int b) {
+        const int di = a % 30 - b % 30, dj = a / 30 - b / 30;
+        return static_cast<double>(di * di + dj * dj);
+      };
+      std::vector<bool> dilated(holes.size());
+      for (int a = 0; a < 720; ++a) {
+        for (int b = 0; b < 720 && !dilated[a]; ++b) dilated[a] = !holes[b] && d2(a, b) <= r2;
+      }
+      for (int a = 0; a < 720; ++a) {
+        if (!holes[a]) continue;
+        bool eroded = false;
+        for (int b = 0; b < 720 && !eroded; ++b) eroded = !dilated[b] && d2(a, b) <= r2;
+        const bool expected = dilated[a] && !eroded;
+        EXPECT_EQ(map.source({a % 30, a / 30}) == CellSource::kFilled, expected)
+            << "cell " << a % 30 << "," << a / 30 << " empty " << empty << " width " << width;
+      }
+    }
   }
 }
 
