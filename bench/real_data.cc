@@ -19,10 +19,10 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <memory>
 #include <numbers>
 #include <random>
 #include <string>
-#include <memory>
 #include <vector>
 
 #include "foothold/core/error.h"
@@ -31,10 +31,10 @@
 #include "foothold/features/feature_map.h"
 #include "foothold/features/terrain_features.h"
 #include "foothold/map/map_io.h"
-#include "foothold/terrain/terrain.h"
 #include "foothold/robot/kinematics.h"
 #include "foothold/robot/robot_model.h"
 #include "foothold/select/foothold_selector.h"
+#include "foothold/terrain/terrain.h"
 
 namespace foothold {
 namespace {
@@ -78,9 +78,9 @@ bool Eligible(const RobotModel& model, const ElevationMap& map, const SelectionR
     if (!z) continue;
     ++measured;
     if (!reachable) {
-      reachable = LegIkWorld(model, s.leg, r.pose, r.body_z_W,
-                             Eigen::Vector3d(c.p_W.x(), c.p_W.y(), *z))
-                      .ok();
+      reachable =
+          LegIkWorld(model, s.leg, r.pose, r.body_z_W, Eigen::Vector3d(c.p_W.x(), c.p_W.y(), *z))
+              .ok();
     }
   }
   return 2 * measured >= static_cast<int>(s.cells.size()) && reachable;
@@ -117,8 +117,7 @@ void Study(const std::string& name, const std::string& path, int poses, unsigned
   std::printf("%s: %s, %d x %d cells of %.3f m, measured %zu (%.1f %%), filled %zu, unknown %zu\n",
               name.c_str(), path.c_str(), g.cols, g.rows, g.resolution, measured.size(),
               100.0 * static_cast<double>(measured.size()) / static_cast<double>(g.cell_count()),
-              map.filled_cell_count(),
-              g.cell_count() - measured.size() - map.filled_cell_count());
+              map.filled_cell_count(), g.cell_count() - measured.size() - map.filled_cell_count());
   std::mt19937_64 rng(seed);
   std::uniform_int_distribution<std::size_t> pick(0, measured.size() - 1);
   std::uniform_real_distribution<double> heading(0.0, 2.0 * std::numbers::pi);
@@ -139,8 +138,7 @@ void Study(const std::string& name, const std::string& path, int poses, unsigned
       if (s.chosen) {
         ++t.chosen;
         t.eligible_chosen += eligible;
-        const double spread =
-            MeasuredSpread(map, s.cells[*s.chosen].cell, SpreadProbeRadius(map));
+        const double spread = MeasuredSpread(map, s.cells[*s.chosen].cell, SpreadProbeRadius(map));
         t.max_spread = std::max(t.max_spread, spread);
         t.sum_spread += spread;
       } else {
@@ -151,23 +149,24 @@ void Study(const std::string& name, const std::string& path, int poses, unsigned
   }
   const auto print_reasons = [](const char* which, const ExclusionCounts& e) {
     const InvalidCounts& w = e.why_invalid;
-    std::printf("  region cells of the %s legs without a foothold: invalid %d (off map %d, no "
-                "height %d, too few points %d, degenerate %d, circle %d, uphill %d), filled %d, "
-                "curvature %d, slope %d, height spread %d, unreachable %d\n",
-                which, e.invalid, w.off_map, w.no_height, w.too_few_points, w.degenerate,
-                w.circle, w.uphill, e.filled, e.curvature, e.slope, e.height_spread,
-                e.unreachable);
+    std::printf(
+        "  region cells of the %s legs without a foothold: invalid %d (off map %d, no "
+        "height %d, too few points %d, degenerate %d, circle %d, uphill %d), filled %d, "
+        "curvature %d, slope %d, height spread %d, unreachable %d\n",
+        which, e.invalid, w.off_map, w.no_height, w.too_few_points, w.degenerate, w.circle,
+        w.uphill, e.filled, e.curvature, e.slope, e.height_spread, e.unreachable);
   };
-  std::printf("  poses %d (off the map %d), legs %d: foothold %d (%.1f %%); eligible %d: foothold "
-              "%d (%.1f %%)\n",
-              poses, t.poses_off_map, t.legs, t.chosen, 100.0 * t.chosen / std::max(1, t.legs),
-              t.eligible, t.eligible_chosen, 100.0 * t.eligible_chosen / std::max(1, t.eligible));
+  std::printf(
+      "  poses %d (off the map %d), legs %d: foothold %d (%.1f %%); eligible %d: foothold "
+      "%d (%.1f %%)\n",
+      poses, t.poses_off_map, t.legs, t.chosen, 100.0 * t.chosen / std::max(1, t.legs), t.eligible,
+      t.eligible_chosen, 100.0 * t.eligible_chosen / std::max(1, t.eligible));
   print_reasons("", t.excluded);
   print_reasons("eligible", t.excluded_eligible);
-  std::printf("  measured height spread within %.0f cm of the chosen footholds: mean %.4f m, max "
-              "%.4f m\n",
-              100.0 * SpreadProbeRadius(map), t.chosen ? t.sum_spread / t.chosen : 0.0,
-              t.max_spread);
+  std::printf(
+      "  measured height spread within %.0f cm of the chosen footholds: mean %.4f m, max "
+      "%.4f m\n",
+      100.0 * SpreadProbeRadius(map), t.chosen ? t.sum_spread / t.chosen : 0.0, t.max_spread);
 }
 
 // The true unit normal of `terrain` at (x, y), from central differences of its height [1].
@@ -199,8 +198,9 @@ void SparseStudy() {
   const std::unique_ptr<Terrain> rough = MakeRoughTerrain(3, 0.05, {0.0, 1.0, 0.0, 1.0});
   const std::vector<std::pair<const char*, const Terrain*>> scenes = {{"plane 20 deg", &plane},
                                                                       {"rough 5 cm", rough.get()}};
-  std::printf("| terrain | points per cell | radius | PCA valid | f3 circle complete | median "
-              "normal error [deg] | 95th percentile [deg] |\n|---|---|---|---|---|---|---|\n");
+  std::printf(
+      "| terrain | points per cell | radius | PCA valid | f3 circle complete | median "
+      "normal error [deg] | 95th percentile [deg] |\n|---|---|---|---|---|---|---|\n");
   for (const auto& [name, terrain_ptr] : scenes) {
     const Terrain& terrain = *terrain_ptr;
     for (const double per_cell : {8.0, 4.0, 2.0, 1.0, 0.5, 0.25}) {
@@ -231,8 +231,8 @@ void SparseStudy() {
             circle += ConcavityDeg(map, {i, j}, r.normal, features.radius_m(k)).has_value();
           }
         }
-        std::printf("| %s | %.2f | %.0f cm | %.1f %% | %.1f %% | %.2f | %.2f |\n", name,
-                    per_cell, 100.0 * features.radius_m(k),
+        std::printf("| %s | %.2f | %.0f cm | %.1f %% | %.1f %% | %.2f | %.2f |\n", name, per_cell,
+                    100.0 * features.radius_m(k),
                     100.0 * static_cast<double>(valid) / static_cast<double>(measured),
                     100.0 * static_cast<double>(circle) / static_cast<double>(measured),
                     Percentile(errors, 0.5), Percentile(errors, 0.95));

@@ -191,8 +191,8 @@ void PrintGrid(const ElevationMap& map) {
   const auto range = map.ElevationRange();
   FOOTHOLD_CHECK(range.has_value(), "a map without a valid cell");
   std::cout << "grid " << map.cols() << " x " << map.rows() << " cells of " << g.resolution
-            << " m, " << valid << " valid (" << Fixed(100.0 * valid / g.cell_count(), 1)
-            << " %), " << filled << " filled (holes up to " << map.fill_holes_m() << " m), "
+            << " m, " << valid << " valid (" << Fixed(100.0 * valid / g.cell_count(), 1) << " %), "
+            << filled << " filled (holes up to " << map.fill_holes_m() << " m), "
             << g.cell_count() - valid - filled << " unknown\n";
   std::cout << "extent x [" << Fixed(g.origin.x(), 4) << ", "
             << Fixed(g.origin.x() + map.cols() * g.resolution, 4) << "] y ["

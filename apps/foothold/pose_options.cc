@@ -69,7 +69,8 @@ void AddRadiiOption(CLI::App& app, std::string& text, const std::string& what) {
 FeatureOptions ParseRadii(const std::string& text) {
   FeatureOptions options;
   if (text.empty()) return options;
-  const auto v = ParseOptionValue([&] { return ParseNumberList(text, kFeatureRadiusCount, "--radii"); });
+  const auto v =
+      ParseOptionValue([&] { return ParseNumberList(text, kFeatureRadiusCount, "--radii"); });
   options.radii_m = {v[0], v[1]};
   ParseOptionValue([&] { options.Validate("--radii"); });
   return options;

@@ -78,6 +78,7 @@ class MomentStream {
       Flush();
       current_ = k;
       m_ = cells_[k];
+      new_cells_ += m_.count == 0;  // the first point of this cell
     }
     AddToMoments(g_, z_ref_, i, j, p_W, m_);
     return true;
@@ -94,6 +95,11 @@ class MomentStream {
   std::vector<CellMoments>& cells_;
   std::size_t current_{kNone};
   CellMoments m_;
+  std::size_t new_cells_{0};
+
+ public:
+  /// Cells that got their first point from this stream.
+  std::size_t new_cells() const { return new_cells_; }
 };
 
 }  // namespace
@@ -148,12 +154,9 @@ std::optional<double> ElevationMap::ElevationAt(const Eigen::Vector2d& p_W) cons
 
 std::string_view CellSourceName(CellSource source) {
   switch (source) {
-    case CellSource::kMeasured:
-      return "measured";
-    case CellSource::kFilled:
-      return "filled";
-    case CellSource::kUnknown:
-      break;
+    case CellSource::kMeasured: return "measured";
+    case CellSource::kFilled: return "filled";
+    case CellSource::kUnknown: break;
   }
   return "unknown";
 }
@@ -311,11 +314,16 @@ bool PointsOnGridLattice(const PointCloud& cloud, const std::optional<std::array
     const double t = (v - v0) / resolution_m;
     return std::abs(t - std::round(t)) <= kTolerance;
   };
+  // Misses beyond (1 - kShare) of all samples decide "no lattice" at once: a scan stops after a
+  // few thousand points.
+  const double max_misses =
+      (1.0 - kShare) * static_cast<double>((cloud.size() + stride - 1) / stride);
   for (std::size_t k = 0; k < cloud.size(); k += stride) {
     const Eigen::Vector3d& p = cloud.points[k];
     if (crop && !InsideCrop(*crop, p)) continue;
     ++seen;
     on += near_lattice(p.x(), min_xy.x()) && near_lattice(p.y(), min_xy.y());
+    if (static_cast<double>(seen - on) > max_misses) return false;
   }
   // A handful of points lies on some lattice by chance; a voxel-filtered cloud has many.
   constexpr std::size_t kMinSamples = 64;
@@ -383,6 +391,7 @@ MapBuildResult BuildElevationMap(const PointCloud& cloud, const MapOptions& opti
   // z_ref: a round value near the data, so local z stays small and the file is readable.
   const double z_ref = std::floor(lo.z());
   ElevationMap map(g, z_ref);
+  std::size_t measured = 0;  // cells with a point
   {
     // Pass 2: every kept point into its cell (AddPoint, with the current cell in registers).
     MomentStream stream(map.geometry(), z_ref, map.mutable_moments());
@@ -396,8 +405,9 @@ MapBuildResult BuildElevationMap(const PointCloud& cloud, const MapOptions& opti
     }
     stats.points_used = used;
     stats.dropped_outside = kept - used;
+    measured = stream.new_cells();
   }
-  const HoleFillStats filled = FillHoles(map, options.fill_holes_m);
+  const HoleFillStats filled = FillHoles(map, options.fill_holes_m, measured);
   stats.filled_cells = filled.filled;
   stats.unknown_cells = filled.unknown_left;
   return {std::move(map), stats};

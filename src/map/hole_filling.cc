@@ -183,19 +183,26 @@ std::size_t Inpaint(const ElevationMap& map, std::vector<std::size_t> cells,
 
 }  // namespace
 
-HoleFillStats FillHoles(ElevationMap& map, double max_width_m) {
+HoleFillStats FillHoles(ElevationMap& map, double max_width_m,
+                        std::optional<std::size_t> measured_cells) {
   if (!std::isfinite(max_width_m) || max_width_m < 0.0) {
     std::ostringstream out;
     out << "the hole-filling width must be a finite number of metres >= 0, got " << max_width_m;
     throw InputError(out.str());
   }
   map.ClearFilledLayer();
-  const Measured measured = FindMeasured(map);
+  const std::size_t cells_total = map.geometry().cell_count();
   HoleFillStats stats;
-  stats.unknown_left = measured.unmeasured.size();
+  // Without a width, or with every cell measured or none, the grid need not be read.
+  const std::size_t valid = measured_cells ? *measured_cells : map.valid_cell_count();
+  stats.unknown_left = cells_total - valid;
   if (max_width_m == 0.0) return stats;
-  std::vector<double> z(map.geometry().cell_count(), kNaN);
-  if (!measured.unmeasured.empty() && measured.unmeasured.size() < z.size()) {
+  std::vector<double> z(cells_total, kNaN);
+  if (valid > 0 && valid < cells_total) {
+    const Measured measured = FindMeasured(map);
+    FOOTHOLD_CHECK(measured.unmeasured.size() == stats.unknown_left,
+                   "measured_cells " << valid << " but " << cells_total - measured.unmeasured.size()
+                                     << " cells are measured");
     const double radius = 0.5 * max_width_m / map.resolution();  // [cells]
     std::vector<std::int32_t> d1;
     const std::vector<std::size_t> holes = CellsInHoles(map.geometry(), measured, radius, &d1);

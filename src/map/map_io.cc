@@ -254,8 +254,7 @@ ElevationMap LoadElevationMap(const std::string& path) {
     fill_width = GetF64(width);
     if (!std::isfinite(fill_width) || !(fill_width > 0.0)) {
       std::ostringstream out;
-      out << what << " has a hole-filling width of " << fill_width
-          << " m, not a positive number";
+      out << what << " has a hole-filling width of " << fill_width << " m, not a positive number";
       throw InputError(out.str());
     }
   }
@@ -321,12 +320,11 @@ ElevationMap LoadElevationMap(const std::string& path) {
   };
   // Version 2 puts the filled layer after the elevations, so its later arrays move by 8 N.
   const std::uint64_t moments_at = header_bytes + (has_filled ? 16 : 8) * product;
-  read_array(moments_at, 8 * kMomentCount,
-             [&](std::size_t k, const unsigned char* p) {
-               double a[kMomentCount];
-               for (int q = 0; q < kMomentCount; ++q) a[q] = GetF64(p + 8 * q);
-               ArrayToMoments(a, cells[k]);
-             });
+  read_array(moments_at, 8 * kMomentCount, [&](std::size_t k, const unsigned char* p) {
+    double a[kMomentCount];
+    for (int q = 0; q < kMomentCount; ++q) a[q] = GetF64(p + 8 * q);
+    ArrayToMoments(a, cells[k]);
+  });
   read_array(moments_at + 72 * product, 4,
              [&](std::size_t k, const unsigned char* p) { cells[k].count = GetU32(p); });
   read_array(header_bytes, 8, [&](std::size_t k, const unsigned char* p) {
@@ -340,8 +338,8 @@ ElevationMap LoadElevationMap(const std::string& path) {
       if (!std::isnan(z) && (cells[k].count > 0 || !std::isfinite(z))) {
         std::ostringstream out;
         out.precision(17);
-        out << what << " is corrupt: " << CellName(g, k) << " has a filled height of " << z
-            << " m" << (cells[k].count > 0 ? " but is measured" : "");
+        out << what << " is corrupt: " << CellName(g, k) << " has a filled height of " << z << " m"
+            << (cells[k].count > 0 ? " but is measured" : "");
         throw InputError(out.str());
       }
       filled[k] = z;

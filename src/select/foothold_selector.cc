@@ -565,8 +565,8 @@ double BodyHeightOverMap(const RobotModel& model, const ElevationMap& map, const
   double sum = 0.0;
   int legs = 0;
   for (const Leg leg : kAllLegs) {
-    const auto z = MedianGroundHeight(map, DefaultFoothold(model, pose, leg),
-                                      kBodyHeightFootRadiusM);
+    const auto z =
+        MedianGroundHeight(map, DefaultFoothold(model, pose, leg), kBodyHeightFootRadiusM);
     if (!z) continue;
     sum += *z;
     ++legs;
@@ -588,7 +588,8 @@ CellVerdict TerrainVerdict(const RobotModel& model, const ElevationMap& map, Cel
                            const SelectionOptions& options) {
   FOOTHOLD_CHECK(map.geometry().Contains(c), "cell (" << c.i << "," << c.j << ") off the map");
   const CellDisk foot(SpreadRadius(model, options), map.resolution());
-  return TerrainVerdictWithHeights(map, c, xi, options, MeasuredHeights(map, c.i, c.j, c.i, c.j, foot));
+  return TerrainVerdictWithHeights(map, c, xi, options,
+                                   MeasuredHeights(map, c.i, c.j, c.i, c.j, foot));
 }
 
 bool CandidateRanksBefore(const RegionCell& a, const RegionCell& b) {
@@ -674,9 +675,9 @@ LegSelection SelectLeg(const RobotModel& model, const ElevationMap& map, const C
   for (std::size_t k = 0; k < region.size(); ++k) {
     const CellIndex c = region[k];
     // Every member given: no value-initialisation of the whole cell first.
-    RegionCell& rc = out.cells.emplace_back(RegionCell{c, grid.CellCenter(c), CellVerdict::kInvalid,
-                                                       InvalidReason::kNone, kNaN, 1.0, 1.0,
-                                                       std::nullopt});
+    RegionCell& rc =
+        out.cells.emplace_back(RegionCell{c, grid.CellCenter(c), CellVerdict::kInvalid,
+                                          InvalidReason::kNone, kNaN, 1.0, 1.0, std::nullopt});
     if (!grid.Contains(c)) {
       ++out.off_map;
       rc.invalid = InvalidReason::kOffMap;

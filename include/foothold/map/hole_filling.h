@@ -5,6 +5,7 @@
 /// never taken for a measured one.
 
 #include <cstddef>
+#include <optional>
 
 #include "foothold/map/elevation_map.h"
 
@@ -33,7 +34,11 @@ struct HoleFillStats {
 ///
 /// Time is linear in the cells: two exact Euclidean distance transforms truncated at the radius
 /// (about 2R + 1 operations per cell for a radius of R cells); nothing when no cell is unmeasured.
+/// `measured_cells`, when given, must equal map.valid_cell_count() (checked whenever the grid is
+/// read); it saves a pass over the grid without a width or when no cell or every cell is
+/// measured (BuildElevationMap counts them as it maps).
 /// @throws InputError when `max_width_m` is not a finite number >= 0.
-HoleFillStats FillHoles(ElevationMap& map, double max_width_m);
+HoleFillStats FillHoles(ElevationMap& map, double max_width_m,
+                        std::optional<std::size_t> measured_cells = std::nullopt);
 
 }  // namespace foothold

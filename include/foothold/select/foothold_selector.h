@@ -106,12 +106,12 @@ void RequireRegionWithinLimits(const GridGeometry& grid, double heading_rad,
 
 /// Why a cell of the region is not a candidate.
 enum class CellVerdict : std::uint8_t {
-  kCandidate = 0,     ///< Kept: has a cost.
-  kInvalid = 1,       ///< Some feature is invalid: why in RegionCell::invalid (InvalidReason).
-  kCurvature = 2,     ///< Curvature above the limit at some radius (Section 4.1).
-  kUnreachable = 3,   ///< No inverse kinematics solution within Table 2's limits.
-  kFilled = 4,        ///< The cell was not measured but hole-filled (SelectionOptions::allow_filled).
-  kSlope = 5,         ///< Slope above max_slope_deg at some radius.
+  kCandidate = 0,    ///< Kept: has a cost.
+  kInvalid = 1,      ///< Some feature is invalid: why in RegionCell::invalid (InvalidReason).
+  kCurvature = 2,    ///< Curvature above the limit at some radius (Section 4.1).
+  kUnreachable = 3,  ///< No inverse kinematics solution within Table 2's limits.
+  kFilled = 4,  ///< The cell was not measured but hole-filled (SelectionOptions::allow_filled).
+  kSlope = 5,   ///< Slope above max_slope_deg at some radius.
   kHeightSpread = 6,  ///< Heights under the foot span more than max_height_spread_m.
 };
 
@@ -139,7 +139,7 @@ struct RegionCell {
   Eigen::Vector2d p_W;  ///< Cell centre [m].
   CellVerdict verdict{CellVerdict::kInvalid};
   InvalidReason invalid{InvalidReason::kNone};  ///< Why, when verdict is kInvalid.
-  double cost{0.0};                 ///< W^T xi (Eq. 22); NaN unless a candidate.
+  double cost{0.0};                             ///< W^T xi (Eq. 22); NaN unless a candidate.
   double normalized{1.0};           ///< Min-max normalised cost in [0, 1]; 1 when excluded.
   double averaged{1.0};             ///< Normalised cost averaged over the circle; 1 when excluded.
   std::optional<FeatureVector> xi;  ///< The feature vector when all 11 features are valid.
@@ -226,8 +226,7 @@ double BodyHeightOverMap(const RobotModel& model, const ElevationMap& map, const
 /// (either radius), kHeightSpread; kCandidate when none applies. Reachability is separate.
 /// Precondition: map.geometry().Contains(c) (checked).
 CellVerdict TerrainVerdict(const RobotModel& model, const ElevationMap& map, CellIndex c,
-                           const std::optional<FeatureVector>& xi,
-                           const SelectionOptions& options);
+                           const std::optional<FeatureVector>& xi, const SelectionOptions& options);
 
 /// The radius of the height-spread disk of `options` for `model` [m]: spread_radius_m, or the
 /// model's foot radius.

@@ -128,7 +128,8 @@ TEST(FillHoles, HeightsStayWithinTheRimOnASlopeAndTheMeasuredLayerIsUntouched) {
   const std::vector<CellMoments>& after = map.all_moments();
   for (std::size_t k = 0; k < after.size(); ++k) {
     EXPECT_EQ(after[k].count, before[k].count);
-    EXPECT_EQ(std::bit_cast<std::uint64_t>(after[k].sz), std::bit_cast<std::uint64_t>(before[k].sz));
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(after[k].sz),
+              std::bit_cast<std::uint64_t>(before[k].sz));
   }
   // A point that lands in a filled cell makes it measured and drops its filled height.
   const Eigen::Vector2d c = map.geometry().CellCenter({11, 12});
@@ -219,9 +220,9 @@ TEST(MapIoFilled, VersionTwoRoundTripsBitForBitAndIsLaidOutAsDocumented) {
   EXPECT_EQ(f64(64), 0.05);
   const std::size_t hole = 3 * 13 + 6;
   EXPECT_TRUE(std::isnan(f64(72 + 8 * hole)));  // elevation: not measured
-  EXPECT_EQ(f64(72 + 8 * n + 8 * hole), 0.25);   // filled height
-  EXPECT_TRUE(std::isnan(f64(72 + 8 * n)));      // a measured cell has no filled height
-  EXPECT_EQ(u32(72 + 88 * n), 1u);               // count of cell 0
+  EXPECT_EQ(f64(72 + 8 * n + 8 * hole), 0.25);  // filled height
+  EXPECT_TRUE(std::isnan(f64(72 + 8 * n)));     // a measured cell has no filled height
+  EXPECT_EQ(u32(72 + 88 * n), 1u);              // count of cell 0
   const ElevationMap loaded = LoadElevationMap(path);
   EXPECT_EQ(loaded.fill_holes_m(), 0.05);
   ASSERT_EQ(loaded.filled_layer().size(), n);
@@ -244,11 +245,11 @@ TEST(MapIoFilled, VersionTwoRoundTripsBitForBitAndIsLaidOutAsDocumented) {
     double value;
     const char* needle;
   };
-  for (const Case& c : {Case{"NaN width", 64, std::nan(""), "hole-filling width"},
-                        Case{"zero width", 64, 0.0, "hole-filling width"},
-                        Case{"filled measured cell", 72 + 8 * n, 0.3, "but is measured"},
-                        Case{"infinite filled height", 72 + 8 * n + 8 * hole, HUGE_VAL,
-                             "filled height of inf"}}) {
+  for (const Case& c :
+       {Case{"NaN width", 64, std::nan(""), "hole-filling width"},
+        Case{"zero width", 64, 0.0, "hole-filling width"},
+        Case{"filled measured cell", 72 + 8 * n, 0.3, "but is measured"},
+        Case{"infinite filled height", 72 + 8 * n + 8 * hole, HUGE_VAL, "filled height of inf"}}) {
     SCOPED_TRACE(c.name);
     std::string bad = bytes;
     put_f64(bad, c.at, c.value);

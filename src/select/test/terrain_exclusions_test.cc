@@ -76,7 +76,8 @@ TEST(TerrainExclusions, NoCandidateStraddlesTheRiserOrStandsOnItsFace) {
   SelectionOptions paper = options;
   paper.max_slope_deg = 90.0;
   paper.max_height_spread_m = 1e3;
-  const LegSelection p = SelectLegFoothold(model, map, DistanceOnly(), kPose, 0.71, Leg::kLB, paper);
+  const LegSelection p =
+      SelectLegFoothold(model, map, DistanceOnly(), kPose, 0.71, Leg::kLB, paper);
   EXPECT_EQ(p.excluded.slope + p.excluded.height_spread, 0);
   int straddling = 0;
   for (const RegionCell& c : p.cells) {
@@ -208,10 +209,9 @@ TEST(TiltedTrunk, FramesAndReachabilityFollowPitchAndRoll) {
     ExpectCountsAddUp(s);
     for (const RegionCell& c : s.cells) {
       if (c.verdict != CellVerdict::kCandidate && c.verdict != CellVerdict::kUnreachable) continue;
-      const bool ok =
-          LegIkWorld(model, s.leg, pose, r.body_z_W,
-                     Eigen::Vector3d(c.p_W.x(), c.p_W.y(), *map.elevation(c.cell)))
-              .ok();
+      const bool ok = LegIkWorld(model, s.leg, pose, r.body_z_W,
+                                 Eigen::Vector3d(c.p_W.x(), c.p_W.y(), *map.elevation(c.cell)))
+                          .ok();
       EXPECT_EQ(ok, c.verdict == CellVerdict::kCandidate) << LegName(s.leg) << c.p_W.transpose();
       reachable += ok;
       unreachable += !ok;
