@@ -236,6 +236,12 @@ void BindMap(py::module_& m) {
       .def_readonly("dropped_crop", &MapBuildStats::dropped_crop, "Points outside the crop box.")
       .def_readonly("dropped_outside", &MapBuildStats::dropped_outside,
                     "Points below a user-given origin (outside the grid).")
+      .def_readonly("lattice_origin", &MapBuildStats::lattice_origin,
+                    "The default origin moved half a cell below the minimum: the points lie on "
+                    "the grid's lattice.")
+      .def_readonly("filled_cells", &MapBuildStats::filled_cells, "Cells the hole filling filled.")
+      .def_readonly("unknown_cells", &MapBuildStats::unknown_cells,
+                    "Cells neither measured nor filled.")
       .def("__repr__", [](const MapBuildStats& s) {
         return "MapBuildStats(points_in=" + std::to_string(s.points_in) +
                ", points_used=" + std::to_string(s.points_used) +
@@ -314,6 +320,39 @@ void BindMap(py::module_& m) {
           },
           "V_G of Eq. 11, (rows, cols) bool: True where at least one point fell.")
       .def(
+          "source",
+          [](const ElevationMap& map) {
+            py::array_t<std::uint8_t> a({map.rows(), map.cols()});
+            auto o = a.mutable_unchecked<2>();
+            for (int j = 0; j < map.rows(); ++j) {
+              for (int i = 0; i < map.cols(); ++i) {
+                o(j, i) = static_cast<std::uint8_t>(map.source(CellIndex{i, j}));
+              }
+            }
+            return a;
+          },
+          "Where each cell's height comes from, (rows, cols) uint8: 0 unknown, 1 measured, 2 "
+          "hole-filled (docs/MAP_FORMAT.md).")
+      .def(
+          "filled",
+          [](const ElevationMap& map) {
+            py::array_t<double> a({map.rows(), map.cols()});
+            auto o = a.mutable_unchecked<2>();
+            for (int j = 0; j < map.rows(); ++j) {
+              for (int i = 0; i < map.cols(); ++i) {
+                const auto z = map.filled_elevation(CellIndex{i, j});
+                o(j, i) = z ? *z : std::numeric_limits<double>::quiet_NaN();
+              }
+            }
+            return a;
+          },
+          "The filled layer as a (rows, cols) float64 array [m]: the inpainted height of each "
+          "hole-filled cell, NaN elsewhere (measured or unknown).")
+      .def_property_readonly("filled_cell_count", &ElevationMap::filled_cell_count,
+                             "Number of hole-filled cells.")
+      .def_property_readonly("fill_holes_m", &ElevationMap::fill_holes_m,
+                             "The largest hole width filled [m]; 0 without a filled layer.")
+      .def(
           "elevation_at",
           [](const ElevationMap& map, const py::object& xy) -> py::object {
             const auto z = map.ElevationAt(Vector2Arg(xy, "xy"));
@@ -334,9 +373,10 @@ void BindMap(py::module_& m) {
   m.def(
       "build_elevation_map",
       [](const py::object& points, double resolution_m, const py::object& origin,
-         const py::object& crop) {
+         const py::object& crop, double fill_holes_m) {
         MapOptions options;
         options.resolution_m = resolution_m;
+        options.fill_holes_m = fill_holes_m;
         if (!origin.is_none()) options.origin = Vector2Arg(origin, "origin");
         if (!crop.is_none()) {
           const DoubleArray c = RequireArray(crop, "crop", {6}, "(6,)");
@@ -354,9 +394,12 @@ void BindMap(py::module_& m) {
       },
       py::arg("points"), py::kw_only(), py::arg("resolution_m") = 0.01,
       py::arg("origin") = py::none(), py::arg("crop") = py::none(),
+      py::arg("fill_holes_m") = kDefaultFillHolesM,
       "Builds the elevation map (Section 3.1) of points, shape (N, 3) [m] (z up). "
       "resolution_m: cell side [m] (1 cm as Table 6); origin: grid origin (x0, y0) [m], default "
-      "the cloud's min x, y (Eq. 7); crop: (xmin, xmax, ymin, ymax, zmin, zmax) [m]. Returns "
+      "the cloud's min x, y (Eq. 7), half a cell lower for points on the grid's lattice; crop: "
+      "(xmin, xmax, ymin, ymax, zmin, zmax) [m]; fill_holes_m: holes up to this width are "
+      "filled into the filled layer (0.1 m; 0: none; docs/MAP_FORMAT.md). Returns "
       "(ElevationMap, MapBuildStats). Raises InputError for a non-finite point (naming its "
       "index; drop NaN rows first), an empty cloud or a bad option.");
 }

@@ -108,11 +108,23 @@ void BindSelect(py::module_& m) {
             d["curvature"] = s.excluded.curvature;
             d["unreachable"] = s.excluded.unreachable;
             d["off_map"] = s.off_map;
+            d["filled"] = s.excluded.filled;
+            d["slope"] = s.excluded.slope;
+            d["height_spread"] = s.excluded.height_spread;
+            const InvalidCounts& w = s.excluded.why_invalid;
+            py::dict why;
+            why["off_map"] = w.off_map;
+            why["no_height"] = w.no_height;
+            why["too_few_points"] = w.too_few_points;
+            why["degenerate"] = w.degenerate;
+            why["circle"] = w.circle;
+            why["uphill"] = w.uphill;
+            d["why_invalid"] = why;
             return d;
           },
-          "Excluded region cells by reason: {'invalid', 'curvature', 'unreachable', 'off_map'} "
-          "counts, as the 'excluded' object of `foothold select --json` (off-map cells are "
-          "counted as invalid too).")
+          "Excluded region cells by reason: {'invalid', 'curvature', 'unreachable', 'off_map', "
+          "'filled', 'slope', 'height_spread', 'why_invalid': {...}} counts, as the 'excluded' "
+          "object of `foothold select --json` (off-map cells are counted as invalid too).")
       .def_property_readonly("no_choice_reason", &LegSelection::NoChoiceReason,
                              "One sentence on why nothing was chosen; empty when something was.")
       .def_property_readonly(
@@ -267,8 +279,12 @@ void BindSelect(py::module_& m) {
          std::optional<double> heading_deg, std::optional<double> heading_rad,
          const std::string& mode, const py::object& model, const py::object& feature_map,
          double ahead_m, double behind_m, double side_m, double curvature_limit,
-         double average_radius_m, bool check_reachability, std::optional<double> body_z) {
-        const BodyPose2 pose = PoseArgs(center, heading_deg, heading_rad);
+         double average_radius_m, bool check_reachability, std::optional<double> body_z,
+         double max_slope_deg, double max_height_spread_m, std::optional<double> spread_radius_m,
+         bool allow_filled, double pitch_deg, double roll_deg) {
+        BodyPose2 pose = PoseArgs(center, heading_deg, heading_rad);
+        pose.pitch_rad = DegToRad(pitch_deg);
+        pose.roll_rad = DegToRad(roll_deg);
         const CostWeights w = WeightsArg(weights);
         const RobotModel r = ModelArg(model);
         SelectionOptions options;
@@ -280,6 +296,10 @@ void BindSelect(py::module_& m) {
         options.average_radius_m = average_radius_m;
         options.check_reachability = check_reachability;
         options.body_z_W = body_z;
+        options.max_slope_deg = max_slope_deg;
+        options.max_height_spread_m = max_height_spread_m;
+        options.spread_radius_m = spread_radius_m;
+        options.allow_filled = allow_filled;
         const FeatureMap* features = nullptr;
         if (!feature_map.is_none()) {
           if (!py::isinstance<FeatureMap>(feature_map)) {
@@ -302,14 +322,20 @@ void BindSelect(py::module_& m) {
       py::arg("curvature_limit") = SelectionOptions{}.curvature_limit,
       py::arg("average_radius_m") = SelectionOptions{}.average_radius_m,
       py::arg("check_reachability") = true, py::arg("body_z") = py::none(),
+      py::arg("max_slope_deg") = SelectionOptions{}.max_slope_deg,
+      py::arg("max_height_spread_m") = SelectionOptions{}.max_height_spread_m,
+      py::arg("spread_radius_m") = py::none(), py::arg("allow_filled") = false,
+      py::arg("pitch_deg") = 0.0, py::arg("roll_deg") = 0.0,
       "Selects a foothold per leg (Section 6.1) on `emap` around the default footholds of the "
       "body at `center` (x, y) [m] with exactly one of heading_deg [deg] / heading_rad [rad], as "
       "`foothold select` does. weights: CostWeights, 'paper', 'default', a weights file or a "
       "(4, 11) array. mode: 'rect' (the rectangle) or 'line' (the line along D). Rectangle "
       "ahead_m / behind_m / side_m [m] (0.15 / 0.05 / 0.10), curvature_limit (0.16, Section "
       "4.1), average_radius_m [m] (0.02), check_reachability (Table 2 limits), body_z: body "
-      "centre height [m] for reachability (default: mean elevation under the trunk + "
-      "body_height). feature_map: a FeatureMap of this map (else the PCA is computed for the "
+      "centre height [m] for reachability (default: the ground under the four default footholds "
+      "+ body_height). max_slope_deg (35), max_height_spread_m (0.03) over spread_radius_m "
+      "(default the foot radius), allow_filled (False: hole-filled cells are excluded), "
+      "pitch_deg / roll_deg: trunk attitude [deg] (docs/SELECTION.md). feature_map: a FeatureMap of this map (else the PCA is computed for the "
       "region's cells only). The GIL is released. Returns a SelectionResult; raises InputError "
       "when the body is off the map or an option is bad.");
 

@@ -267,12 +267,24 @@ class PointCloudAndMapTest(TempDirTest):
         self.assertTrue(math.isnan(holed.elevation()[2, 4]))
         self.assertEqual(holed.point_counts()[2, 4], 0)
         self.assertEqual(holed.valid_cell_count, 199)
+        # The hole is filled into the filled layer, never into the measured one.
+        self.assertEqual(holed.filled_cell_count, 1)
+        self.assertEqual(holed.fill_holes_m, 0.1)
+        self.assertEqual(holed.source()[2, 4], 2)
+        self.assertEqual(int((holed.source() == 1).sum()), 199)
+        self.assertAlmostEqual(holed.filled()[2, 4], 0.2, places=12)
+        self.assertTrue(math.isnan(holed.filled()[2, 3]))
+        unfilled, stats = foothold.build_elevation_map(points[keep], origin=(0.0, 0.0),
+                                                       fill_holes_m=0.0)
+        self.assertEqual((unfilled.filled_cell_count, stats.filled_cells, stats.unknown_cells),
+                         (0, 0, 1))
         # Save and load: the same arrays.
         path = os.path.join(self.tmp, "lattice.map")
         holed.save(path)
         back = foothold.ElevationMap.load(path)
         np.testing.assert_array_equal(back.elevation(), holed.elevation())
         np.testing.assert_array_equal(back.point_counts(), holed.point_counts())
+        np.testing.assert_array_equal(back.filled(), holed.filled())
         self.assertEqual(back.z_ref, holed.z_ref)
         # `foothold export`: numpy.load() gives the same arrays, indexed [j, i] (docs/RASTER.md).
         out_dir = os.path.join(self.tmp, "layers")
@@ -490,8 +502,11 @@ class SelectTest(unittest.TestCase):
                     np.testing.assert_allclose(s.chosen, feet[k], atol=1e-12)
                     np.testing.assert_allclose(s.default, feet[k], atol=0)
                     self.assertAlmostEqual(s.cost, 0.0, places=9)
-                    self.assertEqual(s.excluded, {"invalid": 0, "curvature": 0,
-                                                  "unreachable": 0, "off_map": 0})
+                    self.assertEqual(s.excluded, {
+                        "invalid": 0, "curvature": 0, "unreachable": 0, "off_map": 0,
+                        "filled": 0, "slope": 0, "height_spread": 0,
+                        "why_invalid": {"off_map": 0, "no_height": 0, "too_few_points": 0,
+                                        "degenerate": 0, "circle": 0, "uphill": 0}})
                     self.assertEqual(s.candidates, len(s.cells))
                     self.assertEqual(s.no_choice_reason, "")
                     self.assertTrue(foothold.within_limits(s.joints_deg))
@@ -551,7 +566,17 @@ class SelectTest(unittest.TestCase):
         self.assertEqual(lf.excluded["off_map"], lf.off_map)
         self.assertGreaterEqual(lf.excluded["invalid"], lf.off_map)
         self.assertEqual(lb.excluded["off_map"], 0)
-        self.assertEqual(set(lf.excluded), {"invalid", "curvature", "unreachable", "off_map"})
+        self.assertEqual(set(lf.excluded), {"invalid", "curvature", "unreachable", "off_map",
+                                            "filled", "slope", "height_spread", "why_invalid"})
+        self.assertEqual(lf.excluded["why_invalid"]["off_map"], lf.off_map)
+        self.assertEqual(sum(lf.excluded["why_invalid"].values()), lf.excluded["invalid"])
+        # A tilted trunk: the pose is used, the counts still add up.
+        tilted = foothold.select_footholds(emap, "paper", (2.2, 1.2), heading_deg=0.0,
+                                           pitch_deg=-15.0, max_slope_deg=30.0)
+        t = tilted["LB"]
+        self.assertEqual(t.candidates + sum(v for k, v in t.excluded.items()
+                                            if k not in ("off_map", "why_invalid")),
+                         len(t.cells))
 
     def test_off_map_body_raises(self):
         emap = self.flat_map()
