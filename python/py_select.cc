@@ -335,7 +335,8 @@ void BindSelect(py::module_& m) {
       "centre height [m] for reachability (default: the ground under the four default footholds "
       "+ body_height). max_slope_deg (35), max_height_spread_m (0.03) over spread_radius_m "
       "(default the foot radius), allow_filled (False: hole-filled cells are excluded), "
-      "pitch_deg / roll_deg: trunk attitude [deg] (docs/SELECTION.md). feature_map: a FeatureMap of this map (else the PCA is computed for the "
+      "pitch_deg / roll_deg: trunk attitude [deg] (docs/SELECTION.md). feature_map: a FeatureMap "
+      "of this map (else the PCA is computed for the "
       "region's cells only). The GIL is released. Returns a SelectionResult; raises InputError "
       "when the body is off the map or an option is bad.");
 

@@ -21,6 +21,7 @@
 #include "foothold/map/map_io.h"
 #include "foothold/robot/default_footholds.h"
 #include "foothold/robot/robot_model.h"
+#include "foothold/select/foothold_selector.h"
 
 namespace foothold::cli {
 namespace {
@@ -129,6 +130,13 @@ std::function<int()> SetupProbe(CLI::App& app) {
     }
     const Eigen::Vector2d p_c = g.CellCenter(*cell);
     const auto elevation = map.elevation(*cell);
+    const CellSource source = map.source(*cell);
+    const auto filled = map.filled_elevation(*cell);
+    // Why the terrain features (or, with a pose, the vector) are incomplete; none when complete.
+    InvalidReason reason =
+        WhyInvalid(map, *cell, {&terrain[0].pca, &terrain[1].pca}, feature_options);
+    if (reason == InvalidReason::kUphill && (!pose || xi->complete()))
+      reason = InvalidReason::kNone;
 
     if (o->json) {
       nlohmann::json radii = nlohmann::json::array();
@@ -155,6 +163,11 @@ std::function<int()> SetupProbe(CLI::App& app) {
       j["cell_center"] = {p_c.x(), p_c.y()};
       j["valid"] = map.valid(*cell);
       j["elevation"] = OptionalNumber(elevation);
+      j["source"] = std::string(CellSourceName(source));
+      j["filled_elevation"] = OptionalNumber(filled);
+      j["invalid_reason"] = reason == InvalidReason::kNone
+                                ? nlohmann::json(nullptr)
+                                : nlohmann::json(std::string(InvalidReasonName(reason)));
       j["points"] = map.point_count(*cell);
       j["heading_deg"] = pose ? nlohmann::json(RadToDeg(pose->heading_rad)) : nullptr;
       j["radii"] = radii;
@@ -179,7 +192,12 @@ std::function<int()> SetupProbe(CLI::App& app) {
     std::cout << "points " << map.point_count(*cell) << ", "
               << (elevation ? "valid, elevation " + Fixed(*elevation, 4) + " m"
                             : std::string("invalid (no points, Eq. 11)"))
-              << "\n";
+              << ", " << CellSourceName(source)
+              << (filled ? ", filled height " + Fixed(*filled, 4) + " m" : std::string()) << "\n";
+    if (reason != InvalidReason::kNone) {
+      std::cout << "features invalid: " << InvalidReasonName(reason)
+                << " (docs/SELECTION.md, \"Why a cell is invalid\")\n";
+    }
     for (const auto& t : terrain) {
       std::cout << "radius " << Fixed(100.0 * t.radius_m, 1) << " cm: " << t.pca.points
                 << " points, ";

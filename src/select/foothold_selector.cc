@@ -181,26 +181,6 @@ LegSelection SelectLeg(const RobotModel& model, const ElevationMap& map, const C
                        const SelectionOptions& options, const FeatureMap* features,
                        RegionFeatureEvaluator* evaluator);
 
-// Why cell c, on the map, has no feature vector, from its PCA results at the two radii: the
-// first of the rules of docs/FEATURES.md ("Validity") that fails.
-InvalidReason WhyInvalid(const ElevationMap& map, CellIndex c,
-                         const std::array<const PcaResult*, kFeatureRadiusCount>& pca,
-                         const FeatureOptions& features) {
-  if (!map.ground_elevation(c)) return InvalidReason::kNoHeight;
-  for (const PcaResult* r : pca) {
-    if (!r->valid) {
-      return r->status == PcaStatus::kTooFewPoints ? InvalidReason::kTooFewPoints
-                                                   : InvalidReason::kDegenerate;
-    }
-  }
-  for (int k = 0; k < kFeatureRadiusCount; ++k) {
-    if (!ConcavityDeg(map, c, pca[static_cast<std::size_t>(k)]->normal, features.radii_m[k])) {
-      return InvalidReason::kCircle;
-    }
-  }
-  return InvalidReason::kUphill;
-}
-
 // The measured heights G (Eq. 10) of a box of cells and the margin of a disk around it, NaN where
 // unmeasured or off the map, for the height spread of many cells: one lookup per disk cell in
 // contiguous memory instead of a bounds check and a division.
@@ -577,6 +557,24 @@ double BodyHeightOverMap(const RobotModel& model, const ElevationMap& map, const
   out << "the robot at (" << pose.p_W_center.x() << ", " << pose.p_W_center.y()
       << ") is off the map: no mapped cell under its trunk or near its default footholds";
   throw InputError(out.str());
+}
+
+InvalidReason WhyInvalid(const ElevationMap& map, CellIndex c,
+                         const std::array<const PcaResult*, kFeatureRadiusCount>& pca,
+                         const FeatureOptions& features) {
+  if (!map.ground_elevation(c)) return InvalidReason::kNoHeight;
+  for (const PcaResult* r : pca) {
+    if (!r->valid) {
+      return r->status == PcaStatus::kTooFewPoints ? InvalidReason::kTooFewPoints
+                                                   : InvalidReason::kDegenerate;
+    }
+  }
+  for (int k = 0; k < kFeatureRadiusCount; ++k) {
+    if (!ConcavityDeg(map, c, pca[static_cast<std::size_t>(k)]->normal, features.radii_m[k])) {
+      return InvalidReason::kCircle;
+    }
+  }
+  return InvalidReason::kUphill;
 }
 
 double SpreadRadius(const RobotModel& model, const SelectionOptions& options) {

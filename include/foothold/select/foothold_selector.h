@@ -228,6 +228,14 @@ double BodyHeightOverMap(const RobotModel& model, const ElevationMap& map, const
 CellVerdict TerrainVerdict(const RobotModel& model, const ElevationMap& map, CellIndex c,
                            const std::optional<FeatureVector>& xi, const SelectionOptions& options);
 
+/// Why cell `c` on the map has no feature vector, from its PCA results at the two radii `pca`
+/// (radius index order) and the radii of `features`: the first of no height, too few points,
+/// degenerate, f3's circle incomplete; kUphill when all of those pass (only f4 can then be
+/// invalid). Precondition: map.geometry().Contains(c).
+InvalidReason WhyInvalid(const ElevationMap& map, CellIndex c,
+                         const std::array<const PcaResult*, kFeatureRadiusCount>& pca,
+                         const FeatureOptions& features);
+
 /// The radius of the height-spread disk of `options` for `model` [m]: spread_radius_m, or the
 /// model's foot radius.
 double SpreadRadius(const RobotModel& model, const SelectionOptions& options);

@@ -102,6 +102,42 @@ TEST_F(ProbeCli, InvalidFeaturesAreNull) {
   EXPECT_TRUE(j["features"][kConcavity5cm].is_null());
   EXPECT_FALSE(j["features"][kSlope5cm].is_null());
   EXPECT_FALSE(j["features_complete"].get<bool>());
+  EXPECT_EQ(j["invalid_reason"], "circle");
+  EXPECT_EQ(j["source"], "measured");
+  EXPECT_TRUE(j["filled_elevation"].is_null());
+}
+
+TEST_F(ProbeCli, FilledAndUnknownCellsSayWhatTheyAre) {
+  // A 3 cm hole (filled) and a 30 cm hole (left unknown) in the plane.
+  const double t = std::tan(DegToRad(15.0));
+  PointCloud cloud =
+      test::LatticeCloud([&](double, double y) { return 0.1 + t * y; }, 0.0, 0.0, 100, 100, 0.01);
+  std::erase_if(cloud.points, [](const Eigen::Vector3d& p) {
+    return (p.head<2>() - Eigen::Vector2d(0.3, 0.3)).norm() < 0.015 ||
+           (p.head<2>() - Eigen::Vector2d(0.7, 0.7)).norm() < 0.15;
+  });
+  MapOptions options;
+  options.origin = Eigen::Vector2d(0.0, 0.0);
+  const std::string path = ::foothold::testing::ScratchPath("probe_cli_holes.map");
+  SaveElevationMap(path, BuildElevationMap(cloud, options, "holes").map);
+  const auto probe = [&](const std::string& at) {
+    const CliRun r = RunCli("probe '" + path + "' --at " + at + " --json");
+    EXPECT_EQ(r.status, 0) << r.err;
+    return nlohmann::json::parse(r.out);
+  };
+  const auto filled = probe("0.305,0.305");
+  EXPECT_EQ(filled["source"], "filled");
+  EXPECT_FALSE(filled["valid"].get<bool>());
+  EXPECT_TRUE(filled["elevation"].is_null());
+  EXPECT_NEAR(filled["filled_elevation"].get<double>(), 0.1 + t * 0.305, 0.01);
+  EXPECT_TRUE(filled["invalid_reason"].is_null());  // its features use the filled height
+  const auto unknown = probe("0.705,0.705");
+  EXPECT_EQ(unknown["source"], "unknown");
+  EXPECT_TRUE(unknown["filled_elevation"].is_null());
+  EXPECT_EQ(unknown["invalid_reason"], "no_height");
+  const CliRun text = RunCli("probe '" + path + "' --at 0.705,0.705");
+  EXPECT_NE(text.out.find("unknown"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("features invalid: no_height"), std::string::npos) << text.out;
 }
 
 TEST_F(ProbeCli, TextOutput) {
