@@ -86,22 +86,6 @@ bool Eligible(const RobotModel& model, const ElevationMap& map, const SelectionR
   return 2 * measured >= static_cast<int>(s.cells.size()) && reachable;
 }
 
-void Add(ExclusionCounts& sum, const ExclusionCounts& e) {
-  sum.invalid += e.invalid;
-  sum.curvature += e.curvature;
-  sum.unreachable += e.unreachable;
-  sum.filled += e.filled;
-  sum.slope += e.slope;
-  sum.height_spread += e.height_spread;
-  InvalidCounts& w = sum.why_invalid;
-  const InvalidCounts& v = e.why_invalid;
-  w.off_map += v.off_map;
-  w.no_height += v.no_height;
-  w.too_few_points += v.too_few_points;
-  w.degenerate += v.degenerate;
-  w.circle += v.circle;
-  w.uphill += v.uphill;
-}
 
 void Study(const std::string& name, const std::string& path, int poses, unsigned seed,
            const CostWeights& weights, const SelectionOptions& options) {
@@ -142,8 +126,8 @@ void Study(const std::string& name, const std::string& path, int poses, unsigned
         t.max_spread = std::max(t.max_spread, spread);
         t.sum_spread += spread;
       } else {
-        Add(t.excluded, s.excluded);
-        if (eligible) Add(t.excluded_eligible, s.excluded);
+        t.excluded += s.excluded;
+        if (eligible) t.excluded_eligible += s.excluded;
       }
     }
   }

@@ -386,6 +386,27 @@ std::string_view InvalidReasonName(InvalidReason reason) {
   FOOTHOLD_CHECK(false, "unknown invalid reason " << static_cast<int>(reason));
 }
 
+InvalidCounts& InvalidCounts::operator+=(const InvalidCounts& o) {
+  off_map += o.off_map;
+  no_height += o.no_height;
+  too_few_points += o.too_few_points;
+  degenerate += o.degenerate;
+  circle += o.circle;
+  uphill += o.uphill;
+  return *this;
+}
+
+ExclusionCounts& ExclusionCounts::operator+=(const ExclusionCounts& o) {
+  invalid += o.invalid;
+  curvature += o.curvature;
+  unreachable += o.unreachable;
+  filled += o.filled;
+  slope += o.slope;
+  height_spread += o.height_spread;
+  why_invalid += o.why_invalid;
+  return *this;
+}
+
 void InvalidCounts::Add(InvalidReason reason) {
   switch (reason) {
     case InvalidReason::kOffMap: ++off_map; return;

@@ -151,6 +151,8 @@ struct InvalidCounts {
   int total() const { return off_map + no_height + too_few_points + degenerate + circle + uphill; }
   /// Adds one cell with `reason` (not kNone).
   void Add(InvalidReason reason);
+  /// Adds the counts of `o` (summing over legs or poses).
+  InvalidCounts& operator+=(const InvalidCounts& o);
 };
 
 /// Counts of excluded region cells by reason.
@@ -163,6 +165,8 @@ struct ExclusionCounts {
   int height_spread{0};
   InvalidCounts why_invalid;
   int total() const { return invalid + curvature + unreachable + filled + slope + height_spread; }
+  /// Adds the counts of `o` (summing over legs or poses).
+  ExclusionCounts& operator+=(const ExclusionCounts& o);
 };
 
 /// The selection for one leg.

@@ -139,6 +139,17 @@ TEST(TerrainExclusions, InvalidCellsSayWhy) {
   const LegSelection& rb = r.ForLeg(Leg::kRB);
   ExpectCountsAddUp(rb);
   EXPECT_GT(rb.off_map, 0);
+  // Counts sum over legs field by field.
+  ExclusionCounts sum;
+  int total = 0, no_height = 0;
+  for (const LegSelection& s : r.legs) {
+    sum += s.excluded;
+    total += s.excluded.total();
+    no_height += s.excluded.why_invalid.no_height;
+  }
+  EXPECT_EQ(sum.total(), total);
+  EXPECT_EQ(sum.why_invalid.no_height, no_height);
+  EXPECT_EQ(sum.why_invalid.total(), sum.invalid);
   EXPECT_EQ(InvalidReasonName(InvalidReason::kTooFewPoints), "too_few_points");
   EXPECT_EQ(CellVerdictName(CellVerdict::kHeightSpread), "height_spread");
 }
