@@ -142,6 +142,8 @@ int RunDemo(const DemoArgs& args) {
   const auto step = MakeStepTerrain(step_spec);
   const TofScanResult step_scan =
       ScanScene(model, *step, args.seed + 1, WithStagePrefix(progress, "step: "));
+  const double ms_scan = MsSince(t0);
+  t0 = Clock::now();
   const PointCloud& cloud = step_scan.cloud;
   const MapBuildResult built = BuildElevationMap(cloud, map_options);
   const ElevationMap& map = built.map;
@@ -175,6 +177,7 @@ int RunDemo(const DemoArgs& args) {
                          {"cols", map.cols()},
                          {"rows", map.rows()},
                          {"valid_cells", map.valid_cell_count()},
+                         {"scan_ms", ms_scan},
                          {"build_ms", ms_map},
                          {"features_ms", ms_features}};
   summary["selection"] = SelectionToJson(chosen);
@@ -204,8 +207,9 @@ int RunDemo(const DemoArgs& args) {
   report.AddImage("cost_map_paper.png", "The same with the paper's Table 4 weights.");
   report.AddPreformatted(SelectionToText(chosen_paper));
   std::ostringstream timing;
-  timing << std::fixed << std::setprecision(1) << "map of " << cloud.size() << " points: " << ms_map
-         << " ms; features of every cell at 2 and 5 cm: " << ms_features
+  timing << std::fixed << std::setprecision(1) << "simulated scan of the step ("
+         << step_scan.frames << " frames): " << ms_scan << " ms; map of its " << cloud.size()
+         << " points (BuildElevationMap alone): " << ms_map << " ms; features of every cell at 2 and 5 cm: " << ms_features
          << " ms; selection for four feet: " << ms_select << " ms; expert labelling: " << ms_expert
          << " ms; training: " << ms_train << " ms";
   report.AddSection("Timing on this machine");
