@@ -1,5 +1,5 @@
 // cost: the per-leg weight vectors W (Eq. 21), the cost W^T xi (Eq. 22), the paper's Table 4
-// preset and the weights JSON file (DESIGN.md 5).
+// preset and the weights JSON file (docs/LEARNING.md).
 #include <string>
 
 #include "foothold/core/error.h"
@@ -58,7 +58,7 @@ void BindCost(py::module_& m) {
                   "The paper's Table 4, applied as published (its feature units are not stated "
                   "in the paper; read here as the raw units).")
       .def_static("load", &LoadWeights, py::arg("path"),
-                  "Reads a weights JSON file (DESIGN.md 5); InputError naming the file if it is "
+                  "Reads a weights JSON file (docs/LEARNING.md); InputError naming the file if it is "
                   "missing or invalid.")
       .def_static(
           "preset", [](const std::string& spec) { return LoadWeightsOrPreset(spec); },

@@ -1,5 +1,5 @@
 // features: the PCA normal and curvature of every cell for the two radii (Section 3.2, Eq. 12-18)
-// and the 11-D feature vector xi (Eq. 20, DESIGN.md 3.6-3.7). Definitions: docs/FEATURES.md.
+// and the 11-D feature vector xi (Eq. 20, docs/FEATURES.md). Definitions: docs/FEATURES.md.
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -104,7 +104,7 @@ void BindFeatures(py::module_& m) {
                          "PCA normal and curvature (Eq. 17-18) of every cell at two radii "
                          "(Section 4.2: 2 cm and 5 cm). Arrays have shape (rows, cols, 2, ...): "
                          "entry [j, i, k] is cell (i, j) at radius index k. Invalid entries "
-                         "(too few points or degenerate, DESIGN.md 3.4) are NaN, never a "
+                         "(too few points or degenerate, docs/FEATURES.md, 'Validity') are NaN, never a "
                          "default normal.")
       .def_property_readonly(
           "geometry", [](const FeatureMap& f) { return f.geometry(); },

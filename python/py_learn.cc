@@ -1,4 +1,4 @@
-// learn: expert-ordered groups of four candidates (Eq. 23-24, DESIGN.md 5), their pairwise
+// learn: expert-ordered groups of four candidates (Eq. 23-24, docs/LEARNING.md), their pairwise
 // ordering accuracy (Table 5) and the ranking SVM that learns the weights (Section 5.2), as
 // `foothold train` and `foothold evaluate` use them (docs/LEARNING.md).
 #include <cmath>
@@ -107,7 +107,7 @@ void BindLearn(py::module_& m) {
             return set;
           },
           py::arg("path"),
-          "Reads a label file (JSON Lines, DESIGN.md 5); InputError naming the file and line.")
+          "Reads a label file (JSON Lines, docs/LEARNING.md); InputError naming the file and line.")
       .def(
           "save",
           [](const LabelGroupSet& s, const std::string& path) { WriteLabelGroups(path, s.groups); },

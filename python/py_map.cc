@@ -1,6 +1,6 @@
 // io + map: point cloud files as (N, 3) arrays, the elevation map of Section 3.1 (Eq. 6-11),
 // its file format (docs/MAP_FORMAT.md) and the grid's cell index <-> world conversions
-// (DESIGN.md 3.3). Grids are returned as (rows, cols) arrays: entry [j, i] is cell (i, j).
+// (docs/MAP_FORMAT.md, "The grid"). Grids are returned as (rows, cols) arrays: entry [j, i] is cell (i, j).
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -97,7 +97,7 @@ void BindGridMethods(Class& cls, Get grid) {
             return CellOrNone(grid(s).CellAt(Vector2Arg(xy, "xy")));
           },
           py::arg("xy"),
-          "Cell (i, j) containing the world point xy = (x, y) [m] (DESIGN.md 3.3: i = "
+          "Cell (i, j) containing the world point xy = (x, y) [m] (docs/MAP_FORMAT.md, 'The grid': i = "
           "floor((x - x0) / res + 1e-9)), or None outside the grid.")
       .def(
           "cell_indices",
@@ -202,7 +202,7 @@ void BindMap(py::module_& m) {
   py::class_<GridGeometry> geometry(
       m, "GridGeometry",
       "Geometry of a regular grid: cell (i, j) covers [x0 + i res, x0 + (i+1) res) x [y0 + j res, "
-      "y0 + (j+1) res) [m] (Eq. 9, 0-based, DESIGN.md 3.3).");
+      "y0 + (j+1) res) [m] (Eq. 9, 0-based, docs/MAP_FORMAT.md, 'The grid').");
   geometry.def(py::init([](const py::object& origin, double resolution, int cols, int rows) {
                  if (!(resolution > 0.0) || !std::isfinite(resolution)) {
                    throw InputError("resolution: must be a positive cell size in metres, got " +

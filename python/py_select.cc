@@ -1,4 +1,4 @@
-// select: foothold selection of Section 6.1 (DESIGN.md 3.9) for the four legs at one body pose.
+// select: foothold selection of Section 6.1 (docs/SELECTION.md) for the four legs at one body pose.
 #include <cmath>
 #include <cstdint>
 #include <limits>

@@ -1,6 +1,6 @@
 // foothold expert: the synthetic expert of Section 5.1. Draws random body poses on a map, four
 // candidate footholds around each leg's default foothold, orders them with the eight rules and
-// writes the label groups (JSON Lines, DESIGN.md 5). Rules and thresholds: docs/EXPERT.md.
+// writes the label groups (JSON Lines, docs/LEARNING.md). Rules and thresholds: docs/EXPERT.md.
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -68,7 +68,7 @@ std::function<int()> SetupExpert(CLI::App& app) {
                  "groups of 4 candidates PER LEG (4 legs: the file gets 4 times as many), 1 to "
                  "1000000 (Section 5.2 used 1000)")
       ->required();
-  app.add_option("-o,--output", o->output, "label file to write (JSON Lines, DESIGN.md 5)")
+  app.add_option("-o,--output", o->output, "label file to write (JSON Lines, docs/LEARNING.md)")
       ->required();
   AddSeedOption(app, o->seed, "seed of the pose/candidate sampler");
   app.add_option("--noise", o->noise,

@@ -173,7 +173,7 @@ std::function<int()> SetupFootholds(CLI::App& app) {
                          " lies more than 1e9 cells from --origin at resolution '" + o->resolution +
                          "'");
       }
-      const CellIndex cell = grid.UncheckedCellAt(f);  // DESIGN.md 3.3
+      const CellIndex cell = grid.UncheckedCellAt(f);  // docs/MAP_FORMAT.md, "The grid"
       if (o->json) {
         j[std::string(LegName(leg))] = {{"xy", {f.x(), f.y()}}, {"cell", {cell.i, cell.j}}};
       } else {

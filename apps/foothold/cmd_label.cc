@@ -1,6 +1,6 @@
 // foothold label: the human expert of Section 5.1. Serves a local web page that shows the
 // training groups of `foothold expert` (same seed, same groups) in 3D, one at a time, and
-// appends each group the expert orders to the label file (JSON Lines, DESIGN.md 5). Page, keys,
+// appends each group the expert orders to the label file (JSON Lines, docs/LEARNING.md). Page, keys,
 // API and resume rules: docs/LABEL.md.
 #include <chrono>
 #include <cmath>
@@ -144,7 +144,7 @@ std::function<int()> SetupLabel(CLI::App& app) {
   auto o = std::make_shared<LabelCommandOptions>();
   app.add_option("MAP", o->map, "elevation map file (foothold map)")->required();
   app.add_option("-o,--output", o->output,
-                 "label file (JSON Lines, DESIGN.md 5); an existing one is resumed and appended to")
+                 "label file (JSON Lines, docs/LEARNING.md); an existing one is resumed and appended to")
       ->required();
   app.add_option("--port", o->port, "TCP port of the page, 0 to 65535 (0: any free port)")
       ->check(IntRange(0, 65535));

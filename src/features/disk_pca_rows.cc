@@ -235,7 +235,7 @@ DiskPcaRows::DiskPcaRows(const FeatureOptions& options, double resolution_m)
 
 // Keeps a ring of horizontal span sums H_w(i, row) = moments of cells (i - w .. i + w, row) about
 // the centre of (i, row), for every half-width w the rows within reach of the current one need,
-// then sums the spans of each disk's rows about the query centre (DESIGN.md 3.4 disk = one span
+// then sums the spans of each disk's rows about the query centre (docs/FEATURES.md, "Validity" disk = one span
 // per row) into a batch of output cells, which the solver takes once it holds kBatchCells cells or
 // the last row. Arrays are per component and contiguous along i so that the compiler vectorises
 // across cells. A ring row holds its span sums over the hull of the spans of the output rows

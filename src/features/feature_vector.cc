@@ -9,7 +9,7 @@ namespace foothold {
 
 PositionFeatures ComputePositionFeatures(const Eigen::Vector2d& p_W_candidate,
                                          const Eigen::Vector2d& p_W_default, double heading_rad) {
-  // DESIGN.md 3.7: frame O_d at p_d, x along D, y to its left.
+  // docs/FEATURES.md, "Position features": frame O_d at p_d, x along D, y to its left.
   const Eigen::Vector2d d = p_W_candidate - p_W_default;
   const Eigen::Vector2d x_axis(std::cos(heading_rad), std::sin(heading_rad));
   const Eigen::Vector2d y_axis(-x_axis.y(), x_axis.x());

@@ -12,7 +12,7 @@
 namespace foothold {
 
 namespace {
-// DESIGN.md 3.3: the epsilon that puts 1.98 m into cell 198 at 1 cm cells (Table 6).
+// docs/MAP_FORMAT.md, "The grid": the epsilon that puts 1.98 m into cell 198 at 1 cm cells (Table 6).
 constexpr double kIndexEpsilon = 1e-9;
 
 // The cell (i, j) of world point (x, y) on grid g, as GridGeometry::CellAt finds it; false outside

@@ -20,7 +20,7 @@ using map_format::kBytesPerCell;
 using map_format::kHeaderBytes;
 
 // Local coordinates and their squares may exceed half a cell by the index epsilon of
-// DESIGN.md 3.3 (1e-9 cell) and by rounding; this relative slack covers both with room to spare.
+// docs/MAP_FORMAT.md, "The grid" (1e-9 cell) and by rounding; this relative slack covers both with room to spare.
 constexpr double kCellBoundSlack = 1e-6;
 
 // --- little-endian encoding, independent of the host's byte order --------------------------

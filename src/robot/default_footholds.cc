@@ -3,7 +3,7 @@
 namespace foothold {
 
 Eigen::Vector2d DefaultFootholdOffset(const RobotModel& m, Leg leg) {
-  // Eq. 4 as read in DESIGN.md 3.2: the left pair is d_l apart, the right pair d_r, both
+  // Eq. 4 as read in docs/ROBOT.md, "The default stance": the left pair is d_l apart, the right pair d_r, both
   // b + delta_b out from the body axis.
   const double half_length = 0.5 * (IsLeft(leg) ? m.d_l : m.d_r);
   const double lateral = m.b + m.delta_b;

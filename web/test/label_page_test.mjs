@@ -184,7 +184,7 @@ async function main() {
     for (const l of lines) {
       check(l.source === 'human:browser' && l.seed === 3 && l.map === mapPath &&
             l.features.length === 4 && l.features.every((f) => f.length === 11) &&
-            l.candidates.length === 4, 'label line has the DESIGN.md 5 fields');
+            l.candidates.length === 4, 'label line has the fields of docs/LEARNING.md');
     }
     for (let k = 0; k < 4; k++) {
       check(Math.abs(lines[0].candidates[k][0] - first.candidates[k].position[0]) < 1e-12 &&

@@ -56,7 +56,7 @@ inline Eigen::Matrix2d Rotation2d(double alpha_rad) {
   return r;
 }
 
-/// Index of a grid cell: i along x (column), j along y (row), both 0-based (DESIGN.md 3.3).
+/// Index of a grid cell: i along x (column), j along y (row), both 0-based (docs/MAP_FORMAT.md, "The grid").
 /// A distinct type so that a cell index is never mistaken for a position.
 struct CellIndex {
   int i{0};

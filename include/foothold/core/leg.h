@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Leg names and the side/end of the body each leg sits on (DESIGN.md section 3.1).
+/// Leg names and the side/end of the body each leg sits on (docs/ROBOT.md, "Frames").
 
 #include <array>
 #include <optional>
@@ -9,7 +9,7 @@
 
 namespace foothold {
 
-/// The four legs: left front, right front, left back, right back (DESIGN.md 3.1).
+/// The four legs: left front, right front, left back, right back (docs/ROBOT.md, "Frames").
 enum class Leg { kLF = 0, kRF = 1, kLB = 2, kRB = 3 };
 
 /// All legs in the canonical order LF, RF, LB, RB (the column order of Table 4 and Table 6).

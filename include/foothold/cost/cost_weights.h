@@ -2,7 +2,7 @@
 /// @file
 /// The weight vectors W of the foothold cost function, one per leg (Eq. 21), the cost
 /// C_foot(xi) = W^T xi of Eq. 22 (lower is better), the paper's Table 4 preset and the weights
-/// JSON file of DESIGN.md section 5.
+/// JSON file of docs/LEARNING.md, "The weights file".
 
 #include <Eigen/Core>
 #include <array>
@@ -16,12 +16,12 @@
 
 namespace foothold {
 
-/// Names of the entries of xi in order (DESIGN.md 3.6-3.7), as written in the "features" array of
+/// Names of the entries of xi in order (docs/FEATURES.md), as written in the "features" array of
 /// a weights file: the feature part's kFeatureNames. Units: curvature is dimensionless,
 /// slope/concavity/uphill are degrees, distance/lateral/forward are metres.
 inline constexpr const auto& kWeightFeatureNames = kFeatureNames;
 
-/// The units of the raw feature vector, as a weights file's "units" text (DESIGN.md 3.6-3.7).
+/// The units of the raw feature vector, as a weights file's "units" text (docs/FEATURES.md).
 inline constexpr std::string_view kRawFeatureUnits =
     "raw feature units: curvature dimensionless, slope/concavity/uphill in degrees, "
     "distance/lateral/forward in metres";
@@ -56,7 +56,7 @@ struct CostWeights {
   double Cost(Leg leg, const FeatureVector& xi) const { return ForLeg(leg).dot(xi); }
 };
 
-/// The weights published in the paper's Table 4, applied as published (DESIGN.md 3.8). The
+/// The weights published in the paper's Table 4, applied as published (docs/LEARNING.md, "The weights file"). The
 /// paper does not state the units of its features; this project reads them as the raw units of
 /// kWeightFeatureNames (degrees, metres).
 CostWeights PaperWeights();
@@ -68,7 +68,7 @@ CostWeights PaperWeights();
 /// build's path. The file need not exist.
 std::string DefaultWeightsPath();
 
-/// Serialises `weights` as the weights JSON object of DESIGN.md section 5:
+/// Serialises `weights` as the weights JSON object of docs/LEARNING.md, "The weights file":
 /// {"features":[11 names],"legs":{"LF":[11],"RF":[11],"LB":[11],"RB":[11]}} plus "source",
 /// "units" and "training" when set, keys in that order and legs in kAllLegs order. Throws
 /// InputError if any weight is not finite.

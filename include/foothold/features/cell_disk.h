@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The disk of cells searched around a cell for a radius (Fig. 5, DESIGN.md 3.4): every cell
+/// The disk of cells searched around a cell for a radius (Fig. 5, docs/FEATURES.md, "Validity"): every cell
 /// whose centre lies within r + 1e-9 of the centre of the query cell.
 
 #include <vector>
@@ -17,7 +17,7 @@ struct CellOffset {
 /// of offsets and as one span of columns per row.
 class CellDisk {
  public:
-  /// Distance tolerance of DESIGN.md 3.4 [m].
+  /// Distance tolerance of docs/FEATURES.md, "Validity" [m].
   static constexpr double kToleranceM = 1e-9;
 
   /// Precondition: radius_m >= 0 and resolution_m > 0, both finite (checked).
@@ -32,7 +32,7 @@ class CellDisk {
   int half_width(int dj) const { return half_widths_[static_cast<std::size_t>(dj + reach_)]; }
   /// All offsets, row by row (dj ascending, then di ascending).
   const std::vector<CellOffset>& offsets() const { return offsets_; }
-  /// Number of cells: 13 for r = 2 cm and 81 for r = 5 cm at 1 cm cells (DESIGN.md 3.4).
+  /// Number of cells: 13 for r = 2 cm and 81 for r = 5 cm at 1 cm cells (docs/FEATURES.md, "Validity").
   std::size_t size() const { return offsets_.size(); }
 
  private:

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The 11-D feature vector xi of Eq. 20 (DESIGN.md 3.6-3.7):
+/// The 11-D feature vector xi of Eq. 20 (docs/FEATURES.md):
 /// xi = [f1..f4 at 2 cm, f1..f4 at 5 cm, f1p, f2p, f3p], terrain angles in degrees, positions in
 /// metres. Definitions: docs/FEATURES.md.
 
@@ -19,7 +19,7 @@ namespace foothold {
 /// Number of features (Eq. 20: "The feature vector of each foothold is 11-dimensional").
 inline constexpr int kFeatureCount = 11;
 
-/// xi of Eq. 20 in the raw units of DESIGN.md 3.6-3.7.
+/// xi of Eq. 20 in the raw units of docs/FEATURES.md.
 using FeatureVector = Eigen::Matrix<double, kFeatureCount, 1>;
 
 /// Position of each feature in a FeatureVector.
@@ -37,14 +37,14 @@ enum FeatureIndex : int {
   kForward = 10,      ///< lambda_11: f3p = x of p_c in O_d (ahead along D positive) [m].
 };
 
-/// The names of the 11 features in order, as used in weight files (DESIGN.md 5):
+/// The names of the 11 features in order, as used in weight files (docs/LEARNING.md):
 /// curvature_2cm, slope_2cm, concavity_2cm, uphill_2cm, curvature_5cm, slope_5cm,
 /// concavity_5cm, uphill_5cm, distance, lateral, forward.
 inline constexpr std::array<std::string_view, kFeatureCount> kFeatureNames{
     "curvature_2cm", "slope_2cm",  "concavity_2cm", "uphill_2cm", "curvature_5cm", "slope_5cm",
     "concavity_5cm", "uphill_5cm", "distance",      "lateral",    "forward"};
 
-/// Position features of DESIGN.md 3.7 [m], in the frame O_d at the default foothold p_d with x
+/// Position features of docs/FEATURES.md, "Position features" [m], in the frame O_d at the default foothold p_d with x
 /// along the walking direction D and y to its left.
 struct PositionFeatures {
   double distance_m{0.0};  ///< f1p = |p_c - p_d|.

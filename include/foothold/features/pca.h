@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// The result of the PCA of Section 3.2 (Eq. 13-18) over one cell's neighbourhood, and the one
-/// validity rule shared by the reference and the fast implementation (DESIGN.md 3.4-3.5).
+/// validity rule shared by the reference and the fast implementation (docs/FEATURES.md).
 /// Definitions and numerics: docs/FEATURES.md.
 
 #include <Eigen/Core>
@@ -14,7 +14,7 @@ namespace foothold {
 /// Why a PCA result is (in)valid.
 enum class PcaStatus : std::uint8_t {
   kValid = 0,         ///< Normal and curvature are defined.
-  kTooFewPoints = 1,  ///< Fewer than 3 points in the neighbourhood (DESIGN.md 3.4).
+  kTooFewPoints = 1,  ///< Fewer than 3 points in the neighbourhood (docs/FEATURES.md, "Validity").
   kDegenerate = 2,    ///< Points on a line or a single spot (kPcaDegenerateRelative).
 };
 
@@ -22,19 +22,19 @@ enum class PcaStatus : std::uint8_t {
 std::string_view PcaStatusName(PcaStatus status);
 
 /// Normal and curvature of one cell for one radius (Eq. 17-18). When `valid` is false the normal
-/// and curvature hold NaN: there is no default normal (DESIGN.md 3.4); look at `status`.
+/// and curvature hold NaN: there is no default normal (docs/FEATURES.md, "Validity"); look at `status`.
 struct PcaResult {
   bool valid{false};  ///< status == kValid.
   PcaStatus status{PcaStatus::kTooFewPoints};
   std::uint32_t points{0};  ///< w of Eq. 12: points in the neighbourhood.
-  /// Unit normal alpha_1 of Eq. 17 in the world frame, oriented so that n_z >= 0 (DESIGN.md 3.5);
+  /// Unit normal alpha_1 of Eq. 17 in the world frame, oriented so that n_z >= 0 (docs/FEATURES.md, "PCA");
   /// a horizontal normal (|n_z| <= kPcaHorizontalNormal) has n_x > 0, or n_y > 0 if n_x ~ 0.
   Eigen::Vector3d normal{Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN())};
   /// C_urv = l1 / sqrt(l1^2 + l2^2 + l3^2) of Eq. 18, in [0, 1/sqrt(3)]; dimensionless.
   double curvature{std::numeric_limits<double>::quiet_NaN()};
 };
 
-/// The degeneracy rule of DESIGN.md 3.4 ("second-smallest eigenvalue > 0"), made robust to
+/// The degeneracy rule of docs/FEATURES.md, "Validity" ("second-smallest eigenvalue > 0"), made robust to
 /// rounding: a neighbourhood of w points is degenerate when
 ///   l2 <= kPcaDegenerateRelative * trace(A^T A) + w * kPcaDegenerateSpread_m^2,
 /// i.e. when the RMS spread of the points about their best line, sqrt(l2 / w) or less, is below
@@ -51,7 +51,7 @@ inline constexpr double kPcaDegenerateSpread_m = 1e-4;
 /// horizontal part, since rounding alone decides the sign of n_z there (docs/FEATURES.md).
 inline constexpr double kPcaHorizontalNormal = 1e-6;
 
-/// Minimum number of points for a PCA (DESIGN.md 3.4).
+/// Minimum number of points for a PCA (docs/FEATURES.md, "Validity").
 inline constexpr std::uint32_t kPcaMinPoints = 3;
 
 namespace internal {

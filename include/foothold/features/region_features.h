@@ -41,7 +41,7 @@ class RegionFeatureEvaluator {
 
   /// xi of each of `cells` (any order, repeats allowed) for the default foothold `p_W_default`
   /// [m] and the walking direction `heading_rad` (from +x, counter-clockwise): (*xi)[n] is the
-  /// vector of cells[n], or nullopt when any of its 11 features is invalid (DESIGN.md 3.4-3.7),
+  /// vector of cells[n], or nullopt when any of its 11 features is invalid (docs/FEATURES.md),
   /// as ComputeFeatureVector(map, cells[n], p_W_default, heading_rad, options()) decides.
   /// Precondition: every cell on the map (checked).
   void Evaluate(const ElevationMap& map, const std::vector<CellIndex>& cells,

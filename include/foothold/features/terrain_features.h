@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The four terrain features of Section 4.2 at one radius (DESIGN.md 3.6), angles in degrees:
+/// The four terrain features of Section 4.2 at one radius (docs/FEATURES.md, "Terrain features"), angles in degrees:
 /// f1 curvature, f2 slope, f3 concave/convex, f4 uphill/downhill. Definitions: docs/FEATURES.md.
 
 #include <Eigen/Core>

@@ -3,7 +3,7 @@
 /// A human labelling session (Section 5.1): the expert is shown the unordered training groups of
 /// `foothold expert` one at a time (the same random poses and candidates for the same seed,
 /// GenerateTrainingGroups), orders each group's four candidates from best to worst, and every
-/// accepted group is appended to the label file (DESIGN.md 5) with source "human:NAME". The file
+/// accepted group is appended to the label file (docs/LEARNING.md) with source "human:NAME". The file
 /// is rewritten atomically after every accepted group, so it is valid at every moment. An
 /// existing file is read (and validated) first and kept verbatim; the session resumes after the
 /// last group of the file that came from the same sequence. docs/LABEL.md.
@@ -38,7 +38,7 @@ struct LabelSessionOptions {
   std::optional<int> target_groups;
   /// Map file recorded in every label ("map"); also names the map in messages.
   std::string map_path;
-  /// Label file (JSON Lines, DESIGN.md 5) to append to.
+  /// Label file (JSON Lines, docs/LEARNING.md) to append to.
   std::string labels_path;
   /// The expert's name; labels carry source "human:NAME". 1 to 64 characters of [A-Za-z0-9._-].
   std::string expert_name{"anonymous"};

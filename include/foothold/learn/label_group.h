@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// Expert-ordered groups of four candidate footholds (Eq. 23-24) and their JSON Lines file
-/// (DESIGN.md section 5, normative): one group per line,
+/// (docs/LEARNING.md, "Label groups"): one group per line,
 /// {"leg":"LF","order":[2,0,3,1],"features":[[11],[11],[11],[11]], optional context...}.
 
 #include <Eigen/Core>
@@ -54,7 +54,7 @@ struct LabelGroup {
   std::optional<std::uint64_t> seed;
 };
 
-/// Serialises one group as a JSON object (keys in the order of DESIGN.md 5; optional keys only
+/// Serialises one group as a JSON object (keys in the order of docs/LEARNING.md; optional keys only
 /// when set). Throws InputError if a feature or coordinate is not finite or `order` is not a
 /// permutation of 0..3.
 nlohmann::ordered_json LabelGroupToJson(const LabelGroup& group);

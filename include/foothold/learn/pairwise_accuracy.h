@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// Pairwise ordering accuracy of a cost function on labelled groups (Section 5.2 and Table 5 of
-/// the paper; DESIGN.md 5): of the C(4,2) = 6 ordered pairs of every group, the fraction whose
+/// the paper; docs/LEARNING.md): of the C(4,2) = 6 ordered pairs of every group, the fraction whose
 /// better candidate (earlier in `order`) has a strictly lower cost W^T xi (Eq. 22).
 
 #include <array>

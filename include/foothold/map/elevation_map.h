@@ -18,14 +18,14 @@
 namespace foothold {
 
 /// Geometry of a regular grid: cell (i, j) covers
-/// [x0 + i res, x0 + (i+1) res) x [y0 + j res, y0 + (j+1) res) (Eq. 9, 0-based, DESIGN.md 3.3).
+/// [x0 + i res, x0 + (i+1) res) x [y0 + j res, y0 + (j+1) res) (Eq. 9, 0-based, docs/MAP_FORMAT.md, "The grid").
 struct GridGeometry {
   Eigen::Vector2d origin{0.0, 0.0};  ///< (x0, y0) [m]: the cloud's min x, y by default (Eq. 7).
   double resolution{0.01};           ///< Cell side [m] (Delta_x = Delta_y).
   int cols{0};                       ///< Number of cells along x (index i).
   int rows{0};                       ///< Number of cells along y (index j).
 
-  /// Cell containing world point p (DESIGN.md 3.3: floor((x - x0)/res + 1e-9)), or nullopt when
+  /// Cell containing world point p (docs/MAP_FORMAT.md, "The grid": floor((x - x0)/res + 1e-9)), or nullopt when
   /// outside the grid.
   std::optional<CellIndex> CellAt(const Eigen::Vector2d& p_W) const;
   /// Cell index without a bounds check (may be negative or beyond cols/rows).
@@ -46,7 +46,7 @@ struct GridGeometry {
 
 /// Raw point moments of one cell, in a local frame: x, y relative to the cell centre and z
 /// relative to the map's reference height z_ref. Local frames keep the sums small, so a map far
-/// from the world origin loses no precision (DESIGN.md 3.4 needs exact PCA from these).
+/// from the world origin loses no precision (docs/FEATURES.md, "Validity" needs exact PCA from these).
 struct CellMoments {
   std::uint32_t count{0};         ///< m = |P_L^ij| (Eq. 8).
   double sx{0}, sy{0}, sz{0};     ///< Sums of the local coordinates.

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Default footholds of Section 2.2 (Eq. 4-5, read as DESIGN.md 3.2): the foot positions of
+/// Default footholds of Section 2.2 (Eq. 4-5, read as docs/ROBOT.md, "The default stance"): the foot positions of
 /// the standard static gait on flat ground, around the body centre O_c along direction D.
 
 #include <Eigen/Core>

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Foothold selection of Section 6.1 (DESIGN.md 3.9): the candidate region around each default
+/// Foothold selection of Section 6.1 (docs/SELECTION.md): the candidate region around each default
 /// foothold, the per-leg cost W^T xi (Eq. 22), the exclusions (curvature, validity,
 /// reachability), min-max normalisation, circle averaging and the choice of the lowest cell.
 
@@ -54,7 +54,7 @@ inline constexpr double kMaxRegionWork = 1e9;
 /// staircase a quadruped climbs (building stairs rise 30-40 deg).
 inline constexpr double kMaxTrunkTiltDeg = 45.0;
 
-/// Parameters of the selection. Defaults are DESIGN.md 3.9's reading of Section 6.1.
+/// Parameters of the selection. Defaults are docs/SELECTION.md's reading of Section 6.1.
 struct SelectionOptions {
   /// Rectangle in the frame O_d (x along D), longer in front than behind (Section 6.1, Fig. 10).
   double ahead_m{0.15};   ///< Extent ahead of the default foothold [m].
@@ -63,7 +63,7 @@ struct SelectionOptions {
   /// Cells whose curvature exceeds this at either radius are excluded (Section 4.1: "the
   /// foothold with curvature larger than 0.16 must be excluded").
   double curvature_limit{0.16};
-  /// Radius of the circle the normalised cost is averaged over [m] (Section 6.1, DESIGN.md 3.9).
+  /// Radius of the circle the normalised cost is averaged over [m] (Section 6.1, docs/SELECTION.md).
   double average_radius_m{0.02};
   SelectionMode mode{SelectionMode::kRect};
   /// Exclude cells the leg cannot reach within Table 2's limits.

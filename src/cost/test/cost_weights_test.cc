@@ -119,7 +119,7 @@ TEST(CostWeights, FileFormatMatchesDesign) {
   for (const char* leg : {"LF", "RF", "LB", "RB"}) EXPECT_EQ(j.at("legs").at(leg).size(), 11u);
   EXPECT_DOUBLE_EQ(j.at("legs").at("RB").at(10).get<double>(), 1.33e-5);
   EXPECT_FALSE(j.contains("training"));
-  // Keys in the order of DESIGN.md 5, legs in Table 4 order.
+  // Keys in the order of docs/LEARNING.md, legs in Table 4 order.
   EXPECT_EQ(j.begin().key(), "features");
   std::vector<std::string> legs;
   for (const auto& [key, value] : j.at("legs").items()) legs.push_back(key);

@@ -30,7 +30,7 @@ test::MapComparison CheckFastEqualsReference(const PointCloud& cloud, const MapO
 }
 
 TEST(CellDisk, CountsOfDesign34) {
-  // DESIGN.md 3.4: 13 cells at r = 2 cm and 81 at r = 5 cm with 1 cm cells.
+  // docs/FEATURES.md, "Validity": 13 cells at r = 2 cm and 81 at r = 5 cm with 1 cm cells.
   EXPECT_EQ(CellDisk(0.02, 0.01).size(), 13u);
   EXPECT_EQ(CellDisk(0.05, 0.01).size(), 81u);
   EXPECT_EQ(CellDisk(0.05, 0.01).reach(), 5);

@@ -127,7 +127,7 @@ TEST_F(ServerFixture, GroupOrderAndFinishOverHttp) {
   EXPECT_NE(not_json["error"].get<std::string>().find("not valid JSON"), std::string::npos);
   EXPECT_EQ(Slurp(out), empty);
 
-  // A good order: the file gains exactly one line in the DESIGN.md 5 format.
+  // A good order: the file gains exactly one line in the docs/LEARNING.md format.
   const auto saved = Post("/api/order", R"({"group_id":0,"order":[1,3,0,2]})", 200);
   EXPECT_EQ(saved["status"]["saved"], 1);
   EXPECT_EQ(saved["group"]["group_id"], 1);

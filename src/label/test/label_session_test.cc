@@ -1,4 +1,4 @@
-// LabelSession: the groups offered are the sampler's, labels are written as DESIGN.md 5 says,
+// LabelSession: the groups offered are the sampler's, labels are written as docs/LEARNING.md says,
 // bad orders write nothing, and a session resumes after the groups already in the file.
 #include "foothold/label/label_session.h"
 

@@ -131,7 +131,7 @@ SyntheticExpert::SyntheticExpert(const RobotModel& model, const ElevationMap& ma
   const GridGeometry& grid = map.geometry();
   const double res = grid.resolution;
 
-  // The foot's neighbourhood as cell offsets (centre distances, DESIGN.md 3.4's tolerance).
+  // The foot's neighbourhood as cell offsets (centre distances, docs/FEATURES.md, "Validity"'s tolerance).
   const double r_f = foot_radius_m_;
   footprint_ = CellDisk(r_f, res).offsets();
   auto outside_footprint = [&](const CellOffset& o) {

@@ -10,7 +10,7 @@
 
 namespace foothold::test {
 
-// A random feature vector with the scales of real features (DESIGN.md 3.6-3.7): curvature ~0.01,
+// A random feature vector with the scales of real features (docs/FEATURES.md): curvature ~0.01,
 // angles in degrees near 0 (slope) or 90 (concavity, uphill), positions ~0.1 m.
 template <typename Rng>
 WeightVector RandomFeatures(Rng& rng) {

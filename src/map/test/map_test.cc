@@ -309,7 +309,7 @@ TEST(MapIo, SaveRefusesBadMapsAndLeavesNoFile) {
 // ---------------------------------------------------------------------------------------------
 // BuildElevationMap (Section 3.1)
 
-// Slow reference: bucket points by DESIGN.md 3.3 and average z per cell (Eq. 8, 10).
+// Slow reference: bucket points by docs/MAP_FORMAT.md, "The grid" and average z per cell (Eq. 8, 10).
 struct RefCell {
   std::size_t count{0};
   double sum_z{0.0};
@@ -394,7 +394,7 @@ TEST(BuildElevationMap, PointsOnCellBoundaries) {
   g.resolution = 0.01;
   g.cols = 400;
   g.rows = 400;
-  // DESIGN.md 3.3 / Table 6: 1.98 m is cell 198, not 197 (1.98 / 0.01 = 197.99999999999997).
+  // docs/MAP_FORMAT.md, "The grid" / Table 6: 1.98 m is cell 198, not 197 (1.98 / 0.01 = 197.99999999999997).
   EXPECT_EQ(g.CellAt({1.98, 1.73})->i, 198);
   EXPECT_EQ(g.CellAt({1.98, 1.73})->j, 173);
   EXPECT_EQ(g.CellAt({1.02, 1.13})->i, 102);

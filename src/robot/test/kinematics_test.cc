@@ -53,7 +53,7 @@ TEST(FkTest, DhChainAgreesWithEq1ForRandomJoints) {
   for (int k = 0; k < 1000; ++k) {
     const JointAngles q = RandomInLimits(m, rng);
     const Eigen::Vector3d p0 = RightBackFootDh(m, q);
-    // DESIGN.md 3.0: X = a - y0, Y = x0 + b, Z = z0.
+    // docs/ROBOT.md, "Frames": X = a - y0, Y = x0 + b, Z = z0.
     const Eigen::Vector3d from_dh(m.a - p0.y(), p0.x() + m.b, p0.z());
     ExpectNear(from_dh, FootInHipEq1(m, q), kTol);
     // And the body-frame route agrees with the mirrored hip frame of RB.
@@ -127,7 +127,7 @@ TEST(MirrorTest, HipsAtTrunkCornersAndOutwardSideSway) {
 }
 
 TEST(StanceTest, DefaultStanceNeedsDesignAngles) {
-  // DESIGN.md 3.0: body 0.62 m up (Section 6.2), feet at Eq. 4 -> alpha ~ +-11.4, beta ~ 53,
+  // docs/ROBOT.md, "Frames": body 0.62 m up (Section 6.2), feet at Eq. 4 -> alpha ~ +-11.4, beta ~ 53,
   // gamma ~ 110 deg. With the mirrored hip frames every leg has alpha = -11.4 (outward).
   const RobotModel m = RobotModel::Paper();
   for (Leg leg : kAllLegs) {
@@ -307,7 +307,7 @@ TEST(WorldTest, WorldIkRoundTripWithHeading) {
 }
 
 TEST(WorldTest, StepDownTenCentimetresIsTight) {
-  // DESIGN.md 3.0: a foot stepping 10 cm down with the body kept 0.62 m high nearly straightens
+  // docs/ROBOT.md, "Frames": a foot stepping 10 cm down with the body kept 0.62 m high nearly straightens
   // the leg; at the default foothold it is still reachable, 10 cm further out it is not.
   const RobotModel m = RobotModel::Paper();
   const Eigen::Vector3d down = DefaultFootInBody(m, Leg::kRF) - Eigen::Vector3d(0, 0, 0.10);

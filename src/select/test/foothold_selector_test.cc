@@ -27,7 +27,7 @@ ElevationMap MapOf(const Terrain& terrain, double noise = 0.0) {
   return BuildElevationMap(SampleTerrain(terrain, sample), options).map;
 }
 
-// Weights that only prefer closeness to the default foothold (f1p, DESIGN.md 3.7).
+// Weights that only prefer closeness to the default foothold (f1p, docs/FEATURES.md, "Position features").
 CostWeights DistanceOnly() {
   CostWeights w;
   for (Leg leg : kAllLegs) w.ForLeg(leg)[kDistance] = 1.0;
@@ -51,7 +51,7 @@ TEST(CandidateRegion, RectangleHasTheDesignedSize) {
   grid.resolution = 0.01;
   grid.cols = grid.rows = 300;
   SelectionOptions options;
-  // DESIGN.md 3.9: 0.15 ahead + 0.05 behind by 0.10 to each side -> 21 x 21 cell centres when the
+  // docs/SELECTION.md: 0.15 ahead + 0.05 behind by 0.10 to each side -> 21 x 21 cell centres when the
   // default foothold is a cell centre.
   const auto cells = CandidateRegionCells(grid, {1.505, 1.505}, 0.0, options);
   EXPECT_EQ(cells.size(), 21u * 21u);

@@ -34,7 +34,7 @@ double Flat(double, double) {
   return 0.0;
 }
 
-// Weights that only prefer closeness to the default foothold (f1p, DESIGN.md 3.7).
+// Weights that only prefer closeness to the default foothold (f1p, docs/FEATURES.md, "Position features").
 CostWeights DistanceOnly() {
   CostWeights w;
   for (Leg leg : kAllLegs) w.ForLeg(leg)[kDistance] = 1.0;

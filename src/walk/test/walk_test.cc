@@ -83,7 +83,7 @@ TEST(WalkMap, HeightsInDiscAndAlongSegment) {
     }
   }
   const MapHeightStats d = HeightsInDisc(map, {0.305, 0.305}, 0.02);
-  EXPECT_EQ(d.cells, 13);  // DESIGN.md 3.4: 13 cells within 2 cm at 1 cm cells
+  EXPECT_EQ(d.cells, 13);  // docs/FEATURES.md, "Validity": 13 cells within 2 cm at 1 cm cells
   EXPECT_EQ(d.valid, 13);
   EXPECT_NEAR(d.min_z, 0.028, 1e-12);
   EXPECT_NEAR(d.max_z, 0.032, 1e-12);

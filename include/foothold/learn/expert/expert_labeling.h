@@ -2,7 +2,7 @@
 /// @file
 /// The synthetic expert's whole labelling run (Section 5.1-5.2): draw the training groups on a
 /// map, order each with the rules, optionally perturb the orders, and produce the label records
-/// of DESIGN.md 5 with the statistics of which rule decided how many pairs. `foothold expert`
+/// of docs/LEARNING.md with the statistics of which rule decided how many pairs. `foothold expert`
 /// and the demo call this.
 
 #include <array>

@@ -27,7 +27,7 @@ namespace foothold {
 
 /// Which cells of a leg's candidate rectangle a training candidate may be drawn from.
 enum class CandidatePool {
-  /// Cells the selection could choose (Section 6.1, DESIGN.md 3.9): all 11 features valid,
+  /// Cells the selection could choose (Section 6.1, docs/SELECTION.md): all 11 features valid,
   /// curvature <= SelectionOptions::curvature_limit at both radii (Section 4.1: 0.16) and
   /// reachable within Table 2's limits. The default: the learned cost is only ever compared
   /// between such cells, so the training pairs come from the distribution it is used on.
@@ -55,7 +55,7 @@ struct TrainingGroupOptions {
   double heading_max_deg{180.0};  ///< See heading_min_deg.
   /// Where candidates come from (see CandidatePool).
   CandidatePool pool{CandidatePool::kSelectable};
-  /// The candidate rectangle, curvature limit, PCA radii (DESIGN.md 3.9 defaults). Its mode must
+  /// The candidate rectangle, curvature limit, PCA radii (docs/SELECTION.md defaults). Its mode must
   /// be rect: Section 5.1 draws "around the default foothold".
   SelectionOptions selection;
   /// A pose is kept only when at least this fraction of the grid cells under the trunk (2a x 2b,
@@ -132,7 +132,7 @@ TrainingGroup MakeTrainingGroup(const RobotModel& model, const ElevationMap& map
                                 const SelectionOptions& selection = {});
 
 /// The label record of `group` with the expert's `order` (best first) and every context field of
-/// DESIGN.md 5 set: map path, centre, heading [deg], default, candidates, source and seed.
+/// docs/LEARNING.md set: map path, centre, heading [deg], default, candidates, source and seed.
 LabelGroup ToLabelGroup(const TrainingGroup& group, const std::array<int, kGroupSize>& order,
                         const std::string& map_path, const std::string& source, std::uint64_t seed);
 

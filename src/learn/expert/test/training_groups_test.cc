@@ -235,7 +235,7 @@ TEST(ExpertLabeling, EveryPairIsCountedOnceAndLabelsCarryEveryContextField) {
     EXPECT_DOUBLE_EQ(*l.heading_deg, RadToDeg(r.groups[g].pose.heading_rad));
     EXPECT_EQ(*l.p_W_candidates, r.groups[g].p_W_candidates);
   }
-  // The file has every key of DESIGN.md 5 on every line.
+  // The file has every key of docs/LEARNING.md on every line.
   const std::string path = ::foothold::testing::ScratchPath("expert_labels_test.jsonl");
   WriteLabelGroups(path, r.labels);
   std::ifstream in(path);
