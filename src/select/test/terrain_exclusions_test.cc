@@ -3,12 +3,15 @@
 // (docs/SELECTION.md).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "foothold/core/error.h"
 #include "foothold/cost/cost_weights.h"
 #include "foothold/features/cell_disk.h"
+#include "foothold/io/point_cloud_io.h"
 #include "foothold/map/hole_filling.h"
 #include "foothold/robot/default_footholds.h"
 #include "foothold/robot/kinematics.h"
@@ -241,6 +244,56 @@ TEST(TiltedTrunk, FramesAndReachabilityFollowPitchAndRoll) {
                 std::string::npos)
           << e.what();
     }
+  }
+}
+
+}  // namespace
+}  // namespace foothold
+
+namespace foothold {
+namespace {
+
+// The real ANYmal staircase cloud at 2 cm (docs/REAL_DATA.md): with the default map (lattice
+// origin, holes filled) and selection, the poses of the docs' figures give the legs they state,
+// and no chosen foothold stands across a riser or on a face.
+TEST(RealStaircase, ThePosesOfTheDocsAndNoFootAcrossARiser) {
+  const CloudReadResult read = ReadPointCloud(std::string(FOOTHOLD_SHARED_DATA_DIR) +
+                                              "/plane_seg/anymal_ori_entrance_stair_climb_06.pcd");
+  MapOptions options;
+  options.resolution_m = 0.02;
+  const MapBuildResult built = BuildElevationMap(read.cloud, options, "staircase");
+  ASSERT_TRUE(built.stats.lattice_origin);
+  EXPECT_EQ(built.map.valid_cell_count(), 18323u);
+  EXPECT_EQ(built.stats.filled_cells, 93u);
+  const RobotModel model;
+  const CostWeights weights = LoadWeightsOrPreset("default");
+  struct Case {
+    BodyPose2 pose;
+    int feet;
+  };
+  const std::vector<Case> cases = {
+      {{{2.3, 0.6}, 0.0}, 3},                         // lower landing: LF on the first riser
+      {{{3.3, 0.8}, 0.0}, 0},                         // mid flight, level trunk: nothing reachable
+      {{{3.3, 0.8}, 0.0, DegToRad(-20.0), 0.0}, 4}};  // the trunk along the stairs
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.pose.p_W_center.transpose());
+    const SelectionResult r = SelectFootholds(model, built.map, weights, c.pose);
+    int feet = 0;
+    for (const LegSelection& s : r.legs) {
+      ExpectCountsAddUp(s);
+      if (!s.chosen) continue;
+      ++feet;
+      const CellDisk disk(0.02, 0.02);
+      double lo = 1e9, hi = -1e9;
+      for (const CellOffset& o : disk.offsets()) {
+        const CellIndex q{s.cells[*s.chosen].cell.i + o.di, s.cells[*s.chosen].cell.j + o.dj};
+        if (!built.map.geometry().Contains(q) || !built.map.valid(q)) continue;
+        lo = std::min(lo, *built.map.elevation(q));
+        hi = std::max(hi, *built.map.elevation(q));
+      }
+      EXPECT_LE(hi - lo, 0.03) << LegName(s.leg);
+    }
+    EXPECT_EQ(feet, c.feet);
   }
 }
 
