@@ -7,6 +7,7 @@
 #include "foothold/core/error.h"
 #include "foothold/core/format.h"
 #include "foothold/robot/default_footholds.h"
+#include "foothold/robot/urdf_robot.h"
 
 namespace foothold {
 
@@ -175,7 +176,18 @@ IkResult SolveLegIkHip(const RobotModel& m, const Eigen::Vector3d& p_H,
   return result;
 }
 
+namespace {
+
+// A URDF leg places the centre of its foot sphere; the foot point of foothold (Eq. 1's) is the
+// sphere's lowest point with the body level, foot_radius below the centre along body z.
+Eigen::Vector3d SphereCentreAbove(const RobotModel& m, const Eigen::Vector3d& foot_point_B) {
+  return foot_point_B + Eigen::Vector3d(0.0, 0.0, m.foot_radius);
+}
+
+}  // namespace
+
 Eigen::Vector3d HipPositionInBody(const RobotModel& m, Leg leg) {
+  if (m.is_urdf()) return m.urdf->leg(leg).chain.joints()[0].point_B;
   return {IsFront(leg) ? m.a : -m.a, IsLeft(leg) ? m.b : -m.b, 0.0};
 }
 
@@ -192,15 +204,23 @@ Eigen::Vector3d BodyToHip(const RobotModel& m, Leg leg, const Eigen::Vector3d& p
 }
 
 Eigen::Vector3d FootInBody(const RobotModel& m, Leg leg, const JointAngles& q) {
+  if (m.is_urdf()) {
+    return m.urdf->leg(leg).chain.Foot(q) - Eigen::Vector3d(0.0, 0.0, m.foot_radius);
+  }
   return HipToBody(m, leg, FootInHipEq1(m, q));
 }
 
 IkResult LegIkBody(const RobotModel& m, Leg leg, const Eigen::Vector3d& p_B_foot,
                    const std::optional<JointAngles>& reference) {
+  if (m.is_urdf()) return m.urdf->leg(leg).chain.SolveIk(SphereCentreAbove(m, p_B_foot), reference);
   return SolveLegIkHip(m, BodyToHip(m, leg, p_B_foot), reference);
 }
 
 LegSegments LegSegmentsInBody(const RobotModel& m, Leg leg, const JointAngles& q) {
+  if (m.is_urdf()) {
+    const auto p = m.urdf->leg(leg).chain.Points(q);
+    return LegSegments{p[0], p[1], p[2], FootInBody(m, leg, q)};
+  }
   const double sa = std::sin(q.alpha_rad), ca = std::cos(q.alpha_rad);
   // The joints in the hip frame, the partial sums of Eq. 1.
   const Eigen::Vector3d link_c_end_H(0.0, m.c * sa, -m.c * ca);

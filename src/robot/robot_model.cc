@@ -3,7 +3,9 @@
 #include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <cstdio>
 #include <functional>
 #include <nlohmann/json.hpp>
@@ -15,6 +17,7 @@
 #include "foothold/core/format.h"
 #include "foothold/core/geometry.h"
 #include "foothold/core/json_parse.h"
+#include "foothold/robot/urdf_robot.h"
 
 namespace foothold {
 
@@ -167,6 +170,7 @@ void RobotModel::Validate() const {
                        Num(r.min_deg) + ", " + Num(r.max_deg) + "]");
     }
   }
+  if (is_urdf()) return;  // Eq. 2-3 constrain the paper's stance; a URDF robot's is its own
   // Eq. 2, lower part: 0 < d_l <= d_r (positivity checked above).
   if (!(d_l <= d_r)) {
     throw InputError("robot model: Eq. 2 requires 0 < d_l <= d_r, got d_l = " + Num(d_l) +
@@ -190,6 +194,7 @@ void RobotModel::Validate() const {
 
 std::vector<std::string> RobotModel::ValidationWarnings() const {
   using internal::Num;
+  if (is_urdf()) return urdf->warnings;
   std::vector<std::string> warnings;
   // Eq. 2, upper part: d_r <= 2a. The paper's own d_r = 1.02 m exceeds 2a = 1.0014 m.
   if (d_r > 2.0 * a) {
@@ -235,14 +240,65 @@ RobotModel ParseRobotModel(const std::string& text, bool yaml, const std::string
   return model;
 }
 
+namespace {
+
+bool EndsWith(const std::string& s, const std::string& tail) {
+  return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
+}
+
+// The model of a URDF robot: the kinematics from the URDF, the Eq. 1 fields that the rest of
+// foothold reads filled from it (docs/ROBOT.md, "URDF robots").
+RobotModel UrdfModel(const std::string& stance_path) {
+  auto robot = std::make_shared<UrdfRobot>(ReadUrdfRobot(stance_path));
+  RobotModel model = RobotModel::Paper();
+  model.a = robot->trunk_half_extents.x();
+  model.b = robot->trunk_half_extents.y();
+  model.body_height = robot->body_height_m;
+  model.foot_radius = robot->foot_radius_m;
+  const Eigen::Vector2d lf = robot->leg(Leg::kLF).default_foot_xy;
+  const Eigen::Vector2d lb = robot->leg(Leg::kLB).default_foot_xy;
+  const Eigen::Vector2d rf = robot->leg(Leg::kRF).default_foot_xy;
+  const Eigen::Vector2d rb = robot->leg(Leg::kRB).default_foot_xy;
+  model.d_l = std::max(lf.x() - lb.x(), 1e-3);
+  model.d_r = std::max(rf.x() - rb.x(), 1e-3);
+  model.delta_b = std::max(0.25 * (lf.y() + lb.y() - rf.y() - rb.y()) - model.b, 1e-3);
+  model.urdf = std::move(robot);
+  try {
+    model.Validate();
+  } catch (const InputError& e) {
+    throw InputError("stance file '" + stance_path + "': " + e.what());
+  }
+  return model;
+}
+
+}  // namespace
+
 RobotModel LoadRobotModel(const std::string& path) {
+  if (path == "paper") return RobotModel::Paper();
+  for (const std::string& name : ShippedRobotNames()) {
+    if (path == name) {
+      return UrdfModel((std::filesystem::path(ShippedRobotsDir()) / (name + ".stance.yaml")).string());
+    }
+  }
   const std::string ext = LowerExtension(path);
+  if (ext == ".urdf") {
+    const std::string stance = StanceFileFor(path);
+    std::error_code ec;
+    if (!std::filesystem::exists(stance, ec)) {
+      throw InputError("URDF '" + path + "': no stance file '" + stance +
+                       "' beside it (it gives the nominal joint angles; docs/ROBOT.md, \"The "
+                       "stance file\")");
+    }
+    return UrdfModel(stance);
+  }
+  if (EndsWith(path, ".stance.yaml")) return UrdfModel(path);
   bool yaml = false;
   if (ext == ".yaml" || ext == ".yml") {
     yaml = true;
   } else if (ext != ".json") {
     throw InputError("robot model file '" + path +
-                     "': unknown extension (expected .json, .yaml or .yml)");
+                     "': unknown extension (expected .urdf, .stance.yaml, .json, .yaml or .yml, "
+                     "or a shipped robot: paper, go1, anymal_c)");
   }
   const std::string text = ReadWholeFile(path, "robot model file", kMaxRobotModelFileBytes);
   return ParseRobotModel(text, yaml, "robot model file '" + path + "'");
@@ -267,7 +323,30 @@ void SaveRobotModelJson(const RobotModel& model, const std::string& path) {
       path, [&](std::ostream& os) { os << text; }, /*binary=*/false);
 }
 
+bool WithinLimits(const RobotModel& model, Leg leg, const JointAngles& q) {
+  if (model.is_urdf()) return model.urdf->leg(leg).chain.WithinLimits(q);
+  return WithinLimits(model, q);
+}
+
+std::string DescribeLimitViolations(const RobotModel& model, Leg leg, const JointAngles& q) {
+  if (model.is_urdf()) return model.urdf->leg(leg).chain.DescribeLimitViolations(q);
+  return DescribeLimitViolations(model, q);
+}
+
+std::array<std::string, 3> JointNames(const RobotModel& model, Leg leg) {
+  if (!model.is_urdf()) return {"alpha", "beta", "gamma"};
+  const auto& j = model.urdf->leg(leg).chain.joints();
+  return {j[0].name, j[1].name, j[2].name};
+}
+
+std::array<JointRange, 3> JointRanges(const RobotModel& model, Leg leg) {
+  if (!model.is_urdf()) return {model.alpha_deg, model.beta_deg, model.gamma_deg};
+  const auto& j = model.urdf->leg(leg).chain.joints();
+  return {j[0].range_deg, j[1].range_deg, j[2].range_deg};
+}
+
 bool WithinLimits(const RobotModel& model, const JointAngles& q) {
+  FOOTHOLD_CHECK(!model.is_urdf(), "WithinLimits of a URDF robot needs the leg");
   constexpr double tol = kJointLimitToleranceDeg;
   return model.alpha_deg.Contains(RadToDeg(q.alpha_rad), tol) &&
          model.beta_deg.Contains(RadToDeg(q.beta_rad), tol) &&
@@ -275,6 +354,7 @@ bool WithinLimits(const RobotModel& model, const JointAngles& q) {
 }
 
 std::string DescribeLimitViolations(const RobotModel& model, const JointAngles& q) {
+  FOOTHOLD_CHECK(!model.is_urdf(), "DescribeLimitViolations of a URDF robot needs the leg");
   const std::tuple<const char*, double, JointRange> joints[] = {
       {"alpha", RadToDeg(q.alpha_rad), model.alpha_deg},
       {"beta", RadToDeg(q.beta_rad), model.beta_deg},

@@ -3,11 +3,17 @@
 /// The quadruped's constant kinematic model (Section 2 of the paper: Tables 1-2, Eq. 2-3) and
 /// its joint angles. Every default is the paper's robot; see docs/ROBOT.md for the frames.
 
+#include <array>
 #include <cstddef>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "foothold/core/leg.h"
+
 namespace foothold {
+
+struct UrdfRobot;
 
 /// A closed joint range [min_deg, max_deg] in degrees (Table 2 is given in degrees).
 struct JointRange {
@@ -64,8 +70,17 @@ struct RobotModel {
                              ///< The Eq. 1 foot point is the sphere's lowest point when the body
                              ///< is level, so its centre lies foot_radius above it along body z.
 
+  /// A robot read from a URDF and its stance file (docs/ROBOT.md, "URDF robots"); nullptr for
+  /// the paper's kinematics of Eq. 1. When set, the kinematics (kinematics.h) follow the URDF's
+  /// legs, the default footholds its stance, and a, b are the trunk box's half length and width,
+  /// body_height and foot_radius the stance's; c, d, e, the ranges and d_l, d_r, delta_b are unused.
+  std::shared_ptr<const UrdfRobot> urdf{};
+
   /// The paper's robot (identical to a default-constructed RobotModel).
   static RobotModel Paper() { return RobotModel{}; }
+
+  /// True for a robot read from a URDF.
+  bool is_urdf() const { return urdf != nullptr; }
 
   /// Checks the model; throws InputError naming the first broken condition, its field and its
   /// values: finite, positive lengths of at most kMaxRobotLengthM; min < max for every joint
@@ -84,7 +99,11 @@ struct RobotModel {
   double MaxReach() const { return c + d + e; }
 };
 
-/// Loads a model from a JSON (.json) or YAML (.yaml, .yml) file. The file holds one object
+/// Loads a model named by `path`: a shipped robot's name ("paper", "go1", "anymal_c"), a URDF
+/// (.urdf, with its stance file X.stance.yaml beside it), a stance file (.stance.yaml, naming its
+/// URDF), or a model file of the paper's kinematics as below.
+///
+/// A model file of the paper's kinematics is a JSON (.json) or YAML (.yaml, .yml) file. The file holds one object
 /// (mapping) whose keys are the RobotModel field names (a, b, c, d, e, d_l, d_r, delta_b,
 /// body_height, foot_radius as numbers; alpha_deg, beta_deg, gamma_deg as [min, max] pairs).
 /// Missing keys keep the paper's default; an unknown key, a wrong type or an unreadable file
@@ -113,11 +132,25 @@ void SaveRobotModelJson(const RobotModel& model, const std::string& path);
 inline constexpr double kJointLimitToleranceDeg = 1e-9;
 
 /// True when all three joint angles lie inside the model's Table 2 ranges, widened by
-/// kJointLimitToleranceDeg.
+/// kJointLimitToleranceDeg. The ranges of the paper's kinematics, shared by its four legs; a
+/// URDF model needs the leg (the overload below; FOOTHOLD_CHECK fails here).
 bool WithinLimits(const RobotModel& model, const JointAngles& q);
 
+/// True when q lies inside the limits of `leg`'s joints (Table 2, or the URDF's).
+bool WithinLimits(const RobotModel& model, Leg leg, const JointAngles& q);
+
 /// Empty when WithinLimits(); otherwise one phrase naming every violated limit, e.g.
-/// "alpha = 35.0000 deg outside [-42.6426, 31.0461]".
+/// "alpha = 35.0000 deg outside [-42.6426, 31.0461]". The paper's kinematics only.
 std::string DescribeLimitViolations(const RobotModel& model, const JointAngles& q);
+
+/// As above for `leg`; a URDF model names its joints ("FR_calf_joint = ...").
+std::string DescribeLimitViolations(const RobotModel& model, Leg leg, const JointAngles& q);
+
+/// The names of `leg`'s three joints: "alpha", "beta", "gamma" for the paper's kinematics, the
+/// URDF's joint names otherwise.
+std::array<std::string, 3> JointNames(const RobotModel& model, Leg leg);
+
+/// The ranges of `leg`'s three joints [deg].
+std::array<JointRange, 3> JointRanges(const RobotModel& model, Leg leg);
 
 }  // namespace foothold

@@ -1,0 +1,104 @@
+#pragma once
+/// @file
+/// Kinematics of one leg of three revolute joints, read from a robot description (docs/ROBOT.md,
+/// "URDF robots"): forward kinematics of every link, the Jacobian, and inverse kinematics within
+/// the joint limits, closed form for the abduction-hip-knee type and numeric otherwise.
+///
+/// The leg is stored as a product of exponentials in the body frame B (the URDF root link's
+/// frame): at zero joint angles joint k passes through point c_k with unit axis a_k, and the
+/// foot link's origin is f. At joint angles q, body k (the links that move with joint k) is
+/// placed by T_k(q) = E_1(q_1) ... E_k(q_k), where E_k(t) turns by t about the line (c_k, a_k),
+/// and the foot link's origin is T_3(q) f. Any chain of revolute joints with fixed joints and
+/// rotated origins between them reduces to this form.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <array>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "foothold/robot/kinematics.h"
+#include "foothold/robot/robot_model.h"
+
+namespace foothold {
+
+/// One revolute joint of a leg at zero joint angles, in the body frame B.
+struct LegJoint {
+  std::string name;                        ///< The URDF joint's name.
+  Eigen::Vector3d point_B{0.0, 0.0, 0.0};  ///< A point on the axis: the joint frame's origin [m].
+  Eigen::Vector3d axis_B{1.0, 0.0, 0.0};   ///< Unit axis, right-hand rule for positive angles.
+  JointRange range_deg{-180.0, 180.0};     ///< Limits [deg] (URDF lower, upper in radians).
+  bool continuous{false};                  ///< A URDF `continuous` joint: no limits.
+};
+
+/// A leg of three revolute joints from the trunk to the foot (joint order from the trunk:
+/// q = (alpha_rad, beta_rad, gamma_rad) of JointAngles).
+class SerialLeg {
+ public:
+  /// Builds the leg. `nominal` is the stance configuration the inverse kinematics keeps its
+  /// branch near (the knee direction). Throws InputError, naming `what`, when an axis is not a
+  /// unit vector or a joint range is empty.
+  SerialLeg(std::array<LegJoint, 3> joints, const Eigen::Vector3d& foot_B, const std::string& what);
+
+  /// The joints, from the trunk.
+  const std::array<LegJoint, 3>& joints() const { return joints_; }
+  /// The foot link's origin at zero joint angles, in B [m].
+  const Eigen::Vector3d& foot_at_zero_B() const { return foot_B_; }
+
+  /// True when the closed form applies: joints 2 and 3 parallel (to 1e-9) and joint 1 not
+  /// parallel to them (the abduction-hip-knee type of the paper's robot, Go1 and ANYmal C).
+  bool closed_form() const { return closed_form_; }
+
+  /// The configuration inverse kinematics prefers without a reference (nearest to it).
+  const JointAngles& nominal() const { return nominal_; }
+  /// Sets the nominal configuration (from the stance).
+  void set_nominal(const JointAngles& q) { nominal_ = q; }
+
+  /// Pose of body k in B at q: k = 0 is the trunk (identity), k = 1..3 the links moving with
+  /// joint k (T_k(q) of the file comment).
+  Eigen::Isometry3d BodyPose(const JointAngles& q, int k) const;
+
+  /// The foot link's origin in B at q [m].
+  Eigen::Vector3d Foot(const JointAngles& q) const;
+
+  /// Joint points c_1..c_3 and the foot link's origin in B at q [m].
+  std::array<Eigen::Vector3d, 4> Points(const JointAngles& q) const;
+
+  /// d Foot / d q at q: column k = a_k(q) x (foot - c_k(q)) [m/rad].
+  Eigen::Matrix3d Jacobian(const JointAngles& q) const;
+
+  /// True when every angle lies within its range widened by kJointLimitToleranceDeg.
+  bool WithinLimits(const JointAngles& q) const;
+
+  /// Empty when WithinLimits(q); else one phrase naming every violated limit by joint name,
+  /// e.g. "FR_calf_joint = -40.0000 deg outside [-161.4599, -50.8786]".
+  std::string DescribeLimitViolations(const JointAngles& q) const;
+
+  /// Inverse kinematics for the foot link's origin p_B (in B): every exact solution (closed
+  /// form: up to 2 abduction x 2 knee branches; numeric otherwise, from several seeds), each
+  /// angle shifted by whole turns into (or nearest to) its range; the chosen one within the
+  /// limits is the nearest (largest cosine sum) to `reference`, or to nominal() without one.
+  /// Failures name the reach, the singularity or the first violated limit.
+  IkResult SolveIk(const Eigen::Vector3d& p_B,
+                   const std::optional<JointAngles>& reference = std::nullopt) const;
+
+  /// The numeric solver alone (orocos-kdl's Levenberg-Marquardt solver from the nominal, mid
+  /// range and reference seeds), used when closed_form() is false; exposed to test it against
+  /// the closed form.
+  IkResult SolveIkNumeric(const Eigen::Vector3d& p_B,
+                          const std::optional<JointAngles>& reference = std::nullopt) const;
+
+ private:
+  IkResult SolveIkClosedForm(const Eigen::Vector3d& p_B) const;
+  void ChooseSolution(IkResult& result, const std::optional<JointAngles>& reference) const;
+  JointAngles Normalised(const JointAngles& q) const;
+
+  std::array<LegJoint, 3> joints_;
+  Eigen::Vector3d foot_B_;
+  bool closed_form_{false};
+  JointAngles nominal_{};
+};
+
+}  // namespace foothold

@@ -1,0 +1,87 @@
+#pragma once
+/// @file
+/// A quadruped read from its URDF and a stance file (docs/ROBOT.md, "URDF robots"): the four
+/// legs as SerialLegs, their collision shapes as capsules and spheres, the trunk, the foot
+/// spheres and the default stance.
+
+#include <Eigen/Core>
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "foothold/core/leg.h"
+#include "foothold/robot/serial_leg.h"
+
+namespace foothold {
+
+/// A collision shape of a leg as the leg checks see it: a capsule around the segment a-b with
+/// radius `radius_m` (a sphere when a == b). Given at zero joint angles in the body frame B; it
+/// moves with body `body` (1..3: the links turned by joint `body` of its leg, SerialLeg::BodyPose).
+struct LegCapsule {
+  int body{3};                           ///< 1 = hip link(s), 2 = thigh, 3 = shank and foot.
+  Eigen::Vector3d a_B{0.0, 0.0, 0.0};    ///< One end of the segment [m].
+  Eigen::Vector3d b_B{0.0, 0.0, 0.0};    ///< The other end [m].
+  double radius_m{0.0};                  ///< Radius [m].
+  std::string link;                      ///< The URDF link (or "thigh", "shank" of Eq. 1's legs).
+};
+
+/// The mass properties of one link, at zero joint angles in B.
+struct LinkInertia {
+  std::string link;                           ///< The URDF link.
+  Leg leg{Leg::kLF};                          ///< Its leg, when body > 0.
+  int body{0};                                ///< 0 = trunk, 1..3 = moves with that joint.
+  double mass_kg{0.0};                        ///< Mass [kg].
+  Eigen::Vector3d com_B{0.0, 0.0, 0.0};       ///< Centre of mass [m].
+  Eigen::Matrix3d inertia_B{Eigen::Matrix3d::Zero()};  ///< Inertia about the CoM, B axes [kg m^2].
+};
+
+/// One leg of a URDF robot.
+struct UrdfLeg {
+  std::string foot_link;   ///< The foot link's name.
+  SerialLeg chain;         ///< The leg to the centre of its foot sphere.
+  SerialLeg link_chain;    ///< The same leg to the foot link's origin (fk/ik's `foot_body`).
+  std::vector<LegCapsule> shapes;  ///< Collision shapes of its moving links.
+  Eigen::Vector2d default_foot_xy{0.0, 0.0};  ///< Default foothold offset in B (x, y) [m].
+};
+
+/// A quadruped read from a URDF and its stance file.
+struct UrdfRobot {
+  std::string name;         ///< "go1", "anymal_c" for a named robot, else the URDF's robot name.
+  std::string urdf_path;    ///< The URDF read.
+  std::string stance_path;  ///< The stance file read.
+  std::string root_link;    ///< The URDF's root link: its frame is the body frame B.
+  std::array<std::optional<UrdfLeg>, 4> legs;  ///< Indexed by LegIndex.
+  Eigen::Vector3d trunk_half_extents{0.0, 0.0, 0.0};  ///< Trunk box half sizes in B [m].
+  Eigen::Vector3d trunk_center_B{0.0, 0.0, 0.0};      ///< Trunk box centre in B [m].
+  double body_height_m{0.0};  ///< Height of B's origin above flat ground in the stance [m].
+  double foot_radius_m{0.0};  ///< Radius of the foot spheres [m].
+  std::vector<LinkInertia> inertias;  ///< Every link with a mass.
+  std::vector<std::string> warnings;  ///< What was read but not used (meshes, ...).
+
+  /// The leg `leg` (always present in a loaded robot).
+  const UrdfLeg& leg(Leg leg) const { return *legs[LegIndex(leg)]; }
+};
+
+/// Largest URDF or stance file read [bytes]: the ANYmal C description is 70 KB; 16 MiB bounds
+/// the memory a wrong file can take.
+inline constexpr std::size_t kMaxUrdfFileBytes = 16 * 1024 * 1024;
+
+/// Reads a robot from a stance file (YAML, docs/ROBOT.md "The stance file"), which names its
+/// URDF. Throws InputError naming the file and the element for: a URDF that is not XML or that
+/// urdfdom rejects (a revolute joint without limits among them), a broken chain, other than four
+/// legs, a leg of other than three revolute joints, a foot link that is not a leaf, two legs on
+/// one corner, a stance key that is unknown or names a leg or link the URDF lacks, a foot without
+/// a sphere and no foot_radius.
+UrdfRobot ReadUrdfRobot(const std::string& stance_path);
+
+/// The stance file of a URDF given alone: `X.urdf` -> `X.stance.yaml` beside it.
+std::string StanceFileFor(const std::string& urdf_path);
+
+/// The directory of the shipped robots (data/robots of the build, or the installed copy).
+std::string ShippedRobotsDir();
+
+/// The names of the shipped robots ("anymal_c", "go1", "paper").
+std::vector<std::string> ShippedRobotNames();
+
+}  // namespace foothold

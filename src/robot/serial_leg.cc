@@ -1,0 +1,322 @@
+#include "foothold/robot/serial_leg.h"
+
+#include <algorithm>
+#include <cmath>
+#include <kdl/chain.hpp>
+#include <kdl/chainiksolverpos_lma.hpp>
+#include <kdl/frames.hpp>
+#include <kdl/jntarray.hpp>
+#include <numbers>
+#include <sstream>
+
+#include "foothold/core/error.h"
+#include "foothold/core/format.h"
+#include "foothold/core/geometry.h"
+
+namespace foothold {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+// Axes closer than this to parallel (|sin| of the angle between them) are parallel [1].
+constexpr double kParallelTolerance = 1e-9;
+// A solution whose foot misses the target by more than this is dropped [m]: the closed form's
+// round-off is about 1e-15 m, the numeric solver converges to 1e-10 m.
+constexpr double kSolutionToleranceM = 1e-8;
+
+Eigen::Isometry3d TurnAboutLine(const LegJoint& j, double angle_rad) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.linear() = Eigen::AngleAxisd(angle_rad, j.axis_B).toRotationMatrix();
+  t.translation() = j.point_B - t.linear() * j.point_B;
+  return t;
+}
+
+double Angle(const JointAngles& q, int k) {
+  return k == 0 ? q.alpha_rad : (k == 1 ? q.beta_rad : q.gamma_rad);
+}
+double& Angle(JointAngles& q, int k) {
+  return k == 0 ? q.alpha_rad : (k == 1 ? q.beta_rad : q.gamma_rad);
+}
+
+// Representative of angle (mod 2 pi) nearest the middle of `range`: inside it when any is.
+double WrapToRange(double angle_rad, const JointRange& range) {
+  const double mid = DegToRad(0.5 * (range.min_deg + range.max_deg));
+  return mid + std::remainder(angle_rad - mid, 2.0 * kPi);
+}
+
+bool SameAngles(const JointAngles& p, const JointAngles& q) {
+  for (int k = 0; k < 3; ++k) {
+    if (std::abs(std::remainder(Angle(p, k) - Angle(q, k), 2.0 * kPi)) > 1e-9) return false;
+  }
+  return true;
+}
+
+double CosineDistance(const JointAngles& p, const JointAngles& q) {
+  double score = 0.0;
+  for (int k = 0; k < 3; ++k) score += std::cos(Angle(p, k) - Angle(q, k));
+  return -score;
+}
+
+// Solutions t of A cos t + B sin t = C (none, or two that may coincide).
+std::vector<double> SolveCosSin(double A, double B, double C) {
+  const double r = std::hypot(A, B);
+  if (r < 1e-15 || std::abs(C) > r * (1.0 + 1e-12)) return {};
+  const double base = std::atan2(B, A), spread = std::acos(std::clamp(C / r, -1.0, 1.0));
+  return {base + spread, base - spread};
+}
+
+Eigen::Vector3d Perp(const Eigen::Vector3d& v, const Eigen::Vector3d& w) {
+  return v - v.dot(w) * w;
+}
+
+}  // namespace
+
+SerialLeg::SerialLeg(std::array<LegJoint, 3> joints, const Eigen::Vector3d& foot_B,
+                     const std::string& what)
+    : joints_(std::move(joints)), foot_B_(foot_B) {
+  for (const LegJoint& j : joints_) {
+    if (!j.point_B.allFinite() || !j.axis_B.allFinite() || std::abs(j.axis_B.norm() - 1.0) > 1e-9) {
+      throw InputError(what + ": joint '" + j.name + "' has no unit axis");
+    }
+    if (!(j.range_deg.min_deg < j.range_deg.max_deg)) {
+      throw InputError(what + ": joint '" + j.name + "' has an empty range [" +
+                       FormatPrintf("%g", j.range_deg.min_deg) + ", " +
+                       FormatPrintf("%g", j.range_deg.max_deg) + "] deg");
+    }
+  }
+  const Eigen::Vector3d& a1 = joints_[0].axis_B;
+  const Eigen::Vector3d& a2 = joints_[1].axis_B;
+  const Eigen::Vector3d& a3 = joints_[2].axis_B;
+  closed_form_ = a2.cross(a3).norm() < kParallelTolerance && a1.cross(a2).norm() > 1e-3;
+  for (int k = 0; k < 3; ++k) {
+    const JointRange& r = joints_[k].range_deg;
+    Angle(nominal_, k) = DegToRad(0.5 * (r.min_deg + r.max_deg));
+  }
+}
+
+Eigen::Isometry3d SerialLeg::BodyPose(const JointAngles& q, int k) const {
+  FOOTHOLD_CHECK(k >= 0 && k <= 3, "body index " << k << " outside 0..3");
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  for (int i = 0; i < k; ++i) t = t * TurnAboutLine(joints_[i], Angle(q, i));
+  return t;
+}
+
+Eigen::Vector3d SerialLeg::Foot(const JointAngles& q) const {
+  return BodyPose(q, 3) * foot_B_;
+}
+
+std::array<Eigen::Vector3d, 4> SerialLeg::Points(const JointAngles& q) const {
+  std::array<Eigen::Vector3d, 4> out;
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  for (int i = 0; i < 3; ++i) {
+    out[i] = t * joints_[i].point_B;  // joint i moves with body i
+    t = t * TurnAboutLine(joints_[i], Angle(q, i));
+  }
+  out[3] = t * foot_B_;
+  return out;
+}
+
+Eigen::Matrix3d SerialLeg::Jacobian(const JointAngles& q) const {
+  Eigen::Matrix3d jac;
+  const Eigen::Vector3d foot = Foot(q);
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  for (int i = 0; i < 3; ++i) {
+    const Eigen::Vector3d axis = t.linear() * joints_[i].axis_B;
+    jac.col(i) = axis.cross(foot - t * joints_[i].point_B);
+    t = t * TurnAboutLine(joints_[i], Angle(q, i));
+  }
+  return jac;
+}
+
+bool SerialLeg::WithinLimits(const JointAngles& q) const {
+  for (int k = 0; k < 3; ++k) {
+    if (!joints_[k].continuous &&
+        !joints_[k].range_deg.Contains(RadToDeg(Angle(q, k)), kJointLimitToleranceDeg)) {
+      return false;
+    }
+  }
+  return true;
+}
+
+std::string SerialLeg::DescribeLimitViolations(const JointAngles& q) const {
+  std::string out;
+  for (int k = 0; k < 3; ++k) {
+    const JointRange& r = joints_[k].range_deg;
+    const double deg = RadToDeg(Angle(q, k));
+    if (joints_[k].continuous || r.Contains(deg, kJointLimitToleranceDeg)) continue;
+    if (!out.empty()) out += ", ";
+    out += FormatPrintf("%s = %.4f deg outside [%.4f, %.4f]", joints_[k].name.c_str(), deg,
+                        r.min_deg, r.max_deg);
+  }
+  return out;
+}
+
+JointAngles SerialLeg::Normalised(const JointAngles& q) const {
+  JointAngles out = q;
+  for (int k = 0; k < 3; ++k) Angle(out, k) = WrapToRange(Angle(q, k), joints_[k].range_deg);
+  return out;
+}
+
+IkResult SerialLeg::SolveIk(const Eigen::Vector3d& p_B,
+                            const std::optional<JointAngles>& reference) const {
+  FOOTHOLD_CHECK(p_B.allFinite(), "IK target is not finite: " << p_B.transpose());
+  IkResult result = closed_form_ ? SolveIkClosedForm(p_B) : SolveIkNumeric(p_B, reference);
+  if (result.all_solutions.empty()) return result;
+  ChooseSolution(result, reference);
+  return result;
+}
+
+// The closed form (docs/ROBOT.md, "Inverse kinematics of a URDF leg"): joints 2 and 3 turn about
+// parallel axes w, so the foot's offset along w from joint 2 is the constant h whatever q2 and q3
+// are; that fixes q1 (A cos + B sin = C); the distance of the target from joint 2's axis then
+// fixes q3 (the law of cosines in the plane normal to w), and q2 turns the foot onto the target.
+IkResult SerialLeg::SolveIkClosedForm(const Eigen::Vector3d& t) const {
+  IkResult result;
+  const LegJoint &j1 = joints_[0], &j2 = joints_[1], &j3 = joints_[2];
+  const Eigen::Vector3d a1 = j1.axis_B, w = j2.axis_B;
+  const double s3 = j3.axis_B.dot(w) > 0.0 ? 1.0 : -1.0;  // joint 3 turns by s3 q3 about w
+  // 1. q1: (E_1(-q1) t - c2) . w = h, h = (f - c2) . w.
+  const double h = (foot_B_ - j2.point_B).dot(w);
+  const Eigen::Vector3d v = t - j1.point_B;
+  const Eigen::Vector3d w_perp = Perp(w, a1);
+  // R(a1, -q1) v . w = v . R(a1, q1) w = v.w_par + cos(q1) v.w_perp + sin(q1) v.(a1 x w).
+  const double A = v.dot(w_perp), B = v.dot(a1.cross(w));
+  const double C = h + (j2.point_B - j1.point_B).dot(w) - v.dot(a1) * w.dot(a1);
+  const std::vector<double> q1s = SolveCosSin(A, B, C);
+  if (q1s.empty()) {
+    result.failure_kind = std::hypot(A, B) < 1e-12 ? IkFailure::kSingular : IkFailure::kOutOfReach;
+    result.failure =
+        result.failure_kind == IkFailure::kSingular
+            ? FormatPrintf("singular: the foot (%.4f, %.4f, %.4f) m lies on the axis of %s",
+                           t.x(), t.y(), t.z(), j1.name.c_str())
+            : FormatPrintf("out of reach: no turn of %s brings the foot (%.4f, %.4f, %.4f) m into "
+                           "the plane the leg's other joints move it in",
+                           j1.name.c_str(), t.x(), t.y(), t.z());
+    return result;
+  }
+  // The planar two-link geometry of joints 2 and 3, normal to w.
+  const Eigen::Vector3d k = Perp(j3.point_B - j2.point_B, w);
+  const Eigen::Vector3d g = Perp(foot_B_ - j3.point_B, w);
+  const double reach = k.norm() + g.norm(), inner = std::abs(k.norm() - g.norm());
+  double nearest_rho = 0.0;
+  for (double q1 : q1s) {
+    const Eigen::Vector3d x = TurnAboutLine(j1, -q1) * t;
+    const Eigen::Vector3d xv = Perp(x - j2.point_B, w);
+    const double rho = xv.norm();
+    if (q1 == q1s.front()) nearest_rho = rho;
+    // 2. q3: |k + R(w, s3 q3) g| = rho.
+    const double A3 = k.dot(g), B3 = k.dot(w.cross(g));
+    const double C3 = 0.5 * (rho * rho - k.squaredNorm() - g.squaredNorm());
+    for (double u3 : SolveCosSin(A3, B3, C3)) {
+      const double q3 = s3 * u3;
+      // 3. q2: turn E_3(q3) f about (c2, w) onto x.
+      const Eigen::Vector3d y = TurnAboutLine(j3, q3) * foot_B_;
+      const Eigen::Vector3d yv = Perp(y - j2.point_B, w);
+      if (rho < 1e-12 || yv.norm() < 1e-12) continue;  // on joint 2's axis: q2 undetermined
+      const double q2 = std::atan2(w.dot(yv.cross(xv)), yv.dot(xv));
+      const JointAngles q = Normalised(JointAngles{q1, q2, q3});
+      if ((Foot(q) - t).norm() > kSolutionToleranceM) continue;
+      const bool duplicate =
+          std::any_of(result.all_solutions.begin(), result.all_solutions.end(),
+                      [&](const JointAngles& other) { return SameAngles(q, other); });
+      if (!duplicate) result.all_solutions.push_back(q);
+    }
+  }
+  if (result.all_solutions.empty()) {
+    const bool far = nearest_rho > reach;
+    result.failure_kind = far ? IkFailure::kOutOfReach : IkFailure::kTooClose;
+    result.failure =
+        far ? FormatPrintf("out of reach: the foot is %.4f m from the axis of %s but the "
+                           "stretched leg reaches %.4f m",
+                           nearest_rho, j2.name.c_str(), reach)
+            : FormatPrintf("too close: the foot is %.4f m from the axis of %s, nearer than the "
+                           "folded leg's %.4f m",
+                           nearest_rho, j2.name.c_str(), inner);
+  }
+  return result;
+}
+
+IkResult SerialLeg::SolveIkNumeric(const Eigen::Vector3d& t,
+                                   const std::optional<JointAngles>& reference) const {
+  // The leg as a KDL chain whose segment frames all stay at B at zero angles: a joint about the
+  // line (c_k, a_k) then moves the rest exactly as E_k does.
+  KDL::Chain chain;
+  for (const LegJoint& j : joints_) {
+    const KDL::Joint joint(j.name, KDL::Vector(j.point_B.x(), j.point_B.y(), j.point_B.z()),
+                           KDL::Vector(j.axis_B.x(), j.axis_B.y(), j.axis_B.z()),
+                           KDL::Joint::RotAxis);
+    chain.addSegment(KDL::Segment(joint, KDL::Frame::Identity()));
+  }
+  chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::Fixed),
+                                KDL::Frame(KDL::Vector(foot_B_.x(), foot_B_.y(), foot_B_.z()))));
+  Eigen::Matrix<double, 6, 1> weights;
+  weights << 1.0, 1.0, 1.0, 0.0, 0.0, 0.0;  // position only
+  KDL::ChainIkSolverPos_LMA solver(chain, weights, 1e-12, 500, 1e-15);
+  std::vector<JointAngles> seeds{nominal_};
+  if (reference) seeds.push_back(*reference);
+  for (int corner = 0; corner < 8; ++corner) {  // the middles of the range's halves
+    JointAngles seed;
+    for (int k = 0; k < 3; ++k) {
+      const JointRange& r = joints_[k].range_deg;
+      const double quarter = 0.25 * (r.max_deg - r.min_deg);
+      Angle(seed, k) = DegToRad(r.min_deg + ((corner >> k) & 1 ? 3.0 : 1.0) * quarter);
+    }
+    seeds.push_back(seed);
+  }
+  IkResult result;
+  const KDL::Frame goal(KDL::Vector(t.x(), t.y(), t.z()));
+  for (const JointAngles& seed : seeds) {
+    KDL::JntArray q_init(3), q_out(3);
+    for (int k = 0; k < 3; ++k) q_init(k) = Angle(seed, k);
+    solver.CartToJnt(q_init, goal, q_out);
+    const JointAngles q = Normalised(JointAngles{q_out(0), q_out(1), q_out(2)});
+    if (!q_out.data.allFinite() || (Foot(q) - t).norm() > kSolutionToleranceM) continue;
+    const bool duplicate =
+        std::any_of(result.all_solutions.begin(), result.all_solutions.end(),
+                    [&](const JointAngles& other) { return SameAngles(q, other); });
+    if (!duplicate) result.all_solutions.push_back(q);
+  }
+  if (result.all_solutions.empty()) {
+    result.failure_kind = IkFailure::kOutOfReach;
+    result.failure = FormatPrintf(
+        "out of reach: the numeric solver found no joint angles that put the foot at (%.4f, "
+        "%.4f, %.4f) m",
+        t.x(), t.y(), t.z());
+  }
+  return result;
+}
+
+void SerialLeg::ChooseSolution(IkResult& result,
+                               const std::optional<JointAngles>& reference) const {
+  const JointAngles& target = reference ? *reference : nominal_;
+  const JointAngles* chosen = nullptr;
+  for (const JointAngles& q : result.all_solutions) {
+    if (!WithinLimits(q)) continue;
+    if (chosen == nullptr || CosineDistance(q, target) < CosineDistance(*chosen, target)) {
+      chosen = &q;
+    }
+  }
+  if (chosen != nullptr) {
+    result.joints = *chosen;
+    result.failure_kind = IkFailure::kNone;
+    result.failure.clear();
+    return;
+  }
+  const auto excess = [&](const JointAngles& q) {
+    double sum = 0.0;
+    for (int k = 0; k < 3; ++k) {
+      const JointRange& r = joints_[k].range_deg;
+      const double deg = RadToDeg(Angle(q, k));
+      sum += std::max({0.0, r.min_deg - deg, deg - r.max_deg});
+    }
+    return sum;
+  };
+  const JointAngles* nearest = &result.all_solutions.front();
+  for (const JointAngles& q : result.all_solutions) {
+    if (excess(q) < excess(*nearest)) nearest = &q;
+  }
+  result.failure_kind = IkFailure::kJointLimits;
+  result.failure = "joint limits: the nearest of " + std::to_string(result.all_solutions.size()) +
+                   " solutions has " + DescribeLimitViolations(*nearest);
+}
+
+}  // namespace foothold

@@ -1,0 +1,323 @@
+// Robots read from a URDF: the legs found and named, forward kinematics against an independent
+// product of the URDF's joint transforms, inverse kinematics round trips, the Jacobian, the
+// stance, and one clear error for every broken description.
+
+#include <gtest/gtest.h>
+#include <tinyxml.h>
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <random>
+#include <sstream>
+
+#include "foothold/core/error.h"
+#include "foothold/core/geometry.h"
+#include "foothold/robot/default_footholds.h"
+#include "foothold/robot/kinematics.h"
+#include "foothold/robot/robot_model.h"
+#include "foothold/robot/urdf_robot.h"
+#include "foothold_testing/scratch_dir.h"
+
+namespace foothold {
+namespace {
+
+using testing::ScratchPath;
+
+std::string RobotsDir() {
+  return ShippedRobotsDir();
+}
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// ---------------------------------------------------------------------------------------------
+// An independent forward kinematics: the URDF read with TinyXML, each joint's origin (xyz, then
+// roll-pitch-yaw about fixed axes) and its turn about its axis multiplied from the root link to
+// the foot link. Shares nothing with the library's chain code.
+class ReferenceFk {
+ public:
+  explicit ReferenceFk(const std::string& urdf_path) {
+    doc_.LoadFile(urdf_path.c_str());
+    for (TiXmlElement* j = doc_.RootElement()->FirstChildElement("joint"); j != nullptr;
+         j = j->NextSiblingElement("joint")) {
+      const std::string child = j->FirstChildElement("child")->Attribute("link");
+      joint_of_child_[child] = j;
+    }
+  }
+
+  // The foot link's origin in the root frame, the movable joints taking q in order from the root.
+  Eigen::Vector3d Foot(const std::string& foot_link, const std::vector<double>& q) const {
+    std::vector<const TiXmlElement*> chain;
+    for (std::string link = foot_link; joint_of_child_.count(link);) {
+      const TiXmlElement* j = joint_of_child_.at(link);
+      chain.insert(chain.begin(), j);
+      link = j->FirstChildElement("parent")->Attribute("link");
+    }
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    std::size_t k = 0;
+    for (const TiXmlElement* j : chain) {
+      const TiXmlElement* origin = j->FirstChildElement("origin");
+      const Eigen::Vector3d xyz = Triple(origin, "xyz"), rpy = Triple(origin, "rpy");
+      Eigen::Isometry3d o = Eigen::Isometry3d::Identity();
+      o.translation() = xyz;
+      o.linear() = (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
+                    Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
+                    Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
+                       .toRotationMatrix();
+      t = t * o;
+      if (std::string(j->Attribute("type")) != "fixed") {
+        const Eigen::Vector3d axis = Triple(j->FirstChildElement("axis"), "xyz").normalized();
+        Eigen::Isometry3d r = Eigen::Isometry3d::Identity();
+        r.linear() = Eigen::AngleAxisd(q.at(k++), axis).toRotationMatrix();
+        t = t * r;
+      }
+    }
+    EXPECT_EQ(k, q.size());
+    return t.translation();
+  }
+
+ private:
+  static Eigen::Vector3d Triple(const TiXmlElement* e, const char* name) {
+    Eigen::Vector3d v(0, 0, 0);
+    if (e == nullptr || e->Attribute(name) == nullptr) return v;
+    std::istringstream in(e->Attribute(name));
+    in >> v.x() >> v.y() >> v.z();
+    return v;
+  }
+  TiXmlDocument doc_;
+  std::map<std::string, const TiXmlElement*> joint_of_child_;
+};
+
+JointAngles RandomJoints(const SerialLeg& leg, std::mt19937& rng) {
+  double q[3];
+  for (int k = 0; k < 3; ++k) {
+    // Within the range, and within one turn for the wide ones (ANYmal's HFE spans 3 turns).
+    const JointRange& r = leg.joints()[k].range_deg;
+    const double lo = std::max(r.min_deg, -180.0), hi = std::min(r.max_deg, 180.0);
+    q[k] = DegToRad(std::uniform_real_distribution<double>(lo, hi)(rng));
+  }
+  return JointAngles{q[0], q[1], q[2]};
+}
+
+struct Named {
+  const char* robot;
+  const char* urdf;
+  std::array<const char*, 4> feet;  // LF, RF, LB, RB
+};
+const Named kRobots[] = {
+    {"go1", "go1.urdf", {"FL_foot", "FR_foot", "RL_foot", "RR_foot"}},
+    {"anymal_c", "anymal_c.urdf", {"LF_FOOT", "RF_FOOT", "LH_FOOT", "RH_FOOT"}},
+};
+
+TEST(UrdfRobot, ShippedRobotsNameTheirLegsByCorner) {
+  for (const Named& n : kRobots) {
+    const RobotModel model = LoadRobotModel(n.robot);
+    ASSERT_TRUE(model.is_urdf());
+    for (Leg leg : kAllLegs) {
+      EXPECT_EQ(model.urdf->leg(leg).foot_link, n.feet[LegIndex(leg)]) << n.robot;
+      const Eigen::Vector3d hip = HipPositionInBody(model, leg);
+      EXPECT_EQ(hip.x() > 0, IsFront(leg)) << n.robot;
+      EXPECT_EQ(hip.y() > 0, IsLeft(leg)) << n.robot;
+      EXPECT_TRUE(model.urdf->leg(leg).chain.closed_form()) << n.robot;
+    }
+  }
+}
+
+TEST(UrdfRobot, FeetFoundWithoutNamesAreTheSame) {
+  for (const Named& n : kRobots) {
+    const std::string base = ScratchPath(std::string("found_") + n.robot);
+    std::ofstream(base + ".urdf") << Slurp(RobotsDir() + "/" + n.urdf);
+    std::ofstream(base + ".stance.yaml") << "urdf: found_" << n.robot
+                                         << ".urdf\nnominal_joints_deg: [0, 40, -80]\n"
+                                            "body_height: 0.3\n";
+    const UrdfRobot robot = ReadUrdfRobot(base + ".stance.yaml");
+    for (Leg leg : kAllLegs) EXPECT_EQ(robot.leg(leg).foot_link, n.feet[LegIndex(leg)]);
+  }
+}
+
+TEST(UrdfRobot, ForwardKinematicsEqualsAnIndependentProductOfTheJointTransforms) {
+  for (const Named& n : kRobots) {
+    const RobotModel model = LoadRobotModel(n.robot);
+    const ReferenceFk reference(RobotsDir() + "/" + n.urdf);
+    std::mt19937 rng(2019);
+    double worst = 0.0;
+    for (int i = 0; i < 1000; ++i) {
+      for (Leg leg : kAllLegs) {
+        const UrdfLeg& l = model.urdf->leg(leg);
+        const JointAngles q = RandomJoints(l.chain, rng);
+        const Eigen::Vector3d expected =
+            reference.Foot(l.foot_link, {q.alpha_rad, q.beta_rad, q.gamma_rad});
+        worst = std::max(worst, (l.link_chain.Foot(q) - expected).norm());
+      }
+    }
+    EXPECT_LT(worst, 1e-12) << n.robot;
+  }
+}
+
+TEST(UrdfRobot, InverseKinematicsRoundTripsOverTheJointRanges) {
+  for (const Named& n : kRobots) {
+    const RobotModel model = LoadRobotModel(n.robot);
+    std::mt19937 rng(7);
+    int solved = 0;
+    for (int i = 0; i < 500; ++i) {
+      for (Leg leg : kAllLegs) {
+        const SerialLeg& chain = model.urdf->leg(leg).chain;
+        const JointAngles q = RandomJoints(chain, rng);
+        const Eigen::Vector3d foot = chain.Foot(q);
+        const IkResult ik = chain.SolveIk(foot, q);
+        if (!ik.ok()) {
+          ADD_FAILURE() << n.robot << " " << LegName(leg) << ": " << ik.failure;
+          continue;
+        }
+        EXPECT_LT((chain.Foot(*ik.joints) - foot).norm(), 1e-9);
+        // The reference is a solution itself, so the nearest one is it.
+        EXPECT_NEAR(std::remainder(ik.joints->alpha_rad - q.alpha_rad, 2 * M_PI), 0.0, 1e-7);
+        EXPECT_NEAR(std::remainder(ik.joints->beta_rad - q.beta_rad, 2 * M_PI), 0.0, 1e-7);
+        EXPECT_NEAR(std::remainder(ik.joints->gamma_rad - q.gamma_rad, 2 * M_PI), 0.0, 1e-7);
+        ++solved;
+      }
+    }
+    EXPECT_EQ(solved, 2000) << n.robot;
+  }
+}
+
+TEST(UrdfRobot, TheNumericSolverAgreesWithTheClosedForm) {
+  const RobotModel model = LoadRobotModel("anymal_c");
+  std::mt19937 rng(11);
+  for (int i = 0; i < 100; ++i) {
+    const SerialLeg& chain = model.urdf->leg(Leg::kLF).chain;
+    const JointAngles q = RandomJoints(chain, rng);
+    const Eigen::Vector3d foot = chain.Foot(q);
+    const IkResult numeric = chain.SolveIkNumeric(foot, q);
+    ASSERT_FALSE(numeric.all_solutions.empty());
+    for (const JointAngles& s : numeric.all_solutions) {
+      EXPECT_LT((chain.Foot(s) - foot).norm(), 1e-8);
+    }
+  }
+}
+
+TEST(UrdfRobot, JacobianMatchesFiniteDifferences) {
+  const RobotModel model = LoadRobotModel("go1");
+  const SerialLeg& chain = model.urdf->leg(Leg::kRB).chain;
+  std::mt19937 rng(3);
+  for (int i = 0; i < 50; ++i) {
+    const JointAngles q = RandomJoints(chain, rng);
+    const Eigen::Matrix3d jac = chain.Jacobian(q);
+    constexpr double h = 1e-6;
+    for (int k = 0; k < 3; ++k) {
+      JointAngles plus = q, minus = q;
+      double* p[3] = {&plus.alpha_rad, &plus.beta_rad, &plus.gamma_rad};
+      double* m[3] = {&minus.alpha_rad, &minus.beta_rad, &minus.gamma_rad};
+      *p[k] += h;
+      *m[k] -= h;
+      const Eigen::Vector3d fd = (chain.Foot(plus) - chain.Foot(minus)) / (2 * h);
+      EXPECT_LT((jac.col(k) - fd).norm(), 1e-8);
+    }
+  }
+}
+
+TEST(UrdfRobot, UnreachableTargetsSayWhy) {
+  const RobotModel model = LoadRobotModel("go1");
+  const SerialLeg& chain = model.urdf->leg(Leg::kLF).chain;
+  const IkResult far = chain.SolveIk(Eigen::Vector3d(0.19, 0.13, -1.0));
+  EXPECT_EQ(far.failure_kind, IkFailure::kOutOfReach);
+  EXPECT_NE(far.failure.find("out of reach"), std::string::npos) << far.failure;
+  // Straight down at full stretch needs the calf at 0 deg, outside [-161.5, -50.9] deg.
+  const IkResult straight =
+      chain.SolveIk(chain.Foot(JointAngles{0.0, 0.0, 0.0}) + Eigen::Vector3d(0, 0, 1e-4));
+  EXPECT_EQ(straight.failure_kind, IkFailure::kJointLimits) << straight.failure;
+  EXPECT_NE(straight.failure.find("FL_calf_joint"), std::string::npos) << straight.failure;
+}
+
+TEST(UrdfRobot, TheStanceGivesBodyHeightDefaultFootholdsAndTheKneeBranch) {
+  const RobotModel model = LoadRobotModel("go1");
+  // Thigh 51.5662 deg and calf -103.1324 deg put the foot straight under the thigh joint, at
+  // 2 x 0.213 cos(51.5662 deg) = 0.2648 m, and the foot sphere's radius 0.02 m lower.
+  EXPECT_NEAR(model.body_height, 2 * 0.213 * std::cos(DegToRad(51.5662)) + 0.02, 1e-9);
+  EXPECT_NEAR(model.foot_radius, 0.02, 1e-15);
+  const Eigen::Vector2d lf = DefaultFootholdOffset(model, Leg::kLF);
+  EXPECT_NEAR(lf.x(), 0.1881, 1e-6);
+  EXPECT_NEAR(lf.y(), 0.04675 + 0.08, 1e-9);
+  // The default stance's inverse kinematics keeps the nominal (knee-backward) branch.
+  for (Leg leg : kAllLegs) {
+    const IkResult ik = DefaultStanceIk(model, leg);
+    ASSERT_TRUE(ik.ok()) << ik.failure;
+    EXPECT_NEAR(RadToDeg(ik.joints->gamma_rad), -103.1324, 1e-6);
+  }
+  EXPECT_NEAR(model.a, 0.3762 / 2, 1e-12);
+  EXPECT_NEAR(model.b, 0.0935 / 2, 1e-12);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Bad input: one sentence naming the file and the element.
+
+std::string ErrorOf(const std::string& urdf_text, const std::string& stance_extra = "") {
+  std::ofstream(ScratchPath("r.urdf")) << urdf_text;
+  std::ofstream(ScratchPath("r.stance.yaml"))
+      << "urdf: r.urdf\nnominal_joints_deg: [0, 45, -90]\n" << stance_extra;
+  try {
+    LoadRobotModel(ScratchPath("r.urdf"));
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::string Go1With(const std::string& from, const std::string& to) {
+  std::string text = Slurp(RobotsDir() + "/go1.urdf");
+  const std::size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return text.replace(at, from.size(), to);
+}
+
+TEST(UrdfRobotBadInput, EveryBrokenDescriptionIsOneSentenceNamingTheElement) {
+  const struct {
+    std::string urdf, stance, expected;
+  } cases[] = {
+      {"<robot name='x'><link name='a'>", "", "not XML"},
+      {"this is not a robot", "", "not XML"},
+      {Go1With("<parent link=\"FR_thigh\"/>", "<parent link=\"FR_thigh_gone\"/>"), "",
+       "not a valid URDF"},
+      {Go1With("<limit effort=\"35.55\" lower=\"-2.818\" upper=\"-0.888\" velocity=\"20.06\"/>",
+               ""),
+       "", "not a valid URDF"},
+      {Go1With("<joint name=\"FR_hip_joint\" type=\"revolute\">",
+               "<joint name=\"FR_hip_joint\" type=\"fixed\">"),
+       "", "has 2 movable joints"},
+      {Slurp(RobotsDir() + "/go1.urdf"), "feet: {LF: FL_calf, RF: FR_foot, LB: RL_foot, RB: RR_foot}\n",
+       "foot link 'FL_calf' is not a leaf"},
+      {Slurp(RobotsDir() + "/go1.urdf"), "feet: {LF: FL_foot, RF: FR_foot, LB: RL_foot, XX: RR_foot}\n",
+       "unknown leg 'XX'"},
+      {Slurp(RobotsDir() + "/go1.urdf"), "feet: {LF: FL_foot, RF: FR_foot, LB: RL_foot, RB: nope}\n",
+       "no link 'nope'"},
+      {Slurp(RobotsDir() + "/go1.urdf"), "feet: {LF: FR_foot, RF: FL_foot, LB: RL_foot, RB: RR_foot}\n",
+       "lies at the RF corner"},
+      {Slurp(RobotsDir() + "/go1.urdf"), "wheels: 4\n", "unknown key 'wheels'"},
+  };
+  for (const auto& c : cases) {
+    const std::string message = ErrorOf(c.urdf, c.stance);
+    EXPECT_NE(message.find(c.expected), std::string::npos) << message;
+    EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+    EXPECT_TRUE(message.find("r.urdf") != std::string::npos ||
+                message.find("r.stance.yaml") != std::string::npos)
+        << message;
+  }
+}
+
+TEST(UrdfRobotBadInput, AUrdfWithoutAStanceFileSaysWhatIsMissing) {
+  std::ofstream(ScratchPath("alone.urdf")) << Slurp(RobotsDir() + "/go1.urdf");
+  try {
+    LoadRobotModel(ScratchPath("alone.urdf"));
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("alone.stance.yaml"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace foothold
