@@ -203,6 +203,9 @@ void BindRobot(py::module_& m) {
         const Eigen::Vector3d p = Vector3Arg(foot, "foot");
         std::optional<JointAngles> reference;
         if (!reference_deg.is_none()) reference = SingleJointsArg(reference_deg, "reference_deg");
+        if (frame == "hip" && r.is_urdf()) {
+          throw InputError("frame: the hip frame is Eq. 1's; a URDF robot takes frame='body'");
+        }
         if (frame == "hip") return SolveLegIkHip(r, p, reference);
         if (frame == "body") return LegIkBody(r, l, p, reference);
         throw InputError("frame: expected 'hip' or 'body', got '" + frame + "'");
@@ -216,17 +219,24 @@ void BindRobot(py::module_& m) {
       "(3,) [deg] picks the solution nearest to it.");
   m.def(
       "within_limits",
-      [](const py::object& joints_deg, const py::object& model) {
-        return WithinLimits(ModelArg(model), SingleJointsArg(joints_deg, "joints_deg"));
+      [](const py::object& joints_deg, const py::object& model, const py::object& leg) {
+        const RobotModel& r = ModelArg(model);
+        const JointAngles q = SingleJointsArg(joints_deg, "joints_deg");
+        if (leg.is_none() && r.is_urdf()) throw InputError("leg: a URDF robot's limits need the leg");
+        return leg.is_none() ? WithinLimits(r, q) : WithinLimits(r, LegArg(leg), q);
       },
-      py::arg("joints_deg"), py::arg("model") = py::none(),
-      "True when (alpha, beta, gamma) [deg] lie inside the Table 2 ranges.");
+      py::arg("joints_deg"), py::arg("model") = py::none(), py::arg("leg") = py::none(),
+      "True when the three joint angles [deg] lie inside the limits: Table 2's (all legs), or "
+      "the URDF's joints of `leg`.");
   m.def(
       "limit_violations",
-      [](const py::object& joints_deg, const py::object& model) {
-        return DescribeLimitViolations(ModelArg(model), SingleJointsArg(joints_deg, "joints_deg"));
+      [](const py::object& joints_deg, const py::object& model, const py::object& leg) {
+        const RobotModel& r = ModelArg(model);
+        const JointAngles q = SingleJointsArg(joints_deg, "joints_deg");
+        if (leg.is_none() && r.is_urdf()) throw InputError("leg: a URDF robot's limits need the leg");
+        return leg.is_none() ? DescribeLimitViolations(r, q) : DescribeLimitViolations(r, LegArg(leg), q);
       },
-      py::arg("joints_deg"), py::arg("model") = py::none(),
+      py::arg("joints_deg"), py::arg("model") = py::none(), py::arg("leg") = py::none(),
       "Empty string within the limits; otherwise one phrase naming every violated limit.");
   m.def(
       "default_footholds",

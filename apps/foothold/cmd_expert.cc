@@ -82,7 +82,7 @@ std::function<int()> SetupExpert(CLI::App& app) {
   app.add_option("--triangle", o->triangle,
                  "support triangle of rule 8: next_swing or smallest_of_three");
   app.add_option("--robot", o->robot,
-                 "robot model file (.json, .yaml, .yml); default: the paper's robot");
+                 kRobotOptionHelp);
   app.add_flag("--json", o->json, "print one JSON object");
   AddQuietFlag(app, o->quiet);
   app.footer(

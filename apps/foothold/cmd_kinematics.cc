@@ -15,6 +15,7 @@
 #include "foothold/robot/default_footholds.h"
 #include "foothold/robot/kinematics.h"
 #include "foothold/robot/robot_model.h"
+#include "foothold/robot/urdf_robot.h"
 
 namespace foothold::cli {
 namespace {
@@ -33,8 +34,7 @@ nlohmann::json Vec3(const Eigen::Vector3d& p) {
 }
 
 void AddRobotOption(CLI::App& app, std::string& robot_file) {
-  app.add_option("--robot", robot_file,
-                 "robot model file (.json, .yaml, .yml); default: the paper's robot");
+  app.add_option("--robot", robot_file, kRobotOptionHelp);
 }
 
 // ------------------------------------------------------------------------------------------- fk
@@ -43,10 +43,28 @@ struct FkOptions {
   bool json = false;
 };
 
+// The joints of `leg` by name, for messages: "alpha = 1.0, beta = ..." or the URDF's names.
+std::string NamedJoints(const RobotModel& model, Leg leg, const JointAngles& q) {
+  const auto names = JointNames(model, leg);
+  const double deg[3] = {RadToDeg(q.alpha_rad), RadToDeg(q.beta_rad), RadToDeg(q.gamma_rad)};
+  std::string out;
+  for (int k = 0; k < 3; ++k) out += (k ? ", " : "") + names[k] + " = " + Fixed(deg[k], 4);
+  return out;
+}
+
+// The point fk reports as `foot_body` and ik takes with --frame body: the foot link's origin of
+// a URDF robot, the foot point of Eq. 1 for the paper's kinematics (docs/ROBOT.md, "fk and ik").
+Eigen::Vector3d FootBody(const RobotModel& model, Leg leg, const JointAngles& q) {
+  if (model.is_urdf()) return model.urdf->leg(leg).link_chain.Foot(q);
+  return FootInBody(model, leg, q);
+}
+
 std::function<int()> SetupFk(CLI::App& app) {
   auto o = std::make_shared<FkOptions>();
   app.add_option("--leg", o->leg, "leg: LF, RF, LB or RB")->required();
-  app.add_option("--joints", o->joints, "joint angles alpha,beta,gamma [deg] (Table 2)")
+  app.add_option("--joints", o->joints,
+                 "joint angles [deg] in the leg's joint order from the trunk: alpha,beta,gamma "
+                 "(Table 2) for the paper's robot")
       ->required();
   AddRobotOption(app, o->robot);
   app.add_flag("--json", o->json, "print one JSON object");
@@ -55,27 +73,33 @@ std::function<int()> SetupFk(CLI::App& app) {
     const auto deg = ParseNumberList(o->joints, 3, "--joints");
     const RobotModel model = RobotFromOption(o->robot);
     const JointAngles q = JointAngles::FromDegrees(deg[0], deg[1], deg[2]);
-    const Eigen::Vector3d p_H = FootInHipEq1(model, q);
-    const Eigen::Vector3d p_B = FootInBody(model, leg, q);
-    const bool within = WithinLimits(model, q);
+    const Eigen::Vector3d p_B = FootBody(model, leg, q);
+    const bool within = WithinLimits(model, leg, q);
+    const auto names = JointNames(model, leg);
     if (o->json) {
       nlohmann::ordered_json j;
       j["leg"] = LegName(leg);
-      j["foot"] = Vec3(p_H);
+      if (!model.is_urdf()) j["foot"] = Vec3(FootInHipEq1(model, q));
       j["within_limits"] = within;
-      if (!within) j["limit_violations"] = DescribeLimitViolations(model, q);
+      if (!within) j["limit_violations"] = DescribeLimitViolations(model, leg, q);
       j["joints_deg"] = {deg[0], deg[1], deg[2]};
+      j["joint_names"] = {names[0], names[1], names[2]};
       j["foot_body"] = Vec3(p_B);
+      if (model.is_urdf()) j["foot_point_body"] = Vec3(FootInBody(model, leg, q));
       std::cout << j.dump(2) << std::endl;
       return 0;
     }
-    std::cout << LegName(leg) << " foot, hip frame of Eq. 1 [m]: X = " << Fixed(p_H.x())
-              << ", Y = " << Fixed(p_H.y()) << ", Z = " << Fixed(p_H.z()) << "\n"
-              << LegName(leg) << " foot, body frame [m]:     x = " << Fixed(p_B.x())
-              << ", y = " << Fixed(p_B.y()) << ", z = " << Fixed(p_B.z()) << "\n";
+    if (!model.is_urdf()) {
+      const Eigen::Vector3d p_H = FootInHipEq1(model, q);
+      std::cout << LegName(leg) << " foot, hip frame of Eq. 1 [m]: X = " << Fixed(p_H.x())
+                << ", Y = " << Fixed(p_H.y()) << ", Z = " << Fixed(p_H.z()) << "\n";
+    }
+    std::cout << LegName(leg) << (model.is_urdf() ? " foot link origin" : " foot")
+              << ", body frame [m]:     x = " << Fixed(p_B.x()) << ", y = " << Fixed(p_B.y())
+              << ", z = " << Fixed(p_B.z()) << "\n";
     if (!within) {
-      std::cout << "note: the joints are outside the Table 2 limits: "
-                << DescribeLimitViolations(model, q) << "\n";
+      std::cout << "note: the joints are outside their limits: "
+                << DescribeLimitViolations(model, leg, q) << "\n";
     }
     return 0;
   };
@@ -83,23 +107,41 @@ std::function<int()> SetupFk(CLI::App& app) {
 
 // ------------------------------------------------------------------------------------------- ik
 struct IkOptions {
-  std::string leg, foot, robot;
+  std::string leg, foot, robot, frame;
   bool json = false;
 };
 
 std::function<int()> SetupIk(CLI::App& app) {
   auto o = std::make_shared<IkOptions>();
   app.add_option("--leg", o->leg, "leg: LF, RF, LB or RB")->required();
-  app.add_option("--foot", o->foot, "foot X,Y,Z in the leg's hip frame of Eq. 1 [m]")->required();
+  app.add_option("--foot", o->foot, "foot X,Y,Z in the frame of --frame [m]")->required();
+  app.add_option("--frame", o->frame,
+                 "frame of --foot: hip (the leg's hip frame of Eq. 1; the paper's robot only, its "
+                 "default) or body (the body frame: a URDF's root link, its foot link's origin; a "
+                 "URDF robot's default)")
+      ->check(CLI::IsMember({"hip", "body"}));
   AddRobotOption(app, o->robot);
   app.add_flag("--json", o->json, "print one JSON object");
-  app.footer("Exit status 1 when the foot has no solution within the Table 2 limits.");
+  app.footer("Exit status 1 when the foot has no solution within the joint limits.");
   return [o]() {
     const Leg leg = ParseOptionValue([&] { return ParseLegOrThrow(o->leg, "--leg"); });
     const auto xyz = ParseNumberList(o->foot, 3, "--foot");
     const RobotModel model = RobotFromOption(o->robot);
-    const Eigen::Vector3d p_H(xyz[0], xyz[1], xyz[2]);
-    const IkResult ik = SolveLegIkHip(model, p_H);
+    const std::string frame = o->frame.empty() ? (model.is_urdf() ? "body" : "hip") : o->frame;
+    if (frame == "hip" && model.is_urdf()) {
+      throw UsageError("--frame hip: the hip frame is Eq. 1's; a URDF robot takes --frame body");
+    }
+    const Eigen::Vector3d p(xyz[0], xyz[1], xyz[2]);
+    IkResult ik;
+    Eigen::Vector3d p_B = p;
+    if (model.is_urdf()) {
+      ik = model.urdf->leg(leg).link_chain.SolveIk(p);
+    } else if (frame == "hip") {
+      ik = SolveLegIkHip(model, p);
+      p_B = HipToBody(model, leg, p);
+    } else {
+      ik = LegIkBody(model, leg, p);
+    }
     if (o->json) {
       nlohmann::ordered_json j;
       j["leg"] = LegName(leg);
@@ -109,12 +151,15 @@ std::function<int()> SetupIk(CLI::App& app) {
       } else {
         j["reason"] = ik.failure;
       }
+      const auto names = JointNames(model, leg);
+      j["joint_names"] = {names[0], names[1], names[2]};
       nlohmann::json all = nlohmann::json::array();
       for (const JointAngles& q : ik.all_solutions) {
-        all.push_back({{"joints_deg", JointsDeg(q)}, {"within_limits", WithinLimits(model, q)}});
+        all.push_back(
+            {{"joints_deg", JointsDeg(q)}, {"within_limits", WithinLimits(model, leg, q)}});
       }
       j["all_solutions"] = all;
-      j["foot_body"] = Vec3(HipToBody(model, leg, p_H));
+      j["foot_body"] = Vec3(p_B);
       std::cout << j.dump(2) << std::endl;
       return ik.ok() ? 0 : 1;
     }
@@ -122,12 +167,10 @@ std::function<int()> SetupIk(CLI::App& app) {
       std::cerr << "foothold: ik: " << LegName(leg) << ": no solution: " << ik.failure << "\n";
       return 1;
     }
-    const JointAngles& q = *ik.joints;
-    std::cout << LegName(leg) << " joints [deg]: alpha = " << Fixed(RadToDeg(q.alpha_rad), 4)
-              << ", beta = " << Fixed(RadToDeg(q.beta_rad), 4)
-              << ", gamma = " << Fixed(RadToDeg(q.gamma_rad), 4) << "\n";
-    std::cout << "(" << ik.all_solutions.size() << " solutions of Eq. 1, "
-              << "chosen the first within Table 2)\n";
+    std::cout << LegName(leg) << " joints [deg]: " << NamedJoints(model, leg, *ik.joints) << "\n";
+    std::cout << "(" << ik.all_solutions.size() << " solutions, chosen the one within the limits "
+              << (model.is_urdf() ? "nearest the stance's" : "first in the order of kinematics.h")
+              << ")\n";
     return 0;
   };
 }
@@ -188,9 +231,9 @@ std::function<int()> SetupFootholds(CLI::App& app) {
 
 }  // namespace
 
-FOOTHOLD_COMMAND("fk", "leg forward kinematics: joints [deg] -> foot in the hip frame of Eq. 1", 10,
+FOOTHOLD_COMMAND("fk", "leg forward kinematics: joints [deg] -> foot in the hip and body frames", 10,
                  SetupFk);
-FOOTHOLD_COMMAND("ik", "leg inverse kinematics: foot in the hip frame of Eq. 1 -> joints [deg]", 11,
+FOOTHOLD_COMMAND("ik", "leg inverse kinematics: foot in the hip or body frame -> joints [deg]", 11,
                  SetupIk);
 FOOTHOLD_COMMAND("footholds", "default footholds of Eq. 4 in metres and grid cells", 12,
                  SetupFootholds);

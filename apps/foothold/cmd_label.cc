@@ -163,7 +163,7 @@ std::function<int()> SetupLabel(CLI::App& app) {
   app.add_option("--heading-range", o->heading_range,
                  "body headings are uniform in [MIN, MAX) [deg]");
   app.add_option("--robot", o->robot,
-                 "robot model file (.json, .yaml, .yml); default: the paper's robot");
+                 kRobotOptionHelp);
   app.add_option("--web-dir", o->web_dir,
                  "folder with page/ and node_modules/three (default: the source tree's web/)");
   app.add_flag("--json", o->json,

@@ -87,8 +87,7 @@ std::function<int()> SetupProbe(CLI::App& app) {
                  "leg whose default foothold is p_d: LF, RF, LB or RB; default: none (no f4)");
   app.add_option("--center", o->center, "body centre O_c X,Y [m] (Eq. 4); default: none (no f4)");
   app.add_option("--robot", o->robot,
-                 "robot model file (.json, .yaml, .yml) for the default footholds; default: the "
-                 "paper's robot");
+                 kRobotOptionHelp);
   app.add_flag("--json", o->json, "print one JSON object");
   app.footer(
       "Without --heading/--leg/--center the uphill angle f4 and the feature vector are not "

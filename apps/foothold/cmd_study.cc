@@ -95,7 +95,7 @@ std::function<int()> SetupStudy(CLI::App& app) {
   app.add_option("--noise-groups", args->noise_groups, "training groups per leg of the noise curve")
       ->capture_default_str()
       ->check(IntRange(10, kMaxStudyGroupsPerLeg));
-  app.add_option("--robot", args->robot, "robot model file (JSON or YAML); default the paper's");
+  app.add_option("--robot", args->robot, kRobotOptionHelp);
   app.add_flag("--json", args->json, "print one JSON object");
   AddQuietFlag(app, args->quiet);
   app.footer(

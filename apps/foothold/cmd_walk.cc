@@ -160,7 +160,7 @@ std::function<int()> SetupWalk(CLI::App& app) {
   app.add_option("--threads", o->threads, "worker threads, 0 to 256 (0: one per core)")
       ->check(IntRange(0, kMaxWalkThreads));
   app.add_option("--robot", o->robot,
-                 "robot model file (.json, .yaml, .yml); default: the paper's robot");
+                 kRobotOptionHelp);
   app.add_flag("--json", o->json, "print one JSON object");
   AddQuietFlag(app, o->quiet);
   app.footer(

@@ -43,6 +43,11 @@ void PrintJson(const nlohmann::ordered_json& j);
 /// InputError naming the file for a bad one.
 RobotModel RobotFromOption(const std::string& robot_file);
 
+/// The help of every --robot option.
+inline constexpr const char* kRobotOptionHelp =
+    "robot: paper, go1, anymal_c, a URDF (.urdf with its .stance.yaml beside it), a stance file "
+    "(.stance.yaml) or a model file (.json, .yaml) of the paper's kinematics; default paper";
+
 /// Adds the seed option `name` (e.g. "--seed") to `app`, bound to `seed`: a whole number from 0
 /// to 18446744073709551615 (2^64 - 1), stated in the help after `help`. A negative, fractional or
 /// larger value is a usage error (CLI11 ValidationError, exit 2) naming the option.

@@ -28,7 +28,7 @@ void AddPoseOptions(CLI::App& app, PoseOptionValues& values, bool required) {
       app.add_option("--weights", values.weights,
                      "cost weights: a weights JSON file, 'paper' (Table 4) or 'default' (shipped)");
   values.robot_option = app.add_option("--robot", values.robot,
-                                       "robot model file (JSON or YAML); default the paper's");
+                                       kRobotOptionHelp);
 }
 
 BodyPose2 ParsePose(const PoseOptionValues& values) {

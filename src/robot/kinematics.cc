@@ -79,7 +79,21 @@ Eigen::Vector3d DhBodyToBody(const Eigen::Vector3d& p_0) {
   return {-p_0.y(), p_0.x(), p_0.z()};
 }
 
+namespace {
+
+// The hip frame and Eq. 1 belong to the paper's kinematics; a URDF robot has neither.
+void RequireEq1Robot(const RobotModel& m, const char* function) {
+  if (m.is_urdf()) {
+    throw InputError(std::string(function) +
+                     ": the hip frame of Eq. 1 belongs to the paper's kinematics, but the robot "
+                     "was read from the URDF '" + m.urdf->urdf_path + "' (use the body frame)");
+  }
+}
+
+}  // namespace
+
 Eigen::Vector3d FootInHipEq1(const RobotModel& m, const JointAngles& q) {
+  RequireEq1Robot(m, "FootInHipEq1");
   // Eq. 1.
   const double r = m.d * std::sin(q.beta_rad) + m.e * std::sin(q.gamma_rad - q.beta_rad) + m.c;
   return {m.d * std::cos(q.beta_rad) - m.e * std::cos(q.gamma_rad - q.beta_rad),
@@ -88,6 +102,7 @@ Eigen::Vector3d FootInHipEq1(const RobotModel& m, const JointAngles& q) {
 
 IkResult SolveLegIkHip(const RobotModel& m, const Eigen::Vector3d& p_H,
                        const std::optional<JointAngles>& reference) {
+  RequireEq1Robot(m, "SolveLegIkHip");
   IkResult result;
   const double X = p_H.x(), Y = p_H.y(), Z = p_H.z();
   FOOTHOLD_CHECK(p_H.allFinite(), "IK target is not finite: " << p_H.transpose());
@@ -196,10 +211,12 @@ Eigen::Vector3d HipMirror(Leg leg) {
 }
 
 Eigen::Vector3d HipToBody(const RobotModel& m, Leg leg, const Eigen::Vector3d& p_H) {
+  RequireEq1Robot(m, "HipToBody");
   return HipPositionInBody(m, leg) + HipMirror(leg).cwiseProduct(p_H);
 }
 
 Eigen::Vector3d BodyToHip(const RobotModel& m, Leg leg, const Eigen::Vector3d& p_B) {
+  RequireEq1Robot(m, "BodyToHip");
   return HipMirror(leg).cwiseProduct(p_B - HipPositionInBody(m, leg));
 }
 

@@ -54,7 +54,7 @@ class ReachabilityTest {
       : model_(model), pose_(pose), body_z_W_(body_z_W) {
     world_to_body_ = pose.Rotation().transpose();  // WorldToBody
     hip_B_ = HipPositionInBody(model, leg);
-    mirror_ = HipMirror(leg);
+    mirror_ = HipMirror(leg);  // the paper's hip frames; unused for a URDF robot
     const auto sector = [&](const JointRange& r, Sector& out) {
       // The angle test below needs a range narrower than half a turn; others go to LegIkWorld.
       if (!(r.max_deg - r.min_deg < 179.0)) return false;
@@ -64,7 +64,8 @@ class ReachabilityTest {
       out.sin_hi = std::sin(DegToRad(r.max_deg));
       return true;
     };
-    enabled_ = sector(model.alpha_deg, alpha_) && sector(model.beta_deg, beta_) &&
+    // A URDF robot's legs go to LegIkWorld, whose closed form is as fast as this test per foot.
+    enabled_ = !model.is_urdf() && sector(model.alpha_deg, alpha_) && sector(model.beta_deg, beta_) &&
                sector(model.gamma_deg, gamma_);
     // Squared bounds on the distance L from the hip joint: beyond the straight leg d + e with
     // margin no branch reaches; the closed form is used within [|d - e|, d + e] less margins.

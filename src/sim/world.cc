@@ -242,10 +242,10 @@ void World::CheckTargets(const LegJointArray& q, const char* what) const {
   for (const Leg leg : kAllLegs) {
     const JointAngles& ql = q[LegIndex(leg)];
     if (!std::isfinite(ql.alpha_rad) || !std::isfinite(ql.beta_rad) ||
-        !std::isfinite(ql.gamma_rad) || !WithinLimits(robot_, ql)) {
+        !std::isfinite(ql.gamma_rad) || !WithinLimits(robot_, leg, ql)) {
       const std::string detail =
           std::isfinite(ql.alpha_rad) && std::isfinite(ql.beta_rad) && std::isfinite(ql.gamma_rad)
-              ? DescribeLimitViolations(robot_, ql)
+              ? DescribeLimitViolations(robot_, leg, ql)
               : std::string("a joint angle is not finite");
       throw InputError(std::string(what) + " for leg " + std::string(LegName(leg)) + ": " + detail);
     }

@@ -71,7 +71,9 @@ Eigen::Vector3d DhBodyToBody(const Eigen::Vector3d& p_0);
 // Eq. 1: the closed form in the hip frame, and its inverse.
 
 /// Foot in the leg's hip frame H by Eq. 1 [m] (the same for every leg; H is mirrored per leg).
-/// q need not be within the limits.
+/// q need not be within the limits. The hip-frame functions (FootInHipEq1, SolveLegIkHip,
+/// HipToBody, BodyToHip) are the paper's kinematics: InputError for a URDF robot (is_urdf()),
+/// whose legs are used through the body-frame functions below.
 Eigen::Vector3d FootInHipEq1(const RobotModel& model, const JointAngles& q);
 
 /// Why an inverse kinematics query has no answer.
@@ -112,7 +114,10 @@ IkResult SolveLegIkHip(const RobotModel& model, const Eigen::Vector3d& p_H,
 // ---------------------------------------------------------------------------------------------
 // Body frame B.
 
-/// Hip of `leg` in the body frame B [m]: (+-a, +-b, 0), + for front / left.
+/// Hip of `leg` in the body frame B [m]: (+-a, +-b, 0), + for front / left; a URDF robot's
+/// first joint of the leg. The body-frame and world-frame functions below follow the URDF's legs
+/// for a URDF robot (docs/ROBOT.md, "URDF robots"): the foot point is the foot sphere's lowest
+/// point with the body level, foot_radius below its centre along body z.
 Eigen::Vector3d HipPositionInBody(const RobotModel& model, Leg leg);
 
 /// Diagonal of the mirror S = diag(s_x, s_y, 1) between the hip frame of `leg` and B
