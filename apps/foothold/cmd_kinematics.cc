@@ -98,7 +98,7 @@ std::function<int()> SetupFk(CLI::App& app) {
               << ", body frame [m]:     x = " << Fixed(p_B.x()) << ", y = " << Fixed(p_B.y())
               << ", z = " << Fixed(p_B.z()) << "\n";
     if (!within) {
-      std::cout << "note: the joints are outside their limits: "
+      std::cout << (model.is_urdf() ? "note: the joints are outside the URDF's limits: " : "note: the joints are outside the Table 2 limits: ")
                 << DescribeLimitViolations(model, leg, q) << "\n";
     }
     return 0;

@@ -52,6 +52,9 @@ const std::vector<Field>& Fields() {
       {"delta_b", &RobotModel::delta_b},
       {"body_height", &RobotModel::body_height},
       {"foot_radius", &RobotModel::foot_radius},
+      {"rod_radius", &RobotModel::rod_radius},
+      {"thigh_radius", &RobotModel::thigh_radius},
+      {"shank_radius", &RobotModel::shank_radius},
   };
   return fields;
 }
@@ -150,7 +153,10 @@ void RobotModel::Validate() const {
                                                     {"d_r", d_r},
                                                     {"delta_b", delta_b},
                                                     {"body_height", body_height},
-                                                    {"foot_radius", foot_radius}};
+                                                    {"foot_radius", foot_radius},
+                                                    {"rod_radius", rod_radius},
+                                                    {"thigh_radius", thigh_radius},
+                                                    {"shank_radius", shank_radius}};
   for (const auto& [name, value] : lengths) {
     if (!std::isfinite(value) || value <= 0.0 || value > kMaxRobotLengthM) {
       throw InputError(std::string("robot model: ") + name +

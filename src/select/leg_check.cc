@@ -8,6 +8,7 @@
 
 #include "foothold/core/error.h"
 #include "foothold/robot/kinematics.h"
+#include "foothold/robot/leg_shapes.h"
 
 namespace foothold {
 namespace {
@@ -130,8 +131,6 @@ void LegCheckOptions::Validate() const {
   Require(support_min_mapped >= 0.0 && support_min_mapped <= 1.0, "support_min_mapped",
           support_min_mapped, "in [0, 1]");
   Require(positive(sample_spacing_m), "sample_spacing_m", sample_spacing_m, "a positive number");
-  Require(positive(thigh_radius_m), "thigh_radius_m", thigh_radius_m, "a positive number");
-  Require(positive(shank_radius_m), "shank_radius_m", shank_radius_m, "a positive number");
 }
 
 std::string_view LegCheckFailureName(LegCheckFailure failure) {
@@ -184,19 +183,26 @@ LegCheckResult CheckLegAgainstMap(const RobotModel& model, const ElevationMap& m
       return result;
     }
     reference = ik.joints;
-    const LegSegments seg = LegSegmentsInWorld(model, leg, cp.pose, cp.body_z_W, *ik.joints);
-    const Eigen::Vector3d sphere_center = seg.foot + Eigen::Vector3d(0, 0, model.foot_radius);
-    const double thigh = CapsuleClearance(map, seg.link_c_end, seg.knee, options.thigh_radius_m,
-                                          obstacle_z, options);
-    const double shank =
-        CapsuleClearance(map, seg.knee, sphere_center, options.shank_radius_m, obstacle_z, options);
+    // The leg model's capsules (leg_shapes.h): the shank is the last link, the rest count as the
+    // thigh (the paper's rod c, a URDF's hip links).
+    double thigh = std::numeric_limits<double>::infinity(), shank = thigh;
+    std::string thigh_link, shank_link;
+    for (const LegCapsule& c : LegCapsulesInWorld(model, leg, cp.pose, cp.body_z_W, *ik.joints)) {
+      const double clearance = CapsuleClearance(map, c.a_B, c.b_B, c.radius_m, obstacle_z, options);
+      double& worst = c.body == 3 ? shank : thigh;
+      if (clearance < worst) {
+        worst = clearance;
+        (c.body == 3 ? shank_link : thigh_link) = c.link;
+      }
+    }
     result.min_clearance_m = std::min({result.min_clearance_m, thigh, shank});
     if (thigh < options.clearance_m || shank < options.clearance_m) {
       const bool is_thigh = thigh < shank;
       result.clearance_only = true;
       result.failure = is_thigh ? LegCheckFailure::kThigh : LegCheckFailure::kShank;
       result.reason = std::string(is_thigh ? "thigh" : "shank") + " clearance " +
-                      Fixed(is_thigh ? thigh : shank) + " m at pose " + std::to_string(k);
+                      Fixed(is_thigh ? thigh : shank) + " m at pose " + std::to_string(k) +
+                      " (" + (is_thigh ? thigh_link : shank_link) + ")";
       return result;
     }
   }

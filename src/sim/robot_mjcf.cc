@@ -5,6 +5,7 @@
 
 #include "foothold/core/error.h"
 #include "foothold/robot/kinematics.h"
+#include "foothold/robot/leg_shapes.h"
 #include "mjcf_util.h"
 
 namespace foothold {
@@ -33,9 +34,6 @@ void ValidateParams(const RobotSimParams& p) {
   RequirePositive(p.thigh_mass_kg, "thigh_mass_kg");
   RequirePositive(p.shank_mass_kg, "shank_mass_kg");
   RequirePositive(p.foot_mass_kg, "foot_mass_kg");
-  RequirePositive(p.rod_radius_m, "rod_radius_m");
-  RequirePositive(p.thigh_radius_m, "thigh_radius_m");
-  RequirePositive(p.shank_radius_m, "shank_radius_m");
   RequirePositive(p.kp_Nm_per_rad, "kp_Nm_per_rad");
   RequirePositive(p.damping_Nms_per_rad, "damping_Nms_per_rad");
   RequirePositive(p.armature_kgm2, "armature_kgm2");
@@ -77,13 +75,13 @@ std::string JointName(Leg leg, int joint) {
 RobotMjcf MakeRobotMjcf(const RobotModel& model, const RobotSimParams& p) {
   model.Validate();
   ValidateParams(p);
-  if (!(p.shank_radius_m < model.foot_radius)) {
+  if (!(model.shank_radius < model.foot_radius)) {
     // The shank capsule ends at the foot sphere's centre; a thicker shank would reach below the
     // sphere and touch the ground before the foot.
     std::ostringstream msg;
     msg << "robot model: foot_radius = " << model.foot_radius
-        << " m must be larger than the simulated shank's radius " << p.shank_radius_m
-        << " m (RobotSimParams::shank_radius_m)";
+        << " m must be larger than the shank's radius shank_radius = " << model.shank_radius
+        << " m";
     throw InputError(msg.str());
   }
   RobotMjcf out;
@@ -111,7 +109,7 @@ RobotMjcf MakeRobotMjcf(const RobotModel& model, const RobotSimParams& p) {
     const std::array<Eigen::Vector3d, 3> axes = JointAxesInBody(leg, q_ref);
     // The foot sphere is fixed on the shank where, in the default stance with the trunk level,
     // its lowest point is the Eq. 1 foot point (RobotModel::foot_radius).
-    const Eigen::Vector3d sphere_center = seg.foot + Eigen::Vector3d(0.0, 0.0, model.foot_radius);
+    const Eigen::Vector3d sphere_center = FootSphereCentreInBody(model, leg, q_ref);
     const std::string name(LegName(leg));
     auto joint = [&](int j) {
       std::ostringstream js;
@@ -126,19 +124,19 @@ RobotMjcf MakeRobotMjcf(const RobotModel& model, const RobotSimParams& p) {
     body << "      <body name=\"" << name << "_hip\" pos=\"" << Vec(seg.hip) << "\">\n"
          << "        " << joint(0) << "\n"
          << "        <geom name=\"" << name << "_rod\" type=\"capsule\" fromto=\"0 0 0 "
-         << Vec(seg.link_c_end - seg.hip) << "\" size=\"" << Num(p.rod_radius_m) << "\" mass=\""
+         << Vec(seg.link_c_end - seg.hip) << "\" size=\"" << Num(model.rod_radius) << "\" mass=\""
          << Num(p.rod_mass_kg) << '"' << robot_geom << " rgba=\"0.5 0.5 0.55 1\"/>\n"
          << "        <body name=\"" << name << "_thigh\" pos=\"" << Vec(seg.link_c_end - seg.hip)
          << "\">\n"
          << "          " << joint(1) << "\n"
          << "          <geom name=\"" << name << "_thigh\" type=\"capsule\" fromto=\"0 0 0 "
-         << Vec(seg.knee - seg.link_c_end) << "\" size=\"" << Num(p.thigh_radius_m) << "\" mass=\""
+         << Vec(seg.knee - seg.link_c_end) << "\" size=\"" << Num(model.thigh_radius) << "\" mass=\""
          << Num(p.thigh_mass_kg) << '"' << robot_geom << " rgba=\"0.7 0.3 0.2 1\"/>\n"
          << "          <body name=\"" << name << "_shank\" pos=\"" << Vec(seg.knee - seg.link_c_end)
          << "\">\n"
          << "            " << joint(2) << "\n"
          << "            <geom name=\"" << name << "_shank\" type=\"capsule\" fromto=\"0 0 0 "
-         << Vec(sphere_center - seg.knee) << "\" size=\"" << Num(p.shank_radius_m) << "\" mass=\""
+         << Vec(sphere_center - seg.knee) << "\" size=\"" << Num(model.shank_radius) << "\" mass=\""
          << Num(p.shank_mass_kg) << '"' << robot_geom << " rgba=\"0.8 0.6 0.2 1\"/>\n"
          << "            <geom name=\"" << name << "_foot\" type=\"sphere\" pos=\""
          << Vec(sphere_center - seg.knee) << "\" size=\"" << Num(model.foot_radius) << "\" mass=\""

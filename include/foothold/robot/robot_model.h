@@ -69,6 +69,13 @@ struct RobotModel {
   double foot_radius{0.03};  ///< Radius of the foot's contact sphere [m]. Not in the paper (ours).
                              ///< The Eq. 1 foot point is the sphere's lowest point when the body
                              ///< is level, so its centre lies foot_radius above it along body z.
+  /// Capsule radii of the leg's links, the one leg model of the leg check, the synthetic
+  /// expert's rule 3 and the simulated robot (leg_shapes.h). Not in the paper (ours,
+  /// docs/ROBOT.md "The leg model"): a hydraulic leg of this size, the rod c with its side-sway
+  /// cylinder thickest, the shank thinner than the foot sphere.
+  double rod_radius{0.045};    ///< The rod c, side-sway axis to hip joint [m].
+  double thigh_radius{0.035};  ///< The thigh d, hip joint to knee [m].
+  double shank_radius{0.025};  ///< The shank e, knee to the foot sphere's centre [m].
 
   /// A robot read from a URDF and its stance file (docs/ROBOT.md, "URDF robots"); nullptr for
   /// the paper's kinematics of Eq. 1. When set, the kinematics (kinematics.h) follow the URDF's

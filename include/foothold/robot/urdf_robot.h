@@ -11,20 +11,10 @@
 #include <vector>
 
 #include "foothold/core/leg.h"
+#include "foothold/robot/leg_shapes.h"
 #include "foothold/robot/serial_leg.h"
 
 namespace foothold {
-
-/// A collision shape of a leg as the leg checks see it: a capsule around the segment a-b with
-/// radius `radius_m` (a sphere when a == b). Given at zero joint angles in the body frame B; it
-/// moves with body `body` (1..3: the links turned by joint `body` of its leg, SerialLeg::BodyPose).
-struct LegCapsule {
-  int body{3};                           ///< 1 = hip link(s), 2 = thigh, 3 = shank and foot.
-  Eigen::Vector3d a_B{0.0, 0.0, 0.0};    ///< One end of the segment [m].
-  Eigen::Vector3d b_B{0.0, 0.0, 0.0};    ///< The other end [m].
-  double radius_m{0.0};                  ///< Radius [m].
-  std::string link;                      ///< The URDF link (or "thigh", "shank" of Eq. 1's legs).
-};
 
 /// The mass properties of one link, at zero joint angles in B.
 struct LinkInertia {

@@ -61,15 +61,9 @@ struct LegCheckOptions {
   double support_min_mapped{0.6};
   /// Spacing of the sample points along the thigh and shank axes [m].
   double sample_spacing_m{0.02};
-  /// Capsule radius of the thigh, from the hip joint to the knee [m]: the simulated robot's
-  /// (RobotSimParams::thigh_radius_m).
-  double thigh_radius_m{0.035};
-  /// Capsule radius of the shank, from the knee to the foot sphere's centre [m]: the simulated
-  /// robot's (RobotSimParams::shank_radius_m).
-  double shank_radius_m{0.025};
 
-  /// Throws InputError naming the bad option when a length is negative or not finite, a
-  /// spacing or radius is not positive, or support_min_mapped lies outside [0, 1].
+  /// Throws InputError naming the bad option when a length is negative or not finite, the
+  /// spacing is not positive, or support_min_mapped lies outside [0, 1].
   void Validate() const;
 };
 
@@ -84,8 +78,8 @@ enum class LegCheckFailure : std::uint8_t {
   kNone = 0,         ///< It passed.
   kSupport = 1,      ///< The ground under the foot is not level or not mapped enough.
   kUnreachable = 2,  ///< No inverse kinematics within Table 2's limits at some pose.
-  kThigh = 3,        ///< The thigh capsule comes closer than clearance_m to an obstacle cell.
-  kShank = 4,        ///< The shank capsule comes closer than clearance_m to an obstacle cell.
+  kThigh = 3,        ///< A capsule above the knee (rod, hip, thigh) comes closer than clearance_m.
+  kShank = 4,        ///< A capsule of the shank comes closer than clearance_m to an obstacle.
   kExtra = 5,        ///< Not set by CheckLegAgainstMap: a caller's own further check said no.
 };
 
@@ -110,9 +104,9 @@ struct LegCheckResult {
 /// Checks a foothold for `leg` against the map: the ground under the foot must be level and
 /// mapped (support), and at every pose of `poses`, in order, the leg with its foot on `p_W_foot`
 /// (z: the foothold's elevation [m]) must be reachable within Table 2 (the inverse kinematics of
-/// each pose starts from the previous pose's solution) and its thigh and shank capsules
-/// (radii options.thigh_radius_m, options.shank_radius_m) must keep options.clearance_m from
-/// every obstacle cell. Stops at the first failure. Throws InputError for bad options.
+/// each pose starts from the previous pose's solution) and every capsule of the leg model
+/// (LegCapsulesInWorld: the robot's own radii) must keep options.clearance_m from every obstacle
+/// cell; the shank's failures are kShank, every other link's kThigh. Stops at the first failure. Throws InputError for bad options.
 LegCheckResult CheckLegAgainstMap(const RobotModel& model, const ElevationMap& map, Leg leg,
                                   const Eigen::Vector3d& p_W_foot,
                                   const std::vector<CheckPose>& poses,

@@ -26,7 +26,8 @@ namespace foothold {
 inline constexpr int kRobotGeomGroup = 1;
 
 /// Physical parameters the paper does not give (docs/SIMULATION.md explains each choice).
-/// Sizes are scaled from the kinematic model of Table 1; masses and inertias follow
+/// Sizes are scaled from the kinematic model of Table 1 (the legs' capsule radii are the robot
+/// model's, leg_shapes.h); masses and inertias follow
 /// hydraulic quadrupeds of this size (about 110 kg in total).
 struct RobotSimParams {
   /// Trunk box height [m]; the box is 2a long and 2b wide (Table 1), centred on the body frame.
@@ -36,9 +37,6 @@ struct RobotSimParams {
   double thigh_mass_kg{4.0};     ///< Thigh d with the hip and knee cylinders [kg].
   double shank_mass_kg{1.5};     ///< Shank e [kg].
   double foot_mass_kg{0.3};      ///< Rubber foot [kg].
-  double rod_radius_m{0.045};    ///< Capsule radius of the rod c [m].
-  double thigh_radius_m{0.035};  ///< Capsule radius of the thigh [m].
-  double shank_radius_m{0.025};  ///< Capsule radius of the shank [m] (below the foot radius).
 
   /// Position servo gain of every joint [N m / rad]. Hydraulic joints are stiff position servos;
   /// 20000 N m/rad keeps the stance sag well below 1 cm (docs/SIMULATION.md).

@@ -9,6 +9,7 @@
 
 #include "expert_random.h"
 #include "foothold/core/error.h"
+#include "foothold/robot/leg_shapes.h"
 
 namespace foothold {
 namespace {
@@ -51,6 +52,19 @@ double TriangleArea(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Ei
   return 0.5 * std::abs(u.x() * v.y() - u.y() * v.x());
 }
 
+// The horizontal reach of rule 3's obstacle heights: the largest thigh or shank radius [m].
+double RuleThreeRadius(const RobotModel& model) {
+  double r = 0.0;
+  for (const Leg leg : kAllLegs) {
+    const IkResult stance = DefaultStanceIk(model, leg);
+    if (!stance.ok()) continue;
+    for (const LegCapsule& c : LegCapsulesInBody(model, leg, *stance.joints)) {
+      if (c.body >= 2) r = std::max(r, c.radius_m);
+    }
+  }
+  return r;
+}
+
 }  // namespace
 
 std::string_view ExpertRuleName(ExpertRule rule) {
@@ -88,7 +102,6 @@ void ExpertOptions::Validate() const {
   RequireNonNegative(pit_tolerance_m, "pit_tolerance_m");
   RequireNonNegative(surface_band_m, "surface_band_m");
   RequireNonNegative(slope_tolerance_deg, "slope_tolerance_deg");
-  RequireNonNegative(leg_radius_m, "leg_radius_m");
   RequireNonNegative(leg_clearance_m, "leg_clearance_m");
   RequireNonNegative(leg_obstacle_above_foot_m, "leg_obstacle_above_foot_m");
   RequireNonNegative(shank_unchecked_m, "shank_unchecked_m");
@@ -151,14 +164,14 @@ SyntheticExpert::SyntheticExpert(const RobotModel& model, const ElevationMap& ma
     if (outside_footprint(o)) stick_ring_.push_back(o);
   }
 
-  // Elevations, and the highest mapped cell within leg_radius_m of each cell (rule 3).
+  // Elevations, and the highest mapped cell within the leg's largest radius of each cell (rule 3).
   elevation_W_.assign(grid.cell_count(), kNaN);
   for (int j = 0; j < grid.rows; ++j) {
     for (int i = 0; i < grid.cols; ++i) {
       if (const auto z = map.elevation({i, j})) elevation_W_[grid.Linear({i, j})] = *z;
     }
   }
-  const CellDisk leg_disk(options_.leg_radius_m, res);
+  const CellDisk leg_disk(RuleThreeRadius(model), res);
   leg_height_W_.assign(grid.cell_count(), kNaN);
   for (int j = 0; j < grid.rows; ++j) {
     for (int i = 0; i < grid.cols; ++i) {
@@ -287,16 +300,17 @@ CandidateAssessment SyntheticExpert::AssessCell(const TrainingGroup& group, Cell
     a.collision_m = kUnreachableCollisionM;
   } else {
     a.joints = ik.joints;
-    const double need = options_.leg_radius_m + options_.leg_clearance_m;
     const double obstacle_z = z_cell + options_.leg_obstacle_above_foot_m;
+    const Eigen::Vector3d sphere_W = p_W_foot + Eigen::Vector3d(0.0, 0.0, model_.foot_radius);
     double shortfall = 0.0;
-    auto check = [&](const Eigen::Vector3d& from, const Eigen::Vector3d& to, double skip_end_m) {
+    auto check = [&](const LegCapsule& capsule) {
+      const Eigen::Vector3d &from = capsule.a_B, &to = capsule.b_B;
+      const double need = capsule.radius_m + options_.leg_clearance_m;
       const double length = (to - from).norm();
       const int n = std::max(1, static_cast<int>(std::ceil(length / options_.leg_sample_step_m)));
       for (int s = 0; s <= n; ++s) {
-        const double t = static_cast<double>(s) / n;
-        if ((1.0 - t) * length < skip_end_m) continue;
-        const Eigen::Vector3d p = from + t * (to - from);
+        const Eigen::Vector3d p = from + (static_cast<double>(s) / n) * (to - from);
+        if (capsule.body == 3 && (p - sphere_W).norm() < options_.shank_unchecked_m) continue;
         ++a.leg_points;
         const auto c = grid.CellAt(p.head<2>());
         const double h = c ? leg_height_W_[grid.Linear(*c)] : kNaN;
@@ -324,9 +338,9 @@ CandidateAssessment SyntheticExpert::AssessCell(const TrainingGroup& group, Cell
         continue;
       }
       reference = ik_k.joints;
-      const LegSegments seg = LegSegmentsInWorld(model_, leg, pose, group.body_z_W, *ik_k.joints);
-      check(seg.link_c_end, seg.knee, 0.0);                   // thigh
-      check(seg.knee, seg.foot, options_.shank_unchecked_m);  // shank, foot end left out
+      for (const LegCapsule& c : LegCapsulesInWorld(model_, leg, pose, group.body_z_W, *ik_k.joints)) {
+        if (c.body >= 2) check(c);  // thigh and shank (the rod and hip links stay high)
+      }
     }
     a.collision_m = shortfall;
   }

@@ -170,15 +170,18 @@ TEST(LegCheck, TallWallBesideTheHipHitsTheThigh) {
   const LegCheckResult hit = CheckLegAgainstMap(model, wall(0.5), Leg::kLB, foot, poses, options);
   EXPECT_EQ(hit.failure, LegCheckFailure::kThigh);
   EXPECT_TRUE(hit.clearance_only);
-  EXPECT_LE(hit.min_clearance_m, seg.link_c_end.z() - options.thigh_radius_m - 0.5 + 1e-12);
+  EXPECT_LE(hit.min_clearance_m, seg.link_c_end.z() - model.thigh_radius - 0.5 + 1e-12);
   EXPECT_TRUE(StartsWith(hit.reason, "thigh clearance ")) << hit.reason;
   const LegCheckResult low = CheckLegAgainstMap(model, wall(0.3), Leg::kLB, foot, poses, options);
   EXPECT_TRUE(low.ok) << low.reason;
-  // A thinner thigh clears the tall wall's top by more than the thicker one.
+  // A thinner thigh (the robot model's radius) clears the tall wall's top by more.
+  RobotModel thin_model = model;
+  thin_model.thigh_radius = 0.01;
+  thin_model.rod_radius = 0.01;
   LegCheckOptions thin = options;
-  thin.thigh_radius_m = 0.01;
   thin.clearance_m = 0.0;
-  const LegCheckResult thin_hit = CheckLegAgainstMap(model, wall(0.5), Leg::kLB, foot, poses, thin);
+  const LegCheckResult thin_hit =
+      CheckLegAgainstMap(thin_model, wall(0.5), Leg::kLB, foot, poses, thin);
   EXPECT_GT(thin_hit.min_clearance_m, hit.min_clearance_m);
 }
 
@@ -197,8 +200,8 @@ TEST(LegCheck, BadOptionsNameTheOption) {
   a.sample_spacing_m = 0.0;
   EXPECT_NE(message(a).find("sample_spacing_m"), std::string::npos) << message(a);
   LegCheckOptions b;
-  b.shank_radius_m = std::nan("");
-  EXPECT_NE(message(b).find("shank_radius_m"), std::string::npos) << message(b);
+  b.clearance_m = std::nan("");
+  EXPECT_NE(message(b).find("clearance_m"), std::string::npos) << message(b);
   LegCheckOptions c;
   c.support_min_mapped = 1.5;
   EXPECT_NE(message(c).find("support_min_mapped"), std::string::npos) << message(c);

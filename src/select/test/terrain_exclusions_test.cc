@@ -15,6 +15,7 @@
 #include "foothold/map/hole_filling.h"
 #include "foothold/robot/default_footholds.h"
 #include "foothold/robot/kinematics.h"
+#include "foothold/robot/robot_model.h"
 #include "foothold/select/foothold_selector.h"
 #include "foothold_testing/function_maps.h"
 
@@ -295,6 +296,40 @@ TEST(RealStaircase, ThePosesOfTheDocsAndNoFootAcrossARiser) {
     }
     EXPECT_EQ(feet, c.feet);
   }
+}
+
+// The robot that recorded the staircase, ANYmal C (read from its URDF), with its trunk pitched
+// along the flight (rise 0.68 m over 1.8 m, about 20 deg), at four poses 0.4 m apart up the
+// stairs. docs/REAL_DATA.md, "ANYmal C on its staircase": 14 of the 16 legs get a foothold; the
+// two back legs at x = 3.0 m stand one step lower than the stance's body height reaches.
+TEST(RealStaircase, AnymalCWithItsTrunkAlongTheStairs) {
+  const CloudReadResult read = ReadPointCloud(std::string(FOOTHOLD_SHARED_DATA_DIR) +
+                                              "/plane_seg/anymal_ori_entrance_stair_climb_06.pcd");
+  MapOptions options;
+  options.resolution_m = 0.02;
+  const MapBuildResult built = BuildElevationMap(read.cloud, options, "staircase");
+  const RobotModel model = LoadRobotModel("anymal_c");
+  const CostWeights weights = LoadWeightsOrPreset("default");
+  int feet = 0;
+  for (double x : {2.6, 3.0, 3.4, 3.8}) {
+    const BodyPose2 pose{{x, 0.8}, 0.0, DegToRad(-20.0), 0.0};
+    const SelectionResult r = SelectFootholds(model, built.map, weights, pose);
+    for (const LegSelection& s : r.legs) {
+      ExpectCountsAddUp(s);
+      if (!s.chosen) continue;
+      ++feet;
+      const CellDisk disk(0.03, 0.02);  // ANYmal's foot sphere
+      double lo = 1e9, hi = -1e9;
+      for (const CellOffset& o : disk.offsets()) {
+        const CellIndex q{s.cells[*s.chosen].cell.i + o.di, s.cells[*s.chosen].cell.j + o.dj};
+        if (!built.map.geometry().Contains(q) || !built.map.valid(q)) continue;
+        lo = std::min(lo, *built.map.elevation(q));
+        hi = std::max(hi, *built.map.elevation(q));
+      }
+      EXPECT_LE(hi - lo, 0.03) << x << " " << LegName(s.leg);  // no foot across a riser
+    }
+  }
+  EXPECT_EQ(feet, 14);
 }
 
 }  // namespace

@@ -56,16 +56,16 @@ TEST(RobotMjcf, FootSiteMatchesLibraryFkForAnotherModel) {
 
 TEST(RobotMjcf, AFootSmallerThanTheShankIsOneClearError) {
   RobotModel model;
-  model.foot_radius = 0.015;  // below RobotSimParams::shank_radius_m = 0.025
+  model.foot_radius = 0.015;  // below the model's shank_radius = 0.025
   try {
     MakeRobotMjcf(model);
     FAIL() << "a foot thinner than the shank must be rejected";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("foot_radius"), std::string::npos) << e.what();
   }
-  RobotSimParams thin;
-  thin.shank_radius_m = 0.01;
-  EXPECT_NO_THROW(MakeRobotMjcf(model, thin));
+  RobotModel thin = model;
+  thin.shank_radius = 0.01;
+  EXPECT_NO_THROW(MakeRobotMjcf(thin));
 }
 
 TEST(RobotMjcf, NumbersComeFromTheModel) {

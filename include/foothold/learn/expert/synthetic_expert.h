@@ -106,18 +106,21 @@ struct ExpertOptions {
   // --- rule 3: leg-terrain collision --------------------------------------------------------
   /// The leg is placed by IK at the candidate (foot at the cell's elevation, body level at
   /// TrainingGroup::body_z_W, the solution nearest the default stance); points every
-  /// leg_sample_step_m along the thigh (hip joint to knee) and the shank (knee to foot) must
-  /// lie at least leg_radius_m + leg_clearance_m above the highest mapped cell within
-  /// leg_radius_m horizontally. Score: the largest shortfall [m] (0 when clear); an unreachable
+  /// leg_sample_step_m along every capsule of the thigh and the shank of the robot's leg model
+  /// (LegCapsulesInWorld, bodies 2 and 3: for the paper's robot the thigh from the hip joint to
+  /// the knee, radius thigh_radius, and the shank from the knee to the foot sphere's centre,
+  /// radius shank_radius) must lie at least the capsule's radius + leg_clearance_m above the
+  /// highest mapped cell within the largest of those radii horizontally. Score: the largest
+  /// shortfall [m] (0 when clear); an unreachable
   /// candidate scores kUnreachableCollisionM, worse than any reachable one.
   /// Only mapped cells higher than the candidate's elevation by more than
   /// leg_obstacle_above_foot_m are obstacles for the leg: the ground the foot stands on never
   /// "collides" with the shank's lowest part, while a riser or a block next to the foot does.
-  double leg_radius_m{0.03};
   double leg_clearance_m{0.02};  ///< Extra vertical margin [m].
   double leg_obstacle_above_foot_m{0.02};
-  /// The lowest part of the shank, this long, is not checked: it ends in the foot, which is
-  /// meant to touch the ground, and obstacles right next to the foot are rules 4 and 5 [m].
+  /// Shank points closer than this to the foot point are not checked: the shank ends in the
+  /// foot, which is meant to touch the ground, and obstacles right next to the foot are rules
+  /// 4 and 5 [m].
   double shank_unchecked_m{0.10};
   /// The leg is judged over the stance the candidate begins, not at one instant: at
   /// stance_samples body poses (level, at TrainingGroup::body_z_W) evenly spaced along D over
@@ -213,7 +216,7 @@ struct ExpertJudgement {
 
 /// The expert for one map and robot. Holds references to `model` and `map` (both must outlive
 /// it) and a workspace built once: the leg-collision height grid (the highest mapped cell within
-/// leg_radius_m of each cell) and the cell offsets of the foot's neighbourhood.
+/// the leg model's largest thigh or shank radius of each cell) and the cell offsets of the foot's neighbourhood.
 class SyntheticExpert {
  public:
   /// Throws InputError for bad options or a model whose foot radius is not positive.

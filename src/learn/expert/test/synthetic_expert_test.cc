@@ -224,7 +224,7 @@ TEST(SyntheticExpert, ShankHittingABlockRanksBelowAClearCandidate) {
   // LF's knee points backwards: the shank rises from the foot towards the body. A 12 cm block
   // 7 to 22 cm behind the candidate at x = 1.985 is in its way, not in the way of a candidate
   // 12 cm further ahead (its shank passes 19 cm up at the block's dilated edge, above the 12 cm
-  // + 3 cm leg radius + 2 cm clearance); the ground under both feet is flat.
+  // + 2.5 cm shank radius + 2 cm clearance); the ground under both feet is flat.
   const RobotModel model;
   const Scene s = MakeScene([](double x, double y) {
     return (x >= 1.76 && x < 1.915 && y >= 1.20 && y < 1.40) ? 0.12 : 0.0;
@@ -234,7 +234,7 @@ TEST(SyntheticExpert, ShankHittingABlockRanksBelowAClearCandidate) {
   const SyntheticExpert expert(model, s.map, one_pose);
   const TrainingGroup g = GroupOf(s, Leg::kLF, {198, 130}, {210, 135});
   const ExpertJudgement j = expert.Judge(g);
-  EXPECT_GT(j.candidates[0].collision_m, 0.05);
+  EXPECT_GT(j.candidates[0].collision_m, 0.04);
   EXPECT_EQ(j.candidates[1].collision_m, 0.0);
   EXPECT_TRUE(j.candidates[0].reachable);
   EXPECT_NEAR(j.candidates[0].slope_deg, 0.0, 1e-9);
@@ -245,8 +245,9 @@ TEST(SyntheticExpert, ShankHittingABlockRanksBelowAClearCandidate) {
 
 TEST(SyntheticExpert, BackShankSweepingIntoARiserDuringTheStanceIsACollision) {
   // A 10 cm riser at x = 1.10 across LB's rectangle (default foothold (1.02, 1.30)). LB's knee
-  // points forward: at the group's pose the shank of a foot 7.5 cm before the riser (cell 102,
-  // centre 1.025) passes above it, but as the trunk moves on over the stance the shank sweeps
+  // points forward: at the group's pose the shank (the leg model's capsule, 2.5 cm radius, to the
+  // foot sphere's centre) of a foot 6.5 cm before the riser (cell 103, centre 1.035) passes above
+  // it, but as the trunk moves on over the stance the shank sweeps
   // forward into the riser's top edge (the walk's most frequent failure, docs/EXPERIMENT.md). A
   // foot 10.5 cm before the riser (cell 99) stays clear over the whole stance.
   const RobotModel model;
@@ -255,7 +256,7 @@ TEST(SyntheticExpert, BackShankSweepingIntoARiserDuringTheStanceIsACollision) {
   one_pose.stance_samples = 1;
   const SyntheticExpert at_pose(model, s.map, one_pose);
   const SyntheticExpert over_stance(model, s.map);
-  TrainingGroup g = GroupOf(s, Leg::kLB, {102, 130}, {99, 130});
+  TrainingGroup g = GroupOf(s, Leg::kLB, {103, 130}, {99, 130});
   // The trunk stands mostly over the riser's top: 0.71 m, the mean height under its footprint
   // (90 % of it on the riser) plus 0.62 m, the scene this test is about. (The default, the ground
   // under the four default footholds, would put it 4 cm lower.)
@@ -265,7 +266,7 @@ TEST(SyntheticExpert, BackShankSweepingIntoARiserDuringTheStanceIsACollision) {
   const CandidateAssessment far = over_stance.Assess(g, 1);
   ASSERT_TRUE(near.reachable);
   EXPECT_EQ(near_once.collision_m, 0.0);
-  EXPECT_GT(near.collision_m, 0.02);
+  EXPECT_GT(near.collision_m, ExpertOptions{}.collision_tolerance_m);  // rule 3 tells them apart
   EXPECT_EQ(near.leg_poses_unreachable, 0);
   EXPECT_EQ(far.collision_m, 0.0);
   const ExpertJudgement j = over_stance.Judge(g);
