@@ -1,12 +1,14 @@
 // foothold fk / ik / footholds: leg kinematics (Eq. 1, Tables 1-3) and default footholds
 // (Eq. 4-5, Table 6). Angles in degrees, lengths in metres; see docs/ROBOT.md for the frames.
 #include <cmath>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
 
 #include "command.h"
 #include "foothold/core/error.h"
+#include "foothold/core/file_util.h"
 #include "foothold/core/format.h"
 #include "foothold/core/geometry.h"
 #include "foothold/core/leg.h"
@@ -14,6 +16,7 @@
 #include "foothold/map/elevation_map.h"
 #include "foothold/robot/default_footholds.h"
 #include "foothold/robot/kinematics.h"
+#include "foothold/robot/paper_urdf.h"
 #include "foothold/robot/robot_model.h"
 #include "foothold/robot/urdf_robot.h"
 
@@ -229,12 +232,50 @@ std::function<int()> SetupFootholds(CLI::App& app) {
   };
 }
 
+// ----------------------------------------------------------------------------------------- urdf
+struct UrdfOptions {
+  std::string output, robot;
+};
+
+std::function<int()> SetupUrdf(CLI::App& app) {
+  auto o = std::make_shared<UrdfOptions>();
+  app.add_option("-o,--output", o->output,
+                 "URDF to write (.urdf); its stance file NAME.stance.yaml is written beside it")
+      ->required();
+  app.add_option("--robot", o->robot,
+                 "a robot of the paper's kinematics: paper or a model file (.json, .yaml); "
+                 "default paper");
+  return [o]() {
+    if (LowerExtension(o->output) != ".urdf") {
+      throw UsageError("-o: expected a file name ending in .urdf, got '" + o->output + "'");
+    }
+    const RobotModel model = RobotFromOption(o->robot);
+    if (model.is_urdf()) {
+      throw UsageError("--robot: '" + o->robot + "' is a URDF robot already");
+    }
+    const std::string stance = StanceFileFor(o->output);
+    if (!o->robot.empty()) {
+      RequireDistinctPaths(o->output, "-o", o->robot, "--robot");
+      RequireDistinctPaths(stance, "-o", o->robot, "--robot");
+    }
+    const std::string urdf_text = PaperUrdf(model);
+    const std::string stance_text =
+        PaperStance(model, std::filesystem::path(o->output).filename().string());
+    WriteFileAtomically(o->output, [&](std::ostream& os) { os << urdf_text; }, false);
+    WriteFileAtomically(stance, [&](std::ostream& os) { os << stance_text; }, false);
+    std::cout << "wrote " << o->output << " and " << stance << "\n";
+    return 0;
+  };
+}
+
 }  // namespace
 
 FOOTHOLD_COMMAND("fk", "leg forward kinematics: joints [deg] -> foot in the hip and body frames", 10,
                  SetupFk);
 FOOTHOLD_COMMAND("ik", "leg inverse kinematics: foot in the hip or body frame -> joints [deg]", 11,
                  SetupIk);
+FOOTHOLD_COMMAND("urdf", "the paper's robot (or a model file of its kinematics) as URDF + stance", 13,
+                 SetupUrdf);
 FOOTHOLD_COMMAND("footholds", "default footholds of Eq. 4 in metres and grid cells", 12,
                  SetupFootholds);
 

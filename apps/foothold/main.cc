@@ -42,7 +42,7 @@ RobotModel RobotFromOption(const std::string& robot_file) {
   if (robot_file.empty()) return RobotModel::Paper();
   RobotModel model = LoadRobotModel(robot_file);
   for (const std::string& w : model.ValidationWarnings()) {
-    std::cerr << "foothold: warning: robot model file '" << robot_file << "': " << w << "\n";
+    std::cerr << "foothold: warning: robot '" << robot_file << "': " << w << "\n";
   }
   return model;
 }

@@ -6,7 +6,7 @@ pkg_check_modules(OROCOS_KDL REQUIRED IMPORTED_TARGET orocos-kdl)
 pkg_check_modules(TINYXML REQUIRED IMPORTED_TARGET tinyxml)
 foothold_add_library(robot
   SOURCES robot_model.cc kinematics.cc default_footholds.cc serial_leg.cc urdf_robot.cc
-          leg_shapes.cc
+          leg_shapes.cc paper_urdf.cc
   DEPS foothold::core Eigen3::Eigen nlohmann_json::nlohmann_json yaml-cpp
   PRIVATE_DEPS PkgConfig::URDFDOM PkgConfig::OROCOS_KDL PkgConfig::TINYXML)
 # The shipped robots (`--robot go1`): the build's data/robots, or the installed copy.

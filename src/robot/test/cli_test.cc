@@ -4,11 +4,13 @@
 #include <unistd.h>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <string>
 
 #include "foothold_testing/cli_run.h"
+#include "foothold_testing/scratch_dir.h"
 
 namespace {
 
@@ -113,6 +115,117 @@ TEST(RobotCliTest, BadInputNamesTheOption) {
   const CliRun robot = RunCli("fk --leg RB --joints 0,90,180 --robot /nonexistent/robot.yaml");
   EXPECT_EQ(robot.status, 1);  // a missing input file
   EXPECT_NE(robot.err.find("/nonexistent/robot.yaml"), std::string::npos) << robot.err;
+}
+
+
+// ---------------------------------------------------------------------------------------------
+// URDF robots: the command-line contract of fk and ik (docs/ROBOT.md, "fk and ik").
+
+double Component(const nlohmann::json& v, int k) {
+  return v.at(k).get<double>();
+}
+
+TEST(RobotCliUrdf, FkPrintsTheFootLinkOriginInTheRootFrame) {
+  // Go1's FL leg at hip 0, thigh 51.5662, calf -103.1324 deg: the foot straight under the thigh
+  // joint (0.1881, 0.04675 + 0.08, 0) at 2 x 0.213 cos(51.5662 deg).
+  const CliRun r = RunCli("fk --robot go1 --leg LF --joints 0,51.5662,-103.1324 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["within_limits"].get<bool>());
+  EXPECT_NEAR(Component(j["foot_body"], 0), 0.1881, 1e-12);
+  EXPECT_NEAR(Component(j["foot_body"], 1), 0.12675, 1e-12);
+  EXPECT_NEAR(Component(j["foot_body"], 2), -2 * 0.213 * std::cos(51.5662 * M_PI / 180), 1e-12);
+  EXPECT_EQ(j["joint_names"][2].get<std::string>(), "FL_calf_joint");
+  // Outside the calf's range [-161.46, -50.88] deg.
+  const CliRun out = RunCli("fk --robot go1 --leg RB --joints 0,40,-20 --json");
+  ASSERT_EQ(out.status, 0) << out.err;
+  const auto o = nlohmann::json::parse(out.out);
+  EXPECT_FALSE(o["within_limits"].get<bool>());
+  EXPECT_NE(o["limit_violations"].get<std::string>().find("RR_calf_joint"), std::string::npos);
+}
+
+TEST(RobotCliUrdf, IkRoundTripsInTheBodyFrameAndNamesTheFailingLimit) {
+  for (const char* leg : {"LF", "RF", "LB", "RB"}) {
+    const CliRun fk = RunCli(std::string("fk --robot anymal_c --leg ") + leg +
+                             " --joints 5,-30,50 --json");
+    ASSERT_EQ(fk.status, 0) << fk.err;
+    const auto f = nlohmann::json::parse(fk.out)["foot_body"];
+    char foot[128];
+    std::snprintf(foot, sizeof foot, "%.17g,%.17g,%.17g", Component(f, 0), Component(f, 1),
+                  Component(f, 2));
+    const CliRun ik = RunCli(std::string("ik --robot anymal_c --leg ") + leg + " --foot " + foot +
+                             " --frame body --json");
+    ASSERT_EQ(ik.status, 0) << ik.err;
+    const auto j = nlohmann::json::parse(ik.out);
+    ASSERT_TRUE(j["reachable"].get<bool>());
+    // The round trip lands on the same foot (the chosen branch is the stance's, maybe not 5,-30,50).
+    bool found = false;
+    for (const auto& s : j["all_solutions"]) {
+      if (std::abs(Component(s["joints_deg"], 0) - 5) < 1e-6 &&
+          std::abs(Component(s["joints_deg"], 1) + 30) < 1e-6 &&
+          std::abs(Component(s["joints_deg"], 2) - 50) < 1e-6) {
+        found = true;
+      }
+    }
+    EXPECT_TRUE(found) << ik.out;
+  }
+  // Straight down at full stretch: the calf would be at 0 deg, outside its range.
+  const CliRun straight =
+      RunCli("ik --robot go1 --leg RF --foot 0.1881,-0.12675,-0.4259 --frame body --json");
+  EXPECT_EQ(straight.status, 1);
+  const auto s = nlohmann::json::parse(straight.out);
+  EXPECT_FALSE(s["reachable"].get<bool>());
+  EXPECT_NE(s["reason"].get<std::string>().find("FR_calf_joint"), std::string::npos) << s;
+  const CliRun far = RunCli("ik --robot go1 --leg RF --foot 0.2,-0.1,-0.9");
+  EXPECT_EQ(far.status, 1);
+  EXPECT_NE(far.err.find("out of reach"), std::string::npos) << far.err;
+  // The hip frame is Eq. 1's.
+  const CliRun hip = RunCli("ik --robot go1 --leg RF --foot 0.2,-0.1,-0.3 --frame hip");
+  EXPECT_EQ(hip.status, 2);
+  EXPECT_NE(hip.err.find("--frame hip"), std::string::npos) << hip.err;
+}
+
+TEST(RobotCliUrdf, ThePapersRobotStaysInTheHipFrameByDefault) {
+  const CliRun hip = RunCli("ik --robot paper --leg RB --foot 0.05,0.0,-0.6 --json");
+  const CliRun body = RunCli("ik --leg RB --foot -0.4507,-0.175,-0.6 --frame body --json");
+  ASSERT_EQ(hip.status, 0) << hip.err;
+  ASSERT_EQ(body.status, 0) << body.err;
+  const auto h = nlohmann::json::parse(hip.out), b = nlohmann::json::parse(body.out);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(Component(h["foot_body"], k), Component(b["foot_body"], k), 1e-12);
+    EXPECT_NEAR(Component(h["joints_deg"], k), Component(b["joints_deg"], k), 1e-9);
+  }
+}
+
+TEST(RobotCliUrdf, TheUrdfCommandWritesThePapersRobot) {
+  const std::string out = ::foothold::testing::ScratchPath("written_paper.urdf");
+  const CliRun r = RunCli("urdf -o " + out);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const CliRun fk = RunCli("fk --robot " + out + " --leg LB --joints -10,50,110 --json");
+  const CliRun eq1 = RunCli("fk --leg LB --joints -10,50,110 --json");
+  ASSERT_EQ(fk.status, 0) << fk.err;
+  const auto a = nlohmann::json::parse(fk.out)["foot_body"];
+  const auto b = nlohmann::json::parse(eq1.out)["foot_body"];
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(Component(a, k), Component(b, k), 1e-12);
+  const CliRun bad = RunCli("urdf -o " + ::foothold::testing::ScratchPath("x.xml"));
+  EXPECT_EQ(bad.status, 2);
+  const CliRun twice = RunCli("urdf -o " + out + " --robot go1");
+  EXPECT_EQ(twice.status, 2);
+}
+
+TEST(RobotCliUrdf, ABrokenUrdfIsOneLineAndExitOne) {
+  const std::string urdf = ::foothold::testing::ScratchPath("broken.urdf");
+  FILE* f = std::fopen(urdf.c_str(), "w");
+  std::fputs("<robot name='x'><link name='a'>", f);
+  std::fclose(f);
+  f = std::fopen(::foothold::testing::ScratchPath("broken.stance.yaml").c_str(), "w");
+  std::fputs("urdf: broken.urdf\nnominal_joints_deg: [0, 45, -90]\n", f);
+  std::fclose(f);
+  const CliRun r = RunCli("fk --robot " + urdf + " --leg LF --joints 0,0,0");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("broken.urdf"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("not XML"), std::string::npos) << r.err;
+  EXPECT_EQ(r.out, "");
 }
 
 }  // namespace

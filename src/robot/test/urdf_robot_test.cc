@@ -15,6 +15,7 @@
 #include "foothold/core/geometry.h"
 #include "foothold/robot/default_footholds.h"
 #include "foothold/robot/kinematics.h"
+#include "foothold/robot/paper_urdf.h"
 #include "foothold/robot/robot_model.h"
 #include "foothold/robot/urdf_robot.h"
 #include "foothold_testing/scratch_dir.h"
@@ -251,6 +252,48 @@ TEST(UrdfRobot, TheStanceGivesBodyHeightDefaultFootholdsAndTheKneeBranch) {
   }
   EXPECT_NEAR(model.a, 0.3762 / 2, 1e-12);
   EXPECT_NEAR(model.b, 0.0935 / 2, 1e-12);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The paper's robot as a URDF.
+
+TEST(PaperUrdf, TheShippedFilesAreTheGeneratedOnes) {
+  EXPECT_EQ(Slurp(RobotsDir() + "/paper.urdf"), PaperUrdf(RobotModel::Paper()));
+  EXPECT_EQ(Slurp(RobotsDir() + "/paper.stance.yaml"), PaperStance(RobotModel::Paper(), "paper.urdf"));
+}
+
+TEST(PaperUrdf, GivesEq1AndTable6) {
+  const RobotModel paper = RobotModel::Paper();
+  const RobotModel urdf = LoadRobotModel(RobotsDir() + "/paper.urdf");
+  ASSERT_TRUE(urdf.is_urdf());
+  // Eq. 1 (as FootInBody of the paper's kinematics) at 1,000 seeded joint sets per leg.
+  std::mt19937 rng(2019);
+  double worst = 0.0;
+  for (int i = 0; i < 1000; ++i) {
+    for (Leg leg : kAllLegs) {
+      const SerialLeg& chain = urdf.urdf->leg(leg).link_chain;
+      const JointAngles q = RandomJoints(chain, rng);
+      worst = std::max(worst, (chain.Foot(q) - FootInBody(paper, leg, q)).norm());
+      // The limits are Table 2's.
+      EXPECT_EQ(chain.WithinLimits(q), WithinLimits(paper, q));
+    }
+  }
+  EXPECT_LT(worst, 1e-12);
+  // Table 6: the default footholds at O_c = (1.50, 1.43), heading 0.
+  const BodyPose2 pose{Eigen::Vector2d(1.50, 1.43), 0.0};
+  const Eigen::Vector2d table6[4] = {{1.98, 1.73}, {2.01, 1.13}, {1.02, 1.73}, {0.99, 1.13}};
+  for (Leg leg : kAllLegs) {
+    EXPECT_LT((DefaultFoothold(urdf, pose, leg) - table6[LegIndex(leg)]).norm(), 1e-12);
+    // The stance is the paper's, on the same knee branch.
+    const IkResult a = DefaultStanceIk(urdf, leg), b = DefaultStanceIk(paper, leg);
+    ASSERT_TRUE(a.ok() && b.ok());
+    EXPECT_NEAR(a.joints->gamma_rad, b.joints->gamma_rad, 1e-9);
+    EXPECT_NEAR(a.joints->beta_rad, b.joints->beta_rad, 1e-9);
+  }
+  EXPECT_EQ(urdf.body_height, 0.62);
+  EXPECT_EQ(urdf.foot_radius, 0.03);
+  EXPECT_NEAR(urdf.a, paper.a, 1e-15);
+  EXPECT_NEAR(urdf.b, paper.b, 1e-15);
 }
 
 // ---------------------------------------------------------------------------------------------
