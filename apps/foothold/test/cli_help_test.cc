@@ -177,9 +177,9 @@ TEST(CliHelp, RobotDocListsTheSubcommandsTakingRobot) {
       taking += (taking.empty() ? "`" : "`, `") + sub;
     }
   }
-  // The ten, less those this build leaves out (label, walk with their parts off).
-  for (const char* sub : {"fk", "ik", "footholds", "probe", "export", "expert", "select", "study",
-                          "label", "walk"}) {
+  // The eleven, less those this build leaves out (label, walk with their parts off).
+  for (const char* sub : {"fk", "ik", "footholds", "urdf", "probe", "export", "expert", "select",
+                          "study", "label", "walk"}) {
     if (std::find(built.begin(), built.end(), sub) == built.end()) continue;
     expected += (expected.empty() ? "`" : "`, `") + std::string(sub);
   }
@@ -187,12 +187,12 @@ TEST(CliHelp, RobotDocListsTheSubcommandsTakingRobot) {
   std::ifstream in(std::string(FOOTHOLD_SOURCE_DIR) + "/docs/ROBOT.md");
   std::stringstream doc;
   doc << in.rdbuf();
-  // The doc's list (in its own order) names the same ten.
+  // The doc's list (in its own order) names the same eleven.
   std::string text = doc.str();
   for (auto& c : text) c = c == '\n' ? ' ' : c;
-  EXPECT_NE(text.find("`--robot FILE` is taken by the commands that use the robot's geometry: "
-                      "`fk`, `ik`, `footholds`, `probe`, `select`, `export`, `expert`, `label`, "
-                      "`study` and `walk`"),
+  EXPECT_NE(text.find("is taken by the commands that use the robot's geometry: `fk`, `ik`, `urdf`, "
+                      "`footholds`, `probe`, `select`, `export`, `expert`, `label`, `study` and "
+                      "`walk`"),
             std::string::npos);
 }
 
