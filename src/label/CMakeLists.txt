@@ -57,6 +57,14 @@ if(FOOTHOLD_BUILD_TESTS)
               --chromium "${FOOTHOLD_CHROMIUM}"
               --work "${CMAKE_CURRENT_BINARY_DIR}/page_test")
     set_tests_properties(label_page_browser PROPERTIES TIMEOUT 180)
+    # The same page with Go1 from its URDF: the legs are the URDF's collision shapes.
+    add_test(NAME label_page_browser_go1
+      COMMAND "${FOOTHOLD_NODE}" "${FOOTHOLD_WEB_DIR}/test/label_page_test.mjs"
+              --cli "$<TARGET_FILE:foothold>"
+              --make-map "$<TARGET_FILE:label_make_test_map>"
+              --chromium "${FOOTHOLD_CHROMIUM}"
+              --work "${CMAKE_CURRENT_BINARY_DIR}/page_test_go1" --robot go1)
+    set_tests_properties(label_page_browser_go1 PROPERTIES TIMEOUT 180)
     message(STATUS "label: browser test label_page_browser registered (${FOOTHOLD_CHROMIUM})")
   else()
     set(missing "")

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "foothold/core/error.h"
+#include "foothold/robot/leg_shapes.h"
 #include "foothold/select/foothold_selector.h"
 
 namespace foothold {
@@ -37,9 +38,15 @@ void AddLeg(const RobotModel& model, Leg leg, const BodyPose2& pose, double body
   if (ik.ok()) {
     out["joints_deg"] = JointsDeg(*ik.joints);
     out["segments"] = LegSegmentsToJson(LegSegmentsInWorld(model, leg, pose, body_z_W, *ik.joints));
+    out["capsules"] = LegCapsulesToJson(LegCapsulesInWorld(model, leg, pose, body_z_W, *ik.joints));
+    out["foot_sphere"] = {{"center", Point(BodyToWorld(pose, body_z_W,
+                                                       FootSphereCentreInBody(model, leg, *ik.joints)))},
+                          {"radius", model.foot_radius}};
   } else {
     out["joints_deg"] = nullptr;
     out["segments"] = nullptr;
+    out["capsules"] = nullptr;
+    out["foot_sphere"] = nullptr;
   }
 }
 
@@ -81,6 +88,14 @@ MapPatch GroupPatch(const RobotModel& model, const ElevationMap& map, const Trai
     if (static_cast<long long>(patch.cols) * patch.rows <= options.max_patch_cells) break;
   }
   return patch;
+}
+
+nlohmann::ordered_json LegCapsulesToJson(const std::vector<LegCapsule>& capsules) {
+  nlohmann::ordered_json j = nlohmann::ordered_json::array();
+  for (const LegCapsule& c : capsules) {
+    j.push_back({{"a", Point(c.a_B)}, {"b", Point(c.b_B)}, {"radius", c.radius_m}, {"link", c.link}});
+  }
+  return j;
 }
 
 nlohmann::ordered_json LegSegmentsToJson(const LegSegments& segments) {

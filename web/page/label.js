@@ -26,6 +26,7 @@ const state = {
   busy: false,
   origin: new THREE.Vector3(),
   renders: 0,
+  legParts: 0,       // leg capsules drawn so far (the page test reads it)
 };
 // For the page test and the curious: read-only view of the page's state.
 window.footholdLabel = state;
@@ -208,15 +209,31 @@ function textSprite(text, color) {
   return sprite;
 }
 
-// Rod c, thigh d and shank e of one leg (LegSegments of kinematics.h), with joint spheres.
-function legMesh(segments, color, opacity = 1) {
+// One leg: the leg model's capsules at their true radii (docs/ROBOT.md, "The leg model") and the
+// foot sphere, with the joints as small dark spheres; the joint points alone when the server
+// sends no capsules. `leg` is a candidate or stance object of the group.
+function legMesh(leg, color, opacity = 1) {
   const g = new THREE.Group();
-  const hip = localPoint(segments.hip), rodEnd = localPoint(segments.rod_end);
-  const knee = localPoint(segments.knee), foot = localPoint(segments.foot);
-  g.add(rod(hip, rodEnd, 0.014, color, opacity));
-  g.add(rod(rodEnd, knee, 0.012, color, opacity));
-  g.add(rod(knee, foot, 0.009, color, opacity));
-  for (const p of [hip, rodEnd, knee]) g.add(sphere(0.018, 0x30343b, p, opacity));
+  const s = leg.segments;
+  if (leg.capsules && leg.capsules.length > 0) {
+    for (const c of leg.capsules) {
+      const a = localPoint(c.a), b = localPoint(c.b);
+      if (a.distanceTo(b) > 1e-9) g.add(rod(a, b, c.radius, color, opacity));
+      for (const p of [a, b]) g.add(sphere(c.radius, color, p, opacity));
+      state.legParts++;
+    }
+    if (leg.foot_sphere) {
+      g.add(sphere(leg.foot_sphere.radius, 0x30343b, localPoint(leg.foot_sphere.center), opacity));
+    }
+  } else {
+    const hip = localPoint(s.hip), rodEnd = localPoint(s.rod_end);
+    const knee = localPoint(s.knee), foot = localPoint(s.foot);
+    g.add(rod(hip, rodEnd, 0.014, color, opacity));
+    g.add(rod(rodEnd, knee, 0.012, color, opacity));
+    g.add(rod(knee, foot, 0.009, color, opacity));
+    state.legParts += 3;
+  }
+  for (const p of [s.hip, s.rod_end, s.knee]) g.add(sphere(0.012, 0x30343b, localPoint(p), opacity));
   return g;
 }
 
@@ -270,7 +287,7 @@ function drawGroup(g) {
 
   // Stance legs at their default footholds.
   for (const s of g.stance) {
-    if (s.segments) groupObjects.add(legMesh(s.segments, STANCE_COLOR, 0.9));
+    if (s.segments) groupObjects.add(legMesh(s, STANCE_COLOR, 0.9));
     if (s.default_z !== null) groupObjects.add(sphere(0.012, 0x111111, local(s.default[0], s.default[1], s.default_z)));
   }
 
@@ -322,7 +339,7 @@ function drawLegs() {
   for (const c of g.candidates) {
     const shown = all || c.index === state.focus;
     if (!shown || !c.segments) continue;
-    legObjects.add(legMesh(c.segments, COLORS[c.color], c.index === state.focus ? 1 : 0.45));
+    legObjects.add(legMesh(c, COLORS[c.color], c.index === state.focus ? 1 : 0.45));
   }
 }
 

@@ -4,7 +4,9 @@
 // checks the label file and the CLI's JSON summary.
 //
 // node web/test/label_page_test.mjs --cli build/foothold --make-map build/.../label_make_test_map
-//      --chromium /usr/bin/chromium --work DIR [--screenshot FILE]
+//      --chromium /usr/bin/chromium --work DIR [--screenshot FILE] [--robot go1]
+// With --robot the page is checked for that robot's legs only: the group's legs carry the URDF
+// robot's capsules (their links by name) and the page draws them; then the session finishes.
 import { spawn, spawnSync } from 'node:child_process';
 import fs from 'node:fs';
 import path from 'node:path';
@@ -67,8 +69,9 @@ async function main() {
   const made = spawnSync(args['make-map'], [mapPath], { encoding: 'utf8' });
   check(made.status === 0, `test map written (${made.stderr.trim() || mapPath})`);
 
+  const robot = args.robot ? ['--robot', args.robot] : [];
   const cli = spawn(args.cli, ['label', mapPath, '-o', labelsPath, '--port', '0', '--seed', '3',
-                               '--name', 'browser', '--json'], { stdio: ['ignore', 'pipe', 'pipe'] });
+                               '--name', 'browser', '--json', ...robot], { stdio: ['ignore', 'pipe', 'pipe'] });
   let stdout = '';
   cli.stdout.setEncoding('utf8');
   cli.stderr.setEncoding('utf8');
@@ -115,6 +118,10 @@ async function main() {
 
     const first = await page.evaluate(() => window.footholdLabel.group);
     check(first && first.candidates.length === 4, `group ${first.group_id} (${first.leg}) on the page`);
+    if (args.robot) {
+      await robotLegsDrawn(page, first, args, cli);
+      return;
+    }
     const counter = () => page.textContent('#counter');
     check((await counter()).trim() === 'saved 0', 'counter shows saved 0');
 
@@ -196,6 +203,31 @@ async function main() {
     if (cli.exitCode === null) cli.kill('SIGKILL');
   }
   console.log(`label page test: ${checks} passed, 0 failed`);
+}
+
+// The URDF robot's legs: every reachable leg of the group carries capsules of its own links
+// (Go1: FL_thigh, FR_calf, ...), with the URDF's radii, and the page drew them.
+async function robotLegsDrawn(page, group, args, cli) {
+  const legs = [...group.candidates, ...group.stance].filter((l) => l.reachable);
+  check(legs.length > 0, `${legs.length} reachable legs in the group`);
+  const prefix = { LF: 'FL_', RF: 'FR_', LB: 'RL_', RB: 'RR_' };
+  for (const l of legs) {
+    const name = l.leg || group.leg;
+    check(l.capsules && l.capsules.length > 0 && l.capsules.every((c) => c.link.startsWith(prefix[name])),
+          `${name} leg drawn from ${l.capsules.length} capsules of ${args.robot} (${[...new Set(l.capsules.map((c) => c.link))].join(', ')})`);
+    // Go1's calf box 0.213 x 0.016 x 0.016 m: a capsule of radius sqrt(2) x 0.008 m.
+    const calf = l.capsules.find((c) => /_calf$/.test(c.link));
+    check(calf && Math.abs(calf.radius - Math.hypot(0.008, 0.008)) < 1e-12, `calf capsule radius ${calf && calf.radius}`);
+    check(l.foot_sphere && Math.abs(l.foot_sphere.radius - 0.02) < 1e-12, 'foot sphere of 2 cm');
+  }
+  await page.waitForFunction(() => window.footholdLabel.legParts > 0 && window.footholdLabel.renders > 20);
+  const parts = await page.evaluate(() => window.footholdLabel.legParts);
+  check(parts >= legs.length, `page drew ${parts} leg capsules`);
+  if (args.screenshot) await page.screenshot({ path: args.screenshot });
+  await page.click('#finish');
+  const code = await waitForExit(cli, 30);
+  check(code === 0, `foothold label exited with 0 after finish (got ${code})`);
+  console.log(`label page test (${args.robot}): ${checks} passed, 0 failed`);
 }
 
 main().catch((e) => {

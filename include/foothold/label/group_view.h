@@ -14,6 +14,7 @@
 #include "foothold/learn/expert/training_groups.h"
 #include "foothold/map/elevation_map.h"
 #include "foothold/robot/kinematics.h"
+#include "foothold/robot/leg_shapes.h"
 #include "foothold/robot/robot_model.h"
 
 namespace foothold {
@@ -51,6 +52,9 @@ MapPatch GroupPatch(const RobotModel& model, const ElevationMap& map, const Trai
 
 /// The leg's joint points as JSON: {"hip":[x,y,z],"rod_end":[...],"knee":[...],"foot":[...]}.
 nlohmann::ordered_json LegSegmentsToJson(const LegSegments& segments);
+
+/// The leg model's capsules as JSON: [{a: [x, y, z], b: [x, y, z], radius, link}, ...] [m].
+nlohmann::ordered_json LegCapsulesToJson(const std::vector<LegCapsule>& capsules);
 
 /// The JSON object the page draws for `group` (keys and units: docs/LABEL.md, GET /api/group).
 /// `group_id` is its index in the session's sequence. Every candidate must have a mapped cell
