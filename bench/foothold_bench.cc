@@ -21,7 +21,9 @@
 #include "foothold/features/symmetric_eigen3.h"
 #include "foothold/cost/cost_weights.h"
 #include "foothold/map/elevation_map.h"
+#include "foothold/robot/kinematics.h"
 #include "foothold/robot/robot_model.h"
+#include "foothold/robot/urdf_robot.h"
 #include "foothold/select/foothold_selector.h"
 #include "foothold/terrain/terrain.h"
 
@@ -174,11 +176,18 @@ BENCHMARK(BM_FeatureMapOpen3D)
 
 // Foothold selection for the four legs (Section 6.1) with the features computed on demand for
 // the cells of the four rectangles only: what a robot recomputes every step. Arg: 0 = rect
-// mode, 1 = line mode. The body walks a fixed sequence of poses over the map so the cells
-// differ from one iteration to the next.
+// mode, 1 = line mode; second arg: 0 = the paper's robot (Eq. 1), 1 = Go1 read from its URDF,
+// 2 = the paper's robot read from data/robots/paper.urdf. The body walks a fixed sequence of
+// poses over the map so the cells differ from one iteration to the next.
+RobotModel BenchRobot(std::int64_t which) {
+  if (which == 1) return LoadRobotModel("go1");
+  if (which == 2) return LoadRobotModel(ShippedRobotsDir() + "/paper.urdf");
+  return RobotModel::Paper();
+}
+
 void BM_SelectFourFeet(benchmark::State& state) {
   const Scene& scene = TheScene();
-  const RobotModel model = RobotModel::Paper();
+  const RobotModel model = BenchRobot(state.range(1));
   const CostWeights weights = PaperWeights();
   SelectionOptions options;
   options.mode = state.range(0) == 0 ? SelectionMode::kRect : SelectionMode::kLine;
@@ -194,10 +203,43 @@ void BM_SelectFourFeet(benchmark::State& state) {
   state.counters["candidates_LF"] = candidates;
 }
 BENCHMARK(BM_SelectFourFeet)
-    ->Arg(0)
-    ->Arg(1)
+    ->ArgsProduct({{0, 1}, {0, 1, 2}})
     ->Unit(benchmark::kMicrosecond)
     ->UseRealTime()
+    ->ComputeStatistics("min", Min);
+
+// Inverse kinematics of one leg for a sequence of reachable feet near the default stance. Arg:
+// 0 = Eq. 1's closed form (the paper's robot, LegIkBody), 1 = Go1's closed form
+// (SerialLeg::SolveIk), 2 = Go1 with the numeric solver (SerialLeg::SolveIkNumeric).
+void BM_LegIk(benchmark::State& state) {
+  const RobotModel model = state.range(0) == 0 ? RobotModel::Paper() : LoadRobotModel("go1");
+  const Eigen::Vector3d stance = DefaultFootInBody(model, Leg::kLF);
+  std::vector<Eigen::Vector3d> feet;
+  for (int k = 0; k < 64; ++k) {
+    feet.push_back(stance + Eigen::Vector3d(0.002 * (k % 8 - 4), 0.002 * (k / 8 - 4), 0.001 * (k % 5)));
+  }
+  std::size_t k = 0;
+  int solved = 0;
+  for (auto _ : state) {
+    const Eigen::Vector3d& p = feet[k++ % feet.size()];
+    IkResult ik;
+    if (state.range(0) == 0) {
+      ik = LegIkBody(model, Leg::kLF, p);
+    } else if (state.range(0) == 1) {
+      ik = model.urdf->leg(Leg::kLF).chain.SolveIk(p);
+    } else {
+      ik = model.urdf->leg(Leg::kLF).chain.SolveIkNumeric(p);
+    }
+    solved += ik.ok() || !ik.all_solutions.empty();
+    benchmark::DoNotOptimize(ik.all_solutions.data());
+  }
+  state.counters["solved"] = static_cast<double>(solved) / static_cast<double>(k);
+}
+BENCHMARK(BM_LegIk)
+    ->Arg(0)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kNanosecond)
     ->ComputeStatistics("min", Min);
 
 }  // namespace

@@ -14,6 +14,7 @@ set(seeds_png "${shared}/elevation_mapping_cupy/real_stairs_125cm.png"
 file(GLOB seeds_weights_json "${PROJECT_SOURCE_DIR}/data/weights/*.json")
 file(GLOB seeds_robot_file "${PROJECT_SOURCE_DIR}/data/robots/*.json"
                            "${PROJECT_SOURCE_DIR}/data/robots/*.yaml")
+file(GLOB seeds_urdf "${PROJECT_SOURCE_DIR}/data/robots/*.urdf")
 
 # foothold_add_fuzzer(<name> DEPS ...): fuzz_<name> and its smoke test; skipped (with a
 # message) while <name>_fuzz.cc does not exist.
@@ -59,5 +60,6 @@ foothold_add_fuzzer(map_file DEPS foothold::map)
 foothold_add_fuzzer(label_jsonl DEPS foothold::learn)
 foothold_add_fuzzer(weights_json DEPS foothold::cost)
 foothold_add_fuzzer(robot_file DEPS foothold::robot)
+foothold_add_fuzzer(urdf DEPS foothold::robot)
 foothold_add_fuzzer(label_request DEPS foothold::label foothold::terrain foothold::map)
 foothold_add_fuzzer(png DEPS foothold::report)

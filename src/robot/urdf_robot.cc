@@ -151,7 +151,38 @@ class CapturedLog : public console_bridge::OutputHandler {
   std::string last_error;
 };
 
+// Deepest element nesting of XML text (a scan of the tags; comments and declarations skipped):
+// the XML parser recurses once per level, so the depth is checked before it runs.
+int XmlDepth(const std::string& text) {
+  int depth = 0, deepest = 0;
+  for (std::size_t k = 0; k + 1 < text.size(); ++k) {
+    if (text[k] != '<') continue;
+    const char next = text[k + 1];
+    if (next == '/') {
+      --depth;
+    } else if (next != '!' && next != '?') {
+      const std::size_t close = text.find('>', k);
+      if (close == std::string::npos) break;
+      if (text[close - 1] != '/') deepest = std::max(deepest, ++depth);
+      k = close;
+    }
+  }
+  return deepest;
+}
+
 urdf::ModelInterfaceSharedPtr ParseUrdfText(const std::string& text, const std::string& what) {
+  if (XmlDepth(text) > kMaxUrdfDepth) {
+    throw InputError(what + ": not a URDF (elements nested deeper than " +
+                     std::to_string(kMaxUrdfDepth) + " levels)");
+  }
+  std::size_t links = 0;
+  for (std::size_t at = text.find("<link"); at != std::string::npos; at = text.find("<link", at + 5)) {
+    ++links;
+  }
+  if (links > kMaxUrdfLinks) {
+    throw InputError(what + ": " + std::to_string(links) + " link elements, more than " +
+                     std::to_string(kMaxUrdfLinks));
+  }
   TiXmlDocument doc;
   doc.Parse(text.c_str());
   if (doc.Error()) {
@@ -164,6 +195,7 @@ urdf::ModelInterfaceSharedPtr ParseUrdfText(const std::string& text, const std::
   console_bridge::useOutputHandler(&log);
   urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(text);
   console_bridge::restorePreviousOutputHandler();
+
   if (!model) {
     throw InputError(what + ": not a valid URDF (" +
                      (log.last_error.empty() ? std::string("rejected by the URDF parser")
@@ -436,34 +468,10 @@ void ApplyStance(const Stance& s, const std::string& what, UrdfRobot& robot) {
   }
 }
 
-std::string RequireSize(const std::string& path, const std::string& what) {
-  return ReadWholeFile(path, what, kMaxUrdfFileBytes);
-}
-
-}  // namespace
-
-std::string StanceFileFor(const std::string& urdf_path) {
-  fs::path p(urdf_path);
-  p.replace_extension(".stance.yaml");
-  return p.string();
-}
-
-UrdfRobot ReadUrdfRobot(const std::string& stance_path) {
-  const std::string stance_what = "stance file '" + stance_path + "'";
-  const Stance stance = ParseStance(RequireSize(stance_path, "stance file"), stance_what);
-  UrdfRobot robot;
-  robot.stance_path = stance_path;
-  const fs::path urdf_path = fs::path(stance_path).parent_path() / stance.urdf;
-  robot.urdf_path = urdf_path.string();
-  const std::string what = "URDF '" + robot.urdf_path + "'";
-  const urdf::ModelInterfaceSharedPtr model =
-      ParseUrdfText(RequireSize(robot.urdf_path, "URDF"), what);
-  robot.name = model->getName();
-  robot.root_link = model->getRoot()->name;
-  std::map<std::string, LinkAtZero> links;
-  WalkTree(model->getRoot(), LinkAtZero{model->getRoot(), Eigen::Isometry3d::Identity(), {}, {}},
-           links);
-
+// The four legs: the feet named by the stance or found, each leg read and put at its corner,
+// and the foot radius.
+void ReadLegs(const Stance& stance, const std::map<std::string, LinkAtZero>& links,
+              const std::string& what, const std::string& stance_what, UrdfRobot& robot) {
   std::vector<std::string> feet;
   for (const auto& [leg, link] : stance.feet) feet.push_back(link);
   if (stance.feet.empty()) feet = FindFeet(links);
@@ -500,6 +508,47 @@ UrdfRobot ReadUrdfRobot(const std::string& stance_path) {
                      " gives no foot_radius");
   }
   robot.foot_radius_m = *radius;
+}
+
+std::string RequireSize(const std::string& path, const std::string& what) {
+  return ReadWholeFile(path, what, kMaxUrdfFileBytes);
+}
+
+}  // namespace
+
+std::string StanceFileFor(const std::string& urdf_path) {
+  fs::path p(urdf_path);
+  p.replace_extension(".stance.yaml");
+  return p.string();
+}
+
+UrdfRobot ReadUrdfRobot(const std::string& stance_path) {
+  const std::string stance_text = RequireSize(stance_path, "stance file");
+  const Stance stance = ParseStance(stance_text, "stance file '" + stance_path + "'");
+  const std::string urdf_path = (fs::path(stance_path).parent_path() / stance.urdf).string();
+  return ParseUrdfRobot(stance_text, RequireSize(urdf_path, "URDF"), stance_path, urdf_path);
+}
+
+UrdfRobot ParseUrdfRobot(const std::string& stance_text, const std::string& urdf_text,
+                         const std::string& stance_path, const std::string& urdf_path) {
+  if (stance_text.size() > kMaxUrdfFileBytes || urdf_text.size() > kMaxUrdfFileBytes) {
+    throw InputError("stance file '" + stance_path + "' or URDF '" + urdf_path +
+                     "': larger than " + std::to_string(kMaxUrdfFileBytes) + " bytes");
+  }
+  const std::string stance_what = "stance file '" + stance_path + "'";
+  const Stance stance = ParseStance(stance_text, stance_what);
+  UrdfRobot robot;
+  robot.stance_path = stance_path;
+  robot.urdf_path = urdf_path;
+  const std::string what = "URDF '" + robot.urdf_path + "'";
+  const urdf::ModelInterfaceSharedPtr model = ParseUrdfText(urdf_text, what);
+  robot.name = model->getName();
+  robot.root_link = model->getRoot()->name;
+  std::map<std::string, LinkAtZero> links;
+  WalkTree(model->getRoot(), LinkAtZero{model->getRoot(), Eigen::Isometry3d::Identity(), {}, {}},
+           links);
+
+  ReadLegs(stance, links, what, stance_what, robot);
   ReadTrunk(links, robot);
   ReadInertias(links, robot);
   ApplyStance(stance, stance_what, robot);

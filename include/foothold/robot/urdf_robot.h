@@ -56,6 +56,11 @@ struct UrdfRobot {
 /// Largest URDF or stance file read [bytes]: the ANYmal C description is 70 KB; 16 MiB bounds
 /// the memory a wrong file can take.
 inline constexpr std::size_t kMaxUrdfFileBytes = 16 * 1024 * 1024;
+/// Deepest XML element nesting a URDF may have: a URDF nests about 5 levels (robot, link,
+/// collision, geometry, box); 100 bounds the XML parser's recursion.
+inline constexpr int kMaxUrdfDepth = 100;
+/// Most links a URDF may have: ANYmal C has 77; 2,000 bounds the tree walk's recursion and work.
+inline constexpr std::size_t kMaxUrdfLinks = 2000;
 
 /// Reads a robot from a stance file (YAML, docs/ROBOT.md "The stance file"), which names its
 /// URDF. Throws InputError naming the file and the element for: a URDF that is not XML or that
@@ -64,6 +69,12 @@ inline constexpr std::size_t kMaxUrdfFileBytes = 16 * 1024 * 1024;
 /// one corner, a stance key that is unknown or names a leg or link the URDF lacks, a foot without
 /// a sphere and no foot_radius.
 UrdfRobot ReadUrdfRobot(const std::string& stance_path);
+
+/// As ReadUrdfRobot, from the stance file's and the URDF's text (the stance's `urdf` key is
+/// read but not followed); the paths name them in messages. Each text at most
+/// kMaxUrdfFileBytes.
+UrdfRobot ParseUrdfRobot(const std::string& stance_text, const std::string& urdf_text,
+                         const std::string& stance_path, const std::string& urdf_path);
 
 /// The stance file of a URDF given alone: `X.urdf` -> `X.stance.yaml` beside it.
 std::string StanceFileFor(const std::string& urdf_path);

@@ -1,0 +1,38 @@
+// libFuzzer target: a URDF robot (ParseUrdfRobot, the reader behind --robot X.urdf and the
+// shipped robots). The input is a stance file and a URDF separated by a line "===": without one,
+// the whole input is the URDF with a fixed stance. A robot read must answer its own kinematics:
+// forward kinematics of its nominal stance is finite and the inverse kinematics of that foot
+// solves. Finds: a crash, an exception other than InputError, or a robot whose stance does not
+// round trip.
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <string>
+
+#include "foothold/core/error.h"
+#include "foothold/robot/urdf_robot.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  using namespace foothold;
+  const std::string input(reinterpret_cast<const char*>(data), size);
+  std::string stance = "urdf: fuzz.urdf\nnominal_joints_deg: [0, 45, -90]\n", urdf = input;
+  const std::size_t split = input.find("\n===\n");
+  if (split != std::string::npos) {
+    stance = input.substr(0, split);
+    urdf = input.substr(split + 5);
+  }
+  UrdfRobot robot;
+  try {
+    robot = ParseUrdfRobot(stance, urdf, "fuzz.stance.yaml", "fuzz.urdf");
+  } catch (const InputError&) {
+    return 0;  // a bad description, told as such
+  }
+  for (Leg leg : kAllLegs) {
+    const SerialLeg& chain = robot.leg(leg).chain;
+    const Eigen::Vector3d foot = chain.Foot(chain.nominal());
+    if (!foot.allFinite()) std::abort();
+    const IkResult ik = chain.SolveIk(foot, chain.nominal());
+    if (ik.all_solutions.empty() && foot.norm() < 1e3) std::abort();
+  }
+  return 0;
+}
