@@ -5,6 +5,7 @@
 #include "foothold/core/error.h"
 #include "foothold/robot/default_footholds.h"
 #include "foothold/robot/kinematics.h"
+#include "foothold/robot/leg_shapes.h"
 #include "foothold/robot/robot_model.h"
 #include "py_convert.h"
 
@@ -64,9 +65,55 @@ void BindRobot(py::module_& m) {
       .def(py::init<>(), "The paper's robot (Tables 1-2).")
       .def_static("paper", &RobotModel::Paper, "The paper's robot (Tables 1-2).")
       .def_static("load", &LoadRobotModel, py::arg("path"),
-                  "Loads a model from a JSON (.json) or YAML (.yaml, .yml) file whose keys are the "
-                  "field names; missing keys keep the paper's values. Raises InputError naming "
-                  "the file and key.")
+                  "Loads a robot: a shipped name ('paper', 'go1', 'anymal_c'), a URDF (.urdf with "
+                  "its .stance.yaml beside it), a stance file (.stance.yaml), or a model file of "
+                  "the paper's kinematics (.json, .yaml, .yml; keys are the field names, missing "
+                  "keys keep the paper's values). Raises InputError naming the file and the key "
+                  "or element.")
+      .def_property_readonly("is_urdf", &RobotModel::is_urdf,
+                             "True for a robot read from a URDF (docs/ROBOT.md, 'URDF robots').")
+      .def(
+          "joint_names",
+          [](const RobotModel& r, const py::object& leg) {
+            const auto n = JointNames(r, LegArg(leg));
+            return py::make_tuple(n[0], n[1], n[2]);
+          },
+          py::arg("leg"), "The names of the leg's three joints, from the trunk.")
+      .def(
+          "leg_joint_limits_deg",
+          [](const RobotModel& r, const py::object& leg) {
+            const auto ranges = JointRanges(r, LegArg(leg));
+            py::array_t<double> a({py::ssize_t{3}, py::ssize_t{2}});
+            auto o = a.mutable_unchecked<2>();
+            for (int k = 0; k < 3; ++k) {
+              o(k, 0) = ranges[k].min_deg;
+              o(k, 1) = ranges[k].max_deg;
+            }
+            return a;
+          },
+          py::arg("leg"), "The leg's joint limits as a (3, 2) array [deg]: rows from the trunk.")
+      .def(
+          "leg_capsules",
+          [](const RobotModel& r, const py::object& leg, const py::object& joints_deg) {
+            py::list out;
+            for (const LegCapsule& c :
+                 LegCapsulesInBody(r, LegArg(leg), SingleJointsArg(joints_deg, "joints_deg"))) {
+              py::dict d;
+              d["a"] = ToArray(c.a_B);
+              d["b"] = ToArray(c.b_B);
+              d["radius"] = c.radius_m;
+              d["link"] = c.link;
+              d["body"] = c.body;
+              out.append(d);
+            }
+            return out;
+          },
+          py::arg("leg"), py::arg("joints_deg"),
+          "The leg model's collision capsules at the joints [deg], in the body frame: a list of "
+          "dicts {a, b (3,) [m], radius [m], link, body (1 hip, 2 thigh, 3 shank)}.")
+      .def_readwrite("rod_radius", &RobotModel::rod_radius, "Capsule radius of the rod c [m].")
+      .def_readwrite("thigh_radius", &RobotModel::thigh_radius, "Capsule radius of the thigh [m].")
+      .def_readwrite("shank_radius", &RobotModel::shank_radius, "Capsule radius of the shank [m].")
       .def(
           "save", [](const RobotModel& r, const std::string& path) { SaveRobotModelJson(r, path); },
           py::arg("path"), "Writes the model as JSON to `path` atomically (no partial file).")

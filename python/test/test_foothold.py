@@ -127,6 +127,32 @@ class RobotTest(unittest.TestCase):
             ik = foothold.inverse_kinematics(leg, p_body, frame="body", reference_deg=q[0])
             np.testing.assert_allclose(ik.joints_deg, q[0], atol=1e-7)
 
+    def test_a_urdf_robot_by_name(self):
+        go1 = foothold.RobotModel.load("go1")
+        self.assertTrue(go1.is_urdf)
+        self.assertFalse(foothold.RobotModel.paper().is_urdf)
+        self.assertEqual(go1.joint_names("LF"), ("FL_hip_joint", "FL_thigh_joint", "FL_calf_joint"))
+        np.testing.assert_allclose(go1.leg_joint_limits_deg("RB")[2],
+                                   np.degrees([-2.818, -0.888]), atol=1e-12)
+        # The stance: the foot under the thigh joint, the foot sphere's lowest point 2 cm lower.
+        q = [0.0, 51.5662, -103.1324]
+        foot = foothold.foot_in_body("LF", q, model=go1)
+        np.testing.assert_allclose(foot, [0.1881, 0.12675, -2 * 0.213 * np.cos(np.radians(51.5662)) - 0.02],
+                                   atol=1e-12)
+        ik = foothold.inverse_kinematics("LF", foot, frame="body", model=go1)
+        self.assertTrue(ik.ok, ik.failure)
+        np.testing.assert_allclose(ik.joints_deg, q, atol=1e-7)
+        self.assertTrue(foothold.within_limits(q, model=go1, leg="LF"))
+        with self.assertRaises(foothold.InputError):
+            foothold.within_limits(q, model=go1)
+        with self.assertRaises(foothold.InputError):
+            foothold.inverse_kinematics("LF", foot, frame="hip", model=go1)
+        links = {c["link"] for c in go1.leg_capsules("LF", q)}
+        self.assertIn("FL_calf", links)
+        paper = foothold.RobotModel.paper()
+        self.assertEqual([c["radius"] for c in paper.leg_capsules("RB", [-11.4, 53.5, 110.4])],
+                         [paper.rod_radius, paper.thigh_radius, paper.shank_radius])
+
     def test_same_joints_give_symmetric_feet(self):
         q = [-5.0, 60.0, 115.0]
         lf, rf, lb, rb = (foothold.foot_in_body(leg, q) for leg in foothold.LEGS)
