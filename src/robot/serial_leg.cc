@@ -56,12 +56,13 @@ double CosineDistance(const JointAngles& p, const JointAngles& q) {
   return -score;
 }
 
-// Solutions t of A cos t + B sin t = C (none, or two that may coincide).
-std::vector<double> SolveCosSin(double A, double B, double C) {
+// Solutions t of A cos t + B sin t = C: none (false), or two that may coincide.
+bool SolveCosSin(double A, double B, double C, std::array<double, 2>& t) {
   const double r = std::hypot(A, B);
-  if (r < 1e-15 || std::abs(C) > r * (1.0 + 1e-12)) return {};
+  if (r < 1e-15 || std::abs(C) > r * (1.0 + 1e-12)) return false;
   const double base = std::atan2(B, A), spread = std::acos(std::clamp(C / r, -1.0, 1.0));
-  return {base + spread, base - spread};
+  t = {base + spread, base - spread};
+  return true;
 }
 
 Eigen::Vector3d Perp(const Eigen::Vector3d& v, const Eigen::Vector3d& w) {
@@ -87,6 +88,22 @@ SerialLeg::SerialLeg(std::array<LegJoint, 3> joints, const Eigen::Vector3d& foot
   const Eigen::Vector3d& a2 = joints_[1].axis_B;
   const Eigen::Vector3d& a3 = joints_[2].axis_B;
   closed_form_ = a2.cross(a3).norm() < kParallelTolerance && a1.cross(a2).norm() > 1e-3;
+  if (closed_form_) {
+    Planar& p = planar_;
+    p.w = a2;
+    p.w_perp = Perp(a2, a1);
+    p.a1_cross_w = a1.cross(a2);
+    p.w_dot_a1 = a2.dot(a1);
+    p.s3 = a3.dot(a2) > 0.0 ? 1.0 : -1.0;
+    p.h_plus = (foot_B_ - joints_[1].point_B).dot(a2) + (joints_[1].point_B - joints_[0].point_B).dot(a2);
+    const Eigen::Vector3d k = Perp(joints_[2].point_B - joints_[1].point_B, a2);
+    const Eigen::Vector3d g = Perp(foot_B_ - joints_[2].point_B, a2);
+    p.A3 = k.dot(g);
+    p.B3 = k.dot(a2.cross(g));
+    p.kg2 = k.squaredNorm() + g.squaredNorm();
+    p.reach = k.norm() + g.norm();
+    p.inner = std::abs(k.norm() - g.norm());
+  }
   for (int k = 0; k < 3; ++k) {
     const JointRange& r = joints_[k].range_deg;
     Angle(nominal_, k) = DegToRad(0.5 * (r.min_deg + r.max_deg));
@@ -159,79 +176,105 @@ JointAngles SerialLeg::Normalised(const JointAngles& q) const {
 IkResult SerialLeg::SolveIk(const Eigen::Vector3d& p_B,
                             const std::optional<JointAngles>& reference) const {
   FOOTHOLD_CHECK(p_B.allFinite(), "IK target is not finite: " << p_B.transpose());
+
   IkResult result = closed_form_ ? SolveIkClosedForm(p_B) : SolveIkNumeric(p_B, reference);
   if (result.all_solutions.empty()) return result;
   ChooseSolution(result, reference);
   return result;
 }
 
+// A point turned about joint `joint`'s line (c, a) by `angle_rad` (Rodrigues' formula).
+Eigen::Vector3d SerialLeg::Turn(int joint, double angle_rad, const Eigen::Vector3d& p) const {
+  const LegJoint& j = joints_[joint];
+  const Eigen::Vector3d v = p - j.point_B;
+  const double c = std::cos(angle_rad), s = std::sin(angle_rad);
+  return j.point_B + c * v + s * j.axis_B.cross(v) + (1.0 - c) * j.axis_B.dot(v) * j.axis_B;
+}
+
 // The closed form (docs/ROBOT.md, "Inverse kinematics of a URDF leg"): joints 2 and 3 turn about
 // parallel axes w, so the foot's offset along w from joint 2 is the constant h whatever q2 and q3
 // are; that fixes q1 (A cos + B sin = C); the distance of the target from joint 2's axis then
 // fixes q3 (the law of cosines in the plane normal to w), and q2 turns the foot onto the target.
-IkResult SerialLeg::SolveIkClosedForm(const Eigen::Vector3d& t) const {
-  IkResult result;
-  const LegJoint &j1 = joints_[0], &j2 = joints_[1], &j3 = joints_[2];
-  const Eigen::Vector3d a1 = j1.axis_B, w = j2.axis_B;
-  const double s3 = j3.axis_B.dot(w) > 0.0 ? 1.0 : -1.0;  // joint 3 turns by s3 q3 about w
-  // 1. q1: (E_1(-q1) t - c2) . w = h, h = (f - c2) . w.
-  const double h = (foot_B_ - j2.point_B).dot(w);
-  const Eigen::Vector3d v = t - j1.point_B;
-  const Eigen::Vector3d w_perp = Perp(w, a1);
-  // R(a1, -q1) v . w = v . R(a1, q1) w = v.w_par + cos(q1) v.w_perp + sin(q1) v.(a1 x w).
-  const double A = v.dot(w_perp), B = v.dot(a1.cross(w));
-  const double C = h + (j2.point_B - j1.point_B).dot(w) - v.dot(a1) * w.dot(a1);
-  const std::vector<double> q1s = SolveCosSin(A, B, C);
-  if (q1s.empty()) {
-    result.failure_kind = std::hypot(A, B) < 1e-12 ? IkFailure::kSingular : IkFailure::kOutOfReach;
-    result.failure =
-        result.failure_kind == IkFailure::kSingular
-            ? FormatPrintf("singular: the foot (%.4f, %.4f, %.4f) m lies on the axis of %s",
-                           t.x(), t.y(), t.z(), j1.name.c_str())
-            : FormatPrintf("out of reach: no turn of %s brings the foot (%.4f, %.4f, %.4f) m into "
-                           "the plane the leg's other joints move it in",
-                           j1.name.c_str(), t.x(), t.y(), t.z());
-    return result;
+void SerialLeg::Solve(const Eigen::Vector3d& t, ClosedForm& out) const {
+  const Planar& p = planar_;
+  const Eigen::Vector3d& c1 = joints_[0].point_B;
+  const Eigen::Vector3d& c2 = joints_[1].point_B;
+  out.count = 0;
+  // 1. q1: R(a1, -q1) v . w = v.w_par + cos(q1) v.w_perp + sin(q1) v.(a1 x w) = h + (c2 - c1).w.
+  const Eigen::Vector3d v = t - c1;
+  const double A = v.dot(p.w_perp), B = v.dot(p.a1_cross_w);
+  const double C = p.h_plus - v.dot(joints_[0].axis_B) * p.w_dot_a1;
+  std::array<double, 2> q1s;
+  if (!SolveCosSin(A, B, C, q1s)) {
+    out.no_abduction = true;
+    out.singular = std::hypot(A, B) < 1e-12;
+    return;
   }
-  // The planar two-link geometry of joints 2 and 3, normal to w.
-  const Eigen::Vector3d k = Perp(j3.point_B - j2.point_B, w);
-  const Eigen::Vector3d g = Perp(foot_B_ - j3.point_B, w);
-  const double reach = k.norm() + g.norm(), inner = std::abs(k.norm() - g.norm());
-  double nearest_rho = 0.0;
-  for (double q1 : q1s) {
-    const Eigen::Vector3d x = TurnAboutLine(j1, -q1) * t;
-    const Eigen::Vector3d xv = Perp(x - j2.point_B, w);
+  for (int branch = 0; branch < 2; ++branch) {
+    const double q1 = q1s[branch];
+    const Eigen::Vector3d x = Turn(0, -q1, t);
+    const Eigen::Vector3d xv = Perp(x - c2, p.w);
     const double rho = xv.norm();
-    if (q1 == q1s.front()) nearest_rho = rho;
+    if (branch == 0) out.nearest_rho = rho;
     // 2. q3: |k + R(w, s3 q3) g| = rho.
-    const double A3 = k.dot(g), B3 = k.dot(w.cross(g));
-    const double C3 = 0.5 * (rho * rho - k.squaredNorm() - g.squaredNorm());
-    for (double u3 : SolveCosSin(A3, B3, C3)) {
-      const double q3 = s3 * u3;
+    std::array<double, 2> u3s;
+    if (!SolveCosSin(p.A3, p.B3, 0.5 * (rho * rho - p.kg2), u3s)) continue;
+    for (const double u3 : u3s) {
+      const double q3 = p.s3 * u3;
       // 3. q2: turn E_3(q3) f about (c2, w) onto x.
-      const Eigen::Vector3d y = TurnAboutLine(j3, q3) * foot_B_;
-      const Eigen::Vector3d yv = Perp(y - j2.point_B, w);
+      const Eigen::Vector3d yv = Perp(Turn(2, q3, foot_B_) - c2, p.w);
       if (rho < 1e-12 || yv.norm() < 1e-12) continue;  // on joint 2's axis: q2 undetermined
-      const double q2 = std::atan2(w.dot(yv.cross(xv)), yv.dot(xv));
+      const double q2 = std::atan2(p.w.dot(yv.cross(xv)), yv.dot(xv));
       const JointAngles q = Normalised(JointAngles{q1, q2, q3});
-      if ((Foot(q) - t).norm() > kSolutionToleranceM) continue;
-      const bool duplicate =
-          std::any_of(result.all_solutions.begin(), result.all_solutions.end(),
-                      [&](const JointAngles& other) { return SameAngles(q, other); });
-      if (!duplicate) result.all_solutions.push_back(q);
+      if ((Turn(0, q.alpha_rad, Turn(1, q.beta_rad, Turn(2, q.gamma_rad, foot_B_))) - t).norm() >
+          kSolutionToleranceM) {
+        continue;
+      }
+      bool duplicate = false;
+      for (int k = 0; k < out.count; ++k) duplicate = duplicate || SameAngles(q, out.solutions[k]);
+      if (!duplicate) out.solutions[out.count++] = q;
     }
   }
-  if (result.all_solutions.empty()) {
-    const bool far = nearest_rho > reach;
-    result.failure_kind = far ? IkFailure::kOutOfReach : IkFailure::kTooClose;
-    result.failure =
-        far ? FormatPrintf("out of reach: the foot is %.4f m from the axis of %s but the "
-                           "stretched leg reaches %.4f m",
-                           nearest_rho, j2.name.c_str(), reach)
-            : FormatPrintf("too close: the foot is %.4f m from the axis of %s, nearer than the "
-                           "folded leg's %.4f m",
-                           nearest_rho, j2.name.c_str(), inner);
+}
+
+bool SerialLeg::Reachable(const Eigen::Vector3d& p_B) const {
+  if (!closed_form_) return SolveIk(p_B).ok();
+  ClosedForm cf;
+  Solve(p_B, cf);
+  for (int k = 0; k < cf.count; ++k) {
+    if (WithinLimits(cf.solutions[k])) return true;
   }
+  return false;
+}
+
+IkResult SerialLeg::SolveIkClosedForm(const Eigen::Vector3d& t) const {
+  IkResult result;
+  ClosedForm cf;
+  Solve(t, cf);
+  result.all_solutions.assign(cf.solutions.begin(), cf.solutions.begin() + cf.count);
+  if (cf.count > 0) return result;
+  const std::string& j1 = joints_[0].name;
+  const std::string& j2 = joints_[1].name;
+  if (cf.no_abduction) {
+    result.failure_kind = cf.singular ? IkFailure::kSingular : IkFailure::kOutOfReach;
+    result.failure =
+        cf.singular
+            ? FormatPrintf("singular: the foot (%.4f, %.4f, %.4f) m lies on the axis of %s",
+                           t.x(), t.y(), t.z(), j1.c_str())
+            : FormatPrintf("out of reach: no turn of %s brings the foot (%.4f, %.4f, %.4f) m into "
+                           "the plane the leg's other joints move it in",
+                           j1.c_str(), t.x(), t.y(), t.z());
+    return result;
+  }
+  const bool far = cf.nearest_rho > planar_.reach;
+  result.failure_kind = far ? IkFailure::kOutOfReach : IkFailure::kTooClose;
+  result.failure =
+      far ? FormatPrintf("out of reach: the foot is %.4f m from the axis of %s but the "
+                         "stretched leg reaches %.4f m",
+                         cf.nearest_rho, j2.c_str(), planar_.reach)
+          : FormatPrintf("too close: the foot is %.4f m from the axis of %s, nearer than the "
+                         "folded leg's %.4f m",
+                         cf.nearest_rho, j2.c_str(), planar_.inner);
   return result;
 }
 

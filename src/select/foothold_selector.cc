@@ -11,6 +11,7 @@
 #include "foothold/features/terrain_features.h"
 #include "foothold/robot/default_footholds.h"
 #include "foothold/robot/kinematics.h"
+#include "foothold/robot/urdf_robot.h"
 
 namespace foothold {
 namespace {
@@ -51,7 +52,7 @@ void RequireInRange(double value, const char* option, double max, const char* un
 class ReachabilityTest {
  public:
   ReachabilityTest(const RobotModel& model, Leg leg, const BodyPose2& pose, double body_z_W)
-      : model_(model), pose_(pose), body_z_W_(body_z_W) {
+      : model_(model), leg_(leg), pose_(pose), body_z_W_(body_z_W) {
     world_to_body_ = pose.Rotation().transpose();  // WorldToBody
     hip_B_ = HipPositionInBody(model, leg);
     mirror_ = HipMirror(leg);  // the paper's hip frames; unused for a URDF robot
@@ -64,7 +65,7 @@ class ReachabilityTest {
       out.sin_hi = std::sin(DegToRad(r.max_deg));
       return true;
     };
-    // A URDF robot's legs go to LegIkWorld, whose closed form is as fast as this test per foot.
+    // A URDF robot's legs: QuickUrdf.
     enabled_ = !model.is_urdf() && sector(model.alpha_deg, alpha_) && sector(model.beta_deg, beta_) &&
                sector(model.gamma_deg, gamma_);
     // Squared bounds on the distance L from the hip joint: beyond the straight leg d + e with
@@ -82,6 +83,10 @@ class ReachabilityTest {
   void Quick(const Eigen::ArrayXd& x, const Eigen::ArrayXd& y, const Eigen::ArrayXd& z,
              signed char* quick) const {
     const Eigen::Index n = x.size();
+    if (model_.is_urdf()) {
+      QuickUrdf(x, y, z, quick);
+      return;
+    }
     if (!enabled_) {
       std::fill_n(quick, n, static_cast<signed char>(-1));
       return;
@@ -122,6 +127,17 @@ class ReachabilityTest {
   }
 
  private:
+  // A URDF robot's leg: the exact verdict of LegIkWorld for every foot, by the leg's
+  // allocation-free closed form (SerialLeg::Reachable, the arithmetic of its SolveIk).
+  void QuickUrdf(const Eigen::ArrayXd& x, const Eigen::ArrayXd& y, const Eigen::ArrayXd& z,
+                 signed char* quick) const {
+    const SerialLeg& chain = model_.urdf->leg(leg_).chain;
+    for (Eigen::Index k = 0; k < x.size(); ++k) {
+      const Eigen::Vector3d p_B = WorldToBody(pose_, body_z_W_, Eigen::Vector3d(x[k], y[k], z[k]));
+      quick[k] = chain.Reachable(p_B + Eigen::Vector3d(0.0, 0.0, model_.foot_radius)) ? 1 : 0;
+    }
+  }
+
   struct Sector {
     double cos_lo{1}, sin_lo{0}, cos_hi{1}, sin_hi{0};
     // Per element: true when the direction (x, y) lies strictly inside [lo, hi] by more than
@@ -138,6 +154,7 @@ class ReachabilityTest {
   static constexpr double kMarginM = 1e-6;    // keeps acos and the branch test well conditioned
 
   const RobotModel& model_;
+  Leg leg_;
   BodyPose2 pose_;
   double body_z_W_;
   Eigen::Matrix3d world_to_body_;

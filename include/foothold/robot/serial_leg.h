@@ -84,6 +84,10 @@ class SerialLeg {
   IkResult SolveIk(const Eigen::Vector3d& p_B,
                    const std::optional<JointAngles>& reference = std::nullopt) const;
 
+  /// SolveIk(p_B).ok() without building the answer: no allocation, the same arithmetic (the
+  /// selection's reachability test of every candidate cell).
+  bool Reachable(const Eigen::Vector3d& p_B) const;
+
   /// The numeric solver alone (orocos-kdl's Levenberg-Marquardt solver from the nominal, mid
   /// range and reference seeds), used when closed_form() is false; exposed to test it against
   /// the closed form.
@@ -91,6 +95,24 @@ class SerialLeg {
                           const std::optional<JointAngles>& reference = std::nullopt) const;
 
  private:
+  // What the closed form found for one target: up to 4 distinct solutions, and for a failure
+  // the quantities its message names.
+  struct ClosedForm {
+    std::array<JointAngles, 4> solutions;
+    int count{0};
+    bool no_abduction{false};  // no q1 brings the target into the plane of joints 2-3
+    bool singular{false};      // the target lies on joint 1's axis
+    double nearest_rho{0.0};   // distance of the target from joint 2's axis (first q1 branch)
+  };
+  // Precomputed constants of the closed form (docs/ROBOT.md, "Inverse kinematics of a URDF leg").
+  struct Planar {
+    Eigen::Vector3d w{0, 0, 0}, w_perp{0, 0, 0}, a1_cross_w{0, 0, 0};
+    double s3{1.0}, h_plus{0.0}, w_dot_a1{0.0};  // h + (c2 - c1).w, w.a1
+    double A3{0.0}, B3{0.0}, kg2{0.0};           // k.g, k.(w x g), |k|^2 + |g|^2
+    double reach{0.0}, inner{0.0};
+  };
+  void Solve(const Eigen::Vector3d& t, ClosedForm& out) const;
+  Eigen::Vector3d Turn(int joint, double angle_rad, const Eigen::Vector3d& p) const;
   IkResult SolveIkClosedForm(const Eigen::Vector3d& p_B) const;
   void ChooseSolution(IkResult& result, const std::optional<JointAngles>& reference) const;
   JointAngles Normalised(const JointAngles& q) const;
@@ -98,6 +120,7 @@ class SerialLeg {
   std::array<LegJoint, 3> joints_;
   Eigen::Vector3d foot_B_;
   bool closed_form_{false};
+  Planar planar_;
   JointAngles nominal_{};
 };
 
