@@ -37,12 +37,6 @@ double& Angle(JointAngles& q, int k) {
   return k == 0 ? q.alpha_rad : (k == 1 ? q.beta_rad : q.gamma_rad);
 }
 
-// Representative of angle (mod 2 pi) nearest the middle of `range`: inside it when any is.
-double WrapToRange(double angle_rad, const JointRange& range) {
-  const double mid = DegToRad(0.5 * (range.min_deg + range.max_deg));
-  return mid + std::remainder(angle_rad - mid, 2.0 * kPi);
-}
-
 bool SameAngles(const JointAngles& p, const JointAngles& q) {
   for (int k = 0; k < 3; ++k) {
     if (std::abs(std::remainder(Angle(p, k) - Angle(q, k), 2.0 * kPi)) > 1e-9) return false;
@@ -56,12 +50,21 @@ double CosineDistance(const JointAngles& p, const JointAngles& q) {
   return -score;
 }
 
-// Solutions t of A cos t + B sin t = C: none (false), or two that may coincide.
-bool SolveCosSin(double A, double B, double C, std::array<double, 2>& t) {
+// Solutions t of A cos t + B sin t = C: none (false), or two that may coincide. `clamped` is set
+// when |C| exceeded |(A, B)| by round-off and was clamped (the solutions are then approximate).
+// Each root comes with its cosine and sine, from the same numbers (no further sincos).
+struct Root {
+  double angle, c, s;
+};
+bool SolveCosSin(double A, double B, double C, std::array<Root, 2>& t, bool& clamped) {
   const double r = std::hypot(A, B);
   if (r < 1e-15 || std::abs(C) > r * (1.0 + 1e-12)) return false;
-  const double base = std::atan2(B, A), spread = std::acos(std::clamp(C / r, -1.0, 1.0));
-  t = {base + spread, base - spread};
+  clamped = clamped || std::abs(C) >= r;
+  const double x = std::clamp(C / r, -1.0, 1.0), y = std::sqrt(std::max(0.0, 1.0 - x * x));
+  const double cb = A / r, sb = B / r;
+  const double base = std::atan2(B, A), spread = std::acos(x);
+  t = {Root{base + spread, cb * x - sb * y, sb * x + cb * y},
+       Root{base - spread, cb * x + sb * y, sb * x - cb * y}};
   return true;
 }
 
@@ -83,6 +86,13 @@ SerialLeg::SerialLeg(std::array<LegJoint, 3> joints, const Eigen::Vector3d& foot
                        FormatPrintf("%g", j.range_deg.min_deg) + ", " +
                        FormatPrintf("%g", j.range_deg.max_deg) + "] deg");
     }
+  }
+  for (int k = 0; k < 3; ++k) {
+    // The limits in radians, widened by kJointLimitToleranceDeg, and the middles.
+    const JointRange& r = joints_[k].range_deg;
+    lo_rad_[k] = DegToRad(r.min_deg - kJointLimitToleranceDeg);
+    hi_rad_[k] = DegToRad(r.max_deg + kJointLimitToleranceDeg);
+    mid_rad_[k] = DegToRad(0.5 * (r.min_deg + r.max_deg));
   }
   const Eigen::Vector3d& a1 = joints_[0].axis_B;
   const Eigen::Vector3d& a2 = joints_[1].axis_B;
@@ -108,6 +118,21 @@ SerialLeg::SerialLeg(std::array<LegJoint, 3> joints, const Eigen::Vector3d& foot
     const JointRange& r = joints_[k].range_deg;
     Angle(nominal_, k) = DegToRad(0.5 * (r.min_deg + r.max_deg));
   }
+}
+
+void SerialLeg::set_nominal(const JointAngles& q) {
+  nominal_ = q;
+  if (!closed_form_) return;
+  // The branches whose first solution for the nominal foot is the nominal configuration.
+  const Eigen::Vector3d foot = Foot(q);
+  for (int b = 0; b < 4; ++b) {
+    planar_.branch1 = b >> 1;
+    planar_.branch3 = b & 1;
+    ClosedForm cf;
+    Solve(foot, cf, /*first_within_limits=*/false);
+    if (cf.count > 0 && SameAngles(cf.solutions[0], Normalised(q))) return;
+  }
+  planar_.branch1 = planar_.branch3 = 0;
 }
 
 Eigen::Isometry3d SerialLeg::BodyPose(const JointAngles& q, int k) const {
@@ -146,10 +171,8 @@ Eigen::Matrix3d SerialLeg::Jacobian(const JointAngles& q) const {
 
 bool SerialLeg::WithinLimits(const JointAngles& q) const {
   for (int k = 0; k < 3; ++k) {
-    if (!joints_[k].continuous &&
-        !joints_[k].range_deg.Contains(RadToDeg(Angle(q, k)), kJointLimitToleranceDeg)) {
-      return false;
-    }
+    const double a = Angle(q, k);
+    if (!joints_[k].continuous && !(a >= lo_rad_[k] && a <= hi_rad_[k])) return false;
   }
   return true;
 }
@@ -169,7 +192,10 @@ std::string SerialLeg::DescribeLimitViolations(const JointAngles& q) const {
 
 JointAngles SerialLeg::Normalised(const JointAngles& q) const {
   JointAngles out = q;
-  for (int k = 0; k < 3; ++k) Angle(out, k) = WrapToRange(Angle(q, k), joints_[k].range_deg);
+  for (int k = 0; k < 3; ++k) {
+    const double a = Angle(q, k);
+    Angle(out, k) = a - 2.0 * kPi * std::nearbyint((a - mid_rad_[k]) * (0.5 / kPi));
+  }
   return out;
 }
 
@@ -185,9 +211,13 @@ IkResult SerialLeg::SolveIk(const Eigen::Vector3d& p_B,
 
 // A point turned about joint `joint`'s line (c, a) by `angle_rad` (Rodrigues' formula).
 Eigen::Vector3d SerialLeg::Turn(int joint, double angle_rad, const Eigen::Vector3d& p) const {
+  return Turn(joint, std::cos(angle_rad), std::sin(angle_rad), p);
+}
+
+// As above, from the angle's cosine and sine.
+Eigen::Vector3d SerialLeg::Turn(int joint, double c, double s, const Eigen::Vector3d& p) const {
   const LegJoint& j = joints_[joint];
   const Eigen::Vector3d v = p - j.point_B;
-  const double c = std::cos(angle_rad), s = std::sin(angle_rad);
   return j.point_B + c * v + s * j.axis_B.cross(v) + (1.0 - c) * j.axis_B.dot(v) * j.axis_B;
 }
 
@@ -195,7 +225,7 @@ Eigen::Vector3d SerialLeg::Turn(int joint, double angle_rad, const Eigen::Vector
 // parallel axes w, so the foot's offset along w from joint 2 is the constant h whatever q2 and q3
 // are; that fixes q1 (A cos + B sin = C); the distance of the target from joint 2's axis then
 // fixes q3 (the law of cosines in the plane normal to w), and q2 turns the foot onto the target.
-void SerialLeg::Solve(const Eigen::Vector3d& t, ClosedForm& out) const {
+void SerialLeg::Solve(const Eigen::Vector3d& t, ClosedForm& out, bool first_within_limits) const {
   const Planar& p = planar_;
   const Eigen::Vector3d& c1 = joints_[0].point_B;
   const Eigen::Vector3d& c2 = joints_[1].point_B;
@@ -204,31 +234,44 @@ void SerialLeg::Solve(const Eigen::Vector3d& t, ClosedForm& out) const {
   const Eigen::Vector3d v = t - c1;
   const double A = v.dot(p.w_perp), B = v.dot(p.a1_cross_w);
   const double C = p.h_plus - v.dot(joints_[0].axis_B) * p.w_dot_a1;
-  std::array<double, 2> q1s;
-  if (!SolveCosSin(A, B, C, q1s)) {
+  std::array<Root, 2> q1s;
+  bool clamped = false;
+  if (!SolveCosSin(A, B, C, q1s, clamped)) {
     out.no_abduction = true;
     out.singular = std::hypot(A, B) < 1e-12;
     return;
   }
-  for (int branch = 0; branch < 2; ++branch) {
-    const double q1 = q1s[branch];
-    const Eigen::Vector3d x = Turn(0, -q1, t);
+  // The nominal stance's branches first (the knee direction), so a reachability test mostly
+  // stops at its first solution.
+  for (int b1 = 0; b1 < 2; ++b1) {
+    const Root& r1 = q1s[b1 ^ p.branch1];
+    const double q1 = r1.angle;
+    const Eigen::Vector3d x = Turn(0, r1.c, -r1.s, t);
     const Eigen::Vector3d xv = Perp(x - c2, p.w);
     const double rho = xv.norm();
-    if (branch == 0) out.nearest_rho = rho;
+    if (b1 == 0) out.nearest_rho = rho;
     // 2. q3: |k + R(w, s3 q3) g| = rho.
-    std::array<double, 2> u3s;
-    if (!SolveCosSin(p.A3, p.B3, 0.5 * (rho * rho - p.kg2), u3s)) continue;
-    for (const double u3 : u3s) {
-      const double q3 = p.s3 * u3;
+    std::array<Root, 2> u3s;
+    bool clamped3 = clamped;
+    if (!SolveCosSin(p.A3, p.B3, 0.5 * (rho * rho - p.kg2), u3s, clamped3)) continue;
+    for (int b3 = 0; b3 < 2; ++b3) {
+      const Root& r3 = u3s[b3 ^ p.branch3];
+      const double q3 = p.s3 * r3.angle;
       // 3. q2: turn E_3(q3) f about (c2, w) onto x.
-      const Eigen::Vector3d yv = Perp(Turn(2, q3, foot_B_) - c2, p.w);
+      const Eigen::Vector3d yv = Perp(Turn(2, r3.c, p.s3 * r3.s, foot_B_) - c2, p.w);
       if (rho < 1e-12 || yv.norm() < 1e-12) continue;  // on joint 2's axis: q2 undetermined
       const double q2 = std::atan2(p.w.dot(yv.cross(xv)), yv.dot(xv));
       const JointAngles q = Normalised(JointAngles{q1, q2, q3});
-      if ((Turn(0, q.alpha_rad, Turn(1, q.beta_rad, Turn(2, q.gamma_rad, foot_B_))) - t).norm() >
-          kSolutionToleranceM) {
+      // Exact but for a clamped cosine: then the foot is checked against the target.
+      if (clamped3 && (Turn(0, q.alpha_rad, Turn(1, q.beta_rad, Turn(2, q.gamma_rad, foot_B_))) -
+                       t).norm() > kSolutionToleranceM) {
         continue;
+      }
+      if (first_within_limits) {
+        if (!WithinLimits(q)) continue;
+        out.solutions[0] = q;
+        out.count = 1;
+        return;
       }
       bool duplicate = false;
       for (int k = 0; k < out.count; ++k) duplicate = duplicate || SameAngles(q, out.solutions[k]);
@@ -240,17 +283,14 @@ void SerialLeg::Solve(const Eigen::Vector3d& t, ClosedForm& out) const {
 bool SerialLeg::Reachable(const Eigen::Vector3d& p_B) const {
   if (!closed_form_) return SolveIk(p_B).ok();
   ClosedForm cf;
-  Solve(p_B, cf);
-  for (int k = 0; k < cf.count; ++k) {
-    if (WithinLimits(cf.solutions[k])) return true;
-  }
-  return false;
+  Solve(p_B, cf, /*first_within_limits=*/true);
+  return cf.count > 0;
 }
 
 IkResult SerialLeg::SolveIkClosedForm(const Eigen::Vector3d& t) const {
   IkResult result;
   ClosedForm cf;
-  Solve(t, cf);
+  Solve(t, cf, /*first_within_limits=*/false);
   result.all_solutions.assign(cf.solutions.begin(), cf.solutions.begin() + cf.count);
   if (cf.count > 0) return result;
   const std::string& j1 = joints_[0].name;

@@ -53,8 +53,9 @@ class SerialLeg {
 
   /// The configuration inverse kinematics prefers without a reference (nearest to it).
   const JointAngles& nominal() const { return nominal_; }
-  /// Sets the nominal configuration (from the stance).
-  void set_nominal(const JointAngles& q) { nominal_ = q; }
+  /// Sets the nominal configuration (from the stance) and with it the branches the closed form
+  /// tries first.
+  void set_nominal(const JointAngles& q);
 
   /// Pose of body k in B at q: k = 0 is the trunk (identity), k = 1..3 the links moving with
   /// joint k (T_k(q) of the file comment).
@@ -110,9 +111,12 @@ class SerialLeg {
     double s3{1.0}, h_plus{0.0}, w_dot_a1{0.0};  // h + (c2 - c1).w, w.a1
     double A3{0.0}, B3{0.0}, kg2{0.0};           // k.g, k.(w x g), |k|^2 + |g|^2
     double reach{0.0}, inner{0.0};
+    int branch1{0}, branch3{0};  // the nominal stance's branches of q1 and q3 (tried first)
   };
-  void Solve(const Eigen::Vector3d& t, ClosedForm& out) const;
+  // Every solution (first_within_limits false), or only the first one within the limits.
+  void Solve(const Eigen::Vector3d& t, ClosedForm& out, bool first_within_limits) const;
   Eigen::Vector3d Turn(int joint, double angle_rad, const Eigen::Vector3d& p) const;
+  Eigen::Vector3d Turn(int joint, double c, double s, const Eigen::Vector3d& p) const;
   IkResult SolveIkClosedForm(const Eigen::Vector3d& p_B) const;
   void ChooseSolution(IkResult& result, const std::optional<JointAngles>& reference) const;
   JointAngles Normalised(const JointAngles& q) const;
@@ -121,6 +125,7 @@ class SerialLeg {
   Eigen::Vector3d foot_B_;
   bool closed_form_{false};
   Planar planar_;
+  std::array<double, 3> lo_rad_{}, hi_rad_{}, mid_rad_{};  // limits (widened), middles [rad]
   JointAngles nominal_{};
 };
 

@@ -298,6 +298,36 @@ TEST(RealStaircase, ThePosesOfTheDocsAndNoFootAcrossARiser) {
   }
 }
 
+// A URDF robot's reachability test (SerialLeg::Reachable) equals LegIkWorld cell by cell, level
+// and tilted, for Go1 and ANYmal C, on a slope that leaves some cells out of reach.
+TEST(UrdfReachability, EqualsLegIkWorldCellByCell) {
+  for (const char* name : {"go1", "anymal_c"}) {
+    const RobotModel model = LoadRobotModel(name);
+    const ElevationMap map = MapOfFunction([](double x, double) { return 0.4 * (x - 1.0); });
+    int reachable = 0, unreachable = 0;
+    for (const BodyPose2& pose : {BodyPose2{{1.5, 1.0}, 0.4}, BodyPose2{{1.5, 1.0}, 0.4, -0.3, 0.2}}) {
+      SelectionOptions options;
+      options.ahead_m = 0.25;  // a region wider than the legs reach on the slope
+      options.behind_m = 0.25;
+      options.side_m = 0.2;
+      const SelectionResult r = SelectFootholds(model, map, DistanceOnly(), pose, options);
+      for (const LegSelection& s : r.legs) {
+        for (const RegionCell& c : s.cells) {
+          if (c.verdict != CellVerdict::kCandidate && c.verdict != CellVerdict::kUnreachable) continue;
+          const bool ok = LegIkWorld(model, s.leg, pose, r.body_z_W,
+                                     Eigen::Vector3d(c.p_W.x(), c.p_W.y(), *map.elevation(c.cell)))
+                              .ok();
+          EXPECT_EQ(ok, c.verdict == CellVerdict::kCandidate) << name << LegName(s.leg);
+          reachable += ok;
+          unreachable += !ok;
+        }
+      }
+    }
+    EXPECT_GT(reachable, 100) << name;
+    EXPECT_GT(unreachable, 100) << name;
+  }
+}
+
 // The robot that recorded the staircase, ANYmal C (read from its URDF), with its trunk pitched
 // along the flight (rise 0.68 m over 1.8 m, about 20 deg), at four poses 0.4 m apart up the
 // stairs. docs/REAL_DATA.md, "ANYmal C on its staircase": 14 of the 16 legs get a foothold; the
