@@ -38,6 +38,7 @@ struct Stance {
   std::map<Leg, std::string> feet;
   std::map<Leg, JointAngles> nominal;
   std::map<Leg, Eigen::Vector2d> default_feet;
+  UrdfGait gait;
 };
 
 Leg LegFromName(const std::string& name, const std::string& what) {
@@ -86,6 +87,54 @@ double PositiveLength(const YAML::Node& node, const std::string& what) {
   return v;
 }
 
+// The `gait:` keys: name, member, and whether the value is a length (at most kMaxRobotLengthM).
+struct GaitKey {
+  const char* name;
+  std::optional<double> UrdfGait::*member;
+  bool length;
+};
+constexpr GaitKey kGaitKeys[] = {
+    {"stride", &UrdfGait::stride_m, true},
+    {"swing_height", &UrdfGait::swing_height_m, true},
+    {"min_swing_height", &UrdfGait::min_swing_height_m, true},
+    {"stability_margin", &UrdfGait::stability_margin_m, true},
+    {"max_raise", &UrdfGait::max_raise_m, true},
+    {"touchdown_force", &UrdfGait::touchdown_force_N, false},
+    {"servo_kp", &UrdfGait::servo_kp_Nm_per_rad, false},
+    {"servo_damping", &UrdfGait::servo_damping_Nms_per_rad, false},
+    {"armature", &UrdfGait::armature_kgm2, false},
+    {"max_torque", &UrdfGait::max_torque_Nm, false},
+};
+
+UrdfGait ParseGait(const YAML::Node& node, const std::string& what) {
+  if (!node.IsMap()) throw InputError(what + ": expected a mapping of gait keys");
+  UrdfGait gait;
+  for (const auto& item : node) {
+    const std::string key = item.first.as<std::string>();
+    const std::string at = what + "." + key;
+    const GaitKey* found = nullptr;
+    for (const GaitKey& k : kGaitKeys) {
+      if (key == k.name) found = &k;
+    }
+    if (found == nullptr) {
+      std::string names;
+      for (const GaitKey& k : kGaitKeys) names += (names.empty() ? "" : ", ") + std::string(k.name);
+      throw InputError(what + ": unknown key '" + key + "' (expected " + names + ")");
+    }
+    if (found->length) {
+      gait.*(found->member) = PositiveLength(item.second, at);
+      continue;
+    }
+    const double v = item.second.as<double>();
+    if (!std::isfinite(v) || v <= 0.0 || v > kMaxGaitValue) {
+      throw InputError(at + ": expected a number in (0, " + FormatPrintf("%g", kMaxGaitValue) +
+                       "], got " + FormatPrintf("%g", v));
+    }
+    gait.*(found->member) = v;
+  }
+  return gait;
+}
+
 Stance ParseStance(const std::string& text, const std::string& what) {
   YAML::Node root;
   try {
@@ -121,10 +170,12 @@ Stance ParseStance(const std::string& text, const std::string& what) {
           const std::vector<double> d = Numbers(n, 2, w);
           return Eigen::Vector2d(d[0], d[1]);
         });
+      } else if (key == "gait") {
+        s.gait = ParseGait(v, at);
       } else {
         throw InputError(what + ": unknown key '" + key +
                          "' (expected urdf, body_height, foot_radius, feet, nominal_joints_deg, "
-                         "default_feet)");
+                         "default_feet, gait)");
       }
     }
   } catch (const YAML::Exception& e) {
@@ -503,6 +554,7 @@ UrdfRobot ReadUrdfRobot(const std::string& stance_path) {
   ReadTrunk(links, robot);
   ReadInertias(links, robot);
   ApplyStance(stance, stance_what, robot);
+  robot.gait = stance.gait;
   return robot;
 }
 

@@ -6,6 +6,7 @@
 #include "foothold/core/error.h"
 #include "foothold/robot/kinematics.h"
 #include "foothold/robot/leg_shapes.h"
+#include "foothold/robot/urdf_robot.h"
 #include "mjcf_util.h"
 
 namespace foothold {
@@ -64,7 +65,191 @@ double RefAngle(const JointAngles& q, int joint) {
   return joint == 0 ? q.alpha_rad : (joint == 1 ? q.beta_rad : q.gamma_rad);
 }
 
+// The attributes every robot geom shares: its group, contacts with the terrain only, friction.
+std::string RobotGeomAttributes(const RobotSimParams& p) {
+  return " group=\"" + std::to_string(kRobotGeomGroup) +
+         "\" contype=\"0\" conaffinity=\"1\" condim=\"3\" friction=\"" + Num(p.friction) +
+         " 0.005 0.0001\"";
+}
+
+// One <position> servo per joint of `leg`, named like the joint, with `ranges` as control range.
+std::string LegActuators(Leg leg, const std::array<JointRange, 3>& ranges,
+                         const RobotSimParams& p) {
+  std::ostringstream actuators;
+  for (int j = 0; j < 3; ++j) {
+    actuators << "    <position name=\"" << JointName(leg, j) << "\" joint=\"" << JointName(leg, j)
+              << "\" kp=\"" << Num(p.kp_Nm_per_rad) << "\" ctrllimited=\"true\" ctrlrange=\""
+              << RangeRad(ranges[j]) << "\" forcelimited=\"true\" forcerange=\""
+              << Num(-p.max_torque_Nm) << ' ' << Num(p.max_torque_Nm) << "\"/>\n";
+  }
+  return actuators.str();
+}
+
+JointAngles ReachDefaultStance(const RobotModel& model, Leg leg) {
+  const IkResult stance = DefaultStanceIk(model, leg);
+  if (!stance.ok()) {
+    throw InputError("robot model: the " + std::string(LegName(leg)) +
+                     " leg cannot reach its default stance: " + stance.failure);
+  }
+  return *stance.joints;
+}
+
+// ---------------------------------------------------------------------------------------------
+// A URDF robot.
+
+// Mass properties of several links lumped together, in B.
+struct Lumped {
+  double mass_kg{0.0};
+  Eigen::Vector3d com_B{Eigen::Vector3d::Zero()};
+  Eigen::Matrix3d inertia_B{Eigen::Matrix3d::Zero()};  // about com_B
+};
+
+// The links of `robot` that move with body `body` of `leg` (body 0: the trunk), each placed by
+// `pose` (the body's pose in the reference configuration), lumped by the parallel axis theorem.
+Lumped LumpInertias(const UrdfRobot& robot, Leg leg, int body, const Eigen::Isometry3d& pose) {
+  Lumped out;
+  std::vector<LinkInertia> parts;
+  for (const LinkInertia& li : robot.inertias) {
+    if (li.body != body || (body > 0 && li.leg != leg)) continue;
+    LinkInertia moved = li;
+    moved.com_B = pose * li.com_B;
+    moved.inertia_B = pose.linear() * li.inertia_B * pose.linear().transpose();
+    parts.push_back(moved);
+    out.mass_kg += li.mass_kg;
+    out.com_B += li.mass_kg * moved.com_B;
+  }
+  if (!(out.mass_kg > 0.0)) return out;
+  out.com_B /= out.mass_kg;
+  for (const LinkInertia& li : parts) {
+    const Eigen::Vector3d d = li.com_B - out.com_B;
+    out.inertia_B += li.inertia_B + li.mass_kg * (d.squaredNorm() * Eigen::Matrix3d::Identity() -
+                                                  d * d.transpose());
+  }
+  return out;
+}
+
+// <inertial> of `lumped` in a body whose frame is B's axes at `origin_B`.
+std::string Inertial(const Lumped& lumped, const Eigen::Vector3d& origin_B) {
+  const Eigen::Matrix3d& I = lumped.inertia_B;
+  std::ostringstream out;
+  out << "<inertial pos=\"" << Vec(lumped.com_B - origin_B) << "\" mass=\"" << Num(lumped.mass_kg)
+      << "\" fullinertia=\"" << Num(I(0, 0)) << ' ' << Num(I(1, 1)) << ' ' << Num(I(2, 2)) << ' '
+      << Num(I(0, 1)) << ' ' << Num(I(0, 2)) << ' ' << Num(I(1, 2)) << "\"/>";
+  return out.str();
+}
+
+// A leg model shape (at zero angles, UrdfLeg::shapes) placed by `pose`, in a body at `origin_B`.
+std::string ShapeGeom(const LegCapsule& c, const Eigen::Isometry3d& pose,
+                      const Eigen::Vector3d& origin_B, const std::string& name,
+                      const std::string& attributes) {
+  const Eigen::Vector3d a = pose * c.a_B - origin_B, b = pose * c.b_B - origin_B;
+  std::ostringstream out;
+  out << "<geom name=\"" << name << '"';
+  if (c.is_sphere()) {
+    out << " type=\"sphere\" pos=\"" << Vec(a) << '"';
+  } else {
+    out << " type=\"capsule\" fromto=\"" << Vec(a) << ' ' << Vec(b) << '"';
+  }
+  out << " size=\"" << Num(c.radius_m) << '"' << attributes << " rgba=\"0.6 0.5 0.3 1\"/>";
+  return out.str();
+}
+
+RobotMjcf MakeUrdfRobotMjcf(const RobotModel& model, const RobotSimParams& p) {
+  const UrdfRobot& robot = *model.urdf;
+  RobotMjcf out;
+  const std::string attributes = RobotGeomAttributes(p);
+  std::ostringstream body, actuators;
+  body << "    <body name=\"trunk\" pos=\"0 0 " << Num(model.body_height) << "\">\n"
+       << "      <freejoint name=\"base\"/>\n"
+       << "      "
+       << Inertial(LumpInertias(robot, Leg::kLF, 0, Eigen::Isometry3d::Identity()),
+                   Eigen::Vector3d::Zero())
+       << "\n      <geom name=\"trunk\" type=\"box\" pos=\"" << Vec(robot.trunk_center_B)
+       << "\" size=\"" << Vec(robot.trunk_half_extents) << '"' << attributes
+       << " rgba=\"0.3 0.35 0.4 1\"/>\n";
+  static constexpr const char* kBodySuffix[3] = {"_hip", "_thigh", "_shank"};
+  for (const Leg leg : kAllLegs) {
+    const JointAngles q_ref = ReachDefaultStance(model, leg);
+    out.reference_joints[LegIndex(leg)] = q_ref;
+    const UrdfLeg& l = robot.leg(leg);
+    const std::array<JointRange, 3> ranges = JointRanges(model, leg);
+    const std::array<Eigen::Vector3d, 4> points = l.chain.Points(q_ref);
+    const std::string name(LegName(leg));
+    std::string indent = "      ";
+    for (int k = 1; k <= 3; ++k) {
+      const LegJoint& joint = l.chain.joints()[k - 1];
+      const Eigen::Isometry3d pose = l.chain.BodyPose(q_ref, k);
+      const Eigen::Vector3d axis = l.chain.BodyPose(q_ref, k - 1).linear() * joint.axis_B;
+      const Eigen::Vector3d& origin = points[k - 1];
+      const Eigen::Vector3d parent = k == 1 ? Eigen::Vector3d::Zero() : points[k - 2];
+      const Lumped lumped = LumpInertias(robot, leg, k, pose);
+      if (!(lumped.mass_kg > 0.0)) {
+        throw InputError("URDF '" + robot.urdf_path + "': no link with a mass moves with joint '" +
+                         joint.name + "' (the simulated robot needs one)");
+      }
+      body << indent << "<body name=\"" << name << kBodySuffix[k - 1] << "\" pos=\""
+           << Vec(origin - parent) << "\">\n";
+      indent += "  ";
+      body << indent << "<joint name=\"" << JointName(leg, k - 1)
+           << "\" type=\"hinge\" pos=\"0 0 0\" axis=\"" << Vec(axis) << "\" ref=\""
+           << Num(RefAngle(q_ref, k - 1)) << '"';
+      if (joint.continuous) {
+        body << " limited=\"false\"";
+      } else {
+        body << " limited=\"true\" range=\"" << RangeRad(ranges[k - 1]) << '"';
+      }
+      body << " damping=\"" << Num(p.damping_Nms_per_rad) << "\" armature=\""
+           << Num(p.armature_kgm2) << "\"/>\n"
+           << indent << Inertial(lumped, origin) << "\n";
+      int index = 0;
+      for (const LegCapsule& c : l.shapes) {
+        if (c.body != k) continue;
+        body << indent
+             << ShapeGeom(c, pose, origin,
+                          name + kBodySuffix[k - 1] + "_" + std::to_string(index++), attributes)
+             << "\n";
+      }
+      if (k == 3) {
+        body << indent << "<geom name=\"" << name << "_foot\" type=\"sphere\" pos=\""
+             << Vec(l.chain.Foot(q_ref) - origin) << "\" size=\"" << Num(model.foot_radius) << '"'
+             << attributes << " rgba=\"0.1 0.1 0.1 1\"/>\n"
+             << indent << "<site name=\"" << name << "_foot\" pos=\""
+             << Vec(FootInBody(model, leg, q_ref) - origin) << "\" size=\"0.005\"/>\n";
+      }
+    }
+    for (int k = 3; k >= 1; --k) {
+      indent.resize(indent.size() - 2);
+      body << indent << "</body>\n";
+    }
+    actuators << LegActuators(leg, ranges, p);
+  }
+  body << "    </body>\n";
+  out.body_xml = body.str();
+  out.actuator_xml = actuators.str();
+  return out;
+}
+
 }  // namespace
+
+RobotScale RobotScaleOf(const RobotModel& model) {
+  if (!model.is_urdf()) return RobotScale{};
+  double mass = 0.0;
+  for (const LinkInertia& li : model.urdf->inertias) mass += li.mass_kg;
+  return RobotScale{model.body_height / kPaperBodyHeightM, mass / RobotSimParams{}.TotalMassKg()};
+}
+
+RobotSimParams EffectiveSimParams(const RobotModel& model, const RobotSimParams& params) {
+  if (!model.is_urdf()) return params;
+  const RobotScale s = RobotScaleOf(model);
+  const UrdfGait& g = model.urdf->gait;
+  RobotSimParams out = params;
+  out.kp_Nm_per_rad = g.servo_kp_Nm_per_rad.value_or(params.kp_Nm_per_rad * s.mass * s.length);
+  out.max_torque_Nm = g.max_torque_Nm.value_or(params.max_torque_Nm * s.mass * s.length);
+  out.damping_Nms_per_rad = g.servo_damping_Nms_per_rad.value_or(params.damping_Nms_per_rad *
+                                                                 s.mass * std::pow(s.length, 1.5));
+  out.armature_kgm2 = g.armature_kgm2.value_or(params.armature_kgm2 * s.mass * s.length * s.length);
+  return out;
+}
 
 std::string JointName(Leg leg, int joint) {
   FOOTHOLD_CHECK(joint >= 0 && joint < 3, "joint index " << joint);
@@ -72,9 +257,11 @@ std::string JointName(Leg leg, int joint) {
   return std::string(LegName(leg)) + kSuffix[joint];
 }
 
-RobotMjcf MakeRobotMjcf(const RobotModel& model, const RobotSimParams& p) {
+RobotMjcf MakeRobotMjcf(const RobotModel& model, const RobotSimParams& params) {
   model.Validate();
+  const RobotSimParams p = EffectiveSimParams(model, params);
   ValidateParams(p);
+  if (model.is_urdf()) return MakeUrdfRobotMjcf(model, p);
   if (!(model.shank_radius < model.foot_radius)) {
     // The shank capsule ends at the foot sphere's centre; a thicker shank would reach below the
     // sphere and touch the ground before the foot.
@@ -85,9 +272,7 @@ RobotMjcf MakeRobotMjcf(const RobotModel& model, const RobotSimParams& p) {
     throw InputError(msg.str());
   }
   RobotMjcf out;
-  const std::string robot_geom = " group=\"" + std::to_string(kRobotGeomGroup) +
-                                 "\" contype=\"0\" conaffinity=\"1\" condim=\"3\" friction=\"" +
-                                 Num(p.friction) + " 0.005 0.0001\"";
+  const std::string robot_geom = RobotGeomAttributes(p);
   const std::array<JointRange, 3> ranges{model.alpha_deg, model.beta_deg, model.gamma_deg};
 
   std::ostringstream body;
@@ -98,12 +283,7 @@ RobotMjcf MakeRobotMjcf(const RobotModel& model, const RobotSimParams& p) {
        << robot_geom << " rgba=\"0.3 0.35 0.4 1\"/>\n";
   std::ostringstream actuators;
   for (const Leg leg : kAllLegs) {
-    const IkResult stance = DefaultStanceIk(model, leg);
-    if (!stance.ok()) {
-      throw InputError("robot model: the " + std::string(LegName(leg)) +
-                       " leg cannot reach its default stance: " + stance.failure);
-    }
-    const JointAngles q_ref = *stance.joints;
+    const JointAngles q_ref = ReachDefaultStance(model, leg);
     out.reference_joints[LegIndex(leg)] = q_ref;
     const LegSegments seg = LegSegmentsInBody(model, leg, q_ref);
     const std::array<Eigen::Vector3d, 3> axes = JointAxesInBody(leg, q_ref);
@@ -130,8 +310,9 @@ RobotMjcf MakeRobotMjcf(const RobotModel& model, const RobotSimParams& p) {
          << "\">\n"
          << "          " << joint(1) << "\n"
          << "          <geom name=\"" << name << "_thigh\" type=\"capsule\" fromto=\"0 0 0 "
-         << Vec(seg.knee - seg.link_c_end) << "\" size=\"" << Num(model.thigh_radius) << "\" mass=\""
-         << Num(p.thigh_mass_kg) << '"' << robot_geom << " rgba=\"0.7 0.3 0.2 1\"/>\n"
+         << Vec(seg.knee - seg.link_c_end) << "\" size=\"" << Num(model.thigh_radius)
+         << "\" mass=\"" << Num(p.thigh_mass_kg) << '"' << robot_geom
+         << " rgba=\"0.7 0.3 0.2 1\"/>\n"
          << "          <body name=\"" << name << "_shank\" pos=\"" << Vec(seg.knee - seg.link_c_end)
          << "\">\n"
          << "            " << joint(2) << "\n"
@@ -146,13 +327,7 @@ RobotMjcf MakeRobotMjcf(const RobotModel& model, const RobotSimParams& p) {
          << "          </body>\n"
          << "        </body>\n"
          << "      </body>\n";
-    for (int j = 0; j < 3; ++j) {
-      actuators << "    <position name=\"" << JointName(leg, j) << "\" joint=\""
-                << JointName(leg, j) << "\" kp=\"" << Num(p.kp_Nm_per_rad)
-                << "\" ctrllimited=\"true\" ctrlrange=\"" << RangeRad(ranges[j])
-                << "\" forcelimited=\"true\" forcerange=\"" << Num(-p.max_torque_Nm) << ' '
-                << Num(p.max_torque_Nm) << "\"/>\n";
-    }
+    actuators << LegActuators(leg, ranges, p);
   }
   body << "    </body>\n";
   out.body_xml = body.str();

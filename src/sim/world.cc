@@ -77,7 +77,7 @@ std::string MakeSceneMjcf(const RobotMjcf& robot, const TerrainMjcf& terrain,
                           const WorldOptions& options) {
   std::ostringstream xml;
   xml << "<mujoco model=\"foothold\">\n"
-      << "  <compiler angle=\"radian\" inertiafromgeom=\"true\"/>\n"
+      << "  <compiler angle=\"radian\" inertiafromgeom=\"auto\"/>\n"
       << "  <option timestep=\"" << Num(options.timestep_s)
       << "\" gravity=\"0 0 -9.81\" integrator=\"Euler\" cone=\"pyramidal\"/>\n"
       << "  <size njmax=\"" << kMaxConstraintRows << "\" nconmax=\"" << kMaxContacts << '"';
@@ -178,7 +178,16 @@ World::World(const RobotModel& robot, const Terrain& terrain, const WorldOptions
   impl_->geom_part.assign(m->ngeom, -1);
   impl_->geom_leg.assign(m->ngeom, -1);
   impl_->geom_is_terrain.assign(m->ngeom, 0);
-  impl_->geom_part[impl_->Id(mjOBJ_GEOM, "trunk")] = static_cast<int>(RobotPart::kTrunk);
+  // Robot geoms are classified by the body they move with (robot_mjcf.h): the trunk, and per leg
+  // the hip (the rod), the thigh and the shank, whose foot sphere is the foot.
+  const auto classify_body = [&](int body, RobotPart part, int leg) {
+    for (int g = 0; g < m->ngeom; ++g) {
+      if (m->geom_bodyid[g] != body || m->geom_group[g] != kRobotGeomGroup) continue;
+      impl_->geom_part[g] = static_cast<int>(part);
+      impl_->geom_leg[g] = leg;
+    }
+  };
+  classify_body(impl_->trunk_body, RobotPart::kTrunk, -1);
   for (const Leg leg : kAllLegs) {
     const int l = LegIndex(leg);
     for (int j = 0; j < kJointsPerLeg; ++j) {
@@ -190,15 +199,12 @@ World::World(const RobotModel& robot, const Terrain& terrain, const WorldOptions
     const std::string name(LegName(leg));
     impl_->foot_site[l] = impl_->Id(mjOBJ_SITE, name + "_foot");
     impl_->foot_geom[l] = impl_->Id(mjOBJ_GEOM, name + "_foot");
-    const std::array<std::pair<const char*, RobotPart>, 4> parts{{{"_rod", RobotPart::kRod},
-                                                                  {"_thigh", RobotPart::kThigh},
-                                                                  {"_shank", RobotPart::kShank},
-                                                                  {"_foot", RobotPart::kFoot}}};
+    const std::array<std::pair<const char*, RobotPart>, 3> parts{
+        {{"_hip", RobotPart::kRod}, {"_thigh", RobotPart::kThigh}, {"_shank", RobotPart::kShank}}};
     for (const auto& [suffix, part] : parts) {
-      const int g = impl_->Id(mjOBJ_GEOM, name + suffix);
-      impl_->geom_part[g] = static_cast<int>(part);
-      impl_->geom_leg[g] = l;
+      classify_body(impl_->Id(mjOBJ_BODY, name + suffix), part, l);
     }
+    impl_->geom_part[impl_->foot_geom[l]] = static_cast<int>(RobotPart::kFoot);
   }
   for (int g = 0; g < m->ngeom; ++g) {
     impl_->geom_is_terrain[g] = (m->geom_bodyid[g] == 0 && m->geom_group[g] == kTerrainGeomGroup);
@@ -361,6 +367,10 @@ std::array<Eigen::Vector3d, 4> World::JointTorques() const {
 }
 
 Eigen::Vector3d World::FootPosition(Leg leg) const {
+  if (robot_.is_urdf()) {
+    // FootInBody of a URDF robot: foot_radius below the sphere's centre along body z.
+    return FootSphereCenter(leg) - robot_.foot_radius * BasePose().linear().col(2);
+  }
   const mjtNum* p = impl_->d->site_xpos + 3 * impl_->foot_site[LegIndex(leg)];
   return {p[0], p[1], p[2]};
 }

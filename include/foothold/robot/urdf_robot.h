@@ -18,20 +18,41 @@ namespace foothold {
 
 /// The mass properties of one link, at zero joint angles in B.
 struct LinkInertia {
-  std::string link;                           ///< The URDF link.
-  Leg leg{Leg::kLF};                          ///< Its leg, when body > 0.
-  int body{0};                                ///< 0 = trunk, 1..3 = moves with that joint.
-  double mass_kg{0.0};                        ///< Mass [kg].
-  Eigen::Vector3d com_B{0.0, 0.0, 0.0};       ///< Centre of mass [m].
+  std::string link;                                    ///< The URDF link.
+  Leg leg{Leg::kLF};                                   ///< Its leg, when body > 0.
+  int body{0};                                         ///< 0 = trunk, 1..3 = moves with that joint.
+  double mass_kg{0.0};                                 ///< Mass [kg].
+  Eigen::Vector3d com_B{0.0, 0.0, 0.0};                ///< Centre of mass [m].
   Eigen::Matrix3d inertia_B{Eigen::Matrix3d::Zero()};  ///< Inertia about the CoM, B axes [kg m^2].
 };
 
+/// Gait and servo numbers of a URDF robot: the stance file's optional `gait:` mapping
+/// (docs/SIMULATION.md, "The gait keys"). A key left out is scaled from the paper's robot by
+/// the walk and the simulated robot (robot_mjcf.h, trial.h).
+struct UrdfGait {
+  std::optional<double> stride_m;                   ///< `stride`: advance per crawl cycle [m].
+  std::optional<double> swing_height_m;             ///< `swing_height`: swing apex clearance [m].
+  std::optional<double> min_swing_height_m;         ///< `min_swing_height`: least clearance [m].
+  std::optional<double> stability_margin_m;         ///< `stability_margin`: CoM margin [m].
+  std::optional<double> max_raise_m;                ///< `max_raise`: trunk height change [m].
+  std::optional<double> touchdown_force_N;          ///< `touchdown_force`: contact force [N].
+  std::optional<double> servo_kp_Nm_per_rad;        ///< `servo_kp`: servo gain [N m/rad].
+  std::optional<double> servo_damping_Nms_per_rad;  ///< `servo_damping`: [N m s/rad].
+  std::optional<double> armature_kgm2;              ///< `armature`: rotor inertia [kg m^2].
+  std::optional<double> max_torque_Nm;              ///< `max_torque`: servo torque limit [N m].
+};
+
+/// Largest value of any `gait:` key (a length in m, a force in N, a gain in N m/rad, ...): 1e6,
+/// beyond every legged robot's numbers (the paper's servo gain is 2e4 N m/rad), so a typo of
+/// many digits is an error rather than a simulation that explodes.
+inline constexpr double kMaxGaitValue = 1e6;
+
 /// One leg of a URDF robot.
 struct UrdfLeg {
-  std::string foot_link;   ///< The foot link's name.
-  SerialLeg chain;         ///< The leg to the centre of its foot sphere.
-  SerialLeg link_chain;    ///< The same leg to the foot link's origin (fk/ik's `foot_body`).
-  std::vector<LegCapsule> shapes;  ///< Collision shapes of its moving links.
+  std::string foot_link;  ///< The foot link's name.
+  SerialLeg chain;        ///< The leg to the centre of its foot sphere.
+  SerialLeg link_chain;   ///< The same leg to the foot link's origin (fk/ik's `foot_body`).
+  std::vector<LegCapsule> shapes;             ///< Collision shapes of its moving links.
   Eigen::Vector2d default_foot_xy{0.0, 0.0};  ///< Default foothold offset in B (x, y) [m].
 };
 
@@ -41,12 +62,13 @@ struct UrdfRobot {
   std::string urdf_path;    ///< The URDF read.
   std::string stance_path;  ///< The stance file read.
   std::string root_link;    ///< The URDF's root link: its frame is the body frame B.
-  std::array<std::optional<UrdfLeg>, 4> legs;  ///< Indexed by LegIndex.
+  std::array<std::optional<UrdfLeg>, 4> legs;         ///< Indexed by LegIndex.
   Eigen::Vector3d trunk_half_extents{0.0, 0.0, 0.0};  ///< Trunk box half sizes in B [m].
   Eigen::Vector3d trunk_center_B{0.0, 0.0, 0.0};      ///< Trunk box centre in B [m].
-  double body_height_m{0.0};  ///< Height of B's origin above flat ground in the stance [m].
-  double foot_radius_m{0.0};  ///< Radius of the foot spheres [m].
+  double body_height_m{0.0};          ///< Height of B's origin above flat ground in the stance [m].
+  double foot_radius_m{0.0};          ///< Radius of the foot spheres [m].
   std::vector<LinkInertia> inertias;  ///< Every link with a mass.
+  UrdfGait gait;                      ///< The stance file's `gait:` keys.
   std::vector<std::string> warnings;  ///< What was read but not used (meshes, ...).
 
   /// The leg `leg` (always present in a loaded robot).
@@ -62,7 +84,8 @@ inline constexpr std::size_t kMaxUrdfFileBytes = 16 * 1024 * 1024;
 /// urdfdom rejects (a revolute joint without limits among them), a broken chain, other than four
 /// legs, a leg of other than three revolute joints, a foot link that is not a leaf, two legs on
 /// one corner, a stance key that is unknown or names a leg or link the URDF lacks, a foot without
-/// a sphere and no foot_radius.
+/// a sphere and no foot_radius, a `gait:` key that is unknown or not a number in
+/// (0, kMaxGaitValue] (lengths at most kMaxRobotLengthM).
 UrdfRobot ReadUrdfRobot(const std::string& stance_path);
 
 /// The stance file of a URDF given alone: `X.urdf` -> `X.stance.yaml` beside it.

@@ -13,6 +13,13 @@
 ///                site "L_foot" at the Eq. 1 foot point)
 /// Every joint's `ref` is the leg's default stance (DefaultStanceIk), so MuJoCo's qpos of a
 /// hinge is the joint angle of Eq. 1 itself (not an offset), and qpos0 is the default stance.
+///
+/// A robot read from a URDF (RobotModel::is_urdf(), docs/SIMULATION.md "URDF robots") has the
+/// same bodies, joints, actuators and sites, built from its SerialLegs instead of Eq. 1: body k of
+/// a leg sits at joint k's point with joint k's axis (in the default stance), its geoms are the
+/// leg model's shapes of that body (leg_shapes.h; named "<leg>_<body>_<i>", e.g. "LF_thigh_0"),
+/// the foot sphere "<leg>_foot" is on the shank, and every body carries the URDF's links lumped
+/// into one explicit inertial. The trunk geom is the URDF's trunk box.
 
 #include <array>
 #include <string>
@@ -32,11 +39,11 @@ inline constexpr int kRobotGeomGroup = 1;
 struct RobotSimParams {
   /// Trunk box height [m]; the box is 2a long and 2b wide (Table 1), centred on the body frame.
   double trunk_thickness_m{0.16};
-  double trunk_mass_kg{85.0};    ///< Trunk with hydraulic power unit and electronics [kg].
-  double rod_mass_kg{2.0};       ///< Side-sway link c with its cylinder [kg].
-  double thigh_mass_kg{4.0};     ///< Thigh d with the hip and knee cylinders [kg].
-  double shank_mass_kg{1.5};     ///< Shank e [kg].
-  double foot_mass_kg{0.3};      ///< Rubber foot [kg].
+  double trunk_mass_kg{85.0};  ///< Trunk with hydraulic power unit and electronics [kg].
+  double rod_mass_kg{2.0};     ///< Side-sway link c with its cylinder [kg].
+  double thigh_mass_kg{4.0};   ///< Thigh d with the hip and knee cylinders [kg].
+  double shank_mass_kg{1.5};   ///< Shank e [kg].
+  double foot_mass_kg{0.3};    ///< Rubber foot [kg].
 
   /// Position servo gain of every joint [N m / rad]. Hydraulic joints are stiff position servos;
   /// 20000 N m/rad keeps the stance sag well below 1 cm (docs/SIMULATION.md).
@@ -58,6 +65,28 @@ struct RobotSimParams {
   }
 };
 
+/// Body height of the paper's robot [m] (Section 6.2), the length unit a URDF robot's numbers are
+/// scaled by.
+inline constexpr double kPaperBodyHeightM = 0.62;
+
+/// How a robot compares with the paper's: `length` = body height / kPaperBodyHeightM, `mass` =
+/// total mass / RobotSimParams{}.TotalMassKg(). Both 1 for the paper's kinematics.
+struct RobotScale {
+  double length{1.0};
+  double mass{1.0};
+};
+
+/// The scale of `model` (a URDF robot's mass: the sum of its links').
+RobotScale RobotScaleOf(const RobotModel& model);
+
+/// The simulation parameters MakeRobotMjcf uses for `model`: `params` for the paper's kinematics;
+/// for a URDF robot its stance file's servo keys (UrdfGait), and for a key left out the value of
+/// `params` scaled so that the robot sags by the same joint angle under its own weight as the
+/// paper's robot: kp and max_torque by mass * length (torques of a weight on a lever), damping
+/// by mass * length^1.5 (a fixed damping ratio, sqrt(kp * inertia)), armature by mass * length^2.
+/// The masses of `params` are unused for a URDF robot (its links' masses are the URDF's).
+RobotSimParams EffectiveSimParams(const RobotModel& model, const RobotSimParams& params = {});
+
 /// The generated robot MJCF.
 struct RobotMjcf {
   /// The trunk <body> element (with its free joint and all legs), to go inside <worldbody>.
@@ -68,8 +97,9 @@ struct RobotMjcf {
   std::array<JointAngles, 4> reference_joints;
 };
 
-/// Generates the robot MJCF for `model` (Validate()d first). Throws InputError when the model
-/// is invalid, cannot reach its own default stance, or a parameter is not positive and finite.
+/// Generates the robot MJCF for `model` (Validate()d first) with EffectiveSimParams(model,
+/// params). Throws InputError when the model is invalid, cannot reach its own default stance, a
+/// parameter is not positive and finite, or a URDF robot's leg body has no mass.
 RobotMjcf MakeRobotMjcf(const RobotModel& model, const RobotSimParams& params = {});
 
 /// Joint (and actuator) name: "LF_alpha", "LF_beta", "LF_gamma"; joint 0, 1, 2 = alpha, beta,

@@ -148,7 +148,9 @@ class World {
   LegJointArray JointTargets() const;
   /// Servo torques of the last step, in kAllLegs order, (alpha, beta, gamma) per leg [N m].
   std::array<Eigen::Vector3d, 4> JointTorques() const;
-  /// The Eq. 1 foot point of `leg` (MuJoCo site "<leg>_foot") in W [m].
+  /// The foot point of `leg` in W [m]: for the paper's kinematics the Eq. 1 foot point (MuJoCo
+  /// site "<leg>_foot"); for a URDF robot FootInBody's point, foot_radius below the foot
+  /// sphere's centre along body z (the site marks it in the default stance only).
   Eigen::Vector3d FootPosition(Leg leg) const;
   /// Centre of `leg`'s foot sphere in W [m].
   Eigen::Vector3d FootSphereCenter(Leg leg) const;

@@ -298,6 +298,16 @@ TEST(UrdfRobotBadInput, EveryBrokenDescriptionIsOneSentenceNamingTheElement) {
       {Slurp(RobotsDir() + "/go1.urdf"), "feet: {LF: FR_foot, RF: FL_foot, LB: RL_foot, RB: RR_foot}\n",
        "lies at the RF corner"},
       {Slurp(RobotsDir() + "/go1.urdf"), "wheels: 4\n", "unknown key 'wheels'"},
+      {Slurp(RobotsDir() + "/go1.urdf"), "gait: {stride: 0.1, speed: 2}\n",
+       "gait: unknown key 'speed' (expected stride, swing_height"},
+      {Slurp(RobotsDir() + "/go1.urdf"), "gait: {stride: -0.1}\n",
+       "gait.stride: expected a length in (0, 5] m, got -0.1"},
+      {Slurp(RobotsDir() + "/go1.urdf"), "gait: {servo_kp: 2e7}\n",
+       "gait.servo_kp: expected a number in (0, 1e+06], got 2e+07"},
+      {Slurp(RobotsDir() + "/go1.urdf"), "gait: {max_torque: .nan}\n",
+       "gait.max_torque: expected a number in (0, 1e+06], got nan"},
+      {Slurp(RobotsDir() + "/go1.urdf"), "gait: [1, 2]\n", "gait: expected a mapping of gait keys"},
+      {Slurp(RobotsDir() + "/go1.urdf"), "gait: {stride: fast}\n", "unexpected YAML structure"},
   };
   for (const auto& c : cases) {
     const std::string message = ErrorOf(c.urdf, c.stance);
@@ -306,6 +316,25 @@ TEST(UrdfRobotBadInput, EveryBrokenDescriptionIsOneSentenceNamingTheElement) {
     EXPECT_TRUE(message.find("r.urdf") != std::string::npos ||
                 message.find("r.stance.yaml") != std::string::npos)
         << message;
+  }
+}
+
+TEST(UrdfRobot, TheGaitKeysOfTheStanceFileAreKept) {
+  std::ofstream(ScratchPath("g.urdf")) << Slurp(RobotsDir() + "/go1.urdf");
+  std::ofstream(ScratchPath("g.stance.yaml"))
+      << "urdf: g.urdf\nnominal_joints_deg: [0, 45, -90]\ngait: {stride: 0.12, servo_kp: 250}\n";
+  const RobotModel model = LoadRobotModel(ScratchPath("g.urdf"));
+  EXPECT_DOUBLE_EQ(*model.urdf->gait.stride_m, 0.12);
+  EXPECT_DOUBLE_EQ(*model.urdf->gait.servo_kp_Nm_per_rad, 250.0);
+  EXPECT_FALSE(model.urdf->gait.swing_height_m.has_value());
+  // The shipped robots give every key.
+  for (const char* name : {"go1", "anymal_c"}) {
+    const UrdfGait& g = LoadRobotModel(name).urdf->gait;
+    for (const auto& v : {g.stride_m, g.swing_height_m, g.min_swing_height_m, g.stability_margin_m,
+                          g.max_raise_m, g.touchdown_force_N, g.servo_kp_Nm_per_rad,
+                          g.servo_damping_Nms_per_rad, g.armature_kgm2, g.max_torque_Nm}) {
+      EXPECT_TRUE(v.has_value()) << name;
+    }
   }
 }
 
