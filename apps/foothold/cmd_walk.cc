@@ -35,6 +35,7 @@ struct WalkCommandOptions {
   std::string map{"camera"};
   std::string noise{"all"};
   std::string robot;
+  std::string terrain{"step"};
   int threads{0};
   bool json{false};
   bool quiet{false};
@@ -97,6 +98,7 @@ void WriteOutputs(const WalkCommandOptions& o, const ExperimentOptions& e,
   all["weights"] = o.weights;
   all["map"] = o.map;
   all["robot"] = o.robot.empty() ? std::string("paper") : o.robot;
+  all["terrain"] = o.terrain;
   all["noise"] = e.trial.noise.EnabledList();
   all["threads"] = r.threads;
   all["wall_time_s"] = wall_s;
@@ -123,7 +125,7 @@ void WriteOutputs(const WalkCommandOptions& o, const ExperimentOptions& e,
   // Figs. 14 and 15 for one trial, run again with its record (the same seed gives the same run).
   const auto [s, index] = FigureTrial(r);
   const Strategy strategy = r.summaries[s].strategy;
-  const TrialScene scene = MakeTrialScene(o.seed, index, e.trial.placement);
+  const TrialScene scene = ExperimentScene(e, index);
   TrialRecord record;
   const TrialResult again = RunTrial(scene, strategy, weights, e.trial, &record);
   std::ostringstream what;
@@ -131,8 +133,10 @@ void WriteOutputs(const WalkCommandOptions& o, const ExperimentOptions& e,
        << (again.success ? "" : ", " + std::string(FailureCauseName(again.failure.cause))) << ")";
   RenderBodyAngleFigure(record, "Fig. 14: trunk roll, pitch" + what.str())
       .SavePng((fs::path(o.out) / "fig14_body_angles.png").string());
-  RenderFootHeightFigure(record, ComputeCrossingPhases(record, *scene.step),
-                         "Fig. 15: foot z in body frame" + what.str())
+  const CrossingPhases phases =
+      scene.step ? ComputeCrossingPhases(record, *scene.step, e.trial.step_depth_m)
+                 : CrossingPhases{};
+  RenderFootHeightFigure(record, phases, "Fig. 15: foot z in body frame" + what.str())
       .SavePng((fs::path(o.out) / "fig15_foot_heights.png").string());
 }
 
@@ -159,30 +163,39 @@ std::function<int()> SetupWalk(CLI::App& app) {
                  "camera noise: comma list of none, range, mixed, dropout, all");
   app.add_option("--threads", o->threads, "worker threads, 0 to 256 (0: one per core)")
       ->check(IntRange(0, kMaxWalkThreads));
-  app.add_option("--robot", o->robot,
-                 kRobotOptionHelp);
+  app.add_option("--robot", o->robot, kRobotOptionHelp);
+  app.add_option("--terrain", o->terrain,
+                 "step (the step of Section 6.2, scaled to the robot) or flat (flat ground, the "
+                 "same distance scaled); default step")
+      ->check(CLI::IsMember({"step", "flat"}));
   app.add_flag("--json", o->json, "print one JSON object");
   AddQuietFlag(app, o->quiet);
   app.footer(
-      "Each trial places the 30 x 10 cm step at a seeded random distance and yaw ahead of the "
-      "robot, which walks a static crawl gait across it. Failures: edge (a stance foot slides or "
+      "Each trial places the 30 x 10 cm step (scaled to a URDF robot's body height) at a seeded "
+      "random distance and yaw ahead of the robot, which walks a static crawl gait across it. "
+      "Failures: edge (a stance foot slides or "
       "rests on an edge), collision (a leg touches the step), fall, stuck. The same seed gives the "
       "same result with any thread count. See docs/EXPERIMENT.md.");
   return [o, weights_option]() {
     ExperimentOptions e;
+    e.flat_ground = o->terrain == "flat";
     e.strategies = ParseStrategies(o->strategy);
     e.trials = o->trials;
     e.seed = o->seed;
     e.threads = o->threads;
-    e.trial.map_source = ParseOptionValue([&] { return ParseMapSource(o->map, "--map"); });
-    e.trial.noise = ParseOptionValue([&] { return TofNoiseOptions::Parse(o->noise, "--noise"); });
+    const MapSource map = ParseOptionValue([&] { return ParseMapSource(o->map, "--map"); });
+    const TofNoiseOptions noise =
+        ParseOptionValue([&] { return TofNoiseOptions::Parse(o->noise, "--noise"); });
     if (!o->out.empty()) {
       for (const std::string& file : OutputFiles(o->out)) {
         RequireDistinctPaths(file, "--out", o->weights, "--weights");
         if (!o->robot.empty()) RequireDistinctPaths(file, "--out", o->robot, "--robot");
       }
     }
-    e.trial.robot = RobotFromOption(o->robot);
+    // Every length and force of the trial scaled to the robot (docs/SIMULATION.md).
+    e.trial = TrialOptionsForRobot(RobotFromOption(o->robot));
+    e.trial.map_source = map;
+    e.trial.noise = noise;
     e.Validate();  // every option, the robot's simulated model included, before any trial runs
     bool needs_weights = weights_option->count() > 0;  // a given file is checked in any case
     for (const Strategy s : e.strategies) needs_weights = needs_weights || s != Strategy::kStatic;
@@ -220,9 +233,10 @@ std::function<int()> SetupWalk(CLI::App& app) {
       }
       return 0;
     }
-    std::cout << "walking across the step (Section 6.2), " << e.trials
-              << " trials per strategy, seed " << o->seed << ", map " << o->map << ", noise "
-              << e.trial.noise.EnabledList() << "\n";
+    std::cout << (e.flat_ground ? "walking on flat ground, "
+                                : "walking across the step (Section 6.2), ")
+              << e.trials << " trials per strategy, seed " << o->seed << ", map " << o->map
+              << ", noise " << e.trial.noise.EnabledList() << "\n";
     for (const StrategySummary& s : r.summaries) {
       const auto ci = s.ci95();
       std::cout << std::left << std::setw(11) << StrategyName(s.strategy) << std::right << " "

@@ -93,6 +93,15 @@ void ExperimentOptions::Validate() const {
   trial.Validate();
 }
 
+TrialScene ExperimentScene(const ExperimentOptions& options, int index) {
+  TrialScene scene = MakeTrialScene(options.seed, index, options.trial.placement);
+  if (options.flat_ground) {
+    scene.step.reset();
+    scene.flat_goal_m = options.trial.flat_goal_m;
+  }
+  return scene;
+}
+
 int StrategySummary::count(FailureCause cause) const {
   for (std::size_t k = 0; k < kFailureCauses.size(); ++k) {
     if (kFailureCauses[k] == cause) return by_cause[k];
@@ -140,7 +149,7 @@ ExperimentResult RunExperiment(const ExperimentOptions& options, const CostWeigh
       const int trial = item / strategies;
       const int s = item % strategies;
       try {
-        const TrialScene scene = MakeTrialScene(options.seed, trial, options.trial.placement);
+        const TrialScene scene = ExperimentScene(options, trial);
         TrialResult r = RunTrial(scene, options.strategies[static_cast<std::size_t>(s)], weights,
                                  options.trial);
         r.index = trial;

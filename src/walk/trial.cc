@@ -9,6 +9,7 @@
 
 #include "foothold/core/error.h"
 #include "foothold/robot/kinematics.h"
+#include "foothold/robot/urdf_robot.h"
 #include "foothold/sim/robot_mjcf.h"
 #include "foothold/sim/tof_scan.h"
 #include "walk_random.h"
@@ -611,10 +612,66 @@ void TrialOptions::Validate() const {
                      std::to_string(approach_m));
   }
   RequirePositive(map_resolution_m, "map_resolution_m");
+  RequirePositive(step_depth_m, "step_depth_m");
+  RequirePositive(step_height_m, "step_height_m");
+  RequirePositive(step_width_m, "step_width_m");
+  RequirePositive(flat_goal_m, "flat_goal_m");
   RequirePositive(record_period_s, "record_period_s");
   if (!(map_extent_W[1] > map_extent_W[0] && map_extent_W[3] > map_extent_W[2])) {
     throw InputError("trial option map_extent_W is empty");
   }
+}
+
+TrialOptions TrialOptionsForRobot(const RobotModel& robot) {
+  TrialOptions o;
+  o.robot = robot;
+  if (!robot.is_urdf()) return o;
+  const RobotScale scale = RobotScaleOf(robot);
+  const double s = scale.length, w = scale.mass;
+  const UrdfGait& g = robot.urdf->gait;
+  GaitParams& gait = o.gait;
+  gait.stride_m = g.stride_m.value_or(s * gait.stride_m);
+  gait.swing_clearance_m = g.swing_height_m.value_or(s * gait.swing_clearance_m);
+  gait.min_swing_clearance_m = std::min(
+      gait.swing_clearance_m, g.min_swing_height_m.value_or(s * gait.min_swing_clearance_m));
+  gait.stability_margin_m = g.stability_margin_m.value_or(s * gait.stability_margin_m);
+  gait.max_raise_m = g.max_raise_m.value_or(s * gait.max_raise_m);
+  gait.touchdown_force_N = g.touchdown_force_N.value_or(w * gait.touchdown_force_N);
+  gait.raise_step_m *= s;
+  gait.search_speed_mps *= s;
+  gait.search_depth_m *= s;
+  gait.search_reach_m *= s;
+  // The corridor is the foot sphere's radius plus a margin (GaitParams).
+  gait.swing_corridor_m =
+      robot.foot_radius + s * (gait.swing_corridor_m - RobotModel{}.foot_radius);
+  gait.preload_m *= s;
+  FailureThresholds& f = o.failure;
+  f.slide_limit_m *= s;
+  f.fall_drop_m *= s;
+  f.ankle_length_m *= s;
+  f.edge_min_force_N *= w;
+  f.collision_min_force_N *= w;
+  SelectionOptions& sel = o.strategy.selection;
+  sel.ahead_m *= s;
+  sel.behind_m *= s;
+  sel.side_m *= s;
+  o.strategy.static_fallback_radius_m *= s;
+  o.placement.min_center_x_m *= s;
+  o.placement.max_center_x_m *= s;
+  // The camera 5 cm (scaled) ahead of the trunk box's front face and above the body centre.
+  const TofCameraParams paper_camera;
+  const UrdfRobot& u = *robot.urdf;
+  o.camera.p_B_camera = Eigen::Vector3d(u.trunk_center_B.x() + u.trunk_half_extents.x() +
+                                            s * (paper_camera.p_B_camera.x() - RobotModel{}.a),
+                                        0.0, s * paper_camera.p_B_camera.z());
+  o.approach_m *= s;
+  o.approach_spacing_m *= s;
+  o.map_extent_W *= s;
+  o.step_depth_m *= s;
+  o.step_height_m *= s;
+  o.step_width_m *= s;
+  o.flat_goal_m *= s;
+  return o;
 }
 
 StepPlacement DrawStepPlacement(std::uint64_t seed, int index, const PlacementRange& range) {
@@ -638,6 +695,9 @@ TrialScene MakeTrialScene(std::uint64_t seed, int index, const PlacementRange& r
 std::unique_ptr<Terrain> MakeTrialTerrain(const TrialScene& scene, const TrialOptions& options) {
   if (!scene.step) return MakeFlatTerrain(0.0, options.map_extent_W);
   StepSpec spec;
+  spec.depth_m = options.step_depth_m;
+  spec.height_m = options.step_height_m;
+  spec.width_m = options.step_width_m;
   spec.center_W = Eigen::Vector2d(scene.step->center_x_m, scene.step->center_y_m);
   spec.yaw_rad = scene.step->yaw_rad;
   spec.extent = options.map_extent_W;

@@ -10,11 +10,12 @@
 
 namespace foothold {
 
-CrossingPhases ComputeCrossingPhases(const TrialRecord& record, const StepPlacement& step) {
+CrossingPhases ComputeCrossingPhases(const TrialRecord& record, const StepPlacement& step,
+                                     double step_depth_m) {
   TerrainBox box;
   box.center_W = Eigen::Vector2d(step.center_x_m, step.center_y_m);
   box.yaw_rad = step.yaw_rad;
-  box.length_m = StepSpec{}.depth_m;
+  box.length_m = step_depth_m;
   const double half = 0.5 * box.length_m;
   const auto before = [&](const Eigen::Vector3d& p) {
     return box.ToBoxFrame(p.head<2>()).x() < -half;

@@ -29,6 +29,9 @@ struct ExperimentOptions {
   int trials{100};  ///< Per strategy (Section 6.2: "three groups ... 100 times, respectively").
   std::uint64_t seed{1};
   int threads{0};  ///< 0: std::thread::hardware_concurrency().
+  /// Walk on flat ground (TrialOptions::flat_goal_m ahead) instead of across the step; the
+  /// trials then differ in their sensor noise only.
+  bool flat_ground{false};
   TrialOptions trial;
   /// Progress of RunExperiment: stage "trials", one item per finished (strategy, trial) pair,
   /// strategies.size() x trials items; called from the worker threads, serialised. Empty: no
@@ -38,6 +41,10 @@ struct ExperimentOptions {
   /// Throws InputError naming the field for a bad value.
   void Validate() const;
 };
+
+/// The scene of trial `index`: MakeTrialScene(seed, index, placement), without the step and with
+/// the goal trial.flat_goal_m on flat ground.
+TrialScene ExperimentScene(const ExperimentOptions& options, int index);
 
 /// The outcome of one strategy.
 struct StrategySummary {

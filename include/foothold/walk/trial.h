@@ -88,6 +88,13 @@ struct TrialOptions {
   /// Map grid: 1 cm cells (Table 6) over [xmin, xmax] x [ymin, ymax] [m].
   double map_resolution_m{0.01};
   Eigen::Vector4d map_extent_W{-1.5, 4.0, -1.2, 1.2};
+  /// The step of Section 6.2: "the width of the step is 30 cm" (its depth along the walk), "the
+  /// height is 10 cm"; 2 m across (ours, wider than the robot's path) [m].
+  double step_depth_m{0.30};
+  double step_height_m{0.10};
+  double step_width_m{2.0};
+  /// On flat ground (ExperimentOptions::flat_ground) the body centre walks this far [m].
+  double flat_goal_m{1.0};
   /// The record (if asked for) keeps one sample every this many seconds [s].
   double record_period_s{0.01};
   /// Test hook: when set and returning a point for (swing index, leg), that planar point is the
@@ -97,6 +104,15 @@ struct TrialOptions {
   /// Validates every part (InputError naming the field).
   void Validate() const;
 };
+
+/// The options of a trial for `robot`: the defaults for the paper's robot; for a URDF robot
+/// (docs/SIMULATION.md, "URDF robots") every length of the gait, the failure thresholds, the
+/// selection region, the camera mount, the map extent, the approach and the scene (step size,
+/// placement, flat goal) is the paper's times RobotScaleOf(robot).length (its body height over
+/// 0.62 m), every force the paper's times RobotScaleOf(robot).mass, and the stance file's
+/// `gait:` keys (UrdfGait) replace the scaled value they name. Times, the map resolution
+/// (Table 6) and the camera's optics are the paper's.
+TrialOptions TrialOptionsForRobot(const RobotModel& robot);
 
 /// One swing of a leg.
 struct SwingEvent {
@@ -149,8 +165,8 @@ struct TrialResult {
 TrialResult RunTrial(const TrialScene& scene, Strategy strategy, const CostWeights& weights,
                      const TrialOptions& options, TrialRecord* record = nullptr);
 
-/// The terrain of a scene: the step of Section 6.2 (StepSpec: 30 cm deep, 10 cm high, 2 m wide)
-/// at the placement, or flat ground, over the map extent.
+/// The terrain of a scene: the step of Section 6.2 (TrialOptions::step_depth_m, step_height_m,
+/// step_width_m) at the placement, or flat ground, over the map extent.
 std::unique_ptr<Terrain> MakeTrialTerrain(const TrialScene& scene, const TrialOptions& options);
 
 }  // namespace foothold

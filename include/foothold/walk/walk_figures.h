@@ -24,8 +24,10 @@ struct CrossingPhases {
   std::array<std::optional<double>, 4> t_s;
 };
 
-/// The phases of a recorded trial over the step at `step`.
-CrossingPhases ComputeCrossingPhases(const TrialRecord& record, const StepPlacement& step);
+/// The phases of a recorded trial over the step at `step`, `step_depth_m` deep along the walk
+/// (TrialOptions::step_depth_m) [m].
+CrossingPhases ComputeCrossingPhases(const TrialRecord& record, const StepPlacement& step,
+                                     double step_depth_m = StepSpec{}.depth_m);
 
 /// Fig. 14: roll and pitch of the trunk over time [deg] with the +-2 degree band.
 /// Throws InputError when the record is empty.
