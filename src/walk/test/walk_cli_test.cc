@@ -71,6 +71,19 @@ TEST(WalkCli, BadOptionsNameTheOption) {
   const CliRun d = RunCli("walk --strategy rect --trials 1 --map lidar");
   EXPECT_EQ(d.status, 2);
   EXPECT_NE(d.err.find("--map"), std::string::npos) << d.err;
+  const CliRun e = RunCli("walk --strategy static --trials 1 --terrain ice");
+  EXPECT_EQ(e.status, 2);
+  EXPECT_NE(e.err.find("--terrain"), std::string::npos) << e.err;
+  EXPECT_NE(e.err.find("ice"), std::string::npos) << e.err;
+}
+
+TEST(WalkCli, Go1WalksOnFlatGround) {
+  const CliRun r =
+      RunCli("walk --robot go1 --terrain flat --strategy static --trials 1 --threads 1 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["trials"].get<int>(), 1);
+  EXPECT_EQ(j["failures"].get<int>(), 0) << r.out;
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "foothold/core/error.h"
+#include "foothold/robot/robot_model.h"
 #include "foothold/walk/experiment.h"
 #include "foothold/walk/gait.h"
 #include "foothold/walk/trial.h"
@@ -215,6 +216,42 @@ TEST(Gait, WalksOneMetreOnFlatGroundWithTheTrunkLevel) {
   ASSERT_FALSE(rec.time_s.empty());
   EXPECT_NEAR(rec.foot_z_B[0].front(), -0.62, 0.01);
   EXPECT_NEAR(rec.body_z_W.back(), 0.62, 0.01);
+}
+
+// A URDF robot walks with the options scaled to it (TrialOptionsForRobot): Go1, 13 kg with its
+// trunk 0.285 m up, crosses its scaled flat goal with the trunk level.
+TEST(Gait, Go1WalksOnFlatGroundWithTheOptionsScaledToIt) {
+  const RobotModel go1 = LoadRobotModel("go1");
+  const TrialOptions o = TrialOptionsForRobot(go1);
+  const double s = go1.body_height / 0.62;
+  // The stance file's keys, and the paper's numbers scaled where it gives none.
+  EXPECT_DOUBLE_EQ(o.gait.stride_m, 0.09);
+  EXPECT_DOUBLE_EQ(o.gait.swing_clearance_m, 0.03);
+  EXPECT_DOUBLE_EQ(o.gait.touchdown_force_N, 5.0);
+  EXPECT_NEAR(o.step_height_m, 0.10 * s, 1e-12);
+  EXPECT_NEAR(o.step_depth_m, 0.30 * s, 1e-12);
+  EXPECT_NEAR(o.flat_goal_m, 1.0 * s, 1e-12);
+  EXPECT_NEAR(o.failure.fall_drop_m, 0.10 * s, 1e-12);
+  EXPECT_NEAR(o.camera.p_B_camera.z(), 0.05 * s, 1e-12);
+  EXPECT_NEAR(o.map_extent_W[1], 4.0 * s, 1e-12);
+  TrialScene scene;  // no step
+  scene.flat_goal_m = o.flat_goal_m;
+  TrialRecord rec;
+  const TrialResult r = RunTrial(scene, Strategy::kStatic, PaperWeights(), o, &rec);
+  ASSERT_TRUE(r.success) << FailureCauseName(r.failure.cause) << ": " << r.failure.detail;
+  EXPECT_GE(r.distance_m, o.flat_goal_m - 0.01);
+  EXPECT_GE(r.swings, 16);  // 0.285 m at 0.09 m a cycle of four swings
+  EXPECT_LT(r.max_abs_roll_deg, 3.0);
+  EXPECT_LT(r.max_abs_pitch_deg, 3.0);
+  EXPECT_GT(r.min_stability_margin_m, 0.0);
+  EXPECT_LT(r.max_slide_m, 0.01);
+  for (const SwingEvent& ev : rec.swings) {
+    EXPECT_TRUE(ev.touched_down);
+    EXPECT_NEAR(ev.landed_W.z(), 0.0, 0.01);
+  }
+  EXPECT_NEAR(rec.body_z_W.back(), go1.body_height, 0.01);
+  // The paper's robot keeps the paper's options.
+  EXPECT_DOUBLE_EQ(TrialOptionsForRobot(RobotModel::Paper()).step_height_m, 0.10);
 }
 
 // A MuJoCo error (here a stack too small for the model) is a failed trial with MuJoCo's reason,
