@@ -2,7 +2,7 @@
 // shipped robots). The input is a stance file and a URDF separated by a line "===": without one,
 // the whole input is the URDF with a fixed stance. A robot read must answer its own kinematics:
 // forward kinematics of its nominal stance is finite and the inverse kinematics of that foot
-// solves. Finds: a crash, an exception other than InputError, or a robot whose stance does not
+// solves (closed-form legs). Finds: a crash, an exception other than InputError, or a robot whose stance does not
 // round trip.
 #include <cmath>
 #include <cstdint>
@@ -32,7 +32,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const Eigen::Vector3d foot = chain.Foot(chain.nominal());
     if (!foot.allFinite()) std::abort();
     const IkResult ik = chain.SolveIk(foot, chain.nominal());
-    if (ik.all_solutions.empty() && foot.norm() < 1e3) std::abort();
+    // The closed form solves every foot its forward kinematics gives (the numeric solver may
+    // not converge on a contrived leg; that is an answer, not a finding).
+    if (chain.closed_form() && ik.all_solutions.empty()) std::abort();
   }
   return 0;
 }

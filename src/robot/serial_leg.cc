@@ -19,6 +19,9 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 // Axes closer than this to parallel (|sin| of the angle between them) are parallel [1].
 constexpr double kParallelTolerance = 1e-9;
+// Shortest thigh or shank (distance between the parallel axes of joints 2 and 3, and of the
+// foot from joint 3's axis) of a leg [m]: below it the leg has two joints about one line.
+constexpr double kMinLinkM = 1e-3;
 // A solution whose foot misses the target by more than this is dropped [m]: the closed form's
 // round-off is about 1e-15 m, the numeric solver converges to 1e-10 m.
 constexpr double kSolutionToleranceM = 1e-8;
@@ -113,6 +116,13 @@ SerialLeg::SerialLeg(std::array<LegJoint, 3> joints, const Eigen::Vector3d& foot
     p.kg2 = k.squaredNorm() + g.squaredNorm();
     p.reach = k.norm() + g.norm();
     p.inner = std::abs(k.norm() - g.norm());
+    if (k.norm() < kMinLinkM || g.norm() < kMinLinkM) {
+      throw InputError(what + ": the leg of joints '" + joints_[1].name + "' and '" +
+                       joints_[2].name + "' is degenerate: " +
+                       (k.norm() < kMinLinkM ? "the two joints turn about one line"
+                                             : "the foot lies on the last joint's axis") +
+                       " (less than 1 mm apart), so the leg cannot place its foot in 3D");
+    }
   }
   for (int k = 0; k < 3; ++k) {
     const JointRange& r = joints_[k].range_deg;
@@ -259,8 +269,12 @@ void SerialLeg::Solve(const Eigen::Vector3d& t, ClosedForm& out, bool first_with
       const double q3 = p.s3 * r3.angle;
       // 3. q2: turn E_3(q3) f about (c2, w) onto x.
       const Eigen::Vector3d yv = Perp(Turn(2, r3.c, p.s3 * r3.s, foot_B_) - c2, p.w);
-      if (rho < 1e-12 || yv.norm() < 1e-12) continue;  // on joint 2's axis: q2 undetermined
-      const double q2 = std::atan2(p.w.dot(yv.cross(xv)), yv.dot(xv));
+      // The target on joint 2's axis (the leg folded onto it): every q2 places the foot there;
+      // the nominal one is kept. One of the two alone on the axis: no solution.
+      const bool x_on_axis = rho < 1e-12, y_on_axis = yv.norm() < 1e-12;
+      if (x_on_axis != y_on_axis) continue;
+      const double q2 =
+          x_on_axis ? nominal_.beta_rad : std::atan2(p.w.dot(yv.cross(xv)), yv.dot(xv));
       const JointAngles q = Normalised(JointAngles{q1, q2, q3});
       // Exact but for a clamped cosine: then the foot is checked against the target.
       if (clamped3 && (Turn(0, q.alpha_rad, Turn(1, q.beta_rad, Turn(2, q.gamma_rad, foot_B_))) -

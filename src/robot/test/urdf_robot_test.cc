@@ -341,6 +341,10 @@ TEST(UrdfRobotBadInput, EveryBrokenDescriptionIsOneSentenceNamingTheElement) {
       {Slurp(RobotsDir() + "/go1.urdf"), "feet: {LF: FR_foot, RF: FL_foot, LB: RL_foot, RB: RR_foot}\n",
        "lies at the RF corner"},
       {Slurp(RobotsDir() + "/go1.urdf"), "wheels: 4\n", "unknown key 'wheels'"},
+      // The calf joint moved onto the thigh joint's axis (a fuzzer's find): two joints about one
+      // line cannot place a foot in 3D.
+      {Go1With("<origin rpy=\"0 0 0\" xyz=\"0 0 -0.213\"/>", "<origin rpy=\"0 0 0\" xyz=\"0 0 0\"/>"),
+       "", "is degenerate: the two joints turn about one line"},
       {Slurp(RobotsDir() + "/go1.urdf"), "gait: {stride: 0.1, speed: 2}\n",
        "gait: unknown key 'speed' (expected stride, swing_height"},
       {Slurp(RobotsDir() + "/go1.urdf"), "gait: {stride: -0.1}\n",
