@@ -2,8 +2,8 @@
 // shipped robots). The input is a stance file and a URDF separated by a line "===": without one,
 // the whole input is the URDF with a fixed stance. A robot read must answer its own kinematics:
 // forward kinematics of its nominal stance is finite and the inverse kinematics of that foot
-// solves (closed-form legs). Finds: a crash, an exception other than InputError, or a robot whose stance does not
-// round trip.
+// solves (closed-form legs). Finds: a crash, an exception other than InputError, or a robot whose
+// stance does not round trip.
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>

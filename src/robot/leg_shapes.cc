@@ -29,9 +29,8 @@ std::vector<LegCapsule> LegCapsulesInBody(const RobotModel& model, Leg leg, cons
   return out;
 }
 
-std::vector<LegCapsule> LegCapsulesInWorld(const RobotModel& model, Leg leg,
-                                           const BodyPose2& pose, double body_z_W,
-                                           const JointAngles& q) {
+std::vector<LegCapsule> LegCapsulesInWorld(const RobotModel& model, Leg leg, const BodyPose2& pose,
+                                           double body_z_W, const JointAngles& q) {
   std::vector<LegCapsule> out = LegCapsulesInBody(model, leg, q);
   for (LegCapsule& c : out) {
     c.a_B = BodyToWorld(pose, body_z_W, c.a_B);

@@ -39,17 +39,19 @@ Eigen::Vector3d CylinderInertia(double m, double r, double l, int axis) {
 }
 
 std::string Inertial(double mass, const Eigen::Vector3d& com, const Eigen::Vector3d& diag) {
-  return "    <inertial>\n      <origin xyz=\"" + Xyz(com) + "\" rpy=\"0 0 0\"/>\n      <mass value=\"" +
-         Num(mass) + "\"/>\n      <inertia ixx=\"" + Num(diag.x()) + "\" ixy=\"0\" ixz=\"0\" iyy=\"" +
-         Num(diag.y()) + "\" iyz=\"0\" izz=\"" + Num(diag.z()) + "\"/>\n    </inertial>\n";
+  return "    <inertial>\n      <origin xyz=\"" + Xyz(com) +
+         "\" rpy=\"0 0 0\"/>\n      <mass value=\"" + Num(mass) + "\"/>\n      <inertia ixx=\"" +
+         Num(diag.x()) + "\" ixy=\"0\" ixz=\"0\" iyy=\"" + Num(diag.y()) + "\" iyz=\"0\" izz=\"" +
+         Num(diag.z()) + "\"/>\n    </inertial>\n";
 }
 
 // A cylinder collision from `a` to `b` (link frame; a and b on one axis of it, `axis`).
 std::string Cylinder(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r, int axis) {
-  const char* rpy = axis == 2 ? "0 0 0" : (axis == 0 ? "0 1.5707963267948966 0" : "1.5707963267948966 0 0");
+  const char* rpy =
+      axis == 2 ? "0 0 0" : (axis == 0 ? "0 1.5707963267948966 0" : "1.5707963267948966 0 0");
   return "    <collision>\n      <origin xyz=\"" + Xyz(0.5 * (a + b)) + "\" rpy=\"" + rpy +
-         "\"/>\n      <geometry><cylinder radius=\"" + Num(r) + "\" length=\"" + Num((b - a).norm()) +
-         "\"/></geometry>\n    </collision>\n";
+         "\"/>\n      <geometry><cylinder radius=\"" + Num(r) + "\" length=\"" +
+         Num((b - a).norm()) + "\"/></geometry>\n    </collision>\n";
 }
 
 std::string Revolute(const std::string& name, const std::string& parent, const std::string& child,
@@ -67,8 +69,8 @@ std::string LegXml(const RobotModel& m, Leg leg) {
   const std::string n(LegName(leg));
   const IkResult stance = DefaultStanceIk(m, leg);
   if (!stance.ok()) {
-    throw InputError("robot model: the " + n + " leg cannot reach its default stance: " +
-                     stance.failure);
+    throw InputError("robot model: the " + n +
+                     " leg cannot reach its default stance: " + stance.failure);
   }
   // Zero angles: the hip joint c below the side-sway axis, the knee d ahead of it along X_H, the
   // foot e behind the knee (Eq. 1 at alpha = beta = gamma = 0), mirrored into B by S.
@@ -122,7 +124,8 @@ std::string PaperUrdf(const RobotModel& model) {
   std::ostringstream x;
   x << "<?xml version=\"1.0\"?>\n"
     << "<!-- The quadruped of Li et al., Sensors 2019 (Tables 1-3, Eq. 1), written by foothold\n"
-    << "     (PaperUrdf). At every joint angle the origin of <LEG>_foot is the foot point of Eq. 1\n"
+    << "     (PaperUrdf). At every joint angle the origin of <LEG>_foot is the foot point of Eq. "
+       "1\n"
     << "     in the body frame of docs/ROBOT.md. -->\n"
     << "<robot name=\"paper\">\n  <link name=\"body\">\n"
     << Inertial(kTrunkMassKg, Eigen::Vector3d::Zero(), trunk_i)
@@ -142,7 +145,8 @@ std::string PaperStance(const RobotModel& model, const std::string& urdf_file) {
     << "nominal_joints_deg:\n";
   for (Leg leg : kAllLegs) {
     const IkResult ik = DefaultStanceIk(model, leg);
-    if (!ik.ok()) throw InputError("robot model: no default stance for " + std::string(LegName(leg)));
+    if (!ik.ok())
+      throw InputError("robot model: no default stance for " + std::string(LegName(leg)));
     x << "  " << LegName(leg) << ": [" << Num(RadToDeg(ik.joints->alpha_rad)) << ", "
       << Num(RadToDeg(ik.joints->beta_rad)) << ", " << Num(RadToDeg(ik.joints->gamma_rad)) << "]\n";
   }

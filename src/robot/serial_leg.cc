@@ -108,7 +108,8 @@ SerialLeg::SerialLeg(std::array<LegJoint, 3> joints, const Eigen::Vector3d& foot
     p.a1_cross_w = a1.cross(a2);
     p.w_dot_a1 = a2.dot(a1);
     p.s3 = a3.dot(a2) > 0.0 ? 1.0 : -1.0;
-    p.h_plus = (foot_B_ - joints_[1].point_B).dot(a2) + (joints_[1].point_B - joints_[0].point_B).dot(a2);
+    p.h_plus =
+        (foot_B_ - joints_[1].point_B).dot(a2) + (joints_[1].point_B - joints_[0].point_B).dot(a2);
     const Eigen::Vector3d k = Perp(joints_[2].point_B - joints_[1].point_B, a2);
     const Eigen::Vector3d g = Perp(foot_B_ - joints_[2].point_B, a2);
     p.A3 = k.dot(g);
@@ -277,8 +278,9 @@ void SerialLeg::Solve(const Eigen::Vector3d& t, ClosedForm& out, bool first_with
           x_on_axis ? nominal_.beta_rad : std::atan2(p.w.dot(yv.cross(xv)), yv.dot(xv));
       const JointAngles q = Normalised(JointAngles{q1, q2, q3});
       // Exact but for a clamped cosine: then the foot is checked against the target.
-      if (clamped3 && (Turn(0, q.alpha_rad, Turn(1, q.beta_rad, Turn(2, q.gamma_rad, foot_B_))) -
-                       t).norm() > kSolutionToleranceM) {
+      if (clamped3 &&
+          (Turn(0, q.alpha_rad, Turn(1, q.beta_rad, Turn(2, q.gamma_rad, foot_B_))) - t).norm() >
+              kSolutionToleranceM) {
         continue;
       }
       if (first_within_limits) {
@@ -312,23 +314,24 @@ IkResult SerialLeg::SolveIkClosedForm(const Eigen::Vector3d& t) const {
   if (cf.no_abduction) {
     result.failure_kind = cf.singular ? IkFailure::kSingular : IkFailure::kOutOfReach;
     result.failure =
-        cf.singular
-            ? FormatPrintf("singular: the foot (%.4f, %.4f, %.4f) m lies on the axis of %s",
-                           t.x(), t.y(), t.z(), j1.c_str())
-            : FormatPrintf("out of reach: no turn of %s brings the foot (%.4f, %.4f, %.4f) m into "
-                           "the plane the leg's other joints move it in",
-                           j1.c_str(), t.x(), t.y(), t.z());
+        cf.singular ? FormatPrintf("singular: the foot (%.4f, %.4f, %.4f) m lies on the axis of %s",
+                                   t.x(), t.y(), t.z(), j1.c_str())
+                    : FormatPrintf(
+                          "out of reach: no turn of %s brings the foot (%.4f, %.4f, %.4f) m into "
+                          "the plane the leg's other joints move it in",
+                          j1.c_str(), t.x(), t.y(), t.z());
     return result;
   }
   const bool far = cf.nearest_rho > planar_.reach;
   result.failure_kind = far ? IkFailure::kOutOfReach : IkFailure::kTooClose;
-  result.failure =
-      far ? FormatPrintf("out of reach: the foot is %.4f m from the axis of %s but the "
-                         "stretched leg reaches %.4f m",
-                         cf.nearest_rho, j2.c_str(), planar_.reach)
-          : FormatPrintf("too close: the foot is %.4f m from the axis of %s, nearer than the "
-                         "folded leg's %.4f m",
-                         cf.nearest_rho, j2.c_str(), planar_.inner);
+  result.failure = far ? FormatPrintf(
+                             "out of reach: the foot is %.4f m from the axis of %s but the "
+                             "stretched leg reaches %.4f m",
+                             cf.nearest_rho, j2.c_str(), planar_.reach)
+                       : FormatPrintf(
+                             "too close: the foot is %.4f m from the axis of %s, nearer than the "
+                             "folded leg's %.4f m",
+                             cf.nearest_rho, j2.c_str(), planar_.inner);
   return result;
 }
 

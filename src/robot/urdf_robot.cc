@@ -1,16 +1,16 @@
 #include "foothold/robot/urdf_robot.h"
 
+#include <console_bridge/console.h>
+#include <tinyxml.h>
+#include <urdf_parser/urdf_parser.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cmath>
-#include <console_bridge/console.h>
 #include <filesystem>
 #include <map>
 #include <mutex>
 #include <set>
-#include <tinyxml.h>
-#include <urdf_parser/urdf_parser.h>
 
 #include "foothold/core/error.h"
 #include "foothold/core/file_util.h"
@@ -157,19 +157,19 @@ Stance ParseStance(const std::string& text, const std::string& what) {
       } else if (key == "foot_radius") {
         s.foot_radius_m = PositiveLength(v, at);
       } else if (key == "feet") {
-        s.feet = PerLeg<std::string>(v, at, [](const YAML::Node& n, const std::string&) {
-          return n.as<std::string>();
-        });
+        s.feet = PerLeg<std::string>(
+            v, at, [](const YAML::Node& n, const std::string&) { return n.as<std::string>(); });
       } else if (key == "nominal_joints_deg") {
         s.nominal = PerLeg<JointAngles>(v, at, [](const YAML::Node& n, const std::string& w) {
           const std::vector<double> d = Numbers(n, 3, w);
           return JointAngles::FromDegrees(d[0], d[1], d[2]);
         });
       } else if (key == "default_feet") {
-        s.default_feet = PerLeg<Eigen::Vector2d>(v, at, [](const YAML::Node& n, const std::string& w) {
-          const std::vector<double> d = Numbers(n, 2, w);
-          return Eigen::Vector2d(d[0], d[1]);
-        });
+        s.default_feet =
+            PerLeg<Eigen::Vector2d>(v, at, [](const YAML::Node& n, const std::string& w) {
+              const std::vector<double> d = Numbers(n, 2, w);
+              return Eigen::Vector2d(d[0], d[1]);
+            });
       } else if (key == "gait") {
         s.gait = ParseGait(v, at);
       } else {
@@ -184,8 +184,9 @@ Stance ParseStance(const std::string& text, const std::string& what) {
   }
   if (s.urdf.empty()) throw InputError(what + ": no 'urdf' key naming the robot's URDF");
   if (s.nominal.size() != 4) {
-    throw InputError(what + ": 'nominal_joints_deg' must give the stance's joint angles of all "
-                            "four legs (a list of three angles, or LF, RF, LB, RB)");
+    throw InputError(what +
+                     ": 'nominal_joints_deg' must give the stance's joint angles of all "
+                     "four legs (a list of three angles, or LF, RF, LB, RB)");
   }
   return s;
 }
@@ -227,7 +228,8 @@ urdf::ModelInterfaceSharedPtr ParseUrdfText(const std::string& text, const std::
                      std::to_string(kMaxUrdfDepth) + " levels)");
   }
   std::size_t links = 0;
-  for (std::size_t at = text.find("<link"); at != std::string::npos; at = text.find("<link", at + 5)) {
+  for (std::size_t at = text.find("<link"); at != std::string::npos;
+       at = text.find("<link", at + 5)) {
     ++links;
   }
   if (links > kMaxUrdfLinks) {
@@ -248,10 +250,10 @@ urdf::ModelInterfaceSharedPtr ParseUrdfText(const std::string& text, const std::
   console_bridge::restorePreviousOutputHandler();
 
   if (!model) {
-    throw InputError(what + ": not a valid URDF (" +
-                     (log.last_error.empty() ? std::string("rejected by the URDF parser")
-                                             : log.last_error) +
-                     ")");
+    throw InputError(
+        what + ": not a valid URDF (" +
+        (log.last_error.empty() ? std::string("rejected by the URDF parser") : log.last_error) +
+        ")");
   }
   return model;
 }
@@ -514,8 +516,9 @@ void ApplyStance(const Stance& s, const std::string& what, UrdfRobot& robot) {
   for (Leg leg : kAllLegs) {
     UrdfLeg& l = *robot.legs[LegIndex(leg)];
     const auto given = s.default_feet.find(leg);
-    l.default_foot_xy =
-        given != s.default_feet.end() ? given->second : Eigen::Vector2d(l.chain.Foot(l.chain.nominal()).head<2>());
+    l.default_foot_xy = given != s.default_feet.end()
+                            ? given->second
+                            : Eigen::Vector2d(l.chain.Foot(l.chain.nominal()).head<2>());
   }
 }
 
@@ -540,8 +543,9 @@ void ReadLegs(const Stance& stance, const std::map<std::string, LinkAtZero>& lin
       const auto named = std::find_if(stance.feet.begin(), stance.feet.end(),
                                       [&](const auto& kv) { return kv.second == foot; });
       if (named->first != corner) {
-        throw InputError(stance_what + ": feet names '" + foot + "' as " + std::string(LegName(named->first)) +
-                         " but its hip lies at the " + std::string(LegName(corner)) + " corner");
+        throw InputError(stance_what + ": feet names '" + foot + "' as " +
+                         std::string(LegName(named->first)) + " but its hip lies at the " +
+                         std::string(LegName(corner)) + " corner");
       }
     }
     if (robot.legs[LegIndex(corner)]) {
@@ -583,8 +587,8 @@ UrdfRobot ReadUrdfRobot(const std::string& stance_path) {
 UrdfRobot ParseUrdfRobot(const std::string& stance_text, const std::string& urdf_text,
                          const std::string& stance_path, const std::string& urdf_path) {
   if (stance_text.size() > kMaxUrdfFileBytes || urdf_text.size() > kMaxUrdfFileBytes) {
-    throw InputError("stance file '" + stance_path + "' or URDF '" + urdf_path +
-                     "': larger than " + std::to_string(kMaxUrdfFileBytes) + " bytes");
+    throw InputError("stance file '" + stance_path + "' or URDF '" + urdf_path + "': larger than " +
+                     std::to_string(kMaxUrdfFileBytes) + " bytes");
   }
   const std::string stance_what = "stance file '" + stance_path + "'";
   const Stance stance = ParseStance(stance_text, stance_what);

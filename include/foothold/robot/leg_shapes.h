@@ -36,9 +36,8 @@ struct LegCapsule {
 std::vector<LegCapsule> LegCapsulesInBody(const RobotModel& model, Leg leg, const JointAngles& q);
 
 /// As LegCapsulesInBody, the ends in the world frame W (BodyToWorld).
-std::vector<LegCapsule> LegCapsulesInWorld(const RobotModel& model, Leg leg,
-                                           const BodyPose2& pose, double body_z_W,
-                                           const JointAngles& q);
+std::vector<LegCapsule> LegCapsulesInWorld(const RobotModel& model, Leg leg, const BodyPose2& pose,
+                                           double body_z_W, const JointAngles& q);
 
 /// The centre of `leg`'s foot sphere in B at q: foot_radius above the foot point (FootInBody)
 /// along body z [m].

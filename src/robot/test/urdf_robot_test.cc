@@ -2,6 +2,8 @@
 // product of the URDF's joint transforms, inverse kinematics round trips, the Jacobian, the
 // stance, and one clear error for every broken description.
 
+#include "foothold/robot/urdf_robot.h"
+
 #include <gtest/gtest.h>
 #include <tinyxml.h>
 
@@ -17,7 +19,6 @@
 #include "foothold/robot/kinematics.h"
 #include "foothold/robot/paper_urdf.h"
 #include "foothold/robot/robot_model.h"
-#include "foothold/robot/urdf_robot.h"
 #include "foothold_testing/scratch_dir.h"
 
 namespace foothold {
@@ -259,7 +260,8 @@ TEST(UrdfRobot, TheStanceGivesBodyHeightDefaultFootholdsAndTheKneeBranch) {
 
 TEST(PaperUrdf, TheShippedFilesAreTheGeneratedOnes) {
   EXPECT_EQ(Slurp(RobotsDir() + "/paper.urdf"), PaperUrdf(RobotModel::Paper()));
-  EXPECT_EQ(Slurp(RobotsDir() + "/paper.stance.yaml"), PaperStance(RobotModel::Paper(), "paper.urdf"));
+  EXPECT_EQ(Slurp(RobotsDir() + "/paper.stance.yaml"),
+            PaperStance(RobotModel::Paper(), "paper.urdf"));
 }
 
 TEST(PaperUrdf, GivesEq1AndTable6) {
@@ -301,8 +303,8 @@ TEST(PaperUrdf, GivesEq1AndTable6) {
 
 std::string ErrorOf(const std::string& urdf_text, const std::string& stance_extra = "") {
   std::ofstream(ScratchPath("r.urdf")) << urdf_text;
-  std::ofstream(ScratchPath("r.stance.yaml"))
-      << "urdf: r.urdf\nnominal_joints_deg: [0, 45, -90]\n" << stance_extra;
+  std::ofstream(ScratchPath("r.stance.yaml")) << "urdf: r.urdf\nnominal_joints_deg: [0, 45, -90]\n"
+                                              << stance_extra;
   try {
     LoadRobotModel(ScratchPath("r.urdf"));
   } catch (const InputError& e) {
@@ -332,18 +334,20 @@ TEST(UrdfRobotBadInput, EveryBrokenDescriptionIsOneSentenceNamingTheElement) {
       {Go1With("<joint name=\"FR_hip_joint\" type=\"revolute\">",
                "<joint name=\"FR_hip_joint\" type=\"fixed\">"),
        "", "has 2 movable joints"},
-      {Slurp(RobotsDir() + "/go1.urdf"), "feet: {LF: FL_calf, RF: FR_foot, LB: RL_foot, RB: RR_foot}\n",
+      {Slurp(RobotsDir() + "/go1.urdf"),
+       "feet: {LF: FL_calf, RF: FR_foot, LB: RL_foot, RB: RR_foot}\n",
        "foot link 'FL_calf' is not a leaf"},
-      {Slurp(RobotsDir() + "/go1.urdf"), "feet: {LF: FL_foot, RF: FR_foot, LB: RL_foot, XX: RR_foot}\n",
-       "unknown leg 'XX'"},
-      {Slurp(RobotsDir() + "/go1.urdf"), "feet: {LF: FL_foot, RF: FR_foot, LB: RL_foot, RB: nope}\n",
-       "no link 'nope'"},
-      {Slurp(RobotsDir() + "/go1.urdf"), "feet: {LF: FR_foot, RF: FL_foot, LB: RL_foot, RB: RR_foot}\n",
-       "lies at the RF corner"},
+      {Slurp(RobotsDir() + "/go1.urdf"),
+       "feet: {LF: FL_foot, RF: FR_foot, LB: RL_foot, XX: RR_foot}\n", "unknown leg 'XX'"},
+      {Slurp(RobotsDir() + "/go1.urdf"),
+       "feet: {LF: FL_foot, RF: FR_foot, LB: RL_foot, RB: nope}\n", "no link 'nope'"},
+      {Slurp(RobotsDir() + "/go1.urdf"),
+       "feet: {LF: FR_foot, RF: FL_foot, LB: RL_foot, RB: RR_foot}\n", "lies at the RF corner"},
       {Slurp(RobotsDir() + "/go1.urdf"), "wheels: 4\n", "unknown key 'wheels'"},
       // The calf joint moved onto the thigh joint's axis (a fuzzer's find): two joints about one
       // line cannot place a foot in 3D.
-      {Go1With("<origin rpy=\"0 0 0\" xyz=\"0 0 -0.213\"/>", "<origin rpy=\"0 0 0\" xyz=\"0 0 0\"/>"),
+      {Go1With("<origin rpy=\"0 0 0\" xyz=\"0 0 -0.213\"/>",
+               "<origin rpy=\"0 0 0\" xyz=\"0 0 0\"/>"),
        "", "is degenerate: the two joints turn about one line"},
       {Slurp(RobotsDir() + "/go1.urdf"), "gait: {stride: 0.1, speed: 2}\n",
        "gait: unknown key 'speed' (expected stride, swing_height"},
