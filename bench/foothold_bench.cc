@@ -15,11 +15,11 @@
 #include <cmath>
 #include <vector>
 
+#include "foothold/cost/cost_weights.h"
 #include "foothold/features/feature_map.h"
 #include "foothold/features/pca.h"
 #include "foothold/features/point_buckets.h"
 #include "foothold/features/symmetric_eigen3.h"
-#include "foothold/cost/cost_weights.h"
 #include "foothold/map/elevation_map.h"
 #include "foothold/robot/kinematics.h"
 #include "foothold/robot/robot_model.h"
@@ -216,7 +216,8 @@ void BM_LegIk(benchmark::State& state) {
   const Eigen::Vector3d stance = DefaultFootInBody(model, Leg::kLF);
   std::vector<Eigen::Vector3d> feet;
   for (int k = 0; k < 64; ++k) {
-    feet.push_back(stance + Eigen::Vector3d(0.002 * (k % 8 - 4), 0.002 * (k / 8 - 4), 0.001 * (k % 5)));
+    feet.push_back(stance +
+                   Eigen::Vector3d(0.002 * (k % 8 - 4), 0.002 * (k / 8 - 4), 0.001 * (k % 5)));
   }
   std::size_t k = 0;
   int solved = 0;

@@ -269,7 +269,8 @@ void BindRobot(py::module_& m) {
       [](const py::object& joints_deg, const py::object& model, const py::object& leg) {
         const RobotModel& r = ModelArg(model);
         const JointAngles q = SingleJointsArg(joints_deg, "joints_deg");
-        if (leg.is_none() && r.is_urdf()) throw InputError("leg: a URDF robot's limits need the leg");
+        if (leg.is_none() && r.is_urdf())
+          throw InputError("leg: a URDF robot's limits need the leg");
         return leg.is_none() ? WithinLimits(r, q) : WithinLimits(r, LegArg(leg), q);
       },
       py::arg("joints_deg"), py::arg("model") = py::none(), py::arg("leg") = py::none(),
@@ -280,8 +281,10 @@ void BindRobot(py::module_& m) {
       [](const py::object& joints_deg, const py::object& model, const py::object& leg) {
         const RobotModel& r = ModelArg(model);
         const JointAngles q = SingleJointsArg(joints_deg, "joints_deg");
-        if (leg.is_none() && r.is_urdf()) throw InputError("leg: a URDF robot's limits need the leg");
-        return leg.is_none() ? DescribeLimitViolations(r, q) : DescribeLimitViolations(r, LegArg(leg), q);
+        if (leg.is_none() && r.is_urdf())
+          throw InputError("leg: a URDF robot's limits need the leg");
+        return leg.is_none() ? DescribeLimitViolations(r, q)
+                             : DescribeLimitViolations(r, LegArg(leg), q);
       },
       py::arg("joints_deg"), py::arg("model") = py::none(), py::arg("leg") = py::none(),
       "Empty string within the limits; otherwise one phrase naming every violated limit.");

@@ -81,8 +81,7 @@ std::function<int()> SetupExpert(CLI::App& app) {
                  "body headings are uniform in [MIN, MAX) [deg]");
   app.add_option("--triangle", o->triangle,
                  "support triangle of rule 8: next_swing or smallest_of_three");
-  app.add_option("--robot", o->robot,
-                 kRobotOptionHelp);
+  app.add_option("--robot", o->robot, kRobotOptionHelp);
   app.add_flag("--json", o->json, "print one JSON object");
   AddQuietFlag(app, o->quiet);
   app.footer(

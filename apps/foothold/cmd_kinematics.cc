@@ -101,7 +101,8 @@ std::function<int()> SetupFk(CLI::App& app) {
               << ", body frame [m]:     x = " << Fixed(p_B.x()) << ", y = " << Fixed(p_B.y())
               << ", z = " << Fixed(p_B.z()) << "\n";
     if (!within) {
-      std::cout << (model.is_urdf() ? "note: the joints are outside the URDF's limits: " : "note: the joints are outside the Table 2 limits: ")
+      std::cout << (model.is_urdf() ? "note: the joints are outside the URDF's limits: "
+                                    : "note: the joints are outside the Table 2 limits: ")
                 << DescribeLimitViolations(model, leg, q) << "\n";
     }
     return 0;
@@ -261,8 +262,10 @@ std::function<int()> SetupUrdf(CLI::App& app) {
     const std::string urdf_text = PaperUrdf(model);
     const std::string stance_text =
         PaperStance(model, std::filesystem::path(o->output).filename().string());
-    WriteFileAtomically(o->output, [&](std::ostream& os) { os << urdf_text; }, false);
-    WriteFileAtomically(stance, [&](std::ostream& os) { os << stance_text; }, false);
+    WriteFileAtomically(
+        o->output, [&](std::ostream& os) { os << urdf_text; }, false);
+    WriteFileAtomically(
+        stance, [&](std::ostream& os) { os << stance_text; }, false);
     std::cout << "wrote " << o->output << " and " << stance << "\n";
     return 0;
   };
@@ -270,12 +273,12 @@ std::function<int()> SetupUrdf(CLI::App& app) {
 
 }  // namespace
 
-FOOTHOLD_COMMAND("fk", "leg forward kinematics: joints [deg] -> foot in the hip and body frames", 10,
-                 SetupFk);
+FOOTHOLD_COMMAND("fk", "leg forward kinematics: joints [deg] -> foot in the hip and body frames",
+                 10, SetupFk);
 FOOTHOLD_COMMAND("ik", "leg inverse kinematics: foot in the hip or body frame -> joints [deg]", 11,
                  SetupIk);
-FOOTHOLD_COMMAND("urdf", "the paper's robot (or a model file of its kinematics) as URDF + stance", 13,
-                 SetupUrdf);
+FOOTHOLD_COMMAND("urdf", "the paper's robot (or a model file of its kinematics) as URDF + stance",
+                 13, SetupUrdf);
 FOOTHOLD_COMMAND("footholds", "default footholds of Eq. 4 in metres and grid cells", 12,
                  SetupFootholds);
 

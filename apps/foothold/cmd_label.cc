@@ -162,8 +162,7 @@ std::function<int()> SetupLabel(CLI::App& app) {
                  "`foothold expert`");
   app.add_option("--heading-range", o->heading_range,
                  "body headings are uniform in [MIN, MAX) [deg]");
-  app.add_option("--robot", o->robot,
-                 kRobotOptionHelp);
+  app.add_option("--robot", o->robot, kRobotOptionHelp);
   app.add_option("--web-dir", o->web_dir,
                  "folder with page/ and node_modules/three (default: the source tree's web/)");
   app.add_flag("--json", o->json,

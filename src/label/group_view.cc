@@ -39,9 +39,10 @@ void AddLeg(const RobotModel& model, Leg leg, const BodyPose2& pose, double body
     out["joints_deg"] = JointsDeg(*ik.joints);
     out["segments"] = LegSegmentsToJson(LegSegmentsInWorld(model, leg, pose, body_z_W, *ik.joints));
     out["capsules"] = LegCapsulesToJson(LegCapsulesInWorld(model, leg, pose, body_z_W, *ik.joints));
-    out["foot_sphere"] = {{"center", Point(BodyToWorld(pose, body_z_W,
-                                                       FootSphereCentreInBody(model, leg, *ik.joints)))},
-                          {"radius", model.foot_radius}};
+    out["foot_sphere"] = {
+        {"center",
+         Point(BodyToWorld(pose, body_z_W, FootSphereCentreInBody(model, leg, *ik.joints)))},
+        {"radius", model.foot_radius}};
   } else {
     out["joints_deg"] = nullptr;
     out["segments"] = nullptr;
@@ -93,7 +94,8 @@ MapPatch GroupPatch(const RobotModel& model, const ElevationMap& map, const Trai
 nlohmann::ordered_json LegCapsulesToJson(const std::vector<LegCapsule>& capsules) {
   nlohmann::ordered_json j = nlohmann::ordered_json::array();
   for (const LegCapsule& c : capsules) {
-    j.push_back({{"a", Point(c.a_B)}, {"b", Point(c.b_B)}, {"radius", c.radius_m}, {"link", c.link}});
+    j.push_back(
+        {{"a", Point(c.a_B)}, {"b", Point(c.b_B)}, {"radius", c.radius_m}, {"link", c.link}});
   }
   return j;
 }

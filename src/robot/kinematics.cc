@@ -86,7 +86,8 @@ void RequireEq1Robot(const RobotModel& m, const char* function) {
   if (m.is_urdf()) {
     throw InputError(std::string(function) +
                      ": the hip frame of Eq. 1 belongs to the paper's kinematics, but the robot "
-                     "was read from the URDF '" + m.urdf->urdf_path + "' (use the body frame)");
+                     "was read from the URDF '" +
+                     m.urdf->urdf_path + "' (use the body frame)");
   }
 }
 

@@ -5,8 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 #include <cstdio>
+#include <filesystem>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -283,7 +283,8 @@ RobotModel LoadRobotModel(const std::string& path) {
   if (path == "paper") return RobotModel::Paper();
   for (const std::string& name : ShippedRobotNames()) {
     if (path == name) {
-      return UrdfModel((std::filesystem::path(ShippedRobotsDir()) / (name + ".stance.yaml")).string());
+      return UrdfModel(
+          (std::filesystem::path(ShippedRobotsDir()) / (name + ".stance.yaml")).string());
     }
   }
   const std::string ext = LowerExtension(path);

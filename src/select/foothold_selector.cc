@@ -66,8 +66,8 @@ class ReachabilityTest {
       return true;
     };
     // A URDF robot's legs: QuickUrdf.
-    enabled_ = !model.is_urdf() && sector(model.alpha_deg, alpha_) && sector(model.beta_deg, beta_) &&
-               sector(model.gamma_deg, gamma_);
+    enabled_ = !model.is_urdf() && sector(model.alpha_deg, alpha_) &&
+               sector(model.beta_deg, beta_) && sector(model.gamma_deg, gamma_);
     // Squared bounds on the distance L from the hip joint: beyond the straight leg d + e with
     // margin no branch reaches; the closed form is used within [|d - e|, d + e] less margins.
     const double straight = model.d + model.e, folded = std::abs(model.d - model.e);

@@ -201,8 +201,8 @@ LegCheckResult CheckLegAgainstMap(const RobotModel& model, const ElevationMap& m
       result.clearance_only = true;
       result.failure = is_thigh ? LegCheckFailure::kThigh : LegCheckFailure::kShank;
       result.reason = std::string(is_thigh ? "thigh" : "shank") + " clearance " +
-                      Fixed(is_thigh ? thigh : shank) + " m at pose " + std::to_string(k) +
-                      " (" + (is_thigh ? thigh_link : shank_link) + ")";
+                      Fixed(is_thigh ? thigh : shank) + " m at pose " + std::to_string(k) + " (" +
+                      (is_thigh ? thigh_link : shank_link) + ")";
       return result;
     }
   }

@@ -80,7 +80,8 @@ struct RobotModel {
   /// A robot read from a URDF and its stance file (docs/ROBOT.md, "URDF robots"); nullptr for
   /// the paper's kinematics of Eq. 1. When set, the kinematics (kinematics.h) follow the URDF's
   /// legs, the default footholds its stance, and a, b are the trunk box's half length and width,
-  /// body_height and foot_radius the stance's; c, d, e, the ranges and d_l, d_r, delta_b are unused.
+  /// body_height and foot_radius the stance's; c, d, e, the ranges and d_l, d_r, delta_b are
+  /// unused.
   std::shared_ptr<const UrdfRobot> urdf{};
 
   /// The paper's robot (identical to a default-constructed RobotModel).
@@ -110,11 +111,11 @@ struct RobotModel {
 /// (.urdf, with its stance file X.stance.yaml beside it), a stance file (.stance.yaml, naming its
 /// URDF), or a model file of the paper's kinematics as below.
 ///
-/// A model file of the paper's kinematics is a JSON (.json) or YAML (.yaml, .yml) file. The file holds one object
-/// (mapping) whose keys are the RobotModel field names (a, b, c, d, e, d_l, d_r, delta_b,
-/// body_height, foot_radius as numbers; alpha_deg, beta_deg, gamma_deg as [min, max] pairs).
-/// Missing keys keep the paper's default; an unknown key, a wrong type or an unreadable file
-/// throws InputError naming the key and `path`; the result is Validate()d.
+/// A model file of the paper's kinematics is a JSON (.json) or YAML (.yaml, .yml) file. The file
+/// holds one object (mapping) whose keys are the RobotModel field names (a, b, c, d, e, d_l, d_r,
+/// delta_b, body_height, foot_radius as numbers; alpha_deg, beta_deg, gamma_deg as [min, max]
+/// pairs). Missing keys keep the paper's default; an unknown key, a wrong type or an unreadable
+/// file throws InputError naming the key and `path`; the result is Validate()d.
 RobotModel LoadRobotModel(const std::string& path);
 
 /// Largest robot model file read [bytes]. A model file is about 400 bytes (13 keys); 1 MiB

@@ -106,7 +106,8 @@ struct LegCheckResult {
 /// (z: the foothold's elevation [m]) must be reachable within Table 2 (the inverse kinematics of
 /// each pose starts from the previous pose's solution) and every capsule of the leg model
 /// (LegCapsulesInWorld: the robot's own radii) must keep options.clearance_m from every obstacle
-/// cell; the shank's failures are kShank, every other link's kThigh. Stops at the first failure. Throws InputError for bad options.
+/// cell; the shank's failures are kShank, every other link's kThigh. Stops at the first failure.
+/// Throws InputError for bad options.
 LegCheckResult CheckLegAgainstMap(const RobotModel& model, const ElevationMap& map, Leg leg,
                                   const Eigen::Vector3d& p_W_foot,
                                   const std::vector<CheckPose>& poses,

@@ -338,7 +338,8 @@ CandidateAssessment SyntheticExpert::AssessCell(const TrainingGroup& group, Cell
         continue;
       }
       reference = ik_k.joints;
-      for (const LegCapsule& c : LegCapsulesInWorld(model_, leg, pose, group.body_z_W, *ik_k.joints)) {
+      for (const LegCapsule& c :
+           LegCapsulesInWorld(model_, leg, pose, group.body_z_W, *ik_k.joints)) {
         if (c.body >= 2) check(c);  // thigh and shank (the rod and hip links stay high)
       }
     }

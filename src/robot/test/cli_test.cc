@@ -117,7 +117,6 @@ TEST(RobotCliTest, BadInputNamesTheOption) {
   EXPECT_NE(robot.err.find("/nonexistent/robot.yaml"), std::string::npos) << robot.err;
 }
 
-
 // ---------------------------------------------------------------------------------------------
 // URDF robots: the command-line contract of fk and ik (docs/ROBOT.md, "fk and ik").
 
@@ -146,8 +145,8 @@ TEST(RobotCliUrdf, FkPrintsTheFootLinkOriginInTheRootFrame) {
 
 TEST(RobotCliUrdf, IkRoundTripsInTheBodyFrameAndNamesTheFailingLimit) {
   for (const char* leg : {"LF", "RF", "LB", "RB"}) {
-    const CliRun fk = RunCli(std::string("fk --robot anymal_c --leg ") + leg +
-                             " --joints 5,-30,50 --json");
+    const CliRun fk =
+        RunCli(std::string("fk --robot anymal_c --leg ") + leg + " --joints 5,-30,50 --json");
     ASSERT_EQ(fk.status, 0) << fk.err;
     const auto f = nlohmann::json::parse(fk.out)["foot_body"];
     char foot[128];
@@ -158,7 +157,8 @@ TEST(RobotCliUrdf, IkRoundTripsInTheBodyFrameAndNamesTheFailingLimit) {
     ASSERT_EQ(ik.status, 0) << ik.err;
     const auto j = nlohmann::json::parse(ik.out);
     ASSERT_TRUE(j["reachable"].get<bool>());
-    // The round trip lands on the same foot (the chosen branch is the stance's, maybe not 5,-30,50).
+    // The round trip lands on the same foot (the chosen branch is the stance's, maybe not
+    // 5,-30,50).
     bool found = false;
     for (const auto& s : j["all_solutions"]) {
       if (std::abs(Component(s["joints_deg"], 0) - 5) < 1e-6 &&

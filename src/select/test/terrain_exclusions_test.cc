@@ -305,7 +305,8 @@ TEST(UrdfReachability, EqualsLegIkWorldCellByCell) {
     const RobotModel model = LoadRobotModel(name);
     const ElevationMap map = MapOfFunction([](double x, double) { return 0.4 * (x - 1.0); });
     int reachable = 0, unreachable = 0;
-    for (const BodyPose2& pose : {BodyPose2{{1.5, 1.0}, 0.4}, BodyPose2{{1.5, 1.0}, 0.4, -0.3, 0.2}}) {
+    for (const BodyPose2& pose :
+         {BodyPose2{{1.5, 1.0}, 0.4}, BodyPose2{{1.5, 1.0}, 0.4, -0.3, 0.2}}) {
       SelectionOptions options;
       options.ahead_m = 0.25;  // a region wider than the legs reach on the slope
       options.behind_m = 0.25;
@@ -313,7 +314,8 @@ TEST(UrdfReachability, EqualsLegIkWorldCellByCell) {
       const SelectionResult r = SelectFootholds(model, map, DistanceOnly(), pose, options);
       for (const LegSelection& s : r.legs) {
         for (const RegionCell& c : s.cells) {
-          if (c.verdict != CellVerdict::kCandidate && c.verdict != CellVerdict::kUnreachable) continue;
+          if (c.verdict != CellVerdict::kCandidate && c.verdict != CellVerdict::kUnreachable)
+            continue;
           const bool ok = LegIkWorld(model, s.leg, pose, r.body_z_W,
                                      Eigen::Vector3d(c.p_W.x(), c.p_W.y(), *map.elevation(c.cell)))
                               .ok();

@@ -216,7 +216,8 @@ struct ExpertJudgement {
 
 /// The expert for one map and robot. Holds references to `model` and `map` (both must outlive
 /// it) and a workspace built once: the leg-collision height grid (the highest mapped cell within
-/// the leg model's largest thigh or shank radius of each cell) and the cell offsets of the foot's neighbourhood.
+/// the leg model's largest thigh or shank radius of each cell) and the cell offsets of the foot's
+/// neighbourhood.
 class SyntheticExpert {
  public:
   /// Throws InputError for bad options or a model whose foot radius is not positive.
