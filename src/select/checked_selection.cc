@@ -120,10 +120,12 @@ void CheckedSelectionOptions::Validate() const {
 }
 
 std::vector<CheckPose> StanceCheckPoses(const BodyPose2& pose, double body_z_W,
-                                        double stance_travel_m) {
-  if (stance_travel_m == 0.0) return {CheckPose{pose, body_z_W}};
+                                        double stance_travel_m, int samples) {
+  FOOTHOLD_CHECK(samples >= 1, "stance samples " << samples);
+  if (stance_travel_m == 0.0 || samples == 1) return {CheckPose{pose, body_z_W}};
   std::vector<CheckPose> poses;
-  for (const double s : {-0.5, 0.0, 0.5}) {
+  for (int k = 0; k < samples; ++k) {
+    const double s = static_cast<double>(k) / (samples - 1) - 0.5;
     BodyPose2 moved = pose;
     moved.p_W_center += s * stance_travel_m * pose.direction();
     poses.push_back(CheckPose{moved, body_z_W});

@@ -115,11 +115,12 @@ struct CheckedSelectionOptions {
   void Validate() const;
 };
 
-/// The poses of CheckedSelectionOptions::stance_travel_m, from touchdown to lift-off: the body at
-/// `pose` moved by -travel/2, 0, +travel/2 along its heading, at height `body_z_W` [m]; only
-/// `pose` when stance_travel_m == 0.
+/// The body poses of a stance, from touchdown to lift-off, that the leg check and the synthetic
+/// expert's rule 3 judge a foothold at: `samples` poses evenly spaced from -travel/2 to
+/// +travel/2 along the heading of `pose` (-travel/2, 0, +travel/2 for 3), at height `body_z_W`
+/// [m]; only `pose` when stance_travel_m == 0 or samples == 1.
 std::vector<CheckPose> StanceCheckPoses(const BodyPose2& pose, double body_z_W,
-                                        double stance_travel_m);
+                                        double stance_travel_m, int samples = 3);
 
 /// One leg's selection with the leg check.
 struct CheckedLegSelection {

@@ -10,6 +10,7 @@
 #include "expert_random.h"
 #include "foothold/core/error.h"
 #include "foothold/robot/leg_shapes.h"
+#include "foothold/select/checked_selection.h"
 
 namespace foothold {
 namespace {
@@ -144,7 +145,8 @@ SyntheticExpert::SyntheticExpert(const RobotModel& model, const ElevationMap& ma
   const GridGeometry& grid = map.geometry();
   const double res = grid.resolution;
 
-  // The foot's neighbourhood as cell offsets (centre distances, docs/FEATURES.md, "Validity"'s tolerance).
+  // The foot's neighbourhood as cell offsets (centre distances, docs/FEATURES.md, "Validity"'s
+  // tolerance).
   const double r_f = foot_radius_m_;
   footprint_ = CellDisk(r_f, res).offsets();
   auto outside_footprint = [&](const CellOffset& o) {
@@ -323,23 +325,20 @@ CandidateAssessment SyntheticExpert::AssessCell(const TrainingGroup& group, Cell
     };
     // The stance poses, from touchdown (body behind the group's pose) to lift-off; the IK of
     // each starts from the previous solution so the knee keeps its branch.
-    const int n_poses = options_.stance_samples;
     std::optional<JointAngles> reference = default_stance_[leg_index];
-    for (int k = 0; k < n_poses; ++k) {
-      const double s_along =
-          n_poses == 1 ? 0.0
-                       : options_.stance_travel_m * (static_cast<double>(k) / (n_poses - 1) - 0.5);
-      BodyPose2 pose = group.pose;
-      pose.p_W_center += s_along * group.pose.direction();
+    for (const CheckPose& cp : StanceCheckPoses(
+             group.pose, group.body_z_W, options_.stance_travel_m, options_.stance_samples)) {
       const IkResult ik_k =
-          s_along == 0.0 ? ik : LegIkWorld(model_, leg, pose, group.body_z_W, p_W_foot, reference);
+          cp.pose.p_W_center == group.pose.p_W_center
+              ? ik
+              : LegIkWorld(model_, leg, cp.pose, cp.body_z_W, p_W_foot, reference);
       if (!ik_k.ok()) {
         ++a.leg_poses_unreachable;
         continue;
       }
       reference = ik_k.joints;
       for (const LegCapsule& c :
-           LegCapsulesInWorld(model_, leg, pose, group.body_z_W, *ik_k.joints)) {
+           LegCapsulesInWorld(model_, leg, cp.pose, cp.body_z_W, *ik_k.joints)) {
         if (c.body >= 2) check(c);  // thigh and shank (the rod and hip links stay high)
       }
     }

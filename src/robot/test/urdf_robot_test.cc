@@ -320,6 +320,44 @@ std::string Go1With(const std::string& from, const std::string& to) {
   return text.replace(at, from.size(), to);
 }
 
+// A small quadruped of `legs` legs (at most 6 corners), each hip-thigh-calf with a foot sphere.
+std::string SmallRobot(int legs) {
+  const char* corners[6] = {"0.2 0.1 0",   "0.2 -0.1 0", "-0.2 0.1 0",
+                            "-0.2 -0.1 0", "0.0 0.1 0",  "0.0 -0.1 0"};
+  std::ostringstream x;
+  x << "<robot name='small'><link name='t'><collision><geometry><box size='0.5 0.2 0.1'/>"
+       "</geometry></collision></link>\n";
+  const auto joint = [&](int leg, int k, const char* parent, const char* child, const char* xyz,
+                         const char* axis) {
+    x << "<joint name='l" << leg << "_" << k << "' type='revolute'><parent link='l" << leg << parent
+      << "'/><child link='l" << leg << child << "'/><origin xyz='" << xyz << "'/><axis xyz='"
+      << axis << "'/><limit lower='-3' upper='3' effort='1' velocity='1'/>"
+      << "</joint>\n<link name='l" << leg << child << "'/>\n";
+  };
+  for (int leg = 0; leg < legs; ++leg) {
+    x << "<joint name='l" << leg << "_0' type='fixed'><parent link='t'/><child link='l" << leg
+      << "_base'/><origin xyz='" << corners[leg] << "'/></joint>\n<link name='l" << leg
+      << "_base'/>\n";
+    joint(leg, 1, "_base", "_h", "0 0 0", "1 0 0");
+    joint(leg, 2, "_h", "_t", "0 0 0", "0 1 0");
+    joint(leg, 3, "_t", "_s", "0 0 -0.2", "0 1 0");
+    x << "<joint name='l" << leg << "_f' type='fixed'><parent link='l" << leg
+      << "_s'/><child link='l" << leg << "_foot'/><origin xyz='0 0 -0.2'/></joint>\n<link name='l"
+      << leg << "_foot'><collision><geometry><sphere radius='0.02'/></geometry></collision>"
+      << "</link>\n";
+  }
+  x << "</robot>\n";
+  return x.str();
+}
+
+TEST(UrdfRobotBadInput, OtherThanFourLegsIsOneError) {
+  EXPECT_EQ(ErrorOf(SmallRobot(4)), "");
+  EXPECT_NE(ErrorOf(SmallRobot(3)).find("found 3 legs (feet: l0_foot, l1_foot, l2_foot)"),
+            std::string::npos)
+      << ErrorOf(SmallRobot(3));
+  EXPECT_NE(ErrorOf(SmallRobot(6)).find("found 6 legs"), std::string::npos);
+}
+
 TEST(UrdfRobotBadInput, EveryBrokenDescriptionIsOneSentenceNamingTheElement) {
   const struct {
     std::string urdf, stance, expected;
