@@ -312,6 +312,10 @@ RobotModel LoadRobotModel(const std::string& path) {
 }
 
 std::string RobotModelToJsonString(const RobotModel& model) {
+  if (model.is_urdf()) {
+    throw InputError("robot read from the URDF '" + model.urdf->urdf_path +
+                     "': it is described by its URDF and stance file, not by a model file");
+  }
   nlohmann::ordered_json j;
   for (const internal::Field& f : internal::Fields()) {
     if (std::holds_alternative<double RobotModel::*>(f.member)) {

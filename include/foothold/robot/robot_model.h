@@ -130,6 +130,7 @@ inline constexpr std::size_t kMaxRobotModelFileBytes = 1024 * 1024;
 RobotModel ParseRobotModel(const std::string& text, bool yaml, const std::string& what);
 
 /// The model as a JSON object with every key LoadRobotModel accepts (pretty-printed text).
+/// InputError for a URDF robot (its files describe it).
 std::string RobotModelToJsonString(const RobotModel& model);
 
 /// Writes the model as JSON to `path` atomically (WriteFileAtomically); InputError on failure.

@@ -127,6 +127,7 @@ TEST(UrdfRobot, ShippedRobotsNameTheirLegsByCorner) {
       EXPECT_EQ(hip.y() > 0, IsLeft(leg)) << n.robot;
       EXPECT_TRUE(model.urdf->leg(leg).chain.closed_form()) << n.robot;
     }
+    EXPECT_THROW(RobotModelToJsonString(model), InputError);  // its files describe it
   }
 }
 
