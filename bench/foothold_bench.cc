@@ -5,6 +5,7 @@
 //   BM_FeatureMapReference   the same, literally from the points (Fig. 5, Eq. 13-18)
 //   BM_FeatureMapOpen3D      outside baseline: Open3D KD-tree radius search + PCA per cell
 //   BM_SelectFourFeet        selection for four feet, features on demand (arg: 0 rect, 1 line)
+//   BM_LegFeatures           leg and stance features of one leg's rect candidates (arg: robot)
 // Run: build/bench/foothold_bench (Release build).
 #include <benchmark/benchmark.h>
 #include <open3d/geometry/KDTreeFlann.h>
@@ -21,10 +22,13 @@
 #include "foothold/features/point_buckets.h"
 #include "foothold/features/symmetric_eigen3.h"
 #include "foothold/map/elevation_map.h"
+#include "foothold/robot/default_footholds.h"
 #include "foothold/robot/kinematics.h"
 #include "foothold/robot/robot_model.h"
 #include "foothold/robot/urdf_robot.h"
+#include "foothold/select/checked_selection.h"
 #include "foothold/select/foothold_selector.h"
+#include "foothold/select/leg_features.h"
 #include "foothold/terrain/terrain.h"
 
 namespace foothold {
@@ -87,8 +91,8 @@ void BM_BuildMap(benchmark::State& state) {
       static_cast<double>(s.cloud.size()), benchmark::Counter::kIsIterationInvariantRate);
   const MapBuildResult built = BuildElevationMap(s.cloud, options, "bench terrain");
   state.counters["cells"] = static_cast<double>(built.map.geometry().cell_count());
-  state.counters["unmeasured"] = static_cast<double>(built.map.geometry().cell_count() -
-                                                     built.map.valid_cell_count());
+  state.counters["unmeasured"] =
+      static_cast<double>(built.map.geometry().cell_count() - built.map.valid_cell_count());
   state.counters["filled"] = static_cast<double>(built.stats.filled_cells);
 }
 BENCHMARK(BM_BuildMap)
@@ -204,6 +208,39 @@ void BM_SelectFourFeet(benchmark::State& state) {
 }
 BENCHMARK(BM_SelectFourFeet)
     ->ArgsProduct({{0, 1}, {0, 1, 2}})
+    ->Unit(benchmark::kMicrosecond)
+    ->UseRealTime()
+    ->ComputeStatistics("min", Min);
+
+// The leg and stance features (ComputeLegFeatures) of the candidates of LB's rect region at one
+// body pose, the cost an extended feature set adds to every selection of one leg. Arg: the robot
+// as BM_SelectFourFeet's second arg. The counter us_per_candidate is the time per candidate.
+void BM_LegFeatures(benchmark::State& state) {
+  const Scene& scene = TheScene();
+  const RobotModel model = BenchRobot(state.range(0));
+  const BodyPose2 pose{{1.5, 1.5}, DegToRad(5.0)};
+  const SelectionResult selection = SelectFootholds(model, scene.map, PaperWeights(), pose);
+  const LegSelection& lb = selection.ForLeg(Leg::kLB);
+  std::vector<Eigen::Vector3d> candidates;
+  for (const RegionCell& cell : lb.cells) {
+    if (cell.verdict == CellVerdict::kCandidate) {
+      candidates.push_back(CandidateFootPoint(scene.map, cell));
+    }
+  }
+  const std::array<Eigen::Vector2d, 4> feet = DefaultFootholds(model, pose);
+  for (auto _ : state) {
+    const std::vector<LegFeatures> f =
+        ComputeLegFeatures(model, scene.map, Leg::kLB, pose, selection.body_z_W, feet, candidates);
+    benchmark::DoNotOptimize(f.data());
+  }
+  state.counters["candidates"] = static_cast<double>(candidates.size());
+  state.counters["us_per_candidate"] = benchmark::Counter(
+      1e-6 * static_cast<double>(candidates.size()),
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_LegFeatures)
+    ->Arg(0)
+    ->Arg(1)
     ->Unit(benchmark::kMicrosecond)
     ->UseRealTime()
     ->ComputeStatistics("min", Min);

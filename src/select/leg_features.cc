@@ -7,6 +7,8 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "foothold/core/error.h"
 #include "foothold/robot/kinematics.h"
@@ -56,11 +58,14 @@ double SegmentBoxDistance(const Eigen::Vector3d& a, const Eigen::Vector3d& b, co
       if (t > 0.0 && t < 1.0) breaks[n++] = t;
     }
   }
-  std::sort(breaks.begin(), breaks.end());
+  // Insertion sort of the few breakpoints (std::sort's overhead dominates at this size).
+  for (std::size_t i = 2; i < n; ++i) {
+    for (std::size_t j = i; j > 1 && breaks[j - 1] > breaks[j]; --j)
+      std::swap(breaks[j - 1], breaks[j]);
+  }
   double best = kInf;
-  for (std::size_t s = 0; s + 1 < breaks.size(); ++s) {
+  for (std::size_t s = 0; s < n; ++s) {
     const double t0 = breaks[s], t1 = breaks[s + 1];
-    if (s > 0 && t1 <= t0) continue;
     const Eigen::Vector3d mid = a + 0.5 * (t0 + t1) * d;
     double quad = 0.0, lin = 0.0;  // squared distance = quad t^2 + lin t + const
     for (int k = 0; k < 3; ++k) {
@@ -90,35 +95,122 @@ double PointSegmentDistance2(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
   return (a + s * ab - p).norm();
 }
 
-// Smallest distance minus radius between capsule `c` (world frame) and the columns of the map's
-// cells higher than obstacle_z, looking no farther than `cap` [m]; `cap` when none is nearer.
-double CapsuleClearanceToColumns(const ElevationMap& map, const LegCapsule& c, double obstacle_z,
-                                 double cap) {
-  const GridGeometry& g = map.geometry();
-  const double half = 0.5 * g.resolution;
-  const double reach = c.radius_m + cap;
-  const Eigen::Vector2d a2 = c.a_B.head<2>(), b2 = c.b_B.head<2>();
-  const CellIndex lo = g.UncheckedCellAt(a2.cwiseMin(b2).array() - reach);
-  const CellIndex hi = g.UncheckedCellAt(a2.cwiseMax(b2).array() + reach);
-  const double z_low = std::min(c.a_B.z(), c.b_B.z());
-  const double half_diagonal = half * std::sqrt(2.0);
-  double best = cap;  // clearance found so far
-  for (int j = std::max(0, lo.j); j <= std::min(g.rows - 1, hi.j); ++j) {
-    for (int i = std::max(0, lo.i); i <= std::min(g.cols - 1, hi.i); ++i) {
-      const std::optional<double> h = map.elevation(CellIndex{i, j});
-      if (!h || *h <= obstacle_z) continue;
-      const Eigen::Vector2d centre = g.CellCenter(CellIndex{i, j});
-      // A lower bound first: the horizontal distance to the axis' projection and the height
-      // of the axis' lowest end above the column's top.
-      const double dh = std::max(0.0, PointSegmentDistance2(centre, a2, b2) - half_diagonal);
-      const double dz = std::max(0.0, z_low - *h);
-      if (std::hypot(dh, dz) - c.radius_m >= best) continue;
-      const Box column{{centre.x() - half, centre.y() - half, -kInf},
-                       {centre.x() + half, centre.y() + half, *h}};
-      best = std::min(best, SegmentBoxDistance(c.a_B, c.b_B, column) - c.radius_m);
+// Side of the blocks of ObstacleGrid [m]: 5 cm, the paper's larger feature radius (Section 4.2).
+// Per capsule the search visits about (2 (radius + cap) / side)^2 blocks and refines the few that
+// can hold a nearer obstacle; 5 cm keeps both counts small at 1-2 cm cells.
+constexpr double kBlockSideM = 0.05;
+
+// Largest grid ComputeLegFeatures shares between its candidates [cells]: 4e6 (32 MB of heights),
+// far more than the about 1 m x 1 m around one leg's candidates; a wider spread of candidates
+// gets one grid per candidate instead (the same values, found more slowly).
+constexpr double kMaxSharedGridCells = 4e6;
+
+// The measured heights of a box of map cells, copied densely (NaN unmeasured), with the highest
+// height of every block of cells: the exact lower bound that lets a capsule skip whole blocks.
+class ObstacleGrid {
+ public:
+  // Cells of `map` within the box lo..hi (world, clipped to the map).
+  ObstacleGrid(const ElevationMap& map, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi)
+      : g_(map.geometry()) {
+    const CellIndex c_lo = g_.UncheckedCellAt(lo), c_hi = g_.UncheckedCellAt(hi);
+    i0_ = std::max(0, c_lo.i);
+    j0_ = std::max(0, c_lo.j);
+    cols_ = std::max(0, std::min(g_.cols - 1, c_hi.i) - i0_ + 1);
+    rows_ = std::max(0, std::min(g_.rows - 1, c_hi.j) - j0_ + 1);
+    block_ = std::max(1, static_cast<int>(std::lround(kBlockSideM / g_.resolution)));
+    bcols_ = (cols_ + block_ - 1) / block_;
+    brows_ = (rows_ + block_ - 1) / block_;
+    heights_.assign(static_cast<std::size_t>(cols_) * rows_, kNaN);
+    block_max_.assign(static_cast<std::size_t>(bcols_) * brows_, -kInf);
+    for (int j = 0; j < rows_; ++j) {
+      for (int i = 0; i < cols_; ++i) {
+        const std::optional<double> h = map.elevation(CellIndex{i0_ + i, j0_ + j});
+        if (!h) continue;
+        heights_[Index(i, j)] = *h;
+        double& m = block_max_[static_cast<std::size_t>(j / block_) * bcols_ + i / block_];
+        m = std::max(m, *h);
+      }
     }
   }
-  return best;
+
+  // Smallest distance minus radius between capsule `c` (world frame) and the columns of the
+  // cells higher than obstacle_z, looking no farther than `cap` [m]; `cap` when none is nearer.
+  // Blocks are refined nearest first and skipped once their lower bound reaches the best so far.
+  double CapsuleClearance(const LegCapsule& c, double obstacle_z, double cap) const {
+    const double reach = c.radius_m + cap;
+    const Eigen::Vector2d lo = c.a_B.head<2>().cwiseMin(c.b_B.head<2>()).array() - reach;
+    const Eigen::Vector2d hi = c.a_B.head<2>().cwiseMax(c.b_B.head<2>()).array() + reach;
+    const CellIndex c_lo = g_.UncheckedCellAt(lo), c_hi = g_.UncheckedCellAt(hi);
+    const int bi0 = std::max(0, c_lo.i - i0_) / block_, bj0 = std::max(0, c_lo.j - j0_) / block_;
+    const int bi1 = std::min(cols_ - 1, c_hi.i - i0_), bj1 = std::min(rows_ - 1, c_hi.j - j0_);
+    std::vector<std::pair<double, int>> blocks;  // lower bound, block index
+    for (int bj = bj0; bj * block_ <= bj1; ++bj) {
+      for (int bi = bi0; bi * block_ <= bi1; ++bi) {
+        const double top = block_max_[static_cast<std::size_t>(bj) * bcols_ + bi];
+        if (top <= obstacle_z) continue;
+        const double bound =
+            SegmentBoxDistance(c.a_B, c.b_B, Column(bi * block_, bj * block_, block_, top)) -
+            c.radius_m;
+        if (bound < cap) blocks.emplace_back(bound, bj * bcols_ + bi);
+      }
+    }
+    std::sort(blocks.begin(), blocks.end());
+    const Eigen::Vector2d a2 = c.a_B.head<2>(), b2 = c.b_B.head<2>();
+    const double z_low = std::min(c.a_B.z(), c.b_B.z());
+    const double half_diagonal = 0.5 * std::sqrt(2.0) * g_.resolution;
+    double best = cap;
+    for (const auto& [bound, b] : blocks) {
+      if (bound >= best) break;
+      const int bi = b % bcols_, bj = b / bcols_;
+      for (int j = bj * block_; j < std::min(rows_, (bj + 1) * block_); ++j) {
+        for (int i = bi * block_; i < std::min(cols_, (bi + 1) * block_); ++i) {
+          const double h = heights_[Index(i, j)];
+          if (!(h > obstacle_z)) continue;  // also skips NaN (unmeasured)
+          // A cheaper lower bound first: the horizontal distance to the axis' projection and the
+          // height of the axis' lowest end above the column's top.
+          const Eigen::Vector2d centre = CellCentre(i, j);
+          const double dh = std::max(0.0, PointSegmentDistance2(centre, a2, b2) - half_diagonal);
+          if (std::hypot(dh, std::max(0.0, z_low - h)) - c.radius_m >= best) continue;
+          best = std::min(best, SegmentBoxDistance(c.a_B, c.b_B, Column(i, j, 1, h)) - c.radius_m);
+        }
+      }
+    }
+    return best;
+  }
+
+ private:
+  static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+  std::size_t Index(int i, int j) const { return static_cast<std::size_t>(j) * cols_ + i; }
+
+  Eigen::Vector2d CellCentre(int i, int j) const {
+    return g_.origin + g_.resolution * Eigen::Vector2d(i0_ + i + 0.5, j0_ + j + 0.5);
+  }
+
+  // The solid column under `top` of the n x n cells from local cell (i, j).
+  Box Column(int i, int j, int n, double top) const {
+    const Eigen::Vector2d lo = g_.origin + g_.resolution * Eigen::Vector2d(i0_ + i, j0_ + j);
+    const Eigen::Vector2d hi = lo + g_.resolution * Eigen::Vector2d(n, n);
+    return Box{{lo.x(), lo.y(), -kInf}, {hi.x(), hi.y(), top}};
+  }
+
+  GridGeometry g_;
+  int i0_{0}, j0_{0}, cols_{0}, rows_{0};
+  int block_{1}, bcols_{0}, brows_{0};
+  std::vector<double> heights_;
+  std::vector<double> block_max_;
+};
+
+// The xy box within `reach` [m] of every capsule of `capsules`.
+std::pair<Eigen::Vector2d, Eigen::Vector2d> ReachBox(const std::vector<LegCapsule>& capsules,
+                                                     double reach) {
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(kInf), hi = -lo;
+  for (const LegCapsule& c : capsules) {
+    const double r = c.radius_m + reach;
+    lo = lo.cwiseMin((c.a_B.head<2>().cwiseMin(c.b_B.head<2>()).array() - r).matrix());
+    hi = hi.cwiseMax((c.a_B.head<2>().cwiseMax(c.b_B.head<2>()).array() + r).matrix());
+  }
+  return {lo, hi};
 }
 
 // The stance inverse kinematics of one candidate: one IkResult per pose, each started from the
@@ -151,20 +243,39 @@ double JointMarginDeg(const std::array<JointRange, 3>& ranges, const JointAngles
   return m;
 }
 
-double ClearanceOfStance(const RobotModel& model, const ElevationMap& map, Leg leg,
-                         const std::vector<CheckPose>& poses, const std::vector<IkResult>& stance,
-                         const Eigen::Vector3d& p_W_foot, const LegFeatureOptions& options) {
-  if (!AllSolved(stance)) return -options.max_clearance_m;
-  const double obstacle_z = p_W_foot.z() + options.obstacle_above_foot_m;
-  double best = options.max_clearance_m;
+// The thigh and shank capsules (bodies 2 and 3: the hip links stay high) over the stance of one
+// candidate; empty when some pose is unreachable.
+std::vector<LegCapsule> StanceCapsules(const RobotModel& model, Leg leg,
+                                       const std::vector<CheckPose>& poses,
+                                       const std::vector<IkResult>& stance) {
+  std::vector<LegCapsule> out;
+  if (!AllSolved(stance)) return out;
   for (std::size_t k = 0; k < poses.size(); ++k) {
-    for (const LegCapsule& c :
+    for (LegCapsule& c :
          LegCapsulesInWorld(model, leg, poses[k].pose, poses[k].body_z_W, *stance[k].joints)) {
-      if (c.body < 2) continue;  // the thigh and the shank only (the hip links stay high)
-      best = std::min(best, CapsuleClearanceToColumns(map, c, obstacle_z, best));
+      if (c.body >= 2) out.push_back(std::move(c));
     }
   }
+  return out;
+}
+
+// StanceClearance of one candidate from its stance capsules (empty: unreachable) on `grid`, which
+// covers ReachBox(capsules, max_clearance_m).
+double ClearanceOfStance(const ObstacleGrid& grid, const std::vector<LegCapsule>& capsules,
+                         const Eigen::Vector3d& p_W_foot, const LegFeatureOptions& options) {
+  if (capsules.empty()) return -options.max_clearance_m;
+  const double obstacle_z = p_W_foot.z() + options.obstacle_above_foot_m;
+  double best = options.max_clearance_m;
+  for (const LegCapsule& c : capsules) best = grid.CapsuleClearance(c, obstacle_z, best);
   return best;
+}
+
+// The grid one candidate's StanceClearance needs.
+ObstacleGrid GridFor(const ElevationMap& map, const std::vector<LegCapsule>& capsules,
+                     const LegFeatureOptions& options) {
+  if (capsules.empty()) return ObstacleGrid(map, Eigen::Vector2d::Zero(), -Eigen::Vector2d::Ones());
+  const auto [lo, hi] = ReachBox(capsules, options.max_clearance_m);
+  return ObstacleGrid(map, lo, hi);
 }
 
 double MarginOfStance(const RobotModel& model, Leg leg, const std::vector<IkResult>& stance,
@@ -279,8 +390,9 @@ double StanceClearance(const RobotModel& model, const ElevationMap& map, Leg leg
                        const LegFeatureOptions& options) {
   options.Validate();
   const std::vector<CheckPose> poses = StancePoses(pose, body_z_W, options);
-  return ClearanceOfStance(model, map, leg, poses, SolveStance(model, leg, poses, p_W_foot),
-                           p_W_foot, options);
+  const std::vector<LegCapsule> capsules =
+      StanceCapsules(model, leg, poses, SolveStance(model, leg, poses, p_W_foot));
+  return ClearanceOfStance(GridFor(map, capsules, options), capsules, p_W_foot, options);
 }
 
 double ReachMargin(const RobotModel& model, Leg leg, const BodyPose2& pose, double body_z_W,
@@ -311,14 +423,33 @@ std::vector<LegFeatures> ComputeLegFeatures(const RobotModel& model, const Eleva
                                             const LegFeatureOptions& options) {
   options.Validate();
   const std::vector<CheckPose> poses = StancePoses(pose, body_z_W, options);
+  // The stance of every candidate first, so that one grid can serve them all.
+  std::vector<std::vector<IkResult>> stances;
+  std::vector<std::vector<LegCapsule>> capsules;
+  std::vector<LegCapsule> all;
+  stances.reserve(candidates.size());
+  capsules.reserve(candidates.size());
+  for (const Eigen::Vector3d& p : candidates) {
+    stances.push_back(SolveStance(model, leg, poses, p));
+    capsules.push_back(StanceCapsules(model, leg, poses, stances.back()));
+    all.insert(all.end(), capsules.back().begin(), capsules.back().end());
+  }
+  std::optional<ObstacleGrid> shared;
+  if (!all.empty()) {
+    const auto [lo, hi] = ReachBox(all, options.max_clearance_m);
+    const Eigen::Vector2d cells = (hi - lo) / map.resolution() + Eigen::Vector2d::Ones();
+    if (cells.x() * cells.y() <= kMaxSharedGridCells) shared.emplace(map, lo, hi);
+  }
   std::vector<LegFeatures> out;
   out.reserve(candidates.size());
-  for (const Eigen::Vector3d& p : candidates) {
-    const std::vector<IkResult> stance = SolveStance(model, leg, poses, p);
+  for (std::size_t k = 0; k < candidates.size(); ++k) {
+    const Eigen::Vector3d& p = candidates[k];
     LegFeatures f;
-    f.reachable = AllSolved(stance);
-    f.stance_clearance_m = ClearanceOfStance(model, map, leg, poses, stance, p, options);
-    f.reach_margin_deg = MarginOfStance(model, leg, stance, options);
+    f.reachable = AllSolved(stances[k]);
+    f.stance_clearance_m =
+        shared ? ClearanceOfStance(*shared, capsules[k], p, options)
+               : ClearanceOfStance(GridFor(map, capsules[k], options), capsules[k], p, options);
+    f.reach_margin_deg = MarginOfStance(model, leg, stances[k], options);
     f.edge_distance_ahead_m = EdgeAhead(model, map, pose, p, options);
     f.support = Triangle(leg, p.head<2>(), p_W_feet, pose.p_W_center, options);
     out.push_back(f);
