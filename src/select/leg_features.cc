@@ -105,18 +105,30 @@ constexpr double kBlockSideM = 0.05;
 // gets one grid per candidate instead (the same values, found more slowly).
 constexpr double kMaxSharedGridCells = 4e6;
 
+// The map cells of the world box lo..hi, clipped to the map: first cell (i0, j0) and counts.
+struct CellBox {
+  int i0{0}, j0{0}, cols{0}, rows{0};
+  double cells() const { return static_cast<double>(cols) * rows; }
+};
+
+CellBox ClippedCellBox(const GridGeometry& g, const Eigen::Vector2d& lo,
+                       const Eigen::Vector2d& hi) {
+  const CellIndex c_lo = g.UncheckedCellAt(lo), c_hi = g.UncheckedCellAt(hi);
+  CellBox b;
+  b.i0 = std::max(0, c_lo.i);
+  b.j0 = std::max(0, c_lo.j);
+  b.cols = std::max(0, std::min(g.cols - 1, c_hi.i) - b.i0 + 1);
+  b.rows = std::max(0, std::min(g.rows - 1, c_hi.j) - b.j0 + 1);
+  return b;
+}
+
 // The measured heights of a box of map cells, copied densely (NaN unmeasured), with the highest
 // height of every block of cells: the exact lower bound that lets a capsule skip whole blocks.
 class ObstacleGrid {
  public:
-  // Cells of `map` within the box lo..hi (world, clipped to the map).
-  ObstacleGrid(const ElevationMap& map, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi)
-      : g_(map.geometry()) {
-    const CellIndex c_lo = g_.UncheckedCellAt(lo), c_hi = g_.UncheckedCellAt(hi);
-    i0_ = std::max(0, c_lo.i);
-    j0_ = std::max(0, c_lo.j);
-    cols_ = std::max(0, std::min(g_.cols - 1, c_hi.i) - i0_ + 1);
-    rows_ = std::max(0, std::min(g_.rows - 1, c_hi.j) - j0_ + 1);
+  // The cells of `map` in `box`.
+  ObstacleGrid(const ElevationMap& map, const CellBox& box)
+      : g_(map.geometry()), i0_(box.i0), j0_(box.j0), cols_(box.cols), rows_(box.rows) {
     block_ = std::max(1, static_cast<int>(std::lround(kBlockSideM / g_.resolution)));
     bcols_ = (cols_ + block_ - 1) / block_;
     brows_ = (rows_ + block_ - 1) / block_;
@@ -273,9 +285,9 @@ double ClearanceOfStance(const ObstacleGrid& grid, const std::vector<LegCapsule>
 // The grid one candidate's StanceClearance needs.
 ObstacleGrid GridFor(const ElevationMap& map, const std::vector<LegCapsule>& capsules,
                      const LegFeatureOptions& options) {
-  if (capsules.empty()) return ObstacleGrid(map, Eigen::Vector2d::Zero(), -Eigen::Vector2d::Ones());
+  if (capsules.empty()) return ObstacleGrid(map, CellBox{});
   const auto [lo, hi] = ReachBox(capsules, options.max_clearance_m);
-  return ObstacleGrid(map, lo, hi);
+  return ObstacleGrid(map, ClippedCellBox(map.geometry(), lo, hi));
 }
 
 double MarginOfStance(const RobotModel& model, Leg leg, const std::vector<IkResult>& stance,
@@ -437,8 +449,8 @@ std::vector<LegFeatures> ComputeLegFeatures(const RobotModel& model, const Eleva
   std::optional<ObstacleGrid> shared;
   if (!all.empty()) {
     const auto [lo, hi] = ReachBox(all, options.max_clearance_m);
-    const Eigen::Vector2d cells = (hi - lo) / map.resolution() + Eigen::Vector2d::Ones();
-    if (cells.x() * cells.y() <= kMaxSharedGridCells) shared.emplace(map, lo, hi);
+    const CellBox box = ClippedCellBox(map.geometry(), lo, hi);
+    if (box.cells() <= kMaxSharedGridCells) shared.emplace(map, box);
   }
   std::vector<LegFeatures> out;
   out.reserve(candidates.size());

@@ -13,6 +13,7 @@
 #include "foothold/robot/kinematics.h"
 #include "foothold/robot/leg_shapes.h"
 #include "foothold/select/checked_selection.h"
+#include "foothold/terrain/terrain.h"
 #include "foothold_testing/function_maps.h"
 
 namespace foothold {
@@ -110,6 +111,66 @@ TEST(StanceClearance, RiserAheadEqualsTheCapsuleGeometry) {
     }
   }
   EXPECT_EQ(cases, 30);
+}
+
+// The clearance to every obstacle column of a map by brute force: every cell, every capsule
+// axis sampled every 0.2 mm, no pruning. The distance from a point to a column is exact.
+double ClearanceByBruteForce(const RobotModel& model, const ElevationMap& map, Leg leg,
+                             const Eigen::Vector3d& foot, const LegFeatureOptions& o) {
+  double best = o.max_clearance_m;
+  std::optional<JointAngles> reference;
+  const GridGeometry& g = map.geometry();
+  for (const CheckPose& cp : StanceCheckPoses(kPose, model.body_height, o.stance_travel_m, 3)) {
+    const IkResult ik = LegIkWorld(model, leg, cp.pose, cp.body_z_W, foot, reference);
+    if (!ik.ok()) return -o.max_clearance_m;
+    reference = ik.joints;
+    for (const LegCapsule& c : LegCapsulesInWorld(model, leg, cp.pose, cp.body_z_W, *ik.joints)) {
+      if (c.body < 2) continue;
+      const int steps = std::max(1, static_cast<int>((c.b_B - c.a_B).norm() / 2e-4));
+      for (int j = 0; j < g.rows; ++j) {
+        for (int i = 0; i < g.cols; ++i) {
+          const std::optional<double> h = map.elevation(CellIndex{i, j});
+          if (!h || *h <= foot.z() + o.obstacle_above_foot_m) continue;
+          const Eigen::Vector2d lo = g.origin + g.resolution * Eigen::Vector2d(i, j);
+          const Eigen::Vector2d centre = lo + Eigen::Vector2d::Constant(0.5 * g.resolution);
+          // Too far for the cap: skip (half diagonal + longest reach).
+          if ((centre - c.a_B.head<2>()).norm() > (c.b_B - c.a_B).norm() + 0.3) continue;
+          for (int s = 0; s <= steps; ++s) {
+            const Eigen::Vector3d p = c.a_B + (c.b_B - c.a_B) * (static_cast<double>(s) / steps);
+            const double dx = std::max({0.0, lo.x() - p.x(), p.x() - lo.x() - g.resolution});
+            const double dy = std::max({0.0, lo.y() - p.y(), p.y() - lo.y() - g.resolution});
+            const double dz = std::max(0.0, p.z() - *h);
+            best = std::min(best, std::sqrt(dx * dx + dy * dy + dz * dz) - c.radius_m);
+          }
+        }
+      }
+    }
+  }
+  return best;
+}
+
+// Rough terrain (8 cm bumps): the pruned search equals the brute force for candidates around
+// LB's default foothold, for both robots.
+TEST(StanceClearance, RoughTerrainEqualsBruteForce) {
+  const auto terrain = MakeRoughTerrain(7, 0.08, {0.6, 1.8, 0.6, 1.6});
+  const ElevationMap map = test::MapOf(*terrain);
+  const LegFeatureOptions o;
+  int compared = 0, below_cap = 0;
+  for (const RobotModel& model : Robots()) {
+    for (const Eigen::Vector2d& offset :
+         {Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(0.05, -0.03), Eigen::Vector2d(-0.04, 0.04)}) {
+      const Eigen::Vector2d xy = LbFoot(model).head<2>() + offset;
+      const Eigen::Vector3d foot(xy.x(), xy.y(), *map.ElevationAt(xy));
+      const double expected = ClearanceByBruteForce(model, map, Leg::kLB, foot, o);
+      EXPECT_NEAR(StanceClearance(model, map, Leg::kLB, kPose, model.body_height, foot, o),
+                  expected, 2e-4)
+          << model.is_urdf() << " " << offset.transpose();
+      ++compared;
+      below_cap += expected < o.max_clearance_m ? 1 : 0;
+    }
+  }
+  EXPECT_EQ(compared, 6);
+  EXPECT_GE(below_cap, 4);  // the bumps are near the leg: the search had something to find
 }
 
 TEST(StanceClearance, RiserNearTheKneeGivesASmallOrNegativeClearance) {
