@@ -36,8 +36,8 @@ struct LegFeatureOptions {
   double max_clearance_m{0.20};
   /// EdgeDistanceAhead: a cell whose height differs from the foothold's by more than this is an
   /// edge or a riser [m]. 0.03 m: above the 2 cm support tolerance of the leg check
-  /// (LegCheckOptions::support_tolerance_m) and the 5 cm roughness of the rough test terrain's
-  /// single bumps stays mostly below it.
+  /// (LegCheckOptions::support_tolerance_m), so what the leg check accepts as level ground is no
+  /// edge.
   double edge_step_m{0.03};
   /// EdgeDistanceAhead's search range ahead of the foothold along D [m], and its value when no
   /// edge is found: 0.30 m is 1.5 strides, beyond the farthest a shank sweeps forward relative to
@@ -60,7 +60,7 @@ struct LegFeatureOptions {
 
 /// Largest LegFeatureOptions::max_clearance_m and edge_range_m [m]: 1 m. The work per candidate
 /// grows with the square of these ranges (cells searched around the leg); 1 m is more than a
-/// leg's length (about 0.67 m for the paper's robot, Table 1) and keeps one candidate below a
+/// leg's length (d + e = 0.67 m for the paper's robot, Table 1) and keeps one candidate below a
 /// few milliseconds on a 1 cm map.
 inline constexpr double kMaxLegFeatureRangeM = 1.0;
 /// Largest LegFeatureOptions::stance_samples: 20 poses, one per centimetre of the 0.20 m stride;
