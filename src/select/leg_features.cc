@@ -341,7 +341,7 @@ double EdgeAhead(const RobotModel& model, const ElevationMap& map, const BodyPos
   return best;
 }
 
-// SupportTriangle without validating the options.
+// NextSupportTriangle without validating the options.
 SupportTriangleFeature Triangle(Leg leg, const Eigen::Vector2d& p_W_candidate,
                                 const std::array<Eigen::Vector2d, 4>& p_W_feet,
                                 const Eigen::Vector2d& p_W_center,
@@ -420,7 +420,7 @@ double EdgeDistanceAhead(const RobotModel& model, const ElevationMap& map, const
   return EdgeAhead(model, map, pose, p_W_foot, options);
 }
 
-SupportTriangleFeature SupportTriangle(Leg leg, const Eigen::Vector2d& p_W_candidate,
+SupportTriangleFeature NextSupportTriangle(Leg leg, const Eigen::Vector2d& p_W_candidate,
                                        const std::array<Eigen::Vector2d, 4>& p_W_feet,
                                        const Eigen::Vector2d& p_W_center,
                                        const LegFeatureOptions& options) {

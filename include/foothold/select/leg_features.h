@@ -47,7 +47,7 @@ struct LegFeatureOptions {
   /// and its floor when the nearest solution lies outside the limits [deg]: -30 deg keeps the
   /// feature bounded for learning, below any margin a reachable candidate has (>= 0).
   double unreachable_margin_deg{-30.0};
-  /// Swing order of the static gait for SupportTriangle: the walk's lateral-sequence crawl RB,
+  /// Swing order of the static gait for NextSupportTriangle: the walk's lateral-sequence crawl RB,
   /// RF, LB, LF (gait.h kCrawlSequence, as ExpertOptions::gait_sequence).
   std::array<Leg, 4> gait_sequence{Leg::kRB, Leg::kRF, Leg::kLB, Leg::kLF};
 
@@ -102,7 +102,7 @@ double ReachMargin(const RobotModel& model, Leg leg, const BodyPose2& pose, doub
 double EdgeDistanceAhead(const RobotModel& model, const ElevationMap& map, const BodyPose2& pose,
                          const Eigen::Vector3d& p_W_foot, const LegFeatureOptions& options = {});
 
-/// The next support triangle of a candidate (SupportTriangle).
+/// The next support triangle of a candidate (NextSupportTriangle).
 struct SupportTriangleFeature {
   /// Area of the triangle [m^2], >= 0.
   double area_m2{0.0};
@@ -112,12 +112,12 @@ struct SupportTriangleFeature {
   double com_margin_m{0.0};
 };
 
-/// SupportTriangle of candidate `p_W_candidate` for `leg`: the triangle that holds the robot
+/// NextSupportTriangle of candidate `p_W_candidate` for `leg`: the triangle that holds the robot
 /// while the next leg of options.gait_sequence swings, i.e. the candidate and the feet of the two
 /// legs that are neither `leg` nor the next one (the synthetic expert's rule 8, kNextSwing), with
 /// `p_W_feet` the four feet in kAllLegs order (the entry of `leg` is not used) [m], and the
 /// margin of the body centre `p_W_center` [m] inside it. Throws UsageError for bad options.
-SupportTriangleFeature SupportTriangle(Leg leg, const Eigen::Vector2d& p_W_candidate,
+SupportTriangleFeature NextSupportTriangle(Leg leg, const Eigen::Vector2d& p_W_candidate,
                                        const std::array<Eigen::Vector2d, 4>& p_W_feet,
                                        const Eigen::Vector2d& p_W_center,
                                        const LegFeatureOptions& options = {});
@@ -128,7 +128,7 @@ struct LegFeatures {
   double reach_margin_deg{0.0};       ///< ReachMargin [deg].
   bool reachable{false};              ///< Inverse kinematics within the limits at every pose.
   double edge_distance_ahead_m{0.0};  ///< EdgeDistanceAhead [m].
-  SupportTriangleFeature support;     ///< SupportTriangle (body centre: pose.p_W_center).
+  SupportTriangleFeature support;     ///< NextSupportTriangle (body centre: pose.p_W_center).
 };
 
 /// All leg and stance features of `leg` for every candidate foot point of `candidates` (x, y and

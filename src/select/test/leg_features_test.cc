@@ -280,34 +280,34 @@ std::array<Eigen::Vector2d, 4> RectangleFeet() {
   return f;
 }
 
-TEST(SupportTriangle, AreaAndMarginOfAKnownRectangle) {
+TEST(NextSupportTriangle, AreaAndMarginOfAKnownRectangle) {
   const std::array<Eigen::Vector2d, 4> feet = RectangleFeet();
   const Eigen::Vector2d lf = feet[LegIndex(Leg::kLF)], rb = feet[LegIndex(Leg::kRB)];
   // LF's next leg in the crawl RB, RF, LB, LF is RB: the triangle LF, RF, LB (half of 0.12 m^2).
   // Its hypotenuse RF-LB has the unit normal (0.6, 0.8).
-  EXPECT_NEAR(SupportTriangle(Leg::kLF, lf, feet, {0.0, 0.0}).area_m2, 0.06, 1e-12);
-  EXPECT_NEAR(SupportTriangle(Leg::kLF, lf, feet, {0.0, 0.0}).com_margin_m, 0.0, 1e-12);
-  EXPECT_NEAR(SupportTriangle(Leg::kLF, lf, feet, {0.05, 0.05}).com_margin_m, 0.07, 1e-12);
-  EXPECT_NEAR(SupportTriangle(Leg::kLF, lf, feet, {-0.05, -0.05}).com_margin_m, -0.07, 1e-12);
-  EXPECT_NEAR(SupportTriangle(Leg::kLF, lf, feet, {1.0, 0.0}).com_margin_m, -0.8, 1e-12);
+  EXPECT_NEAR(NextSupportTriangle(Leg::kLF, lf, feet, {0.0, 0.0}).area_m2, 0.06, 1e-12);
+  EXPECT_NEAR(NextSupportTriangle(Leg::kLF, lf, feet, {0.0, 0.0}).com_margin_m, 0.0, 1e-12);
+  EXPECT_NEAR(NextSupportTriangle(Leg::kLF, lf, feet, {0.05, 0.05}).com_margin_m, 0.07, 1e-12);
+  EXPECT_NEAR(NextSupportTriangle(Leg::kLF, lf, feet, {-0.05, -0.05}).com_margin_m, -0.07, 1e-12);
+  EXPECT_NEAR(NextSupportTriangle(Leg::kLF, lf, feet, {1.0, 0.0}).com_margin_m, -0.8, 1e-12);
   // RB's next leg is RF: the triangle RB, LF, LB; (-0.1, 0.05) is 0.1 m from all three edges.
-  const SupportTriangleFeature rb_t = SupportTriangle(Leg::kRB, rb, feet, {-0.1, 0.05});
+  const SupportTriangleFeature rb_t = NextSupportTriangle(Leg::kRB, rb, feet, {-0.1, 0.05});
   EXPECT_NEAR(rb_t.area_m2, 0.06, 1e-12);
   EXPECT_NEAR(rb_t.com_margin_m, 0.10, 1e-12);
   // A candidate moved 0.1 m forward: the triangle RB', LF, LB has the base LF-LB (0.4 m) and
   // the height 0.3 m: still 0.06 m^2 (the candidate moves parallel to the base).
-  EXPECT_NEAR(SupportTriangle(Leg::kRB, rb + Eigen::Vector2d(0.1, 0.0), feet, {0, 0}).area_m2, 0.06,
+  EXPECT_NEAR(NextSupportTriangle(Leg::kRB, rb + Eigen::Vector2d(0.1, 0.0), feet, {0, 0}).area_m2, 0.06,
               1e-12);
   // Another gait order: RB, LB, RF, LF makes LF's next leg RB again but RB's next LB: RB, LF, RF.
   LegFeatureOptions o;
   o.gait_sequence = {Leg::kRB, Leg::kLB, Leg::kRF, Leg::kLF};
-  EXPECT_NEAR(SupportTriangle(Leg::kRB, rb, feet, {0.1, -0.05}, o).com_margin_m, 0.1, 1e-12);
+  EXPECT_NEAR(NextSupportTriangle(Leg::kRB, rb, feet, {0.1, -0.05}, o).com_margin_m, 0.1, 1e-12);
   // Collinear feet: no area, the centre on the line has margin 0, beside it a negative one.
   std::array<Eigen::Vector2d, 4> line = feet;
   line[LegIndex(Leg::kRF)] = {0.0, 0.15};
-  EXPECT_NEAR(SupportTriangle(Leg::kLF, lf, line, {0.0, 0.15}).area_m2, 0.0, 1e-12);
-  EXPECT_NEAR(SupportTriangle(Leg::kLF, lf, line, {0.0, 0.15}).com_margin_m, 0.0, 1e-12);
-  EXPECT_NEAR(SupportTriangle(Leg::kLF, lf, line, {0.0, 0.05}).com_margin_m, -0.1, 1e-12);
+  EXPECT_NEAR(NextSupportTriangle(Leg::kLF, lf, line, {0.0, 0.15}).area_m2, 0.0, 1e-12);
+  EXPECT_NEAR(NextSupportTriangle(Leg::kLF, lf, line, {0.0, 0.15}).com_margin_m, 0.0, 1e-12);
+  EXPECT_NEAR(NextSupportTriangle(Leg::kLF, lf, line, {0.0, 0.05}).com_margin_m, -0.1, 1e-12);
 }
 
 // The batch equals the single functions, cell by cell, on a riser map, for both robots.
@@ -338,7 +338,7 @@ TEST(ComputeLegFeatures, EqualsTheSingleFunctions) {
       EXPECT_EQ(all[k].reachable, k + 1 < candidates.size());
       EXPECT_EQ(all[k].edge_distance_ahead_m, EdgeDistanceAhead(model, map, kPose, p));
       const SupportTriangleFeature t =
-          SupportTriangle(Leg::kLB, p.head<2>(), feet, kPose.p_W_center);
+          NextSupportTriangle(Leg::kLB, p.head<2>(), feet, kPose.p_W_center);
       EXPECT_EQ(all[k].support.area_m2, t.area_m2);
       EXPECT_EQ(all[k].support.com_margin_m, t.com_margin_m);
       ++compared;
@@ -388,7 +388,7 @@ TEST(LegFeatureOptions, BadOptionsNameTheOptionAndValue) {
   const ElevationMap map = MapOfFunction([](double, double) { return 0.0; });
   EXPECT_THROW(ComputeLegFeatures(model, map, Leg::kLB, kPose, 0.62, RectangleFeet(), {}, o),
                UsageError);
-  EXPECT_THROW(SupportTriangle(Leg::kLB, {0, 0}, RectangleFeet(), {0, 0}, o), UsageError);
+  EXPECT_THROW(NextSupportTriangle(Leg::kLB, {0, 0}, RectangleFeet(), {0, 0}, o), UsageError);
 }
 
 }  // namespace
