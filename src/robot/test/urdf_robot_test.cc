@@ -419,7 +419,8 @@ TEST(UrdfRobot, TheGaitKeysOfTheStanceFileAreKept) {
   EXPECT_FALSE(model.urdf->gait.swing_height_m.has_value());
   // The shipped robots give every key.
   for (const char* name : {"go1", "anymal_c"}) {
-    const UrdfGait& g = LoadRobotModel(name).urdf->gait;
+    const RobotModel shipped = LoadRobotModel(name);  // keeps the robot its gait belongs to
+    const UrdfGait& g = shipped.urdf->gait;
     for (const auto& v : {g.stride_m, g.swing_height_m, g.min_swing_height_m, g.stability_margin_m,
                           g.max_raise_m, g.touchdown_force_N, g.servo_kp_Nm_per_rad,
                           g.servo_damping_Nms_per_rad, g.armature_kgm2, g.max_torque_Nm}) {
