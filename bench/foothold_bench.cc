@@ -4,7 +4,8 @@
 //   BM_FeatureMapFast        PCA of every cell at 2 cm and 5 cm from the moments (arg: threads)
 //   BM_FeatureMapReference   the same, literally from the points (Fig. 5, Eq. 13-18)
 //   BM_FeatureMapOpen3D      outside baseline: Open3D KD-tree radius search + PCA per cell
-//   BM_SelectFourFeet        selection for four feet, features on demand (arg: 0 rect, 1 line)
+//   BM_SelectFourFeet        selection for four feet, features on demand (args: 0 rect, 1 line;
+//                            robot; feature set 0 paper, 1 extended)
 //   BM_LegFeatures           leg and stance features of one leg's rect candidates (arg: robot)
 // Run: build/bench/foothold_bench (Release build).
 #include <benchmark/benchmark.h>
@@ -189,10 +190,22 @@ RobotModel BenchRobot(std::int64_t which) {
   return RobotModel::Paper();
 }
 
+// Weights of the extended set: Table 4 for the 11 features of Eq. 20 and one weight per leg
+// feature (their values do not change the work).
+CostWeights ExtendedBenchWeights() {
+  CostWeights w = CostWeights::Zero(FeatureSet::Extended());
+  const CostWeights paper = PaperWeights();
+  for (std::size_t l = 0; l < 4; ++l) {
+    w.legs[l].head(kFeatureCount) = paper.legs[l];
+    w.legs[l].tail(w.legs[l].size() - kFeatureCount).setConstant(-1e-3);
+  }
+  return w;
+}
+
 void BM_SelectFourFeet(benchmark::State& state) {
   const Scene& scene = TheScene();
   const RobotModel model = BenchRobot(state.range(1));
-  const CostWeights weights = PaperWeights();
+  const CostWeights weights = state.range(2) == 0 ? PaperWeights() : ExtendedBenchWeights();
   SelectionOptions options;
   options.mode = state.range(0) == 0 ? SelectionMode::kRect : SelectionMode::kLine;
   std::size_t k = 0;
@@ -207,7 +220,7 @@ void BM_SelectFourFeet(benchmark::State& state) {
   state.counters["candidates_LF"] = candidates;
 }
 BENCHMARK(BM_SelectFourFeet)
-    ->ArgsProduct({{0, 1}, {0, 1, 2}})
+    ->ArgsProduct({{0, 1}, {0, 1, 2}, {0, 1}})
     ->Unit(benchmark::kMicrosecond)
     ->UseRealTime()
     ->ComputeStatistics("min", Min);

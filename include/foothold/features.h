@@ -7,6 +7,7 @@
 #include "foothold/features/cell_disk.h"         // IWYU pragma: export
 #include "foothold/features/disk_pca_rows.h"     // IWYU pragma: export
 #include "foothold/features/feature_map.h"       // IWYU pragma: export
+#include "foothold/features/feature_set.h"       // IWYU pragma: export
 #include "foothold/features/feature_vector.h"    // IWYU pragma: export
 #include "foothold/features/pca.h"               // IWYU pragma: export
 #include "foothold/features/point_buckets.h"     // IWYU pragma: export

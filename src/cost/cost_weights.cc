@@ -1,9 +1,11 @@
 #include "foothold/cost/cost_weights.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <sstream>
+#include <vector>
 
 #include "foothold/core/error.h"
 #include "foothold/core/file_util.h"
@@ -27,7 +29,48 @@ std::string Quote(std::string_view what) {
   return quoted;
 }
 
+// The 1-based line of each entry of the "features" array in `text`, found by searching the
+// quoted names in turn after the key; empty when `text` is empty or a name is not found.
+std::vector<int> FeatureLines(std::string_view text, const std::vector<std::string>& names) {
+  std::vector<int> lines;
+  std::size_t pos = text.find("\"features\"");
+  if (text.empty() || pos == std::string_view::npos) return lines;
+  for (const std::string& name : names) {
+    const std::string quoted = "\"" + name + "\"";
+    const std::size_t at = text.find(quoted, pos + 1);
+    if (at == std::string_view::npos) return {};
+    lines.push_back(1 + static_cast<int>(std::count(text.begin(), text.begin() + at, '\n')));
+    pos = at + quoted.size() - 1;
+  }
+  return lines;
+}
+
 }  // namespace
+
+CostWeights CostWeights::Zero(const FeatureSet& set) {
+  CostWeights w;
+  w.features = &set;
+  for (WeightVector& v : w.legs) v = WeightVector::Zero(set.size());
+  return w;
+}
+
+double CostWeights::Cost(Leg leg, const Eigen::VectorXd& xi) const {
+  const WeightVector& w = ForLeg(leg);
+  FOOTHOLD_CHECK(xi.size() == w.size(), "a cost of " << xi.size() << " features with weights of "
+                                                     << w.size());
+  return w.dot(xi);
+}
+
+double CostWeights::Cost(Leg leg, const CandidateValues& c) const {
+  const WeightVector& w = ForLeg(leg);
+  const FeatureSet& set = *features;
+  if (set.size() == kFeatureCount && &set == &FeatureSet::Paper()) {
+    return w.head<kFeatureCount>().dot(*c.xi);  // Eq. 22
+  }
+  double cost = 0.0;
+  for (int k = 0; k < set.size(); ++k) cost += w(k) * set.at(k).value(c);  // Eq. 22
+  return cost;
+}
 
 CostWeights PaperWeights() {
   CostWeights w;
@@ -70,16 +113,18 @@ std::string DefaultWeightsPath() {
 
 nlohmann::ordered_json WeightsToJson(const CostWeights& weights) {
   nlohmann::ordered_json j = nlohmann::ordered_json::object();
-  j["features"] = nlohmann::ordered_json::array();
-  for (auto name : kWeightFeatureNames) j["features"].push_back(std::string(name));
+  const FeatureSet& set = weights.feature_set();
+  j["features"] = set.names();
   nlohmann::ordered_json legs = nlohmann::ordered_json::object();
   for (Leg leg : kAllLegs) {
     nlohmann::ordered_json v = nlohmann::ordered_json::array();
     const WeightVector& w = weights.ForLeg(leg);
-    for (int k = 0; k < kFeatureCount; ++k) {
+    FOOTHOLD_CHECK(w.size() == set.size(), "leg " << LegName(leg) << " has " << w.size()
+                                                  << " weights for " << set.size() << " features");
+    for (int k = 0; k < set.size(); ++k) {
       if (!std::isfinite(w(k))) {
         std::ostringstream msg;
-        msg << "weight " << kWeightFeatureNames[static_cast<std::size_t>(k)] << " of leg "
+        msg << "weight " << set.at(k).name << " of leg "
             << LegName(leg) << " is not finite (" << w(k) << ")";
         throw InputError(msg.str());
       }
@@ -94,24 +139,32 @@ nlohmann::ordered_json WeightsToJson(const CostWeights& weights) {
   return j;
 }
 
-CostWeights WeightsFromJson(const nlohmann::json& j, std::string_view what) {
+CostWeights WeightsFromJson(const nlohmann::json& j, std::string_view what, std::string_view text) {
   const std::string where = "weights " + Quote(what);
   if (!j.is_object()) throw InputError(where + " is not a JSON object");
-  // Feature names: the file must say which features its weights multiply, in our order.
+  // Feature names: the file must say which features its weights multiply, in a set's order.
   if (!j.contains("features")) throw InputError(where + " has no \"features\" array");
   const auto& features = j.at("features");
-  if (!features.is_array() || features.size() != static_cast<std::size_t>(kFeatureCount)) {
-    throw InputError(where + " must list " + std::to_string(kFeatureCount) +
-                     " names in \"features\", found " + JsonForMessage(features));
+  if (!features.is_array()) {
+    throw InputError(where + " has a \"features\" entry that is not an array of names: " +
+                     JsonForMessage(features));
   }
-  for (int k = 0; k < kFeatureCount; ++k) {
-    const auto& name = features.at(static_cast<std::size_t>(k));
-    const std::string_view expected = kWeightFeatureNames[static_cast<std::size_t>(k)];
-    if (!name.is_string() || name.get<std::string>() != expected) {
-      throw InputError(where + " has feature " + std::to_string(k) + " named " +
-                       JsonForMessage(name) + ", expected \"" + std::string(expected) + "\"");
+  if (features.size() > FeatureRegistry().size()) {
+    throw InputError(where + " lists " + std::to_string(features.size()) +
+                     " features, more than the " + std::to_string(FeatureRegistry().size()) +
+                     " known ones: " + JsonForMessage(features));
+  }
+  std::vector<std::string> names;
+  for (std::size_t k = 0; k < features.size(); ++k) {
+    const auto& name = features.at(k);
+    if (!name.is_string()) {
+      throw InputError(where + " has feature " + std::to_string(k + 1) + " " +
+                       JsonForMessage(name) + ", not a name");
     }
+    names.push_back(name.get<std::string>());
   }
+  const std::vector<int> lines = FeatureLines(text, names);
+  const FeatureSet& set = FeatureSet::FromNames(names, where, lines);
   if (!j.contains("legs") || !j.at("legs").is_object()) {
     throw InputError(where + " has no \"legs\" object");
   }
@@ -121,21 +174,21 @@ CostWeights WeightsFromJson(const nlohmann::json& j, std::string_view what) {
       throw InputError(where + " has an unknown leg \"" + key + "\" (expected LF, RF, LB, RB)");
     }
   }
-  CostWeights w;
+  CostWeights w = CostWeights::Zero(set);
   for (Leg leg : kAllLegs) {
     const std::string name(LegName(leg));
     if (!legs.contains(name)) throw InputError(where + " has no weights for leg " + name);
     const auto& v = legs.at(name);
-    if (!v.is_array() || v.size() != static_cast<std::size_t>(kFeatureCount)) {
-      throw InputError(where + " must give " + std::to_string(kFeatureCount) + " numbers for leg " +
-                       name + ", found " + JsonForMessage(v));
+    if (!v.is_array() || v.size() != static_cast<std::size_t>(set.size())) {
+      throw InputError(where + " must give " + std::to_string(set.size()) + " numbers for leg " +
+                       name + " (one per feature of the " + std::string(set.name()) +
+                       " set), found " + JsonForMessage(v));
     }
-    for (int k = 0; k < kFeatureCount; ++k) {
+    for (int k = 0; k < set.size(); ++k) {
       const auto& x = v.at(static_cast<std::size_t>(k));
       if (!x.is_number() || !std::isfinite(x.get<double>())) {
         throw InputError(where + " has a non-finite or non-numeric weight " + JsonForMessage(x) +
-                         " for leg " + name + " feature " +
-                         std::string(kWeightFeatureNames[static_cast<std::size_t>(k)]));
+                         " for leg " + name + " feature " + std::string(set.at(k).name));
       }
       w.ForLeg(leg)(k) = x.get<double>();
     }
@@ -159,7 +212,7 @@ CostWeights WeightsFromJson(const nlohmann::json& j, std::string_view what) {
 
 CostWeights ParseWeights(std::string_view text, std::string_view what) {
   return WeightsFromJson(ParseJson(text, "weights file " + Quote(what), kMaxWeightsFileBytes),
-                         what);
+                         what, text);
 }
 
 CostWeights LoadWeights(const std::string& path) {

@@ -61,15 +61,21 @@ nlohmann::ordered_json LabelGroupToJson(const LabelGroup& group) {
   nlohmann::ordered_json j;
   j["leg"] = std::string(LegName(group.leg));
   j["order"] = group.order;
+  const FeatureSet& set = *group.feature_set;
+  if (&set != &FeatureSet::Paper()) j["feature_set"] = std::string(set.name());
   nlohmann::ordered_json features = nlohmann::ordered_json::array();
   for (int c = 0; c < kGroupSize; ++c) {
     nlohmann::ordered_json xi = nlohmann::ordered_json::array();
     const auto& f = group.features[static_cast<std::size_t>(c)];
-    for (int k = 0; k < kFeatureCount; ++k) {
+    if (f.size() != set.size()) {
+      throw InputError("group candidate " + std::to_string(c) + " has " +
+                       std::to_string(f.size()) + " features, the " + std::string(set.name()) +
+                       " set " + std::to_string(set.size()));
+    }
+    for (int k = 0; k < set.size(); ++k) {
       if (!std::isfinite(f(k))) {
-        throw InputError("group feature " +
-                         std::string(kWeightFeatureNames[static_cast<std::size_t>(k)]) +
-                         " of candidate " + std::to_string(c) + " is not finite");
+        throw InputError("group feature " + std::string(set.at(k).name) + " of candidate " +
+                         std::to_string(c) + " is not finite");
       }
       xi.push_back(f(k));
     }
@@ -130,6 +136,21 @@ LabelGroup LabelGroupFromJson(const Json& j, std::string_view where) {
     Fail(where, "\"order\" " + JsonForMessage(order) + " is not a permutation of 0, 1, 2, 3");
   }
 
+  if (j.contains("feature_set")) {
+    const Json& name = j["feature_set"];
+    if (!name.is_string()) {
+      Fail(where, "\"feature_set\" must be paper or extended, found " + JsonForMessage(name));
+    }
+    const std::string n = name.get<std::string>();
+    g.feature_set = nullptr;
+    for (const FeatureSet* s : FeatureSet::All()) {
+      if (s->name() == n) g.feature_set = s;
+    }
+    if (!g.feature_set) {
+      Fail(where, "\"feature_set\" must be paper or extended, found " + JsonForMessage(name));
+    }
+  }
+  const FeatureSet& set = *g.feature_set;
   if (!j.contains("features")) Fail(where, "missing \"features\"");
   const Json& features = j["features"];
   if (!features.is_array() || features.size() != static_cast<std::size_t>(kGroupSize)) {
@@ -139,14 +160,25 @@ LabelGroup LabelGroupFromJson(const Json& j, std::string_view where) {
   }
   for (int c = 0; c < kGroupSize; ++c) {
     const Json& xi = features[static_cast<std::size_t>(c)];
-    if (!xi.is_array() || xi.size() != static_cast<std::size_t>(kFeatureCount)) {
-      Fail(where, "feature vector " + std::to_string(c) + " must have 11 numbers, found " +
-                      (xi.is_array() ? std::to_string(xi.size()) : JsonForMessage(xi)));
+    if (!xi.is_array()) {
+      Fail(where, "feature vector " + std::to_string(c) + " must be an array of numbers, found " +
+                      JsonForMessage(xi));
     }
-    for (int k = 0; k < kFeatureCount; ++k) {
+    if (xi.size() != static_cast<std::size_t>(set.size())) {
+      const bool missing = xi.size() < static_cast<std::size_t>(set.size());
+      const int k = static_cast<int>(missing ? xi.size() : static_cast<std::size_t>(set.size()));
+      Fail(where, "feature vector " + std::to_string(c) + " has " + std::to_string(xi.size()) +
+                      " numbers, the " + std::string(set.name()) + " feature set " +
+                      std::to_string(set.size()) +
+                      (missing ? " (feature '" + std::string(set.at(k).name) + "' and on missing)"
+                               : std::string(" (extra numbers after '") +
+                                     std::string(set.at(set.size() - 1).name) + "')"));
+    }
+    g.features[static_cast<std::size_t>(c)].resize(set.size());
+    for (int k = 0; k < set.size(); ++k) {
       const Json& x = xi[static_cast<std::size_t>(k)];
       if (!x.is_number()) {
-        Fail(where, "feature " + std::string(kWeightFeatureNames[static_cast<std::size_t>(k)]) +
+        Fail(where, "feature " + std::string(set.at(k).name) +
                         " of candidate " + std::to_string(c) + " is " + JsonForMessage(x) +
                         ", not a number");
       }
@@ -207,6 +239,7 @@ std::vector<LabelGroup> ParseLabelGroups(std::string_view text, std::string_view
     std::string where = "label file '";
     where.append(what).append("' line ").append(std::to_string(line_number));
     groups.push_back(LabelGroupFromJson(ParseJson(line, where, kMaxLabelLineBytes), where));
+    groups.back().origin = where;
   }
   return groups;
 }
@@ -228,6 +261,41 @@ void WriteLabelGroups(const std::string& path, const std::vector<LabelGroup>& gr
   }
   WriteFileAtomically(
       path, [&](std::ostream& out) { out << text; }, /*binary=*/true);
+}
+
+std::vector<LabelGroup> ProjectGroups(const std::vector<LabelGroup>& groups, const FeatureSet& to,
+                                      std::string_view what) {
+  std::vector<LabelGroup> out;
+  out.reserve(groups.size());
+  for (std::size_t i = 0; i < groups.size(); ++i) {
+    const LabelGroup& g = groups[i];
+    const FeatureSet& from = *g.feature_set;
+    if (!from.Contains(to)) {
+      int missing = 0;
+      while (from.IndexOf(to.at(missing).name) >= 0) ++missing;
+      const std::string origin = g.origin.empty()
+                                     ? std::string(what) + " group " + std::to_string(i + 1)
+                                     : g.origin;
+      throw InputError(origin + ": the group holds the " + std::string(from.name()) + " set's " +
+                       std::to_string(from.size()) + " features, the " + std::string(to.name()) +
+                       " set needs '" + std::string(to.at(missing).name) +
+                       "' too (label with --features " + std::string(to.name()) + ")");
+    }
+    LabelGroup p = g;
+    for (Eigen::VectorXd& xi : p.features) xi = from.Project(xi, to);
+    p.feature_set = &to;
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
+const FeatureSet& CommonFeatureSet(const std::vector<LabelGroup>& groups) {
+  if (groups.empty()) return FeatureSet::Paper();
+  const FeatureSet* set = groups.front().feature_set;
+  for (const LabelGroup& g : groups) {
+    if (g.feature_set != set) return FeatureSet::Paper();
+  }
+  return *set;
 }
 
 std::vector<LabelGroup> GroupsOfLeg(const std::vector<LabelGroup>& groups, Leg leg) {

@@ -13,13 +13,13 @@
 namespace foothold {
 namespace {
 
-using Sample = dlib::matrix<double, kFeatureCount, 1>;
+using Sample = dlib::matrix<double, 0, 1>;
 using Kernel = dlib::linear_kernel<Sample>;
 
 // z = (xi - mean) / scale, with constant features set to 0.
-Sample Standardise(const FeatureVector& xi, const FeatureStandardisation& s) {
-  Sample z;
-  for (int k = 0; k < kFeatureCount; ++k) {
+Sample Standardise(const Eigen::VectorXd& xi, const FeatureStandardisation& s) {
+  Sample z(xi.size());
+  for (Eigen::Index k = 0; k < xi.size(); ++k) {
     z(k) = s.constant[static_cast<std::size_t>(k)] ? 0.0 : (xi(k) - s.mean(k)) / s.scale(k);
   }
   return z;
@@ -68,19 +68,27 @@ void ValidateOptions(const RankingSvmOptions& options) {
 
 FeatureStandardisation FeatureStandardisation::Fit(const std::vector<LabelGroup>& groups) {
   FOOTHOLD_CHECK(!groups.empty(), "standardisation needs at least one group");
+  const FeatureSet* set = groups.front().feature_set;
+  for (const auto& g : groups) {
+    FOOTHOLD_CHECK(g.feature_set == set, "groups of the " << set->name() << " and the "
+                                                          << g.feature_set->name() << " sets");
+  }
+  const int m = set->size();
   FeatureStandardisation s;
+  s.scale = WeightVector::Ones(m);
+  s.constant.assign(static_cast<std::size_t>(m), false);
   const double n = static_cast<double>(kGroupSize * groups.size());
-  WeightVector sum = WeightVector::Zero();
+  WeightVector sum = WeightVector::Zero(m);
   for (const auto& g : groups) {
     for (const auto& xi : g.features) sum += xi;
   }
   s.mean = sum / n;
   // Two-pass variance: robust to large means (angles near 90 degrees).
-  WeightVector sq = WeightVector::Zero();
+  WeightVector sq = WeightVector::Zero(m);
   for (const auto& g : groups) {
     for (const auto& xi : g.features) sq += (xi - s.mean).cwiseAbs2();
   }
-  for (int k = 0; k < kFeatureCount; ++k) {
+  for (int k = 0; k < m; ++k) {
     const double sd = std::sqrt(sq(k) / n);
     const bool constant = sd == 0.0 || sd <= 1e-12 * std::abs(s.mean(k));
     s.constant[static_cast<std::size_t>(k)] = constant;
@@ -96,6 +104,9 @@ RankingFit FitRankingSvm(const std::vector<LabelGroup>& groups, double c,
   RankingFit fit;
   fit.standardisation = FeatureStandardisation::Fit(groups);
   const FeatureStandardisation& s = fit.standardisation;
+  const int m = static_cast<int>(s.mean.size());
+  fit.weights = WeightVector::Zero(m);
+  fit.standardised_weights = WeightVector::Zero(m);
   if (std::all_of(s.constant.begin(), s.constant.end(), [](bool b) { return b; })) {
     return fit;  // nothing varies: every weight is 0
   }
@@ -128,7 +139,7 @@ RankingFit FitRankingSvm(const std::vector<LabelGroup>& groups, double c,
   // Linear kernel: score(z) = basis_vectors(0) . z (alpha(0) == 1); the offset b drops out of
   // every comparison.
   const Sample& v = df.basis_vectors(0);
-  for (int k = 0; k < kFeatureCount; ++k) {
+  for (int k = 0; k < m; ++k) {
     if (s.constant[static_cast<std::size_t>(k)]) continue;
     // dlib ranks higher scores first; the cost is lower for better footholds: cost = -score.
     fit.standardised_weights(k) = -df.alpha(0) * v(k);

@@ -317,6 +317,7 @@ SelectionMode ParseSelectionMode(std::string_view text, std::string_view what) {
 }
 
 void SelectionOptions::Validate() const {
+  leg_features.Validate();
   RequireInRange(ahead_m, "ahead_m", kMaxRegionExtentM, "metres");
   RequireInRange(behind_m, "behind_m", kMaxRegionExtentM, "metres");
   RequireInRange(side_m, "side_m", kMaxRegionExtentM, "metres");
@@ -647,6 +648,29 @@ std::vector<std::size_t> CandidatesBestFirst(const LegSelection& selection) {
   return order;
 }
 
+namespace {
+
+// The leg and stance features of the candidates among `pending` (RegionCell::leg).
+void AddLegFeatures(const RobotModel& model, const ElevationMap& map, const BodyPose2& pose,
+                    double body_z_W, Leg leg, const SelectionOptions& options,
+                    const std::vector<std::size_t>& pending, LegSelection* out) {
+  std::vector<RegionLegCandidate> candidates;
+  std::vector<std::size_t> index;
+  for (const std::size_t k : pending) {
+    const RegionCell& rc = out->cells[k];
+    if (rc.verdict != CellVerdict::kCandidate) continue;
+    candidates.push_back({rc.cell, Eigen::Vector3d(rc.p_W.x(), rc.p_W.y(), Elevation(map, rc.cell))});
+    index.push_back(k);
+  }
+  std::array<Eigen::Vector2d, 4> feet;
+  for (const Leg l : kAllLegs) feet[static_cast<std::size_t>(LegIndex(l))] = DefaultFoothold(model, pose, l);
+  const std::vector<LegFeatures> f = ComputeRegionLegFeatures(model, map, leg, pose, body_z_W, feet,
+                                                              candidates, options.leg_features);
+  for (std::size_t q = 0; q < index.size(); ++q) out->cells[index[q]].leg = f[q];
+}
+
+}  // namespace
+
 LegSelection SelectLegFoothold(const RobotModel& model, const ElevationMap& map,
                                const CostWeights& weights, const BodyPose2& pose, double body_z_W,
                                Leg leg, const SelectionOptions& options,
@@ -714,7 +738,8 @@ LegSelection SelectLeg(const RobotModel& model, const ElevationMap& map, const C
     // Every member given: no value-initialisation of the whole cell first.
     RegionCell& rc =
         out.cells.emplace_back(RegionCell{c, grid.CellCenter(c), CellVerdict::kInvalid,
-                                          InvalidReason::kNone, kNaN, 1.0, 1.0, std::nullopt});
+                                          InvalidReason::kNone, kNaN, 1.0, 1.0, std::nullopt,
+                                          std::nullopt});
     if (!grid.Contains(c)) {
       ++out.off_map;
       rc.invalid = InvalidReason::kOffMap;
@@ -763,12 +788,15 @@ LegSelection SelectLeg(const RobotModel& model, const ElevationMap& map, const C
       }
     }
   }
+  if (weights.feature_set().needs_leg_features()) {
+    AddLegFeatures(model, map, pose, body_z_W, leg, options, pending, &out);
+  }
   double lo = std::numeric_limits<double>::infinity();
   double hi = -lo;
   for (const std::size_t k : pending) {
     RegionCell& rc = out.cells[k];
     if (rc.verdict != CellVerdict::kCandidate) continue;
-    rc.cost = weights.Cost(leg, *rc.xi);  // Eq. 22
+    rc.cost = weights.Cost(leg, CandidateValues{&*rc.xi, rc.leg ? &*rc.leg : nullptr});  // Eq. 22
     lo = std::min(lo, rc.cost);
     hi = std::max(hi, rc.cost);
     ++out.candidates;

@@ -52,7 +52,7 @@ const Inputs& TestInputs() {
     // 40 groups per leg ordered by a fixed linear cost of random features.
     std::mt19937_64 rng(5);
     std::uniform_real_distribution<double> u(0.0, 1.0);
-    WeightVector w;
+    WeightVector w(kFeatureCount);
     for (int k = 0; k < kFeatureCount; ++k) w(k) = 1.0 + k;
     std::vector<LabelGroup> groups;
     for (Leg leg : kAllLegs) {

@@ -12,13 +12,12 @@
 #include <string_view>
 
 #include "foothold/core/leg.h"
+#include "foothold/features/feature_set.h"
 #include "foothold/features/feature_vector.h"
 
 namespace foothold {
 
-/// Names of the entries of xi in order (docs/FEATURES.md), as written in the "features" array of
-/// a weights file: the feature part's kFeatureNames. Units: curvature is dimensionless,
-/// slope/concavity/uphill are degrees, distance/lateral/forward are metres.
+/// Names of the 11 features of Eq. 20 in order (docs/FEATURES.md): FeatureSet::Paper()'s names.
 inline constexpr const auto& kWeightFeatureNames = kFeatureNames;
 
 /// The units of the raw feature vector, as a weights file's "units" text (docs/FEATURES.md).
@@ -26,16 +25,30 @@ inline constexpr std::string_view kRawFeatureUnits =
     "raw feature units: curvature dimensionless, slope/concavity/uphill in degrees, "
     "distance/lateral/forward in metres";
 
-/// One leg's weight vector W (Eq. 21), in the raw feature units of kWeightFeatureNames. The same
-/// Eigen type as FeatureVector; a separate name because a weight is not a feature.
-using WeightVector = Eigen::Matrix<double, kFeatureCount, 1>;
+/// The units of the extended set's leg features, appended to kRawFeatureUnits in its files.
+inline constexpr std::string_view kLegFeatureUnits =
+    "stance_clearance/edge_ahead/support_margin in metres, reach_margin in degrees, "
+    "support_area in square metres";
+
+/// One leg's weight vector W (Eq. 21), one entry per feature of the weights' FeatureSet, in
+/// the raw units of docs/FEATURES.md.
+using WeightVector = Eigen::VectorXd;
 
 /// The cost-function weights of all four legs (Section 5.2: one vector per foot) plus the
 /// metadata a weights file carries.
 struct CostWeights {
-  /// W_LF, W_RF, W_LB, W_RB in kAllLegs order (the column order of Table 4).
-  std::array<WeightVector, 4> legs{WeightVector::Zero(), WeightVector::Zero(), WeightVector::Zero(),
-                                   WeightVector::Zero()};
+  /// The features the weights multiply (file key "features": their names).
+  const FeatureSet* features{&FeatureSet::Paper()};
+  /// W_LF, W_RF, W_LB, W_RB in kAllLegs order (the column order of Table 4), each of
+  /// features->size() entries.
+  std::array<WeightVector, 4> legs{
+      WeightVector::Zero(kFeatureCount), WeightVector::Zero(kFeatureCount),
+      WeightVector::Zero(kFeatureCount), WeightVector::Zero(kFeatureCount)};
+
+  /// All-zero weights of `set`.
+  static CostWeights Zero(const FeatureSet& set);
+  /// The feature set.
+  const FeatureSet& feature_set() const { return *features; }
   /// Where the weights come from, e.g. "paper:Table 4" or "train:labels.jsonl" (file key
   /// "source"; empty = not written).
   std::string source;
@@ -52,8 +65,12 @@ struct CostWeights {
   /// Mutable W of `leg`.
   WeightVector& ForLeg(Leg leg) { return legs[static_cast<std::size_t>(LegIndex(leg))]; }
   /// C_foot(xi) = W_leg^T xi (Eq. 22), in the arbitrary units of the weights; lower is better.
-  /// `xi` is in the raw units of kWeightFeatureNames.
-  double Cost(Leg leg, const FeatureVector& xi) const { return ForLeg(leg).dot(xi); }
+  /// `xi` holds the values of feature_set() (FeatureSet::Values) in raw units. Precondition
+  /// (checked): xi.size() == feature_set().size().
+  double Cost(Leg leg, const Eigen::VectorXd& xi) const;
+  /// The cost of one candidate from its computed values (the leg features needed when
+  /// feature_set().needs_leg_features()); for the paper set a plain dot product with *c.xi.
+  double Cost(Leg leg, const CandidateValues& c) const;
 };
 
 /// The weights published in the paper's Table 4, applied as published (docs/LEARNING.md, "The weights file"). The
@@ -69,16 +86,21 @@ CostWeights PaperWeights();
 std::string DefaultWeightsPath();
 
 /// Serialises `weights` as the weights JSON object of docs/LEARNING.md, "The weights file":
-/// {"features":[11 names],"legs":{"LF":[11],"RF":[11],"LB":[11],"RB":[11]}} plus "source",
+/// {"features":[n names],"legs":{"LF":[n],"RF":[n],"LB":[n],"RB":[n]}} plus "source",
 /// "units" and "training" when set, keys in that order and legs in kAllLegs order. Throws
 /// InputError if any weight is not finite.
 nlohmann::ordered_json WeightsToJson(const CostWeights& weights);
 
-/// Parses a weights JSON object. `what` names the input in error messages (e.g. a file path).
-/// Throws InputError when "features" is missing or differs from kWeightFeatureNames, when a leg
-/// is missing or unknown, when a leg's vector does not have 11 entries, or when an entry is not a
-/// finite number. Keys other than features, legs, source, units and training are ignored.
-CostWeights WeightsFromJson(const nlohmann::json& j, std::string_view what);
+/// Parses a weights JSON object. `what` names the input in error messages (e.g. a file path);
+/// `text`, when given, is the file's text, used to name the line of a bad feature name.
+/// Throws InputError when "features" is missing or is not the names of a FeatureSet in its
+/// order (FeatureSet::FromNames: an unknown feature or another order is named), when a leg is
+/// missing or unknown, when a leg's vector does not have one entry per feature, or when an entry
+/// is not a finite number. Keys other than features, legs, source, units and training are
+/// ignored. Files written before feature sets existed list the paper's 11 names and load as
+/// the paper set.
+CostWeights WeightsFromJson(const nlohmann::json& j, std::string_view what,
+                            std::string_view text = {});
 
 /// Largest weights file read [bytes]. A file foothold writes is about 7 kB (44 weights, the
 /// feature names and the training report; data/weights/default.json); 1 MiB bounds the memory a

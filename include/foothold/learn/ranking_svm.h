@@ -62,23 +62,25 @@ struct RankingSvmOptions {
 
 /// Per-feature mean and standard deviation of the candidates' raw features.
 struct FeatureStandardisation {
-  WeightVector mean{WeightVector::Zero()};   ///< Mean of each feature (raw units).
-  WeightVector scale{WeightVector::Ones()};  ///< Population standard deviation (raw units).
+  WeightVector mean;   ///< Mean of each feature (raw units).
+  WeightVector scale;  ///< Population standard deviation (raw units).
   /// True where a feature is constant over the set (std <= 1e-12 |mean| or exactly 0); such a
   /// feature is fed to the SVM as 0 and gets weight 0.
-  std::array<bool, kFeatureCount> constant{};
+  std::vector<bool> constant;
 
-  /// Fits over all 4 candidates of every group. Precondition: `groups` is not empty (checked).
+  /// Fits over all 4 candidates of every group. Preconditions (checked): `groups` is not empty
+  /// and all its groups have one feature set.
   static FeatureStandardisation Fit(const std::vector<LabelGroup>& groups);
 };
 
 /// A ranking SVM fitted at one C.
 struct RankingFit {
-  /// Cost weights in raw feature units: cost = weights . xi, lower is better.
-  WeightVector weights{WeightVector::Zero()};
+  /// Cost weights in raw feature units: cost = weights . xi, lower is better (one per feature of
+  /// the groups' set).
+  WeightVector weights;
   /// The same cost in standardised units: cost = standardised_weights . z + const, with
   /// z_k = (xi_k - mean_k) / scale_k; standardised_weights_k = weights_k * scale_k.
-  WeightVector standardised_weights{WeightVector::Zero()};
+  WeightVector standardised_weights;
   /// The standardisation fitted on the training groups.
   FeatureStandardisation standardisation;
 };

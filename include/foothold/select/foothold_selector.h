@@ -18,6 +18,7 @@
 #include "foothold/features/feature_vector.h"
 #include "foothold/map/elevation_map.h"
 #include "foothold/robot/robot_model.h"
+#include "foothold/select/leg_features.h"
 
 namespace foothold {
 
@@ -87,6 +88,10 @@ struct SelectionOptions {
   bool allow_filled{false};
   /// PCA radii (Section 4.2).
   FeatureOptions features;
+  /// The leg and stance features, computed for the candidates left after the exclusions when
+  /// the weights' feature set needs them (ComputeRegionLegFeatures; the other feet at their
+  /// default footholds, as in training).
+  LegFeatureOptions leg_features;
 
   /// Throws InputError naming the bad option and its value ("selection option side_m = 1e+06
   /// ...") when a value is not finite, ahead_m, behind_m or side_m is negative or above
@@ -143,6 +148,8 @@ struct RegionCell {
   double normalized{1.0};           ///< Min-max normalised cost in [0, 1]; 1 when excluded.
   double averaged{1.0};             ///< Normalised cost averaged over the circle; 1 when excluded.
   std::optional<FeatureVector> xi;  ///< The feature vector when all 11 features are valid.
+  /// The leg and stance features, for candidates when the weights' set needs them.
+  std::optional<LegFeatures> leg;
 };
 
 /// Counts of invalid region cells by InvalidReason (off-map cells included).

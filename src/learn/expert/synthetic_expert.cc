@@ -53,19 +53,6 @@ double TriangleArea(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Ei
   return 0.5 * std::abs(u.x() * v.y() - u.y() * v.x());
 }
 
-// The horizontal reach of rule 3's obstacle heights: the largest thigh or shank radius [m].
-double RuleThreeRadius(const RobotModel& model) {
-  double r = 0.0;
-  for (const Leg leg : kAllLegs) {
-    const IkResult stance = DefaultStanceIk(model, leg);
-    if (!stance.ok()) continue;
-    for (const LegCapsule& c : LegCapsulesInBody(model, leg, *stance.joints)) {
-      if (c.body >= 2) r = std::max(r, c.radius_m);
-    }
-  }
-  return r;
-}
-
 }  // namespace
 
 std::string_view ExpertRuleName(ExpertRule rule) {
@@ -173,20 +160,7 @@ SyntheticExpert::SyntheticExpert(const RobotModel& model, const ElevationMap& ma
       if (const auto z = map.elevation({i, j})) elevation_W_[grid.Linear({i, j})] = *z;
     }
   }
-  const CellDisk leg_disk(RuleThreeRadius(model), res);
-  leg_height_W_.assign(grid.cell_count(), kNaN);
-  for (int j = 0; j < grid.rows; ++j) {
-    for (int i = 0; i < grid.cols; ++i) {
-      double best = -std::numeric_limits<double>::infinity();
-      for (const CellOffset& o : leg_disk.offsets()) {
-        const CellIndex c{i + o.di, j + o.dj};
-        if (!grid.Contains(c)) continue;
-        const double z = elevation_W_[grid.Linear(c)];
-        if (!std::isnan(z)) best = std::max(best, z);
-      }
-      if (std::isfinite(best)) leg_height_W_[grid.Linear({i, j})] = best;
-    }
-  }
+  leg_height_.emplace(map, LegClearanceRadius(model));
   for (const Leg leg : kAllLegs) {
     default_stance_[static_cast<std::size_t>(LegIndex(leg))] = DefaultStanceIk(model, leg).joints;
   }
@@ -302,27 +276,12 @@ CandidateAssessment SyntheticExpert::AssessCell(const TrainingGroup& group, Cell
     a.collision_m = kUnreachableCollisionM;
   } else {
     a.joints = ik.joints;
-    const double obstacle_z = z_cell + options_.leg_obstacle_above_foot_m;
     const Eigen::Vector3d sphere_W = p_W_foot + Eigen::Vector3d(0.0, 0.0, model_.foot_radius);
-    double shortfall = 0.0;
-    auto check = [&](const LegCapsule& capsule) {
-      const Eigen::Vector3d &from = capsule.a_B, &to = capsule.b_B;
-      const double need = capsule.radius_m + options_.leg_clearance_m;
-      const double length = (to - from).norm();
-      const int n = std::max(1, static_cast<int>(std::ceil(length / options_.leg_sample_step_m)));
-      for (int s = 0; s <= n; ++s) {
-        const Eigen::Vector3d p = from + (static_cast<double>(s) / n) * (to - from);
-        if (capsule.body == 3 && (p - sphere_W).norm() < options_.shank_unchecked_m) continue;
-        ++a.leg_points;
-        const auto c = grid.CellAt(p.head<2>());
-        const double h = c ? leg_height_W_[grid.Linear(*c)] : kNaN;
-        if (std::isnan(h)) {
-          ++a.leg_points_unknown;
-          continue;
-        }
-        if (h > obstacle_z) shortfall = std::max(shortfall, h + need - p.z());
-      }
-    };
+    LegFeatureOptions measure;
+    measure.obstacle_above_foot_m = options_.leg_obstacle_above_foot_m;
+    measure.shank_unchecked_m = options_.shank_unchecked_m;
+    measure.sample_step_m = options_.leg_sample_step_m;
+    LegClearance clearance;
     // The stance poses, from touchdown (body behind the group's pose) to lift-off; the IK of
     // each starts from the previous solution so the knee keeps its branch.
     std::optional<JointAngles> reference = default_stance_[leg_index];
@@ -337,12 +296,14 @@ CandidateAssessment SyntheticExpert::AssessCell(const TrainingGroup& group, Cell
         continue;
       }
       reference = ik_k.joints;
-      for (const LegCapsule& c :
-           LegCapsulesInWorld(model_, leg, cp.pose, cp.body_z_W, *ik_k.joints)) {
-        if (c.body >= 2) check(c);  // thigh and shank (the rod and hip links stay high)
-      }
+      MeasureLegClearance(*leg_height_,
+                          LegCapsulesInWorld(model_, leg, cp.pose, cp.body_z_W, *ik_k.joints),
+                          sphere_W, z_cell, measure,
+                          std::numeric_limits<double>::infinity(), &clearance);
     }
-    a.collision_m = shortfall;
+    a.leg_points += clearance.points;
+    a.leg_points_unknown += clearance.unknown;
+    a.collision_m = std::max(0.0, options_.leg_clearance_m - clearance.clearance_m);
   }
 
   // --- rules 6-8: position in the frame O_d and the next support triangle.

@@ -20,7 +20,7 @@ LabelGroup HandGroup(Leg leg, std::array<double, 4> first_feature, std::array<in
 }
 
 WeightVector E1() {
-  WeightVector w = WeightVector::Zero();
+  WeightVector w = WeightVector::Zero(kFeatureCount);
   w(0) = 1.0;
   return w;
 }
@@ -71,7 +71,7 @@ TEST(PairwiseAccuracy, TrueWeightsScorePerfectly) {
   EXPECT_DOUBLE_EQ(*counts.accuracy(), 1.0);
   // The reversed cost gets every pair wrong; the zero cost ties everywhere.
   EXPECT_EQ(EvaluatePairwiseForLeg(groups, Leg::kRF, -w).correct, 0);
-  EXPECT_EQ(EvaluatePairwiseForLeg(groups, Leg::kRF, WeightVector::Zero()).correct, 0);
+  EXPECT_EQ(EvaluatePairwiseForLeg(groups, Leg::kRF, WeightVector::Zero(kFeatureCount)).correct, 0);
 }
 
 TEST(PairwiseAccuracy, PaperTable5) {

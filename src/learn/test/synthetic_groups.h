@@ -16,7 +16,7 @@ template <typename Rng>
 WeightVector RandomFeatures(Rng& rng) {
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   std::normal_distribution<double> n01(0.0, 1.0);
-  WeightVector xi;
+  WeightVector xi(kFeatureCount);
   for (int r = 0; r < 2; ++r) {              // 2 cm then 5 cm
     xi(4 * r + 0) = 0.03 * u01(rng);         // curvature
     xi(4 * r + 1) = 25.0 * u01(rng);         // slope [deg]
@@ -33,7 +33,7 @@ WeightVector RandomFeatures(Rng& rng) {
 
 // A true cost in raw units in which every feature matters about equally after standardisation.
 inline WeightVector TrueWeights() {
-  WeightVector w;
+  WeightVector w(kFeatureCount);
   w << 40.0, 0.05, -0.12, 0.06, 30.0, 0.04, -0.1, -0.05, 15.0, -6.0, -4.0;
   return w;
 }

@@ -39,28 +39,35 @@ Eigen::Vector3d LbFoot(const RobotModel& model) {
   return CellCentreFoot(DefaultFoothold(model, kPose, Leg::kLB));
 }
 
-// The smallest clearance [m] of the thigh and shank capsules over the stance to the solid
-// quadrant {x >= x_wall, z <= height} (a riser across the whole floor), by dense sampling of
-// every capsule axis: the definition of StanceClearance written out independently of the map.
+// StanceClearance written out for a riser across the whole floor (cells with x >= x_wall at
+// `height`, the floor at 0): the leg height under a point is the riser's when the first riser
+// cell's centre lies within the capsule radius R of the point's cell centre (the disk of the
+// LegHeightGrid; its widest row is the point's own), and the clearance is the smallest
+// p.z - r - H over the points every 1 cm of the thigh and shank, the shank's last 10 cm left out.
 double ClearanceToRiserByHand(const RobotModel& model, Leg leg, const Eigen::Vector3d& foot,
                               double x_wall, double height, const LegFeatureOptions& o) {
-  double best = o.max_clearance_m;
+  const double r_grid = LegClearanceRadius(model);
+  double best = std::numeric_limits<double>::infinity();
   std::optional<JointAngles> reference;
+  const Eigen::Vector3d sphere = foot + Eigen::Vector3d(0.0, 0.0, model.foot_radius);
   for (const CheckPose& cp : StanceCheckPoses(kPose, model.body_height, o.stance_travel_m, 3)) {
     const IkResult ik = LegIkWorld(model, leg, cp.pose, cp.body_z_W, foot, reference);
     EXPECT_TRUE(ik.ok()) << ik.failure;
     reference = ik.joints;
     for (const LegCapsule& c : LegCapsulesInWorld(model, leg, cp.pose, cp.body_z_W, *ik.joints)) {
       if (c.body < 2) continue;
-      constexpr int kSteps = 20000;
-      for (int s = 0; s <= kSteps; ++s) {
-        const Eigen::Vector3d p = c.a_B + (c.b_B - c.a_B) * (static_cast<double>(s) / kSteps);
-        const double d = std::hypot(std::max(0.0, x_wall - p.x()), std::max(0.0, p.z() - height));
-        best = std::min(best, d - c.radius_m);
+      const int n = static_cast<int>(std::ceil((c.b_B - c.a_B).norm() / 0.01));
+      for (int s = 0; s <= n; ++s) {
+        const Eigen::Vector3d p = c.a_B + (c.b_B - c.a_B) * (static_cast<double>(s) / n);
+        if (c.body == 3 && (p - sphere).norm() < 0.10) continue;
+        const double cx = std::floor(p.x() * 100.0) / 100.0 + 0.005;
+        const double riser_cx = x_wall + 0.005;
+        const double h = cx >= riser_cx - r_grid - 1e-9 ? height : 0.0;
+        if (h > foot.z() + 0.02) best = std::min(best, p.z() - c.radius_m - h);
       }
     }
   }
-  return best;
+  return std::clamp(best, -o.max_clearance_m, o.max_clearance_m);
 }
 
 // Smallest distance of the default stance's joints to their limits [deg], by hand.
@@ -80,113 +87,106 @@ TEST(StanceClearance, FlatGroundIsTheCapForEveryLegAndRobot) {
   for (const RobotModel& model : Robots()) {
     for (const Leg leg : kAllLegs) {
       const Eigen::Vector3d foot = CellCentreFoot(DefaultFoothold(model, kPose, leg));
-      EXPECT_EQ(StanceClearance(model, map, leg, kPose, model.body_height, foot), 0.20)
+      EXPECT_EQ(StanceClearance(model, map, leg, kPose, model.body_height, foot), 0.05)
           << LegName(leg);
       LegFeatureOptions o;
-      o.max_clearance_m = 0.05;
-      EXPECT_EQ(StanceClearance(model, map, leg, kPose, model.body_height, foot, o), 0.05);
+      o.max_clearance_m = 0.03;
+      EXPECT_EQ(StanceClearance(model, map, leg, kPose, model.body_height, foot, o), 0.03);
     }
   }
 }
 
 // A riser across the floor at known distances ahead of LB (whose knee points forward) and of
-// known heights: the clearance equals the capsule geometry against the solid quadrant, for both
-// robots, from far (the cap) through near to touching (-radius).
-TEST(StanceClearance, RiserAheadEqualsTheCapsuleGeometry) {
-  int cases = 0;
+// known heights: the clearance equals the definition written out, for both robots, from far
+// (the cap) through near to cutting through the shank (the floor).
+TEST(StanceClearance, RiserAheadEqualsTheDefinition) {
+  int cases = 0, between = 0;
   for (const RobotModel& model : Robots()) {
     const Eigen::Vector3d foot = LbFoot(model);
-    for (const double ahead : {0.015, 0.045, 0.085, 0.145, 0.305}) {
-      for (const double height : {0.03, 0.10, 0.25}) {
+    for (const double ahead : {0.015, 0.045, 0.065, 0.085, 0.145, 0.305}) {
+      for (const double height : {0.03, 0.06, 0.10, 0.25}) {
         const double x_wall = foot.x() + ahead;  // a cell boundary
         const ElevationMap map =
             MapOfFunction([&](double x, double) { return x >= x_wall ? height : 0.0; });
         const LegFeatureOptions o;
         const double expected = ClearanceToRiserByHand(model, Leg::kLB, foot, x_wall, height, o);
         EXPECT_NEAR(StanceClearance(model, map, Leg::kLB, kPose, model.body_height, foot), expected,
-                    1e-4)
+                    1e-12)
             << model.is_urdf() << " ahead " << ahead << " height " << height;
         ++cases;
+        between += std::abs(expected) < o.max_clearance_m ? 1 : 0;
       }
     }
   }
-  EXPECT_EQ(cases, 30);
+  EXPECT_EQ(cases, 48);
+  EXPECT_GE(between, 4);  // some risers are neither clear nor deep in the leg
 }
 
-// The clearance to every obstacle column of a map by brute force: every cell, every capsule
-// axis sampled every 0.2 mm, no pruning. The distance from a point to a column is exact.
-double ClearanceByBruteForce(const RobotModel& model, const ElevationMap& map, Leg leg,
-                             const Eigen::Vector3d& foot, const LegFeatureOptions& o) {
-  double best = o.max_clearance_m;
-  std::optional<JointAngles> reference;
+// The leg height grid of rough terrain with unmeasured patches equals the highest measured cell
+// within the radius by brute force, over the whole map and over a window.
+TEST(LegHeightGrid, EqualsBruteForceOnRoughTerrainWithHoles) {
+  const auto terrain = MakeRoughTerrain(7, 0.08, {0.0, 0.6, 0.0, 0.5});
+  SampleOptions sample;
+  sample.jitter = false;
+  PointCloud cloud = SampleTerrain(*terrain, sample);
+  // Unmeasured patches of 7 x 5 cells inside the extent (its border stays measured).
+  std::erase_if(cloud.points, [](const Eigen::Vector3d& p) {
+    const int i = static_cast<int>(std::floor(p.x() * 100.0));
+    const int j = static_cast<int>(std::floor(p.y() * 100.0));
+    return i > 2 && j > 2 && i < 57 && j < 47 && (i / 7 + j / 5) % 4 == 0;
+  });
+  MapOptions map_options;
+  map_options.origin = Eigen::Vector2d(0.0, 0.0);
+  const ElevationMap map = BuildElevationMap(cloud, map_options, "holes").map;
   const GridGeometry& g = map.geometry();
-  for (const CheckPose& cp : StanceCheckPoses(kPose, model.body_height, o.stance_travel_m, 3)) {
-    const IkResult ik = LegIkWorld(model, leg, cp.pose, cp.body_z_W, foot, reference);
-    if (!ik.ok()) return -o.max_clearance_m;
-    reference = ik.joints;
-    for (const LegCapsule& c : LegCapsulesInWorld(model, leg, cp.pose, cp.body_z_W, *ik.joints)) {
-      if (c.body < 2) continue;
-      const int steps = std::max(1, static_cast<int>((c.b_B - c.a_B).norm() / 2e-4));
-      for (int j = 0; j < g.rows; ++j) {
-        for (int i = 0; i < g.cols; ++i) {
-          const std::optional<double> h = map.elevation(CellIndex{i, j});
-          if (!h || *h <= foot.z() + o.obstacle_above_foot_m) continue;
-          const Eigen::Vector2d lo = g.origin + g.resolution * Eigen::Vector2d(i, j);
-          const Eigen::Vector2d centre = lo + Eigen::Vector2d::Constant(0.5 * g.resolution);
-          // Too far for the cap: skip (half diagonal + longest reach).
-          if ((centre - c.a_B.head<2>()).norm() > (c.b_B - c.a_B).norm() + 0.3) continue;
-          for (int s = 0; s <= steps; ++s) {
-            const Eigen::Vector3d p = c.a_B + (c.b_B - c.a_B) * (static_cast<double>(s) / steps);
-            const double dx = std::max({0.0, lo.x() - p.x(), p.x() - lo.x() - g.resolution});
-            const double dy = std::max({0.0, lo.y() - p.y(), p.y() - lo.y() - g.resolution});
-            const double dz = std::max(0.0, p.z() - *h);
-            best = std::min(best, std::sqrt(dx * dx + dy * dy + dz * dz) - c.radius_m);
+  for (const double radius : {0.0, 0.025, 0.045}) {
+    const LegHeightGrid whole(map, radius);
+    const LegHeightGrid window(map, radius, {0.1, 0.12}, {0.33, 0.4});
+    int checked = 0, unknown = 0;
+    for (int j = 0; j < g.rows; ++j) {
+      for (int i = 0; i < g.cols; ++i) {
+        double best = -std::numeric_limits<double>::infinity();
+        const Eigen::Vector2d c = g.CellCenter(CellIndex{i, j});
+        for (int v = 0; v < g.rows; ++v) {
+          for (int u = 0; u < g.cols; ++u) {
+            if ((g.CellCenter(CellIndex{u, v}) - c).norm() > radius + 1e-9) continue;
+            if (const auto h = map.elevation(CellIndex{u, v})) best = std::max(best, *h);
           }
         }
+        const double want = std::isfinite(best) ? best : std::nan("");
+        const double got = whole.at(c);
+        EXPECT_TRUE(got == want || (std::isnan(got) && std::isnan(want))) << i << "," << j;
+        const bool inside = i >= 10 && i <= 33 && j >= 12 && j <= 40;  // the window's cells
+        if (inside) {
+          const double w = window.at(c);
+          EXPECT_TRUE(w == want || (std::isnan(w) && std::isnan(want))) << i << "," << j;
+        }
+        ++checked;
+        unknown += std::isnan(want) ? 1 : 0;
       }
     }
-  }
-  return best;
-}
-
-// Rough terrain (8 cm bumps): the pruned search equals the brute force for candidates around
-// LB's default foothold, for both robots.
-TEST(StanceClearance, RoughTerrainEqualsBruteForce) {
-  const auto terrain = MakeRoughTerrain(7, 0.08, {0.6, 1.8, 0.6, 1.6});
-  const ElevationMap map = test::MapOf(*terrain);
-  const LegFeatureOptions o;
-  int compared = 0, below_cap = 0;
-  for (const RobotModel& model : Robots()) {
-    for (const Eigen::Vector2d& offset :
-         {Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(0.05, -0.03), Eigen::Vector2d(-0.04, 0.04)}) {
-      const Eigen::Vector2d xy = LbFoot(model).head<2>() + offset;
-      const Eigen::Vector3d foot(xy.x(), xy.y(), *map.ElevationAt(xy));
-      const double expected = ClearanceByBruteForce(model, map, Leg::kLB, foot, o);
-      EXPECT_NEAR(StanceClearance(model, map, Leg::kLB, kPose, model.body_height, foot, o),
-                  expected, 2e-4)
-          << model.is_urdf() << " " << offset.transpose();
-      ++compared;
-      below_cap += expected < o.max_clearance_m ? 1 : 0;
+    EXPECT_EQ(checked, g.cols * g.rows);
+    if (radius == 0.0) {
+      EXPECT_GT(unknown, 0);
     }
   }
-  EXPECT_EQ(compared, 6);
-  EXPECT_GE(below_cap, 4);  // the bumps are near the leg: the search had something to find
+  EXPECT_TRUE(std::isnan(LegHeightGrid(map, 0.045, {0.1, 0.1}, {0.2, 0.2}).at({0.5, 0.45})));
 }
 
-TEST(StanceClearance, RiserNearTheKneeGivesASmallOrNegativeClearance) {
-  // The paper's LB: a 25 cm riser 1.5 cm ahead of the foot cuts through the shank.
+TEST(StanceClearance, RiserNearTheKneeGivesANegativeClearance) {
+  // The paper's LB: a 25 cm riser 1 cm ahead of the foot cuts through the shank.
   const RobotModel model;
   const Eigen::Vector3d foot = LbFoot(model);
   const double x_wall = foot.x() + 0.01;
   const ElevationMap map =
       MapOfFunction([&](double x, double) { return x >= x_wall ? 0.25 : 0.0; });
   const double c = StanceClearance(model, map, Leg::kLB, kPose, model.body_height, foot);
-  EXPECT_LE(c, 0.0);
-  EXPECT_GE(c, -std::max(model.shank_radius, model.thigh_radius));
+  EXPECT_LT(c, 0.0);
+  EXPECT_GE(c, -0.05);
   // A riser of 1 cm is no obstacle.
   const ElevationMap low =
       MapOfFunction([&](double x, double) { return x >= x_wall ? 0.01 : 0.0; });
-  EXPECT_EQ(StanceClearance(model, low, Leg::kLB, kPose, model.body_height, foot), 0.20)
+  EXPECT_EQ(StanceClearance(model, low, Leg::kLB, kPose, model.body_height, foot), 0.05)
       << "1 cm is below the 2 cm obstacle margin";
 }
 
@@ -194,7 +194,7 @@ TEST(StanceClearance, UnreachableIsMinusTheCap) {
   const RobotModel model;
   const ElevationMap map = MapOfFunction([](double, double) { return 0.0; });
   const Eigen::Vector3d far = LbFoot(model) + Eigen::Vector3d(-0.6, 0.0, 0.0);
-  EXPECT_EQ(StanceClearance(model, map, Leg::kLB, kPose, model.body_height, far), -0.20);
+  EXPECT_EQ(StanceClearance(model, map, Leg::kLB, kPose, model.body_height, far), -0.05);
 }
 
 TEST(ReachMargin, OnePoseOnFlatGroundEqualsTheDefaultStanceByHand) {
@@ -389,6 +389,101 @@ TEST(LegFeatureOptions, BadOptionsNameTheOptionAndValue) {
   EXPECT_THROW(ComputeLegFeatures(model, map, Leg::kLB, kPose, 0.62, RectangleFeet(), {}, o),
                UsageError);
   EXPECT_THROW(NextSupportTriangle(Leg::kLB, {0, 0}, RectangleFeet(), {0, 0}, o), UsageError);
+}
+
+}  // namespace
+}  // namespace foothold
+
+namespace foothold {
+namespace {
+
+// The candidates of LB's rect region at kPose on `map`, as the selection passes them.
+std::vector<RegionLegCandidate> RegionCandidates(const RobotModel& model, const ElevationMap& map) {
+  std::vector<RegionLegCandidate> out;
+  const GridGeometry& g = map.geometry();
+  const Eigen::Vector2d d = DefaultFoothold(model, kPose, Leg::kLB);
+  for (int dj = -10; dj <= 10; ++dj) {
+    for (int di = -5; di <= 15; ++di) {
+      const auto c = g.CellAt(d + 0.01 * Eigen::Vector2d(di, dj));
+      if (!c || !map.elevation(*c)) continue;
+      const Eigen::Vector2d p = g.CellCenter(*c);
+      out.push_back({*c, Eigen::Vector3d(p.x(), p.y(), *map.elevation(*c))});
+    }
+  }
+  return out;
+}
+
+TEST(ComputeRegionLegFeatures, StrideOneEqualsComputeLegFeatures) {
+  for (const RobotModel& model : Robots()) {
+    const double x_wall = LbFoot(model).x() + 0.045;
+    const ElevationMap map =
+        MapOfFunction([&](double x, double) { return x >= x_wall ? 0.1 : 0.0; });
+    const std::vector<RegionLegCandidate> cands = RegionCandidates(model, map);
+    std::vector<Eigen::Vector3d> points;
+    for (const RegionLegCandidate& c : cands) points.push_back(c.p_W_foot);
+    const auto feet = DefaultFootholds(model, kPose);
+    LegFeatureOptions o;
+    o.lattice_stride = 1;
+    const auto region =
+        ComputeRegionLegFeatures(model, map, Leg::kLB, kPose, model.body_height, feet, cands, o);
+    const auto exact =
+        ComputeLegFeatures(model, map, Leg::kLB, kPose, model.body_height, feet, points, o);
+    ASSERT_EQ(region.size(), cands.size());
+    int edges = 0;
+    for (std::size_t k = 0; k < cands.size(); ++k) {
+      EXPECT_EQ(region[k].stance_clearance_m, exact[k].stance_clearance_m);
+      EXPECT_EQ(region[k].reach_margin_deg, exact[k].reach_margin_deg);
+      EXPECT_EQ(region[k].reachable, exact[k].reachable);
+      EXPECT_NEAR(region[k].edge_distance_ahead_m, exact[k].edge_distance_ahead_m, 1e-12);
+      EXPECT_EQ(region[k].support.area_m2, exact[k].support.area_m2);
+      edges += region[k].edge_distance_ahead_m < o.edge_range_m ? 1 : 0;
+    }
+    EXPECT_GT(edges, 100);
+  }
+}
+
+// The lattice: exact at lattice cells, next to the riser (the four lattice cells do not share the
+// candidate's height) and everywhere within a measured bound of the exact values on rough
+// terrain (bumps of 5 cm, the benchmark's terrain).
+TEST(ComputeRegionLegFeatures, LatticeIsExactAtItsCellsAndCloseElsewhere) {
+  const auto terrain = MakeRoughTerrain(2019, 0.05, {0.0, 3.0, 0.0, 2.0});
+  const ElevationMap map = test::MapOf(*terrain);
+  for (const RobotModel& model : Robots()) {
+    const std::vector<RegionLegCandidate> cands = RegionCandidates(model, map);
+    std::vector<Eigen::Vector3d> points;
+    for (const RegionLegCandidate& c : cands) points.push_back(c.p_W_foot);
+    const auto feet = DefaultFootholds(model, kPose);
+    const auto exact =
+        ComputeLegFeatures(model, map, Leg::kLB, kPose, model.body_height, feet, points);
+    for (const int stride : {2, 3}) {
+      LegFeatureOptions o;
+      o.lattice_stride = stride;
+      const auto region =
+          ComputeRegionLegFeatures(model, map, Leg::kLB, kPose, model.body_height, feet, cands, o);
+      double clearance_err = 0.0, margin_err = 0.0;
+      int on_lattice = 0;
+      for (std::size_t k = 0; k < cands.size(); ++k) {
+        const CellIndex c = cands[k].cell;
+        if (c.i % stride == 0 && c.j % stride == 0) {
+          EXPECT_EQ(region[k].stance_clearance_m, exact[k].stance_clearance_m);
+          EXPECT_EQ(region[k].reach_margin_deg, exact[k].reach_margin_deg);
+          ++on_lattice;
+        }
+        clearance_err = std::max(clearance_err,
+                                 std::abs(region[k].stance_clearance_m - exact[k].stance_clearance_m));
+        margin_err = std::max(margin_err, std::abs(region[k].reach_margin_deg - exact[k].reach_margin_deg));
+        EXPECT_NEAR(region[k].edge_distance_ahead_m, exact[k].edge_distance_ahead_m, 1e-12);
+      }
+      EXPECT_GT(on_lattice, 0);
+      std::printf("stride %d (%s): max clearance error %.4f m, max margin error %.3f deg\n", stride,
+                  model.is_urdf() ? "go1" : "paper", clearance_err, margin_err);
+      // Measured: at most 0.6 / 1.0 deg (paper robot, stride 2 / 3), 1.1 / 2.8 deg (Go1), and no
+      // clearance error (where the clearance changes, the corners disagree and the candidate is
+      // solved exactly).
+      EXPECT_LE(margin_err, 3.0);
+      EXPECT_LE(clearance_err, o.lattice_max_clearance_spread_m);
+    }
+  }
 }
 
 }  // namespace

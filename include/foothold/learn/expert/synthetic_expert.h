@@ -31,6 +31,7 @@
 #include "foothold/map/elevation_map.h"
 #include "foothold/robot/kinematics.h"
 #include "foothold/robot/robot_model.h"
+#include "foothold/select/leg_features.h"
 
 namespace foothold {
 
@@ -253,7 +254,7 @@ class SyntheticExpert {
   std::vector<RingCell> surround_;
   std::vector<CellOffset> stick_ring_;
   std::vector<double> elevation_W_;   // per cell (GridGeometry::Linear); NaN where unmapped
-  std::vector<double> leg_height_W_;  // per cell; NaN where no mapped cell is near
+  std::optional<LegHeightGrid> leg_height_;  // rule 3 (MeasureLegClearance)
   std::array<std::optional<JointAngles>, 4> default_stance_;
 };
 
