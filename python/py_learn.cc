@@ -210,7 +210,7 @@ void BindLearn(py::module_& m) {
         }
         if (folds < 2) throw InputError("folds: must be at least 2, got " + std::to_string(folds));
         const std::vector<Leg> trained = LegsArg(legs);
-        CostWeights weights;
+        CostWeights weights = CostWeights::Zero(CommonFeatureSet(groups.groups));
         if (trained.size() < kAllLegs.size()) {
           if (base.is_none()) {
             throw InputError(

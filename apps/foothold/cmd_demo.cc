@@ -104,7 +104,7 @@ int RunDemo(const DemoArgs& args) {
   RankingSvmOptions svm;
   svm.seed = args.seed;
   svm.progress = progress;
-  CostWeights learned;
+  CostWeights learned = CostWeights::Zero(CommonFeatureSet(labels.labels));
   learned.source = "foothold demo: ranking SVM on synthetic expert labels";
   std::vector<std::vector<std::string>> table5;
   nlohmann::json legs_json;

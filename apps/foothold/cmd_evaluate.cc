@@ -33,7 +33,8 @@ std::function<int()> SetupEvaluate(CLI::App& app) {
     const CostWeights weights = LoadWeightsOrPreset(o->weights);
     const std::vector<LabelGroup> groups = ReadLabelGroups(o->labels);
     if (groups.empty()) throw InputError("label file '" + o->labels + "' holds no groups");
-    const PairwiseReport report = EvaluatePairwise(groups, weights);
+    const PairwiseReport report =
+        EvaluatePairwise(groups, weights, "label file '" + o->labels + "'");
     if (o->json) {
       nlohmann::json legs = nlohmann::json::object();
       for (Leg leg : kAllLegs) {

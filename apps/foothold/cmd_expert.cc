@@ -9,6 +9,7 @@
 #include <string>
 
 #include "command.h"
+#include "foothold/features/feature_set.h"
 #include "foothold/core/error.h"
 #include "foothold/core/file_util.h"
 #include "foothold/core/parse.h"
@@ -29,6 +30,7 @@ struct ExpertCommandOptions {
   std::string pool{"selectable"};
   std::string heading_range{"-180,180"};
   std::string triangle{"next_swing"};
+  std::string features{"extended"};
   bool json = false;
   bool quiet = false;
 };
@@ -58,6 +60,7 @@ ExpertLabelingOptions ParseOptions(const ExpertCommandOptions& o) {
   options.expert.triangle =
       ParseOptionValue([&] { return ParseSupportTriangleMode(o.triangle, "--triangle"); });
   options.map_path = o.map;
+  options.features = &FeatureSet::ByName(o.features, "--features");
   return options;
 }
 
@@ -82,6 +85,9 @@ std::function<int()> SetupExpert(CLI::App& app) {
   app.add_option("--triangle", o->triangle,
                  "support triangle of rule 8: next_swing or smallest_of_three");
   app.add_option("--robot", o->robot, kRobotOptionHelp);
+  app.add_option("--features", o->features,
+                 "feature vectors the labels carry: extended (default; the 11 of Eq. 20 and the "
+                 "leg and stance features, trains either set) or paper (the 11 only)");
   app.add_flag("--json", o->json, "print one JSON object");
   AddQuietFlag(app, o->quiet);
   app.footer(
@@ -131,6 +137,7 @@ std::function<int()> SetupExpert(CLI::App& app) {
       j["pool"] = CandidatePoolName(options.groups.pool);
       j["heading_range_deg"] = {options.groups.heading_min_deg, options.groups.heading_max_deg};
       j["triangle"] = SupportTriangleModeName(options.expert.triangle);
+      j["feature_set"] = std::string(options.features->name());
       j["sampling"] = {{"poses_drawn", s.sampling.poses_drawn},
                        {"poses_kept", s.sampling.poses_kept},
                        {"rejected_off_map", s.sampling.rejected_off_map},

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "command.h"
+#include "foothold/features/feature_set.h"
 #include "foothold/core/error.h"
 #include "foothold/core/file_util.h"
 #include "foothold/core/parse.h"
@@ -68,6 +69,7 @@ struct LabelCommandOptions {
   std::string pool{"selectable"};
   std::string heading_range{"-180,180"};
   std::string web_dir{DefaultWebDir()};
+  std::string features{"extended"};
   bool json = false;
 };
 
@@ -79,6 +81,7 @@ std::string DefaultExpertName() {
 LabelSessionOptions ParseOptions(const LabelCommandOptions& o) {
   LabelSessionOptions options;
   options.groups.seed = o.seed;
+  options.features = &FeatureSet::ByName(o.features, "--features");
   options.groups.pool = ParseOptionValue([&] { return ParseCandidatePool(o.pool, "--pool"); });
   const auto range = ParseNumberList(o.heading_range, 2, "--heading-range");
   if (range[0] > range[1] || range[1] - range[0] > 360.0) {
@@ -163,6 +166,9 @@ std::function<int()> SetupLabel(CLI::App& app) {
   app.add_option("--heading-range", o->heading_range,
                  "body headings are uniform in [MIN, MAX) [deg]");
   app.add_option("--robot", o->robot, kRobotOptionHelp);
+  app.add_option("--features", o->features,
+                 "feature vectors the labels carry: extended (default; trains either set) or "
+                 "paper (the 11 of Eq. 20)");
   app.add_option("--web-dir", o->web_dir,
                  "folder with page/ and node_modules/three (default: the source tree's web/)");
   app.add_flag("--json", o->json,

@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "command.h"
+#include "foothold/features/feature_set.h"
 #include "foothold/core/error.h"
 #include "foothold/core/file_util.h"
 #include "foothold/core/parse.h"
@@ -27,6 +28,7 @@ struct StudyArgs {
   std::string group_counts{"50,100,200,500,1000"};
   std::string noise_levels{"0,0.05,0.1,0.2,0.3"};
   int noise_groups{1000};
+  std::string features{"extended"};
   bool json{false};
   bool quiet{false};
 };
@@ -96,6 +98,9 @@ std::function<int()> SetupStudy(CLI::App& app) {
       ->capture_default_str()
       ->check(IntRange(10, kMaxStudyGroupsPerLeg));
   app.add_option("--robot", args->robot, kRobotOptionHelp);
+  app.add_option("--features", args->features,
+                 "feature set the SVM learns: extended (default) or paper (the 11 of Eq. 20)")
+      ->capture_default_str();
   app.add_flag("--json", args->json, "print one JSON object");
   AddQuietFlag(app, args->quiet);
   app.footer(
@@ -106,6 +111,7 @@ std::function<int()> SetupStudy(CLI::App& app) {
     ExpertStudyOptions options;
     options.labeling.groups.seed = args->seed;
     options.labeling.map_path = args->map_path;
+    options.labeling.features = &FeatureSet::ByName(args->features, "--features");
     options.test_groups = args->test_groups;
     options.noise_curve_groups = args->noise_groups;
     options.group_counts.clear();

@@ -17,6 +17,7 @@
 #include "foothold/core/leg.h"
 #include "foothold/core/parse.h"
 #include "foothold/cost/cost_weights.h"
+#include "foothold/features/feature_set.h"
 #include "foothold/learn/label_group.h"
 #include "foothold/learn/pairwise_accuracy.h"
 #include "foothold/learn/ranking_svm.h"
@@ -26,7 +27,7 @@ namespace foothold::cli {
 namespace {
 
 struct TrainOptions {
-  std::string labels, output, legs, base, c_grid, source;
+  std::string labels, output, legs, base, c_grid, source, features;
   int folds = RankingSvmOptions{}.folds;
   int min_groups = RankingSvmOptions{}.min_groups;
   std::uint64_t seed = RankingSvmOptions{}.seed;
@@ -109,6 +110,9 @@ std::function<int()> SetupTrain(CLI::App& app) {
   app.add_option("--source", o->source,
                  "how the labels were made, for the weights file's \"source\" field "
                  "(default: train:LABELS)");
+  app.add_option("--features", o->features,
+                 "feature set to learn: paper (the 11 of Eq. 20) or extended (with the leg and "
+                 "stance features); default: the set every group of LABELS carries");
   app.add_flag("--json", o->json, "print one JSON object");
   AddQuietFlag(app, o->quiet);
   app.footer(
@@ -124,6 +128,8 @@ std::function<int()> SetupTrain(CLI::App& app) {
     RequireDistinctPaths(o->output, "-o", o->labels, "LABELS");
     if (!o->base.empty()) RequireDistinctPaths(o->output, "-o", o->base, "--base");
 
+    const FeatureSet* asked =
+        o->features.empty() ? nullptr : &FeatureSet::ByName(o->features, "--features");
     const std::vector<Leg> legs = o->legs.empty()
                                       ? std::vector<Leg>(kAllLegs.begin(), kAllLegs.end())
                                       : ParseLegList(o->legs);
@@ -145,8 +151,17 @@ std::function<int()> SetupTrain(CLI::App& app) {
       throw UsageError("--base " + o->base + " is unused: every leg is trained");
     }
 
-    const std::vector<LabelGroup> groups = ReadLabelGroups(o->labels);
-    if (groups.empty()) throw InputError("label file '" + o->labels + "' holds no groups");
+    const std::vector<LabelGroup> read = ReadLabelGroups(o->labels);
+    if (read.empty()) throw InputError("label file '" + o->labels + "' holds no groups");
+    const FeatureSet& set = asked ? *asked : CommonFeatureSet(read);
+    const std::vector<LabelGroup> groups =
+        ProjectGroups(read, set, "label file '" + o->labels + "'");
+    if (trained.size() < kAllLegs.size() && &weights.feature_set() != &set) {
+      throw InputError("--base " + o->base + " holds weights of the " +
+                       std::string(weights.feature_set().name()) + " feature set, the legs " +
+                       "trained here use the " + std::string(set.name()) + " set");
+    }
+    if (trained.size() == kAllLegs.size()) weights = CostWeights::Zero(set);
     int skipped = 0;
     for (const auto& g : groups) skipped += trained.count(g.leg) ? 0 : 1;
 
@@ -157,6 +172,7 @@ std::function<int()> SetupTrain(CLI::App& app) {
 
     nlohmann::json training = nlohmann::json::object();
     training["labels"] = o->labels;
+    training["feature_set"] = std::string(set.name());
     training["folds"] = options.folds;
     training["seed"] = options.seed;
     training["c_grid"] = options.c_grid;
@@ -168,7 +184,9 @@ std::function<int()> SetupTrain(CLI::App& app) {
     }
     training["legs"] = legs_json;
     weights.source = o->source.empty() ? "train:" + o->labels : o->source;
-    weights.units = std::string(kRawFeatureUnits);
+    weights.units = set.needs_leg_features()
+                        ? std::string(kRawFeatureUnits) + "; " + std::string(kLegFeatureUnits)
+                        : std::string(kRawFeatureUnits);
     weights.training = training;
     SaveWeights(o->output, weights);
 
@@ -183,6 +201,7 @@ std::function<int()> SetupTrain(CLI::App& app) {
       }
       j["legs"] = out_legs;
       j["labels"] = o->labels;
+      j["feature_set"] = std::string(set.name());
       j["output"] = o->output;
       j["folds"] = options.folds;
       j["seed"] = options.seed;
@@ -191,7 +210,8 @@ std::function<int()> SetupTrain(CLI::App& app) {
       PrintJson(j);
       return 0;
     }
-    std::cout << "ranking SVM per leg, " << options.folds << "-fold cross-validation over groups"
+    std::cout << "ranking SVM per leg, " << set.name() << " features (" << set.size() << "), "
+              << options.folds << "-fold cross-validation over groups"
               << " (seed " << options.seed << ")\n";
     std::cout << "leg  groups  train acc   CV acc (mean +- std)      C  paper Table 5\n";
     for (const auto& r : results) {

@@ -152,6 +152,12 @@ nlohmann::ordered_json GroupViewToJson(const RobotModel& model, const ElevationM
     c["rise_m"] = default_z ? nlohmann::ordered_json(*z - *default_z) : nullptr;
     c["features"] = nlohmann::ordered_json::array();
     for (int f = 0; f < kFeatureCount; ++f) c["features"].push_back(xi[f]);
+    // The leg and stance features by their registered names (docs/FEATURES.md).
+    c["leg_features"] = nlohmann::ordered_json::object();
+    const CandidateValues values{&xi, &group.leg_features[k]};
+    for (const FeatureDefinition& f : FeatureRegistry()) {
+      if (f.group == FeatureGroup::kLeg) c["leg_features"][std::string(f.name)] = f.value(values);
+    }
     AddLeg(model, group.leg, pose, group.body_z_W, Eigen::Vector3d(p.x(), p.y(), *z), c);
     candidates.push_back(std::move(c));
   }

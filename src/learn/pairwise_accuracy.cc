@@ -1,8 +1,12 @@
 #include "foothold/learn/pairwise_accuracy.h"
 
+#include "foothold/core/error.h"
+
 namespace foothold {
 
 int CorrectPairs(const LabelGroup& group, const WeightVector& w) {
+  FOOTHOLD_CHECK(w.size() == group.feature_set->size(),
+                 w.size() << " weights for a group of the " << group.feature_set->name() << " set");
   std::array<double, kGroupSize> cost{};
   for (int c = 0; c < kGroupSize; ++c) {
     cost[static_cast<std::size_t>(c)] = w.dot(group.features[static_cast<std::size_t>(c)]);
@@ -32,9 +36,10 @@ PairwiseCounts EvaluatePairwiseForLeg(const std::vector<LabelGroup>& groups, Leg
   return counts;
 }
 
-PairwiseReport EvaluatePairwise(const std::vector<LabelGroup>& groups, const CostWeights& weights) {
+PairwiseReport EvaluatePairwise(const std::vector<LabelGroup>& groups, const CostWeights& weights,
+                                std::string_view what) {
   PairwiseReport report;
-  for (const auto& g : groups) {
+  for (const auto& g : ProjectGroups(groups, weights.feature_set(), what)) {
     PairwiseCounts& counts = report.legs[static_cast<std::size_t>(LegIndex(g.leg))];
     ++counts.groups;
     counts.pairs += kPairsPerGroup;

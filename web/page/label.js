@@ -441,6 +441,7 @@ function renderPanel() {
       `<td><span class="dot ${c.color}"></span> ${c.index + 1}</td>` +
       `<td>${fmt(c.forward_m)}</td><td>${fmt(c.lateral_m)}</td><td>${fmt(c.rise_m)}</td>` +
       `<td>${c.features[5].toFixed(1)}</td>` +
+      `<td class="${c.leg_features.stance_clearance < 0 ? 'bad' : ''}">${fmt(c.leg_features.stance_clearance)}</td>` +
       `<td class="${c.reachable ? '' : 'bad'}" title="${escapeHtml(c.ik)}">${c.reachable ? 'yes' : 'no'}</td>`;
     tr.addEventListener('mouseenter', () => setFocus(c.index));
     body.appendChild(tr);

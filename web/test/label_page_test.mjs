@@ -190,7 +190,8 @@ async function main() {
           `second label: ${lines[1].leg} order ${JSON.stringify(lines[1].order)}`);
     for (const l of lines) {
       check(l.source === 'human:browser' && l.seed === 3 && l.map === mapPath &&
-            l.features.length === 4 && l.features.every((f) => f.length === 11) &&
+            l.feature_set === 'extended' &&
+            l.features.length === 4 && l.features.every((f) => f.length === 16) &&
             l.candidates.length === 4, 'label line has the fields of docs/LEARNING.md');
     }
     for (let k = 0; k < 4; k++) {

@@ -42,6 +42,8 @@ struct LabelSessionOptions {
   std::string labels_path;
   /// The expert's name; labels carry source "human:NAME". 1 to 64 characters of [A-Za-z0-9._-].
   std::string expert_name{"anonymous"};
+  /// The feature vectors the labels carry (default `extended`: trains either set).
+  const FeatureSet* features{&FeatureSet::Extended()};
 
   /// Throws InputError naming the bad option (target < 1, a bad name, empty paths, and the
   /// nested sampler options).

@@ -6,6 +6,7 @@
 
 #include <array>
 #include <optional>
+#include <string_view>
 #include <vector>
 
 #include "foothold/core/leg.h"
@@ -41,11 +42,15 @@ struct PairwiseReport {
 };
 
 /// Number of the 6 ordered pairs of `group` (0..6) that `w` orders correctly, i.e. with
-/// w . xi_better < w . xi_worse strictly (a tie counts as wrong).
+/// w . xi_better < w . xi_worse strictly (a tie counts as wrong). Precondition (checked): `w`
+/// has one weight per feature of the group's set.
 int CorrectPairs(const LabelGroup& group, const WeightVector& w);
 
-/// Scores every group with the weights of its own leg.
-PairwiseReport EvaluatePairwise(const std::vector<LabelGroup>& groups, const CostWeights& weights);
+/// Scores every group with the weights of its own leg, the groups' feature vectors reduced to
+/// the weights' feature set (ProjectGroups; InputError naming `what` and the group when a group
+/// lacks a feature the weights need).
+PairwiseReport EvaluatePairwise(const std::vector<LabelGroup>& groups, const CostWeights& weights,
+                                std::string_view what = "labels");
 
 /// Scores the groups of `leg` only (other groups are skipped) with the weight vector `w`.
 PairwiseCounts EvaluatePairwiseForLeg(const std::vector<LabelGroup>& groups, Leg leg,

@@ -148,7 +148,8 @@ TEST_F(ServerFixture, GroupOrderAndFinishOverHttp) {
     const auto xi =
         ComputeFeatureVector(TestMap(), *TestMap().geometry().CellAt(p), p_d, heading_rad);
     ASSERT_TRUE(xi.has_value());
-    ASSERT_EQ(line["features"][k].size(), 11u);
+    ASSERT_EQ(line["feature_set"], "extended");
+    ASSERT_EQ(line["features"][k].size(), 16u);  // the 11 of Eq. 20 first
     for (int f = 0; f < kFeatureCount; ++f) {
       EXPECT_NEAR(line["features"][k][static_cast<std::size_t>(f)].get<double>(), (*xi)[f], 1e-12);
     }

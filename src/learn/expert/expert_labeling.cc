@@ -49,6 +49,7 @@ ExpertLabelingResult LabelTrainingGroups(const SyntheticExpert& expert,
                                          std::vector<TrainingGroup> groups, double noise,
                                          std::uint64_t noise_seed, const std::string& map_path,
                                          const std::string& source, std::uint64_t seed,
+                                         const FeatureSet& set,
                                          const ProgressCallback& progress) {
   if (!(noise >= 0.0 && noise <= 1.0)) {
     std::ostringstream out;
@@ -68,7 +69,7 @@ ExpertLabelingResult LabelTrainingGroups(const SyntheticExpert& expert,
     ++out.stats.groups[leg];
     out.stats.legs[leg].Add(judgement);
     out.stats.total.Add(judgement);
-    out.labels.push_back(ToLabelGroup(group, order, map_path, source, seed));
+    out.labels.push_back(ToLabelGroup(group, order, map_path, source, seed, set));
     out.judgements.push_back(std::move(judgement));
     counter.Advance();
   }
@@ -85,7 +86,8 @@ ExpertLabelingResult RunSyntheticExpert(const RobotModel& model, const Elevation
   TrainingGroupSet set = GenerateTrainingGroups(model, map, options.groups, features);
   ExpertLabelingResult out = LabelTrainingGroups(
       expert, std::move(set.groups), options.noise, NoiseSeed(options.groups.seed),
-      options.map_path, options.source, options.groups.seed, options.groups.progress);
+      options.map_path, options.source, options.groups.seed, *options.features,
+      options.groups.progress);
   out.stats.sampling = set.stats;
   return out;
 }

@@ -9,9 +9,25 @@
 #include "foothold/robot/default_footholds.h"
 #include "foothold/robot/kinematics.h"
 #include "foothold/select/foothold_selector.h"
+#include "foothold/select/leg_features.h"
 
 namespace foothold {
 namespace {
+
+// TrainingGroup::leg_features of `group`'s candidates.
+void AddLegFeatures(const RobotModel& model, const ElevationMap& map,
+                    const LegFeatureOptions& options, TrainingGroup* group) {
+  std::vector<Eigen::Vector3d> feet;
+  for (const CellIndex c : group->cells) {
+    const Eigen::Vector2d p = map.geometry().CellCenter(c);
+    feet.emplace_back(p.x(), p.y(), map.GroundElevationLinear(map.geometry().Linear(c)));
+  }
+  const std::vector<LegFeatures> f = ComputeLegFeatures(model, map, group->leg, group->pose,
+                                                        group->body_z_W, group->p_W_feet, feet,
+                                                        options);
+  std::copy(f.begin(), f.end(), group->leg_features.begin());
+}
+
 
 // Why a cell cannot be drawn, or kDrawable.
 enum class CellStatus { kDrawable, kOffMap, kInvalid, kCurvature, kUnreachable };
@@ -246,7 +262,10 @@ TrainingGroupSet GenerateTrainingGroups(const RobotModel& model, const Elevation
       continue;
     }
     ++stats.poses_kept;
-    for (TrainingGroup& g : pose_groups) out.groups.push_back(std::move(g));
+    for (TrainingGroup& g : pose_groups) {
+      AddLegFeatures(model, map, options.selection.leg_features, &g);
+      out.groups.push_back(std::move(g));
+    }
     progress.Advance();
   }
   return out;
@@ -282,16 +301,20 @@ TrainingGroup MakeTrainingGroup(const RobotModel& model, const ElevationMap& map
     group.p_W_candidates[k] = map.geometry().CellCenter(c);
     group.features[k] = *xi;
   }
+  AddLegFeatures(model, map, selection.leg_features, &group);
   return group;
 }
 
 LabelGroup ToLabelGroup(const TrainingGroup& group, const std::array<int, kGroupSize>& order,
                         const std::string& map_path, const std::string& source,
-                        std::uint64_t seed) {
+                        std::uint64_t seed, const FeatureSet& set) {
   LabelGroup label;
   label.leg = group.leg;
   label.order = order;
-  for (std::size_t k = 0; k < group.features.size(); ++k) label.features[k] = group.features[k];
+  label.feature_set = &set;
+  for (std::size_t k = 0; k < group.features.size(); ++k) {
+    label.features[k] = set.Values({&group.features[k], &group.leg_features[k]});
+  }
   label.map_path = map_path;
   label.p_W_center = group.pose.p_W_center;
   label.heading_deg = RadToDeg(group.pose.heading_rad);

@@ -31,6 +31,9 @@ struct ExpertLabelingOptions {
   double noise{0.0};
   std::string map_path;                ///< Recorded in every label ("map").
   std::string source{"expert:rules"};  ///< Recorded in every label ("source").
+  /// The feature vectors the labels carry. Default `extended`: a label of the extended set
+  /// trains either set (the paper's 11 are its first features).
+  const FeatureSet* features{&FeatureSet::Extended()};
 
   /// Throws InputError naming the bad option (noise outside [0, 1], and the nested options').
   void Validate() const;
@@ -66,12 +69,13 @@ struct ExpertLabelingResult {
 };
 
 /// Orders already drawn `groups` with `expert` and applies `noise` (seeded with `noise_seed`);
-/// labels carry `map_path`, `source` and `seed`. `progress` (optional) gets stage "ordering
-/// groups", one item per group.
+/// labels carry `map_path`, `source`, `seed` and the feature vectors of `set`. `progress`
+/// (optional) gets stage "ordering groups", one item per group.
 ExpertLabelingResult LabelTrainingGroups(const SyntheticExpert& expert,
                                          std::vector<TrainingGroup> groups, double noise,
                                          std::uint64_t noise_seed, const std::string& map_path,
                                          const std::string& source, std::uint64_t seed,
+                                         const FeatureSet& set,
                                          const ProgressCallback& progress = {});
 
 /// Draws the groups (GenerateTrainingGroups) and labels them (LabelTrainingGroups), reporting

@@ -84,6 +84,9 @@ struct TrainingGroup {
   std::array<CellIndex, kGroupSize> cells;                 ///< Candidate cells.
   std::array<Eigen::Vector2d, kGroupSize> p_W_candidates;  ///< Their centres [m].
   std::array<FeatureVector, kGroupSize> features;          ///< xi of each candidate (Eq. 20).
+  /// The leg and stance features of each candidate (ComputeLegFeatures with the selection's
+  /// LegFeatureOptions, the other feet at p_W_feet), so that a label can carry either set.
+  std::array<LegFeatures, kGroupSize> leg_features;
 };
 
 /// What happened while drawing.
@@ -131,10 +134,13 @@ TrainingGroup MakeTrainingGroup(const RobotModel& model, const ElevationMap& map
                                 const std::array<CellIndex, kGroupSize>& cells,
                                 const SelectionOptions& selection = {});
 
-/// The label record of `group` with the expert's `order` (best first) and every context field of
-/// docs/LEARNING.md set: map path, centre, heading [deg], default, candidates, source and seed.
+/// The label record of `group` with the expert's `order` (best first), the feature vectors of
+/// `set` (FeatureSet::Values of each candidate's features and leg features) and every context
+/// field of docs/LEARNING.md set: map path, centre, heading [deg], default, candidates, source
+/// and seed.
 LabelGroup ToLabelGroup(const TrainingGroup& group, const std::array<int, kGroupSize>& order,
-                        const std::string& map_path, const std::string& source, std::uint64_t seed);
+                        const std::string& map_path, const std::string& source, std::uint64_t seed,
+                        const FeatureSet& set);
 
 namespace internal {
 
