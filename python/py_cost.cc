@@ -4,6 +4,7 @@
 
 #include "foothold/core/error.h"
 #include "foothold/cost/cost_weights.h"
+#include "foothold/features/feature_set.h"
 #include "py_convert.h"
 
 namespace foothold::python {
@@ -11,20 +12,26 @@ namespace foothold::python {
 namespace {
 
 py::array_t<double> WeightsToArray(const CostWeights& w) {
-  py::array_t<double> a({py::ssize_t{4}, py::ssize_t{kFeatureCount}});
+  const int n = w.feature_set().size();
+  py::array_t<double> a({py::ssize_t{4}, py::ssize_t{n}});
   auto o = a.mutable_unchecked<2>();
   for (int l = 0; l < 4; ++l) {
-    for (int k = 0; k < kFeatureCount; ++k) o(l, k) = w.legs[static_cast<std::size_t>(l)](k);
+    for (int k = 0; k < n; ++k) o(l, k) = w.legs[static_cast<std::size_t>(l)](k);
   }
   return a;
 }
 
+// Sets W from an array of shape (4, n), n the size of the weights' feature set.
 void SetWeightsFromArray(CostWeights& w, const py::object& array, const char* name) {
-  const DoubleArray a = RequireArray(array, name, {4, kFeatureCount}, "(4, 11)");
+  const int n = w.feature_set().size();
+  const std::string shape = "(4, " + std::to_string(n) + ") for the " +
+                            std::string(w.feature_set().name()) + " feature set";
+  const DoubleArray a = RequireArray(array, name, {4, n}, shape.c_str());
   RequireFinite(a, name);
   auto in = a.unchecked<2>();
   for (int l = 0; l < 4; ++l) {
-    for (int k = 0; k < kFeatureCount; ++k) w.legs[static_cast<std::size_t>(l)](k) = in(l, k);
+    w.legs[static_cast<std::size_t>(l)].resize(n);
+    for (int k = 0; k < n; ++k) w.legs[static_cast<std::size_t>(l)](k) = in(l, k);
   }
 }
 
@@ -33,27 +40,30 @@ void SetWeightsFromArray(CostWeights& w, const py::object& array, const char* na
 CostWeights WeightsArg(const py::handle& obj, const char* name) {
   if (py::isinstance<CostWeights>(obj)) return obj.cast<CostWeights>();
   if (py::isinstance<py::str>(obj)) return LoadWeightsOrPreset(obj.cast<std::string>());
-  CostWeights w;
+  CostWeights w;  // an array: the paper set's (4, 11)
   SetWeightsFromArray(w, py::reinterpret_borrow<py::object>(obj), name);
   return w;
 }
 
 void BindCost(py::module_& m) {
   py::class_<CostWeights>(m, "CostWeights",
-                          "The cost-function weights W of the four legs (Eq. 21) in the raw "
-                          "feature units of FEATURE_NAMES (curvature dimensionless, angles in "
-                          "degrees, positions in metres), plus the metadata of a weights file.")
-      .def(py::init(
-               [](const py::object& weights, const std::string& source, const std::string& units) {
-                 CostWeights w;
-                 SetWeightsFromArray(w, weights, "weights");
-                 w.source = source;
-                 w.units = units;
-                 return w;
-               }),
+                          "The cost-function weights W of the four legs (Eq. 21) over a feature "
+                          "set (`features`, `feature_names`) in raw feature units (curvature "
+                          "dimensionless, angles in degrees, lengths in metres, areas in square "
+                          "metres), plus the metadata of a weights file.")
+      .def(py::init([](const py::object& weights, const std::string& source,
+                       const std::string& units, const std::string& features) {
+             CostWeights w = CostWeights::Zero(FeatureSet::ByName(features, "features"));
+             SetWeightsFromArray(w, weights, "weights");
+             w.source = source;
+             w.units = units;
+             return w;
+           }),
            py::arg("weights"), py::arg("source") = "", py::arg("units") = "",
-           "CostWeights(weights, source='', units=''): weights of shape (4, 11), rows in LEGS "
-           "order (LF, RF, LB, RB), columns in FEATURE_NAMES order.")
+           py::arg("features") = "paper",
+           "CostWeights(weights, source='', units='', features='paper'): weights of shape "
+           "(4, n), rows in LEGS order (LF, RF, LB, RB), columns the names of the feature set "
+           "`features` (FEATURE_SETS; 'paper': n = 11, FEATURE_NAMES; 'extended': n = 16).")
       .def_static("paper", &PaperWeights,
                   "The paper's Table 4, applied as published (its feature units are not stated "
                   "in the paper; read here as the raw units).")
@@ -75,7 +85,19 @@ void BindCost(py::module_& m) {
       .def_property(
           "weights", &WeightsToArray,
           [](CostWeights& w, const py::object& a) { SetWeightsFromArray(w, a, "weights"); },
-          "W as a (4, 11) float64 array (a copy): rows LF, RF, LB, RB; columns FEATURE_NAMES.")
+          "W as a (4, n) float64 array (a copy): rows LF, RF, LB, RB; columns feature_names.")
+      .def_property_readonly(
+          "features", [](const CostWeights& w) { return std::string(w.feature_set().name()); },
+          "The feature set the weights multiply: 'paper' or 'extended'.")
+      .def_property_readonly(
+          "feature_names",
+          [](const CostWeights& w) {
+            py::tuple t(static_cast<std::size_t>(w.feature_set().size()));
+            for (int k = 0; k < w.feature_set().size(); ++k)
+              t[static_cast<std::size_t>(k)] = std::string(w.feature_set().at(k).name);
+            return t;
+          },
+          "The names of the weights' columns (docs/FEATURES.md, \"Feature sets\").")
       .def_readwrite("source", &CostWeights::source,
                      "Where the weights come from, e.g. 'paper:Table 4 ...' or 'train:FILE'.")
       .def_readwrite("units", &CostWeights::units, "Free text on the feature units expected.")
@@ -90,28 +112,29 @@ void BindCost(py::module_& m) {
           "for_leg",
           [](const CostWeights& w, const py::object& leg) {
             const WeightVector& v = w.ForLeg(LegArg(leg));
-            py::array_t<double> a(kFeatureCount);
-            for (int k = 0; k < kFeatureCount; ++k) a.mutable_at(k) = v(k);
+            py::array_t<double> a(v.size());
+            for (Eigen::Index k = 0; k < v.size(); ++k) a.mutable_at(k) = v(k);
             return a;
           },
-          py::arg("leg"), "W of `leg`, shape (11,).")
+          py::arg("leg"), "W of `leg`, shape (n,), n = len(feature_names).")
       .def(
           "cost",
           [](const CostWeights& w, const py::object& leg, const py::object& xi) -> py::object {
             const Leg l = LegArg(leg);
             bool single = false;
-            const DoubleArray a = RequireRows(xi, "xi", kFeatureCount, &single);
+            const int n = w.feature_set().size();
+            const DoubleArray a = RequireRows(xi, "xi", n, &single);
             py::array_t<double> out(a.shape(0));
             for (py::ssize_t r = 0; r < a.shape(0); ++r) {
-              const FeatureVector v = Eigen::Map<const FeatureVector>(a.data(r, 0));
+              const Eigen::VectorXd v = Eigen::Map<const Eigen::VectorXd>(a.data(r, 0), n);
               out.mutable_at(r) = w.Cost(l, v);
             }
             if (single) return py::float_(out.at(0));
             return out;
           },
           py::arg("leg"), py::arg("xi"),
-          "C_foot = W_leg^T xi (Eq. 22), lower is better, for xi of shape (11,) -> float or "
-          "(N, 11) -> (N,), in raw feature units. NaN entries give NaN.")
+          "C_foot = W_leg^T xi (Eq. 22), lower is better, for xi of shape (n,) -> float or "
+          "(N, n) -> (N,), n = len(feature_names), in raw feature units. NaN entries give NaN.")
       .def("__repr__",
            [](const CostWeights& w) { return "CostWeights(source='" + w.source + "')"; });
 }

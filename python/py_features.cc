@@ -7,6 +7,7 @@
 
 #include "foothold/core/error.h"
 #include "foothold/features/feature_map.h"
+#include "foothold/features/feature_set.h"
 #include "foothold/features/feature_vector.h"
 #include "foothold/features/terrain_features.h"
 #include "foothold/robot/default_footholds.h"
@@ -94,6 +95,19 @@ void BindFeatures(py::module_& m) {
   for (int k = 0; k < kFeatureCount; ++k)
     names[static_cast<std::size_t>(k)] = std::string(kFeatureNames[static_cast<std::size_t>(k)]);
   m.attr("FEATURE_NAMES") = names;
+  // Every feature set by name: the registry's lists (docs/FEATURES.md, "Feature sets").
+  py::dict sets;
+  for (const FeatureSet* set : FeatureSet::All()) {
+    py::tuple t(static_cast<std::size_t>(set->size()));
+    for (int k = 0; k < set->size(); ++k) t[static_cast<std::size_t>(k)] = std::string(set->at(k).name);
+    sets[py::str(std::string(set->name()))] = t;
+  }
+  m.attr("FEATURE_SETS") = sets;
+  py::dict units;
+  for (const FeatureDefinition& f : FeatureRegistry()) {
+    units[py::str(std::string(f.name))] = std::string(f.unit);
+  }
+  m.attr("FEATURE_UNITS") = units;
   py::tuple status_names(3);
   for (int s = 0; s < 3; ++s)
     status_names[static_cast<std::size_t>(s)] =

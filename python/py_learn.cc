@@ -25,14 +25,17 @@ struct LabelGroupSet {
 };
 
 LabelGroupSet FromArrays(const py::object& legs, const py::object& order,
-                         const py::object& features) {
+                         const py::object& features, const std::string& feature_set) {
+  const FeatureSet& fs = FeatureSet::ByName(feature_set, "feature_set");
+  const int n = fs.size();
   if (!py::isinstance<py::sequence>(legs) || py::isinstance<py::str>(legs)) {
     throw InputError("legs: expected a sequence of leg names ('LF', 'RF', 'LB', 'RB')");
   }
   const py::sequence leg_list = py::reinterpret_borrow<py::sequence>(legs);
   const auto g = static_cast<long>(py::len(leg_list));
-  const DoubleArray f = RequireArray(features, "features", {g, kGroupSize, kFeatureCount},
-                                     "(G, 4, 11) with G = len(legs)");
+  const std::string shape = "(G, 4, " + std::to_string(n) + ") with G = len(legs) for the " +
+                            std::string(fs.name()) + " feature set";
+  const DoubleArray f = RequireArray(features, "features", {g, kGroupSize, n}, shape.c_str());
   RequireFinite(f, "features");
   const DoubleArray o = RequireArray(order, "order", {g, kGroupSize}, "(G, 4) with G = len(legs)");
   LabelGroupSet set;
@@ -43,6 +46,7 @@ LabelGroupSet FromArrays(const py::object& legs, const py::object& order,
   for (long k = 0; k < g; ++k) {
     LabelGroup& group = set.groups[static_cast<std::size_t>(k)];
     group.leg = LegArg(leg_list[static_cast<std::size_t>(k)], "legs");
+    group.feature_set = &fs;
     for (int c = 0; c < kGroupSize; ++c) {
       const double v = oin(k, c);
       if (v != static_cast<double>(static_cast<int>(v))) {
@@ -50,8 +54,8 @@ LabelGroupSet FromArrays(const py::object& legs, const py::object& order,
                          std::to_string(v));
       }
       group.order[static_cast<std::size_t>(c)] = static_cast<int>(v);
-      for (int j = 0; j < kFeatureCount; ++j)
-        group.features[static_cast<std::size_t>(c)](j) = fin(k, c, j);
+      group.features[static_cast<std::size_t>(c)].resize(n);
+      for (int j = 0; j < n; ++j) group.features[static_cast<std::size_t>(c)](j) = fin(k, c, j);
     }
     // The library's own checks of a group (order a permutation of 0..3) via its JSON form.
     try {
@@ -95,9 +99,11 @@ void BindLearn(py::module_& m) {
                             "group a leg, the 4 feature vectors xi (Eq. 20, raw units) and the "
                             "order of the candidates from best to worst.")
       .def(py::init(&FromArrays), py::arg("legs"), py::arg("order"), py::arg("features"),
-           "LabelGroups(legs, order, features): legs a sequence of G leg names, order (G, 4) "
-           "integer permutations of 0..3 (best first), features (G, 4, 11) in FEATURE_NAMES "
-           "order and raw units. Raises InputError naming the bad argument or group.")
+           py::arg("feature_set") = "paper",
+           "LabelGroups(legs, order, features, feature_set='paper'): legs a sequence of G leg "
+           "names, order (G, 4) integer permutations of 0..3 (best first), features (G, 4, n) "
+           "in the order of FEATURE_SETS[feature_set] (n = 11 for 'paper', 16 for 'extended') "
+           "and raw units. Raises InputError naming the bad argument or group.")
       .def_static(
           "read",
           [](const std::string& path) {
@@ -137,20 +143,40 @@ void BindLearn(py::module_& m) {
           },
           "Candidate indices from best to worst, shape (G, 4) int64.")
       .def_property_readonly(
+          "feature_set",
+          [](const LabelGroupSet& s) { return std::string(CommonFeatureSet(s.groups).name()); },
+          "The feature set every group carries ('paper' when they differ or there are none).")
+      .def_property_readonly(
           "features",
           [](const LabelGroupSet& s) {
-            py::array_t<double> a({static_cast<py::ssize_t>(s.groups.size()),
-                                   py::ssize_t{kGroupSize}, py::ssize_t{kFeatureCount}});
+            const FeatureSet& fs = CommonFeatureSet(s.groups);
+            const std::vector<LabelGroup> groups = ProjectGroups(s.groups, fs, s.origin);
+            const int n = fs.size();
+            py::array_t<double> a({static_cast<py::ssize_t>(groups.size()),
+                                   py::ssize_t{kGroupSize}, py::ssize_t{n}});
             auto o = a.mutable_unchecked<3>();
-            for (std::size_t k = 0; k < s.groups.size(); ++k) {
+            for (std::size_t k = 0; k < groups.size(); ++k) {
               for (int c = 0; c < kGroupSize; ++c) {
-                for (int j = 0; j < kFeatureCount; ++j)
-                  o(k, c, j) = s.groups[k].features[static_cast<std::size_t>(c)](j);
+                for (int j = 0; j < n; ++j)
+                  o(k, c, j) = groups[k].features[static_cast<std::size_t>(c)](j);
               }
             }
             return a;
           },
-          "xi of the 4 candidates of every group, shape (G, 4, 11), raw units.")
+          "The feature vectors of the 4 candidates of every group, shape (G, 4, n) in the order "
+          "of FEATURE_SETS[feature_set], raw units.")
+      .def(
+          "project",
+          [](const LabelGroupSet& s, const std::string& feature_set) {
+            LabelGroupSet out;
+            out.groups = ProjectGroups(s.groups, FeatureSet::ByName(feature_set, "feature_set"),
+                                       s.origin);
+            out.origin = s.origin;
+            return out;
+          },
+          py::arg("feature_set"),
+          "The groups reduced to the features of `feature_set` (e.g. 'paper' from 'extended'); "
+          "InputError naming the group and the missing feature when a group lacks one.")
       .def(
           "of_leg",
           [](const LabelGroupSet& s, const py::object& leg) {
@@ -194,7 +220,8 @@ void BindLearn(py::module_& m) {
   m.def(
       "train_weights",
       [](const LabelGroupSet& groups, const py::object& legs, int folds, std::uint64_t seed,
-         const py::object& c_grid, int min_groups, const py::object& base) {
+         const py::object& c_grid, int min_groups, const py::object& base,
+         const py::object& features) {
         RankingSvmOptions options;
         options.folds = folds;
         options.seed = seed;
@@ -210,7 +237,11 @@ void BindLearn(py::module_& m) {
         }
         if (folds < 2) throw InputError("folds: must be at least 2, got " + std::to_string(folds));
         const std::vector<Leg> trained = LegsArg(legs);
-        CostWeights weights = CostWeights::Zero(CommonFeatureSet(groups.groups));
+        const FeatureSet& set =
+            features.is_none() ? CommonFeatureSet(groups.groups)
+                               : FeatureSet::ByName(features.cast<std::string>(), "features");
+        const std::vector<LabelGroup> projected = ProjectGroups(groups.groups, set, groups.origin);
+        CostWeights weights = CostWeights::Zero(set);
         if (trained.size() < kAllLegs.size()) {
           if (base.is_none()) {
             throw InputError(
@@ -218,6 +249,11 @@ void BindLearn(py::module_& m) {
                 "file) to supply the others; a weights set always holds all four legs");
           }
           weights = WeightsArg(base, "base");
+          if (&weights.feature_set() != &set) {
+            throw InputError("base: weights of the " + std::string(weights.feature_set().name()) +
+                             " feature set; the legs trained here use the " +
+                             std::string(set.name()) + " set");
+          }
         } else if (!base.is_none()) {
           throw InputError("base: unused, every leg is trained");
         }
@@ -227,7 +263,7 @@ void BindLearn(py::module_& m) {
         {
           py::gil_scoped_release release;
           for (Leg leg : trained)
-            results.push_back(TrainLegWeights(groups.groups, leg, options, groups.origin));
+            results.push_back(TrainLegWeights(projected, leg, options, groups.origin));
         }
         // The weights file `foothold train` writes: trained legs, source, units, report.
         nlohmann::json training = nlohmann::json::object();
@@ -242,7 +278,9 @@ void BindLearn(py::module_& m) {
         }
         training["legs"] = legs_json;
         weights.source = "train:" + groups.origin;
-        weights.units = std::string(kRawFeatureUnits);
+        weights.units = set.needs_leg_features()
+                            ? std::string(kRawFeatureUnits) + "; " + std::string(kLegFeatureUnits)
+                            : std::string(kRawFeatureUnits);
         weights.training = training;
         py::dict report;  // in the order the legs were trained (LEGS order by default)
         for (const auto& r : results) {
@@ -254,12 +292,13 @@ void BindLearn(py::module_& m) {
       py::arg("groups"), py::kw_only(), py::arg("legs") = py::none(),
       py::arg("folds") = RankingSvmOptions{}.folds, py::arg("seed") = RankingSvmOptions{}.seed,
       py::arg("c_grid") = py::none(), py::arg("min_groups") = RankingSvmOptions{}.min_groups,
-      py::arg("base") = py::none(),
+      py::arg("base") = py::none(), py::arg("features") = py::none(),
       "Learns the per-leg weights W (Eq. 21) with a linear ranking SVM, C chosen by K-fold "
       "cross-validation over whole groups (Section 5.2, docs/LEARNING.md), as `foothold train` "
       "does. legs: None (all four) or a subset (then base= supplies the others); folds: K "
       "(default 5); seed: fold shuffle seed; c_grid: C values (default 1e-3 ... 1e3 by "
-      "decades); min_groups: fewest groups per leg (10). The GIL is released. Returns "
+      "decades); min_groups: fewest groups per leg (10); features: 'paper' or 'extended' "
+      "(default: the set every group carries). The GIL is released. Returns "
       "(CostWeights, report) where report[leg] has 'groups', 'C', 'cv_accuracy', 'cv_std', "
       "'train_accuracy', 'cv_grid' (accuracies are fractions). Raises InputError for too few "
       "groups or bad options.");

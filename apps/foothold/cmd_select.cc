@@ -127,6 +127,7 @@ std::function<int()> SetupSelect(CLI::App& app) {
     if (args->json) {
       nlohmann::json j = checked ? CheckedSelectionToJson(*checked) : SelectionToJson(result);
       j["weights"] = args->pose.weights;
+      j["feature_set"] = std::string(weights.feature_set().name());
       j["mode"] = args->mode;
       j["check_legs"] = args->check_legs;
       if (checked) j["stance_travel"] = args->checked.stance_travel_m;

@@ -1,5 +1,7 @@
 #include "selection_output.h"
 
+#include "foothold/features/feature_set.h"
+
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
@@ -44,6 +46,14 @@ nlohmann::json SelectionToJson(const SelectionResult& result) {
       j["cost"] = c.cost;
       j["score"] = c.averaged;
       j["offset_from_default"] = (c.p_W - s.p_W_default).norm();
+      // The chosen cell's features by their registered names (docs/FEATURES.md): the 11 of
+      // Eq. 20, and the leg and stance features when the weights' set used them.
+      nlohmann::ordered_json features = nlohmann::ordered_json::object();
+      const CandidateValues values{&*c.xi, c.leg ? &*c.leg : nullptr};
+      for (const FeatureDefinition& f : FeatureRegistry()) {
+        if (f.group != FeatureGroup::kLeg || c.leg) features[std::string(f.name)] = f.value(values);
+      }
+      j["features"] = std::move(features);
       if (s.chosen_joints) {
         j["joints_deg"] = {RadToDeg(s.chosen_joints->alpha_rad),
                            RadToDeg(s.chosen_joints->beta_rad),

@@ -680,5 +680,58 @@ class LearnTest(TempDirTest):
             foothold.LabelGroups(["LF"], np.array([[0, 1, 2, 3]]), np.zeros((2, 4, 11)))
 
 
+class FeatureSetTest(TempDirTest):
+    def test_sets_follow_the_registry(self):
+        self.assertEqual(foothold.FEATURE_SETS["paper"], foothold.FEATURE_NAMES)
+        ext = foothold.FEATURE_SETS["extended"]
+        self.assertEqual(ext[:11], foothold.FEATURE_NAMES)
+        self.assertEqual(ext[11:], ("stance_clearance", "reach_margin", "edge_ahead",
+                                    "support_area", "support_margin"))
+        self.assertEqual(foothold.FEATURE_UNITS["support_area"], "m^2")
+        self.assertEqual(foothold.FEATURE_UNITS["slope_2cm"], "deg")
+
+    def test_extended_weights_round_trip_and_cost(self):
+        rng = np.random.default_rng(4)
+        w = foothold.CostWeights(rng.normal(size=(4, 16)), features="extended")
+        self.assertEqual(w.features, "extended")
+        self.assertEqual(w.feature_names, foothold.FEATURE_SETS["extended"])
+        path = os.path.join(self.tmp, "ext.json")
+        w.save(path)
+        back = foothold.CostWeights.load(path)
+        self.assertEqual(back.features, "extended")
+        np.testing.assert_array_equal(back.weights, w.weights)
+        xi = rng.normal(size=(3, 16))
+        np.testing.assert_allclose(back.cost("LB", xi), xi @ w.weights[2], rtol=1e-14)
+        with self.assertRaisesRegex(foothold.InputError, r"\(4, 16\) for the extended"):
+            foothold.CostWeights(np.zeros((4, 11)), features="extended")
+
+    def test_extended_labels_train_either_set(self):
+        rng = np.random.default_rng(8)
+        legs, order, features = [], [], []
+        w_true = rng.normal(size=(4, 16))
+        for k, leg in enumerate(foothold.LEGS):
+            for _ in range(30):
+                xi = rng.normal(size=(4, 16))
+                legs.append(leg)
+                order.append(np.argsort(xi @ w_true[k]))
+                features.append(xi)
+        groups = foothold.LabelGroups(legs, np.array(order), np.array(features),
+                                      feature_set="extended")
+        self.assertEqual(groups.feature_set, "extended")
+        self.assertEqual(groups.features.shape, (120, 4, 16))
+        paper = groups.project("paper")
+        self.assertEqual(paper.features.shape, (120, 4, 11))
+        np.testing.assert_array_equal(paper.features, groups.features[:, :, :11])
+        ext_w, _ = foothold.train_weights(groups, folds=3, seed=1)
+        self.assertEqual(ext_w.features, "extended")
+        paper_w, _ = foothold.train_weights(groups, folds=3, seed=1, features="paper")
+        self.assertEqual(paper_w.weights.shape, (4, 11))
+        with self.assertRaisesRegex(foothold.InputError, "stance_clearance"):
+            foothold.train_weights(paper, features="extended")
+        # Extended labels are scored by paper weights on their first 11 features.
+        acc = foothold.pairwise_accuracy(groups, paper_w)
+        self.assertEqual(acc, foothold.pairwise_accuracy(paper, paper_w))
+
+
 if __name__ == "__main__":
     unittest.main()

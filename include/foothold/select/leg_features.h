@@ -41,10 +41,11 @@ struct LegFeatureOptions {
   /// Spacing of the points checked along every thigh and shank capsule [m]: one cell at 1 cm.
   double sample_step_m{0.01};
   /// StanceClearance's cap [m]: a leg this far above everything under it gets exactly this
-  /// value, and the value is floored at -max_clearance_m. 0.05 m: a linear cost should prefer a
-  /// leg clear of the terrain to one that touches it, not a leg 15 cm clear to one 10 cm clear;
-  /// 5 cm is more than the 2 cm the expert and the leg check ask for and the 2.5-3.5 cm radii.
-  double max_clearance_m{0.05};
+  /// value, and the value is floored at -max_clearance_m. 0.02 m, the clearance the leg check
+  /// asks for (LegCheckOptions::clearance_m): a linear cost should prefer a leg clear of the
+  /// terrain to one that comes too close, not a leg 15 cm clear to one 10 cm clear; the feature
+  /// is minus the shortfall below that margin, and constant beyond it.
+  double max_clearance_m{LegCheckOptions{}.clearance_m};
   /// EdgeDistanceAhead: a cell whose height differs from the foothold's by more than this is an
   /// edge or a riser [m]. 0.03 m: above the 2 cm support tolerance of the leg check
   /// (LegCheckOptions::support_tolerance_m), so what the leg check accepts as level ground is no
@@ -72,8 +73,8 @@ struct LegFeatureOptions {
   double lattice_max_dz_m{0.01};
   /// A candidate is interpolated only when its four lattice cells are all reachable and their
   /// StanceClearance values lie within this spread [m] (and their ReachMargin values within
-  /// lattice_max_margin_spread_deg); otherwise it is computed exactly. 0.005 m: a tenth of the
-  /// clearance's range, half a 1 cm cell.
+  /// lattice_max_margin_spread_deg); otherwise it is computed exactly. 0.005 m: an eighth of
+  /// the clearance's range, half a 1 cm cell.
   double lattice_max_clearance_spread_m{0.005};
   /// See lattice_max_clearance_spread_m [deg]: 2 deg.
   double lattice_max_margin_spread_deg{5.0};

@@ -87,11 +87,11 @@ TEST(StanceClearance, FlatGroundIsTheCapForEveryLegAndRobot) {
   for (const RobotModel& model : Robots()) {
     for (const Leg leg : kAllLegs) {
       const Eigen::Vector3d foot = CellCentreFoot(DefaultFoothold(model, kPose, leg));
-      EXPECT_EQ(StanceClearance(model, map, leg, kPose, model.body_height, foot), 0.05)
-          << LegName(leg);
+      EXPECT_EQ(StanceClearance(model, map, leg, kPose, model.body_height, foot), 0.02)
+          << LegName(leg);  // the leg check's clearance margin
       LegFeatureOptions o;
-      o.max_clearance_m = 0.03;
-      EXPECT_EQ(StanceClearance(model, map, leg, kPose, model.body_height, foot, o), 0.03);
+      o.max_clearance_m = 0.05;
+      EXPECT_EQ(StanceClearance(model, map, leg, kPose, model.body_height, foot, o), 0.05);
     }
   }
 }
@@ -182,11 +182,11 @@ TEST(StanceClearance, RiserNearTheKneeGivesANegativeClearance) {
       MapOfFunction([&](double x, double) { return x >= x_wall ? 0.25 : 0.0; });
   const double c = StanceClearance(model, map, Leg::kLB, kPose, model.body_height, foot);
   EXPECT_LT(c, 0.0);
-  EXPECT_GE(c, -0.05);
+  EXPECT_GE(c, -0.02);
   // A riser of 1 cm is no obstacle.
   const ElevationMap low =
       MapOfFunction([&](double x, double) { return x >= x_wall ? 0.01 : 0.0; });
-  EXPECT_EQ(StanceClearance(model, low, Leg::kLB, kPose, model.body_height, foot), 0.05)
+  EXPECT_EQ(StanceClearance(model, low, Leg::kLB, kPose, model.body_height, foot), 0.02)
       << "1 cm is below the 2 cm obstacle margin";
 }
 
@@ -194,7 +194,7 @@ TEST(StanceClearance, UnreachableIsMinusTheCap) {
   const RobotModel model;
   const ElevationMap map = MapOfFunction([](double, double) { return 0.0; });
   const Eigen::Vector3d far = LbFoot(model) + Eigen::Vector3d(-0.6, 0.0, 0.0);
-  EXPECT_EQ(StanceClearance(model, map, Leg::kLB, kPose, model.body_height, far), -0.05);
+  EXPECT_EQ(StanceClearance(model, map, Leg::kLB, kPose, model.body_height, far), -0.02);
 }
 
 TEST(ReachMargin, OnePoseOnFlatGroundEqualsTheDefaultStanceByHand) {
