@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "foothold/cost/cost_weights.h"
+#include "foothold/features/feature_set.h"
 #include "foothold/learn/label_group.h"
 #include "foothold/map/elevation_map.h"
 #include "foothold/map/map_io.h"
@@ -43,6 +45,7 @@ std::string ReadText(const std::string& path) {
 // The inputs every case needs, written once per test process.
 struct Inputs {
   std::string labels, map, weights_bad, map_bad, labels_bad, labels_empty, robot_bad;
+  std::string weights_unknown_feature, weights_extended, labels_short;
 };
 
 const Inputs& TestInputs() {
@@ -85,6 +88,18 @@ const Inputs& TestInputs() {
     WriteText(in.labels_empty, "");
     in.robot_bad = ScratchPath("bad_robot.yaml");
     WriteText(in.robot_bad, "legs: [unterminated\n");
+    // A weights file whose 4th feature has an unknown name (it stands on line 6 of the file).
+    std::string text = WeightsToJson(PaperWeights()).dump(2);
+    text.replace(text.find("\"uphill_2cm\""), 12, "\"knee_angle\"");
+    in.weights_unknown_feature = ScratchPath("unknown_feature.json");
+    WriteText(in.weights_unknown_feature, text);
+    in.weights_extended = ScratchPath("extended.json");
+    SaveWeights(in.weights_extended, CostWeights::Zero(FeatureSet::Extended()));
+    // A label line of the extended set whose vectors hold only the paper's 11 numbers.
+    in.labels_short = ScratchPath("short.jsonl");
+    std::string line = LabelGroupToJson(groups.front()).dump();
+    line.insert(1, "\"feature_set\":\"extended\",");
+    WriteText(in.labels_short, line + "\n");
     return in;
   }();
   return inputs;
@@ -132,6 +147,9 @@ TEST(CliExitStatus, BadOptionValuesExitWith2AndNameTheOption) {
       {"nosuch", "'nosuch' is not a subcommand"},
       {"", "a subcommand is required"},
       {train + " --c-grid 1e8", "--c-grid"},
+      {train + " --features all", "--features must be paper or extended, got 'all'"},
+      {expert + " --groups 10 --features eleven", "--features"},
+      {study + " --features x", "--features"},
       {train + " --c-grid 0", "--c-grid"},
       {train + " --c-grid 1,inf", "--c-grid"},
       {train + " --folds 1", "--folds"},
@@ -219,6 +237,17 @@ TEST(CliExitStatus, BadInputFilesExitWith1AndNameTheFile) {
       {"study " + Quote(in.map_bad) + " --out " + Quote(out), in.map_bad},
       {"fk --leg LF --joints 0,0,0 --robot " + Quote(in.robot_bad), in.robot_bad},
       {"train " + Quote(in.labels) + " -o " + Quote(fifo), "is not a regular file"},
+      // Feature sets: the file, the line and the feature are named.
+      {"evaluate " + Quote(in.labels) + " --weights " + Quote(in.weights_unknown_feature),
+       in.weights_unknown_feature + "' line 6: feature 4 'knee_angle' is not a known feature"},
+      {"evaluate " + Quote(in.labels) + " --weights " + Quote(in.weights_extended),
+       in.labels + "' line 1: the group holds the paper set's 11 features, the extended set "
+                   "needs 'stance_clearance'"},
+      {"train " + Quote(in.labels) + " --features extended" + o,
+       in.labels + "' line 1: the group holds the paper set's 11 features"},
+      {"train " + Quote(in.labels_short) + o,
+       in.labels_short + "' line 1: feature vector 0 has 11 numbers, the extended feature set "
+                         "16 (feature 'stance_clearance' and on missing)"},
   };
   if (HaveSimCommands()) {
     cases.push_back({"walk --strategy static --trials 1 --weights " + Quote(missing + ".json"),
