@@ -62,7 +62,9 @@ PYBIND11_MODULE(foothold, m) {
       "foothold: learned foothold selection for quadruped robots (Li et al., Sensors 2019).\n\n"
       "NumPy arrays in and out; metres, radians inside, degrees where a name ends in _deg.\n"
       "LEGS = ('LF', 'RF', 'LB', 'RB') is the order of every per-leg array (Table 4, Table 6).\n"
-      "FEATURE_NAMES are the 11 entries of the feature vector xi (Eq. 20).\n"
+      "FEATURE_NAMES are the 11 entries of the feature vector xi (Eq. 20); FEATURE_SETS maps "
+      "'paper' and 'extended' (the 11 and the leg and stance features) to their names, "
+      "FEATURE_UNITS every feature to its unit.\n"
       "Bad input raises foothold.InputError (a ValueError) whose message is one sentence naming "
       "the input; a broken internal invariant raises foothold.InternalError (a RuntimeError).\n"
       "See docs/PYTHON.md.";
