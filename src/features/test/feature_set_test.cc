@@ -3,7 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <regex>
 #include <set>
+#include <sstream>
 #include <string>
 
 #include "foothold/core/error.h"
@@ -120,6 +123,37 @@ TEST(FeatureSet, NamesGiveTheSetOrOneSentenceNamingTheFeature) {
     FAIL();
   } catch (const UsageError& e) {
     EXPECT_STREQ(e.what(), "--features must be paper or extended, got 'all'");
+  }
+}
+
+// docs/FEATURES.md's table of the feature sets lists the registry: every row's name, unit and
+// symbol in the registry's order, so the page a user reads is the list the code uses.
+TEST(FeatureSet, TheDocsTableIsTheRegistry) {
+  std::ifstream in(std::string(FOOTHOLD_SOURCE_DIR) + "/docs/FEATURES.md");
+  ASSERT_TRUE(in) << "docs/FEATURES.md";
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string doc = text.str();
+  const std::size_t at = doc.find("## Feature sets");
+  ASSERT_NE(at, std::string::npos);
+  // Rows "| k | `name` | unit | group | symbol | meaning |".
+  const std::regex row(R"(\| (\d+) \| `([a-z0-9_]+)` \| ([^|]+) \| ([a-z]+) \| ([^|]+) \|)");
+  std::vector<std::smatch> rows;
+  const std::string section = doc.substr(at, doc.find("\n## ", at + 3) - at);
+  for (auto it = std::sregex_iterator(section.begin(), section.end(), row);
+       it != std::sregex_iterator(); ++it) {
+    rows.push_back(*it);
+  }
+  const auto registry = FeatureRegistry();
+  ASSERT_EQ(rows.size(), registry.size());
+  const char* groups[] = {"terrain", "position", "leg"};
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const FeatureDefinition& f = registry[k];
+    EXPECT_EQ(rows[k][1].str(), std::to_string(k + 1));
+    EXPECT_EQ(rows[k][2].str(), f.name);
+    EXPECT_EQ(rows[k][3].str(), f.unit) << f.name;
+    EXPECT_EQ(rows[k][4].str(), groups[static_cast<int>(f.group)]) << f.name;
+    EXPECT_EQ(rows[k][5].str(), f.paper_symbol.empty() ? "-" : std::string(f.paper_symbol)) << f.name;
   }
 }
 
