@@ -488,3 +488,55 @@ TEST(ComputeRegionLegFeatures, LatticeIsExactAtItsCellsAndCloseElsewhere) {
 
 }  // namespace
 }  // namespace foothold
+
+namespace foothold {
+namespace {
+
+// Extended weights that only see the distance to the default foothold and the stance clearance.
+CostWeights DistanceAndClearance(double w_clearance) {
+  CostWeights w = CostWeights::Zero(FeatureSet::Extended());
+  for (WeightVector& v : w.legs) {
+    v(kDistance) = 1.0;
+    v(FeatureSet::Extended().IndexOf("stance_clearance")) = w_clearance;
+  }
+  return w;
+}
+
+// A riser 4.5 cm ahead of LB's default foothold cuts into its shank's sweep: with the distance
+// alone the selection stays next to the default foothold, where the leg comes too close to the
+// riser; a weight on the stance clearance moves the choice to where the leg is clear. The selection
+// computes the leg features only for extended weights.
+TEST(SelectWithLegFeatures, ClearanceWeightMovesTheBackFootAwayFromTheRiser) {
+  const RobotModel model;
+  const double x_wall = LbFoot(model).x() + 0.045;
+  const ElevationMap map =
+      MapOfFunction([&](double x, double) { return x >= x_wall ? 0.12 : 0.0; });
+  SelectionOptions options;
+  options.body_z_W = model.body_height;
+  const LegSelection near =
+      SelectLegFoothold(model, map, DistanceAndClearance(0.0), kPose, model.body_height,
+                        Leg::kLB, options);
+  const LegSelection clear =
+      SelectLegFoothold(model, map, DistanceAndClearance(-100.0), kPose, model.body_height,
+                        Leg::kLB, options);
+  ASSERT_TRUE(near.chosen && clear.chosen);
+  const RegionCell& a = near.cells[*near.chosen];
+  const RegionCell& b = clear.cells[*clear.chosen];
+  ASSERT_TRUE(a.leg && b.leg);
+  EXPECT_LT(a.leg->stance_clearance_m, 0.02);     // the shank comes too close
+  EXPECT_NEAR(b.leg->stance_clearance_m, 0.02, 1e-15);  // clear by the leg check's margin
+  EXPECT_NE(a.cell.i, b.cell.i);  // a different cell along D (here onto the step's top)
+  // Each candidate's leg features are those of ComputeRegionLegFeatures.
+  EXPECT_NEAR(b.leg->stance_clearance_m,
+              StanceClearance(model, map, Leg::kLB, kPose, model.body_height,
+                              CandidateFootPoint(map, b)),
+              1e-15);
+  // Paper weights compute no leg features.
+  const LegSelection paper = SelectLegFoothold(model, map, PaperWeights(), kPose,
+                                               model.body_height, Leg::kLB, options);
+  ASSERT_TRUE(paper.chosen);
+  EXPECT_FALSE(paper.cells[*paper.chosen].leg.has_value());
+}
+
+}  // namespace
+}  // namespace foothold
