@@ -130,6 +130,7 @@ int RunDemo(const DemoArgs& args) {
   SaveWeights((fs::path(args.out) / "weights.json").string(), learned);
   const double ms_train = MsSince(t0);
   summary["training"] = {{"groups_per_leg", args.groups},
+                         {"feature_set", std::string(learned.feature_set().name())},
                          {"legs", legs_json},
                          {"expert_ms", ms_expert},
                          {"train_ms", ms_train}};
@@ -191,6 +192,14 @@ int RunDemo(const DemoArgs& args) {
       "Fig. 7 of the paper) labelled by the synthetic expert, a ranking SVM per leg, and the "
       "wooden step of Section 6.2 on which footholds are selected.");
   report.AddSection("Learning the cost function (Section 5, Table 5)");
+  report.AddParagraph("A linear cost per leg over the " +
+                      std::string(learned.feature_set().name()) + " feature set (" +
+                      std::to_string(learned.feature_set().size()) +
+                      " features: the 11 of Eq. 20" +
+                      (learned.feature_set().needs_leg_features()
+                           ? std::string(" and the leg and stance features")
+                           : std::string()) +
+                      "; docs/FEATURES.md, \"Feature sets\"), learned from the expert's groups.");
   report.AddTable({"leg", "groups", "train accuracy", "cross-validated",
                    "Table 4 weights on these labels", "paper Table 5"},
                   table5);
