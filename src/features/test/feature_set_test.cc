@@ -3,8 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <fstream>
-#include <regex>
 #include <set>
 #include <sstream>
 #include <string>
@@ -136,24 +136,35 @@ TEST(FeatureSet, TheDocsTableIsTheRegistry) {
   const std::string doc = text.str();
   const std::size_t at = doc.find("## Feature sets");
   ASSERT_NE(at, std::string::npos);
-  // Rows "| k | `name` | unit | group | symbol | meaning |".
-  const std::regex row(R"(\| (\d+) \| `([a-z0-9_]+)` \| ([^|]+) \| ([a-z]+) \| ([^|]+) \|)");
-  std::vector<std::smatch> rows;
+  // Rows "| k | `name` | unit | group | symbol | meaning |": cells split on '|' (std::regex is
+  // avoided: GCC 12 warns inside <regex> under the sanitizer build's flags).
+  std::vector<std::vector<std::string>> rows;
   const std::string section = doc.substr(at, doc.find("\n## ", at + 3) - at);
-  for (auto it = std::sregex_iterator(section.begin(), section.end(), row);
-       it != std::sregex_iterator(); ++it) {
-    rows.push_back(*it);
+  std::istringstream lines(section);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("| ", 0) != 0 || line.find("| `") == std::string::npos) continue;
+    std::vector<std::string> cells;
+    std::size_t from = 1;
+    for (std::size_t bar; (bar = line.find('|', from)) != std::string::npos; from = bar + 1) {
+      std::string cell = line.substr(from, bar - from);
+      cell.erase(0, cell.find_first_not_of(' '));
+      cell.erase(cell.find_last_not_of(' ') + 1);
+      cells.push_back(cell);
+    }
+    if (cells.size() == 6 && !cells[0].empty() && std::isdigit(static_cast<unsigned char>(cells[0][0]))) {
+      rows.push_back(cells);
+    }
   }
   const auto registry = FeatureRegistry();
   ASSERT_EQ(rows.size(), registry.size());
   const char* groups[] = {"terrain", "position", "leg"};
   for (std::size_t k = 0; k < rows.size(); ++k) {
     const FeatureDefinition& f = registry[k];
-    EXPECT_EQ(rows[k][1].str(), std::to_string(k + 1));
-    EXPECT_EQ(rows[k][2].str(), f.name);
-    EXPECT_EQ(rows[k][3].str(), f.unit) << f.name;
-    EXPECT_EQ(rows[k][4].str(), groups[static_cast<int>(f.group)]) << f.name;
-    EXPECT_EQ(rows[k][5].str(), f.paper_symbol.empty() ? "-" : std::string(f.paper_symbol)) << f.name;
+    EXPECT_EQ(rows[k][0], std::to_string(k + 1));
+    EXPECT_EQ(rows[k][1], "`" + std::string(f.name) + "`");
+    EXPECT_EQ(rows[k][2], f.unit) << f.name;
+    EXPECT_EQ(rows[k][3], groups[static_cast<int>(f.group)]) << f.name;
+    EXPECT_EQ(rows[k][4], f.paper_symbol.empty() ? "-" : std::string(f.paper_symbol)) << f.name;
   }
 }
 
