@@ -1,5 +1,5 @@
 foothold_add_library(map
-  SOURCES elevation_map.cc elevation_image.cc hole_filling.cc map_io.cc
+  SOURCES elevation_map.cc elevation_image.cc hole_filling.cc map_io.cc frame_registration.cc
   DEPS foothold::core)
 # map_test links io, terrain, features and report (tests only: the library itself needs only
 # core): clouds to map, the PNG reader for elevation images, features on an image's map.

@@ -1,0 +1,340 @@
+#include "foothold/map/frame_registration.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <sstream>
+
+#include "foothold/core/error.h"
+
+namespace foothold {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+double RadToDegLocal(double r) { return r * 180.0 / std::numbers::pi; }
+
+void Require(bool ok, const char* option, double value, const char* what) {
+  if (ok) return;
+  std::ostringstream out;
+  out << "registration option " << option << " must be " << what << ", got " << value;
+  throw UsageError(out.str());
+}
+
+// A static 3-d tree over points (median splits), for nearest-neighbour queries.
+class KdTree {
+ public:
+  explicit KdTree(std::vector<Eigen::Vector3d> points) : points_(std::move(points)) {
+    index_.resize(points_.size());
+    for (std::size_t k = 0; k < index_.size(); ++k) index_[k] = static_cast<int>(k);
+    Build(0, static_cast<int>(index_.size()), 0);
+  }
+
+  // Indices of the points within `radius` of p.
+  void Radius(const Eigen::Vector3d& p, double radius, std::vector<int>* out) const {
+    out->clear();
+    RadiusSearch(0, static_cast<int>(index_.size()), 0, p, radius * radius, out);
+  }
+
+  // Index of the nearest point within `radius` of p, or -1.
+  int Nearest(const Eigen::Vector3d& p, double radius) const {
+    int best = -1;
+    double best_d2 = radius * radius;
+    Search(0, static_cast<int>(index_.size()), 0, p, &best, &best_d2);
+    return best;
+  }
+
+ private:
+  void Build(int lo, int hi, int axis) {
+    if (hi - lo <= 1) return;
+    const int mid = (lo + hi) / 2;
+    std::nth_element(index_.begin() + lo, index_.begin() + mid, index_.begin() + hi,
+                     [&](int a, int b) { return points_[a][axis] < points_[b][axis]; });
+    Build(lo, mid, (axis + 1) % 3);
+    Build(mid + 1, hi, (axis + 1) % 3);
+  }
+
+  void Search(int lo, int hi, int axis, const Eigen::Vector3d& p, int* best,
+              double* best_d2) const {
+    if (hi <= lo) return;
+    const int mid = (lo + hi) / 2;
+    const Eigen::Vector3d& q = points_[index_[mid]];
+    const double d2 = (q - p).squaredNorm();
+    if (d2 < *best_d2) {
+      *best_d2 = d2;
+      *best = index_[mid];
+    }
+    const double diff = p[axis] - q[axis];
+    const int next = (axis + 1) % 3;
+    if (diff < 0.0) {
+      Search(lo, mid, next, p, best, best_d2);
+      if (diff * diff < *best_d2) Search(mid + 1, hi, next, p, best, best_d2);
+    } else {
+      Search(mid + 1, hi, next, p, best, best_d2);
+      if (diff * diff < *best_d2) Search(lo, mid, next, p, best, best_d2);
+    }
+  }
+
+  void RadiusSearch(int lo, int hi, int axis, const Eigen::Vector3d& p, double r2,
+                    std::vector<int>* out) const {
+    if (hi <= lo) return;
+    const int mid = (lo + hi) / 2;
+    const Eigen::Vector3d& q = points_[index_[mid]];
+    if ((q - p).squaredNorm() <= r2) out->push_back(index_[mid]);
+    const double diff = p[axis] - q[axis];
+    const int next = (axis + 1) % 3;
+    if (diff < 0.0 || diff * diff <= r2) RadiusSearch(lo, mid, next, p, r2, out);
+    if (diff >= 0.0 || diff * diff <= r2) RadiusSearch(mid + 1, hi, next, p, r2, out);
+  }
+
+  std::vector<Eigen::Vector3d> points_;
+  std::vector<int> index_;
+};
+
+// The rotation of the rotation vector w (Rodrigues).
+Eigen::Matrix3d RotationOf(const Eigen::Vector3d& w) {
+  const double angle = w.norm();
+  if (angle < 1e-12) return Eigen::Matrix3d::Identity();
+  return Eigen::AngleAxisd(angle, w / angle).toRotationMatrix();
+}
+
+}  // namespace
+
+void RegistrationOptions::Validate() const {
+  const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  Require(positive(voxel_m) && voxel_m <= 1.0, "voxel_m", voxel_m, "in (0, 1] m");
+  Require(positive(normal_radius_m) && normal_radius_m <= 1.0, "normal_radius_m",
+          normal_radius_m, "in (0, 1] m");
+  Require(positive(max_correspondence_m) && max_correspondence_m <= 2.0, "max_correspondence_m",
+          max_correspondence_m, "in (0, 2] m");
+  Require(positive(tukey_floor_m), "tukey_floor_m", tukey_floor_m, "> 0");
+  Require(max_source_points >= 6, "max_source_points", max_source_points, "at least 6");
+  Require(max_iterations >= 1 && max_iterations <= 1000, "max_iterations", max_iterations,
+          "in [1, 1000]");
+  Require(positive(converged_translation_m), "converged_translation_m", converged_translation_m,
+          "> 0");
+  Require(positive(converged_rotation_deg), "converged_rotation_deg", converged_rotation_deg,
+          "> 0");
+  Require(min_overlap >= 0.0 && min_overlap <= 1.0, "min_overlap", min_overlap, "in [0, 1]");
+  Require(positive(max_rmse_m), "max_rmse_m", max_rmse_m, "> 0");
+  Require(positive(max_correction_m), "max_correction_m", max_correction_m, "> 0");
+  Require(positive(max_correction_deg), "max_correction_deg", max_correction_deg, "> 0");
+  Require(min_conditioning >= 0.0 && min_conditioning < 1.0, "min_conditioning",
+          min_conditioning, "in [0, 1)");
+}
+
+namespace {
+
+std::int64_t VoxelKey(const Eigen::Vector3d& p, double voxel) {
+  constexpr std::int64_t kOffset = 1 << 20;  // 21 bits per axis: +-1e6 voxels
+  const Eigen::Vector3d c = (p / voxel).array().floor();
+  return ((static_cast<std::int64_t>(c.x()) + kOffset) << 42) |
+         ((static_cast<std::int64_t>(c.y()) + kOffset) << 21) |
+         (static_cast<std::int64_t>(c.z()) + kOffset);
+}
+
+}  // namespace
+
+struct RegistrationTarget::Index {
+  std::vector<Eigen::Vector3d> points;   // voxel means with a normal
+  std::vector<Eigen::Vector3d> normals;  // unit normals
+  std::unique_ptr<KdTree> tree;          // over `points`
+};
+
+RegistrationTarget::RegistrationTarget(const RegistrationOptions& options) : options_(options) {
+  options_.Validate();
+}
+RegistrationTarget::~RegistrationTarget() = default;
+RegistrationTarget::RegistrationTarget(RegistrationTarget&&) noexcept = default;
+RegistrationTarget& RegistrationTarget::operator=(RegistrationTarget&&) noexcept = default;
+
+void RegistrationTarget::Add(const std::vector<Eigen::Vector3d>& points_W) {
+  // 1e4 m from the origin keeps the voxel index inside its 21 bits at 1 cm voxels and up.
+  for (const Eigen::Vector3d& p : points_W) {
+    if (!p.allFinite() || p.cwiseAbs().maxCoeff() > 1e4) {
+      ++skipped_;
+      continue;
+    }
+    Voxel& v = voxels_[VoxelKey(p, options_.voxel_m)];
+    v.sum += p;
+    ++v.count;
+  }
+  index_.reset();
+}
+
+void RegistrationTarget::Prepare() const {
+  auto index = std::make_unique<Index>();
+  std::vector<Eigen::Vector3d> means;
+  means.reserve(voxels_.size());
+  for (const auto& [key, v] : voxels_) means.push_back(v.sum / v.count);
+  // Hash order differs between platforms; sort for a reproducible tree.
+  std::sort(means.begin(), means.end(), [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
+  });
+  const KdTree all(means);
+  std::vector<int> near;
+  for (const Eigen::Vector3d& m : means) {
+    all.Radius(m, options_.normal_radius_m, &near);
+    if (near.size() < 3) continue;
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const int k : near) mean += means[static_cast<std::size_t>(k)];
+    mean /= static_cast<double>(near.size());
+    Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+    for (const int k : near) {
+      const Eigen::Vector3d d = means[static_cast<std::size_t>(k)] - mean;
+      scatter += d * d.transpose();
+    }
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(scatter);
+    const Eigen::Vector3d l = eig.eigenvalues();
+    if (!(l(1) > 1e-9 * std::max(l(2), 1e-12))) continue;  // collinear or one spot
+    index->points.push_back(m);
+    index->normals.push_back(eig.eigenvectors().col(0));
+  }
+  index->tree = std::make_unique<KdTree>(index->points);
+  index_ = std::move(index);
+}
+
+bool RegistrationTarget::Nearest(const Eigen::Vector3d& p_W, double max_distance_m,
+                                 Eigen::Vector3d* q_W, Eigen::Vector3d* n_W) const {
+  if (!index_) Prepare();
+  const int k = index_->tree->Nearest(p_W, max_distance_m);
+  if (k < 0) return false;
+  *q_W = index_->points[static_cast<std::size_t>(k)];
+  *n_W = index_->normals[static_cast<std::size_t>(k)];
+  return true;
+}
+
+RegistrationResult RegisterFrame(const RegistrationTarget& target,
+                                 const std::vector<Eigen::Vector3d>& points_C,
+                                 const Eigen::Isometry3d& X_W_C_initial,
+                                 const RegistrationOptions& options) {
+  options.Validate();
+  RegistrationResult out;
+  out.X_W_C = X_W_C_initial;
+  // 1. The source points: every k-th finite point.
+  std::vector<Eigen::Vector3d> source;
+  std::size_t finite = 0;
+  for (const Eigen::Vector3d& p : points_C) finite += p.allFinite() ? 1 : 0;
+  const std::size_t stride =
+      std::max<std::size_t>(1, (finite + static_cast<std::size_t>(options.max_source_points) - 1) /
+                                   static_cast<std::size_t>(options.max_source_points));
+  std::size_t seen = 0;
+  for (const Eigen::Vector3d& p : points_C) {
+    if (!p.allFinite()) continue;
+    if (seen++ % stride == 0) source.push_back(p);
+  }
+  out.source_points = static_cast<int>(source.size());
+  if (source.size() < 6 || target.size() == 0) {
+    out.reason = source.size() < 6 ? "the frame has fewer than 6 finite points"
+                                   : "the map holds no points to register to";
+    return out;
+  }
+  // 2. Gauss-Newton on the Tukey-weighted point-to-plane residuals, the rotation about the
+  //    camera centre; directions the normal equations leave unconstrained (eigenvalue below
+  //    min_conditioning of the largest) get no update: they keep the initial guess.
+  Eigen::Matrix3d R = X_W_C_initial.linear();
+  Eigen::Vector3d t = X_W_C_initial.translation();
+  double kernel = options.max_correspondence_m;
+  int free_directions = 0;
+  for (int it = 0; it < options.max_iterations; ++it) {
+    Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
+    Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero();
+    for (const Eigen::Vector3d& p_C : source) {
+      const Eigen::Vector3d p = R * p_C + t;
+      Eigen::Vector3d q, n;
+      if (!target.Nearest(p, options.max_correspondence_m, &q, &n)) continue;
+      const double r = n.dot(p - q);
+      if (std::abs(r) >= kernel) continue;
+      const double u = 1.0 - (r / kernel) * (r / kernel);
+      const double w = u * u;  // Tukey
+      Eigen::Matrix<double, 6, 1> J;
+      J << (p - t).cross(n), n;  // d r / d(omega, delta t) for p -> exp(omega)(p - t) + t + dt
+      H += w * J * J.transpose();
+      g += w * r * J;
+    }
+    ++out.iterations;
+    if (H.trace() == 0.0) break;  // no correspondence at all
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(H);
+    const double l_max = eig.eigenvalues().maxCoeff();
+    Eigen::Matrix<double, 6, 1> step = Eigen::Matrix<double, 6, 1>::Zero();
+    free_directions = 0;
+    for (int k = 0; k < 6; ++k) {
+      const double l = eig.eigenvalues()(k);
+      if (!(l > options.min_conditioning * l_max)) {
+        ++free_directions;
+        continue;
+      }
+      const Eigen::Matrix<double, 6, 1> v = eig.eigenvectors().col(k);
+      step -= (v.dot(g) / l) * v;
+    }
+    if (!step.allFinite()) break;
+    R = RotationOf(step.head<3>()) * R;
+    t += step.tail<3>();
+    kernel = std::max(options.tukey_floor_m, 0.5 * kernel);
+    if (step.tail<3>().norm() < options.converged_translation_m &&
+        RadToDegLocal(step.head<3>().norm()) < options.converged_rotation_deg &&
+        kernel == options.tukey_floor_m) {
+      out.converged = true;
+      break;
+    }
+  }
+  out.free_directions = free_directions;
+  // 3. The verdict at the solution: overlap, residual, conditioning, correction.
+  int inliers = 0;
+  double sq = 0.0;
+  Eigen::Matrix<double, 6, 6> Hs = Eigen::Matrix<double, 6, 6>::Zero();
+  for (const Eigen::Vector3d& p_C : source) {
+    const Eigen::Vector3d p = R * p_C + t;
+    Eigen::Vector3d q, n;
+    if (!target.Nearest(p, options.max_correspondence_m, &q, &n)) continue;
+    const double r = n.dot(p - q);
+    if (std::abs(r) >= options.tukey_floor_m) continue;
+    ++inliers;
+    sq += r * r;
+    // Rotations about the frame's centroid scaled to 1 m, so the eigenvalues compare.
+    Eigen::Matrix<double, 6, 1> J;
+    J << (p - t).cross(n), n;
+    Hs += J * J.transpose();
+  }
+  out.overlap = static_cast<double>(inliers) / static_cast<double>(source.size());
+  out.rmse_m = inliers > 0 ? std::sqrt(sq / inliers) : kInf;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(Hs);
+  const double l_max = eig.eigenvalues().maxCoeff();
+  out.conditioning = l_max > 0.0 ? eig.eigenvalues().minCoeff() / l_max : 0.0;
+  for (int k = 0; k < 6; ++k) {
+    if (!(eig.eigenvalues()(k) > options.min_conditioning * l_max)) {
+      out.free_axes.push_back(eig.eigenvectors().col(k));
+    }
+  }
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = R;
+  X.translation() = t;
+  const Eigen::Isometry3d delta = X_W_C_initial.inverse() * X;
+  const double moved_m = (X.translation() - X_W_C_initial.translation()).norm();
+  const double moved_deg = RadToDegLocal(Eigen::AngleAxisd(delta.linear()).angle());
+  std::ostringstream why;
+  if (!X.matrix().allFinite()) {
+    why << "the solution is not finite";
+  } else if (moved_m > options.max_correction_m || moved_deg > options.max_correction_deg) {
+    why << "diverged: moved " << moved_m << " m and " << moved_deg
+        << " deg from the initial guess (limits " << options.max_correction_m << " m, "
+        << options.max_correction_deg << " deg)";
+  } else if (out.overlap < options.min_overlap) {
+    why << "too little overlap with the map: " << inliers << " of " << source.size()
+        << " points (" << 100.0 * out.overlap << " %) lie within " << options.tukey_floor_m
+        << " m of it, at least " << 100.0 * options.min_overlap << " % are needed";
+  } else if (out.rmse_m > options.max_rmse_m) {
+    why << "the residual stays " << out.rmse_m << " m RMS (limit " << options.max_rmse_m << " m)";
+  } else if (free_directions == 6) {
+    why << "the frame constrains no direction of the pose";
+  }
+  out.reason = why.str();
+  out.accepted = out.reason.empty();
+  if (out.accepted) out.X_W_C = X;
+  return out;
+}
+
+}  // namespace foothold

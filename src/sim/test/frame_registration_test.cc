@@ -1,0 +1,184 @@
+// Registering simulated TOF frames of the step scene to the map built from the frames before
+// them (docs/LOCALISATION.md).
+#include "foothold/map/frame_registration.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <random>
+
+#include "foothold/core/error.h"
+#include "foothold/robot/robot_model.h"
+#include "foothold/sim/tof_camera.h"
+#include "foothold/sim/tof_scan.h"
+#include "foothold/sim/world.h"
+#include "foothold/terrain/terrain.h"
+
+namespace foothold {
+namespace {
+
+double Deg(double rad) { return rad * 180.0 / std::numbers::pi; }
+
+// The frames of the default scan path over `terrain` (camera frame points and true poses).
+struct Frames {
+  std::vector<std::vector<Eigen::Vector3d>> points_C;
+  std::vector<Eigen::Isometry3d> X_W_C;
+};
+
+Frames Capture(const Terrain& terrain, int count, const TofNoiseOptions& noise) {
+  const RobotModel model = RobotModel::Paper();
+  World world(model, terrain);
+  const TofCameraParams params;
+  const TofCamera camera(params);
+  Frames out;
+  TofFrame frame;
+  std::uint64_t seed = 1;
+  for (const Eigen::Isometry3d& base : DefaultScanPath(terrain, model, params, count)) {
+    world.SetBasePose(base);
+    const Eigen::Isometry3d X_W_C = world.BasePose() * params.X_B_C();
+    camera.Capture(world, X_W_C, noise, seed++, &frame);
+    out.points_C.push_back(frame.points_C);
+    out.X_W_C.push_back(X_W_C);
+  }
+  return out;
+}
+
+std::vector<Eigen::Vector3d> ToWorld(const Eigen::Isometry3d& X, const std::vector<Eigen::Vector3d>& p) {
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(p.size());
+  for (const Eigen::Vector3d& q : p) out.push_back(X * q);
+  return out;
+}
+
+// The initial guess: the truth moved by `m` metres in a random direction and turned by `deg` about
+// a random axis (through the camera).
+Eigen::Isometry3d Perturbed(const Eigen::Isometry3d& X, double m, double deg, std::mt19937_64& rng) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  Eigen::Vector3d dt(n(rng), n(rng), n(rng)), axis(n(rng), n(rng), n(rng));
+  Eigen::Isometry3d out = X;
+  out.translation() += m * dt.normalized();
+  out.linear() = Eigen::AngleAxisd(deg * std::numbers::pi / 180.0, axis.normalized()) * X.linear();
+  return out;
+}
+
+struct PoseError {
+  double m, deg;
+};
+
+PoseError ErrorOf(const Eigen::Isometry3d& estimate, const Eigen::Isometry3d& truth) {
+  const Eigen::Isometry3d d = truth.inverse() * estimate;
+  return {(estimate.translation() - truth.translation()).norm(),
+          Deg(Eigen::AngleAxisd(d.linear()).angle())};
+}
+
+// The error of `estimate` against `truth` in the directions `r` constrains: the error as a
+// 6-vector (rotation vector about the camera centre, translation) with its components along the
+// frame's free axes removed.
+PoseError ConstrainedError(const RegistrationResult& r, const Eigen::Isometry3d& truth) {
+  Eigen::Matrix<double, 6, 1> e;
+  const Eigen::AngleAxisd d(r.X_W_C.linear() * truth.linear().transpose());
+  e << d.angle() * d.axis(), r.X_W_C.translation() - truth.translation();
+  for (const auto& v : r.free_axes) e -= v.dot(e) * v;
+  return {e.tail<3>().norm(), Deg(e.head<3>().norm())};
+}
+
+// Registers every frame from the 5th on to the map of the frames before it (at their true
+// poses) from `m` / `deg` of initial error; every accepted frame's error in the directions it
+// constrains must be under 1 cm / 0.5 deg.
+struct SweepResult {
+  int full{0}, partial{0}, rejected{0};
+  double worst_m{0.0}, worst_deg{0.0};       // frames that constrain every direction
+  double worst_free_m{0.0};                  // the whole error of partly constrained frames
+};
+
+SweepResult Sweep(const Terrain& terrain, int count, double m, double deg) {
+  const Frames frames = Capture(terrain, count, TofNoiseOptions::All());
+  RegistrationTarget target;
+  std::mt19937_64 rng(2019);
+  SweepResult out;
+  for (std::size_t k = 0; k < frames.X_W_C.size(); ++k) {
+    if (k >= 4) {
+      const Eigen::Isometry3d guess = Perturbed(frames.X_W_C[k], m, deg, rng);
+      const RegistrationResult r = RegisterFrame(target, frames.points_C[k], guess);
+      if (!r.accepted) {
+        ++out.rejected;
+        EXPECT_TRUE(r.X_W_C.isApprox(guess)) << "a rejected frame keeps its initial guess";
+      } else {
+        const PoseError c = ConstrainedError(r, frames.X_W_C[k]);
+        EXPECT_LT(c.m, 0.01) << terrain.name() << " frame " << k;
+        EXPECT_LT(c.deg, 0.5) << terrain.name() << " frame " << k;
+        if (r.free_directions == 0) {
+          ++out.full;
+          out.worst_m = std::max(out.worst_m, c.m);
+          out.worst_deg = std::max(out.worst_deg, c.deg);
+        } else {
+          ++out.partial;
+          out.worst_free_m = std::max(out.worst_free_m, ErrorOf(r.X_W_C, frames.X_W_C[k]).m);
+        }
+      }
+    }
+    target.Add(ToWorld(frames.X_W_C[k], frames.points_C[k]));
+  }
+  std::printf("%s: %d frames constrain every direction (worst %.4f m, %.3f deg), %d leave some "
+              "free (worst whole error %.4f m), %d rejected\n",
+              terrain.name().c_str(), out.full, out.worst_m, out.worst_deg, out.partial,
+              out.worst_free_m, out.rejected);
+  return out;
+}
+
+// The training terrain's blocks: from 5 cm / 3 deg every frame converges to under 1 cm / 0.5 deg
+// in the directions it constrains, all camera noise models on; most frames constrain all six.
+TEST(FrameRegistration, BlocksConvergeFromFiveCentimetresAndThreeDegrees) {
+  const auto terrain = MakeTrainingTerrain(7);
+  const SweepResult r = Sweep(*terrain, 30, 0.05, 3.0);
+  EXPECT_EQ(r.rejected, 0);
+  EXPECT_GE(r.full, 10);
+}
+
+// The walk's step seen head-on: the floor and the two long risers leave the position along the
+// risers free (and frames that see only the floor three directions); in the constrained
+// directions every frame converges as on the blocks.
+TEST(FrameRegistration, StepSceneConvergesInTheDirectionsItConstrains) {
+  const auto terrain = MakeStepTerrain();
+  const SweepResult r = Sweep(*terrain, 30, 0.05, 3.0);
+  EXPECT_EQ(r.rejected, 0);
+  EXPECT_GE(r.partial + r.full, 20);
+}
+
+// A frame of flat ground alone constrains three directions; one that sees nothing of the map is
+// rejected and keeps its pose.
+TEST(FrameRegistration, NoOverlapAndFlatGroundAreRejectedWithTheReason) {
+  const auto flat = MakeFlatTerrain();
+  const Frames frames = Capture(*flat, 10, TofNoiseOptions::None());
+  RegistrationTarget target;
+  target.Add(ToWorld(frames.X_W_C[0], frames.points_C[0]));
+  // Flat ground fixes the height and the two tilts only.
+  const RegistrationResult flat_r = RegisterFrame(target, frames.points_C[1], frames.X_W_C[1]);
+  EXPECT_TRUE(flat_r.accepted) << flat_r.reason;
+  EXPECT_EQ(flat_r.free_directions, 3);
+  Eigen::Isometry3d far = frames.X_W_C[1];
+  far.translation().x() += 20.0;
+  RegistrationOptions wide;
+  wide.max_correction_m = 100.0;
+  const RegistrationResult none = RegisterFrame(target, frames.points_C[1], far, wide);
+  EXPECT_FALSE(none.accepted);
+  EXPECT_TRUE(none.X_W_C.isApprox(far));
+  const RegistrationResult empty = RegisterFrame(RegistrationTarget(), frames.points_C[1], far);
+  EXPECT_EQ(empty.reason, "the map holds no points to register to");
+}
+
+TEST(FrameRegistration, BadOptionsNameTheOption) {
+  RegistrationOptions o;
+  o.voxel_m = 0.0;
+  try {
+    o.Validate();
+    FAIL();
+  } catch (const UsageError& e) {
+    EXPECT_STREQ(e.what(), "registration option voxel_m must be in (0, 1] m, got 0");
+  }
+}
+
+}  // namespace
+}  // namespace foothold
