@@ -122,8 +122,10 @@ void RegistrationOptions::Validate() const {
   Require(positive(max_rmse_m), "max_rmse_m", max_rmse_m, "> 0");
   Require(positive(max_correction_m), "max_correction_m", max_correction_m, "> 0");
   Require(positive(max_correction_deg), "max_correction_deg", max_correction_deg, "> 0");
-  Require(min_conditioning >= 0.0 && min_conditioning < 1.0, "min_conditioning",
-          min_conditioning, "in [0, 1)");
+  Require(positive(prior_sigma_m), "prior_sigma_m", prior_sigma_m, "> 0");
+  Require(positive(prior_sigma_deg), "prior_sigma_deg", prior_sigma_deg, "> 0");
+  Require(positive(min_information), "min_information", min_information, "> 0");
+  Require(positive(residual_sigma_m), "residual_sigma_m", residual_sigma_m, "> 0");
 }
 
 namespace {
@@ -232,15 +234,20 @@ RegistrationResult RegisterFrame(const RegistrationTarget& target,
                                    : "the map holds no points to register to";
     return out;
   }
-  // 2. Gauss-Newton on the Tukey-weighted point-to-plane residuals, the rotation about the
-  //    camera centre; directions the normal equations leave unconstrained (eigenvalue below
-  //    min_conditioning of the largest) get no update: they keep the initial guess.
-  Eigen::Matrix3d R = X_W_C_initial.linear();
-  Eigen::Vector3d t = X_W_C_initial.translation();
+  // 2. Gauss-Newton on the Tukey-weighted point-to-plane residuals plus the prior on the
+  //    correction from the initial guess, the rotation about the camera centre. In the prior's
+  //    units (S: rotations / sigma_rot, translations / sigma_t) the prior is the identity.
+  Eigen::Matrix<double, 6, 1> sigma;
+  sigma << Eigen::Vector3d::Constant(options.prior_sigma_deg * std::numbers::pi / 180.0),
+      Eigen::Vector3d::Constant(options.prior_sigma_m);
+  const Eigen::Matrix3d R0 = X_W_C_initial.linear();
+  const Eigen::Vector3d t0 = X_W_C_initial.translation();
+  Eigen::Matrix3d R = R0;
+  Eigen::Vector3d t = t0;
   double kernel = options.max_correspondence_m;
-  int free_directions = 0;
+  Eigen::Matrix<double, 6, 6> H_data = Eigen::Matrix<double, 6, 6>::Zero();
   for (int it = 0; it < options.max_iterations; ++it) {
-    Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
+    H_data.setZero();
     Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero();
     for (const Eigen::Vector3d& p_C : source) {
       const Eigen::Vector3d p = R * p_C + t;
@@ -252,24 +259,20 @@ RegistrationResult RegisterFrame(const RegistrationTarget& target,
       const double w = u * u;  // Tukey
       Eigen::Matrix<double, 6, 1> J;
       J << (p - t).cross(n), n;  // d r / d(omega, delta t) for p -> exp(omega)(p - t) + t + dt
-      H += w * J * J.transpose();
+      H_data += w * J * J.transpose();
       g += w * r * J;
     }
     ++out.iterations;
-    if (H.trace() == 0.0) break;  // no correspondence at all
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(H);
-    const double l_max = eig.eigenvalues().maxCoeff();
-    Eigen::Matrix<double, 6, 1> step = Eigen::Matrix<double, 6, 1>::Zero();
-    free_directions = 0;
-    for (int k = 0; k < 6; ++k) {
-      const double l = eig.eigenvalues()(k);
-      if (!(l > options.min_conditioning * l_max)) {
-        ++free_directions;
-        continue;
-      }
-      const Eigen::Matrix<double, 6, 1> v = eig.eigenvectors().col(k);
-      step -= (v.dot(g) / l) * v;
-    }
+    // The prior on the whole correction x (rotation vector of R R0^T, t - t0): (x / sigma)^2.
+    const Eigen::AngleAxisd c(R * R0.transpose());
+    Eigen::Matrix<double, 6, 1> x;
+    x << c.angle() * c.axis(), t - t0;
+    const Eigen::Matrix<double, 6, 1> prior = sigma.cwiseInverse().cwiseAbs2();
+    const double data_weight = 1.0 / (options.residual_sigma_m * options.residual_sigma_m);
+    Eigen::Matrix<double, 6, 6> H = data_weight * H_data;
+    H.diagonal() += prior;
+    g = data_weight * g + prior.cwiseProduct(x);
+    const Eigen::Matrix<double, 6, 1> step = H.ldlt().solve(-g);
     if (!step.allFinite()) break;
     R = RotationOf(step.head<3>()) * R;
     t += step.tail<3>();
@@ -281,11 +284,10 @@ RegistrationResult RegisterFrame(const RegistrationTarget& target,
       break;
     }
   }
-  out.free_directions = free_directions;
-  // 3. The verdict at the solution: overlap, residual, conditioning, correction.
+  // 3. The verdict at the solution: overlap, residual, correction, and which directions the data
+  //    constrains (eigenvalues of S H_data S against min_information).
   int inliers = 0;
   double sq = 0.0;
-  Eigen::Matrix<double, 6, 6> Hs = Eigen::Matrix<double, 6, 6>::Zero();
   for (const Eigen::Vector3d& p_C : source) {
     const Eigen::Vector3d p = R * p_C + t;
     Eigen::Vector3d q, n;
@@ -294,21 +296,21 @@ RegistrationResult RegisterFrame(const RegistrationTarget& target,
     if (std::abs(r) >= options.tukey_floor_m) continue;
     ++inliers;
     sq += r * r;
-    // Rotations about the frame's centroid scaled to 1 m, so the eigenvalues compare.
-    Eigen::Matrix<double, 6, 1> J;
-    J << (p - t).cross(n), n;
-    Hs += J * J.transpose();
   }
   out.overlap = static_cast<double>(inliers) / static_cast<double>(source.size());
   out.rmse_m = inliers > 0 ? std::sqrt(sq / inliers) : kInf;
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(Hs);
+  const Eigen::Matrix<double, 6, 6> whitened =
+      sigma.asDiagonal() * H_data * sigma.asDiagonal() /
+      (options.residual_sigma_m * options.residual_sigma_m);
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(whitened);
   const double l_max = eig.eigenvalues().maxCoeff();
   out.conditioning = l_max > 0.0 ? eig.eigenvalues().minCoeff() / l_max : 0.0;
   for (int k = 0; k < 6; ++k) {
-    if (!(eig.eigenvalues()(k) > options.min_conditioning * l_max)) {
+    if (!(eig.eigenvalues()(k) >= options.min_information)) {
       out.free_axes.push_back(eig.eigenvectors().col(k));
     }
   }
+  out.free_directions = static_cast<int>(out.free_axes.size());
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.linear() = R;
   X.translation() = t;
@@ -328,7 +330,7 @@ RegistrationResult RegisterFrame(const RegistrationTarget& target,
         << " m of it, at least " << 100.0 * options.min_overlap << " % are needed";
   } else if (out.rmse_m > options.max_rmse_m) {
     why << "the residual stays " << out.rmse_m << " m RMS (limit " << options.max_rmse_m << " m)";
-  } else if (free_directions == 6) {
+  } else if (out.free_directions == 6) {
     why << "the frame constrains no direction of the pose";
   }
   out.reason = why.str();

@@ -48,12 +48,22 @@ struct RegistrationOptions {
   /// ... when the solution moved more than this from the initial guess [m] / [deg] (diverged) ...
   double max_correction_m{0.30};
   double max_correction_deg{15.0};
-  /// A direction of the pose (an eigenvector of the normal equations, rotations about the camera
-  /// centre) whose eigenvalue is below this fraction of the largest is unconstrained by the
-  /// scene: it gets no update and keeps the initial guess (a floor and a long riser fix neither
-  /// the position along the riser nor the rotation about the floor's normal through it). A frame
-  /// that constrains no direction is rejected. 1e-3: ours.
-  double min_conditioning{1e-2};
+  /// The initial guess's uncertainty (1 sigma per axis), a prior on the solution: translation [m]
+  /// and rotation [deg]. 5 cm and 3 deg, the initial error the registration is meant to recover.
+  /// Directions the scene does not constrain stay at the initial guess.
+  double prior_sigma_m{0.05};
+  double prior_sigma_deg{3.0};
+  /// Standard deviation of one point-to-plane residual [m], which weighs the data against the
+  /// prior: 5 mm, the camera's range noise at 2 m (4 mm, docs/SIMULATION.md) and the target's
+  /// voxel means. Neighbouring points' errors are correlated, so the data is trusted less than
+  /// this suggests; min_information covers that.
+  double residual_sigma_m{0.005};
+  /// A direction of the pose (an eigenvector of the data's information relative to the prior's)
+  /// is constrained by the scene when its eigenvalue reaches this: the data then shrinks the
+  /// prior's sigma at least sqrt(100) = 10 times in it (a floor and a long riser fix neither the
+  /// position along the riser nor the rotation about the floor's normal). A frame that
+  /// constrains no direction is rejected.
+  double min_information{100.0};
 
   /// Throws UsageError naming the bad option.
   void Validate() const;
@@ -103,11 +113,12 @@ struct RegistrationResult {
   bool converged{false};       ///< The step fell below the convergence thresholds.
   double overlap{0.0};         ///< Fraction of the source points with an inlier correspondence.
   double rmse_m{0.0};          ///< RMS point-to-plane residual of the inliers [m].
-  double conditioning{0.0};    ///< Smallest / largest eigenvalue of the normal equations.
-  /// Directions of the pose the scene left unconstrained (kept from the initial guess), 0 to 6.
+  /// Smallest / largest eigenvalue of the data's information in the prior's units.
+  double conditioning{0.0};
+  /// Directions of the pose the scene left unconstrained (near the initial guess), 0 to 6.
   int free_directions{0};
-  /// Those directions as unit 6-vectors (rotation vector about the camera centre [rad],
-  /// translation [m]) of the final normal equations' eigenvectors.
+  /// Those directions as unit 6-vectors in the prior's units (rotation vector about the camera
+  /// centre / prior_sigma_deg, translation / prior_sigma_m).
   std::vector<Eigen::Matrix<double, 6, 1>> free_axes;
   int source_points{0};        ///< Source points used.
 };

@@ -77,10 +77,16 @@ PoseError ErrorOf(const Eigen::Isometry3d& estimate, const Eigen::Isometry3d& tr
 // 6-vector (rotation vector about the camera centre, translation) with its components along the
 // frame's free axes removed.
 PoseError ConstrainedError(const RegistrationResult& r, const Eigen::Isometry3d& truth) {
+  const RegistrationOptions o;
+  Eigen::Matrix<double, 6, 1> sigma;  // the free axes are in the prior's units
+  sigma << Eigen::Vector3d::Constant(o.prior_sigma_deg * std::numbers::pi / 180.0),
+      Eigen::Vector3d::Constant(o.prior_sigma_m);
   Eigen::Matrix<double, 6, 1> e;
   const Eigen::AngleAxisd d(r.X_W_C.linear() * truth.linear().transpose());
   e << d.angle() * d.axis(), r.X_W_C.translation() - truth.translation();
+  e = e.cwiseQuotient(sigma);
   for (const auto& v : r.free_axes) e -= v.dot(e) * v;
+  e = e.cwiseProduct(sigma);
   return {e.tail<3>().norm(), Deg(e.head<3>().norm())};
 }
 
@@ -104,6 +110,7 @@ SweepResult Sweep(const Terrain& terrain, int count, double m, double deg) {
       const RegistrationResult r = RegisterFrame(target, frames.points_C[k], guess);
       if (!r.accepted) {
         ++out.rejected;
+        if (out.rejected <= 3) std::printf("frame %zu: %s\n", k, r.reason.c_str());
         EXPECT_TRUE(r.X_W_C.isApprox(guess)) << "a rejected frame keeps its initial guess";
       } else {
         const PoseError c = ConstrainedError(r, frames.X_W_C[k]);
