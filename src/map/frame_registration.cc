@@ -94,13 +94,6 @@ class KdTree {
   std::vector<int> index_;
 };
 
-// The rotation of the rotation vector w (Rodrigues).
-Eigen::Matrix3d RotationOf(const Eigen::Vector3d& w) {
-  const double angle = w.norm();
-  if (angle < 1e-12) return Eigen::Matrix3d::Identity();
-  return Eigen::AngleAxisd(angle, w / angle).toRotationMatrix();
-}
-
 }  // namespace
 
 void RegistrationOptions::Validate() const {
@@ -122,8 +115,11 @@ void RegistrationOptions::Validate() const {
   Require(positive(max_rmse_m), "max_rmse_m", max_rmse_m, "> 0");
   Require(positive(max_correction_m), "max_correction_m", max_correction_m, "> 0");
   Require(positive(max_correction_deg), "max_correction_deg", max_correction_deg, "> 0");
-  Require(positive(prior_sigma_m), "prior_sigma_m", prior_sigma_m, "> 0");
-  Require(positive(prior_sigma_deg), "prior_sigma_deg", prior_sigma_deg, "> 0");
+  Require(positive(scale_m), "scale_m", scale_m, "> 0");
+  Require(positive(scale_deg), "scale_deg", scale_deg, "> 0");
+  Require(iterations_per_width >= 1, "iterations_per_width", iterations_per_width, "at least 1");
+  Require(max_surface_variation > 0.0 && max_surface_variation <= 1.0 / 3.0,
+          "max_surface_variation", max_surface_variation, "in (0, 1/3]");
   Require(positive(min_information), "min_information", min_information, "> 0");
   Require(positive(residual_sigma_m), "residual_sigma_m", residual_sigma_m, "> 0");
 }
@@ -192,6 +188,7 @@ void RegistrationTarget::Prepare() const {
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(scatter);
     const Eigen::Vector3d l = eig.eigenvalues();
     if (!(l(1) > 1e-9 * std::max(l(2), 1e-12))) continue;  // collinear or one spot
+    if (l(0) > options_.max_surface_variation * l.sum()) continue;  // an edge, a corner, a streak
     index->points.push_back(m);
     index->normals.push_back(eig.eigenvectors().col(0));
   }
@@ -209,114 +206,134 @@ bool RegistrationTarget::Nearest(const Eigen::Vector3d& p_W, double max_distance
   return true;
 }
 
-RegistrationResult RegisterFrame(const RegistrationTarget& target,
-                                 const std::vector<Eigen::Vector3d>& points_C,
-                                 const Eigen::Isometry3d& X_W_C_initial,
-                                 const RegistrationOptions& options) {
-  options.Validate();
-  RegistrationResult out;
-  out.X_W_C = X_W_C_initial;
-  // 1. The source points: every k-th finite point.
-  std::vector<Eigen::Vector3d> source;
+namespace {
+
+using Vector6d = Eigen::Matrix<double, 6, 1>;
+using Matrix6d = Eigen::Matrix<double, 6, 6>;
+
+// Every k-th finite point of the frame, so that at most max_points remain.
+std::vector<Eigen::Vector3d> SampleSource(const std::vector<Eigen::Vector3d>& points_C,
+                                          int max_points) {
   std::size_t finite = 0;
   for (const Eigen::Vector3d& p : points_C) finite += p.allFinite() ? 1 : 0;
-  const std::size_t stride =
-      std::max<std::size_t>(1, (finite + static_cast<std::size_t>(options.max_source_points) - 1) /
-                                   static_cast<std::size_t>(options.max_source_points));
+  const auto cap = static_cast<std::size_t>(max_points);
+  const std::size_t stride = std::max<std::size_t>(1, (finite + cap - 1) / cap);
+  std::vector<Eigen::Vector3d> source;
   std::size_t seen = 0;
   for (const Eigen::Vector3d& p : points_C) {
     if (!p.allFinite()) continue;
     if (seen++ % stride == 0) source.push_back(p);
   }
-  out.source_points = static_cast<int>(source.size());
-  if (source.size() < 6 || target.size() == 0) {
-    out.reason = source.size() < 6 ? "the frame has fewer than 6 finite points"
-                                   : "the map holds no points to register to";
-    return out;
-  }
-  // 2. Gauss-Newton on the Tukey-weighted point-to-plane residuals plus the prior on the
-  //    correction from the initial guess, the rotation about the camera centre. In the prior's
-  //    units (S: rotations / sigma_rot, translations / sigma_t) the prior is the identity.
-  Eigen::Matrix<double, 6, 1> sigma;
-  sigma << Eigen::Vector3d::Constant(options.prior_sigma_deg * std::numbers::pi / 180.0),
-      Eigen::Vector3d::Constant(options.prior_sigma_m);
-  const Eigen::Matrix3d R0 = X_W_C_initial.linear();
-  const Eigen::Vector3d t0 = X_W_C_initial.translation();
-  Eigen::Matrix3d R = R0;
-  Eigen::Vector3d t = t0;
-  double kernel = options.max_correspondence_m;
-  Eigen::Matrix<double, 6, 6> H_data = Eigen::Matrix<double, 6, 6>::Zero();
-  for (int it = 0; it < options.max_iterations; ++it) {
-    H_data.setZero();
-    Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero();
-    for (const Eigen::Vector3d& p_C : source) {
-      const Eigen::Vector3d p = R * p_C + t;
-      Eigen::Vector3d q, n;
-      if (!target.Nearest(p, options.max_correspondence_m, &q, &n)) continue;
-      const double r = n.dot(p - q);
-      if (std::abs(r) >= kernel) continue;
-      const double u = 1.0 - (r / kernel) * (r / kernel);
-      const double w = u * u;  // Tukey
-      Eigen::Matrix<double, 6, 1> J;
-      J << (p - t).cross(n), n;  // d r / d(omega, delta t) for p -> exp(omega)(p - t) + t + dt
-      H_data += w * J * J.transpose();
-      g += w * r * J;
-    }
-    ++out.iterations;
-    // The prior on the whole correction x (rotation vector of R R0^T, t - t0): (x / sigma)^2.
-    const Eigen::AngleAxisd c(R * R0.transpose());
-    Eigen::Matrix<double, 6, 1> x;
-    x << c.angle() * c.axis(), t - t0;
-    const Eigen::Matrix<double, 6, 1> prior = sigma.cwiseInverse().cwiseAbs2();
-    const double data_weight = 1.0 / (options.residual_sigma_m * options.residual_sigma_m);
-    Eigen::Matrix<double, 6, 6> H = data_weight * H_data;
-    H.diagonal() += prior;
-    g = data_weight * g + prior.cwiseProduct(x);
-    const Eigen::Matrix<double, 6, 1> step = H.ldlt().solve(-g);
-    if (!step.allFinite()) break;
-    R = RotationOf(step.head<3>()) * R;
-    t += step.tail<3>();
-    kernel = std::max(options.tukey_floor_m, 0.5 * kernel);
-    if (step.tail<3>().norm() < options.converged_translation_m &&
-        RadToDegLocal(step.head<3>().norm()) < options.converged_rotation_deg &&
-        kernel == options.tukey_floor_m) {
-      out.converged = true;
-      break;
-    }
-  }
-  // 3. The verdict at the solution: overlap, residual, correction, and which directions the data
-  //    constrains (eigenvalues of S H_data S against min_information).
-  int inliers = 0;
-  double sq = 0.0;
+  return source;
+}
+
+// The Tukey-weighted normal equations of the point-to-plane residuals n . (X p - q) at the pose
+// (R, t), in the scaled units S (rotation about the camera centre / scale_deg, translation /
+// scale_m), and the inliers (|r| below the kernel) with their squared residuals.
+struct NormalEquations {
+  Matrix6d H{Matrix6d::Zero()};
+  Vector6d g{Vector6d::Zero()};
+  int inliers{0};
+  double squared{0.0};
+};
+
+NormalEquations Linearise(const RegistrationTarget& target,
+                          const std::vector<Eigen::Vector3d>& source, const Eigen::Matrix3d& R,
+                          const Eigen::Vector3d& t, double kernel, const Vector6d& scale,
+                          double max_distance) {
+  NormalEquations out;
   for (const Eigen::Vector3d& p_C : source) {
     const Eigen::Vector3d p = R * p_C + t;
     Eigen::Vector3d q, n;
-    if (!target.Nearest(p, options.max_correspondence_m, &q, &n)) continue;
+    if (!target.Nearest(p, max_distance, &q, &n)) continue;
     const double r = n.dot(p - q);
-    if (std::abs(r) >= options.tukey_floor_m) continue;
-    ++inliers;
-    sq += r * r;
+    if (std::abs(r) >= kernel) continue;
+    const double u = 1.0 - (r / kernel) * (r / kernel);
+    const double w = u * u;  // Tukey's biweight
+    Vector6d J;
+    J << (p - t).cross(n), n;  // d r / d(omega, dt) for p -> exp(omega)(p - t) + t + dt
+    J = J.cwiseProduct(scale);
+    out.H += w * J * J.transpose();
+    out.g += w * r * J;
+    ++out.inliers;
+    out.squared += r * r;
   }
-  out.overlap = static_cast<double>(inliers) / static_cast<double>(source.size());
-  out.rmse_m = inliers > 0 ? std::sqrt(sq / inliers) : kInf;
-  const Eigen::Matrix<double, 6, 6> whitened =
-      sigma.asDiagonal() * H_data * sigma.asDiagonal() /
-      (options.residual_sigma_m * options.residual_sigma_m);
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(whitened);
-  const double l_max = eig.eigenvalues().maxCoeff();
-  out.conditioning = l_max > 0.0 ? eig.eigenvalues().minCoeff() / l_max : 0.0;
+  return out;
+}
+
+// The Gauss-Newton step restricted to the directions the data constrains: the eigenvectors of
+// the information H / sigma^2 with eigenvalue at least min_information. In scaled units.
+Vector6d ConstrainedStep(const NormalEquations& eq, const RegistrationOptions& options) {
+  const double weight = 1.0 / (options.residual_sigma_m * options.residual_sigma_m);
+  const Eigen::SelfAdjointEigenSolver<Matrix6d> eig(weight * eq.H);
+  Vector6d step = Vector6d::Zero();
+  for (int k = 0; k < 6; ++k) {
+    const double l = eig.eigenvalues()(k);
+    if (!(l >= options.min_information)) continue;
+    const Vector6d v = eig.eigenvectors().col(k);
+    step -= v * (v.dot(weight * eq.g) / l);
+  }
+  return step;
+}
+
+// The rotation of the rotation vector w (Rodrigues).
+Eigen::Matrix3d Rotation(const Eigen::Vector3d& w) {
+  const double angle = w.norm();
+  if (angle < 1e-12) return Eigen::Matrix3d::Identity();
+  return Eigen::AngleAxisd(angle, w / angle).toRotationMatrix();
+}
+
+// Iterates ConstrainedStep from (R, t), the kernel halving from max_correspondence_m to
+// tukey_floor_m each time the step converges at the current width (coarse to fine: a wide
+// kernel first lets far-off surfaces pull, a narrow one last keeps outliers out).
+void Iterate(const RegistrationTarget& target, const std::vector<Eigen::Vector3d>& source,
+             const RegistrationOptions& options, const Vector6d& scale, Eigen::Matrix3d* R,
+             Eigen::Vector3d* t, RegistrationResult* out) {
+  double kernel = options.max_correspondence_m;
+  int at_width = 0;
+  while (out->iterations < options.max_iterations) {
+    const NormalEquations eq =
+        Linearise(target, source, *R, *t, kernel, scale, options.max_correspondence_m);
+    const Vector6d step = scale.cwiseProduct(ConstrainedStep(eq, options));
+    ++out->iterations;
+    ++at_width;
+    if (!step.allFinite()) return;
+    *R = Rotation(step.head<3>()) * *R;
+    *t += step.tail<3>();
+    const bool small = step.tail<3>().norm() < options.converged_translation_m &&
+                       RadToDegLocal(step.head<3>().norm()) < options.converged_rotation_deg;
+    if (!small && at_width < options.iterations_per_width) continue;
+    if (kernel <= options.tukey_floor_m) {
+      out->converged = small;
+      return;
+    }
+    kernel = std::max(options.tukey_floor_m, 0.5 * kernel);
+    at_width = 0;
+  }
+}
+
+// The verdict at the solution: overlap and residual of the inliers within tukey_floor_m, the
+// directions constrained, and the reason to reject (empty to accept).
+void Judge(const RegistrationTarget& target, const std::vector<Eigen::Vector3d>& source,
+           const RegistrationOptions& options, const Vector6d& scale,
+           const Eigen::Isometry3d& initial, const Eigen::Isometry3d& X,
+           RegistrationResult* out) {
+  const NormalEquations eq = Linearise(target, source, X.linear(), X.translation(),
+                                       options.tukey_floor_m, scale, options.max_correspondence_m);
+  out->overlap = static_cast<double>(eq.inliers) / static_cast<double>(source.size());
+  out->rmse_m = eq.inliers > 0 ? std::sqrt(eq.squared / eq.inliers) : kInf;
+  const double weight = 1.0 / (options.residual_sigma_m * options.residual_sigma_m);
+  const Eigen::SelfAdjointEigenSolver<Matrix6d> eig(weight * eq.H);
+  out->information = eig.eigenvalues();
   for (int k = 0; k < 6; ++k) {
     if (!(eig.eigenvalues()(k) >= options.min_information)) {
-      out.free_axes.push_back(eig.eigenvectors().col(k));
+      out->free_axes.push_back(eig.eigenvectors().col(k));
     }
   }
-  out.free_directions = static_cast<int>(out.free_axes.size());
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.linear() = R;
-  X.translation() = t;
-  const Eigen::Isometry3d delta = X_W_C_initial.inverse() * X;
-  const double moved_m = (X.translation() - X_W_C_initial.translation()).norm();
-  const double moved_deg = RadToDegLocal(Eigen::AngleAxisd(delta.linear()).angle());
+  out->free_directions = static_cast<int>(out->free_axes.size());
+  const double moved_m = (X.translation() - initial.translation()).norm();
+  const double moved_deg =
+      RadToDegLocal(Eigen::AngleAxisd(initial.linear().transpose() * X.linear()).angle());
   std::ostringstream why;
   if (!X.matrix().allFinite()) {
     why << "the solution is not finite";
@@ -324,17 +341,49 @@ RegistrationResult RegisterFrame(const RegistrationTarget& target,
     why << "diverged: moved " << moved_m << " m and " << moved_deg
         << " deg from the initial guess (limits " << options.max_correction_m << " m, "
         << options.max_correction_deg << " deg)";
-  } else if (out.overlap < options.min_overlap) {
-    why << "too little overlap with the map: " << inliers << " of " << source.size()
-        << " points (" << 100.0 * out.overlap << " %) lie within " << options.tukey_floor_m
+  } else if (out->overlap < options.min_overlap) {
+    why << "too little overlap with the map: " << eq.inliers << " of " << source.size()
+        << " points (" << 100.0 * out->overlap << " %) lie within " << options.tukey_floor_m
         << " m of it, at least " << 100.0 * options.min_overlap << " % are needed";
-  } else if (out.rmse_m > options.max_rmse_m) {
-    why << "the residual stays " << out.rmse_m << " m RMS (limit " << options.max_rmse_m << " m)";
-  } else if (out.free_directions == 6) {
+  } else if (out->rmse_m > options.max_rmse_m) {
+    why << "the residual stays " << out->rmse_m << " m RMS (limit " << options.max_rmse_m
+        << " m)";
+  } else if (out->free_directions == 6) {
     why << "the frame constrains no direction of the pose";
   }
-  out.reason = why.str();
-  out.accepted = out.reason.empty();
+  out->reason = why.str();
+  out->accepted = out->reason.empty();
+}
+
+}  // namespace
+
+RegistrationResult RegisterFrame(const RegistrationTarget& target,
+                                 const std::vector<Eigen::Vector3d>& points_C,
+                                 const Eigen::Isometry3d& X_W_C_initial,
+                                 const RegistrationOptions& options) {
+  options.Validate();
+  RegistrationResult out;
+  out.X_W_C = X_W_C_initial;
+  const std::vector<Eigen::Vector3d> source = SampleSource(points_C, options.max_source_points);
+  out.source_points = static_cast<int>(source.size());
+  if (source.size() < 6) {
+    out.reason = "the frame has fewer than 6 finite points";
+    return out;
+  }
+  if (target.size() == 0) {
+    out.reason = "the map holds no points to register to";
+    return out;
+  }
+  Vector6d scale;
+  scale << Eigen::Vector3d::Constant(options.scale_deg * std::numbers::pi / 180.0),
+      Eigen::Vector3d::Constant(options.scale_m);
+  Eigen::Matrix3d R = X_W_C_initial.linear();
+  Eigen::Vector3d t = X_W_C_initial.translation();
+  Iterate(target, source, options, scale, &R, &t, &out);
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = R;
+  X.translation() = t;
+  Judge(target, source, options, scale, X_W_C_initial, X, &out);
   if (out.accepted) out.X_W_C = X;
   return out;
 }

@@ -16,28 +16,34 @@
 
 namespace foothold {
 
-/// Parameters of the registration. Not from the paper (ours, docs/LOCALISATION.md).
+/// Parameters of the registration. Not from the paper (ours, docs/LOCALISATION.md, which also
+/// gives the measurements behind the defaults).
 struct RegistrationOptions {
   /// Side of the target's voxels [m]: one representative point (the mean) per voxel. 2 cm, twice
   /// the map's 1 cm cells: the target keeps the surfaces' shape while a frame's 25,000 points
   /// reduce to a few thousand voxels.
   double voxel_m{0.02};
   /// Radius of the neighbourhood of a target point's normal (PCA of the voxel means within it)
-  /// [m]: 5 cm, the paper's larger feature radius (Section 4.2).
+  /// [m]: 5 cm, the paper's larger feature radius (Section 3.2).
   double normal_radius_m{0.05};
+  /// A target point whose neighbourhood is not a plane is left out: surface variation (smallest
+  /// PCA eigenvalue over their sum) above this. 0.04: a plane under the camera's noise measures
+  /// about 0.01, a neighbourhood across a riser's edge 0.05 and more. Edges, corners and the
+  /// streaks of mixed pixels along them look different from every viewpoint and bias the pose.
+  double max_surface_variation{0.04};
   /// A source point's nearest target point farther than this is no correspondence [m]: 0.15 m,
   /// about twice the initial error the registration is meant to recover (5 cm, 3 deg at 2 m).
   double max_correspondence_m{0.15};
   /// Tukey kernel width on the point-to-plane residual [m]: residuals beyond it weigh 0. Starts at
-  /// max_correspondence_m and shrinks by half each iteration to this floor: 2 cm, five times the
-  /// camera's range noise at 2 m (4 mm, docs/SIMULATION.md).
+  /// max_correspondence_m and halves each time the solution converges at the current width, down
+  /// to this floor: 2 cm, five times the camera's range noise at 2 m (4 mm, docs/SIMULATION.md).
   double tukey_floor_m{0.02};
-  /// Source points used: every k-th so that at most this many remain (ours: 4,000 points fix six
-  /// numbers to well below a millimetre on planar surfaces).
+  /// Source points used: every k-th so that at most this many remain.
   int max_source_points{4000};
-  /// Iteration cap, and the step below which the solution is converged: translation [m] and
-  /// rotation [deg].
-  int max_iterations{40};
+  /// Iteration cap in all and per kernel width, and the step below which the solution has
+  /// converged: translation [m] and rotation [deg].
+  int max_iterations{80};
+  int iterations_per_width{15};
   double converged_translation_m{1e-5};
   double converged_rotation_deg{1e-4};
   /// Verdict: the frame is rejected when fewer than this fraction of its source points has an
@@ -48,22 +54,25 @@ struct RegistrationOptions {
   /// ... when the solution moved more than this from the initial guess [m] / [deg] (diverged) ...
   double max_correction_m{0.30};
   double max_correction_deg{15.0};
-  /// The initial guess's uncertainty (1 sigma per axis), a prior on the solution: translation [m]
-  /// and rotation [deg]. 5 cm and 3 deg, the initial error the registration is meant to recover.
-  /// Directions the scene does not constrain stay at the initial guess.
-  double prior_sigma_m{0.05};
-  double prior_sigma_deg{3.0};
-  /// Standard deviation of one point-to-plane residual [m], which weighs the data against the
-  /// prior: 5 mm, the camera's range noise at 2 m (4 mm, docs/SIMULATION.md) and the target's
-  /// voxel means. Neighbouring points' errors are correlated, so the data is trusted less than
-  /// this suggests; min_information covers that.
-  double residual_sigma_m{0.005};
-  /// A direction of the pose (an eigenvector of the data's information relative to the prior's)
-  /// is constrained by the scene when its eigenvalue reaches this: the data then shrinks the
-  /// prior's sigma at least sqrt(100) = 10 times in it (a floor and a long riser fix neither the
-  /// position along the riser nor the rotation about the floor's normal). A frame that
-  /// constrains no direction is rejected.
-  double min_information{100.0};
+  /// ... or when it constrains no direction of the pose (below).
+  ///
+  /// The units that weigh a rotation against a translation: 5 cm and 3 deg, the initial error
+  /// the registration is meant to recover. The information, its eigenvectors and free_axes are
+  /// in these units.
+  double scale_m{0.05};
+  double scale_deg{3.0};
+  /// The effective standard deviation of one point-to-plane residual [m]. Measured, not the
+  /// camera's 4 mm: neighbouring residuals share their errors (the target's voxel means, the
+  /// normals' PCA discs), and on the step and training scenes the pose error along a direction
+  /// with information L (computed with 5 mm) is about 12 / sqrt(L) scale units; 12 x 5 mm = 6 cm
+  /// makes the information an honest inverse variance.
+  double residual_sigma_m{0.06};
+  /// A direction of the pose (an eigenvector of the information) is constrained by the frame when
+  /// its eigenvalue reaches this: 36, a standard deviation of a sixth of the scale (8 mm, 0.5 deg).
+  /// The solution moves only in constrained directions; the others keep the initial guess (a
+  /// floor fixes the height and the two tilts only; a long riser adds the position across it and
+  /// the yaw, never the position along it).
+  double min_information{36.0};
 
   /// Throws UsageError naming the bad option.
   void Validate() const;
@@ -105,30 +114,31 @@ class RegistrationTarget {
 
 /// How one frame's registration ended.
 struct RegistrationResult {
-  Eigen::Isometry3d X_W_C{Eigen::Isometry3d::Identity()};  ///< The estimated camera pose.
+  /// The estimated camera pose; a rejected frame's is the initial guess.
+  Eigen::Isometry3d X_W_C{Eigen::Isometry3d::Identity()};
   bool accepted{false};
   /// Why it was rejected (one sentence), empty when accepted.
   std::string reason;
   int iterations{0};
-  bool converged{false};       ///< The step fell below the convergence thresholds.
-  double overlap{0.0};         ///< Fraction of the source points with an inlier correspondence.
-  double rmse_m{0.0};          ///< RMS point-to-plane residual of the inliers [m].
-  /// Smallest / largest eigenvalue of the data's information in the prior's units.
-  double conditioning{0.0};
-  /// Directions of the pose the scene left unconstrained (near the initial guess), 0 to 6.
+  bool converged{false};  ///< The last step fell below the convergence thresholds.
+  double overlap{0.0};    ///< Fraction of the source points with an inlier correspondence.
+  double rmse_m{0.0};     ///< RMS point-to-plane residual of the inliers [m].
+  /// Eigenvalues of the information at the solution, ascending (RegistrationOptions units).
+  Eigen::Matrix<double, 6, 1> information{Eigen::Matrix<double, 6, 1>::Zero()};
+  /// Directions of the pose the frame left unconstrained (kept at the initial guess), 0 to 6, as
+  /// unit 6-vectors in the scaled units (rotation vector about the camera centre / scale_deg in
+  /// radians, translation / scale_m).
   int free_directions{0};
-  /// Those directions as unit 6-vectors in the prior's units (rotation vector about the camera
-  /// centre / prior_sigma_deg, translation / prior_sigma_m).
   std::vector<Eigen::Matrix<double, 6, 1>> free_axes;
-  int source_points{0};        ///< Source points used.
+  int source_points{0};  ///< Source points used.
 };
 
 /// Registers `points_C` (a frame in the camera frame C [m]) to `target` from the initial camera
 /// pose X_W_C_initial: Gauss-Newton on the Tukey-weighted point-to-plane residuals
 /// n . (X p - q) of each source point's nearest target point, the update applied on the left
-/// (in W, the rotation about the camera centre), until the step converges or max_iterations;
-/// directions the scene does not constrain keep the initial guess (free_directions); then the
-/// verdict of RegistrationOptions. A rejected frame's X_W_C is the initial guess. Throws UsageError for bad options.
+/// (in W, the rotation about the camera centre) and only in the directions the frame constrains,
+/// coarse to fine in the kernel width; then the verdict of RegistrationOptions. Throws
+/// UsageError for bad options.
 RegistrationResult RegisterFrame(const RegistrationTarget& target,
                                  const std::vector<Eigen::Vector3d>& points_C,
                                  const Eigen::Isometry3d& X_W_C_initial,

@@ -79,8 +79,8 @@ PoseError ErrorOf(const Eigen::Isometry3d& estimate, const Eigen::Isometry3d& tr
 PoseError ConstrainedError(const RegistrationResult& r, const Eigen::Isometry3d& truth) {
   const RegistrationOptions o;
   Eigen::Matrix<double, 6, 1> sigma;  // the free axes are in the prior's units
-  sigma << Eigen::Vector3d::Constant(o.prior_sigma_deg * std::numbers::pi / 180.0),
-      Eigen::Vector3d::Constant(o.prior_sigma_m);
+  sigma << Eigen::Vector3d::Constant(o.scale_deg * std::numbers::pi / 180.0),
+      Eigen::Vector3d::Constant(o.scale_m);
   Eigen::Matrix<double, 6, 1> e;
   const Eigen::AngleAxisd d(r.X_W_C.linear() * truth.linear().transpose());
   e << d.angle() * d.axis(), r.X_W_C.translation() - truth.translation();
@@ -97,6 +97,8 @@ struct SweepResult {
   int full{0}, partial{0}, rejected{0};
   double worst_m{0.0}, worst_deg{0.0};       // frames that constrain every direction
   double worst_free_m{0.0};                  // the whole error of partly constrained frames
+  int by_free[7]{};
+  double worst_constrained_m{0.0}, worst_constrained_deg{0.0};  // every accepted frame                          // accepted frames by their free directions
 };
 
 SweepResult Sweep(const Terrain& terrain, int count, double m, double deg) {
@@ -116,6 +118,9 @@ SweepResult Sweep(const Terrain& terrain, int count, double m, double deg) {
         const PoseError c = ConstrainedError(r, frames.X_W_C[k]);
         EXPECT_LT(c.m, 0.01) << terrain.name() << " frame " << k;
         EXPECT_LT(c.deg, 0.5) << terrain.name() << " frame " << k;
+        ++out.by_free[r.free_directions];
+        out.worst_constrained_m = std::max(out.worst_constrained_m, c.m);
+        out.worst_constrained_deg = std::max(out.worst_constrained_deg, c.deg);
         if (r.free_directions == 0) {
           ++out.full;
           out.worst_m = std::max(out.worst_m, c.m);
@@ -132,26 +137,39 @@ SweepResult Sweep(const Terrain& terrain, int count, double m, double deg) {
               "free (worst whole error %.4f m), %d rejected\n",
               terrain.name().c_str(), out.full, out.worst_m, out.worst_deg, out.partial,
               out.worst_free_m, out.rejected);
+  std::printf("  worst error in the constrained directions %.4f m, %.3f deg\n",
+              out.worst_constrained_m, out.worst_constrained_deg);
+  for (int k = 0; k <= 6; ++k) std::printf("  %d free: %d frames\n", k, out.by_free[k]);
   return out;
 }
 
+int ConstrainingAtLeast(const SweepResult& r, int directions) {
+  int n = 0;
+  for (int k = 0; k <= 6 - directions; ++k) n += r.by_free[k];
+  return n;
+}
+
 // The training terrain's blocks: from 5 cm / 3 deg every frame converges to under 1 cm / 0.5 deg
-// in the directions it constrains, all camera noise models on; most frames constrain all six.
+// in the directions it constrains, all camera noise models on, and the directions it leaves free
+// keep the initial guess; most frames constrain four directions or more.
 TEST(FrameRegistration, BlocksConvergeFromFiveCentimetresAndThreeDegrees) {
   const auto terrain = MakeTrainingTerrain(7);
   const SweepResult r = Sweep(*terrain, 30, 0.05, 3.0);
   EXPECT_EQ(r.rejected, 0);
-  EXPECT_GE(r.full, 10);
+  EXPECT_GE(ConstrainingAtLeast(r, 4), 20);
+  EXPECT_LE(r.worst_free_m, 0.05 + 1e-3);
 }
 
-// The walk's step seen head-on: the floor and the two long risers leave the position along the
-// risers free (and frames that see only the floor three directions); in the constrained
+// The walk's step seen head-on: the floor fixes the height and the two tilts, the near riser the
+// position across it; the position along the 2 m risers stays free. In the constrained
 // directions every frame converges as on the blocks.
 TEST(FrameRegistration, StepSceneConvergesInTheDirectionsItConstrains) {
   const auto terrain = MakeStepTerrain();
   const SweepResult r = Sweep(*terrain, 30, 0.05, 3.0);
   EXPECT_EQ(r.rejected, 0);
-  EXPECT_GE(r.partial + r.full, 20);
+  EXPECT_EQ(ConstrainingAtLeast(r, 3), 26);
+  EXPECT_GE(ConstrainingAtLeast(r, 4), 8);
+  EXPECT_LE(r.worst_free_m, 0.05 + 1e-3);
 }
 
 // A frame of flat ground alone constrains three directions; one that sees nothing of the map is
