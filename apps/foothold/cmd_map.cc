@@ -1,7 +1,9 @@
 // foothold map: builds the 2.5D elevation map of Section 3.1 (Eq. 6-11) from a point cloud file,
 // or from a greyscale elevation image (IMAGE.png, docs/RASTER.md), and saves it in the
 // FOOTHOLDMAP format (docs/MAP_FORMAT.md).
+#include <algorithm>
 #include <array>
+#include <filesystem>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -15,7 +17,9 @@
 #include "foothold/features/cell_disk.h"
 #include "foothold/features/feature_map.h"
 #include "foothold/features/pca.h"
+#include "foothold/io/frame_poses.h"
 #include "foothold/io/point_cloud_io.h"
+#include "foothold/map/frame_registration.h"
 #include "foothold/map/elevation_image.h"
 #include "foothold/map/elevation_map.h"
 #include "foothold/map/hole_filling.h"
@@ -27,6 +31,8 @@ namespace {
 
 struct MapCommandOptions {
   std::string cloud, output;
+  std::string frames_dir, poses_out;  // --frames-dir mode
+  bool register_frames = false;
   std::string resolution{"0.01"};  // Table 6: 1 cm cells
   std::string origin, crop;
   std::string height_range, empty_value;  // elevation images only
@@ -265,6 +271,137 @@ int RunCloud(const MapCommandOptions& o) {
   return 0;
 }
 
+// The frames of a --frames-dir folder placed in the map, at their initial or registered poses.
+struct PlacedFrames {
+  std::vector<FramePose> poses;  // with "estimated" and "status"
+  PointCloud cloud;              // the accepted frames' points in the map frame
+  int accepted{0}, rejected{0};
+  std::size_t points_read{0}, dropped_nonfinite{0};
+};
+
+// Frame `f` of the folder: its finite points; InputError naming the file when it has none.
+CloudReadResult ReadFrame(const std::string& dir, const FramePose& f) {
+  const std::string path = (std::filesystem::path(dir) / f.file).string();
+  CloudReadResult read = ReadPointCloud(path);
+  if (read.cloud.empty()) {
+    throw InputError("frame '" + path + "' holds no finite point (" +
+                     std::to_string(read.points_read) + " read); an empty frame cannot be placed");
+  }
+  return read;
+}
+
+PlacedFrames PlaceFrames(const MapCommandOptions& o) {
+  PlacedFrames out;
+  out.poses = ReadFramePoses((std::filesystem::path(o.frames_dir) / "poses.json").string());
+  FrameRegistrar registrar;
+  for (FramePose& f : out.poses) {
+    const CloudReadResult read = ReadFrame(o.frames_dir, f);
+    out.points_read += read.points_read;
+    out.dropped_nonfinite += read.dropped_nonfinite;
+    const Eigen::Isometry3d initial = PoseFromArray(f.initial);
+    Eigen::Isometry3d X = initial;
+    if (o.register_frames) {
+      const RegistrationResult r = registrar.Add(read.cloud.points, initial);
+      X = r.X_W_C;
+      f.status = !r.accepted             ? "rejected: " + r.reason
+                 : out.accepted + out.rejected == 0 ? "defines the map frame"
+                                          : "registered";
+      if (r.accepted && r.free_directions > 0) {
+        f.status += " (" + std::to_string(6 - r.free_directions) + " of 6 directions constrained)";
+      }
+      (r.accepted ? out.accepted : out.rejected) += 1;
+      if (!r.accepted) {
+        f.estimated = f.initial;
+        continue;
+      }
+    } else {
+      f.status = "initial pose";
+      ++out.accepted;
+    }
+    f.estimated = PoseToArray(X);
+    for (const Eigen::Vector3d& p : read.cloud.points) out.cloud.points.push_back(X * p);
+  }
+  return out;
+}
+
+// Mean and largest distance [m] and angle [deg] of the poses `which` picks from the truth, over
+// the frames that have one.
+struct PoseErrorStats {
+  int frames{0};
+  double mean_m{0}, max_m{0}, mean_deg{0}, max_deg{0};
+};
+
+PoseErrorStats ErrorStats(const std::vector<FramePose>& poses, bool estimated) {
+  PoseErrorStats s;
+  for (const FramePose& f : poses) {
+    if (!f.truth) continue;
+    const Eigen::Isometry3d T = PoseFromArray(*f.truth);
+    const Eigen::Isometry3d X = PoseFromArray(estimated ? *f.estimated : f.initial);
+    const double m = (X.translation() - T.translation()).norm();
+    const double deg =
+        Eigen::AngleAxisd(T.linear().transpose() * X.linear()).angle() * 180.0 / 3.14159265358979;
+    ++s.frames;
+    s.mean_m += m;
+    s.mean_deg += deg;
+    s.max_m = std::max(s.max_m, m);
+    s.max_deg = std::max(s.max_deg, deg);
+  }
+  if (s.frames > 0) {
+    s.mean_m /= s.frames;
+    s.mean_deg /= s.frames;
+  }
+  return s;
+}
+
+nlohmann::ordered_json ErrorJson(const PoseErrorStats& s) {
+  return {{"frames", s.frames}, {"mean_m", s.mean_m}, {"max_m", s.max_m},
+          {"mean_deg", s.mean_deg}, {"max_deg", s.max_deg}};
+}
+
+int RunFrames(const MapCommandOptions& o) {
+  if (o.poses_out.empty()) throw UsageError("--frames-dir: --poses-out FILE is required");
+  ParseOptionValue([&] { RequireDistinctPaths(o.poses_out, "--poses-out", o.output, "-o"); });
+  const MapOptions options = ParseMapOptions(o);
+  PlacedFrames placed = PlaceFrames(o);
+  if (placed.cloud.empty()) throw InputError("--frames-dir " + o.frames_dir + ": no frame placed");
+  const MapBuildResult built =
+      BuildElevationMap(placed.cloud, options, "frames of '" + o.frames_dir + "'");
+  const std::string poses_text = FramePosesToJson(placed.poses);
+  SaveElevationMap(o.output, built.map);
+  WriteFileAtomically(o.poses_out, [&](std::ostream& out) { out << poses_text; }, false);
+  const PoseErrorStats initial = ErrorStats(placed.poses, false);
+  const PoseErrorStats estimated = ErrorStats(placed.poses, true);
+  if (o.json) {
+    nlohmann::ordered_json j = {{"frames", placed.poses.size()},
+                                {"accepted", placed.accepted},
+                                {"rejected", placed.rejected},
+                                {"registered", o.register_frames},
+                                {"points_read", placed.points_read},
+                                {"points_dropped_nonfinite", placed.dropped_nonfinite},
+                                {"points_used", built.stats.points_used}};
+    if (initial.frames > 0) {
+      j["pose_error_initial"] = ErrorJson(initial);
+      j["pose_error_estimated"] = ErrorJson(estimated);
+    }
+    AppendGridJson(built.map, j);
+    PrintJson(j);
+    return 0;
+  }
+  std::cout << "placed " << placed.accepted << " of " << placed.poses.size() << " frames ("
+            << placed.rejected << " rejected) " << (o.register_frames ? "registered" : "at their initial poses")
+            << ", " << built.stats.points_used << " points (" << placed.dropped_nonfinite
+            << " non-finite dropped)\n";
+  if (initial.frames > 0) {
+    std::cout << "pose error against the truth: initial mean " << initial.mean_m << " m / "
+              << initial.mean_deg << " deg (max " << initial.max_m << " m / " << initial.max_deg
+              << " deg), estimated mean " << estimated.mean_m << " m / " << estimated.mean_deg
+              << " deg (max " << estimated.max_m << " m / " << estimated.max_deg << " deg)\n";
+  }
+  PrintGrid(built.map);
+  std::cout << "wrote " << o.output << " and " << o.poses_out << "\n";
+  return 0;
+}
+
 int RunImage(const MapCommandOptions& o) {
   const ElevationImageOptions options = ParseOptionValue([&] { return ParseImageOptions(o); });
   ParseOptionValue([&] { RequireDistinctPaths(o.output, "-o/--output", o.cloud, "IMAGE"); });
@@ -325,10 +462,22 @@ int RunImage(const MapCommandOptions& o) {
 
 std::function<int()> SetupMap(CLI::App& app) {
   auto o = std::make_shared<MapCommandOptions>();
-  app.add_option("INPUT", o->cloud,
-                 "point cloud file (.pcd, .ply, .xyz, .txt or .csv) or greyscale elevation "
-                 "image (.png, docs/RASTER.md)")
-      ->required();
+  auto* input = app.add_option("INPUT", o->cloud,
+                               "point cloud file (.pcd, .ply, .xyz, .txt or .csv) or greyscale "
+                               "elevation image (.png, docs/RASTER.md)");
+  auto* frames_dir = app.add_option(
+      "--frames-dir", o->frames_dir,
+      "instead of INPUT: a folder of camera frames and their poses.json (foothold scan "
+      "--frames-dir, docs/LOCALISATION.md)");
+  input->excludes(frames_dir);
+  app.add_flag("--register", o->register_frames,
+               "with --frames-dir: register each frame to the map of the frames before it "
+               "(frame-to-map ICP) instead of placing it at its initial pose")
+      ->needs(frames_dir);
+  app.add_option("--poses-out", o->poses_out,
+                 "with --frames-dir (required): the pose list with each frame's estimated pose "
+                 "and status")
+      ->needs(frames_dir);
   app.add_option("-o,--output", o->output, "map file to write (docs/MAP_FORMAT.md)")->required();
   o->resolution_option = app.add_option(
       "--resolution", o->resolution,
@@ -356,7 +505,11 @@ std::function<int()> SetupMap(CLI::App& app) {
       "the mean z of its points (Eq. 10) and it is valid when it has one (Eq. 11). An image "
       "pixel is one cell, image column i, image row 0 the largest y (docs/RASTER.md). Nothing is "
       "written when an error occurs.");
-  return [o]() { return IsElevationImage(o->cloud) ? RunImage(*o) : RunCloud(*o); };
+  return [o]() {
+    if (!o->frames_dir.empty()) return RunFrames(*o);
+    if (o->cloud.empty()) throw UsageError("map: give INPUT or --frames-dir DIR");
+    return IsElevationImage(o->cloud) ? RunImage(*o) : RunCloud(*o);
+  };
 }
 
 }  // namespace

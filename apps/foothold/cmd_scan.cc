@@ -2,6 +2,8 @@
 // +x over the scene at the default body height, one SR4000-like frame every 0.1 m, and the frames
 // are fused in the world frame (docs/SIMULATION.md).
 #include <cstdint>
+#include <filesystem>
+#include <iomanip>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -11,6 +13,7 @@
 #include "foothold/core/error.h"
 #include "foothold/core/file_util.h"
 #include "foothold/core/parse.h"
+#include "foothold/io/frame_poses.h"
 #include "foothold/io/point_cloud_io.h"
 #include "foothold/robot/robot_model.h"
 #include "foothold/sim/tof_scan.h"
@@ -24,6 +27,7 @@ namespace {
 struct ScanCommandOptions {
   std::string scene;
   std::string output;
+  std::string frames_dir;
   int frames{0};
   int lanes{0};
   std::uint64_t seed{1};
@@ -65,10 +69,72 @@ double NonNegative(const std::string& text, const char* option) {
   return v;
 }
 
+// The camera's name in a pose list: frames of one camera share it.
+std::string CameraName(const TofCameraParams& c) {
+  std::ostringstream out;
+  out << "tof " << c.width_px << "x" << c.height_px << " px " << c.hfov_deg << "x" << c.vfov_deg
+      << " deg " << c.min_range_m << "-" << c.max_range_m << " m";
+  return out.str();
+}
+
+// Refuses a --frames-dir that exists and holds anything (nothing of a user's is overwritten).
+void RequireEmptyFramesDir(const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::exists(dir, ec)) return;
+  if (!fs::is_directory(dir, ec)) {
+    throw UsageError("--frames-dir: '" + dir + "' exists and is not a folder");
+  }
+  if (!fs::is_empty(dir, ec)) {
+    throw UsageError("--frames-dir: the folder '" + dir + "' is not empty; give a new or empty one");
+  }
+}
+
+// Writes every frame of the scan as DIR/frame_KKKK.pcd (points in the camera frame) and
+// DIR/poses.json, into a temporary folder renamed to DIR at the end (no partial output). The
+// first frame's initial pose is exact: it defines the map frame.
+TofScanResult WriteFrames(World& world, const std::vector<Eigen::Isometry3d>& path,
+                          const TofScanOptions& options, const std::string& dir, bool ascii) {
+  namespace fs = std::filesystem;
+  const fs::path target = fs::absolute(dir).lexically_normal();
+  const fs::path temp = target.parent_path() / ("." + target.filename().string() + ".partial");
+  fs::remove_all(temp);
+  fs::create_directories(temp);
+  std::vector<FramePose> poses;
+  try {
+    const TofScanResult scan = ScanFrames(
+        world, path, options,
+        [&](std::size_t k, const TofFrame& frame, const Eigen::Isometry3d& X_W_C,
+            const Eigen::Isometry3d& X_W_C_perturbed) {
+          std::ostringstream name;
+          name << "frame_" << std::setw(4) << std::setfill('0') << k << ".pcd";
+          PointCloud cloud;
+          cloud.points = frame.points_C;
+          WritePointCloud((temp / name.str()).string(), cloud, ascii);
+          poses.push_back({name.str(), CameraName(options.camera), PoseToArray(X_W_C),
+                           PoseToArray(k == 0 ? X_W_C : X_W_C_perturbed), std::nullopt, ""});
+        });
+    WriteFramePoses((temp / "poses.json").string(), poses);
+    std::error_code ec;
+    fs::remove(target, ec);  // an empty folder (RequireEmptyFramesDir)
+    fs::rename(temp, target);
+    return scan;
+  } catch (...) {
+    std::error_code ec;
+    fs::remove_all(temp, ec);
+    throw;
+  }
+}
+
 std::function<int()> SetupScan(CLI::App& app) {
   auto o = std::make_shared<ScanCommandOptions>();
   app.add_option("--scene", o->scene, "terrain scene: flat, step, steps or rough")->required();
-  app.add_option("-o,--output", o->output, "point cloud to write: .pcd or .ply")->required();
+  auto* output = app.add_option("-o,--output", o->output, "point cloud to write: .pcd or .ply");
+  auto* frames_dir =
+      app.add_option("--frames-dir", o->frames_dir,
+                     "write each frame as a cloud in the camera frame plus poses.json into this "
+                     "new or empty folder (docs/LOCALISATION.md) instead of one fused cloud");
+  output->excludes(frames_dir);
   app.add_option("--frames", o->frames,
                  "frames per lane (default: one every 0.1 m of the scene); frames x lanes at "
                  "most 1000")
@@ -84,9 +150,10 @@ std::function<int()> SetupScan(CLI::App& app) {
                  "comma list of noise models: none, range, mixed, dropout, all");
   app.add_option("--step-x", o->step_x, "x of the step's centre [m] (scene step; default 2.0)");
   app.add_option("--pose-sigma", o->pose_sigma_m,
-                 "per-frame registration error, translation sigma per axis [m]");
+                 "per-frame pose error, translation sigma per axis [m]: of the fused cloud's "
+                 "frames, or of the initial poses in --frames-dir (the first frame's is exact)");
   app.add_option("--pose-sigma-deg", o->pose_sigma_deg,
-                 "per-frame registration error, rotation sigma per axis [deg]");
+                 "per-frame pose error, rotation sigma per axis [deg]; as --pose-sigma");
   app.add_flag("--ascii", o->ascii, "write ASCII PCD/PLY instead of binary");
   app.add_flag("--json", o->json, "print one JSON object");
   AddQuietFlag(app, o->quiet);
@@ -95,8 +162,12 @@ std::function<int()> SetupScan(CLI::App& app) {
       "front of the trunk, pitched 33 deg down; the trunk moves along +x at 0.62 m in parallel "
       "lanes over the scene. Nothing is written when an error occurs.");
   return [o]() {
+    if (o->output.empty() && o->frames_dir.empty()) {
+      throw UsageError("scan: give -o CLOUD (one fused cloud) or --frames-dir DIR (the frames)");
+    }
+    if (!o->frames_dir.empty()) RequireEmptyFramesDir(o->frames_dir);
     const std::string extension = LowerExtension(o->output);
-    if (extension != ".pcd" && extension != ".ply") {
+    if (o->frames_dir.empty() && extension != ".pcd" && extension != ".ply") {
       throw UsageError("-o: the output '" + o->output +
                        "' must end in .pcd or .ply (the format is chosen by the extension)");
     }
@@ -118,11 +189,15 @@ std::function<int()> SetupScan(CLI::App& app) {
     const auto path = DefaultScanPath(*terrain, robot, options.camera, frame_count, lane_count);
     ProgressBar bar(o->quiet);
     options.progress = bar.Callback();
-    const TofScanResult scan = ScanWithTof(world, path, options);
-    if (scan.cloud.empty()) {
+    const bool frames = !o->frames_dir.empty();
+    const TofScanResult scan = frames ? WriteFrames(world, path, options, o->frames_dir, o->ascii)
+                                      : ScanWithTof(world, path, options);
+    const std::size_t points = frames ? scan.rays - scan.dropped.total() : scan.cloud.size();
+    if (!frames && scan.cloud.empty()) {
       throw InputError("--scene " + o->scene + ": the scan measured no point; nothing written");
     }
-    WritePointCloud(o->output, scan.cloud, o->ascii);
+    if (!frames) WritePointCloud(o->output, scan.cloud, o->ascii);
+    const std::string written = frames ? o->frames_dir : o->output;
 
     const TofNoiseOptions& n = options.noise;
     nlohmann::ordered_json models = nlohmann::ordered_json::array();
@@ -131,8 +206,8 @@ std::function<int()> SetupScan(CLI::App& app) {
     if (n.grazing_dropout) models.push_back("dropout");
     if (o->json) {
       const nlohmann::ordered_json out = {{"scene", terrain->name()},
-                                          {"output", o->output},
-                                          {"points", scan.cloud.size()},
+                                          {"output", written},
+                                          {"points", points},
                                           {"frames", scan.frames},
                                           {"lanes", lane_count},
                                           {"rays", scan.rays},
@@ -158,7 +233,7 @@ std::function<int()> SetupScan(CLI::App& app) {
     std::cout << "scene " << terrain->name() << " (" << world.terrain_mjcf().kind << "), "
               << scan.frames << " frames in " << lane_count << " lane(s), " << scan.rays
               << " rays\n";
-    std::cout << "points " << scan.cloud.size() << ", mixed " << scan.mixed << "\n";
+    std::cout << "points " << points << ", mixed " << scan.mixed << "\n";
     std::cout << "dropped " << scan.dropped.total() << " (no return " << scan.dropped.no_return
               << ", out of range " << scan.dropped.out_of_range << ", grazing "
               << scan.dropped.grazing << ")\n";
@@ -173,7 +248,8 @@ std::function<int()> SetupScan(CLI::App& app) {
     if (n.grazing_dropout) std::cout << "; dropout above " << n.max_incidence_deg << " deg";
     std::cout << "; pose sigma " << options.pose_sigma_m << " m, " << options.pose_sigma_deg
               << " deg)\n";
-    std::cout << "wrote " << o->output << "\n";
+    std::cout << "wrote " << written << (frames ? " (one cloud per frame and poses.json)" : "")
+              << "\n";
     return 0;
   };
 }

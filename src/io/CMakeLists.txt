@@ -3,5 +3,7 @@
 # Open3D serves the tests as an independent reference reader.
 foothold_add_library(io
   SOURCES point_cloud_io.cc pcd_format.cc ply_format.cc text_format.cc lzf.cc parse_util.cc
-  DEPS foothold::core)
+          frame_poses.cc
+  DEPS foothold::core Eigen3::Eigen nlohmann_json::nlohmann_json)
 foothold_add_test(io_test SOURCES test/point_cloud_io_test.cc DEPS foothold::io Open3D::Open3D)
+foothold_add_test(frame_poses_test SOURCES test/frame_poses_test.cc DEPS foothold::io)

@@ -388,4 +388,30 @@ RegistrationResult RegisterFrame(const RegistrationTarget& target,
   return out;
 }
 
+FrameRegistrar::FrameRegistrar(const RegistrationOptions& options)
+    : options_(options), target_(options) {}
+
+RegistrationResult FrameRegistrar::Add(const std::vector<Eigen::Vector3d>& points_C,
+                                       const Eigen::Isometry3d& X_W_C_initial) {
+  RegistrationResult r;
+  if (accepted_ == 0) {
+    r.X_W_C = X_W_C_initial;
+    r.accepted = true;
+    r.converged = true;
+    r.source_points = static_cast<int>(points_C.size());
+  } else {
+    r = RegisterFrame(target_, points_C, X_W_C_initial, options_);
+  }
+  if (!r.accepted) {
+    ++rejected_;
+    return r;
+  }
+  ++accepted_;
+  std::vector<Eigen::Vector3d> points_W;
+  points_W.reserve(points_C.size());
+  for (const Eigen::Vector3d& p : points_C) points_W.push_back(r.X_W_C * p);
+  target_.Add(points_W);
+  return r;
+}
+
 }  // namespace foothold

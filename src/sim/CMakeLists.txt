@@ -22,5 +22,5 @@ foothold_add_test(sim_test
           test/urdf_world_test.cc test/frame_registration_test.cc
   DEPS foothold::sim foothold::map)
 foothold_add_test(sim_cli_test
-  SOURCES test/scan_cli_test.cc
+  SOURCES test/scan_cli_test.cc test/frames_cli_test.cc
   DEPS foothold::io nlohmann_json::nlohmann_json)

@@ -152,8 +152,9 @@ std::vector<Eigen::Isometry3d> DefaultScanPath(const Terrain& terrain, const Rob
   return path;
 }
 
-TofScanResult ScanWithTof(World& world, const std::vector<Eigen::Isometry3d>& path,
-                          const TofScanOptions& options) {
+namespace {
+
+void ValidateScan(const std::vector<Eigen::Isometry3d>& path, const TofScanOptions& options) {
   if (path.empty()) throw InputError("TOF scan: the path has no poses");
   RequireScanWithinLimit(static_cast<double>(path.size()), options.camera.pixel_count(),
                          "TOF scan");
@@ -165,40 +166,65 @@ TofScanResult ScanWithTof(World& world, const std::vector<Eigen::Isometry3d>& pa
     throw InputError(out.str());
   }
   options.noise.Validate();
+}
+
+// Frame k's camera pose with the registration error of TofScanOptions (its own random stream).
+Eigen::Isometry3d PerturbedPose(const Eigen::Isometry3d& X_W_C, const TofScanOptions& options,
+                                std::size_t k) {
+  if (options.pose_sigma_m == 0.0 && options.pose_sigma_deg == 0.0) return X_W_C;
+  internal::SimRandom rng(internal::MixSeed(options.seed, 2 * k + 1));
+  Eigen::Vector3d dt, dtheta;
+  for (int i = 0; i < 3; ++i) dt[i] = options.pose_sigma_m * rng.Normal();
+  for (int i = 0; i < 3; ++i) dtheta[i] = DegToRad(options.pose_sigma_deg) * rng.Normal();
+  const double angle = dtheta.norm();
+  const Eigen::Matrix3d dR = angle > 0.0
+                                 ? Eigen::AngleAxisd(angle, dtheta / angle).toRotationMatrix()
+                                 : Eigen::Matrix3d::Identity();
+  Eigen::Isometry3d out = X_W_C;
+  out.linear() = dR * X_W_C.rotation();
+  out.translation() = X_W_C.translation() + dt;
+  return out;
+}
+
+}  // namespace
+
+TofScanResult ScanFrames(World& world, const std::vector<Eigen::Isometry3d>& path,
+                         const TofScanOptions& options, const TofFrameSink& sink) {
+  ValidateScan(path, options);
   const TofCamera camera(options.camera);
   const Eigen::Isometry3d X_B_C = options.camera.X_B_C();
   world.SetJointPositions(world.stance_joints());
-
   TofScanResult result;
-  result.cloud.points.reserve(path.size() * static_cast<std::size_t>(options.camera.pixel_count()));
   TofFrame frame;
   ProgressCounter progress(options.progress, "scanning", path.size());
   for (std::size_t k = 0; k < path.size(); ++k) {
     world.SetBasePose(path[k]);
     const Eigen::Isometry3d X_W_C = world.BasePose() * X_B_C;
     camera.Capture(world, X_W_C, options.noise, internal::MixSeed(options.seed, 2 * k), &frame);
-    Eigen::Isometry3d X_W_C_estimated = X_W_C;
-    if (options.pose_sigma_m > 0.0 || options.pose_sigma_deg > 0.0) {
-      internal::SimRandom rng(internal::MixSeed(options.seed, 2 * k + 1));
-      Eigen::Vector3d dt, dtheta;
-      for (int i = 0; i < 3; ++i) dt[i] = options.pose_sigma_m * rng.Normal();
-      for (int i = 0; i < 3; ++i) dtheta[i] = DegToRad(options.pose_sigma_deg) * rng.Normal();
-      const double angle = dtheta.norm();
-      const Eigen::Matrix3d dR = angle > 0.0
-                                     ? Eigen::AngleAxisd(angle, dtheta / angle).toRotationMatrix()
-                                     : Eigen::Matrix3d::Identity();
-      X_W_C_estimated.linear() = dR * X_W_C.rotation();
-      X_W_C_estimated.translation() = X_W_C.translation() + dt;
-    }
-    for (const Eigen::Vector3d& p_C : frame.points_C) {
-      result.cloud.points.push_back(X_W_C_estimated * p_C);
-    }
+    sink(k, frame, X_W_C, PerturbedPose(X_W_C, options, k));
     result.dropped += frame.dropped;
     result.mixed += frame.mixed;
     result.rays += static_cast<std::size_t>(options.camera.pixel_count());
     ++result.frames;
     progress.Advance();
   }
+  return result;
+}
+
+TofScanResult ScanWithTof(World& world, const std::vector<Eigen::Isometry3d>& path,
+                          const TofScanOptions& options) {
+  ValidateScan(path, options);  // before the allocation
+  std::vector<Eigen::Vector3d> points;
+  points.reserve(path.size() * static_cast<std::size_t>(options.camera.pixel_count()));
+  TofScanResult result =
+      ScanFrames(world, path, options,
+                 [&](std::size_t, const TofFrame& frame, const Eigen::Isometry3d&,
+                     const Eigen::Isometry3d& X_W_C_estimated) {
+                   for (const Eigen::Vector3d& p_C : frame.points_C) {
+                     points.push_back(X_W_C_estimated * p_C);
+                   }
+                 });
+  result.cloud.points = std::move(points);
   return result;
 }
 

@@ -144,4 +144,25 @@ RegistrationResult RegisterFrame(const RegistrationTarget& target,
                                  const Eigen::Isometry3d& X_W_C_initial,
                                  const RegistrationOptions& options = {});
 
+/// Registers a sequence of frames one at a time, each to the map of the frames accepted before it
+/// (frame-to-map). The first frame defines the map frame: it is kept at its initial pose.
+class FrameRegistrar {
+ public:
+  explicit FrameRegistrar(const RegistrationOptions& options = {});
+  /// Registers `points_C` from `X_W_C_initial` (the first frame: accepted as it is) and, when
+  /// accepted, adds its points at the estimated pose to the target. A rejected frame leaves the
+  /// target unchanged.
+  RegistrationResult Add(const std::vector<Eigen::Vector3d>& points_C,
+                         const Eigen::Isometry3d& X_W_C_initial);
+  const RegistrationTarget& target() const { return target_; }
+  int accepted() const { return accepted_; }
+  int rejected() const { return rejected_; }
+
+ private:
+  RegistrationOptions options_;
+  RegistrationTarget target_;
+  int accepted_{0};
+  int rejected_{0};
+};
+
 }  // namespace foothold

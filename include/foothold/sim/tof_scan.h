@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <string_view>
 #include <vector>
 
@@ -78,6 +79,17 @@ int DefaultScanLanes(const Terrain& terrain, const RobotModel& robot,
 /// DefaultScanLanes): one every 0.1 m of the run, at least 1. Throws as DefaultScanPath.
 int DefaultScanFrames(const Terrain& terrain, const RobotModel& robot,
                       const TofCameraParams& camera, int lanes);
+
+/// Receives frame k of ScanFrames: the frame (points in the camera frame), the camera's true pose
+/// X_W_C and the pose with the registration error of TofScanOptions (equal when it is off).
+using TofFrameSink =
+    std::function<void(std::size_t k, const TofFrame& frame, const Eigen::Isometry3d& X_W_C,
+                       const Eigen::Isometry3d& X_W_C_perturbed)>;
+
+/// Captures one frame per trunk pose X_W_B in `path` (legs in the default stance) and hands each
+/// to `sink`, frame by frame; the result's cloud stays empty. Throws as ScanWithTof.
+TofScanResult ScanFrames(World& world, const std::vector<Eigen::Isometry3d>& path,
+                         const TofScanOptions& options, const TofFrameSink& sink);
 
 /// Captures one frame per trunk pose X_W_B in `path` (the trunk is moved there, legs in the
 /// default stance) and fuses the points in W. Throws InputError for bad options or an empty
