@@ -33,6 +33,7 @@ struct WalkCommandOptions {
   std::string weights{"default"};
   std::string out;
   std::string map{"camera"};
+  std::string localisation{"truth"};
   std::string noise{"all"};
   std::string robot;
   std::string terrain{"step"};
@@ -97,6 +98,7 @@ void WriteOutputs(const WalkCommandOptions& o, const ExperimentOptions& e,
   all["trials_per_strategy"] = o.trials;
   all["weights"] = o.weights;
   all["map"] = o.map;
+  all["localisation"] = o.localisation;
   all["robot"] = o.robot.empty() ? std::string("paper") : o.robot;
   all["terrain"] = o.terrain;
   all["noise"] = e.trial.noise.EnabledList();
@@ -161,6 +163,10 @@ std::function<int()> SetupWalk(CLI::App& app) {
                  "before the walk) or exact (the terrain sampled; for debugging)");
   app.add_option("--noise", o->noise,
                  "camera noise: comma list of none, range, mixed, dropout, all");
+  app.add_option("--localisation", o->localisation,
+                 "where the robot believes it is: truth (the simulator's pose), odometry (the "
+                 "gait's motion with seeded drift) or camera (odometry corrected by registering "
+                 "every frame); needs --map camera unless truth (docs/LOCALISATION.md)");
   app.add_option("--threads", o->threads, "worker threads, 0 to 256 (0: one per core)")
       ->check(IntRange(0, kMaxWalkThreads));
   app.add_option("--robot", o->robot, kRobotOptionHelp);
@@ -184,6 +190,12 @@ std::function<int()> SetupWalk(CLI::App& app) {
     e.seed = o->seed;
     e.threads = o->threads;
     const MapSource map = ParseOptionValue([&] { return ParseMapSource(o->map, "--map"); });
+    const Localisation localisation = ParseOptionValue(
+        [&] { return ParseLocalisation(o->localisation, "--localisation"); });
+    if (localisation != Localisation::kTruth && map != MapSource::kCamera) {
+      throw UsageError("--localisation " + o->localisation + " needs --map camera, not --map " +
+                       o->map);
+    }
     const TofNoiseOptions noise =
         ParseOptionValue([&] { return TofNoiseOptions::Parse(o->noise, "--noise"); });
     if (!o->out.empty()) {
@@ -195,6 +207,7 @@ std::function<int()> SetupWalk(CLI::App& app) {
     // Every length and force of the trial scaled to the robot (docs/SIMULATION.md).
     e.trial = TrialOptionsForRobot(RobotFromOption(o->robot));
     e.trial.map_source = map;
+    e.trial.localisation = localisation;
     e.trial.noise = noise;
     e.Validate();  // every option, the robot's simulated model included, before any trial runs
     bool needs_weights = weights_option->count() > 0;  // a given file is checked in any case

@@ -7,6 +7,7 @@
 #include "foothold/walk/failure.h"            // IWYU pragma: export
 #include "foothold/walk/foothold_strategy.h"  // IWYU pragma: export
 #include "foothold/walk/gait.h"               // IWYU pragma: export
+#include "foothold/walk/localisation.h"       // IWYU pragma: export
 #include "foothold/walk/trial.h"              // IWYU pragma: export
 #include "foothold/walk/walk_figures.h"       // IWYU pragma: export
 #include "foothold/walk/walk_map.h"           // IWYU pragma: export

@@ -3,6 +3,8 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <array>
+#include <unordered_set>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -99,8 +101,8 @@ class KdTree {
 void RegistrationOptions::Validate() const {
   const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
   Require(positive(voxel_m) && voxel_m <= 1.0, "voxel_m", voxel_m, "in (0, 1] m");
-  Require(positive(normal_radius_m) && normal_radius_m <= 1.0, "normal_radius_m",
-          normal_radius_m, "in (0, 1] m");
+  Require(positive(normal_radius_m) && normal_radius_m <= 10.0 * voxel_m, "normal_radius_m",
+          normal_radius_m, "in (0, 10 voxel_m] m");
   Require(positive(max_correspondence_m) && max_correspondence_m <= 2.0, "max_correspondence_m",
           max_correspondence_m, "in (0, 2] m");
   Require(positive(tukey_floor_m), "tukey_floor_m", tukey_floor_m, "> 0");
@@ -156,41 +158,93 @@ void RegistrationTarget::Add(const std::vector<Eigen::Vector3d>& points_W) {
       ++skipped_;
       continue;
     }
-    Voxel& v = voxels_[VoxelKey(p, options_.voxel_m)];
+    const std::int64_t key = VoxelKey(p, options_.voxel_m);
+    Voxel& v = voxels_[key];
+    if (v.count == 0 || !v.dirty) dirty_.push_back(key);
     v.sum += p;
     ++v.count;
+    v.dirty = true;
   }
-  index_.reset();
+  if (!dirty_.empty()) index_.reset();
+}
+
+namespace {
+
+// The keys of the (2 reach + 1)^3 voxels around (and including) `key`.
+std::vector<std::int64_t> Block(std::int64_t key, int reach) {
+  constexpr std::int64_t kY = std::int64_t{1} << 21, kX = std::int64_t{1} << 42;
+  std::vector<std::int64_t> out;
+  out.reserve(static_cast<std::size_t>((2 * reach + 1) * (2 * reach + 1) * (2 * reach + 1)));
+  for (int dx = -reach; dx <= reach; ++dx) {
+    for (int dy = -reach; dy <= reach; ++dy) {
+      for (int dz = -reach; dz <= reach; ++dz) out.push_back(key + dx * kX + dy * kY + dz);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+// Voxels a normal_radius_m disc around a voxel mean can reach, in voxels each way: two means
+// within r of each other have keys at most floor(r / voxel) + 1 <= ceil(r / voxel) + 1 apart;
+// ceil suffices unless r is a whole number of voxels.
+int NormalReach(const RegistrationOptions& o) {
+  return static_cast<int>(std::floor(o.normal_radius_m / o.voxel_m)) + 1;
+}
+
+void RegistrationTarget::UpdateNormal(std::int64_t key, Voxel& v) const {
+  // PCA of the voxel means within normal_radius_m of the voxel's mean.
+  const Eigen::Vector3d centre = v.sum / v.count;
+  const double r2 = options_.normal_radius_m * options_.normal_radius_m;
+  std::vector<Eigen::Vector3d>& means = scratch_;
+  means.clear();
+  for (const std::int64_t k : Block(key, NormalReach(options_))) {
+    const auto it = voxels_.find(k);
+    if (it == voxels_.end()) continue;
+    const Eigen::Vector3d m = it->second.sum / it->second.count;
+    if ((m - centre).squaredNorm() <= r2) means.push_back(m);
+  }
+  v.has_normal = false;
+  if (means.size() < 3) return;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& m : means) mean += m;
+  mean /= static_cast<double>(means.size());
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  for (const Eigen::Vector3d& m : means) scatter += (m - mean) * (m - mean).transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(scatter);
+  const Eigen::Vector3d l = eig.eigenvalues();
+  if (!(l(1) > 1e-9 * std::max(l(2), 1e-12))) return;          // collinear or one spot
+  if (l(0) > options_.max_surface_variation * l.sum()) return;  // an edge, a corner, a streak
+  v.normal = eig.eigenvectors().col(0);
+  v.has_normal = true;
 }
 
 void RegistrationTarget::Prepare() const {
-  auto index = std::make_unique<Index>();
-  std::vector<Eigen::Vector3d> means;
-  means.reserve(voxels_.size());
-  for (const auto& [key, v] : voxels_) means.push_back(v.sum / v.count);
-  // Hash order differs between platforms; sort for a reproducible tree.
-  std::sort(means.begin(), means.end(), [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-    return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
-  });
-  const KdTree all(means);
-  std::vector<int> near;
-  for (const Eigen::Vector3d& m : means) {
-    all.Radius(m, options_.normal_radius_m, &near);
-    if (near.size() < 3) continue;
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (const int k : near) mean += means[static_cast<std::size_t>(k)];
-    mean /= static_cast<double>(near.size());
-    Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
-    for (const int k : near) {
-      const Eigen::Vector3d d = means[static_cast<std::size_t>(k)] - mean;
-      scatter += d * d.transpose();
+  // 1. The normals of the voxels whose block holds a voxel changed since the last Prepare.
+  std::unordered_set<std::int64_t> affected;
+  for (const std::int64_t key : dirty_) {
+    for (const std::int64_t k : Block(key, NormalReach(options_))) {
+      if (voxels_.count(k) != 0) affected.insert(k);
     }
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(scatter);
-    const Eigen::Vector3d l = eig.eigenvalues();
-    if (!(l(1) > 1e-9 * std::max(l(2), 1e-12))) continue;  // collinear or one spot
-    if (l(0) > options_.max_surface_variation * l.sum()) continue;  // an edge, a corner, a streak
-    index->points.push_back(m);
-    index->normals.push_back(eig.eigenvectors().col(0));
+  }
+  for (const std::int64_t key : affected) UpdateNormal(key, voxels_.at(key));
+  for (const std::int64_t key : dirty_) voxels_.at(key).dirty = false;
+  dirty_.clear();
+  // 2. The voxel means with a normal, in key order (hash order differs between platforms), and
+  //    a tree over them.
+  std::vector<std::int64_t> keys;
+  keys.reserve(voxels_.size());
+  for (const auto& [key, v] : voxels_) {
+    if (v.has_normal) keys.push_back(key);
+  }
+  std::sort(keys.begin(), keys.end());
+  auto index = std::make_unique<Index>();
+  index->points.reserve(keys.size());
+  index->normals.reserve(keys.size());
+  for (const std::int64_t key : keys) {
+    const Voxel& v = voxels_.at(key);
+    index->points.push_back(v.sum / v.count);
+    index->normals.push_back(v.normal);
   }
   index->tree = std::make_unique<KdTree>(index->points);
   index_ = std::move(index);

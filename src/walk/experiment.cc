@@ -223,6 +223,10 @@ nlohmann::ordered_json TrialToJson(const TrialResult& t) {
   j["max_slide_m"] = t.max_slide_m;
   j["rejected_by_check"] = t.rejected_by_check;
   j["check_fallbacks"] = t.check_fallbacks;
+  j["pose_error"] = {{"mean_m", t.pose_error_mean_m},
+                     {"max_m", t.pose_error_max_m},
+                     {"max_yaw_deg", t.pose_error_max_deg},
+                     {"rejected_frames", t.rejected_frames}};
   return j;
 }
 

@@ -61,6 +61,8 @@ class CrawlRun {
         monitor_(world_, options.failure),
         camera_(options.camera),
         map_(MakeEmptyMap(options)),
+        odometry_(options.odometry, internal::MixSeed(scene.seed, 0x0D0E)),
+        target_(options.registration),
         record_(record) {
     trunk_body_ = mj_name2id(world_.mj_model(), mjOBJ_BODY, "trunk");
     FOOTHOLD_CHECK(trunk_body_ >= 0, "the robot has no body named trunk");
@@ -136,6 +138,11 @@ class CrawlRun {
                                      const Eigen::Vector2d& body_xy, double z_nominal,
                                      std::string* why) const;
   void Sample();
+  // Localisation: advances the odometry to the trunk pose X_W_B and, with kCamera, corrects it
+  // by registering the frame just captured (camera pose X_W_C) to the map.
+  void Localise(const Eigen::Isometry3d& X_W_B, const Eigen::Isometry3d& X_W_C);
+  // Rebuilds map_ from the belief's frames as the robot sees them now (no-op with kTruth).
+  void RebuildBeliefMap();
 
   const TrialScene& scene_;
   Strategy strategy_;
@@ -149,6 +156,14 @@ class CrawlRun {
   TofCamera camera_;
   TofFrame frame_;
   ElevationMap map_;
+  // Localisation other than truth: the odometry, the frames' points in the belief's frame (the
+  // map is rebuilt from them, seen from the belief now, before every foothold choice), the
+  // registration's target and the trunk pose at the last frame.
+  Odometry odometry_;
+  std::vector<std::vector<Eigen::Vector3d>> belief_frames_;
+  RegistrationTarget target_;
+  std::optional<Eigen::Isometry3d> last_frame_body_;
+  double pose_error_sum_m_{0.0};
   TrialRecord* record_;
   std::optional<TerrainBox> step_box_;
   int trunk_body_{-1};
@@ -171,7 +186,46 @@ void CrawlRun::AddFrame(const Eigen::Isometry3d& X_W_B) {
   const Eigen::Isometry3d X_W_C = X_W_B * o_.camera.X_B_C();
   camera_.Capture(world_, X_W_C, o_.noise, internal::MixSeed(scene_.seed, frame_count_), &frame_);
   ++frame_count_;
-  for (const Eigen::Vector3d& p_C : frame_.points_C) map_.AddPoint(X_W_C * p_C);
+  if (o_.localisation == Localisation::kTruth) {
+    for (const Eigen::Vector3d& p_C : frame_.points_C) map_.AddPoint(X_W_C * p_C);
+    return;
+  }
+  Localise(X_W_B, X_W_C);
+  const Eigen::Isometry3d X_M_C = odometry_.error().Transform() * X_W_C;  // the believed pose
+  std::vector<Eigen::Vector3d> points_M;
+  points_M.reserve(frame_.points_C.size());
+  for (const Eigen::Vector3d& p_C : frame_.points_C) points_M.push_back(X_M_C * p_C);
+  if (o_.localisation == Localisation::kCamera) target_.Add(points_M);
+  belief_frames_.push_back(std::move(points_M));
+  const PlanarError& e = odometry_.error();
+  const double error_m = ((e.Transform() * X_W_B).translation() - X_W_B.translation()).norm();
+  pose_error_sum_m_ += error_m;
+  result_.pose_error_max_m = std::max(result_.pose_error_max_m, error_m);
+  result_.pose_error_max_deg = std::max(result_.pose_error_max_deg, std::abs(RadToDeg(e.yaw_rad)));
+  result_.pose_error_mean_m = pose_error_sum_m_ / static_cast<double>(belief_frames_.size());
+}
+
+void CrawlRun::Localise(const Eigen::Isometry3d& X_W_B, const Eigen::Isometry3d& X_W_C) {
+  if (last_frame_body_) odometry_.Move(*last_frame_body_, X_W_B);
+  last_frame_body_ = X_W_B;
+  if (o_.localisation != Localisation::kCamera || belief_frames_.empty()) return;
+  const RegistrationResult r = RegisterFrame(target_, frame_.points_C,
+                                             odometry_.error().Transform() * X_W_C,
+                                             o_.registration);
+  if (!r.accepted) {
+    ++result_.rejected_frames;
+    return;
+  }
+  odometry_.Correct(PlanarError::FromTransform(r.X_W_C * X_W_C.inverse()));
+}
+
+void CrawlRun::RebuildBeliefMap() {
+  if (o_.localisation == Localisation::kTruth) return;
+  map_ = MakeEmptyMap(o_);
+  const Eigen::Isometry3d X_W_M = odometry_.error().Transform().inverse();
+  for (const auto& frame : belief_frames_) {
+    for (const Eigen::Vector3d& p_M : frame) map_.AddPoint(X_W_M * p_M);
+  }
 }
 
 void CrawlRun::BuildInitialMap() {
@@ -379,6 +433,7 @@ void CrawlRun::RunGait() {
     const Leg leg = gait_.sequence[static_cast<std::size_t>(j % 4)];
     const std::size_t l = static_cast<std::size_t>(LegIndex(leg));
     if (o_.map_source == MapSource::kCamera) AddFrame(world_.BasePose());
+    RebuildBeliefMap();
 
     // 1. The nominal body path advances a quarter stride per swing.
     const Eigen::Vector2d p_nominal(x_start + (j + 1) * stride / 4.0, 0.0);
@@ -612,6 +667,13 @@ void TrialOptions::Validate() const {
                      std::to_string(approach_m));
   }
   RequirePositive(map_resolution_m, "map_resolution_m");
+  odometry.Validate();
+  registration.Validate();
+  if (localisation != Localisation::kTruth && map_source != MapSource::kCamera) {
+    throw InputError("trial option localisation " + std::string(LocalisationName(localisation)) +
+                     " needs the camera map (map_source camera), not " +
+                     std::string(MapSourceName(map_source)));
+  }
   RequirePositive(step_depth_m, "step_depth_m");
   RequirePositive(step_height_m, "step_height_m");
   RequirePositive(step_width_m, "step_width_m");

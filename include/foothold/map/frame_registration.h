@@ -24,7 +24,7 @@ struct RegistrationOptions {
   /// reduce to a few thousand voxels.
   double voxel_m{0.02};
   /// Radius of the neighbourhood of a target point's normal (PCA of the voxel means within it)
-  /// [m]: 5 cm, the paper's larger feature radius (Section 3.2).
+  /// [m]: 5 cm, the paper's larger feature radius (Section 3.2). At most 10 voxels.
   double normal_radius_m{0.05};
   /// A target point whose neighbourhood is not a plane is left out: surface variation (smallest
   /// PCA eigenvalue over their sum) above this. 0.04: a plane under the camera's noise measures
@@ -44,8 +44,8 @@ struct RegistrationOptions {
   /// converged: translation [m] and rotation [deg].
   int max_iterations{80};
   int iterations_per_width{15};
-  double converged_translation_m{1e-5};
-  double converged_rotation_deg{1e-4};
+  double converged_translation_m{1e-4};
+  double converged_rotation_deg{1e-3};
   /// Verdict: the frame is rejected when fewer than this fraction of its source points has an
   /// inlier correspondence at the end (too little overlap with the map) ...
   double min_overlap{0.3};
@@ -63,23 +63,27 @@ struct RegistrationOptions {
   double scale_deg{3.0};
   /// The effective standard deviation of one point-to-plane residual [m]. Measured, not the
   /// camera's 4 mm: neighbouring residuals share their errors (the target's voxel means, the
-  /// normals' PCA discs), and on the step and training scenes the pose error along a direction
-  /// with information L (computed with 5 mm) is about 12 / sqrt(L) scale units; 12 x 5 mm = 6 cm
-  /// makes the information an honest inverse variance.
+  /// normals' discs), and with 5 mm the information overstates what a frame fixes about 12
+  /// times. With 6 cm, a frame's error along a direction with information L is at most
+  /// about 1 / sqrt(L) scale units on the step and training scenes (measured: 0.86 to 1.10 over
+  /// 150 to 190 directions of 26 and 20 frames each).
   double residual_sigma_m{0.06};
   /// A direction of the pose (an eigenvector of the information) is constrained by the frame when
-  /// its eigenvalue reaches this: 36, a standard deviation of a sixth of the scale (8 mm, 0.5 deg).
+  /// its eigenvalue reaches this: 50, so that 1.18 / sqrt(50) = 1/6 of the scale (8 mm, 0.5 deg)
+  /// bounds its error (the test InformationBoundsTheErrorOnStepAndBlocks keeps the measured
+  /// constant below 1.18).
   /// The solution moves only in constrained directions; the others keep the initial guess (a
   /// floor fixes the height and the two tilts only; a long riser adds the position across it and
   /// the yaw, never the position along it).
-  double min_information{36.0};
+  double min_information{50.0};
 
   /// Throws UsageError naming the bad option.
   void Validate() const;
 };
 
 /// The map so far as the registration sees it: voxel means of the registered points with a
-/// normal each (PCA of the means within normal_radius_m), and a 3-d tree over them.
+/// normal each (PCA of the means within normal_radius_m, updated only near the voxels that
+/// changed), and a 3-d tree over them.
 class RegistrationTarget {
  public:
   explicit RegistrationTarget(const RegistrationOptions& options = {});
@@ -94,8 +98,8 @@ class RegistrationTarget {
   /// Points Add skipped.
   std::size_t skipped() const { return skipped_; }
   /// The nearest voxel mean with a normal to `p_W` within max_distance_m, and its unit normal;
-  /// false when there is none. The normals and the tree are rebuilt on the first query after an
-  /// Add.
+  /// false when there is none. After an Add, the first query updates the normals of the voxels
+  /// near the changed ones and rebuilds the tree.
   bool Nearest(const Eigen::Vector3d& p_W, double max_distance_m, Eigen::Vector3d* q_W,
                Eigen::Vector3d* n_W) const;
 
@@ -104,10 +108,17 @@ class RegistrationTarget {
   struct Voxel {
     Eigen::Vector3d sum{Eigen::Vector3d::Zero()};
     int count{0};
+    bool dirty{false};       // points added since the last Prepare
+    bool has_normal{false};  // its neighbourhood is a plane (max_surface_variation)
+    Eigen::Vector3d normal{Eigen::Vector3d::Zero()};
   };
+  // Recomputes the normals of the voxels near the changed ones, then the tree.
   void Prepare() const;
+  void UpdateNormal(std::int64_t key, Voxel& v) const;
   RegistrationOptions options_;
-  std::unordered_map<std::int64_t, Voxel> voxels_;
+  mutable std::unordered_map<std::int64_t, Voxel> voxels_;  // normals are a cache (Prepare)
+  mutable std::vector<std::int64_t> dirty_;
+  mutable std::vector<Eigen::Vector3d> scratch_;  // UpdateNormal's neighbours
   std::size_t skipped_{0};
   mutable std::unique_ptr<Index> index_;  // null until prepared, reset by Add
 };

@@ -18,6 +18,7 @@
 
 #include "foothold/core/leg.h"
 #include "foothold/cost/cost_weights.h"
+#include "foothold/map/frame_registration.h"
 #include "foothold/robot/robot_model.h"
 #include "foothold/sim/tof_camera.h"
 #include "foothold/sim/world.h"
@@ -25,6 +26,7 @@
 #include "foothold/walk/failure.h"
 #include "foothold/walk/foothold_strategy.h"
 #include "foothold/walk/gait.h"
+#include "foothold/walk/localisation.h"
 #include "foothold/walk/walk_map.h"
 
 namespace foothold {
@@ -93,6 +95,12 @@ struct TrialOptions {
   double step_depth_m{0.30};
   double step_height_m{0.10};
   double step_width_m{2.0};
+  /// Where the robot believes it is (docs/LOCALISATION.md): the camera map's frames enter the map
+  /// at the believed camera pose, and the robot plans on that map from where it believes it is.
+  /// Needs map_source kCamera unless kTruth.
+  Localisation localisation{Localisation::kTruth};
+  OdometryModel odometry;
+  RegistrationOptions registration;
   /// On flat ground (ExperimentOptions::flat_ground) the body centre walks this far [m].
   double flat_goal_m{1.0};
   /// The record (if asked for) keeps one sample every this many seconds [s].
@@ -158,6 +166,13 @@ struct TrialResult {
   double max_slide_m{0.0};             ///< Largest stance-foot slide [m].
   int rejected_by_check{0};            ///< rect+check rejections over the trial.
   int check_fallbacks{0};              ///< rect+check choices without full clearance.
+  /// Localisation error of the trunk at every frame (0 with kTruth): mean and largest distance
+  /// [m] and yaw [deg] between the believed and the true pose; frames whose registration was
+  /// rejected (kCamera; such a frame enters the map at the odometry's pose).
+  double pose_error_mean_m{0.0};
+  double pose_error_max_m{0.0};
+  double pose_error_max_deg{0.0};
+  int rejected_frames{0};
 };
 
 /// Runs one trial. `record` (optional) receives the time series. Throws InputError for bad

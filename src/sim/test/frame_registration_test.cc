@@ -205,5 +205,50 @@ TEST(FrameRegistration, BadOptionsNameTheOption) {
   }
 }
 
+// The calibration behind residual_sigma_m and min_information: registered from the truth with
+// every direction free to move, each frame's error along each direction its information L
+// constrains (L >= min_information) is below sqrt(min_information) / 6 / sqrt(L) scale units, so
+// that every constrained direction is within a sixth of the scale (8 mm, 0.5 deg).
+TEST(FrameRegistration, InformationBoundsTheErrorOnStepAndBlocks) {
+  const RegistrationOptions defaults;
+  Eigen::Matrix<double, 6, 1> scale;
+  scale << Eigen::Vector3d::Constant(defaults.scale_deg * std::numbers::pi / 180.0),
+      Eigen::Vector3d::Constant(defaults.scale_m);
+  double worst = 0.0;
+  int directions = 0;
+  for (int scene = 0; scene < 2; ++scene) {
+    const auto terrain = scene == 0 ? MakeStepTerrain() : MakeTrainingTerrain(7);
+    const Frames frames = Capture(*terrain, 24, TofNoiseOptions::All());
+    RegistrationTarget target;
+    RegistrationOptions all_free;
+    all_free.min_information = 1e-9;  // Gauss-Newton in every direction
+    RegistrationOptions none;
+    none.min_information = 1e12;  // no step: free_axes are the eigenvectors at the solution
+    for (std::size_t k = 0; k < frames.X_W_C.size(); ++k) {
+      if (k >= 4) {
+        const Eigen::Isometry3d& truth = frames.X_W_C[k];
+        const RegistrationResult r = RegisterFrame(target, frames.points_C[k], truth, all_free);
+        const RegistrationResult at = RegisterFrame(target, frames.points_C[k], r.X_W_C, none);
+        Eigen::Matrix<double, 6, 1> e;
+        const Eigen::AngleAxisd d(r.X_W_C.linear() * truth.linear().transpose());
+        e << d.angle() * d.axis(), r.X_W_C.translation() - truth.translation();
+        e = e.cwiseQuotient(scale);
+        ASSERT_EQ(at.free_axes.size(), 6u);
+        for (int j = 0; j < 6; ++j) {
+          const double L = at.information[j];
+          if (L < defaults.min_information) continue;
+          ++directions;
+          worst = std::max(worst, std::abs(at.free_axes[static_cast<std::size_t>(j)].dot(e)) *
+                                      std::sqrt(L));
+        }
+      }
+      target.Add(ToWorld(frames.X_W_C[k], frames.points_C[k]));
+    }
+  }
+  std::printf("%d constrained directions: |error| sqrt(L) at most %.2f\n", directions, worst);
+  EXPECT_GE(directions, 100);
+  EXPECT_LT(worst, std::sqrt(defaults.min_information) / 6.0);
+}
+
 }  // namespace
 }  // namespace foothold
