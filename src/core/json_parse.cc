@@ -96,26 +96,42 @@ void RequireTextSize(std::string_view text, std::string_view what, std::size_t m
   }
 }
 
-Json ParseJson(std::string_view text, std::string_view what, std::size_t max_bytes) {
+namespace {
+
+// ParseJson for either JSON type (sorted or insertion-ordered objects).
+template <class J>
+J ParseJsonAs(std::string_view text, std::string_view what, std::size_t max_bytes) {
   RequireTextSize(text, what, max_bytes);
   // nlohmann passes the number of enclosing arrays and objects; the outermost one gets 0.
-  const Json::parser_callback_t limit_depth = [](int depth, Json::parse_event_t event, Json&) {
-    if ((event == Json::parse_event_t::array_start || event == Json::parse_event_t::object_start) &&
+  const typename J::parser_callback_t limit_depth = [](int depth, typename J::parse_event_t event,
+                                                       J&) {
+    if ((event == J::parse_event_t::array_start || event == J::parse_event_t::object_start) &&
         depth >= kMaxJsonDepth) {
       throw TooDeep{};
     }
     return true;
   };
   try {
-    return Json::parse(text.begin(), text.end(), limit_depth);
+    return J::parse(text.begin(), text.end(), limit_depth);
   } catch (const TooDeep&) {
     throw InputError(std::string(what) + ": arrays and objects nest deeper than " +
                      std::to_string(kMaxJsonDepth) +
                      " levels, the limit of foothold's JSON readers");
-  } catch (const Json::exception& e) {
+  } catch (const nlohmann::json::exception& e) {
     throw InputError(std::string(what) + ": not valid JSON (" +
                      QuoteForMessage(e.what(), kMaxParserMessageChars) + ")");
   }
+}
+
+}  // namespace
+
+Json ParseJson(std::string_view text, std::string_view what, std::size_t max_bytes) {
+  return ParseJsonAs<Json>(text, what, max_bytes);
+}
+
+nlohmann::ordered_json ParseOrderedJson(std::string_view text, std::string_view what,
+                                        std::size_t max_bytes) {
+  return ParseJsonAs<nlohmann::ordered_json>(text, what, max_bytes);
 }
 
 }  // namespace foothold

@@ -1,8 +1,9 @@
 #pragma once
 /// @file
-/// The one JSON parser of foothold's readers (label files, weights files, robot model files and
-/// the label server's request bodies), with the limits that keep hostile input an InputError
-/// instead of a crash, and the helpers that keep error messages short when they quote input.
+/// The one JSON parser of foothold's readers (label files, weights files, robot model files, the
+/// walk's shard files and the label server's request bodies), with the limits that keep hostile
+/// input an InputError instead of a crash, and the helpers that keep error messages short when
+/// they quote input.
 /// The limits are documented in docs/LEARNING.md and docs/LABEL.md.
 
 #include <cstddef>
@@ -42,6 +43,11 @@ void RequireTextSize(std::string_view text, std::string_view what, std::size_t m
 ///   when arrays and objects nest deeper than kMaxJsonDepth (naming the limit), or when it is not
 ///   valid JSON (nlohmann's message, cut by QuoteForMessage).
 nlohmann::json ParseJson(std::string_view text, std::string_view what, std::size_t max_bytes);
+
+/// ParseJson keeping every object's keys in the order of the text (nlohmann::ordered_json), for
+/// a reader that writes what it read back unchanged (the walk's shard files).
+nlohmann::ordered_json ParseOrderedJson(std::string_view text, std::string_view what,
+                                        std::size_t max_bytes);
 
 
 }  // namespace foothold
