@@ -2,12 +2,18 @@
 
 #include <algorithm>
 #include <atomic>
+#include <charconv>
 #include <cmath>
 #include <exception>
+#include <limits>
 #include <mutex>
+#include <optional>
+#include <sstream>
 #include <thread>
 
 #include "foothold/core/error.h"
+#include "foothold/core/json_parse.h"
+#include "json_fields.h"
 
 namespace foothold {
 
@@ -82,10 +88,56 @@ nlohmann::ordered_json PairedComparisonToJson(const PairedComparison& c) {
   return j;
 }
 
+std::vector<int> ShardTrialIndices(int trials, ShardSpec shard) {
+  FOOTHOLD_CHECK(shard.count >= 1 && shard.index >= 0 && shard.index < shard.count,
+                 "shard " << shard.index << " of " << shard.count);
+  std::vector<int> out;
+  for (int i = shard.index; i < trials; i += shard.count) out.push_back(i);
+  return out;
+}
+
+namespace {
+
+// A whole number of decimal digits only ("07" is 7), below 2^31.
+std::optional<int> ParseDigits(std::string_view text) {
+  int value = 0;
+  if (text.empty() || text.find_first_not_of("0123456789") != std::string_view::npos) return {};
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (ec != std::errc() || end != text.data() + text.size()) return {};
+  return value;
+}
+
+}  // namespace
+
+ShardSpec ParseShardSpec(std::string_view text, std::string_view what) {
+  const std::size_t slash = text.find('/');
+  const std::optional<int> k = ParseDigits(text.substr(0, slash));
+  const std::optional<int> n =
+      slash == std::string_view::npos ? std::nullopt : ParseDigits(text.substr(slash + 1));
+  if (!k || !n || *n < 1 || *k >= *n) {
+    std::ostringstream m;
+    m << what << ": '" << QuoteForMessage(text)
+      << "' is not K/N, shard K of N shards with 0 <= K < N (two whole numbers, K from 0)";
+    throw InputError(m.str());
+  }
+  return {*k, *n};
+}
+
 void ExperimentOptions::Validate() const {
   if (strategies.empty()) throw InputError("the experiment has no strategy to run");
   if (trials < 1) {
     throw InputError("the number of trials must be at least 1, got " + std::to_string(trials));
+  }
+  if (shard.count < 1 || shard.index < 0 || shard.index >= shard.count) {
+    std::ostringstream m;
+    m << "shard " << shard.index << " of " << shard.count << " does not exist (0 <= K < N)";
+    throw InputError(m.str());
+  }
+  if (shard.count > trials) {
+    std::ostringstream m;
+    m << shard.count << " shards of " << trials
+      << " trials would leave shards without a trial: at most one shard per trial";
+    throw InputError(m.str());
   }
   if (threads < 0) {
     throw InputError("the number of threads must be >= 0, got " + std::to_string(threads));
@@ -125,11 +177,12 @@ StrategySummary Summarize(Strategy strategy, const std::vector<TrialResult>& tri
 
 ExperimentResult RunExperiment(const ExperimentOptions& options, const CostWeights& weights) {
   options.Validate();
+  const std::vector<int> indices = ShardTrialIndices(options.trials, options.shard);
   const int strategies = static_cast<int>(options.strategies.size());
-  const int total = strategies * options.trials;
+  const int total = strategies * static_cast<int>(indices.size());
   ExperimentResult result;
   result.trials.assign(static_cast<std::size_t>(strategies),
-                       std::vector<TrialResult>(static_cast<std::size_t>(options.trials)));
+                       std::vector<TrialResult>(indices.size()));
   int threads =
       options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
   threads = std::clamp(threads, 1, total);
@@ -146,14 +199,14 @@ ExperimentResult RunExperiment(const ExperimentOptions& options, const CostWeigh
       if (abort.load()) return;
       const int item = next.fetch_add(1);
       if (item >= total) return;
-      const int trial = item / strategies;
+      const std::size_t k = static_cast<std::size_t>(item / strategies);
       const int s = item % strategies;
       try {
-        const TrialScene scene = ExperimentScene(options, trial);
+        const TrialScene scene = ExperimentScene(options, indices[k]);
         TrialResult r = RunTrial(scene, options.strategies[static_cast<std::size_t>(s)], weights,
                                  options.trial);
-        r.index = trial;
-        result.trials[static_cast<std::size_t>(s)][static_cast<std::size_t>(trial)] = std::move(r);
+        r.index = indices[k];
+        result.trials[static_cast<std::size_t>(s)][k] = std::move(r);
       } catch (...) {
         std::lock_guard<std::mutex> lock(mutex);
         if (!first_error) first_error = std::current_exception();
@@ -224,6 +277,87 @@ nlohmann::ordered_json TrialToJson(const TrialResult& t) {
   j["rejected_by_check"] = t.rejected_by_check;
   j["check_fallbacks"] = t.check_fallbacks;
   return j;
+}
+
+namespace {
+
+using internal::BadKey;
+using internal::IntAt;
+using internal::NumberAt;
+using internal::OJson;
+using internal::RequireKeysOf;
+using internal::StringAt;
+using internal::WholeAt;
+
+FailureCause CauseAt(const OJson& j, std::string_view what) {
+  const std::string& name = StringAt(j, "cause", what);
+  for (const FailureCause c : {FailureCause::kNone, FailureCause::kEdge, FailureCause::kCollision,
+                               FailureCause::kFall, FailureCause::kStuck}) {
+    if (FailureCauseName(c) == name) return c;
+  }
+  BadKey(what, "cause", "is not none, edge, collision, fall or stuck");
+}
+
+// TrialToJson of a trial with a step: every key a trial object has, the step's too.
+const OJson& TrialShape() {
+  static const OJson shape = [] {
+    TrialResult t;
+    t.step = StepPlacement{};
+    return TrialToJson(t);
+  }();
+  return shape;
+}
+
+std::optional<StepPlacement> StepAt(const OJson& j, std::string_view what) {
+  const OJson& v = internal::ValueAt(j, "step", what);
+  if (v.is_null()) return std::nullopt;
+  const std::string step_what = std::string(what) + " step";
+  RequireKeysOf(v, TrialShape()["step"], step_what);
+  return StepPlacement{NumberAt(v, "center_x_m", step_what), NumberAt(v, "center_y_m", step_what),
+                       NumberAt(v, "yaw_deg", step_what) * 3.14159265358979323846 / 180.0};
+}
+
+// The failure of a trial object; its cause agrees with "success".
+Failure FailureAt(const OJson& j, bool success, std::string_view what) {
+  Failure f;
+  f.cause = CauseAt(j, what);
+  if (success != (f.cause == FailureCause::kNone)) {
+    BadKey(what, "cause", success ? "is a failure of a successful trial" : "is none for a failure");
+  }
+  f.detail = StringAt(j, "detail", what);
+  if (!internal::ValueAt(j, "failure_leg", what).is_null()) {
+    f.leg = ParseLeg(StringAt(j, "failure_leg", what));
+    if (!f.leg) BadKey(what, "failure_leg", "is not LF, RF, LB or RB");
+  }
+  const double time_s = NumberAt(j, "failure_time_s", what);  // null for a success
+  f.time_s = success ? 0.0 : time_s;
+  return f;
+}
+
+}  // namespace
+
+TrialResult TrialFromJson(const nlohmann::ordered_json& j, std::string_view what) {
+  RequireKeysOf(j, TrialShape(), what);
+  TrialResult t;
+  t.index = IntAt(j, "index", what);
+  t.seed = WholeAt(j, "seed", what, std::numeric_limits<std::uint64_t>::max());
+  t.step = StepAt(j, what);
+  t.strategy = ParseStrategy(StringAt(j, "strategy", what), std::string(what) + " \"strategy\"");
+  const OJson& success = internal::ValueAt(j, "success", what);
+  if (!success.is_boolean()) BadKey(what, "success", "is not true or false");
+  t.success = success.get<bool>();
+  t.failure = FailureAt(j, t.success, what);
+  t.sim_time_s = NumberAt(j, "sim_time_s", what);
+  t.distance_m = NumberAt(j, "distance_m", what);
+  t.swings = IntAt(j, "swings", what);
+  t.frames = IntAt(j, "frames", what);
+  t.max_abs_roll_deg = NumberAt(j, "max_abs_roll_deg", what);
+  t.max_abs_pitch_deg = NumberAt(j, "max_abs_pitch_deg", what);
+  t.min_stability_margin_m = NumberAt(j, "min_stability_margin_m", what);
+  t.max_slide_m = NumberAt(j, "max_slide_m", what);
+  t.rejected_by_check = IntAt(j, "rejected_by_check", what);
+  t.check_fallbacks = IntAt(j, "check_fallbacks", what);
+  return t;
 }
 
 }  // namespace foothold

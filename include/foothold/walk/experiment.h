@@ -3,11 +3,14 @@
 /// The walking experiment of Section 6.2: N trials per strategy over randomly placed steps,
 /// spread over threads (one World per thread at a time), with failure rates, Wilson 95 %
 /// intervals and failures by cause. The result depends on the seed only, never on the thread
-/// count: trial i of every strategy meets the same step (MakeTrialScene(seed, i)).
+/// count: trial i of every strategy meets the same step (MakeTrialScene(seed, i)). A shard runs
+/// every N-th trial of the same experiment, with the same results (docs/EXPERIMENT.md,
+/// "Trials across machines").
 
 #include <array>
 #include <cstdint>
 #include <nlohmann/json.hpp>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -23,18 +26,40 @@ namespace foothold {
 /// (z = 1.959964). Precondition 0 <= successes <= n, n > 0 (checked).
 std::pair<double, double> WilsonInterval95(int successes, int n);
 
+/// Most trials per strategy an experiment runs: 1,000 times the 100 of Section 6.2.
+inline constexpr int kMaxExperimentTrials = 100000;
+
+/// Shard `index` of `count` (0-based, as Slurm's SLURM_ARRAY_TASK_ID): trial i belongs to shard
+/// i mod count. The default is the whole experiment.
+struct ShardSpec {
+  int index{0};
+  int count{1};
+  bool whole() const { return count == 1; }
+  bool operator==(const ShardSpec&) const = default;
+};
+
+/// The trials of `shard` among `trials`: index, index + count, ... below `trials`, ascending.
+std::vector<int> ShardTrialIndices(int trials, ShardSpec shard);
+
+/// Parses "K/N" (two whole numbers, 0 <= K < N); InputError naming `what` and quoting `text`
+/// otherwise.
+ShardSpec ParseShardSpec(std::string_view text, std::string_view what);
+
 /// What the experiment runs.
 struct ExperimentOptions {
   std::vector<Strategy> strategies{Strategy::kStatic};
   int trials{100};  ///< Per strategy (Section 6.2: "three groups ... 100 times, respectively").
   std::uint64_t seed{1};
+  /// The trials run: ShardTrialIndices(trials, shard), each exactly as in the whole experiment.
+  /// At most `trials` shards (none is empty).
+  ShardSpec shard;
   int threads{0};  ///< 0: std::thread::hardware_concurrency().
   /// Walk on flat ground (TrialOptions::flat_goal_m ahead) instead of across the step; the
   /// trials then differ in their sensor noise only.
   bool flat_ground{false};
   TrialOptions trial;
   /// Progress of RunExperiment: stage "trials", one item per finished (strategy, trial) pair,
-  /// strategies.size() x trials items; called from the worker threads, serialised. Empty: no
+  /// strategies.size() x the shard's trials items; called from the worker threads, serialised. Empty: no
   /// reports.
   ProgressCallback progress;
 
@@ -63,7 +88,9 @@ struct StrategySummary {
 /// Everything the experiment produced.
 struct ExperimentResult {
   std::vector<StrategySummary> summaries;        ///< One per strategy, in the options' order.
-  std::vector<std::vector<TrialResult>> trials;  ///< [strategy][trial].
+  /// [strategy][k]: the k-th trial of the shard run (ShardTrialIndices), all of them for the
+  /// whole experiment; TrialResult::index is its index in the experiment.
+  std::vector<std::vector<TrialResult>> trials;
   int threads{1};                                ///< Threads used.
 };
 
@@ -110,5 +137,10 @@ nlohmann::ordered_json SummaryToJson(const StrategySummary& summary);
 
 /// One trial as JSON (index, seed, step, outcome, cause, detail, time, distance, swings, ...).
 nlohmann::ordered_json TrialToJson(const TrialResult& trial);
+
+/// Reads a TrialToJson object back: exactly its keys, in its order, with its types (a number may
+/// be null, as a non-finite one is written); "cause" is "none" exactly when "success" is true.
+/// The step's yaw comes back from degrees to rounding. InputError naming `what` and the key.
+TrialResult TrialFromJson(const nlohmann::ordered_json& j, std::string_view what);
 
 }  // namespace foothold
