@@ -9,4 +9,5 @@
 #include "foothold/walk/gait.h"               // IWYU pragma: export
 #include "foothold/walk/trial.h"              // IWYU pragma: export
 #include "foothold/walk/walk_figures.h"       // IWYU pragma: export
+#include "foothold/walk/walk_files.h"         // IWYU pragma: export
 #include "foothold/walk/walk_map.h"           // IWYU pragma: export
