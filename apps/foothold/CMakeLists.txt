@@ -1,16 +1,19 @@
 # One program, build/foothold; each subcommand is a cmd_<name>.cc registering itself.
 file(GLOB FOOTHOLD_CMD_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cc")
-# Subcommands of optional parts are left out when the part is not built (area:command:option);
-# the program names the option that builds a left-out one when it is asked for.
+# Subcommands of optional parts are left out when the part is not built (area:command:option,
+# the command's file cmd_<command with _ for ->.cc); the program names the option that builds a
+# left-out one when it is asked for.
 set(FOOTHOLD_LEFT_OUT_COMMANDS "")
 foreach(optional IN ITEMS label:label:FOOTHOLD_WITH_LABEL sim:scan:FOOTHOLD_WITH_SIM
-                          walk:walk:FOOTHOLD_WITH_SIM sim:demo:FOOTHOLD_WITH_SIM)
+                          walk:walk:FOOTHOLD_WITH_SIM walk:walk-merge:FOOTHOLD_WITH_SIM
+                          sim:demo:FOOTHOLD_WITH_SIM)
   string(REPLACE ":" ";" triple "${optional}")
   list(GET triple 0 area)
   list(GET triple 1 cmd)
   list(GET triple 2 option)
+  string(REPLACE "-" "_" cmd_file "${cmd}")
   if(NOT TARGET foothold::${area})
-    list(REMOVE_ITEM FOOTHOLD_CMD_SOURCES "${CMAKE_CURRENT_SOURCE_DIR}/cmd_${cmd}.cc")
+    list(REMOVE_ITEM FOOTHOLD_CMD_SOURCES "${CMAKE_CURRENT_SOURCE_DIR}/cmd_${cmd_file}.cc")
     list(APPEND FOOTHOLD_LEFT_OUT_COMMANDS "${cmd}:${option}")
   endif()
 endforeach()
@@ -18,6 +21,9 @@ string(REPLACE ";" "," FOOTHOLD_LEFT_OUT_COMMANDS "${FOOTHOLD_LEFT_OUT_COMMANDS}
 add_executable(foothold main.cc pose_options.cc progress_bar.cc selection_output.cc
                         ${FOOTHOLD_CMD_SOURCES})
 set_target_properties(foothold PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")
+if(TARGET foothold::walk)
+  target_sources(foothold PRIVATE walk_output.cc)  # shared by walk and walk-merge
+endif()
 set(FOOTHOLD_CLI_LIBS foothold::core)
 foreach(area robot io terrain map features cost select report learn expert sim walk label)
   if(TARGET foothold::${area})

@@ -1,0 +1,144 @@
+#include "walk_output.h"
+
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+#include <system_error>
+#include <utility>
+
+#include "foothold/core/error.h"
+#include "foothold/core/file_util.h"
+#include "foothold/sim/tof_camera.h"
+#include "foothold/walk/walk_figures.h"
+#include "foothold/walk/walk_map.h"
+
+namespace foothold::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Percent(double x, int digits = 1) {
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(digits) << 100.0 * x << " %";
+  return out.str();
+}
+
+// The trial shown in Figs. 14 and 15: the first successful trial of the best strategy (lowest
+// failure rate, the earlier strategy on a tie); trial 0 of the first strategy when none succeeded.
+std::pair<std::size_t, int> FigureTrial(const ExperimentResult& r) {
+  std::size_t best = 0;
+  for (std::size_t s = 1; s < r.summaries.size(); ++s) {
+    if (r.summaries[s].failures < r.summaries[best].failures) best = s;
+  }
+  for (const TrialResult& t : r.trials[best]) {
+    if (t.success) return {best, t.index};
+  }
+  return {0, 0};
+}
+
+struct Figures {
+  Image body_angles, foot_heights, failure_rates;
+};
+
+// Fig. 16 over every strategy; Figs. 14 and 15 for one trial, run again with its record (the
+// same seed gives the same run).
+Figures RenderFigures(const ExperimentResult& r, const ExperimentOptions& e,
+                      const CostWeights& weights) {
+  Figures f;
+  f.failure_rates = RenderFailureRateFigure(
+      r.summaries, "Fig. 16: failures, " + std::to_string(e.trials) + " trials each");
+  const auto [s, index] = FigureTrial(r);
+  const Strategy strategy = r.summaries[s].strategy;
+  const TrialScene scene = ExperimentScene(e, index);
+  TrialRecord record;
+  const TrialResult again = RunTrial(scene, strategy, weights, e.trial, &record);
+  std::ostringstream what;
+  what << " (" << StrategyName(strategy) << ", trial " << index
+       << (again.success ? "" : ", " + std::string(FailureCauseName(again.failure.cause))) << ")";
+  f.body_angles = RenderBodyAngleFigure(record, "Fig. 14: trunk roll, pitch" + what.str());
+  const CrossingPhases phases =
+      scene.step ? ComputeCrossingPhases(record, *scene.step, e.trial.step_depth_m)
+                 : CrossingPhases{};
+  f.foot_heights =
+      RenderFootHeightFigure(record, phases, "Fig. 15: foot z in body frame" + what.str());
+  return f;
+}
+
+}  // namespace
+
+std::vector<std::string> WalkOutputFiles(const std::string& out) {
+  std::vector<std::string> files;
+  for (const char* name : {"trials.json", "fig14_body_angles.png", "fig15_foot_heights.png",
+                           "fig16_failure_rates.png"}) {
+    files.push_back((fs::path(out) / name).string());
+  }
+  return files;
+}
+
+ExperimentOptions ExperimentOfRun(const WalkRunKeys& run, const RobotModel& robot) {
+  ExperimentOptions e;
+  e.flat_ground = run.terrain == "flat";
+  e.strategies = run.strategies;
+  e.trials = run.trials_per_strategy;
+  e.seed = run.seed;
+  // Every length and force of the trial scaled to the robot (docs/SIMULATION.md).
+  e.trial = TrialOptionsForRobot(robot);
+  e.trial.map_source = ParseMapSource(run.map, "map");
+  e.trial.noise = TofNoiseOptions::Parse(run.noise, "noise");
+  return e;
+}
+
+void CreateOutFolder(const std::string& out, const std::string& option) {
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec || !fs::is_directory(out)) {
+    throw InputError(option + " '" + out + "' cannot be created as a folder");
+  }
+}
+
+void PrintExperimentSummary(const ExperimentResult& r) {
+  for (const StrategySummary& s : r.summaries) {
+    const auto ci = s.ci95();
+    std::cout << std::left << std::setw(11) << StrategyName(s.strategy) << std::right << " "
+              << s.failures << "/" << s.trials << " failed (" << Percent(s.failure_rate())
+              << ", 95 % CI " << Percent(ci.first) << " - " << Percent(ci.second) << "):";
+    for (const FailureCause c : kFailureCauses) {
+      std::cout << " " << FailureCauseName(c) << " " << s.count(c);
+    }
+    if (const std::optional<double> paper = PaperFailureRate(s.strategy)) {
+      std::cout << "; paper " << Percent(*paper, 0);
+    }
+    std::cout << "\n";
+  }
+  for (const PairedComparison& c : CompareConsecutive(r)) {
+    std::cout << "paired " << StrategyName(c.a) << " vs " << StrategyName(c.b) << ": only "
+              << StrategyName(c.a) << " failed " << c.only_a_failed << ", only "
+              << StrategyName(c.b) << " failed " << c.only_b_failed << ", both " << c.both_failed
+              << " (exact McNemar p = " << std::setprecision(3) << c.p_value << ")\n";
+  }
+}
+
+nlohmann::ordered_json ExperimentSummaryJson(const ExperimentResult& r) {
+  if (r.summaries.size() == 1) return SummaryToJson(r.summaries.front());
+  nlohmann::ordered_json list = nlohmann::ordered_json::array();
+  for (const StrategySummary& s : r.summaries) list.push_back(SummaryToJson(s));
+  nlohmann::ordered_json paired = nlohmann::ordered_json::array();
+  for (const PairedComparison& c : CompareConsecutive(r)) {
+    paired.push_back(PairedComparisonToJson(c));
+  }
+  return {{"strategies", list}, {"paired", paired}};
+}
+
+void WriteWalkOutputs(const std::string& out, const WalkShard& whole, const ExperimentOptions& e,
+                      const CostWeights& weights) {
+  const std::string document = ExperimentDocument(whole).dump(1) + "\n";
+  const Figures f = RenderFigures(ResultOf(whole), e, weights);
+  const std::vector<std::string> files = WalkOutputFiles(out);
+  WriteFileAtomically(files[0], [&](std::ostream& o) { o << document; });
+  f.body_angles.SavePng(files[1]);
+  f.foot_heights.SavePng(files[2]);
+  f.failure_rates.SavePng(files[3]);
+}
+
+}  // namespace foothold::cli
