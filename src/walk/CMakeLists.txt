@@ -10,3 +10,9 @@ foothold_add_test(walk_test
 foothold_add_test(walk_cli_test
   SOURCES test/walk_cli_test.cc
   DEPS nlohmann_json::nlohmann_json)
+foothold_add_test(walk_shard_cli_test
+  SOURCES test/walk_shard_cli_test.cc
+  DEPS nlohmann_json::nlohmann_json)
+foothold_add_test(walk_files_test
+  SOURCES test/walk_files_test.cc
+  DEPS foothold::walk)
