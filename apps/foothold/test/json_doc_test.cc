@@ -125,13 +125,11 @@ void RequirePath(const nlohmann::json& j, const std::vector<std::string>& parts,
   RequirePath(j[p], parts, k + 1, where + "." + p, missing);
 }
 
-void ExpectMatchesDoc(const std::string& section, const std::string& args) {
+// Every "always" key of `section` is in `j`, and every top-level key of `j` is documented.
+void ExpectJsonMatchesDoc(const std::string& section, const nlohmann::json& j) {
   static const auto doc = ParseJsonDoc();
   const auto it = doc.find(section);
   ASSERT_NE(it, doc.end()) << "docs/JSON.md has no section ## `" << section << "`";
-  const CliRun run = RunCli(args + " --json");
-  ASSERT_EQ(run.status, 0) << args << "\n" << run.err;
-  const nlohmann::json j = nlohmann::json::parse(run.out);
   std::set<std::string> top;
   std::vector<std::string> missing;
   for (const DocKey& key : it->second) {
@@ -145,6 +143,12 @@ void ExpectMatchesDoc(const std::string& section, const std::string& args) {
     EXPECT_TRUE(top.count(key) || (IsLeg(key) && top.count("<leg>")))
         << section << ": top-level key '" << key << "' is not in docs/JSON.md";
   }
+}
+
+void ExpectMatchesDoc(const std::string& section, const std::string& args) {
+  const CliRun run = RunCli(args + " --json");
+  ASSERT_EQ(run.status, 0) << args << "\n" << run.err;
+  ExpectJsonMatchesDoc(section, nlohmann::json::parse(run.out));
 }
 
 // A 10 cm riser at x = 1.5 m on the 3 m x 2 m floor, and its cloud as an .xyz file.
@@ -204,10 +208,28 @@ TEST(JsonDoc, ExpertTrainEvaluateMatchTheDoc) {
                    "evaluate " + Quote(labels) + " --weights " + Quote(weights));
 }
 
+nlohmann::json ReadJsonFile(const std::string& path) {
+  std::ifstream in(path);
+  EXPECT_TRUE(in.good()) << path;
+  return nlohmann::json::parse(in);
+}
+
+// The files of walk --out and walk --shard, from one short walk on flat ground.
+TEST(JsonDoc, WalkFilesMatchTheDoc) {
+  if (RunCli("walk --help").status != 0) GTEST_SKIP() << "walk is not built (FOOTHOLD_WITH_SIM)";
+  const std::string dir = ScratchPath("json_doc_walk");
+  const std::string walk = "walk --terrain flat --strategy static --trials 2 --map exact --quiet";
+  ASSERT_EQ(RunCli(walk + " --out " + Quote(dir)).status, 0);
+  ExpectJsonMatchesDoc("foothold walk --out", ReadJsonFile(dir + "/trials.json"));
+  ASSERT_EQ(RunCli(walk + " --shard 1/2 --out " + Quote(dir)).status, 0);
+  ExpectJsonMatchesDoc("foothold walk --shard", ReadJsonFile(dir + "/shard-1-of-2.json"));
+}
+
 TEST(JsonDoc, EverySubcommandWithJsonHasASection) {
   const auto doc = ParseJsonDoc();
   for (const char* name : {"footholds", "fk", "ik", "map", "probe", "view", "select", "export",
-                           "scan", "expert", "train", "evaluate", "study", "walk", "demo"}) {
+                           "scan", "expert", "train", "evaluate", "study", "walk", "walk-merge",
+                           "demo"}) {
     EXPECT_TRUE(doc.count(std::string("foothold ") + name)) << name;
   }
   EXPECT_TRUE(doc.count("foothold select --check-legs"));
