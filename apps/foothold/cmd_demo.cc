@@ -218,8 +218,8 @@ int RunDemo(const DemoArgs& args) {
   std::ostringstream timing;
   timing << std::fixed << std::setprecision(1) << "simulated scan of the step ("
          << step_scan.frames << " frames): " << ms_scan << " ms; map of its " << cloud.size()
-         << " points (BuildElevationMap alone): " << ms_map << " ms; features of every cell at 2 and 5 cm: " << ms_features
-         << " ms; selection for four feet: " << ms_select << " ms; expert labelling: " << ms_expert
+         << " points (BuildElevationMap alone): " << ms_map
+         << " ms; features of every cell at 2 and 5 cm: " << ms_features << " ms; selection for four feet: " << ms_select << " ms; expert labelling: " << ms_expert
          << " ms; training: " << ms_train << " ms";
   report.AddSection("Timing on this machine");
   report.AddParagraph(timing.str());
