@@ -352,5 +352,27 @@ TEST(Experiment, TheSameSeedGivesTheSameTrialsWithAnyThreadCount) {
   EXPECT_EQ(j["by_cause"].size(), 4u);
 }
 
+// Shard 1 of 2 runs trials 1 and 3 of the whole experiment, each the same to the bit.
+TEST(Experiment, AShardRunsEveryNthTrialAsTheWholeRunDoes) {
+  ExperimentOptions e;
+  e.strategies = {Strategy::kStatic};
+  e.trials = 4;
+  e.seed = 11;
+  e.threads = 2;
+  e.flat_ground = true;
+  e.trial.map_source = MapSource::kExact;
+  const ExperimentResult whole = RunExperiment(e, PaperWeights());
+  e.shard = {1, 2};
+  const ExperimentResult shard = RunExperiment(e, PaperWeights());
+  ASSERT_EQ(shard.trials[0].size(), 2u);
+  for (std::size_t k = 0; k < 2; ++k) {
+    const TrialResult& t = shard.trials[0][k];
+    EXPECT_EQ(t.index, static_cast<int>(2 * k + 1));
+    EXPECT_EQ(TrialToJson(t).dump(), TrialToJson(whole.trials[0][2 * k + 1]).dump());
+  }
+  e.shard = {0, 5};  // more shards than trials
+  EXPECT_THROW(RunExperiment(e, PaperWeights()), InputError);
+}
+
 }  // namespace
 }  // namespace foothold
