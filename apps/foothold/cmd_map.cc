@@ -468,15 +468,15 @@ std::function<int()> SetupMap(CLI::App& app) {
   auto* frames_dir = app.add_option(
       "--frames-dir", o->frames_dir,
       "instead of INPUT: a folder of camera frames and their poses.json (foothold scan "
-      "--frames-dir, docs/LOCALISATION.md)");
+      "--frames-dir, docs/LOCALISATION.md); default: none, INPUT is read");
   input->excludes(frames_dir);
   app.add_flag("--register", o->register_frames,
                "with --frames-dir: register each frame to the map of the frames before it "
-               "(frame-to-map ICP) instead of placing it at its initial pose")
+               "(frame-to-map ICP) instead of placing it at its initial pose (the default)")
       ->needs(frames_dir);
   app.add_option("--poses-out", o->poses_out,
-                 "with --frames-dir (required): the pose list with each frame's estimated pose "
-                 "and status")
+                 "with --frames-dir (required, no default): the pose list with each frame's "
+                 "estimated pose and status")
       ->needs(frames_dir);
   app.add_option("-o,--output", o->output, "map file to write (docs/MAP_FORMAT.md)")->required();
   o->resolution_option = app.add_option(

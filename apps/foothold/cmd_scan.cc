@@ -129,11 +129,14 @@ TofScanResult WriteFrames(World& world, const std::vector<Eigen::Isometry3d>& pa
 std::function<int()> SetupScan(CLI::App& app) {
   auto o = std::make_shared<ScanCommandOptions>();
   app.add_option("--scene", o->scene, "terrain scene: flat, step, steps or rough")->required();
-  auto* output = app.add_option("-o,--output", o->output, "point cloud to write: .pcd or .ply");
+  auto* output = app.add_option("-o,--output", o->output,
+                                "point cloud to write: .pcd or .ply (no default: -o or "
+                                "--frames-dir is required)");
   auto* frames_dir =
       app.add_option("--frames-dir", o->frames_dir,
                      "write each frame as a cloud in the camera frame plus poses.json into this "
-                     "new or empty folder (docs/LOCALISATION.md) instead of one fused cloud");
+                     "new or empty folder (docs/LOCALISATION.md) instead of one fused cloud; "
+                     "default: none, -o is written");
   output->excludes(frames_dir);
   app.add_option("--frames", o->frames,
                  "frames per lane (default: one every 0.1 m of the scene); frames x lanes at "

@@ -1,6 +1,6 @@
 foothold_add_library(walk
-  SOURCES gait.cc walk_map.cc foothold_strategy.cc failure.cc trial.cc experiment.cc walk_figures.cc
-          localisation.cc
+  SOURCES gait.cc walk_map.cc foothold_strategy.cc failure.cc trial.cc experiment.cc json_fields.cc
+          walk_files.cc walk_figures.cc localisation.cc
   DEPS foothold::sim foothold::select foothold::features foothold::map foothold::cost
        foothold::robot foothold::terrain foothold::report
   PRIVATE_DEPS mujoco::mujoco Threads::Threads)
@@ -10,3 +10,9 @@ foothold_add_test(walk_test
 foothold_add_test(walk_cli_test
   SOURCES test/walk_cli_test.cc
   DEPS nlohmann_json::nlohmann_json)
+foothold_add_test(walk_shard_cli_test
+  SOURCES test/walk_shard_cli_test.cc
+  DEPS nlohmann_json::nlohmann_json)
+foothold_add_test(walk_files_test
+  SOURCES test/walk_files_test.cc
+  DEPS foothold::walk)
