@@ -9,6 +9,7 @@
 #include "foothold/features/feature_map.h"       // IWYU pragma: export
 #include "foothold/features/feature_set.h"       // IWYU pragma: export
 #include "foothold/features/feature_vector.h"    // IWYU pragma: export
+#include "foothold/features/incremental_map.h"   // IWYU pragma: export
 #include "foothold/features/pca.h"               // IWYU pragma: export
 #include "foothold/features/point_buckets.h"     // IWYU pragma: export
 #include "foothold/features/region_features.h"   // IWYU pragma: export

@@ -12,6 +12,7 @@ foothold_add_library(features
     terrain_features.cc
     feature_vector.cc
     feature_set.cc
+    incremental_map.cc
   DEPS foothold::map Threads::Threads)
 # The batched atan2 of the region evaluator vectorises only without errno and trapping semantics;
 # neither changes a value (IEEE results, no reassociation).
@@ -25,6 +26,7 @@ foothold_add_test(features_test
     test/feature_vector_test.cc
     test/region_features_test.cc
     test/feature_set_test.cc
+    test/incremental_map_test.cc
   DEPS foothold::features foothold::terrain foothold::io)
 foothold_add_test(features_cli_test
   SOURCES test/probe_cli_test.cc
