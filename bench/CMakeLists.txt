@@ -5,6 +5,11 @@ target_link_libraries(foothold_bench PRIVATE
   Threads::Threads)
 set_target_properties(foothold_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bench")
 foothold_warnings(foothold_bench)
+# Per-frame mapping needs a simulated TOF frame: only with the MuJoCo part.
+if(TARGET foothold::sim)
+  target_sources(foothold_bench PRIVATE frame_update.cc)
+  target_link_libraries(foothold_bench PRIVATE foothold::sim foothold::robot)
+endif()
 
 # foothold_bench_sim: one simulated TOF frame (docs/SIMULATION.md); only with the MuJoCo part.
 if(TARGET foothold::sim)

@@ -19,8 +19,8 @@ foothold_add_library(sim
   PRIVATE_DEPS mujoco::mujoco)
 foothold_add_test(sim_test
   SOURCES test/robot_mjcf_test.cc test/world_test.cc test/terrain_mjcf_test.cc test/tof_test.cc
-          test/urdf_world_test.cc test/frame_registration_test.cc
-  DEPS foothold::sim foothold::map)
+          test/urdf_world_test.cc test/frame_registration_test.cc test/incremental_map_tof_test.cc
+  DEPS foothold::sim foothold::map foothold::features)
 foothold_add_test(sim_cli_test
   SOURCES test/scan_cli_test.cc
   DEPS foothold::io nlohmann_json::nlohmann_json)

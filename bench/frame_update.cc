@@ -1,0 +1,165 @@
+// Per-frame mapping (docs/PERFORMANCE.md, "Per-frame mapping"): one simulated SR4000 frame of the
+// step scene (176 x 144 = 25,344 rays, every noise model on) added to a 5 m x 3 m map at 1 cm
+// (500 x 300 cells) that holds the frames of the default scan path (both lanes) before it: the
+// frame in the middle of the second lane is added, so the earlier frames span the whole grid.
+//   BM_FrameUpdateIncremental  IncrementalMap::AddPoints + UpdateFeatures (one thread)
+//   BM_FrameRebuild            BuildElevationMap of all the points + ComputeFeatureMapFast of the
+//                              whole map (one thread)
+//   BM_MemoryBandwidth         memcpy of 256 MB: the machine's streaming bandwidth, for the
+//                              floor counters of BM_FrameUpdateIncremental
+// Linked into foothold_bench when the MuJoCo part is built.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstring>
+#include <sstream>
+#include <vector>
+
+#include "foothold/features/feature_map.h"
+#include "foothold/features/incremental_map.h"
+#include "foothold/map/elevation_map.h"
+#include "foothold/robot/robot_model.h"
+#include "foothold/sim/tof_camera.h"
+#include "foothold/sim/tof_scan.h"
+#include "foothold/sim/world.h"
+#include "foothold/terrain/terrain.h"
+
+namespace foothold {
+namespace {
+
+constexpr double kCellM = 0.01;  // Table 6
+constexpr int kCols = 500;       // 5 m
+constexpr int kRows = 300;       // 3 m
+// Bytes a point, a cell's moments and a cell's features take (PointCloud, CellMoments, FeatureMap).
+constexpr double kPointBytes = sizeof(Eigen::Vector3d);
+constexpr double kMomentBytes = sizeof(CellMoments);
+constexpr double kFeatureBytes = kFeatureBytesPerCell;
+
+struct FrameScene {
+  PointCloud earlier;                 // the frames before the added one, in W
+  std::vector<Eigen::Vector3d> frame;  // the added frame, in W
+  MapOptions options;                 // the 5 m x 3 m grid at 1 cm, no hole filling
+};
+
+// The frames of the default scan path over the step up to the added one.
+FrameScene MakeFrameScene() {
+  const auto terrain = MakeStepTerrain();
+  const RobotModel robot = RobotModel::Paper();
+  World world(robot, *terrain);
+  const TofCameraParams params;
+  const TofCamera camera(params);
+  const auto path = DefaultScanPath(*terrain, robot, params, 0, 0);  // both lanes
+  const std::size_t added = 3 * path.size() / 4;  // the middle of the second lane
+  FrameScene s;
+  TofFrame frame;
+  for (std::size_t k = 0; k <= added; ++k) {
+    world.SetBasePose(path[k]);
+    const Eigen::Isometry3d X_W_C = world.BasePose() * params.X_B_C();
+    camera.Capture(world, X_W_C, TofNoiseOptions::All(), k + 1, &frame);
+    auto& out = k < added ? s.earlier.points : s.frame;
+    for (const Eigen::Vector3d& p : frame.points_C) out.push_back(X_W_C * p);
+  }
+  s.options.resolution_m = kCellM;
+  s.options.origin = Eigen::Vector2d(0.0, 0.0);
+  s.options.crop = std::array<double, 6>{0.0, kCols * kCellM - 1e-6, 0.0, kRows * kCellM - 1e-6,
+                                         -1.0, 2.0};
+  s.options.fill_holes_m = 0.0;  // the features do not read the filled layer
+  return s;
+}
+
+const FrameScene& TheFrameScene() {
+  static const FrameScene scene = MakeFrameScene();
+  return scene;
+}
+
+// Two 256 MB buffers and one copy between them; returns the seconds it took.
+struct CopyBuffers {
+  static constexpr std::size_t kBytes = std::size_t{256} << 20;
+  std::vector<char> from = std::vector<char>(kBytes, 1), to = std::vector<char>(kBytes, 0);
+  double Copy() {
+    const auto t0 = std::chrono::steady_clock::now();
+    std::memcpy(to.data(), from.data(), kBytes);
+    benchmark::ClobberMemory();
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+};
+
+// Bytes per second a copy moves (read + written), best of five copies; measured once.
+double CopyBandwidth() {
+  static const double bandwidth = [] {
+    CopyBuffers b;
+    double best = b.Copy();
+    for (int k = 0; k < 4; ++k) best = std::min(best, b.Copy());
+    return 2.0 * CopyBuffers::kBytes / best;
+  }();
+  return bandwidth;
+}
+
+void BM_MemoryBandwidth(benchmark::State& state) {
+  CopyBuffers b;
+  for (auto _ : state) b.Copy();
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) * 2 *
+                          static_cast<std::int64_t>(CopyBuffers::kBytes));
+}
+BENCHMARK(BM_MemoryBandwidth)->Unit(benchmark::kMillisecond);
+
+void BM_FrameUpdateIncremental(benchmark::State& state) {
+  const FrameScene& s = TheFrameScene();
+  const MapBuildResult built = BuildElevationMap(s.earlier, s.options, "earlier frames");
+  if (built.map.cols() != kCols || built.map.rows() != kRows) {
+    std::ostringstream m;
+    m << "the earlier frames span " << built.map.cols() << " x " << built.map.rows()
+      << " cells, not " << kCols << " x " << kRows;
+    state.SkipWithError(m.str().c_str());
+    return;
+  }
+  const IncrementalMap before(built.map, {}, 1);
+  IncrementalMap map = before;
+  AddPointsStats added;
+  std::size_t touched = 0, recomputed = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    map = before;  // the map of the earlier frames again
+    state.ResumeTiming();
+    added = map.AddPoints(s.frame);
+    touched = map.pending_cells();
+    recomputed = map.UpdateFeatures();
+    benchmark::DoNotOptimize(map.features().at_linear(0, 0));
+  }
+  // The floor: the points read, the touched cells' moments read and written, the recomputed
+  // cells' moments read and features written, at the copy bandwidth.
+  const double bytes = kPointBytes * static_cast<double>(s.frame.size()) +
+                       2.0 * kMomentBytes * static_cast<double>(touched) +
+                       (kMomentBytes + kFeatureBytes) * static_cast<double>(recomputed);
+  state.counters["points"] = static_cast<double>(s.frame.size());
+  state.counters["off_grid"] = static_cast<double>(added.off_grid + added.non_finite);
+  state.counters["touched"] = static_cast<double>(touched);
+  state.counters["recomputed"] = static_cast<double>(recomputed);
+  state.counters["floor_MB"] = bytes / 1e6;
+  state.counters["floor_us"] = 1e6 * bytes / CopyBandwidth();
+  // The measured time over the floor: seconds per iteration over floor seconds per iteration.
+  state.counters["x_floor"] = benchmark::Counter(
+      bytes / CopyBandwidth(),
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_FrameUpdateIncremental)->Unit(benchmark::kMillisecond);
+
+void BM_FrameRebuild(benchmark::State& state) {
+  const FrameScene& s = TheFrameScene();
+  PointCloud all = s.earlier;
+  all.points.insert(all.points.end(), s.frame.begin(), s.frame.end());
+  std::size_t cells = 0;
+  for (auto _ : state) {
+    const MapBuildResult built = BuildElevationMap(all, s.options, "all frames");
+    const FeatureMap features = ComputeFeatureMapFast(built.map, {}, 1);
+    cells = built.map.geometry().cell_count();
+    benchmark::DoNotOptimize(features.at_linear(0, 0));
+  }
+  state.counters["points"] = static_cast<double>(all.size());
+  state.counters["cells"] = static_cast<double>(cells);
+}
+BENCHMARK(BM_FrameRebuild)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace foothold
