@@ -7,6 +7,7 @@
 //   BM_SelectFourFeet        selection for four feet, features on demand (args: 0 rect, 1 line;
 //                            robot; feature set 0 paper, 1 extended)
 //   BM_LegFeatures           leg and stance features of one leg's rect candidates (arg: robot)
+//   BM_Frame*, BM_Memory*    per-frame mapping, in frame_update.cc (with the MuJoCo part)
 // Run: build/bench/foothold_bench (Release build).
 #include <benchmark/benchmark.h>
 #include <open3d/geometry/KDTreeFlann.h>
@@ -17,6 +18,7 @@
 #include <cmath>
 #include <vector>
 
+#include "bench_stats.h"
 #include "foothold/cost/cost_weights.h"
 #include "foothold/features/feature_map.h"
 #include "foothold/features/pca.h"
@@ -64,11 +66,7 @@ const Scene& TheScene() {
   return scene;
 }
 
-// Repetitions report their minimum too: on a shared machine the least disturbed run is the
-// closest to the cost of the code.
-double Min(const std::vector<double>& v) {
-  return *std::min_element(v.begin(), v.end());
-}
+using bench::Min;
 
 void SetCellCounters(benchmark::State& state, const ElevationMap& map) {
   const double cells = static_cast<double>(map.geometry().cell_count());

@@ -3,8 +3,9 @@
 // (500 x 300 cells) that holds the frames of the default scan path (both lanes) before it: the
 // frame in the middle of the second lane is added, so the earlier frames span the whole grid.
 //   BM_FrameUpdateIncremental  IncrementalMap::AddPoints + UpdateFeatures (one thread)
+//   BM_FrameAddPoints          AddPoints alone (the rest of the update is UpdateFeatures)
 //   BM_FrameRebuild            BuildElevationMap of all the points + ComputeFeatureMapFast of the
-//                              whole map (one thread)
+//                              whole map (arg: threads; 1 for the comparison)
 //   BM_MemoryBandwidth         memcpy of 256 MB: the machine's streaming bandwidth, for the
 //                              floor counters of BM_FrameUpdateIncremental
 // Linked into foothold_bench when the MuJoCo part is built.
@@ -16,6 +17,7 @@
 #include <sstream>
 #include <vector>
 
+#include "bench_stats.h"
 #include "foothold/features/feature_map.h"
 #include "foothold/features/incremental_map.h"
 #include "foothold/map/elevation_map.h"
@@ -102,7 +104,11 @@ void BM_MemoryBandwidth(benchmark::State& state) {
   state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) * 2 *
                           static_cast<std::int64_t>(CopyBuffers::kBytes));
 }
-BENCHMARK(BM_MemoryBandwidth)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MemoryBandwidth)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime()
+    ->ComputeStatistics("min", bench::Min);
 
 void BM_FrameUpdateIncremental(benchmark::State& state) {
   const FrameScene& s = TheFrameScene();
@@ -143,7 +149,30 @@ void BM_FrameUpdateIncremental(benchmark::State& state) {
       bytes / CopyBandwidth(),
       benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_FrameUpdateIncremental)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FrameUpdateIncremental)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime()
+    ->ComputeStatistics("min", bench::Min);
+
+// The first half of BM_FrameUpdateIncremental alone: the frame's points into the moments.
+void BM_FrameAddPoints(benchmark::State& state) {
+  const FrameScene& s = TheFrameScene();
+  const IncrementalMap before(BuildElevationMap(s.earlier, s.options, "earlier frames").map, {}, 1);
+  IncrementalMap map = before;
+  for (auto _ : state) {
+    state.PauseTiming();
+    map = before;
+    state.ResumeTiming();
+    benchmark::DoNotOptimize(map.AddPoints(s.frame));
+  }
+  state.counters["touched"] = static_cast<double>(map.pending_cells());
+}
+BENCHMARK(BM_FrameAddPoints)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime()
+    ->ComputeStatistics("min", bench::Min);
 
 void BM_FrameRebuild(benchmark::State& state) {
   const FrameScene& s = TheFrameScene();
@@ -152,14 +181,21 @@ void BM_FrameRebuild(benchmark::State& state) {
   std::size_t cells = 0;
   for (auto _ : state) {
     const MapBuildResult built = BuildElevationMap(all, s.options, "all frames");
-    const FeatureMap features = ComputeFeatureMapFast(built.map, {}, 1);
+    const FeatureMap features =
+        ComputeFeatureMapFast(built.map, {}, static_cast<int>(state.range(0)));
     cells = built.map.geometry().cell_count();
     benchmark::DoNotOptimize(features.at_linear(0, 0));
   }
   state.counters["points"] = static_cast<double>(all.size());
   state.counters["cells"] = static_cast<double>(cells);
 }
-BENCHMARK(BM_FrameRebuild)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FrameRebuild)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime()
+    ->ComputeStatistics("min", bench::Min);
 
 }  // namespace
 }  // namespace foothold
