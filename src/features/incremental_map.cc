@@ -85,13 +85,16 @@ std::size_t IncrementalMap::UpdateFeatures() {
 }
 
 // Marks dirty every cell within the union of the disks of a touched cell, a run of touched
-// cells at a time: run [a, b) of row j widens to [a - w, b + w) in row j + dj.
+// cells at a time: run [a, b) of row j widens to [a - w, b + w) in row j + dj. The widened runs
+// of one row that overlap or abut in row j + dj are marked at once (widened_).
 void IncrementalMap::DilateTouchedRows() {
   const int reach = engine_.disks().reach;
   const int cols = map_.cols(), rows = map_.rows();
   dirty_j0_ = std::max(0, touched_j0_ - reach);
   dirty_j1_ = std::min(rows, touched_j1_ + reach);
   for (int j = touched_j0_; j < touched_j1_; ++j) {
+    const int r0 = std::max(0, j - reach), r1 = std::min(rows, j + reach + 1);
+    widened_.assign(static_cast<std::size_t>(r1 - r0), {0, 0});
     const std::uint8_t* t = touched_.data() + map_.geometry().Linear({0, j});
     for (int a = touched_lo_[static_cast<std::size_t>(j)], hi = touched_hi_[static_cast<std::size_t>(j)];
          a < hi;) {
@@ -101,18 +104,35 @@ void IncrementalMap::DilateTouchedRows() {
       }
       int b = a;
       while (b < hi && t[b]) ++b;
-      for (int r = std::max(0, j - reach); r < std::min(rows, j + reach + 1); ++r) {
+      for (int r = r0; r < r1; ++r) {
         const int w = reach_width_[static_cast<std::size_t>(r - j + reach)];
         const int x0 = std::max(0, a - w), x1 = std::min(cols, b + w);
-        std::fill_n(dirty_.begin() + static_cast<std::ptrdiff_t>(map_.geometry().Linear({x0, r})),
-                    x1 - x0, std::uint8_t{1});
-        const auto q = static_cast<std::size_t>(r);
-        dirty_lo_[q] = std::min(dirty_lo_[q], x0);
-        dirty_hi_[q] = std::max(dirty_hi_[q], x1);
+        auto& [p0, p1] = widened_[static_cast<std::size_t>(r - r0)];
+        if (p0 < p1 && x0 <= p1) {
+          p1 = x1;
+          continue;
+        }
+        MarkDirty(r, p0, p1);
+        p0 = x0;
+        p1 = x1;
       }
       a = b;
     }
+    for (int r = r0; r < r1; ++r) {
+      const auto [p0, p1] = widened_[static_cast<std::size_t>(r - r0)];
+      MarkDirty(r, p0, p1);
+    }
   }
+}
+
+// Marks cells [x0, x1) of row j dirty (nothing when x0 >= x1).
+void IncrementalMap::MarkDirty(int j, int x0, int x1) {
+  if (x0 >= x1) return;
+  std::fill_n(dirty_.begin() + static_cast<std::ptrdiff_t>(map_.geometry().Linear({x0, j})),
+              x1 - x0, std::uint8_t{1});
+  const auto q = static_cast<std::size_t>(j);
+  dirty_lo_[q] = std::min(dirty_lo_[q], x0);
+  dirty_hi_[q] = std::max(dirty_hi_[q], x1);
 }
 
 // The dirty cells as runs, row after row; a run's rank counts the runs before it in its row.

@@ -14,6 +14,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "foothold/features/disk_pca_rows.h"
@@ -74,6 +75,7 @@ class IncrementalMap {
   };
   void MarkTouched(std::size_t cell, int i, int j);
   void DilateTouchedRows();
+  void MarkDirty(int j, int x0, int x1);
   void CollectDirtyRuns();
   std::size_t RecomputeRank(int rank);
   void ClearMarks();
@@ -90,6 +92,7 @@ class IncrementalMap {
   std::vector<int> touched_lo_, touched_hi_, dirty_lo_, dirty_hi_;
   int touched_j0_{0}, touched_j1_{0};  // rows [j0, j1) hold touched cells
   int dirty_j0_{0}, dirty_j1_{0};      // rows [j0, j1) hold dirty cells
+  std::vector<std::pair<int, int>> widened_;  // DilateTouchedRows: a run [lo, hi) per target row
   std::vector<Run> runs_;
   int max_rank_{0};
   std::vector<int> span_lo_, span_hi_;
