@@ -39,9 +39,9 @@ constexpr double kMomentBytes = sizeof(CellMoments);
 constexpr double kFeatureBytes = kFeatureBytesPerCell;
 
 struct FrameScene {
-  PointCloud earlier;                 // the frames before the added one, in W
+  PointCloud earlier;                  // the frames before the added one, in W
   std::vector<Eigen::Vector3d> frame;  // the added frame, in W
-  MapOptions options;                 // the 5 m x 3 m grid at 1 cm, no hole filling
+  MapOptions options;                  // the 5 m x 3 m grid at 1 cm, no hole filling
 };
 
 // The frames of the default scan path over the step up to the added one.
@@ -64,8 +64,8 @@ FrameScene MakeFrameScene() {
   }
   s.options.resolution_m = kCellM;
   s.options.origin = Eigen::Vector2d(0.0, 0.0);
-  s.options.crop = std::array<double, 6>{0.0, kCols * kCellM - 1e-6, 0.0, kRows * kCellM - 1e-6,
-                                         -1.0, 2.0};
+  s.options.crop =
+      std::array<double, 6>{0.0, kCols * kCellM - 1e-6, 0.0, kRows * kCellM - 1e-6, -1.0, 2.0};
   s.options.fill_holes_m = 0.0;  // the features do not read the filled layer
   return s;
 }
@@ -145,9 +145,9 @@ void BM_FrameUpdateIncremental(benchmark::State& state) {
   state.counters["floor_MB"] = bytes / 1e6;
   state.counters["floor_us"] = 1e6 * bytes / CopyBandwidth();
   // The measured time over the floor: seconds per iteration over floor seconds per iteration.
-  state.counters["x_floor"] = benchmark::Counter(
-      bytes / CopyBandwidth(),
-      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["x_floor"] =
+      benchmark::Counter(bytes / CopyBandwidth(), benchmark::Counter::kIsIterationInvariantRate |
+                                                      benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_FrameUpdateIncremental)
     ->Unit(benchmark::kMillisecond)

@@ -84,44 +84,49 @@ std::size_t IncrementalMap::UpdateFeatures() {
   return recomputed;
 }
 
-// Marks dirty every cell within the union of the disks of a touched cell, a run of touched
-// cells at a time: run [a, b) of row j widens to [a - w, b + w) in row j + dj. The widened runs
-// of one row that overlap or abut in row j + dj are marked at once (widened_).
+// Marks dirty every cell within the union of the disks of a touched cell, row after row.
 void IncrementalMap::DilateTouchedRows() {
   const int reach = engine_.disks().reach;
-  const int cols = map_.cols(), rows = map_.rows();
   dirty_j0_ = std::max(0, touched_j0_ - reach);
-  dirty_j1_ = std::min(rows, touched_j1_ + reach);
-  for (int j = touched_j0_; j < touched_j1_; ++j) {
-    const int r0 = std::max(0, j - reach), r1 = std::min(rows, j + reach + 1);
-    widened_.assign(static_cast<std::size_t>(r1 - r0), {0, 0});
-    const std::uint8_t* t = touched_.data() + map_.geometry().Linear({0, j});
-    for (int a = touched_lo_[static_cast<std::size_t>(j)], hi = touched_hi_[static_cast<std::size_t>(j)];
-         a < hi;) {
-      if (!t[a]) {
-        ++a;
+  dirty_j1_ = std::min(map_.rows(), touched_j1_ + reach);
+  for (int j = touched_j0_; j < touched_j1_; ++j) DilateRow(j);
+}
+
+// The touched cells of row j, a run at a time: run [a, b) widens to [a - w, b + w) in row
+// j + dj, w the half-width of the union of the disks in row dj. The widened runs that overlap or
+// abut in a row are marked at once (widened_: the run being extended, per row).
+void IncrementalMap::DilateRow(int j) {
+  const int reach = engine_.disks().reach;
+  const int cols = map_.cols();
+  const int r0 = std::max(0, j - reach), r1 = std::min(map_.rows(), j + reach + 1);
+  widened_.assign(static_cast<std::size_t>(r1 - r0), {0, 0});
+  const std::uint8_t* t = touched_.data() + map_.geometry().Linear({0, j});
+  for (int a = touched_lo_[static_cast<std::size_t>(j)],
+           hi = touched_hi_[static_cast<std::size_t>(j)];
+       a < hi;) {
+    if (!t[a]) {
+      ++a;
+      continue;
+    }
+    int b = a;
+    while (b < hi && t[b]) ++b;
+    for (int r = r0; r < r1; ++r) {
+      const int w = reach_width_[static_cast<std::size_t>(r - j + reach)];
+      const int x0 = std::max(0, a - w), x1 = std::min(cols, b + w);
+      auto& [p0, p1] = widened_[static_cast<std::size_t>(r - r0)];
+      if (p0 < p1 && x0 <= p1) {
+        p1 = x1;
         continue;
       }
-      int b = a;
-      while (b < hi && t[b]) ++b;
-      for (int r = r0; r < r1; ++r) {
-        const int w = reach_width_[static_cast<std::size_t>(r - j + reach)];
-        const int x0 = std::max(0, a - w), x1 = std::min(cols, b + w);
-        auto& [p0, p1] = widened_[static_cast<std::size_t>(r - r0)];
-        if (p0 < p1 && x0 <= p1) {
-          p1 = x1;
-          continue;
-        }
-        MarkDirty(r, p0, p1);
-        p0 = x0;
-        p1 = x1;
-      }
-      a = b;
-    }
-    for (int r = r0; r < r1; ++r) {
-      const auto [p0, p1] = widened_[static_cast<std::size_t>(r - r0)];
       MarkDirty(r, p0, p1);
+      p0 = x0;
+      p1 = x1;
     }
+    a = b;
+  }
+  for (int r = r0; r < r1; ++r) {
+    const auto [p0, p1] = widened_[static_cast<std::size_t>(r - r0)];
+    MarkDirty(r, p0, p1);
   }
 }
 
@@ -142,7 +147,8 @@ void IncrementalMap::CollectDirtyRuns() {
   for (int j = dirty_j0_; j < dirty_j1_; ++j) {
     const std::uint8_t* d = dirty_.data() + map_.geometry().Linear({0, j});
     int rank = 0;
-    for (int a = dirty_lo_[static_cast<std::size_t>(j)], hi = dirty_hi_[static_cast<std::size_t>(j)];
+    for (int a = dirty_lo_[static_cast<std::size_t>(j)],
+             hi = dirty_hi_[static_cast<std::size_t>(j)];
          a < hi;) {
       if (!d[a]) {
         ++a;
@@ -189,8 +195,8 @@ void IncrementalMap::ClearMarks() {
     for (int j = j0; j < j1; ++j) {
       const auto q = static_cast<std::size_t>(j);
       if (lo[q] < hi[q]) {
-        std::fill_n(mask.begin() + static_cast<std::ptrdiff_t>(g.Linear({lo[q], j})),
-                    hi[q] - lo[q], std::uint8_t{0});
+        std::fill_n(mask.begin() + static_cast<std::ptrdiff_t>(g.Linear({lo[q], j})), hi[q] - lo[q],
+                    std::uint8_t{0});
       }
       lo[q] = g.cols;
       hi[q] = 0;

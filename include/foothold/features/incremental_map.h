@@ -27,12 +27,12 @@ namespace foothold {
 /// What IncrementalMap::AddPoints did with the points it was given; every point is in exactly
 /// one of added, non_finite and off_grid.
 struct AddPointsStats {
-  std::size_t points_in{0};   ///< Points given.
-  std::size_t added{0};       ///< Points that went into a cell.
+  std::size_t points_in{0};  ///< Points given.
+  std::size_t added{0};      ///< Points that went into a cell.
   /// Not added: a coordinate is NaN, infinite or beyond kMaxPointCoordinateM (the limit the
   /// readers and BuildElevationMap enforce).
   std::size_t non_finite{0};
-  std::size_t off_grid{0};    ///< Not added: x, y outside the grid.
+  std::size_t off_grid{0};  ///< Not added: x, y outside the grid.
 
   AddPointsStats& operator+=(const AddPointsStats& o);
 };
@@ -59,9 +59,9 @@ class IncrementalMap {
   const AddPointsStats& totals() const { return totals_; }
 
   /// Adds world-frame points to the map's moments, in order (the sums a cell gets are those
-  /// BuildElevationMap would give the same points on the same grid), and records the cells they
-  /// fall into. Non-finite and off-grid points are counted and skipped. An empty batch changes
-  /// nothing.
+  /// BuildElevationMap would give the same points on the same grid and z_ref), and records the
+  /// cells they fall into. Non-finite and off-grid points are counted and skipped. An empty
+  /// batch changes nothing.
   AddPointsStats AddPoints(std::span<const Eigen::Vector3d> points_W);
 
   /// Recomputes both radii of every cell whose larger-radius disk holds a cell that got points
@@ -75,6 +75,7 @@ class IncrementalMap {
   };
   void MarkTouched(std::size_t cell, int i, int j);
   void DilateTouchedRows();
+  void DilateRow(int j);
   void MarkDirty(int j, int x0, int x1);
   void CollectDirtyRuns();
   std::size_t RecomputeRank(int rank);
@@ -90,9 +91,9 @@ class IncrementalMap {
   std::vector<std::uint8_t> touched_, dirty_;
   // Per row, the column hull [lo, hi) of its touched (dirty) cells; empty when lo >= hi.
   std::vector<int> touched_lo_, touched_hi_, dirty_lo_, dirty_hi_;
-  int touched_j0_{0}, touched_j1_{0};  // rows [j0, j1) hold touched cells
-  int dirty_j0_{0}, dirty_j1_{0};      // rows [j0, j1) hold dirty cells
-  std::vector<std::pair<int, int>> widened_;  // DilateTouchedRows: a run [lo, hi) per target row
+  int touched_j0_{0}, touched_j1_{0};         // rows [j0, j1) hold touched cells
+  int dirty_j0_{0}, dirty_j1_{0};             // rows [j0, j1) hold dirty cells
+  std::vector<std::pair<int, int>> widened_;  // DilateRow: the run [lo, hi) being widened, per row
   std::vector<Run> runs_;
   int max_rank_{0};
   std::vector<int> span_lo_, span_hi_;

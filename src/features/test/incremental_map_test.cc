@@ -71,8 +71,8 @@ void CheckRandomBatches(const ElevationMap& map, const FeatureOptions& options, 
     EXPECT_EQ(s.added + s.off_grid, points.size()) << label.str();
     EXPECT_EQ(s.non_finite, 0u) << label.str();
     EXPECT_EQ(inc.pending_cells(), touched.size()) << label.str();
-    EXPECT_EQ(inc.UpdateFeatures(),
-              CellsToRecompute(map.geometry(), options, touched).size()) << label.str();
+    EXPECT_EQ(inc.UpdateFeatures(), CellsToRecompute(map.geometry(), options, touched).size())
+        << label.str();
     EXPECT_EQ(inc.pending_cells(), 0u) << label.str();
     EXPECT_EQ(CountBitDifferences(inc.features(), ComputeFeatureMapFast(inc.map(), options, 2),
                                   label.str()),

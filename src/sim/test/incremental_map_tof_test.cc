@@ -1,7 +1,6 @@
-// Per-frame mapping of simulated TOF frames of the step scene (foothold/features/incremental_map.h):
-// frame after frame, the incrementally updated features equal the full recomputation bit for bit.
-#include "foothold/features/incremental_map.h"
-
+// Per-frame mapping of simulated TOF frames of the step (foothold/features/incremental_map.h):
+// frame after frame, the incrementally updated features equal the full recomputation bit for
+// bit.
 #include <gtest/gtest.h>
 
 #include <set>
@@ -9,6 +8,7 @@
 #include <vector>
 
 #include "foothold/features/feature_map.h"
+#include "foothold/features/incremental_map.h"
 #include "foothold/map/elevation_map.h"
 #include "foothold/robot/robot_model.h"
 #include "foothold/sim/tof_camera.h"
@@ -77,9 +77,9 @@ TEST(IncrementalMapTof, StepFramesEqualTheFullRecomputation) {
   EXPECT_EQ(inc.totals().off_grid, off_grid);
   EXPECT_GT(inc.totals().added, 50000u);
   // The sums are those of the rebuilt map, so are its features.
-  EXPECT_EQ(test::CountBitDifferences(inc.features(), ComputeFeatureMapFast(rebuilt, {}, 1),
-                                      "rebuilt"),
-            0u);
+  EXPECT_EQ(
+      test::CountBitDifferences(inc.features(), ComputeFeatureMapFast(rebuilt, {}, 1), "rebuilt"),
+      0u);
   EXPECT_GT(inc.features().valid_count(1), g.cell_count() / 2);
 }
 
