@@ -6,6 +6,9 @@
 //   BM_FrameAddPoints          AddPoints alone (the rest of the update is UpdateFeatures)
 //   BM_FrameRebuild            BuildElevationMap of all the points + ComputeFeatureMapFast of the
 //                              whole map (arg: threads; 1 for the comparison)
+//   BM_FrameRegister           RegisterFrame of the frame to the earlier frames' target, from
+//                              5 cm / 3 deg off its true pose (docs/LOCALISATION.md)
+//   BM_FrameTargetUpdate       RegistrationTarget::Add of the frame and the normals it changes
 //   BM_MemoryBandwidth         memcpy of 256 MB: the machine's streaming bandwidth, for the
 //                              floor counters of BM_FrameUpdateIncremental
 // Linked into foothold_bench when the MuJoCo part is built.
@@ -21,6 +24,7 @@
 #include "foothold/features/feature_map.h"
 #include "foothold/features/incremental_map.h"
 #include "foothold/map/elevation_map.h"
+#include "foothold/map/frame_registration.h"
 #include "foothold/robot/robot_model.h"
 #include "foothold/sim/tof_camera.h"
 #include "foothold/sim/tof_scan.h"
@@ -41,6 +45,8 @@ constexpr double kFeatureBytes = kFeatureBytesPerCell;
 struct FrameScene {
   PointCloud earlier;                  // the frames before the added one, in W
   std::vector<Eigen::Vector3d> frame;  // the added frame, in W
+  std::vector<Eigen::Vector3d> frame_C;  // the added frame, in the camera frame
+  Eigen::Isometry3d X_W_C{Eigen::Isometry3d::Identity()};  // its true camera pose
   MapOptions options;                  // the 5 m x 3 m grid at 1 cm, no hole filling
 };
 
@@ -61,6 +67,10 @@ FrameScene MakeFrameScene() {
     camera.Capture(world, X_W_C, TofNoiseOptions::All(), k + 1, &frame);
     auto& out = k < added ? s.earlier.points : s.frame;
     for (const Eigen::Vector3d& p : frame.points_C) out.push_back(X_W_C * p);
+    if (k == added) {
+      s.frame_C = frame.points_C;
+      s.X_W_C = X_W_C;
+    }
   }
   s.options.resolution_m = kCellM;
   s.options.origin = Eigen::Vector2d(0.0, 0.0);
@@ -192,6 +202,56 @@ void BM_FrameRebuild(benchmark::State& state) {
 BENCHMARK(BM_FrameRebuild)
     ->ArgName("threads")
     ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime()
+    ->ComputeStatistics("min", bench::Min);
+
+// The registration's part of a frame: registering it to the target of the earlier frames from an
+// initial guess 5 cm and 3 deg off (the target prepared beforehand, as after the previous frame).
+void BM_FrameRegister(benchmark::State& state) {
+  const FrameScene& s = TheFrameScene();
+  RegistrationTarget target;
+  target.Add(s.earlier.points);
+  Eigen::Vector3d q, n;
+  target.Nearest(s.X_W_C.translation(), 1.0, &q, &n);  // prepares the normals and the tree
+  Eigen::Isometry3d guess = s.X_W_C;
+  guess.translation() += Eigen::Vector3d(0.03, -0.03, 0.02);  // 4.7 cm
+  guess.linear() = Eigen::AngleAxisd(3.0 * 3.14159265358979 / 180.0,
+                                     Eigen::Vector3d(1, 1, 1).normalized()) *
+                   s.X_W_C.linear();
+  RegistrationResult r;
+  for (auto _ : state) {
+    r = RegisterFrame(target, s.frame_C, guess);
+    benchmark::DoNotOptimize(r.X_W_C);
+  }
+  state.counters["iterations"] = r.iterations;
+  state.counters["source_points"] = r.source_points;
+  state.counters["free_directions"] = r.free_directions;
+  state.counters["error_mm"] = 1e3 * (r.X_W_C.translation() - s.X_W_C.translation()).norm();
+}
+BENCHMARK(BM_FrameRegister)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime()
+    ->ComputeStatistics("min", bench::Min);
+
+// The registration target's part: the registered frame's points added and the normals near them
+// updated (the first query after the Add), with the tree rebuilt.
+void BM_FrameTargetUpdate(benchmark::State& state) {
+  const FrameScene& s = TheFrameScene();
+  for (auto _ : state) {
+    state.PauseTiming();
+    RegistrationTarget target;
+    target.Add(s.earlier.points);
+    Eigen::Vector3d q, n;
+    target.Nearest(s.X_W_C.translation(), 1.0, &q, &n);
+    state.ResumeTiming();
+    target.Add(s.frame);
+    benchmark::DoNotOptimize(target.Nearest(s.X_W_C.translation(), 1.0, &q, &n));
+  }
+}
+BENCHMARK(BM_FrameTargetUpdate)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->MeasureProcessCPUTime()
