@@ -5,7 +5,7 @@ foothold_add_library(walk
        foothold::robot foothold::terrain foothold::report
   PRIVATE_DEPS mujoco::mujoco Threads::Threads)
 foothold_add_test(walk_test
-  SOURCES test/walk_test.cc
+  SOURCES test/walk_test.cc test/localisation_test.cc
   DEPS foothold::walk)
 foothold_add_test(walk_cli_test
   SOURCES test/walk_cli_test.cc
