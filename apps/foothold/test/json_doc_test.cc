@@ -4,6 +4,7 @@
 // The tables are parsed from the doc, so the doc and this test cannot drift apart.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -223,6 +224,21 @@ TEST(JsonDoc, WalkFilesMatchTheDoc) {
   ExpectJsonMatchesDoc("foothold walk --out", ReadJsonFile(dir + "/trials.json"));
   ASSERT_EQ(RunCli(walk + " --shard 1/2 --out " + Quote(dir)).status, 0);
   ExpectJsonMatchesDoc("foothold walk --shard", ReadJsonFile(dir + "/shard-1-of-2.json"));
+}
+
+// map --frames-dir, from three frames of the step scene.
+TEST(JsonDoc, MapFramesMatchesTheDoc) {
+  if (RunCli("scan --help").status != 0) GTEST_SKIP() << "scan is not built (FOOTHOLD_WITH_SIM)";
+  const std::string dir = ScratchPath("json_doc_frames");
+  std::filesystem::remove_all(dir);
+  ASSERT_EQ(RunCli("scan --scene step --lanes 1 --frames 3 --quiet --frames-dir " + Quote(dir))
+                .status,
+            0);
+  ExpectMatchesDoc("foothold map --frames-dir",
+                   "map --frames-dir " + Quote(dir) + " --register -o " +
+                       Quote(ScratchPath("json_doc_frames.map")) + " --poses-out " +
+                       Quote(ScratchPath("json_doc_frames_poses.json")));
+  std::filesystem::remove_all(dir);
 }
 
 TEST(JsonDoc, EverySubcommandWithJsonHasASection) {
