@@ -143,7 +143,8 @@ void PrintText(const WalkCommandOptions& o, const ExperimentOptions& e,
   std::cout << (e.flat_ground ? "walking on flat ground, "
                               : "walking across the step (Section 6.2), ")
             << e.trials << " trials per strategy, seed " << o.seed << ", map " << o.map
-            << ", noise " << e.trial.noise.EnabledList() << "\n";
+            << ", localisation " << o.localisation << ", noise " << e.trial.noise.EnabledList()
+            << "\n";
   if (!e.shard.whole()) {
     std::cout << "shard " << e.shard.index << " of " << e.shard.count << ": "
               << r.trials.front().size() << " trials per strategy (i mod " << e.shard.count

@@ -110,6 +110,11 @@ void PrintExperimentSummary(const ExperimentResult& r) {
     if (const std::optional<double> paper = PaperFailureRate(s.strategy)) {
       std::cout << "; paper " << Percent(*paper, 0);
     }
+    if (s.pose_error_max_m > 0.0) {
+      std::cout << "; localisation error mean " << std::setprecision(3) << 100 * s.pose_error_mean_m
+                << " cm, max " << 100 * s.pose_error_max_m << " cm / " << s.pose_error_max_yaw_deg
+                << " deg, " << s.rejected_frames << " frames rejected";
+    }
     std::cout << "\n";
   }
   for (const PairedComparison& c : CompareConsecutive(r)) {

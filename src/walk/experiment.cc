@@ -166,6 +166,10 @@ StrategySummary Summarize(Strategy strategy, const std::vector<TrialResult>& tri
   s.strategy = strategy;
   s.trials = static_cast<int>(trials.size());
   for (const TrialResult& t : trials) {
+    s.pose_error_mean_m += t.pose_error_mean_m / static_cast<double>(trials.size());
+    s.pose_error_max_m = std::max(s.pose_error_max_m, t.pose_error_max_m);
+    s.pose_error_max_yaw_deg = std::max(s.pose_error_max_yaw_deg, t.pose_error_max_deg);
+    s.rejected_frames += t.rejected_frames;
     if (t.success) continue;
     ++s.failures;
     for (std::size_t k = 0; k < kFailureCauses.size(); ++k) {
@@ -244,6 +248,10 @@ nlohmann::ordered_json SummaryToJson(const StrategySummary& summary) {
   j["by_cause"] = causes;
   const std::optional<double> paper = PaperFailureRate(summary.strategy);
   j["paper_failure_rate"] = paper ? nlohmann::ordered_json(*paper) : nlohmann::ordered_json();
+  j["pose_error_mean_m"] = summary.pose_error_mean_m;
+  j["pose_error_max_m"] = summary.pose_error_max_m;
+  j["pose_error_max_yaw_deg"] = summary.pose_error_max_yaw_deg;
+  j["rejected_frames"] = summary.rejected_frames;
   return j;
 }
 

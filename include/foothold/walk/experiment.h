@@ -76,6 +76,12 @@ struct StrategySummary {
   Strategy strategy{Strategy::kStatic};
   int trials{0};
   int failures{0};
+  /// Localisation (docs/LOCALISATION.md; 0 with truth): the mean of the trials' mean pose errors
+  /// [m], the largest pose error of any trial [m] and yaw [deg], and the frames rejected in all.
+  double pose_error_mean_m{0.0};
+  double pose_error_max_m{0.0};
+  double pose_error_max_yaw_deg{0.0};
+  int rejected_frames{0};
   /// Failures by cause, in kFailureCauses order (edge, collision, fall, stuck).
   std::array<int, 4> by_cause{0, 0, 0, 0};
   double failure_rate() const { return trials > 0 ? static_cast<double>(failures) / trials : 0.0; }
