@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The project's one error policy (STYLE.md habit 5):
+/// The project's one error policy (docs/RELIABILITY.md):
 ///  - bad user or file input throws InputError whose message names the input and the value;
 ///    a bad option value (command-line option, option-struct field) throws its subclass
 ///    UsageError, so a program can tell bad usage (exit status 2) from bad data (exit status 1);

@@ -227,7 +227,7 @@ TEST(FeatureMap, RejectsBadRadius) {
   EXPECT_THROW(ComputeFeatureMapFast(built.map, fo), InputError);
 }
 
-// Real scans (third-party, ../shared/data/README.md).
+// Real scans (third-party, with their sources and licences in docs/REAL_DATA.md).
 std::string DataFile(const std::string& name) {
   return std::string(FOOTHOLD_SHARED_DATA_DIR) + "/plane_seg/" + name;
 }
