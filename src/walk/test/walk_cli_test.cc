@@ -75,6 +75,25 @@ TEST(WalkCli, BadOptionsNameTheOption) {
   EXPECT_EQ(e.status, 2);
   EXPECT_NE(e.err.find("--terrain"), std::string::npos) << e.err;
   EXPECT_NE(e.err.find("ice"), std::string::npos) << e.err;
+  const CliRun f = RunCli("walk --strategy static --trials 1 --localisation gps");
+  EXPECT_EQ(f.status, 2);
+  EXPECT_NE(f.err.find("--localisation: unknown localisation 'gps'"), std::string::npos) << f.err;
+  const CliRun g = RunCli("walk --strategy static --trials 1 --localisation camera --map exact");
+  EXPECT_EQ(g.status, 2);
+  EXPECT_NE(g.err.find("--localisation camera needs --map camera, not --map exact"),
+            std::string::npos)
+      << g.err;
+}
+
+// A camera-localised walk reports its localisation error and never fails for a rejected frame.
+TEST(WalkCli, CameraLocalisationReportsItsError) {
+  const CliRun r = RunCli(
+      "walk --terrain flat --strategy static --trials 1 --threads 1 --localisation camera --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_GT(j["pose_error_max_m"].get<double>(), 0.0);
+  EXPECT_GE(j["pose_error_max_m"].get<double>(), j["pose_error_mean_m"].get<double>());
+  EXPECT_GE(j["rejected_frames"].get<int>(), 0);
 }
 
 TEST(WalkCli, Go1WalksOnFlatGround) {
