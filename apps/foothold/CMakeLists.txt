@@ -6,7 +6,8 @@ file(GLOB FOOTHOLD_CMD_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/cm
 set(FOOTHOLD_LEFT_OUT_COMMANDS "")
 foreach(optional IN ITEMS label:label:FOOTHOLD_WITH_LABEL sim:scan:FOOTHOLD_WITH_SIM
                           walk:walk:FOOTHOLD_WITH_SIM walk:walk-merge:FOOTHOLD_WITH_SIM
-                          sim:demo:FOOTHOLD_WITH_SIM)
+                          sim:demo:FOOTHOLD_WITH_SIM
+                          walk:reproduce:FOOTHOLD_WITH_SIM)
   string(REPLACE ":" ";" triple "${optional}")
   list(GET triple 0 area)
   list(GET triple 1 cmd)
@@ -22,7 +23,10 @@ add_executable(foothold main.cc pose_options.cc progress_bar.cc selection_output
                         ${FOOTHOLD_CMD_SOURCES})
 set_target_properties(foothold PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")
 if(TARGET foothold::walk)
-  target_sources(foothold PRIVATE walk_output.cc)  # shared by walk and walk-merge
+  target_sources(foothold PRIVATE walk_output.cc)  # shared by walk, walk-merge and reproduce
+endif()
+if(TARGET foothold::sim AND TARGET foothold::expert)
+  target_sources(foothold PRIVATE pipeline.cc)  # shared by demo and reproduce
 endif()
 set(FOOTHOLD_CLI_LIBS foothold::core)
 foreach(area robot io terrain map features cost select report learn expert sim walk label)

@@ -24,9 +24,8 @@ std::string Percent(double x, int digits = 1) {
   return out.str();
 }
 
-// The trial shown in Figs. 14 and 15: the first successful trial of the best strategy (lowest
-// failure rate, the earlier strategy on a tie); trial 0 of the first strategy when none succeeded.
-std::pair<std::size_t, int> FigureTrial(const ExperimentResult& r) {
+// The trial shown in Figs. 14 and 15 (FigureTrial): strategy index and trial index.
+std::pair<std::size_t, int> FigureTrialIndex(const ExperimentResult& r) {
   std::size_t best = 0;
   for (std::size_t s = 1; s < r.summaries.size(); ++s) {
     if (r.summaries[s].failures < r.summaries[best].failures) best = s;
@@ -41,27 +40,25 @@ struct Figures {
   Image body_angles, foot_heights, failure_rates;
 };
 
-// Fig. 16 over every strategy; Figs. 14 and 15 for one trial, run again with its record (the
-// same seed gives the same run).
+// Fig. 16 over every strategy; Figs. 14 and 15 for the recorded trial.
 Figures RenderFigures(const ExperimentResult& r, const ExperimentOptions& e,
-                      const CostWeights& weights) {
+                      const FigureTrial& figure) {
   Figures f;
   f.failure_rates = RenderFailureRateFigure(
       r.summaries, "Fig. 16: failures, " + std::to_string(e.trials) + " trials each");
-  const auto [s, index] = FigureTrial(r);
-  const Strategy strategy = r.summaries[s].strategy;
-  const TrialScene scene = ExperimentScene(e, index);
-  TrialRecord record;
-  const TrialResult again = RunTrial(scene, strategy, weights, e.trial, &record);
   std::ostringstream what;
-  what << " (" << StrategyName(strategy) << ", trial " << index
-       << (again.success ? "" : ", " + std::string(FailureCauseName(again.failure.cause))) << ")";
-  f.body_angles = RenderBodyAngleFigure(record, "Fig. 14: trunk roll, pitch" + what.str());
+  what << " (" << StrategyName(figure.strategy) << ", trial " << figure.result.index
+       << (figure.result.success
+               ? ""
+               : ", " + std::string(FailureCauseName(figure.result.failure.cause)))
+       << ")";
+  f.body_angles = RenderBodyAngleFigure(figure.record, "Fig. 14: trunk roll, pitch" + what.str());
   const CrossingPhases phases =
-      scene.step ? ComputeCrossingPhases(record, *scene.step, e.trial.step_depth_m)
-                 : CrossingPhases{};
+      figure.scene.step
+          ? ComputeCrossingPhases(figure.record, *figure.scene.step, e.trial.step_depth_m)
+          : CrossingPhases{};
   f.foot_heights =
-      RenderFootHeightFigure(record, phases, "Fig. 15: foot z in body frame" + what.str());
+      RenderFootHeightFigure(figure.record, phases, "Fig. 15: foot z in body frame" + what.str());
   return f;
 }
 
@@ -131,10 +128,26 @@ nlohmann::ordered_json ExperimentSummaryJson(const ExperimentResult& r) {
   return {{"strategies", list}, {"paired", paired}};
 }
 
+FigureTrial RecordFigureTrial(const ExperimentResult& r, const ExperimentOptions& e,
+                              const CostWeights& weights) {
+  const auto [s, index] = FigureTrialIndex(r);
+  FigureTrial f;
+  f.strategy = r.summaries[s].strategy;
+  f.scene = ExperimentScene(e, index);
+  f.result = RunTrial(f.scene, f.strategy, weights, e.trial, &f.record);
+  f.result.index = index;
+  return f;
+}
+
 void WriteWalkOutputs(const std::string& out, const WalkShard& whole, const ExperimentOptions& e,
                       const CostWeights& weights) {
+  WriteWalkOutputs(out, whole, e, RecordFigureTrial(ResultOf(whole), e, weights));
+}
+
+void WriteWalkOutputs(const std::string& out, const WalkShard& whole, const ExperimentOptions& e,
+                      const FigureTrial& figure) {
   const std::string document = ExperimentDocument(whole).dump(1) + "\n";
-  const Figures f = RenderFigures(ResultOf(whole), e, weights);
+  const Figures f = RenderFigures(ResultOf(whole), e, figure);
   const std::vector<std::string> files = WalkOutputFiles(out);
   WriteFileAtomically(files[0], [&](std::ostream& o) { o << document; });
   f.body_angles.SavePng(files[1]);

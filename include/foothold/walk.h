@@ -8,6 +8,7 @@
 #include "foothold/walk/foothold_strategy.h"  // IWYU pragma: export
 #include "foothold/walk/gait.h"               // IWYU pragma: export
 #include "foothold/walk/localisation.h"       // IWYU pragma: export
+#include "foothold/walk/robot_figures.h"      // IWYU pragma: export
 #include "foothold/walk/trial.h"              // IWYU pragma: export
 #include "foothold/walk/walk_figures.h"       // IWYU pragma: export
 #include "foothold/walk/walk_files.h"         // IWYU pragma: export

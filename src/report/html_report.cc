@@ -33,6 +33,15 @@ void HtmlReport::AddParagraph(std::string text) {
   blocks_.push_back({Kind::kParagraph, std::move(text), {}, {}, {}});
 }
 
+void HtmlReport::AddLinkedParagraph(std::string text, std::string link_text, std::string href) {
+  const bool absolute = !href.empty() && (href[0] == '/' || href[0] == '\\');
+  if (href.empty() || absolute || href.find(':') != std::string::npos) {
+    throw InputError("report link '" + href + "' is not a path relative to the report's folder.");
+  }
+  blocks_.push_back({Kind::kLinkedParagraph, std::move(text), std::move(href), {}, {},
+                     std::move(link_text)});
+}
+
 void HtmlReport::AddPreformatted(std::string text) {
   blocks_.push_back({Kind::kPreformatted, std::move(text), {}, {}, {}});
 }
@@ -103,6 +112,10 @@ std::string HtmlReport::ToHtml() const {
         in_section = true;
         break;
       case Kind::kParagraph: out << "<p>" << HtmlEscape(b.text) << "</p>\n"; break;
+      case Kind::kLinkedParagraph:
+        out << "<p>" << HtmlEscape(b.text) << " <a href=\"" << HtmlEscape(b.path) << "\">"
+            << HtmlEscape(b.link_text) << "</a></p>\n";
+        break;
       case Kind::kPreformatted: out << "<pre>" << HtmlEscape(b.text) << "</pre>\n"; break;
       case Kind::kTable:
         out << "<table>\n<thead><tr>";

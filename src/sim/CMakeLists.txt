@@ -14,7 +14,7 @@ if(TARGET mujoco::mujoco)
 endif()
 
 foothold_add_library(sim
-  SOURCES robot_mjcf.cc terrain_mjcf.cc world.cc tof_camera.cc tof_scan.cc
+  SOURCES robot_mjcf.cc terrain_mjcf.cc world.cc tof_camera.cc tof_scan.cc offscreen_render.cc
   DEPS foothold::robot foothold::terrain foothold::core
   PRIVATE_DEPS mujoco::mujoco)
 foothold_add_test(sim_test

@@ -1,6 +1,6 @@
 foothold_add_library(walk
   SOURCES gait.cc walk_map.cc foothold_strategy.cc failure.cc trial.cc experiment.cc json_fields.cc
-          walk_files.cc walk_figures.cc localisation.cc
+          walk_files.cc walk_figures.cc localisation.cc robot_figures.cc
   DEPS foothold::sim foothold::select foothold::features foothold::map foothold::cost
        foothold::robot foothold::terrain foothold::report
   PRIVATE_DEPS mujoco::mujoco Threads::Threads)

@@ -350,6 +350,8 @@ void CrawlRun::Sample() {
   record_->roll_deg.push_back(RadToDeg(rp.x()));
   record_->pitch_deg.push_back(RadToDeg(rp.y()));
   record_->body_z_W.push_back(X.translation().z());
+  record_->body_pose_W.push_back(X);
+  record_->joints.push_back(world_.JointPositions());
   for (const Leg leg : kAllLegs) {
     const Eigen::Vector3d p_B = X.inverse() * world_.FootPosition(leg);
     record_->foot_z_B[static_cast<std::size_t>(LegIndex(leg))].push_back(p_B.z());

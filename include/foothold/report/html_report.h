@@ -23,6 +23,10 @@ class HtmlReport {
   void AddSection(std::string title);
   /// A paragraph of plain text.
   void AddParagraph(std::string text);
+  /// A paragraph of plain text ended by a link to `href` reading `link_text`, e.g. to a
+  /// document that explains it. Throws InputError when `href` is empty, absolute or a URL (the
+  /// page loads nothing from the network); ".." may climb out of the report's folder.
+  void AddLinkedParagraph(std::string text, std::string link_text, std::string href);
   /// Preformatted text (monospace, whitespace kept), e.g. an aligned text table.
   void AddPreformatted(std::string text);
   /// A table with a header row; throws InputError when a row's length differs from the header's.
@@ -41,13 +45,14 @@ class HtmlReport {
   std::size_t block_count() const { return blocks_.size(); }
 
  private:
-  enum class Kind { kSection, kParagraph, kPreformatted, kTable, kImage };
+  enum class Kind { kSection, kParagraph, kLinkedParagraph, kPreformatted, kTable, kImage };
   struct Block {
     Kind kind;
     std::string text{};                            // heading, paragraph, pre, image caption
     std::string path{};                            // image
     std::vector<std::string> header{};             // table
     std::vector<std::vector<std::string>> rows{};  // table
+    std::string link_text{};                       // linked paragraph (its href in `path`)
   };
   std::string title_;
   std::vector<Block> blocks_;

@@ -9,6 +9,7 @@
 /// heading +x (the walking direction D), and walks along the x axis.
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
 #include <functional>
@@ -145,6 +146,9 @@ struct TrialRecord {
   std::vector<double> body_z_W;
   /// Foot (Eq. 1 point) height in the body frame per leg, kAllLegs order [m] (Fig. 15).
   std::array<std::vector<double>, 4> foot_z_B;
+  /// Trunk pose in W and the joint angles at each sample, for drawing the robot (Figs. 12-13).
+  std::vector<Eigen::Isometry3d> body_pose_W;
+  std::vector<LegJointArray> joints;
   std::vector<SwingEvent> swings;
 };
 

@@ -1,0 +1,165 @@
+#include "pipeline.h"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <sstream>
+
+#include "foothold/learn/label_group.h"
+#include "foothold/learn/pairwise_accuracy.h"
+#include "foothold/learn/ranking_svm.h"
+#include "foothold/map/map_io.h"
+#include "foothold/robot/default_footholds.h"
+#include "foothold/sim/world.h"
+#include "progress_bar.h"
+#include "selection_output.h"
+
+namespace foothold::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+double MsSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+std::string Percent(double x) {
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(1) << 100.0 * x << "%";
+  return out.str();
+}
+
+MapOptions CentimetreMap() {
+  MapOptions map_options;
+  map_options.resolution_m = 0.01;  // Table 6's 1 cm cells
+  return map_options;
+}
+
+}  // namespace
+
+TofScanResult ScanScene(const RobotModel& model, const Terrain& terrain, std::uint64_t seed,
+                        const ProgressCallback& progress) {
+  World world(model, terrain);
+  TofScanOptions options;
+  options.noise = TofNoiseOptions::All();
+  options.seed = seed;
+  options.progress = progress;
+  const int lanes = DefaultScanLanes(terrain, model, options.camera);
+  return ScanWithTof(world, DefaultScanPath(terrain, model, options.camera, 0, lanes), options);
+}
+
+TrainingData MakeTrainingData(const RobotModel& model, int groups, std::uint64_t seed,
+                              const std::string& map_path, const ProgressCallback& progress) {
+  const auto training = MakeTrainingTerrain(seed);
+  const TofScanResult scan =
+      ScanScene(model, *training, seed, WithStagePrefix(progress, "training terrain: "));
+  TrainingData out{BuildElevationMap(scan.cloud, CentimetreMap()).map, {}};
+  const FeatureMap features = ComputeFeatureMapFast(out.map);
+  ExpertLabelingOptions expert_options;
+  expert_options.groups.groups_per_leg = groups;
+  expert_options.groups.seed = seed;
+  expert_options.groups.progress = progress;
+  expert_options.map_path = map_path;
+  out.labels = RunSyntheticExpert(model, out.map, expert_options, &features);
+  return out;
+}
+
+std::vector<std::string> Table5Header() {
+  return {"leg", "groups", "train accuracy", "cross-validated", "Table 4 weights on these labels",
+          "paper Table 5"};
+}
+
+LearnedCost LearnCost(const std::vector<LabelGroup>& labels, const FeatureSet& set,
+                      std::uint64_t seed, const ProgressCallback& progress) {
+  const std::vector<LabelGroup> groups = ProjectGroups(labels, set, "expert labels");
+  RankingSvmOptions svm;
+  svm.seed = seed;
+  svm.progress = progress;
+  LearnedCost out{CostWeights::Zero(set), {}, {}};
+  const PairwiseReport paper_scores = EvaluatePairwise(groups, PaperWeights());
+  for (Leg leg : kAllLegs) {
+    const LegTrainingResult r = TrainLegWeights(groups, leg, svm, "demo labels");
+    out.weights.ForLeg(leg) = r.fit.weights;
+    const std::size_t k = static_cast<std::size_t>(LegIndex(leg));
+    const double paper_preset = paper_scores.legs[k].accuracy().value_or(std::nan(""));
+    out.table5.push_back({std::string(LegName(leg)), std::to_string(r.groups),
+                          Percent(r.train.accuracy().value_or(std::nan(""))),
+                          Percent(r.cv_accuracy) + " +- " + Percent(r.cv_std),
+                          Percent(paper_preset), Percent(kPaperTable5Accuracy[k])});
+    out.legs[std::string(LegName(leg))] = {
+        {"groups", r.groups},
+        {"train_accuracy", r.train.accuracy().value_or(std::nan(""))},
+        {"cv_accuracy", r.cv_accuracy},
+        {"cv_std", r.cv_std},
+        {"C", r.c},
+        {"paper_preset_accuracy", paper_preset},
+        {"paper_table5", kPaperTable5Accuracy[k]}};
+  }
+  return out;
+}
+
+std::string LearnedCostParagraph(const CostWeights& learned) {
+  const FeatureSet& set = learned.feature_set();
+  return "A linear cost per leg over the " + std::string(set.name()) + " feature set (" +
+         std::to_string(set.size()) + " features: the 11 of Eq. 20" +
+         (set.needs_leg_features() ? std::string(" and the leg and stance features")
+                                   : std::string()) +
+         "; docs/FEATURES.md, \"Feature sets\"), learned from the expert's groups.";
+}
+
+StepScene SelectOnStep(const RobotModel& model, const CostWeights& learned, std::uint64_t seed,
+                       const ProgressCallback& progress) {
+  StepScene s;
+  auto t0 = Clock::now();
+  s.spec.center_W = {2.0, 1.5};
+  s.spec.extent = {0.0, 3.5, 0.0, 3.0};
+  const auto step = MakeStepTerrain(s.spec);
+  s.scan = ScanScene(model, *step, seed, WithStagePrefix(progress, "step: "));
+  s.ms_scan = MsSince(t0);
+  t0 = Clock::now();
+  s.built = BuildElevationMap(s.scan.cloud, CentimetreMap());
+  s.ms_map = MsSince(t0);
+  t0 = Clock::now();
+  s.features = ComputeFeatureMapFast(s.built.map);
+  s.ms_features = MsSince(t0);
+  // The body stands so that the front default footholds fall 3 cm short of the step's near edge.
+  const double near_edge = s.spec.center_W.x() - s.spec.depth_m / 2.0;
+  s.pose = BodyPose2{{near_edge - 0.03 - model.d_r / 2.0, 1.5}, 0.0};
+  t0 = Clock::now();
+  s.chosen = SelectFootholds(model, s.built.map, learned, s.pose, {}, &s.features);
+  s.ms_select = MsSince(t0);
+  s.chosen_paper = SelectFootholds(model, s.built.map, PaperWeights(), s.pose, {}, &s.features);
+  return s;
+}
+
+void WriteStepFigures(const std::string& dir, const RobotModel& model, const StepScene& step) {
+  const ElevationMap& map = step.built.map;
+  RenderDefaultFootholdFigure(map, step.pose, DefaultFootholds(model, step.pose),
+                              "elevation map and default footholds")
+      .SavePng((fs::path(dir) / "elevation.png").string());
+  RenderSelectionFigure(map, step.chosen, "normalised cost, learned weights")
+      .SavePng((fs::path(dir) / "cost_map.png").string());
+  RenderSelectionFigure(map, step.chosen_paper, "normalised cost, paper Table 4 weights", true)
+      .SavePng((fs::path(dir) / "cost_map_paper.png").string());
+  RenderSelectionFigure(map, step.chosen, "normalised cost, learned weights (zoom)", true)
+      .SavePng((fs::path(dir) / "cost_map_zoom.png").string());
+}
+
+void AddStepSections(HtmlReport& report, const StepScene& step) {
+  report.AddSection("Elevation map and default footholds (Fig. 10)");
+  report.AddImage("elevation.png",
+                  "Elevation of the step scene; green: body centre and heading; "
+                  "red: default footholds (Eq. 4).");
+  report.AddSection("Cost map and chosen footholds (Fig. 11b)");
+  report.AddImage("cost_map.png",
+                  "Normalised, circle-averaged cost in each candidate rectangle "
+                  "with the learned weights; diamonds: chosen footholds.");
+  report.AddImage("cost_map_zoom.png", "The same, around the robot.");
+  report.AddPreformatted(SelectionToText(step.chosen));
+  report.AddImage("cost_map_paper.png", "The same with the paper's Table 4 weights.");
+  report.AddPreformatted(SelectionToText(step.chosen_paper));
+}
+
+}  // namespace foothold::cli
