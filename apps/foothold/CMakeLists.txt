@@ -37,7 +37,8 @@ endforeach()
 target_link_libraries(foothold PRIVATE ${FOOTHOLD_CLI_LIBS} CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_include_directories(foothold PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(foothold PRIVATE
-  FOOTHOLD_LEFT_OUT_COMMANDS="${FOOTHOLD_LEFT_OUT_COMMANDS}")
+  FOOTHOLD_LEFT_OUT_COMMANDS="${FOOTHOLD_LEFT_OUT_COMMANDS}"
+  FOOTHOLD_DOCS_DIR="${PROJECT_SOURCE_DIR}/docs")
 foothold_warnings(foothold)
 install(TARGETS foothold RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 

@@ -74,14 +74,19 @@ class EglContext {
     EGLint major = 0, minor = 0;
     if (!egl_.initialize(display_, &major, &minor)) return EglFailure(egl_, "eglInitialize");
     initialised_ = true;
-    const EGLint attributes[] = {EGL_RED_SIZE,   8,  EGL_GREEN_SIZE,      8, EGL_BLUE_SIZE, 8,
-                                 EGL_DEPTH_SIZE, 24, EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT,
+    const EGLint attributes[] = {EGL_RED_SIZE,        8,
+                                 EGL_GREEN_SIZE,      8,
+                                 EGL_BLUE_SIZE,       8,
+                                 EGL_DEPTH_SIZE,      24,
+                                 EGL_SURFACE_TYPE,    EGL_PBUFFER_BIT,
+                                 EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT,
                                  EGL_NONE};
     EGLConfig config = nullptr;
     EGLint count = 0;
-    if (!egl_.choose_config(display_, attributes, &config, 1, &count) || count < 1) {
-      return EglFailure(egl_, "eglChooseConfig (8-bit RGB, 24-bit depth, desktop OpenGL)");
+    if (!egl_.choose_config(display_, attributes, &config, 1, &count)) {
+      return EglFailure(egl_, "eglChooseConfig");
     }
+    if (count < 1) return "EGL offers no configuration with 8-bit RGB, 24-bit depth and OpenGL";
     if (!egl_.bind_api(EGL_OPENGL_API)) return EglFailure(egl_, "eglBindAPI(EGL_OPENGL_API)");
     context_ = egl_.create_context(display_, config, EGL_NO_CONTEXT, nullptr);
     if (context_ == EGL_NO_CONTEXT) return EglFailure(egl_, "eglCreateContext");
