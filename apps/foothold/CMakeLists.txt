@@ -66,3 +66,8 @@ foothold_add_test(progress_cli_test SOURCES test/progress_cli_test.cc
 if(TARGET progress_cli_test AND TARGET foothold::sim)
   target_compile_definitions(progress_cli_test PRIVATE FOOTHOLD_TEST_SIM_COMMANDS=1)
 endif()
+# foothold reproduce: a short run's page (tables, images, determinism) and its bad options.
+if(TARGET foothold::walk AND TARGET foothold::expert)
+  foothold_add_test(reproduce_cli_test SOURCES test/reproduce_cli_test.cc TIMEOUT 300
+    DEPS foothold::report nlohmann_json::nlohmann_json)
+endif()

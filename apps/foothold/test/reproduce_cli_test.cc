@@ -1,0 +1,175 @@
+// foothold reproduce: a short run (2 trials per strategy, 10 expert groups per leg) fills every
+// table and writes every image the page shows; the page is the same bytes for the same seed;
+// bad options are usage errors that write nothing.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <algorithm>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "foothold/report/image.h"
+#include "foothold_testing/cli_run.h"
+#include "foothold_testing/scratch_dir.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using ::foothold::testing::RunCli;
+using ::foothold::testing::ScratchPath;
+
+std::string ReadFile(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Every substring of `text` between `open` and `close`, in order.
+std::vector<std::string> Between(const std::string& text, const std::string& open,
+                                 const std::string& close) {
+  std::vector<std::string> out;
+  std::size_t at = 0;
+  while ((at = text.find(open, at)) != std::string::npos) {
+    const std::size_t end = text.find(close, at + open.size());
+    if (end == std::string::npos) break;
+    out.push_back(text.substr(at + open.size(), end - at - open.size()));
+    at = end + close.size();
+  }
+  return out;
+}
+
+const char* kShortRun = " --trials 2 --groups 10 --seed 7 --quiet";
+
+// One short run shared by the tests, and a second one beside it for the determinism check.
+class ReproduceRun : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    first_ = fs::path(ScratchPath("reproduce")) / "a";
+    second_ = fs::path(ScratchPath("reproduce")) / "b";
+    fs::create_directories(first_.parent_path());
+    run_ = new foothold::testing::CliRun(RunCli("reproduce --out '" + first_.string() + "'" +
+                                                kShortRun + " --json"));
+    page_ = ReadFile(first_ / "index.html");
+  }
+  static void TearDownTestSuite() { delete run_; }
+  static fs::path first_, second_;
+  static foothold::testing::CliRun* run_;
+  static std::string page_;
+};
+fs::path ReproduceRun::first_, ReproduceRun::second_;
+foothold::testing::CliRun* ReproduceRun::run_ = nullptr;
+std::string ReproduceRun::page_;
+
+TEST_F(ReproduceRun, SucceedsWithASummary) {
+  ASSERT_EQ(run_->status, 0) << run_->err;
+  const auto j = nlohmann::json::parse(run_->out);
+  EXPECT_EQ(j["trials_per_strategy"], 2);
+  EXPECT_EQ(j["groups_per_leg"], 10);
+  EXPECT_LT(j["table6_max_error_m"].get<double>(), 0.005);  // Table 6 rounds to 1 cm
+  EXPECT_LT(j["eq1_dh_max_difference_m"].get<double>(), 1e-12);
+  EXPECT_EQ(j["failure_rates"].size(), 4u);
+  for (const auto& entry : fs::directory_iterator(first_.parent_path())) {
+    EXPECT_EQ(entry.path().filename().string().find(".partial-"), std::string::npos);
+  }
+}
+
+TEST_F(ReproduceRun, EveryTableIsFilled) {
+  const auto tables = Between(page_, "<table>", "</table>");
+  // Table 6, Table 4, Table 5 twice, the failure rates, the paired comparisons.
+  ASSERT_EQ(tables.size(), 6u);
+  for (const std::string& table : tables) {
+    const auto rows = Between(table, "<tr>", "</tr>");
+    EXPECT_GE(rows.size(), 2u) << table;  // the header and at least one row
+    EXPECT_EQ(table.find("<td></td>"), std::string::npos) << table;
+  }
+  EXPECT_EQ(Between(tables[0], "<td>", "</td>").size(), 4u * 5u);  // Table 6: 4 legs
+  EXPECT_NE(tables[0].find("<td>(198, 173)</td><td>(198, 173)</td>"), std::string::npos);
+  EXPECT_NE(tables[0].find("<td>(99, 113)</td><td>(99, 113)</td>"), std::string::npos);
+  EXPECT_EQ(Between(tables[1], "<tr>", "</tr>").size(), 1u + 11u);  // 11 features of Eq. 20
+  EXPECT_EQ(Between(tables[4], "<tr>", "</tr>").size(), 1u + 4u);   // 4 strategies
+  for (const char* paper : {"<td>69 %</td>", "<td>28 %</td>", "<td>5 %</td>"}) {
+    EXPECT_NE(tables[4].find(paper), std::string::npos) << paper;  // Section 6.2
+  }
+  EXPECT_EQ(Between(tables[5], "<tr>", "</tr>").size(), 1u + 3u);  // 3 consecutive pairs
+}
+
+TEST_F(ReproduceRun, EveryImageIsAPng) {
+  const auto sources = Between(page_, "<img src=\"", "\"");
+  std::vector<std::string> expected{"elevation.png", "cost_map.png", "cost_map_zoom.png",
+                                    "cost_map_paper.png", "fig12_top.png", "fig12_side.png",
+                                    "fig13_top.png", "fig13_side.png", "fig14_body_angles.png",
+                                    "fig15_foot_heights.png", "fig16_failure_rates.png"};
+  for (const std::string& name : expected) {
+    EXPECT_NE(std::find(sources.begin(), sources.end(), name), sources.end()) << name;
+  }
+  for (const std::string& src : sources) {
+    const fs::path file = first_ / src;
+    ASSERT_TRUE(fs::exists(file)) << src;
+    EXPECT_GT(fs::file_size(file), 10000u) << src;
+    const foothold::Image image = foothold::Image::LoadPng(file.string());
+    EXPECT_GE(image.width(), 300) << src;
+    EXPECT_GE(image.height(), 300) << src;
+  }
+  EXPECT_EQ(page_.find("http://"), std::string::npos);
+  EXPECT_EQ(page_.find("https://"), std::string::npos);
+  EXPECT_EQ(page_.find("<script"), std::string::npos);
+}
+
+TEST_F(ReproduceRun, EveryDeviationLinksItsDocument) {
+  const auto links = Between(page_, "<a href=\"", "\"");
+  ASSERT_GE(links.size(), 4u);
+  for (const std::string& href : links) {
+    EXPECT_TRUE(fs::exists(first_ / href)) << href;
+    EXPECT_NE(href.find("docs/"), std::string::npos) << href;
+  }
+}
+
+TEST_F(ReproduceRun, SameSeedSamePage) {
+  ASSERT_EQ(run_->status, 0);
+  const auto again = RunCli("reproduce --out '" + second_.string() + "'" + kShortRun);
+  ASSERT_EQ(again.status, 0) << again.err;
+  EXPECT_EQ(ReadFile(second_ / "index.html"), page_);
+}
+
+TEST(ReproduceOptions, BadOptionsWriteNothing) {
+  const fs::path out = ScratchPath("reproduce_bad");
+  for (const std::string& bad : {std::string("--trials 0"), std::string("--trials -3"),
+                                 std::string("--groups 5"), std::string("--seed -1")}) {
+    const auto r = RunCli("reproduce --quiet --out '" + out.string() + "' " + bad);
+    EXPECT_EQ(r.status, 2) << bad;
+    EXPECT_NE(r.err.find(bad.substr(0, bad.find(' '))), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_FALSE(fs::exists(out)) << bad;
+  }
+  const auto missing = RunCli("reproduce --trials 2");
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_NE(missing.err.find("--out"), std::string::npos) << missing.err;
+}
+
+TEST(ReproduceOptions, RefusesAFolderThatIsNotEmpty) {
+  const fs::path out = ScratchPath("reproduce_full");
+  fs::create_directories(out);
+  std::ofstream(out / "keep.txt") << "mine\n";
+  const auto r = RunCli("reproduce --quiet --trials 1 --groups 10 --out '" + out.string() + "'");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--out"), std::string::npos) << r.err;
+  EXPECT_EQ(ReadFile(out / "keep.txt"), "mine\n");
+  EXPECT_EQ(std::distance(fs::directory_iterator(out), fs::directory_iterator()), 1);
+}
+
+TEST(ReproduceOptions, AFailureLeavesNothing) {
+  const fs::path file = ScratchPath("reproduce_parent_is_a_file");
+  std::ofstream(file) << "x\n";
+  const auto r =
+      RunCli("reproduce --quiet --trials 1 --groups 10 --out '" + (file / "out").string() + "'");
+  EXPECT_EQ(r.status, 1) << r.err;
+  for (const auto& entry : fs::directory_iterator(file.parent_path())) {
+    EXPECT_EQ(entry.path().filename().string().find(".partial-"), std::string::npos);
+  }
+}
+
+}  // namespace
