@@ -71,3 +71,32 @@ if(TARGET foothold::walk AND TARGET foothold::expert)
   foothold_add_test(reproduce_cli_test SOURCES test/reproduce_cli_test.cc TIMEOUT 300
     DEPS foothold::report nlohmann_json::nlohmann_json)
 endif()
+# The same page in a real browser from file:// (Debian's Chromium driven by playwright-core,
+# web/test/), registered only when node, Chromium and playwright-core are there.
+if(FOOTHOLD_BUILD_TESTS AND TARGET foothold::walk AND TARGET foothold::expert)
+  find_program(FOOTHOLD_NODE node)
+  find_program(FOOTHOLD_CHROMIUM NAMES chromium chromium-browser)
+  set(_foothold_playwright "${PROJECT_SOURCE_DIR}/web/node_modules/playwright-core/package.json")
+  if(FOOTHOLD_NODE AND FOOTHOLD_CHROMIUM AND EXISTS "${_foothold_playwright}")
+    add_test(NAME reproduce_page_browser
+      COMMAND "${FOOTHOLD_NODE}" "${PROJECT_SOURCE_DIR}/web/test/reproduce_page_test.mjs"
+              --cli "$<TARGET_FILE:foothold>" --chromium "${FOOTHOLD_CHROMIUM}"
+              --work "${CMAKE_CURRENT_BINARY_DIR}/reproduce_page_test")
+    set_tests_properties(reproduce_page_browser PROPERTIES TIMEOUT 300)
+    message(STATUS "reproduce: browser test reproduce_page_browser registered (${FOOTHOLD_CHROMIUM})")
+  else()
+    set(_missing "")
+    if(NOT FOOTHOLD_NODE)
+      list(APPEND _missing "node")
+    endif()
+    if(NOT FOOTHOLD_CHROMIUM)
+      list(APPEND _missing "chromium")
+    endif()
+    if(NOT EXISTS "${_foothold_playwright}")
+      list(APPEND _missing "web/node_modules/playwright-core")
+    endif()
+    string(REPLACE ";" ", " _missing "${_missing}")
+    message(STATUS "reproduce: browser test reproduce_page_browser NOT registered: missing "
+                   "${_missing} (run scripts/setup.sh)")
+  endif()
+endif()

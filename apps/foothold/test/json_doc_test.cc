@@ -229,7 +229,7 @@ TEST(JsonDoc, EverySubcommandWithJsonHasASection) {
   const auto doc = ParseJsonDoc();
   for (const char* name : {"footholds", "fk", "ik", "map", "probe", "view", "select", "export",
                            "scan", "expert", "train", "evaluate", "study", "walk", "walk-merge",
-                           "demo"}) {
+                           "demo", "reproduce"}) {
     EXPECT_TRUE(doc.count(std::string("foothold ") + name)) << name;
   }
   EXPECT_TRUE(doc.count("foothold select --check-legs"));
