@@ -229,20 +229,6 @@ struct MomentFigures {
   std::string render_error;
 };
 
-// The elevation map of a trial's terrain, sampled exactly at 4 points per 1 cm cell.
-ElevationMap ExactTrialMap(const Terrain& terrain, const TrialOptions& o) {
-  const Eigen::Vector4d& e = o.map_extent_W;
-  ElevationMap map({{e[0], e[2]},
-                    o.map_resolution_m,
-                    static_cast<int>(std::lround((e[1] - e[0]) / o.map_resolution_m)),
-                    static_cast<int>(std::lround((e[3] - e[2]) / o.map_resolution_m))},
-                   0.0);
-  SampleOptions sample;
-  sample.density_per_m2 = 4.0 / (o.map_resolution_m * o.map_resolution_m);
-  for (const Eigen::Vector3d& p : SampleTerrain(terrain, sample).points) map.AddPoint(p);
-  return map;
-}
-
 MomentFigures DrawMoment(const fs::path& dir, const FigureTrial& f, const TrialOptions& o,
                          const CrossingMoment& m, const std::string& name,
                          const std::string& what) {
@@ -253,7 +239,7 @@ MomentFigures DrawMoment(const fs::path& dir, const FigureTrial& f, const TrialO
   std::ostringstream title;
   title << what << " (" << LegName(m.leg) << ", t = " << Fixed(m.t_s, 2) << " s)";
   MomentFigures out{name, title.str(), {}};
-  RenderRobotTopView(ExactTrialMap(*terrain, o), skeleton, title.str())
+  RenderRobotTopView(ExactTrialMap(*terrain, o, f.scene.seed), skeleton, title.str())
       .SavePng((dir / (name + "_top.png")).string());
   RenderRobotSideView(*terrain, skeleton, title.str())
       .SavePng((dir / (name + "_side.png")).string());

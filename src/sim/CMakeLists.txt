@@ -24,3 +24,7 @@ foothold_add_test(sim_test
 foothold_add_test(sim_cli_test
   SOURCES test/scan_cli_test.cc test/frames_cli_test.cc
   DEPS foothold::io nlohmann_json::nlohmann_json)
+# The offscreen picture (EGL, skipped with its reason where there is none).
+foothold_add_test(offscreen_render_test
+  SOURCES test/offscreen_render_test.cc
+  DEPS foothold::sim foothold::terrain)

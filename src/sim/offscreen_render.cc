@@ -155,6 +155,12 @@ OffscreenRendering RenderOffscreen(World& world, const OffscreenView& view) {
   p.model = mj_copyModel(nullptr, world.mj_model());
   p.model->vis.global.offwidth = view.width_px;
   p.model->vis.global.offheight = view.height_px;
+  // A brighter headlight than MuJoCo's default (ambient 0.1, diffuse 0.4): the scene has no
+  // other light that reaches the robot's sides.
+  for (int k = 0; k < 3; ++k) {
+    p.model->vis.headlight.ambient[k] = 0.35f;
+    p.model->vis.headlight.diffuse[k] = 0.6f;
+  }
   mjv_makeScene(p.model, &p.scene, 4000);
   mjr_makeContext(p.model, &p.context, mjFONTSCALE_100);
   mjr_setBuffer(mjFB_OFFSCREEN, &p.context);

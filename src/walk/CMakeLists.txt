@@ -16,3 +16,6 @@ foothold_add_test(walk_shard_cli_test
 foothold_add_test(walk_files_test
   SOURCES test/walk_files_test.cc
   DEPS foothold::walk)
+foothold_add_test(robot_figures_test
+  SOURCES test/robot_figures_test.cc
+  DEPS foothold::walk)

@@ -250,14 +250,7 @@ void CrawlRun::BuildInitialMap() {
       for (const Eigen::Vector3d& p : r.cloud.points) map_.AddPoint(p);
       break;
     }
-    case MapSource::kExact: {
-      SampleOptions sample;
-      sample.seed = scene_.seed;
-      sample.density_per_m2 = 4.0 / (o_.map_resolution_m * o_.map_resolution_m);
-      const PointCloud cloud = SampleTerrain(terrain_, sample);
-      for (const Eigen::Vector3d& p : cloud.points) map_.AddPoint(p);
-      break;
-    }
+    case MapSource::kExact: map_ = ExactTrialMap(terrain_, o_, scene_.seed); break;
   }
   world_.Reset();
 }
@@ -766,6 +759,16 @@ std::unique_ptr<Terrain> MakeTrialTerrain(const TrialScene& scene, const TrialOp
   spec.yaw_rad = scene.step->yaw_rad;
   spec.extent = options.map_extent_W;
   return MakeStepTerrain(spec);
+}
+
+ElevationMap ExactTrialMap(const Terrain& terrain, const TrialOptions& options,
+                          std::uint64_t seed) {
+  ElevationMap map = MakeEmptyMap(options);
+  SampleOptions sample;
+  sample.seed = seed;
+  sample.density_per_m2 = 4.0 / (options.map_resolution_m * options.map_resolution_m);
+  for (const Eigen::Vector3d& p : SampleTerrain(terrain, sample).points) map.AddPoint(p);
+  return map;
 }
 
 TrialResult RunTrial(const TrialScene& scene, Strategy strategy, const CostWeights& weights,
