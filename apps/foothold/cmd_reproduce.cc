@@ -152,8 +152,10 @@ Learning Learn(const RobotModel& model, const ReproduceArgs& args, const fs::pat
   Learning l{MakeTrainingData(model, args.groups, args.seed, (dir / "training.map").string(),
                               progress),
              {}, {}};
-  l.paper_set = LearnCost(l.data.labels.labels, FeatureSet::Paper(), args.seed, progress);
-  l.extended_set = LearnCost(l.data.labels.labels, FeatureSet::Extended(), args.seed, progress);
+  l.paper_set = LearnCost(l.data.labels.labels, FeatureSet::Paper(), args.seed,
+                          WithStagePrefix(progress, "paper features: "));
+  l.extended_set = LearnCost(l.data.labels.labels, FeatureSet::Extended(), args.seed,
+                             WithStagePrefix(progress, "extended features: "));
   l.extended_set.weights.source = "foothold reproduce: ranking SVM on synthetic expert labels";
   return l;
 }
@@ -304,7 +306,7 @@ Walking Walk(const ReproduceArgs& args, const CostWeights& weights, const fs::pa
   w.options.trials = args.trials;
   w.options.seed = args.seed;
   w.options.trial = TrialOptionsForRobot(RobotModel::Paper());
-  w.options.progress = progress;
+  w.options.progress = WithStagePrefix(progress, "walking: ");
   w.options.Validate();
   w.result = RunExperiment(w.options, weights);
   WalkRunKeys run;

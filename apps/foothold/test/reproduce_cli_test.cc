@@ -44,41 +44,17 @@ std::vector<std::string> Between(const std::string& text, const std::string& ope
 
 const char* kShortRun = " --trials 2 --groups 10 --seed 7 --quiet";
 
-// One short run shared by the tests, and a second one beside it for the determinism check.
-class ReproduceRun : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    first_ = fs::path(ScratchPath("reproduce")) / "a";
-    second_ = fs::path(ScratchPath("reproduce")) / "b";
-    fs::create_directories(first_.parent_path());
-    run_ = new foothold::testing::CliRun(RunCli("reproduce --out '" + first_.string() + "'" +
-                                                kShortRun + " --json"));
-    page_ = ReadFile(first_ / "index.html");
-  }
-  static void TearDownTestSuite() { delete run_; }
-  static fs::path first_, second_;
-  static foothold::testing::CliRun* run_;
-  static std::string page_;
-};
-fs::path ReproduceRun::first_, ReproduceRun::second_;
-foothold::testing::CliRun* ReproduceRun::run_ = nullptr;
-std::string ReproduceRun::page_;
-
-TEST_F(ReproduceRun, SucceedsWithASummary) {
-  ASSERT_EQ(run_->status, 0) << run_->err;
-  const auto j = nlohmann::json::parse(run_->out);
+void ExpectSummary(const std::string& out) {
+  const auto j = nlohmann::json::parse(out);
   EXPECT_EQ(j["trials_per_strategy"], 2);
   EXPECT_EQ(j["groups_per_leg"], 10);
   EXPECT_LT(j["table6_max_error_m"].get<double>(), 0.005);  // Table 6 rounds to 1 cm
   EXPECT_LT(j["eq1_dh_max_difference_m"].get<double>(), 1e-12);
   EXPECT_EQ(j["failure_rates"].size(), 4u);
-  for (const auto& entry : fs::directory_iterator(first_.parent_path())) {
-    EXPECT_EQ(entry.path().filename().string().find(".partial-"), std::string::npos);
-  }
 }
 
-TEST_F(ReproduceRun, EveryTableIsFilled) {
-  const auto tables = Between(page_, "<table>", "</table>");
+void ExpectTablesFilled(const std::string& page) {
+  const auto tables = Between(page, "<table>", "</table>");
   // Table 6, Table 4, Table 5 twice, the failure rates, the paired comparisons.
   ASSERT_EQ(tables.size(), 6u);
   for (const std::string& table : tables) {
@@ -97,42 +73,55 @@ TEST_F(ReproduceRun, EveryTableIsFilled) {
   EXPECT_EQ(Between(tables[5], "<tr>", "</tr>").size(), 1u + 3u);  // 3 consecutive pairs
 }
 
-TEST_F(ReproduceRun, EveryImageIsAPng) {
-  const auto sources = Between(page_, "<img src=\"", "\"");
-  std::vector<std::string> expected{"elevation.png", "cost_map.png", "cost_map_zoom.png",
-                                    "cost_map_paper.png", "fig12_top.png", "fig12_side.png",
-                                    "fig13_top.png", "fig13_side.png", "fig14_body_angles.png",
-                                    "fig15_foot_heights.png", "fig16_failure_rates.png"};
+void ExpectImagesArePngs(const fs::path& dir, const std::string& page) {
+  const auto sources = Between(page, "<img src=\"", "\"");
+  const std::vector<std::string> expected{
+      "elevation.png",  "cost_map.png",  "cost_map_zoom.png",     "cost_map_paper.png",
+      "fig12_top.png",  "fig12_side.png", "fig13_top.png",        "fig13_side.png",
+      "fig14_body_angles.png", "fig15_foot_heights.png", "fig16_failure_rates.png"};
   for (const std::string& name : expected) {
     EXPECT_NE(std::find(sources.begin(), sources.end(), name), sources.end()) << name;
   }
   for (const std::string& src : sources) {
-    const fs::path file = first_ / src;
+    const fs::path file = dir / src;
     ASSERT_TRUE(fs::exists(file)) << src;
     EXPECT_GT(fs::file_size(file), 10000u) << src;
     const foothold::Image image = foothold::Image::LoadPng(file.string());
     EXPECT_GE(image.width(), 300) << src;
     EXPECT_GE(image.height(), 300) << src;
   }
-  EXPECT_EQ(page_.find("http://"), std::string::npos);
-  EXPECT_EQ(page_.find("https://"), std::string::npos);
-  EXPECT_EQ(page_.find("<script"), std::string::npos);
+  EXPECT_EQ(page.find("http://"), std::string::npos);
+  EXPECT_EQ(page.find("https://"), std::string::npos);
+  EXPECT_EQ(page.find("<script"), std::string::npos);
 }
 
-TEST_F(ReproduceRun, EveryDeviationLinksItsDocument) {
-  const auto links = Between(page_, "<a href=\"", "\"");
+void ExpectDeviationLinks(const fs::path& dir, const std::string& page) {
+  const auto links = Between(page, "<a href=\"", "\"");
   ASSERT_GE(links.size(), 4u);
   for (const std::string& href : links) {
-    EXPECT_TRUE(fs::exists(first_ / href)) << href;
+    EXPECT_TRUE(fs::exists(dir / href)) << href;
     EXPECT_NE(href.find("docs/"), std::string::npos) << href;
   }
 }
 
-TEST_F(ReproduceRun, SameSeedSamePage) {
-  ASSERT_EQ(run_->status, 0);
-  const auto again = RunCli("reproduce --out '" + second_.string() + "'" + kShortRun);
+// One short run checked in full, then a second one beside it: the same bytes of the page.
+TEST(Reproduce, ShortRunFillsThePageAndRepeatsIt) {
+  const fs::path first = fs::path(ScratchPath("reproduce")) / "a";
+  const fs::path second = fs::path(ScratchPath("reproduce")) / "b";
+  fs::create_directories(first.parent_path());
+  const auto run = RunCli("reproduce --out '" + first.string() + "'" + kShortRun + " --json");
+  ASSERT_EQ(run.status, 0) << run.err;
+  ExpectSummary(run.out);
+  const std::string page = ReadFile(first / "index.html");
+  ExpectTablesFilled(page);
+  ExpectImagesArePngs(first, page);
+  ExpectDeviationLinks(first, page);
+  const auto again = RunCli("reproduce --out '" + second.string() + "'" + kShortRun);
   ASSERT_EQ(again.status, 0) << again.err;
-  EXPECT_EQ(ReadFile(second_ / "index.html"), page_);
+  EXPECT_EQ(ReadFile(second / "index.html"), page);
+  for (const auto& entry : fs::directory_iterator(first.parent_path())) {
+    EXPECT_EQ(entry.path().filename().string().find(".partial-"), std::string::npos);
+  }
 }
 
 TEST(ReproduceOptions, BadOptionsWriteNothing) {
