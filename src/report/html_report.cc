@@ -26,11 +26,11 @@ std::string HtmlEscape(std::string_view text) {
 HtmlReport::HtmlReport(std::string title) : title_(std::move(title)) {}
 
 void HtmlReport::AddSection(std::string title) {
-  blocks_.push_back({Kind::kSection, std::move(title), {}, {}, {}});
+  blocks_.push_back({Kind::kSection, std::move(title), {}, {}, {}, {}});
 }
 
 void HtmlReport::AddParagraph(std::string text) {
-  blocks_.push_back({Kind::kParagraph, std::move(text), {}, {}, {}});
+  blocks_.push_back({Kind::kParagraph, std::move(text), {}, {}, {}, {}});
 }
 
 void HtmlReport::AddLinkedParagraph(std::string text, std::string link_text, std::string href) {
@@ -43,7 +43,7 @@ void HtmlReport::AddLinkedParagraph(std::string text, std::string link_text, std
 }
 
 void HtmlReport::AddPreformatted(std::string text) {
-  blocks_.push_back({Kind::kPreformatted, std::move(text), {}, {}, {}});
+  blocks_.push_back({Kind::kPreformatted, std::move(text), {}, {}, {}, {}});
 }
 
 void HtmlReport::AddTable(std::vector<std::string> header,
@@ -56,7 +56,7 @@ void HtmlReport::AddTable(std::vector<std::string> header,
       throw InputError(msg.str());
     }
   }
-  blocks_.push_back({Kind::kTable, {}, {}, std::move(header), std::move(rows)});
+  blocks_.push_back({Kind::kTable, {}, {}, std::move(header), std::move(rows), {}});
 }
 
 void HtmlReport::AddImage(std::string relative_path, std::string caption) {
@@ -75,7 +75,7 @@ void HtmlReport::AddImage(std::string relative_path, std::string caption) {
     throw InputError("report image path '" + relative_path +
                      "' is not a file name relative to the report's folder.");
   }
-  blocks_.push_back({Kind::kImage, std::move(caption), std::move(relative_path), {}, {}});
+  blocks_.push_back({Kind::kImage, std::move(caption), std::move(relative_path), {}, {}, {}});
 }
 
 namespace {
