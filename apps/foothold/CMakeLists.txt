@@ -6,7 +6,8 @@ file(GLOB FOOTHOLD_CMD_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/cm
 set(FOOTHOLD_LEFT_OUT_COMMANDS "")
 foreach(optional IN ITEMS label:label:FOOTHOLD_WITH_LABEL sim:scan:FOOTHOLD_WITH_SIM
                           walk:walk:FOOTHOLD_WITH_SIM walk:walk-merge:FOOTHOLD_WITH_SIM
-                          sim:demo:FOOTHOLD_WITH_SIM)
+                          sim:demo:FOOTHOLD_WITH_SIM
+                          walk:reproduce:FOOTHOLD_WITH_SIM)
   string(REPLACE ":" ";" triple "${optional}")
   list(GET triple 0 area)
   list(GET triple 1 cmd)
@@ -22,7 +23,10 @@ add_executable(foothold main.cc pose_options.cc progress_bar.cc selection_output
                         ${FOOTHOLD_CMD_SOURCES})
 set_target_properties(foothold PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")
 if(TARGET foothold::walk)
-  target_sources(foothold PRIVATE walk_output.cc)  # shared by walk and walk-merge
+  target_sources(foothold PRIVATE walk_output.cc)  # shared by walk, walk-merge and reproduce
+endif()
+if(TARGET foothold::sim AND TARGET foothold::expert)
+  target_sources(foothold PRIVATE pipeline.cc)  # shared by demo and reproduce
 endif()
 set(FOOTHOLD_CLI_LIBS foothold::core)
 foreach(area robot io terrain map features cost select report learn expert sim walk label)
@@ -33,7 +37,8 @@ endforeach()
 target_link_libraries(foothold PRIVATE ${FOOTHOLD_CLI_LIBS} CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_include_directories(foothold PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(foothold PRIVATE
-  FOOTHOLD_LEFT_OUT_COMMANDS="${FOOTHOLD_LEFT_OUT_COMMANDS}")
+  FOOTHOLD_LEFT_OUT_COMMANDS="${FOOTHOLD_LEFT_OUT_COMMANDS}"
+  FOOTHOLD_DOCS_DIR="${PROJECT_SOURCE_DIR}/docs")
 foothold_warnings(foothold)
 install(TARGETS foothold RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
@@ -60,4 +65,38 @@ foothold_add_test(progress_cli_test SOURCES test/progress_cli_test.cc
   DEPS foothold::map foothold::terrain nlohmann_json::nlohmann_json)
 if(TARGET progress_cli_test AND TARGET foothold::sim)
   target_compile_definitions(progress_cli_test PRIVATE FOOTHOLD_TEST_SIM_COMMANDS=1)
+endif()
+# foothold reproduce: a short run's page (tables, images, determinism) and its bad options.
+if(TARGET foothold::walk AND TARGET foothold::expert)
+  foothold_add_test(reproduce_cli_test SOURCES test/reproduce_cli_test.cc TIMEOUT 300
+    DEPS foothold::report nlohmann_json::nlohmann_json)
+endif()
+# The same page in a real browser from file:// (Debian's Chromium driven by playwright-core,
+# web/test/), registered only when node, Chromium and playwright-core are there.
+if(FOOTHOLD_BUILD_TESTS AND TARGET foothold::walk AND TARGET foothold::expert)
+  find_program(FOOTHOLD_NODE node)
+  find_program(FOOTHOLD_CHROMIUM NAMES chromium chromium-browser)
+  set(_foothold_playwright "${PROJECT_SOURCE_DIR}/web/node_modules/playwright-core/package.json")
+  if(FOOTHOLD_NODE AND FOOTHOLD_CHROMIUM AND EXISTS "${_foothold_playwright}")
+    add_test(NAME reproduce_page_browser
+      COMMAND "${FOOTHOLD_NODE}" "${PROJECT_SOURCE_DIR}/web/test/reproduce_page_test.mjs"
+              --cli "$<TARGET_FILE:foothold>" --chromium "${FOOTHOLD_CHROMIUM}"
+              --work "${CMAKE_CURRENT_BINARY_DIR}/reproduce_page_test")
+    set_tests_properties(reproduce_page_browser PROPERTIES TIMEOUT 300)
+    message(STATUS "reproduce: browser test reproduce_page_browser registered (${FOOTHOLD_CHROMIUM})")
+  else()
+    set(_missing "")
+    if(NOT FOOTHOLD_NODE)
+      list(APPEND _missing "node")
+    endif()
+    if(NOT FOOTHOLD_CHROMIUM)
+      list(APPEND _missing "chromium")
+    endif()
+    if(NOT EXISTS "${_foothold_playwright}")
+      list(APPEND _missing "web/node_modules/playwright-core")
+    endif()
+    string(REPLACE ";" ", " _missing "${_missing}")
+    message(STATUS "reproduce: browser test reproduce_page_browser NOT registered: missing "
+                   "${_missing} (run scripts/setup.sh)")
+  endif()
 endif()

@@ -26,15 +26,24 @@ std::string HtmlEscape(std::string_view text) {
 HtmlReport::HtmlReport(std::string title) : title_(std::move(title)) {}
 
 void HtmlReport::AddSection(std::string title) {
-  blocks_.push_back({Kind::kSection, std::move(title), {}, {}, {}});
+  blocks_.push_back({Kind::kSection, std::move(title), {}, {}, {}, {}});
 }
 
 void HtmlReport::AddParagraph(std::string text) {
-  blocks_.push_back({Kind::kParagraph, std::move(text), {}, {}, {}});
+  blocks_.push_back({Kind::kParagraph, std::move(text), {}, {}, {}, {}});
+}
+
+void HtmlReport::AddLinkedParagraph(std::string text, std::string link_text, std::string href) {
+  const bool absolute = !href.empty() && (href[0] == '/' || href[0] == '\\');
+  if (href.empty() || absolute || href.find(':') != std::string::npos) {
+    throw InputError("report link '" + href + "' is not a path relative to the report's folder.");
+  }
+  blocks_.push_back({Kind::kLinkedParagraph, std::move(text), std::move(href), {}, {},
+                     std::move(link_text)});
 }
 
 void HtmlReport::AddPreformatted(std::string text) {
-  blocks_.push_back({Kind::kPreformatted, std::move(text), {}, {}, {}});
+  blocks_.push_back({Kind::kPreformatted, std::move(text), {}, {}, {}, {}});
 }
 
 void HtmlReport::AddTable(std::vector<std::string> header,
@@ -47,7 +56,7 @@ void HtmlReport::AddTable(std::vector<std::string> header,
       throw InputError(msg.str());
     }
   }
-  blocks_.push_back({Kind::kTable, {}, {}, std::move(header), std::move(rows)});
+  blocks_.push_back({Kind::kTable, {}, {}, std::move(header), std::move(rows), {}});
 }
 
 void HtmlReport::AddImage(std::string relative_path, std::string caption) {
@@ -66,7 +75,7 @@ void HtmlReport::AddImage(std::string relative_path, std::string caption) {
     throw InputError("report image path '" + relative_path +
                      "' is not a file name relative to the report's folder.");
   }
-  blocks_.push_back({Kind::kImage, std::move(caption), std::move(relative_path), {}, {}});
+  blocks_.push_back({Kind::kImage, std::move(caption), std::move(relative_path), {}, {}, {}});
 }
 
 namespace {
@@ -103,6 +112,10 @@ std::string HtmlReport::ToHtml() const {
         in_section = true;
         break;
       case Kind::kParagraph: out << "<p>" << HtmlEscape(b.text) << "</p>\n"; break;
+      case Kind::kLinkedParagraph:
+        out << "<p>" << HtmlEscape(b.text) << " <a href=\"" << HtmlEscape(b.path) << "\">"
+            << HtmlEscape(b.link_text) << "</a></p>\n";
+        break;
       case Kind::kPreformatted: out << "<pre>" << HtmlEscape(b.text) << "</pre>\n"; break;
       case Kind::kTable:
         out << "<table>\n<thead><tr>";

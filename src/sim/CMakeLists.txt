@@ -14,7 +14,7 @@ if(TARGET mujoco::mujoco)
 endif()
 
 foothold_add_library(sim
-  SOURCES robot_mjcf.cc terrain_mjcf.cc world.cc tof_camera.cc tof_scan.cc
+  SOURCES robot_mjcf.cc terrain_mjcf.cc world.cc tof_camera.cc tof_scan.cc offscreen_render.cc
   DEPS foothold::robot foothold::terrain foothold::core
   PRIVATE_DEPS mujoco::mujoco)
 foothold_add_test(sim_test
@@ -24,3 +24,7 @@ foothold_add_test(sim_test
 foothold_add_test(sim_cli_test
   SOURCES test/scan_cli_test.cc test/frames_cli_test.cc
   DEPS foothold::io nlohmann_json::nlohmann_json)
+# The offscreen picture (EGL, skipped with its reason where there is none).
+foothold_add_test(offscreen_render_test
+  SOURCES test/offscreen_render_test.cc
+  DEPS foothold::sim foothold::terrain)

@@ -250,14 +250,7 @@ void CrawlRun::BuildInitialMap() {
       for (const Eigen::Vector3d& p : r.cloud.points) map_.AddPoint(p);
       break;
     }
-    case MapSource::kExact: {
-      SampleOptions sample;
-      sample.seed = scene_.seed;
-      sample.density_per_m2 = 4.0 / (o_.map_resolution_m * o_.map_resolution_m);
-      const PointCloud cloud = SampleTerrain(terrain_, sample);
-      for (const Eigen::Vector3d& p : cloud.points) map_.AddPoint(p);
-      break;
-    }
+    case MapSource::kExact: map_ = ExactTrialMap(terrain_, o_, scene_.seed); break;
   }
   world_.Reset();
 }
@@ -350,6 +343,8 @@ void CrawlRun::Sample() {
   record_->roll_deg.push_back(RadToDeg(rp.x()));
   record_->pitch_deg.push_back(RadToDeg(rp.y()));
   record_->body_z_W.push_back(X.translation().z());
+  record_->body_pose_W.push_back(X);
+  record_->joints.push_back(world_.JointPositions());
   for (const Leg leg : kAllLegs) {
     const Eigen::Vector3d p_B = X.inverse() * world_.FootPosition(leg);
     record_->foot_z_B[static_cast<std::size_t>(LegIndex(leg))].push_back(p_B.z());
@@ -764,6 +759,16 @@ std::unique_ptr<Terrain> MakeTrialTerrain(const TrialScene& scene, const TrialOp
   spec.yaw_rad = scene.step->yaw_rad;
   spec.extent = options.map_extent_W;
   return MakeStepTerrain(spec);
+}
+
+ElevationMap ExactTrialMap(const Terrain& terrain, const TrialOptions& options,
+                          std::uint64_t seed) {
+  ElevationMap map = MakeEmptyMap(options);
+  SampleOptions sample;
+  sample.seed = seed;
+  sample.density_per_m2 = 4.0 / (options.map_resolution_m * options.map_resolution_m);
+  for (const Eigen::Vector3d& p : SampleTerrain(terrain, sample).points) map.AddPoint(p);
+  return map;
 }
 
 TrialResult RunTrial(const TrialScene& scene, Strategy strategy, const CostWeights& weights,

@@ -9,6 +9,7 @@
 /// heading +x (the walking direction D), and walks along the x axis.
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
 #include <functional>
@@ -145,6 +146,9 @@ struct TrialRecord {
   std::vector<double> body_z_W;
   /// Foot (Eq. 1 point) height in the body frame per leg, kAllLegs order [m] (Fig. 15).
   std::array<std::vector<double>, 4> foot_z_B;
+  /// Trunk pose in W and the joint angles at each sample, for drawing the robot (Figs. 12-13).
+  std::vector<Eigen::Isometry3d> body_pose_W;
+  std::vector<LegJointArray> joints;
   std::vector<SwingEvent> swings;
 };
 
@@ -179,6 +183,11 @@ struct TrialResult {
 /// options; a failure of the robot is a result, not an exception.
 TrialResult RunTrial(const TrialScene& scene, Strategy strategy, const CostWeights& weights,
                      const TrialOptions& options, TrialRecord* record = nullptr);
+
+/// The map of MapSource::kExact: `terrain` sampled at 4 points per cell (jittered by `seed`)
+/// over the options' map extent and resolution.
+ElevationMap ExactTrialMap(const Terrain& terrain, const TrialOptions& options,
+                           std::uint64_t seed);
 
 /// The terrain of a scene: the step of Section 6.2 (TrialOptions::step_depth_m, step_height_m,
 /// step_width_m) at the placement, or flat ground, over the map extent.
