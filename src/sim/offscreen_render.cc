@@ -25,7 +25,6 @@ struct Egl {
   PFNEGLCREATECONTEXTPROC create_context{nullptr};
   PFNEGLMAKECURRENTPROC make_current{nullptr};
   PFNEGLDESTROYCONTEXTPROC destroy_context{nullptr};
-  PFNEGLTERMINATEPROC terminate{nullptr};
   PFNEGLGETERRORPROC get_error{nullptr};
 };
 
@@ -45,10 +44,9 @@ std::string LoadEgl(Egl& e) {
   e.create_context = Symbol<PFNEGLCREATECONTEXTPROC>(e.library, "eglCreateContext");
   e.make_current = Symbol<PFNEGLMAKECURRENTPROC>(e.library, "eglMakeCurrent");
   e.destroy_context = Symbol<PFNEGLDESTROYCONTEXTPROC>(e.library, "eglDestroyContext");
-  e.terminate = Symbol<PFNEGLTERMINATEPROC>(e.library, "eglTerminate");
   e.get_error = Symbol<PFNEGLGETERRORPROC>(e.library, "eglGetError");
   if (!e.get_proc || !e.initialize || !e.choose_config || !e.bind_api || !e.create_context ||
-      !e.make_current || !e.destroy_context || !e.terminate || !e.get_error) {
+      !e.make_current || !e.destroy_context || !e.get_error) {
     return "libEGL.so.1 lacks an EGL 1.4 entry point";
   }
   e.get_platform_display = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(
@@ -73,7 +71,6 @@ class EglContext {
     if (display_ == EGL_NO_DISPLAY) return "no surfaceless EGL display (Mesa's EGL is needed)";
     EGLint major = 0, minor = 0;
     if (!egl_.initialize(display_, &major, &minor)) return EglFailure(egl_, "eglInitialize");
-    initialised_ = true;
     const EGLint attributes[] = {EGL_RED_SIZE,        8,
                                  EGL_GREEN_SIZE,      8,
                                  EGL_BLUE_SIZE,       8,
@@ -100,15 +97,16 @@ class EglContext {
       egl_.make_current(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
       egl_.destroy_context(display_, context_);
     }
-    if (initialised_) egl_.terminate(display_);
-    // libEGL stays loaded: Mesa's drivers do not support being unloaded.
+    // The display stays initialised and libEGL loaded for the process: eglTerminate makes Mesa
+    // unload its driver, whose own allocations are then unreachable (the sanitizers report them
+    // as leaks of an unknown module), and its drivers do not support being unloaded. A later
+    // eglInitialize of the display is a no-op.
   }
 
  private:
   Egl egl_;
   EGLDisplay display_{EGL_NO_DISPLAY};
   EGLContext context_{EGL_NO_CONTEXT};
-  bool initialised_{false};
 };
 
 // MuJoCo's visualisation objects for one picture, freed in any case.
