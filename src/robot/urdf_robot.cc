@@ -222,6 +222,42 @@ int XmlDepth(const std::string& text) {
   return deepest;
 }
 
+// The joints must make the links a tree: no link is the child of two joints, and following
+// parents from any link reaches a link without one. urdfdom links a link to its children by
+// owning pointers, so a loop it accepted would never be freed; it is refused here first.
+void CheckJointTree(const TiXmlDocument& doc, const std::string& what) {
+  const TiXmlElement* robot = doc.FirstChildElement("robot");
+  if (robot == nullptr) return;  // urdfdom names this one
+  std::map<std::string, std::pair<std::string, std::string>> parent_of;  // child: (joint, parent)
+  for (const TiXmlElement* j = robot->FirstChildElement("joint"); j != nullptr;
+       j = j->NextSiblingElement("joint")) {
+    const TiXmlElement* parent = j->FirstChildElement("parent");
+    const TiXmlElement* child = j->FirstChildElement("child");
+    const char* name = j->Attribute("name");
+    const char* parent_link = parent != nullptr ? parent->Attribute("link") : nullptr;
+    const char* child_link = child != nullptr ? child->Attribute("link") : nullptr;
+    if (name == nullptr || parent_link == nullptr || child_link == nullptr) continue;  // urdfdom
+    const auto [at, added] = parent_of.emplace(child_link, std::make_pair(name, parent_link));
+    if (!added) {
+      throw InputError(what + ": link '" + child_link + "' is the child of two joints ('" +
+                       at->second.first + "' and '" + name + "'); a URDF's links form a tree");
+    }
+  }
+  // Each link is followed up once: a walk stops at a link an earlier walk cleared.
+  std::set<std::string> cleared;
+  for (const auto& start : parent_of) {
+    std::set<std::string> path;
+    for (auto up = parent_of.find(start.first); up != parent_of.end() && !cleared.count(up->first);
+         up = parent_of.find(up->second.second)) {
+      if (!path.insert(up->first).second) {
+        throw InputError(what + ": the joints form a loop through link '" + up->first +
+                         "' (joint '" + up->second.first + "'); a URDF's links form a tree");
+      }
+    }
+    cleared.insert(path.begin(), path.end());
+  }
+}
+
 urdf::ModelInterfaceSharedPtr ParseUrdfText(const std::string& text, const std::string& what) {
   if (XmlDepth(text) > kMaxUrdfDepth) {
     throw InputError(what + ": not a URDF (elements nested deeper than " +
@@ -242,6 +278,7 @@ urdf::ModelInterfaceSharedPtr ParseUrdfText(const std::string& text, const std::
     throw InputError(what + ": not XML (" + std::string(doc.ErrorDesc()) + " at line " +
                      std::to_string(doc.ErrorRow()) + ")");
   }
+  CheckJointTree(doc, what);
   static std::mutex mutex;  // console_bridge's handler is global
   const std::lock_guard<std::mutex> lock(mutex);
   CapturedLog log;

@@ -85,7 +85,8 @@ inline constexpr int kMaxUrdfDepth = 100;
 inline constexpr std::size_t kMaxUrdfLinks = 2000;
 
 /// Reads a robot from a stance file (YAML, docs/ROBOT.md "The stance file"), which names its
-/// URDF. Throws InputError naming the file and the element for: a URDF that is not XML or that
+/// URDF. Throws InputError naming the file and the element for: a URDF that is not XML, whose
+/// joints do not make its links a tree (a link with two parent joints, a loop), or that
 /// urdfdom rejects (a revolute joint without limits among them), a broken chain, other than four
 /// legs, a leg of other than three revolute joints, a foot link that is not a leaf, two legs on
 /// one corner, a stance key that is unknown or names a leg or link the URDF lacks, a foot without

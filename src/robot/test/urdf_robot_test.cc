@@ -370,6 +370,15 @@ TEST(UrdfRobotBadInput, EveryBrokenDescriptionIsOneSentenceNamingTheElement) {
       {Go1With("<limit effort=\"35.55\" lower=\"-2.818\" upper=\"-0.888\" velocity=\"20.06\"/>",
                ""),
        "", "not a valid URDF"},
+      // The calf's child made the thigh: the thigh is the child of two joints (a fuzzer's find:
+      // urdfdom kept such loops alive forever).
+      {Go1With("<parent link=\"FR_thigh\"/>\n    <child link=\"FR_calf\"/>",
+               "<parent link=\"FR_thigh\"/>\n    <child link=\"FR_hip\"/>"),
+       "", "link 'FR_hip' is the child of two joints ('FR_hip_joint' and 'FR_calf_joint')"},
+      // The hip hung from its own calf: a loop with one parent per link.
+      {Go1With("<parent link=\"trunk\"/>\n    <child link=\"FR_hip\"/>",
+               "<parent link=\"FR_calf\"/>\n    <child link=\"FR_hip\"/>"),
+       "", "the joints form a loop through link"},
       {Go1With("<joint name=\"FR_hip_joint\" type=\"revolute\">",
                "<joint name=\"FR_hip_joint\" type=\"fixed\">"),
        "", "has 2 movable joints"},
