@@ -207,14 +207,24 @@ BENCHMARK(BM_FrameRebuild)
     ->MeasureProcessCPUTime()
     ->ComputeStatistics("min", bench::Min);
 
+// The target of the earlier frames, its normals prepared (as after the previous frame).
+const RegistrationTarget& TheEarlierTarget() {
+  static const RegistrationTarget target = [] {
+    const FrameScene& s = TheFrameScene();
+    RegistrationTarget t;
+    t.Add(s.earlier.points);
+    Eigen::Vector3d q, n;
+    t.Nearest(s.frame.front(), 0.01, &q, &n);  // prepares the normals, not the tree
+    return t;
+  }();
+  return target;
+}
+
 // The registration's part of a frame: registering it to the target of the earlier frames from an
-// initial guess 5 cm and 3 deg off (the target prepared beforehand, as after the previous frame).
+// initial guess 5 cm and 3 deg off. Each iteration starts from a copy of the prepared target
+// (untimed), so the tree a far query needs is built inside the timed part, as after every frame.
 void BM_FrameRegister(benchmark::State& state) {
   const FrameScene& s = TheFrameScene();
-  RegistrationTarget target;
-  target.Add(s.earlier.points);
-  Eigen::Vector3d q, n;
-  target.Nearest(s.X_W_C.translation(), 1.0, &q, &n);  // prepares the normals and the tree
   Eigen::Isometry3d guess = s.X_W_C;
   guess.translation() += Eigen::Vector3d(0.03, -0.03, 0.02);  // 4.7 cm
   guess.linear() = Eigen::AngleAxisd(3.0 * 3.14159265358979 / 180.0,
@@ -222,6 +232,9 @@ void BM_FrameRegister(benchmark::State& state) {
                    s.X_W_C.linear();
   RegistrationResult r;
   for (auto _ : state) {
+    state.PauseTiming();
+    const RegistrationTarget target = TheEarlierTarget();
+    state.ResumeTiming();
     r = RegisterFrame(target, s.frame_C, guess);
     benchmark::DoNotOptimize(r.X_W_C);
   }
@@ -237,18 +250,16 @@ BENCHMARK(BM_FrameRegister)
     ->ComputeStatistics("min", bench::Min);
 
 // The registration target's part: the registered frame's points added and the normals near them
-// updated (the first query after the Add), with the tree rebuilt.
+// updated (the first query after the Add, one a voxel's neighbours answer: no tree).
 void BM_FrameTargetUpdate(benchmark::State& state) {
   const FrameScene& s = TheFrameScene();
   for (auto _ : state) {
     state.PauseTiming();
-    RegistrationTarget target;
-    target.Add(s.earlier.points);
-    Eigen::Vector3d q, n;
-    target.Nearest(s.X_W_C.translation(), 1.0, &q, &n);
+    RegistrationTarget target = TheEarlierTarget();
     state.ResumeTiming();
     target.Add(s.frame);
-    benchmark::DoNotOptimize(target.Nearest(s.X_W_C.translation(), 1.0, &q, &n));
+    Eigen::Vector3d q, n;
+    benchmark::DoNotOptimize(target.Nearest(s.frame.front(), 0.01, &q, &n));
   }
 }
 BENCHMARK(BM_FrameTargetUpdate)

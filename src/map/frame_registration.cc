@@ -4,7 +4,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
-#include <unordered_set>
+#include <optional>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -128,84 +128,181 @@ void RegistrationOptions::Validate() const {
 
 namespace {
 
-std::int64_t VoxelKey(const Eigen::Vector3d& p, double voxel) {
-  constexpr std::int64_t kOffset = 1 << 20;  // 21 bits per axis: +-1e6 voxels
-  const Eigen::Vector3d c = (p / voxel).array().floor();
-  return ((static_cast<std::int64_t>(c.x()) + kOffset) << 42) |
-         ((static_cast<std::int64_t>(c.y()) + kOffset) << 21) |
-         (static_cast<std::int64_t>(c.z()) + kOffset);
+// Voxel keys: 21 bits per axis, the voxel index plus 2^20. Points within 2^20 - 64 voxels of the
+// origin have keys whose neighbours up to 64 voxels away are keys too (no field overflows).
+constexpr std::int64_t kKeyOffset = std::int64_t{1} << 20;
+constexpr double kMaxVoxelIndex = static_cast<double>(kKeyOffset - 64);
+constexpr std::int64_t kKeyY = std::int64_t{1} << 21, kKeyX = std::int64_t{1} << 42;
+
+// The voxel index of `p` (floor of p / voxel per axis); false when beyond kMaxVoxelIndex.
+bool VoxelIndex(const Eigen::Vector3d& p, double voxel, Eigen::Vector3d* c) {
+  *c = (p / voxel).array().floor();
+  return c->allFinite() && c->cwiseAbs().maxCoeff() <= kMaxVoxelIndex;
 }
+
+std::int64_t KeyOf(const Eigen::Vector3d& c) {
+  return ((static_cast<std::int64_t>(c.x()) + kKeyOffset) << 42) |
+         ((static_cast<std::int64_t>(c.y()) + kKeyOffset) << 21) |
+         (static_cast<std::int64_t>(c.z()) + kKeyOffset);
+}
+
+// The key offsets of the (2 reach + 1)^3 voxels around (and including) a voxel.
+std::vector<std::int64_t> BlockOffsets(int reach) {
+  std::vector<std::int64_t> out;
+  out.reserve(static_cast<std::size_t>((2 * reach + 1) * (2 * reach + 1) * (2 * reach + 1)));
+  for (int dx = -reach; dx <= reach; ++dx) {
+    for (int dy = -reach; dy <= reach; ++dy) {
+      for (int dz = -reach; dz <= reach; ++dz) out.push_back(dx * kKeyX + dy * kKeyY + dz);
+    }
+  }
+  return out;
+}
+
+// Voxels a normal_radius_m disc around a voxel mean can reach, in voxels each way: two means
+// within r of each other have keys at most floor(r / voxel) + 1 apart.
+int NormalReach(const RegistrationOptions& o) {
+  return static_cast<int>(std::floor(o.normal_radius_m / o.voxel_m)) + 1;
+}
+
+// The 27 voxels around one, the voxel itself first, then those sharing a face, an edge, a corner.
+struct NearVoxel {
+  std::array<int, 3> d;
+  std::int64_t offset;
+};
+const std::array<NearVoxel, 27> kNearVoxels = [] {
+  std::array<NearVoxel, 27> out{};
+  int k = 0;
+  for (int order = 0; order <= 3; ++order) {
+    for (int dx = -1; dx <= 1; ++dx) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dz = -1; dz <= 1; ++dz) {
+          if (std::abs(dx) + std::abs(dy) + std::abs(dz) != order) continue;
+          out[static_cast<std::size_t>(k++)] = {{dx, dy, dz}, dx * kKeyX + dy * kKeyY + dz};
+        }
+      }
+    }
+  }
+  return out;
+}();
 
 }  // namespace
 
-struct RegistrationTarget::Index {
-  std::vector<Eigen::Vector3d> points;   // voxel means with a normal
+// An open-addressing table (linear probing, at most half full) from voxel key to voxel: one
+// probe is one cache line, where a node-based map costs a pointer chase and a division.
+struct RegistrationTarget::Voxels {
+  struct Voxel {
+    Eigen::Vector3d sum{Eigen::Vector3d::Zero()};
+    int count{0};
+    bool dirty{false};       // points added since the last Prepare
+    bool affected{false};    // Prepare: its normal is to be recomputed
+    bool has_normal{false};  // its neighbourhood is a plane (max_surface_variation)
+    Eigen::Vector3d normal{Eigen::Vector3d::Zero()};
+    Eigen::Vector3d Mean() const { return sum / count; }
+  };
+  static constexpr std::int64_t kEmpty = -1;  // keys are non-negative
+  struct Slot {
+    std::int64_t key{kEmpty};
+    Voxel voxel;
+  };
+
+  explicit Voxels(const RegistrationOptions& options)
+      : normal_offsets(BlockOffsets(NormalReach(options))) {}
+
+  std::size_t Home(std::int64_t key) const {
+    std::uint64_t h = static_cast<std::uint64_t>(key) * 0x9E3779B97F4A7C15ull;
+    return static_cast<std::size_t>(h ^ (h >> 29)) & (slots.size() - 1);
+  }
+  Voxel* Find(std::int64_t key) {
+    for (std::size_t i = Home(key);; i = (i + 1) & (slots.size() - 1)) {
+      Slot& s = slots[i];
+      if (s.key == key) return &s.voxel;
+      if (s.key == kEmpty) return nullptr;
+    }
+  }
+  const Voxel* Find(std::int64_t key) const { return const_cast<Voxels*>(this)->Find(key); }
+  // The voxel of `key`, added empty when new.
+  Voxel& Insert(std::int64_t key) {
+    if (2 * (count + 1) > slots.size()) Grow();
+    for (std::size_t i = Home(key);; i = (i + 1) & (slots.size() - 1)) {
+      Slot& s = slots[i];
+      if (s.key == key) return s.voxel;
+      if (s.key == kEmpty) {
+        s.key = key;
+        ++count;
+        return s.voxel;
+      }
+    }
+  }
+  void Grow() {
+    std::vector<Slot> old(2 * slots.size());
+    old.swap(slots);
+    for (Slot& s : old) {
+      if (s.key == kEmpty) continue;
+      std::size_t i = Home(s.key);
+      while (slots[i].key != kEmpty) i = (i + 1) & (slots.size() - 1);
+      slots[i] = s;
+    }
+  }
+
+  std::vector<Slot> slots = std::vector<Slot>(1024);  // a power of two
+  std::size_t count{0};
+  std::vector<std::int64_t> dirty;         // keys with points added since the last Prepare
+  bool prepared{true};                     // no Add since the last Prepare
+  std::vector<std::int64_t> normal_offsets;  // the block a normal's disc can reach
+  std::vector<Eigen::Vector3d> scratch;      // a normal's neighbours
+};
+
+struct RegistrationTarget::Tree {
+  std::vector<Eigen::Vector3d> points;   // voxel means with a normal, in key order
   std::vector<Eigen::Vector3d> normals;  // unit normals
   std::unique_ptr<KdTree> tree;          // over `points`
 };
 
 RegistrationTarget::RegistrationTarget(const RegistrationOptions& options) : options_(options) {
   options_.Validate();
+  voxels_ = std::make_unique<Voxels>(options_);
 }
 RegistrationTarget::~RegistrationTarget() = default;
+RegistrationTarget::RegistrationTarget(const RegistrationTarget& other)
+    : options_(other.options_),
+      voxels_(other.voxels_ ? std::make_unique<Voxels>(*other.voxels_) : nullptr),
+      skipped_(other.skipped_) {}
+RegistrationTarget& RegistrationTarget::operator=(const RegistrationTarget& other) {
+  if (this != &other) *this = RegistrationTarget(other);
+  return *this;
+}
 RegistrationTarget::RegistrationTarget(RegistrationTarget&&) noexcept = default;
 RegistrationTarget& RegistrationTarget::operator=(RegistrationTarget&&) noexcept = default;
 
+std::size_t RegistrationTarget::size() const { return voxels_ ? voxels_->count : 0; }
+
 void RegistrationTarget::Add(const std::vector<Eigen::Vector3d>& points_W) {
-  // 1e4 m from the origin keeps the voxel index inside its 21 bits at 1 cm voxels and up.
+  Voxels& voxels = *voxels_;
   for (const Eigen::Vector3d& p : points_W) {
-    if (!p.allFinite() || p.cwiseAbs().maxCoeff() > 1e4) {
+    Eigen::Vector3d c;
+    if (!p.allFinite() || p.cwiseAbs().maxCoeff() > 1e4 || !VoxelIndex(p, options_.voxel_m, &c)) {
       ++skipped_;
       continue;
     }
-    const std::int64_t key = VoxelKey(p, options_.voxel_m);
-    Voxel& v = voxels_[key];
-    if (v.count == 0 || !v.dirty) dirty_.push_back(key);
+    const std::int64_t key = KeyOf(c);
+    Voxels::Voxel& v = voxels.Insert(key);
+    if (!v.dirty) voxels.dirty.push_back(key);
     v.sum += p;
     ++v.count;
     v.dirty = true;
   }
-  if (!dirty_.empty()) index_.reset();
+  if (!voxels.dirty.empty()) {
+    voxels.prepared = false;
+    tree_.reset();
+  }
 }
 
 namespace {
 
-// The keys of the (2 reach + 1)^3 voxels around (and including) `key`.
-std::vector<std::int64_t> Block(std::int64_t key, int reach) {
-  constexpr std::int64_t kY = std::int64_t{1} << 21, kX = std::int64_t{1} << 42;
-  std::vector<std::int64_t> out;
-  out.reserve(static_cast<std::size_t>((2 * reach + 1) * (2 * reach + 1) * (2 * reach + 1)));
-  for (int dx = -reach; dx <= reach; ++dx) {
-    for (int dy = -reach; dy <= reach; ++dy) {
-      for (int dz = -reach; dz <= reach; ++dz) out.push_back(key + dx * kX + dy * kY + dz);
-    }
-  }
-  return out;
-}
-
-}  // namespace
-
-// Voxels a normal_radius_m disc around a voxel mean can reach, in voxels each way: two means
-// within r of each other have keys at most floor(r / voxel) + 1 <= ceil(r / voxel) + 1 apart;
-// ceil suffices unless r is a whole number of voxels.
-int NormalReach(const RegistrationOptions& o) {
-  return static_cast<int>(std::floor(o.normal_radius_m / o.voxel_m)) + 1;
-}
-
-void RegistrationTarget::UpdateNormal(std::int64_t key, Voxel& v) const {
-  // PCA of the voxel means within normal_radius_m of the voxel's mean.
-  const Eigen::Vector3d centre = v.sum / v.count;
-  const double r2 = options_.normal_radius_m * options_.normal_radius_m;
-  std::vector<Eigen::Vector3d>& means = scratch_;
-  means.clear();
-  for (const std::int64_t k : Block(key, NormalReach(options_))) {
-    const auto it = voxels_.find(k);
-    if (it == voxels_.end()) continue;
-    const Eigen::Vector3d m = it->second.sum / it->second.count;
-    if ((m - centre).squaredNorm() <= r2) means.push_back(m);
-  }
-  v.has_normal = false;
-  if (means.size() < 3) return;
+// The normal of the PCA of `means` when they form a plane (max_surface_variation), else none.
+std::optional<Eigen::Vector3d> PlaneNormal(const std::vector<Eigen::Vector3d>& means,
+                                           double max_surface_variation) {
+  if (means.size() < 3) return std::nullopt;
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (const Eigen::Vector3d& m : means) mean += m;
   mean /= static_cast<double>(means.size());
@@ -213,50 +310,187 @@ void RegistrationTarget::UpdateNormal(std::int64_t key, Voxel& v) const {
   for (const Eigen::Vector3d& m : means) scatter += (m - mean) * (m - mean).transpose();
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(scatter);
   const Eigen::Vector3d l = eig.eigenvalues();
-  if (!(l(1) > 1e-9 * std::max(l(2), 1e-12))) return;          // collinear or one spot
-  if (l(0) > options_.max_surface_variation * l.sum()) return;  // an edge, a corner, a streak
-  v.normal = eig.eigenvectors().col(0);
-  v.has_normal = true;
+  if (!(l(1) > 1e-9 * std::max(l(2), 1e-12))) return std::nullopt;       // collinear, one spot
+  if (l(0) > max_surface_variation * l.sum()) return std::nullopt;  // an edge, a corner, a streak
+  return Eigen::Vector3d(eig.eigenvectors().col(0));
 }
 
-void RegistrationTarget::Prepare() const {
-  // 1. The normals of the voxels whose block holds a voxel changed since the last Prepare.
-  std::unordered_set<std::int64_t> affected;
-  for (const std::int64_t key : dirty_) {
-    for (const std::int64_t k : Block(key, NormalReach(options_))) {
-      if (voxels_.count(k) != 0) affected.insert(k);
+}  // namespace
+
+namespace {
+
+// Voxels are visited in tiles of kTile^3: a tile's voxels and `reach` around them are read from
+// the table once into a dense block, where the blocks of neighbouring voxels overlap heavily.
+constexpr int kTileBits = 4;
+constexpr std::int64_t kTile = std::int64_t{1} << kTileBits;
+constexpr std::int64_t kFieldMask = (std::int64_t{1} << 21) - 1;
+
+std::int64_t TileOf(std::int64_t key) {
+  return (((key >> 42) >> kTileBits) << 42) | ((((key >> 21) & kFieldMask) >> kTileBits) << 21) |
+         ((key & kFieldMask) >> kTileBits);
+}
+
+}  // namespace
+
+// The voxels of one tile and `reach` voxels around it, looked up once.
+class RegistrationTarget::TileBlock {
+ public:
+  using Voxel = Voxels::Voxel;
+  // The block of BlockOffsets(reach), in its order.
+  explicit TileBlock(int reach) : reach_(reach), side_(kTile + 2 * reach) {
+    cells_.resize(static_cast<std::size_t>(side_ * side_ * side_));
+    for (int dx = -reach; dx <= reach; ++dx) {
+      for (int dy = -reach; dy <= reach; ++dy) {
+        for (int dz = -reach; dz <= reach; ++dz) steps_.push_back((dx * side_ + dy) * side_ + dz);
+      }
     }
   }
-  for (const std::int64_t key : affected) UpdateNormal(key, voxels_.at(key));
-  for (const std::int64_t key : dirty_) voxels_.at(key).dirty = false;
-  dirty_.clear();
-  // 2. The voxel means with a normal, in key order (hash order differs between platforms), and
-  //    a tree over them.
-  std::vector<std::int64_t> keys;
-  keys.reserve(voxels_.size());
-  for (const auto& [key, v] : voxels_) {
-    if (v.has_normal) keys.push_back(key);
+  // Reads the tile `tile` (TileOf) and its margin from the table.
+  void Load(Voxels& voxels, std::int64_t tile) {
+    x0_ = ((tile >> 42) << kTileBits) - reach_;
+    y0_ = (((tile >> 21) & kFieldMask) << kTileBits) - reach_;
+    z0_ = ((tile & kFieldMask) << kTileBits) - reach_;
+    std::size_t k = 0;
+    for (std::int64_t x = 0; x < side_; ++x) {
+      for (std::int64_t y = 0; y < side_; ++y) {
+        const std::int64_t row = ((x0_ + x) << 42) | ((y0_ + y) << 21);
+        for (std::int64_t z = 0; z < side_; ++z) cells_[k++] = voxels.Find(row | (z0_ + z));
+      }
+    }
   }
-  std::sort(keys.begin(), keys.end());
-  auto index = std::make_unique<Index>();
-  index->points.reserve(keys.size());
-  index->normals.reserve(keys.size());
-  for (const std::int64_t key : keys) {
-    const Voxel& v = voxels_.at(key);
-    index->points.push_back(v.sum / v.count);
-    index->normals.push_back(v.normal);
+  // The cell of `key` (a voxel of the loaded tile).
+  std::int64_t Cell(std::int64_t key) const {
+    return (((key >> 42) - x0_) * side_ + (((key >> 21) & kFieldMask) - y0_)) * side_ +
+           ((key & kFieldMask) - z0_);
   }
-  index->tree = std::make_unique<KdTree>(index->points);
-  index_ = std::move(index);
+  // The voxel `offsets[i]` away from the cell `cell`, or null.
+  Voxel* At(std::int64_t cell, std::size_t i) const {
+    return cells_[static_cast<std::size_t>(cell + steps_[i])];
+  }
+  // Cells a load reads: a tile is worth loading for more than side^3 / offsets lookups.
+  std::size_t cells() const { return cells_.size(); }
+
+ private:
+  std::int64_t reach_, side_;
+  std::int64_t x0_{0}, y0_{0}, z0_{0};
+  std::vector<Voxel*> cells_;
+  std::vector<std::int64_t> steps_;  // the offsets as steps in cells_
+};
+
+void RegistrationTarget::Prepare() const {
+  Voxels& voxels = *voxels_;
+  TileBlock block(NormalReach(options_));
+  // Calls visit(key, neighbour(i)) for every voxel of `keys`, neighbour(i) being its voxel
+  // normal_offsets[i] away (or null): through a loaded tile where a tile holds enough of them.
+  const auto for_each_block = [&](std::vector<std::int64_t> keys, const auto& visit) {
+    std::sort(keys.begin(), keys.end(),
+              [](std::int64_t a, std::int64_t b) { return TileOf(a) < TileOf(b); });
+    for (std::size_t first = 0; first < keys.size();) {
+      const std::int64_t tile = TileOf(keys[first]);
+      std::size_t last = first;
+      while (last < keys.size() && TileOf(keys[last]) == tile) ++last;
+      const bool load = (last - first) * voxels.normal_offsets.size() > block.cells();
+      if (load) block.Load(voxels, tile);
+      for (std::size_t k = first; k < last; ++k) {
+        const std::int64_t key = keys[k], cell = load ? block.Cell(key) : 0;
+        visit(key, [&](std::size_t i) {
+          return load ? block.At(cell, i) : voxels.Find(key + voxels.normal_offsets[i]);
+        });
+      }
+      first = last;
+    }
+  };
+  const std::size_t n = voxels.normal_offsets.size();
+  // 1. The voxels whose block holds a voxel changed since the last Prepare.
+  std::vector<std::int64_t> affected;
+  for_each_block(voxels.dirty, [&](std::int64_t key, const auto& neighbour) {
+    for (std::size_t i = 0; i < n; ++i) {
+      Voxels::Voxel* v = neighbour(i);
+      if (v == nullptr || v->affected) continue;
+      v->affected = true;
+      affected.push_back(key + voxels.normal_offsets[i]);
+    }
+  });
+  // 2. Their normals: the PCA of the voxel means within normal_radius_m of each one's mean.
+  const double r2 = options_.normal_radius_m * options_.normal_radius_m;
+  for_each_block(affected, [&](std::int64_t key, const auto& neighbour) {
+    Voxels::Voxel& v = *voxels.Find(key);
+    const Eigen::Vector3d centre = v.Mean();
+    voxels.scratch.clear();
+    for (std::size_t i = 0; i < n; ++i) {
+      const Voxels::Voxel* x = neighbour(i);
+      if (x == nullptr) continue;
+      const Eigen::Vector3d m = x->Mean();
+      if ((m - centre).squaredNorm() <= r2) voxels.scratch.push_back(m);
+    }
+    const std::optional<Eigen::Vector3d> normal =
+        PlaneNormal(voxels.scratch, options_.max_surface_variation);
+    v.has_normal = normal.has_value();
+    v.normal = normal.value_or(Eigen::Vector3d::Zero());
+    v.affected = false;
+  });
+  for (const std::int64_t key : voxels.dirty) voxels.Find(key)->dirty = false;
+  voxels.dirty.clear();
+  voxels.prepared = true;
 }
 
 bool RegistrationTarget::Nearest(const Eigen::Vector3d& p_W, double max_distance_m,
                                  Eigen::Vector3d* q_W, Eigen::Vector3d* n_W) const {
-  if (!index_) Prepare();
-  const int k = index_->tree->Nearest(p_W, max_distance_m);
+  const Voxels& voxels = *voxels_;
+  if (!voxels.prepared) Prepare();
+  Eigen::Vector3d c;
+  if (!VoxelIndex(p_W, options_.voxel_m, &c)) {
+    return NearestInTree(p_W, max_distance_m, q_W, n_W);
+  }
+  // The 27 voxels around p decide when what they hold is nearer than the block's boundary: every
+  // point outside them is at least `guard` from p.
+  const double v = options_.voxel_m;
+  const Eigen::Array3d in = p_W.array() - c.array() * v;  // p's place within its voxel, [0, v)
+  const double guard = v + std::max(0.0, in.min(v - in).minCoeff()) - 1e-9;  // 1 nm: rounding
+  const std::int64_t key = KeyOf(c);
+  const Voxels::Voxel* best = nullptr;
+  double best_d2 = max_distance_m * max_distance_m;
+  // Per axis, the squared distance from p to the neighbouring voxel below and above.
+  const Eigen::Array3d below = in.square(), above = (v - in).square();
+  for (const NearVoxel& near : kNearVoxels) {
+    double gap2 = 0.0;  // from p to the nearest point of that voxel
+    for (int a = 0; a < 3; ++a) gap2 += near.d[a] < 0 ? below[a] : near.d[a] > 0 ? above[a] : 0.0;
+    if (gap2 >= best_d2) continue;
+    const Voxels::Voxel* x = voxels.Find(key + near.offset);
+    if (x == nullptr || !x->has_normal) continue;
+    const double d2 = (x->Mean() - p_W).squaredNorm();
+    if (d2 < best_d2) {
+      best_d2 = d2;
+      best = x;
+    }
+  }
+  if (best != nullptr && best_d2 <= guard * guard) {
+    *q_W = best->Mean();
+    *n_W = best->normal;
+    return true;
+  }
+  if (best == nullptr && max_distance_m <= guard) return false;
+  return NearestInTree(p_W, max_distance_m, q_W, n_W);
+}
+
+bool RegistrationTarget::NearestInTree(const Eigen::Vector3d& p_W, double max_distance_m,
+                                       Eigen::Vector3d* q_W, Eigen::Vector3d* n_W) const {
+  if (!tree_) {
+    // The voxel means with a normal, in the table's order (its own hash: the same on every
+    // platform for the same Adds).
+    auto tree = std::make_unique<Tree>();
+    for (const Voxels::Slot& s : voxels_->slots) {
+      if (s.key == Voxels::kEmpty || !s.voxel.has_normal) continue;
+      tree->points.push_back(s.voxel.Mean());
+      tree->normals.push_back(s.voxel.normal);
+    }
+    tree->tree = std::make_unique<KdTree>(tree->points);
+    tree_ = std::move(tree);
+  }
+  const int k = tree_->tree->Nearest(p_W, max_distance_m);
   if (k < 0) return false;
-  *q_W = index_->points[static_cast<std::size_t>(k)];
-  *n_W = index_->normals[static_cast<std::size_t>(k)];
+  *q_W = tree_->points[static_cast<std::size_t>(k)];
+  *n_W = tree_->normals[static_cast<std::size_t>(k)];
   return true;
 }
 

@@ -11,7 +11,6 @@
 #include <cstdint>
 #include <memory>
 #include <string>
-#include <unordered_map>
 #include <vector>
 
 namespace foothold {
@@ -88,39 +87,39 @@ class RegistrationTarget {
  public:
   explicit RegistrationTarget(const RegistrationOptions& options = {});
   ~RegistrationTarget();
+  /// A copy holds the same voxels and normals (its tree is built again when a query needs it).
+  RegistrationTarget(const RegistrationTarget& other);
+  RegistrationTarget& operator=(const RegistrationTarget& other);
   RegistrationTarget(RegistrationTarget&&) noexcept;
   RegistrationTarget& operator=(RegistrationTarget&&) noexcept;
   /// Adds points in the world frame (e.g. a registered frame); non-finite points and points
-  /// farther than 1e4 m from the origin are skipped and counted (skipped()).
+  /// farther than 1e4 m from the origin (or than 2^20 - 64 voxels) are skipped and counted
+  /// (skipped()).
   void Add(const std::vector<Eigen::Vector3d>& points_W);
   /// Number of voxels.
-  std::size_t size() const { return voxels_.size(); }
+  std::size_t size() const;
   /// Points Add skipped.
   std::size_t skipped() const { return skipped_; }
   /// The nearest voxel mean with a normal to `p_W` within max_distance_m, and its unit normal;
   /// false when there is none. After an Add, the first query updates the normals of the voxels
-  /// near the changed ones and rebuilds the tree.
+  /// near the changed ones. A query is answered from the 27 voxels around `p_W` when they decide
+  /// it (the nearest mean among them is nearer than any voxel outside them can be), else from a
+  /// 3-d tree over all the means, built at the first such query after an Add.
   bool Nearest(const Eigen::Vector3d& p_W, double max_distance_m, Eigen::Vector3d* q_W,
                Eigen::Vector3d* n_W) const;
 
  private:
-  struct Index;
-  struct Voxel {
-    Eigen::Vector3d sum{Eigen::Vector3d::Zero()};
-    int count{0};
-    bool dirty{false};       // points added since the last Prepare
-    bool has_normal{false};  // its neighbourhood is a plane (max_surface_variation)
-    Eigen::Vector3d normal{Eigen::Vector3d::Zero()};
-  };
-  // Recomputes the normals of the voxels near the changed ones, then the tree.
+  struct Voxels;  // the voxels: sums, counts and normals in an open-addressing table
+  struct Tree;    // the 3-d tree over the means with a normal
+  class TileBlock;  // a tile of voxels read from the table at once (Prepare)
+  // Recomputes the normals of the voxels near the changed ones.
   void Prepare() const;
-  void UpdateNormal(std::int64_t key, Voxel& v) const;
+  bool NearestInTree(const Eigen::Vector3d& p_W, double max_distance_m, Eigen::Vector3d* q_W,
+                     Eigen::Vector3d* n_W) const;
   RegistrationOptions options_;
-  mutable std::unordered_map<std::int64_t, Voxel> voxels_;  // normals are a cache (Prepare)
-  mutable std::vector<std::int64_t> dirty_;
-  mutable std::vector<Eigen::Vector3d> scratch_;  // UpdateNormal's neighbours
+  std::unique_ptr<Voxels> voxels_;  // its normals are a cache, updated by Prepare (const)
   std::size_t skipped_{0};
-  mutable std::unique_ptr<Index> index_;  // null until prepared, reset by Add
+  mutable std::unique_ptr<Tree> tree_;  // null until a query needs it, reset by Add
 };
 
 /// How one frame's registration ended.
