@@ -4,10 +4,10 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
-#include <optional>
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <sstream>
 
 #include "foothold/core/error.h"
@@ -17,7 +17,9 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-double RadToDegLocal(double r) { return r * 180.0 / std::numbers::pi; }
+double RadToDegLocal(double r) {
+  return r * 180.0 / std::numbers::pi;
+}
 
 void Require(bool ok, const char* option, double value, const char* what) {
   if (ok) return;
@@ -246,8 +248,8 @@ struct RegistrationTarget::Voxels {
 
   std::vector<Slot> slots = std::vector<Slot>(1024);  // a power of two
   std::size_t count{0};
-  std::vector<std::int64_t> dirty;         // keys with points added since the last Prepare
-  bool prepared{true};                     // no Add since the last Prepare
+  std::vector<std::int64_t> dirty;           // keys with points added since the last Prepare
+  bool prepared{true};                       // no Add since the last Prepare
   std::vector<std::int64_t> normal_offsets;  // the block a normal's disc can reach
   std::vector<Eigen::Vector3d> scratch;      // a normal's neighbours
 };
@@ -274,7 +276,9 @@ RegistrationTarget& RegistrationTarget::operator=(const RegistrationTarget& othe
 RegistrationTarget::RegistrationTarget(RegistrationTarget&&) noexcept = default;
 RegistrationTarget& RegistrationTarget::operator=(RegistrationTarget&&) noexcept = default;
 
-std::size_t RegistrationTarget::size() const { return voxels_ ? voxels_->count : 0; }
+std::size_t RegistrationTarget::size() const {
+  return voxels_ ? voxels_->count : 0;
+}
 
 void RegistrationTarget::Add(const std::vector<Eigen::Vector3d>& points_W) {
   Voxels& voxels = *voxels_;
@@ -310,7 +314,7 @@ std::optional<Eigen::Vector3d> PlaneNormal(const std::vector<Eigen::Vector3d>& m
   for (const Eigen::Vector3d& m : means) scatter += (m - mean) * (m - mean).transpose();
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(scatter);
   const Eigen::Vector3d l = eig.eigenvalues();
-  if (!(l(1) > 1e-9 * std::max(l(2), 1e-12))) return std::nullopt;       // collinear, one spot
+  if (!(l(1) > 1e-9 * std::max(l(2), 1e-12))) return std::nullopt;  // collinear, one spot
   if (l(0) > max_surface_variation * l.sum()) return std::nullopt;  // an edge, a corner, a streak
   return Eigen::Vector3d(eig.eigenvectors().col(0));
 }
@@ -473,6 +477,16 @@ bool RegistrationTarget::Nearest(const Eigen::Vector3d& p_W, double max_distance
   return NearestInTree(p_W, max_distance_m, q_W, n_W);
 }
 
+std::vector<RegistrationTarget::Plane> RegistrationTarget::Planes() const {
+  if (!voxels_->prepared) Prepare();
+  std::vector<Plane> out;
+  for (const Voxels::Slot& s : voxels_->slots) {
+    if (s.key == Voxels::kEmpty || !s.voxel.has_normal) continue;
+    out.push_back({s.voxel.Mean(), s.voxel.normal});
+  }
+  return out;
+}
+
 bool RegistrationTarget::NearestInTree(const Eigen::Vector3d& p_W, double max_distance_m,
                                        Eigen::Vector3d* q_W, Eigen::Vector3d* n_W) const {
   if (!tree_) {
@@ -604,8 +618,7 @@ void Iterate(const RegistrationTarget& target, const std::vector<Eigen::Vector3d
 // directions constrained, and the reason to reject (empty to accept).
 void Judge(const RegistrationTarget& target, const std::vector<Eigen::Vector3d>& source,
            const RegistrationOptions& options, const Vector6d& scale,
-           const Eigen::Isometry3d& initial, const Eigen::Isometry3d& X,
-           RegistrationResult* out) {
+           const Eigen::Isometry3d& initial, const Eigen::Isometry3d& X, RegistrationResult* out) {
   const NormalEquations eq = Linearise(target, source, X.linear(), X.translation(),
                                        options.tukey_floor_m, scale, options.max_correspondence_m);
   out->overlap = static_cast<double>(eq.inliers) / static_cast<double>(source.size());
@@ -634,8 +647,7 @@ void Judge(const RegistrationTarget& target, const std::vector<Eigen::Vector3d>&
         << " points (" << 100.0 * out->overlap << " %) lie within " << options.tukey_floor_m
         << " m of it, at least " << 100.0 * options.min_overlap << " % are needed";
   } else if (out->rmse_m > options.max_rmse_m) {
-    why << "the residual stays " << out->rmse_m << " m RMS (limit " << options.max_rmse_m
-        << " m)";
+    why << "the residual stays " << out->rmse_m << " m RMS (limit " << options.max_rmse_m << " m)";
   } else if (out->free_directions == 6) {
     why << "the frame constrains no direction of the pose";
   }

@@ -100,6 +100,14 @@ class RegistrationTarget {
   std::size_t size() const;
   /// Points Add skipped.
   std::size_t skipped() const { return skipped_; }
+  /// A voxel mean whose neighbourhood is a plane, and that plane's unit normal.
+  struct Plane {
+    Eigen::Vector3d mean_W;
+    Eigen::Vector3d normal_W;
+  };
+  /// Every voxel mean with a normal (the points Nearest answers from), in no particular order;
+  /// updates the normals first when points were added.
+  std::vector<Plane> Planes() const;
   /// The nearest voxel mean with a normal to `p_W` within max_distance_m, and its unit normal;
   /// false when there is none. After an Add, the first query updates the normals of the voxels
   /// near the changed ones. A query is answered from the 27 voxels around `p_W` when they decide
@@ -109,8 +117,8 @@ class RegistrationTarget {
                Eigen::Vector3d* n_W) const;
 
  private:
-  struct Voxels;  // the voxels: sums, counts and normals in an open-addressing table
-  struct Tree;    // the 3-d tree over the means with a normal
+  struct Voxels;    // the voxels: sums, counts and normals in an open-addressing table
+  struct Tree;      // the 3-d tree over the means with a normal
   class TileBlock;  // a tile of voxels read from the table at once (Prepare)
   // Recomputes the normals of the voxels near the changed ones.
   void Prepare() const;
