@@ -135,6 +135,7 @@ namespace {
 constexpr std::int64_t kKeyOffset = std::int64_t{1} << 20;
 constexpr double kMaxVoxelIndex = static_cast<double>(kKeyOffset - 64);
 constexpr std::int64_t kKeyY = std::int64_t{1} << 21, kKeyX = std::int64_t{1} << 42;
+constexpr std::int64_t kFieldMask = kKeyY - 1;  // one field of a key
 
 // The voxel index of `p` (floor of p / voxel per axis); false when beyond kMaxVoxelIndex.
 bool VoxelIndex(const Eigen::Vector3d& p, double voxel, Eigen::Vector3d* c) {
@@ -189,10 +190,12 @@ const std::array<NearVoxel, 27> kNearVoxels = [] {
 
 }  // namespace
 
-// An open-addressing table (linear probing, at most half full) from voxel key to voxel: one
-// probe is one cache line, where a node-based map costs a pointer chase and a division.
+// The voxels in bricks of 4^3: an open-addressing table (linear probing, at most half full) from
+// a brick's key to the brick, each brick the indices of its voxels (-1: none). A tile of voxels
+// is then read brick by brick, and one probe finds a voxel's 63 brick neighbours too.
 struct RegistrationTarget::Voxels {
   struct Voxel {
+    std::int64_t key{0};
     Eigen::Vector3d sum{Eigen::Vector3d::Zero()};
     int count{0};
     bool dirty{false};       // points added since the last Prepare
@@ -201,44 +204,80 @@ struct RegistrationTarget::Voxels {
     Eigen::Vector3d normal{Eigen::Vector3d::Zero()};
     Eigen::Vector3d Mean() const { return sum / count; }
   };
+  static constexpr int kBrickBits = 2;
+  static constexpr std::int64_t kBrickSide = std::int64_t{1} << kBrickBits;
+  using Brick = std::array<std::int32_t, kBrickSide * kBrickSide * kBrickSide>;
   static constexpr std::int64_t kEmpty = -1;  // keys are non-negative
   struct Slot {
     std::int64_t key{kEmpty};
-    Voxel voxel;
+    std::int32_t brick{-1};
   };
 
   explicit Voxels(const RegistrationOptions& options)
       : normal_offsets(BlockOffsets(NormalReach(options))) {}
 
-  std::size_t Home(std::int64_t key) const {
-    std::uint64_t h = static_cast<std::uint64_t>(key) * 0x9E3779B97F4A7C15ull;
+  // The key of a brick from its coordinates (voxel fields >> kBrickBits), and of a voxel's brick.
+  static std::int64_t BrickKey(std::int64_t bx, std::int64_t by, std::int64_t bz) {
+    return (bx << 42) | (by << 21) | bz;
+  }
+  static std::int64_t BrickOf(std::int64_t key) {
+    return BrickKey((key >> 42) >> kBrickBits, ((key >> 21) & kFieldMask) >> kBrickBits,
+                    (key & kFieldMask) >> kBrickBits);
+  }
+  // A voxel's place in its brick.
+  static std::size_t InBrick(std::int64_t x, std::int64_t y, std::int64_t z) {
+    const std::int64_t m = kBrickSide - 1;
+    return static_cast<std::size_t>((((x & m) << kBrickBits) | (y & m)) << kBrickBits | (z & m));
+  }
+  static std::size_t InBrick(std::int64_t key) {
+    return InBrick(key >> 42, (key >> 21) & kFieldMask, key & kFieldMask);
+  }
+
+  std::size_t Home(std::int64_t brick_key) const {
+    const std::uint64_t h = static_cast<std::uint64_t>(brick_key) * 0x9E3779B97F4A7C15ull;
     return static_cast<std::size_t>(h ^ (h >> 29)) & (slots.size() - 1);
   }
-  Voxel* Find(std::int64_t key) {
-    for (std::size_t i = Home(key);; i = (i + 1) & (slots.size() - 1)) {
-      Slot& s = slots[i];
-      if (s.key == key) return &s.voxel;
+  const Brick* FindBrick(std::int64_t brick_key) const {
+    for (std::size_t i = Home(brick_key);; i = (i + 1) & (slots.size() - 1)) {
+      const Slot& s = slots[i];
+      if (s.key == brick_key) return &bricks[static_cast<std::size_t>(s.brick)];
       if (s.key == kEmpty) return nullptr;
     }
+  }
+  Voxel* At(const Brick& brick, std::size_t in) {
+    const std::int32_t k = brick[in];
+    return k < 0 ? nullptr : &voxels[static_cast<std::size_t>(k)];
+  }
+  Voxel* Find(std::int64_t key) {
+    const Brick* brick = FindBrick(BrickOf(key));
+    return brick == nullptr ? nullptr : At(*brick, InBrick(key));
   }
   const Voxel* Find(std::int64_t key) const { return const_cast<Voxels*>(this)->Find(key); }
   // The voxel of `key`, added empty when new.
   Voxel& Insert(std::int64_t key) {
-    if (2 * (count + 1) > slots.size()) Grow();
-    for (std::size_t i = Home(key);; i = (i + 1) & (slots.size() - 1)) {
+    std::int32_t& k = bricks[InsertBrick(BrickOf(key))][InBrick(key)];
+    if (k < 0) {
+      k = static_cast<std::int32_t>(voxels.size());
+      voxels.emplace_back().key = key;
+    }
+    return voxels[static_cast<std::size_t>(k)];
+  }
+  std::size_t InsertBrick(std::int64_t brick_key) {
+    if (2 * (bricks.size() + 1) > slots.size()) Grow();
+    for (std::size_t i = Home(brick_key);; i = (i + 1) & (slots.size() - 1)) {
       Slot& s = slots[i];
-      if (s.key == key) return s.voxel;
+      if (s.key == brick_key) return static_cast<std::size_t>(s.brick);
       if (s.key == kEmpty) {
-        s.key = key;
-        ++count;
-        return s.voxel;
+        s = {brick_key, static_cast<std::int32_t>(bricks.size())};
+        bricks.emplace_back().fill(-1);
+        return bricks.size() - 1;
       }
     }
   }
   void Grow() {
     std::vector<Slot> old(2 * slots.size());
     old.swap(slots);
-    for (Slot& s : old) {
+    for (const Slot& s : old) {
       if (s.key == kEmpty) continue;
       std::size_t i = Home(s.key);
       while (slots[i].key != kEmpty) i = (i + 1) & (slots.size() - 1);
@@ -246,8 +285,9 @@ struct RegistrationTarget::Voxels {
     }
   }
 
-  std::vector<Slot> slots = std::vector<Slot>(1024);  // a power of two
-  std::size_t count{0};
+  std::vector<Slot> slots = std::vector<Slot>(256);  // a power of two
+  std::vector<Brick> bricks;
+  std::vector<Voxel> voxels;                 // in the order they were added
   std::vector<std::int64_t> dirty;           // keys with points added since the last Prepare
   bool prepared{true};                       // no Add since the last Prepare
   std::vector<std::int64_t> normal_offsets;  // the block a normal's disc can reach
@@ -277,7 +317,7 @@ RegistrationTarget::RegistrationTarget(RegistrationTarget&&) noexcept = default;
 RegistrationTarget& RegistrationTarget::operator=(RegistrationTarget&&) noexcept = default;
 
 std::size_t RegistrationTarget::size() const {
-  return voxels_ ? voxels_->count : 0;
+  return voxels_ ? voxels_->voxels.size() : 0;
 }
 
 void RegistrationTarget::Add(const std::vector<Eigen::Vector3d>& points_W) {
@@ -327,7 +367,6 @@ namespace {
 // the table once into a dense block, where the blocks of neighbouring voxels overlap heavily.
 constexpr int kTileBits = 4;
 constexpr std::int64_t kTile = std::int64_t{1} << kTileBits;
-constexpr std::int64_t kFieldMask = (std::int64_t{1} << 21) - 1;
 
 std::int64_t TileOf(std::int64_t key) {
   return (((key >> 42) >> kTileBits) << 42) | ((((key >> 21) & kFieldMask) >> kTileBits) << 21) |
@@ -349,16 +388,32 @@ class RegistrationTarget::TileBlock {
       }
     }
   }
-  // Reads the tile `tile` (TileOf) and its margin from the table.
+  // Reads the tile `tile` (TileOf) and its margin from the table, brick by brick.
   void Load(Voxels& voxels, std::int64_t tile) {
     x0_ = ((tile >> 42) << kTileBits) - reach_;
     y0_ = (((tile >> 21) & kFieldMask) << kTileBits) - reach_;
     z0_ = ((tile & kFieldMask) << kTileBits) - reach_;
-    std::size_t k = 0;
-    for (std::int64_t x = 0; x < side_; ++x) {
-      for (std::int64_t y = 0; y < side_; ++y) {
-        const std::int64_t row = ((x0_ + x) << 42) | ((y0_ + y) << 21);
-        for (std::int64_t z = 0; z < side_; ++z) cells_[k++] = voxels.Find(row | (z0_ + z));
+    std::fill(cells_.begin(), cells_.end(), nullptr);
+    const int b = Voxels::kBrickBits;
+    for (std::int64_t bx = x0_ >> b; bx <= (x0_ + side_ - 1) >> b; ++bx) {
+      for (std::int64_t by = y0_ >> b; by <= (y0_ + side_ - 1) >> b; ++by) {
+        for (std::int64_t bz = z0_ >> b; bz <= (z0_ + side_ - 1) >> b; ++bz) {
+          const Voxels::Brick* brick = voxels.FindBrick(Voxels::BrickKey(bx, by, bz));
+          if (brick != nullptr) LoadBrick(voxels, *brick, bx << b, by << b, bz << b);
+        }
+      }
+    }
+  }
+  // The cells of `brick` (its first voxel at x, y, z) that lie in the block.
+  void LoadBrick(Voxels& voxels, const Voxels::Brick& brick, std::int64_t x, std::int64_t y,
+                 std::int64_t z) {
+    const std::int64_t side = Voxels::kBrickSide;
+    for (std::int64_t i = std::max(x, x0_); i < std::min(x + side, x0_ + side_); ++i) {
+      for (std::int64_t j = std::max(y, y0_); j < std::min(y + side, y0_ + side_); ++j) {
+        for (std::int64_t k = std::max(z, z0_); k < std::min(z + side, z0_ + side_); ++k) {
+          cells_[static_cast<std::size_t>(((i - x0_) * side_ + (j - y0_)) * side_ + (k - z0_))] =
+              voxels.At(brick, Voxels::InBrick(i, j, k));
+        }
       }
     }
   }
@@ -480,9 +535,8 @@ bool RegistrationTarget::Nearest(const Eigen::Vector3d& p_W, double max_distance
 std::vector<RegistrationTarget::Plane> RegistrationTarget::Planes() const {
   if (!voxels_->prepared) Prepare();
   std::vector<Plane> out;
-  for (const Voxels::Slot& s : voxels_->slots) {
-    if (s.key == Voxels::kEmpty || !s.voxel.has_normal) continue;
-    out.push_back({s.voxel.Mean(), s.voxel.normal});
+  for (const Voxels::Voxel& v : voxels_->voxels) {
+    if (v.has_normal) out.push_back({v.Mean(), v.normal});
   }
   return out;
 }
@@ -490,13 +544,12 @@ std::vector<RegistrationTarget::Plane> RegistrationTarget::Planes() const {
 bool RegistrationTarget::NearestInTree(const Eigen::Vector3d& p_W, double max_distance_m,
                                        Eigen::Vector3d* q_W, Eigen::Vector3d* n_W) const {
   if (!tree_) {
-    // The voxel means with a normal, in the table's order (its own hash: the same on every
-    // platform for the same Adds).
+    // The voxel means with a normal, in the order the voxels were added.
     auto tree = std::make_unique<Tree>();
-    for (const Voxels::Slot& s : voxels_->slots) {
-      if (s.key == Voxels::kEmpty || !s.voxel.has_normal) continue;
-      tree->points.push_back(s.voxel.Mean());
-      tree->normals.push_back(s.voxel.normal);
+    for (const Voxels::Voxel& v : voxels_->voxels) {
+      if (!v.has_normal) continue;
+      tree->points.push_back(v.Mean());
+      tree->normals.push_back(v.normal);
     }
     tree->tree = std::make_unique<KdTree>(tree->points);
     tree_ = std::move(tree);
