@@ -28,48 +28,51 @@ void Require(bool ok, const char* option, double value, const char* what) {
   throw UsageError(out.str());
 }
 
-// A static 3-d tree over points (median splits), for nearest-neighbour queries.
+// A static 3-d tree over points (median splits), for nearest-neighbour queries. The points are
+// kept in the tree's order, each with its index in the input.
 class KdTree {
  public:
-  explicit KdTree(std::vector<Eigen::Vector3d> points) : points_(std::move(points)) {
-    index_.resize(points_.size());
-    for (std::size_t k = 0; k < index_.size(); ++k) index_[k] = static_cast<int>(k);
-    Build(0, static_cast<int>(index_.size()), 0);
+  explicit KdTree(const std::vector<Eigen::Vector3d>& points) {
+    nodes_.reserve(points.size());
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      nodes_.push_back({points[k], static_cast<int>(k)});
+    }
+    Build(0, static_cast<int>(nodes_.size()), 0);
   }
 
-  // Indices of the points within `radius` of p.
-  void Radius(const Eigen::Vector3d& p, double radius, std::vector<int>* out) const {
-    out->clear();
-    RadiusSearch(0, static_cast<int>(index_.size()), 0, p, radius * radius, out);
-  }
-
-  // Index of the nearest point within `radius` of p, or -1.
+  // Index (in the input) of the nearest point within `radius` of p, or -1.
   int Nearest(const Eigen::Vector3d& p, double radius) const {
     int best = -1;
     double best_d2 = radius * radius;
-    Search(0, static_cast<int>(index_.size()), 0, p, &best, &best_d2);
-    return best;
+    Search(0, static_cast<int>(nodes_.size()), 0, p, &best, &best_d2);
+    return best < 0 ? -1 : nodes_[static_cast<std::size_t>(best)].index;
   }
 
  private:
+  struct Node {
+    Eigen::Vector3d p;
+    int index;
+  };
+
   void Build(int lo, int hi, int axis) {
     if (hi - lo <= 1) return;
     const int mid = (lo + hi) / 2;
-    std::nth_element(index_.begin() + lo, index_.begin() + mid, index_.begin() + hi,
-                     [&](int a, int b) { return points_[a][axis] < points_[b][axis]; });
+    std::nth_element(nodes_.begin() + lo, nodes_.begin() + mid, nodes_.begin() + hi,
+                     [axis](const Node& a, const Node& b) { return a.p[axis] < b.p[axis]; });
     Build(lo, mid, (axis + 1) % 3);
     Build(mid + 1, hi, (axis + 1) % 3);
   }
 
+  // `best` is a position in nodes_.
   void Search(int lo, int hi, int axis, const Eigen::Vector3d& p, int* best,
               double* best_d2) const {
     if (hi <= lo) return;
     const int mid = (lo + hi) / 2;
-    const Eigen::Vector3d& q = points_[index_[mid]];
+    const Eigen::Vector3d& q = nodes_[static_cast<std::size_t>(mid)].p;
     const double d2 = (q - p).squaredNorm();
     if (d2 < *best_d2) {
       *best_d2 = d2;
-      *best = index_[mid];
+      *best = mid;
     }
     const double diff = p[axis] - q[axis];
     const int next = (axis + 1) % 3;
@@ -82,20 +85,7 @@ class KdTree {
     }
   }
 
-  void RadiusSearch(int lo, int hi, int axis, const Eigen::Vector3d& p, double r2,
-                    std::vector<int>* out) const {
-    if (hi <= lo) return;
-    const int mid = (lo + hi) / 2;
-    const Eigen::Vector3d& q = points_[index_[mid]];
-    if ((q - p).squaredNorm() <= r2) out->push_back(index_[mid]);
-    const double diff = p[axis] - q[axis];
-    const int next = (axis + 1) % 3;
-    if (diff < 0.0 || diff * diff <= r2) RadiusSearch(lo, mid, next, p, r2, out);
-    if (diff >= 0.0 || diff * diff <= r2) RadiusSearch(mid + 1, hi, next, p, r2, out);
-  }
-
-  std::vector<Eigen::Vector3d> points_;
-  std::vector<int> index_;
+  std::vector<Node> nodes_;
 };
 
 }  // namespace
