@@ -192,7 +192,8 @@ struct RegistrationTarget::Voxels {
     bool affected{false};    // Prepare: its normal is to be recomputed
     bool has_normal{false};  // its neighbourhood is a plane (max_surface_variation)
     Eigen::Vector3d normal{Eigen::Vector3d::Zero()};
-    Eigen::Vector3d Mean() const { return sum / count; }
+    Eigen::Vector3d mean{Eigen::Vector3d::Zero()};  // sum / count, set by Prepare
+    const Eigen::Vector3d& Mean() const { return mean; }
   };
   static constexpr int kBrickBits = 2;
   static constexpr std::int64_t kBrickSide = std::int64_t{1} << kBrickBits;
@@ -204,7 +205,23 @@ struct RegistrationTarget::Voxels {
   };
 
   explicit Voxels(const RegistrationOptions& options)
-      : normal_offsets(BlockOffsets(NormalReach(options))) {}
+      : normal_offsets(BlockOffsets(NormalReach(options))) {
+    // The offsets whose voxel can hold a mean within normal_radius_m of a mean in the centre
+    // voxel: the two boxes are at least voxel * sqrt(sum of (|d| - 1)^2 over |d| > 1) apart.
+    const int reach = NormalReach(options);
+    const double r = options.normal_radius_m / options.voxel_m;
+    std::size_t i = 0;
+    for (int dx = -reach; dx <= reach; ++dx) {
+      for (int dy = -reach; dy <= reach; ++dy) {
+        for (int dz = -reach; dz <= reach; ++dz, ++i) {
+          double gap2 = 0.0;
+          for (const int d : {dx, dy, dz})
+            gap2 += std::abs(d) > 1 ? (std::abs(d) - 1.0) * (std::abs(d) - 1.0) : 0.0;
+          if (gap2 <= r * r * (1.0 + 1e-9)) within_radius.push_back(i);
+        }
+      }
+    }
+  }
 
   // The key of a brick from its coordinates (voxel fields >> kBrickBits), and of a voxel's brick.
   static std::int64_t BrickKey(std::int64_t bx, std::int64_t by, std::int64_t bz) {
@@ -281,6 +298,7 @@ struct RegistrationTarget::Voxels {
   std::vector<std::int64_t> dirty;           // keys with points added since the last Prepare
   bool prepared{true};                       // no Add since the last Prepare
   std::vector<std::int64_t> normal_offsets;  // the block a normal's disc can reach
+  std::vector<std::size_t> within_radius;    // the indices of those a disc can reach
   std::vector<Eigen::Vector3d> scratch;      // a normal's neighbours
 };
 
@@ -449,11 +467,15 @@ void RegistrationTarget::Prepare() const {
       first = last;
     }
   };
-  const std::size_t n = voxels.normal_offsets.size();
-  // 1. The voxels whose block holds a voxel changed since the last Prepare.
+  // 1. The means of the voxels changed since the last Prepare, and the voxels whose disc can
+  //    reach one of them.
+  for (const std::int64_t key : voxels.dirty) {
+    Voxels::Voxel& v = *voxels.Find(key);
+    v.mean = v.sum / v.count;
+  }
   std::vector<std::int64_t> affected;
   for_each_block(voxels.dirty, [&](std::int64_t key, const auto& neighbour) {
-    for (std::size_t i = 0; i < n; ++i) {
+    for (const std::size_t i : voxels.within_radius) {
       Voxels::Voxel* v = neighbour(i);
       if (v == nullptr || v->affected) continue;
       v->affected = true;
@@ -466,7 +488,7 @@ void RegistrationTarget::Prepare() const {
     Voxels::Voxel& v = *voxels.Find(key);
     const Eigen::Vector3d centre = v.Mean();
     voxels.scratch.clear();
-    for (std::size_t i = 0; i < n; ++i) {
+    for (const std::size_t i : voxels.within_radius) {
       const Voxels::Voxel* x = neighbour(i);
       if (x == nullptr) continue;
       const Eigen::Vector3d m = x->Mean();
