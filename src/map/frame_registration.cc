@@ -28,66 +28,6 @@ void Require(bool ok, const char* option, double value, const char* what) {
   throw UsageError(out.str());
 }
 
-// A static 3-d tree over points (median splits), for nearest-neighbour queries. The points are
-// kept in the tree's order, each with its index in the input.
-class KdTree {
- public:
-  explicit KdTree(const std::vector<Eigen::Vector3d>& points) {
-    nodes_.reserve(points.size());
-    for (std::size_t k = 0; k < points.size(); ++k) {
-      nodes_.push_back({points[k], static_cast<int>(k)});
-    }
-    Build(0, static_cast<int>(nodes_.size()), 0);
-  }
-
-  // Index (in the input) of the nearest point within `radius` of p, or -1.
-  int Nearest(const Eigen::Vector3d& p, double radius) const {
-    int best = -1;
-    double best_d2 = radius * radius;
-    Search(0, static_cast<int>(nodes_.size()), 0, p, &best, &best_d2);
-    return best < 0 ? -1 : nodes_[static_cast<std::size_t>(best)].index;
-  }
-
- private:
-  struct Node {
-    Eigen::Vector3d p;
-    int index;
-  };
-
-  void Build(int lo, int hi, int axis) {
-    if (hi - lo <= 1) return;
-    const int mid = (lo + hi) / 2;
-    std::nth_element(nodes_.begin() + lo, nodes_.begin() + mid, nodes_.begin() + hi,
-                     [axis](const Node& a, const Node& b) { return a.p[axis] < b.p[axis]; });
-    Build(lo, mid, (axis + 1) % 3);
-    Build(mid + 1, hi, (axis + 1) % 3);
-  }
-
-  // `best` is a position in nodes_.
-  void Search(int lo, int hi, int axis, const Eigen::Vector3d& p, int* best,
-              double* best_d2) const {
-    if (hi <= lo) return;
-    const int mid = (lo + hi) / 2;
-    const Eigen::Vector3d& q = nodes_[static_cast<std::size_t>(mid)].p;
-    const double d2 = (q - p).squaredNorm();
-    if (d2 < *best_d2) {
-      *best_d2 = d2;
-      *best = mid;
-    }
-    const double diff = p[axis] - q[axis];
-    const int next = (axis + 1) % 3;
-    if (diff < 0.0) {
-      Search(lo, mid, next, p, best, best_d2);
-      if (diff * diff < *best_d2) Search(mid + 1, hi, next, p, best, best_d2);
-    } else {
-      Search(mid + 1, hi, next, p, best, best_d2);
-      if (diff * diff < *best_d2) Search(lo, mid, next, p, best, best_d2);
-    }
-  }
-
-  std::vector<Node> nodes_;
-};
-
 }  // namespace
 
 void RegistrationOptions::Validate() const {
@@ -299,13 +239,8 @@ struct RegistrationTarget::Voxels {
   bool prepared{true};                       // no Add since the last Prepare
   std::vector<std::int64_t> normal_offsets;  // the block a normal's disc can reach
   std::vector<std::size_t> within_radius;    // the indices of those a disc can reach
-  std::vector<Eigen::Vector3d> scratch;      // a normal's neighbours
-};
-
-struct RegistrationTarget::Tree {
-  std::vector<Eigen::Vector3d> points;   // voxel means with a normal, in key order
-  std::vector<Eigen::Vector3d> normals;  // unit normals
-  std::unique_ptr<KdTree> tree;          // over `points`
+  std::vector<std::vector<std::array<std::int64_t, 3>>> rings;  // BrickRings(reach) by reach
+  std::vector<Eigen::Vector3d> scratch;                         // a normal's neighbours
 };
 
 RegistrationTarget::RegistrationTarget(const RegistrationOptions& options) : options_(options) {
@@ -345,7 +280,6 @@ void RegistrationTarget::Add(const std::vector<Eigen::Vector3d>& points_W) {
   }
   if (!voxels.dirty.empty()) {
     voxels.prepared = false;
-    tree_.reset();
   }
 }
 
@@ -510,9 +444,8 @@ bool RegistrationTarget::Nearest(const Eigen::Vector3d& p_W, double max_distance
   const Voxels& voxels = *voxels_;
   if (!voxels.prepared) Prepare();
   Eigen::Vector3d c;
-  if (!VoxelIndex(p_W, options_.voxel_m, &c)) {
-    return NearestInTree(p_W, max_distance_m, q_W, n_W);
-  }
+  if (!(max_distance_m > 0.0)) return false;
+  if (!VoxelIndex(p_W, options_.voxel_m, &c)) return false;  // no voxel is there (Add)
   // The 27 voxels around p decide when what they hold is nearer than the block's boundary: every
   // point outside them is at least `guard` from p.
   const double v = options_.voxel_m;
@@ -541,7 +474,7 @@ bool RegistrationTarget::Nearest(const Eigen::Vector3d& p_W, double max_distance
     return true;
   }
   if (best == nullptr && max_distance_m <= guard) return false;
-  return NearestInTree(p_W, max_distance_m, q_W, n_W);
+  return NearestInBricks(p_W, max_distance_m, q_W, n_W);
 }
 
 std::vector<RegistrationTarget::Plane> RegistrationTarget::Planes() const {
@@ -553,23 +486,77 @@ std::vector<RegistrationTarget::Plane> RegistrationTarget::Planes() const {
   return out;
 }
 
-bool RegistrationTarget::NearestInTree(const Eigen::Vector3d& p_W, double max_distance_m,
-                                       Eigen::Vector3d* q_W, Eigen::Vector3d* n_W) const {
-  if (!tree_) {
-    // The voxel means with a normal, in the order the voxels were added.
-    auto tree = std::make_unique<Tree>();
-    for (const Voxels::Voxel& v : voxels_->voxels) {
-      if (!v.has_normal) continue;
-      tree->points.push_back(v.Mean());
-      tree->normals.push_back(v.normal);
+// The bricks around one within `reach` bricks each way, nearest (in rings) first.
+std::vector<std::array<std::int64_t, 3>> BrickRings(int reach) {
+  std::vector<std::array<std::int64_t, 3>> out;
+  for (int ring = 0; ring <= reach; ++ring) {
+    for (int dx = -ring; dx <= ring; ++dx) {
+      for (int dy = -ring; dy <= ring; ++dy) {
+        for (int dz = -ring; dz <= ring; ++dz) {
+          if (std::max({std::abs(dx), std::abs(dy), std::abs(dz)}) == ring)
+            out.push_back({dx, dy, dz});
+        }
+      }
     }
-    tree->tree = std::make_unique<KdTree>(tree->points);
-    tree_ = std::move(tree);
   }
-  const int k = tree_->tree->Nearest(p_W, max_distance_m);
-  if (k < 0) return false;
-  *q_W = tree_->points[static_cast<std::size_t>(k)];
-  *n_W = tree_->normals[static_cast<std::size_t>(k)];
+  return out;
+}
+
+bool RegistrationTarget::NearestInBricks(const Eigen::Vector3d& p_W, double max_distance_m,
+                                         Eigen::Vector3d* q_W, Eigen::Vector3d* n_W) const {
+  Voxels& voxels = *voxels_;
+  const double v = options_.voxel_m, brick_m = v * Voxels::kBrickSide;
+  const double reach_bricks = std::ceil(max_distance_m / brick_m), span = 2.0 * reach_bricks + 1.0;
+  // p's brick, in key fields (p is within the key range: Nearest checked it).
+  const Eigen::Vector3d c = (p_W / v).array().floor();
+  const std::int64_t kb = Voxels::kBrickBits;
+  const std::array<std::int64_t, 3> home = {(static_cast<std::int64_t>(c.x()) + kKeyOffset) >> kb,
+                                            (static_cast<std::int64_t>(c.y()) + kKeyOffset) >> kb,
+                                            (static_cast<std::int64_t>(c.z()) + kKeyOffset) >> kb};
+  const Voxels::Voxel* best = nullptr;
+  double best_d2 = max_distance_m * max_distance_m;
+  // The means of the brick at b (key fields), unless its box is farther than the best so far.
+  const auto consider = [&](const std::array<std::int64_t, 3>& b, const Voxels::Brick* brick) {
+    double gap2 = 0.0;  // from p to the brick's box
+    for (int a = 0; a < 3; ++a) {
+      const double lo = static_cast<double>((b[a] << kb) - kKeyOffset) * v;
+      const double gap = std::max({0.0, lo - p_W[a], p_W[a] - (lo + brick_m)});
+      gap2 += gap * gap;
+    }
+    if (gap2 >= best_d2) return;
+    if (brick == nullptr) brick = voxels.FindBrick(Voxels::BrickKey(b[0], b[1], b[2]));
+    if (brick == nullptr) return;
+    for (const std::int32_t k : *brick) {
+      if (k < 0) continue;
+      const Voxels::Voxel& x = voxels.voxels[static_cast<std::size_t>(k)];
+      if (!x.has_normal) continue;
+      const double d2 = (x.Mean() - p_W).squaredNorm();
+      if (d2 < best_d2) {
+        best_d2 = d2;
+        best = &x;
+      }
+    }
+  };
+  if (span * span * span <= static_cast<double>(voxels.bricks.size())) {
+    const int reach = static_cast<int>(reach_bricks);  // below the cube root of the bricks
+    // The bricks the sphere reaches, in rings around p's (the nearest first prune the rest).
+    if (voxels.rings.size() <= static_cast<std::size_t>(reach)) {
+      voxels.rings.resize(static_cast<std::size_t>(reach) + 1);
+    }
+    auto& ring = voxels.rings[static_cast<std::size_t>(reach)];
+    if (ring.empty()) ring = BrickRings(reach);
+    for (const auto& d : ring) consider({home[0] + d[0], home[1] + d[1], home[2] + d[2]}, nullptr);
+  } else {
+    // A sphere wider than the map: every brick.
+    for (const Voxels::Slot& slot : voxels.slots) {
+      if (slot.key == Voxels::kEmpty) continue;
+      consider({slot.key >> 42, (slot.key >> 21) & kFieldMask, slot.key & kFieldMask},
+               &voxels.bricks[static_cast<std::size_t>(slot.brick)]);
+    }
+  }
+  if (best == nullptr) return false;
+  *q_W = best->Mean();
+  *n_W = best->normal;
   return true;
 }
 

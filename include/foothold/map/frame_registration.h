@@ -82,12 +82,12 @@ struct RegistrationOptions {
 
 /// The map so far as the registration sees it: voxel means of the registered points with a
 /// normal each (PCA of the means within normal_radius_m, updated only near the voxels that
-/// changed), and a 3-d tree over them.
+/// changed), kept in bricks of 4^3 voxels.
 class RegistrationTarget {
  public:
   explicit RegistrationTarget(const RegistrationOptions& options = {});
   ~RegistrationTarget();
-  /// A copy holds the same voxels and normals (its tree is built again when a query needs it).
+  /// A copy holds the same voxels and normals.
   RegistrationTarget(const RegistrationTarget& other);
   RegistrationTarget& operator=(const RegistrationTarget& other);
   RegistrationTarget(RegistrationTarget&&) noexcept;
@@ -111,23 +111,23 @@ class RegistrationTarget {
   /// The nearest voxel mean with a normal to `p_W` within max_distance_m, and its unit normal;
   /// false when there is none. After an Add, the first query updates the normals of the voxels
   /// near the changed ones. A query is answered from the 27 voxels around `p_W` when they decide
-  /// it (the nearest mean among them is nearer than any voxel outside them can be), else from a
-  /// 3-d tree over all the means, built at the first such query after an Add.
+  /// it (the nearest mean among them is nearer than any voxel outside them can be), else from
+  /// the bricks the sphere of max_distance_m reaches, nearest first (every brick when the sphere
+  /// holds more bricks than the map). Exact: the nearest of all the means, ties aside.
   bool Nearest(const Eigen::Vector3d& p_W, double max_distance_m, Eigen::Vector3d* q_W,
                Eigen::Vector3d* n_W) const;
 
  private:
-  struct Voxels;    // the voxels: sums, counts and normals in an open-addressing table
-  struct Tree;      // the 3-d tree over the means with a normal
+  struct Voxels;    // the voxels: sums, counts and normals in bricks
   class TileBlock;  // a tile of voxels read from the table at once (Prepare)
   // Recomputes the normals of the voxels near the changed ones.
   void Prepare() const;
-  bool NearestInTree(const Eigen::Vector3d& p_W, double max_distance_m, Eigen::Vector3d* q_W,
-                     Eigen::Vector3d* n_W) const;
+  // The nearest mean within max_distance_m, from the bricks the sphere reaches.
+  bool NearestInBricks(const Eigen::Vector3d& p_W, double max_distance_m, Eigen::Vector3d* q_W,
+                       Eigen::Vector3d* n_W) const;
   RegistrationOptions options_;
   std::unique_ptr<Voxels> voxels_;  // its normals are a cache, updated by Prepare (const)
   std::size_t skipped_{0};
-  mutable std::unique_ptr<Tree> tree_;  // null until a query needs it, reset by Add
 };
 
 /// How one frame's registration ended.

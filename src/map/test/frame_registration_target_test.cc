@@ -48,8 +48,8 @@ void ExpectNearestIsBruteForce(const RegistrationTarget& target, std::mt19937_64
   int found = 0, far = 0;
   for (int k = 0; k < 4000; ++k) {
     const Eigen::Vector3d p(x(rng), x(rng), z(rng));
-    // Radii within one voxel (the 27 voxels decide) and beyond it (the tree decides).
-    for (const double radius : {0.005, 0.02, 0.05, 0.15, 0.5}) {
+    // Radii within one voxel (the 27 voxels decide) and beyond it (the bricks around, or all).
+    for (const double radius : {0.005, 0.02, 0.05, 0.15, 0.5, 1e300}) {
       Eigen::Vector3d q, n;
       const bool hit = target.Nearest(p, radius, &q, &n);
       const RegistrationTarget::Plane* expected = BruteNearest(planes, p, radius);
@@ -105,6 +105,10 @@ TEST(RegistrationTarget, FarAndNonFinitePointsAreSkippedAndCounted) {
   EXPECT_EQ(target.size(), 1u);
   Eigen::Vector3d q, n;
   EXPECT_FALSE(target.Nearest(Eigen::Vector3d(1e9, 0, 0), 1.0, &q, &n));  // off the voxel range
+  EXPECT_FALSE(target.Nearest(Eigen::Vector3d(0, 0, 0), std::nan(""), &q, &n));
+  EXPECT_FALSE(target.Nearest(Eigen::Vector3d(0, 0, 0), -1.0, &q, &n));
+  // A single voxel has no plane: nothing to answer from, at any radius.
+  EXPECT_FALSE(target.Nearest(Eigen::Vector3d(0, 0, 0), 1e300, &q, &n));
 }
 
 }  // namespace
