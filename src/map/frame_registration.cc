@@ -125,7 +125,6 @@ const std::array<NearVoxel, 27> kNearVoxels = [] {
 // is then read brick by brick, and one probe finds a voxel's 63 brick neighbours too.
 struct RegistrationTarget::Voxels {
   struct Voxel {
-    std::int64_t key{0};
     Eigen::Vector3d sum{Eigen::Vector3d::Zero()};
     int count{0};
     bool dirty{false};       // points added since the last Prepare
@@ -155,8 +154,10 @@ struct RegistrationTarget::Voxels {
       for (int dy = -reach; dy <= reach; ++dy) {
         for (int dz = -reach; dz <= reach; ++dz, ++i) {
           double gap2 = 0.0;
-          for (const int d : {dx, dy, dz})
-            gap2 += std::abs(d) > 1 ? (std::abs(d) - 1.0) * (std::abs(d) - 1.0) : 0.0;
+          for (const int d : {dx, dy, dz}) {
+            const double beyond = std::max(0, std::abs(d) - 1);
+            gap2 += beyond * beyond;
+          }
           if (gap2 <= r * r * (1.0 + 1e-9)) within_radius.push_back(i);
         }
       }
@@ -205,7 +206,7 @@ struct RegistrationTarget::Voxels {
     std::int32_t& k = bricks[InsertBrick(BrickOf(key))][InBrick(key)];
     if (k < 0) {
       k = static_cast<std::int32_t>(voxels.size());
-      voxels.emplace_back().key = key;
+      voxels.emplace_back();
     }
     return voxels[static_cast<std::size_t>(k)];
   }
@@ -486,6 +487,8 @@ std::vector<RegistrationTarget::Plane> RegistrationTarget::Planes() const {
   return out;
 }
 
+namespace {
+
 // The bricks around one within `reach` bricks each way, nearest (in rings) first.
 std::vector<std::array<std::int64_t, 3>> BrickRings(int reach) {
   std::vector<std::array<std::int64_t, 3>> out;
@@ -501,6 +504,8 @@ std::vector<std::array<std::int64_t, 3>> BrickRings(int reach) {
   }
   return out;
 }
+
+}  // namespace
 
 bool RegistrationTarget::NearestInBricks(const Eigen::Vector3d& p_W, double max_distance_m,
                                          Eigen::Vector3d* q_W, Eigen::Vector3d* n_W) const {
@@ -519,6 +524,7 @@ bool RegistrationTarget::NearestInBricks(const Eigen::Vector3d& p_W, double max_
   const auto consider = [&](const std::array<std::int64_t, 3>& b, const Voxels::Brick* brick) {
     double gap2 = 0.0;  // from p to the brick's box
     for (int a = 0; a < 3; ++a) {
+      if (b[a] < 0 || b[a] > (kFieldMask >> kb)) return;  // beyond the key range: no voxels
       const double lo = static_cast<double>((b[a] << kb) - kKeyOffset) * v;
       const double gap = std::max({0.0, lo - p_W[a], p_W[a] - (lo + brick_m)});
       gap2 += gap * gap;

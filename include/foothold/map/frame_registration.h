@@ -82,7 +82,8 @@ struct RegistrationOptions {
 
 /// The map so far as the registration sees it: voxel means of the registered points with a
 /// normal each (PCA of the means within normal_radius_m, updated only near the voxels that
-/// changed), kept in bricks of 4^3 voxels.
+/// changed), kept in bricks of 4^3 voxels. Queries update caches (the normals, the search
+/// order): one target is not to be queried from two threads at once.
 class RegistrationTarget {
  public:
   explicit RegistrationTarget(const RegistrationOptions& options = {});
