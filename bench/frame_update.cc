@@ -214,7 +214,7 @@ const RegistrationTarget& TheEarlierTarget() {
     RegistrationTarget t;
     t.Add(s.earlier.points);
     Eigen::Vector3d q, n;
-    t.Nearest(s.frame.front(), 0.01, &q, &n);  // prepares the normals, not the tree
+    t.Nearest(s.frame.front(), 0.01, &q, &n);  // prepares the normals
     return t;
   }();
   return target;
@@ -222,7 +222,8 @@ const RegistrationTarget& TheEarlierTarget() {
 
 // The registration's part of a frame: registering it to the target of the earlier frames from an
 // initial guess 5 cm and 3 deg off. Each iteration starts from a copy of the prepared target
-// (untimed), so the tree a far query needs is built inside the timed part, as after every frame.
+// (untimed), so that every cache a query fills is filled inside the timed part, as after every
+// frame.
 void BM_FrameRegister(benchmark::State& state) {
   const FrameScene& s = TheFrameScene();
   Eigen::Isometry3d guess = s.X_W_C;
@@ -250,7 +251,7 @@ BENCHMARK(BM_FrameRegister)
     ->ComputeStatistics("min", bench::Min);
 
 // The registration target's part: the registered frame's points added and the normals near them
-// updated (the first query after the Add, one a voxel's neighbours answer: no tree).
+// updated (the first query after the Add, one the voxels around it answer).
 void BM_FrameTargetUpdate(benchmark::State& state) {
   const FrameScene& s = TheFrameScene();
   for (auto _ : state) {
