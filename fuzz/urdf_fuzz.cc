@@ -2,8 +2,10 @@
 // shipped robots). The input is a stance file and a URDF separated by a line "===": without one,
 // the whole input is the URDF with a fixed stance. A robot read must answer its own kinematics:
 // forward kinematics of its nominal stance is finite and the inverse kinematics of that foot
-// solves (closed-form legs). Finds: a crash, an exception other than InputError, or a robot whose
-// stance does not round trip.
+// solves (closed-form legs). The XML nesting scan that guards the XML parser's recursion is
+// checked on the URDF text too: the scan of any text ends, and of a prefix is never deeper than
+// of the text. Finds: a crash, an exception other than InputError, or a robot whose stance does
+// not round trip.
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -20,6 +22,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (split != std::string::npos) {
     stance = input.substr(0, split);
     urdf = input.substr(split + 5);
+  }
+  // A text and its prefix: the prefix's scan may stop where the text's does not, but never
+  // reads deeper (both scans stop at the same places up to the prefix's end).
+  const XmlNesting whole = ScanXmlNesting(urdf, kMaxUrdfDepth);
+  if (whole.unterminated.empty()) {
+    const XmlNesting prefix = ScanXmlNesting(std::string_view(urdf).substr(0, urdf.size() / 2));
+    if (prefix.depth > whole.depth) std::abort();
   }
   UrdfRobot robot;
   try {

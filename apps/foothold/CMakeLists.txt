@@ -19,7 +19,7 @@ foreach(optional IN ITEMS label:label:FOOTHOLD_WITH_LABEL sim:scan:FOOTHOLD_WITH
   endif()
 endforeach()
 string(REPLACE ";" "," FOOTHOLD_LEFT_OUT_COMMANDS "${FOOTHOLD_LEFT_OUT_COMMANDS}")
-add_executable(foothold main.cc pose_options.cc progress_bar.cc selection_output.cc
+add_executable(foothold main.cc pose_options.cc progress_bar.cc selection_output.cc signal_cleanup.cc
                         ${FOOTHOLD_CMD_SOURCES})
 set_target_properties(foothold PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")
 if(TARGET foothold::walk)
@@ -52,6 +52,12 @@ endif()
 foothold_add_test(getting_started_test SOURCES test/getting_started_test.cc TIMEOUT 120)
 foothold_add_test(cli_exit_status_test SOURCES test/cli_exit_status_test.cc
   DEPS foothold::learn foothold::map foothold::terrain)
+# The second round of hostile inputs (docs/RELIABILITY.md); its simulation cases when built.
+foothold_add_test(hostile_input_cli_test SOURCES test/hostile_input_cli_test.cc
+  DEPS foothold::map foothold::terrain nlohmann_json::nlohmann_json)
+if(TARGET foothold::sim)
+  target_compile_definitions(hostile_input_cli_test PRIVATE FOOTHOLD_TEST_WITH_SIM=1)
+endif()
 foothold_add_test(cli_help_test SOURCES test/cli_help_test.cc
   DEPS foothold::map foothold::terrain)
 # The progress bar: its unit test links the bar's source; the CLI test runs the long commands

@@ -9,10 +9,10 @@
 #include <string>
 
 #include "command.h"
-#include "foothold/features/feature_set.h"
 #include "foothold/core/error.h"
 #include "foothold/core/file_util.h"
 #include "foothold/core/parse.h"
+#include "foothold/features/feature_set.h"
 #include "foothold/learn/expert/expert_labeling.h"
 #include "foothold/learn/label_group.h"
 #include "foothold/map/map_io.h"
@@ -84,7 +84,7 @@ std::function<int()> SetupExpert(CLI::App& app) {
                  "body headings are uniform in [MIN, MAX) [deg]");
   app.add_option("--triangle", o->triangle,
                  "support triangle of rule 8: next_swing or smallest_of_three");
-  app.add_option("--robot", o->robot, kRobotOptionHelp);
+  app.add_option("--robot", o->robot, kRobotOptionHelp)->check(NonEmptyValue());
   app.add_option("--features", o->features,
                  "feature vectors the labels carry: extended (default; the 11 of Eq. 20 and the "
                  "leg and stance features, trains either set) or paper (the 11 only)");

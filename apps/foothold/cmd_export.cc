@@ -94,6 +94,7 @@ std::function<int()> SetupExport(CLI::App& app) {
           RequireDistinctPaths(args->out + "/" + s.name + ext, "--out", args->map_path, "MAP");
         }
       }
+      RequireDistinctPaths(args->out + "/layers.json", "--out", args->map_path, "MAP");
     });
     std::optional<LayerPose> pose;
     if (with_pose) {

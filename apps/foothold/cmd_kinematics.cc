@@ -37,7 +37,7 @@ nlohmann::json Vec3(const Eigen::Vector3d& p) {
 }
 
 void AddRobotOption(CLI::App& app, std::string& robot_file) {
-  app.add_option("--robot", robot_file, kRobotOptionHelp);
+  app.add_option("--robot", robot_file, kRobotOptionHelp)->check(NonEmptyValue());
 }
 
 // ------------------------------------------------------------------------------------------- fk
@@ -216,9 +216,10 @@ std::function<int()> SetupFootholds(CLI::App& app) {
       const Eigen::Vector2d& f = feet[LegIndex(leg)];
       const Eigen::Vector2d cells = (f - grid.origin) / resolution;
       if (!(std::abs(cells.x()) < 1e9 && std::abs(cells.y()) < 1e9)) {
-        throw UsageError("--resolution: the foothold of " + std::string(LegName(leg)) +
-                         " lies more than 1e9 cells from --origin at resolution '" + o->resolution +
-                         "'");
+        throw UsageError("--center " + o->center + ": the foothold of " +
+                         std::string(LegName(leg)) + " lies more than 1e9 cells from --origin " +
+                         o->origin + " at --resolution " + o->resolution +
+                         "; give a centre nearer the origin or a coarser resolution");
       }
       const CellIndex cell = grid.UncheckedCellAt(f);  // docs/MAP_FORMAT.md, "The grid"
       if (o->json) {
@@ -245,7 +246,8 @@ std::function<int()> SetupUrdf(CLI::App& app) {
       ->required();
   app.add_option("--robot", o->robot,
                  "a robot of the paper's kinematics: paper or a model file (.json, .yaml); "
-                 "default paper");
+                 "default paper")
+      ->check(NonEmptyValue());
   return [o]() {
     if (LowerExtension(o->output) != ".urdf") {
       throw UsageError("-o: expected a file name ending in .urdf, got '" + o->output + "'");

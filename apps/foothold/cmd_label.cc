@@ -1,7 +1,7 @@
 // foothold label: the human expert of Section 5.1. Serves a local web page that shows the
 // training groups of `foothold expert` (same seed, same groups) in 3D, one at a time, and
-// appends each group the expert orders to the label file (JSON Lines, docs/LEARNING.md). Page, keys,
-// API and resume rules: docs/LABEL.md.
+// appends each group the expert orders to the label file (JSON Lines, docs/LEARNING.md). Page,
+// keys, API and resume rules: docs/LABEL.md.
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -13,10 +13,10 @@
 #include <string>
 
 #include "command.h"
-#include "foothold/features/feature_set.h"
 #include "foothold/core/error.h"
 #include "foothold/core/file_util.h"
 #include "foothold/core/parse.h"
+#include "foothold/features/feature_set.h"
 #include "foothold/label/label_server.h"
 #include "foothold/label/label_session.h"
 #include "foothold/map/map_io.h"
@@ -146,8 +146,9 @@ nlohmann::ordered_json SummaryJson(const LabelSession& session, const LabelServe
 std::function<int()> SetupLabel(CLI::App& app) {
   auto o = std::make_shared<LabelCommandOptions>();
   app.add_option("MAP", o->map, "elevation map file (foothold map)")->required();
-  app.add_option("-o,--output", o->output,
-                 "label file (JSON Lines, docs/LEARNING.md); an existing one is resumed and appended to")
+  app.add_option(
+         "-o,--output", o->output,
+         "label file (JSON Lines, docs/LEARNING.md); an existing one is resumed and appended to")
       ->required();
   app.add_option("--port", o->port, "TCP port of the page, 0 to 65535 (0: any free port)")
       ->check(IntRange(0, 65535));
@@ -165,7 +166,7 @@ std::function<int()> SetupLabel(CLI::App& app) {
                  "`foothold expert`");
   app.add_option("--heading-range", o->heading_range,
                  "body headings are uniform in [MIN, MAX) [deg]");
-  app.add_option("--robot", o->robot, kRobotOptionHelp);
+  app.add_option("--robot", o->robot, kRobotOptionHelp)->check(NonEmptyValue());
   app.add_option("--features", o->features,
                  "feature vectors the labels carry: extended (default; trains either set) or "
                  "paper (the 11 of Eq. 20)");

@@ -3,9 +3,9 @@
 // FOOTHOLDMAP format (docs/MAP_FORMAT.md).
 #include <algorithm>
 #include <array>
-#include <filesystem>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -19,9 +19,9 @@
 #include "foothold/features/pca.h"
 #include "foothold/io/frame_poses.h"
 #include "foothold/io/point_cloud_io.h"
-#include "foothold/map/frame_registration.h"
 #include "foothold/map/elevation_image.h"
 #include "foothold/map/elevation_map.h"
+#include "foothold/map/frame_registration.h"
 #include "foothold/map/hole_filling.h"
 #include "foothold/map/map_io.h"
 #include "foothold/report/image.h"
@@ -273,8 +273,10 @@ int RunCloud(const MapCommandOptions& o) {
 
 // The frames of a --frames-dir folder placed in the map, at their initial or registered poses.
 struct PlacedFrames {
-  std::vector<FramePose> poses;  // with "estimated" and "status"
-  PointCloud cloud;              // the accepted frames' points in the map frame
+  std::string poses_path;                // the folder's poses.json
+  std::vector<std::string> frame_paths;  // of every frame, in the order of `poses`
+  std::vector<FramePose> poses;          // with "estimated" and "status"
+  PointCloud cloud;                      // the accepted frames' points in the map frame
   int accepted{0}, rejected{0};
   std::size_t points_read{0}, dropped_nonfinite{0};
 };
@@ -292,7 +294,9 @@ CloudReadResult ReadFrame(const std::string& dir, const FramePose& f) {
 
 PlacedFrames PlaceFrames(const MapCommandOptions& o) {
   PlacedFrames out;
-  out.poses = ReadFramePoses((std::filesystem::path(o.frames_dir) / "poses.json").string());
+  out.poses_path = (std::filesystem::path(o.frames_dir) / "poses.json").string();
+  out.poses = ReadFramePoses(out.poses_path);
+  out.frame_paths = FrameFolderFiles(o.frames_dir, out.poses);
   FrameRegistrar registrar;
   for (FramePose& f : out.poses) {
     const CloudReadResult read = ReadFrame(o.frames_dir, f);
@@ -303,9 +307,9 @@ PlacedFrames PlaceFrames(const MapCommandOptions& o) {
     if (o.register_frames) {
       const RegistrationResult r = registrar.Add(read.cloud.points, initial);
       X = r.X_W_C;
-      f.status = !r.accepted             ? "rejected: " + r.reason
+      f.status = !r.accepted                        ? "rejected: " + r.reason
                  : out.accepted + out.rejected == 0 ? "defines the map frame"
-                                          : "registered";
+                                                    : "registered";
       if (r.accepted && r.free_directions > 0) {
         f.status += " (" + std::to_string(6 - r.free_directions) + " of 6 directions constrained)";
       }
@@ -354,21 +358,39 @@ PoseErrorStats ErrorStats(const std::vector<FramePose>& poses, bool estimated) {
 }
 
 nlohmann::ordered_json ErrorJson(const PoseErrorStats& s) {
-  return {{"frames", s.frames}, {"mean_m", s.mean_m}, {"max_m", s.max_m},
-          {"mean_deg", s.mean_deg}, {"max_deg", s.max_deg}};
+  return {{"frames", s.frames},
+          {"mean_m", s.mean_m},
+          {"max_m", s.max_m},
+          {"mean_deg", s.mean_deg},
+          {"max_deg", s.max_deg}};
+}
+
+// Neither output may replace an input of the folder (its pose list or a frame, also through a
+// link): UsageError naming both.
+void RequireOutputsOutsideFrames(const MapCommandOptions& o, const PlacedFrames& placed) {
+  for (const auto& [path, option] :
+       {std::pair{o.output, "-o/--output"}, {o.poses_out, "--poses-out"}}) {
+    RequireDistinctPaths(path, option, placed.poses_path, "the folder's pose list");
+    for (const std::string& frame : placed.frame_paths) {
+      RequireDistinctPaths(path, option, frame, "the frame");
+    }
+  }
 }
 
 int RunFrames(const MapCommandOptions& o) {
   if (o.poses_out.empty()) throw UsageError("--frames-dir: --poses-out FILE is required");
-  ParseOptionValue([&] { RequireDistinctPaths(o.poses_out, "--poses-out", o.output, "-o"); });
+  RequireDistinctOutputs(o.output, "-o/--output", o.poses_out, "--poses-out");
   const MapOptions options = ParseMapOptions(o);
   PlacedFrames placed = PlaceFrames(o);
+  RequireOutputsOutsideFrames(o, placed);
   if (placed.cloud.empty()) throw InputError("--frames-dir " + o.frames_dir + ": no frame placed");
   const MapBuildResult built =
       BuildElevationMap(placed.cloud, options, "frames of '" + o.frames_dir + "'");
   const std::string poses_text = FramePosesToJson(placed.poses);
-  SaveElevationMap(o.output, built.map);
-  WriteFileAtomically(o.poses_out, [&](std::ostream& out) { out << poses_text; }, false);
+  // Both or neither: a poses file that cannot be written leaves no map either.
+  WriteFilesAtomically(
+      {ElevationMapOutput(o.output, built.map),
+       OutputFile{o.poses_out, [&](std::ostream& out) { out << poses_text; }, false}});
   const PoseErrorStats initial = ErrorStats(placed.poses, false);
   const PoseErrorStats estimated = ErrorStats(placed.poses, true);
   if (o.json) {
@@ -388,8 +410,9 @@ int RunFrames(const MapCommandOptions& o) {
     return 0;
   }
   std::cout << "placed " << placed.accepted << " of " << placed.poses.size() << " frames ("
-            << placed.rejected << " rejected) " << (o.register_frames ? "registered" : "at their initial poses")
-            << ", " << built.stats.points_used << " points (" << placed.dropped_nonfinite
+            << placed.rejected << " rejected) "
+            << (o.register_frames ? "registered" : "at their initial poses") << ", "
+            << built.stats.points_used << " points (" << placed.dropped_nonfinite
             << " non-finite dropped)\n";
   if (initial.frames > 0) {
     std::cout << "pose error against the truth: initial mean " << initial.mean_m << " m / "

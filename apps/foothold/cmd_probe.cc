@@ -86,7 +86,7 @@ std::function<int()> SetupProbe(CLI::App& app) {
   app.add_option("--leg", o->leg,
                  "leg whose default foothold is p_d: LF, RF, LB or RB; default: none (no f4)");
   app.add_option("--center", o->center, "body centre O_c X,Y [m] (Eq. 4); default: none (no f4)");
-  app.add_option("--robot", o->robot, kRobotOptionHelp);
+  app.add_option("--robot", o->robot, kRobotOptionHelp)->check(NonEmptyValue());
   app.add_flag("--json", o->json, "print one JSON object");
   app.footer(
       "Without --heading/--leg/--center the uphill angle f4 and the feature vector are not "

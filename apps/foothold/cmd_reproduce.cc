@@ -1,6 +1,5 @@
 // foothold reproduce: the paper's pipeline end to end on the built-in scenes, one page with every
 // result beside the paper's number (docs/REPRODUCE.md).
-#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
@@ -26,6 +25,7 @@
 #include "foothold/walk/walk_files.h"
 #include "pipeline.h"
 #include "progress_bar.h"
+#include "signal_cleanup.h"
 #include "walk_output.h"
 
 namespace foothold::cli {
@@ -48,7 +48,9 @@ std::string Fixed(double v, int digits) {
   return out.str();
 }
 
-std::string Percent(double x, int digits = 1) { return Fixed(100.0 * x, digits) + " %"; }
+std::string Percent(double x, int digits = 1) {
+  return Fixed(100.0 * x, digits) + " %";
+}
 
 // A link to docs/NAME from the page's folder `out`: through the source tree this program was
 // built from when it is there, else "docs/NAME" (relative to the repository's root).
@@ -56,7 +58,8 @@ std::string DocHref(const fs::path& out, const std::string& name) {
   const fs::path doc = fs::path(FOOTHOLD_DOCS_DIR) / name;
   std::error_code ec;
   if (!fs::exists(doc, ec)) return "docs/" + name;
-  return fs::weakly_canonical(doc).lexically_relative(fs::weakly_canonical(fs::absolute(out)))
+  return fs::weakly_canonical(doc)
+      .lexically_relative(fs::weakly_canonical(fs::absolute(out)))
       .generic_string();
 }
 
@@ -110,14 +113,14 @@ KinematicsCheck CheckKinematics(const RobotModel& model, std::uint64_t seed) {
     const std::size_t l = static_cast<std::size_t>(LegIndex(leg));
     const Eigen::Vector2d& f = feet[l];
     const CellIndex cell = grid.UncheckedCellAt(f);
-    c.table6_max_error_m = std::max(
-        c.table6_max_error_m, (f - Eigen::Vector2d(kTable6Xy[l][0], kTable6Xy[l][1])).norm());
+    c.table6_max_error_m = std::max(c.table6_max_error_m,
+                                    (f - Eigen::Vector2d(kTable6Xy[l][0], kTable6Xy[l][1])).norm());
     std::ostringstream cells, paper_cells;
     cells << "(" << cell.i << ", " << cell.j << ")";
     paper_cells << "(" << kTable6Cells[l][0] << ", " << kTable6Cells[l][1] << ")";
     c.table6.push_back({std::string(LegName(leg)), Fixed(f.x(), 4) + ", " + Fixed(f.y(), 4),
-                        Fixed(kTable6Xy[l][0], 2) + ", " + Fixed(kTable6Xy[l][1], 2),
-                        cells.str(), paper_cells.str()});
+                        Fixed(kTable6Xy[l][0], 2) + ", " + Fixed(kTable6Xy[l][1], 2), cells.str(),
+                        paper_cells.str()});
   }
   c.eq1_dh_max_m = MaxEq1DhDifference(model, c.joint_sets, seed);
   return c;
@@ -125,8 +128,9 @@ KinematicsCheck CheckKinematics(const RobotModel& model, std::uint64_t seed) {
 
 void AddKinematicsSection(HtmlReport& report, const fs::path& out, const KinematicsCheck& c) {
   report.AddSection("Default footholds (Table 6) and Eq. 1 against the DH chain (Table 3)");
-  report.AddParagraph("The default footholds of Eq. 4-5 for the body centre (1.50, 1.43) m, "
-                      "heading 0, on 1 cm cells from the origin; the paper's Table 6 beside.");
+  report.AddParagraph(
+      "The default footholds of Eq. 4-5 for the body centre (1.50, 1.43) m, "
+      "heading 0, on 1 cm cells from the origin; the paper's Table 6 beside.");
   report.AddTable({"leg", "x, y [m]", "paper x, y [m]", "cell", "paper cell"}, c.table6);
   std::ostringstream p;
   p << "Largest distance to Table 6: " << Fixed(c.table6_max_error_m * 1000.0, 2)
@@ -149,9 +153,10 @@ struct Learning {
 
 Learning Learn(const RobotModel& model, const ReproduceArgs& args, const fs::path& dir,
                const ProgressCallback& progress) {
-  Learning l{MakeTrainingData(model, args.groups, args.seed, (dir / "training.map").string(),
-                              progress),
-             {}, {}};
+  Learning l{
+      MakeTrainingData(model, args.groups, args.seed, (dir / "training.map").string(), progress),
+      {},
+      {}};
   l.paper_set = LearnCost(l.data.labels.labels, FeatureSet::Paper(), args.seed,
                           WithStagePrefix(progress, "paper features: "));
   l.extended_set = LearnCost(l.data.labels.labels, FeatureSet::Extended(), args.seed,
@@ -183,9 +188,9 @@ void AddLearningSections(HtmlReport& report, const fs::path& out, const Learning
     << "the synthetic expert on the training terrain, over the paper's 11 features (Eq. 20); "
     << "each leg's learned weights beside the paper's Table 4.";
   report.AddParagraph(p.str());
-  report.AddTable({"feature", "LF", "LF Table 4", "RF", "RF Table 4", "LB", "LB Table 4", "RB",
-                   "RB Table 4"},
-                  Table4Rows(l.paper_set.weights));
+  report.AddTable(
+      {"feature", "LF", "LF Table 4", "RF", "RF Table 4", "LB", "LB Table 4", "RB", "RB Table 4"},
+      Table4Rows(l.paper_set.weights));
   AddDeviation(report, out,
                "the weights differ from Table 4 because the paper does not state its features' "
                "units or scaling, and our expert is synthetic; Table 4's weights rank our "
@@ -226,8 +231,8 @@ Image ToImage(const OffscreenRendering& r) {
 
 // The figures of one moment; the MuJoCo picture's error when there is none.
 struct MomentFigures {
-  std::string name;      // file stem, e.g. "fig12"
-  std::string title;     // what the moment is
+  std::string name;   // file stem, e.g. "fig12"
+  std::string title;  // what the moment is
   std::string render_error;
 };
 
@@ -377,29 +382,6 @@ void AddWalkSections(HtmlReport& report, const fs::path& out, const Walking& w) 
 }
 
 // ------------------------------------------------------------------------------ the command
-// The folder the page is built in before it is renamed to --out.
-fs::path PartialFolder(const fs::path& out) {
-  const fs::path absolute = fs::absolute(out).lexically_normal();
-  const fs::path name = absolute.has_filename() ? absolute.filename()
-                                                : absolute.parent_path().filename();
-  const fs::path parent = absolute.has_filename() ? absolute.parent_path()
-                                                  : absolute.parent_path().parent_path();
-  return parent / ("." + name.string() + ".partial-" + std::to_string(::getpid()));
-}
-
-// --out must not exist or be an empty folder.
-void CheckOut(const fs::path& out) {
-  std::error_code ec;
-  if (!fs::exists(out, ec)) return;
-  if (!fs::is_directory(out, ec)) {
-    throw UsageError("--out '" + out.string() + "' exists and is not a folder");
-  }
-  if (!fs::is_empty(out, ec)) {
-    throw UsageError("--out '" + out.string() +
-                     "' is a folder that is not empty; give a new or an empty folder");
-  }
-}
-
 struct Outcome {
   KinematicsCheck kinematics;
   Learning learning;
@@ -449,22 +431,13 @@ nlohmann::ordered_json SummaryJson(const ReproduceArgs& args, const Outcome& o) 
 
 int RunReproduce(const ReproduceArgs& args) {
   const fs::path out(args.out);
-  CheckOut(out);
-  const fs::path dir = PartialFolder(out);
+  RemoveStagedFoldersOnSignal();
+  StagedFolder staged(args.out, "--out");
+  const fs::path dir(staged.path());
   const auto t0 = std::chrono::steady_clock::now();
-  Outcome o;
-  try {
-    fs::create_directories(dir);
-    ProgressBar bar(args.quiet);
-    o = BuildPage(args, dir, out, bar.Callback());
-    std::error_code ec;
-    if (fs::exists(out, ec)) fs::remove(out);  // an empty folder (CheckOut)
-    fs::rename(dir, out);
-  } catch (...) {
-    std::error_code ec;
-    fs::remove_all(dir, ec);
-    throw;
-  }
+  ProgressBar bar(args.quiet);
+  const Outcome o = BuildPage(args, dir, out, bar.Callback());
+  staged.Commit();
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!args.quiet) std::fprintf(stderr, "reproduce: %.1f s\n", s);  // wall clock: not in the page
   if (args.json) {
@@ -490,13 +463,13 @@ std::function<int()> SetupReproduce(CLI::App& app) {
   AddSeedOption(app, args->seed, "seed of the terrains, expert, step placements and noise");
   app.add_flag("--json", args->json, "print one JSON object");
   AddQuietFlag(app, args->quiet);
-  app.footer("Runs Table 6, Eq. 1 against Table 3, Tables 4-5, Figs. 10-16 and writes one "
-             "self-contained page. See docs/REPRODUCE.md.");
+  app.footer(
+      "Runs Table 6, Eq. 1 against Table 3, Tables 4-5, Figs. 10-16 and writes one "
+      "self-contained page. See docs/REPRODUCE.md.");
   return [args] { return RunReproduce(*args); };
 }
 
-FOOTHOLD_COMMAND("reproduce", "the paper's results end to end, on one page", 95,
-                 SetupReproduce);
+FOOTHOLD_COMMAND("reproduce", "the paper's results end to end, on one page", 95, SetupReproduce);
 
 }  // namespace
 }  // namespace foothold::cli

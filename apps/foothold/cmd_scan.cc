@@ -6,6 +6,7 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 
@@ -20,6 +21,7 @@
 #include "foothold/sim/world.h"
 #include "foothold/terrain/terrain.h"
 #include "progress_bar.h"
+#include "signal_cleanup.h"
 
 namespace foothold::cli {
 namespace {
@@ -77,53 +79,29 @@ std::string CameraName(const TofCameraParams& c) {
   return out.str();
 }
 
-// Refuses a --frames-dir that exists and holds anything (nothing of a user's is overwritten).
-void RequireEmptyFramesDir(const std::string& dir) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (!fs::exists(dir, ec)) return;
-  if (!fs::is_directory(dir, ec)) {
-    throw UsageError("--frames-dir: '" + dir + "' exists and is not a folder");
-  }
-  if (!fs::is_empty(dir, ec)) {
-    throw UsageError("--frames-dir: the folder '" + dir + "' is not empty; give a new or empty one");
-  }
-}
-
 // Writes every frame of the scan as DIR/frame_KKKK.pcd (points in the camera frame) and
 // DIR/poses.json, into a temporary folder renamed to DIR at the end (no partial output). The
 // first frame's initial pose is exact: it defines the map frame.
 TofScanResult WriteFrames(World& world, const std::vector<Eigen::Isometry3d>& path,
-                          const TofScanOptions& options, const std::string& dir, bool ascii) {
+                          const TofScanOptions& options, StagedFolder& staged, bool ascii) {
   namespace fs = std::filesystem;
-  const fs::path target = fs::absolute(dir).lexically_normal();
-  const fs::path temp = target.parent_path() / ("." + target.filename().string() + ".partial");
-  fs::remove_all(temp);
-  fs::create_directories(temp);
+  const fs::path temp(staged.path());
   std::vector<FramePose> poses;
-  try {
-    const TofScanResult scan = ScanFrames(
-        world, path, options,
-        [&](std::size_t k, const TofFrame& frame, const Eigen::Isometry3d& X_W_C,
-            const Eigen::Isometry3d& X_W_C_perturbed) {
-          std::ostringstream name;
-          name << "frame_" << std::setw(4) << std::setfill('0') << k << ".pcd";
-          PointCloud cloud;
-          cloud.points = frame.points_C;
-          WritePointCloud((temp / name.str()).string(), cloud, ascii);
-          poses.push_back({name.str(), CameraName(options.camera), PoseToArray(X_W_C),
-                           PoseToArray(k == 0 ? X_W_C : X_W_C_perturbed), std::nullopt, ""});
-        });
-    WriteFramePoses((temp / "poses.json").string(), poses);
-    std::error_code ec;
-    fs::remove(target, ec);  // an empty folder (RequireEmptyFramesDir)
-    fs::rename(temp, target);
-    return scan;
-  } catch (...) {
-    std::error_code ec;
-    fs::remove_all(temp, ec);
-    throw;
-  }
+  const TofScanResult scan = ScanFrames(
+      world, path, options,
+      [&](std::size_t k, const TofFrame& frame, const Eigen::Isometry3d& X_W_C,
+          const Eigen::Isometry3d& X_W_C_perturbed) {
+        std::ostringstream name;
+        name << "frame_" << std::setw(4) << std::setfill('0') << k << ".pcd";
+        PointCloud cloud;
+        cloud.points = frame.points_C;
+        WritePointCloud((temp / name.str()).string(), cloud, ascii);
+        poses.push_back({name.str(), CameraName(options.camera), PoseToArray(X_W_C),
+                         PoseToArray(k == 0 ? X_W_C : X_W_C_perturbed), std::nullopt, ""});
+      });
+  WriteFramePoses((temp / "poses.json").string(), poses);
+  staged.Commit();
+  return scan;
 }
 
 std::function<int()> SetupScan(CLI::App& app) {
@@ -168,7 +146,11 @@ std::function<int()> SetupScan(CLI::App& app) {
     if (o->output.empty() && o->frames_dir.empty()) {
       throw UsageError("scan: give -o CLOUD (one fused cloud) or --frames-dir DIR (the frames)");
     }
-    if (!o->frames_dir.empty()) RequireEmptyFramesDir(o->frames_dir);
+    std::optional<StagedFolder> staged;  // --frames-dir: new or empty, built beside it
+    if (!o->frames_dir.empty()) {
+      RemoveStagedFoldersOnSignal();
+      staged.emplace(o->frames_dir, "--frames-dir");
+    }
     const std::string extension = LowerExtension(o->output);
     if (o->frames_dir.empty() && extension != ".pcd" && extension != ".ply") {
       throw UsageError("-o: the output '" + o->output +
@@ -193,7 +175,7 @@ std::function<int()> SetupScan(CLI::App& app) {
     ProgressBar bar(o->quiet);
     options.progress = bar.Callback();
     const bool frames = !o->frames_dir.empty();
-    const TofScanResult scan = frames ? WriteFrames(world, path, options, o->frames_dir, o->ascii)
+    const TofScanResult scan = frames ? WriteFrames(world, path, options, *staged, o->ascii)
                                       : ScanWithTof(world, path, options);
     const std::size_t points = frames ? scan.rays - scan.dropped.total() : scan.cloud.size();
     if (!frames && scan.cloud.empty()) {

@@ -5,10 +5,10 @@
 #include <iostream>
 
 #include "command.h"
-#include "foothold/features/feature_set.h"
 #include "foothold/core/error.h"
 #include "foothold/core/file_util.h"
 #include "foothold/core/parse.h"
+#include "foothold/features/feature_set.h"
 #include "foothold/learn/expert/expert_study.h"
 #include "foothold/learn/pairwise_accuracy.h"
 #include "foothold/map/map_io.h"
@@ -97,7 +97,7 @@ std::function<int()> SetupStudy(CLI::App& app) {
   app.add_option("--noise-groups", args->noise_groups, "training groups per leg of the noise curve")
       ->capture_default_str()
       ->check(IntRange(10, kMaxStudyGroupsPerLeg));
-  app.add_option("--robot", args->robot, kRobotOptionHelp);
+  app.add_option("--robot", args->robot, kRobotOptionHelp)->check(NonEmptyValue());
   app.add_option("--features", args->features,
                  "feature set the SVM learns: extended (default) or paper (the 11 of Eq. 20)")
       ->capture_default_str();

@@ -100,6 +100,13 @@ std::optional<MapWindow> ParseZoom(const std::string& text) {
   if (!(v[2] > v[0] && v[3] > v[1])) {
     UsageError("--zoom: X1 must exceed X0 and Y1 exceed Y0, got '" + text + "'.");
   }
+  for (const double c : v) {
+    if (!(std::abs(c) <= kMaxPointCoordinateM)) {
+      UsageError("--zoom: '" + text +
+                 "' has a coordinate beyond +-1e6 m, the limit of a map's "
+                 "coordinates (kMaxPointCoordinateM).");
+    }
+  }
   return MapWindow{{v[0], v[2]}, {v[1], v[3]}};
 }
 

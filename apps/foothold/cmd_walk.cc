@@ -138,8 +138,7 @@ ExperimentOptions ExperimentOf(const WalkCommandOptions& o) {
   return e;
 }
 
-void PrintText(const WalkCommandOptions& o, const ExperimentOptions& e,
-               const ExperimentResult& r) {
+void PrintText(const WalkCommandOptions& o, const ExperimentOptions& e, const ExperimentResult& r) {
   std::cout << (e.flat_ground ? "walking on flat ground, "
                               : "walking across the step (Section 6.2), ")
             << e.trials << " trials per strategy, seed " << o.seed << ", map " << o.map
@@ -147,8 +146,8 @@ void PrintText(const WalkCommandOptions& o, const ExperimentOptions& e,
             << "\n";
   if (!e.shard.whole()) {
     std::cout << "shard " << e.shard.index << " of " << e.shard.count << ": "
-              << r.trials.front().size() << " trials per strategy (i mod " << e.shard.count
-              << " = " << e.shard.index << ")\n";
+              << r.trials.front().size() << " trials per strategy (i mod " << e.shard.count << " = "
+              << e.shard.index << ")\n";
   }
   PrintExperimentSummary(r);
   if (o.out.empty()) return;
@@ -178,8 +177,8 @@ int RunWalk(const WalkCommandOptions& o, bool weights_given) {
                  e.strategies.size(), r.trials.front().size(), wall_s, r.threads);
   }
   if (!o.out.empty()) {
-    const WalkShard shard = MakeWalkShard(RunKeysOf(o, e, needs_weights ? &weights : nullptr),
-                                          e.shard, r);
+    const WalkShard shard =
+        MakeWalkShard(RunKeysOf(o, e, needs_weights ? &weights : nullptr), e.shard, r);
     if (e.shard.whole()) {
       WriteWalkOutputs(o.out, shard, e, weights);
     } else {
@@ -225,7 +224,7 @@ std::function<int()> SetupWalk(CLI::App& app) {
                  "every frame); needs --map camera unless truth (docs/LOCALISATION.md)");
   app.add_option("--threads", o->threads, "worker threads, 0 to 256 (0: one per core)")
       ->check(IntRange(0, kMaxWalkThreads));
-  app.add_option("--robot", o->robot, kRobotOptionHelp);
+  app.add_option("--robot", o->robot, kRobotOptionHelp)->check(NonEmptyValue());
   app.add_option("--terrain", o->terrain,
                  "step (the step of Section 6.2, scaled to the robot) or flat (flat ground, the "
                  "same distance scaled); default step")

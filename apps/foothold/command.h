@@ -63,9 +63,22 @@ CLI::Validator IntRange(long long min, long long max);
 /// exit 2) naming the option; CLI::Range alone lets NaN through.
 CLI::Validator FiniteIn(double lo, double hi, bool open_lo = false);
 
-/// A CLI11 check for a --heading option [deg]: any finite number (the same check everywhere).
+/// A CLI11 check that an option's value is not empty: `--robot ""` is an error naming the option,
+/// not the option's default.
+inline CLI::Validator NonEmptyValue() {
+  return CLI::Validator(
+      [](std::string& value) { return value.empty() ? std::string("the value is empty") : ""; }, "",
+      "non-empty");
+}
+
+/// Largest |--heading| [deg]: a million degrees, far beyond any use; beyond it the conversion to
+/// radians overflows (1e308 deg) or loses the angle's fraction of a turn.
+inline constexpr double kMaxHeadingDeg = 1e6;
+
+/// A CLI11 check for a --heading option [deg]: a finite number within +-kMaxHeadingDeg (the same
+/// check everywhere).
 inline CLI::Validator FiniteHeading() {
-  return FiniteIn(-std::numeric_limits<double>::max(), std::numeric_limits<double>::max());
+  return FiniteIn(-kMaxHeadingDeg, kMaxHeadingDeg);
 }
 
 /// Runs `parse`, the library's parse of an option's value (it names the option in its

@@ -5,6 +5,7 @@
 #include <exception>
 #include <iostream>
 #include <limits>
+#include <new>
 #include <sstream>
 #include <string>
 
@@ -206,6 +207,14 @@ int main(int argc, char** argv) {
     return Fail(e.what(), 1);
   } catch (const CLI::ParseError& e) {
     return Fail(e.what(), 2);
+  } catch (const std::bad_alloc&) {
+    // Every limit is checked before allocating (docs/RELIABILITY.md); this is what is left when
+    // the machine, or a limit set on the process, gives less memory than the inputs need.
+    return Fail(
+        "out of memory: the inputs need more memory than the process may allocate (a "
+        "limit set on it, or a machine smaller than the limits of docs/RELIABILITY.md "
+        "assume)",
+        1);
   } catch (const std::exception& e) {
     return Fail(e.what(), 1);
   }

@@ -27,7 +27,8 @@ void AddPoseOptions(CLI::App& app, PoseOptionValues& values, bool required) {
   values.weights_option =
       app.add_option("--weights", values.weights,
                      "cost weights: a weights JSON file, 'paper' (Table 4) or 'default' (shipped)");
-  values.robot_option = app.add_option("--robot", values.robot, kRobotOptionHelp);
+  values.robot_option =
+      app.add_option("--robot", values.robot, kRobotOptionHelp)->check(NonEmptyValue());
 }
 
 BodyPose2 ParsePose(const PoseOptionValues& values) {

@@ -89,6 +89,10 @@ ExperimentOptions ExperimentOfRun(const WalkRunKeys& run, const RobotModel& robo
 
 void CreateOutFolder(const std::string& out, const std::string& option) {
   std::error_code ec;
+  if (out.empty()) throw UsageError(option + ": the folder name is empty");
+  if (fs::exists(out, ec) && !fs::is_directory(out, ec)) {
+    throw UsageError(option + " '" + out + "' exists and is not a folder");
+  }
   fs::create_directories(out, ec);
   if (ec || !fs::is_directory(out)) {
     throw InputError(option + " '" + out + "' cannot be created as a folder");

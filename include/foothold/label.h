@@ -3,7 +3,8 @@
 /// Every header of foothold::label: the label web page for a human expert (Section 5.1).
 /// Link foothold::label (docs/ARCHITECTURE.md, "Dependencies").
 
-#include "foothold/label/group_view.h"  // IWYU pragma: export
-#include "foothold/label/label_api.h"     // IWYU pragma: export
+#include "foothold/label/group_view.h"     // IWYU pragma: export
+#include "foothold/label/label_api.h"      // IWYU pragma: export
+#include "foothold/label/label_guard.h"    // IWYU pragma: export
 #include "foothold/label/label_server.h"   // IWYU pragma: export
 #include "foothold/label/label_session.h"  // IWYU pragma: export

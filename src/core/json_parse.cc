@@ -1,6 +1,7 @@
 #include "foothold/core/json_parse.h"
 
 #include <filesystem>
+#include <optional>
 
 #include "foothold/core/error.h"
 #include "foothold/core/file_util.h"
@@ -98,21 +99,53 @@ void RequireTextSize(std::string_view text, std::string_view what, std::size_t m
 
 namespace {
 
-// ParseJson for either JSON type (sorted or insertion-ordered objects).
+// Thrown from the parser callback when the bounded array holds too many elements.
+struct TooManyElements {
+  std::size_t limit;
+};
+
+// ParseJson for either JSON type (sorted or insertion-ordered objects); with `bound`, the
+// top-level array `bound->key` may hold at most the number `bound->limit_of` gives.
 template <class J>
-J ParseJsonAs(std::string_view text, std::string_view what, std::size_t max_bytes) {
+J ParseJsonAs(std::string_view text, std::string_view what, std::size_t max_bytes,
+              const TopLevelArrayBound* bound = nullptr) {
   RequireTextSize(text, what, max_bytes);
+  // State of the bound: the top-level values seen so far, the key being read, the elements
+  // counted in the bounded array.
+  nlohmann::ordered_json head = nlohmann::ordered_json::object();
+  std::string key;
+  bool in_bounded = false;
+  std::optional<std::size_t> limit;
+  std::size_t elements = 0;
   // nlohmann passes the number of enclosing arrays and objects; the outermost one gets 0.
-  const typename J::parser_callback_t limit_depth = [](int depth, typename J::parse_event_t event,
-                                                       J&) {
-    if ((event == J::parse_event_t::array_start || event == J::parse_event_t::object_start) &&
-        depth >= kMaxJsonDepth) {
+  const typename J::parser_callback_t callback = [&](int depth, typename J::parse_event_t event,
+                                                     J& parsed) {
+    using E = typename J::parse_event_t;
+    if ((event == E::array_start || event == E::object_start) && depth >= kMaxJsonDepth) {
       throw TooDeep{};
+    }
+    if (bound == nullptr) return true;
+    if (depth == 1 && event == E::key) key = parsed.template get<std::string>();
+    if (depth == 1 && event == E::array_start && key == bound->key) {
+      in_bounded = true;
+      limit = bound->limit_of(head);
+    } else if (depth == 1 &&
+               (event == E::value || event == E::object_end || event == E::array_end)) {
+      in_bounded = false;
+      if (key != bound->key && head.size() < 64) {
+        head[key] = nlohmann::ordered_json::parse(parsed.dump());
+      }
+    } else if (in_bounded && depth == 2 &&
+               (event == E::value || event == E::object_end || event == E::array_end)) {
+      if (limit && ++elements > *limit) throw TooManyElements{*limit};
     }
     return true;
   };
   try {
-    return J::parse(text.begin(), text.end(), limit_depth);
+    return J::parse(text.begin(), text.end(), callback);
+  } catch (const TooManyElements& e) {
+    throw InputError(std::string(what) + ": \"" + bound->key + "\" holds more than the " +
+                     std::to_string(e.limit) + " elements its other keys allow (reading stopped)");
   } catch (const TooDeep&) {
     throw InputError(std::string(what) + ": arrays and objects nest deeper than " +
                      std::to_string(kMaxJsonDepth) +
@@ -132,6 +165,11 @@ Json ParseJson(std::string_view text, std::string_view what, std::size_t max_byt
 nlohmann::ordered_json ParseOrderedJson(std::string_view text, std::string_view what,
                                         std::size_t max_bytes) {
   return ParseJsonAs<nlohmann::ordered_json>(text, what, max_bytes);
+}
+
+nlohmann::ordered_json ParseOrderedJson(std::string_view text, std::string_view what,
+                                        std::size_t max_bytes, const TopLevelArrayBound& bound) {
+  return ParseJsonAs<nlohmann::ordered_json>(text, what, max_bytes, &bound);
 }
 
 }  // namespace foothold

@@ -1,6 +1,7 @@
 #include "foothold/features/cell_disk.h"
 
 #include <cmath>
+#include <sstream>
 
 #include "foothold/core/error.h"
 
@@ -11,7 +12,16 @@ CellDisk::CellDisk(double radius_m, double resolution_m)
   FOOTHOLD_CHECK(std::isfinite(radius_m) && radius_m >= 0.0, "radius " << radius_m);
   FOOTHOLD_CHECK(std::isfinite(resolution_m) && resolution_m > 0.0, "resolution " << resolution_m);
   const double limit = radius_m + kToleranceM;
-  reach_ = static_cast<int>(std::floor(limit / resolution_m));
+  const double reach_cells = std::floor(limit / resolution_m);
+  if (!(reach_cells <= kMaxReachCells)) {
+    std::ostringstream out;
+    out.precision(6);
+    out << "a disk of radius " << radius_m << " m on a map of resolution " << resolution_m
+        << " m would reach " << reach_cells << " cells from its centre, more than the limit of "
+        << kMaxReachCells << " cells; use a coarser map (its resolution) or a smaller radius";
+    throw InputError(out.str());
+  }
+  reach_ = static_cast<int>(reach_cells);
   // The same distance test as the literal search (distance of cell centres <= r + 1e-9),
   // evaluated on the offsets; one more cell each way guards the floor above.
   const auto inside = [&](int di, int dj) {

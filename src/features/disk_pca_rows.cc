@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <sstream>
 
 #include "foothold/core/error.h"
 #include "foothold/features/symmetric_eigen3.h"
@@ -229,17 +230,24 @@ void PcaBatch::Run(const double* const* m, std::size_t n, PcaResult* out, std::s
 
 DiskPcaRows::DiskPcaRows(const FeatureOptions& options, double resolution_m)
     : disks_(options, resolution_m), resolution_m_(resolution_m) {
-  FOOTHOLD_CHECK(2 * disks_.reach + 1 <= kMaxDiskRows,
-                 "a disk of " << 2 * disks_.reach + 1 << " rows; at most " << kMaxDiskRows);
+  if (2 * disks_.reach + 1 > kMaxDiskRows) {
+    std::ostringstream out;
+    out << "the PCA radii (--radii) " << options.radii_m[0] << " and " << options.radii_m[1]
+        << " m on a map of resolution " << resolution_m << " m give a disk of "
+        << 2 * disks_.reach + 1 << " rows, more than the " << kMaxDiskRows
+        << " the feature computation takes; use radii below " << (kMaxDiskRows / 2) * resolution_m
+        << " m on this map or a coarser map";
+    throw UsageError(out.str());
+  }
 }
 
 // Keeps a ring of horizontal span sums H_w(i, row) = moments of cells (i - w .. i + w, row) about
 // the centre of (i, row), for every half-width w the rows within reach of the current one need,
-// then sums the spans of each disk's rows about the query centre (docs/FEATURES.md, "Validity" disk = one span
-// per row) into a batch of output cells, which the solver takes once it holds kBatchCells cells or
-// the last row. Arrays are per component and contiguous along i so that the compiler vectorises
-// across cells. A ring row holds its span sums over the hull of the spans of the output rows
-// within reach; columns are counted from the window's first column w0.
+// then sums the spans of each disk's rows about the query centre (docs/FEATURES.md, "Validity" disk
+// = one span per row) into a batch of output cells, which the solver takes once it holds
+// kBatchCells cells or the last row. Arrays are per component and contiguous along i so that the
+// compiler vectorises across cells. A ring row holds its span sums over the hull of the spans of
+// the output rows within reach; columns are counted from the window's first column w0.
 void DiskPcaRows::Compute(const ElevationMap& map, int j_begin, int j_end, const int* i_lo,
                           const int* i_hi, PcaResult* out) {
   const int cols = map.cols();

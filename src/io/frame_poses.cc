@@ -1,5 +1,6 @@
 #include "foothold/io/frame_poses.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -9,6 +10,7 @@
 
 #include "foothold/core/error.h"
 #include "foothold/core/file_util.h"
+#include "foothold/core/json_parse.h"
 
 namespace foothold {
 namespace {
@@ -26,8 +28,9 @@ std::string Where(const std::string& what, std::size_t index, std::string_view k
 
 PoseArray ParsePose(const Json& value, const std::string& where) {
   if (!value.is_array() || value.size() != 6) {
-    throw InputError(where + ": a pose is an array of 6 numbers [x, y, z, roll_deg, pitch_deg, "
-                             "yaw_deg]");
+    throw InputError(where +
+                     ": a pose is an array of 6 numbers [x, y, z, roll_deg, pitch_deg, "
+                     "yaw_deg]");
   }
   PoseArray out{};
   for (std::size_t k = 0; k < 6; ++k) {
@@ -49,8 +52,12 @@ void RequireInsideFolder(const std::string& file, const std::string& where) {
   const std::filesystem::path p(file);
   bool up = false;
   for (const auto& part : p) up = up || part == "..";
-  if (file.empty() || p.is_absolute() || up || file.find('\0') != std::string::npos) {
-    throw InputError(where + ": '" + file +
+  if (file.find('\0') != std::string::npos) {
+    throw InputError(where + ": '" + QuoteForMessage(file) +
+                     "' holds a NUL character (shown as a space); a file name cannot");
+  }
+  if (file.empty() || p.is_absolute() || up) {
+    throw InputError(where + ": '" + QuoteForMessage(file) +
                      "' must be a file name relative to the folder, without '..'");
   }
 }
@@ -77,8 +84,9 @@ FramePose ParseEntry(const Json& entry, const std::string& what, std::size_t ind
     } else if (key == "status") {
       out.status = ParseString(value, where);
     } else {
-      throw InputError(where + ": unknown key (expected file, camera, true, initial, estimated, "
-                               "status)");
+      throw InputError(where +
+                       ": unknown key (expected file, camera, true, initial, estimated, "
+                       "status)");
     }
   }
   if (!has_file) throw InputError(Where(what, index, "file") + ": missing");
@@ -86,7 +94,9 @@ FramePose ParseEntry(const Json& entry, const std::string& what, std::size_t ind
   return out;
 }
 
-Json PoseJson(const PoseArray& a) { return Json(std::vector<double>(a.begin(), a.end())); }
+Json PoseJson(const PoseArray& a) {
+  return Json(std::vector<double>(a.begin(), a.end()));
+}
 
 }  // namespace
 
@@ -131,18 +141,52 @@ std::vector<FramePose> ParseFramePoses(std::string_view text, const std::string&
   std::set<std::string> files;
   for (std::size_t k = 0; k < doc.size(); ++k) {
     out.push_back(ParseEntry(doc[k], what, k));
-    if (!files.insert(out.back().file).second) {
-      throw InputError(Where(what, k, "file") + ": '" + out.back().file +
+    // "f.pcd", "./f.pcd" and ".//f.pcd" are one file (links are compared by FrameFolderFiles).
+    const std::string normal = std::filesystem::path(out.back().file).lexically_normal().string();
+    if (!files.insert(normal).second) {
+      throw InputError(Where(what, k, "file") + ": '" + QuoteForMessage(out.back().file) +
                        "' is listed twice");
     }
     if (out.back().camera != out.front().camera) {
-      throw InputError(Where(what, k, "camera") + ": '" + out.back().camera +
-                       "' differs from frame 0's '" + out.front().camera +
+      throw InputError(Where(what, k, "camera") + ": '" + QuoteForMessage(out.back().camera) +
+                       "' differs from frame 0's '" + QuoteForMessage(out.front().camera) +
                        "' (a missing camera is ''); frames of different cameras cannot be mapped "
                        "together");
     }
   }
   return out;
+}
+
+std::vector<std::string> FrameFolderFiles(const std::string& dir,
+                                          const std::vector<FramePose>& poses) {
+  namespace fs = std::filesystem;
+  const std::string what = "pose list '" + (fs::path(dir) / "poses.json").string() + "'";
+  std::error_code ec;
+  const fs::path folder = fs::canonical(dir, ec);
+  if (ec) throw InputError("frame folder '" + dir + "' cannot be opened: " + ec.message());
+  std::vector<std::string> paths;
+  std::set<fs::path> seen;
+  for (std::size_t k = 0; k < poses.size(); ++k) {
+    const fs::path path = fs::path(dir) / poses[k].file;
+    const std::string where = Where(what, k, "file") + ": '" + QuoteForMessage(poses[k].file) + "'";
+    const fs::path real = fs::canonical(path, ec);
+    if (ec) {
+      const bool loop = ec == std::errc::too_many_symbolic_link_levels;
+      throw InputError(where + (loop ? " is a loop of symbolic links" : " does not exist") +
+                       " in the folder '" + dir + "'");
+    }
+    // The file a link leads to must be inside the folder too: "no '..'" holds for links.
+    const auto [end, _] = std::mismatch(folder.begin(), folder.end(), real.begin(), real.end());
+    if (end != folder.end()) {
+      throw InputError(where + " leads out of the folder '" + dir + "' (to '" + real.string() +
+                       "'); a frame's file must be inside its folder");
+    }
+    if (!seen.insert(real).second) {
+      throw InputError(where + " is the same file as an earlier frame's (through a link)");
+    }
+    paths.push_back(path.string());
+  }
+  return paths;
 }
 
 std::vector<FramePose> ReadFramePoses(const std::string& path) {
@@ -165,7 +209,8 @@ std::string FramePosesToJson(const std::vector<FramePose>& poses) {
 
 void WriteFramePoses(const std::string& path, const std::vector<FramePose>& poses) {
   const std::string text = FramePosesToJson(poses);
-  WriteFileAtomically(path, [&](std::ostream& out) { out << text; }, false);
+  WriteFileAtomically(
+      path, [&](std::ostream& out) { out << text; }, false);
 }
 
 }  // namespace foothold

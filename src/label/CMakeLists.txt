@@ -16,7 +16,7 @@ else()
 endif()
 
 foothold_add_library(label
-  SOURCES label_session.cc group_view.cc label_api.cc label_server.cc
+  SOURCES label_session.cc group_view.cc label_api.cc label_guard.cc label_server.cc
   DEPS foothold::expert foothold::learn foothold::select foothold::features foothold::robot
        foothold::map nlohmann_json::nlohmann_json
   PRIVATE_DEPS PkgConfig::CPP_HTTPLIB Threads::Threads)
@@ -35,7 +35,8 @@ endif()
 
 if(FOOTHOLD_BUILD_TESTS)
   foothold_add_test(label_test
-    SOURCES test/label_session_test.cc test/label_api_test.cc test/label_server_test.cc
+    SOURCES test/label_session_test.cc test/label_api_test.cc test/label_guard_test.cc
+            test/label_server_test.cc
             test/label_cli_test.cc
     DEPS foothold::label foothold::terrain foothold::map PkgConfig::CPP_HTTPLIB)
 

@@ -55,7 +55,8 @@ ElevationImageResult ElevationMapFromImage(const GrayImage& image,
     throw InputError(what + " has " + std::to_string(image.width) + " x " +
                      std::to_string(image.height) + " = " + std::to_string(image.pixel_count()) +
                      " pixels, more than the limit of " + std::to_string(kMaxMapCells) +
-                     " map cells (kMaxMapCells); crop or downsample the image");
+                     " map cells (" + std::to_string(kMaxMapBytes) +
+                     " bytes with the features); crop or downsample the image");
   }
   GridGeometry g;
   g.origin = options.origin;

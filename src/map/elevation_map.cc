@@ -12,7 +12,8 @@
 namespace foothold {
 
 namespace {
-// docs/MAP_FORMAT.md, "The grid": the epsilon that puts 1.98 m into cell 198 at 1 cm cells (Table 6).
+// docs/MAP_FORMAT.md, "The grid": the epsilon that puts 1.98 m into cell 198 at 1 cm cells (Table
+// 6).
 constexpr double kIndexEpsilon = 1e-9;
 
 // The cell (i, j) of world point (x, y) on grid g, as GridGeometry::CellAt finds it; false outside
@@ -251,8 +252,9 @@ void RequireGridWithinLimit(double cols, double rows, double span_x_m, double sp
       << count(rows) << " = " << count(cells) << " cells (";
   out.precision(3);
   out << cells * static_cast<double>(kMapBytesPerCell) / 1e9
-      << " GB with its features), more than the limit of " << kMaxMapCells
-      << " cells; crop the cloud (--crop) or use a coarser resolution";
+      << " GB with its features), more than the limit of "
+      << static_cast<double>(kMaxMapBytes) / 1e9 << " GB (" << kMaxMapCells
+      << " cells); crop the cloud (--crop) or use a coarser resolution";
   throw InputError(out.str());
 }
 

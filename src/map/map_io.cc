@@ -10,6 +10,7 @@
 
 #include "foothold/core/error.h"
 #include "foothold/core/file_util.h"
+#include "foothold/core/point_cloud.h"
 
 namespace foothold {
 
@@ -20,7 +21,8 @@ using map_format::kBytesPerCell;
 using map_format::kHeaderBytes;
 
 // Local coordinates and their squares may exceed half a cell by the index epsilon of
-// docs/MAP_FORMAT.md, "The grid" (1e-9 cell) and by rounding; this relative slack covers both with room to spare.
+// docs/MAP_FORMAT.md, "The grid" (1e-9 cell) and by rounding; this relative slack covers both with
+// room to spare.
 constexpr double kCellBoundSlack = 1e-6;
 
 // --- little-endian encoding, independent of the host's byte order --------------------------
@@ -91,6 +93,16 @@ std::string CellName(const GridGeometry& g, std::size_t k) {
 // Throws InputError (prefixed with `what`) when the geometry or a cell is not what a map built
 // by ElevationMap::AddPoint can hold. `stored_elevation` (may be null) is checked against the
 // moments.
+// A map's cells lie where points may (kMaxPointCoordinateM), give or take a cell: a header's
+// origin of 1e300 m would overflow every figure's and sampler's arithmetic.
+bool WithinCoordinateLimit(const GridGeometry& g) {
+  const double limit = kMaxPointCoordinateM + g.resolution;
+  const auto inside = [&](double v) { return std::abs(v) <= limit; };
+  return g.resolution <= kMaxPointCoordinateM && inside(g.origin.x()) && inside(g.origin.y()) &&
+         inside(g.origin.x() + g.cols * g.resolution) &&
+         inside(g.origin.y() + g.rows * g.resolution);
+}
+
 void ValidateGeometry(const GridGeometry& g, double z_ref, const std::string& what) {
   std::ostringstream out;
   out.precision(17);
@@ -100,6 +112,15 @@ void ValidateGeometry(const GridGeometry& g, double z_ref, const std::string& wh
     out << what << " has resolution " << g.resolution << ", not a positive number of metres";
   } else if (!std::isfinite(z_ref)) {
     out << what << " has a non-finite reference height z_ref = " << z_ref;
+  } else if (!WithinCoordinateLimit(g)) {
+    out.precision(6);
+    out << what << " covers x [" << g.origin.x() << ", " << g.origin.x() + g.cols * g.resolution
+        << "] and y [" << g.origin.y() << ", " << g.origin.y() + g.rows * g.resolution
+        << "] m at resolution " << g.resolution << " m, beyond the coordinate limit of +-1e6 m "
+        << "(kMaxPointCoordinateM) plus one cell";
+  } else if (!(std::abs(z_ref) <= kMaxPointCoordinateM)) {
+    out << what << " has a reference height z_ref = " << z_ref
+        << " beyond the coordinate limit of +-1e6 m (kMaxPointCoordinateM)";
   } else {
     return;
   }
@@ -147,6 +168,10 @@ void ValidateCell(const GridGeometry& g, std::size_t k, const CellMoments& m, do
 }  // namespace
 
 void SaveElevationMap(const std::string& path, const ElevationMap& map) {
+  WriteFileAtomically(path, ElevationMapOutput(path, map).writer);
+}
+
+OutputFile ElevationMapOutput(const std::string& path, const ElevationMap& map) {
   const std::string what = "the map to save as '" + path + "'";
   const GridGeometry& g = map.geometry();
   if (g.cols <= 0 || g.rows <= 0) {
@@ -161,51 +186,53 @@ void SaveElevationMap(const std::string& path, const ElevationMap& map) {
     ValidateCell(g, k, cells[k], map.z_ref(), nullptr, what);
   }
 
-  WriteFileAtomically(path, [&](std::ostream& out) {
-    std::string buf;
-    buf.reserve(1 << 20);
-    auto flush_if_full = [&](bool force) {
-      if (force || buf.size() >= (1u << 20) - 128) {
-        out.write(buf.data(), static_cast<std::streamsize>(buf.size()));
-        buf.clear();
-      }
-    };
-    const bool filled = !map.filled_layer().empty();
-    buf.append(map_format::kMagic, sizeof(map_format::kMagic));
-    PutU32(buf, filled ? map_format::kVersionFilled : map_format::kVersion);
-    PutU32(buf, static_cast<std::uint32_t>(g.cols));
-    PutU32(buf, static_cast<std::uint32_t>(g.rows));
-    PutF64(buf, g.origin.x());
-    PutF64(buf, g.origin.y());
-    PutF64(buf, g.resolution);
-    PutF64(buf, map.z_ref());
-    PutU64(buf, static_cast<std::uint64_t>(cells.size()));
-    if (filled) PutF64(buf, map.fill_holes_m());
-    FOOTHOLD_CHECK(buf.size() == (filled ? map_format::kHeaderBytesFilled : kHeaderBytes),
-                   "header of " << buf.size() << " bytes");
-    for (const auto& m : cells) {
-      PutF64(buf, StoredElevation(m, map.z_ref()));
-      flush_if_full(false);
-    }
-    if (filled) {
-      for (std::size_t k = 0; k < cells.size(); ++k) {
-        PutF64(buf, cells[k].count > 0 ? std::numeric_limits<double>::quiet_NaN()
-                                       : map.filled_layer()[k]);
-        flush_if_full(false);
-      }
-    }
-    for (const auto& m : cells) {
-      double a[kMomentCount];
-      MomentsToArray(m, a);
-      for (double v : a) PutF64(buf, v);
-      flush_if_full(false);
-    }
-    for (const auto& m : cells) {
-      PutU32(buf, m.count);
-      flush_if_full(false);
-    }
-    flush_if_full(true);
-  });
+  return {path, [&map](std::ostream& out) {
+            const GridGeometry& g = map.geometry();
+            const std::vector<CellMoments>& cells = map.all_moments();
+            std::string buf;
+            buf.reserve(1 << 20);
+            auto flush_if_full = [&](bool force) {
+              if (force || buf.size() >= (1u << 20) - 128) {
+                out.write(buf.data(), static_cast<std::streamsize>(buf.size()));
+                buf.clear();
+              }
+            };
+            const bool filled = !map.filled_layer().empty();
+            buf.append(map_format::kMagic, sizeof(map_format::kMagic));
+            PutU32(buf, filled ? map_format::kVersionFilled : map_format::kVersion);
+            PutU32(buf, static_cast<std::uint32_t>(g.cols));
+            PutU32(buf, static_cast<std::uint32_t>(g.rows));
+            PutF64(buf, g.origin.x());
+            PutF64(buf, g.origin.y());
+            PutF64(buf, g.resolution);
+            PutF64(buf, map.z_ref());
+            PutU64(buf, static_cast<std::uint64_t>(cells.size()));
+            if (filled) PutF64(buf, map.fill_holes_m());
+            FOOTHOLD_CHECK(buf.size() == (filled ? map_format::kHeaderBytesFilled : kHeaderBytes),
+                           "header of " << buf.size() << " bytes");
+            for (const auto& m : cells) {
+              PutF64(buf, StoredElevation(m, map.z_ref()));
+              flush_if_full(false);
+            }
+            if (filled) {
+              for (std::size_t k = 0; k < cells.size(); ++k) {
+                PutF64(buf, cells[k].count > 0 ? std::numeric_limits<double>::quiet_NaN()
+                                               : map.filled_layer()[k]);
+                flush_if_full(false);
+              }
+            }
+            for (const auto& m : cells) {
+              double a[kMomentCount];
+              MomentsToArray(m, a);
+              for (double v : a) PutF64(buf, v);
+              flush_if_full(false);
+            }
+            for (const auto& m : cells) {
+              PutU32(buf, m.count);
+              flush_if_full(false);
+            }
+            flush_if_full(true);
+          }};
 }
 
 ElevationMap LoadElevationMap(const std::string& path) {
@@ -278,13 +305,13 @@ ElevationMap LoadElevationMap(const std::string& path) {
                      std::to_string(cell_count));
   }
   if (product > map_format::kMaxCells) {
-    throw InputError(what + " declares a grid of " + std::to_string(cols) + " x " +
-                     std::to_string(rows) + " = " + std::to_string(product) +
-                     " cells in its header, more than the limit of " +
-                     std::to_string(map_format::kMaxCells) +
-                     " cells (a corrupt header, or a map "
-                     "too large to load; its file has " +
-                     std::to_string(file_bytes) + " bytes)");
+    throw InputError(
+        what + " declares a grid of " + std::to_string(cols) + " x " + std::to_string(rows) +
+        " = " + std::to_string(product) + " cells in its header, more than the limit of " +
+        std::to_string(map_format::kMaxCells) + " cells (" + std::to_string(kMaxMapBytes) +
+        " bytes with the features; a corrupt header, or a map "
+        "too large to load; its file has " +
+        std::to_string(file_bytes) + " bytes)");
   }
   const std::uint64_t expected_bytes = header_bytes + bytes_per_cell * product;
   if (file_bytes != expected_bytes) {

@@ -1,3 +1,6 @@
+# The PNG reader (png_reader.cc) decodes with libpng and checks chunk CRCs with zlib.
+find_package(PNG REQUIRED)
+find_package(ZLIB REQUIRED)
 foothold_add_library(report
   SOURCES
     bar_chart.cc
@@ -8,8 +11,10 @@ foothold_add_library(report
     layer_export.cc
     line_plot.cc
     plot_axes.cc
+    png_reader.cc
     stb_bridge.cc
-  DEPS foothold::map)
+  DEPS foothold::map
+  PRIVATE_DEPS PNG::PNG ZLIB::ZLIB)
 # The stb headers live in /usr/include/stb and are included as <stb/...>; their code is built
 # without the project's warning flags in the one file that defines their implementation.
 set_source_files_properties(stb_bridge.cc PROPERTIES COMPILE_OPTIONS "-w")

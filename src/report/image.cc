@@ -9,6 +9,7 @@
 
 #include "foothold/core/error.h"
 #include "foothold/core/file_util.h"
+#include "png_reader.h"
 #include "stb_bridge.h"
 
 namespace foothold {
@@ -425,7 +426,8 @@ void Image::SavePng(const std::string& path) const {
 
 namespace {
 
-// stb_image takes the length as an int.
+// A file of 2 GiB or more is refused unread: far above any PNG within the pixel limit (2^26 px of
+// 16-bit RGBA stored uncompressed is 0.5 GiB).
 void RequireDecodableSize(std::string_view bytes, const std::string& what) {
   if (bytes.size() > static_cast<std::size_t>(std::numeric_limits<int>::max())) {
     throw InputError(what + ": " + std::to_string(bytes.size()) +

@@ -24,12 +24,6 @@ constexpr double kGraySteps = kLayerGrayMax - 1;
 constexpr char kNpyMagic[] = "\x93NUMPY";
 constexpr std::size_t kNpyAlignment = 64;
 
-void WriteBytes(const std::string& path, const std::string& bytes) {
-  WriteFileAtomically(path, [&](std::ostream& out) {
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-  });
-}
-
 nlohmann::ordered_json OptionalNumber(const std::optional<double>& v) {
   return v ? nlohmann::ordered_json(*v) : nlohmann::ordered_json(nullptr);
 }
@@ -125,11 +119,31 @@ LayerExporter::LayerExporter(std::string dir, LayerFileFormat format, const Grid
                              std::string map_name)
     : dir_(std::move(dir)), format_(format), geometry_(geometry), map_name_(std::move(map_name)) {
   std::error_code ec;
+  // The folders that do not exist yet, outermost first, to remove again if the export fails.
+  for (std::filesystem::path p = std::filesystem::absolute(dir_, ec).lexically_normal();
+       !p.empty() && !std::filesystem::exists(p, ec) && p != p.parent_path(); p = p.parent_path()) {
+    created_.insert(created_.begin(), p);
+  }
   std::filesystem::create_directories(dir_, ec);
   if (ec || !std::filesystem::is_directory(dir_)) {
     throw InputError("the export folder '" + dir_ + "' cannot be created (" +
                      (ec ? ec.message() : std::string("it exists and is not a folder")) + ")");
   }
+}
+
+void LayerExporter::Stage(const std::string& path, const std::string& bytes) {
+  batch_.Add({path, [&](std::ostream& out) {
+                out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+              }});
+}
+
+LayerExporter::~LayerExporter() {
+  if (finished_) return;
+  // The batch's temporary files go first (its destructor runs after this body), so the folders
+  // are emptied by hand: only those this exporter created, and only when empty.
+  batch_.Discard();
+  std::error_code ec;
+  for (auto it = created_.rbegin(); it != created_.rend(); ++it) std::filesystem::remove(*it, ec);
 }
 
 void LayerExporter::Write(const MapLayer& layer) {
@@ -143,13 +157,13 @@ void LayerExporter::Write(const MapLayer& layer) {
                                   {"max", OptionalNumber(scale.max)}};
   if (format_ != LayerFileFormat::kPng) {
     const std::string file = layer.name + ".npy";
-    WriteBytes(dir_ + "/" + file, EncodeNpy(layer));
+    Stage(dir_ + "/" + file, EncodeNpy(layer));
     files_.push_back(dir_ + "/" + file);
     entry["npy"] = file;
   }
   if (format_ != LayerFileFormat::kNpy) {
     const std::string file = layer.name + ".png";
-    WriteBytes(dir_ + "/" + file, EncodeGrayPng16(LayerToGray16(layer, scale)));
+    Stage(dir_ + "/" + file, EncodeGrayPng16(LayerToGray16(layer, scale)));
     files_.push_back(dir_ + "/" + file);
     entry["png"] = file;
     entry["png_step"] = scale.step;
@@ -178,8 +192,10 @@ std::string LayerExporter::Finish() {
        "(max - min) / 65534"},
       {"layers", entries_}};
   const std::string path = dir_ + "/layers.json";
-  WriteBytes(path, index.dump(2) + "\n");
+  Stage(path, index.dump(2) + "\n");
   files_.push_back(path);
+  batch_.Commit();
+  finished_ = true;
   return path;
 }
 

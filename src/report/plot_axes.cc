@@ -47,8 +47,9 @@ std::vector<double> NiceTicks(double min, double max, int max_ticks) {
       const double step = m * magnitude;
       const double first = std::ceil(min / step - 1e-9);
       const double last = std::floor(max / step + 1e-9);
-      const int count = static_cast<int>(last - first) + 1;
-      if (count <= max_ticks) {
+      const double ticks_here = last - first + 1.0;  // as a double: a huge span overflows int
+      if (ticks_here <= max_ticks) {
+        const int count = static_cast<int>(ticks_here);
         ticks.clear();
         for (int k = 0; k < count; ++k) {
           double v = (first + k) * step;

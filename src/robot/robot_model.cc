@@ -142,6 +142,26 @@ JointAngles JointAngles::FromDegrees(double alpha_deg, double beta_deg, double g
   return JointAngles{DegToRad(alpha_deg), DegToRad(beta_deg), DegToRad(gamma_deg)};
 }
 
+bool IsValidRobotLength(double length_m) {
+  return std::isfinite(length_m) && length_m > 0.0 && length_m <= kMaxRobotLengthM;
+}
+
+std::string RobotLengthRule() {
+  return "a positive length of at most " + internal::Num(kMaxRobotLengthM) + " m";
+}
+
+bool IsValidJointRange(const JointRange& r, double max_abs_deg, double max_span_deg) {
+  const bool inside =
+      std::abs(r.min_deg) <= max_abs_deg && std::abs(r.max_deg) <= max_abs_deg;  // false for NaN
+  return inside && r.min_deg < r.max_deg && r.max_deg - r.min_deg < max_span_deg;
+}
+
+std::string JointRangeRule(double max_abs_deg, double max_span_deg) {
+  using internal::Num;
+  return "min < max inside [-" + Num(max_abs_deg) + ", " + Num(max_abs_deg) + "] deg" +
+         (std::isinf(max_span_deg) ? "" : " spanning less than " + Num(max_span_deg) + " deg");
+}
+
 void RobotModel::Validate() const {
   using internal::Num;
   const std::pair<const char*, double> lengths[] = {{"a", a},
@@ -158,22 +178,17 @@ void RobotModel::Validate() const {
                                                     {"thigh_radius", thigh_radius},
                                                     {"shank_radius", shank_radius}};
   for (const auto& [name, value] : lengths) {
-    if (!std::isfinite(value) || value <= 0.0 || value > kMaxRobotLengthM) {
-      throw InputError(std::string("robot model: ") + name +
-                       " must be a positive length of at most " + Num(kMaxRobotLengthM) +
-                       " m, got " + Num(value));
+    if (!IsValidRobotLength(value)) {
+      throw InputError(std::string("robot model: ") + name + " must be " + RobotLengthRule() +
+                       ", got " + Num(value));
     }
   }
   const std::pair<const char*, JointRange> ranges[] = {
       {"alpha_deg", alpha_deg}, {"beta_deg", beta_deg}, {"gamma_deg", gamma_deg}};
   for (const auto& [name, r] : ranges) {
-    const bool inside = std::abs(r.min_deg) <= kMaxJointAngleDeg &&
-                        std::abs(r.max_deg) <= kMaxJointAngleDeg;  // false for NaN
-    if (!inside || !(r.min_deg < r.max_deg) || r.max_deg - r.min_deg >= 360.0) {
-      throw InputError(std::string("robot model: joint range ") + name +
-                       " needs min < max inside [-" + Num(kMaxJointAngleDeg) + ", " +
-                       Num(kMaxJointAngleDeg) + "] deg spanning less than 360 deg, got [" +
-                       Num(r.min_deg) + ", " + Num(r.max_deg) + "]");
+    if (!IsValidJointRange(r)) {
+      throw InputError(std::string("robot model: joint range ") + name + " needs " +
+                       JointRangeRule() + ", got [" + Num(r.min_deg) + ", " + Num(r.max_deg) + "]");
     }
   }
   if (is_urdf()) return;  // Eq. 2-3 constrain the paper's stance; a URDF robot's is its own
@@ -291,6 +306,7 @@ RobotModel LoadRobotModel(const std::string& path) {
   if (ext == ".urdf") {
     const std::string stance = StanceFileFor(path);
     std::error_code ec;
+    if (!std::filesystem::exists(path, ec)) throw InputError("URDF '" + path + "': not found");
     if (!std::filesystem::exists(stance, ec)) {
       throw InputError("URDF '" + path + "': no stance file '" + stance +
                        "' beside it (it gives the nominal joint angles; docs/ROBOT.md, \"The "

@@ -6,6 +6,7 @@
 #include <kdl/chainiksolverpos_lma.hpp>
 #include <kdl/frames.hpp>
 #include <kdl/jntarray.hpp>
+#include <limits>
 #include <numbers>
 #include <sstream>
 
@@ -22,6 +23,9 @@ constexpr double kParallelTolerance = 1e-9;
 // Shortest thigh or shank (distance between the parallel axes of joints 2 and 3, and of the
 // foot from joint 3's axis) of a leg [m]: below it the leg has two joints about one line.
 constexpr double kMinLinkM = 1e-3;
+// Axes closer than this to parallel (|sin| of the angle between them, 0.057 deg) that pass
+// within kMinLinkM of each other turn about one line.
+constexpr double kCoaxialSin = 1e-3;
 // A solution whose foot misses the target by more than this is dropped [m]: the closed form's
 // round-off is about 1e-15 m, the numeric solver converges to 1e-10 m.
 constexpr double kSolutionToleranceM = 1e-8;
@@ -84,11 +88,32 @@ SerialLeg::SerialLeg(std::array<LegJoint, 3> joints, const Eigen::Vector3d& foot
     if (!j.point_B.allFinite() || !j.axis_B.allFinite() || std::abs(j.axis_B.norm() - 1.0) > 1e-9) {
       throw InputError(what + ": joint '" + j.name + "' has no unit axis");
     }
-    if (!(j.range_deg.min_deg < j.range_deg.max_deg)) {
-      throw InputError(what + ": joint '" + j.name + "' has an empty range [" +
+    constexpr double kAnySpan = std::numeric_limits<double>::infinity();
+    if (!j.continuous && !IsValidJointRange(j.range_deg, kMaxUrdfJointAngleDeg, kAnySpan)) {
+      throw InputError(what + ": joint '" + j.name + "' has the range [" +
                        FormatPrintf("%g", j.range_deg.min_deg) + ", " +
-                       FormatPrintf("%g", j.range_deg.max_deg) + "] deg");
+                       FormatPrintf("%g", j.range_deg.max_deg) + "] deg; it needs " +
+                       JointRangeRule(kMaxUrdfJointAngleDeg, kAnySpan));
     }
+  }
+  // Two consecutive joints about one line move the foot as one joint, and a foot on the last
+  // joint's axis is not moved by it: either way the leg cannot place its foot in 3D. Checked for
+  // every leg, closed form or not.
+  for (int k = 0; k < 2; ++k) {
+    const LegJoint& i = joints_[k];
+    const LegJoint& j = joints_[k + 1];
+    if (i.axis_B.cross(j.axis_B).norm() < kCoaxialSin &&
+        Perp(j.point_B - i.point_B, i.axis_B).norm() < kMinLinkM) {
+      throw InputError(what + ": the leg of joints '" + i.name + "' and '" + j.name +
+                       "' is degenerate: the two joints turn about one line (less than 1 mm "
+                       "apart), so the leg cannot place its foot in 3D");
+    }
+  }
+  if (Perp(foot_B_ - joints_[2].point_B, joints_[2].axis_B).norm() < kMinLinkM) {
+    throw InputError(what + ": the leg of joints '" + joints_[1].name + "' and '" +
+                     joints_[2].name +
+                     "' is degenerate: the foot lies on the last joint's axis (less than 1 mm "
+                     "apart), so the leg cannot place its foot in 3D");
   }
   for (int k = 0; k < 3; ++k) {
     // The limits in radians, widened by kJointLimitToleranceDeg, and the middles.
@@ -117,13 +142,6 @@ SerialLeg::SerialLeg(std::array<LegJoint, 3> joints, const Eigen::Vector3d& foot
     p.kg2 = k.squaredNorm() + g.squaredNorm();
     p.reach = k.norm() + g.norm();
     p.inner = std::abs(k.norm() - g.norm());
-    if (k.norm() < kMinLinkM || g.norm() < kMinLinkM) {
-      throw InputError(what + ": the leg of joints '" + joints_[1].name + "' and '" +
-                       joints_[2].name + "' is degenerate: " +
-                       (k.norm() < kMinLinkM ? "the two joints turn about one line"
-                                             : "the foot lies on the last joint's axis") +
-                       " (less than 1 mm apart), so the leg cannot place its foot in 3D");
-    }
   }
   for (int k = 0; k < 3; ++k) {
     const JointRange& r = joints_[k].range_deg;

@@ -5,17 +5,22 @@
 #include <urdf_parser/urdf_parser.h>
 #include <yaml-cpp/yaml.h>
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <set>
+#include <string_view>
+#include <vector>
 
 #include "foothold/core/error.h"
 #include "foothold/core/file_util.h"
 #include "foothold/core/format.h"
 #include "foothold/core/geometry.h"
+#include "foothold/robot/robot_model.h"
 
 #ifndef FOOTHOLD_ROBOTS_DIR
 #define FOOTHOLD_ROBOTS_DIR ""
@@ -151,6 +156,12 @@ Stance ParseStance(const std::string& text, const std::string& what) {
       const YAML::Node& v = item.second;
       const std::string at = what + ": " + key;
       if (key == "urdf") {
+        if (!v.IsScalar() || v.as<std::string>().empty()) {
+          throw InputError(at + ": expected the URDF's file name, got " +
+                           (v.IsNull()     ? std::string("null")
+                            : v.IsScalar() ? std::string("an empty name")
+                                           : std::string("a list or mapping")));
+        }
         s.urdf = v.as<std::string>();
       } else if (key == "body_height") {
         s.body_height_m = PositiveLength(v, at);
@@ -203,31 +214,269 @@ class CapturedLog : public console_bridge::OutputHandler {
   std::string last_error;
 };
 
-// Deepest element nesting of XML text (a scan of the tags; comments and declarations skipped):
-// the XML parser recurses once per level, so the depth is checked before it runs.
-int XmlDepth(const std::string& text) {
-  int depth = 0, deepest = 0;
-  for (std::size_t k = 0; k + 1 < text.size(); ++k) {
-    if (text[k] != '<') continue;
-    const char next = text[k + 1];
-    if (next == '/') {
-      --depth;
-    } else if (next != '!' && next != '?') {
-      const std::size_t close = text.find('>', k);
-      if (close == std::string::npos) break;
-      if (text[close - 1] != '/') deepest = std::max(deepest, ++depth);
-      k = close;
+// The XML parser's reading of the text (TinyXML 2.6's TiXmlDocument::Parse), without the tree
+// and without recursion: ScanXmlNesting.
+class NestingScanner {
+ public:
+  NestingScanner(std::string_view text, int max_depth)
+      : s_(text.substr(0, std::min(text.size(), text.find('\0')))), max_depth_(max_depth) {}
+
+  XmlNesting Run() {
+    std::size_t p = 0;
+    bool encoding_known = false;
+    if (Starts(0, "\xef\xbb\xbf")) utf8_ = encoding_known = true;
+    p = SkipSpace(p);
+    while (p != kStop) {
+      if (depth_ == 0) {
+        // The document: nodes until the end or text outside every element.
+        p = SkipSpace(p);
+        if (At(p) != '<') break;
+        std::string encoding;
+        const bool declaration = StartsNoCase(p, "<?xml");
+        p = Node(p, &encoding);
+        if (declaration && !encoding_known && p != kStop) {
+          encoding_known = true;
+          // The parser reads the name as a C string: up to its first NUL.
+          const std::string_view name(encoding.c_str());
+          utf8_ = name.empty() || StartsNoCase(name, "UTF-8") || StartsNoCase(name, "UTF8");
+        }
+        if (p != kStop) p = SkipSpace(p);
+        continue;
+      }
+      // An element's content: text, nodes, and its end tag.
+      p = SkipSpace(p);
+      if (At(p) == 0) break;  // the end tag is missing: the parser stops
+      if (At(p) != '<') {
+        p = Text(p);
+      } else if (Starts(p, "</")) {
+        p = EndTag(p);
+      } else {
+        p = Node(p, nullptr);
+      }
+    }
+    return out_;
+  }
+
+ private:
+  static constexpr std::size_t kStop = std::string_view::npos;
+
+  unsigned char At(std::size_t i) const { return i < s_.size() ? s_[i] : 0; }
+  bool Starts(std::size_t i, std::string_view tag) const {
+    return i <= s_.size() && s_.substr(i, tag.size()) == tag;
+  }
+  static char Lower(char c) { return c >= 'A' && c <= 'Z' ? static_cast<char>(c - 'A' + 'a') : c; }
+  static bool StartsNoCase(std::string_view s, std::string_view tag) {
+    if (s.size() < tag.size()) return false;
+    for (std::size_t k = 0; k < tag.size(); ++k) {
+      if (Lower(s[k]) != Lower(tag[k])) return false;
+    }
+    return true;
+  }
+  bool StartsNoCase(std::size_t i, std::string_view tag) const {
+    return i <= s_.size() && StartsNoCase(s_.substr(i), tag);
+  }
+  static bool Space(unsigned char c) { return c == ' ' || (c >= '\t' && c <= '\r'); }
+  // Letters as the parser tells them: ASCII letters and every byte from 127.
+  static bool Alpha(unsigned char c) {
+    return c >= 127 || (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z');
+  }
+  static bool NameChar(unsigned char c) {
+    return Alpha(c) || (c >= '0' && c <= '9') || c == '_' || c == '-' || c == '.' || c == ':';
+  }
+  std::size_t SkipSpace(std::size_t p) const {
+    for (;;) {
+      if (utf8_ &&
+          (Starts(p, "\xef\xbb\xbf") || Starts(p, "\xef\xbf\xbe") || Starts(p, "\xef\xbf\xbf"))) {
+        p += 3;
+      } else if (Space(At(p))) {
+        ++p;
+      } else {
+        return p;
+      }
     }
   }
-  return deepest;
+  int Line(std::size_t at) const {
+    return 1 + static_cast<int>(std::count(s_.begin(), s_.begin() + std::min(at, s_.size()), '\n'));
+  }
+  std::size_t Unterminated(const char* what, std::size_t from) {
+    out_.unterminated = what;
+    out_.unterminated_line = Line(from);
+    return kStop;
+  }
+  // One character of a value or text as the parser reads it: a whole UTF-8 sequence in UTF-8,
+  // an entity (`&#x41;`, `&#65;`, `&amp;` ...; a numeric one runs to the next ';' whatever lies
+  // between, as the parser reads it), else one byte. Its bytes are appended to `out` (numeric
+  // entities outside UTF-8 as one byte). kStop where the parser fails.
+  std::size_t Char(std::size_t p, std::string* out) {
+    const unsigned char c = At(p);
+    const std::size_t n = !utf8_                     ? 1
+                          : (c >= 0xc2 && c <= 0xdf) ? 2
+                          : (c >= 0xe0 && c <= 0xef) ? 3
+                          : (c >= 0xf0 && c <= 0xf4) ? 4
+                                                     : 1;
+    if (p + n > s_.size()) return Unterminated("a multi-byte character", p);
+    if (n > 1 || c != '&') {
+      if (out != nullptr) out->append(s_.substr(p, n));
+      return p + n;
+    }
+    if (At(p + 1) == '#' && At(p + 2) != 0) {
+      const bool hex = At(p + 2) == 'x';
+      if (hex && At(p + 3) == 0) return kStop;
+      const std::size_t semicolon = s_.find(';', p + (hex ? 3 : 2));
+      if (semicolon == std::string_view::npos) return kStop;
+      unsigned long code = 0, scale = 1;
+      for (std::size_t q = semicolon - 1; At(q) != (hex ? 'x' : '#'); --q, scale *= hex ? 16 : 10) {
+        const unsigned char d = At(q);
+        if (d >= '0' && d <= '9') {
+          code += scale * (d - '0');
+        } else if (hex && d >= 'a' && d <= 'f') {
+          code += scale * (d - 'a' + 10);
+        } else if (hex && d >= 'A' && d <= 'F') {
+          code += scale * (d - 'A' + 10);
+        } else {
+          return kStop;
+        }
+      }
+      if (out != nullptr) out->push_back(static_cast<char>(code & 0xff));
+      return semicolon + 1;
+    }
+    static constexpr std::pair<std::string_view, char> kEntities[] = {
+        {"&amp;", '&'}, {"&lt;", '<'}, {"&gt;", '>'}, {"&quot;", '"'}, {"&apos;", '\''}};
+    for (const auto& [entity, ch] : kEntities) {
+      if (Starts(p, entity)) {
+        if (out != nullptr) out->push_back(ch);
+        return p + entity.size();
+      }
+    }
+    if (out != nullptr) out->push_back('&');
+    return p + 1;
+  }
+  std::size_t Name(std::size_t p) const {
+    if (!(Alpha(At(p)) || At(p) == '_')) return kStop;
+    while (NameChar(At(p))) ++p;
+    return p;
+  }
+  // name = value, the value quoted or not; `value` gets the quoted value's bytes.
+  std::size_t Attribute(std::size_t p, std::string* value) {
+    p = SkipSpace(p);
+    p = Name(p);
+    if (p == kStop) return kStop;
+    p = SkipSpace(p);
+    if (At(p) != '=') return kStop;
+    p = SkipSpace(p + 1);
+    const unsigned char quote = At(p);
+    if (quote == '"' || quote == '\'') {
+      const std::size_t start = p++;
+      while (At(p) != 0 && At(p) != quote) {
+        p = Char(p, value);
+        if (p == kStop) return kStop;
+      }
+      if (At(p) == 0) return Unterminated("an attribute value", start);
+      return p + 1;
+    }
+    while (At(p) != 0 && !Space(At(p)) && At(p) != '/' && At(p) != '>') {
+      if (At(p) == '"' || At(p) == '\'') return kStop;
+      ++p;
+    }
+    return p;
+  }
+  // The node at p ('<'): an element, a comment, CDATA, the declaration or an unknown `<...>`.
+  std::size_t Node(std::size_t p, std::string* encoding) {
+    if (StartsNoCase(p, "<?xml")) return Declaration(p, encoding);
+    if (Starts(p, "<!--")) return SkipTo(p, 4, "-->", "a comment");
+    if (Starts(p, "<![CDATA[")) return SkipTo(p, 9, "]]>", "a CDATA section");
+    if (!Starts(p, "<!") && (Alpha(At(p + 1)) || At(p + 1) == '_')) return StartTag(p);
+    for (++p; At(p) != 0 && At(p) != '>'; ++p) {
+    }
+    return At(p) == '>' ? p + 1 : p;
+  }
+  std::size_t SkipTo(std::size_t p, std::size_t open, std::string_view close, const char* what) {
+    const std::size_t end = s_.find(close, p + open);
+    if (end == std::string_view::npos) return Unterminated(what, p);
+    return end + close.size();
+  }
+  std::size_t Declaration(std::size_t p, std::string* encoding) {
+    const std::size_t start = p;
+    p += 5;
+    while (At(p) != 0) {
+      if (At(p) == '>') return p + 1;
+      p = SkipSpace(p);
+      if (At(p) == 0) break;
+      const bool is_encoding = StartsNoCase(p, "encoding");
+      if (StartsNoCase(p, "version") || is_encoding || StartsNoCase(p, "standalone")) {
+        std::string value;
+        p = Attribute(p, &value);
+        if (p == kStop) return kStop;
+        if (is_encoding && encoding != nullptr) *encoding = value;
+      } else {
+        while (At(p) != 0 && At(p) != '>' && !Space(At(p))) ++p;
+      }
+    }
+    return Unterminated("an XML declaration", start);
+  }
+  std::size_t StartTag(std::size_t p) {
+    const int level = depth_ + 1;
+    if (level > out_.depth) out_.depth = level;
+    if (level > max_depth_ && out_.too_deep_line == 0) out_.too_deep_line = Line(p);
+    const std::size_t name_at = SkipSpace(p + 1);
+    p = Name(name_at);
+    if (p == kStop || At(p) == 0) return kStop;
+    const std::string_view name = s_.substr(name_at, p - name_at);
+    for (;;) {
+      p = SkipSpace(p);
+      if (At(p) == 0) return kStop;
+      if (At(p) == '/') return At(p + 1) == '>' ? p + 2 : kStop;  // self-closing
+      if (At(p) == '>') break;
+      p = Attribute(p, nullptr);
+      if (p == kStop || At(p) == 0) return kStop;
+    }
+    depth_ = level;
+    if (level <= max_depth_) names_.push_back(name);
+    return p + 1;
+  }
+  std::size_t EndTag(std::size_t p) {
+    if (depth_ <= max_depth_) {
+      const std::string_view name = names_.back();
+      if (!Starts(p + 2, name) || At(p + 2 + name.size()) != '>') return kStop;
+      names_.pop_back();
+      --depth_;
+      return p + 3 + name.size();
+    }
+    --depth_;  // past max_depth: the name is not checked
+    const std::size_t end = s_.find('>', p);
+    return end == std::string_view::npos ? kStop : end + 1;
+  }
+  // Text up to the next '<' (a '<' inside a multi-byte character in UTF-8 is part of it).
+  std::size_t Text(std::size_t p) {
+    while (At(p) != 0 && At(p) != '<') {
+      p = Space(At(p)) ? p + 1 : Char(p, nullptr);
+      if (p == kStop) return kStop;
+    }
+    return p;
+  }
+
+  std::string_view s_;
+  int max_depth_;
+  bool utf8_{false};
+  int depth_{0};
+  std::vector<std::string_view> names_;  // of the open elements, up to max_depth_ of them
+  XmlNesting out_;
+};
+
+}  // namespace
+
+XmlNesting ScanXmlNesting(std::string_view text, int max_depth) {
+  return NestingScanner(text, max_depth).Run();
 }
+
+namespace {
 
 // The joints must make the links a tree: no link is the child of two joints, and following
 // parents from any link reaches a link without one. urdfdom links a link to its children by
 // owning pointers, so a loop it accepted would never be freed; it is refused here first.
 void CheckJointTree(const TiXmlDocument& doc, const std::string& what) {
   const TiXmlElement* robot = doc.FirstChildElement("robot");
-  if (robot == nullptr) return;  // urdfdom names this one
+  if (robot == nullptr) return;                                          // urdfdom names this one
   std::map<std::string, std::pair<std::string, std::string>> parent_of;  // child: (joint, parent)
   for (const TiXmlElement* j = robot->FirstChildElement("joint"); j != nullptr;
        j = j->NextSiblingElement("joint")) {
@@ -259,9 +508,15 @@ void CheckJointTree(const TiXmlDocument& doc, const std::string& what) {
 }
 
 urdf::ModelInterfaceSharedPtr ParseUrdfText(const std::string& text, const std::string& what) {
-  if (XmlDepth(text) > kMaxUrdfDepth) {
-    throw InputError(what + ": not a URDF (elements nested deeper than " +
-                     std::to_string(kMaxUrdfDepth) + " levels)");
+  const XmlNesting nesting = ScanXmlNesting(text, kMaxUrdfDepth);
+  if (!nesting.unterminated.empty()) {
+    throw InputError(what + ": not XML (the text ends inside " + nesting.unterminated +
+                     " begun at line " + std::to_string(nesting.unterminated_line) + ")");
+  }
+  if (nesting.depth > kMaxUrdfDepth) {
+    throw InputError(what + ": not a URDF (elements nested " + std::to_string(nesting.depth) +
+                     " levels deep, deeper than the limit of " + std::to_string(kMaxUrdfDepth) +
+                     " levels, from line " + std::to_string(nesting.too_deep_line) + ")");
   }
   std::size_t links = 0;
   for (std::size_t at = text.find("<link"); at != std::string::npos;
@@ -404,9 +659,82 @@ LegCapsule CapsuleOf(const urdf::Collision& c, const Eigen::Isometry3d& link_B, 
   return cap;
 }
 
-JointRange RangeOf(const urdf::Joint& j) {
+JointRange RangeOf(const urdf::Joint& j, const std::string& what) {
   if (j.type == urdf::Joint::CONTINUOUS || !j.limits) return JointRange{-180.0, 180.0};
-  return JointRange{RadToDeg(j.limits->lower), RadToDeg(j.limits->upper)};
+  const double lower = j.limits->lower, upper = j.limits->upper;
+  const JointRange r{RadToDeg(lower), RadToDeg(upper)};
+  constexpr double kAnySpan = std::numeric_limits<double>::infinity();
+  if (!IsValidJointRange(r, kMaxUrdfJointAngleDeg, kAnySpan)) {
+    throw InputError(what + ": joint '" + j.name + "' has the limits lower " +
+                     FormatPrintf("%g", lower) + ", upper " + FormatPrintf("%g", upper) + " rad (" +
+                     FormatPrintf("%g", r.min_deg) + ", " + FormatPrintf("%g", r.max_deg) +
+                     " deg); a revolute joint needs " +
+                     JointRangeRule(kMaxUrdfJointAngleDeg, kAnySpan));
+  }
+  return r;
+}
+
+// A link's mass and inertia: mass finite and >= 0 (0: a massless link, left out of the robot's
+// masses); with a mass, the six inertia values finite and the matrix positive semi-definite.
+// The triangle inequality of the principal moments (A + B >= C) is not asked of a link: ANYmal
+// C's depth_camera_front_camera breaks it (8.67e-6 + 6.69e-4 < 1.37e-3 kg m^2).
+template <typename CheckPose>
+void CheckInertial(const urdf::Inertial& in, const std::string& of, const std::string& what,
+                   const CheckPose& check_pose) {
+  check_pose(in.origin, "the inertial of " + of);
+  if (!std::isfinite(in.mass) || in.mass < 0.0) {
+    throw InputError(what + ": " + of + " has the mass " + FormatPrintf("%g", in.mass) +
+                     " kg; a mass is a finite number >= 0");
+  }
+  if (in.mass == 0.0) return;
+  Eigen::Matrix3d inertia;
+  inertia << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+  const std::string values = FormatPrintf("ixx %g, iyy %g, izz %g, ixy %g, ixz %g, iyz %g kg m^2",
+                                          in.ixx, in.iyy, in.izz, in.ixy, in.ixz, in.iyz);
+  if (!inertia.allFinite()) {
+    throw InputError(what + ": " + of + " has the inertia " + values +
+                     "; every value must be finite");
+  }
+  const Eigen::Vector3d m = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(inertia).eigenvalues();
+  const double tolerance = 1e-12 * std::max(1.0, m.cwiseAbs().maxCoeff());
+  if (m.minCoeff() < -tolerance) {
+    throw InputError(what + ": " + of + " has the inertia " + values + " (principal moments " +
+                     FormatPrintf("%g, %g, %g", m(0), m(1), m(2)) +
+                     "); an inertia needs principal moments >= 0");
+  }
+}
+
+// A distance of the robot's geometry: finite and at most kMaxRobotLengthM.
+bool WithinRobotSize(const Eigen::Vector3d& v) {
+  return v.allFinite() && v.norm() <= kMaxRobotLengthM;
+}
+
+std::string Where(const Eigen::Vector3d& v) {
+  return FormatPrintf("(%g, %g, %g) m", v.x(), v.y(), v.z());
+}
+
+// Every origin (joints, inertials, collisions) finite and within kMaxRobotLengthM of its frame,
+// every mass finite and not negative, every inertia of a link with mass a physical one.
+void CheckOrigins(const urdf::ModelInterface& model, const std::string& what) {
+  const auto check = [&](const urdf::Pose& pose, const std::string& of) {
+    const Eigen::Vector3d xyz(pose.position.x, pose.position.y, pose.position.z);
+    const urdf::Rotation& q = pose.rotation;
+    if (!WithinRobotSize(xyz) || !std::isfinite(q.x + q.y + q.z + q.w)) {
+      throw InputError(what + ": the origin of " + of + " lies at " + Where(xyz) +
+                       " from its frame; foothold reads robots whose origins are finite and " +
+                       "within " + FormatPrintf("%g", kMaxRobotLengthM) + " m");
+    }
+  };
+  for (const auto& [name, joint] : model.joints_) {
+    if (joint) check(joint->parent_to_joint_origin_transform, "joint '" + name + "'");
+  }
+  for (const auto& [name, link] : model.links_) {
+    if (!link) continue;
+    for (const auto& c : link->collision_array) {
+      if (c) check(c->origin, "a collision of link '" + name + "'");
+    }
+    if (link->inertial) CheckInertial(*link->inertial, "link '" + name + "'", what, check);
+  }
 }
 
 struct ReadLeg {
@@ -443,11 +771,30 @@ ReadLeg ReadOneLeg(const std::string& foot, const std::map<std::string, LinkAtZe
     const Eigen::Vector3d axis(j.axis.x, j.axis.y, j.axis.z);
     if (!(axis.norm() > 0.0)) throw InputError(what + ": joint '" + j.name + "' has a zero axis");
     leg.joints[k] = LegJoint{j.name, frame.translation(), (frame.linear() * axis).normalized(),
-                             RangeOf(j), j.type == urdf::Joint::CONTINUOUS};
+                             RangeOf(j, what), j.type == urdf::Joint::CONTINUOUS};
   }
   leg.foot_origin_B = at.pose_B.translation();
   const auto sphere = FootSphere(*at.link);
   leg.sphere_B = sphere ? at.pose_B * sphere->first : leg.foot_origin_B;
+  // The leg's lengths: the first joint from B's origin, joint to joint, the last joint to the
+  // foot link and to the foot sphere.
+  const std::pair<std::string, Eigen::Vector3d> lengths[] = {
+      {"joint '" + leg.joints[0].name + "' from the root link's origin", leg.joints[0].point_B},
+      {"joint '" + leg.joints[1].name + "' from joint '" + leg.joints[0].name + "'",
+       leg.joints[1].point_B - leg.joints[0].point_B},
+      {"joint '" + leg.joints[2].name + "' from joint '" + leg.joints[1].name + "'",
+       leg.joints[2].point_B - leg.joints[1].point_B},
+      {"foot link '" + foot + "' from joint '" + leg.joints[2].name + "'",
+       leg.foot_origin_B - leg.joints[2].point_B},
+      {"the foot sphere of '" + foot + "' from joint '" + leg.joints[2].name + "'",
+       leg.sphere_B - leg.joints[2].point_B}};
+  for (const auto& [of, v] : lengths) {
+    if (!WithinRobotSize(v)) {
+      throw InputError(what + ": " + of + " lies " + FormatPrintf("%g", v.norm()) +
+                       " m away; a leg's lengths are at most " +
+                       FormatPrintf("%g", kMaxRobotLengthM) + " m");
+    }
+  }
   if (sphere) leg.sphere_radius = sphere->second;
   // Collision shapes of every link that moves with this leg's joints (and no other joint).
   for (const auto& [name, other] : links) {
@@ -634,6 +981,7 @@ UrdfRobot ParseUrdfRobot(const std::string& stance_text, const std::string& urdf
   robot.urdf_path = urdf_path;
   const std::string what = "URDF '" + robot.urdf_path + "'";
   const urdf::ModelInterfaceSharedPtr model = ParseUrdfText(urdf_text, what);
+  CheckOrigins(*model, what);
   robot.name = model->getName();
   robot.root_link = model->getRoot()->name;
   std::map<std::string, LinkAtZero> links;

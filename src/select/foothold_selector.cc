@@ -312,7 +312,7 @@ std::string_view SelectionModeName(SelectionMode mode) {
 SelectionMode ParseSelectionMode(std::string_view text, std::string_view what) {
   if (text == "rect") return SelectionMode::kRect;
   if (text == "line") return SelectionMode::kLine;
-  throw InputError(std::string(what) + ": unknown selection mode '" + std::string(text) +
+  throw UsageError(std::string(what) + ": unknown selection mode '" + std::string(text) +
                    "' (expected rect or line)");
 }
 
@@ -447,6 +447,12 @@ std::optional<Eigen::Vector2d> LegSelection::p_W_chosen() const {
 std::string LegSelection::NoChoiceReason() const {
   if (chosen) return {};
   std::ostringstream out;
+  if (cells.empty()) {
+    out << "no foothold for " << LegName(leg)
+        << ": the candidate region holds no cell centre of the map; make it larger than a cell "
+           "(--ahead, --behind, --side) or use a finer map";
+    return out.str();
+  }
   out << "no foothold left for " << LegName(leg) << ": " << cells.size() << " cells in the region ("
       << off_map << " off the map), " << excluded.invalid - off_map << " invalid, "
       << excluded.filled << " filled, " << excluded.curvature << " too curved, " << excluded.slope
@@ -659,11 +665,13 @@ void AddLegFeatures(const RobotModel& model, const ElevationMap& map, const Body
   for (const std::size_t k : pending) {
     const RegionCell& rc = out->cells[k];
     if (rc.verdict != CellVerdict::kCandidate) continue;
-    candidates.push_back({rc.cell, Eigen::Vector3d(rc.p_W.x(), rc.p_W.y(), Elevation(map, rc.cell))});
+    candidates.push_back(
+        {rc.cell, Eigen::Vector3d(rc.p_W.x(), rc.p_W.y(), Elevation(map, rc.cell))});
     index.push_back(k);
   }
   std::array<Eigen::Vector2d, 4> feet;
-  for (const Leg l : kAllLegs) feet[static_cast<std::size_t>(LegIndex(l))] = DefaultFoothold(model, pose, l);
+  for (const Leg l : kAllLegs)
+    feet[static_cast<std::size_t>(LegIndex(l))] = DefaultFoothold(model, pose, l);
   const std::vector<LegFeatures> f = ComputeRegionLegFeatures(model, map, leg, pose, body_z_W, feet,
                                                               candidates, options.leg_features);
   for (std::size_t q = 0; q < index.size(); ++q) out->cells[index[q]].leg = f[q];
@@ -700,6 +708,7 @@ LegSelection SelectLeg(const RobotModel& model, const ElevationMap& map, const C
   out.region_corners_W = CandidateRectangle(out.p_W_default, pose.heading_rad, options);
   const std::vector<CellIndex> region =
       CandidateRegionCells(grid, out.p_W_default, pose.heading_rad, options);
+  if (region.empty()) return out;  // no cell centre in the rectangle: NoChoiceReason says so
 
   // 1. Features of the region's cells on the map: from `features`, or all at once on demand.
   std::vector<CellIndex> on_map;
@@ -736,10 +745,9 @@ LegSelection SelectLeg(const RobotModel& model, const ElevationMap& map, const C
   for (std::size_t k = 0; k < region.size(); ++k) {
     const CellIndex c = region[k];
     // Every member given: no value-initialisation of the whole cell first.
-    RegionCell& rc =
-        out.cells.emplace_back(RegionCell{c, grid.CellCenter(c), CellVerdict::kInvalid,
-                                          InvalidReason::kNone, kNaN, 1.0, 1.0, std::nullopt,
-                                          std::nullopt});
+    RegionCell& rc = out.cells.emplace_back(RegionCell{c, grid.CellCenter(c), CellVerdict::kInvalid,
+                                                       InvalidReason::kNone, kNaN, 1.0, 1.0,
+                                                       std::nullopt, std::nullopt});
     if (!grid.Contains(c)) {
       ++out.off_map;
       rc.invalid = InvalidReason::kOffMap;

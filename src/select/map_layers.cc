@@ -9,6 +9,8 @@
 #include "foothold/features/feature_vector.h"
 #include "foothold/features/terrain_features.h"
 #include "foothold/robot/default_footholds.h"
+#include "foothold/select/foothold_selector.h"
+#include "foothold/select/leg_features.h"
 
 namespace foothold {
 
@@ -143,6 +145,47 @@ std::vector<LayerSpec> AvailableLayers(const FeatureOptions& options, bool with_
   return specs;
 }
 
+namespace {
+
+// The cost layer of leg index `k` when its weights read the leg and stance features (the
+// extended set): those are computed for every cell with a complete xi at once, at the body height
+// and with the options SelectFootholds uses by default, so each cell costs what the selection
+// gives it.
+std::vector<double> LegCostWithLegFeatures(const LayerInputs& in, int k) {
+  const GridGeometry& g = in.map.geometry();
+  const LayerPose& pose = *in.pose;
+  const Leg leg = kAllLegs[static_cast<std::size_t>(k)];
+  const Eigen::Vector2d p_d = DefaultFoothold(pose.model, pose.pose, leg);
+  std::vector<double> cost(g.cell_count(), kNaN);
+  std::vector<FeatureVector> xi;
+  std::vector<RegionLegCandidate> candidates;
+  for (int j = 0; j < g.rows; ++j) {
+    for (int i = 0; i < g.cols; ++i) {
+      const FeatureEvaluation e =
+          EvaluateFeatures(in.map, in.features, {i, j}, p_d, pose.pose.heading_rad);
+      const std::optional<double> z = in.map.ground_elevation({i, j});
+      if (!e.complete() || !z) continue;
+      const Eigen::Vector2d c = g.CellCenter({i, j});
+      xi.push_back(e.values);
+      candidates.push_back({{i, j}, Eigen::Vector3d(c.x(), c.y(), *z)});
+    }
+  }
+  std::array<Eigen::Vector2d, 4> feet;
+  for (const Leg l : kAllLegs) {
+    feet[static_cast<std::size_t>(LegIndex(l))] = DefaultFoothold(pose.model, pose.pose, l);
+  }
+  const double body_z_W = BodyHeightOverMap(pose.model, in.map, pose.pose);
+  const std::vector<LegFeatures> legs =
+      ComputeRegionLegFeatures(pose.model, in.map, leg, pose.pose, body_z_W, feet, candidates,
+                               SelectionOptions{}.leg_features);
+  for (std::size_t q = 0; q < candidates.size(); ++q) {
+    cost[g.Linear(candidates[q].cell)] = pose.weights.Cost(leg, CandidateValues{&xi[q], &legs[q]});
+  }
+  return cost;
+}
+
+}  // namespace
+
 MapLayer ComputeMapLayer(const LayerInputs& in, const LayerSpec& spec) {
   const GridGeometry& g = in.map.geometry();
   FOOTHOLD_CHECK(spec.table_row >= 0 && spec.table_row < static_cast<int>(kLayerTable.size()),
@@ -153,6 +196,10 @@ MapLayer ComputeMapLayer(const LayerInputs& in, const LayerSpec& spec) {
                  "layer " << spec.name << " needs features on the map's grid");
   const LayerRow& row = kLayerTable[static_cast<std::size_t>(spec.table_row)];
   MapLayer layer{spec.name, spec.unit, spec.meaning, g, {}};
+  if (row.value == &LegCost && in.pose->weights.feature_set().needs_leg_features()) {
+    layer.values = LegCostWithLegFeatures(in, spec.index);
+    return layer;
+  }
   layer.values.resize(g.cell_count());
   for (int j = 0; j < g.rows; ++j) {
     for (int i = 0; i < g.cols; ++i) {

@@ -310,6 +310,19 @@ FailureCause CauseAt(const OJson& j, std::string_view what) {
   BadKey(what, "cause", "is not none, edge, collision, fall or stuck");
 }
 
+// Largest simulated time and distance a trial file may claim: far beyond any walk (a crossing
+// takes about 30 s over 2 m), so a mistyped or hostile value is an error, not a statistic.
+constexpr double kMaxTrialSimTimeS = 1e6;
+constexpr double kMaxTrialDistanceM = 1e6;
+
+// Throws InputError naming `key` unless lo <= value <= hi.
+void RequireWithin(const char* key, double value, double lo, double hi, std::string_view what) {
+  if (value >= lo && value <= hi) return;
+  std::ostringstream m;
+  m << "is " << value << ", outside [" << lo << ", " << hi << "]";
+  BadKey(what, key, m.str());
+}
+
 // TrialToJson of a trial with a step: every key a trial object has, the step's too.
 const OJson& TrialShape() {
   static const OJson shape = [] {
@@ -360,18 +373,26 @@ TrialResult TrialFromJson(const nlohmann::ordered_json& j, std::string_view what
   t.success = success.get<bool>();
   t.failure = FailureAt(j, t.success, what);
   t.sim_time_s = NumberAt(j, "sim_time_s", what);
+  RequireWithin("sim_time_s", t.sim_time_s, 0.0, kMaxTrialSimTimeS, what);
   t.distance_m = NumberAt(j, "distance_m", what);
+  RequireWithin("distance_m", t.distance_m, -kMaxTrialDistanceM, kMaxTrialDistanceM, what);
   t.swings = IntAt(j, "swings", what);
   t.frames = IntAt(j, "frames", what);
   t.max_abs_roll_deg = NumberAt(j, "max_abs_roll_deg", what);
+  RequireWithin("max_abs_roll_deg", t.max_abs_roll_deg, 0.0, 180.0, what);
   t.max_abs_pitch_deg = NumberAt(j, "max_abs_pitch_deg", what);
+  RequireWithin("max_abs_pitch_deg", t.max_abs_pitch_deg, 0.0, 180.0, what);
   t.min_stability_margin_m = NumberAt(j, "min_stability_margin_m", what);
   t.max_slide_m = NumberAt(j, "max_slide_m", what);
+  RequireWithin("max_slide_m", t.max_slide_m, 0.0, kMaxTrialDistanceM, what);
   t.rejected_by_check = IntAt(j, "rejected_by_check", what);
   t.check_fallbacks = IntAt(j, "check_fallbacks", what);
   t.pose_error_mean_m = NumberAt(j, "pose_error_mean_m", what);
+  RequireWithin("pose_error_mean_m", t.pose_error_mean_m, 0.0, kMaxTrialDistanceM, what);
   t.pose_error_max_m = NumberAt(j, "pose_error_max_m", what);
+  RequireWithin("pose_error_max_m", t.pose_error_max_m, 0.0, kMaxTrialDistanceM, what);
   t.pose_error_max_deg = NumberAt(j, "pose_error_max_yaw_deg", what);
+  RequireWithin("pose_error_max_yaw_deg", t.pose_error_max_deg, 0.0, 360.0, what);
   t.rejected_frames = IntAt(j, "rejected_frames", what);
   return t;
 }

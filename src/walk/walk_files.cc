@@ -198,8 +198,8 @@ ShardSpec ShardAt(const OJson& j, int trials, std::string_view what) {
   const OJson& spec = internal::ValueAt(j, "shard", what);
   const std::string spec_what = std::string(what) + " \"shard\"";
   ShardSpec shard;
-  shard.count =
-      static_cast<int>(internal::WholeAt(spec, "count", spec_what, static_cast<unsigned>(trials), 1));
+  shard.count = static_cast<int>(
+      internal::WholeAt(spec, "count", spec_what, static_cast<unsigned>(trials), 1));
   shard.index = internal::IntAt(spec, "index", spec_what);
   if (shard.index >= shard.count) internal::BadKey(spec_what, "index", "is not below \"count\"");
   internal::RequireKeysOf(spec, OJson{{"index", 0}, {"count", 1}}, spec_what);
@@ -237,8 +237,22 @@ void ReadTrials(const OJson& j, std::string_view what, WalkShard& shard) {
 
 }  // namespace
 
+// The most trials a shard's "trials" may hold, from the keys before it (written first by
+// WalkShardToJson); nullopt when one is missing or malformed (ParseWalkShard reports it).
+std::optional<std::size_t> TrialCountBound(const OJson& head, std::string_view what) {
+  try {
+    const WalkRunKeys run = WalkRunKeysFromJson(head, what);
+    const ShardSpec shard = ShardAt(head, run.trials_per_strategy, what);
+    return run.strategies.size() * ShardTrialIndices(run.trials_per_strategy, shard).size();
+  } catch (const InputError&) {
+    return std::nullopt;
+  }
+}
+
 WalkShard ParseWalkShard(std::string_view text, std::string_view what) {
-  const OJson j = ParseOrderedJson(text, what, kMaxWalkShardFileBytes);
+  const OJson j = ParseOrderedJson(
+      text, what, kMaxWalkShardFileBytes,
+      TopLevelArrayBound{"trials", [&](const OJson& head) { return TrialCountBound(head, what); }});
   internal::RequireKeysOf(j, WalkShardToJson(WalkShard{}), what);
   WalkShard shard;
   shard.run = WalkRunKeysFromJson(j, what);
@@ -326,7 +340,8 @@ OJson ExperimentDocument(const WalkShard& whole) {
   for (const StrategySummary& s : r.summaries) summaries.push_back(SummaryToJson(s));
   j["strategies"] = std::move(summaries);
   OJson paired = OJson::array();
-  for (const PairedComparison& c : CompareConsecutive(r)) paired.push_back(PairedComparisonToJson(c));
+  for (const PairedComparison& c : CompareConsecutive(r))
+    paired.push_back(PairedComparisonToJson(c));
   j["paired"] = std::move(paired);
   OJson trials = OJson::array();
   for (const auto& per_strategy : whole.trials) {

@@ -493,9 +493,15 @@ function undo() {
   renderPanel();
 }
 
+// The session's token, which `foothold label` writes into index.html; the server refuses API
+// requests without it (docs/LABEL.md, "Security").
+const token = document.querySelector('meta[name="foothold-token"]')?.content ?? '';
+
 async function post(path, body) {
   const res = await fetch(path, {
-    method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify(body),
+    method: 'POST',
+    headers: { 'Content-Type': 'application/json', 'X-Foothold-Token': token },
+    body: JSON.stringify(body),
   });
   let json = null;
   try {
@@ -563,8 +569,11 @@ function applyState(json) {
 
 async function load() {
   try {
-    const res = await fetch('/api/group', { cache: 'no-store' });
-    if (!res.ok) throw new Error(`GET /api/group answered ${res.status}`);
+    const res = await fetch('/api/group', { cache: 'no-store', headers: { 'X-Foothold-Token': token } });
+    if (!res.ok) {
+      const json = await res.json().catch(() => null);
+      throw new Error(`GET /api/group answered ${res.status}` + (json && json.error ? `: ${json.error}` : ''));
+    }
     applyState(await res.json());
     state.ready = true;
   } catch (e) {

@@ -118,6 +118,7 @@ async function main() {
 
     const first = await page.evaluate(() => window.footholdLabel.group);
     check(first && first.candidates.length === 4, `group ${first.group_id} (${first.leg}) on the page`);
+    await refusesForeignRequests(browser, page, url, first, pageErrors);
     if (args.robot) {
       await robotLegsDrawn(page, first, args, cli);
       return;
@@ -204,6 +205,52 @@ async function main() {
     if (cli.exitCode === null) cli.kill('SIGKILL');
   }
   console.log(`label page test: ${checks} passed, 0 failed`);
+}
+
+// What another site's page could send is refused and acts on nothing: a POST without the page's
+// token, one as text/plain, and a "simple" text/plain POST from a page of another origin.
+async function refusesForeignRequests(browser, page, url, first, pageErrors) {
+  const refused = await page.evaluate(async (id) => {
+    const token = document.querySelector('meta[name="foothold-token"]').content;
+    const body = JSON.stringify({ group_id: id });
+    const answer = async (res) => ({ status: res.status, error: (await res.json()).error });
+    return {
+      token,
+      noToken: await answer(await fetch('/api/skip', {
+        method: 'POST', headers: { 'Content-Type': 'application/json' }, body,
+      })),
+      plain: await answer(await fetch('/api/skip', {
+        method: 'POST', headers: { 'Content-Type': 'text/plain', 'X-Foothold-Token': token }, body,
+      })),
+    };
+  }, first.group_id);
+  check(/^[0-9a-f]{32}$/.test(refused.token), 'the page carries the session token (32 hex digits)');
+  check(refused.noToken.status === 403 && /needs the header X-Foothold-Token/.test(refused.noToken.error),
+        `a POST without the token: ${refused.noToken.status} "${refused.noToken.error}"`);
+  check(refused.plain.status === 415 && /needs Content-Type: application\/json/.test(refused.plain.error),
+        `a text/plain POST: ${refused.plain.status} "${refused.plain.error}"`);
+  // The browser logs the two deliberate refusals; anything else is an error.
+  const logged = pageErrors.filter((e) => /status of (403|415)/.test(e) && /\/api\/skip/.test(e));
+  check(logged.length === 2 && pageErrors.length === 2, `only the two refusals were logged ${JSON.stringify(pageErrors)}`);
+  pageErrors.length = 0;
+
+  const other = await browser.newPage();
+  await other.setContent('<p>another site</p>');
+  await other.evaluate(async (target) => {
+    try {
+      await fetch(target + 'api/skip', {
+        method: 'POST', mode: 'no-cors', headers: { 'Content-Type': 'text/plain' }, body: '{"group_id":0}',
+      });
+    } catch (e) { /* the browser may refuse it itself */ }
+  }, url);
+  await other.close();
+
+  const state = await page.evaluate(async () => {
+    const token = document.querySelector('meta[name="foothold-token"]').content;
+    return (await fetch('/api/group', { headers: { 'X-Foothold-Token': token } })).json();
+  });
+  check(state.status.skipped === 0 && state.group.group_id === first.group_id,
+        `the refused requests skipped nothing (group ${state.group.group_id} still on offer)`);
 }
 
 // The URDF robot's legs: every reachable leg of the group carries capsules of its own links

@@ -6,9 +6,11 @@
 #include <cstdint>
 #include <functional>
 #include <istream>
+#include <memory>
 #include <ostream>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace foothold {
 
@@ -53,14 +55,82 @@ void RequireReadableFile(const std::string& path, const std::string& what);
 void RequireDistinctPaths(const std::string& output, std::string_view output_option,
                           const std::string& input, std::string_view input_name);
 
+/// Throws UsageError when two outputs of one command would land in the same file: the same path,
+/// spelt differently ("a/./m.map"), or through symbolic links, whether or not it exists yet. The
+/// message names both by their options (e.g. "-o" and "--poses-out").
+void RequireDistinctOutputs(const std::string& a, std::string_view a_option, const std::string& b,
+                            std::string_view b_option);
+
+/// One output of WriteFilesAtomically.
+struct OutputFile {
+  std::string path;
+  std::function<void(std::ostream&)> writer;
+  bool binary{true};
+};
+
+namespace detail {
+class StagedOutput;
+}  // namespace detail
+
+/// Outputs of one command, written one at a time and moved into place together: Add writes a
+/// file to a temporary file beside its target (with WriteFileAtomically's checks, and refusing a
+/// target an earlier Add names: RequireDistinctOutputs), Commit renames them all into place, and
+/// a batch destroyed before Commit (an error on the way) removes its temporary files, leaving
+/// every target untouched. Only the temporary files' names are held, not their content.
+class OutputBatch {
+ public:
+  OutputBatch();
+  OutputBatch(const OutputBatch&) = delete;
+  OutputBatch& operator=(const OutputBatch&) = delete;
+  ~OutputBatch();
+
+  /// Writes `file` beside its target. Throws InputError naming it on a write failure, UsageError
+  /// when an earlier output of the batch names the same file.
+  void Add(const OutputFile& file);
+  /// Moves every file into place, in the order added.
+  void Commit();
+  /// Removes every temporary file now (as the destructor would).
+  void Discard();
+
+ private:
+  std::vector<std::unique_ptr<detail::StagedOutput>> staged_;
+};
+
+/// Writes several outputs as one (an OutputBatch): an error while writing any of them (a
+/// missing folder, a full disk) leaves every target untouched and no temporary file behind.
+void WriteFilesAtomically(const std::vector<OutputFile>& files);
+
+/// An output folder built under a temporary name beside it (".NAME.partial-PID") and moved into
+/// place by Commit, so that a failed or interrupted command leaves no partial folder. The folder
+/// named must not exist or be an empty folder; a symbolic link to an empty folder stays a link
+/// and its folder gets the content. While it is staged the temporary folder is listed for
+/// RemoveStagedFolders (a command's SIGINT and SIGTERM handler calls it).
+class StagedFolder {
+ public:
+  /// Throws UsageError naming `option` for an empty name, a dangling or looping link, a path
+  /// that exists and is not a folder, or a folder that is not empty; InputError when the
+  /// temporary folder cannot be created.
+  StagedFolder(const std::string& out, std::string_view option);
+  StagedFolder(const StagedFolder&) = delete;
+  StagedFolder& operator=(const StagedFolder&) = delete;
+  /// Removes the temporary folder and its content unless committed.
+  ~StagedFolder();
+
+  /// Where the content is written until Commit.
+  const std::string& path() const { return temp_; }
+  /// Moves the temporary folder to the folder named (replacing the empty folder there).
+  void Commit();
+
+ private:
+  std::string out_, target_, temp_, option_;
+  bool committed_{false};
+};
+
+/// Removes every folder that a StagedFolder of this process stages now; for a signal handler
+/// that runs in an ordinary thread (it takes a lock and allocates).
+void RemoveStagedFolders();
+
 /// Lower-case extension with the dot, e.g. ".pcd"; empty if none.
 std::string LowerExtension(const std::string& path);
-
-/// Refuses to overwrite an input: throws InputError naming both options when `output` already
-/// exists and is the same file as `input` (std::filesystem::equivalent, so also through symbolic
-/// and hard links). A missing `output` or `input` passes. `output_option` and `input_name` name
-/// them in the message, e.g. "-o" and "CLOUD". Commands turn the error into a usage error (exit 2).
-void RequireDistinctPaths(const std::string& output, std::string_view output_option,
-                          const std::string& input, std::string_view input_name);
 
 }  // namespace foothold

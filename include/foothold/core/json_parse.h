@@ -7,7 +7,9 @@
 /// The limits are documented in docs/LEARNING.md and docs/LABEL.md.
 
 #include <cstddef>
+#include <functional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -49,5 +51,19 @@ nlohmann::json ParseJson(std::string_view text, std::string_view what, std::size
 nlohmann::ordered_json ParseOrderedJson(std::string_view text, std::string_view what,
                                         std::size_t max_bytes);
 
+/// A bound on the elements of one top-level array of an object, known from the keys before it:
+/// `limit_of` is called when the array under `key` begins, with the top-level values read so far
+/// (each a copy; scalars and small objects), and returns the most elements it may hold, or
+/// nullopt for no bound (keys missing or malformed: the reader's own checks report them).
+struct TopLevelArrayBound {
+  std::string key;
+  std::function<std::optional<std::size_t>(const nlohmann::ordered_json& head)> limit_of;
+};
+
+/// ParseOrderedJson that stops reading as soon as the array of `bound` holds one element more
+/// than its bound, so that a file lying about its length costs the time of what it claims, not
+/// of what it holds. @throws InputError "WHAT: \"KEY\" holds more than N elements ...".
+nlohmann::ordered_json ParseOrderedJson(std::string_view text, std::string_view what,
+                                        std::size_t max_bytes, const TopLevelArrayBound& bound);
 
 }  // namespace foothold

@@ -26,7 +26,7 @@ PoseArray PoseToArray(const Eigen::Isometry3d& X);
 
 /// One frame of a frame folder.
 struct FramePose {
-  std::string file;    ///< The frame's cloud, relative to the folder (no "..", not absolute).
+  std::string file;  ///< The frame's cloud, relative to the folder (no "..", not absolute).
   /// "camera": the camera that took it, e.g. "sr4000 176x144"; optional (empty), but every frame
   /// of a list names the same one.
   std::string camera;
@@ -42,11 +42,18 @@ inline constexpr std::size_t kMaxFramePoses = 100000;
 
 /// Parses a pose list; `what` names it in messages (e.g. the file's path). Throws InputError
 /// naming `what`, the entry (its index) and the key for a malformed document: not a JSON array,
-/// an entry that is not an object, a missing ("file", "initial") or mistyped key, a pose that is not 6 finite
-/// numbers, a file name that is empty, absolute or leaves the folder, two entries naming one
-/// file, frames of different cameras, an empty list, more than kMaxFramePoses entries, an unknown
-/// key.
+/// an entry that is not an object, a missing ("file", "initial") or mistyped key, a pose that is
+/// not 6 finite numbers, a file name that is empty, absolute or leaves the folder, two entries
+/// naming one file, frames of different cameras, an empty list, more than kMaxFramePoses entries,
+/// an unknown key.
 std::vector<FramePose> ParseFramePoses(std::string_view text, const std::string& what);
+
+/// The paths of the frames of the folder `dir` listed in `poses` (`dir`/file, in order), each
+/// checked on the file system: throws InputError naming the pose list, the entry and its file
+/// when the file does not exist, is a loop of symbolic links, leads out of the folder through a
+/// link, or is the same file as an earlier entry's (through a link).
+std::vector<std::string> FrameFolderFiles(const std::string& dir,
+                                          const std::vector<FramePose>& poses);
 
 /// Reads and parses `path` (ReadWholeFile, then ParseFramePoses).
 std::vector<FramePose> ReadFramePoses(const std::string& path);

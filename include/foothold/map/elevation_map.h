@@ -18,15 +18,16 @@
 namespace foothold {
 
 /// Geometry of a regular grid: cell (i, j) covers
-/// [x0 + i res, x0 + (i+1) res) x [y0 + j res, y0 + (j+1) res) (Eq. 9, 0-based, docs/MAP_FORMAT.md, "The grid").
+/// [x0 + i res, x0 + (i+1) res) x [y0 + j res, y0 + (j+1) res) (Eq. 9, 0-based, docs/MAP_FORMAT.md,
+/// "The grid").
 struct GridGeometry {
   Eigen::Vector2d origin{0.0, 0.0};  ///< (x0, y0) [m]: the cloud's min x, y by default (Eq. 7).
   double resolution{0.01};           ///< Cell side [m] (Delta_x = Delta_y).
   int cols{0};                       ///< Number of cells along x (index i).
   int rows{0};                       ///< Number of cells along y (index j).
 
-  /// Cell containing world point p (docs/MAP_FORMAT.md, "The grid": floor((x - x0)/res + 1e-9)), or nullopt when
-  /// outside the grid.
+  /// Cell containing world point p (docs/MAP_FORMAT.md, "The grid": floor((x - x0)/res + 1e-9)), or
+  /// nullopt when outside the grid.
   std::optional<CellIndex> CellAt(const Eigen::Vector2d& p_W) const;
   /// Cell index without a bounds check (may be negative or beyond cols/rows).
   CellIndex UncheckedCellAt(const Eigen::Vector2d& p_W) const;
@@ -46,7 +47,8 @@ struct GridGeometry {
 
 /// Raw point moments of one cell, in a local frame: x, y relative to the cell centre and z
 /// relative to the map's reference height z_ref. Local frames keep the sums small, so a map far
-/// from the world origin loses no precision (docs/FEATURES.md, "Validity" needs exact PCA from these).
+/// from the world origin loses no precision (docs/FEATURES.md, "Validity" needs exact PCA from
+/// these).
 struct CellMoments {
   std::uint32_t count{0};         ///< m = |P_L^ij| (Eq. 8).
   double sx{0}, sy{0}, sz{0};     ///< Sums of the local coordinates.
@@ -60,16 +62,20 @@ struct CellMoments {
 inline constexpr std::size_t kFeatureBytesPerCell = 96;
 /// Bytes per cell of a map and its features: CellMoments (80) + kFeatureBytesPerCell (96).
 inline constexpr std::size_t kMapBytesPerCell = sizeof(CellMoments) + kFeatureBytesPerCell;
-/// Largest grid foothold builds or loads [cells]: 5e7, so a map and its FeatureMap need at most
-/// 5e7 x 176 bytes = 8.8 GB, a third of the 24 GiB machines foothold runs on (loading, figures and
-/// a learning run need the rest). A real map is far smaller: 50 m x 50 m at 1 cm (Table 6) is
-/// 2.5e7 cells. See docs/MAP_FORMAT.md.
-inline constexpr std::uint64_t kMaxMapCells = 50'000'000;
+/// Memory a map and its features may take [bytes]: 4 GiB. The cell limit follows from it, so every
+/// reader and writer of a grid (clouds, images, map files, figures) is bounded by bytes: a map at
+/// the limit takes at most 2.3 GB as a file (72 + 92 bytes a cell, docs/MAP_FORMAT.md), under the
+/// 4 GiB a file may have (kMaxReadFileBytes), and about 3 GB while it is built. See
+/// docs/MAP_FORMAT.md, "Size limit".
+inline constexpr std::uint64_t kMaxMapBytes = std::uint64_t{1} << 32;
+/// Largest grid foothold builds or loads [cells]: kMaxMapBytes / kMapBytesPerCell = 24,403,223
+/// (49 m x 49 m at 1 cm; a real map is far smaller).
+inline constexpr std::uint64_t kMaxMapCells = kMaxMapBytes / kMapBytesPerCell;
 
 /// Throws InputError unless a grid of `cols` x `rows` cells (counted as doubles, so any size
 /// can be checked before it is converted or allocated) fits kMaxMapCells. The message names
 /// `what`, the extent `span_x_m` x `span_y_m` [m], the resolution, the cell count, the memory it
-/// would need and the limit, and tells the user to crop or coarsen.
+/// would need and the limit in bytes, and tells the user to crop or coarsen.
 void RequireGridWithinLimit(double cols, double rows, double span_x_m, double span_y_m,
                             double resolution_m, const std::string& what);
 

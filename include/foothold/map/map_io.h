@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <string>
 
+#include "foothold/core/file_util.h"
 #include "foothold/map/elevation_map.h"
 
 namespace foothold {
@@ -28,9 +29,12 @@ inline constexpr std::size_t kHeaderBytesFilled = 72;
 inline constexpr std::size_t kBytesPerCell = 84;
 /// Bytes per cell, version 2: version 1 + the filled height (8).
 inline constexpr std::size_t kBytesPerCellFilled = 92;
-/// Largest number of cells accepted when loading: kMaxMapCells (5e7), as BuildElevationMap
-/// allows, so a file of at most 72 + 92 x 5e7 bytes (4.6 GB).
+/// Largest number of cells accepted when loading: kMaxMapCells (24,403,223, from the 4 GiB of
+/// kMaxMapBytes), as BuildElevationMap allows, so a file of at most 72 + 92 x kMaxMapCells bytes
+/// (2.25 GB): every map foothold writes can be read back.
 inline constexpr std::uint64_t kMaxCells = kMaxMapCells;
+static_assert(kHeaderBytesFilled + kBytesPerCellFilled * kMaxCells <= kMaxReadFileBytes,
+              "a map at the cell limit must fit the 4 GiB a file may have");
 }  // namespace map_format
 
 /// Writes `map` to `path` atomically (WriteFileAtomically: no partial file on failure). The file
@@ -40,6 +44,10 @@ inline constexpr std::uint64_t kMaxCells = kMaxMapCells;
 /// @throws InputError naming `path` when the map has no cells, its moments are not finite or
 ///   are inconsistent with its counts (the checks LoadElevationMap makes), or on an I/O failure.
 void SaveElevationMap(const std::string& path, const ElevationMap& map);
+
+/// SaveElevationMap's checks, then its writer, to be written beside other outputs as one
+/// (WriteFilesAtomically). The writer refers to `map`, which must outlive it.
+OutputFile ElevationMapOutput(const std::string& path, const ElevationMap& map);
 
 /// Reads a map written by SaveElevationMap; the result equals the saved map field for field.
 /// Everything is validated: the magic and version, the header's grid size against kMaxCells and

@@ -6,12 +6,14 @@
 /// y), and a layers.json index with the units, ranges and the grey-to-value rule.
 
 #include <cstdint>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "foothold/core/file_util.h"
 #include "foothold/core/gray_image.h"
 #include "foothold/map/map_layer.h"
 
@@ -65,11 +67,18 @@ class LayerExporter {
   /// @throws InputError naming `dir` when it cannot be created or is not a folder.
   LayerExporter(std::string dir, LayerFileFormat format, const GridGeometry& geometry,
                 std::string map_name);
+  LayerExporter(const LayerExporter&) = delete;
+  LayerExporter& operator=(const LayerExporter&) = delete;
+  /// An exporter destroyed before Finish (an error on the way) leaves nothing: its files are
+  /// removed, and the folder too when the exporter created it.
+  ~LayerExporter();
 
-  /// Writes `layer`'s files. Precondition (checked): layer on the exporter's grid.
+  /// Writes `layer`'s files beside their targets (OutputBatch); they are moved into place by
+  /// Finish. Precondition (checked): layer on the exporter's grid.
   /// @throws InputError naming the file on a write failure.
   void Write(const MapLayer& layer);
-  /// Writes DIR/layers.json for the layers written so far; returns its path.
+  /// Writes DIR/layers.json for the layers written so far, then moves every file into place;
+  /// returns the index's path.
   std::string Finish();
   /// The paths written so far, in order.
   const std::vector<std::string>& files() const { return files_; }
@@ -81,6 +90,11 @@ class LayerExporter {
   std::string map_name_;
   std::vector<std::string> files_;
   nlohmann::ordered_json entries_ = nlohmann::ordered_json::array();  // the index's "layers"
+  void Stage(const std::string& path, const std::string& bytes);
+
+  std::vector<std::filesystem::path> created_;  // folders made by the constructor, deepest last
+  bool finished_{false};
+  OutputBatch batch_;
 };
 
 }  // namespace foothold

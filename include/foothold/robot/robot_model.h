@@ -47,6 +47,27 @@ inline constexpr double kMaxRobotLengthM = 5.0;
 /// Table 2's ranges are (all within [-43, 181] deg).
 inline constexpr double kMaxJointAngleDeg = 360.0;
 
+/// True for a length RobotModel::Validate() accepts: finite, positive, at most kMaxRobotLengthM.
+bool IsValidRobotLength(double length_m);
+/// The rule of IsValidRobotLength for messages: "a positive length of at most 5 m".
+std::string RobotLengthRule();
+
+/// Joint limits a URDF robot's revolute joints may have [deg]: lower and upper inside
+/// [-720, 720] (two turns each way; ANYmal C's HFE and KFE joints turn +-540 deg, 3 pi rad),
+/// spanning any width. Wider than kMaxJointAngleDeg because URDF robots turn their joints
+/// through whole turns; finite, so a limit such as 1e308 rad is an error, not an infinity.
+inline constexpr double kMaxUrdfJointAngleDeg = 720.0;
+
+/// True for a joint range RobotModel::Validate() accepts (the defaults) or, with
+/// kMaxUrdfJointAngleDeg and an infinite span, a URDF joint's: min < max, both inside
+/// [-max_abs_deg, max_abs_deg], spanning less than max_span_deg; false when either end is NaN.
+/// The one check of every joint range foothold reads.
+bool IsValidJointRange(const JointRange& r, double max_abs_deg = kMaxJointAngleDeg,
+                       double max_span_deg = 360.0);
+/// The rule of IsValidJointRange for messages, e.g. "min < max inside [-360, 360] deg spanning
+/// less than 360 deg" (no span for an infinite max_span_deg).
+std::string JointRangeRule(double max_abs_deg = kMaxJointAngleDeg, double max_span_deg = 360.0);
+
 /// Constant parameters of the robot. Lengths in metres. Defaults are the paper's robot.
 /// An aggregate: override single fields with designated initialisers, then call Validate().
 struct RobotModel {

@@ -39,7 +39,9 @@ class SerialLeg {
  public:
   /// Builds the leg. `nominal` is the stance configuration the inverse kinematics keeps its
   /// branch near (the knee direction). Throws InputError, naming `what`, when an axis is not a
-  /// unit vector or a joint range is empty.
+  /// unit vector, a joint range (not continuous) breaks IsValidJointRange with
+  /// kMaxUrdfJointAngleDeg, two consecutive joints turn about one line or the foot lies on the
+  /// last joint's axis (1 mm).
   SerialLeg(std::array<LegJoint, 3> joints, const Eigen::Vector3d& foot_B, const std::string& what);
 
   /// The joints, from the trunk.

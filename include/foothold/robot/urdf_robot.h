@@ -8,6 +8,7 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "foothold/core/leg.h"
@@ -81,6 +82,35 @@ inline constexpr std::size_t kMaxUrdfFileBytes = 16 * 1024 * 1024;
 /// Deepest XML element nesting a URDF may have: a URDF nests about 5 levels (robot, link,
 /// collision, geometry, box); 100 bounds the XML parser's recursion.
 inline constexpr int kMaxUrdfDepth = 100;
+
+/// What ScanXmlNesting found in XML text.
+struct XmlNesting {
+  /// Deepest element nesting: the most elements on one path from the document to an element,
+  /// that element included (a self-closing `<box/>` inside four open elements is level 5).
+  int depth{0};
+  /// Line (from 1) of the first start tag deeper than the scan's max_depth; 0 when none is.
+  int too_deep_line{0};
+  /// Non-empty when the text ends inside a construct that the XML parser would read past the
+  /// end of the text to close: "a comment", "a CDATA section", "an attribute value", "an XML
+  /// declaration", "a multi-byte character".
+  std::string unterminated;
+  /// Line (from 1) where that construct begins; 0 when none.
+  int unterminated_line{0};
+};
+
+/// The element nesting of XML text as the URDF reader's XML parser (TinyXML 2.6) reads it, in one
+/// linear pass without recursion, so the depth is known before the parser, which recurses once
+/// per level, runs. Reads what the parser reads: start tags with their attributes (a quoted
+/// value, either quote, may hold `>`, `/>` or `<`), self-closing tags, end tags (an end tag
+/// that does not close the open element stops the parser, and the scan), comments `<!-- -->`
+/// and CDATA sections `<![CDATA[ ]]>` (whose `<a>` are text), the declaration `<?xml ...?>`, and
+/// every other `<!...>` (a DOCTYPE) or `<?...>` (a processing instruction) up to its first `>`,
+/// as the parser ends them; in UTF-8 (a byte order mark, or the declaration's encoding) a
+/// multi-byte character inside a value or text is read whole, as the parser does. It stops
+/// where the parser stops: at the text's first NUL byte, at text outside every element, or at
+/// an end tag naming another element. Past max_depth levels the end tags' names are no longer
+/// checked (the text is refused anyway), so `depth` counts the levels of the text's tags.
+XmlNesting ScanXmlNesting(std::string_view text, int max_depth = kMaxUrdfDepth);
 /// Most links a URDF may have: ANYmal C has 77; 2,000 bounds the tree walk's recursion and work.
 inline constexpr std::size_t kMaxUrdfLinks = 2000;
 

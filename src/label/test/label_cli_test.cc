@@ -32,6 +32,16 @@ using label_test::Slurp;
 using label_test::TempPath;
 using label_test::TestMapPath;
 
+// `client` with the token of the page its server serves at / (the API refuses requests without
+// it); false when the page did not come.
+bool TakeToken(httplib::Client& client) {
+  const auto page = client.Get("/");
+  if (!page || page->status != 200) return false;
+  const std::string token = label_test::TokenInPage(page->body);
+  client.set_default_headers({{"X-Foothold-Token", token}});
+  return token.size() == 32;
+}
+
 // The CLI running in a child process with stdout and stderr in files.
 class CliProcess {
  public:
@@ -120,6 +130,7 @@ TEST(LabelCli, LabelsTheTargetCountAndPrintsOneJsonSummary) {
                  "cli_target");
   ASSERT_NE(cli.WaitForUrl(), "") << cli.err();
   httplib::Client client("127.0.0.1", cli.port());
+  ASSERT_TRUE(TakeToken(client));
   for (int k = 0; k < 2; ++k) {
     const auto state = client.Get("/api/group");
     ASSERT_TRUE(state);
@@ -150,6 +161,7 @@ TEST(LabelCli, LabelsTheTargetCountAndPrintsOneJsonSummary) {
       "cli_resume");
   ASSERT_NE(again.WaitForUrl(), "") << again.err();
   httplib::Client client2("127.0.0.1", again.port());
+  ASSERT_TRUE(TakeToken(client2));
   const auto state = client2.Get("/api/group");
   ASSERT_TRUE(state);
   const auto s = nlohmann::json::parse(state->body);
@@ -184,6 +196,7 @@ TEST(LabelCli, ASecondLabelOnOneFileFailsAtOnceAndAKilledOneLeavesItFree) {
   CliProcess third({"label", TestMapPath(), "-o", out, "--port", "0", "--json"}, "cli_lock_3");
   ASSERT_NE(third.WaitForUrl(), "") << third.err();
   httplib::Client client("127.0.0.1", third.port());
+  ASSERT_TRUE(TakeToken(client));
   const auto finished = client.Post("/api/finish", "", "application/json");
   ASSERT_TRUE(finished);
   EXPECT_EQ(finished->status, 200);

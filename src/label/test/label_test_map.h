@@ -54,6 +54,15 @@ inline const std::string& TestMapPath() {
   return path;
 }
 
+/// The session's token in the label page's HTML (the foothold-token meta tag), or "".
+inline std::string TokenInPage(const std::string& html) {
+  const std::string meta = R"(<meta name="foothold-token" content=")";
+  const std::size_t at = html.find(meta);
+  if (at == std::string::npos) return "";
+  const std::size_t begin = at + meta.size();
+  return html.substr(begin, html.find('"', begin) - begin);
+}
+
 inline std::string Slurp(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::ostringstream s;

@@ -135,14 +135,14 @@ TEST(ElevationImage, BadOptionsAndEmptyImagesNameTheInput) {
                 .find("blank.png has no measured pixel: all 4 are empty (0 transparent, 4 with "
                       "the empty value)"),
             std::string::npos);
-  // More pixels than a map may have cells (150 MB of test pixels): refused before the map is
-  // allocated.
-  GrayImage huge = Gray(10000, 5001, 8, {});
+  // More pixels than a map may have cells (75 MB of test pixels): refused before the map is
+  // allocated (7000 x 7000 was accepted when the limit was 5e7 cells).
+  GrayImage huge = Gray(7000, 7000, 8, {});
   huge.values.resize(huge.pixel_count());
   huge.transparent.resize(huge.pixel_count());
   EXPECT_NE(ErrorOf([&] { ElevationMapFromImage(huge, Options(0.02, 0, 1), "huge.png"); })
-                .find("huge.png has 10000 x 5001 = 50010000 pixels, more than the limit of "
-                      "50000000 map cells"),
+                .find("huge.png has 7000 x 7000 = 49000000 pixels, more than the limit of "
+                      "24403223 map cells (4294967296 bytes with the features)"),
             std::string::npos);
   EXPECT_FALSE(EmptyValueProblem(65535, 16).has_value());
   EXPECT_EQ(*EmptyValueProblem(65536, 16),

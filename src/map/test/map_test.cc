@@ -235,7 +235,7 @@ TEST(MapIo, EveryCorruptionIsRejectedNamingTheFile) {
     PutLE<std::uint32_t>(b, 16, static_cast<std::uint32_t>(map.cols() + 1));
     PutLE<std::uint64_t>(b, 56, n + static_cast<std::uint64_t>(map.rows()));
   });
-  with("huge grid", "more than the limit of 50000000 cells", [](std::string& b) {
+  with("huge grid", "more than the limit of 24403223 cells (4294967296 bytes", [](std::string& b) {
     PutLE<std::uint32_t>(b, 16, 100000);
     PutLE<std::uint32_t>(b, 20, 100000);
     PutLE<std::uint64_t>(b, 56, 10000000000ull);
@@ -309,7 +309,8 @@ TEST(MapIo, SaveRefusesBadMapsAndLeavesNoFile) {
 // ---------------------------------------------------------------------------------------------
 // BuildElevationMap (Section 3.1)
 
-// Slow reference: bucket points by docs/MAP_FORMAT.md, "The grid" and average z per cell (Eq. 8, 10).
+// Slow reference: bucket points by docs/MAP_FORMAT.md, "The grid" and average z per cell (Eq. 8,
+// 10).
 struct RefCell {
   std::size_t count{0};
   double sum_z{0.0};
@@ -394,7 +395,8 @@ TEST(BuildElevationMap, PointsOnCellBoundaries) {
   g.resolution = 0.01;
   g.cols = 400;
   g.rows = 400;
-  // docs/MAP_FORMAT.md, "The grid" / Table 6: 1.98 m is cell 198, not 197 (1.98 / 0.01 = 197.99999999999997).
+  // docs/MAP_FORMAT.md, "The grid" / Table 6: 1.98 m is cell 198, not 197 (1.98 / 0.01 =
+  // 197.99999999999997).
   EXPECT_EQ(g.CellAt({1.98, 1.73})->i, 198);
   EXPECT_EQ(g.CellAt({1.98, 1.73})->j, 173);
   EXPECT_EQ(g.CellAt({1.02, 1.13})->i, 102);
@@ -540,10 +542,10 @@ TEST(BuildElevationMap, RealClouds) {
     double resolution_m;
     bool lattice;  // x, y on a lattice of the resolution (the staircase: voxelised upstream)
   };
-  for (const RealCloud& rc : {RealCloud{"terrain_med.pcd", 68913, 0.05, false},
-                              RealCloud{"tilted-steps.pcd", 181648, 0.02, false},
-                              RealCloud{"anymal_ori_entrance_stair_climb_06.pcd", 107772, 0.02,
-                                        true}}) {
+  for (const RealCloud& rc :
+       {RealCloud{"terrain_med.pcd", 68913, 0.05, false},
+        RealCloud{"tilted-steps.pcd", 181648, 0.02, false},
+        RealCloud{"anymal_ori_entrance_stair_climb_06.pcd", 107772, 0.02, true}}) {
     SCOPED_TRACE(rc.file);
     const CloudReadResult read = ReadPointCloud(base + rc.file);
     ASSERT_EQ(read.points_read, rc.points);
@@ -556,10 +558,9 @@ TEST(BuildElevationMap, RealClouds) {
     const double shift = rc.lattice ? 0.5 * rc.resolution_m : 0.0;  // docs/MAP_FORMAT.md
     EXPECT_EQ(r.stats.lattice_origin, rc.lattice);
     EXPECT_EQ(r.map.geometry().origin, Eigen::Vector2d(b.min.x() - shift, b.min.y() - shift));
-    EXPECT_EQ(r.map.cols(),
-              static_cast<int>(
-                  std::floor((b.max.x() - b.min.x() + shift) / rc.resolution_m + 1e-9)) +
-                  1);
+    EXPECT_EQ(
+        r.map.cols(),
+        static_cast<int>(std::floor((b.max.x() - b.min.x() + shift) / rc.resolution_m + 1e-9)) + 1);
     ExpectMatchesReference(r.map, cloud);
     const auto range = r.map.ElevationRange();
     ASSERT_TRUE(range.has_value());
@@ -582,17 +583,29 @@ TEST(BuildElevationMap, GridOverTheLimitIsRejectedBeforeAllocating) {
     EXPECT_EQ(std::string(e.what()),
               "a map of points, whose points span 150 m x 150 m, at resolution 0.01 m would have "
               "15001 x 15001 = 225030001 cells (39.6 GB with its features), more than the "
-              "limit of 50000000 cells; crop the cloud (--crop) or use a coarser resolution");
+              "limit of 4.29 GB (24403223 cells); crop the cloud (--crop) or use a coarser "
+              "resolution");
   }
-  // The same extent at 10 cm is fine; the largest real map (50 m x 50 m at 1 cm) fits.
+  // The same extent at 10 cm is fine; 49 m x 49 m at 1 cm fits (the limit follows from the
+  // 4 GiB a map and its features may take, kMaxMapBytes).
   MapOptions coarse;
   coarse.resolution_m = 0.1;
   EXPECT_EQ(BuildElevationMap(cloud, coarse).map.geometry().cell_count(), 1501u * 1501u);
-  EXPECT_GE(kMaxMapCells, 5001u * 5001u);
+  EXPECT_GE(kMaxMapCells, 4901u * 4901u);
+  EXPECT_EQ(kMaxMapCells, kMaxMapBytes / 176u);
   EXPECT_EQ(kMapBytesPerCell, 176u);
-  ExpectInputError([&] { RequireGridWithinLimit(7072, 7071, 70.7, 70.7, 0.01, "cloud 'c.pcd'"); },
+  // 4940 x 4940 = 24403600 cells is just over; 4939 x 4940 = 24398660 just under.
+  ExpectInputError([&] { RequireGridWithinLimit(4940, 4940, 49.39, 49.39, 0.01, "cloud 'c.pcd'"); },
                    "cloud 'c.pcd'", "just over");
-  EXPECT_NO_THROW(RequireGridWithinLimit(7071, 7071, 70.7, 70.7, 0.01, "c"));
+  EXPECT_NO_THROW(RequireGridWithinLimit(4939, 4940, 49.38, 49.39, 0.01, "c"));
+  // The 18-byte cloud of two points 70.7 m apart (5e7 cells at 1 cm, a 4.6 GB map file before
+  // the limit followed from memory) is refused before anything is allocated.
+  PointCloud far;
+  far.points = {{0.0, 0.0, 0.0}, {70.7, 70.7, 0.0}};
+  ExpectInputError([&] { BuildElevationMap(far, MapOptions{}, "cloud 'two.xyz'"); },
+                   "cloud 'two.xyz', whose points span 70.7 m x 70.7 m, at resolution 0.01 m "
+                   "would have 7071 x 7071 = 49999041 cells (8.8 GB with its features)",
+                   "two points 70.7 m apart");
 }
 
 TEST(BuildElevationMap, NonRepresentableCoordinatesNameThePoint) {
@@ -626,7 +639,7 @@ TEST(BuildElevationMap, OriginThatLeavesNoPointIsNamed) {
 }
 
 TEST(MapIo, LyingHeaderIsOneErrorBeforeAnyAllocation) {
-  // A 64-byte file whose header claims 7000 x 7000 cells (4.1 GB of body): rejected from the file
+  // A 64-byte file whose header claims 4000 x 4000 cells (1.3 GB of body): rejected from the file
   // size; and one that claims 60000 x 60000 from the limit. Neither allocates the grid.
   const ElevationMap map = StepMap(0.02).map;
   const std::string good_path = ScratchPath("lying_good.map");
@@ -638,13 +651,14 @@ TEST(MapIo, LyingHeaderIsOneErrorBeforeAnyAllocation) {
     std::string message;
   };
   const std::vector<Case> cases = {
-      {7000, 7000,
+      {4000, 4000,
        "map file '" + path +
-           "' is truncated: a 7000 x 7000 map takes 4116000064 bytes but the file has 64"},
+           "' is truncated: a 4000 x 4000 map takes 1344000064 bytes but the file has 64"},
       {60000, 60000,
        "map file '" + path +
            "' declares a grid of 60000 x 60000 = 3600000000 cells in its header, more than the "
-           "limit of 50000000 cells (a corrupt header, or a map too large to load; its file has "
+           "limit of 24403223 cells (4294967296 bytes with the features; a corrupt header, or a "
+           "map too large to load; its file has "
            "64 bytes)"},
   };
   for (const Case& c : cases) {

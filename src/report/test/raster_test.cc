@@ -1,10 +1,12 @@
 // The grey PNG reader and writer (DecodeGrayPng, EncodeGrayPng16) and the layer files of
 // `foothold export` (EncodeNpy, LayerToGray16, LayerExporter), read back byte by byte.
 #include <gtest/gtest.h>
+#include <zlib.h>
 
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -111,6 +113,217 @@ TEST(GrayPngTest, SixteenBitEncoderRoundTripsExactly) {
   EXPECT_EQ(back.bit_depth, 16);
   EXPECT_EQ(back.width, 300);
   EXPECT_EQ(back.values, g.values);
+}
+
+// PNG files built chunk by chunk, with correct CRCs unless a test breaks one on purpose.
+struct PngChunk {
+  std::string type, data;
+};
+
+std::string Be32(std::uint32_t v) {
+  std::string out;
+  testing::png_detail::Put32(out, v);
+  return out;
+}
+
+std::string Header(int width, int height, int bit_depth, int color_type, int interlace = 0) {
+  std::string h =
+      Be32(static_cast<std::uint32_t>(width)) + Be32(static_cast<std::uint32_t>(height));
+  h += {static_cast<char>(bit_depth), static_cast<char>(color_type), '\0', '\0',
+        static_cast<char>(interlace)};
+  return h;
+}
+
+std::string Deflate(const std::string& raw) {
+  uLongf size = compressBound(static_cast<uLong>(raw.size()));
+  std::string z(size, '\0');
+  EXPECT_EQ(compress(reinterpret_cast<Bytef*>(z.data()), &size,
+                     reinterpret_cast<const Bytef*>(raw.data()), static_cast<uLong>(raw.size())),
+            Z_OK);
+  z.resize(size);
+  return z;
+}
+
+std::string JoinPng(const std::vector<PngChunk>& chunks) {
+  std::string png("\x89PNG\r\n\x1a\n", 8);
+  for (const PngChunk& c : chunks) testing::png_detail::Chunk(png, c.type, c.data);
+  return png;
+}
+
+std::vector<PngChunk> SplitPng(const std::string& png) {
+  std::vector<PngChunk> chunks;
+  for (std::size_t at = 8; at + 12 <= png.size();) {
+    const std::size_t length = (std::size_t{static_cast<std::uint8_t>(png[at])} << 24) |
+                               (std::size_t{static_cast<std::uint8_t>(png[at + 1])} << 16) |
+                               (std::size_t{static_cast<std::uint8_t>(png[at + 2])} << 8) |
+                               std::size_t{static_cast<std::uint8_t>(png[at + 3])};
+    chunks.push_back({png.substr(at + 4, 4), png.substr(at + 8, length)});
+    at += 12 + length;
+  }
+  return chunks;
+}
+
+// Scanlines of palette indices packed `bit_depth` bits each (filter 0, none).
+std::string PackedRows(int width, int height, int bit_depth, const std::vector<int>& indices) {
+  std::string raw;
+  for (int y = 0; y < height; ++y) {
+    raw.push_back('\0');
+    const std::size_t row_start = raw.size();
+    raw.append((static_cast<std::size_t>(width) * bit_depth + 7) / 8, '\0');
+    for (int x = 0; x < width; ++x) {
+      const int bit = x * bit_depth;
+      const int v = indices.at(static_cast<std::size_t>(y) * width + x);
+      raw[row_start + bit / 8] = static_cast<char>(
+          static_cast<std::uint8_t>(raw[row_start + bit / 8]) | (v << (8 - bit_depth - bit % 8)));
+    }
+  }
+  return raw;
+}
+
+// A palette image whose PLTE has the grey entries 0, 10, 20, ... (entry k is R = G = B = 10 k).
+std::string PalettePng(int width, int height, int bit_depth, int entries,
+                       const std::vector<int>& indices, const std::string& trns = "") {
+  std::string plte;
+  for (int k = 0; k < entries; ++k) plte.append(3, static_cast<char>(10 * k));
+  std::vector<PngChunk> chunks{{"IHDR", Header(width, height, bit_depth, 3)}, {"PLTE", plte}};
+  if (!trns.empty()) chunks.push_back({"tRNS", trns});
+  chunks.push_back({"IDAT", Deflate(PackedRows(width, height, bit_depth, indices))});
+  chunks.push_back({"IEND", ""});
+  return JoinPng(chunks);
+}
+
+TEST(PalettePngTest, EntriesAreExpandedAndTheirTransparencyKept) {
+  // 4 x 2 px at 2 bits a pixel; entry 0 transparent through tRNS.
+  const std::string png = PalettePng(4, 2, 2, 4, {0, 1, 2, 3, 3, 2, 1, 0}, std::string("\0", 1));
+  const GrayImage g = DecodeGrayPng(png, "pal.png");
+  EXPECT_EQ(g.bit_depth, 8);
+  EXPECT_EQ(g.values, (std::vector<std::uint16_t>{0, 10, 20, 30, 30, 20, 10, 0}));
+  EXPECT_EQ(g.transparent, (std::vector<std::uint8_t>{1, 0, 0, 0, 0, 0, 0, 1}));
+  const Image rgb = Image::DecodePng(png, "pal.png");
+  EXPECT_EQ(static_cast<int>(rgb.pixel(3, 0).r), 30);
+  EXPECT_EQ(static_cast<int>(rgb.pixel(1, 1).g), 20);
+  EXPECT_EQ(static_cast<int>(rgb.pixel(3, 1).b), 0);
+}
+
+// The hostile-input case: an 8 x 8 image with 8 palette entries and one pixel of index 200. The
+// PLTE holds 8 colours, so index 200 has no colour; the error is the same on every run.
+TEST(PalettePngTest, AnIndexBeyondThePaletteNamesThePixelTheIndexAndTheSize) {
+  std::vector<int> indices(64);
+  for (int k = 0; k < 64; ++k) indices[static_cast<std::size_t>(k)] = k % 8;
+  indices[3 * 8 + 5] = 200;
+  const std::string png = PalettePng(8, 8, 8, 8, indices);
+  const std::string expected =
+      "pal.png is not a PNG image that can be read (pixel (x 5, y 3) has palette index 200, and "
+      "the palette (PLTE) has 8 entries).";
+  for (int run = 0; run < 3; ++run) {
+    EXPECT_EQ(ErrorOf([&] { DecodeGrayPng(png, "pal.png"); }), expected);
+    EXPECT_EQ(ErrorOf([&] { Image::DecodePng(png, "pal.png"); }), expected);
+  }
+  // Below 8 bits a pixel: index 3 of a 2-bit image with 3 entries.
+  EXPECT_NE(ErrorOf([] {
+              DecodeGrayPng(PalettePng(4, 1, 2, 3, {0, 1, 2, 3}), "p2.png");
+            }).find("pixel (x 3, y 0) has palette index 3, and the palette (PLTE) has 3 entries"),
+            std::string::npos);
+}
+
+TEST(PngChunkTest, ACorruptChunkNamesItsTypeAndOffset) {
+  const std::string good = MakePng(3, 2, 8, testing::kPngGray, {1, 2, 3, 4, 5, 6});
+  ASSERT_EQ(good.substr(37, 4), "IDAT");  // the IDAT chunk starts at byte 33
+  std::string data = good;
+  data[41] = static_cast<char>(data[41] ^ 0x01);  // the first byte of IDAT's data
+  EXPECT_NE(ErrorOf([&] { DecodeGrayPng(data, "bad.png"); })
+                .find("bad.png is not a PNG image that can be read (the IDAT chunk at byte 33 "
+                      "has the CRC 0x"),
+            std::string::npos)
+      << ErrorOf([&] { DecodeGrayPng(data, "bad.png"); });
+  std::string crc = good;
+  crc[crc.size() - 12 - 1] = static_cast<char>(crc[crc.size() - 12 - 1] ^ 0x80);  // IDAT's CRC
+  EXPECT_NE(ErrorOf([&] { Image::DecodePng(crc, "crc.png"); }).find("the IDAT chunk at byte 33"),
+            std::string::npos);
+  // An ancillary chunk is checked too.
+  std::vector<PngChunk> chunks = SplitPng(good);
+  chunks.insert(chunks.begin() + 1, {"tEXt", std::string("Title\0x", 7)});
+  std::string text = JoinPng(chunks);
+  text[33 + 8] = 'X';
+  EXPECT_NE(ErrorOf([&] { DecodeGrayPng(text, "t.png"); }).find("the tEXt chunk at byte 33"),
+            std::string::npos);
+  EXPECT_EQ(DecodeGrayPng(JoinPng(chunks), "t.png").values,
+            (std::vector<std::uint16_t>{1, 2, 3, 4, 5, 6}));
+}
+
+// A length that lies but stays within the file: the chunk's CRC is then taken over other bytes.
+TEST(PngChunkTest, ALengthThatLiesWithinTheFileIsRefused) {
+  std::string png = MakePng(3, 2, 8, testing::kPngGray, {1, 2, 3, 4, 5, 6});
+  png[36] = static_cast<char>(png[36] - 4);  // IDAT's length, 4 bytes short
+  const std::string e = ErrorOf([&] { DecodeGrayPng(png, "short.png"); });
+  EXPECT_NE(e.find("short.png is not a PNG image that can be read (the IDAT chunk at byte 33 "),
+            std::string::npos)
+      << e;
+  EXPECT_NE(e.find("CRC"), std::string::npos) << e;
+}
+
+TEST(PngChunkTest, TheChunkStructureIsChecked) {
+  const std::string good = MakePng(2, 2, 8, testing::kPngGray, {1, 2, 3, 4});
+  const std::vector<PngChunk> chunks = SplitPng(good);  // IHDR, IDAT, IEND
+  ASSERT_EQ(chunks.size(), 3u);
+  const auto error = [](const std::string& png) {
+    return ErrorOf([&] { DecodeGrayPng(png, "s.png"); });
+  };
+  EXPECT_NE(
+      error(JoinPng({chunks[1], chunks[0], chunks[2]})).find("the first chunk is IDAT, not IHDR"),
+      std::string::npos)
+      << error(JoinPng({chunks[1], chunks[0], chunks[2]}));
+  EXPECT_NE(error(JoinPng({chunks[0], chunks[2]})).find("no IDAT chunk"), std::string::npos)
+      << error(JoinPng({chunks[0], chunks[2]}));
+  const std::string no_end = JoinPng({chunks[0], chunks[1]});
+  EXPECT_NE(error(no_end).find("the file ends at byte " + std::to_string(no_end.size()) +
+                               " before its IEND chunk"),
+            std::string::npos)
+      << error(no_end);
+  EXPECT_NE(error(good + "extra").find("5 bytes follow the IEND chunk"), std::string::npos)
+      << error(good + "extra");
+  const PngChunk half1{"IDAT", chunks[1].data.substr(0, 4)};
+  const PngChunk half2{"IDAT", chunks[1].data.substr(4)};
+  const PngChunk text{"tEXt", std::string("a\0b", 3)};
+  EXPECT_EQ(DecodeGrayPng(JoinPng({chunks[0], half1, half2, chunks[2]}), "split.png").values,
+            (std::vector<std::uint16_t>{1, 2, 3, 4}));
+  EXPECT_NE(error(JoinPng({chunks[0], half1, text, half2, chunks[2]}))
+                .find("IDAT chunks are not consecutive"),
+            std::string::npos)
+      << error(JoinPng({chunks[0], half1, text, half2, chunks[2]}));
+  EXPECT_NE(error(JoinPng({chunks[0], {"PLTE", "abc"}, chunks[1], chunks[2]})).find("PLTE"),
+            std::string::npos);
+  EXPECT_NE(error(JoinPng({chunks[0], {"ABCD", ""}, chunks[1], chunks[2]}))
+                .find("unknown critical chunk ABCD"),
+            std::string::npos)
+      << error(JoinPng({chunks[0], {"ABCD", ""}, chunks[1], chunks[2]}));
+  // A palette image without PLTE, and an image data stream that ends early.
+  EXPECT_NE(error(JoinPng({{"IHDR", Header(2, 2, 8, 3)}, chunks[1], chunks[2]})).find("no PLTE"),
+            std::string::npos)
+      << error(JoinPng({{"IHDR", Header(2, 2, 8, 3)}, chunks[1], chunks[2]}));
+  const std::string one_row = Deflate(std::string("\0\1\2", 3));
+  EXPECT_NE(error(JoinPng({chunks[0], {"IDAT", one_row}, chunks[2]})).find("image data"),
+            std::string::npos)
+      << error(JoinPng({chunks[0], {"IDAT", one_row}, chunks[2]}));
+}
+
+// Adam7 interlacing: the 7 passes of a 5 x 5 grey image give the same pixels as the plain one.
+TEST(PngChunkTest, AnInterlacedImageGivesThePixelsOfThePlainOne) {
+  std::vector<std::uint16_t> v(25);
+  for (std::size_t k = 0; k < v.size(); ++k) v[k] = static_cast<std::uint16_t>(7 * k + 3);
+  constexpr int kPass[7][4] = {{0, 0, 8, 8}, {4, 0, 8, 8}, {0, 4, 4, 8}, {2, 0, 4, 4},
+                               {0, 2, 2, 4}, {1, 0, 2, 2}, {0, 1, 1, 2}};  // x0, y0, dx, dy
+  std::string raw;
+  for (const auto& p : kPass) {
+    for (int y = p[1]; y < 5; y += p[3]) {
+      if (p[0] >= 5) break;
+      raw.push_back('\0');
+      for (int x = p[0]; x < 5; x += p[2]) raw.push_back(static_cast<char>(v[y * 5 + x]));
+    }
+  }
+  const std::string png =
+      JoinPng({{"IHDR", Header(5, 5, 8, 0, 1)}, {"IDAT", Deflate(raw)}, {"IEND", ""}});
+  EXPECT_EQ(DecodeGrayPng(png, "adam7.png").values, v);
 }
 
 // A 3 x 2 layer with a NaN cell: values (i, j) at [j * 3 + i].

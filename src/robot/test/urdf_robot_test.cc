@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <tinyxml.h>
 
+#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -351,6 +352,15 @@ std::string SmallRobot(int legs) {
   return x.str();
 }
 
+std::string CoaxialHipAndThigh() {
+  std::string text = SmallRobot(4);
+  const std::string from = "<child link='l0_t'/><origin xyz='0 0 0'/><axis xyz='0 1 0'/>";
+  const std::size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos);
+  return text.replace(at, from.size(),
+                      "<child link='l0_t'/><origin xyz='0 0 0'/><axis xyz='1 0 0'/>");
+}
+
 TEST(UrdfRobotBadInput, OtherThanFourLegsIsOneError) {
   EXPECT_EQ(ErrorOf(SmallRobot(4)), "");
   EXPECT_NE(ErrorOf(SmallRobot(3)).find("found 3 legs (feet: l0_foot, l1_foot, l2_foot)"),
@@ -407,10 +417,37 @@ TEST(UrdfRobotBadInput, EveryBrokenDescriptionIsOneSentenceNamingTheElement) {
        "gait.max_torque: expected a number in (0, 1e+06], got nan"},
       {Slurp(RobotsDir() + "/go1.urdf"), "gait: [1, 2]\n", "gait: expected a mapping of gait keys"},
       {Slurp(RobotsDir() + "/go1.urdf"), "gait: {stride: fast}\n", "unexpected YAML structure"},
+      // Joint limits: finite, lower < upper, inside [-720, 720] deg (kMaxUrdfJointAngleDeg).
+      {Go1With("lower=\"-2.818\" upper=\"-0.888\"", "lower=\"-1e308\" upper=\"1e308\""), "",
+       "joint 'FR_calf_joint' has the limits lower -1e+308, upper 1e+308 rad (-inf, inf deg); a "
+       "revolute joint needs min < max inside [-720, 720] deg"},
+      {Go1With("lower=\"-2.818\" upper=\"-0.888\"", "lower=\"-100\" upper=\"100\""), "",
+       "joint 'FR_calf_joint' has the limits lower -100, upper 100 rad (-5729.58, 5729.58 deg)"},
+      {Go1With("lower=\"-2.818\" upper=\"-0.888\"", "lower=\"-0.888\" upper=\"-2.818\""), "",
+       "joint 'FR_calf_joint' has the limits lower -0.888, upper -2.818 rad"},
+      // Lengths: every origin and each leg's lengths within 5 m (kMaxRobotLengthM).
+      {Go1With("<origin rpy=\"0 0 0\" xyz=\"0 0 -0.213\"/>",
+               "<origin rpy=\"0 0 0\" xyz=\"0 0 -1e6\"/>"),
+       "",
+       "the origin of joint 'FR_calf_joint' lies at (0, 0, -1e+06) m from its frame; foothold "
+       "reads robots whose origins are finite and within 5 m"},
+      // Masses and inertias as a physics engine takes them.
+      {Go1With("<mass value=\"5.204\"/>", "<mass value=\"-1\"/>"), "",
+       "link 'trunk' has the mass -1 kg; a mass is a finite number >= 0"},
+      {Go1With("ixx=\"0.0168128557\"", "ixx=\"-0.0168128557\""), "",
+       "link 'trunk' has the inertia ixx -0.0168129, iyy"},
+      // Coaxial joints 1 and 2 (both about x through one point): one joint in effect.
+      {CoaxialHipAndThigh(), "",
+       "the leg of joints 'l0_1' and 'l0_2' is degenerate: the two joints turn about one line"},
+      // Unterminated constructs the XML parser would read past the end of the text to close.
+      {Slurp(RobotsDir() + "/go1.urdf") + "<!-- no end", "",
+       "not XML (the text ends inside a comment begun at line"},
+      {"<robot name='x'>\n<link name='a\n", "",
+       "not XML (the text ends inside an attribute value begun at line 2)"},
   };
   for (const auto& c : cases) {
     const std::string message = ErrorOf(c.urdf, c.stance);
-    EXPECT_NE(message.find(c.expected), std::string::npos) << message;
+    EXPECT_NE(message.find(c.expected), std::string::npos) << c.expected << " | " << message;
     EXPECT_EQ(message.find('\n'), std::string::npos) << message;
     EXPECT_TRUE(message.find("r.urdf") != std::string::npos ||
                 message.find("r.stance.yaml") != std::string::npos)
@@ -446,6 +483,202 @@ TEST(UrdfRobotBadInput, AUrdfWithoutAStanceFileSaysWhatIsMissing) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("alone.stance.yaml"), std::string::npos) << e.what();
   }
+}
+
+TEST(UrdfRobotBadInput, AStanceFileWithANullUrdfNamesTheKey) {
+  for (const char* value : {"~", "null", "''", "[a.urdf]"}) {
+    std::ofstream(ScratchPath("n.stance.yaml"))
+        << "urdf: " << value << "\nnominal_joints_deg: [0, 45, -90]\n";
+    try {
+      LoadRobotModel(ScratchPath("n.stance.yaml"));
+      ADD_FAILURE() << value;
+    } catch (const InputError& e) {
+      const std::string message = e.what();
+      EXPECT_NE(message.find("n.stance.yaml': urdf: expected the URDF's file name, got "),
+                std::string::npos)
+          << message;
+    }
+  }
+}
+
+TEST(UrdfRobotBadInput, AUrdfThatDoesNotExistIsNotFound) {
+  const std::string path = ScratchPath("no_such_robot.urdf");
+  try {
+    LoadRobotModel(path);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "URDF '" + path + "': not found");
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The XML nesting scanner: the depth the XML parser reaches, before it runs.
+
+std::string Nested(int levels, const std::string& open = "<a>", const std::string& close = "</a>") {
+  std::string text;
+  for (int k = 0; k < levels; ++k) text += open;
+  for (int k = 0; k < levels; ++k) text += close;
+  return text;
+}
+
+TEST(XmlNesting, CountsTheLevelsExactly) {
+  EXPECT_EQ(ScanXmlNesting("").depth, 0);
+  EXPECT_EQ(ScanXmlNesting("<a/>").depth, 1);
+  EXPECT_EQ(ScanXmlNesting("<a><b/><c><d/></c></a>").depth, 3);  // a self-closing tag is a level
+  for (int levels : {1, 5, 99, 100, 101, 1000}) {
+    const XmlNesting n = ScanXmlNesting(Nested(levels));
+    EXPECT_EQ(n.depth, levels);
+    EXPECT_EQ(n.too_deep_line, levels > kMaxUrdfDepth ? 1 : 0);
+    EXPECT_EQ(n.unterminated, "");
+  }
+  // Siblings do not nest; a second top-level element starts again from level 1.
+  EXPECT_EQ(ScanXmlNesting("<r><a></a><a></a><a><b/></a></r><s><t></t></s>").depth, 3);
+  EXPECT_EQ(ScanXmlNesting("<r></r>\n <s><t><u/></t></s>").depth, 3);
+}
+
+TEST(XmlNesting, AttributeValuesHoldAnyText) {
+  // A value holding "/>" or ">" does not end the tag (the probe's 50,000-level input).
+  EXPECT_EQ(ScanXmlNesting(Nested(150, "<a b=\"/>\">")).depth, 150);
+  EXPECT_EQ(ScanXmlNesting(Nested(150, "<a b='>' c=\"'/>'\" >")).depth, 150);
+  EXPECT_EQ(ScanXmlNesting("<a b='<c><d><e>'><f/></a>").depth, 2);
+  EXPECT_EQ(ScanXmlNesting("<a b = \"x\"\n  c='y'/>").depth, 1);
+}
+
+TEST(XmlNesting, CommentsCdataDeclarationsAndInstructionsAreNotElements) {
+  const std::string deep = Nested(200);
+  EXPECT_EQ(ScanXmlNesting("<r><!-- " + deep + " --></r>").depth, 1);
+  EXPECT_EQ(ScanXmlNesting("<r><![CDATA[" + deep + "]]></r>").depth, 1);
+  EXPECT_EQ(ScanXmlNesting("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<!DOCTYPE robot>"
+                           "<?stylesheet href='x'?><r><a/></r>")
+                .depth,
+            2);
+  // A comment may hold "--" runs and '>' before its end; CDATA may hold "]]" and '>'.
+  EXPECT_EQ(ScanXmlNesting("<r><!-- a -> b --- <c> --><b/></r>").depth, 2);
+  EXPECT_EQ(ScanXmlNesting("<r><![CDATA[ ]] > <c> ]]><b/></r>").depth, 2);
+  // Text after the root element ends the document for the parser.
+  EXPECT_EQ(ScanXmlNesting("<r/> text " + deep).depth, 1);
+}
+
+TEST(XmlNesting, StopsWhereTheParserStops) {
+  // An end tag that does not close the open element: the parser stops there.
+  EXPECT_EQ(ScanXmlNesting("<r></x>" + Nested(200)).depth, 1);
+  // The parser reads up to the first NUL byte.
+  EXPECT_EQ(ScanXmlNesting(std::string("<r/>\0", 5) + Nested(200)).depth, 1);
+  // Constructs the parser would close past the end of the text.
+  for (const char* text : {"<r><!-- ", "<r><![CDATA[ ]]", "<r a='x", "<?xml version='1.0'"}) {
+    EXPECT_NE(ScanXmlNesting(text).unterminated, "") << text;
+    EXPECT_EQ(ScanXmlNesting(text).unterminated_line, 1) << text;
+  }
+}
+
+// The depth of TinyXML's tree, walked without recursion.
+int TreeDepth(const TiXmlNode* root) {
+  int deepest = 0;
+  std::vector<std::pair<const TiXmlNode*, int>> todo{{root, 0}};
+  while (!todo.empty()) {
+    const auto [node, depth] = todo.back();
+    todo.pop_back();
+    for (const TiXmlNode* c = node->FirstChild(); c != nullptr; c = c->NextSibling()) {
+      const int d = depth + (c->ToElement() != nullptr ? 1 : 0);
+      deepest = std::max(deepest, d);
+      todo.emplace_back(c, d);
+    }
+  }
+  return deepest;
+}
+
+TEST(XmlNesting, AgreesWithTheXmlParserOnRandomMarkup) {
+  // Random text of the tokens that matter to the parser: the scan is never shallower than the
+  // tree the parser builds (every element it starts stays in its tree), and equal when it parses
+  // the text without error.
+  const std::vector<std::string> tokens = {"<a>",
+                                           "</a>",
+                                           "<b>",
+                                           "</b>",
+                                           "<a/>",
+                                           "<a ",
+                                           "b=",
+                                           "\"",
+                                           "'",
+                                           ">",
+                                           "/>",
+                                           "/",
+                                           " ",
+                                           "\n",
+                                           "<",
+                                           "<!--",
+                                           "-->",
+                                           "<![CDATA[",
+                                           "]]>",
+                                           "<?xml",
+                                           "?>",
+                                           "<?pi",
+                                           "<!DOCTYPE r",
+                                           "[",
+                                           "]",
+                                           "x",
+                                           "&",
+                                           "&#x41;",
+                                           "&#x",
+                                           ";",
+                                           "&lt;",
+                                           "\xef\xbb\xbf",
+                                           "\xe0",
+                                           "\xc3\xa9",
+                                           "encoding='UTF-8'",
+                                           "version='1.0'",
+                                           "=",
+                                           "</",
+                                           "<_c>",
+                                           "</_c>"};
+  std::mt19937 rng(2024);
+  int parsed = 0;
+  for (int i = 0; i < 20000; ++i) {
+    std::string text;
+    const int n = std::uniform_int_distribution<int>(1, 40)(rng);
+    for (int k = 0; k < n; ++k) {
+      text += tokens[std::uniform_int_distribution<std::size_t>(0, tokens.size() - 1)(rng)];
+    }
+    const XmlNesting scan = ScanXmlNesting(text);
+    if (!scan.unterminated.empty()) continue;  // refused before the parser runs
+    TiXmlDocument doc;
+    doc.Parse(text.c_str());
+    const int tree = TreeDepth(&doc);
+    EXPECT_GE(scan.depth, tree) << text;
+    if (!doc.Error()) {
+      EXPECT_EQ(scan.depth, tree) << text;
+      ++parsed;
+    }
+  }
+  EXPECT_GT(parsed, 1000);
+}
+
+TEST(UrdfRobotBadInput, DeepNestingIsRefusedBeforeTheXmlParserRuns) {
+  // Go1 is <robot> plus 99 levels: 100 in all, the limit; one more is refused.
+  const std::string go1 = Slurp(RobotsDir() + "/go1.urdf");
+  const auto with = [&](const std::string& inside) {
+    std::string text = go1;
+    return text.insert(text.rfind("</robot>"), inside);
+  };
+  EXPECT_EQ(ErrorOf(with(Nested(99))), "");
+  EXPECT_EQ(ErrorOf(with("<!-- " + Nested(500) + " -->")), "");
+  EXPECT_EQ(ErrorOf(with("<x><![CDATA[" + Nested(500) + "]]></x>")), "");
+  EXPECT_NE(
+      ErrorOf(with(Nested(100)))
+          .find("r.urdf': not a URDF (elements nested 101 levels deep, deeper than the limit of "
+                "100 levels, from line "),
+      std::string::npos)
+      << ErrorOf(with(Nested(100)));
+  // The probe's input: 50,000 levels whose attribute values hold "/>", refused at once.
+  const auto start = std::chrono::steady_clock::now();
+  const std::string message = ErrorOf(with(Nested(50000, "<a b=\"/>\">")));
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_NE(message.find("not a URDF (elements nested 50001 levels deep, deeper than the limit "
+                         "of 100 levels"),
+            std::string::npos)
+      << message;
+  EXPECT_LT(seconds, 1.0);
 }
 
 }  // namespace

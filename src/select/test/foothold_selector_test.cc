@@ -27,7 +27,8 @@ ElevationMap MapOf(const Terrain& terrain, double noise = 0.0) {
   return BuildElevationMap(SampleTerrain(terrain, sample), options).map;
 }
 
-// Weights that only prefer closeness to the default foothold (f1p, docs/FEATURES.md, "Position features").
+// Weights that only prefer closeness to the default foothold (f1p, docs/FEATURES.md, "Position
+// features").
 CostWeights DistanceOnly() {
   CostWeights w;
   for (Leg leg : kAllLegs) w.ForLeg(leg)[kDistance] = 1.0;
@@ -51,8 +52,8 @@ TEST(CandidateRegion, RectangleHasTheDesignedSize) {
   grid.resolution = 0.01;
   grid.cols = grid.rows = 300;
   SelectionOptions options;
-  // docs/SELECTION.md: 0.15 ahead + 0.05 behind by 0.10 to each side -> 21 x 21 cell centres when the
-  // default foothold is a cell centre.
+  // docs/SELECTION.md: 0.15 ahead + 0.05 behind by 0.10 to each side -> 21 x 21 cell centres when
+  // the default foothold is a cell centre.
   const auto cells = CandidateRegionCells(grid, {1.505, 1.505}, 0.0, options);
   EXPECT_EQ(cells.size(), 21u * 21u);
   // Rotated by 90 degrees: the same count, extents swapped.
@@ -61,6 +62,46 @@ TEST(CandidateRegion, RectangleHasTheDesignedSize) {
   int max_j = 0;
   for (auto c : rotated) max_j = std::max(max_j, c.j);
   EXPECT_EQ(max_j, 150 + 15);
+}
+
+// A rectangle that holds no cell centre (a zero-size region, or a map coarser than the region)
+// is a leg with no foothold and a reason, not a crash (it read region.front() of no cells).
+TEST(Select, ARegionWithoutCellCentresChoosesNothingAndSaysWhy) {
+  const auto flat = MakeFlatTerrain(0.0);
+  const ElevationMap map = MapOf(*flat);
+  const RobotModel model = RobotModel::Paper();
+  SelectionOptions empty;
+  empty.ahead_m = empty.behind_m = empty.side_m = 0.0;
+  // A default foothold off the cell centres: the degenerate rectangle is one point between them.
+  for (const double heading_deg : {0.0, 30.0}) {
+    const BodyPose2 pose{{1.503, 1.497}, DegToRad(heading_deg)};
+    const SelectionResult result = SelectFootholds(model, map, DistanceOnly(), pose, empty);
+    for (Leg leg : kAllLegs) {
+      const LegSelection& s = result.ForLeg(leg);
+      if (!s.cells.empty()) continue;  // the point may fall on a centre for some leg
+      EXPECT_FALSE(s.chosen.has_value());
+      EXPECT_EQ(s.candidates, 0);
+      EXPECT_NE(s.NoChoiceReason().find("holds no cell centre"), std::string::npos)
+          << s.NoChoiceReason();
+    }
+  }
+  // A 0.5 m map: the default 0.2 m x 0.2 m rectangle holds no centre of its cells.
+  MapOptions coarse;
+  coarse.resolution_m = 0.5;
+  coarse.origin = Eigen::Vector2d(0.0, 0.0);
+  SampleOptions sample;
+  sample.density_per_m2 = 400.0;
+  const ElevationMap big = BuildElevationMap(SampleTerrain(*flat, sample), coarse).map;
+  const SelectionResult result = SelectFootholds(model, big, DistanceOnly(), {{1.1, 1.1}, 0.0});
+  int legs_without_cells = 0;
+  for (Leg leg : kAllLegs) {
+    const LegSelection& s = result.ForLeg(leg);
+    if (s.cells.empty()) {
+      ++legs_without_cells;
+      EXPECT_FALSE(s.chosen.has_value());
+    }
+  }
+  EXPECT_GT(legs_without_cells, 0);
 }
 
 TEST(Select, FlatGroundChoosesTheDefaultFoothold) {
