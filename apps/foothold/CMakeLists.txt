@@ -55,7 +55,7 @@ foothold_add_test(cli_exit_status_test SOURCES test/cli_exit_status_test.cc
 # The second round of hostile inputs (docs/RELIABILITY.md); its simulation cases when built.
 foothold_add_test(hostile_input_cli_test SOURCES test/hostile_input_cli_test.cc
   DEPS foothold::map foothold::terrain nlohmann_json::nlohmann_json)
-if(TARGET foothold::sim)
+if(TARGET hostile_input_cli_test AND TARGET foothold::sim)
   target_compile_definitions(hostile_input_cli_test PRIVATE FOOTHOLD_TEST_WITH_SIM=1)
 endif()
 foothold_add_test(cli_help_test SOURCES test/cli_help_test.cc
