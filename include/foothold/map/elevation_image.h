@@ -58,7 +58,7 @@ std::optional<std::string> EmptyValueProblem(std::uint32_t empty_value, int bit_
 /// @throws InputError naming `what` when the resolution is not a positive finite number, the
 ///   height range is not finite or z_min >= z_max, the origin is not finite, the empty value does
 ///   not fit the image's bit depth (EmptyValueProblem), no pixel is a measurement, the image has
-///   no pixels or more than kMaxMapCells (5e7), checked before the map is allocated.
+///   no pixels or more than kMaxMapCells (24,403,223), checked before the map is allocated.
 ElevationImageResult ElevationMapFromImage(const GrayImage& image,
                                            const ElevationImageOptions& options,
                                            const std::string& what);
