@@ -43,11 +43,11 @@ constexpr double kMomentBytes = sizeof(CellMoments);
 constexpr double kFeatureBytes = kFeatureBytesPerCell;
 
 struct FrameScene {
-  PointCloud earlier;                  // the frames before the added one, in W
-  std::vector<Eigen::Vector3d> frame;  // the added frame, in W
-  std::vector<Eigen::Vector3d> frame_C;  // the added frame, in the camera frame
+  PointCloud earlier;                                      // the frames before the added one, in W
+  std::vector<Eigen::Vector3d> frame;                      // the added frame, in W
+  std::vector<Eigen::Vector3d> frame_C;                    // the added frame, in the camera frame
   Eigen::Isometry3d X_W_C{Eigen::Isometry3d::Identity()};  // its true camera pose
-  MapOptions options;                  // the 5 m x 3 m grid at 1 cm, no hole filling
+  MapOptions options;  // the 5 m x 3 m grid at 1 cm, no hole filling
 };
 
 // The frames of the default scan path over the step up to the added one.
@@ -228,9 +228,9 @@ void BM_FrameRegister(benchmark::State& state) {
   const FrameScene& s = TheFrameScene();
   Eigen::Isometry3d guess = s.X_W_C;
   guess.translation() += Eigen::Vector3d(0.03, -0.03, 0.02);  // 4.7 cm
-  guess.linear() = Eigen::AngleAxisd(3.0 * 3.14159265358979 / 180.0,
-                                     Eigen::Vector3d(1, 1, 1).normalized()) *
-                   s.X_W_C.linear();
+  guess.linear() =
+      Eigen::AngleAxisd(3.0 * 3.14159265358979 / 180.0, Eigen::Vector3d(1, 1, 1).normalized()) *
+      s.X_W_C.linear();
   RegistrationResult r;
   for (auto _ : state) {
     state.PauseTiming();

@@ -86,7 +86,6 @@ bool Eligible(const RobotModel& model, const ElevationMap& map, const SelectionR
   return 2 * measured >= static_cast<int>(s.cells.size()) && reachable;
 }
 
-
 void Study(const std::string& name, const std::string& path, int poses, unsigned seed,
            const CostWeights& weights, const SelectionOptions& options) {
   const ElevationMap map = LoadElevationMap(path);

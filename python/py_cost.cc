@@ -67,9 +67,10 @@ void BindCost(py::module_& m) {
       .def_static("paper", &PaperWeights,
                   "The paper's Table 4, applied as published (its feature units are not stated "
                   "in the paper; read here as the raw units).")
-      .def_static("load", &LoadWeights, py::arg("path"),
-                  "Reads a weights JSON file (docs/LEARNING.md); InputError naming the file if it is "
-                  "missing or invalid.")
+      .def_static(
+          "load", &LoadWeights, py::arg("path"),
+          "Reads a weights JSON file (docs/LEARNING.md); InputError naming the file if it is "
+          "missing or invalid.")
       .def_static(
           "preset", [](const std::string& spec) { return LoadWeightsOrPreset(spec); },
           py::arg("spec"),

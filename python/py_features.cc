@@ -99,7 +99,8 @@ void BindFeatures(py::module_& m) {
   py::dict sets;
   for (const FeatureSet* set : FeatureSet::All()) {
     py::tuple t(static_cast<std::size_t>(set->size()));
-    for (int k = 0; k < set->size(); ++k) t[static_cast<std::size_t>(k)] = std::string(set->at(k).name);
+    for (int k = 0; k < set->size(); ++k)
+      t[static_cast<std::size_t>(k)] = std::string(set->at(k).name);
     sets[py::str(std::string(set->name()))] = t;
   }
   m.attr("FEATURE_SETS") = sets;
@@ -114,12 +115,13 @@ void BindFeatures(py::module_& m) {
         std::string(PcaStatusName(static_cast<PcaStatus>(s)));
   m.attr("PCA_STATUS_NAMES") = status_names;
 
-  py::class_<FeatureMap>(m, "FeatureMap",
-                         "PCA normal and curvature (Eq. 17-18) of every cell at two radii "
-                         "(Section 4.2: 2 cm and 5 cm). Arrays have shape (rows, cols, 2, ...): "
-                         "entry [j, i, k] is cell (i, j) at radius index k. Invalid entries "
-                         "(too few points or degenerate, docs/FEATURES.md, 'Validity') are NaN, never a "
-                         "default normal.")
+  py::class_<FeatureMap>(
+      m, "FeatureMap",
+      "PCA normal and curvature (Eq. 17-18) of every cell at two radii "
+      "(Section 4.2: 2 cm and 5 cm). Arrays have shape (rows, cols, 2, ...): "
+      "entry [j, i, k] is cell (i, j) at radius index k. Invalid entries "
+      "(too few points or degenerate, docs/FEATURES.md, 'Validity') are NaN, never a "
+      "default normal.")
       .def_property_readonly(
           "geometry", [](const FeatureMap& f) { return f.geometry(); },
           "The grid the features were computed on (GridGeometry).")

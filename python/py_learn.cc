@@ -152,8 +152,8 @@ void BindLearn(py::module_& m) {
             const FeatureSet& fs = CommonFeatureSet(s.groups);
             const std::vector<LabelGroup> groups = ProjectGroups(s.groups, fs, s.origin);
             const int n = fs.size();
-            py::array_t<double> a({static_cast<py::ssize_t>(groups.size()),
-                                   py::ssize_t{kGroupSize}, py::ssize_t{n}});
+            py::array_t<double> a(
+                {static_cast<py::ssize_t>(groups.size()), py::ssize_t{kGroupSize}, py::ssize_t{n}});
             auto o = a.mutable_unchecked<3>();
             for (std::size_t k = 0; k < groups.size(); ++k) {
               for (int c = 0; c < kGroupSize; ++c) {
@@ -169,8 +169,8 @@ void BindLearn(py::module_& m) {
           "project",
           [](const LabelGroupSet& s, const std::string& feature_set) {
             LabelGroupSet out;
-            out.groups = ProjectGroups(s.groups, FeatureSet::ByName(feature_set, "feature_set"),
-                                       s.origin);
+            out.groups =
+                ProjectGroups(s.groups, FeatureSet::ByName(feature_set, "feature_set"), s.origin);
             out.origin = s.origin;
             return out;
           },
@@ -237,9 +237,9 @@ void BindLearn(py::module_& m) {
         }
         if (folds < 2) throw InputError("folds: must be at least 2, got " + std::to_string(folds));
         const std::vector<Leg> trained = LegsArg(legs);
-        const FeatureSet& set =
-            features.is_none() ? CommonFeatureSet(groups.groups)
-                               : FeatureSet::ByName(features.cast<std::string>(), "features");
+        const FeatureSet& set = features.is_none()
+                                    ? CommonFeatureSet(groups.groups)
+                                    : FeatureSet::ByName(features.cast<std::string>(), "features");
         const std::vector<LabelGroup> projected = ProjectGroups(groups.groups, set, groups.origin);
         CostWeights weights = CostWeights::Zero(set);
         if (trained.size() < kAllLegs.size()) {

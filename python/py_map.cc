@@ -1,6 +1,7 @@
 // io + map: point cloud files as (N, 3) arrays, the elevation map of Section 3.1 (Eq. 6-11),
 // its file format (docs/MAP_FORMAT.md) and the grid's cell index <-> world conversions
-// (docs/MAP_FORMAT.md, "The grid"). Grids are returned as (rows, cols) arrays: entry [j, i] is cell (i, j).
+// (docs/MAP_FORMAT.md, "The grid"). Grids are returned as (rows, cols) arrays: entry [j, i] is cell
+// (i, j).
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -97,7 +98,8 @@ void BindGridMethods(Class& cls, Get grid) {
             return CellOrNone(grid(s).CellAt(Vector2Arg(xy, "xy")));
           },
           py::arg("xy"),
-          "Cell (i, j) containing the world point xy = (x, y) [m] (docs/MAP_FORMAT.md, 'The grid': i = "
+          "Cell (i, j) containing the world point xy = (x, y) [m] (docs/MAP_FORMAT.md, 'The grid': "
+          "i = "
           "floor((x - x0) / res + 1e-9)), or None outside the grid.")
       .def(
           "cell_indices",

@@ -19,7 +19,7 @@ packages=(
   liburdfdom-dev liborocos-kdl-dev libtinyxml-dev
   python3-dev python3-numpy pybind11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  clang libclang-rt-14-dev
+  clang libclang-rt-14-dev clang-format
 )
 
 missing=()

@@ -72,9 +72,8 @@ int RunDemo(const DemoArgs& args) {
   const double ms_expert = MsSince(t0);
 
   t0 = Clock::now();
-  LearnedCost cost =
-      LearnCost(training.labels.labels, CommonFeatureSet(training.labels.labels), args.seed,
-                progress);
+  LearnedCost cost = LearnCost(training.labels.labels, CommonFeatureSet(training.labels.labels),
+                               args.seed, progress);
   CostWeights& learned = cost.weights;
   learned.source = "foothold demo: ranking SVM on synthetic expert labels";
   const auto& table5 = cost.table5;
@@ -117,12 +116,12 @@ int RunDemo(const DemoArgs& args) {
   report.AddTable(Table5Header(), table5);
   AddStepSections(report, step);
   std::ostringstream timing;
-  timing << std::fixed << std::setprecision(1) << "simulated scan of the step ("
-         << step.scan.frames << " frames): " << step.ms_scan << " ms; map of its " << cloud.size()
+  timing << std::fixed << std::setprecision(1) << "simulated scan of the step (" << step.scan.frames
+         << " frames): " << step.ms_scan << " ms; map of its " << cloud.size()
          << " points (BuildElevationMap alone): " << step.ms_map
          << " ms; features of every cell at 2 and 5 cm: " << step.ms_features
-         << " ms; selection for four feet: " << step.ms_select << " ms; expert labelling: " << ms_expert
-         << " ms; training: " << ms_train << " ms";
+         << " ms; selection for four feet: " << step.ms_select
+         << " ms; expert labelling: " << ms_expert << " ms; training: " << ms_train << " ms";
   report.AddSection("Timing on this machine");
   report.AddParagraph(timing.str());
   report.Write((fs::path(args.out) / "index.html").string());

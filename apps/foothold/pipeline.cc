@@ -67,7 +67,11 @@ TrainingData MakeTrainingData(const RobotModel& model, int groups, std::uint64_t
 }
 
 std::vector<std::string> Table5Header() {
-  return {"leg", "groups", "train accuracy", "cross-validated", "Table 4 weights on these labels",
+  return {"leg",
+          "groups",
+          "train accuracy",
+          "cross-validated",
+          "Table 4 weights on these labels",
           "paper Table 5"};
 }
 

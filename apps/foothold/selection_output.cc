@@ -1,12 +1,11 @@
 #include "selection_output.h"
 
-#include "foothold/features/feature_set.h"
-
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <sstream>
 
+#include "foothold/features/feature_set.h"
 #include "foothold/report/elevation_figure.h"
 
 namespace foothold::cli {

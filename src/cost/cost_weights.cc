@@ -56,8 +56,8 @@ CostWeights CostWeights::Zero(const FeatureSet& set) {
 
 double CostWeights::Cost(Leg leg, const Eigen::VectorXd& xi) const {
   const WeightVector& w = ForLeg(leg);
-  FOOTHOLD_CHECK(xi.size() == w.size(), "a cost of " << xi.size() << " features with weights of "
-                                                     << w.size());
+  FOOTHOLD_CHECK(xi.size() == w.size(),
+                 "a cost of " << xi.size() << " features with weights of " << w.size());
   return w.dot(xi);
 }
 
@@ -124,8 +124,8 @@ nlohmann::ordered_json WeightsToJson(const CostWeights& weights) {
     for (int k = 0; k < set.size(); ++k) {
       if (!std::isfinite(w(k))) {
         std::ostringstream msg;
-        msg << "weight " << set.at(k).name << " of leg "
-            << LegName(leg) << " is not finite (" << w(k) << ")";
+        msg << "weight " << set.at(k).name << " of leg " << LegName(leg) << " is not finite ("
+            << w(k) << ")";
         throw InputError(msg.str());
       }
       v.push_back(w(k));
@@ -211,8 +211,8 @@ CostWeights WeightsFromJson(const nlohmann::json& j, std::string_view what, std:
 }
 
 CostWeights ParseWeights(std::string_view text, std::string_view what) {
-  return WeightsFromJson(ParseJson(text, "weights file " + Quote(what), kMaxWeightsFileBytes),
-                         what, text);
+  return WeightsFromJson(ParseJson(text, "weights file " + Quote(what), kMaxWeightsFileBytes), what,
+                         text);
 }
 
 CostWeights LoadWeights(const std::string& path) {

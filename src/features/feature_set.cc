@@ -13,11 +13,21 @@ double FromXi(const CandidateValues& c) {
   return (*c.xi)(kIndex);
 }
 
-double Clearance(const CandidateValues& c) { return c.leg->stance_clearance_m; }
-double Margin(const CandidateValues& c) { return c.leg->reach_margin_deg; }
-double EdgeAhead(const CandidateValues& c) { return c.leg->edge_distance_ahead_m; }
-double Area(const CandidateValues& c) { return c.leg->support.area_m2; }
-double ComMargin(const CandidateValues& c) { return c.leg->support.com_margin_m; }
+double Clearance(const CandidateValues& c) {
+  return c.leg->stance_clearance_m;
+}
+double Margin(const CandidateValues& c) {
+  return c.leg->reach_margin_deg;
+}
+double EdgeAhead(const CandidateValues& c) {
+  return c.leg->edge_distance_ahead_m;
+}
+double Area(const CandidateValues& c) {
+  return c.leg->support.area_m2;
+}
+double ComMargin(const CandidateValues& c) {
+  return c.leg->support.com_margin_m;
+}
 
 constexpr FeatureGroup kT = FeatureGroup::kTerrain;
 constexpr FeatureGroup kP = FeatureGroup::kPosition;
@@ -54,7 +64,9 @@ std::vector<const FeatureDefinition*> FirstFeatures(std::size_t n) {
 
 }  // namespace
 
-std::span<const FeatureDefinition> FeatureRegistry() { return kRegistry; }
+std::span<const FeatureDefinition> FeatureRegistry() {
+  return kRegistry;
+}
 
 const FeatureDefinition* FindFeature(std::string_view name) {
   for (const FeatureDefinition& f : kRegistry) {
@@ -112,7 +124,8 @@ const FeatureSet& FeatureSet::FromNames(const std::vector<std::string>& names,
            s->at(static_cast<int>(agree)).name == names[agree]) {
       ++agree;
     }
-    const bool longer = agree == best_agree && names.size() > static_cast<std::size_t>(best->size()) &&
+    const bool longer = agree == best_agree &&
+                        names.size() > static_cast<std::size_t>(best->size()) &&
                         s->size() > best->size();
     if (agree > best_agree || longer) {
       best = s;
@@ -181,7 +194,7 @@ Eigen::VectorXd FeatureSet::Values(const CandidateValues& candidate) const {
 
 Eigen::VectorXd FeatureSet::Project(const Eigen::VectorXd& values, const FeatureSet& to) const {
   FOOTHOLD_CHECK(values.size() == size(), "projecting " << values.size() << " values of the "
-                                                         << name_ << " set of " << size());
+                                                        << name_ << " set of " << size());
   if (&to == this) return values;
   FOOTHOLD_CHECK(Contains(to), "the " << name_ << " set lacks features of " << to.name());
   Eigen::VectorXd out(to.size());

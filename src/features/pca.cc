@@ -28,8 +28,8 @@ PcaResult InvalidPca(std::uint32_t points, PcaStatus status) {
 PcaResult FinishPca(std::uint32_t points, double l1, double l2, double l3,
                     const Eigen::Vector3d& v1, double trace, double frobenius) {
   if (points < kPcaMinPoints) return InvalidPca(points, PcaStatus::kTooFewPoints);
-  // docs/FEATURES.md, "Validity": a non-degenerate covariance needs l2 > 0; "0" up to rounding, relative to the
-  // total spread or below 0.1 mm (docs/FEATURES.md). `!(x > y)` also catches NaN.
+  // docs/FEATURES.md, "Validity": a non-degenerate covariance needs l2 > 0; "0" up to rounding,
+  // relative to the total spread or below 0.1 mm (docs/FEATURES.md). `!(x > y)` also catches NaN.
   const double floor =
       kPcaDegenerateRelative * trace + points * (kPcaDegenerateSpread_m * kPcaDegenerateSpread_m);
   if (!(l2 > floor) || !(frobenius > 0.0)) return InvalidPca(points, PcaStatus::kDegenerate);
@@ -39,8 +39,8 @@ PcaResult FinishPca(std::uint32_t points, double l1, double l2, double l3,
   r.status = PcaStatus::kValid;
   r.points = points;
   Eigen::Vector3d n = v1;
-  // Eq. 17 with docs/FEATURES.md, "PCA": orient n_z >= 0. On a vertical surface rounding decides the sign
-  // of n_z, so there the horizontal part decides (+x, then +y), the same in both paths.
+  // Eq. 17 with docs/FEATURES.md, "PCA": orient n_z >= 0. On a vertical surface rounding decides
+  // the sign of n_z, so there the horizontal part decides (+x, then +y), the same in both paths.
   constexpr double kTol = kPcaHorizontalNormal;
   bool flip = n.z() < 0.0;
   if (std::abs(n.z()) <= kTol) flip = std::abs(n.x()) > kTol ? n.x() < 0.0 : n.y() < 0.0;

@@ -274,9 +274,8 @@ LabelGroup LabelSession::Submit(int group_id, const std::vector<int>& order) {
         QuoteForMessage(OrderText(order)));
   }
   const TrainingGroup& group = sequence_.at(current_);
-  LabelGroup label =
-      ToLabelGroup(group, permutation, options_.map_path, source(), options_.groups.seed,
-                   *options_.features);
+  LabelGroup label = ToLabelGroup(group, permutation, options_.map_path, source(),
+                                  options_.groups.seed, *options_.features);
   added_.push_back(label);
   try {
     WriteLabels();

@@ -68,9 +68,9 @@ nlohmann::ordered_json LabelGroupToJson(const LabelGroup& group) {
     nlohmann::ordered_json xi = nlohmann::ordered_json::array();
     const auto& f = group.features[static_cast<std::size_t>(c)];
     if (f.size() != set.size()) {
-      throw InputError("group candidate " + std::to_string(c) + " has " +
-                       std::to_string(f.size()) + " features, the " + std::string(set.name()) +
-                       " set " + std::to_string(set.size()));
+      throw InputError("group candidate " + std::to_string(c) + " has " + std::to_string(f.size()) +
+                       " features, the " + std::string(set.name()) + " set " +
+                       std::to_string(set.size()));
     }
     for (int k = 0; k < set.size(); ++k) {
       if (!std::isfinite(f(k))) {
@@ -178,9 +178,8 @@ LabelGroup LabelGroupFromJson(const Json& j, std::string_view where) {
     for (int k = 0; k < set.size(); ++k) {
       const Json& x = xi[static_cast<std::size_t>(k)];
       if (!x.is_number()) {
-        Fail(where, "feature " + std::string(set.at(k).name) +
-                        " of candidate " + std::to_string(c) + " is " + JsonForMessage(x) +
-                        ", not a number");
+        Fail(where, "feature " + std::string(set.at(k).name) + " of candidate " +
+                        std::to_string(c) + " is " + JsonForMessage(x) + ", not a number");
       }
       const double v = x.get<double>();
       if (!std::isfinite(v))
@@ -273,9 +272,8 @@ std::vector<LabelGroup> ProjectGroups(const std::vector<LabelGroup>& groups, con
     if (!from.Contains(to)) {
       int missing = 0;
       while (from.IndexOf(to.at(missing).name) >= 0) ++missing;
-      const std::string origin = g.origin.empty()
-                                     ? std::string(what) + " group " + std::to_string(i + 1)
-                                     : g.origin;
+      const std::string origin =
+          g.origin.empty() ? std::string(what) + " group " + std::to_string(i + 1) : g.origin;
       throw InputError(origin + ": the group holds the " + std::string(from.name()) + " set's " +
                        std::to_string(from.size()) + " features, the " + std::string(to.name()) +
                        " set needs '" + std::string(to.at(missing).name) +

@@ -38,8 +38,8 @@ void HtmlReport::AddLinkedParagraph(std::string text, std::string link_text, std
   if (href.empty() || absolute || href.find(':') != std::string::npos) {
     throw InputError("report link '" + href + "' is not a path relative to the report's folder.");
   }
-  blocks_.push_back({Kind::kLinkedParagraph, std::move(text), std::move(href), {}, {},
-                     std::move(link_text)});
+  blocks_.push_back(
+      {Kind::kLinkedParagraph, std::move(text), std::move(href), {}, {}, std::move(link_text)});
 }
 
 void HtmlReport::AddPreformatted(std::string text) {

@@ -5,9 +5,9 @@
 #include <cmath>
 #include <limits>
 #include <optional>
-#include <unordered_map>
 #include <sstream>
 #include <string>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -44,7 +44,9 @@ double PointSegmentDistance2(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
 // for the many points the stance features transform.
 struct PoseFrame {
   explicit PoseFrame(const CheckPose& p)
-      : cp(p), level(p.pose.level()), c(std::cos(p.pose.heading_rad)),
+      : cp(p),
+        level(p.pose.level()),
+        c(std::cos(p.pose.heading_rad)),
         s(std::sin(p.pose.heading_rad)) {}
   Eigen::Vector3d ToBody(const Eigen::Vector3d& p_W) const {
     if (!level) return WorldToBody(cp.pose, cp.body_z_W, p_W);
@@ -141,7 +143,8 @@ double ClearanceOfStance(const RobotModel& model, const LegHeightGrid& grid,
 LegHeightGrid GridFor(const RobotModel& model, const ElevationMap& map,
                       const std::vector<LegCapsule>& capsules) {
   const double r = LegClearanceRadius(model);
-  if (capsules.empty()) return LegHeightGrid(map, r, Eigen::Vector2d(kInf, kInf), Eigen::Vector2d(-kInf, -kInf));
+  if (capsules.empty())
+    return LegHeightGrid(map, r, Eigen::Vector2d(kInf, kInf), Eigen::Vector2d(-kInf, -kInf));
   const auto [lo, hi] = CapsuleBox(capsules, map.resolution());
   return LegHeightGrid(map, r, lo, hi);
 }
@@ -257,8 +260,12 @@ double EdgeAhead(const RobotModel& model, const DenseHeights& heights, const Bod
     Narrow(left.x(), dy * left.y(), -half_width, half_width, &x_lo, &x_hi);
     Narrow(dir.x(), dy * dir.y(), 0.0, options.edge_range_m + half_extent, &x_lo, &x_hi);
     if (!(x_lo <= x_hi)) continue;
-    const int i_first = std::max({0, lo.i, static_cast<int>(std::floor((p.x() + x_lo - slack - g.origin.x()) / g.resolution))});
-    const int i_last = std::min({g.cols - 1, hi.i, static_cast<int>(std::floor((p.x() + x_hi + slack - g.origin.x()) / g.resolution))});
+    const int i_first = std::max(
+        {0, lo.i,
+         static_cast<int>(std::floor((p.x() + x_lo - slack - g.origin.x()) / g.resolution))});
+    const int i_last = std::min(
+        {g.cols - 1, hi.i,
+         static_cast<int>(std::floor((p.x() + x_hi + slack - g.origin.x()) / g.resolution))});
     for (int i = i_first; i <= i_last; ++i) {
       const Eigen::Vector2d v = g.CellCenter(CellIndex{i, j}) - p;
       const double along = v.dot(dir);
@@ -291,8 +298,9 @@ Corridor CorridorOffsets(const RobotModel& model, const GridGeometry& g, const B
                          const LegFeatureOptions& options) {
   const Eigen::Vector2d dir = pose.direction(), left = pose.left();
   const double half_extent = 0.5 * g.resolution * (std::abs(dir.x()) + std::abs(dir.y()));
-  const int reach = static_cast<int>(
-      std::ceil((options.edge_range_m + half_extent + model.foot_radius) / g.resolution)) + 1;
+  const int reach = static_cast<int>(std::ceil(
+                        (options.edge_range_m + half_extent + model.foot_radius) / g.resolution)) +
+                    1;
   std::vector<CorridorCell> out;
   for (int dj = -reach; dj <= reach; ++dj) {
     for (int di = -reach; di <= reach; ++di) {
@@ -395,8 +403,7 @@ void LegFeatureOptions::Validate() const {
           stance_samples, "in [1, " + std::to_string(kMaxStanceSamples) + "]");
   Require(non_negative(obstacle_above_foot_m), "obstacle_above_foot_m", obstacle_above_foot_m,
           "a number >= 0");
-  Require(non_negative(shank_unchecked_m), "shank_unchecked_m", shank_unchecked_m,
-          "a number >= 0");
+  Require(non_negative(shank_unchecked_m), "shank_unchecked_m", shank_unchecked_m, "a number >= 0");
   Require(sample_step_m >= 0.001 && sample_step_m <= 1.0, "sample_step_m", sample_step_m,
           "in [0.001, 1] m");
   Require(in_range(max_clearance_m), "max_clearance_m", max_clearance_m, "in (0, 1] m");
@@ -428,8 +435,8 @@ LegHeightGrid::LegHeightGrid(const ElevationMap& map, double radius_m,
     : grid_(map.geometry()), radius_m_(radius_m) {
   if (!(p_W_lo.x() <= p_W_hi.x() && p_W_lo.y() <= p_W_hi.y())) return;  // empty box
   const CellIndex lo = grid_.UncheckedCellAt(p_W_lo.cwiseMax(grid_.origin));
-  const CellIndex hi = grid_.UncheckedCellAt(p_W_hi.cwiseMin(
-      grid_.origin + grid_.resolution * Eigen::Vector2d(grid_.cols, grid_.rows)));
+  const CellIndex hi = grid_.UncheckedCellAt(
+      p_W_hi.cwiseMin(grid_.origin + grid_.resolution * Eigen::Vector2d(grid_.cols, grid_.rows)));
   Build(map, lo, hi);
 }
 
@@ -510,8 +517,7 @@ void MeasureLegClearance(const LegHeightGrid& grid, const std::vector<LegCapsule
   for (const LegCapsule& capsule : capsules) {
     if (capsule.body < 2) continue;  // the rod and hip links stay high
     const Eigen::Vector3d from = capsule.a_B, step = capsule.b_B - capsule.a_B;
-    const int n =
-        std::max(1, static_cast<int>(std::ceil(step.norm() / options.sample_step_m)));
+    const int n = std::max(1, static_cast<int>(std::ceil(step.norm() / options.sample_step_m)));
     // Points above top can give no clearance below limit_m: z is linear along the capsule, so
     // only the parameters s in [s_lo, s_hi] need a look.
     const double top = grid.max_height() + capsule.radius_m + limit_m;
@@ -536,7 +542,8 @@ void MeasureLegClearance(const LegHeightGrid& grid, const std::vector<LegCapsule
         ++out->unknown;
         continue;
       }
-      if (h > obstacle_z) out->clearance_m = std::min(out->clearance_m, p.z() - capsule.radius_m - h);
+      if (h > obstacle_z)
+        out->clearance_m = std::min(out->clearance_m, p.z() - capsule.radius_m - h);
     }
   }
 }
@@ -565,9 +572,9 @@ double EdgeDistanceAhead(const RobotModel& model, const ElevationMap& map, const
 }
 
 SupportTriangleFeature NextSupportTriangle(Leg leg, const Eigen::Vector2d& p_W_candidate,
-                                       const std::array<Eigen::Vector2d, 4>& p_W_feet,
-                                       const Eigen::Vector2d& p_W_center,
-                                       const LegFeatureOptions& options) {
+                                           const std::array<Eigen::Vector2d, 4>& p_W_feet,
+                                           const Eigen::Vector2d& p_W_center,
+                                           const LegFeatureOptions& options) {
   options.Validate();
   return Triangle(leg, p_W_candidate, p_W_feet, p_W_center, options);
 }
@@ -579,7 +586,10 @@ class StanceFeatureSolver {
  public:
   StanceFeatureSolver(const RobotModel& model, const ElevationMap& map, Leg leg,
                       const BodyPose2& pose, double body_z_W, const LegFeatureOptions& options)
-      : model_(model), map_(map), leg_(leg), options_(options),
+      : model_(model),
+        map_(map),
+        leg_(leg),
+        options_(options),
         poses_(StancePoses(pose, body_z_W, options)) {}
 
   // Solves the stance of every point and measures them all on one grid over their capsules.
@@ -634,11 +644,11 @@ namespace {
 // The lattice of ComputeRegionLegFeatures: which candidates take their stance features from
 // which lattice cells.
 struct LatticePlan {
-  std::vector<CellIndex> nodes;                // lattice cells to solve exactly
-  std::vector<Eigen::Vector3d> node_feet;      // their foot points
-  std::vector<std::array<int, 4>> corners;     // per candidate: node indices, or -1 = exact
-  std::vector<Eigen::Vector2d> weights;        // per candidate: bilinear (u, v)
-  std::vector<int> exact;                      // candidates solved exactly
+  std::vector<CellIndex> nodes;             // lattice cells to solve exactly
+  std::vector<Eigen::Vector3d> node_feet;   // their foot points
+  std::vector<std::array<int, 4>> corners;  // per candidate: node indices, or -1 = exact
+  std::vector<Eigen::Vector2d> weights;     // per candidate: bilinear (u, v)
+  std::vector<int> exact;                   // candidates solved exactly
 };
 
 LatticePlan PlanLattice(const ElevationMap& map, const std::vector<RegionLegCandidate>& candidates,
@@ -664,8 +674,8 @@ LatticePlan PlanLattice(const ElevationMap& map, const std::vector<RegionLegCand
     const CellIndex c = candidates[k].cell;
     const int i0 = floor_to(c.i), j0 = floor_to(c.j);
     const double z = candidates[k].p_W_foot.z();
-    std::array<CellIndex, 4> corner{CellIndex{i0, j0}, CellIndex{i0 + s, j0},
-                                    CellIndex{i0, j0 + s}, CellIndex{i0 + s, j0 + s}};
+    std::array<CellIndex, 4> corner{CellIndex{i0, j0}, CellIndex{i0 + s, j0}, CellIndex{i0, j0 + s},
+                                    CellIndex{i0 + s, j0 + s}};
     const bool on_node = c.i == i0 && c.j == j0;
     bool ok = s > 1;
     for (int q = 0; ok && q < 4; ++q) {
@@ -682,9 +692,10 @@ LatticePlan PlanLattice(const ElevationMap& map, const std::vector<RegionLegCand
       plan.corners[k] = {node(c), -1, -1, -1};
       continue;
     }
-    for (int q = 0; q < 4; ++q) plan.corners[k][static_cast<std::size_t>(q)] = node(corner[static_cast<std::size_t>(q)]);
-    plan.weights[k] = Eigen::Vector2d(static_cast<double>(c.i - i0) / s,
-                                      static_cast<double>(c.j - j0) / s);
+    for (int q = 0; q < 4; ++q)
+      plan.corners[k][static_cast<std::size_t>(q)] = node(corner[static_cast<std::size_t>(q)]);
+    plan.weights[k] =
+        Eigen::Vector2d(static_cast<double>(c.i - i0) / s, static_cast<double>(c.j - j0) / s);
   }
   return plan;
 }

@@ -49,8 +49,8 @@ std::string LoadEgl(Egl& e) {
       !e.make_current || !e.destroy_context || !e.get_error) {
     return "libEGL.so.1 lacks an EGL 1.4 entry point";
   }
-  e.get_platform_display = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(
-      e.get_proc("eglGetPlatformDisplayEXT"));
+  e.get_platform_display =
+      reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(e.get_proc("eglGetPlatformDisplayEXT"));
   if (!e.get_platform_display) return "EGL has no eglGetPlatformDisplayEXT";
   return {};
 }
@@ -66,17 +66,23 @@ class EglContext {
  public:
   std::string Make() {
     if (std::string error = LoadEgl(egl_); !error.empty()) return error;
-    display_ = egl_.get_platform_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY,
-                                         nullptr);
+    display_ =
+        egl_.get_platform_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
     if (display_ == EGL_NO_DISPLAY) return "no surfaceless EGL display (Mesa's EGL is needed)";
     EGLint major = 0, minor = 0;
     if (!egl_.initialize(display_, &major, &minor)) return EglFailure(egl_, "eglInitialize");
-    const EGLint attributes[] = {EGL_RED_SIZE,        8,
-                                 EGL_GREEN_SIZE,      8,
-                                 EGL_BLUE_SIZE,       8,
-                                 EGL_DEPTH_SIZE,      24,
-                                 EGL_SURFACE_TYPE,    EGL_PBUFFER_BIT,
-                                 EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT,
+    const EGLint attributes[] = {EGL_RED_SIZE,
+                                 8,
+                                 EGL_GREEN_SIZE,
+                                 8,
+                                 EGL_BLUE_SIZE,
+                                 8,
+                                 EGL_DEPTH_SIZE,
+                                 24,
+                                 EGL_SURFACE_TYPE,
+                                 EGL_PBUFFER_BIT,
+                                 EGL_RENDERABLE_TYPE,
+                                 EGL_OPENGL_BIT,
                                  EGL_NONE};
     EGLConfig config = nullptr;
     EGLint count = 0;
@@ -139,8 +145,7 @@ std::vector<std::uint8_t> FlipRows(const std::vector<std::uint8_t>& rgb, int wid
 }  // namespace
 
 OffscreenRendering RenderOffscreen(World& world, const OffscreenView& view) {
-  if (view.width_px < 16 || view.width_px > 2048 || view.height_px < 16 ||
-      view.height_px > 2048) {
+  if (view.width_px < 16 || view.width_px > 2048 || view.height_px < 16 || view.height_px > 2048) {
     throw InputError("offscreen view: the image must be 16 to 2048 pixels a side");
   }
   OffscreenRendering out;

@@ -209,9 +209,8 @@ void CrawlRun::Localise(const Eigen::Isometry3d& X_W_B, const Eigen::Isometry3d&
   if (last_frame_body_) odometry_.Move(*last_frame_body_, X_W_B);
   last_frame_body_ = X_W_B;
   if (o_.localisation != Localisation::kCamera || belief_frames_.empty()) return;
-  const RegistrationResult r = RegisterFrame(target_, frame_.points_C,
-                                             odometry_.error().Transform() * X_W_C,
-                                             o_.registration);
+  const RegistrationResult r = RegisterFrame(
+      target_, frame_.points_C, odometry_.error().Transform() * X_W_C, o_.registration);
   if (!r.accepted) {
     ++result_.rejected_frames;
     return;
@@ -762,7 +761,7 @@ std::unique_ptr<Terrain> MakeTrialTerrain(const TrialScene& scene, const TrialOp
 }
 
 ElevationMap ExactTrialMap(const Terrain& terrain, const TrialOptions& options,
-                          std::uint64_t seed) {
+                           std::uint64_t seed) {
   ElevationMap map = MakeEmptyMap(options);
   SampleOptions sample;
   sample.seed = seed;

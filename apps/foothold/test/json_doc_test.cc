@@ -231,9 +231,9 @@ TEST(JsonDoc, MapFramesMatchesTheDoc) {
   if (RunCli("scan --help").status != 0) GTEST_SKIP() << "scan is not built (FOOTHOLD_WITH_SIM)";
   const std::string dir = ScratchPath("json_doc_frames");
   std::filesystem::remove_all(dir);
-  ASSERT_EQ(RunCli("scan --scene step --lanes 1 --frames 3 --quiet --frames-dir " + Quote(dir))
-                .status,
-            0);
+  ASSERT_EQ(
+      RunCli("scan --scene step --lanes 1 --frames 3 --quiet --frames-dir " + Quote(dir)).status,
+      0);
   ExpectMatchesDoc("foothold map --frames-dir",
                    "map --frames-dir " + Quote(dir) + " --register -o " +
                        Quote(ScratchPath("json_doc_frames.map")) + " --poses-out " +
@@ -243,9 +243,9 @@ TEST(JsonDoc, MapFramesMatchesTheDoc) {
 
 TEST(JsonDoc, EverySubcommandWithJsonHasASection) {
   const auto doc = ParseJsonDoc();
-  for (const char* name : {"footholds", "fk", "ik", "map", "probe", "view", "select", "export",
-                           "scan", "expert", "train", "evaluate", "study", "walk", "walk-merge",
-                           "demo", "reproduce"}) {
+  for (const char* name :
+       {"footholds", "fk", "ik", "map", "probe", "view", "select", "export", "scan", "expert",
+        "train", "evaluate", "study", "walk", "walk-merge", "demo", "reproduce"}) {
     EXPECT_TRUE(doc.count(std::string("foothold ") + name)) << name;
   }
   EXPECT_TRUE(doc.count("foothold select --check-legs"));

@@ -3,8 +3,8 @@
 // bad options are usage errors that write nothing.
 #include <gtest/gtest.h>
 
-#include <filesystem>
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -76,9 +76,10 @@ void ExpectTablesFilled(const std::string& page) {
 void ExpectImagesArePngs(const fs::path& dir, const std::string& page) {
   const auto sources = Between(page, "<img src=\"", "\"");
   const std::vector<std::string> expected{
-      "elevation.png",  "cost_map.png",  "cost_map_zoom.png",     "cost_map_paper.png",
-      "fig12_top.png",  "fig12_side.png", "fig13_top.png",        "fig13_side.png",
-      "fig14_body_angles.png", "fig15_foot_heights.png", "fig16_failure_rates.png"};
+      "elevation.png",          "cost_map.png",           "cost_map_zoom.png",
+      "cost_map_paper.png",     "fig12_top.png",          "fig12_side.png",
+      "fig13_top.png",          "fig13_side.png",         "fig14_body_angles.png",
+      "fig15_foot_heights.png", "fig16_failure_rates.png"};
   for (const std::string& name : expected) {
     EXPECT_NE(std::find(sources.begin(), sources.end(), name), sources.end()) << name;
   }

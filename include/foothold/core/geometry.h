@@ -56,8 +56,8 @@ inline Eigen::Matrix2d Rotation2d(double alpha_rad) {
   return r;
 }
 
-/// Index of a grid cell: i along x (column), j along y (row), both 0-based (docs/MAP_FORMAT.md, "The grid").
-/// A distinct type so that a cell index is never mistaken for a position.
+/// Index of a grid cell: i along x (column), j along y (row), both 0-based (docs/MAP_FORMAT.md,
+/// "The grid"). A distinct type so that a cell index is never mistaken for a position.
 struct CellIndex {
   int i{0};
   int j{0};

@@ -73,9 +73,9 @@ struct CostWeights {
   double Cost(Leg leg, const CandidateValues& c) const;
 };
 
-/// The weights published in the paper's Table 4, applied as published (docs/LEARNING.md, "The weights file"). The
-/// paper does not state the units of its features; this project reads them as the raw units of
-/// kWeightFeatureNames (degrees, metres).
+/// The weights published in the paper's Table 4, applied as published (docs/LEARNING.md, "The
+/// weights file"). The paper does not state the units of its features; this project reads them as
+/// the raw units of kWeightFeatureNames (degrees, metres).
 CostWeights PaperWeights();
 
 /// The file that LoadWeightsOrPreset("default") reads: the environment variable

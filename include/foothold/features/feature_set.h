@@ -88,8 +88,8 @@ class FeatureSet {
   /// e.g. "weights file 'w.json'", and " line L" when `lines` gives the 1-based line of each
   /// name) naming the first feature that is not registered, or the first position where `names`
   /// leaves every set, with the feature the closest set has there.
-  static const FeatureSet& FromNames(const std::vector<std::string>& names,
-                                     std::string_view where, std::span<const int> lines = {});
+  static const FeatureSet& FromNames(const std::vector<std::string>& names, std::string_view where,
+                                     std::span<const int> lines = {});
 
   /// "paper" or "extended".
   std::string_view name() const { return name_; }

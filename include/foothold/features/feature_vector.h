@@ -44,8 +44,8 @@ inline constexpr std::array<std::string_view, kFeatureCount> kFeatureNames{
     "curvature_2cm", "slope_2cm",  "concavity_2cm", "uphill_2cm", "curvature_5cm", "slope_5cm",
     "concavity_5cm", "uphill_5cm", "distance",      "lateral",    "forward"};
 
-/// Position features of docs/FEATURES.md, "Position features" [m], in the frame O_d at the default foothold p_d with x
-/// along the walking direction D and y to its left.
+/// Position features of docs/FEATURES.md, "Position features" [m], in the frame O_d at the default
+/// foothold p_d with x along the walking direction D and y to its left.
 struct PositionFeatures {
   double distance_m{0.0};  ///< f1p = |p_c - p_d|.
   double lateral_m{0.0};   ///< f2p = y of p_c in O_d.

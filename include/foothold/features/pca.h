@@ -22,20 +22,22 @@ enum class PcaStatus : std::uint8_t {
 std::string_view PcaStatusName(PcaStatus status);
 
 /// Normal and curvature of one cell for one radius (Eq. 17-18). When `valid` is false the normal
-/// and curvature hold NaN: there is no default normal (docs/FEATURES.md, "Validity"); look at `status`.
+/// and curvature hold NaN: there is no default normal (docs/FEATURES.md, "Validity"); look at
+/// `status`.
 struct PcaResult {
   bool valid{false};  ///< status == kValid.
   PcaStatus status{PcaStatus::kTooFewPoints};
   std::uint32_t points{0};  ///< w of Eq. 12: points in the neighbourhood.
-  /// Unit normal alpha_1 of Eq. 17 in the world frame, oriented so that n_z >= 0 (docs/FEATURES.md, "PCA");
-  /// a horizontal normal (|n_z| <= kPcaHorizontalNormal) has n_x > 0, or n_y > 0 if n_x ~ 0.
+  /// Unit normal alpha_1 of Eq. 17 in the world frame, oriented so that n_z >= 0 (docs/FEATURES.md,
+  /// "PCA"); a horizontal normal (|n_z| <= kPcaHorizontalNormal) has n_x > 0, or n_y > 0 if n_x ~
+  /// 0.
   Eigen::Vector3d normal{Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN())};
   /// C_urv = l1 / sqrt(l1^2 + l2^2 + l3^2) of Eq. 18, in [0, 1/sqrt(3)]; dimensionless.
   double curvature{std::numeric_limits<double>::quiet_NaN()};
 };
 
-/// The degeneracy rule of docs/FEATURES.md, "Validity" ("second-smallest eigenvalue > 0"), made robust to
-/// rounding: a neighbourhood of w points is degenerate when
+/// The degeneracy rule of docs/FEATURES.md, "Validity" ("second-smallest eigenvalue > 0"), made
+/// robust to rounding: a neighbourhood of w points is degenerate when
 ///   l2 <= kPcaDegenerateRelative * trace(A^T A) + w * kPcaDegenerateSpread_m^2,
 /// i.e. when the RMS spread of the points about their best line, sqrt(l2 / w) or less, is below
 /// 1e-5 of their total spread or below 0.1 mm -- ten times below the noise of a depth sensor, so

@@ -1,7 +1,8 @@
 #pragma once
 /// @file
-/// The four terrain features of Section 4.2 at one radius (docs/FEATURES.md, "Terrain features"), angles in degrees:
-/// f1 curvature, f2 slope, f3 concave/convex, f4 uphill/downhill. Definitions: docs/FEATURES.md.
+/// The four terrain features of Section 4.2 at one radius (docs/FEATURES.md, "Terrain features"),
+/// angles in degrees: f1 curvature, f2 slope, f3 concave/convex, f4 uphill/downhill. Definitions:
+/// docs/FEATURES.md.
 
 #include <Eigen/Core>
 #include <optional>

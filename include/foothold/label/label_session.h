@@ -3,8 +3,8 @@
 /// A human labelling session (Section 5.1): the expert is shown the unordered training groups of
 /// `foothold expert` one at a time (the same random poses and candidates for the same seed,
 /// GenerateTrainingGroups), orders each group's four candidates from best to worst, and every
-/// accepted group is appended to the label file (docs/LEARNING.md) with source "human:NAME". The file
-/// is rewritten atomically after every accepted group, so it is valid at every moment. An
+/// accepted group is appended to the label file (docs/LEARNING.md) with source "human:NAME". The
+/// file is rewritten atomically after every accepted group, so it is valid at every moment. An
 /// existing file is read (and validated) first and kept verbatim; the session resumes after the
 /// last group of the file that came from the same sequence. docs/LABEL.md.
 ///

@@ -1,7 +1,8 @@
 #pragma once
 /// @file
-/// Default footholds of Section 2.2 (Eq. 4-5, read as docs/ROBOT.md, "The default stance"): the foot positions of
-/// the standard static gait on flat ground, around the body centre O_c along direction D.
+/// Default footholds of Section 2.2 (Eq. 4-5, read as docs/ROBOT.md, "The default stance"): the
+/// foot positions of the standard static gait on flat ground, around the body centre O_c along
+/// direction D.
 
 #include <Eigen/Core>
 #include <array>

@@ -15,8 +15,8 @@
 ///    p_B_hip = (s_x (-a), s_y (-b), 0). Axes X_H = s_x x_B, Y_H = s_y y_B, Z_H = z_B, with
 ///    s_x = +1 for back legs, -1 for front legs, and s_y = +1 for right legs, -1 for left legs.
 ///    For RB (s_x = s_y = +1) H is B shifted to the hip: X forward, Y left, Z up, exactly the
-///    reading X = a - y0, Y = x0 + b, Z = z0 of Table 3 (docs/ROBOT.md, "Frames"). RF and LB are mirrored
-///    once (their H is left-handed), LF twice (a half turn about z).
+///    reading X = a - y0, Y = x0 + b, Z = z0 of Table 3 (docs/ROBOT.md, "Frames"). RF and LB are
+///    mirrored once (their H is left-handed), LF twice (a half turn about z).
 /// Mirroring: every leg is the right back leg reflected through the body's sagittal plane
 /// (left legs) and/or its frontal plane (front legs); a leg's foot in B at joint angles q is
 /// p_B = p_B_hip + S (Eq1(q)), S = diag(s_x, s_y, 1). So the same q on all four legs gives feet

@@ -64,7 +64,8 @@ struct SelectionOptions {
   /// Cells whose curvature exceeds this at either radius are excluded (Section 4.1: "the
   /// foothold with curvature larger than 0.16 must be excluded").
   double curvature_limit{0.16};
-  /// Radius of the circle the normalised cost is averaged over [m] (Section 6.1, docs/SELECTION.md).
+  /// Radius of the circle the normalised cost is averaged over [m] (Section 6.1,
+  /// docs/SELECTION.md).
   double average_radius_m{0.02};
   SelectionMode mode{SelectionMode::kRect};
   /// Exclude cells the leg cannot reach within Table 2's limits.

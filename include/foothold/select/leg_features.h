@@ -201,9 +201,9 @@ double EdgeDistanceAhead(const RobotModel& model, const ElevationMap& map, const
 /// `p_W_feet` the four feet in kAllLegs order (the entry of `leg` is not used) [m], and the
 /// margin of the body centre `p_W_center` [m] inside it. Throws UsageError for bad options.
 SupportTriangleFeature NextSupportTriangle(Leg leg, const Eigen::Vector2d& p_W_candidate,
-                                       const std::array<Eigen::Vector2d, 4>& p_W_feet,
-                                       const Eigen::Vector2d& p_W_center,
-                                       const LegFeatureOptions& options = {});
+                                           const std::array<Eigen::Vector2d, 4>& p_W_feet,
+                                           const Eigen::Vector2d& p_W_center,
+                                           const LegFeatureOptions& options = {});
 
 /// All leg and stance features of `leg` for every candidate foot point of `candidates` (x, y and
 /// elevation z, world frame, e.g. CandidateFootPoint), one LegFeatures per candidate in order,

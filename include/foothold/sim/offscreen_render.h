@@ -19,10 +19,10 @@ namespace foothold {
 /// A free camera looking at a point of the world, as MuJoCo's mjvCamera.
 struct OffscreenView {
   Eigen::Vector3d lookat_W{0.0, 0.0, 0.3};  ///< Point looked at [m].
-  double distance_m{2.5};                  ///< From the point to the camera [m].
-  double azimuth_deg{120.0};               ///< About +z, 0 looking along +x [deg].
-  double elevation_deg{-25.0};             ///< Below the horizon when negative [deg].
-  int width_px{640};                       ///< Image size; at most 2048 a side.
+  double distance_m{2.5};                   ///< From the point to the camera [m].
+  double azimuth_deg{120.0};                ///< About +z, 0 looking along +x [deg].
+  double elevation_deg{-25.0};              ///< Below the horizon when negative [deg].
+  int width_px{640};                        ///< Image size; at most 2048 a side.
   int height_px{480};
 };
 

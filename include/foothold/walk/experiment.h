@@ -59,8 +59,8 @@ struct ExperimentOptions {
   bool flat_ground{false};
   TrialOptions trial;
   /// Progress of RunExperiment: stage "trials", one item per finished (strategy, trial) pair,
-  /// strategies.size() x the shard's trials items; called from the worker threads, serialised. Empty: no
-  /// reports.
+  /// strategies.size() x the shard's trials items; called from the worker threads, serialised.
+  /// Empty: no reports.
   ProgressCallback progress;
 
   /// Throws InputError naming the field for a bad value.
@@ -93,11 +93,11 @@ struct StrategySummary {
 
 /// Everything the experiment produced.
 struct ExperimentResult {
-  std::vector<StrategySummary> summaries;        ///< One per strategy, in the options' order.
+  std::vector<StrategySummary> summaries;  ///< One per strategy, in the options' order.
   /// [strategy][k]: the k-th trial of the shard run (ShardTrialIndices), all of them for the
   /// whole experiment; TrialResult::index is its index in the experiment.
   std::vector<std::vector<TrialResult>> trials;
-  int threads{1};                                ///< Threads used.
+  int threads{1};  ///< Threads used.
 };
 
 /// Summarises the trials of one strategy.

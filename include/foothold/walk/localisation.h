@@ -31,7 +31,7 @@ Localisation ParseLocalisation(std::string_view text, std::string_view what);
 struct OdometryModel {
   double scale_sigma{0.03};               ///< Scale error of the distance walked, 1 sigma: 3 %.
   double yaw_drift_sigma_deg_per_m{2.0};  ///< Yaw drift per metre walked, 1 sigma [deg / m].
-  double noise_per_m{0.01};        ///< Translation noise per axis per metre walked, 1 sigma [m/m].
+  double noise_per_m{0.01};         ///< Translation noise per axis per metre walked, 1 sigma [m/m].
   double yaw_noise_deg_per_m{0.5};  ///< Yaw noise per metre walked, 1 sigma [deg / m].
   double z_noise_per_m{0.005};      ///< Height noise per metre walked, 1 sigma [m / m].
   /// Throws InputError naming the field for a negative or non-finite value.
@@ -61,7 +61,7 @@ class Odometry {
  private:
   OdometryModel model_;
   std::mt19937_64 rng_;
-  double scale_{0.0};          // drawn once
+  double scale_{0.0};            // drawn once
   double yaw_drift_per_m_{0.0};  // drawn once [rad / m]
   PlanarError error_;
 };

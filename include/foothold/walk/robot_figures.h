@@ -23,9 +23,9 @@ namespace foothold {
 /// A moment of the crossing: the first touchdown of a front foot (Fig. 12) or a back foot
 /// (Fig. 13) on top of the step.
 struct CrossingMoment {
-  Leg leg{Leg::kLF};         ///< The foot that touched down on the step.
-  double t_s{0.0};           ///< Its touchdown time [s].
-  std::size_t sample{0};     ///< The record's first sample at or after t_s.
+  Leg leg{Leg::kLF};      ///< The foot that touched down on the step.
+  double t_s{0.0};        ///< Its touchdown time [s].
+  std::size_t sample{0};  ///< The record's first sample at or after t_s.
 };
 
 /// The two moments of `record`: [0] a front foot onto the step, [1] a back foot onto it; a

@@ -186,8 +186,7 @@ TrialResult RunTrial(const TrialScene& scene, Strategy strategy, const CostWeigh
 
 /// The map of MapSource::kExact: `terrain` sampled at 4 points per cell (jittered by `seed`)
 /// over the options' map extent and resolution.
-ElevationMap ExactTrialMap(const Terrain& terrain, const TrialOptions& options,
-                           std::uint64_t seed);
+ElevationMap ExactTrialMap(const Terrain& terrain, const TrialOptions& options, std::uint64_t seed);
 
 /// The terrain of a scene: the step of Section 6.2 (TrialOptions::step_depth_m, step_height_m,
 /// step_width_m) at the placement, or flat ground, over the map extent.

@@ -28,10 +28,10 @@ struct WalkRunKeys {
   std::string weights{"default"};  ///< The --weights value: a file path or a preset name.
   /// WeightsHash of the weights the trials used; empty when no strategy used weights.
   std::string weights_hash;
-  std::string map{"camera"};   ///< MapSourceName.
-  std::string localisation{"truth"};  ///< LocalisationName.
-  std::string robot{"paper"};  ///< The --robot value, "paper" for the built-in robot.
-  std::string terrain{"step"};  ///< "step" or "flat".
+  std::string map{"camera"};                 ///< MapSourceName.
+  std::string localisation{"truth"};         ///< LocalisationName.
+  std::string robot{"paper"};                ///< The --robot value, "paper" for the built-in robot.
+  std::string terrain{"step"};               ///< "step" or "flat".
   std::string noise{"range,mixed,dropout"};  ///< TofNoiseOptions::EnabledList.
   bool operator==(const WalkRunKeys&) const = default;
 };

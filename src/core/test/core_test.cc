@@ -4,8 +4,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <limits>
+#include <sstream>
 
 #include "foothold/core/error.h"
 #include "foothold/core/file_util.h"
@@ -100,8 +100,8 @@ TEST(FileUtil, FileLargerThanTheLimitIsRejectedBeforeReading) {
     ReadWholeFile(path, "test file", 9);
     FAIL() << "file over the limit read";
   } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()), "test file '" + path +
-                                         "' has 10 bytes, more than the limit of 9 bytes");
+    EXPECT_EQ(std::string(e.what()),
+              "test file '" + path + "' has 10 bytes, more than the limit of 9 bytes");
   }
 }
 

@@ -103,6 +103,5 @@ TEST(JsonForMessage, QuotesAPrefixOfDeepOrHugeValues) {
   EXPECT_EQ(JsonForMessage(std::string("\xff")), "\"\xEF\xBF\xBD\"");  // U+FFFD
 }
 
-
 }  // namespace
 }  // namespace foothold

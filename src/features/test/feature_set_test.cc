@@ -151,7 +151,8 @@ TEST(FeatureSet, TheDocsTableIsTheRegistry) {
       cell.erase(cell.find_last_not_of(' ') + 1);
       cells.push_back(cell);
     }
-    if (cells.size() == 6 && !cells[0].empty() && std::isdigit(static_cast<unsigned char>(cells[0][0]))) {
+    if (cells.size() == 6 && !cells[0].empty() &&
+        std::isdigit(static_cast<unsigned char>(cells[0][0]))) {
       rows.push_back(cells);
     }
   }

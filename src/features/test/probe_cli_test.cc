@@ -71,7 +71,8 @@ TEST_F(ProbeCli, CellAndRadiiAsJson) {
 
 TEST_F(ProbeCli, FeatureVectorWithPose) {
   // Body at (1.5, 1.0) walking along +y (uphill): LF's default foothold is
-  // O_c + R(90 deg) (d_l / 2, b + delta_b) = (1.5 - 0.3, 1.0 + 0.48) (docs/ROBOT.md, "The default stance").
+  // O_c + R(90 deg) (d_l / 2, b + delta_b) = (1.5 - 0.3, 1.0 + 0.48) (docs/ROBOT.md, "The default
+  // stance").
   const CliRun r =
       RunCli("probe '" + path_ + "' --at 1.2,1.5 --heading 90 --leg LF --center 1.5,1.0 --json");
   ASSERT_EQ(r.status, 0) << r.err;

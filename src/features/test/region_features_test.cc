@@ -139,8 +139,8 @@ TEST(RegionFeatures, EqualOneByOneAtTheMapEdgesAndOnSparseGround) {
   const ElevationMap filled = BuildElevationMap(cloud, {}, "sparse, filled").map;
   ASSERT_GT(filled.filled_cell_count(), 0u);
   const std::size_t complete_filled =
-      ExpectSameAsOneByOne(filled, Box(0, 0, filled.cols() - 1, filled.rows() - 1), {0.2, 0.2},
-                           0.4, {}, "sparse, filled");
+      ExpectSameAsOneByOne(filled, Box(0, 0, filled.cols() - 1, filled.rows() - 1), {0.2, 0.2}, 0.4,
+                           {}, "sparse, filled");
   EXPECT_GT(complete_filled, complete);
   // Every cell of the lattice map: within 5 cells of an edge the 5 cm circle of f3 leaves the map.
   const ElevationMap lattice = LatticeRoughMap();

@@ -100,7 +100,8 @@ TEST(TerrainFeatures, PitIsConcaveAndBumpIsConvex) {
         EXPECT_GT(*f.concavity_deg, 90.0 + 1.0);
       }
       // Exactly, for this lattice: sample k sits at the centre of the cell under the circle point
-      // at the mean height of that cell's four lattice points (docs/FEATURES.md, "Terrain features" as documented).
+      // at the mean height of that cell's four lattice points (docs/FEATURES.md, "Terrain features"
+      // as documented).
       const auto cell_height = [&](int i, int j) {
         double sum = 0.0;
         for (double a : {0.25, 0.75}) {

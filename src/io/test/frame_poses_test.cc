@@ -33,10 +33,17 @@ TEST(FramePoses, RollPitchYawIsZYX) {
 
 TEST(FramePoses, WrittenListReadsBackExactly) {
   std::vector<FramePose> list(2);
-  list[0] = {"frame_0000.pcd", "sr4000 176x144", PoseArray{0.1, 0.2, 0.3, 1, 2, 3},
-             PoseArray{0.1, 0.2, 0.3, 1, 2, 3}, std::nullopt, ""};
-  list[1] = {"frame_0001.pcd", "sr4000 176x144", std::nullopt,
-             PoseArray{1.0 / 3.0, 0.2, 0.3, 1, 2, 3}, PoseArray{0.3, 0.2, 0.3, 1, 2, 3},
+  list[0] = {"frame_0000.pcd",
+             "sr4000 176x144",
+             PoseArray{0.1, 0.2, 0.3, 1, 2, 3},
+             PoseArray{0.1, 0.2, 0.3, 1, 2, 3},
+             std::nullopt,
+             ""};
+  list[1] = {"frame_0001.pcd",
+             "sr4000 176x144",
+             std::nullopt,
+             PoseArray{1.0 / 3.0, 0.2, 0.3, 1, 2, 3},
+             PoseArray{0.3, 0.2, 0.3, 1, 2, 3},
              "registered"};
   const std::vector<FramePose> back = ParseFramePoses(FramePosesToJson(list), "x");
   ASSERT_EQ(back.size(), 2u);

@@ -49,8 +49,7 @@ ExpertLabelingResult LabelTrainingGroups(const SyntheticExpert& expert,
                                          std::vector<TrainingGroup> groups, double noise,
                                          std::uint64_t noise_seed, const std::string& map_path,
                                          const std::string& source, std::uint64_t seed,
-                                         const FeatureSet& set,
-                                         const ProgressCallback& progress) {
+                                         const FeatureSet& set, const ProgressCallback& progress) {
   if (!(noise >= 0.0 && noise <= 1.0)) {
     std::ostringstream out;
     out << "expert noise must be a probability in [0, 1], got " << noise;
@@ -84,10 +83,10 @@ ExpertLabelingResult RunSyntheticExpert(const RobotModel& model, const Elevation
   options.Validate();
   const SyntheticExpert expert(model, map, options.expert);
   TrainingGroupSet set = GenerateTrainingGroups(model, map, options.groups, features);
-  ExpertLabelingResult out = LabelTrainingGroups(
-      expert, std::move(set.groups), options.noise, NoiseSeed(options.groups.seed),
-      options.map_path, options.source, options.groups.seed, *options.features,
-      options.groups.progress);
+  ExpertLabelingResult out =
+      LabelTrainingGroups(expert, std::move(set.groups), options.noise,
+                          NoiseSeed(options.groups.seed), options.map_path, options.source,
+                          options.groups.seed, *options.features, options.groups.progress);
   out.stats.sampling = set.stats;
   return out;
 }

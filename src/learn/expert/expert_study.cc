@@ -133,10 +133,9 @@ ExpertStudyResult RunExpertStudy(const RobotModel& model, const ElevationMap& ma
   const SyntheticExpert expert(model, map, options.labeling.expert);
   TrainingGroupSet set = GenerateTrainingGroups(model, map, sampling, features);
   const std::uint64_t seed = sampling.seed;
-  ExpertLabelingResult clean =
-      LabelTrainingGroups(expert, std::move(set.groups), 0.0, 0, options.labeling.map_path,
-                          options.labeling.source, seed, *options.labeling.features,
-                          options.progress);
+  ExpertLabelingResult clean = LabelTrainingGroups(
+      expert, std::move(set.groups), 0.0, 0, options.labeling.map_path, options.labeling.source,
+      seed, *options.labeling.features, options.progress);
   // Groups come 4 per pose (LF, RF, LB, RB): poses [0, max_train) train, the rest test.
   const std::vector<LabelGroup> test(clean.labels.begin() + 4 * max_train, clean.labels.end());
   const std::vector<ExpertJudgement> test_judgements(clean.judgements.begin() + 4 * max_train,

@@ -296,10 +296,9 @@ CandidateAssessment SyntheticExpert::AssessCell(const TrainingGroup& group, Cell
         continue;
       }
       reference = ik_k.joints;
-      MeasureLegClearance(*leg_height_,
-                          LegCapsulesInWorld(model_, leg, cp.pose, cp.body_z_W, *ik_k.joints),
-                          sphere_W, z_cell, measure,
-                          std::numeric_limits<double>::infinity(), &clearance);
+      MeasureLegClearance(
+          *leg_height_, LegCapsulesInWorld(model_, leg, cp.pose, cp.body_z_W, *ik_k.joints),
+          sphere_W, z_cell, measure, std::numeric_limits<double>::infinity(), &clearance);
     }
     a.leg_points += clearance.points;
     a.leg_points_unknown += clearance.unknown;

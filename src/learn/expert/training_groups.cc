@@ -22,12 +22,10 @@ void AddLegFeatures(const RobotModel& model, const ElevationMap& map,
     const Eigen::Vector2d p = map.geometry().CellCenter(c);
     feet.emplace_back(p.x(), p.y(), map.GroundElevationLinear(map.geometry().Linear(c)));
   }
-  const std::vector<LegFeatures> f = ComputeLegFeatures(model, map, group->leg, group->pose,
-                                                        group->body_z_W, group->p_W_feet, feet,
-                                                        options);
+  const std::vector<LegFeatures> f = ComputeLegFeatures(
+      model, map, group->leg, group->pose, group->body_z_W, group->p_W_feet, feet, options);
   std::copy(f.begin(), f.end(), group->leg_features.begin());
 }
-
 
 // Why a cell cannot be drawn, or kDrawable.
 enum class CellStatus { kDrawable, kOffMap, kInvalid, kCurvature, kUnreachable };
@@ -306,8 +304,8 @@ TrainingGroup MakeTrainingGroup(const RobotModel& model, const ElevationMap& map
 }
 
 LabelGroup ToLabelGroup(const TrainingGroup& group, const std::array<int, kGroupSize>& order,
-                        const std::string& map_path, const std::string& source,
-                        std::uint64_t seed, const FeatureSet& set) {
+                        const std::string& map_path, const std::string& source, std::uint64_t seed,
+                        const FeatureSet& set) {
   LabelGroup label;
   label.leg = group.leg;
   label.order = order;

@@ -146,7 +146,9 @@ TEST(LabelGroups, MalformedLinesNameFileAndLine) {
   std::string short_vec = text;
   short_vec.replace(short_vec.find(",10]"), 4, "]");
   with_line3(short_vec);
-  ExpectLineError(path, 3, "feature vector 0 has 10 numbers, the paper feature set 11 (feature 'forward' and on missing)");
+  ExpectLineError(path, 3,
+                  "feature vector 0 has 10 numbers, the paper feature set 11 (feature 'forward' "
+                  "and on missing)");
   // Wrong count: three feature vectors.
   std::string three = text;
   three.replace(three.find(",[33"), std::string::npos, "]}");

@@ -150,7 +150,8 @@ TEST(ExportCli, BadOptionsAndInputsExitWithTheirStatusAndWriteNothing) {
   const std::string dir = ScratchPath("export_never");
   const std::vector<Case> cases = {
       {map + " --layers elevation,height", 2,
-       "--layers: unknown layer 'height'; the layers are elevation, source, filled, points, normal_x_2cm"},
+       "--layers: unknown layer 'height'; the layers are elevation, source, filled, points, "
+       "normal_x_2cm"},
       {map + " --layers elevation,elevation", 2, "'elevation' is named twice"},
       {map + " --layers cost_LF", 2, "--layers: 'cost_LF' depends on the walking direction"},
       {map + " --center 1,1", 2, "--center needs --heading"},

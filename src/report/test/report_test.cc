@@ -692,8 +692,9 @@ TEST(HtmlReportTest, LinkedParagraphEscapesAndRefusesUrls) {
   HtmlReport report("r");
   report.AddLinkedParagraph("why <this>", "docs/A.md, \"B\"", "../docs/A.md");
   const std::string html = report.ToHtml();
-  EXPECT_NE(html.find("<p>why &lt;this&gt; <a href=\"../docs/A.md\">docs/A.md, &quot;B&quot;</a></p>"),
-            std::string::npos)
+  EXPECT_NE(
+      html.find("<p>why &lt;this&gt; <a href=\"../docs/A.md\">docs/A.md, &quot;B&quot;</a></p>"),
+      std::string::npos)
       << html;
   for (const char* bad : {"", "/abs/A.md", "https://example.org/A.md", "file:///A.md"}) {
     EXPECT_THROW(report.AddLinkedParagraph("t", "l", bad), InputError) << bad;

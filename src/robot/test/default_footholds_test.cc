@@ -7,7 +7,8 @@
 namespace foothold {
 namespace {
 
-// docs/MAP_FORMAT.md, "The grid": i = floor((x - x0) / res + 1e-9), j likewise (robot does not link the map).
+// docs/MAP_FORMAT.md, "The grid": i = floor((x - x0) / res + 1e-9), j likewise (robot does not link
+// the map).
 CellIndex CellOf(const Eigen::Vector2d& p, const Eigen::Vector2d& origin, double res) {
   return {static_cast<int>(std::floor((p.x() - origin.x()) / res + 1e-9)),
           static_cast<int>(std::floor((p.y() - origin.y()) / res + 1e-9))};

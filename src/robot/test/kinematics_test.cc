@@ -127,8 +127,8 @@ TEST(MirrorTest, HipsAtTrunkCornersAndOutwardSideSway) {
 }
 
 TEST(StanceTest, DefaultStanceNeedsDesignAngles) {
-  // docs/ROBOT.md, "Frames": body 0.62 m up (Section 6.2), feet at Eq. 4 -> alpha ~ +-11.4, beta ~ 53,
-  // gamma ~ 110 deg. With the mirrored hip frames every leg has alpha = -11.4 (outward).
+  // docs/ROBOT.md, "Frames": body 0.62 m up (Section 6.2), feet at Eq. 4 -> alpha ~ +-11.4, beta ~
+  // 53, gamma ~ 110 deg. With the mirrored hip frames every leg has alpha = -11.4 (outward).
   const RobotModel m = RobotModel::Paper();
   for (Leg leg : kAllLegs) {
     const IkResult ik = DefaultStanceIk(m, leg);
@@ -307,8 +307,9 @@ TEST(WorldTest, WorldIkRoundTripWithHeading) {
 }
 
 TEST(WorldTest, StepDownTenCentimetresIsTight) {
-  // docs/ROBOT.md, "Frames": a foot stepping 10 cm down with the body kept 0.62 m high nearly straightens
-  // the leg; at the default foothold it is still reachable, 10 cm further out it is not.
+  // docs/ROBOT.md, "Frames": a foot stepping 10 cm down with the body kept 0.62 m high nearly
+  // straightens the leg; at the default foothold it is still reachable, 10 cm further out it is
+  // not.
   const RobotModel m = RobotModel::Paper();
   const Eigen::Vector3d down = DefaultFootInBody(m, Leg::kRF) - Eigen::Vector3d(0, 0, 0.10);
   const IkResult ik = LegIkBody(m, Leg::kRF, down);

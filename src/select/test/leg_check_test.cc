@@ -34,7 +34,8 @@ double Flat(double, double) {
   return 0.0;
 }
 
-// Weights that only prefer closeness to the default foothold (f1p, docs/FEATURES.md, "Position features").
+// Weights that only prefer closeness to the default foothold (f1p, docs/FEATURES.md, "Position
+// features").
 CostWeights DistanceOnly() {
   CostWeights w;
   for (Leg leg : kAllLegs) w.ForLeg(leg)[kDistance] = 1.0;

@@ -296,8 +296,8 @@ TEST(NextSupportTriangle, AreaAndMarginOfAKnownRectangle) {
   EXPECT_NEAR(rb_t.com_margin_m, 0.10, 1e-12);
   // A candidate moved 0.1 m forward: the triangle RB', LF, LB has the base LF-LB (0.4 m) and
   // the height 0.3 m: still 0.06 m^2 (the candidate moves parallel to the base).
-  EXPECT_NEAR(NextSupportTriangle(Leg::kRB, rb + Eigen::Vector2d(0.1, 0.0), feet, {0, 0}).area_m2, 0.06,
-              1e-12);
+  EXPECT_NEAR(NextSupportTriangle(Leg::kRB, rb + Eigen::Vector2d(0.1, 0.0), feet, {0, 0}).area_m2,
+              0.06, 1e-12);
   // Another gait order: RB, LB, RF, LF makes LF's next leg RB again but RB's next LB: RB, LF, RF.
   LegFeatureOptions o;
   o.gait_sequence = {Leg::kRB, Leg::kLB, Leg::kRF, Leg::kLF};
@@ -469,9 +469,10 @@ TEST(ComputeRegionLegFeatures, LatticeIsExactAtItsCellsAndCloseElsewhere) {
           EXPECT_EQ(region[k].reach_margin_deg, exact[k].reach_margin_deg);
           ++on_lattice;
         }
-        clearance_err = std::max(clearance_err,
-                                 std::abs(region[k].stance_clearance_m - exact[k].stance_clearance_m));
-        margin_err = std::max(margin_err, std::abs(region[k].reach_margin_deg - exact[k].reach_margin_deg));
+        clearance_err = std::max(
+            clearance_err, std::abs(region[k].stance_clearance_m - exact[k].stance_clearance_m));
+        margin_err =
+            std::max(margin_err, std::abs(region[k].reach_margin_deg - exact[k].reach_margin_deg));
         EXPECT_NEAR(region[k].edge_distance_ahead_m, exact[k].edge_distance_ahead_m, 1e-12);
       }
       EXPECT_GT(on_lattice, 0);
@@ -513,27 +514,25 @@ TEST(SelectWithLegFeatures, ClearanceWeightMovesTheBackFootAwayFromTheRiser) {
       MapOfFunction([&](double x, double) { return x >= x_wall ? 0.12 : 0.0; });
   SelectionOptions options;
   options.body_z_W = model.body_height;
-  const LegSelection near =
-      SelectLegFoothold(model, map, DistanceAndClearance(0.0), kPose, model.body_height,
-                        Leg::kLB, options);
-  const LegSelection clear =
-      SelectLegFoothold(model, map, DistanceAndClearance(-100.0), kPose, model.body_height,
-                        Leg::kLB, options);
+  const LegSelection near = SelectLegFoothold(model, map, DistanceAndClearance(0.0), kPose,
+                                              model.body_height, Leg::kLB, options);
+  const LegSelection clear = SelectLegFoothold(model, map, DistanceAndClearance(-100.0), kPose,
+                                               model.body_height, Leg::kLB, options);
   ASSERT_TRUE(near.chosen && clear.chosen);
   const RegionCell& a = near.cells[*near.chosen];
   const RegionCell& b = clear.cells[*clear.chosen];
   ASSERT_TRUE(a.leg && b.leg);
-  EXPECT_LT(a.leg->stance_clearance_m, 0.02);     // the shank comes too close
+  EXPECT_LT(a.leg->stance_clearance_m, 0.02);           // the shank comes too close
   EXPECT_NEAR(b.leg->stance_clearance_m, 0.02, 1e-15);  // clear by the leg check's margin
   EXPECT_NE(a.cell.i, b.cell.i);  // a different cell along D (here onto the step's top)
   // Each candidate's leg features are those of ComputeRegionLegFeatures.
-  EXPECT_NEAR(b.leg->stance_clearance_m,
-              StanceClearance(model, map, Leg::kLB, kPose, model.body_height,
-                              CandidateFootPoint(map, b)),
-              1e-15);
+  EXPECT_NEAR(
+      b.leg->stance_clearance_m,
+      StanceClearance(model, map, Leg::kLB, kPose, model.body_height, CandidateFootPoint(map, b)),
+      1e-15);
   // Paper weights compute no leg features.
-  const LegSelection paper = SelectLegFoothold(model, map, PaperWeights(), kPose,
-                                               model.body_height, Leg::kLB, options);
+  const LegSelection paper =
+      SelectLegFoothold(model, map, PaperWeights(), kPose, model.body_height, Leg::kLB, options);
   ASSERT_TRUE(paper.chosen);
   EXPECT_FALSE(paper.cells[*paper.chosen].leg.has_value());
 }

@@ -32,10 +32,10 @@ bool Same(double a, double b) {
 
 TEST(MapLayers, NamesCarryTheRadiusInCentimetresAndTheLeg) {
   const std::vector<std::string> plain = {
-      "elevation",     "source",        "filled",       "points",       "normal_x_2cm",
-      "normal_x_5cm",  "normal_y_2cm",  "normal_y_5cm", "normal_z_2cm", "normal_z_5cm",
-      "curvature_2cm", "curvature_5cm", "slope_2cm",    "slope_5cm",    "concavity_2cm",
-      "concavity_5cm"};
+      "elevation",    "source",       "filled",        "points",
+      "normal_x_2cm", "normal_x_5cm", "normal_y_2cm",  "normal_y_5cm",
+      "normal_z_2cm", "normal_z_5cm", "curvature_2cm", "curvature_5cm",
+      "slope_2cm",    "slope_5cm",    "concavity_2cm", "concavity_5cm"};
   EXPECT_EQ(NamesOf(AvailableLayers({}, false)), plain);
   std::vector<std::string> with_pose = plain;
   for (const char* n : {"uphill_2cm", "uphill_5cm", "cost_LF", "cost_RF", "cost_LB", "cost_RB"}) {
@@ -124,7 +124,7 @@ TEST(MapLayers, EveryLayerIsTheLibraryValueOfEachCell) {
     }
   }
   EXPECT_GT(finite_costs, 100u);  // the comparison saw real costs, not only NaN
-  EXPECT_GT(sources[1], 0);        // and measured cells
+  EXPECT_GT(sources[1], 0);       // and measured cells
 }
 
 }  // namespace

@@ -19,7 +19,9 @@
 namespace foothold {
 namespace {
 
-double Deg(double rad) { return rad * 180.0 / std::numbers::pi; }
+double Deg(double rad) {
+  return rad * 180.0 / std::numbers::pi;
+}
 
 // The frames of the default scan path over `terrain` (camera frame points and true poses).
 struct Frames {
@@ -45,7 +47,8 @@ Frames Capture(const Terrain& terrain, int count, const TofNoiseOptions& noise) 
   return out;
 }
 
-std::vector<Eigen::Vector3d> ToWorld(const Eigen::Isometry3d& X, const std::vector<Eigen::Vector3d>& p) {
+std::vector<Eigen::Vector3d> ToWorld(const Eigen::Isometry3d& X,
+                                     const std::vector<Eigen::Vector3d>& p) {
   std::vector<Eigen::Vector3d> out;
   out.reserve(p.size());
   for (const Eigen::Vector3d& q : p) out.push_back(X * q);
@@ -54,7 +57,8 @@ std::vector<Eigen::Vector3d> ToWorld(const Eigen::Isometry3d& X, const std::vect
 
 // The initial guess: the truth moved by `m` metres in a random direction and turned by `deg` about
 // a random axis (through the camera).
-Eigen::Isometry3d Perturbed(const Eigen::Isometry3d& X, double m, double deg, std::mt19937_64& rng) {
+Eigen::Isometry3d Perturbed(const Eigen::Isometry3d& X, double m, double deg,
+                            std::mt19937_64& rng) {
   std::normal_distribution<double> n(0.0, 1.0);
   Eigen::Vector3d dt(n(rng), n(rng), n(rng)), axis(n(rng), n(rng), n(rng));
   Eigen::Isometry3d out = X;
@@ -95,10 +99,11 @@ PoseError ConstrainedError(const RegistrationResult& r, const Eigen::Isometry3d&
 // constrains must be under 1 cm / 0.5 deg.
 struct SweepResult {
   int full{0}, partial{0}, rejected{0};
-  double worst_m{0.0}, worst_deg{0.0};       // frames that constrain every direction
-  double worst_free_m{0.0};                  // the whole error of partly constrained frames
+  double worst_m{0.0}, worst_deg{0.0};  // frames that constrain every direction
+  double worst_free_m{0.0};             // the whole error of partly constrained frames
   int by_free[7]{};
-  double worst_constrained_m{0.0}, worst_constrained_deg{0.0};  // every accepted frame                          // accepted frames by their free directions
+  double worst_constrained_m{0.0}, worst_constrained_deg{0.0};  // every accepted frame // accepted
+                                                                // frames by their free directions
 };
 
 SweepResult Sweep(const Terrain& terrain, int count, double m, double deg) {
@@ -133,10 +138,11 @@ SweepResult Sweep(const Terrain& terrain, int count, double m, double deg) {
     }
     target.Add(ToWorld(frames.X_W_C[k], frames.points_C[k]));
   }
-  std::printf("%s: %d frames constrain every direction (worst %.4f m, %.3f deg), %d leave some "
-              "free (worst whole error %.4f m), %d rejected\n",
-              terrain.name().c_str(), out.full, out.worst_m, out.worst_deg, out.partial,
-              out.worst_free_m, out.rejected);
+  std::printf(
+      "%s: %d frames constrain every direction (worst %.4f m, %.3f deg), %d leave some "
+      "free (worst whole error %.4f m), %d rejected\n",
+      terrain.name().c_str(), out.full, out.worst_m, out.worst_deg, out.partial, out.worst_free_m,
+      out.rejected);
   std::printf("  worst error in the constrained directions %.4f m, %.3f deg\n",
               out.worst_constrained_m, out.worst_constrained_deg);
   for (int k = 0; k <= 6; ++k) std::printf("  %d free: %d frames\n", k, out.by_free[k]);
@@ -238,8 +244,8 @@ TEST(FrameRegistration, InformationBoundsTheErrorOnStepAndBlocks) {
           const double L = at.information[j];
           if (L < defaults.min_information) continue;
           ++directions;
-          worst = std::max(worst, std::abs(at.free_axes[static_cast<std::size_t>(j)].dot(e)) *
-                                      std::sqrt(L));
+          worst = std::max(
+              worst, std::abs(at.free_axes[static_cast<std::size_t>(j)].dot(e)) * std::sqrt(L));
         }
       }
       target.Add(ToWorld(frames.X_W_C[k], frames.points_C[k]));

@@ -23,8 +23,10 @@ using ::foothold::testing::ScratchPath;
 std::string MakeFrames(const std::string& name) {
   const std::string dir = ScratchPath(name);
   fs::remove_all(dir);
-  const CliRun r = RunCli("scan --scene step --lanes 1 --frames 12 --pose-sigma 0.01 "
-                          "--pose-sigma-deg 0.5 --quiet --frames-dir '" + dir + "'");
+  const CliRun r = RunCli(
+      "scan --scene step --lanes 1 --frames 12 --pose-sigma 0.01 "
+      "--pose-sigma-deg 0.5 --quiet --frames-dir '" +
+      dir + "'");
   EXPECT_EQ(r.status, 0) << r.err;
   return dir;
 }
@@ -68,8 +70,8 @@ TEST(FramesCli, BadFoldersNameTheFileAndWriteNothing) {
   fs::remove(map);
   fs::remove(out);
   const auto run = [&] {
-    return RunCli("map --frames-dir '" + dir + "' --register -o '" + map + "' --poses-out '" +
-                  out + "'");
+    return RunCli("map --frames-dir '" + dir + "' --register -o '" + map + "' --poses-out '" + out +
+                  "'");
   };
   // A malformed pose.
   const std::string poses = dir + "/poses.json";

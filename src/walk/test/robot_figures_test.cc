@@ -20,7 +20,7 @@ SwingEvent Swing(Leg leg, double touchdown_s, double landed_z) {
 TEST(RobotFigures, KeyMomentsAreTheFirstTouchdownsOnTheStep) {
   TrialRecord record;
   for (int k = 0; k < 100; ++k) record.time_s.push_back(0.1 * k);
-  record.swings = {Swing(Leg::kLF, 1.0, 0.0),    // on the floor
+  record.swings = {Swing(Leg::kLF, 1.0, 0.0),     // on the floor
                    Swing(Leg::kRF, 2.05, 0.098),  // front onto the 10 cm step
                    Swing(Leg::kLF, 3.0, 0.1),     // a later front one
                    Swing(Leg::kLB, 4.0, 0.04),    // below half the step's height
@@ -80,8 +80,8 @@ TEST(RobotFigures, ViewsDrawTheRobot) {
   EXPECT_GT(count(top, colors::kRed), 200);
   EXPECT_GT(count(top, colors::kBlue), 200);
   // From the side the right legs (dashed, drawn last) hide much of the left ones.
-  EXPECT_GT(count(side, colors::kRed) + count(side, colors::kBlue) +
-                count(side, colors::kOrange) + count(side, colors::kMagenta),
+  EXPECT_GT(count(side, colors::kRed) + count(side, colors::kBlue) + count(side, colors::kOrange) +
+                count(side, colors::kMagenta),
             600);
 }
 

@@ -1,5 +1,7 @@
 // The walk's files without the simulator: shard arithmetic, the shard file's writer and reader,
 // and the merge, on made-up trial results.
+#include "foothold/walk/walk_files.h"
+
 #include <gtest/gtest.h>
 
 #include <string>
@@ -7,7 +9,6 @@
 #include <vector>
 
 #include "foothold/core/error.h"
-#include "foothold/walk/walk_files.h"
 
 namespace foothold {
 namespace {

@@ -75,10 +75,9 @@ TEST(WalkShardCli, MergingTwoOrThreeShardsGivesTheBytesOfOneRun) {
                             Quote((dir / "merged2").string()));
   ASSERT_EQ(two.status, 0) << two.err;
   EXPECT_NE(two.out.find("merged 2 shards: 5 trials per strategy, seed 1"), std::string::npos);
-  const CliRun three = RunCli("walk-merge " + Quote((dir / "three_2").string()) + " " +
-                              Quote((dir / "three_0").string()) + " " +
-                              Quote((dir / "three_1").string()) + " --out " +
-                              Quote((dir / "merged3").string()));
+  const CliRun three = RunCli(
+      "walk-merge " + Quote((dir / "three_2").string()) + " " + Quote((dir / "three_0").string()) +
+      " " + Quote((dir / "three_1").string()) + " --out " + Quote((dir / "merged3").string()));
   ASSERT_EQ(three.status, 0) << three.err;
   for (const char* file : {"trials.json", "fig14_body_angles.png", "fig15_foot_heights.png",
                            "fig16_failure_rates.png"}) {
@@ -206,7 +205,8 @@ TEST(WalkShardCli, MergeRefusesATruncatedOrMalformedShardFile) {
   const std::string cut = (dir / "cut" / "shard-1-of-2.json").string();
   ExpectMergeFails({dir / "cut"}, 1, {"walk shard file '" + cut + "'", "not valid JSON"});
 
-  const fs::path index = EditedCopy(one, dir / "index", [](auto& j) { j["trials"][0]["index"] = 0; });
+  const fs::path index =
+      EditedCopy(one, dir / "index", [](auto& j) { j["trials"][0]["index"] = 0; });
   fs::copy_file(zero, dir / "index" / "shard-0-of-2.json");
   ExpectMergeFails({dir / "index"}, 1, {index.string(), "is not the shard's next trial"});
 

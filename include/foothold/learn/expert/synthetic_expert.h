@@ -253,7 +253,7 @@ class SyntheticExpert {
   std::vector<CellOffset> footprint_;
   std::vector<RingCell> surround_;
   std::vector<CellOffset> stick_ring_;
-  std::vector<double> elevation_W_;   // per cell (GridGeometry::Linear); NaN where unmapped
+  std::vector<double> elevation_W_;          // per cell (GridGeometry::Linear); NaN where unmapped
   std::optional<LegHeightGrid> leg_height_;  // rule 3 (MeasureLegClearance)
   std::array<std::optional<JointAngles>, 4> default_stance_;
 };

@@ -55,8 +55,8 @@ struct TrainingGroupOptions {
   double heading_max_deg{180.0};  ///< See heading_min_deg.
   /// Where candidates come from (see CandidatePool).
   CandidatePool pool{CandidatePool::kSelectable};
-  /// The candidate rectangle, curvature limit, PCA radii (docs/SELECTION.md defaults). Its mode must
-  /// be rect: Section 5.1 draws "around the default foothold".
+  /// The candidate rectangle, curvature limit, PCA radii (docs/SELECTION.md defaults). Its mode
+  /// must be rect: Section 5.1 draws "around the default foothold".
   SelectionOptions selection;
   /// A pose is kept only when at least this fraction of the grid cells under the trunk (2a x 2b,
   /// Table 1) is mapped (ours: the robot must stand over mapped ground).
@@ -97,7 +97,7 @@ struct TrainingGroupStats {
   int rejected_unmapped{0};    ///< Too little mapped ground under the trunk.
   int rejected_candidates{0};  ///< Some leg had fewer than 4 drawable cells.
   /// Cells looked at and found not drawable, by reason.
-  int cells_invalid{0};      ///< Some feature invalid (docs/FEATURES.md), or hole-filled.
+  int cells_invalid{0};  ///< Some feature invalid (docs/FEATURES.md), or hole-filled.
   /// Excluded by the selection's terrain rules: curvature above the limit, slope or height
   /// spread (TerrainVerdict; kSelectable only).
   int cells_curvature{0};
