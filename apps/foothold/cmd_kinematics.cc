@@ -23,10 +23,6 @@
 namespace foothold::cli {
 namespace {
 
-std::string Fixed(double v, int digits = 6) {
-  return FormatFixed(v, digits);
-}
-
 nlohmann::json JointsDeg(const JointAngles& q) {
   return nlohmann::json::array(
       {RadToDeg(q.alpha_rad), RadToDeg(q.beta_rad), RadToDeg(q.gamma_rad)});
@@ -51,7 +47,7 @@ std::string NamedJoints(const RobotModel& model, Leg leg, const JointAngles& q) 
   const auto names = JointNames(model, leg);
   const double deg[3] = {RadToDeg(q.alpha_rad), RadToDeg(q.beta_rad), RadToDeg(q.gamma_rad)};
   std::string out;
-  for (int k = 0; k < 3; ++k) out += (k ? ", " : "") + names[k] + " = " + Fixed(deg[k], 4);
+  for (int k = 0; k < 3; ++k) out += (k ? ", " : "") + names[k] + " = " + FormatFixed(deg[k], 4);
   return out;
 }
 
@@ -94,12 +90,13 @@ std::function<int()> SetupFk(CLI::App& app) {
     }
     if (!model.is_urdf()) {
       const Eigen::Vector3d p_H = FootInHipEq1(model, q);
-      std::cout << LegName(leg) << " foot, hip frame of Eq. 1 [m]: X = " << Fixed(p_H.x())
-                << ", Y = " << Fixed(p_H.y()) << ", Z = " << Fixed(p_H.z()) << "\n";
+      std::cout << LegName(leg) << " foot, hip frame of Eq. 1 [m]: X = " << FormatFixed(p_H.x(), 6)
+                << ", Y = " << FormatFixed(p_H.y(), 6) << ", Z = " << FormatFixed(p_H.z(), 6)
+                << "\n";
     }
     std::cout << LegName(leg) << (model.is_urdf() ? " foot link origin" : " foot")
-              << ", body frame [m]:     x = " << Fixed(p_B.x()) << ", y = " << Fixed(p_B.y())
-              << ", z = " << Fixed(p_B.z()) << "\n";
+              << ", body frame [m]:     x = " << FormatFixed(p_B.x(), 6)
+              << ", y = " << FormatFixed(p_B.y(), 6) << ", z = " << FormatFixed(p_B.z(), 6) << "\n";
     if (!within) {
       std::cout << (model.is_urdf() ? "note: the joints are outside the URDF's limits: "
                                     : "note: the joints are outside the Table 2 limits: ")
@@ -225,7 +222,7 @@ std::function<int()> SetupFootholds(CLI::App& app) {
       if (o->json) {
         j[std::string(LegName(leg))] = {{"xy", {f.x(), f.y()}}, {"cell", {cell.i, cell.j}}};
       } else {
-        std::cout << LegName(leg) << ": (" << Fixed(f.x(), 4) << ", " << Fixed(f.y(), 4)
+        std::cout << LegName(leg) << ": (" << FormatFixed(f.x(), 4) << ", " << FormatFixed(f.y(), 4)
                   << ") m, cell (" << cell.i << ", " << cell.j << ")\n";
       }
     }

@@ -13,6 +13,7 @@
 #include "command.h"
 #include "foothold/core/error.h"
 #include "foothold/core/file_util.h"
+#include "foothold/core/format.h"
 #include "foothold/core/parse.h"
 #include "foothold/features/cell_disk.h"
 #include "foothold/features/feature_map.h"
@@ -183,12 +184,6 @@ std::vector<RadiusCover> RadiusCovers(double resolution_m) {
   return covers;
 }
 
-std::string Fixed(double v, int digits) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.*f", digits, v);
-  return buf;
-}
-
 // Prints the grid lines shared by clouds and images.
 void PrintGrid(const ElevationMap& map) {
   const GridGeometry& g = map.geometry();
@@ -197,15 +192,15 @@ void PrintGrid(const ElevationMap& map) {
   const auto range = map.ElevationRange();
   FOOTHOLD_CHECK(range.has_value(), "a map without a valid cell");
   std::cout << "grid " << map.cols() << " x " << map.rows() << " cells of " << g.resolution
-            << " m, " << valid << " valid (" << Fixed(100.0 * valid / g.cell_count(), 1) << " %), "
-            << filled << " filled (holes up to " << map.fill_holes_m() << " m), "
+            << " m, " << valid << " valid (" << FormatFixed(100.0 * valid / g.cell_count(), 1)
+            << " %), " << filled << " filled (holes up to " << map.fill_holes_m() << " m), "
             << g.cell_count() - valid - filled << " unknown\n";
-  std::cout << "extent x [" << Fixed(g.origin.x(), 4) << ", "
-            << Fixed(g.origin.x() + map.cols() * g.resolution, 4) << "] y ["
-            << Fixed(g.origin.y(), 4) << ", " << Fixed(g.origin.y() + map.rows() * g.resolution, 4)
-            << "] m\n";
-  std::cout << "elevation [" << Fixed(range->first, 4) << ", " << Fixed(range->second, 4)
-            << "] m\n";
+  std::cout << "extent x [" << FormatFixed(g.origin.x(), 4) << ", "
+            << FormatFixed(g.origin.x() + map.cols() * g.resolution, 4) << "] y ["
+            << FormatFixed(g.origin.y(), 4) << ", "
+            << FormatFixed(g.origin.y() + map.rows() * g.resolution, 4) << "] m\n";
+  std::cout << "elevation [" << FormatFixed(range->first, 4) << ", "
+            << FormatFixed(range->second, 4) << "] m\n";
 }
 
 // The grid keys shared by clouds and images, appended to `j`.

@@ -11,6 +11,7 @@
 
 #include "command.h"
 #include "foothold/core/error.h"
+#include "foothold/core/format.h"
 #include "foothold/core/geometry.h"
 #include "foothold/core/leg.h"
 #include "foothold/core/parse.h"
@@ -31,18 +32,12 @@ struct ProbeOptions {
   bool json = false;
 };
 
-std::string Fixed(double v, int digits) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.*f", digits, v);
-  return buf;
-}
-
 nlohmann::json OptionalNumber(const std::optional<double>& v) {
   return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
 }
 
 std::string OptionalText(const std::optional<double>& v, int digits, const std::string& why) {
-  return v ? Fixed(*v, digits) : "invalid (" + why + ")";
+  return v ? FormatFixed(*v, digits) : "invalid (" + why + ")";
 }
 
 // The pose options go together: all three or none.
@@ -101,10 +96,10 @@ std::function<int()> SetupProbe(CLI::App& app) {
     const auto cell = g.CellAt(p_at);
     if (!cell) {
       throw InputError("--at: the point (" + o->at + ") lies outside the map '" + o->map +
-                       "', which covers x [" + Fixed(g.origin.x(), 4) + ", " +
-                       Fixed(g.origin.x() + g.cols * g.resolution, 4) + ") and y [" +
-                       Fixed(g.origin.y(), 4) + ", " +
-                       Fixed(g.origin.y() + g.rows * g.resolution, 4) + ") m");
+                       "', which covers x [" + FormatFixed(g.origin.x(), 4) + ", " +
+                       FormatFixed(g.origin.x() + g.cols * g.resolution, 4) + ") and y [" +
+                       FormatFixed(g.origin.y(), 4) + ", " +
+                       FormatFixed(g.origin.y() + g.rows * g.resolution, 4) + ") m");
     }
     const FeatureOptions feature_options;  // Section 4.2: 2 cm and 5 cm
     const std::optional<double> heading =
@@ -185,28 +180,30 @@ std::function<int()> SetupProbe(CLI::App& app) {
       PrintJson(j);
       return 0;
     }
-    std::cout << "cell (" << cell->i << ", " << cell->j << "), centre (" << Fixed(p_c.x(), 4)
-              << ", " << Fixed(p_c.y(), 4) << ") m\n";
+    std::cout << "cell (" << cell->i << ", " << cell->j << "), centre (" << FormatFixed(p_c.x(), 4)
+              << ", " << FormatFixed(p_c.y(), 4) << ") m\n";
     std::cout << "points " << map.point_count(*cell) << ", "
-              << (elevation ? "valid, elevation " + Fixed(*elevation, 4) + " m"
+              << (elevation ? "valid, elevation " + FormatFixed(*elevation, 4) + " m"
                             : std::string("invalid (no points, Eq. 11)"))
               << ", " << CellSourceName(source)
-              << (filled ? ", filled height " + Fixed(*filled, 4) + " m" : std::string()) << "\n";
+              << (filled ? ", filled height " + FormatFixed(*filled, 4) + " m" : std::string())
+              << "\n";
     if (reason != InvalidReason::kNone) {
       std::cout << "features invalid: " << InvalidReasonName(reason)
                 << " (docs/SELECTION.md, \"Why a cell is invalid\")\n";
     }
     for (const auto& t : terrain) {
-      std::cout << "radius " << Fixed(100.0 * t.radius_m, 1) << " cm: " << t.pca.points
+      std::cout << "radius " << FormatFixed(100.0 * t.radius_m, 1) << " cm: " << t.pca.points
                 << " points, ";
       if (!t.pca.valid) {
         std::cout << "PCA invalid (" << PcaStatusName(t.pca.status) << ")\n";
         continue;
       }
-      std::cout << "normal (" << Fixed(t.pca.normal.x(), 5) << ", " << Fixed(t.pca.normal.y(), 5)
-                << ", " << Fixed(t.pca.normal.z(), 5) << ")\n";
-      std::cout << "  curvature " << Fixed(*t.curvature, 6) << ", slope " << Fixed(*t.slope_deg, 3)
-                << " deg, concavity "
+      std::cout << "normal (" << FormatFixed(t.pca.normal.x(), 5) << ", "
+                << FormatFixed(t.pca.normal.y(), 5) << ", " << FormatFixed(t.pca.normal.z(), 5)
+                << ")\n";
+      std::cout << "  curvature " << FormatFixed(*t.curvature, 6) << ", slope "
+                << FormatFixed(*t.slope_deg, 3) << " deg, concavity "
                 << OptionalText(t.concavity_deg, 3, "a height on its circle is missing")
                 << (t.concavity_deg ? " deg" : "") << ", uphill "
                 << OptionalText(t.uphill_deg, 3,
@@ -214,12 +211,12 @@ std::function<int()> SetupProbe(CLI::App& app) {
                 << (t.uphill_deg ? " deg" : "") << "\n";
     }
     if (xi) {
-      std::cout << "leg " << LegName(pose->leg) << ", default foothold (" << Fixed(p_default.x(), 4)
-                << ", " << Fixed(p_default.y(), 4) << ") m, features"
-                << (xi->complete() ? "" : " (incomplete)") << ":\n";
+      std::cout << "leg " << LegName(pose->leg) << ", default foothold ("
+                << FormatFixed(p_default.x(), 4) << ", " << FormatFixed(p_default.y(), 4)
+                << ") m, features" << (xi->complete() ? "" : " (incomplete)") << ":\n";
       for (int k = 0; k < kFeatureCount; ++k) {
         std::cout << "  " << kFeatureNames[static_cast<std::size_t>(k)] << " "
-                  << (xi->valid[static_cast<std::size_t>(k)] ? Fixed(xi->values(k), 6)
+                  << (xi->valid[static_cast<std::size_t>(k)] ? FormatFixed(xi->values(k), 6)
                                                              : std::string("invalid"))
                   << "\n";
       }

@@ -13,6 +13,7 @@
 #include "command.h"
 #include "foothold/core/error.h"
 #include "foothold/core/file_util.h"
+#include "foothold/core/format.h"
 #include "foothold/learn/expert/expert_study.h"
 #include "foothold/learn/label_group.h"
 #include "foothold/map/elevation_map.h"
@@ -42,14 +43,8 @@ struct ReproduceArgs {
   bool quiet{false};
 };
 
-std::string Fixed(double v, int digits) {
-  std::ostringstream out;
-  out << std::fixed << std::setprecision(digits) << v;
-  return out.str();
-}
-
 std::string Percent(double x, int digits = 1) {
-  return Fixed(100.0 * x, digits) + " %";
+  return FormatFixed(100.0 * x, digits) + " %";
 }
 
 // A link to docs/NAME from the page's folder `out`: through the source tree this program was
@@ -118,9 +113,10 @@ KinematicsCheck CheckKinematics(const RobotModel& model, std::uint64_t seed) {
     std::ostringstream cells, paper_cells;
     cells << "(" << cell.i << ", " << cell.j << ")";
     paper_cells << "(" << kTable6Cells[l][0] << ", " << kTable6Cells[l][1] << ")";
-    c.table6.push_back({std::string(LegName(leg)), Fixed(f.x(), 4) + ", " + Fixed(f.y(), 4),
-                        Fixed(kTable6Xy[l][0], 2) + ", " + Fixed(kTable6Xy[l][1], 2), cells.str(),
-                        paper_cells.str()});
+    c.table6.push_back({std::string(LegName(leg)),
+                        FormatFixed(f.x(), 4) + ", " + FormatFixed(f.y(), 4),
+                        FormatFixed(kTable6Xy[l][0], 2) + ", " + FormatFixed(kTable6Xy[l][1], 2),
+                        cells.str(), paper_cells.str()});
   }
   c.eq1_dh_max_m = MaxEq1DhDifference(model, c.joint_sets, seed);
   return c;
@@ -133,7 +129,7 @@ void AddKinematicsSection(HtmlReport& report, const fs::path& out, const Kinemat
       "heading 0, on 1 cm cells from the origin; the paper's Table 6 beside.");
   report.AddTable({"leg", "x, y [m]", "paper x, y [m]", "cell", "paper cell"}, c.table6);
   std::ostringstream p;
-  p << "Largest distance to Table 6: " << Fixed(c.table6_max_error_m * 1000.0, 2)
+  p << "Largest distance to Table 6: " << FormatFixed(c.table6_max_error_m * 1000.0, 2)
     << " mm (Table 6 rounds to 1 cm). Eq. 1 against the DH chain of Table 3 for the right back "
     << "leg over " << c.joint_sets << " seeded joint sets inside Table 2: largest difference "
     << std::scientific << std::setprecision(2) << c.eq1_dh_max_m << " m.";
@@ -173,8 +169,8 @@ std::vector<std::vector<std::string>> Table4Rows(const CostWeights& learned) {
   for (int f = 0; f < set.size(); ++f) {
     std::vector<std::string> row{std::string(set.at(f).name)};
     for (Leg leg : kAllLegs) {
-      row.push_back(Fixed(learned.ForLeg(leg)[static_cast<Eigen::Index>(f)], 4));
-      row.push_back(Fixed(paper.ForLeg(leg)[static_cast<Eigen::Index>(f)], 4));
+      row.push_back(FormatFixed(learned.ForLeg(leg)[static_cast<Eigen::Index>(f)], 4));
+      row.push_back(FormatFixed(paper.ForLeg(leg)[static_cast<Eigen::Index>(f)], 4));
     }
     rows.push_back(row);
   }
@@ -244,7 +240,7 @@ MomentFigures DrawMoment(const fs::path& dir, const FigureTrial& f, const TrialO
   const LegJointArray& q = f.record.joints[m.sample];
   const RobotSkeleton skeleton = SkeletonInWorld(o.robot, X, q);
   std::ostringstream title;
-  title << what << " (" << LegName(m.leg) << ", t = " << Fixed(m.t_s, 2) << " s)";
+  title << what << " (" << LegName(m.leg) << ", t = " << FormatFixed(m.t_s, 2) << " s)";
   MomentFigures out{name, title.str(), {}};
   RenderRobotTopView(ExactTrialMap(*terrain, o, f.scene.seed), skeleton, title.str())
       .SavePng((dir / (name + "_top.png")).string());

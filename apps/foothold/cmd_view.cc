@@ -14,6 +14,7 @@
 
 #include "command.h"
 #include "foothold/core/error.h"
+#include "foothold/core/format.h"
 #include "foothold/core/parse.h"
 #include "foothold/features/feature_map.h"
 #include "foothold/features/terrain_features.h"
@@ -116,12 +117,6 @@ void RequireDistinctOutput(const std::string& map, const std::string& png) {
       std::filesystem::equivalent(map, png, ec) ||
       std::filesystem::weakly_canonical(map, ec) == std::filesystem::weakly_canonical(png, ec);
   if (same) UsageError("--png: the output '" + png + "' is the input map file.");
-}
-
-std::string Fixed(double v, int digits) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.*f", digits, v);
-  return buf;
 }
 
 /// The layer's value of every cell (NaN = none) and, for `normal`, its colour.
@@ -290,15 +285,15 @@ std::function<int()> SetupView(CLI::App& app) {
                    window->x.min >= g.origin.x() + g.cols * g.resolution ||
                    window->y.min >= g.origin.y() + g.rows * g.resolution)) {
       UsageError("--zoom: the window '" + o->zoom + "' misses the map '" + o->map +
-                 "', which covers x [" + Fixed(g.origin.x(), 4) + ", " +
-                 Fixed(g.origin.x() + g.cols * g.resolution, 4) + ") and y [" +
-                 Fixed(g.origin.y(), 4) + ", " + Fixed(g.origin.y() + g.rows * g.resolution, 4) +
-                 ") m.");
+                 "', which covers x [" + FormatFixed(g.origin.x(), 4) + ", " +
+                 FormatFixed(g.origin.x() + g.cols * g.resolution, 4) + ") and y [" +
+                 FormatFixed(g.origin.y(), 4) + ", " +
+                 FormatFixed(g.origin.y() + g.rows * g.resolution, 4) + ") m.");
     }
     const double radius = features.radii_m[static_cast<std::size_t>(radius_index)];
     std::string title =
         std::string(layer.name) + " of " + std::filesystem::path(o->map).filename().string();
-    if (layer.feature) title += ", r = " + Fixed(100.0 * radius, 0) + " cm";
+    if (layer.feature) title += ", r = " + FormatFixed(100.0 * radius, 0) + " cm";
     if (std::string(layer.name) == "normal") title += ", RGB = (n + 1) / 2";
     const LayerValues values = ComputeLayer(map, layer, radius_index);
     const MapFigureOptions figure = LayerFigure(map, layer, values, window, title);
@@ -328,7 +323,7 @@ std::function<int()> SetupView(CLI::App& app) {
       return 0;
     }
     std::cout << "layer " << layer.name;
-    if (layer.feature) std::cout << " at r = " << Fixed(radius, 2) << " m";
+    if (layer.feature) std::cout << " at r = " << FormatFixed(radius, 2) << " m";
     if (scalar && s.range) {
       std::cout << ", values [" << s.range->first << ", " << s.range->second << "] " << layer.unit;
     }

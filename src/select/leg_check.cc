@@ -7,19 +7,12 @@
 #include <sstream>
 
 #include "foothold/core/error.h"
+#include "foothold/core/format.h"
 #include "foothold/robot/kinematics.h"
 #include "foothold/robot/leg_shapes.h"
 
 namespace foothold {
 namespace {
-
-std::string Fixed(double v, int digits = 3) {
-  std::ostringstream out;
-  out.setf(std::ios::fixed);
-  out.precision(digits);
-  out << v;
-  return out.str();
-}
 
 void Require(bool ok, const char* option, double value, const char* what) {
   if (ok) return;
@@ -157,18 +150,18 @@ LegCheckResult CheckLegAgainstMap(const RobotModel& model, const ElevationMap& m
       HeightsInDisc(map, p_W_foot.head<2>(), model.foot_radius + options.support_margin_m);
   result.failure = LegCheckFailure::kSupport;
   if (support.valid_fraction() < options.support_min_mapped) {
-    result.reason = "support: only " + Fixed(100.0 * support.valid_fraction(), 0) +
+    result.reason = "support: only " + FormatFixed(100.0 * support.valid_fraction(), 0) +
                     " % of the ground under the foot is mapped";
     return result;
   }
   if (support.max_z - p_W_foot.z() > options.support_tolerance_m) {
-    result.reason =
-        "support: a rise of " + Fixed(support.max_z - p_W_foot.z()) + " m next to the foot";
+    result.reason = "support: a rise of " + FormatFixed(support.max_z - p_W_foot.z(), 3) +
+                    " m next to the foot";
     return result;
   }
   if (p_W_foot.z() - support.min_z > options.support_tolerance_m) {
     result.reason =
-        "support: a drop of " + Fixed(p_W_foot.z() - support.min_z) + " m under the foot";
+        "support: a drop of " + FormatFixed(p_W_foot.z() - support.min_z, 3) + " m under the foot";
     return result;
   }
   // 2. The leg at every pose: reachable, thigh and shank clear of the obstacle cells.
@@ -201,8 +194,8 @@ LegCheckResult CheckLegAgainstMap(const RobotModel& model, const ElevationMap& m
       result.clearance_only = true;
       result.failure = is_thigh ? LegCheckFailure::kThigh : LegCheckFailure::kShank;
       result.reason = std::string(is_thigh ? "thigh" : "shank") + " clearance " +
-                      Fixed(is_thigh ? thigh : shank) + " m at pose " + std::to_string(k) + " (" +
-                      (is_thigh ? thigh_link : shank_link) + ")";
+                      FormatFixed(is_thigh ? thigh : shank, 3) + " m at pose " + std::to_string(k) +
+                      " (" + (is_thigh ? thigh_link : shank_link) + ")";
       return result;
     }
   }

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "foothold/core/error.h"
+#include "foothold/core/format.h"
 #include "foothold/core/geometry.h"
 
 namespace foothold {
@@ -18,14 +19,6 @@ void RequirePositive(double value, const char* field) {
     out << "failure threshold " << field << " must be a positive number, got " << value;
     throw InputError(out.str());
   }
-}
-
-std::string Fixed(double v, int digits) {
-  std::ostringstream out;
-  out.setf(std::ios::fixed);
-  out.precision(digits);
-  out << v;
-  return out.str();
 }
 
 }  // namespace
@@ -105,13 +98,13 @@ std::optional<Failure> FailureMonitor::Check(const World& world, double planned_
   const double limit = DegToRad(thresholds_.fall_tilt_deg);
   if (std::abs(rp.x()) > limit || std::abs(rp.y()) > limit) {
     return Failure{FailureCause::kFall, t, std::nullopt,
-                   "trunk roll " + Fixed(RadToDeg(rp.x()), 1) + " deg, pitch " +
-                       Fixed(RadToDeg(rp.y()), 1) + " deg"};
+                   "trunk roll " + FormatFixed(RadToDeg(rp.x()), 1) + " deg, pitch " +
+                       FormatFixed(RadToDeg(rp.y()), 1) + " deg"};
   }
   const double drop = planned_body_z_W - X_W_B.translation().z();
   if (drop > thresholds_.fall_drop_m) {
     return Failure{FailureCause::kFall, t, std::nullopt,
-                   "trunk " + Fixed(drop, 3) + " m below its planned height"};
+                   "trunk " + FormatFixed(drop, 3) + " m below its planned height"};
   }
   // 2. Collision: any robot geom but a foot touching the terrain.
   world.CollectContacts(contacts);
@@ -131,8 +124,9 @@ std::optional<Failure> FailureMonitor::Check(const World& world, double planned_
       const double tilt = RadToDeg(std::acos(std::clamp(c.normal_W.z(), -1.0, 1.0)));
       return Failure{FailureCause::kEdge, t, c.leg,
                      std::string(LegName(*c.leg)) + " foot rests on an edge of " +
-                         world.GeomName(c.terrain_geom) + " (contact normal " + Fixed(tilt, 0) +
-                         " deg from vertical, " + Fixed(c.normal_force_N, 0) + " N)"};
+                         world.GeomName(c.terrain_geom) + " (contact normal " +
+                         FormatFixed(tilt, 0) + " deg from vertical, " +
+                         FormatFixed(c.normal_force_N, 0) + " N)"};
     }
   }
   for (const Leg leg : kAllLegs) {
@@ -142,8 +136,9 @@ std::optional<Failure> FailureMonitor::Check(const World& world, double planned_
     const double slide = d.head<2>().norm();
     max_slide_m_ = std::max(max_slide_m_, slide);
     if (slide > thresholds_.slide_limit_m) {
-      return Failure{FailureCause::kEdge, t, leg,
-                     std::string(LegName(leg)) + " foot slid " + Fixed(slide, 3) + " m in stance"};
+      return Failure{
+          FailureCause::kEdge, t, leg,
+          std::string(LegName(leg)) + " foot slid " + FormatFixed(slide, 3) + " m in stance"};
     }
   }
   return std::nullopt;

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "foothold/core/error.h"
+#include "foothold/core/format.h"
 #include "foothold/robot/kinematics.h"
 #include "foothold/robot/urdf_robot.h"
 #include "foothold/sim/robot_mjcf.h"
@@ -18,14 +19,6 @@ namespace foothold {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-std::string Fixed(double v, int digits) {
-  std::ostringstream out;
-  out.setf(std::ios::fixed);
-  out.precision(digits);
-  out << v;
-  return out.str();
-}
 
 void RequirePositive(double value, const char* field) {
   if (!std::isfinite(value) || value <= 0.0) {
@@ -375,7 +368,7 @@ bool CrawlRun::StepWorld() {
   Sample();
   if (world_.time_s() > o_.failure.time_limit_s) {
     Fail(FailureCause::kStuck, std::nullopt,
-         "time limit of " + Fixed(o_.failure.time_limit_s, 0) + " s reached");
+         "time limit of " + FormatFixed(o_.failure.time_limit_s, 0) + " s reached");
     return false;
   }
   return true;
@@ -545,8 +538,9 @@ void CrawlRun::RunGait() {
     while (!touched) {
       if (profile.SearchExhausted(tau, gait_)) {
         Fail(FailureCause::kStuck, leg,
-             std::string(LegName(leg)) + " found no ground " + Fixed(gait_.search_depth_m, 2) +
-                 " m below its planned foothold at z = " + Fixed(foothold.z(), 3) + " m");
+             std::string(LegName(leg)) + " found no ground " +
+                 FormatFixed(gait_.search_depth_m, 2) +
+                 " m below its planned foothold at z = " + FormatFixed(foothold.z(), 3) + " m");
         break;
       }
       if (step_counter_++ % physics_per_control_ == 0) {
@@ -570,8 +564,8 @@ void CrawlRun::RunGait() {
           if (tau + dtau > SwingProfile::NominalDuration(gait_)) {
             Fail(FailureCause::kStuck, leg,
                  std::string(LegName(leg)) + " found no ground within its reach, " +
-                     Fixed(foothold.z() - next.z(), 3) +
-                     " m below its planned foothold at z = " + Fixed(foothold.z(), 3) + " m");
+                     FormatFixed(foothold.z() - next.z(), 3) +
+                     " m below its planned foothold at z = " + FormatFixed(foothold.z(), 3) + " m");
           } else {
             Fail(FailureCause::kStuck, leg,
                  "no joint targets for the swing of " + std::string(LegName(leg)) + ": " +
