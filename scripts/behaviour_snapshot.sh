@@ -9,7 +9,8 @@
 #          lists every file that differs between two snapshots; exit 1 when any does
 #   --quick   leaves out the walk and reproduce runs (the slow part, a few minutes)
 # The runs are deterministic (fixed seeds, relative paths), so a snapshot taken twice with one
-# build is the same bytes; the wall-clock "seconds" of a JSON output is replaced by a mark.
+# build is the same bytes; the wall-clock "seconds" of a JSON output and the source tree's path
+# are replaced by marks.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="$here/build"
@@ -80,7 +81,17 @@ run select_checked select step.map --center 1.6,1.0 --heading 0 --check-legs --j
 run select_go1 select step.map --center 1.6,1.0 --heading 0 --robot go1 --json
 run select_learned select step.map --center 1.6,1.0 --heading 15 --weights weights.json --json
 if [ "$quick" -eq 0 ]; then
-  run walk walk --trials 4 --seed 3 --out walk --quiet --json
+  run walk walk --strategy static,line,rect,rect+check --trials 4 --seed 3 --out walk --quiet \
+    --json
   run reproduce reproduce --trials 10 --seed 3 --out reproduce --quiet --json
+fi
+# Pages link the documents of the source tree the program was built from: its path is replaced
+# by a mark, so that builds of two source trees (two worktrees) compare.
+source_tree="$(cd "$(dirname "$(readlink -f "$foothold")")" && \
+  sed -n 's/^CMAKE_HOME_DIRECTORY:INTERNAL=//p' CMakeCache.txt)"
+if [ -n "$source_tree" ]; then
+  grep -rlI -F "${source_tree#/}" . | while read -r f; do
+    sed -i "s|${source_tree#/}|(source tree)|g" "$f"
+  done
 fi
 echo "behaviour_snapshot.sh: $n runs into $out ($(find . -type f | wc -l) files)"
