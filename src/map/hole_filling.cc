@@ -190,6 +190,14 @@ HoleFillStats FillHoles(ElevationMap& map, double max_width_m,
     out << "the hole-filling width must be a finite number of metres >= 0, got " << max_width_m;
     throw InputError(out.str());
   }
+  if (!(0.5 * max_width_m / map.resolution() <= kMaxHoleFillReachCells)) {
+    std::ostringstream out;
+    out << "hole filling up to " << max_width_m << " m wide on a map of resolution "
+        << map.resolution() << " m would reach " << 0.5 * max_width_m / map.resolution()
+        << " cells, more than the limit of " << kMaxHoleFillReachCells
+        << "; give a smaller width (--fill-holes, 0 for none) or a coarser resolution";
+    throw InputError(out.str());
+  }
   map.ClearFilledLayer();
   const std::size_t cells_total = map.geometry().cell_count();
   HoleFillStats stats;

@@ -231,7 +231,17 @@ TEST(HostileInputCli, TinyCellsAndHugeGridsAreRefusedNamingTheResolutionOrTheByt
   const std::string tiny_cloud = ScratchPath("hostile_tiny.xyz");
   WriteText(tiny_cloud, "0 0 0\n1e-11 0 0\n0 1e-11 0\n");
   const std::string tiny = ScratchPath("hostile_tiny.map");
-  ASSERT_EQ(RunCli("map " + Quote(tiny_cloud) + " --resolution 1e-12 -o " + Quote(tiny)).status, 0);
+  // The default hole width (0.1 m) would reach 5e10 cells of 1e-12 m.
+  const CliRun filled =
+      RunCli("map " + Quote(tiny_cloud) + " --resolution 1e-12 -o " + Quote(tiny));
+  EXPECT_EQ(filled.status, 1) << filled.err;
+  EXPECT_NE(filled.err.find("resolution 1e-12 m would reach 5e+10 cells"), std::string::npos)
+      << filled.err;
+  EXPECT_FALSE(fs::exists(tiny));
+  ASSERT_EQ(
+      RunCli("map " + Quote(tiny_cloud) + " --resolution 1e-12 --fill-holes 0 -o " + Quote(tiny))
+          .status,
+      0);
   for (const std::string& command : {"probe " + Quote(tiny) + " --at 0,0",
                                      "select " + Quote(tiny) + " --center 0,0 --heading 0"}) {
     const CliRun run = RunCli(command);

@@ -11,6 +11,10 @@
 
 namespace foothold {
 
+/// Largest half-width of a filled hole [cells]: 0.1 m on a 0.05 mm map. A map finer than its
+/// hole width needs (the default 0.1 m on 1e-12 m cells is 5e10 cells) is refused, not filled.
+inline constexpr double kMaxHoleFillReachCells = 1000.0;
+
 /// What FillHoles did.
 struct HoleFillStats {
   std::size_t filled{0};        ///< Unmeasured cells inside holes at most the width: filled.
@@ -37,7 +41,9 @@ struct HoleFillStats {
 /// `measured_cells`, when given, must equal map.valid_cell_count() (checked whenever the grid is
 /// read); it saves a pass over the grid without a width or when no cell or every cell is
 /// measured (BuildElevationMap counts them as it maps).
-/// @throws InputError when `max_width_m` is not a finite number >= 0.
+/// @throws InputError when `max_width_m` is not a finite number >= 0, or when half of it spans
+///   more than kMaxHoleFillReachCells cells of the map (the message names the width and the
+///   resolution).
 HoleFillStats FillHoles(ElevationMap& map, double max_width_m,
                         std::optional<std::size_t> measured_cells = std::nullopt);
 
