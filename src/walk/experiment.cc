@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "foothold/core/error.h"
+#include "foothold/core/geometry.h"
 #include "foothold/core/json_parse.h"
 #include "json_fields.h"
 
@@ -262,7 +263,7 @@ nlohmann::ordered_json TrialToJson(const TrialResult& t) {
   if (t.step) {
     j["step"] = {{"center_x_m", t.step->center_x_m},
                  {"center_y_m", t.step->center_y_m},
-                 {"yaw_deg", t.step->yaw_rad * 180.0 / 3.14159265358979323846}};
+                 {"yaw_deg", RadToDeg(t.step->yaw_rad)}};
   } else {
     j["step"] = nullptr;
   }
@@ -339,7 +340,7 @@ std::optional<StepPlacement> StepAt(const OJson& j, std::string_view what) {
   const std::string step_what = std::string(what) + " step";
   RequireKeysOf(v, TrialShape()["step"], step_what);
   return StepPlacement{NumberAt(v, "center_x_m", step_what), NumberAt(v, "center_y_m", step_what),
-                       NumberAt(v, "yaw_deg", step_what) * 3.14159265358979323846 / 180.0};
+                       DegToRad(NumberAt(v, "yaw_deg", step_what))};
 }
 
 // The failure of a trial object; its cause agrees with "success".
