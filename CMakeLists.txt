@@ -64,23 +64,15 @@ if(FOOTHOLD_BUILD_TESTS OR FOOTHOLD_BUILD_BENCH)
   find_package(Open3D REQUIRED)
 endif()
 
-# Areas in dependency order (each depends only on those before it).
-set(FOOTHOLD_AREAS core robot io terrain map features cost select report learn sim walk label)
-foreach(area IN LISTS FOOTHOLD_AREAS)
-  if(area STREQUAL "label" AND NOT FOOTHOLD_WITH_LABEL)
-    continue()
-  endif()
+# Layers bottom to top (docs/ARCHITECTURE.md): each includes and links only those before it, which
+# layers_test checks on every header and source.
+set(FOOTHOLD_LAYERS base io robot terrain perception planning output learning simulation)
+foreach(layer IN LISTS FOOTHOLD_LAYERS)
   # Without MuJoCo: no simulation and no walking trials (their subcommands are left out too).
-  if(area MATCHES "^(sim|walk)$" AND NOT FOOTHOLD_WITH_SIM)
+  if(layer STREQUAL "simulation" AND NOT FOOTHOLD_WITH_SIM)
     continue()
   endif()
-  if(EXISTS "${PROJECT_SOURCE_DIR}/src/${area}/CMakeLists.txt")
-    add_subdirectory(src/${area})
-  endif()
-  # The synthetic expert sits inside learn/ but needs select/, so it is its own target.
-  if(area STREQUAL "learn" AND EXISTS "${PROJECT_SOURCE_DIR}/src/learn/expert/CMakeLists.txt")
-    add_subdirectory(src/learn/expert)
-  endif()
+  add_subdirectory(src/${layer})
 endforeach()
 
 add_subdirectory(apps/foothold)
@@ -96,7 +88,7 @@ if(FOOTHOLD_BUILD_FUZZERS)
   add_subdirectory(fuzz)
 endif()
 
-# Exported CMake package: find_package(foothold COMPONENTS select ...) gives foothold::select and
+# Exported CMake package: find_package(foothold COMPONENTS planning ...) gives foothold::planning and
 # the components it links, looking only for their third-party packages. Install components: one
 # per library (its archive and foothold_<area>Targets.cmake), `devel` for the headers and the
 # package config; `cmake --install` without --component installs everything.
@@ -110,6 +102,16 @@ write_basic_package_version_file("${PROJECT_BINARY_DIR}/footholdConfigVersion.cm
 install(FILES "${PROJECT_BINARY_DIR}/footholdConfig.cmake" "${PROJECT_BINARY_DIR}/footholdConfigVersion.cmake"
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/foothold COMPONENT devel)
 foothold_check_umbrella_headers()
+
+# The include graph against the layers (scripts/check_layers.py): fails on an include that points
+# up; its self-test runs it on a small tree with one.
+if(FOOTHOLD_BUILD_TESTS)
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  add_test(NAME layers_test COMMAND Python3::Interpreter
+                                    "${PROJECT_SOURCE_DIR}/scripts/check_layers.py")
+  add_test(NAME layers_test_finds_an_upward_include COMMAND Python3::Interpreter
+                                    "${PROJECT_SOURCE_DIR}/scripts/check_layers.py" --self-test)
+endif()
 
 # Programs built against the installed package (testing/consumer/).
 if(FOOTHOLD_BUILD_TESTS)

@@ -9,8 +9,8 @@
 #include <memory>
 
 #include "foothold/robot/robot_model.h"
-#include "foothold/sim/tof_camera.h"
-#include "foothold/sim/world.h"
+#include "foothold/simulation/tof_camera.h"
+#include "foothold/simulation/world.h"
 #include "foothold/terrain/terrain.h"
 
 namespace foothold {

@@ -19,19 +19,19 @@
 #include <vector>
 
 #include "bench_stats.h"
-#include "foothold/cost/cost_weights.h"
-#include "foothold/features/feature_map.h"
-#include "foothold/features/pca.h"
-#include "foothold/features/point_buckets.h"
-#include "foothold/features/symmetric_eigen3.h"
-#include "foothold/map/elevation_map.h"
+#include "foothold/perception/elevation_map.h"
+#include "foothold/perception/feature_map.h"
+#include "foothold/perception/pca.h"
+#include "foothold/perception/point_buckets.h"
+#include "foothold/perception/symmetric_eigen3.h"
+#include "foothold/planning/checked_selection.h"
+#include "foothold/planning/cost_weights.h"
+#include "foothold/planning/foothold_selector.h"
+#include "foothold/planning/leg_features.h"
 #include "foothold/robot/default_footholds.h"
 #include "foothold/robot/kinematics.h"
 #include "foothold/robot/robot_model.h"
 #include "foothold/robot/urdf_robot.h"
-#include "foothold/select/checked_selection.h"
-#include "foothold/select/foothold_selector.h"
-#include "foothold/select/leg_features.h"
 #include "foothold/terrain/terrain.h"
 
 namespace foothold {

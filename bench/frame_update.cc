@@ -21,14 +21,14 @@
 #include <vector>
 
 #include "bench_stats.h"
-#include "foothold/features/feature_map.h"
-#include "foothold/features/incremental_map.h"
-#include "foothold/map/elevation_map.h"
-#include "foothold/map/frame_registration.h"
+#include "foothold/perception/elevation_map.h"
+#include "foothold/perception/feature_map.h"
+#include "foothold/perception/frame_registration.h"
+#include "foothold/perception/incremental_map.h"
 #include "foothold/robot/robot_model.h"
-#include "foothold/sim/tof_camera.h"
-#include "foothold/sim/tof_scan.h"
-#include "foothold/sim/world.h"
+#include "foothold/simulation/tof_camera.h"
+#include "foothold/simulation/tof_scan.h"
+#include "foothold/simulation/world.h"
 #include "foothold/terrain/terrain.h"
 
 namespace foothold {

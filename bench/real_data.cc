@@ -25,15 +25,15 @@
 #include <string>
 #include <vector>
 
-#include "foothold/core/error.h"
-#include "foothold/cost/cost_weights.h"
-#include "foothold/features/cell_disk.h"
-#include "foothold/features/feature_map.h"
-#include "foothold/features/terrain_features.h"
-#include "foothold/map/map_io.h"
+#include "foothold/base/error.h"
+#include "foothold/perception/cell_disk.h"
+#include "foothold/perception/feature_map.h"
+#include "foothold/perception/map_io.h"
+#include "foothold/perception/terrain_features.h"
+#include "foothold/planning/cost_weights.h"
+#include "foothold/planning/foothold_selector.h"
 #include "foothold/robot/kinematics.h"
 #include "foothold/robot/robot_model.h"
-#include "foothold/select/foothold_selector.h"
 #include "foothold/terrain/terrain.h"
 
 namespace foothold {

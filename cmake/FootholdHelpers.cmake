@@ -167,37 +167,35 @@ function(foothold_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${ARG_TIMEOUT})
 endfunction()
 
-# Fails the configure step when an umbrella header is out of date: include/foothold/<component>.h
-# must include every header of its folder (include/foothold/<component>/, for expert
-# include/foothold/learn/expert/) and include/foothold/foothold.h every umbrella header.
+# Fails the configure step when an umbrella header is out of date: include/foothold/<layer>.h
+# must include every header of its folder include/foothold/<layer>/ (learning/label.h those of
+# include/foothold/learning/label/), and include/foothold/foothold.h every umbrella header.
 function(foothold_check_umbrella_headers)
   set(root "${PROJECT_SOURCE_DIR}/include/foothold")
   set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${root}/foothold.h")
   file(READ "${root}/foothold.h" all_text)
-  file(GLOB folders LIST_DIRECTORIES true RELATIVE "${root}" "${root}/*")
+  file(GLOB_RECURSE folders LIST_DIRECTORIES true RELATIVE "${root}" "${root}/*")
   list(FILTER folders EXCLUDE REGEX "\\.h$")
-  list(APPEND folders expert)
-  foreach(component IN LISTS folders)
-    set(umbrella "${root}/${component}.h")
+  foreach(folder IN LISTS folders)
+    set(umbrella "${root}/${folder}.h")
     if(NOT EXISTS "${umbrella}")
-      message(FATAL_ERROR "include/foothold/${component}.h is missing: add the umbrella header "
-                          "of include/foothold/${component}/ and include it in foothold.h")
+      message(FATAL_ERROR "include/foothold/${folder}.h is missing: add the umbrella header "
+                          "of include/foothold/${folder}/ and include it in foothold.h")
     endif()
     set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${umbrella}")
     file(READ "${umbrella}" text)
-    set(folder "foothold/${component}")
-    if(component STREQUAL "expert")
-      set(folder "foothold/learn/expert")
-    endif()
     file(GLOB headers RELATIVE "${PROJECT_SOURCE_DIR}/include" CONFIGURE_DEPENDS
-         "${PROJECT_SOURCE_DIR}/include/${folder}/*.h")
-    foreach(header IN LISTS headers "foothold/${component}.h")
-      if(header STREQUAL "foothold/${component}.h")
+         "${root}/${folder}/*.h")
+    foreach(sub IN LISTS folders)  # a subfolder's umbrella is listed in foothold.h only
+      list(REMOVE_ITEM headers "foothold/${sub}.h")
+    endforeach()
+    foreach(header IN LISTS headers "foothold/${folder}.h")
+      if(header STREQUAL "foothold/${folder}.h")
         set(in_text "${all_text}")
         set(in_file "include/foothold/foothold.h")
       else()
         set(in_text "${text}")
-        set(in_file "include/foothold/${component}.h")
+        set(in_file "include/foothold/${folder}.h")
       endif()
       string(FIND "${in_text}" "#include \"${header}\"" at)
       if(at EQUAL -1)

@@ -7,7 +7,7 @@
 #include <string>
 #include <string_view>
 
-#include "foothold/core/error.h"
+#include "foothold/base/error.h"
 #include "foothold/io/frame_poses.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

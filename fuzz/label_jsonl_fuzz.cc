@@ -8,8 +8,8 @@
 #include <string_view>
 #include <vector>
 
-#include "foothold/core/error.h"
-#include "foothold/learn/label_group.h"
+#include "foothold/base/error.h"
+#include "foothold/learning/label_group.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace foothold;

@@ -22,10 +22,10 @@
 #include <utility>
 #include <vector>
 
-#include "foothold/label/label_api.h"
-#include "foothold/label/label_guard.h"
-#include "foothold/label/label_session.h"
-#include "foothold/map/elevation_map.h"
+#include "foothold/learning/label/label_api.h"
+#include "foothold/learning/label/label_guard.h"
+#include "foothold/learning/label/label_session.h"
+#include "foothold/perception/elevation_map.h"
 #include "foothold/robot/robot_model.h"
 #include "foothold/terrain/terrain.h"
 

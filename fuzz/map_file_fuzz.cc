@@ -14,12 +14,12 @@
 #include <cstdlib>
 #include <string>
 
-#include "foothold/core/error.h"
-#include "foothold/cost/cost_weights.h"
-#include "foothold/map/map_io.h"
+#include "foothold/base/error.h"
+#include "foothold/perception/map_io.h"
+#include "foothold/planning/checked_selection.h"
+#include "foothold/planning/cost_weights.h"
+#include "foothold/planning/foothold_selector.h"
 #include "foothold/robot/robot_model.h"
-#include "foothold/select/checked_selection.h"
-#include "foothold/select/foothold_selector.h"
 
 namespace {
 

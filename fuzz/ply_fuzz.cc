@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <string_view>
 
-#include "foothold/core/error.h"
+#include "foothold/base/error.h"
 #include "foothold/io/point_cloud_io.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

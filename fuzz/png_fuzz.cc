@@ -11,8 +11,8 @@
 #include <string>
 #include <string_view>
 
-#include "foothold/core/error.h"
-#include "foothold/report/image.h"
+#include "foothold/base/error.h"
+#include "foothold/output/image.h"
 
 namespace {
 

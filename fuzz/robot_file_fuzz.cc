@@ -6,7 +6,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "foothold/core/error.h"
+#include "foothold/base/error.h"
 #include "foothold/robot/robot_model.h"
 
 namespace {

@@ -11,7 +11,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "foothold/core/error.h"
+#include "foothold/base/error.h"
 #include "foothold/robot/urdf_robot.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -10,8 +10,8 @@
 #include <utility>
 #include <vector>
 
-#include "foothold/core/error.h"
-#include "foothold/walk/walk_files.h"
+#include "foothold/base/error.h"
+#include "foothold/simulation/walk_files.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace foothold;

@@ -7,8 +7,8 @@
 #include <string>
 #include <string_view>
 
-#include "foothold/core/error.h"
-#include "foothold/cost/cost_weights.h"
+#include "foothold/base/error.h"
+#include "foothold/planning/cost_weights.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace foothold;

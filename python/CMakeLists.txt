@@ -39,8 +39,8 @@ set_target_properties(foothold_python PROPERTIES
   OUTPUT_NAME foothold
   LIBRARY_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/python")
 target_link_libraries(foothold_python PRIVATE
-  foothold::core foothold::robot foothold::io foothold::map foothold::features foothold::cost
-  foothold::select foothold::learn nlohmann_json::nlohmann_json)
+  foothold::base foothold::robot foothold::io foothold::perception foothold::planning
+  foothold::learning nlohmann_json::nlohmann_json)
 target_compile_definitions(foothold_python PRIVATE FOOTHOLD_VERSION="${PROJECT_VERSION}")
 foothold_warnings(foothold_python)
 

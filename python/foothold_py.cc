@@ -6,9 +6,9 @@
 #include <numbers>
 #include <string>
 
-#include "foothold/core/error.h"
-#include "foothold/core/geometry.h"
-#include "foothold/core/leg.h"
+#include "foothold/base/error.h"
+#include "foothold/base/geometry.h"
+#include "foothold/base/leg.h"
 #include "py_convert.h"
 
 namespace foothold::python {

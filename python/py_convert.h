@@ -14,10 +14,10 @@
 #include <string>
 #include <vector>
 
-#include "foothold/core/geometry.h"
-#include "foothold/core/leg.h"
-#include "foothold/cost/cost_weights.h"
-#include "foothold/map/elevation_map.h"
+#include "foothold/base/geometry.h"
+#include "foothold/base/leg.h"
+#include "foothold/perception/elevation_map.h"
+#include "foothold/planning/cost_weights.h"
 #include "foothold/robot/robot_model.h"
 
 namespace foothold::python {

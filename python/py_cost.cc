@@ -2,9 +2,9 @@
 // preset and the weights JSON file (docs/LEARNING.md).
 #include <string>
 
-#include "foothold/core/error.h"
-#include "foothold/cost/cost_weights.h"
-#include "foothold/features/feature_set.h"
+#include "foothold/base/error.h"
+#include "foothold/planning/cost_weights.h"
+#include "foothold/planning/feature_set.h"
 #include "py_convert.h"
 
 namespace foothold::python {

@@ -5,11 +5,11 @@
 #include <limits>
 #include <string>
 
-#include "foothold/core/error.h"
-#include "foothold/features/feature_map.h"
-#include "foothold/features/feature_set.h"
-#include "foothold/features/feature_vector.h"
-#include "foothold/features/terrain_features.h"
+#include "foothold/base/error.h"
+#include "foothold/perception/feature_map.h"
+#include "foothold/perception/terrain_features.h"
+#include "foothold/planning/feature_set.h"
+#include "foothold/planning/feature_vector.h"
 #include "foothold/robot/default_footholds.h"
 #include "py_convert.h"
 

@@ -7,11 +7,11 @@
 #include <utility>
 #include <vector>
 
-#include "foothold/core/error.h"
-#include "foothold/cost/cost_weights.h"
-#include "foothold/learn/label_group.h"
-#include "foothold/learn/pairwise_accuracy.h"
-#include "foothold/learn/ranking_svm.h"
+#include "foothold/base/error.h"
+#include "foothold/learning/label_group.h"
+#include "foothold/learning/pairwise_accuracy.h"
+#include "foothold/learning/ranking_svm.h"
+#include "foothold/planning/cost_weights.h"
 #include "py_convert.h"
 
 namespace foothold::python {

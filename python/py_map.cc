@@ -8,10 +8,10 @@
 #include <limits>
 #include <string>
 
-#include "foothold/core/error.h"
+#include "foothold/base/error.h"
 #include "foothold/io/point_cloud_io.h"
-#include "foothold/map/elevation_map.h"
-#include "foothold/map/map_io.h"
+#include "foothold/perception/elevation_map.h"
+#include "foothold/perception/map_io.h"
 #include "py_convert.h"
 
 namespace foothold::python {

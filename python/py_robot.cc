@@ -2,7 +2,7 @@
 // (Table 2) and the default footholds (Eq. 4-5). Frames as in docs/ROBOT.md.
 #include <string>
 
-#include "foothold/core/error.h"
+#include "foothold/base/error.h"
 #include "foothold/robot/default_footholds.h"
 #include "foothold/robot/kinematics.h"
 #include "foothold/robot/leg_shapes.h"

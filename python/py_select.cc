@@ -5,9 +5,9 @@
 #include <sstream>
 #include <string>
 
-#include "foothold/core/error.h"
-#include "foothold/select/checked_selection.h"
-#include "foothold/select/foothold_selector.h"
+#include "foothold/base/error.h"
+#include "foothold/planning/checked_selection.h"
+#include "foothold/planning/foothold_selector.h"
 #include "py_convert.h"
 
 namespace foothold::python {

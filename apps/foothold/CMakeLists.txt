@@ -4,10 +4,11 @@ file(GLOB FOOTHOLD_CMD_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/cm
 # the command's file cmd_<command with _ for ->.cc); the program names the option that builds a
 # left-out one when it is asked for.
 set(FOOTHOLD_LEFT_OUT_COMMANDS "")
-foreach(optional IN ITEMS label:label:FOOTHOLD_WITH_LABEL sim:scan:FOOTHOLD_WITH_SIM
-                          walk:walk:FOOTHOLD_WITH_SIM walk:walk-merge:FOOTHOLD_WITH_SIM
-                          sim:demo:FOOTHOLD_WITH_SIM
-                          walk:reproduce:FOOTHOLD_WITH_SIM)
+foreach(optional IN ITEMS label:label:FOOTHOLD_WITH_LABEL simulation:scan:FOOTHOLD_WITH_SIM
+                          simulation:walk:FOOTHOLD_WITH_SIM
+                          simulation:walk-merge:FOOTHOLD_WITH_SIM
+                          simulation:demo:FOOTHOLD_WITH_SIM
+                          simulation:reproduce:FOOTHOLD_WITH_SIM)
   string(REPLACE ":" ";" triple "${optional}")
   list(GET triple 0 area)
   list(GET triple 1 cmd)
@@ -22,16 +23,16 @@ string(REPLACE ";" "," FOOTHOLD_LEFT_OUT_COMMANDS "${FOOTHOLD_LEFT_OUT_COMMANDS}
 add_executable(foothold main.cc pose_options.cc progress_bar.cc selection_output.cc signal_cleanup.cc
                         ${FOOTHOLD_CMD_SOURCES})
 set_target_properties(foothold PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")
-if(TARGET foothold::walk)
+if(TARGET foothold::simulation)
   target_sources(foothold PRIVATE walk_output.cc)  # shared by walk, walk-merge and reproduce
 endif()
-if(TARGET foothold::sim AND TARGET foothold::expert)
+if(TARGET foothold::simulation)
   target_sources(foothold PRIVATE pipeline.cc)  # shared by demo and reproduce
 endif()
-set(FOOTHOLD_CLI_LIBS foothold::core)
-foreach(area robot io terrain map features cost select report learn expert sim walk label)
-  if(TARGET foothold::${area})
-    list(APPEND FOOTHOLD_CLI_LIBS foothold::${area})
+set(FOOTHOLD_CLI_LIBS "")
+foreach(layer IN LISTS FOOTHOLD_LAYERS ITEMS label)
+  if(TARGET foothold::${layer})
+    list(APPEND FOOTHOLD_CLI_LIBS foothold::${layer})
   endif()
 endforeach()
 target_link_libraries(foothold PRIVATE ${FOOTHOLD_CLI_LIBS} CLI11::CLI11 nlohmann_json::nlohmann_json)
@@ -44,42 +45,68 @@ install(TARGETS foothold RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # The docs that show the program's output, checked against it: docs/JSON.md's key tables and
 # the commands of docs/GETTING_STARTED.md.
-if(TARGET foothold::terrain)
-  foothold_add_test(json_doc_test
+foothold_add_test(json_doc_test
     SOURCES test/json_doc_test.cc
-    DEPS foothold::map foothold::terrain nlohmann_json::nlohmann_json)
-endif()
+    DEPS foothold::perception foothold::terrain nlohmann_json::nlohmann_json)
 foothold_add_test(getting_started_test SOURCES test/getting_started_test.cc TIMEOUT 120)
 foothold_add_test(cli_exit_status_test SOURCES test/cli_exit_status_test.cc
-  DEPS foothold::learn foothold::map foothold::terrain)
+  DEPS foothold::learning foothold::perception foothold::terrain)
 # The second round of hostile inputs (docs/RELIABILITY.md); its simulation cases when built.
 foothold_add_test(hostile_input_cli_test SOURCES test/hostile_input_cli_test.cc
-  DEPS foothold::map foothold::terrain nlohmann_json::nlohmann_json)
-if(TARGET hostile_input_cli_test AND TARGET foothold::sim)
+  DEPS foothold::perception foothold::terrain nlohmann_json::nlohmann_json)
+if(TARGET hostile_input_cli_test AND TARGET foothold::simulation)
   target_compile_definitions(hostile_input_cli_test PRIVATE FOOTHOLD_TEST_WITH_SIM=1)
 endif()
 foothold_add_test(cli_help_test SOURCES test/cli_help_test.cc
-  DEPS foothold::map foothold::terrain)
+  DEPS foothold::perception foothold::terrain)
 # The progress bar: its unit test links the bar's source; the CLI test runs the long commands
 # (those of the simulation part only when it is built).
 foothold_add_test(progress_bar_test SOURCES test/progress_bar_test.cc progress_bar.cc
-  DEPS foothold::core CLI11::CLI11)
+  DEPS foothold::base CLI11::CLI11)
 if(TARGET progress_bar_test)
   target_include_directories(progress_bar_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 endif()
 foothold_add_test(progress_cli_test SOURCES test/progress_cli_test.cc
-  DEPS foothold::map foothold::terrain nlohmann_json::nlohmann_json)
-if(TARGET progress_cli_test AND TARGET foothold::sim)
+  DEPS foothold::perception foothold::terrain nlohmann_json::nlohmann_json)
+if(TARGET progress_cli_test AND TARGET foothold::simulation)
   target_compile_definitions(progress_cli_test PRIVATE FOOTHOLD_TEST_SIM_COMMANDS=1)
 endif()
+# Every test that runs the program, one executable per command or group of commands.
+foothold_add_test(robot_cli_test SOURCES test/robot_cli_test.cc
+  DEPS foothold::robot nlohmann_json::nlohmann_json)
+foothold_add_test(map_cli_test SOURCES test/map_cli_test.cc
+  DEPS foothold::perception nlohmann_json::nlohmann_json)
+foothold_add_test(probe_cli_test SOURCES test/probe_cli_test.cc
+  DEPS foothold::planning nlohmann_json::nlohmann_json)
+foothold_add_test(select_cli_test SOURCES test/select_cli_test.cc
+  DEPS foothold::planning foothold::terrain nlohmann_json::nlohmann_json)
+# `foothold view`, the `select --png` figure and `foothold export`.
+foothold_add_test(figure_cli_test SOURCES test/figure_cli_test.cc test/export_cli_test.cc
+  DEPS foothold::output foothold::terrain nlohmann_json::nlohmann_json)
+foothold_add_test(learn_cli_test SOURCES test/learn_cli_test.cc
+  DEPS foothold::learning nlohmann_json::nlohmann_json)
+foothold_add_test(expert_cli_test SOURCES test/expert_cli_test.cc
+  DEPS foothold::learning foothold::terrain nlohmann_json::nlohmann_json)
+if(TARGET foothold::label)
+  foothold_add_test(label_cli_test SOURCES test/label_cli_test.cc
+    DEPS foothold::label foothold::terrain foothold::perception PkgConfig::CPP_HTTPLIB)
+endif()
+if(TARGET foothold::simulation)
+  foothold_add_test(scan_cli_test SOURCES test/scan_cli_test.cc test/frames_cli_test.cc
+    DEPS foothold::io nlohmann_json::nlohmann_json)
+  foothold_add_test(walk_cli_test SOURCES test/walk_cli_test.cc
+    DEPS nlohmann_json::nlohmann_json)
+  foothold_add_test(walk_shard_cli_test SOURCES test/walk_shard_cli_test.cc
+    DEPS nlohmann_json::nlohmann_json)
+endif()
 # foothold reproduce: a short run's page (tables, images, determinism) and its bad options.
-if(TARGET foothold::walk AND TARGET foothold::expert)
+if(TARGET foothold::simulation)
   foothold_add_test(reproduce_cli_test SOURCES test/reproduce_cli_test.cc TIMEOUT 300
-    DEPS foothold::report nlohmann_json::nlohmann_json)
+    DEPS foothold::output nlohmann_json::nlohmann_json)
 endif()
 # The same page in a real browser from file:// (Debian's Chromium driven by playwright-core,
 # web/test/), registered only when node, Chromium and playwright-core are there.
-if(FOOTHOLD_BUILD_TESTS AND TARGET foothold::walk AND TARGET foothold::expert)
+if(FOOTHOLD_BUILD_TESTS AND TARGET foothold::simulation)
   find_program(FOOTHOLD_NODE node)
   find_program(FOOTHOLD_CHROMIUM NAMES chromium chromium-browser)
   set(_foothold_playwright "${PROJECT_SOURCE_DIR}/web/node_modules/playwright-core/package.json")

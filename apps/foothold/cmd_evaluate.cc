@@ -6,11 +6,11 @@
 #include <string>
 
 #include "command.h"
-#include "foothold/core/error.h"
-#include "foothold/core/leg.h"
-#include "foothold/cost/cost_weights.h"
-#include "foothold/learn/label_group.h"
-#include "foothold/learn/pairwise_accuracy.h"
+#include "foothold/base/error.h"
+#include "foothold/base/leg.h"
+#include "foothold/learning/label_group.h"
+#include "foothold/learning/pairwise_accuracy.h"
+#include "foothold/planning/cost_weights.h"
 
 namespace foothold::cli {
 namespace {

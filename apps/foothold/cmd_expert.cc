@@ -9,13 +9,13 @@
 #include <string>
 
 #include "command.h"
-#include "foothold/core/error.h"
-#include "foothold/core/file_util.h"
-#include "foothold/core/parse.h"
-#include "foothold/features/feature_set.h"
-#include "foothold/learn/expert/expert_labeling.h"
-#include "foothold/learn/label_group.h"
-#include "foothold/map/map_io.h"
+#include "foothold/base/error.h"
+#include "foothold/base/file_util.h"
+#include "foothold/base/parse.h"
+#include "foothold/learning/expert_labeling.h"
+#include "foothold/learning/label_group.h"
+#include "foothold/perception/map_io.h"
+#include "foothold/planning/feature_set.h"
 #include "foothold/robot/robot_model.h"
 #include "progress_bar.h"
 

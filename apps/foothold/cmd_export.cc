@@ -11,14 +11,14 @@
 #include <vector>
 
 #include "command.h"
-#include "foothold/core/error.h"
-#include "foothold/core/file_util.h"
-#include "foothold/core/parse.h"
-#include "foothold/cost/cost_weights.h"
-#include "foothold/features/feature_map.h"
-#include "foothold/map/map_io.h"
-#include "foothold/report/layer_export.h"
-#include "foothold/select/map_layers.h"
+#include "foothold/base/error.h"
+#include "foothold/base/file_util.h"
+#include "foothold/base/parse.h"
+#include "foothold/output/layer_export.h"
+#include "foothold/perception/feature_map.h"
+#include "foothold/perception/map_io.h"
+#include "foothold/planning/cost_weights.h"
+#include "foothold/planning/map_layers.h"
 #include "pose_options.h"
 
 namespace foothold::cli {

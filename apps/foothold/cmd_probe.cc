@@ -10,19 +10,19 @@
 #include <string>
 
 #include "command.h"
-#include "foothold/core/error.h"
-#include "foothold/core/format.h"
-#include "foothold/core/geometry.h"
-#include "foothold/core/leg.h"
-#include "foothold/core/parse.h"
-#include "foothold/features/feature_map.h"
-#include "foothold/features/feature_vector.h"
-#include "foothold/features/terrain_features.h"
-#include "foothold/map/elevation_map.h"
-#include "foothold/map/map_io.h"
+#include "foothold/base/error.h"
+#include "foothold/base/format.h"
+#include "foothold/base/geometry.h"
+#include "foothold/base/leg.h"
+#include "foothold/base/parse.h"
+#include "foothold/perception/elevation_map.h"
+#include "foothold/perception/feature_map.h"
+#include "foothold/perception/map_io.h"
+#include "foothold/perception/terrain_features.h"
+#include "foothold/planning/feature_vector.h"
+#include "foothold/planning/foothold_selector.h"
 #include "foothold/robot/default_footholds.h"
 #include "foothold/robot/robot_model.h"
-#include "foothold/select/foothold_selector.h"
 
 namespace foothold::cli {
 namespace {

@@ -7,15 +7,15 @@
 #include <sstream>
 
 #include "command.h"
-#include "foothold/core/error.h"
-#include "foothold/core/file_util.h"
-#include "foothold/core/parse.h"
-#include "foothold/core/point_cloud.h"
-#include "foothold/cost/cost_weights.h"
-#include "foothold/map/map_io.h"
+#include "foothold/base/error.h"
+#include "foothold/base/file_util.h"
+#include "foothold/base/parse.h"
+#include "foothold/io/point_cloud.h"
+#include "foothold/perception/map_io.h"
+#include "foothold/planning/checked_selection.h"
+#include "foothold/planning/cost_weights.h"
+#include "foothold/planning/foothold_selector.h"
 #include "foothold/robot/robot_model.h"
-#include "foothold/select/checked_selection.h"
-#include "foothold/select/foothold_selector.h"
 #include "pose_options.h"
 #include "selection_output.h"
 

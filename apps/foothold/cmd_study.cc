@@ -5,14 +5,14 @@
 #include <iostream>
 
 #include "command.h"
-#include "foothold/core/error.h"
-#include "foothold/core/file_util.h"
-#include "foothold/core/parse.h"
-#include "foothold/features/feature_set.h"
-#include "foothold/learn/expert/expert_study.h"
-#include "foothold/learn/pairwise_accuracy.h"
-#include "foothold/map/map_io.h"
-#include "foothold/report/line_plot.h"
+#include "foothold/base/error.h"
+#include "foothold/base/file_util.h"
+#include "foothold/base/parse.h"
+#include "foothold/learning/expert_study.h"
+#include "foothold/learning/pairwise_accuracy.h"
+#include "foothold/output/line_plot.h"
+#include "foothold/perception/map_io.h"
+#include "foothold/planning/feature_set.h"
 #include "foothold/robot/robot_model.h"
 #include "progress_bar.h"
 

@@ -11,16 +11,16 @@
 #include <vector>
 
 #include "command.h"
-#include "foothold/core/error.h"
-#include "foothold/core/file_util.h"
-#include "foothold/core/format.h"
-#include "foothold/core/leg.h"
-#include "foothold/core/parse.h"
-#include "foothold/cost/cost_weights.h"
-#include "foothold/features/feature_set.h"
-#include "foothold/learn/label_group.h"
-#include "foothold/learn/pairwise_accuracy.h"
-#include "foothold/learn/ranking_svm.h"
+#include "foothold/base/error.h"
+#include "foothold/base/file_util.h"
+#include "foothold/base/format.h"
+#include "foothold/base/leg.h"
+#include "foothold/base/parse.h"
+#include "foothold/learning/label_group.h"
+#include "foothold/learning/pairwise_accuracy.h"
+#include "foothold/learning/ranking_svm.h"
+#include "foothold/planning/cost_weights.h"
+#include "foothold/planning/feature_set.h"
 #include "progress_bar.h"
 
 namespace foothold::cli {

@@ -13,14 +13,14 @@
 #include <vector>
 
 #include "command.h"
-#include "foothold/core/error.h"
-#include "foothold/core/format.h"
-#include "foothold/core/parse.h"
-#include "foothold/features/feature_map.h"
-#include "foothold/features/terrain_features.h"
-#include "foothold/map/elevation_map.h"
-#include "foothold/map/map_io.h"
-#include "foothold/report/elevation_figure.h"
+#include "foothold/base/error.h"
+#include "foothold/base/format.h"
+#include "foothold/base/parse.h"
+#include "foothold/output/elevation_figure.h"
+#include "foothold/perception/elevation_map.h"
+#include "foothold/perception/feature_map.h"
+#include "foothold/perception/map_io.h"
+#include "foothold/perception/terrain_features.h"
 
 namespace foothold::cli {
 namespace {

@@ -13,13 +13,13 @@
 #include <vector>
 
 #include "command.h"
-#include "foothold/core/error.h"
-#include "foothold/core/file_util.h"
-#include "foothold/core/parse.h"
-#include "foothold/cost/cost_weights.h"
-#include "foothold/walk/experiment.h"
-#include "foothold/walk/walk_files.h"
-#include "foothold/walk/walk_map.h"
+#include "foothold/base/error.h"
+#include "foothold/base/file_util.h"
+#include "foothold/base/parse.h"
+#include "foothold/planning/cost_weights.h"
+#include "foothold/simulation/experiment.h"
+#include "foothold/simulation/walk_files.h"
+#include "foothold/simulation/walk_map.h"
 #include "progress_bar.h"
 #include "walk_output.h"
 

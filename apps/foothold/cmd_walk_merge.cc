@@ -11,10 +11,10 @@
 #include <vector>
 
 #include "command.h"
-#include "foothold/core/error.h"
-#include "foothold/core/file_util.h"
-#include "foothold/cost/cost_weights.h"
-#include "foothold/walk/walk_files.h"
+#include "foothold/base/error.h"
+#include "foothold/base/file_util.h"
+#include "foothold/planning/cost_weights.h"
+#include "foothold/simulation/walk_files.h"
 #include "walk_output.h"
 
 namespace foothold::cli {

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "foothold/core/error.h"
+#include "foothold/base/error.h"
 #include "foothold/robot/robot_model.h"
 
 namespace foothold::cli {

@@ -10,7 +10,7 @@
 #include <string>
 
 #include "command.h"
-#include "foothold/core/error.h"
+#include "foothold/base/error.h"
 
 namespace foothold::cli {
 namespace {

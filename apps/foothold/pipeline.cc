@@ -6,12 +6,12 @@
 #include <iomanip>
 #include <sstream>
 
-#include "foothold/learn/label_group.h"
-#include "foothold/learn/pairwise_accuracy.h"
-#include "foothold/learn/ranking_svm.h"
-#include "foothold/map/map_io.h"
+#include "foothold/learning/label_group.h"
+#include "foothold/learning/pairwise_accuracy.h"
+#include "foothold/learning/ranking_svm.h"
+#include "foothold/perception/map_io.h"
 #include "foothold/robot/default_footholds.h"
-#include "foothold/sim/world.h"
+#include "foothold/simulation/world.h"
 #include "progress_bar.h"
 #include "selection_output.h"
 

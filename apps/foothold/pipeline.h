@@ -10,15 +10,15 @@
 #include <string>
 #include <vector>
 
-#include "foothold/core/progress.h"
-#include "foothold/cost/cost_weights.h"
-#include "foothold/features/feature_map.h"
-#include "foothold/learn/expert/expert_labeling.h"
-#include "foothold/map/elevation_map.h"
-#include "foothold/report/html_report.h"
+#include "foothold/base/progress.h"
+#include "foothold/learning/expert_labeling.h"
+#include "foothold/output/html_report.h"
+#include "foothold/perception/elevation_map.h"
+#include "foothold/perception/feature_map.h"
+#include "foothold/planning/cost_weights.h"
+#include "foothold/planning/foothold_selector.h"
 #include "foothold/robot/robot_model.h"
-#include "foothold/select/foothold_selector.h"
-#include "foothold/sim/tof_scan.h"
+#include "foothold/simulation/tof_scan.h"
 #include "foothold/terrain/terrain.h"
 
 namespace foothold::cli {

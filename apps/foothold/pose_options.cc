@@ -1,9 +1,9 @@
 #include "pose_options.h"
 
 #include "command.h"
-#include "foothold/core/error.h"
-#include "foothold/core/parse.h"
-#include "foothold/select/foothold_selector.h"
+#include "foothold/base/error.h"
+#include "foothold/base/parse.h"
+#include "foothold/planning/foothold_selector.h"
 
 namespace foothold::cli {
 

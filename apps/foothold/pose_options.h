@@ -6,9 +6,9 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
-#include "foothold/core/geometry.h"
-#include "foothold/features/feature_map.h"
-#include "foothold/map/elevation_map.h"
+#include "foothold/base/geometry.h"
+#include "foothold/perception/elevation_map.h"
+#include "foothold/perception/feature_map.h"
 
 namespace foothold::cli {
 

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The CLI's progress bar: the library's progress reports (foothold/core/progress.h) drawn on
+/// The CLI's progress bar: the library's progress reports (foothold/base/progress.h) drawn on
 /// stderr as one line per stage, "drawing poses [#######.............] 37/100 12 s", redrawn in
 /// place with '\r' at most every kProgressRedrawInterval and ended with a newline when the stage
 /// is done. It never writes to stdout. Commands draw it only when stderr is a terminal, unless
@@ -13,7 +13,7 @@
 #include <string>
 #include <string_view>
 
-#include "foothold/core/progress.h"
+#include "foothold/base/progress.h"
 
 namespace foothold::cli {
 

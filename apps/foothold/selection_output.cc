@@ -5,8 +5,8 @@
 #include <iomanip>
 #include <sstream>
 
-#include "foothold/features/feature_set.h"
-#include "foothold/report/elevation_figure.h"
+#include "foothold/output/elevation_figure.h"
+#include "foothold/planning/feature_set.h"
 
 namespace foothold::cli {
 

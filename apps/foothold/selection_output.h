@@ -5,10 +5,10 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "foothold/map/elevation_map.h"
-#include "foothold/report/image.h"
-#include "foothold/select/checked_selection.h"
-#include "foothold/select/foothold_selector.h"
+#include "foothold/output/image.h"
+#include "foothold/perception/elevation_map.h"
+#include "foothold/planning/checked_selection.h"
+#include "foothold/planning/foothold_selector.h"
 
 namespace foothold::cli {
 

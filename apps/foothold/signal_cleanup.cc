@@ -8,7 +8,7 @@
 #include <mutex>
 #include <thread>
 
-#include "foothold/core/file_util.h"
+#include "foothold/base/file_util.h"
 
 namespace foothold::cli {
 

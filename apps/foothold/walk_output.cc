@@ -7,11 +7,11 @@
 #include <system_error>
 #include <utility>
 
-#include "foothold/core/error.h"
-#include "foothold/core/file_util.h"
-#include "foothold/sim/tof_camera.h"
-#include "foothold/walk/walk_figures.h"
-#include "foothold/walk/walk_map.h"
+#include "foothold/base/error.h"
+#include "foothold/base/file_util.h"
+#include "foothold/simulation/tof_camera.h"
+#include "foothold/simulation/walk_figures.h"
+#include "foothold/simulation/walk_map.h"
 
 namespace foothold::cli {
 namespace {

@@ -6,10 +6,10 @@
 #include <string>
 #include <vector>
 
-#include "foothold/cost/cost_weights.h"
+#include "foothold/planning/cost_weights.h"
 #include "foothold/robot/robot_model.h"
-#include "foothold/walk/experiment.h"
-#include "foothold/walk/walk_files.h"
+#include "foothold/simulation/experiment.h"
+#include "foothold/simulation/walk_files.h"
 
 namespace foothold::cli {
 

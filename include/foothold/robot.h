@@ -1,7 +1,8 @@
 #pragma once
 /// @file
 /// Every header of foothold::robot: the robot model, leg kinematics and default footholds (Section
-/// 2), and robots read from a URDF. Link foothold::robot (docs/ARCHITECTURE.md, "Dependencies").
+/// 2), and robots read from a URDF.
+/// Link foothold::robot (docs/ARCHITECTURE.md, "Dependencies").
 
 #include "foothold/robot/default_footholds.h"  // IWYU pragma: export
 #include "foothold/robot/kinematics.h"         // IWYU pragma: export

@@ -8,9 +8,9 @@
 #include <set>
 #include <sstream>
 
-#include "foothold/core/error.h"
-#include "foothold/core/file_util.h"
-#include "foothold/core/json_parse.h"
+#include "foothold/base/error.h"
+#include "foothold/base/file_util.h"
+#include "foothold/base/json_parse.h"
 
 namespace foothold {
 namespace {

@@ -6,7 +6,7 @@
 #include <cstring>
 #include <limits>
 
-#include "foothold/core/error.h"
+#include "foothold/base/error.h"
 
 namespace foothold::internal {
 

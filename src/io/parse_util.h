@@ -10,7 +10,7 @@
 #include <string_view>
 #include <vector>
 
-#include "foothold/core/point_cloud.h"
+#include "foothold/io/point_cloud.h"
 
 namespace foothold::internal {
 

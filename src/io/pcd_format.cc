@@ -7,7 +7,7 @@
 #include <set>
 #include <vector>
 
-#include "foothold/core/error.h"
+#include "foothold/base/error.h"
 #include "lzf.h"
 
 namespace foothold::internal {

@@ -6,7 +6,7 @@
 #include <optional>
 #include <vector>
 
-#include "foothold/core/error.h"
+#include "foothold/base/error.h"
 
 namespace foothold::internal {
 namespace {

@@ -6,7 +6,7 @@
 #include <string>
 #include <string_view>
 
-#include "foothold/core/point_cloud.h"
+#include "foothold/io/point_cloud.h"
 #include "parse_util.h"
 
 namespace foothold::internal {

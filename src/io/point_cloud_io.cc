@@ -3,8 +3,8 @@
 #include <cmath>
 #include <sstream>
 
-#include "foothold/core/error.h"
-#include "foothold/core/file_util.h"
+#include "foothold/base/error.h"
+#include "foothold/base/file_util.h"
 #include "parse_util.h"
 #include "pcd_format.h"
 #include "ply_format.h"

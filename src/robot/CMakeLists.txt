@@ -7,7 +7,7 @@ pkg_check_modules(TINYXML REQUIRED IMPORTED_TARGET tinyxml)
 foothold_add_library(robot
   SOURCES robot_model.cc kinematics.cc default_footholds.cc serial_leg.cc urdf_robot.cc
           leg_shapes.cc paper_urdf.cc
-  DEPS foothold::core Eigen3::Eigen nlohmann_json::nlohmann_json yaml-cpp
+  DEPS foothold::base Eigen3::Eigen nlohmann_json::nlohmann_json yaml-cpp
   PRIVATE_DEPS PkgConfig::URDFDOM PkgConfig::OROCOS_KDL PkgConfig::TINYXML)
 # The shipped robots (`--robot go1`): the build's data/robots, or the installed copy.
 set(FOOTHOLD_ROBOTS_DIR "${PROJECT_SOURCE_DIR}/data/robots")
@@ -19,6 +19,3 @@ foothold_add_test(robot_test
   SOURCES test/robot_model_test.cc test/kinematics_test.cc test/default_footholds_test.cc
           test/urdf_robot_test.cc
   DEPS foothold::robot PkgConfig::TINYXML)
-foothold_add_test(robot_cli_test
-  SOURCES test/cli_test.cc
-  DEPS foothold::robot nlohmann_json::nlohmann_json)

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "foothold/core/error.h"
-#include "foothold/core/format.h"
+#include "foothold/base/error.h"
+#include "foothold/base/format.h"
 #include "foothold/robot/default_footholds.h"
 #include "foothold/robot/urdf_robot.h"
 

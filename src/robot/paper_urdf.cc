@@ -4,9 +4,9 @@
 #include <cstdlib>
 #include <sstream>
 
-#include "foothold/core/error.h"
-#include "foothold/core/format.h"
-#include "foothold/core/geometry.h"
+#include "foothold/base/error.h"
+#include "foothold/base/format.h"
+#include "foothold/base/geometry.h"
 #include "foothold/robot/default_footholds.h"
 #include "foothold/robot/kinematics.h"
 

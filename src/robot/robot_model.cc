@@ -12,11 +12,11 @@
 #include <sstream>
 #include <variant>
 
-#include "foothold/core/error.h"
-#include "foothold/core/file_util.h"
-#include "foothold/core/format.h"
-#include "foothold/core/geometry.h"
-#include "foothold/core/json_parse.h"
+#include "foothold/base/error.h"
+#include "foothold/base/file_util.h"
+#include "foothold/base/format.h"
+#include "foothold/base/geometry.h"
+#include "foothold/base/json_parse.h"
 #include "foothold/robot/urdf_robot.h"
 
 namespace foothold {

@@ -10,9 +10,9 @@
 #include <numbers>
 #include <sstream>
 
-#include "foothold/core/error.h"
-#include "foothold/core/format.h"
-#include "foothold/core/geometry.h"
+#include "foothold/base/error.h"
+#include "foothold/base/format.h"
+#include "foothold/base/geometry.h"
 
 namespace foothold {
 namespace {

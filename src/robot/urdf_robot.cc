@@ -16,10 +16,10 @@
 #include <string_view>
 #include <vector>
 
-#include "foothold/core/error.h"
-#include "foothold/core/file_util.h"
-#include "foothold/core/format.h"
-#include "foothold/core/geometry.h"
+#include "foothold/base/error.h"
+#include "foothold/base/file_util.h"
+#include "foothold/base/format.h"
+#include "foothold/base/geometry.h"
 #include "foothold/robot/robot_model.h"
 
 #ifndef FOOTHOLD_ROBOTS_DIR

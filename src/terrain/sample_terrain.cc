@@ -2,7 +2,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "foothold/core/error.h"
+#include "foothold/base/error.h"
 #include "foothold/terrain/terrain.h"
 #include "random.h"
 #include "terrain_internal.h"

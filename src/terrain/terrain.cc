@@ -5,7 +5,7 @@
 #include <sstream>
 #include <utility>
 
-#include "foothold/core/error.h"
+#include "foothold/base/error.h"
 #include "terrain_internal.h"
 
 namespace foothold {

@@ -1,14 +1,14 @@
 # Programs built against the installed package, as another project would (README.md, "Using the
 # library"). Each test installs the needed install components of this build into its own prefix
 # under the build folder, then configures, builds and runs a small project there.
-#   consumer_select: find_package(foothold COMPONENTS select) with Open3D, dlib and MuJoCo made
-#     unfindable; links foothold::select only and prints the footholds it selects (the README's
-#     example, checked to be shown there as it is). Installs only select and the components it
+#   consumer_select: find_package(foothold COMPONENTS planning) with Open3D, dlib and MuJoCo made
+#     unfindable; links foothold::planning only and prints the footholds it selects (the README's
+#     example, checked to be shown there as it is). Installs only planning and the components it
 #     links.
 #   consumer_label: find_package(foothold) (every component) and links foothold::label, whose
 #     cpp-httplib comes from pkg-config; uses the umbrella header foothold/foothold.h.
 # Both need the libraries built (scripts/setup.sh builds everything).
-foothold_component_closure(select_components select)
+foothold_component_closure(select_components planning)
 get_property(all_components GLOBAL PROPERTY FOOTHOLD_COMPONENTS)
 
 # ARGN: a document that must show the program's main.cc as it is.

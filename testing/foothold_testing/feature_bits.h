@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Test helpers of per-frame mapping (foothold/features/incremental_map.h): a bit-for-bit
+/// Test helpers of per-frame mapping (foothold/perception/incremental_map.h): a bit-for-bit
 /// comparison of two feature maps, and the cells an incremental update must recompute, found the
 /// slow way (every touched cell's disk offsets, both radii).
 
@@ -12,8 +12,8 @@
 #include <sstream>
 #include <string>
 
-#include "foothold/features/cell_disk.h"
-#include "foothold/features/feature_map.h"
+#include "foothold/perception/cell_disk.h"
+#include "foothold/perception/feature_map.h"
 
 namespace foothold::test {
 

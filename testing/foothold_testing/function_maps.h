@@ -7,7 +7,7 @@
 #include <string>
 #include <utility>
 
-#include "foothold/map/elevation_map.h"
+#include "foothold/perception/elevation_map.h"
 #include "foothold/terrain/terrain.h"
 
 namespace foothold::test {

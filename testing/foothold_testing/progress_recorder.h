@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "foothold/core/progress.h"
+#include "foothold/base/progress.h"
 
 namespace foothold::testing {
 

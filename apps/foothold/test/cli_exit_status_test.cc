@@ -12,11 +12,11 @@
 #include <string>
 #include <vector>
 
-#include "foothold/cost/cost_weights.h"
-#include "foothold/features/feature_set.h"
-#include "foothold/learn/label_group.h"
-#include "foothold/map/elevation_map.h"
-#include "foothold/map/map_io.h"
+#include "foothold/learning/label_group.h"
+#include "foothold/perception/elevation_map.h"
+#include "foothold/perception/map_io.h"
+#include "foothold/planning/cost_weights.h"
+#include "foothold/planning/feature_set.h"
 #include "foothold/terrain/terrain.h"
 #include "foothold_testing/cli_run.h"
 #include "foothold_testing/scratch_dir.h"

@@ -15,8 +15,8 @@
 #include <string>
 #include <vector>
 
-#include "foothold/map/elevation_map.h"
-#include "foothold/map/map_io.h"
+#include "foothold/perception/elevation_map.h"
+#include "foothold/perception/map_io.h"
 #include "foothold/terrain/terrain.h"
 #include "foothold_testing/cli_run.h"
 #include "foothold_testing/scratch_dir.h"

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "foothold/map/map_io.h"
+#include "foothold/perception/map_io.h"
 #include "foothold_testing/cli_run.h"
 #include "foothold_testing/function_maps.h"
 #include "foothold_testing/scratch_dir.h"

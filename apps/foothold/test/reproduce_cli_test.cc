@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "foothold/report/image.h"
+#include "foothold/output/image.h"
 #include "foothold_testing/cli_run.h"
 #include "foothold_testing/scratch_dir.h"
 

@@ -9,7 +9,7 @@
 #include <string>
 #include <string_view>
 
-#include "foothold/core/point_cloud.h"
+#include "foothold/io/point_cloud.h"
 
 namespace foothold {
 

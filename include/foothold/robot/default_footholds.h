@@ -7,8 +7,8 @@
 #include <Eigen/Core>
 #include <array>
 
-#include "foothold/core/geometry.h"
-#include "foothold/core/leg.h"
+#include "foothold/base/geometry.h"
+#include "foothold/base/leg.h"
 #include "foothold/robot/robot_model.h"
 
 namespace foothold {

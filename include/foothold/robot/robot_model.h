@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "foothold/core/leg.h"
+#include "foothold/base/leg.h"
 
 namespace foothold {
 

@@ -11,7 +11,7 @@
 #include <string_view>
 #include <vector>
 
-#include "foothold/core/leg.h"
+#include "foothold/base/leg.h"
 #include "foothold/robot/leg_shapes.h"
 #include "foothold/robot/serial_leg.h"
 

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "foothold/core/geometry.h"
-#include "foothold/core/point_cloud.h"
+#include "foothold/base/geometry.h"
+#include "foothold/io/point_cloud.h"
 
 namespace foothold {
 

@@ -6,7 +6,7 @@
 #include <numbers>
 #include <string>
 
-#include "foothold/core/error.h"
+#include "foothold/base/error.h"
 
 namespace foothold {
 namespace {

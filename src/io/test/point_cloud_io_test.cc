@@ -17,8 +17,8 @@
 #include <vector>
 
 #include "../lzf.h"
-#include "foothold/core/error.h"
-#include "foothold/core/file_util.h"
+#include "foothold/base/error.h"
+#include "foothold/base/file_util.h"
 #include "foothold_testing/scratch_dir.h"
 
 namespace foothold {

@@ -7,8 +7,8 @@
 #include <fstream>
 #include <string>
 
-#include "foothold/core/error.h"
-#include "foothold/core/json_parse.h"
+#include "foothold/base/error.h"
+#include "foothold/base/json_parse.h"
 #include "foothold_testing/scratch_dir.h"
 
 namespace foothold {

@@ -14,8 +14,8 @@
 #include <random>
 #include <sstream>
 
-#include "foothold/core/error.h"
-#include "foothold/core/geometry.h"
+#include "foothold/base/error.h"
+#include "foothold/base/geometry.h"
 #include "foothold/robot/default_footholds.h"
 #include "foothold/robot/kinematics.h"
 #include "foothold/robot/paper_urdf.h"

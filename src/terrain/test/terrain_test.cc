@@ -9,7 +9,7 @@
 #include <set>
 
 #include "../random.h"
-#include "foothold/core/error.h"
+#include "foothold/base/error.h"
 
 namespace foothold {
 namespace {

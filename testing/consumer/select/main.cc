@@ -1,4 +1,4 @@
-#include <foothold/select.h>
+#include <foothold/planning.h>
 
 #include <iostream>
 using namespace foothold;

@@ -1,0 +1,177 @@
+// Runs the built `foothold` program (FOOTHOLD_CLI) for `select --check-legs`.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "foothold/perception/map_io.h"
+#include "foothold/planning/cost_weights.h"
+#include "foothold_testing/cli_run.h"
+#include "foothold_testing/function_maps.h"
+#include "foothold_testing/scratch_dir.h"
+
+namespace foothold {
+namespace {
+
+using ::foothold::testing::CliRun;
+using ::foothold::testing::RunCli;
+using ::foothold::testing::ScratchPath;
+
+// The map of a 10 cm riser at x = 1.09 (LB's default foothold 7 cm before it with the body at
+// (1.5, 1.0) facing +x, as in leg_check_test.cc) and distance-only weights, written once.
+struct Files {
+  std::string map, weights;
+};
+
+const Files& RiserFiles() {
+  static const Files files = [] {
+    Files f;
+    f.map = ScratchPath("select_cli_riser.map");
+    SaveElevationMap(f.map,
+                     test::MapOfFunction([](double x, double) { return x >= 1.09 ? 0.10 : 0.0; }));
+    CostWeights w;
+    for (Leg leg : kAllLegs) w.ForLeg(leg)[kDistance] = 1.0;
+    f.weights = ScratchPath("select_cli_distance.json");
+    SaveWeights(f.weights, w);
+    return f;
+  }();
+  return files;
+}
+
+std::string SelectArgs() {
+  return "select '" + RiserFiles().map + "' --center 1.5,1.0 --heading 0 --weights '" +
+         RiserFiles().weights + "'";
+}
+
+TEST(SelectCli, CheckLegsJsonReportsTheCheckPerLeg) {
+  const CliRun plain = RunCli(SelectArgs() + " --json");
+  ASSERT_EQ(plain.status, 0) << plain.err;
+  const auto p = nlohmann::json::parse(plain.out);
+  EXPECT_FALSE(p["check_legs"].get<bool>());
+  EXPECT_FALSE(p["legs"]["LB"].contains("leg_check"));
+
+  const std::string png = ScratchPath("select_cli_check.png");
+  const CliRun checked = RunCli(SelectArgs() + " --check-legs --png '" + png + "' --json");
+  ASSERT_EQ(checked.status, 0) << checked.err;
+  const auto j = nlohmann::json::parse(checked.out);
+  EXPECT_TRUE(j["check_legs"].get<bool>());
+  EXPECT_DOUBLE_EQ(j["stance_travel"].get<double>(), 0.20);
+  for (const char* leg : {"LF", "RF", "LB", "RB"}) {
+    const auto& lc = j["legs"][leg]["leg_check"];
+    ASSERT_TRUE(lc.is_object()) << leg;
+    int by_reason = 0;
+    for (const char* reason : {"support", "unreachable", "thigh", "shank"}) {
+      ASSERT_TRUE(lc["by_reason"].contains(reason)) << leg << " " << reason;
+      by_reason += lc["by_reason"][reason].get<int>();
+    }
+    EXPECT_EQ(lc["rejected"].get<int>(), by_reason) << leg;
+    EXPECT_FALSE(lc["fallback"].get<bool>()) << leg;
+    EXPECT_EQ(lc["outcome"], "cleared") << leg;
+    // The unchecked choice is the plain selection's.
+    EXPECT_EQ(lc["unchecked"], p["legs"][leg]["chosen"]) << leg;
+  }
+  // LB: the plain choice 6.5 cm before the riser is rejected for its shank; the checked one lies
+  // at least 8.5 cm before it.
+  const auto& lb = j["legs"]["LB"];
+  EXPECT_GT(lb["leg_check"]["rejected"].get<int>(), 0);
+  EXPECT_EQ(lb["leg_check"]["by_reason"]["shank"].get<int>(),
+            lb["leg_check"]["rejected"].get<int>());
+  EXPECT_LE(lb["chosen"][0].get<double>(), 1.09 - 0.085 + 1e-9);
+  EXPECT_NE(lb["chosen"], p["legs"]["LB"]["chosen"]);
+  EXPECT_GT(std::filesystem::file_size(png), 1000u);
+
+  // Text: one line per leg on the check.
+  const CliRun text = RunCli(SelectArgs() + " --check-legs --stance-travel 0.1");
+  ASSERT_EQ(text.status, 0) << text.err;
+  for (const char* leg :
+       {"LF   leg check: ", "RF   leg check: ", "LB   leg check: cleared, ", "RB   leg check: "}) {
+    EXPECT_NE(text.out.find(leg), std::string::npos) << leg << "\n" << text.out;
+  }
+  EXPECT_NE(text.out.find("shank clearance"), std::string::npos) << text.out;
+}
+
+TEST(SelectCli, BadStanceTravelNamesTheOption) {
+  // Exit status 2 for a bad option value, as for one that is no number.
+  for (const auto& [bad, status] : {std::pair<std::string, int>{"--stance-travel=-0.1", 2},
+                                    {"--stance-travel nan", 2},
+                                    {"--stance-travel inf", 2},
+                                    {"--stance-travel abc", 2}}) {
+    const CliRun r = RunCli(SelectArgs() + " --check-legs " + bad);
+    EXPECT_EQ(r.status, status) << bad;
+    EXPECT_NE(r.err.find("--stance-travel"), std::string::npos) << bad << ": " << r.err;
+    EXPECT_TRUE(r.out.empty()) << bad;
+  }
+  const CliRun negative = RunCli(SelectArgs() + " --check-legs --stance-travel=-0.1");
+  EXPECT_NE(negative.err.find("-0.1"), std::string::npos) << negative.err;
+  const CliRun without = RunCli(SelectArgs() + " --stance-travel 0.1");
+  EXPECT_EQ(without.status, 2);
+  EXPECT_NE(without.err.find("--stance-travel needs --check-legs"), std::string::npos)
+      << without.err;
+}
+
+TEST(SelectCli, OptionValuesBeyondTheirLimitsExit2NamingTheOption) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"--side 1e6", "--side: '1e6' is not a finite number in [0, 1]"},
+      {"--ahead 2", "--ahead: '2' is not a finite number in [0, 1]"},
+      {"--behind nan", "--behind: 'nan' is not a finite number in [0, 1]"},
+      {"--side=-0.1", "--side: '-0.1' is not a finite number in [0, 1]"},
+      {"--average-radius 1e6", "--average-radius: '1e6' is not a finite number in [0, 1]"},
+      {"--curvature-limit 0", "--curvature-limit: '0' is not a finite number > 0"},
+  };
+  for (const auto& [option, message] : cases) {
+    SCOPED_TRACE(option);
+    const CliRun r = RunCli(SelectArgs() + " " + option);
+    EXPECT_EQ(r.status, 2);
+    EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+    EXPECT_TRUE(r.out.empty());
+  }
+  // --heading is replaced in SelectArgs' position: a later --heading is a second value.
+  for (const std::string heading : {"nan", "inf", "-inf"}) {
+    const CliRun r = RunCli("select '" + RiserFiles().map + "' --center 1.5,1.0 --heading " +
+                            heading + " --weights '" + RiserFiles().weights + "'");
+    EXPECT_EQ(r.status, 2) << heading;
+    EXPECT_NE(r.err.find("--heading: '" + heading + "' is not a finite number"), std::string::npos)
+        << r.err;
+    EXPECT_EQ(r.err.find("off the map"), std::string::npos) << r.err;
+  }
+  EXPECT_EQ(RunCli(SelectArgs() + " --side 1 --ahead 1 --behind 1 --json").status, 0);
+}
+
+TEST(SelectCli, PngOverAnInputIsRefused) {
+  const std::string copy = ScratchPath("select_cli_png_copy.map");
+  std::filesystem::copy_file(RiserFiles().map, copy,
+                             std::filesystem::copy_options::overwrite_existing);
+  const auto size = std::filesystem::file_size(copy);
+  const CliRun r =
+      RunCli("select '" + copy + "' --center 1.5,1.0 --heading 0 --png '" + copy + "'");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--png '" + copy + "' is the same file as MAP '" + copy + "'"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(std::filesystem::file_size(copy), size);
+  const CliRun w = RunCli(SelectArgs() + " --png '" + RiserFiles().weights + "'");
+  EXPECT_EQ(w.status, 2);
+  EXPECT_NE(w.err.find("is the same file as --weights"), std::string::npos) << w.err;
+}
+
+TEST(SelectCli, ImplausibleRobotModelNamesTheFileAndField) {
+  // a = 1e6 used to pass validation and make select scan a 2e6 m trunk at 1 cm (a hang).
+  const std::string robot = ScratchPath("select_cli_huge_robot.json");
+  {
+    std::ofstream out(robot);
+    out << "{\"a\": 1e6}";
+  }
+  const CliRun r = RunCli(SelectArgs() + " --robot '" + robot + "'");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("robot model file '" + robot +
+                       "': robot model: a must be a positive length of at most 5 m, got 1000000"),
+            std::string::npos)
+      << r.err;
+}
+
+}  // namespace
+}  // namespace foothold

@@ -1,0 +1,14 @@
+#pragma once
+/// @file
+/// Every header of foothold::base, the bottom layer: errors, checks, geometry and angles, legs,
+/// number formatting and parsing, JSON, files and progress.
+/// Link foothold::base (docs/ARCHITECTURE.md, "Dependencies").
+
+#include "foothold/base/error.h"       // IWYU pragma: export
+#include "foothold/base/file_util.h"   // IWYU pragma: export
+#include "foothold/base/format.h"      // IWYU pragma: export
+#include "foothold/base/geometry.h"    // IWYU pragma: export
+#include "foothold/base/json_parse.h"  // IWYU pragma: export
+#include "foothold/base/leg.h"         // IWYU pragma: export
+#include "foothold/base/parse.h"       // IWYU pragma: export
+#include "foothold/base/progress.h"    // IWYU pragma: export

@@ -1,0 +1,132 @@
+#pragma once
+/// @file
+/// The weight vectors W of the foothold cost function, one per leg (Eq. 21), the cost
+/// C_foot(xi) = W^T xi of Eq. 22 (lower is better), the paper's Table 4 preset and the weights
+/// JSON file of docs/LEARNING.md, "The weights file".
+
+#include <Eigen/Core>
+#include <array>
+#include <cstddef>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <string_view>
+
+#include "foothold/base/leg.h"
+#include "foothold/planning/feature_set.h"
+#include "foothold/planning/feature_vector.h"
+
+namespace foothold {
+
+/// Names of the 11 features of Eq. 20 in order (docs/FEATURES.md): FeatureSet::Paper()'s names.
+inline constexpr const auto& kWeightFeatureNames = kFeatureNames;
+
+/// The units of the raw feature vector, as a weights file's "units" text (docs/FEATURES.md).
+inline constexpr std::string_view kRawFeatureUnits =
+    "raw feature units: curvature dimensionless, slope/concavity/uphill in degrees, "
+    "distance/lateral/forward in metres";
+
+/// The units of the extended set's leg features, appended to kRawFeatureUnits in its files.
+inline constexpr std::string_view kLegFeatureUnits =
+    "stance_clearance/edge_ahead/support_margin in metres, reach_margin in degrees, "
+    "support_area in square metres";
+
+/// One leg's weight vector W (Eq. 21), one entry per feature of the weights' FeatureSet, in
+/// the raw units of docs/FEATURES.md.
+using WeightVector = Eigen::VectorXd;
+
+/// The cost-function weights of all four legs (Section 5.2: one vector per foot) plus the
+/// metadata a weights file carries.
+struct CostWeights {
+  /// The features the weights multiply (file key "features": their names).
+  const FeatureSet* features{&FeatureSet::Paper()};
+  /// W_LF, W_RF, W_LB, W_RB in kAllLegs order (the column order of Table 4), each of
+  /// features->size() entries.
+  std::array<WeightVector, 4> legs{
+      WeightVector::Zero(kFeatureCount), WeightVector::Zero(kFeatureCount),
+      WeightVector::Zero(kFeatureCount), WeightVector::Zero(kFeatureCount)};
+
+  /// All-zero weights of `set`.
+  static CostWeights Zero(const FeatureSet& set);
+  /// The feature set.
+  const FeatureSet& feature_set() const { return *features; }
+  /// Where the weights come from, e.g. "paper:Table 4" or "train:labels.jsonl" (file key
+  /// "source"; empty = not written).
+  std::string source;
+  /// Free text on the feature units the weights expect (file key "units"; empty = not written).
+  std::string units;
+  /// Optional training report (file key "training", a JSON object; null = not written). The
+  /// train command stores per-leg C and accuracies here; nothing reads it back for scoring.
+  nlohmann::json training;
+
+  /// W of `leg`.
+  const WeightVector& ForLeg(Leg leg) const {
+    return legs[static_cast<std::size_t>(LegIndex(leg))];
+  }
+  /// Mutable W of `leg`.
+  WeightVector& ForLeg(Leg leg) { return legs[static_cast<std::size_t>(LegIndex(leg))]; }
+  /// C_foot(xi) = W_leg^T xi (Eq. 22), in the arbitrary units of the weights; lower is better.
+  /// `xi` holds the values of feature_set() (FeatureSet::Values) in raw units. Precondition
+  /// (checked): xi.size() == feature_set().size().
+  double Cost(Leg leg, const Eigen::VectorXd& xi) const;
+  /// The cost of one candidate from its computed values (the leg features needed when
+  /// feature_set().needs_leg_features()); for the paper set a plain dot product with *c.xi.
+  double Cost(Leg leg, const CandidateValues& c) const;
+};
+
+/// The weights published in the paper's Table 4, applied as published (docs/LEARNING.md, "The
+/// weights file"). The paper does not state the units of its features; this project reads them as
+/// the raw units of kWeightFeatureNames (degrees, metres).
+CostWeights PaperWeights();
+
+/// The file that LoadWeightsOrPreset("default") reads: the environment variable
+/// FOOTHOLD_DEFAULT_WEIGHTS when set and not empty; else the build's shipped weights file (the
+/// CMake cache variable FOOTHOLD_DEFAULT_WEIGHTS_FILE, data/weights/default.json) if it exists;
+/// else the installed copy (<prefix>/share/foothold/weights/default.json) if it exists; else the
+/// build's path. The file need not exist.
+std::string DefaultWeightsPath();
+
+/// Serialises `weights` as the weights JSON object of docs/LEARNING.md, "The weights file":
+/// {"features":[n names],"legs":{"LF":[n],"RF":[n],"LB":[n],"RB":[n]}} plus "source",
+/// "units" and "training" when set, keys in that order and legs in kAllLegs order. Throws
+/// InputError if any weight is not finite.
+nlohmann::ordered_json WeightsToJson(const CostWeights& weights);
+
+/// Parses a weights JSON object. `what` names the input in error messages (e.g. a file path);
+/// `text`, when given, is the file's text, used to name the line of a bad feature name.
+/// Throws InputError when "features" is missing or is not the names of a FeatureSet in its
+/// order (FeatureSet::FromNames: an unknown feature or another order is named), when a leg is
+/// missing or unknown, when a leg's vector does not have one entry per feature, or when an entry
+/// is not a finite number. Keys other than features, legs, source, units and training are
+/// ignored. Files written before feature sets existed list the paper's 11 names and load as
+/// the paper set.
+CostWeights WeightsFromJson(const nlohmann::json& j, std::string_view what,
+                            std::string_view text = {});
+
+/// Largest weights file read [bytes]. A file foothold writes is about 7 kB (44 weights, the
+/// feature names and the training report; data/weights/default.json); 1 MiB bounds the memory a
+/// wrong file (a point cloud given as
+/// --weights) can take while leaving room for long training reports.
+inline constexpr std::size_t kMaxWeightsFileBytes = 1024 * 1024;
+
+/// Parses the text of a weights file (ParseJson, then WeightsFromJson). `what` names the input
+/// (e.g. its path). InputError naming it when the text is longer than kMaxWeightsFileBytes, nests
+/// deeper than kMaxJsonDepth, is not JSON or is invalid; messages quote at most kMaxQuotedChars
+/// of a value.
+CostWeights ParseWeights(std::string_view text, std::string_view what);
+
+/// Reads a weights file (see ParseWeights); InputError naming `path` if it is missing, larger
+/// than kMaxWeightsFileBytes (checked before reading), not JSON or invalid.
+CostWeights LoadWeights(const std::string& path);
+
+/// Writes `weights` to `path` atomically (no partial file), numbers in nlohmann's shortest
+/// round-trip format so that LoadWeights gives back the same doubles bit for bit. InputError
+/// naming `path` if a weight is not finite or the file cannot be written.
+void SaveWeights(const std::string& path, const CostWeights& weights);
+
+/// Resolves a --weights value: "paper" gives PaperWeights(); "default" reads
+/// DefaultWeightsPath() and throws InputError ("no shipped weights") when that file does not
+/// exist; anything else is a weights file path for LoadWeights (a missing one throws InputError
+/// "... does not exist; the presets are: paper, default").
+CostWeights LoadWeightsOrPreset(std::string_view spec);
+
+}  // namespace foothold

@@ -1,0 +1,432 @@
+#include "foothold/learning/synthetic_expert.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <sstream>
+
+#include "expert_random.h"
+#include "foothold/base/error.h"
+#include "foothold/planning/checked_selection.h"
+#include "foothold/robot/leg_shapes.h"
+
+namespace foothold {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// The footprint has no plane (fewer than 3 mapped cells, or all on a line): the expert cannot
+// see the ground under the foot and judges it the worst on rules 2 and 4.
+constexpr double kNoPlaneSlopeDeg = 90.0;
+constexpr double kNoPlaneEdgeM = 1.0;
+
+void RequireNonNegative(double value, const char* name) {
+  if (!std::isfinite(value) || value < 0.0) {
+    std::ostringstream out;
+    out << "expert option " << name << " must be a finite number >= 0, got " << value;
+    throw InputError(out.str());
+  }
+}
+
+void RequirePositive(double value, const char* name) {
+  if (!std::isfinite(value) || value <= 0.0) {
+    std::ostringstream out;
+    out << "expert option " << name << " must be a finite number > 0, got " << value;
+    throw InputError(out.str());
+  }
+}
+
+double Median(std::vector<double>& v) {
+  FOOTHOLD_CHECK(!v.empty(), "median of nothing");
+  const std::size_t mid = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(mid), v.end());
+  double m = v[mid];
+  if (v.size() % 2 == 0) {
+    m = 0.5 * (m + *std::max_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(mid)));
+  }
+  return m;
+}
+
+double TriangleArea(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c) {
+  const Eigen::Vector2d u = b - a, v = c - a;
+  return 0.5 * std::abs(u.x() * v.y() - u.y() * v.x());
+}
+
+}  // namespace
+
+std::string_view ExpertRuleName(ExpertRule rule) {
+  switch (rule) {
+    case ExpertRule::kShallowPit: return "shallow_pit";
+    case ExpertRule::kSlope: return "slope";
+    case ExpertRule::kCollision: return "collision";
+    case ExpertRule::kEdge: return "edge";
+    case ExpertRule::kSlideStick: return "slide_stick";
+    case ExpertRule::kDistance: return "distance";
+    case ExpertRule::kFront: return "front";
+    case ExpertRule::kSupportTriangle: return "support_triangle";
+  }
+  FOOTHOLD_CHECK(false, "unknown expert rule " << static_cast<int>(rule));
+}
+
+std::string_view SupportTriangleModeName(SupportTriangleMode mode) {
+  return mode == SupportTriangleMode::kNextSwing ? "next_swing" : "smallest_of_three";
+}
+
+SupportTriangleMode ParseSupportTriangleMode(std::string_view text, std::string_view what) {
+  if (text == "next_swing") return SupportTriangleMode::kNextSwing;
+  if (text == "smallest_of_three") return SupportTriangleMode::kSmallestOfThree;
+  throw InputError(std::string(what) + ": unknown support triangle '" + std::string(text) +
+                   "' (expected next_swing or smallest_of_three)");
+}
+
+void ExpertOptions::Validate() const {
+  if (!std::isfinite(surround_factor) || surround_factor <= 1.0) {
+    std::ostringstream out;
+    out << "expert option surround_factor must be a finite number > 1, got " << surround_factor;
+    throw InputError(out.str());
+  }
+  RequirePositive(shallow_pit_max_m, "shallow_pit_max_m");
+  RequireNonNegative(pit_tolerance_m, "pit_tolerance_m");
+  RequireNonNegative(surface_band_m, "surface_band_m");
+  RequireNonNegative(slope_tolerance_deg, "slope_tolerance_deg");
+  RequireNonNegative(leg_clearance_m, "leg_clearance_m");
+  RequireNonNegative(leg_obstacle_above_foot_m, "leg_obstacle_above_foot_m");
+  RequireNonNegative(shank_unchecked_m, "shank_unchecked_m");
+  RequireNonNegative(stance_travel_m, "stance_travel_m");
+  if (stance_samples < 1 || stance_samples > 100) {
+    std::ostringstream out;
+    out << "expert option stance_samples must be in [1, 100], got " << stance_samples;
+    throw InputError(out.str());
+  }
+  RequirePositive(leg_sample_step_m, "leg_sample_step_m");
+  RequireNonNegative(collision_tolerance_m, "collision_tolerance_m");
+  RequireNonNegative(edge_tolerance_m, "edge_tolerance_m");
+  RequirePositive(stick_gap_m, "stick_gap_m");
+  RequireNonNegative(stick_tolerance_m, "stick_tolerance_m");
+  RequireNonNegative(distance_tolerance_m, "distance_tolerance_m");
+  RequireNonNegative(forward_tolerance_m, "forward_tolerance_m");
+  RequireNonNegative(triangle_tolerance_m2, "triangle_tolerance_m2");
+  std::array<bool, 4> seen{};
+  for (const Leg leg : gait_sequence) seen[static_cast<std::size_t>(LegIndex(leg))] = true;
+  if (!std::all_of(seen.begin(), seen.end(), [](bool b) { return b; })) {
+    throw InputError("expert option gait_sequence must name each of LF, RF, LB, RB once");
+  }
+}
+
+std::array<double, kExpertRuleCount> ExpertOptions::Tolerances() const {
+  return {pit_tolerance_m,   slope_tolerance_deg,  collision_tolerance_m, edge_tolerance_m,
+          stick_tolerance_m, distance_tolerance_m, forward_tolerance_m,   triangle_tolerance_m2};
+}
+
+SyntheticExpert::SyntheticExpert(const RobotModel& model, const ElevationMap& map,
+                                 const ExpertOptions& options)
+    : model_(model), map_(map), options_(options) {
+  options_.Validate();
+  foot_radius_m_ = model.foot_radius;
+  if (!std::isfinite(foot_radius_m_) || foot_radius_m_ <= 0.0) {
+    std::ostringstream out;
+    out << "robot model foot_radius must be > 0 for the expert, got " << model.foot_radius;
+    throw InputError(out.str());
+  }
+  const GridGeometry& grid = map.geometry();
+  const double res = grid.resolution;
+
+  // The foot's neighbourhood as cell offsets (centre distances, docs/FEATURES.md, "Validity"'s
+  // tolerance).
+  const double r_f = foot_radius_m_;
+  footprint_ = CellDisk(r_f, res).offsets();
+  auto outside_footprint = [&](const CellOffset& o) {
+    return std::hypot(o.di * res, o.dj * res) > r_f + CellDisk::kToleranceM;
+  };
+  const CellDisk surround_disk(options_.surround_factor * r_f, res);
+  for (const CellOffset& o : surround_disk.offsets()) {
+    if (!outside_footprint(o)) continue;
+    // World-fixed sectors of 45 deg centred on +x, +x+y, ...
+    const double angle = std::atan2(static_cast<double>(o.dj), static_cast<double>(o.di));
+    int sector = static_cast<int>(std::floor(angle / (std::numbers::pi / 4.0) + 0.5));
+    sector = ((sector % 8) + 8) % 8;
+    surround_.push_back({o, sector});
+  }
+  const CellDisk stick_disk(r_f + options_.stick_gap_m, res);
+  for (const CellOffset& o : stick_disk.offsets()) {
+    if (outside_footprint(o)) stick_ring_.push_back(o);
+  }
+
+  // Elevations, and the highest mapped cell within the leg's largest radius of each cell (rule 3).
+  elevation_W_.assign(grid.cell_count(), kNaN);
+  for (int j = 0; j < grid.rows; ++j) {
+    for (int i = 0; i < grid.cols; ++i) {
+      if (const auto z = map.elevation({i, j})) elevation_W_[grid.Linear({i, j})] = *z;
+    }
+  }
+  leg_height_.emplace(map, LegClearanceRadius(model));
+  for (const Leg leg : kAllLegs) {
+    default_stance_[static_cast<std::size_t>(LegIndex(leg))] = DefaultStanceIk(model, leg).joints;
+  }
+}
+
+CandidateAssessment SyntheticExpert::Assess(const TrainingGroup& group, int k) const {
+  FOOTHOLD_CHECK(k >= 0 && k < kGroupSize, "candidate index " << k);
+  return AssessCell(group, group.cells[static_cast<std::size_t>(k)]);
+}
+
+CandidateAssessment SyntheticExpert::AssessCell(const TrainingGroup& group, CellIndex cell) const {
+  const GridGeometry& grid = map_.geometry();
+  FOOTHOLD_CHECK(grid.Contains(cell), "cell (" << cell.i << ", " << cell.j << ") off the map");
+  const double z_cell = elevation_W_[grid.Linear(cell)];
+  FOOTHOLD_CHECK(!std::isnan(z_cell), "cell (" << cell.i << ", " << cell.j << ") is not mapped");
+  const double res = grid.resolution;
+  const double r_f = foot_radius_m_;
+  auto height = [&](const CellOffset& o) {
+    const CellIndex c{cell.i + o.di, cell.j + o.dj};
+    return grid.Contains(c) ? elevation_W_[grid.Linear(c)] : kNaN;
+  };
+
+  CandidateAssessment a;
+  a.cell = cell;
+  a.p_W = grid.CellCenter(cell);
+  a.foot_z_W = z_cell;
+
+  // --- footprint: median height, the supporting plane (rule 2), heights off it (rule 4).
+  struct FootCell {
+    double x, y, h;  // offset from the candidate's centre [m], height relative to its cell [m]
+  };
+  std::vector<FootCell> foot_cells;
+  foot_cells.reserve(footprint_.size());
+  std::vector<double> heights;
+  heights.reserve(footprint_.size());
+  for (const CellOffset& o : footprint_) {
+    const double h = height(o);
+    if (std::isnan(h)) continue;
+    foot_cells.push_back({o.di * res, o.dj * res, h - z_cell});  // local: well scaled
+    heights.push_back(h);
+  }
+  a.footprint_cells = static_cast<int>(heights.size());
+  const double z_foot = Median(heights);  // non-empty: the cell itself is mapped
+  // Least-squares plane z = p0 x + p1 y + p2 through the cells `use` accepts, if determined.
+  auto fit = [&](auto use) -> std::optional<Eigen::Vector3d> {
+    Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d atb = Eigen::Vector3d::Zero();
+    int n = 0;
+    for (const FootCell& c : foot_cells) {
+      if (!use(c)) continue;
+      const Eigen::Vector3d row(c.x, c.y, 1.0);
+      ata += row * row.transpose();
+      atb += row * c.h;
+      ++n;
+    }
+    const Eigen::FullPivLU<Eigen::Matrix3d> lu(ata);
+    if (n < 3 || lu.rank() < 3) return std::nullopt;
+    return lu.solve(atb);
+  };
+  // The surface the foot stands on: the cells within surface_band_m of the median height, so
+  // that a step under part of the foot is an edge (rule 4), not a slope (rule 2). When those
+  // cells fix no plane (a very steep slope, a foot exactly on a step's rim), all cells are used.
+  const double z_foot_local = z_foot - z_cell;
+  std::optional<Eigen::Vector3d> plane = fit(
+      [&](const FootCell& c) { return std::abs(c.h - z_foot_local) <= options_.surface_band_m; });
+  if (!plane) plane = fit([](const FootCell&) { return true; });
+  if (plane) {
+    a.slope_deg = RadToDeg(std::atan(std::hypot(plane->x(), plane->y())));
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (const FootCell& c : foot_cells) {
+      const double r = c.h - (plane->x() * c.x + plane->y() * c.y + plane->z());
+      lo = std::min(lo, r);
+      hi = std::max(hi, r);
+    }
+    a.edge_m = hi - lo;
+  } else {
+    a.slope_deg = kNoPlaneSlopeDeg;
+    a.edge_m = kNoPlaneEdgeM;
+  }
+
+  // --- rule 1: a pit is ground higher than the foot on every side: the lowest of the eight
+  // sector means of the surround ring, above the footprint's median.
+  std::array<double, 8> sector_sum{};
+  std::array<int, 8> sector_count{};
+  for (const RingCell& rc : surround_) {
+    const double h = height(rc.offset);
+    if (std::isnan(h)) continue;
+    sector_sum[static_cast<std::size_t>(rc.sector)] += h;
+    ++sector_count[static_cast<std::size_t>(rc.sector)];
+  }
+  double pit = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < sector_sum.size(); ++k) {
+    if (sector_count[k] > 0) pit = std::min(pit, sector_sum[k] / sector_count[k] - z_foot);
+  }
+  a.pit_depth_m = std::isfinite(pit) ? pit : 0.0;
+
+  // --- rule 5: a wall higher than the foot radius right next to the foot.
+  double rise = 0.0;
+  for (const CellOffset& o : stick_ring_) {
+    const double h = height(o);
+    if (!std::isnan(h)) rise = std::max(rise, h - z_foot);
+  }
+  a.stick_m = std::max(0.0, rise - r_f);
+
+  // --- rule 3: the leg placed by IK, thigh and shank against the map, over the stance.
+  const Leg leg = group.leg;
+  const std::size_t leg_index = static_cast<std::size_t>(LegIndex(leg));
+  const Eigen::Vector3d p_W_foot(a.p_W.x(), a.p_W.y(), z_cell);
+  const IkResult ik =
+      LegIkWorld(model_, leg, group.pose, group.body_z_W, p_W_foot, default_stance_[leg_index]);
+  a.reachable = ik.ok();
+  if (!a.reachable) {
+    a.collision_m = kUnreachableCollisionM;
+  } else {
+    a.joints = ik.joints;
+    const Eigen::Vector3d sphere_W = p_W_foot + Eigen::Vector3d(0.0, 0.0, model_.foot_radius);
+    LegFeatureOptions measure;
+    measure.obstacle_above_foot_m = options_.leg_obstacle_above_foot_m;
+    measure.shank_unchecked_m = options_.shank_unchecked_m;
+    measure.sample_step_m = options_.leg_sample_step_m;
+    LegClearance clearance;
+    // The stance poses, from touchdown (body behind the group's pose) to lift-off; the IK of
+    // each starts from the previous solution so the knee keeps its branch.
+    std::optional<JointAngles> reference = default_stance_[leg_index];
+    for (const CheckPose& cp : StanceCheckPoses(
+             group.pose, group.body_z_W, options_.stance_travel_m, options_.stance_samples)) {
+      const IkResult ik_k =
+          cp.pose.p_W_center == group.pose.p_W_center
+              ? ik
+              : LegIkWorld(model_, leg, cp.pose, cp.body_z_W, p_W_foot, reference);
+      if (!ik_k.ok()) {
+        ++a.leg_poses_unreachable;
+        continue;
+      }
+      reference = ik_k.joints;
+      MeasureLegClearance(
+          *leg_height_, LegCapsulesInWorld(model_, leg, cp.pose, cp.body_z_W, *ik_k.joints),
+          sphere_W, z_cell, measure, std::numeric_limits<double>::infinity(), &clearance);
+    }
+    a.leg_points += clearance.points;
+    a.leg_points_unknown += clearance.unknown;
+    a.collision_m = std::max(0.0, options_.leg_clearance_m - clearance.clearance_m);
+  }
+
+  // --- rules 6-8: position in the frame O_d and the next support triangle.
+  const Eigen::Vector2d v = a.p_W - group.p_W_default;
+  a.forward_m = v.dot(group.pose.direction());
+  a.lateral_m = v.dot(group.pose.left());
+  a.distance_m = v.norm();
+  std::vector<Leg> others;
+  for (const Leg other : kAllLegs) {
+    if (other != leg) others.push_back(other);
+  }
+  auto foot = [&](Leg l) { return group.p_W_feet[static_cast<std::size_t>(LegIndex(l))]; };
+  if (options_.triangle == SupportTriangleMode::kNextSwing) {
+    const auto& seq = options_.gait_sequence;
+    const auto it = std::find(seq.begin(), seq.end(), leg);
+    const Leg next = seq[static_cast<std::size_t>((it - seq.begin() + 1) % 4)];
+    std::vector<Leg> stance;
+    for (const Leg l : others) {
+      if (l != next) stance.push_back(l);
+    }
+    FOOTHOLD_CHECK(stance.size() == 2, "support triangle needs two stance legs");
+    a.triangle_area_m2 = TriangleArea(a.p_W, foot(stance[0]), foot(stance[1]));
+  } else {
+    a.triangle_area_m2 = std::min({TriangleArea(a.p_W, foot(others[0]), foot(others[1])),
+                                   TriangleArea(a.p_W, foot(others[0]), foot(others[2])),
+                                   TriangleArea(a.p_W, foot(others[1]), foot(others[2]))});
+  }
+
+  // --- scores, lower is better, in priority order.
+  // Rule 1 rewards a shallow pit only: a bump or a plane scores 0 like a pit deeper than
+  // shallow_pit_max_m (which rule 5 judges); a convex surface is left to rules 2 and 4.
+  const double pit_score =
+      (a.pit_depth_m > 0.0 && a.pit_depth_m <= options_.shallow_pit_max_m) ? -a.pit_depth_m : 0.0;
+  a.scores = {pit_score, a.slope_deg,  a.collision_m, a.edge_m,
+              a.stick_m, a.distance_m, -a.forward_m,  -a.triangle_area_m2};
+  return a;
+}
+
+PairDecision SyntheticExpert::Compare(const CandidateAssessment& a,
+                                      const CandidateAssessment& b) const {
+  PairDecision d;
+  d.a = 0;
+  d.b = 1;
+  const auto tol = options_.Tolerances();
+  for (int r = 0; r < kExpertRuleCount; ++r) {
+    const double diff =
+        a.scores[static_cast<std::size_t>(r)] - b.scores[static_cast<std::size_t>(r)];
+    if (diff != 0.0 && std::abs(diff) >= tol[static_cast<std::size_t>(r)]) {
+      d.preference = diff < 0.0 ? -1 : 1;
+      d.rule = static_cast<ExpertRule>(r);
+      return d;
+    }
+  }
+  return d;
+}
+
+ExpertJudgement SyntheticExpert::Judge(const TrainingGroup& group) const {
+  ExpertJudgement j;
+  for (int k = 0; k < kGroupSize; ++k) j.candidates[static_cast<std::size_t>(k)] = Assess(group, k);
+  std::size_t p = 0;
+  for (int a = 0; a < kGroupSize; ++a) {
+    for (int b = a + 1; b < kGroupSize; ++b) {
+      PairDecision d = Compare(j.candidates[static_cast<std::size_t>(a)],
+                               j.candidates[static_cast<std::size_t>(b)]);
+      d.a = a;
+      d.b = b;
+      j.pairs[p++] = d;
+    }
+  }
+  std::array<std::array<double, kExpertRuleCount>, kGroupSize> scores;
+  for (std::size_t k = 0; k < scores.size(); ++k) scores[k] = j.candidates[k].scores;
+  j.order = internal::OrderFromPairs(j.pairs, scores, &j.conflicts);
+  return j;
+}
+
+namespace internal {
+
+std::array<int, kGroupSize> OrderFromPairs(
+    const std::array<PairDecision, 6>& pairs,
+    const std::array<std::array<double, kExpertRuleCount>, kGroupSize>& scores, int* conflicts) {
+  // With four candidates all 24 permutations are scored (a Kemeny ranking of the pairwise
+  // judgements).
+  std::array<int, kGroupSize> perm{0, 1, 2, 3};
+  std::array<int, kGroupSize> best_order = perm;
+  int best_conflicts = std::numeric_limits<int>::max();
+  int best_secondary = std::numeric_limits<int>::max();
+  do {
+    std::array<int, kGroupSize> pos{};
+    for (std::size_t k = 0; k < perm.size(); ++k)
+      pos[static_cast<std::size_t>(perm[k])] = static_cast<int>(k);
+    int reversed = 0, secondary = 0;
+    for (const PairDecision& d : pairs) {
+      const auto a = static_cast<std::size_t>(d.a), b = static_cast<std::size_t>(d.b);
+      const bool a_first = pos[a] < pos[b];
+      if (d.preference != 0 && a_first != (d.preference < 0)) ++reversed;
+      const bool a_lex = std::lexicographical_compare(scores[a].begin(), scores[a].end(),
+                                                      scores[b].begin(), scores[b].end());
+      const bool b_lex = std::lexicographical_compare(scores[b].begin(), scores[b].end(),
+                                                      scores[a].begin(), scores[a].end());
+      if ((a_lex && !a_first) || (b_lex && a_first)) ++secondary;
+    }
+    if (reversed < best_conflicts || (reversed == best_conflicts && secondary < best_secondary)) {
+      best_conflicts = reversed;
+      best_secondary = secondary;
+      best_order = perm;
+    }
+  } while (std::next_permutation(perm.begin(), perm.end()));
+  if (conflicts != nullptr) *conflicts = best_conflicts;
+  return best_order;
+}
+
+}  // namespace internal
+
+int ApplyOrderNoise(std::array<int, kGroupSize>& order, double p, std::mt19937_64& rng) {
+  FOOTHOLD_CHECK(p >= 0.0 && p <= 1.0, "noise probability " << p << " outside [0, 1]");
+  int swaps = 0;
+  for (std::size_t k = 0; k + 1 < order.size(); ++k) {
+    // One draw per position whatever p is, so the stream does not depend on the outcome.
+    if (internal::Uniform01(rng) < p) {
+      std::swap(order[k], order[k + 1]);
+      ++swaps;
+    }
+  }
+  return swaps;
+}
+
+}  // namespace foothold

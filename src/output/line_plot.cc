@@ -1,0 +1,242 @@
+#include "foothold/output/line_plot.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "foothold/base/error.h"
+
+namespace foothold {
+
+namespace {
+
+constexpr int kPad = 16;        // Outer margin [px].
+constexpr int kLegendGap = 20;  // Between the plot area and the legend [px].
+
+/// Extends [lo, hi] by v when v is finite.
+void Extend(double v, double& lo, double& hi) {
+  if (!std::isfinite(v)) return;
+  lo = std::min(lo, v);
+  hi = std::max(hi, v);
+}
+
+/// A non-empty range around [lo, hi]: a single value gets +-5 % of its size (or +-0.5).
+AxisRange Widen(double lo, double hi) {
+  if (hi > lo) return {lo, hi};
+  const double half = std::abs(lo) > 0.0 ? std::abs(lo) * 0.05 : 0.5;
+  return {lo - half, lo + half};
+}
+
+}  // namespace
+
+LinePlot::LinePlot(std::string title, std::string x_label, std::string y_label)
+    : title_(std::move(title)), x_label_(std::move(x_label)), y_label_(std::move(y_label)) {}
+
+void LinePlot::AddSeries(LineSeries series) {
+  if (series.x.size() != series.y.size()) {
+    std::ostringstream msg;
+    msg << "line plot series '" << series.name << "' has " << series.x.size() << " x values but "
+        << series.y.size() << " y values.";
+    throw InputError(msg.str());
+  }
+  series_.push_back(std::move(series));
+}
+
+void LinePlot::AddVerticalMarker(VerticalMarker marker) {
+  markers_.push_back(std::move(marker));
+}
+
+void LinePlot::AddHorizontalBand(HorizontalBand band) {
+  if (!std::isfinite(band.y_min) || !std::isfinite(band.y_max) || band.y_max < band.y_min) {
+    std::ostringstream msg;
+    msg << "line plot band '" << band.label << "' [" << band.y_min << ", " << band.y_max
+        << "] is not a finite interval.";
+    throw InputError(msg.str());
+  }
+  bands_.push_back(std::move(band));
+}
+
+void LinePlot::SetXRange(AxisRange range) {
+  if (!(std::isfinite(range.min) && std::isfinite(range.max) && range.max > range.min)) {
+    std::ostringstream msg;
+    msg << "line plot x range [" << range.min << ", " << range.max << "] is empty.";
+    throw InputError(msg.str());
+  }
+  x_range_ = range;
+}
+
+void LinePlot::SetYRange(AxisRange range) {
+  if (!(std::isfinite(range.min) && std::isfinite(range.max) && range.max > range.min)) {
+    std::ostringstream msg;
+    msg << "line plot y range [" << range.min << ", " << range.max << "] is empty.";
+    throw InputError(msg.str());
+  }
+  y_range_ = range;
+}
+
+Image LinePlot::Render(int width_px, int height_px) const {
+  // Data ranges.
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  double x_lo = kInf, x_hi = -kInf, y_lo = kInf, y_hi = -kInf;
+  for (const LineSeries& s : series_) {
+    for (std::size_t k = 0; k < s.x.size(); ++k) {
+      if (!std::isfinite(s.x[k]) || !std::isfinite(s.y[k])) continue;
+      Extend(s.x[k], x_lo, x_hi);
+      Extend(s.y[k], y_lo, y_hi);
+    }
+  }
+  for (const VerticalMarker& m : markers_) Extend(m.x, x_lo, x_hi);
+  for (const HorizontalBand& b : bands_) {
+    Extend(b.y_min, y_lo, y_hi);
+    Extend(b.y_max, y_lo, y_hi);
+  }
+  if ((!x_range_ && !(x_hi >= x_lo)) || (!y_range_ && !(y_hi >= y_lo))) {
+    throw InputError("line plot '" + title_ + "' has no finite point to plot and no range set.");
+  }
+  const AxisRange x_range = x_range_ ? *x_range_ : Widen(x_lo, x_hi);
+  AxisRange y_range;
+  if (y_range_) {
+    y_range = *y_range_;
+  } else {
+    y_range = Widen(y_lo, y_hi);
+    const double pad = 0.05 * y_range.span();
+    y_range = {y_range.min - pad, y_range.max + pad};
+  }
+
+  // Legend entries.
+  std::vector<LegendEntry> legend;
+  for (const LineSeries& s : series_) {
+    if (s.name.empty()) continue;
+    if (s.marker && s.x.size() <= 1) {
+      legend.push_back({s.name, s.color, LegendEntry::Symbol::kMarker, *s.marker});
+    } else {
+      legend.push_back({s.name, s.color,
+                        s.dashed ? LegendEntry::Symbol::kDashedLine : LegendEntry::Symbol::kLine});
+    }
+  }
+  for (const HorizontalBand& b : bands_) {
+    if (!b.label.empty()) legend.push_back({b.label, b.color, LegendEntry::Symbol::kFilledBox});
+  }
+
+  // Layout.
+  const FigureStyle& style = style_;
+  AxesOptions axes;
+  axes.x_label = x_label_;
+  axes.y_label = y_label_;
+  const int title_h =
+      title_.empty() ? 0 : Image::TextHeight(title_, style.title_scale) + 4 * style.title_scale;
+  const auto [legend_w, legend_h] = LegendSize(legend, 1, style);
+  // Vertical-marker labels sit in rows above the plot area, centred on their line; a label
+  // that would touch its left neighbour moves up a row.
+  const TextStyle marker_style{style.tick_scale, TextAlign::kCenter, TextBaseline::kBottom};
+  const int marker_row_h = Image::TextHeight("0", style.tick_scale) + 6;
+  struct MarkerLabel {
+    const VerticalMarker* marker;
+    int row;
+  };
+  auto place_labels = [&](int left_px, int width_px) {
+    std::vector<MarkerLabel> placed;
+    std::vector<std::pair<double, const VerticalMarker*>> sorted;
+    const PlotTransform tx({left_px, 0, width_px, 1}, x_range, {0.0, 1.0});
+    for (const VerticalMarker& m : markers_) {
+      if (!m.label.empty()) sorted.push_back({tx.ToPixel(m.x, 0.0).x, &m});
+    }
+    std::sort(sorted.begin(), sorted.end(),
+              [](const auto& a, const auto& b) { return a.first < b.first; });
+    std::vector<double> row_right;  // Right edge of the last label in each row [px].
+    for (const auto& [c, m] : sorted) {
+      const double half = Image::TextWidth(m->label, style.tick_scale) / 2.0;
+      std::size_t row = 0;
+      while (row < row_right.size() && c - half < row_right[row] + 8) ++row;
+      if (row == row_right.size()) row_right.push_back(0.0);
+      row_right[row] = c + half;
+      placed.push_back({m, static_cast<int>(row)});
+    }
+    return std::make_pair(placed, static_cast<int>(row_right.size()));
+  };
+  const int bottom_margin = ComputeAxesMargins(y_range, 100, axes, style).bottom;
+  int marker_rows = 0;
+  int top = 0, plot_h = 0, left = 0, plot_w = 0;
+  for (int pass = 0; pass < 2; ++pass) {
+    top = kPad + title_h + 10 + marker_rows * marker_row_h;
+    plot_h = height_px - top - bottom_margin - kPad;
+    left = plot_h > 0 ? kPad + ComputeAxesMargins(y_range, plot_h, axes, style).left : 0;
+    plot_w = width_px - left - kPad - (legend.empty() ? 0 : legend_w + kLegendGap);
+    if (plot_w <= 0) break;
+    const int rows = place_labels(left, plot_w).second;
+    if (rows == marker_rows) break;
+    marker_rows = rows;
+  }
+  if (plot_w > 0 && marker_rows > 0) {
+    top = kPad + title_h + 10 + marker_rows * marker_row_h;
+    plot_h = height_px - top - bottom_margin - kPad;
+  }
+  const PixelRect area{left, top, plot_w, plot_h};
+  const PlotTransform t(area, x_range, y_range);
+  const PlotTransform local({0, 0, plot_w, plot_h}, x_range, y_range);
+
+  // Data, clipped to the plot area by drawing it in its own image.
+  Image plot(plot_w, plot_h, style.background);
+  for (const HorizontalBand& b : bands_) {
+    const double top_px = local.ToPixel(0.0, b.y_max).y, bottom_px = local.ToPixel(0.0, b.y_min).y;
+    const int r0 = static_cast<int>(std::lround(top_px));
+    const int r1 = static_cast<int>(std::lround(bottom_px));
+    plot.FillRect({0, r0, plot_w, std::max(1, r1 - r0 + 1)}, b.color);
+  }
+  if (grid_) {
+    AxesOptions grid = axes;
+    grid.grid = true;
+    DrawAxes(plot, local, grid, style);
+  }
+  for (const VerticalMarker& m : markers_) {
+    const double c = local.ToPixel(m.x, 0.0).x;
+    plot.DrawDashedLine({c, 0.0}, {c, plot_h - 1.0}, m.color, 2.0, 7.0, 5.0);
+  }
+  for (const LineSeries& s : series_) {
+    std::vector<PixelPoint> run;
+    auto flush = [&]() {
+      if (run.size() >= 2) {
+        if (s.dashed) {
+          plot.DrawDashedPolyline(run, s.color, s.thickness_px, 8.0, 5.0);
+        } else {
+          for (std::size_t k = 1; k < run.size(); ++k) {
+            plot.DrawLine(run[k - 1], run[k], s.color, s.thickness_px);
+          }
+        }
+      }
+      run.clear();
+    };
+    for (std::size_t k = 0; k < s.x.size(); ++k) {
+      if (!std::isfinite(s.x[k]) || !std::isfinite(s.y[k])) {
+        flush();
+        continue;
+      }
+      run.push_back(local.ToPixel(s.x[k], s.y[k]));
+    }
+    flush();
+    if (s.marker) {
+      for (std::size_t k = 0; k < s.x.size(); ++k) {
+        if (!std::isfinite(s.x[k]) || !std::isfinite(s.y[k])) continue;
+        DrawMarker(plot, local.ToPixel(s.x[k], s.y[k]), *s.marker, s.color,
+                   2.0 * s.thickness_px + 2.0);
+      }
+    }
+  }
+  Image figure(width_px, height_px, style.background);
+  for (int py = 0; py < plot_h; ++py) {
+    for (int px = 0; px < plot_w; ++px) figure.SetPixel(left + px, top + py, plot.pixel(px, py));
+  }
+  DrawAxes(figure, t, axes, style);
+  for (const MarkerLabel& l : place_labels(left, plot_w).first) {
+    const int c = static_cast<int>(std::lround(t.ToPixel(l.marker->x, 0.0).x));
+    figure.DrawText(c, top - 5 - l.row * marker_row_h, l.marker->label, l.marker->color,
+                    marker_style);
+  }
+  DrawTitle(figure, area, title_, style, 10 + marker_rows * marker_row_h);
+  if (!legend.empty())
+    DrawLegend(figure, area.x + area.width + kLegendGap, area.y, legend, 1, style);
+  return figure;
+}
+
+}  // namespace foothold

@@ -1,0 +1,33 @@
+# What the robot knows of the terrain: the 2.5D elevation map (Section 3.1) and its file,
+# elevation images, hole filling, the registration of camera frames to the map so far, and the
+# normals and curvature of every cell (Section 3.2). Needs Eigen only (and io's readers).
+foothold_add_library(perception
+  SOURCES
+    elevation_map.cc
+    elevation_image.cc
+    hole_filling.cc
+    map_io.cc
+    frame_registration.cc
+    pca.cc
+    symmetric_eigen3.cc
+    cell_disk.cc
+    point_buckets.cc
+    feature_map.cc
+    feature_map_reference.cc
+    feature_map_fast.cc
+    disk_pca_rows.cc
+    terrain_features.cc
+    incremental_map.cc
+  DEPS foothold::io Threads::Threads)
+# The tests compare with analytic terrains (foothold::terrain, a layer below) and read clouds.
+foothold_add_test(perception_test
+  SOURCES
+    test/map_test.cc
+    test/elevation_image_test.cc
+    test/hole_filling_test.cc
+    test/frame_registration_target_test.cc
+    test/symmetric_eigen3_test.cc
+    test/feature_map_test.cc
+    test/terrain_features_test.cc
+    test/incremental_map_test.cc
+  DEPS foothold::perception foothold::terrain foothold::io nlohmann_json::nlohmann_json)

@@ -1,0 +1,891 @@
+#include "foothold/planning/foothold_selector.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "foothold/base/error.h"
+#include "foothold/perception/cell_disk.h"
+#include "foothold/perception/terrain_features.h"
+#include "foothold/planning/region_features.h"
+#include "foothold/robot/default_footholds.h"
+#include "foothold/robot/kinematics.h"
+#include "foothold/robot/urdf_robot.h"
+
+namespace foothold {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// sizeof(PcaResult) x 2 radii is the feature memory the map's grid limit counts per cell.
+static_assert(kFeatureRadiusCount * sizeof(PcaResult) <= kFeatureBytesPerCell,
+              "kFeatureBytesPerCell (elevation_map.h) undercounts the FeatureMap");
+
+[[noreturn]] void ThrowBadOption(const char* option, double value, const std::string& expected) {
+  std::ostringstream out;
+  out << "selection option " << option << " = " << value << " must be " << expected;
+  throw InputError(out.str());
+}
+
+void RequirePositive(double value, const char* option) {
+  if (!std::isfinite(value) || value <= 0.0) ThrowBadOption(option, value, "a positive number");
+}
+
+// A finite number in [0, max].
+void RequireInRange(double value, const char* option, double max, const char* unit) {
+  if (!std::isfinite(value) || value < 0.0 || value > max) {
+    std::ostringstream expected;
+    expected << "a number of " << unit << " in [0, " << max << "]";
+    ThrowBadOption(option, value, expected.str());
+  }
+}
+
+// The reachability test of the selection, LegIkWorld(...).ok(), answered without the full inverse
+// kinematics where the answer is certain. LegIkWorld's first solution is the side-sway branch
+// with the leg below the Z1 axis and the knee angle gamma = +acos(...) in [0, 180] deg; when that
+// solution lies inside all three Table 2 ranges by kMarginRad, far beyond the rounding by which
+// this arithmetic and LegIkWorld's differ (about 1e-15 rad away from the singular configurations,
+// which are left to LegIkWorld), LegIkWorld finds it too and answers "reachable". Beyond the
+// straight leg (d + e, with margin) no branch has a solution and the answer is "unreachable".
+// Everything else goes to LegIkWorld, so the verdict is LegIkWorld's in every case.
+class ReachabilityTest {
+ public:
+  ReachabilityTest(const RobotModel& model, Leg leg, const BodyPose2& pose, double body_z_W)
+      : model_(model), leg_(leg), pose_(pose), body_z_W_(body_z_W) {
+    world_to_body_ = pose.Rotation().transpose();  // WorldToBody
+    hip_B_ = HipPositionInBody(model, leg);
+    mirror_ = HipMirror(leg);  // the paper's hip frames; unused for a URDF robot
+    const auto sector = [&](const JointRange& r, Sector& out) {
+      // The angle test below needs a range narrower than half a turn; others go to LegIkWorld.
+      if (!(r.max_deg - r.min_deg < 179.0)) return false;
+      out.cos_lo = std::cos(DegToRad(r.min_deg));
+      out.sin_lo = std::sin(DegToRad(r.min_deg));
+      out.cos_hi = std::cos(DegToRad(r.max_deg));
+      out.sin_hi = std::sin(DegToRad(r.max_deg));
+      return true;
+    };
+    // A URDF robot's legs: QuickUrdf.
+    enabled_ = !model.is_urdf() && sector(model.alpha_deg, alpha_) &&
+               sector(model.beta_deg, beta_) && sector(model.gamma_deg, gamma_);
+    // Squared bounds on the distance L from the hip joint: beyond the straight leg d + e with
+    // margin no branch reaches; the closed form is used within [|d - e|, d + e] less margins.
+    const double straight = model.d + model.e, folded = std::abs(model.d - model.e);
+    out_of_reach2_ = (straight + kMarginM) * (straight + kMarginM);
+    reach2_ = (straight - kMarginM) * (straight - kMarginM);
+    inner2_ = (folded + kMarginM) * (folded + kMarginM);
+    inv_2de_ = 1.0 / (2.0 * model.d * model.e);
+  }
+
+  /// For the feet (x[q], y[q], z[q]) in the world frame [m]: quick[q] = 1 when
+  /// LegIkWorld(model, leg, pose, body_z_W, foot).ok() is certainly true, 0 when it is certainly
+  /// false, -1 when only LegIkWorld can tell. One pass of array arithmetic over all the feet.
+  void Quick(const Eigen::ArrayXd& x, const Eigen::ArrayXd& y, const Eigen::ArrayXd& z,
+             signed char* quick) const {
+    const Eigen::Index n = x.size();
+    if (model_.is_urdf()) {
+      QuickUrdf(x, y, z, quick);
+      return;
+    }
+    if (!enabled_) {
+      std::fill_n(quick, n, static_cast<signed char>(-1));
+      return;
+    }
+    // WorldToBody, then BodyToHip.
+    const Eigen::ArrayXd dx = x - pose_.p_W_center.x(), dy = y - pose_.p_W_center.y();
+    const Eigen::ArrayXd dz = z - body_z_W_;
+    const Eigen::Matrix3d& r = world_to_body_;
+    const auto body = [&](int row) -> Eigen::ArrayXd {
+      if (r(row, 2) == 0.0) return r(row, 0) * dx + r(row, 1) * dy;  // level: as WorldToBody
+      return r(row, 0) * dx + r(row, 1) * dy + r(row, 2) * dz;
+    };
+    const Eigen::ArrayXd X = mirror_.x() * (body(0) - hip_B_.x());
+    const Eigen::ArrayXd Y = mirror_.y() * (body(1) - hip_B_.y());
+    const Eigen::ArrayXd Z =
+        mirror_.z() * ((pose_.level() ? Eigen::ArrayXd(dz) : body(2)) - hip_B_.z());
+    const Eigen::ArrayXd s = (Y * Y + Z * Z).sqrt();  // distance from the side-sway axis Z1
+    const double d = model_.d, e = model_.e;
+    const Eigen::ArrayXd rho = s - model_.c;      // in the leg plane, from the hip joint
+    const Eigen::ArrayXd L2 = X * X + rho * rho;  // squared distance from the hip joint
+    const Eigen::ArrayXd cos_gamma = (d * d + e * e - L2) * inv_2de_;
+    const Eigen::ArrayXd sin_gamma = (1.0 - cos_gamma * cos_gamma).max(0.0).sqrt();
+    // beta = atan2(rho, X) - atan2(e sin gamma, d - e cos gamma): the direction of the product
+    // of (X, rho) and the conjugate of (d - e cos gamma, e sin gamma).
+    const Eigen::ArrayXd p = d - e * cos_gamma, q = e * sin_gamma;
+    const Eigen::ArrayXd bx = X * p + rho * q, by = rho * p - X * q;
+    using Flags = Eigen::Array<bool, Eigen::Dynamic, 1>;
+    const Flags axis = s > kMarginM;  // away from the side-sway axis (alpha defined)
+    // The other branch has |rho| = s + c >= |s - c|: farther still.
+    const Flags beyond = axis && L2 > out_of_reach2_;
+    const Flags in_alpha = alpha_.Contains(-Z, Y);
+    const Flags in_gamma = gamma_.Contains(cos_gamma, sin_gamma);
+    const Flags in_beta = beta_.Contains(bx, by);
+    const Flags inside = axis && L2 < reach2_ && L2 > inner2_ && in_alpha && in_gamma && in_beta;
+    for (Eigen::Index k = 0; k < n; ++k) {
+      quick[k] = inside[k] ? 1 : (beyond[k] ? 0 : -1);
+    }
+  }
+
+ private:
+  // A URDF robot's leg: the exact verdict of LegIkWorld for every foot, by the leg's
+  // allocation-free closed form (SerialLeg::Reachable, the arithmetic of its SolveIk).
+  void QuickUrdf(const Eigen::ArrayXd& x, const Eigen::ArrayXd& y, const Eigen::ArrayXd& z,
+                 signed char* quick) const {
+    const SerialLeg& chain = model_.urdf->leg(leg_).chain;
+    for (Eigen::Index k = 0; k < x.size(); ++k) {
+      const Eigen::Vector3d p_B = WorldToBody(pose_, body_z_W_, Eigen::Vector3d(x[k], y[k], z[k]));
+      quick[k] = chain.Reachable(p_B + Eigen::Vector3d(0.0, 0.0, model_.foot_radius)) ? 1 : 0;
+    }
+  }
+
+  struct Sector {
+    double cos_lo{1}, sin_lo{0}, cos_hi{1}, sin_hi{0};
+    // Per element: true when the direction (x, y) lies strictly inside [lo, hi] by more than
+    // kMarginRad.
+    Eigen::Array<bool, Eigen::Dynamic, 1> Contains(const Eigen::ArrayXd& x,
+                                                   const Eigen::ArrayXd& y) const {
+      const Eigen::ArrayXd from_lo = cos_lo * y - sin_lo * x;  // |(x, y)| sin(angle - lo)
+      const Eigen::ArrayXd to_hi = x * sin_hi - y * cos_hi;    // |(x, y)| sin(hi - angle)
+      const Eigen::ArrayXd margin2 = kMarginRad * kMarginRad * (x * x + y * y);
+      return from_lo > 0.0 && to_hi > 0.0 && from_lo * from_lo > margin2 && to_hi * to_hi > margin2;
+    }
+  };
+  static constexpr double kMarginRad = 1e-9;  // against a rounding of about 1e-15 rad
+  static constexpr double kMarginM = 1e-6;    // keeps acos and the branch test well conditioned
+
+  const RobotModel& model_;
+  Leg leg_;
+  BodyPose2 pose_;
+  double body_z_W_;
+  Eigen::Matrix3d world_to_body_;
+  Eigen::Vector3d hip_B_, mirror_;
+  Sector alpha_, beta_, gamma_;
+  bool enabled_{false};
+  double out_of_reach2_{0}, reach2_{0}, inner2_{0}, inv_2de_{0};  // [m^2], [m^2], [m^2], [1/m^2]
+};
+
+// The height of a candidate cell on the map, without the checks: G (Eq. 10) of a measured cell,
+// the filled height of a filled one (a candidate only with allow_filled).
+double Elevation(const ElevationMap& map, CellIndex c) {
+  return map.GroundElevationLinear(map.geometry().Linear(c));
+}
+
+// A dense grid of values over a box of cells, for the circle averaging (cells of the region and
+// the disk's reach around them); `fill` elsewhere.
+class CellGrid {
+ public:
+  CellGrid(int i_min, int j_min, int i_max, int j_max, int margin, double fill)
+      : i0_(i_min - margin),
+        j0_(j_min - margin),
+        w_(i_max - i_min + 1 + 2 * margin),
+        h_(j_max - j_min + 1 + 2 * margin),
+        v_(static_cast<std::size_t>(w_) * static_cast<std::size_t>(h_), fill) {}
+  double& at(CellIndex c) {
+    return v_[static_cast<std::size_t>(c.j - j0_) * static_cast<std::size_t>(w_) +
+              static_cast<std::size_t>(c.i - i0_)];
+  }
+  /// Distance in memory from a cell to the cell `o` away from it.
+  std::ptrdiff_t Offset(CellOffset o) const {
+    return static_cast<std::ptrdiff_t>(o.dj) * w_ + o.di;
+  }
+
+ private:
+  int i0_, j0_, w_, h_;
+  std::vector<double> v_;
+};
+
+LegSelection SelectLeg(const RobotModel& model, const ElevationMap& map, const CostWeights& weights,
+                       const BodyPose2& pose, double body_z_W, Leg leg,
+                       const SelectionOptions& options, const FeatureMap* features,
+                       RegionFeatureEvaluator* evaluator);
+
+// The measured heights G (Eq. 10) of a box of cells and the margin of a disk around it, NaN where
+// unmeasured or off the map, for the height spread of many cells: one lookup per disk cell in
+// contiguous memory instead of a bounds check and a division.
+class MeasuredHeights {
+ public:
+  MeasuredHeights(const ElevationMap& map, int i_min, int j_min, int i_max, int j_max,
+                  const CellDisk& disk)
+      : i0_(i_min - disk.reach()),
+        j0_(j_min - disk.reach()),
+        w_(i_max - i_min + 1 + 2 * disk.reach()),
+        h_(j_max - j_min + 1 + 2 * disk.reach()),
+        z_(static_cast<std::size_t>(w_) * static_cast<std::size_t>(h_), kNaN) {
+    const GridGeometry& g = map.geometry();
+    const auto& moments = map.all_moments();
+    for (int b = 0; b < h_; ++b) {
+      for (int a = 0; a < w_; ++a) {
+        const CellIndex c{i0_ + a, j0_ + b};
+        if (!g.Contains(c)) continue;
+        const CellMoments& m = moments[g.Linear(c)];
+        if (m.count > 0) z_[Index(c)] = map.z_ref() + m.sz / m.count;
+      }
+    }
+    for (const CellOffset& o : disk.offsets()) {
+      offsets_.push_back(static_cast<std::ptrdiff_t>(o.dj) * w_ + o.di);
+    }
+  }
+
+  /// Max minus min of the measured heights of the disk's cells around c [m], 0 with fewer than
+  /// two; precondition: c inside the box.
+  double Spread(CellIndex c) const {
+    const double* const center = z_.data() + Index(c);
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (const std::ptrdiff_t o : offsets_) {
+      const double z = center[o];
+      if (std::isnan(z)) continue;
+      lo = std::min(lo, z);
+      hi = std::max(hi, z);
+    }
+    return hi > lo ? hi - lo : 0.0;
+  }
+
+ private:
+  std::size_t Index(CellIndex c) const {
+    return static_cast<std::size_t>(c.j - j0_) * static_cast<std::size_t>(w_) +
+           static_cast<std::size_t>(c.i - i0_);
+  }
+  int i0_, j0_, w_, h_;
+  std::vector<double> z_;
+  std::vector<std::ptrdiff_t> offsets_;
+};
+
+// TerrainVerdict with the height spread from `heights` (around the cells asked about).
+CellVerdict TerrainVerdictWithHeights(const ElevationMap& map, CellIndex c,
+                                      const std::optional<FeatureVector>& xi,
+                                      const SelectionOptions& options,
+                                      const MeasuredHeights& heights) {
+  if (!options.allow_filled && map.source(c) == CellSource::kFilled) return CellVerdict::kFilled;
+  if (!xi) return CellVerdict::kInvalid;
+  const FeatureVector& v = *xi;
+  if (v[kCurvature2cm] > options.curvature_limit || v[kCurvature5cm] > options.curvature_limit) {
+    return CellVerdict::kCurvature;  // Section 4.1
+  }
+  if (v[kSlope2cm] > options.max_slope_deg || v[kSlope5cm] > options.max_slope_deg) {
+    return CellVerdict::kSlope;
+  }
+  if (heights.Spread(c) > options.max_height_spread_m) return CellVerdict::kHeightSpread;
+  return CellVerdict::kCandidate;
+}
+
+// Counts a cell's exclusion in `counts`.
+void CountExclusion(CellVerdict verdict, InvalidReason reason, ExclusionCounts& counts) {
+  switch (verdict) {
+    case CellVerdict::kInvalid:
+      ++counts.invalid;
+      counts.why_invalid.Add(reason);
+      return;
+    case CellVerdict::kCurvature: ++counts.curvature; return;
+    case CellVerdict::kUnreachable: ++counts.unreachable; return;
+    case CellVerdict::kFilled: ++counts.filled; return;
+    case CellVerdict::kSlope: ++counts.slope; return;
+    case CellVerdict::kHeightSpread: ++counts.height_spread; return;
+    case CellVerdict::kCandidate: return;
+  }
+}
+
+// A NaN heading or centre would make every region cell "off the map"; say what is wrong instead.
+void RequireFinitePose(const BodyPose2& pose) {
+  if (!pose.p_W_center.allFinite() || !std::isfinite(pose.heading_rad)) {
+    std::ostringstream out;
+    out << "selection pose: centre (" << pose.p_W_center.x() << ", " << pose.p_W_center.y()
+        << ") m and heading " << pose.heading_rad << " rad must be finite";
+    throw InputError(out.str());
+  }
+  const double limit = DegToRad(kMaxTrunkTiltDeg);
+  for (const auto& [value, name] : {std::pair{pose.pitch_rad, "pitch"}, {pose.roll_rad, "roll"}}) {
+    if (!(std::abs(value) <= limit)) {
+      std::ostringstream out;
+      out << "selection pose: " << name << " " << RadToDeg(value) << " deg must be within +-"
+          << kMaxTrunkTiltDeg << " deg";
+      throw InputError(out.str());
+    }
+  }
+}
+
+}  // namespace
+
+std::string_view SelectionModeName(SelectionMode mode) {
+  return mode == SelectionMode::kRect ? "rect" : "line";
+}
+
+SelectionMode ParseSelectionMode(std::string_view text, std::string_view what) {
+  if (text == "rect") return SelectionMode::kRect;
+  if (text == "line") return SelectionMode::kLine;
+  throw UsageError(std::string(what) + ": unknown selection mode '" + std::string(text) +
+                   "' (expected rect or line)");
+}
+
+void SelectionOptions::Validate() const {
+  leg_features.Validate();
+  RequireInRange(ahead_m, "ahead_m", kMaxRegionExtentM, "metres");
+  RequireInRange(behind_m, "behind_m", kMaxRegionExtentM, "metres");
+  RequireInRange(side_m, "side_m", kMaxRegionExtentM, "metres");
+  RequirePositive(curvature_limit, "curvature_limit");
+  RequireInRange(average_radius_m, "average_radius_m", kMaxSelectionRadiusM, "metres");
+  if (body_z_W && !std::isfinite(*body_z_W)) {
+    ThrowBadOption("body_z_W", *body_z_W, "a finite height in metres");
+  }
+  if (!(max_slope_deg > 0.0 && max_slope_deg <= 90.0)) {
+    ThrowBadOption("max_slope_deg", max_slope_deg, "a number of degrees in (0, 90]");
+  }
+  RequirePositive(max_height_spread_m, "max_height_spread_m");
+  if (spread_radius_m) {
+    RequireInRange(*spread_radius_m, "spread_radius_m", kMaxSelectionRadiusM, "metres");
+  }
+  features.Validate();
+  for (const double r : features.radii_m) {
+    RequireInRange(r, "features.radii_m", kMaxSelectionRadiusM, "metres");
+  }
+}
+
+void RequireRegionWithinLimits(const GridGeometry& grid, double heading_rad,
+                               const SelectionOptions& options) {
+  const double res = grid.resolution;
+  double region = 0.0;
+  if (options.mode == SelectionMode::kLine) {
+    region = std::ceil((options.ahead_m + options.behind_m) / (res / 4.0)) + 1.0;  // samples
+  } else {
+    // The rectangle's bounding box plus the one-cell border CandidateRegionCells scans.
+    const auto corners = CandidateRectangle(Eigen::Vector2d::Zero(), heading_rad, options);
+    Eigen::Vector2d lo = corners[0], hi = corners[0];
+    for (const auto& c : corners) {
+      lo = lo.cwiseMin(c);
+      hi = hi.cwiseMax(c);
+    }
+    region =
+        (std::ceil((hi.x() - lo.x()) / res) + 3.0) * (std::ceil((hi.y() - lo.y()) / res) + 3.0);
+  }
+  double radius = options.average_radius_m;
+  for (const double r : options.features.radii_m) radius = std::max(radius, r);
+  const double side = 2.0 * std::ceil(radius / res) + 1.0;
+  const double circle = side * side;
+  std::ostringstream out;
+  out.precision(4);
+  out << "the candidate region (ahead " << options.ahead_m << " m, behind " << options.behind_m
+      << " m, side " << options.side_m << " m) on a map of resolution " << res << " m ";
+  if (!(region <= kMaxRegionCells)) {
+    out << "would have " << region << " cells, more than the limit of " << kMaxRegionCells;
+  } else if (!(circle <= kMaxRegionCells)) {
+    out << "would need circles of radius " << radius << " m over " << circle
+        << " cells, more than the limit of " << kMaxRegionCells;
+  } else if (!(region * circle <= kMaxRegionWork)) {
+    out << "with circles of radius " << radius << " m would need " << region * circle
+        << " cell sums, more than the limit of " << kMaxRegionWork;
+  } else {
+    return;
+  }
+  out << "; use smaller selection options or a coarser map";
+  throw InputError(out.str());
+}
+
+std::string_view CellVerdictName(CellVerdict verdict) {
+  switch (verdict) {
+    case CellVerdict::kCandidate: return "candidate";
+    case CellVerdict::kInvalid: return "invalid";
+    case CellVerdict::kCurvature: return "curvature";
+    case CellVerdict::kUnreachable: return "unreachable";
+    case CellVerdict::kFilled: return "filled";
+    case CellVerdict::kSlope: return "slope";
+    case CellVerdict::kHeightSpread: return "height_spread";
+  }
+  FOOTHOLD_CHECK(false, "unknown verdict " << static_cast<int>(verdict));
+}
+
+std::string_view InvalidReasonName(InvalidReason reason) {
+  switch (reason) {
+    case InvalidReason::kNone: return "none";
+    case InvalidReason::kOffMap: return "off_map";
+    case InvalidReason::kNoHeight: return "no_height";
+    case InvalidReason::kTooFewPoints: return "too_few_points";
+    case InvalidReason::kDegenerate: return "degenerate";
+    case InvalidReason::kCircle: return "circle";
+    case InvalidReason::kUphill: return "uphill";
+  }
+  FOOTHOLD_CHECK(false, "unknown invalid reason " << static_cast<int>(reason));
+}
+
+InvalidCounts& InvalidCounts::operator+=(const InvalidCounts& o) {
+  off_map += o.off_map;
+  no_height += o.no_height;
+  too_few_points += o.too_few_points;
+  degenerate += o.degenerate;
+  circle += o.circle;
+  uphill += o.uphill;
+  return *this;
+}
+
+ExclusionCounts& ExclusionCounts::operator+=(const ExclusionCounts& o) {
+  invalid += o.invalid;
+  curvature += o.curvature;
+  unreachable += o.unreachable;
+  filled += o.filled;
+  slope += o.slope;
+  height_spread += o.height_spread;
+  why_invalid += o.why_invalid;
+  return *this;
+}
+
+void InvalidCounts::Add(InvalidReason reason) {
+  switch (reason) {
+    case InvalidReason::kOffMap: ++off_map; return;
+    case InvalidReason::kNoHeight: ++no_height; return;
+    case InvalidReason::kTooFewPoints: ++too_few_points; return;
+    case InvalidReason::kDegenerate: ++degenerate; return;
+    case InvalidReason::kCircle: ++circle; return;
+    case InvalidReason::kUphill: ++uphill; return;
+    case InvalidReason::kNone: break;
+  }
+  FOOTHOLD_CHECK(false, "no invalid reason to count");
+}
+
+std::optional<Eigen::Vector2d> LegSelection::p_W_chosen() const {
+  if (!chosen) return std::nullopt;
+  return cells[*chosen].p_W;
+}
+
+std::string LegSelection::NoChoiceReason() const {
+  if (chosen) return {};
+  std::ostringstream out;
+  if (cells.empty()) {
+    out << "no foothold for " << LegName(leg)
+        << ": the candidate region holds no cell centre of the map; make it larger than a cell "
+           "(--ahead, --behind, --side) or use a finer map";
+    return out.str();
+  }
+  out << "no foothold left for " << LegName(leg) << ": " << cells.size() << " cells in the region ("
+      << off_map << " off the map), " << excluded.invalid - off_map << " invalid, "
+      << excluded.filled << " filled, " << excluded.curvature << " too curved, " << excluded.slope
+      << " too steep, " << excluded.height_spread << " across an edge, " << excluded.unreachable
+      << " unreachable";
+  return out.str();
+}
+
+std::array<Eigen::Vector2d, 4> CandidateRectangle(const Eigen::Vector2d& p_W_default,
+                                                  double heading_rad,
+                                                  const SelectionOptions& options) {
+  const Eigen::Vector2d d(std::cos(heading_rad), std::sin(heading_rad));
+  const Eigen::Vector2d l(-d.y(), d.x());
+  return {p_W_default - options.behind_m * d - options.side_m * l,
+          p_W_default + options.ahead_m * d - options.side_m * l,
+          p_W_default + options.ahead_m * d + options.side_m * l,
+          p_W_default - options.behind_m * d + options.side_m * l};
+}
+
+std::vector<CellIndex> CandidateRegionCells(const GridGeometry& grid,
+                                            const Eigen::Vector2d& p_W_default, double heading_rad,
+                                            const SelectionOptions& options) {
+  RequireRegionWithinLimits(grid, heading_rad, options);
+  const Eigen::Vector2d d(std::cos(heading_rad), std::sin(heading_rad));
+  const Eigen::Vector2d l(-d.y(), d.x());
+  std::vector<CellIndex> cells;
+  constexpr double kTol = 1e-9;  // cell centres exactly on the boundary belong to the region
+  const auto row_major = [](CellIndex a, CellIndex b) {
+    return a.j != b.j ? a.j < b.j : a.i < b.i;
+  };
+  if (options.mode == SelectionMode::kLine) {
+    // The cells the segment passes through, sampled at a quarter cell; each cell once (sorted
+    // and made unique below, so the work stays linear in the samples).
+    const double length = options.ahead_m + options.behind_m;
+    const int steps = std::max(1, static_cast<int>(std::ceil(length / (grid.resolution / 4.0))));
+    for (int s = 0; s <= steps; ++s) {
+      const Eigen::Vector2d p = p_W_default + (-options.behind_m + length * s / steps) * d;
+      const CellIndex c = grid.UncheckedCellAt(p);
+      if (cells.empty() || !(cells.back() == c)) cells.push_back(c);
+    }
+    std::sort(cells.begin(), cells.end(), row_major);
+    cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+    return cells;
+  } else {
+    const auto corners = CandidateRectangle(p_W_default, heading_rad, options);
+    Eigen::Vector2d lo = corners[0], hi = corners[0];
+    for (const auto& c : corners) {
+      lo = lo.cwiseMin(c);
+      hi = hi.cwiseMax(c);
+    }
+    const CellIndex c_lo = grid.UncheckedCellAt(lo);
+    const CellIndex c_hi = grid.UncheckedCellAt(hi);
+    for (int j = c_lo.j - 1; j <= c_hi.j + 1; ++j) {
+      const double vy = (grid.origin.y() + (j + 0.5) * grid.resolution) - p_W_default.y();
+      for (int i = c_lo.i - 1; i <= c_hi.i + 1; ++i) {
+        // v = CellCenter({i, j}) - p_W_default.
+        const double vx = (grid.origin.x() + (i + 0.5) * grid.resolution) - p_W_default.x();
+        const double x = vx * d.x() + vy * d.y();
+        const double y = vx * l.x() + vy * l.y();
+        if (x >= -options.behind_m - kTol && x <= options.ahead_m + kTol &&
+            std::abs(y) <= options.side_m + kTol) {
+          cells.push_back({i, j});
+        }
+      }
+    }
+  }
+  if (!std::is_sorted(cells.begin(), cells.end(), row_major)) {  // the rectangle's loop is
+    std::sort(cells.begin(), cells.end(), row_major);
+  }
+  return cells;
+}
+
+namespace {
+
+// Median ground height (measured or filled) of the cells within `radius_m` of p [m]; nullopt
+// when none has a height.
+std::optional<double> MedianGroundHeight(const ElevationMap& map, const Eigen::Vector2d& p,
+                                         double radius_m) {
+  const GridGeometry& grid = map.geometry();
+  const CellDisk disk(radius_m, grid.resolution);
+  // Far off the grid no disk cell is on it (and a cell index there may not fit an int).
+  const double u = (p.x() - grid.origin.x()) / grid.resolution;
+  const double v = (p.y() - grid.origin.y()) / grid.resolution;
+  const double reach = disk.reach() + 1.0;
+  if (!(u > -reach && v > -reach && u < grid.cols + reach && v < grid.rows + reach)) {
+    return std::nullopt;
+  }
+  const CellIndex c = grid.UncheckedCellAt(p);
+  std::vector<double> z;
+  z.reserve(disk.size());
+  for (const CellOffset& o : disk.offsets()) {
+    const CellIndex q{c.i + o.di, c.j + o.dj};
+    if (!grid.Contains(q)) continue;
+    const double h = map.GroundElevationLinear(grid.Linear(q));
+    if (!std::isnan(h)) z.push_back(h);
+  }
+  if (z.empty()) return std::nullopt;
+  const auto mid = z.begin() + static_cast<std::ptrdiff_t>(z.size() / 2);
+  std::nth_element(z.begin(), mid, z.end());
+  return *mid;
+}
+
+// Mean elevation of the mapped cells under the trunk footprint (2a x 2b, Table 1); nullopt when
+// none is mapped.
+std::optional<double> MeanHeightUnderTrunk(const RobotModel& model, const ElevationMap& map,
+                                           const BodyPose2& pose) {
+  const Eigen::Vector2d d = pose.direction();
+  const Eigen::Vector2d l = pose.left();
+  double sum = 0.0;
+  std::size_t n = 0;
+  const double res = map.resolution();
+  const GridGeometry& grid = map.geometry();
+  // Sample the trunk footprint on the grid's own spacing, or coarser on a very fine grid: at most
+  // kMaxTrunkSamples per axis (a robot of 2a = 10 m at 1 cm), so the time is bounded whatever the
+  // map's resolution.
+  constexpr double kMaxTrunkSamples = 1000.0;
+  const double step = std::max(res, 2.0 * std::max(model.a, model.b) / kMaxTrunkSamples);
+  for (double x = -model.a; x <= model.a + 1e-12; x += step) {
+    for (double y = -model.b; y <= model.b + 1e-12; y += step) {
+      if (const auto c = grid.CellAt(pose.p_W_center + x * d + y * l)) {
+        const double h = map.GroundElevationLinear(grid.Linear(*c));
+        if (!std::isnan(h)) {
+          sum += h;
+          ++n;
+        }
+      }
+    }
+  }
+  if (n == 0) return std::nullopt;
+  return sum / static_cast<double>(n);
+}
+
+}  // namespace
+
+double BodyHeightOverMap(const RobotModel& model, const ElevationMap& map, const BodyPose2& pose) {
+  double sum = 0.0;
+  int legs = 0;
+  for (const Leg leg : kAllLegs) {
+    const auto z =
+        MedianGroundHeight(map, DefaultFoothold(model, pose, leg), kBodyHeightFootRadiusM);
+    if (!z) continue;
+    sum += *z;
+    ++legs;
+  }
+  if (legs > 0) return sum / legs + model.body_height;
+  if (const auto z = MeanHeightUnderTrunk(model, map, pose)) return *z + model.body_height;
+  std::ostringstream out;
+  out << "the robot at (" << pose.p_W_center.x() << ", " << pose.p_W_center.y()
+      << ") is off the map: no mapped cell under its trunk or near its default footholds";
+  throw InputError(out.str());
+}
+
+InvalidReason WhyInvalid(const ElevationMap& map, CellIndex c,
+                         const std::array<const PcaResult*, kFeatureRadiusCount>& pca,
+                         const FeatureOptions& features) {
+  if (!map.ground_elevation(c)) return InvalidReason::kNoHeight;
+  for (const PcaResult* r : pca) {
+    if (!r->valid) {
+      return r->status == PcaStatus::kTooFewPoints ? InvalidReason::kTooFewPoints
+                                                   : InvalidReason::kDegenerate;
+    }
+  }
+  for (int k = 0; k < kFeatureRadiusCount; ++k) {
+    if (!ConcavityDeg(map, c, pca[static_cast<std::size_t>(k)]->normal, features.radii_m[k])) {
+      return InvalidReason::kCircle;
+    }
+  }
+  return InvalidReason::kUphill;
+}
+
+double SpreadRadius(const RobotModel& model, const SelectionOptions& options) {
+  return options.spread_radius_m ? *options.spread_radius_m : model.foot_radius;
+}
+
+CellVerdict TerrainVerdict(const RobotModel& model, const ElevationMap& map, CellIndex c,
+                           const std::optional<FeatureVector>& xi,
+                           const SelectionOptions& options) {
+  FOOTHOLD_CHECK(map.geometry().Contains(c), "cell (" << c.i << "," << c.j << ") off the map");
+  const CellDisk foot(SpreadRadius(model, options), map.resolution());
+  return TerrainVerdictWithHeights(map, c, xi, options,
+                                   MeasuredHeights(map, c.i, c.j, c.i, c.j, foot));
+}
+
+bool CandidateRanksBefore(const RegionCell& a, const RegionCell& b) {
+  // Lowest average wins; ties go to the lower raw cost.
+  if (a.averaged != b.averaged) return a.averaged < b.averaged;
+  return a.cost < b.cost;
+}
+
+std::vector<std::size_t> CandidatesBestFirst(const LegSelection& selection) {
+  std::vector<std::size_t> order;
+  order.reserve(static_cast<std::size_t>(selection.candidates));
+  for (std::size_t k = 0; k < selection.cells.size(); ++k) {
+    if (selection.cells[k].verdict == CellVerdict::kCandidate) order.push_back(k);
+  }
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return CandidateRanksBefore(selection.cells[a], selection.cells[b]);
+  });
+  return order;
+}
+
+namespace {
+
+// The leg and stance features of the candidates among `pending` (RegionCell::leg).
+void AddLegFeatures(const RobotModel& model, const ElevationMap& map, const BodyPose2& pose,
+                    double body_z_W, Leg leg, const SelectionOptions& options,
+                    const std::vector<std::size_t>& pending, LegSelection* out) {
+  std::vector<RegionLegCandidate> candidates;
+  std::vector<std::size_t> index;
+  for (const std::size_t k : pending) {
+    const RegionCell& rc = out->cells[k];
+    if (rc.verdict != CellVerdict::kCandidate) continue;
+    candidates.push_back(
+        {rc.cell, Eigen::Vector3d(rc.p_W.x(), rc.p_W.y(), Elevation(map, rc.cell))});
+    index.push_back(k);
+  }
+  std::array<Eigen::Vector2d, 4> feet;
+  for (const Leg l : kAllLegs)
+    feet[static_cast<std::size_t>(LegIndex(l))] = DefaultFoothold(model, pose, l);
+  const std::vector<LegFeatures> f = ComputeRegionLegFeatures(model, map, leg, pose, body_z_W, feet,
+                                                              candidates, options.leg_features);
+  for (std::size_t q = 0; q < index.size(); ++q) out->cells[index[q]].leg = f[q];
+}
+
+}  // namespace
+
+LegSelection SelectLegFoothold(const RobotModel& model, const ElevationMap& map,
+                               const CostWeights& weights, const BodyPose2& pose, double body_z_W,
+                               Leg leg, const SelectionOptions& options,
+                               const FeatureMap* features) {
+  options.Validate();
+  RequireFinitePose(pose);
+  if (features)
+    return SelectLeg(model, map, weights, pose, body_z_W, leg, options, features, nullptr);
+  RegionFeatureEvaluator evaluator(options.features);
+  return SelectLeg(model, map, weights, pose, body_z_W, leg, options, nullptr, &evaluator);
+}
+
+namespace {
+
+LegSelection SelectLeg(const RobotModel& model, const ElevationMap& map, const CostWeights& weights,
+                       const BodyPose2& pose, double body_z_W, Leg leg,
+                       const SelectionOptions& options, const FeatureMap* features,
+                       RegionFeatureEvaluator* evaluator) {
+  const GridGeometry& grid = map.geometry();
+  if (features) {
+    FOOTHOLD_CHECK(features->geometry().cols == grid.cols && features->geometry().rows == grid.rows,
+                   "feature map grid differs from the elevation map");
+  }
+  LegSelection out;
+  out.leg = leg;
+  out.p_W_default = DefaultFoothold(model, pose, leg);
+  out.region_corners_W = CandidateRectangle(out.p_W_default, pose.heading_rad, options);
+  const std::vector<CellIndex> region =
+      CandidateRegionCells(grid, out.p_W_default, pose.heading_rad, options);
+  if (region.empty()) return out;  // no cell centre in the rectangle: NoChoiceReason says so
+
+  // 1. Features of the region's cells on the map: from `features`, or all at once on demand.
+  std::vector<CellIndex> on_map;
+  on_map.reserve(region.size());
+  for (const CellIndex c : region) {
+    if (grid.Contains(c)) on_map.push_back(c);
+  }
+  std::vector<std::optional<FeatureVector>> xi;
+  if (features) {
+    xi.reserve(on_map.size());
+    for (const CellIndex c : on_map) {
+      xi.push_back(ComputeFeatureVector(map, *features, c, out.p_W_default, pose.heading_rad));
+    }
+  } else {
+    evaluator->Evaluate(map, on_map, out.p_W_default, pose.heading_rad, &xi);
+  }
+
+  // 2. Cost and exclusions of every region cell: the terrain's first (TerrainVerdict), then the
+  //    reachability of the cells left, all at once (ReachabilityTest::Quick, LegIkWorld where it
+  //    cannot tell), then the cost of the candidates.
+  out.cells.reserve(region.size());
+  std::vector<std::size_t> pending;  // cells whose reachability decides
+  pending.reserve(region.size());
+  const CellDisk foot(SpreadRadius(model, options), grid.resolution);
+  int i_min = region.front().i, i_max = i_min, j_min = region.front().j, j_max = j_min;
+  for (const CellIndex c : region) {
+    i_min = std::min(i_min, c.i);
+    i_max = std::max(i_max, c.i);
+    j_min = std::min(j_min, c.j);
+    j_max = std::max(j_max, c.j);
+  }
+  const MeasuredHeights heights(map, i_min, j_min, i_max, j_max, foot);
+  std::size_t next = 0;  // into on_map / xi
+  for (std::size_t k = 0; k < region.size(); ++k) {
+    const CellIndex c = region[k];
+    // Every member given: no value-initialisation of the whole cell first.
+    RegionCell& rc = out.cells.emplace_back(RegionCell{c, grid.CellCenter(c), CellVerdict::kInvalid,
+                                                       InvalidReason::kNone, kNaN, 1.0, 1.0,
+                                                       std::nullopt, std::nullopt});
+    if (!grid.Contains(c)) {
+      ++out.off_map;
+      rc.invalid = InvalidReason::kOffMap;
+      CountExclusion(rc.verdict, rc.invalid, out.excluded);
+      continue;
+    }
+    const std::size_t n = next++;
+    rc.xi = std::move(xi[n]);
+    rc.verdict = TerrainVerdictWithHeights(map, c, rc.xi, options, heights);
+    if (rc.verdict == CellVerdict::kInvalid) {
+      std::array<const PcaResult*, kFeatureRadiusCount> pca;
+      for (int r = 0; r < kFeatureRadiusCount; ++r) {
+        pca[static_cast<std::size_t>(r)] = features ? &features->at(c, r) : &evaluator->pca(n, r);
+      }
+      rc.invalid = WhyInvalid(map, c, pca, options.features);
+    }
+    if (rc.verdict == CellVerdict::kCandidate) {
+      pending.push_back(k);  // unless unreachable
+    } else {
+      CountExclusion(rc.verdict, rc.invalid, out.excluded);
+    }
+  }
+  if (options.check_reachability) {
+    const ReachabilityTest reachable(model, leg, pose, body_z_W);
+    const auto n = static_cast<Eigen::Index>(pending.size());
+    Eigen::ArrayXd x(n), y(n), z(n);
+    for (Eigen::Index q = 0; q < n; ++q) {
+      const RegionCell& rc = out.cells[pending[static_cast<std::size_t>(q)]];
+      x[q] = rc.p_W.x();
+      y[q] = rc.p_W.y();
+      z[q] = Elevation(map, rc.cell);
+    }
+    std::vector<signed char> quick(pending.size());
+    reachable.Quick(x, y, z, quick.data());
+    for (std::size_t q = 0; q < pending.size(); ++q) {
+      RegionCell& rc = out.cells[pending[q]];
+      const bool ok =
+          quick[q] >= 0
+              ? quick[q] == 1
+              : LegIkWorld(model, leg, pose, body_z_W,
+                           Eigen::Vector3d(rc.p_W.x(), rc.p_W.y(), Elevation(map, rc.cell)))
+                    .ok();
+      if (!ok) {
+        rc.verdict = CellVerdict::kUnreachable;
+        CountExclusion(rc.verdict, rc.invalid, out.excluded);
+      }
+    }
+  }
+  if (weights.feature_set().needs_leg_features()) {
+    AddLegFeatures(model, map, pose, body_z_W, leg, options, pending, &out);
+  }
+  double lo = std::numeric_limits<double>::infinity();
+  double hi = -lo;
+  for (const std::size_t k : pending) {
+    RegionCell& rc = out.cells[k];
+    if (rc.verdict != CellVerdict::kCandidate) continue;
+    rc.cost = weights.Cost(leg, CandidateValues{&*rc.xi, rc.leg ? &*rc.leg : nullptr});  // Eq. 22
+    lo = std::min(lo, rc.cost);
+    hi = std::max(hi, rc.cost);
+    ++out.candidates;
+  }
+  if (out.candidates == 0) return out;
+
+  // 3. Min-max normalisation inside the region (Section 6.1); excluded cells count as 1.
+  const CellDisk disk(options.average_radius_m, grid.resolution);
+  CellGrid normalized(i_min, j_min, i_max, j_max, disk.reach(), 1.0);
+  std::vector<std::ptrdiff_t> disk_offsets;  // of the disk's cells in `normalized`, in order
+  disk_offsets.reserve(disk.size());
+  for (const CellOffset& o : disk.offsets()) disk_offsets.push_back(normalized.Offset(o));
+  for (RegionCell& rc : out.cells) {
+    if (rc.verdict == CellVerdict::kCandidate) {
+      rc.normalized = hi > lo ? (rc.cost - lo) / (hi - lo) : 0.0;
+    } else {
+      rc.normalized = 1.0;
+    }
+    normalized.at(rc.cell) = rc.normalized;
+  }
+
+  // 4. Average over the circle around each candidate; cells outside the region count as 1
+  //    ("the costs of candidate footholds outside all the rectangles are set to ... 1", Sec. 6.1).
+  //    Four candidates at a time, each summed in the disk's order: independent chains.
+  std::vector<std::size_t> candidates;
+  candidates.reserve(static_cast<std::size_t>(out.candidates));
+  for (std::size_t k = 0; k < out.cells.size(); ++k) {
+    if (out.cells[k].verdict == CellVerdict::kCandidate) candidates.push_back(k);
+  }
+  const double disk_cells = static_cast<double>(disk.size());
+  std::size_t q = 0;
+  for (; q + 4 <= candidates.size(); q += 4) {
+    const double* c[4];
+    double sum[4] = {0.0, 0.0, 0.0, 0.0};
+    for (int u = 0; u < 4; ++u) c[u] = &normalized.at(out.cells[candidates[q + u]].cell);
+    for (const std::ptrdiff_t o : disk_offsets) {
+      for (int u = 0; u < 4; ++u) sum[u] += c[u][o];
+    }
+    for (int u = 0; u < 4; ++u) out.cells[candidates[q + u]].averaged = sum[u] / disk_cells;
+  }
+  for (; q < candidates.size(); ++q) {
+    RegionCell& rc = out.cells[candidates[q]];
+    double sum = 0.0;
+    const double* const center = &normalized.at(rc.cell);
+    for (const std::ptrdiff_t o : disk_offsets) sum += center[o];
+    rc.averaged = sum / disk_cells;
+  }
+  for (std::size_t k = 0; k < out.cells.size(); ++k) {
+    const RegionCell& rc = out.cells[k];
+    if (rc.verdict != CellVerdict::kCandidate) continue;
+    // The best in the selector's order; of equal ones the earlier (row-major) cell.
+    if (!out.chosen || CandidateRanksBefore(rc, out.cells[*out.chosen])) out.chosen = k;
+  }
+  if (out.chosen) {
+    const RegionCell& rc = out.cells[*out.chosen];
+    out.chosen_joints = LegIkWorld(model, leg, pose, body_z_W,
+                                   Eigen::Vector3d(rc.p_W.x(), rc.p_W.y(), Elevation(map, rc.cell)))
+                            .joints;
+  }
+  return out;
+}
+
+}  // namespace
+
+SelectionResult SelectFootholds(const RobotModel& model, const ElevationMap& map,
+                                const CostWeights& weights, const BodyPose2& pose,
+                                const SelectionOptions& options, const FeatureMap* features) {
+  options.Validate();
+  RequireFinitePose(pose);
+  SelectionResult result;
+  result.pose = pose;
+  result.body_z_W = options.body_z_W ? *options.body_z_W : BodyHeightOverMap(model, map, pose);
+  // One evaluator for the four legs: its buffers are allocated once.
+  std::optional<RegionFeatureEvaluator> evaluator;
+  if (!features) evaluator.emplace(options.features);
+  for (Leg leg : kAllLegs) {
+    result.legs[static_cast<std::size_t>(LegIndex(leg))] =
+        SelectLeg(model, map, weights, pose, result.body_z_W, leg, options, features,
+                  evaluator ? &*evaluator : nullptr);
+  }
+  return result;
+}
+
+}  // namespace foothold

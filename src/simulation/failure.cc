@@ -1,0 +1,147 @@
+#include "foothold/simulation/failure.h"
+
+#include <mujoco/mujoco.h>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "foothold/base/error.h"
+#include "foothold/base/format.h"
+#include "foothold/base/geometry.h"
+
+namespace foothold {
+namespace {
+
+void RequirePositive(double value, const char* field) {
+  if (!std::isfinite(value) || value <= 0.0) {
+    std::ostringstream out;
+    out << "failure threshold " << field << " must be a positive number, got " << value;
+    throw InputError(out.str());
+  }
+}
+
+}  // namespace
+
+std::string_view FailureCauseName(FailureCause cause) {
+  switch (cause) {
+    case FailureCause::kNone: return "none";
+    case FailureCause::kEdge: return "edge";
+    case FailureCause::kCollision: return "collision";
+    case FailureCause::kFall: return "fall";
+    case FailureCause::kStuck: return "stuck";
+  }
+  FOOTHOLD_CHECK(false, "unknown failure cause " << static_cast<int>(cause));
+}
+
+void FailureThresholds::Validate() const {
+  RequirePositive(slide_limit_m, "slide_limit_m");
+  RequirePositive(edge_normal_tilt_deg, "edge_normal_tilt_deg");
+  RequirePositive(edge_min_force_N, "edge_min_force_N");
+  RequirePositive(fall_tilt_deg, "fall_tilt_deg");
+  RequirePositive(fall_drop_m, "fall_drop_m");
+  RequirePositive(time_limit_s, "time_limit_s");
+  RequirePositive(collision_min_force_N, "collision_min_force_N");
+  if (!(std::isfinite(ankle_length_m) && ankle_length_m >= 0.0)) {
+    throw InputError("failure threshold ankle_length_m must be a number >= 0");
+  }
+}
+
+Eigen::Vector2d RollPitch(const Eigen::Matrix3d& R) {
+  // R = Rz(yaw) Ry(pitch) Rx(roll): R(2,0) = -sin(pitch), R(2,1) = cos(pitch) sin(roll),
+  // R(2,2) = cos(pitch) cos(roll).
+  const double pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
+  const double roll = std::atan2(R(2, 1), R(2, 2));
+  return {roll, pitch};
+}
+
+FailureMonitor::FailureMonitor(const World& world, const FailureThresholds& thresholds)
+    : thresholds_(thresholds) {
+  thresholds_.Validate();
+  for (int g = 0; g < world.mj_model()->ngeom; ++g) {
+    const std::string name = world.GeomName(g);
+    if (name.rfind("terrain_box", 0) == 0) step_geoms_.push_back(g);
+  }
+}
+
+bool FailureMonitor::IsFootContact(const World& world, const RobotContact& c) const {
+  if (c.part == RobotPart::kFoot) return true;
+  if (c.part != RobotPart::kShank || !c.leg) return false;
+  // The shank's end inside the foot's reach (its ankle) belongs to the foot.
+  const double reach = world.robot().foot_radius + thresholds_.ankle_length_m;
+  return (c.p_W - world.FootSphereCenter(*c.leg)).norm() <= reach;
+}
+
+bool FailureMonitor::IsStepGeom(int geom) const {
+  for (const int g : step_geoms_) {
+    if (g == geom) return true;
+  }
+  return false;
+}
+
+void FailureMonitor::BeginStance(const World& world, Leg leg) {
+  const std::size_t l = static_cast<std::size_t>(LegIndex(leg));
+  stance_[l] = true;
+  stance_center_W_[l] = world.FootPosition(leg);
+}
+
+void FailureMonitor::EndStance(Leg leg) {
+  stance_[static_cast<std::size_t>(LegIndex(leg))] = false;
+}
+
+std::optional<Failure> FailureMonitor::Check(const World& world, double planned_body_z_W,
+                                             std::vector<RobotContact>* contacts) {
+  const double t = world.time_s();
+  // 1. Fall: trunk tilt or sinking.
+  const Eigen::Isometry3d X_W_B = world.BasePose();
+  const Eigen::Vector2d rp = RollPitch(X_W_B.rotation());
+  const double limit = DegToRad(thresholds_.fall_tilt_deg);
+  if (std::abs(rp.x()) > limit || std::abs(rp.y()) > limit) {
+    return Failure{FailureCause::kFall, t, std::nullopt,
+                   "trunk roll " + FormatFixed(RadToDeg(rp.x()), 1) + " deg, pitch " +
+                       FormatFixed(RadToDeg(rp.y()), 1) + " deg"};
+  }
+  const double drop = planned_body_z_W - X_W_B.translation().z();
+  if (drop > thresholds_.fall_drop_m) {
+    return Failure{FailureCause::kFall, t, std::nullopt,
+                   "trunk " + FormatFixed(drop, 3) + " m below its planned height"};
+  }
+  // 2. Collision: any robot geom but a foot touching the terrain.
+  world.CollectContacts(contacts);
+  for (const RobotContact& c : *contacts) {
+    if (IsFootContact(world, c)) continue;
+    if (c.normal_force_N < thresholds_.collision_min_force_N) continue;
+    std::string who = c.leg ? std::string(LegName(*c.leg)) + " " : std::string();
+    return Failure{
+        FailureCause::kCollision, t, c.leg,
+        who + std::string(RobotPartName(c.part)) + " touched " + world.GeomName(c.terrain_geom)};
+  }
+  // 3. Edge: a stance foot sliding or resting on an edge.
+  const double cos_tilt = std::cos(DegToRad(thresholds_.edge_normal_tilt_deg));
+  for (const RobotContact& c : *contacts) {
+    if (!c.leg || !in_stance(*c.leg) || !IsFootContact(world, c)) continue;
+    if (c.normal_force_N >= thresholds_.edge_min_force_N && c.normal_W.z() < cos_tilt) {
+      const double tilt = RadToDeg(std::acos(std::clamp(c.normal_W.z(), -1.0, 1.0)));
+      return Failure{FailureCause::kEdge, t, c.leg,
+                     std::string(LegName(*c.leg)) + " foot rests on an edge of " +
+                         world.GeomName(c.terrain_geom) + " (contact normal " +
+                         FormatFixed(tilt, 0) + " deg from vertical, " +
+                         FormatFixed(c.normal_force_N, 0) + " N)"};
+    }
+  }
+  for (const Leg leg : kAllLegs) {
+    const std::size_t l = static_cast<std::size_t>(LegIndex(leg));
+    if (!stance_[l]) continue;
+    const Eigen::Vector3d d = world.FootPosition(leg) - stance_center_W_[l];
+    const double slide = d.head<2>().norm();
+    max_slide_m_ = std::max(max_slide_m_, slide);
+    if (slide > thresholds_.slide_limit_m) {
+      return Failure{
+          FailureCause::kEdge, t, leg,
+          std::string(LegName(leg)) + " foot slid " + FormatFixed(slide, 3) + " m in stance"};
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace foothold

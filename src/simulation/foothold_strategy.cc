@@ -1,0 +1,83 @@
+#include "foothold/simulation/foothold_strategy.h"
+
+#include "foothold/base/error.h"
+#include "foothold/robot/default_footholds.h"
+#include "foothold/simulation/walk_map.h"
+
+namespace foothold {
+
+std::string_view StrategyName(Strategy strategy) {
+  switch (strategy) {
+    case Strategy::kStatic: return "static";
+    case Strategy::kLine: return "line";
+    case Strategy::kRect: return "rect";
+    case Strategy::kRectCheck: return "rect+check";
+  }
+  FOOTHOLD_CHECK(false, "unknown strategy " << static_cast<int>(strategy));
+}
+
+Strategy ParseStrategy(std::string_view text, std::string_view what) {
+  for (const Strategy s : kAllStrategies) {
+    if (text == StrategyName(s)) return s;
+  }
+  throw InputError(std::string(what) + ": unknown strategy '" + std::string(text) +
+                   "' (expected static, line, rect or rect+check)");
+}
+
+std::optional<double> PaperFailureRate(Strategy strategy) {
+  // Section 6.2: "The walking failure rate of the first group of experiment is 69 %, the second
+  // group is 28 %, and the last group is merely 5 %".
+  switch (strategy) {
+    case Strategy::kStatic: return 0.69;
+    case Strategy::kLine: return 0.28;
+    case Strategy::kRect: return 0.05;
+    case Strategy::kRectCheck: return std::nullopt;
+  }
+  return std::nullopt;
+}
+
+FootholdChoice ChooseFoothold(Strategy strategy, const RobotModel& model, const ElevationMap& map,
+                              const CostWeights& weights, const FootholdRequest& request,
+                              const StrategyOptions& options) {
+  FootholdChoice choice;
+  choice.p_W_default = DefaultFoothold(model, request.selection_pose, request.leg);
+  if (strategy == Strategy::kStatic) {
+    const std::optional<double> z =
+        FootholdElevation(map, choice.p_W_default, options.static_fallback_radius_m);
+    if (!z) {
+      choice.reason = "the default foothold of " + std::string(LegName(request.leg)) +
+                      " and its surroundings are unmapped";
+      return choice;
+    }
+    choice.p_W = Eigen::Vector3d(choice.p_W_default.x(), choice.p_W_default.y(), *z);
+    return choice;
+  }
+  SelectionOptions selection = options.selection;
+  selection.mode = strategy == Strategy::kLine ? SelectionMode::kLine : SelectionMode::kRect;
+  const LegSelection sel = SelectLegFoothold(model, map, weights, request.selection_pose,
+                                             request.selection_body_z_W, request.leg, selection);
+  choice.candidates = sel.candidates;
+  if (!sel.chosen) {
+    choice.reason = sel.NoChoiceReason();
+    return choice;
+  }
+  const auto point_of = [&](std::size_t k) { return CandidateFootPoint(map, sel.cells[k]); };
+  if (strategy != Strategy::kRectCheck) {
+    choice.p_W = point_of(*sel.chosen);
+    return choice;
+  }
+  // rect+check: the candidates from best to worst in the selector's own order, the first whose
+  // leg clears the map and whose swing can be flown wins (SearchCandidatesWithLegCheck).
+  const LegCheckSearch search = SearchCandidatesWithLegCheck(model, map, sel, request.check_poses,
+                                                             options.check, request.swing_check);
+  choice.rejected_by_check = search.rejected.total();
+  if (search.chosen) {
+    choice.p_W = point_of(*search.chosen);
+    choice.check_fallback = search.fallback();
+    return choice;
+  }
+  choice.reason = search.NoneClearedReason(request.leg);
+  return choice;
+}
+
+}  // namespace foothold

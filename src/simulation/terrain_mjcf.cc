@@ -1,0 +1,177 @@
+#include "foothold/simulation/terrain_mjcf.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "foothold/base/error.h"
+#include "mjcf_util.h"
+
+namespace foothold {
+
+namespace {
+
+void RequirePositive(double value, const char* name) {
+  if (!(std::isfinite(value) && value > 0.0)) {
+    std::ostringstream out;
+    out << "terrain conversion: " << name << " = " << value << " must be positive and finite";
+    throw InputError(out.str());
+  }
+}
+
+// Half-size of the floor boxes ringing the height field, and their thickness [m]. 50 m is far
+// beyond the camera's 5 m range.
+constexpr double kFloorRingExtent_m = 50.0;
+constexpr double kFloorRingThickness_m = 1.0;
+
+std::string TerrainGeomAttributes(const TerrainMjcfOptions& options) {
+  std::ostringstream out;
+  out << " group=\"" << kTerrainGeomGroup << "\" contype=\"1\" conaffinity=\"0\" condim=\"3\""
+      << " friction=\"" << internal::Num(options.friction) << " 0.005 0.0001\""
+      << " rgba=\"0.6 0.55 0.45 1\"";
+  return out.str();
+}
+
+void AppendBox(std::ostringstream& xml, const std::string& name, double cx, double cy, double cz,
+               double hx, double hy, double hz, double yaw_rad, const std::string& attributes) {
+  xml << "    <geom name=\"" << name << "\" type=\"box\" pos=\"" << internal::Num(cx) << ' '
+      << internal::Num(cy) << ' ' << internal::Num(cz) << "\" size=\"" << internal::Num(hx) << ' '
+      << internal::Num(hy) << ' ' << internal::Num(hz) << '"';
+  if (yaw_rad != 0.0) {
+    xml << " quat=\"" << internal::Num(std::cos(0.5 * yaw_rad)) << " 0 0 "
+        << internal::Num(std::sin(0.5 * yaw_rad)) << '"';
+  }
+  xml << attributes << "/>\n";
+}
+
+void AppendPlane(std::ostringstream& xml, double z_m, const std::string& attributes) {
+  // size 0 0: an infinite plane (MuJoCo renders and ray-casts it without bounds).
+  xml << "    <geom name=\"terrain_floor\" type=\"plane\" pos=\"0 0 " << internal::Num(z_m)
+      << "\" size=\"0 0 0.1\"" << attributes << "/>\n";
+}
+
+}  // namespace
+
+TerrainMjcf MakeTerrainMjcf(const Terrain& terrain, const TerrainMjcfOptions& options) {
+  RequirePositive(options.hfield_spacing_m, "hfield_spacing_m");
+  RequirePositive(options.hfield_base_m, "hfield_base_m");
+  RequirePositive(options.friction, "friction");
+  if (!(std::isfinite(options.hfield_margin_m) && options.hfield_margin_m >= 0.0)) {
+    throw InputError("terrain conversion: hfield_margin_m = " +
+                     std::to_string(options.hfield_margin_m) + " must be finite and >= 0");
+  }
+  const std::string attributes = TerrainGeomAttributes(options);
+  const double floor_z = terrain.floor_height();
+  TerrainMjcf out;
+  std::ostringstream xml;
+
+  const std::vector<TerrainBox> boxes = terrain.boxes();
+  if (!boxes.empty()) {
+    out.kind = "boxes";
+    AppendPlane(xml, floor_z, attributes);
+    out.geom_count = 1;
+    for (std::size_t k = 0; k < boxes.size(); ++k) {
+      const TerrainBox& b = boxes[k];
+      if (!(b.height_m > 0.0)) continue;  // a zero-height box adds nothing above the floor
+      AppendBox(xml, "terrain_box" + std::to_string(k), b.center_W.x(), b.center_W.y(),
+                floor_z + 0.5 * b.height_m, 0.5 * b.length_m, 0.5 * b.width_m, 0.5 * b.height_m,
+                b.yaw_rad, attributes);
+      ++out.geom_count;
+    }
+    out.worldbody_xml = xml.str();
+    return out;
+  }
+
+  // Sample the height on the grid; a terrain that is the floor everywhere becomes a plane.
+  const Eigen::Vector4d extent = terrain.extent();
+  const double h = options.hfield_spacing_m;
+  const double x0 = extent[0] - options.hfield_margin_m;
+  const double y0 = extent[2] - options.hfield_margin_m;
+  const int ncol =
+      static_cast<int>(std::ceil((extent[1] + options.hfield_margin_m - x0) / h - 1e-9)) + 1;
+  const int nrow =
+      static_cast<int>(std::ceil((extent[3] + options.hfield_margin_m - y0) / h - 1e-9)) + 1;
+  if (static_cast<double>(ncol) * static_cast<double>(nrow) > 25e6) {
+    std::ostringstream msg;
+    msg << "terrain conversion: a height field of " << ncol << " x " << nrow << " samples at " << h
+        << " m spacing is too large (at most 25 million)";
+    throw InputError(msg.str());
+  }
+  std::vector<double> z(static_cast<std::size_t>(ncol) * static_cast<std::size_t>(nrow));
+  double zmin = std::numeric_limits<double>::infinity();
+  double zmax = -zmin;
+  for (int r = 0; r < nrow; ++r) {
+    for (int c = 0; c < ncol; ++c) {
+      const double zrc = terrain.HeightAt(x0 + c * h, y0 + r * h);
+      FOOTHOLD_CHECK(std::isfinite(zrc), "terrain '" << terrain.name() << "' height is " << zrc
+                                                     << " at (" << x0 + c * h << ", " << y0 + r * h
+                                                     << ")");
+      z[static_cast<std::size_t>(r) * ncol + c] = zrc;
+      zmin = std::min(zmin, zrc);
+      zmax = std::max(zmax, zrc);
+    }
+  }
+  if (zmin == floor_z && zmax == floor_z) {
+    out.kind = "plane";
+    AppendPlane(xml, floor_z, attributes);
+    out.geom_count = 1;
+    out.worldbody_xml = xml.str();
+    return out;
+  }
+
+  out.kind = "hfield";
+  out.hfield_nrow = nrow;
+  out.hfield_ncol = ncol;
+  out.hfield_x0 = x0;
+  out.hfield_y0 = y0;
+  out.hfield_x1 = x0 + (ncol - 1) * h;
+  out.hfield_y1 = y0 + (nrow - 1) * h;
+  out.hfield_zmin = zmin;
+  out.hfield_zmax = zmax;
+  const double span = zmax - zmin;
+  out.hfield_data.resize(z.size());
+  for (std::size_t k = 0; k < z.size(); ++k) {
+    out.hfield_data[k] = static_cast<float>((z[k] - zmin) / span);
+  }
+  double border_step = 0.0;
+  for (int r = 0; r < nrow; ++r) {
+    for (int c = 0; c < ncol; ++c) {
+      if (r == 0 || c == 0 || r == nrow - 1 || c == ncol - 1) {
+        border_step =
+            std::max(border_step, std::abs(z[static_cast<std::size_t>(r) * ncol + c] - floor_z));
+      }
+    }
+  }
+  out.hfield_border_step_m = border_step;
+
+  const double hx = 0.5 * (out.hfield_x1 - x0);
+  const double hy = 0.5 * (out.hfield_y1 - y0);
+  const double cx = x0 + hx;
+  const double cy = y0 + hy;
+  std::ostringstream asset;
+  asset << "    <hfield name=\"terrain_hfield\" nrow=\"" << nrow << "\" ncol=\"" << ncol
+        << "\" size=\"" << internal::Num(hx) << ' ' << internal::Num(hy) << ' '
+        << internal::Num(span) << ' ' << internal::Num(options.hfield_base_m) << "\"/>\n";
+  out.asset_xml = asset.str();
+  xml << "    <geom name=\"terrain_hfield\" type=\"hfield\" hfield=\"terrain_hfield\" pos=\""
+      << internal::Num(cx) << ' ' << internal::Num(cy) << ' ' << internal::Num(zmin) << '"'
+      << attributes << "/>\n";
+  // The floor around the height field: four boxes whose tops are the floor, tiling the plane
+  // outside [x0, x1] x [y0, y1].
+  const double L = kFloorRingExtent_m;
+  const double t = kFloorRingThickness_m;
+  const double zc = floor_z - 0.5 * t;
+  const double x1 = out.hfield_x1, y1 = out.hfield_y1;
+  AppendBox(xml, "terrain_floor_xneg", x0 - 0.5 * L, cy, zc, 0.5 * L, hy + L, 0.5 * t, 0.0,
+            attributes);
+  AppendBox(xml, "terrain_floor_xpos", x1 + 0.5 * L, cy, zc, 0.5 * L, hy + L, 0.5 * t, 0.0,
+            attributes);
+  AppendBox(xml, "terrain_floor_yneg", cx, y0 - 0.5 * L, zc, hx, 0.5 * L, 0.5 * t, 0.0, attributes);
+  AppendBox(xml, "terrain_floor_ypos", cx, y1 + 0.5 * L, zc, hx, 0.5 * L, 0.5 * t, 0.0, attributes);
+  out.geom_count = 5;
+  out.worldbody_xml = xml.str();
+  return out;
+}
+
+}  // namespace foothold

@@ -1,0 +1,150 @@
+// The simulated robot of a URDF (robot_mjcf.h, "URDF robots"): Go1 and ANYmal C compile, weigh
+// what their URDFs say, place their feet where the library's kinematics does, and stand.
+#include <gtest/gtest.h>
+#include <mujoco/mujoco.h>
+
+#include <cmath>
+#include <random>
+
+#include "foothold/robot/kinematics.h"
+#include "foothold/robot/urdf_robot.h"
+#include "foothold/simulation/world.h"
+
+namespace foothold {
+namespace {
+
+double UrdfMassKg(const RobotModel& model) {
+  double mass = 0.0;
+  for (const LinkInertia& li : model.urdf->inertias) mass += li.mass_kg;
+  return mass;
+}
+
+class UrdfWorld : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(UrdfWorld, CompilesWithTheUrdfsMass) {
+  const RobotModel model = LoadRobotModel(GetParam());
+  auto terrain = MakeFlatTerrain();
+  World world(model, *terrain);
+  EXPECT_NEAR(world.RobotMassKg(), UrdfMassKg(model), 1e-9 * UrdfMassKg(model));
+  // Go1's links weigh 13.1005 kg in its URDF.
+  if (std::string(GetParam()) == "go1") {
+    EXPECT_NEAR(world.RobotMassKg(), 13.100528, 1e-9);
+  }
+  // The inertials are the URDF's, not computed from the collision geoms.
+  EXPECT_NE(world.mjcf().find("fullinertia"), std::string::npos);
+}
+
+TEST_P(UrdfWorld, AtQpos0EveryFootSiteIsTheDefaultStanceFoot) {
+  const RobotModel model = LoadRobotModel(GetParam());
+  auto terrain = MakeFlatTerrain();
+  World world(model, *terrain);
+  const mjModel* m = world.mj_model();
+  const mjData* d = world.mj_data();
+  const BodyPose2 origin{{0.0, 0.0}, 0.0};
+  for (const Leg leg : kAllLegs) {
+    const IkResult stance = DefaultStanceIk(model, leg);
+    ASSERT_TRUE(stance.ok()) << stance.failure;
+    const Eigen::Vector3d expected =
+        FootInWorld(model, leg, origin, model.body_height, *stance.joints);
+    const int site = mj_name2id(m, mjOBJ_SITE, (std::string(LegName(leg)) + "_foot").c_str());
+    ASSERT_GE(site, 0);
+    const Eigen::Vector3d at(d->site_xpos[3 * site], d->site_xpos[3 * site + 1],
+                             d->site_xpos[3 * site + 2]);
+    EXPECT_LT((at - expected).norm(), 1e-9) << LegName(leg);
+    EXPECT_LT((world.FootPosition(leg) - expected).norm(), 1e-9) << LegName(leg);
+    // The default stance puts the feet on the ground under a level trunk at body height.
+    EXPECT_NEAR(expected.z(), 0.0, 1e-6) << LegName(leg);
+  }
+}
+
+TEST_P(UrdfWorld, FootPositionIsTheLibrarysForwardKinematicsAtAnyJointAngles) {
+  const RobotModel model = LoadRobotModel(GetParam());
+  auto terrain = MakeFlatTerrain();
+  World world(model, *terrain);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  for (int trial = 0; trial < 30; ++trial) {
+    LegJointArray q{};
+    for (const Leg leg : kAllLegs) {
+      const std::array<JointRange, 3> r = JointRanges(model, leg);
+      auto in = [&](const JointRange& j) {
+        return DegToRad(j.min_deg + (j.max_deg - j.min_deg) * u01(rng));
+      };
+      q[LegIndex(leg)] = {in(r[0]), in(r[1]), in(r[2])};
+    }
+    const BodyPose2 pose{{u01(rng), u01(rng)}, 6.0 * u01(rng) - 3.0};
+    const double z = 0.3 + 0.3 * u01(rng);
+    world.SetBasePose(LevelBasePose(pose, z));
+    world.SetJointPositions(q);
+    for (const Leg leg : kAllLegs) {
+      const Eigen::Vector3d expected = FootInWorld(model, leg, pose, z, q[LegIndex(leg)]);
+      EXPECT_LT((world.FootPosition(leg) - expected).norm(), 1e-9)
+          << LegName(leg) << " trial " << trial;
+    }
+  }
+}
+
+TEST_P(UrdfWorld, StandsForOneSecondOnFlatGround) {
+  const RobotModel model = LoadRobotModel(GetParam());
+  auto terrain = MakeFlatTerrain();
+  World world(model, *terrain);
+  double worst_dz = 0.0, worst_tilt_deg = 0.0;
+  const int steps = static_cast<int>(std::lround(1.0 / world.options().timestep_s));
+  for (int s = 0; s < steps; ++s) {
+    ASSERT_TRUE(world.Step()) << world.last_warning();
+    const Eigen::Isometry3d X = world.BasePose();
+    worst_dz = std::max(worst_dz, std::abs(X.translation().z() - model.body_height));
+    worst_tilt_deg =
+        std::max(worst_tilt_deg, RadToDeg(std::acos(std::clamp(X.rotation()(2, 2), -1.0, 1.0))));
+  }
+  std::printf("%s: worst dz %.4f m, tilt %.3f deg, final z %.4f m of %.4f m\n", GetParam(),
+              worst_dz, worst_tilt_deg, world.BasePose().translation().z(), model.body_height);
+  EXPECT_LT(worst_dz, 0.03);
+  EXPECT_LT(worst_tilt_deg, 1.0);
+  const auto feet = world.FeetInContact();
+  for (int l = 0; l < 4; ++l) EXPECT_TRUE(feet[l]) << LegName(kAllLegs[l]);
+  EXPECT_FALSE(world.AnyNonFootContact());
+}
+
+INSTANTIATE_TEST_SUITE_P(Shipped, UrdfWorld, ::testing::Values("go1", "anymal_c"));
+
+TEST(UrdfWorldJoints, AJointRangeIsTheUrdfs) {
+  const RobotModel model = LoadRobotModel("go1");
+  auto terrain = MakeFlatTerrain();
+  World world(model, *terrain);
+  const mjModel* m = world.mj_model();
+  // go1.urdf: FR_calf_joint lower="-2.818" upper="-0.888"; FL_hip_joint +-0.863.
+  const int knee = mj_name2id(m, mjOBJ_JOINT, JointName(Leg::kRF, 2).c_str());
+  ASSERT_GE(knee, 0);
+  EXPECT_NEAR(m->jnt_range[2 * knee], -2.818, 1e-12);
+  EXPECT_NEAR(m->jnt_range[2 * knee + 1], -0.888, 1e-12);
+  const int hip = mj_name2id(m, mjOBJ_JOINT, JointName(Leg::kLF, 0).c_str());
+  EXPECT_NEAR(m->jnt_range[2 * hip], -0.863, 1e-12);
+  EXPECT_NEAR(m->jnt_range[2 * hip + 1], 0.863, 1e-12);
+  // The servos: the stance file's gain and torque limit.
+  const RobotSimParams p = EffectiveSimParams(model);
+  const int act = mj_name2id(m, mjOBJ_ACTUATOR, JointName(Leg::kRF, 2).c_str());
+  EXPECT_DOUBLE_EQ(m->actuator_gainprm[act * mjNGAIN], p.kp_Nm_per_rad);
+  EXPECT_DOUBLE_EQ(m->actuator_forcerange[2 * act + 1], p.max_torque_Nm);
+  EXPECT_DOUBLE_EQ(p.kp_Nm_per_rad, *model.urdf->gait.servo_kp_Nm_per_rad);
+}
+
+TEST(UrdfWorldJoints, ServoNumbersLeftOutAreScaledFromThePapersRobot) {
+  RobotModel model = LoadRobotModel("go1");
+  auto robot = std::make_shared<UrdfRobot>(*model.urdf);
+  robot->gait = UrdfGait{};
+  model.urdf = robot;
+  const RobotScale s = RobotScaleOf(model);
+  EXPECT_NEAR(s.length, model.body_height / 0.62, 1e-12);
+  EXPECT_NEAR(s.mass, 13.100528 / RobotSimParams{}.TotalMassKg(), 1e-12);
+  const RobotSimParams paper;
+  const RobotSimParams p = EffectiveSimParams(model);
+  EXPECT_NEAR(p.kp_Nm_per_rad, paper.kp_Nm_per_rad * s.mass * s.length, 1e-9);
+  EXPECT_NEAR(p.max_torque_Nm, paper.max_torque_Nm * s.mass * s.length, 1e-9);
+  EXPECT_NEAR(p.armature_kgm2, paper.armature_kgm2 * s.mass * s.length * s.length, 1e-12);
+  EXPECT_NEAR(p.damping_Nms_per_rad, paper.damping_Nms_per_rad * s.mass * std::pow(s.length, 1.5),
+              1e-9);
+}
+
+}  // namespace
+}  // namespace foothold

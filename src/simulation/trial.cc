@@ -1,0 +1,788 @@
+#include "foothold/simulation/trial.h"
+
+#include <mujoco/mujoco.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "foothold/base/error.h"
+#include "foothold/base/format.h"
+#include "foothold/robot/kinematics.h"
+#include "foothold/robot/urdf_robot.h"
+#include "foothold/simulation/robot_mjcf.h"
+#include "foothold/simulation/tof_scan.h"
+#include "walk_random.h"
+
+namespace foothold {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+void RequirePositive(double value, const char* field) {
+  if (!std::isfinite(value) || value <= 0.0) {
+    std::ostringstream out;
+    out << "trial option " << field << " must be a positive number, got " << value;
+    throw InputError(out.str());
+  }
+}
+
+/// The map's empty grid over the extent.
+ElevationMap MakeEmptyMap(const TrialOptions& o) {
+  GridGeometry g;
+  g.origin = Eigen::Vector2d(o.map_extent_W[0], o.map_extent_W[2]);
+  g.resolution = o.map_resolution_m;
+  g.cols = static_cast<int>(std::ceil((o.map_extent_W[1] - o.map_extent_W[0]) / g.resolution));
+  g.rows = static_cast<int>(std::ceil((o.map_extent_W[3] - o.map_extent_W[2]) / g.resolution));
+  return ElevationMap(g, 0.0);
+}
+
+/// Runs the crawl gait in one world; every physics step is watched by the failure monitor.
+class CrawlRun {
+ public:
+  CrawlRun(const TrialScene& scene, Strategy strategy, const CostWeights& weights,
+           const TrialOptions& options, const Terrain& terrain, TrialRecord* record)
+      : scene_(scene),
+        strategy_(strategy),
+        weights_(weights),
+        o_(options),
+        model_(options.robot),
+        gait_(options.gait),
+        terrain_(terrain),
+        world_(options.robot, terrain, options.world),
+        monitor_(world_, options.failure),
+        camera_(options.camera),
+        map_(MakeEmptyMap(options)),
+        odometry_(options.odometry, internal::MixSeed(scene.seed, 0x0D0E)),
+        target_(options.registration),
+        record_(record) {
+    trunk_body_ = mj_name2id(world_.mj_model(), mjOBJ_BODY, "trunk");
+    FOOTHOLD_CHECK(trunk_body_ >= 0, "the robot has no body named trunk");
+    const std::vector<TerrainBox> boxes = terrain.boxes();
+    if (!boxes.empty()) step_box_ = boxes.front();
+    result_.seed = scene.seed;
+    result_.step = scene.step;
+    result_.strategy = strategy;
+    result_.min_stability_margin_m = kInf;
+  }
+
+  TrialResult Run() {
+    RunGait();
+    result_.sim_time_s = world_.time_s();
+    result_.distance_m = world_.BasePose().translation().x();
+    result_.frames = frame_count_;
+    result_.max_slide_m = monitor_.max_slide_m();
+    if (!std::isfinite(result_.min_stability_margin_m)) result_.min_stability_margin_m = 0.0;
+    return result_;
+  }
+
+ private:
+  void RunGait();
+  // Body command: planar centre and height of the level trunk, heading +x.
+  struct BodyCommand {
+    Eigen::Vector2d xy{0, 0};
+    double z{0.0};
+  };
+
+  BodyPose2 Pose(const BodyCommand& b) const { return BodyPose2{b.xy, 0.0}; }
+
+  // Map building.
+  void AddFrame(const Eigen::Isometry3d& X_W_B);
+  void BuildInitialMap();
+
+  // One physics step with the current targets; false when the trial ended (failure set).
+  bool StepWorld();
+  // Sets the joint targets from body_ and the foot targets; false on an IK failure.
+  bool ApplyTargets();
+  // Advances `duration` seconds, calling `update(t)` at every control period before the
+  // targets are applied (t = time since the start of this phase).
+  template <typename Update>
+  bool Advance(double duration, const Update& update);
+
+  void Fail(FailureCause cause, std::optional<Leg> leg, std::string detail) {
+    if (result_.failure.cause != FailureCause::kNone) return;
+    result_.failure = Failure{cause, world_.time_s(), leg, std::move(detail)};
+  }
+  bool failed() const { return result_.failure.cause != FailureCause::kNone; }
+
+  // Step frame x of a planar point (the step's depth axis), or nullopt on flat ground.
+  std::optional<double> StepFrameX(const Eigen::Vector2d& p) const {
+    if (!step_box_) return std::nullopt;
+    return step_box_->ToBoxFrame(p).x();
+  }
+  bool Goal() const;
+  double StanceHeight(const std::array<Eigen::Vector3d, 4>& feet) const {
+    double z = 0.0;
+    for (const auto& f : feet) z += f.z();
+    return z / 4.0 + model_.body_height;
+  }
+  bool Reachable(const BodyCommand& body, Leg leg, const Eigen::Vector3d& p,
+                 std::string* why) const;
+  struct SwingPlan {
+    SwingProfile profile;
+    double body_z_W{0.0};
+  };
+  // The swing of `leg` from its stance position to `foothold` with the trunk shifted to
+  // `body_xy`: the highest clearance (swing_clearance_m down to min_swing_clearance_m) and the
+  // trunk height nearest to `z_nominal` (within max_raise_m) at which every stance foot and the
+  // whole swing path are reachable. nullopt (reason in `why`) when there is none.
+  std::optional<SwingPlan> PlanSwing(Leg leg, const Eigen::Vector3d& foothold,
+                                     const Eigen::Vector2d& body_xy, double z_nominal,
+                                     std::string* why) const;
+  void Sample();
+  // Localisation: advances the odometry to the trunk pose X_W_B and, with kCamera, corrects it
+  // by registering the frame just captured (camera pose X_W_C) to the map.
+  void Localise(const Eigen::Isometry3d& X_W_B, const Eigen::Isometry3d& X_W_C);
+  // Rebuilds map_ from the belief's frames as the robot sees them now (no-op with kTruth).
+  void RebuildBeliefMap();
+
+  const TrialScene& scene_;
+  Strategy strategy_;
+  const CostWeights& weights_;
+  const TrialOptions& o_;
+  const RobotModel& model_;
+  const GaitParams& gait_;
+  const Terrain& terrain_;
+  World world_;
+  FailureMonitor monitor_;
+  TofCamera camera_;
+  TofFrame frame_;
+  ElevationMap map_;
+  // Localisation other than truth: the odometry, the frames' points in the belief's frame (the
+  // map is rebuilt from them, seen from the belief now, before every foothold choice), the
+  // registration's target and the trunk pose at the last frame.
+  Odometry odometry_;
+  std::vector<std::vector<Eigen::Vector3d>> belief_frames_;
+  RegistrationTarget target_;
+  std::optional<Eigen::Isometry3d> last_frame_body_;
+  double pose_error_sum_m_{0.0};
+  TrialRecord* record_;
+  std::optional<TerrainBox> step_box_;
+  int trunk_body_{-1};
+  int frame_count_{0};
+
+  TrialResult result_;
+  BodyCommand body_;
+  std::array<Eigen::Vector3d, 4> foot_W_{};  // stance targets (and the swing target below)
+  std::optional<Leg> swing_leg_;
+  Eigen::Vector3d swing_target_W_{0, 0, 0};
+  LegJointArray q_ref_{};
+  std::vector<RobotContact> contacts_;
+  int physics_per_control_{1};
+  int step_counter_{0};
+  double next_sample_s_{0.0};
+  double stability_min_{kInf};
+};
+
+void CrawlRun::AddFrame(const Eigen::Isometry3d& X_W_B) {
+  const Eigen::Isometry3d X_W_C = X_W_B * o_.camera.X_B_C();
+  camera_.Capture(world_, X_W_C, o_.noise, internal::MixSeed(scene_.seed, frame_count_), &frame_);
+  ++frame_count_;
+  if (o_.localisation == Localisation::kTruth) {
+    for (const Eigen::Vector3d& p_C : frame_.points_C) map_.AddPoint(X_W_C * p_C);
+    return;
+  }
+  Localise(X_W_B, X_W_C);
+  const Eigen::Isometry3d X_M_C = odometry_.error().Transform() * X_W_C;  // the believed pose
+  std::vector<Eigen::Vector3d> points_M;
+  points_M.reserve(frame_.points_C.size());
+  for (const Eigen::Vector3d& p_C : frame_.points_C) points_M.push_back(X_M_C * p_C);
+  if (o_.localisation == Localisation::kCamera) target_.Add(points_M);
+  belief_frames_.push_back(std::move(points_M));
+  const PlanarError& e = odometry_.error();
+  const double error_m = ((e.Transform() * X_W_B).translation() - X_W_B.translation()).norm();
+  pose_error_sum_m_ += error_m;
+  result_.pose_error_max_m = std::max(result_.pose_error_max_m, error_m);
+  result_.pose_error_max_deg = std::max(result_.pose_error_max_deg, std::abs(RadToDeg(e.yaw_rad)));
+  result_.pose_error_mean_m = pose_error_sum_m_ / static_cast<double>(belief_frames_.size());
+}
+
+void CrawlRun::Localise(const Eigen::Isometry3d& X_W_B, const Eigen::Isometry3d& X_W_C) {
+  if (last_frame_body_) odometry_.Move(*last_frame_body_, X_W_B);
+  last_frame_body_ = X_W_B;
+  if (o_.localisation != Localisation::kCamera || belief_frames_.empty()) return;
+  const RegistrationResult r = RegisterFrame(
+      target_, frame_.points_C, odometry_.error().Transform() * X_W_C, o_.registration);
+  if (!r.accepted) {
+    ++result_.rejected_frames;
+    return;
+  }
+  odometry_.Correct(PlanarError::FromTransform(r.X_W_C * X_W_C.inverse()));
+}
+
+void CrawlRun::RebuildBeliefMap() {
+  if (o_.localisation == Localisation::kTruth) return;
+  map_ = MakeEmptyMap(o_);
+  const Eigen::Isometry3d X_W_M = odometry_.error().Transform().inverse();
+  for (const auto& frame : belief_frames_) {
+    for (const Eigen::Vector3d& p_M : frame) map_.AddPoint(X_W_M * p_M);
+  }
+}
+
+void CrawlRun::BuildInitialMap() {
+  switch (o_.map_source) {
+    case MapSource::kCamera: {
+      // The approach on flat ground: the trunk at the default height, legs in the default stance.
+      const int n = static_cast<int>(std::floor(o_.approach_m / o_.approach_spacing_m + 1e-9));
+      for (int k = n; k >= 1; --k) {
+        const BodyPose2 pose{Eigen::Vector2d(-k * o_.approach_spacing_m, 0.0), 0.0};
+        world_.SetBasePose(LevelBasePose(pose, terrain_.floor_height() + model_.body_height));
+        AddFrame(world_.BasePose());
+      }
+      break;
+    }
+    case MapSource::kPrior: {
+      TofScanOptions scan;
+      scan.camera = o_.camera;
+      scan.noise = o_.noise;
+      scan.seed = scene_.seed;
+      const auto path = DefaultScanPath(terrain_, model_, o_.camera);
+      const TofScanResult r = ScanWithTof(world_, path, scan);
+      for (const Eigen::Vector3d& p : r.cloud.points) map_.AddPoint(p);
+      break;
+    }
+    case MapSource::kExact: map_ = ExactTrialMap(terrain_, o_, scene_.seed); break;
+  }
+  world_.Reset();
+}
+
+bool CrawlRun::Reachable(const BodyCommand& body, Leg leg, const Eigen::Vector3d& p,
+                         std::string* why) const {
+  const IkResult ik = LegIkWorld(model_, leg, Pose(body), body.z, p,
+                                 q_ref_[static_cast<std::size_t>(LegIndex(leg))]);
+  if (!ik.ok() && why != nullptr) *why = std::string(LegName(leg)) + " " + ik.failure;
+  return ik.ok();
+}
+
+std::optional<CrawlRun::SwingPlan> CrawlRun::PlanSwing(Leg leg, const Eigen::Vector3d& foothold,
+                                                       const Eigen::Vector2d& body_xy,
+                                                       double z_nominal, std::string* why) const {
+  const std::size_t l = static_cast<std::size_t>(LegIndex(leg));
+  SwingPlan plan;
+  plan.profile.start_W = foot_W_[l];
+  plan.profile.end_W = foothold;
+  const MapHeightStats path =
+      HeightsAlongSegment(map_, foot_W_[l].head<2>(), foothold.head<2>(), gait_.swing_corridor_m);
+  double top = std::max(foot_W_[l].z(), foothold.z());
+  if (path.valid > 0) top = std::max(top, path.max_z);
+  const int raises = static_cast<int>(std::floor(gait_.max_raise_m / gait_.raise_step_m + 1e-9));
+  // The swing path is sampled every 10 ms, with the first search_reach_m of the search below the
+  // foothold (deeper search targets are followed only if reachable).
+  const double t_end =
+      SwingProfile::NominalDuration(gait_) +
+      std::min(gait_.search_reach_m, gait_.search_depth_m) / gait_.search_speed_mps;
+  std::string first_why;
+  BodyCommand body;
+  body.xy = body_xy;
+  for (const double clearance :
+       {gait_.swing_clearance_m, 0.5 * (gait_.swing_clearance_m + gait_.min_swing_clearance_m),
+        gait_.min_swing_clearance_m}) {
+    plan.profile.apex_z_W = top + clearance;
+    // Offsets 0, +1, -1, +2, -2, ... steps: the smallest change of height that works.
+    for (int r = 0; r <= 2 * raises; ++r) {
+      const int k = (r + 1) / 2;
+      body.z = z_nominal + (r % 2 == 1 ? k : -k) * gait_.raise_step_m;
+      std::string reason;
+      bool ok = true;
+      for (const Leg other : kAllLegs) {
+        if (!Reachable(body, other, foot_W_[static_cast<std::size_t>(LegIndex(other))], &reason)) {
+          ok = false;
+          break;
+        }
+      }
+      for (double t = 0.0; ok && t <= t_end + 1e-9; t += 0.01) {
+        if (!Reachable(body, leg, plan.profile.At(t, gait_), &reason)) ok = false;
+      }
+      if (ok) {
+        plan.body_z_W = body.z;
+        return plan;
+      }
+      if (first_why.empty()) first_why = reason;
+    }
+  }
+  if (why != nullptr) *why = first_why;
+  return std::nullopt;
+}
+
+bool CrawlRun::ApplyTargets() {
+  LegJointArray q;
+  for (const Leg leg : kAllLegs) {
+    const std::size_t l = static_cast<std::size_t>(LegIndex(leg));
+    const Eigen::Vector3d& p = (swing_leg_ && *swing_leg_ == leg) ? swing_target_W_ : foot_W_[l];
+    const IkResult ik = LegIkWorld(model_, leg, Pose(body_), body_.z, p, q_ref_[l]);
+    if (!ik.ok()) {
+      Fail(FailureCause::kStuck, leg,
+           "no joint targets for " + std::string(LegName(leg)) + ": " + ik.failure);
+      return false;
+    }
+    q[l] = *ik.joints;
+  }
+  q_ref_ = q;
+  world_.SetJointTargets(q);
+  return true;
+}
+
+void CrawlRun::Sample() {
+  const double t = world_.time_s();
+  const Eigen::Isometry3d X = world_.BasePose();
+  const Eigen::Vector2d rp = RollPitch(X.rotation());
+  result_.max_abs_roll_deg = std::max(result_.max_abs_roll_deg, std::abs(RadToDeg(rp.x())));
+  result_.max_abs_pitch_deg = std::max(result_.max_abs_pitch_deg, std::abs(RadToDeg(rp.y())));
+  if (record_ == nullptr || t + 1e-9 < next_sample_s_) return;
+  next_sample_s_ = t + o_.record_period_s;
+  record_->time_s.push_back(t);
+  record_->roll_deg.push_back(RadToDeg(rp.x()));
+  record_->pitch_deg.push_back(RadToDeg(rp.y()));
+  record_->body_z_W.push_back(X.translation().z());
+  record_->body_pose_W.push_back(X);
+  record_->joints.push_back(world_.JointPositions());
+  for (const Leg leg : kAllLegs) {
+    const Eigen::Vector3d p_B = X.inverse() * world_.FootPosition(leg);
+    record_->foot_z_B[static_cast<std::size_t>(LegIndex(leg))].push_back(p_B.z());
+  }
+}
+
+bool CrawlRun::StepWorld() {
+  if (!world_.Step()) {
+    Fail(FailureCause::kFall, std::nullopt, "simulation diverged: " + world_.last_warning());
+    return false;
+  }
+  if (std::optional<Failure> f = monitor_.Check(world_, body_.z, &contacts_)) {
+    result_.failure = *f;
+    return false;
+  }
+  if (swing_leg_) {
+    // Static stability while a foot is in the air: the CoM in the other feet's triangle.
+    SupportTriangle tri;
+    int k = 0;
+    for (const Leg leg : kAllLegs) {
+      if (leg == *swing_leg_) continue;
+      tri[static_cast<std::size_t>(k++)] =
+          foot_W_[static_cast<std::size_t>(LegIndex(leg))].head<2>();
+    }
+    const mjData* d = world_.mj_data();
+    const Eigen::Vector2d com(d->subtree_com[3 * trunk_body_], d->subtree_com[3 * trunk_body_ + 1]);
+    stability_min_ = std::min(stability_min_, SignedDistanceInTriangle(tri, com));
+  }
+  Sample();
+  if (world_.time_s() > o_.failure.time_limit_s) {
+    Fail(FailureCause::kStuck, std::nullopt,
+         "time limit of " + FormatFixed(o_.failure.time_limit_s, 0) + " s reached");
+    return false;
+  }
+  return true;
+}
+
+template <typename Update>
+bool CrawlRun::Advance(double duration, const Update& update) {
+  const double dt = world_.options().timestep_s;
+  const int steps = std::max(1, static_cast<int>(std::lround(duration / dt)));
+  for (int s = 0; s < steps; ++s) {
+    if (s % physics_per_control_ == 0) {
+      if (!update((s + 1) * dt)) return false;
+      if (!ApplyTargets()) return false;
+    }
+    if (!StepWorld()) return false;
+  }
+  return true;
+}
+
+bool CrawlRun::Goal() const {
+  if (!step_box_) return body_.xy.x() >= scene_.flat_goal_m - 1e-9;
+  // Every foot in stance past the far edge of the step.
+  for (const Eigen::Vector3d& f : foot_W_) {
+    if (*StepFrameX(f.head<2>()) <= 0.5 * step_box_->length_m + model_.foot_radius) return false;
+  }
+  return true;
+}
+
+void CrawlRun::RunGait() {
+  gait_.Validate();
+  physics_per_control_ = std::max(
+      1, static_cast<int>(std::lround(gait_.control_period_s / world_.options().timestep_s)));
+  BuildInitialMap();
+
+  // Start: body level at the default height over the origin, feet in the default stance.
+  body_.xy = Eigen::Vector2d(0.0, 0.0);
+  body_.z = terrain_.floor_height() + model_.body_height;
+  world_.SetBasePose(LevelBasePose(Pose(body_), body_.z));
+  q_ref_ = world_.stance_joints();
+  for (const Leg leg : kAllLegs) {
+    foot_W_[static_cast<std::size_t>(LegIndex(leg))] = world_.FootPosition(leg);
+  }
+  for (const Leg leg : kAllLegs) monitor_.BeginStance(world_, leg);
+  if (!Advance(gait_.settle_time_s, [](double) { return true; })) return;
+
+  const double stride = gait_.stride_m;
+  const double x_start = body_.xy.x();
+  for (int j = 0;; ++j) {
+    const Leg leg = gait_.sequence[static_cast<std::size_t>(j % 4)];
+    const std::size_t l = static_cast<std::size_t>(LegIndex(leg));
+    if (o_.map_source == MapSource::kCamera) AddFrame(world_.BasePose());
+    RebuildBeliefMap();
+
+    // 1. The nominal body path advances a quarter stride per swing.
+    const Eigen::Vector2d p_nominal(x_start + (j + 1) * stride / 4.0, 0.0);
+    // Trunk target: the nominal point moved into the support triangle of the other three feet,
+    // shrunk by the stability margin.
+    SupportTriangle tri;
+    int k = 0;
+    for (const Leg other : kAllLegs) {
+      if (other != leg)
+        tri[static_cast<std::size_t>(k++)] =
+            foot_W_[static_cast<std::size_t>(LegIndex(other))].head<2>();
+    }
+    const std::optional<SupportTriangle> inset = InsetTriangle(tri, gait_.stability_margin_m);
+    if (!inset) {
+      Fail(FailureCause::kStuck, leg,
+           "the support triangle for lifting " + std::string(LegName(leg)) +
+               " is too small for the stability margin");
+      return;
+    }
+    BodyCommand target;
+    target.xy = ClosestPointInTriangle(*inset, p_nominal);
+
+    // 2. The foothold, chosen on the current map.
+    std::array<Eigen::Vector3d, 4> feet_now = foot_W_;
+    double z_stance = 0.0;
+    for (const Leg other : kAllLegs) {
+      if (other != leg) z_stance += foot_W_[static_cast<std::size_t>(LegIndex(other))].z();
+    }
+    FootholdRequest request;
+    request.leg = leg;
+    request.selection_pose =
+        BodyPose2{p_nominal + Eigen::Vector2d(gait_.lookahead_cycles * stride, 0.0), 0.0};
+    request.selection_body_z_W = StanceHeight(feet_now);
+    // rect+check: the touchdown pose and the nominal poses of the following stance, at the height
+    // the trunk will have with this foot on the candidate, and the swing itself.
+    const Eigen::Vector2d shift_xy = target.xy;
+    request.check_poses = [&, shift_xy](const Eigen::Vector3d& p) {
+      const double z = (z_stance + p.z()) / 4.0 + model_.body_height;
+      return std::vector<CheckPose>{
+          CheckPose{BodyPose2{shift_xy, 0.0}, z},
+          CheckPose{BodyPose2{p_nominal + Eigen::Vector2d(0.5 * stride, 0.0), 0.0}, z},
+          CheckPose{BodyPose2{p_nominal + Eigen::Vector2d(stride, 0.0), 0.0}, z}};
+    };
+    request.swing_check = [&, shift_xy](const Eigen::Vector3d& p) -> std::optional<std::string> {
+      std::string why;
+      if (PlanSwing(leg, p, shift_xy, (z_stance + p.z()) / 4.0 + model_.body_height, &why)) {
+        return std::nullopt;
+      }
+      return "swing out of reach: " + why;
+    };
+    FootholdChoice choice;
+    std::optional<Eigen::Vector2d> forced;
+    if (o_.forced_foothold) forced = o_.forced_foothold(j, leg);
+    if (forced) {
+      choice.p_W_default = *forced;
+      const std::optional<double> z =
+          FootholdElevation(map_, *forced, o_.strategy.static_fallback_radius_m);
+      if (z)
+        choice.p_W = Eigen::Vector3d(forced->x(), forced->y(), *z);
+      else
+        choice.reason = "the forced foothold is unmapped";
+    } else {
+      choice = ChooseFoothold(strategy_, model_, map_, weights_, request, o_.strategy);
+    }
+    result_.rejected_by_check += choice.rejected_by_check;
+    if (choice.check_fallback) ++result_.check_fallbacks;
+    if (!choice.p_W) {
+      Fail(FailureCause::kStuck, leg, "no foothold: " + choice.reason);
+      return;
+    }
+    const Eigen::Vector3d foothold = *choice.p_W;
+
+    // 3. The swing and the trunk height that make every foot reachable all along.
+    std::string why;
+    const std::optional<SwingPlan> plan = PlanSwing(
+        leg, foothold, target.xy, (z_stance + foothold.z()) / 4.0 + model_.body_height, &why);
+    if (!plan) {
+      Fail(FailureCause::kStuck, leg, "the swing is out of reach: " + why);
+      return;
+    }
+    target.z = plan->body_z_W;
+    const SwingProfile& profile = plan->profile;
+
+    // 4. Trunk shift with all four feet down.
+    const BodyCommand from = body_;
+    if (!Advance(gait_.shift_time_s, [&](double t) {
+          const double s = SmoothStep(t / gait_.shift_time_s);
+          body_.xy = from.xy + s * (target.xy - from.xy);
+          body_.z = from.z + s * (target.z - from.z);
+          return true;
+        })) {
+      return;
+    }
+    body_ = target;
+
+    // 5. Swing: lift, transfer, lower until the foot touches.
+    SwingEvent ev;
+    ev.leg = leg;
+    ev.lift_s = world_.time_s();
+    ev.from_W = foot_W_[l];
+    ev.target_W = foothold;
+    ev.default_W = choice.p_W_default;
+    ev.candidates = choice.candidates;
+    ev.rejected_by_check = choice.rejected_by_check;
+    monitor_.EndStance(leg);
+    swing_leg_ = leg;
+    swing_target_W_ = foot_W_[l];
+    stability_min_ = kInf;
+    bool airborne = false;
+    bool touched = false;
+    // The swing's own clock tau runs at real time unless a joint would have to move faster than
+    // the servos can follow (max_joint_speed_rad_s), then it slows down.
+    double tau = 0.0;
+    const double dt_control = physics_per_control_ * world_.options().timestep_s;
+    while (!touched) {
+      if (profile.SearchExhausted(tau, gait_)) {
+        Fail(FailureCause::kStuck, leg,
+             std::string(LegName(leg)) + " found no ground " +
+                 FormatFixed(gait_.search_depth_m, 2) +
+                 " m below its planned foothold at z = " + FormatFixed(foothold.z(), 3) + " m");
+        break;
+      }
+      if (step_counter_++ % physics_per_control_ == 0) {
+        double dtau = dt_control;
+        Eigen::Vector3d next = profile.At(tau + dtau, gait_);
+        IkResult ik = LegIkWorld(model_, leg, Pose(body_), body_.z, next, q_ref_[l]);
+        if (ik.ok()) {
+          const JointAngles& q0 = q_ref_[l];
+          const JointAngles& q1 = *ik.joints;
+          const double change =
+              std::max({std::abs(q1.alpha_rad - q0.alpha_rad), std::abs(q1.beta_rad - q0.beta_rad),
+                        std::abs(q1.gamma_rad - q0.gamma_rad)});
+          const double ratio = change / (gait_.max_joint_speed_rad_s * dt_control);
+          if (ratio > 1.0) {
+            dtau /= ratio;
+            next = profile.At(tau + dtau, gait_);
+            ik = LegIkWorld(model_, leg, Pose(body_), body_.z, next, q_ref_[l]);
+          }
+        }
+        if (!ik.ok()) {
+          if (tau + dtau > SwingProfile::NominalDuration(gait_)) {
+            Fail(FailureCause::kStuck, leg,
+                 std::string(LegName(leg)) + " found no ground within its reach, " +
+                     FormatFixed(foothold.z() - next.z(), 3) +
+                     " m below its planned foothold at z = " + FormatFixed(foothold.z(), 3) + " m");
+          } else {
+            Fail(FailureCause::kStuck, leg,
+                 "no joint targets for the swing of " + std::string(LegName(leg)) + ": " +
+                     ik.failure);
+          }
+          break;
+        }
+        tau += dtau;
+        swing_target_W_ = next;
+        if (!ApplyTargets()) break;
+      }
+      if (!StepWorld()) break;
+      // Foot contact force of the swing leg.
+      double force = 0.0;
+      int geom = -1;
+      for (const RobotContact& c : contacts_) {
+        if (c.part == RobotPart::kFoot && c.leg && *c.leg == leg) {
+          force += c.normal_force_N;
+          geom = c.terrain_geom;
+        }
+      }
+      // Airborne once the foot is free of the ground and clearly above its lift-off point.
+      if (force <= 0.0 && world_.FootPosition(leg).z() > profile.start_W.z() + 0.01) {
+        airborne = true;
+      }
+      if (force < gait_.touchdown_force_N) continue;
+      if (profile.BeforeLowering(tau, gait_)) {
+        if (airborne) {
+          Fail(FailureCause::kCollision, leg,
+               std::string(LegName(leg)) + " swing foot struck " + world_.GeomName(geom) +
+                   " before its descent");
+          break;
+        }
+        continue;  // still unloading at lift-off
+      }
+      touched = true;
+    }
+    ev.stability_margin_m = stability_min_;
+    result_.min_stability_margin_m = std::min(result_.min_stability_margin_m, stability_min_);
+    if (!touched) {
+      if (record_ != nullptr) record_->swings.push_back(ev);
+      break;
+    }
+    ev.touched_down = true;
+    ev.touchdown_s = world_.time_s();
+    ev.landed_W = world_.FootPosition(leg);
+    foot_W_[l] = ev.landed_W - Eigen::Vector3d(0, 0, gait_.preload_m);
+    swing_leg_.reset();
+    monitor_.BeginStance(world_, leg);
+    if (record_ != nullptr) record_->swings.push_back(ev);
+    ++result_.swings;
+    if (Goal()) {
+      // Let the last foot take its load, still watched.
+      if (Advance(0.2, [](double) { return true; })) result_.success = true;
+      break;
+    }
+  }
+  return;
+}
+
+}  // namespace
+
+void PlacementRange::Validate() const {
+  if (!(std::isfinite(min_center_x_m) && std::isfinite(max_center_x_m) &&
+        min_center_x_m <= max_center_x_m)) {
+    throw InputError("step placement range [" + std::to_string(min_center_x_m) + ", " +
+                     std::to_string(max_center_x_m) + "] m is empty or not finite");
+  }
+  if (!(std::isfinite(max_yaw_deg) && max_yaw_deg >= 0.0 && max_yaw_deg < 45.0)) {
+    throw InputError("step yaw range +-" + std::to_string(max_yaw_deg) +
+                     " deg must be in [0, 45) deg");
+  }
+}
+
+void TrialOptions::Validate() const {
+  robot.Validate();
+  MakeRobotMjcf(robot, world.robot);  // the simulated robot must be buildable from the model
+  gait.Validate();
+  failure.Validate();
+  placement.Validate();
+  strategy.selection.Validate();
+  camera.Validate();
+  noise.Validate();
+  RequirePositive(approach_spacing_m, "approach_spacing_m");
+  if (!(std::isfinite(approach_m) && approach_m >= 0.0)) {
+    throw InputError("trial option approach_m must be a number >= 0, got " +
+                     std::to_string(approach_m));
+  }
+  RequirePositive(map_resolution_m, "map_resolution_m");
+  odometry.Validate();
+  registration.Validate();
+  if (localisation != Localisation::kTruth && map_source != MapSource::kCamera) {
+    throw InputError("trial option localisation " + std::string(LocalisationName(localisation)) +
+                     " needs the camera map (map_source camera), not " +
+                     std::string(MapSourceName(map_source)));
+  }
+  RequirePositive(step_depth_m, "step_depth_m");
+  RequirePositive(step_height_m, "step_height_m");
+  RequirePositive(step_width_m, "step_width_m");
+  RequirePositive(flat_goal_m, "flat_goal_m");
+  RequirePositive(record_period_s, "record_period_s");
+  if (!(map_extent_W[1] > map_extent_W[0] && map_extent_W[3] > map_extent_W[2])) {
+    throw InputError("trial option map_extent_W is empty");
+  }
+}
+
+TrialOptions TrialOptionsForRobot(const RobotModel& robot) {
+  TrialOptions o;
+  o.robot = robot;
+  if (!robot.is_urdf()) return o;
+  const RobotScale scale = RobotScaleOf(robot);
+  const double s = scale.length, w = scale.mass;
+  const UrdfGait& g = robot.urdf->gait;
+  GaitParams& gait = o.gait;
+  gait.stride_m = g.stride_m.value_or(s * gait.stride_m);
+  gait.swing_clearance_m = g.swing_height_m.value_or(s * gait.swing_clearance_m);
+  gait.min_swing_clearance_m = std::min(
+      gait.swing_clearance_m, g.min_swing_height_m.value_or(s * gait.min_swing_clearance_m));
+  gait.stability_margin_m = g.stability_margin_m.value_or(s * gait.stability_margin_m);
+  gait.max_raise_m = g.max_raise_m.value_or(s * gait.max_raise_m);
+  gait.touchdown_force_N = g.touchdown_force_N.value_or(w * gait.touchdown_force_N);
+  gait.raise_step_m *= s;
+  gait.search_speed_mps *= s;
+  gait.search_depth_m *= s;
+  gait.search_reach_m *= s;
+  // The corridor is the foot sphere's radius plus a margin (GaitParams).
+  gait.swing_corridor_m =
+      robot.foot_radius + s * (gait.swing_corridor_m - RobotModel{}.foot_radius);
+  gait.preload_m *= s;
+  FailureThresholds& f = o.failure;
+  f.slide_limit_m *= s;
+  f.fall_drop_m *= s;
+  f.ankle_length_m *= s;
+  f.edge_min_force_N *= w;
+  f.collision_min_force_N *= w;
+  SelectionOptions& sel = o.strategy.selection;
+  sel.ahead_m *= s;
+  sel.behind_m *= s;
+  sel.side_m *= s;
+  o.strategy.static_fallback_radius_m *= s;
+  o.placement.min_center_x_m *= s;
+  o.placement.max_center_x_m *= s;
+  // The camera 5 cm (scaled) ahead of the trunk box's front face and above the body centre.
+  const TofCameraParams paper_camera;
+  const UrdfRobot& u = *robot.urdf;
+  o.camera.p_B_camera = Eigen::Vector3d(u.trunk_center_B.x() + u.trunk_half_extents.x() +
+                                            s * (paper_camera.p_B_camera.x() - RobotModel{}.a),
+                                        0.0, s * paper_camera.p_B_camera.z());
+  o.approach_m *= s;
+  o.approach_spacing_m *= s;
+  o.map_extent_W *= s;
+  o.step_depth_m *= s;
+  o.step_height_m *= s;
+  o.step_width_m *= s;
+  o.flat_goal_m *= s;
+  return o;
+}
+
+StepPlacement DrawStepPlacement(std::uint64_t seed, int index, const PlacementRange& range) {
+  range.Validate();
+  internal::WalkRandom rng(internal::MixSeed(seed, 2 * static_cast<std::uint64_t>(index)));
+  StepPlacement p;
+  p.center_x_m =
+      range.min_center_x_m + (range.max_center_x_m - range.min_center_x_m) * rng.Uniform01();
+  p.center_y_m = 0.0;
+  p.yaw_rad = DegToRad(range.max_yaw_deg * (2.0 * rng.Uniform01() - 1.0));
+  return p;
+}
+
+TrialScene MakeTrialScene(std::uint64_t seed, int index, const PlacementRange& range) {
+  TrialScene scene;
+  scene.step = DrawStepPlacement(seed, index, range);
+  scene.seed = internal::MixSeed(seed, 2 * static_cast<std::uint64_t>(index) + 1);
+  return scene;
+}
+
+std::unique_ptr<Terrain> MakeTrialTerrain(const TrialScene& scene, const TrialOptions& options) {
+  if (!scene.step) return MakeFlatTerrain(0.0, options.map_extent_W);
+  StepSpec spec;
+  spec.depth_m = options.step_depth_m;
+  spec.height_m = options.step_height_m;
+  spec.width_m = options.step_width_m;
+  spec.center_W = Eigen::Vector2d(scene.step->center_x_m, scene.step->center_y_m);
+  spec.yaw_rad = scene.step->yaw_rad;
+  spec.extent = options.map_extent_W;
+  return MakeStepTerrain(spec);
+}
+
+ElevationMap ExactTrialMap(const Terrain& terrain, const TrialOptions& options,
+                           std::uint64_t seed) {
+  ElevationMap map = MakeEmptyMap(options);
+  SampleOptions sample;
+  sample.seed = seed;
+  sample.density_per_m2 = 4.0 / (options.map_resolution_m * options.map_resolution_m);
+  for (const Eigen::Vector3d& p : SampleTerrain(terrain, sample).points) map.AddPoint(p);
+  return map;
+}
+
+TrialResult RunTrial(const TrialScene& scene, Strategy strategy, const CostWeights& weights,
+                     const TrialOptions& options, TrialRecord* record) {
+  options.Validate();
+  const std::unique_ptr<Terrain> terrain = MakeTrialTerrain(scene, options);
+  if (record != nullptr) *record = TrialRecord{};
+  try {
+    CrawlRun run(scene, strategy, weights, options, *terrain, record);
+    return run.Run();
+  } catch (const MujocoError& e) {
+    // An error MuJoCo raised outside World::Step (building the world, a forward pass): the
+    // trial ends as a simulation failure with MuJoCo's reason, like a diverged step.
+    TrialResult result;
+    result.seed = scene.seed;
+    result.step = scene.step;
+    result.strategy = strategy;
+    result.failure = Failure{FailureCause::kFall, 0.0, std::nullopt,
+                             std::string("simulation error: ") + e.what()};
+    return result;
+  }
+}
+
+}  // namespace foothold
