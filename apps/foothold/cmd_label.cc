@@ -101,7 +101,7 @@ LabelSessionOptions ParseOptions(const LabelCommandOptions& o) {
   options.expert_name = o.name.empty() ? DefaultExpertName() : o.name;
   options.map_path = o.map;
   options.labels_path = o.output;
-  ParseOptionValue([&] { options.Validate(); });
+  options.Validate();  // a bad value is a UsageError (exit status 2)
   return options;
 }
 

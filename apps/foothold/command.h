@@ -81,8 +81,10 @@ inline CLI::Validator FiniteHeading() {
   return FiniteIn(-kMaxHeadingDeg, kMaxHeadingDeg);
 }
 
-/// Runs `parse`, the library's parse of an option's value (it names the option in its
-/// InputError), and rethrows an InputError as UsageError: a bad option value exits with 2.
+/// Runs `parse`, a library parse of a value that is read both from files and from options (a
+/// leg name, a number list, a strategy: an InputError, bad data, when it comes from a file), and
+/// rethrows its InputError as UsageError: from an option, a bad value exits with 2. The option
+/// structs' Validate() throw UsageError themselves (error.h) and need no wrapping.
 template <typename Parse>
 auto ParseOptionValue(Parse&& parse) -> decltype(parse()) {
   try {

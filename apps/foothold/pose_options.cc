@@ -72,7 +72,7 @@ FeatureOptions ParseRadii(const std::string& text) {
   const auto v =
       ParseOptionValue([&] { return ParseNumberList(text, kFeatureRadiusCount, "--radii"); });
   options.radii_m = {v[0], v[1]};
-  ParseOptionValue([&] { options.Validate("--radii"); });
+  options.Validate("--radii");  // a bad value is a UsageError (exit status 2)
   return options;
 }
 

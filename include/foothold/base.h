@@ -4,11 +4,12 @@
 /// number formatting and parsing, JSON, files and progress.
 /// Link foothold::base (docs/ARCHITECTURE.md, "Dependencies").
 
-#include "foothold/base/error.h"       // IWYU pragma: export
-#include "foothold/base/file_util.h"   // IWYU pragma: export
-#include "foothold/base/format.h"      // IWYU pragma: export
-#include "foothold/base/geometry.h"    // IWYU pragma: export
-#include "foothold/base/json_parse.h"  // IWYU pragma: export
-#include "foothold/base/leg.h"         // IWYU pragma: export
-#include "foothold/base/parse.h"       // IWYU pragma: export
-#include "foothold/base/progress.h"    // IWYU pragma: export
+#include "foothold/base/error.h"         // IWYU pragma: export
+#include "foothold/base/file_util.h"     // IWYU pragma: export
+#include "foothold/base/format.h"        // IWYU pragma: export
+#include "foothold/base/geometry.h"      // IWYU pragma: export
+#include "foothold/base/json_parse.h"    // IWYU pragma: export
+#include "foothold/base/leg.h"           // IWYU pragma: export
+#include "foothold/base/option_check.h"  // IWYU pragma: export
+#include "foothold/base/parse.h"         // IWYU pragma: export
+#include "foothold/base/progress.h"      // IWYU pragma: export

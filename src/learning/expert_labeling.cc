@@ -14,7 +14,7 @@ void ExpertLabelingOptions::Validate() const {
   if (!(noise >= 0.0 && noise <= 1.0)) {
     std::ostringstream out;
     out << "expert noise must be a probability in [0, 1], got " << noise;
-    throw InputError(out.str());
+    throw UsageError(out.str());
   }
 }
 

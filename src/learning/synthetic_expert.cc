@@ -9,33 +9,21 @@
 
 #include "expert_random.h"
 #include "foothold/base/error.h"
+#include "foothold/base/option_check.h"
 #include "foothold/planning/checked_selection.h"
 #include "foothold/robot/leg_shapes.h"
 
 namespace foothold {
 namespace {
 
+// The first words of every message of an option check here (option_check.h).
+constexpr std::string_view kOwner = "expert option";
+
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // The footprint has no plane (fewer than 3 mapped cells, or all on a line): the expert cannot
 // see the ground under the foot and judges it the worst on rules 2 and 4.
 constexpr double kNoPlaneSlopeDeg = 90.0;
 constexpr double kNoPlaneEdgeM = 1.0;
-
-void RequireNonNegative(double value, const char* name) {
-  if (!std::isfinite(value) || value < 0.0) {
-    std::ostringstream out;
-    out << "expert option " << name << " must be a finite number >= 0, got " << value;
-    throw InputError(out.str());
-  }
-}
-
-void RequirePositive(double value, const char* name) {
-  if (!std::isfinite(value) || value <= 0.0) {
-    std::ostringstream out;
-    out << "expert option " << name << " must be a finite number > 0, got " << value;
-    throw InputError(out.str());
-  }
-}
 
 double Median(std::vector<double>& v) {
   FOOTHOLD_CHECK(!v.empty(), "median of nothing");
@@ -84,33 +72,33 @@ void ExpertOptions::Validate() const {
   if (!std::isfinite(surround_factor) || surround_factor <= 1.0) {
     std::ostringstream out;
     out << "expert option surround_factor must be a finite number > 1, got " << surround_factor;
-    throw InputError(out.str());
+    throw UsageError(out.str());
   }
-  RequirePositive(shallow_pit_max_m, "shallow_pit_max_m");
-  RequireNonNegative(pit_tolerance_m, "pit_tolerance_m");
-  RequireNonNegative(surface_band_m, "surface_band_m");
-  RequireNonNegative(slope_tolerance_deg, "slope_tolerance_deg");
-  RequireNonNegative(leg_clearance_m, "leg_clearance_m");
-  RequireNonNegative(leg_obstacle_above_foot_m, "leg_obstacle_above_foot_m");
-  RequireNonNegative(shank_unchecked_m, "shank_unchecked_m");
-  RequireNonNegative(stance_travel_m, "stance_travel_m");
+  RequirePositive(shallow_pit_max_m, kOwner, "shallow_pit_max_m");
+  RequireNonNegative(pit_tolerance_m, kOwner, "pit_tolerance_m");
+  RequireNonNegative(surface_band_m, kOwner, "surface_band_m");
+  RequireNonNegative(slope_tolerance_deg, kOwner, "slope_tolerance_deg");
+  RequireNonNegative(leg_clearance_m, kOwner, "leg_clearance_m");
+  RequireNonNegative(leg_obstacle_above_foot_m, kOwner, "leg_obstacle_above_foot_m");
+  RequireNonNegative(shank_unchecked_m, kOwner, "shank_unchecked_m");
+  RequireNonNegative(stance_travel_m, kOwner, "stance_travel_m");
   if (stance_samples < 1 || stance_samples > 100) {
     std::ostringstream out;
     out << "expert option stance_samples must be in [1, 100], got " << stance_samples;
-    throw InputError(out.str());
+    throw UsageError(out.str());
   }
-  RequirePositive(leg_sample_step_m, "leg_sample_step_m");
-  RequireNonNegative(collision_tolerance_m, "collision_tolerance_m");
-  RequireNonNegative(edge_tolerance_m, "edge_tolerance_m");
-  RequirePositive(stick_gap_m, "stick_gap_m");
-  RequireNonNegative(stick_tolerance_m, "stick_tolerance_m");
-  RequireNonNegative(distance_tolerance_m, "distance_tolerance_m");
-  RequireNonNegative(forward_tolerance_m, "forward_tolerance_m");
-  RequireNonNegative(triangle_tolerance_m2, "triangle_tolerance_m2");
+  RequirePositive(leg_sample_step_m, kOwner, "leg_sample_step_m");
+  RequireNonNegative(collision_tolerance_m, kOwner, "collision_tolerance_m");
+  RequireNonNegative(edge_tolerance_m, kOwner, "edge_tolerance_m");
+  RequirePositive(stick_gap_m, kOwner, "stick_gap_m");
+  RequireNonNegative(stick_tolerance_m, kOwner, "stick_tolerance_m");
+  RequireNonNegative(distance_tolerance_m, kOwner, "distance_tolerance_m");
+  RequireNonNegative(forward_tolerance_m, kOwner, "forward_tolerance_m");
+  RequireNonNegative(triangle_tolerance_m2, kOwner, "triangle_tolerance_m2");
   std::array<bool, 4> seen{};
   for (const Leg leg : gait_sequence) seen[static_cast<std::size_t>(LegIndex(leg))] = true;
   if (!std::all_of(seen.begin(), seen.end(), [](bool b) { return b; })) {
-    throw InputError("expert option gait_sequence must name each of LF, RF, LB, RB once");
+    throw UsageError("expert option gait_sequence must name each of LF, RF, LB, RB once");
   }
 }
 

@@ -93,7 +93,7 @@ CandidatePool ParseCandidatePool(std::string_view text, std::string_view what) {
 
 void TrainingGroupOptions::Validate() const {
   if (groups_per_leg < 1) {
-    throw InputError("training option groups_per_leg must be at least 1, got " +
+    throw UsageError("training option groups_per_leg must be at least 1, got " +
                      std::to_string(groups_per_leg));
   }
   if (!std::isfinite(heading_min_deg) || !std::isfinite(heading_max_deg) ||
@@ -102,11 +102,11 @@ void TrainingGroupOptions::Validate() const {
     out << "training option heading range must be finite with min <= max and at most 360 deg "
            "wide, got ["
         << heading_min_deg << ", " << heading_max_deg << "]";
-    throw InputError(out.str());
+    throw UsageError(out.str());
   }
   selection.Validate();
   if (selection.mode != SelectionMode::kRect) {
-    throw InputError(
+    throw UsageError(
         "training option selection.mode must be rect: Section 5.1 draws candidates "
         "around the default foothold");
   }
@@ -114,10 +114,10 @@ void TrainingGroupOptions::Validate() const {
     std::ostringstream out;
     out << "training option min_trunk_mapped_fraction must lie in [0, 1], got "
         << min_trunk_mapped_fraction;
-    throw InputError(out.str());
+    throw UsageError(out.str());
   }
   if (max_draws_per_pose < 1) {
-    throw InputError("training option max_draws_per_pose must be at least 1, got " +
+    throw UsageError("training option max_draws_per_pose must be at least 1, got " +
                      std::to_string(max_draws_per_pose));
   }
 }

@@ -10,7 +10,7 @@ namespace foothold {
 void FeatureOptions::Validate(const char* what) const {
   for (double r : radii_m) {
     if (!std::isfinite(r) || r < 0.0) {
-      throw InputError(std::string(what) + " must be a finite number of metres >= 0, got " +
+      throw UsageError(std::string(what) + " must be a finite number of metres >= 0, got " +
                        std::to_string(r));
     }
   }

@@ -114,7 +114,7 @@ void CheckedSelectionOptions::Validate() const {
   if (!std::isfinite(stance_travel_m) || stance_travel_m < 0.0) {
     std::ostringstream out;
     out << "leg check option stance_travel_m must be a number >= 0, got " << stance_travel_m;
-    throw InputError(out.str());
+    throw UsageError(out.str());
   }
   check.Validate();
 }

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "foothold/base/error.h"
+#include "foothold/base/option_check.h"
 #include "foothold/perception/cell_disk.h"
 #include "foothold/perception/terrain_features.h"
 #include "foothold/planning/region_features.h"
@@ -16,30 +17,14 @@
 namespace foothold {
 namespace {
 
+// The first words of every message of an option check here (option_check.h).
+constexpr std::string_view kOwner = "selection option";
+
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // sizeof(PcaResult) x 2 radii is the feature memory the map's grid limit counts per cell.
 static_assert(kFeatureRadiusCount * sizeof(PcaResult) <= kFeatureBytesPerCell,
               "kFeatureBytesPerCell (elevation_map.h) undercounts the FeatureMap");
-
-[[noreturn]] void ThrowBadOption(const char* option, double value, const std::string& expected) {
-  std::ostringstream out;
-  out << "selection option " << option << " = " << value << " must be " << expected;
-  throw InputError(out.str());
-}
-
-void RequirePositive(double value, const char* option) {
-  if (!std::isfinite(value) || value <= 0.0) ThrowBadOption(option, value, "a positive number");
-}
-
-// A finite number in [0, max].
-void RequireInRange(double value, const char* option, double max, const char* unit) {
-  if (!std::isfinite(value) || value < 0.0 || value > max) {
-    std::ostringstream expected;
-    expected << "a number of " << unit << " in [0, " << max << "]";
-    ThrowBadOption(option, value, expected.str());
-  }
-}
 
 // The reachability test of the selection, LegIkWorld(...).ok(), answered without the full inverse
 // kinematics where the answer is certain. LegIkWorld's first solution is the side-sway branch
@@ -318,24 +303,24 @@ SelectionMode ParseSelectionMode(std::string_view text, std::string_view what) {
 
 void SelectionOptions::Validate() const {
   leg_features.Validate();
-  RequireInRange(ahead_m, "ahead_m", kMaxRegionExtentM, "metres");
-  RequireInRange(behind_m, "behind_m", kMaxRegionExtentM, "metres");
-  RequireInRange(side_m, "side_m", kMaxRegionExtentM, "metres");
-  RequirePositive(curvature_limit, "curvature_limit");
-  RequireInRange(average_radius_m, "average_radius_m", kMaxSelectionRadiusM, "metres");
+  RequireWithin(ahead_m, kOwner, "ahead_m", 0.0, kMaxRegionExtentM, "metres");
+  RequireWithin(behind_m, kOwner, "behind_m", 0.0, kMaxRegionExtentM, "metres");
+  RequireWithin(side_m, kOwner, "side_m", 0.0, kMaxRegionExtentM, "metres");
+  RequirePositive(curvature_limit, kOwner, "curvature_limit");
+  RequireWithin(average_radius_m, kOwner, "average_radius_m", 0.0, kMaxSelectionRadiusM, "metres");
   if (body_z_W && !std::isfinite(*body_z_W)) {
-    ThrowBadOption("body_z_W", *body_z_W, "a finite height in metres");
+    ThrowBadOption(kOwner, "body_z_W", *body_z_W, "a finite height in metres");
   }
   if (!(max_slope_deg > 0.0 && max_slope_deg <= 90.0)) {
-    ThrowBadOption("max_slope_deg", max_slope_deg, "a number of degrees in (0, 90]");
+    ThrowBadOption(kOwner, "max_slope_deg", max_slope_deg, "a number of degrees in (0, 90]");
   }
-  RequirePositive(max_height_spread_m, "max_height_spread_m");
+  RequirePositive(max_height_spread_m, kOwner, "max_height_spread_m");
   if (spread_radius_m) {
-    RequireInRange(*spread_radius_m, "spread_radius_m", kMaxSelectionRadiusM, "metres");
+    RequireWithin(*spread_radius_m, kOwner, "spread_radius_m", 0.0, kMaxSelectionRadiusM, "metres");
   }
   features.Validate();
   for (const double r : features.radii_m) {
-    RequireInRange(r, "features.radii_m", kMaxSelectionRadiusM, "metres");
+    RequireWithin(r, kOwner, "features.radii_m", 0.0, kMaxSelectionRadiusM, "metres");
   }
 }
 

@@ -125,23 +125,23 @@ ShardSpec ParseShardSpec(std::string_view text, std::string_view what) {
 }
 
 void ExperimentOptions::Validate() const {
-  if (strategies.empty()) throw InputError("the experiment has no strategy to run");
+  if (strategies.empty()) throw UsageError("the experiment has no strategy to run");
   if (trials < 1) {
-    throw InputError("the number of trials must be at least 1, got " + std::to_string(trials));
+    throw UsageError("the number of trials must be at least 1, got " + std::to_string(trials));
   }
   if (shard.count < 1 || shard.index < 0 || shard.index >= shard.count) {
     std::ostringstream m;
     m << "shard " << shard.index << " of " << shard.count << " does not exist (0 <= K < N)";
-    throw InputError(m.str());
+    throw UsageError(m.str());
   }
   if (shard.count > trials) {
     std::ostringstream m;
     m << shard.count << " shards of " << trials
       << " trials would leave shards without a trial: at most one shard per trial";
-    throw InputError(m.str());
+    throw UsageError(m.str());
   }
   if (threads < 0) {
-    throw InputError("the number of threads must be >= 0, got " + std::to_string(threads));
+    throw UsageError("the number of threads must be >= 0, got " + std::to_string(threads));
   }
   trial.Validate();
 }

@@ -9,17 +9,13 @@
 #include "foothold/base/error.h"
 #include "foothold/base/format.h"
 #include "foothold/base/geometry.h"
+#include "foothold/base/option_check.h"
 
 namespace foothold {
 namespace {
 
-void RequirePositive(double value, const char* field) {
-  if (!std::isfinite(value) || value <= 0.0) {
-    std::ostringstream out;
-    out << "failure threshold " << field << " must be a positive number, got " << value;
-    throw InputError(out.str());
-  }
-}
+// The first words of every message of an option check here (option_check.h).
+constexpr std::string_view kOwner = "failure threshold";
 
 }  // namespace
 
@@ -35,15 +31,15 @@ std::string_view FailureCauseName(FailureCause cause) {
 }
 
 void FailureThresholds::Validate() const {
-  RequirePositive(slide_limit_m, "slide_limit_m");
-  RequirePositive(edge_normal_tilt_deg, "edge_normal_tilt_deg");
-  RequirePositive(edge_min_force_N, "edge_min_force_N");
-  RequirePositive(fall_tilt_deg, "fall_tilt_deg");
-  RequirePositive(fall_drop_m, "fall_drop_m");
-  RequirePositive(time_limit_s, "time_limit_s");
-  RequirePositive(collision_min_force_N, "collision_min_force_N");
+  RequirePositive(slide_limit_m, kOwner, "slide_limit_m");
+  RequirePositive(edge_normal_tilt_deg, kOwner, "edge_normal_tilt_deg");
+  RequirePositive(edge_min_force_N, kOwner, "edge_min_force_N");
+  RequirePositive(fall_tilt_deg, kOwner, "fall_tilt_deg");
+  RequirePositive(fall_drop_m, kOwner, "fall_drop_m");
+  RequirePositive(time_limit_s, kOwner, "time_limit_s");
+  RequirePositive(collision_min_force_N, kOwner, "collision_min_force_N");
   if (!(std::isfinite(ankle_length_m) && ankle_length_m >= 0.0)) {
-    throw InputError("failure threshold ankle_length_m must be a number >= 0");
+    throw UsageError("failure threshold ankle_length_m must be a number >= 0");
   }
 }
 

@@ -7,25 +7,13 @@
 #include <string>
 
 #include "foothold/base/error.h"
+#include "foothold/base/option_check.h"
 
 namespace foothold {
 namespace {
 
-void RequirePositive(double value, const char* field) {
-  if (!std::isfinite(value) || value <= 0.0) {
-    std::ostringstream out;
-    out << "gait parameter " << field << " must be a positive number, got " << value;
-    throw InputError(out.str());
-  }
-}
-
-void RequireNonNegative(double value, const char* field) {
-  if (!std::isfinite(value) || value < 0.0) {
-    std::ostringstream out;
-    out << "gait parameter " << field << " must be a number >= 0, got " << value;
-    throw InputError(out.str());
-  }
-}
+// The first words of every message of an option check here (option_check.h).
+constexpr std::string_view kOwner = "gait parameter";
 
 double Cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
   return a.x() * b.y() - a.y() * b.x();
@@ -49,36 +37,36 @@ double DoubleArea(const SupportTriangle& t) {
 }  // namespace
 
 void GaitParams::Validate() const {
-  RequirePositive(stride_m, "stride_m");
-  RequireNonNegative(lookahead_cycles, "lookahead_cycles");
-  RequireNonNegative(stability_margin_m, "stability_margin_m");
-  RequirePositive(shift_time_s, "shift_time_s");
-  RequirePositive(lift_time_s, "lift_time_s");
-  RequirePositive(transfer_time_s, "transfer_time_s");
-  RequirePositive(lower_time_s, "lower_time_s");
-  RequirePositive(search_speed_mps, "search_speed_mps");
-  RequireNonNegative(search_depth_m, "search_depth_m");
-  RequireNonNegative(search_reach_m, "search_reach_m");
+  RequirePositive(stride_m, kOwner, "stride_m");
+  RequireNonNegative(lookahead_cycles, kOwner, "lookahead_cycles");
+  RequireNonNegative(stability_margin_m, kOwner, "stability_margin_m");
+  RequirePositive(shift_time_s, kOwner, "shift_time_s");
+  RequirePositive(lift_time_s, kOwner, "lift_time_s");
+  RequirePositive(transfer_time_s, kOwner, "transfer_time_s");
+  RequirePositive(lower_time_s, kOwner, "lower_time_s");
+  RequirePositive(search_speed_mps, kOwner, "search_speed_mps");
+  RequireNonNegative(search_depth_m, kOwner, "search_depth_m");
+  RequireNonNegative(search_reach_m, kOwner, "search_reach_m");
   if (!std::isfinite(swing_clearance_m)) {
-    throw InputError("gait parameter swing_clearance_m must be finite");
+    throw UsageError("gait parameter swing_clearance_m must be finite");
   }
   if (!(std::isfinite(min_swing_clearance_m) && min_swing_clearance_m <= swing_clearance_m)) {
-    throw InputError(
+    throw UsageError(
         "gait parameter min_swing_clearance_m must be finite and at most "
         "swing_clearance_m");
   }
-  RequireNonNegative(swing_corridor_m, "swing_corridor_m");
-  RequireNonNegative(max_raise_m, "max_raise_m");
-  RequirePositive(raise_step_m, "raise_step_m");
-  RequirePositive(max_joint_speed_rad_s, "max_joint_speed_rad_s");
-  RequirePositive(touchdown_force_N, "touchdown_force_N");
-  RequireNonNegative(preload_m, "preload_m");
-  RequirePositive(control_period_s, "control_period_s");
-  RequireNonNegative(settle_time_s, "settle_time_s");
+  RequireNonNegative(swing_corridor_m, kOwner, "swing_corridor_m");
+  RequireNonNegative(max_raise_m, kOwner, "max_raise_m");
+  RequirePositive(raise_step_m, kOwner, "raise_step_m");
+  RequirePositive(max_joint_speed_rad_s, kOwner, "max_joint_speed_rad_s");
+  RequirePositive(touchdown_force_N, kOwner, "touchdown_force_N");
+  RequireNonNegative(preload_m, kOwner, "preload_m");
+  RequirePositive(control_period_s, kOwner, "control_period_s");
+  RequireNonNegative(settle_time_s, kOwner, "settle_time_s");
   for (std::size_t a = 0; a < sequence.size(); ++a) {
     for (std::size_t b = a + 1; b < sequence.size(); ++b) {
       if (sequence[a] == sequence[b]) {
-        throw InputError("gait sequence names leg " + std::string(LegName(sequence[a])) +
+        throw UsageError("gait sequence names leg " + std::string(LegName(sequence[a])) +
                          " twice; each leg must swing once per cycle");
       }
     }

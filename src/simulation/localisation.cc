@@ -53,7 +53,7 @@ Localisation ParseLocalisation(std::string_view text, std::string_view what) {
 void OdometryModel::Validate() const {
   const auto check = [](double v, const char* name) {
     if (!(std::isfinite(v) && v >= 0.0)) {
-      throw InputError(std::string("odometry option ") + name + " must be finite and >= 0, got " +
+      throw UsageError(std::string("odometry option ") + name + " must be finite and >= 0, got " +
                        std::to_string(v));
     }
   };

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "foothold/base/error.h"
+#include "foothold/base/option_check.h"
 #include "foothold/robot/kinematics.h"
 #include "foothold/robot/leg_shapes.h"
 #include "foothold/robot/urdf_robot.h"
@@ -13,33 +14,27 @@ namespace foothold {
 
 namespace {
 
+// The first words of every message of an option check here (option_check.h).
+constexpr std::string_view kOwner = "robot simulation parameter";
+
 using internal::Num;
 
 std::string Vec(const Eigen::Vector3d& v) {
   return Num(v.x()) + ' ' + Num(v.y()) + ' ' + Num(v.z());
 }
 
-void RequirePositive(double value, const char* name) {
-  if (!(std::isfinite(value) && value > 0.0)) {
-    std::ostringstream out;
-    out << "robot simulation parameters: " << name << " = " << value
-        << " must be positive and finite";
-    throw InputError(out.str());
-  }
-}
-
 void ValidateParams(const RobotSimParams& p) {
-  RequirePositive(p.trunk_thickness_m, "trunk_thickness_m");
-  RequirePositive(p.trunk_mass_kg, "trunk_mass_kg");
-  RequirePositive(p.rod_mass_kg, "rod_mass_kg");
-  RequirePositive(p.thigh_mass_kg, "thigh_mass_kg");
-  RequirePositive(p.shank_mass_kg, "shank_mass_kg");
-  RequirePositive(p.foot_mass_kg, "foot_mass_kg");
-  RequirePositive(p.kp_Nm_per_rad, "kp_Nm_per_rad");
-  RequirePositive(p.damping_Nms_per_rad, "damping_Nms_per_rad");
-  RequirePositive(p.armature_kgm2, "armature_kgm2");
-  RequirePositive(p.max_torque_Nm, "max_torque_Nm");
-  RequirePositive(p.friction, "friction");
+  RequirePositive(p.trunk_thickness_m, kOwner, "trunk_thickness_m");
+  RequirePositive(p.trunk_mass_kg, kOwner, "trunk_mass_kg");
+  RequirePositive(p.rod_mass_kg, kOwner, "rod_mass_kg");
+  RequirePositive(p.thigh_mass_kg, kOwner, "thigh_mass_kg");
+  RequirePositive(p.shank_mass_kg, kOwner, "shank_mass_kg");
+  RequirePositive(p.foot_mass_kg, kOwner, "foot_mass_kg");
+  RequirePositive(p.kp_Nm_per_rad, kOwner, "kp_Nm_per_rad");
+  RequirePositive(p.damping_Nms_per_rad, kOwner, "damping_Nms_per_rad");
+  RequirePositive(p.armature_kgm2, kOwner, "armature_kgm2");
+  RequirePositive(p.max_torque_Nm, kOwner, "max_torque_Nm");
+  RequirePositive(p.friction, kOwner, "friction");
 }
 
 // Joint axis directions in the body frame B for the reference configuration q_ref. In the hip

@@ -6,19 +6,15 @@
 #include <sstream>
 
 #include "foothold/base/error.h"
+#include "foothold/base/option_check.h"
 #include "mjcf_util.h"
 
 namespace foothold {
 
 namespace {
 
-void RequirePositive(double value, const char* name) {
-  if (!(std::isfinite(value) && value > 0.0)) {
-    std::ostringstream out;
-    out << "terrain conversion: " << name << " = " << value << " must be positive and finite";
-    throw InputError(out.str());
-  }
-}
+// The first words of every message of an option check here (option_check.h).
+constexpr std::string_view kOwner = "terrain conversion option";
 
 // Half-size of the floor boxes ringing the height field, and their thickness [m]. 50 m is far
 // beyond the camera's 5 m range.
@@ -54,9 +50,9 @@ void AppendPlane(std::ostringstream& xml, double z_m, const std::string& attribu
 }  // namespace
 
 TerrainMjcf MakeTerrainMjcf(const Terrain& terrain, const TerrainMjcfOptions& options) {
-  RequirePositive(options.hfield_spacing_m, "hfield_spacing_m");
-  RequirePositive(options.hfield_base_m, "hfield_base_m");
-  RequirePositive(options.friction, "friction");
+  RequirePositive(options.hfield_spacing_m, kOwner, "hfield_spacing_m");
+  RequirePositive(options.hfield_base_m, kOwner, "hfield_base_m");
+  RequirePositive(options.friction, kOwner, "friction");
   if (!(std::isfinite(options.hfield_margin_m) && options.hfield_margin_m >= 0.0)) {
     throw InputError("terrain conversion: hfield_margin_m = " +
                      std::to_string(options.hfield_margin_m) + " must be finite and >= 0");

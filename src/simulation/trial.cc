@@ -9,6 +9,7 @@
 
 #include "foothold/base/error.h"
 #include "foothold/base/format.h"
+#include "foothold/base/option_check.h"
 #include "foothold/robot/kinematics.h"
 #include "foothold/robot/urdf_robot.h"
 #include "foothold/simulation/robot_mjcf.h"
@@ -18,15 +19,10 @@
 namespace foothold {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
+// The first words of every message of an option check here (option_check.h).
+constexpr std::string_view kOwner = "trial option";
 
-void RequirePositive(double value, const char* field) {
-  if (!std::isfinite(value) || value <= 0.0) {
-    std::ostringstream out;
-    out << "trial option " << field << " must be a positive number, got " << value;
-    throw InputError(out.str());
-  }
-}
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
 /// The map's empty grid over the extent.
 ElevationMap MakeEmptyMap(const TrialOptions& o) {
@@ -631,11 +627,11 @@ void CrawlRun::RunGait() {
 void PlacementRange::Validate() const {
   if (!(std::isfinite(min_center_x_m) && std::isfinite(max_center_x_m) &&
         min_center_x_m <= max_center_x_m)) {
-    throw InputError("step placement range [" + std::to_string(min_center_x_m) + ", " +
+    throw UsageError("step placement range [" + std::to_string(min_center_x_m) + ", " +
                      std::to_string(max_center_x_m) + "] m is empty or not finite");
   }
   if (!(std::isfinite(max_yaw_deg) && max_yaw_deg >= 0.0 && max_yaw_deg < 45.0)) {
-    throw InputError("step yaw range +-" + std::to_string(max_yaw_deg) +
+    throw UsageError("step yaw range +-" + std::to_string(max_yaw_deg) +
                      " deg must be in [0, 45) deg");
   }
 }
@@ -649,26 +645,26 @@ void TrialOptions::Validate() const {
   strategy.selection.Validate();
   camera.Validate();
   noise.Validate();
-  RequirePositive(approach_spacing_m, "approach_spacing_m");
+  RequirePositive(approach_spacing_m, kOwner, "approach_spacing_m");
   if (!(std::isfinite(approach_m) && approach_m >= 0.0)) {
-    throw InputError("trial option approach_m must be a number >= 0, got " +
+    throw UsageError("trial option approach_m must be a number >= 0, got " +
                      std::to_string(approach_m));
   }
-  RequirePositive(map_resolution_m, "map_resolution_m");
+  RequirePositive(map_resolution_m, kOwner, "map_resolution_m");
   odometry.Validate();
   registration.Validate();
   if (localisation != Localisation::kTruth && map_source != MapSource::kCamera) {
-    throw InputError("trial option localisation " + std::string(LocalisationName(localisation)) +
+    throw UsageError("trial option localisation " + std::string(LocalisationName(localisation)) +
                      " needs the camera map (map_source camera), not " +
                      std::string(MapSourceName(map_source)));
   }
-  RequirePositive(step_depth_m, "step_depth_m");
-  RequirePositive(step_height_m, "step_height_m");
-  RequirePositive(step_width_m, "step_width_m");
-  RequirePositive(flat_goal_m, "flat_goal_m");
-  RequirePositive(record_period_s, "record_period_s");
+  RequirePositive(step_depth_m, kOwner, "step_depth_m");
+  RequirePositive(step_height_m, kOwner, "step_height_m");
+  RequirePositive(step_width_m, kOwner, "step_width_m");
+  RequirePositive(flat_goal_m, kOwner, "flat_goal_m");
+  RequirePositive(record_period_s, kOwner, "record_period_s");
   if (!(map_extent_W[1] > map_extent_W[0] && map_extent_W[3] > map_extent_W[2])) {
-    throw InputError("trial option map_extent_W is empty");
+    throw UsageError("trial option map_extent_W is empty");
   }
 }
 

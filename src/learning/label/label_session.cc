@@ -66,17 +66,17 @@ void LabelSessionOptions::Validate() const {
   sampler.groups_per_leg = 1;  // ignored by the session
   sampler.Validate();
   if (target_groups && *target_groups < 1) {
-    throw InputError("--groups: the number of groups to label must be at least 1, got " +
+    throw UsageError("--groups: the number of groups to label must be at least 1, got " +
                      std::to_string(*target_groups));
   }
   if (!ValidExpertName(expert_name)) {
-    throw InputError(
+    throw UsageError(
         "--name: the expert's name must be 1 to 64 characters of A-Z, a-z, 0-9, "
         "'.', '_' or '-', got '" +
         expert_name + "'");
   }
-  if (map_path.empty()) throw InputError("MAP: the map path is empty");
-  if (labels_path.empty()) throw InputError("-o: the label file path is empty");
+  if (map_path.empty()) throw UsageError("MAP: the map path is empty");
+  if (labels_path.empty()) throw UsageError("-o: the label file path is empty");
 }
 
 namespace internal {
