@@ -43,10 +43,6 @@ struct ReproduceArgs {
   bool quiet{false};
 };
 
-std::string Percent(double x, int digits = 1) {
-  return FormatFixed(100.0 * x, digits) + " %";
-}
-
 // A link to docs/NAME from the page's folder `out`: through the source tree this program was
 // built from when it is there, else "docs/NAME" (relative to the repository's root).
 std::string DocHref(const fs::path& out, const std::string& name) {
@@ -329,10 +325,10 @@ std::vector<std::vector<std::string>> FailureRows(const ExperimentResult& r) {
     const std::optional<double> paper = PaperFailureRate(s.strategy);  // Section 6.2
     std::vector<std::string> row{std::string(StrategyName(s.strategy)),
                                  std::to_string(s.failures) + "/" + std::to_string(s.trials),
-                                 Percent(s.failure_rate()),
-                                 Percent(ci.first) + " - " + Percent(ci.second)};
+                                 FormatPercent(s.failure_rate(), 1),
+                                 FormatPercent(ci.first, 1) + " - " + FormatPercent(ci.second, 1)};
     for (const FailureCause c : kFailureCauses) row.push_back(std::to_string(s.count(c)));
-    row.push_back(paper ? Percent(*paper, 0) : std::string("- (not in the paper)"));
+    row.push_back(paper ? FormatPercent(*paper, 0) : std::string("- (not in the paper)"));
     rows.push_back(row);
   }
   return rows;

@@ -70,10 +70,6 @@ std::vector<double> ParseCGrid(const std::string& text) {
   return grid;
 }
 
-std::string Percent(double fraction, int digits) {
-  return FormatFixed(100.0 * fraction, digits);
-}
-
 std::string Sci(double v) {
   std::ostringstream out;
   out << std::scientific << std::setprecision(0) << v;
@@ -218,9 +214,10 @@ std::function<int()> SetupTrain(CLI::App& app) {
       char line[256];
       std::snprintf(line, sizeof(line), "%-3s  %6d  %7s %%  %7s +- %5s %%  %6s  %s\n",
                     std::string(LegName(r.leg)).c_str(), r.groups,
-                    Percent(r.train.accuracy().value_or(0.0), 2).c_str(),
-                    Percent(r.cv_accuracy, 2).c_str(), Percent(r.cv_std, 2).c_str(),
-                    Sci(r.c).c_str(), PaperTable5Text(r.leg));
+                    FormatPercent(r.train.accuracy().value_or(0.0), 2, "").c_str(),
+                    FormatPercent(r.cv_accuracy, 2, "").c_str(),
+                    FormatPercent(r.cv_std, 2, "").c_str(), Sci(r.c).c_str(),
+                    PaperTable5Text(r.leg));
       std::cout << line;
     }
     std::cout << "(paper Table 5: accuracy of its Table 4 weights on its own training data)\n";

@@ -6,6 +6,7 @@
 #include <iomanip>
 #include <sstream>
 
+#include "foothold/base/format.h"
 #include "foothold/learning/label_group.h"
 #include "foothold/learning/pairwise_accuracy.h"
 #include "foothold/learning/ranking_svm.h"
@@ -23,12 +24,6 @@ using Clock = std::chrono::steady_clock;
 
 double MsSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
-
-std::string Percent(double x) {
-  std::ostringstream out;
-  out << std::fixed << std::setprecision(1) << 100.0 * x << "%";
-  return out.str();
 }
 
 MapOptions CentimetreMap() {
@@ -88,10 +83,11 @@ LearnedCost LearnCost(const std::vector<LabelGroup>& labels, const FeatureSet& s
     out.weights.ForLeg(leg) = r.fit.weights;
     const std::size_t k = static_cast<std::size_t>(LegIndex(leg));
     const double paper_preset = paper_scores.legs[k].accuracy().value_or(std::nan(""));
-    out.table5.push_back({std::string(LegName(leg)), std::to_string(r.groups),
-                          Percent(r.train.accuracy().value_or(std::nan(""))),
-                          Percent(r.cv_accuracy) + " +- " + Percent(r.cv_std),
-                          Percent(paper_preset), Percent(kPaperTable5Accuracy[k])});
+    out.table5.push_back(
+        {std::string(LegName(leg)), std::to_string(r.groups),
+         FormatPercent(r.train.accuracy().value_or(std::nan("")), 1, "%"),
+         FormatPercent(r.cv_accuracy, 1, "%") + " +- " + FormatPercent(r.cv_std, 1, "%"),
+         FormatPercent(paper_preset, 1, "%"), FormatPercent(kPaperTable5Accuracy[k], 1, "%")});
     out.legs[std::string(LegName(leg))] = {
         {"groups", r.groups},
         {"train_accuracy", r.train.accuracy().value_or(std::nan(""))},

@@ -9,6 +9,7 @@
 
 #include "foothold/base/error.h"
 #include "foothold/base/file_util.h"
+#include "foothold/base/format.h"
 #include "foothold/simulation/tof_camera.h"
 #include "foothold/simulation/walk_figures.h"
 #include "foothold/simulation/walk_map.h"
@@ -17,12 +18,6 @@ namespace foothold::cli {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string Percent(double x, int digits = 1) {
-  std::ostringstream out;
-  out << std::fixed << std::setprecision(digits) << 100.0 * x << " %";
-  return out.str();
-}
 
 // The trial shown in Figs. 14 and 15 (FigureTrial): strategy index and trial index.
 std::pair<std::size_t, int> FigureTrialIndex(const ExperimentResult& r) {
@@ -103,13 +98,14 @@ void PrintExperimentSummary(const ExperimentResult& r) {
   for (const StrategySummary& s : r.summaries) {
     const auto ci = s.ci95();
     std::cout << std::left << std::setw(11) << StrategyName(s.strategy) << std::right << " "
-              << s.failures << "/" << s.trials << " failed (" << Percent(s.failure_rate())
-              << ", 95 % CI " << Percent(ci.first) << " - " << Percent(ci.second) << "):";
+              << s.failures << "/" << s.trials << " failed (" << FormatPercent(s.failure_rate(), 1)
+              << ", 95 % CI " << FormatPercent(ci.first, 1) << " - " << FormatPercent(ci.second, 1)
+              << "):";
     for (const FailureCause c : kFailureCauses) {
       std::cout << " " << FailureCauseName(c) << " " << s.count(c);
     }
     if (const std::optional<double> paper = PaperFailureRate(s.strategy)) {
-      std::cout << "; paper " << Percent(*paper, 0);
+      std::cout << "; paper " << FormatPercent(*paper, 0);
     }
     if (s.pose_error_max_m > 0.0) {
       std::cout << "; localisation error mean " << std::setprecision(3) << 100 * s.pose_error_mean_m

@@ -26,4 +26,10 @@ std::string FormatFixed(double value, int digits) {
   return FormatPrintf("%.*f", std::clamp(digits, 0, kMaxDigits), value);
 }
 
+std::string FormatPercent(double fraction, int digits, std::string_view unit) {
+  std::string text = FormatFixed(100.0 * fraction, digits);
+  text += unit;
+  return text;
+}
+
 }  // namespace foothold

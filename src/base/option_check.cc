@@ -15,7 +15,8 @@ void ThrowBadOption(std::string_view owner, std::string_view name, double value,
 }
 
 void RequirePositive(double value, std::string_view owner, std::string_view name) {
-  if (!std::isfinite(value) || value <= 0.0) ThrowBadOption(owner, name, value, "a positive number");
+  if (!std::isfinite(value) || value <= 0.0)
+    ThrowBadOption(owner, name, value, "a positive number");
 }
 
 void RequireNonNegative(double value, std::string_view owner, std::string_view name) {

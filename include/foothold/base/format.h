@@ -4,6 +4,7 @@
 /// with all its digits, and NaN and infinities print as "nan", "inf" and "-inf".
 
 #include <string>
+#include <string_view>
 
 namespace foothold {
 
@@ -15,5 +16,9 @@ namespace foothold {
 /// `value` in fixed notation with `digits` decimals (printf "%.*f"), e.g. FormatFixed(1.5, 2) is
 /// "1.50"; FormatFixed(1e300, 0) has all 301 digits. `digits` is clamped to [0, 30].
 std::string FormatFixed(double value, int digits);
+
+/// 100 * `fraction` with `digits` decimals (FormatFixed) followed by `unit`: FormatPercent(0.1234,
+/// 1) is "12.3 %"; a table whose header says "%" passes unit "" or "%" for its cells.
+std::string FormatPercent(double fraction, int digits, std::string_view unit = " %");
 
 }  // namespace foothold

@@ -10,6 +10,7 @@
 #include "foothold/base/error.h"
 #include "foothold/base/file_util.h"
 #include "foothold/base/format.h"
+#include "foothold/base/option_check.h"
 #include "foothold/base/leg.h"
 #include "foothold/base/parse.h"
 #include "foothold_testing/scratch_dir.h"
@@ -193,6 +194,37 @@ TEST(Format, EveryDigitOfHugeValues) {
   EXPECT_EQ(FormatFixed(-std::numeric_limits<double>::infinity(), 3), "-inf");
   EXPECT_EQ(FormatFixed(1.25, 1), "1.2");  // round half to even, as printf
   EXPECT_EQ(FormatPrintf("%s = %.4f m", "x", 1e63).size(), 4u + 64u + 5u + 2u);
+}
+
+TEST(Format, PercentIsOneHundredTimesTheFractionWithItsUnit) {
+  EXPECT_EQ(FormatPercent(0.1234, 1), "12.3 %");
+  EXPECT_EQ(FormatPercent(0.05, 0), "5 %");
+  EXPECT_EQ(FormatPercent(0.91234, 2, ""), "91.23");
+  EXPECT_EQ(FormatPercent(1.0, 1, "%"), "100.0%");
+  EXPECT_EQ(FormatPercent(std::nan(""), 1, "%"), "nan%");
+}
+
+// Every option check throws UsageError (bad usage, exit status 2) with one sentence.
+TEST(OptionCheck, NamesTheOwnerTheOptionAndTheExpectedValue) {
+  try {
+    RequirePositive(0.0, "gait parameter", "stride_m");
+    ADD_FAILURE() << "0 was accepted";
+  } catch (const UsageError& e) {
+    EXPECT_STREQ(e.what(), "gait parameter stride_m = 0 must be a positive number");
+  }
+  EXPECT_THROW(RequirePositive(std::nan(""), "o", "x"), UsageError);
+  EXPECT_NO_THROW(RequirePositive(1e-300, "o", "x"));
+  EXPECT_THROW(RequireNonNegative(-1e-300, "o", "x"), UsageError);
+  EXPECT_NO_THROW(RequireNonNegative(0.0, "o", "x"));
+  try {
+    RequireWithin(2.5, "selection option", "ahead_m", 0.0, 2.0, "metres");
+    ADD_FAILURE() << "2.5 was accepted";
+  } catch (const UsageError& e) {
+    EXPECT_STREQ(e.what(), "selection option ahead_m = 2.5 must be a number of metres in [0, 2]");
+  }
+  EXPECT_THROW(RequireWithin(-std::numeric_limits<double>::infinity(), "o", "x", -1, 1, "m"),
+               UsageError);
+  EXPECT_NO_THROW(RequireWithin(-1.0, "o", "x", -1.0, 1.0, "m"));
 }
 
 // A scratch folder of its own for one test.
