@@ -10,8 +10,8 @@
 #include "foothold/base/error.h"
 #include "foothold/base/file_util.h"
 #include "foothold/base/format.h"
-#include "foothold/base/option_check.h"
 #include "foothold/base/leg.h"
+#include "foothold/base/option_check.h"
 #include "foothold/base/parse.h"
 #include "foothold_testing/scratch_dir.h"
 
