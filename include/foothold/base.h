@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// Every header of foothold::base, the bottom layer: errors, checks, geometry and angles, legs,
-/// number formatting and parsing, JSON, files and progress.
+/// number formatting and parsing, JSON, files, progress and the seeded random source.
 /// Link foothold::base (docs/ARCHITECTURE.md, "Dependencies").
 
 #include "foothold/base/error.h"       // IWYU pragma: export
@@ -12,3 +12,4 @@
 #include "foothold/base/leg.h"         // IWYU pragma: export
 #include "foothold/base/parse.h"       // IWYU pragma: export
 #include "foothold/base/progress.h"    // IWYU pragma: export
+#include "foothold/base/random.h"      // IWYU pragma: export

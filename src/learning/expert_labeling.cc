@@ -3,8 +3,8 @@
 #include <cmath>
 #include <sstream>
 
-#include "expert_random.h"
 #include "foothold/base/error.h"
+#include "foothold/base/random.h"
 
 namespace foothold {
 
@@ -42,7 +42,7 @@ void RuleCounts::Add(const RuleCounts& other) {
 }
 
 std::uint64_t NoiseSeed(std::uint64_t seed) {
-  return internal::SplitMix64(seed ^ 0x6E6F6973655F6F72ull);  // "noise_or"
+  return MixSeed(seed ^ 0x6E6F6973655F6F72ull, 0);  // "noise_or"
 }
 
 ExpertLabelingResult LabelTrainingGroups(const SyntheticExpert& expert,
@@ -58,7 +58,7 @@ ExpertLabelingResult LabelTrainingGroups(const SyntheticExpert& expert,
   ExpertLabelingResult out;
   out.labels.reserve(groups.size());
   out.judgements.reserve(groups.size());
-  std::mt19937_64 rng(noise_seed);
+  DeterministicRandom rng(noise_seed);
   ProgressCounter counter(progress, "ordering groups", groups.size());
   for (const TrainingGroup& group : groups) {
     ExpertJudgement judgement = expert.Judge(group);

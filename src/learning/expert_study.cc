@@ -1,10 +1,10 @@
 #include "foothold/learning/expert_study.h"
 
 #include <algorithm>
-#include <random>
 #include <sstream>
 
 #include "foothold/base/error.h"
+#include "foothold/base/random.h"
 #include "foothold/learning/pairwise_accuracy.h"
 
 namespace foothold {
@@ -15,7 +15,7 @@ namespace {
 std::vector<LabelGroup> NoisyPrefix(const std::vector<LabelGroup>& clean, int poses, double p,
                                     std::uint64_t seed) {
   std::vector<LabelGroup> out(clean.begin(), clean.begin() + 4 * poses);
-  std::mt19937_64 rng(NoiseSeed(seed));
+  DeterministicRandom rng(NoiseSeed(seed));
   for (LabelGroup& g : out) ApplyOrderNoise(g.order, p, rng);
   return out;
 }

@@ -5,10 +5,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <random>
 #include <sstream>
 
 #include "foothold/base/error.h"
+#include "foothold/base/random.h"
 
 namespace foothold {
 namespace {
@@ -153,11 +153,12 @@ std::vector<std::vector<int>> MakeGroupFolds(int group_count, int folds, std::ui
                  "need 2 <= folds <= groups, got folds " << folds << " groups " << group_count);
   std::vector<int> idx(static_cast<std::size_t>(group_count));
   for (int i = 0; i < group_count; ++i) idx[static_cast<std::size_t>(i)] = i;
-  std::mt19937_64 rng(seed);
+  DeterministicRandom rng(seed);
   // Fisher-Yates with a plain modulo: std::shuffle and std::uniform_int_distribution are
   // implementation-defined, this is not (the modulo bias is below 1e-16 for 64-bit draws).
   for (int i = group_count - 1; i > 0; --i) {
-    const auto j = static_cast<std::size_t>(rng() % static_cast<std::uint64_t>(i + 1));
+    const auto j =
+        static_cast<std::size_t>(rng.UniformIndexModulo(static_cast<std::uint64_t>(i + 1)));
     std::swap(idx[static_cast<std::size_t>(i)], idx[j]);
   }
   std::vector<std::vector<int>> out(static_cast<std::size_t>(folds));

@@ -7,7 +7,6 @@
 #include <numbers>
 #include <sstream>
 
-#include "expert_random.h"
 #include "foothold/base/error.h"
 #include "foothold/planning/checked_selection.h"
 #include "foothold/robot/leg_shapes.h"
@@ -416,12 +415,12 @@ std::array<int, kGroupSize> OrderFromPairs(
 
 }  // namespace internal
 
-int ApplyOrderNoise(std::array<int, kGroupSize>& order, double p, std::mt19937_64& rng) {
+int ApplyOrderNoise(std::array<int, kGroupSize>& order, double p, DeterministicRandom& rng) {
   FOOTHOLD_CHECK(p >= 0.0 && p <= 1.0, "noise probability " << p << " outside [0, 1]");
   int swaps = 0;
   for (std::size_t k = 0; k + 1 < order.size(); ++k) {
     // One draw per position whatever p is, so the stream does not depend on the outcome.
-    if (internal::Uniform01(rng) < p) {
+    if (rng.Uniform01() < p) {
       std::swap(order[k], order[k + 1]);
       ++swaps;
     }

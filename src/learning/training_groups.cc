@@ -4,8 +4,8 @@
 #include <cmath>
 #include <sstream>
 
-#include "expert_random.h"
 #include "foothold/base/error.h"
+#include "foothold/base/random.h"
 #include "foothold/planning/foothold_selector.h"
 #include "foothold/planning/leg_features.h"
 #include "foothold/robot/default_footholds.h"
@@ -179,7 +179,7 @@ TrainingGroupSet GenerateTrainingGroups(const RobotModel& model, const Elevation
   TrainingGroupSet out;
   TrainingGroupStats& stats = out.stats;
   out.groups.reserve(static_cast<std::size_t>(options.groups_per_leg) * 4);
-  std::mt19937_64 rng(options.seed);
+  DeterministicRandom rng(options.seed);
   ProgressCounter progress(options.progress, "drawing poses",
                            static_cast<std::size_t>(options.groups_per_leg));
   const long long max_draws =
@@ -199,10 +199,8 @@ TrainingGroupSet GenerateTrainingGroups(const RobotModel& model, const Elevation
     }
     ++stats.poses_drawn;
     BodyPose2 pose;
-    pose.p_W_center =
-        Eigen::Vector2d(internal::UniformIn(rng, x0, x1), internal::UniformIn(rng, y0, y1));
-    pose.heading_rad =
-        DegToRad(internal::UniformIn(rng, options.heading_min_deg, options.heading_max_deg));
+    pose.p_W_center = Eigen::Vector2d(rng.Uniform(x0, x1), rng.Uniform(y0, y1));
+    pose.heading_rad = DegToRad(rng.Uniform(options.heading_min_deg, options.heading_max_deg));
     if (!internal::RobotInsideGrid(model, grid, pose, options.selection)) {
       ++stats.rejected_off_map;
       continue;
@@ -231,7 +229,7 @@ TrainingGroupSet GenerateTrainingGroups(const RobotModel& model, const Elevation
       int taken = 0;
       const std::size_t n = cells.size();
       for (std::size_t i = 0; i < n && taken < kGroupSize; ++i) {
-        const std::size_t j = i + internal::UniformIndex(rng, n - i);
+        const std::size_t j = i + rng.UniformIndex(n - i);
         std::swap(cells[i], cells[j]);
         FeatureVector xi;
         switch (ClassifyCell(model, map, *features, pose, body_z_W, leg, group.p_W_default,

@@ -7,8 +7,8 @@
 
 #include "foothold/base/error.h"
 #include "foothold/base/geometry.h"
+#include "foothold/base/random.h"
 #include "foothold/simulation/world.h"
-#include "sim_random.h"
 
 namespace foothold {
 
@@ -169,7 +169,7 @@ void TofCamera::Capture(const World& world, const Eigen::Isometry3d& X_W_C,
   }
 
   // 2. Classify on the clean range; then mixed pixels and range noise, in pixel order.
-  internal::SimRandom rng(internal::MixSeed(seed, 0));
+  DeterministicRandom rng(MixSeed(seed, 0));
   const double pitch_u_rad = DegToRad(params_.hfov_deg) / W;
   const double pitch_v_rad = DegToRad(params_.vfov_deg) / H;
   const double tan_max_incidence = std::tan(DegToRad(std::min(noise.max_incidence_deg, 89.0)));

@@ -7,8 +7,8 @@
 
 #include "foothold/base/error.h"
 #include "foothold/base/geometry.h"
+#include "foothold/base/random.h"
 #include "foothold/simulation/world.h"
-#include "sim_random.h"
 
 namespace foothold {
 
@@ -172,7 +172,7 @@ void ValidateScan(const std::vector<Eigen::Isometry3d>& path, const TofScanOptio
 Eigen::Isometry3d PerturbedPose(const Eigen::Isometry3d& X_W_C, const TofScanOptions& options,
                                 std::size_t k) {
   if (options.pose_sigma_m == 0.0 && options.pose_sigma_deg == 0.0) return X_W_C;
-  internal::SimRandom rng(internal::MixSeed(options.seed, 2 * k + 1));
+  DeterministicRandom rng(MixSeed(options.seed, 2 * k + 1));
   Eigen::Vector3d dt, dtheta;
   for (int i = 0; i < 3; ++i) dt[i] = options.pose_sigma_m * rng.Normal();
   for (int i = 0; i < 3; ++i) dtheta[i] = DegToRad(options.pose_sigma_deg) * rng.Normal();
@@ -200,7 +200,7 @@ TofScanResult ScanFrames(World& world, const std::vector<Eigen::Isometry3d>& pat
   for (std::size_t k = 0; k < path.size(); ++k) {
     world.SetBasePose(path[k]);
     const Eigen::Isometry3d X_W_C = world.BasePose() * X_B_C;
-    camera.Capture(world, X_W_C, options.noise, internal::MixSeed(options.seed, 2 * k), &frame);
+    camera.Capture(world, X_W_C, options.noise, MixSeed(options.seed, 2 * k), &frame);
     sink(k, frame, X_W_C, PerturbedPose(X_W_C, options, k));
     result.dropped += frame.dropped;
     result.mixed += frame.mixed;

@@ -9,11 +9,11 @@
 
 #include "foothold/base/error.h"
 #include "foothold/base/format.h"
+#include "foothold/base/random.h"
 #include "foothold/robot/kinematics.h"
 #include "foothold/robot/urdf_robot.h"
 #include "foothold/simulation/robot_mjcf.h"
 #include "foothold/simulation/tof_scan.h"
-#include "walk_random.h"
 
 namespace foothold {
 namespace {
@@ -54,7 +54,7 @@ class CrawlRun {
         monitor_(world_, options.failure),
         camera_(options.camera),
         map_(MakeEmptyMap(options)),
-        odometry_(options.odometry, internal::MixSeed(scene.seed, 0x0D0E)),
+        odometry_(options.odometry, MixSeed(scene.seed, 0x0D0E)),
         target_(options.registration),
         record_(record) {
     trunk_body_ = mj_name2id(world_.mj_model(), mjOBJ_BODY, "trunk");
@@ -177,7 +177,7 @@ class CrawlRun {
 
 void CrawlRun::AddFrame(const Eigen::Isometry3d& X_W_B) {
   const Eigen::Isometry3d X_W_C = X_W_B * o_.camera.X_B_C();
-  camera_.Capture(world_, X_W_C, o_.noise, internal::MixSeed(scene_.seed, frame_count_), &frame_);
+  camera_.Capture(world_, X_W_C, o_.noise, MixSeed(scene_.seed, frame_count_), &frame_);
   ++frame_count_;
   if (o_.localisation == Localisation::kTruth) {
     for (const Eigen::Vector3d& p_C : frame_.points_C) map_.AddPoint(X_W_C * p_C);
@@ -726,7 +726,7 @@ TrialOptions TrialOptionsForRobot(const RobotModel& robot) {
 
 StepPlacement DrawStepPlacement(std::uint64_t seed, int index, const PlacementRange& range) {
   range.Validate();
-  internal::WalkRandom rng(internal::MixSeed(seed, 2 * static_cast<std::uint64_t>(index)));
+  DeterministicRandom rng(MixSeed(seed, 2 * static_cast<std::uint64_t>(index)));
   StepPlacement p;
   p.center_x_m =
       range.min_center_x_m + (range.max_center_x_m - range.min_center_x_m) * rng.Uniform01();
@@ -738,7 +738,7 @@ StepPlacement DrawStepPlacement(std::uint64_t seed, int index, const PlacementRa
 TrialScene MakeTrialScene(std::uint64_t seed, int index, const PlacementRange& range) {
   TrialScene scene;
   scene.step = DrawStepPlacement(seed, index, range);
-  scene.seed = internal::MixSeed(seed, 2 * static_cast<std::uint64_t>(index) + 1);
+  scene.seed = MixSeed(seed, 2 * static_cast<std::uint64_t>(index) + 1);
   return scene;
 }
 

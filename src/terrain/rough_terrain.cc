@@ -4,8 +4,8 @@
 #include <sstream>
 
 #include "foothold/base/error.h"
+#include "foothold/base/random.h"
 #include "foothold/terrain/terrain.h"
-#include "random.h"
 #include "terrain_internal.h"
 
 namespace foothold {
@@ -38,7 +38,7 @@ class RoughTerrain final : public Terrain {
  public:
   RoughTerrain(std::uint64_t seed, double amplitude_m, const Eigen::Vector4d& extent)
       : extent_(extent) {
-    internal::DeterministicRandom random(seed);
+    DeterministicRandom random(seed);
     const double area_m2 = (extent[1] - extent[0]) * (extent[3] - extent[2]);
     const int count = std::max(1, static_cast<int>(std::lround(area_m2 / kAreaPerBump_m2)));
     bumps_.reserve(count);

@@ -3,8 +3,8 @@
 #include <sstream>
 
 #include "foothold/base/error.h"
+#include "foothold/base/random.h"
 #include "foothold/terrain/terrain.h"
-#include "random.h"
 #include "terrain_internal.h"
 
 namespace foothold {
@@ -44,7 +44,7 @@ PointCloud SampleTerrain(const Terrain& terrain, const SampleOptions& options) {
   const double dx = (e[1] - e[0]) / nx_real;
   const double dy = (e[3] - e[2]) / ny_real;
 
-  internal::DeterministicRandom random(options.seed);
+  DeterministicRandom random(options.seed);
   PointCloud cloud;
   cloud.points.reserve(nx * ny);
   for (std::size_t j = 0; j < ny; ++j) {

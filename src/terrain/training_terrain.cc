@@ -4,8 +4,8 @@
 #include <sstream>
 
 #include "foothold/base/error.h"
+#include "foothold/base/random.h"
 #include "foothold/terrain/terrain.h"
-#include "random.h"
 #include "terrain_internal.h"
 
 namespace foothold {
@@ -80,7 +80,8 @@ class TrainingTerrainBuilder {
  private:
   double Height(int n) const { return n * spec_.height_step_m; }
   int DrawHeightUnits(int lo, int hi) {  // uniform in [lo, hi]
-    return lo + static_cast<int>(random_.UniformIndex(static_cast<std::uint64_t>(hi - lo + 1)));
+    return lo + static_cast<int>(
+                    random_.UniformIndexMultiplyShift32(static_cast<std::uint64_t>(hi - lo + 1)));
   }
   // A side length in whole centimetres within [lo, hi].
   double DrawSide(double lo, double hi) {
@@ -114,7 +115,7 @@ class TrainingTerrainBuilder {
         for (int n = n_min_; n <= n_max_; ++n) {
           if (std::abs(n - n1) >= n_change_) allowed.push_back(n);
         }
-        const int n2 = allowed[random_.UniformIndex(allowed.size())];
+        const int n2 = allowed[random_.UniformIndexMultiplyShift32(allowed.size())];
         base.height_m = Height(n1);
         TerrainBox next = base;
         next.height_m = Height(n2);
@@ -122,7 +123,7 @@ class TrainingTerrainBuilder {
         next.width_m = DrawSide(spec_.min_side_m, spec_.max_side_m);
         // Flush against one of the base's four sides, the shorter of the two touching sides
         // entirely along the longer one.
-        const std::uint64_t side = random_.UniformIndex(4);
+        const std::uint64_t side = random_.UniformIndexMultiplyShift32(4);
         const double sign = side % 2 == 0 ? 1.0 : -1.0;
         Eigen::Vector2d offset_B;
         if (side < 2) {
@@ -170,7 +171,7 @@ class TrainingTerrainBuilder {
   }
 
   const TrainingTerrainSpec& spec_;
-  internal::DeterministicRandom random_;
+  DeterministicRandom random_;
   int n_min_{0}, n_max_{0}, n_change_{0};
 };
 

@@ -85,7 +85,7 @@ ExpertLabelingResult RunSyntheticExpert(const RobotModel& model, const Elevation
                                         const ExpertLabelingOptions& options,
                                         const FeatureMap* features = nullptr);
 
-/// The seed of the noise stream for sampling seed `seed` (SplitMix64 of a fixed mix).
+/// The seed of the noise stream for sampling seed `seed` (MixSeed of a fixed mix, base/random.h).
 std::uint64_t NoiseSeed(std::uint64_t seed);
 
 /// {"shallow_pit":n,...,"support_triangle":n,"undecided":n,"conflicts":n}.

@@ -91,8 +91,8 @@ RankingFit FitRankingSvm(const std::vector<LabelGroup>& groups, double c,
                          const RankingSvmOptions& options);
 
 /// Splits group indices 0..group_count-1 into `folds` disjoint folds whose sizes differ by at most
-/// one, after a shuffle seeded with `seed` (a Fisher-Yates shuffle over std::mt19937_64, so the
-/// folds are the same on every platform). Preconditions (checked): 2 <= folds <= group_count.
+/// one, after a shuffle seeded with `seed` (a Fisher-Yates shuffle over DeterministicRandom, so
+/// the folds are the same on every platform). Preconditions (checked): 2 <= folds <= group_count.
 std::vector<std::vector<int>> MakeGroupFolds(int group_count, int folds, std::uint64_t seed);
 
 /// Cross-validated accuracy at one C.

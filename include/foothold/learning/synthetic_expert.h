@@ -19,12 +19,12 @@
 #include <array>
 #include <cstdint>
 #include <optional>
-#include <random>
 #include <string_view>
 #include <vector>
 
 #include "foothold/base/geometry.h"
 #include "foothold/base/leg.h"
+#include "foothold/base/random.h"
 #include "foothold/learning/label_group.h"
 #include "foothold/learning/training_groups.h"
 #include "foothold/perception/cell_disk.h"
@@ -274,6 +274,6 @@ std::array<int, kGroupSize> OrderFromPairs(
 /// positions k and k + 1 of `order` with probability `p`. Returns the number of swaps. With
 /// p = 1 the best candidate ends last: (a, b, c, d) -> (b, c, d, a).
 /// Precondition: 0 <= p <= 1 (checked).
-int ApplyOrderNoise(std::array<int, kGroupSize>& order, double p, std::mt19937_64& rng);
+int ApplyOrderNoise(std::array<int, kGroupSize>& order, double p, DeterministicRandom& rng);
 
 }  // namespace foothold

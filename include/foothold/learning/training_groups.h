@@ -46,7 +46,7 @@ CandidatePool ParseCandidatePool(std::string_view text, std::string_view what);
 struct TrainingGroupOptions {
   /// Groups per leg (Section 5.2: "n (= 1000) groups of data are recorded for one foot").
   int groups_per_leg{1000};
-  /// Seed of the pose and candidate sampler (std::mt19937_64; same seed, same groups).
+  /// Seed of the pose and candidate sampler (DeterministicRandom; same seed, same groups).
   std::uint64_t seed{1};
   /// Body headings are uniform in [min, max) [deg]. The paper places the robot "randomly"; the
   /// whole circle lets every walking direction over the blocks be seen (the features f4, f2p and

@@ -5,9 +5,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <random>
 
 #include "foothold/base/error.h"
+#include "foothold/base/random.h"
 #include "foothold/learning/training_groups.h"
 #include "foothold/perception/feature_map.h"
 #include "foothold/planning/foothold_selector.h"
@@ -408,7 +408,7 @@ TEST(SyntheticExpert, OrderReversesFewestDecidedPairsInACycle) {
 }
 
 TEST(SyntheticExpert, NoiseZeroKeepsNoiseOneRotates) {
-  std::mt19937_64 rng(5);
+  DeterministicRandom rng(5);
   std::array<int, 4> order{2, 0, 3, 1};
   EXPECT_EQ(ApplyOrderNoise(order, 0.0, rng), 0);
   EXPECT_EQ(order, (std::array<int, 4>{2, 0, 3, 1}));

@@ -6,58 +6,16 @@
 #include <cmath>
 #include <cstring>
 #include <numbers>
+#include <random>
 #include <set>
 
-#include "../random.h"
 #include "foothold/base/error.h"
+#include "foothold/base/random.h"
 
 namespace foothold {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-
-// ---------------------------------------------------------------------------------------------
-// Random source
-
-TEST(DeterministicRandom, MatchesTheStandardEngine) {
-  // The standard fixes mt19937_64's output: its 10000th value from the default seed 5489.
-  internal::DeterministicRandom random(5489u);
-  std::mt19937_64 engine(5489u);
-  engine.discard(9999);
-  EXPECT_EQ(engine(), 9981545732273789042ull);
-  // Uniform01 is the top 53 bits of the engine output, exactly.
-  std::mt19937_64 reference(5489u);
-  for (int k = 0; k < 100; ++k) {
-    const double u = random.Uniform01();
-    EXPECT_EQ(u, static_cast<double>(reference() >> 11) / 9007199254740992.0);
-    EXPECT_GE(u, 0.0);
-    EXPECT_LT(u, 1.0);
-  }
-}
-
-TEST(DeterministicRandom, NormalHasUnitMomentsAndIndexIsInRange) {
-  internal::DeterministicRandom random(3);
-  const int n = 200000;
-  double sum = 0.0, sum_sq = 0.0;
-  int within_one_sigma = 0;
-  for (int k = 0; k < n; ++k) {
-    const double z = random.Normal();
-    sum += z;
-    sum_sq += z * z;
-    within_one_sigma += std::abs(z) <= 1.0;
-  }
-  const double mean = sum / n;
-  EXPECT_NEAR(mean, 0.0, 4.0 / std::sqrt(n));
-  EXPECT_NEAR(std::sqrt(sum_sq / n - mean * mean), 1.0, 0.01);
-  EXPECT_NEAR(static_cast<double>(within_one_sigma) / n, 0.682689, 0.005);
-  std::set<std::uint64_t> seen;
-  for (int k = 0; k < 1000; ++k) {
-    const auto i = random.UniformIndex(7);
-    ASSERT_LT(i, 7u);
-    seen.insert(i);
-  }
-  EXPECT_EQ(seen.size(), 7u);
-}
 
 // ---------------------------------------------------------------------------------------------
 // Boxes, flat, step
@@ -391,7 +349,7 @@ TEST(RoughTerrain, AmplitudeSmoothnessAndDeterminism) {
   const double mean = sum / n;
   const double stddev = std::sqrt(sum_sq / n - mean * mean);
   EXPECT_GT(stddev, 0.1 * amplitude);  // genuinely rough, not one lone bump
-  internal::DeterministicRandom random(11);
+  DeterministicRandom random(11);
   double max_slope = 0.0, max_curvature = 0.0;
   const double h = 1e-3;
   for (int k = 0; k < 20000; ++k) {
@@ -536,7 +494,7 @@ TEST(SampleTerrain, SameSeedSameCloudBitForBit) {
   g.density_per_m2 = 100.0;  // 30 x 30 lattice of 0.1 m cells
   g.seed = 1;
   const PointCloud golden = SampleTerrain(*flat, g);
-  internal::DeterministicRandom random(1);
+  DeterministicRandom random(1);
   const double u = random.Uniform01(), v = random.Uniform01();
   EXPECT_EQ(golden.points[0].x(), u * 0.1);
   EXPECT_EQ(golden.points[0].y(), v * 0.1);
