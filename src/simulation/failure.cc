@@ -1,7 +1,5 @@
 #include "foothold/simulation/failure.h"
 
-#include <mujoco/mujoco.h>
-
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -58,10 +56,7 @@ Eigen::Vector2d RollPitch(const Eigen::Matrix3d& R) {
 FailureMonitor::FailureMonitor(const World& world, const FailureThresholds& thresholds)
     : thresholds_(thresholds) {
   thresholds_.Validate();
-  for (int g = 0; g < world.mj_model()->ngeom; ++g) {
-    const std::string name = world.GeomName(g);
-    if (name.rfind("terrain_box", 0) == 0) step_geoms_.push_back(g);
-  }
+  step_geoms_ = world.TerrainBoxGeoms();
 }
 
 bool FailureMonitor::IsFootContact(const World& world, const RobotContact& c) const {

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Small helpers for writing MJCF text.
+/// Small helpers for writing MJCF text, and the names the writers give that World looks up.
 
 #include <cstdio>
 #include <string>
@@ -14,5 +14,9 @@ inline std::string Num(double value) {
   std::snprintf(buffer, sizeof(buffer), "%.17g", value == 0.0 ? 0.0 : value);
   return buffer;
 }
+
+/// Name of the geom of TerrainBox k is this prefix followed by k (terrain_mjcf.cc); World finds
+/// the terrain's boxes by it.
+inline constexpr const char* kTerrainBoxGeomPrefix = "terrain_box";
 
 }  // namespace foothold::internal

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "foothold/base/error.h"
+#include "world_mujoco.h"
 
 namespace foothold {
 namespace {
@@ -155,7 +156,7 @@ OffscreenRendering RenderOffscreen(World& world, const OffscreenView& view) {
     return out;
   }
   MujocoPicture p;
-  p.model = mj_copyModel(nullptr, world.mj_model());
+  p.model = mj_copyModel(nullptr, internal::WorldMujoco::Model(world));
   p.model->vis.global.offwidth = view.width_px;
   p.model->vis.global.offheight = view.height_px;
   // A brighter headlight than MuJoCo's default (ambient 0.1, diffuse 0.4): the scene has no
@@ -179,7 +180,8 @@ OffscreenRendering RenderOffscreen(World& world, const OffscreenView& view) {
   camera.elevation = view.elevation_deg;
   mjvOption option;
   mjv_defaultOption(&option);
-  mjv_updateScene(p.model, world.mj_data(), &option, nullptr, &camera, mjCAT_ALL, &p.scene);
+  mjv_updateScene(p.model, internal::WorldMujoco::Data(world), &option, nullptr, &camera, mjCAT_ALL,
+                  &p.scene);
   const mjrRect viewport{0, 0, view.width_px, view.height_px};
   mjr_render(viewport, &p.scene, &p.context);
   std::vector<std::uint8_t> rgb(static_cast<std::size_t>(view.width_px) * view.height_px * 3);

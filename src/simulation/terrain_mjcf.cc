@@ -74,9 +74,9 @@ TerrainMjcf MakeTerrainMjcf(const Terrain& terrain, const TerrainMjcfOptions& op
     for (std::size_t k = 0; k < boxes.size(); ++k) {
       const TerrainBox& b = boxes[k];
       if (!(b.height_m > 0.0)) continue;  // a zero-height box adds nothing above the floor
-      AppendBox(xml, "terrain_box" + std::to_string(k), b.center_W.x(), b.center_W.y(),
-                floor_z + 0.5 * b.height_m, 0.5 * b.length_m, 0.5 * b.width_m, 0.5 * b.height_m,
-                b.yaw_rad, attributes);
+      AppendBox(xml, internal::kTerrainBoxGeomPrefix + std::to_string(k), b.center_W.x(),
+                b.center_W.y(), floor_z + 0.5 * b.height_m, 0.5 * b.length_m, 0.5 * b.width_m,
+                0.5 * b.height_m, b.yaw_rad, attributes);
       ++out.geom_count;
     }
     out.worldbody_xml = xml.str();

@@ -1,7 +1,5 @@
 #include "foothold/simulation/trial.h"
 
-#include <mujoco/mujoco.h>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -57,8 +55,6 @@ class CrawlRun {
         odometry_(options.odometry, internal::MixSeed(scene.seed, 0x0D0E)),
         target_(options.registration),
         record_(record) {
-    trunk_body_ = mj_name2id(world_.mj_model(), mjOBJ_BODY, "trunk");
-    FOOTHOLD_CHECK(trunk_body_ >= 0, "the robot has no body named trunk");
     const std::vector<TerrainBox> boxes = terrain.boxes();
     if (!boxes.empty()) step_box_ = boxes.front();
     result_.seed = scene.seed;
@@ -137,6 +133,72 @@ class CrawlRun {
   // Rebuilds map_ from the belief's frames as the robot sees them now (no-op with kTruth).
   void RebuildBeliefMap();
 
+  // The steps of RunGait and of each of its swings, in order. Each returns false when the walk
+  // is over (a failure was set), but StopAtGoal, which returns true then.
+  //
+  // Stands the robot level at the default height over the origin, every foot in the default
+  // stance, and lets it settle.
+  bool StandAndSettle();
+  // The j-th swing of the sequence, from the trunk's shift to the foot's touchdown; the nominal
+  // body path starts at x_start.
+  bool TakeStep(int j, double x_start);
+  // Adds the camera's frame at the trunk's pose (with the camera map) and rebuilds the belief's
+  // map.
+  void UpdateMap();
+  // The trunk target for lifting `leg`: the nominal point p_nominal moved into the support
+  // triangle of the other three feet, shrunk by the stability margin; nullopt (failure set) when
+  // the margin leaves nothing of the triangle.
+  std::optional<Eigen::Vector2d> ShiftTarget(Leg leg, const Eigen::Vector2d& p_nominal);
+  // The foothold of `leg`, forced (TrialOptions::forced_foothold) or chosen by the strategy on
+  // the current map, for the trunk shifted to shift_xy; nullopt (failure set) when there is none.
+  // z_stance is StanceFeetZSum(leg).
+  std::optional<FootholdChoice> ChooseStepFoothold(int j, Leg leg, const Eigen::Vector2d& p_nominal,
+                                                   const Eigen::Vector2d& shift_xy,
+                                                   double z_stance);
+  // The swing to `foothold` and the trunk height that make every foot reachable all along;
+  // nullopt (failure set) when there is none.
+  std::optional<SwingPlan> PlanStepSwing(Leg leg, const Eigen::Vector3d& foothold,
+                                         const Eigen::Vector2d& shift_xy, double z_stance);
+  // Shifts the trunk to `target` with all four feet down.
+  bool ShiftTrunk(const BodyCommand& target);
+  // Swings `leg` along `profile` to the chosen foothold (lift, transfer, lower until the foot
+  // touches) and records the swing; false unless the foot touched down.
+  bool SwingLeg(Leg leg, const FootholdChoice& choice, const SwingProfile& profile);
+  // At the goal (Goal()): lets the last foot take its load, still watched, and returns true.
+  bool StopAtGoal();
+
+  // The parts of those steps.
+  // The support triangle of the three feet other than `lifted`.
+  SupportTriangle SupportWithout(Leg lifted) const;
+  // Sum of the stance target heights of the three feet other than `lifted` [m].
+  double StanceFeetZSum(Leg lifted) const;
+  // The trunk height over the four feet with the fourth on `p`; z_stance is StanceFeetZSum of
+  // the other three [m].
+  double BodyZWithFootAt(double z_stance, const Eigen::Vector3d& p) const {
+    return (z_stance + p.z()) / 4.0 + model_.body_height;
+  }
+  // The strategy's request for the foothold of `leg`, with rect+check's checks.
+  FootholdRequest StepFootholdRequest(Leg leg, const Eigen::Vector2d& p_nominal,
+                                      const Eigen::Vector2d& shift_xy, double z_stance) const;
+  // The forced foothold at p_W_forced, at the map's height there.
+  FootholdChoice ForcedFoothold(const Eigen::Vector2d& p_W_forced) const;
+  // Ends the stance of `leg`, makes it the swing leg and starts the record of its swing.
+  SwingEvent LiftFoot(Leg leg, const FootholdChoice& choice);
+  // Moves the swing foot along `profile` until it touches the ground; false on a failure.
+  bool MoveSwingFootToGround(Leg leg, const SwingProfile& profile);
+  // One control period of the swing: advances the swing clock *tau (slowed down where a joint
+  // would move too fast) and applies the joint targets; false on a failure.
+  bool AdvanceSwingTarget(Leg leg, const SwingProfile& profile, double* tau);
+  // Normal force of the terrain on the foot of `leg` in the last step's contacts [N];
+  // *terrain_geom is the terrain geom of its last contact (unchanged when there is none).
+  double SwingFootForce(Leg leg, int* terrain_geom) const;
+  // Sets `leg`'s stance at the touchdown point (preloaded) and completes the record of its swing.
+  void PutFootDown(SwingEvent* swing);
+  // Keeps the current targets for duration_s, watched.
+  bool Hold(double duration_s) {
+    return Advance(duration_s, [](double) { return true; });
+  }
+
   const TrialScene& scene_;
   Strategy strategy_;
   const CostWeights& weights_;
@@ -159,7 +221,6 @@ class CrawlRun {
   double pose_error_sum_m_{0.0};
   TrialRecord* record_;
   std::optional<TerrainBox> step_box_;
-  int trunk_body_{-1};
   int frame_count_{0};
 
   TrialResult result_;
@@ -354,16 +415,9 @@ bool CrawlRun::StepWorld() {
   }
   if (swing_leg_) {
     // Static stability while a foot is in the air: the CoM in the other feet's triangle.
-    SupportTriangle tri;
-    int k = 0;
-    for (const Leg leg : kAllLegs) {
-      if (leg == *swing_leg_) continue;
-      tri[static_cast<std::size_t>(k++)] =
-          foot_W_[static_cast<std::size_t>(LegIndex(leg))].head<2>();
-    }
-    const mjData* d = world_.mj_data();
-    const Eigen::Vector2d com(d->subtree_com[3 * trunk_body_], d->subtree_com[3 * trunk_body_ + 1]);
-    stability_min_ = std::min(stability_min_, SignedDistanceInTriangle(tri, com));
+    const Eigen::Vector2d p_W_com = world_.RobotCenterOfMass().head<2>();
+    stability_min_ =
+        std::min(stability_min_, SignedDistanceInTriangle(SupportWithout(*swing_leg_), p_W_com));
   }
   Sample();
   if (world_.time_s() > o_.failure.time_limit_s) {
@@ -402,8 +456,14 @@ void CrawlRun::RunGait() {
   physics_per_control_ = std::max(
       1, static_cast<int>(std::lround(gait_.control_period_s / world_.options().timestep_s)));
   BuildInitialMap();
+  if (!StandAndSettle()) return;
+  const double x_start = body_.xy.x();
+  for (int j = 0;; ++j) {
+    if (!TakeStep(j, x_start)) return;
+  }
+}
 
-  // Start: body level at the default height over the origin, feet in the default stance.
+bool CrawlRun::StandAndSettle() {
   body_.xy = Eigen::Vector2d(0.0, 0.0);
   body_.z = terrain_.floor_height() + model_.body_height;
   world_.SetBasePose(LevelBasePose(Pose(body_), body_.z));
@@ -412,218 +472,272 @@ void CrawlRun::RunGait() {
     foot_W_[static_cast<std::size_t>(LegIndex(leg))] = world_.FootPosition(leg);
   }
   for (const Leg leg : kAllLegs) monitor_.BeginStance(world_, leg);
-  if (!Advance(gait_.settle_time_s, [](double) { return true; })) return;
+  return Hold(gait_.settle_time_s);
+}
 
+bool CrawlRun::TakeStep(int j, double x_start) {
+  const Leg leg = gait_.sequence[static_cast<std::size_t>(j % 4)];
+  UpdateMap();
+  // The nominal body path advances a quarter stride per swing.
+  const Eigen::Vector2d p_nominal(x_start + (j + 1) * gait_.stride_m / 4.0, 0.0);
+  const std::optional<Eigen::Vector2d> shift_xy = ShiftTarget(leg, p_nominal);
+  if (!shift_xy) return false;
+  const double z_stance = StanceFeetZSum(leg);
+  const std::optional<FootholdChoice> choice =
+      ChooseStepFoothold(j, leg, p_nominal, *shift_xy, z_stance);
+  if (!choice) return false;
+  const std::optional<SwingPlan> plan = PlanStepSwing(leg, *choice->p_W, *shift_xy, z_stance);
+  if (!plan) return false;
+  if (!ShiftTrunk(BodyCommand{*shift_xy, plan->body_z_W})) return false;
+  if (!SwingLeg(leg, *choice, plan->profile)) return false;
+  return !StopAtGoal();
+}
+
+void CrawlRun::UpdateMap() {
+  if (o_.map_source == MapSource::kCamera) AddFrame(world_.BasePose());
+  RebuildBeliefMap();
+}
+
+SupportTriangle CrawlRun::SupportWithout(Leg lifted) const {
+  SupportTriangle tri;
+  int k = 0;
+  for (const Leg leg : kAllLegs) {
+    if (leg == lifted) continue;
+    tri[static_cast<std::size_t>(k++)] = foot_W_[static_cast<std::size_t>(LegIndex(leg))].head<2>();
+  }
+  return tri;
+}
+
+double CrawlRun::StanceFeetZSum(Leg lifted) const {
+  double z_stance = 0.0;
+  for (const Leg leg : kAllLegs) {
+    if (leg != lifted) z_stance += foot_W_[static_cast<std::size_t>(LegIndex(leg))].z();
+  }
+  return z_stance;
+}
+
+std::optional<Eigen::Vector2d> CrawlRun::ShiftTarget(Leg leg, const Eigen::Vector2d& p_nominal) {
+  const std::optional<SupportTriangle> inset =
+      InsetTriangle(SupportWithout(leg), gait_.stability_margin_m);
+  if (!inset) {
+    Fail(FailureCause::kStuck, leg,
+         "the support triangle for lifting " + std::string(LegName(leg)) +
+             " is too small for the stability margin");
+    return std::nullopt;
+  }
+  return ClosestPointInTriangle(*inset, p_nominal);
+}
+
+FootholdRequest CrawlRun::StepFootholdRequest(Leg leg, const Eigen::Vector2d& p_nominal,
+                                              const Eigen::Vector2d& shift_xy,
+                                              double z_stance) const {
   const double stride = gait_.stride_m;
-  const double x_start = body_.xy.x();
-  for (int j = 0;; ++j) {
-    const Leg leg = gait_.sequence[static_cast<std::size_t>(j % 4)];
-    const std::size_t l = static_cast<std::size_t>(LegIndex(leg));
-    if (o_.map_source == MapSource::kCamera) AddFrame(world_.BasePose());
-    RebuildBeliefMap();
-
-    // 1. The nominal body path advances a quarter stride per swing.
-    const Eigen::Vector2d p_nominal(x_start + (j + 1) * stride / 4.0, 0.0);
-    // Trunk target: the nominal point moved into the support triangle of the other three feet,
-    // shrunk by the stability margin.
-    SupportTriangle tri;
-    int k = 0;
-    for (const Leg other : kAllLegs) {
-      if (other != leg)
-        tri[static_cast<std::size_t>(k++)] =
-            foot_W_[static_cast<std::size_t>(LegIndex(other))].head<2>();
-    }
-    const std::optional<SupportTriangle> inset = InsetTriangle(tri, gait_.stability_margin_m);
-    if (!inset) {
-      Fail(FailureCause::kStuck, leg,
-           "the support triangle for lifting " + std::string(LegName(leg)) +
-               " is too small for the stability margin");
-      return;
-    }
-    BodyCommand target;
-    target.xy = ClosestPointInTriangle(*inset, p_nominal);
-
-    // 2. The foothold, chosen on the current map.
-    std::array<Eigen::Vector3d, 4> feet_now = foot_W_;
-    double z_stance = 0.0;
-    for (const Leg other : kAllLegs) {
-      if (other != leg) z_stance += foot_W_[static_cast<std::size_t>(LegIndex(other))].z();
-    }
-    FootholdRequest request;
-    request.leg = leg;
-    request.selection_pose =
-        BodyPose2{p_nominal + Eigen::Vector2d(gait_.lookahead_cycles * stride, 0.0), 0.0};
-    request.selection_body_z_W = StanceHeight(feet_now);
-    // rect+check: the touchdown pose and the nominal poses of the following stance, at the height
-    // the trunk will have with this foot on the candidate, and the swing itself.
-    const Eigen::Vector2d shift_xy = target.xy;
-    request.check_poses = [&, shift_xy](const Eigen::Vector3d& p) {
-      const double z = (z_stance + p.z()) / 4.0 + model_.body_height;
-      return std::vector<CheckPose>{
-          CheckPose{BodyPose2{shift_xy, 0.0}, z},
-          CheckPose{BodyPose2{p_nominal + Eigen::Vector2d(0.5 * stride, 0.0), 0.0}, z},
-          CheckPose{BodyPose2{p_nominal + Eigen::Vector2d(stride, 0.0), 0.0}, z}};
-    };
-    request.swing_check = [&, shift_xy](const Eigen::Vector3d& p) -> std::optional<std::string> {
-      std::string why;
-      if (PlanSwing(leg, p, shift_xy, (z_stance + p.z()) / 4.0 + model_.body_height, &why)) {
-        return std::nullopt;
-      }
-      return "swing out of reach: " + why;
-    };
-    FootholdChoice choice;
-    std::optional<Eigen::Vector2d> forced;
-    if (o_.forced_foothold) forced = o_.forced_foothold(j, leg);
-    if (forced) {
-      choice.p_W_default = *forced;
-      const std::optional<double> z =
-          FootholdElevation(map_, *forced, o_.strategy.static_fallback_radius_m);
-      if (z)
-        choice.p_W = Eigen::Vector3d(forced->x(), forced->y(), *z);
-      else
-        choice.reason = "the forced foothold is unmapped";
-    } else {
-      choice = ChooseFoothold(strategy_, model_, map_, weights_, request, o_.strategy);
-    }
-    result_.rejected_by_check += choice.rejected_by_check;
-    if (choice.check_fallback) ++result_.check_fallbacks;
-    if (!choice.p_W) {
-      Fail(FailureCause::kStuck, leg, "no foothold: " + choice.reason);
-      return;
-    }
-    const Eigen::Vector3d foothold = *choice.p_W;
-
-    // 3. The swing and the trunk height that make every foot reachable all along.
+  FootholdRequest request;
+  request.leg = leg;
+  request.selection_pose =
+      BodyPose2{p_nominal + Eigen::Vector2d(gait_.lookahead_cycles * stride, 0.0), 0.0};
+  request.selection_body_z_W = StanceHeight(foot_W_);
+  // rect+check: the touchdown pose and the nominal poses of the following stance, at the height
+  // the trunk will have with this foot on the candidate, and the swing itself.
+  request.check_poses = [this, p_nominal, shift_xy, z_stance, stride](const Eigen::Vector3d& p) {
+    const double z = BodyZWithFootAt(z_stance, p);
+    return std::vector<CheckPose>{
+        CheckPose{BodyPose2{shift_xy, 0.0}, z},
+        CheckPose{BodyPose2{p_nominal + Eigen::Vector2d(0.5 * stride, 0.0), 0.0}, z},
+        CheckPose{BodyPose2{p_nominal + Eigen::Vector2d(stride, 0.0), 0.0}, z}};
+  };
+  request.swing_check = [this, leg, shift_xy,
+                         z_stance](const Eigen::Vector3d& p) -> std::optional<std::string> {
     std::string why;
-    const std::optional<SwingPlan> plan = PlanSwing(
-        leg, foothold, target.xy, (z_stance + foothold.z()) / 4.0 + model_.body_height, &why);
-    if (!plan) {
-      Fail(FailureCause::kStuck, leg, "the swing is out of reach: " + why);
-      return;
-    }
-    target.z = plan->body_z_W;
-    const SwingProfile& profile = plan->profile;
+    if (PlanSwing(leg, p, shift_xy, BodyZWithFootAt(z_stance, p), &why)) return std::nullopt;
+    return "swing out of reach: " + why;
+  };
+  return request;
+}
 
-    // 4. Trunk shift with all four feet down.
-    const BodyCommand from = body_;
-    if (!Advance(gait_.shift_time_s, [&](double t) {
-          const double s = SmoothStep(t / gait_.shift_time_s);
-          body_.xy = from.xy + s * (target.xy - from.xy);
-          body_.z = from.z + s * (target.z - from.z);
-          return true;
-        })) {
-      return;
-    }
-    body_ = target;
+FootholdChoice CrawlRun::ForcedFoothold(const Eigen::Vector2d& p_W_forced) const {
+  FootholdChoice choice;
+  choice.p_W_default = p_W_forced;
+  const std::optional<double> z =
+      FootholdElevation(map_, p_W_forced, o_.strategy.static_fallback_radius_m);
+  if (z)
+    choice.p_W = Eigen::Vector3d(p_W_forced.x(), p_W_forced.y(), *z);
+  else
+    choice.reason = "the forced foothold is unmapped";
+  return choice;
+}
 
-    // 5. Swing: lift, transfer, lower until the foot touches.
-    SwingEvent ev;
-    ev.leg = leg;
-    ev.lift_s = world_.time_s();
-    ev.from_W = foot_W_[l];
-    ev.target_W = foothold;
-    ev.default_W = choice.p_W_default;
-    ev.candidates = choice.candidates;
-    ev.rejected_by_check = choice.rejected_by_check;
-    monitor_.EndStance(leg);
-    swing_leg_ = leg;
-    swing_target_W_ = foot_W_[l];
-    stability_min_ = kInf;
-    bool airborne = false;
-    bool touched = false;
-    // The swing's own clock tau runs at real time unless a joint would have to move faster than
-    // the servos can follow (max_joint_speed_rad_s), then it slows down.
-    double tau = 0.0;
-    const double dt_control = physics_per_control_ * world_.options().timestep_s;
-    while (!touched) {
-      if (profile.SearchExhausted(tau, gait_)) {
-        Fail(FailureCause::kStuck, leg,
-             std::string(LegName(leg)) + " found no ground " +
-                 FormatFixed(gait_.search_depth_m, 2) +
-                 " m below its planned foothold at z = " + FormatFixed(foothold.z(), 3) + " m");
-        break;
-      }
-      if (step_counter_++ % physics_per_control_ == 0) {
-        double dtau = dt_control;
-        Eigen::Vector3d next = profile.At(tau + dtau, gait_);
-        IkResult ik = LegIkWorld(model_, leg, Pose(body_), body_.z, next, q_ref_[l]);
-        if (ik.ok()) {
-          const JointAngles& q0 = q_ref_[l];
-          const JointAngles& q1 = *ik.joints;
-          const double change =
-              std::max({std::abs(q1.alpha_rad - q0.alpha_rad), std::abs(q1.beta_rad - q0.beta_rad),
-                        std::abs(q1.gamma_rad - q0.gamma_rad)});
-          const double ratio = change / (gait_.max_joint_speed_rad_s * dt_control);
-          if (ratio > 1.0) {
-            dtau /= ratio;
-            next = profile.At(tau + dtau, gait_);
-            ik = LegIkWorld(model_, leg, Pose(body_), body_.z, next, q_ref_[l]);
-          }
-        }
-        if (!ik.ok()) {
-          if (tau + dtau > SwingProfile::NominalDuration(gait_)) {
-            Fail(FailureCause::kStuck, leg,
-                 std::string(LegName(leg)) + " found no ground within its reach, " +
-                     FormatFixed(foothold.z() - next.z(), 3) +
-                     " m below its planned foothold at z = " + FormatFixed(foothold.z(), 3) + " m");
-          } else {
-            Fail(FailureCause::kStuck, leg,
-                 "no joint targets for the swing of " + std::string(LegName(leg)) + ": " +
-                     ik.failure);
-          }
-          break;
-        }
-        tau += dtau;
-        swing_target_W_ = next;
-        if (!ApplyTargets()) break;
-      }
-      if (!StepWorld()) break;
-      // Foot contact force of the swing leg.
-      double force = 0.0;
-      int geom = -1;
-      for (const RobotContact& c : contacts_) {
-        if (c.part == RobotPart::kFoot && c.leg && *c.leg == leg) {
-          force += c.normal_force_N;
-          geom = c.terrain_geom;
-        }
-      }
-      // Airborne once the foot is free of the ground and clearly above its lift-off point.
-      if (force <= 0.0 && world_.FootPosition(leg).z() > profile.start_W.z() + 0.01) {
-        airborne = true;
-      }
-      if (force < gait_.touchdown_force_N) continue;
-      if (profile.BeforeLowering(tau, gait_)) {
-        if (airborne) {
-          Fail(FailureCause::kCollision, leg,
-               std::string(LegName(leg)) + " swing foot struck " + world_.GeomName(geom) +
-                   " before its descent");
-          break;
-        }
-        continue;  // still unloading at lift-off
-      }
-      touched = true;
+std::optional<FootholdChoice> CrawlRun::ChooseStepFoothold(int j, Leg leg,
+                                                           const Eigen::Vector2d& p_nominal,
+                                                           const Eigen::Vector2d& shift_xy,
+                                                           double z_stance) {
+  const FootholdRequest request = StepFootholdRequest(leg, p_nominal, shift_xy, z_stance);
+  FootholdChoice choice;
+  std::optional<Eigen::Vector2d> forced;
+  if (o_.forced_foothold) forced = o_.forced_foothold(j, leg);
+  if (forced)
+    choice = ForcedFoothold(*forced);
+  else
+    choice = ChooseFoothold(strategy_, model_, map_, weights_, request, o_.strategy);
+  result_.rejected_by_check += choice.rejected_by_check;
+  if (choice.check_fallback) ++result_.check_fallbacks;
+  if (!choice.p_W) {
+    Fail(FailureCause::kStuck, leg, "no foothold: " + choice.reason);
+    return std::nullopt;
+  }
+  return choice;
+}
+
+std::optional<CrawlRun::SwingPlan> CrawlRun::PlanStepSwing(Leg leg, const Eigen::Vector3d& foothold,
+                                                           const Eigen::Vector2d& shift_xy,
+                                                           double z_stance) {
+  std::string why;
+  std::optional<SwingPlan> plan =
+      PlanSwing(leg, foothold, shift_xy, BodyZWithFootAt(z_stance, foothold), &why);
+  if (!plan) Fail(FailureCause::kStuck, leg, "the swing is out of reach: " + why);
+  return plan;
+}
+
+bool CrawlRun::ShiftTrunk(const BodyCommand& target) {
+  const BodyCommand from = body_;
+  if (!Advance(gait_.shift_time_s, [&](double t) {
+        const double s = SmoothStep(t / gait_.shift_time_s);
+        body_.xy = from.xy + s * (target.xy - from.xy);
+        body_.z = from.z + s * (target.z - from.z);
+        return true;
+      })) {
+    return false;
+  }
+  body_ = target;
+  return true;
+}
+
+bool CrawlRun::SwingLeg(Leg leg, const FootholdChoice& choice, const SwingProfile& profile) {
+  SwingEvent swing = LiftFoot(leg, choice);
+  const bool touched = MoveSwingFootToGround(leg, profile);
+  swing.stability_margin_m = stability_min_;
+  result_.min_stability_margin_m = std::min(result_.min_stability_margin_m, stability_min_);
+  if (touched) PutFootDown(&swing);
+  if (record_ != nullptr) record_->swings.push_back(swing);
+  return touched;
+}
+
+SwingEvent CrawlRun::LiftFoot(Leg leg, const FootholdChoice& choice) {
+  const std::size_t l = static_cast<std::size_t>(LegIndex(leg));
+  SwingEvent swing;
+  swing.leg = leg;
+  swing.lift_s = world_.time_s();
+  swing.from_W = foot_W_[l];
+  swing.target_W = *choice.p_W;
+  swing.default_W = choice.p_W_default;
+  swing.candidates = choice.candidates;
+  swing.rejected_by_check = choice.rejected_by_check;
+  monitor_.EndStance(leg);
+  swing_leg_ = leg;
+  swing_target_W_ = foot_W_[l];
+  stability_min_ = kInf;
+  return swing;
+}
+
+bool CrawlRun::MoveSwingFootToGround(Leg leg, const SwingProfile& profile) {
+  bool airborne = false;
+  // The swing's own clock tau runs at real time unless a joint would have to move faster than
+  // the servos can follow (max_joint_speed_rad_s), then it slows down.
+  double tau = 0.0;
+  for (;;) {
+    if (profile.SearchExhausted(tau, gait_)) {
+      Fail(FailureCause::kStuck, leg,
+           std::string(LegName(leg)) + " found no ground " + FormatFixed(gait_.search_depth_m, 2) +
+               " m below its planned foothold at z = " + FormatFixed(profile.end_W.z(), 3) + " m");
+      return false;
     }
-    ev.stability_margin_m = stability_min_;
-    result_.min_stability_margin_m = std::min(result_.min_stability_margin_m, stability_min_);
-    if (!touched) {
-      if (record_ != nullptr) record_->swings.push_back(ev);
-      break;
+    if (step_counter_++ % physics_per_control_ == 0 && !AdvanceSwingTarget(leg, profile, &tau)) {
+      return false;
     }
-    ev.touched_down = true;
-    ev.touchdown_s = world_.time_s();
-    ev.landed_W = world_.FootPosition(leg);
-    foot_W_[l] = ev.landed_W - Eigen::Vector3d(0, 0, gait_.preload_m);
-    swing_leg_.reset();
-    monitor_.BeginStance(world_, leg);
-    if (record_ != nullptr) record_->swings.push_back(ev);
-    ++result_.swings;
-    if (Goal()) {
-      // Let the last foot take its load, still watched.
-      if (Advance(0.2, [](double) { return true; })) result_.success = true;
-      break;
+    if (!StepWorld()) return false;
+    int geom = -1;
+    const double force_N = SwingFootForce(leg, &geom);
+    // Airborne once the foot is free of the ground and clearly above its lift-off point.
+    if (force_N <= 0.0 && world_.FootPosition(leg).z() > profile.start_W.z() + 0.01) {
+      airborne = true;
+    }
+    if (force_N < gait_.touchdown_force_N) continue;
+    if (!profile.BeforeLowering(tau, gait_)) return true;
+    if (airborne) {
+      Fail(FailureCause::kCollision, leg,
+           std::string(LegName(leg)) + " swing foot struck " + world_.GeomName(geom) +
+               " before its descent");
+      return false;
+    }
+    // Still unloading at lift-off.
+  }
+}
+
+bool CrawlRun::AdvanceSwingTarget(Leg leg, const SwingProfile& profile, double* tau) {
+  const std::size_t l = static_cast<std::size_t>(LegIndex(leg));
+  const double dt_control = physics_per_control_ * world_.options().timestep_s;
+  double dtau = dt_control;
+  Eigen::Vector3d next = profile.At(*tau + dtau, gait_);
+  IkResult ik = LegIkWorld(model_, leg, Pose(body_), body_.z, next, q_ref_[l]);
+  if (ik.ok()) {
+    const JointAngles& q0 = q_ref_[l];
+    const JointAngles& q1 = *ik.joints;
+    const double change =
+        std::max({std::abs(q1.alpha_rad - q0.alpha_rad), std::abs(q1.beta_rad - q0.beta_rad),
+                  std::abs(q1.gamma_rad - q0.gamma_rad)});
+    const double ratio = change / (gait_.max_joint_speed_rad_s * dt_control);
+    if (ratio > 1.0) {
+      dtau /= ratio;
+      next = profile.At(*tau + dtau, gait_);
+      ik = LegIkWorld(model_, leg, Pose(body_), body_.z, next, q_ref_[l]);
     }
   }
-  return;
+  if (!ik.ok()) {
+    const double foothold_z = profile.end_W.z();
+    if (*tau + dtau > SwingProfile::NominalDuration(gait_)) {
+      Fail(FailureCause::kStuck, leg,
+           std::string(LegName(leg)) + " found no ground within its reach, " +
+               FormatFixed(foothold_z - next.z(), 3) +
+               " m below its planned foothold at z = " + FormatFixed(foothold_z, 3) + " m");
+    } else {
+      Fail(FailureCause::kStuck, leg,
+           "no joint targets for the swing of " + std::string(LegName(leg)) + ": " + ik.failure);
+    }
+    return false;
+  }
+  *tau += dtau;
+  swing_target_W_ = next;
+  return ApplyTargets();
+}
+
+double CrawlRun::SwingFootForce(Leg leg, int* terrain_geom) const {
+  double force_N = 0.0;
+  for (const RobotContact& c : contacts_) {
+    if (c.part == RobotPart::kFoot && c.leg && *c.leg == leg) {
+      force_N += c.normal_force_N;
+      *terrain_geom = c.terrain_geom;
+    }
+  }
+  return force_N;
+}
+
+void CrawlRun::PutFootDown(SwingEvent* swing) {
+  const Leg leg = swing->leg;
+  swing->touched_down = true;
+  swing->touchdown_s = world_.time_s();
+  swing->landed_W = world_.FootPosition(leg);
+  foot_W_[static_cast<std::size_t>(LegIndex(leg))] =
+      swing->landed_W - Eigen::Vector3d(0, 0, gait_.preload_m);
+  swing_leg_.reset();
+  monitor_.BeginStance(world_, leg);
+  ++result_.swings;
+}
+
+bool CrawlRun::StopAtGoal() {
+  if (!Goal()) return false;
+  // Let the last foot take its load, still watched.
+  if (Hold(0.2)) result_.success = true;
+  return true;
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 
 #include "foothold/base/error.h"
 #include "mjcf_util.h"
+#include "world_mujoco.h"
 
 namespace foothold {
 
@@ -107,6 +108,7 @@ struct World::Impl {
   std::vector<int> geom_part;
   std::vector<int> geom_leg;
   std::vector<char> geom_is_terrain;
+  std::vector<int> terrain_box_geoms;
   mjtByte terrain_group[mjNGROUP]{};
   double robot_mass{0.0};
 
@@ -208,6 +210,9 @@ World::World(const RobotModel& robot, const Terrain& terrain, const WorldOptions
   }
   for (int g = 0; g < m->ngeom; ++g) {
     impl_->geom_is_terrain[g] = (m->geom_bodyid[g] == 0 && m->geom_group[g] == kTerrainGeomGroup);
+    if (GeomName(g).rfind(internal::kTerrainBoxGeomPrefix, 0) == 0) {
+      impl_->terrain_box_geoms.push_back(g);
+    }
   }
   impl_->terrain_group[kTerrainGeomGroup] = 1;
   for (int b = 1; b < m->nbody; ++b) impl_->robot_mass += m->body_mass[b];
@@ -384,6 +389,12 @@ double World::RobotMassKg() const {
   return impl_->robot_mass;
 }
 
+Eigen::Vector3d World::RobotCenterOfMass() const {
+  // The trunk is the root of the robot's tree: its subtree is the whole robot.
+  const mjtNum* p = impl_->d->subtree_com + 3 * impl_->trunk_body;
+  return {p[0], p[1], p[2]};
+}
+
 void World::CollectContacts(std::vector<RobotContact>* out) const {
   FOOTHOLD_CHECK(out != nullptr, "null output");
   out->clear();
@@ -532,14 +543,19 @@ std::string World::GeomName(int geom) const {
   return name != nullptr ? name : std::string();
 }
 
-const mjModel_* World::mj_model() const {
-  return impl_->m;
+std::vector<int> World::TerrainBoxGeoms() const {
+  return impl_->terrain_box_geoms;
 }
-mjData_* World::mj_data() {
-  return impl_->d;
+
+namespace internal {
+
+const mjModel* WorldMujoco::Model(const World& world) {
+  return world.impl_->m;
 }
-const mjData_* World::mj_data() const {
-  return impl_->d;
+mjData* WorldMujoco::Data(World& world) {
+  return world.impl_->d;
 }
+
+}  // namespace internal
 
 }  // namespace foothold

@@ -79,8 +79,8 @@ Eigen::Vector2d RollPitch(const Eigen::Matrix3d& R_W_B);
 /// edge-resting stance foot. The monitor is told when each foot starts and ends its stance.
 class FailureMonitor {
  public:
-  /// `world` is used to find the step's geoms (named "terrain_box*"; the floor is
-  /// "terrain_floor").
+  /// `world` tells which terrain geoms are the step's boxes (World::TerrainBoxGeoms; the floor is
+  /// not one).
   FailureMonitor(const World& world, const FailureThresholds& thresholds);
 
   /// Starts the stance of `leg` now: the foot's sphere centre is the reference for sliding.

@@ -6,8 +6,9 @@
 ///
 /// Frames: W is the world (z up, gravity -z); B is the trunk's body frame (origin at the body
 /// centre O_c, x forward, y left, z up), the frame of kinematics.h. MuJoCo is linked privately:
-/// this header does not include it (mj_model()/mj_data() hand out MuJoCo's own structs for code
-/// that needs more than this interface).
+/// this header does not include it, and the walk asks the World the questions below instead of
+/// reading MuJoCo's structs (only the library's own MuJoCo code reaches them, through the private
+/// src/simulation/world_mujoco.h).
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -26,10 +27,11 @@
 #include "foothold/simulation/terrain_mjcf.h"
 #include "foothold/terrain/terrain.h"
 
-struct mjModel_;
-struct mjData_;
-
 namespace foothold {
+
+namespace internal {
+struct WorldMujoco;
+}  // namespace internal
 
 /// Joint angles of the four legs, in kAllLegs order (LF, RF, LB, RB) [rad].
 using LegJointArray = std::array<JointAngles, 4>;
@@ -156,6 +158,9 @@ class World {
   Eigen::Vector3d FootSphereCenter(Leg leg) const;
   /// Total mass of the robot as compiled [kg].
   double RobotMassKg() const;
+  /// Centre of mass of the whole robot in W [m], as of the last forward pass (the start of the
+  /// last step).
+  Eigen::Vector3d RobotCenterOfMass() const;
 
   /// All current robot-terrain contacts; clears `out` and refills it (reusing its capacity).
   void CollectContacts(std::vector<RobotContact>* out) const;
@@ -176,13 +181,12 @@ class World {
 
   /// Name of MuJoCo geom `geom` (e.g. "terrain_box0", "LF_shank").
   std::string GeomName(int geom) const;
-
-  /// MuJoCo's model and data, for code that needs more than this interface.
-  const mjModel_* mj_model() const;
-  mjData_* mj_data();
-  const mjData_* mj_data() const;
+  /// MuJoCo ids of the terrain geoms that are boxes of the Terrain (Terrain::boxes(), e.g. the
+  /// step), ascending; not the floor, the height field or the floor boxes around it.
+  std::vector<int> TerrainBoxGeoms() const;
 
  private:
+  friend struct internal::WorldMujoco;
   struct Impl;
   void CheckTargets(const LegJointArray& q, const char* what) const;
 

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <random>
 
+#include "../world_mujoco.h"
 #include "foothold/robot/kinematics.h"
 #include "foothold/robot/urdf_robot.h"
 #include "foothold/simulation/world.h"
@@ -38,8 +39,8 @@ TEST_P(UrdfWorld, AtQpos0EveryFootSiteIsTheDefaultStanceFoot) {
   const RobotModel model = LoadRobotModel(GetParam());
   auto terrain = MakeFlatTerrain();
   World world(model, *terrain);
-  const mjModel* m = world.mj_model();
-  const mjData* d = world.mj_data();
+  const mjModel* m = internal::WorldMujoco::Model(world);
+  const mjData* d = internal::WorldMujoco::Data(world);
   const BodyPose2 origin{{0.0, 0.0}, 0.0};
   for (const Leg leg : kAllLegs) {
     const IkResult stance = DefaultStanceIk(model, leg);
@@ -112,7 +113,7 @@ TEST(UrdfWorldJoints, AJointRangeIsTheUrdfs) {
   const RobotModel model = LoadRobotModel("go1");
   auto terrain = MakeFlatTerrain();
   World world(model, *terrain);
-  const mjModel* m = world.mj_model();
+  const mjModel* m = internal::WorldMujoco::Model(world);
   // go1.urdf: FR_calf_joint lower="-2.818" upper="-0.888"; FL_hip_joint +-0.863.
   const int knee = mj_name2id(m, mjOBJ_JOINT, JointName(Leg::kRF, 2).c_str());
   ASSERT_GE(knee, 0);

@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "../world_mujoco.h"
 #include "foothold/base/error.h"
 #include "foothold/robot/default_footholds.h"
 #include "foothold/robot/kinematics.h"
@@ -165,7 +166,8 @@ TEST(World, AMujocoErrorInAStepIsAFailedStepNotTheEndOfTheProcess) {
   World world(RobotModel::Paper(), *terrain);
   ASSERT_TRUE(world.Step(10)) << world.last_warning();
   // Leave MuJoCo one free stack slot, so the next step's first stack allocation overflows.
-  world.mj_data()->pstack = world.mj_data()->nstack - 1;
+  mjData* d = internal::WorldMujoco::Data(world);
+  d->pstack = d->nstack - 1;
   EXPECT_FALSE(world.Step(1));
   EXPECT_NE(world.last_warning().find("MuJoCo error"), std::string::npos) << world.last_warning();
   EXPECT_NE(world.last_warning().find("Stack overflow"), std::string::npos) << world.last_warning();
