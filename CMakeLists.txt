@@ -66,10 +66,10 @@ endif()
 
 # Layers bottom to top (docs/ARCHITECTURE.md): each includes and links only those before it, which
 # layers_test checks on every header and source.
-set(FOOTHOLD_LAYERS base io robot terrain perception planning output learning simulation)
+set(FOOTHOLD_LAYERS base io robot terrain perception planning output learning simulation studies)
 foreach(layer IN LISTS FOOTHOLD_LAYERS)
   # Without MuJoCo: no simulation and no walking trials (their subcommands are left out too).
-  if(layer STREQUAL "simulation" AND NOT FOOTHOLD_WITH_SIM)
+  if(layer MATCHES "^(simulation|studies)$" AND NOT FOOTHOLD_WITH_SIM)
     continue()
   endif()
   add_subdirectory(src/${layer})

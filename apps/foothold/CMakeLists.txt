@@ -20,14 +20,11 @@ foreach(optional IN ITEMS label:label:FOOTHOLD_WITH_LABEL simulation:scan:FOOTHO
   endif()
 endforeach()
 string(REPLACE ";" "," FOOTHOLD_LEFT_OUT_COMMANDS "${FOOTHOLD_LEFT_OUT_COMMANDS}")
-add_executable(foothold main.cc pose_options.cc progress_bar.cc selection_output.cc signal_cleanup.cc
+add_executable(foothold main.cc pose_options.cc progress_bar.cc signal_cleanup.cc
                         ${FOOTHOLD_CMD_SOURCES})
 set_target_properties(foothold PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")
 if(TARGET foothold::simulation)
   target_sources(foothold PRIVATE walk_output.cc)  # shared by walk, walk-merge and reproduce
-endif()
-if(TARGET foothold::simulation)
-  target_sources(foothold PRIVATE pipeline.cc)  # shared by demo and reproduce
 endif()
 set(FOOTHOLD_CLI_LIBS "")
 foreach(layer IN LISTS FOOTHOLD_LAYERS ITEMS label)

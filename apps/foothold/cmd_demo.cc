@@ -15,6 +15,7 @@
 #include "foothold/learning/pairwise_accuracy.h"
 #include "foothold/learning/ranking_svm.h"
 #include "foothold/output/html_report.h"
+#include "foothold/output/selection_output.h"
 #include "foothold/perception/elevation_map.h"
 #include "foothold/perception/feature_map.h"
 #include "foothold/perception/map_io.h"
@@ -24,10 +25,9 @@
 #include "foothold/robot/robot_model.h"
 #include "foothold/simulation/tof_scan.h"
 #include "foothold/simulation/world.h"
+#include "foothold/studies/pipeline.h"
 #include "foothold/terrain/terrain.h"
-#include "pipeline.h"
 #include "progress_bar.h"
-#include "selection_output.h"
 
 namespace foothold::cli {
 namespace {

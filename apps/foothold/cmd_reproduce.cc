@@ -24,7 +24,7 @@
 #include "foothold/simulation/offscreen_render.h"
 #include "foothold/simulation/robot_figures.h"
 #include "foothold/simulation/walk_files.h"
-#include "pipeline.h"
+#include "foothold/studies/pipeline.h"
 #include "progress_bar.h"
 #include "signal_cleanup.h"
 #include "walk_output.h"

@@ -11,13 +11,13 @@
 #include "foothold/base/file_util.h"
 #include "foothold/base/parse.h"
 #include "foothold/io/point_cloud.h"
+#include "foothold/output/selection_output.h"
 #include "foothold/perception/map_io.h"
 #include "foothold/planning/checked_selection.h"
 #include "foothold/planning/cost_weights.h"
 #include "foothold/planning/foothold_selector.h"
 #include "foothold/robot/robot_model.h"
 #include "pose_options.h"
-#include "selection_output.h"
 
 namespace foothold::cli {
 namespace {

@@ -35,14 +35,6 @@ bool ProgressWanted(bool quiet) {
   return isatty(STDERR_FILENO) == 1;
 }
 
-ProgressCallback WithStagePrefix(ProgressCallback callback, std::string prefix) {
-  if (!callback) return {};
-  return [callback = std::move(callback), prefix = std::move(prefix)](
-             std::string_view stage, std::size_t done, std::size_t total) {
-    callback(prefix + std::string(stage), done, total);
-  };
-}
-
 CLI::Option* AddQuietFlag(CLI::App& app, bool& quiet) {
   return app.add_flag("--quiet", quiet,
                       "draw no progress bar on stderr (warnings and errors are still printed)");

@@ -35,10 +35,6 @@ std::string FormatProgressLine(std::string_view stage, std::size_t done, std::si
 /// otherwise only when stderr is a terminal (isatty(2)).
 bool ProgressWanted(bool quiet);
 
-/// `callback` with every stage name prefixed by `prefix` ("step: " + "scanning"); empty when
-/// `callback` is.
-ProgressCallback WithStagePrefix(ProgressCallback callback, std::string prefix);
-
 /// Adds the flag --quiet to `app`, bound to `quiet`: no progress bar on stderr.
 CLI::Option* AddQuietFlag(CLI::App& app, bool& quiet);
 

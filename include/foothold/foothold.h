@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Every public header of foothold, one include per layer (foothold/<layer>.h), bottom to top.
+/// Every public header of foothold, one include per layer (foothold/<layer>.h).
 /// The headers need only Eigen and nlohmann-json; what a program links is chosen by the
 /// foothold::<layer> targets it links (docs/ARCHITECTURE.md, "Dependencies").
 
@@ -13,4 +13,5 @@
 #include "foothold/planning.h"        // IWYU pragma: export
 #include "foothold/robot.h"           // IWYU pragma: export
 #include "foothold/simulation.h"      // IWYU pragma: export
+#include "foothold/studies.h"         // IWYU pragma: export
 #include "foothold/terrain.h"         // IWYU pragma: export

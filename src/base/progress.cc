@@ -33,4 +33,12 @@ ProgressCallback ProgressCounter::Nested() {
   };
 }
 
+ProgressCallback WithStagePrefix(ProgressCallback callback, std::string prefix) {
+  if (!callback) return {};
+  return [callback = std::move(callback), prefix = std::move(prefix)](
+             std::string_view stage, std::size_t done, std::size_t total) {
+    callback(prefix + std::string(stage), done, total);
+  };
+}
+
 }  // namespace foothold

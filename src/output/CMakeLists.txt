@@ -1,5 +1,5 @@
 # What the program draws and writes for people: figures (a small drawing library on stb), the HTML
-# report and the export of map layers.
+# report, the export of map layers and a selection as JSON, text and figure.
 foothold_add_library(output
   SOURCES
     bar_chart.cc
@@ -10,8 +10,9 @@ foothold_add_library(output
     layer_export.cc
     line_plot.cc
     plot_axes.cc
+    selection_output.cc
     stb_bridge.cc
-  DEPS foothold::perception)
+  DEPS foothold::planning)
 # The stb headers live in /usr/include/stb and are included as <stb/...>; their code is built
 # without the project's warning flags in the one file that defines their implementation.
 set_source_files_properties(stb_bridge.cc PROPERTIES COMPILE_OPTIONS "-w")

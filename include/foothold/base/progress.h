@@ -58,4 +58,8 @@ class ProgressCounter {
   std::mutex mutex_;
 };
 
+/// `callback` with every stage name prefixed by `prefix` ("step: " + "scanning"); empty when
+/// `callback` is.
+ProgressCallback WithStagePrefix(ProgressCallback callback, std::string prefix);
+
 }  // namespace foothold

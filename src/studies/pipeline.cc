@@ -1,4 +1,4 @@
-#include "pipeline.h"
+#include "foothold/studies/pipeline.h"
 
 #include <chrono>
 #include <cmath>
@@ -10,13 +10,12 @@
 #include "foothold/learning/label_group.h"
 #include "foothold/learning/pairwise_accuracy.h"
 #include "foothold/learning/ranking_svm.h"
+#include "foothold/output/selection_output.h"
 #include "foothold/perception/map_io.h"
 #include "foothold/robot/default_footholds.h"
 #include "foothold/simulation/world.h"
-#include "progress_bar.h"
-#include "selection_output.h"
 
-namespace foothold::cli {
+namespace foothold {
 namespace {
 
 namespace fs = std::filesystem;
@@ -162,4 +161,4 @@ void AddStepSections(HtmlReport& report, const StepScene& step) {
   report.AddPreformatted(SelectionToText(step.chosen_paper));
 }
 
-}  // namespace foothold::cli
+}  // namespace foothold

@@ -21,7 +21,7 @@
 #include "foothold/simulation/tof_scan.h"
 #include "foothold/terrain/terrain.h"
 
-namespace foothold::cli {
+namespace foothold {
 
 /// Scans `terrain` with the simulated TOF camera (all noise models on) along the default path.
 TofScanResult ScanScene(const RobotModel& model, const Terrain& terrain, std::uint64_t seed,
@@ -81,4 +81,4 @@ void WriteStepFigures(const std::string& dir, const RobotModel& model, const Ste
 /// The report's sections on those figures, with the selections as text.
 void AddStepSections(HtmlReport& report, const StepScene& step);
 
-}  // namespace foothold::cli
+}  // namespace foothold

@@ -10,7 +10,7 @@
 #include "foothold/planning/checked_selection.h"
 #include "foothold/planning/foothold_selector.h"
 
-namespace foothold::cli {
+namespace foothold {
 
 /// {"legs":{"LF":{"default":[x,y],"chosen":[x,y]|null,"cost":c|null,...},...},"body_z":z}.
 nlohmann::json SelectionToJson(const SelectionResult& result);
@@ -43,4 +43,4 @@ Image RenderDefaultFootholdFigure(const ElevationMap& map, const BodyPose2& pose
                                   const std::array<Eigen::Vector2d, 4>& defaults,
                                   const std::string& title);
 
-}  // namespace foothold::cli
+}  // namespace foothold

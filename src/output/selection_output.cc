@@ -1,4 +1,4 @@
-#include "selection_output.h"
+#include "foothold/output/selection_output.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +8,7 @@
 #include "foothold/output/elevation_figure.h"
 #include "foothold/planning/feature_set.h"
 
-namespace foothold::cli {
+namespace foothold {
 
 namespace {
 nlohmann::json Xy(const Eigen::Vector2d& p) {
@@ -261,4 +261,4 @@ Image RenderDefaultFootholdFigure(const ElevationMap& map, const BodyPose2& pose
   return RenderElevationMapFigure(map, options);
 }
 
-}  // namespace foothold::cli
+}  // namespace foothold
