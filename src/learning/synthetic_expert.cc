@@ -40,7 +40,117 @@ double TriangleArea(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Ei
   return 0.5 * std::abs(u.x() * v.y() - u.y() * v.x());
 }
 
+// One mapped cell of a candidate's footprint: its offset from the candidate's centre [m] and its
+// height relative to the candidate's cell [m].
+struct FootCell {
+  double x, y, h;
+};
+
+// The least-squares plane z = p0 x + p1 y + p2 [m] through the cells `use` accepts, if they
+// determine one.
+template <typename Use>
+std::optional<Eigen::Vector3d> FitPlane(const std::vector<FootCell>& cells, Use use) {
+  Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d atb = Eigen::Vector3d::Zero();
+  int n = 0;
+  for (const FootCell& c : cells) {
+    if (!use(c)) continue;
+    const Eigen::Vector3d row(c.x, c.y, 1.0);
+    ata += row * row.transpose();
+    atb += row * c.h;
+    ++n;
+  }
+  const Eigen::FullPivLU<Eigen::Matrix3d> lu(ata);
+  if (n < 3 || lu.rank() < 3) return std::nullopt;
+  return lu.solve(atb);
+}
+
+// The surface the foot stands on (relative to the candidate's cell [m]): the plane through the
+// cells within surface_band_m of the median height `z_median_m`, so that a step under part of
+// the foot is an edge (rule 4), not a slope (rule 2). When those cells fix no plane (a very steep
+// slope, a foot exactly on a step's rim), all cells are used; nullopt when even they fix none.
+std::optional<Eigen::Vector3d> SupportingPlane(const std::vector<FootCell>& cells,
+                                               double z_median_m, double surface_band_m) {
+  std::optional<Eigen::Vector3d> plane = FitPlane(
+      cells, [&](const FootCell& c) { return std::abs(c.h - z_median_m) <= surface_band_m; });
+  if (!plane) plane = FitPlane(cells, [](const FootCell&) { return true; });
+  return plane;
+}
+
+// Rule 2 (slope): the supporting plane's inclination [deg]; kNoPlaneSlopeDeg without a plane.
+double SlopeDeg(const std::optional<Eigen::Vector3d>& plane) {
+  if (!plane) return kNoPlaneSlopeDeg;
+  return RadToDeg(std::atan(std::hypot(plane->x(), plane->y())));
+}
+
+// Rule 4 (edge): the range of the footprint's heights about the supporting plane [m];
+// kNoPlaneEdgeM without a plane.
+double EdgeM(const std::vector<FootCell>& cells, const std::optional<Eigen::Vector3d>& plane) {
+  if (!plane) return kNoPlaneEdgeM;
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const FootCell& c : cells) {
+    const double r = c.h - (plane->x() * c.x + plane->y() * c.y + plane->z());
+    lo = std::min(lo, r);
+    hi = std::max(hi, r);
+  }
+  return hi - lo;
+}
+
+// Rule 6 (distance): the length of the candidate's offset `v_W` from the default foothold [m].
+double DistanceM(const Eigen::Vector2d& v_W) {
+  return v_W.norm();
+}
+
+// Rule 7 (front): the x of the candidate's offset `v_W` from the default foothold in the frame
+// O_d, along the group's direction D [m].
+double FrontM(const TrainingGroup& group, const Eigen::Vector2d& v_W) {
+  return v_W.dot(group.pose.direction());
+}
+
+// Rule 8 (support triangle): the area of the triangle the candidate at `p_W` supports next
+// [m^2], the one options.triangle names.
+double SupportTriangleAreaM2(const TrainingGroup& group, const Eigen::Vector2d& p_W,
+                             const ExpertOptions& options) {
+  const Leg leg = group.leg;
+  std::vector<Leg> others;
+  for (const Leg other : kAllLegs) {
+    if (other != leg) others.push_back(other);
+  }
+  auto foot = [&](Leg l) { return group.p_W_feet[static_cast<std::size_t>(LegIndex(l))]; };
+  if (options.triangle == SupportTriangleMode::kNextSwing) {
+    const auto& seq = options.gait_sequence;
+    const auto it = std::find(seq.begin(), seq.end(), leg);
+    const Leg next = seq[static_cast<std::size_t>((it - seq.begin() + 1) % 4)];
+    std::vector<Leg> stance;
+    for (const Leg l : others) {
+      if (l != next) stance.push_back(l);
+    }
+    FOOTHOLD_CHECK(stance.size() == 2, "support triangle needs two stance legs");
+    return TriangleArea(p_W, foot(stance[0]), foot(stance[1]));
+  }
+  return std::min({TriangleArea(p_W, foot(others[0]), foot(others[1])),
+                   TriangleArea(p_W, foot(others[0]), foot(others[2])),
+                   TriangleArea(p_W, foot(others[1]), foot(others[2]))});
+}
+
+// The scores of the eight rules of a measured candidate, lower is better, in priority order (each
+// in its measure's unit). Rule 1 rewards a shallow pit only: a bump or a plane scores 0 like a pit
+// deeper than shallow_pit_max_m (which rule 5 judges); a convex surface is left to rules 2 and 4.
+std::array<double, kExpertRuleCount> RuleScores(const CandidateAssessment& a,
+                                                double shallow_pit_max_m) {
+  const double pit_score =
+      (a.pit_depth_m > 0.0 && a.pit_depth_m <= shallow_pit_max_m) ? -a.pit_depth_m : 0.0;
+  return {pit_score, a.slope_deg,  a.collision_m, a.edge_m,
+          a.stick_m, a.distance_m, -a.forward_m,  -a.triangle_area_m2};
+}
+
 }  // namespace
+
+// The mapped cells under one candidate and their median height.
+struct SyntheticExpert::Footprint {
+  std::vector<FootCell> cells;
+  double z_median_W{0.0};  // median height of `cells` [m]
+};
 
 std::string_view ExpertRuleName(ExpertRule rule) {
   switch (rule) {
@@ -158,173 +268,127 @@ CandidateAssessment SyntheticExpert::Assess(const TrainingGroup& group, int k) c
   return AssessCell(group, group.cells[static_cast<std::size_t>(k)]);
 }
 
-CandidateAssessment SyntheticExpert::AssessCell(const TrainingGroup& group, CellIndex cell) const {
+double SyntheticExpert::HeightAt(CellIndex cell, const CellOffset& o) const {
   const GridGeometry& grid = map_.geometry();
-  FOOTHOLD_CHECK(grid.Contains(cell), "cell (" << cell.i << ", " << cell.j << ") off the map");
-  const double z_cell = elevation_W_[grid.Linear(cell)];
-  FOOTHOLD_CHECK(!std::isnan(z_cell), "cell (" << cell.i << ", " << cell.j << ") is not mapped");
-  const double res = grid.resolution;
-  const double r_f = foot_radius_m_;
-  auto height = [&](const CellOffset& o) {
-    const CellIndex c{cell.i + o.di, cell.j + o.dj};
-    return grid.Contains(c) ? elevation_W_[grid.Linear(c)] : kNaN;
-  };
+  const CellIndex c{cell.i + o.di, cell.j + o.dj};
+  return grid.Contains(c) ? elevation_W_[grid.Linear(c)] : kNaN;
+}
 
-  CandidateAssessment a;
-  a.cell = cell;
-  a.p_W = grid.CellCenter(cell);
-  a.foot_z_W = z_cell;
-
-  // --- footprint: median height, the supporting plane (rule 2), heights off it (rule 4).
-  struct FootCell {
-    double x, y, h;  // offset from the candidate's centre [m], height relative to its cell [m]
-  };
-  std::vector<FootCell> foot_cells;
-  foot_cells.reserve(footprint_.size());
+SyntheticExpert::Footprint SyntheticExpert::MeasureFootprint(CellIndex cell,
+                                                             double z_cell_W) const {
+  const double res = map_.geometry().resolution;
+  Footprint foot;
+  foot.cells.reserve(footprint_.size());
   std::vector<double> heights;
   heights.reserve(footprint_.size());
   for (const CellOffset& o : footprint_) {
-    const double h = height(o);
+    const double h = HeightAt(cell, o);
     if (std::isnan(h)) continue;
-    foot_cells.push_back({o.di * res, o.dj * res, h - z_cell});  // local: well scaled
+    foot.cells.push_back({o.di * res, o.dj * res, h - z_cell_W});  // local: well scaled
     heights.push_back(h);
   }
-  a.footprint_cells = static_cast<int>(heights.size());
-  const double z_foot = Median(heights);  // non-empty: the cell itself is mapped
-  // Least-squares plane z = p0 x + p1 y + p2 through the cells `use` accepts, if determined.
-  auto fit = [&](auto use) -> std::optional<Eigen::Vector3d> {
-    Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
-    Eigen::Vector3d atb = Eigen::Vector3d::Zero();
-    int n = 0;
-    for (const FootCell& c : foot_cells) {
-      if (!use(c)) continue;
-      const Eigen::Vector3d row(c.x, c.y, 1.0);
-      ata += row * row.transpose();
-      atb += row * c.h;
-      ++n;
-    }
-    const Eigen::FullPivLU<Eigen::Matrix3d> lu(ata);
-    if (n < 3 || lu.rank() < 3) return std::nullopt;
-    return lu.solve(atb);
-  };
-  // The surface the foot stands on: the cells within surface_band_m of the median height, so
-  // that a step under part of the foot is an edge (rule 4), not a slope (rule 2). When those
-  // cells fix no plane (a very steep slope, a foot exactly on a step's rim), all cells are used.
-  const double z_foot_local = z_foot - z_cell;
-  std::optional<Eigen::Vector3d> plane = fit(
-      [&](const FootCell& c) { return std::abs(c.h - z_foot_local) <= options_.surface_band_m; });
-  if (!plane) plane = fit([](const FootCell&) { return true; });
-  if (plane) {
-    a.slope_deg = RadToDeg(std::atan(std::hypot(plane->x(), plane->y())));
-    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-    for (const FootCell& c : foot_cells) {
-      const double r = c.h - (plane->x() * c.x + plane->y() * c.y + plane->z());
-      lo = std::min(lo, r);
-      hi = std::max(hi, r);
-    }
-    a.edge_m = hi - lo;
-  } else {
-    a.slope_deg = kNoPlaneSlopeDeg;
-    a.edge_m = kNoPlaneEdgeM;
-  }
+  foot.z_median_W = Median(heights);  // non-empty: the cell itself is mapped
+  return foot;
+}
 
-  // --- rule 1: a pit is ground higher than the foot on every side: the lowest of the eight
-  // sector means of the surround ring, above the footprint's median.
+double SyntheticExpert::ShallowPitDepthM(CellIndex cell, double z_foot_W) const {
   std::array<double, 8> sector_sum{};
   std::array<int, 8> sector_count{};
   for (const RingCell& rc : surround_) {
-    const double h = height(rc.offset);
+    const double h = HeightAt(cell, rc.offset);
     if (std::isnan(h)) continue;
     sector_sum[static_cast<std::size_t>(rc.sector)] += h;
     ++sector_count[static_cast<std::size_t>(rc.sector)];
   }
   double pit = std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < sector_sum.size(); ++k) {
-    if (sector_count[k] > 0) pit = std::min(pit, sector_sum[k] / sector_count[k] - z_foot);
+    if (sector_count[k] > 0) pit = std::min(pit, sector_sum[k] / sector_count[k] - z_foot_W);
   }
-  a.pit_depth_m = std::isfinite(pit) ? pit : 0.0;
+  return std::isfinite(pit) ? pit : 0.0;
+}
 
-  // --- rule 5: a wall higher than the foot radius right next to the foot.
+void SyntheticExpert::JudgeLegCollision(const TrainingGroup& group, CandidateAssessment* a) const {
+  const std::size_t leg_index = static_cast<std::size_t>(LegIndex(group.leg));
+  const Eigen::Vector3d p_W_foot(a->p_W.x(), a->p_W.y(), a->foot_z_W);
+  const IkResult ik = LegIkWorld(model_, group.leg, group.pose, group.body_z_W, p_W_foot,
+                                 default_stance_[leg_index]);
+  a->reachable = ik.ok();
+  if (!a->reachable) {
+    a->collision_m = kUnreachableCollisionM;
+    return;
+  }
+  a->joints = ik.joints;
+  const LegClearance clearance =
+      ClearanceOverStance(group, p_W_foot, ik, &a->leg_poses_unreachable);
+  a->leg_points += clearance.points;
+  a->leg_points_unknown += clearance.unknown;
+  a->collision_m = std::max(0.0, options_.leg_clearance_m - clearance.clearance_m);
+}
+
+LegClearance SyntheticExpert::ClearanceOverStance(const TrainingGroup& group,
+                                                  const Eigen::Vector3d& p_W_foot,
+                                                  const IkResult& ik,
+                                                  int* poses_unreachable) const {
+  const Leg leg = group.leg;
+  const Eigen::Vector3d sphere_W = p_W_foot + Eigen::Vector3d(0.0, 0.0, model_.foot_radius);
+  LegFeatureOptions measure;
+  measure.obstacle_above_foot_m = options_.leg_obstacle_above_foot_m;
+  measure.shank_unchecked_m = options_.shank_unchecked_m;
+  measure.sample_step_m = options_.leg_sample_step_m;
+  LegClearance clearance;
+  // The stance poses, from touchdown (body behind the group's pose) to lift-off; the IK of
+  // each starts from the previous solution so the knee keeps its branch.
+  std::optional<JointAngles> reference = default_stance_[static_cast<std::size_t>(LegIndex(leg))];
+  for (const CheckPose& cp : StanceCheckPoses(group.pose, group.body_z_W, options_.stance_travel_m,
+                                              options_.stance_samples)) {
+    const IkResult ik_k = cp.pose.p_W_center == group.pose.p_W_center
+                              ? ik
+                              : LegIkWorld(model_, leg, cp.pose, cp.body_z_W, p_W_foot, reference);
+    if (!ik_k.ok()) {
+      ++*poses_unreachable;
+      continue;
+    }
+    reference = ik_k.joints;
+    MeasureLegClearance(
+        *leg_height_, LegCapsulesInWorld(model_, leg, cp.pose, cp.body_z_W, *ik_k.joints), sphere_W,
+        p_W_foot.z(), measure, std::numeric_limits<double>::infinity(), &clearance);
+  }
+  return clearance;
+}
+
+double SyntheticExpert::StickM(CellIndex cell, double z_foot_W) const {
   double rise = 0.0;
   for (const CellOffset& o : stick_ring_) {
-    const double h = height(o);
-    if (!std::isnan(h)) rise = std::max(rise, h - z_foot);
+    const double h = HeightAt(cell, o);
+    if (!std::isnan(h)) rise = std::max(rise, h - z_foot_W);
   }
-  a.stick_m = std::max(0.0, rise - r_f);
+  return std::max(0.0, rise - foot_radius_m_);
+}
 
-  // --- rule 3: the leg placed by IK, thigh and shank against the map, over the stance.
-  const Leg leg = group.leg;
-  const std::size_t leg_index = static_cast<std::size_t>(LegIndex(leg));
-  const Eigen::Vector3d p_W_foot(a.p_W.x(), a.p_W.y(), z_cell);
-  const IkResult ik =
-      LegIkWorld(model_, leg, group.pose, group.body_z_W, p_W_foot, default_stance_[leg_index]);
-  a.reachable = ik.ok();
-  if (!a.reachable) {
-    a.collision_m = kUnreachableCollisionM;
-  } else {
-    a.joints = ik.joints;
-    const Eigen::Vector3d sphere_W = p_W_foot + Eigen::Vector3d(0.0, 0.0, model_.foot_radius);
-    LegFeatureOptions measure;
-    measure.obstacle_above_foot_m = options_.leg_obstacle_above_foot_m;
-    measure.shank_unchecked_m = options_.shank_unchecked_m;
-    measure.sample_step_m = options_.leg_sample_step_m;
-    LegClearance clearance;
-    // The stance poses, from touchdown (body behind the group's pose) to lift-off; the IK of
-    // each starts from the previous solution so the knee keeps its branch.
-    std::optional<JointAngles> reference = default_stance_[leg_index];
-    for (const CheckPose& cp : StanceCheckPoses(
-             group.pose, group.body_z_W, options_.stance_travel_m, options_.stance_samples)) {
-      const IkResult ik_k =
-          cp.pose.p_W_center == group.pose.p_W_center
-              ? ik
-              : LegIkWorld(model_, leg, cp.pose, cp.body_z_W, p_W_foot, reference);
-      if (!ik_k.ok()) {
-        ++a.leg_poses_unreachable;
-        continue;
-      }
-      reference = ik_k.joints;
-      MeasureLegClearance(
-          *leg_height_, LegCapsulesInWorld(model_, leg, cp.pose, cp.body_z_W, *ik_k.joints),
-          sphere_W, z_cell, measure, std::numeric_limits<double>::infinity(), &clearance);
-    }
-    a.leg_points += clearance.points;
-    a.leg_points_unknown += clearance.unknown;
-    a.collision_m = std::max(0.0, options_.leg_clearance_m - clearance.clearance_m);
-  }
-
-  // --- rules 6-8: position in the frame O_d and the next support triangle.
-  const Eigen::Vector2d v = a.p_W - group.p_W_default;
-  a.forward_m = v.dot(group.pose.direction());
-  a.lateral_m = v.dot(group.pose.left());
-  a.distance_m = v.norm();
-  std::vector<Leg> others;
-  for (const Leg other : kAllLegs) {
-    if (other != leg) others.push_back(other);
-  }
-  auto foot = [&](Leg l) { return group.p_W_feet[static_cast<std::size_t>(LegIndex(l))]; };
-  if (options_.triangle == SupportTriangleMode::kNextSwing) {
-    const auto& seq = options_.gait_sequence;
-    const auto it = std::find(seq.begin(), seq.end(), leg);
-    const Leg next = seq[static_cast<std::size_t>((it - seq.begin() + 1) % 4)];
-    std::vector<Leg> stance;
-    for (const Leg l : others) {
-      if (l != next) stance.push_back(l);
-    }
-    FOOTHOLD_CHECK(stance.size() == 2, "support triangle needs two stance legs");
-    a.triangle_area_m2 = TriangleArea(a.p_W, foot(stance[0]), foot(stance[1]));
-  } else {
-    a.triangle_area_m2 = std::min({TriangleArea(a.p_W, foot(others[0]), foot(others[1])),
-                                   TriangleArea(a.p_W, foot(others[0]), foot(others[2])),
-                                   TriangleArea(a.p_W, foot(others[1]), foot(others[2]))});
-  }
-
-  // --- scores, lower is better, in priority order.
-  // Rule 1 rewards a shallow pit only: a bump or a plane scores 0 like a pit deeper than
-  // shallow_pit_max_m (which rule 5 judges); a convex surface is left to rules 2 and 4.
-  const double pit_score =
-      (a.pit_depth_m > 0.0 && a.pit_depth_m <= options_.shallow_pit_max_m) ? -a.pit_depth_m : 0.0;
-  a.scores = {pit_score, a.slope_deg,  a.collision_m, a.edge_m,
-              a.stick_m, a.distance_m, -a.forward_m,  -a.triangle_area_m2};
+CandidateAssessment SyntheticExpert::AssessCell(const TrainingGroup& group, CellIndex cell) const {
+  const GridGeometry& grid = map_.geometry();
+  FOOTHOLD_CHECK(grid.Contains(cell), "cell (" << cell.i << ", " << cell.j << ") off the map");
+  const double z_cell = elevation_W_[grid.Linear(cell)];
+  FOOTHOLD_CHECK(!std::isnan(z_cell), "cell (" << cell.i << ", " << cell.j << ") is not mapped");
+  CandidateAssessment a;
+  a.cell = cell;
+  a.p_W = grid.CellCenter(cell);
+  a.foot_z_W = z_cell;
+  const Footprint foot = MeasureFootprint(cell, z_cell);
+  a.footprint_cells = static_cast<int>(foot.cells.size());
+  const std::optional<Eigen::Vector3d> plane =
+      SupportingPlane(foot.cells, foot.z_median_W - z_cell, options_.surface_band_m);
+  a.slope_deg = SlopeDeg(plane);
+  a.edge_m = EdgeM(foot.cells, plane);
+  a.pit_depth_m = ShallowPitDepthM(cell, foot.z_median_W);
+  a.stick_m = StickM(cell, foot.z_median_W);
+  JudgeLegCollision(group, &a);
+  const Eigen::Vector2d v_W = a.p_W - group.p_W_default;  // from the default foothold [m]
+  a.forward_m = FrontM(group, v_W);
+  a.lateral_m = v_W.dot(group.pose.left());
+  a.distance_m = DistanceM(v_W);
+  a.triangle_area_m2 = SupportTriangleAreaM2(group, a.p_W, options_);
+  a.scores = RuleScores(a, options_.shallow_pit_max_m);
   return a;
 }
 

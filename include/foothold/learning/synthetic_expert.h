@@ -245,6 +245,25 @@ class SyntheticExpert {
     CellOffset offset;
     int sector;  // 0..7, world-fixed 45 deg sectors
   };
+  struct Footprint;  // the mapped cells under one candidate (synthetic_expert.cc)
+
+  // The steps of AssessCell; rules 2, 4 and 6-8 need no state and are in synthetic_expert.cc.
+  // The elevation [m] at offset `o` from `cell`; NaN off the map or where unmapped.
+  double HeightAt(CellIndex cell, const CellOffset& o) const;
+  // The footprint's mapped cells, relative to `cell` and its elevation z_cell_W [m].
+  Footprint MeasureFootprint(CellIndex cell, double z_cell_W) const;
+  // Rule 1 (shallow pit): the lowest of the 8 sector means of the surround ring above the
+  // footprint's median height z_foot_W [m]: > 0 where the ground rises on every side; 0 if no data.
+  double ShallowPitDepthM(CellIndex cell, double z_foot_W) const;
+  // Rule 3 (collision): sets a's reachability, IK and leg clearance shortfall [m] over the stance.
+  void JudgeLegCollision(const TrainingGroup& group, CandidateAssessment* a) const;
+  // The leg's clearance over the stance poses with the foot at p_W_foot [m] (IK `ik` at the
+  // group's pose); counts the poses it cannot reach in `poses_unreachable`.
+  LegClearance ClearanceOverStance(const TrainingGroup& group, const Eigen::Vector3d& p_W_foot,
+                                   const IkResult& ik, int* poses_unreachable) const;
+  // Rule 5 (slide vs stick): how far the stick ring's highest cell rises above the footprint's
+  // median height z_foot_W by more than the foot radius [m]; 0 when nothing can catch the foot.
+  double StickM(CellIndex cell, double z_foot_W) const;
 
   const RobotModel& model_;
   const ElevationMap& map_;
