@@ -678,6 +678,204 @@ LegSelection SelectLegFoothold(const RobotModel& model, const ElevationMap& map,
 
 namespace {
 
+// The features xi of the region's cells on the map, in the region's order: from `features`, or
+// all at once by `evaluator` (which then holds their PCA).
+std::vector<std::optional<FeatureVector>> RegionFeatureVectors(const ElevationMap& map,
+                                                               const std::vector<CellIndex>& region,
+                                                               const Eigen::Vector2d& p_W_default,
+                                                               double heading_rad,
+                                                               const FeatureMap* features,
+                                                               RegionFeatureEvaluator* evaluator) {
+  const GridGeometry& grid = map.geometry();
+  std::vector<CellIndex> on_map;
+  on_map.reserve(region.size());
+  for (const CellIndex c : region) {
+    if (grid.Contains(c)) on_map.push_back(c);
+  }
+  std::vector<std::optional<FeatureVector>> xi;
+  if (features) {
+    xi.reserve(on_map.size());
+    for (const CellIndex c : on_map) {
+      xi.push_back(ComputeFeatureVector(map, *features, c, p_W_default, heading_rad));
+    }
+  } else {
+    evaluator->Evaluate(map, on_map, p_W_default, heading_rad, &xi);
+  }
+  return xi;
+}
+
+// The smallest box of cells holding every cell of a non-empty region.
+struct CellBox {
+  int i_min, j_min, i_max, j_max;
+};
+CellBox BoundingBox(const std::vector<CellIndex>& region) {
+  int i_min = region.front().i, i_max = i_min, j_min = region.front().j, j_max = j_min;
+  for (const CellIndex c : region) {
+    i_min = std::min(i_min, c.i);
+    i_max = std::max(i_max, c.i);
+    j_min = std::min(j_min, c.j);
+    j_max = std::max(j_max, c.j);
+  }
+  return {i_min, j_min, i_max, j_max};
+}
+
+// The terrain's verdict on every region cell (TerrainVerdict) into out->cells, counting the
+// exclusions; returns the indices of the terrain's candidates, whose reachability decides.
+// `xi` (RegionFeatureVectors) is moved from; the PCA of an invalid cell comes from `features`
+// or `evaluator`.
+std::vector<std::size_t> JudgeTerrain(const RobotModel& model, const ElevationMap& map,
+                                      const std::vector<CellIndex>& region, const CellBox& box,
+                                      std::vector<std::optional<FeatureVector>>& xi,
+                                      const SelectionOptions& options, const FeatureMap* features,
+                                      const RegionFeatureEvaluator* evaluator, LegSelection* out) {
+  const GridGeometry& grid = map.geometry();
+  out->cells.reserve(region.size());
+  std::vector<std::size_t> pending;
+  pending.reserve(region.size());
+  const CellDisk foot(SpreadRadius(model, options), grid.resolution);
+  const MeasuredHeights heights(map, box.i_min, box.j_min, box.i_max, box.j_max, foot);
+  std::size_t next = 0;  // into xi
+  for (std::size_t k = 0; k < region.size(); ++k) {
+    const CellIndex c = region[k];
+    // Every member given: no value-initialisation of the whole cell first.
+    RegionCell& rc = out->cells.emplace_back(
+        RegionCell{c, grid.CellCenter(c), CellVerdict::kInvalid, InvalidReason::kNone, kNaN, 1.0,
+                   1.0, std::nullopt, std::nullopt});
+    if (!grid.Contains(c)) {
+      ++out->off_map;
+      rc.invalid = InvalidReason::kOffMap;
+      CountExclusion(rc.verdict, rc.invalid, out->excluded);
+      continue;
+    }
+    const std::size_t n = next++;
+    rc.xi = std::move(xi[n]);
+    rc.verdict = TerrainVerdictWithHeights(map, c, rc.xi, options, heights);
+    if (rc.verdict == CellVerdict::kInvalid) {
+      std::array<const PcaResult*, kFeatureRadiusCount> pca;
+      for (int r = 0; r < kFeatureRadiusCount; ++r) {
+        pca[static_cast<std::size_t>(r)] = features ? &features->at(c, r) : &evaluator->pca(n, r);
+      }
+      rc.invalid = WhyInvalid(map, c, pca, options.features);
+    }
+    if (rc.verdict == CellVerdict::kCandidate) {
+      pending.push_back(k);  // unless unreachable
+    } else {
+      CountExclusion(rc.verdict, rc.invalid, out->excluded);
+    }
+  }
+  return pending;
+}
+
+// Marks and counts the cells among `pending` the leg cannot reach with its foot on the cell's
+// elevation: all at once (ReachabilityTest::Quick), LegIkWorld where that cannot tell.
+void ExcludeUnreachable(const RobotModel& model, const ElevationMap& map, const BodyPose2& pose,
+                        double body_z_W, Leg leg, const std::vector<std::size_t>& pending,
+                        LegSelection* out) {
+  const ReachabilityTest reachable(model, leg, pose, body_z_W);
+  const auto n = static_cast<Eigen::Index>(pending.size());
+  Eigen::ArrayXd x(n), y(n), z(n);
+  for (Eigen::Index q = 0; q < n; ++q) {
+    const RegionCell& rc = out->cells[pending[static_cast<std::size_t>(q)]];
+    x[q] = rc.p_W.x();
+    y[q] = rc.p_W.y();
+    z[q] = Elevation(map, rc.cell);
+  }
+  std::vector<signed char> quick(pending.size());
+  reachable.Quick(x, y, z, quick.data());
+  for (std::size_t q = 0; q < pending.size(); ++q) {
+    RegionCell& rc = out->cells[pending[q]];
+    const bool ok =
+        quick[q] >= 0 ? quick[q] == 1
+                      : LegIkWorld(model, leg, pose, body_z_W,
+                                   Eigen::Vector3d(rc.p_W.x(), rc.p_W.y(), Elevation(map, rc.cell)))
+                            .ok();
+    if (!ok) {
+      rc.verdict = CellVerdict::kUnreachable;
+      CountExclusion(rc.verdict, rc.invalid, out->excluded);
+    }
+  }
+}
+
+// The lowest and the highest cost of the candidates.
+struct CostRange {
+  double lo, hi;
+};
+
+// The cost W^T xi (Eq. 22) of the candidates among `pending`, counted in out->candidates.
+CostRange CostCandidates(const CostWeights& weights, Leg leg,
+                         const std::vector<std::size_t>& pending, LegSelection* out) {
+  double lo = std::numeric_limits<double>::infinity();
+  double hi = -lo;
+  for (const std::size_t k : pending) {
+    RegionCell& rc = out->cells[k];
+    if (rc.verdict != CellVerdict::kCandidate) continue;
+    rc.cost = weights.Cost(leg, CandidateValues{&*rc.xi, rc.leg ? &*rc.leg : nullptr});  // Eq. 22
+    lo = std::min(lo, rc.cost);
+    hi = std::max(hi, rc.cost);
+    ++out->candidates;
+  }
+  return {lo, hi};
+}
+
+// Min-max normalisation of the costs inside the region (Section 6.1), into every cell's
+// `normalized` and into `grid`; excluded cells count as 1.
+void NormalizeCosts(const CostRange& range, std::vector<RegionCell>& cells, CellGrid& grid) {
+  const double lo = range.lo, hi = range.hi;
+  for (RegionCell& rc : cells) {
+    if (rc.verdict == CellVerdict::kCandidate) {
+      rc.normalized = hi > lo ? (rc.cost - lo) / (hi - lo) : 0.0;
+    } else {
+      rc.normalized = 1.0;
+    }
+    grid.at(rc.cell) = rc.normalized;
+  }
+}
+
+// The normalised cost of `normalized` averaged over `disk` around each candidate, into its
+// `averaged`; cells outside the region count as 1 ("the costs of candidate footholds outside all
+// the rectangles are set to ... 1", Sec. 6.1). Four candidates at a time, each summed in the
+// disk's order: independent chains.
+void AverageOverDisk(const CellDisk& disk, CellGrid& normalized, LegSelection* out) {
+  std::vector<std::ptrdiff_t> disk_offsets;  // of the disk's cells in `normalized`, in order
+  disk_offsets.reserve(disk.size());
+  for (const CellOffset& o : disk.offsets()) disk_offsets.push_back(normalized.Offset(o));
+  std::vector<std::size_t> candidates;
+  candidates.reserve(static_cast<std::size_t>(out->candidates));
+  for (std::size_t k = 0; k < out->cells.size(); ++k) {
+    if (out->cells[k].verdict == CellVerdict::kCandidate) candidates.push_back(k);
+  }
+  const double disk_cells = static_cast<double>(disk.size());
+  std::size_t q = 0;
+  for (; q + 4 <= candidates.size(); q += 4) {
+    const double* c[4];
+    double sum[4] = {0.0, 0.0, 0.0, 0.0};
+    for (int u = 0; u < 4; ++u) c[u] = &normalized.at(out->cells[candidates[q + u]].cell);
+    for (const std::ptrdiff_t o : disk_offsets) {
+      for (int u = 0; u < 4; ++u) sum[u] += c[u][o];
+    }
+    for (int u = 0; u < 4; ++u) out->cells[candidates[q + u]].averaged = sum[u] / disk_cells;
+  }
+  for (; q < candidates.size(); ++q) {
+    RegionCell& rc = out->cells[candidates[q]];
+    double sum = 0.0;
+    const double* const center = &normalized.at(rc.cell);
+    for (const std::ptrdiff_t o : disk_offsets) sum += center[o];
+    rc.averaged = sum / disk_cells;
+  }
+}
+
+// The index of the best candidate in the selector's order (CandidateRanksBefore); of equal ones
+// the earlier (row-major) cell; nullopt without candidates.
+std::optional<std::size_t> BestCandidate(const std::vector<RegionCell>& cells) {
+  std::optional<std::size_t> best;
+  for (std::size_t k = 0; k < cells.size(); ++k) {
+    const RegionCell& rc = cells[k];
+    if (rc.verdict != CellVerdict::kCandidate) continue;
+    if (!best || CandidateRanksBefore(rc, cells[*best])) best = k;
+  }
+  return best;
+}
+
 LegSelection SelectLeg(const RobotModel& model, const ElevationMap& map, const CostWeights& weights,
                        const BodyPose2& pose, double body_z_W, Leg leg,
                        const SelectionOptions& options, const FeatureMap* features,
@@ -694,155 +892,24 @@ LegSelection SelectLeg(const RobotModel& model, const ElevationMap& map, const C
   const std::vector<CellIndex> region =
       CandidateRegionCells(grid, out.p_W_default, pose.heading_rad, options);
   if (region.empty()) return out;  // no cell centre in the rectangle: NoChoiceReason says so
-
-  // 1. Features of the region's cells on the map: from `features`, or all at once on demand.
-  std::vector<CellIndex> on_map;
-  on_map.reserve(region.size());
-  for (const CellIndex c : region) {
-    if (grid.Contains(c)) on_map.push_back(c);
-  }
-  std::vector<std::optional<FeatureVector>> xi;
-  if (features) {
-    xi.reserve(on_map.size());
-    for (const CellIndex c : on_map) {
-      xi.push_back(ComputeFeatureVector(map, *features, c, out.p_W_default, pose.heading_rad));
-    }
-  } else {
-    evaluator->Evaluate(map, on_map, out.p_W_default, pose.heading_rad, &xi);
-  }
-
-  // 2. Cost and exclusions of every region cell: the terrain's first (TerrainVerdict), then the
-  //    reachability of the cells left, all at once (ReachabilityTest::Quick, LegIkWorld where it
-  //    cannot tell), then the cost of the candidates.
-  out.cells.reserve(region.size());
-  std::vector<std::size_t> pending;  // cells whose reachability decides
-  pending.reserve(region.size());
-  const CellDisk foot(SpreadRadius(model, options), grid.resolution);
-  int i_min = region.front().i, i_max = i_min, j_min = region.front().j, j_max = j_min;
-  for (const CellIndex c : region) {
-    i_min = std::min(i_min, c.i);
-    i_max = std::max(i_max, c.i);
-    j_min = std::min(j_min, c.j);
-    j_max = std::max(j_max, c.j);
-  }
-  const MeasuredHeights heights(map, i_min, j_min, i_max, j_max, foot);
-  std::size_t next = 0;  // into on_map / xi
-  for (std::size_t k = 0; k < region.size(); ++k) {
-    const CellIndex c = region[k];
-    // Every member given: no value-initialisation of the whole cell first.
-    RegionCell& rc = out.cells.emplace_back(RegionCell{c, grid.CellCenter(c), CellVerdict::kInvalid,
-                                                       InvalidReason::kNone, kNaN, 1.0, 1.0,
-                                                       std::nullopt, std::nullopt});
-    if (!grid.Contains(c)) {
-      ++out.off_map;
-      rc.invalid = InvalidReason::kOffMap;
-      CountExclusion(rc.verdict, rc.invalid, out.excluded);
-      continue;
-    }
-    const std::size_t n = next++;
-    rc.xi = std::move(xi[n]);
-    rc.verdict = TerrainVerdictWithHeights(map, c, rc.xi, options, heights);
-    if (rc.verdict == CellVerdict::kInvalid) {
-      std::array<const PcaResult*, kFeatureRadiusCount> pca;
-      for (int r = 0; r < kFeatureRadiusCount; ++r) {
-        pca[static_cast<std::size_t>(r)] = features ? &features->at(c, r) : &evaluator->pca(n, r);
-      }
-      rc.invalid = WhyInvalid(map, c, pca, options.features);
-    }
-    if (rc.verdict == CellVerdict::kCandidate) {
-      pending.push_back(k);  // unless unreachable
-    } else {
-      CountExclusion(rc.verdict, rc.invalid, out.excluded);
-    }
-  }
+  std::vector<std::optional<FeatureVector>> xi =
+      RegionFeatureVectors(map, region, out.p_W_default, pose.heading_rad, features, evaluator);
+  const CellBox box = BoundingBox(region);
+  const std::vector<std::size_t> pending =
+      JudgeTerrain(model, map, region, box, xi, options, features, evaluator, &out);
   if (options.check_reachability) {
-    const ReachabilityTest reachable(model, leg, pose, body_z_W);
-    const auto n = static_cast<Eigen::Index>(pending.size());
-    Eigen::ArrayXd x(n), y(n), z(n);
-    for (Eigen::Index q = 0; q < n; ++q) {
-      const RegionCell& rc = out.cells[pending[static_cast<std::size_t>(q)]];
-      x[q] = rc.p_W.x();
-      y[q] = rc.p_W.y();
-      z[q] = Elevation(map, rc.cell);
-    }
-    std::vector<signed char> quick(pending.size());
-    reachable.Quick(x, y, z, quick.data());
-    for (std::size_t q = 0; q < pending.size(); ++q) {
-      RegionCell& rc = out.cells[pending[q]];
-      const bool ok =
-          quick[q] >= 0
-              ? quick[q] == 1
-              : LegIkWorld(model, leg, pose, body_z_W,
-                           Eigen::Vector3d(rc.p_W.x(), rc.p_W.y(), Elevation(map, rc.cell)))
-                    .ok();
-      if (!ok) {
-        rc.verdict = CellVerdict::kUnreachable;
-        CountExclusion(rc.verdict, rc.invalid, out.excluded);
-      }
-    }
+    ExcludeUnreachable(model, map, pose, body_z_W, leg, pending, &out);
   }
   if (weights.feature_set().needs_leg_features()) {
     AddLegFeatures(model, map, pose, body_z_W, leg, options, pending, &out);
   }
-  double lo = std::numeric_limits<double>::infinity();
-  double hi = -lo;
-  for (const std::size_t k : pending) {
-    RegionCell& rc = out.cells[k];
-    if (rc.verdict != CellVerdict::kCandidate) continue;
-    rc.cost = weights.Cost(leg, CandidateValues{&*rc.xi, rc.leg ? &*rc.leg : nullptr});  // Eq. 22
-    lo = std::min(lo, rc.cost);
-    hi = std::max(hi, rc.cost);
-    ++out.candidates;
-  }
+  const CostRange costs = CostCandidates(weights, leg, pending, &out);
   if (out.candidates == 0) return out;
-
-  // 3. Min-max normalisation inside the region (Section 6.1); excluded cells count as 1.
   const CellDisk disk(options.average_radius_m, grid.resolution);
-  CellGrid normalized(i_min, j_min, i_max, j_max, disk.reach(), 1.0);
-  std::vector<std::ptrdiff_t> disk_offsets;  // of the disk's cells in `normalized`, in order
-  disk_offsets.reserve(disk.size());
-  for (const CellOffset& o : disk.offsets()) disk_offsets.push_back(normalized.Offset(o));
-  for (RegionCell& rc : out.cells) {
-    if (rc.verdict == CellVerdict::kCandidate) {
-      rc.normalized = hi > lo ? (rc.cost - lo) / (hi - lo) : 0.0;
-    } else {
-      rc.normalized = 1.0;
-    }
-    normalized.at(rc.cell) = rc.normalized;
-  }
-
-  // 4. Average over the circle around each candidate; cells outside the region count as 1
-  //    ("the costs of candidate footholds outside all the rectangles are set to ... 1", Sec. 6.1).
-  //    Four candidates at a time, each summed in the disk's order: independent chains.
-  std::vector<std::size_t> candidates;
-  candidates.reserve(static_cast<std::size_t>(out.candidates));
-  for (std::size_t k = 0; k < out.cells.size(); ++k) {
-    if (out.cells[k].verdict == CellVerdict::kCandidate) candidates.push_back(k);
-  }
-  const double disk_cells = static_cast<double>(disk.size());
-  std::size_t q = 0;
-  for (; q + 4 <= candidates.size(); q += 4) {
-    const double* c[4];
-    double sum[4] = {0.0, 0.0, 0.0, 0.0};
-    for (int u = 0; u < 4; ++u) c[u] = &normalized.at(out.cells[candidates[q + u]].cell);
-    for (const std::ptrdiff_t o : disk_offsets) {
-      for (int u = 0; u < 4; ++u) sum[u] += c[u][o];
-    }
-    for (int u = 0; u < 4; ++u) out.cells[candidates[q + u]].averaged = sum[u] / disk_cells;
-  }
-  for (; q < candidates.size(); ++q) {
-    RegionCell& rc = out.cells[candidates[q]];
-    double sum = 0.0;
-    const double* const center = &normalized.at(rc.cell);
-    for (const std::ptrdiff_t o : disk_offsets) sum += center[o];
-    rc.averaged = sum / disk_cells;
-  }
-  for (std::size_t k = 0; k < out.cells.size(); ++k) {
-    const RegionCell& rc = out.cells[k];
-    if (rc.verdict != CellVerdict::kCandidate) continue;
-    // The best in the selector's order; of equal ones the earlier (row-major) cell.
-    if (!out.chosen || CandidateRanksBefore(rc, out.cells[*out.chosen])) out.chosen = k;
-  }
+  CellGrid normalized(box.i_min, box.j_min, box.i_max, box.j_max, disk.reach(), 1.0);
+  NormalizeCosts(costs, out.cells, normalized);
+  AverageOverDisk(disk, normalized, &out);
+  out.chosen = BestCandidate(out.cells);
   if (out.chosen) {
     const RegionCell& rc = out.cells[*out.chosen];
     out.chosen_joints = LegIkWorld(model, leg, pose, body_z_W,
