@@ -165,6 +165,214 @@ void ValidateCell(const GridGeometry& g, std::size_t k, const CellMoments& m, do
   }
 }
 
+// --- loading ---------------------------------------------------------------------------------
+
+// A map file open for reading, its size [bytes] and its name in messages.
+struct MapFile {
+  std::ifstream in;
+  std::uintmax_t bytes{0};
+  std::string what;
+};
+
+// What a map file's header says (docs/MAP_FORMAT.md), checked against the file's size.
+struct MapHeader {
+  GridGeometry geometry;
+  double z_ref{0.0};            // reference height [m]
+  bool has_filled{false};       // version 2: a filled layer follows the elevations
+  double fill_width_m{0.0};     // version 2's hole-filling width [m]
+  std::size_t header_bytes{0};  // the header's size [bytes]
+  std::uint64_t cell_count{0};  // cols x rows
+};
+
+// Opens the map file at `path`; InputError when it cannot be read or is empty.
+MapFile OpenMapFile(const std::string& path) {
+  MapFile file;
+  file.what = "map file '" + path + "'";
+  RequireReadableFile(path, "map file");
+  std::error_code ec;
+  file.bytes = fs::file_size(path, ec);
+  if (ec) throw InputError(file.what + " cannot be read: " + ec.message());
+  if (file.bytes == 0) throw InputError(file.what + " is empty, not a map");
+  file.in.open(path, std::ios::binary);
+  if (!file.in) throw InputError(file.what + " cannot be opened");
+  return file;
+}
+
+// Reads the kHeaderBytes of the version 1 header into `header`; InputError for a file of
+// another kind or shorter than that.
+void ReadFixedHeader(MapFile& file, unsigned char (&header)[kHeaderBytes]) {
+  const std::size_t header_got =
+      static_cast<std::size_t>(std::min<std::uintmax_t>(file.bytes, kHeaderBytes));
+  file.in.read(reinterpret_cast<char*>(header), static_cast<std::streamsize>(header_got));
+  if (static_cast<std::size_t>(file.in.gcount()) != header_got) {
+    throw InputError(file.what + " could not be read");
+  }
+  // The magic first, so that a file of another kind is called that rather than "truncated".
+  if (header_got < sizeof(map_format::kMagic) ||
+      std::memcmp(header, map_format::kMagic, sizeof(map_format::kMagic)) != 0) {
+    throw InputError(file.what + " does not start with the FOOTHOLDMAP magic: not a foothold map");
+  }
+  if (header_got < kHeaderBytes) {
+    throw InputError(file.what + " is truncated: " + std::to_string(file.bytes) +
+                     " bytes, shorter than the " + std::to_string(kHeaderBytes) + "-byte header");
+  }
+}
+
+// Reads version 2's hole-filling width [m], which follows the fixed header; InputError when
+// missing or not positive.
+double ReadFillWidthM(MapFile& file, std::size_t header_bytes) {
+  unsigned char width[8];
+  file.in.read(reinterpret_cast<char*>(width), 8);
+  if (file.in.gcount() != 8) {
+    throw InputError(file.what + " is truncated: " + std::to_string(file.bytes) +
+                     " bytes, shorter than the " + std::to_string(header_bytes) +
+                     "-byte header of version 2");
+  }
+  const double fill_width = GetF64(width);
+  if (!std::isfinite(fill_width) || !(fill_width > 0.0)) {
+    std::ostringstream out;
+    out << file.what << " has a hole-filling width of " << fill_width
+        << " m, not a positive number";
+    throw InputError(out.str());
+  }
+  return fill_width;
+}
+
+// InputError unless the header's grid of cols x rows = cell_count cells is within the limits
+// and the file has exactly the bytes of such a map.
+void CheckGridSize(const MapFile& file, std::uint32_t cols, std::uint32_t rows,
+                   std::uint64_t cell_count, std::size_t header_bytes, std::size_t bytes_per_cell) {
+  const std::string& what = file.what;
+  const std::uintmax_t file_bytes = file.bytes;
+  if (cols == 0 || rows == 0 ||
+      cols > static_cast<std::uint32_t>(std::numeric_limits<int>::max()) ||
+      rows > static_cast<std::uint32_t>(std::numeric_limits<int>::max())) {
+    throw InputError(what + " has an invalid grid size of " + std::to_string(cols) + " x " +
+                     std::to_string(rows) + " cells");
+  }
+  const std::uint64_t product = static_cast<std::uint64_t>(cols) * rows;
+  if (cell_count != product) {
+    throw InputError(what + " is corrupt: its header gives " + std::to_string(cols) + " x " +
+                     std::to_string(rows) + " cells but a cell count of " +
+                     std::to_string(cell_count));
+  }
+  if (product > map_format::kMaxCells) {
+    throw InputError(
+        what + " declares a grid of " + std::to_string(cols) + " x " + std::to_string(rows) +
+        " = " + std::to_string(product) + " cells in its header, more than the limit of " +
+        std::to_string(map_format::kMaxCells) + " cells (" + std::to_string(kMaxMapBytes) +
+        " bytes with the features; a corrupt header, or a map "
+        "too large to load; its file has " +
+        std::to_string(file_bytes) + " bytes)");
+  }
+  const std::uint64_t expected_bytes = header_bytes + bytes_per_cell * product;
+  if (file_bytes != expected_bytes) {
+    throw InputError(
+        what + (file_bytes < expected_bytes ? " is truncated" : " has trailing bytes") + ": a " +
+        std::to_string(cols) + " x " + std::to_string(rows) + " map takes " +
+        std::to_string(expected_bytes) + " bytes but the file has " + std::to_string(file_bytes));
+  }
+}
+
+// Reads and checks the header of the map file (any version), leaving the stream after it.
+MapHeader ReadMapHeader(MapFile& file) {
+  unsigned char header[kHeaderBytes];
+  ReadFixedHeader(file, header);
+  const std::uint32_t version = GetU32(header + 12);
+  if (version != map_format::kVersion && version != map_format::kVersionFilled) {
+    throw InputError(file.what + " has format version " + std::to_string(version) +
+                     "; this program reads versions 1 and 2");
+  }
+  MapHeader h;
+  h.has_filled = version == map_format::kVersionFilled;
+  h.header_bytes = h.has_filled ? map_format::kHeaderBytesFilled : kHeaderBytes;
+  const std::size_t bytes_per_cell = h.has_filled ? map_format::kBytesPerCellFilled : kBytesPerCell;
+  if (h.has_filled) h.fill_width_m = ReadFillWidthM(file, h.header_bytes);
+  const std::uint32_t cols = GetU32(header + 16);
+  const std::uint32_t rows = GetU32(header + 20);
+  h.geometry.origin = {GetF64(header + 24), GetF64(header + 32)};
+  h.geometry.resolution = GetF64(header + 40);
+  h.z_ref = GetF64(header + 48);
+  h.cell_count = GetU64(header + 56);
+  CheckGridSize(file, cols, rows, h.cell_count, h.header_bytes, bytes_per_cell);
+  h.geometry.cols = static_cast<int>(cols);
+  h.geometry.rows = static_cast<int>(rows);
+  ValidateGeometry(h.geometry, h.z_ref, file.what);
+  return h;
+}
+
+// Reads the array of `cell_count` entries of bytes_per_cell bytes at byte `offset`, in chunks,
+// calling take(cell index, entry) for each; InputError when the file ends before it.
+template <typename Take>
+void ReadArray(MapFile& file, std::uint64_t offset, std::size_t cell_count,
+               std::size_t bytes_per_cell, const Take& take) {
+  constexpr std::size_t kChunkCells = 1 << 16;
+  const std::size_t n = cell_count;
+  std::vector<unsigned char> chunk(kChunkCells * bytes_per_cell);
+  file.in.seekg(static_cast<std::streamoff>(offset));
+  for (std::size_t k0 = 0; k0 < n; k0 += kChunkCells) {
+    const std::size_t count = std::min(kChunkCells, n - k0);
+    file.in.read(reinterpret_cast<char*>(chunk.data()),
+                 static_cast<std::streamsize>(count * bytes_per_cell));
+    if (static_cast<std::size_t>(file.in.gcount()) != count * bytes_per_cell) {
+      throw InputError(file.what + " could not be read completely: it ended before byte " +
+                       std::to_string(offset + (k0 + count) * bytes_per_cell) + " of its " +
+                       std::to_string(file.bytes));
+    }
+    for (std::size_t q = 0; q < count; ++q) take(k0 + q, chunk.data() + q * bytes_per_cell);
+  }
+}
+
+// Byte offset of the moments array; version 2 puts the filled layer after the elevations, so its
+// later arrays move by 8 N.
+std::uint64_t MomentsOffset(const MapHeader& h) {
+  return h.header_bytes + (h.has_filled ? 16 : 8) * h.cell_count;
+}
+
+// Reads the nine moments and the point count of every cell into `cells`.
+void ReadMomentsAndCounts(MapFile& file, const MapHeader& h, std::vector<CellMoments>& cells) {
+  const std::uint64_t product = h.cell_count;
+  const std::size_t n = static_cast<std::size_t>(product);
+  const std::uint64_t moments_at = MomentsOffset(h);
+  ReadArray(file, moments_at, n, 8 * kMomentCount, [&](std::size_t k, const unsigned char* p) {
+    double a[kMomentCount];
+    for (int q = 0; q < kMomentCount; ++q) a[q] = GetF64(p + 8 * q);
+    ArrayToMoments(a, cells[k]);
+  });
+  ReadArray(file, moments_at + 72 * product, n, 4,
+            [&](std::size_t k, const unsigned char* p) { cells[k].count = GetU32(p); });
+}
+
+// Reads the stored elevations and checks every cell's moments and elevation (ValidateCell).
+void CheckStoredElevations(MapFile& file, const MapHeader& h,
+                           const std::vector<CellMoments>& cells) {
+  ReadArray(file, h.header_bytes, static_cast<std::size_t>(h.cell_count), 8,
+            [&](std::size_t k, const unsigned char* p) {
+              const double stored = GetF64(p);
+              ValidateCell(h.geometry, k, cells[k], h.z_ref, &stored, file.what);
+            });
+}
+
+// Reads version 2's filled layer [m]: NaN or a finite height, only for unmeasured cells.
+std::vector<double> ReadFilledLayer(MapFile& file, const MapHeader& h,
+                                    const std::vector<CellMoments>& cells) {
+  const std::uint64_t product = h.cell_count;
+  const std::size_t n = static_cast<std::size_t>(product);
+  std::vector<double> filled(n);
+  ReadArray(file, h.header_bytes + 8 * product, n, 8, [&](std::size_t k, const unsigned char* p) {
+    const double z = GetF64(p);
+    if (!std::isnan(z) && (cells[k].count > 0 || !std::isfinite(z))) {
+      std::ostringstream out;
+      out.precision(17);
+      out << file.what << " is corrupt: " << CellName(h.geometry, k) << " has a filled height of "
+          << z << " m" << (cells[k].count > 0 ? " but is measured" : "");
+      throw InputError(out.str());
+    }
+    filled[k] = z;
+  });
+  return filled;
+}
+
 }  // namespace
 
 void SaveElevationMap(const std::string& path, const ElevationMap& map) {
@@ -236,142 +444,16 @@ OutputFile ElevationMapOutput(const std::string& path, const ElevationMap& map) 
 }
 
 ElevationMap LoadElevationMap(const std::string& path) {
-  const std::string what = "map file '" + path + "'";
-  RequireReadableFile(path, "map file");
-  std::error_code ec;
-  const std::uintmax_t file_bytes = fs::file_size(path, ec);
-  if (ec) throw InputError(what + " cannot be read: " + ec.message());
-  if (file_bytes == 0) throw InputError(what + " is empty, not a map");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(what + " cannot be opened");
-
-  unsigned char header[kHeaderBytes];
-  const std::size_t header_got =
-      static_cast<std::size_t>(std::min<std::uintmax_t>(file_bytes, kHeaderBytes));
-  in.read(reinterpret_cast<char*>(header), static_cast<std::streamsize>(header_got));
-  if (static_cast<std::size_t>(in.gcount()) != header_got) {
-    throw InputError(what + " could not be read");
-  }
-  // The magic first, so that a file of another kind is called that rather than "truncated".
-  if (header_got < sizeof(map_format::kMagic) ||
-      std::memcmp(header, map_format::kMagic, sizeof(map_format::kMagic)) != 0) {
-    throw InputError(what + " does not start with the FOOTHOLDMAP magic: not a foothold map");
-  }
-  if (header_got < kHeaderBytes) {
-    throw InputError(what + " is truncated: " + std::to_string(file_bytes) +
-                     " bytes, shorter than the " + std::to_string(kHeaderBytes) + "-byte header");
-  }
-  const std::uint32_t version = GetU32(header + 12);
-  if (version != map_format::kVersion && version != map_format::kVersionFilled) {
-    throw InputError(what + " has format version " + std::to_string(version) +
-                     "; this program reads versions 1 and 2");
-  }
-  const bool has_filled = version == map_format::kVersionFilled;
-  const std::size_t header_bytes = has_filled ? map_format::kHeaderBytesFilled : kHeaderBytes;
-  const std::size_t bytes_per_cell = has_filled ? map_format::kBytesPerCellFilled : kBytesPerCell;
-  double fill_width = 0.0;
-  if (has_filled) {
-    unsigned char width[8];
-    in.read(reinterpret_cast<char*>(width), 8);
-    if (in.gcount() != 8) {
-      throw InputError(what + " is truncated: " + std::to_string(file_bytes) +
-                       " bytes, shorter than the " + std::to_string(header_bytes) +
-                       "-byte header of version 2");
-    }
-    fill_width = GetF64(width);
-    if (!std::isfinite(fill_width) || !(fill_width > 0.0)) {
-      std::ostringstream out;
-      out << what << " has a hole-filling width of " << fill_width << " m, not a positive number";
-      throw InputError(out.str());
-    }
-  }
-  const std::uint32_t cols = GetU32(header + 16);
-  const std::uint32_t rows = GetU32(header + 20);
-  GridGeometry g;
-  g.origin = {GetF64(header + 24), GetF64(header + 32)};
-  g.resolution = GetF64(header + 40);
-  const double z_ref = GetF64(header + 48);
-  const std::uint64_t cell_count = GetU64(header + 56);
-  if (cols == 0 || rows == 0 ||
-      cols > static_cast<std::uint32_t>(std::numeric_limits<int>::max()) ||
-      rows > static_cast<std::uint32_t>(std::numeric_limits<int>::max())) {
-    throw InputError(what + " has an invalid grid size of " + std::to_string(cols) + " x " +
-                     std::to_string(rows) + " cells");
-  }
-  const std::uint64_t product = static_cast<std::uint64_t>(cols) * rows;
-  if (cell_count != product) {
-    throw InputError(what + " is corrupt: its header gives " + std::to_string(cols) + " x " +
-                     std::to_string(rows) + " cells but a cell count of " +
-                     std::to_string(cell_count));
-  }
-  if (product > map_format::kMaxCells) {
-    throw InputError(
-        what + " declares a grid of " + std::to_string(cols) + " x " + std::to_string(rows) +
-        " = " + std::to_string(product) + " cells in its header, more than the limit of " +
-        std::to_string(map_format::kMaxCells) + " cells (" + std::to_string(kMaxMapBytes) +
-        " bytes with the features; a corrupt header, or a map "
-        "too large to load; its file has " +
-        std::to_string(file_bytes) + " bytes)");
-  }
-  const std::uint64_t expected_bytes = header_bytes + bytes_per_cell * product;
-  if (file_bytes != expected_bytes) {
-    throw InputError(
-        what + (file_bytes < expected_bytes ? " is truncated" : " has trailing bytes") + ": a " +
-        std::to_string(cols) + " x " + std::to_string(rows) + " map takes " +
-        std::to_string(expected_bytes) + " bytes but the file has " + std::to_string(file_bytes));
-  }
-  g.cols = static_cast<int>(cols);
-  g.rows = static_cast<int>(rows);
-  ValidateGeometry(g, z_ref, what);
-
-  ElevationMap map(g, z_ref);
+  MapFile file = OpenMapFile(path);
+  const MapHeader header = ReadMapHeader(file);
+  ElevationMap map(header.geometry, header.z_ref);
   std::vector<CellMoments>& cells = map.mutable_moments();
-  const std::size_t n = static_cast<std::size_t>(product);
   // The three arrays in file order, read in chunks straight into the map (no second copy of the
   // grid): the moments and counts first, then the elevations checked against them.
-  const auto read_array = [&](std::uint64_t offset, std::size_t bytes_per_cell, const auto& take) {
-    constexpr std::size_t kChunkCells = 1 << 16;
-    std::vector<unsigned char> chunk(kChunkCells * bytes_per_cell);
-    in.seekg(static_cast<std::streamoff>(offset));
-    for (std::size_t k0 = 0; k0 < n; k0 += kChunkCells) {
-      const std::size_t count = std::min(kChunkCells, n - k0);
-      in.read(reinterpret_cast<char*>(chunk.data()),
-              static_cast<std::streamsize>(count * bytes_per_cell));
-      if (static_cast<std::size_t>(in.gcount()) != count * bytes_per_cell) {
-        throw InputError(what + " could not be read completely: it ended before byte " +
-                         std::to_string(offset + (k0 + count) * bytes_per_cell) + " of its " +
-                         std::to_string(file_bytes));
-      }
-      for (std::size_t q = 0; q < count; ++q) take(k0 + q, chunk.data() + q * bytes_per_cell);
-    }
-  };
-  // Version 2 puts the filled layer after the elevations, so its later arrays move by 8 N.
-  const std::uint64_t moments_at = header_bytes + (has_filled ? 16 : 8) * product;
-  read_array(moments_at, 8 * kMomentCount, [&](std::size_t k, const unsigned char* p) {
-    double a[kMomentCount];
-    for (int q = 0; q < kMomentCount; ++q) a[q] = GetF64(p + 8 * q);
-    ArrayToMoments(a, cells[k]);
-  });
-  read_array(moments_at + 72 * product, 4,
-             [&](std::size_t k, const unsigned char* p) { cells[k].count = GetU32(p); });
-  read_array(header_bytes, 8, [&](std::size_t k, const unsigned char* p) {
-    const double stored = GetF64(p);
-    ValidateCell(g, k, cells[k], z_ref, &stored, what);
-  });
-  if (has_filled) {
-    std::vector<double> filled(n);
-    read_array(header_bytes + 8 * product, 8, [&](std::size_t k, const unsigned char* p) {
-      const double z = GetF64(p);
-      if (!std::isnan(z) && (cells[k].count > 0 || !std::isfinite(z))) {
-        std::ostringstream out;
-        out.precision(17);
-        out << what << " is corrupt: " << CellName(g, k) << " has a filled height of " << z << " m"
-            << (cells[k].count > 0 ? " but is measured" : "");
-        throw InputError(out.str());
-      }
-      filled[k] = z;
-    });
-    map.SetFilledLayer(std::move(filled), fill_width);
+  ReadMomentsAndCounts(file, header, cells);
+  CheckStoredElevations(file, header, cells);
+  if (header.has_filled) {
+    map.SetFilledLayer(ReadFilledLayer(file, header, cells), header.fill_width_m);
   }
   return map;
 }
