@@ -69,39 +69,65 @@ std::optional<ScalarType> PcdScalarType(char type, std::size_t size) {
   }
 }
 
-PcdHeader ParseHeader(std::string_view bytes, const std::string& path) {
+// The header's entries as written, before they are checked against each other.
+struct PcdEntries {
+  std::vector<std::string_view> names;   // FIELDS (or COLUMNS)
+  std::vector<std::string_view> sizes;   // SIZE
+  std::vector<std::string_view> types;   // TYPE
+  std::vector<std::string_view> counts;  // COUNT; empty when absent
+  std::optional<std::uint64_t> width;
+  std::optional<std::uint64_t> height;
+  std::optional<std::uint64_t> points;
+};
+
+// Whether `key` names a PCD header entry.
+bool IsPcdHeaderKey(std::string_view key) {
+  return key == "VERSION" || key == "FIELDS" || key == "COLUMNS" || key == "SIZE" ||
+         key == "TYPE" || key == "COUNT" || key == "WIDTH" || key == "HEIGHT" ||
+         key == "VIEWPOINT" || key == "POINTS" || key == "DATA";
+}
+
+// The one non-negative integer of the header entry `tokens` (WIDTH, HEIGHT or POINTS) found
+// `at` a header line.
+std::uint64_t CountValue(const std::vector<std::string_view>& tokens, const std::string& at,
+                         const std::string& path) {
+  const auto value =
+      tokens.size() == 2 ? ParseCountToken(tokens[1]) : std::optional<std::uint64_t>();
+  if (!value) {
+    ThrowCloudError(path, "has the header entry " + std::string(tokens[0]) + " '" +
+                              Excerpt(Join(tokens, 1)) + "'" + at +
+                              ", which is not one non-negative integer");
+  }
+  return *value;
+}
+
+// The encoding of the body that the DATA entry `tokens` found `at` a header line names.
+PcdData ParseDataKind(const std::vector<std::string_view>& tokens, const std::string& at,
+                      const std::string& path) {
+  const std::string kind = tokens.size() == 2 ? std::string(tokens[1]) : Join(tokens, 1);
+  if (kind == "ascii") return PcdData::kAscii;
+  if (kind == "binary") return PcdData::kBinary;
+  if (kind == "binary_compressed") return PcdData::kBinaryCompressed;
+  ThrowCloudError(path, "has 'DATA " + Excerpt(kind) + "'" + at +
+                            "; supported are ascii, binary and binary_compressed");
+}
+
+// Reads the header's lines up to the DATA line: the entries, and the body's encoding and start
+// into `header`. Throws for an unknown or a repeated entry and for a missing DATA line.
+PcdEntries ReadHeaderEntries(std::string_view bytes, const std::string& path, PcdHeader& header) {
   const auto fail = [&](const std::string& problem) { ThrowCloudError(path, problem); };
   LineCursor cursor(bytes);
   std::string_view line;
   std::vector<std::string_view> tokens;
-  std::vector<std::string_view> names;
-  std::vector<std::string_view> sizes;
-  std::vector<std::string_view> types;
-  std::vector<std::string_view> counts;
-  std::optional<std::uint64_t> width;
-  std::optional<std::uint64_t> height;
-  std::optional<std::uint64_t> points;
-  std::optional<PcdData> data;
   std::set<std::string_view> seen;
-  PcdHeader header;
+  PcdEntries e;
+  std::optional<PcdData> data;
   while (cursor.Next(line)) {
     SplitWhitespace(line, tokens);
     if (tokens.empty() || tokens[0].front() == '#') continue;
     const std::string_view key = tokens[0];
     const std::string at = " (header line " + std::to_string(cursor.line_number()) + ")";
-    const auto count_value = [&]() -> std::uint64_t {
-      const auto value =
-          tokens.size() == 2 ? ParseCountToken(tokens[1]) : std::optional<std::uint64_t>();
-      if (!value) {
-        fail("has the header entry " + std::string(key) + " '" + Excerpt(Join(tokens, 1)) + "'" +
-             at + ", which is not one non-negative integer");
-      }
-      return *value;
-    };
-    const bool known = key == "VERSION" || key == "FIELDS" || key == "COLUMNS" || key == "SIZE" ||
-                       key == "TYPE" || key == "COUNT" || key == "WIDTH" || key == "HEIGHT" ||
-                       key == "VIEWPOINT" || key == "POINTS" || key == "DATA";
-    if (!known) {
+    if (!IsPcdHeaderKey(key)) {
       fail("is not a valid PCD file: header line " + std::to_string(cursor.line_number()) +
            " starts with '" + Excerpt(key) + "', which is not a PCD header entry");
     }
@@ -109,32 +135,22 @@ PcdHeader ParseHeader(std::string_view bytes, const std::string& path) {
       fail("repeats the header entry " + std::string(key) + at);
     }
     if (key == "FIELDS" || key == "COLUMNS") {
-      names.assign(tokens.begin() + 1, tokens.end());
-      if (names.empty()) fail("has a header entry " + std::string(key) + " without fields" + at);
+      e.names.assign(tokens.begin() + 1, tokens.end());
+      if (e.names.empty()) fail("has a header entry " + std::string(key) + " without fields" + at);
     } else if (key == "SIZE") {
-      sizes.assign(tokens.begin() + 1, tokens.end());
+      e.sizes.assign(tokens.begin() + 1, tokens.end());
     } else if (key == "TYPE") {
-      types.assign(tokens.begin() + 1, tokens.end());
+      e.types.assign(tokens.begin() + 1, tokens.end());
     } else if (key == "COUNT") {
-      counts.assign(tokens.begin() + 1, tokens.end());
+      e.counts.assign(tokens.begin() + 1, tokens.end());
     } else if (key == "WIDTH") {
-      width = count_value();
+      e.width = CountValue(tokens, at, path);
     } else if (key == "HEIGHT") {
-      height = count_value();
+      e.height = CountValue(tokens, at, path);
     } else if (key == "POINTS") {
-      points = count_value();
+      e.points = CountValue(tokens, at, path);
     } else if (key == "DATA") {
-      const std::string kind = tokens.size() == 2 ? std::string(tokens[1]) : Join(tokens, 1);
-      if (kind == "ascii") {
-        data = PcdData::kAscii;
-      } else if (kind == "binary") {
-        data = PcdData::kBinary;
-      } else if (kind == "binary_compressed") {
-        data = PcdData::kBinaryCompressed;
-      } else {
-        fail("has 'DATA " + Excerpt(kind) + "'" + at +
-             "; supported are ascii, binary and binary_compressed");
-      }
+      data = ParseDataKind(tokens, at, path);
       header.body_offset = cursor.position();
       header.body_first_line = cursor.line_number() + 1;
       break;
@@ -145,51 +161,75 @@ PcdHeader ParseHeader(std::string_view bytes, const std::string& path) {
     fail("has no DATA line ending its header (not a PCD file, or a truncated header)");
   }
   header.data = *data;
-  if (names.empty()) fail("has no FIELDS entry in its header");
+  return e;
+}
+
+// Throws unless there are FIELDS and SIZE, TYPE and COUNT (if given) have a value for each.
+void CheckFieldLists(const PcdEntries& e, const std::string& path) {
+  if (e.names.empty()) ThrowCloudError(path, "has no FIELDS entry in its header");
   const auto check_list = [&](const std::vector<std::string_view>& list, const char* key) {
-    if (list.size() != names.size()) {
-      fail("has " + std::to_string(list.size()) + " values in its header entry " + key +
-           " for the " + std::to_string(names.size()) + " FIELDS " + Excerpt(Join(names, 0)));
+    if (list.size() != e.names.size()) {
+      ThrowCloudError(path, "has " + std::to_string(list.size()) + " values in its header entry " +
+                                key + " for the " + std::to_string(e.names.size()) + " FIELDS " +
+                                Excerpt(Join(e.names, 0)));
     }
   };
-  check_list(sizes, "SIZE");
-  check_list(types, "TYPE");
-  if (!counts.empty()) check_list(counts, "COUNT");
+  check_list(e.sizes, "SIZE");
+  check_list(e.types, "TYPE");
+  if (!e.counts.empty()) check_list(e.counts, "COUNT");
+}
 
+// Field i of the checked lists with its type, size [bytes] and count; its offsets left 0.
+PcdField ParseField(const PcdEntries& e, std::size_t i, const std::string& path) {
+  const auto fail = [&](const std::string& problem) { ThrowCloudError(path, problem); };
+  PcdField field;
+  field.name = std::string(e.names[i]);
+  const auto size = ParseCountToken(e.sizes[i]);
+  const auto count =
+      e.counts.empty() ? std::optional<std::uint64_t>(1) : ParseCountToken(e.counts[i]);
+  field.type = e.types[i].size() == 1 ? e.types[i][0] : '?';
+  const auto scalar = size ? PcdScalarType(field.type, *size) : std::nullopt;
+  if (!scalar) {
+    fail("declares field '" + Excerpt(field.name) + "' with TYPE " + Excerpt(e.types[i]) +
+         " and SIZE " + Excerpt(e.sizes[i]) + ", which is not a PCD type (F 4/8, I or U 1/2/4/8)");
+  }
+  if (!count || *count == 0 || *count > 1u << 20) {
+    fail("declares field '" + Excerpt(field.name) + "' with COUNT " +
+         (e.counts.empty() ? std::string("1") : Excerpt(e.counts[i])) +
+         ", which is not a positive integer");
+  }
+  field.size = static_cast<std::size_t>(*size);
+  field.count = static_cast<std::size_t>(*count);
+  field.scalar = *scalar;
+  return field;
+}
+
+// Records field i in `xyz` when it is x, y or z; throws when that axis was seen before or the
+// field has more than one value.
+void NoteAxisField(const PcdField& field, std::size_t i, std::optional<std::size_t> (&xyz)[3],
+                   const std::string& path) {
+  for (int axis = 0; axis < 3; ++axis) {
+    if (field.name != kAxisNames[axis]) continue;
+    if (xyz[axis]) ThrowCloudError(path, "declares the field '" + field.name + "' twice");
+    if (field.count != 1) {
+      ThrowCloudError(path, "declares field '" + field.name + "' with COUNT " +
+                                std::to_string(field.count) + "; x, y and z must be single values");
+    }
+    xyz[axis] = i;
+  }
+}
+
+// The fields of the checked lists into `header`, each at its byte offset in a point record and
+// its value offset on an ascii line, and which of them are x, y and z (throws when one lacks).
+void LayOutFields(const PcdEntries& e, const std::string& path, PcdHeader& header) {
   std::optional<std::size_t> xyz[3];
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    PcdField field;
-    field.name = std::string(names[i]);
-    const auto size = ParseCountToken(sizes[i]);
-    const auto count =
-        counts.empty() ? std::optional<std::uint64_t>(1) : ParseCountToken(counts[i]);
-    field.type = types[i].size() == 1 ? types[i][0] : '?';
-    const auto scalar = size ? PcdScalarType(field.type, *size) : std::nullopt;
-    if (!scalar) {
-      fail("declares field '" + Excerpt(field.name) + "' with TYPE " + Excerpt(types[i]) +
-           " and SIZE " + Excerpt(sizes[i]) + ", which is not a PCD type (F 4/8, I or U 1/2/4/8)");
-    }
-    if (!count || *count == 0 || *count > 1u << 20) {
-      fail("declares field '" + Excerpt(field.name) + "' with COUNT " +
-           (counts.empty() ? std::string("1") : Excerpt(counts[i])) +
-           ", which is not a positive integer");
-    }
-    field.size = static_cast<std::size_t>(*size);
-    field.count = static_cast<std::size_t>(*count);
-    field.scalar = *scalar;
+  for (std::size_t i = 0; i < e.names.size(); ++i) {
+    PcdField field = ParseField(e, i, path);
     field.byte_offset = header.point_bytes;
     field.value_offset = header.values_per_point;
     header.point_bytes += field.size * field.count;
     header.values_per_point += field.count;
-    for (int axis = 0; axis < 3; ++axis) {
-      if (field.name != kAxisNames[axis]) continue;
-      if (xyz[axis]) fail("declares the field '" + field.name + "' twice");
-      if (field.count != 1) {
-        fail("declares field '" + field.name + "' with COUNT " + std::to_string(field.count) +
-             "; x, y and z must be single values");
-      }
-      xyz[axis] = i;
-    }
+    NoteAxisField(field, i, xyz, path);
     header.fields.push_back(std::move(field));
   }
   std::string missing;
@@ -197,28 +237,40 @@ PcdHeader ParseHeader(std::string_view bytes, const std::string& path) {
     if (!xyz[axis]) missing += std::string(missing.empty() ? "" : ", ") + kAxisNames[axis];
   }
   if (!missing.empty()) {
-    fail("lacks the field(s) " + missing + " (its FIELDS are " + Excerpt(Join(names, 0)) +
-         "), so it holds no x, y, z coordinates");
+    ThrowCloudError(path, "lacks the field(s) " + missing + " (its FIELDS are " +
+                              Excerpt(Join(e.names, 0)) + "), so it holds no x, y, z coordinates");
   }
   for (int axis = 0; axis < 3; ++axis) header.xyz[axis] = *xyz[axis];
+}
 
-  if (width) {
-    const std::uint64_t h = height.value_or(1);
-    if (h != 0 && *width > std::numeric_limits<std::uint64_t>::max() / h) {
-      fail("declares WIDTH " + std::to_string(*width) + " and HEIGHT " + std::to_string(h) +
+// The number of points: WIDTH x HEIGHT (HEIGHT 1 when absent), which POINTS must equal if
+// given, or else POINTS.
+std::uint64_t PointCount(const PcdEntries& e, const std::string& path) {
+  const auto fail = [&](const std::string& problem) { ThrowCloudError(path, problem); };
+  if (e.width) {
+    const std::uint64_t h = e.height.value_or(1);
+    if (h != 0 && *e.width > std::numeric_limits<std::uint64_t>::max() / h) {
+      fail("declares WIDTH " + std::to_string(*e.width) + " and HEIGHT " + std::to_string(h) +
            ", too many points");
     }
-    if (points && *points != *width * h) {
-      fail("has a header whose WIDTH " + std::to_string(*width) + " x HEIGHT " + std::to_string(h) +
-           " = " + std::to_string(*width * h) + " disagrees with POINTS " +
-           std::to_string(*points));
+    if (e.points && *e.points != *e.width * h) {
+      fail("has a header whose WIDTH " + std::to_string(*e.width) + " x HEIGHT " +
+           std::to_string(h) + " = " + std::to_string(*e.width * h) + " disagrees with POINTS " +
+           std::to_string(*e.points));
     }
-    header.points = *width * h;
-  } else if (points) {
-    header.points = *points;
-  } else {
-    fail("has neither WIDTH nor POINTS in its header, so its point count is unknown");
+    return *e.width * h;
   }
+  if (e.points) return *e.points;
+  ThrowCloudError(path,
+                  "has neither WIDTH nor POINTS in its header, so its point count is unknown");
+}
+
+PcdHeader ParseHeader(std::string_view bytes, const std::string& path) {
+  PcdHeader header;
+  const PcdEntries entries = ReadHeaderEntries(bytes, path, header);
+  CheckFieldLists(entries, path);
+  LayOutFields(entries, path, header);
+  header.points = PointCount(entries, path);
   return header;
 }
 

@@ -51,13 +51,75 @@ std::optional<ScalarType> PlyScalarType(std::string_view name) {
   return std::nullopt;
 }
 
-PlyHeader ParseHeader(std::string_view bytes, const std::string& path) {
-  const auto fail = [&](const std::string& problem) { ThrowCloudError(path, problem); };
-  LineCursor cursor(bytes);
+// Throws unless the first line of `cursor` is "ply".
+void RequirePlyMagic(LineCursor& cursor, const std::string& path) {
   std::string_view line;
   if (!cursor.Next(line) || Trim(line) != "ply") {
-    fail("is not a valid PLY file: its first line is '" + Excerpt(line) + "', not 'ply'");
+    ThrowCloudError(
+        path, "is not a valid PLY file: its first line is '" + Excerpt(line) + "', not 'ply'");
   }
+}
+
+// The scalar type a property line found `at` a header line names `name`.
+ScalarType PropertyType(std::string_view name, const std::string& at, const std::string& path) {
+  const auto type = PlyScalarType(name);
+  if (!type)
+    ThrowCloudError(path, "has the unknown PLY property type '" + Excerpt(name) + "'" + at);
+  return *type;
+}
+
+// The encoding of the body that the format line `tokens` (`line`, found `at`) names.
+PlyEncoding ParseFormatLine(const std::vector<std::string_view>& tokens, std::string_view line,
+                            const std::string& at, const std::string& path) {
+  if (tokens.size() != 3) {
+    ThrowCloudError(path, "has a malformed format line '" + Excerpt(line) + "'" + at);
+  }
+  if (tokens[1] == "ascii") return PlyEncoding::kAscii;
+  if (tokens[1] == "binary_little_endian") return PlyEncoding::kBinaryLittleEndian;
+  if (tokens[1] == "binary_big_endian") return PlyEncoding::kBinaryBigEndian;
+  ThrowCloudError(path, "has the unknown PLY format '" + Excerpt(tokens[1]) + "'" + at +
+                            "; supported are ascii, binary_little_endian and binary_big_endian");
+}
+
+// The element that the element line `tokens` (`line`, found `at`) declares, without properties.
+PlyElement ParseElementLine(const std::vector<std::string_view>& tokens, std::string_view line,
+                            const std::string& at, const std::string& path) {
+  const auto count = tokens.size() == 3 ? ParseCountToken(tokens[2]) : std::nullopt;
+  if (!count) ThrowCloudError(path, "has a malformed element line '" + Excerpt(line) + "'" + at);
+  return PlyElement{std::string(tokens[1]), *count, {}, false, 0};
+}
+
+// Adds the property of the property line `tokens` (`line`, found `at`) to `element`, with the
+// bytes of a scalar one.
+void AddPropertyLine(const std::vector<std::string_view>& tokens, std::string_view line,
+                     const std::string& at, const std::string& path, PlyElement& element) {
+  PlyProperty property;
+  if (tokens.size() == 5 && tokens[1] == "list") {
+    property.is_list = true;
+    property.count_type = PropertyType(tokens[2], at, path);
+    property.type = PropertyType(tokens[3], at, path);
+    property.name = std::string(tokens[4]);
+    if (property.count_type == ScalarType::kFloat32 ||
+        property.count_type == ScalarType::kFloat64) {
+      ThrowCloudError(
+          path, "declares the list '" + Excerpt(property.name) + "' with a float length type" + at);
+    }
+    element.has_list = true;
+  } else if (tokens.size() == 3) {
+    property.type = PropertyType(tokens[1], at, path);
+    property.name = std::string(tokens[2]);
+    element.fixed_bytes += ScalarSize(property.type);
+  } else {
+    ThrowCloudError(path, "has a malformed property line '" + Excerpt(line) + "'" + at);
+  }
+  element.properties.push_back(std::move(property));
+}
+
+// Reads the header's lines after "ply" up to end_header: the encoding, the elements and where
+// the body starts. Throws for a bad line and when end_header or the format line is missing.
+PlyHeader ReadHeaderLines(LineCursor& cursor, const std::string& path) {
+  const auto fail = [&](const std::string& problem) { ThrowCloudError(path, problem); };
+  std::string_view line;
   PlyHeader header;
   bool have_format = false;
   bool have_end = false;
@@ -67,51 +129,15 @@ PlyHeader ParseHeader(std::string_view bytes, const std::string& path) {
     if (tokens.empty()) continue;
     const std::string_view key = tokens[0];
     const std::string at = " (header line " + std::to_string(cursor.line_number()) + ")";
-    const auto type_of = [&](std::string_view name) {
-      const auto type = PlyScalarType(name);
-      if (!type) fail("has the unknown PLY property type '" + Excerpt(name) + "'" + at);
-      return *type;
-    };
     if (key == "comment" || key == "obj_info") continue;
     if (key == "format") {
-      if (tokens.size() != 3) fail("has a malformed format line '" + Excerpt(line) + "'" + at);
-      if (tokens[1] == "ascii") {
-        header.encoding = PlyEncoding::kAscii;
-      } else if (tokens[1] == "binary_little_endian") {
-        header.encoding = PlyEncoding::kBinaryLittleEndian;
-      } else if (tokens[1] == "binary_big_endian") {
-        header.encoding = PlyEncoding::kBinaryBigEndian;
-      } else {
-        fail("has the unknown PLY format '" + Excerpt(tokens[1]) + "'" + at +
-             "; supported are ascii, binary_little_endian and binary_big_endian");
-      }
+      header.encoding = ParseFormatLine(tokens, line, at, path);
       have_format = true;
     } else if (key == "element") {
-      const auto count = tokens.size() == 3 ? ParseCountToken(tokens[2]) : std::nullopt;
-      if (!count) fail("has a malformed element line '" + Excerpt(line) + "'" + at);
-      header.elements.push_back(PlyElement{std::string(tokens[1]), *count, {}, false, 0});
+      header.elements.push_back(ParseElementLine(tokens, line, at, path));
     } else if (key == "property") {
       if (header.elements.empty()) fail("declares a property before any element" + at);
-      PlyElement& element = header.elements.back();
-      PlyProperty property;
-      if (tokens.size() == 5 && tokens[1] == "list") {
-        property.is_list = true;
-        property.count_type = type_of(tokens[2]);
-        property.type = type_of(tokens[3]);
-        property.name = std::string(tokens[4]);
-        if (property.count_type == ScalarType::kFloat32 ||
-            property.count_type == ScalarType::kFloat64) {
-          fail("declares the list '" + Excerpt(property.name) + "' with a float length type" + at);
-        }
-        element.has_list = true;
-      } else if (tokens.size() == 3) {
-        property.type = type_of(tokens[1]);
-        property.name = std::string(tokens[2]);
-        element.fixed_bytes += ScalarSize(property.type);
-      } else {
-        fail("has a malformed property line '" + Excerpt(line) + "'" + at);
-      }
-      element.properties.push_back(std::move(property));
+      AddPropertyLine(tokens, line, at, path, header.elements.back());
     } else if (key == "end_header") {
       header.body_offset = cursor.position();
       header.body_first_line = cursor.line_number() + 1;
@@ -124,13 +150,23 @@ PlyHeader ParseHeader(std::string_view bytes, const std::string& path) {
   }
   if (!have_end) fail("has no end_header line (not a PLY file, or a truncated header)");
   if (!have_format) fail("has no format line in its PLY header");
+  return header;
+}
+
+// The index of the first element named "vertex"; throws when there is none.
+std::size_t VertexElement(const PlyHeader& header, const std::string& path) {
   std::optional<std::size_t> vertex;
   for (std::size_t e = 0; e < header.elements.size() && !vertex; ++e) {
     if (header.elements[e].name == "vertex") vertex = e;
   }
-  if (!vertex) fail("has no 'vertex' element in its PLY header");
-  header.vertex_element = *vertex;
-  const PlyElement& element = header.elements[*vertex];
+  if (!vertex) ThrowCloudError(path, "has no 'vertex' element in its PLY header");
+  return *vertex;
+}
+
+// The indices of the properties x, y and z of the vertex `element` into `out`; throws when one
+// is missing, repeated or a list.
+void LocateVertexXyz(const PlyElement& element, const std::string& path, std::size_t (&out)[3]) {
+  const auto fail = [&](const std::string& problem) { ThrowCloudError(path, problem); };
   std::optional<std::size_t> xyz[3];
   std::string names;
   for (std::size_t i = 0; i < element.properties.size(); ++i) {
@@ -151,7 +187,15 @@ PlyHeader ParseHeader(std::string_view bytes, const std::string& path) {
     fail("lacks the vertex property(ies) " + missing + " (its vertex properties are '" +
          Excerpt(names) + "'), so it holds no x, y, z coordinates");
   }
-  for (int axis = 0; axis < 3; ++axis) header.xyz[axis] = *xyz[axis];
+  for (int axis = 0; axis < 3; ++axis) out[axis] = *xyz[axis];
+}
+
+PlyHeader ParseHeader(std::string_view bytes, const std::string& path) {
+  LineCursor cursor(bytes);
+  RequirePlyMagic(cursor, path);
+  PlyHeader header = ReadHeaderLines(cursor, path);
+  header.vertex_element = VertexElement(header, path);
+  LocateVertexXyz(header.elements[header.vertex_element], path, header.xyz);
   return header;
 }
 
