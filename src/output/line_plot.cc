@@ -28,6 +28,179 @@ AxisRange Widen(double lo, double hi) {
   return {lo - half, lo + half};
 }
 
+/// A non-empty range around [lo, hi] (Widen) padded by 5 % of its span on either side.
+AxisRange PaddedRange(double lo, double hi) {
+  AxisRange range = Widen(lo, hi);
+  const double pad = 0.05 * range.span();
+  return {range.min - pad, range.max + pad};
+}
+
+/// The extent of the finite data [data units]: the series' points with both coordinates finite,
+/// the markers in x and the bands in y; lo = +inf and hi = -inf on an axis without any.
+struct DataExtent {
+  double x_lo, x_hi, y_lo, y_hi;
+};
+DataExtent ExtentOf(const std::vector<LineSeries>& series,
+                    const std::vector<VerticalMarker>& markers,
+                    const std::vector<HorizontalBand>& bands) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  double x_lo = kInf, x_hi = -kInf, y_lo = kInf, y_hi = -kInf;
+  for (const LineSeries& s : series) {
+    for (std::size_t k = 0; k < s.x.size(); ++k) {
+      if (!std::isfinite(s.x[k]) || !std::isfinite(s.y[k])) continue;
+      Extend(s.x[k], x_lo, x_hi);
+      Extend(s.y[k], y_lo, y_hi);
+    }
+  }
+  for (const VerticalMarker& m : markers) Extend(m.x, x_lo, x_hi);
+  for (const HorizontalBand& b : bands) {
+    Extend(b.y_min, y_lo, y_hi);
+    Extend(b.y_max, y_lo, y_hi);
+  }
+  return {x_lo, x_hi, y_lo, y_hi};
+}
+
+/// The legend's entries: the named series (a marker for a single point), then the named bands.
+std::vector<LegendEntry> LegendEntries(const std::vector<LineSeries>& series,
+                                       const std::vector<HorizontalBand>& bands) {
+  std::vector<LegendEntry> legend;
+  for (const LineSeries& s : series) {
+    if (s.name.empty()) continue;
+    if (s.marker && s.x.size() <= 1) {
+      legend.push_back({s.name, s.color, LegendEntry::Symbol::kMarker, *s.marker});
+    } else {
+      legend.push_back({s.name, s.color,
+                        s.dashed ? LegendEntry::Symbol::kDashedLine : LegendEntry::Symbol::kLine});
+    }
+  }
+  for (const HorizontalBand& b : bands) {
+    if (!b.label.empty()) legend.push_back({b.label, b.color, LegendEntry::Symbol::kFilledBox});
+  }
+  return legend;
+}
+
+/// The height of one row of vertical-marker labels [px].
+int MarkerRowHeight(const FigureStyle& style) {
+  return Image::TextHeight("0", style.tick_scale) + 6;
+}
+
+/// A vertical marker's label and the row above the plot area it sits in (0 lowest).
+struct MarkerLabel {
+  const VerticalMarker* marker;
+  int row;
+};
+struct MarkerLabels {
+  std::vector<MarkerLabel> placed;
+  int rows{0};
+};
+
+/// The rows of the markers' labels over a plot area from left_px, width_px wide [px]: centred on
+/// their line, a label that would touch its left neighbour moves up a row.
+MarkerLabels PlaceMarkerLabels(const std::vector<VerticalMarker>& markers, const AxisRange& x_range,
+                               int left_px, int width_px, const FigureStyle& style) {
+  std::vector<MarkerLabel> placed;
+  std::vector<std::pair<double, const VerticalMarker*>> sorted;
+  const PlotTransform tx({left_px, 0, width_px, 1}, x_range, {0.0, 1.0});
+  for (const VerticalMarker& m : markers) {
+    if (!m.label.empty()) sorted.push_back({tx.ToPixel(m.x, 0.0).x, &m});
+  }
+  std::sort(sorted.begin(), sorted.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<double> row_right;  // Right edge of the last label in each row [px].
+  for (const auto& [c, m] : sorted) {
+    const double half = Image::TextWidth(m->label, style.tick_scale) / 2.0;
+    std::size_t row = 0;
+    while (row < row_right.size() && c - half < row_right[row] + 8) ++row;
+    if (row == row_right.size()) row_right.push_back(0.0);
+    row_right[row] = c + half;
+    placed.push_back({m, static_cast<int>(row)});
+  }
+  return {placed, static_cast<int>(row_right.size())};
+}
+
+/// What the layout of a line plot depends on [px], and its ranges [data units].
+struct LayoutInputs {
+  int width_px, height_px;  // the figure
+  int title_h;              // the title's height, 0 without one
+  int legend_room_px;       // the legend's width and its gap, 0 without a legend
+  AxisRange x_range, y_range;
+};
+
+/// Where the plot area lies in the figure [px], and the rows of marker labels above it.
+struct PlotLayout {
+  int top{0}, plot_h{0}, left{0}, plot_w{0};
+  int marker_rows{0};
+};
+
+/// The plot area left by the title, the axes' margins, the legend and the rows of marker labels
+/// (which depend on the area's width: settled in at most two passes) [px].
+PlotLayout LayOutPlot(const LayoutInputs& in, const std::vector<VerticalMarker>& markers,
+                      const AxesOptions& axes, const FigureStyle& style) {
+  const int marker_row_h = MarkerRowHeight(style);
+  const int bottom_margin = ComputeAxesMargins(in.y_range, 100, axes, style).bottom;
+  PlotLayout l;
+  for (int pass = 0; pass < 2; ++pass) {
+    l.top = kPad + in.title_h + 10 + l.marker_rows * marker_row_h;
+    l.plot_h = in.height_px - l.top - bottom_margin - kPad;
+    l.left = l.plot_h > 0 ? kPad + ComputeAxesMargins(in.y_range, l.plot_h, axes, style).left : 0;
+    l.plot_w = in.width_px - l.left - kPad - in.legend_room_px;
+    if (l.plot_w <= 0) break;
+    const int rows = PlaceMarkerLabels(markers, in.x_range, l.left, l.plot_w, style).rows;
+    if (rows == l.marker_rows) break;
+    l.marker_rows = rows;
+  }
+  if (l.plot_w > 0 && l.marker_rows > 0) {
+    l.top = kPad + in.title_h + 10 + l.marker_rows * marker_row_h;
+    l.plot_h = in.height_px - l.top - bottom_margin - kPad;
+  }
+  return l;
+}
+
+/// Draws the series `s` into the plot area's image `plot`: lines through its runs of finite
+/// points, and its markers.
+void DrawSeries(Image& plot, const PlotTransform& local, const LineSeries& s) {
+  std::vector<PixelPoint> run;
+  auto flush = [&]() {
+    if (run.size() >= 2) {
+      if (s.dashed) {
+        plot.DrawDashedPolyline(run, s.color, s.thickness_px, 8.0, 5.0);
+      } else {
+        for (std::size_t k = 1; k < run.size(); ++k) {
+          plot.DrawLine(run[k - 1], run[k], s.color, s.thickness_px);
+        }
+      }
+    }
+    run.clear();
+  };
+  for (std::size_t k = 0; k < s.x.size(); ++k) {
+    if (!std::isfinite(s.x[k]) || !std::isfinite(s.y[k])) {
+      flush();
+      continue;
+    }
+    run.push_back(local.ToPixel(s.x[k], s.y[k]));
+  }
+  flush();
+  if (s.marker) {
+    for (std::size_t k = 0; k < s.x.size(); ++k) {
+      if (!std::isfinite(s.x[k]) || !std::isfinite(s.y[k])) continue;
+      DrawMarker(plot, local.ToPixel(s.x[k], s.y[k]), *s.marker, s.color,
+                 2.0 * s.thickness_px + 2.0);
+    }
+  }
+}
+
+/// Draws the placed marker labels in their rows above the plot area of `t`.
+void DrawMarkerLabels(Image& figure, const PlotTransform& t, const MarkerLabels& labels,
+                      const PlotLayout& layout, const FigureStyle& style) {
+  const TextStyle marker_style{style.tick_scale, TextAlign::kCenter, TextBaseline::kBottom};
+  const int marker_row_h = MarkerRowHeight(style);
+  for (const MarkerLabel& l : labels.placed) {
+    const int c = static_cast<int>(std::lround(t.ToPixel(l.marker->x, 0.0).x));
+    figure.DrawText(c, layout.top - 5 - l.row * marker_row_h, l.marker->label, l.marker->color,
+                    marker_style);
+  }
+}
+
 }  // namespace
 
 LinePlot::LinePlot(std::string title, std::string x_label, std::string y_label)
@@ -76,50 +249,14 @@ void LinePlot::SetYRange(AxisRange range) {
 }
 
 Image LinePlot::Render(int width_px, int height_px) const {
-  // Data ranges.
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  double x_lo = kInf, x_hi = -kInf, y_lo = kInf, y_hi = -kInf;
-  for (const LineSeries& s : series_) {
-    for (std::size_t k = 0; k < s.x.size(); ++k) {
-      if (!std::isfinite(s.x[k]) || !std::isfinite(s.y[k])) continue;
-      Extend(s.x[k], x_lo, x_hi);
-      Extend(s.y[k], y_lo, y_hi);
-    }
-  }
-  for (const VerticalMarker& m : markers_) Extend(m.x, x_lo, x_hi);
-  for (const HorizontalBand& b : bands_) {
-    Extend(b.y_min, y_lo, y_hi);
-    Extend(b.y_max, y_lo, y_hi);
-  }
-  if ((!x_range_ && !(x_hi >= x_lo)) || (!y_range_ && !(y_hi >= y_lo))) {
+  const DataExtent extent = ExtentOf(series_, markers_, bands_);
+  if ((!x_range_ && !(extent.x_hi >= extent.x_lo)) ||
+      (!y_range_ && !(extent.y_hi >= extent.y_lo))) {
     throw InputError("line plot '" + title_ + "' has no finite point to plot and no range set.");
   }
-  const AxisRange x_range = x_range_ ? *x_range_ : Widen(x_lo, x_hi);
-  AxisRange y_range;
-  if (y_range_) {
-    y_range = *y_range_;
-  } else {
-    y_range = Widen(y_lo, y_hi);
-    const double pad = 0.05 * y_range.span();
-    y_range = {y_range.min - pad, y_range.max + pad};
-  }
-
-  // Legend entries.
-  std::vector<LegendEntry> legend;
-  for (const LineSeries& s : series_) {
-    if (s.name.empty()) continue;
-    if (s.marker && s.x.size() <= 1) {
-      legend.push_back({s.name, s.color, LegendEntry::Symbol::kMarker, *s.marker});
-    } else {
-      legend.push_back({s.name, s.color,
-                        s.dashed ? LegendEntry::Symbol::kDashedLine : LegendEntry::Symbol::kLine});
-    }
-  }
-  for (const HorizontalBand& b : bands_) {
-    if (!b.label.empty()) legend.push_back({b.label, b.color, LegendEntry::Symbol::kFilledBox});
-  }
-
-  // Layout.
+  const AxisRange x_range = x_range_ ? *x_range_ : Widen(extent.x_lo, extent.x_hi);
+  const AxisRange y_range = y_range_ ? *y_range_ : PaddedRange(extent.y_lo, extent.y_hi);
+  const std::vector<LegendEntry> legend = LegendEntries(series_, bands_);
   const FigureStyle& style = style_;
   AxesOptions axes;
   axes.x_label = x_label_;
@@ -127,56 +264,32 @@ Image LinePlot::Render(int width_px, int height_px) const {
   const int title_h =
       title_.empty() ? 0 : Image::TextHeight(title_, style.title_scale) + 4 * style.title_scale;
   const auto [legend_w, legend_h] = LegendSize(legend, 1, style);
-  // Vertical-marker labels sit in rows above the plot area, centred on their line; a label
-  // that would touch its left neighbour moves up a row.
-  const TextStyle marker_style{style.tick_scale, TextAlign::kCenter, TextBaseline::kBottom};
-  const int marker_row_h = Image::TextHeight("0", style.tick_scale) + 6;
-  struct MarkerLabel {
-    const VerticalMarker* marker;
-    int row;
-  };
-  auto place_labels = [&](int left_px, int width_px) {
-    std::vector<MarkerLabel> placed;
-    std::vector<std::pair<double, const VerticalMarker*>> sorted;
-    const PlotTransform tx({left_px, 0, width_px, 1}, x_range, {0.0, 1.0});
-    for (const VerticalMarker& m : markers_) {
-      if (!m.label.empty()) sorted.push_back({tx.ToPixel(m.x, 0.0).x, &m});
-    }
-    std::sort(sorted.begin(), sorted.end(),
-              [](const auto& a, const auto& b) { return a.first < b.first; });
-    std::vector<double> row_right;  // Right edge of the last label in each row [px].
-    for (const auto& [c, m] : sorted) {
-      const double half = Image::TextWidth(m->label, style.tick_scale) / 2.0;
-      std::size_t row = 0;
-      while (row < row_right.size() && c - half < row_right[row] + 8) ++row;
-      if (row == row_right.size()) row_right.push_back(0.0);
-      row_right[row] = c + half;
-      placed.push_back({m, static_cast<int>(row)});
-    }
-    return std::make_pair(placed, static_cast<int>(row_right.size()));
-  };
-  const int bottom_margin = ComputeAxesMargins(y_range, 100, axes, style).bottom;
-  int marker_rows = 0;
-  int top = 0, plot_h = 0, left = 0, plot_w = 0;
-  for (int pass = 0; pass < 2; ++pass) {
-    top = kPad + title_h + 10 + marker_rows * marker_row_h;
-    plot_h = height_px - top - bottom_margin - kPad;
-    left = plot_h > 0 ? kPad + ComputeAxesMargins(y_range, plot_h, axes, style).left : 0;
-    plot_w = width_px - left - kPad - (legend.empty() ? 0 : legend_w + kLegendGap);
-    if (plot_w <= 0) break;
-    const int rows = place_labels(left, plot_w).second;
-    if (rows == marker_rows) break;
-    marker_rows = rows;
-  }
-  if (plot_w > 0 && marker_rows > 0) {
-    top = kPad + title_h + 10 + marker_rows * marker_row_h;
-    plot_h = height_px - top - bottom_margin - kPad;
-  }
-  const PixelRect area{left, top, plot_w, plot_h};
+  const PlotLayout layout = LayOutPlot(
+      {width_px, height_px, title_h, legend.empty() ? 0 : legend_w + kLegendGap, x_range, y_range},
+      markers_, axes, style);
+  const PixelRect area{layout.left, layout.top, layout.plot_w, layout.plot_h};
   const PlotTransform t(area, x_range, y_range);
-  const PlotTransform local({0, 0, plot_w, plot_h}, x_range, y_range);
+  const PlotTransform local({0, 0, layout.plot_w, layout.plot_h}, x_range, y_range);
+  const Image plot = DrawPlotArea(local, axes);
+  Image figure(width_px, height_px, style.background);
+  for (int py = 0; py < layout.plot_h; ++py) {
+    for (int px = 0; px < layout.plot_w; ++px) {
+      figure.SetPixel(layout.left + px, layout.top + py, plot.pixel(px, py));
+    }
+  }
+  DrawAxes(figure, t, axes, style);
+  DrawMarkerLabels(figure, t,
+                   PlaceMarkerLabels(markers_, x_range, layout.left, layout.plot_w, style), layout,
+                   style);
+  DrawTitle(figure, area, title_, style, 10 + layout.marker_rows * MarkerRowHeight(style));
+  if (!legend.empty())
+    DrawLegend(figure, area.x + area.width + kLegendGap, area.y, legend, 1, style);
+  return figure;
+}
 
-  // Data, clipped to the plot area by drawing it in its own image.
+Image LinePlot::DrawPlotArea(const PlotTransform& local, const AxesOptions& axes) const {
+  const FigureStyle& style = style_;
+  const int plot_w = local.area().width, plot_h = local.area().height;
   Image plot(plot_w, plot_h, style.background);
   for (const HorizontalBand& b : bands_) {
     const double top_px = local.ToPixel(0.0, b.y_max).y, bottom_px = local.ToPixel(0.0, b.y_min).y;
@@ -193,50 +306,8 @@ Image LinePlot::Render(int width_px, int height_px) const {
     const double c = local.ToPixel(m.x, 0.0).x;
     plot.DrawDashedLine({c, 0.0}, {c, plot_h - 1.0}, m.color, 2.0, 7.0, 5.0);
   }
-  for (const LineSeries& s : series_) {
-    std::vector<PixelPoint> run;
-    auto flush = [&]() {
-      if (run.size() >= 2) {
-        if (s.dashed) {
-          plot.DrawDashedPolyline(run, s.color, s.thickness_px, 8.0, 5.0);
-        } else {
-          for (std::size_t k = 1; k < run.size(); ++k) {
-            plot.DrawLine(run[k - 1], run[k], s.color, s.thickness_px);
-          }
-        }
-      }
-      run.clear();
-    };
-    for (std::size_t k = 0; k < s.x.size(); ++k) {
-      if (!std::isfinite(s.x[k]) || !std::isfinite(s.y[k])) {
-        flush();
-        continue;
-      }
-      run.push_back(local.ToPixel(s.x[k], s.y[k]));
-    }
-    flush();
-    if (s.marker) {
-      for (std::size_t k = 0; k < s.x.size(); ++k) {
-        if (!std::isfinite(s.x[k]) || !std::isfinite(s.y[k])) continue;
-        DrawMarker(plot, local.ToPixel(s.x[k], s.y[k]), *s.marker, s.color,
-                   2.0 * s.thickness_px + 2.0);
-      }
-    }
-  }
-  Image figure(width_px, height_px, style.background);
-  for (int py = 0; py < plot_h; ++py) {
-    for (int px = 0; px < plot_w; ++px) figure.SetPixel(left + px, top + py, plot.pixel(px, py));
-  }
-  DrawAxes(figure, t, axes, style);
-  for (const MarkerLabel& l : place_labels(left, plot_w).first) {
-    const int c = static_cast<int>(std::lround(t.ToPixel(l.marker->x, 0.0).x));
-    figure.DrawText(c, top - 5 - l.row * marker_row_h, l.marker->label, l.marker->color,
-                    marker_style);
-  }
-  DrawTitle(figure, area, title_, style, 10 + marker_rows * marker_row_h);
-  if (!legend.empty())
-    DrawLegend(figure, area.x + area.width + kLegendGap, area.y, legend, 1, style);
-  return figure;
+  for (const LineSeries& s : series_) DrawSeries(plot, local, s);
+  return plot;
 }
 
 }  // namespace foothold

@@ -66,6 +66,10 @@ class LinePlot {
   Image Render(int width_px = 960, int height_px = 560) const;
 
  private:
+  /// The plot area's image for `local` (its pixels): the bands, the grid (with `axes`' labels),
+  /// the vertical markers' lines and the series, clipped to it.
+  Image DrawPlotArea(const PlotTransform& local, const AxesOptions& axes) const;
+
   std::string title_, x_label_, y_label_;
   std::vector<LineSeries> series_;
   std::vector<VerticalMarker> markers_;
