@@ -22,6 +22,147 @@ double Total(const StackedBar& bar) {
   return total;
 }
 
+/// The highest total, interval or reference of the groups [data units] (0 at least), and
+/// whether any bar has an interval and any group a reference.
+struct GroupsExtent {
+  bool any_interval{false}, any_reference{false};
+  double y_hi{0.0};
+};
+GroupsExtent ExtentOf(const std::vector<BarGroup>& groups) {
+  GroupsExtent e;
+  for (const BarGroup& g : groups) {
+    for (const StackedBar& b : g.bars) {
+      e.y_hi = std::max(e.y_hi, Total(b));
+      if (b.interval) {
+        e.any_interval = true;
+        e.y_hi = std::max(e.y_hi, b.interval->max);
+      }
+    }
+    if (g.reference) {
+      e.any_reference = true;
+      e.y_hi = std::max(e.y_hi, *g.reference);
+    }
+  }
+  return e;
+}
+
+/// The legend's entries: the stack components top first (as stacked), then the interval and
+/// the reference marker when drawn.
+std::vector<LegendEntry> LegendEntries(const std::vector<std::string>& stack_names,
+                                       const std::vector<Rgb>& stack_colors,
+                                       const GroupsExtent& extent,
+                                       const std::string& reference_label) {
+  std::vector<LegendEntry> legend;
+  for (std::size_t k = stack_names.size(); k-- > 0;) {
+    legend.push_back({stack_names[k], stack_colors[k], LegendEntry::Symbol::kFilledBox});
+  }
+  if (extent.any_interval) {
+    legend.push_back({"95% interval", colors::kBlack, LegendEntry::Symbol::kLine});
+  }
+  if (extent.any_reference) {
+    legend.push_back(
+        {reference_label, kReferenceColor, LegendEntry::Symbol::kMarker, MarkerShape::kDiamond});
+  }
+  return legend;
+}
+
+/// The axes: the y label, no grid, and a tick named after each group at x = its index.
+AxesOptions GroupAxes(const std::vector<BarGroup>& groups, const std::string& y_label) {
+  AxesOptions axes;
+  axes.y_label = y_label;
+  axes.grid = false;
+  for (std::size_t g = 0; g < groups.size(); ++g) {
+    axes.x_ticks.push_back(static_cast<double>(g));
+    axes.x_tick_labels.push_back(groups[g].name);
+  }
+  return axes;
+}
+
+/// The plot area in the figure [px] left by the title, the axes' margins and the legend; throws
+/// InputError naming the chart `title` when the image leaves too little.
+PixelRect LayOutChart(const std::string& title, int width_px, int height_px,
+                      const std::vector<LegendEntry>& legend, const AxisRange& y_range,
+                      const AxesOptions& axes, const FigureStyle& style) {
+  const int title_h =
+      title.empty() ? 0 : Image::TextHeight(title, style.title_scale) + 4 * style.title_scale;
+  const auto [legend_w, legend_h] = LegendSize(legend, 1, style);
+  const int top = kPad + title_h + 10;
+  const int bottom_margin = ComputeAxesMargins(y_range, 100, axes, style).bottom;
+  const int plot_h = height_px - top - bottom_margin - kPad;
+  const int left = plot_h > 0 ? kPad + ComputeAxesMargins(y_range, plot_h, axes, style).left : 0;
+  const int plot_w = width_px - left - kPad - legend_w - kLegendGap;
+  if (plot_h < 40 || plot_w < 40 || legend_h > height_px) {
+    std::ostringstream msg;
+    msg << "bar chart '" << title << "': an image of " << width_px << " x " << height_px
+        << " px leaves no room for the plot area.";
+    throw InputError(msg.str());
+  }
+  return {left, top, plot_w, plot_h};
+}
+
+/// Draws the bar's segments stacked from max(y_min, 0) in the columns c0..c1 [px], and its
+/// outline; returns the top of the stack [data units].
+double DrawStack(Image& plot, const PlotTransform& local, const StackedBar& bar, int c0, int c1,
+                 double y_min, const std::vector<Rgb>& stack_colors) {
+  double base = std::max(y_min, 0.0);
+  for (std::size_t s = 0; s < bar.segments.size(); ++s) {
+    const double top_value = base + bar.segments[s];
+    const int r0 = static_cast<int>(std::lround(local.ToPixel(0.0, top_value).y));
+    const int r1 = static_cast<int>(std::lround(local.ToPixel(0.0, base).y));
+    if (r1 > r0) plot.FillRect({c0, r0, c1 - c0 + 1, r1 - r0}, stack_colors[s]);
+    base = top_value;
+  }
+  const int r_top = static_cast<int>(std::lround(local.ToPixel(0.0, base).y));
+  const int r_base = static_cast<int>(std::lround(local.ToPixel(0.0, 0.0).y));
+  if (r_base > r_top) {
+    plot.DrawRect({c0, r_top, c1 - c0 + 1, r_base - r_top + 1}, colors::kDarkGray);
+  }
+  return base;
+}
+
+/// Draws the error bar of `interval` at column cx [px], its caps scaled to the bar's width c0..c1.
+void DrawInterval(Image& plot, const PlotTransform& local, const AxisRange& interval, double cx,
+                  int c0, int c1) {
+  const double lo = local.ToPixel(0.0, interval.min).y;
+  const double hi = local.ToPixel(0.0, interval.max).y;
+  const double cap = std::max(4.0, (c1 - c0) * 0.2);
+  plot.DrawLine({cx, lo}, {cx, hi}, colors::kBlack, 2.0);
+  plot.DrawLine({cx - cap, lo}, {cx + cap, lo}, colors::kBlack, 2.0);
+  plot.DrawLine({cx - cap, hi}, {cx + cap, hi}, colors::kBlack, 2.0);
+}
+
+/// Draws one bar centred at x = center, slot wide [data units]: its stack, its interval and
+/// its label above both.
+void DrawBar(Image& plot, const PlotTransform& local, const StackedBar& bar, double center,
+             double slot, double y_min, const std::vector<Rgb>& stack_colors,
+             const FigureStyle& style) {
+  const TextStyle bar_label_style{style.tick_scale, TextAlign::kCenter, TextBaseline::kBottom};
+  const double half = slot * kBarFill / 2.0;
+  const int c0 = static_cast<int>(std::lround(local.ToPixel(center - half, 0.0).x));
+  const int c1 = static_cast<int>(std::lround(local.ToPixel(center + half, 0.0).x));
+  double label_value = DrawStack(plot, local, bar, c0, c1, y_min, stack_colors);
+  const double cx = local.ToPixel(center, 0.0).x;
+  if (bar.interval) {
+    DrawInterval(plot, local, *bar.interval, cx, c0, c1);
+    label_value = std::max(label_value, bar.interval->max);
+  }
+  if (!bar.label.empty()) {
+    const int y = static_cast<int>(std::lround(local.ToPixel(0.0, label_value).y)) - 6;
+    plot.DrawText(static_cast<int>(std::lround(cx)), y, bar.label, style.text_color,
+                  bar_label_style);
+  }
+}
+
+/// Draws a group's reference value as a dashed line over the group's width from x = group_left
+/// [data units], ended by a diamond.
+void DrawReference(Image& plot, const PlotTransform& local, double group_left, double reference) {
+  const double y = local.ToPixel(0.0, reference).y;
+  const double x0 = local.ToPixel(group_left, 0.0).x;
+  const double x1 = local.ToPixel(group_left + kGroupWidth, 0.0).x;
+  plot.DrawDashedLine({x0, y}, {x1, y}, kReferenceColor, 2.0, 6.0, 4.0);
+  DrawMarker(plot, {x1 + 4.0, y}, MarkerShape::kDiamond, kReferenceColor, 8.0);
+}
+
 }  // namespace
 
 BarChart::BarChart(std::string title, std::string y_label, std::vector<std::string> stack_names,
@@ -81,125 +222,48 @@ void BarChart::SetYRange(AxisRange range) {
 Image BarChart::Render(int width_px, int height_px) const {
   if (groups_.empty()) throw InputError("bar chart '" + title_ + "' has no groups to draw.");
   const FigureStyle& style = style_;
-
-  bool any_interval = false, any_reference = false;
-  double y_hi = 0.0;
-  for (const BarGroup& g : groups_) {
-    for (const StackedBar& b : g.bars) {
-      y_hi = std::max(y_hi, Total(b));
-      if (b.interval) {
-        any_interval = true;
-        y_hi = std::max(y_hi, b.interval->max);
-      }
-    }
-    if (g.reference) {
-      any_reference = true;
-      y_hi = std::max(y_hi, *g.reference);
-    }
-  }
-  AxisRange y_range = y_range_ ? *y_range_ : AxisRange{0.0, y_hi > 0.0 ? y_hi * 1.1 : 1.0};
-
-  std::vector<LegendEntry> legend;
-  // Top component first, as it is stacked on top.
-  for (std::size_t k = stack_names_.size(); k-- > 0;) {
-    legend.push_back({stack_names_[k], stack_colors_[k], LegendEntry::Symbol::kFilledBox});
-  }
-  if (any_interval) legend.push_back({"95% interval", colors::kBlack, LegendEntry::Symbol::kLine});
-  if (any_reference) {
-    legend.push_back(
-        {reference_label_, kReferenceColor, LegendEntry::Symbol::kMarker, MarkerShape::kDiamond});
-  }
-
-  AxesOptions axes;
-  axes.y_label = y_label_;
-  axes.grid = false;
-  for (std::size_t g = 0; g < groups_.size(); ++g) {
-    axes.x_ticks.push_back(static_cast<double>(g));
-    axes.x_tick_labels.push_back(groups_[g].name);
-  }
-  const int title_h =
-      title_.empty() ? 0 : Image::TextHeight(title_, style.title_scale) + 4 * style.title_scale;
-  const auto [legend_w, legend_h] = LegendSize(legend, 1, style);
-  const int top = kPad + title_h + 10;
-  const int bottom_margin = ComputeAxesMargins(y_range, 100, axes, style).bottom;
-  const int plot_h = height_px - top - bottom_margin - kPad;
-  const int left = plot_h > 0 ? kPad + ComputeAxesMargins(y_range, plot_h, axes, style).left : 0;
-  const int plot_w = width_px - left - kPad - legend_w - kLegendGap;
-  if (plot_h < 40 || plot_w < 40 || legend_h > height_px) {
-    std::ostringstream msg;
-    msg << "bar chart '" << title_ << "': an image of " << width_px << " x " << height_px
-        << " px leaves no room for the plot area.";
-    throw InputError(msg.str());
-  }
-  const PixelRect area{left, top, plot_w, plot_h};
+  const GroupsExtent extent = ExtentOf(groups_);
+  const AxisRange y_range =
+      y_range_ ? *y_range_ : AxisRange{0.0, extent.y_hi > 0.0 ? extent.y_hi * 1.1 : 1.0};
+  const std::vector<LegendEntry> legend =
+      LegendEntries(stack_names_, stack_colors_, extent, reference_label_);
+  const AxesOptions axes = GroupAxes(groups_, y_label_);
+  const PixelRect area = LayOutChart(title_, width_px, height_px, legend, y_range, axes, style);
   const AxisRange x_range{-0.5, static_cast<double>(groups_.size()) - 0.5};
-  const PlotTransform local({0, 0, plot_w, plot_h}, x_range, y_range);
+  const PlotTransform local({0, 0, area.width, area.height}, x_range, y_range);
+  const Image plot = DrawPlotArea(local, y_range.min);
+  Image figure(width_px, height_px, style.background);
+  for (int py = 0; py < area.height; ++py) {
+    for (int px = 0; px < area.width; ++px) {
+      figure.SetPixel(area.x + px, area.y + py, plot.pixel(px, py));
+    }
+  }
+  DrawAxes(figure, PlotTransform(area, x_range, y_range), axes, style);
+  DrawTitle(figure, area, title_, style, 10);
+  DrawLegend(figure, area.x + area.width + kLegendGap, area.y, legend, 1, style);
+  return figure;
+}
 
-  Image plot(plot_w, plot_h, style.background);
+Image BarChart::DrawPlotArea(const PlotTransform& local, double y_min) const {
+  const FigureStyle& style = style_;
+  Image plot(local.area().width, local.area().height, style.background);
   {
     AxesOptions grid;
     grid.grid = true;
     grid.vertical_grid_lines = false;
     DrawAxes(plot, local, grid, style);
   }
-  const TextStyle bar_label_style{style.tick_scale, TextAlign::kCenter, TextBaseline::kBottom};
   for (std::size_t g = 0; g < groups_.size(); ++g) {
     const BarGroup& group = groups_[g];
     const double slot = kGroupWidth / static_cast<double>(group.bars.size());
     const double group_left = static_cast<double>(g) - kGroupWidth / 2.0;
     for (std::size_t b = 0; b < group.bars.size(); ++b) {
-      const StackedBar& bar = group.bars[b];
       const double center = group_left + slot * (static_cast<double>(b) + 0.5);
-      const double half = slot * kBarFill / 2.0;
-      const int c0 = static_cast<int>(std::lround(local.ToPixel(center - half, 0.0).x));
-      const int c1 = static_cast<int>(std::lround(local.ToPixel(center + half, 0.0).x));
-      double base = std::max(y_range.min, 0.0);
-      for (std::size_t s = 0; s < bar.segments.size(); ++s) {
-        const double top_value = base + bar.segments[s];
-        const int r0 = static_cast<int>(std::lround(local.ToPixel(0.0, top_value).y));
-        const int r1 = static_cast<int>(std::lround(local.ToPixel(0.0, base).y));
-        if (r1 > r0) plot.FillRect({c0, r0, c1 - c0 + 1, r1 - r0}, stack_colors_[s]);
-        base = top_value;
-      }
-      const int r_top = static_cast<int>(std::lround(local.ToPixel(0.0, base).y));
-      const int r_base = static_cast<int>(std::lround(local.ToPixel(0.0, 0.0).y));
-      if (r_base > r_top) {
-        plot.DrawRect({c0, r_top, c1 - c0 + 1, r_base - r_top + 1}, colors::kDarkGray);
-      }
-      double label_value = base;
-      const double cx = local.ToPixel(center, 0.0).x;
-      if (bar.interval) {
-        const double lo = local.ToPixel(0.0, bar.interval->min).y;
-        const double hi = local.ToPixel(0.0, bar.interval->max).y;
-        const double cap = std::max(4.0, (c1 - c0) * 0.2);
-        plot.DrawLine({cx, lo}, {cx, hi}, colors::kBlack, 2.0);
-        plot.DrawLine({cx - cap, lo}, {cx + cap, lo}, colors::kBlack, 2.0);
-        plot.DrawLine({cx - cap, hi}, {cx + cap, hi}, colors::kBlack, 2.0);
-        label_value = std::max(label_value, bar.interval->max);
-      }
-      if (!bar.label.empty()) {
-        const int y = static_cast<int>(std::lround(local.ToPixel(0.0, label_value).y)) - 6;
-        plot.DrawText(static_cast<int>(std::lround(cx)), y, bar.label, style.text_color,
-                      bar_label_style);
-      }
+      DrawBar(plot, local, group.bars[b], center, slot, y_min, stack_colors_, style);
     }
-    if (group.reference) {
-      const double y = local.ToPixel(0.0, *group.reference).y;
-      const double x0 = local.ToPixel(group_left, 0.0).x;
-      const double x1 = local.ToPixel(group_left + kGroupWidth, 0.0).x;
-      plot.DrawDashedLine({x0, y}, {x1, y}, kReferenceColor, 2.0, 6.0, 4.0);
-      DrawMarker(plot, {x1 + 4.0, y}, MarkerShape::kDiamond, kReferenceColor, 8.0);
-    }
+    if (group.reference) DrawReference(plot, local, group_left, *group.reference);
   }
-
-  Image figure(width_px, height_px, style.background);
-  for (int py = 0; py < plot_h; ++py) {
-    for (int px = 0; px < plot_w; ++px) figure.SetPixel(left + px, top + py, plot.pixel(px, py));
-  }
-  DrawAxes(figure, PlotTransform(area, x_range, y_range), axes, style);
-  DrawTitle(figure, area, title_, style, 10);
-  DrawLegend(figure, area.x + area.width + kLegendGap, area.y, legend, 1, style);
-  return figure;
+  return plot;
 }
 
 }  // namespace foothold

@@ -53,6 +53,10 @@ class BarChart {
   Image Render(int width_px = 900, int height_px = 560) const;
 
  private:
+  /// The plot area's image for `local` (its pixels): the grid, the bars from max(y_min, 0) up
+  /// [data units] and the groups' references.
+  Image DrawPlotArea(const PlotTransform& local, double y_min) const;
+
   std::string title_, y_label_;
   std::vector<std::string> stack_names_;
   std::vector<Rgb> stack_colors_;
