@@ -204,21 +204,10 @@ void ScanDrawnCells(const ElevationMap& map, const MapFigureOptions& o, Layout& 
   }
 }
 
-Layout ComputeLayout(const ElevationMap& map, const MapFigureOptions& o) {
-  Validate(map, o);
-  Layout L;
-  SetWindow(map, o, L);
-  const double longest = std::max(L.x_range.span(), L.y_range.span());
-  const double scale = o.plot_size_px / longest;  // [px / m], equal on both axes
-  const int w = std::max(1, static_cast<int>(std::lround(L.x_range.span() * scale)));
-  const int h = std::max(1, static_cast<int>(std::lround(L.y_range.span() * scale)));
-
-  L.axes.x_label = "x [m]";
-  L.axes.y_label = "y [m]";
+// The elevation colour range over the drawn cells (or the option's), and the colour bars of the
+// elevation and of the cell overlay.
+void SetColorBars(const ElevationMap& map, const MapFigureOptions& o, Layout& L) {
   const FigureStyle& style = o.style;
-  const AxesMargins margins = ComputeAxesMargins(L.y_range, h, L.axes, style);
-
-  // Elevation colour range, over the drawn cells.
   const auto range = WindowElevationRange(map, L);
   L.any_valid = o.draw_elevation && range.has_value();
   if (o.elevation_range) {
@@ -236,14 +225,19 @@ Layout ComputeLayout(const ElevationMap& map, const MapFigureOptions& o) {
         ColorBarOptions{o.cell_overlay->min,   o.cell_overlay->max, o.cell_overlay->kind,
                         o.cell_overlay->title, style.label_scale,   style.text_color};
   }
+}
 
+// Places the map's plot area of w x h px below the titles, right of the y axis' margin
+// margin_left_px, and the colour bars right of it; sets the figure's width [px].
+void PlaceMapAndBars(const MapFigureOptions& o, int margin_left_px, int w, int h, Layout& L) {
+  const FigureStyle& style = o.style;
   const int title_h =
       o.title.empty() ? 0 : Image::TextHeight(o.title, style.title_scale) + 4 * style.title_scale;
   int bar_title_h = L.any_valid ? ColorBarTitleHeight(L.elevation_bar) : 0;
   if (L.overlay_bar) bar_title_h = std::max(bar_title_h, ColorBarTitleHeight(*L.overlay_bar));
   L.bar_title_h = bar_title_h;
   const int top = kPad + title_h + bar_title_h + 8;
-  const int left = kPad + margins.left;
+  const int left = kPad + margin_left_px;
   L.plot = {left, top, w, h};
 
   int right = left + w;
@@ -256,65 +250,73 @@ Layout ComputeLayout(const ElevationMap& map, const MapFigureOptions& o) {
     right = L.overlay_bar_rect.x + ColorBarWidth(*L.overlay_bar, kBarWidth, h);
   }
   L.width = right + kPad;
-  // The figure title is centred over the map; widen the figure if it would not fit.
-  if (!o.title.empty()) {
-    const int title_w = Image::TextWidth(o.title, style.title_scale);
-    const int title_left = left + w / 2 - title_w / 2;
-    if (title_left < kPad) {
-      const int shift = kPad - title_left;
-      L.plot.x += shift;
-      if (L.any_valid) L.elevation_bar_rect.x += shift;
-      if (L.overlay_bar) L.overlay_bar_rect.x += shift;
-      L.width += shift;
-    }
-    L.width = std::max(L.width, L.plot.x + w / 2 + title_w / 2 + kPad);
-  }
+}
 
-  // Legend: one entry per kind of thing drawn.
-  if (o.legend) {
-    std::set<std::string> seen;
-    ScanDrawnCells(map, o, L);
-    if (L.any_invalid) {
-      AddLegend(L.legend, seen, {o.invalid_legend, kInvalidColor, LegendEntry::Symbol::kFilledBox});
-    }
-    for (std::size_t k = 0; k < L.category_drawn.size(); ++k) {
-      if (!L.category_drawn[k]) continue;
-      const CellCategory& c = o.cell_categories->categories[k];
-      LegendEntry entry{c.name, c.color, LegendEntry::Symbol::kFilledBox};
-      entry.hatch = c.hatch;
-      AddLegend(L.legend, seen, entry);
-    }
-    if (o.body_center_W) {
-      AddLegend(L.legend, seen,
-                {"body centre", colors::kGreen, LegendEntry::Symbol::kMarker, MarkerShape::kRing});
-    }
-    if (o.body_center_W && o.heading_rad) {
-      AddLegend(L.legend, seen, {"heading", colors::kGreen, LegendEntry::Symbol::kArrow});
-    }
-    if (!o.default_footholds_W.empty()) {
-      AddLegend(
-          L.legend, seen,
-          {"default foothold", colors::kRed, LegendEntry::Symbol::kMarker, MarkerShape::kDot});
-    }
-    if (!o.candidate_regions_W.empty()) {
-      AddLegend(L.legend, seen, {"candidate region", colors::kRed, LegendEntry::Symbol::kBox});
-    }
-    if (!o.chosen_footholds_W.empty()) {
-      AddLegend(
-          L.legend, seen,
-          {"chosen foothold", kChosenColor, LegendEntry::Symbol::kMarker, MarkerShape::kDiamond});
-    }
-    for (const MapPolygonOverlay& p : o.polygons) {
-      AddLegend(L.legend, seen, {p.legend, p.color, LegendEntry::Symbol::kBox});
-    }
-    for (const MapArrowOverlay& a : o.arrows) {
-      AddLegend(L.legend, seen, {a.legend, a.color, LegendEntry::Symbol::kArrow});
-    }
-    for (const MapPointOverlay& p : o.points) {
-      AddLegend(L.legend, seen, {p.legend, p.color, LegendEntry::Symbol::kMarker, p.shape});
-    }
+// The figure title is centred over the map: shifts the map and the bars right and widens the
+// figure [px] where the title would not fit.
+void FitTitle(const MapFigureOptions& o, Layout& L) {
+  const int w = L.plot.width;
+  const int title_w = Image::TextWidth(o.title, o.style.title_scale);
+  const int title_left = L.plot.x + w / 2 - title_w / 2;
+  if (title_left < kPad) {
+    const int shift = kPad - title_left;
+    L.plot.x += shift;
+    if (L.any_valid) L.elevation_bar_rect.x += shift;
+    if (L.overlay_bar) L.overlay_bar_rect.x += shift;
+    L.width += shift;
   }
-  int bottom = L.plot.y + h + margins.bottom;
+  L.width = std::max(L.width, L.plot.x + w / 2 + title_w / 2 + kPad);
+}
+
+// The legend's entries: one per kind of thing drawn.
+void CollectLegend(const ElevationMap& map, const MapFigureOptions& o, Layout& L) {
+  std::set<std::string> seen;
+  ScanDrawnCells(map, o, L);
+  if (L.any_invalid) {
+    AddLegend(L.legend, seen, {o.invalid_legend, kInvalidColor, LegendEntry::Symbol::kFilledBox});
+  }
+  for (std::size_t k = 0; k < L.category_drawn.size(); ++k) {
+    if (!L.category_drawn[k]) continue;
+    const CellCategory& c = o.cell_categories->categories[k];
+    LegendEntry entry{c.name, c.color, LegendEntry::Symbol::kFilledBox};
+    entry.hatch = c.hatch;
+    AddLegend(L.legend, seen, entry);
+  }
+  if (o.body_center_W) {
+    AddLegend(L.legend, seen,
+              {"body centre", colors::kGreen, LegendEntry::Symbol::kMarker, MarkerShape::kRing});
+  }
+  if (o.body_center_W && o.heading_rad) {
+    AddLegend(L.legend, seen, {"heading", colors::kGreen, LegendEntry::Symbol::kArrow});
+  }
+  if (!o.default_footholds_W.empty()) {
+    AddLegend(L.legend, seen,
+              {"default foothold", colors::kRed, LegendEntry::Symbol::kMarker, MarkerShape::kDot});
+  }
+  if (!o.candidate_regions_W.empty()) {
+    AddLegend(L.legend, seen, {"candidate region", colors::kRed, LegendEntry::Symbol::kBox});
+  }
+  if (!o.chosen_footholds_W.empty()) {
+    AddLegend(
+        L.legend, seen,
+        {"chosen foothold", kChosenColor, LegendEntry::Symbol::kMarker, MarkerShape::kDiamond});
+  }
+  for (const MapPolygonOverlay& p : o.polygons) {
+    AddLegend(L.legend, seen, {p.legend, p.color, LegendEntry::Symbol::kBox});
+  }
+  for (const MapArrowOverlay& a : o.arrows) {
+    AddLegend(L.legend, seen, {a.legend, a.color, LegendEntry::Symbol::kArrow});
+  }
+  for (const MapPointOverlay& p : o.points) {
+    AddLegend(L.legend, seen, {p.legend, p.color, LegendEntry::Symbol::kMarker, p.shape});
+  }
+}
+
+// Places the legend (if any) centred under the map, below the x axis' margin margin_bottom_px,
+// in as many columns as fit, and sets the figure's height [px].
+void PlaceLegend(const FigureStyle& style, int margin_bottom_px, Layout& L) {
+  const int w = L.plot.width;
+  int bottom = L.plot.y + L.plot.height + margin_bottom_px;
   if (!L.legend.empty()) {
     L.legend_columns = LegendColumnsToFit(L.legend, L.width - 2 * kPad, style);
     const auto [lw, lh] = LegendSize(L.legend, L.legend_columns, style);
@@ -325,6 +327,24 @@ Layout ComputeLayout(const ElevationMap& map, const MapFigureOptions& o) {
     bottom = L.legend_y + lh;
   }
   L.height = bottom + kPad;
+}
+
+Layout ComputeLayout(const ElevationMap& map, const MapFigureOptions& o) {
+  Validate(map, o);
+  Layout L;
+  SetWindow(map, o, L);
+  const double longest = std::max(L.x_range.span(), L.y_range.span());
+  const double scale = o.plot_size_px / longest;  // [px / m], equal on both axes
+  const int w = std::max(1, static_cast<int>(std::lround(L.x_range.span() * scale)));
+  const int h = std::max(1, static_cast<int>(std::lround(L.y_range.span() * scale)));
+  L.axes.x_label = "x [m]";
+  L.axes.y_label = "y [m]";
+  const AxesMargins margins = ComputeAxesMargins(L.y_range, h, L.axes, o.style);
+  SetColorBars(map, o, L);
+  PlaceMapAndBars(o, margins.left, w, h, L);
+  if (!o.title.empty()) FitTitle(o, L);
+  if (o.legend) CollectLegend(map, o, L);
+  PlaceLegend(o.style, margins.bottom, L);
   return L;
 }
 
