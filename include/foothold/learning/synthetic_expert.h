@@ -247,7 +247,9 @@ class SyntheticExpert {
   };
   struct Footprint;  // the mapped cells under one candidate (synthetic_expert.cc)
 
-  // The steps of AssessCell; rules 2, 4 and 6-8 need no state and are in synthetic_expert.cc.
+  // The steps of AssessCell that read the map or the robot (rules 2, 4 and 6-8 and the scores
+  // need neither: synthetic_expert.cc).
+
   // The elevation [m] at offset `o` from `cell`; NaN off the map or where unmapped.
   double HeightAt(CellIndex cell, const CellOffset& o) const;
   // The footprint's mapped cells, relative to `cell` and its elevation z_cell_W [m].
