@@ -56,6 +56,14 @@ run fk_paper fk --leg LF --joints 10,-20,30 --json
 run fk_go1 fk --leg RB --robot go1 --joints 0,40,-80 --json
 run ik_paper ik --leg LF --foot 0.1,0.1,-0.5 --json
 run footholds footholds --center 1.5,1.0 --heading 30 --json
+run fk_anymal fk --leg LB --robot anymal_c --joints 0,30,-60 --json
+run fk_go1_text fk --leg LF --robot go1 --joints 5,45,-90
+run fk_paper_text fk --leg RB --joints 10,-20,30
+run ik_go1 ik --leg RF --robot go1 --foot 0.2,-0.15,-0.3 --frame body --json
+run ik_anymal_text ik --leg LB --robot anymal_c --foot -0.35,0.2,-0.5 --frame body
+run ik_paper_text ik --leg LF --foot 0.1,0.1,-0.5
+run footholds_go1 footholds --center 1.5,1.0 --heading 30 --robot go1 --json
+run urdf_paper urdf -o paper_robot.urdf
 # Clouds and maps.
 run scan_step scan --scene step -o step.pcd --seed 3 --json --quiet
 run scan_rough scan --scene rough -o rough.ply --seed 4 --json --quiet
@@ -80,10 +88,20 @@ run select_checked select step.map --center 1.6,1.0 --heading 0 --check-legs --j
   --png select_checked.png
 run select_go1 select step.map --center 1.6,1.0 --heading 0 --robot go1 --json
 run select_learned select step.map --center 1.6,1.0 --heading 15 --weights weights.json --json
+run select_go1_checked select step.map --center 1.6,1.0 --heading 0 --robot go1 --check-legs \
+  --json
+run select_anymal select step.map --center 1.6,1.0 --heading 0 --robot anymal_c --check-legs \
+  --json
+run select_paper_urdf select step.map --center 1.6,1.0 --heading 0 --robot paper_robot.urdf \
+  --check-legs --json
+run probe_go1 probe step.map --at 2.0,1.0 --heading 0 --leg LF --center 1.6,1.0 --robot go1 --json
 if [ "$quick" -eq 0 ]; then
   run walk walk --strategy static,line,rect,rect+check --trials 4 --seed 3 --out walk --quiet \
     --json
   run reproduce reproduce --trials 10 --seed 3 --out reproduce --quiet --json
+  run walk_go1 walk --robot go1 --strategy static,rect+check --trials 2 --seed 3 --out walk_go1 \
+    --quiet --json
+  run walk_anymal walk --robot anymal_c --strategy rect+check --trials 2 --seed 3 --quiet --json
 fi
 # Pages link the documents of the source tree the program was built from: its path is replaced
 # by a mark, so that builds of two source trees (two worktrees) compare.
