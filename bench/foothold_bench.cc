@@ -30,6 +30,7 @@
 #include "foothold/planning/leg_features.h"
 #include "foothold/robot/default_footholds.h"
 #include "foothold/robot/kinematics.h"
+#include "foothold/robot/leg_kinematics.h"
 #include "foothold/robot/robot_model.h"
 #include "foothold/robot/urdf_robot.h"
 #include "foothold/terrain/terrain.h"
@@ -275,9 +276,9 @@ void BM_LegIk(benchmark::State& state) {
     if (state.range(0) == 0) {
       ik = LegIkBody(model, Leg::kLF, p);
     } else if (state.range(0) == 1) {
-      ik = model.urdf->leg(Leg::kLF).chain.SolveIk(p);
+      ik = model.kinematics->Urdf()->leg(Leg::kLF).chain.SolveIk(p);
     } else {
-      ik = model.urdf->leg(Leg::kLF).chain.SolveIkNumeric(p);
+      ik = model.kinematics->Urdf()->leg(Leg::kLF).chain.SolveIkNumeric(p);
     }
     solved += ik.ok() || !ik.all_solutions.empty();
     benchmark::DoNotOptimize(ik.all_solutions.data());

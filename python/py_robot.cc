@@ -5,6 +5,7 @@
 #include "foothold/base/error.h"
 #include "foothold/robot/default_footholds.h"
 #include "foothold/robot/kinematics.h"
+#include "foothold/robot/leg_kinematics.h"
 #include "foothold/robot/leg_shapes.h"
 #include "foothold/robot/robot_model.h"
 #include "py_convert.h"
@@ -70,8 +71,12 @@ void BindRobot(py::module_& m) {
                   "the paper's kinematics (.json, .yaml, .yml; keys are the field names, missing "
                   "keys keep the paper's values). Raises InputError naming the file and the key "
                   "or element.")
-      .def_property_readonly("is_urdf", &RobotModel::is_urdf,
-                             "True for a robot read from a URDF (docs/ROBOT.md, 'URDF robots').")
+      .def_property_readonly(
+          "is_urdf", [](const RobotModel& r) { return r.kinematics->Urdf() != nullptr; },
+          "True for a robot read from a URDF (docs/ROBOT.md, 'URDF robots').")
+      .def_property_readonly(
+          "kinematics_source", [](const RobotModel& r) { return r.kinematics->Source(); },
+          "Where the legs come from: \"the paper's kinematics (Eq. 1)\" or \"the URDF '<path>'\".")
       .def(
           "joint_names",
           [](const RobotModel& r, const py::object& leg) {
@@ -250,7 +255,7 @@ void BindRobot(py::module_& m) {
         const Eigen::Vector3d p = Vector3Arg(foot, "foot");
         std::optional<JointAngles> reference;
         if (!reference_deg.is_none()) reference = SingleJointsArg(reference_deg, "reference_deg");
-        if (frame == "hip" && r.is_urdf()) {
+        if (frame == "hip" && !r.kinematics->HasEq1HipFrames()) {
           throw InputError("frame: the hip frame is Eq. 1's; a URDF robot takes frame='body'");
         }
         if (frame == "hip") return SolveLegIkHip(r, p, reference);
@@ -269,7 +274,7 @@ void BindRobot(py::module_& m) {
       [](const py::object& joints_deg, const py::object& model, const py::object& leg) {
         const RobotModel& r = ModelArg(model);
         const JointAngles q = SingleJointsArg(joints_deg, "joints_deg");
-        if (leg.is_none() && r.is_urdf())
+        if (leg.is_none() && !r.kinematics->HasEq1HipFrames())
           throw InputError("leg: a URDF robot's limits need the leg");
         return leg.is_none() ? WithinLimits(r, q) : WithinLimits(r, LegArg(leg), q);
       },
@@ -281,7 +286,7 @@ void BindRobot(py::module_& m) {
       [](const py::object& joints_deg, const py::object& model, const py::object& leg) {
         const RobotModel& r = ModelArg(model);
         const JointAngles q = SingleJointsArg(joints_deg, "joints_deg");
-        if (leg.is_none() && r.is_urdf())
+        if (leg.is_none() && !r.kinematics->HasEq1HipFrames())
           throw InputError("leg: a URDF robot's limits need the leg");
         return leg.is_none() ? DescribeLimitViolations(r, q)
                              : DescribeLimitViolations(r, LegArg(leg), q);

@@ -16,6 +16,7 @@
 #include "foothold/perception/elevation_map.h"
 #include "foothold/robot/default_footholds.h"
 #include "foothold/robot/kinematics.h"
+#include "foothold/robot/leg_kinematics.h"
 #include "foothold/robot/paper_urdf.h"
 #include "foothold/robot/robot_model.h"
 #include "foothold/robot/urdf_robot.h"
@@ -51,13 +52,6 @@ std::string NamedJoints(const RobotModel& model, Leg leg, const JointAngles& q) 
   return out;
 }
 
-// The point fk reports as `foot_body` and ik takes with --frame body: the foot link's origin of
-// a URDF robot, the foot point of Eq. 1 for the paper's kinematics (docs/ROBOT.md, "fk and ik").
-Eigen::Vector3d FootBody(const RobotModel& model, Leg leg, const JointAngles& q) {
-  if (model.is_urdf()) return model.urdf->leg(leg).link_chain.Foot(q);
-  return FootInBody(model, leg, q);
-}
-
 std::function<int()> SetupFk(CLI::App& app) {
   auto o = std::make_shared<FkOptions>();
   app.add_option("--leg", o->leg, "leg: LF, RF, LB or RB")->required();
@@ -72,34 +66,34 @@ std::function<int()> SetupFk(CLI::App& app) {
     const auto deg = ParseNumberList(o->joints, 3, "--joints");
     const RobotModel model = RobotFromOption(o->robot);
     const JointAngles q = JointAngles::FromDegrees(deg[0], deg[1], deg[2]);
-    const Eigen::Vector3d p_B = FootBody(model, leg, q);
+    const LegKinematics& legs = *model.kinematics;
+    const Eigen::Vector3d p_B = FootLinkInBody(model, leg, q);
     const bool within = WithinLimits(model, leg, q);
     const auto names = JointNames(model, leg);
     if (o->json) {
       nlohmann::ordered_json j;
       j["leg"] = LegName(leg);
-      if (!model.is_urdf()) j["foot"] = Vec3(FootInHipEq1(model, q));
+      if (legs.HasEq1HipFrames()) j["foot"] = Vec3(FootInHipEq1(model, q));
       j["within_limits"] = within;
       if (!within) j["limit_violations"] = DescribeLimitViolations(model, leg, q);
       j["joints_deg"] = {deg[0], deg[1], deg[2]};
       j["joint_names"] = {names[0], names[1], names[2]};
       j["foot_body"] = Vec3(p_B);
-      if (model.is_urdf()) j["foot_point_body"] = Vec3(FootInBody(model, leg, q));
+      if (!legs.FootLinkIsFootPoint()) j["foot_point_body"] = Vec3(FootInBody(model, leg, q));
       std::cout << j.dump(2) << std::endl;
       return 0;
     }
-    if (!model.is_urdf()) {
+    if (legs.HasEq1HipFrames()) {
       const Eigen::Vector3d p_H = FootInHipEq1(model, q);
       std::cout << LegName(leg) << " foot, hip frame of Eq. 1 [m]: X = " << FormatFixed(p_H.x(), 6)
                 << ", Y = " << FormatFixed(p_H.y(), 6) << ", Z = " << FormatFixed(p_H.z(), 6)
                 << "\n";
     }
-    std::cout << LegName(leg) << (model.is_urdf() ? " foot link origin" : " foot")
+    std::cout << LegName(leg) << " " << legs.FootLinkName()
               << ", body frame [m]:     x = " << FormatFixed(p_B.x(), 6)
               << ", y = " << FormatFixed(p_B.y(), 6) << ", z = " << FormatFixed(p_B.z(), 6) << "\n";
     if (!within) {
-      std::cout << (model.is_urdf() ? "note: the joints are outside the URDF's limits: "
-                                    : "note: the joints are outside the Table 2 limits: ")
+      std::cout << "note: the joints are outside " << legs.LimitsName() << ": "
                 << DescribeLimitViolations(model, leg, q) << "\n";
     }
     return 0;
@@ -128,20 +122,20 @@ std::function<int()> SetupIk(CLI::App& app) {
     const Leg leg = ParseOptionValue([&] { return ParseLegOrThrow(o->leg, "--leg"); });
     const auto xyz = ParseNumberList(o->foot, 3, "--foot");
     const RobotModel model = RobotFromOption(o->robot);
-    const std::string frame = o->frame.empty() ? (model.is_urdf() ? "body" : "hip") : o->frame;
-    if (frame == "hip" && model.is_urdf()) {
+    const LegKinematics& legs = *model.kinematics;
+    const std::string frame =
+        o->frame.empty() ? (legs.HasEq1HipFrames() ? "hip" : "body") : o->frame;
+    if (frame == "hip" && !legs.HasEq1HipFrames()) {
       throw UsageError("--frame hip: the hip frame is Eq. 1's; a URDF robot takes --frame body");
     }
     const Eigen::Vector3d p(xyz[0], xyz[1], xyz[2]);
     IkResult ik;
     Eigen::Vector3d p_B = p;
-    if (model.is_urdf()) {
-      ik = model.urdf->leg(leg).link_chain.SolveIk(p);
-    } else if (frame == "hip") {
+    if (frame == "hip") {
       ik = SolveLegIkHip(model, p);
       p_B = HipToBody(model, leg, p);
     } else {
-      ik = LegIkBody(model, leg, p);
+      ik = FootLinkIkBody(model, leg, p);
     }
     if (o->json) {
       nlohmann::ordered_json j;
@@ -170,8 +164,7 @@ std::function<int()> SetupIk(CLI::App& app) {
     }
     std::cout << LegName(leg) << " joints [deg]: " << NamedJoints(model, leg, *ik.joints) << "\n";
     std::cout << "(" << ik.all_solutions.size() << " solutions, chosen the one within the limits "
-              << (model.is_urdf() ? "nearest the stance's" : "first in the order of kinematics.h")
-              << ")\n";
+              << legs.IkChoiceRule() << ")\n";
     return 0;
   };
 }
@@ -250,7 +243,7 @@ std::function<int()> SetupUrdf(CLI::App& app) {
       throw UsageError("-o: expected a file name ending in .urdf, got '" + o->output + "'");
     }
     const RobotModel model = RobotFromOption(o->robot);
-    if (model.is_urdf()) {
+    if (model.kinematics->Urdf() != nullptr) {
       throw UsageError("--robot: '" + o->robot + "' is a URDF robot already");
     }
     const std::string stance = StanceFileFor(o->output);

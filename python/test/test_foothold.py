@@ -131,6 +131,10 @@ class RobotTest(unittest.TestCase):
         go1 = foothold.RobotModel.load("go1")
         self.assertTrue(go1.is_urdf)
         self.assertFalse(foothold.RobotModel.paper().is_urdf)
+        self.assertEqual(foothold.RobotModel.paper().kinematics_source,
+                         "the paper's kinematics (Eq. 1)")
+        self.assertTrue(go1.kinematics_source.startswith("the URDF '"))
+        self.assertTrue(go1.kinematics_source.endswith("go1.urdf'"))
         self.assertEqual(go1.joint_names("LF"), ("FL_hip_joint", "FL_thigh_joint", "FL_calf_joint"))
         np.testing.assert_allclose(go1.leg_joint_limits_deg("RB")[2],
                                    np.degrees([-2.818, -0.888]), atol=1e-12)

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdarg>
 #include <cstdio>
+#include <sstream>
 
 namespace foothold {
 
@@ -24,6 +25,14 @@ std::string FormatFixed(double value, int digits) {
   // More decimals than any caller prints; a double has 17 significant digits.
   constexpr int kMaxDigits = 30;
   return FormatPrintf("%.*f", std::clamp(digits, 0, kMaxDigits), value);
+}
+
+std::string FormatSignificant(double value, int digits) {
+  constexpr int kMaxDigits = 30;
+  std::ostringstream os;
+  os.precision(std::clamp(digits, 1, kMaxDigits));
+  os << value;
+  return os.str();
 }
 
 std::string FormatPercent(double fraction, int digits, std::string_view unit) {

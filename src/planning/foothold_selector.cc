@@ -12,7 +12,6 @@
 #include "foothold/planning/region_features.h"
 #include "foothold/robot/default_footholds.h"
 #include "foothold/robot/kinematics.h"
-#include "foothold/robot/urdf_robot.h"
 
 namespace foothold {
 namespace {
@@ -25,129 +24,6 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // sizeof(PcaResult) x 2 radii is the feature memory the map's grid limit counts per cell.
 static_assert(kFeatureRadiusCount * sizeof(PcaResult) <= kFeatureBytesPerCell,
               "kFeatureBytesPerCell (elevation_map.h) undercounts the FeatureMap");
-
-// The reachability test of the selection, LegIkWorld(...).ok(), answered without the full inverse
-// kinematics where the answer is certain. LegIkWorld's first solution is the side-sway branch
-// with the leg below the Z1 axis and the knee angle gamma = +acos(...) in [0, 180] deg; when that
-// solution lies inside all three Table 2 ranges by kMarginRad, far beyond the rounding by which
-// this arithmetic and LegIkWorld's differ (about 1e-15 rad away from the singular configurations,
-// which are left to LegIkWorld), LegIkWorld finds it too and answers "reachable". Beyond the
-// straight leg (d + e, with margin) no branch has a solution and the answer is "unreachable".
-// Everything else goes to LegIkWorld, so the verdict is LegIkWorld's in every case.
-class ReachabilityTest {
- public:
-  ReachabilityTest(const RobotModel& model, Leg leg, const BodyPose2& pose, double body_z_W)
-      : model_(model), leg_(leg), pose_(pose), body_z_W_(body_z_W) {
-    world_to_body_ = pose.Rotation().transpose();  // WorldToBody
-    hip_B_ = HipPositionInBody(model, leg);
-    mirror_ = HipMirror(leg);  // the paper's hip frames; unused for a URDF robot
-    const auto sector = [&](const JointRange& r, Sector& out) {
-      // The angle test below needs a range narrower than half a turn; others go to LegIkWorld.
-      if (!(r.max_deg - r.min_deg < 179.0)) return false;
-      out.cos_lo = std::cos(DegToRad(r.min_deg));
-      out.sin_lo = std::sin(DegToRad(r.min_deg));
-      out.cos_hi = std::cos(DegToRad(r.max_deg));
-      out.sin_hi = std::sin(DegToRad(r.max_deg));
-      return true;
-    };
-    // A URDF robot's legs: QuickUrdf.
-    enabled_ = !model.is_urdf() && sector(model.alpha_deg, alpha_) &&
-               sector(model.beta_deg, beta_) && sector(model.gamma_deg, gamma_);
-    // Squared bounds on the distance L from the hip joint: beyond the straight leg d + e with
-    // margin no branch reaches; the closed form is used within [|d - e|, d + e] less margins.
-    const double straight = model.d + model.e, folded = std::abs(model.d - model.e);
-    out_of_reach2_ = (straight + kMarginM) * (straight + kMarginM);
-    reach2_ = (straight - kMarginM) * (straight - kMarginM);
-    inner2_ = (folded + kMarginM) * (folded + kMarginM);
-    inv_2de_ = 1.0 / (2.0 * model.d * model.e);
-  }
-
-  /// For the feet (x[q], y[q], z[q]) in the world frame [m]: quick[q] = 1 when
-  /// LegIkWorld(model, leg, pose, body_z_W, foot).ok() is certainly true, 0 when it is certainly
-  /// false, -1 when only LegIkWorld can tell. One pass of array arithmetic over all the feet.
-  void Quick(const Eigen::ArrayXd& x, const Eigen::ArrayXd& y, const Eigen::ArrayXd& z,
-             signed char* quick) const {
-    const Eigen::Index n = x.size();
-    if (model_.is_urdf()) {
-      QuickUrdf(x, y, z, quick);
-      return;
-    }
-    if (!enabled_) {
-      std::fill_n(quick, n, static_cast<signed char>(-1));
-      return;
-    }
-    // WorldToBody, then BodyToHip.
-    const Eigen::ArrayXd dx = x - pose_.p_W_center.x(), dy = y - pose_.p_W_center.y();
-    const Eigen::ArrayXd dz = z - body_z_W_;
-    const Eigen::Matrix3d& r = world_to_body_;
-    const auto body = [&](int row) -> Eigen::ArrayXd {
-      if (r(row, 2) == 0.0) return r(row, 0) * dx + r(row, 1) * dy;  // level: as WorldToBody
-      return r(row, 0) * dx + r(row, 1) * dy + r(row, 2) * dz;
-    };
-    const Eigen::ArrayXd X = mirror_.x() * (body(0) - hip_B_.x());
-    const Eigen::ArrayXd Y = mirror_.y() * (body(1) - hip_B_.y());
-    const Eigen::ArrayXd Z =
-        mirror_.z() * ((pose_.level() ? Eigen::ArrayXd(dz) : body(2)) - hip_B_.z());
-    const Eigen::ArrayXd s = (Y * Y + Z * Z).sqrt();  // distance from the side-sway axis Z1
-    const double d = model_.d, e = model_.e;
-    const Eigen::ArrayXd rho = s - model_.c;      // in the leg plane, from the hip joint
-    const Eigen::ArrayXd L2 = X * X + rho * rho;  // squared distance from the hip joint
-    const Eigen::ArrayXd cos_gamma = (d * d + e * e - L2) * inv_2de_;
-    const Eigen::ArrayXd sin_gamma = (1.0 - cos_gamma * cos_gamma).max(0.0).sqrt();
-    // beta = atan2(rho, X) - atan2(e sin gamma, d - e cos gamma): the direction of the product
-    // of (X, rho) and the conjugate of (d - e cos gamma, e sin gamma).
-    const Eigen::ArrayXd p = d - e * cos_gamma, q = e * sin_gamma;
-    const Eigen::ArrayXd bx = X * p + rho * q, by = rho * p - X * q;
-    using Flags = Eigen::Array<bool, Eigen::Dynamic, 1>;
-    const Flags axis = s > kMarginM;  // away from the side-sway axis (alpha defined)
-    // The other branch has |rho| = s + c >= |s - c|: farther still.
-    const Flags beyond = axis && L2 > out_of_reach2_;
-    const Flags in_alpha = alpha_.Contains(-Z, Y);
-    const Flags in_gamma = gamma_.Contains(cos_gamma, sin_gamma);
-    const Flags in_beta = beta_.Contains(bx, by);
-    const Flags inside = axis && L2 < reach2_ && L2 > inner2_ && in_alpha && in_gamma && in_beta;
-    for (Eigen::Index k = 0; k < n; ++k) {
-      quick[k] = inside[k] ? 1 : (beyond[k] ? 0 : -1);
-    }
-  }
-
- private:
-  // A URDF robot's leg: the exact verdict of LegIkWorld for every foot, by the leg's
-  // allocation-free closed form (SerialLeg::Reachable, the arithmetic of its SolveIk).
-  void QuickUrdf(const Eigen::ArrayXd& x, const Eigen::ArrayXd& y, const Eigen::ArrayXd& z,
-                 signed char* quick) const {
-    const SerialLeg& chain = model_.urdf->leg(leg_).chain;
-    for (Eigen::Index k = 0; k < x.size(); ++k) {
-      const Eigen::Vector3d p_B = WorldToBody(pose_, body_z_W_, Eigen::Vector3d(x[k], y[k], z[k]));
-      quick[k] = chain.Reachable(p_B + Eigen::Vector3d(0.0, 0.0, model_.foot_radius)) ? 1 : 0;
-    }
-  }
-
-  struct Sector {
-    double cos_lo{1}, sin_lo{0}, cos_hi{1}, sin_hi{0};
-    // Per element: true when the direction (x, y) lies strictly inside [lo, hi] by more than
-    // kMarginRad.
-    Eigen::Array<bool, Eigen::Dynamic, 1> Contains(const Eigen::ArrayXd& x,
-                                                   const Eigen::ArrayXd& y) const {
-      const Eigen::ArrayXd from_lo = cos_lo * y - sin_lo * x;  // |(x, y)| sin(angle - lo)
-      const Eigen::ArrayXd to_hi = x * sin_hi - y * cos_hi;    // |(x, y)| sin(hi - angle)
-      const Eigen::ArrayXd margin2 = kMarginRad * kMarginRad * (x * x + y * y);
-      return from_lo > 0.0 && to_hi > 0.0 && from_lo * from_lo > margin2 && to_hi * to_hi > margin2;
-    }
-  };
-  static constexpr double kMarginRad = 1e-9;  // against a rounding of about 1e-15 rad
-  static constexpr double kMarginM = 1e-6;    // keeps acos and the branch test well conditioned
-
-  const RobotModel& model_;
-  Leg leg_;
-  BodyPose2 pose_;
-  double body_z_W_;
-  Eigen::Matrix3d world_to_body_;
-  Eigen::Vector3d hip_B_, mirror_;
-  Sector alpha_, beta_, gamma_;
-  bool enabled_{false};
-  double out_of_reach2_{0}, reach2_{0}, inner2_{0}, inv_2de_{0};  // [m^2], [m^2], [m^2], [1/m^2]
-};
 
 // The height of a candidate cell on the map, without the checks: G (Eq. 10) of a measured cell,
 // the filled height of a filled one (a candidate only with allow_filled).
@@ -767,11 +643,10 @@ std::vector<std::size_t> JudgeTerrain(const RobotModel& model, const ElevationMa
 }
 
 // Marks and counts the cells among `pending` the leg cannot reach with its foot on the cell's
-// elevation: all at once (ReachabilityTest::Quick), LegIkWorld where that cannot tell.
+// elevation: all at once (ClassifyReach), LegIkWorld where that cannot tell.
 void ExcludeUnreachable(const RobotModel& model, const ElevationMap& map, const BodyPose2& pose,
                         double body_z_W, Leg leg, const std::vector<std::size_t>& pending,
                         LegSelection* out) {
-  const ReachabilityTest reachable(model, leg, pose, body_z_W);
   const auto n = static_cast<Eigen::Index>(pending.size());
   Eigen::ArrayXd x(n), y(n), z(n);
   for (Eigen::Index q = 0; q < n; ++q) {
@@ -781,7 +656,7 @@ void ExcludeUnreachable(const RobotModel& model, const ElevationMap& map, const 
     z[q] = Elevation(map, rc.cell);
   }
   std::vector<signed char> quick(pending.size());
-  reachable.Quick(x, y, z, quick.data());
+  ClassifyReach(model, leg, pose, body_z_W, x, y, z, quick.data());
   for (std::size_t q = 0; q < pending.size(); ++q) {
     RegionCell& rc = out->cells[pending[q]];
     const bool ok =

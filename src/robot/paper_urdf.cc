@@ -9,6 +9,7 @@
 #include "foothold/base/geometry.h"
 #include "foothold/robot/default_footholds.h"
 #include "foothold/robot/kinematics.h"
+#include "foothold/robot/leg_kinematics.h"
 
 namespace foothold {
 namespace {
@@ -114,7 +115,9 @@ std::string LegXml(const RobotModel& m, Leg leg) {
 
 std::string PaperUrdf(const RobotModel& model) {
   model.Validate();
-  if (model.is_urdf()) throw InputError("PaperUrdf: the robot is read from a URDF already");
+  if (model.kinematics->Urdf() != nullptr) {
+    throw InputError("PaperUrdf: the robot is read from a URDF already");
+  }
   const RobotModel& m = model;
   const Eigen::Vector3d box(2.0 * m.a, 2.0 * m.b, kTrunkThicknessM);
   const Eigen::Vector3d trunk_i =

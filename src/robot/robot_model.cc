@@ -17,6 +17,7 @@
 #include "foothold/base/format.h"
 #include "foothold/base/geometry.h"
 #include "foothold/base/json_parse.h"
+#include "foothold/robot/leg_kinematics.h"
 #include "foothold/robot/urdf_robot.h"
 
 namespace foothold {
@@ -25,10 +26,7 @@ namespace internal {
 namespace {
 
 std::string Num(double v) {
-  std::ostringstream os;
-  os.precision(10);
-  os << v;
-  return os.str();
+  return FormatSignificant(v, 10);
 }
 
 // One settable field of RobotModel, named as in the header and the model file.
@@ -191,42 +189,11 @@ void RobotModel::Validate() const {
                        JointRangeRule() + ", got [" + Num(r.min_deg) + ", " + Num(r.max_deg) + "]");
     }
   }
-  if (is_urdf()) return;  // Eq. 2-3 constrain the paper's stance; a URDF robot's is its own
-  // Eq. 2, lower part: 0 < d_l <= d_r (positivity checked above).
-  if (!(d_l <= d_r)) {
-    throw InputError("robot model: Eq. 2 requires 0 < d_l <= d_r, got d_l = " + Num(d_l) +
-                     " m > d_r = " + Num(d_r) + " m");
-  }
-  // Eq. 3: 0 < delta_b <= h tan(alpha_max), alpha_max the largest outward side-sway (42.6426 deg).
-  const double alpha_max_deg = -alpha_deg.min_deg;
-  if (!(alpha_max_deg > 0.0 && alpha_max_deg < 90.0)) {
-    throw InputError(
-        "robot model: Eq. 3 needs an outward side-sway limit alpha_max = "
-        "-alpha_deg[0] in (0, 90) deg, got alpha_deg[0] = " +
-        Num(alpha_deg.min_deg) + " deg");
-  }
-  const double bound = body_height * std::tan(DegToRad(alpha_max_deg));
-  if (!(delta_b <= bound)) {
-    throw InputError("robot model: Eq. 3 requires 0 < delta_b <= h tan(alpha_max), got delta_b = " +
-                     Num(delta_b) + " m > " + Num(body_height) + " m * tan(" + Num(alpha_max_deg) +
-                     " deg) = " + Num(bound) + " m");
-  }
+  kinematics->ValidateStance(*this);  // Eq. 2-3 for the paper's kinematics
 }
 
 std::vector<std::string> RobotModel::ValidationWarnings() const {
-  using internal::Num;
-  if (is_urdf()) return urdf->warnings;
-  std::vector<std::string> warnings;
-  // Eq. 2, upper part: d_r <= 2a. The paper's own d_r = 1.02 m exceeds 2a = 1.0014 m.
-  if (d_r > 2.0 * a) {
-    warnings.push_back("Eq. 2 upper bound d_r <= 2a is broken: d_r = " + Num(d_r) +
-                       " m > 2a = " + Num(2.0 * a) + " m (the paper's own values break it too)");
-  }
-  if (d_l > 2.0 * a) {
-    warnings.push_back("Eq. 2 upper bound d_l <= 2a is broken: d_l = " + Num(d_l) +
-                       " m > 2a = " + Num(2.0 * a) + " m");
-  }
-  return warnings;
+  return kinematics->Warnings(*this);
 }
 
 RobotModel ParseRobotModel(const std::string& text, bool yaml, const std::string& what) {
@@ -283,7 +250,7 @@ RobotModel UrdfModel(const std::string& stance_path) {
   model.d_l = std::max(lf.x() - lb.x(), 1e-3);
   model.d_r = std::max(rf.x() - rb.x(), 1e-3);
   model.delta_b = std::max(0.25 * (lf.y() + lb.y() - rf.y() - rb.y()) - model.b, 1e-3);
-  model.urdf = std::move(robot);
+  model.kinematics = UrdfLegKinematics(std::move(robot));
   try {
     model.Validate();
   } catch (const InputError& e) {
@@ -328,8 +295,8 @@ RobotModel LoadRobotModel(const std::string& path) {
 }
 
 std::string RobotModelToJsonString(const RobotModel& model) {
-  if (model.is_urdf()) {
-    throw InputError("robot read from the URDF '" + model.urdf->urdf_path +
+  if (const UrdfRobot* urdf = model.kinematics->Urdf()) {
+    throw InputError("robot read from the URDF '" + urdf->urdf_path +
                      "': it is described by its URDF and stance file, not by a model file");
   }
   nlohmann::ordered_json j;
@@ -351,49 +318,19 @@ void SaveRobotModelJson(const RobotModel& model, const std::string& path) {
 }
 
 bool WithinLimits(const RobotModel& model, Leg leg, const JointAngles& q) {
-  if (model.is_urdf()) return model.urdf->leg(leg).chain.WithinLimits(q);
-  return WithinLimits(model, q);
+  return model.kinematics->WithinLimits(model, leg, q);
 }
 
 std::string DescribeLimitViolations(const RobotModel& model, Leg leg, const JointAngles& q) {
-  if (model.is_urdf()) return model.urdf->leg(leg).chain.DescribeLimitViolations(q);
-  return DescribeLimitViolations(model, q);
+  return model.kinematics->DescribeLimitViolations(model, leg, q);
 }
 
 std::array<std::string, 3> JointNames(const RobotModel& model, Leg leg) {
-  if (!model.is_urdf()) return {"alpha", "beta", "gamma"};
-  const auto& j = model.urdf->leg(leg).chain.joints();
-  return {j[0].name, j[1].name, j[2].name};
+  return model.kinematics->JointNames(leg);
 }
 
 std::array<JointRange, 3> JointRanges(const RobotModel& model, Leg leg) {
-  if (!model.is_urdf()) return {model.alpha_deg, model.beta_deg, model.gamma_deg};
-  const auto& j = model.urdf->leg(leg).chain.joints();
-  return {j[0].range_deg, j[1].range_deg, j[2].range_deg};
-}
-
-bool WithinLimits(const RobotModel& model, const JointAngles& q) {
-  FOOTHOLD_CHECK(!model.is_urdf(), "WithinLimits of a URDF robot needs the leg");
-  constexpr double tol = kJointLimitToleranceDeg;
-  return model.alpha_deg.Contains(RadToDeg(q.alpha_rad), tol) &&
-         model.beta_deg.Contains(RadToDeg(q.beta_rad), tol) &&
-         model.gamma_deg.Contains(RadToDeg(q.gamma_rad), tol);
-}
-
-std::string DescribeLimitViolations(const RobotModel& model, const JointAngles& q) {
-  FOOTHOLD_CHECK(!model.is_urdf(), "DescribeLimitViolations of a URDF robot needs the leg");
-  const std::tuple<const char*, double, JointRange> joints[] = {
-      {"alpha", RadToDeg(q.alpha_rad), model.alpha_deg},
-      {"beta", RadToDeg(q.beta_rad), model.beta_deg},
-      {"gamma", RadToDeg(q.gamma_rad), model.gamma_deg}};
-  std::string out;
-  for (const auto& [name, deg, range] : joints) {
-    if (range.Contains(deg, kJointLimitToleranceDeg)) continue;
-    if (!out.empty()) out += ", ";
-    out +=
-        FormatPrintf("%s = %.4f deg outside [%.4f, %.4f]", name, deg, range.min_deg, range.max_deg);
-  }
-  return out;
+  return model.kinematics->JointRanges(model, leg);
 }
 
 }  // namespace foothold

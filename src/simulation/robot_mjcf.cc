@@ -6,6 +6,7 @@
 #include "foothold/base/error.h"
 #include "foothold/base/option_check.h"
 #include "foothold/robot/kinematics.h"
+#include "foothold/robot/leg_kinematics.h"
 #include "foothold/robot/leg_shapes.h"
 #include "foothold/robot/urdf_robot.h"
 #include "mjcf_util.h"
@@ -149,9 +150,10 @@ std::string ShapeGeom(const LegCapsule& c, const Eigen::Isometry3d& pose,
   return out.str();
 }
 
-RobotMjcf MakeUrdfRobotMjcf(const RobotModel& model, const RobotSimParams& p) {
-  const UrdfRobot& robot = *model.urdf;
+RobotMjcf MakeUrdfRobotMjcf(const RobotModel& model, const UrdfRobot& robot,
+                            const RobotSimParams& p) {
   RobotMjcf out;
+  out.foot_point_below_sphere = true;
   const std::string attributes = RobotGeomAttributes(p);
   std::ostringstream body, actuators;
   body << "    <body name=\"trunk\" pos=\"0 0 " << Num(model.body_height) << "\">\n"
@@ -227,16 +229,18 @@ RobotMjcf MakeUrdfRobotMjcf(const RobotModel& model, const RobotSimParams& p) {
 }  // namespace
 
 RobotScale RobotScaleOf(const RobotModel& model) {
-  if (!model.is_urdf()) return RobotScale{};
+  const UrdfRobot* urdf = model.kinematics->Urdf();
+  if (urdf == nullptr) return RobotScale{};  // the paper's robot's numbers: the reference
   double mass = 0.0;
-  for (const LinkInertia& li : model.urdf->inertias) mass += li.mass_kg;
+  for (const LinkInertia& li : urdf->inertias) mass += li.mass_kg;
   return RobotScale{model.body_height / kPaperBodyHeightM, mass / RobotSimParams{}.TotalMassKg()};
 }
 
 RobotSimParams EffectiveSimParams(const RobotModel& model, const RobotSimParams& params) {
-  if (!model.is_urdf()) return params;
+  const UrdfRobot* urdf = model.kinematics->Urdf();
+  if (urdf == nullptr) return params;  // the paper's robot's numbers: the reference
   const RobotScale s = RobotScaleOf(model);
-  const UrdfGait& g = model.urdf->gait;
+  const UrdfGait& g = urdf->gait;
   RobotSimParams out = params;
   out.kp_Nm_per_rad = g.servo_kp_Nm_per_rad.value_or(params.kp_Nm_per_rad * s.mass * s.length);
   out.max_torque_Nm = g.max_torque_Nm.value_or(params.max_torque_Nm * s.mass * s.length);
@@ -256,7 +260,8 @@ RobotMjcf MakeRobotMjcf(const RobotModel& model, const RobotSimParams& params) {
   model.Validate();
   const RobotSimParams p = EffectiveSimParams(model, params);
   ValidateParams(p);
-  if (model.is_urdf()) return MakeUrdfRobotMjcf(model, p);
+  // A URDF robot is built from its links; the paper's from its numbers (Tables 1-2).
+  if (const UrdfRobot* urdf = model.kinematics->Urdf()) return MakeUrdfRobotMjcf(model, *urdf, p);
   if (!(model.shank_radius < model.foot_radius)) {
     // The shank capsule ends at the foot sphere's centre; a thicker shank would reach below the
     // sphere and touch the ground before the foot.

@@ -10,6 +10,7 @@
 #include "foothold/base/option_check.h"
 #include "foothold/base/random.h"
 #include "foothold/robot/kinematics.h"
+#include "foothold/robot/leg_kinematics.h"
 #include "foothold/robot/urdf_robot.h"
 #include "foothold/simulation/robot_mjcf.h"
 #include "foothold/simulation/tof_scan.h"
@@ -785,10 +786,11 @@ void TrialOptions::Validate() const {
 TrialOptions TrialOptionsForRobot(const RobotModel& robot) {
   TrialOptions o;
   o.robot = robot;
-  if (!robot.is_urdf()) return o;
+  const UrdfRobot* urdf = robot.kinematics->Urdf();
+  if (urdf == nullptr) return o;  // the paper's robot's numbers: the reference
   const RobotScale scale = RobotScaleOf(robot);
   const double s = scale.length, w = scale.mass;
-  const UrdfGait& g = robot.urdf->gait;
+  const UrdfGait& g = urdf->gait;
   GaitParams& gait = o.gait;
   gait.stride_m = g.stride_m.value_or(s * gait.stride_m);
   gait.swing_clearance_m = g.swing_height_m.value_or(s * gait.swing_clearance_m);
@@ -820,7 +822,7 @@ TrialOptions TrialOptionsForRobot(const RobotModel& robot) {
   o.placement.max_center_x_m *= s;
   // The camera 5 cm (scaled) ahead of the trunk box's front face and above the body centre.
   const TofCameraParams paper_camera;
-  const UrdfRobot& u = *robot.urdf;
+  const UrdfRobot& u = *urdf;
   o.camera.p_B_camera = Eigen::Vector3d(u.trunk_center_B.x() + u.trunk_half_extents.x() +
                                             s * (paper_camera.p_B_camera.x() - RobotModel{}.a),
                                         0.0, s * paper_camera.p_B_camera.z());

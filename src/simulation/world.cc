@@ -103,6 +103,7 @@ struct World::Impl {
   std::array<std::array<int, kJointsPerLeg>, 4> dof_adr{};
   std::array<std::array<int, kJointsPerLeg>, 4> actuator{};
   std::array<int, 4> foot_site{};
+  bool foot_point_below_sphere{false};  // RobotMjcf::foot_point_below_sphere
   std::array<int, 4> foot_geom{};
   /// Per geom: robot part index (or -1 for a terrain geom) and leg index (or -1).
   std::vector<int> geom_part;
@@ -137,6 +138,7 @@ World::World(const RobotModel& robot, const Terrain& terrain, const WorldOptions
   }
   const RobotMjcf robot_mjcf = MakeRobotMjcf(robot_, options_.robot);
   stance_joints_ = robot_mjcf.reference_joints;
+  impl_->foot_point_below_sphere = robot_mjcf.foot_point_below_sphere;
   terrain_mjcf_ = MakeTerrainMjcf(terrain, options_.terrain);
   mjcf_ = MakeSceneMjcf(robot_mjcf, terrain_mjcf_, options_);
 
@@ -372,7 +374,7 @@ std::array<Eigen::Vector3d, 4> World::JointTorques() const {
 }
 
 Eigen::Vector3d World::FootPosition(Leg leg) const {
-  if (robot_.is_urdf()) {
+  if (impl_->foot_point_below_sphere) {
     // FootInBody of a URDF robot: foot_radius below the sphere's centre along body z.
     return FootSphereCenter(leg) - robot_.foot_radius * BasePose().linear().col(2);
   }

@@ -72,8 +72,9 @@ Eigen::Vector3d DhBodyToBody(const Eigen::Vector3d& p_0);
 
 /// Foot in the leg's hip frame H by Eq. 1 [m] (the same for every leg; H is mirrored per leg).
 /// q need not be within the limits. The hip-frame functions (FootInHipEq1, SolveLegIkHip,
-/// HipToBody, BodyToHip) are the paper's kinematics: InputError for a URDF robot (is_urdf()),
-/// whose legs are used through the body-frame functions below.
+/// HipToBody, BodyToHip) are the paper's kinematics: InputError for a robot whose legs have no
+/// hip frame of Eq. 1 (LegKinematics::HasEq1HipFrames, a URDF robot's), whose legs are used
+/// through the body-frame functions below.
 Eigen::Vector3d FootInHipEq1(const RobotModel& model, const JointAngles& q);
 
 /// Why an inverse kinematics query has no answer.
@@ -148,6 +149,26 @@ struct LegSegments {
 
 /// The leg's joint points in the body frame B at joint angles q.
 LegSegments LegSegmentsInBody(const RobotModel& model, Leg leg, const JointAngles& q);
+
+/// The origin of `leg`'s foot link in B at q [m]: the point `foothold fk` reports as
+/// `foot_body` and `foothold ik --frame body` takes. The foot point itself for the paper's
+/// robot; where the URDF's author put the foot link for a URDF robot (docs/ROBOT.md, "fk and
+/// ik").
+Eigen::Vector3d FootLinkInBody(const RobotModel& model, Leg leg, const JointAngles& q);
+
+/// Inverse kinematics for the foot link's origin given in B (FootLinkInBody), without a
+/// reference.
+IkResult FootLinkIkBody(const RobotModel& model, Leg leg, const Eigen::Vector3d& p_B_link);
+
+/// The selection's reachability test over many feet at once: for world-frame feet (x[k], y[k],
+/// z[k]) [m] of `leg`, with the body at `pose` and height body_z_W, reach[k] = 1 when
+/// LegIkWorld(model, leg, pose, body_z_W, foot).ok() is certainly true, 0 when it is certainly
+/// false, -1 when only LegIkWorld can tell. `reach` holds x.size() values. The paper's
+/// kinematics answer in one pass of array arithmetic (Eq. 1's inverse with margins, -1 near a
+/// limit or a singular configuration); a URDF robot's legs exactly, by their closed form.
+void ClassifyReach(const RobotModel& model, Leg leg, const BodyPose2& pose, double body_z_W,
+                   const Eigen::ArrayXd& x, const Eigen::ArrayXd& y, const Eigen::ArrayXd& z,
+                   signed char* reach);
 
 // ---------------------------------------------------------------------------------------------
 // World frame W (level body at height body_z_W, planar pose `pose`).

@@ -13,7 +13,11 @@
 
 namespace foothold {
 
-struct UrdfRobot;
+class LegKinematics;
+
+/// The paper's kinematics (leg_kinematics.h): Eq. 1 in mirrored hip frames, Table 2's ranges,
+/// the default stance of Eq. 2-5. One shared instance, the default of every RobotModel.
+std::shared_ptr<const LegKinematics> Eq1LegKinematics();
 
 /// A closed joint range [min_deg, max_deg] in degrees (Table 2 is given in degrees).
 struct JointRange {
@@ -98,18 +102,15 @@ struct RobotModel {
   double thigh_radius{0.035};  ///< The thigh d, hip joint to knee [m].
   double shank_radius{0.025};  ///< The shank e, knee to the foot sphere's centre [m].
 
-  /// A robot read from a URDF and its stance file (docs/ROBOT.md, "URDF robots"); nullptr for
-  /// the paper's kinematics of Eq. 1. When set, the kinematics (kinematics.h) follow the URDF's
-  /// legs, the default footholds its stance, and a, b are the trunk box's half length and width,
-  /// body_height and foot_radius the stance's; c, d, e, the ranges and d_l, d_r, delta_b are
-  /// unused.
-  std::shared_ptr<const UrdfRobot> urdf{};
+  /// How the legs move (leg_kinematics.h): the paper's closed form of Eq. 1 by default, a URDF's
+  /// joint chains for a robot read from one (LoadRobotModel; docs/ROBOT.md, "URDF robots"). Every
+  /// kinematic question of foothold goes through it, so nothing asks which kind a robot is. With
+  /// a URDF's legs, a, b are the trunk box's half length and width and body_height, foot_radius
+  /// the stance's; c, d, e, the ranges, the capsule radii and d_l, d_r, delta_b are unused.
+  std::shared_ptr<const LegKinematics> kinematics{Eq1LegKinematics()};
 
   /// The paper's robot (identical to a default-constructed RobotModel).
   static RobotModel Paper() { return RobotModel{}; }
-
-  /// True for a robot read from a URDF.
-  bool is_urdf() const { return urdf != nullptr; }
 
   /// Checks the model; throws InputError naming the first broken condition, its field and its
   /// values: finite, positive lengths of at most kMaxRobotLengthM; min < max for every joint

@@ -14,7 +14,7 @@
 /// Every joint's `ref` is the leg's default stance (DefaultStanceIk), so MuJoCo's qpos of a
 /// hinge is the joint angle of Eq. 1 itself (not an offset), and qpos0 is the default stance.
 ///
-/// A robot read from a URDF (RobotModel::is_urdf(), docs/SIMULATION.md "URDF robots") has the
+/// A robot read from a URDF (LegKinematics::Urdf(), docs/SIMULATION.md "URDF robots") has the
 /// same bodies, joints, actuators and sites, built from its SerialLegs instead of Eq. 1: body k of
 /// a leg sits at joint k's point with joint k's axis (in the default stance), its geoms are the
 /// leg model's shapes of that body (leg_shapes.h; named "<leg>_<body>_<i>", e.g. "LF_thigh_0"),
@@ -95,6 +95,11 @@ struct RobotMjcf {
   std::string actuator_xml;
   /// The reference (qpos0) joint angles of each leg in kAllLegs order: the default stance.
   std::array<JointAngles, 4> reference_joints;
+  /// Where the foot point (FootInBody) is in this model: false, at the `<LEG>_foot` site (the
+  /// paper's Eq. 1 foot point, fixed in the shank); true, foot_radius below the foot sphere's
+  /// centre along the trunk's z axis (a URDF robot's rule, docs/ROBOT.md "URDF robots"), the
+  /// site marking the point only in the reference stance.
+  bool foot_point_below_sphere{false};
 };
 
 /// Generates the robot MJCF for `model` (Validate()d first) with EffectiveSimParams(model,

@@ -204,6 +204,15 @@ TEST(Format, PercentIsOneHundredTimesTheFractionWithItsUnit) {
   EXPECT_EQ(FormatPercent(std::nan(""), 1, "%"), "nan%");
 }
 
+TEST(Format, SignificantDigitsAsAStreamPrintsThem) {
+  EXPECT_EQ(FormatSignificant(0.5007, 10), "0.5007");
+  EXPECT_EQ(FormatSignificant(1.0 / 3.0, 4), "0.3333");
+  EXPECT_EQ(FormatSignificant(1e-12, 10), "1e-12");
+  EXPECT_EQ(FormatSignificant(123456.0, 3), "1.23e+05");
+  EXPECT_EQ(FormatSignificant(2.5, 0), "2");  // clamped to 1 digit; round half to even
+  EXPECT_EQ(FormatSignificant(std::nan(""), 6), "nan");
+}
+
 // Every option check throws UsageError (bad usage, exit status 2) with one sentence.
 TEST(OptionCheck, NamesTheOwnerTheOptionAndTheExpectedValue) {
   try {

@@ -12,6 +12,7 @@
 #include "foothold/planning/checked_selection.h"
 #include "foothold/robot/default_footholds.h"
 #include "foothold/robot/kinematics.h"
+#include "foothold/robot/leg_kinematics.h"
 #include "foothold/robot/leg_shapes.h"
 #include "foothold/terrain/terrain.h"
 #include "foothold_testing/function_maps.h"
@@ -112,7 +113,7 @@ TEST(StanceClearance, RiserAheadEqualsTheDefinition) {
         const double expected = ClearanceToRiserByHand(model, Leg::kLB, foot, x_wall, height, o);
         EXPECT_NEAR(StanceClearance(model, map, Leg::kLB, kPose, model.body_height, foot), expected,
                     1e-12)
-            << model.is_urdf() << " ahead " << ahead << " height " << height;
+            << model.kinematics->Source() << " ahead " << ahead << " height " << height;
         ++cases;
         between += std::abs(expected) < o.max_clearance_m ? 1 : 0;
       }
@@ -208,7 +209,7 @@ TEST(ReachMargin, OnePoseOnFlatGroundEqualsTheDefaultStanceByHand) {
       const double by_hand = DefaultStanceMarginDeg(model, leg);
       EXPECT_GT(by_hand, 0.0);
       EXPECT_NEAR(ReachMargin(model, leg, kPose, model.body_height, foot, single), by_hand, 1e-6)
-          << model.is_urdf() << " " << LegName(leg);
+          << model.kinematics->Source() << " " << LegName(leg);
       // Over the stance the margin can only shrink.
       const double stance = ReachMargin(model, leg, kPose, model.body_height, foot);
       EXPECT_LE(stance, by_hand + 1e-9);
@@ -477,7 +478,7 @@ TEST(ComputeRegionLegFeatures, LatticeIsExactAtItsCellsAndCloseElsewhere) {
       }
       EXPECT_GT(on_lattice, 0);
       std::printf("stride %d (%s): max clearance error %.4f m, max margin error %.3f deg\n", stride,
-                  model.is_urdf() ? "go1" : "paper", clearance_err, margin_err);
+                  model.kinematics->Urdf() != nullptr ? "go1" : "paper", clearance_err, margin_err);
       // Measured: at most 0.6 / 1.0 deg (paper robot, stride 2 / 3), 1.1 / 2.8 deg (Go1), and no
       // clearance error (where the clearance changes, the corners disagree and the candidate is
       // solved exactly).

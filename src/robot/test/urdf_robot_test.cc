@@ -18,6 +18,7 @@
 #include "foothold/base/geometry.h"
 #include "foothold/robot/default_footholds.h"
 #include "foothold/robot/kinematics.h"
+#include "foothold/robot/leg_kinematics.h"
 #include "foothold/robot/paper_urdf.h"
 #include "foothold/robot/robot_model.h"
 #include "foothold_testing/scratch_dir.h"
@@ -120,13 +121,13 @@ const Named kRobots[] = {
 TEST(UrdfRobot, ShippedRobotsNameTheirLegsByCorner) {
   for (const Named& n : kRobots) {
     const RobotModel model = LoadRobotModel(n.robot);
-    ASSERT_TRUE(model.is_urdf());
+    ASSERT_NE(model.kinematics->Urdf(), nullptr);
     for (Leg leg : kAllLegs) {
-      EXPECT_EQ(model.urdf->leg(leg).foot_link, n.feet[LegIndex(leg)]) << n.robot;
+      EXPECT_EQ(model.kinematics->Urdf()->leg(leg).foot_link, n.feet[LegIndex(leg)]) << n.robot;
       const Eigen::Vector3d hip = HipPositionInBody(model, leg);
       EXPECT_EQ(hip.x() > 0, IsFront(leg)) << n.robot;
       EXPECT_EQ(hip.y() > 0, IsLeft(leg)) << n.robot;
-      EXPECT_TRUE(model.urdf->leg(leg).chain.closed_form()) << n.robot;
+      EXPECT_TRUE(model.kinematics->Urdf()->leg(leg).chain.closed_form()) << n.robot;
     }
     EXPECT_THROW(RobotModelToJsonString(model), InputError);  // its files describe it
   }
@@ -152,7 +153,7 @@ TEST(UrdfRobot, ForwardKinematicsEqualsAnIndependentProductOfTheJointTransforms)
     double worst = 0.0;
     for (int i = 0; i < 1000; ++i) {
       for (Leg leg : kAllLegs) {
-        const UrdfLeg& l = model.urdf->leg(leg);
+        const UrdfLeg& l = model.kinematics->Urdf()->leg(leg);
         const JointAngles q = RandomJoints(l.chain, rng);
         const Eigen::Vector3d expected =
             reference.Foot(l.foot_link, {q.alpha_rad, q.beta_rad, q.gamma_rad});
@@ -170,7 +171,7 @@ TEST(UrdfRobot, InverseKinematicsRoundTripsOverTheJointRanges) {
     int solved = 0;
     for (int i = 0; i < 500; ++i) {
       for (Leg leg : kAllLegs) {
-        const SerialLeg& chain = model.urdf->leg(leg).chain;
+        const SerialLeg& chain = model.kinematics->Urdf()->leg(leg).chain;
         const JointAngles q = RandomJoints(chain, rng);
         const Eigen::Vector3d foot = chain.Foot(q);
         const IkResult ik = chain.SolveIk(foot, q);
@@ -194,7 +195,7 @@ TEST(UrdfRobot, TheNumericSolverAgreesWithTheClosedForm) {
   const RobotModel model = LoadRobotModel("anymal_c");
   std::mt19937 rng(11);
   for (int i = 0; i < 100; ++i) {
-    const SerialLeg& chain = model.urdf->leg(Leg::kLF).chain;
+    const SerialLeg& chain = model.kinematics->Urdf()->leg(Leg::kLF).chain;
     const JointAngles q = RandomJoints(chain, rng);
     const Eigen::Vector3d foot = chain.Foot(q);
     const IkResult numeric = chain.SolveIkNumeric(foot, q);
@@ -207,7 +208,7 @@ TEST(UrdfRobot, TheNumericSolverAgreesWithTheClosedForm) {
 
 TEST(UrdfRobot, JacobianMatchesFiniteDifferences) {
   const RobotModel model = LoadRobotModel("go1");
-  const SerialLeg& chain = model.urdf->leg(Leg::kRB).chain;
+  const SerialLeg& chain = model.kinematics->Urdf()->leg(Leg::kRB).chain;
   std::mt19937 rng(3);
   for (int i = 0; i < 50; ++i) {
     const JointAngles q = RandomJoints(chain, rng);
@@ -227,7 +228,7 @@ TEST(UrdfRobot, JacobianMatchesFiniteDifferences) {
 
 TEST(UrdfRobot, UnreachableTargetsSayWhy) {
   const RobotModel model = LoadRobotModel("go1");
-  const SerialLeg& chain = model.urdf->leg(Leg::kLF).chain;
+  const SerialLeg& chain = model.kinematics->Urdf()->leg(Leg::kLF).chain;
   const IkResult far = chain.SolveIk(Eigen::Vector3d(0.19, 0.13, -1.0));
   EXPECT_EQ(far.failure_kind, IkFailure::kOutOfReach);
   EXPECT_NE(far.failure.find("out of reach"), std::string::npos) << far.failure;
@@ -269,13 +270,13 @@ TEST(PaperUrdf, TheShippedFilesAreTheGeneratedOnes) {
 TEST(PaperUrdf, GivesEq1AndTable6) {
   const RobotModel paper = RobotModel::Paper();
   const RobotModel urdf = LoadRobotModel(RobotsDir() + "/paper.urdf");
-  ASSERT_TRUE(urdf.is_urdf());
+  ASSERT_NE(urdf.kinematics->Urdf(), nullptr);
   // Eq. 1 (as FootInBody of the paper's kinematics) at 1,000 seeded joint sets per leg.
   std::mt19937 rng(2019);
   double worst = 0.0;
   for (int i = 0; i < 1000; ++i) {
     for (Leg leg : kAllLegs) {
-      const SerialLeg& chain = urdf.urdf->leg(leg).link_chain;
+      const SerialLeg& chain = urdf.kinematics->Urdf()->leg(leg).link_chain;
       const JointAngles q = RandomJoints(chain, rng);
       worst = std::max(worst, (chain.Foot(q) - FootInBody(paper, leg, q)).norm());
       // The limits are Table 2's.
@@ -460,13 +461,13 @@ TEST(UrdfRobot, TheGaitKeysOfTheStanceFileAreKept) {
   std::ofstream(ScratchPath("g.stance.yaml"))
       << "urdf: g.urdf\nnominal_joints_deg: [0, 45, -90]\ngait: {stride: 0.12, servo_kp: 250}\n";
   const RobotModel model = LoadRobotModel(ScratchPath("g.urdf"));
-  EXPECT_DOUBLE_EQ(*model.urdf->gait.stride_m, 0.12);
-  EXPECT_DOUBLE_EQ(*model.urdf->gait.servo_kp_Nm_per_rad, 250.0);
-  EXPECT_FALSE(model.urdf->gait.swing_height_m.has_value());
+  EXPECT_DOUBLE_EQ(*model.kinematics->Urdf()->gait.stride_m, 0.12);
+  EXPECT_DOUBLE_EQ(*model.kinematics->Urdf()->gait.servo_kp_Nm_per_rad, 250.0);
+  EXPECT_FALSE(model.kinematics->Urdf()->gait.swing_height_m.has_value());
   // The shipped robots give every key.
   for (const char* name : {"go1", "anymal_c"}) {
     const RobotModel shipped = LoadRobotModel(name);  // keeps the robot its gait belongs to
-    const UrdfGait& g = shipped.urdf->gait;
+    const UrdfGait& g = shipped.kinematics->Urdf()->gait;
     for (const auto& v : {g.stride_m, g.swing_height_m, g.min_swing_height_m, g.stability_margin_m,
                           g.max_raise_m, g.touchdown_force_N, g.servo_kp_Nm_per_rad,
                           g.servo_damping_Nms_per_rad, g.armature_kgm2, g.max_torque_Nm}) {

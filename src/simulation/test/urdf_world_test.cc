@@ -8,6 +8,7 @@
 
 #include "../world_mujoco.h"
 #include "foothold/robot/kinematics.h"
+#include "foothold/robot/leg_kinematics.h"
 #include "foothold/robot/urdf_robot.h"
 #include "foothold/simulation/world.h"
 
@@ -16,7 +17,7 @@ namespace {
 
 double UrdfMassKg(const RobotModel& model) {
   double mass = 0.0;
-  for (const LinkInertia& li : model.urdf->inertias) mass += li.mass_kg;
+  for (const LinkInertia& li : model.kinematics->Urdf()->inertias) mass += li.mass_kg;
   return mass;
 }
 
@@ -127,14 +128,14 @@ TEST(UrdfWorldJoints, AJointRangeIsTheUrdfs) {
   const int act = mj_name2id(m, mjOBJ_ACTUATOR, JointName(Leg::kRF, 2).c_str());
   EXPECT_DOUBLE_EQ(m->actuator_gainprm[act * mjNGAIN], p.kp_Nm_per_rad);
   EXPECT_DOUBLE_EQ(m->actuator_forcerange[2 * act + 1], p.max_torque_Nm);
-  EXPECT_DOUBLE_EQ(p.kp_Nm_per_rad, *model.urdf->gait.servo_kp_Nm_per_rad);
+  EXPECT_DOUBLE_EQ(p.kp_Nm_per_rad, *model.kinematics->Urdf()->gait.servo_kp_Nm_per_rad);
 }
 
 TEST(UrdfWorldJoints, ServoNumbersLeftOutAreScaledFromThePapersRobot) {
   RobotModel model = LoadRobotModel("go1");
-  auto robot = std::make_shared<UrdfRobot>(*model.urdf);
+  auto robot = std::make_shared<UrdfRobot>(*model.kinematics->Urdf());
   robot->gait = UrdfGait{};
-  model.urdf = robot;
+  model.kinematics = UrdfLegKinematics(robot);
   const RobotScale s = RobotScaleOf(model);
   EXPECT_NEAR(s.length, model.body_height / 0.62, 1e-12);
   EXPECT_NEAR(s.mass, 13.100528 / RobotSimParams{}.TotalMassKg(), 1e-12);
