@@ -7,13 +7,13 @@
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
-#include <random>
 #include <sstream>
 
 #include "command.h"
 #include "foothold/base/error.h"
 #include "foothold/base/file_util.h"
 #include "foothold/base/format.h"
+#include "foothold/base/random.h"
 #include "foothold/learning/expert_study.h"
 #include "foothold/learning/label_group.h"
 #include "foothold/output/html_report.h"
@@ -79,10 +79,8 @@ struct KinematicsCheck {
 // Largest |Eq. 1 - Table 3's DH chain| over `n` seeded joint sets inside Table 2 [m]
 // (docs/ROBOT.md, "Reading Table 3": X = a - y0, Y = x0 + b, Z = z0).
 double MaxEq1DhDifference(const RobotModel& m, int n, std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  auto draw = [&](const JointRange& r) {
-    return std::uniform_real_distribution<double>(r.min_deg, r.max_deg)(rng);
-  };
+  DeterministicRandom rng(seed);
+  auto draw = [&](const JointRange& r) { return rng.CanonicalUniform(r.min_deg, r.max_deg); };
   double worst = 0.0;
   for (int k = 0; k < n; ++k) {
     const double a = draw(m.alpha_deg), b = draw(m.beta_deg), g = draw(m.gamma_deg);

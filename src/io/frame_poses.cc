@@ -10,14 +10,13 @@
 
 #include "foothold/base/error.h"
 #include "foothold/base/file_util.h"
+#include "foothold/base/geometry.h"
 #include "foothold/base/json_parse.h"
 
 namespace foothold {
 namespace {
 
 using Json = nlohmann::ordered_json;
-
-constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 
 std::string Where(const std::string& what, std::size_t index, std::string_view key) {
   std::ostringstream out;

@@ -11,15 +11,12 @@
 #include <sstream>
 
 #include "foothold/base/error.h"
+#include "foothold/base/geometry.h"
 
 namespace foothold {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-double RadToDegLocal(double r) {
-  return r * 180.0 / std::numbers::pi;
-}
 
 void Require(bool ok, const char* option, double value, const char* what) {
   if (ok) return;
@@ -661,7 +658,7 @@ void Iterate(const RegistrationTarget& target, const std::vector<Eigen::Vector3d
     *R = Rotation(step.head<3>()) * *R;
     *t += step.tail<3>();
     const bool small = step.tail<3>().norm() < options.converged_translation_m &&
-                       RadToDegLocal(step.head<3>().norm()) < options.converged_rotation_deg;
+                       RadToDeg(step.head<3>().norm()) < options.converged_rotation_deg;
     if (!small && at_width < options.iterations_per_width) continue;
     if (kernel <= options.tukey_floor_m) {
       out->converged = small;
@@ -692,7 +689,7 @@ void Judge(const RegistrationTarget& target, const std::vector<Eigen::Vector3d>&
   out->free_directions = static_cast<int>(out->free_axes.size());
   const double moved_m = (X.translation() - initial.translation()).norm();
   const double moved_deg =
-      RadToDegLocal(Eigen::AngleAxisd(initial.linear().transpose() * X.linear()).angle());
+      RadToDeg(Eigen::AngleAxisd(initial.linear().transpose() * X.linear()).angle());
   std::ostringstream why;
   if (!X.matrix().allFinite()) {
     why << "the solution is not finite";
@@ -733,7 +730,7 @@ RegistrationResult RegisterFrame(const RegistrationTarget& target,
     return out;
   }
   Vector6d scale;
-  scale << Eigen::Vector3d::Constant(options.scale_deg * std::numbers::pi / 180.0),
+  scale << Eigen::Vector3d::Constant(DegToRad(options.scale_deg)),
       Eigen::Vector3d::Constant(options.scale_m);
   Eigen::Matrix3d R = X_W_C_initial.linear();
   Eigen::Vector3d t = X_W_C_initial.translation();

@@ -5,11 +5,10 @@
 #include <string>
 
 #include "foothold/base/error.h"
+#include "foothold/base/geometry.h"
 
 namespace foothold {
 namespace {
-
-constexpr double kRadPerDeg = std::numbers::pi / 180.0;
 
 double Yaw(const Eigen::Matrix3d& R) {
   return std::atan2(R(1, 0), R(0, 0));
@@ -77,9 +76,9 @@ PlanarError PlanarError::FromTransform(const Eigen::Isometry3d& E) {
 
 Odometry::Odometry(const OdometryModel& model, std::uint64_t seed) : model_(model), rng_(seed) {
   model_.Validate();
-  std::normal_distribution<double> n(0.0, 1.0);
-  scale_ = model_.scale_sigma * n(rng_);
-  yaw_drift_per_m_ = model_.yaw_drift_sigma_deg_per_m * kRadPerDeg * n(rng_);
+  CanonicalNormal n(rng_);
+  scale_ = model_.scale_sigma * n();
+  yaw_drift_per_m_ = model_.yaw_drift_sigma_deg_per_m * kRadPerDeg * n();
 }
 
 void Odometry::Move(const Eigen::Isometry3d& from, const Eigen::Isometry3d& to) {
@@ -88,12 +87,12 @@ void Odometry::Move(const Eigen::Isometry3d& from, const Eigen::Isometry3d& to) 
   const Eigen::Vector2d d_B = Rot2(-a.yaw) * (b.xy - a.xy);
   const double length = d_B.norm();
   // 2. The measured increment: scaled, turned by the yaw drift, with noise.
-  std::normal_distribution<double> n(0.0, 1.0);
+  CanonicalNormal n(rng_);
   const double dyaw_error =
-      yaw_drift_per_m_ * length + model_.yaw_noise_deg_per_m * kRadPerDeg * length * n(rng_);
+      yaw_drift_per_m_ * length + model_.yaw_noise_deg_per_m * kRadPerDeg * length * n();
   Eigen::Vector2d d_measured = (1.0 + scale_) * (Rot2(dyaw_error) * d_B);
-  d_measured += model_.noise_per_m * length * Eigen::Vector2d(n(rng_), n(rng_));
-  const double dz_measured = (b.z - a.z) + model_.z_noise_per_m * length * n(rng_);
+  d_measured += model_.noise_per_m * length * Eigen::Vector2d(n(), n());
+  const double dz_measured = (b.z - a.z) + model_.z_noise_per_m * length * n();
   // 3. The belief at `from` plus the measured increment, and the new error against `to`.
   const Eigen::Vector2d belief_a = Rot2(error_.yaw_rad) * a.xy + error_.t.head<2>();
   const double belief_a_yaw = a.yaw + error_.yaw_rad;

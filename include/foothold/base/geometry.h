@@ -17,6 +17,13 @@ constexpr double RadToDeg(double rad) {
   return rad * 180.0 / std::numbers::pi;
 }
 
+/// Radians per degree, pi / 180, for a conversion by one multiplication (one rounding). Not
+/// always the same double as DegToRad's (deg * pi) / 180: the odometry noise model and the pose
+/// file's angles were recorded with these factors, and keep them.
+inline constexpr double kRadPerDeg = std::numbers::pi / 180.0;
+/// Degrees per radian, 180 / pi (see kRadPerDeg).
+inline constexpr double kDegPerRad = 180.0 / std::numbers::pi;
+
 /// Planar pose of the robot body in the world (map) frame W.
 struct BodyPose2 {
   /// Body centre O_c projected onto the ground plane, world frame [m].

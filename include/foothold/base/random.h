@@ -79,8 +79,57 @@ class DeterministicRandom {
     return u * f;
   }
 
+  /// Uniform in [0, 1): one engine output g as a double (rounded to nearest) times 2^-64, and
+  /// the largest double below 1 where that rounds to 1. The uniform with which the odometry's
+  /// noise (CanonicalNormal) and the Eq. 1 check of `foothold reproduce` were recorded; new code
+  /// uses Uniform01, which is exact.
+  double Canonical01() {
+    const double x = static_cast<double>(engine_()) * 0x1.0p-64;
+    return x < 1.0 ? x : std::nextafter(1.0, 0.0);
+  }
+
+  /// Uniform in [lo, hi): Canonical01() * (hi - lo) + lo (see Canonical01).
+  double CanonicalUniform(double lo, double hi) { return Canonical01() * (hi - lo) + lo; }
+
  private:
   std::mt19937_64 engine_;
+  double spare_{0.0};
+  bool has_spare_{false};
+};
+
+/// Normal variates N(mean, sigma^2) by Marsaglia's polar method on Canonical01 uniforms, in the
+/// order the odometry's noise was recorded with: of a pair (x, y) the call returns y and keeps x
+/// for the next call of the same object, so an object made for one use drops its spare with it.
+/// Uniforms x, y = 2 u - 1 are redrawn while x^2 + y^2 > 1 or = 0. New code uses
+/// DeterministicRandom::Normal.
+class CanonicalNormal {
+ public:
+  /// Draws from `random`, which must outlive this object.
+  explicit CanonicalNormal(DeterministicRandom& random) : random_(random) {}
+
+  /// One variate of N(mean, sigma^2): the standard one times sigma, plus mean.
+  double operator()(double mean = 0.0, double sigma = 1.0) {
+    double value = 0.0;
+    if (has_spare_) {
+      has_spare_ = false;
+      value = spare_;
+    } else {
+      double x = 0.0, y = 0.0, r2 = 0.0;
+      do {
+        x = 2.0 * random_.Canonical01() - 1.0;
+        y = 2.0 * random_.Canonical01() - 1.0;
+        r2 = x * x + y * y;
+      } while (r2 > 1.0 || r2 == 0.0);
+      const double f = std::sqrt(-2.0 * std::log(r2) / r2);
+      spare_ = x * f;
+      has_spare_ = true;
+      value = y * f;
+    }
+    return value * sigma + mean;
+  }
+
+ private:
+  DeterministicRandom& random_;
   double spare_{0.0};
   bool has_spare_{false};
 };

@@ -8,8 +8,9 @@
 
 #include <Eigen/Geometry>
 #include <cstdint>
-#include <random>
 #include <string_view>
+
+#include "foothold/base/random.h"
 
 namespace foothold {
 
@@ -60,7 +61,7 @@ class Odometry {
 
  private:
   OdometryModel model_;
-  std::mt19937_64 rng_;
+  DeterministicRandom rng_;
   double scale_{0.0};            // drawn once
   double yaw_drift_per_m_{0.0};  // drawn once [rad / m]
   PlanarError error_;

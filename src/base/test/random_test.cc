@@ -57,6 +57,54 @@ TEST(DeterministicRandom, EveryIndexDrawCoversItsRange) {
   }
 }
 
+// The recorded draws (the odometry's noise, reproduce's Eq. 1 check) are the uniform g * 2^-64 and
+// the polar method returning the second variate of a pair first: written out, they give the same
+// doubles as the standard library these records were made with, and the same doubles on every
+// platform.
+TEST(DeterministicRandom, CanonicalDrawsAreTheRecordedOnes) {
+  DeterministicRandom random(7);
+  std::mt19937_64 engine(7);
+  for (int k = 0; k < 1000; ++k) {
+    const std::uint64_t g = engine();
+    const double expected = static_cast<double>(g) / 18446744073709551616.0;  // g / 2^64
+    EXPECT_EQ(random.Canonical01(), expected < 1.0 ? expected : std::nextafter(1.0, 0.0));
+  }
+  DeterministicRandom a(11), b(11);
+  const double u = a.CanonicalUniform(-42.6426, 31.0461);
+  EXPECT_EQ(u, b.Canonical01() * (31.0461 - -42.6426) + -42.6426);
+  EXPECT_GE(u, -42.6426);
+  EXPECT_LT(u, 31.0461);
+#if defined(__GLIBCXX__)
+  // The standard library the records were made with draws exactly these.
+  DeterministicRandom mine(21);
+  std::mt19937_64 theirs(21);
+  for (int k = 0; k < 1000; ++k) {
+    EXPECT_EQ(mine.CanonicalUniform(14.1359, 120.3034),
+              std::uniform_real_distribution<double>(14.1359, 120.3034)(theirs));
+  }
+  for (int use = 0; use < 200; ++use) {  // a distribution object per use, as the odometry's
+    CanonicalNormal n(mine);
+    std::normal_distribution<double> m(0.0, 1.0);
+    for (int k = 0; k < 1 + use % 4; ++k) EXPECT_EQ(n(), m(theirs));
+  }
+#endif
+}
+
+TEST(CanonicalNormal, IsStandardNormal) {
+  DeterministicRandom random(5);
+  CanonicalNormal n(random);
+  const int count = 200000;
+  double sum = 0.0, sum_sq = 0.0;
+  for (int k = 0; k < count; ++k) {
+    const double x = n(2.0, 0.5);
+    sum += x;
+    sum_sq += x * x;
+  }
+  const double mean = sum / count;
+  EXPECT_NEAR(mean, 2.0, 4.0 * 0.5 / std::sqrt(count));
+  EXPECT_NEAR(std::sqrt(sum_sq / count - mean * mean), 0.5, 0.005);
+}
+
 TEST(MixSeed, IsSplitMix64) {
   // SplitMix64's first output from the state 0 (its reference implementation's test vector).
   EXPECT_EQ(MixSeed(0, 0), 0xE220A8397B1DCDAFull);

@@ -10,6 +10,7 @@
 #include <random>
 
 #include "foothold/base/error.h"
+#include "foothold/base/geometry.h"
 #include "foothold/robot/robot_model.h"
 #include "foothold/simulation/tof_camera.h"
 #include "foothold/simulation/tof_scan.h"
@@ -18,10 +19,6 @@
 
 namespace foothold {
 namespace {
-
-double Deg(double rad) {
-  return rad * 180.0 / std::numbers::pi;
-}
 
 // The frames of the default scan path over `terrain` (camera frame points and true poses).
 struct Frames {
@@ -63,7 +60,7 @@ Eigen::Isometry3d Perturbed(const Eigen::Isometry3d& X, double m, double deg,
   Eigen::Vector3d dt(n(rng), n(rng), n(rng)), axis(n(rng), n(rng), n(rng));
   Eigen::Isometry3d out = X;
   out.translation() += m * dt.normalized();
-  out.linear() = Eigen::AngleAxisd(deg * std::numbers::pi / 180.0, axis.normalized()) * X.linear();
+  out.linear() = Eigen::AngleAxisd(DegToRad(deg), axis.normalized()) * X.linear();
   return out;
 }
 
@@ -74,7 +71,7 @@ struct PoseError {
 PoseError ErrorOf(const Eigen::Isometry3d& estimate, const Eigen::Isometry3d& truth) {
   const Eigen::Isometry3d d = truth.inverse() * estimate;
   return {(estimate.translation() - truth.translation()).norm(),
-          Deg(Eigen::AngleAxisd(d.linear()).angle())};
+          RadToDeg(Eigen::AngleAxisd(d.linear()).angle())};
 }
 
 // The error of `estimate` against `truth` in the directions `r` constrains: the error as a
@@ -83,15 +80,14 @@ PoseError ErrorOf(const Eigen::Isometry3d& estimate, const Eigen::Isometry3d& tr
 PoseError ConstrainedError(const RegistrationResult& r, const Eigen::Isometry3d& truth) {
   const RegistrationOptions o;
   Eigen::Matrix<double, 6, 1> sigma;  // the free axes are in the prior's units
-  sigma << Eigen::Vector3d::Constant(o.scale_deg * std::numbers::pi / 180.0),
-      Eigen::Vector3d::Constant(o.scale_m);
+  sigma << Eigen::Vector3d::Constant(DegToRad(o.scale_deg)), Eigen::Vector3d::Constant(o.scale_m);
   Eigen::Matrix<double, 6, 1> e;
   const Eigen::AngleAxisd d(r.X_W_C.linear() * truth.linear().transpose());
   e << d.angle() * d.axis(), r.X_W_C.translation() - truth.translation();
   e = e.cwiseQuotient(sigma);
   for (const auto& v : r.free_axes) e -= v.dot(e) * v;
   e = e.cwiseProduct(sigma);
-  return {e.tail<3>().norm(), Deg(e.head<3>().norm())};
+  return {e.tail<3>().norm(), RadToDeg(e.head<3>().norm())};
 }
 
 // Registers every frame from the 5th on to the map of the frames before it (at their true
@@ -218,7 +214,7 @@ TEST(FrameRegistration, BadOptionsNameTheOption) {
 TEST(FrameRegistration, InformationBoundsTheErrorOnStepAndBlocks) {
   const RegistrationOptions defaults;
   Eigen::Matrix<double, 6, 1> scale;
-  scale << Eigen::Vector3d::Constant(defaults.scale_deg * std::numbers::pi / 180.0),
+  scale << Eigen::Vector3d::Constant(DegToRad(defaults.scale_deg)),
       Eigen::Vector3d::Constant(defaults.scale_m);
   double worst = 0.0;
   int directions = 0;

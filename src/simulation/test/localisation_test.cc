@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "foothold/base/error.h"
+#include "foothold/base/geometry.h"
 #include "foothold/planning/cost_weights.h"
 #include "foothold/simulation/trial.h"
 
@@ -16,8 +17,7 @@ namespace {
 
 Eigen::Isometry3d Planar(double x, double y, double yaw_deg, double z = 0.62) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.linear() = Eigen::AngleAxisd(yaw_deg * std::numbers::pi / 180.0, Eigen::Vector3d::UnitZ())
-                   .toRotationMatrix();
+  X.linear() = Eigen::AngleAxisd(DegToRad(yaw_deg), Eigen::Vector3d::UnitZ()).toRotationMatrix();
   X.translation() = Eigen::Vector3d(x, y, z);
   return X;
 }
