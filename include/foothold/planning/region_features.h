@@ -52,6 +52,34 @@ class RegionFeatureEvaluator {
   const PcaResult& pca(std::size_t n, int k) const;
 
  private:
+  // The steps of Evaluate, in order, and their parts (region_features.cc).
+  struct CircleOffsets;
+  struct ElevationTable;
+  struct RowSpan;
+  void FindRowSpans(const GridGeometry& g, const std::vector<CellIndex>& cells);
+  std::size_t NumberSpanCells();
+  void ComputeSpanPca(const ElevationMap& map);
+  CircleOffsets FindCircleOffsets(const GridGeometry& g) const;
+  ElevationTable FillElevationTable(const ElevationMap& map, int margin);
+  void ResizeAngleArrays(std::size_t max_span);
+  RowSpan RowSpanOf(const ElevationTable& table, int t) const;
+  void ComputeRowAngleArguments(const ElevationMap& map, const CircleOffsets& circle,
+                                const ElevationTable& table, const RowSpan& s, double cos_h,
+                                double sin_h);
+  void LoadNormals(const RowSpan& s, int k, double cos_h, double sin_h);
+  void MultiplyCirclePoints(const CircleOffsets& circle, const ElevationTable& table,
+                            const RowSpan& s, int k);
+  void ConcavityArguments(const ElevationMap& map, const CircleOffsets& circle,
+                          const ElevationTable& table, const RowSpan& s, int k);
+  std::optional<double> ConcavityLiteral(const ElevationMap& map, const ElevationTable& table,
+                                         const CircleOffsets& circle, int k, CellIndex c, double cx,
+                                         double cy, double z_c, const Eigen::Vector3d& n) const;
+  double ElevationAt(const ElevationMap& map, const ElevationTable& table, CellIndex c) const;
+  void EvaluateAngles();
+  void AssembleVectors(const std::vector<CellIndex>& cells, const ElevationTable& table,
+                       const Eigen::Vector2d& p_W_default, double cos_h, double sin_h,
+                       std::vector<std::optional<FeatureVector>>* xi) const;
+
   FeatureOptions options_;
   std::unique_ptr<internal::DiskPcaRows> engine_;  // for the resolution of the last map
   std::vector<CellIndex> cells_;                   // of the last Evaluate
