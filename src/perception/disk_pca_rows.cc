@@ -241,6 +241,20 @@ DiskPcaRows::DiskPcaRows(const FeatureOptions& options, double resolution_m)
   }
 }
 
+// The columns, rows and strides of one Compute.
+struct DiskPcaRows::Window {
+  int w0{0}, w1{0};             // the window [w0, w1): the hull of the non-empty spans
+  std::size_t max_span{0};      // the longest span
+  std::size_t width{0};         // w1 - w0
+  std::size_t pad{0};           // the widest half-width
+  std::size_t stride{0};        // padded cell row: zeros beyond the map's edges
+  int ring{0};                  // rows of the ring, 2 reach + 1
+  std::size_t width_stride{0};  // the span sums of one half-width of a ring row
+  std::size_t slot_stride{0};   // one ring row
+  std::size_t capacity{0};      // the batch: whole output rows, at least kBatchCells cells
+  int r_begin{0}, r_end{0};     // the rows the ring takes: [r_begin, r_end)
+};
+
 // Keeps a ring of horizontal span sums H_w(i, row) = moments of cells (i - w .. i + w, row) about
 // the centre of (i, row), for every half-width w the rows within reach of the current one need,
 // then sums the spans of each disk's rows about the query centre (docs/FEATURES.md, "Validity" disk
@@ -250,15 +264,35 @@ DiskPcaRows::DiskPcaRows(const FeatureOptions& options, double resolution_m)
 // the output rows within reach; columns are counted from the window's first column w0.
 void DiskPcaRows::Compute(const ElevationMap& map, int j_begin, int j_end, const int* i_lo,
                           const int* i_hi, PcaResult* out) {
-  const int cols = map.cols();
   const int rows = map.rows();
   FOOTHOLD_CHECK(map.resolution() == resolution_m_,
                  "map resolution " << map.resolution() << " m, engine " << resolution_m_ << " m");
   FOOTHOLD_CHECK(0 <= j_begin && j_begin <= j_end && j_end <= rows,
                  "rows [" << j_begin << ", " << j_end << ") of " << rows);
-  const int reach = disks_.reach;
-  const int wmax = disks_.max_width;
-  // The window: the hull of the non-empty spans.
+  Window win = FindWindow(map.cols(), j_begin, j_end, i_lo, i_hi);
+  if (win.w0 >= win.w1) return;
+  ReserveWorkspace(win);
+  FindRingSpans(rows, j_begin, j_end, i_lo, i_hi, win);
+  // The batch: acc_ holds the disk sums of `filled` cells, the cells of `out` from `flushed`.
+  std::size_t filled = 0, flushed = 0;
+  int built = win.r_begin;  // rows [r_begin, built) are in the ring
+  for (int j = j_begin; j < j_end; ++j) {
+    const int t = j - j_begin;
+    if (i_lo[t] >= i_hi[t]) continue;
+    built = FillRing(map, win, j, built);
+    const std::size_t n = static_cast<std::size_t>(i_hi[t] - i_lo[t]);
+    const std::size_t first = static_cast<std::size_t>(i_lo[t] - win.w0);
+    if (filled + n > win.capacity) Flush(win, out, filled, flushed);
+    SumDisks(win, rows, j, first, n, filled);
+    filled += n;
+  }
+  Flush(win, out, filled, flushed);
+}
+
+// The window: the hull of the non-empty spans (each checked), and the longest span.
+DiskPcaRows::Window DiskPcaRows::FindWindow(int cols, int j_begin, int j_end, const int* i_lo,
+                                            const int* i_hi) const {
+  Window win;
   int w0 = cols, w1 = 0;
   std::size_t max_span = 0;
   for (int t = 0; t < j_end - j_begin; ++t) {
@@ -270,29 +304,43 @@ void DiskPcaRows::Compute(const ElevationMap& map, int j_begin, int j_end, const
     w1 = std::max(w1, i_hi[t]);
     max_span = std::max(max_span, static_cast<std::size_t>(i_hi[t] - i_lo[t]));
   }
-  if (w0 >= w1) return;
-  const std::size_t width = static_cast<std::size_t>(w1 - w0);
-  const std::size_t pad = static_cast<std::size_t>(wmax);
-  const std::size_t stride = width + 2 * pad;  // padded cell row: zeros beyond the map's edges
-  const int ring = 2 * reach + 1;
-  const std::size_t width_stride = kComponents * width;
-  const std::size_t slot_stride = static_cast<std::size_t>(wmax + 1) * width_stride;
-  // The batch: whole output rows, at least kBatchCells cells when the rows are short.
-  const std::size_t capacity = std::max(kBatchCells, max_span);
-  if (cell_.size() < kComponents * stride) cell_.resize(kComponents * stride);
-  if (spans_.size() < slot_stride * static_cast<std::size_t>(ring)) {
-    spans_.resize(slot_stride * static_cast<std::size_t>(ring));
-  }
-  if (acc_.size() < kFeatureRadiusCount * kComponents * capacity) {
-    acc_.resize(kFeatureRadiusCount * kComponents * capacity);
-  }
+  win.w0 = w0;
+  win.w1 = w1;
+  win.max_span = max_span;
+  return win;
+}
 
-  // The hull of the spans each ring row must hold, and the widest span sum asked of it.
+// The strides of a non-empty window, and room for them in cell_, spans_ and acc_.
+void DiskPcaRows::ReserveWorkspace(Window& win) {
+  const int reach = disks_.reach;
+  const int wmax = disks_.max_width;
+  win.width = static_cast<std::size_t>(win.w1 - win.w0);
+  win.pad = static_cast<std::size_t>(wmax);
+  win.stride = win.width + 2 * win.pad;
+  win.ring = 2 * reach + 1;
+  win.width_stride = kComponents * win.width;
+  win.slot_stride = static_cast<std::size_t>(wmax + 1) * win.width_stride;
+  win.capacity = std::max(kBatchCells, win.max_span);
+  if (cell_.size() < kComponents * win.stride) cell_.resize(kComponents * win.stride);
+  if (spans_.size() < win.slot_stride * static_cast<std::size_t>(win.ring)) {
+    spans_.resize(win.slot_stride * static_cast<std::size_t>(win.ring));
+  }
+  if (acc_.size() < kFeatureRadiusCount * kComponents * win.capacity) {
+    acc_.resize(kFeatureRadiusCount * kComponents * win.capacity);
+  }
+}
+
+// The hull of the spans each ring row must hold, and the widest span sum asked of it.
+void DiskPcaRows::FindRingSpans(int rows, int j_begin, int j_end, const int* i_lo, const int* i_hi,
+                                Window& win) {
+  const int reach = disks_.reach;
   const int r_begin = std::max(0, j_begin - reach);
   const int r_end = std::min(rows, j_end + reach);
+  win.r_begin = r_begin;
+  win.r_end = r_end;
   const std::size_t ring_rows = static_cast<std::size_t>(r_end - r_begin);
-  ring_lo_.assign(ring_rows, w1);
-  ring_hi_.assign(ring_rows, w0);
+  ring_lo_.assign(ring_rows, win.w1);
+  ring_hi_.assign(ring_rows, win.w0);
   ring_width_.assign(ring_rows, -1);
   for (int t = 0; t < j_end - j_begin; ++t) {
     if (i_lo[t] >= i_hi[t]) continue;
@@ -308,97 +356,123 @@ void DiskPcaRows::Compute(const ElevationMap& map, int j_begin, int j_end, const
       }
     }
   }
+}
 
-  const double res = resolution_m_;
-  const auto& cells = map.all_moments();
-  // H_w of `row`, component m, at window column 0.
-  const auto span = [&](int row, int w, int m) {
-    return spans_.data() + static_cast<std::size_t>(row % ring) * slot_stride +
-           static_cast<std::size_t>(w) * width_stride + static_cast<std::size_t>(m) * width;
-  };
-  const auto build_row = [&](int row) {
-    const std::size_t q = static_cast<std::size_t>(row - r_begin);
-    const int lo = ring_lo_[q], hi = ring_hi_[q], wneed = ring_width_[q];
-    if (lo >= hi || wneed < 0) return;  // no output row within reach needs it
-    const CellMoments* c = cells.data() + static_cast<std::size_t>(row) * cols;
-    // Column i of component m at cell_[m * stride + (i - w0 + pad)].
-    double* const cn = cell_.data();
-    const std::size_t first = static_cast<std::size_t>(lo - w0);
-    for (int i = lo - wneed; i < hi + wneed; ++i) {
-      double* const x = cn + (static_cast<std::size_t>(i - lo + wmax) + first);
-      if (i < 0 || i >= cols) {
-        for (int m = 0; m < kComponents; ++m) x[m * stride] = 0.0;
-        continue;
-      }
-      const CellMoments& mo = c[i];
-      x[kN * stride] = static_cast<double>(mo.count);
-      x[kSx * stride] = mo.sx;
-      x[kSy * stride] = mo.sy;
-      x[kSz * stride] = mo.sz;
-      x[kSxx * stride] = mo.sxx;
-      x[kSxy * stride] = mo.sxy;
-      x[kSxz * stride] = mo.sxz;
-      x[kSyy * stride] = mo.syy;
-      x[kSyz * stride] = mo.syz;
-      x[kSzz * stride] = mo.szz;
+// H_w of `row`, component m, at window column 0.
+inline double* DiskPcaRows::SpanSums(const Window& win, int row, int w, int m) {
+  return spans_.data() + static_cast<std::size_t>(row % win.ring) * win.slot_stride +
+         static_cast<std::size_t>(w) * win.width_stride + static_cast<std::size_t>(m) * win.width;
+}
+
+// Builds the ring rows that output row j needs and are not built yet (those from `built` on);
+// returns the new end of the built rows.
+int DiskPcaRows::FillRing(const ElevationMap& map, const Window& win, int j, int built) {
+  const int reach = disks_.reach;
+  const int need = std::min(map.rows(), j + reach + 1);
+  for (built = std::max(built, j - reach); built < need; ++built) BuildRingRow(map, win, built);
+  return built;
+}
+
+// The span sums of ring row `row`, unless no output row within reach needs it.
+void DiskPcaRows::BuildRingRow(const ElevationMap& map, const Window& win, int row) {
+  const std::size_t q = static_cast<std::size_t>(row - win.r_begin);
+  const int lo = ring_lo_[q], hi = ring_hi_[q], wneed = ring_width_[q];
+  if (lo >= hi || wneed < 0) return;  // no output row within reach needs it
+  LoadCellRow(map, win, row, lo, hi, wneed);
+  AddSpanSums(win, row, lo, hi, wneed);
+}
+
+// The moments of the cells lo - wneed .. hi + wneed - 1 of `row` into cell_: column i of
+// component m at cell_[m * stride + (i - w0 + pad)], zeros beyond the map's edges.
+void DiskPcaRows::LoadCellRow(const ElevationMap& map, const Window& win, int row, int lo, int hi,
+                              int wneed) {
+  const int cols = map.cols();
+  const int wmax = disks_.max_width;
+  const std::size_t stride = win.stride;
+  const CellMoments* c = map.all_moments().data() + static_cast<std::size_t>(row) * cols;
+  double* const cn = cell_.data();
+  const std::size_t first = static_cast<std::size_t>(lo - win.w0);
+  for (int i = lo - wneed; i < hi + wneed; ++i) {
+    double* const x = cn + (static_cast<std::size_t>(i - lo + wmax) + first);
+    if (i < 0 || i >= cols) {
+      for (int m = 0; m < kComponents; ++m) x[m * stride] = 0.0;
+      continue;
     }
-    const std::size_t n = static_cast<std::size_t>(hi - lo);
-    const double* const c_lo = cn + first + pad;  // cell lo of component m at c_lo[m * stride]
-    for (int m = 0; m < kComponents; ++m) {
-      std::copy_n(c_lo + m * stride, n, span(row, 0, m) + first);
-    }
-    for (int w = 1; w <= wneed; ++w) {
-      // Add cells i - w and i + w, whose centres lie dx = -+ w res from the centre of i
-      // (AddShiftedX, both at once; the padding supplies zeros beyond the edges).
-      const double dx = w * res;
-      const double* l = c_lo - w;  // component m of cell lo + i - w at l[m * stride + i]
-      const double* r = c_lo + w;
-      const double* p = span(row, w - 1, 0) + first;  // component m of H_{w-1} at p[m * width]
-      AddSpanPair(p, l, r, stride, dx, span(row, w, 0) + first, width, n);
-    }
-  };
-  // The batch: acc_ holds, per radius index k and component m, the disk sums of `filled` cells
-  // at acc_[(k * kComponents + m) * capacity + cell]; they are the cells of `out` from `flushed`.
-  std::size_t filled = 0, flushed = 0;
-  const auto flush = [&] {
-    for (int k = 0; k < kFeatureRadiusCount && filled > 0; ++k) {
-      const double* m[kComponents];
-      for (int q = 0; q < kComponents; ++q) {
-        m[q] = acc_.data() + (static_cast<std::size_t>(k) * kComponents + q) * capacity;
-      }
-      batch_.Run(m, filled, out + flushed * kFeatureRadiusCount + static_cast<std::size_t>(k),
-                 kFeatureRadiusCount);
-    }
-    flushed += filled;
-    filled = 0;
-  };
-  int built = r_begin;  // rows [r_begin, built) are in the ring
-  for (int j = j_begin; j < j_end; ++j) {
-    const int t = j - j_begin;
-    if (i_lo[t] >= i_hi[t]) continue;
-    const int need = std::min(rows, j + reach + 1);
-    for (built = std::max(built, j - reach); built < need; ++built) build_row(built);
-    const std::size_t n = static_cast<std::size_t>(i_hi[t] - i_lo[t]);
-    const std::size_t first = static_cast<std::size_t>(i_lo[t] - w0);
-    if (filled + n > capacity) flush();
-    for (int k = 0; k < kFeatureRadiusCount; ++k) {
-      const CellDisk& disk = disks_.disk[static_cast<std::size_t>(k)];
-      double* const a = acc_.data() + static_cast<std::size_t>(k) * kComponents * capacity + filled;
-      // The span sums of rows j + dj, whose centres lie dy = dj res from row j (AddShiftedY).
-      const int dj_lo = std::max(-disk.reach(), -j);
-      const int dj_hi = std::min(disk.reach(), rows - 1 - j);
-      const double* h[kMaxDiskRows];
-      double dy[kMaxDiskRows];
-      int q = 0;
-      for (int dj = dj_lo; dj <= dj_hi; ++dj, ++q) {
-        h[q] = span(j + dj, disk.half_width(dj), 0) + first;  // components at h + m * width
-        dy[q] = dj * res;
-      }
-      SumDiskRows(h, dy, q, width, a, capacity, n);
-    }
-    filled += n;
+    const CellMoments& mo = c[i];
+    x[kN * stride] = static_cast<double>(mo.count);
+    x[kSx * stride] = mo.sx;
+    x[kSy * stride] = mo.sy;
+    x[kSz * stride] = mo.sz;
+    x[kSxx * stride] = mo.sxx;
+    x[kSxy * stride] = mo.sxy;
+    x[kSxz * stride] = mo.sxz;
+    x[kSyy * stride] = mo.syy;
+    x[kSyz * stride] = mo.syz;
+    x[kSzz * stride] = mo.szz;
   }
-  flush();
+}
+
+// H_0 .. H_wneed of the cells lo .. hi - 1 of `row` from the cell row in cell_.
+void DiskPcaRows::AddSpanSums(const Window& win, int row, int lo, int hi, int wneed) {
+  const double res = resolution_m_;
+  const std::size_t stride = win.stride, width = win.width;
+  const std::size_t first = static_cast<std::size_t>(lo - win.w0);
+  const std::size_t n = static_cast<std::size_t>(hi - lo);
+  // Cell lo of component m at c_lo[m * stride].
+  const double* const c_lo = cell_.data() + first + win.pad;
+  for (int m = 0; m < kComponents; ++m) {
+    std::copy_n(c_lo + m * stride, n, SpanSums(win, row, 0, m) + first);
+  }
+  for (int w = 1; w <= wneed; ++w) {
+    // Add cells i - w and i + w, whose centres lie dx = -+ w res from the centre of i
+    // (AddShiftedX, both at once; the padding supplies zeros beyond the edges).
+    const double dx = w * res;
+    const double* l = c_lo - w;  // component m of cell lo + i - w at l[m * stride + i]
+    const double* r = c_lo + w;
+    const double* p = SpanSums(win, row, w - 1, 0) + first;  // H_{w-1}: m at p[m * width]
+    AddSpanPair(p, l, r, stride, dx, SpanSums(win, row, w, 0) + first, width, n);
+  }
+}
+
+// The disk sums at both radii of the n cells of output row j from window column `first` on into
+// the batch after its `filled` cells: acc_ holds, per radius index k and component m, the sums of
+// cell number c of the batch at acc_[(k * kComponents + m) * capacity + c].
+void DiskPcaRows::SumDisks(const Window& win, int rows, int j, std::size_t first, std::size_t n,
+                           std::size_t filled) {
+  const double res = resolution_m_;
+  const std::size_t capacity = win.capacity;
+  for (int k = 0; k < kFeatureRadiusCount; ++k) {
+    const CellDisk& disk = disks_.disk[static_cast<std::size_t>(k)];
+    double* const a = acc_.data() + static_cast<std::size_t>(k) * kComponents * capacity + filled;
+    // The span sums of rows j + dj, whose centres lie dy = dj res from row j (AddShiftedY).
+    const int dj_lo = std::max(-disk.reach(), -j);
+    const int dj_hi = std::min(disk.reach(), rows - 1 - j);
+    const double* h[kMaxDiskRows];
+    double dy[kMaxDiskRows];
+    int q = 0;
+    for (int dj = dj_lo; dj <= dj_hi; ++dj, ++q) {
+      // Components at h + m * width.
+      h[q] = SpanSums(win, j + dj, disk.half_width(dj), 0) + first;
+      dy[q] = dj * res;
+    }
+    SumDiskRows(h, dy, q, win.width, a, capacity, n);
+  }
+}
+
+// The solver on the `filled` cells of the batch, whose results go to the cells of `out` from
+// `flushed` on; empties the batch.
+void DiskPcaRows::Flush(const Window& win, PcaResult* out, std::size_t& filled,
+                        std::size_t& flushed) {
+  for (int k = 0; k < kFeatureRadiusCount && filled > 0; ++k) {
+    const double* m[kComponents];
+    for (int q = 0; q < kComponents; ++q) {
+      m[q] = acc_.data() + (static_cast<std::size_t>(k) * kComponents + q) * win.capacity;
+    }
+    batch_.Run(m, filled, out + flushed * kFeatureRadiusCount + static_cast<std::size_t>(k),
+               kFeatureRadiusCount);
+  }
+  flushed += filled;
+  filled = 0;
 }
 
 }  // namespace foothold::internal

@@ -79,6 +79,21 @@ class DiskPcaRows {
                PcaResult* out);
 
  private:
+  // The steps of Compute and their parts (disk_pca_rows.cc).
+  struct Window;
+  Window FindWindow(int cols, int j_begin, int j_end, const int* i_lo, const int* i_hi) const;
+  void ReserveWorkspace(Window& win);
+  void FindRingSpans(int rows, int j_begin, int j_end, const int* i_lo, const int* i_hi,
+                     Window& win);
+  double* SpanSums(const Window& win, int row, int w, int m);
+  int FillRing(const ElevationMap& map, const Window& win, int j, int built);
+  void BuildRingRow(const ElevationMap& map, const Window& win, int row);
+  void LoadCellRow(const ElevationMap& map, const Window& win, int row, int lo, int hi, int wneed);
+  void AddSpanSums(const Window& win, int row, int lo, int hi, int wneed);
+  void SumDisks(const Window& win, int rows, int j, std::size_t first, std::size_t n,
+                std::size_t filled);
+  void Flush(const Window& win, PcaResult* out, std::size_t& filled, std::size_t& flushed);
+
   FeatureDisks disks_;
   double resolution_m_;
   std::vector<double> cell_;   // one padded row of cell moments, per component
