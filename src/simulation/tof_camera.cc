@@ -24,6 +24,142 @@ void Require(bool ok, const char* what, const char* field, double value, const c
   }
 }
 
+// A W x H frame with no return at any pixel and no points.
+void ClearFrame(int W, int H, TofFrame& f) {
+  const std::size_t n = static_cast<std::size_t>(W) * H;
+  f.width_px = W;
+  f.height_px = H;
+  f.range_m.assign(n, kNaN);
+  f.clean_range_m.assign(n, kNaN);
+  f.incidence_deg.assign(n, kNaN);
+  f.status.assign(n, TofPixel::kNoReturn);
+  f.points_C.clear();
+  f.point_pixel.clear();
+  f.dropped = {};
+  f.mixed = 0;
+}
+
+// One ray per pixel (rays_C, in the camera frame) against the terrain: the clean range and the
+// incidence angle of each pixel that hits it.
+void CastPixelRays(const World& world, const Eigen::Isometry3d& X_W_C,
+                   const std::vector<Eigen::Vector3d>& rays_C, TofFrame& f) {
+  const std::size_t n = rays_C.size();
+  const Eigen::Matrix3d R_WC = X_W_C.rotation();
+  const Eigen::Vector3d p_WC = X_W_C.translation();
+  for (std::size_t k = 0; k < n; ++k) {
+    const Eigen::Vector3d dir_W = R_WC * rays_C[k];
+    const std::optional<TerrainRayHit> hit = world.CastTerrainRay(p_WC, dir_W);
+    if (!hit) continue;
+    f.clean_range_m[k] = hit->distance_m;
+    const double cos_incidence = std::clamp(-hit->normal_W.dot(dir_W), -1.0, 1.0);
+    f.incidence_deg[k] = RadToDeg(std::acos(cos_incidence));
+  }
+}
+
+bool InRange(const TofCameraParams& params, double r) {
+  return r >= params.min_range_m && r <= params.max_range_m;
+}
+
+// What the mixed-pixel model needs of the camera and the noise options.
+struct MixedPixelLimits {
+  double pitch_u_rad;  // angle between neighbouring pixels along u
+  double pitch_v_rad;  // along v
+  double tan_max_incidence;
+};
+
+// The clean range of the 4-neighbour of pixel (u, v), of clean range r, across the largest range
+// jump above the threshold; NaN when no jump is above it.
+double AcrossLargestJump(const TofFrame& f, const TofNoiseOptions& noise,
+                         const MixedPixelLimits& limits, int u, int v, double r) {
+  const int W = f.width_px;
+  const int H = f.height_px;
+  double other = kNaN;
+  double excess = 0.0;
+  const int du[4] = {-1, 1, 0, 0};
+  const int dv[4] = {0, 0, -1, 1};
+  for (int i = 0; i < 4; ++i) {
+    const int uu = u + du[i];
+    const int vv = v + dv[i];
+    if (uu < 0 || vv < 0 || uu >= W || vv >= H) continue;
+    const double rn = f.clean_range_m[static_cast<std::size_t>(vv) * W + uu];
+    if (std::isnan(rn)) continue;
+    const double pitch = du[i] != 0 ? limits.pitch_u_rad : limits.pitch_v_rad;
+    const double threshold =
+        noise.mixed_jump_m + std::min(r, rn) * pitch * limits.tan_max_incidence;
+    const double over = std::abs(rn - r) - threshold;
+    if (over > excess) {
+      excess = over;
+      other = rn;
+    }
+  }
+  return other;
+}
+
+// Pixel (u, v), of clean range r within range and not dropped: the mixed-pixel model, then range
+// noise, then the range check; records the range and the point, or the drop.
+void MeasureReturn(const TofCameraParams& params, const TofNoiseOptions& noise,
+                   const MixedPixelLimits& limits, const std::vector<Eigen::Vector3d>& rays_C,
+                   int u, int v, double r, DeterministicRandom& rng, TofFrame& f) {
+  const std::size_t k = static_cast<std::size_t>(v) * f.width_px + u;
+  double measured = r;
+  TofPixel status = TofPixel::kValid;
+  if (noise.mixed_pixels) {
+    const double other = AcrossLargestJump(f, noise, limits, u, v, r);
+    if (!std::isnan(other) && rng.Uniform01() < noise.mixed_probability) {
+      const double fg = std::min(r, other);
+      const double bg = std::max(r, other);
+      measured = fg + rng.Uniform01() * (bg - fg);
+      status = TofPixel::kMixed;
+    }
+  }
+  if (noise.range_noise) {
+    const double sigma = noise.range_sigma0_m + noise.range_sigma2_per_m * measured * measured;
+    measured += sigma * rng.Normal();
+  }
+  if (!InRange(params, measured)) {
+    f.status[k] = TofPixel::kOutOfRange;
+    ++f.dropped.out_of_range;
+    return;
+  }
+  f.status[k] = status;
+  f.range_m[k] = measured;
+  if (status == TofPixel::kMixed) ++f.mixed;
+  f.points_C.push_back(measured * rays_C[k]);
+  f.point_pixel.push_back(static_cast<int>(k));
+}
+
+// Classifies each pixel on its clean range (no return, out of range, grazing); then mixed pixels
+// and range noise, in pixel order.
+void MeasurePixels(const TofCameraParams& params, const TofNoiseOptions& noise, std::uint64_t seed,
+                   const std::vector<Eigen::Vector3d>& rays_C, TofFrame& f) {
+  const int W = f.width_px;
+  const int H = f.height_px;
+  DeterministicRandom rng(MixSeed(seed, 0));
+  const MixedPixelLimits limits{DegToRad(params.hfov_deg) / W, DegToRad(params.vfov_deg) / H,
+                                std::tan(DegToRad(std::min(noise.max_incidence_deg, 89.0)))};
+  for (int v = 0; v < H; ++v) {
+    for (int u = 0; u < W; ++u) {
+      const std::size_t k = static_cast<std::size_t>(v) * W + u;
+      const double r = f.clean_range_m[k];
+      if (std::isnan(r)) {
+        ++f.dropped.no_return;
+        continue;
+      }
+      if (!InRange(params, r)) {
+        f.status[k] = TofPixel::kOutOfRange;
+        ++f.dropped.out_of_range;
+        continue;
+      }
+      if (noise.grazing_dropout && f.incidence_deg[k] > noise.max_incidence_deg) {
+        f.status[k] = TofPixel::kGrazing;
+        ++f.dropped.grazing;
+        continue;
+      }
+      MeasureReturn(params, noise, limits, rays_C, u, v, r, rng, f);
+    }
+  }
+}
+
 }  // namespace
 
 Eigen::Isometry3d TofCameraParams::X_B_C() const {
@@ -141,102 +277,9 @@ void TofCamera::Capture(const World& world, const Eigen::Isometry3d& X_W_C,
   FOOTHOLD_CHECK(frame != nullptr, "null frame");
   FOOTHOLD_CHECK(X_W_C.matrix().allFinite(), "non-finite camera pose");
   noise.Validate();
-  const int W = params_.width_px;
-  const int H = params_.height_px;
-  const std::size_t n = static_cast<std::size_t>(W) * H;
-  TofFrame& f = *frame;
-  f.width_px = W;
-  f.height_px = H;
-  f.range_m.assign(n, kNaN);
-  f.clean_range_m.assign(n, kNaN);
-  f.incidence_deg.assign(n, kNaN);
-  f.status.assign(n, TofPixel::kNoReturn);
-  f.points_C.clear();
-  f.point_pixel.clear();
-  f.dropped = {};
-  f.mixed = 0;
-
-  // 1. One ray per pixel against the terrain.
-  const Eigen::Matrix3d R_WC = X_W_C.rotation();
-  const Eigen::Vector3d p_WC = X_W_C.translation();
-  for (std::size_t k = 0; k < n; ++k) {
-    const Eigen::Vector3d dir_W = R_WC * rays_C_[k];
-    const std::optional<TerrainRayHit> hit = world.CastTerrainRay(p_WC, dir_W);
-    if (!hit) continue;
-    f.clean_range_m[k] = hit->distance_m;
-    const double cos_incidence = std::clamp(-hit->normal_W.dot(dir_W), -1.0, 1.0);
-    f.incidence_deg[k] = RadToDeg(std::acos(cos_incidence));
-  }
-
-  // 2. Classify on the clean range; then mixed pixels and range noise, in pixel order.
-  DeterministicRandom rng(MixSeed(seed, 0));
-  const double pitch_u_rad = DegToRad(params_.hfov_deg) / W;
-  const double pitch_v_rad = DegToRad(params_.vfov_deg) / H;
-  const double tan_max_incidence = std::tan(DegToRad(std::min(noise.max_incidence_deg, 89.0)));
-  auto in_range = [this](double r) { return r >= params_.min_range_m && r <= params_.max_range_m; };
-  for (int v = 0; v < H; ++v) {
-    for (int u = 0; u < W; ++u) {
-      const std::size_t k = static_cast<std::size_t>(v) * W + u;
-      const double r = f.clean_range_m[k];
-      if (std::isnan(r)) {
-        ++f.dropped.no_return;
-        continue;
-      }
-      if (!in_range(r)) {
-        f.status[k] = TofPixel::kOutOfRange;
-        ++f.dropped.out_of_range;
-        continue;
-      }
-      if (noise.grazing_dropout && f.incidence_deg[k] > noise.max_incidence_deg) {
-        f.status[k] = TofPixel::kGrazing;
-        ++f.dropped.grazing;
-        continue;
-      }
-      double measured = r;
-      TofPixel status = TofPixel::kValid;
-      if (noise.mixed_pixels) {
-        // The 4-neighbour across the largest range jump, if above the threshold.
-        double other = kNaN;
-        double excess = 0.0;
-        const int du[4] = {-1, 1, 0, 0};
-        const int dv[4] = {0, 0, -1, 1};
-        for (int i = 0; i < 4; ++i) {
-          const int uu = u + du[i];
-          const int vv = v + dv[i];
-          if (uu < 0 || vv < 0 || uu >= W || vv >= H) continue;
-          const double rn = f.clean_range_m[static_cast<std::size_t>(vv) * W + uu];
-          if (std::isnan(rn)) continue;
-          const double pitch = du[i] != 0 ? pitch_u_rad : pitch_v_rad;
-          const double threshold = noise.mixed_jump_m + std::min(r, rn) * pitch * tan_max_incidence;
-          const double over = std::abs(rn - r) - threshold;
-          if (over > excess) {
-            excess = over;
-            other = rn;
-          }
-        }
-        if (!std::isnan(other) && rng.Uniform01() < noise.mixed_probability) {
-          const double fg = std::min(r, other);
-          const double bg = std::max(r, other);
-          measured = fg + rng.Uniform01() * (bg - fg);
-          status = TofPixel::kMixed;
-        }
-      }
-      if (noise.range_noise) {
-        const double sigma = noise.range_sigma0_m + noise.range_sigma2_per_m * measured * measured;
-        measured += sigma * rng.Normal();
-      }
-      if (!in_range(measured)) {
-        f.status[k] = TofPixel::kOutOfRange;
-        ++f.dropped.out_of_range;
-        continue;
-      }
-      f.status[k] = status;
-      f.range_m[k] = measured;
-      if (status == TofPixel::kMixed) ++f.mixed;
-      f.points_C.push_back(measured * rays_C_[k]);
-      f.point_pixel.push_back(static_cast<int>(k));
-    }
-  }
+  ClearFrame(params_.width_px, params_.height_px, *frame);
+  CastPixelRays(world, X_W_C, rays_C_, *frame);
+  MeasurePixels(params_, noise, seed, rays_C_, *frame);
 }
 
 }  // namespace foothold
