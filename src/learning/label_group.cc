@@ -52,6 +52,141 @@ void RequireFinite2(const Eigen::Vector2d& p, const char* key) {
   if (!p.allFinite()) throw InputError(std::string("group field \"") + key + "\" is not finite");
 }
 
+// The required "leg" of a group.
+Leg ReadLeg(const Json& j, std::string_view where) {
+  if (!j.contains("leg")) Fail(where, "missing \"leg\"");
+  if (!j["leg"].is_string())
+    Fail(where, "\"leg\" must be a string, found " + JsonForMessage(j["leg"]));
+  const auto leg = ParseLeg(j["leg"].get<std::string>());
+  if (!leg) Fail(where, "unknown leg " + JsonForMessage(j["leg"]) + " (expected LF, RF, LB or RB)");
+  return *leg;
+}
+
+// The required "order" of a group: a permutation of 0, 1, 2, 3.
+std::array<int, kGroupSize> ReadOrder(const Json& j, std::string_view where) {
+  std::array<int, kGroupSize> out{};
+  if (!j.contains("order")) Fail(where, "missing \"order\"");
+  const Json& order = j["order"];
+  if (!order.is_array() || order.size() != static_cast<std::size_t>(kGroupSize)) {
+    Fail(where, "\"order\" must list 4 candidate indices, found " + JsonForMessage(order));
+  }
+  for (int k = 0; k < kGroupSize; ++k) {
+    const Json& x = order[static_cast<std::size_t>(k)];
+    if (!x.is_number_integer()) Fail(where, "\"order\" holds a non-integer " + JsonForMessage(x));
+    out[static_cast<std::size_t>(k)] = static_cast<int>(std::clamp<std::int64_t>(
+        x.get<std::int64_t>(), -1, kGroupSize));  // out-of-range values fail the check below
+  }
+  if (!IsPermutation(out)) {
+    Fail(where, "\"order\" " + JsonForMessage(order) + " is not a permutation of 0, 1, 2, 3");
+  }
+  return out;
+}
+
+// The feature set a "feature_set" value names.
+const FeatureSet* ReadFeatureSet(const Json& name, std::string_view where) {
+  if (!name.is_string()) {
+    Fail(where, "\"feature_set\" must be paper or extended, found " + JsonForMessage(name));
+  }
+  const std::string n = name.get<std::string>();
+  const FeatureSet* set = nullptr;
+  for (const FeatureSet* s : FeatureSet::All()) {
+    if (s->name() == n) set = s;
+  }
+  if (!set) {
+    Fail(where, "\"feature_set\" must be paper or extended, found " + JsonForMessage(name));
+  }
+  return set;
+}
+
+// Feature vector xi of candidate c: set.size() finite numbers.
+Eigen::VectorXd ReadFeatureVector(const Json& xi, const FeatureSet& set, int c,
+                                  std::string_view where) {
+  if (!xi.is_array()) {
+    Fail(where, "feature vector " + std::to_string(c) + " must be an array of numbers, found " +
+                    JsonForMessage(xi));
+  }
+  if (xi.size() != static_cast<std::size_t>(set.size())) {
+    const bool missing = xi.size() < static_cast<std::size_t>(set.size());
+    const int k = static_cast<int>(missing ? xi.size() : static_cast<std::size_t>(set.size()));
+    Fail(where, "feature vector " + std::to_string(c) + " has " + std::to_string(xi.size()) +
+                    " numbers, the " + std::string(set.name()) + " feature set " +
+                    std::to_string(set.size()) +
+                    (missing ? " (feature '" + std::string(set.at(k).name) + "' and on missing)"
+                             : std::string(" (extra numbers after '") +
+                                   std::string(set.at(set.size() - 1).name) + "')"));
+  }
+  Eigen::VectorXd out(set.size());
+  for (int k = 0; k < set.size(); ++k) {
+    const Json& x = xi[static_cast<std::size_t>(k)];
+    if (!x.is_number()) {
+      Fail(where, "feature " + std::string(set.at(k).name) + " of candidate " + std::to_string(c) +
+                      " is " + JsonForMessage(x) + ", not a number");
+    }
+    const double v = x.get<double>();
+    if (!std::isfinite(v))
+      Fail(where, "a feature of candidate " + std::to_string(c) + " is not finite");
+    out(k) = v;
+  }
+  return out;
+}
+
+// The required "features" of a group: four vectors of the feature set.
+void ReadFeatures(const Json& j, const FeatureSet& set, std::string_view where, LabelGroup& g) {
+  if (!j.contains("features")) Fail(where, "missing \"features\"");
+  const Json& features = j["features"];
+  if (!features.is_array() || features.size() != static_cast<std::size_t>(kGroupSize)) {
+    Fail(where, "\"features\" must hold 4 feature vectors, found " +
+                    std::to_string(features.is_array() ? features.size() : 0) +
+                    (features.is_array() ? "" : " (not an array)"));
+  }
+  for (int c = 0; c < kGroupSize; ++c) {
+    g.features[static_cast<std::size_t>(c)] =
+        ReadFeatureVector(features[static_cast<std::size_t>(c)], set, c, where);
+  }
+}
+
+// The optional context that lets a group's features be recomputed: "map", "center",
+// "heading_deg", "default" and "candidates".
+void ReadContext(const Json& j, std::string_view where, LabelGroup& g) {
+  if (j.contains("map")) {
+    if (!j["map"].is_string())
+      Fail(where, "\"map\" must be a string, found " + JsonForMessage(j["map"]));
+    g.map_path = j["map"].get<std::string>();
+  }
+  if (j.contains("center")) g.p_W_center = Point2(j["center"], where, "center");
+  if (j.contains("heading_deg"))
+    g.heading_deg = FiniteNumber(j["heading_deg"], where, "heading_deg");
+  if (j.contains("default")) g.p_W_default = Point2(j["default"], where, "default");
+  if (j.contains("candidates")) {
+    const Json& c = j["candidates"];
+    if (!c.is_array() || c.size() != static_cast<std::size_t>(kGroupSize)) {
+      Fail(where, "\"candidates\" must hold 4 [x, y] positions, found " + JsonForMessage(c));
+    }
+    std::array<Eigen::Vector2d, kGroupSize> p;
+    for (int k = 0; k < kGroupSize; ++k) {
+      p[static_cast<std::size_t>(k)] = Point2(c[static_cast<std::size_t>(k)], where, "candidates");
+    }
+    g.p_W_candidates = p;
+  }
+}
+
+// The optional "source" and "seed" of a group.
+void ReadProvenance(const Json& j, std::string_view where, LabelGroup& g) {
+  if (j.contains("source")) {
+    if (!j["source"].is_string()) {
+      Fail(where, "\"source\" must be a string, found " + JsonForMessage(j["source"]));
+    }
+    g.source = j["source"].get<std::string>();
+  }
+  if (j.contains("seed")) {
+    const Json& s = j["seed"];
+    if (!s.is_number_unsigned()) {
+      Fail(where, "\"seed\" must be a non-negative integer, found " + JsonForMessage(s));
+    }
+    g.seed = s.get<std::uint64_t>();
+  }
+}
+
 }  // namespace
 
 nlohmann::ordered_json LabelGroupToJson(const LabelGroup& group) {
@@ -113,114 +248,12 @@ nlohmann::ordered_json LabelGroupToJson(const LabelGroup& group) {
 LabelGroup LabelGroupFromJson(const Json& j, std::string_view where) {
   if (!j.is_object()) Fail(where, "a group must be a JSON object, found " + JsonForMessage(j));
   LabelGroup g;
-
-  if (!j.contains("leg")) Fail(where, "missing \"leg\"");
-  if (!j["leg"].is_string())
-    Fail(where, "\"leg\" must be a string, found " + JsonForMessage(j["leg"]));
-  const auto leg = ParseLeg(j["leg"].get<std::string>());
-  if (!leg) Fail(where, "unknown leg " + JsonForMessage(j["leg"]) + " (expected LF, RF, LB or RB)");
-  g.leg = *leg;
-
-  if (!j.contains("order")) Fail(where, "missing \"order\"");
-  const Json& order = j["order"];
-  if (!order.is_array() || order.size() != static_cast<std::size_t>(kGroupSize)) {
-    Fail(where, "\"order\" must list 4 candidate indices, found " + JsonForMessage(order));
-  }
-  for (int k = 0; k < kGroupSize; ++k) {
-    const Json& x = order[static_cast<std::size_t>(k)];
-    if (!x.is_number_integer()) Fail(where, "\"order\" holds a non-integer " + JsonForMessage(x));
-    g.order[static_cast<std::size_t>(k)] = static_cast<int>(std::clamp<std::int64_t>(
-        x.get<std::int64_t>(), -1, kGroupSize));  // out-of-range values fail the check below
-  }
-  if (!IsPermutation(g.order)) {
-    Fail(where, "\"order\" " + JsonForMessage(order) + " is not a permutation of 0, 1, 2, 3");
-  }
-
-  if (j.contains("feature_set")) {
-    const Json& name = j["feature_set"];
-    if (!name.is_string()) {
-      Fail(where, "\"feature_set\" must be paper or extended, found " + JsonForMessage(name));
-    }
-    const std::string n = name.get<std::string>();
-    g.feature_set = nullptr;
-    for (const FeatureSet* s : FeatureSet::All()) {
-      if (s->name() == n) g.feature_set = s;
-    }
-    if (!g.feature_set) {
-      Fail(where, "\"feature_set\" must be paper or extended, found " + JsonForMessage(name));
-    }
-  }
-  const FeatureSet& set = *g.feature_set;
-  if (!j.contains("features")) Fail(where, "missing \"features\"");
-  const Json& features = j["features"];
-  if (!features.is_array() || features.size() != static_cast<std::size_t>(kGroupSize)) {
-    Fail(where, "\"features\" must hold 4 feature vectors, found " +
-                    std::to_string(features.is_array() ? features.size() : 0) +
-                    (features.is_array() ? "" : " (not an array)"));
-  }
-  for (int c = 0; c < kGroupSize; ++c) {
-    const Json& xi = features[static_cast<std::size_t>(c)];
-    if (!xi.is_array()) {
-      Fail(where, "feature vector " + std::to_string(c) + " must be an array of numbers, found " +
-                      JsonForMessage(xi));
-    }
-    if (xi.size() != static_cast<std::size_t>(set.size())) {
-      const bool missing = xi.size() < static_cast<std::size_t>(set.size());
-      const int k = static_cast<int>(missing ? xi.size() : static_cast<std::size_t>(set.size()));
-      Fail(where, "feature vector " + std::to_string(c) + " has " + std::to_string(xi.size()) +
-                      " numbers, the " + std::string(set.name()) + " feature set " +
-                      std::to_string(set.size()) +
-                      (missing ? " (feature '" + std::string(set.at(k).name) + "' and on missing)"
-                               : std::string(" (extra numbers after '") +
-                                     std::string(set.at(set.size() - 1).name) + "')"));
-    }
-    g.features[static_cast<std::size_t>(c)].resize(set.size());
-    for (int k = 0; k < set.size(); ++k) {
-      const Json& x = xi[static_cast<std::size_t>(k)];
-      if (!x.is_number()) {
-        Fail(where, "feature " + std::string(set.at(k).name) + " of candidate " +
-                        std::to_string(c) + " is " + JsonForMessage(x) + ", not a number");
-      }
-      const double v = x.get<double>();
-      if (!std::isfinite(v))
-        Fail(where, "a feature of candidate " + std::to_string(c) + " is not finite");
-      g.features[static_cast<std::size_t>(c)](k) = v;
-    }
-  }
-
-  if (j.contains("map")) {
-    if (!j["map"].is_string())
-      Fail(where, "\"map\" must be a string, found " + JsonForMessage(j["map"]));
-    g.map_path = j["map"].get<std::string>();
-  }
-  if (j.contains("center")) g.p_W_center = Point2(j["center"], where, "center");
-  if (j.contains("heading_deg"))
-    g.heading_deg = FiniteNumber(j["heading_deg"], where, "heading_deg");
-  if (j.contains("default")) g.p_W_default = Point2(j["default"], where, "default");
-  if (j.contains("candidates")) {
-    const Json& c = j["candidates"];
-    if (!c.is_array() || c.size() != static_cast<std::size_t>(kGroupSize)) {
-      Fail(where, "\"candidates\" must hold 4 [x, y] positions, found " + JsonForMessage(c));
-    }
-    std::array<Eigen::Vector2d, kGroupSize> p;
-    for (int k = 0; k < kGroupSize; ++k) {
-      p[static_cast<std::size_t>(k)] = Point2(c[static_cast<std::size_t>(k)], where, "candidates");
-    }
-    g.p_W_candidates = p;
-  }
-  if (j.contains("source")) {
-    if (!j["source"].is_string()) {
-      Fail(where, "\"source\" must be a string, found " + JsonForMessage(j["source"]));
-    }
-    g.source = j["source"].get<std::string>();
-  }
-  if (j.contains("seed")) {
-    const Json& s = j["seed"];
-    if (!s.is_number_unsigned()) {
-      Fail(where, "\"seed\" must be a non-negative integer, found " + JsonForMessage(s));
-    }
-    g.seed = s.get<std::uint64_t>();
-  }
+  g.leg = ReadLeg(j, where);
+  g.order = ReadOrder(j, where);
+  if (j.contains("feature_set")) g.feature_set = ReadFeatureSet(j["feature_set"], where);
+  ReadFeatures(j, *g.feature_set, where, g);
+  ReadContext(j, where, g);
+  ReadProvenance(j, where, g);
   return g;
 }
 
