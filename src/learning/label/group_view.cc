@@ -51,6 +51,133 @@ void AddLeg(const RobotModel& model, Leg leg, const BodyPose2& pose, double body
   }
 }
 
+// The group's pose, the robot's dimensions and the candidate rectangle of the default foothold
+// (at elevation default_z).
+nlohmann::ordered_json GroupHeaderJson(const RobotModel& model, const ElevationMap& map,
+                                       const TrainingGroup& group, int group_id,
+                                       const std::optional<double>& default_z,
+                                       const SelectionOptions& selection) {
+  const BodyPose2& pose = group.pose;
+  const GridGeometry& grid = map.geometry();
+  nlohmann::ordered_json j;
+  j["group_id"] = group_id;
+  j["leg"] = LegName(group.leg);
+  j["center"] = Point(pose.p_W_center);
+  j["heading_deg"] = RadToDeg(pose.heading_rad);
+  j["body_z"] = group.body_z_W;
+  j["trunk"] = {{"half_length_m", model.a}, {"half_width_m", model.b}};
+  j["foot_radius_m"] = model.foot_radius;
+  j["resolution_m"] = grid.resolution;
+  j["default"] = Point(group.p_W_default);
+  j["default_z"] = OptionalNumber(default_z);
+  j["rectangle"] = nlohmann::ordered_json::array();
+  for (const Eigen::Vector2d& corner :
+       CandidateRectangle(group.p_W_default, pose.heading_rad, selection)) {
+    j["rectangle"].push_back(Point(corner));
+  }
+  return j;
+}
+
+// Candidate k of the group: where it is, its features and the leg standing on it.
+nlohmann::ordered_json CandidateJson(const RobotModel& model, const ElevationMap& map,
+                                     const TrainingGroup& group, std::size_t k,
+                                     const std::optional<double>& default_z) {
+  const CellIndex cell = group.cells[k];
+  const std::optional<double> z = map.elevation(cell);
+  FOOTHOLD_CHECK(z.has_value(), "candidate cell (" << cell.i << ", " << cell.j
+                                                   << ") is unmapped but has features");
+  const Eigen::Vector2d& p = group.p_W_candidates[k];
+  const FeatureVector& xi = group.features[k];
+  nlohmann::ordered_json c;
+  c["index"] = k;
+  c["color"] = kCandidateColorNames[k];
+  c["position"] = Point(Eigen::Vector3d(p.x(), p.y(), *z));
+  c["cell"] = {cell.i, cell.j};
+  c["forward_m"] = xi[kForward];
+  c["lateral_m"] = xi[kLateral];
+  c["distance_m"] = xi[kDistance];
+  c["rise_m"] = default_z ? nlohmann::ordered_json(*z - *default_z) : nullptr;
+  c["features"] = nlohmann::ordered_json::array();
+  for (int f = 0; f < kFeatureCount; ++f) c["features"].push_back(xi[f]);
+  // The leg and stance features by their registered names (docs/FEATURES.md).
+  c["leg_features"] = nlohmann::ordered_json::object();
+  const CandidateValues values{&xi, &group.leg_features[k]};
+  for (const FeatureDefinition& f : FeatureRegistry()) {
+    if (f.group == FeatureGroup::kLeg) c["leg_features"][std::string(f.name)] = f.value(values);
+  }
+  AddLeg(model, group.leg, group.pose, group.body_z_W, Eigen::Vector3d(p.x(), p.y(), *z), c);
+  return c;
+}
+
+nlohmann::ordered_json CandidatesJson(const RobotModel& model, const ElevationMap& map,
+                                      const TrainingGroup& group,
+                                      const std::optional<double>& default_z) {
+  nlohmann::ordered_json candidates = nlohmann::ordered_json::array();
+  for (std::size_t k = 0; k < group.cells.size(); ++k) {
+    candidates.push_back(CandidateJson(model, map, group, k, default_z));
+  }
+  return candidates;
+}
+
+// The other three legs on their default footholds.
+nlohmann::ordered_json StanceJson(const RobotModel& model, const ElevationMap& map,
+                                  const TrainingGroup& group) {
+  nlohmann::ordered_json stance = nlohmann::ordered_json::array();
+  for (const Leg leg : kAllLegs) {
+    if (leg == group.leg) continue;
+    const Eigen::Vector2d& foot = group.p_W_feet[static_cast<std::size_t>(LegIndex(leg))];
+    const std::optional<double> z = map.ElevationAt(foot);
+    nlohmann::ordered_json s;
+    s["leg"] = LegName(leg);
+    s["default"] = Point(foot);
+    s["default_z"] = OptionalNumber(z);
+    if (z) {
+      AddLeg(model, leg, group.pose, group.body_z_W, Eigen::Vector3d(foot.x(), foot.y(), *z), s);
+    } else {
+      s["reachable"] = false;
+      s["ik"] = "the default foothold is on an unmapped cell";
+      s["joints_deg"] = nullptr;
+      s["segments"] = nullptr;
+    }
+    stance.push_back(std::move(s));
+  }
+  return stance;
+}
+
+// The elevations of the patch's cells (rounded to the height quantum), row after row.
+nlohmann::ordered_json PatchJson(const ElevationMap& map, const MapPatch& patch,
+                                 const GroupViewOptions& options) {
+  const GridGeometry& grid = map.geometry();
+  nlohmann::ordered_json heights = nlohmann::ordered_json::array();
+  double z_min = std::numeric_limits<double>::infinity();
+  double z_max = -std::numeric_limits<double>::infinity();
+  const double q = options.height_quantum_m;
+  for (int r = 0; r < patch.rows; ++r) {
+    for (int c = 0; c < patch.cols; ++c) {
+      const CellIndex cell{patch.first.i + c * patch.stride, patch.first.j + r * patch.stride};
+      const std::optional<double> z = map.elevation(cell);
+      if (!z) {
+        heights.push_back(nullptr);
+        continue;
+      }
+      z_min = std::min(z_min, *z);
+      z_max = std::max(z_max, *z);
+      heights.push_back(q > 0.0 ? std::round(*z / q) * q : *z);
+    }
+  }
+  nlohmann::ordered_json pj;
+  pj["first_cell"] = {patch.first.i, patch.first.j};
+  pj["origin"] = Point(grid.CellCenter(patch.first));
+  pj["spacing_m"] = grid.resolution * patch.stride;
+  pj["stride"] = patch.stride;
+  pj["cols"] = patch.cols;
+  pj["rows"] = patch.rows;
+  pj["z_min"] = std::isfinite(z_min) ? nlohmann::ordered_json(z_min) : nullptr;
+  pj["z_max"] = std::isfinite(z_max) ? nlohmann::ordered_json(z_max) : nullptr;
+  pj["heights"] = std::move(heights);
+  return pj;
+}
+
 }  // namespace
 
 MapPatch GroupPatch(const RobotModel& model, const ElevationMap& map, const TrainingGroup& group,
@@ -113,106 +240,11 @@ nlohmann::ordered_json GroupViewToJson(const RobotModel& model, const ElevationM
                                        const TrainingGroup& group, int group_id,
                                        const SelectionOptions& selection,
                                        const GroupViewOptions& options) {
-  const BodyPose2& pose = group.pose;
-  const GridGeometry& grid = map.geometry();
-  nlohmann::ordered_json j;
-  j["group_id"] = group_id;
-  j["leg"] = LegName(group.leg);
-  j["center"] = Point(pose.p_W_center);
-  j["heading_deg"] = RadToDeg(pose.heading_rad);
-  j["body_z"] = group.body_z_W;
-  j["trunk"] = {{"half_length_m", model.a}, {"half_width_m", model.b}};
-  j["foot_radius_m"] = model.foot_radius;
-  j["resolution_m"] = grid.resolution;
-  j["default"] = Point(group.p_W_default);
   const std::optional<double> default_z = map.ElevationAt(group.p_W_default);
-  j["default_z"] = OptionalNumber(default_z);
-  j["rectangle"] = nlohmann::ordered_json::array();
-  for (const Eigen::Vector2d& corner :
-       CandidateRectangle(group.p_W_default, pose.heading_rad, selection)) {
-    j["rectangle"].push_back(Point(corner));
-  }
-
-  nlohmann::ordered_json candidates = nlohmann::ordered_json::array();
-  for (std::size_t k = 0; k < group.cells.size(); ++k) {
-    const CellIndex cell = group.cells[k];
-    const std::optional<double> z = map.elevation(cell);
-    FOOTHOLD_CHECK(z.has_value(), "candidate cell (" << cell.i << ", " << cell.j
-                                                     << ") is unmapped but has features");
-    const Eigen::Vector2d& p = group.p_W_candidates[k];
-    const FeatureVector& xi = group.features[k];
-    nlohmann::ordered_json c;
-    c["index"] = k;
-    c["color"] = kCandidateColorNames[k];
-    c["position"] = Point(Eigen::Vector3d(p.x(), p.y(), *z));
-    c["cell"] = {cell.i, cell.j};
-    c["forward_m"] = xi[kForward];
-    c["lateral_m"] = xi[kLateral];
-    c["distance_m"] = xi[kDistance];
-    c["rise_m"] = default_z ? nlohmann::ordered_json(*z - *default_z) : nullptr;
-    c["features"] = nlohmann::ordered_json::array();
-    for (int f = 0; f < kFeatureCount; ++f) c["features"].push_back(xi[f]);
-    // The leg and stance features by their registered names (docs/FEATURES.md).
-    c["leg_features"] = nlohmann::ordered_json::object();
-    const CandidateValues values{&xi, &group.leg_features[k]};
-    for (const FeatureDefinition& f : FeatureRegistry()) {
-      if (f.group == FeatureGroup::kLeg) c["leg_features"][std::string(f.name)] = f.value(values);
-    }
-    AddLeg(model, group.leg, pose, group.body_z_W, Eigen::Vector3d(p.x(), p.y(), *z), c);
-    candidates.push_back(std::move(c));
-  }
-  j["candidates"] = std::move(candidates);
-
-  nlohmann::ordered_json stance = nlohmann::ordered_json::array();
-  for (const Leg leg : kAllLegs) {
-    if (leg == group.leg) continue;
-    const Eigen::Vector2d& foot = group.p_W_feet[static_cast<std::size_t>(LegIndex(leg))];
-    const std::optional<double> z = map.ElevationAt(foot);
-    nlohmann::ordered_json s;
-    s["leg"] = LegName(leg);
-    s["default"] = Point(foot);
-    s["default_z"] = OptionalNumber(z);
-    if (z) {
-      AddLeg(model, leg, pose, group.body_z_W, Eigen::Vector3d(foot.x(), foot.y(), *z), s);
-    } else {
-      s["reachable"] = false;
-      s["ik"] = "the default foothold is on an unmapped cell";
-      s["joints_deg"] = nullptr;
-      s["segments"] = nullptr;
-    }
-    stance.push_back(std::move(s));
-  }
-  j["stance"] = std::move(stance);
-
-  const MapPatch patch = GroupPatch(model, map, group, selection, options);
-  nlohmann::ordered_json heights = nlohmann::ordered_json::array();
-  double z_min = std::numeric_limits<double>::infinity();
-  double z_max = -std::numeric_limits<double>::infinity();
-  const double q = options.height_quantum_m;
-  for (int r = 0; r < patch.rows; ++r) {
-    for (int c = 0; c < patch.cols; ++c) {
-      const CellIndex cell{patch.first.i + c * patch.stride, patch.first.j + r * patch.stride};
-      const std::optional<double> z = map.elevation(cell);
-      if (!z) {
-        heights.push_back(nullptr);
-        continue;
-      }
-      z_min = std::min(z_min, *z);
-      z_max = std::max(z_max, *z);
-      heights.push_back(q > 0.0 ? std::round(*z / q) * q : *z);
-    }
-  }
-  nlohmann::ordered_json pj;
-  pj["first_cell"] = {patch.first.i, patch.first.j};
-  pj["origin"] = Point(grid.CellCenter(patch.first));
-  pj["spacing_m"] = grid.resolution * patch.stride;
-  pj["stride"] = patch.stride;
-  pj["cols"] = patch.cols;
-  pj["rows"] = patch.rows;
-  pj["z_min"] = std::isfinite(z_min) ? nlohmann::ordered_json(z_min) : nullptr;
-  pj["z_max"] = std::isfinite(z_max) ? nlohmann::ordered_json(z_max) : nullptr;
-  pj["heights"] = std::move(heights);
-  j["patch"] = std::move(pj);
+  nlohmann::ordered_json j = GroupHeaderJson(model, map, group, group_id, default_z, selection);
+  j["candidates"] = CandidatesJson(model, map, group, default_z);
+  j["stance"] = StanceJson(model, map, group);
+  j["patch"] = PatchJson(map, GroupPatch(model, map, group, selection, options), options);
   return j;
 }
 
