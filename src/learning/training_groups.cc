@@ -161,6 +161,110 @@ double TrunkMappedFraction(const RobotModel& model, const ElevationMap& map,
 
 }  // namespace internal
 
+namespace {
+
+[[noreturn]] void ThrowMapCannotHostTheRobot(const GridGeometry& grid,
+                                             const TrainingGroupOptions& options,
+                                             const TrainingGroupStats& stats) {
+  std::ostringstream out_msg;
+  out_msg << "the map (" << grid.cols * grid.resolution << " m x " << grid.rows * grid.resolution
+          << " m) cannot host the robot: only " << stats.poses_kept << " of "
+          << options.groups_per_leg << " poses had the whole robot over mapped ground with 4 "
+          << CandidatePoolName(options.pool) << " candidates per leg after " << stats.poses_drawn
+          << " random draws (" << stats.rejected_off_map << " off the map, "
+          << stats.rejected_unmapped << " over unmapped ground, " << stats.rejected_candidates
+          << " short of candidates)";
+  throw InputError(out_msg.str());
+}
+
+// A uniformly random body centre over the grid and heading in the options' range.
+BodyPose2 DrawPose(const GridGeometry& grid, const TrainingGroupOptions& options,
+                   DeterministicRandom& rng) {
+  const double x0 = grid.origin.x(), y0 = grid.origin.y();
+  const double x1 = x0 + grid.cols * grid.resolution, y1 = y0 + grid.rows * grid.resolution;
+  BodyPose2 pose;
+  pose.p_W_center = Eigen::Vector2d(rng.Uniform(x0, x1), rng.Uniform(y0, y1));
+  pose.heading_rad = DegToRad(rng.Uniform(options.heading_min_deg, options.heading_max_deg));
+  return pose;
+}
+
+// Whether the robot at `pose` lies inside the grid with enough mapped ground under its trunk;
+// counts the rejection in `stats` when not.
+bool RobotOverMappedGround(const RobotModel& model, const ElevationMap& map, const BodyPose2& pose,
+                           const TrainingGroupOptions& options, TrainingGroupStats& stats) {
+  if (!internal::RobotInsideGrid(model, map.geometry(), pose, options.selection)) {
+    ++stats.rejected_off_map;
+    return false;
+  }
+  // BodyHeightOverMap needs at least one mapped cell, whatever the fraction asked for.
+  const double mapped = internal::TrunkMappedFraction(model, map, pose);
+  if (mapped < options.min_trunk_mapped_fraction || mapped == 0.0) {
+    ++stats.rejected_unmapped;
+    return false;
+  }
+  return true;
+}
+
+// Draws the four candidates of `group` (its leg, pose and default foothold set) from the cells of
+// its candidate rectangle; counts the cells found not drawable in `stats`. Whether it found four.
+bool DrawCandidates(const RobotModel& model, const ElevationMap& map, const FeatureMap& features,
+                    const TrainingGroupOptions& options, DeterministicRandom& rng,
+                    TrainingGroupStats& stats, TrainingGroup& group) {
+  const GridGeometry& grid = map.geometry();
+  const BodyPose2& pose = group.pose;
+  std::vector<CellIndex> cells =
+      CandidateRegionCells(grid, group.p_W_default, pose.heading_rad, options.selection);
+  // A partial Fisher-Yates shuffle visits the cells in uniformly random order; the first 4
+  // drawable ones are a uniform draw without replacement from the drawable cells.
+  int taken = 0;
+  const std::size_t n = cells.size();
+  for (std::size_t i = 0; i < n && taken < kGroupSize; ++i) {
+    const std::size_t j = i + rng.UniformIndex(n - i);
+    std::swap(cells[i], cells[j]);
+    FeatureVector xi;
+    switch (ClassifyCell(model, map, features, pose, group.body_z_W, group.leg, group.p_W_default,
+                         cells[i], options, &xi)) {
+      case CellStatus::kDrawable: {
+        const auto k = static_cast<std::size_t>(taken++);
+        group.cells[k] = cells[i];
+        group.p_W_candidates[k] = grid.CellCenter(cells[i]);
+        group.features[k] = xi;
+        break;
+      }
+      case CellStatus::kOffMap:  // RobotInsideGrid put the whole rectangle on the grid
+        FOOTHOLD_CHECK(false,
+                       "rectangle cell (" << cells[i].i << ", " << cells[i].j << ") off the grid");
+        break;
+      case CellStatus::kInvalid: ++stats.cells_invalid; break;
+      case CellStatus::kCurvature: ++stats.cells_curvature; break;
+      case CellStatus::kUnreachable: ++stats.cells_unreachable; break;
+    }
+  }
+  return taken >= kGroupSize;
+}
+
+// The groups of the four legs at `pose`, leg after leg; false as soon as a leg has fewer than
+// four drawable candidates.
+bool DrawPoseGroups(const RobotModel& model, const ElevationMap& map, const FeatureMap& features,
+                    const BodyPose2& pose, const TrainingGroupOptions& options,
+                    DeterministicRandom& rng, TrainingGroupStats& stats,
+                    std::array<TrainingGroup, 4>& pose_groups) {
+  const double body_z_W = BodyHeightOverMap(model, map, pose);
+  const auto feet = DefaultFootholds(model, pose);
+  for (const Leg leg : kAllLegs) {
+    TrainingGroup& group = pose_groups[static_cast<std::size_t>(LegIndex(leg))];
+    group.leg = leg;
+    group.pose = pose;
+    group.body_z_W = body_z_W;
+    group.p_W_default = feet[static_cast<std::size_t>(LegIndex(leg))];
+    group.p_W_feet = feet;
+    if (!DrawCandidates(model, map, features, options, rng, stats, group)) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
 TrainingGroupSet GenerateTrainingGroups(const RobotModel& model, const ElevationMap& map,
                                         const TrainingGroupOptions& options,
                                         const FeatureMap* features) {
@@ -172,10 +276,6 @@ TrainingGroupSet GenerateTrainingGroups(const RobotModel& model, const Elevation
   } else {
     RequireFeatureMapMatches(*features, map, options.selection);
   }
-  const GridGeometry& grid = map.geometry();
-  const double x0 = grid.origin.x(), y0 = grid.origin.y();
-  const double x1 = x0 + grid.cols * grid.resolution, y1 = y0 + grid.rows * grid.resolution;
-
   TrainingGroupSet out;
   TrainingGroupStats& stats = out.stats;
   out.groups.reserve(static_cast<std::size_t>(options.groups_per_leg) * 4);
@@ -185,75 +285,12 @@ TrainingGroupSet GenerateTrainingGroups(const RobotModel& model, const Elevation
   const long long max_draws =
       static_cast<long long>(options.max_draws_per_pose) * options.groups_per_leg;
   while (stats.poses_kept < options.groups_per_leg) {
-    if (stats.poses_drawn >= max_draws) {
-      std::ostringstream out_msg;
-      out_msg << "the map (" << grid.cols * grid.resolution << " m x "
-              << grid.rows * grid.resolution << " m) cannot host the robot: only "
-              << stats.poses_kept << " of " << options.groups_per_leg
-              << " poses had the whole robot over mapped ground with 4 "
-              << CandidatePoolName(options.pool) << " candidates per leg after "
-              << stats.poses_drawn << " random draws (" << stats.rejected_off_map
-              << " off the map, " << stats.rejected_unmapped << " over unmapped ground, "
-              << stats.rejected_candidates << " short of candidates)";
-      throw InputError(out_msg.str());
-    }
+    if (stats.poses_drawn >= max_draws) ThrowMapCannotHostTheRobot(map.geometry(), options, stats);
     ++stats.poses_drawn;
-    BodyPose2 pose;
-    pose.p_W_center = Eigen::Vector2d(rng.Uniform(x0, x1), rng.Uniform(y0, y1));
-    pose.heading_rad = DegToRad(rng.Uniform(options.heading_min_deg, options.heading_max_deg));
-    if (!internal::RobotInsideGrid(model, grid, pose, options.selection)) {
-      ++stats.rejected_off_map;
-      continue;
-    }
-    // BodyHeightOverMap needs at least one mapped cell, whatever the fraction asked for.
-    const double mapped = internal::TrunkMappedFraction(model, map, pose);
-    if (mapped < options.min_trunk_mapped_fraction || mapped == 0.0) {
-      ++stats.rejected_unmapped;
-      continue;
-    }
-    const double body_z_W = BodyHeightOverMap(model, map, pose);
-    const auto feet = DefaultFootholds(model, pose);
+    const BodyPose2 pose = DrawPose(map.geometry(), options, rng);
+    if (!RobotOverMappedGround(model, map, pose, options, stats)) continue;
     std::array<TrainingGroup, 4> pose_groups;
-    bool complete = true;
-    for (const Leg leg : kAllLegs) {
-      TrainingGroup& group = pose_groups[static_cast<std::size_t>(LegIndex(leg))];
-      group.leg = leg;
-      group.pose = pose;
-      group.body_z_W = body_z_W;
-      group.p_W_default = feet[static_cast<std::size_t>(LegIndex(leg))];
-      group.p_W_feet = feet;
-      std::vector<CellIndex> cells =
-          CandidateRegionCells(grid, group.p_W_default, pose.heading_rad, options.selection);
-      // A partial Fisher-Yates shuffle visits the cells in uniformly random order; the first 4
-      // drawable ones are a uniform draw without replacement from the drawable cells.
-      int taken = 0;
-      const std::size_t n = cells.size();
-      for (std::size_t i = 0; i < n && taken < kGroupSize; ++i) {
-        const std::size_t j = i + rng.UniformIndex(n - i);
-        std::swap(cells[i], cells[j]);
-        FeatureVector xi;
-        switch (ClassifyCell(model, map, *features, pose, body_z_W, leg, group.p_W_default,
-                             cells[i], options, &xi)) {
-          case CellStatus::kDrawable: {
-            const auto k = static_cast<std::size_t>(taken++);
-            group.cells[k] = cells[i];
-            group.p_W_candidates[k] = grid.CellCenter(cells[i]);
-            group.features[k] = xi;
-            break;
-          }
-          case CellStatus::kOffMap:  // RobotInsideGrid put the whole rectangle on the grid
-            FOOTHOLD_CHECK(
-                false, "rectangle cell (" << cells[i].i << ", " << cells[i].j << ") off the grid");
-            break;
-          case CellStatus::kInvalid: ++stats.cells_invalid; break;
-          case CellStatus::kCurvature: ++stats.cells_curvature; break;
-          case CellStatus::kUnreachable: ++stats.cells_unreachable; break;
-        }
-      }
-      if (taken < kGroupSize) complete = false;
-      if (!complete) break;
-    }
-    if (!complete) {
+    if (!DrawPoseGroups(model, map, *features, pose, options, rng, stats, pose_groups)) {
       ++stats.rejected_candidates;
       continue;
     }
