@@ -374,6 +374,16 @@ LabelServer::LabelServer(LabelServerOptions options) : options_(std::move(option
   impl_ = std::make_unique<Impl>(options_);
   guard_.token = MakeLabelToken();
   guard_.hosts = {options_.host, "localhost", "127.0.0.1", "::1"};
+  SetConnectionOptions();
+  MountPage();
+  SetErrorHandlers();
+  SetRequestGuard();
+  SetApiRoutes();
+  Listen();
+}
+
+// The socket options, the limit of a body and the MIME type of the page's modules.
+void LabelServer::SetConnectionOptions() {
   GuardedServer& server = impl_->server;
   // httplib's default sets SO_REUSEPORT, which lets a second server bind a port already being
   // listened on; SO_REUSEADDR alone reuses a port in TIME_WAIT but refuses one in use.
@@ -386,6 +396,10 @@ LabelServer::LabelServer(LabelServerOptions options) : options_(std::move(option
   server.set_payload_max_length(kMaxLabelRequestBytes);
   server.set_file_extension_and_mimetype_mapping("js", "text/javascript");
   server.set_file_extension_and_mimetype_mapping("mjs", "text/javascript");
+}
+
+void LabelServer::MountPage() {
+  GuardedServer& server = impl_->server;
   // The page and the two folders of the three package it imports; nothing else of web/ (the
   // package files, the tests) is served. A missing folder is simply not mounted (the CLI checks
   // RequireWebAssets first; the API works without the page).
@@ -393,7 +407,11 @@ LabelServer::LabelServer(LabelServerOptions options) : options_(std::move(option
   server.set_mount_point("/", (web / "page").string());
   server.set_mount_point("/vendor/three/build", (web / "node_modules/three/build").string());
   server.set_mount_point("/vendor/three/jsm", (web / "node_modules/three/examples/jsm").string());
+}
 
+// Exceptions of a route, cpp-httplib's own refusals and the deadlines as JSON errors.
+void LabelServer::SetErrorHandlers() {
+  GuardedServer& server = impl_->server;
   server.set_exception_handler(
       [](const httplib::Request&, httplib::Response& res, std::exception_ptr ep) {
         try {
@@ -416,6 +434,10 @@ LabelServer::LabelServer(LabelServerOptions options) : options_(std::move(option
         }
         return httplib::Server::HandlerResponse::Handled;
       }));
+}
+
+void LabelServer::SetRequestGuard() {
+  GuardedServer& server = impl_->server;
   // Before any body is read: the checks of CheckLabelRequestHead, then the page with the token.
   server.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
     LabelRequestHead head;
@@ -439,6 +461,10 @@ LabelServer::LabelServer(LabelServerOptions options) : options_(std::move(option
     }
     return httplib::Server::HandlerResponse::Unhandled;
   });
+}
+
+void LabelServer::SetApiRoutes() {
+  GuardedServer& server = impl_->server;
   // GET of the API (page files are served by the mount points first).
   server.Get(R"(/api/.*)", [this](const httplib::Request& req, httplib::Response& res) {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -470,7 +496,11 @@ LabelServer::LabelServer(LabelServerOptions options) : options_(std::move(option
     }
     Notify();
   });
+}
 
+// Binds the port (any free one for port 0) and listens.
+void LabelServer::Listen() {
+  GuardedServer& server = impl_->server;
   bool bound = false;
   if (options_.port == 0) {
     port_ = server.bind_to_any_port(options_.host);

@@ -95,6 +95,13 @@ class LabelServer {
 
  private:
   struct Impl;
+  // The steps of the constructor (label_server.cc).
+  void SetConnectionOptions();
+  void MountPage();
+  void SetErrorHandlers();
+  void SetRequestGuard();
+  void SetApiRoutes();
+  void Listen();
   void Notify();
   LabelSession& session();
 
