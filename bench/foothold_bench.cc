@@ -193,7 +193,7 @@ RobotModel BenchRobot(std::int64_t which) {
 CostWeights ExtendedBenchWeights() {
   CostWeights w = CostWeights::Zero(FeatureSet::Extended());
   const CostWeights paper = PaperWeights();
-  for (std::size_t l = 0; l < 4; ++l) {
+  for (const Leg l : kAllLegs) {
     w.legs[l].head(kFeatureCount) = paper.legs[l];
     w.legs[l].tail(w.legs[l].size() - kFeatureCount).setConstant(-1e-3);
   }
@@ -212,8 +212,8 @@ void BM_SelectFourFeet(benchmark::State& state) {
     const BodyPose2 pose{{1.2 + 0.01 * static_cast<double>(k % 60), 1.5}, DegToRad(5.0 * (k % 7))};
     ++k;
     const SelectionResult result = SelectFootholds(model, scene.map, weights, pose, options);
-    candidates = result.legs[0].candidates;
-    benchmark::DoNotOptimize(result.legs[3].chosen);
+    candidates = result.legs[Leg::kLF].candidates;
+    benchmark::DoNotOptimize(result.legs[Leg::kRB].chosen);
   }
   state.counters["candidates_LF"] = candidates;
 }

@@ -15,8 +15,7 @@ namespace foothold::python {
 
 void BindCore(py::module_& m) {
   py::tuple legs(kAllLegs.size());
-  for (Leg leg : kAllLegs)
-    legs[static_cast<std::size_t>(LegIndex(leg))] = std::string(LegName(leg));
+  for (std::size_t k = 0; k < kAllLegs.size(); ++k) legs[k] = std::string(LegName(kAllLegs[k]));
   m.attr("LEGS") = legs;
 
   py::class_<BodyPose2>(m, "BodyPose2",

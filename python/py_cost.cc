@@ -15,8 +15,8 @@ py::array_t<double> WeightsToArray(const CostWeights& w) {
   const int n = w.feature_set().size();
   py::array_t<double> a({py::ssize_t{4}, py::ssize_t{n}});
   auto o = a.mutable_unchecked<2>();
-  for (int l = 0; l < 4; ++l) {
-    for (int k = 0; k < n; ++k) o(l, k) = w.legs[static_cast<std::size_t>(l)](k);
+  for (const Leg leg : kAllLegs) {
+    for (int k = 0; k < n; ++k) o(LegIndex(leg), k) = w.legs[leg](k);
   }
   return a;
 }
@@ -29,9 +29,9 @@ void SetWeightsFromArray(CostWeights& w, const py::object& array, const char* na
   const DoubleArray a = RequireArray(array, name, {4, n}, shape.c_str());
   RequireFinite(a, name);
   auto in = a.unchecked<2>();
-  for (int l = 0; l < 4; ++l) {
-    w.legs[static_cast<std::size_t>(l)].resize(n);
-    for (int k = 0; k < n; ++k) w.legs[static_cast<std::size_t>(l)](k) = in(l, k);
+  for (const Leg leg : kAllLegs) {
+    w.legs[leg].resize(n);
+    for (int k = 0; k < n; ++k) w.legs[leg](k) = in(LegIndex(leg), k);
   }
 }
 

@@ -249,10 +249,10 @@ void BindSelect(py::module_& m) {
           [](const SelectionResult& r) {
             py::array_t<double> a({py::ssize_t{4}, py::ssize_t{2}});
             auto o = a.mutable_unchecked<2>();
-            for (int k = 0; k < 4; ++k) {
-              const RegionCell* c = Chosen(r.legs[static_cast<std::size_t>(k)]);
-              o(k, 0) = c ? c->p_W.x() : kNaN;
-              o(k, 1) = c ? c->p_W.y() : kNaN;
+            for (const Leg leg : kAllLegs) {
+              const RegionCell* c = Chosen(r.legs[leg]);
+              o(LegIndex(leg), 0) = c ? c->p_W.x() : kNaN;
+              o(LegIndex(leg), 1) = c ? c->p_W.y() : kNaN;
             }
             return a;
           },

@@ -121,9 +121,8 @@ std::function<int()> SetupExpert(CLI::App& app) {
       nlohmann::ordered_json legs;
       nlohmann::ordered_json per_leg;
       for (const Leg leg : kAllLegs) {
-        const auto k = static_cast<std::size_t>(LegIndex(leg));
-        legs[std::string(LegName(leg))] = s.groups[k];
-        per_leg[std::string(LegName(leg))] = RuleCountsToJson(s.legs[k]);
+        legs[std::string(LegName(leg))] = s.groups[leg];
+        per_leg[std::string(LegName(leg))] = RuleCountsToJson(s.legs[leg]);
       }
       j["legs"] = legs;
       j["output"] = o->output;

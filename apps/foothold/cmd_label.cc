@@ -126,7 +126,7 @@ nlohmann::ordered_json SummaryJson(const LabelSession& session, const LabelServe
   j["total"] = s.existing + s.saved;
   nlohmann::ordered_json legs;
   for (const Leg leg : kAllLegs) {
-    legs[std::string(LegName(leg))] = s.saved_per_leg[static_cast<std::size_t>(LegIndex(leg))];
+    legs[std::string(LegName(leg))] = s.saved_per_leg[leg];
   }
   j["saved_per_leg"] = legs;
   j["stopped_by"] = LabelStopReasonName(s.stop_reason);

@@ -64,10 +64,10 @@ void AddDeviation(HtmlReport& report, const fs::path& out, const std::string& re
 // ------------------------------------------------------------------------------ Table 6, Eq. 1
 // Table 6: the default footholds of O_c = (1.50, 1.43) m, heading 0, in metres and 1 cm cells.
 constexpr double kTable6CenterX = 1.50, kTable6CenterY = 1.43;
-constexpr std::array<std::array<double, 2>, 4> kTable6Xy{
-    {{1.98, 1.73}, {2.01, 1.13}, {1.02, 1.73}, {0.99, 1.13}}};
-constexpr std::array<std::array<int, 2>, 4> kTable6Cells{
-    {{198, 173}, {201, 113}, {102, 173}, {99, 113}}};
+constexpr PerLeg<std::array<double, 2>> kTable6Xy{
+    {{1.98, 1.73}}, {{2.01, 1.13}}, {{1.02, 1.73}}, {{0.99, 1.13}}};
+constexpr PerLeg<std::array<int, 2>> kTable6Cells{
+    {{198, 173}}, {{201, 113}}, {{102, 173}}, {{99, 113}}};
 
 struct KinematicsCheck {
   std::vector<std::vector<std::string>> table6;
@@ -99,20 +99,21 @@ KinematicsCheck CheckKinematics(const RobotModel& model, std::uint64_t seed) {
   GridGeometry grid;
   grid.origin = Eigen::Vector2d::Zero();
   grid.resolution = 0.01;  // Table 6's cells
-  const auto feet = DefaultFootholds(model, {{kTable6CenterX, kTable6CenterY}, 0.0});
+  const PerLeg<Eigen::Vector2d> feet =
+      DefaultFootholds(model, {{kTable6CenterX, kTable6CenterY}, 0.0});
   for (Leg leg : kAllLegs) {
-    const std::size_t l = static_cast<std::size_t>(LegIndex(leg));
-    const Eigen::Vector2d& f = feet[l];
+    const std::array<double, 2>& xy = kTable6Xy[leg];
+    const std::array<int, 2>& paper_cell = kTable6Cells[leg];
+    const Eigen::Vector2d& f = feet[leg];
     const CellIndex cell = grid.UncheckedCellAt(f);
-    c.table6_max_error_m = std::max(c.table6_max_error_m,
-                                    (f - Eigen::Vector2d(kTable6Xy[l][0], kTable6Xy[l][1])).norm());
+    c.table6_max_error_m =
+        std::max(c.table6_max_error_m, (f - Eigen::Vector2d(xy[0], xy[1])).norm());
     std::ostringstream cells, paper_cells;
     cells << "(" << cell.i << ", " << cell.j << ")";
-    paper_cells << "(" << kTable6Cells[l][0] << ", " << kTable6Cells[l][1] << ")";
-    c.table6.push_back({std::string(LegName(leg)),
-                        FormatFixed(f.x(), 4) + ", " + FormatFixed(f.y(), 4),
-                        FormatFixed(kTable6Xy[l][0], 2) + ", " + FormatFixed(kTable6Xy[l][1], 2),
-                        cells.str(), paper_cells.str()});
+    paper_cells << "(" << paper_cell[0] << ", " << paper_cell[1] << ")";
+    c.table6.push_back(
+        {std::string(LegName(leg)), FormatFixed(f.x(), 4) + ", " + FormatFixed(f.y(), 4),
+         FormatFixed(xy[0], 2) + ", " + FormatFixed(xy[1], 2), cells.str(), paper_cells.str()});
   }
   c.eq1_dh_max_m = MaxEq1DhDifference(model, c.joint_sets, seed);
   return c;

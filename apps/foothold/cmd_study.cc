@@ -43,8 +43,7 @@ std::vector<std::string> CurvePoints(const std::string& text, const char* option
   return parts;
 }
 
-constexpr std::array<Rgb, 4> kLegColors{colors::kBlue, colors::kRed, colors::kGreen,
-                                        colors::kOrange};
+constexpr PerLeg<Rgb> kLegColors{colors::kBlue, colors::kRed, colors::kGreen, colors::kOrange};
 
 // Accuracy per leg (test, solid) and the mean training accuracy (dashed) against `x`.
 Image PlotCurve(const std::vector<StudyPoint>& points, const std::string& title,
@@ -53,11 +52,11 @@ Image PlotCurve(const std::vector<StudyPoint>& points, const std::string& title,
   for (Leg leg : kAllLegs) {
     LineSeries s;
     s.name = std::string(LegName(leg)) + " held-out";
-    s.color = kLegColors[static_cast<std::size_t>(LegIndex(leg))];
+    s.color = kLegColors[leg];
     s.marker = MarkerShape::kDot;
     for (const StudyPoint& p : points) {
       s.x.push_back(p.x);
-      s.y.push_back(100.0 * p.legs[static_cast<std::size_t>(LegIndex(leg))].test_accuracy);
+      s.y.push_back(100.0 * p.legs[leg].test_accuracy);
     }
     plot.AddSeries(s);
   }

@@ -191,8 +191,7 @@ std::function<int()> SetupTrain(CLI::App& app) {
       nlohmann::json out_legs = nlohmann::json::object();
       for (const auto& r : results) {
         nlohmann::json e = LegTrainingResultToJson(r);
-        e["paper_table5_accuracy"] =
-            kPaperTable5Accuracy[static_cast<std::size_t>(LegIndex(r.leg))];
+        e["paper_table5_accuracy"] = kPaperTable5Accuracy[r.leg];
         out_legs[std::string(LegName(r.leg))] = e;
       }
       j["legs"] = out_legs;

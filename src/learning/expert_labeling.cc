@@ -64,9 +64,8 @@ ExpertLabelingResult LabelTrainingGroups(const SyntheticExpert& expert,
     ExpertJudgement judgement = expert.Judge(group);
     std::array<int, kGroupSize> order = judgement.order;
     out.stats.noise_swaps += ApplyOrderNoise(order, noise, rng);
-    const auto leg = static_cast<std::size_t>(LegIndex(group.leg));
-    ++out.stats.groups[leg];
-    out.stats.legs[leg].Add(judgement);
+    ++out.stats.groups[group.leg];
+    out.stats.legs[group.leg].Add(judgement);
     out.stats.total.Add(judgement);
     out.labels.push_back(ToLabelGroup(group, order, map_path, source, seed, set));
     out.judgements.push_back(std::move(judgement));

@@ -26,11 +26,11 @@ StudyPoint Measure(const std::vector<LabelGroup>& train, const std::vector<Label
   StudyPoint point;
   point.groups_per_leg = groups_per_leg;
   point.noise = noise;
-  std::array<WeightVector, 4> weights;
+  PerLeg<WeightVector> weights;
   for (const Leg leg : kAllLegs) {
     const LegTrainingResult r = TrainLegWeights(train, leg, svm, "expert study");
-    weights[static_cast<std::size_t>(LegIndex(leg))] = r.fit.weights;
-    StudyLegResult& out = point.legs[static_cast<std::size_t>(LegIndex(leg))];
+    weights[leg] = r.fit.weights;
+    StudyLegResult& out = point.legs[leg];
     out.train_accuracy = r.train.accuracy().value_or(0.0);
     out.test_accuracy = EvaluatePairwiseForLeg(test, leg, r.fit.weights).accuracy().value_or(0.0);
     out.cv_accuracy = r.cv_accuracy;
@@ -41,7 +41,7 @@ StudyPoint Measure(const std::vector<LabelGroup>& train, const std::vector<Label
   FOOTHOLD_CHECK(test.size() == test_judgements.size(), "one judgement per test group");
   for (std::size_t g = 0; g < test.size(); ++g) {
     const LabelGroup& label = test[g];
-    const WeightVector& w = weights[static_cast<std::size_t>(LegIndex(label.leg))];
+    const WeightVector& w = weights[label.leg];
     std::array<int, kGroupSize> pos{};
     for (std::size_t k = 0; k < label.order.size(); ++k) {
       pos[static_cast<std::size_t>(label.order[k])] = static_cast<int>(k);
@@ -66,7 +66,7 @@ nlohmann::ordered_json PointToJson(const StudyPoint& p) {
   j["test_accuracy"] = p.mean_test_accuracy;
   nlohmann::ordered_json legs;
   for (const Leg leg : kAllLegs) {
-    const StudyLegResult& r = p.legs[static_cast<std::size_t>(LegIndex(leg))];
+    const StudyLegResult& r = p.legs[leg];
     legs[std::string(LegName(leg))] = {{"train_accuracy", r.train_accuracy},
                                        {"test_accuracy", r.test_accuracy},
                                        {"cv_accuracy", r.cv_accuracy},

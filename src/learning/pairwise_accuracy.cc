@@ -40,7 +40,7 @@ PairwiseReport EvaluatePairwise(const std::vector<LabelGroup>& groups, const Cos
                                 std::string_view what) {
   PairwiseReport report;
   for (const auto& g : ProjectGroups(groups, weights.feature_set(), what)) {
-    PairwiseCounts& counts = report.legs[static_cast<std::size_t>(LegIndex(g.leg))];
+    PairwiseCounts& counts = report.legs[g.leg];
     ++counts.groups;
     counts.pairs += kPairsPerGroup;
     counts.correct += CorrectPairs(g, weights.ForLeg(g.leg));

@@ -116,7 +116,7 @@ double SupportTriangleAreaM2(const TrainingGroup& group, const Eigen::Vector2d& 
   for (const Leg other : kAllLegs) {
     if (other != leg) others.push_back(other);
   }
-  auto foot = [&](Leg l) { return group.p_W_feet[static_cast<std::size_t>(LegIndex(l))]; };
+  auto foot = [&](Leg l) { return group.p_W_feet[l]; };
   if (options.triangle == SupportTriangleMode::kNextSwing) {
     const auto& seq = options.gait_sequence;
     const auto it = std::find(seq.begin(), seq.end(), leg);
@@ -204,8 +204,8 @@ void ExpertOptions::Validate() const {
   RequireNonNegative(distance_tolerance_m, kOwner, "distance_tolerance_m");
   RequireNonNegative(forward_tolerance_m, kOwner, "forward_tolerance_m");
   RequireNonNegative(triangle_tolerance_m2, kOwner, "triangle_tolerance_m2");
-  std::array<bool, 4> seen{};
-  for (const Leg leg : gait_sequence) seen[static_cast<std::size_t>(LegIndex(leg))] = true;
+  PerLeg<bool> seen{};
+  for (const Leg leg : gait_sequence) seen[leg] = true;
   if (!std::all_of(seen.begin(), seen.end(), [](bool b) { return b; })) {
     throw UsageError("expert option gait_sequence must name each of LF, RF, LB, RB once");
   }
@@ -259,7 +259,7 @@ SyntheticExpert::SyntheticExpert(const RobotModel& model, const ElevationMap& ma
   }
   leg_height_.emplace(map, LegClearanceRadius(model));
   for (const Leg leg : kAllLegs) {
-    default_stance_[static_cast<std::size_t>(LegIndex(leg))] = DefaultStanceIk(model, leg).joints;
+    default_stance_[leg] = DefaultStanceIk(model, leg).joints;
   }
 }
 
@@ -308,10 +308,9 @@ double SyntheticExpert::ShallowPitDepthM(CellIndex cell, double z_foot_W) const 
 }
 
 void SyntheticExpert::JudgeLegCollision(const TrainingGroup& group, CandidateAssessment* a) const {
-  const std::size_t leg_index = static_cast<std::size_t>(LegIndex(group.leg));
   const Eigen::Vector3d p_W_foot(a->p_W.x(), a->p_W.y(), a->foot_z_W);
   const IkResult ik = LegIkWorld(model_, group.leg, group.pose, group.body_z_W, p_W_foot,
-                                 default_stance_[leg_index]);
+                                 default_stance_[group.leg]);
   a->reachable = ik.ok();
   if (!a->reachable) {
     a->collision_m = kUnreachableCollisionM;
@@ -338,7 +337,7 @@ LegClearance SyntheticExpert::ClearanceOverStance(const TrainingGroup& group,
   LegClearance clearance;
   // The stance poses, from touchdown (body behind the group's pose) to lift-off; the IK of
   // each starts from the previous solution so the knee keeps its branch.
-  std::optional<JointAngles> reference = default_stance_[static_cast<std::size_t>(LegIndex(leg))];
+  std::optional<JointAngles> reference = default_stance_[leg];
   for (const CheckPose& cp : StanceCheckPoses(group.pose, group.body_z_W, options_.stance_travel_m,
                                               options_.stance_samples)) {
     const IkResult ik_k = cp.pose.p_W_center == group.pose.p_W_center

@@ -212,15 +212,15 @@ TrainingGroupSet GenerateTrainingGroups(const RobotModel& model, const Elevation
       continue;
     }
     const double body_z_W = BodyHeightOverMap(model, map, pose);
-    const auto feet = DefaultFootholds(model, pose);
-    std::array<TrainingGroup, 4> pose_groups;
+    const PerLeg<Eigen::Vector2d> feet = DefaultFootholds(model, pose);
+    PerLeg<TrainingGroup> pose_groups;
     bool complete = true;
     for (const Leg leg : kAllLegs) {
-      TrainingGroup& group = pose_groups[static_cast<std::size_t>(LegIndex(leg))];
+      TrainingGroup& group = pose_groups[leg];
       group.leg = leg;
       group.pose = pose;
       group.body_z_W = body_z_W;
-      group.p_W_default = feet[static_cast<std::size_t>(LegIndex(leg))];
+      group.p_W_default = feet[leg];
       group.p_W_feet = feet;
       std::vector<CellIndex> cells =
           CandidateRegionCells(grid, group.p_W_default, pose.heading_rad, options.selection);
@@ -281,7 +281,7 @@ TrainingGroup MakeTrainingGroup(const RobotModel& model, const ElevationMap& map
   group.pose = pose;
   group.body_z_W = BodyHeightOverMap(model, map, pose);  // throws when nothing is mapped
   group.p_W_feet = DefaultFootholds(model, pose);
-  group.p_W_default = group.p_W_feet[static_cast<std::size_t>(LegIndex(leg))];
+  group.p_W_default = group.p_W_feet[leg];
   for (std::size_t k = 0; k < cells.size(); ++k) {
     const CellIndex c = cells[k];
     if (!map.geometry().Contains(c)) {

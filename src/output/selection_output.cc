@@ -182,7 +182,7 @@ std::int16_t ExcludedCategory(CellVerdict verdict) {
 
 Image RenderSelectionFigure(const ElevationMap& map, const SelectionResult& result,
                             const std::string& title, bool zoom,
-                            const std::array<LegCheckSearch, 4>* checks) {
+                            const PerLeg<LegCheckSearch>* checks) {
   MapFigureOptions options;
   options.title = title;
   // Zoom: the robot's four candidate rectangles and body with a 0.25 m margin.
@@ -219,7 +219,7 @@ Image RenderSelectionFigure(const ElevationMap& map, const SelectionResult& resu
       }
     }
     if (checks == nullptr) continue;
-    const LegCheckSearch& check = (*checks)[static_cast<std::size_t>(LegIndex(s.leg))];
+    const LegCheckSearch& check = (*checks)[s.leg];
     for (const RejectedCandidate& r : check.rejected_cells) {
       const RegionCell& c = s.cells[r.cell];
       if (g.Contains(c.cell)) overlay.values[g.Linear(c.cell)] = std::nan("");
@@ -248,14 +248,14 @@ Image RenderSelectionFigure(const ElevationMap& map, const SelectionResult& resu
 }
 
 Image RenderDefaultFootholdFigure(const ElevationMap& map, const BodyPose2& pose,
-                                  const std::array<Eigen::Vector2d, 4>& defaults,
+                                  const PerLeg<Eigen::Vector2d>& defaults,
                                   const std::string& title) {
   MapFigureOptions options;
   options.title = title;
   options.body_center_W = pose.p_W_center;
   options.heading_rad = pose.heading_rad;
   for (Leg leg : kAllLegs) {
-    options.default_footholds_W.push_back(defaults[static_cast<std::size_t>(LegIndex(leg))]);
+    options.default_footholds_W.push_back(defaults[leg]);
     options.default_foothold_labels.emplace_back(LegName(leg));
   }
   return RenderElevationMapFigure(map, options);

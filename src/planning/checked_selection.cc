@@ -166,11 +166,10 @@ CheckedSelectionResult SelectFootholdsChecked(const RobotModel& model, const Ele
   const double body_z_W = out.selection.body_z_W;
   const std::vector<CheckPose> poses = StanceCheckPoses(pose, body_z_W, checked.stance_travel_m);
   for (const Leg leg : kAllLegs) {
-    const auto l = static_cast<std::size_t>(LegIndex(leg));
-    LegSelection& s = out.selection.legs[l];
-    out.checks[l] = SearchCandidatesWithLegCheck(
+    LegSelection& s = out.selection.legs[leg];
+    out.checks[leg] = SearchCandidatesWithLegCheck(
         model, map, s, [&](const Eigen::Vector3d&) { return poses; }, checked.check);
-    ApplyCheckedChoice(model, map, pose, body_z_W, out.checks[l], &s);
+    ApplyCheckedChoice(model, map, pose, body_z_W, out.checks[leg], &s);
   }
   return out;
 }

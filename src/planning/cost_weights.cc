@@ -90,8 +90,7 @@ CostWeights PaperWeights() {
       {1.70e-6, 4.67e-6, 5.77e-6, 1.33e-5},      // Table 4 row 11: forward (x in O_d)
   };
   for (int row = 0; row < kFeatureCount; ++row) {
-    for (int leg = 0; leg < 4; ++leg)
-      w.legs[static_cast<std::size_t>(leg)](row) = kTable4[row][leg];
+    for (const Leg leg : kAllLegs) w.legs[leg](row) = kTable4[row][LegIndex(leg)];
   }
   w.source = "paper:Table 4 (Li et al., Sensors 2019)";
   w.units = "as published; the paper does not state its feature units (read here as " +

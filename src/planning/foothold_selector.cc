@@ -654,9 +654,8 @@ void AddLegFeatures(const RobotModel& model, const ElevationMap& map, const Body
         {rc.cell, Eigen::Vector3d(rc.p_W.x(), rc.p_W.y(), Elevation(map, rc.cell))});
     index.push_back(k);
   }
-  std::array<Eigen::Vector2d, 4> feet;
-  for (const Leg l : kAllLegs)
-    feet[static_cast<std::size_t>(LegIndex(l))] = DefaultFoothold(model, pose, l);
+  PerLeg<Eigen::Vector2d> feet;
+  for (const Leg l : kAllLegs) feet[l] = DefaultFoothold(model, pose, l);
   const std::vector<LegFeatures> f = ComputeRegionLegFeatures(model, map, leg, pose, body_z_W, feet,
                                                               candidates, options.leg_features);
   for (std::size_t q = 0; q < index.size(); ++q) out->cells[index[q]].leg = f[q];
@@ -933,9 +932,8 @@ SelectionResult SelectFootholds(const RobotModel& model, const ElevationMap& map
   std::optional<RegionFeatureEvaluator> evaluator;
   if (!features) evaluator.emplace(options.features);
   for (Leg leg : kAllLegs) {
-    result.legs[static_cast<std::size_t>(LegIndex(leg))] =
-        SelectLeg(model, map, weights, pose, result.body_z_W, leg, options, features,
-                  evaluator ? &*evaluator : nullptr);
+    result.legs[leg] = SelectLeg(model, map, weights, pose, result.body_z_W, leg, options, features,
+                                 evaluator ? &*evaluator : nullptr);
   }
   return result;
 }

@@ -361,7 +361,7 @@ DenseHeights EdgeHeights(const RobotModel& model, const ElevationMap& map, const
 
 // NextSupportTriangle without validating the options.
 SupportTriangleFeature Triangle(Leg leg, const Eigen::Vector2d& p_W_candidate,
-                                const std::array<Eigen::Vector2d, 4>& p_W_feet,
+                                const PerLeg<Eigen::Vector2d>& p_W_feet,
                                 const Eigen::Vector2d& p_W_center,
                                 const LegFeatureOptions& options) {
   const auto& seq = options.gait_sequence;
@@ -370,7 +370,7 @@ SupportTriangleFeature Triangle(Leg leg, const Eigen::Vector2d& p_W_candidate,
   std::array<Eigen::Vector2d, 3> t{p_W_candidate, {}, {}};
   int n = 1;
   for (const Leg l : kAllLegs) {
-    if (l != leg && l != next) t[n++] = p_W_feet[static_cast<std::size_t>(LegIndex(l))];
+    if (l != leg && l != next) t[n++] = p_W_feet[l];
   }
   FOOTHOLD_CHECK(n == 3, "support triangle needs two stance legs");
   const auto cross = [](const Eigen::Vector2d& u, const Eigen::Vector2d& v) {
@@ -418,8 +418,8 @@ void LegFeatureOptions::Validate() const {
           lattice_max_clearance_spread_m, "a number >= 0");
   Require(non_negative(lattice_max_margin_spread_deg), "lattice_max_margin_spread_deg",
           lattice_max_margin_spread_deg, "a number >= 0");
-  std::array<bool, 4> seen{};
-  for (const Leg leg : gait_sequence) seen[static_cast<std::size_t>(LegIndex(leg))] = true;
+  PerLeg<bool> seen{};
+  for (const Leg leg : gait_sequence) seen[leg] = true;
   if (!std::all_of(seen.begin(), seen.end(), [](bool b) { return b; })) {
     throw UsageError("leg feature option gait_sequence must name each of LF, RF, LB, RB once");
   }
@@ -572,7 +572,7 @@ double EdgeDistanceAhead(const RobotModel& model, const ElevationMap& map, const
 }
 
 SupportTriangleFeature NextSupportTriangle(Leg leg, const Eigen::Vector2d& p_W_candidate,
-                                           const std::array<Eigen::Vector2d, 4>& p_W_feet,
+                                           const PerLeg<Eigen::Vector2d>& p_W_feet,
                                            const Eigen::Vector2d& p_W_center,
                                            const LegFeatureOptions& options) {
   options.Validate();
@@ -625,7 +625,7 @@ class StanceFeatureSolver {
 
 std::vector<LegFeatures> ComputeLegFeatures(const RobotModel& model, const ElevationMap& map,
                                             Leg leg, const BodyPose2& pose, double body_z_W,
-                                            const std::array<Eigen::Vector2d, 4>& p_W_feet,
+                                            const PerLeg<Eigen::Vector2d>& p_W_feet,
                                             const std::vector<Eigen::Vector3d>& candidates,
                                             const LegFeatureOptions& options) {
   options.Validate();
@@ -775,7 +775,7 @@ void InterpolateStanceFeatures(StanceFeatureSolver& solver, const ElevationMap& 
 
 // The edge and support features of every candidate, exactly (ComputeRegionLegFeatures).
 void AddEdgeAndSupport(const RobotModel& model, const ElevationMap& map, Leg leg,
-                       const BodyPose2& pose, const std::array<Eigen::Vector2d, 4>& p_W_feet,
+                       const BodyPose2& pose, const PerLeg<Eigen::Vector2d>& p_W_feet,
                        const std::vector<RegionLegCandidate>& candidates,
                        const LegFeatureOptions& options, std::vector<LegFeatures>* out) {
   const Corridor corridor = CorridorOffsets(model, map.geometry(), pose, options);
@@ -798,7 +798,7 @@ void AddEdgeAndSupport(const RobotModel& model, const ElevationMap& map, Leg leg
 
 std::vector<LegFeatures> ComputeRegionLegFeatures(const RobotModel& model, const ElevationMap& map,
                                                   Leg leg, const BodyPose2& pose, double body_z_W,
-                                                  const std::array<Eigen::Vector2d, 4>& p_W_feet,
+                                                  const PerLeg<Eigen::Vector2d>& p_W_feet,
                                                   const std::vector<RegionLegCandidate>& candidates,
                                                   const LegFeatureOptions& options) {
   options.Validate();

@@ -170,10 +170,8 @@ std::vector<double> LegCostWithLegFeatures(const LayerInputs& in, int k) {
       candidates.push_back({{i, j}, Eigen::Vector3d(c.x(), c.y(), *z)});
     }
   }
-  std::array<Eigen::Vector2d, 4> feet;
-  for (const Leg l : kAllLegs) {
-    feet[static_cast<std::size_t>(LegIndex(l))] = DefaultFoothold(pose.model, pose.pose, l);
-  }
+  PerLeg<Eigen::Vector2d> feet;
+  for (const Leg l : kAllLegs) feet[l] = DefaultFoothold(pose.model, pose.pose, l);
   const double body_z_W = BodyHeightOverMap(pose.model, in.map, pose.pose);
   const std::vector<LegFeatures> legs =
       ComputeRegionLegFeatures(pose.model, in.map, leg, pose.pose, body_z_W, feet, candidates,

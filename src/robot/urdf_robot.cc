@@ -55,7 +55,7 @@ Leg LegFromName(const std::string& name, const std::string& what) {
 
 // A per-leg map, or one value for every leg (`all`).
 template <typename T, typename Read>
-std::map<Leg, T> PerLeg(const YAML::Node& node, const std::string& what, Read read) {
+std::map<Leg, T> ReadPerLeg(const YAML::Node& node, const std::string& what, Read read) {
   std::map<Leg, T> out;
   if (node.IsSequence()) {
     const T value = read(node, what);
@@ -168,16 +168,16 @@ Stance ParseStance(const std::string& text, const std::string& what) {
       } else if (key == "foot_radius") {
         s.foot_radius_m = PositiveLength(v, at);
       } else if (key == "feet") {
-        s.feet = PerLeg<std::string>(
+        s.feet = ReadPerLeg<std::string>(
             v, at, [](const YAML::Node& n, const std::string&) { return n.as<std::string>(); });
       } else if (key == "nominal_joints_deg") {
-        s.nominal = PerLeg<JointAngles>(v, at, [](const YAML::Node& n, const std::string& w) {
+        s.nominal = ReadPerLeg<JointAngles>(v, at, [](const YAML::Node& n, const std::string& w) {
           const std::vector<double> d = Numbers(n, 3, w);
           return JointAngles::FromDegrees(d[0], d[1], d[2]);
         });
       } else if (key == "default_feet") {
         s.default_feet =
-            PerLeg<Eigen::Vector2d>(v, at, [](const YAML::Node& n, const std::string& w) {
+            ReadPerLeg<Eigen::Vector2d>(v, at, [](const YAML::Node& n, const std::string& w) {
               const std::vector<double> d = Numbers(n, 2, w);
               return Eigen::Vector2d(d[0], d[1]);
             });

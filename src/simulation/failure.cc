@@ -71,13 +71,12 @@ bool FailureMonitor::IsStepGeom(int geom) const {
 }
 
 void FailureMonitor::BeginStance(const World& world, Leg leg) {
-  const std::size_t l = static_cast<std::size_t>(LegIndex(leg));
-  stance_[l] = true;
-  stance_center_W_[l] = world.FootPosition(leg);
+  stance_[leg] = true;
+  stance_center_W_[leg] = world.FootPosition(leg);
 }
 
 void FailureMonitor::EndStance(Leg leg) {
-  stance_[static_cast<std::size_t>(LegIndex(leg))] = false;
+  stance_[leg] = false;
 }
 
 std::optional<Failure> FailureMonitor::Check(const World& world, double planned_body_z_W,
@@ -121,9 +120,8 @@ std::optional<Failure> FailureMonitor::Check(const World& world, double planned_
     }
   }
   for (const Leg leg : kAllLegs) {
-    const std::size_t l = static_cast<std::size_t>(LegIndex(leg));
-    if (!stance_[l]) continue;
-    const Eigen::Vector3d d = world.FootPosition(leg) - stance_center_W_[l];
+    if (!stance_[leg]) continue;
+    const Eigen::Vector3d d = world.FootPosition(leg) - stance_center_W_[leg];
     const double slide = d.head<2>().norm();
     max_slide_m_ = std::max(max_slide_m_, slide);
     if (slide > thresholds_.slide_limit_m) {

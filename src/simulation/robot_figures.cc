@@ -16,8 +16,7 @@ namespace {
 constexpr double kViewHalfWidthM = 0.9;
 
 // One colour per leg, kAllLegs order.
-constexpr std::array<Rgb, 4> kLegColors{colors::kRed, colors::kBlue, colors::kOrange,
-                                        colors::kMagenta};
+constexpr PerLeg<Rgb> kLegColors{colors::kRed, colors::kBlue, colors::kOrange, colors::kMagenta};
 
 Eigen::Vector3d Centre(const RobotSkeleton& s) {
   Eigen::Vector3d c = Eigen::Vector3d::Zero();
@@ -27,8 +26,7 @@ Eigen::Vector3d Centre(const RobotSkeleton& s) {
 
 // The trunk outline through the hips: LF, RF, RB, LB.
 std::vector<Eigen::Vector3d> TrunkOutline(const RobotSkeleton& s) {
-  return {s[LegIndex(Leg::kLF)][0], s[LegIndex(Leg::kRF)][0], s[LegIndex(Leg::kRB)][0],
-          s[LegIndex(Leg::kLB)][0]};
+  return {s[Leg::kLF][0], s[Leg::kRF][0], s[Leg::kRB][0], s[Leg::kLB][0]};
 }
 
 }  // namespace
@@ -51,9 +49,8 @@ RobotSkeleton SkeletonInWorld(const RobotModel& robot, const Eigen::Isometry3d& 
                               const LegJointArray& q) {
   RobotSkeleton s;
   for (const Leg leg : kAllLegs) {
-    const std::size_t l = static_cast<std::size_t>(LegIndex(leg));
-    const LegSegments p = LegSegmentsInBody(robot, leg, q[l]);
-    s[l] = {X_W_B * p.hip, X_W_B * p.link_c_end, X_W_B * p.knee, X_W_B * p.foot};
+    const LegSegments p = LegSegmentsInBody(robot, leg, q[LegIndex(leg)]);
+    s[leg] = {X_W_B * p.hip, X_W_B * p.link_c_end, X_W_B * p.knee, X_W_B * p.foot};
   }
   return s;
 }
@@ -72,17 +69,16 @@ Image RenderRobotTopView(const ElevationMap& map, const RobotSkeleton& s,
   trunk.legend = "trunk (hips)";
   o.polygons.push_back(trunk);
   for (const Leg leg : kAllLegs) {
-    const std::size_t l = static_cast<std::size_t>(LegIndex(leg));
-    for (std::size_t k = 0; k + 1 < s[l].size(); ++k) {
+    for (std::size_t k = 0; k + 1 < s[leg].size(); ++k) {
       MapPolygonOverlay link;
-      link.corners_W = {s[l][k].head<2>(), s[l][k + 1].head<2>()};
-      link.color = kLegColors[l];
+      link.corners_W = {s[leg][k].head<2>(), s[leg][k + 1].head<2>()};
+      link.color = kLegColors[leg];
       link.thickness_px = 3.0;
       o.polygons.push_back(link);
     }
     MapPointOverlay foot;
-    foot.p_W = s[l][3].head<2>();
-    foot.color = kLegColors[l];
+    foot.p_W = s[leg][3].head<2>();
+    foot.color = kLegColors[leg];
     foot.text = std::string(LegName(leg));
     o.points.push_back(foot);
   }
@@ -102,15 +98,14 @@ Image RenderRobotSideView(const Terrain& terrain, const RobotSkeleton& s,
   plot.AddSeries(ground);
   LineSeries trunk{"trunk", {}, {}, colors::kBlack, 3.0};
   for (const Leg leg : {Leg::kLB, Leg::kLF}) {
-    trunk.x.push_back(s[LegIndex(leg)][0].x());
-    trunk.y.push_back(s[LegIndex(leg)][0].z());
+    trunk.x.push_back(s[leg][0].x());
+    trunk.y.push_back(s[leg][0].z());
   }
   plot.AddSeries(trunk);
   for (const Leg leg : kAllLegs) {
-    const std::size_t l = static_cast<std::size_t>(LegIndex(leg));
-    LineSeries links{std::string(LegName(leg)), {}, {}, kLegColors[l], 3.0, !IsLeft(leg),
+    LineSeries links{std::string(LegName(leg)), {}, {}, kLegColors[leg], 3.0, !IsLeft(leg),
                      MarkerShape::kDot};
-    for (const Eigen::Vector3d& p : s[l]) {
+    for (const Eigen::Vector3d& p : s[leg]) {
       links.x.push_back(p.x());
       links.y.push_back(p.z());
     }

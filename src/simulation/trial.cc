@@ -104,7 +104,7 @@ class CrawlRun {
     return step_box_->ToBoxFrame(p).x();
   }
   bool Goal() const;
-  double StanceHeight(const std::array<Eigen::Vector3d, 4>& feet) const {
+  double StanceHeight(const PerLeg<Eigen::Vector3d>& feet) const {
     double z = 0.0;
     for (const auto& f : feet) z += f.z();
     return z / 4.0 + model_.body_height;
@@ -221,10 +221,10 @@ class CrawlRun {
 
   TrialResult result_;
   BodyCommand body_;
-  std::array<Eigen::Vector3d, 4> foot_W_{};  // stance targets (and the swing target below)
+  PerLeg<Eigen::Vector3d> foot_W_{};  // stance targets (and the swing target below)
   std::optional<Leg> swing_leg_;
   Eigen::Vector3d swing_target_W_{0, 0, 0};
-  LegJointArray q_ref_{};
+  PerLeg<JointAngles> q_ref_{};
   std::vector<RobotContact> contacts_;
   int physics_per_control_{1};
   int step_counter_{0};
@@ -306,8 +306,7 @@ void CrawlRun::BuildInitialMap() {
 
 bool CrawlRun::Reachable(const BodyCommand& body, Leg leg, const Eigen::Vector3d& p,
                          std::string* why) const {
-  const IkResult ik = LegIkWorld(model_, leg, Pose(body), body.z, p,
-                                 q_ref_[static_cast<std::size_t>(LegIndex(leg))]);
+  const IkResult ik = LegIkWorld(model_, leg, Pose(body), body.z, p, q_ref_[leg]);
   if (!ik.ok() && why != nullptr) *why = std::string(LegName(leg)) + " " + ik.failure;
   return ik.ok();
 }
@@ -315,13 +314,12 @@ bool CrawlRun::Reachable(const BodyCommand& body, Leg leg, const Eigen::Vector3d
 std::optional<CrawlRun::SwingPlan> CrawlRun::PlanSwing(Leg leg, const Eigen::Vector3d& foothold,
                                                        const Eigen::Vector2d& body_xy,
                                                        double z_nominal, std::string* why) const {
-  const std::size_t l = static_cast<std::size_t>(LegIndex(leg));
   SwingPlan plan;
-  plan.profile.start_W = foot_W_[l];
+  plan.profile.start_W = foot_W_[leg];
   plan.profile.end_W = foothold;
   const MapHeightStats path =
-      HeightsAlongSegment(map_, foot_W_[l].head<2>(), foothold.head<2>(), gait_.swing_corridor_m);
-  double top = std::max(foot_W_[l].z(), foothold.z());
+      HeightsAlongSegment(map_, foot_W_[leg].head<2>(), foothold.head<2>(), gait_.swing_corridor_m);
+  double top = std::max(foot_W_[leg].z(), foothold.z());
   if (path.valid > 0) top = std::max(top, path.max_z);
   const int raises = static_cast<int>(std::floor(gait_.max_raise_m / gait_.raise_step_m + 1e-9));
   // The swing path is sampled every 10 ms, with the first search_reach_m of the search below the
@@ -343,7 +341,7 @@ std::optional<CrawlRun::SwingPlan> CrawlRun::PlanSwing(Leg leg, const Eigen::Vec
       std::string reason;
       bool ok = true;
       for (const Leg other : kAllLegs) {
-        if (!Reachable(body, other, foot_W_[static_cast<std::size_t>(LegIndex(other))], &reason)) {
+        if (!Reachable(body, other, foot_W_[other], &reason)) {
           ok = false;
           break;
         }
@@ -363,20 +361,19 @@ std::optional<CrawlRun::SwingPlan> CrawlRun::PlanSwing(Leg leg, const Eigen::Vec
 }
 
 bool CrawlRun::ApplyTargets() {
-  LegJointArray q;
+  PerLeg<JointAngles> q;
   for (const Leg leg : kAllLegs) {
-    const std::size_t l = static_cast<std::size_t>(LegIndex(leg));
-    const Eigen::Vector3d& p = (swing_leg_ && *swing_leg_ == leg) ? swing_target_W_ : foot_W_[l];
-    const IkResult ik = LegIkWorld(model_, leg, Pose(body_), body_.z, p, q_ref_[l]);
+    const Eigen::Vector3d& p = (swing_leg_ && *swing_leg_ == leg) ? swing_target_W_ : foot_W_[leg];
+    const IkResult ik = LegIkWorld(model_, leg, Pose(body_), body_.z, p, q_ref_[leg]);
     if (!ik.ok()) {
       Fail(FailureCause::kStuck, leg,
            "no joint targets for " + std::string(LegName(leg)) + ": " + ik.failure);
       return false;
     }
-    q[l] = *ik.joints;
+    q[leg] = *ik.joints;
   }
   q_ref_ = q;
-  world_.SetJointTargets(q);
+  world_.SetJointTargets(q.values());
   return true;
 }
 
@@ -396,7 +393,7 @@ void CrawlRun::Sample() {
   record_->joints.push_back(world_.JointPositions());
   for (const Leg leg : kAllLegs) {
     const Eigen::Vector3d p_B = X.inverse() * world_.FootPosition(leg);
-    record_->foot_z_B[static_cast<std::size_t>(LegIndex(leg))].push_back(p_B.z());
+    record_->foot_z_B[leg].push_back(p_B.z());
   }
 }
 
@@ -465,7 +462,7 @@ bool CrawlRun::StandAndSettle() {
   world_.SetBasePose(LevelBasePose(Pose(body_), body_.z));
   q_ref_ = world_.stance_joints();
   for (const Leg leg : kAllLegs) {
-    foot_W_[static_cast<std::size_t>(LegIndex(leg))] = world_.FootPosition(leg);
+    foot_W_[leg] = world_.FootPosition(leg);
   }
   for (const Leg leg : kAllLegs) monitor_.BeginStance(world_, leg);
   return Hold(gait_.settle_time_s);
@@ -499,7 +496,7 @@ SupportTriangle CrawlRun::SupportWithout(Leg lifted) const {
   int k = 0;
   for (const Leg leg : kAllLegs) {
     if (leg == lifted) continue;
-    tri[static_cast<std::size_t>(k++)] = foot_W_[static_cast<std::size_t>(LegIndex(leg))].head<2>();
+    tri[static_cast<std::size_t>(k++)] = foot_W_[leg].head<2>();
   }
   return tri;
 }
@@ -507,7 +504,7 @@ SupportTriangle CrawlRun::SupportWithout(Leg lifted) const {
 double CrawlRun::StanceFeetZSum(Leg lifted) const {
   double z_stance = 0.0;
   for (const Leg leg : kAllLegs) {
-    if (leg != lifted) z_stance += foot_W_[static_cast<std::size_t>(LegIndex(leg))].z();
+    if (leg != lifted) z_stance += foot_W_[leg].z();
   }
   return z_stance;
 }
@@ -619,18 +616,17 @@ bool CrawlRun::SwingLeg(Leg leg, const FootholdChoice& choice, const SwingProfil
 }
 
 SwingEvent CrawlRun::LiftFoot(Leg leg, const FootholdChoice& choice) {
-  const std::size_t l = static_cast<std::size_t>(LegIndex(leg));
   SwingEvent swing;
   swing.leg = leg;
   swing.lift_s = world_.time_s();
-  swing.from_W = foot_W_[l];
+  swing.from_W = foot_W_[leg];
   swing.target_W = *choice.p_W;
   swing.default_W = choice.p_W_default;
   swing.candidates = choice.candidates;
   swing.rejected_by_check = choice.rejected_by_check;
   monitor_.EndStance(leg);
   swing_leg_ = leg;
-  swing_target_W_ = foot_W_[l];
+  swing_target_W_ = foot_W_[leg];
   stability_min_ = kInf;
   return swing;
 }
@@ -670,13 +666,12 @@ bool CrawlRun::MoveSwingFootToGround(Leg leg, const SwingProfile& profile) {
 }
 
 bool CrawlRun::AdvanceSwingTarget(Leg leg, const SwingProfile& profile, double* tau) {
-  const std::size_t l = static_cast<std::size_t>(LegIndex(leg));
   const double dt_control = physics_per_control_ * world_.options().timestep_s;
   double dtau = dt_control;
   Eigen::Vector3d next = profile.At(*tau + dtau, gait_);
-  IkResult ik = LegIkWorld(model_, leg, Pose(body_), body_.z, next, q_ref_[l]);
+  IkResult ik = LegIkWorld(model_, leg, Pose(body_), body_.z, next, q_ref_[leg]);
   if (ik.ok()) {
-    const JointAngles& q0 = q_ref_[l];
+    const JointAngles& q0 = q_ref_[leg];
     const JointAngles& q1 = *ik.joints;
     const double change =
         std::max({std::abs(q1.alpha_rad - q0.alpha_rad), std::abs(q1.beta_rad - q0.beta_rad),
@@ -685,7 +680,7 @@ bool CrawlRun::AdvanceSwingTarget(Leg leg, const SwingProfile& profile, double* 
     if (ratio > 1.0) {
       dtau /= ratio;
       next = profile.At(*tau + dtau, gait_);
-      ik = LegIkWorld(model_, leg, Pose(body_), body_.z, next, q_ref_[l]);
+      ik = LegIkWorld(model_, leg, Pose(body_), body_.z, next, q_ref_[leg]);
     }
   }
   if (!ik.ok()) {
@@ -722,8 +717,7 @@ void CrawlRun::PutFootDown(SwingEvent* swing) {
   swing->touched_down = true;
   swing->touchdown_s = world_.time_s();
   swing->landed_W = world_.FootPosition(leg);
-  foot_W_[static_cast<std::size_t>(LegIndex(leg))] =
-      swing->landed_W - Eigen::Vector3d(0, 0, gait_.preload_m);
+  foot_W_[leg] = swing->landed_W - Eigen::Vector3d(0, 0, gait_.preload_m);
   swing_leg_.reset();
   monitor_.BeginStance(world_, leg);
   ++result_.swings;

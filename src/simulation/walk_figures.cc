@@ -62,10 +62,9 @@ Image RenderFootHeightFigure(const TrialRecord& record, const CrossingPhases& ph
   if (record.time_s.empty()) throw InputError("the trial record for Fig. 15 is empty");
   LinePlot plot(title, "time [s]", "foot z in the body frame [m]");
   plot.mutable_style().title_scale = 2;
-  const std::array<Rgb, 4> color{colors::kBlue, colors::kRed, colors::kGreen, colors::kPurple};
+  const PerLeg<Rgb> color{colors::kBlue, colors::kRed, colors::kGreen, colors::kPurple};
   for (const Leg leg : kAllLegs) {
-    const std::size_t l = static_cast<std::size_t>(LegIndex(leg));
-    plot.AddSeries({std::string(LegName(leg)), record.time_s, record.foot_z_B[l], color[l]});
+    plot.AddSeries({std::string(LegName(leg)), record.time_s, record.foot_z_B[leg], color[leg]});
   }
   for (std::size_t k = 0; k < phases.t_s.size(); ++k) {
     if (!phases.t_s[k]) continue;

@@ -80,13 +80,12 @@ LearnedCost LearnCost(const std::vector<LabelGroup>& labels, const FeatureSet& s
   for (Leg leg : kAllLegs) {
     const LegTrainingResult r = TrainLegWeights(groups, leg, svm, "demo labels");
     out.weights.ForLeg(leg) = r.fit.weights;
-    const std::size_t k = static_cast<std::size_t>(LegIndex(leg));
-    const double paper_preset = paper_scores.legs[k].accuracy().value_or(std::nan(""));
+    const double paper_preset = paper_scores.ForLeg(leg).accuracy().value_or(std::nan(""));
     out.table5.push_back(
         {std::string(LegName(leg)), std::to_string(r.groups),
          FormatPercent(r.train.accuracy().value_or(std::nan("")), 1, "%"),
          FormatPercent(r.cv_accuracy, 1, "%") + " +- " + FormatPercent(r.cv_std, 1, "%"),
-         FormatPercent(paper_preset, 1, "%"), FormatPercent(kPaperTable5Accuracy[k], 1, "%")});
+         FormatPercent(paper_preset, 1, "%"), FormatPercent(kPaperTable5Accuracy[leg], 1, "%")});
     out.legs[std::string(LegName(leg))] = {
         {"groups", r.groups},
         {"train_accuracy", r.train.accuracy().value_or(std::nan(""))},
@@ -94,7 +93,7 @@ LearnedCost LearnCost(const std::vector<LabelGroup>& labels, const FeatureSet& s
         {"cv_std", r.cv_std},
         {"C", r.c},
         {"paper_preset_accuracy", paper_preset},
-        {"paper_table5", kPaperTable5Accuracy[k]}};
+        {"paper_table5", kPaperTable5Accuracy[leg]}};
   }
   return out;
 }

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "foothold/base/leg.h"
 #include "foothold/base/progress.h"
 #include "foothold/learning/label_group.h"
 #include "foothold/learning/synthetic_expert.h"
@@ -53,11 +54,11 @@ struct RuleCounts {
 
 /// Statistics of a labelling run.
 struct ExpertLabelingStats {
-  std::array<int, 4> groups{};       ///< Groups per leg (kAllLegs order).
-  std::array<RuleCounts, 4> legs{};  ///< Rule counts per leg.
-  RuleCounts total;                  ///< Over all legs.
-  int noise_swaps{0};                ///< Adjacent swaps made by the noise.
-  TrainingGroupStats sampling;       ///< From GenerateTrainingGroups.
+  PerLeg<int> groups{};         ///< Groups of each leg.
+  PerLeg<RuleCounts> legs{};    ///< Rule counts of each leg.
+  RuleCounts total;             ///< Over all legs.
+  int noise_swaps{0};           ///< Adjacent swaps made by the noise.
+  TrainingGroupStats sampling;  ///< From GenerateTrainingGroups.
 };
 
 /// The result of a labelling run.

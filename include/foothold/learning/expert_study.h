@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
+#include "foothold/base/leg.h"
 #include "foothold/learning/expert_labeling.h"
 #include "foothold/learning/ranking_svm.h"
 #include "foothold/perception/elevation_map.h"
@@ -75,9 +76,9 @@ struct StudyPoint {
   double x{0.0};  ///< Groups per leg (learning curve) or noise probability (noise curve).
   int groups_per_leg{0};
   double noise{0.0};
-  std::array<StudyLegResult, 4> legs{};  ///< kAllLegs order.
-  double mean_train_accuracy{0.0};       ///< Mean over legs.
-  double mean_test_accuracy{0.0};        ///< Mean over legs.
+  PerLeg<StudyLegResult> legs{};    ///< The results of each leg.
+  double mean_train_accuracy{0.0};  ///< Mean over legs.
+  double mean_test_accuracy{0.0};   ///< Mean over legs.
   /// Held-out pairs of all legs by the rule that decided them (priority order; the last entry
   /// counts the pairs similar on every rule), with how many the learned costs order correctly:
   /// which kinds of judgement the linear cost W^T xi captures.

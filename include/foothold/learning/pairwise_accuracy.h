@@ -34,11 +34,10 @@ struct PairwiseCounts {
 /// Pair counts of all four legs.
 struct PairwiseReport {
   /// Counts in kAllLegs order; legs without groups have zero counts.
-  std::array<PairwiseCounts, 4> legs{};
+  PerLeg<PairwiseCounts> legs{};
 
-  const PairwiseCounts& ForLeg(Leg leg) const {
-    return legs[static_cast<std::size_t>(LegIndex(leg))];
-  }
+  /// The counts of `leg`.
+  const PairwiseCounts& ForLeg(Leg leg) const { return legs[leg]; }
 };
 
 /// Number of the 6 ordered pairs of `group` (0..6) that `w` orders correctly, i.e. with
@@ -58,7 +57,6 @@ PairwiseCounts EvaluatePairwiseForLeg(const std::vector<LabelGroup>& groups, Leg
 
 /// The accuracies the paper reports in Table 5 for its Table 4 weights on its training data
 /// (fractions, kAllLegs order): 92.98541 %, 93.8 %, 91.145633 %, 94.24623 %.
-inline constexpr std::array<double, 4> kPaperTable5Accuracy{0.9298541, 0.938, 0.91145633,
-                                                            0.9424623};
+inline constexpr PerLeg<double> kPaperTable5Accuracy{0.9298541, 0.938, 0.91145633, 0.9424623};
 
 }  // namespace foothold

@@ -276,7 +276,7 @@ class SyntheticExpert {
   std::vector<CellOffset> stick_ring_;
   std::vector<double> elevation_W_;          // per cell (GridGeometry::Linear); NaN where unmapped
   std::optional<LegHeightGrid> leg_height_;  // rule 3 (MeasureLegClearance)
-  std::array<std::optional<JointAngles>, 4> default_stance_;
+  PerLeg<std::optional<JointAngles>> default_stance_;
 };
 
 namespace internal {

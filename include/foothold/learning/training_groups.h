@@ -80,7 +80,7 @@ struct TrainingGroup {
   Eigen::Vector2d p_W_default{0.0, 0.0};  ///< Default foothold of `leg` (Eq. 4) [m].
   /// Footholds of all four legs (kAllLegs order) used by the support-triangle rule; the
   /// generator fills in the default footholds (Eq. 4). Entry `leg` is not used.
-  std::array<Eigen::Vector2d, 4> p_W_feet;
+  PerLeg<Eigen::Vector2d> p_W_feet;
   std::array<CellIndex, kGroupSize> cells;                 ///< Candidate cells.
   std::array<Eigen::Vector2d, kGroupSize> p_W_candidates;  ///< Their centres [m].
   std::array<FeatureVector, kGroupSize> features;          ///< xi of each candidate (Eq. 20).

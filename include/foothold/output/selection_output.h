@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "foothold/base/leg.h"
 #include "foothold/output/image.h"
 #include "foothold/perception/elevation_map.h"
 #include "foothold/planning/checked_selection.h"
@@ -36,11 +37,11 @@ std::string CheckedSelectionToText(const CheckedSelectionResult& result);
 /// light grey, and an unchecked choice that the check replaced is an orange ring.
 Image RenderSelectionFigure(const ElevationMap& map, const SelectionResult& result,
                             const std::string& title, bool zoom = false,
-                            const std::array<LegCheckSearch, 4>* checks = nullptr);
+                            const PerLeg<LegCheckSearch>* checks = nullptr);
 
 /// The map with the body centre, heading and default footholds (Fig. 10).
 Image RenderDefaultFootholdFigure(const ElevationMap& map, const BodyPose2& pose,
-                                  const std::array<Eigen::Vector2d, 4>& defaults,
+                                  const PerLeg<Eigen::Vector2d>& defaults,
                                   const std::string& title);
 
 }  // namespace foothold

@@ -144,10 +144,9 @@ CheckedLegSelection SelectLegFootholdChecked(const RobotModel& model, const Elev
 struct CheckedSelectionResult {
   /// The selection; each leg's `chosen` and `chosen_joints` are its checked choice.
   SelectionResult selection;
-  std::array<LegCheckSearch, 4> checks;  ///< kAllLegs order.
-  const LegCheckSearch& CheckOf(Leg leg) const {
-    return checks[static_cast<std::size_t>(LegIndex(leg))];
-  }
+  PerLeg<LegCheckSearch> checks;  ///< The leg check of each leg.
+  /// The leg check of `leg`.
+  const LegCheckSearch& CheckOf(Leg leg) const { return checks[leg]; }
 };
 
 /// SelectFootholds, then SearchCandidatesWithLegCheck for every leg at StanceCheckPoses(pose,

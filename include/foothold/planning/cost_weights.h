@@ -41,9 +41,7 @@ struct CostWeights {
   const FeatureSet* features{&FeatureSet::Paper()};
   /// W_LF, W_RF, W_LB, W_RB in kAllLegs order (the column order of Table 4), each of
   /// features->size() entries.
-  std::array<WeightVector, 4> legs{
-      WeightVector::Zero(kFeatureCount), WeightVector::Zero(kFeatureCount),
-      WeightVector::Zero(kFeatureCount), WeightVector::Zero(kFeatureCount)};
+  PerLeg<WeightVector> legs{WeightVector::Zero(kFeatureCount)};
 
   /// All-zero weights of `set`.
   static CostWeights Zero(const FeatureSet& set);
@@ -59,11 +57,9 @@ struct CostWeights {
   nlohmann::json training;
 
   /// W of `leg`.
-  const WeightVector& ForLeg(Leg leg) const {
-    return legs[static_cast<std::size_t>(LegIndex(leg))];
-  }
+  const WeightVector& ForLeg(Leg leg) const { return legs[leg]; }
   /// Mutable W of `leg`.
-  WeightVector& ForLeg(Leg leg) { return legs[static_cast<std::size_t>(LegIndex(leg))]; }
+  WeightVector& ForLeg(Leg leg) { return legs[leg]; }
   /// C_foot(xi) = W_leg^T xi (Eq. 22), in the arbitrary units of the weights; lower is better.
   /// `xi` holds the values of feature_set() (FeatureSet::Values) in raw units. Precondition
   /// (checked): xi.size() == feature_set().size().

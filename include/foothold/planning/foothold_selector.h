@@ -199,11 +199,10 @@ struct LegSelection {
 /// The selection for all four legs at one body pose.
 struct SelectionResult {
   BodyPose2 pose;
-  double body_z_W{0.0};              ///< Body centre height used for reachability [m].
-  std::array<LegSelection, 4> legs;  ///< kAllLegs order.
-  const LegSelection& ForLeg(Leg leg) const {
-    return legs[static_cast<std::size_t>(LegIndex(leg))];
-  }
+  double body_z_W{0.0};       ///< Body centre height used for reachability [m].
+  PerLeg<LegSelection> legs;  ///< The selection of each leg.
+  /// The selection of `leg`.
+  const LegSelection& ForLeg(Leg leg) const { return legs[leg]; }
 };
 
 /// Corners of the candidate rectangle of default foothold `p_W_default` for heading

@@ -201,7 +201,7 @@ double EdgeDistanceAhead(const RobotModel& model, const ElevationMap& map, const
 /// `p_W_feet` the four feet in kAllLegs order (the entry of `leg` is not used) [m], and the
 /// margin of the body centre `p_W_center` [m] inside it. Throws UsageError for bad options.
 SupportTriangleFeature NextSupportTriangle(Leg leg, const Eigen::Vector2d& p_W_candidate,
-                                           const std::array<Eigen::Vector2d, 4>& p_W_feet,
+                                           const PerLeg<Eigen::Vector2d>& p_W_feet,
                                            const Eigen::Vector2d& p_W_center,
                                            const LegFeatureOptions& options = {});
 
@@ -213,7 +213,7 @@ SupportTriangleFeature NextSupportTriangle(Leg leg, const Eigen::Vector2d& p_W_c
 /// pose for both StanceClearance and ReachMargin. Throws UsageError for bad options.
 std::vector<LegFeatures> ComputeLegFeatures(const RobotModel& model, const ElevationMap& map,
                                             Leg leg, const BodyPose2& pose, double body_z_W,
-                                            const std::array<Eigen::Vector2d, 4>& p_W_feet,
+                                            const PerLeg<Eigen::Vector2d>& p_W_feet,
                                             const std::vector<Eigen::Vector3d>& candidates,
                                             const LegFeatureOptions& options = {});
 
@@ -233,7 +233,7 @@ struct RegionLegCandidate {
 /// UsageError for bad options.
 std::vector<LegFeatures> ComputeRegionLegFeatures(const RobotModel& model, const ElevationMap& map,
                                                   Leg leg, const BodyPose2& pose, double body_z_W,
-                                                  const std::array<Eigen::Vector2d, 4>& p_W_feet,
+                                                  const PerLeg<Eigen::Vector2d>& p_W_feet,
                                                   const std::vector<RegionLegCandidate>& candidates,
                                                   const LegFeatureOptions& options = {});
 

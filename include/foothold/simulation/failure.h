@@ -88,7 +88,7 @@ class FailureMonitor {
   /// Ends the stance of `leg` (it is about to be lifted).
   void EndStance(Leg leg);
   /// True while `leg` is in stance.
-  bool in_stance(Leg leg) const { return stance_[static_cast<std::size_t>(LegIndex(leg))]; }
+  bool in_stance(Leg leg) const { return stance_[leg]; }
   /// Largest horizontal slide of any stance foot so far [m].
   double max_slide_m() const { return max_slide_m_; }
 
@@ -105,8 +105,8 @@ class FailureMonitor {
  private:
   FailureThresholds thresholds_;
   std::vector<int> step_geoms_;
-  std::array<bool, 4> stance_{false, false, false, false};
-  std::array<Eigen::Vector3d, 4> stance_center_W_{};
+  PerLeg<bool> stance_{false, false, false, false};
+  PerLeg<Eigen::Vector3d> stance_center_W_{};
   double max_slide_m_{0.0};
 };
 

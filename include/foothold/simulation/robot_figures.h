@@ -35,7 +35,7 @@ std::array<std::optional<CrossingMoment>, 2> CrossingKeyMoments(const TrialRecor
                                                                 double step_height_m);
 
 /// The robot's joint points in W: per leg (kAllLegs order) hip, end of the rod c, knee, foot.
-using RobotSkeleton = std::array<std::array<Eigen::Vector3d, 4>, 4>;
+using RobotSkeleton = PerLeg<std::array<Eigen::Vector3d, 4>>;
 
 /// The skeleton of `robot` with the trunk at X_W_B and the joints at `q` (forward kinematics).
 RobotSkeleton SkeletonInWorld(const RobotModel& robot, const Eigen::Isometry3d& X_W_B,

@@ -145,7 +145,7 @@ struct TrialRecord {
   std::vector<double> pitch_deg;
   std::vector<double> body_z_W;
   /// Foot (Eq. 1 point) height in the body frame per leg, kAllLegs order [m] (Fig. 15).
-  std::array<std::vector<double>, 4> foot_z_B;
+  PerLeg<std::vector<double>> foot_z_B;
   /// Trunk pose in W and the joint angles at each sample, for drawing the robot (Figs. 12-13).
   std::vector<Eigen::Isometry3d> body_pose_W;
   std::vector<LegJointArray> joints;

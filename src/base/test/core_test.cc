@@ -1,11 +1,14 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "foothold/base/error.h"
 #include "foothold/base/file_util.h"
@@ -26,6 +29,45 @@ TEST(Leg, NamesRoundTrip) {
   EXPECT_TRUE(IsFront(Leg::kRF));
   EXPECT_FALSE(IsFront(Leg::kLB));
   EXPECT_TRUE(IsLeft(Leg::kLB));
+}
+
+TEST(PerLeg, IndexedByLegInKAllLegsOrder) {
+  PerLeg<int> counts{10, 20, 30, 40};
+  EXPECT_EQ(counts[Leg::kLF], 10);
+  EXPECT_EQ(counts[Leg::kRF], 20);
+  EXPECT_EQ(counts[Leg::kLB], 30);
+  EXPECT_EQ(counts[Leg::kRB], 40);
+  ++counts[Leg::kLB];
+  EXPECT_EQ(counts[Leg::kLB], 31);
+  EXPECT_EQ(counts.values(), (std::array<int, 4>{10, 20, 31, 40}));
+  const PerLeg<int>& read_only = counts;
+  EXPECT_EQ(read_only[Leg::kRB], 40);
+  EXPECT_EQ(PerLeg<int>::size(), 4u);
+}
+
+TEST(PerLeg, IteratesInKAllLegsOrder) {
+  PerLeg<std::string> names;
+  for (const Leg leg : kAllLegs) names[leg] = std::string(LegName(leg));
+  std::vector<std::string> seen;
+  for (const std::string& name : names) seen.push_back(name);
+  EXPECT_EQ(seen, (std::vector<std::string>{"LF", "RF", "LB", "RB"}));
+  for (std::string& name : names) name += "!";
+  EXPECT_EQ(names[Leg::kRF], "RF!");
+}
+
+TEST(PerLeg, ConstructionAndEquality) {
+  EXPECT_EQ(PerLeg<int>{}, (PerLeg<int>{0, 0, 0, 0}));  // value-initialised
+  EXPECT_EQ(PerLeg<bool>{}[Leg::kRB], false);
+  EXPECT_EQ(PerLeg<double>(2.5), (PerLeg<double>{2.5, 2.5, 2.5, 2.5}));
+  const std::array<int, 4> array{4, 3, 2, 1};
+  const PerLeg<int> from_array = array;
+  EXPECT_EQ(from_array[Leg::kLF], 4);
+  EXPECT_EQ(from_array[Leg::kRB], 1);
+  EXPECT_NE(from_array, (PerLeg<int>{4, 3, 2, 0}));
+  constexpr PerLeg<int> kConstant{1, 2, 3, 4};
+  static_assert(kConstant[Leg::kLB] == 3, "constexpr indexing");
+  static_assert(*kConstant.begin() == 1 && kConstant.end() - kConstant.begin() == 4,
+                "constexpr iteration");
 }
 
 TEST(Parse, Numbers) {

@@ -166,7 +166,7 @@ nlohmann::ordered_json GroupViewToJson(const RobotModel& model, const ElevationM
   nlohmann::ordered_json stance = nlohmann::ordered_json::array();
   for (const Leg leg : kAllLegs) {
     if (leg == group.leg) continue;
-    const Eigen::Vector2d& foot = group.p_W_feet[static_cast<std::size_t>(LegIndex(leg))];
+    const Eigen::Vector2d& foot = group.p_W_feet[leg];
     const std::optional<double> z = map.ElevationAt(foot);
     nlohmann::ordered_json s;
     s["leg"] = LegName(leg);

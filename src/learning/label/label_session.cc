@@ -284,7 +284,7 @@ LabelGroup LabelSession::Submit(int group_id, const std::vector<int>& order) {
     throw;
   }
   ++summary_.saved;
-  ++summary_.saved_per_leg[static_cast<std::size_t>(LegIndex(group.leg))];
+  ++summary_.saved_per_leg[group.leg];
   if (options_.target_groups && summary_.saved >= *options_.target_groups) {
     summary_.stop_reason = LabelStopReason::kTarget;
   } else {

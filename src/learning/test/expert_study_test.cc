@@ -49,7 +49,7 @@ TEST(ExpertStudy, CurvesHaveOnePointPerSettingAndSensibleAccuracies) {
     }
   }
   // The noise-free point of the noise curve is the last learning-curve point (same labels).
-  for (std::size_t l = 0; l < 4; ++l) {
+  for (const Leg l : kAllLegs) {
     EXPECT_EQ(r.noise_curve[0].legs[l].test_accuracy, r.learning_curve[1].legs[l].test_accuracy);
   }
   // At p = 0.5 half the adjacent pairs are swapped: the labels contradict the geometry, so the

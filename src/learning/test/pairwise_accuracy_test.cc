@@ -76,10 +76,10 @@ TEST(PairwiseAccuracy, TrueWeightsScorePerfectly) {
 
 TEST(PairwiseAccuracy, PaperTable5) {
   // Table 5 of the paper, as fractions.
-  EXPECT_DOUBLE_EQ(kPaperTable5Accuracy[0], 0.9298541);
-  EXPECT_DOUBLE_EQ(kPaperTable5Accuracy[1], 0.938);
-  EXPECT_DOUBLE_EQ(kPaperTable5Accuracy[2], 0.91145633);
-  EXPECT_DOUBLE_EQ(kPaperTable5Accuracy[3], 0.9424623);
+  EXPECT_DOUBLE_EQ(kPaperTable5Accuracy[Leg::kLF], 0.9298541);
+  EXPECT_DOUBLE_EQ(kPaperTable5Accuracy[Leg::kRF], 0.938);
+  EXPECT_DOUBLE_EQ(kPaperTable5Accuracy[Leg::kLB], 0.91145633);
+  EXPECT_DOUBLE_EQ(kPaperTable5Accuracy[Leg::kRB], 0.9424623);
 }
 
 }  // namespace

@@ -174,7 +174,7 @@ TEST(SyntheticExpert, SmallestOfThreeTriangleMode) {
     const Eigen::Vector2d u = q - p, v = r - p;
     return 0.5 * std::abs(u.x() * v.y() - u.y() * v.x());
   };
-  const auto& f = g.p_W_feet;  // LF, RF, LB, RB
+  const auto& f = g.p_W_feet.values();  // LF, RF, LB, RB
   const double expected =
       std::min({area(a.p_W, f[0], f[2]), area(a.p_W, f[0], f[3]), area(a.p_W, f[2], f[3])});
   EXPECT_NEAR(a.triangle_area_m2, expected, 1e-12);

@@ -216,8 +216,7 @@ ExpertLabelingResult Label(int groups, std::uint64_t seed, double noise,
 TEST(ExpertLabeling, EveryPairIsCountedOnceAndLabelsCarryEveryContextField) {
   const ExpertLabelingResult r = Label(20, 9, 0.0);
   ASSERT_EQ(r.labels.size(), 80u);
-  for (const Leg leg : kAllLegs)
-    EXPECT_EQ(r.stats.groups[static_cast<std::size_t>(LegIndex(leg))], 20);
+  for (const Leg leg : kAllLegs) EXPECT_EQ(r.stats.groups[leg], 20);
   EXPECT_EQ(r.stats.total.pairs(), 80 * 6);
   int per_leg = 0;
   for (const RuleCounts& c : r.stats.legs) per_leg += c.pairs();

@@ -85,19 +85,19 @@ TEST(CostWeights, JsonRoundTripIsExact) {
   for (auto& v : w.legs) {
     for (int k = 0; k < 11; ++k) v(k) = mantissa(rng) * std::pow(10.0, exponent(rng));
   }
-  w.legs[2](5) = 0.1 + 0.2;  // a value with a long decimal expansion
-  w.legs[3](0) = std::numeric_limits<double>::denorm_min();
-  w.legs[3](1) = -std::numeric_limits<double>::max();
+  w.legs[Leg::kLB](5) = 0.1 + 0.2;  // a value with a long decimal expansion
+  w.legs[Leg::kRB](0) = std::numeric_limits<double>::denorm_min();
+  w.legs[Leg::kRB](1) = -std::numeric_limits<double>::max();
   w.source = "test";
   w.units = std::string(kRawFeatureUnits);
   w.training = {{"folds", 5}};
   const std::string path = ScratchPath("roundtrip.json");
   SaveWeights(path, w);
   const CostWeights back = LoadWeights(path);
-  for (int leg = 0; leg < 4; ++leg) {
+  for (const Leg leg : kAllLegs) {
     for (int k = 0; k < 11; ++k) {
       const double a = w.legs[leg](k), b = back.legs[leg](k);
-      EXPECT_EQ(std::memcmp(&a, &b, sizeof(double)), 0) << "leg " << leg << " k " << k;
+      EXPECT_EQ(std::memcmp(&a, &b, sizeof(double)), 0) << "leg " << LegIndex(leg) << " k " << k;
     }
   }
   EXPECT_EQ(back.source, "test");
@@ -106,7 +106,7 @@ TEST(CostWeights, JsonRoundTripIsExact) {
   // Paper preset survives a round trip too.
   SaveWeights(path, PaperWeights());
   const CostWeights paper = LoadWeights(path);
-  for (int leg = 0; leg < 4; ++leg) EXPECT_EQ(paper.legs[leg], PaperWeights().legs[leg]);
+  for (const Leg leg : kAllLegs) EXPECT_EQ(paper.legs[leg], PaperWeights().legs[leg]);
 }
 
 TEST(CostWeights, FileFormatMatchesDesign) {

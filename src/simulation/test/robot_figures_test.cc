@@ -47,7 +47,7 @@ TEST(RobotFigures, SkeletonIsTheKinematicsMovedWithTheTrunk) {
   const RobotSkeleton s = SkeletonInWorld(model, X, joints);
   for (const Leg leg : kAllLegs) {
     const LegSegments b = LegSegmentsInBody(model, leg, q);
-    const auto& w = s[static_cast<std::size_t>(LegIndex(leg))];
+    const auto& w = s[leg];
     EXPECT_LT((w[0] - X * b.hip).norm(), 1e-12);
     EXPECT_LT((w[2] - X * b.knee).norm(), 1e-12);
     EXPECT_LT((w[3] - X * b.foot).norm(), 1e-12);

@@ -214,7 +214,7 @@ TEST(Gait, WalksOneMetreOnFlatGroundWithTheTrunkLevel) {
     EXPECT_GT(ev.stability_margin_m, 0.02);
   }
   ASSERT_FALSE(rec.time_s.empty());
-  EXPECT_NEAR(rec.foot_z_B[0].front(), -0.62, 0.01);
+  EXPECT_NEAR(rec.foot_z_B[Leg::kLF].front(), -0.62, 0.01);
   EXPECT_NEAR(rec.body_z_W.back(), 0.62, 0.01);
 }
 

@@ -68,7 +68,7 @@ struct LabelSessionSummary {
   int resumed_at{0};        ///< Sequence index of the first group offered.
   int saved{0};             ///< New groups saved in this session.
   int skipped{0};           ///< Groups the expert skipped.
-  std::array<int, 4> saved_per_leg{};  ///< New groups per leg (kAllLegs order).
+  PerLeg<int> saved_per_leg{};  ///< New groups of each leg.
   LabelStopReason stop_reason{LabelStopReason::kRunning};
   TrainingGroupStats sampling;  ///< Of the sequence drawn so far (cells_invalid: never offered).
   int sequence_drawn{0};        ///< Groups of the sequence drawn so far.

@@ -115,7 +115,7 @@ TEST(LabelSession, SubmitAppendsTheDesignFormatLine) {
   EXPECT_EQ(LabelGroupToJson(written).dump(), LabelGroupToJson(g).dump());
   EXPECT_EQ(session.current_id(), 1);
   EXPECT_EQ(session.summary().saved, 1);
-  EXPECT_EQ(session.summary().saved_per_leg[static_cast<std::size_t>(LegIndex(group.leg))], 1);
+  EXPECT_EQ(session.summary().saved_per_leg[group.leg], 1);
 }
 
 TEST(LabelSession, RejectsBadOrdersAndStaleIdsWritingNothing) {
