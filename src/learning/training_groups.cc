@@ -248,15 +248,15 @@ bool DrawCandidates(const RobotModel& model, const ElevationMap& map, const Feat
 bool DrawPoseGroups(const RobotModel& model, const ElevationMap& map, const FeatureMap& features,
                     const BodyPose2& pose, const TrainingGroupOptions& options,
                     DeterministicRandom& rng, TrainingGroupStats& stats,
-                    std::array<TrainingGroup, 4>& pose_groups) {
+                    PerLeg<TrainingGroup>& pose_groups) {
   const double body_z_W = BodyHeightOverMap(model, map, pose);
-  const auto feet = DefaultFootholds(model, pose);
+  const PerLeg<Eigen::Vector2d> feet = DefaultFootholds(model, pose);
   for (const Leg leg : kAllLegs) {
-    TrainingGroup& group = pose_groups[static_cast<std::size_t>(LegIndex(leg))];
+    TrainingGroup& group = pose_groups[leg];
     group.leg = leg;
     group.pose = pose;
     group.body_z_W = body_z_W;
-    group.p_W_default = feet[static_cast<std::size_t>(LegIndex(leg))];
+    group.p_W_default = feet[leg];
     group.p_W_feet = feet;
     if (!DrawCandidates(model, map, features, options, rng, stats, group)) return false;
   }
@@ -289,7 +289,7 @@ TrainingGroupSet GenerateTrainingGroups(const RobotModel& model, const Elevation
     ++stats.poses_drawn;
     const BodyPose2 pose = DrawPose(map.geometry(), options, rng);
     if (!RobotOverMappedGround(model, map, pose, options, stats)) continue;
-    std::array<TrainingGroup, 4> pose_groups;
+    PerLeg<TrainingGroup> pose_groups;
     if (!DrawPoseGroups(model, map, *features, pose, options, rng, stats, pose_groups)) {
       ++stats.rejected_candidates;
       continue;
@@ -318,7 +318,7 @@ TrainingGroup MakeTrainingGroup(const RobotModel& model, const ElevationMap& map
   group.pose = pose;
   group.body_z_W = BodyHeightOverMap(model, map, pose);  // throws when nothing is mapped
   group.p_W_feet = DefaultFootholds(model, pose);
-  group.p_W_default = group.p_W_feet[static_cast<std::size_t>(LegIndex(leg))];
+  group.p_W_default = group.p_W_feet[leg];
   for (std::size_t k = 0; k < cells.size(); ++k) {
     const CellIndex c = cells[k];
     if (!map.geometry().Contains(c)) {
