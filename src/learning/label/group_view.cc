@@ -125,7 +125,7 @@ nlohmann::ordered_json StanceJson(const RobotModel& model, const ElevationMap& m
   nlohmann::ordered_json stance = nlohmann::ordered_json::array();
   for (const Leg leg : kAllLegs) {
     if (leg == group.leg) continue;
-    const Eigen::Vector2d& foot = group.p_W_feet[static_cast<std::size_t>(LegIndex(leg))];
+    const Eigen::Vector2d& foot = group.p_W_feet[leg];
     const std::optional<double> z = map.ElevationAt(foot);
     nlohmann::ordered_json s;
     s["leg"] = LegName(leg);
@@ -241,100 +241,10 @@ nlohmann::ordered_json GroupViewToJson(const RobotModel& model, const ElevationM
                                        const SelectionOptions& selection,
                                        const GroupViewOptions& options) {
   const std::optional<double> default_z = map.ElevationAt(group.p_W_default);
-<<<<<<< HEAD
   nlohmann::ordered_json j = GroupHeaderJson(model, map, group, group_id, default_z, selection);
   j["candidates"] = CandidatesJson(model, map, group, default_z);
   j["stance"] = StanceJson(model, map, group);
   j["patch"] = PatchJson(map, GroupPatch(model, map, group, selection, options), options);
-=======
-  j["default_z"] = OptionalNumber(default_z);
-  j["rectangle"] = nlohmann::ordered_json::array();
-  for (const Eigen::Vector2d& corner :
-       CandidateRectangle(group.p_W_default, pose.heading_rad, selection)) {
-    j["rectangle"].push_back(Point(corner));
-  }
-
-  nlohmann::ordered_json candidates = nlohmann::ordered_json::array();
-  for (std::size_t k = 0; k < group.cells.size(); ++k) {
-    const CellIndex cell = group.cells[k];
-    const std::optional<double> z = map.elevation(cell);
-    FOOTHOLD_CHECK(z.has_value(), "candidate cell (" << cell.i << ", " << cell.j
-                                                     << ") is unmapped but has features");
-    const Eigen::Vector2d& p = group.p_W_candidates[k];
-    const FeatureVector& xi = group.features[k];
-    nlohmann::ordered_json c;
-    c["index"] = k;
-    c["color"] = kCandidateColorNames[k];
-    c["position"] = Point(Eigen::Vector3d(p.x(), p.y(), *z));
-    c["cell"] = {cell.i, cell.j};
-    c["forward_m"] = xi[kForward];
-    c["lateral_m"] = xi[kLateral];
-    c["distance_m"] = xi[kDistance];
-    c["rise_m"] = default_z ? nlohmann::ordered_json(*z - *default_z) : nullptr;
-    c["features"] = nlohmann::ordered_json::array();
-    for (int f = 0; f < kFeatureCount; ++f) c["features"].push_back(xi[f]);
-    // The leg and stance features by their registered names (docs/FEATURES.md).
-    c["leg_features"] = nlohmann::ordered_json::object();
-    const CandidateValues values{&xi, &group.leg_features[k]};
-    for (const FeatureDefinition& f : FeatureRegistry()) {
-      if (f.group == FeatureGroup::kLeg) c["leg_features"][std::string(f.name)] = f.value(values);
-    }
-    AddLeg(model, group.leg, pose, group.body_z_W, Eigen::Vector3d(p.x(), p.y(), *z), c);
-    candidates.push_back(std::move(c));
-  }
-  j["candidates"] = std::move(candidates);
-
-  nlohmann::ordered_json stance = nlohmann::ordered_json::array();
-  for (const Leg leg : kAllLegs) {
-    if (leg == group.leg) continue;
-    const Eigen::Vector2d& foot = group.p_W_feet[leg];
-    const std::optional<double> z = map.ElevationAt(foot);
-    nlohmann::ordered_json s;
-    s["leg"] = LegName(leg);
-    s["default"] = Point(foot);
-    s["default_z"] = OptionalNumber(z);
-    if (z) {
-      AddLeg(model, leg, pose, group.body_z_W, Eigen::Vector3d(foot.x(), foot.y(), *z), s);
-    } else {
-      s["reachable"] = false;
-      s["ik"] = "the default foothold is on an unmapped cell";
-      s["joints_deg"] = nullptr;
-      s["segments"] = nullptr;
-    }
-    stance.push_back(std::move(s));
-  }
-  j["stance"] = std::move(stance);
-
-  const MapPatch patch = GroupPatch(model, map, group, selection, options);
-  nlohmann::ordered_json heights = nlohmann::ordered_json::array();
-  double z_min = std::numeric_limits<double>::infinity();
-  double z_max = -std::numeric_limits<double>::infinity();
-  const double q = options.height_quantum_m;
-  for (int r = 0; r < patch.rows; ++r) {
-    for (int c = 0; c < patch.cols; ++c) {
-      const CellIndex cell{patch.first.i + c * patch.stride, patch.first.j + r * patch.stride};
-      const std::optional<double> z = map.elevation(cell);
-      if (!z) {
-        heights.push_back(nullptr);
-        continue;
-      }
-      z_min = std::min(z_min, *z);
-      z_max = std::max(z_max, *z);
-      heights.push_back(q > 0.0 ? std::round(*z / q) * q : *z);
-    }
-  }
-  nlohmann::ordered_json pj;
-  pj["first_cell"] = {patch.first.i, patch.first.j};
-  pj["origin"] = Point(grid.CellCenter(patch.first));
-  pj["spacing_m"] = grid.resolution * patch.stride;
-  pj["stride"] = patch.stride;
-  pj["cols"] = patch.cols;
-  pj["rows"] = patch.rows;
-  pj["z_min"] = std::isfinite(z_min) ? nlohmann::ordered_json(z_min) : nullptr;
-  pj["z_max"] = std::isfinite(z_max) ? nlohmann::ordered_json(z_max) : nullptr;
-  pj["heights"] = std::move(heights);
-  j["patch"] = std::move(pj);
->>>>>>> bdc0bdb
   return j;
 }
 
