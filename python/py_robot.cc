@@ -2,6 +2,7 @@
 // (Table 2) and the default footholds (Eq. 4-5). Frames as in docs/ROBOT.md.
 #include <string>
 
+#include "foothold/base/enum_names.h"
 #include "foothold/base/error.h"
 #include "foothold/robot/default_footholds.h"
 #include "foothold/robot/kinematics.h"
@@ -13,15 +14,14 @@ namespace foothold::python {
 
 namespace {
 
-const char* IkFailureName(IkFailure kind) {
-  switch (kind) {
-    case IkFailure::kNone: return "none";
-    case IkFailure::kOutOfReach: return "out_of_reach";
-    case IkFailure::kTooClose: return "too_close";
-    case IkFailure::kSingular: return "singular";
-    case IkFailure::kJointLimits: return "joint_limits";
-  }
-  return "unknown";
+constexpr EnumNameTable<IkFailure, 5> kIkFailureNames{{{IkFailure::kNone, "none"},
+                                                       {IkFailure::kOutOfReach, "out_of_reach"},
+                                                       {IkFailure::kTooClose, "too_close"},
+                                                       {IkFailure::kSingular, "singular"},
+                                                       {IkFailure::kJointLimits, "joint_limits"}}};
+
+std::string IkFailureName(IkFailure kind) {
+  return std::string(EnumName(kIkFailureNames, kind).value_or("unknown"));
 }
 
 py::tuple RangeTuple(const JointRange& r) {

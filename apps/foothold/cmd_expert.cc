@@ -14,6 +14,7 @@
 #include "foothold/base/parse.h"
 #include "foothold/learning/expert_labeling.h"
 #include "foothold/learning/label_group.h"
+#include "foothold/learning/synthetic_expert.h"
 #include "foothold/perception/map_io.h"
 #include "foothold/planning/feature_set.h"
 #include "foothold/robot/robot_model.h"
@@ -83,7 +84,7 @@ std::function<int()> SetupExpert(CLI::App& app) {
   app.add_option("--heading-range", o->heading_range,
                  "body headings are uniform in [MIN, MAX) [deg]");
   app.add_option("--triangle", o->triangle,
-                 "support triangle of rule 8: next_swing or smallest_of_three");
+                 "support triangle of rule 8: " + JoinEnumNames(kSupportTriangleModeNames));
   app.add_option("--robot", o->robot, kRobotOptionHelp)->check(NonEmptyValue());
   app.add_option("--features", o->features,
                  "feature vectors the labels carry: extended (default; the 11 of Eq. 20 and the "

@@ -70,7 +70,8 @@ std::function<int()> SetupExport(CLI::App& app) {
   app.add_option("--layers", args->layers,
                  "comma-separated layer names (default: all; uphill_* and cost_* need --center "
                  "and --heading)");
-  app.add_option("--format", args->format, "npy, png or both (default both)");
+  app.add_option("--format", args->format,
+                 JoinEnumNames(kLayerFileFormatNames) + " (default both)");
   AddRadiiOption(app, args->radii, "of the normal and feature layers");
   AddPoseOptions(app, args->pose, /*required=*/false);
   app.add_flag("--json", args->json, "print one JSON object");

@@ -60,7 +60,7 @@ Eigen::Vector3d FootBody(const RobotModel& model, Leg leg, const JointAngles& q)
 
 std::function<int()> SetupFk(CLI::App& app) {
   auto o = std::make_shared<FkOptions>();
-  app.add_option("--leg", o->leg, "leg: LF, RF, LB or RB")->required();
+  app.add_option("--leg", o->leg, "leg: " + JoinEnumNames(kLegNames))->required();
   app.add_option("--joints", o->joints,
                  "joint angles [deg] in the leg's joint order from the trunk: alpha,beta,gamma "
                  "(Table 2) for the paper's robot")
@@ -114,7 +114,7 @@ struct IkOptions {
 
 std::function<int()> SetupIk(CLI::App& app) {
   auto o = std::make_shared<IkOptions>();
-  app.add_option("--leg", o->leg, "leg: LF, RF, LB or RB")->required();
+  app.add_option("--leg", o->leg, "leg: " + JoinEnumNames(kLegNames))->required();
   app.add_option("--foot", o->foot, "foot X,Y,Z in the frame of --frame [m]")->required();
   app.add_option("--frame", o->frame,
                  "frame of --foot: hip (the leg's hip frame of Eq. 1; the paper's robot only, its "

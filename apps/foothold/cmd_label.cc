@@ -15,9 +15,11 @@
 #include "command.h"
 #include "foothold/base/error.h"
 #include "foothold/base/file_util.h"
+#include "foothold/base/leg.h"
 #include "foothold/base/parse.h"
 #include "foothold/learning/label/label_server.h"
 #include "foothold/learning/label/label_session.h"
+#include "foothold/learning/training_groups.h"
 #include "foothold/perception/map_io.h"
 #include "foothold/planning/feature_set.h"
 #include "foothold/robot/robot_model.h"
@@ -158,12 +160,13 @@ std::function<int()> SetupLabel(CLI::App& app) {
                 "--seed S`)");
   app.add_option("--groups", o->groups,
                  "stop once this many new groups are saved (default: until finish or Ctrl-C)");
-  app.add_option("--leg", o->leg, "offer only this leg's groups: LF, RF, LB or RB (default all)");
+  app.add_option("--leg", o->leg,
+                 "offer only this leg's groups: " + JoinEnumNames(kLegNames) + " (default all)");
   app.add_option("--name", o->name,
                  "the expert's name; labels get source human:NAME (default $USER)");
   app.add_option("--pool", o->pool,
-                 "cells candidates are drawn from: selectable or valid, as for "
-                 "`foothold expert`");
+                 "cells candidates are drawn from: " + JoinEnumNames(kCandidatePoolNames) +
+                     ", as for `foothold expert`");
   app.add_option("--heading-range", o->heading_range,
                  "body headings are uniform in [MIN, MAX) [deg]");
   app.add_option("--robot", o->robot, kRobotOptionHelp)->check(NonEmptyValue());

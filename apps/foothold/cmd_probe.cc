@@ -78,8 +78,9 @@ std::function<int()> SetupProbe(CLI::App& app) {
                  "walking direction D [deg] from +x, counter-clockwise; default: none (no f4)")
       ->type_name("FLOAT")
       ->check(FiniteHeading());
-  app.add_option("--leg", o->leg,
-                 "leg whose default foothold is p_d: LF, RF, LB or RB; default: none (no f4)");
+  app.add_option(
+      "--leg", o->leg,
+      "leg whose default foothold is p_d: " + JoinEnumNames(kLegNames) + "; default: none (no f4)");
   app.add_option("--center", o->center, "body centre O_c X,Y [m] (Eq. 4); default: none (no f4)");
   app.add_option("--robot", o->robot, kRobotOptionHelp)->check(NonEmptyValue());
   app.add_flag("--json", o->json, "print one JSON object");

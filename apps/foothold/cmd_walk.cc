@@ -18,6 +18,7 @@
 #include "foothold/base/parse.h"
 #include "foothold/planning/cost_weights.h"
 #include "foothold/simulation/experiment.h"
+#include "foothold/simulation/foothold_strategy.h"
 #include "foothold/simulation/walk_files.h"
 #include "foothold/simulation/walk_map.h"
 #include "progress_bar.h"
@@ -195,9 +196,9 @@ int RunWalk(const WalkCommandOptions& o, bool weights_given) {
 
 std::function<int()> SetupWalk(CLI::App& app) {
   auto o = std::make_shared<WalkCommandOptions>();
-  app.add_option(
-         "--strategy", o->strategy,
-         "static, line, rect, rect+check, a comma list of them (run on the same steps), or all")
+  app.add_option("--strategy", o->strategy,
+                 JoinEnumNames(kStrategyNames, ", ") +
+                     ", a comma list of them (run on the same steps), or all")
       ->required();
   app.add_option("--trials", o->trials, "trials per strategy, 1 to 100000")
       ->check(IntRange(1, kMaxExperimentTrials));

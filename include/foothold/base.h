@@ -4,6 +4,7 @@
 /// number formatting and parsing, JSON, files, progress and the seeded random source.
 /// Link foothold::base (docs/ARCHITECTURE.md, "Dependencies").
 
+#include "foothold/base/enum_names.h"    // IWYU pragma: export
 #include "foothold/base/error.h"         // IWYU pragma: export
 #include "foothold/base/file_util.h"     // IWYU pragma: export
 #include "foothold/base/format.h"        // IWYU pragma: export

@@ -5,5 +5,5 @@ foothold_add_library(base
           option_check.cc
   DEPS Eigen3::Eigen nlohmann_json::nlohmann_json)
 foothold_add_test(base_test SOURCES test/core_test.cc test/json_parse_test.cc test/progress_test.cc
-  test/random_test.cc
+  test/random_test.cc test/enum_names_test.cc
   DEPS foothold::base)

@@ -153,28 +153,21 @@ struct SyntheticExpert::Footprint {
 };
 
 std::string_view ExpertRuleName(ExpertRule rule) {
-  switch (rule) {
-    case ExpertRule::kShallowPit: return "shallow_pit";
-    case ExpertRule::kSlope: return "slope";
-    case ExpertRule::kCollision: return "collision";
-    case ExpertRule::kEdge: return "edge";
-    case ExpertRule::kSlideStick: return "slide_stick";
-    case ExpertRule::kDistance: return "distance";
-    case ExpertRule::kFront: return "front";
-    case ExpertRule::kSupportTriangle: return "support_triangle";
-  }
-  FOOTHOLD_CHECK(false, "unknown expert rule " << static_cast<int>(rule));
+  const std::optional<std::string_view> name = EnumName(kExpertRuleNames, rule);
+  FOOTHOLD_CHECK(name, "unknown expert rule " << static_cast<int>(rule));
+  return *name;
 }
 
 std::string_view SupportTriangleModeName(SupportTriangleMode mode) {
-  return mode == SupportTriangleMode::kNextSwing ? "next_swing" : "smallest_of_three";
+  const std::optional<std::string_view> name = EnumName(kSupportTriangleModeNames, mode);
+  FOOTHOLD_CHECK(name, "unknown support triangle mode " << static_cast<int>(mode));
+  return *name;
 }
 
 SupportTriangleMode ParseSupportTriangleMode(std::string_view text, std::string_view what) {
-  if (text == "next_swing") return SupportTriangleMode::kNextSwing;
-  if (text == "smallest_of_three") return SupportTriangleMode::kSmallestOfThree;
+  if (const auto mode = ParseEnum(kSupportTriangleModeNames, text)) return *mode;
   throw InputError(std::string(what) + ": unknown support triangle '" + std::string(text) +
-                   "' (expected next_swing or smallest_of_three)");
+                   "' (expected " + JoinEnumNames(kSupportTriangleModeNames) + ")");
 }
 
 void ExpertOptions::Validate() const {

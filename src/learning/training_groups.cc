@@ -81,14 +81,15 @@ std::string PoseText(const BodyPose2& pose) {
 }  // namespace
 
 std::string_view CandidatePoolName(CandidatePool pool) {
-  return pool == CandidatePool::kSelectable ? "selectable" : "valid";
+  const std::optional<std::string_view> name = EnumName(kCandidatePoolNames, pool);
+  FOOTHOLD_CHECK(name, "unknown candidate pool " << static_cast<int>(pool));
+  return *name;
 }
 
 CandidatePool ParseCandidatePool(std::string_view text, std::string_view what) {
-  if (text == "selectable") return CandidatePool::kSelectable;
-  if (text == "valid") return CandidatePool::kAllValid;
+  if (const std::optional<CandidatePool> pool = ParseEnum(kCandidatePoolNames, text)) return *pool;
   throw InputError(std::string(what) + ": unknown candidate pool '" + std::string(text) +
-                   "' (expected selectable or valid)");
+                   "' (expected " + JoinEnumNames(kCandidatePoolNames) + ")");
 }
 
 void TrainingGroupOptions::Validate() const {

@@ -31,11 +31,9 @@ nlohmann::ordered_json OptionalNumber(const std::optional<double>& v) {
 }  // namespace
 
 LayerFileFormat ParseLayerFileFormat(std::string_view text, std::string_view option) {
-  if (text == "npy") return LayerFileFormat::kNpy;
-  if (text == "png") return LayerFileFormat::kPng;
-  if (text == "both") return LayerFileFormat::kBoth;
+  if (const auto format = ParseEnum(kLayerFileFormatNames, text)) return *format;
   throw UsageError(std::string(option) + ": '" + std::string(text) +
-                   "' is not a layer file format; use npy, png or both");
+                   "' is not a layer file format; use " + JoinEnumNames(kLayerFileFormatNames));
 }
 
 std::uint16_t LayerGrayScale::Gray(double value) const {

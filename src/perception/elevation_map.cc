@@ -154,12 +154,7 @@ std::optional<double> ElevationMap::ElevationAt(const Eigen::Vector2d& p_W) cons
 }
 
 std::string_view CellSourceName(CellSource source) {
-  switch (source) {
-    case CellSource::kMeasured: return "measured";
-    case CellSource::kFilled: return "filled";
-    case CellSource::kUnknown: break;
-  }
-  return "unknown";
+  return EnumName(kCellSourceNames, source).value_or("unknown");
 }
 
 CellSource ElevationMap::source(CellIndex c) const {

@@ -7,12 +7,9 @@
 namespace foothold {
 
 std::string_view PcaStatusName(PcaStatus status) {
-  switch (status) {
-    case PcaStatus::kValid: return "valid";
-    case PcaStatus::kTooFewPoints: return "too_few_points";
-    case PcaStatus::kDegenerate: return "degenerate";
-  }
-  FOOTHOLD_CHECK(false, "unknown PcaStatus " << static_cast<int>(status));
+  const std::optional<std::string_view> name = EnumName(kPcaStatusNames, status);
+  FOOTHOLD_CHECK(name, "unknown PcaStatus " << static_cast<int>(status));
+  return *name;
 }
 
 namespace internal {

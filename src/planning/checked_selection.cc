@@ -35,13 +35,9 @@ void LegCheckRejections::Count(LegCheckFailure failure) {
 }
 
 std::string_view LegCheckOutcomeName(LegCheckOutcome outcome) {
-  switch (outcome) {
-    case LegCheckOutcome::kCleared: return "cleared";
-    case LegCheckOutcome::kFallback: return "fallback";
-    case LegCheckOutcome::kNoneCleared: return "none_cleared";
-    case LegCheckOutcome::kNoCandidate: return "no_candidate";
-  }
-  FOOTHOLD_CHECK(false, "unknown leg check outcome " << static_cast<int>(outcome));
+  const std::optional<std::string_view> name = EnumName(kLegCheckOutcomeNames, outcome);
+  FOOTHOLD_CHECK(name, "unknown leg check outcome " << static_cast<int>(outcome));
+  return *name;
 }
 
 std::string LegCheckSearch::NoneClearedReason(Leg leg) const {

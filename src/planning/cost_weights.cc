@@ -170,7 +170,8 @@ CostWeights WeightsFromJson(const nlohmann::json& j, std::string_view what, std:
   const auto& legs = j.at("legs");
   for (const auto& [key, value] : legs.items()) {
     if (!ParseLeg(key) || std::string(LegName(*ParseLeg(key))) != key) {
-      throw InputError(where + " has an unknown leg \"" + key + "\" (expected LF, RF, LB, RB)");
+      throw InputError(where + " has an unknown leg \"" + key + "\" (expected " +
+                       JoinEnumNames(kLegNames, ", ") + ")");
     }
   }
   CostWeights w = CostWeights::Zero(set);

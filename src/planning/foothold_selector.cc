@@ -291,14 +291,15 @@ void RequireFinitePose(const BodyPose2& pose) {
 }  // namespace
 
 std::string_view SelectionModeName(SelectionMode mode) {
-  return mode == SelectionMode::kRect ? "rect" : "line";
+  const std::optional<std::string_view> name = EnumName(kSelectionModeNames, mode);
+  FOOTHOLD_CHECK(name, "unknown selection mode " << static_cast<int>(mode));
+  return *name;
 }
 
 SelectionMode ParseSelectionMode(std::string_view text, std::string_view what) {
-  if (text == "rect") return SelectionMode::kRect;
-  if (text == "line") return SelectionMode::kLine;
+  if (const std::optional<SelectionMode> mode = ParseEnum(kSelectionModeNames, text)) return *mode;
   throw UsageError(std::string(what) + ": unknown selection mode '" + std::string(text) +
-                   "' (expected rect or line)");
+                   "' (expected " + JoinEnumNames(kSelectionModeNames) + ")");
 }
 
 void SelectionOptions::Validate() const {
@@ -365,29 +366,15 @@ void RequireRegionWithinLimits(const GridGeometry& grid, double heading_rad,
 }
 
 std::string_view CellVerdictName(CellVerdict verdict) {
-  switch (verdict) {
-    case CellVerdict::kCandidate: return "candidate";
-    case CellVerdict::kInvalid: return "invalid";
-    case CellVerdict::kCurvature: return "curvature";
-    case CellVerdict::kUnreachable: return "unreachable";
-    case CellVerdict::kFilled: return "filled";
-    case CellVerdict::kSlope: return "slope";
-    case CellVerdict::kHeightSpread: return "height_spread";
-  }
-  FOOTHOLD_CHECK(false, "unknown verdict " << static_cast<int>(verdict));
+  const std::optional<std::string_view> name = EnumName(kCellVerdictNames, verdict);
+  FOOTHOLD_CHECK(name, "unknown verdict " << static_cast<int>(verdict));
+  return *name;
 }
 
 std::string_view InvalidReasonName(InvalidReason reason) {
-  switch (reason) {
-    case InvalidReason::kNone: return "none";
-    case InvalidReason::kOffMap: return "off_map";
-    case InvalidReason::kNoHeight: return "no_height";
-    case InvalidReason::kTooFewPoints: return "too_few_points";
-    case InvalidReason::kDegenerate: return "degenerate";
-    case InvalidReason::kCircle: return "circle";
-    case InvalidReason::kUphill: return "uphill";
-  }
-  FOOTHOLD_CHECK(false, "unknown invalid reason " << static_cast<int>(reason));
+  const std::optional<std::string_view> name = EnumName(kInvalidReasonNames, reason);
+  FOOTHOLD_CHECK(name, "unknown invalid reason " << static_cast<int>(reason));
+  return *name;
 }
 
 InvalidCounts& InvalidCounts::operator+=(const InvalidCounts& o) {

@@ -127,15 +127,9 @@ void LegCheckOptions::Validate() const {
 }
 
 std::string_view LegCheckFailureName(LegCheckFailure failure) {
-  switch (failure) {
-    case LegCheckFailure::kNone: return "none";
-    case LegCheckFailure::kSupport: return "support";
-    case LegCheckFailure::kUnreachable: return "unreachable";
-    case LegCheckFailure::kThigh: return "thigh";
-    case LegCheckFailure::kShank: return "shank";
-    case LegCheckFailure::kExtra: return "extra";
-  }
-  FOOTHOLD_CHECK(false, "unknown leg check failure " << static_cast<int>(failure));
+  const std::optional<std::string_view> name = EnumName(kLegCheckFailureNames, failure);
+  FOOTHOLD_CHECK(name, "unknown leg check failure " << static_cast<int>(failure));
+  return *name;
 }
 
 LegCheckResult CheckLegAgainstMap(const RobotModel& model, const ElevationMap& map, Leg leg,

@@ -47,10 +47,9 @@ struct Stance {
 };
 
 Leg LegFromName(const std::string& name, const std::string& what) {
-  for (Leg leg : kAllLegs) {
-    if (name == LegName(leg)) return leg;
-  }
-  throw InputError(what + ": unknown leg '" + name + "' (expected LF, RF, LB or RB)");
+  if (const std::optional<Leg> leg = ParseEnum(kLegNames, name)) return *leg;
+  throw InputError(what + ": unknown leg '" + name + "' (expected " + JoinEnumNames(kLegNames) +
+                   ")");
 }
 
 // A per-leg map, or one value for every leg (`all`).

@@ -304,11 +304,8 @@ using internal::WholeAt;
 
 FailureCause CauseAt(const OJson& j, std::string_view what) {
   const std::string& name = StringAt(j, "cause", what);
-  for (const FailureCause c : {FailureCause::kNone, FailureCause::kEdge, FailureCause::kCollision,
-                               FailureCause::kFall, FailureCause::kStuck}) {
-    if (FailureCauseName(c) == name) return c;
-  }
-  BadKey(what, "cause", "is not none, edge, collision, fall or stuck");
+  if (const std::optional<FailureCause> c = ParseEnum(kFailureCauseNames, name)) return *c;
+  BadKey(what, "cause", "is not " + JoinEnumNames(kFailureCauseNames));
 }
 
 // Largest simulated time and distance a trial file may claim: far beyond any walk (a crossing

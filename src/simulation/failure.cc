@@ -18,14 +18,9 @@ constexpr std::string_view kOwner = "failure threshold";
 }  // namespace
 
 std::string_view FailureCauseName(FailureCause cause) {
-  switch (cause) {
-    case FailureCause::kNone: return "none";
-    case FailureCause::kEdge: return "edge";
-    case FailureCause::kCollision: return "collision";
-    case FailureCause::kFall: return "fall";
-    case FailureCause::kStuck: return "stuck";
-  }
-  FOOTHOLD_CHECK(false, "unknown failure cause " << static_cast<int>(cause));
+  const std::optional<std::string_view> name = EnumName(kFailureCauseNames, cause);
+  FOOTHOLD_CHECK(name, "unknown failure cause " << static_cast<int>(cause));
+  return *name;
 }
 
 void FailureThresholds::Validate() const {

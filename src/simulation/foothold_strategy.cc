@@ -7,21 +7,15 @@
 namespace foothold {
 
 std::string_view StrategyName(Strategy strategy) {
-  switch (strategy) {
-    case Strategy::kStatic: return "static";
-    case Strategy::kLine: return "line";
-    case Strategy::kRect: return "rect";
-    case Strategy::kRectCheck: return "rect+check";
-  }
-  FOOTHOLD_CHECK(false, "unknown strategy " << static_cast<int>(strategy));
+  const std::optional<std::string_view> name = EnumName(kStrategyNames, strategy);
+  FOOTHOLD_CHECK(name, "unknown strategy " << static_cast<int>(strategy));
+  return *name;
 }
 
 Strategy ParseStrategy(std::string_view text, std::string_view what) {
-  for (const Strategy s : kAllStrategies) {
-    if (text == StrategyName(s)) return s;
-  }
-  throw InputError(std::string(what) + ": unknown strategy '" + std::string(text) +
-                   "' (expected static, line, rect or rect+check)");
+  if (const std::optional<Strategy> strategy = ParseEnum(kStrategyNames, text)) return *strategy;
+  throw InputError(std::string(what) + ": unknown strategy '" + std::string(text) + "' (expected " +
+                   JoinEnumNames(kStrategyNames) + ")");
 }
 
 std::optional<double> PaperFailureRate(Strategy strategy) {

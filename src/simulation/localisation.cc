@@ -34,20 +34,13 @@ Planar PlanarOf(const Eigen::Isometry3d& X) {
 }  // namespace
 
 std::string_view LocalisationName(Localisation localisation) {
-  switch (localisation) {
-    case Localisation::kTruth: return "truth";
-    case Localisation::kOdometry: return "odometry";
-    case Localisation::kCamera: return "camera";
-  }
-  return "unknown";
+  return EnumName(kLocalisationNames, localisation).value_or("unknown");
 }
 
 Localisation ParseLocalisation(std::string_view text, std::string_view what) {
-  if (text == "truth") return Localisation::kTruth;
-  if (text == "odometry") return Localisation::kOdometry;
-  if (text == "camera") return Localisation::kCamera;
+  if (const std::optional<Localisation> l = ParseEnum(kLocalisationNames, text)) return *l;
   throw InputError(std::string(what) + ": unknown localisation '" + std::string(text) +
-                   "'; expected truth, odometry or camera");
+                   "'; expected " + JoinEnumNames(kLocalisationNames));
 }
 
 void OdometryModel::Validate() const {

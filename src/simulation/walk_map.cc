@@ -7,20 +7,15 @@
 namespace foothold {
 
 std::string_view MapSourceName(MapSource source) {
-  switch (source) {
-    case MapSource::kCamera: return "camera";
-    case MapSource::kPrior: return "prior";
-    case MapSource::kExact: return "exact";
-  }
-  FOOTHOLD_CHECK(false, "unknown map source " << static_cast<int>(source));
+  const std::optional<std::string_view> name = EnumName(kMapSourceNames, source);
+  FOOTHOLD_CHECK(name, "unknown map source " << static_cast<int>(source));
+  return *name;
 }
 
 MapSource ParseMapSource(std::string_view text, std::string_view what) {
-  if (text == "camera") return MapSource::kCamera;
-  if (text == "prior") return MapSource::kPrior;
-  if (text == "exact") return MapSource::kExact;
+  if (const std::optional<MapSource> source = ParseEnum(kMapSourceNames, text)) return *source;
   throw InputError(std::string(what) + ": unknown map source '" + std::string(text) +
-                   "' (expected camera, prior or exact)");
+                   "' (expected " + JoinEnumNames(kMapSourceNames) + ")");
 }
 
 std::optional<double> FootholdElevation(const ElevationMap& map, const Eigen::Vector2d& p_W,

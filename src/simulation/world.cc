@@ -57,14 +57,7 @@ double Angle(const JointAngles& q, int joint) {
 }  // namespace
 
 std::string_view RobotPartName(RobotPart part) {
-  switch (part) {
-    case RobotPart::kTrunk: return "trunk";
-    case RobotPart::kRod: return "rod";
-    case RobotPart::kThigh: return "thigh";
-    case RobotPart::kShank: return "shank";
-    case RobotPart::kFoot: return "foot";
-  }
-  return "unknown";
+  return EnumName(kRobotPartNames, part).value_or("unknown");
 }
 
 Eigen::Isometry3d LevelBasePose(const BodyPose2& pose, double body_z_W) {

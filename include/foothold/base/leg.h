@@ -10,6 +10,8 @@
 #include <string_view>
 #include <utility>
 
+#include "foothold/base/enum_names.h"
+
 namespace foothold {
 
 /// The four legs: left front, right front, left back, right back (docs/ROBOT.md, "Frames").
@@ -17,6 +19,10 @@ enum class Leg { kLF = 0, kRF = 1, kLB = 2, kRB = 3 };
 
 /// All legs in the canonical order LF, RF, LB, RB (the column order of Table 4 and Table 6).
 inline constexpr std::array<Leg, 4> kAllLegs{Leg::kLF, Leg::kRF, Leg::kLB, Leg::kRB};
+
+/// The names of the Leg values, one per value, in the order messages list them.
+inline constexpr EnumNameTable<Leg, 4> kLegNames{
+    {{Leg::kLF, "LF"}, {Leg::kRF, "RF"}, {Leg::kLB, "LB"}, {Leg::kRB, "RB"}}};
 
 /// Returns "LF", "RF", "LB" or "RB".
 std::string_view LegName(Leg leg);

@@ -22,6 +22,7 @@
 #include <string_view>
 #include <vector>
 
+#include "foothold/base/enum_names.h"
 #include "foothold/base/geometry.h"
 #include "foothold/base/leg.h"
 #include "foothold/base/random.h"
@@ -56,6 +57,17 @@ inline constexpr std::array<ExpertRule, kExpertRuleCount> kAllExpertRules{
     ExpertRule::kEdge,       ExpertRule::kSlideStick,     ExpertRule::kDistance,
     ExpertRule::kFront,      ExpertRule::kSupportTriangle};
 
+/// The names of the ExpertRule values, one per value, in the order messages list them.
+inline constexpr EnumNameTable<ExpertRule, 8> kExpertRuleNames{
+    {{ExpertRule::kShallowPit, "shallow_pit"},
+     {ExpertRule::kSlope, "slope"},
+     {ExpertRule::kCollision, "collision"},
+     {ExpertRule::kEdge, "edge"},
+     {ExpertRule::kSlideStick, "slide_stick"},
+     {ExpertRule::kDistance, "distance"},
+     {ExpertRule::kFront, "front"},
+     {ExpertRule::kSupportTriangle, "support_triangle"}}};
+
 /// "shallow_pit", "slope", "collision", "edge", "slide_stick", "distance", "front",
 /// "support_triangle".
 std::string_view ExpertRuleName(ExpertRule rule);
@@ -70,6 +82,11 @@ enum class SupportTriangleMode {
   /// (gait-agnostic: the worst support the new foothold can be part of).
   kSmallestOfThree,
 };
+
+/// The names of the SupportTriangleMode values, one per value, in the order messages list them.
+inline constexpr EnumNameTable<SupportTriangleMode, 2> kSupportTriangleModeNames{
+    {{SupportTriangleMode::kNextSwing, "next_swing"},
+     {SupportTriangleMode::kSmallestOfThree, "smallest_of_three"}}};
 
 /// "next_swing" or "smallest_of_three".
 std::string_view SupportTriangleModeName(SupportTriangleMode mode);

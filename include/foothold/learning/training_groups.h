@@ -13,6 +13,7 @@
 #include <string_view>
 #include <vector>
 
+#include "foothold/base/enum_names.h"
 #include "foothold/base/geometry.h"
 #include "foothold/base/leg.h"
 #include "foothold/base/progress.h"
@@ -36,6 +37,10 @@ enum class CandidatePool {
   /// too-curved and unreachable cells, which the expert ranks low.
   kAllValid,
 };
+
+/// The names of the CandidatePool values, one per value, in the order messages list them.
+inline constexpr EnumNameTable<CandidatePool, 2> kCandidatePoolNames{
+    {{CandidatePool::kSelectable, "selectable"}, {CandidatePool::kAllValid, "valid"}}};
 
 /// "selectable" or "valid".
 std::string_view CandidatePoolName(CandidatePool pool);

@@ -13,6 +13,7 @@
 #include <string_view>
 #include <vector>
 
+#include "foothold/base/enum_names.h"
 #include "foothold/base/file_util.h"
 #include "foothold/io/gray_image.h"
 #include "foothold/io/png.h"
@@ -22,6 +23,12 @@ namespace foothold {
 
 /// Which files `foothold export` writes per layer.
 enum class LayerFileFormat { kNpy, kPng, kBoth };
+
+/// The names of the LayerFileFormat values, one per value, in the order messages list them.
+inline constexpr EnumNameTable<LayerFileFormat, 3> kLayerFileFormatNames{
+    {{LayerFileFormat::kNpy, "npy"},
+     {LayerFileFormat::kPng, "png"},
+     {LayerFileFormat::kBoth, "both"}}};
 
 /// "npy", "png" or "both"; throws UsageError naming `option` and the value otherwise.
 LayerFileFormat ParseLayerFileFormat(std::string_view text, std::string_view option);

@@ -12,6 +12,7 @@
 #include <string_view>
 #include <vector>
 
+#include "foothold/base/enum_names.h"
 #include "foothold/base/geometry.h"
 #include "foothold/io/point_cloud.h"
 
@@ -85,6 +86,11 @@ enum class CellSource : std::uint8_t {
   kMeasured = 1,  ///< At least one point fell into it (V_G = 1, Eq. 11): G of Eq. 10.
   kFilled = 2,    ///< No point, but inside a hole that FillHoles filled: an inpainted height.
 };
+
+/// The names of the CellSource values, one per value, in the order messages list them.
+inline constexpr EnumNameTable<CellSource, 3> kCellSourceNames{{{CellSource::kUnknown, "unknown"},
+                                                                {CellSource::kMeasured, "measured"},
+                                                                {CellSource::kFilled, "filled"}}};
 
 /// "unknown", "measured" or "filled".
 std::string_view CellSourceName(CellSource source);

@@ -9,6 +9,8 @@
 #include <limits>
 #include <string_view>
 
+#include "foothold/base/enum_names.h"
+
 namespace foothold {
 
 /// Why a PCA result is (in)valid.
@@ -17,6 +19,12 @@ enum class PcaStatus : std::uint8_t {
   kTooFewPoints = 1,  ///< Fewer than 3 points in the neighbourhood (docs/FEATURES.md, "Validity").
   kDegenerate = 2,    ///< Points on a line or a single spot (kPcaDegenerateRelative).
 };
+
+/// The names of the PcaStatus values, one per value, in the order messages list them.
+inline constexpr EnumNameTable<PcaStatus, 3> kPcaStatusNames{
+    {{PcaStatus::kValid, "valid"},
+     {PcaStatus::kTooFewPoints, "too_few_points"},
+     {PcaStatus::kDegenerate, "degenerate"}}};
 
 /// "valid", "too_few_points" or "degenerate".
 std::string_view PcaStatusName(PcaStatus status);

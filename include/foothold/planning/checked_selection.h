@@ -15,6 +15,7 @@
 #include <string_view>
 #include <vector>
 
+#include "foothold/base/enum_names.h"
 #include "foothold/base/geometry.h"
 #include "foothold/base/leg.h"
 #include "foothold/perception/elevation_map.h"
@@ -47,6 +48,13 @@ enum class LegCheckOutcome : std::uint8_t {
   kNoneCleared = 2,  ///< None passed and none failed on clearance alone: nothing chosen.
   kNoCandidate = 3,  ///< The selection had no candidate to check: nothing chosen.
 };
+
+/// The names of the LegCheckOutcome values, one per value, in the order messages list them.
+inline constexpr EnumNameTable<LegCheckOutcome, 4> kLegCheckOutcomeNames{
+    {{LegCheckOutcome::kCleared, "cleared"},
+     {LegCheckOutcome::kFallback, "fallback"},
+     {LegCheckOutcome::kNoneCleared, "none_cleared"},
+     {LegCheckOutcome::kNoCandidate, "no_candidate"}}};
 
 /// "cleared", "fallback", "none_cleared" or "no_candidate".
 std::string_view LegCheckOutcomeName(LegCheckOutcome outcome);

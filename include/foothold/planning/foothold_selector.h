@@ -11,6 +11,7 @@
 #include <string_view>
 #include <vector>
 
+#include "foothold/base/enum_names.h"
 #include "foothold/base/geometry.h"
 #include "foothold/base/leg.h"
 #include "foothold/perception/elevation_map.h"
@@ -27,6 +28,10 @@ enum class SelectionMode {
   kRect,  ///< Every cell in the rectangle around the default foothold (the paper's method).
   kLine,  ///< Only the cells on the line through the default foothold along D.
 };
+
+/// The names of the SelectionMode values, one per value, in the order messages list them.
+inline constexpr EnumNameTable<SelectionMode, 2> kSelectionModeNames{
+    {{SelectionMode::kRect, "rect"}, {SelectionMode::kLine, "line"}}};
 
 /// "rect" or "line".
 std::string_view SelectionModeName(SelectionMode mode);
@@ -121,6 +126,16 @@ enum class CellVerdict : std::uint8_t {
   kHeightSpread = 6,  ///< Heights under the foot span more than max_height_spread_m.
 };
 
+/// The names of the CellVerdict values, one per value, in the order messages list them.
+inline constexpr EnumNameTable<CellVerdict, 7> kCellVerdictNames{
+    {{CellVerdict::kCandidate, "candidate"},
+     {CellVerdict::kInvalid, "invalid"},
+     {CellVerdict::kCurvature, "curvature"},
+     {CellVerdict::kUnreachable, "unreachable"},
+     {CellVerdict::kFilled, "filled"},
+     {CellVerdict::kSlope, "slope"},
+     {CellVerdict::kHeightSpread, "height_spread"}}};
+
 /// "candidate", "invalid", "curvature", "unreachable", "filled", "slope" or "height_spread".
 std::string_view CellVerdictName(CellVerdict verdict);
 
@@ -135,6 +150,16 @@ enum class InvalidReason : std::uint8_t {
   kCircle = 5,        ///< A point of f3's circle has no height or lies off the map.
   kUphill = 6,        ///< f4 is undefined: the normal is horizontal and across D.
 };
+
+/// The names of the InvalidReason values, one per value, in the order messages list them.
+inline constexpr EnumNameTable<InvalidReason, 7> kInvalidReasonNames{
+    {{InvalidReason::kNone, "none"},
+     {InvalidReason::kOffMap, "off_map"},
+     {InvalidReason::kNoHeight, "no_height"},
+     {InvalidReason::kTooFewPoints, "too_few_points"},
+     {InvalidReason::kDegenerate, "degenerate"},
+     {InvalidReason::kCircle, "circle"},
+     {InvalidReason::kUphill, "uphill"}}};
 
 /// "none", "off_map", "no_height", "too_few_points", "degenerate", "circle" or "uphill".
 std::string_view InvalidReasonName(InvalidReason reason);

@@ -12,6 +12,7 @@
 #include <string_view>
 #include <vector>
 
+#include "foothold/base/enum_names.h"
 #include "foothold/base/geometry.h"
 #include "foothold/base/leg.h"
 #include "foothold/perception/elevation_map.h"
@@ -82,6 +83,15 @@ enum class LegCheckFailure : std::uint8_t {
   kShank = 4,        ///< A capsule of the shank comes closer than clearance_m to an obstacle.
   kExtra = 5,        ///< Not set by CheckLegAgainstMap: a caller's own further check said no.
 };
+
+/// The names of the LegCheckFailure values, one per value, in the order messages list them.
+inline constexpr EnumNameTable<LegCheckFailure, 6> kLegCheckFailureNames{
+    {{LegCheckFailure::kNone, "none"},
+     {LegCheckFailure::kSupport, "support"},
+     {LegCheckFailure::kUnreachable, "unreachable"},
+     {LegCheckFailure::kThigh, "thigh"},
+     {LegCheckFailure::kShank, "shank"},
+     {LegCheckFailure::kExtra, "extra"}}};
 
 /// "none", "support", "unreachable", "thigh", "shank" or "extra".
 std::string_view LegCheckFailureName(LegCheckFailure failure);

@@ -11,6 +11,7 @@
 #include <string_view>
 #include <vector>
 
+#include "foothold/base/enum_names.h"
 #include "foothold/base/leg.h"
 #include "foothold/simulation/world.h"
 
@@ -29,6 +30,14 @@ enum class FailureCause {
 /// The four failure causes in report order (edge, collision, fall, stuck).
 inline constexpr std::array<FailureCause, 4> kFailureCauses{
     FailureCause::kEdge, FailureCause::kCollision, FailureCause::kFall, FailureCause::kStuck};
+
+/// The names of the FailureCause values, one per value, in the order messages list them.
+inline constexpr EnumNameTable<FailureCause, 5> kFailureCauseNames{
+    {{FailureCause::kNone, "none"},
+     {FailureCause::kEdge, "edge"},
+     {FailureCause::kCollision, "collision"},
+     {FailureCause::kFall, "fall"},
+     {FailureCause::kStuck, "stuck"}}};
 
 /// "none", "edge", "collision", "fall" or "stuck".
 std::string_view FailureCauseName(FailureCause cause);

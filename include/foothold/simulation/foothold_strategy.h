@@ -12,6 +12,7 @@
 #include <string_view>
 #include <vector>
 
+#include "foothold/base/enum_names.h"
 #include "foothold/base/geometry.h"
 #include "foothold/base/leg.h"
 #include "foothold/perception/elevation_map.h"
@@ -35,6 +36,12 @@ enum class Strategy {
 /// Every strategy, in the order of the paper's groups, ours last.
 inline constexpr std::array<Strategy, 4> kAllStrategies{Strategy::kStatic, Strategy::kLine,
                                                         Strategy::kRect, Strategy::kRectCheck};
+
+/// The names of the Strategy values, one per value, in the order messages list them.
+inline constexpr EnumNameTable<Strategy, 4> kStrategyNames{{{Strategy::kStatic, "static"},
+                                                            {Strategy::kLine, "line"},
+                                                            {Strategy::kRect, "rect"},
+                                                            {Strategy::kRectCheck, "rect+check"}}};
 
 /// "static", "line", "rect" or "rect+check".
 std::string_view StrategyName(Strategy strategy);

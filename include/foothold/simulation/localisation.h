@@ -11,6 +11,8 @@
 #include <random>
 #include <string_view>
 
+#include "foothold/base/enum_names.h"
+
 namespace foothold {
 
 /// How the walk localises the robot.
@@ -19,6 +21,12 @@ enum class Localisation {
   kOdometry,  ///< The gait's motion with seeded drift (OdometryModel), never corrected.
   kCamera,    ///< Odometry as the prior, corrected by registering every camera frame to the map.
 };
+
+/// The names of the Localisation values, one per value, in the order messages list them.
+inline constexpr EnumNameTable<Localisation, 3> kLocalisationNames{
+    {{Localisation::kTruth, "truth"},
+     {Localisation::kOdometry, "odometry"},
+     {Localisation::kCamera, "camera"}}};
 
 /// "truth", "odometry" or "camera".
 std::string_view LocalisationName(Localisation localisation);

@@ -9,6 +9,7 @@
 #include <optional>
 #include <string_view>
 
+#include "foothold/base/enum_names.h"
 #include "foothold/perception/elevation_map.h"
 #include "foothold/planning/leg_check.h"  // MapHeightStats, HeightsInDisc, HeightsAlongSegment
 
@@ -20,6 +21,10 @@ enum class MapSource {
   kPrior,   ///< One multi-frame TOF scan of the whole scene taken before the walk.
   kExact,   ///< The exact terrain sampled on a lattice (4 points per 1 cm cell); for debugging.
 };
+
+/// The names of the MapSource values, one per value, in the order messages list them.
+inline constexpr EnumNameTable<MapSource, 3> kMapSourceNames{
+    {{MapSource::kCamera, "camera"}, {MapSource::kPrior, "prior"}, {MapSource::kExact, "exact"}}};
 
 /// "camera", "prior" or "exact".
 std::string_view MapSourceName(MapSource source);

@@ -20,6 +20,7 @@
 #include <string_view>
 #include <vector>
 
+#include "foothold/base/enum_names.h"
 #include "foothold/base/geometry.h"
 #include "foothold/base/leg.h"
 #include "foothold/robot/robot_model.h"
@@ -59,6 +60,13 @@ class MujocoError : public std::runtime_error {
 
 /// The robot geoms that can touch the terrain.
 enum class RobotPart { kTrunk, kRod, kThigh, kShank, kFoot };
+
+/// The names of the RobotPart values, one per value, in the order messages list them.
+inline constexpr EnumNameTable<RobotPart, 5> kRobotPartNames{{{RobotPart::kTrunk, "trunk"},
+                                                              {RobotPart::kRod, "rod"},
+                                                              {RobotPart::kThigh, "thigh"},
+                                                              {RobotPart::kShank, "shank"},
+                                                              {RobotPart::kFoot, "foot"}}};
 
 /// "trunk", "rod", "thigh", "shank" or "foot".
 std::string_view RobotPartName(RobotPart part);

@@ -52,13 +52,7 @@ const LabelSessionOptions& Validated(const LabelSessionOptions& options) {
 }  // namespace
 
 std::string_view LabelStopReasonName(LabelStopReason reason) {
-  switch (reason) {
-    case LabelStopReason::kRunning: return "running";
-    case LabelStopReason::kTarget: return "target";
-    case LabelStopReason::kFinish: return "finish";
-    case LabelStopReason::kStopped: return "interrupted";
-  }
-  return "unknown";
+  return EnumName(kLabelStopReasonNames, reason).value_or("unknown");
 }
 
 void LabelSessionOptions::Validate() const {

@@ -17,6 +17,7 @@
 #include <string_view>
 #include <vector>
 
+#include "foothold/base/enum_names.h"
 #include "foothold/base/leg.h"
 #include "foothold/learning/label_group.h"
 #include "foothold/learning/training_groups.h"
@@ -57,6 +58,13 @@ enum class LabelStopReason {
   kFinish,   ///< The expert pressed "finish" (POST /api/finish).
   kStopped,  ///< Stopped from outside (SIGINT/SIGTERM, LabelServer::Stop).
 };
+
+/// The names of the LabelStopReason values, one per value, in the order messages list them.
+inline constexpr EnumNameTable<LabelStopReason, 4> kLabelStopReasonNames{
+    {{LabelStopReason::kRunning, "running"},
+     {LabelStopReason::kTarget, "target"},
+     {LabelStopReason::kFinish, "finish"},
+     {LabelStopReason::kStopped, "interrupted"}}};
 
 /// "running", "target", "finish" or "interrupted" (kStopped).
 std::string_view LabelStopReasonName(LabelStopReason reason);
