@@ -50,14 +50,15 @@ std::function<int()> SetupEvaluate(CLI::App& app) {
     }
     std::cout << "pairwise accuracy of weights '" << o->weights << "' on " << o->labels << "\n";
     std::cout << "leg  groups   pairs  correct  accuracy  paper Table 5\n";
-    const char* paper[4] = {"92.98541 %", "93.8 %", "91.145633 %", "94.24623 %"};  // Table 5
+    // Table 5
+    const PerLeg<const char*> paper{"92.98541 %", "93.8 %", "91.145633 %", "94.24623 %"};
     for (Leg leg : kAllLegs) {
       const PairwiseCounts& c = report.ForLeg(leg);
       if (c.groups == 0) continue;
       char line[200];
       std::snprintf(line, sizeof(line), "%-3s  %6d  %6d  %7d  %7.2f %%  %s\n",
                     std::string(LegName(leg)).c_str(), c.groups, c.pairs, c.correct,
-                    100.0 * *c.accuracy(), paper[LegIndex(leg)]);
+                    100.0 * *c.accuracy(), paper[leg]);
       std::cout << line;
     }
     std::cout << "(paper Table 5: accuracy of its Table 4 weights on its own training data)\n";

@@ -76,16 +76,8 @@ std::string Sci(double v) {
   return out.str();
 }
 
-// The paper's Table 5 entry of `leg` as printed there.
-const char* PaperTable5Text(Leg leg) {
-  switch (leg) {
-    case Leg::kLF: return "92.98541 %";
-    case Leg::kRF: return "93.8 %";
-    case Leg::kLB: return "91.145633 %";
-    case Leg::kRB: return "94.24623 %";
-  }
-  return "";
-}
+// The paper's Table 5 entry of each leg as printed there.
+constexpr PerLeg<const char*> kPaperTable5Text{"92.98541 %", "93.8 %", "91.145633 %", "94.24623 %"};
 
 std::function<int()> SetupTrain(CLI::App& app) {
   auto o = std::make_shared<TrainOptions>();
@@ -216,7 +208,7 @@ std::function<int()> SetupTrain(CLI::App& app) {
                     FormatPercent(r.train.accuracy().value_or(0.0), 2, "").c_str(),
                     FormatPercent(r.cv_accuracy, 2, "").c_str(),
                     FormatPercent(r.cv_std, 2, "").c_str(), Sci(r.c).c_str(),
-                    PaperTable5Text(r.leg));
+                    kPaperTable5Text[r.leg]);
       std::cout << line;
     }
     std::cout << "(paper Table 5: accuracy of its Table 4 weights on its own training data)\n";
