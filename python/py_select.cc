@@ -29,15 +29,17 @@ py::array_t<double> CellColumn(const LegSelection& s, F f) {
   return a;
 }
 
-}  // namespace
-
-void BindSelect(py::module_& m) {
+// The names of CellVerdict codes 0-3, VERDICT_NAMES.
+void BindVerdictNames(py::module_& m) {
   py::tuple verdicts(4);
   for (int v = 0; v < 4; ++v)
     verdicts[static_cast<std::size_t>(v)] =
         std::string(CellVerdictName(static_cast<CellVerdict>(v)));
   m.attr("VERDICT_NAMES") = verdicts;
+}
 
+// LegSelection: one leg's selection and its region's arrays.
+void BindLegSelection(py::module_& m) {
   py::class_<LegSelection>(m, "LegSelection",
                            "The selection for one leg: its default foothold, the chosen cell (or "
                            "None with a reason) and every cell of its candidate region. Region "
@@ -218,7 +220,10 @@ void BindSelect(py::module_& m) {
         out << ", " << s.candidates << " candidates)";
         return out.str();
       });
+}
 
+// SelectionResult: the four legs at one pose.
+void BindSelectionResult(py::module_& m) {
   py::class_<SelectionResult>(m, "SelectionResult",
                               "The selection for all four legs at one body pose; index it with a "
                               "leg name: result['LF'].")
@@ -272,7 +277,10 @@ void BindSelect(py::module_& m) {
         }
         return out.str();
       });
+}
 
+// select_footholds: the selection of Section 6.1.
+void BindSelectFootholds(py::module_& m) {
   m.def(
       "select_footholds",
       [](const ElevationMap& map, const py::object& weights, const py::object& center,
@@ -339,7 +347,10 @@ void BindSelect(py::module_& m) {
       "of this map (else the PCA is computed for the "
       "region's cells only). The GIL is released. Returns a SelectionResult; raises InputError "
       "when the body is off the map or an option is bad.");
+}
 
+// select_footholds_checked: the selection with the leg check.
+void BindSelectFootholdsChecked(py::module_& m) {
   m.def(
       "select_footholds_checked",
       [](const ElevationMap& map, const py::object& weights, const py::object& center,
@@ -391,6 +402,16 @@ void BindSelect(py::module_& m) {
       "'rejected', 'by_reason': {support, unreachable, thigh, shank}, 'unchecked': the plain "
       "choice (x, y) [m] or None, 'fallback_clearance_m', 'first_reason'}}). The GIL is released "
       "during the selection.");
+}
+
+}  // namespace
+
+void BindSelect(py::module_& m) {
+  BindVerdictNames(m);
+  BindLegSelection(m);
+  BindSelectionResult(m);
+  BindSelectFootholds(m);
+  BindSelectFootholdsChecked(m);
 }
 
 }  // namespace foothold::python
