@@ -48,7 +48,7 @@ struct Tally {
 };
 
 double MeasuredSpread(const ElevationMap& map, CellIndex c, double radius) {
-  const CellDisk disk(radius, map.resolution());
+  const CellDisk disk(radius, map.resolution_m());
   double lo = 1e300, hi = -1e300;
   for (const CellOffset& o : disk.offsets()) {
     const CellIndex q{c.i + o.di, c.j + o.dj};
@@ -64,7 +64,7 @@ double MeasuredSpread(const ElevationMap& map, CellIndex c, double radius) {
 // The radius of the reported height spread [m]: 2 cm, or one cell on a coarser map (where 2 cm
 // holds the cell alone).
 double SpreadProbeRadius(const ElevationMap& map) {
-  return std::max(0.02, map.resolution());
+  return std::max(0.02, map.resolution_m());
 }
 
 // At least half of the region's cells measured and one of them within reach.
@@ -98,7 +98,7 @@ void Study(const std::string& name, const std::string& path, int poses, unsigned
     }
   }
   std::printf("%s: %s, %d x %d cells of %.3f m, measured %zu (%.1f %%), filled %zu, unknown %zu\n",
-              name.c_str(), path.c_str(), g.cols, g.rows, g.resolution, measured.size(),
+              name.c_str(), path.c_str(), g.cols, g.rows, g.resolution_m, measured.size(),
               100.0 * static_cast<double>(measured.size()) / static_cast<double>(g.cell_count()),
               map.filled_cell_count(), g.cell_count() - measured.size() - map.filled_cell_count());
   std::mt19937_64 rng(seed);

@@ -41,7 +41,7 @@ void SelectOn(const foothold::ElevationMap& map, std::uint8_t knob) {
   using namespace foothold;
   const GridGeometry& g = map.geometry();
   const RobotModel model = RobotModel::Paper();
-  const Eigen::Vector2d centre = g.origin + 0.5 * Eigen::Vector2d(g.cols, g.rows) * g.resolution;
+  const Eigen::Vector2d centre = g.origin + 0.5 * Eigen::Vector2d(g.cols, g.rows) * g.resolution_m;
   for (const Eigen::Vector2d& p : {centre, g.origin}) {
     for (int variant = 0; variant < 4; ++variant) {
       SelectionOptions options;

@@ -194,12 +194,13 @@ py::object JsonToPython(const std::string& json_text) {
 }
 
 void RequireSameGrid(const GridGeometry& a, const GridGeometry& b, const char* name) {
-  if (a.cols == b.cols && a.rows == b.rows && a.resolution == b.resolution && a.origin == b.origin)
+  if (a.cols == b.cols && a.rows == b.rows && a.resolution_m == b.resolution_m &&
+      a.origin == b.origin)
     return;
   std::ostringstream out;
   out << name << ": computed on a grid of " << b.cols << " x " << b.rows << " cells at "
-      << b.resolution << " m from (" << b.origin.x() << ", " << b.origin.y()
-      << "), but the map has " << a.cols << " x " << a.rows << " cells at " << a.resolution
+      << b.resolution_m << " m from (" << b.origin.x() << ", " << b.origin.y()
+      << "), but the map has " << a.cols << " x " << a.rows << " cells at " << a.resolution_m
       << " m from (" << a.origin.x() << ", " << a.origin.y() << ")";
   throw InputError(out.str());
 }

@@ -69,7 +69,7 @@ void BindGridMethods(Class& cls, Get grid) {
          "origin", [grid](const typename Class::type& s) { return ToArray(grid(s).origin); },
          "Grid origin (x0, y0): the minimum corner of cell (0, 0), world frame [m] (Eq. 7).")
       .def_property_readonly(
-          "resolution", [grid](const typename Class::type& s) { return grid(s).resolution; },
+          "resolution", [grid](const typename Class::type& s) { return grid(s).resolution_m; },
           "Cell side [m].")
       .def_property_readonly(
           "cols", [grid](const typename Class::type& s) { return grid(s).cols; },
@@ -87,8 +87,8 @@ void BindGridMethods(Class& cls, Get grid) {
           "extent",
           [grid](const typename Class::type& s) {
             const GridGeometry& g = grid(s);
-            return py::make_tuple(g.origin.x(), g.origin.x() + g.cols * g.resolution, g.origin.y(),
-                                  g.origin.y() + g.rows * g.resolution);
+            return py::make_tuple(g.origin.x(), g.origin.x() + g.cols * g.resolution_m,
+                                  g.origin.y(), g.origin.y() + g.rows * g.resolution_m);
           },
           "(xmin, xmax, ymin, ymax) covered by the grid [m] (matplotlib's imshow extent with "
           "origin='lower').")
@@ -112,7 +112,7 @@ void BindGridMethods(Class& cls, Get grid) {
             auto o = out.mutable_unchecked<2>();
             for (py::ssize_t r = 0; r < a.shape(0); ++r) {
               const Eigen::Vector2d p(in(r, 0), in(r, 1));
-              const Eigen::Vector2d cells = (p - g.origin) / g.resolution;
+              const Eigen::Vector2d cells = (p - g.origin) / g.resolution_m;
               if (!(std::abs(cells.x()) < 1e9 && std::abs(cells.y()) < 1e9)) {
                 throw InputError("xy: row " + std::to_string(r) +
                                  " lies more than 1e9 cells from the grid origin");
@@ -216,7 +216,7 @@ void BindMap(py::module_& m) {
                  }
                  GridGeometry g;
                  g.origin = Vector2Arg(origin, "origin");
-                 g.resolution = resolution;
+                 g.resolution_m = resolution;
                  g.cols = cols;
                  g.rows = rows;
                  return g;
@@ -227,7 +227,7 @@ void BindMap(py::module_& m) {
   BindGridMethods(geometry, [](const GridGeometry& g) -> const GridGeometry& { return g; });
   geometry.def("__repr__", [](const GridGeometry& g) {
     return "GridGeometry(origin=(" + std::to_string(g.origin.x()) + ", " +
-           std::to_string(g.origin.y()) + "), resolution=" + std::to_string(g.resolution) +
+           std::to_string(g.origin.y()) + "), resolution=" + std::to_string(g.resolution_m) +
            ", cols=" + std::to_string(g.cols) + ", rows=" + std::to_string(g.rows) + ")";
   });
 
@@ -366,7 +366,7 @@ void BindMap(py::module_& m) {
           "on an unmapped cell.")
       .def("__repr__", [](const ElevationMap& map) {
         return "ElevationMap(" + std::to_string(map.cols()) + " x " + std::to_string(map.rows()) +
-               " cells at " + std::to_string(map.resolution()) + " m, " +
+               " cells at " + std::to_string(map.resolution_m()) + " m, " +
                std::to_string(map.valid_cell_count()) + " valid)";
       });
   BindGridMethods(emap,

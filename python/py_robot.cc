@@ -139,9 +139,9 @@ void BindRobot(py::module_& m) {
       .def_readwrite("d_r", &RobotModel::d_r, "Distance between the right default footholds [m].")
       .def_readwrite("delta_b", &RobotModel::delta_b,
                      "Lateral offset of the default footholds outside the body [m] (Eq. 3-4).")
-      .def_readwrite("body_height", &RobotModel::body_height,
+      .def_readwrite("body_height", &RobotModel::body_height_m,
                      "Height of the body centre above flat ground [m] (Section 6.2).")
-      .def_readwrite("foot_radius", &RobotModel::foot_radius, "Foot contact sphere radius [m].")
+      .def_readwrite("foot_radius", &RobotModel::foot_radius_m, "Foot contact sphere radius [m].")
       .def_property(
           "alpha_range_deg", [](const RobotModel& r) { return RangeTuple(r.alpha_deg); },
           [](RobotModel& r, const py::object& v) { r.alpha_deg = RangeArg(v, "alpha_range_deg"); },

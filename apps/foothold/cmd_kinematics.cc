@@ -199,7 +199,7 @@ std::function<int()> SetupFootholds(CLI::App& app) {
     const BodyPose2 pose{Eigen::Vector2d(c[0], c[1]), DegToRad(heading_deg)};
     GridGeometry grid;
     grid.origin = Eigen::Vector2d(origin[0], origin[1]);
-    grid.resolution = resolution;
+    grid.resolution_m = resolution;
     const auto feet = DefaultFootholds(model, pose);
     nlohmann::ordered_json j;
     for (Leg leg : kAllLegs) {

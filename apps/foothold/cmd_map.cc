@@ -191,14 +191,14 @@ void PrintGrid(const ElevationMap& map) {
   const std::size_t filled = map.filled_cell_count();
   const auto range = map.ElevationRange();
   FOOTHOLD_CHECK(range.has_value(), "a map without a valid cell");
-  std::cout << "grid " << map.cols() << " x " << map.rows() << " cells of " << g.resolution
+  std::cout << "grid " << map.cols() << " x " << map.rows() << " cells of " << g.resolution_m
             << " m, " << valid << " valid (" << FormatFixed(100.0 * valid / g.cell_count(), 1)
             << " %), " << filled << " filled (holes up to " << map.fill_holes_m() << " m), "
             << g.cell_count() - valid - filled << " unknown\n";
   std::cout << "extent x [" << FormatFixed(g.origin.x(), 4) << ", "
-            << FormatFixed(g.origin.x() + map.cols() * g.resolution, 4) << "] y ["
+            << FormatFixed(g.origin.x() + map.cols() * g.resolution_m, 4) << "] y ["
             << FormatFixed(g.origin.y(), 4) << ", "
-            << FormatFixed(g.origin.y() + map.rows() * g.resolution, 4) << "] m\n";
+            << FormatFixed(g.origin.y() + map.rows() * g.resolution_m, 4) << "] m\n";
   std::cout << "elevation [" << FormatFixed(range->first, 4) << ", "
             << FormatFixed(range->second, 4) << "] m\n";
 }
@@ -215,7 +215,7 @@ void AppendGridJson(const ElevationMap& map, nlohmann::ordered_json& j) {
   j["unknown_cells"] = g.cell_count() - map.valid_cell_count() - map.filled_cell_count();
   j["fill_holes"] = map.fill_holes_m();
   j["origin"] = {g.origin.x(), g.origin.y()};
-  j["resolution"] = g.resolution;
+  j["resolution"] = g.resolution_m;
   j["z_min"] = range->first;
   j["z_max"] = range->second;
 }
@@ -258,7 +258,7 @@ int RunCloud(const MapCommandOptions& o) {
             << ", below the origin " << s.dropped_outside << ")\n";
   PrintGrid(map);
   if (s.lattice_origin) {
-    std::cout << "the points lie on a " << map.resolution()
+    std::cout << "the points lie on a " << map.resolution_m()
               << " m lattice: origin half a cell below their minimum, so each lies at a cell "
                  "centre (--origin min for Eq. 7)\n";
   }
@@ -436,7 +436,7 @@ int RunImage(const MapCommandOptions& o) {
   const ElevationMap& map = built.map;
   SaveElevationMap(o.output, map);
   const ElevationImageStats& s = built.stats;
-  const std::vector<RadiusCover> covers = RadiusCovers(map.resolution());
+  const std::vector<RadiusCover> covers = RadiusCovers(map.resolution_m());
   if (o.json) {
     nlohmann::ordered_json j = {
         {"image", o.cloud},

@@ -98,9 +98,9 @@ std::function<int()> SetupProbe(CLI::App& app) {
     if (!cell) {
       throw InputError("--at: the point (" + o->at + ") lies outside the map '" + o->map +
                        "', which covers x [" + FormatFixed(g.origin.x(), 4) + ", " +
-                       FormatFixed(g.origin.x() + g.cols * g.resolution, 4) + ") and y [" +
+                       FormatFixed(g.origin.x() + g.cols * g.resolution_m, 4) + ") and y [" +
                        FormatFixed(g.origin.y(), 4) + ", " +
-                       FormatFixed(g.origin.y() + g.rows * g.resolution, 4) + ") m");
+                       FormatFixed(g.origin.y() + g.rows * g.resolution_m, 4) + ") m");
     }
     const FeatureOptions feature_options;  // Section 4.2: 2 cm and 5 cm
     const std::optional<double> heading =

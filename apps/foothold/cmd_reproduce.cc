@@ -96,7 +96,7 @@ KinematicsCheck CheckKinematics(const RobotModel& model, std::uint64_t seed) {
   KinematicsCheck c;
   GridGeometry grid;
   grid.origin = Eigen::Vector2d::Zero();
-  grid.resolution = 0.01;  // Table 6's cells
+  grid.resolution_m = 0.01;  // Table 6's cells
   const PerLeg<Eigen::Vector2d> feet =
       DefaultFootholds(model, {{kTable6CenterX, kTable6CenterY}, 0.0});
   for (Leg leg : kAllLegs) {

@@ -195,10 +195,10 @@ DrawnSummary Summarize(const ElevationMap& map, const MapFigureOptions& figure,
   s.x = t.x_range();
   s.y = t.y_range();
   s.area = t.area();
-  const int i0 = static_cast<int>(std::lround((s.x.min - g.origin.x()) / g.resolution));
-  const int i1 = static_cast<int>(std::lround((s.x.max - g.origin.x()) / g.resolution));
-  const int j0 = static_cast<int>(std::lround((s.y.min - g.origin.y()) / g.resolution));
-  const int j1 = static_cast<int>(std::lround((s.y.max - g.origin.y()) / g.resolution));
+  const int i0 = static_cast<int>(std::lround((s.x.min - g.origin.x()) / g.resolution_m));
+  const int i1 = static_cast<int>(std::lround((s.x.max - g.origin.x()) / g.resolution_m));
+  const int j0 = static_cast<int>(std::lround((s.y.min - g.origin.y()) / g.resolution_m));
+  const int j1 = static_cast<int>(std::lround((s.y.max - g.origin.y()) / g.resolution_m));
   for (int j = j0; j < j1; ++j) {
     for (int i = i0; i < i1; ++i) {
       ++s.cells;
@@ -282,13 +282,13 @@ std::function<int()> SetupView(CLI::App& app) {
     const ElevationMap map = LoadElevationMap(o->map);
     const GridGeometry& g = map.geometry();
     if (window && (window->x.max <= g.origin.x() || window->y.max <= g.origin.y() ||
-                   window->x.min >= g.origin.x() + g.cols * g.resolution ||
-                   window->y.min >= g.origin.y() + g.rows * g.resolution)) {
+                   window->x.min >= g.origin.x() + g.cols * g.resolution_m ||
+                   window->y.min >= g.origin.y() + g.rows * g.resolution_m)) {
       UsageError("--zoom: the window '" + o->zoom + "' misses the map '" + o->map +
                  "', which covers x [" + FormatFixed(g.origin.x(), 4) + ", " +
-                 FormatFixed(g.origin.x() + g.cols * g.resolution, 4) + ") and y [" +
+                 FormatFixed(g.origin.x() + g.cols * g.resolution_m, 4) + ") and y [" +
                  FormatFixed(g.origin.y(), 4) + ", " +
-                 FormatFixed(g.origin.y() + g.rows * g.resolution, 4) + ") m.");
+                 FormatFixed(g.origin.y() + g.rows * g.resolution_m, 4) + ") m.");
     }
     const double radius = features.radii_m[static_cast<std::size_t>(radius_index)];
     std::string title =

@@ -213,14 +213,14 @@ SyntheticExpert::SyntheticExpert(const RobotModel& model, const ElevationMap& ma
                                  const ExpertOptions& options)
     : model_(model), map_(map), options_(options) {
   options_.Validate();
-  foot_radius_m_ = model.foot_radius;
+  foot_radius_m_ = model.foot_radius_m;
   if (!std::isfinite(foot_radius_m_) || foot_radius_m_ <= 0.0) {
     std::ostringstream out;
-    out << "robot model foot_radius must be > 0 for the expert, got " << model.foot_radius;
+    out << "robot model foot_radius must be > 0 for the expert, got " << model.foot_radius_m;
     throw InputError(out.str());
   }
   const GridGeometry& grid = map.geometry();
-  const double res = grid.resolution;
+  const double res = grid.resolution_m;
 
   // The foot's neighbourhood as cell offsets (centre distances, docs/FEATURES.md, "Validity"'s
   // tolerance).
@@ -269,7 +269,7 @@ double SyntheticExpert::HeightAt(CellIndex cell, const CellOffset& o) const {
 
 SyntheticExpert::Footprint SyntheticExpert::MeasureFootprint(CellIndex cell,
                                                              double z_cell_W) const {
-  const double res = map_.geometry().resolution;
+  const double res = map_.geometry().resolution_m;
   Footprint foot;
   foot.cells.reserve(footprint_.size());
   std::vector<double> heights;
@@ -322,7 +322,7 @@ LegClearance SyntheticExpert::ClearanceOverStance(const TrainingGroup& group,
                                                   const IkResult& ik,
                                                   int* poses_unreachable) const {
   const Leg leg = group.leg;
-  const Eigen::Vector3d sphere_W = p_W_foot + Eigen::Vector3d(0.0, 0.0, model_.foot_radius);
+  const Eigen::Vector3d sphere_W = p_W_foot + Eigen::Vector3d(0.0, 0.0, model_.foot_radius_m);
   LegFeatureOptions measure;
   measure.obstacle_above_foot_m = options_.leg_obstacle_above_foot_m;
   measure.shank_unchecked_m = options_.shank_unchecked_m;

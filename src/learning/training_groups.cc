@@ -60,9 +60,9 @@ void RequireFeatureMapMatches(const FeatureMap& features, const ElevationMap& ma
                               const SelectionOptions& selection) {
   const GridGeometry& a = features.geometry();
   const GridGeometry& b = map.geometry();
-  FOOTHOLD_CHECK(
-      a.cols == b.cols && a.rows == b.rows && a.resolution == b.resolution && a.origin == b.origin,
-      "feature map grid differs from the elevation map");
+  FOOTHOLD_CHECK(a.cols == b.cols && a.rows == b.rows && a.resolution_m == b.resolution_m &&
+                     a.origin == b.origin,
+                 "feature map grid differs from the elevation map");
   for (int k = 0; k < kFeatureRadiusCount; ++k) {
     FOOTHOLD_CHECK(features.radius_m(k) == selection.features.radii_m[static_cast<std::size_t>(k)],
                    "feature map radius "
@@ -148,7 +148,7 @@ double TrunkMappedFraction(const RobotModel& model, const ElevationMap& map,
                            const BodyPose2& pose) {
   const Eigen::Vector2d d = pose.direction();
   const Eigen::Vector2d l = pose.left();
-  const double res = map.resolution();
+  const double res = map.resolution_m();
   std::size_t mapped = 0, total = 0;
   // The samples of BodyHeightOverMap: the trunk footprint on the grid's spacing.
   for (double x = -model.a; x <= model.a + 1e-12; x += res) {
@@ -168,9 +168,10 @@ namespace {
                                              const TrainingGroupOptions& options,
                                              const TrainingGroupStats& stats) {
   std::ostringstream out_msg;
-  out_msg << "the map (" << grid.cols * grid.resolution << " m x " << grid.rows * grid.resolution
-          << " m) cannot host the robot: only " << stats.poses_kept << " of "
-          << options.groups_per_leg << " poses had the whole robot over mapped ground with 4 "
+  out_msg << "the map (" << grid.cols * grid.resolution_m << " m x "
+          << grid.rows * grid.resolution_m << " m) cannot host the robot: only " << stats.poses_kept
+          << " of " << options.groups_per_leg
+          << " poses had the whole robot over mapped ground with 4 "
           << CandidatePoolName(options.pool) << " candidates per leg after " << stats.poses_drawn
           << " random draws (" << stats.rejected_off_map << " off the map, "
           << stats.rejected_unmapped << " over unmapped ground, " << stats.rejected_candidates
@@ -182,7 +183,7 @@ namespace {
 BodyPose2 DrawPose(const GridGeometry& grid, const TrainingGroupOptions& options,
                    DeterministicRandom& rng) {
   const double x0 = grid.origin.x(), y0 = grid.origin.y();
-  const double x1 = x0 + grid.cols * grid.resolution, y1 = y0 + grid.rows * grid.resolution;
+  const double x1 = x0 + grid.cols * grid.resolution_m, y1 = y0 + grid.rows * grid.resolution_m;
   BodyPose2 pose;
   pose.p_W_center = Eigen::Vector2d(rng.Uniform(x0, x1), rng.Uniform(y0, y1));
   pose.heading_rad = DegToRad(rng.Uniform(options.heading_min_deg, options.heading_max_deg));

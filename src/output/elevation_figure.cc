@@ -128,10 +128,10 @@ void SetWindow(const ElevationMap& map, const MapFigureOptions& o, Layout& L) {
   L.j1 = g.rows - 1;
   if (o.window) {
     const auto first = [&](double v, double origin) {
-      return static_cast<int>(std::floor((v - origin) / g.resolution + kWindowSnap));
+      return static_cast<int>(std::floor((v - origin) / g.resolution_m + kWindowSnap));
     };
     const auto last = [&](double v, double origin) {
-      return static_cast<int>(std::ceil((v - origin) / g.resolution - kWindowSnap)) - 1;
+      return static_cast<int>(std::ceil((v - origin) / g.resolution_m - kWindowSnap)) - 1;
     };
     const double x0 = o.window->x.min, x1 = o.window->x.max;
     const double y0 = o.window->y.min, y1 = o.window->y.max;
@@ -141,8 +141,8 @@ void SetWindow(const ElevationMap& map, const MapFigureOptions& o, Layout& L) {
       std::ostringstream msg;
       msg << "elevation map figure: the window x [" << x0 << ", " << x1 << "] y [" << y0 << ", "
           << y1 << "] m misses the map, which covers x [" << g.origin.x() << ", "
-          << g.origin.x() + g.cols * g.resolution << "] y [" << g.origin.y() << ", "
-          << g.origin.y() + g.rows * g.resolution << "] m.";
+          << g.origin.x() + g.cols * g.resolution_m << "] y [" << g.origin.y() << ", "
+          << g.origin.y() + g.rows * g.resolution_m << "] m.";
       throw InputError(msg.str());
     }
     L.i0 = std::max(i0, 0);
@@ -150,8 +150,8 @@ void SetWindow(const ElevationMap& map, const MapFigureOptions& o, Layout& L) {
     L.j0 = std::max(j0, 0);
     L.j1 = std::min(j1, g.rows - 1);
   }
-  L.x_range = {g.origin.x() + L.i0 * g.resolution, g.origin.x() + (L.i1 + 1) * g.resolution};
-  L.y_range = {g.origin.y() + L.j0 * g.resolution, g.origin.y() + (L.j1 + 1) * g.resolution};
+  L.x_range = {g.origin.x() + L.i0 * g.resolution_m, g.origin.x() + (L.i1 + 1) * g.resolution_m};
+  L.y_range = {g.origin.y() + L.j0 * g.resolution_m, g.origin.y() + (L.j1 + 1) * g.resolution_m};
 }
 
 std::optional<std::pair<double, double>> WindowElevationRange(const ElevationMap& map,

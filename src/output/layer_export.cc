@@ -180,7 +180,7 @@ std::string LayerExporter::Finish() {
       {"cols", geometry_.cols},
       {"rows", geometry_.rows},
       {"origin", {geometry_.origin.x(), geometry_.origin.y()}},
-      {"resolution", geometry_.resolution},
+      {"resolution", geometry_.resolution_m},
       {"npy_indexing",
        "array[j, i], shape (rows, cols): row j along y (j = 0 the smallest y), column i along x; "
        "cell (i, j) is centred at (x0 + (i + 0.5) res, y0 + (j + 0.5) res)"},

@@ -265,8 +265,8 @@ struct DiskPcaRows::Window {
 void DiskPcaRows::Compute(const ElevationMap& map, int j_begin, int j_end, const int* i_lo,
                           const int* i_hi, PcaResult* out) {
   const int rows = map.rows();
-  FOOTHOLD_CHECK(map.resolution() == resolution_m_,
-                 "map resolution " << map.resolution() << " m, engine " << resolution_m_ << " m");
+  FOOTHOLD_CHECK(map.resolution_m() == resolution_m_,
+                 "map resolution " << map.resolution_m() << " m, engine " << resolution_m_ << " m");
   FOOTHOLD_CHECK(0 <= j_begin && j_begin <= j_end && j_end <= rows,
                  "rows [" << j_begin << ", " << j_end << ") of " << rows);
   Window win = FindWindow(map.cols(), j_begin, j_end, i_lo, i_hi);

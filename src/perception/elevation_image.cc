@@ -60,7 +60,7 @@ ElevationImageResult ElevationMapFromImage(const GrayImage& image,
   }
   GridGeometry g;
   g.origin = options.origin;
-  g.resolution = options.resolution_m;
+  g.resolution_m = options.resolution_m;
   g.cols = image.width;
   g.rows = image.height;
   const double z_ref = std::floor(options.z_min_m);

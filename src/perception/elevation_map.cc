@@ -20,8 +20,8 @@ constexpr double kIndexEpsilon = 1e-9;
 // the grid. floor(u) >= 0 iff u >= 0 and floor(u) < n iff u < n for an integer n, and for u >= 0
 // the conversion to int truncates, which is floor: the same cell without calling floor().
 inline bool CellOf(const GridGeometry& g, double x, double y, int& i, int& j) {
-  const double u = (x - g.origin.x()) / g.resolution + kIndexEpsilon;
-  const double v = (y - g.origin.y()) / g.resolution + kIndexEpsilon;
+  const double u = (x - g.origin.x()) / g.resolution_m + kIndexEpsilon;
+  const double v = (y - g.origin.y()) / g.resolution_m + kIndexEpsilon;
   if (!(u >= 0.0 && v >= 0.0 && u < g.cols && v < g.rows)) return false;
   i = static_cast<int>(u);
   j = static_cast<int>(v);
@@ -45,8 +45,8 @@ inline bool InsideCrop(const std::array<double, 6>& b, const Eigen::Vector3d& p)
 // (GridGeometry::CellCenter), z relative to z_ref.
 inline void AddToMoments(const GridGeometry& g, double z_ref, int i, int j,
                          const Eigen::Vector3d& p_W, CellMoments& m) {
-  const double x = p_W.x() - (g.origin.x() + (i + 0.5) * g.resolution);
-  const double y = p_W.y() - (g.origin.y() + (j + 0.5) * g.resolution);
+  const double x = p_W.x() - (g.origin.x() + (i + 0.5) * g.resolution_m);
+  const double y = p_W.y() - (g.origin.y() + (j + 0.5) * g.resolution_m);
   const double z = p_W.z() - z_ref;
   ++m.count;
   m.sx += x;
@@ -106,8 +106,8 @@ class MomentStream {
 }  // namespace
 
 CellIndex GridGeometry::UncheckedCellAt(const Eigen::Vector2d& p_W) const {
-  return {static_cast<int>(std::floor((p_W.x() - origin.x()) / resolution + kIndexEpsilon)),
-          static_cast<int>(std::floor((p_W.y() - origin.y()) / resolution + kIndexEpsilon))};
+  return {static_cast<int>(std::floor((p_W.x() - origin.x()) / resolution_m + kIndexEpsilon)),
+          static_cast<int>(std::floor((p_W.y() - origin.y()) / resolution_m + kIndexEpsilon))};
 }
 
 std::optional<CellIndex> GridGeometry::CellAt(const Eigen::Vector2d& p_W) const {
@@ -117,13 +117,13 @@ std::optional<CellIndex> GridGeometry::CellAt(const Eigen::Vector2d& p_W) const 
 }
 
 Eigen::Vector2d GridGeometry::CellCenter(CellIndex c) const {
-  return {origin.x() + (c.i + 0.5) * resolution, origin.y() + (c.j + 0.5) * resolution};
+  return {origin.x() + (c.i + 0.5) * resolution_m, origin.y() + (c.j + 0.5) * resolution_m};
 }
 
 ElevationMap::ElevationMap(const GridGeometry& g, double z_ref)
     : geometry_(g), z_ref_(z_ref), cells_(g.cell_count()) {
-  FOOTHOLD_CHECK(g.resolution > 0.0 && g.cols >= 0 && g.rows >= 0,
-                 "bad grid " << g.cols << "x" << g.rows << " at " << g.resolution);
+  FOOTHOLD_CHECK(g.resolution_m > 0.0 && g.cols >= 0 && g.rows >= 0,
+                 "bad grid " << g.cols << "x" << g.rows << " at " << g.resolution_m);
 }
 
 bool ElevationMap::AddPoint(const Eigen::Vector3d& p_W) {
@@ -363,11 +363,11 @@ MapBuildResult BuildElevationMap(const PointCloud& cloud, const MapOptions& opti
   stats.dropped_crop = cloud.size() - kept;
 
   GridGeometry g;
-  g.resolution = options.resolution_m;
+  g.resolution_m = options.resolution_m;
   g.origin = options.origin ? *options.origin : Eigen::Vector2d(lo.x(), lo.y());  // Eq. 7
   if (!options.origin && options.origin_rule == OriginRule::kAuto &&
-      PointsOnGridLattice(cloud, options.crop, g.origin, g.resolution)) {
-    g.origin -= Eigen::Vector2d::Constant(0.5 * g.resolution);  // lattice points at cell centres
+      PointsOnGridLattice(cloud, options.crop, g.origin, g.resolution_m)) {
+    g.origin -= Eigen::Vector2d::Constant(0.5 * g.resolution_m);  // lattice points at cell centres
     stats.lattice_origin = true;
   }
   if (const auto problem = MapOriginProblem(g.origin, extent->bounds, extent->at_or_above_origin)) {
@@ -379,9 +379,9 @@ MapBuildResult BuildElevationMap(const PointCloud& cloud, const MapOptions& opti
   }
   const double span_x = hi.x() - g.origin.x();
   const double span_y = hi.y() - g.origin.y();
-  const double cols = std::floor(span_x / g.resolution + kIndexEpsilon) + 1.0;
-  const double rows = std::floor(span_y / g.resolution + kIndexEpsilon) + 1.0;
-  RequireGridWithinLimit(cols, rows, span_x, span_y, g.resolution, what);
+  const double cols = std::floor(span_x / g.resolution_m + kIndexEpsilon) + 1.0;
+  const double rows = std::floor(span_y / g.resolution_m + kIndexEpsilon) + 1.0;
+  RequireGridWithinLimit(cols, rows, span_x, span_y, g.resolution_m, what);
   g.cols = static_cast<int>(cols);
   g.rows = static_cast<int>(rows);
 

@@ -83,7 +83,7 @@ FeatureMap ComputeFeatureMapFast(const ElevationMap& map, const FeatureOptions& 
   if (map.rows() == 0 || map.cols() == 0) return out;
   // Rows [j0, j1) of `out`, whole rows.
   const auto compute_rows = [&](int j0, int j1) {
-    internal::DiskPcaRows engine(options, map.resolution());
+    internal::DiskPcaRows engine(options, map.resolution_m());
     const std::vector<int> lo(static_cast<std::size_t>(j1 - j0), 0);
     const std::vector<int> hi(static_cast<std::size_t>(j1 - j0), map.cols());
     engine.Compute(map, j0, j1, lo.data(), hi.data(),
@@ -123,7 +123,7 @@ PcaResult ComputeCellPcaFast(const ElevationMap& map, CellIndex cell, double rad
   FOOTHOLD_CHECK(g.Contains(cell), "cell (" << cell.i << "," << cell.j << ") off the " << g.cols
                                             << "x" << g.rows << " map");
   FOOTHOLD_CHECK(std::isfinite(radius_m) && radius_m >= 0.0, "radius " << radius_m);
-  const CellDisk disk(radius_m, g.resolution);
+  const CellDisk disk(radius_m, g.resolution_m);
   const auto& cells = map.all_moments();
   Moments m;
   for (int dj = -disk.reach(); dj <= disk.reach(); ++dj) {
@@ -132,9 +132,9 @@ PcaResult ComputeCellPcaFast(const ElevationMap& map, CellIndex cell, double rad
     const int w = disk.half_width(dj);
     Moments row;
     for (int di = std::max(-w, -cell.i); di <= std::min(w, g.cols - 1 - cell.i); ++di) {
-      AddShiftedX(row, cells[g.Linear({cell.i + di, j})], di * g.resolution);
+      AddShiftedX(row, cells[g.Linear({cell.i + di, j})], di * g.resolution_m);
     }
-    AddShiftedY(m, row, dj * g.resolution);
+    AddShiftedY(m, row, dj * g.resolution_m);
   }
   return PcaFromMoments(m);
 }

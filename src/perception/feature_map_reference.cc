@@ -22,7 +22,7 @@ PcaResult ReferencePca(const ElevationMap& map, const PointBuckets& buckets, Cel
   // Fig. 5: visit the cells around (i, j) and keep those whose centre lies within r
   // (docs/FEATURES.md, "Neighbourhood": r + 1e-9); add all their points to P_ij^normal.
   const double limit = radius_m + CellDisk::kToleranceM;
-  const int reach = static_cast<int>(std::ceil(limit / g.resolution)) + 1;
+  const int reach = static_cast<int>(std::ceil(limit / g.resolution_m)) + 1;
   const Eigen::Vector2d center = g.CellCenter(cell);
   ws.points.clear();
   for (int j = cell.j - reach; j <= cell.j + reach; ++j) {

@@ -190,10 +190,10 @@ HoleFillStats FillHoles(ElevationMap& map, double max_width_m,
     out << "the hole-filling width must be a finite number of metres >= 0, got " << max_width_m;
     throw InputError(out.str());
   }
-  if (!(0.5 * max_width_m / map.resolution() <= kMaxHoleFillReachCells)) {
+  if (!(0.5 * max_width_m / map.resolution_m() <= kMaxHoleFillReachCells)) {
     std::ostringstream out;
     out << "hole filling up to " << max_width_m << " m wide on a map of resolution "
-        << map.resolution() << " m would reach " << 0.5 * max_width_m / map.resolution()
+        << map.resolution_m() << " m would reach " << 0.5 * max_width_m / map.resolution_m()
         << " cells, more than the limit of " << kMaxHoleFillReachCells
         << "; give a smaller width (--fill-holes, 0 for none) or a coarser resolution";
     throw InputError(out.str());
@@ -211,7 +211,7 @@ HoleFillStats FillHoles(ElevationMap& map, double max_width_m,
     FOOTHOLD_CHECK(measured.unmeasured.size() == stats.unknown_left,
                    "measured_cells " << valid << " but " << cells_total - measured.unmeasured.size()
                                      << " cells are measured");
-    const double radius = 0.5 * max_width_m / map.resolution();  // [cells]
+    const double radius = 0.5 * max_width_m / map.resolution_m();  // [cells]
     std::vector<std::int32_t> d1;
     const std::vector<std::size_t> holes = CellsInHoles(map.geometry(), measured, radius, &d1);
     // Nearest first; equal distances in row-major order (deterministic).

@@ -20,7 +20,7 @@ AddPointsStats& AddPointsStats::operator+=(const AddPointsStats& o) {
 IncrementalMap::IncrementalMap(ElevationMap map, const FeatureOptions& options, int threads)
     : map_(std::move(map)),
       features_(ComputeFeatureMapFast(map_, options, threads)),
-      engine_(options, map_.resolution()) {
+      engine_(options, map_.resolution_m()) {
   // A cell's features change when a touched cell lies in one of its disks; the disks are
   // symmetric, so those cells are the touched cells dilated by the union of the disks.
   const internal::FeatureDisks& d = engine_.disks();

@@ -96,11 +96,11 @@ std::string CellName(const GridGeometry& g, std::size_t k) {
 // A map's cells lie where points may (kMaxPointCoordinateM), give or take a cell: a header's
 // origin of 1e300 m would overflow every figure's and sampler's arithmetic.
 bool WithinCoordinateLimit(const GridGeometry& g) {
-  const double limit = kMaxPointCoordinateM + g.resolution;
+  const double limit = kMaxPointCoordinateM + g.resolution_m;
   const auto inside = [&](double v) { return std::abs(v) <= limit; };
-  return g.resolution <= kMaxPointCoordinateM && inside(g.origin.x()) && inside(g.origin.y()) &&
-         inside(g.origin.x() + g.cols * g.resolution) &&
-         inside(g.origin.y() + g.rows * g.resolution);
+  return g.resolution_m <= kMaxPointCoordinateM && inside(g.origin.x()) && inside(g.origin.y()) &&
+         inside(g.origin.x() + g.cols * g.resolution_m) &&
+         inside(g.origin.y() + g.rows * g.resolution_m);
 }
 
 void ValidateGeometry(const GridGeometry& g, double z_ref, const std::string& what) {
@@ -108,15 +108,15 @@ void ValidateGeometry(const GridGeometry& g, double z_ref, const std::string& wh
   out.precision(17);
   if (!g.origin.allFinite()) {
     out << what << " has a non-finite origin (" << g.origin.x() << ", " << g.origin.y() << ")";
-  } else if (!(g.resolution > 0.0) || !std::isfinite(g.resolution)) {
-    out << what << " has resolution " << g.resolution << ", not a positive number of metres";
+  } else if (!(g.resolution_m > 0.0) || !std::isfinite(g.resolution_m)) {
+    out << what << " has resolution " << g.resolution_m << ", not a positive number of metres";
   } else if (!std::isfinite(z_ref)) {
     out << what << " has a non-finite reference height z_ref = " << z_ref;
   } else if (!WithinCoordinateLimit(g)) {
     out.precision(6);
-    out << what << " covers x [" << g.origin.x() << ", " << g.origin.x() + g.cols * g.resolution
-        << "] and y [" << g.origin.y() << ", " << g.origin.y() + g.rows * g.resolution
-        << "] m at resolution " << g.resolution << " m, beyond the coordinate limit of +-1e6 m "
+    out << what << " covers x [" << g.origin.x() << ", " << g.origin.x() + g.cols * g.resolution_m
+        << "] and y [" << g.origin.y() << ", " << g.origin.y() + g.rows * g.resolution_m
+        << "] m at resolution " << g.resolution_m << " m, beyond the coordinate limit of +-1e6 m "
         << "(kMaxPointCoordinateM) plus one cell";
   } else if (!(std::abs(z_ref) <= kMaxPointCoordinateM)) {
     out << what << " has a reference height z_ref = " << z_ref
@@ -147,7 +147,7 @@ void ValidateCell(const GridGeometry& g, std::size_t k, const CellMoments& m, do
     if (!std::isfinite(v)) fail("has a non-finite moment");
   }
   const double n = m.count;
-  const double half = 0.5 * g.resolution * (1.0 + kCellBoundSlack);
+  const double half = 0.5 * g.resolution_m * (1.0 + kCellBoundSlack);
   if (std::abs(m.sx) > n * half || std::abs(m.sy) > n * half || m.sxx < 0.0 || m.syy < 0.0 ||
       m.szz < 0.0 || m.sxx > n * half * half || m.syy > n * half * half) {
     fail("has point moments that do not fit inside the cell (" + std::to_string(m.count) +
@@ -291,7 +291,7 @@ MapHeader ReadMapHeader(MapFile& file) {
   const std::uint32_t cols = GetU32(header + 16);
   const std::uint32_t rows = GetU32(header + 20);
   h.geometry.origin = {GetF64(header + 24), GetF64(header + 32)};
-  h.geometry.resolution = GetF64(header + 40);
+  h.geometry.resolution_m = GetF64(header + 40);
   h.z_ref = GetF64(header + 48);
   h.cell_count = GetU64(header + 56);
   CheckGridSize(file, cols, rows, h.cell_count, h.header_bytes, bytes_per_cell);
@@ -412,7 +412,7 @@ OutputFile ElevationMapOutput(const std::string& path, const ElevationMap& map) 
             PutU32(buf, static_cast<std::uint32_t>(g.rows));
             PutF64(buf, g.origin.x());
             PutF64(buf, g.origin.y());
-            PutF64(buf, g.resolution);
+            PutF64(buf, g.resolution_m);
             PutF64(buf, map.z_ref());
             PutU64(buf, static_cast<std::uint64_t>(cells.size()));
             if (filled) PutF64(buf, map.fill_holes_m());

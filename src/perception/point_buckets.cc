@@ -47,7 +47,7 @@ std::span<const Eigen::Vector3d> PointBuckets::points(CellIndex c) const {
 bool PointBuckets::Matches(const ElevationMap& map) const {
   const GridGeometry& g = map.geometry();
   if (g.cols != geometry_.cols || g.rows != geometry_.rows ||
-      g.resolution != geometry_.resolution || g.origin != geometry_.origin) {
+      g.resolution_m != geometry_.resolution_m || g.origin != geometry_.origin) {
     return false;
   }
   const auto& moments = map.all_moments();

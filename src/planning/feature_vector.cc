@@ -66,9 +66,9 @@ FeatureEvaluation EvaluateFeatures(const ElevationMap& map, const FeatureMap& fe
   CheckCell(map, cell);
   const GridGeometry& a = map.geometry();
   const GridGeometry& b = features.geometry();
-  FOOTHOLD_CHECK(
-      a.cols == b.cols && a.rows == b.rows && a.resolution == b.resolution && a.origin == b.origin,
-      "feature map on another grid than the elevation map");
+  FOOTHOLD_CHECK(a.cols == b.cols && a.rows == b.rows && a.resolution_m == b.resolution_m &&
+                     a.origin == b.origin,
+                 "feature map on another grid than the elevation map");
   return Assemble(map, cell, {features.at(cell, 0), features.at(cell, 1)},
                   features.options().radii_m, p_W_default, heading_rad);
 }

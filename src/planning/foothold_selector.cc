@@ -203,7 +203,7 @@ void SelectionOptions::Validate() const {
 
 void RequireRegionWithinLimits(const GridGeometry& grid, double heading_rad,
                                const SelectionOptions& options) {
-  const double res = grid.resolution;
+  const double res = grid.resolution_m;
   double region = 0.0;
   if (options.mode == SelectionMode::kLine) {
     region = std::ceil((options.ahead_m + options.behind_m) / (res / 4.0)) + 1.0;  // samples
@@ -335,7 +335,7 @@ std::vector<CellIndex> CandidateRegionCells(const GridGeometry& grid,
     // The cells the segment passes through, sampled at a quarter cell; each cell once (sorted
     // and made unique below, so the work stays linear in the samples).
     const double length = options.ahead_m + options.behind_m;
-    const int steps = std::max(1, static_cast<int>(std::ceil(length / (grid.resolution / 4.0))));
+    const int steps = std::max(1, static_cast<int>(std::ceil(length / (grid.resolution_m / 4.0))));
     for (int s = 0; s <= steps; ++s) {
       const Eigen::Vector2d p = p_W_default + (-options.behind_m + length * s / steps) * d;
       const CellIndex c = grid.UncheckedCellAt(p);
@@ -354,10 +354,10 @@ std::vector<CellIndex> CandidateRegionCells(const GridGeometry& grid,
     const CellIndex c_lo = grid.UncheckedCellAt(lo);
     const CellIndex c_hi = grid.UncheckedCellAt(hi);
     for (int j = c_lo.j - 1; j <= c_hi.j + 1; ++j) {
-      const double vy = (grid.origin.y() + (j + 0.5) * grid.resolution) - p_W_default.y();
+      const double vy = (grid.origin.y() + (j + 0.5) * grid.resolution_m) - p_W_default.y();
       for (int i = c_lo.i - 1; i <= c_hi.i + 1; ++i) {
         // v = CellCenter({i, j}) - p_W_default.
-        const double vx = (grid.origin.x() + (i + 0.5) * grid.resolution) - p_W_default.x();
+        const double vx = (grid.origin.x() + (i + 0.5) * grid.resolution_m) - p_W_default.x();
         const double x = vx * d.x() + vy * d.y();
         const double y = vx * l.x() + vy * l.y();
         if (x >= -options.behind_m - kTol && x <= options.ahead_m + kTol &&
@@ -380,10 +380,10 @@ namespace {
 std::optional<double> MedianGroundHeight(const ElevationMap& map, const Eigen::Vector2d& p,
                                          double radius_m) {
   const GridGeometry& grid = map.geometry();
-  const CellDisk disk(radius_m, grid.resolution);
+  const CellDisk disk(radius_m, grid.resolution_m);
   // Far off the grid no disk cell is on it (and a cell index there may not fit an int).
-  const double u = (p.x() - grid.origin.x()) / grid.resolution;
-  const double v = (p.y() - grid.origin.y()) / grid.resolution;
+  const double u = (p.x() - grid.origin.x()) / grid.resolution_m;
+  const double v = (p.y() - grid.origin.y()) / grid.resolution_m;
   const double reach = disk.reach() + 1.0;
   if (!(u > -reach && v > -reach && u < grid.cols + reach && v < grid.rows + reach)) {
     return std::nullopt;
@@ -411,7 +411,7 @@ std::optional<double> MeanHeightUnderTrunk(const RobotModel& model, const Elevat
   const Eigen::Vector2d l = pose.left();
   double sum = 0.0;
   std::size_t n = 0;
-  const double res = map.resolution();
+  const double res = map.resolution_m();
   const GridGeometry& grid = map.geometry();
   // Sample the trunk footprint on the grid's own spacing, or coarser on a very fine grid: at most
   // kMaxTrunkSamples per axis (a robot of 2a = 10 m at 1 cm), so the time is bounded whatever the
@@ -445,8 +445,8 @@ double BodyHeightOverMap(const RobotModel& model, const ElevationMap& map, const
     sum += *z;
     ++legs;
   }
-  if (legs > 0) return sum / legs + model.body_height;
-  if (const auto z = MeanHeightUnderTrunk(model, map, pose)) return *z + model.body_height;
+  if (legs > 0) return sum / legs + model.body_height_m;
+  if (const auto z = MeanHeightUnderTrunk(model, map, pose)) return *z + model.body_height_m;
   std::ostringstream out;
   out << "the robot at (" << pose.p_W_center.x() << ", " << pose.p_W_center.y()
       << ") is off the map: no mapped cell under its trunk or near its default footholds";
@@ -472,14 +472,14 @@ InvalidReason WhyInvalid(const ElevationMap& map, CellIndex c,
 }
 
 double SpreadRadius(const RobotModel& model, const SelectionOptions& options) {
-  return options.spread_radius_m ? *options.spread_radius_m : model.foot_radius;
+  return options.spread_radius_m ? *options.spread_radius_m : model.foot_radius_m;
 }
 
 CellVerdict TerrainVerdict(const RobotModel& model, const ElevationMap& map, CellIndex c,
                            const std::optional<FeatureVector>& xi,
                            const SelectionOptions& options) {
   FOOTHOLD_CHECK(map.geometry().Contains(c), "cell (" << c.i << "," << c.j << ") off the map");
-  const CellDisk foot(SpreadRadius(model, options), map.resolution());
+  const CellDisk foot(SpreadRadius(model, options), map.resolution_m());
   return TerrainVerdictWithHeights(map, c, xi, options,
                                    MeasuredHeights(map, c.i, c.j, c.i, c.j, foot));
 }
@@ -594,7 +594,7 @@ std::vector<std::size_t> JudgeTerrain(const RobotModel& model, const ElevationMa
   out->cells.reserve(region.size());
   std::vector<std::size_t> pending;
   pending.reserve(region.size());
-  const CellDisk foot(SpreadRadius(model, options), grid.resolution);
+  const CellDisk foot(SpreadRadius(model, options), grid.resolution_m);
   const MeasuredHeights heights(map, box.i_min, box.j_min, box.i_max, box.j_max, foot);
   std::size_t next = 0;  // into xi
   for (std::size_t k = 0; k < region.size(); ++k) {
@@ -766,7 +766,7 @@ LegSelection SelectLeg(const RobotModel& model, const ElevationMap& map, const C
   }
   const CostRange costs = CostCandidates(weights, leg, pending, &out);
   if (out.candidates == 0) return out;
-  const CellDisk disk(options.average_radius_m, grid.resolution);
+  const CellDisk disk(options.average_radius_m, grid.resolution_m);
   CellGrid normalized(box.i_min, box.j_min, box.i_max, box.j_max, disk.reach(), 1.0);
   NormalizeCosts(costs, out.cells, normalized);
   AverageOverDisk(disk, normalized, &out);

@@ -141,7 +141,7 @@ LegCheckResult CheckLegAgainstMap(const RobotModel& model, const ElevationMap& m
   result.min_clearance_m = std::numeric_limits<double>::infinity();
   // 1. The ground under the foot: level and mapped.
   const MapHeightStats support =
-      HeightsInDisc(map, p_W_foot.head<2>(), model.foot_radius + options.support_margin_m);
+      HeightsInDisc(map, p_W_foot.head<2>(), model.foot_radius_m + options.support_margin_m);
   result.failure = LegCheckFailure::kSupport;
   if (support.valid_fraction() < options.support_min_mapped) {
     result.reason = "support: only " + FormatFixed(100.0 * support.valid_fraction(), 0) +

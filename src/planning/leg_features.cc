@@ -134,7 +134,7 @@ double ClearanceOfStance(const RobotModel& model, const LegHeightGrid& grid,
   const double cap = options.max_clearance_m;
   if (capsules.empty()) return -cap;
   LegClearance c;
-  const Eigen::Vector3d sphere = p_W_foot + Eigen::Vector3d(0.0, 0.0, model.foot_radius);
+  const Eigen::Vector3d sphere = p_W_foot + Eigen::Vector3d(0.0, 0.0, model.foot_radius_m);
   MeasureLegClearance(grid, capsules, sphere, p_W_foot.z(), options, cap, &c);
   return std::clamp(c.clearance_m, -cap, cap);
 }
@@ -145,7 +145,7 @@ LegHeightGrid GridFor(const RobotModel& model, const ElevationMap& map,
   const double r = LegClearanceRadius(model);
   if (capsules.empty())
     return LegHeightGrid(map, r, Eigen::Vector2d(kInf, kInf), Eigen::Vector2d(-kInf, -kInf));
-  const auto [lo, hi] = CapsuleBox(capsules, map.resolution());
+  const auto [lo, hi] = CapsuleBox(capsules, map.resolution_m());
   return LegHeightGrid(map, r, lo, hi);
 }
 
@@ -221,9 +221,9 @@ std::pair<Eigen::Vector2d, Eigen::Vector2d> EdgeBox(const RobotModel& model, con
                                                     const BodyPose2& pose, const Eigen::Vector2d& p,
                                                     const LegFeatureOptions& options) {
   const Eigen::Vector2d dir = pose.direction(), left = pose.left();
-  const double half_extent = 0.5 * g.resolution * (std::abs(dir.x()) + std::abs(dir.y()));
+  const double half_extent = 0.5 * g.resolution_m * (std::abs(dir.x()) + std::abs(dir.y()));
   const Eigen::Vector2d far = p + (options.edge_range_m + half_extent) * dir;
-  const Eigen::Vector2d side = (model.foot_radius + g.resolution) * left.cwiseAbs();
+  const Eigen::Vector2d side = (model.foot_radius_m + g.resolution_m) * left.cwiseAbs();
   return {p.cwiseMin(far) - side, p.cwiseMax(far) + side};
 }
 
@@ -246,15 +246,15 @@ double EdgeAhead(const RobotModel& model, const DenseHeights& heights, const Bod
                  const Eigen::Vector3d& p_W_foot, const LegFeatureOptions& options) {
   const GridGeometry& g = heights.grid();
   const Eigen::Vector2d p = p_W_foot.head<2>(), dir = pose.direction(), left = pose.left();
-  const double half_width = model.foot_radius;
+  const double half_width = model.foot_radius_m;
   // Half the extent of a cell's square along D.
-  const double half_extent = 0.5 * g.resolution * (std::abs(dir.x()) + std::abs(dir.y()));
+  const double half_extent = 0.5 * g.resolution_m * (std::abs(dir.x()) + std::abs(dir.y()));
   const auto [box_lo, box_hi] = EdgeBox(model, g, pose, p, options);
   const CellIndex lo = g.UncheckedCellAt(box_lo), hi = g.UncheckedCellAt(box_hi);
-  const double slack = g.resolution;  // widen each row's interval; the exact test decides
+  const double slack = g.resolution_m;  // widen each row's interval; the exact test decides
   double best = options.edge_range_m;
   for (int j = std::max(0, lo.j); j <= std::min(g.rows - 1, hi.j); ++j) {
-    const double dy = g.origin.y() + (j + 0.5) * g.resolution - p.y();
+    const double dy = g.origin.y() + (j + 0.5) * g.resolution_m - p.y();
     // x of a cell centre in this row with |v . left| <= w and 0 < v . dir <= range + extent.
     double x_lo = -kInf, x_hi = kInf;
     Narrow(left.x(), dy * left.y(), -half_width, half_width, &x_lo, &x_hi);
@@ -262,10 +262,10 @@ double EdgeAhead(const RobotModel& model, const DenseHeights& heights, const Bod
     if (!(x_lo <= x_hi)) continue;
     const int i_first = std::max(
         {0, lo.i,
-         static_cast<int>(std::floor((p.x() + x_lo - slack - g.origin.x()) / g.resolution))});
+         static_cast<int>(std::floor((p.x() + x_lo - slack - g.origin.x()) / g.resolution_m))});
     const int i_last = std::min(
         {g.cols - 1, hi.i,
-         static_cast<int>(std::floor((p.x() + x_hi + slack - g.origin.x()) / g.resolution))});
+         static_cast<int>(std::floor((p.x() + x_hi + slack - g.origin.x()) / g.resolution_m))});
     for (int i = i_first; i <= i_last; ++i) {
       const Eigen::Vector2d v = g.CellCenter(CellIndex{i, j}) - p;
       const double along = v.dot(dir);
@@ -297,16 +297,17 @@ struct Corridor {
 Corridor CorridorOffsets(const RobotModel& model, const GridGeometry& g, const BodyPose2& pose,
                          const LegFeatureOptions& options) {
   const Eigen::Vector2d dir = pose.direction(), left = pose.left();
-  const double half_extent = 0.5 * g.resolution * (std::abs(dir.x()) + std::abs(dir.y()));
-  const int reach = static_cast<int>(std::ceil(
-                        (options.edge_range_m + half_extent + model.foot_radius) / g.resolution)) +
-                    1;
+  const double half_extent = 0.5 * g.resolution_m * (std::abs(dir.x()) + std::abs(dir.y()));
+  const int reach =
+      static_cast<int>(
+          std::ceil((options.edge_range_m + half_extent + model.foot_radius_m) / g.resolution_m)) +
+      1;
   std::vector<CorridorCell> out;
   for (int dj = -reach; dj <= reach; ++dj) {
     for (int di = -reach; di <= reach; ++di) {
-      const Eigen::Vector2d v = g.resolution * Eigen::Vector2d(di, dj);
+      const Eigen::Vector2d v = g.resolution_m * Eigen::Vector2d(di, dj);
       const double along = v.dot(dir);
-      if (along <= 0.0 || std::abs(v.dot(left)) > model.foot_radius + 1e-9) continue;
+      if (along <= 0.0 || std::abs(v.dot(left)) > model.foot_radius_m + 1e-9) continue;
       const double distance = std::max(0.0, along - half_extent);
       if (distance < options.edge_range_m) out.push_back({di, dj, distance});
     }
@@ -436,12 +437,12 @@ LegHeightGrid::LegHeightGrid(const ElevationMap& map, double radius_m,
   if (!(p_W_lo.x() <= p_W_hi.x() && p_W_lo.y() <= p_W_hi.y())) return;  // empty box
   const CellIndex lo = grid_.UncheckedCellAt(p_W_lo.cwiseMax(grid_.origin));
   const CellIndex hi = grid_.UncheckedCellAt(
-      p_W_hi.cwiseMin(grid_.origin + grid_.resolution * Eigen::Vector2d(grid_.cols, grid_.rows)));
+      p_W_hi.cwiseMin(grid_.origin + grid_.resolution_m * Eigen::Vector2d(grid_.cols, grid_.rows)));
   Build(map, lo, hi);
 }
 
 void LegHeightGrid::Build(const ElevationMap& map, CellIndex lo, CellIndex hi) {
-  inv_resolution_ = 1.0 / grid_.resolution;
+  inv_resolution_ = 1.0 / grid_.resolution_m;
   i0_ = std::max(0, lo.i);
   j0_ = std::max(0, lo.j);
   cols_ = std::max(0, std::min(grid_.cols - 1, hi.i) - i0_ + 1);
@@ -450,7 +451,7 @@ void LegHeightGrid::Build(const ElevationMap& map, CellIndex lo, CellIndex hi) {
     cols_ = rows_ = 0;
     return;
   }
-  const CellDisk disk(radius_m_, grid_.resolution);
+  const CellDisk disk(radius_m_, grid_.resolution_m);
   const int reach = disk.reach();
   // The map's elevations over the box widened by the disk (-inf unmeasured or off the map),
   // then per row the highest of each run of 2w + 1 cells for every half-width w the disk has,
@@ -784,7 +785,7 @@ void AddEdgeAndSupport(const RobotModel& model, const ElevationMap& map, Leg leg
     lo = lo.cwiseMin(c.p_W_foot.head<2>());
     hi = hi.cwiseMax(c.p_W_foot.head<2>());
   }
-  const double margin = (corridor.reach + 1) * map.resolution();
+  const double margin = (corridor.reach + 1) * map.resolution_m();
   const DenseHeights heights(map, lo.array() - margin, hi.array() + margin);
   for (std::size_t k = 0; k < candidates.size(); ++k) {
     const Eigen::Vector3d& p = candidates[k].p_W_foot;

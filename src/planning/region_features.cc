@@ -214,8 +214,8 @@ std::size_t RegionFeatureEvaluator::NumberSpanCells() {
 void RegionFeatureEvaluator::ComputeSpanPca(const ElevationMap& map) {
   const GridGeometry& g = map.geometry();
   const std::size_t total = row_start_.back();
-  if (!engine_ || engine_->resolution_m() != g.resolution) {
-    engine_ = std::make_unique<internal::DiskPcaRows>(options_, g.resolution);
+  if (!engine_ || engine_->resolution_m() != g.resolution_m) {
+    engine_ = std::make_unique<internal::DiskPcaRows>(options_, g.resolution_m);
   }
   pca_.resize(total * kFeatureRadiusCount);
   engine_->Compute(map, j0_, j0_ + static_cast<int>(lo_.size()), lo_.data(), hi_.data(),
@@ -225,7 +225,7 @@ void RegionFeatureEvaluator::ComputeSpanPca(const ElevationMap& map) {
 // The circle points of f3 (ConcavityDeg) and the cells they fall into.
 RegionFeatureEvaluator::CircleOffsets RegionFeatureEvaluator::FindCircleOffsets(
     const GridGeometry& g) const {
-  const double res = g.resolution;
+  const double res = g.resolution_m;
   const double magnitude_x =
       std::max(std::abs(g.origin.x()), std::abs(g.origin.x() + (g.cols + 1.0) * res)) + res;
   const double magnitude_y =
@@ -261,7 +261,7 @@ RegionFeatureEvaluator::CircleOffsets RegionFeatureEvaluator::FindCircleOffsets(
 RegionFeatureEvaluator::ElevationTable RegionFeatureEvaluator::FillElevationTable(
     const ElevationMap& map, int margin) {
   const GridGeometry& g = map.geometry();
-  const double res = g.resolution;
+  const double res = g.resolution_m;
   const int height = static_cast<int>(lo_.size());
   ElevationTable table;
   table.margin = margin;

@@ -349,11 +349,11 @@ class Eq1Legs final : public LegKinematics {
           "-alpha_deg[0] in (0, 90) deg, got alpha_deg[0] = " +
           Num(m.alpha_deg.min_deg) + " deg");
     }
-    const double bound = m.body_height * std::tan(DegToRad(alpha_max_deg));
+    const double bound = m.body_height_m * std::tan(DegToRad(alpha_max_deg));
     if (!(m.delta_b <= bound)) {
       throw InputError(
           "robot model: Eq. 3 requires 0 < delta_b <= h tan(alpha_max), got delta_b = " +
-          Num(m.delta_b) + " m > " + Num(m.body_height) + " m * tan(" + Num(alpha_max_deg) +
+          Num(m.delta_b) + " m > " + Num(m.body_height_m) + " m * tan(" + Num(alpha_max_deg) +
           " deg) = " + Num(bound) + " m");
     }
   }

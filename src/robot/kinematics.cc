@@ -121,7 +121,7 @@ LegSegments LegSegmentsInWorld(const RobotModel& m, Leg leg, const BodyPose2& po
 
 Eigen::Vector3d DefaultFootInBody(const RobotModel& m, Leg leg) {
   const Eigen::Vector2d xy = DefaultFootholdOffset(m, leg);
-  return {xy.x(), xy.y(), -m.body_height};
+  return {xy.x(), xy.y(), -m.body_height_m};
 }
 
 IkResult DefaultStanceIk(const RobotModel& m, Leg leg) {

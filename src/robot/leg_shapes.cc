@@ -6,7 +6,7 @@
 namespace foothold {
 
 Eigen::Vector3d FootSphereCentreInBody(const RobotModel& model, Leg leg, const JointAngles& q) {
-  return FootInBody(model, leg, q) + Eigen::Vector3d(0.0, 0.0, model.foot_radius);
+  return FootInBody(model, leg, q) + Eigen::Vector3d(0.0, 0.0, model.foot_radius_m);
 }
 
 std::vector<LegCapsule> LegCapsulesInBody(const RobotModel& model, Leg leg, const JointAngles& q) {

@@ -87,7 +87,8 @@ std::string LegXml(const RobotModel& m, Leg leg) {
       (Eigen::AngleAxisd(q.alpha_rad, ax_alpha) * Eigen::AngleAxisd(q.beta_rad, ax_beta) *
        Eigen::AngleAxisd(q.gamma_rad, -ax_beta))
           .toRotationMatrix();
-  const Eigen::Vector3d sphere = shank_rotation.transpose() * Eigen::Vector3d(0, 0, m.foot_radius);
+  const Eigen::Vector3d sphere =
+      shank_rotation.transpose() * Eigen::Vector3d(0, 0, m.foot_radius_m);
   const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
   std::ostringstream x;
   x << Revolute(n + "_alpha", "body", n + "_hip", HipPositionInBody(m, leg), ax_alpha, m.alpha_deg)
@@ -106,7 +107,7 @@ std::string LegXml(const RobotModel& m, Leg leg) {
     << "_shank\"/>\n    <child link=\"" << n << "_foot\"/>\n    <origin xyz=\"" << Xyz(to_foot)
     << "\" rpy=\"0 0 0\"/>\n  </joint>\n"
     << "  <link name=\"" << n << "_foot\">\n    <collision>\n      <origin xyz=\"" << Xyz(sphere)
-    << "\" rpy=\"0 0 0\"/>\n      <geometry><sphere radius=\"" << Num(m.foot_radius)
+    << "\" rpy=\"0 0 0\"/>\n      <geometry><sphere radius=\"" << Num(m.foot_radius_m)
     << "\"/></geometry>\n    </collision>\n  </link>\n";
   return x.str();
 }
@@ -143,7 +144,7 @@ std::string PaperStance(const RobotModel& model, const std::string& urdf_file) {
   std::ostringstream x;
   x << "# Stance of the paper's robot (written by foothold, PaperStance; docs/ROBOT.md).\n"
     << "urdf: " << urdf_file << "\n"
-    << "body_height: " << Num(model.body_height) << "  # m (Section 6.2)\n"
+    << "body_height: " << Num(model.body_height_m) << "  # m (Section 6.2)\n"
     << "# The default stance's joint angles alpha, beta, gamma [deg] (DefaultStanceIk).\n"
     << "nominal_joints_deg:\n";
   for (Leg leg : kAllLegs) {

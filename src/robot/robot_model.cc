@@ -48,8 +48,8 @@ const std::vector<Field>& Fields() {
       {"d_l", &RobotModel::d_l},
       {"d_r", &RobotModel::d_r},
       {"delta_b", &RobotModel::delta_b},
-      {"body_height", &RobotModel::body_height},
-      {"foot_radius", &RobotModel::foot_radius},
+      {"body_height", &RobotModel::body_height_m},
+      {"foot_radius", &RobotModel::foot_radius_m},
       {"rod_radius", &RobotModel::rod_radius},
       {"thigh_radius", &RobotModel::thigh_radius},
       {"shank_radius", &RobotModel::shank_radius},
@@ -170,8 +170,8 @@ void RobotModel::Validate() const {
                                                     {"d_l", d_l},
                                                     {"d_r", d_r},
                                                     {"delta_b", delta_b},
-                                                    {"body_height", body_height},
-                                                    {"foot_radius", foot_radius},
+                                                    {"body_height", body_height_m},
+                                                    {"foot_radius", foot_radius_m},
                                                     {"rod_radius", rod_radius},
                                                     {"thigh_radius", thigh_radius},
                                                     {"shank_radius", shank_radius}};
@@ -241,8 +241,8 @@ RobotModel UrdfModel(const std::string& stance_path) {
   RobotModel model = RobotModel::Paper();
   model.a = robot->trunk_half_extents.x();
   model.b = robot->trunk_half_extents.y();
-  model.body_height = robot->body_height_m;
-  model.foot_radius = robot->foot_radius_m;
+  model.body_height_m = robot->body_height_m;
+  model.foot_radius_m = robot->foot_radius_m;
   const Eigen::Vector2d lf = robot->leg(Leg::kLF).default_foot_xy;
   const Eigen::Vector2d lb = robot->leg(Leg::kLB).default_foot_xy;
   const Eigen::Vector2d rf = robot->leg(Leg::kRF).default_foot_xy;

@@ -30,7 +30,7 @@ class UrdfLegs final : public LegKinematics {
   }
 
   Eigen::Vector3d FootInBody(const RobotModel& m, Leg leg, const JointAngles& q) const override {
-    return Chain(leg).Foot(q) - Eigen::Vector3d(0.0, 0.0, m.foot_radius);
+    return Chain(leg).Foot(q) - Eigen::Vector3d(0.0, 0.0, m.foot_radius_m);
   }
 
   IkResult FootIkBody(const RobotModel& m, Leg leg, const Eigen::Vector3d& p_B_foot,
@@ -114,7 +114,7 @@ class UrdfLegs final : public LegKinematics {
   // A URDF leg places the centre of its foot sphere; the foot point of foothold (Eq. 1's) is
   // the sphere's lowest point with the body level, foot_radius below the centre along body z.
   static Eigen::Vector3d SphereCentreAbove(const RobotModel& m, const Eigen::Vector3d& p_B) {
-    return p_B + Eigen::Vector3d(0.0, 0.0, m.foot_radius);
+    return p_B + Eigen::Vector3d(0.0, 0.0, m.foot_radius_m);
   }
 
   std::shared_ptr<const UrdfRobot> robot_;

@@ -54,7 +54,7 @@ bool FailureMonitor::IsFootContact(const World& world, const RobotContact& c) co
   if (c.part == RobotPart::kFoot) return true;
   if (c.part != RobotPart::kShank || !c.leg) return false;
   // The shank's end inside the foot's reach (its ankle) belongs to the foot.
-  const double reach = world.robot().foot_radius + thresholds_.ankle_length_m;
+  const double reach = world.robot().foot_radius_m + thresholds_.ankle_length_m;
   return (c.p_W - world.FootSphereCenter(*c.leg)).norm() <= reach;
 }
 

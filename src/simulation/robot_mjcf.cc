@@ -156,7 +156,7 @@ RobotMjcf MakeUrdfRobotMjcf(const RobotModel& model, const UrdfRobot& robot,
   out.foot_point_below_sphere = true;
   const std::string attributes = RobotGeomAttributes(p);
   std::ostringstream body, actuators;
-  body << "    <body name=\"trunk\" pos=\"0 0 " << Num(model.body_height) << "\">\n"
+  body << "    <body name=\"trunk\" pos=\"0 0 " << Num(model.body_height_m) << "\">\n"
        << "      <freejoint name=\"base\"/>\n"
        << "      "
        << Inertial(LumpInertias(robot, Leg::kLF, 0, Eigen::Isometry3d::Identity()),
@@ -208,7 +208,7 @@ RobotMjcf MakeUrdfRobotMjcf(const RobotModel& model, const UrdfRobot& robot,
       }
       if (k == 3) {
         body << indent << "<geom name=\"" << name << "_foot\" type=\"sphere\" pos=\""
-             << Vec(l.chain.Foot(q_ref) - origin) << "\" size=\"" << Num(model.foot_radius) << '"'
+             << Vec(l.chain.Foot(q_ref) - origin) << "\" size=\"" << Num(model.foot_radius_m) << '"'
              << attributes << " rgba=\"0.1 0.1 0.1 1\"/>\n"
              << indent << "<site name=\"" << name << "_foot\" pos=\""
              << Vec(FootInBody(model, leg, q_ref) - origin) << "\" size=\"0.005\"/>\n";
@@ -233,7 +233,7 @@ RobotScale RobotScaleOf(const RobotModel& model) {
   if (urdf == nullptr) return RobotScale{};  // the paper's robot's numbers: the reference
   double mass = 0.0;
   for (const LinkInertia& li : urdf->inertias) mass += li.mass_kg;
-  return RobotScale{model.body_height / kPaperBodyHeightM, mass / RobotSimParams{}.TotalMassKg()};
+  return RobotScale{model.body_height_m / kPaperBodyHeightM, mass / RobotSimParams{}.TotalMassKg()};
 }
 
 RobotSimParams EffectiveSimParams(const RobotModel& model, const RobotSimParams& params) {
@@ -262,11 +262,11 @@ RobotMjcf MakeRobotMjcf(const RobotModel& model, const RobotSimParams& params) {
   ValidateParams(p);
   // A URDF robot is built from its links; the paper's from its numbers (Tables 1-2).
   if (const UrdfRobot* urdf = model.kinematics->Urdf()) return MakeUrdfRobotMjcf(model, *urdf, p);
-  if (!(model.shank_radius < model.foot_radius)) {
+  if (!(model.shank_radius < model.foot_radius_m)) {
     // The shank capsule ends at the foot sphere's centre; a thicker shank would reach below the
     // sphere and touch the ground before the foot.
     std::ostringstream msg;
-    msg << "robot model: foot_radius = " << model.foot_radius
+    msg << "robot model: foot_radius = " << model.foot_radius_m
         << " m must be larger than the shank's radius shank_radius = " << model.shank_radius
         << " m";
     throw InputError(msg.str());
@@ -276,7 +276,7 @@ RobotMjcf MakeRobotMjcf(const RobotModel& model, const RobotSimParams& params) {
   const std::array<JointRange, 3> ranges{model.alpha_deg, model.beta_deg, model.gamma_deg};
 
   std::ostringstream body;
-  body << "    <body name=\"trunk\" pos=\"0 0 " << Num(model.body_height) << "\">\n"
+  body << "    <body name=\"trunk\" pos=\"0 0 " << Num(model.body_height_m) << "\">\n"
        << "      <freejoint name=\"base\"/>\n"
        << "      <geom name=\"trunk\" type=\"box\" size=\"" << Num(model.a) << ' ' << Num(model.b)
        << ' ' << Num(0.5 * p.trunk_thickness_m) << "\" mass=\"" << Num(p.trunk_mass_kg) << '"'
@@ -288,7 +288,7 @@ RobotMjcf MakeRobotMjcf(const RobotModel& model, const RobotSimParams& params) {
     const LegSegments seg = LegSegmentsInBody(model, leg, q_ref);
     const std::array<Eigen::Vector3d, 3> axes = JointAxesInBody(leg, q_ref);
     // The foot sphere is fixed on the shank where, in the default stance with the trunk level,
-    // its lowest point is the Eq. 1 foot point (RobotModel::foot_radius).
+    // its lowest point is the Eq. 1 foot point (RobotModel::foot_radius_m).
     const Eigen::Vector3d sphere_center = FootSphereCentreInBody(model, leg, q_ref);
     const std::string name(LegName(leg));
     auto joint = [&](int j) {
@@ -320,8 +320,9 @@ RobotMjcf MakeRobotMjcf(const RobotModel& model, const RobotSimParams& params) {
          << Vec(sphere_center - seg.knee) << "\" size=\"" << Num(model.shank_radius) << "\" mass=\""
          << Num(p.shank_mass_kg) << '"' << robot_geom << " rgba=\"0.8 0.6 0.2 1\"/>\n"
          << "            <geom name=\"" << name << "_foot\" type=\"sphere\" pos=\""
-         << Vec(sphere_center - seg.knee) << "\" size=\"" << Num(model.foot_radius) << "\" mass=\""
-         << Num(p.foot_mass_kg) << '"' << robot_geom << " rgba=\"0.1 0.1 0.1 1\"/>\n"
+         << Vec(sphere_center - seg.knee) << "\" size=\"" << Num(model.foot_radius_m)
+         << "\" mass=\"" << Num(p.foot_mass_kg) << '"' << robot_geom
+         << " rgba=\"0.1 0.1 0.1 1\"/>\n"
          << "            <site name=\"" << name << "_foot\" pos=\"" << Vec(seg.foot - seg.knee)
          << "\" size=\"0.005\"/>\n"
          << "          </body>\n"

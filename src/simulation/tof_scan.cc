@@ -31,7 +31,7 @@ struct RowFootprint {
 std::vector<RowFootprint> GroundFootprints(const RobotModel& robot, const TofCameraParams& camera) {
   const double tx = std::tan(0.5 * DegToRad(camera.hfov_deg));
   const double ty = std::tan(0.5 * DegToRad(camera.vfov_deg));
-  const double height = robot.body_height + camera.p_B_camera.z();
+  const double height = robot.body_height_m + camera.p_B_camera.z();
   std::vector<RowFootprint> rows;
   constexpr int kRows = 200;
   for (int k = 0; k <= kRows; ++k) {
@@ -138,7 +138,7 @@ std::vector<Eigen::Isometry3d> DefaultScanPath(const Terrain& terrain, const Rob
   if (frames <= 0) frames = std::max(1, static_cast<int>(std::lround(run.length / 0.1)));
   RequireScanWithinLimit(static_cast<double>(frames) * lanes, camera.pixel_count(),
                          "TOF scan path (frames per lane x lanes)");
-  const double z = terrain.floor_height() + robot.body_height;
+  const double z = terrain.floor_height() + robot.body_height_m;
   std::vector<Eigen::Isometry3d> path;
   path.reserve(static_cast<std::size_t>(frames) * static_cast<std::size_t>(lanes));
   for (int lane = 0; lane < lanes; ++lane) {

@@ -27,9 +27,9 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 ElevationMap MakeEmptyMap(const TrialOptions& o) {
   GridGeometry g;
   g.origin = Eigen::Vector2d(o.map_extent_W[0], o.map_extent_W[2]);
-  g.resolution = o.map_resolution_m;
-  g.cols = static_cast<int>(std::ceil((o.map_extent_W[1] - o.map_extent_W[0]) / g.resolution));
-  g.rows = static_cast<int>(std::ceil((o.map_extent_W[3] - o.map_extent_W[2]) / g.resolution));
+  g.resolution_m = o.map_resolution_m;
+  g.cols = static_cast<int>(std::ceil((o.map_extent_W[1] - o.map_extent_W[0]) / g.resolution_m));
+  g.rows = static_cast<int>(std::ceil((o.map_extent_W[3] - o.map_extent_W[2]) / g.resolution_m));
   return ElevationMap(g, 0.0);
 }
 
@@ -108,7 +108,7 @@ class CrawlRun {
   double StanceHeight(const PerLeg<Eigen::Vector3d>& feet) const {
     double z = 0.0;
     for (const auto& f : feet) z += f.z();
-    return z / 4.0 + model_.body_height;
+    return z / 4.0 + model_.body_height_m;
   }
   bool Reachable(const BodyCommand& body, Leg leg, const Eigen::Vector3d& p,
                  std::string* why) const;
@@ -172,7 +172,7 @@ class CrawlRun {
   // The trunk height over the four feet with the fourth on `p`; z_stance is StanceFeetZSum of
   // the other three [m].
   double BodyZWithFootAt(double z_stance, const Eigen::Vector3d& p) const {
-    return (z_stance + p.z()) / 4.0 + model_.body_height;
+    return (z_stance + p.z()) / 4.0 + model_.body_height_m;
   }
   // The strategy's request for the foothold of `leg`, with rect+check's checks.
   FootholdRequest StepFootholdRequest(Leg leg, const Eigen::Vector2d& p_nominal,
@@ -285,7 +285,7 @@ void CrawlRun::BuildInitialMap() {
       const int n = static_cast<int>(std::floor(o_.approach_m / o_.approach_spacing_m + 1e-9));
       for (int k = n; k >= 1; --k) {
         const BodyPose2 pose{Eigen::Vector2d(-k * o_.approach_spacing_m, 0.0), 0.0};
-        world_.SetBasePose(LevelBasePose(pose, terrain_.floor_height() + model_.body_height));
+        world_.SetBasePose(LevelBasePose(pose, terrain_.floor_height() + model_.body_height_m));
         AddFrame(world_.BasePose());
       }
       break;
@@ -440,7 +440,7 @@ bool CrawlRun::Goal() const {
   if (!step_box_) return body_.xy.x() >= scene_.flat_goal_m - 1e-9;
   // Every foot in stance past the far edge of the step.
   for (const Eigen::Vector3d& f : foot_W_) {
-    if (*StepFrameX(f.head<2>()) <= 0.5 * step_box_->length_m + model_.foot_radius) return false;
+    if (*StepFrameX(f.head<2>()) <= 0.5 * step_box_->length_m + model_.foot_radius_m) return false;
   }
   return true;
 }
@@ -459,7 +459,7 @@ void CrawlRun::RunGait() {
 
 bool CrawlRun::StandAndSettle() {
   body_.xy = Eigen::Vector2d(0.0, 0.0);
-  body_.z = terrain_.floor_height() + model_.body_height;
+  body_.z = terrain_.floor_height() + model_.body_height_m;
   world_.SetBasePose(LevelBasePose(Pose(body_), body_.z));
   q_ref_ = world_.stance_joints();
   for (const Leg leg : kAllLegs) {
@@ -799,7 +799,7 @@ TrialOptions TrialOptionsForRobot(const RobotModel& robot) {
   gait.search_reach_m *= s;
   // The corridor is the foot sphere's radius plus a margin (GaitParams).
   gait.swing_corridor_m =
-      robot.foot_radius + s * (gait.swing_corridor_m - RobotModel{}.foot_radius);
+      robot.foot_radius_m + s * (gait.swing_corridor_m - RobotModel{}.foot_radius_m);
   gait.preload_m *= s;
   FailureThresholds& f = o.failure;
   f.slide_limit_m *= s;

@@ -369,7 +369,7 @@ std::array<Eigen::Vector3d, 4> World::JointTorques() const {
 Eigen::Vector3d World::FootPosition(Leg leg) const {
   if (impl_->foot_point_below_sphere) {
     // FootInBody of a URDF robot: foot_radius below the sphere's centre along body z.
-    return FootSphereCenter(leg) - robot_.foot_radius * BasePose().linear().col(2);
+    return FootSphereCenter(leg) - robot_.foot_radius_m * BasePose().linear().col(2);
   }
   const mjtNum* p = impl_->d->site_xpos + 3 * impl_->foot_site[LegIndex(leg)];
   return {p[0], p[1], p[2]};

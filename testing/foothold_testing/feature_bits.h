@@ -53,7 +53,7 @@ inline std::set<std::size_t> CellsToRecompute(const GridGeometry& g, const Featu
                                               const std::set<std::size_t>& touched) {
   std::set<std::size_t> out;
   for (const double r : options.radii_m) {
-    const CellDisk disk(r, g.resolution);
+    const CellDisk disk(r, g.resolution_m);
     for (const std::size_t t : touched) {
       const int ti = static_cast<int>(t % static_cast<std::size_t>(g.cols));
       const int tj = static_cast<int>(t / static_cast<std::size_t>(g.cols));

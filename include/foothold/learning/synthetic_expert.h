@@ -95,7 +95,7 @@ SupportTriangleMode ParseSupportTriangleMode(std::string_view text, std::string_
 
 /// Thresholds and tolerances of the expert. The paper states the rules in words only; every
 /// number here is this project's (docs/EXPERT.md explains each). Lengths scale with the foot
-/// radius r_f = RobotModel::foot_radius (0.03 m) where said.
+/// radius r_f = RobotModel::foot_radius_m (0.03 m) where said.
 struct ExpertOptions {
   // --- the foot's neighbourhood -----------------------------------------------------------
   /// The footprint is the cells whose centres lie within r_f of the candidate's centre (29 cells

@@ -23,7 +23,7 @@ namespace foothold {
 /// "The grid").
 struct GridGeometry {
   Eigen::Vector2d origin{0.0, 0.0};  ///< (x0, y0) [m]: the cloud's min x, y by default (Eq. 7).
-  double resolution{0.01};           ///< Cell side [m] (Delta_x = Delta_y).
+  double resolution_m{0.01};         ///< Cell side [m] (Delta_x = Delta_y).
   int cols{0};                       ///< Number of cells along x (index i).
   int rows{0};                       ///< Number of cells along y (index j).
 
@@ -108,7 +108,7 @@ class ElevationMap {
   const GridGeometry& geometry() const { return geometry_; }
   int cols() const { return geometry_.cols; }
   int rows() const { return geometry_.rows; }
-  double resolution() const { return geometry_.resolution; }
+  double resolution_m() const { return geometry_.resolution_m; }
   /// Reference height of the moments' local z [m].
   double z_ref() const { return z_ref_; }
 

@@ -76,7 +76,7 @@ struct SelectionOptions {
   /// Exclude cells the leg cannot reach within Table 2's limits.
   bool check_reachability{true};
   /// Height of the body centre [m] used for the reachability check; default: the ground under
-  /// the four default footholds plus RobotModel::body_height (BodyHeightOverMap).
+  /// the four default footholds plus RobotModel::body_height_m (BodyHeightOverMap).
   std::optional<double> body_z_W;
   /// Cells whose slope (f2) exceeds this at either radius are excluded [deg]: a foot on a steeper
   /// face slips. 35 deg is the friction cone of a rubber foot on concrete or wood (friction
@@ -87,7 +87,7 @@ struct SelectionOptions {
   /// riser. 3 cm across the 3 cm foot's disk is a 27 deg rise, below the slope limit.
   double max_height_spread_m{0.03};
   /// Radius of the disk under the foot for the height spread [m]; default: the robot's foot
-  /// radius (RobotModel::foot_radius, 3 cm for the paper's robot), the disk the foot covers.
+  /// radius (RobotModel::foot_radius_m, 3 cm for the paper's robot), the disk the foot covers.
   std::optional<double> spread_radius_m;
   /// Filled cells (hole filling, ElevationMap::source) are candidates too; default: excluded,
   /// since nothing was measured there.

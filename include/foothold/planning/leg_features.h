@@ -186,7 +186,7 @@ double ReachMargin(const RobotModel& model, Leg leg, const BodyPose2& pose, doub
 
 /// EdgeDistanceAhead [m]: the distance along the walking direction D of `pose` from the foothold
 /// `p_W_foot` to the nearest measured cell ahead of it (its centre ahead along D) within the
-/// corridor of the foot's width (cell centres within model.foot_radius of the line through the
+/// corridor of the foot's width (cell centres within model.foot_radius_m of the line through the
 /// foothold along D) whose elevation differs from p_W_foot.z by more than options.edge_step_m:
 /// the nearest edge (a drop) or riser. Measured to the nearest point of the cell's square (its
 /// centre's distance along D minus the square's half extent along D), at least 0. Range [0,

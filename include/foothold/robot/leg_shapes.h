@@ -29,7 +29,7 @@ struct LegCapsule {
 };
 
 /// The collision shapes of `leg` at joint angles q in the body frame B (a_B, b_B moved), the
-/// foot sphere left out (FootSphereCentreInBody, RobotModel::foot_radius). The paper's
+/// foot sphere left out (FootSphereCentreInBody, RobotModel::foot_radius_m). The paper's
 /// kinematics: the rod c (hip -> hip joint, rod_radius, body 1), the thigh (hip joint -> knee,
 /// thigh_radius, body 2) and the shank (knee -> foot sphere centre, shank_radius, body 3). A URDF
 /// robot: its leg links' spheres, cylinders (as capsules) and boxes (as bounding capsules).

@@ -85,15 +85,16 @@ struct RobotModel {
   JointRange beta_deg{14.1359, 120.3034};   ///< Hip range [deg] (Table 2).
   JointRange gamma_deg{81.5307, 180.7252};  ///< Knee range [deg] (Table 2).
 
-  double d_l{0.96};          ///< Distance between the two left default footholds [m] (Sec. 2.2).
-  double d_r{1.02};          ///< Distance between the two right default footholds [m] (Sec. 2.2).
-  double delta_b{0.125};     ///< Lateral offset of the default footholds outside the body [m]
-                             ///< (Delta b, Section 2.2, Eq. 3-4).
-  double body_height{0.62};  ///< Default height h of the body centre above flat ground [m]
-                             ///< (Section 6.2; the h of Eq. 3).
-  double foot_radius{0.03};  ///< Radius of the foot's contact sphere [m]. Not in the paper (ours).
-                             ///< The Eq. 1 foot point is the sphere's lowest point when the body
-                             ///< is level, so its centre lies foot_radius above it along body z.
+  double d_l{0.96};            ///< Distance between the two left default footholds [m] (Sec. 2.2).
+  double d_r{1.02};            ///< Distance between the two right default footholds [m] (Sec. 2.2).
+  double delta_b{0.125};       ///< Lateral offset of the default footholds outside the body [m]
+                               ///< (Delta b, Section 2.2, Eq. 3-4).
+  double body_height_m{0.62};  ///< Default height h of the body centre above flat ground [m]
+                               ///< (Section 6.2; the h of Eq. 3).
+  double foot_radius_m{
+      0.03};  ///< Radius of the foot's contact sphere [m]. Not in the paper (ours).
+              ///< The Eq. 1 foot point is the sphere's lowest point when the body
+              ///< is level, so its centre lies foot_radius above it along body z.
   /// Capsule radii of the leg's links, the one leg model of the leg check, the synthetic
   /// expert's rule 3 and the simulated robot (leg_shapes.h). Not in the paper (ours,
   /// docs/ROBOT.md "The leg model"): a hydraulic leg of this size, the rod c with its side-sway

@@ -3,7 +3,7 @@
 /// The static crawl gait of the walking experiment (Section 6.2 of the paper; docs/EXPERIMENT.md):
 /// one leg in the air at a time in a fixed sequence, the trunk shifted before every lift so that
 /// the centre of mass lies inside the support triangle of the other three feet with a margin,
-/// the trunk kept level at RobotModel::body_height above the ground under it, and the swing foot
+/// the trunk kept level at RobotModel::body_height_m above the ground under it, and the swing foot
 /// lifted over the highest mapped point of its path. This header holds the gait's parameters and
 /// its pure geometry (support triangles, swing profiles); trial.h runs it in the simulator.
 ///

@@ -54,7 +54,7 @@ struct TofScanResult {
   std::size_t mixed{0};   ///< Mixed pixels among the points.
 };
 
-/// The default scan path over `terrain`: the level trunk at height floor + robot.body_height,
+/// The default scan path over `terrain`: the level trunk at height floor + robot.body_height_m,
 /// heading +x, walking `lanes` parallel lanes evenly spaced across the extent's y range (lane k
 /// along y = ymin + (k + 1/2) (ymax - ymin) / lanes), one after the other. On each lane,
 /// `frames` poses are evenly spaced (pose k at x_start + (k + 1/2) L / frames) over a run as long

@@ -42,7 +42,7 @@ void AddLeg(const RobotModel& model, Leg leg, const BodyPose2& pose, double body
     out["foot_sphere"] = {
         {"center",
          Point(BodyToWorld(pose, body_z_W, FootSphereCentreInBody(model, leg, *ik.joints)))},
-        {"radius", model.foot_radius}};
+        {"radius", model.foot_radius_m}};
   } else {
     out["joints_deg"] = nullptr;
     out["segments"] = nullptr;
@@ -66,8 +66,8 @@ nlohmann::ordered_json GroupHeaderJson(const RobotModel& model, const ElevationM
   j["heading_deg"] = RadToDeg(pose.heading_rad);
   j["body_z"] = group.body_z_W;
   j["trunk"] = {{"half_length_m", model.a}, {"half_width_m", model.b}};
-  j["foot_radius_m"] = model.foot_radius;
-  j["resolution_m"] = grid.resolution;
+  j["foot_radius_m"] = model.foot_radius_m;
+  j["resolution_m"] = grid.resolution_m;
   j["default"] = Point(group.p_W_default);
   j["default_z"] = OptionalNumber(default_z);
   j["rectangle"] = nlohmann::ordered_json::array();
@@ -168,7 +168,7 @@ nlohmann::ordered_json PatchJson(const ElevationMap& map, const MapPatch& patch,
   nlohmann::ordered_json pj;
   pj["first_cell"] = {patch.first.i, patch.first.j};
   pj["origin"] = Point(grid.CellCenter(patch.first));
-  pj["spacing_m"] = grid.resolution * patch.stride;
+  pj["spacing_m"] = grid.resolution_m * patch.stride;
   pj["stride"] = patch.stride;
   pj["cols"] = patch.cols;
   pj["rows"] = patch.rows;

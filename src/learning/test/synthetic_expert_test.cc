@@ -433,7 +433,7 @@ TEST(SyntheticExpert, BadOptionsThrow) {
   o.gait_sequence = {Leg::kLF, Leg::kLF, Leg::kRB, Leg::kRF};
   EXPECT_THROW(SyntheticExpert(model, s.map, o), InputError);
   RobotModel no_foot;
-  no_foot.foot_radius = 0.0;
+  no_foot.foot_radius_m = 0.0;
   EXPECT_THROW(SyntheticExpert(no_foot, s.map), InputError);
 }
 

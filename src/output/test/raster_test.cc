@@ -332,7 +332,7 @@ MapLayer SmallLayer() {
   layer.name = "elevation";
   layer.unit = "m";
   layer.geometry.origin = {1.0, 2.0};
-  layer.geometry.resolution = 0.05;
+  layer.geometry.resolution_m = 0.05;
   layer.geometry.cols = 3;
   layer.geometry.rows = 2;
   layer.values = {0.125, -0.5, kNaN, 1.0 / 3.0, 2.75, 1e-300};

@@ -291,7 +291,7 @@ TEST(PlotAxesTest, NiceTicksAndFormatting) {
 ElevationMap TinyMap() {
   GridGeometry g;
   g.origin = {1.0, 2.0};
-  g.resolution = 0.1;
+  g.resolution_m = 0.1;
   g.cols = 4;
   g.rows = 3;
   ElevationMap map(g, 0.0);
@@ -393,7 +393,7 @@ TEST(ElevationFigureTest, LabelsNearTheMapCornersStayInsideTheMapArea) {
   const ElevationMap map = TinyMap();
   const GridGeometry& g = map.geometry();
   const double x0 = g.origin.x(), y0 = g.origin.y();
-  const double x1 = x0 + g.cols * g.resolution, y1 = y0 + g.rows * g.resolution;
+  const double x1 = x0 + g.cols * g.resolution_m, y1 = y0 + g.rows * g.resolution_m;
   MapFigureOptions options;
   options.plot_size_px = 200;
   // A robot in a corner: footholds at (and just inside) every corner and edge of the map.

@@ -52,7 +52,7 @@ TEST(ElevationImage, EightBitHeightsAreExactAndRowZeroIsTheLargestY) {
   const ElevationMap& map = r.map;
   EXPECT_EQ(map.cols(), 3);
   EXPECT_EQ(map.rows(), 2);
-  EXPECT_EQ(map.resolution(), 0.04);
+  EXPECT_EQ(map.resolution_m(), 0.04);
   EXPECT_EQ(map.geometry().origin, Eigen::Vector2d(0.0, 0.0));
   EXPECT_EQ(map.z_ref(), 0.0);  // floor(z_min): heights are stored as they are computed
   const auto z = [](double v) { return 0.25 + v / 255.0 * (2.8 - 0.25); };

@@ -29,7 +29,7 @@ constexpr double kRes = 0.01;
 template <typename Height, typename Hole>
 ElevationMap LatticeMap(int cols, int rows, Height z, Hole hole) {
   GridGeometry g;
-  g.resolution = kRes;
+  g.resolution_m = kRes;
   g.cols = cols;
   g.rows = rows;
   ElevationMap map(g, 0.0);

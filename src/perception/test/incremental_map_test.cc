@@ -28,7 +28,7 @@ using test::CountBitDifferences;
 std::vector<Eigen::Vector3d> RandomBatch(const GridGeometry& g, std::mt19937_64& rng) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   std::normal_distribution<double> noise(0.0, 0.003);
-  const double w = g.cols * g.resolution, h = g.rows * g.resolution;
+  const double w = g.cols * g.resolution_m, h = g.rows * g.resolution_m;
   const double cx = g.origin.x() + w * u(rng), cy = g.origin.y() + h * u(rng);
   const double half = 0.02 + 0.2 * u(rng);
   const double ax = 0.3 * (u(rng) - 0.5), ay = 0.3 * (u(rng) - 0.5), z0 = 0.3 + 0.1 * u(rng);

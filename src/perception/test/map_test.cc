@@ -101,8 +101,8 @@ void ExpectSameMap(const ElevationMap& a, const ElevationMap& b) {
             std::bit_cast<std::uint64_t>(b.geometry().origin.x()));
   EXPECT_EQ(std::bit_cast<std::uint64_t>(a.geometry().origin.y()),
             std::bit_cast<std::uint64_t>(b.geometry().origin.y()));
-  EXPECT_EQ(std::bit_cast<std::uint64_t>(a.resolution()),
-            std::bit_cast<std::uint64_t>(b.resolution()));
+  EXPECT_EQ(std::bit_cast<std::uint64_t>(a.resolution_m()),
+            std::bit_cast<std::uint64_t>(b.resolution_m()));
   EXPECT_EQ(std::bit_cast<std::uint64_t>(a.z_ref()), std::bit_cast<std::uint64_t>(b.z_ref()));
   ASSERT_EQ(a.all_moments().size(), b.all_moments().size());
   // Both vectors were value-initialised (padding zeroed), so the whole arrays compare bytewise.
@@ -160,7 +160,7 @@ TEST(MapIo, LayoutIsAsDocumented) {
   EXPECT_EQ(GetLE<std::uint32_t>(bytes, 20), static_cast<std::uint32_t>(map.rows()));
   EXPECT_EQ(GetLE<double>(bytes, 24), map.geometry().origin.x());
   EXPECT_EQ(GetLE<double>(bytes, 32), map.geometry().origin.y());
-  EXPECT_EQ(GetLE<double>(bytes, 40), map.resolution());
+  EXPECT_EQ(GetLE<double>(bytes, 40), map.resolution_m());
   EXPECT_EQ(GetLE<double>(bytes, 48), map.z_ref());
   EXPECT_EQ(GetLE<std::uint64_t>(bytes, 56), n);
   for (int j = 0; j < map.rows(); ++j) {
@@ -329,7 +329,7 @@ std::map<std::pair<int, int>, RefCell> ReferenceCells(const PointCloud& cloud, E
 }
 
 void ExpectMatchesReference(const ElevationMap& map, const PointCloud& cloud) {
-  const auto ref = ReferenceCells(cloud, map.geometry().origin, map.resolution());
+  const auto ref = ReferenceCells(cloud, map.geometry().origin, map.resolution_m());
   std::size_t valid = 0;
   for (int j = 0; j < map.rows(); ++j) {
     for (int i = 0; i < map.cols(); ++i) {
@@ -392,7 +392,7 @@ TEST(BuildElevationMap, OriginAtTheMinimumAndMeanElevation) {
 
 TEST(BuildElevationMap, PointsOnCellBoundaries) {
   GridGeometry g;
-  g.resolution = 0.01;
+  g.resolution_m = 0.01;
   g.cols = 400;
   g.rows = 400;
   // docs/MAP_FORMAT.md, "The grid" / Table 6: 1.98 m is cell 198, not 197 (1.98 / 0.01 =

@@ -49,7 +49,7 @@ CostWeights SlopeAndDistance() {
 
 TEST(CandidateRegion, RectangleHasTheDesignedSize) {
   GridGeometry grid;
-  grid.resolution = 0.01;
+  grid.resolution_m = 0.01;
   grid.cols = grid.rows = 300;
   SelectionOptions options;
   // docs/SELECTION.md: 0.15 ahead + 0.05 behind by 0.10 to each side -> 21 x 21 cell centres when
@@ -159,9 +159,9 @@ TEST(Select, StepEdgeUnderTheDefaultFootholdIsAvoided) {
     const double x = s.p_W_chosen()->x();
     const double edge_near = spec.center_W.x() - 0.15;
     const double edge_far = spec.center_W.x() + 0.15;
-    // The foot sphere (RobotModel::foot_radius) stays clear of both edges.
+    // The foot sphere (RobotModel::foot_radius_m) stays clear of both edges.
     const double clearance = std::min(std::abs(x - edge_near), std::abs(x - edge_far));
-    EXPECT_GE(clearance, model.foot_radius) << LegName(leg) << " chose x = " << x;
+    EXPECT_GE(clearance, model.foot_radius_m) << LegName(leg) << " chose x = " << x;
   }
 }
 
@@ -317,7 +317,7 @@ TEST(Select, NonFinitePoseIsNamedNotOffTheMap) {
 TEST(Select, RegionTooLargeForTheMapResolutionIsAnError) {
   // A 1 mm map: the largest options give 2003 x 2003 region cells; circles of 1 m are 2001^2.
   GridGeometry fine;
-  fine.resolution = 0.001;
+  fine.resolution_m = 0.001;
   fine.cols = fine.rows = 100;
   SelectionOptions o;
   o.ahead_m = o.behind_m = o.side_m = 1.0;
@@ -335,7 +335,7 @@ TEST(Select, RegionTooLargeForTheMapResolutionIsAnError) {
             std::string::npos);
   // At 1 cm the largest region with the largest circle is too much work, the defaults are not.
   GridGeometry cm = fine;
-  cm.resolution = 0.01;
+  cm.resolution_m = 0.01;
   o.average_radius_m = 1.0;
   EXPECT_NE(ErrorOf([&] { RequireRegionWithinLimits(cm, 0.3, o); }).find("cell sums"),
             std::string::npos);
@@ -345,7 +345,7 @@ TEST(Select, RegionTooLargeForTheMapResolutionIsAnError) {
   line.mode = SelectionMode::kLine;
   line.ahead_m = line.behind_m = 1.0;
   GridGeometry micro = fine;
-  micro.resolution = 1e-6;
+  micro.resolution_m = 1e-6;
   EXPECT_NE(ErrorOf([&] {
               CandidateRegionCells(micro, {0.0, 0.0}, 0.0, line);
             }).find("would have 8e+06 cells"),
@@ -362,7 +362,7 @@ TEST(Select, HugeRobotOnAFineMapFinishes) {
   big.b = 5.0;
   big.Validate();
   const double z = BodyHeightOverMap(big, map, {{1.5, 1.5}, 0.3});
-  EXPECT_NEAR(z, big.body_height, 1e-3);
+  EXPECT_NEAR(z, big.body_height_m, 1e-3);
 }
 
 }  // namespace

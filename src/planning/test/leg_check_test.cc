@@ -23,7 +23,7 @@ using test::MapOfFunction;
 // The robot stands at (1.5, 1.0) facing +x; LB's default foothold is (1.02, 1.30) and its
 // rectangle spans x 0.97..1.17, y 1.20..1.40.
 const BodyPose2 kPose{{1.5, 1.0}, 0.0};
-constexpr double kBodyZ = 0.62;  // RobotModel::body_height over flat ground at z = 0
+constexpr double kBodyZ = 0.62;  // RobotModel::body_height_m over flat ground at z = 0
 
 // A 10 cm riser at x = 1.09 across LB's rectangle: LB's default foothold lies 7 cm before it.
 constexpr double kRiserX = 1.09;
@@ -122,7 +122,7 @@ TEST(LegCheck, SupportRejectsUnmappedGround) {
       if ((c - hole).norm() > 0.03 + 1e-9) map.AddPoint({c.x(), c.y(), 0.0});
     }
   }
-  const MapHeightStats around = HeightsInDisc(map, hole, model.foot_radius + 0.015);
+  const MapHeightStats around = HeightsInDisc(map, hole, model.foot_radius_m + 0.015);
   ASSERT_LT(around.valid_fraction(), 0.6);
   const LegCheckResult r = CheckLegAgainstMap(model, map, Leg::kLB, Foot(hole.x(), hole.y()),
                                               {CheckPose{kPose, kBodyZ}}, {});
@@ -299,7 +299,7 @@ TEST(CheckedSelection, BackShankSweepingIntoARiserMovesTheFootBack) {
   EXPECT_EQ(search.outcome, LegCheckOutcome::kCleared);
   EXPECT_FALSE(search.fallback());
   const Eigen::Vector3d p_checked = CandidateFootPoint(map, c.cells[*c.chosen]);
-  const double edge_band = model.foot_radius + LegCheckOptions{}.support_margin_m;
+  const double edge_band = model.foot_radius_m + LegCheckOptions{}.support_margin_m;
   EXPECT_TRUE(p_checked.x() <= kRiserX - 0.085 || p_checked.x() >= kRiserX + edge_band)
       << p_checked.transpose();
   EXPECT_TRUE(CheckLegAgainstMap(model, map, Leg::kLB, p_checked,

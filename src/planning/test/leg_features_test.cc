@@ -50,8 +50,8 @@ double ClearanceToRiserByHand(const RobotModel& model, Leg leg, const Eigen::Vec
   const double r_grid = LegClearanceRadius(model);
   double best = std::numeric_limits<double>::infinity();
   std::optional<JointAngles> reference;
-  const Eigen::Vector3d sphere = foot + Eigen::Vector3d(0.0, 0.0, model.foot_radius);
-  for (const CheckPose& cp : StanceCheckPoses(kPose, model.body_height, o.stance_travel_m, 3)) {
+  const Eigen::Vector3d sphere = foot + Eigen::Vector3d(0.0, 0.0, model.foot_radius_m);
+  for (const CheckPose& cp : StanceCheckPoses(kPose, model.body_height_m, o.stance_travel_m, 3)) {
     const IkResult ik = LegIkWorld(model, leg, cp.pose, cp.body_z_W, foot, reference);
     EXPECT_TRUE(ik.ok()) << ik.failure;
     reference = ik.joints;
@@ -88,11 +88,11 @@ TEST(StanceClearance, FlatGroundIsTheCapForEveryLegAndRobot) {
   for (const RobotModel& model : Robots()) {
     for (const Leg leg : kAllLegs) {
       const Eigen::Vector3d foot = CellCentreFoot(DefaultFoothold(model, kPose, leg));
-      EXPECT_EQ(StanceClearance(model, map, leg, kPose, model.body_height, foot), 0.02)
+      EXPECT_EQ(StanceClearance(model, map, leg, kPose, model.body_height_m, foot), 0.02)
           << LegName(leg);  // the leg check's clearance margin
       LegFeatureOptions o;
       o.max_clearance_m = 0.05;
-      EXPECT_EQ(StanceClearance(model, map, leg, kPose, model.body_height, foot, o), 0.05);
+      EXPECT_EQ(StanceClearance(model, map, leg, kPose, model.body_height_m, foot, o), 0.05);
     }
   }
 }
@@ -111,8 +111,8 @@ TEST(StanceClearance, RiserAheadEqualsTheDefinition) {
             MapOfFunction([&](double x, double) { return x >= x_wall ? height : 0.0; });
         const LegFeatureOptions o;
         const double expected = ClearanceToRiserByHand(model, Leg::kLB, foot, x_wall, height, o);
-        EXPECT_NEAR(StanceClearance(model, map, Leg::kLB, kPose, model.body_height, foot), expected,
-                    1e-12)
+        EXPECT_NEAR(StanceClearance(model, map, Leg::kLB, kPose, model.body_height_m, foot),
+                    expected, 1e-12)
             << model.kinematics->Source() << " ahead " << ahead << " height " << height;
         ++cases;
         between += std::abs(expected) < o.max_clearance_m ? 1 : 0;
@@ -181,13 +181,13 @@ TEST(StanceClearance, RiserNearTheKneeGivesANegativeClearance) {
   const double x_wall = foot.x() + 0.01;
   const ElevationMap map =
       MapOfFunction([&](double x, double) { return x >= x_wall ? 0.25 : 0.0; });
-  const double c = StanceClearance(model, map, Leg::kLB, kPose, model.body_height, foot);
+  const double c = StanceClearance(model, map, Leg::kLB, kPose, model.body_height_m, foot);
   EXPECT_LT(c, 0.0);
   EXPECT_GE(c, -0.02);
   // A riser of 1 cm is no obstacle.
   const ElevationMap low =
       MapOfFunction([&](double x, double) { return x >= x_wall ? 0.01 : 0.0; });
-  EXPECT_EQ(StanceClearance(model, low, Leg::kLB, kPose, model.body_height, foot), 0.02)
+  EXPECT_EQ(StanceClearance(model, low, Leg::kLB, kPose, model.body_height_m, foot), 0.02)
       << "1 cm is below the 2 cm obstacle margin";
 }
 
@@ -195,7 +195,7 @@ TEST(StanceClearance, UnreachableIsMinusTheCap) {
   const RobotModel model;
   const ElevationMap map = MapOfFunction([](double, double) { return 0.0; });
   const Eigen::Vector3d far = LbFoot(model) + Eigen::Vector3d(-0.6, 0.0, 0.0);
-  EXPECT_EQ(StanceClearance(model, map, Leg::kLB, kPose, model.body_height, far), -0.02);
+  EXPECT_EQ(StanceClearance(model, map, Leg::kLB, kPose, model.body_height_m, far), -0.02);
 }
 
 TEST(ReachMargin, OnePoseOnFlatGroundEqualsTheDefaultStanceByHand) {
@@ -208,10 +208,10 @@ TEST(ReachMargin, OnePoseOnFlatGroundEqualsTheDefaultStanceByHand) {
       const Eigen::Vector3d foot(p.x(), p.y(), 0.0);
       const double by_hand = DefaultStanceMarginDeg(model, leg);
       EXPECT_GT(by_hand, 0.0);
-      EXPECT_NEAR(ReachMargin(model, leg, kPose, model.body_height, foot, single), by_hand, 1e-6)
+      EXPECT_NEAR(ReachMargin(model, leg, kPose, model.body_height_m, foot, single), by_hand, 1e-6)
           << model.kinematics->Source() << " " << LegName(leg);
       // Over the stance the margin can only shrink.
-      const double stance = ReachMargin(model, leg, kPose, model.body_height, foot);
+      const double stance = ReachMargin(model, leg, kPose, model.body_height_m, foot);
       EXPECT_LE(stance, by_hand + 1e-9);
       EXPECT_GT(stance, 0.0);
     }
@@ -231,10 +231,10 @@ TEST(ReachMargin, PaperDefaultStanceMarginIsTheKnee) {
 TEST(ReachMargin, OutOfReachIsTheDocumentedValue) {
   const RobotModel model;
   const Eigen::Vector3d far = LbFoot(model) + Eigen::Vector3d(-0.6, 0.0, 0.0);
-  EXPECT_EQ(ReachMargin(model, Leg::kLB, kPose, model.body_height, far), -30.0);
+  EXPECT_EQ(ReachMargin(model, Leg::kLB, kPose, model.body_height_m, far), -30.0);
   LegFeatureOptions o;
   o.unreachable_margin_deg = -5.0;
-  EXPECT_EQ(ReachMargin(model, Leg::kLB, kPose, model.body_height, far, o), -5.0);
+  EXPECT_EQ(ReachMargin(model, Leg::kLB, kPose, model.body_height_m, far, o), -5.0);
 }
 
 TEST(EdgeDistanceAhead, RisersDropsAndNothing) {
@@ -329,11 +329,11 @@ TEST(ComputeLegFeatures, EqualsTheSingleFunctions) {
     candidates.push_back(centre + Eigen::Vector3d(-0.6, 0.0, 0.0));  // out of reach
     const std::array<Eigen::Vector2d, 4> feet = DefaultFootholds(model, kPose);
     const std::vector<LegFeatures> all =
-        ComputeLegFeatures(model, map, Leg::kLB, kPose, model.body_height, feet, candidates);
+        ComputeLegFeatures(model, map, Leg::kLB, kPose, model.body_height_m, feet, candidates);
     ASSERT_EQ(all.size(), candidates.size());
     for (std::size_t k = 0; k < candidates.size(); ++k) {
       const Eigen::Vector3d& p = candidates[k];
-      const double z = model.body_height;
+      const double z = model.body_height_m;
       EXPECT_EQ(all[k].stance_clearance_m, StanceClearance(model, map, Leg::kLB, kPose, z, p));
       EXPECT_EQ(all[k].reach_margin_deg, ReachMargin(model, Leg::kLB, kPose, z, p));
       EXPECT_EQ(all[k].reachable, k + 1 < candidates.size());
@@ -426,9 +426,9 @@ TEST(ComputeRegionLegFeatures, StrideOneEqualsComputeLegFeatures) {
     LegFeatureOptions o;
     o.lattice_stride = 1;
     const auto region =
-        ComputeRegionLegFeatures(model, map, Leg::kLB, kPose, model.body_height, feet, cands, o);
+        ComputeRegionLegFeatures(model, map, Leg::kLB, kPose, model.body_height_m, feet, cands, o);
     const auto exact =
-        ComputeLegFeatures(model, map, Leg::kLB, kPose, model.body_height, feet, points, o);
+        ComputeLegFeatures(model, map, Leg::kLB, kPose, model.body_height_m, feet, points, o);
     ASSERT_EQ(region.size(), cands.size());
     int edges = 0;
     for (std::size_t k = 0; k < cands.size(); ++k) {
@@ -455,12 +455,12 @@ TEST(ComputeRegionLegFeatures, LatticeIsExactAtItsCellsAndCloseElsewhere) {
     for (const RegionLegCandidate& c : cands) points.push_back(c.p_W_foot);
     const auto feet = DefaultFootholds(model, kPose);
     const auto exact =
-        ComputeLegFeatures(model, map, Leg::kLB, kPose, model.body_height, feet, points);
+        ComputeLegFeatures(model, map, Leg::kLB, kPose, model.body_height_m, feet, points);
     for (const int stride : {2, 3}) {
       LegFeatureOptions o;
       o.lattice_stride = stride;
-      const auto region =
-          ComputeRegionLegFeatures(model, map, Leg::kLB, kPose, model.body_height, feet, cands, o);
+      const auto region = ComputeRegionLegFeatures(model, map, Leg::kLB, kPose, model.body_height_m,
+                                                   feet, cands, o);
       double clearance_err = 0.0, margin_err = 0.0;
       int on_lattice = 0;
       for (std::size_t k = 0; k < cands.size(); ++k) {
@@ -514,11 +514,11 @@ TEST(SelectWithLegFeatures, ClearanceWeightMovesTheBackFootAwayFromTheRiser) {
   const ElevationMap map =
       MapOfFunction([&](double x, double) { return x >= x_wall ? 0.12 : 0.0; });
   SelectionOptions options;
-  options.body_z_W = model.body_height;
+  options.body_z_W = model.body_height_m;
   const LegSelection near = SelectLegFoothold(model, map, DistanceAndClearance(0.0), kPose,
-                                              model.body_height, Leg::kLB, options);
+                                              model.body_height_m, Leg::kLB, options);
   const LegSelection clear = SelectLegFoothold(model, map, DistanceAndClearance(-100.0), kPose,
-                                               model.body_height, Leg::kLB, options);
+                                               model.body_height_m, Leg::kLB, options);
   ASSERT_TRUE(near.chosen && clear.chosen);
   const RegionCell& a = near.cells[*near.chosen];
   const RegionCell& b = clear.cells[*clear.chosen];
@@ -529,11 +529,11 @@ TEST(SelectWithLegFeatures, ClearanceWeightMovesTheBackFootAwayFromTheRiser) {
   // Each candidate's leg features are those of ComputeRegionLegFeatures.
   EXPECT_NEAR(
       b.leg->stance_clearance_m,
-      StanceClearance(model, map, Leg::kLB, kPose, model.body_height, CandidateFootPoint(map, b)),
+      StanceClearance(model, map, Leg::kLB, kPose, model.body_height_m, CandidateFootPoint(map, b)),
       1e-15);
   // Paper weights compute no leg features.
   const LegSelection paper =
-      SelectLegFoothold(model, map, PaperWeights(), kPose, model.body_height, Leg::kLB, options);
+      SelectLegFoothold(model, map, PaperWeights(), kPose, model.body_height_m, Leg::kLB, options);
   ASSERT_TRUE(paper.chosen);
   EXPECT_FALSE(paper.cells[*paper.chosen].leg.has_value());
 }

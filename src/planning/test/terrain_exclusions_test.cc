@@ -40,7 +40,7 @@ CostWeights DistanceOnly() {
 // Max minus min of the measured G within the foot radius (3 cm) of c, as docs/SELECTION.md
 // defines the spread.
 double Spread(const ElevationMap& map, CellIndex c) {
-  const CellDisk disk(RobotModel{}.foot_radius, map.resolution());
+  const CellDisk disk(RobotModel{}.foot_radius_m, map.resolution_m());
   double lo = 1e9, hi = -1e9;
   for (const CellOffset& o : disk.offsets()) {
     const CellIndex q{c.i + o.di, c.j + o.dj};
@@ -105,7 +105,7 @@ TEST(TerrainExclusions, InvalidCellsSayWhy) {
   // A wide unmapped band through LB's rectangle (no height), and the map ends inside RB's.
   const RobotModel model;
   GridGeometry g;
-  g.resolution = 0.01;
+  g.resolution_m = 0.01;
   g.cols = 300;
   g.rows = 200;
   g.origin = {0.0, 0.0};
@@ -164,7 +164,7 @@ TEST(TerrainExclusions, FilledCellsAreExcludedUnlessAllowed) {
   const BodyPose2 pose{{1.5, 1.0}, 0.0};
   const Eigen::Vector2d p_d = DefaultFoothold(model, pose, Leg::kLF);
   GridGeometry g;
-  g.resolution = 0.01;
+  g.resolution_m = 0.01;
   g.cols = 300;
   g.rows = 200;
   ElevationMap map(g, 0.0);
@@ -194,7 +194,7 @@ TEST(BodyHeight, IsTheGroundUnderTheDefaultFootholdsPlusTheBodyHeight) {
   const RobotModel model;
   // Front feet on a 10 cm block, back feet on the floor: (0.1 + 0.1 + 0 + 0) / 4 + 0.62.
   const ElevationMap map = MapOfFunction([](double x, double) { return x >= 1.5 ? 0.1 : 0.0; });
-  EXPECT_NEAR(BodyHeightOverMap(model, map, kPose), 0.05 + model.body_height, 1e-12);
+  EXPECT_NEAR(BodyHeightOverMap(model, map, kPose), 0.05 + model.body_height_m, 1e-12);
   const SelectionResult r = SelectFootholds(model, map, DistanceOnly(), kPose);
   EXPECT_NEAR(r.body_z_W, 0.67, 1e-12);
   SelectionOptions given;

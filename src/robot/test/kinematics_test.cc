@@ -294,7 +294,7 @@ TEST(WorldTest, WorldIkRoundTripWithHeading) {
   for (Leg leg : kAllLegs) {
     const Eigen::Vector2d f = feet[LegIndex(leg)];
     const IkResult ik =
-        LegIkWorld(m, leg, pose, body_z, Eigen::Vector3d(f.x(), f.y(), body_z - m.body_height));
+        LegIkWorld(m, leg, pose, body_z, Eigen::Vector3d(f.x(), f.y(), body_z - m.body_height_m));
     ASSERT_TRUE(ik.ok()) << ik.failure;
     EXPECT_NEAR(RadToDeg(ik.joints->alpha_rad), -11.40, 0.01);
   }

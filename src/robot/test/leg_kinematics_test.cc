@@ -95,10 +95,10 @@ TEST(LegKinematics, ThePapersTablesAndItsUrdfAnswerAlike) {
 TEST(LegKinematics, TheQuickReachabilityTestAgreesWithTheInverseKinematics) {
   for (const RobotModel& model : {RobotModel::Paper(), PaperFromUrdf(), LoadRobotModel("go1")}) {
     const BodyPose2 pose{Eigen::Vector2d(1.0, 0.5), DegToRad(20.0)};
-    const double body_z_W = model.body_height;
+    const double body_z_W = model.body_height_m;
     for (Leg leg : kAllLegs) {
       const Eigen::Vector2d c = DefaultFoothold(model, pose, leg);
-      const double span = 1.5 * model.body_height;
+      const double span = 1.5 * model.body_height_m;
       const int n = 21;
       Eigen::ArrayXd x(n * n * 3), y(n * n * 3), z(n * n * 3);
       int k = 0;

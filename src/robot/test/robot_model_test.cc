@@ -54,8 +54,8 @@ TEST(RobotModelTest, PaperValues) {
   EXPECT_EQ(m.d_l, 0.96);
   EXPECT_EQ(m.d_r, 1.02);
   EXPECT_EQ(m.delta_b, 0.125);
-  EXPECT_EQ(m.body_height, 0.62);
-  EXPECT_EQ(m.foot_radius, 0.03);
+  EXPECT_EQ(m.body_height_m, 0.62);
+  EXPECT_EQ(m.foot_radius_m, 0.03);
   EXPECT_NEAR(m.MaxReach(), 0.7509, 1e-12);
   EXPECT_NO_THROW(m.Validate());
   // The paper's d_r = 1.02 m exceeds 2a = 1.0014 m: Eq. 2's upper bound is only a warning.
@@ -110,7 +110,7 @@ TEST(RobotModelTest, LoadJsonAndYamlKeepDefaultsForMissingKeys) {
   EXPECT_EQ(json.a, 0.6);
   EXPECT_EQ(json.beta_deg.min_deg, 10.0);
   EXPECT_EQ(json.beta_deg.max_deg, 130.0);
-  EXPECT_EQ(json.body_height, 0.7);
+  EXPECT_EQ(json.body_height_m, 0.7);
   EXPECT_EQ(json.b, 0.175);  // default kept
   EXPECT_EQ(json.gamma_deg.max_deg, 180.7252);
 
@@ -118,7 +118,7 @@ TEST(RobotModelTest, LoadJsonAndYamlKeepDefaultsForMissingKeys) {
       WriteScratch("robot.yaml", "d: 0.33\ngamma_deg: [80, 175]\nfoot_radius: 0.02\n"));
   EXPECT_EQ(yaml.d, 0.33);
   EXPECT_EQ(yaml.gamma_deg.min_deg, 80.0);
-  EXPECT_EQ(yaml.foot_radius, 0.02);
+  EXPECT_EQ(yaml.foot_radius_m, 0.02);
   EXPECT_EQ(yaml.a, 0.5007);
 
   const RobotModel empty_yaml = LoadRobotModel(WriteScratch("empty.yml", ""));
@@ -131,14 +131,14 @@ TEST(RobotModelTest, SaveLoadRoundTrip) {
   RobotModel m;
   m.a = 0.55;
   m.alpha_deg = {-40.0, 30.0};
-  m.foot_radius = 0.025;
+  m.foot_radius_m = 0.025;
   const std::string path = ScratchPath("saved.json");
   SaveRobotModelJson(m, path);
   const RobotModel back = LoadRobotModel(path);
   EXPECT_EQ(back.a, 0.55);
   EXPECT_EQ(back.alpha_deg.min_deg, -40.0);
   EXPECT_EQ(back.alpha_deg.max_deg, 30.0);
-  EXPECT_EQ(back.foot_radius, 0.025);
+  EXPECT_EQ(back.foot_radius_m, 0.025);
   EXPECT_EQ(back.d_r, 1.02);
   // The saved text is also valid YAML with the same meaning.
   const RobotModel as_yaml = ParseRobotModel(RobotModelToJsonString(m), true, "text");

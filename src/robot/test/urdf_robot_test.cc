@@ -243,8 +243,8 @@ TEST(UrdfRobot, TheStanceGivesBodyHeightDefaultFootholdsAndTheKneeBranch) {
   const RobotModel model = LoadRobotModel("go1");
   // Thigh 51.5662 deg and calf -103.1324 deg put the foot straight under the thigh joint, at
   // 2 x 0.213 cos(51.5662 deg) = 0.2648 m, and the foot sphere's radius 0.02 m lower.
-  EXPECT_NEAR(model.body_height, 2 * 0.213 * std::cos(DegToRad(51.5662)) + 0.02, 1e-9);
-  EXPECT_NEAR(model.foot_radius, 0.02, 1e-15);
+  EXPECT_NEAR(model.body_height_m, 2 * 0.213 * std::cos(DegToRad(51.5662)) + 0.02, 1e-9);
+  EXPECT_NEAR(model.foot_radius_m, 0.02, 1e-15);
   const Eigen::Vector2d lf = DefaultFootholdOffset(model, Leg::kLF);
   EXPECT_NEAR(lf.x(), 0.1881, 1e-6);
   EXPECT_NEAR(lf.y(), 0.04675 + 0.08, 1e-9);
@@ -295,8 +295,8 @@ TEST(PaperUrdf, GivesEq1AndTable6) {
     EXPECT_NEAR(a.joints->gamma_rad, b.joints->gamma_rad, 1e-9);
     EXPECT_NEAR(a.joints->beta_rad, b.joints->beta_rad, 1e-9);
   }
-  EXPECT_EQ(urdf.body_height, 0.62);
-  EXPECT_EQ(urdf.foot_radius, 0.03);
+  EXPECT_EQ(urdf.body_height_m, 0.62);
+  EXPECT_EQ(urdf.foot_radius_m, 0.03);
   EXPECT_NEAR(urdf.a, paper.a, 1e-15);
   EXPECT_NEAR(urdf.b, paper.b, 1e-15);
 }

@@ -56,7 +56,7 @@ TEST(RobotMjcf, FootSiteMatchesLibraryFkForAnotherModel) {
 
 TEST(RobotMjcf, AFootSmallerThanTheShankIsOneClearError) {
   RobotModel model;
-  model.foot_radius = 0.015;  // below the model's shank_radius = 0.025
+  model.foot_radius_m = 0.015;  // below the model's shank_radius = 0.025
   try {
     MakeRobotMjcf(model);
     FAIL() << "a foot thinner than the shank must be rejected";

@@ -47,7 +47,7 @@ TEST_P(UrdfWorld, AtQpos0EveryFootSiteIsTheDefaultStanceFoot) {
     const IkResult stance = DefaultStanceIk(model, leg);
     ASSERT_TRUE(stance.ok()) << stance.failure;
     const Eigen::Vector3d expected =
-        FootInWorld(model, leg, origin, model.body_height, *stance.joints);
+        FootInWorld(model, leg, origin, model.body_height_m, *stance.joints);
     const int site = mj_name2id(m, mjOBJ_SITE, (std::string(LegName(leg)) + "_foot").c_str());
     ASSERT_GE(site, 0);
     const Eigen::Vector3d at(d->site_xpos[3 * site], d->site_xpos[3 * site + 1],
@@ -95,12 +95,12 @@ TEST_P(UrdfWorld, StandsForOneSecondOnFlatGround) {
   for (int s = 0; s < steps; ++s) {
     ASSERT_TRUE(world.Step()) << world.last_warning();
     const Eigen::Isometry3d X = world.BasePose();
-    worst_dz = std::max(worst_dz, std::abs(X.translation().z() - model.body_height));
+    worst_dz = std::max(worst_dz, std::abs(X.translation().z() - model.body_height_m));
     worst_tilt_deg =
         std::max(worst_tilt_deg, RadToDeg(std::acos(std::clamp(X.rotation()(2, 2), -1.0, 1.0))));
   }
   std::printf("%s: worst dz %.4f m, tilt %.3f deg, final z %.4f m of %.4f m\n", GetParam(),
-              worst_dz, worst_tilt_deg, world.BasePose().translation().z(), model.body_height);
+              worst_dz, worst_tilt_deg, world.BasePose().translation().z(), model.body_height_m);
   EXPECT_LT(worst_dz, 0.03);
   EXPECT_LT(worst_tilt_deg, 1.0);
   const auto feet = world.FeetInContact();
@@ -137,7 +137,7 @@ TEST(UrdfWorldJoints, ServoNumbersLeftOutAreScaledFromThePapersRobot) {
   robot->gait = UrdfGait{};
   model.kinematics = UrdfLegKinematics(robot);
   const RobotScale s = RobotScaleOf(model);
-  EXPECT_NEAR(s.length, model.body_height / 0.62, 1e-12);
+  EXPECT_NEAR(s.length, model.body_height_m / 0.62, 1e-12);
   EXPECT_NEAR(s.mass, 13.100528 / RobotSimParams{}.TotalMassKg(), 1e-12);
   const RobotSimParams paper;
   const RobotSimParams p = EffectiveSimParams(model);

@@ -72,7 +72,7 @@ TEST(SwingProfile, LiftsTransfersAndSearchesBelowThePlan) {
 TEST(WalkMap, HeightsInDiscAndAlongSegment) {
   GridGeometry geo;
   geo.origin = {0.0, 0.0};
-  geo.resolution = 0.01;
+  geo.resolution_m = 0.01;
   geo.cols = 100;
   geo.rows = 100;
   ElevationMap map(geo, 0.0);
@@ -223,7 +223,7 @@ TEST(Gait, WalksOneMetreOnFlatGroundWithTheTrunkLevel) {
 TEST(Gait, Go1WalksOnFlatGroundWithTheOptionsScaledToIt) {
   const RobotModel go1 = LoadRobotModel("go1");
   const TrialOptions o = TrialOptionsForRobot(go1);
-  const double s = go1.body_height / 0.62;
+  const double s = go1.body_height_m / 0.62;
   // The stance file's keys, and the paper's numbers scaled where it gives none.
   EXPECT_DOUBLE_EQ(o.gait.stride_m, 0.09);
   EXPECT_DOUBLE_EQ(o.gait.swing_clearance_m, 0.03);
@@ -249,7 +249,7 @@ TEST(Gait, Go1WalksOnFlatGroundWithTheOptionsScaledToIt) {
     EXPECT_TRUE(ev.touched_down);
     EXPECT_NEAR(ev.landed_W.z(), 0.0, 0.01);
   }
-  EXPECT_NEAR(rec.body_z_W.back(), go1.body_height, 0.01);
+  EXPECT_NEAR(rec.body_z_W.back(), go1.body_height_m, 0.01);
   // The paper's robot keeps the paper's options.
   EXPECT_DOUBLE_EQ(TrialOptionsForRobot(RobotModel::Paper()).step_height_m, 0.10);
 }

@@ -32,15 +32,15 @@ TEST(World, StandsOnFlatGroundAtDefaultFootholds) {
   auto terrain = MakeFlatTerrain();
   World world(model, *terrain);
   const BodyPose2 pose{{1.5, 1.5}, 0.0};
-  const LegJointArray q = StanceAtDefaultFootholds(model, pose, 0.0, model.body_height);
-  world.SetBasePose(LevelBasePose(pose, model.body_height));
+  const LegJointArray q = StanceAtDefaultFootholds(model, pose, 0.0, model.body_height_m);
+  world.SetBasePose(LevelBasePose(pose, model.body_height_m));
   world.SetJointPositions(q);
   double worst_dz = 0.0, worst_tilt_deg = 0.0;
   const int steps = static_cast<int>(std::lround(2.0 / world.options().timestep_s));
   for (int s = 0; s < steps; ++s) {
     ASSERT_TRUE(world.Step()) << world.last_warning();
     const Eigen::Isometry3d X = world.BasePose();
-    worst_dz = std::max(worst_dz, std::abs(X.translation().z() - model.body_height));
+    worst_dz = std::max(worst_dz, std::abs(X.translation().z() - model.body_height_m));
     const double tilt = RadToDeg(std::acos(std::clamp(X.rotation()(2, 2), -1.0, 1.0)));
     worst_tilt_deg = std::max(worst_tilt_deg, tilt);
   }
@@ -77,7 +77,7 @@ TEST(World, ResetIsTheDefaultStance) {
     EXPECT_NEAR(q.gamma_rad, ik.joints->gamma_rad, 1e-12);
     // The foot sphere's lowest point is the Eq. 1 foot point in the default stance.
     const Eigen::Vector3d lowest =
-        world.FootSphereCenter(leg) - Eigen::Vector3d(0, 0, model.foot_radius);
+        world.FootSphereCenter(leg) - Eigen::Vector3d(0, 0, model.foot_radius_m);
     EXPECT_NEAR((lowest - world.FootPosition(leg)).norm(), 0.0, 1e-12);
     EXPECT_NEAR(world.FootPosition(leg).z(), 0.0, 1e-12);
   }
@@ -106,10 +106,10 @@ TEST(World, ContactsNameTheLegAndPart) {
   auto terrain = MakeFlatTerrain();
   World world(model, *terrain);
   // Standing: only the feet touch.
-  world.SetBasePose(LevelBasePose(BodyPose2{{1.0, 1.0}, 0.0}, model.body_height));
+  world.SetBasePose(LevelBasePose(BodyPose2{{1.0, 1.0}, 0.0}, model.body_height_m));
   EXPECT_FALSE(world.AnyNonFootContact());
   // Sunk 0.4 m into the floor: shanks and thighs touch it too, and every contact pushes up.
-  world.SetBasePose(LevelBasePose(BodyPose2{{1.0, 1.0}, 0.0}, model.body_height - 0.4));
+  world.SetBasePose(LevelBasePose(BodyPose2{{1.0, 1.0}, 0.0}, model.body_height_m - 0.4));
   EXPECT_TRUE(world.AnyNonFootContact());
   std::array<bool, 4> shank{false, false, false, false};
   for (const RobotContact& c : world.Contacts()) {
@@ -130,7 +130,7 @@ TEST(World, StandsOnRoughGroundWithFeetOnTheHeightField) {
   auto terrain = MakeRoughTerrain(1, 0.03);
   World world(model, *terrain);
   const BodyPose2 pose{{1.5, 1.5}, 0.0};
-  const double body_z = model.body_height;  // ground within +-3 cm of 0
+  const double body_z = model.body_height_m;  // ground within +-3 cm of 0
   LegJointArray q{};
   for (const Leg leg : kAllLegs) {
     const Eigen::Vector2d f = DefaultFoothold(model, pose, leg);
