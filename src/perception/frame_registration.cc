@@ -679,7 +679,8 @@ void Judge(const RegistrationTarget& target, const std::vector<Eigen::Vector3d>&
   out->overlap = static_cast<double>(eq.inliers) / static_cast<double>(source.size());
   out->rmse_m = eq.inliers > 0 ? std::sqrt(eq.squared / eq.inliers) : kInf;
   const double weight = 1.0 / (options.residual_sigma_m * options.residual_sigma_m);
-  const Eigen::SelfAdjointEigenSolver<Matrix6d> eig(weight * eq.H);
+  out->information_matrix = weight * eq.H;
+  const Eigen::SelfAdjointEigenSolver<Matrix6d> eig(out->information_matrix);
   out->information = eig.eigenvalues();
   for (int k = 0; k < 6; ++k) {
     if (!(eig.eigenvalues()(k) >= options.min_information)) {

@@ -144,6 +144,10 @@ struct RegistrationResult {
   double rmse_m{0.0};     ///< RMS point-to-plane residual of the inliers [m].
   /// Eigenvalues of the information at the solution, ascending (RegistrationOptions units).
   Eigen::Matrix<double, 6, 1> information{Eigen::Matrix<double, 6, 1>::Zero()};
+  /// The information itself at the solution (H / residual_sigma_m^2 in RegistrationOptions
+  /// units, rotation first): `information` are its eigenvalues. A filter fuses the solution with
+  /// it in the directions the frame constrains (docs/LOCALISATION.md, "The filter").
+  Eigen::Matrix<double, 6, 6> information_matrix{Eigen::Matrix<double, 6, 6>::Zero()};
   /// Directions of the pose the frame left unconstrained (kept at the initial guess), 0 to 6, as
   /// unit 6-vectors in the scaled units (rotation vector about the camera centre / scale_deg in
   /// radians, translation / scale_m).
