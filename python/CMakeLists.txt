@@ -34,7 +34,8 @@ pybind11_add_module(foothold_python MODULE NO_EXTRAS
   py_features.cc
   py_cost.cc
   py_select.cc
-  py_learn.cc)
+  py_learn.cc
+  py_live.cc)
 set_target_properties(foothold_python PROPERTIES
   OUTPUT_NAME foothold
   LIBRARY_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/python")

@@ -9,6 +9,7 @@
 #include "foothold/base/error.h"
 #include "foothold/base/geometry.h"
 #include "foothold/base/leg.h"
+#include "foothold/perception/live_map.h"
 #include "py_convert.h"
 
 namespace foothold::python {
@@ -74,6 +75,9 @@ PYBIND11_MODULE(foothold, m) {
       py::register_exception<foothold::InputError>(m, "InputError", PyExc_ValueError);
   auto& internal_error =
       py::register_exception<foothold::InternalError>(m, "InternalError", PyExc_RuntimeError);
+  // LiveMapError, a subclass of InputError: a misuse of LiveMap (registered after InputError so
+  // that its translator is tried first).
+  py::register_exception<foothold::LiveMapError>(m, "LiveMapError", input_error.ptr());
   input_error.doc() =
       "Bad input from the caller or a file; the message is one sentence naming the input (file "
       "path, argument name) and the offending value. A subclass of ValueError.";
@@ -87,4 +91,5 @@ PYBIND11_MODULE(foothold, m) {
   fp::BindCost(m);
   fp::BindSelect(m);
   fp::BindLearn(m);
+  fp::BindLive(m);
 }

@@ -90,5 +90,6 @@ void BindFeatures(py::module_& m);
 void BindCost(py::module_& m);
 void BindSelect(py::module_& m);
 void BindLearn(py::module_& m);
+void BindLive(py::module_& m);
 
 }  // namespace foothold::python

@@ -71,14 +71,6 @@ double NonNegative(const std::string& text, const char* option) {
   return v;
 }
 
-// The camera's name in a pose list: frames of one camera share it.
-std::string CameraName(const TofCameraParams& c) {
-  std::ostringstream out;
-  out << "tof " << c.width_px << "x" << c.height_px << " px " << c.hfov_deg << "x" << c.vfov_deg
-      << " deg " << c.min_range_m << "-" << c.max_range_m << " m";
-  return out.str();
-}
-
 // Writes every frame of the scan as DIR/frame_KKKK.pcd (points in the camera frame) and
 // DIR/poses.json, into a temporary folder renamed to DIR at the end (no partial output). The
 // first frame's initial pose is exact: it defines the map frame.
@@ -96,7 +88,7 @@ TofScanResult WriteFrames(World& world, const std::vector<Eigen::Isometry3d>& pa
         PointCloud cloud;
         cloud.points = frame.points_C;
         WritePointCloud((temp / name.str()).string(), cloud, ascii);
-        poses.push_back({name.str(), CameraName(options.camera), PoseToArray(X_W_C),
+        poses.push_back({name.str(), options.camera.Name(), PoseToArray(X_W_C),
                          PoseToArray(k == 0 ? X_W_C : X_W_C_perturbed), std::nullopt, ""});
       });
   WriteFramePoses((temp / "poses.json").string(), poses);

@@ -37,6 +37,7 @@ struct WalkCommandOptions {
   std::string out;
   std::string map{"camera"};
   std::string localisation{"truth"};
+  std::string map_uncertainty{"on"};
   std::string noise{"all"};
   std::string robot;
   std::string terrain{"step"};
@@ -75,6 +76,7 @@ WalkRunKeys RunKeysOf(const WalkCommandOptions& o, const ExperimentOptions& e,
   run.weights_hash = weights ? WeightsHash(*weights) : std::string();
   run.map = std::string(MapSourceName(e.trial.map_source));
   run.localisation = std::string(LocalisationName(e.trial.localisation));
+  run.map_uncertainty = e.trial.uncertain_map ? "on" : "off";
   run.robot = o.robot.empty() ? std::string("paper") : o.robot;
   run.terrain = o.terrain;
   run.noise = e.trial.noise.EnabledList();
@@ -134,6 +136,7 @@ ExperimentOptions ExperimentOf(const WalkCommandOptions& o) {
   e.trial = TrialOptionsForRobot(RobotFromOption(o.robot));
   e.trial.map_source = map;
   e.trial.localisation = localisation;
+  e.trial.uncertain_map = o.map_uncertainty == "on";
   e.trial.noise = noise;
   e.Validate();  // every option, the robot's simulated model included, before any trial runs
   return e;
@@ -223,6 +226,11 @@ std::function<int()> SetupWalk(CLI::App& app) {
                  "where the robot believes it is: truth (the simulator's pose), odometry (the "
                  "gait's motion with seeded drift) or camera (odometry corrected by registering "
                  "every frame); needs --map camera unless truth (docs/LOCALISATION.md)");
+  app.add_option("--map-uncertainty", o->map_uncertainty,
+                 "on: with --localisation odometry or camera, a foothold keeps away from edges by "
+                 "twice the map's drift relative to the robot since the region was seen; off: the "
+                 "map is taken as exact; default on (docs/LOCALISATION.md)")
+      ->check(CLI::IsMember({"on", "off"}));
   app.add_option("--threads", o->threads, "worker threads, 0 to 256 (0: one per core)")
       ->check(IntRange(0, kMaxWalkThreads));
   app.add_option("--robot", o->robot, kRobotOptionHelp)->check(NonEmptyValue());

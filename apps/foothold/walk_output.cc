@@ -110,7 +110,8 @@ void PrintExperimentSummary(const ExperimentResult& r) {
     if (s.pose_error_max_m > 0.0) {
       std::cout << "; localisation error mean " << std::setprecision(3) << 100 * s.pose_error_mean_m
                 << " cm, max " << 100 * s.pose_error_max_m << " cm / " << s.pose_error_max_yaw_deg
-                << " deg, " << s.rejected_frames << " frames rejected";
+                << " deg (filter's 1 sigma " << 100 * s.pose_sigma_mean_m << " cm), "
+                << s.rejected_frames << " frames rejected, " << s.gated_frames << " gated";
     }
     std::cout << "\n";
   }

@@ -15,3 +15,4 @@
 #include "foothold/base/parse.h"         // IWYU pragma: export
 #include "foothold/base/progress.h"      // IWYU pragma: export
 #include "foothold/base/random.h"        // IWYU pragma: export
+#include "foothold/base/statistics.h"    // IWYU pragma: export

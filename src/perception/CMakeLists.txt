@@ -18,6 +18,8 @@ foothold_add_library(perception
     disk_pca_rows.cc
     terrain_features.cc
     incremental_map.cc
+    pose_filter.cc
+    live_map.cc
   DEPS foothold::io Threads::Threads)
 # The tests compare with analytic terrains (foothold::terrain, a layer below) and read clouds.
 foothold_add_test(perception_test
@@ -30,4 +32,6 @@ foothold_add_test(perception_test
     test/feature_map_test.cc
     test/terrain_features_test.cc
     test/incremental_map_test.cc
+    test/pose_filter_test.cc
+    test/live_map_test.cc
   DEPS foothold::perception foothold::terrain foothold::io nlohmann_json::nlohmann_json)

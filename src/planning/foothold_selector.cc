@@ -1,5 +1,6 @@
 #include "foothold/planning/foothold_selector.h"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -63,14 +64,43 @@ LegSelection SelectLeg(const RobotModel& model, const ElevationMap& map, const C
 // The measured heights G (Eq. 10) of a box of cells and the margin of a disk around it, NaN where
 // unmeasured or off the map, for the height spread of many cells: one lookup per disk cell in
 // contiguous memory instead of a bounds check and a division.
+// The cells the height spread reads around a cell: the foot's disk (CellDisk), or, with a
+// position covariance, the ellipse whose semi-axes are the radius plus k sigma along its
+// principal axes (SelectionOptions::position_covariance_m2).
+struct SpreadFootprint {
+  int reach{0};
+  std::vector<CellOffset> offsets;
+};
+
+SpreadFootprint FootprintOf(const RobotModel& model, const SelectionOptions& options,
+                            double resolution_m) {
+  const double r = SpreadRadius(model, options);
+  const CellDisk disk(r, resolution_m);
+  if (options.position_covariance_m2.isZero(0.0) || options.position_bound_sigmas == 0.0) {
+    return {disk.reach(), disk.offsets()};
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(options.position_covariance_m2);
+  const Eigen::Vector2d axes =
+      r + options.position_bound_sigmas * eig.eigenvalues().cwiseMax(0.0).cwiseSqrt().array();
+  const double a = axes.maxCoeff();
+  const CellDisk bound(a, resolution_m);  // checks the reach
+  SpreadFootprint f{bound.reach(), {}};
+  for (const CellOffset& o : bound.offsets()) {
+    const Eigen::Vector2d u =
+        eig.eigenvectors().transpose() * (resolution_m * Eigen::Vector2d(o.di, o.dj));
+    if ((u.array() / axes.array()).square().sum() <= 1.0 + 1e-9) f.offsets.push_back(o);
+  }
+  return f;
+}
+
 class MeasuredHeights {
  public:
   MeasuredHeights(const ElevationMap& map, int i_min, int j_min, int i_max, int j_max,
-                  const CellDisk& disk)
-      : i0_(i_min - disk.reach()),
-        j0_(j_min - disk.reach()),
-        w_(i_max - i_min + 1 + 2 * disk.reach()),
-        h_(j_max - j_min + 1 + 2 * disk.reach()),
+                  const SpreadFootprint& disk)
+      : i0_(i_min - disk.reach),
+        j0_(j_min - disk.reach),
+        w_(i_max - i_min + 1 + 2 * disk.reach),
+        h_(j_max - j_min + 1 + 2 * disk.reach),
         z_(static_cast<std::size_t>(w_) * static_cast<std::size_t>(h_), kNaN) {
     const GridGeometry& g = map.geometry();
     const auto& moments = map.all_moments();
@@ -82,7 +112,7 @@ class MeasuredHeights {
         if (m.count > 0) z_[Index(c)] = map.z_ref() + m.sz / m.count;
       }
     }
-    for (const CellOffset& o : disk.offsets()) {
+    for (const CellOffset& o : disk.offsets) {
       offsets_.push_back(static_cast<std::ptrdiff_t>(o.dj) * w_ + o.di);
     }
   }
@@ -195,6 +225,17 @@ void SelectionOptions::Validate() const {
   if (spread_radius_m) {
     RequireWithin(*spread_radius_m, kOwner, "spread_radius_m", 0.0, kMaxSelectionRadiusM, "metres");
   }
+  RequireWithin(position_bound_sigmas, kOwner, "position_bound_sigmas", 0.0, 10.0, "sigmas");
+  const Eigen::Matrix2d& P = position_covariance_m2;
+  if (!P.allFinite() || P(0, 1) != P(1, 0) || !(P(0, 0) >= 0.0) || !(P(1, 1) >= 0.0) ||
+      P.determinant() < -1e-12 * P.squaredNorm()) {
+    throw InputError(
+        "selection option position_covariance_m2 must be finite, symmetric and positive "
+        "semi-definite");
+  }
+  const double longest = std::sqrt(std::max(0.0, P.trace())) * position_bound_sigmas;
+  RequireWithin(longest, kOwner, "position_bound_sigmas x sqrt(trace(position_covariance_m2))", 0.0,
+                kMaxSelectionRadiusM, "metres");
   features.Validate();
   for (const double r : features.radii_m) {
     RequireWithin(r, kOwner, "features.radii_m", 0.0, kMaxSelectionRadiusM, "metres");
@@ -479,7 +520,7 @@ CellVerdict TerrainVerdict(const RobotModel& model, const ElevationMap& map, Cel
                            const std::optional<FeatureVector>& xi,
                            const SelectionOptions& options) {
   FOOTHOLD_CHECK(map.geometry().Contains(c), "cell (" << c.i << "," << c.j << ") off the map");
-  const CellDisk foot(SpreadRadius(model, options), map.resolution_m());
+  const SpreadFootprint foot = FootprintOf(model, options, map.resolution_m());
   return TerrainVerdictWithHeights(map, c, xi, options,
                                    MeasuredHeights(map, c.i, c.j, c.i, c.j, foot));
 }
@@ -594,7 +635,7 @@ std::vector<std::size_t> JudgeTerrain(const RobotModel& model, const ElevationMa
   out->cells.reserve(region.size());
   std::vector<std::size_t> pending;
   pending.reserve(region.size());
-  const CellDisk foot(SpreadRadius(model, options), grid.resolution_m);
+  const SpreadFootprint foot = FootprintOf(model, options, grid.resolution_m);
   const MeasuredHeights heights(map, box.i_min, box.j_min, box.i_max, box.j_max, foot);
   std::size_t next = 0;  // into xi
   for (std::size_t k = 0; k < region.size(); ++k) {

@@ -171,6 +171,8 @@ StrategySummary Summarize(Strategy strategy, const std::vector<TrialResult>& tri
     s.pose_error_max_m = std::max(s.pose_error_max_m, t.pose_error_max_m);
     s.pose_error_max_yaw_deg = std::max(s.pose_error_max_yaw_deg, t.pose_error_max_deg);
     s.rejected_frames += t.rejected_frames;
+    s.gated_frames += t.gated_frames;
+    s.pose_sigma_mean_m += t.pose_sigma_mean_m / static_cast<double>(trials.size());
     if (t.success) continue;
     ++s.failures;
     for (std::size_t k = 0; k < kFailureCauses.size(); ++k) {
@@ -253,6 +255,8 @@ nlohmann::ordered_json SummaryToJson(const StrategySummary& summary) {
   j["pose_error_max_m"] = summary.pose_error_max_m;
   j["pose_error_max_yaw_deg"] = summary.pose_error_max_yaw_deg;
   j["rejected_frames"] = summary.rejected_frames;
+  j["gated_frames"] = summary.gated_frames;
+  j["pose_sigma_mean_m"] = summary.pose_sigma_mean_m;
   return j;
 }
 
@@ -289,6 +293,10 @@ nlohmann::ordered_json TrialToJson(const TrialResult& t) {
   j["pose_error_max_m"] = t.pose_error_max_m;
   j["pose_error_max_yaw_deg"] = t.pose_error_max_deg;
   j["rejected_frames"] = t.rejected_frames;
+  j["gated_frames"] = t.gated_frames;
+  j["pose_sigma_mean_m"] = t.pose_sigma_mean_m;
+  j["pose_sigma_max_m"] = t.pose_sigma_max_m;
+  j["uncertainty_fallbacks"] = t.uncertainty_fallbacks;
   return j;
 }
 
@@ -392,6 +400,12 @@ TrialResult TrialFromJson(const nlohmann::ordered_json& j, std::string_view what
   t.pose_error_max_deg = NumberAt(j, "pose_error_max_yaw_deg", what);
   RequireWithin("pose_error_max_yaw_deg", t.pose_error_max_deg, 0.0, 360.0, what);
   t.rejected_frames = IntAt(j, "rejected_frames", what);
+  t.gated_frames = IntAt(j, "gated_frames", what);
+  t.pose_sigma_mean_m = NumberAt(j, "pose_sigma_mean_m", what);
+  RequireWithin("pose_sigma_mean_m", t.pose_sigma_mean_m, 0.0, kMaxTrialDistanceM, what);
+  t.pose_sigma_max_m = NumberAt(j, "pose_sigma_max_m", what);
+  RequireWithin("pose_sigma_max_m", t.pose_sigma_max_m, 0.0, kMaxTrialDistanceM, what);
+  t.uncertainty_fallbacks = IntAt(j, "uncertainty_fallbacks", what);
   return t;
 }
 

@@ -1,5 +1,6 @@
 #include "foothold/simulation/localisation.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -54,6 +55,25 @@ void OdometryModel::Validate() const {
   check(noise_per_m, "noise_per_m");
   check(yaw_noise_deg_per_m, "yaw_noise_deg_per_m");
   check(z_noise_per_m, "z_noise_per_m");
+  check(tilt_noise_deg, "tilt_noise_deg");
+}
+
+PoseCovariance OdometryModel::IncrementCovariance(double length_m) const {
+  const double L = std::max(0.0, length_m);
+  const double noise = noise_per_m * L;
+  const double yaw_noise = yaw_noise_deg_per_m * kRadPerDeg * L;
+  const double tilt = tilt_noise_deg * kRadPerDeg;
+  PoseDelta variance;
+  variance << noise * noise, noise * noise, std::pow(z_noise_per_m * L, 2), tilt * tilt,
+      tilt * tilt, yaw_noise * yaw_noise;
+  return variance.asDiagonal();
+}
+
+PoseFilterOptions OdometryModel::FilterOptions() const {
+  PoseFilterOptions o;
+  o.odometry_scale_sigma = scale_sigma;
+  o.odometry_yaw_drift_sigma_rad_per_m = yaw_drift_sigma_deg_per_m * kRadPerDeg;
+  return o;
 }
 
 Eigen::Isometry3d PlanarError::Transform() const {

@@ -162,6 +162,13 @@ void MeasurePixels(const TofCameraParams& params, const TofNoiseOptions& noise, 
 
 }  // namespace
 
+std::string TofCameraParams::Name() const {
+  std::ostringstream out;
+  out << "tof " << width_px << "x" << height_px << " px " << hfov_deg << "x" << vfov_deg << " deg "
+      << min_range_m << "-" << max_range_m << " m";
+  return out.str();
+}
+
 Eigen::Isometry3d TofCameraParams::X_B_C() const {
   // Optical axes in B for zero pitch and yaw: x_C = right = -y_B, y_C = down = -z_B,
   // z_C = forward = x_B.

@@ -9,6 +9,8 @@
 #include "foothold/base/format.h"
 #include "foothold/base/option_check.h"
 #include "foothold/base/random.h"
+#include "foothold/perception/live_map.h"
+#include "foothold/robot/default_footholds.h"
 #include "foothold/robot/kinematics.h"
 #include "foothold/robot/leg_kinematics.h"
 #include "foothold/robot/urdf_robot.h"
@@ -24,6 +26,10 @@ constexpr std::string_view kOwner = "trial option";
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 /// The map's empty grid over the extent.
+// The live map of a localisation other than truth: the walk's grid in M = W at the first frame,
+// registration with kCamera, the odometry model's biases estimated.
+LiveMapOptions LiveOptions(const TrialOptions& o);
+
 ElevationMap MakeEmptyMap(const TrialOptions& o) {
   GridGeometry g;
   g.origin = Eigen::Vector2d(o.map_extent_W[0], o.map_extent_W[2]);
@@ -31,6 +37,17 @@ ElevationMap MakeEmptyMap(const TrialOptions& o) {
   g.cols = static_cast<int>(std::ceil((o.map_extent_W[1] - o.map_extent_W[0]) / g.resolution_m));
   g.rows = static_cast<int>(std::ceil((o.map_extent_W[3] - o.map_extent_W[2]) / g.resolution_m));
   return ElevationMap(g, 0.0);
+}
+
+LiveMapOptions LiveOptions(const TrialOptions& o) {
+  LiveMapOptions live;
+  live.X_B_C = o.camera.X_B_C();
+  live.grid = MakeEmptyMap(o).geometry();
+  live.register_frames = o.localisation == Localisation::kCamera;
+  live.registration = o.registration;
+  live.filter = o.odometry.FilterOptions();
+  live.gravity_sigma_deg = kGravitySigmaDeg;
+  return live;
 }
 
 /// Runs the crawl gait in one world; every physics step is watched by the failure monitor.
@@ -50,7 +67,8 @@ class CrawlRun {
         camera_(options.camera),
         map_(MakeEmptyMap(options)),
         odometry_(options.odometry, MixSeed(scene.seed, 0x0D0E)),
-        target_(options.registration),
+        live_(LiveOptions(options)),
+        camera_name_(options.camera.Name()),
         record_(record) {
     const std::vector<TerrainBox> boxes = terrain.boxes();
     if (!boxes.empty()) step_box_ = boxes.front();
@@ -126,7 +144,7 @@ class CrawlRun {
   void Sample();
   // Localisation: advances the odometry to the trunk pose X_W_B and, with kCamera, corrects it
   // by registering the frame just captured (camera pose X_W_C) to the map.
-  void Localise(const Eigen::Isometry3d& X_W_B, const Eigen::Isometry3d& X_W_C);
+  void Localise(const Eigen::Isometry3d& X_W_B);
   // Rebuilds map_ from the belief's frames as the robot sees them now (no-op with kTruth).
   void RebuildBeliefMap();
 
@@ -174,6 +192,11 @@ class CrawlRun {
   double BodyZWithFootAt(double z_stance, const Eigen::Vector3d& p) const {
     return (z_stance + p.z()) / 4.0 + model_.body_height_m;
   }
+  // The map's horizontal uncertainty relative to the robot over the candidate region of
+  // `request` [m^2]: the largest LiveMap covariance of the frames that last measured its cells
+  // (zero with kTruth or without TrialOptions::uncertain_map).
+  Eigen::Matrix2d RegionCovariance(const FootholdRequest& request,
+                                   const SelectionOptions& selection) const;
   // The strategy's request for the foothold of `leg`, with rect+check's checks.
   FootholdRequest StepFootholdRequest(Leg leg, const Eigen::Vector2d& p_nominal,
                                       const Eigen::Vector2d& shift_xy, double z_stance) const;
@@ -212,10 +235,12 @@ class CrawlRun {
   // map is rebuilt from them, seen from the belief now, before every foothold choice), the
   // registration's target and the trunk pose at the last frame.
   Odometry odometry_;
-  std::vector<std::vector<Eigen::Vector3d>> belief_frames_;
-  RegistrationTarget target_;
+  LiveMap live_;
+  std::string camera_name_;
+  std::vector<int> cell_frame_;  // per cell of map_: the last kept frame that measured it
   std::optional<Eigen::Isometry3d> last_frame_body_;
   double pose_error_sum_m_{0.0};
+  double pose_sigma_sum_m_{0.0};
   TrialRecord* record_;
   std::optional<TerrainBox> step_box_;
   int frame_count_{0};
@@ -241,41 +266,53 @@ void CrawlRun::AddFrame(const Eigen::Isometry3d& X_W_B) {
     for (const Eigen::Vector3d& p_C : frame_.points_C) map_.AddPoint(X_W_C * p_C);
     return;
   }
-  Localise(X_W_B, X_W_C);
-  const Eigen::Isometry3d X_M_C = odometry_.error().Transform() * X_W_C;  // the believed pose
-  std::vector<Eigen::Vector3d> points_M;
-  points_M.reserve(frame_.points_C.size());
-  for (const Eigen::Vector3d& p_C : frame_.points_C) points_M.push_back(X_M_C * p_C);
-  if (o_.localisation == Localisation::kCamera) target_.Add(points_M);
-  belief_frames_.push_back(std::move(points_M));
+  Localise(X_W_B);
   const PlanarError& e = odometry_.error();
   const double error_m = ((e.Transform() * X_W_B).translation() - X_W_B.translation()).norm();
   pose_error_sum_m_ += error_m;
   result_.pose_error_max_m = std::max(result_.pose_error_max_m, error_m);
   result_.pose_error_max_deg = std::max(result_.pose_error_max_deg, std::abs(RadToDeg(e.yaw_rad)));
-  result_.pose_error_mean_m = pose_error_sum_m_ / static_cast<double>(belief_frames_.size());
+  const double frames = static_cast<double>(live_.frames());
+  result_.pose_error_mean_m = pose_error_sum_m_ / frames;
+  result_.pose_sigma_mean_m = pose_sigma_sum_m_ / frames;
+  result_.rejected_frames = live_.rejected_frames();
+  result_.gated_frames = live_.gated_frames();
 }
 
-void CrawlRun::Localise(const Eigen::Isometry3d& X_W_B, const Eigen::Isometry3d& X_W_C) {
-  if (last_frame_body_) odometry_.Move(*last_frame_body_, X_W_B);
-  last_frame_body_ = X_W_B;
-  if (o_.localisation != Localisation::kCamera || belief_frames_.empty()) return;
-  const RegistrationResult r = RegisterFrame(
-      target_, frame_.points_C, odometry_.error().Transform() * X_W_C, o_.registration);
-  if (!r.accepted) {
-    ++result_.rejected_frames;
-    return;
+void CrawlRun::Localise(const Eigen::Isometry3d& X_W_B) {
+  // 1. Odometry: the measured increment since the last frame (the drift model's belief before
+  // and after it, the belief kept equal to the live map's).
+  const double t = world_.time_s();
+  LiveFrame frame;
+  frame.time_s = t;
+  frame.camera = camera_name_;
+  if (!last_frame_body_) {
+    frame.X_M_B_guess = X_W_B;  // the first frame defines the map frame: M = W
+    frame.guess_covariance = PoseCovariance::Zero();
+  } else {
+    const Eigen::Isometry3d belief_before = odometry_.error().Transform() * *last_frame_body_;
+    odometry_.Move(*last_frame_body_, X_W_B);
+    const Eigen::Isometry3d belief_after = odometry_.error().Transform() * X_W_B;
+    const double length_m = (X_W_B.translation() - last_frame_body_->translation()).norm();
+    live_.AddOdometry(t, belief_before.inverse() * belief_after,
+                      o_.odometry.IncrementCovariance(length_m));
   }
-  odometry_.Correct(PlanarError::FromTransform(r.X_W_C * X_W_C.inverse()));
+  last_frame_body_ = X_W_B;
+  // 2. The frame: registered and fused (kCamera), with the inertial sensor's roll and pitch; its
+  // points enter the map at the belief, whose planar part becomes the drift model's.
+  frame.points_C = frame_.points_C;
+  frame.gravity_up_B = X_W_B.linear().transpose() * Eigen::Vector3d::UnitZ();
+  live_.AddFrame(frame);
+  odometry_.Correct(PlanarError::FromTransform(live_.pose() * X_W_B.inverse()));
+  const PoseCovariance P = live_.covariance();
+  const double sigma_m = std::sqrt(std::max(0.0, P(0, 0) + P(1, 1)));
+  pose_sigma_sum_m_ += sigma_m;
+  result_.pose_sigma_max_m = std::max(result_.pose_sigma_max_m, sigma_m);
 }
 
 void CrawlRun::RebuildBeliefMap() {
   if (o_.localisation == Localisation::kTruth) return;
-  map_ = MakeEmptyMap(o_);
-  const Eigen::Isometry3d X_W_M = odometry_.error().Transform().inverse();
-  for (const auto& frame : belief_frames_) {
-    for (const Eigen::Vector3d& p_M : frame) map_.AddPoint(X_W_M * p_M);
-  }
+  map_ = live_.MapSeenFrom(odometry_.error().Transform().inverse(), map_.geometry(), &cell_frame_);
 }
 
 void CrawlRun::BuildInitialMap() {
@@ -561,6 +598,35 @@ FootholdChoice CrawlRun::ForcedFoothold(const Eigen::Vector2d& p_W_forced) const
   return choice;
 }
 
+Eigen::Matrix2d CrawlRun::RegionCovariance(const FootholdRequest& request,
+                                           const SelectionOptions& selection) const {
+  if (cell_frame_.empty() || !o_.uncertain_map) return Eigen::Matrix2d::Zero();
+  const GridGeometry& g = map_.geometry();
+  const Eigen::Vector2d p_default = DefaultFoothold(model_, request.selection_pose, request.leg);
+  // The default foothold in M (the covariance depends on the point through the rotations' lever
+  // arms only), and the frames that last measured the region's cells.
+  const Eigen::Isometry3d X_M_W = odometry_.error().Transform();
+  const Eigen::Vector3d p_M =
+      X_M_W * Eigen::Vector3d(p_default.x(), p_default.y(), request.selection_body_z_W);
+  std::vector<int> frames;
+  for (const CellIndex c :
+       CandidateRegionCells(g, p_default, request.selection_pose.heading_rad, selection)) {
+    if (g.Contains(c) && cell_frame_[g.Linear(c)] >= 0) frames.push_back(cell_frame_[g.Linear(c)]);
+  }
+  std::sort(frames.begin(), frames.end());
+  frames.erase(std::unique(frames.begin(), frames.end()), frames.end());
+  // The largest (by trace) of their covariances, turned from M's axes into the map's (W).
+  Eigen::Matrix2d largest = Eigen::Matrix2d::Zero();
+  for (const int k : frames) {
+    const Eigen::Matrix2d C = live_.RelativeHorizontalCovariance(static_cast<std::size_t>(k), p_M);
+    if (C.trace() > largest.trace()) largest = C;
+  }
+  const Eigen::Matrix2d R = X_M_W.linear().topLeftCorner<2, 2>();
+  Eigen::Matrix2d C_W = R.transpose() * largest * R;
+  C_W(0, 1) = C_W(1, 0) = 0.5 * (C_W(0, 1) + C_W(1, 0));
+  return C_W;
+}
+
 std::optional<FootholdChoice> CrawlRun::ChooseStepFoothold(int j, Leg leg,
                                                            const Eigen::Vector2d& p_nominal,
                                                            const Eigen::Vector2d& shift_xy,
@@ -571,8 +637,17 @@ std::optional<FootholdChoice> CrawlRun::ChooseStepFoothold(int j, Leg leg,
   if (o_.forced_foothold) forced = o_.forced_foothold(j, leg);
   if (forced)
     choice = ForcedFoothold(*forced);
-  else
-    choice = ChooseFoothold(strategy_, model_, map_, weights_, request, o_.strategy);
+  else {
+    StrategyOptions strategy = o_.strategy;
+    strategy.selection.position_covariance_m2 = RegionCovariance(request, strategy.selection);
+    choice = ChooseFoothold(strategy_, model_, map_, weights_, request, strategy);
+    if (!choice.p_W && !strategy.selection.position_covariance_m2.isZero(0.0)) {
+      // Nothing is certain enough: the map as measured, counted.
+      strategy.selection.position_covariance_m2.setZero();
+      choice = ChooseFoothold(strategy_, model_, map_, weights_, request, strategy);
+      ++result_.uncertainty_fallbacks;
+    }
+  }
   result_.rejected_by_check += choice.rejected_by_check;
   if (choice.check_fallback) ++result_.check_fallbacks;
   if (!choice.p_W) {

@@ -70,6 +70,10 @@ void ReadScene(const OJson& j, std::string_view what, WalkRunKeys& run) {
   ParseMapSource(run.map, std::string(what) + " \"map\"");
   run.localisation = internal::StringAt(j, "localisation", what);
   ParseLocalisation(run.localisation, std::string(what) + " \"localisation\"");
+  run.map_uncertainty = internal::StringAt(j, "map_uncertainty", what);
+  if (run.map_uncertainty != "on" && run.map_uncertainty != "off") {
+    internal::BadKey(what, "map_uncertainty", "is neither on nor off");
+  }
   run.terrain = internal::StringAt(j, "terrain", what);
   if (run.terrain != "step" && run.terrain != "flat") {
     internal::BadKey(what, "terrain", "is neither step nor flat");
@@ -102,6 +106,7 @@ OJson WalkRunKeysToJson(const WalkRunKeys& run) {
   j["weights_hash"] = run.weights_hash.empty() ? OJson() : OJson(run.weights_hash);
   j["map"] = run.map;
   j["localisation"] = run.localisation;
+  j["map_uncertainty"] = run.map_uncertainty;
   j["robot"] = run.robot;
   j["terrain"] = run.terrain;
   j["noise"] = run.noise;

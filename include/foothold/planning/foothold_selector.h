@@ -89,6 +89,16 @@ struct SelectionOptions {
   /// Radius of the disk under the foot for the height spread [m]; default: the robot's foot
   /// radius (RobotModel::foot_radius_m, 3 cm for the paper's robot), the disk the foot covers.
   std::optional<double> spread_radius_m;
+  /// The map's horizontal uncertainty relative to the robot: the 2 x 2 covariance of where a map
+  /// point lies relative to where the robot believes it [m^2], world x and y (e.g. from
+  /// PoseFilter::RelativePositionCovariance: how far the belief may have drifted since the region
+  /// was seen). The height spread is then taken over an ellipse whose semi-axes are the spread
+  /// radius plus position_bound_sigmas standard deviations along the covariance's principal
+  /// axes: the lower and upper bounds of the heights the foot may meet. A cell whose bounds span
+  /// more than max_height_spread_m is excluded (kHeightSpread), as a foot that may straddle an
+  /// edge. Zero: the map is exact relative to the robot (the spread disk alone).
+  Eigen::Matrix2d position_covariance_m2{Eigen::Matrix2d::Zero()};
+  double position_bound_sigmas{2.0};
   /// Filled cells (hole filling, ElevationMap::source) are candidates too; default: excluded,
   /// since nothing was measured there.
   bool allow_filled{false};
@@ -104,7 +114,9 @@ struct SelectionOptions {
   /// kMaxRegionExtentM, average_radius_m or a PCA radius is negative or above
   /// kMaxSelectionRadiusM, or curvature_limit is not positive, max_slope_deg is not in (0, 90],
   /// max_height_spread_m is not positive, spread_radius_m is negative or above
-  /// kMaxSelectionRadiusM.
+  /// kMaxSelectionRadiusM, position_covariance_m2 is not finite, symmetric and positive
+  /// semi-definite, position_bound_sigmas is not in [0, 10], or the ellipse's longer semi-axis is
+  /// above kMaxSelectionRadiusM.
   void Validate() const;
 };
 
@@ -273,7 +285,7 @@ InvalidReason WhyInvalid(const ElevationMap& map, CellIndex c,
                          const FeatureOptions& features);
 
 /// The radius of the height-spread disk of `options` for `model` [m]: spread_radius_m, or the
-/// model's foot radius.
+/// model's foot radius (position_covariance_m2 widens it into an ellipse).
 double SpreadRadius(const RobotModel& model, const SelectionOptions& options);
 
 /// The selector's order of candidates: true when candidate `a` ranks before `b`, that is its

@@ -82,6 +82,10 @@ struct StrategySummary {
   double pose_error_max_m{0.0};
   double pose_error_max_yaw_deg{0.0};
   int rejected_frames{0};
+  /// The filter (docs/LOCALISATION.md, "The filter"): registrations its gate refused in all, and
+  /// the mean of the trials' mean horizontal 1-sigma position [m].
+  int gated_frames{0};
+  double pose_sigma_mean_m{0.0};
   /// Failures by cause, in kFailureCauses order (edge, collision, fall, stuck).
   std::array<int, 4> by_cause{0, 0, 0, 0};
   double failure_rate() const { return trials > 0 ? static_cast<double>(failures) / trials : 0.0; }

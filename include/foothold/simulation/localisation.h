@@ -12,6 +12,7 @@
 
 #include "foothold/base/enum_names.h"
 #include "foothold/base/random.h"
+#include "foothold/perception/pose_filter.h"
 
 namespace foothold {
 
@@ -42,9 +43,24 @@ struct OdometryModel {
   double noise_per_m{0.01};         ///< Translation noise per axis per metre walked, 1 sigma [m/m].
   double yaw_noise_deg_per_m{0.5};  ///< Yaw noise per metre walked, 1 sigma [deg / m].
   double z_noise_per_m{0.005};      ///< Height noise per metre walked, 1 sigma [m / m].
+  /// Roll and pitch change as the inertial sensor measures them; the filter lets them move by this
+  /// much per increment, 1 sigma [deg], and the gravity update holds them.
+  double tilt_noise_deg{0.1};
   /// Throws InputError naming the field for a negative or non-finite value.
   void Validate() const;
+  /// The covariance of one measured increment of `length_m` [m] in the trunk's frame at its end
+  /// (PoseFilter::Predict's convention: x, y, z, rotation about x, y, z): the random noise, in
+  /// proportion to the length, and tilt_noise_deg on roll and pitch. The systematic parts (scale,
+  /// yaw drift) are the filter's bias states (FilterOptions).
+  PoseCovariance IncrementCovariance(double length_m) const;
+  /// The filter that estimates the scale and the yaw drift with the pose, with this model's
+  /// sigmas as their priors.
+  PoseFilterOptions FilterOptions() const;
 };
+
+/// The inertial sensor's roll and pitch, 1 sigma [deg]: the walk takes them as exact; the filter
+/// fuses them with this small deviation so that its covariance stays honest.
+inline constexpr double kGravitySigmaDeg = 0.05;
 
 /// The belief's planar error: belief = Transform() * truth.
 struct PlanarError {

@@ -39,6 +39,9 @@ struct TofCameraParams {
 
   /// Pose of the optical frame C in B.
   Eigen::Isometry3d X_B_C() const;
+  /// The camera's name in a pose list and in the live map, e.g. "tof 176x144 px 43.6x34.6 deg
+  /// 0.1-5 m": frames of one camera share it.
+  std::string Name() const;
   /// Throws InputError naming the field when a parameter is out of its domain.
   void Validate() const;
   /// Number of pixels (rays) per frame.

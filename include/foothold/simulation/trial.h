@@ -102,6 +102,11 @@ struct TrialOptions {
   Localisation localisation{Localisation::kTruth};
   OdometryModel odometry;
   RegistrationOptions registration;
+  /// Localisation other than truth: the selection widens its height-spread disk by the map's
+  /// uncertainty relative to the robot over the candidate region (SelectionOptions::
+  /// position_sigma_m from LiveMap::MapSeenFrom's sigma; docs/LOCALISATION.md). false: the map
+  /// is taken as exact.
+  bool uncertain_map{true};
   /// On flat ground (ExperimentOptions::flat_ground) the body centre walks this far [m].
   double flat_goal_m{1.0};
   /// The record (if asked for) keeps one sample every this many seconds [s].
@@ -177,6 +182,15 @@ struct TrialResult {
   double pose_error_max_m{0.0};
   double pose_error_max_deg{0.0};
   int rejected_frames{0};
+  /// The filter's belief (docs/LOCALISATION.md, "The filter"; 0 with kTruth): its horizontal
+  /// 1-sigma position sqrt(P_xx + P_yy) at the frames, mean and largest [m], and the frames whose
+  /// accepted registration the filter's gate refused as inconsistent with the belief.
+  double pose_sigma_mean_m{0.0};
+  double pose_sigma_max_m{0.0};
+  int gated_frames{0};
+  /// Choices where the map's uncertainty (TrialOptions::uncertain_map) left no foothold and the
+  /// map as measured was used.
+  int uncertainty_fallbacks{0};
 };
 
 /// Runs one trial. `record` (optional) receives the time series. Throws InputError for bad

@@ -30,6 +30,7 @@ struct WalkRunKeys {
   std::string weights_hash;
   std::string map{"camera"};                 ///< MapSourceName.
   std::string localisation{"truth"};         ///< LocalisationName.
+  std::string map_uncertainty{"on"};         ///< "on" or "off": TrialOptions::uncertain_map.
   std::string robot{"paper"};                ///< The --robot value, "paper" for the built-in robot.
   std::string terrain{"step"};               ///< "step" or "flat".
   std::string noise{"range,mixed,dropout"};  ///< TofNoiseOptions::EnabledList.
@@ -43,7 +44,7 @@ std::string WeightsHash(const CostWeights& weights);
 
 /// The keys as JSON, in the order both files write them: "seed", "trials_per_strategy",
 /// "strategy_names", "weights", "weights_hash" (null when empty), "map", "localisation", "robot",
-/// "terrain", "noise".
+/// "map_uncertainty", "terrain", "noise".
 nlohmann::ordered_json WalkRunKeysToJson(const WalkRunKeys& run);
 
 /// Reads those keys of `j` (other keys are ignored); InputError naming `what` and the key.
