@@ -4,7 +4,7 @@
 # Usage: scripts/fuzz.sh [--seconds N] [TARGET...]
 #   --seconds N   how long each target runs (default 30, the smoke run of the test command)
 #   TARGET        pcd ply xyz map_file label_jsonl weights_json robot_file urdf label_request png
-#                 frame_poses walk_shard
+#                 frame_poses depth_image walk_shard
 #                 (default: all); two run at a time.
 # A finding fails the run and leaves the input in build-fuzz/fuzz/work/TARGET/crash-*.
 set -euo pipefail

@@ -6,8 +6,9 @@ find_package(PNG REQUIRED)
 find_package(ZLIB REQUIRED)
 foothold_add_library(io
   SOURCES point_cloud.cc point_cloud_io.cc pcd_format.cc ply_format.cc text_format.cc lzf.cc
-          parse_util.cc frame_poses.cc png.cc png_reader.cc
+          parse_util.cc frame_poses.cc frame_folder.cc depth_image.cc png.cc png_reader.cc
   DEPS foothold::base Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE_DEPS PNG::PNG ZLIB::ZLIB)
 foothold_add_test(io_test SOURCES test/point_cloud_io_test.cc DEPS foothold::io Open3D::Open3D)
-foothold_add_test(frame_poses_test SOURCES test/frame_poses_test.cc DEPS foothold::io)
+foothold_add_test(frame_poses_test SOURCES test/frame_poses_test.cc test/depth_image_test.cc
+  DEPS foothold::io)

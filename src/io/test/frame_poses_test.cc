@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <nlohmann/json.hpp>
 #include <numbers>
 #include <string>
 
@@ -79,13 +81,155 @@ TEST(FramePoses, MalformedListsNameTheFrameAndTheKey) {
   EXPECT_EQ(ErrorOf("[" + ok0 + "," + ok0 + "]"),
             "poses.json: frame 1, key \"file\": 'a.pcd' is listed twice");
   EXPECT_EQ(ErrorOf(R"([{"file": "a.pcd", "initial": [0, 0, 0, 0, 0, 0], "pose": 1}])"),
-            "poses.json: frame 0, key \"pose\": unknown key (expected file, camera, true, "
-            "initial, estimated, status)");
+            "poses.json: frame 0, key \"pose\": unknown key (expected file, camera, intrinsics, "
+            "depth_scale, time, true, initial, covariance, estimated, estimated_covariance, "
+            "status)");
   EXPECT_EQ(ErrorOf(R"([{"file": "a.pcd", "camera": "sr4000", "initial": [0, 0, 0, 0, 0, 0]},
                         {"file": "b.pcd", "camera": "kinect", "initial": [0, 0, 0, 0, 0, 0]}])"),
             "poses.json: frame 1, key \"camera\": 'kinect' differs from frame 0's 'sr4000' (a "
             "missing camera is ''); frames of different cameras cannot be mapped together");
   EXPECT_EQ(ErrorOf("[3]"), "poses.json: frame 0: must be an object");
+}
+
+// A covariance of 36 numbers: diag(1e-4 m^2 x 3, 3e-4 rad^2 x 3) with x-yaw correlation.
+std::string CovarianceText(double xy = 0.0, double yx = 0.0, double zz = 1e-4) {
+  std::string text = "[";
+  for (int i = 0; i < 6; ++i) {
+    for (int j = 0; j < 6; ++j) {
+      double v = i == j ? (i < 3 ? 1e-4 : 3e-4) : 0.0;
+      if (i == 0 && j == 5) v = 1e-5;
+      if (i == 5 && j == 0) v = 1e-5;
+      if (i == 0 && j == 1) v = xy;
+      if (i == 1 && j == 0) v = yx;
+      if (i == 2 && j == 2) v = zz;
+      text += (i + j ? ", " : "") + nlohmann::json(v).dump();
+    }
+  }
+  return text + "]";
+}
+
+std::string Entry(const std::string& file, const std::string& extra) {
+  return R"({"file": ")" + file + R"(", "initial": [0, 0, 0, 0, 0, 0])" + extra + "}";
+}
+
+TEST(FramePoses, DepthTimeAndCovarianceReadBackExactly) {
+  const std::string text = "[" +
+                           Entry("a.png", R"(, "intrinsics": [585, 585, 320, 240.5], )"
+                                          R"("depth_scale": 0.001, "time": 0.1, "covariance": )" +
+                                              CovarianceText()) +
+                           ", " +
+                           Entry("b.png", R"(, "intrinsics": [585, 585, 320, 240.5], )"
+                                          R"("depth_scale": 0.0002, "time": 0.13333333333333333, )"
+                                          R"("estimated_covariance": )" +
+                                              CovarianceText()) +
+                           "]";
+  const std::vector<FramePose> list = ParseFramePoses(text, "poses.json");
+  ASSERT_EQ(list.size(), 2u);
+  ASSERT_TRUE(list[0].depth.has_value());
+  EXPECT_EQ(list[0].depth->intrinsics, (DepthIntrinsics{585, 585, 320, 240.5}));
+  EXPECT_EQ(list[0].depth->depth_scale_m, 0.001);
+  EXPECT_EQ(list[1].depth->depth_scale_m, 0.0002);
+  EXPECT_EQ(list[1].time, 0.13333333333333333);
+  ASSERT_TRUE(list[0].covariance.has_value());
+  EXPECT_EQ((*list[0].covariance)(0, 5), 1e-5);  // row-major: x with yaw
+  EXPECT_EQ((*list[0].covariance)(4, 4), 3e-4);
+  EXPECT_FALSE(list[1].covariance.has_value());
+  EXPECT_TRUE(list[1].estimated_covariance.has_value());
+  const std::string written = FramePosesToJson(list);
+  const std::vector<FramePose> back = ParseFramePoses(written, "written");
+  EXPECT_EQ(back[0].covariance, list[0].covariance);
+  EXPECT_EQ(back[1].time, list[1].time);
+  EXPECT_EQ(FramePosesToJson(back), written);
+  EXPECT_NE(
+      written.find(
+          R"("intrinsics":[585.0,585.0,320.0,240.5],"depth_scale":0.001,"time":0.1,"initial")"),
+      std::string::npos)
+      << written;
+}
+
+TEST(FramePoses, BadDepthTimeAndCovarianceNameTheFrameAndTheKey) {
+  const std::string ok = Entry("a.png", "");
+  const auto one = [&](const std::string& extra) {
+    std::string text = "[";
+    text += Entry("b.png", extra);
+    text += "]";
+    return ErrorOf(text);
+  };
+  EXPECT_EQ(one(R"(, "intrinsics": [1, 1, 0, 0])"),
+            "poses.json: frame 0, key \"depth_scale\": missing; a depth image's entry carries both "
+            "\"intrinsics\" and \"depth_scale\" (a cloud's neither)");
+  EXPECT_EQ(one(R"(, "depth_scale": 0.001)"),
+            "poses.json: frame 0, key \"intrinsics\": missing; a depth image's entry carries both "
+            "\"intrinsics\" and \"depth_scale\" (a cloud's neither)");
+  EXPECT_EQ(one(R"(, "intrinsics": [1, 1, 0], "depth_scale": 1)"),
+            "poses.json: frame 0, key \"intrinsics\": the intrinsics are an array of 4 numbers "
+            "[fx, fy, cx, cy] in pixels");
+  EXPECT_EQ(one(R"(, "intrinsics": [1, -1, 0, 0], "depth_scale": 1)"),
+            "poses.json: frame 0, key \"intrinsics\": fy must be a positive finite number of "
+            "pixels, got -1");
+  EXPECT_EQ(one(R"(, "intrinsics": [1, 1, 0, 0], "depth_scale": 0)"),
+            "poses.json: frame 0, key \"depth_scale\": the depth of one unit must be a positive "
+            "finite number of metres, got 0");
+  EXPECT_EQ(one(R"(, "intrinsics": [1, 1, 0, 0], "depth_scale": "mm")"),
+            "poses.json: frame 0, key \"depth_scale\": must be a finite number of metres per unit");
+  EXPECT_EQ(one(R"(, "time": "now")"),
+            "poses.json: frame 0, key \"time\": must be a finite number of seconds");
+  EXPECT_EQ(one(R"(, "covariance": [1, 2])"),
+            "poses.json: frame 0, key \"covariance\": a covariance is an array of 36 numbers, the "
+            "6 x 6 matrix row by row");
+  EXPECT_EQ(one(R"(, "covariance": )" + CovarianceText(1e-6, 2e-6)),
+            "poses.json: frame 0, key \"covariance\": not symmetric: element (0, 1) is "
+            "9.9999999999999995e-07, (1, 0) 1.9999999999999999e-06 (a covariance is symmetric to "
+            "1e-9 of its largest element)");
+  EXPECT_EQ(one(R"(, "estimated_covariance": )" + CovarianceText(0, 0, -1e-4)),
+            "poses.json: frame 0, key \"estimated_covariance\": not positive definite (smallest "
+            "eigenvalue -0.0001); every direction of the pose needs a variance above 0");
+  EXPECT_EQ(one(R"(, "covariance": )" + CovarianceText(0, 0, 0)),
+            "poses.json: frame 0, key \"covariance\": not positive definite (smallest eigenvalue "
+            "0); every direction of the pose needs a variance above 0");
+  // Across the list: one camera, times increasing, on every frame or none.
+  const std::string depth = R"(, "intrinsics": [585, 585, 320, 240], "depth_scale": 0.001)";
+  EXPECT_EQ(
+      ErrorOf("[" + Entry("a.png", depth) + ", " +
+              Entry("b.png", R"(, "intrinsics": [580, 585, 320, 240], "depth_scale": 0.001)") +
+              "]"),
+      "poses.json: frame 1, key \"intrinsics\": [580.0,585.0,320.0,240.0] differs from "
+      "frame 0's [585.0,585.0,320.0,240.0]; frames of different cameras cannot be mapped "
+      "together");
+  EXPECT_EQ(ErrorOf("[" + Entry("a.png", depth) + ", " + Entry("b.pcd", "") + "]"),
+            "poses.json: frame 1, key \"intrinsics\": none (a cloud file) differs from frame 0's "
+            "[585.0,585.0,320.0,240.0]; frames of different cameras cannot be mapped together");
+  EXPECT_EQ(ErrorOf("[" + Entry("a.pcd", R"(, "time": 2)") + ", " +
+                    Entry("b.pcd", R"(, "time": 1.5)") + "]"),
+            "poses.json: frame 1, key \"time\": 1.5 s is not after frame 0's 2 s; frames whose "
+            "time goes backwards (or stands still) cannot be ordered");
+  EXPECT_EQ(ErrorOf("[" + Entry("a.pcd", R"(, "time": 2)") + ", " +
+                    Entry("b.pcd", R"(, "time": 2)") + "]"),
+            "poses.json: frame 1, key \"time\": 2 s is not after frame 0's 2 s; frames whose "
+            "time goes backwards (or stands still) cannot be ordered");
+  EXPECT_EQ(ErrorOf("[" + Entry("a.pcd", R"(, "time": 2)") + ", " + Entry("b.pcd", "") + "]"),
+            "poses.json: frame 1, key \"time\": missing, but frame 0 has one; every frame of a "
+            "list carries a time, or none does");
+  EXPECT_EQ(ErrorOf("[" + ok + ", " + Entry("b.pcd", R"(, "time": 2)") + "]"),
+            "poses.json: frame 1, key \"time\": given, but frame 0 has none; every frame of a "
+            "list carries a time, or none does");
+}
+
+TEST(FramePoses, RequireCovarianceChecksFiniteSymmetricPositiveDefinite) {
+  PoseCovariance c = PoseCovariance::Identity() * 1e-4;
+  EXPECT_NO_THROW(RequireCovariance(c, "prior"));
+  c(0, 1) = 1e-4 * 1e-10;  // asymmetric by 1e-10 of the largest: within 1e-9
+  EXPECT_NO_THROW(RequireCovariance(c, "prior"));
+  c(3, 2) = NAN;
+  EXPECT_THROW(RequireCovariance(c, "prior"), InputError);
+  try {
+    RequireCovariance(c, "prior");
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "prior: element (3, 2) is not finite");
+  }
+  PoseCovariance singular = PoseCovariance::Identity();
+  singular(5, 5) = 1e-300 * 1e-300;  // 0 after rounding: not positive definite
+  EXPECT_THROW(RequireCovariance(singular, "prior"), InputError);
 }
 
 TEST(FramePoses, MissingFileIsNamed) {
