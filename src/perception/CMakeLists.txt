@@ -8,6 +8,7 @@ foothold_add_library(perception
     hole_filling.cc
     map_io.cc
     frame_registration.cc
+    pose_fusion.cc
     pca.cc
     symmetric_eigen3.cc
     cell_disk.cc
@@ -26,6 +27,8 @@ foothold_add_test(perception_test
     test/elevation_image_test.cc
     test/hole_filling_test.cc
     test/frame_registration_target_test.cc
+    test/pose_fusion_test.cc
+    test/rgbd_registration_test.cc
     test/symmetric_eigen3_test.cc
     test/feature_map_test.cc
     test/terrain_features_test.cc
