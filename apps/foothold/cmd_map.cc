@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "command.h"
@@ -15,6 +16,7 @@
 #include "foothold/base/file_util.h"
 #include "foothold/base/format.h"
 #include "foothold/base/parse.h"
+#include "foothold/io/frame_folder.h"
 #include "foothold/io/frame_poses.h"
 #include "foothold/io/point_cloud_io.h"
 #include "foothold/output/image.h"
@@ -26,6 +28,7 @@
 #include "foothold/perception/hole_filling.h"
 #include "foothold/perception/map_io.h"
 #include "foothold/perception/pca.h"
+#include "foothold/perception/pose_fusion.h"
 
 namespace foothold::cli {
 namespace {
@@ -274,51 +277,88 @@ struct PlacedFrames {
   PointCloud cloud;                      // the accepted frames' points in the map frame
   int accepted{0}, rejected{0};
   std::size_t points_read{0}, dropped_nonfinite{0};
+  std::size_t no_measurement{0};  // depth-image pixels of value 0
+  bool depth_images{false};       // the frames are depth images
 };
 
-// Frame `f` of the folder: its finite points; InputError naming the file when it has none.
-CloudReadResult ReadFrame(const std::string& dir, const FramePose& f) {
-  const std::string path = (std::filesystem::path(dir) / f.file).string();
-  CloudReadResult read = ReadPointCloud(path);
-  if (read.cloud.empty()) {
-    throw InputError("frame '" + path + "' holds no finite point (" +
-                     std::to_string(read.points_read) + " read); an empty frame cannot be placed");
+// A registered frame's "status" (docs/LOCALISATION.md).
+std::string Status(const RegistrationResult& r, bool first) {
+  std::string status = !r.accepted ? "rejected: " + r.reason
+                       : first     ? "defines the map frame"
+                                   : "registered";
+  if (r.accepted && r.free_directions > 0) {
+    status += " (" + std::to_string(6 - r.free_directions) + " of 6 directions constrained)";
   }
-  return read;
+  return status;
 }
 
-PlacedFrames PlaceFrames(const MapCommandOptions& o) {
-  PlacedFrames out;
-  out.poses_path = (std::filesystem::path(o.frames_dir) / "poses.json").string();
-  out.poses = ReadFramePoses(out.poses_path);
-  out.frame_paths = FrameFolderFiles(o.frames_dir, out.poses);
-  FrameRegistrar registrar;
-  for (FramePose& f : out.poses) {
-    const CloudReadResult read = ReadFrame(o.frames_dir, f);
-    out.points_read += read.points_read;
-    out.dropped_nonfinite += read.dropped_nonfinite;
+// The registration of each frame to the map of the frames accepted before it (the first defines
+// the map frame); a frame with a covariance is fused with it (FusePoseWithPrior) and enters the
+// map at the fused pose.
+class FrameMapper {
+ public:
+  // Registers frame `f` from its initial pose; sets its status and estimated pose (and
+  // covariance) and returns the pose its points enter the map at, or nullopt when rejected.
+  std::optional<Eigen::Isometry3d> Place(FramePose& f, const std::vector<Eigen::Vector3d>& points) {
     const Eigen::Isometry3d initial = PoseFromArray(f.initial);
-    Eigen::Isometry3d X = initial;
-    if (o.register_frames) {
-      const RegistrationResult r = registrar.Add(read.cloud.points, initial);
-      X = r.X_W_C;
-      f.status = !r.accepted                        ? "rejected: " + r.reason
-                 : out.accepted + out.rejected == 0 ? "defines the map frame"
-                                                    : "registered";
-      if (r.accepted && r.free_directions > 0) {
-        f.status += " (" + std::to_string(6 - r.free_directions) + " of 6 directions constrained)";
-      }
-      (r.accepted ? out.accepted : out.rejected) += 1;
-      if (!r.accepted) {
-        f.estimated = f.initial;
-        continue;
-      }
+    const bool first = !placed_any_;
+    RegistrationResult r;
+    if (first) {
+      r.X_W_C = initial;
+      r.accepted = true;
     } else {
-      f.status = "initial pose";
-      ++out.accepted;
+      r = RegisterFrame(target_, points, initial, options_);
+    }
+    f.status = Status(r, first);
+    if (!r.accepted) {
+      f.estimated = f.initial;
+      return std::nullopt;
+    }
+    Eigen::Isometry3d X = r.X_W_C;
+    if (!first && f.covariance) {
+      PoseCovariance P;
+      X = FusePoseWithPrior(r, initial, *f.covariance, options_, &P);
+      f.estimated_covariance = P;
     }
     f.estimated = PoseToArray(X);
-    for (const Eigen::Vector3d& p : read.cloud.points) out.cloud.points.push_back(X * p);
+    std::vector<Eigen::Vector3d> points_W;
+    points_W.reserve(points.size());
+    for (const Eigen::Vector3d& p : points) points_W.push_back(X * p);
+    target_.Add(points_W);
+    placed_any_ = true;
+    return X;
+  }
+
+ private:
+  bool placed_any_{false};
+  RegistrationOptions options_;
+  RegistrationTarget target_{options_};
+};
+
+PlacedFrames PlaceFrames(const MapCommandOptions& o) {
+  FrameFolder folder(o.frames_dir);
+  PlacedFrames out;
+  out.poses_path = (std::filesystem::path(o.frames_dir) / "poses.json").string();
+  out.poses = folder.poses();
+  out.frame_paths = folder.frame_paths();
+  out.depth_images = out.poses.front().depth.has_value();
+  FrameMapper mapper;
+  for (std::size_t k = 0; k < out.poses.size(); ++k) {
+    FramePose& f = out.poses[k];
+    const FramePoints read = folder.Load(k);
+    out.points_read += read.points_read;
+    out.dropped_nonfinite += read.dropped_nonfinite;
+    out.no_measurement += read.no_measurement;
+    std::optional<Eigen::Isometry3d> X = PoseFromArray(f.initial);
+    if (o.register_frames) {
+      X = mapper.Place(f, read.points_C);
+    } else {
+      f.status = "initial pose";
+      f.estimated = PoseToArray(*X);
+    }
+    (X ? out.accepted : out.rejected) += 1;
+    if (!X) continue;
+    for (const Eigen::Vector3d& p : read.points_C) out.cloud.points.push_back(*X * p);
   }
   return out;
 }
@@ -394,8 +434,9 @@ int RunFrames(const MapCommandOptions& o) {
                                 {"rejected", placed.rejected},
                                 {"registered", o.register_frames},
                                 {"points_read", placed.points_read},
-                                {"points_dropped_nonfinite", placed.dropped_nonfinite},
-                                {"points_used", built.stats.points_used}};
+                                {"points_dropped_nonfinite", placed.dropped_nonfinite}};
+    if (placed.depth_images) j["points_dropped_no_depth"] = placed.no_measurement;
+    j["points_used"] = built.stats.points_used;
     if (initial.frames > 0) {
       j["pose_error_initial"] = ErrorJson(initial);
       j["pose_error_estimated"] = ErrorJson(estimated);
@@ -408,7 +449,11 @@ int RunFrames(const MapCommandOptions& o) {
             << placed.rejected << " rejected) "
             << (o.register_frames ? "registered" : "at their initial poses") << ", "
             << built.stats.points_used << " points (" << placed.dropped_nonfinite
-            << " non-finite dropped)\n";
+            << " non-finite dropped"
+            << (placed.depth_images ? ", " + std::to_string(placed.no_measurement) +
+                                          " depth pixels without a measurement"
+                                    : std::string())
+            << ")\n";
   if (initial.frames > 0) {
     std::cout << "pose error against the truth: initial mean " << initial.mean_m << " m / "
               << initial.mean_deg << " deg (max " << initial.max_m << " m / " << initial.max_deg
