@@ -11,10 +11,10 @@
 
 namespace foothold {
 
-FrameFolder::FrameFolder(const std::string& dir)
-    : dir_(dir), what_((std::filesystem::path(dir) / "poses.json").string()) {
-  poses_ = ReadFramePoses(what_);
-  what_ = "pose list '" + what_ + "'";
+FrameFolder::FrameFolder(const std::string& dir) : dir_(dir) {
+  const std::string path = (std::filesystem::path(dir) / "poses.json").string();
+  poses_ = ReadFramePoses(path);
+  what_ = "pose list '" + path + "'";
   paths_ = FrameFolderFiles(dir_, poses_, what_);
 }
 

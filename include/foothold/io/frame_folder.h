@@ -40,7 +40,7 @@ class FrameFolder {
   FrameFolder(const std::string& dir, std::vector<FramePose> poses, const std::string& what);
 
   const std::string& dir() const { return dir_; }
-  /// The pose list's path (`dir`/poses.json) or the `what` given.
+  /// How messages name the list: "pose list '`dir`/poses.json'", or the `what` given.
   const std::string& what() const { return what_; }
   const std::vector<FramePose>& poses() const { return poses_; }
   /// `dir`/file of every frame, in the order of poses().
