@@ -22,12 +22,6 @@ Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
   return S;
 }
 
-Eigen::Matrix3d ExpRotation(const Eigen::Vector3d& w) {
-  const double angle = w.norm();
-  if (angle < 1e-15) return Eigen::Matrix3d::Identity();
-  return Eigen::AngleAxisd(angle, w / angle).toRotationMatrix();
-}
-
 // Every |a_ij - a_ji| at most 1e-9 of the largest |a_ij|.
 bool IsSymmetric(const Matrix6d& A) {
   return (A - A.transpose()).cwiseAbs().maxCoeff() <= 1e-9 * A.cwiseAbs().maxCoeff();
@@ -57,32 +51,6 @@ Matrix6d ScaledFromDelta(const RegistrationOptions& options) {
 }
 
 }  // namespace
-
-void RequirePoseCovariance(const PoseCovariance& covariance, const std::string& what) {
-  if (!covariance.allFinite()) throw InputError(what + ": the covariance is not finite");
-  if (!IsSymmetric(covariance)) throw InputError(what + ": the covariance is not symmetric");
-  const Eigen::SelfAdjointEigenSolver<Matrix6d> eig(covariance);
-  if (!(eig.eigenvalues()(0) > 0.0) || covariance.llt().info() != Eigen::Success) {
-    std::ostringstream s;
-    s << what << ": the covariance is not positive definite (smallest eigenvalue "
-      << eig.eigenvalues()(0) << ")";
-    throw InputError(s.str());
-  }
-}
-
-Eigen::Isometry3d ApplyPoseDelta(const Eigen::Isometry3d& X, const PoseDelta& delta) {
-  Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
-  out.linear() = ExpRotation(delta.tail<3>()) * X.linear();
-  out.translation() = X.translation() + delta.head<3>();
-  return out;
-}
-
-PoseDelta PoseDeltaBetween(const Eigen::Isometry3d& from, const Eigen::Isometry3d& to) {
-  const Eigen::AngleAxisd aa(to.linear() * from.linear().transpose());
-  PoseDelta d;
-  d << to.translation() - from.translation(), aa.angle() * aa.axis();
-  return d;
-}
 
 void PoseFilterOptions::Validate() const {
   if (!(gate_probability > 0.0 && gate_probability < 1.0)) {
@@ -255,7 +223,7 @@ PoseFilterUpdate PoseFilter::UpdateWithRegistration(const RegistrationResult& r,
 
 PoseFilterUpdate PoseFilter::UpdateWithPose(const Eigen::Isometry3d& X_W_B_measured,
                                             const PoseCovariance& covariance) {
-  RequirePoseCovariance(covariance, "pose filter: pose measurement");
+  RequireCovariance(covariance, "pose filter: pose measurement");
   if (!X_W_B_measured.matrix().allFinite()) {
     throw InputError("pose filter: the pose measurement is not finite");
   }

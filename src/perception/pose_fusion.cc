@@ -4,6 +4,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "foothold/base/geometry.h"
+#include "foothold/perception/pose_filter.h"
 
 namespace foothold {
 
@@ -29,19 +30,14 @@ PoseCovariance RegistrationInformation(const RegistrationResult& registration,
                                        const RegistrationOptions& options) {
   options.Validate();
   if (!registration.accepted) return PoseCovariance::Zero();
-  const Eigen::SelfAdjointEigenSolver<PoseCovariance> eig(registration.information_matrix);
-  PoseCovariance kept = PoseCovariance::Zero();  // scaled units, rotation first
-  for (int k = 0; k < 6; ++k) {
-    const double l = eig.eigenvalues()(k);
-    if (!(l >= options.min_information)) continue;
-    kept += l * eig.eigenvectors().col(k) * eig.eigenvectors().col(k).transpose();
+  // The registration as PoseFilter measures it, about the camera's own origin (B = C).
+  Eigen::MatrixXd H, noise;
+  RegistrationMeasurement(registration, registration.X_W_C, Eigen::Isometry3d::Identity(),
+                          options, &H, &noise);
+  PoseCovariance information = PoseCovariance::Zero();
+  for (int k = 0; k < H.rows(); ++k) {
+    information += H.row(k).transpose() * H.row(k) / noise(k, k);
   }
-  // s = A [dt; dw]: the scaled rotation rows read dw / scale_rad, the translation rows
-  // dt / scale_m.
-  PoseCovariance A = PoseCovariance::Zero();
-  A.block<3, 3>(0, 3) = Eigen::Matrix3d::Identity() / DegToRad(options.scale_deg);
-  A.block<3, 3>(3, 0) = Eigen::Matrix3d::Identity() / options.scale_m;
-  const PoseCovariance information = A.transpose() * kept * A;
   return 0.5 * (information + information.transpose());
 }
 

@@ -14,25 +14,15 @@
 #include <string>
 #include <vector>
 
+#include "foothold/io/frame_poses.h"
 #include "foothold/perception/frame_registration.h"
+#include "foothold/perception/pose_fusion.h"
 
 namespace foothold {
 
-/// A pose's 6x6 covariance over (x, y, z, rotation about the world x, y, z axes) [m^2, m rad,
-/// rad^2], the order of geometry_msgs/PoseWithCovariance. The perturbation is applied on the left,
-/// about the pose's own origin: X = (Exp(w) R, t + dt) for delta = [dt; w].
-using PoseCovariance = Eigen::Matrix<double, 6, 6>;
-/// A perturbation [dt; w] in PoseCovariance's order.
-using PoseDelta = Eigen::Matrix<double, 6, 1>;
-
-/// Throws InputError naming `what` unless `covariance` is finite, symmetric (every |a_ij - a_ji|
-/// at most 1e-9 of the largest |a|) and positive definite.
-void RequirePoseCovariance(const PoseCovariance& covariance, const std::string& what);
-
-/// The pose X moved by delta = [dt; w] (PoseCovariance's convention).
-Eigen::Isometry3d ApplyPoseDelta(const Eigen::Isometry3d& X, const PoseDelta& delta);
-/// The delta that moves `from` to `to`: ApplyPoseDelta(from, PoseDeltaBetween(from, to)) == to.
-PoseDelta PoseDeltaBetween(const Eigen::Isometry3d& from, const Eigen::Isometry3d& to);
+// PoseCovariance, RequireCovariance (the pose list's convention: [dt; dw], translation first,
+// applied on the left about the pose's own origin) and PoseDelta, ApplyPoseDelta,
+// PoseDeltaBetween come from io/frame_poses.h and perception/pose_fusion.h.
 
 /// Options of the filter. Not from the paper (ours, docs/LOCALISATION.md).
 struct PoseFilterOptions {

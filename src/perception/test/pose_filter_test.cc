@@ -173,7 +173,7 @@ TEST(PoseFilter, RefusesBadInput) {
   EXPECT_THROW(PoseFilter(Pose(0, 0, 0, 0), P), InputError);
   PoseCovariance N = Diagonal(0.01, 0.01);
   N(2, 2) = -1e-4;
-  EXPECT_THROW(RequirePoseCovariance(N, "f"), InputError);
+  EXPECT_THROW(RequireCovariance(N, "f"), InputError);
   PoseFilter f(Pose(0, 0, 0, 0), Diagonal(0.01, 0.01));
   Eigen::Isometry3d nan = Eigen::Isometry3d::Identity();
   nan.translation().x() = NAN;
