@@ -737,5 +737,55 @@ class FeatureSetTest(TempDirTest):
         self.assertEqual(acc, foothold.pairwise_accuracy(paper, paper_w))
 
 
+class LiveMapTest(unittest.TestCase):
+    """The live interface (docs/LIVE.md) on a synthetic floor and wall."""
+
+    @staticmethod
+    def frame(x):
+        # Points of the floor z = 0 and of the wall x = 3 that a camera at (x, 0, 0.5) looking
+        # along +x (optical z forward, x right, y down) sees, in the camera frame.
+        pts = []
+        for a in np.arange(x + 0.3, 3.0, 0.03):
+            for b in np.arange(-1.0, 1.0, 0.03):
+                pts.append((a, b, 0.0))
+        for b in np.arange(-1.0, 1.0, 0.03):
+            for z in np.arange(0.0, 1.0, 0.03):
+                pts.append((3.0, b, z))
+        w = np.array(pts) - np.array([x, 0.0, 0.5])
+        return np.column_stack([-w[:, 1], -w[:, 2], w[:, 0]])
+
+    def test_frames_and_odometry(self):
+        x_b_c = np.eye(4)
+        x_b_c[:3, :3] = [[0, 0, 1], [-1, 0, 0], [0, -1, 0]]
+        live = foothold.LiveMap(x_b_c=x_b_c, grid_origin=(-1, -2), resolution=0.02,
+                                cols=250, rows=200)
+        with self.assertRaises(foothold.LiveMapError):
+            live.pose
+        with self.assertRaises(foothold.InputError):  # LiveMapError is an InputError
+            live.add_odometry(0.0, np.eye(4), np.eye(6) * 1e-4)
+        report = live.add_frame(0.0, self.frame(0.0), camera="test")
+        self.assertEqual(report["index"], 0)
+        self.assertFalse(report["registered"])
+        step = np.eye(4)
+        step[0, 3] = 0.105  # the odometry overstates a 10 cm step by 5 %
+        for k in range(1, 6):
+            live.add_odometry(0.1 * k, step, np.diag([1e-4, 1e-4, 1e-6, 1e-6, 1e-6, 1e-4]))
+            report = live.add_frame(0.1 * k, self.frame(0.1 * k), camera="test")
+            self.assertTrue(report["registered"])
+            self.assertTrue(report["accepted"], report["reason"])
+        # The wall fixes x: the belief is at the true 0.5 m, not the odometry's 0.525 m.
+        self.assertAlmostEqual(live.pose[0, 3], 0.5, delta=0.005)
+        self.assertEqual(live.covariance.shape, (6, 6))
+        self.assertEqual(live.frames, 6)
+        with self.assertRaises(foothold.LiveMapError):
+            live.add_frame(0.2, self.frame(0.5), camera="test")  # time goes backwards
+        with self.assertRaises(foothold.LiveMapError):
+            live.add_frame(1.0, self.frame(0.5), camera="other")
+        emap, sigma = live.map_seen_from(grid_origin=(0, -1), resolution=0.02, cols=100,
+                                         rows=100)
+        self.assertEqual(sigma.shape, (100, 100))
+        self.assertTrue(np.all(sigma >= 0.0))
+
+
 if __name__ == "__main__":
     unittest.main()
