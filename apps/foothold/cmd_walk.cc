@@ -37,7 +37,7 @@ struct WalkCommandOptions {
   std::string out;
   std::string map{"camera"};
   std::string localisation{"truth"};
-  std::string map_uncertainty{"on"};
+  std::string map_uncertainty{"off"};
   std::string noise{"all"};
   std::string robot;
   std::string terrain{"step"};
@@ -229,7 +229,7 @@ std::function<int()> SetupWalk(CLI::App& app) {
   app.add_option("--map-uncertainty", o->map_uncertainty,
                  "on: with --localisation odometry or camera, a foothold keeps away from edges by "
                  "twice the map's drift relative to the robot since the region was seen; off: the "
-                 "map is taken as exact; default on (docs/LOCALISATION.md)")
+                 "map is taken as exact; default off: on measured no better (docs/LOCALISATION.md)")
       ->check(CLI::IsMember({"on", "off"}));
   app.add_option("--threads", o->threads, "worker threads, 0 to 256 (0: one per core)")
       ->check(IntRange(0, kMaxWalkThreads));

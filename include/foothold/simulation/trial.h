@@ -105,8 +105,9 @@ struct TrialOptions {
   /// Localisation other than truth: the selection widens its height-spread disk by the map's
   /// uncertainty relative to the robot over the candidate region (SelectionOptions::
   /// position_sigma_m from LiveMap::MapSeenFrom's sigma; docs/LOCALISATION.md). false: the map
-  /// is taken as exact.
-  bool uncertain_map{true};
+  /// is taken as exact (the default: on the step scene the widening measured no better, 10 % of
+  /// 100 camera trials against 9 %; docs/LOCALISATION.md).
+  bool uncertain_map{false};
   /// On flat ground (ExperimentOptions::flat_ground) the body centre walks this far [m].
   double flat_goal_m{1.0};
   /// The record (if asked for) keeps one sample every this many seconds [s].

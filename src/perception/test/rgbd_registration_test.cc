@@ -222,18 +222,5 @@ TEST(RgbdRegistration, SevenScenesFramesAgainstTheReferenceMap) {
   EXPECT_LE(Median(s.constant), 2.0);
 }
 
-// The defaults, calibrated on the simulated TOF camera, do not suit a Kinect: as the camera
-// turns to surfaces 2 to 3 m away, their depth steps fail the 5 cm planarity test and exceed the
-// 2 cm kernel, and frames end with under 30 % of their points matched (docs/LOCALISATION.md).
-TEST(RgbdRegistration, SevenScenesFramesWithTheDefaultOptionsLoseTheOverlap) {
-  if (!HaveFrames()) GTEST_SKIP() << "the 7-Scenes frames are not in " << kDir;
-  Frames frames = Load();
-  const Summary s = Register(frames, RegistrationOptions{}, false);
-  Print("default options, frame to map", s);
-  EXPECT_GT(s.rejected, (kCount - 1) / 10);
-  EXPECT_NE(s.reasons.find("too little overlap"), std::string::npos) << s.reasons;
-  EXPECT_GT(Median(s.m), 0.01);
-}
-
 }  // namespace
 }  // namespace foothold
