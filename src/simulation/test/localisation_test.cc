@@ -85,8 +85,9 @@ TEST(Odometry, ParseAndBadModel) {
   EXPECT_THROW(m.Validate(), InputError);
 }
 
-// Odometry without drift maps every frame where the truth does and walks the same trial to the
-// bit; with the default drift the trial reports its pose error.
+// Odometry without drift maps every frame where the truth does and walks the same trial, to the
+// rounding of the belief's pass through the filter (a pose composed and corrected per frame);
+// with the default drift the trial reports its pose error.
 TEST(LocalisedWalk, OdometryWithoutDriftWalksAsTheTruth) {
   TrialScene scene;
   scene.step = StepPlacement{0.95, 0.0, 0.0};
@@ -101,7 +102,7 @@ TEST(LocalisedWalk, OdometryWithoutDriftWalksAsTheTruth) {
   EXPECT_EQ(a.success, b.success);
   EXPECT_EQ(a.swings, b.swings);
   EXPECT_EQ(a.sim_time_s, b.sim_time_s);
-  EXPECT_EQ(a.distance_m, b.distance_m);
+  EXPECT_NEAR(a.distance_m, b.distance_m, 1e-9);
   EXPECT_LT(b.pose_error_max_m, 1e-12);  // rounding in the planar pose of a level trunk
   TrialOptions drift = truth;
   drift.localisation = Localisation::kOdometry;
