@@ -32,8 +32,8 @@ PoseCovariance RegistrationInformation(const RegistrationResult& registration,
   if (!registration.accepted) return PoseCovariance::Zero();
   // The registration as PoseFilter measures it, about the camera's own origin (B = C).
   Eigen::MatrixXd H, noise;
-  RegistrationMeasurement(registration, registration.X_W_C, Eigen::Isometry3d::Identity(),
-                          options, &H, &noise);
+  RegistrationMeasurement(registration, registration.X_W_C, Eigen::Isometry3d::Identity(), options,
+                          &H, &noise);
   PoseCovariance information = PoseCovariance::Zero();
   for (int k = 0; k < H.rows(); ++k) {
     information += H.row(k).transpose() * H.row(k) / noise(k, k);

@@ -30,7 +30,7 @@ struct WalkRunKeys {
   std::string weights_hash;
   std::string map{"camera"};                 ///< MapSourceName.
   std::string localisation{"truth"};         ///< LocalisationName.
-  std::string map_uncertainty{"off"};         ///< "on" or "off": TrialOptions::uncertain_map.
+  std::string map_uncertainty{"off"};        ///< "on" or "off": TrialOptions::uncertain_map.
   std::string robot{"paper"};                ///< The --robot value, "paper" for the built-in robot.
   std::string terrain{"step"};               ///< "step" or "flat".
   std::string noise{"range,mixed,dropout"};  ///< TofNoiseOptions::EnabledList.

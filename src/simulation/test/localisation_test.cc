@@ -103,7 +103,7 @@ TEST(LocalisedWalk, OdometryWithoutDriftWalksAsTheTruth) {
   EXPECT_EQ(a.swings, b.swings);
   EXPECT_EQ(a.sim_time_s, b.sim_time_s);
   EXPECT_NEAR(a.distance_m, b.distance_m, 1e-6);  // a micrometre: the contacts amplify rounding
-  EXPECT_LT(b.pose_error_max_m, 1e-12);  // rounding in the planar pose of a level trunk
+  EXPECT_LT(b.pose_error_max_m, 1e-12);           // rounding in the planar pose of a level trunk
   TrialOptions drift = truth;
   drift.localisation = Localisation::kOdometry;
   const TrialResult c = RunTrial(scene, Strategy::kRectCheck, weights, drift);
