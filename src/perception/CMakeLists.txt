@@ -23,7 +23,9 @@ foothold_add_library(perception
     live_map.cc
   DEPS foothold::io Threads::Threads)
 # The tests compare with analytic terrains (foothold::terrain, a layer below) and read clouds.
-foothold_add_test(perception_test
+# The 7-Scenes registrations take about a minute each in Release and several under the
+# sanitizers: a longer limit than the default 600 s per test.
+foothold_add_test(perception_test TIMEOUT 1800
   SOURCES
     test/map_test.cc
     test/elevation_image_test.cc
