@@ -73,6 +73,8 @@ foothold_add_test(robot_cli_test SOURCES test/robot_cli_test.cc
   DEPS foothold::robot nlohmann_json::nlohmann_json)
 foothold_add_test(map_cli_test SOURCES test/map_cli_test.cc
   DEPS foothold::perception nlohmann_json::nlohmann_json)
+foothold_add_test(compare_maps_cli_test SOURCES test/compare_maps_cli_test.cc
+  DEPS foothold::perception foothold::terrain nlohmann_json::nlohmann_json)
 foothold_add_test(probe_cli_test SOURCES test/probe_cli_test.cc
   DEPS foothold::planning nlohmann_json::nlohmann_json)
 foothold_add_test(select_cli_test SOURCES test/select_cli_test.cc

@@ -14,6 +14,7 @@
 #include "foothold/perception/frame_registration.h"  // IWYU pragma: export
 #include "foothold/perception/hole_filling.h"        // IWYU pragma: export
 #include "foothold/perception/incremental_map.h"     // IWYU pragma: export
+#include "foothold/perception/map_comparison.h"      // IWYU pragma: export
 #include "foothold/perception/map_io.h"              // IWYU pragma: export
 #include "foothold/perception/map_layer.h"           // IWYU pragma: export
 #include "foothold/perception/pca.h"                 // IWYU pragma: export

@@ -8,6 +8,7 @@ foothold_add_library(perception
     hole_filling.cc
     map_io.cc
     frame_registration.cc
+    map_comparison.cc
     pca.cc
     symmetric_eigen3.cc
     cell_disk.cc
@@ -26,6 +27,7 @@ foothold_add_test(perception_test
     test/elevation_image_test.cc
     test/hole_filling_test.cc
     test/frame_registration_target_test.cc
+    test/map_comparison_test.cc
     test/symmetric_eigen3_test.cc
     test/feature_map_test.cc
     test/terrain_features_test.cc

@@ -1,4 +1,4 @@
-// docs/JSON.md against the real output: runs map, probe, view, select (plain and
+// docs/JSON.md against the real output: runs map, compare-maps, probe, view, select (plain and
 // --check-legs), expert, train and evaluate through the built program and checks that every key
 // the doc's tables mark "always" is in the output and that no top-level key is undocumented.
 // The tables are parsed from the doc, so the doc and this test cannot drift apart.
@@ -188,6 +188,8 @@ TEST(JsonDoc, MapProbeViewSelectExportMatchTheDoc) {
   ExpectMatchesDoc("foothold export", "export " + Quote(RiserMap()) + " --out " +
                                           Quote(ScratchPath("json_doc_layers")) +
                                           " --layers elevation,slope_2cm --format npy");
+  ExpectMatchesDoc("foothold compare-maps",
+                   "compare-maps " + Quote(RiserMap()) + " " + Quote(RiserMap()));
   ExpectMatchesDoc("foothold probe", "probe " + Quote(RiserMap()) + " --at 1.2,1.0");
   ExpectMatchesDoc("foothold probe", "probe " + Quote(RiserMap()) +
                                          " --at 2.0,1.3 --heading 0 --leg LF --center 1.5,1.0");
@@ -244,8 +246,8 @@ TEST(JsonDoc, MapFramesMatchesTheDoc) {
 TEST(JsonDoc, EverySubcommandWithJsonHasASection) {
   const auto doc = ParseJsonDoc();
   for (const char* name :
-       {"footholds", "fk", "ik", "map", "probe", "view", "select", "export", "scan", "expert",
-        "train", "evaluate", "study", "walk", "walk-merge", "demo", "reproduce"}) {
+       {"footholds", "fk", "ik", "map", "compare-maps", "probe", "view", "select", "export", "scan",
+        "expert", "train", "evaluate", "study", "walk", "walk-merge", "demo", "reproduce"}) {
     EXPECT_TRUE(doc.count(std::string("foothold ") + name)) << name;
   }
   EXPECT_TRUE(doc.count("foothold select --check-legs"));
