@@ -12,6 +12,7 @@
 #include "foothold/perception/elevation_map.h"       // IWYU pragma: export
 #include "foothold/perception/feature_map.h"         // IWYU pragma: export
 #include "foothold/perception/frame_registration.h"  // IWYU pragma: export
+#include "foothold/perception/graph_registration.h"  // IWYU pragma: export
 #include "foothold/perception/hole_filling.h"        // IWYU pragma: export
 #include "foothold/perception/incremental_map.h"     // IWYU pragma: export
 #include "foothold/perception/map_comparison.h"      // IWYU pragma: export
@@ -19,5 +20,6 @@
 #include "foothold/perception/map_layer.h"           // IWYU pragma: export
 #include "foothold/perception/pca.h"                 // IWYU pragma: export
 #include "foothold/perception/point_buckets.h"       // IWYU pragma: export
+#include "foothold/perception/pose_graph.h"          // IWYU pragma: export
 #include "foothold/perception/symmetric_eigen3.h"    // IWYU pragma: export
 #include "foothold/perception/terrain_features.h"    // IWYU pragma: export

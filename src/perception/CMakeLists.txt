@@ -9,6 +9,8 @@ foothold_add_library(perception
     map_io.cc
     frame_registration.cc
     map_comparison.cc
+    pose_graph.cc
+    graph_registration.cc
     pca.cc
     symmetric_eigen3.cc
     cell_disk.cc
@@ -28,6 +30,8 @@ foothold_add_test(perception_test
     test/hole_filling_test.cc
     test/frame_registration_target_test.cc
     test/map_comparison_test.cc
+    test/pose_graph_test.cc
+    test/graph_registration_test.cc
     test/symmetric_eigen3_test.cc
     test/feature_map_test.cc
     test/terrain_features_test.cc

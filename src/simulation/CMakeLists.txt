@@ -45,6 +45,7 @@ foothold_add_test(simulation_test
     test/tof_test.cc
     test/urdf_world_test.cc
     test/frame_registration_test.cc
+    test/graph_registration_test.cc
     test/incremental_map_tof_test.cc
     test/walk_test.cc
     test/localisation_test.cc
