@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <sstream>
 #include <string>
 
 #include "command.h"
@@ -23,6 +24,7 @@
 #include "foothold/perception/elevation_map.h"
 #include "foothold/perception/feature_map.h"
 #include "foothold/perception/frame_registration.h"
+#include "foothold/perception/graph_registration.h"
 #include "foothold/perception/hole_filling.h"
 #include "foothold/perception/map_io.h"
 #include "foothold/perception/pca.h"
@@ -34,6 +36,7 @@ struct MapCommandOptions {
   std::string cloud, output;
   std::string frames_dir, poses_out;  // --frames-dir mode
   bool register_frames = false;
+  std::string register_method;     // --register: "graph" or "chain"; empty without --register
   std::string resolution{"0.01"};  // Table 6: 1 cm cells
   std::string origin, crop;
   std::string height_range, empty_value;  // elevation images only
@@ -273,6 +276,8 @@ struct PlacedFrames {
   std::vector<FramePose> poses;          // with "estimated" and "status"
   PointCloud cloud;                      // the accepted frames' points in the map frame
   int accepted{0}, rejected{0};
+  int isolated{0};      // of the rejected: linked only to frames not linked to the map frame
+  std::string summary;  // how the graph registered them (--register graph), else empty
   std::size_t points_read{0}, dropped_nonfinite{0};
 };
 
@@ -287,38 +292,105 @@ CloudReadResult ReadFrame(const std::string& dir, const FramePose& f) {
   return read;
 }
 
+// Frame k placed at X: its estimated pose and its points in the map.
+void Place(std::size_t k, const Eigen::Isometry3d& X, const PointCloud& frame, PlacedFrames* out) {
+  out->poses[k].estimated = PoseToArray(X);
+  for (const Eigen::Vector3d& p : frame.points) out->cloud.points.push_back(X * p);
+  ++out->accepted;
+}
+
+// Frame k left out: it keeps its initial pose and adds no point.
+void LeaveOut(std::size_t k, const std::string& status, PlacedFrames* out) {
+  out->poses[k].estimated = out->poses[k].initial;
+  out->poses[k].status = status;
+  ++out->rejected;
+}
+
+// Every frame at its initial pose or, with `chain`, registered to the map of the frames accepted
+// before it (FrameRegistrar).
+void PlaceOneByOne(const std::vector<PointCloud>& frames, bool chain, PlacedFrames* out) {
+  FrameRegistrar registrar;
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    FramePose& f = out->poses[k];
+    const Eigen::Isometry3d initial = PoseFromArray(f.initial);
+    if (!chain) {
+      f.status = "initial pose";
+      Place(k, initial, frames[k], out);
+      continue;
+    }
+    const RegistrationResult r = registrar.Add(frames[k].points, initial);
+    if (!r.accepted) {
+      LeaveOut(k, "rejected: " + r.reason, out);
+      continue;
+    }
+    f.status = out->accepted + out->rejected == 0 ? "defines the map frame" : "registered";
+    if (r.free_directions > 0) {
+      f.status += " (" + std::to_string(6 - r.free_directions) + " of 6 directions constrained)";
+    }
+    Place(k, r.X_W_C, frames[k], out);
+  }
+}
+
+// The status of frame k in the graph's result.
+std::string GraphStatus(const GraphFrame& g) {
+  switch (g.status) {
+    case GraphFrameStatus::kMapFrame: return "defines the map frame";
+    case GraphFrameStatus::kRegistered:
+      return "registered (graph, " + std::to_string(g.edges) + " edge" + (g.edges == 1 ? "" : "s") +
+             (g.edges_left_out > 0 ? ", " + std::to_string(g.edges_left_out) + " left out" : "") +
+             ")";
+    case GraphFrameStatus::kIsolated: return "isolated: " + g.reason;
+    case GraphFrameStatus::kRejected: break;
+  }
+  return "rejected: " + g.reason;
+}
+
+// Every frame registered to the keyframes it overlaps and all poses optimised together
+// (RegisterFramesAsGraph). The pose list holds no covariance: no frame gets a prior.
+void PlaceByGraph(const std::vector<PointCloud>& frames, PlacedFrames* out) {
+  std::vector<std::vector<Eigen::Vector3d>> points;
+  std::vector<Eigen::Isometry3d> initial;
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    points.push_back(frames[k].points);
+    initial.push_back(PoseFromArray(out->poses[k].initial));
+  }
+  const GraphRegistrationResult g = RegisterFramesAsGraph(points, initial, {});
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    const GraphFrame& frame = g.frames[k];
+    const std::string status = GraphStatus(frame);
+    if (frame.status == GraphFrameStatus::kRejected ||
+        frame.status == GraphFrameStatus::kIsolated) {
+      LeaveOut(k, status, out);
+      continue;
+    }
+    out->poses[k].status = status;
+    Place(k, frame.X_W_C, frames[k], out);
+  }
+  out->isolated = g.isolated;
+  std::ostringstream summary;
+  summary << "graph of " << g.keyframes << " keyframes and " << g.edges << " edges ("
+          << g.edges_rejected << " registrations rejected, " << g.edges_inconsistent
+          << " edges left out as inconsistent); " << g.isolated
+          << " frames isolated from the map frame";
+  out->summary = summary.str();
+}
+
 PlacedFrames PlaceFrames(const MapCommandOptions& o) {
   PlacedFrames out;
   out.poses_path = (std::filesystem::path(o.frames_dir) / "poses.json").string();
   out.poses = ReadFramePoses(out.poses_path);
   out.frame_paths = FrameFolderFiles(o.frames_dir, out.poses);
-  FrameRegistrar registrar;
-  for (FramePose& f : out.poses) {
-    const CloudReadResult read = ReadFrame(o.frames_dir, f);
+  std::vector<PointCloud> frames;
+  for (const FramePose& f : out.poses) {
+    CloudReadResult read = ReadFrame(o.frames_dir, f);
     out.points_read += read.points_read;
     out.dropped_nonfinite += read.dropped_nonfinite;
-    const Eigen::Isometry3d initial = PoseFromArray(f.initial);
-    Eigen::Isometry3d X = initial;
-    if (o.register_frames) {
-      const RegistrationResult r = registrar.Add(read.cloud.points, initial);
-      X = r.X_W_C;
-      f.status = !r.accepted                        ? "rejected: " + r.reason
-                 : out.accepted + out.rejected == 0 ? "defines the map frame"
-                                                    : "registered";
-      if (r.accepted && r.free_directions > 0) {
-        f.status += " (" + std::to_string(6 - r.free_directions) + " of 6 directions constrained)";
-      }
-      (r.accepted ? out.accepted : out.rejected) += 1;
-      if (!r.accepted) {
-        f.estimated = f.initial;
-        continue;
-      }
-    } else {
-      f.status = "initial pose";
-      ++out.accepted;
-    }
-    f.estimated = PoseToArray(X);
-    for (const Eigen::Vector3d& p : read.cloud.points) out.cloud.points.push_back(X * p);
+    frames.push_back(std::move(read.cloud));
+  }
+  if (o.register_method == "graph") {
+    PlaceByGraph(frames, &out);
+  } else {
+    PlaceOneByOne(frames, o.register_method == "chain", &out);
   }
   return out;
 }
@@ -393,6 +465,8 @@ int RunFrames(const MapCommandOptions& o) {
                                 {"accepted", placed.accepted},
                                 {"rejected", placed.rejected},
                                 {"registered", o.register_frames},
+                                {"registration", o.register_frames ? o.register_method : "none"},
+                                {"isolated", placed.isolated},
                                 {"points_read", placed.points_read},
                                 {"points_dropped_nonfinite", placed.dropped_nonfinite},
                                 {"points_used", built.stats.points_used}};
@@ -406,9 +480,11 @@ int RunFrames(const MapCommandOptions& o) {
   }
   std::cout << "placed " << placed.accepted << " of " << placed.poses.size() << " frames ("
             << placed.rejected << " rejected) "
-            << (o.register_frames ? "registered" : "at their initial poses") << ", "
-            << built.stats.points_used << " points (" << placed.dropped_nonfinite
+            << (o.register_frames ? "registered (" + o.register_method + ")"
+                                  : std::string("at their initial poses"))
+            << ", " << built.stats.points_used << " points (" << placed.dropped_nonfinite
             << " non-finite dropped)\n";
+  if (!placed.summary.empty()) std::cout << placed.summary << "\n";
   if (initial.frames > 0) {
     std::cout << "pose error against the truth: initial mean " << initial.mean_m << " m / "
               << initial.mean_deg << " deg (max " << initial.max_m << " m / " << initial.max_deg
@@ -488,9 +564,14 @@ std::function<int()> SetupMap(CLI::App& app) {
       "instead of INPUT: a folder of camera frames and their poses.json (foothold scan "
       "--frames-dir, docs/LOCALISATION.md); default: none, INPUT is read");
   input->excludes(frames_dir);
-  app.add_flag("--register", o->register_frames,
-               "with --frames-dir: register each frame to the map of the frames before it "
-               "(frame-to-map ICP) instead of placing it at its initial pose (the default)")
+  app.add_option("--register", o->register_method,
+                 "with --frames-dir: register the frames instead of placing each at its initial "
+                 "pose (without --register): 'graph' (given alone) registers every frame to the "
+                 "keyframes it overlaps and optimises all poses together; 'chain' registers each "
+                 "frame to the map of the frames before it (docs/LOCALISATION.md)")
+      ->expected(0, 1)
+      ->default_str("graph")
+      ->check(CLI::IsMember({"graph", "chain"}))
       ->needs(frames_dir);
   app.add_option("--poses-out", o->poses_out,
                  "with --frames-dir (required, no default): the pose list with each frame's "
@@ -524,6 +605,7 @@ std::function<int()> SetupMap(CLI::App& app) {
       "pixel is one cell, image column i, image row 0 the largest y (docs/RASTER.md). Nothing is "
       "written when an error occurs.");
   return [o]() {
+    o->register_frames = !o->register_method.empty();
     if (!o->frames_dir.empty()) return RunFrames(*o);
     if (o->cloud.empty()) throw UsageError("map: give INPUT or --frames-dir DIR");
     return IsElevationImage(o->cloud) ? RunImage(*o) : RunCloud(*o);

@@ -51,14 +51,31 @@ TEST(FramesCli, ScanWritesFramesAndPosesAndMapRegistersThem) {
             j["pose_error_initial"]["mean_m"].get<double>() + 1e-3);
   EXPECT_LE(j["pose_error_estimated"]["mean_deg"].get<double>(),
             j["pose_error_initial"]["mean_deg"].get<double>() + 1e-2);
+  EXPECT_EQ(j["registration"], "graph");  // --register alone: the graph
+  EXPECT_EQ(j["isolated"].get<int>(), 0);
   const std::vector<FramePose> estimated = ReadFramePoses(out);
   ASSERT_EQ(estimated.size(), 12u);
   EXPECT_EQ(estimated[0].status, "defines the map frame");
+  int graph = 0;
   for (const FramePose& f : estimated) {
     EXPECT_TRUE(f.estimated.has_value()) << f.file;
     EXPECT_FALSE(f.status.empty()) << f.file;
+    graph += f.status.rfind("registered (graph, ", 0) == 0 ? 1 : 0;
   }
+  EXPECT_EQ(graph, j["accepted"].get<int>() - 1) << "every placed frame but the first";
   EXPECT_TRUE(fs::exists(map));
+  // The frames registered one after another, by name.
+  const CliRun chain = RunCli("map --frames-dir '" + dir + "' --register chain -o '" + map +
+                              "' --poses-out '" + out + "' --json");
+  ASSERT_EQ(chain.status, 0) << chain.err;
+  EXPECT_EQ(nlohmann::json::parse(chain.out)["registration"], "chain");
+  for (const FramePose& f : ReadFramePoses(out)) {
+    EXPECT_EQ(f.status.find("graph"), std::string::npos) << f.status;
+  }
+  const CliRun bad = RunCli("map --frames-dir '" + dir + "' --register icp -o '" + map +
+                            "' --poses-out '" + out + "'");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("--register: icp not in {graph,chain}"), std::string::npos) << bad.err;
   fs::remove_all(dir);
 }
 
