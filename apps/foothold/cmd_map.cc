@@ -9,6 +9,7 @@
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <string>
 
 #include "command.h"
@@ -28,6 +29,7 @@
 #include "foothold/perception/hole_filling.h"
 #include "foothold/perception/map_io.h"
 #include "foothold/perception/pca.h"
+#include "foothold/perception/graph_registration.h"
 #include "foothold/perception/pose_fusion.h"
 
 namespace foothold::cli {
@@ -37,6 +39,7 @@ struct MapCommandOptions {
   std::string cloud, output;
   std::string frames_dir, poses_out;  // --frames-dir mode
   bool register_frames = false;
+  std::string register_method;     // --register: "graph" or "chain"; empty without --register
   std::string resolution{"0.01"};  // Table 6: 1 cm cells
   std::string origin, crop;
   std::string height_range, empty_value;  // elevation images only
@@ -276,6 +279,8 @@ struct PlacedFrames {
   std::vector<FramePose> poses;          // with "estimated" and "status"
   PointCloud cloud;                      // the accepted frames' points in the map frame
   int accepted{0}, rejected{0};
+  int isolated{0};      // of the rejected: linked only to frames not linked to the map frame
+  std::string summary;  // how the graph registered them (--register graph), else empty
   std::size_t points_read{0}, dropped_nonfinite{0};
   std::size_t no_measurement{0};  // depth-image pixels of value 0
   bool depth_images{false};       // the frames are depth images
@@ -335,6 +340,72 @@ class FrameMapper {
   RegistrationTarget target_{options_};
 };
 
+// The status of frame k in the graph's result.
+std::string GraphStatus(const GraphFrame& g) {
+  switch (g.status) {
+    case GraphFrameStatus::kMapFrame: return "defines the map frame";
+    case GraphFrameStatus::kRegistered:
+      return "registered (graph, " + std::to_string(g.edges) + " edge" + (g.edges == 1 ? "" : "s") +
+             (g.edges_left_out > 0 ? ", " + std::to_string(g.edges_left_out) + " left out" : "") +
+             ")";
+    case GraphFrameStatus::kIsolated: return "isolated: " + g.reason;
+    case GraphFrameStatus::kRejected: break;
+  }
+  return "rejected: " + g.reason;
+}
+
+// Every frame registered to the keyframes it overlaps and all poses optimised together
+// (RegisterFramesAsGraph); a frame with a covariance in the pose list gets a prior at its
+// initial pose. Sets each frame's status and estimated pose; returns the pose its points enter
+// the map at, nullopt for a rejected or isolated frame.
+std::vector<std::optional<Eigen::Isometry3d>> PlaceByGraph(
+    const std::vector<std::vector<Eigen::Vector3d>>& points, PlacedFrames* out) {
+  std::vector<Eigen::Isometry3d> initial;
+  std::vector<std::optional<PoseMatrix6>> priors;
+  for (const FramePose& f : out->poses) {
+    initial.push_back(PoseFromArray(f.initial));
+    priors.push_back(f.covariance);
+  }
+  const GraphRegistrationResult g = RegisterFramesAsGraph(points, initial, priors);
+  std::vector<std::optional<Eigen::Isometry3d>> placed(points.size());
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    const GraphFrame& frame = g.frames[k];
+    FramePose& f = out->poses[k];
+    f.status = GraphStatus(frame);
+    const bool left_out = frame.status == GraphFrameStatus::kRejected ||
+                          frame.status == GraphFrameStatus::kIsolated;
+    f.estimated = left_out ? f.initial : PoseToArray(frame.X_W_C);
+    if (!left_out) placed[k] = frame.X_W_C;
+  }
+  out->isolated = g.isolated;
+  std::ostringstream summary;
+  summary << "graph of " << g.keyframes << " keyframes and " << g.edges << " edges ("
+          << g.edges_rejected << " registrations rejected, " << g.edges_inconsistent
+          << " edges left out as inconsistent); " << g.isolated
+          << " frames isolated from the map frame";
+  out->summary = summary.str();
+  return placed;
+}
+
+// Frames one by one: at their initial poses, or (`chain`) each registered to the map of the
+// frames accepted before it (FrameMapper).
+std::vector<std::optional<Eigen::Isometry3d>> PlaceOneByOne(
+    const std::vector<std::vector<Eigen::Vector3d>>& points, bool chain, PlacedFrames* out) {
+  FrameMapper mapper;
+  std::vector<std::optional<Eigen::Isometry3d>> placed(points.size());
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    FramePose& f = out->poses[k];
+    if (chain) {
+      placed[k] = mapper.Place(f, points[k]);
+      continue;
+    }
+    f.status = "initial pose";
+    f.estimated = f.initial;
+    placed[k] = PoseFromArray(f.initial);
+  }
+  return placed;
+}
+
 PlacedFrames PlaceFrames(const MapCommandOptions& o) {
   FrameFolder folder(o.frames_dir);
   PlacedFrames out;
@@ -342,23 +413,21 @@ PlacedFrames PlaceFrames(const MapCommandOptions& o) {
   out.poses = folder.poses();
   out.frame_paths = folder.frame_paths();
   out.depth_images = out.poses.front().depth.has_value();
-  FrameMapper mapper;
+  std::vector<std::vector<Eigen::Vector3d>> points;
   for (std::size_t k = 0; k < out.poses.size(); ++k) {
-    FramePose& f = out.poses[k];
-    const FramePoints read = folder.Load(k);
+    FramePoints read = folder.Load(k);
     out.points_read += read.points_read;
     out.dropped_nonfinite += read.dropped_nonfinite;
     out.no_measurement += read.no_measurement;
-    std::optional<Eigen::Isometry3d> X = PoseFromArray(f.initial);
-    if (o.register_frames) {
-      X = mapper.Place(f, read.points_C);
-    } else {
-      f.status = "initial pose";
-      f.estimated = PoseToArray(*X);
-    }
-    (X ? out.accepted : out.rejected) += 1;
-    if (!X) continue;
-    for (const Eigen::Vector3d& p : read.points_C) out.cloud.points.push_back(*X * p);
+    points.push_back(std::move(read.points_C));
+  }
+  const std::vector<std::optional<Eigen::Isometry3d>> placed =
+      o.register_method == "graph" ? PlaceByGraph(points, &out)
+                                   : PlaceOneByOne(points, o.register_method == "chain", &out);
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    (placed[k] ? out.accepted : out.rejected) += 1;
+    if (!placed[k]) continue;
+    for (const Eigen::Vector3d& p : points[k]) out.cloud.points.push_back(*placed[k] * p);
   }
   return out;
 }
@@ -433,6 +502,8 @@ int RunFrames(const MapCommandOptions& o) {
                                 {"accepted", placed.accepted},
                                 {"rejected", placed.rejected},
                                 {"registered", o.register_frames},
+                                {"registration", o.register_frames ? o.register_method : "none"},
+                                {"isolated", placed.isolated},
                                 {"points_read", placed.points_read},
                                 {"points_dropped_nonfinite", placed.dropped_nonfinite}};
     if (placed.depth_images) j["points_dropped_no_depth"] = placed.no_measurement;
@@ -447,13 +518,15 @@ int RunFrames(const MapCommandOptions& o) {
   }
   std::cout << "placed " << placed.accepted << " of " << placed.poses.size() << " frames ("
             << placed.rejected << " rejected) "
-            << (o.register_frames ? "registered" : "at their initial poses") << ", "
-            << built.stats.points_used << " points (" << placed.dropped_nonfinite
+            << (o.register_frames ? "registered (" + o.register_method + ")"
+                                  : std::string("at their initial poses"))
+            << ", " << built.stats.points_used << " points (" << placed.dropped_nonfinite
             << " non-finite dropped"
             << (placed.depth_images ? ", " + std::to_string(placed.no_measurement) +
                                           " depth pixels without a measurement"
                                     : std::string())
             << ")\n";
+  if (!placed.summary.empty()) std::cout << placed.summary << "\n";
   if (initial.frames > 0) {
     std::cout << "pose error against the truth: initial mean " << initial.mean_m << " m / "
               << initial.mean_deg << " deg (max " << initial.max_m << " m / " << initial.max_deg
@@ -533,9 +606,14 @@ std::function<int()> SetupMap(CLI::App& app) {
       "instead of INPUT: a folder of camera frames and their poses.json (foothold scan "
       "--frames-dir, docs/LOCALISATION.md); default: none, INPUT is read");
   input->excludes(frames_dir);
-  app.add_flag("--register", o->register_frames,
-               "with --frames-dir: register each frame to the map of the frames before it "
-               "(frame-to-map ICP) instead of placing it at its initial pose (the default)")
+  app.add_option("--register", o->register_method,
+                 "with --frames-dir: register the frames instead of placing each at its initial "
+                 "pose (without --register): 'graph' (given alone) registers every frame to the "
+                 "keyframes it overlaps and optimises all poses together; 'chain' registers each "
+                 "frame to the map of the frames before it (docs/LOCALISATION.md)")
+      ->expected(0, 1)
+      ->default_str("graph")
+      ->check(CLI::IsMember({"graph", "chain"}))
       ->needs(frames_dir);
   app.add_option("--poses-out", o->poses_out,
                  "with --frames-dir (required, no default): the pose list with each frame's "
@@ -569,6 +647,7 @@ std::function<int()> SetupMap(CLI::App& app) {
       "pixel is one cell, image column i, image row 0 the largest y (docs/RASTER.md). Nothing is "
       "written when an error occurs.");
   return [o]() {
+    o->register_frames = !o->register_method.empty();
     if (!o->frames_dir.empty()) return RunFrames(*o);
     if (o->cloud.empty()) throw UsageError("map: give INPUT or --frames-dir DIR");
     return IsElevationImage(o->cloud) ? RunImage(*o) : RunCloud(*o);

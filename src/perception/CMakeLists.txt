@@ -9,6 +9,9 @@ foothold_add_library(perception
     map_io.cc
     frame_registration.cc
     pose_fusion.cc
+    map_comparison.cc
+    pose_graph.cc
+    graph_registration.cc
     pca.cc
     symmetric_eigen3.cc
     cell_disk.cc
@@ -33,6 +36,9 @@ foothold_add_test(perception_test TIMEOUT 1800
     test/frame_registration_target_test.cc
     test/pose_fusion_test.cc
     test/rgbd_registration_test.cc
+    test/map_comparison_test.cc
+    test/pose_graph_test.cc
+    test/graph_registration_test.cc
     test/symmetric_eigen3_test.cc
     test/feature_map_test.cc
     test/terrain_features_test.cc
