@@ -7,8 +7,10 @@
 //   BM_FrameRebuild            BuildElevationMap of all the points + ComputeFeatureMapFast of the
 //                              whole map (arg: threads; 1 for the comparison)
 //   BM_FrameRegister           RegisterFrame of the frame to the earlier frames' target, from
-//                              5 cm / 3 deg off its true pose (docs/LOCALISATION.md)
-//   BM_FrameTargetUpdate       RegistrationTarget::Add of the frame and the normals it changes
+//                              5 cm / 3 deg off its true pose (docs/LOCALISATION.md), the
+//                              normals it needs that the previous frame made stale included
+//   BM_FrameTargetUpdate       RegistrationTarget::Add of the frame (its normals made stale)
+//   BM_FrameWhole              the three in turn: registration, target update, map update
 //   BM_MemoryBandwidth         memcpy of 256 MB: the machine's streaming bandwidth, for the
 //                              floor counters of BM_FrameUpdateIncremental
 // Linked into foothold_bench when the MuJoCo part is built.
@@ -43,9 +45,10 @@ constexpr double kMomentBytes = sizeof(CellMoments);
 constexpr double kFeatureBytes = kFeatureBytesPerCell;
 
 struct FrameScene {
-  PointCloud earlier;                                      // the frames before the added one, in W
-  std::vector<Eigen::Vector3d> frame;                      // the added frame, in W
-  std::vector<Eigen::Vector3d> frame_C;                    // the added frame, in the camera frame
+  PointCloud earlier;                    // the frames before the added one, in W
+  std::size_t previous_begin{0};         // where the frame before the added one starts in `earlier`
+  std::vector<Eigen::Vector3d> frame;    // the added frame, in W
+  std::vector<Eigen::Vector3d> frame_C;  // the added frame, in the camera frame
   Eigen::Isometry3d X_W_C{Eigen::Isometry3d::Identity()};  // its true camera pose
   MapOptions options;  // the 5 m x 3 m grid at 1 cm, no hole filling
 };
@@ -65,6 +68,7 @@ FrameScene MakeFrameScene() {
     world.SetBasePose(path[k]);
     const Eigen::Isometry3d X_W_C = world.BasePose() * params.X_B_C();
     camera.Capture(world, X_W_C, TofNoiseOptions::All(), k + 1, &frame);
+    if (k + 1 == added) s.previous_begin = s.earlier.points.size();
     auto& out = k < added ? s.earlier.points : s.frame;
     for (const Eigen::Vector3d& p : frame.points_C) out.push_back(X_W_C * p);
     if (k == added) {
@@ -207,30 +211,40 @@ BENCHMARK(BM_FrameRebuild)
     ->MeasureProcessCPUTime()
     ->ComputeStatistics("min", bench::Min);
 
-// The target of the earlier frames, its normals prepared (as after the previous frame).
+// The target of the earlier frames as the walk leaves it after the frame before the added one:
+// the normals of the frames before that one computed (as their registrations would have), those
+// near the previous frame's voxels stale.
 const RegistrationTarget& TheEarlierTarget() {
   static const RegistrationTarget target = [] {
     const FrameScene& s = TheFrameScene();
+    const auto previous = s.earlier.points.begin() + static_cast<std::ptrdiff_t>(s.previous_begin);
     RegistrationTarget t;
-    t.Add(s.earlier.points);
-    Eigen::Vector3d q, n;
-    t.Nearest(s.frame.front(), 0.01, &q, &n);  // prepares the normals
+    t.Add({s.earlier.points.begin(), previous});
+    benchmark::DoNotOptimize(t.Planes().size());  // every normal computed
+    t.Add({previous, s.earlier.points.end()});
     return t;
   }();
   return target;
 }
 
-// The registration's part of a frame: registering it to the target of the earlier frames from an
-// initial guess 5 cm and 3 deg off. Each iteration starts from a copy of the prepared target
-// (untimed), so that every cache a query fills is filled inside the timed part, as after every
-// frame.
-void BM_FrameRegister(benchmark::State& state) {
+// The initial guess of the added frame's pose: 4.7 cm and 3 deg off the truth.
+Eigen::Isometry3d TheGuess() {
   const FrameScene& s = TheFrameScene();
   Eigen::Isometry3d guess = s.X_W_C;
-  guess.translation() += Eigen::Vector3d(0.03, -0.03, 0.02);  // 4.7 cm
+  guess.translation() += Eigen::Vector3d(0.03, -0.03, 0.02);
   guess.linear() =
       Eigen::AngleAxisd(3.0 * 3.14159265358979 / 180.0, Eigen::Vector3d(1, 1, 1).normalized()) *
       s.X_W_C.linear();
+  return guess;
+}
+
+// The registration's part of a frame: registering it to the target of the earlier frames from an
+// initial guess 5 cm and 3 deg off. Each iteration starts from a copy of that target (untimed),
+// so that every normal the queries compute (those the previous frame made stale) is computed
+// inside the timed part, as after every frame.
+void BM_FrameRegister(benchmark::State& state) {
+  const FrameScene& s = TheFrameScene();
+  const Eigen::Isometry3d guess = TheGuess();
   RegistrationResult r;
   for (auto _ : state) {
     state.PauseTiming();
@@ -250,8 +264,9 @@ BENCHMARK(BM_FrameRegister)
     ->MeasureProcessCPUTime()
     ->ComputeStatistics("min", bench::Min);
 
-// The registration target's part: the registered frame's points added and the normals near them
-// updated (the first query after the Add, one the voxels around it answer).
+// The registration target's part: the registered frame's points added, the normals near them
+// made stale, and one query (the voxels around it answer). The next frame's registration
+// computes the stale normals it needs (BM_FrameRegister).
 void BM_FrameTargetUpdate(benchmark::State& state) {
   const FrameScene& s = TheFrameScene();
   for (auto _ : state) {
@@ -264,6 +279,33 @@ void BM_FrameTargetUpdate(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_FrameTargetUpdate)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime()
+    ->ComputeStatistics("min", bench::Min);
+
+// A frame's whole update, the three parts above in turn: the frame registered to the earlier
+// frames' target, its points at the estimated pose added to the target and to the incremental
+// map, and the map's features updated. The target and the map start from copies (untimed).
+void BM_FrameWhole(benchmark::State& state) {
+  const FrameScene& s = TheFrameScene();
+  const IncrementalMap before(BuildElevationMap(s.earlier, s.options, "earlier frames").map, {}, 1);
+  IncrementalMap map = before;
+  const Eigen::Isometry3d guess = TheGuess();
+  std::vector<Eigen::Vector3d> points_W(s.frame_C.size());
+  for (auto _ : state) {
+    state.PauseTiming();
+    RegistrationTarget target = TheEarlierTarget();
+    map = before;
+    state.ResumeTiming();
+    const RegistrationResult r = RegisterFrame(target, s.frame_C, guess);
+    for (std::size_t k = 0; k < points_W.size(); ++k) points_W[k] = r.X_W_C * s.frame_C[k];
+    target.Add(points_W);
+    map.AddPoints(points_W);
+    benchmark::DoNotOptimize(map.UpdateFeatures());
+  }
+}
+BENCHMARK(BM_FrameWhole)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->MeasureProcessCPUTime()

@@ -1,17 +1,17 @@
 #include "foothold/perception/frame_registration.h"
 
-#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <limits>
-#include <numbers>
 #include <optional>
 #include <sstream>
 
 #include "foothold/base/error.h"
 #include "foothold/base/geometry.h"
+#include "foothold/perception/symmetric_eigen3.h"
 
 namespace foothold {
 namespace {
@@ -49,6 +49,7 @@ void RegistrationOptions::Validate() const {
   Require(positive(scale_m), "scale_m", scale_m, "> 0");
   Require(positive(scale_deg), "scale_deg", scale_deg, "> 0");
   Require(iterations_per_width >= 1, "iterations_per_width", iterations_per_width, "at least 1");
+  Require(coarse_stride >= 1 && coarse_stride <= 64, "coarse_stride", coarse_stride, "in [1, 64]");
   Require(max_surface_variation > 0.0 && max_surface_variation <= 1.0 / 3.0,
           "max_surface_variation", max_surface_variation, "in (0, 1/3]");
   Require(positive(min_information), "min_information", min_information, "> 0");
@@ -76,16 +77,8 @@ std::int64_t KeyOf(const Eigen::Vector3d& c) {
          (static_cast<std::int64_t>(c.z()) + kKeyOffset);
 }
 
-// The key offsets of the (2 reach + 1)^3 voxels around (and including) a voxel.
-std::vector<std::int64_t> BlockOffsets(int reach) {
-  std::vector<std::int64_t> out;
-  out.reserve(static_cast<std::size_t>((2 * reach + 1) * (2 * reach + 1) * (2 * reach + 1)));
-  for (int dx = -reach; dx <= reach; ++dx) {
-    for (int dy = -reach; dy <= reach; ++dy) {
-      for (int dz = -reach; dz <= reach; ++dz) out.push_back(dx * kKeyX + dy * kKeyY + dz);
-    }
-  }
-  return out;
+constexpr std::int64_t Cube(std::int64_t n) {
+  return n * n * n;
 }
 
 // Voxels a normal_radius_m disc around a voxel mean can reach, in voxels each way: two means
@@ -94,74 +87,144 @@ int NormalReach(const RegistrationOptions& o) {
   return static_cast<int>(std::floor(o.normal_radius_m / o.voxel_m)) + 1;
 }
 
-// The 27 voxels around one, the voxel itself first, then those sharing a face, an edge, a corner.
-struct NearVoxel {
-  std::array<int, 3> d;
-  std::int64_t offset;
+// The offsets of the voxels that can hold a mean within normal_radius_m
+// of a mean in the centre voxel: the two boxes are at least voxel * sqrt(sum of (|d| - 1)^2 over
+// |d| > 1) apart.
+std::vector<std::array<int, 3>> DiscOffsets(const RegistrationOptions& options) {
+  const int reach = NormalReach(options);
+  const double r = options.normal_radius_m / options.voxel_m;
+  std::vector<std::array<int, 3>> out;
+  for (int dx = -reach; dx <= reach; ++dx) {
+    for (int dy = -reach; dy <= reach; ++dy) {
+      for (int dz = -reach; dz <= reach; ++dz) {
+        double gap2 = 0.0;
+        for (const int d : {dx, dy, dz}) {
+          const double beyond = std::max(0, std::abs(d) - 1);
+          gap2 += beyond * beyond;
+        }
+        if (gap2 <= r * r * (1.0 + 1e-9)) out.push_back({dx, dy, dz});
+      }
+    }
+  }
+  return out;
+}
+
+// The 27 voxels around each of a brick's 64 as the bricks they are in (by their place among the
+// 27 around, ((dx + 1) * 3 + dy + 1) * 3 + dz + 1) and which of their voxels they are.
+struct BlockBrick {
+  int around;
+  std::uint64_t voxels;
 };
-const std::array<NearVoxel, 27> kNearVoxels = [] {
-  std::array<NearVoxel, 27> out{};
-  int k = 0;
-  for (int order = 0; order <= 3; ++order) {
-    for (int dx = -1; dx <= 1; ++dx) {
-      for (int dy = -1; dy <= 1; ++dy) {
-        for (int dz = -1; dz <= 1; ++dz) {
-          if (std::abs(dx) + std::abs(dy) + std::abs(dz) != order) continue;
-          out[static_cast<std::size_t>(k++)] = {{dx, dy, dz}, dx * kKeyX + dy * kKeyY + dz};
+struct BlockBricks {
+  std::array<BlockBrick, 8> brick;
+  int count{0};
+};
+const std::array<BlockBricks, 64> kBlockBricks = [] {
+  std::array<BlockBricks, 64> out{};
+  for (int in = 0; in < 64; ++in) {
+    std::array<std::uint64_t, 27> voxels{};
+    const int x = in >> 4, y = (in >> 2) & 3, z = in & 3;
+    for (int i = x - 1; i <= x + 1; ++i) {
+      for (int j = y - 1; j <= y + 1; ++j) {
+        for (int k = z - 1; k <= z + 1; ++k) {
+          voxels[(((i >> 2) + 1) * 3 + ((j >> 2) + 1)) * 3 + ((k >> 2) + 1)] |=
+              std::uint64_t{1} << ((((i & 3) << 2) | (j & 3)) << 2 | (k & 3));
         }
       }
+    }
+    for (int a = 0; a < 27; ++a) {
+      if (voxels[a] != 0) out[in].brick[out[in].count++] = {a, voxels[a]};
     }
   }
   return out;
 }();
 
+// The normal of the PCA of the points `means` (about any origin) when they form a plane
+// (max_surface_variation), else none.
+std::optional<Eigen::Vector3d> PlaneNormal(const Eigen::Vector3d* means, int count,
+                                           double max_surface_variation) {
+  if (count < 3) return std::nullopt;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (int k = 0; k < count; ++k) mean += means[k];
+  mean /= static_cast<double>(count);
+  double a00 = 0.0, a01 = 0.0, a02 = 0.0, a11 = 0.0, a12 = 0.0, a22 = 0.0;
+  for (int k = 0; k < count; ++k) {
+    const Eigen::Vector3d d = means[k] - mean;
+    a00 += d.x() * d.x();
+    a01 += d.x() * d.y();
+    a02 += d.x() * d.z();
+    a11 += d.y() * d.y();
+    a12 += d.y() * d.z();
+    a22 += d.z() * d.z();
+  }
+  const internal::SymmetricEigen3Result eig =
+      internal::SolveSymmetricEigen3(a00, a01, a02, a11, a12, a22);
+  if (!(eig.l2 > 1e-9 * std::max(eig.l3, 1e-12))) return std::nullopt;  // collinear, one spot
+  if (eig.l1 > max_surface_variation * (eig.l1 + eig.l2 + eig.l3)) {
+    return std::nullopt;  // an edge, a corner, a streak
+  }
+  return eig.v1;
+}
+
 }  // namespace
 
-// The voxels in bricks of 4^3: an open-addressing table (linear probing, at most half full) from
-// a brick's key to the brick, each brick the indices of its voxels (-1: none). A tile of voxels
-// is then read brick by brick, and one probe finds a voxel's 63 brick neighbours too.
+// The voxels: per voxel (in the order they were added) the sum and count of its points, its mean
+// and its normal. A normal is computed when a query first needs it (the voxel is nearer than
+// the answer) and kept until an Add changes a voxel within reach of it. The voxels are found
+// through bricks of 4^3, each the indices of its voxels and the bricks around it; an
+// open-addressing table (linear probing, at most half full) maps a brick's key to the brick.
 struct RegistrationTarget::Voxels {
-  struct Voxel {
-    Eigen::Vector3d sum{Eigen::Vector3d::Zero()};
-    int count{0};
-    bool dirty{false};       // points added since the last Prepare
-    bool affected{false};    // Prepare: its normal is to be recomputed
-    bool has_normal{false};  // its neighbourhood is a plane (max_surface_variation)
-    Eigen::Vector3d normal{Eigen::Vector3d::Zero()};
-    Eigen::Vector3d mean{Eigen::Vector3d::Zero()};  // sum / count, set by Prepare
-    const Eigen::Vector3d& Mean() const { return mean; }
-  };
   static constexpr int kBrickBits = 2;
   static constexpr std::int64_t kBrickSide = std::int64_t{1} << kBrickBits;
-  using Brick = std::array<std::int32_t, kBrickSide * kBrickSide * kBrickSide>;
+  static constexpr int kBrickVoxels = 64;
   static constexpr std::int64_t kEmpty = -1;  // keys are non-negative
+  // What is known of a voxel's normal.
+  enum class Normal : std::uint8_t { kStale, kPlane, kNone };
+  struct Brick {
+    std::array<std::int32_t, kBrickVoxels> voxel;  // by InBrick; -1: none
+    std::array<std::int32_t, 27> near;  // the bricks around, by Around(dx, dy, dz); -1: none
+    std::uint64_t occupied{0};          // bit InBrick: voxel >= 0
+    std::int64_t key{kEmpty};
+    std::uint32_t changed{0};  // the Add that last changed one of its voxels
+    std::uint32_t staled{0};   // the Add that last marked its normals stale
+  };
+  static const Brick kNoBrick;  // the brick of no voxels
   struct Slot {
     std::int64_t key{kEmpty};
     std::int32_t brick{-1};
   };
+  // The voxel a query point is in (its key) and that voxel's brick (-1: none); the centre of the
+  // block of 27 voxels a query looks at first.
+  struct Block {
+    std::int64_t key{kEmpty};
+    std::int32_t home{-1};
+  };
+  // The answer of a query: the voxel (-1: none), the nearest other voxel that may have a plane
+  // (-1: none), and a lower bound on the distance from the query point of every voxel with a
+  // plane but those two.
+  struct Answer {
+    std::int32_t voxel{-1}, second{-1};
+    double rest_m{0.0};
+  };
+  struct Search;
+  // For a place in a brick, a brick around (its index in `around`) that the place's disc
+  // (DiscOffsets) reaches, and which of its voxels it reaches.
+  struct DiscBrick {
+    std::int32_t around;
+    std::uint64_t voxels;
+  };
 
   explicit Voxels(const RegistrationOptions& options)
-      : normal_offsets(BlockOffsets(NormalReach(options))) {
-    // The offsets whose voxel can hold a mean within normal_radius_m of a mean in the centre
-    // voxel: the two boxes are at least voxel * sqrt(sum of (|d| - 1)^2 over |d| > 1) apart.
-    const int reach = NormalReach(options);
-    const double r = options.normal_radius_m / options.voxel_m;
-    std::size_t i = 0;
-    for (int dx = -reach; dx <= reach; ++dx) {
-      for (int dy = -reach; dy <= reach; ++dy) {
-        for (int dz = -reach; dz <= reach; ++dz, ++i) {
-          double gap2 = 0.0;
-          for (const int d : {dx, dy, dz}) {
-            const double beyond = std::max(0, std::abs(d) - 1);
-            gap2 += beyond * beyond;
-          }
-          if (gap2 <= r * r * (1.0 + 1e-9)) within_radius.push_back(i);
-        }
-      }
-    }
+      : reach_bricks((NormalReach(options) + kBrickSide - 1) / kBrickSide),
+        around(static_cast<std::size_t>(Cube(2 * reach_bricks + 1))),
+        max_surface_variation(options.max_surface_variation),
+        normal_r2(options.normal_radius_m * options.normal_radius_m),
+        scratch(DiscOffsets(options).size()) {
+    MakeDiscBricks(DiscOffsets(options));
   }
 
-  // The key of a brick from its coordinates (voxel fields >> kBrickBits), and of a voxel's brick.
+  // Key arithmetic: a brick's key from its coordinates (voxel fields >> kBrickBits), a voxel's
+  // brick, a voxel's place in its brick, a brick's place among the 27 around one (`near`).
   static std::int64_t BrickKey(std::int64_t bx, std::int64_t by, std::int64_t bz) {
     return (bx << 42) | (by << 21) | bz;
   }
@@ -169,77 +232,477 @@ struct RegistrationTarget::Voxels {
     return BrickKey((key >> 42) >> kBrickBits, ((key >> 21) & kFieldMask) >> kBrickBits,
                     (key & kFieldMask) >> kBrickBits);
   }
-  // A voxel's place in its brick.
-  static std::size_t InBrick(std::int64_t x, std::int64_t y, std::int64_t z) {
+  static int InBrick(std::int64_t x, std::int64_t y, std::int64_t z) {
     const std::int64_t m = kBrickSide - 1;
-    return static_cast<std::size_t>((((x & m) << kBrickBits) | (y & m)) << kBrickBits | (z & m));
+    return static_cast<int>((((x & m) << kBrickBits) | (y & m)) << kBrickBits | (z & m));
   }
-  static std::size_t InBrick(std::int64_t key) {
+  static int InBrick(std::int64_t key) {
     return InBrick(key >> 42, (key >> 21) & kFieldMask, key & kFieldMask);
   }
+  static int Around(int dx, int dy, int dz) { return ((dx + 1) * 3 + (dy + 1)) * 3 + (dz + 1); }
 
+  // The table.
   std::size_t Home(std::int64_t brick_key) const {
     const std::uint64_t h = static_cast<std::uint64_t>(brick_key) * 0x9E3779B97F4A7C15ull;
     return static_cast<std::size_t>(h ^ (h >> 29)) & (slots.size() - 1);
   }
-  const Brick* FindBrick(std::int64_t brick_key) const {
+  std::int32_t FindBrick(std::int64_t brick_key) const {
     for (std::size_t i = Home(brick_key);; i = (i + 1) & (slots.size() - 1)) {
       const Slot& s = slots[i];
-      if (s.key == brick_key) return &bricks[static_cast<std::size_t>(s.brick)];
-      if (s.key == kEmpty) return nullptr;
+      if (s.key == brick_key) return s.brick;
+      if (s.key == kEmpty) return -1;
     }
   }
-  Voxel* At(const Brick& brick, std::size_t in) {
-    const std::int32_t k = brick[in];
-    return k < 0 ? nullptr : &voxels[static_cast<std::size_t>(k)];
-  }
-  Voxel* Find(std::int64_t key) {
-    const Brick* brick = FindBrick(BrickOf(key));
-    return brick == nullptr ? nullptr : At(*brick, InBrick(key));
-  }
-  const Voxel* Find(std::int64_t key) const { return const_cast<Voxels*>(this)->Find(key); }
-  // The voxel of `key`, added empty when new.
-  Voxel& Insert(std::int64_t key) {
-    std::int32_t& k = bricks[InsertBrick(BrickOf(key))][InBrick(key)];
-    if (k < 0) {
-      k = static_cast<std::int32_t>(voxels.size());
-      voxels.emplace_back();
+  // The brick (dx, dy, dz) bricks from brick b: through its links when adjacent.
+  std::int32_t BrickNear(std::int32_t b, std::int64_t dx, std::int64_t dy, std::int64_t dz) const {
+    if (std::max({std::abs(dx), std::abs(dy), std::abs(dz)}) <= 1) {
+      return bricks[b]
+          .near[Around(static_cast<int>(dx), static_cast<int>(dy), static_cast<int>(dz))];
     }
-    return voxels[static_cast<std::size_t>(k)];
+    const std::int64_t k = bricks[b].key;
+    return FindBrick(
+        BrickKey((k >> 42) + dx, ((k >> 21) & kFieldMask) + dy, (k & kFieldMask) + dz));
   }
-  std::size_t InsertBrick(std::int64_t brick_key) {
-    if (2 * (bricks.size() + 1) > slots.size()) Grow();
-    for (std::size_t i = Home(brick_key);; i = (i + 1) & (slots.size() - 1)) {
-      Slot& s = slots[i];
-      if (s.key == brick_key) return static_cast<std::size_t>(s.brick);
-      if (s.key == kEmpty) {
-        s = {brick_key, static_cast<std::int32_t>(bricks.size())};
-        bricks.emplace_back().fill(-1);
-        return bricks.size() - 1;
+  // The capacity of `other`'s arrays, so that a copy grows as the original does.
+  void ReserveLike(const Voxels& other) {
+    bricks.reserve(other.bricks.capacity());
+    sum.reserve(other.sum.capacity());
+    count.reserve(other.count.capacity());
+    mean.reserve(other.mean.capacity());
+    normal.reserve(other.normal.capacity());
+    state.reserve(other.state.capacity());
+    brick_of.reserve(other.brick_of.capacity());
+    place.reserve(other.place.capacity());
+    added.reserve(other.added.capacity());
+  }
+
+  // Adding points.
+  std::int32_t InsertBrick(std::int64_t brick_key);
+  void LinkBrick(std::int32_t b);
+  void Grow();
+  std::int32_t InsertVoxel(std::int64_t key);
+  void Accumulate(const Eigen::Vector3d& p, std::int64_t key);
+  void MarkStaleAround(std::int32_t b);
+  void Refresh();
+  // Normals.
+  void MakeDiscBricks(const std::vector<std::array<int, 3>>& disc);
+  void LoadAround(std::int32_t home);
+  int GatherDisc(std::int32_t v);
+  bool HasPlane(std::int32_t v);
+  // Queries.
+  void Examine(const std::int32_t* voxel, int count, Search* s);
+  void ExamineBrick(std::int32_t b, std::uint64_t voxels, Search* s);
+  std::int32_t BrickAround(const Block& block, int around) const;
+  void ExamineBlock(const Block& block, Search* s);
+  double BrickGap2(std::int64_t bx, std::int64_t by, std::int64_t bz, const Eigen::Vector3d& p,
+                   double voxel_m) const;
+  void SearchBricks(double voxel_m, const Block& block, Search* s);
+  Answer Nearest(const Eigen::Vector3d& p, double voxel_m, double max_d2, std::int32_t start,
+                 double margin, Block* block);
+
+  // The table and the bricks.
+  std::vector<Slot> slots = std::vector<Slot>(256);  // a power of two
+  std::vector<Brick> bricks;
+  // Per voxel, in the order added.
+  std::vector<Eigen::Vector3d> sum;
+  std::vector<std::int32_t> count;
+  std::vector<Eigen::Vector3d> mean;  // sum / count after every Add
+  std::vector<Eigen::Vector3d> normal;
+  std::vector<Normal> state;
+  std::vector<std::int32_t> brick_of;
+  std::vector<std::uint8_t> place;   // InBrick
+  std::vector<std::uint32_t> added;  // the Add that last gave it points
+  // Adding points: the Add calls that added points, the voxels and bricks the current one changed
+  // and the brick of its last point.
+  std::uint32_t adds{0};
+  std::vector<std::int32_t> dirty;
+  std::vector<std::int32_t> changed_bricks;
+  std::int64_t last_brick_key{kEmpty};
+  std::int32_t last_brick{-1};
+  // Normals: disc_bricks by place in a brick, the bricks a disc can reach each way, the bricks
+  // around the voxel whose normal is computed and the means of its disc.
+  std::array<std::vector<DiscBrick>, kBrickVoxels> disc_bricks;
+  std::int64_t reach_bricks;
+  std::vector<const Brick*> around;
+  double max_surface_variation, normal_r2;
+  std::vector<Eigen::Vector3d> scratch;
+};
+
+// Stands in for the bricks that do not exist.
+const RegistrationTarget::Voxels::Brick RegistrationTarget::Voxels::kNoBrick = [] {
+  Brick b;
+  b.voxel.fill(-1);
+  b.near.fill(-1);
+  return b;
+}();
+
+std::int32_t RegistrationTarget::Voxels::InsertBrick(std::int64_t brick_key) {
+  if (2 * (bricks.size() + 1) > slots.size()) Grow();
+  for (std::size_t i = Home(brick_key);; i = (i + 1) & (slots.size() - 1)) {
+    Slot& s = slots[i];
+    if (s.key == brick_key) return s.brick;
+    if (s.key == kEmpty) {
+      const auto b = static_cast<std::int32_t>(bricks.size());
+      s = {brick_key, b};
+      Brick& brick = bricks.emplace_back();
+      brick.voxel.fill(-1);
+      brick.near.fill(-1);
+      brick.key = brick_key;
+      LinkBrick(b);
+      return b;
+    }
+  }
+}
+
+// Links a new brick with the bricks around it, both ways.
+void RegistrationTarget::Voxels::LinkBrick(std::int32_t b) {
+  const std::int64_t k = bricks[b].key;
+  for (int dx = -1; dx <= 1; ++dx) {
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dz = -1; dz <= 1; ++dz) {
+        const std::int32_t n = FindBrick(
+            BrickKey((k >> 42) + dx, ((k >> 21) & kFieldMask) + dy, (k & kFieldMask) + dz));
+        if (n < 0) continue;
+        bricks[b].near[Around(dx, dy, dz)] = n;
+        bricks[n].near[Around(-dx, -dy, -dz)] = b;
       }
     }
   }
-  void Grow() {
-    std::vector<Slot> old(2 * slots.size());
-    old.swap(slots);
-    for (const Slot& s : old) {
-      if (s.key == kEmpty) continue;
-      std::size_t i = Home(s.key);
-      while (slots[i].key != kEmpty) i = (i + 1) & (slots.size() - 1);
-      slots[i] = s;
+}
+
+void RegistrationTarget::Voxels::Grow() {
+  std::vector<Slot> old(2 * slots.size());
+  old.swap(slots);
+  for (const Slot& s : old) {
+    if (s.key == kEmpty) continue;
+    std::size_t i = Home(s.key);
+    while (slots[i].key != kEmpty) i = (i + 1) & (slots.size() - 1);
+    slots[i] = s;
+  }
+}
+
+// The voxel of `key`, added empty when new.
+std::int32_t RegistrationTarget::Voxels::InsertVoxel(std::int64_t key) {
+  // Consecutive points of a frame mostly fall into the same brick.
+  const std::int64_t brick_key = BrickOf(key);
+  if (brick_key != last_brick_key) {
+    last_brick_key = brick_key;
+    last_brick = InsertBrick(brick_key);
+  }
+  const std::int32_t b = last_brick;
+  const int in = InBrick(key);
+  std::int32_t& v = bricks[b].voxel[in];
+  if (v >= 0) return v;
+  v = static_cast<std::int32_t>(mean.size());
+  bricks[b].occupied |= std::uint64_t{1} << in;
+  sum.emplace_back(Eigen::Vector3d::Zero());
+  count.push_back(0);
+  mean.emplace_back(Eigen::Vector3d::Zero());
+  normal.emplace_back(Eigen::Vector3d::Zero());
+  state.push_back(Normal::kStale);
+  brick_of.push_back(b);
+  place.push_back(static_cast<std::uint8_t>(in));
+  added.push_back(0);
+  return v;
+}
+
+void RegistrationTarget::Voxels::Accumulate(const Eigen::Vector3d& p, std::int64_t key) {
+  const std::int32_t v = InsertVoxel(key);
+  sum[v] += p;
+  ++count[v];
+  if (added[v] != adds) {
+    added[v] = adds;
+    dirty.push_back(v);
+  }
+}
+
+// Marks stale the normals of every voxel in the bricks a disc from brick b can reach.
+void RegistrationTarget::Voxels::MarkStaleAround(std::int32_t b) {
+  const std::int64_t r = reach_bricks;
+  for (std::int64_t dx = -r; dx <= r; ++dx) {
+    for (std::int64_t dy = -r; dy <= r; ++dy) {
+      for (std::int64_t dz = -r; dz <= r; ++dz) {
+        const std::int32_t n = BrickNear(b, dx, dy, dz);
+        if (n < 0 || bricks[n].staled == adds) continue;
+        Brick& brick = bricks[n];
+        brick.staled = adds;
+        for (std::uint64_t bits = brick.occupied; bits != 0; bits &= bits - 1) {
+          state[brick.voxel[std::countr_zero(bits)]] = Normal::kStale;
+        }
+      }
     }
   }
+}
 
-  std::vector<Slot> slots = std::vector<Slot>(256);  // a power of two
-  std::vector<Brick> bricks;
-  std::vector<Voxel> voxels;                 // in the order they were added
-  std::vector<std::int64_t> dirty;           // keys with points added since the last Prepare
-  bool prepared{true};                       // no Add since the last Prepare
-  std::vector<std::int64_t> normal_offsets;  // the block a normal's disc can reach
-  std::vector<std::size_t> within_radius;    // the indices of those a disc can reach
-  std::vector<std::vector<std::array<std::int64_t, 3>>> rings;  // BrickRings(reach) by reach
-  std::vector<Eigen::Vector3d> scratch;                         // a normal's neighbours
+// After an Add: the means of the voxels it gave points, and the normals they can change marked
+// stale.
+void RegistrationTarget::Voxels::Refresh() {
+  changed_bricks.clear();
+  for (const std::int32_t v : dirty) {
+    mean[v] = sum[v] / static_cast<double>(count[v]);
+    Brick& brick = bricks[brick_of[v]];
+    if (brick.changed == adds) continue;
+    brick.changed = adds;
+    changed_bricks.push_back(brick_of[v]);
+  }
+  for (const std::int32_t b : changed_bricks) MarkStaleAround(b);
+  dirty.clear();
+}
+
+// disc_bricks from the disc's offsets (DiscOffsets).
+void RegistrationTarget::Voxels::MakeDiscBricks(const std::vector<std::array<int, 3>>& disc) {
+  const std::int64_t r = reach_bricks, side = 2 * r + 1;
+  for (int in = 0; in < kBrickVoxels; ++in) {
+    std::vector<std::uint64_t> voxels(static_cast<std::size_t>(side * side * side), 0);
+    const int m = static_cast<int>(kBrickSide) - 1;
+    const int xyz[3] = {in >> (2 * kBrickBits), (in >> kBrickBits) & m, in & m};
+    for (const std::array<int, 3>& d : disc) {
+      std::int64_t a = 0;
+      for (int axis = 0; axis < 3; ++axis) a = a * side + ((xyz[axis] + d[axis]) >> kBrickBits) + r;
+      voxels[static_cast<std::size_t>(a)] |=
+          std::uint64_t{1} << InBrick(xyz[0] + d[0], xyz[1] + d[1], xyz[2] + d[2]);
+    }
+    for (std::size_t a = 0; a < voxels.size(); ++a) {
+      if (voxels[a] != 0) disc_bricks[in].push_back({static_cast<std::int32_t>(a), voxels[a]});
+    }
+  }
+}
+
+// The bricks a disc from brick `home` can reach into `around` (kNoBrick: none).
+void RegistrationTarget::Voxels::LoadAround(std::int32_t home) {
+  const std::int64_t r = reach_bricks;
+  std::size_t a = 0;
+  for (std::int64_t dx = -r; dx <= r; ++dx) {
+    for (std::int64_t dy = -r; dy <= r; ++dy) {
+      for (std::int64_t dz = -r; dz <= r; ++dz, ++a) {
+        const std::int32_t b = BrickNear(home, dx, dy, dz);
+        around[a] = b < 0 ? &kNoBrick : &bricks[b];
+      }
+    }
+  }
+}
+
+// The means within normal_radius_m of voxel v's mean (v's own included), less v's mean, into
+// scratch; returns how many. Only the voxels that exist in the bricks the disc reaches are
+// looked at.
+int RegistrationTarget::Voxels::GatherDisc(std::int32_t v) {
+  LoadAround(brick_of[v]);
+  const Eigen::Vector3d& centre = mean[v];
+  int n = 0;
+  for (const DiscBrick& disc : disc_bricks[place[v]]) {
+    const Brick& brick = *around[static_cast<std::size_t>(disc.around)];
+    for (std::uint64_t bits = brick.occupied & disc.voxels; bits != 0; bits &= bits - 1) {
+      const Eigen::Vector3d d = mean[brick.voxel[std::countr_zero(bits)]] - centre;
+      scratch[n] = d;
+      n += d.squaredNorm() <= normal_r2 ? 1 : 0;
+    }
+  }
+  return n;
+}
+
+// Whether voxel v's neighbourhood is a plane; computes its normal first when stale.
+bool RegistrationTarget::Voxels::HasPlane(std::int32_t v) {
+  if (state[v] == Normal::kStale) {
+    const std::optional<Eigen::Vector3d> n =
+        PlaneNormal(scratch.data(), GatherDisc(v), max_surface_variation);
+    state[v] = n ? Normal::kPlane : Normal::kNone;
+    normal[v] = n.value_or(Eigen::Vector3d::Zero());
+  }
+  return state[v] == Normal::kPlane;
+}
+
+// A search for the voxel with a plane nearest to p, nearer than sqrt(max_d2): the best so far,
+// the nearest other voxel seen that may have a plane, and a lower bound on the distance of every
+// other plane. Beyond the best, the search looks on by `margin`, so that the bound proves the
+// answer for points near p (SourceQueries).
+struct RegistrationTarget::Voxels::Search {
+  Eigen::Vector3d p;
+  double max_d2, margin;
+  std::int32_t best{-1};
+  double best_d2{kInf};  // best's squared distance
+  std::int32_t second{-1};
+  double second_d2{kInf};
+  double rest_d2{kInf};  // no plane but best and second seen so far is nearer than this
+  // The squared radius within which the voxels still matter.
+  double Limit() const {
+    if (best < 0) return max_d2;
+    const double r = std::sqrt(best_d2) + margin;
+    return std::min(max_d2, r * r);
+  }
+  // Voxel v at squared distance d2, which may have a plane and is not the best.
+  void Other(double d2, std::int32_t v) {
+    if (d2 < second_d2) {
+      rest_d2 = std::min(rest_d2, second_d2);
+      second = v;
+      second_d2 = d2;
+    } else {
+      rest_d2 = std::min(rest_d2, d2);
+    }
+  }
 };
+
+// Looks at `count` voxels (at most 64): the nearest with a plane that beats the search's best
+// becomes it (nearest first, so that only the normals of the voxels nearer than the answer are
+// computed); the others within the search's limit bound the other planes (those known to have
+// none aside).
+void RegistrationTarget::Voxels::Examine(const std::int32_t* voxel, int count, Search* s) {
+  std::array<double, kBrickVoxels> d2;
+  for (int i = 0; i < count; ++i) d2[i] = (mean[voxel[i]] - s->p).squaredNorm();
+  for (;;) {
+    int nearest = -1;
+    double nearest_d2 = std::min(s->best_d2, s->max_d2);
+    for (int i = 0; i < count; ++i) {
+      if (d2[i] < nearest_d2 && voxel[i] != s->best) {
+        nearest = i;
+        nearest_d2 = d2[i];
+      }
+    }
+    if (nearest < 0) break;
+    d2[nearest] = kInf;  // looked at
+    if (!HasPlane(voxel[nearest])) continue;
+    if (s->best >= 0) s->Other(s->best_d2, s->best);
+    s->best = voxel[nearest];
+    s->best_d2 = nearest_d2;
+    break;
+  }
+  const double limit = s->Limit();
+  for (int i = 0; i < count; ++i) {
+    if (d2[i] < limit && voxel[i] != s->best && state[voxel[i]] != Normal::kNone) {
+      s->Other(d2[i], voxel[i]);
+    }
+  }
+}
+
+// Examines the voxels of brick b that `voxels` (bits by InBrick) selects.
+void RegistrationTarget::Voxels::ExamineBrick(std::int32_t b, std::uint64_t voxels, Search* s) {
+  const Brick& brick = bricks[b];
+  std::array<std::int32_t, kBrickVoxels> voxel;
+  int count = 0;
+  for (std::uint64_t bits = brick.occupied & voxels; bits != 0; bits &= bits - 1) {
+    voxel[count++] = brick.voxel[std::countr_zero(bits)];
+  }
+  Examine(voxel.data(), count, s);
+}
+
+// The brick `around` (by Around) from the block's voxel's brick, -1: none.
+std::int32_t RegistrationTarget::Voxels::BrickAround(const Block& block, int around) const {
+  if (block.home >= 0) return bricks[block.home].near[around];
+  const std::int64_t k = block.key;
+  return FindBrick(BrickKey(((k >> 42) >> kBrickBits) + around / 9 - 1,
+                            (((k >> 21) & kFieldMask) >> kBrickBits) + around / 3 % 3 - 1,
+                            ((k & kFieldMask) >> kBrickBits) + around % 3 - 1));
+}
+
+// Examines the 27 voxels around the block's.
+void RegistrationTarget::Voxels::ExamineBlock(const Block& block, Search* s) {
+  std::array<std::int32_t, 27> voxel;
+  int count = 0;
+  const BlockBricks& near = kBlockBricks[InBrick(block.key)];
+  for (int k = 0; k < near.count; ++k) {
+    const std::int32_t b = BrickAround(block, near.brick[k].around);
+    if (b < 0) continue;
+    const Brick& brick = bricks[b];
+    for (std::uint64_t bits = brick.occupied & near.brick[k].voxels; bits != 0; bits &= bits - 1) {
+      voxel[count++] = brick.voxel[std::countr_zero(bits)];
+    }
+  }
+  Examine(voxel.data(), count, s);
+}
+
+// The squared distance from p to the box of the brick at (bx, by, bz) (key fields); infinite
+// beyond the key range (no voxels there).
+double RegistrationTarget::Voxels::BrickGap2(std::int64_t bx, std::int64_t by, std::int64_t bz,
+                                             const Eigen::Vector3d& p, double v) const {
+  const double brick_m = v * kBrickSide;
+  const std::array<std::int64_t, 3> b = {bx, by, bz};
+  double gap2 = 0.0;
+  for (int a = 0; a < 3; ++a) {
+    if (b[a] < 0 || b[a] > (kFieldMask >> kBrickBits)) return kInf;
+    const double lo = static_cast<double>((b[a] << kBrickBits) - kKeyOffset) * v;
+    const double gap = std::max({0.0, lo - p[a], p[a] - (lo + brick_m)});
+    gap2 += gap * gap;
+  }
+  return gap2;
+}
+
+// Continues the search in the bricks its limit reaches (the block's voxels already examined):
+// the bricks around the block's through its links when the limit reaches no farther, else those
+// of the cube of bricks around it that the limit reaches (every brick when the cube holds more
+// bricks than the map).
+void RegistrationTarget::Voxels::SearchBricks(double v, const Block& block, Search* s) {
+  const double reach_bricks = std::ceil(std::sqrt(s->Limit()) / (v * kBrickSide)),
+               span = 2.0 * reach_bricks + 1.0;
+  const auto gap_of = [&](std::int32_t b) {
+    const std::int64_t k = bricks[b].key;
+    return BrickGap2(k >> 42, (k >> 21) & kFieldMask, k & kFieldMask, s->p, v);
+  };
+  if (block.home >= 0 && reach_bricks <= 1.0) {
+    std::array<std::uint64_t, 27> examined{};
+    const BlockBricks& near = kBlockBricks[InBrick(block.key)];
+    for (int k = 0; k < near.count; ++k) examined[near.brick[k].around] = near.brick[k].voxels;
+    const std::array<std::int32_t, 27>& around = bricks[block.home].near;
+    for (int a = 0; a < 27; ++a) {
+      if (around[a] >= 0 && gap_of(around[a]) < s->Limit()) {
+        ExamineBrick(around[a], ~examined[a], s);
+      }
+    }
+  } else if (span * span * span <= static_cast<double>(bricks.size())) {
+    const auto reach = static_cast<std::int64_t>(reach_bricks);  // below the cube root of bricks
+    const std::int64_t k = block.key, hx = (k >> 42) >> kBrickBits,
+                       hy = ((k >> 21) & kFieldMask) >> kBrickBits,
+                       hz = (k & kFieldMask) >> kBrickBits;
+    for (std::int64_t x = hx - reach; x <= hx + reach; ++x) {
+      for (std::int64_t y = hy - reach; y <= hy + reach; ++y) {
+        for (std::int64_t z = hz - reach; z <= hz + reach; ++z) {
+          if (BrickGap2(x, y, z, s->p, v) >= s->Limit()) continue;
+          const std::int32_t b = FindBrick(BrickKey(x, y, z));
+          if (b >= 0) ExamineBrick(b, ~std::uint64_t{0}, s);
+        }
+      }
+    }
+  } else {
+    for (const Slot& slot : slots) {
+      if (slot.key != kEmpty && gap_of(slot.brick) < s->Limit()) {
+        ExamineBrick(slot.brick, ~std::uint64_t{0}, s);
+      }
+    }
+  }
+  s->rest_d2 = std::min(s->rest_d2, s->Limit());  // nothing beyond was looked at
+}
+
+// The voxel with a plane nearest to p nearer than sqrt(max_d2) (-1: none) and a lower bound on
+// the distance of every other plane, from `start` (a voxel with a plane, or -1): from the 27
+// voxels around p (`block`, loaded unless it holds them) when they decide, else from the bricks
+// around.
+RegistrationTarget::Voxels::Answer RegistrationTarget::Voxels::Nearest(const Eigen::Vector3d& p,
+                                                                       double v, double max_d2,
+                                                                       std::int32_t start,
+                                                                       double margin,
+                                                                       Block* block) {
+  Search s{p, max_d2, margin};
+  if (start >= 0) {
+    const double d2 = (mean[start] - p).squaredNorm();
+    if (d2 < max_d2) {
+      s.best = start;
+      s.best_d2 = d2;
+    }
+  }
+  const Eigen::Vector3d c = (p / v).array().floor();  // p is within the key range
+  const std::int64_t key = KeyOf(c);
+  if (block->key != key) *block = {key, FindBrick(BrickOf(key))};
+  ExamineBlock(*block, &s);
+  // The 27 voxels around p decide when what they hold is nearer than the block's boundary: every
+  // point outside them is at least `guard` from p.
+  const Eigen::Array3d in = p.array() - c.array() * v;  // p's place within its voxel, [0, v)
+  const double guard = v + std::max(0.0, in.min(v - in).minCoeff()) - 1e-9;  // 1 nm: rounding
+  if (s.Limit() > guard * guard) {
+    SearchBricks(v, *block, &s);
+  } else {
+    s.rest_d2 = std::min(s.rest_d2, s.Limit());  // nothing beyond was looked at
+  }
+  if (s.best < 0) return {};
+  return {s.best, s.second, std::sqrt(s.rest_d2)};
+}
 
 RegistrationTarget::RegistrationTarget(const RegistrationOptions& options) : options_(options) {
   options_.Validate();
@@ -249,7 +712,9 @@ RegistrationTarget::~RegistrationTarget() = default;
 RegistrationTarget::RegistrationTarget(const RegistrationTarget& other)
     : options_(other.options_),
       voxels_(other.voxels_ ? std::make_unique<Voxels>(*other.voxels_) : nullptr),
-      skipped_(other.skipped_) {}
+      skipped_(other.skipped_) {
+  if (voxels_) voxels_->ReserveLike(*other.voxels_);
+}
 RegistrationTarget& RegistrationTarget::operator=(const RegistrationTarget& other) {
   if (this != &other) *this = RegistrationTarget(other);
   return *this;
@@ -258,310 +723,117 @@ RegistrationTarget::RegistrationTarget(RegistrationTarget&&) noexcept = default;
 RegistrationTarget& RegistrationTarget::operator=(RegistrationTarget&&) noexcept = default;
 
 std::size_t RegistrationTarget::size() const {
-  return voxels_ ? voxels_->voxels.size() : 0;
+  return voxels_ ? voxels_->mean.size() : 0;
 }
 
 void RegistrationTarget::Add(const std::vector<Eigen::Vector3d>& points_W) {
   Voxels& voxels = *voxels_;
+  ++voxels.adds;
   for (const Eigen::Vector3d& p : points_W) {
     Eigen::Vector3d c;
     if (!p.allFinite() || p.cwiseAbs().maxCoeff() > 1e4 || !VoxelIndex(p, options_.voxel_m, &c)) {
       ++skipped_;
       continue;
     }
-    const std::int64_t key = KeyOf(c);
-    Voxels::Voxel& v = voxels.Insert(key);
-    if (!v.dirty) voxels.dirty.push_back(key);
-    v.sum += p;
-    ++v.count;
-    v.dirty = true;
+    voxels.Accumulate(p, KeyOf(c));
   }
-  if (!voxels.dirty.empty()) {
-    voxels.prepared = false;
-  }
-}
-
-namespace {
-
-// The normal of the PCA of `means` when they form a plane (max_surface_variation), else none.
-std::optional<Eigen::Vector3d> PlaneNormal(const std::vector<Eigen::Vector3d>& means,
-                                           double max_surface_variation) {
-  if (means.size() < 3) return std::nullopt;
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (const Eigen::Vector3d& m : means) mean += m;
-  mean /= static_cast<double>(means.size());
-  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
-  for (const Eigen::Vector3d& m : means) scatter += (m - mean) * (m - mean).transpose();
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(scatter);
-  const Eigen::Vector3d l = eig.eigenvalues();
-  if (!(l(1) > 1e-9 * std::max(l(2), 1e-12))) return std::nullopt;  // collinear, one spot
-  if (l(0) > max_surface_variation * l.sum()) return std::nullopt;  // an edge, a corner, a streak
-  return Eigen::Vector3d(eig.eigenvectors().col(0));
-}
-
-}  // namespace
-
-namespace {
-
-// Voxels are visited in tiles of kTile^3: a tile's voxels and `reach` around them are read from
-// the table once into a dense block, where the blocks of neighbouring voxels overlap heavily.
-constexpr int kTileBits = 4;
-constexpr std::int64_t kTile = std::int64_t{1} << kTileBits;
-
-std::int64_t TileOf(std::int64_t key) {
-  return (((key >> 42) >> kTileBits) << 42) | ((((key >> 21) & kFieldMask) >> kTileBits) << 21) |
-         ((key & kFieldMask) >> kTileBits);
-}
-
-}  // namespace
-
-// The voxels of one tile and `reach` voxels around it, looked up once.
-class RegistrationTarget::TileBlock {
- public:
-  using Voxel = Voxels::Voxel;
-  // The block of BlockOffsets(reach), in its order.
-  explicit TileBlock(int reach) : reach_(reach), side_(kTile + 2 * reach) {
-    cells_.resize(static_cast<std::size_t>(side_ * side_ * side_));
-    for (int dx = -reach; dx <= reach; ++dx) {
-      for (int dy = -reach; dy <= reach; ++dy) {
-        for (int dz = -reach; dz <= reach; ++dz) steps_.push_back((dx * side_ + dy) * side_ + dz);
-      }
-    }
-  }
-  // Reads the tile `tile` (TileOf) and its margin from the table, brick by brick.
-  void Load(Voxels& voxels, std::int64_t tile) {
-    x0_ = ((tile >> 42) << kTileBits) - reach_;
-    y0_ = (((tile >> 21) & kFieldMask) << kTileBits) - reach_;
-    z0_ = ((tile & kFieldMask) << kTileBits) - reach_;
-    std::fill(cells_.begin(), cells_.end(), nullptr);
-    const int b = Voxels::kBrickBits;
-    for (std::int64_t bx = x0_ >> b; bx <= (x0_ + side_ - 1) >> b; ++bx) {
-      for (std::int64_t by = y0_ >> b; by <= (y0_ + side_ - 1) >> b; ++by) {
-        for (std::int64_t bz = z0_ >> b; bz <= (z0_ + side_ - 1) >> b; ++bz) {
-          const Voxels::Brick* brick = voxels.FindBrick(Voxels::BrickKey(bx, by, bz));
-          if (brick != nullptr) LoadBrick(voxels, *brick, bx << b, by << b, bz << b);
-        }
-      }
-    }
-  }
-  // The cells of `brick` (its first voxel at x, y, z) that lie in the block.
-  void LoadBrick(Voxels& voxels, const Voxels::Brick& brick, std::int64_t x, std::int64_t y,
-                 std::int64_t z) {
-    const std::int64_t side = Voxels::kBrickSide;
-    for (std::int64_t i = std::max(x, x0_); i < std::min(x + side, x0_ + side_); ++i) {
-      for (std::int64_t j = std::max(y, y0_); j < std::min(y + side, y0_ + side_); ++j) {
-        for (std::int64_t k = std::max(z, z0_); k < std::min(z + side, z0_ + side_); ++k) {
-          cells_[static_cast<std::size_t>(((i - x0_) * side_ + (j - y0_)) * side_ + (k - z0_))] =
-              voxels.At(brick, Voxels::InBrick(i, j, k));
-        }
-      }
-    }
-  }
-  // The cell of `key` (a voxel of the loaded tile).
-  std::int64_t Cell(std::int64_t key) const {
-    return (((key >> 42) - x0_) * side_ + (((key >> 21) & kFieldMask) - y0_)) * side_ +
-           ((key & kFieldMask) - z0_);
-  }
-  // The voxel `offsets[i]` away from the cell `cell`, or null.
-  Voxel* At(std::int64_t cell, std::size_t i) const {
-    return cells_[static_cast<std::size_t>(cell + steps_[i])];
-  }
-  // Cells a load reads: a tile is worth loading for more than side^3 / offsets lookups.
-  std::size_t cells() const { return cells_.size(); }
-
- private:
-  std::int64_t reach_, side_;
-  std::int64_t x0_{0}, y0_{0}, z0_{0};
-  std::vector<Voxel*> cells_;
-  std::vector<std::int64_t> steps_;  // the offsets as steps in cells_
-};
-
-void RegistrationTarget::Prepare() const {
-  Voxels& voxels = *voxels_;
-  TileBlock block(NormalReach(options_));
-  // Calls visit(key, neighbour(i)) for every voxel of `keys`, neighbour(i) being its voxel
-  // normal_offsets[i] away (or null): through a loaded tile where a tile holds enough of them.
-  const auto for_each_block = [&](std::vector<std::int64_t> keys, const auto& visit) {
-    std::sort(keys.begin(), keys.end(),
-              [](std::int64_t a, std::int64_t b) { return TileOf(a) < TileOf(b); });
-    for (std::size_t first = 0; first < keys.size();) {
-      const std::int64_t tile = TileOf(keys[first]);
-      std::size_t last = first;
-      while (last < keys.size() && TileOf(keys[last]) == tile) ++last;
-      const bool load = (last - first) * voxels.normal_offsets.size() > block.cells();
-      if (load) block.Load(voxels, tile);
-      for (std::size_t k = first; k < last; ++k) {
-        const std::int64_t key = keys[k], cell = load ? block.Cell(key) : 0;
-        visit(key, [&](std::size_t i) {
-          return load ? block.At(cell, i) : voxels.Find(key + voxels.normal_offsets[i]);
-        });
-      }
-      first = last;
-    }
-  };
-  // 1. The means of the voxels changed since the last Prepare, and the voxels whose disc can
-  //    reach one of them.
-  for (const std::int64_t key : voxels.dirty) {
-    Voxels::Voxel& v = *voxels.Find(key);
-    v.mean = v.sum / v.count;
-  }
-  std::vector<std::int64_t> affected;
-  for_each_block(voxels.dirty, [&](std::int64_t key, const auto& neighbour) {
-    for (const std::size_t i : voxels.within_radius) {
-      Voxels::Voxel* v = neighbour(i);
-      if (v == nullptr || v->affected) continue;
-      v->affected = true;
-      affected.push_back(key + voxels.normal_offsets[i]);
-    }
-  });
-  // 2. Their normals: the PCA of the voxel means within normal_radius_m of each one's mean.
-  const double r2 = options_.normal_radius_m * options_.normal_radius_m;
-  for_each_block(affected, [&](std::int64_t key, const auto& neighbour) {
-    Voxels::Voxel& v = *voxels.Find(key);
-    const Eigen::Vector3d centre = v.Mean();
-    voxels.scratch.clear();
-    for (const std::size_t i : voxels.within_radius) {
-      const Voxels::Voxel* x = neighbour(i);
-      if (x == nullptr) continue;
-      const Eigen::Vector3d m = x->Mean();
-      if ((m - centre).squaredNorm() <= r2) voxels.scratch.push_back(m);
-    }
-    const std::optional<Eigen::Vector3d> normal =
-        PlaneNormal(voxels.scratch, options_.max_surface_variation);
-    v.has_normal = normal.has_value();
-    v.normal = normal.value_or(Eigen::Vector3d::Zero());
-    v.affected = false;
-  });
-  for (const std::int64_t key : voxels.dirty) voxels.Find(key)->dirty = false;
-  voxels.dirty.clear();
-  voxels.prepared = true;
+  voxels.Refresh();
 }
 
 bool RegistrationTarget::Nearest(const Eigen::Vector3d& p_W, double max_distance_m,
                                  Eigen::Vector3d* q_W, Eigen::Vector3d* n_W) const {
-  const Voxels& voxels = *voxels_;
-  if (!voxels.prepared) Prepare();
+  Voxels& voxels = *voxels_;
   Eigen::Vector3d c;
   if (!(max_distance_m > 0.0)) return false;
   if (!VoxelIndex(p_W, options_.voxel_m, &c)) return false;  // no voxel is there (Add)
-  // The 27 voxels around p decide when what they hold is nearer than the block's boundary: every
-  // point outside them is at least `guard` from p.
-  const double v = options_.voxel_m;
-  const Eigen::Array3d in = p_W.array() - c.array() * v;  // p's place within its voxel, [0, v)
-  const double guard = v + std::max(0.0, in.min(v - in).minCoeff()) - 1e-9;  // 1 nm: rounding
-  const std::int64_t key = KeyOf(c);
-  const Voxels::Voxel* best = nullptr;
-  double best_d2 = max_distance_m * max_distance_m;
-  // Per axis, the squared distance from p to the neighbouring voxel below and above.
-  const Eigen::Array3d below = in.square(), above = (v - in).square();
-  for (const NearVoxel& near : kNearVoxels) {
-    double gap2 = 0.0;  // from p to the nearest point of that voxel
-    for (int a = 0; a < 3; ++a) gap2 += near.d[a] < 0 ? below[a] : near.d[a] > 0 ? above[a] : 0.0;
-    if (gap2 >= best_d2) continue;
-    const Voxels::Voxel* x = voxels.Find(key + near.offset);
-    if (x == nullptr || !x->has_normal) continue;
-    const double d2 = (x->Mean() - p_W).squaredNorm();
-    if (d2 < best_d2) {
-      best_d2 = d2;
-      best = x;
-    }
-  }
-  if (best != nullptr && best_d2 <= guard * guard) {
-    *q_W = best->Mean();
-    *n_W = best->normal;
-    return true;
-  }
-  if (best == nullptr && max_distance_m <= guard) return false;
-  return NearestInBricks(p_W, max_distance_m, q_W, n_W);
+  Voxels::Block block;
+  const std::int32_t v =
+      voxels.Nearest(p_W, options_.voxel_m, max_distance_m * max_distance_m, -1, 0.0, &block).voxel;
+  if (v < 0) return false;
+  *q_W = voxels.mean[v];
+  *n_W = voxels.normal[v];
+  return true;
 }
 
 std::vector<RegistrationTarget::Plane> RegistrationTarget::Planes() const {
-  if (!voxels_->prepared) Prepare();
-  std::vector<Plane> out;
-  for (const Voxels::Voxel& v : voxels_->voxels) {
-    if (v.has_normal) out.push_back({v.Mean(), v.normal});
-  }
-  return out;
-}
-
-namespace {
-
-// The bricks around one within `reach` bricks each way, nearest (in rings) first.
-std::vector<std::array<std::int64_t, 3>> BrickRings(int reach) {
-  std::vector<std::array<std::int64_t, 3>> out;
-  for (int ring = 0; ring <= reach; ++ring) {
-    for (int dx = -ring; dx <= ring; ++dx) {
-      for (int dy = -ring; dy <= ring; ++dy) {
-        for (int dz = -ring; dz <= ring; ++dz) {
-          if (std::max({std::abs(dx), std::abs(dy), std::abs(dz)}) == ring)
-            out.push_back({dx, dy, dz});
-        }
-      }
-    }
-  }
-  return out;
-}
-
-}  // namespace
-
-bool RegistrationTarget::NearestInBricks(const Eigen::Vector3d& p_W, double max_distance_m,
-                                         Eigen::Vector3d* q_W, Eigen::Vector3d* n_W) const {
   Voxels& voxels = *voxels_;
-  const double v = options_.voxel_m, brick_m = v * Voxels::kBrickSide;
-  const double reach_bricks = std::ceil(max_distance_m / brick_m), span = 2.0 * reach_bricks + 1.0;
-  // p's brick, in key fields (p is within the key range: Nearest checked it).
-  const Eigen::Vector3d c = (p_W / v).array().floor();
-  const std::int64_t kb = Voxels::kBrickBits;
-  const std::array<std::int64_t, 3> home = {(static_cast<std::int64_t>(c.x()) + kKeyOffset) >> kb,
-                                            (static_cast<std::int64_t>(c.y()) + kKeyOffset) >> kb,
-                                            (static_cast<std::int64_t>(c.z()) + kKeyOffset) >> kb};
-  const Voxels::Voxel* best = nullptr;
-  double best_d2 = max_distance_m * max_distance_m;
-  // The means of the brick at b (key fields), unless its box is farther than the best so far.
-  const auto consider = [&](const std::array<std::int64_t, 3>& b, const Voxels::Brick* brick) {
-    double gap2 = 0.0;  // from p to the brick's box
-    for (int a = 0; a < 3; ++a) {
-      if (b[a] < 0 || b[a] > (kFieldMask >> kb)) return;  // beyond the key range: no voxels
-      const double lo = static_cast<double>((b[a] << kb) - kKeyOffset) * v;
-      const double gap = std::max({0.0, lo - p_W[a], p_W[a] - (lo + brick_m)});
-      gap2 += gap * gap;
+  std::vector<Plane> out;
+  for (std::int32_t v = 0; v < static_cast<std::int32_t>(voxels.mean.size()); ++v) {
+    if (voxels.HasPlane(v)) out.push_back({voxels.mean[v], voxels.normal[v]});
+  }
+  return out;
+}
+
+// The queries of one registration (the target does not change between them): per source point,
+// its last answer, the nearest other voxel that may have a plane, the point they were found for
+// and the bound on every other plane's distance from there. A point that moved by d from there
+// is answered by the nearer of those two while it is nearer than the bound less d (no other
+// plane can have come nearer); else it is searched again, from its last answer.
+class RegistrationTarget::SourceQueries {
+ public:
+  SourceQueries(const RegistrationTarget& target, std::size_t points)
+      : target_(target), last_(points), blocks_(points) {}
+  // RegistrationTarget::Nearest for source point i at p_W.
+  // A point that is to keep its answer while it moves a little (`keep`) is searched a little
+  // past the answer (kMarginVoxels), so that the answer's lead is known.
+  bool Nearest(std::size_t i, const Eigen::Vector3d& p_W, double max_distance_m, bool keep,
+               Eigen::Vector3d* q_W, Eigen::Vector3d* n_W) {
+    if (!(max_distance_m > 0.0)) return false;
+    Voxels& voxels = *target_.voxels_;
+    const double max_d2 = max_distance_m * max_distance_m;
+    Last& last = last_[i];
+    std::int32_t v = Proven(last, p_W, max_d2);
+    if (v == kUnknown) {
+      Eigen::Vector3d c;
+      if (!VoxelIndex(p_W, target_.options_.voxel_m, &c)) return false;  // no voxel is there
+      // From its last answer, else from the last answer found (for a point near the last one).
+      const std::int32_t start = last.voxel >= 0 ? last.voxel : previous_;
+      const double margin = keep ? kMarginVoxels * target_.options_.voxel_m : 0.0;
+      const Voxels::Answer a =
+          voxels.Nearest(p_W, target_.options_.voxel_m, max_d2, start, margin, &blocks_[i]);
+      last = {p_W, a.voxel, a.second, a.rest_m};
+      v = a.voxel;
     }
-    if (gap2 >= best_d2) return;
-    if (brick == nullptr) brick = voxels.FindBrick(Voxels::BrickKey(b[0], b[1], b[2]));
-    if (brick == nullptr) return;
-    for (const std::int32_t k : *brick) {
-      if (k < 0) continue;
-      const Voxels::Voxel& x = voxels.voxels[static_cast<std::size_t>(k)];
-      if (!x.has_normal) continue;
-      const double d2 = (x.Mean() - p_W).squaredNorm();
-      if (d2 < best_d2) {
-        best_d2 = d2;
-        best = &x;
+    if (v < 0) return false;
+    previous_ = v;
+    *q_W = voxels.mean[v];
+    *n_W = voxels.normal[v];
+    return true;
+  }
+
+ private:
+  // How far past its answer a search looks, in voxels: the bound it leaves lets the point move
+  // by about half of it.
+  static constexpr double kMarginVoxels = 0.25;
+  static constexpr std::int32_t kUnknown = -2;
+  struct Last {
+    Eigen::Vector3d p{Eigen::Vector3d::Constant(kInf)};
+    std::int32_t voxel{-1}, second{-1};
+    double rest_m{0.0};
+  };
+  // The answer at p that `last` proves, else kUnknown: the nearer of last's voxel and second
+  // that has a plane, when it is nearer than max and than every other plane can be (1 nm:
+  // rounding).
+  std::int32_t Proven(const Last& last, const Eigen::Vector3d& p, double max_d2) const {
+    if (last.voxel < 0) return kUnknown;
+    Voxels& voxels = *target_.voxels_;
+    std::int32_t v = last.voxel;
+    double d2 = (voxels.mean[v] - p).squaredNorm();
+    if (last.second >= 0) {
+      const double second_d2 = (voxels.mean[last.second] - p).squaredNorm();
+      if (second_d2 < d2 && voxels.HasPlane(last.second)) {
+        v = last.second;
+        d2 = second_d2;
       }
     }
-  };
-  if (span * span * span <= static_cast<double>(voxels.bricks.size())) {
-    const int reach = static_cast<int>(reach_bricks);  // below the cube root of the bricks
-    // The bricks the sphere reaches, in rings around p's (the nearest first prune the rest).
-    if (voxels.rings.size() <= static_cast<std::size_t>(reach)) {
-      voxels.rings.resize(static_cast<std::size_t>(reach) + 1);
-    }
-    auto& ring = voxels.rings[static_cast<std::size_t>(reach)];
-    if (ring.empty()) ring = BrickRings(reach);
-    for (const auto& d : ring) consider({home[0] + d[0], home[1] + d[1], home[2] + d[2]}, nullptr);
-  } else {
-    // A sphere wider than the map: every brick.
-    for (const Voxels::Slot& slot : voxels.slots) {
-      if (slot.key == Voxels::kEmpty) continue;
-      consider({slot.key >> 42, (slot.key >> 21) & kFieldMask, slot.key & kFieldMask},
-               &voxels.bricks[static_cast<std::size_t>(slot.brick)]);
-    }
+    const double bound = last.rest_m - (p - last.p).norm() - 1e-9;
+    return d2 < max_d2 && bound > 0.0 && d2 < bound * bound ? v : kUnknown;
   }
-  if (best == nullptr) return false;
-  *q_W = best->Mean();
-  *n_W = best->normal;
-  return true;
-}
+  const RegistrationTarget& target_;
+  std::vector<Last> last_;
+  std::vector<Voxels::Block> blocks_;  // the voxel of each point's last search and its brick
+  std::int32_t previous_{-1};          // the last answer
+};
 
 namespace {
 
@@ -586,7 +858,8 @@ std::vector<Eigen::Vector3d> SampleSource(const std::vector<Eigen::Vector3d>& po
 
 // The Tukey-weighted normal equations of the point-to-plane residuals n . (X p - q) at the pose
 // (R, t), in the scaled units S (rotation about the camera centre / scale_deg, translation /
-// scale_m), and the inliers (|r| below the kernel) with their squared residuals.
+// scale_m), and the inliers (|r| below the kernel) with their squared residuals; of every
+// `stride`-th source point, q and n from nearest(i, p, &q, &n) for source point i at p.
 struct NormalEquations {
   Matrix6d H{Matrix6d::Zero()};
   Vector6d g{Vector6d::Zero()};
@@ -594,15 +867,15 @@ struct NormalEquations {
   double squared{0.0};
 };
 
-NormalEquations Linearise(const RegistrationTarget& target,
-                          const std::vector<Eigen::Vector3d>& source, const Eigen::Matrix3d& R,
-                          const Eigen::Vector3d& t, double kernel, const Vector6d& scale,
-                          double max_distance) {
+template <class NearestOf>
+NormalEquations Linearise(NearestOf& nearest, const std::vector<Eigen::Vector3d>& source,
+                          const Eigen::Matrix3d& R, const Eigen::Vector3d& t, double kernel,
+                          const Vector6d& scale, std::size_t stride = 1) {
   NormalEquations out;
-  for (const Eigen::Vector3d& p_C : source) {
-    const Eigen::Vector3d p = R * p_C + t;
+  for (std::size_t i = 0; i < source.size(); i += stride) {
+    const Eigen::Vector3d p = R * source[i] + t;
     Eigen::Vector3d q, n;
-    if (!target.Nearest(p, max_distance, &q, &n)) continue;
+    if (!nearest(i, p, &q, &n)) continue;
     const double r = n.dot(p - q);
     if (std::abs(r) >= kernel) continue;
     const double u = 1.0 - (r / kernel) * (r / kernel);
@@ -619,9 +892,11 @@ NormalEquations Linearise(const RegistrationTarget& target,
 }
 
 // The Gauss-Newton step restricted to the directions the data constrains: the eigenvectors of
-// the information H / sigma^2 with eigenvalue at least min_information. In scaled units.
-Vector6d ConstrainedStep(const NormalEquations& eq, const RegistrationOptions& options) {
-  const double weight = 1.0 / (options.residual_sigma_m * options.residual_sigma_m);
+// the information H / sigma^2 (times `points_per_residual`: the source points each residual of
+// eq stands for) with eigenvalue at least min_information. In scaled units.
+Vector6d ConstrainedStep(const NormalEquations& eq, const RegistrationOptions& options,
+                         double points_per_residual) {
+  const double weight = points_per_residual / (options.residual_sigma_m * options.residual_sigma_m);
   const Eigen::SelfAdjointEigenSolver<Matrix6d> eig(weight * eq.H);
   Vector6d step = Vector6d::Zero();
   for (int k = 0; k < 6; ++k) {
@@ -640,18 +915,26 @@ Eigen::Matrix3d Rotation(const Eigen::Vector3d& w) {
   return Eigen::AngleAxisd(angle, w / angle).toRotationMatrix();
 }
 
+// The source points a step at kernel width `kernel` uses: every coarse_stride-th at the widest.
+std::size_t StrideAt(double kernel, const RegistrationOptions& options) {
+  return kernel == options.max_correspondence_m ? static_cast<std::size_t>(options.coarse_stride)
+                                                : 1;
+}
+
 // Iterates ConstrainedStep from (R, t), the kernel halving from max_correspondence_m to
 // tukey_floor_m each time the step converges at the current width (coarse to fine: a wide
 // kernel first lets far-off surfaces pull, a narrow one last keeps outliers out).
-void Iterate(const RegistrationTarget& target, const std::vector<Eigen::Vector3d>& source,
+template <class NearestOf>
+void Iterate(NearestOf& nearest, const std::vector<Eigen::Vector3d>& source,
              const RegistrationOptions& options, const Vector6d& scale, Eigen::Matrix3d* R,
              Eigen::Vector3d* t, RegistrationResult* out) {
   double kernel = options.max_correspondence_m;
   int at_width = 0;
   while (out->iterations < options.max_iterations) {
-    const NormalEquations eq =
-        Linearise(target, source, *R, *t, kernel, scale, options.max_correspondence_m);
-    const Vector6d step = scale.cwiseProduct(ConstrainedStep(eq, options));
+    const std::size_t stride = StrideAt(kernel, options);
+    const NormalEquations eq = Linearise(nearest, source, *R, *t, kernel, scale, stride);
+    const Vector6d step =
+        scale.cwiseProduct(ConstrainedStep(eq, options, static_cast<double>(stride)));
     ++out->iterations;
     ++at_width;
     if (!step.allFinite()) return;
@@ -671,11 +954,12 @@ void Iterate(const RegistrationTarget& target, const std::vector<Eigen::Vector3d
 
 // The verdict at the solution: overlap and residual of the inliers within tukey_floor_m, the
 // directions constrained, and the reason to reject (empty to accept).
-void Judge(const RegistrationTarget& target, const std::vector<Eigen::Vector3d>& source,
+template <class NearestOf>
+void Judge(NearestOf& nearest, const std::vector<Eigen::Vector3d>& source,
            const RegistrationOptions& options, const Vector6d& scale,
            const Eigen::Isometry3d& initial, const Eigen::Isometry3d& X, RegistrationResult* out) {
-  const NormalEquations eq = Linearise(target, source, X.linear(), X.translation(),
-                                       options.tukey_floor_m, scale, options.max_correspondence_m);
+  const NormalEquations eq =
+      Linearise(nearest, source, X.linear(), X.translation(), options.tukey_floor_m, scale);
   out->overlap = static_cast<double>(eq.inliers) / static_cast<double>(source.size());
   out->rmse_m = eq.inliers > 0 ? std::sqrt(eq.squared / eq.inliers) : kInf;
   const double weight = 1.0 / (options.residual_sigma_m * options.residual_sigma_m);
@@ -733,13 +1017,20 @@ RegistrationResult RegisterFrame(const RegistrationTarget& target,
   Vector6d scale;
   scale << Eigen::Vector3d::Constant(DegToRad(options.scale_deg)),
       Eigen::Vector3d::Constant(options.scale_m);
+  // The points keep their answers from the second step on (the first moves them by about the
+  // initial error).
+  RegistrationTarget::SourceQueries queries(target, source.size());
+  const auto nearest = [&](std::size_t i, const Eigen::Vector3d& p, Eigen::Vector3d* q,
+                           Eigen::Vector3d* n) {
+    return queries.Nearest(i, p, options.max_correspondence_m, out.iterations > 0, q, n);
+  };
   Eigen::Matrix3d R = X_W_C_initial.linear();
   Eigen::Vector3d t = X_W_C_initial.translation();
-  Iterate(target, source, options, scale, &R, &t, &out);
+  Iterate(nearest, source, options, scale, &R, &t, &out);
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.linear() = R;
   X.translation() = t;
-  Judge(target, source, options, scale, X_W_C_initial, X, &out);
+  Judge(nearest, source, options, scale, X_W_C_initial, X, &out);
   if (out.accepted) out.X_W_C = X;
   return out;
 }

@@ -39,6 +39,12 @@ struct RegistrationOptions {
   double tukey_floor_m{0.02};
   /// Source points used: every k-th so that at most this many remain.
   int max_source_points{4000};
+  /// While the kernel is at its widest (max_correspondence_m), the steps use every k-th source
+  /// point only, each residual's information taken k times: those steps bring the frame near
+  /// the map from the initial guess, where the narrower kernels use every point. 3: the
+  /// registration's errors are those of every point throughout (1), within the spread of the
+  /// initial guesses (docs/LOCALISATION.md), at about a third of the cost of those steps.
+  int coarse_stride{3};
   /// Iteration cap in all and per kernel width, and the step below which the solution has
   /// converged: translation [m] and rotation [deg].
   int max_iterations{80};
@@ -80,10 +86,14 @@ struct RegistrationOptions {
   void Validate() const;
 };
 
+struct RegistrationResult;
+
 /// The map so far as the registration sees it: voxel means of the registered points with a
-/// normal each (PCA of the means within normal_radius_m, updated only near the voxels that
-/// changed), kept in bricks of 4^3 voxels. Queries update caches (the normals, the search
-/// order): one target is not to be queried from two threads at once.
+/// normal each (PCA of the means within normal_radius_m), kept in bricks of 4^3 voxels. A
+/// voxel's normal is computed when a query first needs it (the voxel is nearer than the answer)
+/// and again only after an Add changed a voxel within reach of it, so that every normal is the
+/// one a recomputation from the current means gives. Queries fill that cache: one target is not
+/// to be queried from two threads at once.
 class RegistrationTarget {
  public:
   explicit RegistrationTarget(const RegistrationOptions& options = {});
@@ -107,27 +117,27 @@ class RegistrationTarget {
     Eigen::Vector3d normal_W;
   };
   /// Every voxel mean with a normal (the points Nearest answers from), in no particular order;
-  /// updates the normals first when points were added.
+  /// computes the normals not computed yet.
   std::vector<Plane> Planes() const;
   /// The nearest voxel mean with a normal to `p_W` within max_distance_m, and its unit normal;
-  /// false when there is none. After an Add, the first query updates the normals of the voxels
-  /// near the changed ones. A query is answered from the 27 voxels around `p_W` when they decide
-  /// it (the nearest mean among them is nearer than any voxel outside them can be), else from
-  /// the bricks the sphere of max_distance_m reaches, nearest first (every brick when the sphere
-  /// holds more bricks than the map). Exact: the nearest of all the means, ties aside.
+  /// false when there is none. A query is answered from the 27 voxels around `p_W` when they
+  /// decide it (the nearest mean among them is nearer than any voxel outside them can be), else
+  /// from the bricks the sphere of the distance to the best mean so far reaches (every brick
+  /// when the sphere holds more bricks than the map); the voxels are examined nearest first, so
+  /// that only the normals of those nearer than the answer are computed. Exact: the nearest of
+  /// all the means with a normal, ties aside.
   bool Nearest(const Eigen::Vector3d& p_W, double max_distance_m, Eigen::Vector3d* q_W,
                Eigen::Vector3d* n_W) const;
 
  private:
-  struct Voxels;    // the voxels: sums, counts and normals in bricks
-  class TileBlock;  // a tile of voxels read from the table at once (Prepare)
-  // Recomputes the normals of the voxels near the changed ones.
-  void Prepare() const;
-  // The nearest mean within max_distance_m, from the bricks the sphere reaches.
-  bool NearestInBricks(const Eigen::Vector3d& p_W, double max_distance_m, Eigen::Vector3d* q_W,
-                       Eigen::Vector3d* n_W) const;
+  struct Voxels;        // the voxels: sums, counts, means and normals, found through bricks
+  class SourceQueries;  // the queries of one registration (RegisterFrame)
+  friend RegistrationResult RegisterFrame(const RegistrationTarget& target,
+                                          const std::vector<Eigen::Vector3d>& points_C,
+                                          const Eigen::Isometry3d& X_W_C_initial,
+                                          const RegistrationOptions& options);
   RegistrationOptions options_;
-  std::unique_ptr<Voxels> voxels_;  // its normals are a cache, updated by Prepare (const)
+  std::unique_ptr<Voxels> voxels_;  // its normals are a cache, filled by the queries (const)
   std::size_t skipped_{0};
 };
 
@@ -160,8 +170,10 @@ struct RegistrationResult {
 /// pose X_W_C_initial: Gauss-Newton on the Tukey-weighted point-to-plane residuals
 /// n . (X p - q) of each source point's nearest target point, the update applied on the left
 /// (in W, the rotation about the camera centre) and only in the directions the frame constrains,
-/// coarse to fine in the kernel width; then the verdict of RegistrationOptions. Throws
-/// UsageError for bad options.
+/// coarse to fine in the kernel width (every coarse_stride-th point at the widest); then the
+/// verdict of RegistrationOptions. A source point's query starts from its last answer, and one
+/// that moved less than that answer's lead over every other mean keeps it (exactly the answer a
+/// new query gives). Queries fill the target's normals. Throws UsageError for bad options.
 RegistrationResult RegisterFrame(const RegistrationTarget& target,
                                  const std::vector<Eigen::Vector3d>& points_C,
                                  const Eigen::Isometry3d& X_W_C_initial,
