@@ -1,9 +1,13 @@
-// The registration target's nearest-mean queries against a brute-force search over all its means
-// (docs/LOCALISATION.md, "Registration").
+// The registration target's nearest-mean queries against a brute-force search over all its means,
+// and its planes against a recomputation (docs/LOCALISATION.md, "Registration").
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
+#include <map>
 #include <random>
+#include <tuple>
 
 #include "foothold/perception/frame_registration.h"
 
@@ -95,6 +99,79 @@ TEST(RegistrationTarget, NormalsAreThoseOfTheSurfaces) {
   }
   EXPECT_GT(floor, 1500);
   EXPECT_GT(riser, 50);
+}
+
+// The planes of `points` added in order to a target with `options`, by brute force: every voxel
+// mean whose means within normal_radius_m form a plane, with the unit normal of their PCA.
+std::vector<RegistrationTarget::Plane> BrutePlanes(const std::vector<Eigen::Vector3d>& points,
+                                                   const RegistrationOptions& options) {
+  std::map<std::tuple<long, long, long>, std::pair<Eigen::Vector3d, int>> voxels;
+  for (const Eigen::Vector3d& p : points) {
+    const Eigen::Vector3d c = (p / options.voxel_m).array().floor();
+    auto& [sum, count] =
+        voxels[{static_cast<long>(c.x()), static_cast<long>(c.y()), static_cast<long>(c.z())}];
+    if (count == 0) sum.setZero();
+    sum += p;
+    ++count;
+  }
+  std::vector<Eigen::Vector3d> means;
+  for (const auto& [key, v] : voxels) means.push_back(v.first / v.second);
+  const double r2 = options.normal_radius_m * options.normal_radius_m;
+  std::vector<RegistrationTarget::Plane> out;
+  for (const Eigen::Vector3d& m : means) {
+    std::vector<Eigen::Vector3d> disc;
+    for (const Eigen::Vector3d& q : means) {
+      if ((q - m).squaredNorm() <= r2) disc.push_back(q);
+    }
+    if (disc.size() < 3) continue;
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    for (const Eigen::Vector3d& q : disc) centre += q;
+    centre /= static_cast<double>(disc.size());
+    Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+    for (const Eigen::Vector3d& q : disc) scatter += (q - centre) * (q - centre).transpose();
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(scatter);
+    const Eigen::Vector3d l = eig.eigenvalues();
+    if (!(l(1) > 1e-9 * std::max(l(2), 1e-12))) continue;
+    if (l(0) > options.max_surface_variation * l.sum()) continue;
+    out.push_back({m, eig.eigenvectors().col(0)});
+  }
+  return out;
+}
+
+// After points are added to a target whose normals were computed, its planes are those of all
+// its points, for the default disc and for discs that reach beyond the bricks around a voxel.
+TEST(RegistrationTarget, PlanesAfterAnAddAreThoseOfARecomputation) {
+  for (const auto& [voxel, radius] : {std::pair{0.02, 0.05}, {0.01, 0.05}, {0.02, 0.15}}) {
+    RegistrationOptions options;
+    options.voxel_m = voxel;
+    options.normal_radius_m = radius;
+    std::mt19937_64 rng(3);
+    std::vector<Eigen::Vector3d> points = FloorAndRiser(rng);
+    const std::vector<Eigen::Vector3d> first(points.begin(), points.begin() + 20000);
+    std::vector<Eigen::Vector3d> second(points.begin() + 20000, points.end());
+    for (int k = 0; k < 2000; ++k)
+      second.emplace_back(0.7 + 0.0013 * (k % 40), 0.3 + 0.0013 * (k / 40), 0.01);
+    points.insert(points.end(), second.end() - 2000, second.end());
+    RegistrationTarget target(options);
+    target.Add(first);
+    ASSERT_GT(target.Planes().size(), 100u);  // every normal computed
+    target.Add(second);                       // some of them changed
+    std::vector<RegistrationTarget::Plane> planes = target.Planes();
+    const std::vector<RegistrationTarget::Plane> expected = BrutePlanes(points, options);
+    ASSERT_EQ(planes.size(), expected.size()) << voxel << " m voxels, " << radius << " m disc";
+    const auto by_mean = [](const RegistrationTarget::Plane& a,
+                            const RegistrationTarget::Plane& b) {
+      return std::lexicographical_compare(a.mean_W.data(), a.mean_W.data() + 3, b.mean_W.data(),
+                                          b.mean_W.data() + 3);
+    };
+    std::sort(planes.begin(), planes.end(), by_mean);
+    std::vector<RegistrationTarget::Plane> sorted = expected;
+    std::sort(sorted.begin(), sorted.end(), by_mean);
+    for (std::size_t k = 0; k < planes.size(); ++k) {
+      ASSERT_EQ(planes[k].mean_W, sorted[k].mean_W);
+      EXPECT_NEAR(std::abs(planes[k].normal_W.dot(sorted[k].normal_W)), 1.0, 1e-9);
+    }
+  }
 }
 
 TEST(RegistrationTarget, FarAndNonFinitePointsAreSkippedAndCounted) {
