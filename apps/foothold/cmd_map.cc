@@ -26,10 +26,10 @@
 #include "foothold/perception/elevation_map.h"
 #include "foothold/perception/feature_map.h"
 #include "foothold/perception/frame_registration.h"
+#include "foothold/perception/graph_registration.h"
 #include "foothold/perception/hole_filling.h"
 #include "foothold/perception/map_io.h"
 #include "foothold/perception/pca.h"
-#include "foothold/perception/graph_registration.h"
 #include "foothold/perception/pose_fusion.h"
 
 namespace foothold::cli {
@@ -372,8 +372,8 @@ std::vector<std::optional<Eigen::Isometry3d>> PlaceByGraph(
     const GraphFrame& frame = g.frames[k];
     FramePose& f = out->poses[k];
     f.status = GraphStatus(frame);
-    const bool left_out = frame.status == GraphFrameStatus::kRejected ||
-                          frame.status == GraphFrameStatus::kIsolated;
+    const bool left_out =
+        frame.status == GraphFrameStatus::kRejected || frame.status == GraphFrameStatus::kIsolated;
     f.estimated = left_out ? f.initial : PoseToArray(frame.X_W_C);
     if (!left_out) placed[k] = frame.X_W_C;
   }

@@ -96,9 +96,11 @@ std::vector<std::string> Lines(const std::string& text) {
   return lines;
 }
 
+// `map --frames-dir DIR --register` (the graph) writing NAME.map and NAME_poses.json; `extra`
+// after it, e.g. " chain" to register frame to map.
 CliRun MapFrames(const std::string& dir, const std::string& name, const std::string& extra = "") {
-  return RunCli("map --frames-dir '" + dir + "' --register -o '" + ScratchPath(name + ".map") +
-                "' --poses-out '" + ScratchPath(name + "_poses.json") + "'" + extra);
+  return RunCli("map --frames-dir '" + dir + "' -o '" + ScratchPath(name + ".map") +
+                "' --poses-out '" + ScratchPath(name + "_poses.json") + "' --register" + extra);
 }
 
 // The simulated TOF camera's pinhole model: the ray of pixel (u, v) passes through
@@ -134,12 +136,14 @@ std::string DepthFolderOf(const std::string& clouds, const std::string& name) {
 }
 
 // Depth images of the same frames map as the clouds do: every pixel counted, those without a
-// point reported, the poses registered alike (the depth rounded to 0.1 mm).
+// point reported, the poses registered alike (the depth rounded to 0.1 mm). Frame to map: the
+// graph samples each edge's points in their order in the frame, which differs between a cloud and
+// an image, and so leaves the free directions elsewhere.
 TEST(FramesCli, DepthImageFramesMapAsTheirClouds) {
   const std::string clouds = MakeFrames("frames_cli_clouds");
   const std::string depth = DepthFolderOf(clouds, "frames_cli_depth");
-  const CliRun a = MapFrames(clouds, "frames_cli_clouds", " --json");
-  const CliRun b = MapFrames(depth, "frames_cli_depth", " --json");
+  const CliRun a = MapFrames(clouds, "frames_cli_clouds", " chain --json");
+  const CliRun b = MapFrames(depth, "frames_cli_depth", " chain --json");
   ASSERT_EQ(a.status, 0) << a.err;
   ASSERT_EQ(b.status, 0) << b.err;
   const auto ja = nlohmann::json::parse(a.out), jb = nlohmann::json::parse(b.out);
@@ -153,7 +157,7 @@ TEST(FramesCli, DepthImageFramesMapAsTheirClouds) {
                 ja["pose_error_estimated"][key].get<double>(), 1e-3)
         << key;
   }
-  const CliRun text = MapFrames(depth, "frames_cli_depth");
+  const CliRun text = MapFrames(depth, "frames_cli_depth", " chain");
   ASSERT_EQ(text.status, 0) << text.err;
   EXPECT_NE(text.out.find(std::to_string(jb["points_dropped_no_depth"].get<std::size_t>()) +
                           " depth pixels without a measurement"),
@@ -163,17 +167,18 @@ TEST(FramesCli, DepthImageFramesMapAsTheirClouds) {
   fs::remove_all(depth);
 }
 
-// A covariance on the last frame only: the frames before it are written byte for byte as
-// without it; the last is fused with its prior and gets an estimated covariance no larger.
+// Frame to map, a covariance on the last frame only: the frames before it are written byte for
+// byte as without it; the last is fused with its prior and gets an estimated covariance no
+// larger.
 TEST(FramesCli, CovarianceOfAFrameFusesItAndLeavesTheOthersAlone) {
   const std::string dir = MakeFrames("frames_cli_cov");
-  ASSERT_EQ(MapFrames(dir, "frames_cli_plain").status, 0);
+  ASSERT_EQ(MapFrames(dir, "frames_cli_plain", " chain").status, 0);
   std::vector<FramePose> poses = ReadFramePoses(dir + "/poses.json");
   PoseCovariance prior = PoseCovariance::Zero();
   prior.diagonal() << 1e-4, 1e-4, 1e-4, 7.6e-5, 7.6e-5, 7.6e-5;  // 1 cm, 0.5 deg
   poses.back().covariance = prior;
   WriteFramePoses(dir + "/poses.json", poses);
-  const CliRun r = MapFrames(dir, "frames_cli_cov");
+  const CliRun r = MapFrames(dir, "frames_cli_cov", " chain");
   ASSERT_EQ(r.status, 0) << r.err;
   const std::vector<std::string> plain =
       Lines(ReadText(ScratchPath("frames_cli_plain_poses.json")));
@@ -187,6 +192,36 @@ TEST(FramesCli, CovarianceOfAFrameFusesItAndLeavesTheOthersAlone) {
   EXPECT_EQ(last.status.rfind("registered", 0), 0u) << last.status;
   for (int k = 0; k < 6; ++k) EXPECT_LE((*last.estimated_covariance)(k, k), prior(k, k)) << k;
   EXPECT_LT(last.estimated_covariance->trace(), 0.9 * prior.trace());
+  fs::remove_all(dir);
+}
+
+// The graph takes a frame's covariance as a prior at its initial pose: a frame whose prior is
+// tight (0.1 mm, 0.006 deg) stays at its initial pose, the same frame without one moves to the
+// registration's; no estimated covariance is written.
+TEST(FramesCli, TheGraphTakesACovarianceAsAPrior) {
+  const std::string dir = MakeFrames("frames_cli_graph_prior");
+  std::vector<FramePose> poses = ReadFramePoses(dir + "/poses.json");
+  PoseCovariance tight = PoseCovariance::Zero();
+  tight.diagonal() << 1e-8, 1e-8, 1e-8, 1e-8, 1e-8, 1e-8;
+  const std::size_t k = poses.size() / 2;
+  poses[k].covariance = tight;
+  WriteFramePoses(dir + "/poses.json", poses);
+  const CliRun with = MapFrames(dir, "frames_cli_graph_prior", " graph");
+  ASSERT_EQ(with.status, 0) << with.err;
+  poses[k].covariance.reset();
+  WriteFramePoses(dir + "/poses.json", poses);
+  const CliRun without = MapFrames(dir, "frames_cli_graph_none", " graph");
+  ASSERT_EQ(without.status, 0) << without.err;
+  const FramePose a = ReadFramePoses(ScratchPath("frames_cli_graph_prior_poses.json"))[k];
+  const FramePose b = ReadFramePoses(ScratchPath("frames_cli_graph_none_poses.json"))[k];
+  ASSERT_EQ(a.status.rfind("registered (graph", 0), 0u) << a.status;
+  const auto moved = [](const FramePose& f) {
+    return (PoseFromArray(*f.estimated).translation() - PoseFromArray(f.initial).translation())
+        .norm();
+  };
+  EXPECT_LT(moved(a), 2e-4);
+  EXPECT_GT(moved(b), 2e-3);  // the initial poses are centimetres off
+  EXPECT_FALSE(a.estimated_covariance.has_value());
   fs::remove_all(dir);
 }
 
