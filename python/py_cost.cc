@@ -89,7 +89,7 @@ void BindCost(py::module_& m) {
           "W as a (4, n) float64 array (a copy): rows LF, RF, LB, RB; columns feature_names.")
       .def_property_readonly(
           "features", [](const CostWeights& w) { return std::string(w.feature_set().name()); },
-          "The feature set the weights multiply: 'paper' or 'extended'.")
+          "The feature set the weights multiply: 'paper', 'extended' or 'rules'.")
       .def_property_readonly(
           "feature_names",
           [](const CostWeights& w) {

@@ -297,7 +297,7 @@ void BindLearn(py::module_& m) {
       "cross-validation over whole groups (Section 5.2, docs/LEARNING.md), as `foothold train` "
       "does. legs: None (all four) or a subset (then base= supplies the others); folds: K "
       "(default 5); seed: fold shuffle seed; c_grid: C values (default 1e-3 ... 1e3 by "
-      "decades); min_groups: fewest groups per leg (10); features: 'paper' or 'extended' "
+      "decades); min_groups: fewest groups per leg (10); features: 'paper', 'extended' or 'rules' "
       "(default: the set every group carries). The GIL is released. Returns "
       "(CostWeights, report) where report[leg] has 'groups', 'C', 'cv_accuracy', 'cv_std', "
       "'train_accuracy', 'cv_grid' (accuracies are fractions). Raises InputError for too few "

@@ -88,7 +88,8 @@ std::function<int()> SetupExpert(CLI::App& app) {
   app.add_option("--robot", o->robot, kRobotOptionHelp)->check(NonEmptyValue());
   app.add_option("--features", o->features,
                  "feature vectors the labels carry: extended (default; the 11 of Eq. 20 and the "
-                 "leg and stance features, trains either set) or paper (the 11 only)");
+                 "leg and stance features, trains it or paper), rules (extended and the "
+                 "threshold features, trains any set) or paper (the 11 only)");
   app.add_flag("--json", o->json, "print one JSON object");
   AddQuietFlag(app, o->quiet);
   app.footer(

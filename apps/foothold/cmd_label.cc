@@ -171,8 +171,8 @@ std::function<int()> SetupLabel(CLI::App& app) {
                  "body headings are uniform in [MIN, MAX) [deg]");
   app.add_option("--robot", o->robot, kRobotOptionHelp)->check(NonEmptyValue());
   app.add_option("--features", o->features,
-                 "feature vectors the labels carry: extended (default; trains either set) or "
-                 "paper (the 11 of Eq. 20)");
+                 "feature vectors the labels carry: extended (default; trains it or paper), "
+                 "rules (with the threshold features; trains any set) or paper (the 11 of Eq. 20)");
   app.add_option("--web-dir", o->web_dir,
                  "folder with page/ and node_modules/three (default: the source tree's web/)");
   app.add_flag("--json", o->json,

@@ -98,7 +98,8 @@ std::function<int()> SetupStudy(CLI::App& app) {
       ->check(IntRange(10, kMaxStudyGroupsPerLeg));
   app.add_option("--robot", args->robot, kRobotOptionHelp)->check(NonEmptyValue());
   app.add_option("--features", args->features,
-                 "feature set the SVM learns: extended (default) or paper (the 11 of Eq. 20)")
+                 "feature set the SVM learns: extended (default), rules (with the threshold "
+                 "features) or paper (the 11 of Eq. 20)")
       ->capture_default_str();
   app.add_flag("--json", args->json, "print one JSON object");
   AddQuietFlag(app, args->quiet);

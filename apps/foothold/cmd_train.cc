@@ -99,8 +99,9 @@ std::function<int()> SetupTrain(CLI::App& app) {
                  "how the labels were made, for the weights file's \"source\" field "
                  "(default: train:LABELS)");
   app.add_option("--features", o->features,
-                 "feature set to learn: paper (the 11 of Eq. 20) or extended (with the leg and "
-                 "stance features); default: the set every group of LABELS carries");
+                 "feature set to learn: paper (the 11 of Eq. 20), extended (with the leg and "
+                 "stance features) or rules (extended and the threshold features); default: the "
+                 "set every group of LABELS carries");
   app.add_flag("--json", o->json, "print one JSON object");
   AddQuietFlag(app, o->quiet);
   app.footer(

@@ -85,7 +85,7 @@ std::array<int, kGroupSize> ReadOrder(const Json& j, std::string_view where) {
 // The feature set a "feature_set" value names.
 const FeatureSet* ReadFeatureSet(const Json& name, std::string_view where) {
   if (!name.is_string()) {
-    Fail(where, "\"feature_set\" must be paper or extended, found " + JsonForMessage(name));
+    Fail(where, "\"feature_set\" must be paper, extended or rules, found " + JsonForMessage(name));
   }
   const std::string n = name.get<std::string>();
   const FeatureSet* set = nullptr;
@@ -93,7 +93,7 @@ const FeatureSet* ReadFeatureSet(const Json& name, std::string_view where) {
     if (s->name() == n) set = s;
   }
   if (!set) {
-    Fail(where, "\"feature_set\" must be paper or extended, found " + JsonForMessage(name));
+    Fail(where, "\"feature_set\" must be paper, extended or rules, found " + JsonForMessage(name));
   }
   return set;
 }

@@ -1,6 +1,7 @@
 #include "foothold/planning/feature_set.h"
 
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 
 #include "foothold/base/error.h"
@@ -28,14 +29,28 @@ double Area(const CandidateValues& c) {
 double ComMargin(const CandidateValues& c) {
   return c.leg->support.com_margin_m;
 }
+double StanceCollides(const CandidateValues& c) {
+  return c.leg->stance_clearance_m < 0.0 ? 1.0 : 0.0;
+}
+double Unreachable(const CandidateValues& c) {
+  return c.leg->reachable ? 0.0 : 1.0;
+}
+double ShankSweep(const CandidateValues& c) {
+  return std::max(0.0, kShankSweepM - c.leg->edge_distance_ahead_m);
+}
+double DistanceSteps(const CandidateValues& c) {
+  return std::floor((*c.xi)(kDistanceIndex) / kDistanceStepM);
+}
 
 constexpr FeatureGroup kT = FeatureGroup::kTerrain;
 constexpr FeatureGroup kP = FeatureGroup::kPosition;
 constexpr FeatureGroup kL = FeatureGroup::kLeg;
 
 // The one list of features (docs/FEATURES.md, "Feature sets"). The first 11 are Eq. 20's, in its
-// order; their names are kFeatureNames.
-constexpr std::array<FeatureDefinition, 16> kRegistry{{
+// order; their names are kFeatureNames. The first 16 are the extended set, all of them the rules
+// set.
+constexpr std::size_t kExtendedCount = 16;
+constexpr std::array<FeatureDefinition, 20> kRegistry{{
     {kFeatureNames[0], "1", kT, "lambda_1", "curvature at 2 cm (Eq. 18)", &FromXi<0>},
     {kFeatureNames[1], "deg", kT, "lambda_2", "slope at 2 cm (Eq. 19)", &FromXi<1>},
     {kFeatureNames[2], "deg", kT, "lambda_3", "concavity at 2 cm", &FromXi<2>},
@@ -54,6 +69,17 @@ constexpr std::array<FeatureDefinition, 16> kRegistry{{
     {"support_area", "m^2", kL, "", "area of the next support triangle", &Area},
     {"support_margin", "m", kL, "", "body centre's margin inside the next support triangle",
      &ComMargin},
+    {"stance_collides", "1", kL, "",
+     "1 when the leg comes closer to the terrain than the leg check's margin over the stance",
+     &StanceCollides},
+    {"unreachable", "1", kL, "", "1 when some stance pose is outside the joint limits",
+     &Unreachable},
+    {"shank_sweep", "m", kL, "",
+     "how far a riser ahead reaches into the 10 cm the shank sweeps over in the stance's second "
+     "half",
+     &ShankSweep},
+    {"distance_steps", "1", kP, "", "distance to the default foothold in whole 2 cm steps",
+     &DistanceSteps},
 }};
 
 std::vector<const FeatureDefinition*> FirstFeatures(std::size_t n) {
@@ -87,12 +113,17 @@ const FeatureSet& FeatureSet::Paper() {
 }
 
 const FeatureSet& FeatureSet::Extended() {
-  static const FeatureSet set("extended", FirstFeatures(kRegistry.size()));
+  static const FeatureSet set("extended", FirstFeatures(kExtendedCount));
+  return set;
+}
+
+const FeatureSet& FeatureSet::Rules() {
+  static const FeatureSet set("rules", FirstFeatures(kRegistry.size()));
   return set;
 }
 
 std::span<const FeatureSet* const> FeatureSet::All() {
-  static const std::array<const FeatureSet*, 2> sets{&Paper(), &Extended()};
+  static const std::array<const FeatureSet*, 3> sets{&Paper(), &Extended(), &Rules()};
   return sets;
 }
 
@@ -101,7 +132,7 @@ const FeatureSet& FeatureSet::ByName(std::string_view name, std::string_view opt
     if (s->name() == name) return *s;
   }
   std::ostringstream out;
-  out << option << " must be paper or extended, got '" << name << "'";
+  out << option << " must be paper, extended or rules, got '" << name << "'";
   throw UsageError(out.str());
 }
 

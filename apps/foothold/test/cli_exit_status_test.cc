@@ -147,7 +147,7 @@ TEST(CliExitStatus, BadOptionValuesExitWith2AndNameTheOption) {
       {"nosuch", "'nosuch' is not a subcommand"},
       {"", "a subcommand is required"},
       {train + " --c-grid 1e8", "--c-grid"},
-      {train + " --features all", "--features must be paper or extended, got 'all'"},
+      {train + " --features all", "--features must be paper, extended or rules, got 'all'"},
       {expert + " --groups 10 --features eleven", "--features"},
       {study + " --features x", "--features"},
       {train + " --c-grid 0", "--c-grid"},

@@ -18,12 +18,23 @@
 
 namespace foothold {
 
+/// The default RegistrationOptions with coarse_stride 1: every point at every kernel width.
+inline RegistrationOptions EveryPointRegistration() {
+  RegistrationOptions options;
+  options.coarse_stride = 1;
+  return options;
+}
+
 /// Parameters of RegisterFramesAsGraph. Not from the paper (ours, docs/LOCALISATION.md, "Many
 /// frames at once", which also gives the measurements behind the defaults).
 struct GraphRegistrationOptions {
   /// How a frame is registered to a keyframe (the verdict applies to the frame's points that lie
-  /// in the keyframe's footprint), and the scale units of the information.
-  RegistrationOptions registration;
+  /// in the keyframe's footprint), and the scale units of the information. Every point at every
+  /// kernel width (`coarse_stride` 1, not the per-frame default of 3): the graph runs offline,
+  /// an edge registers only the part of a frame in one keyframe's footprint, and with every third
+  /// point at the widest kernel one of the three seeds of docs/LOCALISATION.md missed the map
+  /// target (seed 22: 94.8 % of the cells within 2 cm, the far end 1.7 cm low).
+  RegistrationOptions registration{EveryPointRegistration()};
   /// The solver; its scale units are set to the registration's.
   PoseGraphOptions solver;
   /// Side of the voxels of a frame's footprint, the space its points occupy [m]. A frame is

@@ -53,6 +53,16 @@ struct CandidateValues {
   const LegFeatures* leg{nullptr};   ///< The leg and stance features.
 };
 
+/// shank_sweep's reach [m]: a back leg's knee points forward, so over the second half of the
+/// stance the shank sweeps forward by about half the walk's 0.20 m stride relative to the foot
+/// (docs/EXPERT.md, rule 3; LegFeatureOptions::stance_travel_m). Ours.
+inline constexpr double kShankSweepM = 0.10;
+/// distance_steps' step [m]: the expert's tolerance on the distance to the default foothold
+/// (docs/EXPERT.md, rule 6). Ours.
+inline constexpr double kDistanceStepM = 0.02;
+/// Index of the distance to the default foothold in the vector of Eq. 20 (lambda_9).
+inline constexpr int kDistanceIndex = 8;
+
 /// One registered feature.
 struct FeatureDefinition {
   std::string_view name;          ///< Name in weights and label files, e.g. "slope_2cm".
@@ -79,10 +89,13 @@ class FeatureSet {
   static const FeatureSet& Paper();
   /// The 11 of Eq. 20 followed by the leg and stance features (docs/FEATURES.md).
   static const FeatureSet& Extended();
+  /// The extended set followed by the features from which the expert's thresholds can be read
+  /// linearly (docs/FEATURES.md, "Threshold features (the rules set)").
+  static const FeatureSet& Rules();
   /// Every set, `paper` first.
   static std::span<const FeatureSet* const> All();
-  /// The set named `name` ("paper" or "extended"); UsageError naming `option` and the choices
-  /// otherwise.
+  /// The set named `name` ("paper", "extended" or "rules"); UsageError naming `option` and the
+  /// choices otherwise.
   static const FeatureSet& ByName(std::string_view name, std::string_view option);
   /// The set whose feature names are exactly `names` in order. InputError (prefixed by `where`,
   /// e.g. "weights file 'w.json'", and " line L" when `lines` gives the 1-based line of each
@@ -91,7 +104,7 @@ class FeatureSet {
   static const FeatureSet& FromNames(const std::vector<std::string>& names, std::string_view where,
                                      std::span<const int> lines = {});
 
-  /// "paper" or "extended".
+  /// "paper", "extended" or "rules".
   std::string_view name() const { return name_; }
   /// Number of features.
   int size() const { return static_cast<int>(features_.size()); }

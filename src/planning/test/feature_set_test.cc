@@ -1,4 +1,4 @@
-// The feature registry and its two sets.
+// The feature registry and its three sets.
 #include "foothold/planning/feature_set.h"
 
 #include <gtest/gtest.h>
@@ -39,6 +39,51 @@ TEST(FeatureSet, ExtendedIsThePaperSetThenTheLegFeatures) {
   EXPECT_TRUE(ext.needs_leg_features());
   EXPECT_TRUE(ext.Contains(FeatureSet::Paper()));
   EXPECT_FALSE(FeatureSet::Paper().Contains(ext));
+}
+
+TEST(FeatureSet, RulesIsTheExtendedSetThenTheThresholdFeatures) {
+  const FeatureSet& rules = FeatureSet::Rules();
+  ASSERT_EQ(rules.size(), 20);
+  for (int k = 0; k < 16; ++k) EXPECT_EQ(rules.at(k).name, FeatureSet::Extended().at(k).name);
+  EXPECT_EQ(rules.at(16).name, "stance_collides");
+  EXPECT_EQ(rules.at(17).name, "unreachable");
+  EXPECT_EQ(rules.at(18).name, "shank_sweep");
+  EXPECT_EQ(rules.at(19).name, "distance_steps");
+  EXPECT_TRUE(rules.Contains(FeatureSet::Extended()));
+  EXPECT_FALSE(FeatureSet::Extended().Contains(rules));
+  EXPECT_EQ(&FeatureSet::ByName("rules", "--features"), &rules);
+  EXPECT_EQ(&FeatureSet::FromNames(rules.names(), "w"), &rules);
+}
+
+// Each threshold feature on both sides of its threshold.
+TEST(FeatureSet, RulesFeaturesReadTheirThresholds) {
+  FeatureVector xi;
+  LegFeatures leg;
+  leg.reachable = true;
+  const FeatureSet& rules = FeatureSet::Rules();
+  const auto value = [&](std::string_view name) {
+    return rules.Values({&xi, &leg})(rules.IndexOf(name));
+  };
+  leg.stance_clearance_m = 0.0;  // the margin kept exactly
+  EXPECT_EQ(value("stance_collides"), 0.0);
+  leg.stance_clearance_m = -1e-4;
+  EXPECT_EQ(value("stance_collides"), 1.0);
+  EXPECT_EQ(value("unreachable"), 0.0);
+  leg.reachable = false;
+  EXPECT_EQ(value("unreachable"), 1.0);
+  leg.edge_distance_ahead_m = 0.30;  // no riser within the search range
+  EXPECT_EQ(value("shank_sweep"), 0.0);
+  leg.edge_distance_ahead_m = 0.10;
+  EXPECT_EQ(value("shank_sweep"), 0.0);
+  leg.edge_distance_ahead_m = 0.04;
+  EXPECT_NEAR(value("shank_sweep"), 0.06, 1e-15);
+  xi(kDistanceIndex) = 0.0199;
+  EXPECT_EQ(value("distance_steps"), 0.0);
+  xi(kDistanceIndex) = 0.02;
+  EXPECT_EQ(value("distance_steps"), 1.0);
+  xi(kDistanceIndex) = 0.071;
+  EXPECT_EQ(value("distance_steps"), 3.0);
+  EXPECT_EQ(kFeatureNames[kDistanceIndex], std::string_view("distance"));
 }
 
 TEST(FeatureSet, RegistryNamesAreUniqueAndEveryFeatureHasAUnit) {
@@ -122,7 +167,7 @@ TEST(FeatureSet, NamesGiveTheSetOrOneSentenceNamingTheFeature) {
     FeatureSet::ByName("all", "--features");
     FAIL();
   } catch (const UsageError& e) {
-    EXPECT_STREQ(e.what(), "--features must be paper or extended, got 'all'");
+    EXPECT_STREQ(e.what(), "--features must be paper, extended or rules, got 'all'");
   }
 }
 
