@@ -289,7 +289,8 @@ void BindSelectFootholds(py::module_& m) {
          double ahead_m, double behind_m, double side_m, double curvature_limit,
          double average_radius_m, bool check_reachability, std::optional<double> body_z,
          double max_slope_deg, double max_height_spread_m, std::optional<double> spread_radius_m,
-         bool allow_filled, double pitch_deg, double roll_deg) {
+         bool allow_filled, double pitch_deg, double roll_deg, bool check_legs,
+         double stance_travel_m) {
         BodyPose2 pose = PoseArgs(center, heading_deg, heading_rad);
         pose.pitch_rad = DegToRad(pitch_deg);
         pose.roll_rad = DegToRad(roll_deg);
@@ -318,8 +319,11 @@ void BindSelectFootholds(py::module_& m) {
           RequireSameGrid(map.geometry(), features->geometry(), "feature_map");
           options.features = features->options();
         }
+        CheckedSelectionOptions checked;
+        checked.stance_travel_m = stance_travel_m;
         py::gil_scoped_release release;
-        return SelectFootholds(r, map, w, pose, options, features);
+        if (!check_legs) return SelectFootholds(r, map, w, pose, options, features);
+        return SelectFootholdsChecked(r, map, w, pose, options, checked, features).selection;
       },
       py::arg("emap"), py::arg("weights"), py::arg("center"), py::kw_only(),
       py::arg("heading_deg") = py::none(), py::arg("heading_rad") = py::none(),
@@ -333,10 +337,14 @@ void BindSelectFootholds(py::module_& m) {
       py::arg("max_slope_deg") = SelectionOptions{}.max_slope_deg,
       py::arg("max_height_spread_m") = SelectionOptions{}.max_height_spread_m,
       py::arg("spread_radius_m") = py::none(), py::arg("allow_filled") = false,
-      py::arg("pitch_deg") = 0.0, py::arg("roll_deg") = 0.0,
+      py::arg("pitch_deg") = 0.0, py::arg("roll_deg") = 0.0, py::arg("check_legs") = true,
+      py::arg("stance_travel_m") = CheckedSelectionOptions{}.stance_travel_m,
       "Selects a foothold per leg (Section 6.1) on `emap` around the default footholds of the "
       "body at `center` (x, y) [m] with exactly one of heading_deg [deg] / heading_rad [rad], as "
-      "`foothold select` does. weights: CostWeights, 'paper', 'default', a weights file or a "
+      "`foothold select` does: with check_legs=True (the default) the best candidate whose leg "
+      "clears the map over the stance of stance_travel_m [m] (docs/LEG_CHECK.md; "
+      "select_footholds_checked also returns each leg's check), with check_legs=False the best "
+      "by cost alone, the paper's selection, which may be a foothold the leg cannot keep. weights: CostWeights, 'paper', 'default', a weights file or a "
       "(4, 11) array. mode: 'rect' (the rectangle) or 'line' (the line along D). Rectangle "
       "ahead_m / behind_m / side_m [m] (0.15 / 0.05 / 0.10), curvature_limit (0.16, Section "
       "4.1), average_radius_m [m] (0.02), check_reachability (Table 2 limits), body_z: body "

@@ -81,13 +81,13 @@ run expert expert step.map --groups 40 -o labels.jsonl --seed 6 --json
 run train train labels.jsonl -o weights.json --json
 run evaluate evaluate labels.jsonl --weights weights.json --json
 # Selection.
-run select_default select step.map --center 1.6,1.0 --heading 0 --json
-run select_paper select step.map --center 1.6,1.0 --heading 0 --weights paper --json
-run select_line select step.map --center 1.6,1.0 --heading 0 --mode line --json
+run select_default select step.map --center 1.6,1.0 --heading 0 --no-check-legs --json
+run select_paper select step.map --center 1.6,1.0 --heading 0 --weights paper --no-check-legs --json
+run select_line select step.map --center 1.6,1.0 --heading 0 --mode line --no-check-legs --json
 run select_checked select step.map --center 1.6,1.0 --heading 0 --check-legs --json \
   --png select_checked.png
-run select_go1 select step.map --center 1.6,1.0 --heading 0 --robot go1 --json
-run select_learned select step.map --center 1.6,1.0 --heading 15 --weights weights.json --json
+run select_go1 select step.map --center 1.6,1.0 --heading 0 --robot go1 --no-check-legs --json
+run select_learned select step.map --center 1.6,1.0 --heading 15 --weights weights.json --no-check-legs --json
 run select_go1_checked select step.map --center 1.6,1.0 --heading 0 --robot go1 --check-legs \
   --json
 run select_anymal select step.map --center 1.6,1.0 --heading 0 --robot anymal_c --check-legs \

@@ -29,7 +29,7 @@ struct SelectArgs {
   std::string radii;
   SelectionOptions options;
   bool no_reach{false};
-  bool check_legs{false};
+  bool check_legs{true};  // the leg check by default; --no-check-legs: Section 6.1 as printed
   CheckedSelectionOptions checked;
   bool full_figure{false};
   bool json{false};
@@ -70,9 +70,11 @@ std::function<int()> SetupSelect(CLI::App& app) {
       ->check(FiniteIn(-kMaxPointCoordinateM, kMaxPointCoordinateM));
   AddRadiiOption(app, args->radii, "of the terrain features");
   app.add_flag("--no-reach-check", args->no_reach, "do not exclude unreachable cells");
-  app.add_flag("--check-legs", args->check_legs,
-               "choose the best candidate whose thigh and shank clear the map over the stance "
-               "(docs/LEG_CHECK.md)");
+  app.add_flag("--check-legs,!--no-check-legs", args->check_legs,
+               "--check-legs (the default): choose the best candidate whose thigh and shank "
+               "clear the map over the stance (docs/LEG_CHECK.md); --no-check-legs: the best "
+               "candidate by cost alone, the paper's selection (Section 6.1), which may be a "
+               "foothold the leg cannot keep");
   auto* stance = app.add_option("--stance-travel", args->checked.stance_travel_m,
                                 "--check-legs: body travel along the heading over the stance [m] "
                                 "(default 0.20, the walk's stride)");
@@ -82,7 +84,8 @@ std::function<int()> SetupSelect(CLI::App& app) {
   app.add_flag("--json", args->json, "print one JSON object");
   return [args, stance] {
     if (stance->count() > 0 && !args->check_legs) {
-      throw CLI::ValidationError("--stance-travel needs --check-legs");
+      throw CLI::ValidationError("--stance-travel is the leg check's; it cannot be given with "
+                                 "--no-check-legs");
     }
     if (!std::isfinite(args->checked.stance_travel_m) || args->checked.stance_travel_m < 0.0) {
       std::ostringstream out;

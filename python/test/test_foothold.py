@@ -556,9 +556,13 @@ class SelectTest(unittest.TestCase):
         emap = foothold.build_elevation_map(points, origin=(0.0, 0.0))[0]
         w = np.zeros((4, 11))
         w[:, foothold.FEATURE_NAMES.index("distance")] = 1.0
-        plain = foothold.select_footholds(emap, w, (1.505, 1.435), heading_deg=0.0)
+        plain = foothold.select_footholds(emap, w, (1.505, 1.435), heading_deg=0.0,
+                                          check_legs=False)
         checked, checks = foothold.select_footholds_checked(emap, w, (1.505, 1.435),
                                                             heading_deg=0.0)
+        # The leg check is select_footholds' default: the same choice as the checked call.
+        by_default = foothold.select_footholds(emap, w, (1.505, 1.435), heading_deg=0.0)
+        np.testing.assert_allclose(by_default.chosen, checked.chosen, atol=0)
         lb = checks["LB"]
         self.assertEqual(lb["outcome"], "cleared")
         self.assertGreater(lb["by_reason"]["shank"], 0)

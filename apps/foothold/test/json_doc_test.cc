@@ -195,9 +195,10 @@ TEST(JsonDoc, MapProbeViewSelectExportMatchTheDoc) {
                                          " --at 2.0,1.3 --heading 0 --leg LF --center 1.5,1.0");
   ExpectMatchesDoc("foothold view", "view " + Quote(RiserMap()) + " --png " +
                                         Quote(ScratchPath("json_doc.png")) + " --layer slope");
+  ExpectMatchesDoc("foothold select --no-check-legs",
+                   "select " + Quote(RiserMap()) + " --center 1.5,1.0 --heading 0 --no-check-legs");
+  ExpectMatchesDoc("foothold select", "select " + Quote(RiserMap()) + " --center 1.5,1.0 --heading 0");
   ExpectMatchesDoc("foothold select",
-                   "select " + Quote(RiserMap()) + " --center 1.5,1.0 --heading 0");
-  ExpectMatchesDoc("foothold select --check-legs",
                    "select " + Quote(RiserMap()) + " --center 1.5,1.0 --heading 0 --check-legs");
 }
 
@@ -250,7 +251,7 @@ TEST(JsonDoc, EverySubcommandWithJsonHasASection) {
         "expert", "train", "evaluate", "study", "walk", "walk-merge", "demo", "reproduce"}) {
     EXPECT_TRUE(doc.count(std::string("foothold ") + name)) << name;
   }
-  EXPECT_TRUE(doc.count("foothold select --check-legs"));
+  EXPECT_TRUE(doc.count("foothold select --no-check-legs"));
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-// Runs the built `foothold` program (FOOTHOLD_CLI) for `select --check-legs`.
+// Runs the built `foothold` program (FOOTHOLD_CLI) for `select` with and without the leg check.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -48,11 +48,16 @@ std::string SelectArgs() {
 }
 
 TEST(SelectCli, CheckLegsJsonReportsTheCheckPerLeg) {
-  const CliRun plain = RunCli(SelectArgs() + " --json");
+  const CliRun plain = RunCli(SelectArgs() + " --no-check-legs --json");
   ASSERT_EQ(plain.status, 0) << plain.err;
   const auto p = nlohmann::json::parse(plain.out);
   EXPECT_FALSE(p["check_legs"].get<bool>());
   EXPECT_FALSE(p["legs"]["LB"].contains("leg_check"));
+  // The leg check is the default: without either option, the output of --check-legs.
+  const CliRun by_default = RunCli(SelectArgs() + " --json");
+  ASSERT_EQ(by_default.status, 0) << by_default.err;
+  EXPECT_EQ(by_default.out, RunCli(SelectArgs() + " --check-legs --json").out);
+  EXPECT_TRUE(nlohmann::json::parse(by_default.out)["check_legs"].get<bool>());
 
   const std::string png = ScratchPath("select_cli_check.png");
   const CliRun checked = RunCli(SelectArgs() + " --check-legs --png '" + png + "' --json");
@@ -107,9 +112,11 @@ TEST(SelectCli, BadStanceTravelNamesTheOption) {
   }
   const CliRun negative = RunCli(SelectArgs() + " --check-legs --stance-travel=-0.1");
   EXPECT_NE(negative.err.find("-0.1"), std::string::npos) << negative.err;
-  const CliRun without = RunCli(SelectArgs() + " --stance-travel 0.1");
+  const CliRun without = RunCli(SelectArgs() + " --no-check-legs --stance-travel 0.1");
   EXPECT_EQ(without.status, 2);
-  EXPECT_NE(without.err.find("--stance-travel needs --check-legs"), std::string::npos)
+  EXPECT_NE(without.err.find("--stance-travel is the leg check's; it cannot be given with "
+                             "--no-check-legs"),
+            std::string::npos)
       << without.err;
 }
 
