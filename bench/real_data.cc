@@ -30,6 +30,7 @@
 #include "foothold/perception/feature_map.h"
 #include "foothold/perception/map_io.h"
 #include "foothold/perception/terrain_features.h"
+#include "foothold/planning/checked_selection.h"
 #include "foothold/planning/cost_weights.h"
 #include "foothold/planning/foothold_selector.h"
 #include "foothold/robot/kinematics.h"
@@ -45,6 +46,7 @@ struct Tally {
   ExclusionCounts excluded_eligible;  // the same, over the eligible ones
   int no_choice_unreachable_only{0};
   double max_spread{0.0}, sum_spread{0.0};
+  int check_rejects{0};  // chosen footholds (by cost alone) that the leg check rejects
 };
 
 double MeasuredSpread(const ElevationMap& map, CellIndex c, double radius) {
@@ -114,7 +116,11 @@ void Study(const std::string& name, const std::string& path, int poses, unsigned
       ++t.poses_off_map;
       continue;
     }
+    const CheckedSelectionResult checked =
+        SelectFootholdsChecked(model, map, weights, pose, options);
     for (const LegSelection& s : r.legs) {
+      const LegCheckSearch& c = checked.CheckOf(s.leg);
+      t.check_rejects += s.chosen && c.unchecked && c.chosen != c.unchecked;
       ++t.legs;
       const bool eligible = Eligible(model, map, r, s);
       t.eligible += eligible;
@@ -144,6 +150,8 @@ void Study(const std::string& name, const std::string& path, int poses, unsigned
       "%d (%.1f %%)\n",
       poses, t.poses_off_map, t.legs, t.chosen, 100.0 * t.chosen / std::max(1, t.legs), t.eligible,
       t.eligible_chosen, 100.0 * t.eligible_chosen / std::max(1, t.eligible));
+  std::printf("  chosen footholds the leg check rejects: %d of %d (%.1f %%)\n", t.check_rejects,
+              t.chosen, 100.0 * t.check_rejects / std::max(1, t.chosen));
   print_reasons("", t.excluded);
   print_reasons("eligible", t.excluded_eligible);
   std::printf(
