@@ -16,6 +16,7 @@ packages=(
   libstb-dev
   libcpp-httplib-dev
   libyaml-cpp-dev
+  libxgboost-dev
   liburdfdom-dev liborocos-kdl-dev libtinyxml-dev
   python3-dev python3-numpy pybind11-dev
   libgtest-dev libgmock-dev libbenchmark-dev

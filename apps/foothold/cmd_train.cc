@@ -1,10 +1,12 @@
 // foothold train: learns the per-leg cost weights (Eq. 21) from expert-ordered groups with a
-// ranking SVM and K-fold cross-validation (Section 5.2); see docs/LEARNING.md.
+// ranking SVM and K-fold cross-validation (Section 5.2), or with --model boosted a boosted tree
+// ranker per leg (XGBoost); see docs/LEARNING.md.
 #include <cstdio>
 #include <iomanip>
 #include <iostream>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string>
@@ -16,6 +18,7 @@
 #include "foothold/base/format.h"
 #include "foothold/base/leg.h"
 #include "foothold/base/parse.h"
+#include "foothold/learning/boosted_ranker.h"
 #include "foothold/learning/label_group.h"
 #include "foothold/learning/pairwise_accuracy.h"
 #include "foothold/learning/ranking_svm.h"
@@ -28,6 +31,12 @@ namespace {
 
 struct TrainOptions {
   std::string labels, output, legs, base, c_grid, source, features;
+  std::string model{kLinearModelName};
+  int trees = BoostedRankerOptions{}.trees;
+  int depth = BoostedRankerOptions{}.max_depth;
+  double eta = BoostedRankerOptions{}.eta;
+  double min_child_weight = BoostedRankerOptions{}.min_child_weight;
+  double lambda = BoostedRankerOptions{}.lambda;
   int folds = RankingSvmOptions{}.folds;
   int min_groups = RankingSvmOptions{}.min_groups;
   std::uint64_t seed = RankingSvmOptions{}.seed;
@@ -79,6 +88,169 @@ std::string Sci(double v) {
 // The paper's Table 5 entry of each leg as printed there.
 constexpr PerLeg<const char*> kPaperTable5Text{"92.98541 %", "93.8 %", "91.145633 %", "94.24623 %"};
 
+// The legs to train and, when some are not, the weights they come from (--base).
+struct LegPlan {
+  std::vector<Leg> legs;
+  std::set<Leg> trained;
+  std::optional<CostWeights> base;
+};
+
+LegPlan PlanLegs(const TrainOptions& o) {
+  LegPlan plan;
+  plan.legs = o.legs.empty() ? std::vector<Leg>(kAllLegs.begin(), kAllLegs.end())
+                             : ParseLegList(o.legs);
+  plan.trained = std::set<Leg>(plan.legs.begin(), plan.legs.end());
+  if (plan.trained.size() < kAllLegs.size()) {
+    if (o.base.empty()) {
+      std::string missing;
+      for (Leg leg : kAllLegs) {
+        if (!plan.trained.count(leg)) {
+          if (!missing.empty()) missing += ", ";
+          missing += LegName(leg);
+        }
+      }
+      throw UsageError("--legs " + o.legs + " leaves " + missing +
+                       " untrained; give --base FILE|paper to supply them (a weights file "
+                       "always holds all four legs)");
+    }
+    plan.base = LoadWeightsOrPreset(o.base);
+  } else if (!o.base.empty()) {
+    throw UsageError("--base " + o.base + " is unused: every leg is trained");
+  }
+  return plan;
+}
+
+// A table row of numbers per feature and leg, e.g. "slope_2cm   0.120  0.110 ...".
+std::string ImportanceRow(std::string_view name, const std::vector<std::string>& cells) {
+  std::string row(name);
+  row.resize(std::max<std::size_t>(row.size(), 18), ' ');
+  for (const std::string& cell : cells) {
+    std::string padded = cell;
+    if (padded.size() < 8) padded.insert(0, 8 - padded.size(), ' ');
+    row += padded;
+  }
+  return row;
+}
+
+// --model boosted: one boosted tree ranker per leg.
+int RunBoosted(const TrainOptions& o) {
+  if (!o.c_grid.empty()) throw UsageError("--c-grid is an option of --model linear");
+  BoostedRankerOptions options;
+  options.trees = o.trees;
+  options.max_depth = o.depth;
+  options.eta = o.eta;
+  options.min_child_weight = o.min_child_weight;
+  options.lambda = o.lambda;
+  options.folds = o.folds;
+  options.seed = o.seed;
+  options.min_groups = o.min_groups;
+  options.Validate();
+  RequireDistinctPaths(o.output, "-o", o.labels, "LABELS");
+  if (!o.base.empty()) RequireDistinctPaths(o.output, "-o", o.base, "--base");
+  const FeatureSet* asked =
+      o.features.empty() ? nullptr : &FeatureSet::ByName(o.features, "--features");
+  LegPlan plan = PlanLegs(o);
+  if (plan.base && !plan.base->is_boosted()) {
+    throw UsageError("--base " + o.base + " holds linear weights; --model boosted needs a " +
+                     "boosted model for the legs not trained (a weights file holds one kind)");
+  }
+
+  const std::vector<LabelGroup> read = ReadLabelGroups(o.labels);
+  if (read.empty()) throw InputError("label file '" + o.labels + "' holds no groups");
+  const FeatureSet& set = asked ? *asked : CommonFeatureSet(read);
+  const std::vector<LabelGroup> groups =
+      ProjectGroups(read, set, "label file '" + o.labels + "'");
+  if (plan.base && &plan.base->feature_set() != &set) {
+    throw InputError("--base " + o.base + " holds a model of the " +
+                     std::string(plan.base->feature_set().name()) + " feature set, the legs " +
+                     "trained here use the " + std::string(set.name()) + " set");
+  }
+  int skipped = 0;
+  for (const auto& g : groups) skipped += plan.trained.count(g.leg) ? 0 : 1;
+
+  std::vector<BoostedLegResult> results;
+  ProgressBar bar(o.quiet);
+  options.progress = bar.Callback();
+  for (Leg leg : plan.legs) results.push_back(TrainLegBoosted(groups, leg, options, o.labels));
+
+  PerLeg<TreeEnsemble> trees;
+  if (plan.base) trees = *plan.base->boosted;
+  nlohmann::ordered_json training = nlohmann::ordered_json::object();
+  training["labels"] = o.labels;
+  training["feature_set"] = std::string(set.name());
+  training["model"] = std::string(kBoostedModelName);
+  training["folds"] = options.folds;
+  training["seed"] = options.seed;
+  training["options"] = BoostedRankerOptionsToJson(options);
+  if (!o.base.empty()) training["base"] = o.base;
+  nlohmann::ordered_json legs_json = nlohmann::ordered_json::object();
+  for (const auto& r : results) {
+    trees[r.leg] = r.fit.ensemble;
+    legs_json[std::string(LegName(r.leg))] = BoostedLegResultToJson(r);
+  }
+  training["legs"] = legs_json;
+  CostWeights weights = CostWeights::Boosted(set, trees);
+  weights.source = o.source.empty() ? "train:" + o.labels : o.source;
+  weights.units = set.needs_leg_features()
+                      ? std::string(kRawFeatureUnits) + "; " + std::string(kLegFeatureUnits)
+                      : std::string(kRawFeatureUnits);
+  weights.training = nlohmann::json::parse(training.dump());
+  SaveWeights(o.output, weights);
+
+  if (o.json) {
+    nlohmann::ordered_json j = nlohmann::ordered_json::object();
+    nlohmann::ordered_json out_legs = nlohmann::ordered_json::object();
+    for (const auto& r : results) {
+      nlohmann::ordered_json e = BoostedLegResultToJson(r);
+      e["paper_table5_accuracy"] = kPaperTable5Accuracy[r.leg];
+      out_legs[std::string(LegName(r.leg))] = e;
+    }
+    j["model"] = std::string(kBoostedModelName);
+    j["legs"] = out_legs;
+    j["labels"] = o.labels;
+    j["feature_set"] = std::string(set.name());
+    j["output"] = o.output;
+    j["folds"] = options.folds;
+    j["seed"] = options.seed;
+    j["options"] = BoostedRankerOptionsToJson(options);
+    j["skipped_groups"] = skipped;
+    if (!o.base.empty()) j["base"] = o.base;
+    PrintJson(j);
+    return 0;
+  }
+  std::cout << "boosted tree ranker per leg (XGBoost rank:pairwise, " << options.trees
+            << " trees of depth <= " << options.max_depth << ", eta " << options.eta << "), "
+            << set.name() << " features (" << set.size() << "), " << options.folds
+            << "-fold cross-validation over groups (seed " << options.seed << ")\n";
+  std::cout << "leg  groups  train acc   CV acc (mean +- std)   nodes  paper Table 5\n";
+  for (const auto& r : results) {
+    char line[256];
+    std::snprintf(line, sizeof(line), "%-3s  %6d  %7s %%  %7s +- %5s %%  %7zu  %s\n",
+                  std::string(LegName(r.leg)).c_str(), r.groups,
+                  FormatPercent(r.train.accuracy().value_or(0.0), 2, "").c_str(),
+                  FormatPercent(r.cv.mean_accuracy, 2, "").c_str(),
+                  FormatPercent(r.cv.std_accuracy, 2, "").c_str(), r.fit.ensemble.node_count(),
+                  kPaperTable5Text[r.leg]);
+    std::cout << line;
+  }
+  std::cout << "(paper Table 5: accuracy of its Table 4 weights on its own training data)\n";
+  std::cout << "feature importance per leg (total gain of its splits, normalised to 1)\n";
+  std::vector<std::string> header;
+  for (const auto& r : results) header.emplace_back(LegName(r.leg));
+  std::cout << ImportanceRow("feature", header) << "\n";
+  for (int k = 0; k < set.size(); ++k) {
+    std::vector<std::string> cells;
+    for (const auto& r : results) {
+      cells.push_back(FormatFixed(r.fit.importance[static_cast<std::size_t>(k)], 3));
+    }
+    std::cout << ImportanceRow(set.at(k).name, cells) << "\n";
+  }
+  if (skipped > 0) std::cout << "skipped " << skipped << " groups of legs not trained\n";
+  if (!o.base.empty()) std::cout << "legs not trained taken from --base " << o.base << "\n";
+  std::cout << "wrote " << o.output << "\n";
+  return 0;
+}
+
 std::function<int()> SetupTrain(CLI::App& app) {
   auto o = std::make_shared<TrainOptions>();
   app.add_option("LABELS", o->labels, "label groups, JSON Lines (docs/LEARNING.md)")->required();
@@ -101,18 +273,48 @@ std::function<int()> SetupTrain(CLI::App& app) {
   app.add_option("--features", o->features,
                  "feature set to learn: paper (the 11 of Eq. 20) or extended (with the leg and "
                  "stance features); default: the set every group of LABELS carries");
+  app.add_option("--model", o->model,
+                 "linear: the weights W of Eq. 22 by the ranking SVM (the paper's, default); "
+                 "boosted: a boosted tree ranker per leg (XGBoost rank:pairwise)")
+      ->check(CLI::IsMember({std::string(kLinearModelName), std::string(kBoostedModelName)}));
+  const BoostedRankerOptions boosted_defaults;
+  std::vector<CLI::Option*> boosted_only;
+  boosted_only.push_back(app.add_option("--trees", o->trees, "boosted: number of trees (boosting rounds)")
+      ->check(IntRange(1, static_cast<long long>(kMaxTrees)))
+      ->default_val(boosted_defaults.trees));
+  boosted_only.push_back(app.add_option("--depth", o->depth, "boosted: deepest split level of a tree")
+      ->check(IntRange(1, kMaxTreeDepth))
+      ->default_val(boosted_defaults.max_depth));
+  boosted_only.push_back(app.add_option("--eta", o->eta, "boosted: shrinkage of each tree, in (0, 1]")
+      ->check(FiniteIn(0.0, 1.0, /*open_lo=*/true))
+      ->default_val(boosted_defaults.eta));
+  boosted_only.push_back(app.add_option("--min-child-weight", o->min_child_weight,
+                 "boosted: least hessian sum of a child (XGBoost min_child_weight)")
+      ->check(FiniteIn(0.0, 1e6))
+      ->default_val(boosted_defaults.min_child_weight));
+  boosted_only.push_back(app.add_option("--lambda", o->lambda, "boosted: L2 penalty on leaf values (XGBoost lambda)")
+      ->check(FiniteIn(0.0, 1e6))
+      ->default_val(boosted_defaults.lambda));
   app.add_flag("--json", o->json, "print one JSON object");
   AddQuietFlag(app, o->quiet);
   app.footer(
       "Writes a complete weights file (all four legs). Without --legs every leg is trained and "
-      "needs at least max(10, K) groups; with --legs the other legs come from --base. The "
-      "reference column is the paper's Table 5 (its Table 4 weights on its own training data).");
-  return [o]() {
+      "needs at least max(10, K) groups; with --legs the other legs come from --base (of the "
+      "same --model). The reference column is the paper's Table 5 (its Table 4 weights on its "
+      "own training data). --model boosted ignores --c-grid and reports the feature importance "
+      "(total gain) per leg.");
+  return [o, boosted_only]() {
+    if (o->model == kBoostedModelName) return RunBoosted(*o);
     RankingSvmOptions options;
     options.folds = o->folds;
     options.seed = o->seed;
     options.min_groups = o->min_groups;
     if (!o->c_grid.empty()) options.c_grid = ParseCGrid(o->c_grid);
+    for (const CLI::Option* option : boosted_only) {
+      if (option->count() > 0) {
+        throw UsageError(option->get_name() + " is an option of --model boosted");
+      }
+    }
     RequireDistinctPaths(o->output, "-o", o->labels, "LABELS");
     if (!o->base.empty()) RequireDistinctPaths(o->output, "-o", o->base, "--base");
 
@@ -135,6 +337,10 @@ std::function<int()> SetupTrain(CLI::App& app) {
                          "always holds all four legs)");
       }
       weights = LoadWeightsOrPreset(o->base);
+      if (weights.is_boosted()) {
+        throw UsageError("--base " + o->base + " holds a boosted model; --model linear needs " +
+                         "linear weights for the legs not trained (a weights file holds one kind)");
+      }
     } else if (!o->base.empty()) {
       throw UsageError("--base " + o->base + " is unused: every leg is trained");
     }

@@ -11,6 +11,10 @@ int CorrectPairs(const LabelGroup& group, const WeightVector& w) {
   for (int c = 0; c < kGroupSize; ++c) {
     cost[static_cast<std::size_t>(c)] = w.dot(group.features[static_cast<std::size_t>(c)]);
   }
+  return CorrectPairsOfCosts(group, cost);
+}
+
+int CorrectPairsOfCosts(const LabelGroup& group, const std::array<double, kGroupSize>& cost) {
   int correct = 0;
   for (int a = 0; a < kGroupSize; ++a) {
     for (int b = a + 1; b < kGroupSize; ++b) {
@@ -43,7 +47,16 @@ PairwiseReport EvaluatePairwise(const std::vector<LabelGroup>& groups, const Cos
     PairwiseCounts& counts = report.legs[g.leg];
     ++counts.groups;
     counts.pairs += kPairsPerGroup;
-    counts.correct += CorrectPairs(g, weights.ForLeg(g.leg));
+    if (!weights.is_boosted()) {
+      counts.correct += CorrectPairs(g, weights.ForLeg(g.leg));
+      continue;
+    }
+    std::array<double, kGroupSize> cost{};
+    for (int c = 0; c < kGroupSize; ++c) {
+      cost[static_cast<std::size_t>(c)] =
+          weights.Cost(g.leg, g.features[static_cast<std::size_t>(c)]);
+    }
+    counts.correct += CorrectPairsOfCosts(g, cost);
   }
   return report;
 }

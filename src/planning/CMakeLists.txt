@@ -10,6 +10,7 @@ foothold_add_library(planning
     feature_vector.cc
     region_features.cc
     cost_weights.cc
+    tree_ensemble.cc
     foothold_selector.cc
     leg_check.cc
     checked_selection.cc
@@ -35,6 +36,7 @@ foothold_add_test(planning_test
     test/region_features_test.cc
     test/feature_set_test.cc
     test/cost_weights_test.cc
+    test/tree_ensemble_test.cc
     test/foothold_selector_test.cc
     test/leg_check_test.cc
     test/leg_features_test.cc

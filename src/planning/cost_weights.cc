@@ -1,9 +1,12 @@
 #include "foothold/planning/cost_weights.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
+#include <limits>
 #include <sstream>
 #include <vector>
 
@@ -45,6 +48,174 @@ std::vector<int> FeatureLines(std::string_view text, const std::vector<std::stri
   return lines;
 }
 
+// Largest feature set a boosted cost is evaluated on without allocation (stack buffer).
+constexpr int kMaxStackFeatures = 64;
+
+// "weights 'x' leg LF".
+std::string LegWhere(const std::string& where, Leg leg) {
+  return where + " leg " + std::string(LegName(leg));
+}
+
+// One node as written: [feature, threshold, left, right, missing_left] or [value].
+nlohmann::ordered_json NodeToJson(const TreeNode& node) {
+  if (node.is_leaf()) return nlohmann::ordered_json::array({static_cast<double>(node.value)});
+  return nlohmann::ordered_json::array({node.feature, static_cast<double>(node.threshold),
+                                        node.left, node.right, node.missing_left});
+}
+
+nlohmann::ordered_json EnsembleToJson(const TreeEnsemble& e) {
+  nlohmann::ordered_json trees = nlohmann::ordered_json::array();
+  for (const Tree& tree : e.trees) {
+    nlohmann::ordered_json nodes = nlohmann::ordered_json::array();
+    for (const TreeNode& node : tree.nodes) nodes.push_back(NodeToJson(node));
+    trees.push_back({{"nodes", std::move(nodes)}});
+  }
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
+  j["base_score"] = static_cast<double>(e.base_score);
+  j["trees"] = std::move(trees);
+  return j;
+}
+
+// A finite number of the file as float32 (the ensembles' type); InputError naming `where`.
+float FloatOf(const nlohmann::json& x, const std::string& where, std::string_view what) {
+  if (!x.is_number() || !std::isfinite(x.get<double>()) ||
+      !std::isfinite(static_cast<float>(x.get<double>()))) {
+    throw InputError(where + " has a " + std::string(what) + " " + JsonForMessage(x) +
+                     " that is not a finite float32 number");
+  }
+  return static_cast<float>(x.get<double>());
+}
+
+// An integer of the file in [-2^31, 2^31); InputError naming `where`.
+int IntOf(const nlohmann::json& x, const std::string& where, std::string_view what) {
+  if (!x.is_number_integer() || x.get<std::int64_t>() < std::numeric_limits<int>::min() ||
+      x.get<std::int64_t>() > std::numeric_limits<int>::max()) {
+    throw InputError(where + " has a " + std::string(what) + " " + JsonForMessage(x) +
+                     " that is not an integer");
+  }
+  return static_cast<int>(x.get<std::int64_t>());
+}
+
+TreeNode NodeFromJson(const nlohmann::json& j, const std::string& where) {
+  TreeNode node;
+  if (j.is_array() && j.size() == 1) {
+    node.value = FloatOf(j.at(0), where, "leaf value");
+    return node;
+  }
+  if (!j.is_array() || j.size() != 5) {
+    throw InputError(where + " is " + JsonForMessage(j) +
+                     ", not a leaf [value] or a split [feature, threshold, left, right, "
+                     "missing_left]");
+  }
+  node.feature = IntOf(j.at(0), where, "feature");
+  if (node.feature < 0) {
+    throw InputError(where + " splits on feature " + std::to_string(node.feature));
+  }
+  node.threshold = FloatOf(j.at(1), where, "threshold");
+  node.left = IntOf(j.at(2), where, "left child");
+  node.right = IntOf(j.at(3), where, "right child");
+  if (!j.at(4).is_boolean()) {
+    throw InputError(where + " has a missing_left " + JsonForMessage(j.at(4)) +
+                     " that is not true or false");
+  }
+  node.missing_left = j.at(4).get<bool>();
+  return node;
+}
+
+TreeEnsemble EnsembleFromJson(const nlohmann::json& j, const std::string& where,
+                              const FeatureSet& set) {
+  if (!j.is_object()) {
+    throw InputError(where + " is " + JsonForMessage(j) +
+                     ", not an object {\"base_score\":b,\"trees\":[...]}");
+  }
+  TreeEnsemble e;
+  e.feature_count = set.size();
+  if (!j.contains("base_score")) throw InputError(where + " has no \"base_score\"");
+  e.base_score = FloatOf(j.at("base_score"), where, "base_score");
+  if (!j.contains("trees") || !j.at("trees").is_array()) {
+    throw InputError(where + " has no \"trees\" array");
+  }
+  const auto& trees = j.at("trees");
+  if (trees.size() > kMaxTrees) {
+    throw InputError(where + " has " + std::to_string(trees.size()) +
+                     " trees, more than the limit of " + std::to_string(kMaxTrees));
+  }
+  std::size_t total = 0;
+  e.trees.resize(trees.size());
+  for (std::size_t t = 0; t < trees.size(); ++t) {
+    const std::string tree_where = where + " tree " + std::to_string(t);
+    const auto& tree = trees.at(t);
+    if (!tree.is_object() || !tree.contains("nodes") || !tree.at("nodes").is_array()) {
+      throw InputError(tree_where + " is not an object with a \"nodes\" array");
+    }
+    const auto& nodes = tree.at("nodes");
+    total += nodes.size();
+    if (nodes.size() > kMaxTreeNodes || total > kMaxEnsembleNodes) {
+      throw InputError(tree_where + " has " + std::to_string(nodes.size()) +
+                       " nodes, over the limit of " + std::to_string(kMaxTreeNodes) +
+                       " per tree or " + std::to_string(kMaxEnsembleNodes) + " in all");
+    }
+    e.trees[t].nodes.reserve(nodes.size());
+    for (std::size_t i = 0; i < nodes.size(); ++i) {
+      e.trees[t].nodes.push_back(
+          NodeFromJson(nodes.at(i), tree_where + " node " + std::to_string(i)));
+    }
+  }
+  e.Validate(where, set.size());
+  return e;
+}
+
+// The "legs" of a boosted file.
+PerLeg<TreeEnsemble> BoostedLegsFromJson(const nlohmann::json& j, const std::string& where,
+                                         const FeatureSet& set) {
+  if (!j.contains("version")) {
+    throw InputError(where + " is a boosted model without a \"version\" (this build reads " +
+                     std::to_string(kBoostedFormatVersion) + ")");
+  }
+  const auto& version = j.at("version");
+  if (!version.is_number_integer() || version.get<std::int64_t>() != kBoostedFormatVersion) {
+    throw InputError(where + " is a boosted model of version " + JsonForMessage(version) +
+                     "; this build reads version " + std::to_string(kBoostedFormatVersion));
+  }
+  const auto& legs = j.at("legs");
+  PerLeg<TreeEnsemble> out;
+  for (Leg leg : kAllLegs) {
+    const std::string name(LegName(leg));
+    if (!legs.contains(name)) throw InputError(where + " has no trees for leg " + name);
+    out[leg] = EnsembleFromJson(legs.at(name), LegWhere(where, leg), set);
+  }
+  return out;
+}
+
+// The file text of a weights JSON object: indented by 2 and a newline; in a boosted model each
+// tree's "nodes" array on one line (dump(2) alone gives every number a line of its own). Each
+// array is swapped for a one-character placeholder string, dumped as "\u0001" (no other string
+// before the trees can hold a control character: feature names are the registry's), and the
+// placeholders are replaced in order.
+std::string TextOf(nlohmann::ordered_json j) {
+  if (!j.contains("model")) return j.dump(2) + "\n";
+  std::vector<std::string> rows;
+  for (auto& [leg, ensemble] : j.at("legs").items()) {
+    for (auto& tree : ensemble.at("trees")) {
+      rows.push_back(tree.at("nodes").dump());
+      tree["nodes"] = std::string(1, '\x01');
+    }
+  }
+  const std::string text = j.dump(2);
+  const std::string token = "\"\\u0001\"";
+  std::string out;
+  out.reserve(text.size() + 64 * rows.size());
+  std::size_t pos = 0;
+  for (const std::string& row : rows) {
+    const std::size_t at = text.find(token, pos);
+    FOOTHOLD_CHECK(at != std::string::npos, "a tree placeholder is missing");
+    out.append(text, pos, at - pos).append(row);
+    pos = at + token.size();
+  }
+  out.append(text, pos, std::string::npos).append(1, '\n');
+  return out;
+}
+
 }  // namespace
 
 CostWeights CostWeights::Zero(const FeatureSet& set) {
@@ -54,7 +225,26 @@ CostWeights CostWeights::Zero(const FeatureSet& set) {
   return w;
 }
 
+CostWeights CostWeights::Boosted(const FeatureSet& set, PerLeg<TreeEnsemble> trees) {
+  CostWeights w;
+  w.features = &set;
+  for (Leg leg : kAllLegs) {
+    FOOTHOLD_CHECK(trees[leg].feature_count == set.size(),
+                   "leg " << LegName(leg) << " has trees of " << trees[leg].feature_count
+                          << " features for a set of " << set.size());
+    w.legs[leg] = WeightVector();
+  }
+  w.boosted = std::move(trees);
+  return w;
+}
+
 double CostWeights::Cost(Leg leg, const Eigen::VectorXd& xi) const {
+  if (boosted) {
+    FOOTHOLD_CHECK(
+        xi.size() == feature_set().size(),
+        "a cost of " << xi.size() << " features with a boosted model of " << feature_set().size());
+    return -(*boosted)[leg].Evaluate(xi);  // higher score = better = lower cost
+  }
   const WeightVector& w = ForLeg(leg);
   FOOTHOLD_CHECK(xi.size() == w.size(),
                  "a cost of " << xi.size() << " features with weights of " << w.size());
@@ -62,8 +252,16 @@ double CostWeights::Cost(Leg leg, const Eigen::VectorXd& xi) const {
 }
 
 double CostWeights::Cost(Leg leg, const CandidateValues& c) const {
-  const WeightVector& w = ForLeg(leg);
   const FeatureSet& set = *features;
+  if (boosted) {
+    const TreeEnsemble& e = (*boosted)[leg];
+    if (&set == &FeatureSet::Paper()) return -e.Evaluate(c.xi->data(), kFeatureCount);
+    FOOTHOLD_CHECK(set.size() <= kMaxStackFeatures, "a feature set of " << set.size());
+    std::array<double, kMaxStackFeatures> values;
+    for (int k = 0; k < set.size(); ++k) values[static_cast<std::size_t>(k)] = set.at(k).value(c);
+    return -e.Evaluate(values.data(), set.size());  // higher score = better = lower cost
+  }
+  const WeightVector& w = ForLeg(leg);
   if (set.size() == kFeatureCount && &set == &FeatureSet::Paper()) {
     return w.head<kFeatureCount>().dot(*c.xi);  // Eq. 22
   }
@@ -113,9 +311,24 @@ std::string DefaultWeightsPath() {
 nlohmann::ordered_json WeightsToJson(const CostWeights& weights) {
   nlohmann::ordered_json j = nlohmann::ordered_json::object();
   const FeatureSet& set = weights.feature_set();
+  if (weights.is_boosted()) {
+    j["model"] = std::string(kBoostedModelName);
+    j["version"] = kBoostedFormatVersion;
+  }
   j["features"] = set.names();
   nlohmann::ordered_json legs = nlohmann::ordered_json::object();
   for (Leg leg : kAllLegs) {
+    if (weights.is_boosted()) {
+      const TreeEnsemble& e = (*weights.boosted)[leg];
+      e.Validate("the trees of leg " + std::string(LegName(leg)), set.size());
+      if (e.feature_count != set.size()) {
+        throw InputError("the trees of leg " + std::string(LegName(leg)) + " have " +
+                         std::to_string(e.feature_count) + " features, the set " +
+                         std::to_string(set.size()));
+      }
+      legs[std::string(LegName(leg))] = EnsembleToJson(e);
+      continue;
+    }
     nlohmann::ordered_json v = nlohmann::ordered_json::array();
     const WeightVector& w = weights.ForLeg(leg);
     FOOTHOLD_CHECK(w.size() == set.size(), "leg " << LegName(leg) << " has " << w.size()
@@ -141,6 +354,17 @@ nlohmann::ordered_json WeightsToJson(const CostWeights& weights) {
 CostWeights WeightsFromJson(const nlohmann::json& j, std::string_view what, std::string_view text) {
   const std::string where = "weights " + Quote(what);
   if (!j.is_object()) throw InputError(where + " is not a JSON object");
+  bool boosted = false;
+  if (j.contains("model")) {
+    const auto& model = j.at("model");
+    if (model.is_string() && model.get<std::string>() == kBoostedModelName) {
+      boosted = true;
+    } else if (!model.is_string() || model.get<std::string>() != kLinearModelName) {
+      throw InputError(where + " has the model " + JsonForMessage(model) + "; expected \"" +
+                       std::string(kLinearModelName) + "\" or \"" + std::string(kBoostedModelName) +
+                       "\"");
+    }
+  }
   // Feature names: the file must say which features its weights multiply, in a set's order.
   if (!j.contains("features")) throw InputError(where + " has no \"features\" array");
   const auto& features = j.at("features");
@@ -175,7 +399,9 @@ CostWeights WeightsFromJson(const nlohmann::json& j, std::string_view what, std:
     }
   }
   CostWeights w = CostWeights::Zero(set);
+  if (boosted) w = CostWeights::Boosted(set, BoostedLegsFromJson(j, where, set));
   for (Leg leg : kAllLegs) {
+    if (boosted) break;
     const std::string name(LegName(leg));
     if (!legs.contains(name)) throw InputError(where + " has no weights for leg " + name);
     const auto& v = legs.at(name);
@@ -219,6 +445,10 @@ CostWeights LoadWeights(const std::string& path) {
   return ParseWeights(ReadWholeFile(path, "weights file", kMaxWeightsFileBytes), path);
 }
 
+std::string WeightsToText(const CostWeights& weights) {
+  return TextOf(WeightsToJson(weights));
+}
+
 void SaveWeights(const std::string& path, const CostWeights& weights) {
   nlohmann::ordered_json j;
   try {
@@ -227,7 +457,7 @@ void SaveWeights(const std::string& path, const CostWeights& weights) {
     throw InputError("cannot write weights file " + Quote(path) + ": " + e.what());
   }
   // nlohmann writes doubles in the shortest form that parses back to the same value.
-  const std::string text = j.dump(2) + "\n";
+  const std::string text = TextOf(std::move(j));
   WriteFileAtomically(
       path, [&](std::ostream& out) { out << text; }, /*binary=*/false);
 }

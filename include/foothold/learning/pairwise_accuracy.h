@@ -40,13 +40,17 @@ struct PairwiseReport {
   const PairwiseCounts& ForLeg(Leg leg) const { return legs[leg]; }
 };
 
+/// Number of the 6 ordered pairs of `group` (0..6) whose better candidate has the strictly lower
+/// of `cost` (indexed like group.features; a tie counts as wrong).
+int CorrectPairsOfCosts(const LabelGroup& group, const std::array<double, kGroupSize>& cost);
+
 /// Number of the 6 ordered pairs of `group` (0..6) that `w` orders correctly, i.e. with
 /// w . xi_better < w . xi_worse strictly (a tie counts as wrong). Precondition (checked): `w`
 /// has one weight per feature of the group's set.
 int CorrectPairs(const LabelGroup& group, const WeightVector& w);
 
-/// Scores every group with the weights of its own leg, the groups' feature vectors reduced to
-/// the weights' feature set (ProjectGroups; InputError naming `what` and the group when a group
+/// Scores every group with the weights of its own leg (CostWeights::Cost: W^T xi, or -score of
+/// a boosted model), the groups' feature vectors reduced to the weights' feature set (ProjectGroups; InputError naming `what` and the group when a group
 /// lacks a feature the weights need).
 PairwiseReport EvaluatePairwise(const std::vector<LabelGroup>& groups, const CostWeights& weights,
                                 std::string_view what = "labels");

@@ -191,11 +191,12 @@ TEST(CostWeights, DeepOrLargeFilesAreAnInputErrorNamingTheFile) {
   ExpectInputError(load, {path, "deeper than 64 levels"});
 
   WriteText(path, std::string(kMaxWeightsFileBytes + 1, ' '));
-  ExpectInputError(load, {"weights file '" + path +
-                          "' has 1048577 bytes, more than the limit of "
-                          "1048576 bytes"});
+  const std::string over = std::to_string(kMaxWeightsFileBytes + 1);
+  const std::string limit = std::to_string(kMaxWeightsFileBytes);
+  ExpectInputError(load, {"weights file '" + path + "' has " + over +
+                          " bytes, more than the limit of " + limit + " bytes"});
   ExpectInputError([&] { return ParseWeights(std::string(kMaxWeightsFileBytes + 1, ' '), "t"); },
-                   {"weights file 't': 1048577 bytes"});
+                   {"weights file 't': " + over + " bytes"});
 }
 
 TEST(CostWeights, MessagesQuoteAtMostEightyCharactersOfAValue) {
