@@ -97,8 +97,8 @@ struct LegPlan {
 
 LegPlan PlanLegs(const TrainOptions& o) {
   LegPlan plan;
-  plan.legs = o.legs.empty() ? std::vector<Leg>(kAllLegs.begin(), kAllLegs.end())
-                             : ParseLegList(o.legs);
+  plan.legs =
+      o.legs.empty() ? std::vector<Leg>(kAllLegs.begin(), kAllLegs.end()) : ParseLegList(o.legs);
   plan.trained = std::set<Leg>(plan.legs.begin(), plan.legs.end());
   if (plan.trained.size() < kAllLegs.size()) {
     if (o.base.empty()) {
@@ -158,8 +158,7 @@ int RunBoosted(const TrainOptions& o) {
   const std::vector<LabelGroup> read = ReadLabelGroups(o.labels);
   if (read.empty()) throw InputError("label file '" + o.labels + "' holds no groups");
   const FeatureSet& set = asked ? *asked : CommonFeatureSet(read);
-  const std::vector<LabelGroup> groups =
-      ProjectGroups(read, set, "label file '" + o.labels + "'");
+  const std::vector<LabelGroup> groups = ProjectGroups(read, set, "label file '" + o.labels + "'");
   if (plan.base && &plan.base->feature_set() != &set) {
     throw InputError("--base " + o.base + " holds a model of the " +
                      std::string(plan.base->feature_set().name()) + " feature set, the legs " +
@@ -279,22 +278,27 @@ std::function<int()> SetupTrain(CLI::App& app) {
       ->check(CLI::IsMember({std::string(kLinearModelName), std::string(kBoostedModelName)}));
   const BoostedRankerOptions boosted_defaults;
   std::vector<CLI::Option*> boosted_only;
-  boosted_only.push_back(app.add_option("--trees", o->trees, "boosted: number of trees (boosting rounds)")
-      ->check(IntRange(1, static_cast<long long>(kMaxTrees)))
-      ->default_val(boosted_defaults.trees));
-  boosted_only.push_back(app.add_option("--depth", o->depth, "boosted: deepest split level of a tree")
-      ->check(IntRange(1, kMaxTreeDepth))
-      ->default_val(boosted_defaults.max_depth));
-  boosted_only.push_back(app.add_option("--eta", o->eta, "boosted: shrinkage of each tree, in (0, 1]")
-      ->check(FiniteIn(0.0, 1.0, /*open_lo=*/true))
-      ->default_val(boosted_defaults.eta));
-  boosted_only.push_back(app.add_option("--min-child-weight", o->min_child_weight,
-                 "boosted: least hessian sum of a child (XGBoost min_child_weight)")
-      ->check(FiniteIn(0.0, 1e6))
-      ->default_val(boosted_defaults.min_child_weight));
-  boosted_only.push_back(app.add_option("--lambda", o->lambda, "boosted: L2 penalty on leaf values (XGBoost lambda)")
-      ->check(FiniteIn(0.0, 1e6))
-      ->default_val(boosted_defaults.lambda));
+  boosted_only.push_back(
+      app.add_option("--trees", o->trees, "boosted: number of trees (boosting rounds)")
+          ->check(IntRange(1, static_cast<long long>(kMaxTrees)))
+          ->default_val(boosted_defaults.trees));
+  boosted_only.push_back(
+      app.add_option("--depth", o->depth, "boosted: deepest split level of a tree")
+          ->check(IntRange(1, kMaxTreeDepth))
+          ->default_val(boosted_defaults.max_depth));
+  boosted_only.push_back(
+      app.add_option("--eta", o->eta, "boosted: shrinkage of each tree, in (0, 1]")
+          ->check(FiniteIn(0.0, 1.0, /*open_lo=*/true))
+          ->default_val(boosted_defaults.eta));
+  boosted_only.push_back(
+      app.add_option("--min-child-weight", o->min_child_weight,
+                     "boosted: least hessian sum of a child (XGBoost min_child_weight)")
+          ->check(FiniteIn(0.0, 1e6))
+          ->default_val(boosted_defaults.min_child_weight));
+  boosted_only.push_back(
+      app.add_option("--lambda", o->lambda, "boosted: L2 penalty on leaf values (XGBoost lambda)")
+          ->check(FiniteIn(0.0, 1e6))
+          ->default_val(boosted_defaults.lambda));
   app.add_flag("--json", o->json, "print one JSON object");
   AddQuietFlag(app, o->quiet);
   app.footer(

@@ -67,8 +67,8 @@ DMatrix MakeTrainingMatrix(const std::vector<LabelGroup>& groups) {
     }
   }
   DMatrixHandle handle = nullptr;
-  Check(XGDMatrixCreateFromMat(data.data(), labels.size(), static_cast<bst_ulong>(m),
-                               std::nanf(""), &handle),
+  Check(XGDMatrixCreateFromMat(data.data(), labels.size(), static_cast<bst_ulong>(m), std::nanf(""),
+                               &handle),
         "XGDMatrixCreateFromMat");
   DMatrix matrix(handle);
   Check(XGDMatrixSetFloatInfo(handle, "label", labels.data(), labels.size()),
@@ -272,8 +272,7 @@ BoostedFit FitBoostedRanker(const std::vector<LabelGroup>& groups,
 
 BoostedCrossValidation CrossValidateBoostedRanker(const std::vector<LabelGroup>& groups,
                                                   const BoostedRankerOptions& options) {
-  const auto folds =
-      MakeGroupFolds(static_cast<int>(groups.size()), options.folds, options.seed);
+  const auto folds = MakeGroupFolds(static_cast<int>(groups.size()), options.folds, options.seed);
   ProgressCounter progress(options.progress, "cross-validating", folds.size());
   BoostedCrossValidation cv;
   for (std::size_t f = 0; f < folds.size(); ++f) {

@@ -98,10 +98,10 @@ BoostedCrossValidation CrossValidateBoostedRanker(const std::vector<LabelGroup>&
 /// Everything learned for one leg.
 struct BoostedLegResult {
   Leg leg{Leg::kLF};
-  int groups{0};                    ///< Groups of this leg used.
-  BoostedFit fit;                   ///< Fitted on all groups.
-  PairwiseCounts train;             ///< Pairwise accuracy of fit.ensemble on all groups.
-  BoostedCrossValidation cv;        ///< Cross-validated accuracy.
+  int groups{0};                        ///< Groups of this leg used.
+  BoostedFit fit;                       ///< Fitted on all groups.
+  PairwiseCounts train;                 ///< Pairwise accuracy of fit.ensemble on all groups.
+  BoostedCrossValidation cv;            ///< Cross-validated accuracy.
   const FeatureSet* features{nullptr};  ///< The groups' feature set.
 };
 

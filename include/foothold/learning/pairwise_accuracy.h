@@ -50,8 +50,9 @@ int CorrectPairsOfCosts(const LabelGroup& group, const std::array<double, kGroup
 int CorrectPairs(const LabelGroup& group, const WeightVector& w);
 
 /// Scores every group with the weights of its own leg (CostWeights::Cost: W^T xi, or -score of
-/// a boosted model), the groups' feature vectors reduced to the weights' feature set (ProjectGroups; InputError naming `what` and the group when a group
-/// lacks a feature the weights need).
+/// a boosted model), the groups' feature vectors reduced to the weights' feature set
+/// (ProjectGroups; InputError naming `what` and the group when a group lacks a feature the weights
+/// need).
 PairwiseReport EvaluatePairwise(const std::vector<LabelGroup>& groups, const CostWeights& weights,
                                 std::string_view what = "labels");
 

@@ -71,8 +71,8 @@ std::vector<float> XgboostPredict(const std::string& model_json, const std::vect
   EXPECT_EQ(XGBoosterSetParam(booster, "nthread", "1"), 0);
   DMatrixHandle matrix = nullptr;
   const bst_ulong n = rows.size() / static_cast<std::size_t>(features);
-  EXPECT_EQ(XGDMatrixCreateFromMat(rows.data(), n, static_cast<bst_ulong>(features),
-                                   std::nanf(""), &matrix),
+  EXPECT_EQ(XGDMatrixCreateFromMat(rows.data(), n, static_cast<bst_ulong>(features), std::nanf(""),
+                                   &matrix),
             0)
       << XGBGetLastError();
   const std::unique_ptr<void, MatrixFree> matrix_owner(matrix);
@@ -159,8 +159,10 @@ TEST(BoostedRanker, SameLabelsGiveTheSameModelBytes) {
   EXPECT_EQ(a.xgboost_model, b.xgboost_model);
   EXPECT_EQ(a.ensemble, b.ensemble);
   EXPECT_EQ(a.importance, b.importance);
-  const CostWeights wa = CostWeights::Boosted(FeatureSet::Extended(), PerLeg<TreeEnsemble>(a.ensemble));
-  const CostWeights wb = CostWeights::Boosted(FeatureSet::Extended(), PerLeg<TreeEnsemble>(b.ensemble));
+  const CostWeights wa =
+      CostWeights::Boosted(FeatureSet::Extended(), PerLeg<TreeEnsemble>(a.ensemble));
+  const CostWeights wb =
+      CostWeights::Boosted(FeatureSet::Extended(), PerLeg<TreeEnsemble>(b.ensemble));
   EXPECT_EQ(WeightsToText(wa), WeightsToText(wb));
   // A trained model survives the weights file bit for bit.
   const CostWeights back = ParseWeights(WeightsToText(wa), "trained");
@@ -226,8 +228,7 @@ TEST(BoostedRanker, BadOptionsAndTooFewGroupsAreErrors) {
     TrainLegBoosted(groups, Leg::kLF, o, "few.jsonl");
     ADD_FAILURE() << "no InputError";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("'few.jsonl' has 12 groups for leg LF"),
-              std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("'few.jsonl' has 12 groups for leg LF"), std::string::npos)
         << e.what();
   }
 }
