@@ -1,7 +1,7 @@
 // libFuzzer target: the input as the content of a weights file, read by ParseWeights (the
 // reader behind every --weights option). Weights read are written back (WeightsToJson) and read
-// again, and must come back bit for bit. Finds: a crash, an exception other than InputError, or
-// weights the writer refuses or changes.
+// again, and must come back bit for bit (weight vectors or boosted trees). Finds: a crash, an
+// exception other than InputError, or weights the writer refuses or changes.
 #include <cstdint>
 #include <cstdlib>
 #include <string>
@@ -23,6 +23,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   for (Leg leg : kAllLegs) {
     if (again.ForLeg(leg) != weights.ForLeg(leg)) std::abort();
   }
+  if (again.boosted != weights.boosted) std::abort();
   if (again.source != weights.source || again.units != weights.units) std::abort();
   return 0;
 }

@@ -32,11 +32,11 @@ namespace foothold {
 /// boosted ranker"), not on any walking trial.
 struct BoostedRankerOptions {
   /// Boosting rounds: the number of trees, in [1, kMaxTrees].
-  int trees{300};
+  int trees{1000};
   /// XGBoost max_depth: deepest split level of a tree, in [1, kMaxTreeDepth].
-  int max_depth{4};
+  int max_depth{2};
   /// XGBoost eta: the shrinkage of each tree's leaves, in (0, 1].
-  double eta{0.1};
+  double eta{0.05};
   /// XGBoost min_child_weight: the least hessian sum a child may hold, >= 0.
   double min_child_weight{1.0};
   /// XGBoost lambda: the L2 penalty on leaf values, >= 0.

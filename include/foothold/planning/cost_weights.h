@@ -137,7 +137,7 @@ CostWeights WeightsFromJson(const nlohmann::json& j, std::string_view what,
 
 /// Largest weights file read [bytes]. A linear file foothold writes is about 7 kB (44 weights,
 /// the feature names and the training report; data/weights/default.json); a boosted file of the
-/// default options (4 legs x 200 trees of depth 4) about 1 MB, and one of 4 x 2000 trees of
+/// default options (4 legs x 1000 trees of depth 2) about 0.9 MB, and one of 4 x 2000 trees of
 /// depth 6 would be about 20 MB. 32 MiB bounds the memory a wrong file (a point cloud given as
 /// --weights) can take (nlohmann's tree of it is about ten times the text) while leaving room
 /// for large boosted models; an ensemble is bounded further by kMaxEnsembleNodes.

@@ -19,15 +19,16 @@
 namespace foothold {
 
 /// Most trees one ensemble may hold. A trained ensemble has BoostedRankerOptions::trees (default
-/// 200, at most this); the bound keeps a wrong file from taking unbounded memory and time.
+/// 1000, at most this); the bound keeps a wrong file from taking unbounded memory and time.
 inline constexpr std::size_t kMaxTrees = 2000;
 /// Deepest tree accepted: edges from the root to the deepest leaf (a lone leaf has depth 0).
 /// XGBoost's own default is 6; the training options allow at most this.
 inline constexpr int kMaxTreeDepth = 12;
 /// Most nodes one tree may hold: a full binary tree of depth kMaxTreeDepth.
 inline constexpr std::size_t kMaxTreeNodes = (std::size_t{1} << (kMaxTreeDepth + 1)) - 1;
-/// Most nodes all the trees of one ensemble may hold together. 200 trees of depth 6 have at most
-/// 25,400; the bound keeps a file within kMaxTrees x kMaxTreeNodes from taking 130 MB per leg.
+/// Most nodes all the trees of one ensemble may hold together (1,048,576). The default 1000 trees
+/// of depth 2 have at most 7,000, 2000 of depth 6 at most 254,000; the bound keeps a file within
+/// kMaxTrees x kMaxTreeNodes (16 million nodes of 24 bytes) from taking 390 MB per leg.
 inline constexpr std::size_t kMaxEnsembleNodes = std::size_t{1} << 20;
 
 /// One node of a tree. A node is a leaf when `feature` is kLeafFeature.
