@@ -209,6 +209,9 @@ TEST(JsonDoc, ExpertTrainEvaluateMatchTheDoc) {
   ExpectMatchesDoc("foothold train", "train " + Quote(labels) + " -o " + Quote(weights));
   ExpectMatchesDoc("foothold evaluate",
                    "evaluate " + Quote(labels) + " --weights " + Quote(weights));
+  ExpectMatchesDoc("foothold train --model boosted",
+                   "train " + Quote(labels) + " -o " + Quote(weights) +
+                       " --model boosted --trees 5 --folds 2 --min-groups 2");
 }
 
 nlohmann::json ReadJsonFile(const std::string& path) {
@@ -251,6 +254,7 @@ TEST(JsonDoc, EverySubcommandWithJsonHasASection) {
     EXPECT_TRUE(doc.count(std::string("foothold ") + name)) << name;
   }
   EXPECT_TRUE(doc.count("foothold select --check-legs"));
+  EXPECT_TRUE(doc.count("foothold train --model boosted"));
 }
 
 }  // namespace

@@ -123,6 +123,77 @@ TEST_F(LearnCli, LegSubsetNeedsBase) {
   EXPECT_NE(w.ForLeg(Leg::kLF), paper.ForLeg(Leg::kLF));
 }
 
+TEST_F(LearnCli, BoostedModelTrainsAndServesEveryWeightsOption) {
+  const std::string weights = Path("boosted.json");
+  fs::remove(weights);
+  const RunResult train = RunCli("train " + labels_ + " -o " + weights +
+                                 " --model boosted --trees 40 --folds 4 --seed 3 --json");
+  ASSERT_EQ(train.status, 0) << train.out;
+  const auto j = nlohmann::json::parse(train.out);
+  EXPECT_EQ(j.at("model"), "boosted");
+  EXPECT_EQ(j.at("options").at("trees"), 40);
+  for (const char* leg : {"LF", "RF", "LB", "RB"}) {
+    const auto& e = j.at("legs").at(leg);
+    EXPECT_EQ(e.at("groups"), 40);
+    EXPECT_EQ(e.at("trees"), 40);
+    EXPECT_GT(e.at("train_accuracy").get<double>(), 0.9) << leg;
+    EXPECT_GT(e.at("cv_accuracy").get<double>(), 0.7) << leg;
+    EXPECT_EQ(e.at("cv_folds").size(), 4U);
+    EXPECT_EQ(e.at("importance").size(), 11U);  // the labels' paper set
+  }
+  const CostWeights w = LoadWeights(weights);
+  ASSERT_TRUE(w.is_boosted());
+  EXPECT_EQ(w.training.at("model"), "boosted");
+  // evaluate takes it as --weights and scores as the report says.
+  const RunResult eval = RunCli("evaluate " + labels_ + " --weights " + weights + " --json");
+  ASSERT_EQ(eval.status, 0) << eval.out;
+  const auto e = nlohmann::json::parse(eval.out);
+  for (const char* leg : {"LF", "RF", "LB", "RB"}) {
+    EXPECT_DOUBLE_EQ(e.at("legs").at(leg).at("accuracy").get<double>(),
+                     j.at("legs").at(leg).at("train_accuracy").get<double>());
+  }
+  // Text: accuracies beside Table 5 and the importance table.
+  const RunResult text =
+      RunCli("train " + labels_ + " -o " + weights +
+             " --model boosted --trees 10 --folds 4 --legs RF --base " + weights);
+  ASSERT_NE(text.status, 0);  // -o is the --base file
+  const std::string other = Path("boosted2.json");
+  const RunResult subset =
+      RunCli("train " + labels_ + " -o " + other +
+             " --model boosted --trees 10 --folds 4 --legs RF --base " + weights);
+  ASSERT_EQ(subset.status, 0) << subset.out;
+  EXPECT_NE(subset.out.find("feature importance"), std::string::npos) << subset.out;
+  EXPECT_NE(subset.out.find("93.8 %"), std::string::npos) << subset.out;
+  const CostWeights mixed = LoadWeights(other);
+  EXPECT_EQ((*mixed.boosted)[Leg::kLF], (*w.boosted)[Leg::kLF]);
+  EXPECT_NE((*mixed.boosted)[Leg::kRF], (*w.boosted)[Leg::kRF]);
+}
+
+TEST_F(LearnCli, ModelOptionsAreCheckedAndNothingIsWrittenOnError) {
+  const std::string weights = Path("never_boosted.json");
+  fs::remove(weights);
+  RunResult r = RunCli("train " + labels_ + " -o " + weights + " --model forest");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.out.find("--model"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("forest"), std::string::npos) << r.out;
+  r = RunCli("train " + labels_ + " -o " + weights + " --model boosted --c-grid 1,10");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.out.find("--c-grid is an option of --model linear"), std::string::npos) << r.out;
+  r = RunCli("train " + labels_ + " -o " + weights + " --trees 10");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.out.find("--trees is an option of --model boosted"), std::string::npos) << r.out;
+  r = RunCli("train " + labels_ + " -o " + weights + " --model boosted --depth 13");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.out.find("--depth"), std::string::npos) << r.out;
+  r = RunCli("train " + labels_ + " -o " + weights + " --model boosted --legs LF --base paper");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.out.find("holds linear weights"), std::string::npos) << r.out;
+  r = RunCli("train " + labels_ + " -o " + weights + " --model boosted --min-groups 50");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.out.find("has 40 groups for leg LF"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(weights));
+}
+
 TEST_F(LearnCli, ErrorsNameTheInput) {
   const std::string weights = Path("never.json");
   fs::remove(weights);
@@ -189,7 +260,7 @@ TEST_F(LearnCli, DeepJsonIsOneLineNamingTheFileNotACrash) {
   EXPECT_EQ(r.status, 1);
   EXPECT_EQ(r.err, line_error);
   EXPECT_FALSE(fs::exists(weights));
-  // 100,000 '[' as --weights (a weights file may hold 1 MiB): refused for their depth.
+  // 100,000 '[' as --weights (a weights file may hold 32 MiB): refused for their depth.
   r = ::foothold::testing::RunCli("evaluate " + labels_ + " --weights " + huge);
   EXPECT_EQ(r.status, 1);
   EXPECT_EQ(r.err, "foothold: error: weights file '" + huge +
