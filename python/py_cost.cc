@@ -11,7 +11,16 @@ namespace foothold::python {
 
 namespace {
 
+// A boosted model has trees, not weight vectors: InputError naming `what`.
+void RequireLinear(const CostWeights& w, const char* what) {
+  if (w.is_boosted()) {
+    throw InputError(std::string(what) + ": a boosted model (docs/LEARNING.md, \"The boosted "
+                     "ranker\") has no weight vectors; its cost is cost(leg, xi)");
+  }
+}
+
 py::array_t<double> WeightsToArray(const CostWeights& w) {
+  RequireLinear(w, "weights");
   const int n = w.feature_set().size();
   py::array_t<double> a({py::ssize_t{4}, py::ssize_t{n}});
   auto o = a.mutable_unchecked<2>();
@@ -33,6 +42,7 @@ void SetWeightsFromArray(CostWeights& w, const py::object& array, const char* na
     w.legs[leg].resize(n);
     for (int k = 0; k < n; ++k) w.legs[leg](k) = in(LegIndex(leg), k);
   }
+  w.boosted.reset();  // weight vectors set: the cost is W^T xi again
 }
 
 }  // namespace
@@ -88,6 +98,10 @@ void BindCost(py::module_& m) {
           [](CostWeights& w, const py::object& a) { SetWeightsFromArray(w, a, "weights"); },
           "W as a (4, n) float64 array (a copy): rows LF, RF, LB, RB; columns feature_names.")
       .def_property_readonly(
+          "model", [](const CostWeights& w) { return std::string(w.model_name()); },
+          "'linear' (W^T xi, Eq. 22) or 'boosted' (a tree ensemble per leg, cost = -score; "
+          "docs/LEARNING.md, \"The boosted ranker\").")
+      .def_property_readonly(
           "features", [](const CostWeights& w) { return std::string(w.feature_set().name()); },
           "The feature set the weights multiply: 'paper' or 'extended'.")
       .def_property_readonly(
@@ -112,6 +126,7 @@ void BindCost(py::module_& m) {
       .def(
           "for_leg",
           [](const CostWeights& w, const py::object& leg) {
+            RequireLinear(w, "for_leg");
             const WeightVector& v = w.ForLeg(LegArg(leg));
             py::array_t<double> a(v.size());
             for (Eigen::Index k = 0; k < v.size(); ++k) a.mutable_at(k) = v(k);
@@ -135,7 +150,9 @@ void BindCost(py::module_& m) {
           },
           py::arg("leg"), py::arg("xi"),
           "C_foot = W_leg^T xi (Eq. 22), lower is better, for xi of shape (n,) -> float or "
-          "(N, n) -> (N,), n = len(feature_names), in raw feature units. NaN entries give NaN.")
+          "(N, n) -> (N,), n = len(feature_names), in raw feature units. NaN entries give NaN. "
+          "For a boosted model (model == 'boosted') the negated score of the leg's trees, "
+          "also lower is better; a NaN entry takes each split's missing side.")
       .def("__repr__",
            [](const CostWeights& w) { return "CostWeights(source='" + w.source + "')"; });
 }

@@ -505,6 +505,40 @@ class CostTest(TempDirTest):
                                  .reshape(4, 11))
 
 
+class BoostedWeightsTest(unittest.TestCase):
+    SEED = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "fuzz", "corpus",
+                        "boosted_weights", "paper_2_trees.json")
+
+    @staticmethod
+    def score(leg_json, xi):
+        """The ensemble's score by hand: float32 features, thresholds, leaves and sum."""
+        total = np.float32(leg_json["base_score"])
+        for tree in leg_json["trees"]:
+            nodes = tree["nodes"]
+            node = nodes[0]
+            while len(node) == 5:
+                feature, threshold, left, right, _ = node
+                node = nodes[left if np.float32(xi[feature]) < np.float32(threshold) else right]
+            total = np.float32(total + np.float32(node[0]))
+        return float(total)
+
+    def test_a_boosted_file_costs_minus_its_score(self):
+        w = foothold.CostWeights.load(self.SEED)
+        self.assertEqual(w.model, "boosted")
+        self.assertEqual(foothold.CostWeights.paper().model, "linear")
+        with open(self.SEED) as f:
+            j = json.load(f)
+        rng = np.random.default_rng(3)
+        xi = rng.uniform(0.0, 0.2, size=(20, 11))
+        for leg in foothold.LEGS:
+            expected = [-self.score(j["legs"][leg], row) for row in xi]
+            np.testing.assert_array_equal(w.cost(leg, xi), expected)
+        with self.assertRaisesRegex(foothold.InputError, "boosted model"):
+            _ = w.weights
+        with self.assertRaisesRegex(foothold.InputError, "boosted model"):
+            w.for_leg("LF")
+
+
 class SelectTest(unittest.TestCase):
     def flat_map(self):
         # One point at the centre of every 1 cm cell of [0.5, 2.5] x [0.5, 2.0] m, z = 0.
