@@ -43,7 +43,8 @@ struct BoostedRankerOptions {
   double lambda{1.0};
   /// K of K-fold cross-validation; each group stays whole in one fold. At least 2.
   int folds{5};
-  /// Seed of the fold shuffle (MakeGroupFolds, as the ranking SVM's) and of XGBoost.
+  /// Seed of the fold shuffle (MakeGroupFolds, as the ranking SVM's) and, modulo 2^31, of
+  /// XGBoost.
   std::uint64_t seed{1};
   /// A leg needs at least max(min_groups, folds) groups.
   int min_groups{10};

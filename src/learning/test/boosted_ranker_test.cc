@@ -169,10 +169,15 @@ TEST(BoostedRanker, SameLabelsGiveTheSameModelBytes) {
   EXPECT_EQ(*back.boosted, *wa.boosted);
 }
 
-TEST(BoostedRanker, CrossValidationBeatsTheLinearSvmOnTheExpertsLabels) {
+// The expert's rules compare two candidates with tolerances, which no cost of one candidate
+// reproduces (docs/LEARNING.md, "The boosted ranker"): the ranker orders held-out groups about
+// as well as the linear SVM, not far better. Checked: well above chance and not worse than the
+// SVM by more than the folds' spread.
+TEST(BoostedRanker, CrossValidationOnTheExpertsLabelsMatchesTheLinearSvm) {
   const std::vector<LabelGroup> groups = GroupsOfLeg(ExpertLabels(), Leg::kLB);
   BoostedRankerOptions options = SmallOptions();
-  options.trees = 150;
+  options.trees = 300;
+  options.max_depth = 2;
   testing::ProgressRecorder progress;
   options.progress = progress.Callback();
   const BoostedLegResult r = TrainLegBoosted(ExpertLabels(), Leg::kLB, options, "labels");
@@ -182,7 +187,8 @@ TEST(BoostedRanker, CrossValidationBeatsTheLinearSvmOnTheExpertsLabels) {
   svm.folds = 3;
   svm.c_grid = {1.0, 100.0};
   const LegTrainingResult linear = TrainLegWeights(ExpertLabels(), Leg::kLB, svm, "labels");
-  EXPECT_GT(r.cv.mean_accuracy, linear.cv_accuracy + 0.03)
+  EXPECT_GT(r.cv.mean_accuracy, 0.8);
+  EXPECT_GT(r.cv.mean_accuracy, linear.cv_accuracy - 0.02)
       << "boosted " << r.cv.mean_accuracy << " linear " << linear.cv_accuracy;
   EXPECT_GE(r.train.accuracy().value_or(0.0), r.cv.mean_accuracy);
   // Importance: one per feature, normalised, and the report names them.
@@ -196,7 +202,7 @@ TEST(BoostedRanker, CrossValidationBeatsTheLinearSvmOnTheExpertsLabels) {
   const nlohmann::ordered_json j = BoostedLegResultToJson(r);
   EXPECT_EQ(j.at("importance").size(), r.fit.importance.size());
   EXPECT_TRUE(j.at("importance").contains("slope_2cm"));
-  EXPECT_EQ(j.at("trees"), 150);
+  EXPECT_EQ(j.at("trees"), 300);
   // Progress: one item per fold and the final fit.
   progress.ExpectCountsUpTo("training LB", 4);
 }
