@@ -14,7 +14,8 @@ namespace {
 // A boosted model has trees, not weight vectors: InputError naming `what`.
 void RequireLinear(const CostWeights& w, const char* what) {
   if (w.is_boosted()) {
-    throw InputError(std::string(what) + ": a boosted model (docs/LEARNING.md, \"The boosted "
+    throw InputError(std::string(what) +
+                     ": a boosted model (docs/LEARNING.md, \"The boosted "
                      "ranker\") has no weight vectors; its cost is cost(leg, xi)");
   }
 }
