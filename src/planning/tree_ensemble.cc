@@ -62,6 +62,10 @@ void ValidateTree(const Tree& tree, std::size_t t, int feature_count, const std:
       msg << where << " " << NodeName(t, i) << " has a non-finite threshold " << node.threshold;
       throw InputError(msg.str());
     }
+    if (node.left == node.right) {
+      throw InputError(where + " " + NodeName(t, i) + " has the same node " +
+                       std::to_string(node.left) + " as both children");
+    }
     for (const int child : {node.left, node.right}) {
       if (child <= static_cast<int>(i) || child >= static_cast<int>(n)) {
         throw InputError(where + " " + NodeName(t, i) + " has child " + std::to_string(child) +
@@ -78,10 +82,6 @@ void ValidateTree(const Tree& tree, std::size_t t, int feature_count, const std:
         throw InputError(where + " tree " + std::to_string(t) + " is deeper than the limit of " +
                          std::to_string(kMaxTreeDepth) + " (at node " + std::to_string(c) + ")");
       }
-    }
-    if (node.left == node.right) {
-      throw InputError(where + " " + NodeName(t, i) + " has the same node " +
-                       std::to_string(node.left) + " as both children");
     }
   }
   for (std::size_t i = 1; i < n; ++i) {

@@ -122,6 +122,8 @@ TEST(TreeEnsemble, ValidateNamesTheTreeAndNode) {
          {"tree 0 node 0", "child 5"});  // out of range
   expect([](TreeEnsemble& e) { e.trees[0].nodes[1].right = 2; },
          {"tree 0 node 2", "more than one node"});  // node 2 shared, node 4 orphaned
+  expect([](TreeEnsemble& e) { e.trees[0].nodes[1].right = 3; },
+         {"tree 0 node 1", "the same node 3 as both children"});
   expect([](TreeEnsemble& e) { e.trees[0].nodes.push_back(Leaf(1.0F)); },
          {"tree 0 node 5", "not reachable"});
   expect([](TreeEnsemble& e) { e.trees[0].nodes[3].value = std::nanf(""); },
