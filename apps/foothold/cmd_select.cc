@@ -84,8 +84,9 @@ std::function<int()> SetupSelect(CLI::App& app) {
   app.add_flag("--json", args->json, "print one JSON object");
   return [args, stance] {
     if (stance->count() > 0 && !args->check_legs) {
-      throw CLI::ValidationError("--stance-travel is the leg check's; it cannot be given with "
-                                 "--no-check-legs");
+      throw CLI::ValidationError(
+          "--stance-travel is the leg check's; it cannot be given with "
+          "--no-check-legs");
     }
     if (!std::isfinite(args->checked.stance_travel_m) || args->checked.stance_travel_m < 0.0) {
       std::ostringstream out;

@@ -197,7 +197,8 @@ TEST(JsonDoc, MapProbeViewSelectExportMatchTheDoc) {
                                         Quote(ScratchPath("json_doc.png")) + " --layer slope");
   ExpectMatchesDoc("foothold select --no-check-legs",
                    "select " + Quote(RiserMap()) + " --center 1.5,1.0 --heading 0 --no-check-legs");
-  ExpectMatchesDoc("foothold select", "select " + Quote(RiserMap()) + " --center 1.5,1.0 --heading 0");
+  ExpectMatchesDoc("foothold select",
+                   "select " + Quote(RiserMap()) + " --center 1.5,1.0 --heading 0");
   ExpectMatchesDoc("foothold select",
                    "select " + Quote(RiserMap()) + " --center 1.5,1.0 --heading 0 --check-legs");
 }
