@@ -62,7 +62,8 @@ namespace {
 // origin have keys whose neighbours up to 64 voxels away are keys too (no field overflows).
 constexpr std::int64_t kKeyOffset = std::int64_t{1} << 20;
 constexpr double kMaxVoxelIndex = static_cast<double>(kKeyOffset - 64);
-constexpr std::int64_t kKeyY = std::int64_t{1} << 21, kKeyX = std::int64_t{1} << 42;
+constexpr int kKeyShiftY = 21, kKeyShiftX = 42;  // where the y and x fields start
+constexpr std::int64_t kKeyY = std::int64_t{1} << kKeyShiftY;
 constexpr std::int64_t kFieldMask = kKeyY - 1;  // one field of a key
 
 // The voxel index of `p` (floor of p / voxel per axis); false when beyond kMaxVoxelIndex.
@@ -72,8 +73,8 @@ bool VoxelIndex(const Eigen::Vector3d& p, double voxel, Eigen::Vector3d* c) {
 }
 
 std::int64_t KeyOf(const Eigen::Vector3d& c) {
-  return ((static_cast<std::int64_t>(c.x()) + kKeyOffset) << 42) |
-         ((static_cast<std::int64_t>(c.y()) + kKeyOffset) << 21) |
+  return ((static_cast<std::int64_t>(c.x()) + kKeyOffset) << kKeyShiftX) |
+         ((static_cast<std::int64_t>(c.y()) + kKeyOffset) << kKeyShiftY) |
          (static_cast<std::int64_t>(c.z()) + kKeyOffset);
 }
 
@@ -226,10 +227,11 @@ struct RegistrationTarget::Voxels {
   // Key arithmetic: a brick's key from its coordinates (voxel fields >> kBrickBits), a voxel's
   // brick, a voxel's place in its brick, a brick's place among the 27 around one (`near`).
   static std::int64_t BrickKey(std::int64_t bx, std::int64_t by, std::int64_t bz) {
-    return (bx << 42) | (by << 21) | bz;
+    return (bx << kKeyShiftX) | (by << kKeyShiftY) | bz;
   }
   static std::int64_t BrickOf(std::int64_t key) {
-    return BrickKey((key >> 42) >> kBrickBits, ((key >> 21) & kFieldMask) >> kBrickBits,
+    return BrickKey((key >> kKeyShiftX) >> kBrickBits,
+                    ((key >> kKeyShiftY) & kFieldMask) >> kBrickBits,
                     (key & kFieldMask) >> kBrickBits);
   }
   static int InBrick(std::int64_t x, std::int64_t y, std::int64_t z) {
@@ -237,7 +239,7 @@ struct RegistrationTarget::Voxels {
     return static_cast<int>((((x & m) << kBrickBits) | (y & m)) << kBrickBits | (z & m));
   }
   static int InBrick(std::int64_t key) {
-    return InBrick(key >> 42, (key >> 21) & kFieldMask, key & kFieldMask);
+    return InBrick(key >> kKeyShiftX, (key >> kKeyShiftY) & kFieldMask, key & kFieldMask);
   }
   static int Around(int dx, int dy, int dz) { return ((dx + 1) * 3 + (dy + 1)) * 3 + (dz + 1); }
 
@@ -260,8 +262,8 @@ struct RegistrationTarget::Voxels {
           .near[Around(static_cast<int>(dx), static_cast<int>(dy), static_cast<int>(dz))];
     }
     const std::int64_t k = bricks[b].key;
-    return FindBrick(
-        BrickKey((k >> 42) + dx, ((k >> 21) & kFieldMask) + dy, (k & kFieldMask) + dz));
+    return FindBrick(BrickKey((k >> kKeyShiftX) + dx, ((k >> kKeyShiftY) & kFieldMask) + dy,
+                              (k & kFieldMask) + dz));
   }
   // The capacity of `other`'s arrays, so that a copy grows as the original does.
   void ReserveLike(const Voxels& other) {
@@ -360,8 +362,8 @@ void RegistrationTarget::Voxels::LinkBrick(std::int32_t b) {
   for (int dx = -1; dx <= 1; ++dx) {
     for (int dy = -1; dy <= 1; ++dy) {
       for (int dz = -1; dz <= 1; ++dz) {
-        const std::int32_t n = FindBrick(
-            BrickKey((k >> 42) + dx, ((k >> 21) & kFieldMask) + dy, (k & kFieldMask) + dz));
+        const std::int32_t n = FindBrick(BrickKey(
+            (k >> kKeyShiftX) + dx, ((k >> kKeyShiftY) & kFieldMask) + dy, (k & kFieldMask) + dz));
         if (n < 0) continue;
         bricks[b].near[Around(dx, dy, dz)] = n;
         bricks[n].near[Around(-dx, -dy, -dz)] = b;
@@ -588,8 +590,8 @@ void RegistrationTarget::Voxels::ExamineBrick(std::int32_t b, std::uint64_t voxe
 std::int32_t RegistrationTarget::Voxels::BrickAround(const Block& block, int around) const {
   if (block.home >= 0) return bricks[block.home].near[around];
   const std::int64_t k = block.key;
-  return FindBrick(BrickKey(((k >> 42) >> kBrickBits) + around / 9 - 1,
-                            (((k >> 21) & kFieldMask) >> kBrickBits) + around / 3 % 3 - 1,
+  return FindBrick(BrickKey(((k >> kKeyShiftX) >> kBrickBits) + around / 9 - 1,
+                            (((k >> kKeyShiftY) & kFieldMask) >> kBrickBits) + around / 3 % 3 - 1,
                             ((k & kFieldMask) >> kBrickBits) + around % 3 - 1));
 }
 
@@ -634,7 +636,7 @@ void RegistrationTarget::Voxels::SearchBricks(double v, const Block& block, Sear
                span = 2.0 * reach_bricks + 1.0;
   const auto gap_of = [&](std::int32_t b) {
     const std::int64_t k = bricks[b].key;
-    return BrickGap2(k >> 42, (k >> 21) & kFieldMask, k & kFieldMask, s->p, v);
+    return BrickGap2(k >> kKeyShiftX, (k >> kKeyShiftY) & kFieldMask, k & kFieldMask, s->p, v);
   };
   if (block.home >= 0 && reach_bricks <= 1.0) {
     std::array<std::uint64_t, 27> examined{};
@@ -648,8 +650,8 @@ void RegistrationTarget::Voxels::SearchBricks(double v, const Block& block, Sear
     }
   } else if (span * span * span <= static_cast<double>(bricks.size())) {
     const auto reach = static_cast<std::int64_t>(reach_bricks);  // below the cube root of bricks
-    const std::int64_t k = block.key, hx = (k >> 42) >> kBrickBits,
-                       hy = ((k >> 21) & kFieldMask) >> kBrickBits,
+    const std::int64_t k = block.key, hx = (k >> kKeyShiftX) >> kBrickBits,
+                       hy = ((k >> kKeyShiftY) & kFieldMask) >> kBrickBits,
                        hz = (k & kFieldMask) >> kBrickBits;
     for (std::int64_t x = hx - reach; x <= hx + reach; ++x) {
       for (std::int64_t y = hy - reach; y <= hy + reach; ++y) {
