@@ -110,6 +110,7 @@ std::function<int()> SetupExport(CLI::App& app) {
     }
     const bool need_features = std::any_of(specs.begin(), specs.end(),
                                            [](const LayerSpec& s) { return s.needs_features; });
+    if (need_features) WarnIfRadiiTooSmall(feature_options, map, args->map_path);
     const FeatureMap features =
         need_features ? ComputeFeatureMapFast(map, feature_options) : FeatureMap();
     const LayerInputs inputs{map, features, pose};

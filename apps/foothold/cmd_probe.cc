@@ -23,12 +23,13 @@
 #include "foothold/planning/foothold_selector.h"
 #include "foothold/robot/default_footholds.h"
 #include "foothold/robot/robot_model.h"
+#include "pose_options.h"
 
 namespace foothold::cli {
 namespace {
 
 struct ProbeOptions {
-  std::string map, at, heading, leg, center, robot;
+  std::string map, at, heading, leg, center, robot, radii;
   bool json = false;
 };
 
@@ -83,6 +84,7 @@ std::function<int()> SetupProbe(CLI::App& app) {
       "leg whose default foothold is p_d: " + JoinEnumNames(kLegNames) + "; default: none (no f4)");
   app.add_option("--center", o->center, "body centre O_c X,Y [m] (Eq. 4); default: none (no f4)");
   app.add_option("--robot", o->robot, kRobotOptionHelp)->check(NonEmptyValue());
+  AddRadiiOption(app, o->radii, "of the normals, curvatures and features");
   app.add_flag("--json", o->json, "print one JSON object");
   app.footer(
       "Without --heading/--leg/--center the uphill angle f4 and the feature vector are not "
@@ -91,7 +93,9 @@ std::function<int()> SetupProbe(CLI::App& app) {
   return [o]() {
     const auto at = ParseOptionValue([&] { return ParseNumberList(o->at, 2, "--at"); });
     const std::optional<PoseRequest> pose = ParsePose(*o);
+    const FeatureOptions feature_options = ParseRadii(o->radii);
     const ElevationMap map = LoadElevationMap(o->map);
+    WarnIfRadiiTooSmall(feature_options, map, o->map);
     const GridGeometry& g = map.geometry();
     const Eigen::Vector2d p_at(at[0], at[1]);
     const auto cell = g.CellAt(p_at);
@@ -102,7 +106,6 @@ std::function<int()> SetupProbe(CLI::App& app) {
                        FormatFixed(g.origin.y(), 4) + ", " +
                        FormatFixed(g.origin.y() + g.rows * g.resolution_m, 4) + ") m");
     }
-    const FeatureOptions feature_options;  // Section 4.2: 2 cm and 5 cm
     const std::optional<double> heading =
         pose ? std::optional<double>(pose->heading_rad) : std::nullopt;
     std::array<TerrainFeatures, kFeatureRadiusCount> terrain;  // replaced by xi's when posed

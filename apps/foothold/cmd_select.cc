@@ -84,8 +84,9 @@ std::function<int()> SetupSelect(CLI::App& app) {
   app.add_flag("--json", args->json, "print one JSON object");
   return [args, stance] {
     if (stance->count() > 0 && !args->check_legs) {
-      throw CLI::ValidationError("--stance-travel is the leg check's; it cannot be given with "
-                                 "--no-check-legs");
+      throw CLI::ValidationError(
+          "--stance-travel is the leg check's; it cannot be given with "
+          "--no-check-legs");
     }
     if (!std::isfinite(args->checked.stance_travel_m) || args->checked.stance_travel_m < 0.0) {
       std::ostringstream out;
@@ -112,6 +113,7 @@ std::function<int()> SetupSelect(CLI::App& app) {
     args->options.features = ParseRadii(args->radii);
     const ElevationMap map = LoadElevationMap(args->map_path);
     RequireCenterOnMap(args->pose, pose, map, args->map_path);
+    WarnIfRadiiTooSmall(args->options.features, map, args->map_path);
     std::optional<CheckedSelectionResult> checked;
     SelectionResult plain;
     if (args->check_legs) {

@@ -1,5 +1,7 @@
 #include "pose_options.h"
 
+#include <iostream>
+
 #include "command.h"
 #include "foothold/base/error.h"
 #include "foothold/base/parse.h"
@@ -74,6 +76,13 @@ FeatureOptions ParseRadii(const std::string& text) {
   options.radii_m = {v[0], v[1]};
   options.Validate("--radii");  // a bad value is a UsageError (exit status 2)
   return options;
+}
+
+void WarnIfRadiiTooSmall(const FeatureOptions& options, const ElevationMap& map,
+                         const std::string& map_path) {
+  const std::string warning = CoarseMapRadiiWarning(options, map.geometry().resolution_m);
+  if (!warning.empty())
+    std::cerr << "foothold: warning: map '" << map_path << "': " << warning << "\n";
 }
 
 }  // namespace foothold::cli

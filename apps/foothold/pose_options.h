@@ -53,4 +53,9 @@ void AddRadiiOption(CLI::App& app, std::string& text, const std::string& what);
 /// a bad value.
 FeatureOptions ParseRadii(const std::string& text);
 
+/// Prints one warning on stderr when a radius of `options` is too small for the cells of `map`
+/// (the file `map_path`): CoarseMapRadiiWarning, which names --radii and radii suited to the map.
+void WarnIfRadiiTooSmall(const FeatureOptions& options, const ElevationMap& map,
+                         const std::string& map_path);
+
 }  // namespace foothold::cli

@@ -1,9 +1,12 @@
 #include "foothold/perception/feature_map.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
 #include "foothold/base/error.h"
+#include "foothold/base/format.h"
+#include "foothold/perception/cell_disk.h"
 
 namespace foothold {
 
@@ -14,6 +17,31 @@ void FeatureOptions::Validate(const char* what) const {
                        std::to_string(r));
     }
   }
+}
+
+bool RadiusTooSmallForCells(double radius_m, double resolution_m) {
+  return CellDisk(radius_m, resolution_m).size() < kPcaMinPoints;
+}
+
+FeatureOptions RadiiForCells(double resolution_m) {
+  FeatureOptions options;
+  options.radii_m = {resolution_m, 2.5 * resolution_m};
+  return options;
+}
+
+std::string RadiiText(const FeatureOptions& options) {
+  return FormatSignificant(options.radii_m[0], 6) + "," + FormatSignificant(options.radii_m[1], 6);
+}
+
+std::string CoarseMapRadiiWarning(const FeatureOptions& options, double resolution_m) {
+  const double r = std::min(options.radii_m[0], options.radii_m[1]);
+  if (!RadiusTooSmallForCells(r, resolution_m)) return {};
+  return "the " + FormatSignificant(100.0 * r, 6) + " cm PCA radius reaches no neighbour of a " +
+         FormatSignificant(100.0 * resolution_m, 6) + " cm cell, so the PCA (it needs " +
+         std::to_string(kPcaMinPoints) +
+         " points) sees one cell's points: on a map with one point per cell every feature at "
+         "that radius is invalid; give --radii suited to the map, e.g. --radii " +
+         RadiiText(RadiiForCells(resolution_m)) + " (1 and 2.5 cells)";
 }
 
 FeatureMap::FeatureMap(const GridGeometry& geometry, const FeatureOptions& options)

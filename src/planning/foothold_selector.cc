@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "foothold/base/error.h"
+#include "foothold/base/format.h"
 #include "foothold/base/option_check.h"
 #include "foothold/perception/cell_disk.h"
 #include "foothold/perception/terrain_features.h"
@@ -333,6 +334,23 @@ std::optional<Eigen::Vector2d> LegSelection::p_W_chosen() const {
   return cells[*chosen].p_W;
 }
 
+namespace {
+
+// The end of NoChoiceReason when every cell on the map is invalid for too few points.
+std::string TooFewPointsHint(const FeatureOptions& features, double resolution_m) {
+  const double r = std::min(features.radii_m[0], features.radii_m[1]);
+  if (resolution_m <= 0.0 || !RadiusTooSmallForCells(r, resolution_m)) {
+    return "; every cell with a height has too few points for the PCA (it needs " +
+           std::to_string(kPcaMinPoints) + " within each radius)";
+  }
+  return "; every cell with a height has too few points within the " +
+         FormatSignificant(100.0 * r, 6) + " cm radius on a " +
+         FormatSignificant(100.0 * resolution_m, 6) + " cm map: try --radii " +
+         RadiiText(RadiiForCells(resolution_m));
+}
+
+}  // namespace
+
 std::string LegSelection::NoChoiceReason() const {
   if (chosen) return {};
   std::ostringstream out;
@@ -347,6 +365,12 @@ std::string LegSelection::NoChoiceReason() const {
       << excluded.filled << " filled, " << excluded.curvature << " too curved, " << excluded.slope
       << " too steep, " << excluded.height_spread << " across an edge, " << excluded.unreachable
       << " unreachable";
+  // Every cell with a height invalid for too few points: the radii are too small for the map.
+  const InvalidCounts& why = excluded.why_invalid;
+  const int on_map = static_cast<int>(cells.size()) - off_map;
+  if (why.too_few_points > 0 && why.too_few_points + why.no_height == on_map) {
+    out << TooFewPointsHint(features, resolution_m);
+  }
   return out.str();
 }
 
@@ -789,6 +813,9 @@ LegSelection SelectLeg(const RobotModel& model, const ElevationMap& map, const C
   }
   LegSelection out;
   out.leg = leg;
+  out.feature_set = &weights.feature_set();
+  out.features = features ? features->options() : options.features;
+  out.resolution_m = grid.resolution_m;
   out.p_W_default = DefaultFoothold(model, pose, leg);
   out.region_corners_W = CandidateRectangle(out.p_W_default, pose.heading_rad, options);
   const std::vector<CellIndex> region =

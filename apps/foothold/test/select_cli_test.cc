@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "foothold/perception/elevation_map.h"
 #include "foothold/perception/map_io.h"
 #include "foothold/planning/cost_weights.h"
 #include "foothold_testing/cli_run.h"
@@ -45,6 +46,62 @@ const Files& RiserFiles() {
 std::string SelectArgs() {
   return "select '" + RiserFiles().map + "' --center 1.5,1.0 --heading 0 --weights '" +
          RiserFiles().weights + "'";
+}
+
+// A flat 3 m x 3 m map of 4 cm cells with one point per cell (as from an elevation image), written
+// once: the paper's 2 cm radius reaches no neighbour cell there.
+const std::string& CoarseMapFile() {
+  static const std::string path = [] {
+    const std::string file = ScratchPath("select_cli_coarse.map");
+    ElevationMap map({{0.0, 0.0}, 0.04, 75, 75}, 0.0);
+    for (int i = 0; i < 75; ++i)
+      for (int j = 0; j < 75; ++j) map.AddPoint({0.02 + 0.04 * i, 0.02 + 0.04 * j, 0.0});
+    SaveElevationMap(file, map);
+    return file;
+  }();
+  return path;
+}
+
+TEST(SelectCli, CoarseMapWarnsAndNamesTheRadiiPerLeg) {
+  const std::string args = "select '" + CoarseMapFile() + "' --center 1.5,1.5 --heading 0";
+  const CliRun r = RunCli(args);
+  ASSERT_EQ(r.status, 0) << r.err;
+  // One warning naming --radii and radii suited to the map.
+  EXPECT_NE(r.err.find("foothold: warning: map '" + CoarseMapFile() +
+                       "': the 2 cm PCA radius reaches no neighbour of a 4 cm cell"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("--radii 0.04,0.1 (1 and 2.5 cells)"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("warning", r.err.find("warning") + 1), std::string::npos) << r.err;
+  // Every leg's line says why it has no foothold.
+  std::size_t hints = 0;
+  for (std::size_t at = 0;
+       (at = r.out.find("too few points within the 2 cm radius on a 4 cm map: try --radii "
+                        "0.04,0.1",
+                        at)) != std::string::npos;
+       ++at) {
+    ++hints;
+  }
+  EXPECT_EQ(hints, 4u) << r.out;
+
+  // Radii of 1 and 2.5 cells: no warning, and footholds on the flat map.
+  const CliRun fixed = RunCli(args + " --radii 0.04,0.1 --json");
+  ASSERT_EQ(fixed.status, 0) << fixed.err;
+  EXPECT_EQ(fixed.err.find("warning"), std::string::npos) << fixed.err;
+  const auto j = nlohmann::json::parse(fixed.out);
+  for (const char* leg : {"LF", "RF", "LB", "RB"})
+    EXPECT_FALSE(j["legs"][leg]["chosen"].is_null()) << leg;
+
+  // probe and export compute the same features and warn the same way.
+  const CliRun probe = RunCli("probe '" + CoarseMapFile() + "' --at 1.5,1.5");
+  ASSERT_EQ(probe.status, 0) << probe.err;
+  EXPECT_NE(probe.err.find("--radii 0.04,0.1"), std::string::npos) << probe.err;
+  EXPECT_EQ(RunCli("probe '" + CoarseMapFile() + "' --at 1.5,1.5 --radii 0.04,0.1").err, "");
+  const CliRun exported =
+      RunCli("export '" + CoarseMapFile() + "' --out '" + ScratchPath("select_cli_coarse_layers") +
+             "' --layers curvature_2cm");
+  ASSERT_EQ(exported.status, 0) << exported.err;
+  EXPECT_NE(exported.err.find("--radii 0.04,0.1"), std::string::npos) << exported.err;
 }
 
 TEST(SelectCli, CheckLegsJsonReportsTheCheckPerLeg) {

@@ -11,6 +11,7 @@
 
 #include <array>
 #include <cstddef>
+#include <string>
 #include <vector>
 
 #include "foothold/base/geometry.h"
@@ -31,6 +32,23 @@ struct FeatureOptions {
   /// Throws InputError naming `what` when a radius is not a finite number >= 0.
   void Validate(const char* what = "feature radius") const;
 };
+
+/// Whether the disk of `radius_m` (CellDisk: the cells whose centres lie within it) on cells of
+/// `resolution_m` holds fewer cells than the PCA needs points (kPcaMinPoints): a radius under one
+/// cell reaches no neighbour, so on a map with one point per cell (an image) every feature at
+/// that radius is invalid for too few points (docs/FEATURES.md, "Minimum data, stated").
+bool RadiusTooSmallForCells(double radius_m, double resolution_m);
+
+/// Radii suited to cells of `resolution_m`: one cell and 2.5 cells (docs/REAL_DATA.md, `@R1,R2`).
+FeatureOptions RadiiForCells(double resolution_m);
+
+/// `options`' radii for the command line, "R1,R2" in metres (e.g. "0.04,0.1").
+std::string RadiiText(const FeatureOptions& options);
+
+/// One sentence for a map of cells `resolution_m` wide when a radius of `options` is too small
+/// for them (RadiusTooSmallForCells): it names the radius, the cell, --radii and the radii of
+/// RadiiForCells; empty when every radius reaches enough cells.
+std::string CoarseMapRadiiWarning(const FeatureOptions& options, double resolution_m);
 
 /// Per cell and per radius index the PcaResult, on the grid of the map it was computed from.
 class FeatureMap {

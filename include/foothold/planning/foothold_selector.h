@@ -226,10 +226,16 @@ struct LegSelection {
   /// Index into `cells` of the chosen cell; nullopt when no candidate is left.
   std::optional<std::size_t> chosen;
   std::optional<JointAngles> chosen_joints;  ///< Leg joints at the chosen foothold.
+  /// The weights' feature set the costs were computed in (null before a selection).
+  const FeatureSet* feature_set{nullptr};
+  FeatureOptions features;   ///< The PCA radii the region's features were computed at.
+  double resolution_m{0.0};  ///< The map's cell side [m].
 
   /// The chosen cell's centre [m], if any.
   std::optional<Eigen::Vector2d> p_W_chosen() const;
-  /// One sentence on why nothing was chosen (empty when something was).
+  /// One sentence on why nothing was chosen (empty when something was). When every cell on the
+  /// map is invalid for too few points it says so, naming the smallest radius and the cell and
+  /// suggesting --radii (RadiiForCells) when that radius is too small for the cells.
   std::string NoChoiceReason() const;
 };
 
