@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "foothold/base/error.h"
+#include "foothold/robot/urdf_robot.h"
 
 namespace foothold::python {
 
@@ -154,13 +155,39 @@ CellIndex CellOnGrid(const py::handle& obj, const GridGeometry& grid, const char
   return c;
 }
 
+namespace {
+// "paper, anymal_c, go1": the names LoadRobotModel accepts.
+std::string RobotNamesText() {
+  std::string text = "paper";
+  for (const std::string& name : ShippedRobotNames())
+    if (name != "paper") text += ", " + name;
+  return text;
+}
+}  // namespace
+
 RobotModel ModelArg(const py::handle& model) {
   if (model.is_none()) return RobotModel::Paper();
-  if (!py::isinstance<RobotModel>(model)) {
-    throw InputError("model: expected a foothold.RobotModel or None, got " +
-                     std::string(py::repr(model)));
+  if (py::isinstance<RobotModel>(model)) return model.cast<RobotModel>();
+  if (py::isinstance<py::str>(model) || py::hasattr(model, "__fspath__")) {
+    const std::string spec = py::str(py::module_::import("os").attr("fspath")(model));
+    if (spec.empty()) {
+      throw InputError(
+          "model: the robot is empty; give paper, go1, anymal_c, a URDF, a stance "
+          "file or a model file");
+    }
+    return LoadRobotModel(spec);
   }
-  return model.cast<RobotModel>();
+  throw InputError("model: expected a foothold.RobotModel, a robot name (" + RobotNamesText() +
+                   "), a URDF, stance or model file path, or None, got " +
+                   std::string(py::repr(model)));
+}
+
+FeatureOptions RadiiArg(const py::handle& radii_m) {
+  const Eigen::Vector2d r = Vector2Arg(radii_m, "radii_m");
+  FeatureOptions options;
+  options.radii_m = {r.x(), r.y()};
+  options.Validate("radii_m");
+  return options;
 }
 
 JointAngles JointsFromDeg(const double* deg) {

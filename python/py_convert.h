@@ -17,6 +17,7 @@
 #include "foothold/base/geometry.h"
 #include "foothold/base/leg.h"
 #include "foothold/perception/elevation_map.h"
+#include "foothold/perception/feature_map.h"
 #include "foothold/planning/cost_weights.h"
 #include "foothold/robot/robot_model.h"
 
@@ -46,6 +47,10 @@ Eigen::Vector2d Vector2Arg(const py::handle& obj, const char* name);
 /// A finite 3-vector from any array-like of 3 numbers.
 Eigen::Vector3d Vector3Arg(const py::handle& obj, const char* name);
 
+/// The two PCA radii (R1, R2) [m] of a `radii_m` argument, as FeatureOptions; InputError naming
+/// `radii_m` unless both are finite numbers >= 0.
+FeatureOptions RadiiArg(const py::handle& radii_m);
+
 /// A leg from "LF", "RF", "LB" or "RB" (case-insensitive); InputError naming `name` otherwise.
 Leg LegArg(const py::handle& obj, const char* name = "leg");
 
@@ -58,7 +63,10 @@ CellIndex CellArg(const py::handle& obj, const char* name = "cell");
 /// As CellArg, and InputError unless the cell lies on `grid` (message gives the grid size).
 CellIndex CellOnGrid(const py::handle& obj, const GridGeometry& grid, const char* name = "cell");
 
-/// The paper's robot when `model` is None, else the RobotModel it holds.
+/// The robot of a `model` argument: None (the paper's), a foothold.RobotModel, or what
+/// `foothold ... --robot` accepts (LoadRobotModel): a shipped robot's name ("paper", "go1",
+/// "anymal_c"), a URDF, a stance file or a model file path (str or os.PathLike). InputError
+/// naming `model` otherwise.
 RobotModel ModelArg(const py::handle& model);
 
 /// Joint angles from degrees (alpha, beta, gamma).

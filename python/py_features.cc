@@ -40,14 +40,6 @@ py::array_t<T> PerCellRadius(const FeatureMap& fm, std::vector<py::ssize_t> trai
   return a;
 }
 
-FeatureOptions RadiiArg(const py::object& radii_m) {
-  const Eigen::Vector2d r = Vector2Arg(radii_m, "radii_m");
-  FeatureOptions options;
-  options.radii_m = {r.x(), r.y()};
-  options.Validate("radii_m");
-  return options;
-}
-
 struct FeatureRequest {
   CellIndex cell;
   Eigen::Vector2d p_W_default;

@@ -2,10 +2,12 @@
 // its file format (docs/MAP_FORMAT.md) and the grid's cell index <-> world conversions
 // (docs/MAP_FORMAT.md, "The grid"). Grids are returned as (rows, cols) arrays: entry [j, i] is cell
 // (i, j).
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <string>
 
 #include "foothold/base/error.h"
@@ -160,6 +162,100 @@ void BindGridMethods(Class& cls, Get grid) {
 
 }  // namespace
 
+namespace {
+
+// "[j, i]": the (rows, cols) array entry of cell (i, j), for messages.
+std::string EntryText(int i, int j) {
+  std::string text(1, '[');
+  return text.append(std::to_string(j)).append(", ").append(std::to_string(i)).append(1, ']');
+}
+
+// Throws InputError naming `variance` unless it has the shape of `heights` and every entry at a
+// finite height is a finite number >= 0.
+void RequireVariance(const DoubleArray& variance, const DoubleArray& heights) {
+  if (variance.ndim() != 2 || variance.shape(0) != heights.shape(0) ||
+      variance.shape(1) != heights.shape(1)) {
+    std::string shape;
+    for (py::ssize_t d = 0; d < variance.ndim(); ++d)
+      shape.append(d == 0 ? "" : ", ").append(std::to_string(variance.shape(d)));
+    throw InputError("variance: expected the shape of heights (" +
+                     std::to_string(heights.shape(0)) + ", " + std::to_string(heights.shape(1)) +
+                     "), got shape (" + shape + ")");
+  }
+  const auto v = variance.unchecked<2>();
+  const auto z = heights.unchecked<2>();
+  for (py::ssize_t j = 0; j < z.shape(0); ++j) {
+    for (py::ssize_t i = 0; i < z.shape(1); ++i) {
+      if (std::isnan(z(j, i))) continue;
+      if (!std::isfinite(v(j, i)) || v(j, i) < 0.0) {
+        throw InputError("variance: entry " + EntryText(static_cast<int>(i), static_cast<int>(j)) +
+                         " must be a finite number >= 0 [m^2] where the height is known, got " +
+                         std::to_string(v(j, i)));
+      }
+    }
+  }
+}
+
+// ElevationMap.from_heights: one point at the centre of every cell with a known height, as a map
+// from an elevation image (ElevationMapFromImage); `max_variance_m2` leaves cells whose variance
+// exceeds it unknown.
+ElevationMap MapFromHeights(const py::object& heights_obj, double resolution_m,
+                            const py::object& origin, const py::object& variance_obj,
+                            std::optional<double> max_variance_m2) {
+  const DoubleArray heights = RequireArray(heights_obj, "heights", {-1, -1}, "(rows, cols)");
+  if (!std::isfinite(resolution_m) || resolution_m <= 0.0) {
+    throw InputError("resolution_m: the cell side must be a finite number of metres > 0, got " +
+                     std::to_string(resolution_m));
+  }
+  if (variance_obj.is_none() != !max_variance_m2.has_value()) {
+    throw InputError(
+        "variance and max_variance_m2 go together: cells whose variance exceeds "
+        "max_variance_m2 [m^2] are left unknown; give both or neither");
+  }
+  if (max_variance_m2 && (!std::isfinite(*max_variance_m2) || *max_variance_m2 < 0.0)) {
+    throw InputError("max_variance_m2 must be a finite number >= 0 [m^2], got " +
+                     std::to_string(*max_variance_m2));
+  }
+  GridGeometry g;
+  g.origin = origin.is_none() ? Eigen::Vector2d::Zero() : Vector2Arg(origin, "origin");
+  g.cols = static_cast<int>(heights.shape(1));
+  g.rows = static_cast<int>(heights.shape(0));
+  if (g.cols == 0 || g.rows == 0) throw InputError("heights: the array has no entry");
+  RequireGridWithinLimit(g.cols, g.rows, g.cols * resolution_m, g.rows * resolution_m, resolution_m,
+                         "heights");
+  g.resolution_m = resolution_m;
+  std::optional<DoubleArray> variance;
+  if (!variance_obj.is_none()) {
+    variance = RequireArray(variance_obj, "variance", {-1, -1}, "(rows, cols)");
+    RequireVariance(*variance, heights);
+  }
+  const auto z = heights.unchecked<2>();
+  double z_min = std::numeric_limits<double>::infinity();
+  for (py::ssize_t j = 0; j < z.shape(0); ++j) {
+    for (py::ssize_t i = 0; i < z.shape(1); ++i) {
+      if (std::isnan(z(j, i))) continue;
+      if (!std::isfinite(z(j, i))) {
+        throw InputError("heights: entry " + EntryText(static_cast<int>(i), static_cast<int>(j)) +
+                         " is infinite; mark an unknown cell with NaN");
+      }
+      z_min = std::min(z_min, z(j, i));
+    }
+  }
+  if (!std::isfinite(z_min)) throw InputError("heights: every entry is NaN (no known cell)");
+  ElevationMap map(g, std::floor(z_min));
+  for (int j = 0; j < g.rows; ++j) {
+    for (int i = 0; i < g.cols; ++i) {
+      if (std::isnan(z(j, i))) continue;
+      if (variance && variance->at(j, i) > *max_variance_m2) continue;
+      const Eigen::Vector2d c = g.CellCenter({i, j});
+      map.AddPoint({c.x(), c.y(), z(j, i)});
+    }
+  }
+  return map;
+}
+
+}  // namespace
+
 void BindMap(py::module_& m) {
   // ------------------------------------------------------------------------------- point clouds
   py::class_<CloudReadResult>(m, "PointCloudFile",
@@ -256,7 +352,20 @@ void BindMap(py::module_& m) {
       "The 2.5D elevation map of Section 3.1: per cell the point count, mean elevation G(i, j) "
       "(Eq. 10), valid flag (Eq. 11) and point moments. Grid arrays have shape (rows, cols); "
       "entry [j, i] is cell (i, j), i along x, j along y.");
-  emap.def_static("load", &LoadElevationMap, py::arg("path"),
+  emap.def_static("from_heights", &MapFromHeights, py::arg("heights"), py::kw_only(),
+                  py::arg("resolution_m"), py::arg("origin") = py::none(),
+                  py::arg("variance") = py::none(), py::arg("max_variance_m2") = py::none(),
+                  "The map of a height grid held in memory (docs/PYTHON.md, \"Maps from height "
+                  "arrays\"): heights of shape (rows, cols) [m], entry [j, i] the height of cell "
+                  "(i, j), i along +x and j along +y (row 0 the smallest y, as elevation() "
+                  "returns; an image or a grid_map layer needs flipping), NaN where unknown. "
+                  "resolution_m: cell side [m]; origin: the grid's minimum corner (x0, y0) [m], "
+                  "default (0, 0). Every known cell gets one point at its centre, as a map from "
+                  "an elevation image. variance (same shape) [m^2] with max_variance_m2: cells "
+                  "whose variance exceeds it are left unknown. Raises InputError naming the "
+                  "argument for a bad shape, resolution, origin, an infinite height, no known "
+                  "cell or a negative or non-finite variance.")
+      .def_static("load", &LoadElevationMap, py::arg("path"),
                   py::call_guard<py::gil_scoped_release>(),
                   "Reads a map file written by save() or `foothold map` (docs/MAP_FORMAT.md); "
                   "raises InputError naming the file if it is missing or invalid.")

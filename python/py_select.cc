@@ -7,6 +7,7 @@
 
 #include "foothold/base/error.h"
 #include "foothold/planning/checked_selection.h"
+#include "foothold/planning/feature_set.h"
 #include "foothold/planning/foothold_selector.h"
 #include "py_convert.h"
 
@@ -29,13 +30,25 @@ py::array_t<double> CellColumn(const LegSelection& s, F f) {
   return a;
 }
 
-// The names of CellVerdict codes 0-3, VERDICT_NAMES.
+// VERDICT_NAMES: the name of every CellVerdict code, indexed by the code, from the C++ name table
+// (kCellVerdictNames), so that a code added there is named here too.
 void BindVerdictNames(py::module_& m) {
-  py::tuple verdicts(4);
-  for (int v = 0; v < 4; ++v)
-    verdicts[static_cast<std::size_t>(v)] =
-        std::string(CellVerdictName(static_cast<CellVerdict>(v)));
+  py::tuple verdicts(kCellVerdictNames.size());
+  for (std::size_t v = 0; v < kCellVerdictNames.size(); ++v)
+    verdicts[v] = std::string(CellVerdictName(static_cast<CellVerdict>(v)));
   m.attr("VERDICT_NAMES") = verdicts;
+}
+
+// The chosen candidate's values in the weights' feature set (those its cost weighs), or None.
+py::object ChosenValues(const LegSelection& s) {
+  const RegionCell* c = Chosen(s);
+  if (!c || !c->xi || s.feature_set == nullptr) return py::none();
+  if (s.feature_set->needs_leg_features() && !c->leg) return py::none();
+  const Eigen::VectorXd v =
+      s.feature_set->Values(CandidateValues{&*c->xi, c->leg ? &*c->leg : nullptr});
+  py::array_t<double> a(v.size());
+  for (Eigen::Index k = 0; k < v.size(); ++k) a.mutable_at(k) = v(k);
+  return a;
 }
 
 // LegSelection: one leg's selection and its region's arrays.
@@ -91,7 +104,21 @@ void BindLegSelection(py::module_& m) {
             for (int k = 0; k < kFeatureCount; ++k) a.mutable_at(k) = (*c->xi)(k);
             return a;
           },
-          "xi (Eq. 20) of the chosen cell, shape (11,), or None.")
+          "xi (Eq. 20) of the chosen cell, shape (11,), or None: the paper's 11 features, "
+          "whatever set the weights use (chosen_values holds those).")
+      .def_property_readonly(
+          "chosen_values", &ChosenValues,
+          "The chosen cell's values in the weights' feature set (feature_set; the order of "
+          "CostWeights.feature_names), shape (n,), or None: the vector the cost weighs, so "
+          "weights.cost(leg, chosen_values) == cost.")
+      .def_property_readonly(
+          "feature_set",
+          [](const LegSelection& s) -> py::object {
+            if (s.feature_set == nullptr) return py::none();
+            return py::str(std::string(s.feature_set->name()));
+          },
+          "Name of the weights' feature set the costs were computed in ('paper', 'extended' or "
+          "'rules').")
       .def_property_readonly(
           "joints_deg",
           [](const LegSelection& s) -> py::object {
@@ -176,7 +203,8 @@ void BindLegSelection(py::module_& m) {
             return a;
           },
           "Verdict code of every region cell, shape (K,) uint8: 0 candidate, 1 invalid, 2 "
-          "curvature, 3 unreachable (names in VERDICT_NAMES).")
+          "curvature, 3 unreachable, 4 filled, 5 slope, 6 height_spread (VERDICT_NAMES[code] "
+          "names each).")
       .def_property_readonly(
           "costs",
           [](const LegSelection& s) {
@@ -290,7 +318,7 @@ void BindSelectFootholds(py::module_& m) {
          double average_radius_m, bool check_reachability, std::optional<double> body_z,
          double max_slope_deg, double max_height_spread_m, std::optional<double> spread_radius_m,
          bool allow_filled, double pitch_deg, double roll_deg, bool check_legs,
-         double stance_travel_m) {
+         double stance_travel_m, const py::object& radii_m) {
         BodyPose2 pose = PoseArgs(center, heading_deg, heading_rad);
         pose.pitch_rad = DegToRad(pitch_deg);
         pose.roll_rad = DegToRad(roll_deg);
@@ -309,6 +337,7 @@ void BindSelectFootholds(py::module_& m) {
         options.max_height_spread_m = max_height_spread_m;
         options.spread_radius_m = spread_radius_m;
         options.allow_filled = allow_filled;
+        if (!radii_m.is_none()) options.features = RadiiArg(radii_m);
         const FeatureMap* features = nullptr;
         if (!feature_map.is_none()) {
           if (!py::isinstance<FeatureMap>(feature_map)) {
@@ -317,6 +346,11 @@ void BindSelectFootholds(py::module_& m) {
           }
           features = feature_map.cast<const FeatureMap*>();
           RequireSameGrid(map.geometry(), features->geometry(), "feature_map");
+          if (!radii_m.is_none() && options.features.radii_m != features->options().radii_m) {
+            throw InputError(
+                "radii_m: the feature_map was computed at other radii; give one of "
+                "radii_m and feature_map, or the feature_map's radii");
+          }
           options.features = features->options();
         }
         CheckedSelectionOptions checked;
@@ -339,12 +373,14 @@ void BindSelectFootholds(py::module_& m) {
       py::arg("spread_radius_m") = py::none(), py::arg("allow_filled") = false,
       py::arg("pitch_deg") = 0.0, py::arg("roll_deg") = 0.0, py::arg("check_legs") = true,
       py::arg("stance_travel_m") = CheckedSelectionOptions{}.stance_travel_m,
+      py::arg("radii_m") = py::none(),
       "Selects a foothold per leg (Section 6.1) on `emap` around the default footholds of the "
       "body at `center` (x, y) [m] with exactly one of heading_deg [deg] / heading_rad [rad], as "
       "`foothold select` does: with check_legs=True (the default) the best candidate whose leg "
       "clears the map over the stance of stance_travel_m [m] (docs/LEG_CHECK.md; "
       "select_footholds_checked also returns each leg's check), with check_legs=False the best "
-      "by cost alone, the paper's selection, which may be a foothold the leg cannot keep. weights: CostWeights, 'paper', 'default', a weights file or a "
+      "by cost alone, the paper's selection, which may be a foothold the leg cannot keep. weights: "
+      "CostWeights, 'paper', 'default', a weights file or a "
       "(4, 11) array. mode: 'rect' (the rectangle) or 'line' (the line along D). Rectangle "
       "ahead_m / behind_m / side_m [m] (0.15 / 0.05 / 0.10), curvature_limit (0.16, Section "
       "4.1), average_radius_m [m] (0.02), check_reachability (Table 2 limits), body_z: body "
@@ -353,7 +389,10 @@ void BindSelectFootholds(py::module_& m) {
       "(default the foot radius), allow_filled (False: hole-filled cells are excluded), "
       "pitch_deg / roll_deg: trunk attitude [deg] (docs/SELECTION.md). feature_map: a FeatureMap "
       "of this map (else the PCA is computed for the "
-      "region's cells only). The GIL is released. Returns a SelectionResult; raises InputError "
+      "region's cells only). radii_m: the two PCA radii (R1, R2) [m] as `foothold select "
+      "--radii` (default the paper's 0.02, 0.05 m, or the feature_map's); on a map whose cells "
+      "are wider than R1 use about 1 and 2.5 cells (docs/FEATURES.md, \"Minimum data, "
+      "stated\"). The GIL is released. Returns a SelectionResult; raises InputError "
       "when the body is off the map or an option is bad.");
 }
 

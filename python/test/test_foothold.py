@@ -741,6 +741,166 @@ class FeatureSetTest(TempDirTest):
         self.assertEqual(acc, foothold.pairwise_accuracy(paper, paper_w))
 
 
+class SelectionDetailsTest(unittest.TestCase):
+    """Verdict names, the chosen candidate's values in the weights' set, robots by name, radii."""
+
+    def riser_map(self):
+        # A 10 cm riser across a 1 cm map at x = 1.095 (as SelectTest's leg check test).
+        points = grid_points((0.505, 2.5), (0.505, 2.0), 0.01,
+                             lambda x, y: np.where(x >= 1.095, 0.10, 0.0))
+        return foothold.build_elevation_map(points, origin=(0.0, 0.0))[0]
+
+    def test_every_verdict_code_is_named(self):
+        self.assertEqual(foothold.VERDICT_NAMES,
+                         ("candidate", "invalid", "curvature", "unreachable", "filled", "slope",
+                          "height_spread"))
+        # Codes 5 and 6 (slope, height spread) appear at the riser; every code that appears
+        # has a name.
+        result = foothold.select_footholds(self.riser_map(), "paper", (1.505, 1.435),
+                                           heading_deg=0.0, check_legs=False)
+        seen = set()
+        for leg in foothold.LEGS:
+            seen.update(int(v) for v in result[leg].verdicts)
+        self.assertTrue({5, 6} & seen, seen)
+        for code in seen:
+            self.assertLess(code, len(foothold.VERDICT_NAMES))
+
+    def test_chosen_values_recompute_the_chosen_cost(self):
+        weights = foothold.CostWeights.preset("default")
+        self.assertEqual(weights.features, "extended")
+        result = foothold.select_footholds(self.riser_map(), weights, (1.505, 1.435),
+                                           heading_deg=0.0)
+        for leg in foothold.LEGS:
+            s = result[leg]
+            self.assertIsNotNone(s.chosen, leg)
+            self.assertEqual(s.feature_set, "extended")
+            self.assertEqual(s.chosen_values.shape, (len(weights.feature_names),))
+            # cost is W^T xi of the chosen cell itself (Eq. 22; the circle average is `score`),
+            # to rounding (the selection sums the products in another order).
+            self.assertTrue(math.isclose(weights.cost(leg, s.chosen_values), s.cost,
+                                         rel_tol=1e-14, abs_tol=1e-14), leg)
+            # The 11 of Eq. 20 come first in the extended set.
+            np.testing.assert_array_equal(s.chosen_values[:11], s.chosen_features)
+        paper = foothold.select_footholds(self.riser_map(), "paper", (1.505, 1.435),
+                                          heading_deg=0.0)["LB"]
+        self.assertEqual(paper.feature_set, "paper")
+        np.testing.assert_array_equal(paper.chosen_values, paper.chosen_features)
+
+    def test_model_accepts_the_robot_names_of_the_cli(self):
+        emap = self.riser_map()
+        go1 = foothold.RobotModel.load("go1")
+        by_name = foothold.select_footholds(emap, "paper", (1.505, 1.435), heading_deg=0.0,
+                                            model="go1")
+        by_model = foothold.select_footholds(emap, "paper", (1.505, 1.435), heading_deg=0.0,
+                                             model=go1)
+        np.testing.assert_array_equal(by_name.chosen, by_model.chosen)
+        np.testing.assert_array_equal(foothold.default_footholds((1.5, 1.4), heading_deg=0.0,
+                                                                 model="go1"),
+                                      foothold.default_footholds((1.5, 1.4), heading_deg=0.0,
+                                                                 model=go1))
+        np.testing.assert_array_equal(
+            foothold.foot_in_body("LF", [0, 50, -100], model="paper"),
+            foothold.foot_in_body("LF", [0, 50, -100]))
+        import pathlib
+        urdf = pathlib.Path(go1.kinematics_source.split("'")[1])
+        np.testing.assert_array_equal(
+            foothold.foot_in_body("LF", [0, 50, -100], model=urdf),
+            foothold.foot_in_body("LF", [0, 50, -100], model=go1))
+        with self.assertRaisesRegex(foothold.InputError, "^model: expected a foothold.RobotModel"):
+            foothold.foot_in_body("LF", [0, 50, -100], model=3)
+        with self.assertRaisesRegex(foothold.InputError, "g01"):
+            foothold.foot_in_body("LF", [0, 50, -100], model="g01")
+
+    def test_radii_m_on_a_coarse_map(self):
+        # A flat 4 cm map with one point per cell: the paper's 2 cm radius reaches no neighbour.
+        emap = foothold.ElevationMap.from_heights(np.zeros((75, 75)), resolution_m=0.04)
+        plain = foothold.select_footholds(emap, "paper", (1.5, 1.5), heading_deg=0.0)
+        for leg in foothold.LEGS:
+            self.assertIsNone(plain[leg].chosen, leg)
+            self.assertIn("too few points within the 2 cm radius on a 4 cm map: try --radii "
+                          "0.04,0.1", plain[leg].no_choice_reason)
+        coarse = foothold.select_footholds(emap, "paper", (1.5, 1.5), heading_deg=0.0,
+                                           radii_m=(0.04, 0.1))
+        self.assertFalse(np.isnan(coarse.chosen).any())
+        fm = foothold.compute_feature_map(emap, radii_m=(0.04, 0.1))
+        with_map = foothold.select_footholds(emap, "paper", (1.5, 1.5), heading_deg=0.0,
+                                             feature_map=fm, radii_m=(0.04, 0.1))
+        np.testing.assert_array_equal(with_map.chosen, coarse.chosen)
+        with self.assertRaisesRegex(foothold.InputError, "^radii_m: the feature_map"):
+            foothold.select_footholds(emap, "paper", (1.5, 1.5), heading_deg=0.0,
+                                      feature_map=fm, radii_m=(0.02, 0.05))
+        with self.assertRaisesRegex(foothold.InputError, "^radii_m"):
+            foothold.select_footholds(emap, "paper", (1.5, 1.5), heading_deg=0.0,
+                                      radii_m=(-0.04, 0.1))
+
+
+class HeightArrayMapTest(unittest.TestCase):
+    """ElevationMap.from_heights: a map from a height grid in memory."""
+
+    def heights(self):
+        # 1 cm cells, 120 x 90 (x by y), a slope along x and a bump, a hole of unknown cells.
+        j, i = np.mgrid[0:90, 0:120]
+        z = 0.3 + 0.002 * i + 0.05 * np.exp(-((i - 60) ** 2 + (j - 30) ** 2) / 200.0)
+        z[40:45, 70:80] = np.nan
+        return z
+
+    def test_round_trip_against_a_map_built_from_points(self):
+        z = self.heights()
+        origin = (-0.6, 2.0)
+        emap = foothold.ElevationMap.from_heights(z, resolution_m=0.01, origin=origin)
+        # The same map from one point at each known cell's centre.
+        j, i = np.mgrid[0:z.shape[0], 0:z.shape[1]]
+        known = ~np.isnan(z)
+        points = np.column_stack([origin[0] + (i[known] + 0.5) * 0.01,
+                                  origin[1] + (j[known] + 0.5) * 0.01, z[known]])
+        built = foothold.build_elevation_map(points, resolution_m=0.01, origin=origin,
+                                             fill_holes_m=0.0)[0]
+        self.assertEqual((emap.geometry.cols, emap.geometry.rows), (120, 90))
+        self.assertEqual((built.geometry.cols, built.geometry.rows), (120, 90))
+        np.testing.assert_allclose(emap.elevation(), z, atol=1e-12)  # entry [j, i]: cell (i, j)
+        np.testing.assert_allclose(emap.elevation(), built.elevation(), atol=1e-12)
+        np.testing.assert_array_equal(emap.point_counts(), built.point_counts())
+        self.assertAlmostEqual(emap.elevation_at((origin[0] + 0.105, origin[1] + 0.305)), z[30, 10],
+                               places=12)
+        np.testing.assert_allclose(foothold.compute_feature_map(emap).normals(),
+                                   foothold.compute_feature_map(built).normals(), atol=1e-9)
+
+    def test_variance_leaves_uncertain_cells_unknown(self):
+        z = self.heights()
+        variance = np.full(z.shape, 1e-4)
+        variance[0:10, :] = 0.5
+        emap = foothold.ElevationMap.from_heights(z, resolution_m=0.01, variance=variance,
+                                                  max_variance_m2=0.01)
+        self.assertTrue(np.isnan(emap.elevation()[0:10, :]).all())
+        np.testing.assert_allclose(emap.elevation()[10:], z[10:], atol=1e-12)
+
+    def test_bad_inputs_name_the_argument(self):
+        z = self.heights()
+        from_heights = foothold.ElevationMap.from_heights
+        cases = [
+            (dict(heights=np.zeros(5), resolution_m=0.01), "^heights: expected an array of shape"),
+            (dict(heights=np.zeros((0, 4)), resolution_m=0.01), "^heights: the array has no entry"),
+            (dict(heights=np.full((3, 3), np.nan), resolution_m=0.01), "^heights: every entry"),
+            (dict(heights=np.array([[0.0, np.inf]]), resolution_m=0.01),
+             r"^heights: entry \[0, 1\] is infinite"),
+            (dict(heights=z, resolution_m=0.0), "^resolution_m"),
+            (dict(heights=z, resolution_m=float("nan")), "^resolution_m"),
+            (dict(heights=z, resolution_m=0.01, origin=(0.0, float("inf"))), "^origin"),
+            (dict(heights=z, resolution_m=0.01, variance=np.zeros((2, 2)), max_variance_m2=1.0),
+             "^variance: expected the shape of heights"),
+            (dict(heights=z, resolution_m=0.01, variance=-np.ones(z.shape), max_variance_m2=1.0),
+             r"^variance: entry \[0, 0\] must be a finite number >= 0"),
+            (dict(heights=z, resolution_m=0.01, variance=np.zeros(z.shape)), "max_variance_m2"),
+            (dict(heights=z, resolution_m=0.01, variance=np.zeros(z.shape), max_variance_m2=-1.0),
+             "^max_variance_m2"),
+        ]
+        for kwargs, message in cases:
+            heights = kwargs.pop("heights")
+            with self.subTest(message=message):
+                with self.assertRaisesRegex(foothold.InputError, message):
+                    from_heights(heights, **kwargs)
+
+
 class LiveMapTest(unittest.TestCase):
     """The live interface (docs/LIVE.md) on a synthetic floor and wall."""
 
