@@ -11,6 +11,9 @@
 
 #include "command.h"
 #include "foothold/base/error.h"
+#include "foothold/base/shipped_data.h"
+#include "foothold/planning/cost_weights.h"
+#include "foothold/robot/urdf_robot.h"
 
 namespace foothold::cli {
 namespace {
@@ -139,6 +142,20 @@ bool IsSubcommand(const std::string& name) {
   return false;
 }
 
+// What --version prints: the version, this program, and where it found the shipped robots and
+// default weights (docs/ARCHITECTURE.md, "Shipped data").
+std::string VersionText() {
+  std::string robots, weights = foothold::DefaultWeightsPath();
+  try {
+    robots = foothold::ShippedRobotsDir();
+  } catch (const foothold::InputError& e) {
+    robots = std::string("none: ") + e.what();
+  }
+  if (weights.empty()) weights = "none";
+  return "foothold 0.1.0\nprogram: " + foothold::LoadedModulePath() + "\nrobots: " + robots +
+         "\ndefault weights: " + weights;
+}
+
 // An error message on stderr; returns `status`.
 int Fail(const char* what, int status) {
   std::cerr << "foothold: error: " << what << "\n";
@@ -154,7 +171,7 @@ int main(int argc, char** argv) {
   using namespace foothold;
   CLI::App app{"foothold: learned foothold selection for quadruped robots"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "foothold 0.1.0");
+  app.set_version_flag("--version", VersionText);
   // Every option's --help line shows its default value ("--ahead FLOAT=0.1"); subcommands copy
   // these option defaults when they are added below.
   app.option_defaults()->always_capture_default();

@@ -15,4 +15,5 @@
 #include "foothold/base/parse.h"         // IWYU pragma: export
 #include "foothold/base/progress.h"      // IWYU pragma: export
 #include "foothold/base/random.h"        // IWYU pragma: export
+#include "foothold/base/shipped_data.h"  // IWYU pragma: export
 #include "foothold/base/statistics.h"    // IWYU pragma: export

@@ -20,11 +20,10 @@ foothold_add_library(planning
 # neither changes a value (IEEE results, no reassociation).
 set_source_files_properties(region_features.cc PROPERTIES COMPILE_OPTIONS
   "$<$<CXX_COMPILER_ID:GNU,Clang>:-fno-math-errno;-fno-trapping-math>")
-# The installed copy, found when the build's file is gone (an installed program).
-set(FOOTHOLD_INSTALLED_WEIGHTS_FILE "${CMAKE_INSTALL_FULL_DATADIR}/foothold/weights/default.json")
+# The build tree's programs read this file; an installed one share/foothold/weights/default.json,
+# found at run time (shipped_data.h).
 target_compile_definitions(foothold_planning PRIVATE
-  FOOTHOLD_DEFAULT_WEIGHTS_FILE="${FOOTHOLD_DEFAULT_WEIGHTS_FILE}"
-  FOOTHOLD_INSTALLED_WEIGHTS_FILE="${FOOTHOLD_INSTALLED_WEIGHTS_FILE}")
+  FOOTHOLD_DEFAULT_WEIGHTS_FILE="${FOOTHOLD_DEFAULT_WEIGHTS_FILE}")
 if(EXISTS "${FOOTHOLD_DEFAULT_WEIGHTS_FILE}")
   install(FILES "${FOOTHOLD_DEFAULT_WEIGHTS_FILE}" DESTINATION "${CMAKE_INSTALL_DATADIR}/foothold/weights"
           RENAME default.json)

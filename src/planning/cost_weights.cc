@@ -10,16 +10,17 @@
 #include "foothold/base/error.h"
 #include "foothold/base/file_util.h"
 #include "foothold/base/json_parse.h"
+#include "foothold/base/shipped_data.h"
 
 #ifndef FOOTHOLD_DEFAULT_WEIGHTS_FILE
 #define FOOTHOLD_DEFAULT_WEIGHTS_FILE ""
 #endif
-#ifndef FOOTHOLD_INSTALLED_WEIGHTS_FILE
-#define FOOTHOLD_INSTALLED_WEIGHTS_FILE ""
-#endif
 
 namespace foothold {
 namespace {
+
+// The shipped weights below share/foothold.
+constexpr std::string_view kShippedWeightsItem = "weights/default.json";
 
 // Built with append (not "'" + string) to dodge a GCC 12 -Wrestrict false positive.
 std::string Quote(std::string_view what) {
@@ -102,12 +103,8 @@ std::string DefaultWeightsPath() {
   if (const char* env = std::getenv("FOOTHOLD_DEFAULT_WEIGHTS"); env != nullptr && *env != '\0') {
     return env;
   }
-  const std::string build_file = FOOTHOLD_DEFAULT_WEIGHTS_FILE;
-  const std::string installed_file = FOOTHOLD_INSTALLED_WEIGHTS_FILE;
-  std::error_code ec;
-  if (!build_file.empty() && std::filesystem::exists(build_file, ec)) return build_file;
-  if (!installed_file.empty() && std::filesystem::exists(installed_file, ec)) return installed_file;
-  return build_file;
+  const auto found = FindShippedData(kShippedWeightsItem, FOOTHOLD_DEFAULT_WEIGHTS_FILE);
+  return found ? found->path : std::string();
 }
 
 nlohmann::ordered_json WeightsToJson(const CostWeights& weights) {
@@ -237,11 +234,15 @@ CostWeights LoadWeightsOrPreset(std::string_view spec) {
   if (spec == "default") {
     const std::string path = DefaultWeightsPath();
     std::error_code ec;
-    if (path.empty() || !std::filesystem::exists(path, ec)) {
-      throw InputError(
-          "--weights default: no shipped weights" +
-          (path.empty() ? std::string(" (none configured in this build)") : " at " + Quote(path)) +
-          "; give --weights paper or a weights file");
+    if (path.empty()) {
+      throw InputError("--weights default: no shipped weights at " +
+                       ShippedDataPlacesText(kShippedWeightsItem, FOOTHOLD_DEFAULT_WEIGHTS_FILE) +
+                       "; give --weights paper or a weights file, or set " + kShareDirVariable +
+                       " to the installed share/foothold folder");
+    }
+    if (!std::filesystem::exists(path, ec)) {
+      throw InputError("--weights default: no shipped weights at " + Quote(path) +
+                       "; give --weights paper or a weights file");
     }
     return LoadWeights(path);
   }

@@ -9,11 +9,10 @@ foothold_add_library(robot
           leg_shapes.cc paper_urdf.cc eq1_legs.cc urdf_legs.cc
   DEPS foothold::base Eigen3::Eigen nlohmann_json::nlohmann_json yaml-cpp
   PRIVATE_DEPS PkgConfig::URDFDOM PkgConfig::OROCOS_KDL PkgConfig::TINYXML)
-# The shipped robots (`--robot go1`): the build's data/robots, or the installed copy.
+# The shipped robots (`--robot go1`): share/foothold/robots found at run time (shipped_data.h);
+# the source tree's data/robots for the build tree's programs.
 set(FOOTHOLD_ROBOTS_DIR "${PROJECT_SOURCE_DIR}/data/robots")
-set(FOOTHOLD_INSTALLED_ROBOTS_DIR "${CMAKE_INSTALL_FULL_DATADIR}/foothold/robots")
-target_compile_definitions(foothold_robot PRIVATE FOOTHOLD_ROBOTS_DIR="${FOOTHOLD_ROBOTS_DIR}"
-                           FOOTHOLD_INSTALLED_ROBOTS_DIR="${FOOTHOLD_INSTALLED_ROBOTS_DIR}")
+target_compile_definitions(foothold_robot PRIVATE FOOTHOLD_ROBOTS_DIR="${FOOTHOLD_ROBOTS_DIR}")
 install(DIRECTORY "${FOOTHOLD_ROBOTS_DIR}/" DESTINATION "${CMAKE_INSTALL_DATADIR}/foothold/robots")
 foothold_add_test(robot_test
   SOURCES test/robot_model_test.cc test/kinematics_test.cc test/default_footholds_test.cc

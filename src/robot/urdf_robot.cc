@@ -20,13 +20,11 @@
 #include "foothold/base/file_util.h"
 #include "foothold/base/format.h"
 #include "foothold/base/geometry.h"
+#include "foothold/base/shipped_data.h"
 #include "foothold/robot/robot_model.h"
 
 #ifndef FOOTHOLD_ROBOTS_DIR
 #define FOOTHOLD_ROBOTS_DIR ""
-#endif
-#ifndef FOOTHOLD_INSTALLED_ROBOTS_DIR
-#define FOOTHOLD_INSTALLED_ROBOTS_DIR ""
 #endif
 
 namespace foothold {
@@ -996,11 +994,10 @@ UrdfRobot ParseUrdfRobot(const std::string& stance_text, const std::string& urdf
 }
 
 std::string ShippedRobotsDir() {
-  for (const char* dir : {FOOTHOLD_ROBOTS_DIR, FOOTHOLD_INSTALLED_ROBOTS_DIR}) {
-    std::error_code ec;
-    if (*dir != '\0' && fs::is_directory(dir, ec)) return dir;
-  }
-  return FOOTHOLD_ROBOTS_DIR;
+  if (const auto found = FindShippedData("robots", FOOTHOLD_ROBOTS_DIR)) return found->path;
+  throw InputError("the shipped robots are not installed: no folder " +
+                   ShippedDataPlacesText("robots", FOOTHOLD_ROBOTS_DIR) + "; set " +
+                   kShareDirVariable + " to the installed share/foothold folder");
 }
 
 std::vector<std::string> ShippedRobotNames() {

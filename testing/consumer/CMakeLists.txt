@@ -7,13 +7,25 @@
 #     links.
 #   consumer_label: find_package(foothold) (every component) and links foothold::label, whose
 #     cpp-httplib comes from pkg-config; uses the umbrella header foothold/foothold.h.
+#   consumer_relocated: the whole install (`cmake --install` without --component: the program,
+#     the Python module, the robots, the weights, the label page) moved to a new folder outside
+#     the build and source trees; a program linking foothold::planning built there, the installed
+#     `foothold` and the installed Python module find the robots and the default weights in the
+#     moved prefix (docs/ARCHITECTURE.md, "Shipped data"), and the prefix holds only the label
+#     page's files of web/node_modules.
 # Both need the libraries built (scripts/setup.sh builds everything).
 foothold_component_closure(select_components planning)
 get_property(all_components GLOBAL PROPERTY FOOTHOLD_COMPONENTS)
 
-# ARGN: a document that must show the program's main.cc as it is.
+# ARGN: a document that must show the program's main.cc as it is. `components` ALL: a plain
+# `cmake --install`, moved elsewhere before the consumer is built (RELOCATE).
 function(foothold_add_consumer_test name program components disabled)
-  string(REPLACE ";" "," components "devel;${components}")
+  set(relocate OFF)
+  if(components STREQUAL "ALL")
+    set(relocate ON)
+  else()
+    string(REPLACE ";" "," components "devel;${components}")
+  endif()
   string(REPLACE ";" "," disabled "${disabled}")
   add_test(NAME ${name}
     COMMAND "${CMAKE_COMMAND}"
@@ -30,6 +42,8 @@ function(foothold_add_consumer_test name program components disabled)
       "-DPROGRAM=${program}_consumer"
       "-DDOC=${ARGN}"
       "-DDOC_SOURCE=${CMAKE_CURRENT_SOURCE_DIR}/${program}/main.cc"
+      "-DRELOCATE=${relocate}"
+      "-DPYTHON=$<$<TARGET_EXISTS:foothold_python>:${Python3_EXECUTABLE}>"
       -P "${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.cmake")
   # `cmake --install` writes install_manifest_<component>.txt into the build folder.
   set_tests_properties(${name} PROPERTIES TIMEOUT 300 RESOURCE_LOCK foothold_install)
@@ -40,3 +54,4 @@ foothold_add_consumer_test(consumer_select select "${select_components}" "Open3D
 if(TARGET foothold_label)
   foothold_add_consumer_test(consumer_label label "${all_components}" "")
 endif()
+foothold_add_consumer_test(consumer_relocated relocated ALL "")

@@ -2,9 +2,17 @@
 # project against that installed package and compares what it prints with the expected output.
 #   cmake -DBUILD_DIR=... -DPREFIX=... -DCOMPONENTS=a,b,... -DPROJECT_DIR=... -DWORK_DIR=...
 #         -DCXX_COMPILER=... [-DCXX_LAUNCHER=...] [-DDISABLE_PACKAGES=Open3D,dlib,...]
-#         -DEXPECTED=file -DPROGRAM=name [-DDOC=file -DDOC_SOURCE=file] -P run_consumer.cmake
-# COMPONENTS are install components (cmake --install --component); DISABLE_PACKAGES are made
-# unfindable for the consumer (CMAKE_DISABLE_FIND_PACKAGE_<name>), so finding one of them fails.
+#         -DEXPECTED=file -DPROGRAM=name [-DDOC=file -DDOC_SOURCE=file] [-DRELOCATE=ON
+#         -DPYTHON=python3] -P run_consumer.cmake
+# COMPONENTS are install components (cmake --install --component), or ALL for a plain
+# `cmake --install` (the program, the Python module and the shipped data too); DISABLE_PACKAGES
+# are made unfindable for the consumer (CMAKE_DISABLE_FIND_PACKAGE_<name>), so finding one of them
+# fails.
+# RELOCATE: the installed prefix is moved to a new folder outside the build and source trees (in
+# the system's temporary folder) before the consumer is built there; the consumer, the installed
+# `foothold` and (with PYTHON) the installed Python module run from that folder and must find the
+# shipped data in the moved prefix. The consumer's output is compared with "<prefix>" standing for
+# the moved prefix.
 cmake_minimum_required(VERSION 3.25)
 foreach(var BUILD_DIR PREFIX COMPONENTS PROJECT_DIR WORK_DIR CXX_COMPILER EXPECTED PROGRAM)
   if(NOT DEFINED ${var})
@@ -12,8 +20,10 @@ foreach(var BUILD_DIR PREFIX COMPONENTS PROJECT_DIR WORK_DIR CXX_COMPILER EXPECT
   endif()
 endforeach()
 
+set(RUN_DIR "${CMAKE_CURRENT_BINARY_DIR}")
 function(run step)
-  execute_process(COMMAND ${ARGN} RESULT_VARIABLE code OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  execute_process(COMMAND ${ARGN} WORKING_DIRECTORY "${RUN_DIR}" RESULT_VARIABLE code
+                  OUTPUT_VARIABLE out ERROR_VARIABLE err)
   if(NOT code EQUAL 0)
     message(FATAL_ERROR "consumer: ${step} failed (${code}):\n${out}\n${err}")
   endif()
@@ -31,11 +41,19 @@ if(DOC)
 endif()
 
 file(REMOVE_RECURSE "${PREFIX}" "${WORK_DIR}")
-string(REPLACE "," ";" COMPONENTS "${COMPONENTS}")
-foreach(component IN LISTS COMPONENTS)
-  run("install of component ${component}"
-      "${CMAKE_COMMAND}" --install "${BUILD_DIR}" --prefix "${PREFIX}" --component ${component})
-endforeach()
+if(COMPONENTS STREQUAL "ALL")
+  run("install" "${CMAKE_COMMAND}" --install "${BUILD_DIR}" --prefix "${PREFIX}")
+else()
+  string(REPLACE "," ";" COMPONENTS "${COMPONENTS}")
+  foreach(component IN LISTS COMPONENTS)
+    run("install of component ${component}"
+        "${CMAKE_COMMAND}" --install "${BUILD_DIR}" --prefix "${PREFIX}" --component ${component})
+  endforeach()
+endif()
+if(RELOCATE)
+  include("${CMAKE_CURRENT_LIST_DIR}/relocate.cmake")
+  relocate_prefix()  # sets PREFIX, WORK_DIR and RUN_DIR to the new folder
+endif()
 
 set(args -S "${PROJECT_DIR}" -B "${WORK_DIR}" -DCMAKE_BUILD_TYPE=Release
     "-DCMAKE_CXX_COMPILER=${CXX_COMPILER}" "-DCMAKE_PREFIX_PATH=${PREFIX}")
@@ -57,7 +75,14 @@ run("configure" "${CMAKE_COMMAND}" ${args})
 run("build" "${CMAKE_COMMAND}" --build "${WORK_DIR}")
 run("run" "${WORK_DIR}/${PROGRAM}")
 file(READ "${EXPECTED}" expected)
+if(RELOCATE)
+  string(REPLACE "${PREFIX}" "<prefix>" run_output "${run_output}")
+  check_relocated_programs()
+endif()
 if(NOT run_output STREQUAL expected)
   message(FATAL_ERROR "consumer: ${PROGRAM} printed\n${run_output}\nexpected\n${expected}")
 endif()
 message(STATUS "consumer: ${PROGRAM} printed the expected output:\n${run_output}")
+if(RELOCATE)
+  file(REMOVE_RECURSE "${RUN_DIR}")
+endif()

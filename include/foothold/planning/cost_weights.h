@@ -12,6 +12,7 @@
 #include <string_view>
 
 #include "foothold/base/leg.h"
+#include "foothold/base/shipped_data.h"  // finds the shipped weights for DefaultWeightsPath
 #include "foothold/planning/feature_set.h"
 #include "foothold/planning/feature_vector.h"
 
@@ -75,10 +76,10 @@ struct CostWeights {
 CostWeights PaperWeights();
 
 /// The file that LoadWeightsOrPreset("default") reads: the environment variable
-/// FOOTHOLD_DEFAULT_WEIGHTS when set and not empty; else the build's shipped weights file (the
-/// CMake cache variable FOOTHOLD_DEFAULT_WEIGHTS_FILE, data/weights/default.json) if it exists;
-/// else the installed copy (<prefix>/share/foothold/weights/default.json) if it exists; else the
-/// build's path. The file need not exist.
+/// FOOTHOLD_DEFAULT_WEIGHTS when set and not empty (the file need not exist); else the first
+/// "weights/default.json" of ShippedDataPlaces that exists (shipped_data.h: the build's file, the
+/// CMake cache variable FOOTHOLD_DEFAULT_WEIGHTS_FILE, for a program of the build tree, else
+/// <prefix>/share/foothold/weights/default.json found at run time); else empty.
 std::string DefaultWeightsPath();
 
 /// Serialises `weights` as the weights JSON object of docs/LEARNING.md, "The weights file":

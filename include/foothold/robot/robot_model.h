@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "foothold/base/leg.h"
+#include "foothold/base/shipped_data.h"  // finds share/foothold/robots for LoadRobotModel
 
 namespace foothold {
 

@@ -133,7 +133,10 @@ UrdfRobot ParseUrdfRobot(const std::string& stance_text, const std::string& urdf
 /// The stance file of a URDF given alone: `X.urdf` -> `X.stance.yaml` beside it.
 std::string StanceFileFor(const std::string& urdf_path);
 
-/// The directory of the shipped robots (data/robots of the build, or the installed copy).
+/// The directory of the shipped robots: the first "robots" folder of ShippedDataPlaces
+/// (shipped_data.h; the source tree's data/robots for a program of the build tree, else
+/// <prefix>/share/foothold/robots found at run time). InputError naming every place searched when
+/// none exists.
 std::string ShippedRobotsDir();
 
 /// The names of the shipped robots ("anymal_c", "go1", "paper").

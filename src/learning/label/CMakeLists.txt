@@ -20,17 +20,24 @@ foothold_add_library(label
   DEPS foothold::learning foothold::planning foothold::perception foothold::robot
        nlohmann_json::nlohmann_json
   PRIVATE_DEPS PkgConfig::CPP_HTTPLIB Threads::Threads)
-set(FOOTHOLD_INSTALLED_WEB_DIR "${CMAKE_INSTALL_FULL_DATADIR}/foothold/web")
-target_compile_definitions(foothold_label PRIVATE FOOTHOLD_WEB_DIR="${FOOTHOLD_WEB_DIR}"
-                                                  FOOTHOLD_INSTALLED_WEB_DIR="${FOOTHOLD_INSTALLED_WEB_DIR}")
-# `cmake --install` copies the page and the parts of three.js it loads, so an installed
-# `foothold label` finds them without the source tree.
-install(DIRECTORY "${FOOTHOLD_WEB_DIR}/page" DESTINATION "${CMAKE_INSTALL_DATADIR}/foothold/web")
+# The build tree's programs serve web/; an installed one share/foothold/web, found at run time
+# (shipped_data.h).
+target_compile_definitions(foothold_label PRIVATE FOOTHOLD_WEB_DIR="${FOOTHOLD_WEB_DIR}")
+# `cmake --install` copies the page and the three files of three.js it loads (the module, the core
+# it imports since three 0.171, OrbitControls) with three's licence: about 2 MB, not the 17 MB of
+# web/node_modules (playwright-core is for the page test only).
+set(web_share "${CMAKE_INSTALL_DATADIR}/foothold/web")
+install(DIRECTORY "${FOOTHOLD_WEB_DIR}/page" DESTINATION "${web_share}")
 if(EXISTS "${FOOTHOLD_THREE_DIR}/build/three.module.js")
-  install(DIRECTORY "${FOOTHOLD_THREE_DIR}/build"
-          DESTINATION "${CMAKE_INSTALL_DATADIR}/foothold/web/node_modules/three")
-  install(DIRECTORY "${FOOTHOLD_THREE_DIR}/examples/jsm"
-          DESTINATION "${CMAKE_INSTALL_DATADIR}/foothold/web/node_modules/three/examples")
+  set(three_share "${web_share}/node_modules/three")
+  install(FILES "${FOOTHOLD_THREE_DIR}/build/three.module.js" DESTINATION "${three_share}/build")
+  if(EXISTS "${FOOTHOLD_THREE_DIR}/build/three.core.js")
+    install(FILES "${FOOTHOLD_THREE_DIR}/build/three.core.js" DESTINATION "${three_share}/build")
+  endif()
+  install(FILES "${FOOTHOLD_THREE_DIR}/examples/jsm/controls/OrbitControls.js"
+          DESTINATION "${three_share}/examples/jsm/controls")
+  install(FILES "${FOOTHOLD_THREE_DIR}/LICENSE" "${FOOTHOLD_THREE_DIR}/package.json"
+          DESTINATION "${three_share}")
 endif()
 
 if(FOOTHOLD_BUILD_TESTS)

@@ -22,13 +22,10 @@
 
 #include "foothold/base/error.h"
 #include "foothold/base/json_parse.h"
+#include "foothold/base/shipped_data.h"
 
 #ifndef FOOTHOLD_WEB_DIR
 #error "FOOTHOLD_WEB_DIR must name the web/ folder (set by src/learning/label/CMakeLists.txt)"
-#endif
-
-#ifndef FOOTHOLD_INSTALLED_WEB_DIR
-#define FOOTHOLD_INSTALLED_WEB_DIR ""
 #endif
 
 namespace foothold {
@@ -329,16 +326,14 @@ std::optional<std::string> PageWithToken(const std::string& web_dir, const std::
 }  // namespace
 
 std::string DefaultWebDir() {
-  // The source tree's web/ when it has the page (a build tree), else the installed copy.
+  // Found by its page; the folder is two levels above page/index.html.
   const std::string source_dir = FOOTHOLD_WEB_DIR;
-  const std::string installed_dir = FOOTHOLD_INSTALLED_WEB_DIR;
-  std::error_code ec;
-  if (std::filesystem::is_regular_file(std::filesystem::path(source_dir) / "page/index.html", ec))
-    return source_dir;
-  if (!installed_dir.empty() && std::filesystem::is_regular_file(
-                                    std::filesystem::path(installed_dir) / "page/index.html", ec))
-    return installed_dir;
-  return source_dir;
+  const std::string page = source_dir + "/page/index.html";
+  const std::vector<ShippedDataPlace> places = ShippedDataPlaces("web/page/index.html", page);
+  FOOTHOLD_CHECK(!places.empty(), "no place to look for the label page");
+  const auto found = FindShippedData("web/page/index.html", page);
+  const std::string& index = found ? found->path : places.front().path;
+  return std::filesystem::path(index).parent_path().parent_path().string();
 }
 
 const std::array<std::string_view, 5>& RequiredWebFiles() {

@@ -31,7 +31,10 @@
 
 namespace foothold {
 
-/// Folder of the page and its npm packages, found at configure time (the source tree's web/).
+/// Folder of the page and its npm packages: the first "web" folder of ShippedDataPlaces that has
+/// page/index.html (shipped_data.h: the source tree's web/ for a program of the build tree, else
+/// <prefix>/share/foothold/web found at run time); else the first place searched, so that
+/// RequireWebAssets names a path.
 std::string DefaultWebDir();
 
 /// Files the page needs below `web_dir`, relative to it: page/index.html, page/label.js,
