@@ -113,6 +113,7 @@ std::function<int()> SetupSelect(CLI::App& app) {
     args->options.features = ParseRadii(args->radii);
     const ElevationMap map = LoadElevationMap(args->map_path);
     RequireCenterOnMap(args->pose, pose, map, args->map_path);
+    WarnIfRadiiTooSmall(args->options.features, map, args->map_path);
     std::optional<CheckedSelectionResult> checked;
     SelectionResult plain;
     if (args->check_legs) {
