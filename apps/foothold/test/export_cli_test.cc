@@ -138,6 +138,28 @@ TEST(ExportCli, PoseLayersNeedThePoseAndGiveCostsPerLeg) {
   EXPECT_NEAR(uphill.data[static_cast<std::size_t>(150) * 300 + 50], 90.0, 1e-6);
 }
 
+// The default weights are of the extended set (16 features): the cost layers are theirs, every
+// layer is written and the index last (a cost of the paper's 11 features once stopped the export
+// half-way with an internal error).
+TEST(ExportCli, DefaultWeightsGiveEveryLayerAndTheIndex) {
+  const std::string dir = ScratchPath("export_default_weights");
+  fs::remove_all(dir);
+  const CliRun run = RunCli("export " + Q(RiserMap()) + " --out " + Q(dir) +
+                            " --center 1.2,1.0 --heading 0 --json");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const nlohmann::json j = nlohmann::json::parse(run.out);
+  int costs = 0;
+  for (const auto& layer : j["layers"]) {
+    const std::string name = layer["name"].get<std::string>();
+    if (name.rfind("cost_", 0) != 0) continue;
+    ++costs;
+    EXPECT_TRUE(layer["min"].is_number()) << name;
+  }
+  EXPECT_EQ(costs, 4);
+  EXPECT_TRUE(fs::exists(dir + "/layers.json"));
+  fs::remove_all(dir);
+}
+
 TEST(ExportCli, BadOptionsAndInputsExitWithTheirStatusAndWriteNothing) {
   const std::string file = ScratchPath("export_a_file");
   WriteFileAtomically(file, [](std::ostream& out) { out << "x"; });
