@@ -286,13 +286,7 @@ BoostedCrossValidation CrossValidateBoostedRanker(const std::vector<LabelGroup>&
     cv.fold_accuracy.push_back(Accuracy(Select(groups, folds[f]), fit.ensemble));
     progress.Advance();
   }
-  const double k = static_cast<double>(cv.fold_accuracy.size());
-  double sum = 0.0;
-  for (double a : cv.fold_accuracy) sum += a;
-  cv.mean_accuracy = sum / k;
-  double sq = 0.0;
-  for (double a : cv.fold_accuracy) sq += (a - cv.mean_accuracy) * (a - cv.mean_accuracy);
-  cv.std_accuracy = std::sqrt(sq / (k - 1.0));
+  SummariseFolds(cv.fold_accuracy, &cv.mean_accuracy, &cv.std_accuracy);
   return cv;
 }
 

@@ -169,6 +169,17 @@ std::vector<std::vector<int>> MakeGroupFolds(int group_count, int folds, std::ui
   return out;
 }
 
+void SummariseFolds(const std::vector<double>& fold_accuracy, double* mean, double* std) {
+  FOOTHOLD_CHECK(fold_accuracy.size() >= 2, "a cross-validation has at least two folds");
+  const double k = static_cast<double>(fold_accuracy.size());
+  double sum = 0.0;
+  for (double a : fold_accuracy) sum += a;
+  *mean = sum / k;
+  double sq = 0.0;
+  for (double a : fold_accuracy) sq += (a - *mean) * (a - *mean);
+  *std = std::sqrt(sq / (k - 1.0));
+}
+
 std::vector<CrossValidationPoint> CrossValidateRankingSvm(const std::vector<LabelGroup>& groups,
                                                           const RankingSvmOptions& options) {
   const int n = static_cast<int>(groups.size());
@@ -194,13 +205,7 @@ std::vector<CrossValidationPoint> CrossValidateRankingSvm(const std::vector<Labe
       p.fold_accuracy.push_back(Accuracy(test_sets[f], fit.weights));
       progress.Advance();
     }
-    const double k = static_cast<double>(p.fold_accuracy.size());
-    double sum = 0.0;
-    for (double a : p.fold_accuracy) sum += a;
-    p.mean_accuracy = sum / k;
-    double sq = 0.0;
-    for (double a : p.fold_accuracy) sq += (a - p.mean_accuracy) * (a - p.mean_accuracy);
-    p.std_accuracy = std::sqrt(sq / (k - 1.0));
+    SummariseFolds(p.fold_accuracy, &p.mean_accuracy, &p.std_accuracy);
     points.push_back(std::move(p));
   }
   return points;

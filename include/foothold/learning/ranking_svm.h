@@ -103,6 +103,11 @@ struct CrossValidationPoint {
   std::vector<double> fold_accuracy;  ///< Held-out accuracy of each fold.
 };
 
+/// The mean and the sample standard deviation (K - 1 in the denominator) of the held-out
+/// accuracies of K >= 2 folds (checked): the one summary of the folds for every model
+/// cross-validated (the SVM here, the boosted ranker in boosted_ranker.h).
+void SummariseFolds(const std::vector<double>& fold_accuracy, double* mean, double* std);
+
 /// K-fold cross-validation of every C in options.c_grid on `groups` (all of one leg): each fold
 /// is held out in turn, the SVM (with its standardisation) is fitted on the other folds and the
 /// held-out groups are scored with EvaluatePairwiseForLeg semantics. Preconditions (checked):
