@@ -16,6 +16,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <vector>
 
 #include "bench_stats.h"
@@ -28,6 +29,7 @@
 #include "foothold/planning/cost_weights.h"
 #include "foothold/planning/foothold_selector.h"
 #include "foothold/planning/leg_features.h"
+#include "foothold/planning/tree_ensemble.h"
 #include "foothold/robot/default_footholds.h"
 #include "foothold/robot/kinematics.h"
 #include "foothold/robot/leg_kinematics.h"
@@ -201,10 +203,51 @@ CostWeights ExtendedBenchWeights() {
   return w;
 }
 
+// A boosted model of the extended set with the shape of `train --model boosted`'s defaults
+// (docs/LEARNING.md): 1000 trees of depth 2 per leg, splits on seeded features and thresholds
+// (the time of an evaluation depends on the shape, not on what was learned).
+CostWeights BoostedBenchWeights() {
+  const FeatureSet& set = FeatureSet::Extended();
+  std::mt19937_64 rng(2019);
+  std::uniform_int_distribution<int> feature(0, set.size() - 1);
+  std::uniform_real_distribution<float> value(-1.0F, 1.0F);
+  PerLeg<TreeEnsemble> trees;
+  for (const Leg l : kAllLegs) {
+    TreeEnsemble& e = trees[l];
+    e.feature_count = set.size();
+    e.base_score = 0.5F;
+    for (int t = 0; t < 1000; ++t) {
+      Tree tree;
+      for (int n = 0; n < 3; ++n) {  // node n splits into 2n + 1 and 2n + 2
+        TreeNode split;
+        split.feature = feature(rng);
+        split.threshold = 0.05F * value(rng);
+        split.left = 2 * n + 1;
+        split.right = 2 * n + 2;
+        tree.nodes.push_back(split);
+      }
+      for (int n = 0; n < 4; ++n) {
+        TreeNode leaf;
+        leaf.value = 0.01F * value(rng);
+        tree.nodes.push_back(leaf);
+      }
+      e.trees.push_back(std::move(tree));
+    }
+  }
+  return CostWeights::Boosted(set, std::move(trees));
+}
+
+// The weights of BM_SelectFourFeet's third argument: 0 Table 4, 1 the extended set, 2 a boosted
+// model of the extended set.
+CostWeights SelectBenchWeights(std::int64_t which) {
+  if (which == 0) return PaperWeights();
+  return which == 1 ? ExtendedBenchWeights() : BoostedBenchWeights();
+}
+
 void BM_SelectFourFeet(benchmark::State& state) {
   const Scene& scene = TheScene();
   const RobotModel model = BenchRobot(state.range(1));
-  const CostWeights weights = state.range(2) == 0 ? PaperWeights() : ExtendedBenchWeights();
+  const CostWeights weights = SelectBenchWeights(state.range(2));
   SelectionOptions options;
   options.mode = state.range(0) == 0 ? SelectionMode::kRect : SelectionMode::kLine;
   std::size_t k = 0;
@@ -219,7 +262,7 @@ void BM_SelectFourFeet(benchmark::State& state) {
   state.counters["candidates_LF"] = candidates;
 }
 BENCHMARK(BM_SelectFourFeet)
-    ->ArgsProduct({{0, 1}, {0, 1, 2}, {0, 1}})
+    ->ArgsProduct({{0, 1}, {0, 1, 2}, {0, 1, 2}})
     ->Unit(benchmark::kMicrosecond)
     ->UseRealTime()
     ->ComputeStatistics("min", Min);
