@@ -74,7 +74,8 @@ void BindCost(py::module_& m) {
            py::arg("features") = "paper",
            "CostWeights(weights, source='', units='', features='paper'): weights of shape "
            "(4, n), rows in LEGS order (LF, RF, LB, RB), columns the names of the feature set "
-           "`features` (FEATURE_SETS; 'paper': n = 11, FEATURE_NAMES; 'extended': n = 16).")
+           "`features` (FEATURE_SETS; 'paper': n = 11, FEATURE_NAMES; 'extended': n = 16; 'rules': "
+           "n = 20).")
       .def_static("paper", &PaperWeights,
                   "The paper's Table 4, applied as published (its feature units are not stated "
                   "in the paper; read here as the raw units).")
