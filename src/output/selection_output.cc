@@ -77,8 +77,8 @@ std::string SelectionToText(const SelectionResult& result) {
   std::ostringstream out;
   out << std::fixed << std::setprecision(3);
   out << "body centre (" << result.pose.p_W_center.x() << ", " << result.pose.p_W_center.y()
-      << ") m, heading " << std::setprecision(1) << RadToDeg(result.pose.heading_rad)
-      << " deg, body height " << std::setprecision(3) << result.body_z_W << " m\n";
+      << ") m at z " << result.body_z_W << " m, heading " << std::setprecision(1)
+      << RadToDeg(result.pose.heading_rad) << " deg\n";
   out << "leg  default          chosen           offset   cost         cand  invalid curved "
          "unreach filled  steep   edge\n";
   for (const LegSelection& s : result.legs) {
