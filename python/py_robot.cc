@@ -9,6 +9,7 @@
 #include "foothold/robot/leg_kinematics.h"
 #include "foothold/robot/leg_shapes.h"
 #include "foothold/robot/robot_model.h"
+#include "foothold/robot/robot_summary.h"
 #include "py_convert.h"
 
 namespace foothold::python {
@@ -65,12 +66,27 @@ void BindRobot(py::module_& m) {
                          "in metres, joint ranges in degrees. RobotModel() is the paper's robot.")
       .def(py::init<>(), "The paper's robot (Tables 1-2).")
       .def_static("paper", &RobotModel::Paper, "The paper's robot (Tables 1-2).")
-      .def_static("load", &LoadRobotModel, py::arg("path"),
-                  "Loads a robot: a shipped name ('paper', 'go1', 'anymal_c'), a URDF (.urdf with "
-                  "its .stance.yaml beside it), a stance file (.stance.yaml), or a model file of "
-                  "the paper's kinematics (.json, .yaml, .yml; keys are the field names, missing "
-                  "keys keep the paper's values). Raises InputError naming the file and the key "
-                  "or element.")
+      .def_static(
+          "load",
+          [](const std::string& path, bool propose_stance) {
+            return LoadRobotModel(
+                path, propose_stance ? MissingStance::kPropose : MissingStance::kRefuse);
+          },
+          py::arg("path"), py::arg("propose_stance") = false,
+          "Loads a robot: a shipped name ('paper', 'go1', 'anymal_c'), a URDF (.urdf with "
+          "its .stance.yaml beside it), a stance file (.stance.yaml), or a model file of "
+          "the paper's kinematics (.json, .yaml, .yml; keys are the field names, missing "
+          "keys keep the paper's values). A URDF without a stance file is refused, or with "
+          "propose_stance=True given the proposed stance (docs/ROBOT.md, 'A stance from the URDF "
+          "alone'). Raises InputError naming the file and the key or element.")
+      .def(
+          "summary",
+          [](const RobotModel& r) {
+            return py::module_::import("json").attr("loads")(RobotSummaryJson(r).dump());
+          },
+          "What was read of the robot, as `foothold robot --json` prints it (docs/JSON.md): legs, "
+          "joints with axes and limits, collision shapes, masses, stance, skipped links, "
+          "warnings.")
       .def_property_readonly(
           "is_urdf", [](const RobotModel& r) { return r.kinematics->Urdf() != nullptr; },
           "True for a robot read from a URDF (docs/ROBOT.md, 'URDF robots').")

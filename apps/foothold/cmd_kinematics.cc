@@ -64,7 +64,7 @@ std::function<int()> SetupFk(CLI::App& app) {
   return [o]() {
     const Leg leg = ParseOptionValue([&] { return ParseLegOrThrow(o->leg, "--leg"); });
     const auto deg = ParseNumberList(o->joints, 3, "--joints");
-    const RobotModel model = RobotFromOption(o->robot);
+    const RobotModel model = RobotFromOption(o->robot, MissingStance::kPropose);
     const JointAngles q = JointAngles::FromDegrees(deg[0], deg[1], deg[2]);
     const LegKinematics& legs = *model.kinematics;
     const Eigen::Vector3d p_B = FootLinkInBody(model, leg, q);
@@ -121,7 +121,7 @@ std::function<int()> SetupIk(CLI::App& app) {
   return [o]() {
     const Leg leg = ParseOptionValue([&] { return ParseLegOrThrow(o->leg, "--leg"); });
     const auto xyz = ParseNumberList(o->foot, 3, "--foot");
-    const RobotModel model = RobotFromOption(o->robot);
+    const RobotModel model = RobotFromOption(o->robot, MissingStance::kPropose);
     const LegKinematics& legs = *model.kinematics;
     const std::string frame =
         o->frame.empty() ? (legs.HasEq1HipFrames() ? "hip" : "body") : o->frame;

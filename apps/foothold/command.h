@@ -40,12 +40,15 @@ void PrintJson(const nlohmann::ordered_json& j);
 
 /// The robot of a --robot option: the paper's robot when `robot_file` is empty, else the model
 /// file (JSON or YAML, LoadRobotModel), its validation warnings printed to stderr. Throws
-/// InputError naming the file for a bad one.
-RobotModel RobotFromOption(const std::string& robot_file);
+/// InputError naming the file for a bad one. With MissingStance::kPropose (fk, ik, robot) a
+/// URDF without its stance file gets a proposed stance, and a note on stderr says so.
+RobotModel RobotFromOption(const std::string& robot_file,
+                           MissingStance missing = MissingStance::kRefuse);
 
 /// The help of every --robot option.
 inline constexpr const char* kRobotOptionHelp =
-    "robot: paper, go1, anymal_c, a URDF (.urdf with its .stance.yaml beside it), a stance file "
+    "robot: paper, go1, anymal_c, a URDF (.urdf with its .stance.yaml beside it; fk, ik and robot "
+    "propose a stance without one), a stance file "
     "(.stance.yaml) or a model file (.json, .yaml) of the paper's kinematics; default paper";
 
 /// Adds the seed option `name` (e.g. "--seed") to `app`, bound to `seed`: a whole number from 0

@@ -13,6 +13,7 @@
 #include "foothold/base/error.h"
 #include "foothold/base/shipped_data.h"
 #include "foothold/planning/cost_weights.h"
+#include "foothold/robot/leg_kinematics.h"
 #include "foothold/robot/urdf_robot.h"
 
 namespace foothold::cli {
@@ -42,11 +43,17 @@ void PrintJson(const nlohmann::ordered_json& j) {
   std::cout << j.dump(2) << std::endl;
 }
 
-RobotModel RobotFromOption(const std::string& robot_file) {
+RobotModel RobotFromOption(const std::string& robot_file, MissingStance missing) {
   if (robot_file.empty()) return RobotModel::Paper();
-  RobotModel model = LoadRobotModel(robot_file);
+  RobotModel model = LoadRobotModel(robot_file, missing);
   for (const std::string& w : model.ValidationWarnings()) {
     std::cerr << "foothold: warning: robot '" << robot_file << "': " << w << "\n";
+  }
+  const UrdfRobot* urdf = model.kinematics->Urdf();
+  if (urdf != nullptr && urdf->stance_proposed) {
+    std::cerr << "foothold: note: robot '" << robot_file << "': no stance file beside it; the "
+              << "stance is proposed from the URDF (`foothold robot " << robot_file
+              << " --stance-out " << StanceFileFor(robot_file) << "` writes it to edit)\n";
   }
   return model;
 }

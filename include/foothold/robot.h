@@ -7,8 +7,10 @@
 #include "foothold/robot/default_footholds.h"  // IWYU pragma: export
 #include "foothold/robot/kinematics.h"         // IWYU pragma: export
 #include "foothold/robot/leg_kinematics.h"
-#include "foothold/robot/leg_shapes.h"   // IWYU pragma: export
-#include "foothold/robot/paper_urdf.h"   // IWYU pragma: export
-#include "foothold/robot/robot_model.h"  // IWYU pragma: export
-#include "foothold/robot/serial_leg.h"   // IWYU pragma: export
-#include "foothold/robot/urdf_robot.h"   // IWYU pragma: export
+#include "foothold/robot/leg_shapes.h"       // IWYU pragma: export
+#include "foothold/robot/paper_urdf.h"       // IWYU pragma: export
+#include "foothold/robot/robot_model.h"      // IWYU pragma: export
+#include "foothold/robot/robot_summary.h"    // IWYU pragma: export
+#include "foothold/robot/serial_leg.h"       // IWYU pragma: export
+#include "foothold/robot/stance_proposal.h"  // IWYU pragma: export
+#include "foothold/robot/urdf_robot.h"       // IWYU pragma: export

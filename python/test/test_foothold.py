@@ -127,6 +127,26 @@ class RobotTest(unittest.TestCase):
             ik = foothold.inverse_kinematics(leg, p_body, frame="body", reference_deg=q[0])
             np.testing.assert_allclose(ik.joints_deg, q[0], atol=1e-7)
 
+    def test_a_bare_urdf_with_a_proposed_stance_and_its_summary(self):
+        go1 = foothold.RobotModel.load("go1")
+        urdf = go1.kinematics_source[len("the URDF '"):-1]
+        with tempfile.TemporaryDirectory() as folder:
+            bare = os.path.join(folder, "robot.urdf")
+            with open(urdf) as src, open(bare, "w") as dst:
+                dst.write(src.read())
+            with self.assertRaises(foothold.InputError):
+                foothold.RobotModel.load(bare)
+            model = foothold.RobotModel.load(bare, propose_stance=True)
+            q = [2.0, 45.0, -95.0]
+            np.testing.assert_array_equal(foothold.foot_in_body("RB", q, model=model),
+                                          foothold.foot_in_body("RB", q, model=go1))
+            summary = model.summary()
+            self.assertTrue(summary["stance_proposed"])
+            self.assertEqual(summary["legs"]["RB"]["foot_link"], "RR_foot")
+            self.assertEqual(len(summary["legs"]["RB"]["joints"]), 3)
+        self.assertFalse(go1.summary()["stance_proposed"])
+        self.assertEqual(foothold.RobotModel.paper().summary()["kinematics"], "eq1")
+
     def test_a_urdf_robot_by_name(self):
         go1 = foothold.RobotModel.load("go1")
         self.assertTrue(go1.is_urdf)

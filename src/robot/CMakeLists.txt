@@ -6,7 +6,8 @@ pkg_check_modules(OROCOS_KDL REQUIRED IMPORTED_TARGET orocos-kdl)
 pkg_check_modules(TINYXML REQUIRED IMPORTED_TARGET tinyxml)
 foothold_add_library(robot
   SOURCES robot_model.cc kinematics.cc default_footholds.cc serial_leg.cc urdf_robot.cc
-          leg_shapes.cc paper_urdf.cc eq1_legs.cc urdf_legs.cc
+          leg_shapes.cc paper_urdf.cc eq1_legs.cc urdf_legs.cc stance_proposal.cc
+          robot_summary.cc
   DEPS foothold::base Eigen3::Eigen nlohmann_json::nlohmann_json yaml-cpp
   PRIVATE_DEPS PkgConfig::URDFDOM PkgConfig::OROCOS_KDL PkgConfig::TINYXML)
 # The shipped robots (`--robot go1`): share/foothold/robots found at run time (shipped_data.h);
@@ -16,5 +17,5 @@ target_compile_definitions(foothold_robot PRIVATE FOOTHOLD_ROBOTS_DIR="${FOOTHOL
 install(DIRECTORY "${FOOTHOLD_ROBOTS_DIR}/" DESTINATION "${CMAKE_INSTALL_DATADIR}/foothold/robots")
 foothold_add_test(robot_test
   SOURCES test/robot_model_test.cc test/kinematics_test.cc test/default_footholds_test.cc
-          test/urdf_robot_test.cc test/leg_kinematics_test.cc
+          test/urdf_robot_test.cc test/leg_kinematics_test.cc test/stance_proposal_test.cc
   DEPS foothold::robot PkgConfig::TINYXML)

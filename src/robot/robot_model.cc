@@ -236,8 +236,10 @@ bool EndsWith(const std::string& s, const std::string& tail) {
 
 // The model of a URDF robot: the kinematics from the URDF, the Eq. 1 fields that the rest of
 // foothold reads filled from it (docs/ROBOT.md, "URDF robots").
-RobotModel UrdfModel(const std::string& stance_path) {
-  auto robot = std::make_shared<UrdfRobot>(ReadUrdfRobot(stance_path));
+RobotModel UrdfModel(UrdfRobot read) {
+  auto robot = std::make_shared<UrdfRobot>(std::move(read));
+  const std::string what = robot->stance_proposed ? "URDF '" + robot->urdf_path + "'"
+                                                  : "stance file '" + robot->stance_path + "'";
   RobotModel model = RobotModel::Paper();
   model.a = robot->trunk_half_extents.x();
   model.b = robot->trunk_half_extents.y();
@@ -254,14 +256,18 @@ RobotModel UrdfModel(const std::string& stance_path) {
   try {
     model.Validate();
   } catch (const InputError& e) {
-    throw InputError("stance file '" + stance_path + "': " + e.what());
+    throw InputError(what + ": " + e.what());
   }
   return model;
 }
 
+RobotModel UrdfModel(const std::string& stance_path) {
+  return UrdfModel(ReadUrdfRobot(stance_path));
+}
+
 }  // namespace
 
-RobotModel LoadRobotModel(const std::string& path) {
+RobotModel LoadRobotModel(const std::string& path, MissingStance missing) {
   if (path == "paper") return RobotModel::Paper();
   for (const std::string& name : ShippedRobotNames()) {
     if (path == name) {
@@ -275,9 +281,12 @@ RobotModel LoadRobotModel(const std::string& path) {
     std::error_code ec;
     if (!std::filesystem::exists(path, ec)) throw InputError("URDF '" + path + "': not found");
     if (!std::filesystem::exists(stance, ec)) {
+      if (missing == MissingStance::kPropose) return UrdfModel(ReadUrdfRobotWithoutStance(path));
       throw InputError("URDF '" + path + "': no stance file '" + stance +
-                       "' beside it (it gives the nominal joint angles; docs/ROBOT.md, \"The "
-                       "stance file\")");
+                       "' beside it (it gives the standing joint angles; write a proposal with "
+                       "`foothold robot " +
+                       path + " --stance-out " + stance +
+                       "` and edit it; docs/ROBOT.md, \"The stance file\")");
     }
     return UrdfModel(stance);
   }

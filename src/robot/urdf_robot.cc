@@ -22,6 +22,7 @@
 #include "foothold/base/geometry.h"
 #include "foothold/base/shipped_data.h"
 #include "foothold/robot/robot_model.h"
+#include "foothold/robot/stance_proposal.h"
 
 #ifndef FOOTHOLD_ROBOTS_DIR
 #define FOOTHOLD_ROBOTS_DIR ""
@@ -40,6 +41,7 @@ struct Stance {
   std::optional<double> body_height_m, foot_radius_m;
   std::map<Leg, std::string> feet;
   std::map<Leg, JointAngles> nominal;
+  bool nominal_one_list{false};  // one joint list for all four legs
   std::map<Leg, Eigen::Vector2d> default_feet;
   UrdfGait gait;
 };
@@ -168,6 +170,7 @@ Stance ParseStance(const std::string& text, const std::string& what) {
         s.feet = ReadPerLeg<std::string>(
             v, at, [](const YAML::Node& n, const std::string&) { return n.as<std::string>(); });
       } else if (key == "nominal_joints_deg") {
+        s.nominal_one_list = v.IsSequence();
         s.nominal = ReadPerLeg<JointAngles>(v, at, [](const YAML::Node& n, const std::string& w) {
           const std::vector<double> d = Numbers(n, 3, w);
           return JointAngles::FromDegrees(d[0], d[1], d[2]);
@@ -871,6 +874,34 @@ void ReadInertias(const std::map<std::string, LinkAtZero>& links, UrdfRobot& rob
   }
 }
 
+// A warning when the default footholds' centroid lies off the hips' centroid by more than
+// kLopsidedStanceShare of the front-hind hip distance (the stance tips the trunk's weight
+// towards one end or side).
+void WarnIfLopsided(const Stance& s, const std::string& what, UrdfRobot& robot) {
+  Eigen::Vector2d feet = Eigen::Vector2d::Zero(), hips = Eigen::Vector2d::Zero();
+  for (Leg leg : kAllLegs) {
+    feet += robot.leg(leg).default_foot_xy / 4.0;
+    hips += robot.leg(leg).chain.joints()[0].point_B.head<2>() / 4.0;
+  }
+  const auto hip_x = [&](Leg leg) { return robot.leg(leg).chain.joints()[0].point_B.x(); };
+  const double length =
+      0.5 * (hip_x(Leg::kLF) + hip_x(Leg::kRF) - hip_x(Leg::kLB) - hip_x(Leg::kRB));
+  const Eigen::Vector2d off = feet - hips;
+  if (off.cwiseAbs().maxCoeff() <= kLopsidedStanceShare * length) return;
+  std::string text =
+      what + ": the default footholds are lopsided: their centre lies " +
+      FormatPrintf("(%.4f, %.4f)", off.x(), off.y()) + " m from the hips' centre (LF " +
+      FormatPrintf("x %.4f", robot.leg(Leg::kLF).default_foot_xy.x()) + ", LB " +
+      FormatPrintf("x %.4f", robot.leg(Leg::kLB).default_foot_xy.x()) + " m), more than " +
+      FormatPrintf("%g", kLopsidedStanceShare * 100.0) + " % of the hips' front-hind distance";
+  if (s.nominal_one_list) {
+    text +=
+        "; nominal_joints_deg gives one joint list to all four legs, and this URDF's front "
+        "and hind legs may need their own (LF, RF, LB, RB)";
+  }
+  robot.warnings.push_back(text);
+}
+
 // The stance: nominal joints per leg, foot radius, body height and default feet.
 void ApplyStance(const Stance& s, const std::string& what, UrdfRobot& robot) {
   for (Leg leg : kAllLegs) {
@@ -901,6 +932,7 @@ void ApplyStance(const Stance& s, const std::string& what, UrdfRobot& robot) {
                             ? given->second
                             : Eigen::Vector2d(l.chain.Foot(l.chain.nominal()).head<2>());
   }
+  WarnIfLopsided(s, what, robot);
 }
 
 // The four legs: the feet named by the stance or found, each leg read and put at its corner,
@@ -939,6 +971,12 @@ void ReadLegs(const Stance& stance, const std::map<std::string, LinkAtZero>& lin
                                                  SerialLeg(r.joints, r.foot_origin_B, what),
                                                  std::move(r.shapes), Eigen::Vector2d::Zero()});
   }
+  if (!radius && stance_what.empty()) {
+    throw InputError(what + ": foot link '" + feet.front() +
+                     "' has no sphere collision (foothold reads the foot's radius from one; a "
+                     "mesh is not read), so its radius is unknown: give foot_radius in a stance "
+                     "file (docs/ROBOT.md, \"The stance file\")");
+  }
   if (!radius) {
     throw InputError(what + ": the foot links have no sphere collision and " + stance_what +
                      " gives no foot_radius");
@@ -965,16 +1003,36 @@ UrdfRobot ReadUrdfRobot(const std::string& stance_path) {
   return ParseUrdfRobot(stance_text, RequireSize(urdf_path, "URDF"), stance_path, urdf_path);
 }
 
-UrdfRobot ParseUrdfRobot(const std::string& stance_text, const std::string& urdf_text,
-                         const std::string& stance_path, const std::string& urdf_path) {
-  if (stance_text.size() > kMaxUrdfFileBytes || urdf_text.size() > kMaxUrdfFileBytes) {
-    throw InputError("stance file '" + stance_path + "' or URDF '" + urdf_path + "': larger than " +
-                     std::to_string(kMaxUrdfFileBytes) + " bytes");
+namespace {
+
+// Links neither fixed to the root link (the trunk) nor moving with a leg's joints alone.
+void FindSkippedLinks(const std::map<std::string, LinkAtZero>& links, UrdfRobot& robot) {
+  for (const auto& [name, at] : links) {
+    if (at.movable.empty()) continue;
+    const UrdfLeg* leg = nullptr;
+    for (const auto& l : robot.legs) {
+      if (l && l->chain.joints()[0].name == at.movable.front()->name) leg = &*l;
+    }
+    if (leg == nullptr) {
+      robot.skipped_links.push_back("link '" + name + "': moves with joint '" +
+                                    at.movable.front()->name + "', not a leg's");
+      continue;
+    }
+    for (std::size_t k = 0; k < at.movable.size(); ++k) {
+      if (k >= 3 || at.movable[k]->name != leg->chain.joints()[k].name) {
+        robot.skipped_links.push_back(
+            "link '" + name + "': moves with joint '" + at.movable[k]->name +
+            "', beyond the three joints of the leg of '" + leg->foot_link + "'");
+        break;
+      }
+    }
   }
-  const std::string stance_what = "stance file '" + stance_path + "'";
-  const Stance stance = ParseStance(stance_text, stance_what);
+}
+
+// The robot's URDF read with `stance`'s feet and foot radius: legs, trunk, masses, skipped links.
+UrdfRobot ReadStructure(const Stance& stance, const std::string& urdf_text,
+                        const std::string& urdf_path, const std::string& stance_what) {
   UrdfRobot robot;
-  robot.stance_path = stance_path;
   robot.urdf_path = urdf_path;
   const std::string what = "URDF '" + robot.urdf_path + "'";
   const urdf::ModelInterfaceSharedPtr model = ParseUrdfText(urdf_text, what);
@@ -984,12 +1042,47 @@ UrdfRobot ParseUrdfRobot(const std::string& stance_text, const std::string& urdf
   std::map<std::string, LinkAtZero> links;
   WalkTree(model->getRoot(), LinkAtZero{model->getRoot(), Eigen::Isometry3d::Identity(), {}, {}},
            links);
-
   ReadLegs(stance, links, what, stance_what, robot);
   ReadTrunk(links, robot);
   ReadInertias(links, robot);
+  FindSkippedLinks(links, robot);
+  return robot;
+}
+
+}  // namespace
+
+UrdfRobot ParseUrdfRobot(const std::string& stance_text, const std::string& urdf_text,
+                         const std::string& stance_path, const std::string& urdf_path) {
+  if (stance_text.size() > kMaxUrdfFileBytes || urdf_text.size() > kMaxUrdfFileBytes) {
+    throw InputError("stance file '" + stance_path + "' or URDF '" + urdf_path + "': larger than " +
+                     std::to_string(kMaxUrdfFileBytes) + " bytes");
+  }
+  const std::string stance_what = "stance file '" + stance_path + "'";
+  const Stance stance = ParseStance(stance_text, stance_what);
+  UrdfRobot robot = ReadStructure(stance, urdf_text, urdf_path, stance_what);
+  robot.stance_path = stance_path;
   ApplyStance(stance, stance_what, robot);
   robot.gait = stance.gait;
+  return robot;
+}
+
+UrdfRobot ReadUrdfRobotWithoutStance(const std::string& urdf_path) {
+  return ParseUrdfRobotWithoutStance(RequireSize(urdf_path, "URDF"), urdf_path);
+}
+
+UrdfRobot ParseUrdfRobotWithoutStance(const std::string& urdf_text, const std::string& urdf_path) {
+  const std::string what = "URDF '" + urdf_path + "'";
+  if (urdf_text.size() > kMaxUrdfFileBytes) {
+    throw InputError(what + ": larger than " + std::to_string(kMaxUrdfFileBytes) + " bytes");
+  }
+  Stance stance;
+  stance.urdf = fs::path(urdf_path).filename().string();
+  UrdfRobot robot = ReadStructure(stance, urdf_text, urdf_path, /*stance_what=*/"");
+  const StanceProposal proposal = ProposeStance(robot, what);
+  for (Leg leg : kAllLegs) stance.nominal[leg] = proposal.legs[LegIndex(leg)].q;
+  ApplyStance(stance, what, robot);
+  robot.stance_proposed = true;
+  robot.stance_notes = proposal.notes;
   return robot;
 }
 

@@ -248,6 +248,11 @@ TEST(JsonDoc, MapFramesMatchesTheDoc) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(JsonDoc, RobotMatchesTheDoc) {
+  ExpectMatchesDoc("foothold robot", "robot anymal_c");
+  ExpectMatchesDoc("foothold robot", "robot paper");
+}
+
 TEST(JsonDoc, EverySubcommandWithJsonHasASection) {
   const auto doc = ParseJsonDoc();
   for (const char* name :

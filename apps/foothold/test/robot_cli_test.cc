@@ -6,9 +6,12 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "foothold/robot/urdf_robot.h"
 #include "foothold_testing/cli_run.h"
 #include "foothold_testing/scratch_dir.h"
 
@@ -226,6 +229,83 @@ TEST(RobotCliUrdf, ABrokenUrdfIsOneLineAndExitOne) {
   EXPECT_NE(r.err.find("broken.urdf"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("not XML"), std::string::npos) << r.err;
   EXPECT_EQ(r.out, "");
+}
+
+// ---------------------------------------------------------------------------------------------
+// A URDF alone (docs/ROBOT.md, "A stance from the URDF alone") and `foothold robot`.
+
+// A copy of a shipped URDF, alone in a fresh folder.
+std::string BareCopy(const std::string& name) {
+  namespace fs = std::filesystem;
+  const fs::path folder = ::foothold::testing::ScratchPath("bare_" + name);
+  fs::remove_all(folder);
+  fs::create_directories(folder);
+  const fs::path to = folder / (name + ".urdf");
+  fs::copy_file(fs::path(::foothold::ShippedRobotsDir()) / (name + ".urdf"), to);
+  return to.string();
+}
+
+TEST(RobotCliBareUrdf, FkOfABareCopyOfGo1IsGo1s) {
+  const std::string urdf = BareCopy("go1");
+  for (const char* leg : {"LF", "RB"}) {
+    const std::string args = std::string(" --leg ") + leg + " --joints 3,45,-95 --json";
+    const CliRun bare = RunCli("fk --robot " + urdf + args);
+    const CliRun go1 = RunCli("fk --robot go1" + args);
+    ASSERT_EQ(bare.status, 0) << bare.err;
+    ASSERT_EQ(go1.status, 0) << go1.err;
+    EXPECT_NE(bare.err.find("the stance is proposed from the URDF"), std::string::npos) << bare.err;
+    const auto a = nlohmann::json::parse(bare.out)["foot_body"];
+    const auto b = nlohmann::json::parse(go1.out)["foot_body"];
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(Component(a, k), Component(b, k)) << leg;
+  }
+  const CliRun ik = RunCli("ik --robot " + urdf + " --leg LF --foot 0.19,0.13,-0.28 --frame body");
+  EXPECT_EQ(ik.status, 0) << ik.err;
+  // select needs a stance the user stands behind, and says how to write one.
+  const CliRun select = RunCli("footholds --center 0,0 --heading 0 --robot " + urdf);
+  EXPECT_EQ(select.status, 1);
+  EXPECT_NE(select.err.find("--stance-out"), std::string::npos) << select.err;
+  EXPECT_EQ(select.out, "");
+}
+
+TEST(RobotCliBareUrdf, TheRobotCommandSaysWhatItReadAndWritesAStanceToEdit) {
+  const std::string urdf = BareCopy("anymal_c");
+  const std::string stance = std::filesystem::path(urdf).replace_extension(".stance.yaml");
+  const CliRun r = RunCli("robot " + urdf + " --json --stance-out " + stance);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["stance_proposed"].get<bool>());
+  EXPECT_EQ(j["legs"]["LB"]["foot_link"], "LH_FOOT");
+  EXPECT_EQ(j["legs"]["LB"]["joints"].size(), 3u);
+  EXPECT_EQ(j["legs"]["LB"]["joints"][0]["name"], "LH_HAA");
+  EXPECT_NEAR(j["mass_kg"].get<double>(), 52.1, 0.1);
+  // Written beside the URDF, the stance is the robot's from now on.
+  const CliRun footholds = RunCli("footholds --center 0,0 --heading 0 --json --robot " + urdf);
+  ASSERT_EQ(footholds.status, 0) << footholds.err;
+  const auto f = nlohmann::json::parse(footholds.out);
+  EXPECT_NEAR(f["LF"]["xy"][0].get<double>(),
+              j["legs"]["LF"]["default_foothold_B"][0].get<double>(), 1e-4);
+  EXPECT_NEAR(f["LF"]["xy"][0].get<double>(), -f["LB"]["xy"][0].get<double>(), 1e-4);
+  const CliRun text = RunCli("robot " + urdf);
+  ASSERT_EQ(text.status, 0) << text.err;
+  EXPECT_NE(text.out.find("stance: '" + stance + "'"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("LH_KFE ["), std::string::npos) << text.out;
+}
+
+TEST(RobotCliBareUrdf, BadRobotsAreOneErrorAndWriteNothing) {
+  const std::string out = ::foothold::testing::ScratchPath("never.stance.yaml");
+  std::filesystem::remove(out);
+  const CliRun missing = RunCli("robot nowhere/robot.urdf --stance-out " + out);
+  EXPECT_EQ(missing.status, 1);
+  EXPECT_NE(missing.err.find("URDF 'nowhere/robot.urdf': not found"), std::string::npos)
+      << missing.err;
+  const CliRun paper = RunCli("robot paper --stance-out " + out);
+  EXPECT_EQ(paper.status, 2);
+  EXPECT_NE(paper.err.find("--stance-out"), std::string::npos) << paper.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  const CliRun shipped = RunCli("robot go1");
+  ASSERT_EQ(shipped.status, 0) << shipped.err;
+  EXPECT_NE(shipped.out.find("FL_calf_joint [-161.46, -50.88] deg"), std::string::npos)
+      << shipped.out;
 }
 
 }  // namespace

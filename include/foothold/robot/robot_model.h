@@ -131,6 +131,12 @@ struct RobotModel {
   double MaxReach() const { return c + d + e; }
 };
 
+/// What LoadRobotModel does with a URDF that has no stance file beside it.
+enum class MissingStance {
+  kRefuse,   ///< InputError naming the stance file looked for and how to write one.
+  kPropose,  ///< The stance ProposeStance proposes (stance_proposal.h), as fk and ik need.
+};
+
 /// Loads a model named by `path`: a shipped robot's name ("paper", "go1", "anymal_c"), a URDF
 /// (.urdf, with its stance file X.stance.yaml beside it), a stance file (.stance.yaml, naming its
 /// URDF), or a model file of the paper's kinematics as below.
@@ -139,8 +145,10 @@ struct RobotModel {
 /// holds one object (mapping) whose keys are the RobotModel field names (a, b, c, d, e, d_l, d_r,
 /// delta_b, body_height, foot_radius as numbers; alpha_deg, beta_deg, gamma_deg as [min, max]
 /// pairs). Missing keys keep the paper's default; an unknown key, a wrong type or an unreadable
-/// file throws InputError naming the key and `path`; the result is Validate()d.
-RobotModel LoadRobotModel(const std::string& path);
+/// file throws InputError naming the key and `path`; the result is Validate()d. A URDF path
+/// that does not exist is "not found"; one without its stance file is refused or given a
+/// proposed stance as `missing` says.
+RobotModel LoadRobotModel(const std::string& path, MissingStance missing = MissingStance::kRefuse);
 
 /// Largest robot model file read [bytes]. A model file is about 400 bytes (13 keys); 1 MiB
 /// bounds the memory a wrong file can take.

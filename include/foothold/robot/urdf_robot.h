@@ -61,8 +61,13 @@ struct UrdfLeg {
 struct UrdfRobot {
   std::string name;         ///< "go1", "anymal_c" for a named robot, else the URDF's robot name.
   std::string urdf_path;    ///< The URDF read.
-  std::string stance_path;  ///< The stance file read.
-  std::string root_link;    ///< The URDF's root link: its frame is the body frame B.
+  std::string stance_path;  ///< The stance file read; empty when the stance was proposed.
+  /// True when the URDF was read without a stance file and the stance is ProposeStance's
+  /// (stance_proposal.h; ReadUrdfRobotWithoutStance).
+  bool stance_proposed{false};
+  /// How a proposed stance was chosen, one sentence per leg (StanceProposal::notes).
+  std::vector<std::string> stance_notes;
+  std::string root_link;  ///< The URDF's root link: its frame is the body frame B.
   std::array<std::optional<UrdfLeg>, 4> legs;         ///< Indexed by LegIndex.
   Eigen::Vector3d trunk_half_extents{0.0, 0.0, 0.0};  ///< Trunk box half sizes in B [m].
   Eigen::Vector3d trunk_center_B{0.0, 0.0, 0.0};      ///< Trunk box centre in B [m].
@@ -71,6 +76,9 @@ struct UrdfRobot {
   std::vector<LinkInertia> inertias;  ///< Every link with a mass.
   UrdfGait gait;                      ///< The stance file's `gait:` keys.
   std::vector<std::string> warnings;  ///< What was read but not used (meshes, ...).
+  /// Links that are neither the trunk (fixed to the root link) nor part of a leg, each with why
+  /// ("moves with joint 'head_joint', not a leg's"), in the URDF's link order by name.
+  std::vector<std::string> skipped_links;
 
   /// The leg `leg` (always present in a loaded robot).
   const UrdfLeg& leg(Leg leg) const { return *legs[LegIndex(leg)]; }
@@ -129,6 +137,21 @@ UrdfRobot ReadUrdfRobot(const std::string& stance_path);
 /// kMaxUrdfFileBytes.
 UrdfRobot ParseUrdfRobot(const std::string& stance_text, const std::string& urdf_text,
                          const std::string& stance_path, const std::string& urdf_path);
+
+/// Reads a robot from its URDF alone: the feet found as for a stance file without `feet`, the
+/// foot radius from the foot spheres, and the stance proposed (ProposeStance, stance_proposal.h;
+/// stance_proposed is set). Throws InputError as ReadUrdfRobot, and as ProposeStance when a leg
+/// cannot stand; for a foot without a sphere (no foot_radius can be given).
+UrdfRobot ReadUrdfRobotWithoutStance(const std::string& urdf_path);
+
+/// As ReadUrdfRobotWithoutStance, from the URDF's text; the path names it in messages.
+UrdfRobot ParseUrdfRobotWithoutStance(const std::string& urdf_text, const std::string& urdf_path);
+
+/// The default footholds of a stance are lopsided (a warning) when their centre lies farther
+/// than this share of the front-hind hip distance from the hips' centre, along x or y: 1 %,
+/// 6 mm on ANYmal C (hips 0.6 m apart), whose hind legs given the front legs' joint angles put
+/// the centre 1.2 cm forward. A symmetric stance (the shipped ones) puts it within 1e-6 m.
+inline constexpr double kLopsidedStanceShare = 0.01;
 
 /// The stance file of a URDF given alone: `X.urdf` -> `X.stance.yaml` beside it.
 std::string StanceFileFor(const std::string& urdf_path);
