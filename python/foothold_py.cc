@@ -40,6 +40,10 @@ void BindCore(py::module_& m) {
       .def_property_readonly(
           "heading_deg", [](const BodyPose2& p) { return RadToDeg(p.heading_rad); },
           "Walking direction D from +x, counter-clockwise [deg].")
+      .def_readonly("pitch_rad", &BodyPose2::pitch_rad,
+                    "Trunk pitch [rad], positive nose down (0: level; docs/SELECTION.md).")
+      .def_readonly("roll_rad", &BodyPose2::roll_rad,
+                    "Trunk roll [rad], positive right side down (0: level).")
       .def_property_readonly(
           "direction", [](const BodyPose2& p) { return ToArray(p.direction()); },
           "Unit walking direction D in the world frame, shape (2,).")

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "foothold/base/error.h"
+#include "foothold/planning/body_fit.h"
 #include "foothold/planning/checked_selection.h"
 #include "foothold/planning/feature_set.h"
 #include "foothold/planning/foothold_selector.h"
@@ -318,8 +319,13 @@ void BindSelectFootholds(py::module_& m) {
          double average_radius_m, bool check_reachability, std::optional<double> body_z,
          double max_slope_deg, double max_height_spread_m, std::optional<double> spread_radius_m,
          bool allow_filled, double pitch_deg, double roll_deg, bool check_legs,
-         double stance_travel_m, const py::object& radii_m) {
+         double stance_travel_m, const py::object& radii_m, bool fit_body) {
         BodyPose2 pose = PoseArgs(center, heading_deg, heading_rad);
+        if (fit_body && (pitch_deg != 0.0 || roll_deg != 0.0 || body_z)) {
+          throw InputError(
+              "fit_body: it chooses the pitch, roll and body height; give none of "
+              "pitch_deg, roll_deg and body_z with it");
+        }
         pose.pitch_rad = DegToRad(pitch_deg);
         pose.roll_rad = DegToRad(roll_deg);
         const CostWeights w = WeightsArg(weights);
@@ -356,6 +362,11 @@ void BindSelectFootholds(py::module_& m) {
         CheckedSelectionOptions checked;
         checked.stance_travel_m = stance_travel_m;
         py::gil_scoped_release release;
+        if (fit_body) {
+          const BodyFit fit = FitBodyPose(r, map, pose, options);
+          pose = fit.pose;
+          options.body_z_W = fit.body_z_W;
+        }
         if (!check_legs) return SelectFootholds(r, map, w, pose, options, features);
         return SelectFootholdsChecked(r, map, w, pose, options, checked, features).selection;
       },
@@ -373,7 +384,7 @@ void BindSelectFootholds(py::module_& m) {
       py::arg("spread_radius_m") = py::none(), py::arg("allow_filled") = false,
       py::arg("pitch_deg") = 0.0, py::arg("roll_deg") = 0.0, py::arg("check_legs") = true,
       py::arg("stance_travel_m") = CheckedSelectionOptions{}.stance_travel_m,
-      py::arg("radii_m") = py::none(),
+      py::arg("radii_m") = py::none(), py::arg("fit_body") = false,
       "Selects a foothold per leg (Section 6.1) on `emap` around the default footholds of the "
       "body at `center` (x, y) [m] with exactly one of heading_deg [deg] / heading_rad [rad], as "
       "`foothold select` does: with check_legs=True (the default) the best candidate whose leg "
@@ -387,7 +398,10 @@ void BindSelectFootholds(py::module_& m) {
       "centre height [m] for reachability (default: the ground under the four default footholds "
       "+ body_height). max_slope_deg (35), max_height_spread_m (0.03) over spread_radius_m "
       "(default the foot radius), allow_filled (False: hole-filled cells are excluded), "
-      "pitch_deg / roll_deg: trunk attitude [deg] (docs/SELECTION.md). feature_map: a FeatureMap "
+      "pitch_deg / roll_deg: trunk attitude [deg] (docs/SELECTION.md); fit_body=True chooses "
+      "them and body_z from the terrain as `foothold select --fit-body` (the result's pose and "
+      "body_z are the fit's; docs/SELECTION.md, \"The body over the terrain\"). feature_map: a "
+      "FeatureMap "
       "of this map (else the PCA is computed for the "
       "region's cells only). radii_m: the two PCA radii (R1, R2) [m] as `foothold select "
       "--radii` (default the paper's 0.02, 0.05 m, or the feature_map's); on a map whose cells "

@@ -13,6 +13,7 @@
 #include "foothold/io/point_cloud.h"
 #include "foothold/output/selection_output.h"
 #include "foothold/perception/map_io.h"
+#include "foothold/planning/body_fit.h"
 #include "foothold/planning/checked_selection.h"
 #include "foothold/planning/cost_weights.h"
 #include "foothold/planning/foothold_selector.h"
@@ -32,8 +33,30 @@ struct SelectArgs {
   bool check_legs{true};  // the leg check by default; --no-check-legs: Section 6.1 as printed
   CheckedSelectionOptions checked;
   bool full_figure{false};
+  bool fit_body{false};
   bool json{false};
 };
+
+nlohmann::json BodyFitToJson(const BodyFit& fit) {
+  nlohmann::json j;
+  j["body_z"] = fit.body_z_W;
+  j["pitch_deg"] = RadToDeg(fit.pose.pitch_rad);
+  j["roll_deg"] = RadToDeg(fit.pose.roll_rad);
+  j["plane_z"] = fit.plane_z_W;
+  j["plane_body_z"] = fit.plane_body_z_W;
+  j["slope"] = {fit.slope.x(), fit.slope.y()};
+  j["tilt_clamped"] = fit.tilt_clamped;
+  j["legs_on_plane"] = fit.legs_on_plane;
+  for (Leg leg : kAllLegs) {
+    nlohmann::json l;
+    l["ground_z"] = fit.ground_z_W[leg] ? nlohmann::json(*fit.ground_z_W[leg]) : nlohmann::json();
+    l["region_cells"] = fit.region_cells[leg];
+    l["reachable_cells"] = fit.reachable_cells[leg];
+    j["legs"][std::string(LegName(leg))] = l;
+  }
+  j["least_reachable_share"] = fit.least_reachable_share;
+  return j;
+}
 
 std::function<int()> SetupSelect(CLI::App& app) {
   auto args = std::make_shared<SelectArgs>();
@@ -64,10 +87,11 @@ std::function<int()> SetupSelect(CLI::App& app) {
       ->check(FiniteIn(0.0, kMaxSelectionRadiusM));
   app.add_flag("--allow-filled", args->options.allow_filled,
                "let hole-filled (unmeasured) cells be candidates");
-  app.add_option("--body-z", args->body_z,
-                 "body centre height [m] (default: the ground under the four default footholds "
-                 "plus the robot's body height)")
-      ->check(FiniteIn(-kMaxPointCoordinateM, kMaxPointCoordinateM));
+  auto* body_z =
+      app.add_option("--body-z", args->body_z,
+                     "body centre height [m] (default: the ground under the four default footholds "
+                     "plus the robot's body height)")
+          ->check(FiniteIn(-kMaxPointCoordinateM, kMaxPointCoordinateM));
   AddRadiiOption(app, args->radii, "of the terrain features");
   app.add_flag("--no-reach-check", args->no_reach, "do not exclude unreachable cells");
   app.add_flag("--check-legs,!--no-check-legs", args->check_legs,
@@ -81,6 +105,13 @@ std::function<int()> SetupSelect(CLI::App& app) {
   app.add_option("--png", args->png,
                  "write a cost-map figure (like Fig. 11b) to this PNG file (default: none)");
   app.add_flag("--full-map", args->full_figure, "draw the whole map in --png, not just the robot");
+  auto* fit_body = app.add_flag(
+      "--fit-body", args->fit_body,
+      "choose the body's height, pitch and roll from the terrain under the default footholds "
+      "within the legs' reach (docs/SELECTION.md, \"The body over the terrain\"); not with "
+      "--pitch, --roll or --body-z");
+  for (const char* name : {"--pitch", "--roll"}) fit_body->excludes(app.get_option(name));
+  fit_body->excludes(body_z);
   app.add_flag("--json", args->json, "print one JSON object");
   return [args, stance] {
     if (stance->count() > 0 && !args->check_legs) {
@@ -94,7 +125,7 @@ std::function<int()> SetupSelect(CLI::App& app) {
           << args->checked.stance_travel_m;
       throw CLI::ValidationError(out.str());
     }
-    const BodyPose2 pose = ParsePose(args->pose);
+    BodyPose2 pose = ParsePose(args->pose);
     if (!args->png.empty()) {
       // The figure must not overwrite an input.
       ParseOptionValue([&] {
@@ -114,6 +145,12 @@ std::function<int()> SetupSelect(CLI::App& app) {
     const ElevationMap map = LoadElevationMap(args->map_path);
     RequireCenterOnMap(args->pose, pose, map, args->map_path);
     WarnIfRadiiTooSmall(args->options.features, map, args->map_path);
+    std::optional<BodyFit> fit;
+    if (args->fit_body) {
+      fit = FitBodyPose(model, map, pose, args->options);
+      pose = fit->pose;
+      args->options.body_z_W = fit->body_z_W;
+    }
     std::optional<CheckedSelectionResult> checked;
     SelectionResult plain;
     if (args->check_legs) {
@@ -136,9 +173,11 @@ std::function<int()> SetupSelect(CLI::App& app) {
       j["mode"] = args->mode;
       j["check_legs"] = args->check_legs;
       if (checked) j["stance_travel"] = args->checked.stance_travel_m;
+      if (fit) j["body_fit"] = BodyFitToJson(*fit);
       if (!args->png.empty()) j["png"] = args->png;
       PrintJson(j);
     } else {
+      if (fit) std::cout << fit->summary << "\n";
       std::cout << (checked ? CheckedSelectionToText(*checked) : SelectionToText(result));
       if (!args->png.empty()) std::cout << "figure: " << args->png << "\n";
     }

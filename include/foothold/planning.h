@@ -5,6 +5,7 @@
 /// footholds (Section 6.1), the leg check and the leg and stance features. Link foothold::planning
 /// (docs/ARCHITECTURE.md, "Dependencies").
 
+#include "foothold/planning/body_fit.h"           // IWYU pragma: export
 #include "foothold/planning/checked_selection.h"  // IWYU pragma: export
 #include "foothold/planning/cost_weights.h"       // IWYU pragma: export
 #include "foothold/planning/feature_set.h"        // IWYU pragma: export

@@ -127,6 +127,17 @@ class RobotTest(unittest.TestCase):
             ik = foothold.inverse_kinematics(leg, p_body, frame="body", reference_deg=q[0])
             np.testing.assert_allclose(ik.joints_deg, q[0], atol=1e-7)
 
+    def test_fit_body_tilts_the_trunk_to_the_support_plane(self):
+        heights = np.fromfunction(lambda j, i: 0.2 * (i + 0.5) * 0.01, (200, 300))
+        emap = foothold.ElevationMap.from_heights(heights, resolution_m=0.01, origin=(0.0, 0.0))
+        r = foothold.select_footholds(emap, "paper", (1.5, 1.0), heading_deg=0.0, fit_body=True)
+        self.assertAlmostEqual(r.pose.pitch_rad, -math.atan(0.2), delta=5e-3)
+        self.assertAlmostEqual(r.pose.roll_rad, 0.0, delta=5e-3)
+        self.assertAlmostEqual(r.body_z, 0.3 + 0.62 * math.sqrt(1.04), delta=0.01)
+        with self.assertRaises(foothold.InputError):
+            foothold.select_footholds(emap, "paper", (1.5, 1.0), heading_deg=0.0, fit_body=True,
+                                      pitch_deg=5.0)
+
     def test_a_bare_urdf_with_a_proposed_stance_and_its_summary(self):
         go1 = foothold.RobotModel.load("go1")
         urdf = go1.kinematics_source[len("the URDF '"):-1]

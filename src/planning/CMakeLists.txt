@@ -12,6 +12,7 @@ foothold_add_library(planning
     cost_weights.cc
     tree_ensemble.cc
     foothold_selector.cc
+    body_fit.cc
     leg_check.cc
     checked_selection.cc
     map_layers.cc
@@ -41,4 +42,5 @@ foothold_add_test(planning_test
     test/leg_features_test.cc
     test/map_layers_test.cc
     test/terrain_exclusions_test.cc
+    test/body_fit_test.cc
   DEPS foothold::planning foothold::terrain foothold::io)

@@ -201,6 +201,8 @@ TEST(JsonDoc, MapProbeViewSelectExportMatchTheDoc) {
                    "select " + Quote(RiserMap()) + " --center 1.5,1.0 --heading 0");
   ExpectMatchesDoc("foothold select",
                    "select " + Quote(RiserMap()) + " --center 1.5,1.0 --heading 0 --check-legs");
+  ExpectMatchesDoc("foothold select",
+                   "select " + Quote(RiserMap()) + " --center 1.5,1.0 --heading 0 --fit-body");
 }
 
 TEST(JsonDoc, ExpertTrainEvaluateMatchTheDoc) {

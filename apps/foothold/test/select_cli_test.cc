@@ -1,6 +1,7 @@
 // Runs the built `foothold` program (FOOTHOLD_CLI) for `select` with and without the leg check.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -154,6 +155,32 @@ TEST(SelectCli, CheckLegsJsonReportsTheCheckPerLeg) {
     EXPECT_NE(text.out.find(leg), std::string::npos) << leg << "\n" << text.out;
   }
   EXPECT_NE(text.out.find("shank clearance"), std::string::npos) << text.out;
+}
+
+// --fit-body on a plane rising 0.2 along x: the pose the JSON reports is the fit's, the text
+// says what was chosen, and the options it replaces cannot be given with it.
+TEST(SelectCli, FitBodyTiltsTheTrunkToTheSupportPlane) {
+  const std::string map = ScratchPath("select_cli_plane.map");
+  SaveElevationMap(map, test::MapOfFunction([](double x, double) { return 0.2 * x; }));
+  const std::string args = "select '" + map + "' --center 1.5,1.0 --heading 0 --fit-body";
+  const CliRun r = RunCli(args + " --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const auto& fit = j["body_fit"];
+  EXPECT_NEAR(fit["slope"][0].get<double>(), 0.2, 5e-3);
+  EXPECT_NEAR(fit["pitch_deg"].get<double>(), -std::atan(0.2) * 180.0 / M_PI, 0.3);
+  EXPECT_DOUBLE_EQ(j["pitch_deg"].get<double>(), fit["pitch_deg"].get<double>());
+  EXPECT_DOUBLE_EQ(j["body_z"].get<double>(), fit["body_z"].get<double>());
+  EXPECT_EQ(fit["legs_on_plane"].get<int>(), 4);
+  const CliRun text = RunCli(args);
+  ASSERT_EQ(text.status, 0) << text.err;
+  EXPECT_EQ(text.out.rfind("body fitted: z ", 0), 0u) << text.out;
+  for (const char* other : {" --pitch 5", " --roll 5", " --body-z 1"}) {
+    const CliRun both = RunCli(args + other);
+    EXPECT_EQ(both.status, 2) << other;
+    EXPECT_NE(both.err.find("--fit-body"), std::string::npos) << both.err;
+    EXPECT_EQ(both.out, "");
+  }
 }
 
 TEST(SelectCli, BadStanceTravelNamesTheOption) {

@@ -16,6 +16,7 @@
 #include "foothold/base/leg.h"
 #include "foothold/perception/elevation_map.h"
 #include "foothold/perception/feature_map.h"
+#include "foothold/planning/body_fit.h"  // BodyHeightOverMap
 #include "foothold/planning/cost_weights.h"
 #include "foothold/planning/feature_vector.h"
 #include "foothold/planning/leg_features.h"
@@ -261,17 +262,6 @@ std::array<Eigen::Vector2d, 4> CandidateRectangle(const Eigen::Vector2d& p_W_def
 std::vector<CellIndex> CandidateRegionCells(const GridGeometry& grid,
                                             const Eigen::Vector2d& p_W_default, double heading_rad,
                                             const SelectionOptions& options);
-
-/// Radius around each default foothold whose ground heights give the body height [m]: 5 cm,
-/// the larger PCA radius (Section 4.2).
-inline constexpr double kBodyHeightFootRadiusM = 0.05;
-
-/// The body centre height used for reachability [m]: the mean over the legs of the median ground
-/// height (measured or filled) of the cells within kBodyHeightFootRadiusM of the leg's default
-/// foothold (Eq. 4), plus the body height, as the walk places the trunk over its stance feet. A
-/// leg with no height there is left out; when no leg has one, the mean height under the trunk
-/// (2a x 2b). Throws InputError when neither exists (the robot is off the map).
-double BodyHeightOverMap(const RobotModel& model, const ElevationMap& map, const BodyPose2& pose);
 
 /// The selection's terrain exclusions for `model` of cell `c` on the map whose feature vector is
 /// `xi`

@@ -334,32 +334,65 @@ TEST(UrdfReachability, EqualsLegIkWorldCellByCell) {
 // along the flight (rise 0.68 m over 1.8 m, about 20 deg), at four poses 0.4 m apart up the
 // stairs. docs/REAL_DATA.md, "ANYmal C on its staircase": 14 of the 16 legs get a foothold; the
 // two back legs at x = 3.0 m stand one step lower than the stance's body height reaches.
-TEST(RealStaircase, AnymalCWithItsTrunkAlongTheStairs) {
+// The number of legs of `r` with a foothold, each checked to stand on one tread: at most 3 cm
+// of measured height within ANYmal's 3 cm foot sphere.
+int FeetOnTreads(const SelectionResult& r, const ElevationMap& map, double x) {
+  int feet = 0;
+  for (const LegSelection& s : r.legs) {
+    ExpectCountsAddUp(s);
+    if (!s.chosen) continue;
+    ++feet;
+    const CellDisk disk(0.03, 0.02);  // ANYmal's foot sphere
+    double lo = 1e9, hi = -1e9;
+    for (const CellOffset& o : disk.offsets()) {
+      const CellIndex q{s.cells[*s.chosen].cell.i + o.di, s.cells[*s.chosen].cell.j + o.dj};
+      if (!map.geometry().Contains(q) || !map.valid(q)) continue;
+      lo = std::min(lo, *map.elevation(q));
+      hi = std::max(hi, *map.elevation(q));
+    }
+    EXPECT_LE(hi - lo, 0.03) << x << " " << LegName(s.leg);  // no foot across a riser
+  }
+  return feet;
+}
+
+MapBuildResult RealStaircaseMap() {
   const CloudReadResult read = ReadPointCloud(std::string(FOOTHOLD_SHARED_DATA_DIR) +
                                               "/plane_seg/anymal_ori_entrance_stair_climb_06.pcd");
   MapOptions options;
   options.resolution_m = 0.02;
-  const MapBuildResult built = BuildElevationMap(read.cloud, options, "staircase");
+  return BuildElevationMap(read.cloud, options, "staircase");
+}
+
+// The same poses with the body fitted to the terrain (FitBodyPose, `select --fit-body`) and no
+// other pose option: every leg of the 16 gets a foothold, none across a riser, the pitch follows
+// the flight (docs/REAL_DATA.md).
+TEST(RealStaircase, AnymalCWithItsBodyFittedGetsEveryFoothold) {
+  const MapBuildResult built = RealStaircaseMap();
+  const RobotModel model = LoadRobotModel("anymal_c");
+  const CostWeights weights = LoadWeightsOrPreset("default");
+  int feet = 0;
+  for (double x : {2.6, 3.0, 3.4, 3.8}) {
+    const BodyFit fit = FitBodyPose(model, built.map, BodyPose2{{x, 0.8}, 0.0}, SelectionOptions{});
+    EXPECT_EQ(fit.legs_on_plane, 4);
+    EXPECT_DOUBLE_EQ(fit.least_reachable_share, 1.0) << fit.summary;
+    EXPECT_LT(RadToDeg(fit.pose.pitch_rad), -5.0) << fit.summary;  // nose up, climbing
+    EXPECT_LT(std::abs(RadToDeg(fit.pose.roll_rad)), 3.0) << fit.summary;
+    SelectionOptions options;
+    options.body_z_W = fit.body_z_W;
+    feet +=
+        FeetOnTreads(SelectFootholds(model, built.map, weights, fit.pose, options), built.map, x);
+  }
+  EXPECT_EQ(feet, 16);
+}
+
+TEST(RealStaircase, AnymalCWithItsTrunkAlongTheStairs) {
+  const MapBuildResult built = RealStaircaseMap();
   const RobotModel model = LoadRobotModel("anymal_c");
   const CostWeights weights = LoadWeightsOrPreset("default");
   int feet = 0;
   for (double x : {2.6, 3.0, 3.4, 3.8}) {
     const BodyPose2 pose{{x, 0.8}, 0.0, DegToRad(-20.0), 0.0};
-    const SelectionResult r = SelectFootholds(model, built.map, weights, pose);
-    for (const LegSelection& s : r.legs) {
-      ExpectCountsAddUp(s);
-      if (!s.chosen) continue;
-      ++feet;
-      const CellDisk disk(0.03, 0.02);  // ANYmal's foot sphere
-      double lo = 1e9, hi = -1e9;
-      for (const CellOffset& o : disk.offsets()) {
-        const CellIndex q{s.cells[*s.chosen].cell.i + o.di, s.cells[*s.chosen].cell.j + o.dj};
-        if (!built.map.geometry().Contains(q) || !built.map.valid(q)) continue;
-        lo = std::min(lo, *built.map.elevation(q));
-        hi = std::max(hi, *built.map.elevation(q));
-      }
-      EXPECT_LE(hi - lo, 0.03) << x << " " << LegName(s.leg);  // no foot across a riser
-    }
+    feet += FeetOnTreads(SelectFootholds(model, built.map, weights, pose), built.map, x);
   }
   EXPECT_EQ(feet, 14);
 }
