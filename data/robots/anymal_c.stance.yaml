@@ -2,16 +2,20 @@
 # The URDF beside it is ANYbotics' anymal_c_simple_description (BSD-3-Clause, LICENSE.anymal_c).
 urdf: anymal_c.urdf
 feet: {LF: LF_FOOT, RF: RF_FOOT, LB: LH_FOOT, RB: RH_FOOT}
-# HAA, HFE, KFE [deg]: ANYmal's usual standing configuration (HFE +-0.4 rad, KFE -+0.8 rad),
-# front and hind knees bent towards each other.
+# HAA, HFE, KFE [deg]: the stance foothold proposes from the URDF alone (`foothold robot
+# anymal_c.urdf --stance-out`, docs/ROBOT.md "A stance from the URDF alone"): each foot under its
+# HFE joint at 80 % of the leg's longest reach (0.49 of 0.6125 m), knees towards each other.
+# ANYmal's usual standing configuration (HFE +-0.4 rad, KFE -+0.8 rad) stands at 90 % of the
+# reach: over the walk's step the trunk rises with the front feet, the hind legs straighten and
+# their feet strike the floor when they swing (docs/SIMULATION.md, "Robots from a URDF").
 nominal_joints_deg:
-  LF: [0.0, 22.9183, -45.8366]
-  RF: [0.0, 22.9183, -45.8366]
-  LB: [0.0, -22.9183, 45.8366]
-  RB: [0.0, -22.9183, 45.8366]
+  LF: [0.0, 39.9641, -58.3696]
+  RF: [0.0, 39.9641, -58.3696]
+  LB: [0.0, -39.9641, 58.3696]
+  RB: [0.0, -39.9641, 58.3696]
 # The crawl gait and the simulated servos (docs/SIMULATION.md, "The gait keys"). ANYmal C is
-# 52.1 kg with its trunk 0.549 m up: lengths are about the paper robot's times 0.89 (its body
-# height over 0.62 m), forces its weight's share; the servo gain keeps the stance sag of the
+# 52.1 kg; lengths are about the paper robot's times 0.89 (its usual standing height 0.549 m
+# over 0.62 m), forces its weight's share; the servo gain keeps the stance sag of the
 # paper's robot; the torque limit is the URDF's effort limit of its actuators.
 gait:
   stride: 0.18

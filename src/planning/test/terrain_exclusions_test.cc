@@ -330,10 +330,6 @@ TEST(UrdfReachability, EqualsLegIkWorldCellByCell) {
   }
 }
 
-// The robot that recorded the staircase, ANYmal C (read from its URDF), with its trunk pitched
-// along the flight (rise 0.68 m over 1.8 m, about 20 deg), at four poses 0.4 m apart up the
-// stairs. docs/REAL_DATA.md, "ANYmal C on its staircase": 14 of the 16 legs get a foothold; the
-// two back legs at x = 3.0 m stand one step lower than the stance's body height reaches.
 // The number of legs of `r` with a foothold, each checked to stand on one tread: at most 3 cm
 // of measured height within ANYmal's 3 cm foot sphere.
 int FeetOnTreads(const SelectionResult& r, const ElevationMap& map, double x) {
@@ -375,7 +371,8 @@ TEST(RealStaircase, AnymalCWithItsBodyFittedGetsEveryFoothold) {
     const BodyFit fit = FitBodyPose(model, built.map, BodyPose2{{x, 0.8}, 0.0}, SelectionOptions{});
     EXPECT_EQ(fit.legs_on_plane, 4);
     EXPECT_DOUBLE_EQ(fit.least_reachable_share, 1.0) << fit.summary;
-    EXPECT_LT(RadToDeg(fit.pose.pitch_rad), -5.0) << fit.summary;  // nose up, climbing
+    // Nose up on the flight; at 3.8 m every foot is on the top landing.
+    EXPECT_LT(RadToDeg(fit.pose.pitch_rad), x < 3.7 ? -5.0 : 0.0) << fit.summary;
     EXPECT_LT(std::abs(RadToDeg(fit.pose.roll_rad)), 3.0) << fit.summary;
     SelectionOptions options;
     options.body_z_W = fit.body_z_W;
@@ -385,6 +382,11 @@ TEST(RealStaircase, AnymalCWithItsBodyFittedGetsEveryFoothold) {
   EXPECT_EQ(feet, 16);
 }
 
+// The robot that recorded the staircase, ANYmal C (read from its URDF), with its trunk pitched
+// along the flight (rise 0.68 m over 1.8 m, about 20 deg), at four poses 0.4 m apart up the
+// stairs. docs/REAL_DATA.md, "ANYmal C on its staircase": all 16 legs get a foothold, none across
+// a riser (with ANYmal's straighter usual stance, 14: the two back legs at x = 3.0 m could not
+// reach one step down).
 TEST(RealStaircase, AnymalCWithItsTrunkAlongTheStairs) {
   const MapBuildResult built = RealStaircaseMap();
   const RobotModel model = LoadRobotModel("anymal_c");
@@ -394,7 +396,7 @@ TEST(RealStaircase, AnymalCWithItsTrunkAlongTheStairs) {
     const BodyPose2 pose{{x, 0.8}, 0.0, DegToRad(-20.0), 0.0};
     feet += FeetOnTreads(SelectFootholds(model, built.map, weights, pose), built.map, x);
   }
-  EXPECT_EQ(feet, 14);
+  EXPECT_EQ(feet, 16);
 }
 
 }  // namespace
