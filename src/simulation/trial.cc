@@ -877,7 +877,9 @@ TrialOptions TrialOptionsForRobot(const RobotModel& robot) {
       robot.foot_radius_m + s * (gait.swing_corridor_m - RobotModel{}.foot_radius_m);
   gait.preload_m *= s;
   FailureThresholds& f = o.failure;
-  f.slide_limit_m *= s;
+  // A slide is measured in foot radii (the paper's 3 cm limit is one radius of its 3 cm foot): a
+  // foot slides when its contact moves off the patch it landed on, whatever the robot's size.
+  f.slide_limit_m *= robot.foot_radius_m / RobotModel{}.foot_radius_m;
   f.fall_drop_m *= s;
   f.ankle_length_m *= s;
   f.edge_min_force_N *= w;

@@ -45,7 +45,8 @@ std::string_view FailureCauseName(FailureCause cause);
 /// Thresholds of the failure definitions (docs/EXPERIMENT.md gives the reasons).
 struct FailureThresholds {
   /// A stance foot slides when its sphere centre moves more than this horizontally from where it
-  /// was at touchdown [m]. On flat ground the gait's own foot roll stays far below it.
+  /// was at touchdown [m]: one radius of the paper's 3 cm foot (a URDF robot's: its own foot
+  /// radius, TrialOptionsForRobot). On flat ground the gait's own foot roll stays far below it.
   double slide_limit_m{0.03};
   /// A stance foot rests across an edge when a contact carrying at least edge_min_force_N has a
   /// normal tilted more than this from the vertical [deg] (a sphere on an edge is pushed along
