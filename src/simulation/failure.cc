@@ -97,9 +97,11 @@ std::optional<Failure> FailureMonitor::Check(const World& world, double planned_
     if (IsFootContact(world, c)) continue;
     if (c.normal_force_N < thresholds_.collision_min_force_N) continue;
     std::string who = c.leg ? std::string(LegName(*c.leg)) + " " : std::string();
-    return Failure{
-        FailureCause::kCollision, t, c.leg,
-        who + std::string(RobotPartName(c.part)) + " touched " + world.GeomName(c.terrain_geom)};
+    const std::string phase =
+        c.leg ? (in_stance(*c.leg) ? " in its stance" : " in its swing") : std::string();
+    return Failure{FailureCause::kCollision, t, c.leg,
+                   who + std::string(RobotPartName(c.part)) + " touched " +
+                       world.GeomName(c.terrain_geom) + phase};
   }
   // 3. Edge: a stance foot sliding or resting on an edge.
   const double cos_tilt = std::cos(DegToRad(thresholds_.edge_normal_tilt_deg));
