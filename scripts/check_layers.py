@@ -17,8 +17,9 @@ import sys
 import tempfile
 
 # Bottom to top; a folder holds one layer (learning/label is a layer of its own above learning:
-# the label server needs a web server, the ranking does not).
-LAYERS = ['base', 'io', 'robot', 'terrain', 'perception', 'planning', 'output', 'learning',
+# the label server needs a web server, the ranking does not; io/recording above io: only a
+# reader of robot recordings needs the decompressors and SQLite).
+LAYERS = ['base', 'io', 'io/recording', 'robot', 'terrain', 'perception', 'planning', 'output', 'learning',
           'learning/label', 'simulation', 'studies']
 TOP = len(LAYERS)  # apps/, python/, bench/, fuzz/
 INCLUDE = re.compile(r'^\s*#\s*include\s*"foothold/([a-z_/]+?)(?:\.h|/[A-Za-z0-9_]+\.h)"')

@@ -18,6 +18,10 @@ packages=(
   libyaml-cpp-dev
   libxgboost-dev
   liburdfdom-dev liborocos-kdl-dev libtinyxml-dev
+  # Robot recordings (docs/ROS.md): bz2 and lz4 chunks of ROS 1 bags, lz4 and zstd chunks of MCAP
+  # (libsqlite3-dev above reads rosbag2's sqlite3 storage); lz4 is the independent reader of
+  # scripts/ros1_bag_census.py.
+  libbz2-dev liblz4-dev libzstd-dev lz4
   python3-dev python3-numpy pybind11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev clang-format

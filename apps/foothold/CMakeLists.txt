@@ -27,7 +27,7 @@ if(TARGET foothold::simulation)
   target_sources(foothold PRIVATE walk_output.cc)  # shared by walk, walk-merge and reproduce
 endif()
 set(FOOTHOLD_CLI_LIBS "")
-foreach(layer IN LISTS FOOTHOLD_LAYERS ITEMS label)
+foreach(layer IN LISTS FOOTHOLD_LAYERS ITEMS recording label)
   if(TARGET foothold::${layer})
     list(APPEND FOOTHOLD_CLI_LIBS foothold::${layer})
   endif()

@@ -6,6 +6,7 @@
 
 #include "foothold/base.h"            // IWYU pragma: export
 #include "foothold/io.h"              // IWYU pragma: export
+#include "foothold/io/recording.h"    // IWYU pragma: export
 #include "foothold/learning.h"        // IWYU pragma: export
 #include "foothold/learning/label.h"  // IWYU pragma: export
 #include "foothold/output.h"          // IWYU pragma: export

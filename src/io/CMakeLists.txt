@@ -12,3 +12,4 @@ foothold_add_library(io
 foothold_add_test(io_test SOURCES test/point_cloud_io_test.cc DEPS foothold::io Open3D::Open3D)
 foothold_add_test(frame_poses_test SOURCES test/frame_poses_test.cc test/depth_image_test.cc
   DEPS foothold::io)
+add_subdirectory(recording)
