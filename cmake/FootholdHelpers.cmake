@@ -18,10 +18,11 @@ set(_foothold_package_PkgConfig::XGBOOST "pkg-config;xgboost")
 set(_foothold_package_BZip2::BZip2 "BZip2")
 set(_foothold_package_PkgConfig::LZ4 "pkg-config;liblz4")
 set(_foothold_package_PkgConfig::ZSTD "pkg-config;libzstd")
+set(_foothold_package_SQLite::SQLite3 "SQLite3")
 set(_foothold_third_party_targets Eigen3::Eigen Threads::Threads nlohmann_json::nlohmann_json
     yaml-cpp dlib::dlib mujoco::mujoco PNG::PNG ZLIB::ZLIB PkgConfig::CPP_HTTPLIB
     PkgConfig::URDFDOM PkgConfig::OROCOS_KDL PkgConfig::TINYXML PkgConfig::XGBOOST BZip2::BZip2
-    PkgConfig::LZ4 PkgConfig::ZSTD)
+    PkgConfig::LZ4 PkgConfig::ZSTD SQLite::SQLite3)
 
 # foothold_add_library(<area> SOURCES ... DEPS ... PRIVATE_DEPS ...)
 #   Builds library target foothold_<area> (alias foothold::<area>), public headers under include/.

@@ -44,7 +44,7 @@ install(TARGETS foothold RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # the commands of docs/GETTING_STARTED.md.
 foothold_add_test(json_doc_test
     SOURCES test/json_doc_test.cc
-    DEPS foothold::perception foothold::terrain nlohmann_json::nlohmann_json)
+    DEPS foothold::perception foothold::terrain foothold::recording nlohmann_json::nlohmann_json)
 foothold_add_test(getting_started_test SOURCES test/getting_started_test.cc TIMEOUT 120)
 foothold_add_test(cli_exit_status_test SOURCES test/cli_exit_status_test.cc
   DEPS foothold::learning foothold::perception foothold::terrain)
@@ -73,6 +73,8 @@ foothold_add_test(robot_cli_test SOURCES test/robot_cli_test.cc
   DEPS foothold::robot nlohmann_json::nlohmann_json)
 foothold_add_test(map_cli_test SOURCES test/map_cli_test.cc
   DEPS foothold::perception nlohmann_json::nlohmann_json)
+foothold_add_test(recording_cli_test SOURCES test/recording_cli_test.cc
+  DEPS foothold::recording nlohmann_json::nlohmann_json)
 foothold_add_test(compare_maps_cli_test SOURCES test/compare_maps_cli_test.cc
   DEPS foothold::perception foothold::terrain nlohmann_json::nlohmann_json)
 foothold_add_test(probe_cli_test SOURCES test/probe_cli_test.cc

@@ -20,6 +20,7 @@
 #include "foothold/io/frame_folder.h"
 #include "foothold/io/frame_poses.h"
 #include "foothold/io/point_cloud_io.h"
+#include "foothold/io/recording/recording_clouds.h"
 #include "foothold/output/image.h"
 #include "foothold/perception/cell_disk.h"
 #include "foothold/perception/elevation_image.h"
@@ -42,8 +43,10 @@ struct MapCommandOptions {
   std::string register_method;     // --register: "graph" or "chain"; empty without --register
   std::string resolution{"0.01"};  // Table 6: 1 cm cells
   std::string origin, crop;
-  std::string height_range, empty_value;  // elevation images only
-  std::string fill_holes{"0.1"};          // kDefaultFillHolesM
+  std::string height_range, empty_value;      // elevation images only
+  std::string fill_holes{"0.1"};              // kDefaultFillHolesM
+  std::string topic, frame, messages{"all"};  // recordings only (docs/ROS.md)
+  bool list_topics = false;
   bool json = false;
   // Whether the user gave --resolution and --crop (an image needs the one and refuses the other).
   const CLI::Option* resolution_option = nullptr;
@@ -538,6 +541,124 @@ int RunFrames(const MapCommandOptions& o) {
   return 0;
 }
 
+// True when INPUT is a recording: told by its content (or a rosbag2 folder), or named so.
+bool IsRecording(const MapCommandOptions& o) {
+  const std::string ext = LowerExtension(o.cloud);
+  return DetectRecordingFormat(o.cloud).has_value() || ext == ".bag" || ext == ".mcap" ||
+         ext == ".db3";
+}
+
+// --topic, --frame, --messages and --list-topics describe recordings; with another input they
+// are a usage error (exit 2).
+void RequireNoRecordingOptions(const MapCommandOptions& o) {
+  const bool given = !o.topic.empty() || !o.frame.empty() || o.messages != "all" || o.list_topics;
+  if (given) {
+    throw UsageError(
+        "--topic, --frame, --messages and --list-topics apply to recordings (ROS 1 "
+        "or ROS 2 bags, docs/ROS.md) only, not to '" +
+        o.cloud + "'");
+  }
+}
+
+// --list-topics: every topic with its types and message count.
+int ListTopics(const MapCommandOptions& o) {
+  const Recording r = ReadRecording(o.cloud, {});
+  if (o.json) {
+    nlohmann::ordered_json topics = nlohmann::ordered_json::array();
+    for (const RecordingTopic& t : r.topics) {
+      topics.push_back({{"name", t.name}, {"types", t.types}, {"messages", t.messages}});
+    }
+    PrintJson(nlohmann::ordered_json{{"recording", o.cloud},
+                                     {"format", r.format_name},
+                                     {"chunks", r.chunks},
+                                     {"topics", topics}});
+    return 0;
+  }
+  std::cout << "recording " << o.cloud << " (" << r.format_name << ", " << r.chunks
+            << " chunks): " << r.topics.size() << " topics\n";
+  for (const RecordingTopic& t : r.topics) {
+    std::cout << "  " << t.name << "  ";
+    for (std::size_t k = 0; k < t.types.size(); ++k) std::cout << (k ? " and " : "") << t.types[k];
+    std::cout << "  " << t.messages << (t.messages == 1 ? " message\n" : " messages\n");
+  }
+  return 0;
+}
+
+// Without --topic: a usage error listing the topics the recording has.
+[[noreturn]] void ThrowTopicRequired(const MapCommandOptions& o) {
+  const Recording r = ReadRecording(o.cloud, {});
+  throw UsageError("--topic is required for the recording '" + o.cloud +
+                   "' (a PointCloud2 topic); its topics: " + r.TopicList());
+}
+
+void PrintRecordingText(const MapCommandOptions& o, const RecordingClouds& c,
+                        const MapBuildStats& s) {
+  std::cout << "read " << c.selected << " of " << c.topic_messages << " messages of " << o.topic
+            << " (--messages " << o.messages << ") from " << o.cloud << "\n";
+  std::cout << "placed " << c.frames.size() << " in frame '" << c.frame << "' (" << c.tf_transforms
+            << " TF transforms read); " << c.skipped_no_transform
+            << " skipped without a transform at their stamp";
+  if (c.skipped_no_transform > 0) {
+    std::cout << " (the first, message " << c.first_skipped << ": " << c.first_skip_problem << ")";
+  }
+  std::cout << "\n";
+  const std::size_t dropped = c.nonfinite() + s.dropped_crop + s.dropped_outside;
+  std::cout << "points " << c.points_total() << ", used " << s.points_used << ", dropped "
+            << dropped << " (non-finite " << c.nonfinite() << ", outside the crop box "
+            << s.dropped_crop << ", below the origin " << s.dropped_outside << ")\n";
+}
+
+nlohmann::ordered_json RecordingJson(const MapCommandOptions& o, const RecordingClouds& c,
+                                     const MapBuildStats& s) {
+  return {
+      {"recording", o.cloud},
+      {"topic", o.topic},
+      {"frame", c.frame},
+      {"messages_on_topic", c.topic_messages},
+      {"messages_selected", c.selected},
+      {"messages_placed", c.frames.size()},
+      {"messages_skipped_no_transform", c.skipped_no_transform},
+      {"tf_transforms", c.tf_transforms},
+      {"points_read", c.points_total()},
+      {"points_used", s.points_used},
+      {"points_dropped",
+       {{"nonfinite", c.nonfinite()}, {"crop", s.dropped_crop}, {"outside", s.dropped_outside}}}};
+}
+
+int RunRecording(const MapCommandOptions& o) {
+  RequireNoImageOptions(o);
+  if (o.list_topics) return ListTopics(o);
+  if (o.output.empty()) throw UsageError("map: -o/--output is required");
+  const MapOptions options = ParseMapOptions(o);
+  RecordingCloudOptions ro;
+  ro.topic = o.topic;
+  ro.frame = o.frame;
+  ro.messages = ParseMessageSelection(o.messages);
+  ParseOptionValue([&] { RequireDistinctPaths(o.output, "-o/--output", o.cloud, "RECORDING"); });
+  if (o.topic.empty()) ThrowTopicRequired(o);
+  const RecordingClouds clouds = ReadRecordingClouds(o.cloud, ro);
+  PointCloud cloud;
+  cloud.points = clouds.PointsInFrame();
+  if (options.origin) RequireOriginMapsPoints(o, options, cloud);
+  const MapBuildResult built =
+      BuildElevationMap(cloud, options, "recording '" + o.cloud + "', topic '" + o.topic + "'");
+  const MapBuildStats& s = built.stats;
+  FOOTHOLD_CHECK(cloud.size() == s.points_used + s.dropped_crop + s.dropped_outside,
+                 "point accounting of " << o.cloud);
+  SaveElevationMap(o.output, built.map);
+  if (o.json) {
+    nlohmann::ordered_json j = RecordingJson(o, clouds, s);
+    AppendGridJson(built.map, j);
+    j["lattice_origin"] = s.lattice_origin;
+    PrintJson(j);
+    return 0;
+  }
+  PrintRecordingText(o, clouds, s);
+  PrintGrid(built.map);
+  std::cout << "wrote " << o.output << "\n";
+  return 0;
+}
+
 int RunImage(const MapCommandOptions& o) {
   const ElevationImageOptions options = ParseOptionValue([&] { return ParseImageOptions(o); });
   ParseOptionValue([&] { RequireDistinctPaths(o.output, "-o/--output", o.cloud, "IMAGE"); });
@@ -599,8 +720,10 @@ int RunImage(const MapCommandOptions& o) {
 std::function<int()> SetupMap(CLI::App& app) {
   auto o = std::make_shared<MapCommandOptions>();
   auto* input = app.add_option("INPUT", o->cloud,
-                               "point cloud file (.pcd, .ply, .xyz, .txt or .csv) or greyscale "
-                               "elevation image (.png, docs/RASTER.md)");
+                               "point cloud file (.pcd, .ply, .xyz, .txt or .csv), greyscale "
+                               "elevation image (.png, docs/RASTER.md), or recording (a ROS 1 bag, "
+                               "an MCAP file, a rosbag2 folder or .db3, told by its content; "
+                               "docs/ROS.md)");
   auto* frames_dir = app.add_option(
       "--frames-dir", o->frames_dir,
       "instead of INPUT: a folder of camera frames and their poses.json (foothold scan "
@@ -619,7 +742,19 @@ std::function<int()> SetupMap(CLI::App& app) {
                  "with --frames-dir (required, no default): the pose list with each frame's "
                  "estimated pose and status")
       ->needs(frames_dir);
-  app.add_option("-o,--output", o->output, "map file to write (docs/MAP_FORMAT.md)")->required();
+  app.add_option("-o,--output", o->output,
+                 "map file to write (docs/MAP_FORMAT.md); required but with --list-topics");
+  app.add_option("--topic", o->topic,
+                 "recording only (required, no default): the sensor_msgs/PointCloud2 topic to map "
+                 "(docs/ROS.md)");
+  app.add_option("--frame", o->frame,
+                 "recording only: the frame to map in, each cloud placed through the recording's "
+                 "TF at its stamp; default: the first cloud's own frame");
+  app.add_option("--messages", o->messages,
+                 "recording only: which messages of the topic, by index from 0: all (default), "
+                 "first, last, N, A:B (inclusive) or A: (to the last)");
+  app.add_flag("--list-topics", o->list_topics,
+               "recording only: list its topics (types, message counts) and write nothing");
   o->resolution_option = app.add_option(
       "--resolution", o->resolution,
       "cell side R [m] (default 0.01, as Table 6; required for an image: one pixel's side)");
@@ -648,15 +783,20 @@ std::function<int()> SetupMap(CLI::App& app) {
       "written when an error occurs.");
   return [o]() {
     o->register_frames = !o->register_method.empty();
+    if (o->cloud.empty() && o->frames_dir.empty()) {
+      throw UsageError("map: give INPUT or --frames-dir DIR");
+    }
+    if (!o->cloud.empty() && IsRecording(*o)) return RunRecording(*o);
+    RequireNoRecordingOptions(*o);
+    if (o->output.empty()) throw UsageError("map: -o/--output is required");
     if (!o->frames_dir.empty()) return RunFrames(*o);
-    if (o->cloud.empty()) throw UsageError("map: give INPUT or --frames-dir DIR");
     return IsElevationImage(o->cloud) ? RunImage(*o) : RunCloud(*o);
   };
 }
 
 }  // namespace
 
-FOOTHOLD_COMMAND("map", "elevation map from a point cloud file or an elevation image", 20,
-                 SetupMap);
+FOOTHOLD_COMMAND("map", "elevation map from a point cloud file, an elevation image or a recording",
+                 20, SetupMap);
 
 }  // namespace foothold::cli

@@ -7,6 +7,7 @@
 
 #include <bzlib.h>
 #include <lz4frame.h>
+#include <sqlite3.h>
 #include <zlib.h>
 #include <zstd.h>
 
@@ -277,6 +278,143 @@ inline std::string WriteRos1Bag(const std::vector<BagConnection>& connections,
   std::string bag = "#ROSBAG V2.0\n" + BagRecord(head, std::string(4096 - head.size(), ' '));
   if (bag.size() != header_size) throw std::runtime_error("bag header size");
   return bag + body;
+}
+
+// --- MCAP ------------------------------------------------------------------------------------
+
+struct McapChannel {
+  std::uint16_t id;
+  std::string topic, type;
+  std::string encoding{"cdr"};
+};
+struct McapMessage {
+  std::uint16_t channel;
+  std::int64_t time_ns;
+  std::string data;
+};
+
+inline std::string McapString(const std::string& s) {
+  return Raw(static_cast<std::uint32_t>(s.size())) + s;
+}
+inline std::string McapRecord(std::uint8_t op, const std::string& content) {
+  return std::string(1, static_cast<char>(op)) + Raw(static_cast<std::uint64_t>(content.size())) +
+         content;
+}
+inline std::string McapSchema(const McapChannel& c) {
+  return McapRecord(0x03, Raw(c.id) + McapString(c.type) + McapString("ros2msg") + McapString(""));
+}
+inline std::string McapChannelRecord(const McapChannel& c) {
+  return McapRecord(0x04, Raw(c.id) + Raw(c.id) + McapString(c.topic) + McapString(c.encoding) +
+                              Raw(std::uint32_t{0}));
+}
+
+/// An MCAP file: each of `chunks` one Chunk record compressed with `compression` ("", "lz4",
+/// "zstd"; its CRC written), each channel (and its schema, of the same id) declared in the first
+/// chunk that uses it; a summary of schemas, channels and, when `statistics`, a Statistics record.
+inline std::string WriteMcap(const std::vector<McapChannel>& channels,
+                             const std::vector<std::vector<McapMessage>>& chunks,
+                             const std::string& compression = "", bool statistics = true) {
+  std::string out = std::string("\x89MCAP0\r\n", 8) +
+                    McapRecord(0x01, McapString("ros2") + McapString("foothold tests"));
+  std::set<std::uint16_t> declared;
+  std::map<std::uint16_t, std::uint64_t> counts;
+  std::uint64_t total = 0;
+  for (const auto& chunk : chunks) {
+    std::string inner;
+    for (const McapMessage& m : chunk) {
+      if (declared.insert(m.channel).second) {
+        for (const McapChannel& c : channels) {
+          if (c.id == m.channel) inner += McapSchema(c) + McapChannelRecord(c);
+        }
+      }
+      inner += McapRecord(0x05, Raw(m.channel) + Raw(std::uint32_t{0}) +
+                                    Raw(static_cast<std::uint64_t>(m.time_ns)) +
+                                    Raw(static_cast<std::uint64_t>(m.time_ns)) + m.data);
+      ++counts[m.channel];
+      ++total;
+    }
+    const std::string packed = Compress(inner, compression.empty() ? "none" : compression);
+    const auto crc = static_cast<std::uint32_t>(
+        crc32(0L, reinterpret_cast<const Bytef*>(inner.data()), static_cast<uInt>(inner.size())));
+    out += McapRecord(0x06, Raw(std::uint64_t{0}) + Raw(std::uint64_t{0}) +
+                                Raw(static_cast<std::uint64_t>(inner.size())) + Raw(crc) +
+                                McapString(compression) +
+                                Raw(static_cast<std::uint64_t>(packed.size())) + packed);
+  }
+  out += McapRecord(0x0F, Raw(std::uint32_t{0}));
+  for (const McapChannel& c : channels) out += McapSchema(c) + McapChannelRecord(c);
+  if (statistics) {
+    std::string per;
+    for (const auto& [id, n] : counts) per += Raw(id) + Raw(n);
+    out += McapRecord(0x0B, Raw(total) + Raw(static_cast<std::uint16_t>(channels.size())) +
+                                Raw(static_cast<std::uint32_t>(channels.size())) +
+                                Raw(std::uint32_t{0}) + Raw(std::uint32_t{0}) +
+                                Raw(static_cast<std::uint32_t>(chunks.size())) +
+                                Raw(std::uint64_t{0}) + Raw(std::uint64_t{0}) +
+                                Raw(static_cast<std::uint32_t>(per.size())) + per);
+  }
+  out += McapRecord(0x02, Raw(std::uint64_t{0}) + Raw(std::uint64_t{0}) + Raw(std::uint32_t{0}));
+  return out + std::string("\x89MCAP0\r\n", 8);
+}
+
+// --- rosbag2 sqlite3 ---------------------------------------------------------------------------
+
+/// A rosbag2 .db3 file at `path` with rosbag2's tables: topics (id, name, type,
+/// serialization_format, offered_qos_profiles) and messages (id, topic_id, timestamp, data).
+inline void WriteRosbag2Db3(const std::string& path, const std::vector<McapChannel>& topics,
+                            const std::vector<McapMessage>& messages) {
+  std::remove(path.c_str());
+  sqlite3* db = nullptr;
+  if (sqlite3_open(path.c_str(), &db) != SQLITE_OK) throw std::runtime_error("sqlite open");
+  const auto exec = [&](const std::string& sql) {
+    if (sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr) != SQLITE_OK) {
+      throw std::runtime_error(sqlite3_errmsg(db));
+    }
+  };
+  exec(
+      "CREATE TABLE topics(id INTEGER PRIMARY KEY, name TEXT NOT NULL, type TEXT NOT NULL, "
+      "serialization_format TEXT NOT NULL, offered_qos_profiles TEXT NOT NULL)");
+  exec(
+      "CREATE TABLE messages(id INTEGER PRIMARY KEY, topic_id INTEGER NOT NULL, timestamp "
+      "INTEGER NOT NULL, data BLOB NOT NULL)");
+  for (const McapChannel& t : topics) {
+    exec("INSERT INTO topics VALUES(" + std::to_string(t.id) + ", '" + t.topic + "', '" + t.type +
+         "', '" + t.encoding + "', '')");
+  }
+  sqlite3_stmt* insert = nullptr;
+  sqlite3_prepare_v2(db, "INSERT INTO messages(topic_id, timestamp, data) VALUES(?, ?, ?)", -1,
+                     &insert, nullptr);
+  for (const McapMessage& m : messages) {
+    sqlite3_bind_int64(insert, 1, m.channel);
+    sqlite3_bind_int64(insert, 2, m.time_ns);
+    sqlite3_bind_blob(insert, 3, m.data.data(), static_cast<int>(m.data.size()), SQLITE_TRANSIENT);
+    if (sqlite3_step(insert) != SQLITE_DONE) throw std::runtime_error(sqlite3_errmsg(db));
+    sqlite3_reset(insert);
+  }
+  sqlite3_finalize(insert);
+  sqlite3_close(db);
+}
+
+/// A rosbag2 metadata.yaml for `files` of `storage`, with the message counts given.
+inline std::string Rosbag2MetadataYaml(const std::string& storage,
+                                       const std::vector<std::string>& files,
+                                       const std::vector<McapChannel>& topics,
+                                       const std::map<std::string, int>& counts) {
+  int total = 0;
+  for (const auto& [t, n] : counts) total += n;
+  std::string y = "rosbag2_bagfile_information:\n  version: 5\n  storage_identifier: " + storage +
+                  "\n  duration:\n    nanoseconds: 0\n  starting_time:\n    "
+                  "nanoseconds_since_epoch: 0\n  message_count: " +
+                  std::to_string(total) + "\n  topics_with_message_count:\n";
+  for (const McapChannel& t : topics) {
+    y += "    - topic_metadata:\n        name: " + t.topic + "\n        type: " + t.type +
+         "\n        serialization_format: cdr\n        offered_qos_profiles: ''\n      "
+         "message_count: " +
+         std::to_string(counts.count(t.topic) ? counts.at(t.topic) : 0) + "\n";
+  }
+  y += "  compression_format: ''\n  compression_mode: ''\n  relative_file_paths:\n";
+  for (const std::string& f : files) y += "    - " + f + "\n";
+  return y;
 }
 
 }  // namespace foothold::testing

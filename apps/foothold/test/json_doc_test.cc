@@ -17,6 +17,7 @@
 #include "foothold_testing/cli_run.h"
 #include "foothold_testing/function_maps.h"
 #include "foothold_testing/png_bytes.h"
+#include "foothold_testing/recording_writers.h"
 #include "foothold_testing/scratch_dir.h"
 
 namespace foothold {
@@ -231,6 +232,28 @@ TEST(JsonDoc, WalkFilesMatchTheDoc) {
   ExpectJsonMatchesDoc("foothold walk --out", ReadJsonFile(dir + "/trials.json"));
   ASSERT_EQ(RunCli(walk + " --shard 1/2 --out " + Quote(dir)).status, 0);
   ExpectJsonMatchesDoc("foothold walk --shard", ReadJsonFile(dir + "/shard-1-of-2.json"));
+}
+
+// map RECORDING and --list-topics, from a ROS 1 bag of two clouds and a static transform.
+TEST(JsonDoc, MapRecordingMatchesTheDoc) {
+  using testing::MessageWriter;
+  const std::int64_t t0 = 1600000000LL * 1000000000LL;
+  std::vector<Eigen::Vector3d> points;
+  for (int i = 0; i < 30; ++i) points.emplace_back(0.02 * i, 0.01 * (i % 5), 0.0);
+  const Eigen::Isometry3d up(Eigen::Translation3d(0, 0, 0.5));
+  std::vector<testing::BagMessage> m{
+      {1, t0, testing::TfMessageBytes(MessageWriter::Kind::kRos1, {{"base", "lidar", t0, up}})}};
+  for (int k = 0; k < 2; ++k) {
+    m.push_back({0, t0 + k,
+                 testing::CloudMessageBytes(MessageWriter::Kind::kRos1, points, "lidar", t0 + k)});
+  }
+  const std::string bag = ScratchPath("json_doc.bag");
+  std::ofstream(bag, std::ios::binary) << testing::WriteRos1Bag(
+      {{0, "/points", "sensor_msgs/PointCloud2"}, {1, "/tf_static", "tf2_msgs/TFMessage"}}, {m});
+  ExpectMatchesDoc("foothold map RECORDING", "map " + Quote(bag) +
+                                                 " --topic /points --frame base -o " +
+                                                 Quote(ScratchPath("json_doc_bag.map")));
+  ExpectMatchesDoc("foothold map RECORDING --list-topics", "map " + Quote(bag) + " --list-topics");
 }
 
 // map --frames-dir, from three frames of the step scene.

@@ -95,7 +95,7 @@ std::optional<RecordingFormat> DetectRecordingFormat(const std::string& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) {
     if (std::filesystem::is_regular_file(std::filesystem::path(path) / "metadata.yaml", ec)) {
-      return RecordingFormat::kRosbag2Sqlite;
+      return RecordingFormat::kRosbag2Folder;
     }
     return std::nullopt;
   }
@@ -117,13 +117,14 @@ Recording ReadRecording(const std::string& path, const RecordingReadOptions& opt
                      "' is neither a ROS 1 bag nor a ROS 2 bag (MCAP, sqlite3 or a rosbag2 folder "
                      "with metadata.yaml): its first bytes say otherwise");
   }
+  if (*format == RecordingFormat::kRosbag2Folder) return ReadRosbag2Folder(path, options);
+  const std::string bytes = ReadWholeFile(path, "recording");
   switch (*format) {
-    case RecordingFormat::kRos1Bag:
-      return ReadRos1BagFromBuffer(ReadWholeFile(path, "recording"), path, options);
-    case RecordingFormat::kMcap:
-    case RecordingFormat::kRosbag2Sqlite: break;
+    case RecordingFormat::kRos1Bag: return ReadRos1BagFromBuffer(bytes, path, options);
+    case RecordingFormat::kMcap: return ReadMcapFromBuffer(bytes, path, options);
+    default: break;
   }
-  throw InputError("recording '" + path + "' is a ROS 2 bag, which this build does not read");
+  return ReadRosbag2SqliteFromBuffer(bytes, path, options);
 }
 
 }  // namespace foothold

@@ -81,8 +81,20 @@ Record NextRecord(ByteCursor& c, const std::string& where) {
   Record r;
   r.offset = c.position();
   r.where = where + ", record at byte " + std::to_string(r.offset);
-  r.header = c.Bytes(c.U32("a record's header length"), "a record's header");
-  r.data = c.Bytes(c.U32("a record's data length"), "a record's data");
+  const auto part = [&](const char* what) {
+    if (c.remaining() < 4) {
+      throw InputError(r.where + ": ends inside the length of its " + what + " (cut short)");
+    }
+    const std::uint32_t n = c.U32(what);
+    if (n > c.remaining()) {
+      throw InputError(r.where + ": declares " + std::to_string(n) + " bytes of " + what +
+                       ", but only " + std::to_string(c.remaining()) +
+                       " follow (cut short, or a length that lies)");
+    }
+    return c.Bytes(n, what);
+  };
+  r.header = part("header");
+  r.data = part("data");
   return r;
 }
 

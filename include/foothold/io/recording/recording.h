@@ -12,12 +12,13 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace foothold {
 
-/// What kind of recording a file is, told by its first bytes (not its name).
-enum class RecordingFormat { kRos1Bag, kMcap, kRosbag2Sqlite };
+/// What kind of recording a file is, told by its first bytes (not its name), or a rosbag2 folder.
+enum class RecordingFormat { kRos1Bag, kMcap, kRosbag2Sqlite, kRosbag2Folder };
 
 /// How the messages of a topic are serialised: ROS 1's own little-endian layout, or CDR (ROS 2).
 enum class MessageEncoding { kRos1, kCdr };
@@ -84,5 +85,32 @@ Recording ReadRecording(const std::string& path, const RecordingReadOptions& opt
 /// for the file in messages.
 Recording ReadRos1BagFromBuffer(std::string_view bytes, const std::string& name,
                                 const RecordingReadOptions& options);
+Recording ReadMcapFromBuffer(std::string_view bytes, const std::string& name,
+                             const RecordingReadOptions& options);
+/// A .db3 file's bytes, opened by SQLite in memory (read-only).
+Recording ReadRosbag2SqliteFromBuffer(std::string_view bytes, const std::string& name,
+                                      const RecordingReadOptions& options);
+
+/// What a rosbag2 folder's metadata.yaml says (key rosbag2_bagfile_information).
+struct Rosbag2Metadata {
+  std::string storage;             ///< storage_identifier: "sqlite3" or "mcap".
+  std::vector<std::string> files;  ///< relative_file_paths, in order.
+  std::uint64_t message_count{0};
+  std::vector<std::pair<std::string, std::uint64_t>> topics;  ///< Name, message_count.
+};
+
+/// Parses metadata.yaml (`name` stands for it in messages).
+/// @throws InputError naming it for YAML that does not parse, a missing key, a storage other
+///   than sqlite3 or mcap, files compressed whole (compression_format not empty), or no file.
+Rosbag2Metadata ParseRosbag2Metadata(std::string_view text, const std::string& name);
+
+/// Throws InputError naming the metadata `name` when its total or a topic's message count
+/// differs from what the files of `recording` hold.
+void CheckRosbag2Metadata(const Rosbag2Metadata& metadata, const Recording& recording,
+                          const std::string& name);
+
+/// A rosbag2 folder: its metadata.yaml, each storage file it lists read and merged in order, the
+/// metadata's counts checked (CheckRosbag2Metadata).
+Recording ReadRosbag2Folder(const std::string& dir, const RecordingReadOptions& options);
 
 }  // namespace foothold

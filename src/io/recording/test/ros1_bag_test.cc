@@ -134,7 +134,10 @@ TEST(Ros1Bag, RefusesARecordThatLiesAboutItsLength) {
   Poke32(bag, data_len_at, 1u << 30);
   const std::string e = ErrorOf(bag);
   EXPECT_NE(e.find("ROS 1 bag 'lie.bag', chunk at byte 4117"), std::string::npos) << e;
-  EXPECT_NE(e.find("declares 1073741824 bytes of a record's data"), std::string::npos) << e;
+  EXPECT_NE(e.find(", record at byte 161: declares 1073741824 bytes of data, but only 176 "
+                   "follow (cut short, or a length that lies)"),
+            std::string::npos)
+      << e;
 }
 
 TEST(Ros1Bag, RefusesAChunkThatLiesAboutItsSize) {
