@@ -743,7 +743,8 @@ std::function<int()> SetupMap(CLI::App& app) {
                  "estimated pose and status")
       ->needs(frames_dir);
   app.add_option("-o,--output", o->output,
-                 "map file to write (docs/MAP_FORMAT.md); required but with --list-topics");
+                 "map file to write (docs/MAP_FORMAT.md); required (no default) but with "
+                 "--list-topics");
   app.add_option("--topic", o->topic,
                  "recording only (required, no default): the sensor_msgs/PointCloud2 topic to map "
                  "(docs/ROS.md)");

@@ -138,8 +138,10 @@ Rosbag2Metadata ParseRosbag2Metadata(std::string_view text, const std::string& n
   const std::string where = "rosbag2 metadata '" + name + "'";
   try {
     const YAML::Node root = YAML::Load(std::string(text));
-    const YAML::Node info = root["rosbag2_bagfile_information"];
-    if (!info.IsMap()) throw InputError(where + " has no map 'rosbag2_bagfile_information'");
+    const YAML::Node info = root.IsMap() ? root["rosbag2_bagfile_information"] : YAML::Node();
+    if (!info || !info.IsMap()) {
+      throw InputError(where + " has no map 'rosbag2_bagfile_information'");
+    }
     Rosbag2Metadata m;
     m.storage = info["storage_identifier"].as<std::string>();
     if (m.storage != "sqlite3" && m.storage != "mcap") {
