@@ -81,6 +81,25 @@ void Zstd(std::string_view in, std::string& out, const std::string& where) {
   }
 }
 
+// Refuses, before allocating, a declared size the compressed bytes cannot give: an LZ4 frame
+// expands at most about 255 times (a match of 255 + 4 bytes per byte of length), a Zstandard
+// frame that records its content size must give exactly that.
+void RequirePossibleSize(std::string_view in, Compression method, std::uint64_t size,
+                         const std::string& where) {
+  if (method == Compression::kLz4Frame && size > 256 * std::uint64_t{in.size()} + 1024) {
+    Fail(where, "declares " + SizeText(size) + " uncompressed, more than its " +
+                    SizeText(in.size()) + " of LZ4 can hold");
+  }
+  if (method == Compression::kZstd) {
+    const unsigned long long content = ZSTD_getFrameContentSize(in.data(), in.size());
+    if (content == ZSTD_CONTENTSIZE_ERROR) Fail(where, "does not start with a Zstandard frame");
+    if (content != ZSTD_CONTENTSIZE_UNKNOWN && content != size) {
+      Fail(where, "declares " + SizeText(size) + " uncompressed, but its Zstandard frame holds " +
+                      SizeText(content));
+    }
+  }
+}
+
 }  // namespace
 
 std::string Decompress(std::string_view compressed, Compression method, std::uint64_t size,
@@ -96,6 +115,7 @@ std::string Decompress(std::string_view compressed, Compression method, std::uin
     Fail(where, "declares " + SizeText(size) + " uncompressed, above the limit of " +
                     SizeText(kMaxChunkBytes));
   }
+  RequirePossibleSize(compressed, method, size, where);
   std::string out(static_cast<std::size_t>(size), '\0');
   switch (method) {
     case Compression::kBz2: Bz2(compressed, out, where); break;

@@ -42,6 +42,12 @@ struct Channel {
   std::string topic, encoding;
 };
 
+// What a Statistics record declares.
+struct Statistics {
+  std::uint64_t messages{0}, channels{0}, chunks{0};
+  std::map<std::uint16_t, std::uint64_t> per_channel;
+};
+
 class McapReader {
  public:
   McapReader(std::string_view bytes, const std::string& name, const RecordingReadOptions& options)
@@ -219,11 +225,6 @@ class McapReader {
       mismatch("messages on a channel", n, it == channel_counts_.end() ? 0 : it->second);
     }
   }
-
-  struct Statistics {
-    std::uint64_t messages{0}, channels{0}, chunks{0};
-    std::map<std::uint16_t, std::uint64_t> per_channel;
-  };
 
   std::string_view bytes_;
   std::string where_;

@@ -116,6 +116,13 @@ TEST(Mcap, RefusesLengthsSizesCrcsAndCountsThatLie) {
   size[chunk + 9 + 16] = static_cast<char>(size[chunk + 9 + 16] + 1);  // uncompressed size
   EXPECT_NE(McapError(size).find("(a chunk): decompresses (lz4) to"), std::string::npos)
       << McapError(size);
+  std::string zstd = testing::WriteMcap(kChannels, Chunks(), "zstd");
+  zstd[chunk + 9 + 16] = static_cast<char>(zstd[chunk + 9 + 16] + 1);
+  EXPECT_NE(McapError(zstd).find("(a chunk): declares"), std::string::npos) << McapError(zstd);
+  EXPECT_NE(McapError(zstd).find("but its Zstandard frame holds"), std::string::npos);
+  std::string huge = file;  // an LZ4 chunk declaring 512 MiB: refused before it is allocated
+  huge[chunk + 9 + 16 + 3] = '\x20';
+  EXPECT_NE(McapError(huge).find("of LZ4 can hold"), std::string::npos) << McapError(huge);
   const std::string plain = testing::WriteMcap(kChannels, Chunks(), "");
   std::string crc = plain;
   crc[chunk + 9 + 24] = static_cast<char>(crc[chunk + 9 + 24] ^ 1);
