@@ -103,7 +103,8 @@ inline std::string CloudMessageBytes(MessageWriter::Kind kind,
   w.U32(l.point_step);
   const std::uint32_t row_step = width * l.point_step + l.row_padding;
   w.U32(row_step);
-  std::string data(std::size_t{row_step} * l.height, '\0');
+  // Room for fields that lie beyond point_step (cut back to height * row_step below).
+  std::string data(std::size_t{row_step} * l.height + 16, '\0');
   for (std::size_t i = 0; i < points.size(); ++i) {
     char* p = data.data() + (i / width) * row_step + (i % width) * l.point_step;
     for (int a = 0; a < 3; ++a) {
@@ -119,8 +120,7 @@ inline std::string CloudMessageBytes(MessageWriter::Kind kind,
       std::memcpy(p + l.offsets[a], b, static_cast<std::size_t>(n));
     }
   }
-  data.resize(
-      static_cast<std::size_t>(static_cast<std::int64_t>(data.size()) + l.data_bytes_delta));
+  data.resize(static_cast<std::size_t>(std::int64_t{row_step} * l.height + l.data_bytes_delta));
   w.Bytes(data);
   w.U8(1);  // is_dense
   return w.bytes();

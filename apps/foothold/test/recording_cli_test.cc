@@ -171,6 +171,51 @@ TEST(RecordingCli, ABagMapsAsItsPointsWould) {
   EXPECT_EQ(ReadText(a), ReadText(b));
 }
 
+// The same clouds and TF as SmallBag in ROS 2's storages (CDR): MCAP with zstd chunks, a .db3
+// file and a rosbag2 folder give the map the ROS 1 bag gives, bit for bit.
+TEST(RecordingCli, Ros2RecordingsMapAsTheRos1BagDoes) {
+  using testing::McapChannel;
+  using testing::McapMessage;
+  const std::vector<McapChannel> channels{{1, "/points", "sensor_msgs/msg/PointCloud2"},
+                                          {2, "/tf", "tf2_msgs/msg/TFMessage"},
+                                          {3, "/tf_static", "tf2_msgs/msg/TFMessage"}};
+  const Eigen::Isometry3d up(Eigen::Translation3d(0, 0, 0.5));
+  std::vector<McapMessage> m{
+      {3, kT0, TfMessageBytes(Kind::kCdrLittle, {{"base", "lidar", kT0, up}})},
+      {2, kT0,
+       TfMessageBytes(Kind::kCdrBig, {{"odom", "base", kT0, Eigen::Isometry3d::Identity()}})},
+      {2, kT0 + 100,
+       TfMessageBytes(Kind::kCdrLittle, {{"odom", "base", kT0 + 100,
+                                          Eigen::Isometry3d(Eigen::Translation3d(1, 0, 0))}})}};
+  for (int k = 0; k < 2; ++k) {
+    std::vector<Eigen::Vector3d> points;
+    for (int i = 0; i < 20; ++i) points.emplace_back(0.05 * i, 0.05 * (i % 4), 0.01 * k);
+    m.push_back(
+        {1, kT0 + 100 * k,
+         CloudMessageBytes(k ? Kind::kCdrBig : Kind::kCdrLittle, points, "lidar", kT0 + 100 * k)});
+  }
+  const std::string mcap =
+      Write("ros2.mcap", testing::WriteMcap(channels, {{m[0], m[1], m[3]}, {m[2], m[4]}}, "zstd"));
+  const std::string dir = ScratchPath("ros2_folder");
+  std::filesystem::create_directories(dir);
+  testing::WriteRosbag2Db3(dir + "/bag_0.db3", channels, m);
+  Write("ros2_folder/metadata.yaml",
+        testing::Rosbag2MetadataYaml("sqlite3", {"bag_0.db3"}, channels,
+                                     {{"/points", 2}, {"/tf", 2}, {"/tf_static", 1}}));
+  const std::string opts = " --topic /points --frame odom --resolution 0.05 --origin -0.1,-0.1 -o ";
+  const std::string bag = Write("ros1.bag", SmallBag("none"));
+  ASSERT_EQ(RunCli("map " + Q(bag) + opts + Q(ScratchPath("ros1.map"))).status, 0);
+  for (const std::string& input : {mcap, dir + "/bag_0.db3", dir}) {
+    const std::string out = ScratchPath("ros2.map");
+    const CliRun run = RunCli("map " + Q(input) + opts + Q(out));
+    ASSERT_EQ(run.status, 0) << input << "\n" << run.err;
+    EXPECT_EQ(ReadText(out), ReadText(ScratchPath("ros1.map"))) << input;
+  }
+  const CliRun list = RunCli("map " + Q(dir) + " --list-topics");
+  EXPECT_NE(list.out.find("(rosbag2 folder (sqlite3), 0 chunks): 3 topics"), std::string::npos)
+      << list.out;
+}
+
 void ExpectError(const std::string& args, int status, const std::string& message) {
   const std::string out = ScratchPath("bad.map");
   std::filesystem::remove(out);
