@@ -15,9 +15,11 @@ set(_foothold_package_PkgConfig::URDFDOM "pkg-config;urdfdom")
 set(_foothold_package_PkgConfig::OROCOS_KDL "pkg-config;orocos-kdl")
 set(_foothold_package_PkgConfig::TINYXML "pkg-config;tinyxml")
 set(_foothold_package_PkgConfig::XGBOOST "pkg-config;xgboost")
+set(_foothold_package_PkgConfig::CAIRO "pkg-config;cairo-ft")
 set(_foothold_third_party_targets Eigen3::Eigen Threads::Threads nlohmann_json::nlohmann_json
     yaml-cpp dlib::dlib mujoco::mujoco PNG::PNG ZLIB::ZLIB PkgConfig::CPP_HTTPLIB
-    PkgConfig::URDFDOM PkgConfig::OROCOS_KDL PkgConfig::TINYXML PkgConfig::XGBOOST)
+    PkgConfig::URDFDOM PkgConfig::OROCOS_KDL PkgConfig::TINYXML PkgConfig::XGBOOST
+    PkgConfig::CAIRO)
 
 # foothold_add_library(<area> SOURCES ... DEPS ... PRIVATE_DEPS ...)
 #   Builds library target foothold_<area> (alias foothold::<area>), public headers under include/.

@@ -14,6 +14,8 @@ packages=(
   libmujoco-dev
   libcli11-dev nlohmann-json3-dev
   libstb-dev
+  # Figures (docs/REPORT.md): Cairo with its FreeType backend, and the font they are drawn in.
+  libcairo2-dev fonts-dejavu-core
   libcpp-httplib-dev
   libyaml-cpp-dev
   libxgboost-dev

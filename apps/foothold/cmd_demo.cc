@@ -91,7 +91,8 @@ int RunDemo(const DemoArgs& args) {
   const PointCloud& cloud = step.scan.cloud;
   const SelectionResult& chosen = step.chosen;
   SaveElevationMap((fs::path(args.out) / "step.map").string(), map);
-  WriteStepFigures(args.out, model, step);
+  const StepFigures figures = DrawStepFigures(model, "paper", step);
+  WriteStepFigures(args.out, figures);
 
   summary["step_map"] = {{"points", cloud.size()},
                          {"frames", step.scan.frames},
@@ -114,7 +115,8 @@ int RunDemo(const DemoArgs& args) {
   report.AddSection("Learning the cost function (Section 5, Table 5)");
   report.AddParagraph(LearnedCostParagraph(learned));
   report.AddTable(Table5Header(), table5);
-  AddStepSections(report, step);
+  report.AddParagraph(Table4AccuracyNote());
+  AddStepSections(report, step, figures);
   std::ostringstream timing;
   timing << std::fixed << std::setprecision(1) << "simulated scan of the step (" << step.scan.frames
          << " frames): " << step.ms_scan << " ms; map of its " << cloud.size()

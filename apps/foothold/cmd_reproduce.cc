@@ -192,6 +192,7 @@ void AddLearningSections(HtmlReport& report, const fs::path& out, const Learning
   report.AddTable(Table5Header(), l.paper_set.table5);
   report.AddParagraph(LearnedCostParagraph(l.extended_set.weights));
   report.AddTable(Table5Header(), l.extended_set.table5);
+  report.AddParagraph(Table4AccuracyNote());
   AddDeviation(report, out,
                "the labels come from a rule-based expert, not a person, so the accuracies "
                "measure how well a linear cost follows its eight rules.",
@@ -225,6 +226,7 @@ struct MomentFigures {
   std::string name;   // file stem, e.g. "fig12"
   std::string title;  // what the moment is
   std::string render_error;
+  Figure top, side;
 };
 
 MomentFigures DrawMoment(const fs::path& dir, const FigureTrial& f, const TrialOptions& o,
@@ -236,11 +238,14 @@ MomentFigures DrawMoment(const fs::path& dir, const FigureTrial& f, const TrialO
   const RobotSkeleton skeleton = SkeletonInWorld(o.robot, X, q);
   std::ostringstream title;
   title << what << " (" << LegName(m.leg) << ", t = " << FormatFixed(m.t_s, 2) << " s)";
-  MomentFigures out{name, title.str(), {}};
-  RenderRobotTopView(ExactTrialMap(*terrain, o, f.scene.seed), skeleton, title.str())
-      .SavePng((dir / (name + "_top.png")).string());
-  RenderRobotSideView(*terrain, skeleton, title.str())
-      .SavePng((dir / (name + "_side.png")).string());
+  MomentFigures out{
+      name,
+      title.str(),
+      {},
+      RenderRobotTopView(ExactTrialMap(*terrain, o, f.scene.seed), skeleton, title.str()),
+      RenderRobotSideView(*terrain, skeleton, title.str())};
+  out.top.SavePng((dir / (name + "_top.png")).string());
+  out.side.SavePng((dir / (name + "_side.png")).string());
   World world(o.robot, *terrain, o.world);
   world.SetBasePose(X);
   world.SetJointPositions(q);
@@ -254,10 +259,12 @@ MomentFigures DrawMoment(const fs::path& dir, const FigureTrial& f, const TrialO
 }
 
 void AddMomentSection(HtmlReport& report, const fs::path& out, const MomentFigures& m) {
-  report.AddImage(m.name + "_top.png", "Top view on the elevation map: " + m.title +
-                                           "; black: trunk through the hips, coloured: legs.");
-  report.AddImage(m.name + "_side.png", "Side view over the terrain under the trunk: " + m.title +
-                                            "; right legs dashed.");
+  report.AddFigure(m.top, m.name + "_top.png",
+                   "Top view on the elevation map: " + m.title +
+                       "; black: trunk through the hips, coloured: legs.");
+  report.AddFigure(
+      m.side, m.name + "_side.png",
+      "Side view over the terrain under the trunk: " + m.title + "; right legs dashed.");
   if (m.render_error.empty()) {
     report.AddImage(m.name + "_mujoco.png",
                     "The MuJoCo scene at the same moment, rendered offscreen: " + m.title + ".");
@@ -293,6 +300,7 @@ struct Walking {
   ExperimentOptions options;
   ExperimentResult result;
   FigureTrial figure;
+  WalkFigures figures;
 };
 
 Walking Walk(const ReproduceArgs& args, const CostWeights& weights, const fs::path& dir,
@@ -313,36 +321,9 @@ Walking Walk(const ReproduceArgs& args, const CostWeights& weights, const fs::pa
   run.weights_hash = WeightsHash(weights);
   run.noise = w.options.trial.noise.EnabledList();
   w.figure = RecordFigureTrial(w.result, w.options, weights);
-  WriteWalkOutputs(dir.string(), MakeWalkShard(run, {}, w.result), w.options, w.figure);
+  w.figures =
+      WriteWalkOutputs(dir.string(), MakeWalkShard(run, {}, w.result), w.options, w.figure, "");
   return w;
-}
-
-std::vector<std::vector<std::string>> FailureRows(const ExperimentResult& r) {
-  std::vector<std::vector<std::string>> rows;
-  for (const StrategySummary& s : r.summaries) {
-    const auto ci = s.ci95();
-    const std::optional<double> paper = PaperFailureRate(s.strategy);  // Section 6.2
-    std::vector<std::string> row{std::string(StrategyName(s.strategy)),
-                                 std::to_string(s.failures) + "/" + std::to_string(s.trials),
-                                 FormatPercent(s.failure_rate(), 1),
-                                 FormatPercent(ci.first, 1) + " - " + FormatPercent(ci.second, 1)};
-    for (const FailureCause c : kFailureCauses) row.push_back(std::to_string(s.count(c)));
-    row.push_back(paper ? FormatPercent(*paper, 0) : std::string("- (not in the paper)"));
-    rows.push_back(row);
-  }
-  return rows;
-}
-
-std::vector<std::vector<std::string>> PairedRows(const ExperimentResult& r) {
-  std::vector<std::vector<std::string>> rows;
-  for (const PairedComparison& c : CompareConsecutive(r)) {
-    std::ostringstream p;
-    p << std::setprecision(3) << c.p_value;
-    rows.push_back({std::string(StrategyName(c.a)) + " vs " + std::string(StrategyName(c.b)),
-                    std::to_string(c.only_a_failed), std::to_string(c.only_b_failed),
-                    std::to_string(c.both_failed), std::to_string(c.neither_failed), p.str()});
-  }
-  return rows;
 }
 
 void AddWalkSections(HtmlReport& report, const fs::path& out, const Walking& w) {
@@ -352,24 +333,13 @@ void AddWalkSections(HtmlReport& report, const fs::path& out, const Walking& w) 
     << w.options.seed << "), the robot mapping with its own TOF camera; the learned weights of "
     << "the extended feature set choose the footholds of line, rect and rect+check.";
   report.AddParagraph(p.str());
-  std::vector<std::string> header{"strategy", "failed", "rate", "95 % interval (Wilson)"};
-  for (const FailureCause c : kFailureCauses) header.push_back(std::string(FailureCauseName(c)));
-  header.push_back("paper");
-  report.AddTable(header, FailureRows(w.result));
-  report.AddParagraph("Paired comparisons, trial by trial on the same steps (exact McNemar test):");
-  report.AddTable({"pair", "only the first failed", "only the second failed", "both failed",
-                   "neither failed", "p"},
-                  PairedRows(w.result));
+  AddWalkTables(report, w.result);
   AddDeviation(report, out,
                "the rates differ from the paper's 69 % / 28 % / 5 %: our simulated robot, step "
                "placement and failure definitions are ours, and most of our rect failures are "
                "leg collisions with the step, which rect+check (ours) removes.",
                "EXPERIMENT.md", "What the trials say");
-  report.AddImage("fig14_body_angles.png", "Fig. 14: trunk roll and pitch over the crossing.");
-  report.AddImage("fig15_foot_heights.png",
-                  "Fig. 15: foot heights in the body frame, phases t1-t4 marked.");
-  report.AddImage("fig16_failure_rates.png",
-                  "Fig. 16: failure rates by cause with 95 % intervals; diamonds: the paper.");
+  AddWalkFigures(report, w.figures);
 }
 
 // ------------------------------------------------------------------------------ the command
@@ -388,7 +358,8 @@ Outcome BuildPage(const ReproduceArgs& args, const fs::path& dir, const fs::path
   o.kinematics = CheckKinematics(model, args.seed);
   o.learning = Learn(model, args, dir, progress);
   o.step = SelectOnStep(model, o.learning.extended_set.weights, args.seed + 1, progress);
-  WriteStepFigures(dir.string(), model, o.step);
+  const StepFigures step_figures = DrawStepFigures(model, "paper", o.step);
+  WriteStepFigures(dir.string(), step_figures);
   o.walking = Walk(args, o.learning.extended_set.weights, dir, progress);
   HtmlReport report("foothold reproduce: Li et al., Sensors 2019");
   std::ostringstream intro;
@@ -399,7 +370,7 @@ Outcome BuildPage(const ReproduceArgs& args, const fs::path& dir, const fs::path
   report.AddParagraph(intro.str());
   AddKinematicsSection(report, out, o.kinematics);
   AddLearningSections(report, out, o.learning, args.groups);
-  AddStepSections(report, o.step);
+  AddStepSections(report, o.step, step_figures);
   AddMomentsSections(report, out, dir, o.walking.figure, o.walking.options.trial);
   AddWalkSections(report, out, o.walking);
   report.Write((dir / "index.html").string());

@@ -1,6 +1,7 @@
 // foothold select: chosen footholds with costs around the four default footholds (Section 6.1),
 // optionally with the leg check (docs/LEG_CHECK.md).
 #include <cmath>
+#include <filesystem>
 #include <iostream>
 #include <limits>
 #include <optional>
@@ -123,10 +124,13 @@ std::function<int()> SetupSelect(CLI::App& app) {
     }
     const SelectionResult& result = checked ? checked->selection : plain;
     if (!args->png.empty()) {
+      const std::string robot = args->pose.robot.empty()
+                                    ? std::string("paper")
+                                    : std::filesystem::path(args->pose.robot).filename().string();
       RenderSelectionFigure(map, result,
                             "foothold cost (" + args->pose.weights + " weights" +
                                 (checked ? ", leg check" : "") + ")",
-                            !args->full_figure, checked ? &checked->checks : nullptr)
+                            robot, !args->full_figure, checked ? &checked->checks : nullptr)
           .SavePng(args->png);
     }
     if (args->json) {

@@ -46,8 +46,8 @@ std::vector<std::string> CurvePoints(const std::string& text, const char* option
 constexpr PerLeg<Rgb> kLegColors{colors::kBlue, colors::kRed, colors::kGreen, colors::kOrange};
 
 // Accuracy per leg (test, solid) and the mean training accuracy (dashed) against `x`.
-Image PlotCurve(const std::vector<StudyPoint>& points, const std::string& title,
-                const std::string& x_label, bool train_series_label_noisy) {
+Figure PlotCurve(const std::vector<StudyPoint>& points, const std::string& title,
+                 const std::string& x_label, bool train_series_label_noisy) {
   LinePlot plot(title, x_label, "pairwise accuracy [%]");
   for (Leg leg : kAllLegs) {
     LineSeries s;

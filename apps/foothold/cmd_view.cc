@@ -297,7 +297,7 @@ std::function<int()> SetupView(CLI::App& app) {
     if (std::string(layer.name) == "normal") title += ", RGB = (n + 1) / 2";
     const LayerValues values = ComputeLayer(map, layer, radius_index);
     const MapFigureOptions figure = LayerFigure(map, layer, values, window, title);
-    const Image image = RenderElevationMapFigure(map, figure);
+    const Figure image = RenderElevationMapFigure(map, figure);
     image.SavePng(o->png);
 
     const DrawnSummary s = Summarize(map, figure, values.values);

@@ -159,7 +159,8 @@ void PrintText(const WalkCommandOptions& o, const ExperimentOptions& e, const Ex
     std::cout << "wrote " << OutFiles(o, e.shard).front() << "\n";
   } else {
     std::cout << "wrote " << (fs::path(o.out) / "trials.json").string()
-              << " and fig14_body_angles.png, fig15_foot_heights.png, fig16_failure_rates.png\n";
+              << ", fig14_body_angles.png, fig15_foot_heights.png, fig16_failure_rates.png and "
+                 "index.html\n";
   }
 }
 
@@ -184,7 +185,7 @@ int RunWalk(const WalkCommandOptions& o, bool weights_given) {
     const WalkShard shard =
         MakeWalkShard(RunKeysOf(o, e, needs_weights ? &weights : nullptr), e.shard, r);
     if (e.shard.whole()) {
-      WriteWalkOutputs(o.out, shard, e, weights);
+      WriteWalkOutputs(o.out, shard, e, weights, "walk");
     } else {
       WriteShardFile(OutFiles(o, e.shard).front(), shard);
     }

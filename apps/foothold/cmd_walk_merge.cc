@@ -78,7 +78,7 @@ int RunWalkMerge(const WalkMergeOptions& o) {
   const ExperimentOptions e =
       ExperimentOfRun(run, RobotFromOption(run.robot == "paper" ? std::string() : run.robot));
   CreateOutFolder(o.out, "--out");
-  WriteWalkOutputs(o.out, whole, e, weights);
+  WriteWalkOutputs(o.out, whole, e, weights, "walk-merge");
   if (o.json) {
     PrintJson(ExperimentSummaryJson(ResultOf(whole)));
     return 0;
@@ -87,7 +87,8 @@ int RunWalkMerge(const WalkMergeOptions& o) {
             << " trials per strategy, seed " << run.seed << "\n";
   PrintExperimentSummary(ResultOf(whole));
   std::cout << "wrote " << WalkOutputFiles(o.out).front()
-            << " and fig14_body_angles.png, fig15_foot_heights.png, fig16_failure_rates.png\n";
+            << ", fig14_body_angles.png, fig15_foot_heights.png, fig16_failure_rates.png and "
+               "index.html\n";
   return 0;
 }
 

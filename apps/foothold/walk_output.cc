@@ -10,6 +10,7 @@
 #include "foothold/base/error.h"
 #include "foothold/base/file_util.h"
 #include "foothold/base/format.h"
+#include "foothold/output/html_report.h"
 #include "foothold/simulation/tof_camera.h"
 #include "foothold/simulation/walk_figures.h"
 #include "foothold/simulation/walk_map.h"
@@ -31,14 +32,10 @@ std::pair<std::size_t, int> FigureTrialIndex(const ExperimentResult& r) {
   return {0, 0};
 }
 
-struct Figures {
-  Image body_angles, foot_heights, failure_rates;
-};
-
 // Fig. 16 over every strategy; Figs. 14 and 15 for the recorded trial.
-Figures RenderFigures(const ExperimentResult& r, const ExperimentOptions& e,
-                      const FigureTrial& figure) {
-  Figures f;
+WalkFigures RenderFigures(const ExperimentResult& r, const ExperimentOptions& e,
+                          const FigureTrial& figure) {
+  WalkFigures f;
   f.failure_rates = RenderFailureRateFigure(
       r.summaries, "Fig. 16: failures, " + std::to_string(e.trials) + " trials each");
   std::ostringstream what;
@@ -62,7 +59,7 @@ Figures RenderFigures(const ExperimentResult& r, const ExperimentOptions& e,
 std::vector<std::string> WalkOutputFiles(const std::string& out) {
   std::vector<std::string> files;
   for (const char* name : {"trials.json", "fig14_body_angles.png", "fig15_foot_heights.png",
-                           "fig16_failure_rates.png"}) {
+                           "fig16_failure_rates.png", "index.html"}) {
     files.push_back((fs::path(out) / name).string());
   }
   return files;
@@ -146,19 +143,92 @@ FigureTrial RecordFigureTrial(const ExperimentResult& r, const ExperimentOptions
 }
 
 void WriteWalkOutputs(const std::string& out, const WalkShard& whole, const ExperimentOptions& e,
-                      const CostWeights& weights) {
-  WriteWalkOutputs(out, whole, e, RecordFigureTrial(ResultOf(whole), e, weights));
+                      const CostWeights& weights, const std::string& command) {
+  WriteWalkOutputs(out, whole, e, RecordFigureTrial(ResultOf(whole), e, weights), command);
 }
 
-void WriteWalkOutputs(const std::string& out, const WalkShard& whole, const ExperimentOptions& e,
-                      const FigureTrial& figure) {
+WalkFigures WriteWalkOutputs(const std::string& out, const WalkShard& whole,
+                             const ExperimentOptions& e, const FigureTrial& figure,
+                             const std::string& command) {
   const std::string document = ExperimentDocument(whole).dump(1) + "\n";
-  const Figures f = RenderFigures(ResultOf(whole), e, figure);
+  const ExperimentResult result = ResultOf(whole);
+  const WalkFigures f = RenderFigures(result, e, figure);
   const std::vector<std::string> files = WalkOutputFiles(out);
+  std::optional<HtmlReport> page;
+  if (!command.empty()) page = WalkPage(command, whole.run, result, f);
   WriteFileAtomically(files[0], [&](std::ostream& o) { o << document; });
   f.body_angles.SavePng(files[1]);
   f.foot_heights.SavePng(files[2]);
   f.failure_rates.SavePng(files[3]);
+  if (page) page->Write(files[4]);
+  return f;
+}
+
+std::vector<std::vector<std::string>> FailureRows(const ExperimentResult& r) {
+  std::vector<std::vector<std::string>> rows;
+  for (const StrategySummary& s : r.summaries) {
+    const auto ci = s.ci95();
+    const std::optional<double> paper = PaperFailureRate(s.strategy);  // Section 6.2
+    std::vector<std::string> row{std::string(StrategyName(s.strategy)),
+                                 std::to_string(s.failures) + "/" + std::to_string(s.trials),
+                                 FormatPercent(s.failure_rate(), 1),
+                                 FormatPercent(ci.first, 1) + " - " + FormatPercent(ci.second, 1)};
+    for (const FailureCause c : kFailureCauses) row.push_back(std::to_string(s.count(c)));
+    row.push_back(paper ? FormatPercent(*paper, 0) : std::string("- (not in the paper)"));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+std::vector<std::vector<std::string>> PairedRows(const ExperimentResult& r) {
+  std::vector<std::vector<std::string>> rows;
+  for (const PairedComparison& c : CompareConsecutive(r)) {
+    std::ostringstream p;
+    p << std::setprecision(3) << c.p_value;
+    rows.push_back({std::string(StrategyName(c.a)) + " vs " + std::string(StrategyName(c.b)),
+                    std::to_string(c.only_a_failed), std::to_string(c.only_b_failed),
+                    std::to_string(c.both_failed), std::to_string(c.neither_failed), p.str()});
+  }
+  return rows;
+}
+
+void AddWalkTables(HtmlReport& report, const ExperimentResult& r) {
+  std::vector<std::string> header{"strategy", "failed", "rate", "95 % interval (Wilson)"};
+  for (const FailureCause c : kFailureCauses) header.push_back(std::string(FailureCauseName(c)));
+  header.push_back("paper");
+  report.AddTable(header, FailureRows(r));
+  if (r.summaries.size() < 2) return;
+  report.AddParagraph("Paired comparisons, trial by trial on the same steps (exact McNemar test):");
+  report.AddTable({"pair", "only the first failed", "only the second failed", "both failed",
+                   "neither failed", "p"},
+                  PairedRows(r));
+}
+
+void AddWalkFigures(HtmlReport& report, const WalkFigures& f) {
+  report.AddFigure(f.body_angles, "fig14_body_angles.png",
+                   "Fig. 14: trunk roll and pitch over the crossing.");
+  report.AddFigure(f.foot_heights, "fig15_foot_heights.png",
+                   "Fig. 15: foot heights in the body frame. " + std::string(kPhaseCaption));
+  report.AddFigure(f.failure_rates, "fig16_failure_rates.png",
+                   "Fig. 16: failure rates by cause, each bar labelled with its rate and count, "
+                   "with 95 % Wilson intervals; diamonds: the paper.");
+}
+
+HtmlReport WalkPage(const std::string& command, const WalkRunKeys& run, const ExperimentResult& r,
+                    const WalkFigures& f) {
+  HtmlReport report("foothold " + command);
+  report.AddSection("Settings");
+  std::vector<std::vector<std::string>> rows;
+  const nlohmann::ordered_json keys = WalkRunKeysToJson(run);
+  for (const auto& [key, value] : keys.items()) {
+    rows.push_back({key, value.is_string() ? value.get<std::string>() : value.dump()});
+  }
+  report.AddTable({"setting", "value"}, rows);
+  report.AddSection("Failures by cause per strategy");
+  AddWalkTables(report, r);
+  report.AddSection("Figures (Figs. 14-16)");
+  AddWalkFigures(report, f);
+  return report;
 }
 
 }  // namespace foothold::cli

@@ -1,11 +1,13 @@
 #pragma once
 /// @file
-/// Shared CLI parts of `foothold walk` and `foothold walk-merge`: the experiment of a run's
-/// keys, the text summary, and the output folder (trials.json and Figs. 14-16).
+/// Shared CLI parts of `foothold walk`, `foothold walk-merge` and `foothold reproduce`: the
+/// experiment of a run's keys, the text summary, and the output folder (trials.json, Figs. 14-16
+/// and the page index.html).
 
 #include <string>
 #include <vector>
 
+#include "foothold/output/html_report.h"
 #include "foothold/planning/cost_weights.h"
 #include "foothold/robot/robot_model.h"
 #include "foothold/simulation/experiment.h"
@@ -13,7 +15,8 @@
 
 namespace foothold::cli {
 
-/// The files WriteWalkOutputs writes into `out`: trials.json and the three figures.
+/// The files WriteWalkOutputs writes into `out`: trials.json, the three figures and
+/// index.html.
 std::vector<std::string> WalkOutputFiles(const std::string& out);
 
 /// The experiment `run` describes, for `robot` (the whole experiment; threads 0).
@@ -43,14 +46,34 @@ struct FigureTrial {
 FigureTrial RecordFigureTrial(const ExperimentResult& result, const ExperimentOptions& e,
                               const CostWeights& weights);
 
-/// Writes trials.json (ExperimentDocument) and Figs. 14-16 of `whole` into `out`; `e` and
-/// `weights` run the figure's trial again with its record. Everything is computed before the
-/// first file is written, each file atomically.
-void WriteWalkOutputs(const std::string& out, const WalkShard& whole, const ExperimentOptions& e,
-                      const CostWeights& weights);
+/// Figs. 14-16 of a run.
+struct WalkFigures {
+  Figure body_angles, foot_heights, failure_rates;
+};
 
-/// The same with the figure's trial already recorded (RecordFigureTrial of ResultOf(whole)).
+/// Writes trials.json (ExperimentDocument), Figs. 14-16 of `whole` and, unless `command` is
+/// empty, the page index.html (WalkPage) into `out`; `e` and `weights` run the figure's trial
+/// again with its record. Everything is computed before the first file is written, each file
+/// atomically.
 void WriteWalkOutputs(const std::string& out, const WalkShard& whole, const ExperimentOptions& e,
-                      const FigureTrial& figure);
+                      const CostWeights& weights, const std::string& command);
+
+/// The same with the figure's trial already recorded (RecordFigureTrial of ResultOf(whole));
+/// returns the figures.
+WalkFigures WriteWalkOutputs(const std::string& out, const WalkShard& whole,
+                             const ExperimentOptions& e, const FigureTrial& figure,
+                             const std::string& command);
+
+/// The table of failures by cause per strategy (failed, rate, Wilson interval, one column per
+/// cause, the paper's rate) and, for several strategies, the paired comparisons.
+void AddWalkTables(HtmlReport& report, const ExperimentResult& result);
+
+/// Figs. 14-16 inline, each linking its PNG, captions saying what t1 .. t4 are.
+void AddWalkFigures(HtmlReport& report, const WalkFigures& figures);
+
+/// The page of a walk titled "foothold COMMAND": the run's settings (the keys of trials.json),
+/// AddWalkTables and AddWalkFigures.
+HtmlReport WalkPage(const std::string& command, const WalkRunKeys& run,
+                    const ExperimentResult& result, const WalkFigures& figures);
 
 }  // namespace foothold::cli

@@ -4,7 +4,8 @@
 /// export of map layers and a selection as JSON, text and figure.
 /// Link foothold::output (docs/ARCHITECTURE.md, "Dependencies").
 
-#include "foothold/output/bar_chart.h"         // IWYU pragma: export
+#include "foothold/output/bar_chart.h"
+#include "foothold/output/canvas.h"            // IWYU pragma: export
 #include "foothold/output/color_map.h"         // IWYU pragma: export
 #include "foothold/output/elevation_figure.h"  // IWYU pragma: export
 #include "foothold/output/html_report.h"       // IWYU pragma: export

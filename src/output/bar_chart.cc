@@ -15,6 +15,7 @@ constexpr int kLegendGap = 20;       // Between the plot area and the legend [px
 constexpr double kGroupWidth = 0.7;  // Part of a group's unit width its bars take.
 constexpr double kBarFill = 0.8;     // Part of a bar slot the bar fills.
 constexpr Rgb kReferenceColor = colors::kBlack;
+constexpr int kZeroBarPx = 3;  // Height of a bar of 0 [px].
 
 double Total(const StackedBar& bar) {
   double total = 0.0;
@@ -83,8 +84,7 @@ AxesOptions GroupAxes(const std::vector<BarGroup>& groups, const std::string& y_
 PixelRect LayOutChart(const std::string& title, int width_px, int height_px,
                       const std::vector<LegendEntry>& legend, const AxisRange& y_range,
                       const AxesOptions& axes, const FigureStyle& style) {
-  const int title_h =
-      title.empty() ? 0 : Image::TextHeight(title, style.title_scale) + 4 * style.title_scale;
+  const int title_h = title.empty() ? 0 : TextHeight(title, style.title_size) + 12;
   const auto [legend_w, legend_h] = LegendSize(legend, 1, style);
   const int top = kPad + title_h + 10;
   const int bottom_margin = ComputeAxesMargins(y_range, 100, axes, style).bottom;
@@ -102,7 +102,7 @@ PixelRect LayOutChart(const std::string& title, int width_px, int height_px,
 
 /// Draws the bar's segments stacked from max(y_min, 0) in the columns c0..c1 [px], and its
 /// outline; returns the top of the stack [data units].
-double DrawStack(Image& plot, const PlotTransform& local, const StackedBar& bar, int c0, int c1,
+double DrawStack(Canvas& plot, const PlotTransform& local, const StackedBar& bar, int c0, int c1,
                  double y_min, const std::vector<Rgb>& stack_colors) {
   double base = std::max(y_min, 0.0);
   for (std::size_t s = 0; s < bar.segments.size(); ++s) {
@@ -113,15 +113,16 @@ double DrawStack(Image& plot, const PlotTransform& local, const StackedBar& bar,
     base = top_value;
   }
   const int r_top = static_cast<int>(std::lround(local.ToPixel(0.0, base).y));
-  const int r_base = static_cast<int>(std::lround(local.ToPixel(0.0, 0.0).y));
-  if (r_base > r_top) {
-    plot.DrawRect({c0, r_top, c1 - c0 + 1, r_base - r_top + 1}, colors::kDarkGray);
-  }
+  const int r_base = static_cast<int>(std::lround(local.ToPixel(0.0, std::max(y_min, 0.0)).y));
+  // At least kZeroBarPx rows: a bar of 0 is a dark line on the zero line, not nothing.
+  const int top = std::min(r_top, r_base - kZeroBarPx + 1);
+  plot.DrawRect({c0, top, c1 - c0 + 1, r_base - top + 1}, colors::kDarkGray,
+                r_base - r_top + 1 < kZeroBarPx ? kZeroBarPx : 1);
   return base;
 }
 
 /// Draws the error bar of `interval` at column cx [px], its caps scaled to the bar's width c0..c1.
-void DrawInterval(Image& plot, const PlotTransform& local, const AxisRange& interval, double cx,
+void DrawInterval(Canvas& plot, const PlotTransform& local, const AxisRange& interval, double cx,
                   int c0, int c1) {
   const double lo = local.ToPixel(0.0, interval.min).y;
   const double hi = local.ToPixel(0.0, interval.max).y;
@@ -133,10 +134,10 @@ void DrawInterval(Image& plot, const PlotTransform& local, const AxisRange& inte
 
 /// Draws one bar centred at x = center, slot wide [data units]: its stack, its interval and
 /// its label above both.
-void DrawBar(Image& plot, const PlotTransform& local, const StackedBar& bar, double center,
+void DrawBar(Canvas& plot, const PlotTransform& local, const StackedBar& bar, double center,
              double slot, double y_min, const std::vector<Rgb>& stack_colors,
              const FigureStyle& style) {
-  const TextStyle bar_label_style{style.tick_scale, TextAlign::kCenter, TextBaseline::kBottom};
+  const TextStyle bar_label_style{style.tick_size, TextAlign::kCenter, TextBaseline::kBottom};
   const double half = slot * kBarFill / 2.0;
   const int c0 = static_cast<int>(std::lround(local.ToPixel(center - half, 0.0).x));
   const int c1 = static_cast<int>(std::lround(local.ToPixel(center + half, 0.0).x));
@@ -147,7 +148,7 @@ void DrawBar(Image& plot, const PlotTransform& local, const StackedBar& bar, dou
     label_value = std::max(label_value, bar.interval->max);
   }
   if (!bar.label.empty()) {
-    const int y = static_cast<int>(std::lround(local.ToPixel(0.0, label_value).y)) - 6;
+    const int y = static_cast<int>(std::lround(local.ToPixel(0.0, label_value).y)) - 8;
     plot.DrawText(static_cast<int>(std::lround(cx)), y, bar.label, style.text_color,
                   bar_label_style);
   }
@@ -155,11 +156,11 @@ void DrawBar(Image& plot, const PlotTransform& local, const StackedBar& bar, dou
 
 /// Draws a group's reference value as a dashed line over the group's width from x = group_left
 /// [data units], ended by a diamond.
-void DrawReference(Image& plot, const PlotTransform& local, double group_left, double reference) {
+void DrawReference(Canvas& plot, const PlotTransform& local, double group_left, double reference) {
   const double y = local.ToPixel(0.0, reference).y;
   const double x0 = local.ToPixel(group_left, 0.0).x;
   const double x1 = local.ToPixel(group_left + kGroupWidth, 0.0).x;
-  plot.DrawDashedLine({x0, y}, {x1, y}, kReferenceColor, 2.0, 6.0, 4.0);
+  plot.DrawLine({x0, y}, {x1, y}, kReferenceColor, 2.0, Dash{6.0, 4.0});
   DrawMarker(plot, {x1 + 4.0, y}, MarkerShape::kDiamond, kReferenceColor, 8.0);
 }
 
@@ -219,7 +220,7 @@ void BarChart::SetYRange(AxisRange range) {
   y_range_ = range;
 }
 
-Image BarChart::Render(int width_px, int height_px) const {
+Figure BarChart::Render(int width_px, int height_px) const {
   if (groups_.empty()) throw InputError("bar chart '" + title_ + "' has no groups to draw.");
   const FigureStyle& style = style_;
   const GroupsExtent extent = ExtentOf(groups_);
@@ -230,40 +231,32 @@ Image BarChart::Render(int width_px, int height_px) const {
   const AxesOptions axes = GroupAxes(groups_, y_label_);
   const PixelRect area = LayOutChart(title_, width_px, height_px, legend, y_range, axes, style);
   const AxisRange x_range{-0.5, static_cast<double>(groups_.size()) - 0.5};
-  const PlotTransform local({0, 0, area.width, area.height}, x_range, y_range);
-  const Image plot = DrawPlotArea(local, y_range.min);
-  Image figure(width_px, height_px, style.background);
-  for (int py = 0; py < area.height; ++py) {
-    for (int px = 0; px < area.width; ++px) {
-      figure.SetPixel(area.x + px, area.y + py, plot.pixel(px, py));
-    }
-  }
-  DrawAxes(figure, PlotTransform(area, x_range, y_range), axes, style);
+  const PlotTransform t(area, x_range, y_range);
+  Canvas figure(width_px, height_px, style.background);
+  figure.PushClip(area);
+  DrawPlotArea(figure, t, y_range.min);
+  figure.PopClip();
+  DrawAxes(figure, t, axes, style);
   DrawTitle(figure, area, title_, style, 10);
   DrawLegend(figure, area.x + area.width + kLegendGap, area.y, legend, 1, style);
-  return figure;
+  return figure.Finish();
 }
 
-Image BarChart::DrawPlotArea(const PlotTransform& local, double y_min) const {
-  const FigureStyle& style = style_;
-  Image plot(local.area().width, local.area().height, style.background);
-  {
-    AxesOptions grid;
-    grid.grid = true;
-    grid.vertical_grid_lines = false;
-    DrawAxes(plot, local, grid, style);
-  }
+void BarChart::DrawPlotArea(Canvas& canvas, const PlotTransform& t, double y_min) const {
+  AxesOptions grid;
+  grid.grid = true;
+  grid.vertical_grid_lines = false;
+  DrawAxes(canvas, t, grid, style_);
   for (std::size_t g = 0; g < groups_.size(); ++g) {
     const BarGroup& group = groups_[g];
     const double slot = kGroupWidth / static_cast<double>(group.bars.size());
     const double group_left = static_cast<double>(g) - kGroupWidth / 2.0;
     for (std::size_t b = 0; b < group.bars.size(); ++b) {
       const double center = group_left + slot * (static_cast<double>(b) + 0.5);
-      DrawBar(plot, local, group.bars[b], center, slot, y_min, stack_colors_, style);
+      DrawBar(canvas, t, group.bars[b], center, slot, y_min, stack_colors_, style_);
     }
-    if (group.reference) DrawReference(plot, local, group_left, *group.reference);
+    if (group.reference) DrawReference(canvas, t, group_left, *group.reference);
   }
-  return plot;
 }
 
 }  // namespace foothold

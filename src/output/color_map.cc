@@ -80,7 +80,7 @@ std::vector<BarTick> ColorBarTicks(const ColorBarOptions& options, int bar_heigh
     ticks.push_back({options.min, FormatTick(options.min, 1e-3)});
     return ticks;
   }
-  const int label_height = Image::TextHeight("0", options.label_scale);
+  const int label_height = TextHeight("0", options.label_size);
   const int max_ticks = std::max(2, bar_height_px / (label_height * 3));
   const std::vector<double> values = NiceTicks(options.min, options.max, max_ticks);
   const double step = values.size() > 1 ? values[1] - values[0] : options.max - options.min;
@@ -93,28 +93,30 @@ std::vector<BarTick> ColorBarTicks(const ColorBarOptions& options, int bar_heigh
 int ColorBarWidth(const ColorBarOptions& options, int bar_width_px, int bar_height_px) {
   int widest = 0;
   for (const BarTick& t : ColorBarTicks(options, bar_height_px)) {
-    widest = std::max(widest, Image::TextWidth(t.label, options.label_scale));
+    widest = std::max(widest, TextWidth(t.label, options.label_size));
   }
   const int with_labels = bar_width_px + 1 + 10 + widest;
-  const int title =
-      options.title.empty() ? 0 : Image::TextWidth(options.title, options.label_scale);
+  const int title = options.title.empty() ? 0 : TextWidth(options.title, options.label_size);
   return std::max(with_labels, title);
 }
 
 int ColorBarTitleHeight(const ColorBarOptions& options) {
   if (options.title.empty()) return 0;
-  return Image::TextHeight(options.title, options.label_scale) + 6 * options.label_scale;
+  return TextHeight(options.title, options.label_size) + 12;
 }
 
-void DrawColorBar(Image& image, const PixelRect& bar, const ColorBarOptions& options) {
+void DrawColorBar(Canvas& image, const PixelRect& bar, const ColorBarOptions& options) {
   if (bar.empty()) return;
-  // Row r (top = 0) shows the value at the row's centre.
+  // Row r (top = 0) shows the value at the row's centre: a one-column raster stretched across.
+  Image gradient(1, bar.height);
   for (int r = 0; r < bar.height; ++r) {
     const double t = bar.height == 1 ? 0.5 : 1.0 - (r + 0.5) / bar.height;
-    image.FillRect({bar.x, bar.y + r, bar.width, 1}, ColorMap(t, options.kind));
+    gradient.SetPixel(0, r, ColorMap(t, options.kind));
   }
+  image.DrawRaster(gradient,
+                   {bar.x - 0.5, bar.y - 0.5, bar.x + bar.width - 0.5, bar.y + bar.height - 0.5});
   image.DrawRect({bar.x - 1, bar.y - 1, bar.width + 2, bar.height + 2}, options.text_color);
-  const TextStyle tick_style{options.label_scale, TextAlign::kLeft, TextBaseline::kMiddle};
+  const TextStyle tick_style{options.label_size, TextAlign::kLeft, TextBaseline::kMiddle};
   for (const BarTick& t : ColorBarTicks(options, bar.height)) {
     double frac = 0.5;
     if (options.max > options.min) frac = (t.value - options.min) / (options.max - options.min);
@@ -123,9 +125,8 @@ void DrawColorBar(Image& image, const PixelRect& bar, const ColorBarOptions& opt
     image.DrawText(bar.x + bar.width + 10, y, t.label, options.text_color, tick_style);
   }
   if (!options.title.empty()) {
-    const TextStyle title_style{options.label_scale, TextAlign::kLeft, TextBaseline::kBottom};
-    image.DrawText(bar.x, bar.y - 6 * options.label_scale, options.title, options.text_color,
-                   title_style);
+    const TextStyle title_style{options.label_size, TextAlign::kLeft, TextBaseline::kBottom};
+    image.DrawText(bar.x, bar.y - 12, options.title, options.text_color, title_style);
   }
 }
 

@@ -70,6 +70,13 @@ void Validate(const ElevationMap& map, const MapFigureOptions& o) {
       throw InputError(msg.str());
     }
   }
+  if (!o.candidate_region_labels.empty() &&
+      o.candidate_region_labels.size() != o.candidate_regions_W.size()) {
+    std::ostringstream msg;
+    msg << "elevation map figure: " << o.candidate_region_labels.size()
+        << " candidate region labels for " << o.candidate_regions_W.size() << " regions.";
+    throw InputError(msg.str());
+  }
   if (!o.default_foothold_labels.empty() &&
       o.default_foothold_labels.size() != o.default_footholds_W.size()) {
     std::ostringstream msg;
@@ -218,12 +225,12 @@ void SetColorBars(const ElevationMap& map, const MapFigureOptions& o, Layout& L)
       L.elevation = {range->first - 0.005, range->first + 0.005};
     }
   }
-  L.elevation_bar = {L.elevation.min, L.elevation.max,   o.elevation_colors,
-                     "elevation [m]", style.label_scale, style.text_color};
+  L.elevation_bar = {L.elevation.min, L.elevation.max,  o.elevation_colors,
+                     "elevation [m]", style.label_size, style.text_color};
   if (o.cell_overlay) {
     L.overlay_bar =
         ColorBarOptions{o.cell_overlay->min,   o.cell_overlay->max, o.cell_overlay->kind,
-                        o.cell_overlay->title, style.label_scale,   style.text_color};
+                        o.cell_overlay->title, style.label_size,    style.text_color};
   }
 }
 
@@ -231,8 +238,7 @@ void SetColorBars(const ElevationMap& map, const MapFigureOptions& o, Layout& L)
 // margin_left_px, and the colour bars right of it; sets the figure's width [px].
 void PlaceMapAndBars(const MapFigureOptions& o, int margin_left_px, int w, int h, Layout& L) {
   const FigureStyle& style = o.style;
-  const int title_h =
-      o.title.empty() ? 0 : Image::TextHeight(o.title, style.title_scale) + 4 * style.title_scale;
+  const int title_h = o.title.empty() ? 0 : TextHeight(o.title, style.title_size) + 12;
   int bar_title_h = L.any_valid ? ColorBarTitleHeight(L.elevation_bar) : 0;
   if (L.overlay_bar) bar_title_h = std::max(bar_title_h, ColorBarTitleHeight(*L.overlay_bar));
   L.bar_title_h = bar_title_h;
@@ -256,7 +262,7 @@ void PlaceMapAndBars(const MapFigureOptions& o, int margin_left_px, int w, int h
 // figure [px] where the title would not fit.
 void FitTitle(const MapFigureOptions& o, Layout& L) {
   const int w = L.plot.width;
-  const int title_w = Image::TextWidth(o.title, o.style.title_scale);
+  const int title_w = TextWidth(o.title, o.style.title_size);
   const int title_left = L.plot.x + w / 2 - title_w / 2;
   if (title_left < kPad) {
     const int shift = kPad - title_left;
@@ -297,9 +303,9 @@ void CollectLegend(const ElevationMap& map, const MapFigureOptions& o, Layout& L
     AddLegend(L.legend, seen, {"candidate region", colors::kRed, LegendEntry::Symbol::kBox});
   }
   if (!o.chosen_footholds_W.empty()) {
-    AddLegend(
-        L.legend, seen,
-        {"chosen foothold", kChosenColor, LegendEntry::Symbol::kMarker, MarkerShape::kDiamond});
+    AddLegend(L.legend, seen,
+              {"chosen foothold", kChosenColor, LegendEntry::Symbol::kMarker,
+               MarkerShape::kHollowDiamond});
   }
   for (const MapPolygonOverlay& p : o.polygons) {
     AddLegend(L.legend, seen, {p.legend, p.color, LegendEntry::Symbol::kBox});
@@ -348,32 +354,179 @@ Layout ComputeLayout(const ElevationMap& map, const MapFigureOptions& o) {
   return L;
 }
 
-PixelPoint ToLocal(const PlotTransform& t, const Eigen::Vector2d& p_W) {
+PixelPoint ToPixel(const PlotTransform& t, const Eigen::Vector2d& p_W) {
   return t.ToPixel(p_W.x(), p_W.y());
 }
 
-void DrawOutlineWithHalo(Image& image, std::span<const PixelPoint> corners, Rgb color,
-                         double thickness) {
-  image.DrawPolygon(corners, colors::kWhite, thickness + 2.0);
-  image.DrawPolygon(corners, color, thickness);
+std::vector<PixelPoint> ToPixels(const PlotTransform& t, std::span<const Eigen::Vector2d> p_W) {
+  std::vector<PixelPoint> pixels;
+  for (const Eigen::Vector2d& p : p_W) pixels.push_back(ToPixel(t, p));
+  return pixels;
 }
 
-// The marker labels of `o` placed inside the map area, in its local pixels.
+void DrawOutlineWithHalo(Canvas& canvas, std::span<const PixelPoint> corners, Rgb color,
+                         double thickness) {
+  canvas.DrawPolygon(corners, colors::kWhite, thickness + 2.0);
+  canvas.DrawPolygon(corners, color, thickness);
+}
+
+// True when the convex polygons a and b overlap (no separating axis among both polygons' edge
+// normals; touching counts as apart).
+bool ConvexOverlap(std::span<const PixelPoint> a, std::span<const PixelPoint> b) {
+  const auto separated_along_edges_of = [](std::span<const PixelPoint> p,
+                                           std::span<const PixelPoint> q) {
+    for (std::size_t k = 0; k < p.size(); ++k) {
+      const PixelPoint& u = p[k];
+      const PixelPoint& v = p[(k + 1) % p.size()];
+      const double nx = v.y - u.y, ny = u.x - v.x;
+      double p_lo = 1e300, p_hi = -1e300, q_lo = 1e300, q_hi = -1e300;
+      for (const PixelPoint& c : p) {
+        p_lo = std::min(p_lo, c.x * nx + c.y * ny);
+        p_hi = std::max(p_hi, c.x * nx + c.y * ny);
+      }
+      for (const PixelPoint& c : q) {
+        q_lo = std::min(q_lo, c.x * nx + c.y * ny);
+        q_hi = std::max(q_hi, c.x * nx + c.y * ny);
+      }
+      if (p_hi <= q_lo || q_hi <= p_lo) return true;
+    }
+    return false;
+  };
+  return !separated_along_edges_of(a, b) && !separated_along_edges_of(b, a);
+}
+
+std::array<PixelPoint, 4> BoxCorners(const PixelRect& b) {
+  const double x0 = b.x - 0.5, y0 = b.y - 0.5, x1 = b.x + b.width - 0.5, y1 = b.y + b.height - 0.5;
+  return {PixelPoint{x0, y0}, PixelPoint{x1, y0}, PixelPoint{x1, y1}, PixelPoint{x0, y1}};
+}
+
+bool Inside(const PixelRect& b, const PixelRect& bounds) {
+  return b.x >= bounds.x && b.y >= bounds.y && b.right() <= bounds.right() &&
+         b.bottom() <= bounds.bottom();
+}
+
+// Shifts p so that its box lies inside `bounds` (its top-left corner kept inside when the text
+// is larger than `bounds`).
+void ShiftInside(LabelPlacement& p, const PixelRect& bounds) {
+  int dx = std::min(0, bounds.right() - p.box.right());
+  int dy = std::min(0, bounds.bottom() - p.box.bottom());
+  dx = std::max(dx, bounds.x - p.box.x);
+  dy = std::max(dy, bounds.y - p.box.y);
+  p.x += dx;
+  p.y += dy;
+  p.box.x += dx;
+  p.box.y += dy;
+}
+
+// Every label of `o` placed inside the map area (figure pixels `L.plot`): the region labels
+// outside their regions, clear of the regions and of each other, then the marker labels.
 std::vector<std::pair<LabelPlacement, std::string>> PlaceLabels(const Layout& L,
                                                                 const MapFigureOptions& o) {
-  const PixelRect bounds{0, 0, L.plot.width, L.plot.height};
-  const PlotTransform local(bounds, L.x_range, L.y_range);
+  const PlotTransform t(L.plot, L.x_range, L.y_range);
+  std::vector<std::vector<PixelPoint>> regions;
+  for (const auto& region : o.candidate_regions_W) regions.push_back(ToPixels(t, region));
+  const PixelPoint body =
+      o.body_center_W ? ToPixel(t, *o.body_center_W)
+                      : PixelPoint{L.plot.x + L.plot.width / 2.0, L.plot.y + L.plot.height / 2.0};
   std::vector<std::pair<LabelPlacement, std::string>> labels;
-  const auto add = [&](const Eigen::Vector2d& p_W, double offset_px, const std::string& text) {
-    if (text.empty()) return;
-    labels.emplace_back(PlaceMarkerLabel(ToLocal(local, p_W), offset_px, text, bounds, o.style),
-                        text);
+  std::vector<PixelRect> taken;
+  const auto add = [&](LabelPlacement p, const std::string& text) {
+    taken.push_back(p.box);
+    labels.emplace_back(std::move(p), text);
   };
-  for (std::size_t k = 0; k < o.default_foothold_labels.size(); ++k) {
-    add(o.default_footholds_W[k], 8.0, o.default_foothold_labels[k]);
+  for (std::size_t k = 0; k < o.candidate_region_labels.size(); ++k) {
+    if (o.candidate_region_labels[k].empty()) continue;
+    add(PlaceRegionLabel(regions[k], body, 5.0, o.candidate_region_labels[k], L.plot, regions,
+                         taken, o.style),
+        o.candidate_region_labels[k]);
   }
-  for (const MapPointOverlay& p : o.points) add(p.p_W, p.radius_px, p.text);
+  for (std::size_t k = 0; k < o.default_foothold_labels.size(); ++k) {
+    if (o.default_foothold_labels[k].empty()) continue;
+    add(PlaceMarkerLabel(ToPixel(t, o.default_footholds_W[k]), 8.0, o.default_foothold_labels[k],
+                         L.plot, o.style),
+        o.default_foothold_labels[k]);
+  }
+  for (const MapPointOverlay& p : o.points) {
+    if (p.text.empty()) continue;
+    add(PlaceMarkerLabel(ToPixel(t, p.p_W), p.radius_px, p.text, L.plot, o.style), p.text);
+  }
   return labels;
+}
+
+// One pixel per drawn cell (row 0 the window's top row j1) in its fill, kInvalidColor where
+// nothing paints it; and per hatched class, the boxes of its cells in figure pixels.
+struct CellPicture {
+  Image raster;
+  std::vector<std::pair<Rgb, std::vector<PixelBox>>> hatches;
+};
+
+CellPicture PaintCells(const ElevationMap& map, const MapFigureOptions& o, const Layout& L,
+                       const PlotTransform& t) {
+  const GridGeometry& g = map.geometry();
+  CellPicture picture{Image(L.i1 - L.i0 + 1, L.j1 - L.j0 + 1, kInvalidColor), {}};
+  std::vector<std::vector<PixelBox>> hatched(
+      o.cell_categories ? o.cell_categories->categories.size() : 0);
+  for (int j = L.j0; j <= L.j1; ++j) {
+    for (int i = L.i0; i <= L.i1; ++i) {
+      int category = -1;
+      const auto fill = CellFill(map, o, L.elevation, g.Linear({i, j}), &category);
+      if (!fill) continue;
+      picture.raster.SetPixel(i - L.i0, L.j1 - j, *fill);
+      if (category < 0 || !o.cell_categories->categories[static_cast<std::size_t>(category)].hatch)
+        continue;
+      const double x0 = g.origin.x() + i * g.resolution_m, y0 = g.origin.y() + j * g.resolution_m;
+      const PixelPoint a = t.ToPixel(x0, y0 + g.resolution_m);
+      const PixelPoint b = t.ToPixel(x0 + g.resolution_m, y0);
+      hatched[static_cast<std::size_t>(category)].push_back({a.x, a.y, b.x, b.y});
+    }
+  }
+  for (std::size_t k = 0; k < hatched.size(); ++k) {
+    if (!hatched[k].empty()) {
+      picture.hatches.emplace_back(*o.cell_categories->categories[k].hatch, std::move(hatched[k]));
+    }
+  }
+  return picture;
+}
+
+// The overlays in the map area, back to front: regions, polygons, arrows, chosen footholds,
+// default footholds, body centre, extra points, labels.
+void DrawOverlays(Canvas& canvas, const Layout& L, const MapFigureOptions& o,
+                  const PlotTransform& t) {
+  for (const auto& region : o.candidate_regions_W) {
+    DrawOutlineWithHalo(canvas, ToPixels(t, region), colors::kRed, 2.0);
+  }
+  for (const MapPolygonOverlay& p : o.polygons) {
+    DrawOutlineWithHalo(canvas, ToPixels(t, p.corners_W), p.color, p.thickness_px);
+  }
+  if (o.body_center_W && o.heading_rad) {
+    const Eigen::Vector2d tip =
+        *o.body_center_W + o.heading_arrow_length_m *
+                               Eigen::Vector2d(std::cos(*o.heading_rad), std::sin(*o.heading_rad));
+    canvas.DrawArrow(ToPixel(t, *o.body_center_W), ToPixel(t, tip), colors::kGreen, 3.0, 14.0);
+  }
+  for (const MapArrowOverlay& a : o.arrows) {
+    canvas.DrawArrow(ToPixel(t, a.from_W), ToPixel(t, a.to_W), a.color, a.thickness_px,
+                     4.0 * a.thickness_px + 2.0);
+  }
+  // The chosen foothold's hollow diamond (inner radius 8 px) before the default's dot (5 px):
+  // the dot stays whole at any distance and the larger outline is never covered.
+  for (const Eigen::Vector2d& p : o.chosen_footholds_W) {
+    DrawMarker(canvas, ToPixel(t, p), MarkerShape::kHollowDiamond, kChosenColor, 11.0, 3.0);
+  }
+  for (const Eigen::Vector2d& p : o.default_footholds_W) {
+    DrawMarker(canvas, ToPixel(t, p), MarkerShape::kDot, colors::kRed, 5.0);
+  }
+  if (o.body_center_W) {
+    const PixelPoint c = ToPixel(t, *o.body_center_W);
+    canvas.DrawCircle(c, 9.0, colors::kWhite, 5.0);
+    canvas.DrawCircle(c, 9.0, colors::kGreen, 3.0);
+  }
+  for (const MapPointOverlay& p : o.points) {
+    DrawMarker(canvas, ToPixel(t, p.p_W), p.shape, p.color, p.radius_px);
+  }
+  for (const auto& [p, text] : PlaceLabels(L, o)) {
+    canvas.DrawText(p.x, p.y, text, colors::kBlack, p.style);
+  }
 }
 
 }  // namespace
@@ -394,28 +547,73 @@ LabelPlacement PlaceMarkerLabel(PixelPoint at, double offset_px, const std::stri
     LabelPlacement p;
     p.x = static_cast<int>(std::lround(at.x + c.sx * offset_px));
     p.y = static_cast<int>(std::lround(at.y + c.sy * offset_px));
-    p.style = {style.label_scale, c.align, c.baseline, false, colors::kWhite};
-    p.box = Image::TextBounds(p.x, p.y, text, p.style);
+    p.style = {style.label_size, c.align, c.baseline, false, colors::kWhite};
+    p.box = TextBounds(p.x, p.y, text, p.style);
     return p;
-  };
-  const auto inside = [&](const PixelRect& b) {
-    return b.x >= bounds.x && b.y >= bounds.y && b.right() <= bounds.right() &&
-           b.bottom() <= bounds.bottom();
   };
   for (const Corner& c : kCorners) {
     const LabelPlacement p = place(c);
-    if (inside(p.box)) return p;
+    if (Inside(p.box, bounds)) return p;
   }
   LabelPlacement p = place(kCorners[0]);
-  // Shift right/down past the far edges first, then left/up so the top-left stays inside.
-  int dx = std::min(0, bounds.right() - p.box.right());
-  int dy = std::min(0, bounds.bottom() - p.box.bottom());
-  dx = std::max(dx, bounds.x - p.box.x);
-  dy = std::max(dy, bounds.y - p.box.y);
-  p.x += dx;
-  p.y += dy;
-  p.box.x += dx;
-  p.box.y += dy;
+  ShiftInside(p, bounds);
+  return p;
+}
+
+LabelPlacement PlaceRegionLabel(std::span<const PixelPoint> region, PixelPoint away_from,
+                                double gap_px, const std::string& text, const PixelRect& bounds,
+                                const std::vector<std::vector<PixelPoint>>& obstacles,
+                                const std::vector<PixelRect>& taken, const FigureStyle& style) {
+  const TextStyle text_style{style.label_size, TextAlign::kCenter, TextBaseline::kMiddle, false,
+                             colors::kWhite};
+  const PixelRect size = TextBounds(0.0, 0.0, text, text_style);
+  // One place per side: beyond its middle along its outward normal, the text's half extent
+  // along that normal plus the gap out.
+  struct Place {
+    double outwardness;
+    LabelPlacement p;
+  };
+  std::vector<Place> places;
+  double cx = 0.0, cy = 0.0;
+  for (const PixelPoint& c : region) cx += c.x / region.size(), cy += c.y / region.size();
+  for (std::size_t k = 0; k < region.size(); ++k) {
+    const PixelPoint& u = region[k];
+    const PixelPoint& v = region[(k + 1) % region.size()];
+    const PixelPoint mid{(u.x + v.x) / 2.0, (u.y + v.y) / 2.0};
+    double nx = mid.x - cx, ny = mid.y - cy;
+    const double len = std::hypot(nx, ny);
+    if (!(len > 0.0)) continue;
+    nx /= len;
+    ny /= len;
+    const double reach = gap_px + (std::abs(nx) * size.width + std::abs(ny) * size.height) / 2.0;
+    LabelPlacement p;
+    p.x = static_cast<int>(std::lround(mid.x + nx * reach));
+    p.y = static_cast<int>(std::lround(mid.y + ny * reach));
+    p.style = text_style;
+    p.box = TextBounds(p.x, p.y, text, text_style);
+    places.push_back({nx * (cx - away_from.x) + ny * (cy - away_from.y), p});
+  }
+  FOOTHOLD_CHECK(!places.empty(), "a region label '" << text << "' for a region of no extent");
+  std::stable_sort(places.begin(), places.end(),
+                   [](const Place& a, const Place& b) { return a.outwardness > b.outwardness; });
+  const auto clear = [&](const PixelRect& box) {
+    const std::array<PixelPoint, 4> corners = BoxCorners(box);
+    for (const auto& polygon : obstacles) {
+      if (ConvexOverlap(corners, polygon)) return false;
+    }
+    for (const PixelRect& other : taken) {
+      if (ConvexOverlap(corners, BoxCorners(other))) return false;
+    }
+    return true;
+  };
+  for (const Place& place : places) {
+    if (Inside(place.p.box, bounds) && clear(place.p.box)) return place.p;
+  }
+  for (const Place& place : places) {
+    if (Inside(place.p.box, bounds)) return place.p;
+  }
+  LabelPlacement p = places.front().p;
+  ShiftInside(p, bounds);
   return p;
 }
 
@@ -423,9 +621,7 @@ std::vector<PixelRect> ElevationFigureLabelBoxes(const ElevationMap& map,
                                                  const MapFigureOptions& options) {
   const Layout L = ComputeLayout(map, options);
   std::vector<PixelRect> boxes;
-  for (const auto& [p, text] : PlaceLabels(L, options)) {
-    boxes.push_back({p.box.x + L.plot.x, p.box.y + L.plot.y, p.box.width, p.box.height});
-  }
+  for (const auto& [p, text] : PlaceLabels(L, options)) boxes.push_back(p.box);
   return boxes;
 }
 
@@ -434,84 +630,23 @@ PlotTransform ElevationFigureTransform(const ElevationMap& map, const MapFigureO
   return PlotTransform(L.plot, L.x_range, L.y_range);
 }
 
-Image RenderElevationMapFigure(const ElevationMap& map, const MapFigureOptions& o) {
+Figure RenderElevationMapFigure(const ElevationMap& map, const MapFigureOptions& o) {
   const Layout L = ComputeLayout(map, o);
-  const FigureStyle& style = o.style;
-  const GridGeometry& g = map.geometry();
-
-  // The map area is drawn in its own image so overlays are clipped to it.
-  Image plot(L.plot.width, L.plot.height, kInvalidColor);
-  const PlotTransform local({0, 0, L.plot.width, L.plot.height}, L.x_range, L.y_range);
-  for (int py = 0; py < plot.height(); ++py) {
-    const double y = local.YAt(py);
-    for (int px = 0; px < plot.width(); ++px) {
-      CellIndex c = g.UncheckedCellAt({local.XAt(px), y});
-      // Pixel centres lie inside the window; only rounding at its far edge can step outside.
-      c.i = std::clamp(c.i, L.i0, L.i1);
-      c.j = std::clamp(c.j, L.j0, L.j1);
-      int category = -1;
-      const auto fill = CellFill(map, o, L.elevation, g.Linear(c), &category);
-      if (!fill) continue;
-      const auto& hatch =
-          category >= 0 ? o.cell_categories->categories[static_cast<std::size_t>(category)].hatch
-                        : std::nullopt;
-      plot.SetPixel(px, py, hatch && HatchPixel(px, py) ? *hatch : *fill);
-    }
-  }
-
-  // Overlays, back to front.
-  for (const auto& region : o.candidate_regions_W) {
-    std::array<PixelPoint, 4> corners;
-    for (std::size_t k = 0; k < 4; ++k) corners[k] = ToLocal(local, region[k]);
-    DrawOutlineWithHalo(plot, corners, colors::kRed, 2.0);
-  }
-  for (const MapPolygonOverlay& p : o.polygons) {
-    std::vector<PixelPoint> corners;
-    for (const Eigen::Vector2d& c : p.corners_W) corners.push_back(ToLocal(local, c));
-    DrawOutlineWithHalo(plot, corners, p.color, p.thickness_px);
-  }
-  if (o.body_center_W && o.heading_rad) {
-    const Eigen::Vector2d tip =
-        *o.body_center_W + o.heading_arrow_length_m *
-                               Eigen::Vector2d(std::cos(*o.heading_rad), std::sin(*o.heading_rad));
-    plot.DrawArrow(ToLocal(local, *o.body_center_W), ToLocal(local, tip), colors::kGreen, 3.0,
-                   14.0);
-  }
-  for (const MapArrowOverlay& a : o.arrows) {
-    plot.DrawArrow(ToLocal(local, a.from_W), ToLocal(local, a.to_W), a.color, a.thickness_px,
-                   4.0 * a.thickness_px + 2.0);
-  }
-  for (const auto& [p, text] : PlaceLabels(L, o)) {
-    plot.DrawText(p.x, p.y, text, colors::kBlack, p.style);
-  }
-  for (const Eigen::Vector2d& p : o.default_footholds_W) {
-    DrawMarker(plot, ToLocal(local, p), MarkerShape::kDot, colors::kRed, 6.0);
-  }
-  for (const Eigen::Vector2d& p : o.chosen_footholds_W) {
-    DrawMarker(plot, ToLocal(local, p), MarkerShape::kDiamond, kChosenColor, 9.0);
-  }
-  if (o.body_center_W) {
-    const PixelPoint c = ToLocal(local, *o.body_center_W);
-    plot.DrawCircle(c, 9.0, colors::kWhite, 5.0);
-    plot.DrawCircle(c, 9.0, colors::kGreen, 3.0);
-  }
-  for (const MapPointOverlay& p : o.points) {
-    DrawMarker(plot, ToLocal(local, p.p_W), p.shape, p.color, p.radius_px);
-  }
-
-  Image figure(L.width, L.height, style.background);
-  for (int py = 0; py < plot.height(); ++py) {
-    for (int px = 0; px < plot.width(); ++px) {
-      figure.SetPixel(L.plot.x + px, L.plot.y + py, plot.pixel(px, py));
-    }
-  }
   const PlotTransform t(L.plot, L.x_range, L.y_range);
-  DrawAxes(figure, t, L.axes, style);
-  DrawTitle(figure, L.plot, o.title, style, 8 + L.bar_title_h);
-  if (L.any_valid) DrawColorBar(figure, L.elevation_bar_rect, L.elevation_bar);
-  if (L.overlay_bar) DrawColorBar(figure, L.overlay_bar_rect, *L.overlay_bar);
-  DrawLegend(figure, L.legend_x, L.legend_y, L.legend, L.legend_columns, style);
-  return figure;
+  Canvas canvas(L.width, L.height, o.style.background);
+  canvas.PushClip(L.plot);
+  const CellPicture cells = PaintCells(map, o, L, t);
+  canvas.DrawRaster(cells.raster, {L.plot.x - 0.5, L.plot.y - 0.5, L.plot.x + L.plot.width - 0.5,
+                                   L.plot.y + L.plot.height - 0.5});
+  for (const auto& [color, boxes] : cells.hatches) canvas.Hatch(boxes, color);
+  DrawOverlays(canvas, L, o, t);
+  canvas.PopClip();
+  DrawAxes(canvas, t, L.axes, o.style);
+  DrawTitle(canvas, L.plot, o.title, o.style, 8 + L.bar_title_h);
+  if (L.any_valid) DrawColorBar(canvas, L.elevation_bar_rect, L.elevation_bar);
+  if (L.overlay_bar) DrawColorBar(canvas, L.overlay_bar_rect, *L.overlay_bar);
+  DrawLegend(canvas, L.legend_x, L.legend_y, L.legend, L.legend_columns, o.style);
+  return canvas.Finish();
 }
 
 }  // namespace foothold

@@ -26,11 +26,11 @@ std::string HtmlEscape(std::string_view text) {
 HtmlReport::HtmlReport(std::string title) : title_(std::move(title)) {}
 
 void HtmlReport::AddSection(std::string title) {
-  blocks_.push_back({Kind::kSection, std::move(title), {}, {}, {}, {}});
+  blocks_.push_back({Kind::kSection, std::move(title), {}, {}, {}, {}, {}});
 }
 
 void HtmlReport::AddParagraph(std::string text) {
-  blocks_.push_back({Kind::kParagraph, std::move(text), {}, {}, {}, {}});
+  blocks_.push_back({Kind::kParagraph, std::move(text), {}, {}, {}, {}, {}});
 }
 
 void HtmlReport::AddLinkedParagraph(std::string text, std::string link_text, std::string href) {
@@ -39,11 +39,11 @@ void HtmlReport::AddLinkedParagraph(std::string text, std::string link_text, std
     throw InputError("report link '" + href + "' is not a path relative to the report's folder.");
   }
   blocks_.push_back(
-      {Kind::kLinkedParagraph, std::move(text), std::move(href), {}, {}, std::move(link_text)});
+      {Kind::kLinkedParagraph, std::move(text), std::move(href), {}, {}, std::move(link_text), {}});
 }
 
 void HtmlReport::AddPreformatted(std::string text) {
-  blocks_.push_back({Kind::kPreformatted, std::move(text), {}, {}, {}, {}});
+  blocks_.push_back({Kind::kPreformatted, std::move(text), {}, {}, {}, {}, {}});
 }
 
 void HtmlReport::AddTable(std::vector<std::string> header,
@@ -56,26 +56,43 @@ void HtmlReport::AddTable(std::vector<std::string> header,
       throw InputError(msg.str());
     }
   }
-  blocks_.push_back({Kind::kTable, {}, {}, std::move(header), std::move(rows), {}});
+  blocks_.push_back({Kind::kTable, {}, {}, std::move(header), std::move(rows), {}, {}});
 }
 
-void HtmlReport::AddImage(std::string relative_path, std::string caption) {
-  const bool absolute =
-      !relative_path.empty() && (relative_path[0] == '/' || relative_path[0] == '\\');
-  const bool url = relative_path.find(':') != std::string::npos;
+namespace {
+
+// InputError unless `path` is a file name relative to the report's folder: not empty, not
+// absolute, not a URL, no "..".
+void RequireRelativeFile(const std::string& path) {
+  const bool absolute = !path.empty() && (path[0] == '/' || path[0] == '\\');
+  const bool url = path.find(':') != std::string::npos;
   bool parent = false;
   std::size_t start = 0;
-  while (start <= relative_path.size()) {
-    std::size_t end = relative_path.find_first_of("/\\", start);
-    if (end == std::string::npos) end = relative_path.size();
-    if (relative_path.compare(start, end - start, "..") == 0) parent = true;
+  while (start <= path.size()) {
+    std::size_t end = path.find_first_of("/\\", start);
+    if (end == std::string::npos) end = path.size();
+    if (path.compare(start, end - start, "..") == 0) parent = true;
     start = end + 1;
   }
-  if (relative_path.empty() || absolute || url || parent) {
-    throw InputError("report image path '" + relative_path +
+  if (path.empty() || absolute || url || parent) {
+    throw InputError("report image path '" + path +
                      "' is not a file name relative to the report's folder.");
   }
-  blocks_.push_back({Kind::kImage, std::move(caption), std::move(relative_path), {}, {}, {}});
+}
+
+}  // namespace
+
+void HtmlReport::AddImage(std::string relative_path, std::string caption) {
+  RequireRelativeFile(relative_path);
+  blocks_.push_back({Kind::kImage, std::move(caption), std::move(relative_path), {}, {}, {}, {}});
+}
+
+void HtmlReport::AddFigure(const Figure& figure, std::string png_file, std::string caption) {
+  if (!png_file.empty()) RequireRelativeFile(png_file);
+  std::string svg = figure.ToSvg("fig" + std::to_string(++figures_));
+  svg.insert(4, " role=\"img\" aria-label=\"" + HtmlEscape(caption) + "\"");
+  blocks_.push_back(
+      {Kind::kFigure, std::move(caption), std::move(png_file), {}, {}, {}, std::move(svg)});
 }
 
 namespace {
@@ -92,7 +109,7 @@ th, td { border: 1px solid #d0d7de; padding: .3em .7em; text-align: right; }
 th { background: #f0f3f6; }
 td:first-child, th:first-child { text-align: left; }
 figure { margin: 1.2em 0; }
-figure img { max-width: 100%; border: 1px solid #e1e4e8; }
+figure img, figure svg { max-width: 100%; height: auto; border: 1px solid #e1e4e8; }
 figcaption { color: #555; font-size: .9em; margin-top: .3em; }
 )css";
 
@@ -133,6 +150,14 @@ std::string HtmlReport::ToHtml() const {
             << "\">\n";
         if (!b.text.empty()) out << "<figcaption>" << HtmlEscape(b.text) << "</figcaption>\n";
         out << "</figure>\n";
+        break;
+      case Kind::kFigure:
+        out << "<figure>\n" << b.svg << "<figcaption>" << HtmlEscape(b.text);
+        if (!b.path.empty()) {
+          out << (b.text.empty() ? "" : " ") << "(<a href=\"" << HtmlEscape(b.path)
+              << "\">PNG</a>)";
+        }
+        out << "</figcaption>\n</figure>\n";
         break;
     }
   }

@@ -81,7 +81,7 @@ std::vector<LegendEntry> LegendEntries(const std::vector<LineSeries>& series,
 
 /// The height of one row of vertical-marker labels [px].
 int MarkerRowHeight(const FigureStyle& style) {
-  return Image::TextHeight("0", style.tick_scale) + 6;
+  return TextHeight("0", style.tick_size) + 6;
 }
 
 /// A vertical marker's label and the row above the plot area it sits in (0 lowest).
@@ -108,7 +108,7 @@ MarkerLabels PlaceMarkerLabels(const std::vector<VerticalMarker>& markers, const
             [](const auto& a, const auto& b) { return a.first < b.first; });
   std::vector<double> row_right;  // Right edge of the last label in each row [px].
   for (const auto& [c, m] : sorted) {
-    const double half = Image::TextWidth(m->label, style.tick_scale) / 2.0;
+    const double half = TextWidth(m->label, style.tick_size) / 2.0;
     std::size_t row = 0;
     while (row < row_right.size() && c - half < row_right[row] + 8) ++row;
     if (row == row_right.size()) row_right.push_back(0.0);
@@ -156,43 +156,26 @@ PlotLayout LayOutPlot(const LayoutInputs& in, const std::vector<VerticalMarker>&
   return l;
 }
 
-/// Draws the series `s` into the plot area's image `plot`: lines through its runs of finite
-/// points, and its markers.
-void DrawSeries(Image& plot, const PlotTransform& local, const LineSeries& s) {
-  std::vector<PixelPoint> run;
-  auto flush = [&]() {
-    if (run.size() >= 2) {
-      if (s.dashed) {
-        plot.DrawDashedPolyline(run, s.color, s.thickness_px, 8.0, 5.0);
-      } else {
-        for (std::size_t k = 1; k < run.size(); ++k) {
-          plot.DrawLine(run[k - 1], run[k], s.color, s.thickness_px);
-        }
-      }
-    }
-    run.clear();
-  };
+/// Draws the series `s` with `t`: lines through its runs of finite points, and its markers.
+void DrawSeries(Canvas& canvas, const PlotTransform& t, const LineSeries& s) {
+  constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+  std::vector<PixelPoint> points;
   for (std::size_t k = 0; k < s.x.size(); ++k) {
-    if (!std::isfinite(s.x[k]) || !std::isfinite(s.y[k])) {
-      flush();
-      continue;
-    }
-    run.push_back(local.ToPixel(s.x[k], s.y[k]));
+    const bool finite = std::isfinite(s.x[k]) && std::isfinite(s.y[k]);
+    points.push_back(finite ? t.ToPixel(s.x[k], s.y[k]) : PixelPoint{kNan, kNan});
   }
-  flush();
-  if (s.marker) {
-    for (std::size_t k = 0; k < s.x.size(); ++k) {
-      if (!std::isfinite(s.x[k]) || !std::isfinite(s.y[k])) continue;
-      DrawMarker(plot, local.ToPixel(s.x[k], s.y[k]), *s.marker, s.color,
-                 2.0 * s.thickness_px + 2.0);
-    }
+  canvas.DrawPolyline(points, s.color, s.thickness_px,
+                      s.dashed ? std::optional<Dash>(Dash{8.0, 5.0}) : std::nullopt);
+  if (!s.marker) return;
+  for (const PixelPoint& p : points) {
+    if (std::isfinite(p.x)) DrawMarker(canvas, p, *s.marker, s.color, 2.0 * s.thickness_px + 2.0);
   }
 }
 
 /// Draws the placed marker labels in their rows above the plot area of `t`.
-void DrawMarkerLabels(Image& figure, const PlotTransform& t, const MarkerLabels& labels,
+void DrawMarkerLabels(Canvas& figure, const PlotTransform& t, const MarkerLabels& labels,
                       const PlotLayout& layout, const FigureStyle& style) {
-  const TextStyle marker_style{style.tick_scale, TextAlign::kCenter, TextBaseline::kBottom};
+  const TextStyle marker_style{style.tick_size, TextAlign::kCenter, TextBaseline::kBottom};
   const int marker_row_h = MarkerRowHeight(style);
   for (const MarkerLabel& l : labels.placed) {
     const int c = static_cast<int>(std::lround(t.ToPixel(l.marker->x, 0.0).x));
@@ -248,7 +231,7 @@ void LinePlot::SetYRange(AxisRange range) {
   y_range_ = range;
 }
 
-Image LinePlot::Render(int width_px, int height_px) const {
+Figure LinePlot::Render(int width_px, int height_px) const {
   const DataExtent extent = ExtentOf(series_, markers_, bands_);
   if ((!x_range_ && !(extent.x_hi >= extent.x_lo)) ||
       (!y_range_ && !(extent.y_hi >= extent.y_lo))) {
@@ -261,22 +244,27 @@ Image LinePlot::Render(int width_px, int height_px) const {
   AxesOptions axes;
   axes.x_label = x_label_;
   axes.y_label = y_label_;
-  const int title_h =
-      title_.empty() ? 0 : Image::TextHeight(title_, style.title_scale) + 4 * style.title_scale;
+  const int title_h = title_.empty() ? 0 : TextHeight(title_, style.title_size) + 12;
   const auto [legend_w, legend_h] = LegendSize(legend, 1, style);
-  const PlotLayout layout = LayOutPlot(
-      {width_px, height_px, title_h, legend.empty() ? 0 : legend_w + kLegendGap, x_range, y_range},
-      markers_, axes, style);
+  const int caption_h = caption_.empty() ? 0
+                                         : TextHeight(caption_, style.tick_size) +
+                                               static_cast<int>(Descent(style.tick_size)) + 12;
+  const PlotLayout layout =
+      LayOutPlot({width_px, height_px - caption_h, title_h,
+                  legend.empty() ? 0 : legend_w + kLegendGap, x_range, y_range},
+                 markers_, axes, style);
+  if (layout.plot_w < 40 || layout.plot_h < 40) {
+    std::ostringstream msg;
+    msg << "line plot '" << title_ << "': an image of " << width_px << " x " << height_px
+        << " px leaves no room for the plot area.";
+    throw InputError(msg.str());
+  }
   const PixelRect area{layout.left, layout.top, layout.plot_w, layout.plot_h};
   const PlotTransform t(area, x_range, y_range);
-  const PlotTransform local({0, 0, layout.plot_w, layout.plot_h}, x_range, y_range);
-  const Image plot = DrawPlotArea(local, axes);
-  Image figure(width_px, height_px, style.background);
-  for (int py = 0; py < layout.plot_h; ++py) {
-    for (int px = 0; px < layout.plot_w; ++px) {
-      figure.SetPixel(layout.left + px, layout.top + py, plot.pixel(px, py));
-    }
-  }
+  Canvas figure(width_px, height_px, style.background);
+  figure.PushClip(area);
+  DrawPlotArea(figure, t, axes);
+  figure.PopClip();
   DrawAxes(figure, t, axes, style);
   DrawMarkerLabels(figure, t,
                    PlaceMarkerLabels(markers_, x_range, layout.left, layout.plot_w, style), layout,
@@ -284,30 +272,29 @@ Image LinePlot::Render(int width_px, int height_px) const {
   DrawTitle(figure, area, title_, style, 10 + layout.marker_rows * MarkerRowHeight(style));
   if (!legend.empty())
     DrawLegend(figure, area.x + area.width + kLegendGap, area.y, legend, 1, style);
-  return figure;
+  if (!caption_.empty()) {
+    figure.DrawText(kPad, height_px - kPad - caption_h + 12, caption_, style.text_color,
+                    {style.tick_size, TextAlign::kLeft, TextBaseline::kTop});
+  }
+  return figure.Finish();
 }
 
-Image LinePlot::DrawPlotArea(const PlotTransform& local, const AxesOptions& axes) const {
-  const FigureStyle& style = style_;
-  const int plot_w = local.area().width, plot_h = local.area().height;
-  Image plot(plot_w, plot_h, style.background);
+void LinePlot::DrawPlotArea(Canvas& canvas, const PlotTransform& t, const AxesOptions& axes) const {
+  const PixelRect& a = t.area();
   for (const HorizontalBand& b : bands_) {
-    const double top_px = local.ToPixel(0.0, b.y_max).y, bottom_px = local.ToPixel(0.0, b.y_min).y;
-    const int r0 = static_cast<int>(std::lround(top_px));
-    const int r1 = static_cast<int>(std::lround(bottom_px));
-    plot.FillRect({0, r0, plot_w, std::max(1, r1 - r0 + 1)}, b.color);
+    const double top = t.ToPixel(0.0, b.y_max).y, bottom = t.ToPixel(0.0, b.y_min).y;
+    canvas.FillBox({a.x - 0.5, top, a.x + a.width - 0.5, std::max(bottom, top + 1.0)}, b.color);
   }
   if (grid_) {
     AxesOptions grid = axes;
     grid.grid = true;
-    DrawAxes(plot, local, grid, style);
+    DrawAxes(canvas, t, grid, style_);
   }
   for (const VerticalMarker& m : markers_) {
-    const double c = local.ToPixel(m.x, 0.0).x;
-    plot.DrawDashedLine({c, 0.0}, {c, plot_h - 1.0}, m.color, 2.0, 7.0, 5.0);
+    const double c = t.ToPixel(m.x, 0.0).x;
+    canvas.DrawLine({c, a.y - 0.5}, {c, a.y + a.height - 0.5}, m.color, 2.0, Dash{7.0, 5.0});
   }
-  for (const LineSeries& s : series_) DrawSeries(plot, local, s);
-  return plot;
+  for (const LineSeries& s : series_) DrawSeries(canvas, t, s);
 }
 
 }  // namespace foothold

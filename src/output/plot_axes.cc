@@ -77,6 +77,10 @@ std::string FormatTick(double value, double step) {
 
 namespace {
 
+int Px(double v) {
+  return static_cast<int>(std::ceil(v));
+}
+
 double StepOf(const std::vector<double>& ticks) {
   return ticks.size() > 1 ? ticks[1] - ticks[0] : 1.0;
 }
@@ -91,14 +95,14 @@ std::vector<std::string> Labels(const std::vector<double>& ticks) {
 std::vector<double> ChooseYTicks(const AxisRange& y, int height_px, const AxesOptions& options,
                                  const FigureStyle& style) {
   if (!options.y_ticks.empty()) return options.y_ticks;
-  const int label_height = Image::TextHeight("0", style.tick_scale);
+  const int label_height = TextHeight("0", style.tick_size);
   return NiceTicks(y.min, y.max, std::max(2, height_px / (label_height * 3)));
 }
 
 std::vector<double> ChooseXTicks(const PlotTransform& t, const AxesOptions& options,
                                  const FigureStyle& style) {
   if (!options.x_ticks.empty()) return options.x_ticks;
-  const int gap = 8 * style.tick_scale;
+  const int gap = static_cast<int>(style.tick_size);
   // Fewer and fewer ticks until neighbouring labels keep `gap` between them.
   for (int max_ticks = std::max(2, t.area().width / 40); max_ticks >= 2; --max_ticks) {
     const std::vector<double> ticks = NiceTicks(t.x_range().min, t.x_range().max, max_ticks);
@@ -106,10 +110,10 @@ std::vector<double> ChooseXTicks(const PlotTransform& t, const AxesOptions& opti
     bool fits = true;
     for (std::size_t k = 1; k < ticks.size() && fits; ++k) {
       const double spacing = (ticks[k] - ticks[k - 1]) * t.x_scale();
-      const double needed = (Image::TextWidth(labels[k - 1], style.tick_scale) +
-                             Image::TextWidth(labels[k], style.tick_scale)) /
-                                2.0 +
-                            gap;
+      const double needed =
+          (TextWidth(labels[k - 1], style.tick_size) + TextWidth(labels[k], style.tick_size)) /
+              2.0 +
+          gap;
       if (spacing < needed) fits = false;
     }
     if (fits) return ticks;
@@ -120,7 +124,7 @@ std::vector<double> ChooseXTicks(const PlotTransform& t, const AxesOptions& opti
 int YTickLabelWidth(const std::vector<double>& ticks, const FigureStyle& style) {
   int widest = 0;
   for (const std::string& l : Labels(ticks)) {
-    widest = std::max(widest, Image::TextWidth(l, style.tick_scale));
+    widest = std::max(widest, TextWidth(l, style.tick_size));
   }
   return widest;
 }
@@ -135,20 +139,17 @@ AxesMargins ComputeAxesMargins(const AxisRange& y_range, int plot_height_px,
   const std::vector<double> y_ticks = ChooseYTicks(y_range, plot_height_px, options, style);
   m.left = style.tick_length_px + kTickLabelGap + YTickLabelWidth(y_ticks, style);
   if (!options.y_label.empty()) {
-    m.left += 6 * style.label_scale + Image::TextHeight(options.y_label, style.label_scale) +
-              text_metrics::kDescender * style.label_scale;
+    m.left += 12 + TextHeight(options.y_label, style.label_size) + Px(Descent(style.label_size));
   }
-  const int tick_text = Image::TextHeight("0", style.tick_scale);
-  m.bottom = style.tick_length_px + kTickLabelGap + tick_text +
-             text_metrics::kDescender * style.tick_scale;
+  const int tick_text = TextHeight("0", style.tick_size);
+  m.bottom = style.tick_length_px + kTickLabelGap + tick_text + Px(Descent(style.tick_size));
   if (!options.x_label.empty()) {
-    m.bottom += 5 * style.label_scale + Image::TextHeight(options.x_label, style.label_scale) +
-                text_metrics::kDescender * style.label_scale;
+    m.bottom += 10 + TextHeight(options.x_label, style.label_size) + Px(Descent(style.label_size));
   }
   return m;
 }
 
-void DrawAxes(Image& image, const PlotTransform& t, const AxesOptions& options,
+void DrawAxes(Canvas& canvas, const PlotTransform& t, const AxesOptions& options,
               const FigureStyle& style) {
   const PixelRect& a = t.area();
   const std::vector<double> x_ticks = ChooseXTicks(t, options, style);
@@ -166,78 +167,87 @@ void DrawAxes(Image& image, const PlotTransform& t, const AxesOptions& options,
     for (double x : x_ticks) {
       if (!options.vertical_grid_lines) break;
       const int c = column(x);
-      if (c > a.x && c < a.right()) image.FillRect({c, a.y, 1, a.height}, style.grid_color);
+      if (c > a.x && c < a.right()) canvas.FillRect({c, a.y, 1, a.height}, style.grid_color);
     }
     for (double y : y_ticks) {
       const int r = row(y);
-      if (r > a.y && r < a.bottom()) image.FillRect({a.x, r, a.width, 1}, style.grid_color);
+      if (r > a.y && r < a.bottom()) canvas.FillRect({a.x, r, a.width, 1}, style.grid_color);
     }
     return;
   }
 
   if (options.frame)
-    image.DrawRect({a.x - 1, a.y - 1, a.width + 2, a.height + 2}, style.axis_color);
-  const TextStyle x_tick_style{style.tick_scale, TextAlign::kCenter, TextBaseline::kTop};
+    canvas.DrawRect({a.x - 1, a.y - 1, a.width + 2, a.height + 2}, style.axis_color);
+  const TextStyle x_tick_style{style.tick_size, TextAlign::kCenter, TextBaseline::kTop};
   for (std::size_t k = 0; k < x_ticks.size(); ++k) {
     const int c = column(x_ticks[k]);
     if (c < a.x - 1 || c > a.right() + 1) continue;
-    image.FillRect({c, a.bottom() + 1, 1, style.tick_length_px}, style.axis_color);
-    image.DrawText(c, a.bottom() + 1 + style.tick_length_px + kTickLabelGap, x_labels[k],
-                   style.text_color, x_tick_style);
+    canvas.FillRect({c, a.bottom() + 1, 1, style.tick_length_px}, style.axis_color);
+    canvas.DrawText(c, a.bottom() + 1 + style.tick_length_px + kTickLabelGap, x_labels[k],
+                    style.text_color, x_tick_style);
   }
-  const TextStyle y_tick_style{style.tick_scale, TextAlign::kRight, TextBaseline::kMiddle};
+  const TextStyle y_tick_style{style.tick_size, TextAlign::kRight, TextBaseline::kMiddle};
   for (std::size_t k = 0; k < y_ticks.size(); ++k) {
     const int r = row(y_ticks[k]);
     if (r < a.y - 1 || r > a.bottom() + 1) continue;
-    image.FillRect({a.x - 1 - style.tick_length_px, r, style.tick_length_px, 1}, style.axis_color);
-    image.DrawText(a.x - 1 - style.tick_length_px - kTickLabelGap, r, y_labels[k], style.text_color,
-                   y_tick_style);
+    canvas.FillRect({a.x - 1 - style.tick_length_px, r, style.tick_length_px, 1}, style.axis_color);
+    canvas.DrawText(a.x - 1 - style.tick_length_px - kTickLabelGap, r, y_labels[k],
+                    style.text_color, y_tick_style);
   }
-  const int tick_text = Image::TextHeight("0", style.tick_scale);
+  const int tick_text = TextHeight("0", style.tick_size);
   if (!options.x_label.empty()) {
     const int y = a.bottom() + 1 + style.tick_length_px + kTickLabelGap + tick_text +
-                  text_metrics::kDescender * style.tick_scale + 5 * style.label_scale;
-    image.DrawText(a.x + a.width / 2, y, options.x_label, style.text_color,
-                   {style.label_scale, TextAlign::kCenter, TextBaseline::kTop});
+                  Px(Descent(style.tick_size)) + 10;
+    canvas.DrawText(a.x + a.width / 2, y, options.x_label, style.text_color,
+                    {style.label_size, TextAlign::kCenter, TextBaseline::kTop});
   }
   if (!options.y_label.empty()) {
     const AxesMargins m = ComputeAxesMargins(t.y_range(), a.height, options, style);
-    image.DrawText(a.x - 1 - m.left, a.y + a.height / 2, options.y_label, style.text_color,
-                   {style.label_scale, TextAlign::kCenter, TextBaseline::kTop, true});
+    canvas.DrawText(a.x - 1 - m.left, a.y + a.height / 2, options.y_label, style.text_color,
+                    {style.label_size, TextAlign::kCenter, TextBaseline::kTop, true});
   }
 }
 
-void DrawTitle(Image& image, const PixelRect& plot_area, const std::string& title,
+void DrawTitle(Canvas& canvas, const PixelRect& plot_area, const std::string& title,
                const FigureStyle& style, int gap_px) {
   if (title.empty()) return;
   // Centred over the plot area, but moved right or left as far as needed to stay in the image
   // (a title wider than the plot area would otherwise be cut at the left edge).
-  const int width = Image::TextWidth(title, style.title_scale);
+  const int width = TextWidth(title, style.title_size);
   const int margin = 4;
   int center = plot_area.x + plot_area.width / 2;
   center = std::max(center, margin + width / 2);
-  center = std::min(center, std::max(margin + width / 2, image.width() - margin - (width + 1) / 2));
-  image.DrawText(center, plot_area.y - gap_px, title, style.text_color,
-                 {style.title_scale, TextAlign::kCenter, TextBaseline::kBottom});
+  center =
+      std::min(center, std::max(margin + width / 2, canvas.width() - margin - (width + 1) / 2));
+  canvas.DrawText(center, plot_area.y - gap_px, title, style.text_color,
+                  {style.title_size, TextAlign::kCenter, TextBaseline::kBottom});
 }
 
-void DrawMarker(Image& image, PixelPoint c, MarkerShape shape, Rgb color, double r,
+void DrawMarker(Canvas& canvas, PixelPoint c, MarkerShape shape, Rgb color, double r,
                 double thickness) {
   const double outline = 1.5;
   switch (shape) {
     case MarkerShape::kDot:
-      image.FillCircle(c, r, colors::kWhite);
-      image.FillCircle(c, r - outline, color);
+      canvas.FillCircle(c, r, colors::kWhite);
+      canvas.FillCircle(c, r - outline, color);
       break;
-    case MarkerShape::kRing: image.DrawCircle(c, r - thickness / 2.0, color, thickness); break;
+    case MarkerShape::kRing: canvas.DrawCircle(c, r - thickness / 2.0, color, thickness); break;
     case MarkerShape::kDiamond: {
       const std::array<PixelPoint, 4> outer{PixelPoint{c.x, c.y - r}, PixelPoint{c.x + r, c.y},
                                             PixelPoint{c.x, c.y + r}, PixelPoint{c.x - r, c.y}};
       const double q = r - outline * 1.4;
       const std::array<PixelPoint, 4> inner{PixelPoint{c.x, c.y - q}, PixelPoint{c.x + q, c.y},
                                             PixelPoint{c.x, c.y + q}, PixelPoint{c.x - q, c.y}};
-      image.FillPolygon(outer, colors::kWhite);
-      image.FillPolygon(inner, color);
+      canvas.FillPolygon(outer, colors::kWhite);
+      canvas.FillPolygon(inner, color);
+      break;
+    }
+    case MarkerShape::kHollowDiamond: {
+      const double q = r - thickness / 2.0;
+      const std::array<PixelPoint, 4> path{PixelPoint{c.x, c.y - q}, PixelPoint{c.x + q, c.y},
+                                           PixelPoint{c.x, c.y + q}, PixelPoint{c.x - q, c.y}};
+      canvas.DrawPolygon(path, colors::kWhite, thickness + 2.0 * outline);
+      canvas.DrawPolygon(path, color, thickness);
       break;
     }
     case MarkerShape::kSquare: {
@@ -249,14 +259,14 @@ void DrawMarker(Image& image, PixelPoint c, MarkerShape shape, Rgb color, double
       const std::array<PixelPoint, 4> inner{
           PixelPoint{c.x - q, c.y - q}, PixelPoint{c.x + q, c.y - q}, PixelPoint{c.x + q, c.y + q},
           PixelPoint{c.x - q, c.y + q}};
-      image.FillPolygon(outer, colors::kWhite);
-      image.FillPolygon(inner, color);
+      canvas.FillPolygon(outer, colors::kWhite);
+      canvas.FillPolygon(inner, color);
       break;
     }
     case MarkerShape::kCross: {
       const double d = r * 0.75;
-      image.DrawLine({c.x - d, c.y - d}, {c.x + d, c.y + d}, color, thickness);
-      image.DrawLine({c.x - d, c.y + d}, {c.x + d, c.y - d}, color, thickness);
+      canvas.DrawLine({c.x - d, c.y - d}, {c.x + d, c.y + d}, color, thickness);
+      canvas.DrawLine({c.x - d, c.y + d}, {c.x + d, c.y - d}, color, thickness);
       break;
     }
     case MarkerShape::kTriangle: {
@@ -267,8 +277,8 @@ void DrawMarker(Image& image, PixelPoint c, MarkerShape shape, Rgb color, double
       const std::array<PixelPoint, 3> inner{PixelPoint{c.x, c.y - q},
                                             PixelPoint{c.x + q * 0.87, c.y + q * 0.5},
                                             PixelPoint{c.x - q * 0.87, c.y + q * 0.5}};
-      image.FillPolygon(outer, colors::kWhite);
-      image.FillPolygon(inner, color);
+      canvas.FillPolygon(outer, colors::kWhite);
+      canvas.FillPolygon(inner, color);
       break;
     }
   }
@@ -282,31 +292,23 @@ constexpr int kLegendSymbolGap = 8;     // Between symbol and text [px].
 constexpr int kLegendEntryGap = 22;     // Between entries of a one-row legend [px].
 
 int LegendRowHeight(const FigureStyle& style) {
-  return std::max(18, Image::TextHeight("0", style.label_scale) +
-                          (text_metrics::kDescender + 4) * style.label_scale);
+  return std::max(18, TextHeight("0", style.label_size) + Px(Descent(style.label_size)) + 8);
 }
 
 int EntryWidth(const LegendEntry& e, const FigureStyle& style) {
-  return kLegendSymbolWidth + kLegendSymbolGap + Image::TextWidth(e.name, style.label_scale);
+  return kLegendSymbolWidth + kLegendSymbolGap + TextWidth(e.name, style.label_size);
 }
 
 }  // namespace
 
-bool HatchPixel(int x, int y) {
-  constexpr int kPeriod = 6;  // Stripe spacing [px]: dense enough for a 2 cm cell at 640 px.
-  constexpr int kWidth = 2;   // Stripe width [px].
-  const int phase = ((x + y) % kPeriod + kPeriod) % kPeriod;
-  return phase < kWidth;
-}
-
-void DrawLegendSymbol(Image& image, PixelPoint c, const LegendEntry& e, int size_px) {
+void DrawLegendSymbol(Canvas& canvas, PixelPoint c, const LegendEntry& e, int size_px) {
   const double half = size_px / 2.0;
   switch (e.symbol) {
     case LegendEntry::Symbol::kLine:
-      image.DrawLine({c.x - half, c.y}, {c.x + half, c.y}, e.color, 3.0);
+      canvas.DrawLine({c.x - half, c.y}, {c.x + half, c.y}, e.color, 3.0);
       break;
     case LegendEntry::Symbol::kDashedLine:
-      image.DrawDashedLine({c.x - half, c.y}, {c.x + half, c.y}, e.color, 2.0, 6.0, 4.0);
+      canvas.DrawLine({c.x - half, c.y}, {c.x + half, c.y}, e.color, 2.0, Dash{6.0, 4.0});
       break;
     case LegendEntry::Symbol::kBox:
     case LegendEntry::Symbol::kFilledBox: {
@@ -314,25 +316,23 @@ void DrawLegendSymbol(Image& image, PixelPoint c, const LegendEntry& e, int size
       const PixelRect box{static_cast<int>(std::lround(c.x - half)),
                           static_cast<int>(std::lround(c.y - h / 2.0)), size_px, h};
       if (e.symbol == LegendEntry::Symbol::kFilledBox) {
-        image.FillRect(box, e.color);
+        canvas.FillRect(box, e.color);
         if (e.hatch) {
-          for (int y = box.y; y <= box.bottom(); ++y) {
-            for (int x = box.x; x <= box.right(); ++x) {
-              if (HatchPixel(x, y)) image.SetPixel(x, y, *e.hatch);
-            }
-          }
+          const PixelBox area{box.x - 0.5, box.y - 0.5, box.x + box.width - 0.5,
+                              box.y + box.height - 0.5};
+          canvas.Hatch(std::span(&area, 1), *e.hatch);
         }
-        image.DrawRect(box, colors::kDarkGray);
+        canvas.DrawRect(box, colors::kDarkGray);
       } else {
-        image.DrawRect(box, e.color, 2);
+        canvas.DrawRect(box, e.color, 2);
       }
       break;
     }
     case LegendEntry::Symbol::kArrow:
-      image.DrawArrow({c.x - half, c.y}, {c.x + half, c.y}, e.color, 3.0, 11.0);
+      canvas.DrawArrow({c.x - half, c.y}, {c.x + half, c.y}, e.color, 3.0, 11.0);
       break;
     case LegendEntry::Symbol::kMarker:
-      DrawMarker(image, c, e.marker, e.color, std::min(half, 8.0));
+      DrawMarker(canvas, c, e.marker, e.color, std::min(half, 8.0));
       break;
   }
 }
@@ -375,16 +375,16 @@ int LegendColumnsToFit(const std::vector<LegendEntry>& entries, int max_width_px
   return 1;
 }
 
-void DrawLegend(Image& image, int x, int y, const std::vector<LegendEntry>& entries, int columns,
+void DrawLegend(Canvas& canvas, int x, int y, const std::vector<LegendEntry>& entries, int columns,
                 const FigureStyle& style) {
   if (entries.empty()) return;
   columns = ClampColumns(entries, columns);
   const auto [w, h] = LegendSize(entries, columns, style);
-  image.FillRect({x, y, w, h}, style.background);
-  image.DrawRect({x, y, w, h}, Blend(style.axis_color, style.background, 0.6));
+  canvas.FillRect({x, y, w, h}, style.background);
+  canvas.DrawRect({x, y, w, h}, Blend(style.axis_color, style.background, 0.6));
   const std::vector<int> widths = ColumnWidths(entries, columns, style);
   const int row = LegendRowHeight(style);
-  const int cap = Image::TextHeight("0", style.label_scale);
+  const int cap = TextHeight("0", style.label_size);
   for (std::size_t k = 0; k < entries.size(); ++k) {
     const LegendEntry& e = entries[k];
     const int col = static_cast<int>(k % static_cast<std::size_t>(columns));
@@ -392,11 +392,11 @@ void DrawLegend(Image& image, int x, int y, const std::vector<LegendEntry>& entr
     int cx = x + kLegendPad;
     for (int c = 0; c < col; ++c) cx += widths[static_cast<std::size_t>(c)] + kLegendEntryGap;
     const int cy = y + kLegendPad + r * row;
-    const int mid = cy + row / 2 - (text_metrics::kDescender * style.label_scale) / 2;
-    DrawLegendSymbol(image, {cx + kLegendSymbolWidth / 2.0, static_cast<double>(mid)}, e,
+    const int mid = cy + row / 2 - Px(Descent(style.label_size)) / 2;
+    DrawLegendSymbol(canvas, {cx + kLegendSymbolWidth / 2.0, static_cast<double>(mid)}, e,
                      kLegendSymbolWidth - 4);
-    image.DrawText(cx + kLegendSymbolWidth + kLegendSymbolGap, mid - cap / 2, e.name,
-                   style.text_color, {style.label_scale, TextAlign::kLeft, TextBaseline::kTop});
+    canvas.DrawText(cx + kLegendSymbolWidth + kLegendSymbolGap, mid - cap / 2, e.name,
+                    style.text_color, {style.label_size, TextAlign::kLeft, TextBaseline::kTop});
   }
 }
 

@@ -5,6 +5,8 @@
 #include <iomanip>
 #include <sstream>
 
+#include "foothold/base/format.h"
+#include "foothold/base/geometry.h"
 #include "foothold/output/elevation_figure.h"
 #include "foothold/planning/feature_set.h"
 
@@ -180,11 +182,17 @@ std::int16_t ExcludedCategory(CellVerdict verdict) {
 
 }  // namespace
 
-Image RenderSelectionFigure(const ElevationMap& map, const SelectionResult& result,
-                            const std::string& title, bool zoom,
-                            const PerLeg<LegCheckSearch>* checks) {
+std::string SelectionPoseLine(const std::string& robot, const BodyPose2& pose) {
+  return "robot " + robot + ", body centre (" + FormatFixed(pose.p_W_center.x(), 2) + ", " +
+         FormatFixed(pose.p_W_center.y(), 2) + ") m, heading " +
+         FormatFixed(RadToDeg(pose.heading_rad), 1) + " deg";
+}
+
+Figure RenderSelectionFigure(const ElevationMap& map, const SelectionResult& result,
+                             const std::string& title, const std::string& robot, bool zoom,
+                             const PerLeg<LegCheckSearch>* checks) {
   MapFigureOptions options;
-  options.title = title;
+  options.title = title + "\n" + SelectionPoseLine(robot, result.pose);
   // Zoom: the robot's four candidate rectangles and body with a 0.25 m margin.
   if (zoom) {
     Eigen::Vector2d lo = result.pose.p_W_center, hi = result.pose.p_W_center;
@@ -206,8 +214,8 @@ Image RenderSelectionFigure(const ElevationMap& map, const SelectionResult& resu
   excluded.categories = ExcludedCategories();
   for (const LegSelection& s : result.legs) {
     options.default_footholds_W.push_back(s.p_W_default);
-    options.default_foothold_labels.emplace_back(LegName(s.leg));
     options.candidate_regions_W.push_back(s.region_corners_W);
+    options.candidate_region_labels.emplace_back(LegName(s.leg));
     if (auto p = s.p_W_chosen()) options.chosen_footholds_W.push_back(*p);
     for (const RegionCell& c : s.cells) {
       if (!g.Contains(c.cell)) continue;
@@ -247,11 +255,11 @@ Image RenderSelectionFigure(const ElevationMap& map, const SelectionResult& resu
   return RenderElevationMapFigure(map, options);
 }
 
-Image RenderDefaultFootholdFigure(const ElevationMap& map, const BodyPose2& pose,
-                                  const PerLeg<Eigen::Vector2d>& defaults,
-                                  const std::string& title) {
+Figure RenderDefaultFootholdFigure(const ElevationMap& map, const BodyPose2& pose,
+                                   const PerLeg<Eigen::Vector2d>& defaults,
+                                   const std::string& title, const std::string& robot) {
   MapFigureOptions options;
-  options.title = title;
+  options.title = title + "\n" + SelectionPoseLine(robot, pose);
   options.body_center_W = pose.p_W_center;
   options.heading_rad = pose.heading_rad;
   for (Leg leg : kAllLegs) {

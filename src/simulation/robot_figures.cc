@@ -55,8 +55,8 @@ RobotSkeleton SkeletonInWorld(const RobotModel& robot, const Eigen::Isometry3d& 
   return s;
 }
 
-Image RenderRobotTopView(const ElevationMap& map, const RobotSkeleton& s,
-                         const std::string& title) {
+Figure RenderRobotTopView(const ElevationMap& map, const RobotSkeleton& s,
+                          const std::string& title) {
   MapFigureOptions o;
   o.title = title;
   const Eigen::Vector3d c = Centre(s);
@@ -85,8 +85,8 @@ Image RenderRobotTopView(const ElevationMap& map, const RobotSkeleton& s,
   return RenderElevationMapFigure(map, o);
 }
 
-Image RenderRobotSideView(const Terrain& terrain, const RobotSkeleton& s,
-                          const std::string& title) {
+Figure RenderRobotSideView(const Terrain& terrain, const RobotSkeleton& s,
+                           const std::string& title) {
   LinePlot plot(title, "x [m]", "z [m]");
   const Eigen::Vector3d c = Centre(s);
   LineSeries ground{"terrain under the trunk", {}, {}, colors::kDarkGray, 2.0};

@@ -4,11 +4,20 @@
 #include <string>
 
 #include "foothold/base/error.h"
+#include "foothold/base/format.h"
 #include "foothold/output/bar_chart.h"
 #include "foothold/output/line_plot.h"
 #include "foothold/terrain/terrain.h"
 
 namespace foothold {
+
+const char* const kPhaseCaption =
+    "t1: the first lift-off of a front foot towards the step; t2: both front feet stand past it "
+    "([t1, t2): the front feet cross).\n"
+    "t3: the first lift-off of a back foot towards the step; t4: both back feet stand past it "
+    "([t3, t4]: the back feet cross).\n"
+    "Before t1 all feet stand before the step; between t2 and t3 all four feet are down with the "
+    "step under the body (Section 6.2).";
 
 CrossingPhases ComputeCrossingPhases(const TrialRecord& record, const StepPlacement& step,
                                      double step_depth_m) {
@@ -43,10 +52,10 @@ CrossingPhases ComputeCrossingPhases(const TrialRecord& record, const StepPlacem
   return phases;
 }
 
-Image RenderBodyAngleFigure(const TrialRecord& record, const std::string& title) {
+Figure RenderBodyAngleFigure(const TrialRecord& record, const std::string& title) {
   if (record.time_s.empty()) throw InputError("the trial record for Fig. 14 is empty");
   LinePlot plot(title, "time [s]", "angle [deg]");
-  plot.mutable_style().title_scale = 2;
+  plot.mutable_style().title_size = 17.0;
   plot.AddHorizontalBand({-2.0, 2.0, "+-2 deg (paper Fig. 14)"});
   plot.AddSeries({"roll", record.time_s, record.roll_deg, colors::kBlue});
   plot.AddSeries({"pitch", record.time_s, record.pitch_deg, colors::kOrange});
@@ -57,11 +66,11 @@ Image RenderBodyAngleFigure(const TrialRecord& record, const std::string& title)
   return plot.Render();
 }
 
-Image RenderFootHeightFigure(const TrialRecord& record, const CrossingPhases& phases,
-                             const std::string& title) {
+Figure RenderFootHeightFigure(const TrialRecord& record, const CrossingPhases& phases,
+                              const std::string& title) {
   if (record.time_s.empty()) throw InputError("the trial record for Fig. 15 is empty");
   LinePlot plot(title, "time [s]", "foot z in the body frame [m]");
-  plot.mutable_style().title_scale = 2;
+  plot.mutable_style().title_size = 17.0;
   const PerLeg<Rgb> color{colors::kBlue, colors::kRed, colors::kGreen, colors::kPurple};
   for (const Leg leg : kAllLegs) {
     plot.AddSeries({std::string(LegName(leg)), record.time_s, record.foot_z_B[leg], color[leg]});
@@ -72,11 +81,12 @@ Image RenderFootHeightFigure(const TrialRecord& record, const CrossingPhases& ph
     label += std::to_string(k + 1);
     plot.AddVerticalMarker({*phases.t_s[k], label});
   }
-  return plot.Render();
+  plot.set_caption(kPhaseCaption);
+  return plot.Render(960, 620);
 }
 
-Image RenderFailureRateFigure(const std::vector<StrategySummary>& summaries,
-                              const std::string& title) {
+Figure RenderFailureRateFigure(const std::vector<StrategySummary>& summaries,
+                               const std::string& title) {
   if (summaries.empty()) throw InputError("no strategy to plot in Fig. 16");
   std::vector<std::string> names;
   for (const FailureCause c : kFailureCauses) names.emplace_back(FailureCauseName(c));
@@ -90,6 +100,8 @@ Image RenderFailureRateFigure(const std::vector<StrategySummary>& summaries,
     }
     const auto ci = s.ci95();
     bar.interval = AxisRange{ci.first, ci.second};
+    bar.label = FormatPercent(s.failure_rate(), 0) + " (" + std::to_string(s.failures) + " of " +
+                std::to_string(s.trials) + ")";
     BarGroup group;
     group.name = std::string(StrategyName(s.strategy));
     group.bars.push_back(bar);

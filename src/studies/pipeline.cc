@@ -132,32 +132,54 @@ StepScene SelectOnStep(const RobotModel& model, const CostWeights& learned, std:
   return s;
 }
 
-void WriteStepFigures(const std::string& dir, const RobotModel& model, const StepScene& step) {
+StepFigures DrawStepFigures(const RobotModel& model, const std::string& robot,
+                            const StepScene& step) {
   const ElevationMap& map = step.built.map;
-  RenderDefaultFootholdFigure(map, step.pose, DefaultFootholds(model, step.pose),
-                              "elevation map and default footholds")
-      .SavePng((fs::path(dir) / "elevation.png").string());
-  RenderSelectionFigure(map, step.chosen, "normalised cost, learned weights")
-      .SavePng((fs::path(dir) / "cost_map.png").string());
-  RenderSelectionFigure(map, step.chosen_paper, "normalised cost, paper Table 4 weights", true)
-      .SavePng((fs::path(dir) / "cost_map_paper.png").string());
-  RenderSelectionFigure(map, step.chosen, "normalised cost, learned weights (zoom)", true)
-      .SavePng((fs::path(dir) / "cost_map_zoom.png").string());
+  return {RenderDefaultFootholdFigure(map, step.pose, DefaultFootholds(model, step.pose),
+                                      "elevation map and default footholds", robot),
+          RenderSelectionFigure(map, step.chosen, "normalised cost, learned weights", robot),
+          RenderSelectionFigure(map, step.chosen, "normalised cost, learned weights (zoom)", robot,
+                                true),
+          RenderSelectionFigure(map, step.chosen_paper, "normalised cost, paper Table 4 weights",
+                                robot, true)};
 }
 
-void AddStepSections(HtmlReport& report, const StepScene& step) {
+void WriteStepFigures(const std::string& dir, const StepFigures& figures) {
+  const fs::path d(dir);
+  figures.elevation.SavePng((d / "elevation.png").string());
+  figures.cost_map.SavePng((d / "cost_map.png").string());
+  figures.cost_map_paper.SavePng((d / "cost_map_paper.png").string());
+  figures.cost_map_zoom.SavePng((d / "cost_map_zoom.png").string());
+}
+
+void AddStepSections(HtmlReport& report, const StepScene& step, const StepFigures& figures) {
   report.AddSection("Elevation map and default footholds (Fig. 10)");
-  report.AddImage("elevation.png",
-                  "Elevation of the step scene; green: body centre and heading; "
-                  "red: default footholds (Eq. 4).");
+  report.AddFigure(figures.elevation, "elevation.png",
+                   "Elevation of the step scene; green: body centre and heading; "
+                   "red: default footholds (Eq. 4).");
   report.AddSection("Cost map and chosen footholds (Fig. 11b)");
-  report.AddImage("cost_map.png",
-                  "Normalised, circle-averaged cost in each candidate rectangle "
-                  "with the learned weights; diamonds: chosen footholds.");
-  report.AddImage("cost_map_zoom.png", "The same, around the robot.");
+  report.AddFigure(figures.cost_map, "cost_map.png",
+                   "Normalised, circle-averaged cost in each candidate rectangle with the learned "
+                   "weights; red dots: default footholds; hollow diamonds: chosen footholds.");
+  report.AddFigure(figures.cost_map_zoom, "cost_map_zoom.png", "The same, around the robot.");
   report.AddPreformatted(SelectionToText(step.chosen));
-  report.AddImage("cost_map_paper.png", "The same with the paper's Table 4 weights.");
+  report.AddFigure(figures.cost_map_paper, "cost_map_paper.png",
+                   "The same with the paper's Table 4 weights.");
   report.AddPreformatted(SelectionToText(step.chosen_paper));
+}
+
+std::string Table4AccuracyNote() {
+  return "Why Table 4's weights score about 50 % here beside the paper's 93 %: they are the "
+         "paper's, learned from its own expert's labels on features in units and a scaling the "
+         "paper does not state (degrees or radians, metres, centimetres or cells; normalised or "
+         "not). Applied as published to our features, in the raw units of docs/FEATURES.md, "
+         "they do not transfer, and on our synthetic expert's labels they order pairs about as "
+         "well as a coin: their forward weights are positive for all four legs, so in our units "
+         "they prefer candidates behind the default foothold where our expert prefers those in "
+         "front, and RB's distance weight is negative, preferring candidates far from the "
+         "default foothold (docs/LEARNING.md, \"Accuracy per leg, next to Table 5\" and "
+         "\"Learned weights next to Table 4\"). The weights learned from the same labels are "
+         "the ones to compare with the paper's accuracy.";
 }
 
 }  // namespace foothold

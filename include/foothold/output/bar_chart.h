@@ -7,14 +7,15 @@
 #include <string>
 #include <vector>
 
-#include "foothold/output/image.h"
 #include "foothold/output/plot_axes.h"
 
 namespace foothold {
 
-/// One bar: a stack of segments, bottom to top, one per BarChart stack component.
+/// One bar: a stack of segments, bottom to top, one per BarChart stack component. A bar whose
+/// total is 0 is drawn as a dark line on the zero line, so that "none" is seen, not missed.
 struct StackedBar {
-  std::string label{};             ///< Under the bar (when a group has several bars).
+  /// Drawn above the bar and its interval, e.g. the rate and its count "0 % (0 of 10)".
+  std::string label{};
   std::vector<double> segments{};  ///< Heights of the stack components (>= 0).
   /// Interval of the bar's total, e.g. the 95 % Wilson interval of a failure rate: an error bar.
   std::optional<AxisRange> interval{};
@@ -50,12 +51,12 @@ class BarChart {
 
   /// Draws the chart into a width x height image [px]. Throws InputError when there are no
   /// groups or the size leaves no room for the plot area.
-  Image Render(int width_px = 900, int height_px = 560) const;
+  Figure Render(int width_px = 900, int height_px = 560) const;
 
  private:
-  /// The plot area's image for `local` (its pixels): the grid, the bars from max(y_min, 0) up
-  /// [data units] and the groups' references.
-  Image DrawPlotArea(const PlotTransform& local, double y_min) const;
+  /// Draws the plot area of `t`: the grid, the bars from max(y_min, 0) up [data units] and the
+  /// groups' references.
+  void DrawPlotArea(Canvas& canvas, const PlotTransform& t, double y_min) const;
 
   std::string title_, y_label_;
   std::vector<std::string> stack_names_;

@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "foothold/output/image.h"
+#include "foothold/output/canvas.h"
 
 namespace foothold {
 
@@ -35,14 +35,14 @@ struct ColorBarOptions {
   double min{0.0};  ///< Value at the bottom end.
   double max{1.0};  ///< Value at the top end.
   ColorMapKind kind{ColorMapKind::kViridis};
-  std::string title{};  ///< Drawn above the bar, e.g. "elevation [m]".
-  int label_scale{2};   ///< Text scale of the tick labels and title.
+  std::string title{};      ///< Drawn above the bar, e.g. "elevation [m]".
+  double label_size{15.0};  ///< Font size of the tick labels and title [px].
   Rgb text_color{colors::kBlack};
 };
 
 /// Draws a colour bar whose gradient fills `bar` (the title goes above and the tick labels to
 /// the right of it, outside `bar`).
-void DrawColorBar(Image& image, const PixelRect& bar, const ColorBarOptions& options);
+void DrawColorBar(Canvas& canvas, const PixelRect& bar, const ColorBarOptions& options);
 
 /// Total width DrawColorBar uses from the bar's left edge: the bar, its tick labels and its
 /// title, whichever reaches furthest right [px].

@@ -9,11 +9,11 @@
 #include <array>
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "foothold/output/color_map.h"
-#include "foothold/output/image.h"
 #include "foothold/output/plot_axes.h"
 #include "foothold/perception/elevation_map.h"
 
@@ -62,7 +62,7 @@ struct CellScalarOverlay {
 struct CellCategory {
   std::string name{};  ///< Legend text, e.g. "excluded: curvature"; empty = no legend entry.
   Rgb color{colors::kDarkGray};
-  std::optional<Rgb> hatch{};  ///< Diagonal stripes in this colour over the fill (HatchPixel).
+  std::optional<Rgb> hatch{};  ///< Diagonal stripes in this colour over the fill (Canvas::Hatch).
 };
 
 /// Cells painted by class over the elevation and the scalar overlay, e.g. the excluded cells of
@@ -102,14 +102,20 @@ struct MapFigureOptions {
   std::optional<Eigen::Vector2d> body_center_W{};  ///< Robot body centre: green ring [m].
   std::optional<double> heading_rad{};  ///< Walking direction from +x: green arrow at the centre.
   double heading_arrow_length_m{0.3};   ///< Length of the heading arrow [m].
-  std::vector<Eigen::Vector2d> default_footholds_W{};  ///< Red dots [m].
+  std::vector<Eigen::Vector2d> default_footholds_W{};  ///< Red dots, drawn over everything [m].
   /// Text beside each default foothold (empty or one per foothold), e.g. "LF".
   std::vector<std::string> default_foothold_labels{};
   /// Candidate regions as 4 world corners each, in order [m]: red outlines.
   std::vector<std::array<Eigen::Vector2d, 4>> candidate_regions_W{};
-  std::vector<Eigen::Vector2d> chosen_footholds_W{};  ///< Chosen footholds: magenta diamonds [m].
-  std::optional<CellScalarOverlay> cell_overlay{};    ///< Per-cell scalar, e.g. normalised cost.
-  std::optional<CellColorOverlay> cell_colors{};      ///< Per-cell colour, over cell_overlay.
+  /// Text beside each candidate region (empty or one per region), e.g. "LF": outside the
+  /// region at the middle of a side, away from its corners, clear of every region and label
+  /// (PlaceRegionLabel).
+  std::vector<std::string> candidate_region_labels{};
+  /// Chosen footholds: hollow magenta diamonds, so that a default foothold under one stays
+  /// visible at any distance [m].
+  std::vector<Eigen::Vector2d> chosen_footholds_W{};
+  std::optional<CellScalarOverlay> cell_overlay{};       ///< Per-cell scalar, e.g. normalised cost.
+  std::optional<CellColorOverlay> cell_colors{};         ///< Per-cell colour, over cell_overlay.
   std::optional<CellCategoryOverlay> cell_categories{};  ///< Per-cell class, drawn on top.
   /// Colour valid cells by elevation and draw its colour bar; false = only the cell overlays
   /// are drawn, every other cell in kInvalidColor.
@@ -130,9 +136,9 @@ struct MapFigureOptions {
 /// 16 .. 8192, a cell overlay's size differs from the map's cell count, the scalar overlay's
 /// range is empty, a category index has no class, a label list has the wrong length, or the
 /// window is empty or misses the map.
-Image RenderElevationMapFigure(const ElevationMap& map, const MapFigureOptions& options);
+Figure RenderElevationMapFigure(const ElevationMap& map, const MapFigureOptions& options);
 
-/// Where the text of a marker goes: its anchor and style for Image::DrawText and the pixels it
+/// Where the text of a marker goes: its anchor and style for Canvas::DrawText and the pixels it
 /// covers (halo included).
 struct LabelPlacement {
   int x{0};         ///< Anchor column [px].
@@ -148,9 +154,18 @@ struct LabelPlacement {
 LabelPlacement PlaceMarkerLabel(PixelPoint at, double offset_px, const std::string& text,
                                 const PixelRect& bounds, const FigureStyle& style = {});
 
-/// The pixel boxes, in figure coordinates, of the marker labels RenderElevationMapFigure draws
-/// (default foothold labels, then point texts), all inside the map area. Throws as
-/// RenderElevationMapFigure.
+/// Places `text` outside the convex polygon `region` [px]: centred beyond the middle of one of
+/// its sides, `gap_px` out, trying the sides facing away from `away_from` first; the first
+/// place inside `bounds` that overlaps neither a polygon of `obstacles` nor a box of `taken`
+/// wins, else the first place inside `bounds`, else the first side's (shifted into `bounds`).
+LabelPlacement PlaceRegionLabel(std::span<const PixelPoint> region, PixelPoint away_from,
+                                double gap_px, const std::string& text, const PixelRect& bounds,
+                                const std::vector<std::vector<PixelPoint>>& obstacles,
+                                const std::vector<PixelRect>& taken, const FigureStyle& style = {});
+
+/// The pixel boxes, in figure coordinates, of the labels RenderElevationMapFigure draws
+/// (candidate region labels, default foothold labels, then point texts), all inside the map
+/// area. Throws as RenderElevationMapFigure.
 std::vector<PixelRect> ElevationFigureLabelBoxes(const ElevationMap& map,
                                                  const MapFigureOptions& options);
 

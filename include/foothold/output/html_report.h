@@ -1,11 +1,14 @@
 #pragma once
 /// @file
 /// A self-contained HTML report (one index.html with inline CSS) built from sections of
-/// headings, paragraphs, preformatted text, tables and images referenced by relative file name.
+/// headings, paragraphs, preformatted text, tables, figures drawn inline as SVG and images
+/// referenced by relative file name.
 
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "foothold/output/canvas.h"
 
 namespace foothold {
 
@@ -35,6 +38,10 @@ class HtmlReport {
   /// Throws InputError when `relative_path` is empty, absolute, a URL or leaves the folder
   /// ("..").
   void AddImage(std::string relative_path, std::string caption);
+  /// `figure` drawn inline as SVG (Figure::ToSvg: crisp at any zoom, its text searchable) with
+  /// `caption`, ended by a link to `png_file`, the same figure as a PNG file beside the page
+  /// (relative as for AddImage; empty = no link).
+  void AddFigure(const Figure& figure, std::string png_file, std::string caption);
 
   /// The whole page.
   std::string ToHtml() const;
@@ -45,17 +52,27 @@ class HtmlReport {
   std::size_t block_count() const { return blocks_.size(); }
 
  private:
-  enum class Kind { kSection, kParagraph, kLinkedParagraph, kPreformatted, kTable, kImage };
+  enum class Kind {
+    kSection,
+    kParagraph,
+    kLinkedParagraph,
+    kPreformatted,
+    kTable,
+    kImage,
+    kFigure
+  };
   struct Block {
     Kind kind;
     std::string text{};                            // heading, paragraph, pre, image caption
-    std::string path{};                            // image
+    std::string path{};                            // image, figure's PNG
     std::vector<std::string> header{};             // table
     std::vector<std::vector<std::string>> rows{};  // table
     std::string link_text{};                       // linked paragraph (its href in `path`)
+    std::string svg{};                             // figure
   };
   std::string title_;
   std::vector<Block> blocks_;
+  int figures_{0};
 };
 
 }  // namespace foothold

@@ -7,7 +7,6 @@
 #include <string>
 #include <vector>
 
-#include "foothold/output/image.h"
 #include "foothold/output/plot_axes.h"
 
 namespace foothold {
@@ -56,6 +55,9 @@ class LinePlot {
   void SetXRange(AxisRange range);
   /// Fixes the y range (default: the data's and the bands', padded by 5 %).
   void SetYRange(AxisRange range);
+  /// Text under the x-axis label, left-aligned, one or more lines ('\n'), e.g. what the
+  /// vertical markers mean; the plot area shrinks to make room.
+  void set_caption(std::string caption) { caption_ = std::move(caption); }
   /// Light grid lines at the ticks (default on).
   void set_grid(bool grid) { grid_ = grid; }
   /// Fonts and colours.
@@ -63,14 +65,14 @@ class LinePlot {
 
   /// Draws the plot into a width x height image [px]. Throws InputError when there is nothing
   /// finite to plot and no range was set, or the size leaves no room for the plot area.
-  Image Render(int width_px = 960, int height_px = 560) const;
+  Figure Render(int width_px = 960, int height_px = 560) const;
 
  private:
-  /// The plot area's image for `local` (its pixels): the bands, the grid (with `axes`' labels),
-  /// the vertical markers' lines and the series, clipped to it.
-  Image DrawPlotArea(const PlotTransform& local, const AxesOptions& axes) const;
+  /// Draws the plot area of `t`: the bands, the grid (with `axes`' labels), the vertical
+  /// markers' lines and the series, clipped to it.
+  void DrawPlotArea(Canvas& canvas, const PlotTransform& t, const AxesOptions& axes) const;
 
-  std::string title_, x_label_, y_label_;
+  std::string title_, x_label_, y_label_, caption_;
   std::vector<LineSeries> series_;
   std::vector<VerticalMarker> markers_;
   std::vector<HorizontalBand> bands_;

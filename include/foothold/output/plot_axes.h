@@ -8,7 +8,7 @@
 #include <utility>
 #include <vector>
 
-#include "foothold/output/image.h"
+#include "foothold/output/canvas.h"
 
 namespace foothold {
 
@@ -57,9 +57,9 @@ std::string FormatTick(double value, double step);
 
 /// Fonts and colours shared by all figures.
 struct FigureStyle {
-  int title_scale{3};  ///< Text scale of the figure title.
-  int label_scale{2};  ///< Text scale of axis labels, legend and colour-bar titles.
-  int tick_scale{2};   ///< Text scale of tick labels.
+  double title_size{20.0};  ///< Font size of the figure title [px].
+  double label_size{15.0};  ///< Font size of axis labels, legend and colour-bar titles [px].
+  double tick_size{14.0};   ///< Font size of tick labels [px].
   Rgb background{colors::kWhite};
   Rgb axis_color{colors::kBlack};
   Rgb text_color{colors::kBlack};
@@ -96,20 +96,23 @@ AxesMargins ComputeAxesMargins(const AxisRange& y_range, int plot_height_px,
 
 /// Draws the frame, ticks, tick labels and axis labels of `transform`'s plot area, or only its
 /// grid lines when options.grid is set.
-void DrawAxes(Image& image, const PlotTransform& transform, const AxesOptions& options,
+void DrawAxes(Canvas& canvas, const PlotTransform& transform, const AxesOptions& options,
               const FigureStyle& style = {});
 
-/// Draws `title` centred above the plot area, `gap_px` above its top edge.
-void DrawTitle(Image& image, const PixelRect& plot_area, const std::string& title,
+/// Draws `title` centred above the plot area, `gap_px` above its top edge (moved sideways as far
+/// as needed to stay inside the canvas).
+void DrawTitle(Canvas& canvas, const PixelRect& plot_area, const std::string& title,
                const FigureStyle& style = {}, int gap_px = 12);
 
 /// Shape of a point marker.
-enum class MarkerShape { kDot, kRing, kDiamond, kSquare, kCross, kTriangle };
+/// Shape of a point marker. kHollowDiamond is a diamond outline with a white edge: what lies
+/// under its centre stays visible (a chosen foothold over its default one).
+enum class MarkerShape { kDot, kRing, kDiamond, kHollowDiamond, kSquare, kCross, kTriangle };
 
 /// Draws a marker of `shape` centred at `center`, `radius_px` from centre to its outer edge; the
 /// hollow shapes and the cross use a stroke of `thickness_px`. Filled shapes get a thin white
 /// outline so they stay visible on any background.
-void DrawMarker(Image& image, PixelPoint center, MarkerShape shape, Rgb color, double radius_px,
+void DrawMarker(Canvas& canvas, PixelPoint center, MarkerShape shape, Rgb color, double radius_px,
                 double thickness_px = 2.0);
 
 /// One entry of a legend.
@@ -120,13 +123,9 @@ struct LegendEntry {
   Rgb color{colors::kBlack};  ///< Symbol colour.
   Symbol symbol{Symbol::kLine};
   MarkerShape marker{MarkerShape::kDot};  ///< Used when symbol is kMarker.
-  /// With kFilledBox: diagonal hatch lines in this colour over the fill (HatchPixel).
+  /// With kFilledBox: diagonal hatch lines in this colour over the fill (Canvas::Hatch).
   std::optional<Rgb> hatch{};
 };
-
-/// The pattern of hatched fills: diagonal stripes ("/", 2 px wide, every 6 px) in pixel
-/// coordinates of the image; true for the pixels on a stripe.
-bool HatchPixel(int x, int y);
 
 /// Size of a legend of `entries` laid out in a grid of `columns` entries per row (1 = one
 /// column, entries.size() = one row), frame and padding included: {width, height} [px].
@@ -138,10 +137,10 @@ int LegendColumnsToFit(const std::vector<LegendEntry>& entries, int max_width_px
                        const FigureStyle& style = {});
 
 /// Draws a framed legend (grid of `columns` entries per row) with its top-left corner at (x, y).
-void DrawLegend(Image& image, int x, int y, const std::vector<LegendEntry>& entries, int columns,
+void DrawLegend(Canvas& canvas, int x, int y, const std::vector<LegendEntry>& entries, int columns,
                 const FigureStyle& style = {});
 
 /// Draws the symbol of `entry` centred at `center`, `size_px` wide.
-void DrawLegendSymbol(Image& image, PixelPoint center, const LegendEntry& entry, int size_px);
+void DrawLegendSymbol(Canvas& canvas, PixelPoint center, const LegendEntry& entry, int size_px);
 
 }  // namespace foothold

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "foothold/base/leg.h"
-#include "foothold/output/image.h"
+#include "foothold/output/canvas.h"
 #include "foothold/perception/elevation_map.h"
 #include "foothold/planning/checked_selection.h"
 #include "foothold/planning/foothold_selector.h"
@@ -31,17 +31,23 @@ std::string CheckedSelectionToText(const CheckedSelectionResult& result);
 /// The map with the four rectangles' candidates coloured by normalised cost, their excluded
 /// cells in dark grey (plain: invalid features, grey stripes: curvature, orange stripes:
 /// unreachable; one legend entry each), the default and chosen footholds, the body centre and
-/// heading, and a colour bar (Fig. 11b). Leg labels stay inside the map area. With `zoom`, only
-/// the part of the map around the robot is drawn. With `checks` (kAllLegs order), the
-/// candidates the leg check rejected are left uncoloured (the elevation shows) and crossed in
-/// light grey, and an unchecked choice that the check replaced is an orange ring.
-Image RenderSelectionFigure(const ElevationMap& map, const SelectionResult& result,
-                            const std::string& title, bool zoom = false,
-                            const PerLeg<LegCheckSearch>* checks = nullptr);
+/// heading, and a colour bar (Fig. 11b). The title is `title` over a line naming `robot` and
+/// the body pose (SelectionPoseLine). Leg labels sit outside their rectangles, clear of the
+/// other rectangles and labels, inside the map area. With `zoom`, only the part of the map
+/// around the robot is drawn. With `checks` (kAllLegs order), the candidates the leg check
+/// rejected are left uncoloured (the elevation shows) and crossed in light grey, and an
+/// unchecked choice that the check replaced is an orange ring.
+Figure RenderSelectionFigure(const ElevationMap& map, const SelectionResult& result,
+                             const std::string& title, const std::string& robot, bool zoom = false,
+                             const PerLeg<LegCheckSearch>* checks = nullptr);
 
-/// The map with the body centre, heading and default footholds (Fig. 10).
-Image RenderDefaultFootholdFigure(const ElevationMap& map, const BodyPose2& pose,
-                                  const PerLeg<Eigen::Vector2d>& defaults,
-                                  const std::string& title);
+/// The map with the body centre, heading and default footholds (Fig. 10), titled `title` over
+/// the line naming `robot` and `pose`.
+Figure RenderDefaultFootholdFigure(const ElevationMap& map, const BodyPose2& pose,
+                                   const PerLeg<Eigen::Vector2d>& defaults,
+                                   const std::string& title, const std::string& robot);
+
+/// "robot ROBOT, body centre (X, Y) m, heading H deg" (centimetres and tenths of a degree).
+std::string SelectionPoseLine(const std::string& robot, const BodyPose2& pose);
 
 }  // namespace foothold

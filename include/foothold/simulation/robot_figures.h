@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "foothold/base/leg.h"
-#include "foothold/output/image.h"
+#include "foothold/output/canvas.h"
 #include "foothold/perception/elevation_map.h"
 #include "foothold/robot/robot_model.h"
 #include "foothold/simulation/trial.h"
@@ -43,12 +43,12 @@ RobotSkeleton SkeletonInWorld(const RobotModel& robot, const Eigen::Isometry3d& 
 
 /// Top view: `map` (its elevation) around the trunk with the trunk outline (the four hips) and
 /// each leg's links drawn over it, feet as dots labelled with the leg.
-Image RenderRobotTopView(const ElevationMap& map, const RobotSkeleton& skeleton,
-                         const std::string& title);
+Figure RenderRobotTopView(const ElevationMap& map, const RobotSkeleton& skeleton,
+                          const std::string& title);
 
 /// Side view (x forward, z up, equal scales): the terrain's profile under the trunk's centre
 /// line and each leg's links projected on the x-z plane, left legs solid, right legs dashed.
-Image RenderRobotSideView(const Terrain& terrain, const RobotSkeleton& skeleton,
-                          const std::string& title);
+Figure RenderRobotSideView(const Terrain& terrain, const RobotSkeleton& skeleton,
+                           const std::string& title);
 
 }  // namespace foothold

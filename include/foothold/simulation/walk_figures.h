@@ -9,7 +9,7 @@
 #include <optional>
 #include <vector>
 
-#include "foothold/output/image.h"
+#include "foothold/output/canvas.h"
 #include "foothold/simulation/experiment.h"
 #include "foothold/simulation/trial.h"
 
@@ -31,17 +31,22 @@ CrossingPhases ComputeCrossingPhases(const TrialRecord& record, const StepPlacem
 
 /// Fig. 14: roll and pitch of the trunk over time [deg] with the +-2 degree band.
 /// Throws InputError when the record is empty.
-Image RenderBodyAngleFigure(const TrialRecord& record, const std::string& title);
+Figure RenderBodyAngleFigure(const TrialRecord& record, const std::string& title);
 
-/// Fig. 15: height of every foot in the body frame over time [m], phases marked t1 .. t4.
+/// What t1 .. t4 of Fig. 15 are, as the figure's caption says it (three lines).
+extern const char* const kPhaseCaption;
+
+/// Fig. 15: height of every foot in the body frame over time [m], phases marked t1 .. t4 and
+/// explained under the plot (kPhaseCaption).
 /// Throws InputError when the record is empty.
-Image RenderFootHeightFigure(const TrialRecord& record, const CrossingPhases& phases,
-                             const std::string& title);
+Figure RenderFootHeightFigure(const TrialRecord& record, const CrossingPhases& phases,
+                              const std::string& title);
 
 /// Fig. 16: failure rate per strategy, stacked by cause, 95 % Wilson intervals, the paper's rate
-/// (Section 6.2: 69 %, 28 %, 5 %) as a reference marker. Throws InputError when `summaries` is
-/// empty.
-Image RenderFailureRateFigure(const std::vector<StrategySummary>& summaries,
-                              const std::string& title);
+/// (Section 6.2: 69 %, 28 %, 5 %) as a reference marker; each bar labelled with its rate and
+/// count ("0 % (0 of 10)"), a bar of none drawn as a dark line on the zero line. Throws InputError
+/// when `summaries` is empty.
+Figure RenderFailureRateFigure(const std::vector<StrategySummary>& summaries,
+                               const std::string& title);
 
 }  // namespace foothold

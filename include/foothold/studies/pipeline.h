@@ -74,11 +74,25 @@ struct StepScene {
 StepScene SelectOnStep(const RobotModel& model, const CostWeights& learned, std::uint64_t seed,
                        const ProgressCallback& progress);
 
-/// Writes elevation.png (Fig. 10), cost_map.png, cost_map_zoom.png and cost_map_paper.png
-/// (Fig. 11b) of `step` into `dir`.
-void WriteStepFigures(const std::string& dir, const RobotModel& model, const StepScene& step);
+/// The figures of the step scene: elevation.png (Fig. 10), cost_map.png, cost_map_zoom.png and
+/// cost_map_paper.png (Fig. 11b), their titles naming `robot` and the body pose.
+struct StepFigures {
+  Figure elevation, cost_map, cost_map_zoom, cost_map_paper;
+};
 
-/// The report's sections on those figures, with the selections as text.
-void AddStepSections(HtmlReport& report, const StepScene& step);
+/// Draws the StepFigures of `step` for `model`, named `robot` in the titles.
+StepFigures DrawStepFigures(const RobotModel& model, const std::string& robot,
+                            const StepScene& step);
+
+/// Writes `figures` into `dir` as their PNG files.
+void WriteStepFigures(const std::string& dir, const StepFigures& figures);
+
+/// The report's sections on those figures (inline, each linking its PNG), with the selections
+/// as text.
+void AddStepSections(HtmlReport& report, const StepScene& step, const StepFigures& figures);
+
+/// Why Table 4's weights order the synthetic expert's labels at about chance beside the paper's
+/// 93 % (docs/LEARNING.md): one paragraph for the pages beside Table 5.
+std::string Table4AccuracyNote();
 
 }  // namespace foothold
