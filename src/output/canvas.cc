@@ -357,7 +357,7 @@ void Canvas::FillPolygon(std::span<const PixelPoint> corners, Rgb color) {
 void Canvas::Hatch(std::span<const PixelBox> boxes, Rgb color) {
   if (boxes.empty()) return;
   constexpr double kPeriod = 6.0;  // Stripe spacing along x [px]: dense enough for a 2 cm cell.
-  constexpr double kWidth = 2.0;   // Stripe width along x [px].
+  constexpr double kWidth = 2.0;   // Stripe width across the stripe [px].
   cairo_t* cr = state_->cr;
   cairo_save(cr);
   cairo_new_path(cr);
@@ -376,7 +376,7 @@ void Canvas::Hatch(std::span<const PixelBox> boxes, Rgb color) {
     cairo_line_to(cr, c - (all.y1 + 1.0), all.y1 + 1.0);
   }
   cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
-  Stroke(cr, color, kWidth / std::numbers::sqrt2, std::nullopt);
+  Stroke(cr, color, kWidth, std::nullopt);
   cairo_restore(cr);
 }
 

@@ -150,7 +150,7 @@ class Canvas {
   void DrawPolygon(std::span<const PixelPoint> corners, Rgb color, double thickness = 1.0);
   /// Filled polygon (even-odd rule).
   void FillPolygon(std::span<const PixelPoint> corners, Rgb color);
-  /// Diagonal stripes ("/", 2 px wide, every 6 px along x) in `color` over the union of
+  /// Diagonal stripes ("/", 2 px wide, one every 6 px along x) in `color` over the union of
   /// `boxes`, e.g. a class of map cells.
   void Hatch(std::span<const PixelBox> boxes, Rgb color);
   /// Draws `raster` scaled to fill `area` with each of its pixels a sharp block (nearest

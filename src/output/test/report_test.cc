@@ -26,12 +26,17 @@ using ::foothold::testing::ScratchPath;
 
 constexpr Rgb kPaint{200, 40, 10};
 
+// Pixels of `color` (each channel within `tolerance`: anti-aliased strokes reach 254/255 of
+// their colour), in or outside `inside` when given.
 int CountColor(const Image& image, Rgb color, const PixelRect* inside = nullptr,
-               bool outside = false) {
+               bool outside = false, int tolerance = 0) {
   int n = 0;
   for (int y = 0; y < image.height(); ++y) {
     for (int x = 0; x < image.width(); ++x) {
-      if (image.pixel(x, y) != color) continue;
+      const Rgb p = image.pixel(x, y);
+      if (std::abs(p.r - color.r) > tolerance || std::abs(p.g - color.g) > tolerance ||
+          std::abs(p.b - color.b) > tolerance)
+        continue;
       if (inside) {
         const bool in = inside->Contains(x, y);
         if (in == outside) continue;
@@ -40,125 +45,6 @@ int CountColor(const Image& image, Rgb color, const PixelRect* inside = nullptr,
     }
   }
   return n;
-}
-
-TEST(ImageTest, FillRectSetsExactlyItsPixels) {
-  Image image(10, 10, colors::kWhite);
-  const PixelRect rect{2, 3, 4, 5};
-  image.FillRect(rect, kPaint);
-  for (int y = 0; y < 10; ++y) {
-    for (int x = 0; x < 10; ++x) {
-      EXPECT_EQ(image.pixel(x, y), rect.Contains(x, y) ? kPaint : colors::kWhite) << x << "," << y;
-    }
-  }
-  EXPECT_EQ(CountColor(image, kPaint), 20);
-  // Clipped at the canvas edge, no error.
-  image.FillRect({8, 8, 10, 10}, colors::kBlack);
-  EXPECT_EQ(CountColor(image, colors::kBlack), 4);
-}
-
-TEST(ImageTest, RejectsBadSizeAndChecksPixelAccess) {
-  EXPECT_THROW(Image(0, 5), InputError);
-  EXPECT_THROW(Image(5, -1), InputError);
-  Image image(3, 3);
-  EXPECT_THROW(image.pixel(3, 0), InternalError);
-  image.SetPixel(-1, 7, kPaint);  // Outside: ignored.
-  EXPECT_EQ(CountColor(image, kPaint), 0);
-}
-
-TEST(ImageTest, LineEndPixelsHaveTheFullColour) {
-  Image image(64, 48, colors::kWhite);
-  image.DrawLine({10, 10}, {50, 30}, kPaint, 1.0);
-  EXPECT_EQ(image.pixel(10, 10), kPaint);
-  EXPECT_EQ(image.pixel(50, 30), kPaint);
-  EXPECT_EQ(image.pixel(30, 20), kPaint);  // On the line.
-  // Round caps of radius 0.5 reach no further than one pixel beyond the ends.
-  EXPECT_EQ(image.pixel(8, 9), colors::kWhite);
-  EXPECT_EQ(image.pixel(52, 31), colors::kWhite);
-  EXPECT_EQ(image.pixel(10, 20), colors::kWhite);
-}
-
-TEST(ImageTest, ThickHorizontalLineCoversItsRows) {
-  Image image(30, 12, colors::kWhite);
-  image.DrawLine({5, 5}, {20, 5}, kPaint, 3.0);
-  for (int x = 5; x <= 20; ++x) {
-    for (int y = 4; y <= 6; ++y) EXPECT_EQ(image.pixel(x, y), kPaint) << x << "," << y;
-    EXPECT_EQ(image.pixel(x, 3), colors::kWhite);
-    EXPECT_EQ(image.pixel(x, 7), colors::kWhite);
-  }
-  EXPECT_EQ(image.pixel(3, 5), colors::kWhite);
-  EXPECT_EQ(image.pixel(22, 5), colors::kWhite);
-}
-
-TEST(ImageTest, DashedPolylineEndsAndKeepsItsPattern) {
-  // These vertices made the dash loop spin forever: after the first segment the phase sat a
-  // rounding error short of the end of a dash, too little to move along the second segment.
-  const std::vector<PixelPoint> points{
-      {25.512728869805677, 50.0}, {40.54327670679051, 50.0}, {752.1885935278827, 50.0}};
-  Image image(800, 100, colors::kWhite);
-  image.DrawDashedPolyline(points, colors::kBlack, 1.0, 8.0, 5.0);
-  // Along the line: dashes of 8 px every 13 px from x = 25.51, across the vertex at 40.54.
-  int painted = 0, expected = 0;
-  for (int x = 27; x <= 750; ++x) {
-    const double phase = std::fmod(x - 25.512728869805677, 13.0);
-    if (phase > 1.0 && phase < 7.0) {  // well inside a dash
-      ++expected;
-      if (image.pixel(x, 50) != colors::kWhite) ++painted;
-    }
-    if (phase > 9.0 && phase < 12.0) {  // well inside a gap
-      EXPECT_EQ(image.pixel(x, 50), colors::kWhite) << "x = " << x;
-    }
-  }
-  EXPECT_GT(expected, 300);
-  EXPECT_EQ(painted, expected);
-  // A vertex at infinity draws nothing and ends.
-  Image blank(50, 50, colors::kWhite);
-  blank.DrawDashedPolyline({{1.0, 1.0}, {std::numeric_limits<double>::infinity(), 1.0}},
-                           colors::kBlack);
-  blank.DrawDashedLine({1.0, 1.0}, {std::numeric_limits<double>::infinity(), 1.0}, colors::kBlack);
-  EXPECT_EQ(blank.pixel(10, 1), colors::kWhite);
-}
-
-TEST(ImageTest, FilledCircleAreaMatchesPiRSquared) {
-  Image image(80, 80, colors::kWhite);
-  const double r = 20.0;
-  image.FillCircle({40, 40}, r, kPaint);
-  int solid = 0, touched = 0;
-  for (int y = 0; y < 80; ++y) {
-    for (int x = 0; x < 80; ++x) {
-      const Rgb p = image.pixel(x, y);
-      if (p == kPaint) ++solid;
-      if (p != colors::kWhite) ++touched;
-      if (std::hypot(x - 40.0, y - 40.0) > r + 1.0) {
-        EXPECT_EQ(p, colors::kWhite);
-      }
-    }
-  }
-  const double area = M_PI * r * r;
-  EXPECT_LT(solid, area);
-  EXPECT_GT(touched, area);
-  EXPECT_NEAR(solid, area, 2 * M_PI * r);
-}
-
-TEST(ImageTest, PolygonOutlineTouchesCornersNotCentre) {
-  Image image(60, 60, colors::kWhite);
-  const std::vector<PixelPoint> square{{10, 10}, {50, 10}, {50, 50}, {10, 50}};
-  image.DrawPolygon(square, kPaint, 2.0);
-  EXPECT_EQ(image.pixel(10, 10), kPaint);
-  EXPECT_EQ(image.pixel(50, 50), kPaint);
-  EXPECT_EQ(image.pixel(30, 10), kPaint);
-  EXPECT_EQ(image.pixel(30, 30), colors::kWhite);
-  EXPECT_EQ(image.pixel(5, 5), colors::kWhite);
-}
-
-TEST(ImageTest, ArrowTipAndShaft) {
-  Image image(100, 40, colors::kWhite);
-  image.DrawArrow({10, 20}, {90, 20}, kPaint, 3.0, 16.0);
-  EXPECT_EQ(image.pixel(12, 20), kPaint);          // Shaft.
-  EXPECT_EQ(image.pixel(85, 20), kPaint);          // Head.
-  EXPECT_NE(image.pixel(80, 25), colors::kWhite);  // Head is wider than the shaft.
-  EXPECT_EQ(image.pixel(40, 25), colors::kWhite);
-  EXPECT_EQ(image.pixel(93, 20), colors::kWhite);  // Nothing beyond the tip.
 }
 
 TEST(ColorMapTest, ViridisEndpoints) {
@@ -195,9 +81,14 @@ TEST(ColorMapTest, ClampsNanAndRange) {
 }
 
 TEST(ColorMapTest, ColorBarGradientRunsBottomToTop) {
-  Image image(200, 300, colors::kWhite);
+  Canvas canvas(200, 300, colors::kWhite);
   const PixelRect bar{20, 40, 20, 200};
-  DrawColorBar(image, bar, {0.0, 1.0, ColorMapKind::kViridis, "elevation [m]", 2, colors::kBlack});
+  DrawColorBar(canvas, bar,
+               {0.0, 1.0, ColorMapKind::kViridis, "elevation [m]", 15.0, colors::kBlack});
+  const Figure figure = canvas.Finish();
+  const Image image = figure.Rasterize();
+  EXPECT_TRUE(figure.HasText("elevation [m]"));
+  EXPECT_TRUE(figure.HasText("0.0") && figure.HasText("1.0"));
   EXPECT_EQ(image.pixel(30, bar.bottom()), ColorMap(0.5 / 200.0));
   EXPECT_EQ(image.pixel(30, bar.y), ColorMap(1.0 - 0.5 / 200.0));
   // Title above the bar, tick labels to its right.
@@ -205,49 +96,6 @@ TEST(ColorMapTest, ColorBarGradientRunsBottomToTop) {
   EXPECT_GT(CountColor(image, colors::kBlack, &above), 0);
   const PixelRect right{bar.x + bar.width + 8, bar.y - 10, 100, bar.height + 20};
   EXPECT_GT(CountColor(image, colors::kBlack, &right), 0);
-}
-
-TEST(TextTest, InkStaysInsideItsBounds) {
-  for (int scale : {1, 2, 3}) {
-    Image image(300, 120, colors::kWhite);
-    const std::string text = "Hg x=1.5 [m]";
-    const TextStyle style{scale, TextAlign::kLeft, TextBaseline::kTop};
-    image.DrawText(20, 30, text, kPaint, style);
-    const PixelRect b = Image::TextBounds(20, 30, text, style);
-    EXPECT_GT(CountColor(image, kPaint, &b), 0);
-    EXPECT_EQ(CountColor(image, kPaint, &b, /*outside=*/true), 0);
-    // Top-left anchor: capitals start at the anchor row; 'g' descends 2 px per scale.
-    EXPECT_EQ(b.x, 20);
-    EXPECT_EQ(b.y, 30);
-    EXPECT_EQ(b.height, (text_metrics::kCapHeight + text_metrics::kDescender) * scale);
-    EXPECT_LE(b.width, Image::TextWidth(text, scale));
-    EXPECT_GE(b.width, Image::TextWidth(text, scale) - scale);
-    EXPECT_EQ(image.pixel(20, 30), kPaint);  // Top-left of the 'H'.
-  }
-}
-
-TEST(TextTest, AnchorsAndVertical) {
-  const std::string text = "Label 42";
-  const int w = Image::TextWidth(text, 2);
-  const PixelRect right =
-      Image::TextBounds(200, 50, text, {2, TextAlign::kRight, TextBaseline::kBottom});
-  EXPECT_NEAR(right.x + right.width, 200, 2);
-  EXPECT_EQ(right.y + right.height, 50);  // No descenders in "Label 42".
-  const PixelRect centre =
-      Image::TextBounds(200, 50, text, {2, TextAlign::kCenter, TextBaseline::kMiddle});
-  EXPECT_NEAR(centre.x + centre.width / 2.0, 200, 2);
-  EXPECT_NEAR(centre.y + centre.height / 2.0, 50, 1);
-  const PixelRect flat = Image::TextBounds(0, 0, text, {2});
-  const PixelRect up =
-      Image::TextBounds(100, 100, text, {2, TextAlign::kLeft, TextBaseline::kTop, true});
-  EXPECT_EQ(up.width, flat.height);
-  EXPECT_EQ(up.height, flat.width);
-  EXPECT_EQ(up.x, 100);
-  EXPECT_EQ(up.y + up.height - 1, 100);  // Starts at the anchor and goes up.
-  EXPECT_EQ(w, 2 * (7 * 6 + 3 - 1));     // Advance 6 px per glyph, 3 for 'l', no trailing gap.
-  // Bytes the font lacks are drawn as '?', not skipped or read out of range.
-  EXPECT_EQ(Image::TextBounds(0, 0, "\xc3\xa9"), Image::TextBounds(0, 0, "??"));
-  EXPECT_TRUE(Image::TextBounds(5, 5, "   ").empty());
 }
 
 TEST(PlotAxesTest, TransformMapsCornersAndInverts) {
@@ -317,7 +165,7 @@ TEST(ElevationFigureTest, CellsAtTheirPlaceInTheirColour) {
   MapFigureOptions options;
   options.title = "tiny map";
   options.plot_size_px = 400;
-  const Image image = RenderElevationMapFigure(map, options);
+  const Image image = RenderElevationMapFigure(map, options).Rasterize();
   const PlotTransform t = ElevationFigureTransform(map, options);
   EXPECT_EQ(t.area().width, 400);
   EXPECT_EQ(t.area().height, 300);  // Equal scale on x and y.
@@ -358,13 +206,19 @@ TEST(ElevationFigureTest, OverlaysAndCostLayer) {
   cost.values[g.Linear({3, 0})] = 0.0;
   cost.values[g.Linear({3, 1})] = 1.0;
   options.cell_overlay = cost;
-  const Image image = RenderElevationMapFigure(map, options);
+  const Image image = RenderElevationMapFigure(map, options).Rasterize();
   const PlotTransform t = ElevationFigureTransform(map, options);
   EXPECT_EQ(PixelAtWorld(image, t, g.CellCenter({3, 0})), ColorMap(0.0, ColorMapKind::kTurbo));
   EXPECT_EQ(PixelAtWorld(image, t, g.CellCenter({3, 1})), ColorMap(1.0, ColorMapKind::kTurbo));
   EXPECT_EQ(PixelAtWorld(image, t, g.CellCenter({3, 2})), ColorMap(1.0));  // NaN: elevation
   EXPECT_EQ(PixelAtWorld(image, t, g.CellCenter({1, 1})), colors::kRed);
-  EXPECT_EQ(PixelAtWorld(image, t, g.CellCenter({2, 2})), colors::kMagenta);
+  // The chosen foothold's hollow diamond: magenta 9.5 px above its centre, the elevation inside.
+  const PixelPoint chosen = t.ToPixel(g.CellCenter({2, 2}).x(), g.CellCenter({2, 2}).y());
+  EXPECT_EQ(image.pixel(static_cast<int>(std::lround(chosen.x)),
+                        static_cast<int>(std::lround(chosen.y - 9.5))),
+            colors::kMagenta);
+  EXPECT_EQ(PixelAtWorld(image, t, g.CellCenter({2, 2})),
+            ColorMap((0.01 * (2 + 8) - 0.01) / 0.49));
   // The candidate region's edge is red; the body centre ring green, 9 px from the centre.
   EXPECT_EQ(PixelAtWorld(image, t, {1.1, 2.02}), colors::kRed);
   const PixelPoint c = t.ToPixel(1.2, 2.15);
@@ -404,7 +258,7 @@ TEST(ElevationFigureTest, LabelsNearTheMapCornersStayInsideTheMapArea) {
   const PlotTransform t = ElevationFigureTransform(map, options);
   const std::vector<PixelRect> boxes = ElevationFigureLabelBoxes(map, options);
   ASSERT_EQ(boxes.size(), 7u);
-  const Image image = RenderElevationMapFigure(map, options);
+  const Image image = RenderElevationMapFigure(map, options).Rasterize();
   for (const PixelRect& b : boxes) {
     EXPECT_FALSE(b.empty());
     EXPECT_GE(b.x, t.area().x);
@@ -444,18 +298,18 @@ TEST(ElevationFigureTest, CategoriesHatchingWindowAndColours) {
   rgb.colors.assign(g.cell_count(), std::nullopt);
   rgb.colors[g.Linear({3, 1})] = Rgb{1, 2, 3};
   options.cell_colors = rgb;
-  const Image image = RenderElevationMapFigure(map, options);
+  const Image image = RenderElevationMapFigure(map, options).Rasterize();
   const PlotTransform t = ElevationFigureTransform(map, options);
   EXPECT_EQ(PixelAtWorld(image, t, g.CellCenter({1, 1})), (Rgb{55, 55, 55}));
   EXPECT_EQ(PixelAtWorld(image, t, g.CellCenter({3, 1})), (Rgb{1, 2, 3}));
   // The hatched cell has both the fill and the stripes; the plain one no stripes.
   const PixelPoint a = t.ToPixel(g.CellCenter({2, 1}).x(), g.CellCenter({2, 1}).y());
   const PixelRect hatched_cell{static_cast<int>(a.x) - 30, static_cast<int>(a.y) - 30, 60, 60};
-  EXPECT_GT(CountColor(image, Rgb{175, 175, 175}, &hatched_cell), 200);
+  EXPECT_GT(CountColor(image, Rgb{175, 175, 175}, &hatched_cell, false, 2), 200);
   EXPECT_GT(CountColor(image, Rgb{55, 55, 55}, &hatched_cell), 400);
   // Without elevation the valid cells outside the overlays are the invalid colour.
   options.draw_elevation = false;
-  const Image bare = RenderElevationMapFigure(map, options);
+  const Image bare = RenderElevationMapFigure(map, options).Rasterize();
   EXPECT_EQ(PixelAtWorld(bare, t, g.CellCenter({3, 2})), kInvalidColor);
   EXPECT_LT(bare.width(), image.width());  // no elevation colour bar
   // A window of the four cells (1..2, 1..2) rounded outwards; the elevation range is theirs.
@@ -466,7 +320,7 @@ TEST(ElevationFigureTest, CategoriesHatchingWindowAndColours) {
   const PlotTransform tz = ElevationFigureTransform(map, zoom);
   EXPECT_NEAR(tz.x_range().min, c11.x() - 0.05, 1e-12);
   EXPECT_NEAR(tz.x_range().max, c22.x() + 0.05, 1e-12);
-  const Image zoomed = RenderElevationMapFigure(map, zoom);
+  const Image zoomed = RenderElevationMapFigure(map, zoom).Rasterize();
   EXPECT_EQ(PixelAtWorld(zoomed, tz, c22), ColorMap(1.0));  // highest of the four
   EXPECT_EQ(PixelAtWorld(zoomed, tz, c11), ColorMap(0.0));  // lowest of the four
   zoom.window = MapWindow{{10.0, 11.0}, {10.0, 11.0}};
@@ -477,9 +331,8 @@ TEST(ElevationFigureTest, CategoriesHatchingWindowAndColours) {
 
 TEST(PngTest, RoundTripThroughStbImage) {
   Image image(37, 23, {10, 20, 30});
-  image.FillRect({3, 4, 10, 5}, kPaint);
-  image.DrawLine({0, 0}, {36, 22}, {0, 255, 0}, 2.0);
-  image.DrawText(2, 12, "ok", colors::kWhite);
+  for (int x = 3; x < 13; ++x) image.SetPixel(x, 4, kPaint);
+  image.SetPixel(36, 22, {0, 255, 0});
   const std::string path = ScratchPath("round_trip.png");
   image.SavePng(path);
   const Image decoded = Image::LoadPng(path);
@@ -561,8 +414,8 @@ TEST(LinePlotTest, ATitleWiderThanThePlotStaysInsideTheImage) {
   s.x = {0.0, 1.0};
   s.y = {0.0, 1.0};
   plot.AddSeries(s);
-  const Image image = plot.Render(960, 300);
-  ASSERT_LT(Image::TextWidth(title, FigureStyle{}.title_scale), image.width());
+  const Image image = plot.Render(960, 300).Rasterize();
+  ASSERT_LT(TextWidth(title, FigureStyle{}.title_size), image.width());
   int min_x = image.width(), max_x = -1;
   for (int y = 0; y < 40; ++y) {
     for (int x = 0; x < image.width(); ++x) {
@@ -575,8 +428,8 @@ TEST(LinePlotTest, ATitleWiderThanThePlotStaysInsideTheImage) {
   ASSERT_GE(max_x, 0) << "no title drawn";
   EXPECT_GE(min_x, 2);  // not cut at the left edge
   EXPECT_LE(max_x, image.width() - 3);
-  // The whole title is there (its ink is a glyph spacing narrower than its advance width).
-  EXPECT_GE(max_x - min_x + 1, Image::TextWidth(title, FigureStyle{}.title_scale) - 8);
+  // The whole title is there (its ink is a little narrower than its advance width).
+  EXPECT_GE(max_x - min_x + 1, TextWidth(title, FigureStyle{}.title_size) - 8);
 }
 
 TEST(LinePlotTest, ConstantSeriesIsOneRowAcrossThePlot) {
@@ -592,7 +445,7 @@ TEST(LinePlotTest, ConstantSeriesIsOneRowAcrossThePlot) {
   plot.AddHorizontalBand({-2.0, 2.0, "+-2 deg", {200, 225, 245}});
   plot.AddVerticalMarker({5.0, "t1", colors::kGreen});
   plot.SetYRange({-3.0, 3.0});
-  const Image image = plot.Render(800, 500);
+  const Image image = plot.Render(800, 500).Rasterize();
   std::set<int> rows, cols;
   for (int y = 0; y < image.height(); ++y) {
     for (int x = 0; x < image.width(); ++x) {
@@ -629,7 +482,7 @@ TEST(BarChartTest, StackHeightsAreProportional) {
   chart.AddGroup({"static gait", {{"", {30.0, 20.0}, AxisRange{40.0, 60.0}}}, 69.0});
   chart.AddGroup({"rect", {{"", {3.0, 2.0}, std::nullopt}}, 5.0});
   chart.SetYRange({0.0, 100.0});
-  const Image image = chart.Render(800, 500);
+  const Image image = chart.Render(800, 500).Rasterize();
   // Count the rows of each colour in the first bar's column (the tallest).
   int edge_rows = 0, collision_rows = 0;
   int best_x = -1, best_count = 0;
