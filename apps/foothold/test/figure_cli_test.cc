@@ -76,10 +76,18 @@ Rgb At(const View& v, double x, double y) {
   return v.image.pixel(static_cast<int>(std::lround(p.x)), static_cast<int>(std::lround(p.y)));
 }
 
-int CountColor(const Image& image, Rgb color) {
+// Pixels of `color` whose eight neighbours have it too: the inside of an area filled with it,
+// not the edge of an anti-aliased glyph or line that passes through it.
+int CountSolidColor(const Image& image, Rgb color) {
   int n = 0;
-  for (int y = 0; y < image.height(); ++y) {
-    for (int x = 0; x < image.width(); ++x) n += image.pixel(x, y) == color;
+  for (int y = 1; y + 1 < image.height(); ++y) {
+    for (int x = 1; x + 1 < image.width(); ++x) {
+      bool solid = true;
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) solid = solid && image.pixel(x + dx, y + dy) == color;
+      }
+      n += solid;
+    }
   }
   return n;
 }
@@ -190,7 +198,7 @@ TEST(SelectFigureCli, ExcludedCellsHaveTheirOwnColourNotTheCostOfOne) {
   const auto j = nlohmann::json::parse(run.out);
   EXPECT_GT(j["legs"]["RF"]["excluded"]["invalid"].get<int>(), 0);
   const Image image = Image::LoadPng(png);
-  EXPECT_GT(CountColor(image, kExcludedGrey), 500);
+  EXPECT_GT(CountSolidColor(image, kExcludedGrey), 300);
   // On the same flat map without the hole nothing is excluded and nothing is that grey.
   const std::string flat = ScratchPath("select_flat.map");
   SaveElevationMap(flat, test::MapOfFunction([](double, double) { return 0.0; }));
@@ -198,7 +206,7 @@ TEST(SelectFigureCli, ExcludedCellsHaveTheirOwnColourNotTheCostOfOne) {
   ASSERT_EQ(
       RunCli("select '" + flat + "' --center 1.5,1.15 --heading 0 --png '" + flat_png + "'").status,
       0);
-  EXPECT_EQ(CountColor(Image::LoadPng(flat_png), kExcludedGrey), 0);
+  EXPECT_EQ(CountSolidColor(Image::LoadPng(flat_png), kExcludedGrey), 0);
 }
 
 TEST(SelectFigureCli, ARobotInTheMapCornerRendersItsFigure) {

@@ -73,36 +73,70 @@ void ExpectTablesFilled(const std::string& page) {
   EXPECT_EQ(Between(tables[5], "<tr>", "</tr>").size(), 1u + 3u);  // 3 consecutive pairs
 }
 
-void ExpectImagesArePngs(const fs::path& dir, const std::string& page) {
-  const auto sources = Between(page, "<img src=\"", "\"");
+// Every figure is inline SVG with its text, linking its PNG file beside the page; the MuJoCo
+// pictures (renderings, not drawings) are PNGs the page shows as images.
+void ExpectFiguresInlineWithTheirPngs(const fs::path& dir, const std::string& page) {
+  const auto links = Between(page, "<a href=\"", "\"");
   const std::vector<std::string> expected{
       "elevation.png",          "cost_map.png",           "cost_map_zoom.png",
       "cost_map_paper.png",     "fig12_top.png",          "fig12_side.png",
       "fig13_top.png",          "fig13_side.png",         "fig14_body_angles.png",
       "fig15_foot_heights.png", "fig16_failure_rates.png"};
   for (const std::string& name : expected) {
-    EXPECT_NE(std::find(sources.begin(), sources.end(), name), sources.end()) << name;
-  }
-  for (const std::string& src : sources) {
-    const fs::path file = dir / src;
-    ASSERT_TRUE(fs::exists(file)) << src;
-    EXPECT_GT(fs::file_size(file), 10000u) << src;
+    EXPECT_NE(std::find(links.begin(), links.end(), name), links.end()) << name;
+    const fs::path file = dir / name;
+    ASSERT_TRUE(fs::exists(file)) << name;
     const foothold::Image image = foothold::Image::LoadPng(file.string());
-    EXPECT_GE(image.width(), 300) << src;
-    EXPECT_GE(image.height(), 300) << src;
+    EXPECT_GE(image.width(), 300) << name;
+    EXPECT_GE(image.height(), 300) << name;
   }
-  EXPECT_EQ(page.find("http://"), std::string::npos);
-  EXPECT_EQ(page.find("https://"), std::string::npos);
+  EXPECT_EQ(Between(page, "<svg role=\"img\"", "</svg>").size(), expected.size());
+  for (const char* text : {">Fig. 16: failures, 2 trials each</text>", ">t1</text>",
+                           ">normalised cost</text>", ">elevation [m]</text>"}) {
+    EXPECT_NE(page.find(text), std::string::npos) << text;
+  }
+  for (const std::string& src : Between(page, "<img src=\"", "\"")) {
+    EXPECT_NE(src.find("_mujoco.png"), std::string::npos) << src;
+    EXPECT_TRUE(fs::exists(dir / src)) << src;
+  }
+  // Nothing is loaded from the network: the only URLs are the SVG's XML namespaces.
+  for (std::size_t at = page.find("http"); at != std::string::npos;
+       at = page.find("http", at + 1)) {
+    const std::string_view url = std::string_view(page).substr(at, 30);
+    EXPECT_TRUE(url.starts_with("http://www.w3.org/2000/svg") ||
+                url.starts_with("http://www.w3.org/1999/xlink"))
+        << url;
+  }
   EXPECT_EQ(page.find("<script"), std::string::npos);
 }
 
 void ExpectDeviationLinks(const fs::path& dir, const std::string& page) {
-  const auto links = Between(page, "<a href=\"", "\"");
-  ASSERT_GE(links.size(), 4u);
-  for (const std::string& href : links) {
+  std::vector<std::string> docs;
+  for (const std::string& href : Between(page, "<a href=\"", "\"")) {
     EXPECT_TRUE(fs::exists(dir / href)) << href;
-    EXPECT_NE(href.find("docs/"), std::string::npos) << href;
+    if (!href.ends_with(".png")) docs.push_back(href);
   }
+  ASSERT_GE(docs.size(), 4u);
+  for (const std::string& href : docs) EXPECT_NE(href.find("docs/"), std::string::npos) << href;
+}
+
+// The demo's page says why Table 4's weights score about chance beside the paper's 93 %, and
+// draws its four figures inline.
+TEST(Demo, ThePageExplainsTable4AtChanceAndInlinesItsFigures) {
+  const fs::path dir = fs::path(ScratchPath("demo_page"));
+  const auto run = RunCli("demo --out '" + dir.string() + "' --groups 10 --quiet");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const std::string page = ReadFile(dir / "index.html");
+  EXPECT_NE(page.find("<th>Table 4 weights on these labels</th>"), std::string::npos);
+  for (const char* why :
+       {"Why Table 4&#39;s weights score about 50 % here beside the paper&#39;s 93 %",
+        "units and a scaling the paper does not state",
+        "their forward weights are positive for all four legs",
+        "RB&#39;s distance weight is negative"}) {
+    EXPECT_NE(page.find(why), std::string::npos) << why;
+  }
+  EXPECT_EQ(Between(page, "<svg role=\"img\"", "</svg>").size(), 4u);
+  EXPECT_NE(page.find(">robot paper, body centre ("), std::string::npos);
 }
 
 // One short run checked in full, then a second one beside it: the same bytes of the page.
@@ -115,7 +149,7 @@ TEST(Reproduce, ShortRunFillsThePageAndRepeatsIt) {
   ExpectSummary(run.out);
   const std::string page = ReadFile(first / "index.html");
   ExpectTablesFilled(page);
-  ExpectImagesArePngs(first, page);
+  ExpectFiguresInlineWithTheirPngs(first, page);
   ExpectDeviationLinks(first, page);
   const auto again = RunCli("reproduce --out '" + second.string() + "'" + kShortRun);
   ASSERT_EQ(again.status, 0) << again.err;

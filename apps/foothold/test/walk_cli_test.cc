@@ -53,6 +53,30 @@ TEST(WalkCli, JsonSummaryAndOutputFolder) {
   ASSERT_EQ(all["trials"].size(), 2u);
   EXPECT_EQ(all["trials"][1]["index"].get<int>(), 1);
   EXPECT_EQ(all["strategies"][0]["failures"].get<int>(), failures);
+  // The page: the settings, the failures by cause, the three figures inline with their PNGs.
+  std::ifstream page_in(std::filesystem::path(dir) / "index.html");
+  const std::string page((std::istreambuf_iterator<char>(page_in)), {});
+  EXPECT_NE(page.find("<title>foothold walk</title>"), std::string::npos);
+  for (const std::string row : {"<td>seed</td><td>3</td>", "<td>trials_per_strategy</td><td>2</td>",
+                                "<td>localisation</td><td>truth</td>"}) {
+    EXPECT_NE(page.find(row), std::string::npos) << row;
+  }
+  const std::string failed = "<td>static</td><td>" + std::to_string(failures) + "/2</td>";
+  EXPECT_NE(page.find(failed), std::string::npos) << failed;
+  for (const char* head : {"<th>edge</th>", "<th>collision</th>", "<th>fall</th>", "<th>stuck</th>",
+                           "<th>paper</th>"}) {
+    EXPECT_NE(page.find(head), std::string::npos) << head;
+  }
+  for (const char* png :
+       {"fig14_body_angles.png", "fig15_foot_heights.png", "fig16_failure_rates.png"}) {
+    EXPECT_NE(page.find("<a href=\"" + std::string(png) + "\">PNG</a>"), std::string::npos) << png;
+  }
+  std::size_t svgs = 0;
+  for (std::size_t at = page.find("<svg "); at != std::string::npos;
+       at = page.find("<svg ", at + 1))
+    ++svgs;
+  EXPECT_EQ(svgs, 3u);
+  EXPECT_NE(page.find("t1: the first lift-off of a front foot"), std::string::npos);
   std::filesystem::remove_all(dir);
 }
 

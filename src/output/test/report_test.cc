@@ -217,8 +217,7 @@ TEST(ElevationFigureTest, OverlaysAndCostLayer) {
   EXPECT_EQ(image.pixel(static_cast<int>(std::lround(chosen.x)),
                         static_cast<int>(std::lround(chosen.y - 9.5))),
             colors::kMagenta);
-  EXPECT_EQ(PixelAtWorld(image, t, g.CellCenter({2, 2})),
-            ColorMap((0.01 * (2 + 8) - 0.01) / 0.49));
+  EXPECT_EQ(PixelAtWorld(image, t, g.CellCenter({2, 2})), ColorMap((0.01 * (2 + 8) - 0.01) / 0.49));
   // The candidate region's edge is red; the body centre ring green, 9 px from the centre.
   EXPECT_EQ(PixelAtWorld(image, t, {1.1, 2.02}), colors::kRed);
   const PixelPoint c = t.ToPixel(1.2, 2.15);

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "foothold/robot/kinematics.h"
+#include "foothold/simulation/walk_figures.h"
 
 namespace foothold {
 namespace {
@@ -65,8 +66,8 @@ TEST(RobotFigures, ViewsDrawTheRobot) {
   ElevationMap map({{0.0, 0.0}, 0.01, 200, 200}, 0.0);
   for (int i = 0; i < 200; ++i)
     for (int j = 0; j < 200; ++j) map.AddPoint({i * 0.01 + 0.005, j * 0.01 + 0.005, 0.0});
-  const Image top = RenderRobotTopView(map, s, "top");
-  const Image side = RenderRobotSideView(*terrain, s, "side");
+  const Image top = RenderRobotTopView(map, s, "top").Rasterize();
+  const Image side = RenderRobotSideView(*terrain, s, "side").Rasterize();
   EXPECT_GT(top.width(), 300);
   EXPECT_GT(side.width(), 300);
   // LF's links are drawn in red, RF's in blue (no other part of the figures uses them but the
@@ -83,6 +84,53 @@ TEST(RobotFigures, ViewsDrawTheRobot) {
   EXPECT_GT(count(side, colors::kRed) + count(side, colors::kBlue) + count(side, colors::kOrange) +
                 count(side, colors::kMagenta),
             600);
+}
+
+// Fig. 16 with no failure: each bar is labelled with its rate and count and drawn as a dark line
+// on the zero line, its Wilson interval from 0.
+TEST(WalkFigures, BarsOfNoFailureAreLabelledAndSeen) {
+  StrategySummary none;
+  none.strategy = Strategy::kRect;
+  none.trials = 10;
+  StrategySummary some = none;
+  some.strategy = Strategy::kStatic;
+  some.failures = 3;
+  some.by_cause = {3, 0, 0, 0};
+  const Figure figure = RenderFailureRateFigure({some, none}, "Fig. 16");
+  EXPECT_TRUE(figure.HasText("0 % (0 of 10)"));
+  EXPECT_TRUE(figure.HasText("30 % (3 of 10)"));
+  EXPECT_EQ(none.ci95().first, 0.0);
+  EXPECT_GT(none.ci95().second, 0.2);
+  // The zero bar: a run of dark grey right above the x axis under the "rect" tick label.
+  const Image image = figure.Rasterize();
+  int longest = 0;
+  for (int y = 0; y < image.height(); ++y) {
+    int run = 0;
+    for (int x = image.width() / 2; x < image.width(); ++x) {
+      run = image.pixel(x, y) == colors::kDarkGray ? run + 1 : 0;
+      longest = std::max(longest, run);
+    }
+  }
+  EXPECT_GT(longest, 60);  // the bar's width, 0.56 of a group
+}
+
+// Fig. 15 says what t1 .. t4 are.
+TEST(WalkFigures, FootHeightsExplainThePhases) {
+  TrialRecord record;
+  record.time_s = {0.0, 1.0, 2.0, 3.0};
+  for (const Leg leg : kAllLegs) record.foot_z_B[leg] = {-0.6, -0.5, -0.6, -0.6};
+  CrossingPhases phases;
+  phases.t_s = {0.5, 1.5, 2.0, 2.5};
+  const Figure figure = RenderFootHeightFigure(record, phases, "Fig. 15");
+  for (const char* label : {"t1", "t2", "t3", "t4"}) EXPECT_TRUE(figure.HasText(label));
+  std::string caption;
+  for (const FigureText& t : figure.texts()) caption += t.text + "\n";
+  EXPECT_NE(caption.find("t1: the first lift-off of a front foot towards the step; t2: both "
+                         "front feet stand past it"),
+            std::string::npos)
+      << caption;
+  EXPECT_NE(caption.find("t3: the first lift-off of a back foot"), std::string::npos);
+  EXPECT_NE(caption.find("between t2 and t3 all four feet are down"), std::string::npos);
 }
 
 }  // namespace
