@@ -5,7 +5,7 @@
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo-ft>=1.16 cairo-svg)
 # The figures' one font, read from its file so that figures do not depend on fontconfig's setup
-# (docs/REPORT.md, "Fonts"). Debian: fonts-dejavu-core.
+# (docs/REPORT.md, "How figures are drawn"). Debian: fonts-dejavu-core.
 find_file(FOOTHOLD_FONT_FILE DejaVuSans.ttf
   PATHS /usr/share/fonts/truetype/dejavu /usr/share/fonts/TTF /usr/share/fonts/dejavu
         /usr/share/fonts/truetype /usr/local/share/fonts

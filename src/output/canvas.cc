@@ -20,16 +20,20 @@ namespace internal {
 
 namespace {
 
-// The face of FOOTHOLD_FONT_FILE (found when configuring, docs/REPORT.md "Fonts"), read once and
-// kept for the life of the program.
+// The face of FOOTHOLD_FONT_FILE (found when configuring, docs/REPORT.md "How figures are
+// drawn"), read once and kept, with its FreeType library, for the life of the program.
 cairo_font_face_t* FigureFontFace() {
   static std::mutex mutex;
   static cairo_font_face_t* face = nullptr;
   const std::lock_guard<std::mutex> lock(mutex);
   if (face != nullptr) return face;
-  FT_Library library = nullptr;
+  static FT_Library library = nullptr;
+  if (library == nullptr && FT_Init_FreeType(&library) != 0) {
+    library = nullptr;
+    throw InputError("FreeType cannot be initialised to read the figure font.");
+  }
   FT_Face ft_face = nullptr;
-  if (FT_Init_FreeType(&library) != 0 || FT_New_Face(library, FOOTHOLD_FONT_FILE, 0, &ft_face)) {
+  if (FT_New_Face(library, FOOTHOLD_FONT_FILE, 0, &ft_face) != 0) {
     throw InputError(std::string("the figure font '") + FOOTHOLD_FONT_FILE +
                      "' cannot be read (Debian: install fonts-dejavu-core).");
   }
@@ -222,36 +226,27 @@ PixelRect TextBounds(double x, double y, std::string_view text, const TextStyle&
   return {px0, py0, px1 - px0 + 1, py1 - py0 + 1};
 }
 
-struct Canvas::State {
-  cairo_surface_t* surface{nullptr};
-  cairo_t* cr{nullptr};
-  std::vector<FigureText> texts;
-  ~State() {
-    if (cr != nullptr) cairo_destroy(cr);
-    if (surface != nullptr) cairo_surface_destroy(surface);
-  }
-};
-
 Canvas::Canvas(int width, int height, Rgb background)
-    : state_(std::make_unique<State>()), width_(width), height_(height) {
+    : ops_(std::make_shared<std::vector<DrawOp>>()), width_(width), height_(height) {
   if (width <= 0 || height <= 0 || width > kMaxPngSide || height > kMaxPngSide) {
     std::ostringstream msg;
     msg << "figure size " << width << " x " << height << " is not within 1 .. " << kMaxPngSide
         << " pixels per side.";
     throw InputError(msg.str());
   }
-  const cairo_rectangle_t extents{0.0, 0.0, static_cast<double>(width),
-                                  static_cast<double>(height)};
-  state_->surface = cairo_recording_surface_create(CAIRO_CONTENT_COLOR, &extents);
-  state_->cr = cairo_create(state_->surface);
-  // Pixel (i, j) is centred on the point (i, j) (image.h).
-  cairo_translate(state_->cr, 0.5, 0.5);
-  cairo_set_line_cap(state_->cr, CAIRO_LINE_CAP_ROUND);
-  cairo_set_line_join(state_->cr, CAIRO_LINE_JOIN_ROUND);
+  Record([](cairo_t* cr) {
+    // Pixel (i, j) is centred on the point (i, j) (image.h).
+    cairo_translate(cr, 0.5, 0.5);
+    cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+    cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+  });
   FillRect({0, 0, width, height}, background);
 }
 
-Canvas::~Canvas() = default;
+void Canvas::Record(DrawOp op) {
+  FOOTHOLD_CHECK(ops_ != nullptr, "drawing on a finished canvas");
+  ops_->push_back(std::move(op));
+}
 
 void Canvas::FillRect(const PixelRect& rect, Rgb color) {
   if (rect.empty()) return;
@@ -260,21 +255,23 @@ void Canvas::FillRect(const PixelRect& rect, Rgb color) {
 }
 
 void Canvas::FillBox(const PixelBox& box, Rgb color) {
-  cairo_t* cr = state_->cr;
-  cairo_rectangle(cr, box.x0, box.y0, box.x1 - box.x0, box.y1 - box.y0);
-  SetColor(cr, color);
-  cairo_fill(cr);
+  Record([box, color](cairo_t* cr) {
+    cairo_rectangle(cr, box.x0, box.y0, box.x1 - box.x0, box.y1 - box.y0);
+    SetColor(cr, color);
+    cairo_fill(cr);
+  });
 }
 
 void Canvas::DrawRect(const PixelRect& rect, Rgb color, int thickness) {
   if (rect.empty() || thickness <= 0) return;
   const double t = std::min({thickness, rect.width, rect.height}) * 1.0;
-  cairo_t* cr = state_->cr;
-  cairo_rectangle(cr, rect.x - 0.5 + t / 2.0, rect.y - 0.5 + t / 2.0, rect.width - t,
-                  rect.height - t);
-  cairo_set_line_join(cr, CAIRO_LINE_JOIN_MITER);
-  Stroke(cr, color, t, std::nullopt);
-  cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+  Record([rect, color, t](cairo_t* cr) {
+    cairo_rectangle(cr, rect.x - 0.5 + t / 2.0, rect.y - 0.5 + t / 2.0, rect.width - t,
+                    rect.height - t);
+    cairo_set_line_join(cr, CAIRO_LINE_JOIN_MITER);
+    Stroke(cr, color, t, std::nullopt);
+    cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+  });
 }
 
 void Canvas::DrawLine(PixelPoint a, PixelPoint b, Rgb color, double thickness,
@@ -284,37 +281,40 @@ void Canvas::DrawLine(PixelPoint a, PixelPoint b, Rgb color, double thickness,
 
 void Canvas::DrawPolyline(const std::vector<PixelPoint>& points, Rgb color, double thickness,
                           std::optional<Dash> dash) {
-  cairo_t* cr = state_->cr;
-  cairo_new_path(cr);
-  bool open = false;
-  for (const PixelPoint& p : points) {
-    if (!std::isfinite(p.x) || !std::isfinite(p.y)) {
-      open = false;
-      continue;
+  Record([points, color, thickness, dash](cairo_t* cr) {
+    cairo_new_path(cr);
+    bool open = false;
+    for (const PixelPoint& p : points) {
+      if (!std::isfinite(p.x) || !std::isfinite(p.y)) {
+        open = false;
+        continue;
+      }
+      if (open) {
+        cairo_line_to(cr, p.x, p.y);
+      } else {
+        cairo_move_to(cr, p.x, p.y);
+        open = true;
+      }
     }
-    if (open) {
-      cairo_line_to(cr, p.x, p.y);
-    } else {
-      cairo_move_to(cr, p.x, p.y);
-      open = true;
-    }
-  }
-  Stroke(cr, color, thickness, dash);
+    Stroke(cr, color, thickness, dash);
+  });
 }
 
 void Canvas::DrawCircle(PixelPoint center, double radius, Rgb color, double thickness) {
-  cairo_t* cr = state_->cr;
-  cairo_new_path(cr);
-  cairo_arc(cr, center.x, center.y, std::max(radius, 0.0), 0.0, 2.0 * std::numbers::pi);
-  Stroke(cr, color, thickness, std::nullopt);
+  Record([=](cairo_t* cr) {
+    cairo_new_path(cr);
+    cairo_arc(cr, center.x, center.y, std::max(radius, 0.0), 0.0, 2.0 * std::numbers::pi);
+    Stroke(cr, color, thickness, std::nullopt);
+  });
 }
 
 void Canvas::FillCircle(PixelPoint center, double radius, Rgb color) {
-  cairo_t* cr = state_->cr;
-  cairo_new_path(cr);
-  cairo_arc(cr, center.x, center.y, std::max(radius, 0.0), 0.0, 2.0 * std::numbers::pi);
-  SetColor(cr, color);
-  cairo_fill(cr);
+  Record([=](cairo_t* cr) {
+    cairo_new_path(cr);
+    cairo_arc(cr, center.x, center.y, std::max(radius, 0.0), 0.0, 2.0 * std::numbers::pi);
+    SetColor(cr, color);
+    cairo_fill(cr);
+  });
 }
 
 void Canvas::DrawArrow(PixelPoint from, PixelPoint to, Rgb color, double thickness,
@@ -325,10 +325,9 @@ void Canvas::DrawArrow(PixelPoint from, PixelPoint to, Rgb color, double thickne
   const double ux = dx / length, uy = dy / length;
   const double head = std::min(head_length, length);
   const PixelPoint base{to.x - ux * head, to.y - uy * head};
-  cairo_t* cr = state_->cr;
-  cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
+  Record([](cairo_t* cr) { cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT); });
   DrawLine(from, base, color, thickness);
-  cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+  Record([](cairo_t* cr) { cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND); });
   const double half = std::max(head * 0.45, thickness);
   const std::array<PixelPoint, 3> tip{to, PixelPoint{base.x - uy * half, base.y + ux * half},
                                       PixelPoint{base.x + uy * half, base.y - ux * half}};
@@ -337,133 +336,136 @@ void Canvas::DrawArrow(PixelPoint from, PixelPoint to, Rgb color, double thickne
 
 void Canvas::DrawPolygon(std::span<const PixelPoint> corners, Rgb color, double thickness) {
   if (corners.size() < 2) return;
-  cairo_t* cr = state_->cr;
-  PolygonPath(cr, corners);
-  cairo_set_line_join(cr, CAIRO_LINE_JOIN_MITER);
-  Stroke(cr, color, thickness, std::nullopt);
-  cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+  Record([points = std::vector<PixelPoint>(corners.begin(), corners.end()), color,
+          thickness](cairo_t* cr) {
+    PolygonPath(cr, points);
+    cairo_set_line_join(cr, CAIRO_LINE_JOIN_MITER);
+    Stroke(cr, color, thickness, std::nullopt);
+    cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+  });
 }
 
 void Canvas::FillPolygon(std::span<const PixelPoint> corners, Rgb color) {
   if (corners.size() < 3) return;
-  cairo_t* cr = state_->cr;
-  PolygonPath(cr, corners);
-  cairo_set_fill_rule(cr, CAIRO_FILL_RULE_EVEN_ODD);
-  SetColor(cr, color);
-  cairo_fill(cr);
-  cairo_set_fill_rule(cr, CAIRO_FILL_RULE_WINDING);
+  Record([points = std::vector<PixelPoint>(corners.begin(), corners.end()), color](cairo_t* cr) {
+    PolygonPath(cr, points);
+    cairo_set_fill_rule(cr, CAIRO_FILL_RULE_EVEN_ODD);
+    SetColor(cr, color);
+    cairo_fill(cr);
+    cairo_set_fill_rule(cr, CAIRO_FILL_RULE_WINDING);
+  });
 }
 
 void Canvas::Hatch(std::span<const PixelBox> boxes, Rgb color) {
   if (boxes.empty()) return;
-  constexpr double kPeriod = 6.0;  // Stripe spacing along x [px]: dense enough for a 2 cm cell.
-  constexpr double kWidth = 2.0;   // Stripe width across the stripe [px].
-  cairo_t* cr = state_->cr;
-  cairo_save(cr);
-  cairo_new_path(cr);
-  PixelBox all = boxes.front();
-  for (const PixelBox& b : boxes) {
-    cairo_rectangle(cr, b.x0, b.y0, b.x1 - b.x0, b.y1 - b.y0);
-    all = {std::min(all.x0, b.x0), std::min(all.y0, b.y0), std::max(all.x1, b.x1),
-           std::max(all.y1, b.y1)};
-  }
-  cairo_clip(cr);
-  // Stripes x + y = c, centred on c = 6 k + 0.5 (aligned to the canvas, not to the boxes).
-  const double first = std::floor((all.x0 + all.y0) / kPeriod) * kPeriod + 0.5;
-  cairo_new_path(cr);
-  for (double c = first; c <= all.x1 + all.y1 + kPeriod; c += kPeriod) {
-    cairo_move_to(cr, c - (all.y0 - 1.0), all.y0 - 1.0);
-    cairo_line_to(cr, c - (all.y1 + 1.0), all.y1 + 1.0);
-  }
-  cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
-  Stroke(cr, color, kWidth, std::nullopt);
-  cairo_restore(cr);
+  Record([boxes = std::vector<PixelBox>(boxes.begin(), boxes.end()), color](cairo_t* cr) {
+    constexpr double kPeriod = 6.0;  // Stripe spacing along x [px]: dense enough for a 2 cm cell.
+    constexpr double kWidth = 2.0;   // Stripe width across the stripe [px].
+    cairo_save(cr);
+    cairo_new_path(cr);
+    PixelBox all = boxes.front();
+    for (const PixelBox& b : boxes) {
+      cairo_rectangle(cr, b.x0, b.y0, b.x1 - b.x0, b.y1 - b.y0);
+      all = {std::min(all.x0, b.x0), std::min(all.y0, b.y0), std::max(all.x1, b.x1),
+             std::max(all.y1, b.y1)};
+    }
+    cairo_clip(cr);
+    // Stripes x + y = c, centred on c = 6 k + 0.5 (aligned to the canvas, not to the boxes).
+    const double first = std::floor((all.x0 + all.y0) / kPeriod) * kPeriod + 0.5;
+    cairo_new_path(cr);
+    for (double c = first; c <= all.x1 + all.y1 + kPeriod; c += kPeriod) {
+      cairo_move_to(cr, c - (all.y0 - 1.0), all.y0 - 1.0);
+      cairo_line_to(cr, c - (all.y1 + 1.0), all.y1 + 1.0);
+    }
+    cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
+    Stroke(cr, color, kWidth, std::nullopt);
+    cairo_restore(cr);
+  });
 }
 
 void Canvas::DrawRaster(const Image& raster, const PixelBox& area) {
   if (raster.width() <= 0 || raster.height() <= 0) return;
-  cairo_surface_t* pixels =
-      cairo_image_surface_create(CAIRO_FORMAT_RGB24, raster.width(), raster.height());
-  cairo_surface_flush(pixels);
-  unsigned char* data = cairo_image_surface_get_data(pixels);
-  const int stride = cairo_image_surface_get_stride(pixels);
-  for (int y = 0; y < raster.height(); ++y) {
-    auto* row = reinterpret_cast<std::uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
-    for (int x = 0; x < raster.width(); ++x) {
-      const Rgb p = raster.pixel(x, y);
-      row[x] = (std::uint32_t{p.r} << 16) | (std::uint32_t{p.g} << 8) | std::uint32_t{p.b};
+  Record([raster, area](cairo_t* cr) {
+    cairo_surface_t* pixels =
+        cairo_image_surface_create(CAIRO_FORMAT_RGB24, raster.width(), raster.height());
+    cairo_surface_flush(pixels);
+    unsigned char* data = cairo_image_surface_get_data(pixels);
+    const int stride = cairo_image_surface_get_stride(pixels);
+    for (int y = 0; y < raster.height(); ++y) {
+      auto* row = reinterpret_cast<std::uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
+      for (int x = 0; x < raster.width(); ++x) {
+        const Rgb p = raster.pixel(x, y);
+        row[x] = (std::uint32_t{p.r} << 16) | (std::uint32_t{p.g} << 8) | std::uint32_t{p.b};
+      }
     }
-  }
-  cairo_surface_mark_dirty(pixels);
-  cairo_t* cr = state_->cr;
-  cairo_save(cr);
-  cairo_translate(cr, area.x0, area.y0);
-  cairo_scale(cr, (area.x1 - area.x0) / raster.width(), (area.y1 - area.y0) / raster.height());
-  cairo_set_source_surface(cr, pixels, 0.0, 0.0);
-  cairo_pattern_set_filter(cairo_get_source(cr), CAIRO_FILTER_NEAREST);
-  cairo_rectangle(cr, 0.0, 0.0, raster.width(), raster.height());
-  cairo_fill(cr);
-  cairo_restore(cr);
-  cairo_surface_destroy(pixels);
+    cairo_surface_mark_dirty(pixels);
+    cairo_save(cr);
+    cairo_translate(cr, area.x0, area.y0);
+    cairo_scale(cr, (area.x1 - area.x0) / raster.width(), (area.y1 - area.y0) / raster.height());
+    cairo_set_source_surface(cr, pixels, 0.0, 0.0);
+    cairo_pattern_set_filter(cairo_get_source(cr), CAIRO_FILTER_NEAREST);
+    cairo_rectangle(cr, 0.0, 0.0, raster.width(), raster.height());
+    cairo_fill(cr);
+    cairo_restore(cr);
+    cairo_surface_destroy(pixels);
+  });
 }
 
 void Canvas::DrawText(double x, double y, std::string_view text, Rgb color,
                       const TextStyle& style) {
   const std::vector<std::string> lines = Lines(text);
-  cairo_t* cr = state_->cr;
-  cairo_save(cr);
-  internal::SetFigureFont(cr, style.size_px);
-  cairo_translate(cr, x, y);
-  if (style.vertical) cairo_rotate(cr, -std::numbers::pi / 2.0);
   const double first = FirstBaseline(lines.size(), style);
   for (std::size_t k = 0; k < lines.size(); ++k) {
     if (lines[k].empty()) continue;
     const double left = AlignOffset(internal::LineAdvance(lines[k], style.size_px), style.align);
     const double baseline = first + static_cast<double>(k) * LineHeight(style.size_px);
-    cairo_move_to(cr, left, baseline);
-    double dx = left, dy = baseline;
-    cairo_user_to_device(cr, &dx, &dy);
-    state_->texts.push_back({lines[k], dx, dy, style.size_px, style.vertical});
-    if (style.halo) {
-      cairo_text_path(cr, lines[k].c_str());
-      SetColor(cr, *style.halo);
-      cairo_set_line_width(cr, 3.0);
-      cairo_stroke_preserve(cr);
-      SetColor(cr, color);
-      cairo_fill(cr);
-    } else {
-      SetColor(cr, color);
-      cairo_show_text(cr, lines[k].c_str());
-    }
+    // Where the line starts in the figure's pixels (+0.5: the pixel convention); vertical text
+    // is turned 90 degrees counter-clockwise about the anchor.
+    const double dx = style.vertical ? x + baseline : x + left;
+    const double dy = style.vertical ? y - left : y + baseline;
+    texts_.push_back({lines[k], dx + 0.5, dy + 0.5, style.size_px, style.vertical});
+    Record([line = lines[k], x, y, left, baseline, color, style](cairo_t* cr) {
+      cairo_save(cr);
+      internal::SetFigureFont(cr, style.size_px);
+      cairo_translate(cr, x, y);
+      if (style.vertical) cairo_rotate(cr, -std::numbers::pi / 2.0);
+      cairo_move_to(cr, left, baseline);
+      if (style.halo) {
+        cairo_text_path(cr, line.c_str());
+        SetColor(cr, *style.halo);
+        cairo_set_line_width(cr, 3.0);
+        cairo_stroke_preserve(cr);
+        SetColor(cr, color);
+        cairo_fill(cr);
+      } else {
+        SetColor(cr, color);
+        cairo_show_text(cr, line.c_str());
+      }
+      cairo_restore(cr);
+    });
   }
-  cairo_restore(cr);
 }
 
 void Canvas::PushClip(const PixelRect& rect) {
-  cairo_t* cr = state_->cr;
-  cairo_save(cr);
-  cairo_new_path(cr);
-  cairo_rectangle(cr, rect.x - 0.5, rect.y - 0.5, rect.width, rect.height);
-  cairo_clip(cr);
+  Record([rect](cairo_t* cr) {
+    cairo_save(cr);
+    cairo_new_path(cr);
+    cairo_rectangle(cr, rect.x - 0.5, rect.y - 0.5, rect.width, rect.height);
+    cairo_clip(cr);
+  });
 }
 
 void Canvas::PopClip() {
-  cairo_restore(state_->cr);
+  Record([](cairo_t* cr) { cairo_restore(cr); });
 }
 
 Figure Canvas::Finish() {
-  FOOTHOLD_CHECK(state_->cr != nullptr, "a canvas finished twice");
-  const cairo_status_t status = cairo_status(state_->cr);
-  FOOTHOLD_CHECK(status == CAIRO_STATUS_SUCCESS,
-                 "drawing a figure failed: " << cairo_status_to_string(status));
-  cairo_destroy(state_->cr);
-  state_->cr = nullptr;
+  FOOTHOLD_CHECK(ops_ != nullptr, "a canvas finished twice");
   Figure figure;
-  figure.recording_ = std::shared_ptr<cairo_surface_t>(state_->surface, &cairo_surface_destroy);
-  state_->surface = nullptr;
+  figure.ops_ = std::move(ops_);
   figure.width_ = width_;
   figure.height_ = height_;
-  figure.texts_ = std::move(state_->texts);
+  figure.texts_ = std::move(texts_);
   return figure;
 }
 

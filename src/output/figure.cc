@@ -1,4 +1,4 @@
-// The outputs of a Figure: its recording replayed onto a raster (PNG) or into Cairo's SVG
+// The outputs of a Figure: its operations replayed onto a raster (PNG) or into Cairo's SVG
 // surface, whose document is then made fit for a page.
 #include <cairo-svg.h>
 #include <cairo.h>
@@ -21,12 +21,12 @@ cairo_status_t AppendToString(void* closure, const unsigned char* data, unsigned
   return CAIRO_STATUS_SUCCESS;
 }
 
-// Paints `recording` onto `target`, then flushes it (an image surface: its pixels stay) or
-// finishes it (an SVG surface: the document is written), and checks that both went well.
-void Replay(cairo_surface_t* recording, cairo_surface_t* target, bool finish, const char* what) {
+// Draws `ops` onto `target`, then flushes it (an image surface: its pixels stay) or finishes
+// it (an SVG surface: the document is written), and checks that both went well.
+void Replay(const std::vector<DrawOp>& ops, cairo_surface_t* target, bool finish,
+            const char* what) {
   cairo_t* cr = cairo_create(target);
-  cairo_set_source_surface(cr, recording, 0.0, 0.0);
-  cairo_paint(cr);
+  for (const DrawOp& op : ops) op(cr);
   const cairo_status_t status = cairo_status(cr);
   cairo_destroy(cr);
   if (finish) {
@@ -102,9 +102,9 @@ bool Figure::HasText(std::string_view text) const {
 }
 
 Image Figure::Rasterize() const {
-  FOOTHOLD_CHECK(recording_ != nullptr, "rasterising an empty figure");
+  FOOTHOLD_CHECK(ops_ != nullptr, "rasterising an empty figure");
   cairo_surface_t* target = cairo_image_surface_create(CAIRO_FORMAT_RGB24, width_, height_);
-  Replay(recording_.get(), target, false, "rasterising");
+  Replay(*ops_, target, false, "rasterising");
   Image image(width_, height_);
   const unsigned char* data = cairo_image_surface_get_data(target);
   const int stride = cairo_image_surface_get_stride(target);
@@ -131,12 +131,12 @@ void Figure::SavePng(const std::string& path) const {
 }
 
 std::string Figure::ToSvg(std::string_view id_prefix) const {
-  FOOTHOLD_CHECK(recording_ != nullptr, "writing an empty figure as SVG");
+  FOOTHOLD_CHECK(ops_ != nullptr, "writing an empty figure as SVG");
   std::string svg;
   cairo_surface_t* target =
       cairo_svg_surface_create_for_stream(&AppendToString, &svg, width_, height_);
   cairo_svg_surface_set_document_unit(target, CAIRO_SVG_UNIT_PX);
-  Replay(recording_.get(), target, true, "writing SVG");
+  Replay(*ops_, target, true, "writing SVG");
   cairo_surface_destroy(target);
   const std::size_t start = svg.find("<svg");
   FOOTHOLD_CHECK(start != std::string::npos, "Cairo's SVG has no <svg> element");

@@ -9,6 +9,7 @@
 /// `FillRect({x, y, w, h})` covers exactly those pixels. Everything outside the canvas (or the
 /// current clip) is cut off; drawing is never an error.
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <span>
@@ -18,7 +19,7 @@
 
 #include "foothold/output/image.h"
 
-struct _cairo_surface;  // cairo_surface_t of <cairo.h>, kept out of the public headers
+struct _cairo;  // cairo_t of <cairo.h>, kept out of the public headers
 
 namespace foothold {
 
@@ -78,8 +79,11 @@ struct FigureText {
   bool vertical{false};
 };
 
-/// A finished drawing: what a Canvas recorded, replayed onto a raster or into SVG. Copies share
-/// the recording.
+/// One recorded drawing operation, replayed on a Cairo context.
+using DrawOp = std::function<void(_cairo*)>;
+
+/// A finished drawing: the operations a Canvas recorded, replayed onto a raster (PNG) or into
+/// Cairo's SVG surface. Copies share the recording.
 class Figure {
  public:
   /// An empty 0 x 0 figure (Rasterize and ToSvg throw InternalError on it).
@@ -106,19 +110,21 @@ class Figure {
 
  private:
   friend class Canvas;
-  std::shared_ptr<_cairo_surface> recording_;
+  std::shared_ptr<const std::vector<DrawOp>> ops_;
   int width_{0};
   int height_{0};
   std::vector<FigureText> texts_;
 };
 
-/// Records drawing for a Figure. Not copyable; Finish hands the recording over.
+/// Records drawing for a Figure: each call is kept as an operation (its arguments copied) and
+/// drawn when the figure is rasterised or written as SVG. Not copyable; Finish hands the
+/// recording over.
 class Canvas {
  public:
   /// A width x height canvas filled with `background`. InputError unless 0 < width, height <=
   /// 32768.
   Canvas(int width, int height, Rgb background = colors::kWhite);
-  ~Canvas();
+  ~Canvas() = default;
   Canvas(const Canvas&) = delete;
   Canvas& operator=(const Canvas&) = delete;
 
@@ -168,8 +174,10 @@ class Canvas {
   Figure Finish();
 
  private:
-  struct State;
-  std::unique_ptr<State> state_;
+  void Record(DrawOp op);
+
+  std::shared_ptr<std::vector<DrawOp>> ops_;
+  std::vector<FigureText> texts_;
   int width_{0};
   int height_{0};
 };
