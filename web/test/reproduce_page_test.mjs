@@ -1,6 +1,7 @@
 // The page of `foothold reproduce` in a real browser (Debian's Chromium, headless, driven by
 // playwright-core): a short run's index.html loaded from file:// shows every image (naturalWidth
-// > 0) and every table has rows whose cells are all filled, with no request leaving the folder.
+// > 0) and every inline SVG figure (laid out, every <use> resolved in the page), and every table
+// has rows whose cells are all filled, with no request leaving the folder.
 //
 // node web/test/reproduce_page_test.mjs --cli build/foothold --chromium /usr/bin/chromium --work DIR
 import { spawnSync } from 'node:child_process';
@@ -47,8 +48,25 @@ async function main() {
     await page.goto(pathToFileURL(path.join(out, 'index.html')).href, { waitUntil: 'load' });
     const images = await page.evaluate(() => [...document.images].map((i) => ({
       src: i.getAttribute('src'), complete: i.complete, width: i.naturalWidth, height: i.naturalHeight })));
-    check(images.length >= 11, `${images.length} images on the page`);
     for (const i of images) check(i.complete && i.width > 0 && i.height > 0, `${i.src} loaded (${i.width} x ${i.height})`);
+    // The figures are inline SVG: laid out, every glyph and raster they use found in the page
+    // (ids unique per figure), their text in the page's text, each linking its PNG.
+    const figures = await page.evaluate(() => [...document.querySelectorAll('figure svg')].map((s) => {
+      const r = s.getBoundingClientRect();
+      const refs = [...s.querySelectorAll('use')].map(
+        (u) => u.getAttributeNS('http://www.w3.org/1999/xlink', 'href') || u.getAttribute('href'));
+      const link = s.parentElement.querySelector('figcaption a');
+      return { label: (s.getAttribute('aria-label') || '').slice(0, 40), width: r.width, height: r.height,
+               uses: refs.length, missing: refs.filter((h) => !h || !document.querySelector(h)).length,
+               texts: s.querySelectorAll('text').length, png: link ? link.getAttribute('href') : '' };
+    }));
+    check(figures.length === 11, `${figures.length} figures on the page`);
+    for (const f of figures) {
+      check(f.width > 200 && f.height > 150 && f.uses > 0 && f.missing === 0 && f.texts > 3 &&
+            f.png.endsWith('.png') && fs.existsSync(path.join(out, f.png)),
+            `figure "${f.label}": ${Math.round(f.width)} x ${Math.round(f.height)} px, ${f.uses} uses, ` +
+            `${f.missing} missing, ${f.texts} texts, ${f.png}`);
+    }
     const tables = await page.evaluate(() => [...document.querySelectorAll('table')].map((t) => ({
       rows: t.tBodies[0] ? t.tBodies[0].rows.length : 0,
       empty: [...t.querySelectorAll('td, th')].filter((c) => c.textContent.trim() === '').length,
