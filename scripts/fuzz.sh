@@ -4,7 +4,8 @@
 # Usage: scripts/fuzz.sh [--seconds N] [TARGET...]
 #   --seconds N   how long each target runs (default 30, the smoke run of the test command)
 #   TARGET        pcd ply xyz map_file label_jsonl weights_json robot_file urdf label_request png
-#                 frame_poses depth_image walk_shard
+#                 frame_poses depth_image walk_shard boosted_weights ros1_bag mcap cdr
+#                 rosbag2_sqlite rosbag2_metadata
 #                 (default: all); two run at a time.
 # A finding fails the run and leaves the input in build-fuzz/fuzz/work/TARGET/crash-*.
 set -euo pipefail
@@ -15,7 +16,7 @@ targets=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --seconds) seconds="$2"; shift 2 ;;
-    -h|--help) sed -n '2,11p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,12p' "$0"; exit 0 ;;
     -*) echo "fuzz.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
     *) targets+=("$1"); shift ;;
   esac

@@ -165,9 +165,12 @@ CloudMessage DecodePointCloud2(std::string_view data, MessageEncoding encoding,
            std::to_string(cloud.height) + " points of point_step " + std::to_string(point_step) +
            " (row_step " + std::to_string(row_step) + ") need: " + std::to_string(need));
   }
+  // A cloud with no columns has no points however many rows it claims (4e9 empty rows would
+  // otherwise be walked one by one).
+  const std::uint64_t rows = cloud.width == 0 ? 0 : cloud.height;
   const auto* base = reinterpret_cast<const unsigned char*>(bytes.data());
-  cloud.points.reserve(std::size_t{cloud.width} * cloud.height);
-  for (std::uint64_t row = 0; row < cloud.height; ++row) {
+  cloud.points.reserve(std::size_t{cloud.width} * rows);
+  for (std::uint64_t row = 0; row < rows; ++row) {
     for (std::uint64_t col = 0; col < cloud.width; ++col) {
       const unsigned char* p = base + row * row_step + col * point_step;
       Eigen::Vector3d v;

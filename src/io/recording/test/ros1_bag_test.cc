@@ -247,6 +247,19 @@ TEST(PointCloud2, RefusesMissingFieldsAndLyingSteps) {
   EXPECT_NE(CloudError(ints).find("field 'x' has datatype 6"), std::string::npos);
 }
 
+TEST(PointCloud2, NoColumnsIsNoPointsWhateverTheRows) {
+  CloudLayout l;
+  l.height = 4000000000u;  // rows of zero points: no data needed, none walked
+  for (const Kind kind : {Kind::kRos1, Kind::kCdrLittle}) {
+    const CloudMessage c = DecodePointCloud2(
+        CloudMessageBytes(kind, {}, "f", kT0, l),
+        kind == Kind::kRos1 ? MessageEncoding::kRos1 : MessageEncoding::kCdr, "m");
+    EXPECT_EQ(c.width, 0u);
+    EXPECT_EQ(c.height, 4000000000u);
+    EXPECT_EQ(c.points_total(), 0u);
+  }
+}
+
 TEST(PointCloud2, RefusesCutAndPaddedMessages) {
   const std::string m = CloudMessageBytes(Kind::kRos1, SomePoints(3), "f", kT0);
   EXPECT_THROW(DecodePointCloud2(m.substr(0, m.size() - 1), MessageEncoding::kRos1, "m"),
