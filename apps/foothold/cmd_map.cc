@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -29,6 +30,7 @@
 #include "foothold/perception/frame_registration.h"
 #include "foothold/perception/graph_registration.h"
 #include "foothold/perception/hole_filling.h"
+#include "foothold/perception/map_coverage.h"
 #include "foothold/perception/map_io.h"
 #include "foothold/perception/pca.h"
 #include "foothold/perception/pose_fusion.h"
@@ -72,6 +74,51 @@ double ParseFillHoles(const MapCommandOptions& o) {
   return w;
 }
 
+// --crop: six bounds XMIN,XMAX,YMIN,YMAX,ZMIN,ZMAX of which any may be left empty, or named
+// bounds such as "zmax=0.8" or "xmin=-1,xmax=1"; a bound not given is unbounded.
+std::array<double, 6> ParseCropBox(const std::string& text) {
+  static constexpr const char* kNames[6] = {"xmin", "xmax", "ymin", "ymax", "zmin", "zmax"};
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  std::array<double, 6> box{-kInf, kInf, -kInf, kInf, -kInf, kInf};
+  const std::vector<std::string> items = SplitCommaList(text);
+  const bool named = text.find('=') != std::string::npos;
+  if (!named && items.size() != 6) {
+    throw UsageError(
+        "--crop: expected six comma-separated bounds XMIN,XMAX,YMIN,YMAX,ZMIN,ZMAX "
+        "(any may be empty) or named bounds such as zmax=0.8, got '" +
+        text + "'");
+  }
+  std::array<bool, 6> given{};
+  for (std::size_t k = 0; k < items.size(); ++k) {
+    std::string value = items[k];
+    std::size_t slot = k;
+    if (named) {
+      const std::size_t eq = value.find('=');
+      const std::string key = value.substr(0, eq == std::string::npos ? 0 : eq);
+      const auto* it = std::find(std::begin(kNames), std::end(kNames), key);
+      if (eq == std::string::npos || it == std::end(kNames)) {
+        throw UsageError("--crop: '" + items[k] +
+                         "' is not a named bound (xmin, xmax, ymin, ymax, zmin or zmax =VALUE)");
+      }
+      slot = static_cast<std::size_t>(it - std::begin(kNames));
+      if (given[slot]) throw UsageError("--crop: " + key + " is given twice in '" + text + "'");
+      value = value.substr(eq + 1);
+    } else if (value.find_first_not_of(' ') == std::string::npos) {
+      continue;  // an empty bound: unbounded
+    }
+    given[slot] = true;
+    box[slot] = ParseNumber(value, "--crop");
+  }
+  const char* axes[3] = {"X", "Y", "Z"};
+  for (int a = 0; a < 3; ++a) {
+    if (box[2 * a] > box[2 * a + 1]) {
+      throw InputError(std::string("--crop: ") + axes[a] + "MIN must not exceed " + axes[a] +
+                       "MAX, got '" + text + "'");
+    }
+  }
+  return box;
+}
+
 // ParseMapOptions without the conversion of InputError.
 MapOptions ParseMapOptionValues(const MapCommandOptions& o) {
   MapOptions options;
@@ -87,17 +134,7 @@ MapOptions ParseMapOptionValues(const MapCommandOptions& o) {
     options.origin = Eigen::Vector2d(v[0], v[1]);
   }
   options.fill_holes_m = ParseFillHoles(o);
-  if (!o.crop.empty()) {
-    const auto v = ParseNumberList(o.crop, 6, "--crop");
-    const char* axes[3] = {"X", "Y", "Z"};
-    for (int a = 0; a < 3; ++a) {
-      if (v[2 * a] > v[2 * a + 1]) {
-        throw InputError(std::string("--crop: ") + axes[a] + "MIN must not exceed " + axes[a] +
-                         "MAX, got '" + o.crop + "'");
-      }
-    }
-    options.crop = std::array<double, 6>{v[0], v[1], v[2], v[3], v[4], v[5]};
-  }
+  if (!o.crop.empty()) options.crop = ParseCropBox(o.crop);
   return options;
 }
 
@@ -212,6 +249,42 @@ void PrintGrid(const ElevationMap& map) {
             << FormatFixed(range->second, 4) << "] m\n";
 }
 
+// The coverage of a map built from points (clouds, frames, recordings); a sparse map is warned
+// about on stderr, naming `input`.
+CoverageReport MeasureAndWarn(const ElevationMap& map, const std::string& input) {
+  const CoverageReport c = MeasureCoverage(map);
+  const std::string warning = SparseMapWarning(c, map);
+  if (!warning.empty()) std::cerr << "foothold: warning: " << input << ": " << warning << "\n";
+  return c;
+}
+
+// The coverage line printed after PrintGrid.
+void PrintCoverage(const ElevationMap& map, const std::string& input) {
+  const CoverageReport c = MeasureAndWarn(map, input);
+  std::cout << "coverage: the measured cells cover "
+            << FormatFixed(100.0 * c.at_map.measured_share, 1) << " % of the "
+            << FormatFixed(c.ground_m2, 3) << " m^2 the points reach (blocks of "
+            << FormatSignificant(c.block_m, 6) << " m), a median " << c.median_points_per_cell
+            << " point" << (c.median_points_per_cell == 1 ? "" : "s") << " a measured cell\n";
+}
+
+// The coverage as the JSON key "coverage" (docs/JSON.md).
+void AppendCoverageJson(const ElevationMap& map, const std::string& input,
+                        nlohmann::ordered_json& j) {
+  const CoverageReport c = MeasureAndWarn(map, input);
+  const auto or_null = [&](double v) {
+    return c.suggested ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
+  };
+  j["coverage"] = {
+      {"block", c.block_m},
+      {"ground_area", c.ground_m2},
+      {"measured_share", c.at_map.measured_share},
+      {"median_points_per_cell", c.median_points_per_cell},
+      {"sparse", c.sparse()},
+      {"suggested_resolution", or_null(c.suggested ? c.suggested->resolution_m : 0.0)},
+      {"suggested_measured_share", or_null(c.suggested ? c.suggested->measured_share : 0.0)}};
+}
+
 // The grid keys shared by clouds and images, appended to `j`.
 void AppendGridJson(const ElevationMap& map, nlohmann::ordered_json& j) {
   const GridGeometry& g = map.geometry();
@@ -256,6 +329,7 @@ int RunCloud(const MapCommandOptions& o) {
                                   {"outside", s.dropped_outside}}}};
     AppendGridJson(map, j);
     j["lattice_origin"] = s.lattice_origin;
+    AppendCoverageJson(map, "point cloud '" + o.cloud + "'", j);
     PrintJson(j);
     return 0;
   }
@@ -266,6 +340,7 @@ int RunCloud(const MapCommandOptions& o) {
             << read.dropped_nonfinite << ", outside the crop box " << s.dropped_crop
             << ", below the origin " << s.dropped_outside << ")\n";
   PrintGrid(map);
+  PrintCoverage(map, "point cloud '" + o.cloud + "'");
   if (s.lattice_origin) {
     std::cout << "the points lie on a " << map.resolution_m()
               << " m lattice: origin half a cell below their minimum, so each lies at a cell "
@@ -516,6 +591,7 @@ int RunFrames(const MapCommandOptions& o) {
       j["pose_error_estimated"] = ErrorJson(estimated);
     }
     AppendGridJson(built.map, j);
+    AppendCoverageJson(built.map, "frames of '" + o.frames_dir + "'", j);
     PrintJson(j);
     return 0;
   }
@@ -537,6 +613,7 @@ int RunFrames(const MapCommandOptions& o) {
               << " deg (max " << estimated.max_m << " m / " << estimated.max_deg << " deg)\n";
   }
   PrintGrid(built.map);
+  PrintCoverage(built.map, "frames of '" + o.frames_dir + "'");
   std::cout << "wrote " << o.output << " and " << o.poses_out << "\n";
   return 0;
 }
@@ -640,8 +717,8 @@ int RunRecording(const MapCommandOptions& o) {
   PointCloud cloud;
   cloud.points = clouds.PointsInFrame();
   if (options.origin) RequireOriginMapsPoints(o, options, cloud);
-  const MapBuildResult built =
-      BuildElevationMap(cloud, options, "recording '" + o.cloud + "', topic '" + o.topic + "'");
+  const std::string what = "recording '" + o.cloud + "', topic '" + o.topic + "'";
+  const MapBuildResult built = BuildElevationMap(cloud, options, what);
   const MapBuildStats& s = built.stats;
   FOOTHOLD_CHECK(cloud.size() == s.points_used + s.dropped_crop + s.dropped_outside,
                  "point accounting of " << o.cloud);
@@ -650,11 +727,13 @@ int RunRecording(const MapCommandOptions& o) {
     nlohmann::ordered_json j = RecordingJson(o, clouds, s);
     AppendGridJson(built.map, j);
     j["lattice_origin"] = s.lattice_origin;
+    AppendCoverageJson(built.map, what, j);
     PrintJson(j);
     return 0;
   }
   PrintRecordingText(o, clouds, s);
   PrintGrid(built.map);
+  PrintCoverage(built.map, what);
   std::cout << "wrote " << o.output << "\n";
   return 0;
 }
@@ -769,7 +848,9 @@ std::function<int()> SetupMap(CLI::App& app) {
                  "(docs/MAP_FORMAT.md)");
   o->crop_option = app.add_option(
       "--crop", o->crop,
-      "keep only points in XMIN,XMAX,YMIN,YMAX,ZMIN,ZMAX [m] (closed box); default: keep all");
+      "keep only points in XMIN,XMAX,YMIN,YMAX,ZMIN,ZMAX [m] (closed box; an empty bound is "
+      "unbounded: ,,,,,0.8), or in named bounds such as zmax=0.8 or xmin=-1,xmax=1; default: keep "
+      "all");
   app.add_option(
       "--height-range", o->height_range,
       "image only (required, no default): heights ZMIN,ZMAX [m] of grey 0 and of the largest grey "

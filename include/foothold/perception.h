@@ -16,13 +16,14 @@
 #include "foothold/perception/hole_filling.h"        // IWYU pragma: export
 #include "foothold/perception/incremental_map.h"     // IWYU pragma: export
 #include "foothold/perception/live_map.h"            // IWYU pragma: export
-#include "foothold/perception/map_comparison.h"      // IWYU pragma: export
-#include "foothold/perception/map_io.h"              // IWYU pragma: export
-#include "foothold/perception/map_layer.h"           // IWYU pragma: export
-#include "foothold/perception/pca.h"                 // IWYU pragma: export
-#include "foothold/perception/point_buckets.h"       // IWYU pragma: export
-#include "foothold/perception/pose_filter.h"         // IWYU pragma: export
-#include "foothold/perception/pose_fusion.h"         // IWYU pragma: export
-#include "foothold/perception/pose_graph.h"          // IWYU pragma: export
-#include "foothold/perception/symmetric_eigen3.h"    // IWYU pragma: export
-#include "foothold/perception/terrain_features.h"    // IWYU pragma: export
+#include "foothold/perception/map_comparison.h"
+#include "foothold/perception/map_coverage.h"      // IWYU pragma: export
+#include "foothold/perception/map_io.h"            // IWYU pragma: export
+#include "foothold/perception/map_layer.h"         // IWYU pragma: export
+#include "foothold/perception/pca.h"               // IWYU pragma: export
+#include "foothold/perception/point_buckets.h"     // IWYU pragma: export
+#include "foothold/perception/pose_filter.h"       // IWYU pragma: export
+#include "foothold/perception/pose_fusion.h"       // IWYU pragma: export
+#include "foothold/perception/pose_graph.h"        // IWYU pragma: export
+#include "foothold/perception/symmetric_eigen3.h"  // IWYU pragma: export
+#include "foothold/perception/terrain_features.h"  // IWYU pragma: export

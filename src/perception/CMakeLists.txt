@@ -4,6 +4,7 @@
 foothold_add_library(perception
   SOURCES
     elevation_map.cc
+    map_coverage.cc
     elevation_image.cc
     hole_filling.cc
     map_io.cc
@@ -31,6 +32,7 @@ foothold_add_library(perception
 foothold_add_test(perception_test TIMEOUT 1800
   SOURCES
     test/map_test.cc
+    test/map_coverage_test.cc
     test/elevation_image_test.cc
     test/hole_filling_test.cc
     test/frame_registration_target_test.cc

@@ -75,10 +75,10 @@ TEST_F(MapCliTest, RealCloudJson) {
   // Exactly the documented keys.
   std::set<std::string> keys;
   for (const auto& item : j.items()) keys.insert(item.key());
-  EXPECT_EQ(keys,
-            (std::set<std::string>{"points_read", "points_used", "points_dropped", "cols", "rows",
-                                   "valid_cells", "filled_cells", "unknown_cells", "fill_holes",
-                                   "lattice_origin", "origin", "resolution", "z_min", "z_max"}));
+  EXPECT_EQ(keys, (std::set<std::string>{"points_read", "points_used", "points_dropped", "cols",
+                                         "rows", "valid_cells", "filled_cells", "unknown_cells",
+                                         "fill_holes", "coverage", "lattice_origin", "origin",
+                                         "resolution", "z_min", "z_max"}));
   EXPECT_EQ(j["points_read"], 68913);  // data/README.md
   EXPECT_EQ(j["points_used"], 68913);
   EXPECT_EQ(j["points_dropped"]["nonfinite"], 0);
@@ -136,6 +136,55 @@ TEST_F(MapCliTest, TextOutputCropAndOrigin) {
   EXPECT_EQ(loaded.valid_cell_count(), expected.map.valid_cell_count());
 }
 
+// Six bounds with some left empty, named bounds and the whole box with far bounds keep the same
+// points.
+TEST_F(MapCliTest, CropBoundsMayBeLeftEmptyOrNamed) {
+  std::set<std::string> used;
+  for (const std::string crop : {"-1e9,1e9,-1e9,1e9,-1e9,0.3", ",,,,,0.3", "' , ,,, ,0.3'",
+                                 "zmax=0.3", "zmax=0.3,xmin=-1e9"}) {
+    SCOPED_TRACE(crop);
+    const RunResult r = RunCli(
+        kTerrainMed + " -o " + Out("c.map") + " --resolution 0.1 --json --crop " + crop, ErrFile());
+    ASSERT_EQ(r.status, 0) << r.err;
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    EXPECT_GT(j["points_dropped"]["crop"].get<int>(), 1000);
+    used.insert(j["points_used"].dump());
+  }
+  EXPECT_EQ(used.size(), 1u);
+}
+
+// The cinder blocks at the default 1 cm: a median one point a measured cell, 22.8 % of their
+// ground measured; the warning names the resolution that measures most of it.
+TEST_F(MapCliTest, ASparseCloudIsWarnedAboutWithAResolutionThatSuits) {
+  const RunResult text = RunCli(kTerrainMed + " -o " + Out("fine.map"), ErrFile());
+  ASSERT_EQ(text.status, 0) << text.err;
+  EXPECT_NE(text.out.find("coverage: the measured cells cover 22.8 % of the 18.250 m^2 the points "
+                          "reach (blocks of 0.1 m), a median 1 point a measured cell"),
+            std::string::npos)
+      << text.out;
+  EXPECT_NE(text.err.find("foothold: warning: point cloud '" + kTerrainMed +
+                          "': the points are sparse for 0.01 m cells: they measure 22.8 % of the "
+                          "ground they reach, and the hole filling gave more cells a height"),
+            std::string::npos)
+      << text.err;
+  EXPECT_NE(text.err.find("; --resolution 0.05 measures 83.5 %"), std::string::npos) << text.err;
+  const RunResult json = RunCli(kTerrainMed + " -o " + Out("fine.map") + " --json", ErrFile());
+  ASSERT_EQ(json.status, 0) << json.err;
+  const nlohmann::json c = nlohmann::json::parse(json.out)["coverage"];
+  EXPECT_TRUE(c["sparse"].get<bool>());
+  EXPECT_NEAR(c["suggested_resolution"].get<double>(), 0.05, 1e-12);
+  EXPECT_NEAR(c["measured_share"].get<double>(), 0.228, 5e-4);
+  EXPECT_EQ(c["median_points_per_cell"], 1);
+  // At the suggested resolution the map is not sparse and nothing is said.
+  const RunResult coarse =
+      RunCli(kTerrainMed + " -o " + Out("coarse.map") + " --resolution 0.05 --json", ErrFile());
+  ASSERT_EQ(coarse.status, 0) << coarse.err;
+  EXPECT_EQ(coarse.err, "");
+  const nlohmann::json cc = nlohmann::json::parse(coarse.out)["coverage"];
+  EXPECT_FALSE(cc["sparse"].get<bool>());
+  EXPECT_TRUE(cc["suggested_resolution"].is_null());
+}
+
 TEST_F(MapCliTest, BadInputFailsNamingItAndWritesNothing) {
   // Inputs made here, byte by byte.
   {
@@ -178,6 +227,11 @@ TEST_F(MapCliTest, BadInputFailsNamingItAndWritesNothing) {
       {In("good.xyz") + " --origin 1", "--origin"},
       {In("good.xyz") + " --crop 0,1,0,1", "--crop"},
       {In("good.xyz") + " --crop 1,0,0,1,0,1", "--crop"},
+      {In("good.xyz") + " --crop zmax=1,zmax=2", "--crop: zmax is given twice"},
+      {In("good.xyz") + " --crop top=1", "--crop: 'top=1' is not a named bound"},
+      {In("good.xyz") + " --crop zmax=abc", "--crop"},
+      {In("good.xyz") + " --crop zmin=2,zmax=1", "--crop: ZMIN must not exceed ZMAX"},
+      {In("good.xyz") + " --crop ,,,,", "--crop: expected six comma-separated bounds"},
       {In("good.xyz") + " --crop 5,6,5,6,-1,1", In("good.xyz")},  // keeps nothing
       {In("good.xyz") + " --origin 1,1", In("good.xyz")},         // beyond every point
   };
