@@ -13,6 +13,7 @@
 #include "foothold/base/error.h"
 #include "foothold/io/point_cloud_io.h"
 #include "foothold/perception/elevation_map.h"
+#include "foothold/perception/map_coverage.h"
 #include "foothold/perception/map_io.h"
 #include "py_convert.h"
 
@@ -464,6 +465,28 @@ void BindMap(py::module_& m) {
       .def_property_readonly("fill_holes_m", &ElevationMap::fill_holes_m,
                              "The largest hole width filled [m]; 0 without a filled layer.")
       .def(
+          "coverage",
+          [](const ElevationMap& map) {
+            const CoverageReport c = MeasureCoverage(map);
+            py::dict d;
+            d["block"] = c.block_m;
+            d["ground_area"] = c.ground_m2;
+            d["measured_share"] = c.at_map.measured_share;
+            d["median_points_per_cell"] = c.median_points_per_cell;
+            d["sparse"] = c.sparse();
+            d["suggested_resolution"] =
+                c.suggested ? py::object(py::float_(c.suggested->resolution_m)) : py::none();
+            d["suggested_measured_share"] =
+                c.suggested ? py::object(py::float_(c.suggested->measured_share)) : py::none();
+            d["warning"] = SparseMapWarning(c, map);
+            return d;
+          },
+          "How densely the points cover the ground they reach (docs/MAP_FORMAT.md, \"Coverage\"): "
+          "a dict with the keys of `foothold map --json`'s \"coverage\" (block [m], ground_area "
+          "[m^2], measured_share, median_points_per_cell, sparse, suggested_resolution [m] or "
+          "None, suggested_measured_share or None) and \"warning\", the sentence `foothold map` "
+          "prints for a sparse map (empty otherwise). Needs a measured cell.")
+      .def(
           "elevation_at",
           [](const ElevationMap& map, const py::object& xy) -> py::object {
             const auto z = map.ElevationAt(Vector2Arg(xy, "xy"));
@@ -509,7 +532,8 @@ void BindMap(py::module_& m) {
       "Builds the elevation map (Section 3.1) of points, shape (N, 3) [m] (z up). "
       "resolution_m: cell side [m] (1 cm as Table 6); origin: grid origin (x0, y0) [m], default "
       "the cloud's min x, y (Eq. 7), half a cell lower for points on the grid's lattice; crop: "
-      "(xmin, xmax, ymin, ymax, zmin, zmax) [m]; fill_holes_m: holes up to this width are "
+      "(xmin, xmax, ymin, ymax, zmin, zmax) [m], -inf or inf for a side left open; fill_holes_m: "
+      "holes up to this width are "
       "filled into the filled layer (0.1 m; 0: none; docs/MAP_FORMAT.md). Returns "
       "(ElevationMap, MapBuildStats). Raises InputError for a non-finite point (naming its "
       "index; drop NaN rows first), an empty cloud or a bad option.");

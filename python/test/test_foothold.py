@@ -339,6 +339,19 @@ class PointCloudAndMapTest(TempDirTest):
                                                        fill_holes_m=0.0)
         self.assertEqual((unfilled.filled_cell_count, stats.filled_cells, stats.unknown_cells),
                          (0, 0, 1))
+        # Every cell measured: not sparse, nothing suggested.
+        self.assertAlmostEqual(emap.coverage()["measured_share"], 1.0, places=12)
+        self.assertFalse(emap.coverage()["sparse"])
+        self.assertIsNone(emap.coverage()["suggested_resolution"])
+        self.assertEqual(emap.coverage()["warning"], "")
+        # Every third cell along x and y: 7 x 4 of 20 x 10 cells measured, 3 cm cells measure all.
+        third = (np.floor(points[:, 0] / 0.01) % 3 == 0) & (np.floor(points[:, 1] / 0.01) % 3 == 0)
+        sparse, _ = foothold.build_elevation_map(points[third], origin=(0.0, 0.0))
+        cov = sparse.coverage()
+        self.assertTrue(cov["sparse"])
+        self.assertAlmostEqual(cov["measured_share"], 28 / 200, places=12)
+        self.assertAlmostEqual(cov["suggested_resolution"], 0.03, places=12)
+        self.assertIn("--resolution 0.03 measures", cov["warning"])
         # Save and load: the same arrays.
         path = os.path.join(self.tmp, "lattice.map")
         holed.save(path)
