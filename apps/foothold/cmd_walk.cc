@@ -38,6 +38,7 @@ struct WalkCommandOptions {
   std::string map{"camera"};
   std::string localisation{"truth"};
   std::string map_uncertainty{"off"};
+  std::string trunk{"level"};  // GaitParams::fit_trunk_tilt
   std::string noise{"all"};
   std::string robot;
   std::string terrain{"step"};
@@ -77,6 +78,7 @@ WalkRunKeys RunKeysOf(const WalkCommandOptions& o, const ExperimentOptions& e,
   run.map = std::string(MapSourceName(e.trial.map_source));
   run.localisation = std::string(LocalisationName(e.trial.localisation));
   run.map_uncertainty = e.trial.uncertain_map ? "on" : "off";
+  run.trunk = e.trial.gait.fit_trunk_tilt ? "fitted" : "level";
   run.robot = o.robot.empty() ? std::string("paper") : o.robot;
   run.terrain = o.terrain;
   run.noise = e.trial.noise.EnabledList();
@@ -137,6 +139,7 @@ ExperimentOptions ExperimentOf(const WalkCommandOptions& o) {
   e.trial.map_source = map;
   e.trial.localisation = localisation;
   e.trial.uncertain_map = o.map_uncertainty == "on";
+  e.trial.gait.fit_trunk_tilt = o.trunk == "fitted";
   e.trial.noise = noise;
   e.Validate();  // every option, the robot's simulated model included, before any trial runs
   return e;
@@ -232,6 +235,11 @@ std::function<int()> SetupWalk(CLI::App& app) {
                  "twice the map's drift relative to the robot since the region was seen; off: the "
                  "map is taken as exact; default off: on measured no better (docs/LOCALISATION.md)")
       ->check(CLI::IsMember({"on", "off"}));
+  app.add_option("--trunk", o->trunk,
+                 "the trunk's attitude: level (the paper's robot, Section 6.2) or fitted (tilted "
+                 "to the plane through the four feet, the rule of select --fit-body; "
+                 "docs/SIMULATION.md)")
+      ->check(CLI::IsMember({"level", "fitted"}));
   app.add_option("--threads", o->threads, "worker threads, 0 to 256 (0: one per core)")
       ->check(IntRange(0, kMaxWalkThreads));
   app.add_option("--robot", o->robot, kRobotOptionHelp)->check(NonEmptyValue());

@@ -54,49 +54,22 @@ std::optional<double> MeanHeightUnderTrunk(const RobotModel& model, const Elevat
   throw InputError(out.str());
 }
 
-// The support plane z = z0 + s.x u + s.y v in the heading frame (u along D, v to the left,
-// both from the body centre) through the legs' ground heights: least squares with 4, exact
-// with 3, level through their mean with fewer.
-struct Plane {
-  double z0{0.0};
-  Eigen::Vector2d slope{0.0, 0.0};
-};
-
-Plane FitPlane(const RobotModel& model, const BodyPose2& pose, const BodyFit& fit) {
-  std::vector<Eigen::Vector3d> rows;
-  double mean = 0.0;
+// The support plane through the ground under the default footholds that have one.
+SupportPlane FitPlane(const RobotModel& model, const BodyPose2& pose, const BodyFit& fit) {
+  std::vector<Eigen::Vector3d> ground;
   for (Leg leg : kAllLegs) {
     if (!fit.ground_z_W[leg]) continue;
-    const Eigen::Vector2d off = DefaultFoothold(model, pose, leg) - pose.p_W_center;
-    rows.emplace_back(off.dot(pose.direction()), off.dot(pose.left()), *fit.ground_z_W[leg]);
-    mean += *fit.ground_z_W[leg];
+    const Eigen::Vector2d p = DefaultFoothold(model, pose, leg);
+    ground.emplace_back(p.x(), p.y(), *fit.ground_z_W[leg]);
   }
-  Plane plane;
-  plane.z0 = mean / static_cast<double>(rows.size());
-  if (rows.size() < 3) return plane;
-  Eigen::MatrixXd a(rows.size(), 3);
-  Eigen::VectorXd b(rows.size());
-  for (std::size_t k = 0; k < rows.size(); ++k) {
-    a.row(static_cast<Eigen::Index>(k)) << 1.0, rows[k].x(), rows[k].y();
-    b[static_cast<Eigen::Index>(k)] = rows[k].z();
-  }
-  const Eigen::Vector3d x = a.colPivHouseholderQr().solve(b);
-  plane.z0 = x[0];
-  plane.slope = x.tail<2>();
-  return plane;
+  return FitSupportPlane(pose, ground);
 }
 
-// The trunk's pitch and roll whose z axis is the plane's normal (-s.x, -s.y, 1)/N in the heading
-// frame: R = Ry(pitch) Rx(roll) takes z to (cos roll sin pitch, -sin roll, cos roll cos pitch),
-// so pitch = -atan(s.x) and roll = asin(s.y / N), both clamped to max_tilt_deg.
-void TiltToPlane(const Plane& plane, const BodyFitOptions& options, BodyFit& fit) {
-  const double n = std::sqrt(1.0 + plane.slope.squaredNorm());
-  double pitch = -std::atan(plane.slope.x());
-  double roll = std::asin(plane.slope.y() / n);
-  const double max = DegToRad(options.max_tilt_deg);
-  fit.tilt_clamped = std::abs(pitch) > max || std::abs(roll) > max;
-  fit.pose.pitch_rad = std::clamp(pitch, -max, max);
-  fit.pose.roll_rad = std::clamp(roll, -max, max);
+void TiltToPlane(const SupportPlane& plane, const BodyFitOptions& options, BodyFit& fit) {
+  const TrunkTilt tilt = TiltToSupportPlane(plane, options.max_tilt_deg);
+  fit.tilt_clamped = tilt.clamped;
+  fit.pose.pitch_rad = tilt.pitch_rad;
+  fit.pose.roll_rad = tilt.roll_rad;
 }
 
 // The cells of each leg's candidate region that have a ground height, as world points.
@@ -244,6 +217,41 @@ double BodyHeightOverMap(const RobotModel& model, const ElevationMap& map, const
   ThrowOffMap(pose);
 }
 
+SupportPlane FitSupportPlane(const BodyPose2& pose, const std::vector<Eigen::Vector3d>& ground_W) {
+  FOOTHOLD_CHECK(!ground_W.empty(), "a support plane through no point");
+  SupportPlane plane;
+  for (const Eigen::Vector3d& g : ground_W) plane.z0 += g.z();
+  plane.z0 /= static_cast<double>(ground_W.size());
+  if (ground_W.size() < 3) return plane;
+  Eigen::MatrixXd a(static_cast<Eigen::Index>(ground_W.size()), 3);
+  Eigen::VectorXd b(a.rows());
+  for (Eigen::Index k = 0; k < a.rows(); ++k) {
+    const Eigen::Vector3d& g = ground_W[static_cast<std::size_t>(k)];
+    const Eigen::Vector2d off = g.head<2>() - pose.p_W_center;
+    a.row(k) << 1.0, off.dot(pose.direction()), off.dot(pose.left());
+    b[k] = g.z();
+  }
+  const Eigen::Vector3d x = a.colPivHouseholderQr().solve(b);
+  plane.z0 = x[0];
+  plane.slope = x.tail<2>();
+  return plane;
+}
+
+// R = Ry(pitch) Rx(roll) takes z to (cos roll sin pitch, -sin roll, cos roll cos pitch), and the
+// plane's normal in the heading frame is (-s.x, -s.y, 1)/N: pitch = -atan(s.x), roll =
+// asin(s.y / N).
+TrunkTilt TiltToSupportPlane(const SupportPlane& plane, double max_tilt_deg) {
+  const double n = std::sqrt(1.0 + plane.slope.squaredNorm());
+  const double pitch = -std::atan(plane.slope.x());
+  const double roll = std::asin(plane.slope.y() / n);
+  const double max = DegToRad(max_tilt_deg);
+  TrunkTilt tilt;
+  tilt.clamped = std::abs(pitch) > max || std::abs(roll) > max;
+  tilt.pitch_rad = std::clamp(pitch, -max, max);
+  tilt.roll_rad = std::clamp(roll, -max, max);
+  return tilt;
+}
+
 void BodyFitOptions::Validate() const {
   constexpr const char* kOwner = "body fit option";
   RequireWithin(max_tilt_deg, kOwner, "max_tilt_deg", 0.0, kMaxTrunkTiltDeg, "degrees");
@@ -269,7 +277,7 @@ BodyFit FitBodyPose(const RobotModel& model, const ElevationMap& map, const Body
     fit.plane_z_W = fit.plane_body_z_W - model.body_height_m;
   } else {
     // 2. The support plane and the trunk's tilt.
-    const Plane plane = FitPlane(model, fit.pose, fit);
+    const SupportPlane plane = FitPlane(model, fit.pose, fit);
     fit.slope = plane.slope;
     fit.plane_z_W = plane.z0;
     if (options.fit_attitude) TiltToPlane(plane, options, fit);

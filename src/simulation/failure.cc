@@ -75,16 +75,22 @@ void FailureMonitor::EndStance(Leg leg) {
 }
 
 std::optional<Failure> FailureMonitor::Check(const World& world, double planned_body_z_W,
+                                             const Eigen::Vector2d& planned_roll_pitch_rad,
                                              std::vector<RobotContact>* contacts) {
   const double t = world.time_s();
-  // 1. Fall: trunk tilt or sinking.
+  // 1. Fall: trunk tilt away from the plan, or sinking.
   const Eigen::Isometry3d X_W_B = world.BasePose();
   const Eigen::Vector2d rp = RollPitch(X_W_B.rotation());
+  const Eigen::Vector2d off = rp - planned_roll_pitch_rad;
   const double limit = DegToRad(thresholds_.fall_tilt_deg);
-  if (std::abs(rp.x()) > limit || std::abs(rp.y()) > limit) {
-    return Failure{FailureCause::kFall, t, std::nullopt,
-                   "trunk roll " + FormatFixed(RadToDeg(rp.x()), 1) + " deg, pitch " +
-                       FormatFixed(RadToDeg(rp.y()), 1) + " deg"};
+  if (std::abs(off.x()) > limit || std::abs(off.y()) > limit) {
+    std::string detail = "trunk roll " + FormatFixed(RadToDeg(rp.x()), 1) + " deg, pitch " +
+                         FormatFixed(RadToDeg(rp.y()), 1) + " deg";
+    if (!planned_roll_pitch_rad.isZero()) {
+      detail += " (planned " + FormatFixed(RadToDeg(planned_roll_pitch_rad.x()), 1) + " and " +
+                FormatFixed(RadToDeg(planned_roll_pitch_rad.y()), 1) + ")";
+    }
+    return Failure{FailureCause::kFall, t, std::nullopt, detail};
   }
   const double drop = planned_body_z_W - X_W_B.translation().z();
   if (drop > thresholds_.fall_drop_m) {

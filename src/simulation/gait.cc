@@ -37,6 +37,10 @@ double DoubleArea(const SupportTriangle& t) {
 }  // namespace
 
 void GaitParams::Validate() const {
+  if (!(std::isfinite(max_trunk_tilt_deg) && max_trunk_tilt_deg >= 0.0 &&
+        max_trunk_tilt_deg <= 45.0)) {
+    throw UsageError("gait parameter max_trunk_tilt_deg must be in [0, 45] degrees");
+  }
   RequirePositive(stride_m, kOwner, "stride_m");
   RequireNonNegative(lookahead_cycles, kOwner, "lookahead_cycles");
   RequireNonNegative(stability_margin_m, kOwner, "stability_margin_m");

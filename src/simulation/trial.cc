@@ -10,6 +10,7 @@
 #include "foothold/base/option_check.h"
 #include "foothold/base/random.h"
 #include "foothold/perception/live_map.h"
+#include "foothold/planning/body_fit.h"
 #include "foothold/robot/default_footholds.h"
 #include "foothold/robot/kinematics.h"
 #include "foothold/robot/leg_kinematics.h"
@@ -90,13 +91,24 @@ class CrawlRun {
 
  private:
   void RunGait();
-  // Body command: planar centre and height of the level trunk, heading +x.
+  // Body command: planar centre, height and tilt of the trunk, heading +x.
   struct BodyCommand {
     Eigen::Vector2d xy{0, 0};
     double z{0.0};
+    TrunkTilt tilt{};  // level unless GaitParams::fit_trunk_tilt
   };
 
-  BodyPose2 Pose(const BodyCommand& b) const { return BodyPose2{b.xy, 0.0}; }
+  BodyPose2 Pose(const BodyCommand& b) const {
+    return BodyPose2{b.xy, 0.0, b.tilt.pitch_rad, b.tilt.roll_rad};
+  }
+  // The trunk's tilt with `leg`'s foot at p and the others where they stand: the plane through
+  // the four feet (TiltToSupportPlane), or level.
+  TrunkTilt TiltWithFootAt(Leg leg, const Eigen::Vector3d& p) const {
+    if (!gait_.fit_trunk_tilt) return {};
+    std::vector<Eigen::Vector3d> feet(foot_W_.begin(), foot_W_.end());
+    feet[static_cast<std::size_t>(LegIndex(leg))] = p;
+    return TiltToSupportPlane(FitSupportPlane(BodyPose2{}, feet), gait_.max_trunk_tilt_deg);
+  }
 
   // Map building.
   void AddFrame(const Eigen::Isometry3d& X_W_B);
@@ -133,6 +145,7 @@ class CrawlRun {
   struct SwingPlan {
     SwingProfile profile;
     double body_z_W{0.0};
+    TrunkTilt tilt{};
   };
   // The swing of `leg` from its stance position to `foothold` with the trunk shifted to
   // `body_xy`: the highest clearance (swing_clearance_m down to min_swing_clearance_m) and the
@@ -368,6 +381,8 @@ std::optional<CrawlRun::SwingPlan> CrawlRun::PlanSwing(Leg leg, const Eigen::Vec
   std::string first_why;
   BodyCommand body;
   body.xy = body_xy;
+  body.tilt = TiltWithFootAt(leg, foothold);
+  plan.tilt = body.tilt;
   for (const double clearance :
        {gait_.swing_clearance_m, 0.5 * (gait_.swing_clearance_m + gait_.min_swing_clearance_m),
         gait_.min_swing_clearance_m}) {
@@ -440,7 +455,9 @@ bool CrawlRun::StepWorld() {
     Fail(FailureCause::kFall, std::nullopt, "simulation diverged: " + world_.last_warning());
     return false;
   }
-  if (std::optional<Failure> f = monitor_.Check(world_, body_.z, &contacts_)) {
+  if (std::optional<Failure> f =
+          monitor_.Check(world_, body_.z,
+                         Eigen::Vector2d(body_.tilt.roll_rad, body_.tilt.pitch_rad), &contacts_)) {
     result_.failure = *f;
     return false;
   }
@@ -519,7 +536,7 @@ bool CrawlRun::TakeStep(int j, double x_start) {
   if (!choice) return false;
   const std::optional<SwingPlan> plan = PlanStepSwing(leg, *choice->p_W, *shift_xy, z_stance);
   if (!plan) return false;
-  if (!ShiftTrunk(BodyCommand{*shift_xy, plan->body_z_W})) return false;
+  if (!ShiftTrunk(BodyCommand{*shift_xy, plan->body_z_W, plan->tilt})) return false;
   if (!SwingLeg(leg, *choice, plan->profile)) return false;
   return !StopAtGoal();
 }
@@ -565,17 +582,19 @@ FootholdRequest CrawlRun::StepFootholdRequest(Leg leg, const Eigen::Vector2d& p_
   const double stride = gait_.stride_m;
   FootholdRequest request;
   request.leg = leg;
-  request.selection_pose =
-      BodyPose2{p_nominal + Eigen::Vector2d(gait_.lookahead_cycles * stride, 0.0), 0.0};
+  request.selection_pose = Pose(BodyCommand{
+      p_nominal + Eigen::Vector2d(gait_.lookahead_cycles * stride, 0.0), 0.0, body_.tilt});
   request.selection_body_z_W = StanceHeight(foot_W_);
   // rect+check: the touchdown pose and the nominal poses of the following stance, at the height
-  // the trunk will have with this foot on the candidate, and the swing itself.
-  request.check_poses = [this, p_nominal, shift_xy, z_stance, stride](const Eigen::Vector3d& p) {
+  // and tilt the trunk will have with this foot on the candidate, and the swing itself.
+  request.check_poses = [this, leg, p_nominal, shift_xy, z_stance,
+                         stride](const Eigen::Vector3d& p) {
     const double z = BodyZWithFootAt(z_stance, p);
+    const TrunkTilt tilt = TiltWithFootAt(leg, p);
     return std::vector<CheckPose>{
-        CheckPose{BodyPose2{shift_xy, 0.0}, z},
-        CheckPose{BodyPose2{p_nominal + Eigen::Vector2d(0.5 * stride, 0.0), 0.0}, z},
-        CheckPose{BodyPose2{p_nominal + Eigen::Vector2d(stride, 0.0), 0.0}, z}};
+        CheckPose{Pose(BodyCommand{shift_xy, z, tilt}), z},
+        CheckPose{Pose(BodyCommand{p_nominal + Eigen::Vector2d(0.5 * stride, 0.0), z, tilt}), z},
+        CheckPose{Pose(BodyCommand{p_nominal + Eigen::Vector2d(stride, 0.0), z, tilt}), z}};
   };
   request.swing_check = [this, leg, shift_xy,
                          z_stance](const Eigen::Vector3d& p) -> std::optional<std::string> {
@@ -673,6 +692,9 @@ bool CrawlRun::ShiftTrunk(const BodyCommand& target) {
         const double s = SmoothStep(t / gait_.shift_time_s);
         body_.xy = from.xy + s * (target.xy - from.xy);
         body_.z = from.z + s * (target.z - from.z);
+        body_.tilt.pitch_rad =
+            from.tilt.pitch_rad + s * (target.tilt.pitch_rad - from.tilt.pitch_rad);
+        body_.tilt.roll_rad = from.tilt.roll_rad + s * (target.tilt.roll_rad - from.tilt.roll_rad);
         return true;
       })) {
     return false;

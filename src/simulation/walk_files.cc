@@ -74,6 +74,10 @@ void ReadScene(const OJson& j, std::string_view what, WalkRunKeys& run) {
   if (run.map_uncertainty != "on" && run.map_uncertainty != "off") {
     internal::BadKey(what, "map_uncertainty", "is neither on nor off");
   }
+  run.trunk = internal::StringAt(j, "trunk", what);
+  if (run.trunk != "level" && run.trunk != "fitted") {
+    internal::BadKey(what, "trunk", "is neither level nor fitted");
+  }
   run.terrain = internal::StringAt(j, "terrain", what);
   if (run.terrain != "step" && run.terrain != "flat") {
     internal::BadKey(what, "terrain", "is neither step nor flat");
@@ -107,6 +111,7 @@ OJson WalkRunKeysToJson(const WalkRunKeys& run) {
   j["map"] = run.map;
   j["localisation"] = run.localisation;
   j["map_uncertainty"] = run.map_uncertainty;
+  j["trunk"] = run.trunk;
   j["robot"] = run.robot;
   j["terrain"] = run.terrain;
   j["noise"] = run.noise;

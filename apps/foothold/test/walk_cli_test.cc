@@ -120,6 +120,29 @@ TEST(WalkCli, CameraLocalisationReportsItsError) {
   EXPECT_GE(j["rejected_frames"].get<int>(), 0);
 }
 
+// --trunk fitted tilts the trunk to its feet on the step (it pitches more than a level trunk,
+// which pitches only by the servos' give) and is recorded among the run keys.
+TEST(WalkCli, AFittedTrunkPitchesOverTheStepAndIsRecorded) {
+  double pitch[2] = {0.0, 0.0};
+  for (const int k : {0, 1}) {
+    const std::string trunk = k == 0 ? "level" : "fitted";
+    const std::string out = ScratchPath("walk_trunk_" + trunk);
+    std::filesystem::remove_all(out);
+    const CliRun r = RunCli("walk --strategy rect+check --trials 1 --seed 31 --threads 1 --trunk " +
+                            trunk + " --out " + out);
+    ASSERT_EQ(r.status, 0) << r.err;
+    std::ifstream in(out + "/trials.json");
+    const auto j = nlohmann::json::parse(in);
+    EXPECT_EQ(j["trunk"], trunk);
+    pitch[k] = j["trials"][0]["max_abs_pitch_deg"].get<double>();
+  }
+  EXPECT_LT(pitch[0], 2.0);
+  EXPECT_GT(pitch[1], pitch[0] + 2.0);
+  const CliRun bad = RunCli("walk --strategy static --trials 1 --trunk tilted");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("--trunk"), std::string::npos) << bad.err;
+}
+
 TEST(WalkCli, Go1WalksOnFlatGround) {
   const CliRun r =
       RunCli("walk --robot go1 --terrain flat --strategy static --trials 1 --threads 1 --json");

@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "foothold/base/geometry.h"
 #include "foothold/base/leg.h"
@@ -33,6 +34,30 @@ std::optional<double> MedianGroundHeight(const ElevationMap& map, const Eigen::V
 /// leg with no height there is left out; when no leg has one, the mean height under the trunk
 /// (2a x 2b). Throws InputError when neither exists (the robot is off the map).
 double BodyHeightOverMap(const RobotModel& model, const ElevationMap& map, const BodyPose2& pose);
+
+/// A support plane z = z0 + slope.x u + slope.y v in the heading frame of a body pose (u along
+/// its heading D, v to the left, both from the body centre) [m].
+struct SupportPlane {
+  double z0{0.0};                   ///< Height under the body centre [m].
+  Eigen::Vector2d slope{0.0, 0.0};  ///< Rise along D and to the left [m/m].
+};
+
+/// The plane through ground points `ground_W` (world frame) in the heading frame of `pose` (its
+/// pitch and roll ignored): least squares with 4 or more, exact with 3 (unless collinear: then
+/// the least-norm slope), level through their mean with 1 or 2. Precondition: a point (checked).
+SupportPlane FitSupportPlane(const BodyPose2& pose, const std::vector<Eigen::Vector3d>& ground_W);
+
+/// A trunk attitude: BodyPose2's pitch and roll [rad].
+struct TrunkTilt {
+  double pitch_rad{0.0};
+  double roll_rad{0.0};
+  bool clamped{false};  ///< The plane was steeper than the limit.
+};
+
+/// The pitch and roll whose body z axis is the normal of `plane` (pitch = -atan(slope.x), roll =
+/// asin(slope.y / sqrt(1 + |slope|^2))), each clamped to +-max_tilt_deg. FitBodyPose tilts the
+/// trunk so, and so does the walk's trunk (docs/SIMULATION.md, "The trunk's attitude").
+TrunkTilt TiltToSupportPlane(const SupportPlane& plane, double max_tilt_deg);
 
 /// Options of FitBodyPose.
 struct BodyFitOptions {

@@ -102,9 +102,12 @@ class FailureMonitor {
   /// Largest horizontal slide of any stance foot so far [m].
   double max_slide_m() const { return max_slide_m_; }
 
-  /// Checks the current state. `planned_body_z_W` is the controller's planned body height [m].
-  /// Fall first, then collision, then edge. Reuses `contacts` as scratch.
+  /// Checks the current state. `planned_body_z_W` is the controller's planned body height [m],
+  /// `planned_roll_pitch_rad` its planned roll and pitch [rad] (zero for a level trunk): a fall
+  /// is a tilt of more than fall_tilt_deg away from the plan. Fall first, then collision, then
+  /// edge. Reuses `contacts` as scratch.
   std::optional<Failure> Check(const World& world, double planned_body_z_W,
+                               const Eigen::Vector2d& planned_roll_pitch_rad,
                                std::vector<RobotContact>* contacts);
 
   /// True for a foot contact, or a shank contact at the ankle (see FailureThresholds).

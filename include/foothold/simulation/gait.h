@@ -3,7 +3,8 @@
 /// The static crawl gait of the walking experiment (Section 6.2 of the paper; docs/EXPERIMENT.md):
 /// one leg in the air at a time in a fixed sequence, the trunk shifted before every lift so that
 /// the centre of mass lies inside the support triangle of the other three feet with a margin,
-/// the trunk kept level at RobotModel::body_height_m above the ground under it, and the swing foot
+/// the trunk at RobotModel::body_height_m above the ground under it (level, or tilted to its feet:
+/// GaitParams::fit_trunk_tilt), and the swing foot
 /// lifted over the highest mapped point of its path. This header holds the gait's parameters and
 /// its pure geometry (support triangles, swing profiles); trial.h runs it in the simulator.
 ///
@@ -81,6 +82,12 @@ struct GaitParams {
   double control_period_s{0.002};
   /// Time to stand still before the first shift [s].
   double settle_time_s{0.30};
+  /// Tilt the trunk to the plane through its four feet (the swing foot at its foothold) with
+  /// the rule of `select --fit-body` (TiltToSupportPlane), instead of keeping it level as the
+  /// paper's robot does (Section 6.2). docs/SIMULATION.md, "The trunk's attitude".
+  bool fit_trunk_tilt{false};
+  /// Largest trunk pitch and roll of fit_trunk_tilt [deg].
+  double max_trunk_tilt_deg{20.0};
 
   /// Throws InputError naming the field when a value is out of its domain.
   void Validate() const;

@@ -28,11 +28,12 @@ struct WalkRunKeys {
   std::string weights{"default"};  ///< The --weights value: a file path or a preset name.
   /// WeightsHash of the weights the trials used; empty when no strategy used weights.
   std::string weights_hash;
-  std::string map{"camera"};                 ///< MapSourceName.
-  std::string localisation{"truth"};         ///< LocalisationName.
-  std::string map_uncertainty{"off"};        ///< "on" or "off": TrialOptions::uncertain_map.
-  std::string robot{"paper"};                ///< The --robot value, "paper" for the built-in robot.
-  std::string terrain{"step"};               ///< "step" or "flat".
+  std::string map{"camera"};           ///< MapSourceName.
+  std::string localisation{"truth"};   ///< LocalisationName.
+  std::string map_uncertainty{"off"};  ///< "on" or "off": TrialOptions::uncertain_map.
+  std::string trunk{"level"};   ///< "level" or "fitted": GaitParams::fit_trunk_tilt (--trunk).
+  std::string robot{"paper"};   ///< The --robot value, "paper" for the built-in robot.
+  std::string terrain{"step"};  ///< "step" or "flat".
   std::string noise{"range,mixed,dropout"};  ///< TofNoiseOptions::EnabledList.
   bool operator==(const WalkRunKeys&) const = default;
 };
@@ -44,7 +45,7 @@ std::string WeightsHash(const CostWeights& weights);
 
 /// The keys as JSON, in the order both files write them: "seed", "trials_per_strategy",
 /// "strategy_names", "weights", "weights_hash" (null when empty), "map", "localisation", "robot",
-/// "map_uncertainty", "terrain", "noise".
+/// "map_uncertainty", "trunk", "terrain", "noise".
 nlohmann::ordered_json WalkRunKeysToJson(const WalkRunKeys& run);
 
 /// Reads those keys of `j` (other keys are ignored); InputError naming `what` and the key.

@@ -49,6 +49,35 @@ TEST(BodyFit, ATiltedPlaneGivesItsSlopeTiltAndNormalHeight) {
   EXPECT_FALSE(fit.tilt_clamped);
 }
 
+// The plane through world points in a heading frame, and the tilt it gives (clamped).
+TEST(SupportPlane, ThroughPointsInTheHeadingFrameAndItsTilt) {
+  const BodyPose2 pose{{1.0, 2.0}, DegToRad(90.0)};  // D = +y, left = -x
+  // z = 0.3 + 0.2 (y - 2) + 0.1 (x - 1): along D it rises 0.2, to the left -0.1.
+  const auto z = [](double x, double y) { return 0.3 + 0.2 * (y - 2.0) + 0.1 * (x - 1.0); };
+  std::vector<Eigen::Vector3d> g;
+  for (const Eigen::Vector2d& p : {Eigen::Vector2d(1.3, 2.4), Eigen::Vector2d(0.7, 2.4),
+                                   Eigen::Vector2d(1.3, 1.6), Eigen::Vector2d(0.6, 1.5)}) {
+    g.emplace_back(p.x(), p.y(), z(p.x(), p.y()));
+  }
+  const SupportPlane plane = FitSupportPlane(pose, g);
+  EXPECT_NEAR(plane.z0, 0.3, 1e-12);
+  EXPECT_NEAR(plane.slope.x(), 0.2, 1e-12);
+  EXPECT_NEAR(plane.slope.y(), -0.1, 1e-12);
+  const TrunkTilt tilt = TiltToSupportPlane(plane, 30.0);
+  EXPECT_NEAR(tilt.pitch_rad, -std::atan(0.2), 1e-12);
+  EXPECT_NEAR(tilt.roll_rad, std::asin(-0.1 / std::sqrt(1.05)), 1e-12);
+  EXPECT_FALSE(tilt.clamped);
+  const TrunkTilt clamped = TiltToSupportPlane(plane, 5.0);
+  EXPECT_TRUE(clamped.clamped);
+  EXPECT_NEAR(clamped.pitch_rad, -DegToRad(5.0), 1e-12);
+  EXPECT_NEAR(clamped.roll_rad, -DegToRad(5.0), 1e-12);  // 5.6 deg, clamped too
+  // Two points: level through their mean.
+  const SupportPlane two = FitSupportPlane(pose, {g[0], g[1]});
+  EXPECT_NEAR(two.z0, 0.5 * (g[0].z() + g[1].z()), 1e-12);
+  EXPECT_EQ(two.slope, Eigen::Vector2d::Zero());
+  EXPECT_THROW(FitSupportPlane(pose, {}), InternalError);
+}
+
 TEST(BodyFit, FlatGroundIsTheStanceAndALevelFitStaysLevel) {
   const ElevationMap flat = MapOfFunction([](double, double) { return 0.05; });
   const RobotModel model = RobotModel::Paper();
