@@ -6,6 +6,7 @@
 #include <string>
 
 #include "foothold/base/error.h"
+#include "foothold/perception/feature_map.h"
 #include "foothold/planning/body_fit.h"
 #include "foothold/planning/checked_selection.h"
 #include "foothold/planning/feature_set.h"
@@ -17,6 +18,14 @@ namespace foothold::python {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// A UserWarning when the smaller PCA radius reaches no neighbour of the map's cells, as `foothold
+// select` warns on stderr (CoarseMapRadiiWarning). Needs the GIL; raises when warnings are errors.
+void WarnIfRadiiTooSmall(const FeatureOptions& features, const ElevationMap& map) {
+  const std::string warning = CoarseMapRadiiWarning(features, map.resolution_m());
+  if (warning.empty()) return;
+  if (PyErr_WarnEx(PyExc_UserWarning, warning.c_str(), 1) != 0) throw py::error_already_set();
+}
 
 const RegionCell* Chosen(const LegSelection& s) {
   return s.chosen ? &s.cells[*s.chosen] : nullptr;
@@ -359,6 +368,7 @@ void BindSelectFootholds(py::module_& m) {
           }
           options.features = features->options();
         }
+        WarnIfRadiiTooSmall(options.features, map);
         CheckedSelectionOptions checked;
         checked.stance_travel_m = stance_travel_m;
         py::gil_scoped_release release;
@@ -422,6 +432,7 @@ void BindSelectFootholdsChecked(py::module_& m) {
         const RobotModel r = ModelArg(model);
         SelectionOptions options;
         options.mode = ParseSelectionMode(mode, "mode");
+        WarnIfRadiiTooSmall(options.features, map);
         CheckedSelectionOptions checked;
         checked.stance_travel_m = stance_travel_m;
         CheckedSelectionResult result;

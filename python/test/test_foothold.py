@@ -13,6 +13,7 @@ import os
 import subprocess
 import tempfile
 import unittest
+import warnings
 
 import numpy as np
 
@@ -892,13 +893,19 @@ class SelectionDetailsTest(unittest.TestCase):
     def test_radii_m_on_a_coarse_map(self):
         # A flat 4 cm map with one point per cell: the paper's 2 cm radius reaches no neighbour.
         emap = foothold.ElevationMap.from_heights(np.zeros((75, 75)), resolution_m=0.04)
-        plain = foothold.select_footholds(emap, "paper", (1.5, 1.5), heading_deg=0.0)
+        with self.assertWarnsRegex(UserWarning, "the 2 cm PCA radius reaches no neighbour of a "
+                                   "4 cm cell.*--radii 0.04,0.1"):
+            plain = foothold.select_footholds(emap, "paper", (1.5, 1.5), heading_deg=0.0)
+        with self.assertWarnsRegex(UserWarning, "--radii 0.04,0.1"):
+            foothold.select_footholds_checked(emap, "paper", (1.5, 1.5), heading_deg=0.0)
         for leg in foothold.LEGS:
             self.assertIsNone(plain[leg].chosen, leg)
             self.assertIn("too few points within the 2 cm radius on a 4 cm map: try --radii "
                           "0.04,0.1", plain[leg].no_choice_reason)
-        coarse = foothold.select_footholds(emap, "paper", (1.5, 1.5), heading_deg=0.0,
-                                           radii_m=(0.04, 0.1))
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")  # suited radii: no warning
+            coarse = foothold.select_footholds(emap, "paper", (1.5, 1.5), heading_deg=0.0,
+                                               radii_m=(0.04, 0.1))
         self.assertFalse(np.isnan(coarse.chosen).any())
         fm = foothold.compute_feature_map(emap, radii_m=(0.04, 0.1))
         with_map = foothold.select_footholds(emap, "paper", (1.5, 1.5), heading_deg=0.0,
