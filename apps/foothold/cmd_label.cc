@@ -72,6 +72,7 @@ struct LabelCommandOptions {
   std::string heading_range{"-180,180"};
   std::string web_dir{DefaultWebDir()};
   std::string features{"extended"};
+  std::string weights_out;
   bool json = false;
 };
 
@@ -103,6 +104,7 @@ LabelSessionOptions ParseOptions(const LabelCommandOptions& o) {
   options.expert_name = o.name.empty() ? DefaultExpertName() : o.name;
   options.map_path = o.map;
   options.labels_path = o.output;
+  options.weights_path = o.weights_out;
   options.Validate();  // a bad value is a UsageError (exit status 2)
   return options;
 }
@@ -173,6 +175,11 @@ std::function<int()> SetupLabel(CLI::App& app) {
   app.add_option("--features", o->features,
                  "feature vectors the labels carry: extended (default; trains it or paper), "
                  "rules (with the threshold features; trains any set) or paper (the 11 of Eq. 20)");
+  app.add_option("--weights-out", o->weights_out,
+                 "weights file the page's Train button (POST /api/train) writes, learned from "
+                 "the label file with the model the page asks for (linear or boosted); default: "
+                 "training off")
+      ->check(NonEmptyValue());
   app.add_option("--web-dir", o->web_dir,
                  "folder with page/ and node_modules/three (default: the source tree's web/)");
   app.add_flag("--json", o->json,
@@ -187,6 +194,13 @@ std::function<int()> SetupLabel(CLI::App& app) {
     const LabelSessionOptions options = ParseOptions(*o);
     RequireDistinctPaths(o->output, "-o", o->map, "MAP");
     if (!o->robot.empty()) RequireDistinctPaths(o->output, "-o", o->robot, "--robot");
+    if (!o->weights_out.empty()) {
+      RequireDistinctPaths(o->weights_out, "--weights-out", o->output, "-o");
+      RequireDistinctPaths(o->weights_out, "--weights-out", o->map, "MAP");
+      if (!o->robot.empty()) {
+        RequireDistinctPaths(o->weights_out, "--weights-out", o->robot, "--robot");
+      }
+    }
     RequireWebAssets(o->web_dir);
     const RobotModel model = RobotFromOption(o->robot);
     ElevationMap map = LoadElevationMap(o->map);

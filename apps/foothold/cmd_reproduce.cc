@@ -7,13 +7,16 @@
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include "command.h"
 #include "foothold/base/error.h"
 #include "foothold/base/file_util.h"
 #include "foothold/base/format.h"
+#include "foothold/base/json_parse.h"
 #include "foothold/base/random.h"
+#include "foothold/learning/cost_learning.h"
 #include "foothold/learning/expert_study.h"
 #include "foothold/learning/label_group.h"
 #include "foothold/output/html_report.h"
@@ -23,6 +26,7 @@
 #include "foothold/simulation/experiment.h"
 #include "foothold/simulation/offscreen_render.h"
 #include "foothold/simulation/robot_figures.h"
+#include "foothold/simulation/walk_figures.h"
 #include "foothold/simulation/walk_files.h"
 #include "foothold/studies/pipeline.h"
 #include "progress_bar.h"
@@ -39,9 +43,27 @@ struct ReproduceArgs {
   int trials{100};  // Section 6.2: "100 times"
   int groups{300};
   std::uint64_t seed{7};
+  std::string model{"both"};
   bool json{false};
   bool quiet{false};
 };
+
+// The models --model asks for: linear (the paper's), boosted, or both side by side.
+struct Models {
+  bool linear{true};
+  bool boosted{true};
+  std::string name() const { return linear && boosted ? "both" : linear ? "linear" : "boosted"; }
+};
+
+Models ParseModels(const std::string& text) {
+  if (text == "both") return {};
+  if (text != kLinearModelName && text != kBoostedModelName) {
+    throw UsageError("--model: unknown model " + QuoteForMessage(text) +
+                     "; give linear, boosted or both");
+  }
+  const bool linear = ParseCostModel(text, "--model") == CostModel::kLinear;
+  return {linear, !linear};
+}
 
 // A link to docs/NAME from the page's folder `out`: through the source tree this program was
 // built from when it is there, else "docs/NAME" (relative to the repository's root).
@@ -136,62 +158,146 @@ void AddKinematicsSection(HtmlReport& report, const fs::path& out, const Kinemat
 }
 
 // --------------------------------------------------------------------------- Table 4, Table 5
-struct Learning {
-  TrainingData data;
-  LearnedCost paper_set;     // the 11 features of Eq. 20
-  LearnedCost extended_set;  // and the leg and stance features
+// One feature set's learned costs: the linear one, the boosted one, or both.
+struct SetCosts {
+  std::optional<LearnedCost> linear, boosted;
+  // The cost the walk and the step use: the linear one when there is one (the paper's).
+  const CostWeights& walk_weights() const { return linear ? linear->weights : boosted->weights; }
 };
 
-Learning Learn(const RobotModel& model, const ReproduceArgs& args, const fs::path& dir,
-               const ProgressCallback& progress) {
+struct Learning {
+  TrainingData data;
+  SetCosts paper_set;     // the 11 features of Eq. 20
+  SetCosts extended_set;  // and the leg and stance features
+};
+
+SetCosts LearnSet(const std::vector<LabelGroup>& labels, const FeatureSet& set,
+                  const ReproduceArgs& args, const Models& models, const ProgressCallback& p) {
+  const std::string stage = std::string(set.name()) + " features";
+  SetCosts c;
+  if (models.linear) {
+    c.linear = LearnCost(labels, set, args.seed, WithStagePrefix(p, stage + ": "));
+  }
+  if (models.boosted) {
+    c.boosted = LearnCost(labels, set, args.seed, WithStagePrefix(p, stage + ", boosted: "),
+                          CostModel::kBoosted);
+  }
+  return c;
+}
+
+Learning Learn(const RobotModel& model, const ReproduceArgs& args, const Models& models,
+               const fs::path& dir, const ProgressCallback& progress) {
   Learning l{
       MakeTrainingData(model, args.groups, args.seed, (dir / "training.map").string(), progress),
       {},
       {}};
-  l.paper_set = LearnCost(l.data.labels.labels, FeatureSet::Paper(), args.seed,
-                          WithStagePrefix(progress, "paper features: "));
-  l.extended_set = LearnCost(l.data.labels.labels, FeatureSet::Extended(), args.seed,
-                             WithStagePrefix(progress, "extended features: "));
-  l.extended_set.weights.source = "foothold reproduce: ranking SVM on synthetic expert labels";
+  const std::vector<LabelGroup>& labels = l.data.labels.labels;
+  l.paper_set = LearnSet(labels, FeatureSet::Paper(), args, models, progress);
+  l.extended_set = LearnSet(labels, FeatureSet::Extended(), args, models, progress);
   return l;
 }
 
-// Table 4 beside the weights learned over the paper's 11 features: one row per feature.
-std::vector<std::vector<std::string>> Table4Rows(const CostWeights& learned) {
+// Table 4 beside what was learned over the paper's 11 features, one row per feature: per leg the
+// linear cost's weight (a linear model only has weights), Table 4's, and the boosted ranker's
+// feature importance (ImportanceRows, as `foothold train --model boosted` prints it).
+std::vector<std::vector<std::string>> Table4Rows(const SetCosts& c) {
   const CostWeights paper = PaperWeights();
+  const FeatureSet& set = FeatureSet::Paper();
+  if (c.linear && c.linear->weights.is_boosted()) {
+    throw InternalError("Table 4 needs the linear cost's weights, not a boosted model");
+  }
+  const std::vector<std::vector<std::string>> importance =
+      c.boosted ? ImportanceRows(set, BoostedResults(*c.boosted))
+                : std::vector<std::vector<std::string>>{};
   std::vector<std::vector<std::string>> rows;
-  const FeatureSet& set = learned.feature_set();
   for (int f = 0; f < set.size(); ++f) {
+    const auto k = static_cast<Eigen::Index>(f);
     std::vector<std::string> row{std::string(set.at(f).name)};
-    for (Leg leg : kAllLegs) {
-      row.push_back(FormatFixed(learned.ForLeg(leg)[static_cast<Eigen::Index>(f)], 4));
-      row.push_back(FormatFixed(paper.ForLeg(leg)[static_cast<Eigen::Index>(f)], 4));
+    for (std::size_t leg = 0; leg < kAllLegs.size(); ++leg) {
+      if (c.linear) row.push_back(FormatFixed(c.linear->weights.ForLeg(kAllLegs[leg])[k], 4));
+      row.push_back(FormatFixed(paper.ForLeg(kAllLegs[leg])[k], 4));
+      if (c.boosted) row.push_back(importance[static_cast<std::size_t>(f)][1 + leg]);
     }
     rows.push_back(row);
   }
   return rows;
 }
 
+std::vector<std::string> Table4Header(const SetCosts& c) {
+  std::vector<std::string> header{"feature"};
+  for (Leg leg : kAllLegs) {
+    const std::string name(LegName(leg));
+    if (c.linear) header.push_back(name + " learned W");
+    header.push_back(name + " Table 4");
+    if (c.boosted) header.push_back(name + " boosted importance");
+  }
+  return header;
+}
+
+// Table 5 of one feature set, the models side by side: per leg the groups, each model's
+// training and cross-validated accuracy, Table 4's weights on the same labels and the paper's.
+std::vector<std::string> Table5SideBySideHeader(const SetCosts& c) {
+  std::vector<std::string> header{"leg", "groups"};
+  for (const char* model : {"linear", "boosted"}) {
+    if (!(model == std::string("linear") ? c.linear : c.boosted)) continue;
+    header.push_back(std::string(model) + " train");
+    header.push_back(std::string(model) + " cross-validated");
+  }
+  header.push_back("Table 4 weights on these labels");
+  header.push_back("paper Table 5");
+  return header;
+}
+
+std::vector<std::vector<std::string>> Table5SideBySideRows(const SetCosts& c) {
+  const LearnedCost& any = c.linear ? *c.linear : *c.boosted;
+  std::vector<std::vector<std::string>> rows;
+  for (std::size_t leg = 0; leg < kAllLegs.size(); ++leg) {
+    const std::vector<std::string>& first = any.table5[leg];  // Table5Header()'s columns
+    std::vector<std::string> row{first[0], first[1]};
+    for (const auto* cost : {&c.linear, &c.boosted}) {
+      if (!*cost) continue;
+      row.push_back((*cost)->table5[leg][2]);
+      row.push_back((*cost)->table5[leg][3]);
+    }
+    row.push_back(first[4]);
+    row.push_back(first[5]);
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+std::string Table5Paragraph(const SetCosts& c) {
+  std::string p;
+  if (c.linear) p += LearnedCostParagraph(c.linear->weights);
+  if (c.boosted) p += (p.empty() ? "" : " Beside it: ") + LearnedCostParagraph(c.boosted->weights);
+  return p;
+}
+
 void AddLearningSections(HtmlReport& report, const fs::path& out, const Learning& l, int groups) {
+  const SetCosts& paper = l.paper_set;
   report.AddSection("Learned weights (Table 4)");
   std::ostringstream p;
-  p << "A ranking SVM per leg on " << groups << " groups of four candidates per leg, ordered by "
-    << "the synthetic expert on the training terrain, over the paper's 11 features (Eq. 20); "
-    << "each leg's learned weights beside the paper's Table 4.";
+  p << (paper.linear ? "A ranking SVM per leg" : "A boosted tree ranker per leg") << " on "
+    << groups << " groups of four candidates per leg, ordered by the synthetic expert on the "
+    << "training terrain, over the paper's 11 features (Eq. 20); each leg's "
+    << (paper.linear ? "learned weights" : "feature importance") << " beside the paper's Table 4.";
+  if (paper.linear && paper.boosted) {
+    p << " A boosted ranker has no weights: its columns give each feature's importance, the "
+      << "total gain of the splits on it normalised to sum 1 over the features, as "
+      << "`foothold train --model boosted` prints it (docs/LEARNING.md, \"The boosted ranker\").";
+  }
   report.AddParagraph(p.str());
-  report.AddTable(
-      {"feature", "LF", "LF Table 4", "RF", "RF Table 4", "LB", "LB Table 4", "RB", "RB Table 4"},
-      Table4Rows(l.paper_set.weights));
+  report.AddTable(Table4Header(paper), Table4Rows(paper));
   AddDeviation(report, out,
                "the weights differ from Table 4 because the paper does not state its features' "
                "units or scaling, and our expert is synthetic; Table 4's weights rank our "
                "features poorly.",
                "LEARNING.md", "Learned weights next to Table 4");
   report.AddSection("Training and cross-validated accuracy (Table 5)");
-  report.AddParagraph(LearnedCostParagraph(l.paper_set.weights));
-  report.AddTable(Table5Header(), l.paper_set.table5);
-  report.AddParagraph(LearnedCostParagraph(l.extended_set.weights));
-  report.AddTable(Table5Header(), l.extended_set.table5);
+  for (const SetCosts* c : {&l.paper_set, &l.extended_set}) {
+    report.AddParagraph(Table5Paragraph(*c));
+    report.AddTable(Table5SideBySideHeader(*c), Table5SideBySideRows(*c));
+  }
   report.AddParagraph(Table4AccuracyNote());
   AddDeviation(report, out,
                "the labels come from a rule-based expert, not a person, so the accuracies "
@@ -298,42 +404,110 @@ void AddMomentsSections(HtmlReport& report, const fs::path& out, const fs::path&
 // ------------------------------------------------------------------------------- Figs. 14-16
 struct Walking {
   ExperimentOptions options;
-  ExperimentResult result;
+  ExperimentResult result;  // linear: all four strategies; boosted alone: static and rect
   FigureTrial figure;
   WalkFigures figures;
+  std::vector<NamedSummary> bars;      // Fig. 16 and its table, the models side by side
+  std::vector<NamedComparison> pairs;  // trial by trial on the same steps
 };
 
-Walking Walk(const ReproduceArgs& args, const CostWeights& weights, const fs::path& dir,
-             const ProgressCallback& progress) {
-  Walking w;
-  w.options.strategies = {kAllStrategies.begin(), kAllStrategies.end()};
-  w.options.trials = args.trials;
-  w.options.seed = args.seed;
-  w.options.trial = TrialOptionsForRobot(RobotModel::Paper());
-  w.options.progress = WithStagePrefix(progress, "walking: ");
-  w.options.Validate();
-  w.result = RunExperiment(w.options, weights);
+constexpr const char* kBoostedRect = "rect (boosted)";
+
+ExperimentOptions WalkOptions(const ReproduceArgs& args, std::vector<Strategy> strategies,
+                              const ProgressCallback& progress) {
+  ExperimentOptions e;
+  e.strategies = std::move(strategies);
+  e.trials = args.trials;
+  e.seed = args.seed;
+  e.trial = TrialOptionsForRobot(RobotModel::Paper());
+  e.progress = progress;
+  e.Validate();
+  return e;
+}
+
+WalkShard ShardOf(const ExperimentOptions& e, const ExperimentResult& r,
+                  const CostWeights& weights) {
   WalkRunKeys run;
-  run.seed = args.seed;
-  run.trials_per_strategy = args.trials;
-  run.strategies = w.options.strategies;
-  run.weights = "foothold reproduce: learned, extended feature set";
+  run.seed = e.seed;
+  run.trials_per_strategy = e.trials;
+  run.strategies = e.strategies;
+  run.weights = weights.is_boosted() ? "foothold reproduce: boosted, extended feature set"
+                                     : "foothold reproduce: learned, extended feature set";
   run.weights_hash = WeightsHash(weights);
-  run.noise = w.options.trial.noise.EnabledList();
+  run.noise = e.trial.noise.EnabledList();
+  return MakeWalkShard(run, {}, r);
+}
+
+// `rect` with the boosted cost, on the steps of the linear run (same seed): its bar goes right
+// after the linear `rect`, and the two are compared trial by trial. trials_boosted.json keeps it.
+void AddBoostedRect(const ReproduceArgs& args, const CostWeights& boosted, const fs::path& dir,
+                    const ProgressCallback& progress, Walking& w) {
+  const ExperimentOptions e =
+      WalkOptions(args, {Strategy::kRect}, WithStagePrefix(progress, "walking, boosted: "));
+  const ExperimentResult b = RunExperiment(e, boosted);
+  WriteFileAtomically((dir / "trials_boosted.json").string(), [&](std::ostream& o) {
+    o << ExperimentDocument(ShardOf(e, b, boosted)).dump(1) << "\n";
+  });
+  std::size_t rect = 0;
+  while (w.result.summaries[rect].strategy != Strategy::kRect) ++rect;
+  w.bars.insert(w.bars.begin() + static_cast<std::ptrdiff_t>(rect) + 1,
+                {kBoostedRect, b.summaries.front(), false});
+  ExperimentResult pair;
+  pair.summaries = {w.result.summaries[rect], b.summaries.front()};
+  pair.trials = {w.result.trials[rect], b.trials.front()};
+  w.pairs.push_back({std::string("rect vs ") + kBoostedRect, ComparePaired(pair, 0, 1)});
+}
+
+Walking Walk(const ReproduceArgs& args, const Learning& l, const Models& models,
+             const fs::path& dir, const ProgressCallback& progress) {
+  Walking w;
+  const CostWeights& weights = l.extended_set.walk_weights();
+  w.options = WalkOptions(args,
+                          models.linear
+                              ? std::vector<Strategy>(kAllStrategies.begin(), kAllStrategies.end())
+                              : std::vector<Strategy>{Strategy::kStatic, Strategy::kRect},
+                          WithStagePrefix(progress, "walking: "));
+  w.result = RunExperiment(w.options, weights);
   w.figure = RecordFigureTrial(w.result, w.options, weights);
-  w.figures =
-      WriteWalkOutputs(dir.string(), MakeWalkShard(run, {}, w.result), w.options, w.figure, "");
+  w.figures = WriteWalkOutputs(dir.string(), ShardOf(w.options, w.result, weights), w.options,
+                               w.figure, "");
+  w.bars = NamedSummaries(w.result.summaries);
+  w.pairs = NamedComparisons(w.result);
+  if (!models.linear) {
+    for (NamedSummary& bar : w.bars) {
+      if (bar.summary.strategy != Strategy::kRect) continue;
+      bar.name = kBoostedRect;
+      bar.paper_reference = false;
+    }
+    w.pairs.front().name = std::string("static vs ") + kBoostedRect;
+  } else if (models.boosted) {
+    AddBoostedRect(args, l.extended_set.boosted->weights, dir, progress, w);
+  }
+  // Fig. 16 again with every bar (WriteWalkOutputs drew the first run's alone).
+  w.figures.failure_rates = RenderFailureRateFigure(
+      w.bars, "Fig. 16: failures, " + std::to_string(args.trials) + " trials each");
+  w.figures.failure_rates.SavePng((dir / "fig16_failure_rates.png").string());
   return w;
 }
 
-void AddWalkSections(HtmlReport& report, const fs::path& out, const Walking& w) {
+void AddWalkSections(HtmlReport& report, const fs::path& out, const Walking& w,
+                     const Models& models) {
   report.AddSection("Walking across the step (Section 6.2, Figs. 14-16)");
   std::ostringstream p;
   p << w.options.trials << " trials per strategy over the same randomly placed steps (seed "
-    << w.options.seed << "), the robot mapping with its own TOF camera; the learned weights of "
-    << "the extended feature set choose the footholds of line, rect and rect+check.";
+    << w.options.seed << "), the robot mapping with its own TOF camera; ";
+  if (models.linear) {
+    p << "the learned linear cost of the extended feature set chooses the footholds of line, "
+      << "rect and rect+check.";
+  }
+  if (models.boosted) {
+    p << (models.linear ? " " : "") << kBoostedRect << " is rect with the boosted ranker of the "
+      << "extended feature set instead, on the same steps, compared trial by trial"
+      << (models.linear ? " with the linear rect" : " with static") << "; the paper has no such "
+      << "strategy, so it has no paper rate (docs/EXPERIMENT.md, \"The boosted cost\").";
+  }
   report.AddParagraph(p.str());
-  AddWalkTables(report, w.result);
+  AddFailureTables(report, w.bars, w.pairs);
   AddDeviation(report, out,
                "the rates differ from the paper's 69 % / 28 % / 5 %: our simulated robot, step "
                "placement and failure definitions are ours, and most of our rect failures are "
@@ -344,6 +518,7 @@ void AddWalkSections(HtmlReport& report, const fs::path& out, const Walking& w) 
 
 // ------------------------------------------------------------------------------ the command
 struct Outcome {
+  Models models;
   KinematicsCheck kinematics;
   Learning learning;
   StepScene step;
@@ -351,61 +526,120 @@ struct Outcome {
 };
 
 // Every stage, its files into `dir`, the page linking documents from `out`.
-Outcome BuildPage(const ReproduceArgs& args, const fs::path& dir, const fs::path& out,
-                  const ProgressCallback& progress) {
+Outcome BuildPage(const ReproduceArgs& args, const Models& models, const fs::path& dir,
+                  const fs::path& out, const ProgressCallback& progress) {
   const RobotModel model = RobotModel::Paper();
   Outcome o;
+  o.models = models;
   o.kinematics = CheckKinematics(model, args.seed);
-  o.learning = Learn(model, args, dir, progress);
-  o.step = SelectOnStep(model, o.learning.extended_set.weights, args.seed + 1, progress);
+  o.learning = Learn(model, args, models, dir, progress);
+  o.step = SelectOnStep(model, o.learning.extended_set.walk_weights(), args.seed + 1, progress);
   const StepFigures step_figures = DrawStepFigures(model, "paper", o.step);
   WriteStepFigures(dir.string(), step_figures);
-  o.walking = Walk(args, o.learning.extended_set.weights, dir, progress);
+  o.walking = Walk(args, o.learning, models, dir, progress);
   HtmlReport report("foothold reproduce: Li et al., Sensors 2019");
   std::ostringstream intro;
   intro << "The paper's pipeline end to end on the built-in scenes, seed " << args.seed << ", "
         << args.groups << " expert groups per leg, " << args.trials
-        << " walking trials per strategy. Each result stands beside the paper's number; every "
-           "deviation has its reason and the document that measures it.";
+        << " walking trials per strategy, "
+        << (models.linear && models.boosted ? "the paper's linear cost and a boosted tree ranker "
+                                              "side by side"
+            : models.linear                 ? "the paper's linear cost"
+                                            : "a boosted tree ranker instead of the linear cost")
+        << ". Each result stands beside the paper's number; every deviation has its reason and "
+           "the document that measures it.";
   report.AddParagraph(intro.str());
   AddKinematicsSection(report, out, o.kinematics);
   AddLearningSections(report, out, o.learning, args.groups);
   AddStepSections(report, o.step, step_figures);
   AddMomentsSections(report, out, dir, o.walking.figure, o.walking.options.trial);
-  AddWalkSections(report, out, o.walking);
+  AddWalkSections(report, out, o.walking, models);
   report.Write((dir / "index.html").string());
   return o;
 }
 
+// {"linear": {leg: {...}}, "boosted": {...}} of one feature set.
+nlohmann::ordered_json Table5Json(const SetCosts& c) {
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
+  if (c.linear) j["linear"] = nlohmann::ordered_json::parse(c.linear->legs.dump());
+  if (c.boosted) j["boosted"] = nlohmann::ordered_json::parse(c.boosted->legs.dump());
+  return j;
+}
+
 nlohmann::ordered_json SummaryJson(const ReproduceArgs& args, const Outcome& o) {
   nlohmann::ordered_json rates = nlohmann::ordered_json::object();
-  for (const StrategySummary& s : o.walking.result.summaries) {
-    rates[std::string(StrategyName(s.strategy))] = s.failure_rate();
-  }
+  for (const NamedSummary& bar : o.walking.bars) rates[bar.name] = bar.summary.failure_rate();
   return {{"out", args.out},
           {"seed", args.seed},
           {"groups_per_leg", args.groups},
           {"trials_per_strategy", args.trials},
+          {"model", o.models.name()},
           {"table6_max_error_m", o.kinematics.table6_max_error_m},
           {"eq1_dh_max_difference_m", o.kinematics.eq1_dh_max_m},
+          {"table5",
+           {{"paper", Table5Json(o.learning.paper_set)},
+            {"extended", Table5Json(o.learning.extended_set)}}},
           {"failure_rates", rates}};
 }
 
+// A text table: each column as wide as its widest cell, two spaces apart.
+void PrintTable(const std::vector<std::string>& header,
+                const std::vector<std::vector<std::string>>& rows) {
+  std::vector<std::size_t> width(header.size(), 0);
+  for (std::size_t k = 0; k < header.size(); ++k) width[k] = header[k].size();
+  for (const auto& row : rows) {
+    for (std::size_t k = 0; k < row.size(); ++k) width[k] = std::max(width[k], row[k].size());
+  }
+  auto print = [&](const std::vector<std::string>& row) {
+    for (std::size_t k = 0; k < row.size(); ++k) {
+      const bool last = k + 1 == row.size();  // no trailing blanks
+      std::cout << (k == 0 ? "" : "  ") << std::left
+                << std::setw(last ? 0 : static_cast<int>(width[k])) << row[k];
+    }
+    std::cout << std::right << "\n";
+  };
+  print(header);
+  for (const auto& row : rows) print(row);
+}
+
+// Table 5 and Fig. 16 with the models side by side, as on the page.
+void PrintSummary(const ReproduceArgs& args, const Outcome& o) {
+  for (const auto& [name, c] :
+       {std::pair<const char*, const SetCosts*>{"paper", &o.learning.paper_set},
+        {"extended", &o.learning.extended_set}}) {
+    std::cout << "Table 5, " << name << " features (pairwise accuracy per leg):\n";
+    PrintTable(Table5SideBySideHeader(*c), Table5SideBySideRows(*c));
+  }
+  std::cout << "Fig. 16, failures of " << args.trials << " trials per strategy:\n";
+  std::vector<std::vector<std::string>> rows;
+  for (const NamedSummary& bar : o.walking.bars) {
+    const std::optional<double> paper =
+        bar.paper_reference ? PaperFailureRate(bar.summary.strategy) : std::nullopt;
+    rows.push_back({bar.name,
+                    std::to_string(bar.summary.failures) + "/" + std::to_string(bar.summary.trials),
+                    FormatPercent(bar.summary.failure_rate(), 1),
+                    paper ? FormatPercent(*paper, 0) : std::string("-")});
+  }
+  PrintTable({"strategy", "failed", "rate", "paper"}, rows);
+  std::cout << "report: " << (fs::path(args.out) / "index.html").string() << "\n";
+}
+
 int RunReproduce(const ReproduceArgs& args) {
+  const Models models = ParseModels(args.model);
   const fs::path out(args.out);
   RemoveStagedFoldersOnSignal();
   StagedFolder staged(args.out, "--out");
   const fs::path dir(staged.path());
   const auto t0 = std::chrono::steady_clock::now();
   ProgressBar bar(args.quiet);
-  const Outcome o = BuildPage(args, dir, out, bar.Callback());
+  const Outcome o = BuildPage(args, models, dir, out, bar.Callback());
   staged.Commit();
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!args.quiet) std::fprintf(stderr, "reproduce: %.1f s\n", s);  // wall clock: not in the page
   if (args.json) {
     PrintJson(SummaryJson(args, o));
   } else {
-    std::cout << "report: " << (out / "index.html").string() << "\n";
+    PrintSummary(args, o);
   }
   return 0;
 }
@@ -423,11 +657,17 @@ std::function<int()> SetupReproduce(CLI::App& app) {
       ->capture_default_str()
       ->check(IntRange(10, kMaxStudyGroupsPerLeg));
   AddSeedOption(app, args->seed, "seed of the terrains, expert, step placements and noise");
+  app.add_option("--model", args->model,
+                 "learned cost: linear (the paper's ranking SVM), boosted (a boosted tree "
+                 "ranker per leg) or both side by side")
+      ->capture_default_str();
   app.add_flag("--json", args->json, "print one JSON object");
   AddQuietFlag(app, args->quiet);
   app.footer(
       "Runs Table 6, Eq. 1 against Table 3, Tables 4-5, Figs. 10-16 and writes one "
-      "self-contained page. See docs/REPRODUCE.md.");
+      "self-contained page. With --model both (the default) the boosted ranker is trained on "
+      "the same labels beside the linear cost, and walks one more strategy, rect with the "
+      "boosted cost (rect (boosted)). See docs/REPRODUCE.md.");
   return [args] { return RunReproduce(*args); };
 }
 

@@ -8,6 +8,7 @@
 #include "foothold/base/error.h"
 #include "foothold/base/file_util.h"
 #include "foothold/base/parse.h"
+#include "foothold/learning/cost_learning.h"
 #include "foothold/learning/expert_study.h"
 #include "foothold/learning/pairwise_accuracy.h"
 #include "foothold/output/line_plot.h"
@@ -29,6 +30,8 @@ struct StudyArgs {
   std::string noise_levels{"0,0.05,0.1,0.2,0.3"};
   int noise_groups{1000};
   std::string features{"extended"};
+  std::string model{kLinearModelName};
+  int trees{BoostedRankerOptions{}.trees};
   bool json{false};
   bool quiet{false};
 };
@@ -98,17 +101,32 @@ std::function<int()> SetupStudy(CLI::App& app) {
       ->check(IntRange(10, kMaxStudyGroupsPerLeg));
   app.add_option("--robot", args->robot, kRobotOptionHelp)->check(NonEmptyValue());
   app.add_option("--features", args->features,
-                 "feature set the SVM learns: extended (default), rules (with the threshold "
+                 "feature set learned: extended (default), rules (with the threshold "
                  "features) or paper (the 11 of Eq. 20)")
       ->capture_default_str();
+  app.add_option("--model", args->model,
+                 "model learned at every point: linear (the paper's ranking SVM) or boosted (a "
+                 "boosted tree ranker per leg, XGBoost rank:pairwise)")
+      ->capture_default_str();
+  CLI::Option* trees =
+      app.add_option("--trees", args->trees, "boosted: number of trees (boosting rounds)")
+          ->check(IntRange(1, static_cast<long long>(kMaxTrees)))
+          ->capture_default_str();
   app.add_flag("--json", args->json, "print one JSON object");
   AddQuietFlag(app, args->quiet);
   app.footer(
-      "Trains the ranking SVM on 50 to 1,000 expert groups per leg (learning curve) and on "
-      "1,000 groups labelled with expert noise 0 to 0.3 (noise curve), and scores each on clean "
-      "held-out groups. Writes learning_curve.png, noise_curve.png and study.json.");
-  return [args] {
+      "Trains the ranking SVM (or with --model boosted the boosted ranker) on 50 to 1,000 expert "
+      "groups per leg (learning curve) and on 1,000 groups labelled with expert noise 0 to 0.3 "
+      "(noise curve), and scores each on clean held-out groups. Writes learning_curve.png, "
+      "noise_curve.png and study.json.");
+  return [args, trees] {
     ExpertStudyOptions options;
+    options.model = ParseCostModel(args->model, "--model");
+    if (options.model == CostModel::kLinear && trees->count() > 0) {
+      throw UsageError("--trees is an option of --model boosted");
+    }
+    options.boosted.trees = args->trees;
+    options.boosted.seed = args->seed;
     options.labeling.groups.seed = args->seed;
     options.labeling.map_path = args->map_path;
     options.labeling.features = &FeatureSet::ByName(args->features, "--features");
@@ -144,9 +162,13 @@ std::function<int()> SetupStudy(CLI::App& app) {
     ProgressBar bar(args->quiet);
     options.progress = bar.Callback();
     const ExpertStudyResult result = RunExpertStudy(model, map, options);
-    PlotCurve(result.learning_curve, "learning curve (expert noise 0)", "groups per leg", false)
+    const std::string model_note = " (" + args->model + ")";
+    PlotCurve(result.learning_curve, "learning curve, expert noise 0" + model_note,
+              "groups per leg", false)
         .SavePng((fs::path(args->out) / "learning_curve.png").string());
-    PlotCurve(result.noise_curve, "accuracy against expert noise (1,000 groups per leg)",
+    PlotCurve(result.noise_curve,
+              "accuracy against expert noise, " + std::to_string(args->noise_groups) +
+                  " groups per leg" + model_note,
               "probability of swapping adjacent candidates", true)
         .SavePng((fs::path(args->out) / "noise_curve.png").string());
     nlohmann::ordered_json j = ExpertStudyToJson(result);
@@ -158,7 +180,8 @@ std::function<int()> SetupStudy(CLI::App& app) {
       return 0;
     }
     std::cout << std::fixed << std::setprecision(1);
-    std::cout << "learning curve (held-out accuracy, mean over legs):\n";
+    std::cout << "learning curve, " << args->model
+              << " model (held-out accuracy, mean over legs):\n";
     for (const StudyPoint& p : result.learning_curve) {
       std::cout << "  " << std::setw(5) << p.groups_per_leg
                 << " groups: " << 100.0 * p.mean_test_accuracy << " %  (training "

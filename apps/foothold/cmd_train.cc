@@ -19,6 +19,7 @@
 #include "foothold/base/leg.h"
 #include "foothold/base/parse.h"
 #include "foothold/learning/boosted_ranker.h"
+#include "foothold/learning/cost_learning.h"
 #include "foothold/learning/label_group.h"
 #include "foothold/learning/pairwise_accuracy.h"
 #include "foothold/learning/ranking_svm.h"
@@ -237,12 +238,8 @@ int RunBoosted(const TrainOptions& o) {
   std::vector<std::string> header;
   for (const auto& r : results) header.emplace_back(LegName(r.leg));
   std::cout << ImportanceRow("feature", header) << "\n";
-  for (int k = 0; k < set.size(); ++k) {
-    std::vector<std::string> cells;
-    for (const auto& r : results) {
-      cells.push_back(FormatFixed(r.fit.importance[static_cast<std::size_t>(k)], 3));
-    }
-    std::cout << ImportanceRow(set.at(k).name, cells) << "\n";
+  for (const std::vector<std::string>& row : ImportanceRows(set, results)) {
+    std::cout << ImportanceRow(row.front(), {row.begin() + 1, row.end()}) << "\n";
   }
   if (skipped > 0) std::cout << "skipped " << skipped << " groups of legs not trained\n";
   if (!o.base.empty()) std::cout << "legs not trained taken from --base " << o.base << "\n";
@@ -275,8 +272,7 @@ std::function<int()> SetupTrain(CLI::App& app) {
                  "set every group of LABELS carries");
   app.add_option("--model", o->model,
                  "linear: the weights W of Eq. 22 by the ranking SVM (the paper's, default); "
-                 "boosted: a boosted tree ranker per leg (XGBoost rank:pairwise)")
-      ->check(CLI::IsMember({std::string(kLinearModelName), std::string(kBoostedModelName)}));
+                 "boosted: a boosted tree ranker per leg (XGBoost rank:pairwise)");
   const BoostedRankerOptions boosted_defaults;
   std::vector<CLI::Option*> boosted_only;
   boosted_only.push_back(
@@ -309,7 +305,7 @@ std::function<int()> SetupTrain(CLI::App& app) {
       "own training data). --model boosted ignores --c-grid and reports the feature importance "
       "(total gain) per leg.");
   return [o, boosted_only]() {
-    if (o->model == kBoostedModelName) return RunBoosted(*o);
+    if (ParseCostModel(o->model, "--model") == CostModel::kBoosted) return RunBoosted(*o);
     RankingSvmOptions options;
     options.folds = o->folds;
     options.seed = o->seed;

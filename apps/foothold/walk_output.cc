@@ -164,12 +164,14 @@ WalkFigures WriteWalkOutputs(const std::string& out, const WalkShard& whole,
   return f;
 }
 
-std::vector<std::vector<std::string>> FailureRows(const ExperimentResult& r) {
+std::vector<std::vector<std::string>> FailureRows(const std::vector<NamedSummary>& named) {
   std::vector<std::vector<std::string>> rows;
-  for (const StrategySummary& s : r.summaries) {
+  for (const NamedSummary& n : named) {
+    const StrategySummary& s = n.summary;
     const auto ci = s.ci95();
-    const std::optional<double> paper = PaperFailureRate(s.strategy);  // Section 6.2
-    std::vector<std::string> row{std::string(StrategyName(s.strategy)),
+    const std::optional<double> paper =
+        n.paper_reference ? PaperFailureRate(s.strategy) : std::nullopt;  // Section 6.2
+    std::vector<std::string> row{n.name,
                                  std::to_string(s.failures) + "/" + std::to_string(s.trials),
                                  FormatPercent(s.failure_rate(), 1),
                                  FormatPercent(ci.first, 1) + " - " + FormatPercent(ci.second, 1)};
@@ -180,28 +182,41 @@ std::vector<std::vector<std::string>> FailureRows(const ExperimentResult& r) {
   return rows;
 }
 
-std::vector<std::vector<std::string>> PairedRows(const ExperimentResult& r) {
+std::vector<std::vector<std::string>> PairedRows(const std::vector<NamedComparison>& pairs) {
   std::vector<std::vector<std::string>> rows;
-  for (const PairedComparison& c : CompareConsecutive(r)) {
+  for (const NamedComparison& n : pairs) {
+    const PairedComparison& c = n.comparison;
     std::ostringstream p;
     p << std::setprecision(3) << c.p_value;
-    rows.push_back({std::string(StrategyName(c.a)) + " vs " + std::string(StrategyName(c.b)),
-                    std::to_string(c.only_a_failed), std::to_string(c.only_b_failed),
+    rows.push_back({n.name, std::to_string(c.only_a_failed), std::to_string(c.only_b_failed),
                     std::to_string(c.both_failed), std::to_string(c.neither_failed), p.str()});
   }
   return rows;
 }
 
-void AddWalkTables(HtmlReport& report, const ExperimentResult& r) {
+std::vector<NamedComparison> NamedComparisons(const ExperimentResult& r) {
+  std::vector<NamedComparison> out;
+  for (const PairedComparison& c : CompareConsecutive(r)) {
+    out.push_back({std::string(StrategyName(c.a)) + " vs " + std::string(StrategyName(c.b)), c});
+  }
+  return out;
+}
+
+void AddFailureTables(HtmlReport& report, const std::vector<NamedSummary>& rows,
+                      const std::vector<NamedComparison>& pairs) {
   std::vector<std::string> header{"strategy", "failed", "rate", "95 % interval (Wilson)"};
   for (const FailureCause c : kFailureCauses) header.push_back(std::string(FailureCauseName(c)));
   header.push_back("paper");
-  report.AddTable(header, FailureRows(r));
-  if (r.summaries.size() < 2) return;
+  report.AddTable(header, FailureRows(rows));
+  if (pairs.empty()) return;
   report.AddParagraph("Paired comparisons, trial by trial on the same steps (exact McNemar test):");
   report.AddTable({"pair", "only the first failed", "only the second failed", "both failed",
                    "neither failed", "p"},
-                  PairedRows(r));
+                  PairedRows(pairs));
+}
+
+void AddWalkTables(HtmlReport& report, const ExperimentResult& r) {
+  AddFailureTables(report, NamedSummaries(r.summaries), NamedComparisons(r));
 }
 
 void AddWalkFigures(HtmlReport& report, const WalkFigures& f) {

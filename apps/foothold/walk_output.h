@@ -11,6 +11,7 @@
 #include "foothold/planning/cost_weights.h"
 #include "foothold/robot/robot_model.h"
 #include "foothold/simulation/experiment.h"
+#include "foothold/simulation/walk_figures.h"
 #include "foothold/simulation/walk_files.h"
 
 namespace foothold::cli {
@@ -64,8 +65,22 @@ WalkFigures WriteWalkOutputs(const std::string& out, const WalkShard& whole,
                              const ExperimentOptions& e, const FigureTrial& figure,
                              const std::string& command);
 
-/// The table of failures by cause per strategy (failed, rate, Wilson interval, one column per
-/// cause, the paper's rate) and, for several strategies, the paired comparisons.
+/// A paired comparison of two runs on the same steps under a name ("rect vs rect (boosted)").
+struct NamedComparison {
+  std::string name;
+  PairedComparison comparison;
+};
+
+/// The consecutive pairs of `result` (CompareConsecutive), each named "A vs B".
+std::vector<NamedComparison> NamedComparisons(const ExperimentResult& result);
+
+/// The table of failures by cause of each row (failed, rate, Wilson interval, one column per
+/// cause, the paper's rate where it applies) and, when `pairs` is not empty, the paired
+/// comparisons.
+void AddFailureTables(HtmlReport& report, const std::vector<NamedSummary>& rows,
+                      const std::vector<NamedComparison>& pairs);
+
+/// AddFailureTables of every strategy of `result` and its consecutive pairs.
 void AddWalkTables(HtmlReport& report, const ExperimentResult& result);
 
 /// Figs. 14-16 inline, each linking its PNG, captions saying what t1 .. t4 are.

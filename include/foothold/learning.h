@@ -5,6 +5,7 @@
 /// (Section 5.1). Link foothold::learning (docs/ARCHITECTURE.md, "Dependencies").
 
 #include "foothold/learning/boosted_ranker.h"     // IWYU pragma: export
+#include "foothold/learning/cost_learning.h"      // IWYU pragma: export
 #include "foothold/learning/expert_labeling.h"    // IWYU pragma: export
 #include "foothold/learning/expert_study.h"       // IWYU pragma: export
 #include "foothold/learning/label_group.h"        // IWYU pragma: export

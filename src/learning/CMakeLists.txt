@@ -12,6 +12,7 @@ foothold_add_library(learning
     pairwise_accuracy.cc
     ranking_svm.cc
     boosted_ranker.cc
+    cost_learning.cc
     training_groups.cc
     synthetic_expert.cc
     expert_labeling.cc

@@ -20,28 +20,33 @@ std::vector<LabelGroup> NoisyPrefix(const std::vector<LabelGroup>& clean, int po
   return out;
 }
 
-StudyPoint Measure(const std::vector<LabelGroup>& train, const std::vector<LabelGroup>& test,
-                   const std::vector<ExpertJudgement>& test_judgements, int groups_per_leg,
-                   double noise, const RankingSvmOptions& svm) {
-  StudyPoint point;
-  point.groups_per_leg = groups_per_leg;
-  point.noise = noise;
-  PerLeg<WeightVector> weights;
+// The learned cost of every leg at one point and its results on the training labels.
+CostWeights TrainPoint(const std::vector<LabelGroup>& train, const CostLearningOptions& learner,
+                       StudyPoint& point) {
+  const FeatureSet& set = *train.front().feature_set;
+  CostWeights weights = CostWeights::Zero(set);
+  PerLeg<TreeEnsemble> trees;
   for (const Leg leg : kAllLegs) {
-    const LegTrainingResult r = TrainLegWeights(train, leg, svm, "expert study");
-    weights[leg] = r.fit.weights;
+    const LegCostResult r = TrainLegCost(train, leg, learner, "expert study");
+    if (r.boosted) trees[leg] = r.boosted->fit.ensemble;
+    if (r.linear) weights.ForLeg(leg) = r.linear->fit.weights;
     StudyLegResult& out = point.legs[leg];
     out.train_accuracy = r.train.accuracy().value_or(0.0);
-    out.test_accuracy = EvaluatePairwiseForLeg(test, leg, r.fit.weights).accuracy().value_or(0.0);
     out.cv_accuracy = r.cv_accuracy;
-    out.c = r.c;
+    if (r.linear) out.c = r.linear->c;
     point.mean_train_accuracy += out.train_accuracy / 4.0;
-    point.mean_test_accuracy += out.test_accuracy / 4.0;
   }
+  if (learner.model == CostModel::kBoosted) weights = CostWeights::Boosted(set, trees);
+  return weights;
+}
+
+// Held-out pairs of all legs counted by the rule that decided them.
+void CountByRule(const std::vector<LabelGroup>& test,
+                 const std::vector<ExpertJudgement>& test_judgements, const CostWeights& weights,
+                 StudyPoint& point) {
   FOOTHOLD_CHECK(test.size() == test_judgements.size(), "one judgement per test group");
   for (std::size_t g = 0; g < test.size(); ++g) {
     const LabelGroup& label = test[g];
-    const WeightVector& w = weights[label.leg];
     std::array<int, kGroupSize> pos{};
     for (std::size_t k = 0; k < label.order.size(); ++k) {
       pos[static_cast<std::size_t>(label.order[k])] = static_cast<int>(k);
@@ -52,9 +57,27 @@ StudyPoint Measure(const std::vector<LabelGroup>& train, const std::vector<Label
       RulePairCounts& c =
           point.test_by_rule[d.rule ? static_cast<std::size_t>(*d.rule) : kExpertRuleCount];
       ++c.pairs;
-      if (w.dot(label.features[better]) < w.dot(label.features[worse])) ++c.correct;
+      if (weights.Cost(label.leg, label.features[better]) <
+          weights.Cost(label.leg, label.features[worse])) {
+        ++c.correct;
+      }
     }
   }
+}
+
+StudyPoint Measure(const std::vector<LabelGroup>& train, const std::vector<LabelGroup>& test,
+                   const std::vector<ExpertJudgement>& test_judgements, int groups_per_leg,
+                   double noise, const CostLearningOptions& learner) {
+  StudyPoint point;
+  point.groups_per_leg = groups_per_leg;
+  point.noise = noise;
+  const CostWeights weights = TrainPoint(train, learner, point);
+  const PairwiseReport held_out = EvaluatePairwise(test, weights, "expert study");
+  for (const Leg leg : kAllLegs) {
+    point.legs[leg].test_accuracy = held_out.ForLeg(leg).accuracy().value_or(0.0);
+    point.mean_test_accuracy += point.legs[leg].test_accuracy / 4.0;
+  }
+  CountByRule(test, test_judgements, weights, point);
   return point;
 }
 
@@ -67,10 +90,11 @@ nlohmann::ordered_json PointToJson(const StudyPoint& p) {
   nlohmann::ordered_json legs;
   for (const Leg leg : kAllLegs) {
     const StudyLegResult& r = p.legs[leg];
-    legs[std::string(LegName(leg))] = {{"train_accuracy", r.train_accuracy},
-                                       {"test_accuracy", r.test_accuracy},
-                                       {"cv_accuracy", r.cv_accuracy},
-                                       {"C", r.c}};
+    legs[std::string(LegName(leg))] = {
+        {"train_accuracy", r.train_accuracy},
+        {"test_accuracy", r.test_accuracy},
+        {"cv_accuracy", r.cv_accuracy},
+        {"C", r.c ? nlohmann::ordered_json(*r.c) : nlohmann::ordered_json(nullptr)}};
   }
   j["legs"] = legs;
   nlohmann::ordered_json by_rule;
@@ -92,12 +116,15 @@ nlohmann::ordered_json PointToJson(const StudyPoint& p) {
 
 void ExpertStudyOptions::Validate() const {
   labeling.Validate();
-  const int needed = std::max(svm.min_groups, svm.folds);
+  if (model == CostModel::kBoosted) boosted.Validate();
+  const int needed = model == CostModel::kBoosted ? std::max(boosted.min_groups, boosted.folds)
+                                                  : std::max(svm.min_groups, svm.folds);
   auto require_groups = [&](int n, int least, const char* what) {
     if (n < least || n > kMaxStudyGroupsPerLeg) {
       std::ostringstream out;
-      out << "expert study option " << what << " must be from " << least << " (the ranking "
-          << "SVM's minimum) to " << kMaxStudyGroupsPerLeg << " groups per leg, got " << n;
+      out << "expert study option " << what << " must be from " << least << " (the "
+          << (model == CostModel::kBoosted ? "boosted ranker" : "ranking SVM") << "'s minimum) to "
+          << kMaxStudyGroupsPerLeg << " groups per leg, got " << n;
       throw UsageError(out.str());
     }
   };
@@ -142,26 +169,27 @@ ExpertStudyResult RunExpertStudy(const RobotModel& model, const ElevationMap& ma
                                                      clean.judgements.end());
 
   ExpertStudyResult result;
+  result.model = options.model;
   result.labeling = clean.stats;
   result.labeling.sampling = set.stats;
   const std::vector<LabelGroup> curve_labels =
       NoisyPrefix(clean.labels, max_train, options.labeling.noise, seed);
   const std::size_t points = options.group_counts.size() + options.noise_levels.size();
-  const std::size_t fits_per_leg =
-      options.svm.c_grid.size() * static_cast<std::size_t>(options.svm.folds) + 1;
-  ProgressCounter training(options.progress, "training", points * 4 * fits_per_leg);
-  RankingSvmOptions svm = options.svm;
-  svm.progress = options.progress ? training.Nested() : ProgressCallback{};
+  CostLearningOptions learner = options.Learner();
+  ProgressCounter training(options.progress, "training", points * 4 * learner.FitsPerLeg());
+  learner.svm.progress = learner.boosted.progress =
+      options.progress ? training.Nested() : ProgressCallback{};
   for (const int n : options.group_counts) {
     const std::vector<LabelGroup> train(curve_labels.begin(), curve_labels.begin() + 4 * n);
-    StudyPoint p = Measure(train, test, test_judgements, n, options.labeling.noise, svm);
+    StudyPoint p = Measure(train, test, test_judgements, n, options.labeling.noise, learner);
     p.x = n;
     result.learning_curve.push_back(p);
   }
   for (const double noise : options.noise_levels) {
     const std::vector<LabelGroup> train =
         NoisyPrefix(clean.labels, options.noise_curve_groups, noise, seed);
-    StudyPoint p = Measure(train, test, test_judgements, options.noise_curve_groups, noise, svm);
+    StudyPoint p =
+        Measure(train, test, test_judgements, options.noise_curve_groups, noise, learner);
     p.x = noise;
     result.noise_curve.push_back(p);
   }
@@ -170,6 +198,7 @@ ExpertStudyResult RunExpertStudy(const RobotModel& model, const ElevationMap& ma
 
 nlohmann::ordered_json ExpertStudyToJson(const ExpertStudyResult& result) {
   nlohmann::ordered_json j;
+  j["model"] = std::string(CostModelName(result.model));
   j["learning_curve"] = nlohmann::ordered_json::array();
   for (const StudyPoint& p : result.learning_curve) j["learning_curve"].push_back(PointToJson(p));
   j["noise_curve"] = nlohmann::ordered_json::array();

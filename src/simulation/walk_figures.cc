@@ -85,15 +85,23 @@ Figure RenderFootHeightFigure(const TrialRecord& record, const CrossingPhases& p
   return plot.Render(960, 620);
 }
 
-Figure RenderFailureRateFigure(const std::vector<StrategySummary>& summaries,
-                               const std::string& title) {
-  if (summaries.empty()) throw InputError("no strategy to plot in Fig. 16");
+std::vector<NamedSummary> NamedSummaries(const std::vector<StrategySummary>& summaries) {
+  std::vector<NamedSummary> out;
+  for (const StrategySummary& s : summaries) {
+    out.push_back({std::string(StrategyName(s.strategy)), s, true});
+  }
+  return out;
+}
+
+Figure RenderFailureRateFigure(const std::vector<NamedSummary>& bars, const std::string& title) {
+  if (bars.empty()) throw InputError("no strategy to plot in Fig. 16");
   std::vector<std::string> names;
   for (const FailureCause c : kFailureCauses) names.emplace_back(FailureCauseName(c));
   BarChart chart(title, "failure rate", names,
                  {colors::kOrange, colors::kRed, colors::kPurple, colors::kDarkGray});
   chart.set_reference_label("paper (Section 6.2)");
-  for (const StrategySummary& s : summaries) {
+  for (const NamedSummary& named : bars) {
+    const StrategySummary& s = named.summary;
     StackedBar bar;
     for (const FailureCause c : kFailureCauses) {
       bar.segments.push_back(static_cast<double>(s.count(c)) / s.trials);
@@ -103,13 +111,18 @@ Figure RenderFailureRateFigure(const std::vector<StrategySummary>& summaries,
     bar.label = FormatPercent(s.failure_rate(), 0) + " (" + std::to_string(s.failures) + " of " +
                 std::to_string(s.trials) + ")";
     BarGroup group;
-    group.name = std::string(StrategyName(s.strategy));
+    group.name = named.name;
     group.bars.push_back(bar);
-    group.reference = PaperFailureRate(s.strategy);
+    if (named.paper_reference) group.reference = PaperFailureRate(s.strategy);
     chart.AddGroup(group);
   }
   chart.SetYRange({0.0, 1.05});
   return chart.Render(1000, 560);
+}
+
+Figure RenderFailureRateFigure(const std::vector<StrategySummary>& summaries,
+                               const std::string& title) {
+  return RenderFailureRateFigure(NamedSummaries(summaries), title);
 }
 
 }  // namespace foothold

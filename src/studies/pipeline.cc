@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "foothold/base/format.h"
+#include "foothold/learning/cost_learning.h"
 #include "foothold/learning/label_group.h"
 #include "foothold/learning/pairwise_accuracy.h"
 #include "foothold/learning/ranking_svm.h"
@@ -70,37 +71,49 @@ std::vector<std::string> Table5Header() {
 }
 
 LearnedCost LearnCost(const std::vector<LabelGroup>& labels, const FeatureSet& set,
-                      std::uint64_t seed, const ProgressCallback& progress) {
-  const std::vector<LabelGroup> groups = ProjectGroups(labels, set, "expert labels");
-  RankingSvmOptions svm;
-  svm.seed = seed;
-  svm.progress = progress;
-  LearnedCost out{CostWeights::Zero(set), {}, {}};
-  const PairwiseReport paper_scores = EvaluatePairwise(groups, PaperWeights());
-  for (Leg leg : kAllLegs) {
-    const LegTrainingResult r = TrainLegWeights(groups, leg, svm, "demo labels");
-    out.weights.ForLeg(leg) = r.fit.weights;
+                      std::uint64_t seed, const ProgressCallback& progress, CostModel model) {
+  CostLearningOptions options;
+  options.model = model;
+  options.SetSeedAndProgress(seed, progress);
+  LearnedCostModel learned = LearnCostModel(labels, set, options, "expert labels");
+  LearnedCost out{
+      std::move(learned.weights), {}, nlohmann::json::object(), std::move(learned.legs)};
+  const PairwiseReport paper_scores = EvaluatePairwise(labels, PaperWeights(), "expert labels");
+  for (const LegCostResult& r : out.results) {
+    const Leg leg = r.leg;
     const double paper_preset = paper_scores.ForLeg(leg).accuracy().value_or(std::nan(""));
     out.table5.push_back(
         {std::string(LegName(leg)), std::to_string(r.groups),
          FormatPercent(r.train.accuracy().value_or(std::nan("")), 1, "%"),
          FormatPercent(r.cv_accuracy, 1, "%") + " +- " + FormatPercent(r.cv_std, 1, "%"),
          FormatPercent(paper_preset, 1, "%"), FormatPercent(kPaperTable5Accuracy[leg], 1, "%")});
-    out.legs[std::string(LegName(leg))] = {
-        {"groups", r.groups},
-        {"train_accuracy", r.train.accuracy().value_or(std::nan(""))},
-        {"cv_accuracy", r.cv_accuracy},
-        {"cv_std", r.cv_std},
-        {"C", r.c},
-        {"paper_preset_accuracy", paper_preset},
-        {"paper_table5", kPaperTable5Accuracy[leg]}};
+    nlohmann::json& j = out.legs[std::string(LegName(leg))];
+    j = {{"groups", r.groups},
+         {"train_accuracy", r.train.accuracy().value_or(std::nan(""))},
+         {"cv_accuracy", r.cv_accuracy},
+         {"cv_std", r.cv_std}};
+    if (r.linear) j["C"] = r.linear->c;
+    if (r.boosted) j["importance"] = BoostedLegResultToJson(*r.boosted)["importance"];
+    j["paper_preset_accuracy"] = paper_preset;
+    j["paper_table5"] = kPaperTable5Accuracy[leg];
+  }
+  return out;
+}
+
+std::vector<BoostedLegResult> BoostedResults(const LearnedCost& cost) {
+  std::vector<BoostedLegResult> out;
+  for (const LegCostResult& r : cost.results) {
+    if (r.boosted) out.push_back(*r.boosted);
   }
   return out;
 }
 
 std::string LearnedCostParagraph(const CostWeights& learned) {
   const FeatureSet& set = learned.feature_set();
-  return "A linear cost per leg over the " + std::string(set.name()) + " feature set (" +
+  return std::string(learned.is_boosted() ? "A boosted tree ranker (XGBoost rank:pairwise; "
+                                            "docs/LEARNING.md, \"The boosted ranker\")"
+                                          : "A linear cost") +
+         " per leg over the " + std::string(set.name()) + " feature set (" +
          std::to_string(set.size()) + " features: the 11 of Eq. 20" +
          (set.needs_leg_features() ? std::string(" and the leg and stance features")
                                    : std::string()) +

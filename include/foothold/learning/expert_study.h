@@ -1,8 +1,8 @@
 #pragma once
 /// @file
-/// How the learned cost (ranking SVM, Section 5.2) depends on the synthetic expert's labels:
-/// pairwise accuracy against the number of training groups (a learning curve) and against the
-/// expert's noise. Returns numbers; plots are drawn elsewhere. docs/EXPERT.md.
+/// How the learned cost (ranking SVM, Section 5.2, or the boosted ranker) depends on the synthetic
+/// expert's labels: pairwise accuracy against the number of training groups (a learning curve) and
+/// against the expert's noise. Returns numbers; plots are drawn elsewhere. docs/EXPERT.md.
 ///
 /// One draw of groups serves every point: the first groups of each leg train (nested subsets
 /// for the learning curve, so a point differs from the next only by more data), the last
@@ -11,9 +11,11 @@
 
 #include <array>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <vector>
 
 #include "foothold/base/leg.h"
+#include "foothold/learning/cost_learning.h"
 #include "foothold/learning/expert_labeling.h"
 #include "foothold/learning/ranking_svm.h"
 #include "foothold/perception/elevation_map.h"
@@ -43,17 +45,25 @@ struct ExpertStudyOptions {
   int noise_curve_groups{1000};
   /// Held-out groups per leg, labelled without noise.
   int test_groups{500};
-  /// The ranking SVM (C by cross-validation on the training groups).
+  /// The model learned at every point (docs/EXPERT.md, "The study"): the paper's linear cost
+  /// (default) or the boosted tree ranker.
+  CostModel model{CostModel::kLinear};
+  /// The ranking SVM (C by cross-validation on the training groups); model kLinear.
   RankingSvmOptions svm;
+  /// The boosted tree ranker; model kBoosted.
+  BoostedRankerOptions boosted;
+
+  /// The learner of `model` with svm and boosted.
+  CostLearningOptions Learner() const { return {model, svm, boosted}; }
   /// Progress of the whole study, in three stages: "drawing poses" (one item per pose),
-  /// "ordering groups" (one per group) and "training" (one per SVM fit of every point and leg).
-  /// It replaces labeling.groups.progress and svm.progress, which are not called. Empty: no
-  /// reports.
+  /// "ordering groups" (one per group) and "training" (one per fit of every point and leg).
+  /// It replaces labeling.groups.progress, svm.progress and boosted.progress, which are not
+  /// called. Empty: no reports.
   ProgressCallback progress;
 
-  /// Throws UsageError naming the bad option: a count outside [max(svm.min_groups, svm.folds),
-  /// kMaxStudyGroupsPerLeg] (test_groups: [1, kMaxStudyGroupsPerLeg]), more than
-  /// kMaxStudyCurvePoints points, a noise level outside [0, 1].
+  /// Throws UsageError naming the bad option: a count outside [max(min_groups, folds) of the
+  /// model's learner, kMaxStudyGroupsPerLeg] (test_groups: [1, kMaxStudyGroupsPerLeg]), more than
+  /// kMaxStudyCurvePoints points, a noise level outside [0, 1], invalid boosted options.
   void Validate() const;
 };
 
@@ -61,8 +71,8 @@ struct ExpertStudyOptions {
 struct StudyLegResult {
   double train_accuracy{0.0};  ///< On its own (possibly noisy) training labels (Table 5 style).
   double test_accuracy{0.0};   ///< On the clean held-out groups.
-  double cv_accuracy{0.0};     ///< Cross-validated accuracy at the chosen C.
-  double c{0.0};               ///< The chosen C.
+  double cv_accuracy{0.0};     ///< Cross-validated accuracy (at the chosen C for linear).
+  std::optional<double> c;     ///< The chosen C of the linear cost; none for boosted.
 };
 
 /// Held-out pairs decided by one rule and how many of them the learned cost orders as the expert.
@@ -81,7 +91,7 @@ struct StudyPoint {
   double mean_test_accuracy{0.0};   ///< Mean over legs.
   /// Held-out pairs of all legs by the rule that decided them (priority order; the last entry
   /// counts the pairs similar on every rule), with how many the learned costs order correctly:
-  /// which kinds of judgement the linear cost W^T xi captures.
+  /// which kinds of judgement the learned cost captures.
   std::array<RulePairCounts, kExpertRuleCount + 1> test_by_rule{};
 };
 
@@ -90,6 +100,7 @@ struct ExpertStudyResult {
   std::vector<StudyPoint> learning_curve;  ///< One point per group_counts entry, in order.
   std::vector<StudyPoint> noise_curve;     ///< One point per noise_levels entry, in order.
   ExpertLabelingStats labeling;            ///< Statistics of the one draw (clean orders).
+  CostModel model{CostModel::kLinear};     ///< The model learned (ExpertStudyOptions::model).
 };
 
 /// Runs both curves on `map`. `features` may be null (computed here).
@@ -98,8 +109,8 @@ ExpertStudyResult RunExpertStudy(const RobotModel& model, const ElevationMap& ma
                                  const ExpertStudyOptions& options,
                                  const FeatureMap* features = nullptr);
 
-/// {"learning_curve":[{"groups":n,"noise":p,"train_accuracy":a,"test_accuracy":a,
-///  "legs":{"LF":{...}},"test_by_rule":{"slope":{"pairs":n,"accuracy":a},...}},...],
+/// {"model":"linear"|"boosted","learning_curve":[{"groups":n,"noise":p,"train_accuracy":a,"test_accuracy":a,
+///  "legs":{"LF":{...,"C":c|null}},"test_by_rule":{"slope":{"pairs":n,"accuracy":a},...}},...],
 ///  "noise_curve":[...],"rules_decided":{...}}.
 nlohmann::ordered_json ExpertStudyToJson(const ExpertStudyResult& result);
 

@@ -7,6 +7,7 @@
 
 #include <array>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "foothold/output/canvas.h"
@@ -42,10 +43,26 @@ extern const char* const kPhaseCaption;
 Figure RenderFootHeightFigure(const TrialRecord& record, const CrossingPhases& phases,
                               const std::string& title);
 
+/// One bar of Fig. 16 and one row of its table: a strategy's outcome under a name, so that two
+/// runs of one strategy with different costs (`rect` and `rect (boosted)`) stand side by side.
+struct NamedSummary {
+  std::string name;         ///< Under the bar, e.g. "rect (boosted)".
+  StrategySummary summary;  ///< The outcome.
+  /// Whether the paper's rate of summary.strategy applies (false for a cost the paper did not
+  /// use).
+  bool paper_reference{true};
+};
+
+/// The summaries under their strategies' names (StrategyName), each with the paper's reference.
+std::vector<NamedSummary> NamedSummaries(const std::vector<StrategySummary>& summaries);
+
 /// Fig. 16: failure rate per strategy, stacked by cause, 95 % Wilson intervals, the paper's rate
 /// (Section 6.2: 69 %, 28 %, 5 %) as a reference marker; each bar labelled with its rate and
 /// count ("0 % (0 of 10)"), a bar of none drawn as a dark line on the zero line. Throws InputError
-/// when `summaries` is empty.
+/// when `bars` is empty.
+Figure RenderFailureRateFigure(const std::vector<NamedSummary>& bars, const std::string& title);
+
+/// The same under the strategies' names (NamedSummaries).
 Figure RenderFailureRateFigure(const std::vector<StrategySummary>& summaries,
                                const std::string& title);
 

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "foothold/base/progress.h"
+#include "foothold/learning/cost_learning.h"
 #include "foothold/learning/expert_labeling.h"
 #include "foothold/output/html_report.h"
 #include "foothold/perception/elevation_map.h"
@@ -38,23 +39,31 @@ struct TrainingData {
 TrainingData MakeTrainingData(const RobotModel& model, int groups, std::uint64_t seed,
                               const std::string& map_path, const ProgressCallback& progress);
 
-/// A ranking SVM per leg over one feature set, and its rows of Table 5.
+/// A learned cost per leg over one feature set (linear by the ranking SVM, or boosted), and its
+/// rows of Table 5.
 struct LearnedCost {
   CostWeights weights;
   /// Per leg: leg, groups, train accuracy, cross-validated (mean +- std), Table 4 weights on the
   /// same labels, the paper's Table 5 (Table5Header()).
   std::vector<std::vector<std::string>> table5;
-  nlohmann::json legs;  ///< Per leg: groups, accuracies, C, the paper's values.
+  /// Per leg: groups, accuracies, C (linear) or importance (boosted), the paper's values.
+  nlohmann::json legs;
+  std::vector<LegCostResult> results;  ///< What training learned of each leg, kAllLegs order.
 };
 
 /// The header of LearnedCost::table5.
 std::vector<std::string> Table5Header();
 
-/// Trains every leg on `labels` projected onto `set` (seed for the folds).
+/// Trains every leg on `labels` projected onto `set` with `model` (seed for the folds and
+/// XGBoost).
 LearnedCost LearnCost(const std::vector<LabelGroup>& labels, const FeatureSet& set,
-                      std::uint64_t seed, const ProgressCallback& progress);
+                      std::uint64_t seed, const ProgressCallback& progress,
+                      CostModel model = CostModel::kLinear);
 
-/// The paragraph that says what LearnedCost's weights are.
+/// The boosted rankers' results of `cost` (empty for a linear cost), for ImportanceRows.
+std::vector<BoostedLegResult> BoostedResults(const LearnedCost& cost);
+
+/// The paragraph that says what LearnedCost's weights are (linear or boosted).
 std::string LearnedCostParagraph(const CostWeights& learned);
 
 /// The wooden step of Section 6.2 scanned and mapped, the robot standing in front of it, and

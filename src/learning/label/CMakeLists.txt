@@ -16,7 +16,8 @@ else()
 endif()
 
 foothold_add_library(label
-  SOURCES label_session.cc group_view.cc label_api.cc label_guard.cc label_server.cc
+  SOURCES label_session.cc group_view.cc label_api.cc label_training.cc label_guard.cc
+          label_server.cc
   DEPS foothold::learning foothold::planning foothold::perception foothold::robot
        nlohmann_json::nlohmann_json
   PRIVATE_DEPS PkgConfig::CPP_HTTPLIB Threads::Threads)

@@ -8,6 +8,7 @@
 
 #include "foothold/base/error.h"
 #include "foothold/base/json_parse.h"
+#include "foothold/learning/label/label_training.h"
 
 namespace foothold {
 namespace {
@@ -19,10 +20,11 @@ struct Route {
   std::string_view path;
   std::string_view method;
 };
-constexpr std::array<Route, 4> kRoutes{{{"/api/group", "GET"},
+constexpr std::array<Route, 5> kRoutes{{{"/api/group", "GET"},
                                         {"/api/order", "POST"},
                                         {"/api/skip", "POST"},
-                                        {"/api/finish", "POST"}}};
+                                        {"/api/finish", "POST"},
+                                        {"/api/train", "POST"}}};
 
 LabelApiResponse JsonResponse(const nlohmann::ordered_json& j, int status = 200) {
   return {status, j.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace)};
@@ -101,6 +103,13 @@ LabelApiResponse Dispatch(LabelSession& session, const GroupViewOptions& view,
     session.Skip(GroupIdOf(ParseBody(body, route), route));
     return JsonResponse(SessionStateToJson(session, view));
   }
+  if (path == "/api/train") {
+    const CostModel model = TrainRequestModel(ParseBody(body, route), route);
+    nlohmann::ordered_json trained = TrainFromSession(session, model);
+    nlohmann::ordered_json state = SessionStateToJson(session, view);
+    state["trained"] = std::move(trained);
+    return JsonResponse(state);
+  }
   session.Finish();  // "/api/finish"; its body is not read
   return JsonResponse(SessionStateToJson(session, view));
 }
@@ -160,7 +169,7 @@ LabelApiResponse HandleLabelRequest(LabelSession& session, const GroupViewOption
   if (route == nullptr) {
     return LabelApiError(
         "unknown API path in " + name +
-            " (the API is GET /api/group, POST /api/order, /api/skip, /api/finish)",
+            " (the API is GET /api/group, POST /api/order, /api/skip, /api/finish, /api/train)",
         404);
   }
   const bool head = method == "HEAD" && route->method == "GET";

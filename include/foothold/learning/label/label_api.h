@@ -42,7 +42,10 @@ LabelApiResponse BodyTooLargeResponse(std::string_view method, std::string_view 
 /// Answers `method` `path` with request `body` on `session` (docs/LABEL.md):
 ///  - GET (or HEAD) /api/group: 200 and the state;
 ///  - POST /api/order {"group_id": int, "order": [4 ints]}: 200, the state and "saved_label";
-///  - POST /api/skip {"group_id": int}, POST /api/finish: 200 and the state.
+///  - POST /api/skip {"group_id": int}, POST /api/finish: 200 and the state;
+///  - POST /api/train {"model": "linear"|"boosted"} (model optional, default linear): 200, the
+///    state and "trained" (TrainFromSession, label_training.h); 400 when training is off or
+///    fails (too few groups of a leg), with nothing written.
 /// Errors, each with one sentence naming the route and the offending field and value (quoted
 /// briefly, QuoteForMessage): 413 for a body longer than kMaxLabelRequestBytes; 400 for a body
 /// that is not a JSON object (ParseJson: nested deeper than kMaxJsonDepth included), a missing

@@ -45,6 +45,8 @@ struct LabelSessionOptions {
   std::string expert_name{"anonymous"};
   /// The feature vectors the labels carry (default `extended`: trains either set).
   const FeatureSet* features{&FeatureSet::Extended()};
+  /// Where POST /api/train writes the weights it learns (label_training.h); empty: training off.
+  std::string weights_path;
 
   /// Throws InputError naming the bad option (target < 1, a bad name, empty paths, and the
   /// nested sampler options).
