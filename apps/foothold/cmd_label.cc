@@ -195,7 +195,7 @@ std::function<int()> SetupLabel(CLI::App& app) {
     RequireDistinctPaths(o->output, "-o", o->map, "MAP");
     if (!o->robot.empty()) RequireDistinctPaths(o->output, "-o", o->robot, "--robot");
     if (!o->weights_out.empty()) {
-      RequireDistinctPaths(o->weights_out, "--weights-out", o->output, "-o");
+      RequireDistinctOutputs(o->weights_out, "--weights-out", o->output, "-o");
       RequireDistinctPaths(o->weights_out, "--weights-out", o->map, "MAP");
       if (!o->robot.empty()) {
         RequireDistinctPaths(o->weights_out, "--weights-out", o->robot, "--robot");

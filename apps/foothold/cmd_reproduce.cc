@@ -58,7 +58,7 @@ struct Models {
 Models ParseModels(const std::string& text) {
   if (text == "both") return {};
   if (text != kLinearModelName && text != kBoostedModelName) {
-    throw UsageError("--model: unknown model " + QuoteForMessage(text) +
+    throw UsageError("--model: unknown model '" + QuoteForMessage(text) + "'" +
                      "; give linear, boosted or both");
   }
   const bool linear = ParseCostModel(text, "--model") == CostModel::kLinear;
@@ -194,6 +194,14 @@ Learning Learn(const RobotModel& model, const ReproduceArgs& args, const Models&
   const std::vector<LabelGroup>& labels = l.data.labels.labels;
   l.paper_set = LearnSet(labels, FeatureSet::Paper(), args, models, progress);
   l.extended_set = LearnSet(labels, FeatureSet::Extended(), args, models, progress);
+  if (l.extended_set.linear) {
+    l.extended_set.linear->weights.source =
+        "foothold reproduce: ranking SVM on synthetic expert labels";
+  }
+  if (l.extended_set.boosted) {
+    l.extended_set.boosted->weights.source =
+        "foothold reproduce: boosted tree ranker on synthetic expert labels";
+  }
   return l;
 }
 
@@ -525,6 +533,17 @@ struct Outcome {
   Walking walking;
 };
 
+// The labels and the extended set's learned costs (the ones the step and the walk use), so that
+// `foothold evaluate` and `select --weights` can be run on them.
+void WriteLearningFiles(const fs::path& dir, const Learning& l) {
+  WriteLabelGroups((dir / "labels.jsonl").string(), l.data.labels.labels);
+  for (const auto* cost : {&l.extended_set.linear, &l.extended_set.boosted}) {
+    if (!*cost) continue;
+    const CostWeights& w = (*cost)->weights;
+    SaveWeights((dir / ("weights_" + std::string(w.model_name()) + ".json")).string(), w);
+  }
+}
+
 // Every stage, its files into `dir`, the page linking documents from `out`.
 Outcome BuildPage(const ReproduceArgs& args, const Models& models, const fs::path& dir,
                   const fs::path& out, const ProgressCallback& progress) {
@@ -533,6 +552,7 @@ Outcome BuildPage(const ReproduceArgs& args, const Models& models, const fs::pat
   o.models = models;
   o.kinematics = CheckKinematics(model, args.seed);
   o.learning = Learn(model, args, models, dir, progress);
+  WriteLearningFiles(dir, o.learning);
   o.step = SelectOnStep(model, o.learning.extended_set.walk_weights(), args.seed + 1, progress);
   const StepFigures step_figures = DrawStepFigures(model, "paper", o.step);
   WriteStepFigures(dir.string(), step_figures);

@@ -12,7 +12,7 @@ std::string_view CostModelName(CostModel model) {
 
 CostModel ParseCostModel(std::string_view text, std::string_view what) {
   if (const std::optional<CostModel> model = ParseEnum(kCostModelNames, text)) return *model;
-  throw UsageError(std::string(what) + ": unknown model " + QuoteForMessage(text) +
+  throw UsageError(std::string(what) + ": unknown model '" + QuoteForMessage(text) + "'" +
                    "; the models are " + JoinEnumNames(kCostModelNames, " and "));
 }
 

@@ -137,5 +137,59 @@ TEST(ExpertCli, ErrorsNameTheInputAndWriteNothing) {
   EXPECT_FALSE(std::ifstream(out).good()) << "nothing may be written on error";
 }
 
+// `foothold study --model boosted` learns the boosted ranker at every point (the small
+// configuration of the progress test, 50 trees): the accuracies are numbers computed from the
+// labels (above chance: the rules are learnable), the SVM's C is null, and study.json holds what
+// --json prints.
+TEST(StudyCli, BoostedModelAtEveryPoint) {
+  const std::string out = ScratchPath("study_cli_boosted");
+  const std::string small =
+      " --group-counts 10,20 --noise-levels 0 --test-groups 10 --noise-groups 10 --quiet";
+  const CliRun r = RunCli("study '" + TrainingMapPath() + "' --out '" + out +
+                          "' --model boosted --trees 50 --json" + small);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["model"], "boosted");
+  ASSERT_EQ(j["learning_curve"].size(), 2u);
+  for (const auto& point : j["learning_curve"]) {
+    double mean = 0.0;
+    for (const char* leg : {"LF", "RF", "LB", "RB"}) {
+      const auto& l = point["legs"][leg];
+      EXPECT_TRUE(l["C"].is_null()) << leg;
+      for (const char* key : {"train_accuracy", "test_accuracy", "cv_accuracy"}) {
+        EXPECT_GE(l[key].get<double>(), 0.0) << leg << key;
+        EXPECT_LE(l[key].get<double>(), 1.0) << leg << key;
+      }
+      mean += l["test_accuracy"].get<double>() / 4.0;
+    }
+    EXPECT_NEAR(point["test_accuracy"].get<double>(), mean, 1e-12);
+    EXPECT_GT(point["test_accuracy"].get<double>(), 0.6);
+    EXPECT_GT(point["train_accuracy"].get<double>(), point["test_accuracy"].get<double>());
+  }
+  auto written = nlohmann::json::parse(Slurp(out + "/study.json"));
+  written["out"] = out;
+  EXPECT_EQ(written, j);
+  // The linear study of the same points: its own numbers, with C.
+  const CliRun linear =
+      RunCli("study '" + TrainingMapPath() + "' --out '" + out + "_linear' --json" + small);
+  ASSERT_EQ(linear.status, 0) << linear.err;
+  const auto l = nlohmann::json::parse(linear.out);
+  EXPECT_EQ(l["model"], "linear");
+  EXPECT_TRUE(l["learning_curve"][0]["legs"]["LF"]["C"].is_number());
+  EXPECT_NE(l["learning_curve"][0]["test_accuracy"], j["learning_curve"][0]["test_accuracy"]);
+}
+
+TEST(StudyCli, AnUnknownModelOrABoostedOptionWithLinearIsAUsageError) {
+  const std::string out = ScratchPath("study_cli_never");
+  CliRun r = RunCli("study '" + TrainingMapPath() + "' --out '" + out + "' --model tree");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.err,
+            "foothold: error: --model: unknown model 'tree'; the models are linear and boosted\n");
+  r = RunCli("study '" + TrainingMapPath() + "' --out '" + out + "' --trees 50");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.err, "foothold: error: --trees is an option of --model boosted\n");
+  EXPECT_FALSE(std::ifstream(out + "/study.json").good()) << "nothing may be written on error";
+}
+
 }  // namespace
 }  // namespace foothold

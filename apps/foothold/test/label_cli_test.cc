@@ -10,6 +10,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -17,9 +18,12 @@
 #include <regex>
 #include <string>
 #include <thread>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include "foothold/learning/label_group.h"
+#include "foothold/planning/cost_weights.h"
 #include "foothold_testing/label_test_map.h"
 
 // After the Eigen users: httplib pulls in <resolv.h>, whose _res macro breaks Eigen's headers.
@@ -203,6 +207,104 @@ TEST(LabelCli, ASecondLabelOnOneFileFailsAtOnceAndAKilledOneLeavesItFree) {
   EXPECT_EQ(third.Wait(), 0) << third.err();
 }
 
+// POST /api/train with `model` on the running server; the answer's status and body.
+std::pair<int, nlohmann::json> Train(httplib::Client& client, const std::string& body) {
+  const auto res = client.Post("/api/train", body, "application/json");
+  if (!res) return {-1, nullptr};
+  return {res->status, nlohmann::json::parse(res->body)};
+}
+
+// The order of a group by a simple rule of the page's own numbers: the candidate nearest the
+// default foothold first.
+std::string OrderNearestFirst(const nlohmann::json& group) {
+  std::vector<int> order{0, 1, 2, 3};
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    return group["candidates"][a]["distance_m"].get<double>() <
+           group["candidates"][b]["distance_m"].get<double>();
+  });
+  return nlohmann::json(order).dump();
+}
+
+// The page's training: 10 groups per leg ordered on the page, POST /api/train with the boosted
+// model writes a boosted weights file that `foothold select --weights` reads and on which
+// `foothold evaluate` finds the training accuracy the answer reported.
+TEST(LabelCli, TrainsTheBoostedModelFromThePagesLabels) {
+  const std::string out = TempPath("cli_train.jsonl");
+  const std::string weights = TempPath("cli_train_weights.json");
+  std::remove(out.c_str());
+  std::remove(weights.c_str());
+  CliProcess cli({"label", TestMapPath(), "-o", out, "--port", "0", "--seed", "4", "--name",
+                  "trainer", "--weights-out", weights, "--json"},
+                 "cli_train");
+  ASSERT_NE(cli.WaitForUrl(), "") << cli.err();
+  httplib::Client client("127.0.0.1", cli.port());
+  ASSERT_TRUE(TakeToken(client));
+  auto [status, early] = Train(client, R"({"model":"boosted"})");
+  EXPECT_EQ(status, 400);
+  EXPECT_EQ(early["error"], "label file '" + out + "' holds no groups yet; nothing to train");
+  std::tie(status, early) = Train(client, R"({"model":"forest"})");
+  EXPECT_EQ(status, 400);
+  EXPECT_EQ(early["error"], "POST /api/train: \"model\" must be linear or boosted, got \"forest\"");
+  for (int k = 0; k < 40; ++k) {  // LF, RF, LB, RB of each pose in turn
+    const auto state = client.Get("/api/group");
+    ASSERT_TRUE(state);
+    const auto group = nlohmann::json::parse(state->body)["group"];
+    const auto res = client.Post("/api/order",
+                                 R"({"group_id":)" + std::to_string(group["group_id"].get<int>()) +
+                                     R"(,"order":)" + OrderNearestFirst(group) + "}",
+                                 "application/json");
+    ASSERT_TRUE(res);
+    ASSERT_EQ(res->status, 200) << res->body;
+  }
+  EXPECT_FALSE(std::ifstream(weights).good()) << "nothing is written before a training request";
+  const auto [trained_status, answer] = Train(client, R"({"model":"boosted"})");
+  ASSERT_EQ(trained_status, 200) << answer.dump();
+  const auto& trained = answer["trained"];
+  EXPECT_EQ(trained["model"], "boosted");
+  EXPECT_EQ(trained["weights"], weights);
+  EXPECT_EQ(trained["groups"], 40);
+  EXPECT_EQ(trained["feature_set"], "extended");
+  EXPECT_EQ(answer["status"]["saved"], 40);  // the state comes along, as with every POST
+  const CostWeights loaded = LoadWeights(weights);
+  EXPECT_TRUE(loaded.is_boosted());
+  EXPECT_EQ(loaded.feature_set().name(), "extended");
+
+  CliProcess select({"select", TestMapPath(), "--center", "1.1,1.1", "--heading", "0", "--weights",
+                     weights, "--json"},
+                    "cli_train_select");
+  ASSERT_EQ(select.Wait(), 0) << select.err();
+  EXPECT_EQ(nlohmann::json::parse(select.out())["legs"].size(), 4u);
+  CliProcess evaluate({"evaluate", out, "--weights", weights, "--json"}, "cli_train_evaluate");
+  ASSERT_EQ(evaluate.Wait(), 0) << evaluate.err();
+  const auto e = nlohmann::json::parse(evaluate.out());
+  for (const char* leg : {"LF", "RF", "LB", "RB"}) {
+    EXPECT_EQ(trained["legs"][leg]["groups"], 10) << leg;
+    EXPECT_EQ(e["legs"][leg]["accuracy"], trained["legs"][leg]["train_accuracy"]) << leg;
+    EXPECT_GT(trained["legs"][leg]["train_accuracy"].get<double>(), 0.5) << leg;
+  }
+  // The linear model by default (no "model"): the file is replaced by linear weights.
+  const auto [linear_status, linear] = Train(client, "{}");
+  ASSERT_EQ(linear_status, 200) << linear.dump();
+  EXPECT_EQ(linear["trained"]["model"], "linear");
+  EXPECT_FALSE(LoadWeights(weights).is_boosted());
+  ASSERT_TRUE(client.Post("/api/finish", "", "application/json"));
+  EXPECT_EQ(cli.Wait(), 0) << cli.err();
+}
+
+TEST(LabelCli, TrainingIsOffWithoutWeightsOut) {
+  const std::string out = TempPath("cli_no_train.jsonl");
+  std::remove(out.c_str());
+  CliProcess cli({"label", TestMapPath(), "-o", out, "--port", "0"}, "cli_no_train");
+  ASSERT_NE(cli.WaitForUrl(), "") << cli.err();
+  httplib::Client client("127.0.0.1", cli.port());
+  ASSERT_TRUE(TakeToken(client));
+  const auto [status, answer] = Train(client, R"({"model":"boosted"})");
+  EXPECT_EQ(status, 400);
+  EXPECT_EQ(answer["error"], "training is off: start foothold label with --weights-out FILE");
+  ASSERT_TRUE(client.Post("/api/finish", "", "application/json"));
+  EXPECT_EQ(cli.Wait(), 0) << cli.err();
+}
+
 TEST(LabelCli, ADeepLabelFileIsOneLineNamingIt) {
   const std::string deep = TempPath("cli_deep.jsonl");
   const std::string text = "\n" + std::string(60000, '[') + "\n";
@@ -233,6 +335,7 @@ TEST(LabelCli, BadInputsAreOneClearErrorAndWriteNothing) {
       {{"label", TestMapPath(), "-o", out, "--leg", "XX"}, "--leg", 2},
       {{"label", TestMapPath(), "-o", out, "--name", "a b"}, "--name", 2},
       {{"label", TestMapPath(), "-o", out, "--web-dir", "/nonexistent"}, "run scripts/setup.sh", 1},
+      {{"label", TestMapPath(), "-o", out, "--weights-out", out}, "--weights-out", 2},
       {{"label", TestMapPath(), "-o", out, "--port", std::to_string(port)},
        "--port: cannot listen on 127.0.0.1:" + std::to_string(port),
        1},
