@@ -2,11 +2,12 @@
 // CheckLabelRequestHead (the Content-Length, Transfer-Encoding, Host, Origin, token and
 // Content-Type checks, with ParseContentLength and HostNamesServer), and METHOD, PATH and BODY
 // through the JSON API (HandleLabelRequest, the code behind every route) on a session over a
-// small analytic map. The input is METHOD '\n' PATH '\n', then header lines "Name: value" up to
-// an empty line, then BODY (a missing part is empty). Labels go to a temporary folder, removed at
-// exit. Finds: a crash, an uncaught exception, a 500 (an internal error), an unknown status, an
-// answer that is not JSON, a head passed with a Content-Length that is not plain digits or is
-// repeated, or with a Host or Origin that is not the server's, or without the token.
+// small analytic map, with training off (POST /api/train bodies are parsed and answered 400: one
+// training takes a second or more). The input is METHOD '\n' PATH '\n', then header lines "Name:
+// value" up to an empty line, then BODY (a missing part is empty). Labels go to a temporary folder,
+// removed at exit. Finds: a crash, an uncaught exception, a 500 (an internal error), an unknown
+// status, an answer that is not JSON, a head passed with a Content-Length that is not plain digits
+// or is repeated, or with a Host or Origin that is not the server's, or without the token.
 #include <unistd.h>
 
 #include <algorithm>
