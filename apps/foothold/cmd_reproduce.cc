@@ -211,9 +211,8 @@ Learning Learn(const RobotModel& model, const ReproduceArgs& args, const Models&
 std::vector<std::vector<std::string>> Table4Rows(const SetCosts& c) {
   const CostWeights paper = PaperWeights();
   const FeatureSet& set = FeatureSet::Paper();
-  if (c.linear && c.linear->weights.is_boosted()) {
-    throw InternalError("Table 4 needs the linear cost's weights, not a boosted model");
-  }
+  FOOTHOLD_CHECK(!c.linear || !c.linear->weights.is_boosted(),
+                 "Table 4 needs the linear cost's weights, not a boosted model");
   const std::vector<std::vector<std::string>> importance =
       c.boosted ? ImportanceRows(set, BoostedResults(*c.boosted))
                 : std::vector<std::vector<std::string>>{};

@@ -431,6 +431,8 @@ function renderPanel() {
   document.getElementById('skip').disabled = state.busy;
   document.getElementById('submit').disabled = state.order.length !== 4 || state.busy;
   document.getElementById('finish').disabled = state.busy;
+  document.getElementById('train').disabled = state.busy;
+  document.getElementById('train-row').hidden = !(state.status && state.status.weights_out);
 
   const body = document.querySelector('#candidate-table tbody');
   body.innerHTML = '';
@@ -520,7 +522,8 @@ async function act(path, body, doneText) {
   try {
     const json = await post(path, body);
     applyState(json);
-    if (doneText && !json.status.done) showMessage(doneText);
+    const text = typeof doneText === 'function' ? doneText(json) : doneText;
+    if (text && !json.status.done) showMessage(text, false, typeof doneText === 'function');
   } catch (e) {
     showMessage(e.message, true);
   } finally {
@@ -543,6 +546,18 @@ function skip() {
 
 function finish() {
   act('/api/finish', {}, null);
+}
+
+// Learns the chosen model from the label file; the server writes it to --weights-out.
+function train() {
+  const model = document.getElementById('train-model').value;
+  act('/api/train', { model }, (json) => {
+    const t = json.trained;
+    const cv = Object.entries(t.legs)
+      .map(([leg, l]) => `${leg} ${(100 * l.cv_accuracy).toFixed(1)} %`).join(', ');
+    return `Trained the ${t.model} cost on ${t.groups} groups and wrote ${t.weights}; ` +
+           `cross-validated accuracy ${cv}.`;
+  });
 }
 
 function applyState(json) {
@@ -592,6 +607,7 @@ document.getElementById('undo').addEventListener('click', undo);
 document.getElementById('skip').addEventListener('click', skip);
 document.getElementById('submit').addEventListener('click', submit);
 document.getElementById('finish').addEventListener('click', finish);
+document.getElementById('train').addEventListener('click', train);
 document.getElementById('all-legs').addEventListener('change', drawLegs);
 for (const b of document.querySelectorAll('.view-toolbar [data-view]')) {
   b.addEventListener('click', () => setView(b.dataset.view));

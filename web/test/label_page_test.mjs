@@ -1,7 +1,8 @@
 // The label page in a real browser (Debian's Chromium, headless, driven by playwright-core):
 // runs `foothold label` on a small analytic map, checks that the WebGL view rendered, orders two
-// groups (buttons, then keys), checks that a server error is shown on the page, finishes, and
-// checks the label file and the CLI's JSON summary.
+// groups (buttons, then keys), checks that a server error is shown on the page, asks for a boosted
+// training (refused: too few groups), finishes, and checks the label file and the CLI's JSON
+// summary.
 //
 // node web/test/label_page_test.mjs --cli build/foothold --make-map build/.../label_make_test_map
 //      --chromium /usr/bin/chromium --work DIR [--screenshot FILE] [--robot go1]
@@ -66,12 +67,14 @@ async function main() {
   fs.mkdirSync(args.work, { recursive: true });
   const mapPath = path.join(args.work, 'terrain.map');
   const labelsPath = path.join(args.work, 'labels.jsonl');
+  const weightsPath = path.join(args.work, 'weights.json');
   const made = spawnSync(args['make-map'], [mapPath], { encoding: 'utf8' });
   check(made.status === 0, `test map written (${made.stderr.trim() || mapPath})`);
 
   const robot = args.robot ? ['--robot', args.robot] : [];
   const cli = spawn(args.cli, ['label', mapPath, '-o', labelsPath, '--port', '0', '--seed', '3',
-                               '--name', 'browser', '--json', ...robot], { stdio: ['ignore', 'pipe', 'pipe'] });
+                               '--name', 'browser', '--weights-out', weightsPath, '--json', ...robot],
+                  { stdio: ['ignore', 'pipe', 'pipe'] });
   let stdout = '';
   cli.stdout.setEncoding('utf8');
   cli.stderr.setEncoding('utf8');
@@ -167,6 +170,25 @@ async function main() {
     await page.keyboard.press('s');
     await page.waitForFunction((id) => window.footholdLabel.group.group_id === id + 1, third);
     check(true, `group ${third} skipped with S`);
+
+    // Train with the boosted model: the page sends the model it shows; two groups are too few, so
+    // the server's sentence is shown and no weights file is written.
+    check(await page.isVisible('#train-row'), 'the Train row is shown (--weights-out given)');
+    await page.selectOption('#train-model', 'boosted');
+    let trainBody = null;
+    await page.route('**/api/train', async (route) => {
+      trainBody = JSON.parse(route.request().postData());
+      await route.continue();
+    }, { times: 1 });
+    await page.click('#train');
+    await page.waitForSelector('#message.error:not(.hidden)', { timeout: 30000 });
+    const trainError = await page.textContent('#message');
+    check(trainBody && trainBody.model === 'boosted', `the Train button sent ${JSON.stringify(trainBody)}`);
+    check(/groups for leg [LR][FB]; training needs at least 10/.test(trainError), `too few groups shown: "${trainError}"`);
+    check(!fs.existsSync(weightsPath), 'no weights file written for the refused training');
+    const trainLogged = pageErrors.filter((e) => /status of 400/.test(e) && /\/api\/train/.test(e));
+    check(trainLogged.length === 1 && pageErrors.length === 1, `only the deliberate 400 was logged ${JSON.stringify(pageErrors)}`);
+    pageErrors.length = 0;
 
     await page.waitForFunction(() => window.footholdLabel.renders > 30);
     const shot = path.join(args.work, 'label_page.png');

@@ -134,6 +134,8 @@ nlohmann::ordered_json SessionStateToJson(LabelSession& session, const GroupView
   status["leg"] = o.leg ? std::string(LegName(*o.leg)) : std::string("all");
   status["pool"] = CandidatePoolName(o.groups.pool);
   status["cells_invalid_skipped"] = s.sampling.cells_invalid;
+  status["weights_out"] = o.weights_path.empty() ? nlohmann::ordered_json(nullptr)
+                                                 : nlohmann::ordered_json(o.weights_path);
   nlohmann::ordered_json j;
   j["status"] = std::move(status);
   if (session.done()) {
