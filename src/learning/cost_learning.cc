@@ -52,7 +52,8 @@ LegCostResult TrainLegCost(const std::vector<LabelGroup>& groups, Leg leg,
 
 LearnedCostModel LearnCostModel(const std::vector<LabelGroup>& labels, const FeatureSet& set,
                                 const CostLearningOptions& options, std::string_view what) {
-  const std::vector<LabelGroup> groups = ProjectGroups(labels, set, what);
+  const std::vector<LabelGroup> groups =
+      ProjectGroups(labels, set, "label file '" + std::string(what) + "'");
   LearnedCostModel out;
   PerLeg<TreeEnsemble> trees;
   out.weights = CostWeights::Zero(set);

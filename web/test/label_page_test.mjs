@@ -184,7 +184,8 @@ async function main() {
     await page.waitForSelector('#message.error:not(.hidden)', { timeout: 30000 });
     const trainError = await page.textContent('#message');
     check(trainBody && trainBody.model === 'boosted', `the Train button sent ${JSON.stringify(trainBody)}`);
-    check(/groups for leg [LR][FB]; training needs at least 10/.test(trainError), `too few groups shown: "${trainError}"`);
+    check(trainError === `label file '${labelsPath}' has 1 groups for leg LF; training needs at least 10 ` +
+          '(at least 10 and at least --folds 5)', `too few groups shown: "${trainError}"`);
     check(!fs.existsSync(weightsPath), 'no weights file written for the refused training');
     const trainLogged = pageErrors.filter((e) => /status of 400/.test(e) && /\/api\/train/.test(e));
     check(trainLogged.length === 1 && pageErrors.length === 1, `only the deliberate 400 was logged ${JSON.stringify(pageErrors)}`);

@@ -78,9 +78,9 @@ struct LearnedCostModel {
   std::vector<LegCostResult> legs;  ///< kAllLegs order.
 };
 
-/// Trains all four legs on `groups` projected onto `set` (ProjectGroups; InputError naming
-/// `what` when a group lacks a feature of `set`). Throws as TrainLegCost, e.g. when a leg has
-/// too few groups.
+/// Trains all four legs on `groups` projected onto `set` (ProjectGroups; InputError naming the
+/// label file `what`, e.g. its path, when a group lacks a feature of `set`). Throws as
+/// TrainLegCost, e.g. when a leg has too few groups.
 LearnedCostModel LearnCostModel(const std::vector<LabelGroup>& groups, const FeatureSet& set,
                                 const CostLearningOptions& options, std::string_view what);
 
