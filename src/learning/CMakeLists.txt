@@ -25,6 +25,7 @@ foothold_add_test(learning_test
     test/pairwise_accuracy_test.cc
     test/ranking_svm_test.cc
     test/boosted_ranker_test.cc
+    test/cost_learning_test.cc
     test/synthetic_expert_test.cc
     test/training_groups_test.cc
     test/expert_study_test.cc

@@ -108,7 +108,9 @@ void ExpectTablesFilled(const std::string& page) {
   for (const char* paper : {"<td>69 %</td>", "<td>28 %</td>", "<td>5 %</td>"}) {
     EXPECT_NE(tables[4].find(paper), std::string::npos) << paper;  // Section 6.2
   }
-  EXPECT_NE(tables[4].find("<td>rect (boosted)</td>"), std::string::npos);
+  const std::size_t boosted_row = tables[4].find("<td>rect (boosted)</td>");
+  ASSERT_NE(boosted_row, std::string::npos);
+  EXPECT_NE(tables[4].find("<td>- (not in the paper)</td>", boosted_row), std::string::npos);
   EXPECT_NE(tables[5].find("<td>rect vs rect (boosted)</td>"), std::string::npos);
 }
 

@@ -33,8 +33,7 @@ nlohmann::ordered_json TrainFromSession(const LabelSession& session, CostModel m
   const FeatureSet& set = CommonFeatureSet(labels);
   CostLearningOptions options;
   options.model = model;
-  const LearnedCostModel learned =
-      LearnCostModel(labels, set, options, o.labels_path);
+  const LearnedCostModel learned = LearnCostModel(labels, set, options, o.labels_path);
   CostWeights weights = learned.weights;
   weights.source = "train:" + o.labels_path;
   weights.units = set.needs_leg_features()

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include "foothold/base/error.h"
 #include "foothold/robot/kinematics.h"
 #include "foothold/simulation/walk_figures.h"
 
@@ -112,6 +113,28 @@ TEST(WalkFigures, BarsOfNoFailureAreLabelledAndSeen) {
     }
   }
   EXPECT_GT(longest, 60);  // the bar's width, 0.56 of a group
+}
+
+// Fig. 16 of named bars: two runs of one strategy side by side, each under its own name.
+TEST(WalkFigures, NamedBarsStandSideBySide) {
+  StrategySummary rect;
+  rect.strategy = Strategy::kRect;
+  rect.trials = 10;
+  rect.failures = 4;
+  rect.by_cause = {0, 4, 0, 0};
+  StrategySummary boosted = rect;
+  boosted.failures = 2;
+  boosted.by_cause = {0, 2, 0, 0};
+  const std::vector<NamedSummary> named = NamedSummaries({rect});
+  ASSERT_EQ(named.size(), 1u);
+  EXPECT_EQ(named[0].name, "rect");
+  EXPECT_TRUE(named[0].paper_reference);
+  const Figure figure =
+      RenderFailureRateFigure({named[0], {"rect (boosted)", boosted, false}}, "Fig. 16");
+  EXPECT_TRUE(figure.HasText("rect (boosted)"));
+  EXPECT_TRUE(figure.HasText("40 % (4 of 10)"));
+  EXPECT_TRUE(figure.HasText("20 % (2 of 10)"));
+  EXPECT_THROW(RenderFailureRateFigure(std::vector<NamedSummary>{}, "Fig. 16"), InputError);
 }
 
 // Fig. 15 says what t1 .. t4 are.

@@ -11,6 +11,8 @@
 #include <string>
 
 #include "foothold/base/json_parse.h"
+#include "foothold/learning/cost_learning.h"
+#include "foothold/learning/label/label_training.h"
 #include "foothold_testing/label_test_map.h"
 
 namespace foothold {
@@ -70,6 +72,51 @@ TEST_F(LabelApi, AnswersTheRoutesOfTheApi) {
   EXPECT_TRUE(session_->done());
   Expect(Call("POST", "/api/order", R"({"group_id":2,"order":[2,0,3,1]})"), 400,
          {"the labelling session has ended"});
+}
+
+// POST /api/train: its "model" field, training off without a weights path, and with one the file
+// of the linear cost LearnCostModel learns from the label file (10 groups per leg ordered here).
+TEST_F(LabelApi, TrainsTheModelOfTheRequestIntoTheWeightsPath) {
+  Expect(Call("POST", "/api/train", R"({"model":"boosted"})"), 400,
+         {"training is off: start foothold label with --weights-out FILE"});
+  Expect(Call("POST", "/api/train", R"({"model":3})"), 400,
+         {"POST /api/train: \"model\" must be linear or boosted, got 3"});
+  Expect(Call("POST", "/api/train", R"({"model":"Linear"})"), 400, {"got \"Linear\""});
+  Expect(Call("POST", "/api/train", "[1]"), 400, {"must be a JSON object"});
+  Expect(Call("GET", "/api/train", ""), 405, {"/api/train takes POST only"});
+
+  const std::string weights = TempPath("api_train_weights.json");
+  std::remove(weights.c_str());
+  LabelSessionOptions o = session_->options();
+  o.weights_path = weights;
+  session_.reset();
+  session_ = std::make_unique<LabelSession>(RobotModel::Paper(), TestMap(), o);
+  const nlohmann::json state = nlohmann::json::parse(Call("GET", "/api/group", "").body);
+  EXPECT_EQ(state["status"]["weights_out"], weights);
+  Expect(Call("POST", "/api/train", ""), 400, {"holds no groups yet"});
+  for (int k = 0; k < 40; ++k) {
+    const std::string order = k % 3 == 0 ? "[2,0,3,1]" : k % 3 == 1 ? "[0,1,2,3]" : "[3,1,0,2]";
+    Expect(Call("POST", "/api/order",
+                R"({"group_id":)" + std::to_string(k) + R"(,"order":)" + order + "}"),
+           200);
+  }
+  const LabelApiResponse r = Call("POST", "/api/train", "");
+  ASSERT_EQ(r.status, 200) << r.body;
+  const nlohmann::json trained = nlohmann::json::parse(r.body)["trained"];
+  EXPECT_EQ(trained["model"], "linear");
+  EXPECT_EQ(trained["groups"], 40);
+  const std::vector<LabelGroup> labels = ReadLabelGroups(labels_);
+  const LearnedCostModel expected =
+      LearnCostModel(labels, CommonFeatureSet(labels), CostLearningOptions{}, labels_);
+  const CostWeights written = LoadWeights(weights);
+  EXPECT_FALSE(written.is_boosted());
+  for (const LegCostResult& leg : expected.legs) {
+    EXPECT_EQ(written.ForLeg(leg.leg), expected.weights.ForLeg(leg.leg)) << LegName(leg.leg);
+    EXPECT_EQ(trained["legs"][std::string(LegName(leg.leg))]["cv_accuracy"], leg.cv_accuracy);
+  }
+  EXPECT_EQ(written.source, "train:" + labels_);
+  EXPECT_EQ(written.training["model"], "linear");
+  std::remove(weights.c_str());
 }
 
 TEST_F(LabelApi, IntegersOutOfRangeAreRefusedNamingFieldAndValue) {
