@@ -308,7 +308,8 @@ void AddLearningSections(HtmlReport& report, const fs::path& out, const Learning
   report.AddParagraph(Table4AccuracyNote());
   AddDeviation(report, out,
                "the labels come from a rule-based expert, not a person, so the accuracies "
-               "measure how well a linear cost follows its eight rules.",
+               "measure how well a learned cost (linear, or the boosted ranker) follows its "
+               "eight rules.",
                "LEARNING.md", "Accuracy per leg, next to Table 5");
 }
 
