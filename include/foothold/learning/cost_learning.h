@@ -5,6 +5,8 @@
 /// paper's linear cost W^T xi by the ranking SVM (ranking_svm.h) or the boosted tree ranker
 /// (boosted_ranker.h), each leg with its cross-validated accuracy, into one CostWeights.
 
+#include <cstddef>
+#include <cstdint>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>

@@ -1,5 +1,7 @@
 #include "foothold/learning/label/label_training.h"
 
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "foothold/base/error.h"
