@@ -105,8 +105,7 @@ TEST(CostLearning, ALegWithTooFewGroupsNamesTheLabelFileAndTheLeg) {
     LearnCostModel(groups, FeatureSet::Paper(), Options(CostModel::kBoosted), "some.jsonl");
     FAIL() << "no error";
   } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()).rfind("label file 'some.jsonl' has 0 groups for leg LB", 0),
-              0u)
+    EXPECT_EQ(std::string(e.what()).rfind("label file 'some.jsonl' has 0 groups for leg LB", 0), 0u)
         << e.what();
   }
 }
