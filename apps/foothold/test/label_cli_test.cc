@@ -207,8 +207,11 @@ TEST(LabelCli, ASecondLabelOnOneFileFailsAtOnceAndAKilledOneLeavesItFree) {
   EXPECT_EQ(third.Wait(), 0) << third.err();
 }
 
-// POST /api/train with `model` on the running server; the answer's status and body.
+// POST /api/train with `body` on the running server; the answer's status and body.
 std::pair<int, nlohmann::json> Train(httplib::Client& client, const std::string& body) {
+  // Training runs inside the request: a boosted model takes a few seconds (more under the
+  // sanitizers) before the answer starts, past httplib's default read timeout of 5 s.
+  client.set_read_timeout(std::chrono::seconds(120));
   const auto res = client.Post("/api/train", body, "application/json");
   if (!res) return {-1, nullptr};
   return {res->status, nlohmann::json::parse(res->body)};
