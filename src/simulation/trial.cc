@@ -101,12 +101,12 @@ class CrawlRun {
   BodyPose2 Pose(const BodyCommand& b) const {
     return BodyPose2{b.xy, 0.0, b.tilt.pitch_rad, b.tilt.roll_rad};
   }
-  // The trunk's tilt with `leg`'s foot at p and the others where they stand: the plane through
-  // the four feet (TiltToSupportPlane), or level.
-  TrunkTilt TiltWithFootAt(Leg leg, const Eigen::Vector3d& p) const {
+  // The trunk's tilt over the feet where they stand: the plane through the four feet
+  // (TiltToSupportPlane), or level. (Tilting to the plane with the swing foot already at its
+  // foothold, before it moved, made the stance feet slide: docs/SIMULATION.md.)
+  TrunkTilt StanceTilt() const {
     if (!gait_.fit_trunk_tilt) return {};
-    std::vector<Eigen::Vector3d> feet(foot_W_.begin(), foot_W_.end());
-    feet[static_cast<std::size_t>(LegIndex(leg))] = p;
+    const std::vector<Eigen::Vector3d> feet(foot_W_.begin(), foot_W_.end());
     return TiltToSupportPlane(FitSupportPlane(BodyPose2{}, feet), gait_.max_trunk_tilt_deg);
   }
 
@@ -381,7 +381,7 @@ std::optional<CrawlRun::SwingPlan> CrawlRun::PlanSwing(Leg leg, const Eigen::Vec
   std::string first_why;
   BodyCommand body;
   body.xy = body_xy;
-  body.tilt = TiltWithFootAt(leg, foothold);
+  body.tilt = StanceTilt();
   plan.tilt = body.tilt;
   for (const double clearance :
        {gait_.swing_clearance_m, 0.5 * (gait_.swing_clearance_m + gait_.min_swing_clearance_m),
@@ -587,10 +587,9 @@ FootholdRequest CrawlRun::StepFootholdRequest(Leg leg, const Eigen::Vector2d& p_
   request.selection_body_z_W = StanceHeight(foot_W_);
   // rect+check: the touchdown pose and the nominal poses of the following stance, at the height
   // and tilt the trunk will have with this foot on the candidate, and the swing itself.
-  request.check_poses = [this, leg, p_nominal, shift_xy, z_stance,
-                         stride](const Eigen::Vector3d& p) {
+  request.check_poses = [this, p_nominal, shift_xy, z_stance, stride](const Eigen::Vector3d& p) {
     const double z = BodyZWithFootAt(z_stance, p);
-    const TrunkTilt tilt = TiltWithFootAt(leg, p);
+    const TrunkTilt tilt = StanceTilt();
     return std::vector<CheckPose>{
         CheckPose{Pose(BodyCommand{shift_xy, z, tilt}), z},
         CheckPose{Pose(BodyCommand{p_nominal + Eigen::Vector2d(0.5 * stride, 0.0), z, tilt}), z},

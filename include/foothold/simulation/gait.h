@@ -82,9 +82,9 @@ struct GaitParams {
   double control_period_s{0.002};
   /// Time to stand still before the first shift [s].
   double settle_time_s{0.30};
-  /// Tilt the trunk to the plane through its four feet (the swing foot at its foothold) with
-  /// the rule of `select --fit-body` (TiltToSupportPlane), instead of keeping it level as the
-  /// paper's robot does (Section 6.2). docs/SIMULATION.md, "The trunk's attitude".
+  /// Before each swing, tilt the trunk to the plane through its four feet where they stand,
+  /// with the rule of `select --fit-body` (TiltToSupportPlane), instead of keeping it level as
+  /// the paper's robot does (Section 6.2). docs/SIMULATION.md, "The trunk's attitude".
   bool fit_trunk_tilt{false};
   /// Largest trunk pitch and roll of fit_trunk_tilt [deg].
   double max_trunk_tilt_deg{20.0};
