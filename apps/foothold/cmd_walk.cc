@@ -38,7 +38,8 @@ struct WalkCommandOptions {
   std::string map{"camera"};
   std::string localisation{"truth"};
   std::string map_uncertainty{"off"};
-  std::string trunk{"level"};  // GaitParams::fit_trunk_tilt
+  std::string trunk{"level"};     // GaitParams::fit_trunk_tilt
+  std::string balance{"centre"};  // GaitParams::balance_com
   std::string noise{"all"};
   std::string robot;
   std::string terrain{"step"};
@@ -79,6 +80,7 @@ WalkRunKeys RunKeysOf(const WalkCommandOptions& o, const ExperimentOptions& e,
   run.localisation = std::string(LocalisationName(e.trial.localisation));
   run.map_uncertainty = e.trial.uncertain_map ? "on" : "off";
   run.trunk = e.trial.gait.fit_trunk_tilt ? "fitted" : "level";
+  run.balance = e.trial.gait.balance_com ? "com" : "centre";
   run.robot = o.robot.empty() ? std::string("paper") : o.robot;
   run.terrain = o.terrain;
   run.noise = e.trial.noise.EnabledList();
@@ -140,6 +142,7 @@ ExperimentOptions ExperimentOf(const WalkCommandOptions& o) {
   e.trial.localisation = localisation;
   e.trial.uncertain_map = o.map_uncertainty == "on";
   e.trial.gait.fit_trunk_tilt = o.trunk == "fitted";
+  e.trial.gait.balance_com = o.balance == "com";
   e.trial.noise = noise;
   e.Validate();  // every option, the robot's simulated model included, before any trial runs
   return e;
@@ -240,6 +243,11 @@ std::function<int()> SetupWalk(CLI::App& app) {
                  "to the plane through the four feet, the rule of select --fit-body; "
                  "docs/SIMULATION.md)")
       ->check(CLI::IsMember({"level", "fitted"}));
+  app.add_option("--balance", o->balance,
+                 "what the trunk shift keeps inside the support triangle: centre (the trunk's "
+                 "centre, the paper's static gait) or com (the whole robot's centre of mass, the "
+                 "legs' mass included); docs/SIMULATION.md")
+      ->check(CLI::IsMember({"centre", "com"}));
   app.add_option("--threads", o->threads, "worker threads, 0 to 256 (0: one per core)")
       ->check(IntRange(0, kMaxWalkThreads));
   app.add_option("--robot", o->robot, kRobotOptionHelp)->check(NonEmptyValue());

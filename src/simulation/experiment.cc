@@ -289,6 +289,7 @@ nlohmann::ordered_json TrialToJson(const TrialResult& t) {
   j["max_slide_m"] = t.max_slide_m;
   j["rejected_by_check"] = t.rejected_by_check;
   j["check_fallbacks"] = t.check_fallbacks;
+  j["widened_choices"] = t.widened_choices;
   j["pose_error_mean_m"] = t.pose_error_mean_m;
   j["pose_error_max_m"] = t.pose_error_max_m;
   j["pose_error_max_yaw_deg"] = t.pose_error_max_deg;
@@ -393,6 +394,7 @@ TrialResult TrialFromJson(const nlohmann::ordered_json& j, std::string_view what
   RequireWithin("max_slide_m", t.max_slide_m, 0.0, kMaxTrialDistanceM, what);
   t.rejected_by_check = IntAt(j, "rejected_by_check", what);
   t.check_fallbacks = IntAt(j, "check_fallbacks", what);
+  t.widened_choices = IntAt(j, "widened_choices", what);
   t.pose_error_mean_m = NumberAt(j, "pose_error_mean_m", what);
   RequireWithin("pose_error_mean_m", t.pose_error_mean_m, 0.0, kMaxTrialDistanceM, what);
   t.pose_error_max_m = NumberAt(j, "pose_error_max_m", what);

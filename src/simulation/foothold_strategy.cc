@@ -30,6 +30,49 @@ std::optional<double> PaperFailureRate(Strategy strategy) {
   return std::nullopt;
 }
 
+namespace {
+
+// The selection of `request` in `mode` over the region of `selection`.
+LegSelection SelectInRegion(const RobotModel& model, const ElevationMap& map,
+                            const CostWeights& weights, const FootholdRequest& request,
+                            SelectionOptions selection, SelectionMode mode) {
+  selection.mode = mode;
+  return SelectLegFoothold(model, map, weights, request.selection_pose, request.selection_body_z_W,
+                           request.leg, selection);
+}
+
+// rect+check in one region: the candidates from best to worst in the selector's own order, the
+// first whose leg clears the map and whose swing can be flown wins (SearchCandidatesWithLegCheck).
+FootholdChoice CheckedChoice(const RobotModel& model, const ElevationMap& map,
+                             const LegSelection& sel, const FootholdRequest& request,
+                             const StrategyOptions& options, FootholdChoice choice) {
+  choice.candidates = sel.candidates;
+  if (!sel.chosen) {
+    choice.reason = sel.NoChoiceReason();
+    return choice;
+  }
+  const LegCheckSearch search = SearchCandidatesWithLegCheck(model, map, sel, request.check_poses,
+                                                             options.check, request.swing_check);
+  choice.rejected_by_check += search.rejected.total();
+  if (search.chosen) {
+    choice.p_W = CandidateFootPoint(map, sel.cells[*search.chosen]);
+    choice.check_fallback = search.fallback();
+    return choice;
+  }
+  choice.reason = search.NoneClearedReason(request.leg);
+  return choice;
+}
+
+// The rectangle of `selection` with every extent times `factor`.
+SelectionOptions Widened(SelectionOptions selection, double factor) {
+  selection.ahead_m = std::min(kMaxRegionExtentM, factor * selection.ahead_m);
+  selection.behind_m = std::min(kMaxRegionExtentM, factor * selection.behind_m);
+  selection.side_m = std::min(kMaxRegionExtentM, factor * selection.side_m);
+  return selection;
+}
+
+}  // namespace
+
 FootholdChoice ChooseFoothold(Strategy strategy, const RobotModel& model, const ElevationMap& map,
                               const CostWeights& weights, const FootholdRequest& request,
                               const StrategyOptions& options) {
@@ -46,32 +89,31 @@ FootholdChoice ChooseFoothold(Strategy strategy, const RobotModel& model, const 
     choice.p_W = Eigen::Vector3d(choice.p_W_default.x(), choice.p_W_default.y(), *z);
     return choice;
   }
-  SelectionOptions selection = options.selection;
-  selection.mode = strategy == Strategy::kLine ? SelectionMode::kLine : SelectionMode::kRect;
-  const LegSelection sel = SelectLegFoothold(model, map, weights, request.selection_pose,
-                                             request.selection_body_z_W, request.leg, selection);
-  choice.candidates = sel.candidates;
-  if (!sel.chosen) {
-    choice.reason = sel.NoChoiceReason();
-    return choice;
-  }
-  const auto point_of = [&](std::size_t k) { return CandidateFootPoint(map, sel.cells[k]); };
+  const SelectionMode mode =
+      strategy == Strategy::kLine ? SelectionMode::kLine : SelectionMode::kRect;
+  const LegSelection sel = SelectInRegion(model, map, weights, request, options.selection, mode);
   if (strategy != Strategy::kRectCheck) {
-    choice.p_W = point_of(*sel.chosen);
+    choice.candidates = sel.candidates;
+    if (!sel.chosen)
+      choice.reason = sel.NoChoiceReason();
+    else
+      choice.p_W = CandidateFootPoint(map, sel.cells[*sel.chosen]);
     return choice;
   }
-  // rect+check: the candidates from best to worst in the selector's own order, the first whose
-  // leg clears the map and whose swing can be flown wins (SearchCandidatesWithLegCheck).
-  const LegCheckSearch search = SearchCandidatesWithLegCheck(model, map, sel, request.check_poses,
-                                                             options.check, request.swing_check);
-  choice.rejected_by_check = search.rejected.total();
-  if (search.chosen) {
-    choice.p_W = point_of(*search.chosen);
-    choice.check_fallback = search.fallback();
-    return choice;
+  FootholdChoice checked = CheckedChoice(model, map, sel, request, options, choice);
+  if ((checked.p_W && !checked.check_fallback) || !(options.widen_factor > 1.0)) return checked;
+  // Nothing in the rectangle passes: the same search over the rectangle widened, before a
+  // foothold that does not clear (docs/LEG_CHECK.md, "Widening").
+  const LegSelection wide = SelectInRegion(model, map, weights, request,
+                                           Widened(options.selection, options.widen_factor), mode);
+  FootholdChoice widened = CheckedChoice(model, map, wide, request, options, choice);
+  widened.rejected_by_check += checked.rejected_by_check;
+  if (widened.p_W && !widened.check_fallback) {
+    widened.widened = true;
+    return widened;
   }
-  choice.reason = search.NoneClearedReason(request.leg);
-  return choice;
+  checked.rejected_by_check = widened.rejected_by_check;
+  return checked;
 }
 
 }  // namespace foothold

@@ -25,6 +25,8 @@ namespace {
 constexpr std::string_view kOwner = "trial option";
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// Passes of CrawlRun::ShiftTarget's centre-of-mass correction.
+constexpr int kShiftPasses = 3;
 
 /// The map's empty grid over the extent.
 // The live map of a localisation other than truth: the walk's grid in M = W at the first frame,
@@ -177,6 +179,15 @@ class CrawlRun {
   // triangle of the other three feet, shrunk by the stability margin; nullopt (failure set) when
   // the margin leaves nothing of the triangle.
   std::optional<Eigen::Vector2d> ShiftTarget(Leg leg, const Eigen::Vector2d& p_nominal);
+  // GaitParams::balance_com: the trunk target that keeps the whole robot's centre of mass, with
+  // the lifted foot where it is and at its next default foothold, inside `support` by the
+  // stability margin, starting from the trunk-centre target `xy`.
+  Eigen::Vector2d BalanceCenterOfMass(Leg leg, const Eigen::Vector2d& p_nominal,
+                                      const SupportTriangle& support, Eigen::Vector2d xy) const;
+  // The ground projection of the whole robot's centre of mass with the trunk at `body` and the
+  // feet at `feet` (joints by inverse kinematics); nullopt when a foot is out of reach.
+  std::optional<Eigen::Vector2d> CenterOfMassXy(const BodyCommand& body,
+                                                const PerLeg<Eigen::Vector3d>& feet) const;
   // The foothold of `leg`, forced (TrialOptions::forced_foothold) or chosen by the strategy on
   // the current map, for the trunk shifted to shift_xy; nullopt (failure set) when there is none.
   // z_stance is StanceFeetZSum(leg).
@@ -564,16 +575,58 @@ double CrawlRun::StanceFeetZSum(Leg lifted) const {
   return z_stance;
 }
 
+std::optional<Eigen::Vector2d> CrawlRun::CenterOfMassXy(const BodyCommand& body,
+                                                        const PerLeg<Eigen::Vector3d>& feet) const {
+  LegJointArray q;
+  for (const Leg leg : kAllLegs) {
+    const IkResult ik = LegIkWorld(model_, leg, Pose(body), body.z, feet[leg], q_ref_[leg]);
+    if (!ik.ok()) return std::nullopt;
+    q[LegIndex(leg)] = *ik.joints;
+  }
+  Eigen::Isometry3d X_W_B = Eigen::Isometry3d::Identity();
+  X_W_B.linear() = Pose(body).Rotation();
+  X_W_B.translation() = Eigen::Vector3d(body.xy.x(), body.xy.y(), body.z);
+  return world_.CenterOfMassAt(X_W_B, q).head<2>();
+}
+
 std::optional<Eigen::Vector2d> CrawlRun::ShiftTarget(Leg leg, const Eigen::Vector2d& p_nominal) {
-  const std::optional<SupportTriangle> inset =
-      InsetTriangle(SupportWithout(leg), gait_.stability_margin_m);
+  const SupportTriangle support = SupportWithout(leg);
+  const std::optional<SupportTriangle> inset = InsetTriangle(support, gait_.stability_margin_m);
   if (!inset) {
     Fail(FailureCause::kStuck, leg,
          "the support triangle for lifting " + std::string(LegName(leg)) +
              " is too small for the stability margin");
     return std::nullopt;
   }
-  return ClosestPointInTriangle(*inset, p_nominal);
+  const Eigen::Vector2d centre_target = ClosestPointInTriangle(*inset, p_nominal);
+  return gait_.balance_com ? BalanceCenterOfMass(leg, p_nominal, support, centre_target)
+                           : centre_target;
+}
+
+Eigen::Vector2d CrawlRun::BalanceCenterOfMass(Leg leg, const Eigen::Vector2d& p_nominal,
+                                              const SupportTriangle& support,
+                                              Eigen::Vector2d xy) const {
+  // The lifted foot where it stands and where it goes: its default foothold a lookahead ahead
+  // (Eq. 4), as the selection's region is centred on it.
+  PerLeg<Eigen::Vector3d> feet_after = foot_W_;
+  const Eigen::Vector2d ahead(gait_.lookahead_cycles * gait_.stride_m, 0.0);
+  feet_after[leg].head<2>() =
+      DefaultFoothold(model_, Pose(BodyCommand{p_nominal + ahead, 0.0, body_.tilt}), leg);
+  // The trunk moves by the offset of the mean of the two centres of mass, and the margin grows
+  // by half their distance, so that both keep it. A few passes: the offset changes a little with
+  // the trunk's position.
+  for (int pass = 0; pass < kShiftPasses; ++pass) {
+    const BodyCommand body{xy, body_.z, body_.tilt};
+    const std::optional<Eigen::Vector2d> before = CenterOfMassXy(body, foot_W_);
+    const std::optional<Eigen::Vector2d> after = CenterOfMassXy(body, feet_after);
+    if (!before || !after) break;  // a foot out of reach there: the last target stands
+    const Eigen::Vector2d offset = 0.5 * (*before + *after) - xy;
+    const std::optional<SupportTriangle> inner =
+        InsetTriangle(support, gait_.stability_margin_m + 0.5 * (*after - *before).norm());
+    if (!inner) break;
+    xy = ClosestPointInTriangle(*inner, p_nominal + offset) - offset;
+  }
+  return xy;
 }
 
 FootholdRequest CrawlRun::StepFootholdRequest(Leg leg, const Eigen::Vector2d& p_nominal,
@@ -668,6 +721,7 @@ std::optional<FootholdChoice> CrawlRun::ChooseStepFoothold(int j, Leg leg,
   }
   result_.rejected_by_check += choice.rejected_by_check;
   if (choice.check_fallback) ++result_.check_fallbacks;
+  if (choice.widened) ++result_.widened_choices;
   if (!choice.p_W) {
     Fail(FailureCause::kStuck, leg, "no foothold: " + choice.reason);
     return std::nullopt;

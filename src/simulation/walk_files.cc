@@ -78,6 +78,10 @@ void ReadScene(const OJson& j, std::string_view what, WalkRunKeys& run) {
   if (run.trunk != "level" && run.trunk != "fitted") {
     internal::BadKey(what, "trunk", "is neither level nor fitted");
   }
+  run.balance = internal::StringAt(j, "balance", what);
+  if (run.balance != "centre" && run.balance != "com") {
+    internal::BadKey(what, "balance", "is neither centre nor com");
+  }
   run.terrain = internal::StringAt(j, "terrain", what);
   if (run.terrain != "step" && run.terrain != "flat") {
     internal::BadKey(what, "terrain", "is neither step nor flat");
@@ -112,6 +116,7 @@ OJson WalkRunKeysToJson(const WalkRunKeys& run) {
   j["localisation"] = run.localisation;
   j["map_uncertainty"] = run.map_uncertainty;
   j["trunk"] = run.trunk;
+  j["balance"] = run.balance;
   j["robot"] = run.robot;
   j["terrain"] = run.terrain;
   j["noise"] = run.noise;

@@ -89,6 +89,7 @@ std::string MakeSceneMjcf(const RobotMjcf& robot, const TerrainMjcf& terrain,
 struct World::Impl {
   mjModel* m{nullptr};
   mjData* d{nullptr};
+  mjData* scratch{nullptr};  // CenterOfMassAt's configuration, apart from the simulated state
   int base_qpos{0};
   int base_dof{0};
   int trunk_body{0};
@@ -108,6 +109,7 @@ struct World::Impl {
 
   ~Impl() {
     if (d != nullptr) mj_deleteData(d);
+    if (scratch != nullptr) mj_deleteData(scratch);
     if (m != nullptr) mj_deleteModel(m);
   }
 
@@ -382,6 +384,32 @@ Eigen::Vector3d World::FootSphereCenter(Leg leg) const {
 
 double World::RobotMassKg() const {
   return impl_->robot_mass;
+}
+
+Eigen::Vector3d World::CenterOfMassAt(const Eigen::Isometry3d& X_W_B,
+                                      const LegJointArray& q) const {
+  FOOTHOLD_CHECK(X_W_B.matrix().allFinite(), "non-finite base pose");
+  Impl& impl = *impl_;
+  if (impl.scratch == nullptr) impl.scratch = mj_makeData(impl.m);
+  FOOTHOLD_CHECK(impl.scratch != nullptr, "MuJoCo could not allocate its data");
+  mjtNum* qpos = impl.scratch->qpos;
+  const Eigen::Quaterniond quat(X_W_B.rotation());
+  const std::array<double, 7> base{X_W_B.translation().x(),
+                                   X_W_B.translation().y(),
+                                   X_W_B.translation().z(),
+                                   quat.w(),
+                                   quat.x(),
+                                   quat.y(),
+                                   quat.z()};
+  for (int k = 0; k < 7; ++k) qpos[impl.base_qpos + k] = base[static_cast<std::size_t>(k)];
+  for (const Leg leg : kAllLegs) {
+    const int l = LegIndex(leg);
+    for (int j = 0; j < kJointsPerLeg; ++j) qpos[impl.qpos_adr[l][j]] = Angle(q[l], j);
+  }
+  mj_kinematics(impl.m, impl.scratch);
+  mj_comPos(impl.m, impl.scratch);
+  const mjtNum* p = impl.scratch->subtree_com + 3 * impl.trunk_body;
+  return {p[0], p[1], p[2]};
 }
 
 Eigen::Vector3d World::RobotCenterOfMass() const {

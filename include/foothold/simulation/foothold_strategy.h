@@ -76,6 +76,9 @@ struct FootholdChoice {
   int rejected_by_check{0};               ///< Candidates rect+check rejected before choosing.
   /// rect+check found no candidate with the full clearance and took the one with the most.
   bool check_fallback{false};
+  /// rect+check found no candidate that passes in the rectangle and chose one in the rectangle
+  /// widened by StrategyOptions::widen_factor.
+  bool widened{false};
   std::string reason;  ///< Why nothing was chosen (empty otherwise).
 };
 
@@ -88,6 +91,10 @@ struct StrategyOptions {
   /// Static gait: where the default foothold's own cell is unmapped, the mean of the mapped
   /// cells within this radius is its height [m].
   double static_fallback_radius_m{0.03};
+  /// rect+check only: when no candidate of the rectangle passes the leg check, the rectangle's
+  /// extents (ahead, behind, side) times this factor are searched before a candidate that does
+  /// not clear is taken; 1 or less searches the rectangle only.
+  double widen_factor{2.0};
 };
 
 /// Chooses the foothold of `request.leg` with `strategy` on `map`. `weights` are unused by

@@ -88,6 +88,11 @@ struct GaitParams {
   bool fit_trunk_tilt{false};
   /// Largest trunk pitch and roll of fit_trunk_tilt [deg].
   double max_trunk_tilt_deg{20.0};
+  /// Before each lift, keep the whole robot's centre of mass (the legs' share of the mass
+  /// included, with the lifted foot where it stands and at its next default foothold) inside the
+  /// support triangle by stability_margin_m, instead of the trunk's centre as the paper's static
+  /// gait does. docs/SIMULATION.md, "Balance".
+  bool balance_com{false};
 
   /// Throws InputError naming the field when a value is out of its domain.
   void Validate() const;

@@ -176,6 +176,8 @@ struct TrialResult {
   double max_slide_m{0.0};             ///< Largest stance-foot slide [m].
   int rejected_by_check{0};            ///< rect+check rejections over the trial.
   int check_fallbacks{0};              ///< rect+check choices without full clearance.
+  /// rect+check choices from the widened rectangle (StrategyOptions::widen_factor).
+  int widened_choices{0};
   /// Localisation error of the trunk at every frame (0 with kTruth): mean and largest distance
   /// [m] and yaw [deg] between the believed and the true pose; frames whose registration was
   /// rejected (kCamera; such a frame enters the map at the odometry's pose).

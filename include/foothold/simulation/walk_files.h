@@ -31,9 +31,11 @@ struct WalkRunKeys {
   std::string map{"camera"};           ///< MapSourceName.
   std::string localisation{"truth"};   ///< LocalisationName.
   std::string map_uncertainty{"off"};  ///< "on" or "off": TrialOptions::uncertain_map.
-  std::string trunk{"level"};   ///< "level" or "fitted": GaitParams::fit_trunk_tilt (--trunk).
-  std::string robot{"paper"};   ///< The --robot value, "paper" for the built-in robot.
-  std::string terrain{"step"};  ///< "step" or "flat".
+  std::string trunk{"level"};  ///< "level" or "fitted": GaitParams::fit_trunk_tilt (--trunk).
+  /// "centre" or "com": GaitParams::balance_com (--balance).
+  std::string balance{"centre"};
+  std::string robot{"paper"};                ///< The --robot value, "paper" for the built-in robot.
+  std::string terrain{"step"};               ///< "step" or "flat".
   std::string noise{"range,mixed,dropout"};  ///< TofNoiseOptions::EnabledList.
   bool operator==(const WalkRunKeys&) const = default;
 };
@@ -45,7 +47,7 @@ std::string WeightsHash(const CostWeights& weights);
 
 /// The keys as JSON, in the order both files write them: "seed", "trials_per_strategy",
 /// "strategy_names", "weights", "weights_hash" (null when empty), "map", "localisation", "robot",
-/// "map_uncertainty", "trunk", "terrain", "noise".
+/// "map_uncertainty", "trunk", "balance", "terrain", "noise".
 nlohmann::ordered_json WalkRunKeysToJson(const WalkRunKeys& run);
 
 /// Reads those keys of `j` (other keys are ignored); InputError naming `what` and the key.

@@ -169,6 +169,9 @@ class World {
   /// Centre of mass of the whole robot in W [m], as of the last forward pass (the start of the
   /// last step).
   Eigen::Vector3d RobotCenterOfMass() const;
+  /// Centre of mass of the whole robot in W [m] with its trunk at `X_W_B` and its joints at `q`,
+  /// computed on a copy of the model's state: the simulation is left as it is.
+  Eigen::Vector3d CenterOfMassAt(const Eigen::Isometry3d& X_W_B, const LegJointArray& q) const;
 
   /// All current robot-terrain contacts; clears `out` and refills it (reusing its capacity).
   void CollectContacts(std::vector<RobotContact>* out) const;

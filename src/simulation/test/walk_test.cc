@@ -10,11 +10,15 @@
 #include <vector>
 
 #include "foothold/base/error.h"
+#include "foothold/planning/feature_vector.h"
+#include "foothold/robot/default_footholds.h"
 #include "foothold/robot/robot_model.h"
 #include "foothold/simulation/experiment.h"
+#include "foothold/simulation/foothold_strategy.h"
 #include "foothold/simulation/gait.h"
 #include "foothold/simulation/trial.h"
 #include "foothold/simulation/walk_map.h"
+#include "foothold_testing/function_maps.h"
 #include "foothold_testing/progress_recorder.h"
 
 namespace foothold {
@@ -185,6 +189,47 @@ TEST(Strategy, NamesRoundTripAndUnknownNamesAreRejected) {
   EXPECT_EQ(PaperFailureRate(Strategy::kLine), 0.28);
   EXPECT_EQ(PaperFailureRate(Strategy::kRect), 0.05);
   EXPECT_FALSE(PaperFailureRate(Strategy::kRectCheck).has_value());
+}
+
+TEST(Strategy, RectCheckWidensTheRectangleWhenNoneOfItsCandidatesPasses) {
+  // Flat ground, weights that prefer the default foothold, and a swing check that refuses every
+  // point of the rectangle (closer along x than its ahead extent plus 1 cm to the default
+  // foothold): nothing in the rectangle passes, the rectangle widened 2 times holds points that do.
+  const RobotModel model;
+  const ElevationMap map = test::MapOfFunction([](double, double) { return 0.0; });
+  CostWeights weights;
+  for (Leg leg : kAllLegs) weights.ForLeg(leg)[kDistance] = 1.0;
+  FootholdRequest request;
+  request.leg = Leg::kLF;
+  request.selection_pose = BodyPose2{{1.5, 1.0}, 0.0};
+  request.selection_body_z_W = model.body_height_m;
+  StrategyOptions options;
+  const Eigen::Vector2d p_default = DefaultFoothold(model, request.selection_pose, request.leg);
+  const double reach_x = p_default.x() + options.selection.ahead_m + 0.01;
+  request.swing_check = [&](const Eigen::Vector3d& p) -> std::optional<std::string> {
+    if (p.x() < reach_x) return "inside the rectangle";
+    return std::nullopt;
+  };
+  const FootholdChoice wide =
+      ChooseFoothold(Strategy::kRectCheck, model, map, weights, request, options);
+  ASSERT_TRUE(wide.p_W.has_value()) << wide.reason;
+  EXPECT_TRUE(wide.widened);
+  EXPECT_FALSE(wide.check_fallback);
+  // The nearest passing point: straight ahead of the default foothold, just past the refusal.
+  EXPECT_GE(wide.p_W->x(), reach_x);
+  EXPECT_LT(wide.p_W->x(), reach_x + 0.011);
+  EXPECT_NEAR(wide.p_W->y(), p_default.y(), 0.006);
+  // Widening off: nothing is chosen, and the reason says why.
+  options.widen_factor = 1.0;
+  const FootholdChoice narrow =
+      ChooseFoothold(Strategy::kRectCheck, model, map, weights, request, options);
+  EXPECT_FALSE(narrow.p_W.has_value());
+  EXPECT_FALSE(narrow.widened);
+  EXPECT_EQ(narrow.rejected_by_check, narrow.candidates);
+  // The widened search refused every candidate of the rectangle, and more before its choice.
+  EXPECT_GT(wide.rejected_by_check, narrow.candidates);
+  EXPECT_GT(wide.candidates, 3 * narrow.candidates);
+  EXPECT_NE(narrow.reason.find("inside the rectangle"), std::string::npos) << narrow.reason;
 }
 
 // ---------------------------------------------------------------------------------------------

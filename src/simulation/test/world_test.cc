@@ -64,6 +64,54 @@ TEST(World, MassIsTheConfiguredOne) {
   EXPECT_NEAR(world.RobotMassKg(), 116.2, 1e-9);
 }
 
+TEST(World, CenterOfMassAtAnyConfigurationIsTheSimulatorsAndLeavesItsStateAlone) {
+  const RobotModel model = RobotModel::Paper();
+  auto terrain = MakeFlatTerrain();
+  World world(model, *terrain);
+  // In the default stance the hind legs are the front legs mirrored front to back (Eq. 1's hip
+  // mirror): the centre of mass lies in the trunk's lateral plane through its centre.
+  const BodyPose2 pose{{1.5, 0.5}, 0.0};
+  const Eigen::Isometry3d X_W_B = LevelBasePose(pose, model.body_height_m);
+  const LegJointArray q = StanceAtDefaultFootholds(model, pose, 0.0, model.body_height_m);
+  const Eigen::Vector3d com = world.CenterOfMassAt(X_W_B, q);
+  EXPECT_NEAR(com.x(), 1.5, 1e-9) << com.transpose();
+  // Another configuration: the LF foot 0.2 m ahead, the trunk pitched. The same as the
+  // simulator's own forward pass puts there, and nothing of the simulation changes.
+  BodyPose2 tilted = pose;
+  tilted.pitch_rad = 0.1;
+  Eigen::Isometry3d X_tilted = Eigen::Isometry3d::Identity();
+  X_tilted.linear() = tilted.Rotation();
+  X_tilted.translation() = X_W_B.translation();
+  LegJointArray q_moved = q;
+  const Eigen::Vector2d f = DefaultFoothold(model, pose, Leg::kLF) + Eigen::Vector2d(0.2, 0.0);
+  const IkResult ik =
+      LegIkWorld(model, Leg::kLF, tilted, model.body_height_m, {f.x(), f.y(), 0.05});
+  ASSERT_TRUE(ik.ok()) << ik.failure;
+  q_moved[LegIndex(Leg::kLF)] = *ik.joints;
+  const Eigen::Vector3d before = world.RobotCenterOfMass();
+  const double t_before = world.time_s();
+  const Eigen::Vector3d at = world.CenterOfMassAt(X_tilted, q_moved);
+  EXPECT_EQ(world.RobotCenterOfMass(), before);
+  EXPECT_EQ(world.time_s(), t_before);
+  world.SetBasePose(X_tilted);
+  world.SetJointPositions(q_moved);
+  EXPECT_NEAR((world.RobotCenterOfMass() - at).norm(), 0.0, 1e-12);
+  // The LF foot 0.2 m ahead with the trunk level: the leg's mass moved forward, and so did the
+  // centre of mass, by less than the leg's share of the mass times 0.2 m.
+  const IkResult level =
+      LegIkWorld(model, Leg::kLF, pose, model.body_height_m, {f.x(), f.y(), 0.0});
+  ASSERT_TRUE(level.ok()) << level.failure;
+  LegJointArray q_level = q;
+  q_level[LegIndex(Leg::kLF)] = *level.joints;
+  const double moved = world.CenterOfMassAt(X_W_B, q_level).x() - com.x();
+  const WorldOptions options;
+  const double leg_share = (options.robot.rod_mass_kg + options.robot.thigh_mass_kg +
+                            options.robot.shank_mass_kg + options.robot.foot_mass_kg) /
+                           options.robot.TotalMassKg();
+  EXPECT_GT(moved, 0.25 * leg_share * 0.2);
+  EXPECT_LT(moved, leg_share * 0.2);
+}
+
 TEST(World, ResetIsTheDefaultStance) {
   const RobotModel model = RobotModel::Paper();
   auto terrain = MakeFlatTerrain();
