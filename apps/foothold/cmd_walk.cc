@@ -38,8 +38,9 @@ struct WalkCommandOptions {
   std::string map{"camera"};
   std::string localisation{"truth"};
   std::string map_uncertainty{"off"};
-  std::string trunk{"level"};     // GaitParams::fit_trunk_tilt
-  std::string balance{"centre"};  // GaitParams::balance_com
+  std::string trunk{"level"};       // GaitParams::fit_trunk_tilt
+  std::string balance{"centre"};    // GaitParams::balance_com
+  std::string mixed_filter{"off"};  // TrialOptions::filter_mixed_pixels
   std::string noise{"all"};
   std::string robot;
   std::string terrain{"step"};
@@ -81,6 +82,7 @@ WalkRunKeys RunKeysOf(const WalkCommandOptions& o, const ExperimentOptions& e,
   run.map_uncertainty = e.trial.uncertain_map ? "on" : "off";
   run.trunk = e.trial.gait.fit_trunk_tilt ? "fitted" : "level";
   run.balance = e.trial.gait.balance_com ? "com" : "centre";
+  run.mixed_filter = e.trial.filter_mixed_pixels ? "on" : "off";
   run.robot = o.robot.empty() ? std::string("paper") : o.robot;
   run.terrain = o.terrain;
   run.noise = e.trial.noise.EnabledList();
@@ -143,6 +145,7 @@ ExperimentOptions ExperimentOf(const WalkCommandOptions& o) {
   e.trial.uncertain_map = o.map_uncertainty == "on";
   e.trial.gait.fit_trunk_tilt = o.trunk == "fitted";
   e.trial.gait.balance_com = o.balance == "com";
+  e.trial.filter_mixed_pixels = o.mixed_filter == "on";
   e.trial.noise = noise;
   e.Validate();  // every option, the robot's simulated model included, before any trial runs
   return e;
@@ -248,6 +251,11 @@ std::function<int()> SetupWalk(CLI::App& app) {
                  "centre, the paper's static gait) or com (the whole robot's centre of mass, the "
                  "legs' mass included); docs/SIMULATION.md")
       ->check(CLI::IsMember({"centre", "com"}));
+  app.add_option("--mixed-filter", o->mixed_filter,
+                 "on: remove the mixed pixels of every camera frame (points floating between an "
+                 "edge and what lies behind it) before the map and the localisation see them; "
+                 "default off (docs/SIMULATION.md)")
+      ->check(CLI::IsMember({"on", "off"}));
   app.add_option("--threads", o->threads, "worker threads, 0 to 256 (0: one per core)")
       ->check(IntRange(0, kMaxWalkThreads));
   app.add_option("--robot", o->robot, kRobotOptionHelp)->check(NonEmptyValue());

@@ -20,6 +20,7 @@
 #include "foothold/perception/map_coverage.h"      // IWYU pragma: export
 #include "foothold/perception/map_io.h"            // IWYU pragma: export
 #include "foothold/perception/map_layer.h"         // IWYU pragma: export
+#include "foothold/perception/mixed_pixels.h"      // IWYU pragma: export
 #include "foothold/perception/pca.h"               // IWYU pragma: export
 #include "foothold/perception/point_buckets.h"     // IWYU pragma: export
 #include "foothold/perception/pose_filter.h"       // IWYU pragma: export

@@ -5,6 +5,7 @@ foothold_add_library(perception
   SOURCES
     elevation_map.cc
     map_coverage.cc
+    mixed_pixels.cc
     elevation_image.cc
     hole_filling.cc
     map_io.cc
@@ -33,6 +34,7 @@ foothold_add_test(perception_test TIMEOUT 1800
   SOURCES
     test/map_test.cc
     test/map_coverage_test.cc
+    test/mixed_pixels_test.cc
     test/elevation_image_test.cc
     test/hole_filling_test.cc
     test/frame_registration_target_test.cc

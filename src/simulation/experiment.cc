@@ -298,6 +298,7 @@ nlohmann::ordered_json TrialToJson(const TrialResult& t) {
   j["pose_sigma_mean_m"] = t.pose_sigma_mean_m;
   j["pose_sigma_max_m"] = t.pose_sigma_max_m;
   j["uncertainty_fallbacks"] = t.uncertainty_fallbacks;
+  j["mixed_pixels_removed"] = t.mixed_pixels_removed;
   return j;
 }
 
@@ -408,6 +409,7 @@ TrialResult TrialFromJson(const nlohmann::ordered_json& j, std::string_view what
   t.pose_sigma_max_m = NumberAt(j, "pose_sigma_max_m", what);
   RequireWithin("pose_sigma_max_m", t.pose_sigma_max_m, 0.0, kMaxTrialDistanceM, what);
   t.uncertainty_fallbacks = IntAt(j, "uncertainty_fallbacks", what);
+  t.mixed_pixels_removed = IntAt(j, "mixed_pixels_removed", what);
   return t;
 }
 

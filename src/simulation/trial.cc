@@ -114,6 +114,15 @@ class CrawlRun {
 
   // Map building.
   void AddFrame(const Eigen::Isometry3d& X_W_B);
+  // Removes the mixed pixels of frame_ (TrialOptions::filter_mixed_pixels), counted.
+  void RemoveFrameMixedPixels() {
+    OrganizedPoints organized{frame_.width_px, frame_.height_px, std::move(frame_.points_C),
+                              std::move(frame_.point_pixel)};
+    result_.mixed_pixels_removed +=
+        static_cast<int>(RemoveMixedPixels(&organized, o_.mixed_pixels));
+    frame_.points_C = std::move(organized.points_C);
+    frame_.point_pixel = std::move(organized.pixel);
+  }
   void BuildInitialMap();
 
   // One physics step with the current targets; false when the trial ended (failure set).
@@ -286,6 +295,7 @@ void CrawlRun::AddFrame(const Eigen::Isometry3d& X_W_B) {
   const Eigen::Isometry3d X_W_C = X_W_B * o_.camera.X_B_C();
   camera_.Capture(world_, X_W_C, o_.noise, MixSeed(scene_.seed, frame_count_), &frame_);
   ++frame_count_;
+  if (o_.filter_mixed_pixels) RemoveFrameMixedPixels();
   if (o_.localisation == Localisation::kTruth) {
     for (const Eigen::Vector3d& p_C : frame_.points_C) map_.AddPoint(X_W_C * p_C);
     return;
@@ -899,6 +909,7 @@ void TrialOptions::Validate() const {
   robot.Validate();
   MakeRobotMjcf(robot, world.robot);  // the simulated robot must be buildable from the model
   gait.Validate();
+  mixed_pixels.Validate();
   failure.Validate();
   placement.Validate();
   strategy.selection.Validate();

@@ -82,6 +82,10 @@ void ReadScene(const OJson& j, std::string_view what, WalkRunKeys& run) {
   if (run.balance != "centre" && run.balance != "com") {
     internal::BadKey(what, "balance", "is neither centre nor com");
   }
+  run.mixed_filter = internal::StringAt(j, "mixed_filter", what);
+  if (run.mixed_filter != "on" && run.mixed_filter != "off") {
+    internal::BadKey(what, "mixed_filter", "is neither on nor off");
+  }
   run.terrain = internal::StringAt(j, "terrain", what);
   if (run.terrain != "step" && run.terrain != "flat") {
     internal::BadKey(what, "terrain", "is neither step nor flat");
@@ -117,6 +121,7 @@ OJson WalkRunKeysToJson(const WalkRunKeys& run) {
   j["map_uncertainty"] = run.map_uncertainty;
   j["trunk"] = run.trunk;
   j["balance"] = run.balance;
+  j["mixed_filter"] = run.mixed_filter;
   j["robot"] = run.robot;
   j["terrain"] = run.terrain;
   j["noise"] = run.noise;

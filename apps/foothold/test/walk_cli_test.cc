@@ -169,6 +169,31 @@ TEST(WalkCli, Go1BalancingItsCentreOfMassCrossesTheStep) {
   EXPECT_NE(bad.err.find("--balance"), std::string::npos) << bad.err;
 }
 
+// --mixed-filter on removes mixed pixels from the camera's frames over the step, counts them per
+// trial and records the run key; off removes none.
+TEST(WalkCli, TheMixedPixelFilterIsCountedAndRecorded) {
+  for (const std::string filter : {"off", "on"}) {
+    const std::string out = ScratchPath("walk_mixed_" + filter);
+    std::filesystem::remove_all(out);
+    const CliRun r = RunCli(
+        "walk --strategy rect+check --trials 1 --seed 1 --threads 1 --quiet "
+        "--mixed-filter " +
+        filter + " --out " + out);
+    ASSERT_EQ(r.status, 0) << r.err;
+    std::ifstream in(out + "/trials.json");
+    const auto j = nlohmann::json::parse(in);
+    EXPECT_EQ(j["mixed_filter"], filter);
+    const int removed = j["trials"][0]["mixed_pixels_removed"].get<int>();
+    if (filter == "on")
+      EXPECT_GT(removed, 100);
+    else
+      EXPECT_EQ(removed, 0);
+  }
+  const CliRun bad = RunCli("walk --strategy static --trials 1 --mixed-filter yes");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("--mixed-filter"), std::string::npos) << bad.err;
+}
+
 TEST(WalkCli, Go1WalksOnFlatGround) {
   const CliRun r =
       RunCli("walk --robot go1 --terrain flat --strategy static --trials 1 --threads 1 --json");

@@ -19,6 +19,7 @@
 
 #include "foothold/base/leg.h"
 #include "foothold/perception/frame_registration.h"
+#include "foothold/perception/mixed_pixels.h"
 #include "foothold/planning/cost_weights.h"
 #include "foothold/robot/robot_model.h"
 #include "foothold/simulation/failure.h"
@@ -108,6 +109,10 @@ struct TrialOptions {
   /// is taken as exact (the default: on the step scene the widening measured no better, 10 % of
   /// 100 camera trials against 9 %; docs/LOCALISATION.md).
   bool uncertain_map{false};
+  /// With the camera map: remove the mixed pixels of every frame (FindMixedPixels) before it
+  /// reaches the map and the localisation (`walk --mixed-filter on`; docs/SIMULATION.md).
+  bool filter_mixed_pixels{false};
+  MixedPixelOptions mixed_pixels;
   /// On flat ground (ExperimentOptions::flat_ground) the body centre walks this far [m].
   double flat_goal_m{1.0};
   /// The record (if asked for) keeps one sample every this many seconds [s].
@@ -194,6 +199,8 @@ struct TrialResult {
   /// Choices where the map's uncertainty (TrialOptions::uncertain_map) left no foothold and the
   /// map as measured was used.
   int uncertainty_fallbacks{0};
+  /// Points removed from the camera's frames as mixed pixels (TrialOptions::filter_mixed_pixels).
+  int mixed_pixels_removed{0};
 };
 
 /// Runs one trial. `record` (optional) receives the time series. Throws InputError for bad

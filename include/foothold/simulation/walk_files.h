@@ -34,6 +34,8 @@ struct WalkRunKeys {
   std::string trunk{"level"};  ///< "level" or "fitted": GaitParams::fit_trunk_tilt (--trunk).
   /// "centre" or "com": GaitParams::balance_com (--balance).
   std::string balance{"centre"};
+  /// "on" or "off": TrialOptions::filter_mixed_pixels (--mixed-filter).
+  std::string mixed_filter{"off"};
   std::string robot{"paper"};                ///< The --robot value, "paper" for the built-in robot.
   std::string terrain{"step"};               ///< "step" or "flat".
   std::string noise{"range,mixed,dropout"};  ///< TofNoiseOptions::EnabledList.
@@ -47,7 +49,8 @@ std::string WeightsHash(const CostWeights& weights);
 
 /// The keys as JSON, in the order both files write them: "seed", "trials_per_strategy",
 /// "strategy_names", "weights", "weights_hash" (null when empty), "map", "localisation", "robot",
-/// "map_uncertainty", "trunk", "balance", "terrain", "noise".
+/// "map_uncertainty", "trunk", "balance", "mixed_filter", "terrain",
+/// "noise".
 nlohmann::ordered_json WalkRunKeysToJson(const WalkRunKeys& run);
 
 /// Reads those keys of `j` (other keys are ignored); InputError naming `what` and the key.

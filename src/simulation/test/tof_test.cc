@@ -7,6 +7,7 @@
 
 #include "foothold/base/error.h"
 #include "foothold/perception/elevation_map.h"
+#include "foothold/perception/mixed_pixels.h"
 #include "foothold/simulation/tof_camera.h"
 #include "foothold/simulation/tof_scan.h"
 #include "foothold/simulation/world.h"
@@ -232,6 +233,75 @@ TEST(TofScan, MixedPixelsOnlyNearEdgesAndOnlyWhenEnabled) {
   EXPECT_GT(mixed, 100u);
   // A flat floor has no depth discontinuity, so no mixed pixel even when enabled.
   EXPECT_EQ(Scan(*flat, on, 10).mixed, 0u);
+}
+
+// True when the mixed pixel's point lies more than `gap_m` in range from its own surface and from
+// the surface across its largest range jump (a 4-neighbour's clean range).
+bool FloatsAwayFromBothSurfaces(const TofFrame& frame, int pixel, double gap_m) {
+  const int u = pixel % frame.width_px, v = pixel / frame.width_px;
+  const double own = frame.clean_range_m[pixel];
+  double other = own;
+  for (const auto& [du, dv] : {std::pair{-1, 0}, {1, 0}, {0, -1}, {0, 1}}) {
+    const int uu = u + du, vv = v + dv;
+    if (uu < 0 || vv < 0 || uu >= frame.width_px || vv >= frame.height_px) continue;
+    const double rn = frame.clean_range_m[vv * frame.width_px + uu];
+    if (!std::isnan(rn) && std::abs(rn - own) > std::abs(other - own)) other = rn;
+  }
+  const double r = frame.range_m[pixel];
+  return std::abs(r - own) > gap_m && std::abs(r - other) > gap_m;
+}
+
+// The mixed-pixel filter (FindMixedPixels) against the camera's own record of which pixels it
+// made mixed: on the step with every noise model, it finds most of those that float more than
+// 2 cm from both surfaces (those nearer one surface stand on it, within the map's cells) and
+// removes almost no point of a surface; on the flat floor it removes almost nothing.
+TEST(TofScan, TheMixedPixelFilterFindsTheCamerasMixedPixels) {
+  auto step = MakeStepTerrain();
+  auto flat = MakeFlatTerrain();
+  const RobotModel model = RobotModel::Paper();
+  TofScanOptions on;
+  on.noise = TofNoiseOptions::All();
+  const TofCamera cam(on.camera);
+  struct Counts {
+    std::size_t mixed{0}, mixed_found{0}, surface{0}, surface_removed{0};
+  };
+  const auto count = [&](const Terrain& terrain) {
+    World world(model, terrain);
+    const auto path = DefaultScanPath(terrain, model, on.camera, 20);
+    TofFrame frame;
+    Counts c;
+    for (std::size_t k = 0; k < path.size(); ++k) {
+      world.SetBasePose(path[k]);
+      cam.Capture(world, world.BasePose() * on.camera.X_B_C(), on.noise, 100 + k, &frame);
+      const OrganizedPoints organized{frame.width_px, frame.height_px, frame.points_C,
+                                      frame.point_pixel};
+      const std::vector<bool> found = FindMixedPixels(organized, {});
+      for (std::size_t n = 0; n < found.size(); ++n) {
+        const int pixel = frame.point_pixel[n];
+        const bool is_mixed = frame.status[pixel] == TofPixel::kMixed;
+        if (!is_mixed) {
+          ++c.surface;
+          if (found[n]) ++c.surface_removed;
+        } else if (FloatsAwayFromBothSurfaces(frame, pixel, 0.02)) {
+          ++c.mixed;
+          if (found[n]) ++c.mixed_found;
+        }
+      }
+    }
+    return c;
+  };
+  const Counts s = count(*step);
+  std::printf("mixed found %zu of %zu; surface removed %zu of %zu\n", s.mixed_found, s.mixed,
+              s.surface_removed, s.surface);
+  ASSERT_GT(s.mixed, 100u);
+  EXPECT_GT(static_cast<double>(s.mixed_found), 0.7 * static_cast<double>(s.mixed))
+      << s.mixed_found << " of " << s.mixed;
+  EXPECT_LT(static_cast<double>(s.surface_removed), 0.002 * static_cast<double>(s.surface))
+      << s.surface_removed << " of " << s.surface;
+  const Counts f = count(*flat);
+  EXPECT_EQ(f.mixed, 0u);
+  EXPECT_LT(static_cast<double>(f.surface_removed), 0.002 * static_cast<double>(f.surface))
+      << f.surface_removed << " of " << f.surface;
 }
 
 TEST(TofScan, SameSeedSameCloudBitForBit) {
