@@ -2,8 +2,8 @@
 
 #include <array>
 #include <cmath>
-#include <utility>
 #include <string>
+#include <utility>
 
 #include "foothold/base/error.h"
 #include "foothold/base/geometry.h"
