@@ -16,7 +16,8 @@ nominal_joints_deg:
 # The crawl gait and the simulated servos (docs/SIMULATION.md, "The gait keys"). ANYmal C is
 # 52.1 kg; lengths are about the paper robot's times 0.89 (its usual standing height 0.549 m
 # over 0.62 m), forces its weight's share; the servo gain keeps the stance sag of the
-# paper's robot; the torque limit is the URDF's effort limit of its actuators.
+# paper's robot; each joint's torque limit is its URDF effort limit (80 N m), as no
+# max_torque key is given.
 gait:
   stride: 0.18
   swing_height: 0.05
@@ -27,4 +28,3 @@ gait:
   servo_kp: 8000
   servo_damping: 80
   armature: 0.005
-  max_torque: 80

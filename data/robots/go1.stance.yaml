@@ -8,7 +8,8 @@ nominal_joints_deg: [0.0, 51.5662, -103.1324]
 # The crawl gait and the simulated servos (docs/SIMULATION.md, "The gait keys"). Go1 is 13.1 kg
 # with its trunk 0.285 m up: lengths are about the paper robot's times 0.46 (its body height
 # over 0.62 m), forces its weight's share; the servo gain keeps the stance sag of the paper's
-# robot; the torque limit is the URDF's effort limit of the hip and thigh motors.
+# robot; each joint's torque limit is its URDF effort limit (23.7 N m for the hip and thigh
+# motors, 35.55 N m for the knee), as no max_torque key is given.
 gait:
   stride: 0.09
   swing_height: 0.03
@@ -19,4 +20,3 @@ gait:
   servo_kp: 1000
   servo_damping: 10
   armature: 0.0012
-  max_torque: 23.7

@@ -34,6 +34,7 @@ Json JointsJson(const RobotModel& model, Leg leg) {
       j["axis_B"] = Vec(joint.axis_B);
       j["point_B"] = Vec(joint.point_B);
       j["continuous"] = joint.continuous;
+      j["effort_Nm"] = joint.effort_Nm;
     }
     out.push_back(j);
   }
@@ -158,6 +159,9 @@ std::string RobotSummaryText(const RobotModel& model) {
             << FormatPrintf("(%.4f, %.4f, %.4f)", p[0].get<double>(), p[1].get<double>(),
                             p[2].get<double>())
             << " m";
+      }
+      if (joint.contains("effort_Nm") && joint["effort_Nm"].get<double>() > 0.0) {
+        out << ", effort " << FormatPrintf("%.2f", joint["effort_Nm"].get<double>()) << " N m";
       }
       out << "\n";
     }

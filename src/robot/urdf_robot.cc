@@ -659,6 +659,18 @@ LegCapsule CapsuleOf(const urdf::Collision& c, const Eigen::Isometry3d& link_B, 
   return cap;
 }
 
+// The joint's effort limit [N m]: 0 when there is none or it is 0 (urdfdom's default).
+double EffortOf(const urdf::Joint& j, const std::string& what) {
+  if (!j.limits) return 0.0;
+  const double effort = j.limits->effort;
+  if (!std::isfinite(effort) || effort < 0.0 || effort > kMaxGaitValue) {
+    throw InputError(what + ": joint '" + j.name + "' has the effort limit " +
+                     std::to_string(effort) + " N m; expected a number in [0, " +
+                     std::to_string(static_cast<int>(kMaxGaitValue)) + "]");
+  }
+  return effort;
+}
+
 JointRange RangeOf(const urdf::Joint& j, const std::string& what) {
   if (j.type == urdf::Joint::CONTINUOUS || !j.limits) return JointRange{-180.0, 180.0};
   const double lower = j.limits->lower, upper = j.limits->upper;
@@ -770,8 +782,12 @@ ReadLeg ReadOneLeg(const std::string& foot, const std::map<std::string, LinkAtZe
     const Eigen::Isometry3d& frame = at.joint_frames_B[k];
     const Eigen::Vector3d axis(j.axis.x, j.axis.y, j.axis.z);
     if (!(axis.norm() > 0.0)) throw InputError(what + ": joint '" + j.name + "' has a zero axis");
-    leg.joints[k] = LegJoint{j.name, frame.translation(), (frame.linear() * axis).normalized(),
-                             RangeOf(j, what), j.type == urdf::Joint::CONTINUOUS};
+    leg.joints[k] = LegJoint{j.name,
+                             frame.translation(),
+                             (frame.linear() * axis).normalized(),
+                             RangeOf(j, what),
+                             j.type == urdf::Joint::CONTINUOUS,
+                             EffortOf(j, what)};
   }
   leg.foot_origin_B = at.pose_B.translation();
   const auto sphere = FootSphere(*at.link);

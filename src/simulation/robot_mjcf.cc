@@ -68,15 +68,17 @@ std::string RobotGeomAttributes(const RobotSimParams& p) {
          " 0.005 0.0001\"";
 }
 
-// One <position> servo per joint of `leg`, named like the joint, with `ranges` as control range.
+// One <position> servo per joint of `leg`, named like the joint, with `ranges` as control range
+// and `max_torque_Nm` as torque limits.
 std::string LegActuators(Leg leg, const std::array<JointRange, 3>& ranges,
-                         const RobotSimParams& p) {
+                         const std::array<double, 3>& max_torque_Nm, const RobotSimParams& p) {
   std::ostringstream actuators;
   for (int j = 0; j < 3; ++j) {
+    const double limit = max_torque_Nm[static_cast<std::size_t>(j)];
     actuators << "    <position name=\"" << JointName(leg, j) << "\" joint=\"" << JointName(leg, j)
               << "\" kp=\"" << Num(p.kp_Nm_per_rad) << "\" ctrllimited=\"true\" ctrlrange=\""
-              << RangeRad(ranges[j]) << "\" forcelimited=\"true\" forcerange=\""
-              << Num(-p.max_torque_Nm) << ' ' << Num(p.max_torque_Nm) << "\"/>\n";
+              << RangeRad(ranges[j]) << "\" forcelimited=\"true\" forcerange=\"" << Num(-limit)
+              << ' ' << Num(limit) << "\"/>\n";
   }
   return actuators.str();
 }
@@ -218,7 +220,7 @@ RobotMjcf MakeUrdfRobotMjcf(const RobotModel& model, const UrdfRobot& robot,
       indent.resize(indent.size() - 2);
       body << indent << "</body>\n";
     }
-    actuators << LegActuators(leg, ranges, p);
+    actuators << LegActuators(leg, ranges, JointTorqueLimits(model, leg, p), p);
   }
   body << "    </body>\n";
   out.body_xml = body.str();
@@ -248,6 +250,18 @@ RobotSimParams EffectiveSimParams(const RobotModel& model, const RobotSimParams&
                                                                  s.mass * std::pow(s.length, 1.5));
   out.armature_kgm2 = g.armature_kgm2.value_or(params.armature_kgm2 * s.mass * s.length * s.length);
   return out;
+}
+
+std::array<double, 3> JointTorqueLimits(const RobotModel& model, Leg leg,
+                                        const RobotSimParams& params) {
+  std::array<double, 3> limits{params.max_torque_Nm, params.max_torque_Nm, params.max_torque_Nm};
+  const UrdfRobot* urdf = model.kinematics->Urdf();
+  if (urdf == nullptr || urdf->gait.max_torque_Nm) return limits;
+  const std::array<LegJoint, 3>& joints = urdf->leg(leg).chain.joints();
+  for (std::size_t j = 0; j < 3; ++j) {
+    if (joints[j].effort_Nm > 0.0) limits[j] = joints[j].effort_Nm;
+  }
+  return limits;
 }
 
 std::string JointName(Leg leg, int joint) {
@@ -328,7 +342,7 @@ RobotMjcf MakeRobotMjcf(const RobotModel& model, const RobotSimParams& params) {
          << "          </body>\n"
          << "        </body>\n"
          << "      </body>\n";
-    actuators << LegActuators(leg, ranges, p);
+    actuators << LegActuators(leg, ranges, {p.max_torque_Nm, p.max_torque_Nm, p.max_torque_Nm}, p);
   }
   body << "    </body>\n";
   out.body_xml = body.str();

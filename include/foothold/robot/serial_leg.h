@@ -31,6 +31,8 @@ struct LegJoint {
   Eigen::Vector3d axis_B{1.0, 0.0, 0.0};   ///< Unit axis, right-hand rule for positive angles.
   JointRange range_deg{-180.0, 180.0};     ///< Limits [deg] (URDF lower, upper in radians).
   bool continuous{false};                  ///< A URDF `continuous` joint: no limits.
+  /// The URDF limit's `effort`, the joint's largest torque [N m]; 0 when the URDF gives none.
+  double effort_Nm{0.0};
 };
 
 /// A leg of three revolute joints from the trunk to the foot (joint order from the trunk:

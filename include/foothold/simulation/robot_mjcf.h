@@ -87,6 +87,13 @@ RobotScale RobotScaleOf(const RobotModel& model);
 /// The masses of `params` are unused for a URDF robot (its links' masses are the URDF's).
 RobotSimParams EffectiveSimParams(const RobotModel& model, const RobotSimParams& params = {});
 
+/// The torque limit of each joint of `leg` [N m], joint order from the trunk: for a URDF robot
+/// the stance file's `max_torque` for every joint when it gives one, otherwise each joint's URDF
+/// effort limit, and params.max_torque_Nm (EffectiveSimParams: the paper's 600 N m scaled) for a
+/// joint whose URDF gives none; params.max_torque_Nm for every joint of the paper's kinematics.
+std::array<double, 3> JointTorqueLimits(const RobotModel& model, Leg leg,
+                                        const RobotSimParams& params);
+
 /// The generated robot MJCF.
 struct RobotMjcf {
   /// The trunk <body> element (with its free joint and all legs), to go inside <worldbody>.

@@ -123,12 +123,30 @@ TEST(UrdfWorldJoints, AJointRangeIsTheUrdfs) {
   const int hip = mj_name2id(m, mjOBJ_JOINT, JointName(Leg::kLF, 0).c_str());
   EXPECT_NEAR(m->jnt_range[2 * hip], -0.863, 1e-12);
   EXPECT_NEAR(m->jnt_range[2 * hip + 1], 0.863, 1e-12);
-  // The servos: the stance file's gain and torque limit.
+  // The servos: the stance file's gain, and each joint's URDF effort limit as its torque limit
+  // (go1.urdf: effort 23.7 for the hip and thigh joints, 35.55 for the calf).
   const RobotSimParams p = EffectiveSimParams(model);
   const int act = mj_name2id(m, mjOBJ_ACTUATOR, JointName(Leg::kRF, 2).c_str());
   EXPECT_DOUBLE_EQ(m->actuator_gainprm[act * mjNGAIN], p.kp_Nm_per_rad);
-  EXPECT_DOUBLE_EQ(m->actuator_forcerange[2 * act + 1], p.max_torque_Nm);
+  EXPECT_DOUBLE_EQ(m->actuator_forcerange[2 * act + 1], 35.55);
+  const int thigh = mj_name2id(m, mjOBJ_ACTUATOR, JointName(Leg::kRF, 1).c_str());
+  EXPECT_DOUBLE_EQ(m->actuator_forcerange[2 * thigh], -23.7);
+  EXPECT_DOUBLE_EQ(m->actuator_forcerange[2 * thigh + 1], 23.7);
   EXPECT_DOUBLE_EQ(p.kp_Nm_per_rad, *model.kinematics->Urdf()->gait.servo_kp_Nm_per_rad);
+  // A stance file's max_torque sets every joint's limit.
+  RobotModel capped = model;
+  auto robot = std::make_shared<UrdfRobot>(*model.kinematics->Urdf());
+  robot->gait.max_torque_Nm = 20.0;
+  capped.kinematics = UrdfLegKinematics(robot);
+  const std::array<double, 3> limits =
+      JointTorqueLimits(capped, Leg::kLB, EffectiveSimParams(capped));
+  for (const double l : limits) EXPECT_DOUBLE_EQ(l, 20.0);
+  const std::array<double, 3> urdf = JointTorqueLimits(model, Leg::kLB, p);
+  EXPECT_DOUBLE_EQ(urdf[0], 23.7);
+  EXPECT_DOUBLE_EQ(urdf[2], 35.55);
+  // The paper's robot: the one limit of its parameters.
+  for (const double l : JointTorqueLimits(RobotModel::Paper(), Leg::kLF, RobotSimParams{}))
+    EXPECT_DOUBLE_EQ(l, 600.0);
 }
 
 TEST(UrdfWorldJoints, ServoNumbersLeftOutAreScaledFromThePapersRobot) {
