@@ -11,21 +11,11 @@
 #include <cstddef>
 #include <vector>
 
+#include "foothold/base/simd.h"  // FOOTHOLD_SIMD_CLONES
 #include "foothold/perception/cell_disk.h"
 #include "foothold/perception/elevation_map.h"
 #include "foothold/perception/feature_map.h"
 #include "foothold/perception/pca.h"
-
-// The plain loops of the fast PCA and of the region evaluator (elementwise, no reductions) also
-// get an AVX2 version on x86-64 with GNU C (chosen at load time by the CPU): twice the lanes of
-// the baseline SSE2, the same IEEE operations per element, so the same results (no FMA is
-// enabled, nothing is reassociated).
-#if defined(__x86_64__) && defined(__linux__) && (defined(__GNUC__) || defined(__clang__)) && \
-    !defined(__AVX2__)
-#define FOOTHOLD_SIMD_CLONES __attribute__((target_clones("avx2", "default")))
-#else
-#define FOOTHOLD_SIMD_CLONES
-#endif
 
 namespace foothold::internal {
 
