@@ -271,6 +271,22 @@ double CostWeights::Cost(Leg leg, const CandidateValues& c) const {
   return cost;
 }
 
+void CostWeights::Costs(Leg leg, std::span<const CandidateValues> candidates, double* costs) const {
+  if (!boosted) {
+    for (std::size_t k = 0; k < candidates.size(); ++k) costs[k] = Cost(leg, candidates[k]);
+    return;
+  }
+  const FeatureSet& set = *features;
+  const std::size_t n = candidates.size();
+  std::vector<double> x(static_cast<std::size_t>(set.size()) * n);  // feature-major
+  for (int f = 0; f < set.size(); ++f) {
+    double* row = x.data() + static_cast<std::size_t>(f) * n;
+    for (std::size_t k = 0; k < n; ++k) row[k] = set.at(f).value(candidates[k]);
+  }
+  FlatTreeEnsemble((*boosted)[leg]).Evaluate(x.data(), n, n, costs);
+  for (std::size_t k = 0; k < n; ++k) costs[k] = -costs[k];  // higher score = lower cost
+}
+
 CostWeights PaperWeights() {
   CostWeights w;
   // Table 4 of the paper, one row per feature index (Eq. 20), columns W_LF, W_RF, W_LB, W_RB.

@@ -652,16 +652,24 @@ struct CostRange {
 // The cost W^T xi (Eq. 22) of the candidates among `pending`, counted in out->candidates.
 CostRange CostCandidates(const CostWeights& weights, Leg leg,
                          const std::vector<std::size_t>& pending, LegSelection* out) {
+  std::vector<std::size_t> index;
+  std::vector<CandidateValues> values;
+  for (const std::size_t k : pending) {
+    const RegionCell& rc = out->cells[k];
+    if (rc.verdict != CellVerdict::kCandidate) continue;
+    index.push_back(k);
+    values.push_back({&*rc.xi, rc.leg ? &*rc.leg : nullptr});
+  }
+  std::vector<double> cost(index.size());
+  weights.Costs(leg, values, cost.data());  // Eq. 22
   double lo = std::numeric_limits<double>::infinity();
   double hi = -lo;
-  for (const std::size_t k : pending) {
-    RegionCell& rc = out->cells[k];
-    if (rc.verdict != CellVerdict::kCandidate) continue;
-    rc.cost = weights.Cost(leg, CandidateValues{&*rc.xi, rc.leg ? &*rc.leg : nullptr});  // Eq. 22
-    lo = std::min(lo, rc.cost);
-    hi = std::max(hi, rc.cost);
-    ++out->candidates;
+  for (std::size_t q = 0; q < index.size(); ++q) {
+    out->cells[index[q]].cost = cost[q];
+    lo = std::min(lo, cost[q]);
+    hi = std::max(hi, cost[q]);
   }
+  out->candidates += static_cast<int>(index.size());
   return {lo, hi};
 }
 

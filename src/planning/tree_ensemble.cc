@@ -6,6 +6,7 @@
 #include <string>
 
 #include "foothold/base/error.h"
+#include "foothold/base/simd.h"
 
 namespace foothold {
 namespace {
@@ -93,6 +94,64 @@ void ValidateTree(const Tree& tree, std::size_t t, int feature_count, const std:
 
 }  // namespace
 
+namespace {
+
+// Vectors scored together by FlatTreeEnsemble: 64, so that a block's features (17 of the
+// extended set), its scores and the selects of one tree stay within 8 kB of the first-level
+// cache and every loop over the block has whole AVX2 vectors.
+constexpr std::size_t kFlatBlock = 64;
+
+// Writes the subtree of `tree` at `node` into the perfect tree of depth `depth` at heap index
+// `k` on `level`: a split in place, a leaf repeated over the leaves below k (the splits below
+// it keep both sides equal, so any comparison there reaches the same value).
+void PadSubtree(const Tree& tree, int node, std::size_t k, int level, int depth, int* feature,
+                float* threshold, unsigned char* missing_left, float* leaf) {
+  const TreeNode& n = tree.nodes[static_cast<std::size_t>(node)];
+  if (n.is_leaf()) {
+    const std::size_t first = (k - ((std::size_t{1} << level) - 1)) << (depth - level);
+    std::fill_n(leaf + first, std::size_t{1} << (depth - level), n.value);
+    return;  // the splits below keep feature 0 and both sides equal
+  }
+  feature[k] = n.feature;
+  threshold[k] = n.threshold;
+  missing_left[k] = n.missing_left ? 1 : 0;
+  PadSubtree(tree, n.left, 2 * k + 1, level + 1, depth, feature, threshold, missing_left, leaf);
+  PadSubtree(tree, n.right, 2 * k + 2, level + 1, depth, feature, threshold, missing_left, leaf);
+}
+
+// out[c] = the value on the side of a split `x[c]` takes: right[c] when it goes right, else
+// left[c] (x < threshold goes left; NaN to the missing side: x >= threshold is false for NaN,
+// !(x < threshold) true). Branch-free over the block.
+FOOTHOLD_SIMD_CLONES
+void SelectBySplit(const float* __restrict x, float threshold, bool missing_left,
+                   const float* __restrict left, const float* __restrict right,
+                   float* __restrict out) {
+  if (missing_left) {
+    for (std::size_t c = 0; c < kFlatBlock; ++c) out[c] = x[c] >= threshold ? right[c] : left[c];
+  } else {
+    for (std::size_t c = 0; c < kFlatBlock; ++c) out[c] = !(x[c] < threshold) ? right[c] : left[c];
+  }
+}
+
+// The same with the two leaves `left` and `right` of a split of the deepest level.
+FOOTHOLD_SIMD_CLONES
+void SelectLeaf(const float* __restrict x, float threshold, bool missing_left, float left,
+                float right, float* __restrict out) {
+  if (missing_left) {
+    for (std::size_t c = 0; c < kFlatBlock; ++c) out[c] = x[c] >= threshold ? right : left;
+  } else {
+    for (std::size_t c = 0; c < kFlatBlock; ++c) out[c] = !(x[c] < threshold) ? right : left;
+  }
+}
+
+// score[c] += value[c] over the block (float32, as XGBoost sums).
+FOOTHOLD_SIMD_CLONES
+void AddBlock(const float* __restrict value, float* __restrict score) {
+  for (std::size_t c = 0; c < kFlatBlock; ++c) score[c] += value[c];
+}
+
+}  // namespace
+
 double TreeEnsemble::Evaluate(const Eigen::Ref<const Eigen::VectorXd>& xi) const {
   FOOTHOLD_CHECK(xi.size() == feature_count,
                  "a tree ensemble of " << feature_count << " features given " << xi.size());
@@ -106,6 +165,93 @@ double TreeEnsemble::Evaluate(const double* xi, int count) const {
   float score = base_score;
   for (const Tree& tree : trees) score += LeafValue(tree, xi);
   return static_cast<double>(score);
+}
+
+FlatTreeEnsemble::FlatTreeEnsemble(const TreeEnsemble& ensemble)
+    : feature_count_(ensemble.feature_count),
+      depth_(ensemble.depth()),
+      base_score_(ensemble.base_score),
+      trees_(ensemble.trees.size()) {
+  if (depth_ > kMaxFlatTreeDepth) {
+    deep_ = ensemble;
+    return;
+  }
+  const std::size_t splits = (std::size_t{1} << depth_) - 1, leaves = std::size_t{1} << depth_;
+  feature_.assign(trees_ * splits, 0);
+  threshold_.assign(trees_ * splits, 0.0F);
+  missing_left_.assign(trees_ * splits, 1);
+  leaf_.assign(trees_ * leaves, 0.0F);
+  for (std::size_t t = 0; t < trees_; ++t) {
+    PadSubtree(ensemble.trees[t], 0, 0, 0, depth_, feature_.data() + t * splits,
+               threshold_.data() + t * splits, missing_left_.data() + t * splits,
+               leaf_.data() + t * leaves);
+  }
+}
+
+void FlatTreeEnsemble::Evaluate(const double* x, std::size_t stride, std::size_t count,
+                                double* scores) const {
+  FOOTHOLD_CHECK(stride >= count, "feature-major vectors of stride " << stride << " for " << count);
+  const auto features = static_cast<std::size_t>(feature_count_);
+  if (deep_) {
+    std::vector<double> v(features);
+    for (std::size_t c = 0; c < count; ++c) {
+      for (std::size_t f = 0; f < features; ++f) v[f] = x[f * stride + c];
+      scores[c] = deep_->Evaluate(v.data(), feature_count_);
+    }
+    return;
+  }
+  const std::size_t leaves = std::size_t{1} << depth_;
+  // The block's features rounded to float32 (feature-major), its scores, and the values of the
+  // splits of one level of the current tree (one row per split, the widest level's).
+  std::vector<float> xf(features * kFlatBlock), score(kFlatBlock),
+      value(std::max<std::size_t>(1, leaves / 2) * kFlatBlock), next(value.size());
+  for (std::size_t c0 = 0; c0 < count; c0 += kFlatBlock) {
+    const std::size_t n = std::min(kFlatBlock, count - c0);
+    for (std::size_t f = 0; f < features; ++f) {
+      float* row = xf.data() + f * kFlatBlock;
+      for (std::size_t c = 0; c < n; ++c) row[c] = static_cast<float>(x[f * stride + c0 + c]);
+      std::fill(row + n, row + kFlatBlock, 0.0F);
+    }
+    std::fill(score.begin(), score.end(), base_score_);
+    for (std::size_t t = 0; t < trees_; ++t) {
+      AddBlock(TreeValues(t, xf.data(), value.data(), next.data()), score.data());
+    }
+    for (std::size_t c = 0; c < n; ++c) scores[c0 + c] = static_cast<double>(score[c]);
+  }
+}
+
+const float* FlatTreeEnsemble::TreeValues(std::size_t t, const float* xf, float* value,
+                                          float* next) const {
+  const std::size_t splits = (std::size_t{1} << depth_) - 1;
+  const float* leaf = leaf_.data() + t * (splits + 1);
+  if (depth_ == 0) {
+    std::fill_n(value, kFlatBlock, leaf[0]);
+    return value;
+  }
+  const int* feature = feature_.data() + t * splits;
+  const float* threshold = threshold_.data() + t * splits;
+  const unsigned char* missing_left = missing_left_.data() + t * splits;
+  const auto column = [&](std::size_t k) {
+    return xf + static_cast<std::size_t>(feature[k]) * kFlatBlock;
+  };
+  // The deepest level's splits choose between their leaves.
+  std::size_t width = std::size_t{1} << (depth_ - 1), first = width - 1;
+  for (std::size_t k = 0; k < width; ++k) {
+    SelectLeaf(column(first + k), threshold[first + k], missing_left[first + k] != 0, leaf[2 * k],
+               leaf[2 * k + 1], value + k * kFlatBlock);
+  }
+  // Each level above between its children's values.
+  while (width > 1) {
+    width /= 2;
+    first = width - 1;
+    for (std::size_t k = 0; k < width; ++k) {
+      SelectBySplit(column(first + k), threshold[first + k], missing_left[first + k] != 0,
+                    value + 2 * k * kFlatBlock, value + (2 * k + 1) * kFlatBlock,
+                    next + k * kFlatBlock);
+    }
+    std::swap(value, next);
+  }
+  return value;
 }
 
 std::size_t TreeEnsemble::node_count() const {

@@ -11,6 +11,7 @@
 #include <cstddef>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 
@@ -95,6 +96,9 @@ struct CostWeights {
   /// feature_set().needs_leg_features()); for the paper set a plain dot product with *c.xi (or
   /// the ensemble evaluated on *c.xi), no allocation.
   double Cost(Leg leg, const CandidateValues& c) const;
+  /// costs[k] = Cost(leg, candidates[k]) for every candidate, the same values bit for bit; a
+  /// boosted model scores them all at once (FlatTreeEnsemble).
+  void Costs(Leg leg, std::span<const CandidateValues> candidates, double* costs) const;
 };
 
 /// The weights published in the paper's Table 4, applied as published (docs/LEARNING.md, "The

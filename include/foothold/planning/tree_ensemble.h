@@ -13,6 +13,7 @@
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <optional>
 #include <string_view>
 #include <vector>
 
@@ -95,6 +96,46 @@ struct TreeEnsemble {
 
   /// Exact equality of every field.
   bool operator==(const TreeEnsemble&) const = default;
+};
+
+/// Deepest ensemble FlatTreeEnsemble lays out as perfect trees: 6, XGBoost's default depth (a
+/// perfect tree of depth 6 has 63 splits and 64 leaves). Deeper ensembles it scores one vector at
+/// a time (TreeEnsemble::Evaluate).
+inline constexpr int kMaxFlatTreeDepth = 6;
+
+/// A TreeEnsemble laid out for scoring many feature vectors at once (docs/LEARNING.md, "The
+/// boosted ranker"): every tree padded to a perfect tree of the ensemble's depth (a leaf above
+/// the deepest level repeated under splits whose two sides hold the same value, so every vector
+/// reaches the value it reaches in the tree), the splits and leaves in flat arrays, and the trees
+/// added one after the other over a block of vectors, every split compared for all vectors of the
+/// block and the leaves chosen by selects, without branches. Each score is summed in float32 in
+/// tree order with the features rounded to float32, as TreeEnsemble::Evaluate: the same scores
+/// bit for bit.
+class FlatTreeEnsemble {
+ public:
+  /// Lays out `ensemble`. Precondition: a valid ensemble (TreeEnsemble::Validate).
+  explicit FlatTreeEnsemble(const TreeEnsemble& ensemble);
+
+  int feature_count() const { return feature_count_; }
+
+  /// scores[c] = ensemble.Evaluate(vector c) for c < count, the feature f of vector c at
+  /// x[f * stride + c] (feature-major). Precondition (checked): stride >= count.
+  void Evaluate(const double* x, std::size_t stride, std::size_t count, double* scores) const;
+
+ private:
+  // The value tree t gives each vector of a block (features xf, feature-major rows of the
+  // block), computed in `value` and `next` (a row per split of the widest level): one of them.
+  const float* TreeValues(std::size_t t, const float* xf, float* value, float* next) const;
+
+  int feature_count_{0};
+  int depth_{0};
+  float base_score_{0.0F};
+  std::size_t trees_{0};
+  std::vector<int> feature_;                 // per tree 2^depth - 1 splits, heap order
+  std::vector<float> threshold_;             // the same
+  std::vector<unsigned char> missing_left_;  // the same
+  std::vector<float> leaf_;                  // per tree 2^depth leaves, left to right
+  std::optional<TreeEnsemble> deep_;         // deeper than kMaxFlatTreeDepth: the ensemble
 };
 
 }  // namespace foothold

@@ -5,9 +5,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <functional>
 #include <limits>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -104,6 +106,97 @@ TEST(TreeEnsemble, NanGoesToTheMissingSide) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   // Tree A's root sends NaN left, its node 1 left: 0.5; tree B sends NaN right: 3.
   EXPECT_EQ(e.Evaluate(Vec({nan, nan, 0.0})), 0.5 + 0.5 + 3.0);
+}
+
+// A random tree of at most `depth` levels below the root (preorder: children after parents),
+// splitting on features below `features` at thresholds in [-1, 1].
+int AddRandomSubtree(Tree& tree, int depth, int features, std::mt19937_64& rng) {
+  std::uniform_real_distribution<float> unit(-1.0F, 1.0F);
+  const int index = static_cast<int>(tree.nodes.size());
+  if (depth == 0 || unit(rng) < -0.4F) {
+    tree.nodes.push_back(Leaf(unit(rng)));
+    return index;
+  }
+  tree.nodes.push_back(Split(std::uniform_int_distribution<int>(0, features - 1)(rng), unit(rng),
+                             -1, -1, unit(rng) < 0.0F));
+  const int left = AddRandomSubtree(tree, depth - 1, features, rng);
+  const int right = AddRandomSubtree(tree, depth - 1, features, rng);
+  tree.nodes[static_cast<std::size_t>(index)].left = left;
+  tree.nodes[static_cast<std::size_t>(index)].right = right;
+  return index;
+}
+
+TreeEnsemble RandomEnsemble(int trees, int depth, int features, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  TreeEnsemble e;
+  e.feature_count = features;
+  e.base_score = 0.5F;
+  for (int t = 0; t < trees; ++t) {
+    Tree tree;
+    AddRandomSubtree(tree, depth, features, rng);
+    e.trees.push_back(std::move(tree));
+  }
+  return e;
+}
+
+// Feature-major vectors that meet the thresholds of `e` exactly, just below them as doubles
+// (equal as float32), NaN, infinities and random values.
+std::vector<double> TestVectors(const TreeEnsemble& e, std::size_t count, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::vector<float> thresholds;
+  for (const Tree& t : e.trees) {
+    for (const TreeNode& n : t.nodes) {
+      if (!n.is_leaf()) thresholds.push_back(n.threshold);
+    }
+  }
+  if (thresholds.empty()) thresholds.push_back(0.0F);
+  std::uniform_int_distribution<std::size_t> pick(0, thresholds.size() - 1);
+  std::uniform_int_distribution<int> kind(0, 9);
+  std::uniform_real_distribution<double> unit(-1.5, 1.5);
+  std::vector<double> x(static_cast<std::size_t>(e.feature_count) * count);
+  for (double& v : x) {
+    switch (kind(rng)) {
+      case 0: v = std::numeric_limits<double>::quiet_NaN(); break;
+      case 1: v = kind(rng) < 5 ? std::numeric_limits<double>::infinity() : -1e300; break;
+      case 2: v = static_cast<double>(thresholds[pick(rng)]); break;
+      case 3: v = static_cast<double>(thresholds[pick(rng)]) - 1e-12; break;
+      default: v = unit(rng);
+    }
+  }
+  return x;
+}
+
+TEST(FlatTreeEnsemble, ScoresEqualEvaluateBitForBit) {
+  // Depth 0 (lone leaves) to 7 (beyond kMaxFlatTreeDepth: one vector at a time); trees of
+  // every shape (leaves at any level); 150 vectors: two whole blocks of 64 and a partial one.
+  for (const int depth : {0, 1, 2, 3, kMaxFlatTreeDepth, kMaxFlatTreeDepth + 1}) {
+    const TreeEnsemble e = RandomEnsemble(60, depth, 17, 2019 + depth);
+    ASSERT_NO_THROW(e.Validate("random", 17));
+    const std::size_t count = 150, stride = 151;
+    std::vector<double> x = TestVectors(e, stride, 7 + depth);
+    std::vector<double> scores(count);
+    FlatTreeEnsemble(e).Evaluate(x.data(), stride, count, scores.data());
+    int differ = 0;
+    for (std::size_t c = 0; c < count; ++c) {
+      std::vector<double> v(17);
+      for (std::size_t f = 0; f < 17; ++f) v[f] = x[f * stride + c];
+      const double expected = e.Evaluate(v.data(), 17);
+      if (std::memcmp(&expected, &scores[c], sizeof(double)) != 0) ++differ;
+    }
+    EXPECT_EQ(differ, 0) << "depth " << depth << " (" << e.depth() << ")";
+  }
+}
+
+TEST(FlatTreeEnsemble, HandBuiltTreesAnalytically) {
+  const TreeEnsemble e = HandBuilt();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  // Feature-major: vectors (0, -3, 7), (1 - 1e-12, 0, 0) and (NaN, NaN, 0).
+  const std::vector<double> x = {0.0, 1.0 - 1e-12, nan, -3.0, 0.0, nan, 7.0, 0.0, 0.0};
+  std::vector<double> scores(3);
+  FlatTreeEnsemble(e).Evaluate(x.data(), 3, 3, scores.data());
+  EXPECT_EQ(scores[0], 3.0);
+  EXPECT_EQ(scores[1], 0.5 - 1.0 + 3.0);
+  EXPECT_EQ(scores[2], 0.5 + 0.5 + 3.0);
 }
 
 TEST(TreeEnsemble, ValidateNamesTheTreeAndNode) {
@@ -224,6 +317,41 @@ TEST(BoostedWeights, ExtendedSetEvaluatesTheLegFeatures) {
   const double expected = -trees[Leg::kRB].Evaluate(values);
   EXPECT_EQ(w.Cost(Leg::kRB, c), expected);
   EXPECT_EQ(w.Cost(Leg::kRB, values), expected);
+}
+
+TEST(BoostedWeights, CostsEqualCostForEveryCandidate) {
+  const FeatureSet& set = FeatureSet::Extended();
+  PerLeg<TreeEnsemble> trees;
+  for (const Leg leg : kAllLegs) {
+    trees[leg] = RandomEnsemble(40, 2, set.size(), 11 + static_cast<std::uint64_t>(LegIndex(leg)));
+  }
+  const CostWeights boosted = CostWeights::Boosted(set, trees);
+  CostWeights linear = CostWeights::Zero(set);
+  for (const Leg leg : kAllLegs) linear.ForLeg(leg).setLinSpaced(-1.0, 1.0);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  std::vector<FeatureVector> xi(70);
+  std::vector<LegFeatures> legs(70);
+  std::vector<CandidateValues> c;
+  for (std::size_t k = 0; k < xi.size(); ++k) {
+    for (int f = 0; f < kFeatureCount; ++f) xi[k](f) = unit(rng);
+    legs[k].stance_clearance_m = 0.02 * unit(rng);
+    legs[k].reach_margin_deg = 30.0 * unit(rng);
+    legs[k].edge_distance_ahead_m = unit(rng);
+    legs[k].support.area_m2 = unit(rng);
+    legs[k].support.com_margin_m = unit(rng);
+    c.push_back({&xi[k], &legs[k]});
+  }
+  for (const CostWeights* w : std::vector<const CostWeights*>{&boosted, &linear}) {
+    for (const Leg leg : kAllLegs) {
+      std::vector<double> costs(c.size());
+      w->Costs(leg, c, costs.data());
+      for (std::size_t k = 0; k < c.size(); ++k) {
+        EXPECT_EQ(costs[k], w->Cost(leg, c[k]))
+            << w->model_name() << " " << LegName(leg) << " " << k;
+      }
+    }
+  }
 }
 
 TEST(BoostedWeights, FileRoundTripIsBitExact) {
