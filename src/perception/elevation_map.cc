@@ -144,7 +144,7 @@ const CellMoments& ElevationMap::moments(CellIndex c) const {
 std::optional<double> ElevationMap::elevation(CellIndex c) const {
   const CellMoments& m = moments(c);
   if (m.count == 0) return std::nullopt;
-  return z_ref_ + m.sz / m.count;  // Eq. 10
+  return MeanHeight(m);
 }
 
 std::optional<double> ElevationMap::ElevationAt(const Eigen::Vector2d& p_W) const {

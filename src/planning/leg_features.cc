@@ -183,23 +183,23 @@ class DenseHeights {
     j0_ = std::max(0, a.j);
     cols_ = std::max(0, std::min(g_.cols - 1, b.i) - i0_ + 1);
     rows_ = std::max(0, std::min(g_.rows - 1, b.j) - j0_ + 1);
-    z_.assign(static_cast<std::size_t>(cols_) * rows_, kNaN);
+    z_.resize(static_cast<std::size_t>(cols_) * rows_);
     for (int j = 0; j < rows_; ++j) {
       for (int i = 0; i < cols_; ++i) {
-        if (const std::optional<double> h = map.elevation(CellIndex{i0_ + i, j0_ + j})) {
-          z_[static_cast<std::size_t>(j) * cols_ + i] = *h;
-        }
+        z_[static_cast<std::size_t>(j) * cols_ + i] =
+            map.ElevationLinear(g_.Linear(CellIndex{i0_ + i, j0_ + j}));
       }
     }
   }
   const GridGeometry& grid() const { return g_; }
-  // The heights of the cells (i + di, j + dj) for |di|, |dj| <= reach, as a pointer to (i, j)
-  // and the row stride, when all of them lie in the box; null otherwise.
-  const double* Window(int i, int j, int reach, int* stride) const {
+  // The row stride of the box.
+  int stride() const { return cols_; }
+  // The heights of the cells (i + di, j + dj) for di in [lo.i, hi.i] and dj in [lo.j, hi.j], as
+  // a pointer to (i, j) (rows stride() apart), when all of them lie in the box; null otherwise.
+  const double* Window(int i, int j, CellIndex lo, CellIndex hi) const {
     i -= i0_;
     j -= j0_;
-    if (i < reach || j < reach || i + reach >= cols_ || j + reach >= rows_) return nullptr;
-    *stride = cols_;
+    if (i + lo.i < 0 || j + lo.j < 0 || i + hi.i >= cols_ || j + hi.j >= rows_) return nullptr;
     return &z_[static_cast<std::size_t>(j) * cols_ + i];
   }
   // Height of map cell (i, j); NaN when unmeasured or outside the box.
@@ -286,10 +286,10 @@ struct CorridorCell {
   double distance_m{0.0};  // EdgeAhead's distance to the cell
 };
 
-// The corridor of CorridorOffsets with the reach of its offsets.
+// The corridor of CorridorOffsets with the box of its offsets.
 struct Corridor {
   std::vector<CorridorCell> cells;
-  int reach{0};  // largest |di|, |dj|
+  CellIndex lo{0, 0}, hi{0, 0};  // smallest and largest di, dj
 };
 
 // The corridor cells nearer than edge_range_m, nearest first, for a foothold at the centre of a
@@ -315,9 +315,10 @@ Corridor CorridorOffsets(const RobotModel& model, const GridGeometry& g, const B
   std::stable_sort(out.begin(), out.end(), [](const CorridorCell& a, const CorridorCell& b) {
     return a.distance_m < b.distance_m;
   });
-  Corridor corridor{std::move(out), 0};
+  Corridor corridor{std::move(out), {0, 0}, {0, 0}};
   for (const CorridorCell& c : corridor.cells) {
-    corridor.reach = std::max({corridor.reach, std::abs(c.di), std::abs(c.dj)});
+    corridor.lo = {std::min(corridor.lo.i, c.di), std::min(corridor.lo.j, c.dj)};
+    corridor.hi = {std::max(corridor.hi.i, c.di), std::max(corridor.hi.j, c.dj)};
   }
   return corridor;
 }
@@ -325,10 +326,10 @@ Corridor CorridorOffsets(const RobotModel& model, const GridGeometry& g, const B
 // EdgeAhead of a foothold at the centre of `cell`: the nearest corridor cell that is an edge.
 double EdgeAheadOfCell(const DenseHeights& heights, CellIndex cell, double z,
                        const Corridor& corridor, const LegFeatureOptions& options) {
-  int stride = 0;
-  if (const double* w = heights.Window(cell.i, cell.j, corridor.reach, &stride)) {
+  if (const double* w = heights.Window(cell.i, cell.j, corridor.lo, corridor.hi)) {
+    const std::ptrdiff_t stride = heights.stride();
     for (const CorridorCell& o : corridor.cells) {  // every cell in the box: no bounds checks
-      const double h = w[static_cast<std::ptrdiff_t>(o.dj) * stride + o.di];
+      const double h = w[o.dj * stride + o.di];
       if (std::abs(h - z) > options.edge_step_m) return o.distance_m;  // false for NaN
     }
     return options.edge_range_m;
@@ -462,24 +463,21 @@ void LegHeightGrid::Build(const ElevationMap& map, CellIndex lo, CellIndex hi) {
     for (int i = 0; i < wc; ++i) {
       const CellIndex c{i0_ - reach + i, j0_ - reach + j};
       if (!grid_.Contains(c)) continue;
-      if (const std::optional<double> h = map.elevation(c)) {
-        z[static_cast<std::size_t>(j) * wc + i] = *h;
-      }
+      const double h = map.ElevationLinear(grid_.Linear(c));
+      if (!std::isnan(h)) z[static_cast<std::size_t>(j) * wc + i] = h;
     }
   }
+  // The run of half-width w is that of w - 1 and the two cells w away (max is exact in any
+  // order); every half-width up to the disk's reach.
   std::vector<std::vector<double>> run(static_cast<std::size_t>(reach) + 1);
-  for (int dj = -reach; dj <= reach; ++dj) {
-    const int w = disk.half_width(dj);
+  for (int w = 0; w <= reach; ++w) {
     std::vector<double>& r = run[static_cast<std::size_t>(w)];
-    if (!r.empty()) continue;
-    r.assign(static_cast<std::size_t>(cols_) * wr, -kInf);
+    r.resize(static_cast<std::size_t>(cols_) * wr);
     for (int j = 0; j < wr; ++j) {
       const double* row = &z[static_cast<std::size_t>(j) * wc + reach];
-      for (int i = 0; i < cols_; ++i) {
-        double m = -kInf;
-        for (int di = -w; di <= w; ++di) m = std::max(m, row[i + di]);
-        r[static_cast<std::size_t>(j) * cols_ + i] = m;
-      }
+      double* out = &r[static_cast<std::size_t>(j) * cols_];
+      const double* prev = w == 0 ? row : &run[static_cast<std::size_t>(w - 1)][out - r.data()];
+      for (int i = 0; i < cols_; ++i) out[i] = std::max({prev[i], row[i - w], row[i + w]});
     }
   }
   height_.assign(static_cast<std::size_t>(cols_) * rows_, kNaN);
@@ -785,8 +783,10 @@ void AddEdgeAndSupport(const RobotModel& model, const ElevationMap& map, Leg leg
     lo = lo.cwiseMin(c.p_W_foot.head<2>());
     hi = hi.cwiseMax(c.p_W_foot.head<2>());
   }
-  const double margin = (corridor.reach + 1) * map.resolution_m();
-  const DenseHeights heights(map, lo.array() - margin, hi.array() + margin);
+  // The candidates' box widened by the corridor's offsets and a cell of slack.
+  const double res = map.resolution_m();
+  const DenseHeights heights(map, lo + res * Eigen::Vector2d(corridor.lo.i - 1, corridor.lo.j - 1),
+                             hi + res * Eigen::Vector2d(corridor.hi.i + 1, corridor.hi.j + 1));
   for (std::size_t k = 0; k < candidates.size(); ++k) {
     const Eigen::Vector3d& p = candidates[k].p_W_foot;
     (*out)[k].edge_distance_ahead_m =

@@ -18,11 +18,17 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
+// std::remainder(x, 2 pi): x itself when |x| <= pi (the quotient rounds to 0, ties to even),
+// which is the usual case and needs no division.
+double RemainderTwoPi(double x) {
+  return std::abs(x) <= kPi ? x : std::remainder(x, 2.0 * kPi);
+}
+
 // Representative of `angle_rad` (mod 2 pi) nearest the middle of `range`: inside the range when
 // any representative is, since every valid range is narrower than 360 deg.
 double WrapToRange(double angle_rad, const JointRange& range) {
   const double mid = DegToRad(0.5 * (range.min_deg + range.max_deg));
-  return mid + std::remainder(angle_rad - mid, 2.0 * kPi);
+  return mid + RemainderTwoPi(angle_rad - mid);
 }
 
 // Degrees by which q lies outside the Table 2 ranges (0 when inside).
@@ -36,7 +42,7 @@ double LimitExcess(const RobotModel& model, const JointAngles& q) {
 }
 
 bool SameAngles(const JointAngles& p, const JointAngles& q) {
-  auto same = [](double x, double y) { return std::abs(std::remainder(x - y, 2.0 * kPi)) < 1e-12; };
+  auto same = [](double x, double y) { return std::abs(RemainderTwoPi(x - y)) < 1e-12; };
   return same(p.alpha_rad, q.alpha_rad) && same(p.beta_rad, q.beta_rad) &&
          same(p.gamma_rad, q.gamma_rad);
 }
@@ -69,12 +75,26 @@ std::string DescribeTable2Violations(const RobotModel& model, const JointAngles&
   return out;
 }
 
+// The sines and cosines of Eq. 1 at q, computed once for the foot and the joints.
+struct Eq1Trig {
+  explicit Eq1Trig(const JointAngles& q)
+      : sa(std::sin(q.alpha_rad)),
+        ca(std::cos(q.alpha_rad)),
+        sb(std::sin(q.beta_rad)),
+        cb(std::cos(q.beta_rad)),
+        sgb(std::sin(q.gamma_rad - q.beta_rad)),
+        cgb(std::cos(q.gamma_rad - q.beta_rad)) {}
+  double sa, ca, sb, cb, sgb, cgb;
+};
+
 // Eq. 1 without the check of RequireEq1HipFrames.
-Eigen::Vector3d Eq1Foot(const RobotModel& m, const JointAngles& q) {
+Eigen::Vector3d Eq1Foot(const RobotModel& m, const Eq1Trig& t) {
   // Eq. 1.
-  const double r = m.d * std::sin(q.beta_rad) + m.e * std::sin(q.gamma_rad - q.beta_rad) + m.c;
-  return {m.d * std::cos(q.beta_rad) - m.e * std::cos(q.gamma_rad - q.beta_rad),
-          r * std::sin(q.alpha_rad), -r * std::cos(q.alpha_rad)};
+  const double r = m.d * t.sb + m.e * t.sgb + m.c;
+  return {m.d * t.cb - m.e * t.cgb, r * t.sa, -r * t.ca};
+}
+Eigen::Vector3d Eq1Foot(const RobotModel& m, const JointAngles& q) {
+  return Eq1Foot(m, Eq1Trig(q));
 }
 
 // SolveLegIkHip without the check of RequireEq1HipFrames.
@@ -109,10 +129,11 @@ IkResult Eq1Ik(const RobotModel& m, const Eigen::Vector3d& p_H,
     const double cos_gamma =
         std::clamp((m.d * m.d + m.e * m.e - L * L) / (2.0 * m.d * m.e), -1.0, 1.0);
     const double g1 = std::acos(cos_gamma);
+    const double foot_angle = std::atan2(rho, X);
     for (double gamma : {g1, -g1}) {
       // (X, rho) = R(beta) (d - e cos gamma, e sin gamma).
       const double beta =
-          std::atan2(rho, X) - std::atan2(m.e * std::sin(gamma), m.d - m.e * std::cos(gamma));
+          foot_angle - std::atan2(m.e * std::sin(gamma), m.d - m.e * std::cos(gamma));
       JointAngles q{internal::WrapToRange(alpha, m.alpha_deg),
                     internal::WrapToRange(beta, m.beta_deg),
                     internal::WrapToRange(gamma, m.gamma_deg)};
@@ -140,9 +161,15 @@ IkResult Eq1Ik(const RobotModel& m, const Eigen::Vector3d& p_H,
   }
   const JointAngles* chosen = nullptr;
   double best_score = -1e300;
+  // With a reference, the solution within the limits nearest it; a lone one needs no score
+  // (its score from a finite reference, at least -3, beats the initial one).
+  const bool lone = reference && std::isfinite(reference->alpha_rad) &&
+                    std::isfinite(reference->beta_rad) && std::isfinite(reference->gamma_rad) &&
+                    std::count_if(result.all_solutions.begin(), result.all_solutions.end(),
+                                  [&](const JointAngles& q) { return WithinTable2(m, q); }) == 1;
   for (const JointAngles& q : result.all_solutions) {
     if (!WithinTable2(m, q)) continue;
-    if (!reference) {
+    if (!reference || lone) {
       chosen = &q;
       break;
     }
@@ -378,7 +405,7 @@ class Eq1Legs final : public LegKinematics {
   }
 
   Eigen::Vector3d FootInBody(const RobotModel& m, Leg leg, const JointAngles& q) const override {
-    return HipInBody(m, leg) + HipMirror(leg).cwiseProduct(Eq1Foot(m, q));  // HipToBody
+    return FootInBody(m, leg, Eq1Trig(q));
   }
 
   IkResult FootIkBody(const RobotModel& m, Leg leg, const Eigen::Vector3d& p_B_foot,
@@ -388,14 +415,14 @@ class Eq1Legs final : public LegKinematics {
   }
 
   LegSegments SegmentsInBody(const RobotModel& m, Leg leg, const JointAngles& q) const override {
-    const double sa = std::sin(q.alpha_rad), ca = std::cos(q.alpha_rad);
+    const Eq1Trig t(q);
     // The joints in the hip frame, the partial sums of Eq. 1.
-    const Eigen::Vector3d link_c_end_H(0.0, m.c * sa, -m.c * ca);
-    const double r_knee = m.c + m.d * std::sin(q.beta_rad);
-    const Eigen::Vector3d knee_H(m.d * std::cos(q.beta_rad), r_knee * sa, -r_knee * ca);
+    const Eigen::Vector3d link_c_end_H(0.0, m.c * t.sa, -m.c * t.ca);
+    const double r_knee = m.c + m.d * t.sb;
+    const Eigen::Vector3d knee_H(m.d * t.cb, r_knee * t.sa, -r_knee * t.ca);
     const Eigen::Vector3d hip = HipInBody(m, leg), mirror = HipMirror(leg);
     return LegSegments{hip, hip + mirror.cwiseProduct(link_c_end_H),
-                       hip + mirror.cwiseProduct(knee_H), FootInBody(m, leg, q)};
+                       hip + mirror.cwiseProduct(knee_H), FootInBody(m, leg, t)};
   }
 
   bool FootLinkIsFootPoint() const override { return true; }
@@ -429,7 +456,8 @@ class Eq1Legs final : public LegKinematics {
     const LegSegments seg = SegmentsInBody(m, leg, q);
     return {LegCapsule{1, seg.hip, seg.link_c_end, m.rod_radius, "rod"},
             LegCapsule{2, seg.link_c_end, seg.knee, m.thigh_radius, "thigh"},
-            LegCapsule{3, seg.knee, FootSphereCentreInBody(m, leg, q), m.shank_radius, "shank"}};
+            LegCapsule{3, seg.knee, seg.foot + Eigen::Vector3d(0.0, 0.0, m.foot_radius_m),
+                       m.shank_radius, "shank"}};  // FootSphereCentreInBody
   }
   double MaxCapsuleRadius(const RobotModel& m) const override {
     return std::max({m.rod_radius, m.thigh_radius, m.shank_radius});
@@ -447,6 +475,12 @@ class Eq1Legs final : public LegKinematics {
                      const Eigen::ArrayXd& x, const Eigen::ArrayXd& y, const Eigen::ArrayXd& z,
                      signed char* reach) const override {
     Eq1ReachTest(m, leg, pose, body_z_W).Quick(x, y, z, reach);
+  }
+
+ private:
+  // FootInBody from the sines and cosines of q.
+  Eigen::Vector3d FootInBody(const RobotModel& m, Leg leg, const Eq1Trig& t) const {
+    return HipInBody(m, leg) + HipMirror(leg).cwiseProduct(Eq1Foot(m, t));  // HipToBody
   }
 };
 

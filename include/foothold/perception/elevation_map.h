@@ -146,8 +146,13 @@ class ElevationMap {
   /// ground_elevation by linear index (GridGeometry::Linear), NaN when unknown; unchecked.
   double GroundElevationLinear(std::size_t k) const {
     const CellMoments& m = cells_[k];
-    if (m.count > 0) return z_ref_ + m.sz / m.count;  // Eq. 10
+    if (m.count > 0) return MeanHeight(m);
     return filled_.empty() ? kUnknownHeight : filled_[k];
+  }
+  /// elevation by linear index (GridGeometry::Linear), NaN for an invalid cell; unchecked.
+  double ElevationLinear(std::size_t k) const {
+    const CellMoments& m = cells_[k];
+    return m.count > 0 ? MeanHeight(m) : kUnknownHeight;
   }
   /// The filled layer: one height per cell [m], row-major, NaN where a cell is not filled; empty
   /// when no hole filling was done. A value under a measured cell is never used (source()).
@@ -166,6 +171,8 @@ class ElevationMap {
 
  private:
   static constexpr double kUnknownHeight = std::numeric_limits<double>::quiet_NaN();
+  /// G (Eq. 10) of a cell with points [m].
+  double MeanHeight(const CellMoments& m) const { return z_ref_ + m.sz / m.count; }
   GridGeometry geometry_;
   double z_ref_{0.0};
   std::vector<CellMoments> cells_;
