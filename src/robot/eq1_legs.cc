@@ -16,14 +16,6 @@ namespace foothold {
 namespace internal {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-
-// std::remainder(x, 2 pi): x itself when |x| <= pi (the quotient rounds to 0, ties to even),
-// which is the usual case and needs no division.
-double RemainderTwoPi(double x) {
-  return std::abs(x) <= kPi ? x : std::remainder(x, 2.0 * kPi);
-}
-
 // Representative of `angle_rad` (mod 2 pi) nearest the middle of `range`: inside the range when
 // any representative is, since every valid range is narrower than 360 deg.
 double WrapToRange(double angle_rad, const JointRange& range) {

@@ -46,7 +46,7 @@ double& Angle(JointAngles& q, int k) {
 
 bool SameAngles(const JointAngles& p, const JointAngles& q) {
   for (int k = 0; k < 3; ++k) {
-    if (std::abs(std::remainder(Angle(p, k) - Angle(q, k), 2.0 * kPi)) > 1e-9) return false;
+    if (std::abs(RemainderTwoPi(Angle(p, k) - Angle(q, k))) > 1e-9) return false;
   }
   return true;
 }
@@ -169,6 +169,13 @@ Eigen::Isometry3d SerialLeg::BodyPose(const JointAngles& q, int k) const {
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
   for (int i = 0; i < k; ++i) t = t * TurnAboutLine(joints_[i], Angle(q, i));
   return t;
+}
+
+std::array<Eigen::Isometry3d, 4> SerialLeg::BodyPoses(const JointAngles& q) const {
+  std::array<Eigen::Isometry3d, 4> out;
+  out[0] = Eigen::Isometry3d::Identity();
+  for (int i = 0; i < 3; ++i) out[i + 1] = out[i] * TurnAboutLine(joints_[i], Angle(q, i));
+  return out;
 }
 
 Eigen::Vector3d SerialLeg::Foot(const JointAngles& q) const {

@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <array>
 #include <utility>
 
 #include "foothold/base/error.h"
@@ -76,8 +77,10 @@ class UrdfLegs final : public LegKinematics {
                                          const JointAngles& q) const override {
     const UrdfLeg& l = robot_->leg(leg);
     std::vector<LegCapsule> out = l.shapes;
+    const std::array<Eigen::Isometry3d, 4> poses = l.chain.BodyPoses(q);
     for (LegCapsule& c : out) {
-      const Eigen::Isometry3d t = l.chain.BodyPose(q, c.body);
+      FOOTHOLD_CHECK(c.body >= 0 && c.body <= 3, "body index " << c.body << " outside 0..3");
+      const Eigen::Isometry3d& t = poses[static_cast<std::size_t>(c.body)];
       c.a_B = t * c.a_B;
       c.b_B = t * c.b_B;
     }

@@ -24,6 +24,12 @@ inline constexpr double kRadPerDeg = std::numbers::pi / 180.0;
 /// Degrees per radian, 180 / pi (see kRadPerDeg).
 inline constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 
+/// std::remainder(x, 2 pi) [rad], the representative of x modulo 2 pi nearest 0: x itself when
+/// |x| <= pi (the quotient rounds to 0, a tie to the even 0), without the division.
+inline double RemainderTwoPi(double x) {
+  return std::abs(x) <= std::numbers::pi ? x : std::remainder(x, 2.0 * std::numbers::pi);
+}
+
 /// Planar pose of the robot body in the world (map) frame W.
 struct BodyPose2 {
   /// Body centre O_c projected onto the ground plane, world frame [m].

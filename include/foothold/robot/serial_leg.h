@@ -62,6 +62,8 @@ class SerialLeg {
   /// Pose of body k in B at q: k = 0 is the trunk (identity), k = 1..3 the links moving with
   /// joint k (T_k(q) of the file comment).
   Eigen::Isometry3d BodyPose(const JointAngles& q, int k) const;
+  /// BodyPose(q, k) for k = 0..3, the same values, each product computed once.
+  std::array<Eigen::Isometry3d, 4> BodyPoses(const JointAngles& q) const;
 
   /// The foot link's origin in B at q [m].
   Eigen::Vector3d Foot(const JointAngles& q) const;
