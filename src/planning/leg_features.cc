@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "foothold/base/error.h"
+#include "foothold/base/simd.h"
 #include "foothold/perception/cell_disk.h"
 #include "foothold/planning/checked_selection.h"
 #include "foothold/robot/kinematics.h"
@@ -323,16 +324,34 @@ Corridor CorridorOffsets(const RobotModel& model, const GridGeometry& g, const B
   return corridor;
 }
 
+// The first q < n whose height w[offset[q]] differs from z by more than `step` (never a NaN
+// height); n when there is none. Sixteen cells at a time are tested without a branch, then the
+// block with the first edge cell by cell.
+FOOTHOLD_SIMD_CLONES
+std::size_t FirstEdge(const double* w, const std::ptrdiff_t* offset, std::size_t n, double z,
+                      double step) {
+  constexpr std::size_t kChunk = 16;
+  std::size_t q = 0;
+  for (; q + kChunk <= n; q += kChunk) {
+    int edges = 0;
+    for (std::size_t k = 0; k < kChunk; ++k) edges += std::abs(w[offset[q + k]] - z) > step;
+    if (edges > 0) break;
+  }
+  for (; q < n; ++q) {
+    if (std::abs(w[offset[q]] - z) > step) return q;  // false for NaN
+  }
+  return n;
+}
+
 // EdgeAhead of a foothold at the centre of `cell`: the nearest corridor cell that is an edge.
+// `offsets` are the corridor cells' offsets in `heights` (dj * stride + di).
 double EdgeAheadOfCell(const DenseHeights& heights, CellIndex cell, double z,
-                       const Corridor& corridor, const LegFeatureOptions& options) {
+                       const Corridor& corridor, const std::vector<std::ptrdiff_t>& offsets,
+                       const LegFeatureOptions& options) {
   if (const double* w = heights.Window(cell.i, cell.j, corridor.lo, corridor.hi)) {
-    const std::ptrdiff_t stride = heights.stride();
-    for (const CorridorCell& o : corridor.cells) {  // every cell in the box: no bounds checks
-      const double h = w[o.dj * stride + o.di];
-      if (std::abs(h - z) > options.edge_step_m) return o.distance_m;  // false for NaN
-    }
-    return options.edge_range_m;
+    // Every cell in the box: no bounds checks.
+    const std::size_t q = FirstEdge(w, offsets.data(), offsets.size(), z, options.edge_step_m);
+    return q < offsets.size() ? corridor.cells[q].distance_m : options.edge_range_m;
   }
   for (const CorridorCell& o : corridor.cells) {
     const double h = heights.at(cell.i + o.di, cell.j + o.dj);
@@ -787,10 +806,15 @@ void AddEdgeAndSupport(const RobotModel& model, const ElevationMap& map, Leg leg
   const double res = map.resolution_m();
   const DenseHeights heights(map, lo + res * Eigen::Vector2d(corridor.lo.i - 1, corridor.lo.j - 1),
                              hi + res * Eigen::Vector2d(corridor.hi.i + 1, corridor.hi.j + 1));
+  std::vector<std::ptrdiff_t> offsets;
+  offsets.reserve(corridor.cells.size());
+  for (const CorridorCell& o : corridor.cells) {
+    offsets.push_back(static_cast<std::ptrdiff_t>(o.dj) * heights.stride() + o.di);
+  }
   for (std::size_t k = 0; k < candidates.size(); ++k) {
     const Eigen::Vector3d& p = candidates[k].p_W_foot;
     (*out)[k].edge_distance_ahead_m =
-        EdgeAheadOfCell(heights, candidates[k].cell, p.z(), corridor, options);
+        EdgeAheadOfCell(heights, candidates[k].cell, p.z(), corridor, offsets, options);
     (*out)[k].support = Triangle(leg, p.head<2>(), p_W_feet, pose.p_W_center, options);
   }
 }
