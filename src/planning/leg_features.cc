@@ -31,13 +31,13 @@ void Require(bool ok, const char* option, double value, const std::string& what)
   throw UsageError(out.str());
 }
 
-// Distance from p to the segment a-b in the plane [m].
-double PointSegmentDistance2(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
-                             const Eigen::Vector2d& b) {
+// Squared distance from p to the segment a-b in the plane [m^2].
+double PointSegmentSquaredDistance2(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
+                                    const Eigen::Vector2d& b) {
   const Eigen::Vector2d ab = b - a;
   const double len2 = ab.squaredNorm();
   const double s = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return (a + s * ab - p).norm();
+  return (a + s * ab - p).squaredNorm();
 }
 
 // One stance pose with the cosine and sine of its heading computed once: WorldToBody and
@@ -117,15 +117,14 @@ std::vector<LegCapsule> StanceCapsules(const RobotModel& model, Leg leg,
   return out;
 }
 
-// The xy box of the end points of `capsules`, widened by `margin` [m].
-std::pair<Eigen::Vector2d, Eigen::Vector2d> CapsuleBox(const std::vector<LegCapsule>& capsules,
-                                                       double margin) {
-  Eigen::Vector2d lo = Eigen::Vector2d::Constant(kInf), hi = -lo;
+// The xy box of the end points of capsules, grown by `capsules` (start: lo = +inf, hi = -inf,
+// the empty box).
+void GrowCapsuleBox(const std::vector<LegCapsule>& capsules, Eigen::Vector2d* lo,
+                    Eigen::Vector2d* hi) {
   for (const LegCapsule& c : capsules) {
-    lo = lo.cwiseMin(c.a_B.head<2>()).cwiseMin(c.b_B.head<2>());
-    hi = hi.cwiseMax(c.a_B.head<2>()).cwiseMax(c.b_B.head<2>());
+    *lo = lo->cwiseMin(c.a_B.head<2>()).cwiseMin(c.b_B.head<2>());
+    *hi = hi->cwiseMax(c.a_B.head<2>()).cwiseMax(c.b_B.head<2>());
   }
-  return {lo.array() - margin, hi.array() + margin};
 }
 
 // StanceClearance of one candidate from its stance capsules (empty: unreachable) on `grid`.
@@ -140,14 +139,12 @@ double ClearanceOfStance(const RobotModel& model, const LegHeightGrid& grid,
   return std::clamp(c.clearance_m, -cap, cap);
 }
 
-// The grid the capsules of `stances` need.
-LegHeightGrid GridFor(const RobotModel& model, const ElevationMap& map,
-                      const std::vector<LegCapsule>& capsules) {
-  const double r = LegClearanceRadius(model);
-  if (capsules.empty())
-    return LegHeightGrid(map, r, Eigen::Vector2d(kInf, kInf), Eigen::Vector2d(-kInf, -kInf));
-  const auto [lo, hi] = CapsuleBox(capsules, map.resolution_m());
-  return LegHeightGrid(map, r, lo, hi);
+// The grid that capsules whose end points lie in the xy box lo..hi need: the box widened by a
+// cell (an empty box: an empty grid).
+LegHeightGrid GridFor(const RobotModel& model, const ElevationMap& map, const Eigen::Vector2d& lo,
+                      const Eigen::Vector2d& hi) {
+  const double margin = map.resolution_m();
+  return LegHeightGrid(map, LegClearanceRadius(model), lo.array() - margin, hi.array() + margin);
 }
 
 double MarginOfStance(const RobotModel& model, Leg leg, const std::vector<IkResult>& stance,
@@ -399,17 +396,18 @@ SupportTriangleFeature Triangle(Leg leg, const Eigen::Vector2d& p_W_candidate,
   };
   SupportTriangleFeature out;
   out.area_m2 = 0.5 * std::abs(cross(t[1] - t[0], t[2] - t[0]));
-  double boundary = kInf;
+  double boundary2 = kInf;  // squared; the root of the smallest is the smallest root
   bool has_neg = false, has_pos = false;
   for (int k = 0; k < 3; ++k) {
     const Eigen::Vector2d& a = t[k];
     const Eigen::Vector2d& b = t[(k + 1) % 3];
-    boundary = std::min(boundary, PointSegmentDistance2(p_W_center, a, b));
+    boundary2 = std::min(boundary2, PointSegmentSquaredDistance2(p_W_center, a, b));
     const double side = cross(b - a, p_W_center - a);
     has_neg = has_neg || side < 0.0;
     has_pos = has_pos || side > 0.0;
   }
   const bool inside = !(has_neg && has_pos) && out.area_m2 > 0.0;
+  const double boundary = std::sqrt(boundary2);
   out.com_margin_m = inside ? boundary : -boundary;
   return out;
 }
@@ -573,7 +571,9 @@ double StanceClearance(const RobotModel& model, const ElevationMap& map, Leg leg
   const std::vector<PoseFrame> poses = StancePoses(pose, body_z_W, options);
   const std::vector<LegCapsule> capsules =
       StanceCapsules(model, leg, poses, SolveStance(model, leg, poses, p_W_foot));
-  return ClearanceOfStance(model, GridFor(model, map, capsules), capsules, p_W_foot, options);
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(kInf), hi = -lo;
+  GrowCapsuleBox(capsules, &lo, &hi);
+  return ClearanceOfStance(model, GridFor(model, map, lo, hi), capsules, p_W_foot, options);
 }
 
 double ReachMargin(const RobotModel& model, Leg leg, const BodyPose2& pose, double body_z_W,
@@ -614,15 +614,15 @@ class StanceFeatureSolver {
   void Solve(const std::vector<Eigen::Vector3d>& feet, std::vector<LegFeatures>* out) {
     std::vector<std::vector<IkResult>> stances;
     std::vector<std::vector<LegCapsule>> capsules;
-    std::vector<LegCapsule> all;
+    Eigen::Vector2d lo = Eigen::Vector2d::Constant(kInf), hi = -lo;
     stances.reserve(feet.size());
     capsules.reserve(feet.size());
     for (const Eigen::Vector3d& p : feet) {
       stances.push_back(SolveStance(model_, leg_, poses_, p));
       capsules.push_back(StanceCapsules(model_, leg_, poses_, stances.back()));
-      all.insert(all.end(), capsules.back().begin(), capsules.back().end());
+      GrowCapsuleBox(capsules.back(), &lo, &hi);
     }
-    const LegHeightGrid grid = GridFor(model_, map_, all);
+    const LegHeightGrid grid = GridFor(model_, map_, lo, hi);
     for (std::size_t k = 0; k < feet.size(); ++k) {
       LegFeatures& f = (*out)[k];
       f.reachable = AllSolved(stances[k]);
