@@ -122,10 +122,9 @@ void PadSubtree(const Tree& tree, int node, std::size_t k, int level, int depth,
 // out[c] = the value on the side of a split `x[c]` takes: right[c] when it goes right, else
 // left[c] (x < threshold goes left; NaN to the missing side: x >= threshold is false for NaN,
 // !(x < threshold) true). Branch-free over the block.
-FOOTHOLD_SIMD_CLONES
-void SelectBySplit(const float* __restrict x, float threshold, bool missing_left,
-                   const float* __restrict left, const float* __restrict right,
-                   float* __restrict out) {
+inline void SelectBySplit(const float* __restrict x, float threshold, bool missing_left,
+                          const float* __restrict left, const float* __restrict right,
+                          float* __restrict out) {
   if (missing_left) {
     for (std::size_t c = 0; c < kFlatBlock; ++c) out[c] = x[c] >= threshold ? right[c] : left[c];
   } else {
@@ -134,9 +133,8 @@ void SelectBySplit(const float* __restrict x, float threshold, bool missing_left
 }
 
 // The same with the two leaves `left` and `right` of a split of the deepest level.
-FOOTHOLD_SIMD_CLONES
-void SelectLeaf(const float* __restrict x, float threshold, bool missing_left, float left,
-                float right, float* __restrict out) {
+inline void SelectLeaf(const float* __restrict x, float threshold, bool missing_left, float left,
+                       float right, float* __restrict out) {
   if (missing_left) {
     for (std::size_t c = 0; c < kFlatBlock; ++c) out[c] = x[c] >= threshold ? right : left;
   } else {
@@ -145,9 +143,61 @@ void SelectLeaf(const float* __restrict x, float threshold, bool missing_left, f
 }
 
 // score[c] += value[c] over the block (float32, as XGBoost sums).
-FOOTHOLD_SIMD_CLONES
-void AddBlock(const float* __restrict value, float* __restrict score) {
+inline void AddBlock(const float* __restrict value, float* __restrict score) {
   for (std::size_t c = 0; c < kFlatBlock; ++c) score[c] += value[c];
+}
+
+// The arrays of a FlatTreeEnsemble: per tree 2^depth - 1 splits in heap order, 2^depth leaves.
+struct FlatTrees {
+  const int* feature;
+  const float* threshold;
+  const unsigned char* missing_left;
+  const float* leaf;
+  std::size_t trees;
+  int depth;
+};
+
+// The value tree t gives each vector of a block (features xf, one row of the block per
+// feature), computed in `value` and `next` (a row per split of the widest level): one of them.
+inline const float* TreeValues(const FlatTrees& f, std::size_t t, const float* xf, float* value,
+                               float* next) {
+  const std::size_t splits = (std::size_t{1} << f.depth) - 1;
+  const float* leaf = f.leaf + t * (splits + 1);
+  if (f.depth == 0) {
+    std::fill_n(value, kFlatBlock, leaf[0]);
+    return value;
+  }
+  const int* feature = f.feature + t * splits;
+  const float* threshold = f.threshold + t * splits;
+  const unsigned char* missing_left = f.missing_left + t * splits;
+  const auto column = [&](std::size_t k) {
+    return xf + static_cast<std::size_t>(feature[k]) * kFlatBlock;
+  };
+  // The deepest level's splits choose between their leaves.
+  std::size_t width = std::size_t{1} << (f.depth - 1), first = width - 1;
+  for (std::size_t k = 0; k < width; ++k) {
+    SelectLeaf(column(first + k), threshold[first + k], missing_left[first + k] != 0, leaf[2 * k],
+               leaf[2 * k + 1], value + k * kFlatBlock);
+  }
+  // Each level above between its children's values.
+  while (width > 1) {
+    width /= 2;
+    first = width - 1;
+    for (std::size_t k = 0; k < width; ++k) {
+      SelectBySplit(column(first + k), threshold[first + k], missing_left[first + k] != 0,
+                    value + 2 * k * kFlatBlock, value + (2 * k + 1) * kFlatBlock,
+                    next + k * kFlatBlock);
+    }
+    std::swap(value, next);
+  }
+  return value;
+}
+
+// score[c] += the value of every tree for each vector c of a block, in tree order: one function
+// per instruction set for the whole block, the loops above inlined into it.
+FOOTHOLD_SIMD_CLONES
+void ScoreBlock(const FlatTrees& f, const float* xf, float* value, float* next, float* score) {
+  for (std::size_t t = 0; t < f.trees; ++t) AddBlock(TreeValues(f, t, xf, value, next), score);
 }
 
 }  // namespace
@@ -201,6 +251,8 @@ void FlatTreeEnsemble::Evaluate(const double* x, std::size_t stride, std::size_t
     return;
   }
   const std::size_t leaves = std::size_t{1} << depth_;
+  const FlatTrees trees{
+      feature_.data(), threshold_.data(), missing_left_.data(), leaf_.data(), trees_, depth_};
   // The block's features rounded to float32 (feature-major), its scores, and the values of the
   // splits of one level of the current tree (one row per split, the widest level's).
   std::vector<float> xf(features * kFlatBlock), score(kFlatBlock),
@@ -213,45 +265,9 @@ void FlatTreeEnsemble::Evaluate(const double* x, std::size_t stride, std::size_t
       std::fill(row + n, row + kFlatBlock, 0.0F);
     }
     std::fill(score.begin(), score.end(), base_score_);
-    for (std::size_t t = 0; t < trees_; ++t) {
-      AddBlock(TreeValues(t, xf.data(), value.data(), next.data()), score.data());
-    }
+    ScoreBlock(trees, xf.data(), value.data(), next.data(), score.data());
     for (std::size_t c = 0; c < n; ++c) scores[c0 + c] = static_cast<double>(score[c]);
   }
-}
-
-const float* FlatTreeEnsemble::TreeValues(std::size_t t, const float* xf, float* value,
-                                          float* next) const {
-  const std::size_t splits = (std::size_t{1} << depth_) - 1;
-  const float* leaf = leaf_.data() + t * (splits + 1);
-  if (depth_ == 0) {
-    std::fill_n(value, kFlatBlock, leaf[0]);
-    return value;
-  }
-  const int* feature = feature_.data() + t * splits;
-  const float* threshold = threshold_.data() + t * splits;
-  const unsigned char* missing_left = missing_left_.data() + t * splits;
-  const auto column = [&](std::size_t k) {
-    return xf + static_cast<std::size_t>(feature[k]) * kFlatBlock;
-  };
-  // The deepest level's splits choose between their leaves.
-  std::size_t width = std::size_t{1} << (depth_ - 1), first = width - 1;
-  for (std::size_t k = 0; k < width; ++k) {
-    SelectLeaf(column(first + k), threshold[first + k], missing_left[first + k] != 0, leaf[2 * k],
-               leaf[2 * k + 1], value + k * kFlatBlock);
-  }
-  // Each level above between its children's values.
-  while (width > 1) {
-    width /= 2;
-    first = width - 1;
-    for (std::size_t k = 0; k < width; ++k) {
-      SelectBySplit(column(first + k), threshold[first + k], missing_left[first + k] != 0,
-                    value + 2 * k * kFlatBlock, value + (2 * k + 1) * kFlatBlock,
-                    next + k * kFlatBlock);
-    }
-    std::swap(value, next);
-  }
-  return value;
 }
 
 std::size_t TreeEnsemble::node_count() const {
@@ -262,8 +278,9 @@ std::size_t TreeEnsemble::node_count() const {
 
 int TreeEnsemble::depth() const {
   int deepest = 0;
+  std::vector<int> d;  // per node of one tree; one allocation for all trees
   for (const Tree& tree : trees) {
-    std::vector<int> d(tree.nodes.size(), 0);
+    d.assign(tree.nodes.size(), 0);
     for (std::size_t i = 0; i < tree.nodes.size(); ++i) {
       const TreeNode& node = tree.nodes[i];
       deepest = std::max(deepest, d[i]);

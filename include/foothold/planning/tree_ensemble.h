@@ -123,10 +123,6 @@ class FlatTreeEnsemble {
   void Evaluate(const double* x, std::size_t stride, std::size_t count, double* scores) const;
 
  private:
-  // The value tree t gives each vector of a block (features xf, feature-major rows of the
-  // block), computed in `value` and `next` (a row per split of the widest level): one of them.
-  const float* TreeValues(std::size_t t, const float* xf, float* value, float* next) const;
-
   int feature_count_{0};
   int depth_{0};
   float base_score_{0.0F};
