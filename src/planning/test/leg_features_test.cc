@@ -399,10 +399,12 @@ namespace foothold {
 namespace {
 
 // The candidates of LB's rect region at kPose on `map`, as the selection passes them.
-std::vector<RegionLegCandidate> RegionCandidates(const RobotModel& model, const ElevationMap& map) {
+std::vector<RegionLegCandidate> RegionCandidates(const RobotModel& model, const ElevationMap& map,
+                                                 const BodyPose2& pose = kPose,
+                                                 Leg leg = Leg::kLB) {
   std::vector<RegionLegCandidate> out;
   const GridGeometry& g = map.geometry();
-  const Eigen::Vector2d d = DefaultFoothold(model, kPose, Leg::kLB);
+  const Eigen::Vector2d d = DefaultFoothold(model, pose, leg);
   for (int dj = -10; dj <= 10; ++dj) {
     for (int di = -5; di <= 15; ++di) {
       const auto c = g.CellAt(d + 0.01 * Eigen::Vector2d(di, dj));
@@ -440,6 +442,49 @@ TEST(ComputeRegionLegFeatures, StrideOneEqualsComputeLegFeatures) {
       edges += region[k].edge_distance_ahead_m < o.edge_range_m ? 1 : 0;
     }
     EXPECT_GT(edges, 100);
+  }
+}
+
+// The same on rough terrain (bumps of 15 cm) at headings along and across the grid's axes and
+// oblique to them, for a back and a front leg: the region's corridor search (its box and its
+// blocks of sixteen cells) finds the edges EdgeDistanceAhead finds, and every other feature is
+// the same value.
+TEST(ComputeRegionLegFeatures, StrideOneEqualsComputeLegFeaturesOnRoughTerrainAtAnyHeading) {
+  const auto terrain = MakeRoughTerrain(2019, 0.15, {0.0, 3.0, 0.0, 2.0});
+  const ElevationMap map = test::MapOf(*terrain);
+  LegFeatureOptions o;
+  o.lattice_stride = 1;
+  for (const RobotModel& model : Robots()) {
+    int edges = 0, none = 0;
+    // Not 0 or 180 deg: there EdgeDistanceAhead's row search leaves out the corridor's outermost
+    // rows (exactly a foot radius to the side, which the corridor's definition keeps and the
+    // region finds); StrideOneEqualsComputeLegFeatures covers 0 deg with a riser across D.
+    for (const double heading_deg : {10.0, 37.0, 90.0, 200.0, -135.0}) {
+      const BodyPose2 pose{{1.5, 1.0}, DegToRad(heading_deg)};
+      const auto feet = DefaultFootholds(model, pose);
+      for (const Leg leg : {Leg::kLB, Leg::kRF}) {
+        const std::vector<RegionLegCandidate> cands = RegionCandidates(model, map, pose, leg);
+        std::vector<Eigen::Vector3d> points;
+        for (const RegionLegCandidate& c : cands) points.push_back(c.p_W_foot);
+        const auto region =
+            ComputeRegionLegFeatures(model, map, leg, pose, model.body_height_m, feet, cands, o);
+        const auto exact =
+            ComputeLegFeatures(model, map, leg, pose, model.body_height_m, feet, points, o);
+        ASSERT_EQ(region.size(), cands.size());
+        for (std::size_t k = 0; k < cands.size(); ++k) {
+          SCOPED_TRACE(testing::Message() << heading_deg << " deg, " << LegName(leg) << ", " << k);
+          EXPECT_EQ(region[k].stance_clearance_m, exact[k].stance_clearance_m);
+          EXPECT_EQ(region[k].reach_margin_deg, exact[k].reach_margin_deg);
+          EXPECT_EQ(region[k].reachable, exact[k].reachable);
+          EXPECT_NEAR(region[k].edge_distance_ahead_m, exact[k].edge_distance_ahead_m, 1e-12);
+          EXPECT_EQ(region[k].support.area_m2, exact[k].support.area_m2);
+          EXPECT_EQ(region[k].support.com_margin_m, exact[k].support.com_margin_m);
+          (region[k].edge_distance_ahead_m < o.edge_range_m ? edges : none) += 1;
+        }
+      }
+    }
+    EXPECT_GT(edges, 300) << none;  // both cases, many times
+    EXPECT_GT(none, 50) << edges;
   }
 }
 
