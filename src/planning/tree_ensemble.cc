@@ -92,13 +92,9 @@ void ValidateTree(const Tree& tree, std::size_t t, int feature_count, const std:
   }
 }
 
-}  // namespace
-
-namespace {
-
 // Vectors scored together by FlatTreeEnsemble: 64, so that a block's features (17 of the
-// extended set), its scores and the selects of one tree stay within 8 kB of the first-level
-// cache and every loop over the block has whole AVX2 vectors.
+// extended set: 4 kB), its scores and the selects of one tree stay in the first-level cache and
+// every loop over the block has whole AVX2 vectors.
 constexpr std::size_t kFlatBlock = 64;
 
 // Writes the subtree of `tree` at `node` into the perfect tree of depth `depth` at heap index
