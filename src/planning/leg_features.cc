@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "foothold/base/error.h"
+#include "foothold/base/simd.h"
 #include "foothold/perception/cell_disk.h"
 #include "foothold/planning/checked_selection.h"
 #include "foothold/robot/kinematics.h"
@@ -30,13 +31,13 @@ void Require(bool ok, const char* option, double value, const std::string& what)
   throw UsageError(out.str());
 }
 
-// Distance from p to the segment a-b in the plane [m].
-double PointSegmentDistance2(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
-                             const Eigen::Vector2d& b) {
+// Squared distance from p to the segment a-b in the plane [m^2].
+double PointSegmentSquaredDistance2(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
+                                    const Eigen::Vector2d& b) {
   const Eigen::Vector2d ab = b - a;
   const double len2 = ab.squaredNorm();
   const double s = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return (a + s * ab - p).norm();
+  return (a + s * ab - p).squaredNorm();
 }
 
 // One stance pose with the cosine and sine of its heading computed once: WorldToBody and
@@ -116,15 +117,14 @@ std::vector<LegCapsule> StanceCapsules(const RobotModel& model, Leg leg,
   return out;
 }
 
-// The xy box of the end points of `capsules`, widened by `margin` [m].
-std::pair<Eigen::Vector2d, Eigen::Vector2d> CapsuleBox(const std::vector<LegCapsule>& capsules,
-                                                       double margin) {
-  Eigen::Vector2d lo = Eigen::Vector2d::Constant(kInf), hi = -lo;
+// The xy box of the end points of capsules, grown by `capsules` (start: lo = +inf, hi = -inf,
+// the empty box).
+void GrowCapsuleBox(const std::vector<LegCapsule>& capsules, Eigen::Vector2d* lo,
+                    Eigen::Vector2d* hi) {
   for (const LegCapsule& c : capsules) {
-    lo = lo.cwiseMin(c.a_B.head<2>()).cwiseMin(c.b_B.head<2>());
-    hi = hi.cwiseMax(c.a_B.head<2>()).cwiseMax(c.b_B.head<2>());
+    *lo = lo->cwiseMin(c.a_B.head<2>()).cwiseMin(c.b_B.head<2>());
+    *hi = hi->cwiseMax(c.a_B.head<2>()).cwiseMax(c.b_B.head<2>());
   }
-  return {lo.array() - margin, hi.array() + margin};
 }
 
 // StanceClearance of one candidate from its stance capsules (empty: unreachable) on `grid`.
@@ -139,14 +139,12 @@ double ClearanceOfStance(const RobotModel& model, const LegHeightGrid& grid,
   return std::clamp(c.clearance_m, -cap, cap);
 }
 
-// The grid the capsules of `stances` need.
-LegHeightGrid GridFor(const RobotModel& model, const ElevationMap& map,
-                      const std::vector<LegCapsule>& capsules) {
-  const double r = LegClearanceRadius(model);
-  if (capsules.empty())
-    return LegHeightGrid(map, r, Eigen::Vector2d(kInf, kInf), Eigen::Vector2d(-kInf, -kInf));
-  const auto [lo, hi] = CapsuleBox(capsules, map.resolution_m());
-  return LegHeightGrid(map, r, lo, hi);
+// The grid that capsules whose end points lie in the xy box lo..hi need: the box widened by a
+// cell (an empty box: an empty grid).
+LegHeightGrid GridFor(const RobotModel& model, const ElevationMap& map, const Eigen::Vector2d& lo,
+                      const Eigen::Vector2d& hi) {
+  const double margin = map.resolution_m();
+  return LegHeightGrid(map, LegClearanceRadius(model), lo.array() - margin, hi.array() + margin);
 }
 
 double MarginOfStance(const RobotModel& model, Leg leg, const std::vector<IkResult>& stance,
@@ -183,23 +181,23 @@ class DenseHeights {
     j0_ = std::max(0, a.j);
     cols_ = std::max(0, std::min(g_.cols - 1, b.i) - i0_ + 1);
     rows_ = std::max(0, std::min(g_.rows - 1, b.j) - j0_ + 1);
-    z_.assign(static_cast<std::size_t>(cols_) * rows_, kNaN);
+    z_.resize(static_cast<std::size_t>(cols_) * rows_);
     for (int j = 0; j < rows_; ++j) {
       for (int i = 0; i < cols_; ++i) {
-        if (const std::optional<double> h = map.elevation(CellIndex{i0_ + i, j0_ + j})) {
-          z_[static_cast<std::size_t>(j) * cols_ + i] = *h;
-        }
+        z_[static_cast<std::size_t>(j) * cols_ + i] =
+            map.ElevationLinear(g_.Linear(CellIndex{i0_ + i, j0_ + j}));
       }
     }
   }
   const GridGeometry& grid() const { return g_; }
-  // The heights of the cells (i + di, j + dj) for |di|, |dj| <= reach, as a pointer to (i, j)
-  // and the row stride, when all of them lie in the box; null otherwise.
-  const double* Window(int i, int j, int reach, int* stride) const {
+  // The row stride of the box.
+  int stride() const { return cols_; }
+  // The heights of the cells (i + di, j + dj) for di in [lo.i, hi.i] and dj in [lo.j, hi.j], as
+  // a pointer to (i, j) (rows stride() apart), when all of them lie in the box; null otherwise.
+  const double* Window(int i, int j, CellIndex lo, CellIndex hi) const {
     i -= i0_;
     j -= j0_;
-    if (i < reach || j < reach || i + reach >= cols_ || j + reach >= rows_) return nullptr;
-    *stride = cols_;
+    if (i + lo.i < 0 || j + lo.j < 0 || i + hi.i >= cols_ || j + hi.j >= rows_) return nullptr;
     return &z_[static_cast<std::size_t>(j) * cols_ + i];
   }
   // Height of map cell (i, j); NaN when unmeasured or outside the box.
@@ -286,10 +284,10 @@ struct CorridorCell {
   double distance_m{0.0};  // EdgeAhead's distance to the cell
 };
 
-// The corridor of CorridorOffsets with the reach of its offsets.
+// The corridor of CorridorOffsets with the box of its offsets.
 struct Corridor {
   std::vector<CorridorCell> cells;
-  int reach{0};  // largest |di|, |dj|
+  CellIndex lo{0, 0}, hi{0, 0};  // smallest and largest di, dj
 };
 
 // The corridor cells nearer than edge_range_m, nearest first, for a foothold at the centre of a
@@ -315,23 +313,42 @@ Corridor CorridorOffsets(const RobotModel& model, const GridGeometry& g, const B
   std::stable_sort(out.begin(), out.end(), [](const CorridorCell& a, const CorridorCell& b) {
     return a.distance_m < b.distance_m;
   });
-  Corridor corridor{std::move(out), 0};
+  Corridor corridor{std::move(out), {0, 0}, {0, 0}};
   for (const CorridorCell& c : corridor.cells) {
-    corridor.reach = std::max({corridor.reach, std::abs(c.di), std::abs(c.dj)});
+    corridor.lo = {std::min(corridor.lo.i, c.di), std::min(corridor.lo.j, c.dj)};
+    corridor.hi = {std::max(corridor.hi.i, c.di), std::max(corridor.hi.j, c.dj)};
   }
   return corridor;
 }
 
+// The first q < n whose height w[offset[q]] differs from z by more than `step` (never a NaN
+// height); n when there is none. Sixteen cells at a time are tested without a branch, then the
+// block with the first edge cell by cell.
+FOOTHOLD_SIMD_CLONES
+std::size_t FirstEdge(const double* w, const std::ptrdiff_t* offset, std::size_t n, double z,
+                      double step) {
+  constexpr std::size_t kChunk = 16;
+  std::size_t q = 0;
+  for (; q + kChunk <= n; q += kChunk) {
+    int edges = 0;
+    for (std::size_t k = 0; k < kChunk; ++k) edges += std::abs(w[offset[q + k]] - z) > step;
+    if (edges > 0) break;
+  }
+  for (; q < n; ++q) {
+    if (std::abs(w[offset[q]] - z) > step) return q;  // false for NaN
+  }
+  return n;
+}
+
 // EdgeAhead of a foothold at the centre of `cell`: the nearest corridor cell that is an edge.
+// `offsets` are the corridor cells' offsets in `heights` (dj * stride + di).
 double EdgeAheadOfCell(const DenseHeights& heights, CellIndex cell, double z,
-                       const Corridor& corridor, const LegFeatureOptions& options) {
-  int stride = 0;
-  if (const double* w = heights.Window(cell.i, cell.j, corridor.reach, &stride)) {
-    for (const CorridorCell& o : corridor.cells) {  // every cell in the box: no bounds checks
-      const double h = w[static_cast<std::ptrdiff_t>(o.dj) * stride + o.di];
-      if (std::abs(h - z) > options.edge_step_m) return o.distance_m;  // false for NaN
-    }
-    return options.edge_range_m;
+                       const Corridor& corridor, const std::vector<std::ptrdiff_t>& offsets,
+                       const LegFeatureOptions& options) {
+  if (const double* w = heights.Window(cell.i, cell.j, corridor.lo, corridor.hi)) {
+    // Every cell in the box: no bounds checks.
+    const std::size_t q = FirstEdge(w, offsets.data(), offsets.size(), z, options.edge_step_m);
+    return q < offsets.size() ? corridor.cells[q].distance_m : options.edge_range_m;
   }
   for (const CorridorCell& o : corridor.cells) {
     const double h = heights.at(cell.i + o.di, cell.j + o.dj);
@@ -379,17 +396,18 @@ SupportTriangleFeature Triangle(Leg leg, const Eigen::Vector2d& p_W_candidate,
   };
   SupportTriangleFeature out;
   out.area_m2 = 0.5 * std::abs(cross(t[1] - t[0], t[2] - t[0]));
-  double boundary = kInf;
+  double boundary2 = kInf;  // squared; the root of the smallest is the smallest root
   bool has_neg = false, has_pos = false;
   for (int k = 0; k < 3; ++k) {
     const Eigen::Vector2d& a = t[k];
     const Eigen::Vector2d& b = t[(k + 1) % 3];
-    boundary = std::min(boundary, PointSegmentDistance2(p_W_center, a, b));
+    boundary2 = std::min(boundary2, PointSegmentSquaredDistance2(p_W_center, a, b));
     const double side = cross(b - a, p_W_center - a);
     has_neg = has_neg || side < 0.0;
     has_pos = has_pos || side > 0.0;
   }
   const bool inside = !(has_neg && has_pos) && out.area_m2 > 0.0;
+  const double boundary = std::sqrt(boundary2);
   out.com_margin_m = inside ? boundary : -boundary;
   return out;
 }
@@ -462,24 +480,21 @@ void LegHeightGrid::Build(const ElevationMap& map, CellIndex lo, CellIndex hi) {
     for (int i = 0; i < wc; ++i) {
       const CellIndex c{i0_ - reach + i, j0_ - reach + j};
       if (!grid_.Contains(c)) continue;
-      if (const std::optional<double> h = map.elevation(c)) {
-        z[static_cast<std::size_t>(j) * wc + i] = *h;
-      }
+      const double h = map.ElevationLinear(grid_.Linear(c));
+      if (!std::isnan(h)) z[static_cast<std::size_t>(j) * wc + i] = h;
     }
   }
+  // The run of half-width w is that of w - 1 and the two cells w away (max is exact in any
+  // order); every half-width up to the disk's reach.
   std::vector<std::vector<double>> run(static_cast<std::size_t>(reach) + 1);
-  for (int dj = -reach; dj <= reach; ++dj) {
-    const int w = disk.half_width(dj);
+  for (int w = 0; w <= reach; ++w) {
     std::vector<double>& r = run[static_cast<std::size_t>(w)];
-    if (!r.empty()) continue;
-    r.assign(static_cast<std::size_t>(cols_) * wr, -kInf);
+    r.resize(static_cast<std::size_t>(cols_) * wr);
     for (int j = 0; j < wr; ++j) {
       const double* row = &z[static_cast<std::size_t>(j) * wc + reach];
-      for (int i = 0; i < cols_; ++i) {
-        double m = -kInf;
-        for (int di = -w; di <= w; ++di) m = std::max(m, row[i + di]);
-        r[static_cast<std::size_t>(j) * cols_ + i] = m;
-      }
+      double* out = &r[static_cast<std::size_t>(j) * cols_];
+      const double* prev = w == 0 ? row : &run[static_cast<std::size_t>(w - 1)][out - r.data()];
+      for (int i = 0; i < cols_; ++i) out[i] = std::max({prev[i], row[i - w], row[i + w]});
     }
   }
   height_.assign(static_cast<std::size_t>(cols_) * rows_, kNaN);
@@ -556,7 +571,9 @@ double StanceClearance(const RobotModel& model, const ElevationMap& map, Leg leg
   const std::vector<PoseFrame> poses = StancePoses(pose, body_z_W, options);
   const std::vector<LegCapsule> capsules =
       StanceCapsules(model, leg, poses, SolveStance(model, leg, poses, p_W_foot));
-  return ClearanceOfStance(model, GridFor(model, map, capsules), capsules, p_W_foot, options);
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(kInf), hi = -lo;
+  GrowCapsuleBox(capsules, &lo, &hi);
+  return ClearanceOfStance(model, GridFor(model, map, lo, hi), capsules, p_W_foot, options);
 }
 
 double ReachMargin(const RobotModel& model, Leg leg, const BodyPose2& pose, double body_z_W,
@@ -597,15 +614,15 @@ class StanceFeatureSolver {
   void Solve(const std::vector<Eigen::Vector3d>& feet, std::vector<LegFeatures>* out) {
     std::vector<std::vector<IkResult>> stances;
     std::vector<std::vector<LegCapsule>> capsules;
-    std::vector<LegCapsule> all;
+    Eigen::Vector2d lo = Eigen::Vector2d::Constant(kInf), hi = -lo;
     stances.reserve(feet.size());
     capsules.reserve(feet.size());
     for (const Eigen::Vector3d& p : feet) {
       stances.push_back(SolveStance(model_, leg_, poses_, p));
       capsules.push_back(StanceCapsules(model_, leg_, poses_, stances.back()));
-      all.insert(all.end(), capsules.back().begin(), capsules.back().end());
+      GrowCapsuleBox(capsules.back(), &lo, &hi);
     }
-    const LegHeightGrid grid = GridFor(model_, map_, all);
+    const LegHeightGrid grid = GridFor(model_, map_, lo, hi);
     for (std::size_t k = 0; k < feet.size(); ++k) {
       LegFeatures& f = (*out)[k];
       f.reachable = AllSolved(stances[k]);
@@ -785,12 +802,19 @@ void AddEdgeAndSupport(const RobotModel& model, const ElevationMap& map, Leg leg
     lo = lo.cwiseMin(c.p_W_foot.head<2>());
     hi = hi.cwiseMax(c.p_W_foot.head<2>());
   }
-  const double margin = (corridor.reach + 1) * map.resolution_m();
-  const DenseHeights heights(map, lo.array() - margin, hi.array() + margin);
+  // The candidates' box widened by the corridor's offsets and a cell of slack.
+  const double res = map.resolution_m();
+  const DenseHeights heights(map, lo + res * Eigen::Vector2d(corridor.lo.i - 1, corridor.lo.j - 1),
+                             hi + res * Eigen::Vector2d(corridor.hi.i + 1, corridor.hi.j + 1));
+  std::vector<std::ptrdiff_t> offsets;
+  offsets.reserve(corridor.cells.size());
+  for (const CorridorCell& o : corridor.cells) {
+    offsets.push_back(static_cast<std::ptrdiff_t>(o.dj) * heights.stride() + o.di);
+  }
   for (std::size_t k = 0; k < candidates.size(); ++k) {
     const Eigen::Vector3d& p = candidates[k].p_W_foot;
     (*out)[k].edge_distance_ahead_m =
-        EdgeAheadOfCell(heights, candidates[k].cell, p.z(), corridor, options);
+        EdgeAheadOfCell(heights, candidates[k].cell, p.z(), corridor, offsets, options);
     (*out)[k].support = Triangle(leg, p.head<2>(), p_W_feet, pose.p_W_center, options);
   }
 }
