@@ -370,6 +370,7 @@ void BindSelectFootholds(py::module_& m) {
         }
         WarnIfRadiiTooSmall(options.features, map);
         CheckedSelectionOptions checked;
+        checked.check = LegCheckOptionsForFoot(r);  // the support in the foot's radii
         checked.stance_travel_m = stance_travel_m;
         py::gil_scoped_release release;
         if (fit_body) {
@@ -434,6 +435,7 @@ void BindSelectFootholdsChecked(py::module_& m) {
         options.mode = ParseSelectionMode(mode, "mode");
         WarnIfRadiiTooSmall(options.features, map);
         CheckedSelectionOptions checked;
+        checked.check = LegCheckOptionsForFoot(r);  // the support in the foot's radii
         checked.stance_travel_m = stance_travel_m;
         CheckedSelectionResult result;
         {

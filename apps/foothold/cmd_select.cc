@@ -155,6 +155,7 @@ std::function<int()> SetupSelect(CLI::App& app) {
     std::optional<CheckedSelectionResult> checked;
     SelectionResult plain;
     if (args->check_legs) {
+      args->checked.check = LegCheckOptionsForFoot(model);  // the support in the foot's radii
       checked = SelectFootholdsChecked(model, map, weights, pose, args->options, args->checked);
     } else {
       plain = SelectFootholds(model, map, weights, pose, args->options);

@@ -38,9 +38,10 @@ struct WalkCommandOptions {
   std::string map{"camera"};
   std::string localisation{"truth"};
   std::string map_uncertainty{"off"};
-  std::string trunk{"level"};       // GaitParams::fit_trunk_tilt
-  std::string balance{"centre"};    // GaitParams::balance_com
-  std::string mixed_filter{"off"};  // TrialOptions::filter_mixed_pixels
+  std::string trunk{"level"};         // GaitParams::fit_trunk_tilt
+  std::string balance{"centre"};      // GaitParams::balance_com
+  std::string mixed_filter{"off"};    // TrialOptions::filter_mixed_pixels
+  std::string support_spread{"off"};  // LegCheckOptions::support_spread_sigmas
   std::string noise{"all"};
   std::string robot;
   std::string terrain{"step"};
@@ -83,6 +84,7 @@ WalkRunKeys RunKeysOf(const WalkCommandOptions& o, const ExperimentOptions& e,
   run.trunk = e.trial.gait.fit_trunk_tilt ? "fitted" : "level";
   run.balance = e.trial.gait.balance_com ? "com" : "centre";
   run.mixed_filter = e.trial.filter_mixed_pixels ? "on" : "off";
+  run.support_spread = o.support_spread;
   run.robot = o.robot.empty() ? std::string("paper") : o.robot;
   run.terrain = o.terrain;
   run.noise = e.trial.noise.EnabledList();
@@ -146,6 +148,9 @@ ExperimentOptions ExperimentOf(const WalkCommandOptions& o) {
   e.trial.gait.fit_trunk_tilt = o.trunk == "fitted";
   e.trial.gait.balance_com = o.balance == "com";
   e.trial.filter_mixed_pixels = o.mixed_filter == "on";
+  if (o.support_spread == "on") {
+    e.trial.strategy.check.support_spread_sigmas = kSupportSpreadSigmasOn;
+  }
   e.trial.noise = noise;
   e.Validate();  // every option, the robot's simulated model included, before any trial runs
   return e;
@@ -255,6 +260,11 @@ std::function<int()> SetupWalk(CLI::App& app) {
                  "on: remove the mixed pixels of every camera frame (points floating between an "
                  "edge and what lies behind it) before the map and the localisation see them; "
                  "default off (docs/SIMULATION.md)")
+      ->check(CLI::IsMember({"on", "off"}));
+  app.add_option("--support-spread", o->support_spread,
+                 "on: the leg check takes each map cell's height as the mean of its points "
+                 "minus and plus two standard deviations of them, so a cell of mixed pixels "
+                 "beyond an edge shows the drop it hides; default off (docs/LEG_CHECK.md)")
       ->check(CLI::IsMember({"on", "off"}));
   app.add_option("--threads", o->threads, "worker threads, 0 to 256 (0: one per core)")
       ->check(IntRange(0, kMaxWalkThreads));

@@ -25,16 +25,25 @@ void Require(bool ok, const char* option, double value, const char* what) {
 struct StatsAccumulator {
   MapHeightStats stats;
   double sum{0.0};
+  double spread_sigmas{0.0};
   void Add(const ElevationMap& map, CellIndex c) {
     ++stats.cells;
     const std::optional<double> z = map.elevation(c);
     if (!z) return;
+    double lo = *z, hi = *z;
+    if (spread_sigmas > 0.0) {
+      const CellMoments& m = map.moments(c);
+      const double mean = m.sz / m.count;
+      const double sd = std::sqrt(std::max(0.0, m.szz / m.count - mean * mean));
+      lo -= spread_sigmas * sd;
+      hi += spread_sigmas * sd;
+    }
     if (stats.valid == 0) {
-      stats.min_z = *z;
-      stats.max_z = *z;
+      stats.min_z = lo;
+      stats.max_z = hi;
     } else {
-      stats.min_z = std::min(stats.min_z, *z);
-      stats.max_z = std::max(stats.max_z, *z);
+      stats.min_z = std::min(stats.min_z, lo);
+      stats.max_z = std::max(stats.max_z, hi);
     }
     ++stats.valid;
     sum += *z;
@@ -57,9 +66,10 @@ double DistanceToSegment(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
 template <typename Inside>
 MapHeightStats CollectInBox(const ElevationMap& map, const Eigen::Vector2d& lo,
                             const Eigen::Vector2d& hi, const Inside& inside,
-                            const Eigen::Vector2d& p_own) {
+                            const Eigen::Vector2d& p_own, double spread_sigmas = 0.0) {
   const GridGeometry& g = map.geometry();
   StatsAccumulator acc;
+  acc.spread_sigmas = spread_sigmas;
   const CellIndex c_lo = g.UncheckedCellAt(lo);
   const CellIndex c_hi = g.UncheckedCellAt(hi);
   const std::optional<CellIndex> own = g.CellAt(p_own);
@@ -96,11 +106,13 @@ double CapsuleClearance(const ElevationMap& map, const Eigen::Vector3d& a, const
 
 }  // namespace
 
-MapHeightStats HeightsInDisc(const ElevationMap& map, const Eigen::Vector2d& p_W, double radius_m) {
+MapHeightStats HeightsInDisc(const ElevationMap& map, const Eigen::Vector2d& p_W, double radius_m,
+                             double spread_sigmas) {
   const Eigen::Vector2d r(radius_m, radius_m);
   return CollectInBox(
       map, p_W - r, p_W + r,
-      [&](const Eigen::Vector2d& c) { return (c - p_W).norm() <= radius_m + 1e-9; }, p_W);
+      [&](const Eigen::Vector2d& c) { return (c - p_W).norm() <= radius_m + 1e-9; }, p_W,
+      spread_sigmas);
 }
 
 MapHeightStats HeightsAlongSegment(const ElevationMap& map, const Eigen::Vector2d& a_W,
@@ -121,9 +133,24 @@ void LegCheckOptions::Validate() const {
   Require(non_negative(support_margin_m), "support_margin_m", support_margin_m, "a number >= 0");
   Require(non_negative(support_tolerance_m), "support_tolerance_m", support_tolerance_m,
           "a number >= 0");
+  Require(non_negative(support_spread_sigmas), "support_spread_sigmas", support_spread_sigmas,
+          "a number >= 0");
   Require(support_min_mapped >= 0.0 && support_min_mapped <= 1.0, "support_min_mapped",
           support_min_mapped, "in [0, 1]");
   Require(positive(sample_spacing_m), "sample_spacing_m", sample_spacing_m, "a positive number");
+}
+
+LegCheckOptions LegCheckOptionsForFoot(const RobotModel& model) {
+  LegCheckOptions options;
+  const double r = model.foot_radius_m;
+  if (!(std::isfinite(r) && r > 0.0)) {
+    throw InputError("the leg check needs a robot foot_radius_m > 0, got " + FormatFixed(r, 4));
+  }
+  const double scale = r / RobotModel{}.foot_radius_m;
+  if (scale == 1.0) return options;  // bit for bit the defaults
+  options.support_margin_m *= scale;
+  options.support_tolerance_m *= scale;
+  return options;
 }
 
 std::string_view LegCheckFailureName(LegCheckFailure failure) {
@@ -141,7 +168,8 @@ LegCheckResult CheckLegAgainstMap(const RobotModel& model, const ElevationMap& m
   result.min_clearance_m = std::numeric_limits<double>::infinity();
   // 1. The ground under the foot: level and mapped.
   const MapHeightStats support =
-      HeightsInDisc(map, p_W_foot.head<2>(), model.foot_radius_m + options.support_margin_m);
+      HeightsInDisc(map, p_W_foot.head<2>(), model.foot_radius_m + options.support_margin_m,
+                    options.support_spread_sigmas);
   result.failure = LegCheckFailure::kSupport;
   if (support.valid_fraction() < options.support_min_mapped) {
     result.reason = "support: only " + FormatFixed(100.0 * support.valid_fraction(), 0) +

@@ -970,6 +970,8 @@ TrialOptions TrialOptionsForRobot(const RobotModel& robot) {
   f.ankle_length_m *= s;
   f.edge_min_force_N *= w;
   f.collision_min_force_N *= w;
+  // The leg check's support disc and tolerance in foot radii (LegCheckOptionsForFoot).
+  o.strategy.check = LegCheckOptionsForFoot(robot);
   SelectionOptions& sel = o.strategy.selection;
   sel.ahead_m *= s;
   sel.behind_m *= s;

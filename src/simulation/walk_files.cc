@@ -86,6 +86,10 @@ void ReadScene(const OJson& j, std::string_view what, WalkRunKeys& run) {
   if (run.mixed_filter != "on" && run.mixed_filter != "off") {
     internal::BadKey(what, "mixed_filter", "is neither on nor off");
   }
+  run.support_spread = internal::StringAt(j, "support_spread", what);
+  if (run.support_spread != "on" && run.support_spread != "off") {
+    internal::BadKey(what, "support_spread", "is neither on nor off");
+  }
   run.terrain = internal::StringAt(j, "terrain", what);
   if (run.terrain != "step" && run.terrain != "flat") {
     internal::BadKey(what, "terrain", "is neither step nor flat");
@@ -122,6 +126,7 @@ OJson WalkRunKeysToJson(const WalkRunKeys& run) {
   j["trunk"] = run.trunk;
   j["balance"] = run.balance;
   j["mixed_filter"] = run.mixed_filter;
+  j["support_spread"] = run.support_spread;
   j["robot"] = run.robot;
   j["terrain"] = run.terrain;
   j["noise"] = run.noise;

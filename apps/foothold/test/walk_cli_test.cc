@@ -170,7 +170,7 @@ TEST(WalkCli, Go1BalancingItsCentreOfMassCrossesTheStep) {
 }
 
 // --mixed-filter on removes mixed pixels from the camera's frames over the step, counts them per
-// trial and records the run key; off removes none.
+// trial and records the run key; off removes none. --support-spread's run key is recorded too.
 TEST(WalkCli, TheMixedPixelFilterIsCountedAndRecorded) {
   for (const std::string filter : {"off", "on"}) {
     const std::string out = ScratchPath("walk_mixed_" + filter);
@@ -178,11 +178,12 @@ TEST(WalkCli, TheMixedPixelFilterIsCountedAndRecorded) {
     const CliRun r = RunCli(
         "walk --strategy rect+check --trials 1 --seed 1 --threads 1 --quiet "
         "--mixed-filter " +
-        filter + " --out " + out);
+        filter + " --support-spread " + filter + " --out " + out);
     ASSERT_EQ(r.status, 0) << r.err;
     std::ifstream in(out + "/trials.json");
     const auto j = nlohmann::json::parse(in);
     EXPECT_EQ(j["mixed_filter"], filter);
+    EXPECT_EQ(j["support_spread"], filter);
     const int removed = j["trials"][0]["mixed_pixels_removed"].get<int>();
     if (filter == "on")
       EXPECT_GT(removed, 100);
@@ -192,6 +193,9 @@ TEST(WalkCli, TheMixedPixelFilterIsCountedAndRecorded) {
   const CliRun bad = RunCli("walk --strategy static --trials 1 --mixed-filter yes");
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.err.find("--mixed-filter"), std::string::npos) << bad.err;
+  const CliRun bad_spread = RunCli("walk --strategy static --trials 1 --support-spread 2");
+  EXPECT_EQ(bad_spread.status, 2);
+  EXPECT_NE(bad_spread.err.find("--support-spread"), std::string::npos) << bad_spread.err;
 }
 
 TEST(WalkCli, Go1WalksOnFlatGround) {

@@ -36,8 +36,11 @@ struct MapHeightStats {
 };
 
 /// Stats of the cells whose centres lie within `radius_m` of `p_W` [m] (at least the cell under
-/// it, when `p_W` is on the grid).
-MapHeightStats HeightsInDisc(const ElevationMap& map, const Eigen::Vector2d& p_W, double radius_m);
+/// it, when `p_W` is on the grid). With `spread_sigmas` > 0, min_z and max_z are the least of
+/// each cell's height minus and the greatest plus that many standard deviations of its points'
+/// heights (LegCheckOptions::support_spread_sigmas); mean_z stays the cells' mean.
+MapHeightStats HeightsInDisc(const ElevationMap& map, const Eigen::Vector2d& p_W, double radius_m,
+                             double spread_sigmas = 0.0);
 
 /// Stats of the cells whose centres lie within `radius_m` of the segment a_W-b_W [m] (at least
 /// the cell under a_W, when it is on the grid).
@@ -60,6 +63,11 @@ struct LegCheckOptions {
   double support_tolerance_m{0.02};
   /// ... and at least this fraction of them must be mapped (in [0, 1]).
   double support_min_mapped{0.6};
+  /// ... with each cell's height taken as the mean of its points minus (for a drop) and plus
+  /// (for a rise) this many standard deviations of their heights (>= 0; 0: the mean, Eq. 10). A
+  /// cell of mixed pixels, points smeared between an edge and the ground behind it, has a spread
+  /// that a surface the camera measures has not (docs/LEG_CHECK.md, "The spread of a cell").
+  double support_spread_sigmas{0.0};
   /// Spacing of the sample points along the thigh and shank axes [m].
   double sample_spacing_m{0.02};
 
@@ -67,6 +75,20 @@ struct LegCheckOptions {
   /// spacing is not positive, or support_min_mapped lies outside [0, 1].
   void Validate() const;
 };
+
+/// The default options for `model`'s foot: the support lengths (support_margin_m and
+/// support_tolerance_m) are given for the paper robot's 3 cm foot (RobotModel{}.foot_radius_m) and
+/// scale with the foot's radius, so the support disc and the largest rise or drop in it are the
+/// same in foot radii for every robot: the contact of a sphere with an edge, and the angle of its
+/// normal that makes a foot rest on that edge (FailureThresholds::edge_normal_tilt_deg), are the
+/// same at every size. The leg's clearances and the sample spacing stay the defaults. The
+/// paper's robot and any robot with a 3 cm foot get LegCheckOptions{} exactly. Throws
+/// InputError when the model's foot radius is not a positive number.
+LegCheckOptions LegCheckOptionsForFoot(const RobotModel& model);
+
+/// LegCheckOptions::support_spread_sigmas of `walk --support-spread on`: two standard
+/// deviations, about 95 % of a normal spread.
+inline constexpr double kSupportSpreadSigmasOn = 2.0;
 
 /// A body pose at which a leg must clear the terrain with its foot on the candidate foothold.
 struct CheckPose {

@@ -36,6 +36,8 @@ struct WalkRunKeys {
   std::string balance{"centre"};
   /// "on" or "off": TrialOptions::filter_mixed_pixels (--mixed-filter).
   std::string mixed_filter{"off"};
+  /// "on" or "off": the leg check's support_spread_sigmas (--support-spread).
+  std::string support_spread{"off"};
   std::string robot{"paper"};                ///< The --robot value, "paper" for the built-in robot.
   std::string terrain{"step"};               ///< "step" or "flat".
   std::string noise{"range,mixed,dropout"};  ///< TofNoiseOptions::EnabledList.
@@ -49,8 +51,8 @@ std::string WeightsHash(const CostWeights& weights);
 
 /// The keys as JSON, in the order both files write them: "seed", "trials_per_strategy",
 /// "strategy_names", "weights", "weights_hash" (null when empty), "map", "localisation", "robot",
-/// "map_uncertainty", "trunk", "balance", "mixed_filter", "terrain",
-/// "noise".
+/// "map_uncertainty", "trunk", "balance", "mixed_filter", "support_spread",
+/// "terrain", "noise".
 nlohmann::ordered_json WalkRunKeysToJson(const WalkRunKeys& run);
 
 /// Reads those keys of `j` (other keys are ignored); InputError naming `what` and the key.

@@ -106,6 +106,65 @@ TEST(LegCheck, SupportRejectsARiserNextToTheFootAndAnEdgeUnderIt) {
   EXPECT_NE(top.failure, LegCheckFailure::kSupport) << top.reason;
 }
 
+TEST(LegCheck, TheSupportScalesWithTheFootRadius) {
+  // The paper robot's 3 cm foot keeps the defaults bit for bit.
+  const LegCheckOptions paper = LegCheckOptionsForFoot(RobotModel{});
+  const LegCheckOptions defaults;
+  EXPECT_EQ(paper.support_margin_m, defaults.support_margin_m);
+  EXPECT_EQ(paper.support_tolerance_m, defaults.support_tolerance_m);
+  // A 2 cm foot (Go1's): two thirds of the 1.5 cm margin and of the 2 cm tolerance; the leg's
+  // clearances and the mapped share are not the foot's.
+  RobotModel small;
+  small.foot_radius_m = 0.02;
+  const LegCheckOptions o = LegCheckOptionsForFoot(small);
+  EXPECT_NEAR(o.support_margin_m, 0.01, 1e-15);
+  EXPECT_NEAR(o.support_tolerance_m, 0.02 * 2.0 / 3.0, 1e-15);
+  EXPECT_EQ(o.clearance_m, defaults.clearance_m);
+  EXPECT_EQ(o.obstacle_above_foot_m, defaults.obstacle_above_foot_m);
+  EXPECT_EQ(o.support_min_mapped, defaults.support_min_mapped);
+  EXPECT_EQ(o.sample_spacing_m, defaults.sample_spacing_m);
+  // A drop of 1.5 cm 2 cm from the foothold, within both robots' support discs (4.5 cm and
+  // 3 cm): level enough for the 3 cm foot (2 cm tolerance), a drop for the 2 cm one (1.33 cm).
+  const ElevationMap map = MapOfFunction([](double x, double) { return x >= 1.10 ? -0.015 : 0.0; });
+  const std::vector<CheckPose> none;
+  const Eigen::Vector3d p = Foot(1.085, 1.305);
+  EXPECT_NE(CheckLegAgainstMap(RobotModel{}, map, Leg::kLB, p, none, paper).failure,
+            LegCheckFailure::kSupport);
+  const LegCheckResult r = CheckLegAgainstMap(small, map, Leg::kLB, p, none, o);
+  EXPECT_EQ(r.failure, LegCheckFailure::kSupport);
+  EXPECT_EQ(r.reason, "support: a drop of 0.015 m under the foot");
+  small.foot_radius_m = 0.0;
+  EXPECT_THROW(LegCheckOptionsForFoot(small), InputError);
+}
+
+TEST(LegCheck, TheSpreadOfACellsPointsCountsWhenAsked) {
+  // Flat ground; the cell 2 cm ahead of the foothold also holds four points 3 cm below (or
+  // above) it: 8 points, mean -1.5 cm (+1.5 cm), standard deviation 1.5 cm.
+  const RobotModel model;
+  const std::vector<CheckPose> none;
+  const Eigen::Vector3d p = Foot(1.085, 1.305);
+  for (const double dz : {-0.03, 0.03}) {
+    ElevationMap map = MapOfFunction(Flat);
+    for (int k = 0; k < 4; ++k) map.AddPoint({1.102 + 0.002 * k, 1.305, dz});
+    const MapHeightStats mean = HeightsInDisc(map, p.head<2>(), 0.045);
+    const MapHeightStats spread = HeightsInDisc(map, p.head<2>(), 0.045, 2.0);
+    EXPECT_NEAR(dz < 0 ? mean.min_z : mean.max_z, dz / 2, 1e-12);
+    EXPECT_NEAR(dz < 0 ? spread.min_z : spread.max_z, dz / 2 + (dz < 0 ? -0.03 : 0.03), 1e-12);
+    EXPECT_NEAR(spread.mean_z, mean.mean_z, 1e-15);
+    // 1.5 cm from the mean: within the 2 cm tolerance; 4.5 cm with two deviations: not.
+    LegCheckOptions o;
+    EXPECT_TRUE(CheckLegAgainstMap(model, map, Leg::kLB, p, none, o).ok);
+    o.support_spread_sigmas = 2.0;
+    const LegCheckResult r = CheckLegAgainstMap(model, map, Leg::kLB, p, none, o);
+    EXPECT_EQ(r.failure, LegCheckFailure::kSupport);
+    EXPECT_EQ(r.reason, dz < 0 ? "support: a drop of 0.045 m under the foot"
+                               : "support: a rise of 0.045 m next to the foot");
+  }
+  LegCheckOptions bad;
+  bad.support_spread_sigmas = -1.0;
+  EXPECT_THROW(bad.Validate(), InputError);
+}
+
 TEST(LegCheck, SupportRejectsUnmappedGround) {
   // Flat ground, unmapped within 3 cm of (1.025, 1.305): of the cells within
   // foot_radius + support_margin_m = 4.5 cm of it, fewer than support_min_mapped = 60 % are
