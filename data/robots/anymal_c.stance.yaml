@@ -13,18 +13,7 @@ nominal_joints_deg:
   RF: [0.0, 39.9641, -58.3696]
   LB: [0.0, -39.9641, 58.3696]
   RB: [0.0, -39.9641, 58.3696]
-# The crawl gait and the simulated servos (docs/SIMULATION.md, "The gait keys"). ANYmal C is
-# 52.1 kg; lengths are about the paper robot's times 0.89 (its usual standing height 0.549 m
-# over 0.62 m), forces its weight's share; the servo gain keeps the stance sag of the
-# paper's robot; each joint's torque limit is its URDF effort limit (80 N m), as no
-# max_torque key is given.
-gait:
-  stride: 0.18
-  swing_height: 0.05
-  min_swing_height: 0.02
-  stability_margin: 0.045
-  max_raise: 0.09
-  touchdown_force: 20
-  servo_kp: 8000
-  servo_damping: 80
-  armature: 0.005
+# The crawl gait and the simulated servos (docs/SIMULATION.md, "The gait keys") are left to their
+# rule: every length the paper robot's times L = 0.52 / 0.62 m (this stance's body height over
+# the paper's), every force its times M = 52.1 / 116.2 kg, and each joint's torque limit its
+# URDF effort limit (80 N m). A `gait:` mapping here would replace the value of each key it names.

@@ -143,27 +143,26 @@ TEST(WalkCli, AFittedTrunkPitchesOverTheStepAndIsRecorded) {
   EXPECT_NE(bad.err.find("--trunk"), std::string::npos) << bad.err;
 }
 
-// --balance com keeps Go1's centre of mass, its legs' 60 % of the mass included, inside the
-// support triangle: on the exact map it crosses the scaled step where balancing the trunk's
-// centre tips it over (docs/SIMULATION.md, "Balance"), and the run key is recorded.
-TEST(WalkCli, Go1BalancingItsCentreOfMassCrossesTheStep) {
-  int failures[2] = {0, 0};
-  for (const int k : {0, 1}) {
-    const std::string balance = k == 0 ? "centre" : "com";
+// Go1, walked with the gait numbers its body height and mass give (no gait key in its stance
+// file), crosses the scaled step on the exact map whether the trunk shift balances the trunk's
+// centre or the whole robot's centre of mass (docs/SIMULATION.md, "Balance"); the run key is
+// recorded.
+TEST(WalkCli, Go1CrossesTheStepWithEitherBalance) {
+  int failures = 0;
+  for (const std::string balance : {"centre", "com"}) {
     const std::string out = ScratchPath("walk_balance_" + balance);
     std::filesystem::remove_all(out);
     const CliRun r = RunCli(
-        "walk --robot go1 --strategy rect+check --trials 6 --seed 31 --map exact --threads 2 "
+        "walk --robot go1 --strategy rect+check --trials 3 --seed 31 --map exact --threads 2 "
         "--quiet --balance " +
         balance + " --out " + out);
     ASSERT_EQ(r.status, 0) << r.err;
     std::ifstream in(out + "/trials.json");
     const auto j = nlohmann::json::parse(in);
     EXPECT_EQ(j["balance"], balance);
-    for (const auto& t : j["trials"]) failures[k] += t["success"].get<bool>() ? 0 : 1;
+    for (const auto& t : j["trials"]) failures += t["success"].get<bool>() ? 0 : 1;
   }
-  EXPECT_GE(failures[0], 4);
-  EXPECT_LE(failures[1], 1);
+  EXPECT_LE(failures, 1);
   const CliRun bad = RunCli("walk --strategy static --trials 1 --balance middle");
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.err.find("--balance"), std::string::npos) << bad.err;

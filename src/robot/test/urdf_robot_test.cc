@@ -464,14 +464,15 @@ TEST(UrdfRobot, TheGaitKeysOfTheStanceFileAreKept) {
   EXPECT_DOUBLE_EQ(*model.kinematics->Urdf()->gait.stride_m, 0.12);
   EXPECT_DOUBLE_EQ(*model.kinematics->Urdf()->gait.servo_kp_Nm_per_rad, 250.0);
   EXPECT_FALSE(model.kinematics->Urdf()->gait.swing_height_m.has_value());
-  // The shipped robots give every key but max_torque: their joints' URDF effort limits apply.
+  // The shipped robots give no gait key: every number is the rule's (docs/SIMULATION.md, "The gait
+  // keys"), and their joints' URDF effort limits apply.
   for (const char* name : {"go1", "anymal_c"}) {
     const RobotModel shipped = LoadRobotModel(name);  // keeps the robot its gait belongs to
     const UrdfGait& g = shipped.kinematics->Urdf()->gait;
     for (const auto& v : {g.stride_m, g.swing_height_m, g.min_swing_height_m, g.stability_margin_m,
                           g.max_raise_m, g.touchdown_force_N, g.servo_kp_Nm_per_rad,
                           g.servo_damping_Nms_per_rad, g.armature_kgm2}) {
-      EXPECT_TRUE(v.has_value()) << name;
+      EXPECT_FALSE(v.has_value()) << name;
     }
     EXPECT_FALSE(g.max_torque_Nm.has_value()) << name;
     for (const Leg leg : kAllLegs) {

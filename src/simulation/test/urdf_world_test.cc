@@ -123,7 +123,7 @@ TEST(UrdfWorldJoints, AJointRangeIsTheUrdfs) {
   const int hip = mj_name2id(m, mjOBJ_JOINT, JointName(Leg::kLF, 0).c_str());
   EXPECT_NEAR(m->jnt_range[2 * hip], -0.863, 1e-12);
   EXPECT_NEAR(m->jnt_range[2 * hip + 1], 0.863, 1e-12);
-  // The servos: the stance file's gain, and each joint's URDF effort limit as its torque limit
+  // The servos: the scaled gain, and each joint's URDF effort limit as its torque limit
   // (go1.urdf: effort 23.7 for the hip and thigh joints, 35.55 for the calf).
   const RobotSimParams p = EffectiveSimParams(model);
   const int act = mj_name2id(m, mjOBJ_ACTUATOR, JointName(Leg::kRF, 2).c_str());
@@ -132,7 +132,10 @@ TEST(UrdfWorldJoints, AJointRangeIsTheUrdfs) {
   const int thigh = mj_name2id(m, mjOBJ_ACTUATOR, JointName(Leg::kRF, 1).c_str());
   EXPECT_DOUBLE_EQ(m->actuator_forcerange[2 * thigh], -23.7);
   EXPECT_DOUBLE_EQ(m->actuator_forcerange[2 * thigh + 1], 23.7);
-  EXPECT_DOUBLE_EQ(p.kp_Nm_per_rad, *model.kinematics->Urdf()->gait.servo_kp_Nm_per_rad);
+  // The shipped stance file gives no servo_kp: the paper's gain scaled (20000 M L N m/rad).
+  EXPECT_FALSE(model.kinematics->Urdf()->gait.servo_kp_Nm_per_rad.has_value());
+  const RobotScale scale = RobotScaleOf(model);
+  EXPECT_NEAR(p.kp_Nm_per_rad, RobotSimParams{}.kp_Nm_per_rad * scale.mass * scale.length, 1e-9);
   // A stance file's max_torque sets every joint's limit.
   RobotModel capped = model;
   auto robot = std::make_shared<UrdfRobot>(*model.kinematics->Urdf());

@@ -16,6 +16,7 @@
 #include "foothold/simulation/experiment.h"
 #include "foothold/simulation/foothold_strategy.h"
 #include "foothold/simulation/gait.h"
+#include "foothold/simulation/robot_mjcf.h"
 #include "foothold/simulation/trial.h"
 #include "foothold/simulation/walk_map.h"
 #include "foothold_testing/function_maps.h"
@@ -269,10 +270,12 @@ TEST(Gait, Go1WalksOnFlatGroundWithTheOptionsScaledToIt) {
   const RobotModel go1 = LoadRobotModel("go1");
   const TrialOptions o = TrialOptionsForRobot(go1);
   const double s = go1.body_height_m / 0.62;
-  // The stance file's keys, and the paper's numbers scaled where it gives none.
-  EXPECT_DOUBLE_EQ(o.gait.stride_m, 0.09);
-  EXPECT_DOUBLE_EQ(o.gait.swing_clearance_m, 0.03);
-  EXPECT_DOUBLE_EQ(o.gait.touchdown_force_N, 5.0);
+  const double m = RobotScaleOf(go1).mass;
+  EXPECT_NEAR(m, 13.1005 / 116.2, 1e-4);  // the URDF's mass over the simulated paper robot's
+  // The shipped stance file gives no gait key: the paper's numbers scaled.
+  EXPECT_NEAR(o.gait.stride_m, 0.20 * s, 1e-12);
+  EXPECT_NEAR(o.gait.swing_clearance_m, 0.05 * s, 1e-12);
+  EXPECT_NEAR(o.gait.touchdown_force_N, 40.0 * m, 1e-12);
   EXPECT_NEAR(o.step_height_m, 0.10 * s, 1e-12);
   EXPECT_NEAR(o.step_depth_m, 0.30 * s, 1e-12);
   EXPECT_NEAR(o.flat_goal_m, 1.0 * s, 1e-12);
@@ -285,7 +288,7 @@ TEST(Gait, Go1WalksOnFlatGroundWithTheOptionsScaledToIt) {
   const TrialResult r = RunTrial(scene, Strategy::kStatic, PaperWeights(), o, &rec);
   ASSERT_TRUE(r.success) << FailureCauseName(r.failure.cause) << ": " << r.failure.detail;
   EXPECT_GE(r.distance_m, o.flat_goal_m - 0.01);
-  EXPECT_GE(r.swings, 16);  // 0.285 m at 0.09 m a cycle of four swings
+  EXPECT_GE(r.swings, 16);  // 0.285 m at 0.092 m a cycle of four swings
   EXPECT_LT(r.max_abs_roll_deg, 3.0);
   EXPECT_LT(r.max_abs_pitch_deg, 3.0);
   EXPECT_GT(r.min_stability_margin_m, 0.0);
