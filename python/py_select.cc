@@ -328,8 +328,12 @@ void BindSelectFootholds(py::module_& m) {
          double average_radius_m, bool check_reachability, std::optional<double> body_z,
          double max_slope_deg, double max_height_spread_m, std::optional<double> spread_radius_m,
          bool allow_filled, double pitch_deg, double roll_deg, bool check_legs,
-         double stance_travel_m, const py::object& radii_m, bool fit_body) {
+         double stance_travel_m, const py::object& radii_m, bool fit_body, bool support_spread) {
         BodyPose2 pose = PoseArgs(center, heading_deg, heading_rad);
+        if (support_spread && !check_legs) {
+          throw InputError(
+              "support_spread: it is the leg check's; it cannot be given with check_legs=False");
+        }
         if (fit_body && (pitch_deg != 0.0 || roll_deg != 0.0 || body_z)) {
           throw InputError(
               "fit_body: it chooses the pitch, roll and body height; give none of "
@@ -371,6 +375,7 @@ void BindSelectFootholds(py::module_& m) {
         WarnIfRadiiTooSmall(options.features, map);
         CheckedSelectionOptions checked;
         checked.check = LegCheckOptionsForFoot(r);  // the support in the foot's radii
+        if (support_spread) checked.check.support_spread_sigmas = kSupportSpreadSigmasOn;
         checked.stance_travel_m = stance_travel_m;
         py::gil_scoped_release release;
         if (fit_body) {
@@ -396,10 +401,13 @@ void BindSelectFootholds(py::module_& m) {
       py::arg("pitch_deg") = 0.0, py::arg("roll_deg") = 0.0, py::arg("check_legs") = true,
       py::arg("stance_travel_m") = CheckedSelectionOptions{}.stance_travel_m,
       py::arg("radii_m") = py::none(), py::arg("fit_body") = false,
+      py::arg("support_spread") = false,
       "Selects a foothold per leg (Section 6.1) on `emap` around the default footholds of the "
       "body at `center` (x, y) [m] with exactly one of heading_deg [deg] / heading_rad [rad], as "
       "`foothold select` does: with check_legs=True (the default) the best candidate whose leg "
       "clears the map over the stance of stance_travel_m [m] (docs/LEG_CHECK.md; "
+      "support_spread=True: each cell's height there minus and plus two standard deviations of "
+      "its points, as `select --support-spread on`; "
       "select_footholds_checked also returns each leg's check), with check_legs=False the best "
       "by cost alone, the paper's selection, which may be a foothold the leg cannot keep. weights: "
       "CostWeights, 'paper', 'default', a weights file or a "
@@ -427,7 +435,8 @@ void BindSelectFootholdsChecked(py::module_& m) {
       "select_footholds_checked",
       [](const ElevationMap& map, const py::object& weights, const py::object& center,
          std::optional<double> heading_deg, std::optional<double> heading_rad,
-         const std::string& mode, const py::object& model, double stance_travel_m) {
+         const std::string& mode, const py::object& model, double stance_travel_m,
+         bool support_spread) {
         const BodyPose2 pose = PoseArgs(center, heading_deg, heading_rad);
         const CostWeights w = WeightsArg(weights);
         const RobotModel r = ModelArg(model);
@@ -436,6 +445,7 @@ void BindSelectFootholdsChecked(py::module_& m) {
         WarnIfRadiiTooSmall(options.features, map);
         CheckedSelectionOptions checked;
         checked.check = LegCheckOptionsForFoot(r);  // the support in the foot's radii
+        if (support_spread) checked.check.support_spread_sigmas = kSupportSpreadSigmasOn;
         checked.stance_travel_m = stance_travel_m;
         CheckedSelectionResult result;
         {
@@ -469,9 +479,11 @@ void BindSelectFootholdsChecked(py::module_& m) {
       py::arg("heading_deg") = py::none(), py::arg("heading_rad") = py::none(),
       py::arg("mode") = "rect", py::arg("model") = py::none(),
       py::arg("stance_travel_m") = CheckedSelectionOptions{}.stance_travel_m,
+      py::arg("support_spread") = false,
       "select_footholds with the leg check of `foothold select --check-legs` (docs/LEG_CHECK.md): "
       "candidates best first, the first whose leg clears the map at the selection pose and "
-      "+-stance_travel_m/2 [m] along D (default 0.20, the walk's stride) wins. Returns "
+      "+-stance_travel_m/2 [m] along D (default 0.20, the walk's stride) wins; support_spread as "
+      "in select_footholds. Returns "
       "(SelectionResult whose chosen footholds are the checked ones, {leg: {'outcome', "
       "'rejected', 'by_reason': {support, unreachable, thigh, shank}, 'unchecked': the plain "
       "choice (x, y) [m] or None, 'fallback_clearance_m', 'first_reason'}}). The GIL is released "

@@ -33,6 +33,7 @@ struct SelectArgs {
   bool no_reach{false};
   bool check_legs{true};  // the leg check by default; --no-check-legs: Section 6.1 as printed
   CheckedSelectionOptions checked;
+  std::string support_spread{"off"};  // LegCheckOptions::support_spread_sigmas
   bool full_figure{false};
   bool fit_body{false};
   bool json{false};
@@ -103,6 +104,12 @@ std::function<int()> SetupSelect(CLI::App& app) {
   auto* stance = app.add_option("--stance-travel", args->checked.stance_travel_m,
                                 "--check-legs: body travel along the heading over the stance [m] "
                                 "(default 0.20, the walk's stride)");
+  auto* spread =
+      app.add_option("--support-spread", args->support_spread,
+                     "--check-legs: on takes each map cell's height under the foot as the mean "
+                     "of its points minus and plus two standard deviations of them (a cell of "
+                     "mixed pixels shows the drop it hides); default off (docs/LEG_CHECK.md)")
+          ->check(CLI::IsMember({"on", "off"}));
   app.add_option("--png", args->png,
                  "write a cost-map figure (like Fig. 11b) to this PNG file (default: none)");
   app.add_flag("--full-map", args->full_figure, "draw the whole map in --png, not just the robot");
@@ -114,11 +121,12 @@ std::function<int()> SetupSelect(CLI::App& app) {
   for (const char* name : {"--pitch", "--roll"}) fit_body->excludes(app.get_option(name));
   fit_body->excludes(body_z);
   app.add_flag("--json", args->json, "print one JSON object");
-  return [args, stance] {
-    if (stance->count() > 0 && !args->check_legs) {
-      throw CLI::ValidationError(
-          "--stance-travel is the leg check's; it cannot be given with "
-          "--no-check-legs");
+  return [args, stance, spread] {
+    for (const CLI::Option* o : {stance, spread}) {
+      if (o->count() > 0 && !args->check_legs) {
+        throw CLI::ValidationError(o->get_name() +
+                                   " is the leg check's; it cannot be given with --no-check-legs");
+      }
     }
     if (!std::isfinite(args->checked.stance_travel_m) || args->checked.stance_travel_m < 0.0) {
       std::ostringstream out;
@@ -156,6 +164,9 @@ std::function<int()> SetupSelect(CLI::App& app) {
     SelectionResult plain;
     if (args->check_legs) {
       args->checked.check = LegCheckOptionsForFoot(model);  // the support in the foot's radii
+      if (args->support_spread == "on") {
+        args->checked.check.support_spread_sigmas = kSupportSpreadSigmasOn;
+      }
       checked = SelectFootholdsChecked(model, map, weights, pose, args->options, args->checked);
     } else {
       plain = SelectFootholds(model, map, weights, pose, args->options);
@@ -178,6 +189,7 @@ std::function<int()> SetupSelect(CLI::App& app) {
       j["mode"] = args->mode;
       j["check_legs"] = args->check_legs;
       if (checked) j["stance_travel"] = args->checked.stance_travel_m;
+      if (checked) j["support_spread"] = args->support_spread;
       if (fit) j["body_fit"] = BodyFitToJson(*fit);
       if (!args->png.empty()) j["png"] = args->png;
       PrintJson(j);

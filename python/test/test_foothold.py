@@ -655,6 +655,33 @@ class SelectTest(unittest.TestCase):
             foothold.select_footholds_checked(emap, w, (1.505, 1.435), heading_deg=0.0,
                                               stance_travel_m=-1.0)
 
+    def test_support_spread_counts_the_spread_of_each_cells_points(self):
+        # Flat ground, but the cells of one column 3 cm ahead of LF's default foothold also hold
+        # a point 3 cm lower: mean -1.5 cm, deviation 1.5 cm. Without the spread that is a 1.5 cm
+        # drop in the 4.5 cm support disc, within the 2 cm tolerance, and the default foothold
+        # (cost: distance alone, not averaged) is chosen; with it the drop is 4.5 cm, so LF moves
+        # 2 cm back, to the nearest cell whose support disc misses the column.
+        w = np.zeros((4, 11))
+        w[:, foothold.FEATURE_NAMES.index("distance")] = 1.0
+        center = (1.505, 1.435)
+        lf = foothold.default_footholds(center, heading_deg=0.0)[0]
+        band_x = lf[0] + 0.03
+        flat = grid_points((0.505, 2.5), (0.505, 2.0), 0.01, lambda x, y: 0.0 * x)
+        low = flat[np.abs(flat[:, 0] - band_x) < 0.001].copy()
+        low[:, 2] = -0.03
+        emap = foothold.build_elevation_map(np.vstack([flat, low]), origin=(0.0, 0.0))[0]
+        plain = foothold.select_footholds(emap, w, center, heading_deg=0.0, average_radius_m=0.0)
+        spread = foothold.select_footholds(emap, w, center, heading_deg=0.0, average_radius_m=0.0,
+                                           support_spread=True)
+        np.testing.assert_allclose(plain["LF"].chosen, lf, atol=1e-12)
+        np.testing.assert_allclose(spread["LF"].chosen, (lf[0] - 0.02, lf[1]), atol=1e-12)
+        _, checks = foothold.select_footholds_checked(emap, w, center, heading_deg=0.0,
+                                                      support_spread=True)
+        self.assertEqual(checks["LF"]["outcome"], "cleared")
+        with self.assertRaisesRegex(foothold.InputError, "support_spread"):
+            foothold.select_footholds(emap, w, center, heading_deg=0.0, check_legs=False,
+                                      support_spread=True)
+
     def test_rect_region_size_and_line_mode(self):
         emap = self.flat_map()
         result = foothold.select_footholds(emap, "paper", (1.505, 1.435), heading_deg=0.0)

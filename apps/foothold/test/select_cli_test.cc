@@ -204,6 +204,28 @@ TEST(SelectCli, BadStanceTravelNamesTheOption) {
       << without.err;
 }
 
+// --support-spread on widens each cell's height by its points' spread (docs/LEG_CHECK.md); on
+// the riser map every cell's points lie at one height, so the choices are those of off.
+TEST(SelectCli, TheSupportSpreadIsRecordedAndChangesNothingOnCellsOfOneHeight) {
+  const CliRun off = RunCli(SelectArgs() + " --json");
+  const CliRun on = RunCli(SelectArgs() + " --support-spread on --json");
+  ASSERT_EQ(off.status, 0) << off.err;
+  ASSERT_EQ(on.status, 0) << on.err;
+  const auto j_off = nlohmann::json::parse(off.out);
+  const auto j_on = nlohmann::json::parse(on.out);
+  EXPECT_EQ(j_off["support_spread"], "off");
+  EXPECT_EQ(j_on["support_spread"], "on");
+  EXPECT_EQ(j_on["legs"], j_off["legs"]);
+  const CliRun bad = RunCli(SelectArgs() + " --support-spread 2");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("--support-spread"), std::string::npos) << bad.err;
+  const CliRun without = RunCli(SelectArgs() + " --no-check-legs --support-spread on");
+  EXPECT_EQ(without.status, 2);
+  EXPECT_NE(without.err.find("--support-spread is the leg check's"), std::string::npos)
+      << without.err;
+  EXPECT_TRUE(without.out.empty());
+}
+
 TEST(SelectCli, OptionValuesBeyondTheirLimitsExit2NamingTheOption) {
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"--side 1e6", "--side: '1e6' is not a finite number in [0, 1]"},
